@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.20)
+project(mocap VERSION 0.1.0 DESCRIPTION "Motion-capture cleanup and editing on space-time curves"
+        LANGUAGES CXX)
+
+option(MOCAP_BUILD_TOOLS "Build the mocap command-line program" ON)
+option(MOCAP_BUILD_TESTS "Build the unit tests (GoogleTest, run by CTest)" ON)
+option(MOCAP_BUILD_BENCH "Build the benchmarks in bench/ (Google Benchmark)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every executable lands in build/bin (the `build/bin/mocap` path is a contract).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(libmocap)
+if(MOCAP_BUILD_TOOLS)
+  find_package(CLI11 REQUIRED)
+  find_package(fmt REQUIRED)
+  add_subdirectory(tools)
+  add_subdirectory(data)
+endif()
+if(MOCAP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(MOCAP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

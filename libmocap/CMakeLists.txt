@@ -1,0 +1,42 @@
+# The mocap library: layers curve -> motion -> take/io -> fit (see README, "Layout").
+add_library(mocap
+  src/status.cpp
+  src/curve/arc_length.cpp
+  src/motion/motion_path.cpp
+  src/motion/motion_graph.cpp
+  src/motion/motion.cpp
+  src/motion/resample.cpp
+  src/take/take.cpp
+  src/io/atomic_file.cpp
+  src/io/csv.cpp
+  src/io/take_file.cpp
+  src/fit/interpolate.cpp
+)
+add_library(mocap::mocap ALIAS mocap)
+target_compile_features(mocap PUBLIC cxx_std_17)
+target_include_directories(mocap
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mocap PUBLIC Eigen3::Eigen)
+target_compile_options(mocap PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(mocap PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Install and export, so that another project can find_package(mocap).
+include(CMakePackageConfigHelpers)
+install(TARGETS mocap EXPORT mocapTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/mocap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/mocap)
+install(EXPORT mocapTargets NAMESPACE mocap:: DESTINATION ${config_dir})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mocapConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/mocapConfig.cmake INSTALL_DESTINATION ${config_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/mocapConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/mocapConfig.cmake ${PROJECT_BINARY_DIR}/mocapConfigVersion.cmake
+  DESTINATION ${config_dir})

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian packages mocap builds with (only those missing), then configures and
+# builds the project into build/ (or $MOCAP_BUILD_DIR). Safe to run again: it does only what
+# is not done yet. Used by both README commands and, through scripts/test.sh, by .ci/run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# Keep this list and the README's dependency table in step.
+packages=(
+  g++ cmake ninja-build
+  libeigen3-dev      # matrices and fixed-size vectors: the samples and control points
+  libfmt-dev         # message formatting (GCC 12 has no std::format)
+  libcli11-dev       # the mocap command line: subcommands, typed flags, --help
+  libgtest-dev libgmock-dev  # unit tests, discovered by CTest
+  libbenchmark-dev   # bench/: Google Benchmark
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing missing Debian packages: ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+build_dir=${MOCAP_BUILD_DIR:-build}
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="${MOCAP_BUILD_TYPE:-Release}" \
+  ${MOCAP_CMAKE_ARGS:-}
+cmake --build "$build_dir" -j "$(nproc)"
