@@ -1,0 +1,22 @@
+// Reading and writing a take in the format its file name ends with. Supported now: .csv
+// (mocap's layout, see csv.h).
+#pragma once
+
+#include <string>
+
+#include "mocap/io/csv.h"
+#include "mocap/take/take.h"
+
+namespace mocap {
+
+enum class TakeFormat { kUnknown, kCsv };
+
+// The format for a path, by its extension (case-insensitive).
+TakeFormat FormatForPath(const std::string& path);
+const char* TakeFormatName(TakeFormat format);
+
+Result<TakeRead> ReadTake(const std::string& path);
+// Written atomically; the format comes from the path.
+Status WriteTake(const Take& take, const std::string& path);
+
+}  // namespace mocap

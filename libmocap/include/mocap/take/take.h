@@ -1,0 +1,62 @@
+// A capture take: marker tracks sampled at one frame rate. Positions in mm, gaps as NaN.
+// Row i of every track is frame first_frame + i, at time (first_frame + i) / frame_rate_hz.
+// Frames count from 0 here; file formats that count from 1 (C3D, TRC) add 1 on the way out.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocap/status.h"
+
+namespace mocap {
+
+struct Track {
+  std::string name;
+  // #frames by 3, mm. A row with any non-finite coordinate is a gap.
+  Eigen::MatrixX3d positions_mm;
+  // Empty, or #frames: the capture system's per-sample residual (mm); negative means the
+  // system marked the sample invalid. Kept so that writers can put it back.
+  Eigen::VectorXd residuals;
+
+  int64_t FrameCount() const { return positions_mm.rows(); }
+  bool IsValid(int64_t row) const { return positions_mm.row(row).allFinite(); }
+  int64_t ValidCount() const;
+};
+
+// Rows first..last (inclusive).
+struct FrameRange {
+  int64_t first = 0;
+  int64_t last = -1;
+  int64_t size() const { return last - first + 1; }
+};
+
+// The maximal runs of valid (gap-free) rows of a track, in order.
+std::vector<FrameRange> ValidRanges(const Track& track);
+
+struct Take {
+  double frame_rate_hz = 0.0;
+  int64_t first_frame = 0;
+  std::vector<Track> tracks;
+  // Everything else the source file carried, as ordered key/value text, so that a writer of
+  // the same format can put it back (e.g. header fields). Writers that have a place for a
+  // key keep it; the others ignore it.
+  std::vector<std::pair<std::string, std::string>> properties;
+
+  int64_t FrameCount() const { return tracks.empty() ? 0 : tracks.front().FrameCount(); }
+  double Time(int64_t row) const { return static_cast<double>(first_frame + row) / frame_rate_hz; }
+  double StartTime() const { return Time(0); }
+  double EndTime() const { return Time(FrameCount() - 1); }
+  // The first track with this name, or nullptr.
+  const Track* FindTrack(const std::string& name) const;
+  // The value of a property, or an empty string.
+  std::string Property(const std::string& key) const;
+
+  // Rate positive and finite, every track the same frame count, residuals empty or sized.
+  Status Validate() const;
+};
+
+}  // namespace mocap

@@ -1,0 +1,60 @@
+#include "mocap/take/take.h"
+
+#include <cmath>
+
+namespace mocap {
+
+int64_t Track::ValidCount() const {
+  int64_t n = 0;
+  for (int64_t i = 0; i < FrameCount(); ++i) n += IsValid(i) ? 1 : 0;
+  return n;
+}
+
+std::vector<FrameRange> ValidRanges(const Track& track) {
+  std::vector<FrameRange> ranges;
+  const int64_t n = track.FrameCount();
+  for (int64_t i = 0; i < n;) {
+    if (!track.IsValid(i)) {
+      ++i;
+      continue;
+    }
+    FrameRange r{i, i};
+    while (r.last + 1 < n && track.IsValid(r.last + 1)) ++r.last;
+    ranges.push_back(r);
+    i = r.last + 1;
+  }
+  return ranges;
+}
+
+const Track* Take::FindTrack(const std::string& name) const {
+  for (const Track& t : tracks) {
+    if (t.name == name) return &t;
+  }
+  return nullptr;
+}
+
+std::string Take::Property(const std::string& key) const {
+  for (const auto& [k, v] : properties) {
+    if (k == key) return v;
+  }
+  return {};
+}
+
+Status Take::Validate() const {
+  if (!(frame_rate_hz > 0.0 && std::isfinite(frame_rate_hz)))
+    return {ErrorCode::kInvalidArgument, "frame rate must be positive and finite"};
+  for (const Track& t : tracks) {
+    if (t.FrameCount() != FrameCount()) {
+      return {ErrorCode::kInconsistent, "track '" + t.name + "' has " + std::to_string(t.FrameCount()) +
+                                            " frames, the take " + std::to_string(FrameCount())};
+    }
+    if (t.residuals.size() != 0 && t.residuals.size() != t.FrameCount()) {
+      return {ErrorCode::kInconsistent, "track '" + t.name + "' has " +
+                                            std::to_string(t.residuals.size()) + " residuals for " +
+                                            std::to_string(t.FrameCount()) + " frames"};
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace mocap
