@@ -1,0 +1,23 @@
+# Unit tests, one file per library concept (tests/<concept>_test.cpp), discovered by CTest.
+# To add one: create tests/foo_test.cpp and add `foo` to the list below.
+include(GoogleTest)
+
+set(mocap_tests
+  bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file
+  sample_take tool)
+foreach(name IN LISTS mocap_tests)
+  add_executable(${name}_test ${name}_test.cpp)
+  target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
+  target_compile_definitions(${name}_test PRIVATE
+    MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MOCAP_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  set_target_properties(${name}_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
+endforeach()
+add_dependencies(tool_test mocap_tool)
+add_dependencies(sample_take_test generate_sample_take)
+
+# The installed package works from another CMake project: install into a scratch prefix,
+# then configure, build and run tests/consumer against it.
+add_test(NAME install.find_package_from_another_project
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consume.cmake)

@@ -1,0 +1,15 @@
+# Run by CTest: installs the built library into a scratch prefix and builds a separate
+# project against it with find_package(mocap).
+set(prefix ${BUILD_DIR}/consumer_test/prefix)
+set(consumer_build ${BUILD_DIR}/consumer_test/build)
+file(REMOVE_RECURSE ${BUILD_DIR}/consumer_test)
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+endfunction()
+run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --component Unspecified)
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${consumer_build} -DCMAKE_PREFIX_PATH=${prefix})
+run(${CMAKE_COMMAND} --build ${consumer_build})
+run(${consumer_build}/consumer)

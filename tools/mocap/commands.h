@@ -1,0 +1,15 @@
+// The mocap subcommands. Each Add* function registers one subcommand on the app and returns
+// the function that runs it (its exit code: 0 success, 1 failure, 2 usage error).
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace mocap::tool {
+
+using Command = std::function<int()>;
+
+Command AddResample(CLI::App& app);
+
+}  // namespace mocap::tool

@@ -1,0 +1,27 @@
+// build/bin/mocap: motion-capture cleanup and editing. `mocap --help` lists the subcommands.
+#include <map>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mocap: clean and edit motion-capture takes on space-time curves"};
+  app.set_version_flag("--version", std::string("mocap 0.1.0"));
+  app.require_subcommand(1);
+  std::map<const CLI::App*, mocap::tool::Command> commands;
+  auto add = [&](mocap::tool::Command (*adder)(CLI::App&)) {
+    mocap::tool::Command run = adder(app);
+    commands[app.get_subcommands({}).back()] = std::move(run);
+  };
+  add(&mocap::tool::AddResample);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;  // usage errors exit 2
+  }
+  for (const CLI::App* sub : app.get_subcommands()) return commands.at(sub)();
+  return 2;
+}
