@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The README's first command: set up (packages, configure, build), then run the main job on
+# the bundled sample take, writing into out/sample/ (or the folder given as $1).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+out=${1:-out/sample}
+mkdir -p "$out"
+bin=${MOCAP_BUILD_DIR:-build}/bin
+"$bin/mocap" resample data/sample_take.csv -o "$out/sample_take_240hz.csv" --rate 240
+echo "run-sample: outputs are in $out/" >&2
