@@ -10,6 +10,10 @@ add_library(mocap
   src/io/atomic_file.cpp
   src/io/csv.cpp
   src/io/take_file.cpp
+  src/io/c3d/parameters.cpp
+  src/io/c3d/read.cpp
+  src/io/c3d/write.cpp
+  src/take/c3d_record.cpp
   src/fit/interpolate.cpp
 )
 add_library(mocap::mocap ALIAS mocap)

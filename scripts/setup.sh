@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev      # matrices and fixed-size vectors: the samples and control points
   libfmt-dev         # message formatting (GCC 12 has no std::format)
   libcli11-dev       # the mocap command line: subcommands, typed flags, --help
+  nlohmann-json3-dev # JSON for reports, edit lists and `mocap info --json`
   libgtest-dev libgmock-dev  # unit tests, discovered by CTest
   libbenchmark-dev   # bench/: Google Benchmark
 )

@@ -2,9 +2,11 @@
 # algorithm; each subcommand lives in its own file.
 add_executable(mocap_tool
   mocap/main.cpp
+  mocap/command_info.cpp
+  mocap/command_convert.cpp
   mocap/command_resample.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)
-target_link_libraries(mocap_tool PRIVATE mocap::mocap CLI11::CLI11 fmt::fmt)
+target_link_libraries(mocap_tool PRIVATE mocap::mocap CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(mocap_tool PRIVATE -Wall -Wextra)
 install(TARGETS mocap_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

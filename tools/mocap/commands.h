@@ -10,6 +10,8 @@ namespace mocap::tool {
 
 using Command = std::function<int()>;
 
+Command AddInfo(CLI::App& app);
+Command AddConvert(CLI::App& app);
 Command AddResample(CLI::App& app);
 
 }  // namespace mocap::tool

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
     mocap::tool::Command run = adder(app);
     commands[app.get_subcommands({}).back()] = std::move(run);
   };
+  add(&mocap::tool::AddInfo);
+  add(&mocap::tool::AddConvert);
   add(&mocap::tool::AddResample);
   try {
     app.parse(argc, argv);

@@ -7,7 +7,7 @@
 namespace mocap {
 namespace {
 
-constexpr char kSupported[] = "supported: .csv";
+constexpr char kSupported[] = "supported: .c3d, .csv";
 
 Status Unsupported(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -21,28 +21,35 @@ TakeFormat FormatForPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".csv") return TakeFormat::kCsv;
+  if (ext == ".c3d") return TakeFormat::kC3d;
   return TakeFormat::kUnknown;
 }
 
 const char* TakeFormatName(TakeFormat format) {
   switch (format) {
     case TakeFormat::kCsv: return "CSV";
+    case TakeFormat::kC3d: return "C3D";
     case TakeFormat::kUnknown: break;
   }
   return "unknown";
 }
 
 Result<TakeRead> ReadTake(const std::string& path) {
-  switch (FormatForPath(path)) {
-    case TakeFormat::kCsv: return ReadCsv(path);
+  const TakeFormat format = FormatForPath(path);
+  Result<TakeRead> read = Unsupported(path);
+  switch (format) {
+    case TakeFormat::kCsv: read = ReadCsv(path); break;
+    case TakeFormat::kC3d: read = ReadC3d(path); break;
     case TakeFormat::kUnknown: break;
   }
-  return Unsupported(path);
+  if (read.ok() && read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
+  return read;
 }
 
-Status WriteTake(const Take& take, const std::string& path) {
+Status WriteTake(const Take& take, const std::string& path, std::vector<std::string>* warnings) {
   switch (FormatForPath(path)) {
     case TakeFormat::kCsv: return WriteCsv(take, path);
+    case TakeFormat::kC3d: return WriteC3d(take, path, {}, warnings);
     case TakeFormat::kUnknown: break;
   }
   return Unsupported(path);

@@ -1,5 +1,6 @@
 #include "mocap/take/take.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mocap {
@@ -24,6 +25,27 @@ std::vector<FrameRange> ValidRanges(const Track& track) {
     i = r.last + 1;
   }
   return ranges;
+}
+
+std::vector<FrameRange> GapRanges(const Track& track) {
+  std::vector<FrameRange> gaps;
+  int64_t next = 0;
+  for (const FrameRange& r : ValidRanges(track)) {
+    if (r.first > next) gaps.push_back({next, r.first - 1});
+    next = r.last + 1;
+  }
+  if (next < track.FrameCount()) gaps.push_back({next, track.FrameCount() - 1});
+  return gaps;
+}
+
+GapSummary SummarizeGaps(const Track& track) {
+  GapSummary s;
+  for (const FrameRange& g : GapRanges(track)) {
+    ++s.gaps;
+    s.missing_frames += g.size();
+    s.longest_gap_frames = std::max(s.longest_gap_frames, g.size());
+  }
+  return s;
 }
 
 const Track* Take::FindTrack(const std::string& name) const {

@@ -1,15 +1,17 @@
 // Reading and writing a take in the format its file name ends with. Supported now: .csv
-// (mocap's layout, see csv.h).
+// (mocap's layout, see csv.h), .c3d.
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "mocap/io/c3d.h"
 #include "mocap/io/csv.h"
 #include "mocap/take/take.h"
 
 namespace mocap {
 
-enum class TakeFormat { kUnknown, kCsv };
+enum class TakeFormat { kUnknown, kCsv, kC3d };
 
 // The format for a path, by its extension (case-insensitive).
 TakeFormat FormatForPath(const std::string& path);
@@ -17,6 +19,6 @@ const char* TakeFormatName(TakeFormat format);
 
 Result<TakeRead> ReadTake(const std::string& path);
 // Written atomically; the format comes from the path.
-Status WriteTake(const Take& take, const std::string& path);
+Status WriteTake(const Take& take, const std::string& path, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace mocap

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "mocap/status.h"
+#include "mocap/take/c3d_record.h"
 
 namespace mocap {
 
@@ -36,15 +38,31 @@ struct FrameRange {
 
 // The maximal runs of valid (gap-free) rows of a track, in order.
 std::vector<FrameRange> ValidRanges(const Track& track);
+// The maximal runs of gap rows, in order.
+std::vector<FrameRange> GapRanges(const Track& track);
+
+struct GapSummary {
+  int64_t gaps = 0;            // runs of missing samples
+  int64_t missing_frames = 0;  // samples missing in all
+  int64_t longest_gap_frames = 0;
+};
+GapSummary SummarizeGaps(const Track& track);
 
 struct Take {
   double frame_rate_hz = 0.0;
   int64_t first_frame = 0;
+  // The number the source file gives the frame at time 0 (1 for C3D, TRC and BVH, 0 for
+  // mocap's CSV), so that reports can name frames as the file does.
+  int frame_number_base = 0;
+  // The format the take was read from ("C3D", "TRC", ...), for reports.
+  std::string source_format;
   std::vector<Track> tracks;
   // Everything else the source file carried, as ordered key/value text, so that a writer of
   // the same format can put it back (e.g. header fields). Writers that have a place for a
   // key keep it; the others ignore it.
   std::vector<std::pair<std::string, std::string>> properties;
+  // Read from a C3D file: its parameters, analog data, events and storage (see c3d_record.h).
+  std::optional<C3dRecord> c3d;
 
   int64_t FrameCount() const { return tracks.empty() ? 0 : tracks.front().FrameCount(); }
   double Time(int64_t row) const { return static_cast<double>(first_frame + row) / frame_rate_hz; }

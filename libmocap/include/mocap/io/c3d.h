@@ -1,0 +1,54 @@
+// C3D: the binary capture format of Vicon, Qualisys, OptiTrack, Motion Analysis and others
+// (C3D.org's "C3D file format" user guide). 512-byte blocks: a header, a parameter section
+// of groups and parameters, then frames of 3D points (x, y, z and a residual word) followed
+// by their analog samples. All three processor formats (Intel, DEC/VAX, MIPS/SGI), integer
+// and floating-point storage.
+//
+// Reading follows the parameter section (POINT:USED, FRAMES, DATA_START, SCALE, RATE, UNITS,
+// LABELS/LABELS2..., ANALOG:USED, RATE) and falls back on the header where a parameter is
+// absent or zero. Positions come out in mm. A sample is a gap when
+//   - its residual word, read as a signed 16-bit integer, is negative (in float files the
+//     word is stored as a float and converted first, so 65535.0, written by some exporters
+//     for "unused", reads as -1: such x = y = z = 0 samples are gaps), or
+//   - a coordinate is NaN or infinite.
+// A real coordinate of (0, 0, 0) with a valid residual stays a valid sample.
+// Everything else (parameters, analog samples, header events, camera masks, processor and
+// storage) goes into Take::c3d for the writer.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mocap/io/csv.h"
+#include "mocap/take/take.h"
+
+namespace mocap {
+
+struct C3dReadOptions {
+  // A file whose data section holds fewer complete frames than it declares (a cut or
+  // truncated file) reads the frames it holds, with a warning; false makes that an error.
+  bool allow_truncated = true;
+};
+
+Result<TakeRead> ParseC3d(std::string_view bytes, const std::string& source, const C3dReadOptions& options = {});
+Result<TakeRead> ReadC3d(const std::string& path, const C3dReadOptions& options = {});
+
+struct C3dWriteOptions {
+  // Defaults: those of the file the take was read from, else Intel and float storage.
+  std::optional<C3dProcessor> processor;
+  std::optional<bool> float_storage;
+};
+
+// A C3D file for the take: the record's parameters kept, with POINT and ANALOG parameters
+// set from the take (labels, counts, rate, scale, units, data start). Gaps are written with a
+// residual word of -1 and zero coordinates. Analog samples are kept when they match the
+// take's frames; otherwise they are dropped with a warning.
+Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options = {},
+                              std::vector<std::string>* warnings = nullptr);
+// Written atomically (see atomic_file.h).
+Status WriteC3d(const Take& take, const std::string& path, const C3dWriteOptions& options = {},
+                std::vector<std::string>* warnings = nullptr);
+
+}  // namespace mocap

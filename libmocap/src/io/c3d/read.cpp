@@ -1,0 +1,406 @@
+// Reading C3D files: header, parameter section, then the point and analog frames.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <limits>
+
+#include "byte_order.h"
+#include "mocap/io/c3d.h"
+#include "parameters.h"
+
+namespace mocap {
+namespace {
+
+using internal::LoadF32;
+using internal::LoadI16;
+using internal::LoadU16;
+
+constexpr size_t kBlock = 512;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Where the bytes come from: a whole buffer in memory, or a file read piece by piece so that
+// a large file never sits in memory twice.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  virtual uint64_t Size() const = 0;
+  // Copies [offset, offset + n) into dst; false on a read error.
+  virtual bool Read(uint64_t offset, size_t n, uint8_t* dst) const = 0;
+};
+
+class MemorySource : public ByteSource {
+ public:
+  explicit MemorySource(std::string_view bytes) : bytes_(bytes) {}
+  uint64_t Size() const override { return bytes_.size(); }
+  bool Read(uint64_t offset, size_t n, uint8_t* dst) const override {
+    if (offset + n > bytes_.size()) return false;
+    std::memcpy(dst, bytes_.data() + offset, n);
+    return true;
+  }
+
+ private:
+  std::string_view bytes_;
+};
+
+class FileSource : public ByteSource {
+ public:
+  FileSource(int fd, uint64_t size) : fd_(fd), size_(size) {}
+  uint64_t Size() const override { return size_; }
+  bool Read(uint64_t offset, size_t n, uint8_t* dst) const override {
+    while (n > 0) {
+      const ssize_t got = ::pread(fd_, dst, n, static_cast<off_t>(offset));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) return false;
+      dst += got;
+      offset += static_cast<uint64_t>(got);
+      n -= static_cast<size_t>(got);
+    }
+    return true;
+  }
+
+ private:
+  int fd_;
+  uint64_t size_;
+};
+
+std::string At(uint64_t offset) { return "byte " + std::to_string(offset); }
+
+double UnitToMm(std::string units, bool* known) {
+  std::transform(units.begin(), units.end(), units.begin(), [](unsigned char c) { return std::tolower(c); });
+  *known = true;
+  if (units == "mm") return 1.0;
+  if (units == "m") return 1000.0;
+  if (units == "cm") return 10.0;
+  if (units == "dm") return 100.0;
+  if (units == "in") return 25.4;
+  *known = false;
+  return 1.0;
+}
+
+// The first value of a numeric parameter, if present and numeric; int16 counts are read
+// as unsigned (POINT:USED and POINT:FRAMES go up to 65535).
+std::optional<double> Count(const C3dRecord& r, const char* group, const char* name) {
+  const C3dParameter* p = r.Find(group, name);
+  if (p == nullptr) return std::nullopt;
+  const std::vector<double> v = p->Numbers();
+  if (v.empty()) return std::nullopt;
+  if (p->type == C3dParameter::kInt16 && v[0] < 0) return v[0] + 65536.0;
+  return v[0];
+}
+
+std::optional<double> Real(const C3dRecord& r, const char* group, const char* name) {
+  const C3dParameter* p = r.Find(group, name);
+  if (p == nullptr) return std::nullopt;
+  const std::vector<double> v = p->Numbers();
+  if (v.empty()) return std::nullopt;
+  return v[0];
+}
+
+Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, const C3dReadOptions& options) {
+  auto error = [&](uint64_t offset, const std::string& what) {
+    return Status(ErrorCode::kParseError, source + ": " + At(offset) + ": " + what);
+  };
+  TakeRead out;
+  auto warn = [&](const std::string& w) { out.warnings.push_back(source + ": " + w); };
+  const uint64_t size = src.Size();
+  if (size < kBlock) {
+    return error(size, "the file ends after " + std::to_string(size) +
+                           " bytes; a C3D file holds at least its 512-byte header");
+  }
+  uint8_t header[kBlock];
+  if (!src.Read(0, kBlock, header)) return Status(ErrorCode::kIoError, source + ": cannot read the header");
+  if (header[1] != 0x50) {
+    return error(1, "found 0x" + [&] { char b[8]; std::snprintf(b, sizeof b, "%02x", header[1]); return std::string(b); }() +
+                        ", expected the C3D key 0x50 (is this a C3D file?)");
+  }
+  const size_t parameter_block = header[0];
+  if (parameter_block < 1) return error(0, "the parameter section pointer is 0; expected a block number from 1");
+  const uint64_t parameter_start = (parameter_block - 1) * kBlock;
+  uint8_t parameter_header[4];
+  if (parameter_start + 4 > size || !src.Read(parameter_start, 4, parameter_header)) {
+    return error(0, "the header points to a parameter section at block " + std::to_string(parameter_block) +
+                        " (" + At(parameter_start) + "), past the end of the file (" + std::to_string(size) +
+                        " bytes)");
+  }
+  const int processor_byte = parameter_header[3];
+  if (processor_byte != 84 && processor_byte != 85 && processor_byte != 86) {
+    return error(parameter_start + 3, "processor type " + std::to_string(processor_byte) +
+                                          "; expected 84 (Intel), 85 (DEC) or 86 (MIPS/SGI)");
+  }
+  C3dRecord record;
+  const C3dProcessor proc = static_cast<C3dProcessor>(processor_byte);
+  record.processor = proc;
+
+  // Header words (1-based numbering as in the specification).
+  auto word = [&](int w) { return LoadU16(header + 2 * (w - 1), proc); };
+  auto real = [&](int w) { return LoadF32(header + 2 * (w - 1), proc); };
+  const int header_points = word(2);
+  const int header_analog_per_frame = word(3);
+  const int header_first = word(4), header_last = word(5);
+  record.max_interpolation_gap = word(6);
+  const float header_scale = real(7);
+  const int header_data_start = word(9);
+  const int header_analog_samples = word(10);
+  const float header_rate = real(11);
+  record.header_events.label_range_key = word(148);
+  record.header_events.label_range_block = word(149);
+  record.header_events.four_char_key = word(150);
+  record.header_events.count = std::min<uint16_t>(word(151), 18);
+  for (int i = 0; i < 18; ++i) {
+    record.header_events.times[static_cast<size_t>(i)] = real(153 + 2 * i);
+    record.header_events.display[static_cast<size_t>(i)] = header[2 * (189 - 1) + i];
+    std::memcpy(record.header_events.labels[static_cast<size_t>(i)].data(), header + 2 * (199 - 1) + 4 * i, 4);
+  }
+
+  // Parameter section.
+  const size_t parameter_blocks = parameter_header[2];
+  if (parameter_blocks > 0) {
+    const uint64_t declared_end = parameter_start + parameter_blocks * kBlock;
+    if (declared_end > size) {
+      return error(parameter_start + 2, "the parameter section declares " + std::to_string(parameter_blocks) +
+                                            " blocks, which would end at " + At(declared_end) +
+                                            ", past the end of the file (" + std::to_string(size) + " bytes)");
+    }
+    // Some writers undercount the blocks: records may run on up to the data section.
+    const uint64_t data_at = header_data_start > 1 ? (static_cast<uint64_t>(header_data_start) - 1) * kBlock : 0;
+    const uint64_t end = std::max(declared_end, std::min(size, data_at));
+    std::vector<uint8_t> section(static_cast<size_t>(end - parameter_start - 4));
+    if (!src.Read(parameter_start + 4, section.size(), section.data()))
+      return Status(ErrorCode::kIoError, source + ": cannot read the parameter section");
+    size_t used = 0;
+    const Status s = internal::ParseC3dParameters(section.data(), section.size(), parameter_start + 4, proc, source,
+                                                  &record, &out.warnings, &used);
+    if (!s.ok()) return s;
+    if (parameter_start + 4 + used > declared_end) {
+      warn("the parameter section declares " + std::to_string(parameter_blocks) + " blocks but its records run to " +
+           At(parameter_start + 4 + used) + "; read up to the data section");
+    }
+  } else {
+    warn("the parameter section is empty; the header alone describes the data");
+  }
+
+  // Layout: parameters first, the header where a parameter is absent or zero.
+  const std::optional<double> used = Count(record, "POINT", "USED");
+  const int points = used ? static_cast<int>(*used) : header_points;
+  if (used && static_cast<int>(*used) != header_points) {
+    warn("POINT:USED is " + std::to_string(points) + " but the header says " + std::to_string(header_points) +
+         " points; following POINT:USED");
+  }
+  double scale = header_scale;
+  if (const std::optional<double> s = Real(record, "POINT", "SCALE")) scale = *s;
+  if (!std::isfinite(scale) || scale == 0.0) {
+    return error(12, "the point scale factor is " + std::to_string(scale) + "; expected a non-zero number");
+  }
+  record.point_scale = scale;
+  record.float_storage = scale < 0.0;
+  double rate = header_rate;
+  if (const std::optional<double> r = Real(record, "POINT", "RATE"); r && *r > 0.0) rate = *r;
+  if (!(rate > 0.0) || !std::isfinite(rate)) {
+    return error(20, "the frame rate is " + std::to_string(rate) + "; expected a positive number of Hz");
+  }
+  int data_start = header_data_start;
+  if (const std::optional<double> d = Count(record, "POINT", "DATA_START"); d && *d > 0) {
+    if (static_cast<int>(*d) != header_data_start) {
+      warn("POINT:DATA_START is block " + std::to_string(static_cast<int>(*d)) + " but the header says block " +
+           std::to_string(header_data_start) + "; following POINT:DATA_START");
+    }
+    data_start = static_cast<int>(*d);
+  } else if (d) {
+    warn("POINT:DATA_START is 0; following the header's data start, block " + std::to_string(header_data_start));
+  }
+  if (data_start < 2) return error(16, "the data section starts at block " + std::to_string(data_start) + "; expected 2 or more");
+  const int header_frames = header_last >= header_first ? header_last - header_first + 1 : 0;
+  int64_t declared_frames = header_frames;
+  if (const std::optional<double> f = Count(record, "POINT", "FRAMES")) {
+    if (static_cast<int64_t>(*f) != header_frames) {
+      warn("POINT:FRAMES is " + std::to_string(static_cast<int64_t>(*f)) + " but the header gives frames " +
+           std::to_string(header_first) + "-" + std::to_string(header_last) + " (" + std::to_string(header_frames) +
+           "); following POINT:FRAMES where the file holds them");
+    }
+    declared_frames = static_cast<int64_t>(*f);
+  }
+  // Units.
+  record.units = "mm";
+  if (const C3dParameter* u = record.Find("POINT", "UNITS")) {
+    const std::vector<std::string> units = u->Strings();
+    if (!units.empty()) record.units = units[0];
+  } else if (points > 0) {
+    warn("no POINT:UNITS; taking the coordinates as mm");
+  }
+  bool known_unit = true;
+  record.unit_to_mm = UnitToMm(record.units, &known_unit);
+  if (!known_unit) warn("unknown POINT:UNITS '" + record.units + "'; taking the coordinates as mm");
+
+  // Analog: the header's count per frame fixes the layout; ANALOG:USED names the channels.
+  const int analog_per_frame = header_analog_per_frame;
+  int channels = 0, samples_per_frame = 0;
+  if (analog_per_frame > 0) {
+    samples_per_frame = header_analog_samples > 0 ? header_analog_samples : 1;
+    if (const std::optional<double> a = Count(record, "ANALOG", "USED"); a && *a > 0) {
+      channels = static_cast<int>(*a);
+      if (channels * samples_per_frame != analog_per_frame && analog_per_frame % channels == 0) {
+        samples_per_frame = analog_per_frame / channels;
+      }
+    } else {
+      channels = analog_per_frame / samples_per_frame;
+    }
+    if (channels * samples_per_frame != analog_per_frame) {
+      return error(4, "the header's " + std::to_string(analog_per_frame) + " analog values per frame are not " +
+                          std::to_string(channels) + " channels x " + std::to_string(samples_per_frame) + " samples");
+    }
+  }
+  record.analog_samples_per_frame = samples_per_frame;
+  bool unsigned_analog = false;
+  if (const C3dParameter* f = record.Find("ANALOG", "FORMAT")) {
+    const std::vector<std::string> v = f->Strings();
+    unsigned_analog = !v.empty() && v[0] == "UNSIGNED";
+  }
+
+  // Labels: POINT:LABELS, LABELS2, ... in order.
+  std::vector<std::string> labels;
+  for (int k = 1; static_cast<int>(labels.size()) < points; ++k) {
+    const std::string name = k == 1 ? "LABELS" : "LABELS" + std::to_string(k);
+    const C3dParameter* p = record.Find("POINT", name);
+    if (p == nullptr) break;
+    for (std::string& s : p->Strings()) labels.push_back(std::move(s));
+  }
+  if (static_cast<int>(labels.size()) < points) {
+    warn(std::to_string(points - static_cast<int>(labels.size())) + " of " + std::to_string(points) +
+         " points have no label; naming them POINTn");
+    for (int i = static_cast<int>(labels.size()); i < points; ++i) labels.push_back("POINT" + std::to_string(i + 1));
+  }
+  labels.resize(static_cast<size_t>(points));
+
+  // Data section.
+  const size_t word_size = record.float_storage ? 4 : 2;
+  const size_t frame_bytes = word_size * (4 * static_cast<size_t>(points) + static_cast<size_t>(analog_per_frame));
+  const uint64_t data_offset = static_cast<uint64_t>(data_start - 1) * kBlock;
+  if (data_offset > size) {
+    return error(16, "the data section starts at block " + std::to_string(data_start) + " (" + At(data_offset) +
+                         "), past the end of the file (" + std::to_string(size) + " bytes)");
+  }
+  int64_t frames = declared_frames;
+  if (frame_bytes > 0) {
+    const int64_t available = static_cast<int64_t>((size - data_offset) / frame_bytes);
+    if (available < declared_frames) {
+      const std::string what = "the file ends at " + At(size) + " after " + std::to_string(available) +
+                               " complete frames of the " + std::to_string(declared_frames) + " it declares";
+      if (!options.allow_truncated) return error(size, what);
+      warn(what + "; reading those " + std::to_string(available));
+      frames = available;
+    }
+  } else {
+    frames = 0;
+  }
+
+  Take& take = out.take;
+  take.frame_rate_hz = rate;
+  take.first_frame = header_first > 0 ? header_first - 1 : 0;
+  take.frame_number_base = 1;
+  take.source_format = "C3D";
+  take.tracks.resize(static_cast<size_t>(points));
+  for (int i = 0; i < points; ++i) {
+    Track& t = take.tracks[static_cast<size_t>(i)];
+    t.name = labels[static_cast<size_t>(i)];
+    t.positions_mm.resize(frames, 3);
+    t.residuals.resize(frames);
+  }
+  record.camera_masks.resize(frames, points);
+  record.analog.resize(frames * samples_per_frame, channels);
+
+  const double to_mm = record.unit_to_mm;
+  const double int_scale = std::abs(scale) * to_mm;   // int16 coordinate -> mm
+  const double residual_scale = std::abs(scale) * to_mm;
+  // Decode in chunks of frames, so memory stays near the size of the decoded data.
+  const int64_t chunk_frames = std::max<int64_t>(1, static_cast<int64_t>((4u << 20) / std::max<size_t>(frame_bytes, 1)));
+  std::vector<uint8_t> buffer;
+  for (int64_t f0 = 0; f0 < frames; f0 += chunk_frames) {
+    const int64_t n = std::min(chunk_frames, frames - f0);
+    buffer.resize(static_cast<size_t>(n) * frame_bytes);
+    if (!src.Read(data_offset + static_cast<uint64_t>(f0) * frame_bytes, buffer.size(), buffer.data())) {
+      return Status(ErrorCode::kIoError, source + ": cannot read frames from " + std::to_string(f0));
+    }
+    for (int64_t k = 0; k < n; ++k) {
+      const int64_t f = f0 + k;
+      const uint8_t* p = buffer.data() + static_cast<size_t>(k) * frame_bytes;
+      for (int i = 0; i < points; ++i, p += 4 * word_size) {
+        double x, y, z;
+        int word4;
+        if (record.float_storage) {
+          x = LoadF32(p, proc);
+          y = LoadF32(p + 4, proc);
+          z = LoadF32(p + 8, proc);
+          const float w = LoadF32(p + 12, proc);
+          word4 = std::isfinite(w) ? static_cast<int16_t>(static_cast<uint16_t>(static_cast<int64_t>(std::lround(w)) & 0xFFFF))
+                                   : -1;
+          x *= to_mm;
+          y *= to_mm;
+          z *= to_mm;
+        } else {
+          x = LoadI16(p, proc) * int_scale;
+          y = LoadI16(p + 2, proc) * int_scale;
+          z = LoadI16(p + 4, proc) * int_scale;
+          word4 = LoadI16(p + 6, proc);
+        }
+        Track& t = take.tracks[static_cast<size_t>(i)];
+        if (word4 >= 0) {
+          // A NaN coordinate makes a gap too (Track::IsValid); its residual word is kept.
+          const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+          t.positions_mm(f, 0) = finite ? x : kNaN;
+          t.positions_mm(f, 1) = finite ? y : kNaN;
+          t.positions_mm(f, 2) = finite ? z : kNaN;
+          t.residuals[f] = (word4 & 0xFF) * residual_scale;
+          record.camera_masks(f, i) = static_cast<uint8_t>((word4 >> 8) & 0x7F);
+        } else {
+          t.positions_mm.row(f).setConstant(kNaN);
+          t.residuals[f] = -1.0;
+          record.camera_masks(f, i) = 0;
+        }
+      }
+      for (int s = 0; s < samples_per_frame; ++s) {
+        const int64_t row = f * samples_per_frame + s;
+        for (int c = 0; c < channels; ++c, p += word_size) {
+          double v;
+          if (record.float_storage) {
+            v = LoadF32(p, proc);
+          } else if (unsigned_analog) {
+            v = LoadU16(p, proc);
+          } else {
+            v = LoadI16(p, proc);
+          }
+          record.analog(row, c) = v;
+        }
+      }
+    }
+  }
+  take.c3d = std::move(record);
+  return out;
+}
+
+}  // namespace
+
+Result<TakeRead> ParseC3d(std::string_view bytes, const std::string& source, const C3dReadOptions& options) {
+  return ParseFrom(MemorySource(bytes), source, options);
+}
+
+Result<TakeRead> ReadC3d(const std::string& path, const C3dReadOptions& options) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return Status(ErrorCode::kIoError, path + ": cannot open for reading: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    ::close(fd);
+    return Status(ErrorCode::kIoError, path + ": cannot stat: " + std::strerror(errno));
+  }
+  Result<TakeRead> r = ParseFrom(FileSource(fd, static_cast<uint64_t>(st.st_size)), path, options);
+  ::close(fd);
+  return r;
+}
+
+}  // namespace mocap

@@ -1,0 +1,43 @@
+// mocap convert IN OUT: between the formats, chosen by file extension.
+#include <memory>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "commands.h"
+#include "mocap/io/take_file.h"
+
+namespace mocap::tool {
+namespace {
+
+int RunConvert(const std::string& input, const std::string& output) {
+  Result<TakeRead> read = ReadTake(input);
+  if (!read.ok()) {
+    fmt::print(stderr, "mocap convert: {}\n", read.status().ToString());
+    return 1;
+  }
+  for (const std::string& w : read->warnings) fmt::print(stderr, "mocap convert: warning: {}\n", w);
+  std::vector<std::string> warnings;
+  const Status s = WriteTake(read->take, output, &warnings);
+  for (const std::string& w : warnings) fmt::print(stderr, "mocap convert: warning: {}: {}\n", output, w);
+  if (!s.ok()) {
+    fmt::print(stderr, "mocap convert: {}\n", s.ToString());
+    return 1;
+  }
+  fmt::print(stderr, "mocap convert: {} ({}) -> {} ({}), {} markers, {} frames\n", input, read->take.source_format,
+             output, TakeFormatName(FormatForPath(output)), read->take.tracks.size(), read->take.FrameCount());
+  return 0;
+}
+
+}  // namespace
+
+Command AddConvert(CLI::App& app) {
+  auto input = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand("convert", "Convert a take between formats, chosen by the file extensions");
+  sub->add_option("input", *input, "Input take (.c3d, .trc, .bvh, .csv)")->required();
+  sub->add_option("output", *output, "Output take; written atomically")->required();
+  return [input, output] { return RunConvert(*input, *output); };
+}
+
+}  // namespace mocap::tool

@@ -1,0 +1,82 @@
+// mocap info FILE [--json]: what a take holds (format, rate, frames, markers, gaps, analog).
+#include <memory>
+#include <string>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "mocap/io/take_file.h"
+
+namespace mocap::tool {
+namespace {
+
+std::string SourceUnits(const Take& take) {
+  if (take.c3d) return take.c3d->units;
+  const std::string units = take.Property("units");
+  return units.empty() ? "mm" : units;
+}
+
+int RunInfo(const std::string& path, bool json) {
+  Result<TakeRead> read = ReadTake(path);
+  if (!read.ok()) {
+    fmt::print(stderr, "mocap info: {}\n", read.status().ToString());
+    return 1;
+  }
+  const Take& take = read->take;
+  const int64_t frames = take.FrameCount();
+  const int64_t first = take.first_frame + take.frame_number_base;
+  const int analog_channels = take.c3d ? static_cast<int>(take.c3d->analog.cols()) : 0;
+  const double analog_rate = take.c3d ? take.frame_rate_hz * take.c3d->analog_samples_per_frame : 0.0;
+  nlohmann::ordered_json j;
+  j["file"] = path;
+  j["format"] = take.source_format;
+  j["frame_rate_hz"] = take.frame_rate_hz;
+  j["first_frame"] = first;
+  j["last_frame"] = first + frames - 1;
+  j["frame_count"] = frames;
+  j["duration_s"] = static_cast<double>(frames) / take.frame_rate_hz;
+  j["units"] = SourceUnits(take);
+  j["marker_count"] = take.tracks.size();
+  j["analog_channels"] = analog_channels;
+  j["analog_rate_hz"] = analog_rate;
+  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
+  for (const Track& t : take.tracks) {
+    const GapSummary g = SummarizeGaps(t);
+    markers.push_back({{"name", t.name},
+                       {"valid_frames", frames - g.missing_frames},
+                       {"gaps", g.gaps},
+                       {"missing_frames", g.missing_frames},
+                       {"longest_gap_frames", g.longest_gap_frames}});
+  }
+  j["markers"] = markers;
+  j["warnings"] = read->warnings;
+  if (json) {
+    fmt::print("{}\n", j.dump(2));
+    return 0;
+  }
+  fmt::print("{}: {} take, {} markers, {} frames ({}-{}) at {:g} Hz, {:.3f} s, units {}\n", path, take.source_format,
+             take.tracks.size(), frames, first, first + frames - 1, take.frame_rate_hz,
+             static_cast<double>(frames) / take.frame_rate_hz, SourceUnits(take));
+  if (analog_channels > 0) fmt::print("analog: {} channels at {:g} Hz\n", analog_channels, analog_rate);
+  fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", "marker", "valid", "gaps", "missing", "longest gap");
+  for (const auto& m : markers) {
+    fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(), m["valid_frames"].get<int64_t>(),
+               m["gaps"].get<int64_t>(), m["missing_frames"].get<int64_t>(), m["longest_gap_frames"].get<int64_t>());
+  }
+  for (const std::string& w : read->warnings) fmt::print("warning: {}\n", w);
+  return 0;
+}
+
+}  // namespace
+
+Command AddInfo(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* sub = app.add_subcommand("info", "Describe a take: format, rate, frames, markers, gaps, analog channels");
+  sub->add_option("file", *path, "Take file (.c3d, .trc, .bvh, .csv)")->required();
+  sub->add_flag("--json", *json, "Print JSON (schema in the README)");
+  return [path, json] { return RunInfo(*path, *json); };
+}
+
+}  // namespace mocap::tool
