@@ -10,6 +10,9 @@ add_library(mocap
   src/io/atomic_file.cpp
   src/io/csv.cpp
   src/io/take_file.cpp
+  src/io/trc.cpp
+  src/io/bvh.cpp
+  src/io/vicon_csv.cpp
   src/io/c3d/parameters.cpp
   src/io/c3d/read.cpp
   src/io/c3d/write.cpp

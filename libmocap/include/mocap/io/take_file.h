@@ -1,17 +1,19 @@
 // Reading and writing a take in the format its file name ends with. Supported now: .csv
-// (mocap's layout, see csv.h), .c3d.
+// (mocap's layout, see csv.h, or a Vicon Nexus export, see vicon_csv.h), .c3d, .trc, .bvh.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "mocap/io/bvh.h"
 #include "mocap/io/c3d.h"
 #include "mocap/io/csv.h"
+#include "mocap/io/trc.h"
 #include "mocap/take/take.h"
 
 namespace mocap {
 
-enum class TakeFormat { kUnknown, kCsv, kC3d };
+enum class TakeFormat { kUnknown, kCsv, kC3d, kTrc, kBvh };
 
 // The format for a path, by its extension (case-insensitive).
 TakeFormat FormatForPath(const std::string& path);

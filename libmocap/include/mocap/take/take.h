@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "mocap/status.h"
+#include "mocap/take/bvh_record.h"
 #include "mocap/take/c3d_record.h"
 
 namespace mocap {
@@ -63,6 +64,8 @@ struct Take {
   std::vector<std::pair<std::string, std::string>> properties;
   // Read from a C3D file: its parameters, analog data, events and storage (see c3d_record.h).
   std::optional<C3dRecord> c3d;
+  // Read from a BVH file: its skeleton and motion values (see bvh_record.h).
+  std::optional<BvhRecord> bvh;
 
   int64_t FrameCount() const { return tracks.empty() ? 0 : tracks.front().FrameCount(); }
   double Time(int64_t row) const { return static_cast<double>(first_frame + row) / frame_rate_hz; }

@@ -1,0 +1,38 @@
+// BVH (Biovision hierarchy): a skeleton (HIERARCHY: ROOT/JOINT/End Site with OFFSET and
+// CHANNELS, any rotation order per joint) and its motion (MOTION: Frames, Frame Time, one
+// row of channel values per frame).
+//
+// Reading runs forward kinematics: each joint's local transform is
+// Translate(OFFSET + position channels) * R(c1) * R(c2) * R(c3) for its rotation channels
+// in file order (degrees), composed from the root down; the world position of every joint
+// and End Site becomes a marker-like track (End Sites as "<parent>_End"), so fitting,
+// editing and plotting apply to joints. The root's track is its translation: the editable
+// trajectory. Writing puts back the skeleton and every rotation exactly as written; the root
+// position channels follow the root track (unchanged values keep their original text).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "mocap/io/csv.h"
+#include "mocap/take/take.h"
+
+namespace mocap {
+
+struct BvhReadOptions {
+  // BVH has no unit; one file unit in mm (10: centimetres). CMU's conversions use
+  // 1/0.45 inch = 56.44 mm.
+  double unit_mm = 10.0;
+};
+
+Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, const BvhReadOptions& options = {});
+Result<TakeRead> ReadBvh(const std::string& path, const BvhReadOptions& options = {});
+
+// Needs the skeleton of a take read from BVH (Take::bvh) and its root track.
+Result<std::string> FormatBvh(const Take& take);
+Status WriteBvh(const Take& take, const std::string& path);
+
+// The world positions (mm) of every joint at one frame of motion values.
+std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record, const Eigen::VectorXd& frame_values);
+
+}  // namespace mocap

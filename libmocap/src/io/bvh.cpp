@@ -1,0 +1,335 @@
+#include "mocap/io/bvh.h"
+
+#include <cctype>
+#include <cmath>
+#include <functional>
+#include <optional>
+
+#include <Eigen/Geometry>
+
+#include "internal/number_text.h"
+#include "mocap/io/atomic_file.h"
+
+namespace mocap {
+namespace {
+
+using internal::AppendShortest;
+using internal::ParseFiniteDouble;
+
+// Whitespace-separated words with the line each stands on.
+class Words {
+ public:
+  explicit Words(std::string_view text) : text_(text) {}
+  // The next word, or an empty view at the end.
+  std::string_view Next() {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) {
+      if (text_[pos_] == '\n') ++line_;
+      ++pos_;
+    }
+    const size_t start = pos_;
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    return text_.substr(start, pos_ - start);
+  }
+  size_t line() const { return line_; }
+  size_t position() const { return pos_; }
+
+ private:
+  std::string_view text_;
+  size_t pos_ = 0;
+  size_t line_ = 1;
+};
+
+std::optional<BvhChannel> ChannelFromName(std::string_view w) {
+  if (w == "Xposition") return BvhChannel::kXposition;
+  if (w == "Yposition") return BvhChannel::kYposition;
+  if (w == "Zposition") return BvhChannel::kZposition;
+  if (w == "Xrotation") return BvhChannel::kXrotation;
+  if (w == "Yrotation") return BvhChannel::kYrotation;
+  if (w == "Zrotation") return BvhChannel::kZrotation;
+  return std::nullopt;
+}
+
+const char* ChannelName(BvhChannel c) {
+  switch (c) {
+    case BvhChannel::kXposition: return "Xposition";
+    case BvhChannel::kYposition: return "Yposition";
+    case BvhChannel::kZposition: return "Zposition";
+    case BvhChannel::kXrotation: return "Xrotation";
+    case BvhChannel::kYrotation: return "Yrotation";
+    case BvhChannel::kZrotation: return "Zrotation";
+  }
+  return "";
+}
+
+double RateFromFrameTime(double frame_time) {
+  double r = 1.0 / frame_time;
+  if (std::abs(r - std::round(r)) < 1e-4 * r) r = std::round(r);  // ".0083333" is 1/120
+  return r;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record, const Eigen::VectorXd& values) {
+  const size_t n = record.joints.size();
+  std::vector<Eigen::Matrix3d> rotation(n);
+  std::vector<Eigen::Vector3d> position(n);
+  for (size_t j = 0; j < n; ++j) {
+    const BvhJoint& joint = record.joints[j];
+    Eigen::Vector3d local = joint.offset;
+    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      const double v = values[joint.first_channel + static_cast<Eigen::Index>(c)];
+      const double radians = v * (M_PI / 180.0);
+      switch (joint.channels[c]) {
+        case BvhChannel::kXposition: local.x() += v; break;
+        case BvhChannel::kYposition: local.y() += v; break;
+        case BvhChannel::kZposition: local.z() += v; break;
+        case BvhChannel::kXrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix(); break;
+        case BvhChannel::kYrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix(); break;
+        case BvhChannel::kZrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix(); break;
+      }
+    }
+    if (joint.parent < 0) {
+      rotation[j] = r;
+      position[j] = local;
+    } else {
+      const size_t p = static_cast<size_t>(joint.parent);
+      rotation[j] = rotation[p] * r;
+      position[j] = position[p] + rotation[p] * local;
+    }
+  }
+  for (Eigen::Vector3d& p : position) p *= record.unit_mm;
+  return position;
+}
+
+Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, const BvhReadOptions& options) {
+  Words words(text);
+  auto error = [&](const std::string& what) {
+    return Status(ErrorCode::kParseError, source + ":" + std::to_string(words.line()) + ": " + what);
+  };
+  auto expect = [&](std::string_view expected) -> Status {
+    const std::string_view w = words.Next();
+    if (w == expected) return Status::Ok();
+    return error("expected '" + std::string(expected) + "', found '" + std::string(w.empty() ? "the end of the file" : w) + "'");
+  };
+  TakeRead out;
+  BvhRecord record;
+  record.unit_mm = options.unit_mm;
+  record.crlf = text.find("\r\n") != std::string_view::npos;
+  if (Status s = expect("HIERARCHY"); !s.ok()) return s;
+
+  // Joints, depth first; `parents` is the stack of open joints.
+  std::vector<int> parents;
+  auto read_offset = [&](BvhJoint* joint) -> Status {
+    if (Status s = expect("OFFSET"); !s.ok()) return s;
+    for (int a = 0; a < 3; ++a) {
+      const std::string_view w = words.Next();
+      const std::optional<double> v = ParseFiniteDouble(w);
+      if (!v) return error("OFFSET of '" + joint->name + "': expected a number, found '" + std::string(w) + "'");
+      joint->offset[a] = *v;
+      joint->offset_text.push_back(std::string(w));
+    }
+    return Status::Ok();
+  };
+  std::string_view w = words.Next();
+  while (w == "ROOT" || w == "JOINT" || w == "End" || w == "}") {
+    if (w == "}") {
+      if (parents.empty()) return error("a '}' closes no joint");
+      parents.pop_back();
+      w = words.Next();
+      continue;
+    }
+    BvhJoint joint;
+    joint.parent = parents.empty() ? -1 : parents.back();
+    if (w == "ROOT" && !parents.empty()) return error("ROOT inside another joint");
+    if (w != "ROOT" && parents.empty()) return error("'" + std::string(w) + "' outside any ROOT");
+    if (w == "End") {
+      if (Status s = expect("Site"); !s.ok()) return s;
+      joint.end_site = true;
+      joint.name = record.joints[static_cast<size_t>(joint.parent)].name + "_End";
+    } else {
+      const std::string_view name = words.Next();
+      if (name.empty() || name == "{") return error("expected a joint name after " + std::string(w));
+      joint.name = std::string(name);
+    }
+    if (Status s = expect("{"); !s.ok()) return s;
+    if (Status s = read_offset(&joint); !s.ok()) return s;
+    if (!joint.end_site) {
+      if (Status s = expect("CHANNELS"); !s.ok()) return s;
+      const std::string_view count_word = words.Next();
+      const std::optional<double> count = ParseFiniteDouble(count_word);
+      if (!count || *count < 0 || *count > 6 || *count != std::floor(*count)) {
+        return error("CHANNELS of '" + joint.name + "': expected a count from 0 to 6, found '" + std::string(count_word) + "'");
+      }
+      for (int c = 0; c < static_cast<int>(*count); ++c) {
+        const std::string_view cw = words.Next();
+        const std::optional<BvhChannel> ch = ChannelFromName(cw);
+        if (!ch) return error("CHANNELS of '" + joint.name + "': expected Xposition ... Zrotation, found '" + std::string(cw) + "'");
+        joint.channels.push_back(*ch);
+      }
+    }
+    joint.first_channel = record.channel_count;
+    record.channel_count += static_cast<int>(joint.channels.size());
+    parents.push_back(static_cast<int>(record.joints.size()));
+    record.joints.push_back(std::move(joint));
+    w = words.Next();
+  }
+  if (!parents.empty()) return error("'" + std::string(w) + "': joint '" + record.joints[static_cast<size_t>(parents.back())].name + "' is not closed");
+  if (record.joints.empty()) return error("expected a ROOT joint");
+  if (w != "MOTION") return error("expected 'MOTION', found '" + std::string(w.empty() ? "the end of the file" : w) + "'");
+  if (Status s = expect("Frames:"); !s.ok()) return s;
+  const std::string_view frames_word = words.Next();
+  const std::optional<double> declared = ParseFiniteDouble(frames_word);
+  if (!declared || *declared < 0) return error("expected a frame count after 'Frames:', found '" + std::string(frames_word) + "'");
+  if (Status s = expect("Frame"); !s.ok()) return s;
+  if (Status s = expect("Time:"); !s.ok()) return s;
+  const std::string_view time_word = words.Next();
+  const std::optional<double> frame_time = ParseFiniteDouble(time_word);
+  if (!frame_time || *frame_time <= 0) return error("expected a positive frame time after 'Frame Time:', found '" + std::string(time_word) + "'");
+  record.frame_time_text = std::string(time_word);
+
+  // Motion rows: the rest of the text, one line per frame.
+  std::string_view rest = text.substr(words.position());
+  size_t line_no = words.line();
+  size_t pos = 0;
+  std::vector<double> values;
+  while (pos < rest.size()) {
+    size_t end = rest.find('\n', pos);
+    if (end == std::string_view::npos) end = rest.size();
+    std::string_view line = rest.substr(pos, end - pos);
+    pos = end + 1;
+    Words row(line);
+    std::vector<std::string> tokens;
+    for (std::string_view t = row.Next(); !t.empty(); t = row.Next()) tokens.emplace_back(t);
+    const size_t this_line = line_no;
+    ++line_no;
+    if (tokens.empty()) continue;
+    if (static_cast<int>(tokens.size()) != record.channel_count) {
+      return Status(ErrorCode::kParseError, source + ":" + std::to_string(this_line) + ": expected " +
+                                                std::to_string(record.channel_count) + " channel values, found " +
+                                                std::to_string(tokens.size()));
+    }
+    for (size_t c = 0; c < tokens.size(); ++c) {
+      const std::optional<double> v = ParseFiniteDouble(tokens[c]);
+      if (!v) {
+        return Status(ErrorCode::kParseError, source + ":" + std::to_string(this_line) + ": value " +
+                                                  std::to_string(c + 1) + ": expected a number, found '" + tokens[c] + "'");
+      }
+      values.push_back(*v);
+    }
+    record.motion_text.push_back(std::move(tokens));
+  }
+  const int64_t frames = static_cast<int64_t>(record.motion_text.size());
+  if (static_cast<int64_t>(*declared) != frames) {
+    out.warnings.push_back(source + ": 'Frames: " + std::string(frames_word) + "' but the file holds " +
+                           std::to_string(frames) + " rows; following the rows");
+  }
+  record.motion = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      values.data(), frames, record.channel_count);
+
+  Take& take = out.take;
+  take.source_format = "BVH";
+  take.frame_rate_hz = RateFromFrameTime(*frame_time);
+  take.frame_number_base = 1;
+  take.tracks.resize(record.joints.size());
+  for (size_t j = 0; j < record.joints.size(); ++j) {
+    take.tracks[j].name = record.joints[j].name;
+    take.tracks[j].positions_mm.resize(frames, 3);
+  }
+  for (int64_t f = 0; f < frames; ++f) {
+    const std::vector<Eigen::Vector3d> p = BvhJointPositions(record, record.motion.row(f).transpose());
+    for (size_t j = 0; j < p.size(); ++j) take.tracks[j].positions_mm.row(f) = p[j].transpose();
+  }
+  take.properties.emplace_back("units", "BVH units of " + [&] { std::string s; AppendShortest(&s, record.unit_mm); return s; }() + " mm");
+  take.bvh = std::move(record);
+  return out;
+}
+
+Result<TakeRead> ReadBvh(const std::string& path, const BvhReadOptions& options) {
+  Result<std::string> text = ReadFileToString(path);
+  if (!text.ok()) return text.status();
+  return ParseBvh(*text, path, options);
+}
+
+Result<std::string> FormatBvh(const Take& take) {
+  if (!take.bvh) {
+    return Status(ErrorCode::kInvalidArgument, "a BVH file needs a skeleton: only takes read from BVH can be written as BVH");
+  }
+  const BvhRecord& r = *take.bvh;
+  const int64_t frames = static_cast<int64_t>(r.motion_text.size());
+  if (take.FrameCount() != frames) {
+    return Status(ErrorCode::kInvalidArgument, "the take has " + std::to_string(take.FrameCount()) +
+                                                   " frames but its BVH motion " + std::to_string(frames));
+  }
+  const std::string nl = r.crlf ? "\r\n" : "\n";
+  std::string out = "HIERARCHY" + nl;
+  // Children lists, to write the hierarchy depth first.
+  std::vector<std::vector<size_t>> children(r.joints.size());
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    if (r.joints[j].parent >= 0) children[static_cast<size_t>(r.joints[j].parent)].push_back(j);
+  }
+  std::function<void(size_t, int)> write_joint = [&](size_t j, int depth) {
+    const BvhJoint& joint = r.joints[j];
+    const std::string indent(static_cast<size_t>(depth), '\t');
+    out += indent + (joint.end_site ? std::string("End Site") : (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name) + nl;
+    out += indent + "{" + nl;
+    out += indent + "\tOFFSET " + joint.offset_text[0] + " " + joint.offset_text[1] + " " + joint.offset_text[2] + nl;
+    if (!joint.end_site) {
+      out += indent + "\tCHANNELS " + std::to_string(joint.channels.size());
+      for (BvhChannel c : joint.channels) out += std::string(" ") + ChannelName(c);
+      out += nl;
+    }
+    for (size_t c : children[j]) write_joint(c, depth + 1);
+    out += indent + "}" + nl;
+  };
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    if (r.joints[j].parent < 0) write_joint(j, 0);
+  }
+  out += "MOTION" + nl + "Frames: " + std::to_string(frames) + nl + "Frame Time: ";
+  const std::optional<double> original = ParseFiniteDouble(r.frame_time_text);
+  if (original && RateFromFrameTime(*original) == take.frame_rate_hz) {
+    out += r.frame_time_text;
+  } else {
+    AppendShortest(&out, 1.0 / take.frame_rate_hz);
+  }
+  out += nl;
+  // Root position channels from the root tracks; everything else as written.
+  for (int64_t f = 0; f < frames; ++f) {
+    std::vector<std::string> row = r.motion_text[static_cast<size_t>(f)];
+    for (size_t j = 0; j < r.joints.size(); ++j) {
+      const BvhJoint& joint = r.joints[j];
+      if (joint.parent >= 0) continue;
+      const Track* track = take.FindTrack(joint.name);
+      if (track == nullptr) continue;
+      if (!track->IsValid(f)) {
+        return Status(ErrorCode::kInvalidArgument, "root '" + joint.name + "' has a gap at frame " +
+                                                       std::to_string(f + 1) + "; BVH cannot store gaps");
+      }
+      for (size_t c = 0; c < joint.channels.size(); ++c) {
+        const int axis = static_cast<int>(joint.channels[c]);
+        if (axis > 2) continue;  // a rotation
+        const size_t column = static_cast<size_t>(joint.first_channel) + c;
+        const double written = r.motion(f, static_cast<Eigen::Index>(column));
+        const double target = track->positions_mm(f, axis);
+        if ((joint.offset[axis] + written) * r.unit_mm == target) continue;  // unchanged: keep its text
+        std::string text;
+        AppendShortest(&text, target / r.unit_mm - joint.offset[axis]);
+        row[column] = text;
+      }
+    }
+    for (size_t c = 0; c < row.size(); ++c) {
+      if (c > 0) out += ' ';
+      out += row[c];
+    }
+    out += nl;
+  }
+  return out;
+}
+
+Status WriteBvh(const Take& take, const std::string& path) {
+  Result<std::string> text = FormatBvh(take);
+  if (!text.ok()) return Status(text.status().code(), path + ": cannot write: " + text.status().message());
+  return WriteFileAtomically(path, *text);
+}
+
+}  // namespace mocap

@@ -1,0 +1,121 @@
+#include "mocap/io/vicon_csv.h"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "internal/number_text.h"
+#include "internal/text_lines.h"
+
+namespace mocap {
+namespace {
+
+using internal::IsNanText;
+using internal::ParseFiniteDouble;
+
+Status Error(const std::string& source, size_t line, const std::string& what) {
+  return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
+}
+
+}  // namespace
+
+bool LooksLikeViconCsv(std::string_view text) {
+  internal::TextLines lines(text);
+  std::string_view first;
+  return lines.Next(&first) && internal::SplitTrimmed(first, ',')[0] == "Trajectories";
+}
+
+Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source) {
+  TakeRead out;
+  internal::TextLines lines(text);
+  std::string_view line;
+  if (!lines.Next(&line) || internal::SplitTrimmed(line, ',')[0] != "Trajectories") {
+    return Error(source, 1, "expected 'Trajectories' (a Vicon Nexus CSV export)");
+  }
+  if (!lines.Next(&line)) return Error(source, 2, "expected the frame rate");
+  const std::optional<double> rate = ParseFiniteDouble(internal::SplitTrimmed(line, ',')[0]);
+  if (!rate || *rate <= 0.0) return Error(source, 2, "expected a positive frame rate in Hz");
+  if (!lines.Next(&line)) return Error(source, 3, "expected the marker labels");
+  const std::vector<std::string_view> label_fields = internal::SplitTrimmed(line, ',');
+  std::vector<std::string> labels;
+  for (size_t i = 2; i < label_fields.size(); ++i) {
+    if (label_fields[i].empty()) continue;
+    if ((i - 2) % 3 != 0) {
+      return Error(source, 3, "field " + std::to_string(i + 1) + ": label '" + std::string(label_fields[i]) +
+                                  "' is not over an X column");
+    }
+    labels.push_back(std::string(label_fields[i]));
+  }
+  if (!lines.Next(&line)) return Error(source, 4, "expected 'Frame,Sub Frame,X,Y,Z,...'");
+  const std::vector<std::string_view> axes = internal::SplitTrimmed(line, ',');
+  if (axes.size() < 2 || axes[0] != "Frame" || axes[1] != "Sub Frame") {
+    return Error(source, 4, "expected 'Frame,Sub Frame,X,Y,Z,...'");
+  }
+  if (!lines.Next(&line)) return Error(source, 5, "expected the units row");
+  const std::vector<std::string_view> units = internal::SplitTrimmed(line, ',');
+  double to_mm = 1.0;
+  if (units.size() > 2) {
+    if (units[2] == "m") to_mm = 1000.0;
+    else if (units[2] == "cm") to_mm = 10.0;
+    else if (units[2] != "mm") out.warnings.push_back(source + ":5: unknown units '" + std::string(units[2]) + "'; taking mm");
+  }
+
+  const size_t markers = labels.size();
+  std::vector<double> coords;
+  int64_t first_frame = 0, frames = 0;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  while (lines.Next(&line)) {
+    const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
+    if (f.size() == 1 && f[0].empty()) break;  // a blank line ends the section
+    const std::optional<double> frame = ParseFiniteDouble(f[0]);
+    if (!frame || *frame != std::floor(*frame)) {
+      return Error(source, lines.number(), "field 1 (Frame): expected a frame number, found '" + std::string(f[0]) + "'");
+    }
+    if (frames == 0) first_frame = static_cast<int64_t>(*frame);
+    if (static_cast<int64_t>(*frame) != first_frame + frames) {
+      return Error(source, lines.number(), "field 1 (Frame): expected frame " + std::to_string(first_frame + frames) +
+                                               ", found " + std::string(f[0]));
+    }
+    for (size_t m = 0; m < markers; ++m) {
+      double xyz[3];
+      int missing = 0;
+      for (size_t a = 0; a < 3; ++a) {
+        const size_t k = 2 + 3 * m + a;
+        const std::string_view field = k < f.size() ? f[k] : std::string_view();
+        if (field.empty() || IsNanText(field)) {
+          ++missing;
+          xyz[a] = kNaN;
+          continue;
+        }
+        const std::optional<double> v = ParseFiniteDouble(field);
+        if (!v) {
+          return Error(source, lines.number(), "field " + std::to_string(k + 1) + " (" + labels[m] + " " + "XYZ"[a] +
+                                                   "): expected a number or an empty field, found '" + std::string(field) + "'");
+        }
+        xyz[a] = *v * to_mm;
+      }
+      if (missing > 0) xyz[0] = xyz[1] = xyz[2] = kNaN;
+      coords.insert(coords.end(), xyz, xyz + 3);
+    }
+    ++frames;
+  }
+  Take& take = out.take;
+  take.source_format = "Vicon CSV";
+  take.frame_rate_hz = *rate;
+  take.frame_number_base = 1;
+  take.first_frame = first_frame - 1;
+  take.properties.emplace_back("units", units.size() > 2 ? std::string(units[2]) : "mm");
+  for (size_t m = 0; m < markers; ++m) {
+    Track t;
+    t.name = labels[m];
+    t.positions_mm.resize(frames, 3);
+    for (int64_t i = 0; i < frames; ++i) {
+      const double* v = &coords[(static_cast<size_t>(i) * markers + m) * 3];
+      t.positions_mm.row(i) << v[0], v[1], v[2];
+    }
+    take.tracks.push_back(std::move(t));
+  }
+  return out;
+}
+
+}  // namespace mocap

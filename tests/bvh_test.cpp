@@ -1,0 +1,127 @@
+#include "mocap/io/bvh.h"
+
+#include <gtest/gtest.h>
+
+#include "capture_data.h"
+#include "mocap/io/atomic_file.h"
+
+namespace mocap {
+namespace {
+
+// A root at the origin with a child 10 units up the y axis and an End Site 5 units along x.
+// The root turns 90 degrees about Z, then 90 about X ("Zrotation Xrotation": R = Rz * Rx).
+const char kChain[] =
+    "HIERARCHY\nROOT R\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "\tJOINT C\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Yrotation Xrotation\n"
+    "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 5 0 0\n\t\t}\n\t}\n}\n"
+    "MOTION\nFrames: 2\nFrame Time: 0.5\n"
+    "0 0 0 0 0 0 0 0 0\n"
+    "1 2 3 90 90 0 0 0 0\n";
+
+TEST(Bvh, ForwardKinematicsFollowsTheChannelOrder) {
+  BvhReadOptions options;
+  options.unit_mm = 1.0;
+  const Take t = ParseBvh(kChain, "chain.bvh", options).value().take;
+  ASSERT_EQ(t.tracks.size(), 3u);
+  EXPECT_EQ(t.tracks[2].name, "C_End");
+  EXPECT_EQ(t.frame_rate_hz, 2.0);
+  // Frame 1: no rotation.
+  EXPECT_LT((t.tracks[1].positions_mm.row(0) - Eigen::RowVector3d(0, 10, 0)).norm(), 1e-12);
+  EXPECT_LT((t.tracks[2].positions_mm.row(0) - Eigen::RowVector3d(5, 10, 0)).norm(), 1e-12);
+  // Frame 2: Rz(90) Rx(90) applied to (0, 10, 0): Rx takes it to (0, 0, 10), Rz keeps z.
+  // To (5, 10, 0): Rx gives (5, 0, 10), Rz gives (0, 5, 10). Plus the root at (1, 2, 3).
+  EXPECT_LT((t.tracks[0].positions_mm.row(1) - Eigen::RowVector3d(1, 2, 3)).norm(), 1e-12);
+  EXPECT_LT((t.tracks[1].positions_mm.row(1) - Eigen::RowVector3d(1, 2, 13)).norm(), 1e-12);
+  EXPECT_LT((t.tracks[2].positions_mm.row(1) - Eigen::RowVector3d(1, 7, 13)).norm(), 1e-12);
+}
+
+TEST(Bvh, WritingKeepsRotationsAndFollowsAnEditedRoot) {
+  Take t = ParseBvh(kChain, "chain.bvh").value().take;  // 10 mm units
+  Result<std::string> same = FormatBvh(t);
+  ASSERT_TRUE(same.ok());
+  EXPECT_NE(same->find("1 2 3 90 90 0 0 0 0"), std::string::npos);  // untouched text
+  // Move the root 25 mm along x at frame 2: its Xposition becomes 1 + 2.5 = 3.5 units.
+  t.tracks[0].positions_mm(1, 0) += 25.0;
+  const std::string edited = FormatBvh(t).value();
+  EXPECT_NE(edited.find("3.5 2 3 90 90 0 0 0 0"), std::string::npos) << edited;
+  const Take back = ParseBvh(edited, "edited.bvh").value().take;
+  EXPECT_NEAR(back.tracks[0].positions_mm(1, 0), t.tracks[0].positions_mm(1, 0), 1e-12);
+  // A take without a skeleton cannot become BVH.
+  Take plain;
+  plain.frame_rate_hz = 10;
+  EXPECT_FALSE(FormatBvh(plain).ok());
+}
+
+TEST(Bvh, ErrorsNameTheLine) {
+  struct Case {
+    const char* text;
+    const char* expected;
+  } cases[] = {
+      {"HIERARCHY\nROOT R\n{\n\tOFFSET 0 zero 0\n", "bad.bvh:4: OFFSET of 'R': expected a number, found 'zero'"},
+      {"HIERARCHY\nROOT R\n{\n\tOFFSET 0 0 0\n\tCHANNELS 1 Wrotation\n", "bad.bvh:5: CHANNELS of 'R': expected Xposition"},
+      {"HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n",
+       "bad.bvh:10: expected 1 channel values, found 2"},
+      {"HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\nMOTION\n", "joint 'R' is not closed"},
+      {"SKELETON\n", "bad.bvh:1: expected 'HIERARCHY', found 'SKELETON'"},
+  };
+  for (const Case& c : cases) {
+    Result<TakeRead> r = ParseBvh(c.text, "bad.bvh");
+    ASSERT_FALSE(r.ok()) << c.text;
+    EXPECT_NE(r.status().message().find(c.expected), std::string::npos) << r.status().message();
+  }
+}
+
+TEST(BvhRealFiles, CmuTakesReadWithRigidBonesAndRoundTrip) {
+  MOCAP_NEED_CAPTURE_DATA();
+  for (const auto& [file, frames] : {std::pair{"cmu_131_01.bvh", 994}, std::pair{"cmu_131_03.bvh", 1102}}) {
+    SCOPED_TRACE(file);
+    const std::string path = testing::CapturePath(file);
+    Result<TakeRead> r = ReadBvh(path);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    const Take& t = r->take;
+    const BvhRecord& rec = *t.bvh;
+    EXPECT_EQ(t.FrameCount(), frames);
+    EXPECT_EQ(t.frame_rate_hz, 120.0);  // Frame Time .0083333
+    EXPECT_EQ(rec.channel_count, 96);
+    EXPECT_EQ(t.tracks.size(), 38u);    // 31 joints and 7 End Sites
+    int zyx = 0, zxy = 0;
+    for (const BvhJoint& j : rec.joints) {
+      if (j.channels.size() < 3) continue;
+      const size_t k = j.channels.size() - 3;
+      const bool z = j.channels[k] == BvhChannel::kZrotation;
+      zyx += z && j.channels[k + 1] == BvhChannel::kYrotation ? 1 : 0;
+      zxy += z && j.channels[k + 1] == BvhChannel::kXrotation ? 1 : 0;
+    }
+    EXPECT_EQ(zyx, 19);
+    EXPECT_EQ(zxy, 12);
+    // Bones are rigid: every joint stays |offset| from its parent in every frame.
+    for (size_t j = 0; j < rec.joints.size(); ++j) {
+      const BvhJoint& joint = rec.joints[j];
+      if (joint.parent < 0 || joint.channels.size() > 3) continue;
+      const double length = joint.offset.norm() * rec.unit_mm;
+      for (int64_t f = 0; f < t.FrameCount(); f += 37) {
+        const double d = (t.tracks[j].positions_mm.row(f) - t.tracks[static_cast<size_t>(joint.parent)].positions_mm.row(f)).norm();
+        ASSERT_NEAR(d, length, 1e-9 * (1 + length)) << joint.name << " frame " << f;
+      }
+    }
+    // Written back: the same skeleton and every value's text.
+    const std::string text = FormatBvh(t).value();
+    const Take back = ParseBvh(text, "back.bvh").value().take;
+    EXPECT_EQ(back.bvh->motion_text, rec.motion_text);
+    EXPECT_EQ(back.bvh->frame_time_text, rec.frame_time_text);
+    EXPECT_TRUE(back.bvh->crlf);
+    for (size_t j = 0; j < rec.joints.size(); ++j) {
+      EXPECT_EQ(back.bvh->joints[j].name, rec.joints[j].name);
+      EXPECT_EQ(back.bvh->joints[j].channels, rec.joints[j].channels);
+      EXPECT_EQ(back.bvh->joints[j].offset_text, rec.joints[j].offset_text);
+      EXPECT_EQ(back.tracks[j].positions_mm, t.tracks[j].positions_mm);
+    }
+  }
+  // The two takes share one skeleton.
+  const Take a = ReadBvh(testing::CapturePath("cmu_131_01.bvh")).value().take;
+  const Take b = ReadBvh(testing::CapturePath("cmu_131_03.bvh")).value().take;
+  for (size_t j = 0; j < a.bvh->joints.size(); ++j) EXPECT_EQ(a.bvh->joints[j].offset, b.bvh->joints[j].offset);
+}
+
+}  // namespace
+}  // namespace mocap
