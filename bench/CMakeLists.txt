@@ -1,3 +1,5 @@
-# Benchmarks (Google Benchmark): build/bin/curve_bench. See README, "Benchmarks".
-add_executable(curve_bench curve_bench.cpp)
-target_link_libraries(curve_bench PRIVATE mocap::mocap benchmark::benchmark)
+# Benchmarks (Google Benchmark): build/bin/<name>_bench. See README, "Benchmarks".
+foreach(name curve c3d)
+  add_executable(${name}_bench ${name}_bench.cpp)
+  target_link_libraries(${name}_bench PRIVATE mocap::mocap benchmark::benchmark)
+endforeach()

@@ -27,7 +27,11 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
+# Optional: MOCAP_BUILD_DIR (default build), MOCAP_BUILD_TYPE (default Release),
+# MOCAP_CXX_FLAGS (one string of compiler flags), MOCAP_CMAKE_ARGS (extra -D options).
 build_dir=${MOCAP_BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="${MOCAP_BUILD_TYPE:-Release}" \
-  ${MOCAP_CMAKE_ARGS:-}
+args=(-S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="${MOCAP_BUILD_TYPE:-Release}")
+[ -n "${MOCAP_CXX_FLAGS:-}" ] && args+=("-DCMAKE_CXX_FLAGS=$MOCAP_CXX_FLAGS")
+read -r -a extra <<< "${MOCAP_CMAKE_ARGS:-}"
+cmake "${args[@]}" "${extra[@]}"
 cmake --build "$build_dir" -j "$(nproc)"

@@ -321,6 +321,19 @@ TEST(C3dWrite, GapsAreInvalidResidualsAndRealZerosStayValid) {
   EXPECT_EQ(back.c3d->Find("POINT", "LABELS")->Strings(), (std::vector<std::string>{"ORIGIN", "M2"}));
 }
 
+TEST(C3dWrite, NewGroupsTakeAFreeIdEvenNextToGroup128) {
+  // Found by fuzzing: a file's group with id 128 made the next id 129, which does not fit
+  // the signed id byte and turned the new group into a parameter.
+  Take t = SmallTake();
+  t.c3d = C3dRecord{};
+  t.c3d->groups.push_back(C3dGroup{128, "CUSTOM", "kept", false});
+  const Take back = ParseC3d(FormatC3d(t).value(), "groups.c3d").value().take;
+  ASSERT_NE(back.c3d->FindGroup("CUSTOM"), nullptr);
+  ASSERT_NE(back.c3d->FindGroup("POINT"), nullptr);
+  EXPECT_EQ(back.c3d->FindGroup("POINT")->id, 1);
+  EXPECT_EQ(back.tracks.size(), 2u);
+}
+
 TEST(C3dWrite, MoreThan255LabelsGoToLabels2) {
   Take t;
   t.frame_rate_hz = 50.0;

@@ -6,7 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include "capture_data.h"
+#include "mocap/io/atomic_file.h"
+#include "mocap/io/c3d.h"
 #include "mocap/io/csv.h"
+#include "mocap/io/take_file.h"
 
 namespace mocap {
 namespace {
@@ -85,6 +89,69 @@ TEST_F(ToolTest, BadInputFailsWithAMessageAndWritesNothing) {
   const ToolRun format = Mocap("resample " + sample_ + " -o " + dir_ + "/out.xyz");
   EXPECT_EQ(format.exit_code, 1);
   EXPECT_NE(format.output.find("cannot tell the format from the extension '.xyz'"), std::string::npos) << format.output;
+}
+
+TEST_F(ToolTest, InfoDescribesATakeInTextAndJson) {
+  const ToolRun text = Mocap("info " + sample_);
+  ASSERT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_NE(text.output.find("CSV take, 5 markers, 1200 frames (0-1199) at 120 Hz, 10.000 s, units mm"),
+            std::string::npos) << text.output;
+  const ToolRun json = Mocap("info --json " + sample_);
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  for (const char* field : {"\"format\": \"CSV\"", "\"frame_rate_hz\": 120.0", "\"frame_count\": 1200",
+                            "\"marker_count\": 5", "\"name\": \"RHAND\"", "\"longest_gap_frames\": 90",
+                            "\"analog_channels\": 0"}) {
+    EXPECT_NE(json.output.find(field), std::string::npos) << field << "\n" << json.output;
+  }
+}
+
+TEST_F(ToolTest, InfoOnARealC3dCountsGapsAndAnalog) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const ToolRun r = Mocap("info --json " + testing::CapturePath("ezc3d_Vicon.c3d"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"analog_channels\": 38"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"analog_rate_hz\": 2000.0"), std::string::npos);
+  EXPECT_NE(r.output.find("\"frame_count\": 580"), std::string::npos);
+}
+
+TEST_F(ToolTest, ConvertBetweenFormatsKeepsTheSamples) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string c3d = testing::CapturePath("ezc3d_Vicon.c3d");
+  ASSERT_EQ(Mocap("convert " + c3d + " " + dir_ + "/v.trc").exit_code, 0);
+  ASSERT_EQ(Mocap("convert " + dir_ + "/v.trc " + dir_ + "/v.csv").exit_code, 0);
+  const ToolRun back = Mocap("convert " + dir_ + "/v.csv " + dir_ + "/v.c3d");
+  ASSERT_EQ(back.exit_code, 0) << back.output;
+  const Take a = ReadC3d(c3d).value().take;
+  const Take b = ReadC3d(dir_ + "/v.c3d").value().take;
+  ASSERT_EQ(a.tracks.size(), b.tracks.size());
+  EXPECT_EQ(a.first_frame, b.first_frame);
+  for (size_t k = 0; k < a.tracks.size(); ++k) {
+    EXPECT_EQ(a.tracks[k].name, b.tracks[k].name);
+    for (int64_t i = 0; i < a.FrameCount(); ++i) {
+      ASSERT_EQ(a.tracks[k].IsValid(i), b.tracks[k].IsValid(i));
+      // C3D floats through shortest-form text and back: the same floats.
+      if (a.tracks[k].IsValid(i)) ASSERT_EQ(a.tracks[k].positions_mm.row(i), b.tracks[k].positions_mm.row(i));
+    }
+  }
+  // BVH joints to a marker format; a marker take cannot become BVH.
+  const std::string bvh = testing::CapturePath("cmu_131_01.bvh");
+  ASSERT_EQ(Mocap("convert " + bvh + " " + dir_ + "/joints.c3d").exit_code, 0);
+  EXPECT_EQ(ReadC3d(dir_ + "/joints.c3d").value().take.tracks.size(), 38u);
+  const ToolRun refused = Mocap("convert " + c3d + " " + dir_ + "/no.bvh");
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.output.find("only takes read from BVH can be written as BVH"), std::string::npos) << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/no.bvh"));
+}
+
+TEST_F(ToolTest, ConvertRefusesABrokenFileAndWritesNothing) {
+  MOCAP_NEED_CAPTURE_DATA();
+  std::string bytes = ReadFileToString(testing::CapturePath("c3dorg_s01_Eb015pi.c3d")).value();
+  bytes[512 + 3] = 7;  // processor type
+  ASSERT_TRUE(WriteFileAtomically(dir_ + "/bad.c3d", bytes).ok());
+  const ToolRun r = Mocap("convert " + dir_ + "/bad.c3d " + dir_ + "/out.trc");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("bad.c3d: byte 515: processor type 7"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/out.trc"));
 }
 
 TEST_F(ToolTest, UsageErrorsExitTwo) {

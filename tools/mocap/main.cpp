@@ -4,9 +4,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "../common/huge_pages.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
+  mocap::tool::ReexecWithHugePages(argv);
   CLI::App app{"mocap: clean and edit motion-capture takes on space-time curves"};
   app.set_version_flag("--version", std::string("mocap 0.1.0"));
   app.require_subcommand(1);

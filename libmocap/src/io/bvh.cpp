@@ -220,7 +220,7 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
     record.motion_text.push_back(std::move(tokens));
   }
   const int64_t frames = static_cast<int64_t>(record.motion_text.size());
-  if (static_cast<int64_t>(*declared) != frames) {
+  if (*declared != static_cast<double>(frames)) {
     out.warnings.push_back(source + ": 'Frames: " + std::string(frames_word) + "' but the file holds " +
                            std::to_string(frames) + " rows; following the rows");
   }

@@ -174,6 +174,9 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   int64_t previous = kSkipped;
   for (size_t i = 0; i < rows; ++i) {
     const double position = times[i] * rate;
+    if (!(std::abs(position) < 1e12)) {
+      return Error(source, row_lines[i], "field 2 (Time): " + std::to_string(times[i]) + " s is out of range");
+    }
     const int64_t k = std::llround(position);
     if (i > 0 && !(times[i] > times[i - 1])) {
       return Error(source, row_lines[i], "field 2 (Time): " + std::to_string(times[i]) +
@@ -201,6 +204,12 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   }
   take.first_frame = first_frame;
   const int64_t frames = last_frame - first_frame + 1;
+  // Frames without rows become gaps, but a time column that jumps far ahead is an error.
+  if (frames > 16 * static_cast<int64_t>(rows) + 100000) {
+    return Error(source, row_lines.back(), "field 2 (Time): the " + std::to_string(rows) + " rows span " +
+                                               std::to_string(frames) + " frames of the " + std::to_string(rate) +
+                                               " Hz grid; the Time column jumps");
+  }
   if (frames > static_cast<int64_t>(rows) - static_cast<int64_t>(off_grid)) {
     warn(labels_at, std::to_string(frames - static_cast<int64_t>(rows - off_grid)) +
                         " frames of the grid have no row; they are gaps");

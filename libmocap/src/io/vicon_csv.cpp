@@ -68,7 +68,7 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source)
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
     if (f.size() == 1 && f[0].empty()) break;  // a blank line ends the section
     const std::optional<double> frame = ParseFiniteDouble(f[0]);
-    if (!frame || *frame != std::floor(*frame)) {
+    if (!frame || *frame != std::floor(*frame) || std::abs(*frame) > 1e15) {
       return Error(source, lines.number(), "field 1 (Frame): expected a frame number, found '" + std::string(f[0]) + "'");
     }
     if (frames == 0) first_frame = static_cast<int64_t>(*frame);

@@ -67,7 +67,7 @@ C3dParameter C3dParameter::Floats(int group_id, std::string name, const std::vec
   p.type = kFloat;
   if (!(scalar && values.size() == 1)) p.dimensions = {static_cast<int>(values.size())};
   p.data.resize(values.size() * 4);
-  std::memcpy(p.data.data(), values.data(), p.data.size());
+  if (!values.empty()) std::memcpy(p.data.data(), values.data(), p.data.size());
   return p;
 }
 
@@ -85,7 +85,9 @@ C3dParameter C3dParameter::Text(int group_id, std::string name, const std::vecto
     p.dimensions = {static_cast<int>(width), static_cast<int>(values.size())};
   }
   p.data.assign(width * values.size(), ' ');
-  for (size_t i = 0; i < values.size(); ++i) std::memcpy(&p.data[i * width], values[i].data(), values[i].size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (!values[i].empty()) std::memcpy(&p.data[i * width], values[i].data(), values[i].size());
+  }
   return p;
 }
 
@@ -111,14 +113,20 @@ C3dParameter* C3dRecord::Find(const std::string& group, const std::string& name)
 
 int C3dRecord::EnsureGroup(const std::string& name, const std::string& description) {
   if (const C3dGroup* g = FindGroup(name)) return g->id;
-  int id = 1;
-  for (const C3dGroup& g : groups) id = std::max(id, g.id + 1);
-  groups.push_back(C3dGroup{id, name, description, false});
-  return id;
+  // The lowest id not in use: group ids are stored as one signed byte, -1 to -127.
+  for (int id = 1; id <= 127; ++id) {
+    const bool used = std::any_of(groups.begin(), groups.end(), [&](const C3dGroup& g) { return g.id == id; });
+    if (!used) {
+      groups.push_back(C3dGroup{id, name, description, false});
+      return id;
+    }
+  }
+  return 0;
 }
 
-void C3dRecord::Set(const std::string& group, C3dParameter parameter) {
+bool C3dRecord::Set(const std::string& group, C3dParameter parameter) {
   parameter.group_id = EnsureGroup(group, "");
+  if (parameter.group_id == 0) return false;
   if (C3dParameter* existing = Find(group, parameter.name)) {
     parameter.description = parameter.description.empty() ? existing->description : parameter.description;
     parameter.locked = existing->locked;
@@ -126,6 +134,7 @@ void C3dRecord::Set(const std::string& group, C3dParameter parameter) {
   } else {
     parameters.push_back(std::move(parameter));
   }
+  return true;
 }
 
 void C3dRecord::Remove(const std::string& group, const std::string& name) {

@@ -80,10 +80,11 @@ struct C3dRecord {
   const C3dGroup* FindGroup(const std::string& name) const;
   const C3dParameter* Find(const std::string& group, const std::string& name) const;
   C3dParameter* Find(const std::string& group, const std::string& name);
-  // Adds the group if absent and returns its id.
+  // Adds the group if absent and returns its id; 0 if all 127 ids are taken.
   int EnsureGroup(const std::string& name, const std::string& description);
-  // Replaces the parameter of that group and name, or appends it.
-  void Set(const std::string& group, C3dParameter parameter);
+  // Replaces the parameter of that group and name, or appends it; false if the group could
+  // not be added.
+  bool Set(const std::string& group, C3dParameter parameter);
   void Remove(const std::string& group, const std::string& name);
   // Calibrated analog values: (raw - ANALOG:OFFSET) * ANALOG:SCALE * ANALOG:GEN_SCALE.
   Eigen::MatrixXd CalibratedAnalog() const;

@@ -94,7 +94,7 @@ Status ParseC3dParameters(const uint8_t* bytes, size_t size, size_t file_offset,
           std::memcpy(&param.data[i], &v, 4);
         }
       } else {
-        std::memcpy(param.data.data(), bytes + q, data_size);
+        if (data_size > 0) std::memcpy(param.data.data(), bytes + q, data_size);
       }
       param.description = description(q + data_size);
       record->parameters.push_back(std::move(param));
@@ -117,9 +117,12 @@ Status ParseC3dParameters(const uint8_t* bytes, size_t size, size_t file_offset,
   return Status::Ok();
 }
 
-std::vector<uint8_t> SerializeC3dParameters(const C3dRecord& record, C3dProcessor proc) {
-  std::vector<uint8_t> out;
+Status SerializeC3dParameters(const C3dRecord& record, C3dProcessor proc, std::vector<uint8_t>* result) {
+  std::vector<uint8_t>& out = *result;
+  out.clear();
+  std::string too_long;
   auto put_record = [&](const std::string& name, bool locked, int8_t id, const std::vector<uint8_t>& body) {
+    if (body.size() + 2 > 32767) too_long = name;
     const size_t n = std::min<size_t>(name.size(), 127);
     out.push_back(static_cast<uint8_t>(locked ? -static_cast<int>(n) : static_cast<int>(n)));
     out.push_back(static_cast<uint8_t>(id));
@@ -159,7 +162,7 @@ std::vector<uint8_t> SerializeC3dParameters(const C3dRecord& record, C3dProcesso
           StoreF32(&pb[start + i], v, proc);
         }
       } else {
-        std::memcpy(&pb[start], p.data.data(), p.data.size());
+        if (!p.data.empty()) std::memcpy(&pb[start], p.data.data(), p.data.size());
       }
       put_description(&pb, p.description);
       put_record(p.name, p.locked, static_cast<int8_t>(p.group_id), pb);
@@ -168,7 +171,10 @@ std::vector<uint8_t> SerializeC3dParameters(const C3dRecord& record, C3dProcesso
   // Terminator: a zero name length and a zero group id.
   out.push_back(0);
   out.push_back(0);
-  return out;
+  if (!too_long.empty()) {
+    return {ErrorCode::kInvalidArgument, "parameter record '" + too_long + "' is longer than the 32767 bytes a C3D record can span"};
+  }
+  return Status::Ok();
 }
 
 }  // namespace mocap::internal

@@ -17,7 +17,8 @@ Status ParseC3dParameters(const uint8_t* records, size_t size, size_t file_offse
                           size_t* used);
 
 // The records of a parameter section for `record` in the processor's byte order, ending
-// with a terminating zero byte pair (no 4-byte header, no padding).
-std::vector<uint8_t> SerializeC3dParameters(const C3dRecord& record, C3dProcessor processor);
+// with a terminating zero byte pair (no 4-byte header, no padding). Fails for a record
+// longer than its 16-bit offset can span.
+Status SerializeC3dParameters(const C3dRecord& record, C3dProcessor processor, std::vector<uint8_t>* out);
 
 }  // namespace mocap::internal

@@ -41,7 +41,7 @@ class MemorySource : public ByteSource {
   uint64_t Size() const override { return bytes_.size(); }
   bool Read(uint64_t offset, size_t n, uint8_t* dst) const override {
     if (offset + n > bytes_.size()) return false;
-    std::memcpy(dst, bytes_.data() + offset, n);
+    if (n > 0) std::memcpy(dst, bytes_.data() + offset, n);
     return true;
   }
 
@@ -84,15 +84,18 @@ double UnitToMm(std::string units, bool* known) {
   return 1.0;
 }
 
-// The first value of a numeric parameter, if present and numeric; int16 counts are read
-// as unsigned (POINT:USED and POINT:FRAMES go up to 65535).
-std::optional<double> Count(const C3dRecord& r, const char* group, const char* name) {
+// The first value of a numeric parameter as a count, if present, numeric and a whole number
+// from 0 to 2^31 - 1; int16 counts are read as unsigned (POINT:USED and POINT:FRAMES go up
+// to 65535). Anything else is treated as absent, so the header is followed.
+std::optional<int64_t> Count(const C3dRecord& r, const char* group, const char* name) {
   const C3dParameter* p = r.Find(group, name);
   if (p == nullptr) return std::nullopt;
   const std::vector<double> v = p->Numbers();
   if (v.empty()) return std::nullopt;
-  if (p->type == C3dParameter::kInt16 && v[0] < 0) return v[0] + 65536.0;
-  return v[0];
+  double x = v[0];
+  if (p->type == C3dParameter::kInt16 && x < 0) x += 65536.0;
+  if (!(x >= 0.0 && x <= 2147483647.0) || x != std::floor(x)) return std::nullopt;
+  return static_cast<int64_t>(x);
 }
 
 std::optional<double> Real(const C3dRecord& r, const char* group, const char* name) {
@@ -101,6 +104,98 @@ std::optional<double> Real(const C3dRecord& r, const char* group, const char* na
   const std::vector<double> v = p->Numbers();
   if (v.empty()) return std::nullopt;
   return v[0];
+}
+
+struct DecodeLayout {
+  int points, channels, samples_per_frame;
+  size_t frame_bytes;
+  double to_mm;           // file unit -> mm
+  double residual_step;   // one residual step (and one int16 coordinate step) in mm
+  bool unsigned_analog;
+};
+
+// Decodes frames [f0, f0 + n) held in `bytes` into the tracks, camera masks and analog
+// matrix. Specialised per processor and storage; it walks blocks of frames that stay in
+// cache point by point, so that every column of the (column-major) outputs fills
+// sequentially instead of being written one sample per cache line.
+template <C3dProcessor kProc, bool kFloat>
+void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_t n, Take* take, C3dRecord* record) {
+  constexpr size_t kWord = kFloat ? 4 : 2;
+  const int64_t block = std::max<int64_t>(1, static_cast<int64_t>((256u << 10) / std::max<size_t>(L.frame_bytes, 1)));
+  for (int64_t b0 = 0; b0 < n; b0 += block) {
+    const int64_t bn = std::min(block, n - b0);
+    for (int i = 0; i < L.points; ++i) {
+      Track& t = take->tracks[static_cast<size_t>(i)];
+      double* x = t.positions_mm.col(0).data() + f0 + b0;
+      double* y = t.positions_mm.col(1).data() + f0 + b0;
+      double* z = t.positions_mm.col(2).data() + f0 + b0;
+      double* res = t.residuals.data() + f0 + b0;
+      uint8_t* mask = record->camera_masks.col(i).data() + f0 + b0;
+      const uint8_t* p = bytes + static_cast<size_t>(b0) * L.frame_bytes + static_cast<size_t>(i) * 4 * kWord;
+      for (int64_t k = 0; k < bn; ++k, p += L.frame_bytes) {
+        double vx, vy, vz;
+        int word4;
+        if constexpr (kFloat) {
+          vx = LoadF32(p, kProc) * L.to_mm;
+          vy = LoadF32(p + 4, kProc) * L.to_mm;
+          vz = LoadF32(p + 8, kProc) * L.to_mm;
+          // The word as a float: its low 16 bits as a signed integer (65535.0 is -1).
+          const float w = LoadF32(p + 12, kProc);
+          word4 = std::abs(w) <= 2147483647.0f
+                      ? static_cast<int16_t>(static_cast<uint16_t>(static_cast<int64_t>(std::lround(w)) & 0xFFFF))
+                      : -1;
+        } else {
+          vx = LoadI16(p, kProc) * L.residual_step;
+          vy = LoadI16(p + 2, kProc) * L.residual_step;
+          vz = LoadI16(p + 4, kProc) * L.residual_step;
+          word4 = LoadI16(p + 6, kProc);
+        }
+        if (word4 >= 0) {
+          // A NaN coordinate makes a gap too (Track::IsValid); its residual word is kept.
+          const bool finite = std::isfinite(vx) && std::isfinite(vy) && std::isfinite(vz);
+          x[k] = finite ? vx : kNaN;
+          y[k] = finite ? vy : kNaN;
+          z[k] = finite ? vz : kNaN;
+          res[k] = (word4 & 0xFF) * L.residual_step;
+          mask[k] = static_cast<uint8_t>((word4 >> 8) & 0x7F);
+        } else {
+          x[k] = y[k] = z[k] = kNaN;
+          res[k] = -1.0;
+          mask[k] = 0;
+        }
+      }
+    }
+    // Analog samples follow the points in each frame: channel c of sample s.
+    const size_t analog_at = static_cast<size_t>(L.points) * 4 * kWord;
+    for (int c = 0; c < L.channels; ++c) {
+      double* out = record->analog.col(c).data() + (f0 + b0) * L.samples_per_frame;
+      for (int64_t k = 0; k < bn; ++k) {
+        const uint8_t* p = bytes + static_cast<size_t>(b0 + k) * L.frame_bytes + analog_at + static_cast<size_t>(c) * kWord;
+        for (int s = 0; s < L.samples_per_frame; ++s, p += static_cast<size_t>(L.channels) * kWord) {
+          if constexpr (kFloat) {
+            *out++ = LoadF32(p, kProc);
+          } else {
+            *out++ = L.unsigned_analog ? static_cast<double>(LoadU16(p, kProc)) : static_cast<double>(LoadI16(p, kProc));
+          }
+        }
+      }
+    }
+  }
+}
+
+void DecodeFrames(C3dProcessor proc, bool float_storage, const DecodeLayout& L, const uint8_t* bytes, int64_t f0,
+                  int64_t n, Take* take, C3dRecord* record) {
+  switch (proc) {
+    case C3dProcessor::kIntel:
+      return float_storage ? DecodeBlock<C3dProcessor::kIntel, true>(L, bytes, f0, n, take, record)
+                           : DecodeBlock<C3dProcessor::kIntel, false>(L, bytes, f0, n, take, record);
+    case C3dProcessor::kDec:
+      return float_storage ? DecodeBlock<C3dProcessor::kDec, true>(L, bytes, f0, n, take, record)
+                           : DecodeBlock<C3dProcessor::kDec, false>(L, bytes, f0, n, take, record);
+    case C3dProcessor::kMips:
+      return float_storage ? DecodeBlock<C3dProcessor::kMips, true>(L, bytes, f0, n, take, record)
+                           : DecodeBlock<C3dProcessor::kMips, false>(L, bytes, f0, n, take, record);
+  }
 }
 
 Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, const C3dReadOptions& options) {
@@ -187,7 +282,7 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   }
 
   // Layout: parameters first, the header where a parameter is absent or zero.
-  const std::optional<double> used = Count(record, "POINT", "USED");
+  const std::optional<int64_t> used = Count(record, "POINT", "USED");
   const int points = used ? static_cast<int>(*used) : header_points;
   if (used && static_cast<int>(*used) != header_points) {
     warn("POINT:USED is " + std::to_string(points) + " but the header says " + std::to_string(header_points) +
@@ -206,7 +301,7 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
     return error(20, "the frame rate is " + std::to_string(rate) + "; expected a positive number of Hz");
   }
   int data_start = header_data_start;
-  if (const std::optional<double> d = Count(record, "POINT", "DATA_START"); d && *d > 0) {
+  if (const std::optional<int64_t> d = Count(record, "POINT", "DATA_START"); d && *d > 0 && *d <= 65535) {
     if (static_cast<int>(*d) != header_data_start) {
       warn("POINT:DATA_START is block " + std::to_string(static_cast<int>(*d)) + " but the header says block " +
            std::to_string(header_data_start) + "; following POINT:DATA_START");
@@ -218,7 +313,7 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   if (data_start < 2) return error(16, "the data section starts at block " + std::to_string(data_start) + "; expected 2 or more");
   const int header_frames = header_last >= header_first ? header_last - header_first + 1 : 0;
   int64_t declared_frames = header_frames;
-  if (const std::optional<double> f = Count(record, "POINT", "FRAMES")) {
+  if (const std::optional<int64_t> f = Count(record, "POINT", "FRAMES")) {
     if (static_cast<int64_t>(*f) != header_frames) {
       warn("POINT:FRAMES is " + std::to_string(static_cast<int64_t>(*f)) + " but the header gives frames " +
            std::to_string(header_first) + "-" + std::to_string(header_last) + " (" + std::to_string(header_frames) +
@@ -243,7 +338,7 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   int channels = 0, samples_per_frame = 0;
   if (analog_per_frame > 0) {
     samples_per_frame = header_analog_samples > 0 ? header_analog_samples : 1;
-    if (const std::optional<double> a = Count(record, "ANALOG", "USED"); a && *a > 0) {
+    if (const std::optional<int64_t> a = Count(record, "ANALOG", "USED"); a && *a > 0 && *a <= analog_per_frame) {
       channels = static_cast<int>(*a);
       if (channels * samples_per_frame != analog_per_frame && analog_per_frame % channels == 0) {
         samples_per_frame = analog_per_frame / channels;
@@ -315,10 +410,9 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   record.camera_masks.resize(frames, points);
   record.analog.resize(frames * samples_per_frame, channels);
 
-  const double to_mm = record.unit_to_mm;
-  const double int_scale = std::abs(scale) * to_mm;   // int16 coordinate -> mm
-  const double residual_scale = std::abs(scale) * to_mm;
-  // Decode in chunks of frames, so memory stays near the size of the decoded data.
+  const DecodeLayout layout{points, channels, samples_per_frame, frame_bytes, record.unit_to_mm,
+                             std::abs(scale) * record.unit_to_mm, unsigned_analog};
+  // Read in chunks of about 4 MB, so memory stays near the size of the decoded data.
   const int64_t chunk_frames = std::max<int64_t>(1, static_cast<int64_t>((4u << 20) / std::max<size_t>(frame_bytes, 1)));
   std::vector<uint8_t> buffer;
   for (int64_t f0 = 0; f0 < frames; f0 += chunk_frames) {
@@ -327,58 +421,7 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
     if (!src.Read(data_offset + static_cast<uint64_t>(f0) * frame_bytes, buffer.size(), buffer.data())) {
       return Status(ErrorCode::kIoError, source + ": cannot read frames from " + std::to_string(f0));
     }
-    for (int64_t k = 0; k < n; ++k) {
-      const int64_t f = f0 + k;
-      const uint8_t* p = buffer.data() + static_cast<size_t>(k) * frame_bytes;
-      for (int i = 0; i < points; ++i, p += 4 * word_size) {
-        double x, y, z;
-        int word4;
-        if (record.float_storage) {
-          x = LoadF32(p, proc);
-          y = LoadF32(p + 4, proc);
-          z = LoadF32(p + 8, proc);
-          const float w = LoadF32(p + 12, proc);
-          word4 = std::isfinite(w) ? static_cast<int16_t>(static_cast<uint16_t>(static_cast<int64_t>(std::lround(w)) & 0xFFFF))
-                                   : -1;
-          x *= to_mm;
-          y *= to_mm;
-          z *= to_mm;
-        } else {
-          x = LoadI16(p, proc) * int_scale;
-          y = LoadI16(p + 2, proc) * int_scale;
-          z = LoadI16(p + 4, proc) * int_scale;
-          word4 = LoadI16(p + 6, proc);
-        }
-        Track& t = take.tracks[static_cast<size_t>(i)];
-        if (word4 >= 0) {
-          // A NaN coordinate makes a gap too (Track::IsValid); its residual word is kept.
-          const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
-          t.positions_mm(f, 0) = finite ? x : kNaN;
-          t.positions_mm(f, 1) = finite ? y : kNaN;
-          t.positions_mm(f, 2) = finite ? z : kNaN;
-          t.residuals[f] = (word4 & 0xFF) * residual_scale;
-          record.camera_masks(f, i) = static_cast<uint8_t>((word4 >> 8) & 0x7F);
-        } else {
-          t.positions_mm.row(f).setConstant(kNaN);
-          t.residuals[f] = -1.0;
-          record.camera_masks(f, i) = 0;
-        }
-      }
-      for (int s = 0; s < samples_per_frame; ++s) {
-        const int64_t row = f * samples_per_frame + s;
-        for (int c = 0; c < channels; ++c, p += word_size) {
-          double v;
-          if (record.float_storage) {
-            v = LoadF32(p, proc);
-          } else if (unsigned_analog) {
-            v = LoadU16(p, proc);
-          } else {
-            v = LoadI16(p, proc);
-          }
-          record.analog(row, c) = v;
-        }
-      }
-    }
+    DecodeFrames(proc, record.float_storage, layout, buffer.data(), f0, n, &take, &record);
   }
   take.c3d = std::move(record);
   return out;

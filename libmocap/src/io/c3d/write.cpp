@@ -139,12 +139,16 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
 
   // The parameter section's size does not depend on DATA_START's value: serialise once to
   // size it, set DATA_START, serialise again.
-  std::vector<uint8_t> params = internal::SerializeC3dParameters(r, proc);
+  if (r.Find("POINT", "USED") == nullptr || r.Find("POINT", "LABELS") == nullptr) {
+    return Status(ErrorCode::kInvalidArgument, "no room for the POINT group: all 127 group ids are taken");
+  }
+  std::vector<uint8_t> params;
+  if (Status s = internal::SerializeC3dParameters(r, proc, &params); !s.ok()) return s;
   const size_t parameter_blocks = (4 + params.size() + kBlock - 1) / kBlock;
   if (parameter_blocks > 255) return Status(ErrorCode::kInvalidArgument, "the parameter section exceeds 255 blocks");
   const int data_start = static_cast<int>(2 + parameter_blocks);
   SetCount(&r, "POINT", "DATA_START", data_start);
-  params = internal::SerializeC3dParameters(r, proc);
+  if (Status s = internal::SerializeC3dParameters(r, proc, &params); !s.ok()) return s;
 
   const size_t word = float_storage ? 4 : 2;
   const size_t frame_bytes = word * (4 * static_cast<size_t>(points) + static_cast<size_t>(analog_per_frame));
