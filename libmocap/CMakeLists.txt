@@ -18,6 +18,10 @@ add_library(mocap
   src/io/c3d/write.cpp
   src/take/c3d_record.cpp
   src/fit/interpolate.cpp
+  src/fit/noise.cpp
+  src/fit/isotonic.cpp
+  src/fit/segment_path.cpp
+  src/fit/fit.cpp
 )
 add_library(mocap::mocap ALIAS mocap)
 target_compile_features(mocap PUBLIC cxx_std_17)

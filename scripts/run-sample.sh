@@ -7,5 +7,8 @@ bash scripts/setup.sh
 out=${1:-out/sample}
 mkdir -p "$out"
 bin=${MOCAP_BUILD_DIR:-build}/bin
+# Noise-aware fit: the curves as JSON and the fitted take at the input's frames.
+"$bin/mocap" fit data/sample_take.csv -o "$out/sample_take_fit.json" --resampled "$out/sample_take_fitted.csv"
+# The interpolating conversion, resampled at 240 Hz.
 "$bin/mocap" resample data/sample_take.csv -o "$out/sample_take_240hz.csv" --rate 240
 echo "run-sample: outputs are in $out/" >&2

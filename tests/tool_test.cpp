@@ -154,6 +154,26 @@ TEST_F(ToolTest, ConvertRefusesABrokenFileAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/out.trc"));
 }
 
+TEST_F(ToolTest, FitWritesCurvesAndTheResampledTake) {
+  const ToolRun r = Mocap("fit " + sample_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fit.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string json = ReadFileToString(dir_ + "/fit.json").value();
+  for (const char* field : {"\"noise_sigma_mm\"", "\"tolerance_mm\"", "\"segments\"", "\"graph_keys\"",
+                            "\"outlier_frames\": [\n    450\n   ]", "\"control_points_mm\"", "\"knots_s\""}) {
+    EXPECT_NE(json.find(field), std::string::npos) << field;
+  }
+  const Take in = ReadCsv(sample_).value().take;
+  const Take out = ReadCsv(dir_ + "/fit.csv").value().take;
+  ASSERT_EQ(out.FrameCount(), in.FrameCount());
+  ASSERT_EQ(out.tracks.size(), in.tracks.size());
+  // LASI's 12-frame gap is bridged; RHAND's 0.75 s gap stays a gap.
+  EXPECT_TRUE(out.FindTrack("LASI")->IsValid(305));
+  EXPECT_FALSE(out.FindTrack("RHAND")->IsValid(520));
+  const ToolRun bad = Mocap("fit " + sample_ + " -o " + dir_ + "/x.json --marker NOPE");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/x.json"));
+}
+
 TEST_F(ToolTest, UsageErrorsExitTwo) {
   EXPECT_EQ(Mocap("").exit_code, 2);
   EXPECT_EQ(Mocap("resample").exit_code, 2);

@@ -4,6 +4,7 @@ add_executable(mocap_tool
   mocap/main.cpp
   mocap/command_info.cpp
   mocap/command_convert.cpp
+  mocap/command_fit.cpp
   mocap/command_resample.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)

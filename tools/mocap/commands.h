@@ -12,6 +12,7 @@ using Command = std::function<int()>;
 
 Command AddInfo(CLI::App& app);
 Command AddConvert(CLI::App& app);
+Command AddFit(CLI::App& app);
 Command AddResample(CLI::App& app);
 
 }  // namespace mocap::tool

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   };
   add(&mocap::tool::AddInfo);
   add(&mocap::tool::AddConvert);
+  add(&mocap::tool::AddFit);
   add(&mocap::tool::AddResample);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,66 @@
+// Fitting a captured track to motions: Q by SegmentPath, S from the samples. Noise-aware:
+// the jitter is estimated from the data, the tolerance follows from it (unless given),
+// spikes are flagged as outliers and left out, and S is smoothed along the path before it
+// is made non-decreasing, so the fit removes noise instead of copying it. Gaps up to
+// `max_gap_s` are bridged (Q continues smoothly, S is interpolated monotonically);
+// longer gaps split the track into pieces, and nothing is invented there.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocap/fit/noise.h"
+#include "mocap/fit/segment_path.h"
+#include "mocap/motion/motion.h"
+#include "mocap/motion/resample.h"
+#include "mocap/take/take.h"
+
+namespace mocap {
+
+struct FitOptions {
+  // Max distance (mm) from any kept sample to Q; 0 chooses AutomaticTolerance(noise).
+  double tolerance_mm = 0.0;
+  // Gaps up to this long (s) are bridged; longer ones split the track.
+  double max_gap_s = 0.5;
+  // A sample further than this many noise sigmas (and three tolerances) from the local fit
+  // of its neighbours is an outlier: left out of the fit and reported.
+  bool remove_outliers = true;
+  double outlier_sigmas = 10.0;
+  // Half window (frames) of the local quadratic smoothing of S along the path.
+  int graph_half_window = 6;
+  // The paper's plain S: cumulative chord length of the samples (scaled to the length of
+  // Q). It follows the noise and overestimates distance travelled; for comparison.
+  bool forward_differenced_graph = false;
+  SegmentPathOptions path;  // its tolerance_mm is set from the above
+};
+
+struct FitPiece {
+  FrameRange rows;  // the take's rows this piece covers (gaps inside are bridged)
+  Motion motion;
+};
+
+struct TrackFit {
+  std::vector<FitPiece> pieces;
+  NoiseEstimate noise;
+  double tolerance_mm = 0.0;
+  std::vector<int64_t> outliers;  // rows left out
+  // Per row: the true distance from the sample to Q (mm); NaN for gaps and outliers.
+  Eigen::VectorXd residual_mm;
+  double max_error_mm = 0.0;
+  double rms_error_mm = 0.0;
+  int segments = 0;               // of Q, over all pieces
+  int graph_keys = 0;             // of S, over all pieces
+};
+
+// `rate_hz` and `first_frame` place row i at (first_frame + i) / rate_hz.
+Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame, const FitOptions& options = {});
+
+// P(t) of the fit at the frames, NaN where no piece covers them.
+Eigen::MatrixX3d ResampleFit(const TrackFit& fit, const FrameTimes& frames);
+
+// The paper's forward-differenced distance: cumulative chord length of the samples.
+std::vector<double> ForwardDifferencedDistance(const Eigen::MatrixX3d& samples_mm);
+
+}  // namespace mocap

@@ -1,0 +1,60 @@
+// Fitting the motion path Q to samples, Schneider-style (Graphics Gems, 1990): chord-length
+// parameters, least-squares cubic Béziers with fixed end tangents, Newton
+// reparameterisation, and a split at the worst sample when the error stays above the
+// tolerance. For noisy capture data the joints and tangents come from local quadratic
+// least-squares fits (not from the raw noisy samples), corners and cusps (a marker that
+// reverses along a line) split the path first so they stay sharp, and adjacent segments are
+// merged where one cubic still meets the tolerance.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocap/curve/piecewise_bezier.h"
+#include "mocap/status.h"
+
+namespace mocap {
+
+struct SegmentPathOptions {
+  // Every sample lies within this distance (mm) of Q, measured at its assigned parameter
+  // (so its true distance to Q is smaller still).
+  double tolerance_mm = 1.0;
+  // Newton reparameterisation passes before a split, tried while the error is below
+  // `reparameterize_below` times the tolerance.
+  int max_reparameterizations = 4;
+  double reparameterize_below = 4.0;
+  // Half window (samples) of the local quadratic fits that place joints and tangents; 0
+  // uses the raw samples and chords.
+  int anchor_half_window = 4;
+  // A corner (kept sharp) where the directions over `anchor_half_window` samples before and
+  // after a sample have a cosine below this (0: turns of more than 90 degrees).
+  double corner_cosine = 0.0;
+  // Merge adjacent segments where one cubic still meets the tolerance.
+  bool merge_segments = true;
+  // Parameters from sample times instead of chord lengths.
+  bool time_parameters = false;
+  // The noise sigma per axis (mm) when known; 0 turns the test off. With it, a segment is
+  // kept only when its residuals also look like noise: their mean square at most
+  // k sigma^2 (1 + 2.5 / sqrt(m)) for m samples, k = 2 axes across the path (3 on a stretch
+  // shorter than 20 sigma), so that no systematic error hides below the tolerance.
+  double noise_sigma_mm = 0.0;
+};
+
+struct PathSegmentation {
+  PiecewiseBezier3 path;            // knots 0, 1, ..., segments
+  std::vector<int> segment_of;      // per sample: its segment (in time order)
+  std::vector<double> t;            // per sample: local parameter of its closest point there
+  std::vector<double> distance_mm;  // per sample: true distance to Q (its segment or a neighbour)
+  std::vector<int> corners;         // sample indices kept as corners
+  double max_error_mm = 0.0;
+};
+
+// `samples_mm`: #samples by 3, finite; `times_s`: one increasing time per sample (gaps may
+// lie between samples; the path simply continues across them). Joints sit at local fits
+// of the samples, or at the sample itself where the local fit is further than the
+// tolerance away, so every sample ends within the tolerance of Q.
+Result<PathSegmentation> SegmentPath(const Eigen::MatrixX3d& samples_mm, const std::vector<double>& times_s,
+                                     const SegmentPathOptions& options);
+
+}  // namespace mocap

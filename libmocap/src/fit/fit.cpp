@@ -1,0 +1,187 @@
+#include "mocap/fit/fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "mocap/fit/isotonic.h"
+
+namespace mocap {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Value at x0 of the quadratic least-squares fit to (x, y) pairs.
+template <typename Y>
+Y QuadraticAt(const std::vector<double>& x, const std::vector<Y>& y, double x0) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, Eigen::Dynamic> rhs = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, Y::RowsAtCompileTime);
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double d = x[i] - x0;
+    const Eigen::Vector3d b(1, d, d * d);
+    m += b * b.transpose();
+    rhs += b * y[i].transpose();
+  }
+  if (x.size() < 3) {
+    Y mean = Y::Zero();
+    for (const Y& v : y) mean += v;
+    return mean / static_cast<double>(y.size());
+  }
+  return (m.ldlt().solve(rhs)).row(0).transpose();
+}
+
+// Rows whose sample sits far from the quadratic through its valid neighbours.
+std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int half_window) {
+  std::vector<int64_t> out;
+  const int64_t n = track.FrameCount();
+  std::vector<double> x;
+  std::vector<Eigen::Vector3d> y;
+  for (int64_t i = 0; i < n; ++i) {
+    if (!track.IsValid(i)) continue;
+    x.clear();
+    y.clear();
+    for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
+      if (k == i || !track.IsValid(k)) continue;
+      x.push_back(static_cast<double>(k));
+      y.push_back(track.positions_mm.row(k).transpose());
+    }
+    if (x.size() < 4) continue;
+    const Eigen::Vector3d predicted = QuadraticAt(x, y, static_cast<double>(i));
+    if ((predicted - track.positions_mm.row(i).transpose()).norm() > threshold_mm) out.push_back(i);
+  }
+  // A spike also pulls its neighbours' fits: test each candidate again without the others.
+  std::vector<int64_t> confirmed;
+  for (int64_t i : out) {
+    x.clear();
+    y.clear();
+    for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
+      if (k == i || !track.IsValid(k) || std::binary_search(out.begin(), out.end(), k)) continue;
+      x.push_back(static_cast<double>(k));
+      y.push_back(track.positions_mm.row(k).transpose());
+    }
+    if (x.size() < 4) {
+      confirmed.push_back(i);
+      continue;
+    }
+    const Eigen::Vector3d predicted = QuadraticAt(x, y, static_cast<double>(i));
+    if ((predicted - track.positions_mm.row(i).transpose()).norm() > threshold_mm) confirmed.push_back(i);
+  }
+  return confirmed;
+}
+
+}  // namespace
+
+std::vector<double> ForwardDifferencedDistance(const Eigen::MatrixX3d& p) {
+  std::vector<double> s(static_cast<size_t>(p.rows()), 0.0);
+  for (Eigen::Index i = 1; i < p.rows(); ++i) s[static_cast<size_t>(i)] = s[static_cast<size_t>(i - 1)] + (p.row(i) - p.row(i - 1)).norm();
+  return s;
+}
+
+Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame, const FitOptions& options) {
+  if (!(rate_hz > 0)) return Status(ErrorCode::kInvalidArgument, "frame rate must be positive");
+  TrackFit fit;
+  const int64_t n = track.FrameCount();
+  fit.residual_mm = Eigen::VectorXd::Constant(n, kNaN);
+  fit.noise = EstimateNoise(track.positions_mm);
+  const long valid = static_cast<long>(track.ValidCount());
+  fit.tolerance_mm = options.tolerance_mm > 0 ? options.tolerance_mm : AutomaticTolerance(fit.noise.sigma_mm, valid);
+
+  // Samples kept: valid and not outliers.
+  std::vector<char> keep(static_cast<size_t>(n), 0);
+  for (int64_t i = 0; i < n; ++i) keep[static_cast<size_t>(i)] = track.IsValid(i) ? 1 : 0;
+  if (options.remove_outliers) {
+    const double threshold = std::max(options.outlier_sigmas * fit.noise.sigma_mm, 3.0 * fit.tolerance_mm);
+    fit.outliers = FindOutliers(track, threshold, std::max(3, options.path.anchor_half_window));
+    for (int64_t r : fit.outliers) keep[static_cast<size_t>(r)] = 0;
+  }
+  // Pieces: runs of kept rows whose gaps are at most max_gap_s.
+  const int64_t max_gap_frames = static_cast<int64_t>(std::floor(options.max_gap_s * rate_hz + 1e-9));
+  std::vector<std::vector<int64_t>> pieces;
+  int64_t last_kept = -1;
+  for (int64_t i = 0; i < n; ++i) {
+    if (!keep[static_cast<size_t>(i)]) continue;
+    if (last_kept < 0 || i - last_kept - 1 > max_gap_frames) pieces.emplace_back();
+    pieces.back().push_back(i);
+    last_kept = i;
+  }
+
+  SegmentPathOptions path_options = options.path;
+  path_options.tolerance_mm = fit.tolerance_mm;
+  if (path_options.noise_sigma_mm == 0.0) path_options.noise_sigma_mm = fit.noise.sigma_mm;
+  double sum_sq = 0;
+  long counted = 0;
+  for (const std::vector<int64_t>& rows : pieces) {
+    if (rows.size() < 2) continue;  // a lone sample makes no motion
+    const size_t m = rows.size();
+    Eigen::MatrixX3d samples(static_cast<Eigen::Index>(m), 3);
+    std::vector<double> times(m);
+    for (size_t k = 0; k < m; ++k) {
+      samples.row(static_cast<Eigen::Index>(k)) = track.positions_mm.row(rows[k]);
+      times[k] = static_cast<double>(first_frame + rows[k]) / rate_hz;
+    }
+    Result<PathSegmentation> seg = SegmentPath(samples, times, path_options);
+    if (!seg.ok()) return seg.status();
+    MotionPath path(seg->path);
+    // S: arc length at each sample's closest point, smoothed along the path, never decreasing.
+    std::vector<double> s(m);
+    if (options.forward_differenced_graph) {
+      s = ForwardDifferencedDistance(samples);
+      const double scale = s.back() > 0 ? path.Length() / s.back() : 0.0;
+      for (double& v : s) v *= scale;
+    } else {
+      for (size_t k = 0; k < m; ++k) {
+        s[k] = path.arc_length().Length(CurveParameter{seg->segment_of[k], seg->t[k]});
+      }
+      if (options.graph_half_window > 0) {
+        std::vector<double> smooth(m);
+        std::vector<double> x;
+        std::vector<Eigen::Matrix<double, 1, 1>> y;
+        const int w = options.graph_half_window;
+        for (size_t k = 0; k < m; ++k) {
+          x.clear();
+          y.clear();
+          for (size_t j = k >= static_cast<size_t>(w) ? k - w : 0; j <= std::min(m - 1, k + w); ++j) {
+            x.push_back(times[j]);
+            y.push_back(Eigen::Matrix<double, 1, 1>(s[j]));
+          }
+          smooth[k] = QuadraticAt(x, y, times[k])(0);
+        }
+        s = std::move(smooth);
+      }
+      s = IsotonicRegression(s);
+    }
+    const double length = path.Length();
+    for (double& v : s) v = std::clamp(v, 0.0, length);
+    Result<MotionGraph> graph = MotionGraph::FromSamples(times, s);
+    if (!graph.ok()) return graph.status();
+    Result<Motion> motion = Motion::Create(std::move(path), std::move(graph).value());
+    if (!motion.ok()) return motion.status();
+    fit.segments += motion->path().curve().SegmentCount();
+    fit.graph_keys += static_cast<int>(m);
+    for (size_t k = 0; k < m; ++k) {
+      const double d = seg->distance_mm[k];
+      fit.residual_mm[rows[k]] = d;
+      fit.max_error_mm = std::max(fit.max_error_mm, d);
+      sum_sq += d * d;
+      ++counted;
+    }
+    fit.pieces.push_back(FitPiece{FrameRange{rows.front(), rows.back()}, std::move(motion).value()});
+  }
+  fit.rms_error_mm = counted > 0 ? std::sqrt(sum_sq / static_cast<double>(counted)) : 0.0;
+  return fit;
+}
+
+Eigen::MatrixX3d ResampleFit(const TrackFit& fit, const FrameTimes& frames) {
+  Eigen::MatrixX3d out = Eigen::MatrixX3d::Constant(frames.count, 3, kNaN);
+  for (const FitPiece& piece : fit.pieces) {
+    const Eigen::MatrixX3d p = Resample(piece.motion, frames);
+    for (int64_t i = 0; i < frames.count; ++i) {
+      if (p.row(i).allFinite()) out.row(i) = p.row(i);
+    }
+  }
+  return out;
+}
+
+}  // namespace mocap

@@ -1,0 +1,341 @@
+#include "mocap/fit/segment_path.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace mocap {
+namespace {
+
+using Vec = Eigen::Vector3d;
+
+double B0(double u) { const double s = 1 - u; return s * s * s; }
+double B1(double u) { const double s = 1 - u; return 3 * u * s * s; }
+double B2(double u) { const double s = 1 - u; return 3 * u * u * s; }
+double B3(double u) { return u * u * u; }
+
+class Segmenter {
+ public:
+  Segmenter(const Eigen::MatrixX3d& p, const std::vector<double>& t, const SegmentPathOptions& o)
+      : p_(p), t_(t), o_(o), n_(static_cast<int>(p.rows())), tol2_(o.tolerance_mm * o.tolerance_mm) {
+    anchors_.resize(static_cast<size_t>(n_));
+    for (int j = 0; j < n_; ++j) {
+      const Vec fitted = LocalFit(j).position;
+      const Vec sample = p_.row(j).transpose();
+      anchors_[static_cast<size_t>(j)] = (fitted - sample).squaredNorm() <= tol2_ ? fitted : sample;
+    }
+  }
+
+  PathSegmentation Run() {
+    PathSegmentation out;
+    // Pieces between corners, each fitted with its own end tangents.
+    std::vector<int> breaks = {0};
+    for (int c : FindCorners()) breaks.push_back(c);
+    breaks.push_back(n_ - 1);
+    out.corners.assign(breaks.begin() + 1, breaks.end() - 1);
+    for (size_t b = 0; b + 1 < breaks.size(); ++b) {
+      const int first = breaks[b], last = breaks[b + 1];
+      const size_t before = segments_.size();
+      FitCubic(first, last, StartTangent(first, last), EndTangent(first, last));
+      if (o_.merge_segments) Merge(before);
+    }
+    // Every sample to its segment, at the parameter of its closest point.
+    out.segment_of.resize(static_cast<size_t>(n_));
+    out.t.resize(static_cast<size_t>(n_));
+    out.distance_mm.resize(static_cast<size_t>(n_));
+    std::vector<Bezier3> beziers;
+    for (size_t k = 0; k < segments_.size(); ++k) {
+      beziers.push_back(segments_[k].bezier);
+      const Span& s = segments_[k];
+      const std::vector<double> u = Parameters(s.first, s.last, s.u);
+      for (int i = s.first; i <= s.last; ++i) {
+        if (i == s.first && k > 0) continue;  // the joint belongs to the segment before
+        const Vec sample = p_.row(i).transpose();
+        // The closest point: Newton from the assigned parameter and from both ends, on this
+        // segment and its neighbours (the guarantee only needs the first; the others make
+        // the reported distance the true one).
+        // Its place along the path stays on its own segment (so that the samples keep their
+        // order in time, also at a turnaround where the path passes close to itself).
+        const double own_t = Project(s.bezier, sample, u[static_cast<size_t>(i - s.first)]);
+        double best = (s.bezier.Evaluate(own_t) - sample).squaredNorm();
+        for (int other = static_cast<int>(k) - 1; other <= static_cast<int>(k) + 1; ++other) {
+          if (other < 0 || other >= static_cast<int>(segments_.size())) continue;
+          const Bezier3& b = segments_[static_cast<size_t>(other)].bezier;
+          for (double start : {0.0, 0.5, 1.0}) {
+            const double ti = Project(b, sample, start);
+            best = std::min(best, (b.Evaluate(ti) - sample).squaredNorm());
+          }
+        }
+        const size_t si = static_cast<size_t>(i);
+        out.segment_of[si] = static_cast<int>(k);
+        out.t[si] = own_t;
+        out.distance_mm[si] = std::sqrt(best);
+        out.max_error_mm = std::max(out.max_error_mm, out.distance_mm[si]);
+      }
+    }
+    out.path = PiecewiseBezier3(std::move(beziers));
+    return out;
+  }
+
+ private:
+  struct Span {
+    int first, last;
+    Bezier3 bezier;
+    std::vector<double> u;  // final local parameters of samples first..last
+    Vec tangent_in, tangent_out;  // unit tangents used at the ends (out points backwards)
+  };
+  struct Local {
+    Vec position, velocity;
+  };
+
+  // Quadratic least squares in time over the samples around j (within [lo, hi]).
+  Local LocalFit(int j, int lo = 0, int hi = -1) const {
+    if (hi < 0) hi = n_ - 1;
+    const int w = o_.anchor_half_window;
+    const int a = std::max(lo, j - w), b = std::min(hi, j + w);
+    if (w == 0 || b - a < 2) {
+      const int k = std::min(j + 1, hi), m = std::max(j - 1, lo);
+      const double dt = k > m ? t_[static_cast<size_t>(k)] - t_[static_cast<size_t>(m)] : 1.0;
+      return {p_.row(j).transpose(), k > m ? Vec((p_.row(k) - p_.row(m)).transpose() / dt) : Vec::Zero()};
+    }
+    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d rhs = Eigen::Matrix3d::Zero();  // column per axis
+    const double tj = t_[static_cast<size_t>(j)];
+    for (int i = a; i <= b; ++i) {
+      const double x = t_[static_cast<size_t>(i)] - tj;
+      const Eigen::Vector3d basis(1.0, x, x * x);
+      m += basis * basis.transpose();
+      rhs += basis * p_.row(i);
+    }
+    const Eigen::Matrix3d coef = m.ldlt().solve(rhs);  // rows: constant, slope, curvature
+    return {coef.row(0).transpose(), coef.row(1).transpose()};
+  }
+
+  // The joint at sample j: the local fit, unless it is further than the tolerance from the
+  // sample (then the sample), so that a joint never costs its sample the tolerance.
+  const Vec& Anchor(int j, int = 0, int = 0) const { return anchors_[static_cast<size_t>(j)]; }
+
+  // Unit direction of travel at j from the local fit, else from a chord far enough away.
+  Vec Direction(int j, int lo, int hi, int sign) const {
+    Vec v = LocalFit(j, lo, hi).velocity;
+    if (v.norm() > 0) return sign * v.normalized();
+    for (int k = 1; k <= hi - lo; ++k) {
+      const int m = std::clamp(j + sign * k, lo, hi);
+      const Vec d = p_.row(m).transpose() - p_.row(j).transpose();
+      if (d.norm() > 0) return d.normalized();
+    }
+    return Vec::Zero();
+  }
+
+  Vec StartTangent(int first, int last) const { return Direction(first, first, last, +1); }
+  // Points backwards, from the end into the piece.
+  Vec EndTangent(int first, int last) const { return Direction(last, first, last, -1); }
+
+  // Directions into and out of sample j, over the nearest anchors at least twice the
+  // tolerance away (at most 64 samples): a scale set by the path, not by the sample rate.
+  bool Directions(int j, Vec* in, Vec* out) const {
+    const double reach = 2.0 * o_.tolerance_mm;
+    const Vec& h = Anchor(j);
+    int a = j, b = j;
+    while (a > 0 && j - a < 64 && (Anchor(a) - h).norm() < reach) --a;
+    while (b < n_ - 1 && b - j < 64 && (Anchor(b) - h).norm() < reach) ++b;
+    *in = h - Anchor(a);
+    *out = Anchor(b) - h;
+    return in->norm() >= reach && out->norm() >= reach;
+  }
+
+  double TurnCosine(int j) const {
+    Vec in, out;
+    if (!Directions(j, &in, &out)) return 1.0;
+    return in.dot(out) / (in.norm() * out.norm());
+  }
+
+  // Corners: runs of samples where the path turns by more than the threshold; the middle
+  // of each run (near a cusp many samples turn by almost 180 degrees, so the sharpest one is
+  // decided by noise, while the run is centred on the turn).
+  std::vector<int> FindCorners() const {
+    std::vector<int> corners;
+    for (int j = 1; j + 1 < n_; ++j) {
+      if (!(TurnCosine(j) < o_.corner_cosine)) continue;
+      const int start = j;
+      while (j + 2 < n_ && TurnCosine(j + 1) < o_.corner_cosine) ++j;
+      const int middle = (start + j) / 2;
+      if (middle > 1 && middle < n_ - 2 && (corners.empty() || middle - corners.back() > 2)) corners.push_back(middle);
+    }
+    return corners;
+  }
+
+  std::vector<double> Parameters(int first, int last, const std::vector<double>& given) const {
+    if (!given.empty()) return given;
+    std::vector<double> u(static_cast<size_t>(last - first + 1), 0.0);
+    for (int i = first + 1; i <= last; ++i) {
+      const double step = o_.time_parameters ? t_[static_cast<size_t>(i)] - t_[static_cast<size_t>(i - 1)]
+                                             : (p_.row(i) - p_.row(i - 1)).norm();
+      u[static_cast<size_t>(i - first)] = u[static_cast<size_t>(i - first - 1)] + step;
+    }
+    const double total = u.back();
+    for (double& x : u) x = total > 0 ? x / total : 0.0;
+    if (total <= 0) {
+      for (size_t i = 0; i < u.size(); ++i) u[i] = static_cast<double>(i) / static_cast<double>(u.size() - 1);
+    }
+    return u;
+  }
+
+  // Least-squares alphas along the fixed unit tangents (Schneider's GenerateBezier).
+  Bezier3 Generate(int first, int last, const std::vector<double>& u, const Vec& a0, const Vec& a3,
+                   const Vec& t1, const Vec& t2) const {
+    double c00 = 0, c01 = 0, c11 = 0, x0 = 0, x1 = 0;
+    for (int i = first; i <= last; ++i) {
+      const double ui = u[static_cast<size_t>(i - first)];
+      const Vec v1 = t1 * B1(ui), v2 = t2 * B2(ui);
+      c00 += v1.dot(v1);
+      c01 += v1.dot(v2);
+      c11 += v2.dot(v2);
+      const Vec r = p_.row(i).transpose() - (a0 * (B0(ui) + B1(ui)) + a3 * (B2(ui) + B3(ui)));
+      x0 += v1.dot(r);
+      x1 += v2.dot(r);
+    }
+    const double det = c00 * c11 - c01 * c01;
+    double alpha1 = 0, alpha2 = 0;
+    if (std::abs(det) > 1e-12 * std::max(1.0, c00 * c11)) {
+      alpha1 = (x0 * c11 - x1 * c01) / det;
+      alpha2 = (c00 * x1 - c01 * x0) / det;
+    }
+    const double length = (a3 - a0).norm();
+    const double eps = 1e-6 * length;
+    if (alpha1 < eps || alpha2 < eps) alpha1 = alpha2 = length / 3.0;  // Schneider's fallback
+    return Bezier3{{a0, a0 + alpha1 * t1, a3 + alpha2 * t2, a3}};
+  }
+
+  static double NewtonStep(const Bezier3& b, const Vec& p, double u) {
+    const Vec d = b.Evaluate(u) - p, d1 = b.Derivative(u), d2 = b.SecondDerivative(u);
+    const double num = d.dot(d1), den = d1.dot(d1) + d.dot(d2);
+    if (!(std::abs(den) > 0)) return u;
+    return std::clamp(u - num / den, 0.0, 1.0);
+  }
+
+  // Newton towards the closest point, keeping only steps that bring the curve closer.
+  static double Project(const Bezier3& b, const Vec& p, double u) {
+    double best = (b.Evaluate(u) - p).squaredNorm();
+    for (int iter = 0; iter < 8; ++iter) {
+      const double next = NewtonStep(b, p, u);
+      const double d = (b.Evaluate(next) - p).squaredNorm();
+      if (!(d < best)) break;
+      best = d;
+      u = next;
+    }
+    return u;
+  }
+
+  // Largest squared distance at the assigned parameters, and where; `mean` gets the mean
+  // squared distance.
+  double MaxError(int first, int last, const Bezier3& b, const std::vector<double>& u, int* worst,
+                  double* mean = nullptr) const {
+    double max = 0, sum = 0;
+    *worst = (first + last) / 2;
+    for (int i = first + 1; i < last; ++i) {
+      const double e = (b.Evaluate(u[static_cast<size_t>(i - first)]) - p_.row(i).transpose()).squaredNorm();
+      sum += e;
+      if (e > max) max = e, *worst = i;
+    }
+    if (mean != nullptr) *mean = last - first > 1 ? sum / (last - first - 1) : 0.0;
+    // The ends are anchors, not samples: they count too.
+    for (int i : {first, last}) {
+      const double e = (b.Evaluate(u[static_cast<size_t>(i - first)]) - p_.row(i).transpose()).squaredNorm();
+      if (e > max) max = e;
+    }
+    return max;
+  }
+
+  // Tries one cubic over [first, last]; true with `span` filled when it meets the tolerance.
+  bool TryFit(int first, int last, const Vec& t1, const Vec& t2, Span* span, int* worst) const {
+    const Vec a0 = Anchor(first, 0, n_ - 1), a3 = Anchor(last, 0, n_ - 1);
+    std::vector<double> u = Parameters(first, last, {});
+    Bezier3 b = Generate(first, last, u, a0, a3, t1, t2);
+    double err = MaxError(first, last, b, u, worst);
+    for (int iter = 0; err > tol2_ && err < tol2_ * o_.reparameterize_below * o_.reparameterize_below &&
+                       iter < o_.max_reparameterizations; ++iter) {
+      for (int i = first; i <= last; ++i) {
+        double& ui = u[static_cast<size_t>(i - first)];
+        ui = NewtonStep(b, p_.row(i).transpose(), ui);
+      }
+      b = Generate(first, last, u, a0, a3, t1, t2);
+      err = MaxError(first, last, b, u, worst);
+    }
+    *span = Span{first, last, b, u, t1, t2};
+    if (err > tol2_) return false;
+    if (o_.noise_sigma_mm > 0 && last - first > 2) {
+      double mean = 0;
+      MaxError(first, last, b, u, worst, &mean);
+      const double m = last - first - 1;
+      // Across the path two axes of noise remain; on a near-stationary stretch all three.
+      const double axes = (b.b[3] - b.b[0]).norm() > 20.0 * o_.noise_sigma_mm ? 2.0 : 3.0;
+      const double limit = axes * o_.noise_sigma_mm * o_.noise_sigma_mm * (1.0 + 2.5 / std::sqrt(m));
+      if (mean > limit) return false;
+    }
+    return true;
+  }
+
+  void FitCubic(int first, int last, const Vec& t1, const Vec& t2) {
+    Span span;
+    int worst = 0;
+    if (last - first <= 1 || TryFit(first, last, t1, t2, &span, &worst)) {
+      if (last - first <= 1) {
+        const Vec a0 = Anchor(first, 0, n_ - 1), a3 = Anchor(last, 0, n_ - 1);
+        const double d = (a3 - a0).norm() / 3.0;
+        span = Span{first, last, Bezier3{{a0, a0 + d * t1, a3 + d * t2, a3}}, {0.0, 1.0}, t1, t2};
+      }
+      segments_.push_back(std::move(span));
+      return;
+    }
+    worst = std::clamp(worst, first + 1, last - 1);
+    const Vec center = Direction(worst, 0, n_ - 1, +1);
+    FitCubic(first, worst, t1, -center);
+    FitCubic(worst, last, center, t2);
+  }
+
+  // Greedy: join each segment with the next while one cubic meets the tolerance.
+  void Merge(size_t from) {
+    std::vector<Span> merged(segments_.begin() + static_cast<long>(from), segments_.end());
+    segments_.resize(from);
+    std::vector<Span> out;
+    for (Span& s : merged) {
+      if (!out.empty()) {
+        Span joined;
+        int worst = 0;
+        if (TryFit(out.back().first, s.last, out.back().tangent_in, s.tangent_out, &joined, &worst)) {
+          out.back() = std::move(joined);
+          continue;
+        }
+      }
+      out.push_back(std::move(s));
+    }
+    segments_.insert(segments_.end(), out.begin(), out.end());
+  }
+
+  const Eigen::MatrixX3d& p_;
+  const std::vector<double>& t_;
+  const SegmentPathOptions& o_;
+  const int n_;
+  const double tol2_;
+  std::vector<Vec> anchors_;
+  std::vector<Span> segments_;
+};
+
+}  // namespace
+
+Result<PathSegmentation> SegmentPath(const Eigen::MatrixX3d& samples, const std::vector<double>& times,
+                                     const SegmentPathOptions& options) {
+  if (samples.rows() < 2) return Status(ErrorCode::kInvalidArgument, "a path needs at least two samples");
+  if (static_cast<Eigen::Index>(times.size()) != samples.rows())
+    return Status(ErrorCode::kInvalidArgument, "one time per sample is needed");
+  if (!samples.allFinite()) return Status(ErrorCode::kInvalidArgument, "samples must be finite (gaps removed)");
+  if (!(options.tolerance_mm > 0)) return Status(ErrorCode::kInvalidArgument, "tolerance_mm must be positive");
+  for (size_t i = 1; i < times.size(); ++i) {
+    if (!(times[i] > times[i - 1])) return Status(ErrorCode::kInvalidArgument, "sample times must increase");
+  }
+  return Segmenter(samples, times, options).Run();
+}
+
+}  // namespace mocap

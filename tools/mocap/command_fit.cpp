@@ -1,0 +1,143 @@
+// mocap fit IN -o OUT.json [--marker NAME]... [--tolerance-mm X] [--max-gap-s S]
+//           [--resampled OUT2]
+// Fits every marker (or those named) to motions (Q, S) and writes the curves as JSON; with
+// --resampled, also the positions P(t) at the input's frame times, in any writable format.
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "mocap/fit/fit.h"
+#include "mocap/io/atomic_file.h"
+#include "mocap/io/take_file.h"
+
+namespace mocap::tool {
+namespace {
+
+struct FitArgs {
+  std::string input, output, resampled;
+  std::vector<std::string> markers;
+  double tolerance_mm = 0.0;
+  double max_gap_s = 0.5;
+};
+
+nlohmann::ordered_json PathJson(const PiecewiseBezier3& q) {
+  nlohmann::ordered_json points = nlohmann::ordered_json::array();
+  for (const Bezier3& s : q.segments()) {
+    nlohmann::ordered_json seg = nlohmann::ordered_json::array();
+    for (const Eigen::Vector3d& b : s.b) seg.push_back({b.x(), b.y(), b.z()});
+    points.push_back(seg);
+  }
+  return {{"knots", q.knots()}, {"control_points_mm", points}};
+}
+
+nlohmann::ordered_json GraphJson(const PiecewiseBezier1& s) {
+  nlohmann::ordered_json values = nlohmann::ordered_json::array();
+  for (const Bezier1& seg : s.segments()) values.push_back({seg.b[0], seg.b[1], seg.b[2], seg.b[3]});
+  return {{"knots_s", s.knots()}, {"control_points_mm", values}};
+}
+
+int RunFit(const FitArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<TakeRead> read = ReadTake(args.input);
+  if (!read.ok()) {
+    fmt::print(stderr, "mocap fit: {}\n", read.status().ToString());
+    return 1;
+  }
+  for (const std::string& w : read->warnings) fmt::print(stderr, "mocap fit: warning: {}\n", w);
+  const Take& take = read->take;
+  for (const std::string& name : args.markers) {
+    if (take.FindTrack(name) == nullptr) {
+      fmt::print(stderr, "mocap fit: {}: no marker named '{}'\n", args.input, name);
+      return 1;
+    }
+  }
+  FitOptions options;
+  options.tolerance_mm = args.tolerance_mm;
+  options.max_gap_s = args.max_gap_s;
+  const int64_t base = take.first_frame + take.frame_number_base;
+  Take out = take;  // for --resampled: the same file record, fitted positions
+  out.tracks.clear();
+  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
+  int64_t samples = 0;
+  for (const Track& track : take.tracks) {
+    if (!args.markers.empty() && std::find(args.markers.begin(), args.markers.end(), track.name) == args.markers.end()) continue;
+    Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
+    if (!fit.ok()) {
+      fmt::print(stderr, "mocap fit: {}: marker '{}': {}\n", args.input, track.name, fit.status().ToString());
+      return 1;
+    }
+    samples += track.ValidCount();
+    nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
+    for (const FitPiece& piece : fit->pieces) {
+      pieces.push_back({{"first_frame", base + piece.rows.first},
+                        {"last_frame", base + piece.rows.last},
+                        {"path", PathJson(piece.motion.path().curve())},
+                        {"graph", GraphJson(piece.motion.graph().curve())}});
+    }
+    std::vector<int64_t> outliers;
+    for (int64_t r : fit->outliers) outliers.push_back(base + r);
+    markers.push_back({{"name", track.name},
+                       {"noise_sigma_mm", fit->noise.sigma_mm},
+                       {"tolerance_mm", fit->tolerance_mm},
+                       {"max_error_mm", fit->max_error_mm},
+                       {"rms_error_mm", fit->rms_error_mm},
+                       {"segments", fit->segments},
+                       {"graph_keys", fit->graph_keys},
+                       {"outlier_frames", outliers},
+                       {"pieces", pieces}});
+    fmt::print(stderr, "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, max error {:.2f} mm, {} outliers, {} pieces\n",
+               track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->max_error_mm,
+               fit->outliers.size(), fit->pieces.size());
+    Track fitted;
+    fitted.name = track.name;
+    fitted.positions_mm = ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
+    fitted.residuals = Eigen::VectorXd::Zero(take.FrameCount());  // C3D: 0 marks processed data
+    out.tracks.push_back(std::move(fitted));
+  }
+  nlohmann::ordered_json j = {{"file", args.input},
+                              {"frame_rate_hz", take.frame_rate_hz},
+                              {"first_frame", base},
+                              {"frame_count", take.FrameCount()},
+                              {"markers", markers}};
+  if (Status s = WriteFileAtomically(args.output, j.dump(1) + "\n"); !s.ok()) {
+    fmt::print(stderr, "mocap fit: {}\n", s.ToString());
+    return 1;
+  }
+  if (!args.resampled.empty()) {
+    if (out.c3d) out.c3d->camera_masks.setZero(out.FrameCount(), static_cast<Eigen::Index>(out.tracks.size()));
+    std::vector<std::string> warnings;
+    const Status s = WriteTake(out, args.resampled, &warnings);
+    for (const std::string& w : warnings) fmt::print(stderr, "mocap fit: warning: {}: {}\n", args.resampled, w);
+    if (!s.ok()) {
+      fmt::print(stderr, "mocap fit: {}\n", s.ToString());
+      return 1;
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print(stderr, "mocap fit: {} -> {}{}: {} markers, {} samples in {:.3f} s\n", args.input, args.output,
+             args.resampled.empty() ? "" : " and " + args.resampled, markers.size(), samples, seconds);
+  return 0;
+}
+
+}  // namespace
+
+Command AddFit(CLI::App& app) {
+  auto args = std::make_shared<FitArgs>();
+  CLI::App* sub = app.add_subcommand("fit", "Fit each marker to a motion path Q and motion graph S (noise-aware)");
+  sub->add_option("input", args->input, "Input take")->required();
+  sub->add_option("-o,--output", args->output, "The fitted curves as JSON (schema in the README)")->required();
+  sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
+  sub->add_option("--tolerance-mm", args->tolerance_mm, "Max distance from a sample to Q (default: from the noise)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long (default 0.5 s)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--resampled", args->resampled, "Also write P(t) at the input's frames (format from the extension)");
+  return [args] { return RunFit(*args); };
+}
+
+}  // namespace mocap::tool
