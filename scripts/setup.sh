@@ -11,21 +11,11 @@ packages=(
   libeigen3-dev      # matrices and fixed-size vectors: the samples and control points
   libfmt-dev         # message formatting (GCC 12 has no std::format)
   libcli11-dev       # the mocap command line: subcommands, typed flags, --help
-  nlohmann-json3-dev # JSON for reports, edit lists and `mocap info --json`
+  nlohmann-json3-dev # JSON output: `mocap info --json`, `mocap fit`
   libgtest-dev libgmock-dev  # unit tests, discovered by CTest
   libbenchmark-dev   # bench/: Google Benchmark
 )
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "setup: installing missing Debian packages: ${missing[*]}" >&2
-  sudo=""
-  [ "$(id -u)" -ne 0 ] && sudo=sudo
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
-fi
+bash scripts/install-packages.sh "${packages[@]}"
 
 # Optional: MOCAP_BUILD_DIR (default build), MOCAP_BUILD_TYPE (default Release),
 # MOCAP_CXX_FLAGS (one string of compiler flags), MOCAP_CMAKE_ARGS (extra -D options).

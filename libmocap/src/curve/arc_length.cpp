@@ -216,18 +216,7 @@ double ArcLength::SolveInPiece(size_t j, double s, double t) const {
   return t;
 }
 
-CurveParameter ArcLength::Inverse(double s, Cursor* cursor) const {
-  if (!(s < TotalLength())) return {curve_.SegmentCount() - 1, 1.0};
-  if (!(s > 0.0)) s = 0.0;
-  const size_t j = LocatePiece(s, cursor);
-  const Piece& piece = pieces_[j];
-  if (piece.inv_ds == 0.0) return {piece.segment, piece.c[0]};
-  const double sigma = (s - piece_start_s_[j]) * piece.inv_ds;
-  const double guess = piece.newton ? piece.t0 + sigma * (piece.t1 - piece.t0) : piece.Table(sigma);
-  return {piece.segment, SolveInPiece(j, s, guess)};
-}
-
-CurveParameter ArcLength::InverseFast(double s, Cursor* cursor) const {
+CurveParameter ArcLength::Invert(double s, Cursor* cursor, bool exact) const {
   if (!(s < TotalLength())) return {curve_.SegmentCount() - 1, 1.0};
   if (!(s > 0.0)) s = 0.0;
   const size_t j = LocatePiece(s, cursor);
@@ -235,7 +224,12 @@ CurveParameter ArcLength::InverseFast(double s, Cursor* cursor) const {
   if (piece.inv_ds == 0.0) return {piece.segment, piece.c[0]};
   const double sigma = (s - piece_start_s_[j]) * piece.inv_ds;
   if (piece.newton) return {piece.segment, SolveInPiece(j, s, piece.t0 + sigma * (piece.t1 - piece.t0))};
-  return {piece.segment, std::clamp(piece.Table(sigma), piece.t0, piece.t1)};
+  const double table = std::clamp(piece.Table(sigma), piece.t0, piece.t1);
+  return {piece.segment, exact ? SolveInPiece(j, s, table) : table};
 }
+
+CurveParameter ArcLength::Inverse(double s, Cursor* cursor) const { return Invert(s, cursor, true); }
+
+CurveParameter ArcLength::InverseFast(double s, Cursor* cursor) const { return Invert(s, cursor, false); }
 
 }  // namespace mocap

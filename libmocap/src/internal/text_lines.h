@@ -2,6 +2,10 @@
 // UTF-8 byte order mark skipped, and splitting on one delimiter.
 #pragma once
 
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -47,6 +51,31 @@ inline std::vector<std::string_view> SplitTrimmed(std::string_view line, char de
     start = at + 1;
   }
   return fields;
+}
+
+// The x, y, z fields of one marker, fields[first..first+2], scaled to mm. Missing, empty or
+// NaN fields make the whole sample a gap (all three NaN). A field that is not a number
+// gives the message for it ("field 7 (LASI Y): expected ..."), to be prefixed with the place.
+inline std::optional<std::string> ParseMarkerFields(const std::vector<std::string_view>& fields, size_t first,
+                                                    double to_mm, const std::string& label, double xyz[3]) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  bool gap = false;
+  for (size_t a = 0; a < 3; ++a) {
+    const size_t k = first + a;
+    const std::string_view field = k < fields.size() ? fields[k] : std::string_view();
+    if (field.empty() || IsNanText(field)) {
+      gap = true;
+      continue;
+    }
+    const std::optional<double> v = ParseFiniteDouble(field);
+    if (!v) {
+      return "field " + std::to_string(k + 1) + " (" + label + " " + "XYZ"[a] +
+             "): expected a number, a blank or NaN, found '" + std::string(field) + "'";
+    }
+    xyz[a] = *v * to_mm;
+  }
+  if (gap) xyz[0] = xyz[1] = xyz[2] = kNaN;
+  return std::nullopt;
 }
 
 }  // namespace mocap::internal

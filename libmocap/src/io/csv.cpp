@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "internal/number_text.h"
+#include "internal/text_lines.h"
 #include "mocap/io/atomic_file.h"
 
 namespace mocap {
@@ -25,18 +26,6 @@ struct MarkerColumns {
   size_t x = 0;
   bool has_residual = false;
 };
-
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    fields.push_back(TrimSpaces(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
 
 Status ParseError(const std::string& source, size_t line, const std::string& what) {
   return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
@@ -87,24 +76,12 @@ Result<std::vector<MarkerColumns>> ParseHeader(const std::vector<std::string_vie
 Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
   TakeRead out;
   Take& take = out.take;
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte order mark
-
-  size_t pos = 0, line_no = 0;
-  auto next_line = [&](std::string_view* line) {
-    if (pos >= text.size()) return false;
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    *line = text.substr(pos, end - pos);
-    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
-    pos = end + 1;
-    ++line_no;
-    return true;
-  };
+  internal::TextLines lines(text);
+  std::string_view line;
 
   std::optional<double> rate;
-  std::string_view line;
   bool have_header = false;
-  while (next_line(&line)) {
+  while (lines.Next(&line)) {
     const std::string_view trimmed = TrimSpaces(line);
     if (trimmed.empty()) continue;
     if (trimmed.front() != '#') {
@@ -118,7 +95,7 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
     if (key == kRateKey) {
       const std::optional<double> r = ParseFiniteDouble(value);
       if (!r || *r <= 0.0) {
-        return ParseError(source, line_no, "expected a positive frame rate after '# frame_rate_hz:', found " +
+        return ParseError(source, lines.number(), "expected a positive frame rate after '# frame_rate_hz:', found " +
                                                Quote(value));
       }
       rate = *r;
@@ -126,41 +103,41 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
       take.properties.emplace_back(key, value);
     }
   }
-  if (!have_header) return ParseError(source, line_no, "expected a header row 'frame,time_s,...', found none");
-  const size_t header_line = line_no;
-  Result<std::vector<MarkerColumns>> header = ParseHeader(SplitFields(line), source, header_line);
+  if (!have_header) return ParseError(source, lines.number(), "expected a header row 'frame,time_s,...', found none");
+  const size_t header_line = lines.number();
+  Result<std::vector<MarkerColumns>> header = ParseHeader(internal::SplitTrimmed(line, ','), source, header_line);
   if (!header.ok()) return header.status();
   const std::vector<MarkerColumns>& markers = *header;
-  const size_t field_count = SplitFields(line).size();
+  const size_t field_count = internal::SplitTrimmed(line, ',').size();
 
   // Row-major staging: per row, x y z (and residual) per marker.
   std::vector<int64_t> frames;
   std::vector<double> times, values;
   std::vector<size_t> row_lines;
   size_t partial_samples = 0, first_partial_line = 0;
-  while (next_line(&line)) {
+  while (lines.Next(&line)) {
     if (TrimSpaces(line).empty()) continue;
-    const std::vector<std::string_view> f = SplitFields(line);
+    const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
     if (f.size() != field_count) {
-      return ParseError(source, line_no, "expected " + std::to_string(field_count) +
+      return ParseError(source, lines.number(), "expected " + std::to_string(field_count) +
                                              " fields as in the header (line " + std::to_string(header_line) +
                                              "), found " + std::to_string(f.size()));
     }
     int64_t frame = 0;
     const auto fr = std::from_chars(f[0].data(), f[0].data() + f[0].size(), frame);
     if (fr.ec != std::errc() || fr.ptr != f[0].data() + f[0].size() || f[0].empty()) {
-      return ParseError(source, line_no, "field 1 ('frame'): expected a whole frame number, found " + Quote(f[0]));
+      return ParseError(source, lines.number(), "field 1 ('frame'): expected a whole frame number, found " + Quote(f[0]));
     }
     if (!frames.empty() && frame != frames.back() + 1) {
-      return ParseError(source, line_no, "field 1 ('frame'): expected frame " + std::to_string(frames.back() + 1) +
+      return ParseError(source, lines.number(), "field 1 ('frame'): expected frame " + std::to_string(frames.back() + 1) +
                                              " (frames must be consecutive; write a gap as empty fields), found " +
                                              std::to_string(frame));
     }
     const std::optional<double> t = ParseFiniteDouble(f[1]);
-    if (!t) return ParseError(source, line_no, "field 2 ('time_s'): expected a time in seconds, found " + Quote(f[1]));
+    if (!t) return ParseError(source, lines.number(), "field 2 ('time_s'): expected a time in seconds, found " + Quote(f[1]));
     frames.push_back(frame);
     times.push_back(*t);
-    row_lines.push_back(line_no);
+    row_lines.push_back(lines.number());
     for (const MarkerColumns& m : markers) {
       double xyz[3];
       int missing = 0;
@@ -173,14 +150,14 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
         }
         const std::optional<double> v = ParseFiniteDouble(field);
         if (!v) {
-          return ParseError(source, line_no, "field " + std::to_string(m.x + static_cast<size_t>(a) + 1) + " ('" +
+          return ParseError(source, lines.number(), "field " + std::to_string(m.x + static_cast<size_t>(a) + 1) + " ('" +
                                                  m.name + "_" + "xyz"[a] + "'): expected a number in mm, " +
                                                  "an empty field or NaN, found " + Quote(field));
         }
         xyz[a] = *v;
       }
       if (missing > 0 && missing < 3) {
-        if (partial_samples++ == 0) first_partial_line = line_no;
+        if (partial_samples++ == 0) first_partial_line = lines.number();
         xyz[0] = xyz[1] = xyz[2] = kNaN;
       }
       values.insert(values.end(), xyz, xyz + 3);
@@ -190,7 +167,7 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
         if (!field.empty() && !IsNanText(field)) {
           const std::optional<double> v = ParseFiniteDouble(field);
           if (!v) {
-            return ParseError(source, line_no, "field " + std::to_string(m.x + 4) + " ('" + m.name +
+            return ParseError(source, lines.number(), "field " + std::to_string(m.x + 4) + " ('" + m.name +
                                                    "_residual'): expected a number, found " + Quote(field));
           }
           r = *v;

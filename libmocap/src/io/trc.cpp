@@ -15,7 +15,6 @@ namespace mocap {
 namespace {
 
 using internal::AppendShortest;
-using internal::IsNanText;
 using internal::ParseFiniteDouble;
 using internal::TrimSpaces;
 
@@ -111,23 +110,9 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     row_lines.push_back(lines.number());
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
-      int missing = 0;
-      for (size_t a = 0; a < 3; ++a) {
-        const size_t k = 2 + 3 * m + a;
-        const std::string_view field = k < f.size() ? f[k] : std::string_view();
-        if (field.empty() || IsNanText(field)) {
-          xyz[a] = kNaN;
-          ++missing;
-          continue;
-        }
-        const std::optional<double> v = ParseFiniteDouble(field);
-        if (!v) {
-          return Error(source, lines.number(), "field " + std::to_string(k + 1) + " (" + labels[m] + " " + "XYZ"[a] +
-                                                   "): expected a number, a blank or NaN, found '" + std::string(field) + "'");
-        }
-        xyz[a] = *v * to_mm;
+      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz)) {
+        return Error(source, lines.number(), *e);
       }
-      if (missing > 0) xyz[0] = xyz[1] = xyz[2] = kNaN;
       coords.insert(coords.end(), xyz, xyz + 3);
     }
   }

@@ -10,7 +10,6 @@
 namespace mocap {
 namespace {
 
-using internal::IsNanText;
 using internal::ParseFiniteDouble;
 
 Status Error(const std::string& source, size_t line, const std::string& what) {
@@ -63,7 +62,6 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source)
   const size_t markers = labels.size();
   std::vector<double> coords;
   int64_t first_frame = 0, frames = 0;
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   while (lines.Next(&line)) {
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
     if (f.size() == 1 && f[0].empty()) break;  // a blank line ends the section
@@ -78,23 +76,9 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source)
     }
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
-      int missing = 0;
-      for (size_t a = 0; a < 3; ++a) {
-        const size_t k = 2 + 3 * m + a;
-        const std::string_view field = k < f.size() ? f[k] : std::string_view();
-        if (field.empty() || IsNanText(field)) {
-          ++missing;
-          xyz[a] = kNaN;
-          continue;
-        }
-        const std::optional<double> v = ParseFiniteDouble(field);
-        if (!v) {
-          return Error(source, lines.number(), "field " + std::to_string(k + 1) + " (" + labels[m] + " " + "XYZ"[a] +
-                                                   "): expected a number or an empty field, found '" + std::string(field) + "'");
-        }
-        xyz[a] = *v * to_mm;
+      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz)) {
+        return Error(source, lines.number(), *e);
       }
-      if (missing > 0) xyz[0] = xyz[1] = xyz[2] = kNaN;
       coords.insert(coords.end(), xyz, xyz + 3);
     }
     ++frames;

@@ -106,6 +106,8 @@ class ArcLength {
   void BuildSegment(int segment, double t0, double t1, int depth, double tolerance);
   void EmitPiece(int segment, double t0, double t1, double length, int depth);
   size_t LocatePiece(double s, Cursor* cursor) const;
+  // A⁻¹(s): the table's value, refined by Newton when `exact`.
+  CurveParameter Invert(double s, Cursor* cursor, bool exact) const;
   double SolveInPiece(size_t piece, double s, double t_guess) const;
 
   PiecewiseBezier3 curve_;
