@@ -59,10 +59,13 @@ class Segmenter {
         // order in time, also at a turnaround where the path passes close to itself).
         const double own_t = Project(s.bezier, sample, u[static_cast<size_t>(i - s.first)]);
         double best = (s.bezier.Evaluate(own_t) - sample).squaredNorm();
-        for (int other = static_cast<int>(k) - 1; other <= static_cast<int>(k) + 1; ++other) {
+        // A neighbour can only be closer if the box around its control points (which holds
+        // the whole segment) is; start from the end it shares with this one, and the middle.
+        for (int other : {static_cast<int>(k) - 1, static_cast<int>(k) + 1}) {
           if (other < 0 || other >= static_cast<int>(segments_.size())) continue;
           const Bezier3& b = segments_[static_cast<size_t>(other)].bezier;
-          for (double start : {0.0, 0.5, 1.0}) {
+          if (BoxDistance2(b, sample) >= best) continue;
+          for (double start : {other < static_cast<int>(k) ? 1.0 : 0.0, 0.5}) {
             const double ti = Project(b, sample, start);
             best = std::min(best, (b.Evaluate(ti) - sample).squaredNorm());
           }
@@ -213,6 +216,13 @@ class Segmenter {
     const double num = d.dot(d1), den = d1.dot(d1) + d.dot(d2);
     if (!(std::abs(den) > 0)) return u;
     return std::clamp(u - num / den, 0.0, 1.0);
+  }
+
+  // Squared distance from p to the axis-aligned box around the segment's control points.
+  static double BoxDistance2(const Bezier3& b, const Vec& p) {
+    const Vec lo = b.b[0].cwiseMin(b.b[1]).cwiseMin(b.b[2]).cwiseMin(b.b[3]);
+    const Vec hi = b.b[0].cwiseMax(b.b[1]).cwiseMax(b.b[2]).cwiseMax(b.b[3]);
+    return (p.cwiseMax(lo).cwiseMin(hi) - p).squaredNorm();
   }
 
   // Newton towards the closest point, keeping only steps that bring the curve closer.
