@@ -20,8 +20,7 @@
 namespace mocap {
 
 struct BvhReadOptions {
-  // BVH has no unit; one file unit in mm (10: centimetres). CMU's conversions use
-  // 1/0.45 inch = 56.44 mm.
+  // BVH has no unit; one file unit in mm (10: centimetres), as the file's exporter used.
   double unit_mm = 10.0;
 };
 
