@@ -334,6 +334,49 @@ TEST(C3dWrite, NewGroupsTakeAFreeIdEvenNextToGroup128) {
   EXPECT_EQ(back.tracks.size(), 2u);
 }
 
+TEST(C3dWrite, TakesBeyond65535FramesKeepTheirCountAndFirstFrame) {
+  Take t;
+  t.frame_rate_hz = 1000.0;
+  t.first_frame = 99;  // frames 100-70099 as the file numbers them
+  Track tr;
+  tr.name = "LONG";
+  tr.positions_mm.resize(70000, 3);
+  for (int i = 0; i < 70000; ++i) tr.positions_mm.row(i) << i * 0.01, 1.0, 2.0;
+  tr.positions_mm.row(68000).setConstant(NAN);
+  t.tracks.push_back(tr);
+  const std::string bytes = FormatC3d(t).value();
+  const TakeRead back = ParseC3d(bytes, "long.c3d").value();
+  EXPECT_TRUE(back.warnings.empty()) << back.warnings.front();
+  EXPECT_EQ(back.take.FrameCount(), 70000);
+  EXPECT_EQ(back.take.first_frame, 99);
+  EXPECT_FALSE(back.take.tracks[0].IsValid(68000));
+  EXPECT_EQ(back.take.tracks[0].positions_mm(69999, 0), static_cast<double>(static_cast<float>(69999 * 0.01)));
+  const C3dRecord& r = *back.take.c3d;
+  EXPECT_EQ(r.Find("POINT", "FRAMES")->type, C3dParameter::kFloat);
+  EXPECT_EQ(r.Find("POINT", "LONG_FRAMES")->Numbers()[0], 70000.0);
+  // 70099 = 0x1_11D3: low word 0x11D3 (4563), high word 1.
+  EXPECT_EQ(r.Find("TRIAL", "ACTUAL_END_FIELD")->Numbers(), (std::vector<double>{4563, 1}));
+  EXPECT_EQ(r.Find("TRIAL", "ACTUAL_START_FIELD")->Numbers(), (std::vector<double>{100, 0}));
+  // Header words 4 and 5: 1-65535 for older readers (Intel: little-endian).
+  EXPECT_EQ(static_cast<uint8_t>(bytes[6]) | (static_cast<uint8_t>(bytes[7]) << 8), 1);
+  EXPECT_EQ(static_cast<uint8_t>(bytes[8]) | (static_cast<uint8_t>(bytes[9]) << 8), 65535);
+
+  // As Vicon writes them: POINT:FRAMES saturated at 65535 and no LONG_FRAMES, the range in
+  // the TRIAL fields only. Made from the file above by patching its bytes: POINT (group 1)
+  // FRAMES is a float record [6][1]"FRAMES"[offset][type 4][0 dims][value].
+  std::string vicon = bytes;
+  const size_t frames_at = vicon.find(std::string("\x06\x01" "FRAMES", 8));
+  ASSERT_NE(frames_at, std::string::npos);
+  const float saturated = 65535.0f;
+  std::memcpy(&vicon[frames_at + 2 + 6 + 2 + 2], &saturated, 4);
+  const size_t long_at = vicon.find("LONG_FRAMES");
+  ASSERT_NE(long_at, std::string::npos);
+  vicon[long_at + 10] = 'Z';  // LONG_FRAMEZ: a parameter the reader does not know
+  const Take from_trial = ParseC3d(vicon, "vicon_long.c3d").value().take;
+  EXPECT_EQ(from_trial.FrameCount(), 70000);
+  EXPECT_EQ(from_trial.first_frame, 99);
+}
+
 TEST(C3dWrite, MoreThan255LabelsGoToLabels2) {
   Take t;
   t.frame_rate_hz = 50.0;

@@ -6,7 +6,11 @@
 //
 // Reading follows the parameter section (POINT:USED, FRAMES, DATA_START, SCALE, RATE, UNITS,
 // LABELS/LABELS2..., ANALOG:USED, RATE) and falls back on the header where a parameter is
-// absent or zero. Positions come out in mm. A sample is a gap when
+// absent or zero. Takes beyond 65535 frames: where POINT:FRAMES is absent or saturated at
+// 65535, POINT:LONG_FRAMES or the TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD frame numbers
+// (32 bits in two 16-bit words) give the count, and TRIAL the first frame; the writer stores
+// POINT:FRAMES as a float, adds LONG_FRAMES and the TRIAL fields, and puts 1-65535 in the
+// header for older readers. Positions come out in mm. A sample is a gap when
 //   - its residual word, read as a signed 16-bit integer, is negative (in float files the
 //     word is stored as a float and converted first, so 65535.0, written by some exporters
 //     for "unused", reads as -1: such x = y = z = 0 samples are gaps), or

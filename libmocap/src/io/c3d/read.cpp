@@ -313,13 +313,38 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   if (data_start < 2) return error(16, "the data section starts at block " + std::to_string(data_start) + "; expected 2 or more");
   const int header_frames = header_last >= header_first ? header_last - header_first + 1 : 0;
   int64_t declared_frames = header_frames;
-  if (const std::optional<int64_t> f = Count(record, "POINT", "FRAMES")) {
-    if (static_cast<int64_t>(*f) != header_frames) {
+  const std::optional<int64_t> frames_parameter = Count(record, "POINT", "FRAMES");
+  if (const std::optional<int64_t> f = frames_parameter) {
+    // A long file's header holds 1-65535 for compatibility: no warning for that.
+    if (static_cast<int64_t>(*f) != header_frames && !(header_last == 65535 && *f >= 65535)) {
       warn("POINT:FRAMES is " + std::to_string(static_cast<int64_t>(*f)) + " but the header gives frames " +
            std::to_string(header_first) + "-" + std::to_string(header_last) + " (" + std::to_string(header_frames) +
            "); following POINT:FRAMES where the file holds them");
     }
     declared_frames = static_cast<int64_t>(*f);
+  }
+  // Beyond 16 bits (POINT:FRAMES absent or saturated at 65535): POINT:LONG_FRAMES, a float
+  // (C-Motion), or TRIAL:ACTUAL_START_FIELD and ACTUAL_END_FIELD, the first and last frame
+  // numbers as 32-bit values in two 16-bit words, low word first (Vicon).
+  int64_t first_frame_number = header_first;
+  const bool saturated = !frames_parameter || *frames_parameter == 65535;
+  if (saturated || declared_frames > 65535) {
+    const std::optional<int64_t> long_frames = Count(record, "POINT", "LONG_FRAMES");
+    if (saturated && long_frames && *long_frames > 0) declared_frames = *long_frames;
+    auto trial = [&](const char* name) -> std::optional<int64_t> {
+      const C3dParameter* p = record.Find("TRIAL", name);
+      if (p == nullptr || p->type != C3dParameter::kInt16) return std::nullopt;
+      const std::vector<double> v = p->Numbers();
+      if (v.size() < 2) return std::nullopt;
+      auto word16 = [](double x) { return static_cast<int64_t>(x < 0 ? x + 65536.0 : x); };
+      return word16(v[0]) + 65536 * word16(v[1]);
+    };
+    // The header cannot hold the range: the first frame comes from the TRIAL fields too.
+    const std::optional<int64_t> start = trial("ACTUAL_START_FIELD"), end = trial("ACTUAL_END_FIELD");
+    if (start && end && *start >= 1 && *end >= *start) {
+      if (saturated && !long_frames) declared_frames = *end - *start + 1;
+      first_frame_number = *start;
+    }
   }
   // Units.
   record.units = "mm";
@@ -397,7 +422,7 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
 
   Take& take = out.take;
   take.frame_rate_hz = rate;
-  take.first_frame = header_first > 0 ? header_first - 1 : 0;
+  take.first_frame = first_frame_number > 0 ? first_frame_number - 1 : 0;
   take.frame_number_base = 1;
   take.source_format = "C3D";
   take.tracks.resize(static_cast<size_t>(points));

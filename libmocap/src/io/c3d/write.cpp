@@ -82,9 +82,12 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   const int points = static_cast<int>(take.tracks.size());
   const int64_t frames = take.FrameCount();
   const int64_t first = take.first_frame + 1, last = take.first_frame + frames;
-  if (first < 1 || last > 65535) {
-    return Status(ErrorCode::kInvalidArgument, "C3D frame numbers are 16-bit: frames " + std::to_string(first) + "-" +
-                                                   std::to_string(last) + " do not fit in 1-65535");
+  // Past 16 bits the count goes into a float POINT:FRAMES (exact to 2^24), POINT:LONG_FRAMES
+  // and the TRIAL fields, and the header holds 1-65535 for older readers.
+  const bool long_file = last > 65535;
+  if (first < 1 || last > (int64_t{1} << 24)) {
+    return Status(ErrorCode::kInvalidArgument, "frames " + std::to_string(first) + "-" + std::to_string(last) +
+                                                   " do not fit a C3D file's frame numbers (1 to 2^24)");
   }
   if (points > 65535) return Status(ErrorCode::kInvalidArgument, "C3D holds at most 65535 points");
   if (!take.c3d) {
@@ -130,7 +133,15 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   std::vector<std::string> labels;
   for (const Track& t : take.tracks) labels.push_back(t.name);
   SetCount(&r, "POINT", "USED", points);
-  SetCount(&r, "POINT", "FRAMES", static_cast<int>(frames));
+  if (long_file) {
+    SetReal(&r, "POINT", "FRAMES", static_cast<float>(frames));
+    SetReal(&r, "POINT", "LONG_FRAMES", static_cast<float>(frames));
+    auto split = [](int64_t v) { return std::vector<int>{static_cast<int>(v & 0xFFFF), static_cast<int>(v >> 16)}; };
+    r.Set("TRIAL", C3dParameter::Int16s(0, "ACTUAL_START_FIELD", split(first), false));
+    r.Set("TRIAL", C3dParameter::Int16s(0, "ACTUAL_END_FIELD", split(last), false));
+  } else {
+    SetCount(&r, "POINT", "FRAMES", static_cast<int>(frames));
+  }
   SetReal(&r, "POINT", "SCALE", stored_scale);
   SetReal(&r, "POINT", "RATE", static_cast<float>(take.frame_rate_hz));
   SetText(&r, "POINT", "UNITS", r.units);
@@ -164,8 +175,8 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   bytes[1] = 0x50;
   put_word(2, static_cast<uint16_t>(points));
   put_word(3, static_cast<uint16_t>(analog_per_frame));
-  put_word(4, static_cast<uint16_t>(first));
-  put_word(5, static_cast<uint16_t>(last));
+  put_word(4, static_cast<uint16_t>(long_file ? 1 : first));
+  put_word(5, static_cast<uint16_t>(long_file ? 65535 : last));
   put_word(6, r.max_interpolation_gap);
   put_real(7, stored_scale);
   put_word(9, static_cast<uint16_t>(data_start));
