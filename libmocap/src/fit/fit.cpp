@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -34,39 +35,33 @@ Y QuadraticAt(const std::vector<double>& x, const std::vector<Y>& y, double x0) 
 
 // Rows whose sample sits far from the quadratic through its valid neighbours.
 std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int half_window) {
-  std::vector<int64_t> out;
   const int64_t n = track.FrameCount();
   std::vector<double> x;
   std::vector<Eigen::Vector3d> y;
-  for (int64_t i = 0; i < n; ++i) {
-    if (!track.IsValid(i)) continue;
+  // Distance of row i from the quadratic through its valid neighbours, leaving out the rows
+  // in `excluded` (sorted); nothing when fewer than four neighbours remain.
+  auto deviation = [&](int64_t i, const std::vector<int64_t>& excluded) -> std::optional<double> {
     x.clear();
     y.clear();
     for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
-      if (k == i || !track.IsValid(k)) continue;
+      if (k == i || !track.IsValid(k) || std::binary_search(excluded.begin(), excluded.end(), k)) continue;
       x.push_back(static_cast<double>(k));
       y.push_back(track.positions_mm.row(k).transpose());
     }
-    if (x.size() < 4) continue;
-    const Eigen::Vector3d predicted = QuadraticAt(x, y, static_cast<double>(i));
-    if ((predicted - track.positions_mm.row(i).transpose()).norm() > threshold_mm) out.push_back(i);
+    if (x.size() < 4) return std::nullopt;
+    return (QuadraticAt(x, y, static_cast<double>(i)) - track.positions_mm.row(i).transpose()).norm();
+  };
+  std::vector<int64_t> candidates;
+  for (int64_t i = 0; i < n; ++i) {
+    if (!track.IsValid(i)) continue;
+    const std::optional<double> d = deviation(i, {});
+    if (d && *d > threshold_mm) candidates.push_back(i);
   }
   // A spike also pulls its neighbours' fits: test each candidate again without the others.
   std::vector<int64_t> confirmed;
-  for (int64_t i : out) {
-    x.clear();
-    y.clear();
-    for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
-      if (k == i || !track.IsValid(k) || std::binary_search(out.begin(), out.end(), k)) continue;
-      x.push_back(static_cast<double>(k));
-      y.push_back(track.positions_mm.row(k).transpose());
-    }
-    if (x.size() < 4) {
-      confirmed.push_back(i);
-      continue;
-    }
-    const Eigen::Vector3d predicted = QuadraticAt(x, y, static_cast<double>(i));
-    if ((predicted - track.positions_mm.row(i).transpose()).norm() > threshold_mm) confirmed.push_back(i);
+  for (int64_t i : candidates) {
+    const std::optional<double> d = deviation(i, candidates);
+    if (!d || *d > threshold_mm) confirmed.push_back(i);
   }
   return confirmed;
 }

@@ -9,6 +9,7 @@
 
 #include "internal/number_text.h"
 #include "internal/text_lines.h"
+#include "internal/units.h"
 #include "mocap/io/atomic_file.h"
 
 namespace mocap {
@@ -24,16 +25,6 @@ const char* const kKeptFields[] = {"CameraRate", "OrigDataRate", "OrigDataStartF
 
 Status Error(const std::string& source, size_t line, const std::string& what) {
   return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
-}
-
-double UnitsToMm(std::string u, bool* known) {
-  std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::tolower(c); });
-  *known = true;
-  if (u == "mm") return 1.0;
-  if (u == "cm") return 10.0;
-  if (u == "m") return 1000.0;
-  *known = false;
-  return 1.0;
 }
 
 }  // namespace
@@ -66,7 +57,7 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   }
   bool known_unit = true;
   const std::string units = header.count("Units") ? header["Units"] : "mm";
-  const double to_mm = UnitsToMm(units, &known_unit);
+  const double to_mm = internal::LengthUnitToMm(units, &known_unit);
   if (!known_unit) warn(3, "unknown Units '" + units + "'; taking the coordinates as mm");
 
   std::string_view labels_line, axes_line;
@@ -228,7 +219,7 @@ std::string FormatTrc(const Take& take, const std::string& file_name) {
   bool known = true;
   std::string units = take.Property("units");
   if (units.empty()) units = "mm";
-  const double to_mm = UnitsToMm(units, &known);
+  const double to_mm = internal::LengthUnitToMm(units, &known);
   if (!known) units = "mm";
   auto property_or = [&](const char* key, const std::string& fallback) {
     const std::string v = take.Property(std::string("trc.") + key);

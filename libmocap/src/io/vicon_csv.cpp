@@ -6,6 +6,7 @@
 
 #include "internal/number_text.h"
 #include "internal/text_lines.h"
+#include "internal/units.h"
 
 namespace mocap {
 namespace {
@@ -54,9 +55,9 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source)
   const std::vector<std::string_view> units = internal::SplitTrimmed(line, ',');
   double to_mm = 1.0;
   if (units.size() > 2) {
-    if (units[2] == "m") to_mm = 1000.0;
-    else if (units[2] == "cm") to_mm = 10.0;
-    else if (units[2] != "mm") out.warnings.push_back(source + ":5: unknown units '" + std::string(units[2]) + "'; taking mm");
+    bool known = true;
+    to_mm = internal::LengthUnitToMm(std::string(units[2]), &known);
+    if (!known) out.warnings.push_back(source + ":5: unknown units '" + std::string(units[2]) + "'; taking mm");
   }
 
   const size_t markers = labels.size();

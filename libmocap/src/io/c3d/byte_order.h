@@ -3,12 +3,16 @@
 // swapped, value x 4), MIPS/SGI big-endian IEEE.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
 #include "mocap/take/c3d_record.h"
 
 namespace mocap::internal {
+
+// Headers, parameter sections and data start on 512-byte blocks.
+constexpr size_t kC3dBlockBytes = 512;
 
 inline uint16_t LoadU16(const uint8_t* p, C3dProcessor proc) {
   return proc == C3dProcessor::kMips ? static_cast<uint16_t>((p[0] << 8) | p[1])

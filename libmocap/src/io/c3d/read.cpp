@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "byte_order.h"
+#include "internal/units.h"
 #include "mocap/io/c3d.h"
 #include "parameters.h"
 
@@ -22,7 +23,7 @@ using internal::LoadF32;
 using internal::LoadI16;
 using internal::LoadU16;
 
-constexpr size_t kBlock = 512;
+constexpr size_t kBlock = internal::kC3dBlockBytes;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Where the bytes come from: a whole buffer in memory, or a file read piece by piece so that
@@ -71,18 +72,6 @@ class FileSource : public ByteSource {
 };
 
 std::string At(uint64_t offset) { return "byte " + std::to_string(offset); }
-
-double UnitToMm(std::string units, bool* known) {
-  std::transform(units.begin(), units.end(), units.begin(), [](unsigned char c) { return std::tolower(c); });
-  *known = true;
-  if (units == "mm") return 1.0;
-  if (units == "m") return 1000.0;
-  if (units == "cm") return 10.0;
-  if (units == "dm") return 100.0;
-  if (units == "in") return 25.4;
-  *known = false;
-  return 1.0;
-}
 
 // The first value of a numeric parameter as a count, if present, numeric and a whole number
 // from 0 to 2^31 - 1; int16 counts are read as unsigned (POINT:USED and POINT:FRAMES go up
@@ -355,7 +344,7 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
     warn("no POINT:UNITS; taking the coordinates as mm");
   }
   bool known_unit = true;
-  record.unit_to_mm = UnitToMm(record.units, &known_unit);
+  record.unit_to_mm = internal::LengthUnitToMm(record.units, &known_unit);
   if (!known_unit) warn("unknown POINT:UNITS '" + record.units + "'; taking the coordinates as mm");
 
   // Analog: the header's count per frame fixes the layout; ANALOG:USED names the channels.

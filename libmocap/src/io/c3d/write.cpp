@@ -15,7 +15,7 @@ using internal::StoreF32;
 using internal::StoreI16;
 using internal::StoreU16;
 
-constexpr size_t kBlock = 512;
+constexpr size_t kBlock = internal::kC3dBlockBytes;
 constexpr int kMaxLabelsPerParameter = 255;
 
 bool SameNumbers(const C3dParameter* p, const std::vector<double>& v) { return p != nullptr && p->Numbers() == v; }
