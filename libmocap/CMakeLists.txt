@@ -20,7 +20,9 @@ add_library(mocap
   src/fit/interpolate.cpp
   src/fit/noise.cpp
   src/fit/isotonic.cpp
+  src/fit/projection.cpp
   src/fit/segment_path.cpp
+  src/fit/refine_path.cpp
   src/fit/fit.cpp
 )
 add_library(mocap::mocap ALIAS mocap)
@@ -31,7 +33,7 @@ target_include_directories(mocap
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mocap PUBLIC Eigen3::Eigen)
+target_link_libraries(mocap PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
 target_compile_options(mocap PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(mocap PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

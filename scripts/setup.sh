@@ -9,6 +9,7 @@ cd "$(dirname "$0")/.."
 packages=(
   g++ cmake ninja-build
   libeigen3-dev      # matrices and fixed-size vectors: the samples and control points
+  libceres-dev       # the global least-squares refinement of fitted paths
   libfmt-dev         # message formatting (GCC 12 has no std::format)
   libcli11-dev       # the mocap command line: subcommands, typed flags, --help
   nlohmann-json3-dev # JSON output: `mocap info --json`, `mocap fit`

@@ -66,6 +66,25 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int h
   return confirmed;
 }
 
+// Per row: the weight from the file's residual (see FitOptions::residual_weights); empty
+// when the track has no usable residuals.
+std::vector<double> ResidualWeights(const Track& track) {
+  if (track.residuals.size() != track.FrameCount()) return {};
+  std::vector<double> positive;
+  for (Eigen::Index i = 0; i < track.residuals.size(); ++i) {
+    if (track.IsValid(i) && track.residuals[i] > 0) positive.push_back(track.residuals[i]);
+  }
+  if (positive.empty()) return {};
+  std::nth_element(positive.begin(), positive.begin() + static_cast<long>(positive.size() / 2), positive.end());
+  const double median = positive[positive.size() / 2];
+  std::vector<double> w(static_cast<size_t>(track.FrameCount()), 1.0);
+  for (Eigen::Index i = 0; i < track.residuals.size(); ++i) {
+    const double r = track.residuals[i];
+    if (r > median) w[static_cast<size_t>(i)] = std::max(0.05, (median / r) * (median / r));
+  }
+  return w;
+}
+
 }  // namespace
 
 std::vector<double> ForwardDifferencedDistance(const Eigen::MatrixX3d& p) {
@@ -104,7 +123,14 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
 
   SegmentPathOptions path_options = options.path;
   path_options.tolerance_mm = fit.tolerance_mm;
-  if (path_options.noise_sigma_mm == 0.0) path_options.noise_sigma_mm = fit.noise.sigma_mm;
+  // Without the refinement, segments must also leave residuals that look like the noise
+  // (see SegmentPathOptions::noise_sigma_mm) when the tolerance is automatic. The global
+  // refinement removes the bias that test guards against, with fewer segments and closer
+  // to the truth (measured in tests/fit_test.cpp), so with it the test stays off.
+  if (path_options.noise_sigma_mm == 0.0 && options.tolerance_mm <= 0 && !options.refine_path) {
+    path_options.noise_sigma_mm = fit.noise.sigma_mm;
+  }
+  const std::vector<double> weights = options.residual_weights ? ResidualWeights(track) : std::vector<double>{};
   double sum_sq = 0;
   long counted = 0;
   for (const std::vector<int64_t>& rows : pieces) {
@@ -118,6 +144,18 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
     }
     Result<PathSegmentation> seg = SegmentPath(samples, times, path_options);
     if (!seg.ok()) return seg.status();
+    if (options.refine_path) {
+      std::vector<double> w;
+      if (!weights.empty()) {
+        for (int64_t r : rows) w.push_back(weights[static_cast<size_t>(r)]);
+      }
+      Result<RefineReport> refined = RefinePath(samples, w, fit.noise.sigma_mm, fit.tolerance_mm, options.refine, &*seg);
+      if (!refined.ok()) return refined.status();
+      fit.refine.cost_before += refined->cost_before;
+      fit.refine.cost_after += refined->cost_after;
+      fit.refine.solver_iterations += refined->solver_iterations;
+      fit.refine.reverted_segments += refined->reverted_segments;
+    }
     MotionPath path(seg->path);
     // S: arc length at each sample's closest point, smoothed along the path, never decreasing.
     std::vector<double> s(m);

@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "fit/projection.h"
+
 namespace mocap {
 namespace {
 
@@ -40,43 +42,21 @@ class Segmenter {
       FitCubic(first, last, StartTangent(first, last), EndTangent(first, last));
       if (o_.merge_segments) Merge(before);
     }
-    // Every sample to its segment, at the parameter of its closest point.
+    // Every sample to its segment (the joint belongs to the segment before), then to the
+    // parameter of its closest point there.
     out.segment_of.resize(static_cast<size_t>(n_));
     out.t.resize(static_cast<size_t>(n_));
-    out.distance_mm.resize(static_cast<size_t>(n_));
     std::vector<Bezier3> beziers;
     for (size_t k = 0; k < segments_.size(); ++k) {
       beziers.push_back(segments_[k].bezier);
       const Span& s = segments_[k];
       const std::vector<double> u = Parameters(s.first, s.last, s.u);
-      for (int i = s.first; i <= s.last; ++i) {
-        if (i == s.first && k > 0) continue;  // the joint belongs to the segment before
-        const Vec sample = p_.row(i).transpose();
-        // The closest point: Newton from the assigned parameter and from both ends, on this
-        // segment and its neighbours (the guarantee only needs the first; the others make
-        // the reported distance the true one).
-        // Its place along the path stays on its own segment (so that the samples keep their
-        // order in time, also at a turnaround where the path passes close to itself).
-        const double own_t = Project(s.bezier, sample, u[static_cast<size_t>(i - s.first)]);
-        double best = (s.bezier.Evaluate(own_t) - sample).squaredNorm();
-        // A neighbour can only be closer if the box around its control points (which holds
-        // the whole segment) is; start from the end it shares with this one, and the middle.
-        for (int other : {static_cast<int>(k) - 1, static_cast<int>(k) + 1}) {
-          if (other < 0 || other >= static_cast<int>(segments_.size())) continue;
-          const Bezier3& b = segments_[static_cast<size_t>(other)].bezier;
-          if (BoxDistance2(b, sample) >= best) continue;
-          for (double start : {other < static_cast<int>(k) ? 1.0 : 0.0, 0.5}) {
-            const double ti = Project(b, sample, start);
-            best = std::min(best, (b.Evaluate(ti) - sample).squaredNorm());
-          }
-        }
-        const size_t si = static_cast<size_t>(i);
-        out.segment_of[si] = static_cast<int>(k);
-        out.t[si] = own_t;
-        out.distance_mm[si] = std::sqrt(best);
-        out.max_error_mm = std::max(out.max_error_mm, out.distance_mm[si]);
+      for (int i = s.first + (k > 0 ? 1 : 0); i <= s.last; ++i) {
+        out.segment_of[static_cast<size_t>(i)] = static_cast<int>(k);
+        out.t[static_cast<size_t>(i)] = u[static_cast<size_t>(i - s.first)];
       }
     }
+    out.max_error_mm = internal::MeasureDistances(beziers, p_, out.segment_of, &out.t, &out.distance_mm);
     out.path = PiecewiseBezier3(std::move(beziers));
     return out;
   }
@@ -211,33 +191,6 @@ class Segmenter {
     return Bezier3{{a0, a0 + alpha1 * t1, a3 + alpha2 * t2, a3}};
   }
 
-  static double NewtonStep(const Bezier3& b, const Vec& p, double u) {
-    const Vec d = b.Evaluate(u) - p, d1 = b.Derivative(u), d2 = b.SecondDerivative(u);
-    const double num = d.dot(d1), den = d1.dot(d1) + d.dot(d2);
-    if (!(std::abs(den) > 0)) return u;
-    return std::clamp(u - num / den, 0.0, 1.0);
-  }
-
-  // Squared distance from p to the axis-aligned box around the segment's control points.
-  static double BoxDistance2(const Bezier3& b, const Vec& p) {
-    const Vec lo = b.b[0].cwiseMin(b.b[1]).cwiseMin(b.b[2]).cwiseMin(b.b[3]);
-    const Vec hi = b.b[0].cwiseMax(b.b[1]).cwiseMax(b.b[2]).cwiseMax(b.b[3]);
-    return (p.cwiseMax(lo).cwiseMin(hi) - p).squaredNorm();
-  }
-
-  // Newton towards the closest point, keeping only steps that bring the curve closer.
-  static double Project(const Bezier3& b, const Vec& p, double u) {
-    double best = (b.Evaluate(u) - p).squaredNorm();
-    for (int iter = 0; iter < 8; ++iter) {
-      const double next = NewtonStep(b, p, u);
-      const double d = (b.Evaluate(next) - p).squaredNorm();
-      if (!(d < best)) break;
-      best = d;
-      u = next;
-    }
-    return u;
-  }
-
   // Largest squared distance at the assigned parameters, and where; `mean` gets the mean
   // squared distance.
   double MaxError(int first, int last, const Bezier3& b, const std::vector<double>& u, int* worst,
@@ -268,7 +221,7 @@ class Segmenter {
                        iter < o_.max_reparameterizations; ++iter) {
       for (int i = first; i <= last; ++i) {
         double& ui = u[static_cast<size_t>(i - first)];
-        ui = NewtonStep(b, p_.row(i).transpose(), ui);
+        ui = internal::NewtonStep(b, p_.row(i).transpose(), ui);
       }
       b = Generate(first, last, u, a0, a3, t1, t2);
       err = MaxError(first, last, b, u, worst);

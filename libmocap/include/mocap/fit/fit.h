@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "mocap/fit/noise.h"
+#include "mocap/fit/refine_path.h"
 #include "mocap/fit/segment_path.h"
 #include "mocap/motion/motion.h"
 #include "mocap/motion/resample.h"
@@ -20,7 +21,9 @@
 namespace mocap {
 
 struct FitOptions {
-  // Max distance (mm) from any kept sample to Q; 0 chooses AutomaticTolerance(noise).
+  // Max distance (mm) from any kept sample to Q; 0 chooses AutomaticTolerance(noise). With
+  // the automatic tolerance and no refinement, each segment's residuals must also look like
+  // the noise (SegmentPathOptions::noise_sigma_mm).
   double tolerance_mm = 0.0;
   // Gaps up to this long (s) are bridged; longer ones split the track.
   double max_gap_s = 0.5;
@@ -33,6 +36,12 @@ struct FitOptions {
   // The paper's plain S: cumulative chord length of the samples (scaled to the length of
   // Q). It follows the noise and overestimates distance travelled; for comparison.
   bool forward_differenced_graph = false;
+  // The global Ceres refinement of Q after the segmentation (see refine_path.h).
+  bool refine_path = true;
+  RefinePathOptions refine;
+  // Weigh samples by the file's residuals: a sample whose residual r exceeds the track's
+  // median residual r_m weighs (r_m / r)^2, never less than 0.05; others weigh 1.
+  bool residual_weights = true;
   SegmentPathOptions path;  // its tolerance_mm is set from the above
 };
 
@@ -52,6 +61,7 @@ struct TrackFit {
   double rms_error_mm = 0.0;
   int segments = 0;               // of Q, over all pieces
   int graph_keys = 0;             // of S, over all pieces
+  RefineReport refine;            // summed over all pieces
 };
 
 // `rate_hz` and `first_frame` place row i at (first_frame + i) / rate_hz.

@@ -1,0 +1,61 @@
+// Global refinement of a segmented motion path with Ceres. The segmentation fits each
+// cubic on its own, between joints placed by local fits; this solves for all of a path's
+// segments at once, so that every sample informs its neighbours' joints:
+//
+//   minimise  sum_i w_i rho(|Q(u_i) - p_i|)  over joints, tangent directions and lengths,
+//
+// with the continuity built into the parameters: segment k runs from joint P_k along the
+// unit direction d_k (length a_k) and into P_{k+1} along d_{k+1} (length c_k), and adjacent
+// segments share the joint and, except at corners, the direction, so Q stays tangent
+// continuous whatever the solver does. rho is Huber's loss at `huber_sigmas` noise sigmas
+// (applied as iteratively reweighted least squares), w_i the sample's weight (from the
+// file's residuals, for instance).
+//
+// Cheap by construction: with the sample parameters u_i fixed, a segment's cost is a
+// quadratic form in its four control points, so each segment's samples are folded into a
+// 4x4 matrix and one 12-vector residual (exact, not an approximation) and Ceres sees one
+// small residual block per segment, whatever the number of samples. The sample parameters
+// are refined between solves by Newton projection onto the new curve.
+//
+// The segmentation's guarantee survives: where a refined segment leaves any sample further
+// than the tolerance from Q, that segment (joints, directions and lengths) is put back to
+// its segmented shape, and its neighbours are checked again, until every sample is within
+// the tolerance.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocap/fit/segment_path.h"
+#include "mocap/status.h"
+
+namespace mocap {
+
+struct RefinePathOptions {
+  // Alternations of (closest-point parameters, robust weights, one Ceres solve).
+  int rounds = 2;
+  // Levenberg-Marquardt iterations per solve.
+  int max_solver_iterations = 10;
+  // Huber's loss: a sample further than this many noise sigmas from Q counts linearly.
+  double huber_sigmas = 2.0;
+  // Weak pull of each tangent length to its segmented value (residual per mm), so that a
+  // segment with too few samples to fix its inner control points keeps them.
+  double length_prior = 0.1;
+};
+
+struct RefineReport {
+  double cost_before = 0.0;  // weighted sum of squared distances (mm^2), before and after
+  double cost_after = 0.0;
+  int solver_iterations = 0;  // over all rounds
+  int reverted_segments = 0;  // put back to keep the tolerance
+};
+
+// Refines `segmentation` (from SegmentPath on the same samples) in place: its path, sample
+// parameters, distances and max error. `weights`: empty (all 1) or one positive weight per
+// sample. `sigma_mm`: the noise per axis (scales the robust loss; 0 turns it off).
+Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples_mm, const std::vector<double>& weights,
+                                double sigma_mm, double tolerance_mm, const RefinePathOptions& options,
+                                PathSegmentation* segmentation);
+
+}  // namespace mocap

@@ -1,0 +1,309 @@
+#include "mocap/fit/refine_path.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <Eigen/Eigenvalues>
+#include <ceres/ceres.h>
+#include <ceres/sphere_manifold.h>
+
+#include "fit/projection.h"
+
+namespace mocap {
+namespace {
+
+using Vec = Eigen::Vector3d;
+
+double B0(double u) { const double s = 1 - u; return s * s * s; }
+double B1(double u) { const double s = 1 - u; return 3 * u * s * s; }
+double B2(double u) { const double s = 1 - u; return 3 * u * u * s; }
+double B3(double u) { return u * u * u; }
+
+// A segment's samples folded into its cost: sum_i w_i |sum_j B_j(u_i) b_j - p_i|^2 equals
+// |S (b - o) - H|^2 plus a constant, with M = sum_i w_i beta_i beta_i^T = V L V^T,
+// S = L^(1/2) V^T and H = L^(-1/2) V^T sum_i w_i beta_i (p_i - o)^T (rows of H: the 4
+// eigen-directions; columns: x, y, z). `origin` o keeps the numbers small.
+struct FoldedSamples {
+  Eigen::Matrix4d s = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 4, 3> h = Eigen::Matrix<double, 4, 3>::Zero();
+  Vec origin = Vec::Zero();
+  double constant = 0.0;  // the part of the cost no control point can remove
+};
+
+// Segment k's cost on (P_k, d_out, a, c, d_in, P_{k+1}): control points P_k, P_k + a d_out,
+// P_{k+1} - c d_in, P_{k+1}.
+class SegmentCost final : public ceres::SizedCostFunction<12, 3, 3, 1, 1, 3, 3> {
+ public:
+  explicit SegmentCost(const FoldedSamples* folded) : folded_(folded) {}
+
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    const Eigen::Map<const Vec> p0(x[0]), d0(x[1]), d1(x[4]), p1(x[5]);
+    const double a = x[2][0], c = x[3][0];
+    Eigen::Matrix<double, 4, 3> b;
+    b.row(0) = (p0 - folded_->origin).transpose();
+    b.row(1) = (p0 + a * d0 - folded_->origin).transpose();
+    b.row(2) = (p1 - c * d1 - folded_->origin).transpose();
+    b.row(3) = (p1 - folded_->origin).transpose();
+    const Eigen::Matrix4d& s = folded_->s;
+    // Residual (r, axis) at index 3 r + axis.
+    Eigen::Map<Eigen::Matrix<double, 4, 3, Eigen::RowMajor>> r(residuals);
+    r = s * b - folded_->h;
+    if (jacobians == nullptr) return true;
+    // d r(row, axis) / d b(j, axis) = s(row, j), the same for every axis.
+    auto fill = [&](int block, int width, auto entry) {
+      if (jacobians[block] == nullptr) return;
+      Eigen::Map<Eigen::Matrix<double, 12, Eigen::Dynamic, Eigen::RowMajor>> j(jacobians[block], 12, width);
+      for (int row = 0; row < 4; ++row) {
+        for (int axis = 0; axis < 3; ++axis) {
+          for (int col = 0; col < width; ++col) j(3 * row + axis, col) = entry(row, axis, col);
+        }
+      }
+    };
+    fill(0, 3, [&](int row, int axis, int col) { return axis == col ? s(row, 0) + s(row, 1) : 0.0; });
+    fill(1, 3, [&](int row, int axis, int col) { return axis == col ? s(row, 1) * a : 0.0; });
+    fill(2, 1, [&](int row, int axis, int) { return s(row, 1) * d0[axis]; });
+    fill(3, 1, [&](int row, int axis, int) { return -s(row, 2) * d1[axis]; });
+    fill(4, 3, [&](int row, int axis, int col) { return axis == col ? -s(row, 2) * c : 0.0; });
+    fill(5, 3, [&](int row, int axis, int col) { return axis == col ? s(row, 2) + s(row, 3) : 0.0; });
+    return true;
+  }
+
+ private:
+  const FoldedSamples* folded_;
+};
+
+// Pulls a tangent length weakly towards its starting value.
+class LengthPrior final : public ceres::SizedCostFunction<1, 1> {
+ public:
+  LengthPrior(double start, double weight) : start_(start), weight_(weight) {}
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    residuals[0] = weight_ * (x[0][0] - start_);
+    if (jacobians != nullptr && jacobians[0] != nullptr) jacobians[0][0] = weight_;
+    return true;
+  }
+
+ private:
+  double start_, weight_;
+};
+
+// The path in the refinement's parameters.
+struct PathParameters {
+  std::vector<Vec> joints;        // K + 1
+  std::vector<Vec> directions;    // unit; shared at smooth joints, two at corners
+  std::vector<int> out_dir, in_dir;  // per segment: direction leaving P_k, entering P_{k+1}
+  std::vector<double> a, c;       // per segment: tangent lengths
+
+  Bezier3 Segment(size_t k) const {
+    const Vec& p0 = joints[k];
+    const Vec& p1 = joints[k + 1];
+    return Bezier3{{p0, p0 + a[k] * directions[static_cast<size_t>(out_dir[k])],
+                    p1 - c[k] * directions[static_cast<size_t>(in_dir[k])], p1}};
+  }
+  std::vector<Bezier3> Segments() const {
+    std::vector<Bezier3> out(a.size());
+    for (size_t k = 0; k < a.size(); ++k) out[k] = Segment(k);
+    return out;
+  }
+};
+
+// Unit direction of v, or `fallback` when v is (almost) zero.
+Vec UnitOr(const Vec& v, const Vec& fallback) {
+  const double n = v.norm();
+  return n > 1e-12 ? Vec(v / n) : fallback;
+}
+
+PathParameters FromSegments(const std::vector<Bezier3>& segments) {
+  const size_t count = segments.size();
+  PathParameters p;
+  p.joints.resize(count + 1);
+  p.out_dir.resize(count);
+  p.in_dir.resize(count);
+  p.a.resize(count);
+  p.c.resize(count);
+  for (size_t k = 0; k < count; ++k) {
+    const Bezier3& b = segments[k];
+    p.joints[k] = b.b[0];
+    p.joints[k + 1] = b.b[3];
+    p.a[k] = (b.b[1] - b.b[0]).norm();
+    p.c[k] = (b.b[3] - b.b[2]).norm();
+  }
+  for (size_t k = 0; k < count; ++k) {
+    const Bezier3& b = segments[k];
+    const Vec chord = UnitOr(b.b[3] - b.b[0], Vec::UnitX());
+    const Vec out = UnitOr(b.b[1] - b.b[0], UnitOr(b.b[2] - b.b[0], chord));
+    const Vec in = UnitOr(b.b[3] - b.b[2], UnitOr(b.b[3] - b.b[1], chord));
+    // Share the direction with the previous segment's entry when the joint is smooth (or
+    // one side has no tangent of its own).
+    if (k > 0) {
+      const Vec& before = p.directions[static_cast<size_t>(p.in_dir[k - 1])];
+      const bool degenerate = p.a[k] <= 1e-12 || p.c[k - 1] <= 1e-12;
+      if (degenerate || before.dot(out) > 1.0 - 1e-9) {
+        p.out_dir[k] = p.in_dir[k - 1];
+      } else {
+        p.out_dir[k] = static_cast<int>(p.directions.size());
+        p.directions.push_back(out);
+      }
+    } else {
+      p.out_dir[k] = 0;
+      p.directions.push_back(out);
+    }
+    p.in_dir[k] = static_cast<int>(p.directions.size());
+    p.directions.push_back(in);
+  }
+  return p;
+}
+
+double Huber(double d, double delta) { return d <= delta ? d * d : 2 * delta * d - delta * delta; }
+
+}  // namespace
+
+Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vector<double>& weights, double sigma_mm,
+                                double tolerance_mm, const RefinePathOptions& options, PathSegmentation* seg) {
+  const size_t n = static_cast<size_t>(samples.rows());
+  if (seg == nullptr || seg->segment_of.size() != n || seg->t.size() != n)
+    return Status(ErrorCode::kInvalidArgument, "the segmentation does not belong to these samples");
+  if (!weights.empty() && weights.size() != n) return Status(ErrorCode::kInvalidArgument, "one weight per sample is needed");
+  const std::vector<Bezier3> original = seg->path.segments();
+  const size_t count = original.size();
+  RefineReport report;
+  if (count == 0 || options.rounds <= 0) return report;
+
+  PathParameters params = FromSegments(original);
+  const PathParameters start = params;
+  const double delta = sigma_mm > 0 ? options.huber_sigmas * sigma_mm : 0.0;
+  auto weight_of = [&](size_t i) { return weights.empty() ? 1.0 : weights[i]; };
+  auto robust_cost = [&](const std::vector<double>& distance) {
+    double sum = 0;
+    for (size_t i = 0; i < n; ++i) sum += weight_of(i) * (delta > 0 ? Huber(distance[i], delta) : distance[i] * distance[i]);
+    return sum;
+  };
+
+  // The problem: one block per segment, its samples folded in (refolded every round).
+  std::vector<FoldedSamples> folded(count);
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  ceres::SphereManifold<3> sphere;
+  for (size_t k = 0; k < count; ++k) {
+    double* dir_out = params.directions[static_cast<size_t>(params.out_dir[k])].data();
+    double* dir_in = params.directions[static_cast<size_t>(params.in_dir[k])].data();
+    problem.AddResidualBlock(new SegmentCost(&folded[k]), nullptr, params.joints[k].data(), dir_out, &params.a[k],
+                             &params.c[k], dir_in, params.joints[k + 1].data());
+    if (options.length_prior > 0) {
+      problem.AddResidualBlock(new LengthPrior(start.a[k], options.length_prior), nullptr, &params.a[k]);
+      problem.AddResidualBlock(new LengthPrior(start.c[k], options.length_prior), nullptr, &params.c[k]);
+    }
+    // Lengths between zero and the chord (or half as much again as they were): with aligned
+    // tangents, longer ones would turn back on themselves.
+    const double chord = (start.joints[k + 1] - start.joints[k]).norm();
+    problem.SetParameterLowerBound(&params.a[k], 0, 0.0);
+    problem.SetParameterLowerBound(&params.c[k], 0, 0.0);
+    problem.SetParameterUpperBound(&params.a[k], 0, std::max(chord, 1.5 * start.a[k]));
+    problem.SetParameterUpperBound(&params.c[k], 0, std::max(chord, 1.5 * start.c[k]));
+  }
+  for (Vec& d : params.directions) problem.SetManifold(d.data(), &sphere);
+  // Corners (two directions) stay where the segmentation put them: free, a corner joint
+  // could slide outwards, growing a hairpin that the samples beside it cannot see.
+  for (size_t k = 1; k < count; ++k) {
+    if (params.out_dir[k] != params.in_dir[k - 1]) problem.SetParameterBlockConstant(params.joints[k].data());
+  }
+
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver_options.max_num_iterations = options.max_solver_iterations;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+
+  std::vector<double> distance = seg->distance_mm;
+  std::vector<double> t = seg->t;
+  // Samples of segment k: first_sample[k] up to first_sample[k + 1] (they are in order).
+  std::vector<size_t> first_sample(count + 1, n);
+  for (size_t i = n; i-- > 0;) first_sample[static_cast<size_t>(seg->segment_of[i])] = i;
+  for (size_t k = count; k-- > 0;) first_sample[k] = std::min(first_sample[k], first_sample[k + 1]);
+  report.cost_before = robust_cost(distance);
+  for (int round = 0; round < options.rounds; ++round) {
+    // Fold each segment's samples with their Huber weights at the current distances.
+    for (FoldedSamples& f : folded) f = FoldedSamples{};
+    std::vector<Eigen::Matrix4d> m(count, Eigen::Matrix4d::Zero());
+    std::vector<Eigen::Matrix<double, 4, 3>> g(count, Eigen::Matrix<double, 4, 3>::Zero());
+    for (size_t k = 0; k < count; ++k) folded[k].origin = params.joints[k];
+    for (size_t i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(seg->segment_of[i]);
+      double w = weight_of(i);
+      if (delta > 0 && distance[i] > delta) w *= delta / distance[i];
+      const double u = t[i];
+      const Eigen::Vector4d beta(B0(u), B1(u), B2(u), B3(u));
+      const Vec p = samples.row(static_cast<Eigen::Index>(i)).transpose() - folded[k].origin;
+      m[k].noalias() += w * beta * beta.transpose();
+      g[k].noalias() += w * beta * p.transpose();
+      folded[k].constant += w * p.squaredNorm();
+    }
+    for (size_t k = 0; k < count; ++k) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(m[k]);
+      const Eigen::Vector4d lambda = eigen.eigenvalues();
+      const double floor = 1e-12 * std::max(lambda.maxCoeff(), 1e-300);
+      const Eigen::Matrix<double, 4, 3> vg = eigen.eigenvectors().transpose() * g[k];
+      for (int r = 0; r < 4; ++r) {
+        if (lambda[r] > floor) {
+          const double root = std::sqrt(lambda[r]);
+          folded[k].s.row(r) = root * eigen.eigenvectors().col(r).transpose();
+          folded[k].h.row(r) = vg.row(r) / root;
+        }
+      }
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &problem, &summary);
+    report.solver_iterations += static_cast<int>(summary.iterations.size());
+    // New closest points and distances on the refined path.
+    internal::MeasureDistances(params.Segments(), samples, seg->segment_of, &t, &distance);
+  }
+
+  // Keep the tolerance: put violating segments back, with their joints and directions, and
+  // check the neighbours that share them, until nothing violates. A segment whose control
+  // polygon grew by a quarter (a loop the samples beside it cannot see) violates too.
+  std::vector<char> reverted(count, 0);
+  auto polygon = [](const Bezier3& b) {
+    return (b.b[1] - b.b[0]).norm() + (b.b[2] - b.b[1]).norm() + (b.b[3] - b.b[2]).norm();
+  };
+  for (;;) {
+    std::vector<char> violates(count, 0);
+    bool any = false;
+    for (size_t k = 0; k < count; ++k) {
+      if (!reverted[k] && polygon(params.Segment(k)) > 1.25 * polygon(original[k]) + tolerance_mm) {
+        violates[k] = 1, any = true;
+      }
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (distance[i] > tolerance_mm) {
+        const size_t k = static_cast<size_t>(seg->segment_of[i]);
+        if (!reverted[k]) violates[k] = 1, any = true;
+      }
+    }
+    if (!any) break;
+    for (size_t k = 0; k < count; ++k) {
+      if (!violates[k]) continue;
+      reverted[k] = 1;
+      ++report.reverted_segments;
+      params.joints[k] = start.joints[k];
+      params.joints[k + 1] = start.joints[k + 1];
+      params.directions[static_cast<size_t>(params.out_dir[k])] = start.directions[static_cast<size_t>(start.out_dir[k])];
+      params.directions[static_cast<size_t>(params.in_dir[k])] = start.directions[static_cast<size_t>(start.in_dir[k])];
+      params.a[k] = start.a[k];
+      params.c[k] = start.c[k];
+      for (size_t i = first_sample[k]; i < first_sample[k + 1]; ++i) t[i] = seg->t[i];
+    }
+    internal::MeasureDistances(params.Segments(), samples, seg->segment_of, &t, &distance);
+    // Every segment reverted gives back the segmentation, which meets the tolerance.
+    if (std::all_of(reverted.begin(), reverted.end(), [](char r) { return r != 0; })) break;
+  }
+  report.cost_after = robust_cost(distance);
+  seg->path = PiecewiseBezier3(params.Segments());
+  seg->t = std::move(t);
+  seg->distance_mm = std::move(distance);
+  seg->max_error_mm = *std::max_element(seg->distance_mm.begin(), seg->distance_mm.end());
+  return report;
+}
+
+}  // namespace mocap
