@@ -5,14 +5,7 @@
 
 namespace mocap::internal {
 
-double NewtonStep(const Bezier3& b, const Eigen::Vector3d& p, double u) {
-  const Eigen::Vector3d d = b.Evaluate(u) - p, d1 = b.Derivative(u), d2 = b.SecondDerivative(u);
-  const double num = d.dot(d1), den = d1.dot(d1) + d.dot(d2);
-  if (!(std::abs(den) > 0)) return u;
-  return std::clamp(u - num / den, 0.0, 1.0);
-}
-
-double Project(const Bezier3& b, const Eigen::Vector3d& p, double u) {
+double Project(const PowerCubic& b, const Eigen::Vector3d& p, double u) {
   double best = (b.Evaluate(u) - p).squaredNorm();
   for (int iter = 0; iter < 8; ++iter) {
     const double next = NewtonStep(b, p, u);
@@ -33,11 +26,14 @@ double BoxDistance2(const Bezier3& b, const Eigen::Vector3d& p) {
 double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::MatrixX3d& samples,
                         const std::vector<int>& segment_of, std::vector<double>* t, std::vector<double>* distance) {
   const int count = static_cast<int>(segments.size());
+  std::vector<PowerCubic> power;
+  power.reserve(segments.size());
+  for (const Bezier3& b : segments) power.emplace_back(b);
   distance->resize(segment_of.size());
   double max = 0.0;
   for (size_t i = 0; i < segment_of.size(); ++i) {
     const int k = segment_of[i];
-    const Bezier3& own = segments[static_cast<size_t>(k)];
+    const PowerCubic& own = power[static_cast<size_t>(k)];
     const Eigen::Vector3d p = samples.row(static_cast<Eigen::Index>(i)).transpose();
     (*t)[i] = Project(own, p, (*t)[i]);
     double best = (own.Evaluate((*t)[i]) - p).squaredNorm();
@@ -45,8 +41,8 @@ double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::Matri
     // segment, and from its middle.
     for (int other : {k - 1, k + 1}) {
       if (other < 0 || other >= count) continue;
-      const Bezier3& b = segments[static_cast<size_t>(other)];
-      if (BoxDistance2(b, p) >= best) continue;
+      if (BoxDistance2(segments[static_cast<size_t>(other)], p) >= best) continue;
+      const PowerCubic& b = power[static_cast<size_t>(other)];
       for (double start : {other < k ? 1.0 : 0.0, 0.5}) {
         const double u = Project(b, p, start);
         best = std::min(best, (b.Evaluate(u) - p).squaredNorm());

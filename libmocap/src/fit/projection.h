@@ -3,6 +3,8 @@
 // bound to skip segments that cannot be closer, and the per-sample distances a fit reports.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -11,11 +13,32 @@
 
 namespace mocap::internal {
 
+// A cubic in power form, c0 + c1 u + c2 u^2 + c3 u^3: the cheapest to evaluate with its
+// derivatives in the inner loops (the Bezier form stays the stored one).
+struct PowerCubic {
+  Eigen::Vector3d c0, c1, c2, c3;
+
+  explicit PowerCubic(const Bezier3& b)
+      : c0(b.b[0]),
+        c1(3.0 * (b.b[1] - b.b[0])),
+        c2(3.0 * (b.b[2] - 2.0 * b.b[1] + b.b[0])),
+        c3(b.b[3] - 3.0 * b.b[2] + 3.0 * b.b[1] - b.b[0]) {}
+
+  Eigen::Vector3d Evaluate(double u) const { return c0 + u * (c1 + u * (c2 + u * c3)); }
+};
+
 // One Newton step of |B(u) - p|^2 towards a stationary point, clamped to [0, 1].
-double NewtonStep(const Bezier3& b, const Eigen::Vector3d& p, double u);
+inline double NewtonStep(const PowerCubic& b, const Eigen::Vector3d& p, double u) {
+  const Eigen::Vector3d d = b.Evaluate(u) - p;
+  const Eigen::Vector3d d1 = b.c1 + u * (2.0 * b.c2 + 3.0 * u * b.c3);
+  const Eigen::Vector3d d2 = 2.0 * b.c2 + 6.0 * u * b.c3;
+  const double num = d.dot(d1), den = d1.dot(d1) + d.dot(d2);
+  if (!(std::abs(den) > 0)) return u;
+  return std::clamp(u - num / den, 0.0, 1.0);
+}
 
 // Newton towards the closest point from u, accepting only steps that get closer.
-double Project(const Bezier3& b, const Eigen::Vector3d& p, double u);
+double Project(const PowerCubic& b, const Eigen::Vector3d& p, double u);
 
 // Squared distance from p to the axis-aligned box around the control points (which holds
 // the whole segment).

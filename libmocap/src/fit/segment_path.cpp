@@ -21,6 +21,14 @@ class Segmenter {
  public:
   Segmenter(const Eigen::MatrixX3d& p, const std::vector<double>& t, const SegmentPathOptions& o)
       : p_(p), t_(t), o_(o), n_(static_cast<int>(p.rows())), tol2_(o.tolerance_mm * o.tolerance_mm) {
+    // Weights of the quadratic least-squares value at the centre of 2w + 1 evenly spaced
+    // samples: (S4 - S2 k^2) / (N S4 - S2^2) with S2, S4 the sums of k^2, k^4; the slope is
+    // sum k y_k / S2 per sample step.
+    const int w = o_.anchor_half_window;
+    double s2 = 0, s4 = 0;
+    for (int k = -w; k <= w; ++k) s2 += k * k, s4 += static_cast<double>(k) * k * k * k;
+    for (int k = -w; k <= w; ++k) center_weights_.push_back((s4 - s2 * k * k) / ((2 * w + 1) * s4 - s2 * s2));
+    slope_norm_ = s2;
     anchors_.resize(static_cast<size_t>(n_));
     for (int j = 0; j < n_; ++j) {
       const Vec fitted = LocalFit(j).position;
@@ -39,7 +47,24 @@ class Segmenter {
     for (size_t b = 0; b + 1 < breaks.size(); ++b) {
       const int first = breaks[b], last = breaks[b + 1];
       const size_t before = segments_.size();
-      FitCubic(first, last, StartTangent(first, last), EndTangent(first, last));
+      const Vec start = StartTangent(first, last), end = EndTangent(first, last);
+      Span whole;
+      int worst = 0;
+      if (last - first <= kChunk || TryFit(first, last, start, end, &whole, &worst)) {
+        FitCubic(first, last, start, end);
+      } else {
+        // A long piece that one cubic cannot fit: chunks first, so that the splitting does
+        // not pass over every sample once per level from the top.
+        const int chunks = (last - first + kChunk - 1) / kChunk;
+        Vec in = start;
+        for (int c = 0; c < chunks; ++c) {
+          const int a = first + static_cast<int>(static_cast<long>(last - first) * c / chunks);
+          const int b = first + static_cast<int>(static_cast<long>(last - first) * (c + 1) / chunks);
+          const Vec out = b == last ? end : Vec(-Direction(b, 0, n_ - 1, +1));
+          FitCubic(a, b, in, out);
+          in = -out;
+        }
+      }
       if (o_.merge_segments) Merge(before);
     }
     // Every sample to its segment (the joint belongs to the segment before), then to the
@@ -82,6 +107,18 @@ class Segmenter {
       const double dt = k > m ? t_[static_cast<size_t>(k)] - t_[static_cast<size_t>(m)] : 1.0;
       return {p_.row(j).transpose(), k > m ? Vec((p_.row(k) - p_.row(m)).transpose() / dt) : Vec::Zero()};
     }
+    if (b - a == 2 * w && Uniform(a, b)) {
+      // A full window of evenly spaced samples: fixed weights (Savitzky-Golay), the same
+      // fit without solving.
+      Vec position = Vec::Zero(), slope = Vec::Zero();
+      for (int k = -w; k <= w; ++k) {
+        const Vec sample = p_.row(j + k).transpose();
+        position += center_weights_[static_cast<size_t>(k + w)] * sample;
+        slope += static_cast<double>(k) * sample;
+      }
+      const double dt = (t_[static_cast<size_t>(b)] - t_[static_cast<size_t>(a)]) / (2 * w);
+      return {position, slope / (slope_norm_ * dt)};
+    }
     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d rhs = Eigen::Matrix3d::Zero();  // column per axis
     const double tj = t_[static_cast<size_t>(j)];
@@ -93,6 +130,15 @@ class Segmenter {
     }
     const Eigen::Matrix3d coef = m.ldlt().solve(rhs);  // rows: constant, slope, curvature
     return {coef.row(0).transpose(), coef.row(1).transpose()};
+  }
+
+  // True when the samples a..b are evenly spaced in time (to a part in a million).
+  bool Uniform(int a, int b) const {
+    const double step = (t_[static_cast<size_t>(b)] - t_[static_cast<size_t>(a)]) / (b - a);
+    for (int i = a; i < b; ++i) {
+      if (std::abs(t_[static_cast<size_t>(i + 1)] - t_[static_cast<size_t>(i)] - step) > 1e-6 * step) return false;
+    }
+    return true;
   }
 
   // The joint at sample j: the local fit, unless it is further than the tolerance from the
@@ -193,8 +239,9 @@ class Segmenter {
 
   // Largest squared distance at the assigned parameters, and where; `mean` gets the mean
   // squared distance.
-  double MaxError(int first, int last, const Bezier3& b, const std::vector<double>& u, int* worst,
+  double MaxError(int first, int last, const Bezier3& bezier, const std::vector<double>& u, int* worst,
                   double* mean = nullptr) const {
+    const internal::PowerCubic b(bezier);
     double max = 0, sum = 0;
     *worst = (first + last) / 2;
     for (int i = first + 1; i < last; ++i) {
@@ -219,9 +266,10 @@ class Segmenter {
     double err = MaxError(first, last, b, u, worst);
     for (int iter = 0; err > tol2_ && err < tol2_ * o_.reparameterize_below * o_.reparameterize_below &&
                        iter < o_.max_reparameterizations; ++iter) {
+      const internal::PowerCubic power(b);
       for (int i = first; i <= last; ++i) {
         double& ui = u[static_cast<size_t>(i - first)];
-        ui = internal::NewtonStep(b, p_.row(i).transpose(), ui);
+        ui = internal::NewtonStep(power, p_.row(i).transpose(), ui);
       }
       b = Generate(first, last, u, a0, a3, t1, t2);
       err = MaxError(first, last, b, u, worst);
@@ -267,7 +315,8 @@ class Segmenter {
       if (!out.empty()) {
         Span joined;
         int worst = 0;
-        if (TryFit(out.back().first, s.last, out.back().tangent_in, s.tangent_out, &joined, &worst)) {
+        if (s.last - out.back().first <= 2 * kChunk &&
+            TryFit(out.back().first, s.last, out.back().tangent_in, s.tangent_out, &joined, &worst)) {
           out.back() = std::move(joined);
           continue;
         }
@@ -277,12 +326,18 @@ class Segmenter {
     segments_.insert(segments_.end(), out.begin(), out.end());
   }
 
+  // Pieces longer than this (in samples) are fitted in chunks, and merges stop at twice
+  // it: one segment per 4096 samples at most costs nothing, passes over every sample do.
+  static constexpr int kChunk = 4096;
+
   const Eigen::MatrixX3d& p_;
   const std::vector<double>& t_;
   const SegmentPathOptions& o_;
   const int n_;
   const double tol2_;
   std::vector<Vec> anchors_;
+  std::vector<double> center_weights_;  // see the constructor
+  double slope_norm_ = 1.0;
   std::vector<Span> segments_;
 };
 
