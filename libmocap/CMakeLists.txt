@@ -23,6 +23,7 @@ add_library(mocap
   src/fit/projection.cpp
   src/fit/segment_path.cpp
   src/fit/refine_path.cpp
+  src/fit/fit_graph.cpp
   src/fit/fit.cpp
 )
 add_library(mocap::mocap ALIAS mocap)

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "mocap/fit/fit_graph.h"
 #include "mocap/fit/isotonic.h"
 
 namespace mocap {
@@ -187,12 +188,28 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
     }
     const double length = path.Length();
     for (double& v : s) v = std::clamp(v, 0.0, length);
-    Result<MotionGraph> graph = MotionGraph::FromSamples(times, s);
+    Result<MotionGraph> graph = [&]() -> Result<MotionGraph> {
+      if (options.forward_differenced_graph) {
+        fit.graph_keys += static_cast<int>(m);
+        return MotionGraph::FromSamples(times, s);  // the paper's: a key per sample
+      }
+      // Few keys: start from the samples at Q's joints.
+      std::vector<int> joints;
+      for (size_t k = 0; k + 1 < m; ++k) {
+        if (seg->segment_of[k + 1] != seg->segment_of[k]) joints.push_back(static_cast<int>(k));
+      }
+      const double tolerance =
+          options.graph_tolerance_mm > 0 ? options.graph_tolerance_mm : options.graph_tolerance_sigmas * fit.noise.sigma_mm;
+      GraphFitReport report;
+      Result<MotionGraph> fitted = FitGraph(times, s, std::max(tolerance, 1e-6), joints, &report);
+      fit.graph_keys += report.keys;
+      fit.graph_max_error_mm = std::max(fit.graph_max_error_mm, report.max_error_mm);
+      return fitted;
+    }();
     if (!graph.ok()) return graph.status();
     Result<Motion> motion = Motion::Create(std::move(path), std::move(graph).value());
     if (!motion.ok()) return motion.status();
     fit.segments += motion->path().curve().SegmentCount();
-    fit.graph_keys += static_cast<int>(m);
     for (size_t k = 0; k < m; ++k) {
       const double d = seg->distance_mm[k];
       fit.residual_mm[rows[k]] = d;

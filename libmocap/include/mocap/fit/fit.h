@@ -33,6 +33,10 @@ struct FitOptions {
   double outlier_sigmas = 10.0;
   // Half window (frames) of the local quadratic smoothing of S along the path.
   int graph_half_window = 6;
+  // S keeps few keys (FitGraph): every sample's smoothed distance within this tolerance
+  // (mm), or, when it is 0, within `graph_tolerance_sigmas` noise sigmas.
+  double graph_tolerance_mm = 0.0;
+  double graph_tolerance_sigmas = 1.0;
   // The paper's plain S: cumulative chord length of the samples (scaled to the length of
   // Q). It follows the noise and overestimates distance travelled; for comparison.
   bool forward_differenced_graph = false;
@@ -61,6 +65,7 @@ struct TrackFit {
   double rms_error_mm = 0.0;
   int segments = 0;               // of Q, over all pieces
   int graph_keys = 0;             // of S, over all pieces
+  double graph_max_error_mm = 0.0;  // largest distance of S from the smoothed samples' s
   RefineReport refine;            // summed over all pieces
 };
 
