@@ -1,6 +1,5 @@
-// FitTrack on the bundled sample take (known truth) and on every real file. The issue's
-// fidelity target (fit error at most half the raw error) is not met everywhere yet; the
-// bound below is what holds now, a regression guard while the refinement is built.
+// FitTrack on the bundled sample take (known truth) and on every real file: the fit at most
+// half as far from the truth as the raw samples (RMS), the tolerance guarantee everywhere.
 #include "mocap/fit/fit.h"
 
 #include <filesystem>
@@ -37,7 +36,7 @@ TEST(FitTrack, RemovesNoiseFromTheSampleTakeAndKeepsItsGuarantee) {
       raw_sq += (track.positions_mm.row(i) - truth.tracks[k].positions_mm.row(i)).squaredNorm();
       if (track.name != "TOOL") worst = std::max(worst, e);  // TOOL: a gap over a turnaround
     }
-    EXPECT_LT(std::sqrt(fit_sq / raw_sq), 0.6);
+    EXPECT_LE(std::sqrt(fit_sq / raw_sq), 0.5);
     EXPECT_LT(worst, 4 * 0.5);
   }
 }
