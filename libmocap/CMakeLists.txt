@@ -20,6 +20,7 @@ add_library(mocap
   src/fit/interpolate.cpp
   src/fit/noise.cpp
   src/fit/isotonic.cpp
+  src/fit/local_quadratic.cpp
   src/fit/projection.cpp
   src/fit/segment_path.cpp
   src/fit/refine_path.cpp

@@ -9,6 +9,7 @@
 
 #include "mocap/fit/fit_graph.h"
 #include "mocap/fit/isotonic.h"
+#include "fit/local_quadratic.h"
 
 namespace mocap {
 namespace {
@@ -41,7 +42,20 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int h
   std::vector<Eigen::Vector3d> y;
   // Distance of row i from the quadratic through its valid neighbours, leaving out the rows
   // in `excluded` (sorted); nothing when fewer than four neighbours remain.
+  const std::vector<double> weights = internal::QuadraticCenterWeights(half_window, true);
   auto deviation = [&](int64_t i, const std::vector<int64_t>& excluded) -> std::optional<double> {
+    if (excluded.empty() && i >= half_window && i + half_window < n) {
+      // A full window: the fit is a fixed weighted sum, if every neighbour is valid.
+      Eigen::Vector3d fitted = Eigen::Vector3d::Zero();
+      bool full = true;
+      for (int64_t k = -half_window; k <= half_window && full; ++k) {
+        if (k == 0) continue;
+        const auto row = track.positions_mm.row(i + k);
+        full = row.allFinite();
+        fitted += weights[static_cast<size_t>(k + half_window)] * row.transpose();
+      }
+      if (full) return (fitted - track.positions_mm.row(i).transpose()).norm();
+    }
     x.clear();
     y.clear();
     for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
@@ -168,15 +182,26 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
       for (size_t k = 0; k < m; ++k) {
         s[k] = path.arc_length().Length(CurveParameter{seg->segment_of[k], seg->t[k]});
       }
-      if (options.graph_half_window > 0) {
+      const int w = static_cast<int>(std::lround(options.graph_smoothing_s * rate_hz));
+      if (w > 0 && m > 2) {
+        // Local quadratic in time over +-w frames: fixed weights where the window is whole
+        // and evenly spaced, a least-squares solve near gaps and ends.
+        const std::vector<double> weights = internal::QuadraticCenterWeights(w, false);
         std::vector<double> smooth(m);
         std::vector<double> x;
         std::vector<Eigen::Matrix<double, 1, 1>> y;
-        const int w = options.graph_half_window;
+        const double step = 1.0 / rate_hz;
         for (size_t k = 0; k < m; ++k) {
+          const size_t lo = k >= static_cast<size_t>(w) ? k - w : 0, hi = std::min(m - 1, k + w);
+          if (hi - lo == static_cast<size_t>(2 * w) && std::abs(times[hi] - times[lo] - 2 * w * step) < 1e-6 * step) {
+            double v = 0;
+            for (size_t j = lo; j <= hi; ++j) v += weights[j - lo] * s[j];
+            smooth[k] = v;
+            continue;
+          }
           x.clear();
           y.clear();
-          for (size_t j = k >= static_cast<size_t>(w) ? k - w : 0; j <= std::min(m - 1, k + w); ++j) {
+          for (size_t j = lo; j <= hi; ++j) {
             x.push_back(times[j]);
             y.push_back(Eigen::Matrix<double, 1, 1>(s[j]));
           }

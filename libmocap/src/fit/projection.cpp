@@ -5,15 +5,27 @@
 
 namespace mocap::internal {
 
-double Project(const PowerCubic& b, const Eigen::Vector3d& p, double u) {
-  double best = (b.Evaluate(u) - p).squaredNorm();
+double Project(const PowerCubic& b, const Eigen::Vector3d& p, double u, double* distance2) {
+  Eigen::Vector3d q = b.Evaluate(u);
+  double best = (q - p).squaredNorm();
   for (int iter = 0; iter < 8; ++iter) {
-    const double next = NewtonStep(b, p, u);
-    const double d = (b.Evaluate(next) - p).squaredNorm();
-    if (!(d < best)) break;
-    best = d;
+    // The Newton step of NewtonStep, reusing the point already evaluated at u.
+    const Eigen::Vector3d d = q - p;
+    const Eigen::Vector3d d1 = b.c1 + u * (2.0 * b.c2 + 3.0 * u * b.c3);
+    const Eigen::Vector3d d2 = 2.0 * b.c2 + 6.0 * u * b.c3;
+    const double num = d.dot(d1), den = d1.dot(d1) + d.dot(d2);
+    if (!(std::abs(den) > 0)) break;
+    const double next = std::clamp(u - num / den, 0.0, 1.0);
+    const Eigen::Vector3d qn = b.Evaluate(next);
+    const double dn = (qn - p).squaredNorm();
+    if (!(dn < best)) break;
+    const bool converged = std::abs(next - u) < 1e-9;
+    best = dn;
     u = next;
+    q = qn;
+    if (converged) break;  // Newton's next step would move by ~1e-18
   }
+  if (distance2 != nullptr) *distance2 = best;
   return u;
 }
 
@@ -35,8 +47,8 @@ double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::Matri
     const int k = segment_of[i];
     const PowerCubic& own = power[static_cast<size_t>(k)];
     const Eigen::Vector3d p = samples.row(static_cast<Eigen::Index>(i)).transpose();
-    (*t)[i] = Project(own, p, (*t)[i]);
-    double best = (own.Evaluate((*t)[i]) - p).squaredNorm();
+    double best = 0.0;
+    (*t)[i] = Project(own, p, (*t)[i], &best);
     // A neighbour can only be closer if its box is; start from the end it shares with this
     // segment, and from its middle.
     for (int other : {k - 1, k + 1}) {
@@ -44,8 +56,9 @@ double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::Matri
       if (BoxDistance2(segments[static_cast<size_t>(other)], p) >= best) continue;
       const PowerCubic& b = power[static_cast<size_t>(other)];
       for (double start : {other < k ? 1.0 : 0.0, 0.5}) {
-        const double u = Project(b, p, start);
-        best = std::min(best, (b.Evaluate(u) - p).squaredNorm());
+        double d2 = 0.0;
+        Project(b, p, start, &d2);
+        best = std::min(best, d2);
       }
     }
     (*distance)[i] = std::sqrt(best);

@@ -37,8 +37,9 @@ inline double NewtonStep(const PowerCubic& b, const Eigen::Vector3d& p, double u
   return std::clamp(u - num / den, 0.0, 1.0);
 }
 
-// Newton towards the closest point from u, accepting only steps that get closer.
-double Project(const PowerCubic& b, const Eigen::Vector3d& p, double u);
+// Newton towards the closest point from u, accepting only steps that get closer;
+// `distance2` (if given) gets the squared distance there.
+double Project(const PowerCubic& b, const Eigen::Vector3d& p, double u, double* distance2 = nullptr);
 
 // Squared distance from p to the axis-aligned box around the control points (which holds
 // the whole segment).

@@ -50,22 +50,38 @@ class SegmentCost final : public ceres::SizedCostFunction<12, 3, 3, 1, 1, 3, 3> 
     Eigen::Map<Eigen::Matrix<double, 4, 3, Eigen::RowMajor>> r(residuals);
     r = s * b - folded_->h;
     if (jacobians == nullptr) return true;
-    // d r(row, axis) / d b(j, axis) = s(row, j), the same for every axis.
-    auto fill = [&](int block, int width, auto entry) {
-      if (jacobians[block] == nullptr) return;
-      Eigen::Map<Eigen::Matrix<double, 12, Eigen::Dynamic, Eigen::RowMajor>> j(jacobians[block], 12, width);
-      for (int row = 0; row < 4; ++row) {
-        for (int axis = 0; axis < 3; ++axis) {
-          for (int col = 0; col < width; ++col) j(3 * row + axis, col) = entry(row, axis, col);
+    // d r(row, axis) / d b(j, axis) = s(row, j), the same for every axis. Row 3 row + axis
+    // of each block; the point blocks are diagonal in the axis, the others scale a vector.
+    const double* d0p = x[1];
+    const double* d1p = x[4];
+    for (int row = 0; row < 4; ++row) {
+      const double s0 = s(row, 0), s1 = s(row, 1), s2 = s(row, 2), s3 = s(row, 3);
+      for (int axis = 0; axis < 3; ++axis) {
+        const int r = 3 * row + axis;
+        if (jacobians[0] != nullptr) {
+          double* j = jacobians[0] + 3 * r;
+          j[0] = j[1] = j[2] = 0.0;
+          j[axis] = s0 + s1;
+        }
+        if (jacobians[1] != nullptr) {
+          double* j = jacobians[1] + 3 * r;
+          j[0] = j[1] = j[2] = 0.0;
+          j[axis] = s1 * a;
+        }
+        if (jacobians[2] != nullptr) jacobians[2][r] = s1 * d0p[axis];
+        if (jacobians[3] != nullptr) jacobians[3][r] = -s2 * d1p[axis];
+        if (jacobians[4] != nullptr) {
+          double* j = jacobians[4] + 3 * r;
+          j[0] = j[1] = j[2] = 0.0;
+          j[axis] = -s2 * c;
+        }
+        if (jacobians[5] != nullptr) {
+          double* j = jacobians[5] + 3 * r;
+          j[0] = j[1] = j[2] = 0.0;
+          j[axis] = s2 + s3;
         }
       }
-    };
-    fill(0, 3, [&](int row, int axis, int col) { return axis == col ? s(row, 0) + s(row, 1) : 0.0; });
-    fill(1, 3, [&](int row, int axis, int col) { return axis == col ? s(row, 1) * a : 0.0; });
-    fill(2, 1, [&](int row, int axis, int) { return s(row, 1) * d0[axis]; });
-    fill(3, 1, [&](int row, int axis, int) { return -s(row, 2) * d1[axis]; });
-    fill(4, 3, [&](int row, int axis, int col) { return axis == col ? -s(row, 2) * c : 0.0; });
-    fill(5, 3, [&](int row, int axis, int col) { return axis == col ? s(row, 2) + s(row, 3) : 0.0; });
+    }
     return true;
   }
 

@@ -29,6 +29,16 @@ class Segmenter {
     for (int k = -w; k <= w; ++k) s2 += k * k, s4 += static_cast<double>(k) * k * k * k;
     for (int k = -w; k <= w; ++k) center_weights_.push_back((s4 - s2 * k * k) / ((2 * w + 1) * s4 - s2 * s2));
     slope_norm_ = s2;
+    // The samples contiguous, and the running chord length (or time) for the parameters.
+    pts_.resize(static_cast<size_t>(n_));
+    cumulative_.assign(static_cast<size_t>(n_), 0.0);
+    for (int i = 0; i < n_; ++i) {
+      pts_[static_cast<size_t>(i)] = p_.row(i).transpose();
+      if (i == 0) continue;
+      const double step = o_.time_parameters ? t_[static_cast<size_t>(i)] - t_[static_cast<size_t>(i - 1)]
+                                             : (pts_[static_cast<size_t>(i)] - pts_[static_cast<size_t>(i - 1)]).norm();
+      cumulative_[static_cast<size_t>(i)] = cumulative_[static_cast<size_t>(i - 1)] + step;
+    }
     anchors_.resize(static_cast<size_t>(n_));
     for (int j = 0; j < n_; ++j) {
       const Vec fitted = LocalFit(j).position;
@@ -164,14 +174,14 @@ class Segmenter {
   // Directions into and out of sample j, over the nearest anchors at least twice the
   // tolerance away (at most 64 samples): a scale set by the path, not by the sample rate.
   bool Directions(int j, Vec* in, Vec* out) const {
-    const double reach = 2.0 * o_.tolerance_mm;
+    const double reach2 = 4.0 * o_.tolerance_mm * o_.tolerance_mm;
     const Vec& h = Anchor(j);
     int a = j, b = j;
-    while (a > 0 && j - a < 64 && (Anchor(a) - h).norm() < reach) --a;
-    while (b < n_ - 1 && b - j < 64 && (Anchor(b) - h).norm() < reach) ++b;
+    while (a > 0 && j - a < 64 && (Anchor(a) - h).squaredNorm() < reach2) --a;
+    while (b < n_ - 1 && b - j < 64 && (Anchor(b) - h).squaredNorm() < reach2) ++b;
     *in = h - Anchor(a);
     *out = Anchor(b) - h;
-    return in->norm() >= reach && out->norm() >= reach;
+    return in->squaredNorm() >= reach2 && out->squaredNorm() >= reach2;
   }
 
   double TurnCosine(int j) const {
@@ -198,14 +208,12 @@ class Segmenter {
   std::vector<double> Parameters(int first, int last, const std::vector<double>& given) const {
     if (!given.empty()) return given;
     std::vector<double> u(static_cast<size_t>(last - first + 1), 0.0);
-    for (int i = first + 1; i <= last; ++i) {
-      const double step = o_.time_parameters ? t_[static_cast<size_t>(i)] - t_[static_cast<size_t>(i - 1)]
-                                             : (p_.row(i) - p_.row(i - 1)).norm();
-      u[static_cast<size_t>(i - first)] = u[static_cast<size_t>(i - first - 1)] + step;
-    }
-    const double total = u.back();
-    for (double& x : u) x = total > 0 ? x / total : 0.0;
-    if (total <= 0) {
+    const double base = cumulative_[static_cast<size_t>(first)];
+    const double total = cumulative_[static_cast<size_t>(last)] - base;
+    if (total > 0) {
+      for (int i = first + 1; i <= last; ++i) u[static_cast<size_t>(i - first)] = (cumulative_[static_cast<size_t>(i)] - base) / total;
+      u.back() = 1.0;
+    } else {
       for (size_t i = 0; i < u.size(); ++i) u[i] = static_cast<double>(i) / static_cast<double>(u.size() - 1);
     }
     return u;
@@ -214,17 +222,27 @@ class Segmenter {
   // Least-squares alphas along the fixed unit tangents (Schneider's GenerateBezier).
   Bezier3 Generate(int first, int last, const std::vector<double>& u, const Vec& a0, const Vec& a3,
                    const Vec& t1, const Vec& t2) const {
-    double c00 = 0, c01 = 0, c11 = 0, x0 = 0, x1 = 0;
+    // The normal equations in sums of scalars: with v1 = B1 t1, v2 = B2 t2 and
+    // r = p - a0 (B0 + B1) - a3 (B2 + B3), c00 = sum v1.v1 = (t1.t1) sum B1^2, and so on.
+    double s11 = 0, s12 = 0, s22 = 0, e10 = 0, e13 = 0, e20 = 0, e23 = 0;
+    Vec p1 = Vec::Zero(), p2 = Vec::Zero();
     for (int i = first; i <= last; ++i) {
       const double ui = u[static_cast<size_t>(i - first)];
-      const Vec v1 = t1 * B1(ui), v2 = t2 * B2(ui);
-      c00 += v1.dot(v1);
-      c01 += v1.dot(v2);
-      c11 += v2.dot(v2);
-      const Vec r = p_.row(i).transpose() - (a0 * (B0(ui) + B1(ui)) + a3 * (B2(ui) + B3(ui)));
-      x0 += v1.dot(r);
-      x1 += v2.dot(r);
+      const double b0 = B0(ui), b1 = B1(ui), b2 = B2(ui), b3 = B3(ui);
+      const double h0 = b0 + b1, h3 = b2 + b3;
+      const Vec& p = pts_[static_cast<size_t>(i)];
+      s11 += b1 * b1;
+      s12 += b1 * b2;
+      s22 += b2 * b2;
+      e10 += b1 * h0;
+      e13 += b1 * h3;
+      e20 += b2 * h0;
+      e23 += b2 * h3;
+      p1 += b1 * p;
+      p2 += b2 * p;
     }
+    const double c00 = t1.squaredNorm() * s11, c01 = t1.dot(t2) * s12, c11 = t2.squaredNorm() * s22;
+    const double x0 = t1.dot(p1 - a0 * e10 - a3 * e13), x1 = t2.dot(p2 - a0 * e20 - a3 * e23);
     const double det = c00 * c11 - c01 * c01;
     double alpha1 = 0, alpha2 = 0;
     if (std::abs(det) > 1e-12 * std::max(1.0, c00 * c11)) {
@@ -245,14 +263,14 @@ class Segmenter {
     double max = 0, sum = 0;
     *worst = (first + last) / 2;
     for (int i = first + 1; i < last; ++i) {
-      const double e = (b.Evaluate(u[static_cast<size_t>(i - first)]) - p_.row(i).transpose()).squaredNorm();
+      const double e = (b.Evaluate(u[static_cast<size_t>(i - first)]) - pts_[static_cast<size_t>(i)]).squaredNorm();
       sum += e;
       if (e > max) max = e, *worst = i;
     }
     if (mean != nullptr) *mean = last - first > 1 ? sum / (last - first - 1) : 0.0;
     // The ends are anchors, not samples: they count too.
     for (int i : {first, last}) {
-      const double e = (b.Evaluate(u[static_cast<size_t>(i - first)]) - p_.row(i).transpose()).squaredNorm();
+      const double e = (b.Evaluate(u[static_cast<size_t>(i - first)]) - pts_[static_cast<size_t>(i)]).squaredNorm();
       if (e > max) max = e;
     }
     return max;
@@ -269,7 +287,7 @@ class Segmenter {
       const internal::PowerCubic power(b);
       for (int i = first; i <= last; ++i) {
         double& ui = u[static_cast<size_t>(i - first)];
-        ui = internal::NewtonStep(power, p_.row(i).transpose(), ui);
+        ui = internal::NewtonStep(power, pts_[static_cast<size_t>(i)], ui);
       }
       b = Generate(first, last, u, a0, a3, t1, t2);
       err = MaxError(first, last, b, u, worst);
@@ -335,6 +353,8 @@ class Segmenter {
   const SegmentPathOptions& o_;
   const int n_;
   const double tol2_;
+  std::vector<Vec> pts_;             // the samples, contiguous
+  std::vector<double> cumulative_;  // chord length (or time) from the first sample
   std::vector<Vec> anchors_;
   std::vector<double> center_weights_;  // see the constructor
   double slope_norm_ = 1.0;

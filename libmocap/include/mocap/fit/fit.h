@@ -31,8 +31,9 @@ struct FitOptions {
   // of its neighbours is an outlier: left out of the fit and reported.
   bool remove_outliers = true;
   double outlier_sigmas = 10.0;
-  // Half window (frames) of the local quadratic smoothing of S along the path.
-  int graph_half_window = 6;
+  // Half window (s) of the local quadratic smoothing of the samples' distances along the
+  // path before S is fitted (0.05 s: 6 frames at 120 Hz, 50 at 1000 Hz); 0 turns it off.
+  double graph_smoothing_s = 0.05;
   // S keeps few keys (FitGraph): every sample's smoothed distance within this tolerance
   // (mm), or, when it is 0, within `graph_tolerance_sigmas` noise sigmas.
   double graph_tolerance_mm = 0.0;

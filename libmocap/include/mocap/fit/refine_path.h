@@ -35,8 +35,9 @@ namespace mocap {
 struct RefinePathOptions {
   // Alternations of (closest-point parameters, robust weights, one Ceres solve).
   int rounds = 2;
-  // Levenberg-Marquardt iterations per solve.
-  int max_solver_iterations = 10;
+  // Levenberg-Marquardt iterations per solve (with the sample parameters fixed the problem
+  // is nearly linear; more iterations change the fit by less than a micrometre here).
+  int max_solver_iterations = 4;
   // Huber's loss: a sample further than this many noise sigmas from Q counts linearly.
   double huber_sigmas = 2.0;
   // Weak pull of each tangent length to its segmented value (residual per mm), so that a

@@ -21,9 +21,11 @@ struct SegmentPathOptions {
   // (so its true distance to Q is smaller still).
   double tolerance_mm = 1.0;
   // Newton reparameterisation passes before a split, tried while the error is below
-  // `reparameterize_below` times the tolerance.
-  int max_reparameterizations = 4;
-  double reparameterize_below = 4.0;
+  // `reparameterize_below` times the tolerance (Schneider's threshold, 2). Two passes, not
+  // Schneider's four: with the global refinement after, more passes cost 40 % more time for
+  // 4 % fewer segments (measured on the 600,000-sample walk of bench/fit_bench.cpp).
+  int max_reparameterizations = 2;
+  double reparameterize_below = 2.0;
   // Half window (samples) of the local quadratic fits that place joints and tangents; 0
   // uses the raw samples and chords.
   int anchor_half_window = 4;
