@@ -3,3 +3,5 @@ foreach(name curve c3d fit)
   add_executable(${name}_bench ${name}_bench.cpp)
   target_link_libraries(${name}_bench PRIVATE mocap::mocap benchmark::benchmark)
 endforeach()
+# fit_bench draws its input from the tests' seeded track generator.
+target_include_directories(fit_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

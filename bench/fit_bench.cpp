@@ -1,69 +1,129 @@
-// Fitting speed on the case: a walk-like marker (1.3 m/s meandering path, 25 mm bob
-// at 1.8 Hz, 20 mm sway at 0.9 Hz), Gaussian noise sigma 0.5 mm per axis, 1000 Hz for 10
-// minutes: 600,000 samples. Throughput in samples per second (items_per_second).
-#include <cmath>
-#include <random>
+// Fitting speed on the case: the walk-like marker of tests/generated_tracks.h
+// (1.3 m/s meandering path, 25 mm bob at 1.8 Hz, 20 mm sway at 0.9 Hz), Gaussian noise
+// sigma 0.5 mm per axis, 1000 Hz for 10 minutes: 600,000 samples. Throughput in samples
+// per second (items_per_second):
+//   BM_EstimateNoise      the noise estimate alone;
+//   BM_SegmentPath        the Schneider-style segmentation of Q alone;
+//   BM_SegmentationAndS   FitTrack without the Ceres refinement: noise, outliers,
+//                         segmentation, S (the "segmentation plus S");
+//   BM_RefinePath         the Ceres refinement alone, from that segmentation;
+//   BM_FitTrack           the whole fit as `mocap fit` runs it.
+// `fit_bench --write-walk=FILE.csv` writes the track instead (bench/scipy_side_by_side.sh).
+#include <cstring>
+#include <string>
 
 #include <benchmark/benchmark.h>
 
+#include "../tools/common/huge_pages.h"
+#include "generated_tracks.h"
 #include "mocap/fit/fit.h"
 #include "mocap/fit/noise.h"
+#include "mocap/fit/refine_path.h"
 #include "mocap/fit/segment_path.h"
+#include "mocap/io/csv.h"
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kRate = 1000.0;
 
-const mocap::Track& Walk() {
-  static const mocap::Track track = [] {
-    const int n = 600000;
-    const double rate = 1000.0;
-    std::mt19937_64 rng(7);
-    std::normal_distribution<double> noise(0.0, 0.5);
-    mocap::Track t;
-    t.name = "WALK";
-    t.positions_mm.resize(n, 3);
-    for (int i = 0; i < n; ++i) {
-      const double s = i / rate;
-      // Back and forth along x in a 25 m room at about 1.3 m/s, meandering in y.
-      t.positions_mm.row(i) << 12500 * std::sin(1300.0 * s / 12500) + noise(rng),
-          400 * std::sin(2 * kPi * s / 8) + 20 * std::sin(2 * kPi * 0.9 * s) + noise(rng),
-          950 + 25 * std::sin(2 * kPi * 1.8 * s) + noise(rng);
-    }
-    return t;
-  }();
-  return track;
+const mocap::testing::GeneratedTrack& Walk() {
+  static const mocap::testing::GeneratedTrack walk =
+      mocap::testing::Generate(mocap::testing::TrackKind::kWalk, 600.0, kRate, 0.5, 7);
+  return walk;
+}
+
+std::vector<double> Times() {
+  std::vector<double> times(static_cast<size_t>(Walk().noisy.FrameCount()));
+  for (size_t i = 0; i < times.size(); ++i) times[i] = static_cast<double>(i) / kRate;
+  return times;
+}
+
+// The segmentation options FitTrack uses by default on this track.
+mocap::SegmentPathOptions PathOptions() {
+  mocap::SegmentPathOptions o;
+  o.tolerance_mm = mocap::AutomaticTolerance(mocap::EstimateNoise(Walk().noisy.positions_mm).sigma_mm,
+                                             Walk().noisy.FrameCount());
+  return o;
 }
 
 void BM_EstimateNoise(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(mocap::EstimateNoise(Walk().positions_mm).sigma_mm);
-  state.SetItemsProcessed(state.iterations() * Walk().FrameCount());
+  for (auto _ : state) benchmark::DoNotOptimize(mocap::EstimateNoise(Walk().noisy.positions_mm).sigma_mm);
+  state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
 }
 BENCHMARK(BM_EstimateNoise)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_SegmentPath(benchmark::State& state) {
-  const mocap::Track& t = Walk();
-  std::vector<double> times(static_cast<size_t>(t.FrameCount()));
-  for (size_t i = 0; i < times.size(); ++i) times[i] = static_cast<double>(i) / 1000.0;
-  mocap::SegmentPathOptions o;
-  o.tolerance_mm = mocap::AutomaticTolerance(0.5, t.FrameCount());
-  o.noise_sigma_mm = 0.5;
+  const std::vector<double> times = Times();
+  const mocap::SegmentPathOptions o = PathOptions();
   int segments = 0;
-  for (auto _ : state) segments = mocap::SegmentPath(t.positions_mm, times, o).value().path.SegmentCount();
-  state.SetItemsProcessed(state.iterations() * t.FrameCount());
+  for (auto _ : state) segments = mocap::SegmentPath(Walk().noisy.positions_mm, times, o).value().path.SegmentCount();
+  state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
   state.counters["segments"] = segments;
 }
-BENCHMARK(BM_SegmentPath)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SegmentPath)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_SegmentationAndS(benchmark::State& state) {
+  mocap::FitOptions o;
+  o.refine_path = false;
+  o.path.noise_sigma_mm = -1;  // the segmentation the default fit uses (no noise test)
+  mocap::TrackFit fit;
+  for (auto _ : state) fit = mocap::FitTrack(Walk().noisy, kRate, 0, o).value();
+  state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
+  state.counters["segments"] = fit.segments;
+  state.counters["graph_keys"] = fit.graph_keys;
+}
+BENCHMARK(BM_SegmentationAndS)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_RefinePath(benchmark::State& state) {
+  const std::vector<double> times = Times();
+  const mocap::SegmentPathOptions o = PathOptions();
+  const mocap::PathSegmentation start = mocap::SegmentPath(Walk().noisy.positions_mm, times, o).value();
+  mocap::RefineReport report;
+  for (auto _ : state) {
+    state.PauseTiming();
+    mocap::PathSegmentation seg = start;
+    state.ResumeTiming();
+    report = mocap::RefinePath(Walk().noisy.positions_mm, {}, 0.5, o.tolerance_mm, {}, &seg).value();
+  }
+  state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
+  state.counters["segments"] = start.path.SegmentCount();
+  state.counters["lm_iterations"] = report.solver_iterations;
+  state.counters["reverted"] = report.reverted_segments;
+}
+BENCHMARK(BM_RefinePath)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_FitTrack(benchmark::State& state) {
-  const mocap::Track& t = Walk();
-  int segments = 0;
-  for (auto _ : state) segments = mocap::FitTrack(t, 1000.0, 0).value().segments;
-  state.SetItemsProcessed(state.iterations() * t.FrameCount());
-  state.counters["segments"] = segments;
+  mocap::TrackFit fit;
+  for (auto _ : state) fit = mocap::FitTrack(Walk().noisy, kRate, 0).value();
+  state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
+  state.counters["segments"] = fit.segments;
+  state.counters["graph_keys"] = fit.graph_keys;
 }
-BENCHMARK(BM_FitTrack)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_FitTrack)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN, after the huge-page re-exec that the mocap tool does too
+// (MOCAP_NO_HUGEPAGES=1 measures without it).
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--write-walk=", 13) == 0) {
+      mocap::Take take;
+      take.frame_rate_hz = kRate;
+      take.tracks.push_back(Walk().noisy);
+      const mocap::Status written = mocap::WriteCsv(take, argv[i] + 13);
+      if (!written.ok()) {
+        std::fprintf(stderr, "fit_bench: %s\n", written.ToString().c_str());
+        return 1;
+      }
+      return 0;
+    }
+  }
+  mocap::tool::ReexecWithHugePages(argv);
+  Walk();  // generated once, outside the timings
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

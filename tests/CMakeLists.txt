@@ -4,7 +4,7 @@ include(GoogleTest)
 
 set(mocap_tests
   bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file c3d trc
-  vicon_csv bvh noise isotonic segment_path fit fit_targets
+  vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets
   sample_take tool)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
@@ -22,3 +22,6 @@ add_dependencies(sample_take_test generate_sample_take)
 add_test(NAME install.find_package_from_another_project
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consume.cmake)
+
+# White-box tests of the library's internal helpers see its private headers.
+target_include_directories(local_quadratic_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)

@@ -184,30 +184,7 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
       }
       const int w = static_cast<int>(std::lround(options.graph_smoothing_s * rate_hz));
       if (w > 0 && m > 2) {
-        // Local quadratic in time over +-w frames: fixed weights where the window is whole
-        // and evenly spaced, a least-squares solve near gaps and ends.
-        const std::vector<double> weights = internal::QuadraticCenterWeights(w, false);
-        std::vector<double> smooth(m);
-        std::vector<double> x;
-        std::vector<Eigen::Matrix<double, 1, 1>> y;
-        const double step = 1.0 / rate_hz;
-        for (size_t k = 0; k < m; ++k) {
-          const size_t lo = k >= static_cast<size_t>(w) ? k - w : 0, hi = std::min(m - 1, k + w);
-          if (hi - lo == static_cast<size_t>(2 * w) && std::abs(times[hi] - times[lo] - 2 * w * step) < 1e-6 * step) {
-            double v = 0;
-            for (size_t j = lo; j <= hi; ++j) v += weights[j - lo] * s[j];
-            smooth[k] = v;
-            continue;
-          }
-          x.clear();
-          y.clear();
-          for (size_t j = lo; j <= hi; ++j) {
-            x.push_back(times[j]);
-            y.push_back(Eigen::Matrix<double, 1, 1>(s[j]));
-          }
-          smooth[k] = QuadraticAt(x, y, times[k])(0);
-        }
-        s = std::move(smooth);
+        s = internal::SmoothQuadratic(times, s, w, 1.0 / rate_hz);
       }
       s = IsotonicRegression(s);
     }

@@ -13,4 +13,11 @@ namespace mocap::internal {
 // testing a sample against its neighbours. Needs w >= 1 (w >= 2 when leaving out).
 std::vector<double> QuadraticCenterWeights(int w, bool leave_out_center);
 
+// Each value replaced by the value at its time of the least-squares quadratic in time over
+// the values within w places of it (fewer at the ends). Where the w places on both sides
+// are `step_s` apart (no gap), in O(1) per value from running sums (see the source);
+// elsewhere by a solve. `times_s` increasing, one per value.
+std::vector<double> SmoothQuadratic(const std::vector<double>& times_s, const std::vector<double>& values, int w,
+                                    double step_s);
+
 }  // namespace mocap::internal

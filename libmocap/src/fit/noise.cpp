@@ -7,6 +7,8 @@
 namespace mocap {
 namespace {
 
+constexpr Eigen::Index kMaxDifferences = 65536;
+
 double Median(std::vector<double>* v) {
   if (v->empty()) return 0.0;
   const size_t mid = v->size() / 2;
@@ -19,7 +21,10 @@ double Median(std::vector<double>* v) {
 NoiseEstimate EstimateNoise(const Eigen::MatrixX3d& p) {
   NoiseEstimate e;
   std::vector<double> d2[3];
-  for (Eigen::Index i = 1; i + 1 < p.rows(); ++i) {
+  // Long tracks: every stride-th position, so that at most kMaxDifferences enter.
+  const Eigen::Index stride = std::max<Eigen::Index>(1, (p.rows() + kMaxDifferences - 1) / kMaxDifferences);
+  for (auto& d : d2) d.reserve(static_cast<size_t>(p.rows() / stride + 1));
+  for (Eigen::Index i = 1; i + 1 < p.rows(); i += stride) {
     if (!p.row(i - 1).allFinite() || !p.row(i).allFinite() || !p.row(i + 1).allFinite()) continue;
     for (int a = 0; a < 3; ++a) d2[a].push_back(p(i + 1, a) - 2.0 * p(i, a) + p(i - 1, a));
   }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "fit/local_quadratic.h"
 #include "fit/projection.h"
 
 namespace mocap {
@@ -21,13 +22,12 @@ class Segmenter {
  public:
   Segmenter(const Eigen::MatrixX3d& p, const std::vector<double>& t, const SegmentPathOptions& o)
       : p_(p), t_(t), o_(o), n_(static_cast<int>(p.rows())), tol2_(o.tolerance_mm * o.tolerance_mm) {
-    // Weights of the quadratic least-squares value at the centre of 2w + 1 evenly spaced
-    // samples: (S4 - S2 k^2) / (N S4 - S2^2) with S2, S4 the sums of k^2, k^4; the slope is
-    // sum k y_k / S2 per sample step.
+    // The local fits on evenly spaced windows: fixed weights for the value, and the slope
+    // sum k y_k / S2 per sample step (S2 the sum of k^2; odd and even parts decouple).
     const int w = o_.anchor_half_window;
-    double s2 = 0, s4 = 0;
-    for (int k = -w; k <= w; ++k) s2 += k * k, s4 += static_cast<double>(k) * k * k * k;
-    for (int k = -w; k <= w; ++k) center_weights_.push_back((s4 - s2 * k * k) / ((2 * w + 1) * s4 - s2 * s2));
+    if (w > 0) center_weights_ = internal::QuadraticCenterWeights(w, false);
+    double s2 = 0;
+    for (int k = -w; k <= w; ++k) s2 += k * k;
     slope_norm_ = s2;
     // The samples contiguous, and the running chord length (or time) for the parameters.
     pts_.resize(static_cast<size_t>(n_));

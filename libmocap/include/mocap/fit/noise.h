@@ -2,7 +2,9 @@
 // second difference x[i+1] - 2 x[i] + x[i-1] has standard deviation sqrt(6) sigma, while a
 // smooth motion sampled fast contributes little. The median absolute deviation makes the
 // estimate robust to spikes: sigma = 1.4826 MAD(d2) / sqrt(6), per axis, then the median of
-// the three axes. Only second differences of three consecutive valid samples count.
+// the three axes. Only second differences of three consecutive valid samples count; on
+// long tracks at most 65,536 of them, spread evenly (the estimate's relative standard
+// error is then about 0.5 %).
 #pragma once
 
 #include <Eigen/Core>
