@@ -1,5 +1,6 @@
 // mocap fit IN -o OUT.json [--marker NAME]... [--tolerance-mm X] [--max-gap-s S]
-//           [--resampled OUT2]
+//           [--resampled OUT2] [--graph-tolerance-mm X] [--no-refine]
+//           [--forward-differenced-graph] [--time-parameters]
 // Fits every marker (or those named) to motions (Q, S) and writes the curves as JSON; with
 // --resampled, also the positions P(t) at the input's frame times, in any writable format.
 #include <algorithm>
@@ -24,6 +25,10 @@ struct FitArgs {
   std::vector<std::string> markers;
   double tolerance_mm = 0.0;
   double max_gap_s = 0.5;
+  double graph_tolerance_mm = 0.0;
+  bool no_refine = false;
+  bool forward_differenced_graph = false;
+  bool time_parameters = false;
 };
 
 nlohmann::ordered_json PathJson(const PiecewiseBezier3& q) {
@@ -60,6 +65,10 @@ int RunFit(const FitArgs& args) {
   FitOptions options;
   options.tolerance_mm = args.tolerance_mm;
   options.max_gap_s = args.max_gap_s;
+  options.graph_tolerance_mm = args.graph_tolerance_mm;
+  options.refine_path = !args.no_refine;
+  options.forward_differenced_graph = args.forward_differenced_graph;
+  options.path.time_parameters = args.time_parameters;
   const int64_t base = take.first_frame + take.frame_number_base;
   Take out = take;  // for --resampled: the same file record, fitted positions
   out.tracks.clear();
@@ -89,10 +98,15 @@ int RunFit(const FitArgs& args) {
                        {"rms_error_mm", fit->rms_error_mm},
                        {"segments", fit->segments},
                        {"graph_keys", fit->graph_keys},
+                       {"graph_max_error_mm", fit->graph_max_error_mm},
+                       {"refinement", {{"cost_before_mm2", fit->refine.cost_before},
+                                       {"cost_after_mm2", fit->refine.cost_after},
+                                       {"solver_iterations", fit->refine.solver_iterations},
+                                       {"reverted_segments", fit->refine.reverted_segments}}},
                        {"outlier_frames", outliers},
                        {"pieces", pieces}});
-    fmt::print(stderr, "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, max error {:.2f} mm, {} outliers, {} pieces\n",
-               track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->max_error_mm,
+    fmt::print(stderr, "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max error {:.2f} mm, {} outliers, {} pieces\n",
+               track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->graph_keys, fit->max_error_mm,
                fit->outliers.size(), fit->pieces.size());
     Track fitted;
     fitted.name = track.name;
@@ -137,6 +151,13 @@ Command AddFit(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long (default 0.5 s)")->check(CLI::NonNegativeNumber);
   sub->add_option("--resampled", args->resampled, "Also write P(t) at the input's frames (format from the extension)");
+  sub->add_option("--graph-tolerance-mm", args->graph_tolerance_mm,
+                  "Max distance of S from the smoothed distances (default: one noise sigma)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--no-refine", args->no_refine, "Skip the global Ceres refinement of Q (noise-tested segmentation only)");
+  sub->add_flag("--forward-differenced-graph", args->forward_differenced_graph,
+                "The paper's S: cumulative chord length of the samples, a key per sample (follows the noise)");
+  sub->add_flag("--time-parameters", args->time_parameters, "Fit Q with parameters from sample times, not chord lengths");
   return [args] { return RunFit(*args); };
 }
 
