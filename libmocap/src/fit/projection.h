@@ -13,6 +13,12 @@
 
 namespace mocap::internal {
 
+// The cubic Bernstein basis.
+inline double B0(double u) { const double s = 1 - u; return s * s * s; }
+inline double B1(double u) { const double s = 1 - u; return 3 * u * s * s; }
+inline double B2(double u) { const double s = 1 - u; return 3 * u * u * s; }
+inline double B3(double u) { return u * u * u; }
+
 // A cubic in power form, c0 + c1 u + c2 u^2 + c3 u^3: the cheapest to evaluate with its
 // derivatives in the inner loops (the Bezier form stays the stored one).
 struct PowerCubic {

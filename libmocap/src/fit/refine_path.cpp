@@ -15,10 +15,10 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-double B0(double u) { const double s = 1 - u; return s * s * s; }
-double B1(double u) { const double s = 1 - u; return 3 * u * s * s; }
-double B2(double u) { const double s = 1 - u; return 3 * u * u * s; }
-double B3(double u) { return u * u * u; }
+using internal::B0;
+using internal::B1;
+using internal::B2;
+using internal::B3;
 
 // A segment's samples folded into its cost: sum_i w_i |sum_j B_j(u_i) b_j - p_i|^2 equals
 // |S (b - o) - H|^2 plus a constant, with M = sum_i w_i beta_i beta_i^T = V L V^T,

@@ -13,10 +13,10 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-double B0(double u) { const double s = 1 - u; return s * s * s; }
-double B1(double u) { const double s = 1 - u; return 3 * u * s * s; }
-double B2(double u) { const double s = 1 - u; return 3 * u * u * s; }
-double B3(double u) { return u * u * u; }
+using internal::B0;
+using internal::B1;
+using internal::B2;
+using internal::B3;
 
 class Segmenter {
  public:
