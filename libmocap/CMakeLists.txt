@@ -26,6 +26,7 @@ add_library(mocap
   src/fit/refine_path.cpp
   src/fit/fit_graph.cpp
   src/fit/fit.cpp
+  src/edit/displacement.cpp
 )
 add_library(mocap::mocap ALIAS mocap)
 target_compile_features(mocap PUBLIC cxx_std_17)
