@@ -27,6 +27,7 @@ add_library(mocap
   src/fit/fit_graph.cpp
   src/fit/fit.cpp
   src/edit/displacement.cpp
+  src/edit/graph_edit.cpp
 )
 add_library(mocap::mocap ALIAS mocap)
 target_compile_features(mocap PUBLIC cxx_std_17)

@@ -178,13 +178,24 @@ using PiecewiseBezier1 = PiecewiseBezier<double>;
 using PiecewiseBezier3 = PiecewiseBezier<Eigen::Vector3d>;
 
 // a + b, exactly: both are refined to the union of their knots, then their control points are
-// added segment by segment (the paper's section 7). The domains must be the same.
+// added segment by segment (the paper's section 7). The domains must be the same. A knot of
+// b within a part in 10^12 of the domain from one of a's is moved onto it first (knots
+// computed two ways differ by rounding, and would otherwise leave slivers of segments).
 template <typename P>
-Result<PiecewiseBezier<P>> Add(const PiecewiseBezier<P>& a, const PiecewiseBezier<P>& b) {
-  if (a.empty() || b.empty()) return Status(ErrorCode::kInvalidArgument, "cannot add an empty curve");
-  if (a.StartKnot() != b.StartKnot() || a.EndKnot() != b.EndKnot()) {
+Result<PiecewiseBezier<P>> Add(const PiecewiseBezier<P>& a, const PiecewiseBezier<P>& b_in) {
+  if (a.empty() || b_in.empty()) return Status(ErrorCode::kInvalidArgument, "cannot add an empty curve");
+  if (a.StartKnot() != b_in.StartKnot() || a.EndKnot() != b_in.EndKnot()) {
     return Status(ErrorCode::kInvalidArgument, "curves to add must share their domain");
   }
+  const double eps = 1e-12 * (a.EndKnot() - a.StartKnot());
+  std::vector<double> snapped = b_in.knots();
+  for (size_t i = 1; i + 1 < snapped.size(); ++i) {
+    const auto it = std::lower_bound(a.knots().begin(), a.knots().end(), snapped[i] - eps);
+    if (it != a.knots().end() && std::abs(*it - snapped[i]) <= eps && *it > snapped[i - 1] && *it < snapped[i + 1]) {
+      snapped[i] = *it;
+    }
+  }
+  const PiecewiseBezier<P> b(std::move(snapped), b_in.segments());
   const PiecewiseBezier<P> ra = a.Refined(b.knots());
   const PiecewiseBezier<P> rb = b.Refined(a.knots());
   if (ra.knots() != rb.knots()) {

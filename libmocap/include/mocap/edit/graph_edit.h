@@ -1,0 +1,63 @@
+// The paper's timing tools (sections 4.1, 4.3 and 4.4) on a motion: each changes S only,
+// so the path is kept, and each is applied exactly on S's Bézier form (the displacement
+// function mapped to the edited range, S refined at its knots and the control points added:
+// the paper's section 7, second method). A tool that would make the object run backwards,
+// or past either end of its path, is refused with the interval its parameter may take
+// (or, with `clamp`, applied at the nearest end of that interval).
+#pragma once
+
+#include "mocap/edit/displacement.h"
+#include "mocap/motion/motion.h"
+#include "mocap/motion/resample.h"
+#include "mocap/status.h"
+
+namespace mocap {
+
+// The edited range [start_s, end_s] (s), inside the motion's time span.
+struct TimeRange {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double Width() const { return end_s - start_s; }
+};
+
+struct EditOptions {
+  DisplacementShape shape;                    // of the positional displacement function
+  Continuity continuity = Continuity::kC1;    // at the ends of the range
+  // Range of influence of the scale tools' end corrections: this fraction of the range at
+  // each end (in (0, 0.5]).
+  double correction_k = 0.25;
+  // Apply an out-of-range parameter at the nearest allowed value instead of failing.
+  bool clamp = false;
+};
+
+// 4.1: the object at time t moves by delta_mm along its path (S(t) + delta); S changes
+// only inside the range, blended by the positional displacement function.
+Result<Motion> TemporalTranslate(const Motion& motion, double t, double delta_mm, TimeRange range,
+                                 const EditOptions& options = {});
+
+// 4.4: the speed at time t changes by delta_mm_per_s; the position at t, the path and the
+// duration are kept.
+Result<Motion> ChangeVelocity(const Motion& motion, double t, double delta_mm_per_s, TimeRange range,
+                              const EditOptions& options = {});
+
+// 4.3.3: the range lasts `factor` times as long (path and distance unchanged); later
+// motion moves by the change of duration. The new range is [start, start + factor width].
+Result<Motion> TimeScale(const Motion& motion, TimeRange range, double factor, const EditOptions& options = {});
+
+// 4.3.2: the distance travelled over the range is scaled by `factor`, its duration kept;
+// later motion continues from there (S shifted by the change of distance).
+Result<Motion> ArcLengthScale(const Motion& motion, TimeRange range, double factor, const EditOptions& options = {});
+
+// 4.3.1: distance and duration of the range both scaled by `factor`, so the speed is kept;
+// later motion moves on in both.
+Result<Motion> TimeArcLengthScale(const Motion& motion, TimeRange range, double factor,
+                                  const EditOptions& options = {});
+
+// The paper's first method (section 7): S sampled at the frames inside the range, the
+// displacement `scale * f((t - start) / width)` added sample by sample, and a monotone
+// cubic through the samples (frames outside the range keep S's samples). Fails when the
+// displaced samples decrease.
+Result<MotionGraph> DisplaceSampled(const MotionGraph& graph, const PiecewiseBezier1& f, double scale, TimeRange range,
+                                    const FrameTimes& frames);
+
+}  // namespace mocap
