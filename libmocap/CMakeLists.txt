@@ -26,8 +26,10 @@ add_library(mocap
   src/fit/refine_path.cpp
   src/fit/fit_graph.cpp
   src/fit/fit.cpp
+  src/edit/smoothest.cpp
   src/edit/displacement.cpp
   src/edit/graph_edit.cpp
+  src/edit/path_edit.cpp
 )
 add_library(mocap::mocap ALIAS mocap)
 target_compile_features(mocap PUBLIC cxx_std_17)

@@ -1,5 +1,7 @@
 #include "mocap/edit/graph_edit.h"
 
+#include "edit/graph_ops.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -186,16 +188,13 @@ Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r,
   return Apply(m, graph_for, 0.0, dv, -std::numeric_limits<double>::infinity(), "velocity", "delta_mm_per_s", o.clamp);
 }
 
-namespace {
+namespace internal {
 
-// The common form of the three scale tools: the range's piece scaled in time by
-// `time_factor` and in distance by `distance_factor` (around its start), later motion
-// shifted by the changes, and an end correction restoring the continuity.
-Result<MotionGraph> ScaledGraph(const Motion& m, TimeRange r, double time_factor, double distance_factor,
-                                const EditOptions& o) {
+Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRange r, double time_factor,
+                                double distance_factor, const EditOptions& o) {
   if (!(time_factor > 0) || !(distance_factor > 0)) return Status(ErrorCode::kInvalidArgument, "factor must be positive");
   Piece before, inside, after;
-  Cut(m.graph().curve(), r.start_s, r.end_s, &before, &inside, &after);
+  Cut(s, r.start_s, r.end_s, &before, &inside, &after);
   const double s_start = inside.segments.front().b[0], s_end = inside.segments.back().b[3];
   const double dt = (time_factor - 1.0) * r.Width();
   const double ds = (distance_factor - 1.0) * (s_end - s_start);
@@ -230,26 +229,33 @@ Result<MotionGraph> ScaledGraph(const Motion& m, TimeRange r, double time_factor
     if (!sum.ok()) return sum.status();
     result = std::move(sum).value();
   }
-  return Checked(std::move(result), m.path().Length());
+  return Checked(std::move(result), length);
 }
 
-}  // namespace
+Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, double t, double delta, TimeRange r,
+                                    const EditOptions& o) {
+  Result<PiecewiseBezier1> f = PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
+  if (!f.ok()) return f.status();
+  return Checked(Add(s, OnTime(*f, r.start_s, r.end_s, delta, s.StartKnot(), s.EndKnot())), length);
+}
+
+}  // namespace internal
 
 Result<Motion> TimeScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "time_scale"); !s.ok()) return s;
-  const GraphFor graph_for = [&](double f) { return ScaledGraph(m, r, f, 1.0, o); };
+  const GraphFor graph_for = [&](double f) { return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, 1.0, o); };
   return Apply(m, graph_for, 1.0, factor, 0.0, "time_scale", "factor", o.clamp);
 }
 
 Result<Motion> ArcLengthScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "arc_length_scale"); !s.ok()) return s;
-  const GraphFor graph_for = [&](double f) { return ScaledGraph(m, r, 1.0, f, o); };
+  const GraphFor graph_for = [&](double f) { return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, 1.0, f, o); };
   return Apply(m, graph_for, 1.0, factor, 0.0, "arc_length_scale", "factor", o.clamp);
 }
 
 Result<Motion> TimeArcLengthScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "time_arc_length_scale"); !s.ok()) return s;
-  const GraphFor graph_for = [&](double f) { return ScaledGraph(m, r, f, f, o); };
+  const GraphFor graph_for = [&](double f) { return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, f, o); };
   return Apply(m, graph_for, 1.0, factor, 0.0, "time_arc_length_scale", "factor", o.clamp);
 }
 

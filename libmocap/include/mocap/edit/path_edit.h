@@ -1,0 +1,43 @@
+// The paper's spatial tools (section 4.2): moving the object at a time by a 3D vector by
+// displacing the path Q, with the falloff in time converted to the path's parameter, and
+// then S adjusted to keep either the duration of the range or its speed; and `reach`, the
+// animator's goal "be at this point at this time".
+#pragma once
+
+#include <Eigen/Core>
+
+#include "mocap/edit/graph_edit.h"
+
+namespace mocap {
+
+// How S follows a changed path (the paper's section 4.2, last paragraph).
+enum class Keep {
+  kDuration,  // arc-length scale (4.3.2): the range lasts as long as before
+  kVelocity,  // time/arc-length scale (4.3.1): the range lasts longer as the path does
+};
+
+// Q~(u) = Q(u) + delta k F~(u) over the parameters [u_alpha, u_beta] the object passes in
+// the range, F~ the positional displacement function of time carried to u (sampled at
+// `falloff_samples` times, interpolated by the smoothest cubic with the continuity asked
+// for at the ends) and k = 1 / F~(u_t); then S rescaled as `keep` says and nudged so that
+// the object is at its old position + delta at time t exactly. The range must see the
+// object move along the path.
+Result<Motion> SpatialTranslate(const Motion& motion, double t, const Eigen::Vector3d& delta_mm, TimeRange range,
+                                Keep keep, const EditOptions& options = {});
+
+struct ReachOptions {
+  EditOptions edit;
+  // A target within this distance (mm) of the path is reached by temporal translation to
+  // its closest point; a target further away by spatial translation.
+  double on_path_mm = 1e-3;
+};
+
+// Be at `target_mm` at time t: temporal translation when the target is on the path,
+// spatial translation (keeping `keep`) otherwise.
+Result<Motion> Reach(const Motion& motion, double t, const Eigen::Vector3d& target_mm, TimeRange range, Keep keep,
+                     const ReachOptions& options = {});
+
+// The closest point on the path to p (a global search over every segment).
+CurveParameter ClosestPathParameter(const MotionPath& path, const Eigen::Vector3d& p);
+
+}  // namespace mocap

@@ -1,0 +1,156 @@
+#include "mocap/edit/path_edit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "edit/graph_ops.h"
+#include "edit/smoothest.h"
+
+namespace mocap {
+namespace {
+
+constexpr int kFalloffSamples = 24;
+
+// Global parameter of a curve parameter: knot of the segment plus its local t.
+double Global(const PiecewiseBezier3& q, CurveParameter p) {
+  return q.knots()[static_cast<size_t>(p.segment)] + p.t * q.SegmentWidth(p.segment);
+}
+
+// F~ over [ua, ub]: the falloff of time carried to u, through (u_j, F(x_j)) with zero
+// slope (and for C2 zero curvature) at the ends.
+Result<PiecewiseBezier1> FalloffInU(const Motion& m, const PiecewiseBezier1& f, TimeRange r, double t, Continuity c) {
+  const PiecewiseBezier3& q = m.path().curve();
+  // Evenly spaced times and t itself (evenly spaced ones too close to t left out, so that no
+  // interval is a sliver).
+  const double step = r.Width() / kFalloffSamples;
+  std::vector<double> times;
+  for (int j = 0; j <= kFalloffSamples; ++j) {
+    const double tj = r.start_s + step * j;
+    if (j == 0 || j == kFalloffSamples || std::abs(tj - t) > 0.25 * step) times.push_back(tj);
+  }
+  times.push_back(t);
+  std::sort(times.begin(), times.end());
+  std::vector<double> u, v;
+  const double u_end = Global(q, m.PathParameter(r.end_s));
+  double min_gap = 0.0;
+  for (double ti : times) {
+    const double ui = Global(q, m.PathParameter(ti));
+    if (u.empty()) min_gap = 1e-3 * (u_end - ui) / kFalloffSamples;
+    // Where the object stood still it passes no new parameter: nothing to carry.
+    if (!u.empty() && !(ui > u.back() + min_gap) && ti != t) continue;
+    if (!u.empty() && !(ui > u.back())) return Status(ErrorCode::kInvalidArgument, "spatial_translate: the object does not move along its path at time_s");
+    u.push_back(ui);
+    v.push_back(f.Evaluate((ti - r.start_s) / r.Width()));
+  }
+  if (u.size() < 3) return Status(ErrorCode::kInvalidArgument, "spatial_translate: the object does not move along its path in range_s");
+  // Extra knots in the end intervals give the end conditions room.
+  std::vector<double> knots = {u[0], 0.5 * (u[0] + u[1])};
+  knots.insert(knots.end(), u.begin() + 1, u.end() - 1);
+  knots.push_back(0.5 * (u[u.size() - 2] + u.back()));
+  knots.push_back(u.back());
+  std::vector<internal::Condition> conditions;
+  const int order = c == Continuity::kC2 ? 2 : 1;
+  const int last = static_cast<int>(knots.size()) - 1;
+  for (int o = 0; o <= order; ++o) {
+    conditions.push_back({0, o, 0.0});
+    conditions.push_back({last, o, 0.0});
+  }
+  for (size_t j = 1; j + 1 < u.size(); ++j) conditions.push_back({static_cast<int>(j) + 1, 0, v[j]});
+  return internal::Smoothest(knots, order, conditions);
+}
+
+}  // namespace
+
+CurveParameter ClosestPathParameter(const MotionPath& path, const Eigen::Vector3d& p) {
+  CurveParameter best{0, 0.0};
+  double best_d = std::numeric_limits<double>::infinity();
+  const PiecewiseBezier3& q = path.curve();
+  for (int k = 0; k < q.SegmentCount(); ++k) {
+    const Bezier3& b = q.segment(k);
+    for (double start : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      double u = start;
+      for (int iter = 0; iter < 20; ++iter) {
+        const Eigen::Vector3d d = b.Evaluate(u) - p, d1 = b.Derivative(u), d2 = b.SecondDerivative(u);
+        const double den = d1.dot(d1) + d.dot(d2);
+        if (!(std::abs(den) > 0)) break;
+        const double next = std::clamp(u - d.dot(d1) / den, 0.0, 1.0);
+        if (std::abs(next - u) < 1e-15) break;
+        u = next;
+      }
+      const double dist = (b.Evaluate(u) - p).squaredNorm();
+      if (dist < best_d) best_d = dist, best = CurveParameter{k, u};
+    }
+  }
+  return best;
+}
+
+Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d& delta, TimeRange r, Keep keep,
+                                const EditOptions& o) {
+  if (!(r.end_s > r.start_s) || r.start_s < m.StartTime() || r.end_s > m.EndTime()) {
+    return Status(ErrorCode::kInvalidArgument, "spatial_translate: range_s must be a non-empty part of the motion's time span");
+  }
+  if (!(t > r.start_s && t < r.end_s)) return Status(ErrorCode::kInvalidArgument, "spatial_translate: time_s must lie inside range_s");
+  Result<PiecewiseBezier1> f = PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
+  if (!f.ok()) return Status(f.status().code(), "spatial_translate: " + f.status().message());
+  Result<PiecewiseBezier1> falloff = FalloffInU(m, *f, r, t, o.continuity);
+  if (!falloff.ok()) return falloff.status();
+  const PiecewiseBezier3& q = m.path().curve();
+  const double ut = Global(q, m.PathParameter(t));
+  const double k = 1.0 / falloff->Evaluate(ut);
+  // delta k F~ as a 3D curve over Q's domain (zero outside [u_alpha, u_beta]), added exactly.
+  std::vector<double> knots;
+  std::vector<Bezier3> segments;
+  const Bezier3 zero{{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}};
+  if (falloff->StartKnot() > q.StartKnot()) knots.push_back(q.StartKnot()), segments.push_back(zero);
+  knots.insert(knots.end(), falloff->knots().begin(), falloff->knots().end());
+  for (const Bezier1& seg : falloff->segments()) {
+    Bezier3 b;
+    for (int i = 0; i < 4; ++i) b.b[static_cast<size_t>(i)] = (k * seg.b[static_cast<size_t>(i)]) * delta;
+    segments.push_back(b);
+  }
+  if (falloff->EndKnot() < q.EndKnot()) knots.push_back(q.EndKnot()), segments.push_back(zero);
+  Result<PiecewiseBezier3> displaced = Add(q, PiecewiseBezier3(std::move(knots), std::move(segments)));
+  if (!displaced.ok()) return displaced.status();
+  MotionPath path(*displaced);
+  // Where the object must be on the new path, and the range's new length.
+  const ArcLength& old_a = m.path().arc_length();
+  const ArcLength& new_a = path.arc_length();
+  const double ua = falloff->StartKnot(), ub = falloff->EndKnot();
+  const double old_range = old_a.Length(ub) - old_a.Length(ua), new_range = new_a.Length(ub) - new_a.Length(ua);
+  if (!(old_range > 0)) return Status(ErrorCode::kInvalidArgument, "spatial_translate: the object does not move along its path in range_s");
+  const double factor = new_range / old_range;
+  const double s_goal = new_a.Length(ut);
+  // The object covers the range from where it was: S before the range and the distances
+  // inside it keep their place on the path (A is unchanged before u_alpha).
+  const PiecewiseBezier1& s = m.graph().curve();
+  Result<MotionGraph> scaled = keep == Keep::kDuration
+                                   ? internal::ScaledGraph(s, path.Length(), r, 1.0, factor, o)
+                                   : internal::ScaledGraph(s, path.Length(), r, factor, factor, o);
+  if (!scaled.ok()) return Status(scaled.status().code(), "spatial_translate: " + scaled.status().message());
+  const TimeRange new_range_s{r.start_s, keep == Keep::kDuration ? r.end_s : r.start_s + factor * r.Width()};
+  if (!(t < new_range_s.end_s)) {
+    return Status(ErrorCode::kInvalidArgument, "spatial_translate: keeping the velocity shortens range_s to before time_s; keep the duration instead");
+  }
+  const double nudge = s_goal - scaled->Distance(t);
+  Result<MotionGraph> graph = internal::TranslatedGraph(scaled->curve(), path.Length(), t, nudge, new_range_s, o);
+  if (!graph.ok()) {
+    return Status(graph.status().code(), "spatial_translate: delta_mm too large for this range (" + graph.status().message() +
+                                             "); use a smaller move or a wider range");
+  }
+  return Motion::Create(std::move(path), std::move(graph).value());
+}
+
+Result<Motion> Reach(const Motion& m, double t, const Eigen::Vector3d& target, TimeRange r, Keep keep,
+                     const ReachOptions& o) {
+  const CurveParameter closest = ClosestPathParameter(m.path(), target);
+  if ((m.path().Position(closest) - target).norm() <= o.on_path_mm) {
+    const double delta = m.path().arc_length().Length(closest) - m.graph().Distance(t);
+    return TemporalTranslate(m, t, delta, r, o.edit);
+  }
+  return SpatialTranslate(m, t, target - m.Position(t), r, keep, o.edit);
+}
+
+}  // namespace mocap

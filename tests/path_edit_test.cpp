@@ -1,0 +1,112 @@
+// The spatial tools on seeded random motions: the goal holds, the path and the motion
+// outside the range are unchanged, Q stays C1, the duration or the speed is kept, and
+// `reach` picks temporal or spatial translation by the target's distance from the path.
+#include "mocap/edit/path_edit.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace mocap {
+namespace {
+
+// A random C1 path through K points, and S a monotone cubic in time over [0, 10] s from a
+// tenth of the path to eight tenths, refined at random knots (so S is smooth across its
+// knots, and the C2 checks mean something).
+Motion RandomMotion(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const int k = 12;
+  std::vector<Eigen::Vector3d> p(k + 1), tangent(k + 1);
+  for (int i = 0; i <= k; ++i) {
+    p[static_cast<size_t>(i)] = Eigen::Vector3d(100.0 * i, 60.0 * unit(rng), 900 + 40.0 * unit(rng));
+    tangent[static_cast<size_t>(i)] = Eigen::Vector3d(100.0, 50.0 * unit(rng), 30.0 * unit(rng));
+  }
+  std::vector<Bezier3> segments;
+  for (int i = 0; i < k; ++i) {
+    const size_t a = static_cast<size_t>(i), b = a + 1;
+    segments.push_back(Bezier3{{p[a], p[a] + tangent[a] / 3.0, p[b] - tangent[b] / 3.0, p[b]}});
+  }
+  MotionPath path{PiecewiseBezier3(segments)};
+  const double length = path.Length();
+  std::uniform_real_distribution<double> alpha(0.2, 0.6), beta(0.0, 0.6);
+  const double a = alpha(rng), b = beta(rng), c = 1.0 - a - b;
+  // s = L (0.1 + 0.7 (a x + b x^2 + c x^3)), x = t / 10: room on the path at both ends.
+  const double l = 0.7 * length, s0 = 0.1 * length;
+  const Bezier1 cubic{{s0, s0 + l * a / 3.0, s0 + l * (2.0 * a + b) / 3.0, s0 + l * (a + b + c)}};
+  std::vector<double> extra;
+  std::uniform_real_distribution<double> when(0.1, 9.9);
+  for (int i = 0; i < 20; ++i) extra.push_back(when(rng));
+  const PiecewiseBezier1 s = PiecewiseBezier1({0.0, 10.0}, {cubic}).Refined(extra);
+  return Motion::Create(std::move(path), MotionGraph::FromCurve(s).value()).value();
+}
+
+// The value, or a test failure that shows the error (instead of an exception).
+template <typename T>
+T Ok(Result<T> r) {
+  if (!r.ok()) {
+    ADD_FAILURE() << r.status().ToString();
+    return T();
+  }
+  return std::move(r).value();
+}
+
+TEST(SpatialTranslate, MovesTheObjectExactlyAndKeepsWhatItShould) {
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    const Motion m = RandomMotion(seed);
+    const TimeRange r{3.0, 6.0};
+    const double t = 4.4;
+    const Eigen::Vector3d delta(12.0, -30.0, 8.0);
+    for (Keep keep : {Keep::kDuration, Keep::kVelocity}) {
+      for (Continuity c : {Continuity::kC1, Continuity::kC2}) {
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << " keep " << static_cast<int>(keep) << " C" << (c == Continuity::kC2 ? 2 : 1));
+        EditOptions o;
+        o.continuity = c;
+        const Motion e = Ok(SpatialTranslate(m, t, delta, r, keep, o));
+        EXPECT_LT((e.Position(t) - (m.Position(t) + delta)).norm(), 1e-6);
+        // Before the range nothing moves; after it, the same positions (later by the change
+        // of duration when the speed is kept).
+        const double dt = e.EndTime() - m.EndTime();
+        if (keep == Keep::kDuration) EXPECT_EQ(dt, 0.0);
+        if (keep == Keep::kVelocity) EXPECT_GT(std::abs(dt), 1e-6);
+        for (double u = 0.0; u < r.start_s; u += 0.25) EXPECT_LT((e.Position(u) - m.Position(u)).norm(), 1e-6) << u;
+        for (double u = r.end_s + 0.01; u < 10.0; u += 0.25) EXPECT_LT((e.Position(u + dt) - m.Position(u)).norm(), 1e-6) << u;
+        EXPECT_LT(e.path().curve().ContinuityJumps().second, 1e-6);
+        for (int k = 0; k < e.graph().curve().SegmentCount(); ++k) ASSERT_TRUE(IsNonDecreasing(e.graph().curve().segment(k)));
+        // The opposite move brings the object back at t.
+        const TimeRange back_range{r.start_s, keep == Keep::kDuration ? r.end_s : r.end_s + dt};
+        const Motion back = Ok(SpatialTranslate(e, t, -delta, back_range, keep, o));
+        EXPECT_LT((back.Position(t) - m.Position(t)).norm(), 1e-6);
+      }
+    }
+  }
+}
+
+TEST(Reach, OnThePathMovesInTimeOffThePathMovesThePath) {
+  const Motion m = RandomMotion(9);
+  const TimeRange r{2.0, 6.0};
+  const double t = 3.5;
+  // On the path: 40 mm further along it.
+  const Eigen::Vector3d ahead = m.path().PointAtDistance(m.graph().Distance(t) + 40.0);
+  const Motion on = Ok(Reach(m, t, ahead, r, Keep::kDuration));
+  EXPECT_LT((on.Position(t) - ahead).norm(), 1e-6);
+  EXPECT_EQ(on.path().curve().SegmentCount(), m.path().curve().SegmentCount());  // the path is kept
+  // Off the path: 25 mm above where the object is.
+  const Eigen::Vector3d above = m.Position(t) + Eigen::Vector3d(0, 0, 25.0);
+  const Motion off = Ok(Reach(m, t, above, r, Keep::kDuration));
+  EXPECT_LT((off.Position(t) - above).norm(), 1e-6);
+  EXPECT_GT(off.path().curve().SegmentCount(), m.path().curve().SegmentCount());
+}
+
+TEST(SpatialTranslate, RefusesARangeWhereTheObjectStandsStill) {
+  MotionPath path{PiecewiseBezier3({Bezier3{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 0, 0), Eigen::Vector3d(200, 0, 0), Eigen::Vector3d(300, 0, 0)}}})};
+  // At rest between 2 s and 6 s.
+  const PiecewiseBezier1 s({0.0, 2.0, 6.0, 8.0}, {Bezier1{{0, 20, 40, 50}}, Bezier1{{50, 50, 50, 50}}, Bezier1{{50, 60, 80, 100}}});
+  const Motion m = Motion::Create(path, MotionGraph::FromCurve(s).value()).value();
+  const Result<Motion> e = SpatialTranslate(m, 4.0, Eigen::Vector3d(0, 10, 0), {3.0, 5.0}, Keep::kDuration);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.status().message().find("does not move"), std::string::npos) << e.status().message();
+}
+
+}  // namespace
+}  // namespace mocap
