@@ -30,6 +30,8 @@ add_library(mocap
   src/edit/displacement.cpp
   src/edit/graph_edit.cpp
   src/edit/path_edit.cpp
+  src/edit/time_warp.cpp
+  src/edit/edit_list.cpp
 )
 add_library(mocap::mocap ALIAS mocap)
 target_compile_features(mocap PUBLIC cxx_std_17)

@@ -182,5 +182,78 @@ TEST_F(ToolTest, UsageErrorsExitTwo) {
   EXPECT_EQ(Mocap("--help").exit_code, 0);
 }
 
+TEST_F(ToolTest, EditWithAnEmptyListGivesTheFittedTake) {
+  {
+    std::FILE* f = std::fopen((dir_ + "/empty.json").c_str(), "w");
+    std::fputs("{\"edits\": []}\n", f);
+    std::fclose(f);
+  }
+  const ToolRun fit = Mocap("fit " + sample_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fitted.csv");
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  const ToolRun edit = Mocap("edit " + sample_ + " --edits " + dir_ + "/empty.json -o " + dir_ + "/edited.csv");
+  ASSERT_EQ(edit.exit_code, 0) << edit.output;
+  const Take a = ReadCsv(dir_ + "/fitted.csv").value().take;
+  const Take b = ReadCsv(dir_ + "/edited.csv").value().take;
+  ASSERT_EQ(a.FrameCount(), b.FrameCount());
+  for (size_t k = 0; k < a.tracks.size(); ++k) {
+    for (int64_t i = 0; i < a.FrameCount(); ++i) {
+      ASSERT_EQ(a.tracks[k].IsValid(i), b.tracks[k].IsValid(i)) << k << " " << i;
+      if (a.tracks[k].IsValid(i)) EXPECT_LT((a.tracks[k].positions_mm.row(i) - b.tracks[k].positions_mm.row(i)).norm(), 1e-9);
+    }
+  }
+}
+
+TEST_F(ToolTest, EditAppliesTheSampleEditList) {
+  const ToolRun r = Mocap("edit " + sample_ + " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json -o " + dir_ +
+                          "/edited.csv --report " + dir_ + "/report.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Take in = ReadCsv(sample_).value().take;
+  const Take out = ReadCsv(dir_ + "/edited.csv").value().take;
+  // The time scale of 1.5 s by 1.5 lengthens the take by 0.75 s: 90 frames at 120 Hz.
+  EXPECT_EQ(out.FrameCount(), in.FrameCount() + 90);
+  EXPECT_TRUE(std::filesystem::exists(dir_ + "/report.json"));
+}
+
+TEST_F(ToolTest, EditErrorsNameTheEditAndTheField) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"edits": [{"op": "temporal_translate", "time_s": 2, "range_s": [1, 3]}]})", "edit 0: field 'delta_mm': missing"},
+      {R"({"edits": [{"op": "time_scale", "factor": 2, "range_s": [1, 3]}, {"op": "spin", "range_s": [1, 2]}]})", "edit 1: field 'op'"},
+      {R"({"edits": [{"op": "velocity", "time_s": 2, "detla_mm_per_s": 5, "range_s": [1, 3]}]})", "field 'detla_mm_per_s': not a field of velocity"},
+      {R"({"edits": [{"op": "temporal_translate", "time_s": 5, "delta_mm": 1, "range_s": [1, 3]}]})", "field 'time_s': 5 is not inside range_s"},
+      {R"({"edits": [{"op": "spatial_translate", "time_s": 2, "delta_mm": [1, 2], "range_s": [1, 3]}]})", "field 'delta_mm': expected [x, y, z]"},
+      {R"({"edits": [{"op": "temporal_translate", "markers": ["NOPE"], "time_s": 2, "delta_mm": 1, "range_s": [1, 3]}]})", "edit 0 (temporal_translate): no marker named 'NOPE'"},
+      {R"({"edits": [{"op": "temporal_translate", "markers": ["LASI"], "time_s": 2, "delta_mm": 90000, "range_s": [1.5, 2.5]}]})", "allowed: ["},
+      {R"({"edits": 3})", "expected an object with an \"edits\" array"},
+  };
+  for (const auto& [json, expected] : cases) {
+    std::FILE* f = std::fopen((dir_ + "/bad.json").c_str(), "w");
+    std::fputs(json, f);
+    std::fclose(f);
+    const ToolRun r = Mocap("edit " + sample_ + " --edits " + dir_ + "/bad.json -o " + dir_ + "/out.csv");
+    EXPECT_EQ(r.exit_code, 1) << json;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << json << "\n" << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir_ + "/out.csv"));
+  }
+}
+
+TEST_F(ToolTest, EditWritesARealC3dThatReadsBack) {
+  MOCAP_NEED_CAPTURE_DATA();
+  {
+    std::FILE* f = std::fopen((dir_ + "/edits.json").c_str(), "w");
+    std::fputs(R"({"edits": [{"op": "time_scale", "factor": 1.2, "range_s": [2.0, 3.0]},
+                             {"op": "temporal_translate", "markers": "all", "time_s": 1.5, "delta_mm": 15, "range_s": [1.0, 1.9]}]})", f);
+    std::fclose(f);
+  }
+  const std::string input = testing::CapturePath("opensim_walking5.c3d");
+  const ToolRun r = Mocap("edit " + input + " --edits " + dir_ + "/edits.json -o " + dir_ + "/edited.c3d");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Take in = ReadTake(input).value().take;
+  const TakeRead out = ReadTake(dir_ + "/edited.c3d").value();
+  EXPECT_TRUE(out.warnings.empty());
+  EXPECT_EQ(out.take.tracks.size(), in.tracks.size());
+  EXPECT_NEAR(out.take.FrameCount(), in.FrameCount() + 50, 2);  // 0.2 s longer at 250 Hz
+  EXPECT_EQ(out.take.tracks[0].name, in.tracks[0].name);
+}
+
 }  // namespace
 }  // namespace mocap

@@ -14,5 +14,6 @@ Command AddInfo(CLI::App& app);
 Command AddConvert(CLI::App& app);
 Command AddFit(CLI::App& app);
 Command AddResample(CLI::App& app);
+Command AddEdit(CLI::App& app);
 
 }  // namespace mocap::tool

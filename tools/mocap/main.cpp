@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add(&mocap::tool::AddConvert);
   add(&mocap::tool::AddFit);
   add(&mocap::tool::AddResample);
+  add(&mocap::tool::AddEdit);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

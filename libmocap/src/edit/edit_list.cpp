@@ -1,0 +1,132 @@
+#include "mocap/edit/edit_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mocap/edit/time_warp.h"
+
+namespace mocap {
+
+const char* EditOpName(EditOp op) {
+  switch (op) {
+    case EditOp::kTemporalTranslate: return "temporal_translate";
+    case EditOp::kSpatialTranslate: return "spatial_translate";
+    case EditOp::kReach: return "reach";
+    case EditOp::kTimeScale: return "time_scale";
+    case EditOp::kArcLengthScale: return "arc_length_scale";
+    case EditOp::kTimeArcLengthScale: return "time_arc_length_scale";
+    case EditOp::kVelocity: return "velocity";
+  }
+  return "?";
+}
+
+namespace {
+
+bool Covers(const Motion& m, const TimeRange& r) { return m.StartTime() <= r.start_s && m.EndTime() >= r.end_s; }
+
+double ScaleFactor(const Edit& e) { return std::isfinite(e.duration_s) ? e.duration_s / e.range.Width() : e.factor; }
+
+// The edit on one motion (the first marker's, or each marker's own).
+Result<Motion> EditOne(const Edit& e, const Motion& m, const Eigen::Vector3d& move) {
+  switch (e.op) {
+    case EditOp::kTemporalTranslate: return TemporalTranslate(m, e.time_s, e.delta_mm, e.range, e.options);
+    case EditOp::kVelocity: return ChangeVelocity(m, e.time_s, e.delta_mm_per_s, e.range, e.options);
+    case EditOp::kTimeScale: return TimeScale(m, e.range, ScaleFactor(e), e.options);
+    case EditOp::kArcLengthScale: return ArcLengthScale(m, e.range, e.factor, e.options);
+    case EditOp::kTimeArcLengthScale: return TimeArcLengthScale(m, e.range, e.factor, e.options);
+    case EditOp::kSpatialTranslate: return SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options);
+    case EditOp::kReach: {
+      ReachOptions o;
+      o.edit = e.options;
+      return Reach(m, e.time_s, e.vector_mm, e.range, e.keep, o);
+    }
+  }
+  return Status(ErrorCode::kInvalidArgument, "unknown edit");
+}
+
+bool IsTiming(EditOp op) { return op == EditOp::kTemporalTranslate || op == EditOp::kVelocity || op == EditOp::kTimeScale; }
+
+}  // namespace
+
+Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers, std::vector<std::string>* warnings) {
+  // The markers named, in the order named.
+  std::vector<MarkerMotions*> targets;
+  if (e.markers.empty()) {
+    for (MarkerMotions& m : *markers) targets.push_back(&m);
+  } else {
+    for (const std::string& name : e.markers) {
+      auto it = std::find_if(markers->begin(), markers->end(), [&](const MarkerMotions& m) { return m.name == name; });
+      if (it == markers->end()) return Status(ErrorCode::kInvalidArgument, "no marker named '" + name + "'");
+      targets.push_back(&*it);
+    }
+  }
+  // Each marker's piece over the range.
+  std::vector<std::pair<MarkerMotions*, size_t>> edited;
+  for (MarkerMotions* m : targets) {
+    size_t piece = m->pieces.size();
+    for (size_t p = 0; p < m->pieces.size(); ++p) {
+      if (Covers(m->pieces[p], e.range)) piece = p;
+    }
+    if (piece == m->pieces.size()) {
+      if (!e.markers.empty()) return Status(ErrorCode::kInvalidArgument, "marker '" + m->name + "' has no fitted motion over range_s (a gap there?)");
+      warnings->push_back("marker '" + m->name + "' has no fitted motion over range_s; left unedited");
+      continue;
+    }
+    edited.emplace_back(m, piece);
+  }
+  if (edited.empty()) return Status(ErrorCode::kInvalidArgument, "no marker has a fitted motion over range_s");
+  const bool needs_time = e.op != EditOp::kTimeScale && e.op != EditOp::kArcLengthScale && e.op != EditOp::kTimeArcLengthScale;
+  if (needs_time && !std::isfinite(e.time_s)) return Status(ErrorCode::kInvalidArgument, "time_s is missing");
+  // The first marker's edit.
+  const Motion& first = edited[0].first->pieces[edited[0].second];
+  const Eigen::Vector3d move = e.op == EditOp::kReach ? Eigen::Vector3d(e.vector_mm - first.Position(e.time_s)) : e.vector_mm;
+  Result<Motion> reference = EditOne(e, first, move);
+  if (!reference.ok()) return Status(reference.status().code(), "marker '" + edited[0].first->name + "': " + reference.status().message());
+  // A reach that stayed on the path is a timing edit.
+  const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && reference->path().curve().SegmentCount() == first.path().curve().SegmentCount());
+  const double shift = reference->EndTime() - first.EndTime();
+  std::vector<Motion> results = {std::move(reference).value()};
+  if (timing && edited.size() > 1) {
+    TimeRange new_range = e.range;
+    new_range.end_s += shift;
+    Result<TimeWarp> warp = TimeWarp::FromEdit(first.graph(), results[0].graph(), new_range);
+    if (!warp.ok()) return warp.status();
+    for (size_t i = 1; i < edited.size(); ++i) {
+      Result<Motion> w = WarpMotion(edited[i].first->pieces[edited[i].second], *warp, rate_hz);
+      if (!w.ok()) return Status(w.status().code(), "marker '" + edited[i].first->name + "': " + w.status().message());
+      results.push_back(std::move(w).value());
+    }
+  } else {
+    for (size_t i = 1; i < edited.size(); ++i) {
+      const Motion& m = edited[i].first->pieces[edited[i].second];
+      const Eigen::Vector3d own_move = e.op == EditOp::kReach ? move : e.vector_mm;
+      Result<Motion> r = e.op == EditOp::kReach ? SpatialTranslate(m, e.time_s, own_move, e.range, e.keep, e.options)
+                                                : EditOne(e, m, own_move);
+      if (!r.ok()) return Status(r.status().code(), "marker '" + edited[i].first->name + "': " + r.status().message());
+      results.push_back(std::move(r).value());
+    }
+  }
+  // Commit: the edited pieces, and later pieces moved by each marker's change of duration.
+  for (size_t i = 0; i < edited.size(); ++i) {
+    MarkerMotions* m = edited[i].first;
+    const size_t p = edited[i].second;
+    const double dt = results[i].EndTime() - m->pieces[p].EndTime();
+    m->pieces[p] = std::move(results[i]);
+    for (size_t later = p + 1; later < m->pieces.size() && dt != 0.0; ++later) {
+      Motion& piece = m->pieces[later];
+      std::vector<double> knots = piece.graph().curve().knots();
+      for (double& k : knots) k += dt;
+      Result<PiecewiseBezier1> moved = PiecewiseBezier1::Create(std::move(knots), piece.graph().curve().segments());
+      if (!moved.ok()) return moved.status();
+      Result<MotionGraph> g = MotionGraph::FromCurve(std::move(moved).value());
+      if (!g.ok()) return g.status();
+      Result<Motion> shifted = Motion::Create(piece.path(), std::move(g).value());
+      if (!shifted.ok()) return shifted.status();
+      piece = std::move(shifted).value();
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace mocap
