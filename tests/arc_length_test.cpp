@@ -186,5 +186,33 @@ TEST(ArcLength, ClampsOutOfRange) {
   EXPECT_FALSE(bad.Validate().ok());
 }
 
+TEST(ArcLength, ReusedTablesMatchFreshOnesAfterALocalChange) {
+  testing::Rng rng(31);
+  const PiecewiseBezier3 c = testing::RandomCurve(rng, 30);
+  const ArcLength before(c);
+  // Change segments 10 to 14 (and split one), as a spatial edit does.
+  std::vector<Bezier3> segments = c.segments();
+  for (int i = 10; i <= 14; ++i) {
+    for (Eigen::Vector3d& b : segments[static_cast<size_t>(i)].b) b += Eigen::Vector3d(0.0, 0.3 * (i - 9), 0.1);
+  }
+  segments[14].b[3] = segments[15].b[0];  // keep it joined to the unchanged part
+  const auto halves = segments[12].Split(0.4);
+  segments[12] = halves.first;
+  segments.insert(segments.begin() + 13, halves.second);
+  segments[10].b[0] = segments[9].b[3];
+  const PiecewiseBezier3 changed(segments);
+  const ArcLength fresh(changed), reused(changed, before);
+  EXPECT_NEAR(reused.TotalLength(), fresh.TotalLength(), 1e-9 * fresh.TotalLength());
+  EXPECT_EQ(reused.PieceCount(), fresh.PieceCount());
+  for (int i = 0; i <= 3100; ++i) {
+    const double u = changed.EndKnot() * i / 3100.0;
+    ASSERT_NEAR(reused.Length(u), fresh.Length(u), 1e-9) << u;
+    const double s = fresh.TotalLength() * i / 3100.0;
+    const CurveParameter a = reused.InverseFast(s), b = fresh.InverseFast(s);
+    ASSERT_EQ(a.segment, b.segment) << s;
+    ASSERT_NEAR(a.t, b.t, 1e-9) << s;
+  }
+}
+
 }  // namespace
 }  // namespace mocap

@@ -93,7 +93,7 @@ TEST(TemporalTranslate, MeetsTheGoalAndChangesNothingOutside) {
         EXPECT_LT(v, 1e-4) << "S' at " << end;  // the finite step's own change is ~1e-5
         if (c == Continuity::kC2) EXPECT_LT(a, 1e-3) << "S'' at " << end;
       }
-      EXPECT_EQ(&e.path(), &e.path());
+      EXPECT_EQ(&e.path(), &m.path());  // the very same path: shared, not copied
       EXPECT_EQ(e.path().curve().segments().size(), m.path().curve().segments().size());
       // The opposite edit restores the original.
       const Motion back = Ok(TemporalTranslate(e, t, -delta, r, o));

@@ -41,17 +41,54 @@ ArcLength::ArcLength(const PiecewiseBezier3& curve, const ArcLengthOptions& opti
   pieces_.reserve(static_cast<size_t>(n) * 4);
   piece_start_s_.reserve(static_cast<size_t>(n) * 4 + 1);
   piece_start_s_.push_back(0.0);
-  for (int i = 0; i < n; ++i) {
-    const Bezier3& seg = curve.segment(i);
-    const Eigen::Vector3d d0 = seg.b[1] - seg.b[0], d1 = seg.b[2] - seg.b[1],
-                          d2 = seg.b[3] - seg.b[2];
-    derivatives_[static_cast<size_t>(i)] = {3.0 * d0, 6.0 * (d1 - d0), 3.0 * (d0 - 2.0 * d1 + d2)};
+  for (int i = 0; i < n; ++i) AddSegment(i);
+  segment_first_piece_.push_back(pieces_.size());
+}
+
+void ArcLength::AddSegment(int i) {
+  const Bezier3& seg = curve_.segment(i);
+  const Eigen::Vector3d d0 = seg.b[1] - seg.b[0], d1 = seg.b[2] - seg.b[1], d2 = seg.b[3] - seg.b[2];
+  derivatives_[static_cast<size_t>(i)] = {3.0 * d0, 6.0 * (d1 - d0), 3.0 * (d0 - 2.0 * d1 + d2)};
+  segment_first_piece_.push_back(pieces_.size());
+  const double polygon = d0.norm() + d1.norm() + d2.norm();
+  if (polygon == 0.0) {
+    EmitPiece(i, 0.0, 1.0, 0.0, options_.max_depth);  // a single point
+  } else {
+    BuildSegment(i, 0.0, 1.0, 0, options_.relative_tolerance * polygon);
+  }
+}
+
+ArcLength::ArcLength(const PiecewiseBezier3& curve, const ArcLength& previous)
+    : curve_(curve), options_(previous.options_) {
+  MOCAP_CHECK(!curve.empty(), "arc length of an empty curve");
+  const int n = curve.SegmentCount(), old_n = previous.curve_.SegmentCount();
+  auto same = [&](int i, int j) { return curve.segment(i).b == previous.curve_.segment(j).b; };
+  int prefix = 0;
+  while (prefix < std::min(n, old_n) && same(prefix, prefix)) ++prefix;
+  int suffix = 0;
+  while (suffix < std::min(n, old_n) - prefix && same(n - 1 - suffix, old_n - 1 - suffix)) ++suffix;
+  derivatives_.resize(static_cast<size_t>(n));
+  // The shared start: copied as it is.
+  const size_t prefix_pieces = previous.segment_first_piece_[static_cast<size_t>(prefix)];
+  std::copy(previous.derivatives_.begin(), previous.derivatives_.begin() + prefix, derivatives_.begin());
+  pieces_.assign(previous.pieces_.begin(), previous.pieces_.begin() + static_cast<long>(prefix_pieces));
+  piece_start_s_.assign(previous.piece_start_s_.begin(), previous.piece_start_s_.begin() + static_cast<long>(prefix_pieces) + 1);
+  segment_first_piece_.assign(previous.segment_first_piece_.begin(), previous.segment_first_piece_.begin() + prefix);
+  // The changed stretch: built.
+  for (int i = prefix; i < n - suffix; ++i) AddSegment(i);
+  // The shared end: copied, renumbered and moved along by the change of length before it.
+  const int old_first = old_n - suffix;
+  const size_t old_piece = previous.segment_first_piece_[static_cast<size_t>(old_first)];
+  const double shift = piece_start_s_.back() - previous.piece_start_s_[old_piece];
+  const int renumber = n - old_n;
+  for (int j = old_first; j < old_n; ++j) {
+    derivatives_[static_cast<size_t>(j + renumber)] = previous.derivatives_[static_cast<size_t>(j)];
     segment_first_piece_.push_back(pieces_.size());
-    const double polygon = d0.norm() + d1.norm() + d2.norm();
-    if (polygon == 0.0) {
-      EmitPiece(i, 0.0, 1.0, 0.0, options_.max_depth);  // a single point
-    } else {
-      BuildSegment(i, 0.0, 1.0, 0, options_.relative_tolerance * polygon);
+    for (size_t p = previous.segment_first_piece_[static_cast<size_t>(j)]; p < previous.segment_first_piece_[static_cast<size_t>(j) + 1]; ++p) {
+      Piece piece = previous.pieces_[p];
+      piece.segment += renumber;
+      pieces_.push_back(piece);
+      piece_start_s_.push_back(previous.piece_start_s_[p + 1] + shift);
     }
   }
   segment_first_piece_.push_back(pieces_.size());

@@ -121,7 +121,7 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
       if (!moved.ok()) return moved.status();
       Result<MotionGraph> g = MotionGraph::FromCurve(std::move(moved).value());
       if (!g.ok()) return g.status();
-      Result<Motion> shifted = Motion::Create(piece.path(), std::move(g).value());
+      Result<Motion> shifted = Motion::Create(piece.shared_path(), std::move(g).value());
       if (!shifted.ok()) return shifted.status();
       piece = std::move(shifted).value();
     }

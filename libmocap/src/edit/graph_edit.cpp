@@ -1,5 +1,6 @@
 #include "mocap/edit/graph_edit.h"
 
+#include "edit/curve_parts.h"
 #include "edit/graph_ops.h"
 
 #include <algorithm>
@@ -22,23 +23,9 @@ std::string Num(double v) {
   return out.str();
 }
 
-// The pieces of a curve, as knots and segments, to transform and join.
-struct Piece {
-  std::vector<double> knots;  // empty: no piece
-  std::vector<Bezier1> segments;
-};
-
-// S cut at a and b (knots inserted there): the parts before a, between, and after b.
-void Cut(const PiecewiseBezier1& s, double a, double b, Piece* before, Piece* inside, Piece* after) {
-  const PiecewiseBezier1 r = s.Refined({a, b});
-  for (int i = 0; i < r.SegmentCount(); ++i) {
-    const double k0 = r.knots()[static_cast<size_t>(i)], k1 = r.knots()[static_cast<size_t>(i) + 1];
-    Piece* p = k1 <= a ? before : (k0 >= b ? after : inside);
-    if (p->knots.empty()) p->knots.push_back(k0);
-    p->knots.push_back(k1);
-    p->segments.push_back(r.segment(i));
-  }
-}
+using Piece = internal::CurvePart<double>;
+using internal::AddOver;
+using internal::Cut;
 
 // Knots t -> t0 + time_scale (t - t0) + shift, values v -> v0 + value_scale (v - v0) + value_shift.
 void Transform(Piece* p, double t0, double time_scale, double shift, double v0, double value_scale, double value_shift) {
@@ -48,19 +35,6 @@ void Transform(Piece* p, double t0, double time_scale, double shift, double v0, 
   }
 }
 
-Result<PiecewiseBezier1> Join(const std::vector<const Piece*>& pieces) {
-  std::vector<double> knots;
-  std::vector<Bezier1> segments;
-  for (const Piece* p : pieces) {
-    if (p->segments.empty()) continue;
-    // Joined pieces meet at a knot (up to rounding of the transformed knots).
-    size_t first = 0;
-    if (!knots.empty()) first = 1;
-    knots.insert(knots.end(), p->knots.begin() + static_cast<long>(first), p->knots.end());
-    segments.insert(segments.end(), p->segments.begin(), p->segments.end());
-  }
-  return PiecewiseBezier1::Create(std::move(knots), std::move(segments));
-}
 
 // f on [0, 1] mapped to [t0, t1] and scaled, zero elsewhere on [start, end].
 PiecewiseBezier1 OnTime(const PiecewiseBezier1& f, double t0, double t1, double scale, double start, double end) {
@@ -159,7 +133,7 @@ Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity
     g = graph_for(nearest);
     if (!g.ok()) return g.status();
   }
-  return Motion::Create(m.path(), std::move(g).value());
+  return Motion::Create(m.shared_path(), std::move(g).value());
 }
 
 }  // namespace
@@ -171,7 +145,7 @@ Result<Motion> TemporalTranslate(const Motion& m, double t, double delta, TimeRa
   if (!f.ok()) return Status(f.status().code(), "temporal_translate: " + f.status().message());
   const PiecewiseBezier1& s = m.graph().curve();
   const GraphFor graph_for = [&](double d) {
-    return Checked(Add(s, OnTime(*f, r.start_s, r.end_s, d, s.StartKnot(), s.EndKnot())), m.path().Length());
+    return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, d, r.start_s, r.end_s)), m.path().Length());
   };
   return Apply(m, graph_for, 0.0, delta, -std::numeric_limits<double>::infinity(), "temporal_translate", "delta_mm", o.clamp);
 }
@@ -183,7 +157,7 @@ Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r,
   if (!g.ok()) return Status(g.status().code(), "velocity: " + g.status().message());
   const PiecewiseBezier1& s = m.graph().curve();
   const GraphFor graph_for = [&](double v) {
-    return Checked(Add(s, OnTime(*g, r.start_s, r.end_s, v * r.Width(), s.StartKnot(), s.EndKnot())), m.path().Length());
+    return Checked(AddOver(s, OnTime(*g, r.start_s, r.end_s, v * r.Width(), r.start_s, r.end_s)), m.path().Length());
   };
   return Apply(m, graph_for, 0.0, dv, -std::numeric_limits<double>::infinity(), "velocity", "delta_mm_per_s", o.clamp);
 }
@@ -208,7 +182,7 @@ Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRa
   const double a_after = has_after ? EndDerivative(after, 2, false) : a_in1 * distance_factor / (time_factor * time_factor);
   Transform(&inside, r.start_s, time_factor, 0.0, s_start, distance_factor, 0.0);
   Transform(&after, 0.0, 1.0, dt, 0.0, 1.0, ds);
-  Result<PiecewiseBezier1> joined = Join({&before, &inside, &after});
+  Result<PiecewiseBezier1> joined = internal::Join<double>({&before, &inside, &after});
   if (!joined.ok()) return joined.status();
   // The scaled piece's derivatives at its ends are v distance_factor / time_factor (and
   // a distance_factor / time_factor^2); the correction makes up the difference, in the
@@ -225,7 +199,7 @@ Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRa
     Result<PiecewiseBezier1> f = EndCorrection(d0, d1, e0, e1, o.correction_k, o.continuity);
     if (!f.ok()) return f.status();
     Result<PiecewiseBezier1> sum =
-        Add(result, OnTime(*f, r.start_s, r.start_s + w, 1.0, result.StartKnot(), result.EndKnot()));
+        AddOver(result, OnTime(*f, r.start_s, r.start_s + w, 1.0, r.start_s, r.start_s + w));
     if (!sum.ok()) return sum.status();
     result = std::move(sum).value();
   }
@@ -236,7 +210,7 @@ Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, do
                                     const EditOptions& o) {
   Result<PiecewiseBezier1> f = PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return f.status();
-  return Checked(Add(s, OnTime(*f, r.start_s, r.end_s, delta, s.StartKnot(), s.EndKnot())), length);
+  return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, delta, r.start_s, r.end_s)), length);
 }
 
 }  // namespace internal

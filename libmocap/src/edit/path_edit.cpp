@@ -6,13 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "edit/curve_parts.h"
 #include "edit/graph_ops.h"
 #include "edit/smoothest.h"
 
 namespace mocap {
 namespace {
 
-constexpr int kFalloffSamples = 24;
+constexpr int kFalloffSamples = 16;
 
 // Global parameter of a curve parameter: knot of the segment plus its local t.
 double Global(const PiecewiseBezier3& q, CurveParameter p) {
@@ -100,21 +101,16 @@ Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d
   const PiecewiseBezier3& q = m.path().curve();
   const double ut = Global(q, m.PathParameter(t));
   const double k = 1.0 / falloff->Evaluate(ut);
-  // delta k F~ as a 3D curve over Q's domain (zero outside [u_alpha, u_beta]), added exactly.
-  std::vector<double> knots;
+  // delta k F~ as a 3D curve over [u_alpha, u_beta], added exactly there.
   std::vector<Bezier3> segments;
-  const Bezier3 zero{{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}};
-  if (falloff->StartKnot() > q.StartKnot()) knots.push_back(q.StartKnot()), segments.push_back(zero);
-  knots.insert(knots.end(), falloff->knots().begin(), falloff->knots().end());
   for (const Bezier1& seg : falloff->segments()) {
     Bezier3 b;
     for (int i = 0; i < 4; ++i) b.b[static_cast<size_t>(i)] = (k * seg.b[static_cast<size_t>(i)]) * delta;
     segments.push_back(b);
   }
-  if (falloff->EndKnot() < q.EndKnot()) knots.push_back(q.EndKnot()), segments.push_back(zero);
-  Result<PiecewiseBezier3> displaced = Add(q, PiecewiseBezier3(std::move(knots), std::move(segments)));
+  Result<PiecewiseBezier3> displaced = internal::AddOver(q, PiecewiseBezier3(falloff->knots(), std::move(segments)));
   if (!displaced.ok()) return displaced.status();
-  MotionPath path(*displaced);
+  MotionPath path(*displaced, m.path());  // only the displaced stretch's tables are built
   // Where the object must be on the new path, and the range's new length.
   const ArcLength& old_a = m.path().arc_length();
   const ArcLength& new_a = path.arc_length();

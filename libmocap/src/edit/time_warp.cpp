@@ -60,7 +60,7 @@ Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz)
   for (size_t i = 1; i < s.size(); ++i) s[i] = std::max(s[i], s[i - 1]);
   Result<MotionGraph> g = MotionGraph::FromSamples(t, s);
   if (!g.ok()) return g.status();
-  return Motion::Create(m.path(), std::move(g).value());
+  return Motion::Create(m.shared_path(), std::move(g).value());
 }
 
 }  // namespace mocap

@@ -53,6 +53,10 @@ class ArcLength {
 
   ArcLength() = default;
   explicit ArcLength(const PiecewiseBezier3& curve, const ArcLengthOptions& options = {});
+  // The same, reusing the tables of `previous` (built with the same options) for the
+  // segments that `curve` shares with it at its start and at its end (equal control
+  // points): an edit that changes a stretch of a long path rebuilds that stretch only.
+  ArcLength(const PiecewiseBezier3& curve, const ArcLength& previous);
 
   // L = A(end of the curve).
   double TotalLength() const { return piece_start_s_.empty() ? 0.0 : piece_start_s_.back(); }
@@ -105,6 +109,8 @@ class ArcLength {
   double Integrate(int segment, double t0, double t1) const;
   void BuildSegment(int segment, double t0, double t1, int depth, double tolerance);
   void EmitPiece(int segment, double t0, double t1, double length, int depth);
+  // Derivative and pieces of segment i, built afresh (after those of segment i - 1).
+  void AddSegment(int i);
   size_t LocatePiece(double s, Cursor* cursor) const;
   // A⁻¹(s): the table's value, refined by Newton when `exact`.
   CurveParameter Invert(double s, Cursor* cursor, bool exact) const;

@@ -2,6 +2,8 @@
 // 3); velocity P'(t) = T(u) S'(t) with T the unit tangent. Lengths in mm, times in s.
 #pragma once
 
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "mocap/motion/motion_graph.h"
@@ -21,8 +23,12 @@ class Motion {
   Motion() = default;
   // Fails unless S stays within [0, L] (to a relative 1e-9 of L, then clamped).
   static Result<Motion> Create(MotionPath path, MotionGraph graph);
+  // The same with a path shared (paths never change once built): motions that differ only
+  // in timing, such as the states of an edit, share one path and its arc-length tables.
+  static Result<Motion> Create(std::shared_ptr<const MotionPath> path, MotionGraph graph);
 
-  const MotionPath& path() const { return path_; }
+  const MotionPath& path() const { return *path_; }
+  const std::shared_ptr<const MotionPath>& shared_path() const { return path_; }
   const MotionGraph& graph() const { return graph_; }
   double StartTime() const { return graph_.StartTime(); }
   double EndTime() const { return graph_.EndTime(); }
@@ -38,8 +44,8 @@ class Motion {
   CurveParameter PathParameter(double t) const;
 
  private:
-  Motion(MotionPath path, MotionGraph graph) : path_(std::move(path)), graph_(std::move(graph)) {}
-  MotionPath path_;
+  Motion(std::shared_ptr<const MotionPath> path, MotionGraph graph) : path_(std::move(path)), graph_(std::move(graph)) {}
+  std::shared_ptr<const MotionPath> path_ = std::make_shared<const MotionPath>();
   MotionGraph graph_;
 };
 

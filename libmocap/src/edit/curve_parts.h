@@ -1,0 +1,82 @@
+// Cutting a piecewise Bézier into the parts before, inside and after a range, joining parts
+// again, and adding a curve over a part of another's domain: the edits change a range of a
+// long curve at a cost that does not grow with the rest of it.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "mocap/curve/piecewise_bezier.h"
+
+namespace mocap::internal {
+
+template <typename P>
+struct CurvePart {
+  std::vector<double> knots;  // one more than the segments; empty for no part
+  std::vector<CubicBezier<P>> segments;
+};
+
+// c cut at a and b (knots inserted there, a < b inside c's domain). A cut within a part in
+// 10^12 of the domain from a knot is made at the knot (the two were computed two ways).
+template <typename P>
+void Cut(const PiecewiseBezier<P>& c, double a, double b, CurvePart<P>* before, CurvePart<P>* inside, CurvePart<P>* after) {
+  const double eps = 1e-12 * (c.EndKnot() - c.StartKnot());
+  auto snap = [&](double x) {
+    const auto it = std::lower_bound(c.knots().begin(), c.knots().end(), x - eps);
+    return it != c.knots().end() && std::abs(*it - x) <= eps ? *it : x;
+  };
+  a = snap(a);
+  b = snap(b);
+  const int first = c.Locate(a), last = c.Locate(b);
+  // Only the segments holding a and b are split: refine a copy of that stretch.
+  std::vector<double> knots(c.knots().begin() + first, c.knots().begin() + last + 2);
+  std::vector<CubicBezier<P>> segments(c.segments().begin() + first, c.segments().begin() + last + 1);
+  const PiecewiseBezier<P> stretch = PiecewiseBezier<P>(std::move(knots), std::move(segments)).Refined({a, b});
+  auto put = [](CurvePart<P>* p, double k0, double k1, const CubicBezier<P>& s) {
+    if (p->knots.empty()) p->knots.push_back(k0);
+    p->knots.push_back(k1);
+    p->segments.push_back(s);
+  };
+  for (int i = 0; i < first; ++i) put(before, c.knots()[static_cast<size_t>(i)], c.knots()[static_cast<size_t>(i) + 1], c.segment(i));
+  for (int i = 0; i < stretch.SegmentCount(); ++i) {
+    const double k0 = stretch.knots()[static_cast<size_t>(i)], k1 = stretch.knots()[static_cast<size_t>(i) + 1];
+    put(k1 <= a ? before : (k0 >= b ? after : inside), k0, k1, stretch.segment(i));
+  }
+  for (int i = last + 1; i < c.SegmentCount(); ++i) put(after, c.knots()[static_cast<size_t>(i)], c.knots()[static_cast<size_t>(i) + 1], c.segment(i));
+}
+
+// The parts one after the other (each starting where the one before ends).
+template <typename P>
+Result<PiecewiseBezier<P>> Join(const std::vector<const CurvePart<P>*>& parts) {
+  std::vector<double> knots;
+  std::vector<CubicBezier<P>> segments;
+  for (const CurvePart<P>* p : parts) {
+    if (p->segments.empty()) continue;
+    knots.insert(knots.end(), p->knots.begin() + (knots.empty() ? 0 : 1), p->knots.end());
+    segments.insert(segments.end(), p->segments.begin(), p->segments.end());
+  }
+  return PiecewiseBezier<P>::Create(std::move(knots), std::move(segments));
+}
+
+// c + d, where d's domain is a part of c's (d is taken as zero elsewhere): exact, as Add.
+template <typename P>
+Result<PiecewiseBezier<P>> AddOver(const PiecewiseBezier<P>& c, const PiecewiseBezier<P>& d) {
+  if (d.StartKnot() < c.StartKnot() || d.EndKnot() > c.EndKnot()) {
+    return Status(ErrorCode::kInvalidArgument, "the curve to add reaches beyond the other's domain");
+  }
+  CurvePart<P> before, inside, after;
+  Cut(c, d.StartKnot(), d.EndKnot(), &before, &inside, &after);
+  // d on exactly the cut's domain (its ends may have been snapped to c's knots).
+  std::vector<double> knots = d.knots();
+  knots.front() = inside.knots.front();
+  knots.back() = inside.knots.back();
+  const Result<PiecewiseBezier<P>> moved = PiecewiseBezier<P>::Create(std::move(knots), d.segments());
+  if (!moved.ok()) return moved.status();
+  Result<PiecewiseBezier<P>> sum = Add(PiecewiseBezier<P>(inside.knots, inside.segments), *moved);
+  if (!sum.ok()) return sum.status();
+  const CurvePart<P> middle{sum->knots(), sum->segments()};
+  return Join<P>({&before, &middle, &after});
+}
+
+}  // namespace mocap::internal
