@@ -32,6 +32,7 @@ add_library(mocap
   src/edit/path_edit.cpp
   src/edit/time_warp.cpp
   src/edit/edit_list.cpp
+  src/edit/manipulation.cpp
 )
 add_library(mocap::mocap ALIAS mocap)
 target_compile_features(mocap PUBLIC cxx_std_17)
