@@ -1,5 +1,7 @@
 #include "mocap/edit/time_warp.h"
 
+#include "edit/curve_parts.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -46,9 +48,30 @@ double TimeWarp::operator()(double t) const {
   return InverseDistance(original_, edited_.Distance(t), range_.start_s, range_.end_s - shift_);
 }
 
+double TimeWarp::Derivative(double t) const {
+  if (t <= range_.start_s || t >= range_.end_s) return 1.0;
+  const double v = original_.Velocity((*this)(t));
+  return v > 0 ? edited_.Velocity(t) / v : 1.0;
+}
+
 double TimeWarp::Forward(double t) const { return t <= range_.start_s ? t : t + shift_; }
 
-Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz) {
+namespace {
+
+// Knots of a graph moved by dt.
+Result<Motion> Shifted(const Motion& m, double dt) {
+  std::vector<double> knots = m.graph().curve().knots();
+  for (double& k : knots) k += dt;
+  Result<PiecewiseBezier1> moved = PiecewiseBezier1::Create(std::move(knots), m.graph().curve().segments());
+  if (!moved.ok()) return moved.status();
+  Result<MotionGraph> g = MotionGraph::FromCurve(std::move(moved).value());
+  if (!g.ok()) return g.status();
+  return Motion::Create(m.shared_path(), std::move(g).value());
+}
+
+// The whole motion resampled through the warp at the frames: for a piece that starts or
+// ends inside the range.
+Result<Motion> Resampled(const Motion& m, const TimeWarp& warp, double rate_hz) {
   const FrameTimes frames = FrameTimesWithin(warp.Forward(m.StartTime()), warp.Forward(m.EndTime()), rate_hz);
   if (frames.count < 2) return Status(ErrorCode::kInvalidArgument, "a warped motion needs at least two frames");
   std::vector<double> t(static_cast<size_t>(frames.count)), s(static_cast<size_t>(frames.count));
@@ -56,9 +79,59 @@ Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz)
     t[static_cast<size_t>(i)] = frames.Time(i);
     s[static_cast<size_t>(i)] = m.graph().Distance(warp(frames.Time(i)));
   }
-  // The warp is monotone, so s is too, up to rounding of the inverse.
-  for (size_t i = 1; i < s.size(); ++i) s[i] = std::max(s[i], s[i - 1]);
+  for (size_t i = 1; i < s.size(); ++i) s[i] = std::max(s[i], s[i - 1]);  // rounding of the inverse
   Result<MotionGraph> g = MotionGraph::FromSamples(t, s);
+  if (!g.ok()) return g.status();
+  return Motion::Create(m.shared_path(), std::move(g).value());
+}
+
+}  // namespace
+
+Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz) {
+  const TimeRange& r = warp.range();
+  const double old_end = r.end_s - warp.shift_s();
+  if (m.EndTime() <= r.start_s) return m;                              // before the range
+  if (m.StartTime() >= old_end) return Shifted(m, warp.shift_s());  // after it
+  if (m.StartTime() > r.start_s || m.EndTime() < old_end) return Resampled(m, warp, rate_hz);
+  internal::CurvePart<double> before, inside, after;
+  internal::Cut(m.graph().curve(), r.start_s, old_end, &before, &inside, &after);
+  for (double& k : after.knots) k += warp.shift_s();
+  // The range: Hermite through the warped values at its ends and the frames inside.
+  std::vector<double> t = {r.start_s};
+  const FrameTimes frames = FrameTimesWithin(r.start_s, r.end_s, rate_hz);
+  for (int64_t i = 0; i < frames.count; ++i) {
+    const double ti = frames.Time(i);
+    if (ti > t.back() + 1e-9 / rate_hz && ti < r.end_s - 1e-9 / rate_hz) t.push_back(ti);
+  }
+  t.push_back(r.end_s);
+  const size_t n = t.size();
+  std::vector<double> v(n), d(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double old_t = i == 0 ? r.start_s : (i + 1 == n ? old_end : warp(t[i]));
+    v[i] = m.graph().Distance(old_t);
+    d[i] = m.graph().Velocity(old_t) * warp.Derivative(t[i]);
+  }
+  for (size_t i = 1; i < n; ++i) v[i] = std::max(v[i], v[i - 1]);
+  // Slopes no larger than keep every interval's control points in order.
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double h = t[i + 1] - t[i], delta = (v[i + 1] - v[i]) / h;
+    d[i] = std::max(d[i], 0.0);
+    d[i + 1] = std::max(d[i + 1], 0.0);
+    if (d[i] + d[i + 1] > 3.0 * delta) {
+      const double scale = d[i] + d[i + 1] > 0 ? 3.0 * delta / (d[i] + d[i + 1]) : 0.0;
+      d[i] *= scale;
+      d[i + 1] *= scale;
+    }
+  }
+  internal::CurvePart<double> middle;
+  middle.knots = t;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double h = t[i + 1] - t[i];
+    middle.segments.push_back(Bezier1{{v[i], v[i] + d[i] * h / 3.0, v[i + 1] - d[i + 1] * h / 3.0, v[i + 1]}});
+  }
+  Result<PiecewiseBezier1> joined = internal::Join<double>({&before, &middle, &after});
+  if (!joined.ok()) return joined.status();
+  Result<MotionGraph> g = MotionGraph::FromCurve(std::move(joined).value());
   if (!g.ok()) return g.status();
   return Motion::Create(m.shared_path(), std::move(g).value());
 }

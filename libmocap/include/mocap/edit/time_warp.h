@@ -22,9 +22,12 @@ class TimeWarp {
   static Result<TimeWarp> FromEdit(const MotionGraph& original, const MotionGraph& edited, TimeRange new_range);
   // Old time for new time t.
   double operator()(double t) const;
+  // dw/dt: 1 before the range, S̄'(t) / S'(w(t)) inside it, 1 after it.
+  double Derivative(double t) const;
   // New time for old time t outside the edited range (times in it are moved inside it).
   double Forward(double t) const;
   double shift_s() const { return shift_; }
+  const TimeRange& range() const { return range_; }
 
  private:
   MotionGraph original_, edited_;
@@ -32,8 +35,11 @@ class TimeWarp {
   double shift_ = 0.0;
 };
 
-// The motion with its time warped: S̄(t_i) = S(w(t_i)) at the frames of the grid at
-// `rate_hz` (k / rate_hz) inside the warped time span, joined by a monotone cubic.
+// The motion with its time warped. Where the warp is a shift or nothing, S is kept (its
+// later part moved by the shift); over the range, S̄ is a cubic Hermite through
+// S(w(t_i)) with slopes S'(w(t_i)) w'(t_i) at the range ends and the frames of the grid at
+// `rate_hz` between them (slopes lowered where needed so that S̄ never decreases), so it
+// is exact at the frames and C1 at the range ends.
 Result<Motion> WarpMotion(const Motion& motion, const TimeWarp& warp, double rate_hz);
 
 // Inverse of a non-decreasing graph: the time at which it reaches distance s, searched in
