@@ -9,6 +9,9 @@ mkdir -p "$out"
 bin=${MOCAP_BUILD_DIR:-build}/bin
 # Noise-aware fit: the curves as JSON and the fitted take at the input's frames.
 "$bin/mocap" fit data/sample_take.csv -o "$out/sample_take_fit.json" --resampled "$out/sample_take_fitted.csv"
+# The example edit list applied to the fitted markers, with a report of what was done.
+"$bin/mocap" edit data/sample_take.csv --edits data/sample_edits.json -o "$out/sample_take_edited.csv" \
+  --report "$out/sample_take_edits.json"
 # The interpolating conversion, resampled at 240 Hz.
 "$bin/mocap" resample data/sample_take.csv -o "$out/sample_take_240hz.csv" --rate 240
 echo "run-sample: outputs are in $out/" >&2
