@@ -13,7 +13,7 @@
 namespace mocap {
 namespace {
 
-constexpr int kFalloffSamples = 16;
+constexpr int kFalloffSamples = 12;
 
 // Global parameter of a curve parameter: knot of the segment plus its local t.
 double Global(const PiecewiseBezier3& q, CurveParameter p) {

@@ -17,11 +17,11 @@ enum class Keep {
 };
 
 // Q~(u) = Q(u) + delta k F~(u) over the parameters [u_alpha, u_beta] the object passes in
-// the range, F~ the positional displacement function of time carried to u (sampled at
-// `falloff_samples` times, interpolated by the smoothest cubic with the continuity asked
-// for at the ends) and k = 1 / F~(u_t); then S rescaled as `keep` says and nudged so that
-// the object is at its old position + delta at time t exactly. The range must see the
-// object move along the path.
+// the range: F~ is the positional displacement function of time carried to u (sampled at
+// 13 evenly spaced times of the range and at t, and interpolated by the smoothest cubic
+// with the continuity asked for at the ends), and k = 1 / F~(u_t). Then S is rescaled as
+// `keep` says and nudged so that the object is at its old position + delta at time t
+// exactly. The range must see the object move along the path.
 Result<Motion> SpatialTranslate(const Motion& motion, double t, const Eigen::Vector3d& delta_mm, TimeRange range,
                                 Keep keep, const EditOptions& options = {});
 
