@@ -115,13 +115,7 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
     m->pieces[p] = std::move(results[i]);
     for (size_t later = p + 1; later < m->pieces.size() && dt != 0.0; ++later) {
       Motion& piece = m->pieces[later];
-      std::vector<double> knots = piece.graph().curve().knots();
-      for (double& k : knots) k += dt;
-      Result<PiecewiseBezier1> moved = PiecewiseBezier1::Create(std::move(knots), piece.graph().curve().segments());
-      if (!moved.ok()) return moved.status();
-      Result<MotionGraph> g = MotionGraph::FromCurve(std::move(moved).value());
-      if (!g.ok()) return g.status();
-      Result<Motion> shifted = Motion::Create(piece.shared_path(), std::move(g).value());
+      Result<Motion> shifted = ShiftedInTime(piece, dt);
       if (!shifted.ok()) return shifted.status();
       piece = std::move(shifted).value();
     }

@@ -56,10 +56,7 @@ double TimeWarp::Derivative(double t) const {
 
 double TimeWarp::Forward(double t) const { return t <= range_.start_s ? t : t + shift_; }
 
-namespace {
-
-// Knots of a graph moved by dt.
-Result<Motion> Shifted(const Motion& m, double dt) {
+Result<Motion> ShiftedInTime(const Motion& m, double dt) {
   std::vector<double> knots = m.graph().curve().knots();
   for (double& k : knots) k += dt;
   Result<PiecewiseBezier1> moved = PiecewiseBezier1::Create(std::move(knots), m.graph().curve().segments());
@@ -68,6 +65,8 @@ Result<Motion> Shifted(const Motion& m, double dt) {
   if (!g.ok()) return g.status();
   return Motion::Create(m.shared_path(), std::move(g).value());
 }
+
+namespace {
 
 // The whole motion resampled through the warp at the frames: for a piece that starts or
 // ends inside the range.
@@ -91,7 +90,7 @@ Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz)
   const TimeRange& r = warp.range();
   const double old_end = r.end_s - warp.shift_s();
   if (m.EndTime() <= r.start_s) return m;                              // before the range
-  if (m.StartTime() >= old_end) return Shifted(m, warp.shift_s());  // after it
+  if (m.StartTime() >= old_end) return ShiftedInTime(m, warp.shift_s());  // after it
   if (m.StartTime() > r.start_s || m.EndTime() < old_end) return Resampled(m, warp, rate_hz);
   internal::CurvePart<double> before, inside, after;
   internal::Cut(m.graph().curve(), r.start_s, old_end, &before, &inside, &after);

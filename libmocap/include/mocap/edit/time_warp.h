@@ -42,6 +42,9 @@ class TimeWarp {
 // is exact at the frames and C1 at the range ends.
 Result<Motion> WarpMotion(const Motion& motion, const TimeWarp& warp, double rate_hz);
 
+// The motion later by dt (its graph's knots moved; the path shared).
+Result<Motion> ShiftedInTime(const Motion& motion, double dt);
+
 // Inverse of a non-decreasing graph: the time at which it reaches distance s, searched in
 // [t0, t1] (the first such time where S is flat).
 double InverseDistance(const MotionGraph& graph, double s, double t0, double t1);
