@@ -21,14 +21,14 @@ using internal::B2;
 using internal::B3;
 
 // A segment's samples folded into its cost: sum_i w_i |sum_j B_j(u_i) b_j - p_i|^2 equals
-// |S (b - o) - H|^2 plus a constant, with M = sum_i w_i beta_i beta_i^T = V L V^T,
-// S = L^(1/2) V^T and H = L^(-1/2) V^T sum_i w_i beta_i (p_i - o)^T (rows of H: the 4
-// eigen-directions; columns: x, y, z). `origin` o keeps the numbers small.
+// |S (b - o) - H|^2 plus a constant the solve does not need, with
+// M = sum_i w_i beta_i beta_i^T = V L V^T, S = L^(1/2) V^T and
+// H = L^(-1/2) V^T sum_i w_i beta_i (p_i - o)^T (rows of H: the 4 eigen-directions;
+// columns: x, y, z). `origin` o keeps the numbers small.
 struct FoldedSamples {
   Eigen::Matrix4d s = Eigen::Matrix4d::Zero();
   Eigen::Matrix<double, 4, 3> h = Eigen::Matrix<double, 4, 3>::Zero();
   Vec origin = Vec::Zero();
-  double constant = 0.0;  // the part of the cost no control point can remove
 };
 
 // Segment k's cost on (P_k, d_out, a, c, d_in, P_{k+1}): control points P_k, P_k + a d_out,
@@ -254,7 +254,6 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
       const Vec p = samples.row(static_cast<Eigen::Index>(i)).transpose() - folded[k].origin;
       m[k].noalias() += w * beta * beta.transpose();
       g[k].noalias() += w * beta * p.transpose();
-      folded[k].constant += w * p.squaredNorm();
     }
     for (size_t k = 0; k < count; ++k) {
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(m[k]);
