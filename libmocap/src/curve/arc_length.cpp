@@ -76,20 +76,22 @@ ArcLength::ArcLength(const PiecewiseBezier3& curve, const ArcLength& previous)
   segment_first_piece_.assign(previous.segment_first_piece_.begin(), previous.segment_first_piece_.begin() + prefix);
   // The changed stretch: built.
   for (int i = prefix; i < n - suffix; ++i) AddSegment(i);
-  // The shared end: copied, renumbered and moved along by the change of length before it.
+  // The shared end: copied in bulk, then renumbered and moved along by the change of
+  // length before it.
   const int old_first = old_n - suffix;
   const size_t old_piece = previous.segment_first_piece_[static_cast<size_t>(old_first)];
   const double shift = piece_start_s_.back() - previous.piece_start_s_[old_piece];
   const int renumber = n - old_n;
+  const size_t new_piece = pieces_.size();
+  std::copy(previous.derivatives_.begin() + old_first, previous.derivatives_.end(), derivatives_.begin() + (old_first + renumber));
+  pieces_.insert(pieces_.end(), previous.pieces_.begin() + static_cast<long>(old_piece), previous.pieces_.end());
+  for (size_t p = new_piece; p < pieces_.size(); ++p) pieces_[p].segment += renumber;
+  const size_t first_s = piece_start_s_.size();
+  piece_start_s_.insert(piece_start_s_.end(), previous.piece_start_s_.begin() + static_cast<long>(old_piece) + 1, previous.piece_start_s_.end());
+  for (size_t p = first_s; p < piece_start_s_.size(); ++p) piece_start_s_[p] += shift;
+  const long moved = static_cast<long>(new_piece) - static_cast<long>(old_piece);
   for (int j = old_first; j < old_n; ++j) {
-    derivatives_[static_cast<size_t>(j + renumber)] = previous.derivatives_[static_cast<size_t>(j)];
-    segment_first_piece_.push_back(pieces_.size());
-    for (size_t p = previous.segment_first_piece_[static_cast<size_t>(j)]; p < previous.segment_first_piece_[static_cast<size_t>(j) + 1]; ++p) {
-      Piece piece = previous.pieces_[p];
-      piece.segment += renumber;
-      pieces_.push_back(piece);
-      piece_start_s_.push_back(previous.piece_start_s_[p + 1] + shift);
-    }
+    segment_first_piece_.push_back(static_cast<size_t>(static_cast<long>(previous.segment_first_piece_[static_cast<size_t>(j)]) + moved));
   }
   segment_first_piece_.push_back(pieces_.size());
 }
