@@ -79,4 +79,29 @@ Result<PiecewiseBezier<P>> AddOver(const PiecewiseBezier<P>& c, const PiecewiseB
   return Join<P>({&before, &middle, &after});
 }
 
+// The cubic Hermite through values v (made non-decreasing) at knots t with slopes d,
+// slopes lowered where needed (never raised) so that every segment's control values are in
+// order and the curve never decreases.
+inline CurvePart<double> MonotoneHermite(const std::vector<double>& t, std::vector<double> v, std::vector<double> d) {
+  const size_t n = t.size();
+  for (size_t i = 1; i < n; ++i) v[i] = std::max(v[i], v[i - 1]);
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double delta = (v[i + 1] - v[i]) / (t[i + 1] - t[i]);
+    d[i] = std::max(d[i], 0.0);
+    d[i + 1] = std::max(d[i + 1], 0.0);
+    if (d[i] + d[i + 1] > 3.0 * delta) {
+      const double scale = d[i] + d[i + 1] > 0 ? 3.0 * delta / (d[i] + d[i + 1]) : 0.0;
+      d[i] *= scale;
+      d[i + 1] *= scale;
+    }
+  }
+  CurvePart<double> part;
+  part.knots = t;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double h = t[i + 1] - t[i];
+    part.segments.push_back(Bezier1{{v[i], v[i] + d[i] * h / 3.0, v[i + 1] - d[i + 1] * h / 3.0, v[i + 1]}});
+  }
+  return part;
+}
+
 }  // namespace mocap::internal

@@ -20,12 +20,9 @@ double Global(const PiecewiseBezier3& q, CurveParameter p) {
   return q.knots()[static_cast<size_t>(p.segment)] + p.t * q.SegmentWidth(p.segment);
 }
 
-// F~ over [ua, ub]: the falloff of time carried to u, through (u_j, F(x_j)) with zero
-// slope (and for C2 zero curvature) at the ends.
-Result<PiecewiseBezier1> FalloffInU(const Motion& m, const PiecewiseBezier1& f, TimeRange r, double t, Continuity c) {
-  const PiecewiseBezier3& q = m.path().curve();
-  // Evenly spaced times and t itself (evenly spaced ones too close to t left out, so that no
-  // interval is a sliver).
+// The times at which the falloff is carried to u: evenly spaced ones and t itself (evenly
+// spaced ones too close to t left out, so that no interval is a sliver).
+std::vector<double> FalloffTimes(TimeRange r, double t) {
   const double step = r.Width() / kFalloffSamples;
   std::vector<double> times;
   for (int j = 0; j <= kFalloffSamples; ++j) {
@@ -34,6 +31,60 @@ Result<PiecewiseBezier1> FalloffInU(const Motion& m, const PiecewiseBezier1& f, 
   }
   times.push_back(t);
   std::sort(times.begin(), times.end());
+  return times;
+}
+
+// Keeping the duration with C1 ends: the object keeps its schedule along the path, at every
+// time t' of the range at the same parameter u(t') = A⁻¹(S(t')) of the moved path, so
+// S̄(t') = Ā(u(t')), and P̄(t') = P(t') + delta k F~(u(t')). Built as a monotone Hermite
+// through those values (with their exact slopes S'(t') |Q~'(u)| / |Q'(u)|) at the falloff's
+// times and every 1/240 s; the falloff's own times among them make the opposite move
+// rebuild the same falloff, so it restores the motion.
+Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3& moved, const ArcLength& new_a, TimeRange r,
+                                         double t, double length) {
+  // The falloff's times (the range's ends and t among them) exactly, and a dense grid
+  // between them.
+  const std::vector<double> falloff = FalloffTimes(r, t);
+  std::vector<double> kept = falloff;
+  const int dense = std::max(1, static_cast<int>(std::ceil(r.Width() * 240.0)));
+  for (int i = 1; i < dense; ++i) {
+    const double x = r.start_s + r.Width() * i / dense;
+    const auto next = std::lower_bound(falloff.begin(), falloff.end(), x);
+    const bool near = (next != falloff.end() && *next - x < 1e-6 * r.Width()) ||
+                      (next != falloff.begin() && x - *(next - 1) < 1e-6 * r.Width());
+    if (!near) kept.push_back(x);
+  }
+  std::sort(kept.begin(), kept.end());
+  const PiecewiseBezier3& q = m.path().curve();
+  std::vector<double> v(kept.size()), d(kept.size());
+  for (size_t i = 0; i < kept.size(); ++i) {
+    const double u = Global(q, m.PathParameter(kept[i]));
+    v[i] = new_a.Length(u);
+    const double old_speed = q.Derivative(u).norm(), new_speed = moved.Derivative(u).norm();
+    d[i] = m.graph().Velocity(kept[i]) * (old_speed > 0 ? new_speed / old_speed : 1.0);
+  }
+  internal::CurvePart<double> before, inside, after;
+  internal::Cut(m.graph().curve(), r.start_s, r.end_s, &before, &inside, &after);
+  const double grown = v.back() - inside.segments.back().b[3];
+  for (Bezier1& seg : after.segments) {
+    for (double& x : seg.b) x += grown;
+  }
+  // The range's ends keep their values and slopes exactly (Q is unchanged there).
+  v.front() = inside.segments.front().b[0];
+  const internal::CurvePart<double> middle = internal::MonotoneHermite(kept, std::move(v), std::move(d));
+  Result<PiecewiseBezier1> joined = internal::Join<double>({&before, &middle, &after});
+  if (!joined.ok()) return joined.status();
+  Result<MotionGraph> g = MotionGraph::FromCurve(std::move(joined).value());
+  if (!g.ok()) return g;
+  if (g->curve().segments().back().b[3] > length * (1 + 1e-9)) return Status(ErrorCode::kInvalidArgument, "the object would leave its path");
+  return g;
+}
+
+// F~ over [ua, ub]: the falloff of time carried to u, through (u_j, F(x_j)) with zero
+// slope (and for C2 zero curvature) at the ends.
+Result<PiecewiseBezier1> FalloffInU(const Motion& m, const PiecewiseBezier1& f, TimeRange r, double t, Continuity c) {
+  const PiecewiseBezier3& q = m.path().curve();
+  const std::vector<double> times = FalloffTimes(r, t);
   std::vector<double> u, v;
   const double u_end = Global(q, m.PathParameter(r.end_s));
   double min_gap = 0.0;
@@ -121,6 +172,11 @@ Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d
   const double s_goal = new_a.Length(ut);
   // The object covers the range from where it was: S before the range and the distances
   // inside it keep their place on the path (A is unchanged before u_alpha).
+  if (keep == Keep::kDuration && o.continuity == Continuity::kC1) {
+    Result<MotionGraph> graph = ScheduleKeepingGraph(m, *displaced, new_a, r, t, path.Length());
+    if (!graph.ok()) return Status(graph.status().code(), "spatial_translate: " + graph.status().message());
+    return Motion::Create(std::move(path), std::move(graph).value());
+  }
   const PiecewiseBezier1& s = m.graph().curve();
   Result<MotionGraph> scaled = keep == Keep::kDuration
                                    ? internal::ScaledGraph(s, path.Length(), r, 1.0, factor, o)

@@ -110,24 +110,7 @@ Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz)
     v[i] = m.graph().Distance(old_t);
     d[i] = m.graph().Velocity(old_t) * warp.Derivative(t[i]);
   }
-  for (size_t i = 1; i < n; ++i) v[i] = std::max(v[i], v[i - 1]);
-  // Slopes no larger than keep every interval's control points in order.
-  for (size_t i = 0; i + 1 < n; ++i) {
-    const double h = t[i + 1] - t[i], delta = (v[i + 1] - v[i]) / h;
-    d[i] = std::max(d[i], 0.0);
-    d[i + 1] = std::max(d[i + 1], 0.0);
-    if (d[i] + d[i + 1] > 3.0 * delta) {
-      const double scale = d[i] + d[i + 1] > 0 ? 3.0 * delta / (d[i] + d[i + 1]) : 0.0;
-      d[i] *= scale;
-      d[i + 1] *= scale;
-    }
-  }
-  internal::CurvePart<double> middle;
-  middle.knots = t;
-  for (size_t i = 0; i + 1 < n; ++i) {
-    const double h = t[i + 1] - t[i];
-    middle.segments.push_back(Bezier1{{v[i], v[i] + d[i] * h / 3.0, v[i + 1] - d[i + 1] * h / 3.0, v[i + 1]}});
-  }
+  const internal::CurvePart<double> middle = internal::MonotoneHermite(t, std::move(v), std::move(d));
   Result<PiecewiseBezier1> joined = internal::Join<double>({&before, &middle, &after});
   if (!joined.ok()) return joined.status();
   Result<MotionGraph> g = MotionGraph::FromCurve(std::move(joined).value());
