@@ -249,18 +249,13 @@ int RunEdit(const EditArgs& args) {
     for (const Motion& p : m.pieces) end = std::max(end, p.EndTime());
   }
   const int64_t count = static_cast<int64_t>(std::floor((end - take.StartTime()) * take.frame_rate_hz + 1e-6)) + 1;
+  const FrameTimes frames{take.StartTime(), take.frame_rate_hz, count};
   Take out = take;
   for (size_t k = 0; k < markers.size(); ++k) {
     Track& track = out.tracks[k];
-    track.positions_mm = Eigen::MatrixX3d::Constant(count, 3, std::numeric_limits<double>::quiet_NaN());
-    for (const Motion& p : markers[k].pieces) {
-      const FrameTimes inside = FrameTimesWithin(p.StartTime(), p.EndTime(), take.frame_rate_hz);
-      const Eigen::MatrixX3d positions = Resample(p, inside);
-      for (int64_t i = 0; i < inside.count; ++i) {
-        const int64_t row = std::llround((inside.Time(i) - take.StartTime()) * take.frame_rate_hz);
-        if (row >= 0 && row < count) track.positions_mm.row(row) = positions.row(i);
-      }
-    }
+    std::vector<const Motion*> pieces;
+    for (const Motion& p : markers[k].pieces) pieces.push_back(&p);
+    track.positions_mm = ResamplePieces(pieces, frames);
     track.residuals = Eigen::VectorXd::Zero(count);
     for (int64_t i = 0; i < count; ++i) {
       if (!track.positions_mm.row(i).allFinite()) track.residuals[i] = -1.0;

@@ -83,8 +83,8 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
   const Eigen::Vector3d move = e.op == EditOp::kReach ? Eigen::Vector3d(e.vector_mm - first.Position(e.time_s)) : e.vector_mm;
   Result<Motion> reference = EditOne(e, first, move);
   if (!reference.ok()) return Status(reference.status().code(), "marker '" + edited[0].first->name + "': " + reference.status().message());
-  // A reach that stayed on the path is a timing edit.
-  const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && reference->path().curve().SegmentCount() == first.path().curve().SegmentCount());
+  // A reach to a point on the path is a timing edit.
+  const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && IsOnPath(first.path(), e.vector_mm, ReachOptions{}.on_path_mm));
   const double shift = reference->EndTime() - first.EndTime();
   std::vector<Motion> results = {std::move(reference).value()};
   if (timing && edited.size() > 1) {
@@ -100,9 +100,9 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
   } else {
     for (size_t i = 1; i < edited.size(); ++i) {
       const Motion& m = edited[i].first->pieces[edited[i].second];
-      const Eigen::Vector3d own_move = e.op == EditOp::kReach ? move : e.vector_mm;
-      Result<Motion> r = e.op == EditOp::kReach ? SpatialTranslate(m, e.time_s, own_move, e.range, e.keep, e.options)
-                                                : EditOne(e, m, own_move);
+      // The others take the first marker's move (a reach's target is the first marker's).
+      Result<Motion> r = e.op == EditOp::kReach ? SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options)
+                                                : EditOne(e, m, move);
       if (!r.ok()) return Status(r.status().code(), "marker '" + edited[i].first->name + "': " + r.status().message());
       results.push_back(std::move(r).value());
     }

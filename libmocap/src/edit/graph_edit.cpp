@@ -36,20 +36,16 @@ void Transform(Piece* p, double t0, double time_scale, double shift, double v0, 
 }
 
 
-// f on [0, 1] mapped to [t0, t1] and scaled, zero elsewhere on [start, end].
-PiecewiseBezier1 OnTime(const PiecewiseBezier1& f, double t0, double t1, double scale, double start, double end) {
+// f on [0, 1] mapped to [t0, t1] and scaled.
+PiecewiseBezier1 OnTime(const PiecewiseBezier1& f, double t0, double t1, double scale) {
   std::vector<double> knots;
-  std::vector<Bezier1> segments;
-  const Bezier1 zero{{0.0, 0.0, 0.0, 0.0}};
-  if (t0 > start) knots.push_back(start), segments.push_back(zero);
   for (size_t i = 0; i < f.knots().size(); ++i) {
     knots.push_back(i == 0 ? t0 : (i + 1 == f.knots().size() ? t1 : t0 + f.knots()[i] * (t1 - t0)));
   }
-  for (Bezier1 seg : f.segments()) {
+  std::vector<Bezier1> segments = f.segments();
+  for (Bezier1& seg : segments) {
     for (double& v : seg.b) v *= scale;
-    segments.push_back(seg);
   }
-  if (t1 < end) knots.push_back(end), segments.push_back(zero);
   return PiecewiseBezier1(std::move(knots), std::move(segments));
 }
 
@@ -145,7 +141,7 @@ Result<Motion> TemporalTranslate(const Motion& m, double t, double delta, TimeRa
   if (!f.ok()) return Status(f.status().code(), "temporal_translate: " + f.status().message());
   const PiecewiseBezier1& s = m.graph().curve();
   const GraphFor graph_for = [&](double d) {
-    return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, d, r.start_s, r.end_s)), m.path().Length());
+    return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, d)), m.path().Length());
   };
   return Apply(m, graph_for, 0.0, delta, -std::numeric_limits<double>::infinity(), "temporal_translate", "delta_mm", o.clamp);
 }
@@ -157,7 +153,7 @@ Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r,
   if (!g.ok()) return Status(g.status().code(), "velocity: " + g.status().message());
   const PiecewiseBezier1& s = m.graph().curve();
   const GraphFor graph_for = [&](double v) {
-    return Checked(AddOver(s, OnTime(*g, r.start_s, r.end_s, v * r.Width(), r.start_s, r.end_s)), m.path().Length());
+    return Checked(AddOver(s, OnTime(*g, r.start_s, r.end_s, v * r.Width())), m.path().Length());
   };
   return Apply(m, graph_for, 0.0, dv, -std::numeric_limits<double>::infinity(), "velocity", "delta_mm_per_s", o.clamp);
 }
@@ -199,7 +195,7 @@ Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRa
     Result<PiecewiseBezier1> f = EndCorrection(d0, d1, e0, e1, o.correction_k, o.continuity);
     if (!f.ok()) return f.status();
     Result<PiecewiseBezier1> sum =
-        AddOver(result, OnTime(*f, r.start_s, r.start_s + w, 1.0, r.start_s, r.start_s + w));
+        AddOver(result, OnTime(*f, r.start_s, r.start_s + w, 1.0));
     if (!sum.ok()) return sum.status();
     result = std::move(sum).value();
   }
@@ -210,7 +206,7 @@ Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, do
                                     const EditOptions& o) {
   Result<PiecewiseBezier1> f = PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return f.status();
-  return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, delta, r.start_s, r.end_s)), length);
+  return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, delta)), length);
 }
 
 }  // namespace internal

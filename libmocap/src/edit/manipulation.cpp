@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include "mocap/edit/time_warp.h"
+
 namespace mocap {
 namespace {
 
@@ -82,14 +84,8 @@ double VelocityDragDelta(double delta_s_mm, double frame_interval_s) { return de
 RangeBar PlaceRangeBar(const Motion& m, const Camera& camera, const Eigen::Vector2d& mouse) {
   const CurveParameter u = ClosestPathParameterToRay(m.path(), camera.RayThrough(mouse));
   const double s = m.path().arc_length().Length(u);
-  // The first time the object is there: S⁻¹(s) by bisection on the monotone S.
-  double lo = m.StartTime(), hi = m.EndTime();
-  for (int i = 0; i < 100 && hi - lo > 1e-13 * std::max(1.0, std::abs(hi)); ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (m.graph().Distance(mid) < s ? lo : hi) = mid;
-  }
   RangeBar bar;
-  bar.time_s = hi;
+  bar.time_s = InverseDistance(m.graph(), s, m.StartTime(), m.EndTime());  // the first time it is there
   bar.position = m.path().Position(u);
   const Bezier3& seg = m.path().curve().segment(u.segment);
   const Eigen::Vector3d d1 = seg.Derivative(u.t), d2 = seg.SecondDerivative(u.t);

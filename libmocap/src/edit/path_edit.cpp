@@ -9,6 +9,7 @@
 #include "edit/curve_parts.h"
 #include "edit/graph_ops.h"
 #include "edit/smoothest.h"
+#include "fit/projection.h"
 
 namespace mocap {
 namespace {
@@ -121,22 +122,18 @@ CurveParameter ClosestPathParameter(const MotionPath& path, const Eigen::Vector3
   double best_d = std::numeric_limits<double>::infinity();
   const PiecewiseBezier3& q = path.curve();
   for (int k = 0; k < q.SegmentCount(); ++k) {
-    const Bezier3& b = q.segment(k);
+    const internal::PowerCubic b(q.segment(k));
     for (double start : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-      double u = start;
-      for (int iter = 0; iter < 20; ++iter) {
-        const Eigen::Vector3d d = b.Evaluate(u) - p, d1 = b.Derivative(u), d2 = b.SecondDerivative(u);
-        const double den = d1.dot(d1) + d.dot(d2);
-        if (!(std::abs(den) > 0)) break;
-        const double next = std::clamp(u - d.dot(d1) / den, 0.0, 1.0);
-        if (std::abs(next - u) < 1e-15) break;
-        u = next;
-      }
-      const double dist = (b.Evaluate(u) - p).squaredNorm();
-      if (dist < best_d) best_d = dist, best = CurveParameter{k, u};
+      double d = 0.0;
+      const double u = internal::Project(b, p, start, &d);
+      if (d < best_d) best_d = d, best = CurveParameter{k, u};
     }
   }
   return best;
+}
+
+bool IsOnPath(const MotionPath& path, const Eigen::Vector3d& p, double tolerance_mm) {
+  return (path.Position(ClosestPathParameter(path, p)) - p).norm() <= tolerance_mm;
 }
 
 Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d& delta, TimeRange r, Keep keep,
@@ -197,9 +194,8 @@ Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d
 
 Result<Motion> Reach(const Motion& m, double t, const Eigen::Vector3d& target, TimeRange r, Keep keep,
                      const ReachOptions& o) {
-  const CurveParameter closest = ClosestPathParameter(m.path(), target);
-  if ((m.path().Position(closest) - target).norm() <= o.on_path_mm) {
-    const double delta = m.path().arc_length().Length(closest) - m.graph().Distance(t);
+  if (IsOnPath(m.path(), target, o.on_path_mm)) {
+    const double delta = m.path().arc_length().Length(ClosestPathParameter(m.path(), target)) - m.graph().Distance(t);
     return TemporalTranslate(m, t, delta, r, o.edit);
   }
   return SpatialTranslate(m, t, target - m.Position(t), r, keep, o.edit);

@@ -226,14 +226,9 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
 }
 
 Eigen::MatrixX3d ResampleFit(const TrackFit& fit, const FrameTimes& frames) {
-  Eigen::MatrixX3d out = Eigen::MatrixX3d::Constant(frames.count, 3, kNaN);
-  for (const FitPiece& piece : fit.pieces) {
-    const Eigen::MatrixX3d p = Resample(piece.motion, frames);
-    for (int64_t i = 0; i < frames.count; ++i) {
-      if (p.row(i).allFinite()) out.row(i) = p.row(i);
-    }
-  }
-  return out;
+  std::vector<const Motion*> pieces;
+  for (const FitPiece& piece : fit.pieces) pieces.push_back(&piece.motion);
+  return ResamplePieces(pieces, frames);
 }
 
 }  // namespace mocap

@@ -45,4 +45,7 @@ Result<Motion> Reach(const Motion& motion, double t, const Eigen::Vector3d& targ
 // The closest point on the path to p (a global search over every segment).
 CurveParameter ClosestPathParameter(const MotionPath& path, const Eigen::Vector3d& p);
 
+// True when p lies within tolerance_mm of the path: where `reach` moves in time only.
+bool IsOnPath(const MotionPath& path, const Eigen::Vector3d& p, double tolerance_mm);
+
 }  // namespace mocap

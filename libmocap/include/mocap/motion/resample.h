@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "mocap/motion/motion.h"
@@ -31,5 +33,9 @@ struct ResampleOptions {
 // #frames by 3 positions in mm; NaN rows outside the motion's time range.
 Eigen::MatrixX3d Resample(const Motion& motion, const FrameTimes& frames,
                           const ResampleOptions& options = {});
+
+// The pieces of one track (motions over separate time spans) at the frames: each frame
+// from the piece that covers it (the later one where two meet), NaN where none does.
+Eigen::MatrixX3d ResamplePieces(const std::vector<const Motion*>& pieces, const FrameTimes& frames);
 
 }  // namespace mocap
