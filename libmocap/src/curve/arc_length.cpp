@@ -70,6 +70,13 @@ ArcLength::ArcLength(const PiecewiseBezier3& curve, const ArcLength& previous)
   derivatives_.resize(static_cast<size_t>(n));
   // The shared start: copied as it is.
   const size_t prefix_pieces = previous.segment_first_piece_[static_cast<size_t>(prefix)];
+  // Room for everything up front: growing while the changed stretch is built would copy the
+  // shared start again.
+  const size_t changed_segments = static_cast<size_t>(std::max(0, n - suffix - prefix));
+  const size_t expected = previous.pieces_.size() + 64 * changed_segments;
+  pieces_.reserve(expected);
+  piece_start_s_.reserve(expected + 1);
+  segment_first_piece_.reserve(static_cast<size_t>(n) + 1);
   std::copy(previous.derivatives_.begin(), previous.derivatives_.begin() + prefix, derivatives_.begin());
   pieces_.assign(previous.pieces_.begin(), previous.pieces_.begin() + static_cast<long>(prefix_pieces));
   piece_start_s_.assign(previous.piece_start_s_.begin(), previous.piece_start_s_.begin() + static_cast<long>(prefix_pieces) + 1);
