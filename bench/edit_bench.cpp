@@ -2,7 +2,9 @@
 // from the start state and resamples the affected range.
 //   BM_DragTemporalTranslate  one marker, 10 minutes at 120 Hz (72,000 frames), fitted
 //   BM_DragVelocity           the same with velocity control
-//   BM_DragSpatialTranslate   the same with a spatial move (keep duration)
+//   BM_DragSpatialTranslate   the same with a spatial move (keep duration), prepared once
+//                             per drag (SpatialTranslation::Prepare) and applied per update
+//   BM_SpatialTranslateUnprepared  the same move made from scratch each time
 //   BM_DragAllMarkers         temporal translation on all 50 markers of a 60 s take
 //                             (the first marker's edit, the others by its time warp)
 // Each iteration uses a different drag value, as a mouse would.
@@ -77,12 +79,25 @@ void BM_DragVelocity(benchmark::State& state) {
 }
 BENCHMARK(BM_DragVelocity)->Unit(benchmark::kMicrosecond);
 
+// A drag prepares its spatial translation once (the falloff carried to u depends on the
+// start state only); each update applies it.
 void BM_DragSpatialTranslate(benchmark::State& state) {
+  const mocap::Motion& m = LongWalk();
+  const mocap::TimeRange r = Range(m);
+  const mocap::SpatialTranslation prepared =
+      mocap::SpatialTranslation::Prepare(m, 0.5 * (r.start_s + r.end_s), r, mocap::Keep::kDuration).value();
+  Drag(state, [&prepared](const mocap::Motion&, double, double d, mocap::TimeRange) {
+    return prepared.Apply(Eigen::Vector3d(0, 0, d));
+  });
+}
+BENCHMARK(BM_DragSpatialTranslate)->Unit(benchmark::kMicrosecond);
+
+void BM_SpatialTranslateUnprepared(benchmark::State& state) {
   Drag(state, [](const mocap::Motion& m, double t, double d, mocap::TimeRange r) {
     return mocap::SpatialTranslate(m, t, Eigen::Vector3d(0, 0, d), r, mocap::Keep::kDuration);
   });
 }
-BENCHMARK(BM_DragSpatialTranslate)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SpatialTranslateUnprepared)->Unit(benchmark::kMicrosecond);
 
 void BM_DragAllMarkers(benchmark::State& state) {
   const std::vector<mocap::MarkerMotions>& start = Take50();

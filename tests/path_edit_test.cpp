@@ -65,6 +65,30 @@ TEST(SpatialTranslate, MovesTheObjectExactlyAndKeepsWhatItShould) {
   }
 }
 
+// A drag prepares once and applies many deltas: each application is exactly the one-shot
+// edit, bit for bit, and the preparation is not changed by being applied.
+TEST(SpatialTranslation, PreparedOnceAppliesExactlyAsTheOneShotEdit) {
+  const Motion m = RandomMotion(7);
+  const TimeRange r{3.0, 6.0};
+  const double t = 4.4;
+  for (Keep keep : {Keep::kDuration, Keep::kVelocity}) {
+    const SpatialTranslation prepared = Ok(SpatialTranslation::Prepare(m, t, r, keep));
+    for (double d : {5.0, -12.0, 20.0, 5.0}) {
+      const Eigen::Vector3d delta(d, 0.5 * d, -0.25 * d);
+      const Motion a = Ok(prepared.Apply(delta));
+      const Motion b = Ok(SpatialTranslate(m, t, delta, r, keep));
+      ASSERT_EQ(a.path().curve().SegmentCount(), b.path().curve().SegmentCount());
+      for (int k = 0; k < a.path().curve().SegmentCount(); ++k) EXPECT_EQ(a.path().curve().segment(k).b, b.path().curve().segment(k).b);
+      EXPECT_EQ(a.path().curve().knots(), b.path().curve().knots());
+      EXPECT_EQ(a.graph().curve().knots(), b.graph().curve().knots());
+      for (int k = 0; k < a.graph().curve().SegmentCount(); ++k) EXPECT_EQ(a.graph().curve().segment(k).b, b.graph().curve().segment(k).b);
+      EXPECT_LT((a.Position(t) - (m.Position(t) + delta)).norm(), 1e-6);
+    }
+  }
+  EXPECT_FALSE(SpatialTranslation::Prepare(m, 7.0, r, Keep::kDuration).ok());  // t outside the range
+  EXPECT_FALSE(SpatialTranslation().Apply(Eigen::Vector3d(1, 0, 0)).ok());    // never prepared
+}
+
 TEST(Reach, OnThePathMovesInTimeOffThePathMovesThePath) {
   const Motion m = RandomMotion(9);
   const TimeRange r{2.0, 6.0};

@@ -136,8 +136,8 @@ bool IsOnPath(const MotionPath& path, const Eigen::Vector3d& p, double tolerance
   return (path.Position(ClosestPathParameter(path, p)) - p).norm() <= tolerance_mm;
 }
 
-Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d& delta, TimeRange r, Keep keep,
-                                const EditOptions& o) {
+Result<SpatialTranslation> SpatialTranslation::Prepare(const Motion& m, double t, TimeRange r, Keep keep,
+                                                       const EditOptions& o) {
   if (!(r.end_s > r.start_s) || r.start_s < m.StartTime() || r.end_s > m.EndTime()) {
     return Status(ErrorCode::kInvalidArgument, "spatial_translate: range_s must be a non-empty part of the motion's time span");
   }
@@ -146,50 +146,77 @@ Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d
   if (!f.ok()) return Status(f.status().code(), "spatial_translate: " + f.status().message());
   Result<PiecewiseBezier1> falloff = FalloffInU(m, *f, r, t, o.continuity);
   if (!falloff.ok()) return falloff.status();
+  SpatialTranslation prepared;
+  prepared.motion_ = &m;
+  prepared.t_ = t;
+  prepared.range_ = r;
+  prepared.keep_ = keep;
+  prepared.options_ = o;
+  prepared.u_t_ = Global(m.path().curve(), m.PathParameter(t));
+  const double k = 1.0 / falloff->Evaluate(prepared.u_t_);
+  std::vector<Bezier1> scaled = falloff->segments();
+  for (Bezier1& seg : scaled) {
+    for (double& b : seg.b) b *= k;
+  }
+  prepared.falloff_ = PiecewiseBezier1(falloff->knots(), std::move(scaled));
+  return prepared;
+}
+
+Result<Motion> SpatialTranslation::Apply(const Eigen::Vector3d& delta) const {
+  if (motion_ == nullptr) return Status(ErrorCode::kInvalidArgument, "spatial_translate: applied before it was prepared");
+  const Motion& m = *motion_;
+  const TimeRange r = range_;
+  const EditOptions& o = options_;
   const PiecewiseBezier3& q = m.path().curve();
-  const double ut = Global(q, m.PathParameter(t));
-  const double k = 1.0 / falloff->Evaluate(ut);
   // delta k F~ as a 3D curve over [u_alpha, u_beta], added exactly there.
   std::vector<Bezier3> segments;
-  for (const Bezier1& seg : falloff->segments()) {
+  segments.reserve(falloff_.segments().size());
+  for (const Bezier1& seg : falloff_.segments()) {
     Bezier3 b;
-    for (int i = 0; i < 4; ++i) b.b[static_cast<size_t>(i)] = (k * seg.b[static_cast<size_t>(i)]) * delta;
+    for (int i = 0; i < 4; ++i) b.b[static_cast<size_t>(i)] = seg.b[static_cast<size_t>(i)] * delta;
     segments.push_back(b);
   }
-  Result<PiecewiseBezier3> displaced = internal::AddOver(q, PiecewiseBezier3(falloff->knots(), std::move(segments)));
+  Result<PiecewiseBezier3> displaced = internal::AddOver(q, PiecewiseBezier3(falloff_.knots(), std::move(segments)));
   if (!displaced.ok()) return displaced.status();
   MotionPath path(*displaced, m.path());  // only the displaced stretch's tables are built
   // Where the object must be on the new path, and the range's new length.
   const ArcLength& old_a = m.path().arc_length();
   const ArcLength& new_a = path.arc_length();
-  const double ua = falloff->StartKnot(), ub = falloff->EndKnot();
+  const double ua = falloff_.StartKnot(), ub = falloff_.EndKnot();
   const double old_range = old_a.Length(ub) - old_a.Length(ua), new_range = new_a.Length(ub) - new_a.Length(ua);
   if (!(old_range > 0)) return Status(ErrorCode::kInvalidArgument, "spatial_translate: the object does not move along its path in range_s");
   const double factor = new_range / old_range;
-  const double s_goal = new_a.Length(ut);
+  const double s_goal = new_a.Length(u_t_);
   // The object covers the range from where it was: S before the range and the distances
   // inside it keep their place on the path (A is unchanged before u_alpha).
-  if (keep == Keep::kDuration && o.continuity == Continuity::kC1) {
-    Result<MotionGraph> graph = ScheduleKeepingGraph(m, *displaced, new_a, r, t, path.Length());
+  if (keep_ == Keep::kDuration && o.continuity == Continuity::kC1) {
+    Result<MotionGraph> graph = ScheduleKeepingGraph(m, *displaced, new_a, r, t_, path.Length());
     if (!graph.ok()) return Status(graph.status().code(), "spatial_translate: " + graph.status().message());
     return Motion::Create(std::move(path), std::move(graph).value());
   }
   const PiecewiseBezier1& s = m.graph().curve();
-  Result<MotionGraph> scaled = keep == Keep::kDuration
+  Result<MotionGraph> scaled = keep_ == Keep::kDuration
                                    ? internal::ScaledGraph(s, path.Length(), r, 1.0, factor, o)
                                    : internal::ScaledGraph(s, path.Length(), r, factor, factor, o);
   if (!scaled.ok()) return Status(scaled.status().code(), "spatial_translate: " + scaled.status().message());
-  const TimeRange new_range_s{r.start_s, keep == Keep::kDuration ? r.end_s : r.start_s + factor * r.Width()};
-  if (!(t < new_range_s.end_s)) {
+  const TimeRange new_range_s{r.start_s, keep_ == Keep::kDuration ? r.end_s : r.start_s + factor * r.Width()};
+  if (!(t_ < new_range_s.end_s)) {
     return Status(ErrorCode::kInvalidArgument, "spatial_translate: keeping the velocity shortens range_s to before time_s; keep the duration instead");
   }
-  const double nudge = s_goal - scaled->Distance(t);
-  Result<MotionGraph> graph = internal::TranslatedGraph(scaled->curve(), path.Length(), t, nudge, new_range_s, o);
+  const double nudge = s_goal - scaled->Distance(t_);
+  Result<MotionGraph> graph = internal::TranslatedGraph(scaled->curve(), path.Length(), t_, nudge, new_range_s, o);
   if (!graph.ok()) {
     return Status(graph.status().code(), "spatial_translate: delta_mm too large for this range (" + graph.status().message() +
                                              "); use a smaller move or a wider range");
   }
   return Motion::Create(std::move(path), std::move(graph).value());
+}
+
+Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d& delta, TimeRange r, Keep keep,
+                                const EditOptions& o) {
+  Result<SpatialTranslation> prepared = SpatialTranslation::Prepare(m, t, r, keep, o);
+  if (!prepared.ok()) return prepared.status();
+  return prepared->Apply(delta);
 }
 
 Result<Motion> Reach(const Motion& m, double t, const Eigen::Vector3d& target, TimeRange r, Keep keep,

@@ -30,6 +30,29 @@ enum class Keep {
 Result<Motion> SpatialTranslate(const Motion& motion, double t, const Eigen::Vector3d& delta_mm, TimeRange range,
                                 Keep keep, const EditOptions& options = {});
 
+// A spatial translation prepared for a drag: everything that depends only on the start
+// motion, the range, t and the options (the checks, the falloff carried to u, the cut of S)
+// is done once, so that each update only scales the falloff by its delta, adds it to Q,
+// rebuilds the displaced stretch's arc-length tables and S over the range. Apply(delta)
+// gives exactly what SpatialTranslate(motion, t, delta, ...) gives; the motion passed to
+// Prepare must outlive the preparation.
+class SpatialTranslation {
+ public:
+  SpatialTranslation() = default;  // unprepared: Apply() refuses
+  static Result<SpatialTranslation> Prepare(const Motion& motion, double t, TimeRange range, Keep keep,
+                                            const EditOptions& options = {});
+  Result<Motion> Apply(const Eigen::Vector3d& delta_mm) const;
+
+ private:
+  const Motion* motion_ = nullptr;
+  double t_ = 0.0;
+  TimeRange range_;
+  Keep keep_ = Keep::kDuration;
+  EditOptions options_;
+  PiecewiseBezier1 falloff_;  // F~ over [u_alpha, u_beta], scaled by k so that it is 1 at u_t
+  double u_t_ = 0.0;
+};
+
 struct ReachOptions {
   EditOptions edit;
   // A target within this distance (mm) of the path is reached by temporal translation to
