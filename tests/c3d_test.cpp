@@ -246,6 +246,14 @@ TEST(C3dRealFiles, ReadWriteReadIsLossless) {
       if (group == "POINT" && (p.name == "DATA_START" || p.name == "FRAMES")) continue;
       const C3dParameter* q = b.c3d->Find(group, p.name);
       ASSERT_NE(q, nullptr) << group << ":" << p.name;
+      if (group == "ANALOG" && (p.name == "OFFSET" || p.name == "SCALE")) {
+        // The guide's forms, with the same values: float offsets (Dance.c3d) as int16, an
+        // int16 scale as floats, and a scalar (both in Basketball.c3d) as a one-element array.
+        EXPECT_EQ(q->type, p.name == "OFFSET" ? C3dParameter::kInt16 : C3dParameter::kFloat) << p.name;
+        EXPECT_EQ(q->dimensions, p.dimensions.empty() ? std::vector<int>{1} : p.dimensions) << p.name;
+        EXPECT_EQ(q->Numbers(), p.Numbers()) << p.name;
+        continue;
+      }
       EXPECT_EQ(q->type, p.type) << group << ":" << p.name;
       EXPECT_EQ(q->dimensions, p.dimensions) << group << ":" << p.name;
       EXPECT_EQ(q->data, p.data) << group << ":" << p.name;

@@ -71,6 +71,51 @@ void SetLabels(C3dRecord* r, const std::vector<std::string>& labels) {
   }
 }
 
+// ANALOG:RATE / the point rate when that is a whole number of samples per frame, else 0.
+int AnalogRateRatio(const C3dRecord& r, double point_rate_hz) {
+  const C3dParameter* rate = r.Find("ANALOG", "RATE");
+  if (rate == nullptr || !(point_rate_hz > 0.0)) return 0;
+  const std::vector<double> v = rate->Numbers();
+  if (v.size() != 1 || !(v[0] > 0.0)) return 0;
+  const double ratio = v[0] / static_cast<double>(static_cast<float>(point_rate_hz));
+  const long whole = std::lround(ratio);
+  return whole >= 1 && whole <= 65535 && std::abs(ratio - static_cast<double>(whole)) < 1e-6 ? static_cast<int>(whole) : 0;
+}
+
+// The C3D guide defines ANALOG:OFFSET and ANALOG:SCALE as arrays, one value per channel,
+// OFFSET as integers and SCALE as reals. Some writers store a scalar, or the other type,
+// which readers that follow the guide refuse. A scalar becomes a one-element array, integer
+// scales become floats, and whole float offsets within int16 become int16; no value
+// changes, and anything else is left as it is.
+void NormalizeAnalogOffset(C3dRecord* r) {
+  for (const char* name : {"OFFSET", "SCALE"}) {
+    C3dParameter* p = r->Find("ANALOG", name);
+    if (p != nullptr && p->dimensions.empty() && p->type != C3dParameter::kChar) p->dimensions = {1};
+  }
+  if (C3dParameter* scale = r->Find("ANALOG", "SCALE");
+      scale != nullptr && (scale->type == C3dParameter::kInt16 || scale->type == C3dParameter::kByte)) {
+    std::vector<float> values;
+    for (double v : scale->Numbers()) values.push_back(static_cast<float>(v));  // |v| < 2^16: exact
+    C3dParameter replacement = C3dParameter::Floats(scale->group_id, scale->name, values, false);
+    replacement.dimensions = scale->dimensions;
+    replacement.description = scale->description;
+    replacement.locked = scale->locked;
+    *scale = std::move(replacement);
+  }
+  C3dParameter* offset = r->Find("ANALOG", "OFFSET");
+  if (offset == nullptr || offset->type != C3dParameter::kFloat) return;
+  std::vector<int> whole;
+  for (double v : offset->Numbers()) {
+    if (!(v == std::round(v) && v >= -32768.0 && v <= 32767.0)) return;
+    whole.push_back(static_cast<int>(v));
+  }
+  C3dParameter replacement = C3dParameter::Int16s(offset->group_id, offset->name, whole, false);
+  replacement.dimensions = offset->dimensions;
+  replacement.description = offset->description;
+  replacement.locked = offset->locked;
+  *offset = std::move(replacement);
+}
+
 }  // namespace
 
 Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, std::vector<std::string>* warnings) {
@@ -129,6 +174,11 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
     SetCount(&r, "ANALOG", "USED", channels);
   }
   const int analog_per_frame = channels * samples_per_frame;
+  // Header word 10 is the analog rate over the point rate. With no channels written it still
+  // says what ANALOG:RATE says, as readers check the two against each other.
+  int header_samples_per_frame = samples_per_frame;
+  if (channels == 0) header_samples_per_frame = AnalogRateRatio(r, take.frame_rate_hz);
+  NormalizeAnalogOffset(&r);
 
   std::vector<std::string> labels;
   for (const Track& t : take.tracks) labels.push_back(t.name);
@@ -180,7 +230,7 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   put_word(6, r.max_interpolation_gap);
   put_real(7, stored_scale);
   put_word(9, static_cast<uint16_t>(data_start));
-  put_word(10, static_cast<uint16_t>(samples_per_frame));
+  put_word(10, static_cast<uint16_t>(header_samples_per_frame));
   put_real(11, static_cast<float>(take.frame_rate_hz));
   const C3dRecord::HeaderEvents& ev = r.header_events;
   put_word(148, ev.label_range_key);
