@@ -92,5 +92,28 @@ TEST(MotionGraph, RefusesToRunBackwards) {
   EXPECT_FALSE(MotionGraph::FromSamples({0.0, 0.0}, {1.0, 2.0}).ok());
 }
 
+// Splitting a segment that is flat at its end can leave its last control point one
+// rounding step below the one before (seen on a real take: 3365.3418651996853 then
+// ...849). Such a segment is moved onto the nearest non-decreasing control points; a real
+// decrease is still refused, and valid segments are kept bit for bit.
+TEST(MotionGraph, RoundingDecreasesAreRepairedRealOnesRefused) {
+  const Bezier1 valid{{0.0, 1.0, 2.0, 3.0}};
+  const Bezier1 rounded{{3364.5722078467898, 3364.9651786354161, 3365.3418651996853, 3365.3418651996849}};
+  ASSERT_FALSE(IsNonDecreasing(rounded));
+  const MotionGraph g = MotionGraph::FromCurve(PiecewiseBezier1({0.0, 1.0, 2.0}, {valid, rounded})).value();
+  EXPECT_EQ(g.curve().segment(0).b, valid.b);
+  const Bezier1& repaired = g.curve().segment(1);
+  EXPECT_TRUE(IsNonDecreasing(repaired));
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(repaired.b[static_cast<size_t>(i)], rounded.b[static_cast<size_t>(i)], 1e-12);
+  EXPECT_EQ(repaired.b[0], rounded.b[0]);  // the ends, where the neighbours join, unchanged
+  EXPECT_EQ(repaired.b[3], rounded.b[3]);
+  // An interior dip a rounding step too deep for the end slopes: closed.
+  const Bezier1 dip{{0.0, 1.0, 1.0 - 2.0 - 1e-13, 1.0 - 2.0 - 1e-13 + 4.0}};
+  ASSERT_FALSE(IsNonDecreasing(dip));
+  EXPECT_TRUE(IsNonDecreasing(MotionGraph::FromCurve(PiecewiseBezier1(std::vector<Bezier1>{dip})).value().curve().segment(0)));
+  // A decrease of a micrometre is no rounding.
+  EXPECT_FALSE(MotionGraph::FromCurve(PiecewiseBezier1(std::vector<Bezier1>{Bezier1{{0.0, 1.0, 2.0, 2.0 - 1e-3}}})).ok());
+}
+
 }  // namespace
 }  // namespace mocap

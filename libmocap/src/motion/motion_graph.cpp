@@ -14,6 +14,37 @@ bool IsNonDecreasing(const Bezier1& segment) {
   return d1 >= 0.0 || d1 * d1 <= d0 * d2;
 }
 
+namespace {
+
+// Moves a segment that decreases by rounding only onto non-decreasing control points: it
+// is blended with the straight segment between its ends (whose control points rise evenly)
+// by the least weight, doubled from 1e-16, that makes it pass the exact test. Non-decreasing
+// cubics with those ends form a convex set holding the straight one, so a small enough
+// weight is found unless the ends themselves decrease. The ends stay; true when no
+// control point moved by more than `tolerance`.
+bool RepairRounding(Bezier1* s, double tolerance) {
+  const double rise = s->b[3] - s->b[0];
+  if (!(rise >= 0.0)) return false;
+  const double line[4] = {s->b[0], s->b[0] + rise / 3.0, s->b[3] - rise / 3.0, s->b[3]};
+  for (double weight = 1e-16; weight <= 1.0; weight *= 2.0) {
+    Bezier1 r = *s;
+    double moved = 0.0;
+    for (int i = 1; i <= 2; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      r.b[k] = s->b[k] + weight * (line[i] - s->b[k]);
+      moved = std::max(moved, std::abs(r.b[k] - s->b[k]));
+    }
+    if (moved > tolerance) return false;
+    if (IsNonDecreasing(r)) {
+      *s = r;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 Result<MotionGraph> MotionGraph::FromCurve(PiecewiseBezier1 curve) {
   if (curve.empty()) return Status(ErrorCode::kInvalidArgument, "a motion graph needs a segment");
   for (int i = 0; i < curve.SegmentCount(); ++i) {
@@ -25,6 +56,12 @@ Result<MotionGraph> MotionGraph::FromCurve(PiecewiseBezier1 curve) {
       }
     }
     if (!IsNonDecreasing(s)) {
+      const double scale = std::max({std::abs(s.b[0]), std::abs(s.b[3]), 1.0});
+      Bezier1 repaired = s;
+      if (RepairRounding(&repaired, 1e-12 * scale)) {
+        curve.mutable_segment(i) = repaired;
+        continue;
+      }
       return Status(ErrorCode::kInvalidArgument,
                     "motion graph segment " + std::to_string(i) + " (t in [" +
                         std::to_string(curve.knots()[static_cast<size_t>(i)]) + ", " +

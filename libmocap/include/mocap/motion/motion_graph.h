@@ -25,7 +25,11 @@ class MotionGraph {
 
   MotionGraph() = default;
 
-  // From a curve over time (knots in s); fails if any segment decreases.
+  // From a curve over time (knots in s); fails if any segment decreases. A segment that
+  // decreases only by rounding (control points off by at most 1e-12 of its values, as
+  // splitting a segment that is flat at an end can leave them) is first blended, by the
+  // least weight that suffices, with the straight segment between its ends; its ends and
+  // every other segment are kept bit for bit.
   static Result<MotionGraph> FromCurve(PiecewiseBezier1 curve);
   // Through samples s_i at the times t_i (strictly increasing, at least two), with a monotone
   // C1 cubic: tangents from the neighbouring slopes, limited (Fritsch–Carlson style, with
