@@ -253,6 +253,52 @@ TEST_F(ToolTest, EditWritesARealC3dThatReadsBack) {
   EXPECT_EQ(out.take.tracks.size(), in.tracks.size());
   EXPECT_NEAR(out.take.FrameCount(), in.FrameCount() + 50, 2);  // 0.2 s longer at 250 Hz
   EXPECT_EQ(out.take.tracks[0].name, in.tracks[0].name);
+  // The analog channels no longer fit the frames and are left out; the header still says
+  // what ANALOG:RATE says (analog samples per frame), as other readers check.
+  ASSERT_TRUE(out.take.c3d.has_value());
+  EXPECT_EQ(out.take.c3d->analog.cols(), 0);
+  const std::string bytes = ReadFileToString(dir_ + "/edited.c3d").value();
+  const int header_samples = static_cast<uint8_t>(bytes[18]) | (static_cast<uint8_t>(bytes[19]) << 8);
+  const std::vector<double> analog_rate = out.take.c3d->Find("ANALOG", "RATE")->Numbers();
+  EXPECT_EQ(header_samples, std::lround(analog_rate.at(0) / out.take.frame_rate_hz));
+  EXPECT_EQ(out.take.c3d->Find("ANALOG", "USED")->Numbers().at(0), 0.0);
+}
+
+// A take whose markers all end in a gap (btk_mocap36: the last 229 frames): a time scale
+// makes the take longer by as much as the range, even though no marker's motion reaches
+// the new end, so nothing after the range is cut off.
+TEST_F(ToolTest, EditLengthensATakeThatEndsInAGap) {
+  MOCAP_NEED_CAPTURE_DATA();
+  {
+    std::FILE* f = std::fopen((dir_ + "/edits.json").c_str(), "w");
+    std::fputs(R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 1.2, "range_s": [4.14, 8.28]}]})", f);
+    std::fclose(f);
+  }
+  {
+    std::FILE* f = std::fopen((dir_ + "/empty.json").c_str(), "w");
+    std::fputs("{\"edits\": []}\n", f);
+    std::fclose(f);
+  }
+  const std::string input = testing::CapturePath("btk_mocap36.c3d");
+  const ToolRun r = Mocap("edit " + input + " --edits " + dir_ + "/edits.json -o " + dir_ + "/edited.c3d");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const ToolRun fitted_run = Mocap("edit " + input + " --edits " + dir_ + "/empty.json -o " + dir_ + "/fitted.c3d");
+  ASSERT_EQ(fitted_run.exit_code, 0) << fitted_run.output;
+  const Take in = ReadTake(input).value().take;
+  const Take fitted = ReadTake(dir_ + "/fitted.c3d").value().take;
+  const Take out = ReadTake(dir_ + "/edited.c3d").value().take;
+  EXPECT_EQ(fitted.FrameCount(), in.FrameCount());
+  EXPECT_EQ(out.FrameCount(), in.FrameCount() + 82);  // 0.828 s at 100 Hz, on the input's frame grid
+  // The motion's last frame comes 0.828 s later (to the frame the grid rounds), and the
+  // trailing gap keeps its length.
+  auto last_valid = [](const Track& t) {
+    int64_t last = -1;
+    for (int64_t f = 0; f < t.FrameCount(); ++f) last = t.IsValid(f) ? f : last;
+    return last;
+  };
+  for (size_t k = 0; k < in.tracks.size(); ++k) {
+    EXPECT_NEAR(static_cast<double>(last_valid(out.tracks[k])), static_cast<double>(last_valid(fitted.tracks[k])) + 82.8, 1.0) << in.tracks[k].name;
+  }
 }
 
 }  // namespace

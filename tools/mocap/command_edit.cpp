@@ -232,19 +232,23 @@ int RunEdit(const EditArgs& args) {
     markers.push_back(std::move(m));
   }
   Json report_edits = Json::array();
+  double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
   for (size_t i = 0; i < edits->size(); ++i) {
     const Edit& e = (*edits)[i];
     std::vector<std::string> warnings;
-    if (Status s = ApplyEdit(e, take.frame_rate_hz, &markers, &warnings); !s.ok()) {
+    double change = 0.0;
+    if (Status s = ApplyEdit(e, take.frame_rate_hz, &markers, &warnings, &change); !s.ok()) {
       fmt::print(stderr, "mocap edit: {}: edit {} ({}): {}\n", args.edits, i, EditOpName(e.op), s.message());
       return 1;
     }
+    duration_change += change;
     for (const std::string& w : warnings) fmt::print(stderr, "mocap edit: warning: edit {}: {}\n", i, w);
     report_edits.push_back({{"index", i}, {"op", EditOpName(e.op)}, {"markers", e.markers.empty() ? Json("all") : Json(e.markers)},
                             {"warnings", warnings}});
   }
-  // The output frames: the input's grid, over the edited duration.
-  double end = take.EndTime();
+  // The output frames: the input's grid, over the edited duration (the end moved by the
+  // edits, or further if some marker's motion now ends later still).
+  double end = take.EndTime() + duration_change;
   for (const MarkerMotions& m : markers) {
     for (const Motion& p : m.pieces) end = std::max(end, p.EndTime());
   }

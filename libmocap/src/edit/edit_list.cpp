@@ -49,7 +49,8 @@ bool IsTiming(EditOp op) { return op == EditOp::kTemporalTranslate || op == Edit
 
 }  // namespace
 
-Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers, std::vector<std::string>* warnings) {
+Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers, std::vector<std::string>* warnings,
+                 double* duration_change_s) {
   // The markers named, in the order named.
   std::vector<MarkerMotions*> targets;
   if (e.markers.empty()) {
@@ -107,6 +108,7 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
       results.push_back(std::move(r).value());
     }
   }
+  if (duration_change_s != nullptr) *duration_change_s = shift;
   // Commit: the edited pieces, and later pieces moved by each marker's change of duration.
   for (size_t i = 0; i < edited.size(); ++i) {
     MarkerMotions* m = edited[i].first;

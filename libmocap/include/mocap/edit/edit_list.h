@@ -55,8 +55,10 @@ struct MarkerMotions {
 // reach moves every named marker by the first one's move, as a rigid body. The other
 // scales change distances, so each marker gets its own. Every marker's later pieces follow
 // a change of duration. Markers named "all" that have no piece over the range are left as
-// they are, with a warning.
+// they are, with a warning. `duration_change_s`, when given, receives how much later than
+// before the first edited marker now leaves the range (0 for edits that keep the duration):
+// the take's end moves by as much.
 Status ApplyEdit(const Edit& edit, double rate_hz, std::vector<MarkerMotions>* markers,
-                 std::vector<std::string>* warnings);
+                 std::vector<std::string>* warnings, double* duration_change_s = nullptr);
 
 }  // namespace mocap
