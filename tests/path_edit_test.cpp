@@ -37,12 +37,12 @@ TEST(SpatialTranslate, MovesTheObjectExactlyAndKeepsWhatItShould) {
         for (double u = r.end_s + 0.01; u < 10.0; u += 0.25) EXPECT_LT((e.Position(u + dt) - m.Position(u)).norm(), 1e-6) << u;
         EXPECT_LT(e.path().curve().ContinuityJumps().second, 1e-6);
         for (int k = 0; k < e.graph().curve().SegmentCount(); ++k) ASSERT_TRUE(IsNonDecreasing(e.graph().curve().segment(k)));
-        // The opposite move brings the object back at t; keeping the duration with C1 ends
-        // (the object keeps its schedule along the path), it restores the whole motion.
+        // The opposite move brings the object back at t; keeping the duration (the object
+        // keeps its schedule along the path), it restores the whole motion.
         const TimeRange back_range{r.start_s, keep == Keep::kDuration ? r.end_s : r.end_s + dt};
         const Motion back = Ok(SpatialTranslate(e, t, -delta, back_range, keep, o));
         EXPECT_LT((back.Position(t) - m.Position(t)).norm(), 1e-6);
-        if (keep == Keep::kDuration && c == Continuity::kC1) {
+        if (keep == Keep::kDuration) {
           double worst_p = 0, worst_s = 0;
           for (double x = 0.0; x <= 10.0; x += 1.0 / 480) {
             worst_p = std::max(worst_p, (back.Position(x) - m.Position(x)).norm());
@@ -58,6 +58,10 @@ TEST(SpatialTranslate, MovesTheObjectExactlyAndKeepsWhatItShould) {
           }
           for (double end : {r.start_s, r.end_s}) {
             EXPECT_NEAR(e.graph().Velocity(end + 1e-9), e.graph().Velocity(end - 1e-9), 1e-4) << "S' at " << end;
+            if (c == Continuity::kC2) {
+              const PiecewiseBezier1& g = e.graph().curve();
+              EXPECT_NEAR(g.SecondDerivative(end + 1e-9), g.SecondDerivative(end - 1e-9), 1e-4) << "S'' at " << end;
+            }
           }
         }
       }

@@ -35,14 +35,60 @@ std::vector<double> FalloffTimes(TimeRange r, double t) {
   return times;
 }
 
-// Keeping the duration with C1 ends: the object keeps its schedule along the path, at every
+// The change D = S̄ - S over [a, b] for C2 ends: cubic Hermite through (dv, dd) at the
+// times, except in the first and last intervals, where D is alpha (x - a)^3 + c (x - mid)+^3
+// (mirrored at b), so that D, D' and D'' take the range ends' values 0, 0, 0 (at b: dv.back(),
+// 0, 0) and D stays C2 at the interval's midpoint. D is linear in (dv, dd), so the opposite
+// move's change is exactly -D.
+internal::CurvePart<double> ChangeC2(const std::vector<double>& t, const std::vector<double>& dv, const std::vector<double>& dd) {
+  const size_t n = t.size();
+  internal::CurvePart<double> part;
+  auto hermite = [&](double t0, double t1, double v0, double s0, double v1, double s1) {
+    const double w = t1 - t0;
+    if (part.knots.empty()) part.knots.push_back(t0);
+    part.knots.push_back(t1);
+    part.segments.push_back(Bezier1{{v0, v0 + s0 * w / 3.0, v1 - s1 * w / 3.0, v1}});
+  };
+  // x in [0, h] from the range's end: D = alpha x^3 + c (x - h/2)+^3 through value e and
+  // slope g (with respect to x) at x = h.
+  auto end_piece = [](double h, double e, double g, double* alpha, double* c) {
+    *c = 8.0 * (g / (3.0 * h * h) - e / (h * h * h));
+    *alpha = e / (h * h * h) - *c / 8.0;
+  };
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double a = t[i], b = t[i + 1], h = b - a, mid = 0.5 * (a + b);
+    if (i == 0 || i + 2 == n) {
+      const bool first = i == 0;
+      // Measured from the range's end, into the range.
+      const double base = first ? 0.0 : dv.back();
+      const double e = first ? dv[1] : dv[n - 2] - base;
+      const double g = first ? dd[1] : -dd[n - 2];
+      double alpha = 0.0, c = 0.0;
+      end_piece(h, e, g, &alpha, &c);
+      auto value = [&](double x) { return base + alpha * x * x * x + (x > 0.5 * h ? c * std::pow(x - 0.5 * h, 3) : 0.0); };
+      auto slope = [&](double x) { return 3.0 * alpha * x * x + (x > 0.5 * h ? 3.0 * c * (x - 0.5 * h) * (x - 0.5 * h) : 0.0); };
+      // In time: x = t - a (first) or b - t (last), so dD/dt = +-dD/dx.
+      const double sign = first ? 1.0 : -1.0;
+      auto x_of = [&](double tt) { return first ? tt - a : b - tt; };
+      hermite(a, mid, value(x_of(a)), sign * slope(x_of(a)), value(x_of(mid)), sign * slope(x_of(mid)));
+      hermite(mid, b, value(x_of(mid)), sign * slope(x_of(mid)), value(x_of(b)), sign * slope(x_of(b)));
+      if (n == 2) break;  // one interval: both ends cannot be met; the caller avoids this
+    } else {
+      hermite(a, b, dv[i], dd[i], dv[i + 1], dd[i + 1]);
+    }
+  }
+  return part;
+}
+
+// Keeping the duration: the object keeps its schedule along the path, at every
 // time t' of the range at the same parameter u(t') = A⁻¹(S(t')) of the moved path, so
-// S̄(t') = Ā(u(t')), and P̄(t') = P(t') + delta k F~(u(t')). Built as a monotone Hermite
-// through those values (with their exact slopes S'(t') |Q~'(u)| / |Q'(u)|) at the falloff's
-// times and every 1/240 s; the falloff's own times among them make the opposite move
-// rebuild the same falloff, so it restores the motion.
+// S̄(t') = Ā(u(t')), and P̄(t') = P(t') + delta k F~(u(t')). Built through those values
+// (with their exact slopes S'(t') |Q~'(u)| / |Q'(u)|) at the falloff's times and every
+// 1/240 s: a monotone Hermite for C1 ends, S plus ChangeC2 for C2 ends. The falloff's own
+// times among them make the opposite move rebuild the same falloff, so it restores the
+// motion.
 Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3& moved, const ArcLength& new_a, TimeRange r,
-                                         double t, double length) {
+                                         double t, double length, Continuity continuity) {
   // The falloff's times (the range's ends and t among them) exactly, and a dense grid
   // between them.
   const std::vector<double> falloff = FalloffTimes(r, t);
@@ -72,7 +118,26 @@ Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3
   }
   // The range's ends keep their values and slopes exactly (Q is unchanged there).
   v.front() = inside.segments.front().b[0];
-  const internal::CurvePart<double> middle = internal::MonotoneHermite(kept, std::move(v), std::move(d));
+  internal::CurvePart<double> middle;
+  if (continuity == Continuity::kC1) {
+    middle = internal::MonotoneHermite(kept, std::move(v), std::move(d));
+  } else {
+    // C2 ends: S̄ = S + D, D through the changes at the kept times, with D, D' and D'' at the
+    // ends those of the moved path's (0, 0, 0 at the start; the growth, 0, 0 at the end).
+    const PiecewiseBezier1 inside_curve(inside.knots, inside.segments);
+    std::vector<double> dv(kept.size()), dd(kept.size());
+    for (size_t i = 0; i < kept.size(); ++i) {
+      dv[i] = v[i] - inside_curve.Evaluate(kept[i]);
+      dd[i] = d[i] - inside_curve.Derivative(kept[i]);
+    }
+    dv.front() = 0.0;
+    dv.back() = grown;
+    dd.front() = dd.back() = 0.0;
+    const internal::CurvePart<double> change = ChangeC2(kept, dv, dd);
+    Result<PiecewiseBezier1> sum = Add(inside_curve, PiecewiseBezier1(change.knots, change.segments));
+    if (!sum.ok()) return sum.status();
+    middle = internal::CurvePart<double>{sum->knots(), sum->segments()};
+  }
   Result<PiecewiseBezier1> joined = internal::Join<double>({&before, &middle, &after});
   if (!joined.ok()) return joined.status();
   Result<MotionGraph> g = MotionGraph::FromCurve(std::move(joined).value());
@@ -189,8 +254,8 @@ Result<Motion> SpatialTranslation::Apply(const Eigen::Vector3d& delta) const {
   const double s_goal = new_a.Length(u_t_);
   // The object covers the range from where it was: S before the range and the distances
   // inside it keep their place on the path (A is unchanged before u_alpha).
-  if (keep_ == Keep::kDuration && o.continuity == Continuity::kC1) {
-    Result<MotionGraph> graph = ScheduleKeepingGraph(m, *displaced, new_a, r, t_, path.Length());
+  if (keep_ == Keep::kDuration) {
+    Result<MotionGraph> graph = ScheduleKeepingGraph(m, *displaced, new_a, r, t_, path.Length(), o.continuity);
     if (!graph.ok()) return Status(graph.status().code(), "spatial_translate: " + graph.status().message());
     return Motion::Create(std::move(path), std::move(graph).value());
   }

@@ -20,12 +20,14 @@ enum class Keep {
 // the range: F~ is the positional displacement function of time carried to u (sampled at
 // 13 evenly spaced times of the range and at t, and interpolated by the smoothest cubic
 // with the continuity asked for at the ends), and k = 1 / F~(u_t). Then S follows:
-// - keeping the duration with C1 ends, the object keeps its schedule along the path (at
-//   every time the same parameter u, so P̄(t') = P(t') + delta k F~(u(t'))): S̄ = Ā(u(t')),
-//   a monotone Hermite through it at the falloff's times and every 1/240 s. The goal holds
-//   at t, and the opposite move restores the motion (to about 1e-10 mm in the tests);
-// - keeping the velocity, or with C2 ends, the range is scaled as `keep` says (the paper's
-//   4.3.1 or 4.3.2) and S nudged so that the object is at its old position + delta at t.
+// - keeping the duration, the object keeps its schedule along the path (at every time the
+//   same parameter u, so P̄(t') = P(t') + delta k F~(u(t'))): S̄ = Ā(u(t')) at the falloff's
+//   times and every 1/240 s, as a monotone Hermite through those values (C1 ends), or as S
+//   plus a change that is C2 at the range's ends (C2 ends). The goal holds at t, and the
+//   opposite move restores the motion (to about 3e-10 mm in the tests);
+// - keeping the velocity, the range is scaled as the paper's 4.3.1 says and S nudged so
+//   that the object is at its old position + delta at t; the opposite move (over the
+//   lengthened range) brings the object back at t, not the whole motion.
 // The range must see the object move along the path.
 Result<Motion> SpatialTranslate(const Motion& motion, double t, const Eigen::Vector3d& delta_mm, TimeRange range,
                                 Keep keep, const EditOptions& options = {});
