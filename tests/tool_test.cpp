@@ -214,6 +214,32 @@ TEST_F(ToolTest, EditAppliesTheSampleEditList) {
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/report.json"));
 }
 
+// Undo without touching the list: --first N gives exactly what a list of its first N
+// edits gives, and the edit list file is left as it was.
+TEST_F(ToolTest, EditFirstUndoesTheLaterEdits) {
+  const std::string list = MOCAP_SOURCE_DIR "/data/sample_edits.json";
+  const std::string before = ReadFileToString(list).value();
+  const ToolRun undone = Mocap("edit " + sample_ + " --edits " + list + " --first 3 -o " + dir_ + "/undone.csv");
+  ASSERT_EQ(undone.exit_code, 0) << undone.output;
+  // The same list cut by hand after its third edit.
+  {
+    const std::string three = before.substr(0, before.find("{\"op\": \"time_scale\"")) ;
+    std::string cut = three.substr(0, three.find_last_of(',')) + "\n]}\n";
+    std::FILE* f = std::fopen((dir_ + "/three.json").c_str(), "w");
+    std::fputs(cut.c_str(), f);
+    std::fclose(f);
+  }
+  const ToolRun three = Mocap("edit " + sample_ + " --edits " + dir_ + "/three.json -o " + dir_ + "/three.csv");
+  ASSERT_EQ(three.exit_code, 0) << three.output;
+  EXPECT_EQ(ReadFileToString(dir_ + "/undone.csv").value(), ReadFileToString(dir_ + "/three.csv").value());
+  EXPECT_EQ(ReadFileToString(list).value(), before);
+  // Undoing the time scale keeps the take's length.
+  EXPECT_EQ(ReadCsv(dir_ + "/undone.csv").value().take.FrameCount(), ReadCsv(sample_).value().take.FrameCount());
+  const ToolRun too_many = Mocap("edit " + sample_ + " --edits " + list + " --first 9 -o " + dir_ + "/x.csv");
+  EXPECT_EQ(too_many.exit_code, 2);
+  EXPECT_NE(too_many.output.find("holds only 4 edits"), std::string::npos) << too_many.output;
+}
+
 TEST_F(ToolTest, EditErrorsNameTheEditAndTheField) {
   const std::pair<const char*, const char*> cases[] = {
       {R"({"edits": [{"op": "temporal_translate", "time_s": 2, "range_s": [1, 3]}]})", "edit 0: field 'delta_mm': missing"},

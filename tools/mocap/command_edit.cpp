@@ -28,6 +28,7 @@ struct EditArgs {
   std::string input, edits, output, report;
   double tolerance_mm = 0.0;
   double max_gap_s = 0.5;
+  int first = -1;  // apply only the first N edits (-1: all)
 };
 
 // Reading an edit list: every error names the file, the edit's index and the field.
@@ -210,6 +211,13 @@ int RunEdit(const EditArgs& args) {
     fmt::print(stderr, "mocap edit: {}\n", edits.status().ToString());
     return 1;
   }
+  if (args.first >= 0) {
+    if (static_cast<size_t>(args.first) > edits->size()) {
+      fmt::print(stderr, "mocap edit: --first {}: {} holds only {} edits\n", args.first, args.edits, edits->size());
+      return 2;
+    }
+    edits->resize(static_cast<size_t>(args.first));  // the later ones undone
+  }
   Result<TakeRead> read = ReadTake(args.input);
   if (!read.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", read.status().ToString());
@@ -306,6 +314,8 @@ Command AddEdit(CLI::App& app) {
   sub->add_option("--report", args->report, "What was done, as JSON");
   sub->add_option("--tolerance-mm", args->tolerance_mm, "Fit tolerance (default: from the noise)")->check(CLI::NonNegativeNumber);
   sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long when fitting (default 0.5 s)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--first", args->first, "Apply only the first N edits of the list (undo the later ones; the file is not changed)")
+      ->check(CLI::NonNegativeNumber);
   return [args] { return RunEdit(*args); };
 }
 
