@@ -5,7 +5,7 @@ include(GoogleTest)
 set(mocap_tests
   bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file c3d trc
   vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets displacement graph_edit
-  path_edit edit_list manipulation
+  path_edit edit_list manipulation clean
   sample_take tool)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)

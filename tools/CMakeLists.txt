@@ -7,6 +7,8 @@ add_executable(mocap_tool
   mocap/command_fit.cpp
   mocap/command_resample.cpp
   mocap/command_edit.cpp
+  mocap/command_clean.cpp
+  mocap/clean_job.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)
 target_link_libraries(mocap_tool PRIVATE mocap::mocap CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -15,5 +15,6 @@ Command AddConvert(CLI::App& app);
 Command AddFit(CLI::App& app);
 Command AddResample(CLI::App& app);
 Command AddEdit(CLI::App& app);
+Command AddClean(CLI::App& app);
 
 }  // namespace mocap::tool

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(&mocap::tool::AddFit);
   add(&mocap::tool::AddResample);
   add(&mocap::tool::AddEdit);
+  add(&mocap::tool::AddClean);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,6 +16,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// A spike deviates from its neighbours' local fit more than this many times the median
+// deviation of the samples within kOutlierContextRows rows (or five half windows) of it.
+constexpr double kOutlierContextFactor = 6.0;
+constexpr int64_t kOutlierContextRows = 15;
+
 // Value at x0 of the quadratic least-squares fit to (x, y) pairs.
 template <typename Y>
 Y QuadraticAt(const std::vector<double>& x, const std::vector<Y>& y, double x0) {
@@ -66,11 +71,34 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int h
     if (x.size() < 4) return std::nullopt;
     return (QuadraticAt(x, y, static_cast<double>(i)) - track.positions_mm.row(i).transpose()).norm();
   };
-  std::vector<int64_t> candidates;
+  // The threshold also follows the motion: a sample is a candidate only when it deviates
+  // from its neighbours' fit many times more than the samples around it do from theirs.
+  // Fast stretches (a foot strike, a swing) miss a local quadratic by more than a fixed
+  // threshold at every sample, and a fixed threshold flags them all; a spike stands out
+  // from its own surroundings.
+  std::vector<double> dev(static_cast<size_t>(n), kNaN);
   for (int64_t i = 0; i < n; ++i) {
     if (!track.IsValid(i)) continue;
     const std::optional<double> d = deviation(i, {});
-    if (d && *d > threshold_mm) candidates.push_back(i);
+    if (d) dev[static_cast<size_t>(i)] = *d;
+  }
+  const int64_t around = std::max<int64_t>(kOutlierContextRows, 5 * half_window);
+  std::vector<double> window;
+  std::vector<int64_t> candidates;
+  for (int64_t i = 0; i < n; ++i) {
+    const double d = dev[static_cast<size_t>(i)];
+    if (!(d > threshold_mm)) continue;
+    window.clear();
+    for (int64_t k = std::max<int64_t>(0, i - around); k <= std::min(n - 1, i + around); ++k) {
+      const double v = dev[static_cast<size_t>(k)];
+      if (k != i && std::isfinite(v)) window.push_back(v);
+    }
+    if (!window.empty()) {
+      auto mid = window.begin() + static_cast<long>(window.size() / 2);
+      std::nth_element(window.begin(), mid, window.end());
+      if (!(d > kOutlierContextFactor * *mid)) continue;
+    }
+    candidates.push_back(i);
   }
   // A spike also pulls its neighbours' fits: test each candidate again without the others.
   std::vector<int64_t> confirmed;
@@ -99,6 +127,9 @@ std::vector<double> ResidualWeights(const Track& track) {
   }
   return w;
 }
+
+// Passes of pinning S where a sample's fitted position misses the tolerance.
+constexpr int kPinPasses = 4;
 
 }  // namespace
 
@@ -173,7 +204,7 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
     }
     MotionPath path(seg->path);
     // S: arc length at each sample's closest point, smoothed along the path, never decreasing.
-    std::vector<double> s(m);
+    std::vector<double> s(m), raw;
     if (options.forward_differenced_graph) {
       s = ForwardDifferencedDistance(samples);
       const double scale = s.back() > 0 ? path.Length() / s.back() : 0.0;
@@ -182,6 +213,7 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
       for (size_t k = 0; k < m; ++k) {
         s[k] = path.arc_length().Length(CurveParameter{seg->segment_of[k], seg->t[k]});
       }
+      raw = s;
       const int w = static_cast<int>(std::lround(options.graph_smoothing_s * rate_hz));
       if (w > 0 && m > 2) {
         s = internal::SmoothQuadratic(times, s, w, 1.0 / rate_hz);
@@ -204,6 +236,36 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
           options.graph_tolerance_mm > 0 ? options.graph_tolerance_mm : options.graph_tolerance_sigmas * fit.noise.sigma_mm;
       GraphFitReport report;
       Result<MotionGraph> fitted = FitGraph(times, s, std::max(tolerance, 1e-6), joints, &report);
+      // Every kept sample's fitted position within the tolerance: where the smoothing moved
+      // S along the path so far that P(t_k) misses x_k (a sharp stop or turnaround), S is
+      // pinned to the sample's own distance there (a key, the sample's closest point).
+      for (int pass = 0; options.position_guarantee && fitted.ok() && pass < kPinPasses; ++pass) {
+        std::vector<int> pinned;
+        ArcLength::Cursor cursor;
+        MotionGraph::Cursor graph_cursor;
+        for (size_t k = 0; k < m; ++k) {
+          const double sk = fitted->Distance(times[k], &graph_cursor);
+          const Eigen::Vector3d p = path.Position(path.arc_length().InverseFast(sk, &cursor));
+          if ((p - samples.row(static_cast<Eigen::Index>(k)).transpose()).norm() > fit.tolerance_mm) pinned.push_back(static_cast<int>(k));
+        }
+        if (pinned.empty()) break;
+        // The pinned distances, kept in order, and their neighbours moved out of the way.
+        double floor = -std::numeric_limits<double>::infinity();
+        for (int k : pinned) {
+          const size_t j = static_cast<size_t>(k);
+          s[j] = std::clamp(std::max(raw[j], floor), 0.0, length);
+          floor = s[j];
+          for (size_t i = j; i-- > 0 && s[i] > s[j];) s[i] = s[j];
+          for (size_t i = j + 1; i < m && s[i] < s[j]; ++i) s[i] = s[j];
+        }
+        std::vector<int> keys = joints;
+        keys.insert(keys.end(), pinned.begin(), pinned.end());
+        std::sort(keys.begin(), keys.end());
+        keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+        joints = keys;
+        fitted = FitGraph(times, s, std::max(tolerance, 1e-6), joints, &report);
+        fit.pinned_samples += static_cast<int>(pinned.size());
+      }
       fit.graph_keys += report.keys;
       fit.graph_max_error_mm = std::max(fit.graph_max_error_mm, report.max_error_mm);
       return fitted;

@@ -41,6 +41,11 @@ struct FitOptions {
   // The paper's plain S: cumulative chord length of the samples (scaled to the length of
   // Q). It follows the noise and overestimates distance travelled; for comparison.
   bool forward_differenced_graph = false;
+  // Every kept sample's fitted position P(t_k) within the tolerance, not only its distance
+  // to Q: where the smoothing of S moved the object along the path too far from a sample
+  // (a sharp stop, a turnaround), S gets a key at that sample's own distance (up to four
+  // passes; TrackFit::pinned_samples counts them).
+  bool position_guarantee = true;
   // The global Ceres refinement of Q after the segmentation (see refine_path.h).
   bool refine_path = true;
   RefinePathOptions refine;
@@ -67,6 +72,7 @@ struct TrackFit {
   int segments = 0;               // of Q, over all pieces
   int graph_keys = 0;             // of S, over all pieces
   double graph_max_error_mm = 0.0;  // largest distance of S from the smoothed samples' s
+  int pinned_samples = 0;         // keys of S put at samples' own distances (position_guarantee)
   RefineReport refine;            // summed over all pieces
 };
 

@@ -1,0 +1,81 @@
+// Cleaning a take: every marker fitted on the space-time curves (Q, S) and resampled, so
+// jitter goes, spikes are removed and treated as gaps, short gaps are filled through the
+// motion (the path continues smoothly, the timing is interpolated monotonically, so a fill
+// can neither loop nor run backwards), and long gaps are left as gaps. What was done is
+// reported per marker, with the warnings a person should look at.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mocap/fit/fit.h"
+#include "mocap/take/take.h"
+
+namespace mocap {
+
+struct CleanOptions {
+  // The fit (see fit.h): tolerance_mm (0: from each marker's noise), max_gap_s (gaps up to
+  // this long are filled; default 0.5 s), outlier removal.
+  FitOptions fit;
+  // Output frame rate; 0 keeps the input's frames. Another rate resamples the motions on
+  // a new grid over the same time span (C3D analog data, which follows the old frames, is
+  // then left out, with a warning). BVH takes keep their frames.
+  double rate_hz = 0.0;
+  // A marker missing for more than this share of the take is flagged.
+  double mostly_missing_fraction = 0.5;
+  // A filled gap across which the direction of motion turns by more than this (degrees)
+  // is flagged: the fill follows a smooth path and may cut the corner.
+  double sharp_turn_deg = 60.0;
+};
+
+// What a person should look at: `kind` is one of "long_gap_left", "mostly_missing",
+// "missing", "fill_at_sharp_turn", "outliers", "fit_failed", "kept_as_captured",
+// "analog_dropped".
+struct CleanWarning {
+  std::string marker;  // empty for the take as a whole
+  std::string kind;
+  std::string message;
+  FrameRange rows;     // the rows concerned (empty range for none)
+};
+
+struct MarkerCleanReport {
+  std::string name;
+  int64_t valid_frames = 0;    // in the input
+  double noise_sigma_mm = 0.0;
+  double tolerance_mm = 0.0;
+  std::vector<FrameRange> gaps_found;   // the input's gaps (its own flags: residual, NaN)
+  std::vector<FrameRange> gaps_filled;  // gaps and removed outliers, now filled
+  std::vector<FrameRange> gaps_left;    // longer than max_gap_s (or at the ends): still gaps
+  std::vector<int64_t> outliers;        // rows removed as spikes
+  int segments = 0;                     // of Q
+  int graph_keys = 0;                   // of S
+  // Valid, non-outlier rows the fit missed by more than the tolerance, written as captured
+  // instead (at the input's rate; at another rate they are only counted in max_change_mm).
+  int64_t frames_kept_as_captured = 0;
+  // Output against input at the input's valid, non-outlier rows (mm).
+  double rms_change_mm = 0.0;
+  double max_change_mm = 0.0;
+  bool fitted = false;                  // false when the marker had nothing to fit
+};
+
+struct CleanReport {
+  double input_rate_hz = 0.0, output_rate_hz = 0.0;
+  int64_t input_frames = 0, output_frames = 0;
+  std::vector<MarkerCleanReport> markers;
+  std::vector<CleanWarning> warnings;
+  // Totals over the markers.
+  int64_t gaps_found = 0, gaps_filled = 0, gaps_left = 0, frames_filled = 0, outliers = 0;
+  double max_change_mm = 0.0;
+};
+
+struct CleanResult {
+  Take take;  // the cleaned take: the input's other parts (C3D parameters, BVH rotations) kept
+  CleanReport report;
+};
+
+// Cleans every track of `take`. Fails only on invalid options or a take that does not
+// validate; a marker that cannot be fitted is left as it was and reported.
+Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options = {});
+
+}  // namespace mocap

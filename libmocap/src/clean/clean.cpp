@@ -1,0 +1,266 @@
+#include "mocap/clean/clean.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <utility>
+
+namespace mocap {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The maximal runs of rows where `flag` holds.
+std::vector<FrameRange> Runs(const std::vector<char>& flag) {
+  std::vector<FrameRange> runs;
+  for (int64_t i = 0; i < static_cast<int64_t>(flag.size()); ++i) {
+    if (!flag[static_cast<size_t>(i)]) continue;
+    if (!runs.empty() && runs.back().last == i - 1) {
+      runs.back().last = i;
+    } else {
+      runs.push_back({i, i});
+    }
+  }
+  return runs;
+}
+
+std::string Seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3f s", s);
+  return text;
+}
+
+// The angle (degrees) between the directions of motion just before and just after a run of
+// filled rows, from the fitted motion; 0 where the object stands still at either side.
+double TurnAcross(const TrackFit& fit, const FrameRange& run, double rate_hz, double first_time_s) {
+  const double before = first_time_s + static_cast<double>(run.first - 1) / rate_hz;
+  const double after = first_time_s + static_cast<double>(run.last + 1) / rate_hz;
+  for (const FitPiece& p : fit.pieces) {
+    if (p.rows.first > run.first - 1 || p.rows.last < run.last + 1) continue;
+    const Eigen::Vector3d a = p.motion.Velocity(before), b = p.motion.Velocity(after);
+    if (!(a.norm() > 1e-9) || !(b.norm() > 1e-9)) return 0.0;
+    const double c = std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0);
+    return std::acos(c) * 180.0 / kPi;
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
+  if (Status s = take.Validate(); !s.ok()) return s;
+  if (!(options.rate_hz >= 0.0) || !std::isfinite(options.rate_hz)) {
+    return Status(ErrorCode::kInvalidArgument, "the output rate must be a positive number of Hz (or 0 to keep the input's)");
+  }
+  const bool new_rate = options.rate_hz > 0.0 && std::abs(options.rate_hz - take.frame_rate_hz) > 1e-9 * take.frame_rate_hz;
+  if (new_rate && take.bvh) {
+    return Status(ErrorCode::kInvalidArgument, "a BVH take keeps its frames (its rotations are not resampled); leave out the rate");
+  }
+  const int64_t in_frames = take.FrameCount();
+  const double rate = take.frame_rate_hz;
+  const FrameTimes in_times{take.StartTime(), rate, in_frames};
+  // The output grid: the input's, or the new rate over the same time span.
+  const double out_rate = new_rate ? options.rate_hz : rate;
+  int64_t out_first = take.first_frame, out_frames = in_frames;
+  if (new_rate) {
+    out_first = static_cast<int64_t>(std::ceil(take.StartTime() * out_rate - 1e-9));
+    const int64_t out_last = static_cast<int64_t>(std::floor(take.EndTime() * out_rate + 1e-9));
+    out_frames = std::max<int64_t>(0, out_last - out_first + 1);
+  }
+  const FrameTimes out_times{static_cast<double>(out_first) / out_rate, out_rate, out_frames};
+
+  CleanResult result;
+  Take& out = result.take;
+  out = take;
+  out.frame_rate_hz = out_rate;
+  out.first_frame = out_first;
+  CleanReport& report = result.report;
+  report.input_rate_hz = rate;
+  report.output_rate_hz = out_rate;
+  report.input_frames = in_frames;
+  report.output_frames = out_frames;
+  const double max_gap_rows = options.fit.max_gap_s * rate;
+  auto rows_text = [&](const FrameRange& r) {
+    const int64_t base = take.first_frame + take.frame_number_base;
+    return "frames " + std::to_string(base + r.first) + "-" + std::to_string(base + r.last);
+  };
+
+  for (size_t k = 0; k < take.tracks.size(); ++k) {
+    const Track& track = take.tracks[k];
+    Track& cleaned = out.tracks[k];
+    MarkerCleanReport m;
+    m.name = track.name;
+    m.valid_frames = track.ValidCount();
+    m.gaps_found = GapRanges(track);
+    const bool has_residuals = track.residuals.size() == in_frames;
+    if (m.valid_frames == 0) {
+      report.warnings.push_back({track.name, "missing", "no valid sample in the whole take", {0, in_frames - 1}});
+    } else if (static_cast<double>(in_frames - m.valid_frames) > options.mostly_missing_fraction * static_cast<double>(in_frames)) {
+      report.warnings.push_back({track.name, "mostly_missing",
+                                 "missing for " + std::to_string(in_frames - m.valid_frames) + " of " + std::to_string(in_frames) + " frames",
+                                 {0, in_frames - 1}});
+    }
+    Result<TrackFit> fit = m.valid_frames >= 2 ? FitTrack(track, rate, take.first_frame, options.fit)
+                                               : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
+    if (!fit.ok()) {
+      // Nothing to fit: the marker is written as it came (resampling would invent samples).
+      if (m.valid_frames > 0) {
+        report.warnings.push_back({track.name, "fit_failed", "left as it was: " + fit.status().message(), {}});
+      }
+      m.gaps_left = m.gaps_found;
+      if (new_rate) {
+        cleaned.positions_mm = Eigen::MatrixX3d::Constant(out_frames, 3, std::numeric_limits<double>::quiet_NaN());
+        cleaned.residuals = Eigen::VectorXd::Constant(out_frames, -1.0);
+      }
+      report.markers.push_back(std::move(m));
+      continue;
+    }
+    m.fitted = true;
+    m.noise_sigma_mm = fit->noise.sigma_mm;
+    m.tolerance_mm = fit->tolerance_mm;
+    m.outliers = fit->outliers;
+    m.segments = fit->segments;
+    m.graph_keys = fit->graph_keys;
+    // Rows the fit covers, and the input's flags.
+    std::vector<char> covered(static_cast<size_t>(in_frames), 0), outlier(static_cast<size_t>(in_frames), 0);
+    for (const FitPiece& p : fit->pieces) {
+      for (int64_t i = p.rows.first; i <= p.rows.last; ++i) covered[static_cast<size_t>(i)] = 1;
+    }
+    for (int64_t i : fit->outliers) outlier[static_cast<size_t>(i)] = 1;
+    std::vector<char> filled(static_cast<size_t>(in_frames), 0), left(static_cast<size_t>(in_frames), 0);
+    for (int64_t i = 0; i < in_frames; ++i) {
+      const size_t j = static_cast<size_t>(i);
+      // A BVH take cannot hold gaps: a spike the fit cannot bridge (at an end) stays in.
+      if (take.bvh && outlier[j] && !covered[j]) outlier[j] = 0;
+      const bool missing = !track.IsValid(i) || outlier[j];
+      filled[j] = missing && covered[j];
+      left[j] = missing && !covered[j];
+    }
+    if (take.bvh) {
+      std::vector<int64_t> removed;
+      for (int64_t i : m.outliers) {
+        if (outlier[static_cast<size_t>(i)]) removed.push_back(i);
+      }
+      m.outliers = std::move(removed);
+    }
+    m.gaps_filled = Runs(filled);
+    m.gaps_left = Runs(left);
+    // The fit at the input's frames: the change it makes, and (at the input's rate) the
+    // output. Where the fit misses a measured sample by more than the tolerance (its path
+    // can loop between two samples, or S lag at a sudden stop), the output keeps the sample
+    // as captured, so that no valid sample moves by more than the tolerance; such frames
+    // are counted and flagged.
+    Eigen::MatrixX3d at_input = ResampleFit(*fit, in_times);
+    double sum2 = 0.0;
+    int64_t n = 0;
+    std::vector<char> kept_raw(static_cast<size_t>(in_frames), 0);
+    for (int64_t i = 0; i < in_frames; ++i) {
+      const size_t j = static_cast<size_t>(i);
+      if (!track.IsValid(i) || outlier[j] || !covered[j]) continue;
+      double d = (at_input.row(i) - track.positions_mm.row(i)).norm();
+      if (!new_rate && d > fit->tolerance_mm) {
+        at_input.row(i) = track.positions_mm.row(i);
+        kept_raw[j] = 1;
+        ++m.frames_kept_as_captured;
+        d = 0.0;
+      }
+      sum2 += d * d;
+      m.max_change_mm = std::max(m.max_change_mm, d);
+      ++n;
+    }
+    if (m.frames_kept_as_captured > 0) {
+      const std::vector<FrameRange> runs = Runs(kept_raw);
+      report.warnings.push_back({track.name, "kept_as_captured",
+                                 std::to_string(m.frames_kept_as_captured) + " frames kept as captured where the fit missed them by more than " +
+                                     "the tolerance (first at " + rows_text(runs.front()) + "); check the marker there",
+                                 runs.front()});
+    }
+    m.rms_change_mm = n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0;
+    if (!new_rate) {
+      cleaned.positions_mm = at_input;
+      cleaned.residuals = Eigen::VectorXd::Zero(in_frames);
+      for (int64_t i = 0; i < in_frames; ++i) {
+        const size_t j = static_cast<size_t>(i);
+        if (!covered[j]) {
+          // Outside the fit: a valid sample stays as it was (a lone sample between long
+          // gaps); a gap stays a gap.
+          const bool keep = track.IsValid(i) && !outlier[j];
+          cleaned.positions_mm.row(i) = keep ? Eigen::RowVector3d(track.positions_mm.row(i))
+                                             : Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+          cleaned.residuals[i] = keep ? (has_residuals ? track.residuals[i] : 0.0) : -1.0;
+        } else if (track.IsValid(i) && !outlier[j] && has_residuals && track.residuals[i] >= 0.0) {
+          cleaned.residuals[i] = track.residuals[i];  // a measured sample keeps its residual
+        }
+      }
+    } else {
+      cleaned.positions_mm = ResampleFit(*fit, out_times);
+      cleaned.residuals = Eigen::VectorXd::Zero(out_frames);
+      for (int64_t i = 0; i < out_frames; ++i) {
+        if (!cleaned.positions_mm.row(i).allFinite()) cleaned.residuals[i] = -1.0;
+      }
+    }
+    // Warnings a person should look at.
+    for (const FrameRange& g : m.gaps_left) {
+      if (static_cast<double>(g.size()) > max_gap_rows) {
+        report.warnings.push_back({track.name, "long_gap_left",
+                                   "gap of " + Seconds(static_cast<double>(g.size()) / rate) + " (" + rows_text(g) + ") left unfilled",
+                                   g});
+      }
+    }
+    for (const FrameRange& g : m.gaps_filled) {
+      const double turn = TurnAcross(*fit, g, rate, take.StartTime());
+      if (turn > options.sharp_turn_deg) {
+        char angle[32];
+        std::snprintf(angle, sizeof(angle), "%.0f", turn);
+        report.warnings.push_back({track.name, "fill_at_sharp_turn",
+                                   "filled " + rows_text(g) + " where the motion turns by " + angle + " degrees; check the fill",
+                                   g});
+      }
+    }
+    if (m.outliers.size() > 0 && static_cast<double>(m.outliers.size()) > 0.05 * static_cast<double>(m.valid_frames)) {
+      report.warnings.push_back({track.name, "outliers",
+                                 std::to_string(m.outliers.size()) + " of " + std::to_string(m.valid_frames) +
+                                     " samples removed as spikes; check the marker",
+                                 {}});
+    }
+    report.markers.push_back(std::move(m));
+  }
+
+  // The file's other parts that follow the frames.
+  if (out.c3d) {
+    C3dRecord& c3d = *out.c3d;
+    const bool masks_fit = c3d.camera_masks.rows() == in_frames && c3d.camera_masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
+    if (new_rate || !masks_fit) {
+      c3d.camera_masks.setZero(out_frames, static_cast<Eigen::Index>(take.tracks.size()));
+    } else {
+      // A filled or removed sample was seen by no camera.
+      for (size_t k = 0; k < take.tracks.size(); ++k) {
+        for (const FrameRange& g : report.markers[k].gaps_filled) {
+          for (int64_t i = g.first; i <= g.last; ++i) c3d.camera_masks(i, static_cast<Eigen::Index>(k)) = 0;
+        }
+      }
+    }
+    if (new_rate && c3d.analog.size() > 0) {
+      report.warnings.push_back({"", "analog_dropped",
+                                 "the " + std::to_string(c3d.analog.cols()) +
+                                     " analog channels follow the input's frames and are left out at the new rate",
+                                 {}});
+      c3d.analog.resize(0, 0);
+      c3d.analog_samples_per_frame = 0;
+    }
+  }
+
+  for (const MarkerCleanReport& m : report.markers) {
+    report.gaps_found += static_cast<int64_t>(m.gaps_found.size());
+    report.gaps_filled += static_cast<int64_t>(m.gaps_filled.size());
+    report.gaps_left += static_cast<int64_t>(m.gaps_left.size());
+    for (const FrameRange& g : m.gaps_filled) report.frames_filled += g.size();
+    report.outliers += static_cast<int64_t>(m.outliers.size());
+    report.max_change_mm = std::max(report.max_change_mm, m.max_change_mm);
+  }
+  return result;
+}
+
+}  // namespace mocap

@@ -1,0 +1,162 @@
+// The cleanup's promises: on the generated sample take (known truth) the cleaned take is
+// closer to the truth than the raw one at every marker; on every real file the report's
+// gaps are the file's own (PROVENANCE.md for the C3D files), every filled gap is within the
+// allowed length, every gap left is longer or at an end, and every measured sample that
+// was not removed as a spike stays within the reported tolerance.
+#include "mocap/clean/clean.h"
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "c3d_facts.h"
+#include "capture_data.h"
+#include "mocap/io/csv.h"
+#include "mocap/io/take_file.h"
+
+namespace mocap {
+namespace {
+
+// The report and the cleaned take hold what the cleanup promises for `in`.
+void ExpectCleanPromises(const Take& in, const CleanOptions& o, const CleanResult& r) {
+  const Take& out = r.take;
+  ASSERT_EQ(out.FrameCount(), in.FrameCount());
+  ASSERT_EQ(r.report.markers.size(), in.tracks.size());
+  const double max_gap_rows = o.fit.max_gap_s * in.frame_rate_hz;
+  for (size_t k = 0; k < in.tracks.size(); ++k) {
+    const Track& a = in.tracks[k];
+    const Track& b = out.tracks[k];
+    const MarkerCleanReport& m = r.report.markers[k];
+    SCOPED_TRACE(a.name);
+    EXPECT_EQ(b.name, a.name);
+    // The gaps found are the input's own.
+    int64_t missing = 0;
+    for (const FrameRange& g : m.gaps_found) {
+      missing += g.size();
+      for (int64_t i = g.first; i <= g.last; ++i) ASSERT_FALSE(a.IsValid(i));
+    }
+    EXPECT_EQ(missing, a.FrameCount() - a.ValidCount());
+    // Filled gaps are no longer than allowed and are filled; gaps left are longer than that
+    // or touch an end of the take (nothing to bridge from), and stay gaps.
+    for (const FrameRange& g : m.gaps_filled) {
+      EXPECT_LE(static_cast<double>(g.size()), max_gap_rows + 1e-9);
+      for (int64_t i = g.first; i <= g.last; ++i) ASSERT_TRUE(b.IsValid(i)) << "filled row " << i;
+    }
+    for (const FrameRange& g : m.gaps_left) {
+      const bool at_end = g.first == 0 || g.last == a.FrameCount() - 1;
+      const bool fit_less = !m.fitted;
+      EXPECT_TRUE(at_end || fit_less || static_cast<double>(g.size()) > max_gap_rows) << g.first << "-" << g.last;
+      if (!in.bvh) {
+        for (int64_t i = g.first; i <= g.last; ++i) ASSERT_FALSE(b.IsValid(i)) << "left row " << i;
+      }
+    }
+    // Measured samples that were not removed stay within the tolerance.
+    std::vector<char> outlier(static_cast<size_t>(a.FrameCount()), 0);
+    for (int64_t i : m.outliers) outlier[static_cast<size_t>(i)] = 1;
+    double worst = 0.0;
+    for (int64_t i = 0; i < a.FrameCount(); ++i) {
+      if (!a.IsValid(i) || outlier[static_cast<size_t>(i)]) continue;
+      ASSERT_TRUE(b.IsValid(i)) << "a valid sample was lost at row " << i;
+      worst = std::max(worst, (b.positions_mm.row(i) - a.positions_mm.row(i)).norm());
+    }
+    if (m.fitted) {
+      EXPECT_LE(worst, m.tolerance_mm * (1 + 1e-12)) << "tolerance " << m.tolerance_mm;
+      EXPECT_NEAR(worst, m.max_change_mm, 1e-9);
+    } else {
+      EXPECT_EQ(worst, 0.0);  // left as it came
+    }
+  }
+}
+
+TEST(CleanSample, CloserToTheTruthThanTheRawTakeAtEveryMarker) {
+  const Take raw = ReadCsv(MOCAP_SOURCE_DIR "/data/sample_take.csv").value().take;
+  const Take truth = ReadCsv(MOCAP_SOURCE_DIR "/data/sample_take_truth.csv").value().take;
+  const CleanOptions o;
+  const CleanResult r = CleanTake(raw, o).value();
+  ExpectCleanPromises(raw, o, r);
+  for (size_t k = 0; k < raw.tracks.size(); ++k) {
+    const Track* t = truth.FindTrack(raw.tracks[k].name);
+    ASSERT_NE(t, nullptr);
+    double raw2 = 0.0, clean2 = 0.0;
+    int64_t n = 0;
+    for (int64_t i = 0; i < raw.FrameCount(); ++i) {
+      if (!raw.tracks[k].IsValid(i)) continue;
+      raw2 += (raw.tracks[k].positions_mm.row(i) - t->positions_mm.row(i)).squaredNorm();
+      clean2 += (r.take.tracks[k].positions_mm.row(i) - t->positions_mm.row(i)).squaredNorm();
+      ++n;
+    }
+    const double raw_rms = std::sqrt(raw2 / n), clean_rms = std::sqrt(clean2 / n);
+    EXPECT_LT(clean_rms, raw_rms) << raw.tracks[k].name << ": cleaned " << clean_rms << " mm, raw " << raw_rms << " mm";
+    // Filled frames lie near the truth too (the generator's motions are smooth there).
+    for (const FrameRange& g : r.report.markers[k].gaps_filled) {
+      for (int64_t i = g.first; i <= g.last; ++i) {
+        EXPECT_LT((r.take.tracks[k].positions_mm.row(i) - t->positions_mm.row(i)).norm(), 25.0) << raw.tracks[k].name << " row " << i;
+      }
+    }
+  }
+  // The long gap of RHAND (frames 480-569, 0.75 s) is left and flagged; the spikes are found.
+  bool long_gap_flagged = false;
+  for (const CleanWarning& w : r.report.warnings) long_gap_flagged |= w.kind == "long_gap_left" && w.marker == "RHAND";
+  EXPECT_TRUE(long_gap_flagged);
+  EXPECT_GE(r.report.outliers, 5);
+}
+
+// At another rate the motions are resampled over the same span; the gaps follow in time.
+TEST(CleanSample, ANewRateResamplesTheSameSpan) {
+  const Take raw = ReadCsv(MOCAP_SOURCE_DIR "/data/sample_take.csv").value().take;
+  CleanOptions o;
+  o.rate_hz = 240.0;
+  const CleanResult r = CleanTake(raw, o).value();
+  EXPECT_EQ(r.take.frame_rate_hz, 240.0);
+  EXPECT_EQ(r.take.FrameCount(), 2 * (raw.FrameCount() - 1) + 1);
+  EXPECT_NEAR(r.take.StartTime(), raw.StartTime(), 1e-12);
+  EXPECT_NEAR(r.take.EndTime(), raw.EndTime(), 1e-12);
+  const Track* hand = r.take.FindTrack("RHAND");
+  ASSERT_NE(hand, nullptr);
+  EXPECT_FALSE(hand->IsValid(2 * 520));  // inside the long gap (input frame 520)
+  EXPECT_TRUE(hand->IsValid(2 * 300 + 1));
+  EXPECT_FALSE(CleanTake(raw, CleanOptions{FitOptions{}, -1.0}).ok());
+}
+
+TEST(CleanRealFiles, C3dGapsMatchTheirProvenanceAndThePromisesHold) {
+  MOCAP_NEED_CAPTURE_DATA();
+  for (const testing::Facts& f : testing::kFacts) {
+    SCOPED_TRACE(f.file);
+    const Take in = ReadTake(testing::CapturePath(f.file)).value().take;
+    const CleanOptions o;
+    const CleanResult r = CleanTake(in, o).value();
+    int64_t missing = 0, longest = 0;
+    int affected = 0;
+    for (const MarkerCleanReport& m : r.report.markers) {
+      for (const FrameRange& g : m.gaps_found) missing += g.size(), longest = std::max(longest, g.size());
+      affected += m.gaps_found.empty() ? 0 : 1;
+    }
+    EXPECT_EQ(missing, f.missing);
+    EXPECT_EQ(affected, f.markers_affected);
+    EXPECT_EQ(longest, f.longest_gap);
+    ExpectCleanPromises(in, o, r);
+  }
+}
+
+TEST(CleanRealFiles, EveryOtherFormatCleans) {
+  MOCAP_NEED_CAPTURE_DATA();
+  for (const auto& entry : std::filesystem::directory_iterator(testing::CaptureDir())) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".trc" && ext != ".bvh" && ext != ".csv") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    const Take in = ReadTake(entry.path().string()).value().take;
+    const CleanOptions o;
+    const Result<CleanResult> r = CleanTake(in, o);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ExpectCleanPromises(in, o, *r);
+    if (in.bvh) {
+      // A BVH take cannot hold gaps: nothing is left missing, so it writes.
+      for (const Track& t : r->take.tracks) EXPECT_EQ(t.ValidCount(), t.FrameCount()) << t.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mocap

@@ -1,0 +1,178 @@
+#include "clean_job.h"
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include <fmt/core.h>
+
+#include "mocap/io/atomic_file.h"
+#include "mocap/io/take_file.h"
+
+namespace mocap::tool {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json Ranges(const std::vector<FrameRange>& ranges, int64_t base) {
+  Json a = Json::array();
+  for (const FrameRange& r : ranges) a.push_back({base + r.first, base + r.last});
+  return a;
+}
+
+}  // namespace
+
+CleanJobResult RunCleanJob(const CleanJob& job) {
+  const auto start = std::chrono::steady_clock::now();
+  CleanJobResult result;
+  auto finish = [&](Status s) {
+    result.status = std::move(s);
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  };
+  Result<TakeRead> read = ReadTake(job.input);
+  if (!read.ok()) return finish(read.status());
+  const Take& take = read->take;
+  result.file_warnings = read->warnings;
+  result.format = take.source_format;
+  result.markers = static_cast<int>(take.tracks.size());
+  result.frame_base = take.first_frame + take.frame_number_base;
+  Result<CleanResult> cleaned = CleanTake(take, job.options);
+  if (!cleaned.ok()) return finish(Status(cleaned.status().code(), job.input + ": " + cleaned.status().message()));
+  result.report = cleaned->report;
+  const Take& out = cleaned->take;
+  result.duration_s = out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
+  std::vector<std::string> write_warnings;
+  if (Status s = WriteTake(out, job.output, &write_warnings); !s.ok()) return finish(s);
+  for (const std::string& w : write_warnings) result.file_warnings.push_back(job.output + ": " + w);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!job.report.empty()) {
+    if (Status s = WriteFileAtomically(job.report, CleanReportJson(job, result).dump(1) + "\n"); !s.ok()) return finish(s);
+  }
+  return finish(Status::Ok());
+}
+
+Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
+  const CleanReport& r = result.report;
+  const int64_t base = result.frame_base;
+  Json markers = Json::array();
+  for (const MarkerCleanReport& m : r.markers) {
+    Json outliers = Json::array();
+    for (int64_t row : m.outliers) outliers.push_back(base + row);
+    int64_t filled_frames = 0;
+    for (const FrameRange& g : m.gaps_filled) filled_frames += g.size();
+    markers.push_back({{"name", m.name},
+                       {"fitted", m.fitted},
+                       {"valid_frames", m.valid_frames},
+                       {"noise_sigma_mm", m.noise_sigma_mm},
+                       {"tolerance_mm", m.tolerance_mm},
+                       {"gaps_found", Ranges(m.gaps_found, base)},
+                       {"gaps_filled", Ranges(m.gaps_filled, base)},
+                       {"gaps_left", Ranges(m.gaps_left, base)},
+                       {"frames_filled", filled_frames},
+                       {"frames_kept_as_captured", m.frames_kept_as_captured},
+                       {"outlier_frames", outliers},
+                       {"segments", m.segments},
+                       {"graph_keys", m.graph_keys},
+                       {"rms_change_mm", m.rms_change_mm},
+                       {"max_change_mm", m.max_change_mm}});
+  }
+  Json warnings = Json::array();
+  for (const CleanWarning& w : r.warnings) {
+    Json entry = {{"marker", w.marker}, {"kind", w.kind}, {"message", w.message}};
+    entry["frames"] = w.rows.size() > 0 ? Json{base + w.rows.first, base + w.rows.last} : Json(nullptr);
+    warnings.push_back(entry);
+  }
+  const FitOptions& f = job.options.fit;
+  return {{"input", job.input},
+          {"output", job.output},
+          {"format", result.format},
+          {"input_rate_hz", r.input_rate_hz},
+          {"output_rate_hz", r.output_rate_hz},
+          {"input_frames", r.input_frames},
+          {"output_frames", r.output_frames},
+          {"first_frame", base},
+          {"options",
+           {{"tolerance_mm", f.tolerance_mm}, {"max_gap_s", f.max_gap_s}, {"rate_hz", job.options.rate_hz},
+            {"remove_outliers", f.remove_outliers}, {"outlier_sigmas", f.outlier_sigmas},
+            {"sharp_turn_deg", job.options.sharp_turn_deg}, {"mostly_missing_fraction", job.options.mostly_missing_fraction}}},
+          {"totals",
+           {{"markers", r.markers.size()}, {"gaps_found", r.gaps_found}, {"gaps_filled", r.gaps_filled},
+            {"gaps_left", r.gaps_left}, {"frames_filled", r.frames_filled}, {"outliers", r.outliers},
+            {"max_change_mm", r.max_change_mm}, {"warnings", r.warnings.size()}}},
+          {"warnings", warnings},
+          {"file_warnings", result.file_warnings},
+          {"seconds", result.seconds},
+          {"markers", markers}};
+}
+
+std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) {
+  const CleanReport& r = result.report;
+  std::string text = fmt::format("mocap clean: {} -> {} ({}, {} markers, {} frames at {:g} Hz, {:.2f} s)\n", job.input,
+                                 job.output, result.format, r.markers.size(), r.output_frames, r.output_rate_hz,
+                                 result.seconds);
+  text += fmt::format("  gaps: {} found, {} filled ({} frames), {} left; spikes removed: {}; largest change {:.3f} mm\n",
+                      r.gaps_found, r.gaps_filled, r.frames_filled, r.gaps_left, r.outliers, r.max_change_mm);
+  // The markers with the most work, at most eight.
+  std::vector<const MarkerCleanReport*> busy;
+  for (const MarkerCleanReport& m : r.markers) {
+    if (!m.gaps_filled.empty() || !m.gaps_left.empty() || !m.outliers.empty()) busy.push_back(&m);
+  }
+  auto work = [](const MarkerCleanReport* m) {
+    int64_t n = static_cast<int64_t>(m->outliers.size());
+    for (const FrameRange& g : m->gaps_filled) n += g.size();
+    for (const FrameRange& g : m->gaps_left) n += g.size();
+    return n;
+  };
+  std::stable_sort(busy.begin(), busy.end(), [&](auto* a, auto* b) { return work(a) > work(b); });
+  if (!busy.empty()) text += fmt::format("  {:<24} {:>7} {:>7} {:>7} {:>9} {:>9}\n", "marker", "filled", "left", "spikes", "tol mm", "max mm");
+  for (size_t i = 0; i < std::min<size_t>(busy.size(), 8); ++i) {
+    const MarkerCleanReport& m = *busy[i];
+    int64_t filled = 0, left = 0;
+    for (const FrameRange& g : m.gaps_filled) filled += g.size();
+    for (const FrameRange& g : m.gaps_left) left += g.size();
+    text += fmt::format("  {:<24} {:>7} {:>7} {:>7} {:>9.3f} {:>9.3f}\n", m.name.substr(0, 24), filled, left,
+                        m.outliers.size(), m.tolerance_mm, m.max_change_mm);
+  }
+  if (busy.size() > 8) text += fmt::format("  ... and {} more markers with work (see the report)\n", busy.size() - 8);
+  if (!r.warnings.empty()) {
+    text += fmt::format("  {} warning{} to look at:\n", r.warnings.size(), r.warnings.size() == 1 ? "" : "s");
+    for (size_t i = 0; i < std::min<size_t>(r.warnings.size(), 8); ++i) {
+      const CleanWarning& w = r.warnings[i];
+      text += fmt::format("    [{}] {}{}\n", w.kind, w.marker.empty() ? "" : w.marker + ": ", w.message);
+    }
+    if (r.warnings.size() > 8) text += fmt::format("    ... and {} more in the report\n", r.warnings.size() - 8);
+  }
+  return text;
+}
+
+Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, CleanOptions* o) {
+  if (!j.is_object()) return Status(ErrorCode::kInvalidArgument, where + ": expected an object of cleanup options");
+  static const std::set<std::string> kKeys = {"tolerance_mm", "max_gap_s", "rate_hz", "outlier_sigmas", "remove_outliers",
+                                              "sharp_turn_deg", "mostly_missing_fraction"};
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& key = it.key();
+    if (kKeys.count(key) == 0) {
+      return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
+                                                 "rate_hz, outlier_sigmas, remove_outliers, sharp_turn_deg, mostly_missing_fraction)");
+    }
+    if (key == "remove_outliers") {
+      if (!it.value().is_boolean()) return Status(ErrorCode::kInvalidArgument, where + ": 'remove_outliers' must be true or false");
+      o->fit.remove_outliers = it.value().get<bool>();
+      continue;
+    }
+    if (!it.value().is_number() || !(it.value().get<double>() >= 0.0)) {
+      return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' must be a non-negative number");
+    }
+    const double v = it.value().get<double>();
+    if (key == "tolerance_mm") o->fit.tolerance_mm = v;
+    if (key == "max_gap_s") o->fit.max_gap_s = v;
+    if (key == "rate_hz") o->rate_hz = v;
+    if (key == "outlier_sigmas") o->fit.outlier_sigmas = v;
+    if (key == "sharp_turn_deg") o->sharp_turn_deg = v;
+    if (key == "mostly_missing_fraction") o->mostly_missing_fraction = v;
+  }
+  return Status::Ok();
+}
+
+}  // namespace mocap::tool

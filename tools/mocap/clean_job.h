@@ -1,0 +1,43 @@
+// One take's cleanup as `mocap clean` and `mocap batch` both run it: read, clean, write the
+// cleaned take and its JSON report (both atomically), and sum it up. The report's schema is
+// in the README ("The cleanup report").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mocap/clean/clean.h"
+#include "mocap/status.h"
+
+namespace mocap::tool {
+
+struct CleanJob {
+  std::string input, output, report;  // report empty: none written
+  CleanOptions options;
+};
+
+struct CleanJobResult {
+  Status status;                  // why the take failed, naming the file
+  CleanReport report;             // when it succeeded
+  std::string format;             // the input's format
+  int markers = 0;
+  double duration_s = 0.0;        // of the output take
+  double seconds = 0.0;           // wall time of the job
+  int64_t frame_base = 0;         // the file's number for the input's first row
+  std::vector<std::string> file_warnings;  // from reading and writing
+};
+
+CleanJobResult RunCleanJob(const CleanJob& job);
+
+// The report as JSON (frames in the file's own numbering), and a one-screen text summary.
+nlohmann::ordered_json CleanReportJson(const CleanJob& job, const CleanJobResult& result);
+std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result);
+
+// The cleanup options from a JSON object (a --config file, or a manifest entry's
+// "options"): tolerance_mm, max_gap_s, rate_hz, outlier_sigmas, remove_outliers,
+// sharp_turn_deg, mostly_missing_fraction. Unknown keys are errors naming `where`.
+Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, CleanOptions* options);
+
+}  // namespace mocap::tool

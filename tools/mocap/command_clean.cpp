@@ -1,0 +1,74 @@
+// mocap clean IN -o OUT [--tolerance-mm X] [--max-gap-s S] [--rate HZ] [--report R.json]
+//                       [--config CLEAN.json]
+// Cleans one take (clean/clean.h): spikes out, short gaps filled through the motion, jitter
+// gone, long gaps left; writes the cleaned take in the output's format, the JSON report, and
+// a one-screen summary on stderr.
+#include <memory>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "clean_job.h"
+#include "commands.h"
+#include "mocap/io/atomic_file.h"
+
+namespace mocap::tool {
+namespace {
+
+struct CleanArgs {
+  std::string input, output, report, config;
+  double tolerance_mm = -1.0, max_gap_s = -1.0, rate_hz = -1.0;  // -1: not given
+  bool quiet = false;
+};
+
+int RunClean(const CleanArgs& args) {
+  CleanJob job{args.input, args.output, args.report, {}};
+  if (!args.config.empty()) {
+    Result<std::string> text = ReadFileToString(args.config);
+    if (!text.ok()) {
+      fmt::print(stderr, "mocap clean: {}\n", text.status().ToString());
+      return 2;
+    }
+    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded()) {
+      fmt::print(stderr, "mocap clean: {}: not valid JSON\n", args.config);
+      return 2;
+    }
+    if (Status s = ApplyCleanOptionsJson(j, args.config, &job.options); !s.ok()) {
+      fmt::print(stderr, "mocap clean: {}\n", s.message());
+      return 2;
+    }
+  }
+  // Flags override the config file.
+  if (args.tolerance_mm >= 0.0) job.options.fit.tolerance_mm = args.tolerance_mm;
+  if (args.max_gap_s >= 0.0) job.options.fit.max_gap_s = args.max_gap_s;
+  if (args.rate_hz >= 0.0) job.options.rate_hz = args.rate_hz;
+  const CleanJobResult r = RunCleanJob(job);
+  for (const std::string& w : r.file_warnings) fmt::print(stderr, "mocap clean: warning: {}\n", w);
+  if (!r.status.ok()) {
+    fmt::print(stderr, "mocap clean: {}\n", r.status.ToString());
+    return 1;
+  }
+  if (!args.quiet) fmt::print(stderr, "{}", CleanSummaryText(job, r));
+  return 0;
+}
+
+}  // namespace
+
+Command AddClean(CLI::App& app) {
+  auto args = std::make_shared<CleanArgs>();
+  CLI::App* sub = app.add_subcommand("clean", "Clean a take: remove spikes, fill short gaps through the motion, remove jitter");
+  sub->add_option("input", args->input, "Input take (.c3d, .trc, .bvh, .csv)")->required();
+  sub->add_option("-o,--output", args->output, "The cleaned take (format from the extension); written atomically")->required();
+  sub->add_option("--tolerance-mm", args->tolerance_mm, "Largest change at valid samples (default: from each marker's noise)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--max-gap-s", args->max_gap_s, "Fill gaps up to this long (default 0.5 s); longer ones stay gaps")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--rate", args->rate_hz, "Output frame rate (default: the input's frames)")->check(CLI::PositiveNumber);
+  sub->add_option("--report", args->report, "What was done, as JSON (schema in the README)");
+  sub->add_option("--config", args->config, "Cleanup options as JSON (the keys of a batch --config); flags win");
+  sub->add_flag("-q,--quiet", args->quiet, "No summary on stderr");
+  return [args] { return RunClean(*args); };
+}
+
+}  // namespace mocap::tool
