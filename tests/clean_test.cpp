@@ -117,7 +117,8 @@ TEST(CleanSample, ANewRateResamplesTheSameSpan) {
   ASSERT_NE(hand, nullptr);
   EXPECT_FALSE(hand->IsValid(2 * 520));  // inside the long gap (input frame 520)
   EXPECT_TRUE(hand->IsValid(2 * 300 + 1));
-  EXPECT_FALSE(CleanTake(raw, CleanOptions{FitOptions{}, -1.0}).ok());
+  o.rate_hz = -1.0;
+  EXPECT_FALSE(CleanTake(raw, o).ok());
 }
 
 TEST(CleanRealFiles, C3dGapsMatchTheirProvenanceAndThePromisesHold) {

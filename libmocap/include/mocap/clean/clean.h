@@ -14,10 +14,17 @@
 
 namespace mocap {
 
+// The fit options a cleanup starts from: FitOptions' defaults with position_guarantee on.
+inline FitOptions CleanFitOptions() {
+  FitOptions o;
+  o.position_guarantee = true;
+  return o;
+}
+
 struct CleanOptions {
   // The fit (see fit.h): tolerance_mm (0: from each marker's noise), max_gap_s (gaps up to
-  // this long are filled; default 0.5 s), outlier removal.
-  FitOptions fit;
+  // this long are filled; default 0.5 s), outlier removal, and the position guarantee (on).
+  FitOptions fit = CleanFitOptions();
   // Output frame rate; 0 keeps the input's frames. Another rate resamples the motions on
   // a new grid over the same time span (C3D analog data, which follows the old frames, is
   // then left out, with a warning). BVH takes keep their frames.

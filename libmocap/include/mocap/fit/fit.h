@@ -44,8 +44,10 @@ struct FitOptions {
   // Every kept sample's fitted position P(t_k) within the tolerance, not only its distance
   // to Q: where the smoothing of S moved the object along the path too far from a sample
   // (a sharp stop, a turnaround), S gets a key at that sample's own distance (up to four
-  // passes; TrackFit::pinned_samples counts them).
-  bool position_guarantee = true;
+  // passes; TrackFit::pinned_samples counts them). Off by default: the keys carry the
+  // sample's noise into S, which makes later timing edits run backwards sooner. The
+  // cleanup (clean.h) turns it on.
+  bool position_guarantee = false;
   // The global Ceres refinement of Q after the segmentation (see refine_path.h).
   bool refine_path = true;
   RefinePathOptions refine;
