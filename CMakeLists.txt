@@ -24,6 +24,7 @@ if(MOCAP_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
   find_package(fmt REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
+  find_package(TBB REQUIRED)  # mocap batch: worker threads
   add_subdirectory(tools)
   add_subdirectory(data)
 endif()

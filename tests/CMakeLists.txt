@@ -16,6 +16,7 @@ foreach(name IN LISTS mocap_tests)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
 endforeach()
 add_dependencies(tool_test mocap_tool)
+target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(sample_take_test generate_sample_take)
 
 # The installed package works from another CMake project: install into a scratch prefix,

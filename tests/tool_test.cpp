@@ -2,7 +2,12 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -324,6 +329,163 @@ TEST_F(ToolTest, EditLengthensATakeThatEndsInAGap) {
   };
   for (size_t k = 0; k < in.tracks.size(); ++k) {
     EXPECT_NEAR(static_cast<double>(last_valid(out.tracks[k])), static_cast<double>(last_valid(fitted.tracks[k])) + 82.8, 1.0) << in.tracks[k].name;
+  }
+}
+
+// mocap clean on a real C3D: the cleaned take in the same format, the report with its
+// schema's fields, and a summary on stderr; a missing input fails naming the file.
+TEST_F(ToolTest, CleanWritesTheTakeAndItsReport) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string input = testing::CapturePath("opensim_walking5.c3d");
+  const ToolRun r = Mocap("clean " + input + " -o " + dir_ + "/clean.c3d --report " + dir_ + "/report.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("gaps:"), std::string::npos) << r.output;
+  const TakeRead out = ReadTake(dir_ + "/clean.c3d").value();
+  EXPECT_TRUE(out.warnings.empty());
+  EXPECT_EQ(out.take.FrameCount(), 1103);
+  ASSERT_TRUE(out.take.c3d.has_value());
+  EXPECT_EQ(out.take.c3d->analog.cols(), 12);  // the same frames: analog kept
+  const nlohmann::json j = nlohmann::json::parse(ReadFileToString(dir_ + "/report.json").value());
+  for (const char* key : {"input", "output", "format", "options", "totals", "warnings", "markers"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["markers"].size(), 40u);
+  for (const char* key : {"name", "noise_sigma_mm", "tolerance_mm", "gaps_found", "gaps_filled", "gaps_left", "outlier_frames",
+                          "segments", "graph_keys", "rms_change_mm", "max_change_mm"}) {
+    EXPECT_TRUE(j["markers"][0].contains(key)) << key;
+  }
+  const ToolRun missing = Mocap("clean " + dir_ + "/nope.c3d -o " + dir_ + "/x.c3d");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("nope.c3d"), std::string::npos) << missing.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/x.c3d"));
+}
+
+// A folder of takes for the batch tests: real takes (copied into the test's own folder),
+// the sample take in a subfolder, and optionally a corrupted and a truncated C3D.
+void MakeBatchFolder(const std::string& dir, int copies, bool bad_files) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir + "/sub");
+  const char* real[] = {"opensim_walking5.c3d", "ezc3d_Vicon.c3d", "btk_Knee.trc", "c3dorg_s26_Walking_Hybrid_1_1.c3d"};
+  for (int i = 0; i < copies; ++i) {
+    const std::string file = real[i % 4];
+    fs::copy_file(testing::CapturePath(file), dir + "/" + std::to_string(i) + "_" + file);
+  }
+  fs::copy_file(MOCAP_SOURCE_DIR "/data/sample_take.csv", dir + "/sub/sample_take.csv");
+  if (bad_files) {
+    std::string bytes = ReadFileToString(testing::CapturePath("ezc3d_Qualisys.c3d")).value();
+    WriteFileAtomically(dir + "/truncated.c3d", bytes.substr(0, 3000)).ok();
+    bytes[1] = 0x11;  // the C3D key
+    WriteFileAtomically(dir + "/corrupted.c3d", bytes).ok();
+  }
+}
+
+std::string SummaryStatus(const nlohmann::json& summary, const std::string& file_part) {
+  for (const nlohmann::json& row : summary["takes"]) {
+    if (row["file"].get<std::string>().find(file_part) != std::string::npos) return row["status"];
+  }
+  return "absent";
+}
+
+TEST_F(ToolTest, BatchCleansTheGoodTakesReportsTheBadOnesAndResumes) {
+  MOCAP_NEED_CAPTURE_DATA();
+  MakeBatchFolder(dir_ + "/in", 4, true);
+  const std::string out = dir_ + "/out";
+  const ToolRun first = Mocap("batch " + dir_ + "/in -o " + out + " -j 2");
+  EXPECT_EQ(first.exit_code, 1) << first.output;
+  const nlohmann::json s1 = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
+  EXPECT_EQ(s1["cleaned"], 5);
+  EXPECT_EQ(s1["failed"], 2);
+  EXPECT_EQ(SummaryStatus(s1, "corrupted.c3d"), "failed");
+  for (const nlohmann::json& row : s1["takes"]) {
+    if (row["status"] == "failed") {
+      // The error names the file and what was expected.
+      EXPECT_NE(row["error"].get<std::string>().find(std::filesystem::path(row["file"].get<std::string>()).filename().string()),
+                std::string::npos) << row["error"];
+      continue;
+    }
+    const Result<TakeRead> cleaned = ReadTake(row["output"].get<std::string>());
+    EXPECT_TRUE(cleaned.ok()) << row["output"];
+    EXPECT_TRUE(std::filesystem::exists(row["output"].get<std::string>() + ".report.json"));
+  }
+  EXPECT_TRUE(std::filesystem::exists(out + "/sub/sample_take.csv"));  // the folder's layout kept
+  const std::string csv = ReadFileToString(out + "/batch_summary.csv").value();
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);  // a header and a row per take
+  // Again: the done takes are skipped, the bad ones fail again.
+  const auto stamp = std::filesystem::last_write_time(out + "/sub/sample_take.csv");
+  const ToolRun second = Mocap("batch " + dir_ + "/in -o " + out + " -j 2");
+  EXPECT_EQ(second.exit_code, 1) << second.output;
+  const nlohmann::json s2 = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
+  EXPECT_EQ(s2["skipped"], 5);
+  EXPECT_EQ(s2["cleaned"], 0);
+  EXPECT_EQ(std::filesystem::last_write_time(out + "/sub/sample_take.csv"), stamp);
+  // --force cleans again; --shard takes every N-th; a bad shard is a usage error.
+  EXPECT_EQ(Mocap("batch " + dir_ + "/in -o " + out + " -q --force --shard 2/3").exit_code, 0);
+  const nlohmann::json s3 = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.shard-2-of-3.json").value());
+  EXPECT_EQ(s3["takes"].size(), 2u);  // takes 2 and 5 of 7 (btk_Knee.trc, sub/sample_take.csv)
+  EXPECT_EQ(s3["cleaned"], 2);
+  EXPECT_EQ(Mocap("batch " + dir_ + "/in -o " + out + " --shard 3/3").exit_code, 2);
+  // A manifest with per-take options.
+  {
+    std::FILE* f = std::fopen((dir_ + "/in/manifest.json").c_str(), "w");
+    std::fputs(R"({"takes": [{"file": "sub/sample_take.csv", "options": {"max_gap_s": 1.0}}, "0_opensim_walking5.c3d"]})", f);
+    std::fclose(f);
+  }
+  EXPECT_EQ(Mocap("batch " + dir_ + "/in/manifest.json -o " + dir_ + "/m -q").exit_code, 0);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileToString(dir_ + "/m/sub/sample_take.csv.report.json").value());
+  EXPECT_EQ(report["options"]["max_gap_s"], 1.0);
+  EXPECT_EQ(report["totals"]["gaps_left"], 1);  // the 0.75 s gap of RHAND is now filled
+}
+
+// Every file a batch leaves in its output folder is whole: cleaned takes read back, reports
+// parse. Hidden temporaries are not outputs (a rerun removes them).
+void ExpectWholeOutputs(const std::string& out) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(out)) {
+    if (!e.is_regular_file()) continue;
+    const std::string name = e.path().filename().string();
+    if (name[0] == '.') continue;
+    if (e.path().extension() == ".json") {
+      EXPECT_FALSE(nlohmann::json::parse(ReadFileToString(e.path().string()).value(), nullptr, false).is_discarded()) << name;
+    } else if (e.path().extension() != ".csv" || name.find("batch_summary") == std::string::npos) {
+      EXPECT_TRUE(ReadTake(e.path().string()).ok()) << name;
+    }
+  }
+}
+
+TEST_F(ToolTest, BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinishes) {
+  MOCAP_NEED_CAPTURE_DATA();
+  MakeBatchFolder(dir_ + "/in", 24, false);
+  const std::string out = dir_ + "/out";
+  const std::string batch = std::string(MOCAP_BIN_DIR "/mocap batch ") + dir_ + "/in -o " + out + " -j 1 -q";
+  // Killed (SIGKILL) once the first takes are done.
+  ASSERT_EQ(std::system(("(" + batch + " > /dev/null 2>&1 & echo $! > " + dir_ + "/pid) ").c_str()), 0);
+  const std::string pid = ReadFileToString(dir_ + "/pid").value();
+  for (int i = 0; i < 200 && !std::filesystem::exists(out + "/1_ezc3d_Vicon.c3d.report.json"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(std::system(("kill -9 " + pid).c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ExpectWholeOutputs(out);
+  // Interrupted (Ctrl-C): it stops after the current take, says so, and exits 130.
+  const ToolRun interrupted = [&] {
+    const std::string script = "(" + batch + " --force & p=$!; sleep 1; kill -INT $p; wait $p; echo \"exit $?\") 2>&1";
+    FILE* pipe = ::popen(script.c_str(), "r");
+    std::string text;
+    char buffer[4096];
+    size_t n;
+    while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) text.append(buffer, n);
+    ::pclose(pipe);
+    return ToolRun{0, text};
+  }();
+  EXPECT_NE(interrupted.output.find("exit 130"), std::string::npos) << interrupted.output;
+  EXPECT_NE(interrupted.output.find("interrupted"), std::string::npos) << interrupted.output;
+  ExpectWholeOutputs(out);
+  // The rerun finishes the rest and skips what is done.
+  const ToolRun rerun = Mocap("batch " + dir_ + "/in -o " + out + " -j 2 -q");
+  EXPECT_EQ(rerun.exit_code, 0) << rerun.output;
+  const nlohmann::json s = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
+  EXPECT_EQ(s["cleaned"].get<int>() + s["skipped"].get<int>(), 25);
+  EXPECT_GE(s["skipped"].get<int>(), 2);
+  ExpectWholeOutputs(out);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(out)) {
+    EXPECT_NE(e.path().filename().string()[0], '.') << "a temporary was left: " << e.path();
   }
 }
 

@@ -16,5 +16,6 @@ Command AddFit(CLI::App& app);
 Command AddResample(CLI::App& app);
 Command AddEdit(CLI::App& app);
 Command AddClean(CLI::App& app);
+Command AddBatch(CLI::App& app);
 
 }  // namespace mocap::tool

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add(&mocap::tool::AddResample);
   add(&mocap::tool::AddEdit);
   add(&mocap::tool::AddClean);
+  add(&mocap::tool::AddBatch);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

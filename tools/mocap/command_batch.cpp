@@ -1,0 +1,394 @@
+// mocap batch INPUT [-o OUTDIR] [-j N] [--shard I/N] [--config CLEAN.json] [--force]
+// Cleans many takes: INPUT is a folder (searched for .c3d, .trc, .bvh and .csv files) or a
+// manifest (JSON {"takes": [{"file": ..., "options": {...}}]}, or a text file with one path
+// per line). Each take is cleaned as `mocap clean` does, on worker threads (oneTBB), into
+// OUTDIR with its report; a take whose outputs are newer than its input and options is
+// skipped. A summary of the batch is written as CSV and JSON. Exit code 0 when every take
+// is cleaned or skipped, 1 when some failed, 2 for a usage error, 130 when interrupted.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/core.h>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include "clean_job.h"
+#include "commands.h"
+#include "mocap/io/atomic_file.h"
+#include "mocap/io/take_file.h"
+
+namespace mocap::tool {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+struct BatchArgs {
+  std::string input, output_dir = "cleaned", shard, config;
+  int jobs = 0;  // 0: the core count
+  bool force = false;
+  bool quiet = false;
+};
+
+struct BatchTake {
+  std::string input;     // as found or listed
+  std::string relative;  // its name inside OUTDIR
+  nlohmann::json options = nlohmann::json::object();  // the manifest's per-take options
+  fs::file_time_type options_time = fs::file_time_type::min();  // of the file the options came from
+};
+
+struct Outcome {
+  std::string status = "pending";  // cleaned, skipped, failed, interrupted
+  CleanJobResult result;
+  std::string error;
+};
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
+
+bool IsTakeFile(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".c3d" || ext == ".trc" || ext == ".bvh" || ext == ".csv";
+}
+
+bool IsInside(const fs::path& p, const fs::path& dir) {
+  const fs::path a = fs::weakly_canonical(p), b = fs::weakly_canonical(dir);
+  auto it = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
+  return it.first == b.end();
+}
+
+// The takes of a folder or a manifest, in a stable order.
+Result<std::vector<BatchTake>> ListTakes(const std::string& input, const std::string& output_dir) {
+  std::vector<BatchTake> takes;
+  std::error_code ec;
+  if (fs::is_directory(input, ec)) {
+    const fs::file_time_type none = fs::file_time_type::min();
+    for (auto it = fs::recursive_directory_iterator(input, fs::directory_options::skip_permission_denied, ec);
+         it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (ec) break;
+      const fs::path& p = it->path();
+      if (it->is_directory() && IsInside(p, output_dir)) {
+        it.disable_recursion_pending();  // never the outputs of an earlier run
+        continue;
+      }
+      if (!it->is_regular_file() || !IsTakeFile(p) || p.filename().string().front() == '.') continue;
+      takes.push_back({p.string(), fs::relative(p, input).string(), nlohmann::json::object(), none});
+    }
+    if (ec) return Status(ErrorCode::kIoError, input + ": cannot list the folder: " + ec.message());
+    std::sort(takes.begin(), takes.end(), [](const BatchTake& a, const BatchTake& b) { return a.relative < b.relative; });
+    return takes;
+  }
+  Result<std::string> text = ReadFileToString(input);
+  if (!text.ok()) return text.status();
+  const fs::path base = fs::path(input).parent_path();
+  const fs::file_time_type manifest_time = fs::last_write_time(input, ec);
+  auto add = [&](const std::string& file, const nlohmann::json& options) {
+    const fs::path p = fs::path(file).is_absolute() ? fs::path(file) : base / file;
+    const std::string relative = IsInside(p, base) ? fs::relative(p, base.empty() ? "." : base).string() : p.filename().string();
+    takes.push_back({p.string(), relative, options, manifest_time});
+  };
+  const std::string& t = *text;
+  const size_t first = t.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && t[first] == '{') {
+    const nlohmann::json j = nlohmann::json::parse(t, nullptr, false);
+    if (j.is_discarded() || !j.contains("takes") || !j["takes"].is_array()) {
+      return Status(ErrorCode::kInvalidArgument, input + ": expected a manifest {\"takes\": [{\"file\": ..., \"options\": {...}}, ...]}");
+    }
+    for (size_t i = 0; i < j["takes"].size(); ++i) {
+      const nlohmann::json& e = j["takes"][i];
+      const std::string where = input + ": takes[" + std::to_string(i) + "]";
+      if (e.is_string()) {
+        add(e.get<std::string>(), nlohmann::json::object());
+        continue;
+      }
+      if (!e.is_object() || !e.contains("file") || !e["file"].is_string()) return Status(ErrorCode::kInvalidArgument, where + ": expected {\"file\": \"...\"}");
+      for (auto it = e.begin(); it != e.end(); ++it) {
+        if (it.key() != "file" && it.key() != "options") return Status(ErrorCode::kInvalidArgument, where + ": unknown field '" + it.key() + "'");
+      }
+      add(e["file"].get<std::string>(), e.value("options", nlohmann::json::object()));
+    }
+    return takes;
+  }
+  size_t line_no = 0, pos = 0;
+  while (pos <= t.size()) {
+    const size_t end = std::min(t.find('\n', pos), t.size());
+    std::string line = t.substr(pos, end - pos);
+    ++line_no;
+    pos = end + 1;
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+    const size_t start = line.find_first_not_of(" \t");
+    if (start == std::string::npos || line[start] == '#') continue;
+    add(line.substr(start), nlohmann::json::object());
+  }
+  return takes;
+}
+
+// Removes the temporary files a killed run left (WriteFileAtomically's ".NAME.tmp-XXXXXX").
+void RemoveStaleTemporaries(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const size_t tmp = name.rfind(".tmp-");
+    if (it->is_regular_file() && name.size() > 1 && name[0] == '.' && tmp != std::string::npos && name.size() - tmp == 11) {
+      fs::remove(it->path(), ec);
+    }
+  }
+}
+
+// Progress: a bar on a terminal, a line per take otherwise.
+class Progress {
+ public:
+  Progress(size_t total, bool quiet) : total_(total), tty_(::isatty(2) == 1), quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
+
+  void Started(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    current_ = name;
+    if (tty_ && !quiet_) DrawBar();
+  }
+  void Finished(const std::string& name, const Outcome& o) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    if (quiet_) return;
+    const double elapsed = Seconds();
+    std::string line;
+    if (o.status == "failed") {
+      line = fmt::format("batch: [{}/{}] {} failed: {}", done_, total_, name, o.error);
+    } else if (o.status == "skipped") {
+      line = fmt::format("batch: [{}/{}] {} skipped (outputs up to date)", done_, total_, name);
+    } else {
+      line = fmt::format("batch: [{}/{}] {} cleaned in {:.2f} s ({} gaps filled, {} warnings)", done_, total_, name,
+                         o.result.seconds, o.result.report.gaps_filled, o.result.report.warnings.size());
+    }
+    if (tty_) {
+      if (o.status == "failed") fmt::print(stderr, "\r\033[K{}\n", line);  // failures stay on screen
+      DrawBar();
+    } else {
+      fmt::print(stderr, "{} [{:.1f} s elapsed]\n", line, elapsed);
+    }
+  }
+  void End() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (tty_ && !quiet_) fmt::print(stderr, "\n");
+  }
+
+ private:
+  double Seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  void DrawBar() {
+    const double elapsed = Seconds();
+    const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0.0;
+    const int width = 30;
+    const int filled = total_ > 0 ? static_cast<int>(width * done_ / total_) : width;
+    fmt::print(stderr, "\r\033[K[{}{}] {}/{} takes, {:.2f} takes/s, ETA {:.0f} s, now {}", std::string(static_cast<size_t>(filled), '='),
+               std::string(static_cast<size_t>(width - filled), ' '), done_, total_, rate, eta, current_.substr(0, 40));
+  }
+
+  std::mutex mutex_;
+  size_t total_, done_ = 0;
+  bool tty_, quiet_;
+  std::string current_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+int RunBatch(const BatchArgs& args) {
+  // --shard I/N: every N-th take starting at I (0 <= I < N).
+  size_t shard_index = 0, shard_count = 1;
+  if (!args.shard.empty()) {
+    unsigned long i = 0, n = 0;
+    char tail = 0;
+    if (std::sscanf(args.shard.c_str(), "%lu/%lu%c", &i, &n, &tail) != 2 || n == 0 || i >= n) {
+      fmt::print(stderr, "mocap batch: --shard {}: expected I/N with 0 <= I < N (for example 0/4)\n", args.shard);
+      return 2;
+    }
+    shard_index = i;
+    shard_count = n;
+  }
+  CleanOptions base;
+  fs::file_time_type config_time = fs::file_time_type::min();
+  if (!args.config.empty()) {
+    Result<std::string> text = ReadFileToString(args.config);
+    if (!text.ok()) {
+      fmt::print(stderr, "mocap batch: {}\n", text.status().ToString());
+      return 2;
+    }
+    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded()) {
+      fmt::print(stderr, "mocap batch: {}: not valid JSON\n", args.config);
+      return 2;
+    }
+    if (Status s = ApplyCleanOptionsJson(j, args.config, &base); !s.ok()) {
+      fmt::print(stderr, "mocap batch: {}\n", s.message());
+      return 2;
+    }
+    config_time = fs::last_write_time(args.config);
+  }
+  Result<std::vector<BatchTake>> listed = ListTakes(args.input, args.output_dir);
+  if (!listed.ok()) {
+    fmt::print(stderr, "mocap batch: {}\n", listed.status().ToString());
+    return 2;
+  }
+  std::vector<BatchTake> takes;
+  for (size_t i = shard_index; i < listed->size(); i += shard_count) takes.push_back((*listed)[i]);
+  // Per-take options: a bad manifest entry is a usage error, found before any work.
+  std::vector<CleanOptions> options(takes.size(), base);
+  for (size_t i = 0; i < takes.size(); ++i) {
+    if (Status s = ApplyCleanOptionsJson(takes[i].options, args.input + ": " + takes[i].input, &options[i]); !s.ok()) {
+      fmt::print(stderr, "mocap batch: {}\n", s.message());
+      return 2;
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(args.output_dir, ec);
+  if (ec) {
+    fmt::print(stderr, "mocap batch: {}: cannot create the output folder: {}\n", args.output_dir, ec.message());
+    return 1;
+  }
+  RemoveStaleTemporaries(args.output_dir);
+  g_interrupted = false;
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+
+  const int jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!args.quiet) {
+    fmt::print(stderr, "mocap batch: {} takes{} into {}, {} worker{}\n", takes.size(),
+               shard_count > 1 ? fmt::format(" (shard {}/{} of {})", shard_index, shard_count, listed->size()) : "",
+               args.output_dir, jobs, jobs == 1 ? "" : "s");
+  }
+  std::vector<Outcome> outcomes(takes.size());
+  Progress progress(takes.size(), args.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  auto work = [&](size_t i) {
+    const BatchTake& t = takes[i];
+    Outcome& o = outcomes[i];
+    if (g_interrupted.load()) {
+      o.status = "interrupted";
+      return;
+    }
+    const fs::path out = fs::path(args.output_dir) / t.relative;
+    CleanJob job{t.input, out.string(), out.string() + ".report.json", options[i]};
+    // Up to date: both outputs newer than the input and the options' files, and made with
+    // the same options.
+    if (!args.force && fs::exists(job.output, ec) && fs::exists(job.report, ec)) {
+      const auto out_time = std::min(fs::last_write_time(job.output, ec), fs::last_write_time(job.report, ec));
+      const auto in_time = fs::last_write_time(t.input, ec);
+      bool same_options = false;
+      if (Result<std::string> old = ReadFileToString(job.report); old.ok()) {
+        const Json j = Json::parse(*old, nullptr, false);
+        CleanJobResult probe;
+        same_options = !j.is_discarded() && j.contains("options") && j["options"] == CleanReportJson(job, probe)["options"];
+      }
+      if (!ec && same_options && out_time > in_time && out_time > config_time && out_time > t.options_time) {
+        o.status = "skipped";
+        progress.Finished(t.relative, o);
+        return;
+      }
+    }
+    progress.Started(t.relative);
+    fs::create_directories(out.parent_path(), ec);
+    o.result = RunCleanJob(job);
+    if (o.result.status.ok()) {
+      o.status = "cleaned";
+    } else {
+      o.status = "failed";
+      o.error = o.result.status.ToString();
+    }
+    progress.Finished(t.relative, o);
+  };
+  oneapi::tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<size_t>(0, takes.size(), 1),
+                              [&](const oneapi::tbb::blocked_range<size_t>& r) {
+                                for (size_t i = r.begin(); i != r.end(); ++i) work(i);
+                              },
+                              oneapi::tbb::simple_partitioner());
+  });
+  progress.End();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // The summary: one row per take.
+  std::map<std::string, int> counts;
+  std::string csv = "file,status,duration_s,markers,gaps_filled,frames_filled,gaps_left,outliers,warnings,seconds,error\n";
+  Json rows = Json::array();
+  for (size_t i = 0; i < takes.size(); ++i) {
+    const Outcome& o = outcomes[i];
+    const CleanReport& r = o.result.report;
+    ++counts[o.status];
+    const bool ran = o.status == "cleaned";
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(takes[i].input), o.status,
+                       ran ? fmt::format("{:.6g}", o.result.duration_s) : "", ran ? std::to_string(o.result.markers) : "",
+                       ran ? std::to_string(r.gaps_filled) : "", ran ? std::to_string(r.frames_filled) : "",
+                       ran ? std::to_string(r.gaps_left) : "", ran ? std::to_string(r.outliers) : "",
+                       ran ? std::to_string(r.warnings.size()) : "", o.status == "skipped" ? "" : fmt::format("{:.3f}", o.result.seconds),
+                       CsvField(o.error));
+    Json warnings = Json::array();
+    for (const CleanWarning& w : r.warnings) warnings.push_back({{"marker", w.marker}, {"kind", w.kind}, {"message", w.message}});
+    rows.push_back({{"file", takes[i].input},
+                    {"output", (fs::path(args.output_dir) / takes[i].relative).string()},
+                    {"status", o.status},
+                    {"duration_s", ran ? Json(o.result.duration_s) : Json(nullptr)},
+                    {"markers", ran ? Json(o.result.markers) : Json(nullptr)},
+                    {"gaps_filled", ran ? Json(r.gaps_filled) : Json(nullptr)},
+                    {"frames_filled", ran ? Json(r.frames_filled) : Json(nullptr)},
+                    {"gaps_left", ran ? Json(r.gaps_left) : Json(nullptr)},
+                    {"outliers", ran ? Json(r.outliers) : Json(nullptr)},
+                    {"warnings", warnings},
+                    {"seconds", o.status == "skipped" ? Json(nullptr) : Json(o.result.seconds)},
+                    {"error", o.error.empty() ? Json(nullptr) : Json(o.error)}});
+  }
+  const std::string suffix = shard_count > 1 ? fmt::format(".shard-{}-of-{}", shard_index, shard_count) : "";
+  const fs::path summary = fs::path(args.output_dir) / ("batch_summary" + suffix);
+  const Json j = {{"input", args.input}, {"output_dir", args.output_dir}, {"shard", shard_count > 1 ? Json(args.shard) : Json(nullptr)},
+                  {"workers", jobs}, {"seconds", seconds}, {"cleaned", counts["cleaned"]}, {"skipped", counts["skipped"]},
+                  {"failed", counts["failed"]}, {"interrupted", counts["interrupted"]}, {"takes", rows}};
+  Status s1 = WriteFileAtomically(summary.string() + ".csv", csv);
+  Status s2 = WriteFileAtomically(summary.string() + ".json", j.dump(1) + "\n");
+  if (!s1.ok() || !s2.ok()) fmt::print(stderr, "mocap batch: {}\n", (!s1.ok() ? s1 : s2).ToString());
+  if (!args.quiet || counts["failed"] > 0 || counts["interrupted"] > 0) {
+    fmt::print(stderr, "mocap batch: {} cleaned, {} skipped, {} failed{} in {:.1f} s; summary in {}.csv and .json\n",
+               counts["cleaned"], counts["skipped"], counts["failed"],
+               counts["interrupted"] > 0 ? fmt::format(", {} not started (interrupted)", counts["interrupted"]) : "", seconds,
+               summary.string());
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (counts["interrupted"] > 0) return 130;
+  return counts["failed"] > 0 || !s1.ok() || !s2.ok() ? 1 : 0;
+}
+
+}  // namespace
+
+Command AddBatch(CLI::App& app) {
+  auto args = std::make_shared<BatchArgs>();
+  CLI::App* sub = app.add_subcommand("batch", "Clean many takes (a folder or a manifest) on worker threads, resumably");
+  sub->add_option("input", args->input, "A folder of takes (searched recursively) or a manifest (JSON or one path per line)")->required();
+  sub->add_option("-o,--output-dir", args->output_dir, "Where the cleaned takes, their reports and the summary go (default ./cleaned)");
+  sub->add_option("-j,--jobs", args->jobs, "Worker threads (default: the core count)")->check(CLI::PositiveNumber);
+  sub->add_option("--shard", args->shard, "I/N: take every N-th take starting at I (0-based), for farms");
+  sub->add_option("--config", args->config, "Cleanup options as JSON: tolerance_mm, max_gap_s, rate_hz, ...");
+  sub->add_flag("--force", args->force, "Clean every take again, even where the outputs are up to date");
+  sub->add_flag("-q,--quiet", args->quiet, "No progress, only failures and errors");
+  return [args] { return RunBatch(*args); };
+}
+
+}  // namespace mocap::tool
