@@ -1,8 +1,9 @@
 # Benchmarks (Google Benchmark): build/bin/<name>_bench. See README, "Benchmarks".
-foreach(name curve c3d fit edit)
+foreach(name curve c3d fit edit clean)
   add_executable(${name}_bench ${name}_bench.cpp)
   target_link_libraries(${name}_bench PRIVATE mocap::mocap benchmark::benchmark)
 endforeach()
 # fit_bench and edit_bench draw their input from the tests' seeded track generator.
 target_include_directories(fit_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(edit_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(clean_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
