@@ -7,6 +7,8 @@ bash scripts/setup.sh
 out=${1:-out/sample}
 mkdir -p "$out"
 bin=${MOCAP_BUILD_DIR:-build}/bin
+# The cleanup: spikes out, short gaps filled, jitter gone; the cleaned take and its report.
+"$bin/mocap" clean data/sample_take.csv -o "$out/sample_take_clean.csv" --report "$out/sample_take_clean.json"
 # Noise-aware fit: the curves as JSON and the fitted take at the input's frames.
 "$bin/mocap" fit data/sample_take.csv -o "$out/sample_take_fit.json" --resampled "$out/sample_take_fitted.csv"
 # The example edit list applied to the fitted markers, with a report of what was done.
