@@ -54,7 +54,7 @@ install(TARGETS mocap EXPORT mocapTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/mocap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/mocap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "plot" EXCLUDE)
 set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/mocap)
 install(EXPORT mocapTargets NAMESPACE mocap:: DESTINATION ${config_dir})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mocapConfig.cmake.in
@@ -63,3 +63,19 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/mocapConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/mocapConfig.cmake ${PROJECT_BINARY_DIR}/mocapConfigVersion.cmake
   DESTINATION ${config_dir})
+
+# The plotting layer (OpenCV): its own library, so that the core needs no OpenCV. Used by
+# the tool and the tests; not installed.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+add_library(mocap_plot
+  src/plot/view.cpp
+  src/plot/chart.cpp
+  src/plot/path_view.cpp
+  src/plot/graph_view.cpp
+  src/plot/residual_view.cpp
+  src/plot/gap_map.cpp
+)
+add_library(mocap::plot ALIAS mocap_plot)
+target_link_libraries(mocap_plot PUBLIC mocap opencv_core opencv_imgproc PRIVATE opencv_imgcodecs)
+target_include_directories(mocap_plot PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_options(mocap_plot PRIVATE -Wall -Wextra -Wpedantic)

@@ -14,6 +14,7 @@ packages=(
   libcli11-dev       # the mocap command line: subcommands, typed flags, --help
   nlohmann-json3-dev # JSON output: `mocap info --json`, `mocap fit`
   libtbb-dev         # oneTBB: the worker threads of `mocap batch`
+  libopencv-dev      # the diagnostic pictures (imgproc, imgcodecs)
   libgtest-dev libgmock-dev  # unit tests, discovered by CTest
   libbenchmark-dev   # bench/: Google Benchmark
 )

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "edit_json.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
@@ -182,6 +183,20 @@ class EditParser {
   const Json& j_;
 };
 
+}  // namespace
+
+Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options, const std::string& file) {
+  std::vector<MarkerMotions> markers;
+  for (const Track& track : take.tracks) {
+    Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
+    if (!fit.ok()) return Status(fit.status().code(), file + ": marker '" + track.name + "': " + fit.status().message());
+    MarkerMotions m{track.name, {}};
+    for (FitPiece& p : fit->pieces) m.pieces.push_back(std::move(p.motion));
+    markers.push_back(std::move(m));
+  }
+  return markers;
+}
+
 Result<std::vector<Edit>> ReadEdits(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status(ErrorCode::kIoError, path + ": cannot open the edit list");
@@ -204,6 +219,8 @@ Result<std::vector<Edit>> ReadEdits(const std::string& path) {
   }
   return edits;
 }
+
+namespace {
 
 int RunEdit(const EditArgs& args) {
   Result<std::vector<Edit>> edits = ReadEdits(args.edits);
@@ -228,17 +245,12 @@ int RunEdit(const EditArgs& args) {
   FitOptions fit_options;
   fit_options.tolerance_mm = args.tolerance_mm;
   fit_options.max_gap_s = args.max_gap_s;
-  std::vector<MarkerMotions> markers;
-  for (const Track& track : take.tracks) {
-    Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, fit_options);
-    if (!fit.ok()) {
-      fmt::print(stderr, "mocap edit: {}: marker '{}': {}\n", args.input, track.name, fit.status().ToString());
-      return 1;
-    }
-    MarkerMotions m{track.name, {}};
-    for (FitPiece& p : fit->pieces) m.pieces.push_back(std::move(p.motion));
-    markers.push_back(std::move(m));
+  Result<std::vector<MarkerMotions>> fitted = FitMarkerMotions(take, fit_options, args.input);
+  if (!fitted.ok()) {
+    fmt::print(stderr, "mocap edit: {}\n", fitted.status().ToString());
+    return 1;
   }
+  std::vector<MarkerMotions> markers = std::move(fitted).value();
   Json report_edits = Json::array();
   double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
   for (size_t i = 0; i < edits->size(); ++i) {

@@ -115,6 +115,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
         cleaned.residuals = Eigen::VectorXd::Constant(out_frames, -1.0);
       }
       report.markers.push_back(std::move(m));
+      result.fits.emplace_back();
       continue;
     }
     m.fitted = true;
@@ -226,6 +227,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
                                  {}});
     }
     report.markers.push_back(std::move(m));
+    result.fits.push_back(std::move(fit).value());
   }
 
   // The file's other parts that follow the frames.

@@ -79,6 +79,7 @@ struct CleanReport {
 struct CleanResult {
   Take take;  // the cleaned take: the input's other parts (C3D parameters, BVH rotations) kept
   CleanReport report;
+  std::vector<TrackFit> fits;  // one per track (no pieces where it was not fitted), for plots
 };
 
 // Cleans every track of `take`. Fails only on invalid options or a take that does not

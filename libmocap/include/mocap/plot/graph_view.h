@@ -1,0 +1,44 @@
+// The motion graph view: S(t), the distance along the path, and V(t) = S'(t), the speed,
+// against time, for one or more states of a marker (before and after an edit or a
+// cleanup), the edited range shaded and the edited time marked.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "mocap/edit/graph_edit.h"
+#include "mocap/motion/motion.h"
+#include "mocap/plot/chart.h"
+
+namespace mocap::plot {
+
+struct GraphSeries {
+  std::string name;
+  std::vector<const Motion*> pieces;
+  bool before = false;  // drawn grey, underneath
+  cv::Scalar colour;
+};
+
+struct GraphViewOptions {
+  int width_px = 960;
+  int height_px = 640;
+  double samples_per_s = 240.0;  // curve points drawn per second
+  std::optional<TimeRange> range;  // shaded
+  double edited_time_s = std::numeric_limits<double>::quiet_NaN();  // a vertical line
+  std::string title;
+};
+
+struct GraphView {
+  cv::Mat image;
+  Chart distance;  // the S(t) panel (top)
+  Chart speed;     // the V(t) panel (bottom)
+};
+
+GraphView DrawGraphView(const std::vector<GraphSeries>& series, const GraphViewOptions& options);
+
+}  // namespace mocap::plot

@@ -1,0 +1,63 @@
+// The motion path view (the paper's sections 5 and 6): the fitted path Q of one or more
+// markers as curves, the raw samples as dots, tick marks at equal time steps drawn across
+// the path on screen (their spacing shows the speed, from any view), ghosts of the object
+// fading as time recedes from the current time, filled gaps and removed spikes drawn
+// distinctly, the edit range as a green bar at its start and a red bar at its end, and an
+// earlier state (before an edit or a cleanup) drawn lighter underneath.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "mocap/edit/graph_edit.h"
+#include "mocap/motion/motion.h"
+#include "mocap/plot/view.h"
+#include "mocap/take/take.h"
+
+namespace mocap::plot {
+
+struct PathLayer {
+  std::string name;
+  std::vector<const Motion*> pieces;   // the fitted motion, in time order
+  const Track* samples = nullptr;      // raw samples as dots (optional)
+  double rate_hz = 0.0;                // the samples' rows: row i at first_time_s + i / rate_hz
+  double first_time_s = 0.0;
+  std::vector<FrameRange> filled;      // rows filled by the fit, drawn in orange over the path
+  std::vector<int64_t> outliers;       // rows removed as spikes, drawn as vermillion crosses
+  bool before = false;                 // an earlier state: light grey, no ticks or ghosts
+  cv::Scalar colour;                   // the path's colour
+};
+
+struct PathViewOptions {
+  ViewOptions view;
+  // Ticks at first_time + k * tick_interval_s (0: every frame of the layer's rate), thinned
+  // to a multiple so that a layer has at most max_ticks.
+  double tick_interval_s = 0.0;
+  int max_ticks = 400;
+  double tick_length_px = 10.0;
+  // Ghosts of the object (filled circles) every ghost_interval_s before current_time_s, up
+  // to ghost_span_s back; opacity 1 - (current - t) / span. 0 or NaN current time: none.
+  double ghost_interval_s = 0.25;
+  double ghost_span_s = 2.0;
+  double current_time_s = std::numeric_limits<double>::quiet_NaN();
+  double ghost_radius_px = 6.0;
+  // The edit's range: bars across the path of the first layer that is not `before`.
+  std::optional<TimeRange> edit_range;
+  double range_bar_length_px = 36.0;
+  std::string title;
+};
+
+struct PathView {
+  cv::Mat image;  // 8-bit BGR
+  View view;
+  double tick_interval_s = 0.0;  // the interval used (after thinning)
+};
+
+PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOptions& options);
+
+}  // namespace mocap::plot

@@ -1,0 +1,32 @@
+// The residual view: per frame, the distance between a marker's input sample and its
+// output (cleaned or edited) position against time, with the tolerance drawn and the
+// removed spikes marked.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "mocap/plot/chart.h"
+
+namespace mocap::plot {
+
+struct ResidualViewOptions {
+  int width_px = 960;
+  int height_px = 360;
+  std::string title;
+};
+
+struct ResidualView {
+  cv::Mat image;
+  Chart chart;
+};
+
+// `distance_mm`: per row (NaN where there is no pair); row i at first_time_s + i / rate_hz.
+// `outliers`: rows removed as spikes, drawn as crosses at their distance (clipped at the top).
+ResidualView DrawResidualView(const Eigen::VectorXd& distance_mm, double rate_hz, double first_time_s, double tolerance_mm,
+                              const std::vector<int64_t>& outliers, const ResidualViewOptions& options);
+
+}  // namespace mocap::plot

@@ -1,0 +1,65 @@
+// How a 3D picture looks at the take: orthographic front, side and top views, or a
+// perspective camera placed by azimuth, elevation and distance around what it shows ("fit
+// all" when the distance is 0). Every picture of the path view projects through one View,
+// so that a test can project a point the same way and probe the pixel there.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "mocap/edit/manipulation.h"
+#include "mocap/status.h"
+
+namespace mocap::plot {
+
+enum class ViewKind {
+  kFront,        // looking along +y: x to the right, z up
+  kSide,         // looking along -x: y to the right, z up
+  kTop,          // looking down -z: x to the right, y up
+  kPerspective,  // a Camera around the scene
+};
+
+Result<ViewKind> ParseViewKind(const std::string& name);  // front, side, top, perspective
+const char* ViewKindName(ViewKind kind);
+
+struct ViewOptions {
+  ViewKind kind = ViewKind::kFront;
+  int width_px = 960;
+  int height_px = 640;
+  // Perspective only: the camera's direction from the scene's centre (degrees; azimuth from
+  // -y towards +x, elevation above the xy plane) and its distance (mm; 0 fits everything).
+  double azimuth_deg = 30.0;
+  double elevation_deg = 20.0;
+  double distance_mm = 0.0;
+  int margin_px = 60;  // kept free around the scene (axes, labels)
+};
+
+class View {
+ public:
+  // A view that shows the box [lo, hi] whole, with equal scale on both screen axes.
+  static View Fit(const ViewOptions& options, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+
+  // The pixel of a point (x right, y down, sub-pixel).
+  Eigen::Vector2d Project(const Eigen::Vector3d& p) const;
+  // Screen direction of a small 3D step at p (unit, or zero where it projects to a point).
+  Eigen::Vector2d ScreenDirection(const Eigen::Vector3d& p, const Eigen::Vector3d& step) const;
+  // Millimetres per pixel at the scene's centre (orthographic: everywhere).
+  double MmPerPixel() const { return mm_per_px_; }
+  const ViewOptions& options() const { return options_; }
+  // The two world axes along the screen (orthographic views), for axis labels.
+  std::string HorizontalAxis() const;
+  std::string VerticalAxis() const;
+  // Orthographic views: the world coordinate along the screen's horizontal axis at pixel
+  // column x, and along its vertical axis at pixel row y.
+  double HorizontalValue(double x_px) const;
+  double VerticalValue(double y_px) const;
+
+ private:
+  ViewOptions options_;
+  Camera camera_;                 // perspective
+  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
+  double mm_per_px_ = 1.0;
+};
+
+}  // namespace mocap::plot

@@ -1,0 +1,122 @@
+// mocap plot IN --out DIR [--marker NAME]... [--edits EDITS.json] [--time T] [--view V]
+//               [--azimuth DEG] [--elevation DEG] [--distance MM]
+// The diagnostic pictures of a take (plots.h): its cleanup (gap map, residuals), every
+// marker's path in four views, and for the chosen markers their path (in --view), motion
+// graph and residuals; with --edits, the fitted motions before and the edited ones after,
+// the last edit's range and time marked. An HTML page shows them with the numbers.
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+
+#include "commands.h"
+#include "edit_json.h"
+#include "mocap/io/take_file.h"
+#include "plots.h"
+
+namespace mocap::tool {
+namespace {
+
+struct PlotArgs {
+  std::string input, out, edits, view = "front";
+  std::vector<std::string> markers;
+  double time_s = -1.0;
+  double azimuth_deg = 30.0, elevation_deg = 20.0, distance_mm = 0.0;
+};
+
+int RunPlot(const PlotArgs& args) {
+  Result<plot::ViewKind> kind = plot::ParseViewKind(args.view);
+  if (!kind.ok()) {
+    fmt::print(stderr, "mocap plot: --view: {}\n", kind.status().message());
+    return 2;
+  }
+  Result<TakeRead> read = ReadTake(args.input);
+  if (!read.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", read.status().ToString());
+    return 1;
+  }
+  const Take& take = read->take;
+  for (const std::string& name : args.markers) {
+    if (take.FindTrack(name) == nullptr) {
+      fmt::print(stderr, "mocap plot: {}: no marker named '{}'\n", args.input, name);
+      return 1;
+    }
+  }
+  Result<CleanResult> clean = CleanTake(take);
+  if (!clean.ok()) {
+    fmt::print(stderr, "mocap plot: {}: {}\n", args.input, clean.status().message());
+    return 1;
+  }
+  PlotRequest request;
+  request.dir = args.out;
+  request.stem = std::filesystem::path(args.input).stem().string();
+  request.title = std::filesystem::path(args.input).filename().string();
+  request.input = &take;
+  request.clean = &*clean;
+  request.markers = args.markers;
+  request.current_time_s = args.time_s;
+  request.view.kind = *kind;
+  request.view.azimuth_deg = args.azimuth_deg;
+  request.view.elevation_deg = args.elevation_deg;
+  request.view.distance_mm = args.distance_mm;
+  std::vector<MarkerMotions> fitted, edited;
+  if (!args.edits.empty()) {
+    Result<std::vector<Edit>> edits = ReadEdits(args.edits);
+    if (!edits.ok()) {
+      fmt::print(stderr, "mocap plot: {}\n", edits.status().ToString());
+      return 1;
+    }
+    Result<std::vector<MarkerMotions>> f = FitMarkerMotions(take, FitOptions{}, args.input);
+    if (!f.ok()) {
+      fmt::print(stderr, "mocap plot: {}\n", f.status().ToString());
+      return 1;
+    }
+    fitted = std::move(f).value();
+    edited = fitted;
+    for (size_t i = 0; i < edits->size(); ++i) {
+      std::vector<std::string> warnings;
+      if (Status s = ApplyEdit((*edits)[i], take.frame_rate_hz, &edited, &warnings); !s.ok()) {
+        fmt::print(stderr, "mocap plot: {}: edit {} ({}): {}\n", args.edits, i, EditOpName((*edits)[i].op), s.message());
+        return 1;
+      }
+    }
+    if (!edits->empty()) {
+      const Edit& last = edits->back();
+      request.edit_range = last.range;
+      request.edit_time_s = std::isfinite(last.time_s) ? last.time_s : 0.5 * (last.range.start_s + last.range.end_s);
+      if (args.time_s < 0.0) request.current_time_s = request.edit_time_s;
+      if (args.markers.empty()) request.markers = last.markers;
+    }
+    request.fitted = &fitted;
+    request.edited = &edited;
+  }
+  Result<PlotSet> set = WritePlots(request);
+  if (!set.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", set.status().ToString());
+    return 1;
+  }
+  fmt::print(stderr, "mocap plot: {} -> {}/{} ({} pictures)\n", args.input, args.out, set->html, set->files.size());
+  return 0;
+}
+
+}  // namespace
+
+Command AddPlot(CLI::App& app) {
+  auto args = std::make_shared<PlotArgs>();
+  CLI::App* sub = app.add_subcommand("plot", "Draw a take's diagnostic pictures and an HTML page: paths, graphs, residuals, gap map");
+  sub->add_option("input", args->input, "Input take (.c3d, .trc, .bvh, .csv)")->required();
+  sub->add_option("--out", args->out, "Folder for the pictures and the page")->required();
+  sub->add_option("--marker", args->markers, "A marker for the per-marker pictures (repeatable; default: the three with most work)");
+  sub->add_option("--edits", args->edits, "An edit list: draw the motions before and after it");
+  sub->add_option("--time", args->time_s, "The current time (s): ghosts fade back from it (default: the edit's time, or mid-take)");
+  sub->add_option("--view", args->view, "The per-marker path view: front, side, top or perspective");
+  sub->add_option("--azimuth", args->azimuth_deg, "Perspective view: degrees from -y towards +x (default 30)");
+  sub->add_option("--elevation", args->elevation_deg, "Perspective view: degrees above the floor (default 20)");
+  sub->add_option("--distance", args->distance_mm, "Perspective view: camera distance in mm (default: fit all)")->check(CLI::NonNegativeNumber);
+  return [args] { return RunPlot(*args); };
+}
+
+}  // namespace mocap::tool

@@ -1,0 +1,20 @@
+// Reading an edit list (the JSON schema in the README) and fitting a take's markers for it:
+// shared by `mocap edit` and `mocap plot --edits`. Every error names the file, the edit's
+// index and the field.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mocap/edit/edit_list.h"
+#include "mocap/fit/fit.h"
+
+namespace mocap::tool {
+
+Result<std::vector<Edit>> ReadEdits(const std::string& path);
+
+// Every track of a take fitted as `mocap edit` fits it, as the markers' motions; an error
+// names `file` and the marker.
+Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options, const std::string& file);
+
+}  // namespace mocap::tool

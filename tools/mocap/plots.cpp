@@ -1,0 +1,256 @@
+#include "plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/core.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "mocap/io/atomic_file.h"
+#include "mocap/plot/gap_map.h"
+#include "mocap/plot/graph_view.h"
+#include "mocap/plot/palette.h"
+#include "mocap/plot/path_view.h"
+#include "mocap/plot/residual_view.h"
+
+namespace mocap::tool {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Html(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// A file-name-safe version of a marker name.
+std::string Safe(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  return out.empty() ? "marker" : out;
+}
+
+Status WritePng(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", image, bytes)) return Status(ErrorCode::kIoError, path + ": cannot encode the picture as PNG");
+  return WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+}  // namespace
+
+Result<PlotSet> WritePlots(const PlotRequest& r) {
+  std::error_code ec;
+  fs::create_directories(r.dir, ec);
+  if (ec) return Status(ErrorCode::kIoError, r.dir + ": cannot create the folder: " + ec.message());
+  const Take& in = *r.input;
+  const CleanResult& clean = *r.clean;
+  const CleanReport& report = clean.report;
+  const size_t n = in.tracks.size();
+  const double rate = in.frame_rate_hz, t0 = in.StartTime();
+  PlotSet set;
+  auto emit = [&](const std::string& name, const cv::Mat& image, const std::string& caption) -> Status {
+    const std::string file = r.stem + "_" + name + ".png";
+    if (Status s = WritePng((fs::path(r.dir) / file).string(), image); !s.ok()) return s;
+    set.files.push_back({file, caption});
+    return Status::Ok();
+  };
+  // The motions drawn: the edited ones, else the cleanup's fits.
+  std::vector<std::vector<const Motion*>> after(n), before(n);
+  for (size_t k = 0; k < n; ++k) {
+    if (r.fitted != nullptr) {
+      for (const Motion& m : (*r.fitted)[k].pieces) before[k].push_back(&m);
+    } else {
+      for (const FitPiece& p : clean.fits[k].pieces) before[k].push_back(&p.motion);
+    }
+    if (r.edited != nullptr) {
+      for (const Motion& m : (*r.edited)[k].pieces) after[k].push_back(&m);
+    } else {
+      after[k] = before[k];
+    }
+  }
+  const bool edited = r.edited != nullptr;
+
+  // The gap map.
+  std::vector<plot::GapMapRow> rows;
+  for (size_t k = 0; k < n; ++k) {
+    plot::GapMapRow row{in.tracks[k].name, std::vector<plot::CellState>(static_cast<size_t>(in.FrameCount()), plot::CellState::kValid)};
+    const MarkerCleanReport& m = report.markers[k];
+    for (const FrameRange& g : m.gaps_found) {
+      for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = plot::CellState::kGap;
+    }
+    for (const FrameRange& g : m.gaps_filled) {
+      for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = plot::CellState::kFilled;
+    }
+    for (int64_t i : m.outliers) row.cells[static_cast<size_t>(i)] = plot::CellState::kOutlier;
+    rows.push_back(std::move(row));
+  }
+  plot::GapMapOptions gap_options;
+  gap_options.rate_hz = rate;
+  gap_options.first_frame = in.first_frame + in.frame_number_base;
+  gap_options.title = r.title + ": gaps, fills and spikes";
+  if (Status s = emit("gaps", plot::DrawGapMap(rows, gap_options).image, "Gap map: every marker, every frame"); !s.ok()) return s;
+
+  // Every marker's path, in four views.
+  const double current = r.current_time_s >= 0.0 ? r.current_time_s : 0.5 * (in.StartTime() + in.EndTime());
+  std::vector<plot::PathLayer> all;
+  for (size_t k = 0; k < n; ++k) {
+    if (after[k].empty()) continue;
+    plot::PathLayer layer;
+    layer.name = in.tracks[k].name;
+    layer.pieces = after[k];
+    layer.rate_hz = rate;
+    layer.first_time_s = t0;
+    layer.colour = plot::SeriesColour(static_cast<int>(k));
+    all.push_back(std::move(layer));
+  }
+  for (plot::ViewKind kind : {plot::ViewKind::kFront, plot::ViewKind::kSide, plot::ViewKind::kTop, plot::ViewKind::kPerspective}) {
+    plot::PathViewOptions o;
+    o.view.kind = kind;
+    o.max_ticks = 60;
+    o.current_time_s = std::nan("");
+    o.edit_range = r.edit_range;
+    o.title = r.title + ": every marker";
+    const std::string name = std::string("paths_") + plot::ViewKindName(kind);
+    if (Status s = emit(name, plot::DrawPathView(all, o).image,
+                        std::string("Motion paths, ") + plot::ViewKindName(kind) + " view (ticks at equal time steps)");
+        !s.ok()) {
+      return s;
+    }
+  }
+
+  // The chosen markers: named, or the three with the most work.
+  std::vector<size_t> chosen;
+  for (const std::string& name : r.markers) {
+    for (size_t k = 0; k < n; ++k) {
+      if (in.tracks[k].name == name) chosen.push_back(k);
+    }
+  }
+  if (r.markers.empty()) {
+    std::vector<std::pair<int64_t, size_t>> work;
+    for (size_t k = 0; k < n; ++k) {
+      const MarkerCleanReport& m = report.markers[k];
+      int64_t w = static_cast<int64_t>(m.outliers.size());
+      for (const FrameRange& g : m.gaps_filled) w += g.size();
+      for (const FrameRange& g : m.gaps_left) w += g.size();
+      if (!after[k].empty()) work.emplace_back(w, k);
+    }
+    std::stable_sort(work.begin(), work.end(), [](auto& a, auto& b) { return a.first > b.first; });
+    for (size_t i = 0; i < std::min<size_t>(3, work.size()); ++i) chosen.push_back(work[i].second);
+  }
+  for (size_t k : chosen) {
+    if (after[k].empty()) continue;
+    const Track& track = in.tracks[k];
+    const MarkerCleanReport& m = report.markers[k];
+    const std::string safe = Safe(track.name);
+    plot::PathViewOptions o;
+    o.view = r.view;
+    o.current_time_s = current;
+    o.edit_range = r.edit_range;
+    o.title = track.name;
+    std::vector<plot::PathLayer> layers;
+    if (edited) layers.push_back({track.name, before[k], nullptr, rate, t0, {}, {}, true, plot::kGrey});
+    layers.push_back({track.name, after[k], &track, rate, t0, m.gaps_filled, m.outliers, false, plot::kBlue});
+    if (Status s = emit(safe + "_path", plot::DrawPathView(layers, o).image,
+                        track.name + ": path Q with samples, ticks, ghosts fading back from " + fmt::format("{:.2f} s", current) +
+                            (r.edit_range ? ", the edit's range (green start, red end)" : "") + ", fills (orange), spikes (crosses)");
+        !s.ok()) {
+      return s;
+    }
+    plot::GraphViewOptions g;
+    g.range = r.edit_range;
+    if (edited) g.edited_time_s = r.edit_time_s;
+    g.title = track.name + ": motion graph";
+    std::vector<plot::GraphSeries> series;
+    if (edited) series.push_back({"fitted", before[k], true, plot::kGrey});
+    series.push_back({edited ? "edited" : "fitted", after[k], false, plot::kBlue});
+    if (Status s = emit(safe + "_graph", plot::DrawGraphView(series, g).image, track.name + ": S(t) and V(t)"); !s.ok()) return s;
+    // Residuals: the cleaned take against the input, per frame.
+    const Track* cleaned = clean.take.FindTrack(track.name);
+    if (cleaned != nullptr && cleaned->FrameCount() == track.FrameCount()) {
+      Eigen::VectorXd d = Eigen::VectorXd::Constant(track.FrameCount(), std::nan(""));
+      for (int64_t i = 0; i < track.FrameCount(); ++i) {
+        if (track.IsValid(i) && cleaned->IsValid(i)) d[i] = (cleaned->positions_mm.row(i) - track.positions_mm.row(i)).norm();
+      }
+      plot::ResidualViewOptions ro;
+      ro.title = track.name + ": cleaned against captured";
+      if (Status s = emit(safe + "_residual", plot::DrawResidualView(d, rate, t0, m.tolerance_mm, m.outliers, ro).image,
+                          track.name + ": distance from the captured sample, tolerance dashed, spikes as crosses");
+          !s.ok()) {
+        return s;
+      }
+    }
+  }
+
+  // The page.
+  std::string page = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Html(r.title) +
+                     "</title>\n<style>body{font-family:sans-serif;margin:1.5em;max-width:1400px}"
+                     "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}"
+                     "th{background:#eee}td:first-child{text-align:left}.warn{color:#a33}"
+                     "figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}</style></head><body>\n";
+  page += "<h1>" + Html(r.title) + "</h1>\n";
+  page += fmt::format("<p>{} markers, {} frames at {:g} Hz. Gaps: {} found, {} filled ({} frames), {} left. Spikes removed: {}. "
+                      "Largest change at a measured sample: {:.3f} mm.</p>\n",
+                      n, in.FrameCount(), rate, report.gaps_found, report.gaps_filled, report.frames_filled, report.gaps_left,
+                      report.outliers, report.max_change_mm);
+  if (!report.warnings.empty()) {
+    page += fmt::format("<h2 class=\"warn\">{} warning{} to look at</h2>\n<ul>\n", report.warnings.size(), report.warnings.size() == 1 ? "" : "s");
+    for (const CleanWarning& w : report.warnings) {
+      page += "<li class=\"warn\">[" + Html(w.kind) + "] " + Html(w.marker.empty() ? "" : w.marker + ": ") + Html(w.message) + "</li>\n";
+    }
+    page += "</ul>\n";
+  }
+  page += "<h2>Markers</h2>\n<table><tr><th>marker</th><th>valid frames</th><th>noise σ (mm)</th><th>tolerance (mm)</th>"
+          "<th>frames filled</th><th>frames left</th><th>spikes</th><th>RMS change (mm)</th><th>max change (mm)</th></tr>\n";
+  for (const MarkerCleanReport& m : report.markers) {
+    int64_t filled = 0, left = 0;
+    for (const FrameRange& g : m.gaps_filled) filled += g.size();
+    for (const FrameRange& g : m.gaps_left) left += g.size();
+    page += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td></tr>\n",
+                        Html(m.name), m.valid_frames, m.noise_sigma_mm, m.tolerance_mm, filled, left, m.outliers.size(), m.rms_change_mm,
+                        m.max_change_mm);
+  }
+  page += "</table>\n<h2>Pictures</h2>\n";
+  for (const PlotFile& f : set.files) {
+    page += "<figure><img src=\"" + Html(f.file) + "\" alt=\"" + Html(f.caption) + "\"><figcaption>" + Html(f.caption) + "</figcaption></figure>\n";
+  }
+  page += "</body></html>\n";
+  set.html = r.stem + ".html";
+  if (Status s = WriteFileAtomically((fs::path(r.dir) / set.html).string(), page); !s.ok()) return s;
+  return set;
+}
+
+Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows) {
+  // Failures first, then the takes with the most warnings.
+  std::stable_sort(rows.begin(), rows.end(), [](const IndexRow& a, const IndexRow& b) {
+    const bool fa = a.status == "failed", fb = b.status == "failed";
+    if (fa != fb) return fa;
+    return a.warnings > b.warnings;
+  });
+  std::string page = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Html(title) +
+                     "</title>\n<style>body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}"
+                     "td,th{border:1px solid #ccc;padding:4px 8px;vertical-align:top}th{background:#eee}"
+                     ".failed{color:#a33;font-weight:bold}img{width:320px;border:1px solid #ddd}</style></head><body>\n";
+  page += "<h1>" + Html(title) + "</h1>\n<table><tr><th>take</th><th>status</th><th>warnings</th><th>gap map</th></tr>\n";
+  for (const IndexRow& r : rows) {
+    const std::string name = r.page.empty() ? Html(r.take) : "<a href=\"" + Html(r.page) + "\">" + Html(r.take) + "</a>";
+    std::string warnings = std::to_string(r.warnings);
+    for (const std::string& w : r.first_warnings) warnings += "<br>" + Html(w);
+    if (!r.error.empty()) warnings = "<span class=\"failed\">" + Html(r.error) + "</span>";
+    const std::string thumb = r.thumbnail.empty() ? "" : "<a href=\"" + Html(r.page) + "\"><img src=\"" + Html(r.thumbnail) + "\" alt=\"gap map of " + Html(r.take) + "\"></a>";
+    page += "<tr><td>" + name + "</td><td class=\"" + Html(r.status) + "\">" + Html(r.status) + "</td><td>" + warnings + "</td><td>" + thumb + "</td></tr>\n";
+  }
+  page += "</table>\n</body></html>\n";
+  return WriteFileAtomically(path, page);
+}
+
+}  // namespace mocap::tool

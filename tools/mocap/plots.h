@@ -1,0 +1,57 @@
+// The picture set of a take (`mocap plot`, and `--plots` of clean, edit and batch): the gap
+// map, the motion path of every marker in four views, and for the chosen markers their path
+// view, motion graph and residuals; an HTML page with the pictures and the report's numbers
+// beside them; and a batch's index page. PNG files, written atomically.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mocap/clean/clean.h"
+#include "mocap/edit/edit_list.h"
+#include "mocap/plot/view.h"
+#include "mocap/status.h"
+
+namespace mocap::tool {
+
+struct PlotRequest {
+  std::string dir;    // where the files go (created)
+  std::string stem;   // file names start with it
+  std::string title;  // of the page
+  const Take* input = nullptr;         // the raw take
+  const CleanResult* clean = nullptr;  // its cleanup: fits, report, cleaned take
+  // After an edit: every marker's edited motions (same order as the input's tracks), and the
+  // last edit's range and time, drawn as bars and marks.
+  const std::vector<MarkerMotions>* edited = nullptr;
+  const std::vector<MarkerMotions>* fitted = nullptr;  // the motions before the edits (else the cleanup's fits)
+  std::optional<TimeRange> edit_range;
+  double edit_time_s = 0.0;
+  std::vector<std::string> markers;  // for the per-marker pictures; empty: chosen by work
+  double current_time_s = -1.0;      // ghosts fade back from here; < 0: the middle of the take
+  plot::ViewOptions view;            // for the per-marker path views
+};
+
+struct PlotFile {
+  std::string file;     // inside dir
+  std::string caption;
+};
+
+struct PlotSet {
+  std::vector<PlotFile> files;
+  std::string html;  // the page's file name, inside dir
+};
+
+Result<PlotSet> WritePlots(const PlotRequest& request);
+
+// A batch's index page: one row per take (warnings first), with a thumbnail of its gap map
+// and a link to its page. `rows`: take name, status, page (relative to dir, or empty), gap
+// map picture (relative), warning count, error.
+struct IndexRow {
+  std::string take, status, page, thumbnail, error;
+  int warnings = 0;
+  std::vector<std::string> first_warnings;
+};
+Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows);
+
+}  // namespace mocap::tool
