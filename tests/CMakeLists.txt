@@ -5,7 +5,7 @@ include(GoogleTest)
 set(mocap_tests
   bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file c3d trc
   vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets displacement graph_edit
-  path_edit edit_list manipulation clean
+  path_edit edit_list manipulation clean plot
   sample_take tool)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
@@ -27,3 +27,4 @@ add_test(NAME install.find_package_from_another_project
 
 # White-box tests of the library's internal helpers see its private headers.
 target_include_directories(local_quadratic_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)
+target_link_libraries(plot_test PRIVATE mocap::plot)

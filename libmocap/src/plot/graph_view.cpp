@@ -64,13 +64,13 @@ GraphView DrawGraphView(const std::vector<GraphSeries>& series, const GraphViewO
       DrawPolyline(out.image, {c->ToPixel(o.edited_time_s, c->y0), c->ToPixel(o.edited_time_s, c->y1)}, kReddishPurple, 1);
     }
   }
-  // Legend.
-  int row = 0;
+  // Legend: above the S panel, right-aligned, outside the plot area.
+  double x = o.width_px - right - 110.0 * static_cast<double>(series.size());
   for (const GraphSeries& g : series) {
-    const double y = top + 14.0 + 16.0 * row++;
-    const double x = o.width_px - right - 190.0;
+    const double y = top - 8.0;
     DrawPolyline(out.image, {{x, y - 4}, {x + 18, y - 4}}, g.before ? kGrey : g.colour, 2);
     DrawText(out.image, g.name, {x + 24, y}, 0.4, kBlack, -1);
+    x += 110.0;
   }
   return out;
 }

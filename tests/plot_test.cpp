@@ -1,0 +1,182 @@
+// The pictures, probed pixel by pixel: ticks where the same camera projects P(t) at the tick
+// times (and none between), the green bar at P(t_alpha) and the red one at P(t_beta), ghosts
+// fading with their time distance, a non-decreasing S drawn without a decreasing run, and
+// the gap map's cells at the frames the report lists.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "mocap/clean/clean.h"
+#include "mocap/io/csv.h"
+#include "mocap/plot/gap_map.h"
+#include "mocap/plot/graph_view.h"
+#include "mocap/plot/palette.h"
+#include "mocap/plot/path_view.h"
+#include "mocap/plot/residual_view.h"
+#include "random_motion.h"
+
+namespace mocap::plot {
+namespace {
+
+using mocap::testing::RandomMotion;
+
+cv::Vec3b At(const cv::Mat& img, const Eigen::Vector2d& p) {
+  return img.at<cv::Vec3b>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
+}
+
+double Darkness(const cv::Vec3b& c) { return 255.0 - (c[0] + c[1] + c[2]) / 3.0; }
+double FromWhite(const cv::Vec3b& c) { return std::sqrt(std::pow(255.0 - c[0], 2) + std::pow(255.0 - c[1], 2) + std::pow(255.0 - c[2], 2)); }
+double ColourDistance(const cv::Vec3b& c, const cv::Scalar& s) {
+  return std::sqrt(std::pow(c[0] - s[0], 2) + std::pow(c[1] - s[1], 2) + std::pow(c[2] - s[2], 2));
+}
+
+// The screen normal of the path at time t, as the view draws ticks.
+Eigen::Vector2d ScreenNormal(const View& view, const Motion& m, double t) {
+  const Eigen::Vector2d d = view.ScreenDirection(m.Position(t), 1e-3 * view.MmPerPixel() * m.Velocity(t).normalized());
+  return {-d.y(), d.x()};
+}
+
+TEST(PathView, TicksSitWhereTheCameraProjectsPAtTheTickTimes) {
+  const Motion m = RandomMotion(3);
+  for (ViewKind kind : {ViewKind::kFront, ViewKind::kTop, ViewKind::kPerspective}) {
+    SCOPED_TRACE(ViewKindName(kind));
+    PathViewOptions o;
+    o.view.kind = kind;
+    o.tick_interval_s = 0.5;
+    o.tick_length_px = 14.0;
+    PathLayer layer{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kBlue};
+    const PathView v = DrawPathView({layer}, o);
+    EXPECT_EQ(v.tick_interval_s, 0.5);
+    int ticks = 0, gaps = 0, between = 0;
+    for (double t = 1.0; t <= 9.0; t += 0.5) {
+      const Eigen::Vector2d p = v.view.Project(m.Position(t)), n = ScreenNormal(v.view, m, t);
+      // 5 px off the path, across it: the tick's ink (the path is 2 px wide).
+      if (Darkness(At(v.image, p + 5.0 * n)) > 80 && Darkness(At(v.image, p - 5.0 * n)) > 80) ++ticks;
+      // Half-way to the next tick, no ink there (where the path does not pass near itself).
+      const double h = t + 0.25;
+      const Eigen::Vector2d q = v.view.Project(m.Position(h)), nq = ScreenNormal(v.view, m, h);
+      if ((v.view.Project(m.Position(h - 0.25)) - q).norm() > 12.0) {
+        ++between;
+        if (Darkness(At(v.image, q + 5.0 * nq)) < 60) ++gaps;
+      }
+    }
+    EXPECT_GE(ticks, 15) << "of 17 tick times";
+    EXPECT_GE(between, 5);
+    EXPECT_GE(gaps, between - 1) << "ink half-way between ticks";
+  }
+}
+
+TEST(PathView, RangeBarsGreenAtTheStartRedAtTheEnd) {
+  const Motion m = RandomMotion(5);
+  PathViewOptions o;
+  o.tick_interval_s = 100.0;  // no ticks in the way
+  o.edit_range = TimeRange{3.0, 6.5};
+  PathLayer layer{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kBlue};
+  const PathView v = DrawPathView({layer}, o);
+  for (auto [t, colour] : {std::pair{3.0, kBluishGreen}, std::pair{6.5, kVermillion}}) {
+    const Eigen::Vector2d p = v.view.Project(m.Position(t)), n = ScreenNormal(v.view, m, t);
+    for (double off : {-12.0, -8.0, 8.0, 12.0}) {
+      EXPECT_LT(ColourDistance(At(v.image, p + off * n), colour), 60.0) << "bar at " << t << " offset " << off;
+    }
+  }
+}
+
+TEST(PathView, GhostsFadeWithTheirTimeDistance) {
+  const Motion m = RandomMotion(8);
+  PathViewOptions o;
+  o.tick_interval_s = 100.0;
+  o.current_time_s = 7.0;
+  o.ghost_interval_s = 0.5;
+  o.ghost_span_s = 2.5;
+  o.ghost_radius_px = 7.0;
+  PathLayer layer{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kOrange};
+  const PathView v = DrawPathView({layer}, o);
+  double previous = 1e9;
+  for (double back : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+    const double t = 7.0 - back;
+    const Eigen::Vector2d p = v.view.Project(m.Position(t)), n = ScreenNormal(v.view, m, t);
+    const double ink = FromWhite(At(v.image, p + 4.0 * n));  // inside the disc, off the path line
+    EXPECT_LT(ink, previous) << "ghost at " << t;
+    previous = ink;
+  }
+  EXPECT_LT(previous, 0.5 * FromWhite(At(v.image, v.view.Project(m.Position(7.0)) + 4.0 * ScreenNormal(v.view, m, 7.0))));
+}
+
+TEST(GraphView, ANonDecreasingSHasNoDecreasingRunOfPixels) {
+  for (uint64_t seed : {1, 2, 3}) {
+    const Motion m = RandomMotion(seed);
+    GraphViewOptions o;
+    const GraphView g = DrawGraphView({{"M", {&m}, false, kBlue}}, o);
+    const cv::Rect a = g.distance.area;
+    double last = 1e9;
+    int columns = 0;
+    for (int x = a.x + 2; x < a.x + a.width - 2; ++x) {
+      double sum = 0.0;
+      int count = 0;
+      for (int y = a.y + 1; y < a.y + a.height - 1; ++y) {
+        if (ColourDistance(g.image.at<cv::Vec3b>(y, x), kBlue) < 90) sum += y, ++count;
+      }
+      if (count == 0) continue;
+      const double row = sum / count;
+      EXPECT_LE(row, last + 1.0) << "column " << x << ": S drawn going down";  // y grows downwards
+      last = std::min(last, row);
+      ++columns;
+    }
+    EXPECT_GT(columns, a.width / 2);
+  }
+}
+
+TEST(GapMap, CellsSitAtTheFramesTheReportLists) {
+  const Take raw = ReadCsv(MOCAP_SOURCE_DIR "/data/sample_take.csv").value().take;
+  const CleanResult r = CleanTake(raw).value();
+  std::vector<GapMapRow> rows;
+  for (const MarkerCleanReport& m : r.report.markers) {
+    GapMapRow row{m.name, std::vector<CellState>(static_cast<size_t>(raw.FrameCount()), CellState::kValid)};
+    for (const FrameRange& g : m.gaps_found) {
+      for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = CellState::kGap;
+    }
+    for (const FrameRange& g : m.gaps_filled) {
+      for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = CellState::kFilled;
+    }
+    for (int64_t i : m.outliers) row.cells[static_cast<size_t>(i)] = CellState::kOutlier;
+    rows.push_back(row);
+  }
+  GapMapOptions o;
+  o.rate_hz = raw.frame_rate_hz;
+  const GapMap map = DrawGapMap(rows, o);
+  ASSERT_LT(map.area.width, raw.FrameCount());  // several frames per column
+  int checked = 0;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const MarkerCleanReport& m = r.report.markers[k];
+    for (const FrameRange& g : m.gaps_left) {
+      for (int64_t f = g.first; f <= g.last; ++f) {
+        EXPECT_LT(ColourDistance(map.image.at<cv::Vec3b>(map.Row(static_cast<int>(k)), map.Column(f)), CellColour(CellState::kGap)), 10.0)
+            << m.name << " frame " << f;
+        ++checked;
+      }
+    }
+    // A one-frame spike still shows, though its column covers more than a frame.
+    for (int64_t f : m.outliers) {
+      EXPECT_LT(ColourDistance(map.image.at<cv::Vec3b>(map.Row(static_cast<int>(k)), map.Column(f)), CellColour(CellState::kOutlier)), 10.0)
+          << m.name << " spike at " << f;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 90);  // RHAND's 90-frame gap and the spikes
+  // A valid stretch is drawn valid.
+  EXPECT_LT(ColourDistance(map.image.at<cv::Vec3b>(map.Row(4), map.Column(1100)), CellColour(CellState::kValid)), 10.0);
+}
+
+TEST(ResidualView, TheToleranceLineSitsAtItsValue) {
+  Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(600, 0.0, 1.0);
+  const ResidualView v = DrawResidualView(d, 120.0, 0.0, 0.8, {100}, {});
+  const cv::Point2d p = v.chart.ToPixel(2.0, 0.8);
+  int red = 0;
+  for (int dx = -20; dx <= 20; ++dx) {
+    red += ColourDistance(v.image.at<cv::Vec3b>(static_cast<int>(std::lround(p.y)), static_cast<int>(p.x) + dx), kVermillion) < 80 ? 1 : 0;
+  }
+  EXPECT_GT(red, 15);  // dashed: over half of it inked
+}
+
+}  // namespace
+}  // namespace mocap::plot
