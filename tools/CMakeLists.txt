@@ -1,5 +1,15 @@
 # The mocap command-line program: build/bin/mocap. It composes library calls and holds no
-# algorithm; each subcommand lives in its own file.
+# algorithm; each subcommand lives in its own file. The jobs several subcommands share (one
+# take's cleanup, a take's picture set) are a small static library, which the benchmarks
+# use too.
+add_library(mocap_jobs STATIC
+  mocap/clean_job.cpp
+  mocap/plots.cpp
+)
+target_include_directories(mocap_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mocap)
+target_link_libraries(mocap_jobs PUBLIC mocap::mocap mocap::plot fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_options(mocap_jobs PRIVATE -Wall -Wextra)
+
 add_executable(mocap_tool
   mocap/main.cpp
   mocap/command_info.cpp
@@ -8,12 +18,10 @@ add_executable(mocap_tool
   mocap/command_resample.cpp
   mocap/command_edit.cpp
   mocap/command_clean.cpp
-  mocap/clean_job.cpp
   mocap/command_batch.cpp
   mocap/command_plot.cpp
-  mocap/plots.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)
-target_link_libraries(mocap_tool PRIVATE mocap::mocap CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb mocap::plot)
+target_link_libraries(mocap_tool PRIVATE mocap_jobs CLI11::CLI11 TBB::tbb)
 target_compile_options(mocap_tool PRIVATE -Wall -Wextra)
 install(TARGETS mocap_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

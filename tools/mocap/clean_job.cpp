@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <set>
 
 #include <fmt/core.h>
 
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/take_file.h"
+#include "plots.h"
 
 namespace mocap::tool {
 namespace {
@@ -45,6 +47,18 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   std::vector<std::string> write_warnings;
   if (Status s = WriteTake(out, job.output, &write_warnings); !s.ok()) return finish(s);
   for (const std::string& w : write_warnings) result.file_warnings.push_back(job.output + ": " + w);
+  if (!job.plots_dir.empty()) {
+    PlotRequest request;
+    request.dir = job.plots_dir;
+    request.stem = std::filesystem::path(job.input).stem().string();
+    request.title = std::filesystem::path(job.input).filename().string();
+    request.input = &take;
+    request.clean = &*cleaned;
+    Result<PlotSet> set = WritePlots(request);
+    if (!set.ok()) return finish(set.status());
+    result.plots_page = (std::filesystem::path(job.plots_dir) / set->html).string();
+    if (!set->files.empty()) result.gap_map = (std::filesystem::path(job.plots_dir) / set->files.front().file).string();
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!job.report.empty()) {
     if (Status s = WriteFileAtomically(job.report, CleanReportJson(job, result).dump(1) + "\n"); !s.ok()) return finish(s);

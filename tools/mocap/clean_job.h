@@ -16,6 +16,7 @@ namespace mocap::tool {
 struct CleanJob {
   std::string input, output, report;  // report empty: none written
   CleanOptions options;
+  std::string plots_dir;  // empty: no pictures; else the picture set and its page go there
 };
 
 struct CleanJobResult {
@@ -26,6 +27,8 @@ struct CleanJobResult {
   double duration_s = 0.0;        // of the output take
   double seconds = 0.0;           // wall time of the job
   int64_t frame_base = 0;         // the file's number for the input's first row
+  std::string plots_page;         // the HTML page, when pictures were drawn
+  std::string gap_map;            // its gap map picture
   std::vector<std::string> file_warnings;  // from reading and writing
 };
 

@@ -1,4 +1,5 @@
 // mocap batch INPUT [-o OUTDIR] [-j N] [--shard I/N] [--config CLEAN.json] [--force]
+//                   [--plots DIR]
 // Cleans many takes: INPUT is a folder (searched for .c3d, .trc, .bvh and .csv files) or a
 // manifest (JSON {"takes": [{"file": ..., "options": {...}}]}, or a text file with one path
 // per line). Each take is cleaned as `mocap clean` does, on worker threads (oneTBB), into
@@ -28,6 +29,7 @@
 #include "commands.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/take_file.h"
+#include "plots.h"
 
 namespace mocap::tool {
 namespace {
@@ -36,7 +38,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 struct BatchArgs {
-  std::string input, output_dir = "cleaned", shard, config;
+  std::string input, output_dir = "cleaned", shard, config, plots;
   int jobs = 0;  // 0: the core count
   bool force = false;
   bool quiet = false;
@@ -286,7 +288,9 @@ int RunBatch(const BatchArgs& args) {
       return;
     }
     const fs::path out = fs::path(args.output_dir) / t.relative;
-    CleanJob job{t.input, out.string(), out.string() + ".report.json", options[i]};
+    CleanJob job{t.input, out.string(), out.string() + ".report.json", options[i], ""};
+    if (!args.plots.empty()) job.plots_dir = (fs::path(args.plots) / t.relative).string();
+    const std::string page = job.plots_dir.empty() ? "" : (fs::path(job.plots_dir) / (fs::path(t.input).stem().string() + ".html")).string();
     // Up to date: both outputs newer than the input and the options' files, and made with
     // the same options.
     if (!args.force && fs::exists(job.output, ec) && fs::exists(job.report, ec)) {
@@ -298,7 +302,8 @@ int RunBatch(const BatchArgs& args) {
         CleanJobResult probe;
         same_options = !j.is_discarded() && j.contains("options") && j["options"] == CleanReportJson(job, probe)["options"];
       }
-      if (!ec && same_options && out_time > in_time && out_time > config_time && out_time > t.options_time) {
+      const bool page_there = page.empty() || fs::exists(page, ec);
+      if (!ec && same_options && page_there && out_time > in_time && out_time > config_time && out_time > t.options_time) {
         o.status = "skipped";
         progress.Finished(t.relative, o);
         return;
@@ -361,6 +366,35 @@ int RunBatch(const BatchArgs& args) {
   const Json j = {{"input", args.input}, {"output_dir", args.output_dir}, {"shard", shard_count > 1 ? Json(args.shard) : Json(nullptr)},
                   {"workers", jobs}, {"seconds", seconds}, {"cleaned", counts["cleaned"]}, {"skipped", counts["skipped"]},
                   {"failed", counts["failed"]}, {"interrupted", counts["interrupted"]}, {"takes", rows}};
+  // The pictures' index: one row per take, failures and warnings first.
+  if (!args.plots.empty()) {
+    std::vector<IndexRow> index;
+    for (size_t i = 0; i < takes.size(); ++i) {
+      const Outcome& o = outcomes[i];
+      const fs::path dir = fs::path(args.plots) / takes[i].relative;
+      const std::string stem = fs::path(takes[i].input).stem().string();
+      IndexRow row;
+      row.take = takes[i].relative;
+      row.status = o.status;
+      row.error = o.error;
+      row.warnings = static_cast<int>(o.result.report.warnings.size());
+      for (size_t w = 0; w < std::min<size_t>(3, o.result.report.warnings.size()); ++w) {
+        const CleanWarning& cw = o.result.report.warnings[w];
+        row.first_warnings.push_back((cw.marker.empty() ? "" : cw.marker + ": ") + cw.message);
+      }
+      if (fs::exists(dir / (stem + ".html"), ec)) {
+        row.page = (fs::path(takes[i].relative) / (stem + ".html")).string();
+        row.thumbnail = (fs::path(takes[i].relative) / (stem + "_gaps.png")).string();
+      }
+      index.push_back(std::move(row));
+    }
+    const std::string index_path = (fs::path(args.plots) / ("index" + suffix + ".html")).string();
+    if (Status s = WriteIndexPage(index_path, "mocap batch: " + args.input, std::move(index)); !s.ok()) {
+      fmt::print(stderr, "mocap batch: {}\n", s.ToString());
+    } else if (!args.quiet) {
+      fmt::print(stderr, "mocap batch: pictures indexed in {}\n", index_path);
+    }
+  }
   Status s1 = WriteFileAtomically(summary.string() + ".csv", csv);
   Status s2 = WriteFileAtomically(summary.string() + ".json", j.dump(1) + "\n");
   if (!s1.ok() || !s2.ok()) fmt::print(stderr, "mocap batch: {}\n", (!s1.ok() ? s1 : s2).ToString());
@@ -386,6 +420,7 @@ Command AddBatch(CLI::App& app) {
   sub->add_option("-j,--jobs", args->jobs, "Worker threads (default: the core count)")->check(CLI::PositiveNumber);
   sub->add_option("--shard", args->shard, "I/N: take every N-th take starting at I (0-based), for farms");
   sub->add_option("--config", args->config, "Cleanup options as JSON: tolerance_mm, max_gap_s, rate_hz, ...");
+  sub->add_option("--plots", args->plots, "Draw every take's pictures and page into this folder, with an index.html");
   sub->add_flag("--force", args->force, "Clean every take again, even where the outputs are up to date");
   sub->add_flag("-q,--quiet", args->quiet, "No progress, only failures and errors");
   return [args] { return RunBatch(*args); };

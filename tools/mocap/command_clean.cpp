@@ -1,5 +1,5 @@
 // mocap clean IN -o OUT [--tolerance-mm X] [--max-gap-s S] [--rate HZ] [--report R.json]
-//                       [--config CLEAN.json]
+//                       [--config CLEAN.json] [--plots DIR]
 // Cleans one take (clean/clean.h): spikes out, short gaps filled through the motion, jitter
 // gone, long gaps left; writes the cleaned take in the output's format, the JSON report, and
 // a one-screen summary on stderr.
@@ -16,13 +16,13 @@ namespace mocap::tool {
 namespace {
 
 struct CleanArgs {
-  std::string input, output, report, config;
+  std::string input, output, report, config, plots;
   double tolerance_mm = -1.0, max_gap_s = -1.0, rate_hz = -1.0;  // -1: not given
   bool quiet = false;
 };
 
 int RunClean(const CleanArgs& args) {
-  CleanJob job{args.input, args.output, args.report, {}};
+  CleanJob job{args.input, args.output, args.report, {}, args.plots};
   if (!args.config.empty()) {
     Result<std::string> text = ReadFileToString(args.config);
     if (!text.ok()) {
@@ -50,6 +50,7 @@ int RunClean(const CleanArgs& args) {
     return 1;
   }
   if (!args.quiet) fmt::print(stderr, "{}", CleanSummaryText(job, r));
+  if (!args.quiet && !r.plots_page.empty()) fmt::print(stderr, "  pictures: {}\n", r.plots_page);
   return 0;
 }
 
@@ -67,6 +68,7 @@ Command AddClean(CLI::App& app) {
   sub->add_option("--rate", args->rate_hz, "Output frame rate (default: the input's frames)")->check(CLI::PositiveNumber);
   sub->add_option("--report", args->report, "What was done, as JSON (schema in the README)");
   sub->add_option("--config", args->config, "Cleanup options as JSON (the keys of a batch --config); flags win");
+  sub->add_option("--plots", args->plots, "Draw the diagnostic pictures and an HTML page into this folder");
   sub->add_flag("-q,--quiet", args->quiet, "No summary on stderr");
   return [args] { return RunClean(*args); };
 }

@@ -11,6 +11,7 @@ namespace mocap {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int64_t kTurnMinRows = 3;  // the shortest fill checked for a sharp turn
 
 // The maximal runs of rows where `flag` holds.
 std::vector<FrameRange> Runs(const std::vector<char>& flag) {
@@ -32,16 +33,20 @@ std::string Seconds(double s) {
   return text;
 }
 
-// The angle (degrees) between the directions of motion just before and just after a run of
-// filled rows, from the fitted motion; 0 where the object stands still at either side.
-double TurnAcross(const TrackFit& fit, const FrameRange& run, double rate_hz, double first_time_s) {
+// The angle (degrees) between the path's directions just before and just after a run of
+// filled rows (Q's unit tangents there, which do not depend on the speed); 0 where the
+// object covers less than `min_distance_mm` along the path across the run, since there the
+// direction is the noise's.
+double TurnAcross(const TrackFit& fit, const FrameRange& run, double rate_hz, double first_time_s, double min_distance_mm) {
   const double before = first_time_s + static_cast<double>(run.first - 1) / rate_hz;
   const double after = first_time_s + static_cast<double>(run.last + 1) / rate_hz;
   for (const FitPiece& p : fit.pieces) {
     if (p.rows.first > run.first - 1 || p.rows.last < run.last + 1) continue;
-    const Eigen::Vector3d a = p.motion.Velocity(before), b = p.motion.Velocity(after);
-    if (!(a.norm() > 1e-9) || !(b.norm() > 1e-9)) return 0.0;
-    const double c = std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0);
+    const Motion& m = p.motion;
+    if (!(m.graph().Distance(after) - m.graph().Distance(before) > min_distance_mm)) return 0.0;
+    const Eigen::Vector3d a = m.path().UnitTangent(m.PathParameter(before)), b = m.path().UnitTangent(m.PathParameter(after));
+    if (!(a.norm() > 0.5) || !(b.norm() > 0.5)) return 0.0;
+    const double c = std::clamp(a.dot(b), -1.0, 1.0);
     return std::acos(c) * 180.0 / kPi;
   }
   return 0.0;
@@ -210,8 +215,13 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
                                    g});
       }
     }
+    // A fill of a frame or two cannot cut a corner by much, and where the object hardly
+    // moves its direction is noise: only fills of kTurnMinRows or more across which the
+    // object covers more than three noise sigmas along its path are checked.
+    const double min_distance = 3.0 * fit->noise.sigma_mm;
     for (const FrameRange& g : m.gaps_filled) {
-      const double turn = TurnAcross(*fit, g, rate, take.StartTime());
+      if (g.size() < kTurnMinRows) continue;
+      const double turn = TurnAcross(*fit, g, rate, take.StartTime(), min_distance);
       if (turn > options.sharp_turn_deg) {
         char angle[32];
         std::snprintf(angle, sizeof(angle), "%.0f", turn);

@@ -31,7 +31,8 @@ struct CleanOptions {
   double rate_hz = 0.0;
   // A marker missing for more than this share of the take is flagged.
   double mostly_missing_fraction = 0.5;
-  // A filled gap across which the direction of motion turns by more than this (degrees)
+  // A filled gap (of three frames or more, across which the object covers more than three
+  // noise sigmas) at whose ends the path's directions differ by more than this (degrees)
   // is flagged: the fill follows a smooth path and may cut the corner.
   double sharp_turn_deg = 60.0;
 };
