@@ -489,5 +489,39 @@ TEST_F(ToolTest, BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinish
   }
 }
 
+// The take's HTML page in a real browser: headless Chromium loads it and every picture on
+// it. Skips where Chromium is not installed, unless MOCAP_REQUIRE_CHROMIUM is set (CI
+// installs it and sets it).
+TEST_F(ToolTest, PlotPageLoadsEveryPictureInHeadlessChromium) {
+  const char* chromium = "/usr/bin/chromium";
+  if (!std::filesystem::exists(chromium)) {
+    if (std::getenv("MOCAP_REQUIRE_CHROMIUM") != nullptr) FAIL() << "Chromium is missing at " << chromium;
+    GTEST_SKIP() << "no Chromium at " << chromium << " (Debian package chromium; CI installs it)";
+  }
+  const ToolRun plot = Mocap("plot " + sample_ + " --out " + dir_ + "/plots --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json");
+  ASSERT_EQ(plot.exit_code, 0) << plot.output;
+  // The page with a probe that counts the pictures the browser decoded, beside it.
+  std::string page = ReadFileToString(dir_ + "/plots/sample_take.html").value();
+  size_t images = 0;
+  for (size_t at = page.find("<img "); at != std::string::npos; at = page.find("<img ", at + 1)) ++images;
+  ASSERT_GE(images, 10u);
+  const std::string probe =
+      "<script>window.addEventListener('load', () => { const all = [...document.images];"
+      " const ok = all.filter(i => i.complete && i.naturalWidth > 0).length;"
+      " document.body.setAttribute('data-loaded', ok + '/' + all.length); });</script>";
+  page.insert(page.rfind("</body>"), probe);
+  ASSERT_TRUE(WriteFileAtomically(dir_ + "/plots/probe.html", page).ok());
+  const std::string command = std::string(chromium) + " --headless --no-sandbox --disable-gpu --user-data-dir=" + dir_ +
+                              "/profile --virtual-time-budget=10000 --dump-dom file://" + dir_ + "/plots/probe.html 2>/dev/null";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string dom;
+  char buffer[4096];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) dom.append(buffer, n);
+  ::pclose(pipe);
+  const std::string expected = "data-loaded=\"" + std::to_string(images) + "/" + std::to_string(images) + "\"";
+  EXPECT_NE(dom.find(expected), std::string::npos) << "expected " << expected << " in the DOM Chromium dumped:\n" << dom.substr(0, 600);
+}
+
 }  // namespace
 }  // namespace mocap
