@@ -2,7 +2,10 @@
 // samples) cleaned end to end on one core in under 1 s.
 //   BM_CleanTake        CleanTake alone, on the take in memory;
 //   BM_CleanEndToEnd    read the C3D, clean, write the cleaned C3D (what `mocap clean`
-//                       does, without the report), through a file in $TMPDIR.
+//                       does, without the report), through a file in $TMPDIR;
+//   BM_PlotSet          the take's full picture set and page, as `--plots` draws them
+//                       (gap map, four all-marker path views, three markers' path, graph
+//                       and residual pictures; PNG files in $TMPDIR), from its cleanup.
 // The take: generated walks (σ 0.5 mm) with, per marker, a 0.2 s gap (filled), a 1 s gap
 // (left) and three 40 mm spikes, all seeded.
 // `clean_bench --write-take=FILE.c3d [--seconds=S] [--markers=M]` writes such a take
@@ -10,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -18,6 +22,7 @@
 #include "generated_tracks.h"
 #include "mocap/clean/clean.h"
 #include "mocap/io/take_file.h"
+#include "plots.h"
 
 namespace {
 
@@ -93,6 +98,29 @@ void BM_CleanEndToEnd(benchmark::State& state) {
   std::remove(out.c_str());
 }
 BENCHMARK(BM_CleanEndToEnd)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PlotSet(benchmark::State& state) {
+  const mocap::Take& take = Take60s();
+  const mocap::CleanResult clean = mocap::CleanTake(take).value();
+  mocap::tool::PlotRequest request;
+  request.dir = TempPath("mocap_clean_bench_plots");
+  request.stem = "take";
+  request.title = "generated take";
+  request.input = &take;
+  request.clean = &clean;
+  size_t files = 0;
+  for (auto _ : state) {
+    mocap::Result<mocap::tool::PlotSet> set = mocap::tool::WritePlots(request);
+    if (!set.ok()) {
+      state.SkipWithError(set.status().ToString().c_str());
+      break;
+    }
+    files = set->files.size();
+  }
+  state.counters["pictures"] = static_cast<double>(files);
+  std::filesystem::remove_all(request.dir);
+}
+BENCHMARK(BM_PlotSet)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -53,13 +53,29 @@ void DrawPolyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const 
     if (run.size() >= 2) cv::polylines(image, run, false, colour, thickness, cv::LINE_AA, kShift);
     run.clear();
   };
+  // Points closer than a pixel to the last one kept add nothing at this resolution and
+  // cost a thick antialiased joint each: they are passed over (the last point of a run is
+  // always kept).
+  cv::Point2d kept(NAN, NAN), pending(NAN, NAN);
+  auto keep = [&](const cv::Point2d& p) {
+    run.push_back(Fixed(p));
+    kept = p;
+  };
   for (const cv::Point2d& p : points) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      if (std::isfinite(pending.x)) keep(pending);
+      pending = cv::Point2d(NAN, NAN);
       flush();
       continue;
     }
-    run.push_back(Fixed(p));
+    if (run.empty() || std::hypot(p.x - kept.x, p.y - kept.y) >= 1.0) {
+      keep(p);
+      pending = cv::Point2d(NAN, NAN);
+    } else {
+      pending = p;
+    }
   }
+  if (std::isfinite(pending.x)) keep(pending);
   flush();
 }
 
