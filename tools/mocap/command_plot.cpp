@@ -1,9 +1,10 @@
-// mocap plot IN --out DIR [--marker NAME]... [--edits EDITS.json] [--time T] [--view V]
-//               [--azimuth DEG] [--elevation DEG] [--distance MM]
+// mocap plot IN --out DIR [--marker NAME]... [--edits EDITS.json [--first N]] [--time T]
+//               [--view V] [--azimuth DEG] [--elevation DEG] [--distance MM] [--width PX]
 // The diagnostic pictures of a take (plots.h): its cleanup (gap map, residuals), every
 // marker's path in four views, and for the chosen markers their path (in --view), motion
 // graph and residuals; with --edits, the fitted motions before and the edited ones after,
 // the last edit's range and time marked. An HTML page shows them with the numbers.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -25,6 +26,8 @@ struct PlotArgs {
   std::vector<std::string> markers;
   double time_s = -1.0;
   double azimuth_deg = 30.0, elevation_deg = 20.0, distance_mm = 0.0;
+  int width_px = 960;
+  int first = -1;  // only the first N edits
 };
 
 int RunPlot(const PlotArgs& args) {
@@ -62,6 +65,7 @@ int RunPlot(const PlotArgs& args) {
   request.view.azimuth_deg = args.azimuth_deg;
   request.view.elevation_deg = args.elevation_deg;
   request.view.distance_mm = args.distance_mm;
+  request.width_px = args.width_px;
   std::vector<MarkerMotions> fitted, edited;
   if (!args.edits.empty()) {
     Result<std::vector<Edit>> edits = ReadEdits(args.edits);
@@ -69,6 +73,7 @@ int RunPlot(const PlotArgs& args) {
       fmt::print(stderr, "mocap plot: {}\n", edits.status().ToString());
       return 1;
     }
+    if (args.first >= 0) edits->resize(std::min(edits->size(), static_cast<size_t>(args.first)));
     Result<std::vector<MarkerMotions>> f = FitMarkerMotions(take, FitOptions{}, args.input);
     if (!f.ok()) {
       fmt::print(stderr, "mocap plot: {}\n", f.status().ToString());
@@ -116,6 +121,8 @@ Command AddPlot(CLI::App& app) {
   sub->add_option("--azimuth", args->azimuth_deg, "Perspective view: degrees from -y towards +x (default 30)");
   sub->add_option("--elevation", args->elevation_deg, "Perspective view: degrees above the floor (default 20)");
   sub->add_option("--distance", args->distance_mm, "Perspective view: camera distance in mm (default: fit all)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--width", args->width_px, "Width of every picture in pixels (default 960)")->check(CLI::Range(320, 4000));
+  sub->add_option("--first", args->first, "With --edits: apply only the first N edits")->check(CLI::NonNegativeNumber);
   return [args] { return RunPlot(*args); };
 }
 

@@ -94,7 +94,9 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     for (int64_t i : m.outliers) row.cells[static_cast<size_t>(i)] = plot::CellState::kOutlier;
     rows.push_back(std::move(row));
   }
+  const int w = r.width_px, h = r.width_px * 2 / 3;
   plot::GapMapOptions gap_options;
+  gap_options.width_px = w;
   gap_options.rate_hz = rate;
   gap_options.first_frame = in.first_frame + in.frame_number_base;
   gap_options.title = r.title + ": gaps, fills and spikes";
@@ -116,6 +118,8 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   for (plot::ViewKind kind : {plot::ViewKind::kFront, plot::ViewKind::kSide, plot::ViewKind::kTop, plot::ViewKind::kPerspective}) {
     plot::PathViewOptions o;
     o.view.kind = kind;
+    o.view.width_px = w;
+    o.view.height_px = h;
     o.max_ticks = 60;
     o.current_time_s = std::nan("");
     o.edit_range = r.edit_range;
@@ -154,6 +158,9 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     const std::string safe = Safe(track.name);
     plot::PathViewOptions o;
     o.view = r.view;
+    o.view.width_px = w;
+    o.view.height_px = h;
+    o.max_ticks = 150;
     o.current_time_s = current;
     o.edit_range = r.edit_range;
     o.title = track.name;
@@ -167,6 +174,8 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
       return s;
     }
     plot::GraphViewOptions g;
+    g.width_px = w;
+    g.height_px = h;
     g.range = r.edit_range;
     if (edited) g.edited_time_s = r.edit_time_s;
     g.title = track.name + ": motion graph";
@@ -182,6 +191,8 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
         if (track.IsValid(i) && cleaned->IsValid(i)) d[i] = (cleaned->positions_mm.row(i) - track.positions_mm.row(i)).norm();
       }
       plot::ResidualViewOptions ro;
+      ro.width_px = w;
+      ro.height_px = std::max(240, w * 3 / 8);
       ro.title = track.name + ": cleaned against captured";
       if (Status s = emit(safe + "_residual", plot::DrawResidualView(d, rate, t0, m.tolerance_mm, m.outliers, ro).image,
                           track.name + ": distance from the captured sample, tolerance dashed, spikes as crosses");

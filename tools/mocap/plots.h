@@ -30,6 +30,7 @@ struct PlotRequest {
   std::vector<std::string> markers;  // for the per-marker pictures; empty: chosen by work
   double current_time_s = -1.0;      // ghosts fade back from here; < 0: the middle of the take
   plot::ViewOptions view;            // for the per-marker path views
+  int width_px = 960;                // of every picture (heights follow)
 };
 
 struct PlotFile {
