@@ -337,8 +337,15 @@ TEST_F(ToolTest, EditLengthensATakeThatEndsInAGap) {
 TEST_F(ToolTest, CleanWritesTheTakeAndItsReport) {
   MOCAP_NEED_CAPTURE_DATA();
   const std::string input = testing::CapturePath("opensim_walking5.c3d");
-  const ToolRun r = Mocap("clean " + input + " -o " + dir_ + "/clean.c3d --report " + dir_ + "/report.json");
+  const ToolRun r = Mocap("clean " + input + " -o " + dir_ + "/clean.c3d --report " + dir_ + "/report.json --plots " + dir_ + "/plots");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* file : {"opensim_walking5.html", "opensim_walking5_gaps.png", "opensim_walking5_paths_front.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir_ + "/plots/" + file)) << file;
+  }
+  const ToolRun edited = Mocap("edit " + sample_ + " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json -o " + dir_ +
+                               "/edited.csv --plots " + dir_ + "/edit_plots");
+  ASSERT_EQ(edited.exit_code, 0) << edited.output;
+  EXPECT_TRUE(std::filesystem::exists(dir_ + "/edit_plots/edited.html"));
   EXPECT_NE(r.output.find("gaps:"), std::string::npos) << r.output;
   const TakeRead out = ReadTake(dir_ + "/clean.c3d").value();
   EXPECT_TRUE(out.warnings.empty());

@@ -4,6 +4,7 @@
 // a change of duration). An empty list gives the fitted take.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/take_file.h"
+#include "plots.h"
 
 namespace mocap::tool {
 namespace {
@@ -26,7 +28,7 @@ namespace {
 using Json = nlohmann::json;
 
 struct EditArgs {
-  std::string input, edits, output, report;
+  std::string input, edits, output, report, plots;
   double tolerance_mm = 0.0;
   double max_gap_s = 0.5;
   int first = -1;  // apply only the first N edits (-1: all)
@@ -251,6 +253,7 @@ int RunEdit(const EditArgs& args) {
     return 1;
   }
   std::vector<MarkerMotions> markers = std::move(fitted).value();
+  const std::vector<MarkerMotions> before = args.plots.empty() ? std::vector<MarkerMotions>{} : markers;
   Json report_edits = Json::array();
   double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
   for (size_t i = 0; i < edits->size(); ++i) {
@@ -312,6 +315,36 @@ int RunEdit(const EditArgs& args) {
   }
   fmt::print(stderr, "mocap edit: {} + {} ({} edits) -> {}: {} markers, {} frames\n", args.input, args.edits, edits->size(),
              args.output, markers.size(), count);
+  if (!args.plots.empty()) {
+    // The pictures: the fitted motions before, the edited ones after, the last edit marked;
+    // the gap map and residuals from the take's cleanup.
+    Result<CleanResult> clean = CleanTake(take);
+    if (!clean.ok()) {
+      fmt::print(stderr, "mocap edit: {}: {}\n", args.input, clean.status().message());
+      return 1;
+    }
+    PlotRequest request;
+    request.dir = args.plots;
+    request.stem = std::filesystem::path(args.output).stem().string();
+    request.title = std::filesystem::path(args.input).filename().string() + " + " + std::filesystem::path(args.edits).filename().string();
+    request.input = &take;
+    request.clean = &*clean;
+    request.fitted = &before;
+    request.edited = &markers;
+    if (!edits->empty()) {
+      const Edit& last = edits->back();
+      request.edit_range = last.range;
+      request.edit_time_s = std::isfinite(last.time_s) ? last.time_s : 0.5 * (last.range.start_s + last.range.end_s);
+      request.current_time_s = request.edit_time_s;
+      request.markers = last.markers;
+    }
+    Result<PlotSet> set = WritePlots(request);
+    if (!set.ok()) {
+      fmt::print(stderr, "mocap edit: {}\n", set.status().ToString());
+      return 1;
+    }
+    fmt::print(stderr, "mocap edit: pictures in {}/{}\n", args.plots, set->html);
+  }
   return 0;
 }
 
@@ -326,6 +359,7 @@ Command AddEdit(CLI::App& app) {
   sub->add_option("--report", args->report, "What was done, as JSON");
   sub->add_option("--tolerance-mm", args->tolerance_mm, "Fit tolerance (default: from the noise)")->check(CLI::NonNegativeNumber);
   sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long when fitting (default 0.5 s)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--plots", args->plots, "Draw the pictures (before and after the edits) and an HTML page into this folder");
   sub->add_option("--first", args->first, "Apply only the first N edits of the list (undo the later ones; the file is not changed)")
       ->check(CLI::NonNegativeNumber);
   return [args] { return RunEdit(*args); };
