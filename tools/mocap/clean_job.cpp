@@ -97,7 +97,6 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
     entry["frames"] = w.rows.size() > 0 ? Json{base + w.rows.first, base + w.rows.last} : Json(nullptr);
     warnings.push_back(entry);
   }
-  const FitOptions& f = job.options.fit;
   return {{"input", job.input},
           {"output", job.output},
           {"format", result.format},
@@ -106,10 +105,7 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
           {"input_frames", r.input_frames},
           {"output_frames", r.output_frames},
           {"first_frame", base},
-          {"options",
-           {{"tolerance_mm", f.tolerance_mm}, {"max_gap_s", f.max_gap_s}, {"rate_hz", job.options.rate_hz},
-            {"remove_outliers", f.remove_outliers}, {"outlier_sigmas", f.outlier_sigmas},
-            {"sharp_turn_deg", job.options.sharp_turn_deg}, {"mostly_missing_fraction", job.options.mostly_missing_fraction}}},
+          {"options", CleanOptionsJson(job.options)},
           {"totals",
            {{"markers", r.markers.size()}, {"gaps_found", r.gaps_found}, {"gaps_filled", r.gaps_filled},
             {"gaps_left", r.gaps_left}, {"frames_filled", r.frames_filled}, {"outliers", r.outliers},
@@ -158,6 +154,21 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
     if (r.warnings.size() > 8) text += fmt::format("    ... and {} more in the report\n", r.warnings.size() - 8);
   }
   return text;
+}
+
+Json CleanOptionsJson(const CleanOptions& o) {
+  const FitOptions& f = o.fit;
+  return {{"tolerance_mm", f.tolerance_mm}, {"max_gap_s", f.max_gap_s}, {"rate_hz", o.rate_hz},
+          {"remove_outliers", f.remove_outliers}, {"outlier_sigmas", f.outlier_sigmas},
+          {"sharp_turn_deg", o.sharp_turn_deg}, {"mostly_missing_fraction", o.mostly_missing_fraction}};
+}
+
+Status ReadCleanOptionsFile(const std::string& path, CleanOptions* options) {
+  Result<std::string> text = ReadFileToString(path);
+  if (!text.ok()) return text.status();
+  const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded()) return Status(ErrorCode::kParseError, path + ": not valid JSON");
+  return ApplyCleanOptionsJson(j, path, options);
 }
 
 Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, CleanOptions* o) {

@@ -42,5 +42,9 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result);
 // "options"): tolerance_mm, max_gap_s, rate_hz, outlier_sigmas, remove_outliers,
 // sharp_turn_deg, mostly_missing_fraction. Unknown keys are errors naming `where`.
 Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, CleanOptions* options);
+// The same from a --config file; errors name the file.
+Status ReadCleanOptionsFile(const std::string& path, CleanOptions* options);
+// The options as the report's "options" object.
+nlohmann::ordered_json CleanOptionsJson(const CleanOptions& options);
 
 }  // namespace mocap::tool

@@ -229,17 +229,7 @@ int RunBatch(const BatchArgs& args) {
   CleanOptions base;
   fs::file_time_type config_time = fs::file_time_type::min();
   if (!args.config.empty()) {
-    Result<std::string> text = ReadFileToString(args.config);
-    if (!text.ok()) {
-      fmt::print(stderr, "mocap batch: {}\n", text.status().ToString());
-      return 2;
-    }
-    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded()) {
-      fmt::print(stderr, "mocap batch: {}: not valid JSON\n", args.config);
-      return 2;
-    }
-    if (Status s = ApplyCleanOptionsJson(j, args.config, &base); !s.ok()) {
+    if (Status s = ReadCleanOptionsFile(args.config, &base); !s.ok()) {
       fmt::print(stderr, "mocap batch: {}\n", s.message());
       return 2;
     }
@@ -299,8 +289,7 @@ int RunBatch(const BatchArgs& args) {
       bool same_options = false;
       if (Result<std::string> old = ReadFileToString(job.report); old.ok()) {
         const Json j = Json::parse(*old, nullptr, false);
-        CleanJobResult probe;
-        same_options = !j.is_discarded() && j.contains("options") && j["options"] == CleanReportJson(job, probe)["options"];
+        same_options = !j.is_discarded() && j.contains("options") && j["options"] == CleanOptionsJson(job.options);
       }
       const bool page_there = page.empty() || fs::exists(page, ec);
       if (!ec && same_options && page_there && out_time > in_time && out_time > config_time && out_time > t.options_time) {

@@ -24,17 +24,7 @@ struct CleanArgs {
 int RunClean(const CleanArgs& args) {
   CleanJob job{args.input, args.output, args.report, {}, args.plots};
   if (!args.config.empty()) {
-    Result<std::string> text = ReadFileToString(args.config);
-    if (!text.ok()) {
-      fmt::print(stderr, "mocap clean: {}\n", text.status().ToString());
-      return 2;
-    }
-    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded()) {
-      fmt::print(stderr, "mocap clean: {}: not valid JSON\n", args.config);
-      return 2;
-    }
-    if (Status s = ApplyCleanOptionsJson(j, args.config, &job.options); !s.ok()) {
+    if (Status s = ReadCleanOptionsFile(args.config, &job.options); !s.ok()) {
       fmt::print(stderr, "mocap clean: {}\n", s.message());
       return 2;
     }
