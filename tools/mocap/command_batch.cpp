@@ -273,6 +273,7 @@ int RunBatch(const BatchArgs& args) {
   auto work = [&](size_t i) {
     const BatchTake& t = takes[i];
     Outcome& o = outcomes[i];
+    std::error_code ec;  // this worker's own
     if (g_interrupted.load()) {
       o.status = "interrupted";
       return;
