@@ -13,6 +13,7 @@
 #include "mocap/plot/palette.h"
 #include "mocap/plot/path_view.h"
 #include "mocap/plot/residual_view.h"
+#include "mocap/plot/skeleton_view.h"
 #include "random_motion.h"
 
 namespace mocap::plot {
@@ -176,6 +177,33 @@ TEST(ResidualView, TheToleranceLineSitsAtItsValue) {
     red += ColourDistance(v.image.at<cv::Vec3b>(static_cast<int>(std::lround(p.y)), static_cast<int>(p.x) + dx), kVermillion) < 80 ? 1 : 0;
   }
   EXPECT_GT(red, 15);  // dashed: over half of it inked
+}
+
+// A two-joint skeleton walking along x: each pose's bone is drawn where the view projects
+// its joints, and older poses are fainter.
+TEST(SkeletonView, BonesAtTheirJointsOlderPosesFainter) {
+  Take take;
+  take.frame_rate_hz = 100.0;
+  Track root{"root", Eigen::MatrixX3d(401, 3), {}}, head{"head", Eigen::MatrixX3d(401, 3), {}};
+  for (int f = 0; f <= 400; ++f) {
+    root.positions_mm.row(f) << 2.0 * f, 0.0, 0.0;
+    head.positions_mm.row(f) << 2.0 * f, 500.0, 0.0;
+  }
+  take.tracks = {root, head};
+  SkeletonViewOptions o;
+  o.view.kind = ViewKind::kTop;
+  o.ghost_times_s = {0.0, 1.0, 2.0, 3.0};
+  o.current_time_s = 4.0;
+  o.ghost_span_s = 4.0;
+  const SkeletonView v = DrawSkeletonView(take, {-1, 0}, o);
+  double previous = 0.0;
+  for (int f : {0, 100, 200, 300, 400}) {
+    const Eigen::Vector2d mid = v.view.Project(Eigen::Vector3d(2.0 * f, 250.0, 0.0));
+    const double ink = Darkness(At(v.image, mid));
+    EXPECT_GT(ink, previous) << "pose at frame " << f;
+    previous = ink;
+  }
+  EXPECT_GT(previous, 150.0);  // the current pose, solid
 }
 
 }  // namespace

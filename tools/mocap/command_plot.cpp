@@ -1,5 +1,6 @@
 // mocap plot IN --out DIR [--marker NAME]... [--edits EDITS.json [--first N]] [--time T]
 //               [--view V] [--azimuth DEG] [--elevation DEG] [--distance MM] [--width PX]
+//               [--tick-frames N] [--ghost-interval S]
 // The diagnostic pictures of a take (plots.h): its cleanup (gap map, residuals), every
 // marker's path in four views, and for the chosen markers their path (in --view), motion
 // graph and residuals; with --edits, the fitted motions before and the edited ones after,
@@ -28,6 +29,8 @@ struct PlotArgs {
   double azimuth_deg = 30.0, elevation_deg = 20.0, distance_mm = 0.0;
   int width_px = 960;
   int first = -1;  // only the first N edits
+  int tick_frames = 0;
+  double ghost_interval_s = 0.25;
 };
 
 int RunPlot(const PlotArgs& args) {
@@ -66,6 +69,8 @@ int RunPlot(const PlotArgs& args) {
   request.view.elevation_deg = args.elevation_deg;
   request.view.distance_mm = args.distance_mm;
   request.width_px = args.width_px;
+  request.tick_frames = args.tick_frames;
+  request.ghost_interval_s = args.ghost_interval_s;
   std::vector<MarkerMotions> fitted, edited;
   if (!args.edits.empty()) {
     Result<std::vector<Edit>> edits = ReadEdits(args.edits);
@@ -121,6 +126,10 @@ Command AddPlot(CLI::App& app) {
   sub->add_option("--azimuth", args->azimuth_deg, "Perspective view: degrees from -y towards +x (default 30)");
   sub->add_option("--elevation", args->elevation_deg, "Perspective view: degrees above the floor (default 20)");
   sub->add_option("--distance", args->distance_mm, "Perspective view: camera distance in mm (default: fit all)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--tick-frames", args->tick_frames, "A tick every N frames on the per-marker paths (default: about 150 ticks)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--ghost-interval", args->ghost_interval_s, "Seconds between ghosts (default 0.25; they fade over 2 s)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--width", args->width_px, "Width of every picture in pixels (default 960)")->check(CLI::Range(320, 4000));
   sub->add_option("--first", args->first, "With --edits: apply only the first N edits")->check(CLI::NonNegativeNumber);
   return [args] { return RunPlot(*args); };

@@ -13,6 +13,7 @@
 #include "mocap/plot/palette.h"
 #include "mocap/plot/path_view.h"
 #include "mocap/plot/residual_view.h"
+#include "mocap/plot/skeleton_view.h"
 
 namespace mocap::tool {
 namespace {
@@ -132,6 +133,25 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     }
   }
 
+  // A BVH take: its skeleton at eight times along the root's path, older poses fainter.
+  if (const std::vector<int> parents = plot::BvhParents(in); !parents.empty() && in.FrameCount() > 1) {
+    plot::SkeletonViewOptions so;
+    // BVH files are y-up: the view with x to the right and y up shows the body upright.
+    so.view.kind = plot::ViewKind::kTop;
+    so.view_label = "x right, y up, as in BVH";
+    so.view.width_px = w;
+    so.view.height_px = h;
+    so.current_time_s = in.EndTime();
+    so.ghost_span_s = in.EndTime() - in.StartTime();
+    for (int i = 0; i < 8; ++i) so.ghost_times_s.push_back(in.StartTime() + (in.EndTime() - in.StartTime()) * i / 8.0);
+    so.title = r.title + ": skeleton";
+    if (Status s = emit("skeleton", plot::DrawSkeletonView(in, parents, so).image,
+                        "Skeleton at nine times along the root's path, older poses fainter");
+        !s.ok()) {
+      return s;
+    }
+  }
+
   // The chosen markers: named, or the three with the most work.
   std::vector<size_t> chosen;
   for (const std::string& name : r.markers) {
@@ -161,6 +181,8 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     o.view.width_px = w;
     o.view.height_px = h;
     o.max_ticks = 150;
+    if (r.tick_frames > 0) o.tick_interval_s = r.tick_frames / rate, o.max_ticks = 1 << 30;
+    o.ghost_interval_s = r.ghost_interval_s;
     o.current_time_s = current;
     o.edit_range = r.edit_range;
     o.title = track.name;

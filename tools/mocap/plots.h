@@ -1,7 +1,8 @@
 // The picture set of a take (`mocap plot`, and `--plots` of clean, edit and batch): the gap
-// map, the motion path of every marker in four views, and for the chosen markers their path
-// view, motion graph and residuals; an HTML page with the pictures and the report's numbers
-// beside them; and a batch's index page. PNG files, written atomically.
+// map, the motion path of every marker in four views, for a BVH take its skeleton at ghost
+// times along the root's path, and for the chosen markers their path view, motion graph and
+// residuals; an HTML page with the pictures and the report's numbers beside them; and a
+// batch's index page. PNG files, written atomically.
 #pragma once
 
 #include <optional>
@@ -31,6 +32,8 @@ struct PlotRequest {
   double current_time_s = -1.0;      // ghosts fade back from here; < 0: the middle of the take
   plot::ViewOptions view;            // for the per-marker path views
   int width_px = 960;                // of every picture (heights follow)
+  int tick_frames = 0;               // per-marker path views: a tick every N frames (0: chosen)
+  double ghost_interval_s = 0.25;    // per-marker path views: a ghost every so many seconds
 };
 
 struct PlotFile {
