@@ -395,8 +395,13 @@ TEST_F(ToolTest, BatchCleansTheGoodTakesReportsTheBadOnesAndResumes) {
   MOCAP_NEED_CAPTURE_DATA();
   MakeBatchFolder(dir_ + "/in", 4, true);
   const std::string out = dir_ + "/out";
-  const ToolRun first = Mocap("batch " + dir_ + "/in -o " + out + " -j 2");
+  const ToolRun first = Mocap("batch " + dir_ + "/in -o " + out + " -j 2 --plots " + dir_ + "/plots");
   EXPECT_EQ(first.exit_code, 1) << first.output;
+  // The index of the pictures: the failed takes first, every cleaned one linked to its page.
+  const std::string index = ReadFileToString(dir_ + "/plots/index.html").value();
+  EXPECT_LT(index.find("class=\"failed\""), index.find("class=\"cleaned\""));
+  EXPECT_NE(index.find("href=\"sub/sample_take.csv/sample_take.html\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir_ + "/plots/sub/sample_take.csv/sample_take_gaps.png"));
   const nlohmann::json s1 = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
   EXPECT_EQ(s1["cleaned"], 5);
   EXPECT_EQ(s1["failed"], 2);
@@ -417,7 +422,7 @@ TEST_F(ToolTest, BatchCleansTheGoodTakesReportsTheBadOnesAndResumes) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);  // a header and a row per take
   // Again: the done takes are skipped, the bad ones fail again.
   const auto stamp = std::filesystem::last_write_time(out + "/sub/sample_take.csv");
-  const ToolRun second = Mocap("batch " + dir_ + "/in -o " + out + " -j 2");
+  const ToolRun second = Mocap("batch " + dir_ + "/in -o " + out + " -j 2 --plots " + dir_ + "/plots");
   EXPECT_EQ(second.exit_code, 1) << second.output;
   const nlohmann::json s2 = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
   EXPECT_EQ(s2["skipped"], 5);
