@@ -477,7 +477,12 @@ TEST_F(ToolTest, BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinish
   ExpectWholeOutputs(out);
   // Interrupted (Ctrl-C): it stops after the current take, says so, and exits 130.
   const ToolRun interrupted = [&] {
-    const std::string script = "(" + batch + " --force & p=$!; sleep 1; kill -INT $p; wait $p; echo \"exit $?\") 2>&1";
+    // Once the first take is done (its line is on stderr, so the handler is in place; a
+    // background job's SIGINT is otherwise ignored until then), Ctrl-C.
+    const std::string err = dir_ + "/interrupted.err";
+    const std::string loud = std::string(MOCAP_BIN_DIR "/mocap batch ") + dir_ + "/in -o " + out + " -j 1 --force";
+    const std::string script = "(" + loud + " 2> " + err + " & p=$!; i=0; until grep -q '\\[1/' " + err +
+                               " || [ $i -gt 1200 ]; do sleep 0.1; i=$((i+1)); done; kill -INT $p; wait $p; echo \"exit $?\"; cat " + err + ") 2>&1";
     FILE* pipe = ::popen(script.c_str(), "r");
     std::string text;
     char buffer[4096];

@@ -214,6 +214,10 @@ std::string CsvField(const std::string& s) {
 }
 
 int RunBatch(const BatchArgs& args) {
+  // Ctrl-C and SIGTERM from the start: they let the running takes finish.
+  g_interrupted = false;
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
   // --shard I/N: every N-th take starting at I (0 <= I < N).
   size_t shard_index = 0, shard_count = 1;
   if (!args.shard.empty()) {
@@ -257,9 +261,6 @@ int RunBatch(const BatchArgs& args) {
     return 1;
   }
   RemoveStaleTemporaries(args.output_dir);
-  g_interrupted = false;
-  std::signal(SIGINT, OnInterrupt);
-  std::signal(SIGTERM, OnInterrupt);
 
   const int jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!args.quiet) {
