@@ -25,8 +25,8 @@ struct ToolRun {
   std::string output;  // stdout and stderr together
 };
 
-ToolRun Mocap(const std::string& args) {
-  const std::string command = std::string(MOCAP_BIN_DIR "/mocap ") + args + " 2>&1";
+// A shell command's standard output and exit code.
+ToolRun Shell(const std::string& command) {
   FILE* pipe = ::popen(command.c_str(), "r");
   std::string out;
   char buffer[4096];
@@ -35,6 +35,8 @@ ToolRun Mocap(const std::string& args) {
   const int status = ::pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+ToolRun Mocap(const std::string& args) { return Shell(std::string(MOCAP_BIN_DIR "/mocap ") + args + " 2>&1"); }
 
 class ToolTest : public ::testing::Test {
  protected:
@@ -483,13 +485,7 @@ TEST_F(ToolTest, BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinish
     const std::string loud = std::string(MOCAP_BIN_DIR "/mocap batch ") + dir_ + "/in -o " + out + " -j 1 --force";
     const std::string script = "(" + loud + " 2> " + err + " & p=$!; i=0; until grep -q '\\[1/' " + err +
                                " || [ $i -gt 1200 ]; do sleep 0.1; i=$((i+1)); done; kill -INT $p; wait $p; echo \"exit $?\"; cat " + err + ") 2>&1";
-    FILE* pipe = ::popen(script.c_str(), "r");
-    std::string text;
-    char buffer[4096];
-    size_t n;
-    while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) text.append(buffer, n);
-    ::pclose(pipe);
-    return ToolRun{0, text};
+    return Shell(script);
   }();
   EXPECT_NE(interrupted.output.find("exit 130"), std::string::npos) << interrupted.output;
   EXPECT_NE(interrupted.output.find("interrupted"), std::string::npos) << interrupted.output;
@@ -530,12 +526,7 @@ TEST_F(ToolTest, PlotPageLoadsEveryPictureInHeadlessChromium) {
   ASSERT_TRUE(WriteFileAtomically(dir_ + "/plots/probe.html", page).ok());
   const std::string command = std::string(chromium) + " --headless --no-sandbox --disable-gpu --user-data-dir=" + dir_ +
                               "/profile --virtual-time-budget=10000 --dump-dom file://" + dir_ + "/plots/probe.html 2>/dev/null";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string dom;
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) dom.append(buffer, n);
-  ::pclose(pipe);
+  const std::string dom = Shell(command).output;
   const std::string expected = "data-loaded=\"" + std::to_string(images) + "/" + std::to_string(images) + "\"";
   EXPECT_NE(dom.find(expected), std::string::npos) << "expected " << expected << " in the DOM Chromium dumped:\n" << dom.substr(0, 600);
 }

@@ -331,13 +331,7 @@ int RunEdit(const EditArgs& args) {
     request.clean = &*clean;
     request.fitted = &before;
     request.edited = &markers;
-    if (!edits->empty()) {
-      const Edit& last = edits->back();
-      request.edit_range = last.range;
-      request.edit_time_s = std::isfinite(last.time_s) ? last.time_s : 0.5 * (last.range.start_s + last.range.end_s);
-      request.current_time_s = request.edit_time_s;
-      request.markers = last.markers;
-    }
+    MarkLastEdit(*edits, &request);
     Result<PlotSet> set = WritePlots(request);
     if (!set.ok()) {
       fmt::print(stderr, "mocap edit: {}\n", set.status().ToString());

@@ -6,7 +6,6 @@
 // graph and residuals; with --edits, the fitted motions before and the edited ones after,
 // the last edit's range and time marked. An HTML page shows them with the numbers.
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -93,13 +92,7 @@ int RunPlot(const PlotArgs& args) {
         return 1;
       }
     }
-    if (!edits->empty()) {
-      const Edit& last = edits->back();
-      request.edit_range = last.range;
-      request.edit_time_s = std::isfinite(last.time_s) ? last.time_s : 0.5 * (last.range.start_s + last.range.end_s);
-      if (args.time_s < 0.0) request.current_time_s = request.edit_time_s;
-      if (args.markers.empty()) request.markers = last.markers;
-    }
+    MarkLastEdit(*edits, &request);
     request.fitted = &fitted;
     request.edited = &edited;
   }

@@ -262,6 +262,15 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   return set;
 }
 
+void MarkLastEdit(const std::vector<Edit>& edits, PlotRequest* request) {
+  if (edits.empty()) return;
+  const Edit& last = edits.back();
+  request->edit_range = last.range;
+  request->edit_time_s = std::isfinite(last.time_s) ? last.time_s : 0.5 * (last.range.start_s + last.range.end_s);
+  if (request->current_time_s < 0.0) request->current_time_s = request->edit_time_s;
+  if (request->markers.empty()) request->markers = last.markers;
+}
+
 Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows) {
   // Failures first, then the takes with the most warnings.
   std::stable_sort(rows.begin(), rows.end(), [](const IndexRow& a, const IndexRow& b) {
