@@ -7,7 +7,11 @@ add_library(mocap
   src/motion/motion.cpp
   src/motion/resample.cpp
   src/take/take.cpp
+  src/take/limits.cpp
   src/io/atomic_file.cpp
+  src/io/output_files.cpp
+  src/io/temporary_file.cpp
+  src/io/utf8.cpp
   src/io/csv.cpp
   src/io/take_file.cpp
   src/io/trc.cpp

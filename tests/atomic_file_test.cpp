@@ -36,8 +36,9 @@ TEST(WriteFileAtomically, FailureLeavesTheOldFileAndNamesThePath) {
   std::filesystem::create_directories(dir + "/target_is_a_folder");
   const Status s = WriteFileAtomically(dir + "/target_is_a_folder", "data");
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.code(), ErrorCode::kIoError);
-  EXPECT_NE(s.message().find("target_is_a_folder"), std::string::npos) << s.message();
+  // Refused before any temporary is made: a folder is never replaced.
+  EXPECT_EQ(s.code(), ErrorCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("target_is_a_folder is a folder"), std::string::npos) << s.message();
   EXPECT_TRUE(std::filesystem::is_directory(dir + "/target_is_a_folder"));
   int entries = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;

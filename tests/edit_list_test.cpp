@@ -91,7 +91,14 @@ TEST(ApplyEdit, LaterPiecesFollowAChangeOfDurationAndMissingPiecesAreNamed) {
   EXPECT_NE(warnings[0].find("'C'"), std::string::npos);
   late.markers = {"C"};
   const Status s = ApplyEdit(late, 120.0, &markers, &warnings);
-  EXPECT_NE(s.message().find("marker 'C' has no fitted motion over range_s"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("range_s [5, 6] s holds a gap of marker 'C'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("pieces [0, 5], [8, 11] s"), std::string::npos) << s.message();
+  // Outside the marker's motion, or past one of its ends: said so, with the motion's span.
+  late.range = {20.0, 21.0};
+  EXPECT_NE(ApplyEdit(late, 120.0, &markers, &warnings).message().find("range_s [20, 21] s lies outside marker 'C': its motion runs from 0 s to 11 s"),
+            std::string::npos);
+  late.range = {10.0, 12.0};
+  EXPECT_NE(ApplyEdit(late, 120.0, &markers, &warnings).message().find("runs past the ends of marker 'C'"), std::string::npos);
   late.markers = {"Z"};
   EXPECT_NE(ApplyEdit(late, 120.0, &markers, &warnings).message().find("no marker named 'Z'"), std::string::npos);
 }

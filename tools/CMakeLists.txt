@@ -3,11 +3,17 @@
 # take's cleanup, a take's picture set) are a small static library, which the benchmarks
 # use too.
 add_library(mocap_jobs STATIC
+  mocap/batch_takes.cpp
   mocap/clean_job.cpp
+  mocap/cli_checks.cpp
+  mocap/edit_json.cpp
+  mocap/json_text.cpp
+  mocap/output_plan.cpp
   mocap/plots.cpp
+  mocap/run_guard.cpp
 )
 target_include_directories(mocap_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mocap)
-target_link_libraries(mocap_jobs PUBLIC mocap::mocap mocap::plot fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(mocap_jobs PUBLIC mocap::mocap mocap::plot fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(mocap_jobs PRIVATE -Wall -Wextra)
 
 add_executable(mocap_tool

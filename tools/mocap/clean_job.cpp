@@ -8,7 +8,10 @@
 #include <fmt/core.h>
 
 #include "mocap/io/atomic_file.h"
+#include "json_text.h"
+#include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "mocap/take/limits.h"
 #include "plots.h"
 
 namespace mocap::tool {
@@ -32,6 +35,15 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   };
+  OutputFiles files;
+  std::vector<PathRole> inputs = {{job.input, "the input take"}};
+  inputs.insert(inputs.end(), job.other_inputs.begin(), job.other_inputs.end());
+  if (Status s = PlanOutputs(&files, inputs, {{job.output, "-o"}, {job.report, "--report"}}, {{job.plots_dir, "--plots"}},
+                             job.make_folders);
+      !s.ok()) {
+    result.refused = RefusalExitCode(s) == 2;
+    return finish(s);
+  }
   Result<TakeRead> read = ReadTake(job.input);
   if (!read.ok()) return finish(read.status());
   const Take& take = read->take;
@@ -45,7 +57,9 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   const Take& out = cleaned->take;
   result.duration_s = out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
   std::vector<std::string> write_warnings;
-  if (Status s = WriteTake(out, job.output, &write_warnings); !s.ok()) return finish(s);
+  Result<std::string> bytes = FormatTake(out, job.output, &write_warnings);
+  if (!bytes.ok()) return finish(bytes.status());
+  if (Status s = files.Stage(job.output, *bytes); !s.ok()) return finish(s);
   for (const std::string& w : write_warnings) result.file_warnings.push_back(job.output + ": " + w);
   if (!job.plots_dir.empty()) {
     PlotRequest request;
@@ -54,6 +68,7 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
     request.title = std::filesystem::path(job.input).filename().string();
     request.input = &take;
     request.clean = &*cleaned;
+    request.outputs = &files;
     Result<PlotSet> set = WritePlots(request);
     if (!set.ok()) return finish(set.status());
     result.plots_page = (std::filesystem::path(job.plots_dir) / set->html).string();
@@ -61,8 +76,9 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!job.report.empty()) {
-    if (Status s = WriteFileAtomically(job.report, CleanReportJson(job, result).dump(1) + "\n"); !s.ok()) return finish(s);
+    if (Status s = files.Stage(job.report, DumpJson(CleanReportJson(job, result), 1) + "\n"); !s.ok()) return finish(s);
   }
+  if (Status s = files.Commit(); !s.ok()) return finish(s);
   return finish(Status::Ok());
 }
 
@@ -166,8 +182,12 @@ Json CleanOptionsJson(const CleanOptions& o) {
 Status ReadCleanOptionsFile(const std::string& path, CleanOptions* options) {
   Result<std::string> text = ReadFileToString(path);
   if (!text.ok()) return text.status();
+  if (const long at = JsonDepthExceededAt(*text); at >= 0) {
+    return Status(ErrorCode::kParseError, path + ": byte " + std::to_string(at) + ": nested deeper than " +
+                                              std::to_string(kMaxJsonDepth) + " levels; expected an object of cleanup options");
+  }
   const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return Status(ErrorCode::kParseError, path + ": not valid JSON");
+  if (j.is_discarded()) return Status(ErrorCode::kParseError, path + ": not valid JSON (or a number out of range)");
   return ApplyCleanOptionsJson(j, path, options);
 }
 
@@ -190,6 +210,10 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
       return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' must be a non-negative number");
     }
     const double v = it.value().get<double>();
+    if (key == "rate_hz" && v > kMaxFrameRateHz) {
+      return Status(ErrorCode::kInvalidArgument, fmt::format("{}: 'rate_hz' is {:g}; expected 0 (keep the input's rate) or a rate "
+                                                             "of at most {:g} Hz", where, v, kMaxFrameRateHz));
+    }
     if (key == "tolerance_mm") o->fit.tolerance_mm = v;
     if (key == "max_gap_s") o->fit.max_gap_s = v;
     if (key == "rate_hz") o->rate_hz = v;

@@ -10,6 +10,7 @@
 
 #include "mocap/clean/clean.h"
 #include "mocap/status.h"
+#include "output_plan.h"
 
 namespace mocap::tool {
 
@@ -17,10 +18,14 @@ struct CleanJob {
   std::string input, output, report;  // report empty: none written
   CleanOptions options;
   std::string plots_dir;  // empty: no pictures; else the picture set and its page go there
+  // Other files the job reads (a --config, a manifest): no output may be one of them.
+  std::vector<PathRole> other_inputs;
+  bool make_folders = false;  // the outputs' folders may be made (a batch's OUTDIR/sub/...)
 };
 
 struct CleanJobResult {
   Status status;                  // why the take failed, naming the file
+  bool refused = false;           // the paths were refused before any work (output_plan.h)
   CleanReport report;             // when it succeeded
   std::string format;             // the input's format
   int markers = 0;
@@ -32,6 +37,8 @@ struct CleanJobResult {
   std::vector<std::string> file_warnings;  // from reading and writing
 };
 
+// Every path is checked first (output_plan.h); the outputs appear together at the end, and
+// not at all when anything fails.
 CleanJobResult RunCleanJob(const CleanJob& job);
 
 // The report as JSON (frames in the file's own numbering), and a one-screen text summary.

@@ -28,8 +28,13 @@
 #include "clean_job.h"
 #include "commands.h"
 #include "mocap/io/atomic_file.h"
+#include "batch_takes.h"
+#include "json_text.h"
+#include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "output_plan.h"
 #include "plots.h"
+#include "run_guard.h"
 
 namespace mocap::tool {
 namespace {
@@ -44,13 +49,6 @@ struct BatchArgs {
   bool quiet = false;
 };
 
-struct BatchTake {
-  std::string input;     // as found or listed
-  std::string relative;  // its name inside OUTDIR
-  nlohmann::json options = nlohmann::json::object();  // the manifest's per-take options
-  fs::file_time_type options_time = fs::file_time_type::min();  // of the file the options came from
-};
-
 struct Outcome {
   std::string status = "pending";  // cleaned, skipped, failed, interrupted
   CleanJobResult result;
@@ -60,95 +58,58 @@ struct Outcome {
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
 
-bool IsTakeFile(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".c3d" || ext == ".trc" || ext == ".bvh" || ext == ".csv";
-}
-
-bool IsInside(const fs::path& p, const fs::path& dir) {
-  const fs::path a = fs::weakly_canonical(p), b = fs::weakly_canonical(dir);
-  auto it = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
-  return it.first == b.end();
-}
-
-// The takes of a folder or a manifest, in a stable order.
-Result<std::vector<BatchTake>> ListTakes(const std::string& input, const std::string& output_dir) {
-  std::vector<BatchTake> takes;
+// A take's name inside OUTDIR must stay inside it: relative, without "..", and not through
+// a link that leads out.
+Status CheckInside(const fs::path& dir, const std::string& relative, const std::string& role) {
+  const fs::path r = fs::path(relative).lexically_normal();
+  bool escapes = r.empty() || r.is_absolute() || r.has_root_name();
+  for (const fs::path& part : r) escapes = escapes || part == "..";
   std::error_code ec;
-  if (fs::is_directory(input, ec)) {
-    const fs::file_time_type none = fs::file_time_type::min();
-    for (auto it = fs::recursive_directory_iterator(input, fs::directory_options::skip_permission_denied, ec);
-         it != fs::recursive_directory_iterator(); it.increment(ec)) {
-      if (ec) break;
-      const fs::path& p = it->path();
-      if (it->is_directory() && IsInside(p, output_dir)) {
-        it.disable_recursion_pending();  // never the outputs of an earlier run
-        continue;
-      }
-      if (!it->is_regular_file() || !IsTakeFile(p) || p.filename().string().front() == '.') continue;
-      takes.push_back({p.string(), fs::relative(p, input).string(), nlohmann::json::object(), none});
-    }
-    if (ec) return Status(ErrorCode::kIoError, input + ": cannot list the folder: " + ec.message());
-    std::sort(takes.begin(), takes.end(), [](const BatchTake& a, const BatchTake& b) { return a.relative < b.relative; });
-    return takes;
-  }
-  Result<std::string> text = ReadFileToString(input);
-  if (!text.ok()) return text.status();
-  const fs::path base = fs::path(input).parent_path();
-  const fs::file_time_type manifest_time = fs::last_write_time(input, ec);
-  auto add = [&](const std::string& file, const nlohmann::json& options) {
-    const fs::path p = fs::path(file).is_absolute() ? fs::path(file) : base / file;
-    const std::string relative = IsInside(p, base) ? fs::relative(p, base.empty() ? "." : base).string() : p.filename().string();
-    takes.push_back({p.string(), relative, options, manifest_time});
-  };
-  const std::string& t = *text;
-  const size_t first = t.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && t[first] == '{') {
-    const nlohmann::json j = nlohmann::json::parse(t, nullptr, false);
-    if (j.is_discarded() || !j.contains("takes") || !j["takes"].is_array()) {
-      return Status(ErrorCode::kInvalidArgument, input + ": expected a manifest {\"takes\": [{\"file\": ..., \"options\": {...}}, ...]}");
-    }
-    for (size_t i = 0; i < j["takes"].size(); ++i) {
-      const nlohmann::json& e = j["takes"][i];
-      const std::string where = input + ": takes[" + std::to_string(i) + "]";
-      if (e.is_string()) {
-        add(e.get<std::string>(), nlohmann::json::object());
-        continue;
-      }
-      if (!e.is_object() || !e.contains("file") || !e["file"].is_string()) return Status(ErrorCode::kInvalidArgument, where + ": expected {\"file\": \"...\"}");
-      for (auto it = e.begin(); it != e.end(); ++it) {
-        if (it.key() != "file" && it.key() != "options") return Status(ErrorCode::kInvalidArgument, where + ": unknown field '" + it.key() + "'");
-      }
-      add(e["file"].get<std::string>(), e.value("options", nlohmann::json::object()));
-    }
-    return takes;
-  }
-  size_t line_no = 0, pos = 0;
-  while (pos <= t.size()) {
-    const size_t end = std::min(t.find('\n', pos), t.size());
-    std::string line = t.substr(pos, end - pos);
-    ++line_no;
-    pos = end + 1;
-    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
-    const size_t start = line.find_first_not_of(" \t");
-    if (start == std::string::npos || line[start] == '#') continue;
-    add(line.substr(start), nlohmann::json::object());
-  }
-  return takes;
+  const fs::path root = fs::weakly_canonical(dir, ec), full = fs::weakly_canonical(dir / r, ec);
+  auto it = std::mismatch(root.begin(), root.end(), full.begin(), full.end());
+  escapes = escapes || it.first != root.end();
+  if (!escapes) return Status::Ok();
+  return Status(ErrorCode::kInvalidArgument, role + " " + (dir / relative).string() + " would lie outside " + dir.string() +
+                                                 "; mocap batch writes only inside its output folder");
 }
 
-// Removes the temporary files a killed run left (WriteFileAtomically's ".NAME.tmp-XXXXXX").
-void RemoveStaleTemporaries(const fs::path& dir) {
+// Every path of the batch checked before any work: names stay inside OUTDIR (and the
+// pictures' folder), no output is an input (any take, the manifest, the config), none is a
+// folder, device or FIFO, no two outputs share a path.
+Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, const std::string& suffix) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    const size_t tmp = name.rfind(".tmp-");
-    if (it->is_regular_file() && name.size() > 1 && name[0] == '.' && tmp != std::string::npos && name.size() - tmp == 11) {
-      fs::remove(it->path(), ec);
+  if (fs::exists(args.output_dir, ec) && !fs::is_directory(args.output_dir, ec)) {
+    return Status(ErrorCode::kInvalidArgument, "-o " + args.output_dir + ": exists and is not a folder");
+  }
+  if (fs::is_directory(args.input, ec) && fs::weakly_canonical(args.input, ec) == fs::weakly_canonical(args.output_dir, ec)) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "-o " + args.output_dir + " is the input folder: the cleaned takes would replace the raw ones. Choose "
+                  "another folder (a folder inside the input folder is fine: it is never searched for takes)");
+  }
+  OutputFiles plan;
+  for (const BatchTake& t : takes) {
+    if (CheckInputFile(t.input).ok()) (void)plan.AddInput(t.input, "the input take");  // a missing take fails alone
+  }
+  if (!fs::is_directory(args.input, ec)) (void)plan.AddInput(args.input, "the manifest");
+  if (!args.config.empty()) (void)plan.AddInput(args.config, "the --config file");
+  for (const BatchTake& t : takes) {
+    const std::string role = "the output of " + t.input + ",";
+    if (Status s = CheckInside(args.output_dir, t.relative, role); !s.ok()) return s;
+    const std::string out = (fs::path(args.output_dir) / t.relative).string();
+    if (Status s = plan.AddOutput(out, role, true); !s.ok()) return s;
+    if (Status s = plan.AddOutput(out + ".report.json", "the report of " + t.input + ",", true); !s.ok()) return s;
+    if (!args.plots.empty()) {
+      if (Status s = CheckInside(args.plots, t.relative, "the pictures of " + t.input + ","); !s.ok()) return s;
     }
   }
+  const std::string summary = (fs::path(args.output_dir) / ("batch_summary" + suffix)).string();
+  if (Status s = plan.AddOutput(summary + ".csv", "the summary", true); !s.ok()) return s;
+  if (Status s = plan.AddOutput(summary + ".json", "the summary", true); !s.ok()) return s;
+  if (!args.plots.empty()) {
+    if (Status s = plan.AddOutputFolder(args.plots, "--plots"); !s.ok()) return s;
+    if (Status s = plan.AddOutput((fs::path(args.plots) / ("index" + suffix + ".html")).string(), "the index", true); !s.ok()) return s;
+  }
+  return Status::Ok();
 }
 
 // Progress: a bar on a terminal, a line per take otherwise.
@@ -214,6 +175,19 @@ std::string CsvField(const std::string& s) {
 }
 
 int RunBatch(const BatchArgs& args) {
+  // INPUT is a folder or a manifest; a take given alone is a usage error.
+  std::error_code ec;
+  if (!fs::is_directory(args.input, ec)) {
+    if (Result<FileIdentity> id = CheckInputFile(args.input); !id.ok()) {
+      fmt::print(stderr, "mocap batch: {} (expected a folder of takes or a manifest)\n", id.status().message());
+      return 2;
+    }
+    if (IsTakeFile(args.input)) {
+      fmt::print(stderr, "mocap batch: {} is a take; mocap batch expects a folder of takes or a manifest (a JSON or "
+                         "text list of takes). To clean one take: mocap clean {} -o OUT\n", args.input, args.input);
+      return 2;
+    }
+  }
   // Ctrl-C and SIGTERM from the start: they let the running takes finish.
   g_interrupted = false;
   std::signal(SIGINT, OnInterrupt);
@@ -239,7 +213,7 @@ int RunBatch(const BatchArgs& args) {
     }
     config_time = fs::last_write_time(args.config);
   }
-  Result<std::vector<BatchTake>> listed = ListTakes(args.input, args.output_dir);
+  Result<std::vector<BatchTake>> listed = ListBatchTakes(args.input, args.output_dir);
   if (!listed.ok()) {
     fmt::print(stderr, "mocap batch: {}\n", listed.status().ToString());
     return 2;
@@ -254,13 +228,18 @@ int RunBatch(const BatchArgs& args) {
       return 2;
     }
   }
-  std::error_code ec;
+  const std::string suffix = shard_count > 1 ? fmt::format(".shard-{}-of-{}", shard_index, shard_count) : "";
+  if (Status s = PlanBatch(args, takes, suffix); !s.ok()) {
+    fmt::print(stderr, "mocap batch: {}\n", s.message());
+    return RefusalExitCode(s);
+  }
   fs::create_directories(args.output_dir, ec);
   if (ec) {
     fmt::print(stderr, "mocap batch: {}: cannot create the output folder: {}\n", args.output_dir, ec.message());
     return 1;
   }
   RemoveStaleTemporaries(args.output_dir);
+  if (!args.plots.empty()) RemoveStaleTemporaries(args.plots);
 
   const int jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!args.quiet) {
@@ -280,7 +259,9 @@ int RunBatch(const BatchArgs& args) {
       return;
     }
     const fs::path out = fs::path(args.output_dir) / t.relative;
-    CleanJob job{t.input, out.string(), out.string() + ".report.json", options[i], ""};
+    CleanJob job{t.input, out.string(), out.string() + ".report.json", options[i], "", {}};
+    job.other_inputs = {{args.config, "the --config file"}, {fs::is_directory(args.input, ec) ? "" : args.input, "the manifest"}};
+    job.make_folders = true;
     if (!args.plots.empty()) job.plots_dir = (fs::path(args.plots) / t.relative).string();
     const std::string page = job.plots_dir.empty() ? "" : (fs::path(job.plots_dir) / (fs::path(t.input).stem().string() + ".html")).string();
     // Up to date: both outputs newer than the input and the options' files, and made with
@@ -301,13 +282,17 @@ int RunBatch(const BatchArgs& args) {
       }
     }
     progress.Started(t.relative);
-    fs::create_directories(out.parent_path(), ec);
-    o.result = RunCleanJob(job);
-    if (o.result.status.ok()) {
-      o.status = "cleaned";
-    } else {
+    // Whatever goes wrong with one take is that take's failure; the batch goes on.
+    try {
+      o.result = RunCleanJob(job);
+      o.status = o.result.status.ok() ? "cleaned" : "failed";
+      if (!o.result.status.ok()) o.error = o.result.status.ToString();
+    } catch (const std::bad_alloc&) {
       o.status = "failed";
-      o.error = o.result.status.ToString();
+      o.error = t.input + ": out of memory (the take needs more memory than this machine has)";
+    } catch (const std::exception& e) {
+      o.status = "failed";
+      o.error = t.input + ": failed: " + e.what();
     }
     progress.Finished(t.relative, o);
   };
@@ -352,7 +337,6 @@ int RunBatch(const BatchArgs& args) {
                     {"seconds", o.status == "skipped" ? Json(nullptr) : Json(o.result.seconds)},
                     {"error", o.error.empty() ? Json(nullptr) : Json(o.error)}});
   }
-  const std::string suffix = shard_count > 1 ? fmt::format(".shard-{}-of-{}", shard_index, shard_count) : "";
   const fs::path summary = fs::path(args.output_dir) / ("batch_summary" + suffix);
   const Json j = {{"input", args.input}, {"output_dir", args.output_dir}, {"shard", shard_count > 1 ? Json(args.shard) : Json(nullptr)},
                   {"workers", jobs}, {"seconds", seconds}, {"cleaned", counts["cleaned"]}, {"skipped", counts["skipped"]},
@@ -380,15 +364,23 @@ int RunBatch(const BatchArgs& args) {
       index.push_back(std::move(row));
     }
     const std::string index_path = (fs::path(args.plots) / ("index" + suffix + ".html")).string();
-    if (Status s = WriteIndexPage(index_path, "mocap batch: " + args.input, std::move(index)); !s.ok()) {
+    OutputFiles index_file;
+    Status s = index_file.AddOutput(index_path, "the index", true);
+    if (s.ok()) s = WriteIndexPage(index_path, "mocap batch: " + args.input, std::move(index), &index_file);
+    if (s.ok()) s = index_file.Commit();
+    if (!s.ok()) {
       fmt::print(stderr, "mocap batch: {}\n", s.ToString());
     } else if (!args.quiet) {
       fmt::print(stderr, "mocap batch: pictures indexed in {}\n", index_path);
     }
   }
-  Status s1 = WriteFileAtomically(summary.string() + ".csv", csv);
-  Status s2 = WriteFileAtomically(summary.string() + ".json", j.dump(1) + "\n");
-  if (!s1.ok() || !s2.ok()) fmt::print(stderr, "mocap batch: {}\n", (!s1.ok() ? s1 : s2).ToString());
+  OutputFiles summary_files;
+  Status written = summary_files.AddOutput(summary.string() + ".csv", "the summary");
+  if (written.ok()) written = summary_files.AddOutput(summary.string() + ".json", "the summary");
+  if (written.ok()) written = summary_files.Stage(summary.string() + ".csv", csv);
+  if (written.ok()) written = summary_files.Stage(summary.string() + ".json", DumpJson(j, 1) + "\n");
+  if (written.ok()) written = summary_files.Commit();
+  if (!written.ok()) fmt::print(stderr, "mocap batch: {}\n", written.ToString());
   if (!args.quiet || counts["failed"] > 0 || counts["interrupted"] > 0) {
     fmt::print(stderr, "mocap batch: {} cleaned, {} skipped, {} failed{} in {:.1f} s; summary in {}.csv and .json\n",
                counts["cleaned"], counts["skipped"], counts["failed"],
@@ -398,7 +390,7 @@ int RunBatch(const BatchArgs& args) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (counts["interrupted"] > 0) return 130;
-  return counts["failed"] > 0 || !s1.ok() || !s2.ok() ? 1 : 0;
+  return counts["failed"] > 0 || !written.ok() ? 1 : 0;
 }
 
 }  // namespace
@@ -414,7 +406,7 @@ Command AddBatch(CLI::App& app) {
   sub->add_option("--plots", args->plots, "Draw every take's pictures and page into this folder, with an index.html");
   sub->add_flag("--force", args->force, "Clean every take again, even where the outputs are up to date");
   sub->add_flag("-q,--quiet", args->quiet, "No progress, only failures and errors");
-  return [args] { return RunBatch(*args); };
+  return [args] { return RunGuarded("mocap batch", args->input, [&] { return RunBatch(*args); }); };
 }
 
 }  // namespace mocap::tool

@@ -9,8 +9,9 @@
 #include <fmt/core.h>
 
 #include "clean_job.h"
+#include "cli_checks.h"
 #include "commands.h"
-#include "mocap/io/atomic_file.h"
+#include "run_guard.h"
 
 namespace mocap::tool {
 namespace {
@@ -22,7 +23,7 @@ struct CleanArgs {
 };
 
 int RunClean(const CleanArgs& args) {
-  CleanJob job{args.input, args.output, args.report, {}, args.plots};
+  CleanJob job{args.input, args.output, args.report, {}, args.plots, {{args.config, "--config"}}};
   if (!args.config.empty()) {
     if (Status s = ReadCleanOptionsFile(args.config, &job.options); !s.ok()) {
       fmt::print(stderr, "mocap clean: {}\n", s.message());
@@ -36,8 +37,8 @@ int RunClean(const CleanArgs& args) {
   const CleanJobResult r = RunCleanJob(job);
   for (const std::string& w : r.file_warnings) fmt::print(stderr, "mocap clean: warning: {}\n", w);
   if (!r.status.ok()) {
-    fmt::print(stderr, "mocap clean: {}\n", r.status.ToString());
-    return 1;
+    fmt::print(stderr, "mocap clean: {}\n", r.refused ? r.status.message() : r.status.ToString());
+    return r.refused ? 2 : 1;
   }
   if (!args.quiet) fmt::print(stderr, "{}", CleanSummaryText(job, r));
   if (!args.quiet && !r.plots_page.empty()) fmt::print(stderr, "  pictures: {}\n", r.plots_page);
@@ -52,15 +53,15 @@ Command AddClean(CLI::App& app) {
   sub->add_option("input", args->input, "Input take (.c3d, .trc, .bvh, .csv)")->required();
   sub->add_option("-o,--output", args->output, "The cleaned take (format from the extension); written atomically")->required();
   sub->add_option("--tolerance-mm", args->tolerance_mm, "Largest change at valid samples (default: from each marker's noise)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(FiniteNonNegative());
   sub->add_option("--max-gap-s", args->max_gap_s, "Fill gaps up to this long (default 0.5 s); longer ones stay gaps")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--rate", args->rate_hz, "Output frame rate (default: the input's frames)")->check(CLI::PositiveNumber);
+      ->check(FiniteNonNegative());
+  sub->add_option("--rate", args->rate_hz, "Output frame rate (default: the input's frames)")->check(FrameRate());
   sub->add_option("--report", args->report, "What was done, as JSON (schema in the README)");
   sub->add_option("--config", args->config, "Cleanup options as JSON (the keys of a batch --config); flags win");
   sub->add_option("--plots", args->plots, "Draw the diagnostic pictures and an HTML page into this folder");
   sub->add_flag("-q,--quiet", args->quiet, "No summary on stderr");
-  return [args] { return RunClean(*args); };
+  return [args] { return RunGuarded("mocap clean", args->input, [&] { return RunClean(*args); }); };
 }
 
 }  // namespace mocap::tool

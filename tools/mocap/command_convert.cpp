@@ -5,12 +5,20 @@
 #include <fmt/core.h>
 
 #include "commands.h"
+#include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "output_plan.h"
+#include "run_guard.h"
 
 namespace mocap::tool {
 namespace {
 
 int RunConvert(const std::string& input, const std::string& output) {
+  OutputFiles files;
+  if (Status s = PlanOutputs(&files, {{input, "the input take"}}, {{output, "the output"}}); !s.ok()) {
+    fmt::print(stderr, "mocap convert: {}\n", s.message());
+    return RefusalExitCode(s);
+  }
   Result<TakeRead> read = ReadTake(input);
   if (!read.ok()) {
     fmt::print(stderr, "mocap convert: {}\n", read.status().ToString());
@@ -18,7 +26,9 @@ int RunConvert(const std::string& input, const std::string& output) {
   }
   for (const std::string& w : read->warnings) fmt::print(stderr, "mocap convert: warning: {}\n", w);
   std::vector<std::string> warnings;
-  const Status s = WriteTake(read->take, output, &warnings);
+  Result<std::string> bytes = FormatTake(read->take, output, &warnings);
+  Status s = bytes.ok() ? files.Stage(output, *bytes) : bytes.status();
+  if (s.ok()) s = files.Commit();
   for (const std::string& w : warnings) fmt::print(stderr, "mocap convert: warning: {}: {}\n", output, w);
   if (!s.ok()) {
     fmt::print(stderr, "mocap convert: {}\n", s.ToString());
@@ -37,7 +47,7 @@ Command AddConvert(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("convert", "Convert a take between formats, chosen by the file extensions");
   sub->add_option("input", *input, "Input take (.c3d, .trc, .bvh, .csv)")->required();
   sub->add_option("output", *output, "Output take; written atomically")->required();
-  return [input, output] { return RunConvert(*input, *output); };
+  return [input, output] { return RunGuarded("mocap convert", *input, [&] { return RunConvert(*input, *output); }); };
 }
 
 }  // namespace mocap::tool

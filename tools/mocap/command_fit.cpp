@@ -12,10 +12,15 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.h"
 #include "commands.h"
+#include "json_text.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "output_plan.h"
+#include "run_guard.h"
 
 namespace mocap::tool {
 namespace {
@@ -49,6 +54,12 @@ nlohmann::ordered_json GraphJson(const PiecewiseBezier1& s) {
 
 int RunFit(const FitArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  OutputFiles files;
+  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}}, {{args.output, "-o"}, {args.resampled, "--resampled"}});
+      !s.ok()) {
+    fmt::print(stderr, "mocap fit: {}\n", s.message());
+    return RefusalExitCode(s);
+  }
   Result<TakeRead> read = ReadTake(args.input);
   if (!read.ok()) {
     fmt::print(stderr, "mocap fit: {}\n", read.status().ToString());
@@ -119,19 +130,23 @@ int RunFit(const FitArgs& args) {
                               {"first_frame", base},
                               {"frame_count", take.FrameCount()},
                               {"markers", markers}};
-  if (Status s = WriteFileAtomically(args.output, j.dump(1) + "\n"); !s.ok()) {
+  if (Status s = files.Stage(args.output, DumpJson(j, 1) + "\n"); !s.ok()) {
     fmt::print(stderr, "mocap fit: {}\n", s.ToString());
     return 1;
   }
   if (!args.resampled.empty()) {
     if (out.c3d) out.c3d->camera_masks.setZero(out.FrameCount(), static_cast<Eigen::Index>(out.tracks.size()));
     std::vector<std::string> warnings;
-    const Status s = WriteTake(out, args.resampled, &warnings);
+    Result<std::string> bytes = FormatTake(out, args.resampled, &warnings);
     for (const std::string& w : warnings) fmt::print(stderr, "mocap fit: warning: {}: {}\n", args.resampled, w);
-    if (!s.ok()) {
+    if (Status s = bytes.ok() ? files.Stage(args.resampled, *bytes) : bytes.status(); !s.ok()) {
       fmt::print(stderr, "mocap fit: {}\n", s.ToString());
       return 1;
     }
+  }
+  if (Status s = files.Commit(); !s.ok()) {
+    fmt::print(stderr, "mocap fit: {}\n", s.ToString());
+    return 1;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print(stderr, "mocap fit: {} -> {}{}: {} markers, {} samples in {:.3f} s\n", args.input, args.output,
@@ -148,17 +163,17 @@ Command AddFit(CLI::App& app) {
   sub->add_option("-o,--output", args->output, "The fitted curves as JSON (schema in the README)")->required();
   sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
   sub->add_option("--tolerance-mm", args->tolerance_mm, "Max distance from a sample to Q (default: from the noise)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long (default 0.5 s)")->check(CLI::NonNegativeNumber);
+      ->check(FiniteNonNegative());
+  sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long (default 0.5 s)")->check(FiniteNonNegative());
   sub->add_option("--resampled", args->resampled, "Also write P(t) at the input's frames (format from the extension)");
   sub->add_option("--graph-tolerance-mm", args->graph_tolerance_mm,
                   "Max distance of S from the smoothed distances (default: one noise sigma)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(FiniteNonNegative());
   sub->add_flag("--no-refine", args->no_refine, "Skip the global Ceres refinement of Q (noise-tested segmentation only)");
   sub->add_flag("--forward-differenced-graph", args->forward_differenced_graph,
                 "The paper's S: cumulative chord length of the samples, a key per sample (follows the noise)");
   sub->add_flag("--time-parameters", args->time_parameters, "Fit Q with parameters from sample times, not chord lengths");
-  return [args] { return RunFit(*args); };
+  return [args] { return RunGuarded("mocap fit", args->input, [&] { return RunFit(*args); }); };
 }
 
 }  // namespace mocap::tool

@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "json_text.h"
 #include "mocap/io/take_file.h"
+#include "run_guard.h"
 
 namespace mocap::tool {
 namespace {
@@ -52,7 +54,7 @@ int RunInfo(const std::string& path, bool json) {
   j["markers"] = markers;
   j["warnings"] = read->warnings;
   if (json) {
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", DumpJson(j, 2));
     return 0;
   }
   fmt::print("{}: {} take, {} markers, {} frames ({}-{}) at {:g} Hz, {:.3f} s, units {}\n", path, take.source_format,
@@ -76,7 +78,7 @@ Command AddInfo(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("info", "Describe a take: format, rate, frames, markers, gaps, analog channels");
   sub->add_option("file", *path, "Take file (.c3d, .trc, .bvh, .csv)")->required();
   sub->add_flag("--json", *json, "Print JSON (schema in the README)");
-  return [path, json] { return RunInfo(*path, *json); };
+  return [path, json] { return RunGuarded("mocap info", *path, [&] { return RunInfo(*path, *json); }); };
 }
 
 }  // namespace mocap::tool

@@ -13,10 +13,14 @@
 
 #include <fmt/core.h>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "edit_json.h"
+#include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "output_plan.h"
 #include "plots.h"
+#include "run_guard.h"
 
 namespace mocap::tool {
 namespace {
@@ -37,6 +41,12 @@ int RunPlot(const PlotArgs& args) {
   if (!kind.ok()) {
     fmt::print(stderr, "mocap plot: --view: {}\n", kind.status().message());
     return 2;
+  }
+  OutputFiles files;
+  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}, {args.edits, "--edits"}}, {}, {{args.out, "--out"}});
+      !s.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", s.message());
+    return RefusalExitCode(s);
   }
   Result<TakeRead> read = ReadTake(args.input);
   if (!read.ok()) {
@@ -96,9 +106,11 @@ int RunPlot(const PlotArgs& args) {
     request.fitted = &fitted;
     request.edited = &edited;
   }
+  request.outputs = &files;
   Result<PlotSet> set = WritePlots(request);
-  if (!set.ok()) {
-    fmt::print(stderr, "mocap plot: {}\n", set.status().ToString());
+  Status written = set.ok() ? files.Commit() : set.status();
+  if (!written.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", written.ToString());
     return 1;
   }
   fmt::print(stderr, "mocap plot: {} -> {}/{} ({} pictures)\n", args.input, args.out, set->html, set->files.size());
@@ -114,18 +126,19 @@ Command AddPlot(CLI::App& app) {
   sub->add_option("--out", args->out, "Folder for the pictures and the page")->required();
   sub->add_option("--marker", args->markers, "A marker for the per-marker pictures (repeatable; default: the three with most work)");
   sub->add_option("--edits", args->edits, "An edit list: draw the motions before and after it");
-  sub->add_option("--time", args->time_s, "The current time (s): ghosts fade back from it (default: the edit's time, or mid-take)");
+  sub->add_option("--time", args->time_s, "The current time (s): ghosts fade back from it (default: the edit's time, or mid-take)")
+      ->check(Finite());
   sub->add_option("--view", args->view, "The per-marker path view: front, side, top or perspective");
-  sub->add_option("--azimuth", args->azimuth_deg, "Perspective view: degrees from -y towards +x (default 30)");
-  sub->add_option("--elevation", args->elevation_deg, "Perspective view: degrees above the floor (default 20)");
-  sub->add_option("--distance", args->distance_mm, "Perspective view: camera distance in mm (default: fit all)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--azimuth", args->azimuth_deg, "Perspective view: degrees from -y towards +x (default 30)")->check(Finite());
+  sub->add_option("--elevation", args->elevation_deg, "Perspective view: degrees above the floor (default 20)")->check(Finite());
+  sub->add_option("--distance", args->distance_mm, "Perspective view: camera distance in mm (default: fit all)")->check(FiniteNonNegative());
   sub->add_option("--tick-frames", args->tick_frames, "A tick every N frames on the per-marker paths (default: about 150 ticks)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--ghost-interval", args->ghost_interval_s, "Seconds between ghosts (default 0.25; they fade over 2 s)")
-      ->check(CLI::PositiveNumber);
+      ->check(FinitePositive());
   sub->add_option("--width", args->width_px, "Width of every picture in pixels (default 960)")->check(CLI::Range(320, 4000));
   sub->add_option("--first", args->first, "With --edits: apply only the first N edits")->check(CLI::NonNegativeNumber);
-  return [args] { return RunPlot(*args); };
+  return [args] { return RunGuarded("mocap plot", args->input, [&] { return RunPlot(*args); }); };
 }
 
 }  // namespace mocap::tool

@@ -8,9 +8,13 @@
 
 #include <fmt/core.h>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "mocap/fit/interpolate.h"
+#include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "output_plan.h"
+#include "run_guard.h"
 
 namespace mocap::tool {
 namespace {
@@ -24,6 +28,11 @@ struct ResampleArgs {
 
 int RunResample(const ResampleArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  OutputFiles files;
+  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}}, {{args.output, "-o"}}); !s.ok()) {
+    fmt::print(stderr, "mocap resample: {}\n", s.message());
+    return RefusalExitCode(s);
+  }
   Result<TakeRead> read = ReadTake(args.input);
   if (!read.ok()) {
     fmt::print(stderr, "mocap resample: {}\n", read.status().ToString());
@@ -39,7 +48,11 @@ int RunResample(const ResampleArgs& args) {
     fmt::print(stderr, "mocap resample: {}: {}\n", args.input, result.status().ToString());
     return 1;
   }
-  const Status written = WriteTake(result->take, args.output);
+  std::vector<std::string> warnings;
+  Result<std::string> bytes = FormatTake(result->take, args.output, &warnings);
+  for (const std::string& w : warnings) fmt::print(stderr, "mocap resample: warning: {}: {}\n", args.output, w);
+  Status written = bytes.ok() ? files.Stage(args.output, *bytes) : bytes.status();
+  if (written.ok()) written = files.Commit();
   if (!written.ok()) {
     fmt::print(stderr, "mocap resample: {}\n", written.ToString());
     return 1;
@@ -69,10 +82,10 @@ Command AddResample(CLI::App& app) {
   sub->add_option("input", args->input, "Input take (.csv)")->required();
   sub->add_option("-o,--output", args->output, "Output take; the format follows the extension")->required();
   sub->add_option("--rate", args->rate_hz, "Output frame rate in Hz (default: the input's)")
-      ->check(CLI::PositiveNumber);
+      ->check(FrameRate());
   sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
   sub->add_flag("--exact", args->exact, "Invert arc length by Newton at every frame instead of the table");
-  return [args] { return RunResample(*args); };
+  return [args] { return RunGuarded("mocap resample", args->input, [&] { return RunResample(*args); }); };
 }
 
 }  // namespace mocap::tool

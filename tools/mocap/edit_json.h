@@ -12,6 +12,9 @@
 namespace mocap::tool {
 
 Result<std::vector<Edit>> ReadEdits(const std::string& path);
+// The same from text; `source` names it in messages. Nesting deeper than kMaxJsonDepth,
+// numbers out of a double's range and every other malformation are errors, never a crash.
+Result<std::vector<Edit>> ParseEditList(const std::string& text, const std::string& source);
 
 // Every track of a take fitted as `mocap edit` fits it, as the markers' motions; an error
 // names `file` and the marker.

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/utf8.h"
 #include "mocap/plot/gap_map.h"
 #include "mocap/plot/graph_view.h"
 #include "mocap/plot/palette.h"
@@ -20,7 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Html(const std::string& s) {
+// Text for the page (UTF-8, labels' other bytes read as Latin-1; see mocap/io/utf8.h).
+std::string Html(const std::string& bytes) {
+  const std::string s = ToUtf8(bytes);
   std::string out;
   for (char c : s) {
     switch (c) {
@@ -41,18 +44,25 @@ std::string Safe(const std::string& s) {
   return out.empty() ? "marker" : out;
 }
 
-Status WritePng(const std::string& path, const cv::Mat& image) {
+// Staged in the run's outputs when it has them, else written at once.
+Status Put(OutputFiles* outputs, const std::string& path, std::string_view bytes) {
+  return outputs != nullptr ? outputs->Stage(path, bytes) : WriteFileAtomically(path, bytes);
+}
+
+Status WritePng(OutputFiles* outputs, const std::string& path, const cv::Mat& image) {
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", image, bytes)) return Status(ErrorCode::kIoError, path + ": cannot encode the picture as PNG");
-  return WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  return Put(outputs, path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace
 
 Result<PlotSet> WritePlots(const PlotRequest& r) {
-  std::error_code ec;
-  fs::create_directories(r.dir, ec);
-  if (ec) return Status(ErrorCode::kIoError, r.dir + ": cannot create the folder: " + ec.message());
+  if (r.outputs == nullptr) {
+    std::error_code ec;
+    fs::create_directories(r.dir, ec);
+    if (ec) return Status(ErrorCode::kIoError, r.dir + ": cannot create the folder: " + ec.message());
+  }
   const Take& in = *r.input;
   const CleanResult& clean = *r.clean;
   const CleanReport& report = clean.report;
@@ -61,7 +71,7 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   PlotSet set;
   auto emit = [&](const std::string& name, const cv::Mat& image, const std::string& caption) -> Status {
     const std::string file = r.stem + "_" + name + ".png";
-    if (Status s = WritePng((fs::path(r.dir) / file).string(), image); !s.ok()) return s;
+    if (Status s = WritePng(r.outputs, (fs::path(r.dir) / file).string(), image); !s.ok()) return s;
     set.files.push_back({file, caption});
     return Status::Ok();
   };
@@ -258,7 +268,7 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   }
   page += "</body></html>\n";
   set.html = r.stem + ".html";
-  if (Status s = WriteFileAtomically((fs::path(r.dir) / set.html).string(), page); !s.ok()) return s;
+  if (Status s = Put(r.outputs, (fs::path(r.dir) / set.html).string(), page); !s.ok()) return s;
   return set;
 }
 
@@ -271,7 +281,7 @@ void MarkLastEdit(const std::vector<Edit>& edits, PlotRequest* request) {
   if (request->markers.empty()) request->markers = last.markers;
 }
 
-Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows) {
+Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows, OutputFiles* outputs) {
   // Failures first, then the takes with the most warnings.
   std::stable_sort(rows.begin(), rows.end(), [](const IndexRow& a, const IndexRow& b) {
     const bool fa = a.status == "failed", fb = b.status == "failed";
@@ -292,7 +302,7 @@ Status WriteIndexPage(const std::string& path, const std::string& title, std::ve
     page += "<tr><td>" + name + "</td><td class=\"" + Html(r.status) + "\">" + Html(r.status) + "</td><td>" + warnings + "</td><td>" + thumb + "</td></tr>\n";
   }
   page += "</table>\n</body></html>\n";
-  return WriteFileAtomically(path, page);
+  return Put(outputs, path, page);
 }
 
 }  // namespace mocap::tool

@@ -11,6 +11,7 @@
 
 #include "mocap/clean/clean.h"
 #include "mocap/edit/edit_list.h"
+#include "mocap/io/output_files.h"
 #include "mocap/plot/view.h"
 #include "mocap/status.h"
 
@@ -34,6 +35,9 @@ struct PlotRequest {
   int width_px = 960;                // of every picture (heights follow)
   int tick_frames = 0;               // per-marker path views: a tick every N frames (0: chosen)
   double ghost_interval_s = 0.25;    // per-marker path views: a ghost every so many seconds
+  // Where the files are staged (dir declared with AddOutputFolder): they appear only when the
+  // caller commits. nullptr: written at once, each atomically.
+  OutputFiles* outputs = nullptr;
 };
 
 struct PlotFile {
@@ -60,6 +64,7 @@ struct IndexRow {
   int warnings = 0;
   std::vector<std::string> first_warnings;
 };
-Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows);
+Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows,
+                      OutputFiles* outputs = nullptr);
 
 }  // namespace mocap::tool

@@ -7,6 +7,9 @@
 #include <string>
 #include <utility>
 
+#include "internal/number_text.h"
+#include "mocap/take/limits.h"
+
 namespace mocap {
 namespace {
 
@@ -70,6 +73,17 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   const double out_rate = new_rate ? options.rate_hz : rate;
   int64_t out_first = take.first_frame, out_frames = in_frames;
   if (new_rate) {
+    if (!(out_rate <= kMaxFrameRateHz)) {
+      return Status(ErrorCode::kInvalidArgument,
+                    "the output rate " + internal::NumberText(out_rate) + " Hz is above the highest accepted, " +
+                        internal::NumberText(kMaxFrameRateHz) + " Hz");
+    }
+    const double frames = (take.EndTime() - take.StartTime()) * out_rate + 1;
+    if (Status s = CheckTakeSize(frames, static_cast<double>(take.tracks.size()),
+                                 "at " + internal::NumberText(out_rate) + " Hz the output");
+        !s.ok()) {
+      return s;
+    }
     out_first = static_cast<int64_t>(std::ceil(take.StartTime() * out_rate - 1e-9));
     const int64_t out_last = static_cast<int64_t>(std::floor(take.EndTime() * out_rate + 1e-9));
     out_frames = std::max<int64_t>(0, out_last - out_first + 1);

@@ -1,6 +1,7 @@
 #include "mocap/curve/arc_length.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -153,6 +154,13 @@ void ArcLength::EmitPiece(int segment, double t0, double t1, double length, int 
     // Quintic Hermite data for t(sigma), sigma = (s - s0) / length: t, dt/dsigma = length / v
     // and d2t/dsigma2 = -length^2 (Q'.Q'') / v^4 at both ends.
     bool certified = false;
+    // No table can be closer than the quadrature's own rounding: on a piece 1e12 mm long
+    // (a wild sample) 1e-7 mm is below double precision and would halve the piece down to
+    // max_depth, 2^40 pieces. Segments of ordinary takes (control polygons under 1e5 mm)
+    // keep the option's tolerance exactly.
+    const std::array<Eigen::Vector3d, 4>& b = curve_.segment(segment).b;
+    const double polygon = (b[1] - b[0]).norm() + (b[2] - b[1]).norm() + (b[3] - b[2]).norm();
+    const double tolerance = std::max(options_.fast_inverse_tolerance_mm, 1e-12 * polygon);
     if (v0 > 0.0 && v1 > 0.0) {
       const double m0 = length / v0, m1 = length / v1;
       const double a0 = -length * length * d0.dot(SegmentSecondDerivative(segment, t0)) / (v0 * v0 * v0 * v0);
@@ -169,7 +177,7 @@ void ArcLength::EmitPiece(int segment, double t0, double t1, double length, int 
         if (!certified) break;
         const double t = piece.Table(sigma);
         certified = t >= t0 && t <= t1 &&
-                    std::abs(Integrate(segment, t0, t) - sigma * length) <= options_.fast_inverse_tolerance_mm;
+                    std::abs(Integrate(segment, t0, t) - sigma * length) <= tolerance;
       }
     }
     if (!certified && depth < options_.max_depth) {

@@ -1,4 +1,5 @@
 #include "mocap/edit/displacement.h"
+#include "internal/number_text.h"
 
 #include "edit/smoothest.h"
 
@@ -20,14 +21,14 @@ void AddQuarters(double a, double b, std::vector<double>* knots) {
 }
 
 Status CheckUnit(double v, const char* name) {
-  if (!(v >= 0.0 && v <= 1.0)) return Status(ErrorCode::kInvalidArgument, std::string(name) + " must lie in [0, 1], got " + std::to_string(v));
+  if (!(v >= 0.0 && v <= 1.0)) return Status(ErrorCode::kInvalidArgument, std::string(name) + " must lie in [0, 1], got " + internal::NumberText(v));
   return Status::Ok();
 }
 
 }  // namespace
 
 Result<PiecewiseBezier1> PositionalDisplacement(double x, const DisplacementShape& shape, Continuity continuity) {
-  if (!(x > 0.0 && x < 1.0)) return Status(ErrorCode::kInvalidArgument, "the edited time must lie inside the range (x in (0, 1)), got x = " + std::to_string(x));
+  if (!(x > 0.0 && x < 1.0)) return Status(ErrorCode::kInvalidArgument, "the edited time must lie inside the range (x in (0, 1)), got x = " + internal::NumberText(x));
   for (const auto& [v, name] : {std::pair{shape.k, "shape k"}, {shape.b1, "shape b1"}, {shape.b2, "shape b2"}}) {
     if (Status s = CheckUnit(v, name); !s.ok()) return s;
   }
@@ -58,8 +59,8 @@ Result<PiecewiseBezier1> PositionalDisplacement(double x, const DisplacementShap
       const double v = seg.Evaluate(i / 32.0);
       if (v > 1.0 + 1e-9 || v < -1e-9) {
         return Status(ErrorCode::kInvalidArgument,
-                      "shape (k " + std::to_string(shape.k) + ", b1 " + std::to_string(shape.b1) + ", b2 " +
-                          std::to_string(shape.b2) + ") makes the displacement leave [0, 1]; use b1 and b2 nearer 0.5");
+                      "shape (k " + std::to_string(shape.k) + ", b1 " + internal::NumberText(shape.b1) + ", b2 " +
+                          internal::NumberText(shape.b2) + ") makes the displacement leave [0, 1]; use b1 and b2 nearer 0.5");
       }
     }
   }
@@ -67,7 +68,7 @@ Result<PiecewiseBezier1> PositionalDisplacement(double x, const DisplacementShap
 }
 
 Result<PiecewiseBezier1> VelocityDisplacement(double x, Continuity continuity) {
-  if (!(x > 0.0 && x < 1.0)) return Status(ErrorCode::kInvalidArgument, "the edited time must lie inside the range (x in (0, 1)), got x = " + std::to_string(x));
+  if (!(x > 0.0 && x < 1.0)) return Status(ErrorCode::kInvalidArgument, "the edited time must lie inside the range (x in (0, 1)), got x = " + internal::NumberText(x));
   const int c = continuity == Continuity::kC2 ? 2 : 1;
   std::vector<double> knots = {0.0};
   AddQuarters(0.0, x, &knots);

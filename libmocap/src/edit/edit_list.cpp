@@ -1,5 +1,7 @@
 #include "mocap/edit/edit_list.h"
 
+#include "internal/number_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -45,6 +47,24 @@ Result<Motion> EditOne(const Edit& e, const Motion& m, const Eigen::Vector3d& mo
   return Status(ErrorCode::kInvalidArgument, "unknown edit");
 }
 
+// Why a named marker cannot take an edit over `range`: the range lies outside its motion,
+// runs past one of its ends, or holds a gap that splits it into pieces.
+std::string NoMotionOverRange(const MarkerMotions& m, const TimeRange& range) {
+  const std::string span = "[" + internal::NumberText(range.start_s) + ", " + internal::NumberText(range.end_s) + "] s";
+  if (m.pieces.empty()) return "marker '" + m.name + "' has no fitted motion at all (too few valid samples)";
+  const double start = m.pieces.front().StartTime(), end = m.pieces.back().EndTime();
+  const std::string motion = "its motion runs from " + internal::NumberText(start) + " s to " + internal::NumberText(end) + " s";
+  if (range.end_s <= start || range.start_s >= end) return "range_s " + span + " lies outside marker '" + m.name + "': " + motion;
+  if (range.start_s < start || range.end_s > end) return "range_s " + span + " runs past the ends of marker '" + m.name + "': " + motion;
+  std::string pieces;
+  for (const Motion& p : m.pieces) {
+    pieces += (pieces.empty() ? "" : ", ") + std::string("[") + internal::NumberText(p.StartTime()) + ", " +
+              internal::NumberText(p.EndTime()) + "]";
+  }
+  return "range_s " + span + " holds a gap of marker '" + m.name + "' longer than the bridged gaps; its motion is in pieces " +
+         pieces + " s: choose a range inside one piece";
+}
+
 bool IsTiming(EditOp op) { return op == EditOp::kTemporalTranslate || op == EditOp::kVelocity || op == EditOp::kTimeScale; }
 
 }  // namespace
@@ -70,7 +90,7 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
       if (Covers(m->pieces[p], e.range)) piece = p;
     }
     if (piece == m->pieces.size()) {
-      if (!e.markers.empty()) return Status(ErrorCode::kInvalidArgument, "marker '" + m->name + "' has no fitted motion over range_s (a gap there?)");
+      if (!e.markers.empty()) return Status(ErrorCode::kInvalidArgument, NoMotionOverRange(*m, e.range));
       warnings->push_back("marker '" + m->name + "' has no fitted motion over range_s; left unedited");
       continue;
     }

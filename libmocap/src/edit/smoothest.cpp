@@ -1,4 +1,5 @@
 #include "edit/smoothest.h"
+#include "internal/number_text.h"
 
 #include <cmath>
 #include <string>
@@ -70,7 +71,7 @@ Result<PiecewiseBezier1> Smoothest(const std::vector<double>& knots, int c, cons
     if (!(std::abs(residual) <= 1e-9 * (1.0 + scale))) {
       return Status(ErrorCode::kInvalidArgument, "the displacement function's conditions contradict each other (row " +
                                                      std::to_string(i) + " of " + std::to_string(m) + ", residual " +
-                                                     std::to_string(residual) + ", scale " + std::to_string(scale) + ")");
+                                                     internal::NumberText(residual) + ", scale " + internal::NumberText(scale) + ")");
     }
   }
   std::vector<Bezier1> pieces(static_cast<size_t>(segments));

@@ -1,5 +1,8 @@
 #include "mocap/fit/interpolate.h"
 
+#include "internal/number_text.h"
+#include "mocap/take/limits.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -43,7 +46,19 @@ Result<InterpolateTakeResult> InterpolateTake(const Take& take, const Interpolat
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
   const double rate = options.rate_hz > 0.0 ? options.rate_hz : take.frame_rate_hz;
-  if (!std::isfinite(rate)) return Status(ErrorCode::kInvalidArgument, "output rate must be finite");
+  if (!std::isfinite(rate) || rate > kMaxFrameRateHz) {
+    return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(rate) +
+                                                   " Hz is not a finite rate of at most " +
+                                                   internal::NumberText(kMaxFrameRateHz) + " Hz");
+  }
+  if (take.FrameCount() > 0) {
+    const double frames = (take.EndTime() - take.StartTime()) * rate + 1;
+    if (Status s = CheckTakeSize(frames, static_cast<double>(take.tracks.size()),
+                                 "at " + internal::NumberText(rate) + " Hz the output");
+        !s.ok()) {
+      return s;
+    }
+  }
   for (const std::string& name : options.markers) {
     if (take.FindTrack(name) == nullptr)
       return Status(ErrorCode::kInvalidArgument, "no marker named '" + name + "' in the take");

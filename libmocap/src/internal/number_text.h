@@ -17,6 +17,14 @@ inline void AppendShortest(std::string* out, double value) {
   out->append(buffer, result.ptr);
 }
 
+// A number for a message: at most six significant digits ("1e+308", "0.25", "1.5e+07"),
+// never the 309 digits std::to_string gives DBL_MAX.
+inline std::string NumberText(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 6);
+  return std::string(buffer, result.ptr);
+}
+
 inline std::string_view TrimSpaces(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);

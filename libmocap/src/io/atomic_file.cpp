@@ -11,6 +11,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/temporary_file.h"
+#include "mocap/io/output_files.h"
+
 namespace mocap {
 namespace {
 
@@ -21,45 +24,22 @@ Status IoError(const std::string& path, const std::string& what) {
 }  // namespace
 
 Status WriteFileAtomically(const std::string& path, std::string_view contents) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  // mkstemp: a unique name in the destination's folder, so that rename() stays atomic.
-  std::string temp = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) return IoError(path, "cannot create a temporary file in " + dir.string());
-  const char* data = contents.data();
-  size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      Status s = IoError(path, "cannot write");
-      ::close(fd);
-      ::unlink(temp.c_str());
-      return s;
-    }
-    data += n;
-    left -= static_cast<size_t>(n);
-  }
-  // Readable by others like an ordinary new file (mkstemp creates 0600).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    Status s = IoError(path, "cannot flush");
-    ::unlink(temp.c_str());
-    return s;
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+  // A link is followed (its target replaced), never replaced; a folder, device, FIFO or
+  // socket at the path is refused.
+  Result<std::string> target = ResolveOutputPath(path);
+  if (!target.ok()) return target.status();
+  Result<std::string> temp = internal::WriteTemporaryBeside(*target, contents);
+  if (!temp.ok()) return Status(temp.status().code(), path + ": " + temp.status().message());
+  if (std::rename(temp->c_str(), target->c_str()) != 0) {
     Status s = IoError(path, "cannot rename the temporary file into place");
-    ::unlink(temp.c_str());
+    ::unlink(temp->c_str());
     return s;
   }
   return Status::Ok();
 }
 
 Result<std::string> ReadFileToString(const std::string& path) {
+  if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) return id.status();
   std::ifstream in(path, std::ios::binary);
   if (!in) return IoError(path, "cannot open for reading");
   std::ostringstream buffer;

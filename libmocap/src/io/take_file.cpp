@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 
+#include "internal/number_text.h"
+
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/output_files.h"
 #include "mocap/io/vicon_csv.h"
+#include "mocap/take/limits.h"
 
 namespace mocap {
 namespace {
@@ -16,6 +21,24 @@ Status Unsupported(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return {ErrorCode::kInvalidArgument,
           path + ": cannot tell the format from the extension '" + ext + "' (" + kSupported + ")"};
+}
+
+// Every coordinate within kMaxCoordinateMm (gaps aside).
+Status CheckCoordinates(const Take& take, const std::string& path) {
+  for (const Track& t : take.tracks) {
+    for (Eigen::Index i = 0; i < t.positions_mm.rows(); ++i) {
+      for (int c = 0; c < 3; ++c) {
+        const double v = t.positions_mm(i, c);
+        if (std::isfinite(v) && std::abs(v) > kMaxCoordinateMm) {
+          return Status(ErrorCode::kParseError, path + ": marker '" + t.name + "', frame " +
+                                                    std::to_string(take.first_frame + take.frame_number_base + i) + ": coordinate " +
+                                                    internal::NumberText(v) + " mm is beyond +-" +
+                                                    internal::NumberText(kMaxCoordinateMm) + " mm, larger than any capture volume");
+        }
+      }
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -43,6 +66,7 @@ const char* TakeFormatName(TakeFormat format) {
 
 Result<TakeRead> ReadTake(const std::string& path) {
   const TakeFormat format = FormatForPath(path);
+  if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) return id.status();
   Result<TakeRead> read = Unsupported(path);
   switch (format) {
     case TakeFormat::kCsv: {
@@ -57,19 +81,33 @@ Result<TakeRead> ReadTake(const std::string& path) {
     case TakeFormat::kBvh: read = ReadBvh(path); break;
     case TakeFormat::kUnknown: break;
   }
-  if (read.ok() && read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
+  if (!read.ok()) return read;
+  if (read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
+  if (Status s = CheckCoordinates(read->take, path); !s.ok()) return s;
   return read;
 }
 
-Status WriteTake(const Take& take, const std::string& path, std::vector<std::string>* warnings) {
-  switch (FormatForPath(path)) {
-    case TakeFormat::kCsv: return WriteCsv(take, path);
-    case TakeFormat::kC3d: return WriteC3d(take, path, {}, warnings);
-    case TakeFormat::kTrc: return WriteTrc(take, path);
-    case TakeFormat::kBvh: return WriteBvh(take, path);
-    case TakeFormat::kUnknown: break;
+Result<std::string> FormatTake(const Take& take, const std::string& path, std::vector<std::string>* warnings) {
+  const TakeFormat format = FormatForPath(path);
+  if (format == TakeFormat::kUnknown) return Unsupported(path);
+  Result<std::string> bytes = std::string();
+  if (format == TakeFormat::kCsv || format == TakeFormat::kTrc) {
+    if (Status valid = take.Validate(); !valid.ok()) bytes = valid;
+    else if (format == TakeFormat::kCsv) bytes = FormatCsv(take);
+    else bytes = FormatTrc(take, std::filesystem::path(path).filename().string());
+  } else if (format == TakeFormat::kC3d) {
+    bytes = FormatC3d(take, {}, warnings);
+  } else {
+    bytes = FormatBvh(take);
   }
-  return Unsupported(path);
+  if (!bytes.ok()) return Status(bytes.status().code(), path + ": cannot write: " + bytes.status().message());
+  return bytes;
+}
+
+Status WriteTake(const Take& take, const std::string& path, std::vector<std::string>* warnings) {
+  Result<std::string> bytes = FormatTake(take, path, warnings);
+  if (!bytes.ok()) return bytes.status();
+  return WriteFileAtomically(path, *bytes);
 }
 
 }  // namespace mocap

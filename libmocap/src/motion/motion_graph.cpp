@@ -1,4 +1,5 @@
 #include "mocap/motion/motion_graph.h"
+#include "internal/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -86,7 +87,7 @@ Result<MotionGraph> MotionGraph::FromSamples(const std::vector<double>& t,
     if (i > 0 && s[i] < s[i - 1]) {
       return Status(ErrorCode::kInvalidArgument,
                     "distance samples decrease at sample " + std::to_string(i) + " (" +
-                        std::to_string(s[i - 1]) + " -> " + std::to_string(s[i]) +
+                        internal::NumberText(s[i - 1]) + " -> " + internal::NumberText(s[i]) +
                         " mm): the object would run backwards");
     }
   }

@@ -1,5 +1,8 @@
 #include "mocap/take/take.h"
 
+#include "internal/number_text.h"
+#include "mocap/take/limits.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -63,8 +66,11 @@ std::string Take::Property(const std::string& key) const {
 }
 
 Status Take::Validate() const {
-  if (!(frame_rate_hz > 0.0 && std::isfinite(frame_rate_hz)))
-    return {ErrorCode::kInvalidArgument, "frame rate must be positive and finite"};
+  if (!(frame_rate_hz > 0.0 && frame_rate_hz <= kMaxFrameRateHz)) {
+    return {ErrorCode::kInvalidArgument, "the frame rate " + internal::NumberText(frame_rate_hz) +
+                                             " Hz is not a positive rate of at most " +
+                                             internal::NumberText(kMaxFrameRateHz) + " Hz"};
+  }
   for (const Track& t : tracks) {
     if (t.FrameCount() != FrameCount()) {
       return {ErrorCode::kInconsistent, "track '" + t.name + "' has " + std::to_string(t.FrameCount()) +

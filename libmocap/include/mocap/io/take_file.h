@@ -19,7 +19,12 @@ enum class TakeFormat { kUnknown, kCsv, kC3d, kTrc, kBvh };
 TakeFormat FormatForPath(const std::string& path);
 const char* TakeFormatName(TakeFormat format);
 
+// The path must name a regular file (a folder, FIFO or device is an error saying so).
 Result<TakeRead> ReadTake(const std::string& path);
+// The bytes WriteTake writes for the path's format, without writing them (for callers that
+// stage several outputs and commit them together, see output_files.h).
+Result<std::string> FormatTake(const Take& take, const std::string& path,
+                               std::vector<std::string>* warnings = nullptr);
 // Written atomically; the format comes from the path.
 Status WriteTake(const Take& take, const std::string& path, std::vector<std::string>* warnings = nullptr);
 
