@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "capture_data.h"
+#include "tool_runner.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/c3d.h"
 #include "mocap/io/csv.h"
@@ -20,23 +21,9 @@
 namespace mocap {
 namespace {
 
-struct ToolRun {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-// A shell command's standard output and exit code.
-ToolRun Shell(const std::string& command) {
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-ToolRun Mocap(const std::string& args) { return Shell(std::string(MOCAP_BIN_DIR "/mocap ") + args + " 2>&1"); }
+using testing::Mocap;
+using testing::Shell;
+using testing::ToolRun;
 
 class ToolTest : public ::testing::Test {
  protected:

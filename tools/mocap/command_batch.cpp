@@ -125,7 +125,10 @@ class Progress {
   void Finished(const std::string& name, const Outcome& o) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++done_;
-    if (quiet_) return;
+    if (quiet_) {  // failures still shown
+      if (o.status == "failed") fmt::print(stderr, "batch: {} failed: {}\n", name, o.error);
+      return;
+    }
     const double elapsed = Seconds();
     std::string line;
     if (o.status == "failed") {

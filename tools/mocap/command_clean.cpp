@@ -23,7 +23,7 @@ struct CleanArgs {
 };
 
 int RunClean(const CleanArgs& args) {
-  CleanJob job{args.input, args.output, args.report, {}, args.plots, {{args.config, "--config"}}};
+  CleanJob job{args.input, args.output, args.report, {}, args.plots, {{args.config, "the --config file"}}};
   if (!args.config.empty()) {
     if (Status s = ReadCleanOptionsFile(args.config, &job.options); !s.ok()) {
       fmt::print(stderr, "mocap clean: {}\n", s.message());

@@ -7,7 +7,9 @@
 
 #include "commands.h"
 #include "json_text.h"
+#include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "output_plan.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -20,6 +22,10 @@ std::string SourceUnits(const Take& take) {
 }
 
 int RunInfo(const std::string& path, bool json) {
+  if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) {
+    fmt::print(stderr, "mocap info: {}\n", id.status().message());
+    return RefusalExitCode(id.status());
+  }
   Result<TakeRead> read = ReadTake(path);
   if (!read.ok()) {
     fmt::print(stderr, "mocap info: {}\n", read.status().ToString());

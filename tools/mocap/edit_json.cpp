@@ -16,6 +16,9 @@ namespace {
 
 using Json = nlohmann::json;
 
+// A parser's message, cut: it may quote a token thousands of characters long.
+std::string Shortened(const std::string& what) { return what.size() > 200 ? what.substr(0, 200) + "..." : what; }
+
 // Reading an edit list: every error names the file, the edit's index and the field.
 class EditParser {
  public:
@@ -190,9 +193,9 @@ Result<std::vector<Edit>> ParseEditList(const std::string& text, const std::stri
   try {
     j = Json::parse(text);
   } catch (const Json::parse_error& e) {
-    return Status(ErrorCode::kParseError, fmt::format("{}: not JSON (byte {}): {}", source, e.byte, e.what()));
+    return Status(ErrorCode::kParseError, fmt::format("{}: not JSON (byte {}): {}", source, e.byte, Shortened(e.what())));
   } catch (const Json::exception& e) {  // e.g. a number too large for a double (1e400)
-    return Status(ErrorCode::kParseError, fmt::format("{}: not usable JSON: {}", source, e.what()));
+    return Status(ErrorCode::kParseError, fmt::format("{}: not usable JSON: {}", source, Shortened(e.what())));
   }
   if (!j.is_object() || !j.contains("edits") || !j["edits"].is_array()) {
     return Status(ErrorCode::kParseError, source + ": expected an object with an \"edits\" array");

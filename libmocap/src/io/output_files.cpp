@@ -177,7 +177,7 @@ Status OutputFiles::AddOutputFolder(const std::string& dir, const std::string& r
     return s;
   }
   std::error_code ec;
-  const fs::path canonical = fs::weakly_canonical(dir, ec);
+  const fs::path canonical = fs::weakly_canonical(Normal(dir), ec);
   folders_.push_back(ec ? Normal(dir) : canonical.string());
   return Status::Ok();
 }
