@@ -9,6 +9,7 @@ add_library(mocap
   src/take/take.cpp
   src/io/atomic_file.cpp
   src/io/csv.cpp
+  src/io/csv_columns.cpp
   src/io/take_file.cpp
   src/io/trc.cpp
   src/io/bvh.cpp

@@ -1,31 +1,37 @@
 #include "mocap/io/csv.h"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
+#include "csv_columns.h"
 #include "internal/number_text.h"
 #include "internal/text_lines.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/vicon_csv.h"
 
 namespace mocap {
 namespace {
 
 using internal::AppendShortest;
+using internal::CsvField;
 using internal::IsNanText;
 using internal::ParseFiniteDouble;
 using internal::TrimSpaces;
 
 constexpr char kRateKey[] = "frame_rate_hz";
+constexpr char kUnitsKey[] = "units";
+constexpr char kOffsetKey[] = "csv.time_offset_s";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// One column group of the header: a marker's x, y, z (and residual) field indices.
-struct MarkerColumns {
-  std::string name;
-  size_t x = 0;
-  bool has_residual = false;
-};
+// Bounds that keep every number the reader derives (times, frame numbers, sizes) finite,
+// exact in a double and far from overflow.
+constexpr double kMinRateHz = 1e-3;
+constexpr double kMaxRateHz = 1e6;
+constexpr double kMaxFrames = 1e9;  // |frame number| and |time / step|
 
 Status ParseError(const std::string& source, size_t line, const std::string& what) {
   return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
@@ -33,53 +39,144 @@ Status ParseError(const std::string& source, size_t line, const std::string& wha
 
 std::string Quote(std::string_view s) { return "'" + std::string(s.substr(0, 40)) + "'"; }
 
-bool EndsWith(std::string_view s, std::string_view suffix) {
-  return s.size() > suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+// Nine significant digits, for messages; 0 for |x| below `zero` (rounding residue).
+std::string Num(double x, double zero = 0.0) {
+  if (std::abs(x) < zero) x = 0.0;
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.9g", x);
+  return buffer;
 }
 
-Result<std::vector<MarkerColumns>> ParseHeader(const std::vector<std::string_view>& f,
-                                               const std::string& source, size_t line) {
-  if (f.size() < 2 || f[0] != "frame" || f[1] != "time_s") {
-    return ParseError(source, line, "expected the header to start with 'frame,time_s', found " +
-                                        Quote(f.empty() ? "" : f[0]));
+// The rows of the file as read, before they are laid on the frame grid.
+struct Rows {
+  std::vector<int64_t> frames;  // empty without a frame column
+  std::vector<double> times;
+  std::vector<size_t> lines;
+  std::vector<double> values;  // per row, per marker: x, y, z (mm), then the residual if any
+  size_t size() const { return times.size(); }
+};
+
+// The time origin of the grid of `step`: the first row's time, unless that row is the odd
+// one out; then the median of t_i - i * step, which one bad row cannot move.
+double GridOrigin(const std::vector<double>& times, double step, double tolerance_steps) {
+  if (times.size() <= 2) return times.front();
+  std::vector<double> origins(times.size());
+  for (size_t i = 0; i < times.size(); ++i) origins[i] = times[i] - static_cast<double>(i) * step;
+  const size_t middle = (origins.size() - 1) / 2;
+  std::nth_element(origins.begin(), origins.begin() + static_cast<long>(middle), origins.end());
+  const double median = origins[middle];
+  return std::abs(times.front() - median) <= tolerance_steps * step ? times.front() : median;
+}
+
+// The first row whose time is farther than `tolerance_steps` from the grid of `rate` through
+// `origin`, or rows.size().
+size_t FirstRowOffGrid(const std::vector<double>& times, double rate, double origin,
+                       double tolerance_steps) {
+  for (size_t i = 0; i < times.size(); ++i) {
+    const double expected = origin + static_cast<double>(i) / rate;
+    if (!(std::abs(times[i] - expected) * rate <= tolerance_steps)) return i;
   }
-  std::vector<MarkerColumns> markers;
-  for (size_t i = 2; i < f.size();) {
-    if (!EndsWith(f[i], "_x")) {
-      return ParseError(source, line, "header field " + std::to_string(i + 1) +
-                                          ": expected a marker column NAME_x, found " + Quote(f[i]));
-    }
-    MarkerColumns m;
-    m.name = std::string(f[i].substr(0, f[i].size() - 2));
-    m.x = i;
-    for (const char* axis : {"_y", "_z"}) {
-      ++i;
-      const std::string expected = m.name + axis;
-      if (i >= f.size() || f[i] != expected) {
-        return ParseError(source, line, "header field " + std::to_string(i + 1) + ": expected " +
-                                            Quote(expected) + " after " + Quote(m.name + "_x") +
-                                            ", found " + (i < f.size() ? Quote(f[i]) : "the end of the line"));
-      }
-    }
-    ++i;
-    if (i < f.size() && f[i] == m.name + "_residual") {
-      m.has_residual = true;
-      ++i;
-    }
-    markers.push_back(std::move(m));
+  return times.size();
+}
+
+// The largest distance of a row's time from the grid of `rate` through its origin, in steps.
+double MaxDeviationSteps(const std::vector<double>& times, double rate, double tolerance_steps) {
+  const double origin = GridOrigin(times, 1.0 / rate, tolerance_steps);
+  double worst = 0.0;
+  for (size_t i = 0; i < times.size(); ++i) {
+    worst = std::max(worst, std::abs(times[i] - (origin + static_cast<double>(i) / rate)) * rate);
   }
-  return markers;
+  return worst;
+}
+
+// The rate of the time column: 1 / its step, snapped to a whole number of Hz, else of
+// 0.01 Hz, when the rows fit that grid as well as the step's own (to twice the rounding of
+// the printed times): 119.88 Hz stays 119.88 Hz, 1/120 s printed to six decimals is 120 Hz.
+Result<double> RateFromTimes(const Rows& rows, const std::string& source, size_t header_line,
+                             const std::string& time_field, double tolerance_steps) {
+  const size_t n = rows.size();
+  if (n < 2) {
+    return ParseError(source, header_line,
+                      "cannot tell the frame rate from fewer than two rows; add a line "
+                      "'# frame_rate_hz: R' before the header");
+  }
+  std::vector<double> steps(n - 1);
+  for (size_t i = 0; i + 1 < n; ++i) steps[i] = rows.times[i + 1] - rows.times[i];
+  const size_t middle = (steps.size() - 1) / 2;  // the lower median
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(middle), steps.end());
+  double step = steps[middle];
+  if (!(step > 0.0)) {
+    return ParseError(source, rows.lines[1], time_field + ": times must increase from row to row");
+  }
+  // First to last is the most precise estimate, unless the first or the last row is off.
+  const double span = (rows.times.back() - rows.times.front()) / static_cast<double>(n - 1);
+  if (std::abs(span - step) <= tolerance_steps * step) step = span;
+  const double rate = 1.0 / step;
+  if (!(rate >= kMinRateHz && rate <= kMaxRateHz)) {
+    return ParseError(source, rows.lines[1],
+                      time_field + ": a time step of " + Num(step) + " s is a rate of " +
+                          Num(rate) + " Hz; rates from 0.001 Hz to 1e6 Hz are accepted");
+  }
+  const double own = MaxDeviationSteps(rows.times, rate, tolerance_steps);
+  for (const double snapped : {std::round(rate), std::round(rate * 100.0) / 100.0}) {
+    if (snapped > 0.0 && MaxDeviationSteps(rows.times, snapped, tolerance_steps) <= 2.0 * own + 1e-6) {
+      return snapped;
+    }
+  }
+  return rate;
 }
 
 }  // namespace
 
-Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
+std::optional<CsvUnits> ParseCsvUnits(std::string_view text) {
+  std::string unit(TrimSpaces(text));
+  std::transform(unit.begin(), unit.end(), unit.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (unit == "mm") return CsvUnits::kMillimetres;
+  if (unit == "cm") return CsvUnits::kCentimetres;
+  if (unit == "m") return CsvUnits::kMetres;
+  return std::nullopt;
+}
+
+const char* CsvUnitsName(CsvUnits units) {
+  switch (units) {
+    case CsvUnits::kMillimetres: return "mm";
+    case CsvUnits::kCentimetres: return "cm";
+    case CsvUnits::kMetres: return "m";
+  }
+  return "mm";
+}
+
+double MmPerUnit(CsvUnits units) {
+  switch (units) {
+    case CsvUnits::kMillimetres: return 1.0;
+    case CsvUnits::kCentimetres: return 10.0;
+    case CsvUnits::kMetres: return 1000.0;
+  }
+  return 1.0;
+}
+
+Status CsvReadOptions::Validate() const {
+  if (!(time_tolerance_steps > 0.0 && time_tolerance_steps < 0.5)) {
+    return {ErrorCode::kInvalidArgument, "CsvReadOptions::time_tolerance_steps must be in (0, 0.5), is " +
+                                             Num(time_tolerance_steps)};
+  }
+  return Status::Ok();
+}
+
+Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
+                          const CsvReadOptions& options) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
+  if (LooksLikeViconCsv(text)) return ParseViconCsv(text, source, options);
   TakeRead out;
   Take& take = out.take;
   internal::TextLines lines(text);
   std::string_view line;
 
+  // Comments before the header.
   std::optional<double> rate;
+  std::optional<CsvUnits> file_units;
+  std::optional<size_t> units_property;  // where the units comment's property is
   bool have_header = false;
   while (lines.Next(&line)) {
     const std::string_view trimmed = TrimSpaces(line);
@@ -95,84 +192,135 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
     if (key == kRateKey) {
       const std::optional<double> r = ParseFiniteDouble(value);
       if (!r || *r <= 0.0) {
-        return ParseError(source, lines.number(), "expected a positive frame rate after '# frame_rate_hz:', found " +
-                                               Quote(value));
+        return ParseError(source, lines.number(),
+                          "expected a positive frame rate after '# frame_rate_hz:', found " + Quote(value));
+      }
+      if (!(*r >= kMinRateHz && *r <= kMaxRateHz)) {
+        return ParseError(source, lines.number(),
+                          "expected a frame rate from 0.001 Hz to 1e6 Hz after '# frame_rate_hz:', found " +
+                              Quote(value));
       }
       rate = *r;
-    } else {
+    } else if (key == kUnitsKey) {
+      file_units = ParseCsvUnits(value);
+      if (!file_units) {
+        return ParseError(source, lines.number(), "expected mm, cm or m after '# units:', found " + Quote(value));
+      }
+      units_property = take.properties.size();
+      take.properties.emplace_back(key, CsvUnitsName(*file_units));
+    } else if (key != kOffsetKey) {  // the offset is the time column's, found again below
       take.properties.emplace_back(key, value);
     }
   }
-  if (!have_header) return ParseError(source, lines.number(), "expected a header row 'frame,time_s,...', found none");
+  if (!have_header) {
+    return ParseError(source, lines.number(), "expected a header row 'frame,time_s,...', found none");
+  }
   const size_t header_line = lines.number();
-  Result<std::vector<MarkerColumns>> header = ParseHeader(internal::SplitTrimmed(line, ','), source, header_line);
-  if (!header.ok()) return header.status();
-  const std::vector<MarkerColumns>& markers = *header;
-  const size_t field_count = internal::SplitTrimmed(line, ',').size();
+  const std::vector<std::string_view> header_fields = internal::SplitTrimmed(line, ',', false);
+  Result<internal::CsvColumns> parsed = internal::ParseCsvColumns(header_fields, source, header_line);
+  if (!parsed.ok()) return parsed.status();
+  const internal::CsvColumns& columns = *parsed;
+  const size_t field_count = header_fields.size();
+  auto field_name = [&](size_t k) { return "field " + std::to_string(k + 1) + " ('" + columns.names[k] + "')"; };
 
-  // Row-major staging: per row, x y z (and residual) per marker.
-  std::vector<int64_t> frames;
-  std::vector<double> times, values;
-  std::vector<size_t> row_lines;
+  // The units: the caller's, else the file's, else metres for Kinetics Toolkit, else mm.
+  if (columns.kinetics && !file_units) file_units = CsvUnits::kMetres;
+  const CsvUnits units = options.units.value_or(file_units.value_or(CsvUnits::kMillimetres));
+  if (options.units && file_units && *options.units != *file_units) {
+    out.warnings.push_back(source + ":" + std::to_string(header_line) + ": the file's coordinates are in " +
+                           CsvUnitsName(*file_units) + " but were read as " + CsvUnitsName(units) +
+                           " as asked");
+  }
+  if (units_property) {
+    take.properties[*units_property].second = CsvUnitsName(units);
+  } else if (options.units || file_units) {
+    take.properties.emplace_back(kUnitsKey, CsvUnitsName(units));
+  }
+  const double to_mm = MmPerUnit(units);
+  const std::string units_name = CsvUnitsName(units);
+
+  // The rows.
+  Rows rows;
   size_t partial_samples = 0, first_partial_line = 0;
   while (lines.Next(&line)) {
     if (TrimSpaces(line).empty()) continue;
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
+    const size_t at = lines.number();
     if (f.size() != field_count) {
-      return ParseError(source, lines.number(), "expected " + std::to_string(field_count) +
-                                             " fields as in the header (line " + std::to_string(header_line) +
-                                             "), found " + std::to_string(f.size()));
+      return ParseError(source, at, "expected " + std::to_string(field_count) + " fields as in the header (line " +
+                                        std::to_string(header_line) + "), found " + std::to_string(f.size()));
     }
-    int64_t frame = 0;
-    const auto fr = std::from_chars(f[0].data(), f[0].data() + f[0].size(), frame);
-    if (fr.ec != std::errc() || fr.ptr != f[0].data() + f[0].size() || f[0].empty()) {
-      return ParseError(source, lines.number(), "field 1 ('frame'): expected a whole frame number, found " + Quote(f[0]));
+    if (columns.frame) {
+      const std::string_view field = CsvField(f[*columns.frame]);
+      int64_t frame = 0;
+      const auto fr = std::from_chars(field.data(), field.data() + field.size(), frame);
+      if (fr.ec != std::errc() || fr.ptr != field.data() + field.size() || field.empty()) {
+        return ParseError(source, at, field_name(*columns.frame) + ": expected a whole frame number, found " +
+                                          Quote(field));
+      }
+      if (!(std::abs(static_cast<double>(frame)) <= kMaxFrames)) {
+        return ParseError(source, at, field_name(*columns.frame) + ": frame number " + std::string(field) +
+                                          " is out of range (up to 1e9 in magnitude)");
+      }
+      if (!rows.frames.empty() && frame != rows.frames.back() + 1) {
+        return ParseError(source, at,
+                          field_name(*columns.frame) + ": expected frame " + std::to_string(rows.frames.back() + 1) +
+                              " (frames must be consecutive; write a gap as empty fields), found " +
+                              std::to_string(frame));
+      }
+      rows.frames.push_back(frame);
     }
-    if (!frames.empty() && frame != frames.back() + 1) {
-      return ParseError(source, lines.number(), "field 1 ('frame'): expected frame " + std::to_string(frames.back() + 1) +
-                                             " (frames must be consecutive; write a gap as empty fields), found " +
-                                             std::to_string(frame));
+    const std::string_view time_text = CsvField(f[columns.time]);
+    const std::optional<double> t = ParseFiniteDouble(time_text);
+    if (!t) {
+      return ParseError(source, at, field_name(columns.time) + ": expected a time in seconds, found " +
+                                        Quote(time_text));
     }
-    const std::optional<double> t = ParseFiniteDouble(f[1]);
-    if (!t) return ParseError(source, lines.number(), "field 2 ('time_s'): expected a time in seconds, found " + Quote(f[1]));
-    frames.push_back(frame);
-    times.push_back(*t);
-    row_lines.push_back(lines.number());
-    for (const MarkerColumns& m : markers) {
+    rows.times.push_back(*t);
+    rows.lines.push_back(at);
+    for (const internal::CsvMarkerColumns& m : columns.markers) {
       double xyz[3];
       int missing = 0;
       for (int a = 0; a < 3; ++a) {
-        const std::string_view field = f[m.x + static_cast<size_t>(a)];
+        const std::string_view field = CsvField(f[m.xyz[a]]);
+        xyz[a] = kNaN;
         if (field.empty() || IsNanText(field)) {
-          xyz[a] = kNaN;
           ++missing;
           continue;
         }
         const std::optional<double> v = ParseFiniteDouble(field);
         if (!v) {
-          return ParseError(source, lines.number(), "field " + std::to_string(m.x + static_cast<size_t>(a) + 1) + " ('" +
-                                                 m.name + "_" + "xyz"[a] + "'): expected a number in mm, " +
-                                                 "an empty field or NaN, found " + Quote(field));
+          return ParseError(source, at, field_name(m.xyz[a]) + ": expected a number in " + units_name +
+                                            ", an empty field or NaN, found " + Quote(field));
         }
-        xyz[a] = *v;
+        xyz[a] = *v * to_mm;
+        if (!std::isfinite(xyz[a])) {
+          return ParseError(source, at, field_name(m.xyz[a]) + ": " + std::string(field) + " " + units_name +
+                                            " is out of range in mm");
+        }
       }
       if (missing > 0 && missing < 3) {
-        if (partial_samples++ == 0) first_partial_line = lines.number();
+        if (partial_samples++ == 0) first_partial_line = at;
         xyz[0] = xyz[1] = xyz[2] = kNaN;
       }
-      values.insert(values.end(), xyz, xyz + 3);
-      if (m.has_residual) {
-        const std::string_view field = f[m.x + 3];
+      rows.values.insert(rows.values.end(), xyz, xyz + 3);
+      if (m.homogeneous) {
+        const std::string_view field = CsvField(f[*m.homogeneous]);
+        if (!field.empty() && !IsNanText(field) && ParseFiniteDouble(field) != std::optional<double>(1.0)) {
+          return ParseError(source, at, field_name(*m.homogeneous) +
+                                            ": expected 1 (the homogeneous coordinate), an empty field or "
+                                            "NaN, found " + Quote(field));
+        }
+      }
+      if (m.residual) {
+        const std::string_view field = CsvField(f[*m.residual]);
         double r = kNaN;
         if (!field.empty() && !IsNanText(field)) {
           const std::optional<double> v = ParseFiniteDouble(field);
-          if (!v) {
-            return ParseError(source, lines.number(), "field " + std::to_string(m.x + 4) + " ('" + m.name +
-                                                   "_residual'): expected a number, found " + Quote(field));
-          }
+          if (!v) return ParseError(source, at, field_name(*m.residual) + ": expected a number, found " + Quote(field));
           r = *v;
         }
-        values.push_back(r);
+        rows.values.push_back(r);
       }
     }
   }
@@ -182,69 +330,73 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
                            " samples have only some of x, y, z; each is read as a gap");
   }
 
-  const size_t rows = frames.size();
-  // Every row's time must be its frame number over the rate, within `tolerance_s`.
-  auto check_times = [&](double r, double tolerance_s) -> Status {
-    for (size_t i = 0; i < rows; ++i) {
-      const double expected = static_cast<double>(frames[i]) / r;
-      if (std::abs(times[i] - expected) > tolerance_s + 1e-9 * std::abs(expected)) {
-        return ParseError(source, row_lines[i], "field 2 ('time_s'): expected frame/rate = " +
-                                                    std::to_string(expected) + " s at " + std::to_string(r) +
-                                                    " Hz, found " + std::to_string(times[i]));
-      }
-    }
-    return Status::Ok();
-  };
+  // The clock: a uniform grid through the time column.
+  const size_t n = rows.size();
+  const std::string time_field = field_name(columns.time);
+  const double tolerance = options.time_tolerance_steps;
   if (!rate) {
-    if (rows < 2) {
-      return ParseError(source, header_line, "cannot tell the frame rate from fewer than two rows; add a line "
-                                             "'# frame_rate_hz: R' before the header");
-    }
-    // The median step first: one bad row cannot move it, so that row is the one reported.
-    std::vector<double> steps(rows - 1);
-    for (size_t i = 0; i + 1 < rows; ++i) steps[i] = times[i + 1] - times[i];
-    const size_t middle = (steps.size() - 1) / 2;  // the lower median
-    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(middle), steps.end());
-    const double step = steps[middle];
-    if (!(step > 0.0)) {
-      return ParseError(source, row_lines[1], "field 2 ('time_s'): times must increase from row to row");
-    }
-    Status coarse = check_times(1.0 / step, 1e-3 * step);
-    if (!coarse.ok()) return coarse;
-    // Then the first-to-last estimate, the most precise one, snapped to a whole number of Hz
-    // when it is one to rounding.
-    double r = static_cast<double>(frames.back() - frames.front()) / (times.back() - times.front());
-    if (std::abs(r - std::round(r)) < 1e-9 * r) r = std::round(r);
-    rate = r;
+    Result<double> r = RateFromTimes(rows, source, header_line, time_field, tolerance);
+    if (!r.ok()) return r.status();
+    rate = *r;
   }
-  Status fine = check_times(*rate, 1e-6);
-  if (!fine.ok()) return fine;
   take.frame_rate_hz = *rate;
-  take.first_frame = rows > 0 ? frames.front() : 0;
+  if (n > 0) {
+    const double origin = GridOrigin(rows.times, 1.0 / *rate, tolerance);
+    const size_t bad = FirstRowOffGrid(rows.times, *rate, origin, tolerance);
+    if (bad < n) {
+      const double expected = origin + static_cast<double>(bad) / *rate;
+      return ParseError(source, rows.lines[bad],
+                        time_field + ": expected " + Num(expected, 1e-9 / *rate) + " s (a uniform step of " +
+                            Num(1.0 / *rate) + " s, " + Num(*rate) + " Hz, from " + Num(origin, 1e-9 / *rate) +
+                            " s), found " +
+                            Num(rows.times[bad]) + " (rows must be one frame apart)");
+    }
+    const double position = origin * *rate;
+    if (!(std::abs(position) <= kMaxFrames)) {
+      return ParseError(source, rows.lines[0],
+                        time_field + ": " + Num(rows.times[0]) + " s is " + Num(position) + " frames from 0 at " +
+                            Num(*rate) + " Hz; up to 1e9 are accepted");
+    }
+    take.first_frame = std::llround(position);
+    const double offset_s = origin - static_cast<double>(take.first_frame) / *rate;
+    if (std::abs(offset_s) * *rate > tolerance) {
+      std::string text;
+      AppendShortest(&text, offset_s);
+      take.properties.emplace_back(kOffsetKey, text);
+    }
+    if (!rows.frames.empty()) take.frame_number_base = static_cast<int>(rows.frames.front() - take.first_frame);
+  }
+
   size_t stride = 0;
-  for (const MarkerColumns& m : markers) stride += m.has_residual ? 4 : 3;
+  for (const internal::CsvMarkerColumns& m : columns.markers) stride += m.residual ? 4 : 3;
   size_t offset = 0;
-  for (const MarkerColumns& m : markers) {
+  for (const internal::CsvMarkerColumns& m : columns.markers) {
     Track track;
     track.name = m.name;
-    track.positions_mm.resize(static_cast<Eigen::Index>(rows), 3);
-    if (m.has_residual) track.residuals.resize(static_cast<Eigen::Index>(rows));
-    for (size_t i = 0; i < rows; ++i) {
-      const double* v = &values[i * stride + offset];
+    track.positions_mm.resize(static_cast<Eigen::Index>(n), 3);
+    if (m.residual) track.residuals.resize(static_cast<Eigen::Index>(n));
+    for (size_t i = 0; i < n; ++i) {
+      const double* v = &rows.values[i * stride + offset];
       track.positions_mm.row(static_cast<Eigen::Index>(i)) << v[0], v[1], v[2];
-      if (m.has_residual) track.residuals[static_cast<Eigen::Index>(i)] = v[3];
+      if (m.residual) track.residuals[static_cast<Eigen::Index>(i)] = v[3];
     }
-    offset += m.has_residual ? 4 : 3;
+    offset += m.residual ? 4 : 3;
     take.tracks.push_back(std::move(track));
   }
   return out;
 }
 
-Result<TakeRead> ReadCsv(const std::string& path) {
+Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
+  return ParseCsv(text, source, CsvReadOptions{});
+}
+
+Result<TakeRead> ReadCsv(const std::string& path, const CsvReadOptions& options) {
   Result<std::string> text = ReadFileToString(path);
   if (!text.ok()) return text.status();
-  return ParseCsv(*text, path);
+  return ParseCsv(*text, path, options);
 }
+
+Result<TakeRead> ReadCsv(const std::string& path) { return ReadCsv(path, CsvReadOptions{}); }
 
 std::string FormatCsv(const Take& take) {
   std::string out;
@@ -259,8 +411,16 @@ std::string FormatCsv(const Take& take) {
   out += ": ";
   AppendShortest(&out, take.frame_rate_hz);
   out += '\n';
+  double offset_s = 0.0;
   for (const auto& [key, value] : take.properties) {
-    out += "# " + one_line(key) + ": " + one_line(value) + "\n";
+    if (key == kOffsetKey) {
+      // Put back in the time column; ignored unless it is within a frame.
+      const std::optional<double> d = ParseFiniteDouble(value);
+      if (d && std::abs(*d) * take.frame_rate_hz <= 1.0) offset_s = *d;
+      continue;
+    }
+    // The coordinates are written in mm, whatever unit the take was read from.
+    out += "# " + one_line(key) + ": " + (key == kUnitsKey ? std::string("mm") : one_line(value)) + "\n";
   }
   out += "frame,time_s";
   for (const Track& t : take.tracks) {
@@ -270,9 +430,9 @@ std::string FormatCsv(const Take& take) {
   out += '\n';
   out.reserve(out.size() + static_cast<size_t>(take.FrameCount()) * (16 + 40 * take.tracks.size()));
   for (int64_t i = 0; i < take.FrameCount(); ++i) {
-    out += std::to_string(take.first_frame + i);
+    out += std::to_string(take.first_frame + take.frame_number_base + i);
     out += ',';
-    AppendShortest(&out, take.Time(i));
+    AppendShortest(&out, offset_s == 0.0 ? take.Time(i) : take.Time(i) + offset_s);
     for (const Track& t : take.tracks) {
       const bool valid = t.IsValid(i);
       for (int a = 0; a < 3; ++a) {

@@ -26,6 +26,11 @@ bool LooksLikeViconCsv(std::string_view text) {
 }
 
 Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source) {
+  return ParseViconCsv(text, source, CsvReadOptions{});
+}
+
+Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
+                               const CsvReadOptions& options) {
   TakeRead out;
   internal::TextLines lines(text);
   std::string_view line;
@@ -35,6 +40,7 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source)
   if (!lines.Next(&line)) return Error(source, 2, "expected the frame rate");
   const std::optional<double> rate = ParseFiniteDouble(internal::SplitTrimmed(line, ',')[0]);
   if (!rate || *rate <= 0.0) return Error(source, 2, "expected a positive frame rate in Hz");
+  if (!(*rate >= 1e-3 && *rate <= 1e6)) return Error(source, 2, "expected a frame rate from 0.001 Hz to 1e6 Hz");
   if (!lines.Next(&line)) return Error(source, 3, "expected the marker labels");
   const std::vector<std::string_view> label_fields = internal::SplitTrimmed(line, ',');
   std::vector<std::string> labels;
@@ -54,10 +60,18 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source)
   if (!lines.Next(&line)) return Error(source, 5, "expected the units row");
   const std::vector<std::string_view> units = internal::SplitTrimmed(line, ',');
   double to_mm = 1.0;
-  if (units.size() > 2) {
+  std::string units_name = units.size() > 2 ? std::string(units[2]) : "mm";
+  if (options.units) {
+    if (ParseCsvUnits(units_name) != options.units) {
+      out.warnings.push_back(source + ":5: the units row says '" + units_name + "' but the coordinates were read as " +
+                             CsvUnitsName(*options.units) + " as asked");
+    }
+    units_name = CsvUnitsName(*options.units);
+    to_mm = MmPerUnit(*options.units);
+  } else if (units.size() > 2) {
     bool known = true;
-    to_mm = internal::LengthUnitToMm(std::string(units[2]), &known);
-    if (!known) out.warnings.push_back(source + ":5: unknown units '" + std::string(units[2]) + "'; taking mm");
+    to_mm = internal::LengthUnitToMm(units_name, &known);
+    if (!known) out.warnings.push_back(source + ":5: unknown units '" + units_name + "'; taking mm");
   }
 
   const size_t markers = labels.size();
@@ -67,7 +81,7 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source)
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
     if (f.size() == 1 && f[0].empty()) break;  // a blank line ends the section
     const std::optional<double> frame = ParseFiniteDouble(f[0]);
-    if (!frame || *frame != std::floor(*frame) || std::abs(*frame) > 1e15) {
+    if (!frame || *frame != std::floor(*frame) || std::abs(*frame) > 1e9) {
       return Error(source, lines.number(), "field 1 (Frame): expected a frame number, found '" + std::string(f[0]) + "'");
     }
     if (frames == 0) first_frame = static_cast<int64_t>(*frame);
@@ -89,7 +103,7 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source)
   take.frame_rate_hz = *rate;
   take.frame_number_base = 1;
   take.first_frame = first_frame - 1;
-  take.properties.emplace_back("units", units.size() > 2 ? std::string(units[2]) : "mm");
+  take.properties.emplace_back("units", units_name);
   for (size_t m = 0; m < markers; ++m) {
     Track t;
     t.name = labels[m];
