@@ -44,7 +44,8 @@ void ExpectSameTake(const Take& a, const Take& b) {
     ASSERT_EQ(a.tracks[k].FrameCount(), b.tracks[k].FrameCount());
     for (int64_t i = 0; i < a.tracks[k].FrameCount(); ++i) {
       EXPECT_EQ(a.tracks[k].IsValid(i), b.tracks[k].IsValid(i));
-      if (a.tracks[k].IsValid(i)) EXPECT_EQ(a.tracks[k].positions_mm.row(i), b.tracks[k].positions_mm.row(i));
+      if (a.tracks[k].IsValid(i))
+        EXPECT_EQ(a.tracks[k].positions_mm.row(i), b.tracks[k].positions_mm.row(i));
     }
     EXPECT_EQ(a.tracks[k].residuals.size(), b.tracks[k].residuals.size());
     for (Eigen::Index i = 0; i < a.tracks[k].residuals.size(); ++i) {
@@ -99,18 +100,26 @@ TEST(Csv, ErrorsNameTheLineTheFieldAndWhatWasExpected) {
   const BadCase cases[] = {
       {"", "bad.csv:0: expected a header row"},
       {"frame,clock,A_x,A_y,A_z\n", "bad.csv:1: cannot tell the columns apart; accepted layouts: "},
-      {"frame,time_s,A_x,A_z,A_y\n", "bad.csv:1: header field 4: expected 'A_y' after 'A_x', found 'A_z'"},
+      {"frame,time_s,A_x,A_z,A_y\n",
+       "bad.csv:1: header field 4: expected 'A_y' after 'A_x', found 'A_z'"},
       {"frame,time_s,A\n", "header field 3: expected a marker column NAME_x, found 'A'"},
       {"frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n1,0.01,1,2\n", "bad.csv:3: expected 5 fields"},
-      {"frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n1,0.01,1,2,3mm\n", "bad.csv:3: field 5 ('A_z'): expected a number in mm"},
-      {"frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n2,0.02,1,2,3\n", "bad.csv:3: field 1 ('frame'): expected frame 1"},
+      {"frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n1,0.01,1,2,3mm\n",
+       "bad.csv:3: field 5 ('A_z'): expected a number in mm"},
+      {"frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n2,0.02,1,2,3\n",
+       "bad.csv:3: field 1 ('frame'): expected frame 1"},
       {"frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n1,0.01,1,2,3\n2,0.5,1,2,3\n3,0.03,1,2,3\n",
-       "bad.csv:4: field 2 ('time_s'): expected 0.02 s (a uniform step of 0.01 s, 100 Hz, from 0 s), found 0.5"},
-      {"# frame_rate_hz: 50\nframe,time_s,A_x,A_y,A_z\n0,0,1,2,3\n1,0.01,1,2,3\n", "bad.csv:4: field 2 ('time_s')"},
-      {"frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n", "cannot tell the frame rate from fewer than two rows"},
+       "bad.csv:4: field 2 ('time_s'): expected 0.02 s (a uniform step of 0.01 s, 100 Hz, from 0 "
+       "s), found 0.5"},
+      {"# frame_rate_hz: 50\nframe,time_s,A_x,A_y,A_z\n0,0,1,2,3\n1,0.01,1,2,3\n",
+       "bad.csv:4: field 2 ('time_s')"},
+      {"frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n",
+       "cannot tell the frame rate from fewer than two rows"},
       {"# frame_rate_hz: fast\nframe,time_s\n", "bad.csv:1: expected a positive frame rate"},
-      {"frame,time_s,A_x,A_y,A_z\nx,0,1,2,3\n", "bad.csv:2: field 1 ('frame'): expected a whole frame number, found 'x'"},
-      {"frame,time_s,A_x,A_y,A_z,A_residual\n0,0,1,2,3,low\n1,0.1,1,2,3,1\n", "field 6 ('A_residual')"},
+      {"frame,time_s,A_x,A_y,A_z\nx,0,1,2,3\n",
+       "bad.csv:2: field 1 ('frame'): expected a whole frame number, found 'x'"},
+      {"frame,time_s,A_x,A_y,A_z,A_residual\n0,0,1,2,3,low\n1,0.1,1,2,3,1\n",
+       "field 6 ('A_residual')"},
   };
   for (const BadCase& c : cases) {
     Result<TakeRead> r = ParseCsv(c.text, "bad.csv");
@@ -122,7 +131,8 @@ TEST(Csv, ErrorsNameTheLineTheFieldAndWhatWasExpected) {
 }
 
 TEST(Csv, OneRowNeedsTheRateComment) {
-  Result<TakeRead> r = ParseCsv("# frame_rate_hz: 250\nframe,time_s,A_x,A_y,A_z\n5,0.02,1,2,3\n", "one.csv");
+  Result<TakeRead> r =
+      ParseCsv("# frame_rate_hz: 250\nframe,time_s,A_x,A_y,A_z\n5,0.02,1,2,3\n", "one.csv");
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_EQ(r->take.frame_rate_hz, 250.0);
   EXPECT_EQ(r->take.first_frame, 5);
@@ -167,7 +177,8 @@ std::vector<std::string> LeadingFields(const std::string& csv, size_t count) {
       continue;
     }
     size_t cut = 0;
-    for (size_t k = 0; k < count && cut != std::string::npos; ++k) cut = line.find(',', cut + (k ? 1 : 0));
+    for (size_t k = 0; k < count && cut != std::string::npos; ++k)
+      cut = line.find(',', cut + (k ? 1 : 0));
     rows.push_back(line.substr(0, cut));
   }
   return rows;
@@ -175,12 +186,15 @@ std::vector<std::string> LeadingFields(const std::string& csv, size_t count) {
 
 // Rows `frame,time` from frame `first` at `rate`, time from `t0_frames` / rate, each time the
 // shortest text of its double (as mocap and spreadsheets write them), and one marker.
-std::string NumberedCsv(int64_t first, int64_t t0_frames, double rate, int rows, const std::string& header) {
+std::string NumberedCsv(int64_t first, int64_t t0_frames, double rate, int rows,
+                        const std::string& header) {
   std::string text = header + "\n";
   for (int i = 0; i < rows; ++i) {
     char time[32];
-    const auto end = std::to_chars(time, time + sizeof(time), static_cast<double>(t0_frames + i) / rate).ptr;
-    text += std::to_string(first + i) + "," + std::string(time, end) + "," + std::to_string(i) + ",2,3\n";
+    const auto end =
+        std::to_chars(time, time + sizeof(time), static_cast<double>(t0_frames + i) / rate).ptr;
+    text += std::to_string(first + i) + "," + std::string(time, end) + "," + std::to_string(i) +
+            ",2,3\n";
   }
   return text;
 }
@@ -191,7 +205,8 @@ Result<TakeRead> ParseOk(const std::string& text, const CsvReadOptions& options 
   return r;
 }
 
-void ExpectError(const std::string& text, const std::vector<std::string>& parts, const CsvReadOptions& options = {}) {
+void ExpectError(const std::string& text, const std::vector<std::string>& parts,
+                 const CsvReadOptions& options = {}) {
   Result<TakeRead> r = ParseCsv(text, "take.csv", options);
   ASSERT_FALSE(r.ok()) << text;
   EXPECT_EQ(r.status().code(), ErrorCode::kParseError);
@@ -208,18 +223,19 @@ TEST(Csv, TheTimeColumnIsTheClockAndTheNumberingIsKept) {
     double rate;
   };
   const Case cases[] = {
-      {0, 0, 100},    // mocap's own
-      {1, 0, 100},    // TRC's convention, what spreadsheets produce
-      {1, 0, 120},    //
-      {100, 50, 100}, // any first frame, any time origin on the grid
-      {-5, 200, 250}, //
-      {705, 0, 200},  //
+      {0, 0, 100},     // mocap's own
+      {1, 0, 100},     // TRC's convention, what spreadsheets produce
+      {1, 0, 120},     //
+      {100, 50, 100},  // any first frame, any time origin on the grid
+      {-5, 200, 250},  //
+      {705, 0, 200},   //
       {0, 37, 119.88},
   };
   for (const Case& c : cases) {
-    SCOPED_TRACE(::testing::Message() << "first frame " << c.first_frame_in_file << ", t0 " << c.time_origin_frames
-                                    << " frames, " << c.rate << " Hz");
-    const std::string text = NumberedCsv(c.first_frame_in_file, c.time_origin_frames, c.rate, 40, "frame,time_s,A_x,A_y,A_z");
+    SCOPED_TRACE(::testing::Message() << "first frame " << c.first_frame_in_file << ", t0 "
+                                      << c.time_origin_frames << " frames, " << c.rate << " Hz");
+    const std::string text = NumberedCsv(c.first_frame_in_file, c.time_origin_frames, c.rate, 40,
+                                         "frame,time_s,A_x,A_y,A_z");
     Result<TakeRead> r = ParseOk(text);
     ASSERT_TRUE(r.ok());
     const Take& t = r->take;
@@ -254,7 +270,8 @@ TEST(Csv, OneBasedSpreadsheetTimesFromZeroRoundTrip) {
 TEST(Csv, AnOriginOffTheFrameGridIsKeptAsAnOffset) {
   // Half a frame late at 100 Hz: 0.005, 0.015, ...
   std::string text = "frame,time_s,A_x,A_y,A_z\n";
-  for (int i = 0; i < 10; ++i) text += std::to_string(3 + i) + "," + std::to_string(0.005 + 0.01 * i) + ",1,2,3\n";
+  for (int i = 0; i < 10; ++i)
+    text += std::to_string(3 + i) + "," + std::to_string(0.005 + 0.01 * i) + ",1,2,3\n";
   Result<TakeRead> r = ParseOk(text);
   ASSERT_TRUE(r.ok());
   const Take& t = r->take;
@@ -263,13 +280,15 @@ TEST(Csv, AnOriginOffTheFrameGridIsKeptAsAnOffset) {
   const double offset = std::stod(t.Property("csv.time_offset_s"));
   EXPECT_NEAR(t.StartTime() + offset, 0.005, 1e-15);
   const std::string written = FormatCsv(t);
-  EXPECT_EQ(written.find("csv.time_offset_s"), std::string::npos) << written;  // it is the time column's
+  EXPECT_EQ(written.find("csv.time_offset_s"), std::string::npos)
+      << written;  // it is the time column's
   Result<TakeRead> back = ParseOk(written);
   ASSERT_TRUE(back.ok());
   const std::vector<std::string> a = LeadingFields(text, 1), b = LeadingFields(written, 1);
   EXPECT_EQ(a, b);  // the frame numbers exactly
   for (int64_t i = 0; i < t.FrameCount(); ++i) {
-    EXPECT_NEAR(back->take.Time(i) + std::stod(back->take.Property("csv.time_offset_s")), 0.005 + 0.01 * i, 1e-12);
+    EXPECT_NEAR(back->take.Time(i) + std::stod(back->take.Property("csv.time_offset_s")),
+                0.005 + 0.01 * i, 1e-12);
   }
 }
 
@@ -353,15 +372,20 @@ TEST(Csv, ReadsKineticsToolkitsExportInMetres) {
   EXPECT_EQ(as_mm->take.tracks[0].positions_mm.row(0), Eigen::RowVector3d(0.125, -1.5, 2));
   EXPECT_EQ(as_mm->take.Property("units"), "mm");
   ASSERT_EQ(as_mm->warnings.size(), 1u);
-  EXPECT_NE(as_mm->warnings[0].find("take.csv:1: the file's coordinates are in m but were read as mm"),
-            std::string::npos)
+  EXPECT_NE(
+      as_mm->warnings[0].find("take.csv:1: the file's coordinates are in m but were read as mm"),
+      std::string::npos)
       << as_mm->warnings[0];
   // The fourth coordinate must be 1 (or missing).
   ExpectError("Time,A[0],A[1],A[2],A[3]\n0,1,2,3,1\n0.01,1,2,3,0.5\n",
-              {"take.csv:3: field 5 ('A[3]'): expected 1 (the homogeneous coordinate), an empty field or NaN, found '0.5'"});
-  ExpectError("Time,A[0],A[1],A[2],A[3]\n0,1,2,3,one\n", {"take.csv:2: field 5 ('A[3]')", "found 'one'"});
-  ExpectError("Time,A[0],A[1],B_x,B_y,B_z\n", {"take.csv:1: header field 4: expected 'A[2]' after 'A[1]', found 'B_x'"});
-  ExpectError("Time,A[0],A[1],A[2],B_x,B_y,B_z\n", {"take.csv:1: the header mixes NAME[0] columns"});
+              {"take.csv:3: field 5 ('A[3]'): expected 1 (the homogeneous coordinate), an empty "
+               "field or NaN, found '0.5'"});
+  ExpectError("Time,A[0],A[1],A[2],A[3]\n0,1,2,3,one\n",
+              {"take.csv:2: field 5 ('A[3]')", "found 'one'"});
+  ExpectError("Time,A[0],A[1],B_x,B_y,B_z\n",
+              {"take.csv:1: header field 4: expected 'A[2]' after 'A[1]', found 'B_x'"});
+  ExpectError("Time,A[0],A[1],A[2],B_x,B_y,B_z\n",
+              {"take.csv:1: the header mixes NAME[0] columns"});
 }
 
 TEST(Csv, UnitsFromTheCommentOrTheCallerConvertExactlyToMm) {
@@ -385,10 +409,12 @@ TEST(Csv, UnitsFromTheCommentOrTheCallerConvertExactlyToMm) {
     SCOPED_TRACE(c.comment);
     CsvReadOptions options;
     options.units = c.override_units;
-    const std::string text = std::string(c.comment) + "frame,time_s,A_x,A_y,A_z\n0,0,1.5,-1.5,0\n1,0.01,,,\n";
+    const std::string text =
+        std::string(c.comment) + "frame,time_s,A_x,A_y,A_z\n0,0,1.5,-1.5,0\n1,0.01,,,\n";
     Result<TakeRead> r = ParseOk(text, options);
     ASSERT_TRUE(r.ok());
-    EXPECT_EQ(r->take.tracks[0].positions_mm.row(0), Eigen::RowVector3d(c.expected_mm, -c.expected_mm, 0));
+    EXPECT_EQ(r->take.tracks[0].positions_mm.row(0),
+              Eigen::RowVector3d(c.expected_mm, -c.expected_mm, 0));
     EXPECT_EQ(r->take.Property("units"), c.property);
     // mocap's CSV is always written in mm, and says so when the take has a unit.
     const std::string written = FormatCsv(r->take);
@@ -398,7 +424,8 @@ TEST(Csv, UnitsFromTheCommentOrTheCallerConvertExactlyToMm) {
     ASSERT_TRUE(back.ok());
     EXPECT_EQ(back->take.tracks[0].positions_mm.row(0), r->take.tracks[0].positions_mm.row(0));
   }
-  ExpectError("# units: ft\nframe,time_s,A_x,A_y,A_z\n", {"take.csv:1: expected mm, cm or m after '# units:', found 'ft'"});
+  ExpectError("# units: ft\nframe,time_s,A_x,A_y,A_z\n",
+              {"take.csv:1: expected mm, cm or m after '# units:', found 'ft'"});
   EXPECT_EQ(ParseCsvUnits(" cm "), CsvUnits::kCentimetres);
   EXPECT_EQ(ParseCsvUnits("inch"), std::nullopt);
   EXPECT_EQ(MmPerUnit(CsvUnits::kMetres), 1000.0);
@@ -440,31 +467,47 @@ TEST(Csv, AbsurdTimesAndNumbersAreClearErrors) {
   const std::string head = "frame,time_s,A_x,A_y,A_z\n";
   // The rate: 1e12 Hz, a step of zero, a negative step, a rate comment out of range.
   ExpectError(head + "0,0,1,2,3\n1,1e-12,1,2,3\n2,2e-12,1,2,3\n",
-              {"take.csv:3: field 2 ('time_s'): a time step of 1e-12 s is a rate of 1e+12 Hz; rates from 0.001 Hz to 1e6 Hz"});
-  ExpectError(head + "0,5,1,2,3\n1,5,1,2,3\n2,5,1,2,3\n", {"take.csv:3: field 2 ('time_s'): times must increase"});
-  ExpectError(head + "0,0.2,1,2,3\n1,0.1,1,2,3\n2,0,1,2,3\n", {"take.csv:3: field 2 ('time_s'): times must increase"});
-  ExpectError("# frame_rate_hz: 1e12\n" + head, {"take.csv:1: expected a frame rate from 0.001 Hz to 1e6 Hz"});
+              {"take.csv:3: field 2 ('time_s'): a time step of 1e-12 s is a rate of 1e+12 Hz; "
+               "rates from 0.001 Hz to 1e6 Hz"});
+  ExpectError(head + "0,5,1,2,3\n1,5,1,2,3\n2,5,1,2,3\n",
+              {"take.csv:3: field 2 ('time_s'): times must increase"});
+  ExpectError(head + "0,0.2,1,2,3\n1,0.1,1,2,3\n2,0,1,2,3\n",
+              {"take.csv:3: field 2 ('time_s'): times must increase"});
+  ExpectError("# frame_rate_hz: 1e12\n" + head,
+              {"take.csv:1: expected a frame rate from 0.001 Hz to 1e6 Hz"});
   ExpectError("# frame_rate_hz: -5\n" + head, {"take.csv:1: expected a positive frame rate"});
   // Not uniform: a missing row, a row out of step; the line named is the odd row's.
   ExpectError(head + "0,0,1,2,3\n1,0.01,1,2,3\n2,0.02,1,2,3\n3,0.04,1,2,3\n4,0.05,1,2,3\n",
-              {"take.csv:5: field 2 ('time_s'): expected 0.03 s", "found 0.04 (rows must be one frame apart)"});
+              {"take.csv:5: field 2 ('time_s'): expected 0.03 s",
+               "found 0.04 (rows must be one frame apart)"});
   ExpectError("Time,A_x,A_y,A_z\n0,1,2,3\n0.011,1,2,3\n0.02,1,2,3\n0.03,1,2,3\n",
               {"take.csv:3: field 1 ('Time'): expected 0.01 s"});
   ExpectError("Time,A_x,A_y,A_z\n7,1,2,3\n0.01,1,2,3\n0.02,1,2,3\n0.03,1,2,3\n",
               {"take.csv:2: field 1 ('Time'): expected 0 s"});
   // NaN, inf and huge values in the frame and time columns.
-  ExpectError(head + "0,nan,1,2,3\n", {"take.csv:2: field 2 ('time_s'): expected a time in seconds, found 'nan'"});
-  ExpectError(head + "0,inf,1,2,3\n", {"take.csv:2: field 2 ('time_s'): expected a time in seconds, found 'inf'"});
-  ExpectError(head + "0,1e400,1,2,3\n", {"take.csv:2: field 2 ('time_s'): expected a time in seconds, found '1e400'"});
-  ExpectError(head + "nan,0,1,2,3\n", {"take.csv:2: field 1 ('frame'): expected a whole frame number, found 'nan'"});
-  ExpectError(head + "1.5,0,1,2,3\n", {"take.csv:2: field 1 ('frame'): expected a whole frame number, found '1.5'"});
-  ExpectError(head + "99999999999999999999,0,1,2,3\n", {"take.csv:2: field 1 ('frame'): expected a whole frame number"});
+  ExpectError(head + "0,nan,1,2,3\n",
+              {"take.csv:2: field 2 ('time_s'): expected a time in seconds, found 'nan'"});
+  ExpectError(head + "0,inf,1,2,3\n",
+              {"take.csv:2: field 2 ('time_s'): expected a time in seconds, found 'inf'"});
+  ExpectError(head + "0,1e400,1,2,3\n",
+              {"take.csv:2: field 2 ('time_s'): expected a time in seconds, found '1e400'"});
+  ExpectError(head + "nan,0,1,2,3\n",
+              {"take.csv:2: field 1 ('frame'): expected a whole frame number, found 'nan'"});
+  ExpectError(head + "1.5,0,1,2,3\n",
+              {"take.csv:2: field 1 ('frame'): expected a whole frame number, found '1.5'"});
+  ExpectError(head + "99999999999999999999,0,1,2,3\n",
+              {"take.csv:2: field 1 ('frame'): expected a whole frame number"});
   ExpectError(head + "10000000000,0,1,2,3\n10000000001,0.01,1,2,3\n",
               {"take.csv:2: field 1 ('frame'): frame number 10000000000 is out of range"});
-  ExpectError(head + "0,1e300,1,2,3\n1,1e300,1,2,3\n", {"take.csv:3: field 2 ('time_s'): times must increase"});
-  ExpectError("# frame_rate_hz: 100\n" + head + "0,1e300,1,2,3\n", {"take.csv:3: field 2 ('time_s'): 1e+300 s is 1e+302 frames from 0"});
-  ExpectError(head + "0,-1e308,1,2,3\n1,1e308,1,2,3\n2,1e308,1,2,3\n", {"take.csv:", "field 2 ('time_s')"});
-  ExpectError(head + "0,1e8,1,2,3\n1,100000000.01,1,2,3\n", {"take.csv:2: field 2 ('time_s'): 100000000 s is 1e+10 frames from 0 at 100 Hz; up to 1e9"});
+  ExpectError(head + "0,1e300,1,2,3\n1,1e300,1,2,3\n",
+              {"take.csv:3: field 2 ('time_s'): times must increase"});
+  ExpectError("# frame_rate_hz: 100\n" + head + "0,1e300,1,2,3\n",
+              {"take.csv:3: field 2 ('time_s'): 1e+300 s is 1e+302 frames from 0"});
+  ExpectError(head + "0,-1e308,1,2,3\n1,1e308,1,2,3\n2,1e308,1,2,3\n",
+              {"take.csv:", "field 2 ('time_s')"});
+  ExpectError(
+      head + "0,1e8,1,2,3\n1,100000000.01,1,2,3\n",
+      {"take.csv:2: field 2 ('time_s'): 100000000 s is 1e+10 frames from 0 at 100 Hz; up to 1e9"});
   // A huge coordinate is data (cleanup calls it an outlier), unless it overflows in mm.
   Result<TakeRead> huge = ParseOk(head + "0,0,1e308,2,3\n1,0.01,-1e308,2,3\n");
   ASSERT_TRUE(huge.ok());
@@ -472,28 +515,66 @@ TEST(Csv, AbsurdTimesAndNumbersAreClearErrors) {
   Result<TakeRead> again = ParseOk(FormatCsv(huge->take));
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again->take.tracks[0].positions_mm(0, 0), 1e308);
-  ExpectError("# units: m\n" + head + "0,0,1e308,2,3\n", {"take.csv:3: field 3 ('A_x'): 1e308 m is out of range in mm"});
-  ExpectError(head + "0,0,1e309,2,3\n", {"take.csv:2: field 3 ('A_x'): expected a number in mm, an empty field or NaN"});
+  ExpectError("# units: m\n" + head + "0,0,1e308,2,3\n",
+              {"take.csv:3: field 3 ('A_x'): 1e308 m is out of range in mm"});
+  ExpectError(head + "0,0,1e309,2,3\n",
+              {"take.csv:2: field 3 ('A_x'): expected a number in mm, an empty field or NaN"});
 }
 
 TEST(Csv, LabelsAreBytes) {
   // A Latin-1 name (0xE9, not UTF-8) is kept and written back exactly.
   const std::string name = "Caf\xE9";
-  const std::string text = "frame,time_s," + name + "_x," + name + "_y," + name + "_z\n0,0,1,2,3\n1,0.01,4,5,6\n";
+  const std::string text =
+      "frame,time_s," + name + "_x," + name + "_y," + name + "_z\n0,0,1,2,3\n1,0.01,4,5,6\n";
   Result<TakeRead> r = ParseOk(text);
   ASSERT_TRUE(r.ok());
   ASSERT_EQ(r->take.tracks.size(), 1u);
   EXPECT_EQ(r->take.tracks[0].name, name);
   const std::string written = FormatCsv(r->take);
-  EXPECT_NE(written.find("\n" + text), std::string::npos) << written;  // after the rate comment, byte for byte
+  EXPECT_NE(written.find("\n" + text), std::string::npos)
+      << written;  // after the rate comment, byte for byte
   Result<TakeRead> back = ParseOk(written);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->take.tracks[0].name, name);
   EXPECT_EQ(FormatCsv(back->take), written);
 }
 
+TEST(Csv, EveryLayoutReadWritesAndReadsBackTheSame) {
+  const std::string texts[] = {
+      "Frame,Time,A_X,A_Y,A_Z\n1,0,1,2,3\n2,0.01,,,\n3,0.02,7,8,9\n",
+      "Time "
+      "(s),A.x,A.y,A.z,B:X,B:Y,B:Z\n10.004,1,2,3,4,5,6\n10.014,1,2,3,4,5,6\n10.024,1,2,3,4,5,6\n",
+      "# units: cm\nTime,A[0],A[1],A[2],A[3]\n0.5,1,2,3,1\n0.75,1,2,3,1\n",
+      "Time,A[0],A[1],A[2]\n-2,1,2,3\n-1.5,1,2,3\n-1,1,2,3\n",
+      "# frame_rate_hz: 1000000\nframe,time_s,A_x,A_y,A_z\n1000000000,1000,1,2,3\n",
+      "Trajectories\n100\n,,S:A,,\nFrame,Sub Frame,X,Y,Z\n,,m,m,m\n-999999999,0,1,2,3\n",
+  };
+  for (const std::string& text : texts) {
+    SCOPED_TRACE(text);
+    Result<TakeRead> r = ParseOk(text);
+    ASSERT_TRUE(r.ok());
+    const std::string written = FormatCsv(r->take);
+    Result<TakeRead> back = ParseOk(written);
+    ASSERT_TRUE(back.ok());
+    const Take& a = r->take;
+    const Take& b = back->take;
+    EXPECT_EQ(a.frame_rate_hz, b.frame_rate_hz);
+    EXPECT_EQ(a.first_frame + a.frame_number_base, b.first_frame + b.frame_number_base);
+    ASSERT_EQ(a.tracks.size(), b.tracks.size());
+    for (size_t k = 0; k < a.tracks.size(); ++k) {
+      for (int64_t i = 0; i < a.FrameCount(); ++i) {
+        EXPECT_EQ(a.tracks[k].IsValid(i), b.tracks[k].IsValid(i));
+        if (a.tracks[k].IsValid(i))
+          EXPECT_EQ(a.tracks[k].positions_mm.row(i), b.tracks[k].positions_mm.row(i));
+      }
+    }
+    EXPECT_EQ(FormatCsv(b), written);
+  }
+}
+
 TEST(Csv, ViconNexusExportsReadThroughParseCsv) {
-  const std::string text = "Trajectories\n100\n,,S:A,,\nFrame,Sub Frame,X,Y,Z\n,,mm,mm,mm\n1,0,1,2,3\n2,0,4,5,6\n";
+  const std::string text =
+      "Trajectories\n100\n,,S:A,,\nFrame,Sub Frame,X,Y,Z\n,,mm,mm,mm\n1,0,1,2,3\n2,0,4,5,6\n";
   Result<TakeRead> r = ParseOk(text);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->take.source_format, "Vicon CSV");
@@ -511,7 +592,8 @@ TEST(Csv, ViconNexusExportsReadThroughParseCsv) {
   EXPECT_NE(metres->warnings[0].find("take.csv:5: the units row says 'mm'"), std::string::npos);
   Result<TakeRead> fast = ParseViconCsv("Trajectories\n1e12\n", "v.csv");
   ASSERT_FALSE(fast.ok());
-  EXPECT_NE(fast.status().message().find("v.csv:2: expected a frame rate from 0.001 Hz to 1e6 Hz"), std::string::npos);
+  EXPECT_NE(fast.status().message().find("v.csv:2: expected a frame rate from 0.001 Hz to 1e6 Hz"),
+            std::string::npos);
 }
 
 TEST(Csv, ARealNexusExportKeepsItsNumberingWhenWrittenAgain) {

@@ -31,7 +31,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // exact in a double and far from overflow.
 constexpr double kMinRateHz = 1e-3;
 constexpr double kMaxRateHz = 1e6;
-constexpr double kMaxFrames = 1e9;  // |frame number| and |time / step|
+constexpr double kMaxFrames = 1e9;  // |first frame number| and |first time / step|
 
 Status ParseError(const std::string& source, size_t line, const std::string& what) {
   return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
@@ -119,7 +119,8 @@ Result<double> RateFromTimes(const Rows& rows, const std::string& source, size_t
   }
   const double own = MaxDeviationSteps(rows.times, rate, tolerance_steps);
   for (const double snapped : {std::round(rate), std::round(rate * 100.0) / 100.0}) {
-    if (snapped > 0.0 && MaxDeviationSteps(rows.times, snapped, tolerance_steps) <= 2.0 * own + 1e-6) {
+    if (snapped > 0.0 &&
+        MaxDeviationSteps(rows.times, snapped, tolerance_steps) <= 2.0 * own + 1e-6) {
       return snapped;
     }
   }
@@ -140,26 +141,33 @@ std::optional<CsvUnits> ParseCsvUnits(std::string_view text) {
 
 const char* CsvUnitsName(CsvUnits units) {
   switch (units) {
-    case CsvUnits::kMillimetres: return "mm";
-    case CsvUnits::kCentimetres: return "cm";
-    case CsvUnits::kMetres: return "m";
+    case CsvUnits::kMillimetres:
+      return "mm";
+    case CsvUnits::kCentimetres:
+      return "cm";
+    case CsvUnits::kMetres:
+      return "m";
   }
   return "mm";
 }
 
 double MmPerUnit(CsvUnits units) {
   switch (units) {
-    case CsvUnits::kMillimetres: return 1.0;
-    case CsvUnits::kCentimetres: return 10.0;
-    case CsvUnits::kMetres: return 1000.0;
+    case CsvUnits::kMillimetres:
+      return 1.0;
+    case CsvUnits::kCentimetres:
+      return 10.0;
+    case CsvUnits::kMetres:
+      return 1000.0;
   }
   return 1.0;
 }
 
 Status CsvReadOptions::Validate() const {
   if (!(time_tolerance_steps > 0.0 && time_tolerance_steps < 0.5)) {
-    return {ErrorCode::kInvalidArgument, "CsvReadOptions::time_tolerance_steps must be in (0, 0.5), is " +
-                                             Num(time_tolerance_steps)};
+    return {ErrorCode::kInvalidArgument,
+            "CsvReadOptions::time_tolerance_steps must be in (0, 0.5), is " +
+                Num(time_tolerance_steps)};
   }
   return Status::Ok();
 }
@@ -188,23 +196,27 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     std::string_view comment = TrimSpaces(trimmed.substr(1));
     const size_t colon = comment.find(':');
     const std::string key(TrimSpaces(comment.substr(0, colon)));
-    const std::string value(colon == std::string_view::npos ? "" : TrimSpaces(comment.substr(colon + 1)));
+    const std::string value(
+        colon == std::string_view::npos ? "" : TrimSpaces(comment.substr(colon + 1)));
     if (key == kRateKey) {
       const std::optional<double> r = ParseFiniteDouble(value);
       if (!r || *r <= 0.0) {
-        return ParseError(source, lines.number(),
-                          "expected a positive frame rate after '# frame_rate_hz:', found " + Quote(value));
+        return ParseError(
+            source, lines.number(),
+            "expected a positive frame rate after '# frame_rate_hz:', found " + Quote(value));
       }
       if (!(*r >= kMinRateHz && *r <= kMaxRateHz)) {
-        return ParseError(source, lines.number(),
-                          "expected a frame rate from 0.001 Hz to 1e6 Hz after '# frame_rate_hz:', found " +
-                              Quote(value));
+        return ParseError(
+            source, lines.number(),
+            "expected a frame rate from 0.001 Hz to 1e6 Hz after '# frame_rate_hz:', found " +
+                Quote(value));
       }
       rate = *r;
     } else if (key == kUnitsKey) {
       file_units = ParseCsvUnits(value);
       if (!file_units) {
-        return ParseError(source, lines.number(), "expected mm, cm or m after '# units:', found " + Quote(value));
+        return ParseError(source, lines.number(),
+                          "expected mm, cm or m after '# units:', found " + Quote(value));
       }
       units_property = take.properties.size();
       take.properties.emplace_back(key, CsvUnitsName(*file_units));
@@ -213,23 +225,27 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     }
   }
   if (!have_header) {
-    return ParseError(source, lines.number(), "expected a header row 'frame,time_s,...', found none");
+    return ParseError(source, lines.number(),
+                      "expected a header row 'frame,time_s,...', found none");
   }
   const size_t header_line = lines.number();
   const std::vector<std::string_view> header_fields = internal::SplitTrimmed(line, ',', false);
-  Result<internal::CsvColumns> parsed = internal::ParseCsvColumns(header_fields, source, header_line);
+  Result<internal::CsvColumns> parsed =
+      internal::ParseCsvColumns(header_fields, source, header_line);
   if (!parsed.ok()) return parsed.status();
   const internal::CsvColumns& columns = *parsed;
   const size_t field_count = header_fields.size();
-  auto field_name = [&](size_t k) { return "field " + std::to_string(k + 1) + " ('" + columns.names[k] + "')"; };
+  auto field_name = [&](size_t k) {
+    return "field " + std::to_string(k + 1) + " ('" + columns.names[k] + "')";
+  };
 
   // The units: the caller's, else the file's, else metres for Kinetics Toolkit, else mm.
   if (columns.kinetics && !file_units) file_units = CsvUnits::kMetres;
   const CsvUnits units = options.units.value_or(file_units.value_or(CsvUnits::kMillimetres));
   if (options.units && file_units && *options.units != *file_units) {
-    out.warnings.push_back(source + ":" + std::to_string(header_line) + ": the file's coordinates are in " +
-                           CsvUnitsName(*file_units) + " but were read as " + CsvUnitsName(units) +
-                           " as asked");
+    out.warnings.push_back(source + ":" + std::to_string(header_line) +
+                           ": the file's coordinates are in " + CsvUnitsName(*file_units) +
+                           " but were read as " + CsvUnitsName(units) + " as asked");
   }
   if (units_property) {
     take.properties[*units_property].second = CsvUnitsName(units);
@@ -247,24 +263,29 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
     const size_t at = lines.number();
     if (f.size() != field_count) {
-      return ParseError(source, at, "expected " + std::to_string(field_count) + " fields as in the header (line " +
-                                        std::to_string(header_line) + "), found " + std::to_string(f.size()));
+      return ParseError(source, at,
+                        "expected " + std::to_string(field_count) +
+                            " fields as in the header (line " + std::to_string(header_line) +
+                            "), found " + std::to_string(f.size()));
     }
     if (columns.frame) {
       const std::string_view field = CsvField(f[*columns.frame]);
       int64_t frame = 0;
       const auto fr = std::from_chars(field.data(), field.data() + field.size(), frame);
       if (fr.ec != std::errc() || fr.ptr != field.data() + field.size() || field.empty()) {
-        return ParseError(source, at, field_name(*columns.frame) + ": expected a whole frame number, found " +
-                                          Quote(field));
+        return ParseError(
+            source, at,
+            field_name(*columns.frame) + ": expected a whole frame number, found " + Quote(field));
       }
-      if (!(std::abs(static_cast<double>(frame)) <= kMaxFrames)) {
-        return ParseError(source, at, field_name(*columns.frame) + ": frame number " + std::string(field) +
-                                          " is out of range (up to 1e9 in magnitude)");
+      if (rows.frames.empty() && !(std::abs(static_cast<double>(frame)) <= kMaxFrames)) {
+        return ParseError(source, at,
+                          field_name(*columns.frame) + ": frame number " + std::string(field) +
+                              " is out of range (up to 1e9 in magnitude)");
       }
       if (!rows.frames.empty() && frame != rows.frames.back() + 1) {
         return ParseError(source, at,
-                          field_name(*columns.frame) + ": expected frame " + std::to_string(rows.frames.back() + 1) +
+                          field_name(*columns.frame) + ": expected frame " +
+                              std::to_string(rows.frames.back() + 1) +
                               " (frames must be consecutive; write a gap as empty fields), found " +
                               std::to_string(frame));
       }
@@ -273,8 +294,9 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     const std::string_view time_text = CsvField(f[columns.time]);
     const std::optional<double> t = ParseFiniteDouble(time_text);
     if (!t) {
-      return ParseError(source, at, field_name(columns.time) + ": expected a time in seconds, found " +
-                                        Quote(time_text));
+      return ParseError(
+          source, at,
+          field_name(columns.time) + ": expected a time in seconds, found " + Quote(time_text));
     }
     rows.times.push_back(*t);
     rows.lines.push_back(at);
@@ -290,13 +312,15 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
         }
         const std::optional<double> v = ParseFiniteDouble(field);
         if (!v) {
-          return ParseError(source, at, field_name(m.xyz[a]) + ": expected a number in " + units_name +
-                                            ", an empty field or NaN, found " + Quote(field));
+          return ParseError(source, at,
+                            field_name(m.xyz[a]) + ": expected a number in " + units_name +
+                                ", an empty field or NaN, found " + Quote(field));
         }
         xyz[a] = *v * to_mm;
         if (!std::isfinite(xyz[a])) {
-          return ParseError(source, at, field_name(m.xyz[a]) + ": " + std::string(field) + " " + units_name +
-                                            " is out of range in mm");
+          return ParseError(source, at,
+                            field_name(m.xyz[a]) + ": " + std::string(field) + " " + units_name +
+                                " is out of range in mm");
         }
       }
       if (missing > 0 && missing < 3) {
@@ -306,10 +330,13 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
       rows.values.insert(rows.values.end(), xyz, xyz + 3);
       if (m.homogeneous) {
         const std::string_view field = CsvField(f[*m.homogeneous]);
-        if (!field.empty() && !IsNanText(field) && ParseFiniteDouble(field) != std::optional<double>(1.0)) {
-          return ParseError(source, at, field_name(*m.homogeneous) +
-                                            ": expected 1 (the homogeneous coordinate), an empty field or "
-                                            "NaN, found " + Quote(field));
+        if (!field.empty() && !IsNanText(field) &&
+            ParseFiniteDouble(field) != std::optional<double>(1.0)) {
+          return ParseError(source, at,
+                            field_name(*m.homogeneous) +
+                                ": expected 1 (the homogeneous coordinate), an empty field or "
+                                "NaN, found " +
+                                Quote(field));
         }
       }
       if (m.residual) {
@@ -317,7 +344,9 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
         double r = kNaN;
         if (!field.empty() && !IsNanText(field)) {
           const std::optional<double> v = ParseFiniteDouble(field);
-          if (!v) return ParseError(source, at, field_name(*m.residual) + ": expected a number, found " + Quote(field));
+          if (!v)
+            return ParseError(
+                source, at, field_name(*m.residual) + ": expected a number, found " + Quote(field));
           r = *v;
         }
         rows.values.push_back(r);
@@ -346,16 +375,16 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     if (bad < n) {
       const double expected = origin + static_cast<double>(bad) / *rate;
       return ParseError(source, rows.lines[bad],
-                        time_field + ": expected " + Num(expected, 1e-9 / *rate) + " s (a uniform step of " +
-                            Num(1.0 / *rate) + " s, " + Num(*rate) + " Hz, from " + Num(origin, 1e-9 / *rate) +
-                            " s), found " +
+                        time_field + ": expected " + Num(expected, 1e-9 / *rate) +
+                            " s (a uniform step of " + Num(1.0 / *rate) + " s, " + Num(*rate) +
+                            " Hz, from " + Num(origin, 1e-9 / *rate) + " s), found " +
                             Num(rows.times[bad]) + " (rows must be one frame apart)");
     }
     const double position = origin * *rate;
-    if (!(std::abs(position) <= kMaxFrames)) {
+    if (!(std::abs(position) <= kMaxFrames + 2.0)) {  // + 2: room for Vicon's frame - 1
       return ParseError(source, rows.lines[0],
-                        time_field + ": " + Num(rows.times[0]) + " s is " + Num(position) + " frames from 0 at " +
-                            Num(*rate) + " Hz; up to 1e9 are accepted");
+                        time_field + ": " + Num(rows.times[0]) + " s is " + Num(position) +
+                            " frames from 0 at " + Num(*rate) + " Hz; up to 1e9 are accepted");
     }
     take.first_frame = std::llround(position);
     const double offset_s = origin - static_cast<double>(take.first_frame) / *rate;
@@ -364,7 +393,8 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
       AppendShortest(&text, offset_s);
       take.properties.emplace_back(kOffsetKey, text);
     }
-    if (!rows.frames.empty()) take.frame_number_base = static_cast<int>(rows.frames.front() - take.first_frame);
+    if (!rows.frames.empty())
+      take.frame_number_base = static_cast<int>(rows.frames.front() - take.first_frame);
   }
 
   size_t stride = 0;
@@ -420,7 +450,8 @@ std::string FormatCsv(const Take& take) {
       continue;
     }
     // The coordinates are written in mm, whatever unit the take was read from.
-    out += "# " + one_line(key) + ": " + (key == kUnitsKey ? std::string("mm") : one_line(value)) + "\n";
+    out += "# " + one_line(key) + ": " + (key == kUnitsKey ? std::string("mm") : one_line(value)) +
+           "\n";
   }
   out += "frame,time_s";
   for (const Track& t : take.tracks) {

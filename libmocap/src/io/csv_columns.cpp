@@ -8,7 +8,7 @@ namespace mocap::internal {
 namespace {
 
 constexpr const char* kFrameNames[] = {"frame", "Frame", "FRAME", "Frame#", "frame#"};
-constexpr const char* kTimeNames[] = {"time_s", "time", "Time", "TIME",
+constexpr const char* kTimeNames[] = {"time_s",   "time",     "Time",   "TIME",
                                       "Time (s)", "time (s)", "Time_s", "Time(s)"};
 
 Status HeaderError(const std::string& source, size_t line, const std::string& what) {
@@ -95,7 +95,9 @@ Result<CsvColumns> ParseCsvColumns(const std::vector<std::string_view>& fields,
   size_t bracketed = 0;
   while (i < f.size()) {
     // Trailing empty fields (a spreadsheet's trailing commas) name nothing.
-    if (std::all_of(f.begin() + static_cast<long>(i), f.end(), [](const std::string& x) { return x.empty(); })) break;
+    if (std::all_of(f.begin() + static_cast<long>(i), f.end(),
+                    [](const std::string& x) { return x.empty(); }))
+      break;
     const std::optional<Spelling> s = FirstAxis(f[i]);
     if (!s || s->name.empty()) {
       return HeaderError(source, line,
