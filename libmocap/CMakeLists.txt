@@ -13,6 +13,7 @@ add_library(mocap
   src/io/temporary_file.cpp
   src/io/utf8.cpp
   src/io/csv.cpp
+  src/io/csv_columns.cpp
   src/io/take_file.cpp
   src/io/trc.cpp
   src/io/bvh.cpp
