@@ -76,11 +76,14 @@ std::string Differences(const Tree& before, const Tree& after) {
 class SafetyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("safety_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::path(::testing::TempDir()) / ("safety_test_" + std::to_string(::getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     take_ = (dir_ / "t.csv").string();
     fs::copy_file(MOCAP_SOURCE_DIR "/data/sample_take.csv", take_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
   }
   // Runs `mocap ARGS` in the test's folder.
   ToolRun Run(const std::string& args) { return Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap " + args + " 2>&1"); }

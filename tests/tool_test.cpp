@@ -1,5 +1,6 @@
 // The mocap program as a user runs it: exit codes, messages, and files written (or not).
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <algorithm>
@@ -28,7 +29,7 @@ using testing::ToolRun;
 class ToolTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = ::testing::TempDir() + "/tool_test_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = ::testing::TempDir() + "/tool_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
@@ -96,6 +97,29 @@ TEST_F(ToolTest, InfoDescribesATakeInTextAndJson) {
                             "\"marker_count\": 5", "\"name\": \"RHAND\"", "\"longest_gap_frames\": 90",
                             "\"analog_channels\": 0"}) {
     EXPECT_NE(json.output.find(field), std::string::npos) << field << "\n" << json.output;
+  }
+}
+
+TEST_F(ToolTest, UnitsFlagSetsACsvInputsUnitsOnEveryCommand) {
+  // A Time/NAME_X spreadsheet without units: mm unless --units says otherwise.
+  std::FILE* f = std::fopen((dir_ + "/sheet.csv").c_str(), "w");
+  std::fputs("Time,A_X,A_Y,A_Z\n0,1,2,3\n0.01,1.5,2,3\n0.02,2,2.5,3\n", f);
+  std::fclose(f);
+  ToolRun r = Mocap("info " + dir_ + "/sheet.csv --units m");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 frames (0-2) at 100 Hz, 0.030 s, units m"), std::string::npos) << r.output;
+  r = Mocap("convert " + dir_ + "/sheet.csv " + dir_ + "/mm.csv --units cm");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Take mm = ReadCsv(dir_ + "/mm.csv").value().take;
+  EXPECT_EQ(mm.tracks[0].positions_mm.row(2), Eigen::RowVector3d(20, 25, 30));
+  for (const char* command : {"fit X -o OUT.json", "clean X -o OUT.csv", "resample X -o OUT.csv", "plot X --out OUT"}) {
+    std::string c = command;
+    c.replace(c.find('X'), 1, dir_ + "/sheet.csv");
+    c.replace(c.find("OUT"), 3, dir_ + "/out");
+    EXPECT_EQ(Mocap(c + " --units mm").exit_code, 0) << c;
+    const ToolRun bad = Mocap(c + " --units furlong");
+    EXPECT_EQ(bad.exit_code, 2) << c;
+    EXPECT_NE(bad.output.find("'furlong' is not a unit: expected m, cm or mm"), std::string::npos) << bad.output;
   }
 }
 

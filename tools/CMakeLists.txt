@@ -10,6 +10,7 @@ add_library(mocap_jobs STATIC
   mocap/json_text.cpp
   mocap/output_plan.cpp
   mocap/plots.cpp
+  mocap/read_options.cpp
   mocap/run_guard.cpp
 )
 target_include_directories(mocap_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mocap)

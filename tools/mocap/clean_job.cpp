@@ -44,7 +44,7 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
     result.refused = RefusalExitCode(s) == 2;
     return finish(s);
   }
-  Result<TakeRead> read = ReadTake(job.input);
+  Result<TakeRead> read = ReadTake(job.input, job.read);
   if (!read.ok()) return finish(read.status());
   const Take& take = read->take;
   result.file_warnings = read->warnings;

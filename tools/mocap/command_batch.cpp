@@ -27,6 +27,7 @@
 
 #include "clean_job.h"
 #include "commands.h"
+#include "read_options.h"
 #include "mocap/io/atomic_file.h"
 #include "batch_takes.h"
 #include "json_text.h"
@@ -43,6 +44,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 struct BatchArgs {
+  std::string units;  // --units: a CSV input's units
   std::string input, output_dir = "cleaned", shard, config, plots;
   int jobs = 0;  // 0: the core count
   bool force = false;
@@ -265,6 +267,7 @@ int RunBatch(const BatchArgs& args) {
     CleanJob job{t.input, out.string(), out.string() + ".report.json", options[i], "", {}};
     job.other_inputs = {{args.config, "the --config file"}, {fs::is_directory(args.input, ec) ? "" : args.input, "the manifest"}};
     job.make_folders = true;
+    job.read = ReadOptionsFromFlags(args.units);
     if (!args.plots.empty()) job.plots_dir = (fs::path(args.plots) / t.relative).string();
     const std::string page = job.plots_dir.empty() ? "" : (fs::path(job.plots_dir) / (fs::path(t.input).stem().string() + ".html")).string();
     // Up to date: both outputs newer than the input and the options' files, and made with
@@ -409,6 +412,7 @@ Command AddBatch(CLI::App& app) {
   sub->add_option("--plots", args->plots, "Draw every take's pictures and page into this folder, with an index.html");
   sub->add_flag("--force", args->force, "Clean every take again, even where the outputs are up to date");
   sub->add_flag("-q,--quiet", args->quiet, "No progress, only failures and errors");
+  AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap batch", args->input, [&] { return RunBatch(*args); }); };
 }
 

@@ -11,12 +11,14 @@
 #include "clean_job.h"
 #include "cli_checks.h"
 #include "commands.h"
+#include "read_options.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
 namespace {
 
 struct CleanArgs {
+  std::string units;  // --units: a CSV input's units
   std::string input, output, report, config, plots;
   double tolerance_mm = -1.0, max_gap_s = -1.0, rate_hz = -1.0;  // -1: not given
   bool quiet = false;
@@ -24,6 +26,7 @@ struct CleanArgs {
 
 int RunClean(const CleanArgs& args) {
   CleanJob job{args.input, args.output, args.report, {}, args.plots, {{args.config, "the --config file"}}};
+  job.read = ReadOptionsFromFlags(args.units);
   if (!args.config.empty()) {
     if (Status s = ReadCleanOptionsFile(args.config, &job.options); !s.ok()) {
       fmt::print(stderr, "mocap clean: {}\n", s.message());
@@ -61,6 +64,7 @@ Command AddClean(CLI::App& app) {
   sub->add_option("--config", args->config, "Cleanup options as JSON (the keys of a batch --config); flags win");
   sub->add_option("--plots", args->plots, "Draw the diagnostic pictures and an HTML page into this folder");
   sub->add_flag("-q,--quiet", args->quiet, "No summary on stderr");
+  AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap clean", args->input, [&] { return RunClean(*args); }); };
 }
 

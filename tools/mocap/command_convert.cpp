@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "commands.h"
+#include "read_options.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
@@ -13,13 +14,13 @@
 namespace mocap::tool {
 namespace {
 
-int RunConvert(const std::string& input, const std::string& output) {
+int RunConvert(const std::string& input, const std::string& output, const std::string& units) {
   OutputFiles files;
   if (Status s = PlanOutputs(&files, {{input, "the input take"}}, {{output, "the output"}}); !s.ok()) {
     fmt::print(stderr, "mocap convert: {}\n", s.message());
     return RefusalExitCode(s);
   }
-  Result<TakeRead> read = ReadTake(input);
+  Result<TakeRead> read = ReadTake(input, ReadOptionsFromFlags(units));
   if (!read.ok()) {
     fmt::print(stderr, "mocap convert: {}\n", read.status().ToString());
     return 1;
@@ -44,10 +45,14 @@ int RunConvert(const std::string& input, const std::string& output) {
 Command AddConvert(CLI::App& app) {
   auto input = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
+  auto units = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("convert", "Convert a take between formats, chosen by the file extensions");
   sub->add_option("input", *input, "Input take (.c3d, .trc, .bvh, .csv)")->required();
   sub->add_option("output", *output, "Output take; written atomically")->required();
-  return [input, output] { return RunGuarded("mocap convert", *input, [&] { return RunConvert(*input, *output); }); };
+  AddReadOptions(sub, units.get());
+  return [input, output, units] {
+    return RunGuarded("mocap convert", *input, [&] { return RunConvert(*input, *output, *units); });
+  };
 }
 
 }  // namespace mocap::tool

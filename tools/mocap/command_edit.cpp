@@ -16,6 +16,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "read_options.h"
 #include "edit_json.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/fit/fit.h"
@@ -33,6 +34,7 @@ namespace {
 using Json = nlohmann::json;
 
 struct EditArgs {
+  std::string units;  // --units: a CSV input's units
   std::string input, edits, output, report, plots;
   double tolerance_mm = 0.0;
   double max_gap_s = 0.5;
@@ -61,7 +63,7 @@ int RunEdit(const EditArgs& args) {
     }
     edits->resize(static_cast<size_t>(args.first));  // the later ones undone
   }
-  Result<TakeRead> read = ReadTake(args.input);
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
   if (!read.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", read.status().ToString());
     return 1;
@@ -187,6 +189,7 @@ Command AddEdit(CLI::App& app) {
   sub->add_option("--plots", args->plots, "Draw the pictures (before and after the edits) and an HTML page into this folder");
   sub->add_option("--first", args->first, "Apply only the first N edits of the list (undo the later ones; the file is not changed)")
       ->check(CLI::NonNegativeNumber);
+  AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap edit", args->input, [&] { return RunEdit(*args); }); };
 }
 

@@ -14,6 +14,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "read_options.h"
 #include "json_text.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
@@ -26,6 +27,7 @@ namespace mocap::tool {
 namespace {
 
 struct FitArgs {
+  std::string units;  // --units: a CSV input's units
   std::string input, output, resampled;
   std::vector<std::string> markers;
   double tolerance_mm = 0.0;
@@ -60,7 +62,7 @@ int RunFit(const FitArgs& args) {
     fmt::print(stderr, "mocap fit: {}\n", s.message());
     return RefusalExitCode(s);
   }
-  Result<TakeRead> read = ReadTake(args.input);
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
   if (!read.ok()) {
     fmt::print(stderr, "mocap fit: {}\n", read.status().ToString());
     return 1;
@@ -173,6 +175,7 @@ Command AddFit(CLI::App& app) {
   sub->add_flag("--forward-differenced-graph", args->forward_differenced_graph,
                 "The paper's S: cumulative chord length of the samples, a key per sample (follows the noise)");
   sub->add_flag("--time-parameters", args->time_parameters, "Fit Q with parameters from sample times, not chord lengths");
+  AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap fit", args->input, [&] { return RunFit(*args); }); };
 }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "read_options.h"
 #include "json_text.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
@@ -21,12 +22,12 @@ std::string SourceUnits(const Take& take) {
   return units.empty() ? "mm" : units;
 }
 
-int RunInfo(const std::string& path, bool json) {
+int RunInfo(const std::string& path, bool json, const std::string& units) {
   if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) {
     fmt::print(stderr, "mocap info: {}\n", id.status().message());
     return RefusalExitCode(id.status());
   }
-  Result<TakeRead> read = ReadTake(path);
+  Result<TakeRead> read = ReadTake(path, ReadOptionsFromFlags(units));
   if (!read.ok()) {
     fmt::print(stderr, "mocap info: {}\n", read.status().ToString());
     return 1;
@@ -81,10 +82,12 @@ int RunInfo(const std::string& path, bool json) {
 Command AddInfo(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto units = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("info", "Describe a take: format, rate, frames, markers, gaps, analog channels");
   sub->add_option("file", *path, "Take file (.c3d, .trc, .bvh, .csv)")->required();
   sub->add_flag("--json", *json, "Print JSON (schema in the README)");
-  return [path, json] { return RunGuarded("mocap info", *path, [&] { return RunInfo(*path, *json); }); };
+  AddReadOptions(sub, units.get());
+  return [path, json, units] { return RunGuarded("mocap info", *path, [&] { return RunInfo(*path, *json, *units); }); };
 }
 
 }  // namespace mocap::tool

@@ -15,6 +15,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "read_options.h"
 #include "edit_json.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
@@ -26,6 +27,7 @@ namespace mocap::tool {
 namespace {
 
 struct PlotArgs {
+  std::string units;  // --units: a CSV input's units
   std::string input, out, edits, view = "front";
   std::vector<std::string> markers;
   double time_s = -1.0;
@@ -48,7 +50,7 @@ int RunPlot(const PlotArgs& args) {
     fmt::print(stderr, "mocap plot: {}\n", s.message());
     return RefusalExitCode(s);
   }
-  Result<TakeRead> read = ReadTake(args.input);
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
   if (!read.ok()) {
     fmt::print(stderr, "mocap plot: {}\n", read.status().ToString());
     return 1;
@@ -138,6 +140,7 @@ Command AddPlot(CLI::App& app) {
       ->check(FinitePositive());
   sub->add_option("--width", args->width_px, "Width of every picture in pixels (default 960)")->check(CLI::Range(320, 4000));
   sub->add_option("--first", args->first, "With --edits: apply only the first N edits")->check(CLI::NonNegativeNumber);
+  AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap plot", args->input, [&] { return RunPlot(*args); }); };
 }
 

@@ -10,6 +10,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "read_options.h"
 #include "mocap/fit/interpolate.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
@@ -20,6 +21,7 @@ namespace mocap::tool {
 namespace {
 
 struct ResampleArgs {
+  std::string units;  // --units: a CSV input's units
   std::string input, output;
   double rate_hz = 0.0;
   std::vector<std::string> markers;
@@ -33,7 +35,7 @@ int RunResample(const ResampleArgs& args) {
     fmt::print(stderr, "mocap resample: {}\n", s.message());
     return RefusalExitCode(s);
   }
-  Result<TakeRead> read = ReadTake(args.input);
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
   if (!read.ok()) {
     fmt::print(stderr, "mocap resample: {}\n", read.status().ToString());
     return 1;
@@ -85,6 +87,7 @@ Command AddResample(CLI::App& app) {
       ->check(FrameRate());
   sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
   sub->add_flag("--exact", args->exact, "Invert arc length by Newton at every frame instead of the table");
+  AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap resample", args->input, [&] { return RunResample(*args); }); };
 }
 

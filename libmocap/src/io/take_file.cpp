@@ -64,7 +64,7 @@ const char* TakeFormatName(TakeFormat format) {
   return "unknown";
 }
 
-Result<TakeRead> ReadTake(const std::string& path) {
+Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& options) {
   const TakeFormat format = FormatForPath(path);
   if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) return id.status();
   Result<TakeRead> read = Unsupported(path);
@@ -73,7 +73,9 @@ Result<TakeRead> ReadTake(const std::string& path) {
       // mocap's layout or a Vicon Nexus export, told apart by the first line.
       Result<std::string> text = ReadFileToString(path);
       if (!text.ok()) return text.status();
-      read = LooksLikeViconCsv(*text) ? ParseViconCsv(*text, path) : ParseCsv(*text, path);
+      CsvReadOptions csv;
+      csv.units = options.csv_units;
+      read = ParseCsv(*text, path, csv);  // a Vicon Nexus export is told apart by its first line
       break;
     }
     case TakeFormat::kC3d: read = ReadC3d(path); break;
@@ -82,6 +84,10 @@ Result<TakeRead> ReadTake(const std::string& path) {
     case TakeFormat::kUnknown: break;
   }
   if (!read.ok()) return read;
+  if (options.csv_units && format != TakeFormat::kCsv) {
+    read->warnings.push_back(std::string("the units option is for CSV files; this ") + TakeFormatName(format) +
+                             " file states its own units, which are used");
+  }
   if (read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
   if (Status s = CheckCoordinates(read->take, path); !s.ok()) return s;
   return read;

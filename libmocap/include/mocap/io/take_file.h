@@ -2,6 +2,7 @@
 // (mocap's layout, see csv.h, or a Vicon Nexus export, see vicon_csv.h), .c3d, .trc, .bvh.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,16 @@ enum class TakeFormat { kUnknown, kCsv, kC3d, kTrc, kBvh };
 TakeFormat FormatForPath(const std::string& path);
 const char* TakeFormatName(TakeFormat format);
 
-// The path must name a regular file (a folder, FIFO or device is an error saying so).
-Result<TakeRead> ReadTake(const std::string& path);
+struct ReadTakeOptions {
+  // The units of a CSV file's coordinates, over what the file says (a warning when the two
+  // differ). Unset (the default): the file decides, mm when it says nothing. C3D, TRC and BVH
+  // state their own units; for them this is ignored, with a warning.
+  std::optional<CsvUnits> csv_units;
+};
+
+// The path must name a regular file (a folder, FIFO or device is an error saying so), and
+// every coordinate must lie within kMaxCoordinateMm (take/limits.h).
+Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& options = {});
 // The bytes WriteTake writes for the path's format, without writing them (for callers that
 // stage several outputs and commit them together, see output_files.h).
 Result<std::string> FormatTake(const Take& take, const std::string& path,
