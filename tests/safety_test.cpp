@@ -319,7 +319,13 @@ std::string WithCoordinate(const std::string& sample, const std::string& value) 
 TEST_F(SafetyTest, AWildCoordinateIsNeverAnAllocation) {
   // 1e12 mm: data (resample keeps it, clean removes it as a spike), within 2 GB of memory.
   Write(dir_ / "big.csv", WithCoordinate(Read(take_), "1e12"));
+  // A cap on the address space shows that no allocation runs away; AddressSanitizer reserves
+  // terabytes of address space up front, so its build runs without the cap.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string limit;
+#else
   const std::string limit = "ulimit -v 2000000 && ";
+#endif
   ToolRun r = Shell("cd " + dir_.string() + " && " + limit + MOCAP_BIN_DIR "/mocap resample big.csv -o big_out.csv 2>&1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   r = Shell("cd " + dir_.string() + " && " + limit + MOCAP_BIN_DIR "/mocap clean big.csv -o big_clean.csv --report big.json -q 2>&1");

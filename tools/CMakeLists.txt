@@ -5,6 +5,7 @@
 add_library(mocap_jobs STATIC
   mocap/batch_takes.cpp
   mocap/clean_job.cpp
+  mocap/clean_options.cpp
   mocap/cli_checks.cpp
   mocap/edit_json.cpp
   mocap/json_text.cpp

@@ -11,6 +11,7 @@
 #include "mocap/clean/clean.h"
 #include "mocap/io/take_file.h"
 #include "mocap/status.h"
+#include "clean_options.h"
 #include "output_plan.h"
 
 namespace mocap::tool {
@@ -46,14 +47,5 @@ CleanJobResult RunCleanJob(const CleanJob& job);
 // The report as JSON (frames in the file's own numbering), and a one-screen text summary.
 nlohmann::ordered_json CleanReportJson(const CleanJob& job, const CleanJobResult& result);
 std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result);
-
-// The cleanup options from a JSON object (a --config file, or a manifest entry's
-// "options"): tolerance_mm, max_gap_s, rate_hz, outlier_sigmas, remove_outliers,
-// sharp_turn_deg, mostly_missing_fraction. Unknown keys are errors naming `where`.
-Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, CleanOptions* options);
-// The same from a --config file; errors name the file.
-Status ReadCleanOptionsFile(const std::string& path, CleanOptions* options);
-// The options as the report's "options" object.
-nlohmann::ordered_json CleanOptionsJson(const CleanOptions& options);
 
 }  // namespace mocap::tool
