@@ -428,5 +428,306 @@ TEST(C3dCorruption, EachFaultHasItsSpecificError) {
   EXPECT_FALSE(ParseC3d(cut, "cut.c3d", strict).ok());
 }
 
+// Records of the parameter section as stored, for tests that patch one: where a record
+// starts, where its 16-bit offset to the next one is, and where its data begins.
+struct StoredRecord {
+  int group_id;  // the group's id for a group record (stored as -id), the parameter's group
+                 // otherwise
+  bool is_group;
+  std::string name;
+  size_t start, offset_at, data_at;
+};
+
+bool BigEndian(const std::string& b) {
+  return static_cast<uint8_t>(b[(static_cast<uint8_t>(b[0]) - 1) * 512 + 3]) == 86;
+}
+
+int LoadWord(const std::string& b, size_t at) {
+  const int lo = static_cast<uint8_t>(b[at]), hi = static_cast<uint8_t>(b[at + 1]);
+  return static_cast<int16_t>(BigEndian(b) ? (lo << 8) | hi : lo | (hi << 8));
+}
+
+void StoreWord(std::string* b, size_t at, int value) {
+  const uint16_t v = static_cast<uint16_t>(value);
+  (*b)[at] = static_cast<char>(BigEndian(*b) ? v >> 8 : v & 0xFF);
+  (*b)[at + 1] = static_cast<char>(BigEndian(*b) ? v & 0xFF : v >> 8);
+}
+
+std::vector<StoredRecord> StoredRecords(const std::string& b) {
+  std::vector<StoredRecord> out;
+  size_t p = (static_cast<uint8_t>(b[0]) - 1) * 512 + 4;
+  while (p + 2 <= b.size() && b[p] != 0) {
+    const size_t n = static_cast<size_t>(std::abs(static_cast<int8_t>(b[p])));
+    const int id = static_cast<int8_t>(b[p + 1]);
+    StoredRecord r{std::abs(id), id < 0, b.substr(p + 2, n), p, p + 2 + n, 0};
+    r.data_at =
+        id < 0 ? r.offset_at + 2 : r.offset_at + 4 + static_cast<uint8_t>(b[r.offset_at + 3]);
+    out.push_back(r);
+    const int to_next = LoadWord(b, r.offset_at);
+    if (to_next <= 0) break;
+    p = r.offset_at + static_cast<size_t>(to_next);
+  }
+  return out;
+}
+
+const StoredRecord& FindStored(const std::vector<StoredRecord>& records, const std::string& group,
+                               const std::string& name) {
+  int id = 0;
+  for (const StoredRecord& r : records) {
+    if (r.is_group && r.name == group) id = r.group_id;
+  }
+  for (const StoredRecord& r : records) {
+    if (!r.is_group && r.group_id == id && r.name == name) return r;
+  }
+  ADD_FAILURE() << "no " << group << ":" << name;
+  return records.front();
+}
+
+std::string ReadCapture(const std::string& file) {
+  return ReadFileToString(CapturePath(file)).value();
+}
+
+std::string WarningWith(const TakeRead& r, const std::string& part) {
+  for (const std::string& w : r.warnings) {
+    if (w.find(part) != std::string::npos) return w;
+  }
+  return "";
+}
+
+// POINT:USED disagreeing with the header's count (word 2): the one whose frames fill the
+// data section is read, with a warning; neither is an error.
+TEST(C3dPointCount, TheCountTheDataSupportsIsReadWithAWarning) {
+  MOCAP_NEED_CAPTURE_DATA();
+  struct Case {
+    const char* file;
+    int points;
+    const char* used_wrong;    // the warning when POINT:USED is points + 1
+    const char* header_wrong;  // the warning when the header says points + 1
+  } cases[] = {
+      // DEC integers: 487 frames of 2 x (4 x 33 + 280) bytes in 401408 bytes.
+      {"btk_Gait.c3d", 33,
+       "POINT:USED is 34 but the header says 33 points; reading 33 (the header's count), the count "
+       "the data "
+       "supports: the data section holds 401408 bytes from byte 5120 to the end of the file; 487 "
+       "frames of 33 "
+       "points need 401288 bytes, 487 frames of 34 points need 405184 bytes; 33 labels",
+       "POINT:USED is 33 but the header says 34 points; reading 33 (POINT:USED), the count the "
+       "data supports"},
+      // Intel floats: 580 frames of 4 x (4 x 51 + 760) bytes.
+      {"ezc3d_Vicon.c3d", 51,
+       "POINT:USED is 52 but the header says 51 points; reading 51 (the header's count)",
+       "POINT:USED is 51 but the header says 52 points; reading 51 (POINT:USED)"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const std::string good = ReadCapture(c.file);
+    const TakeRead original = ParseC3d(good, c.file).value();
+    const size_t used_at = FindStored(StoredRecords(good), "POINT", "USED").data_at;
+    ASSERT_EQ(LoadWord(good, used_at), c.points);
+    ASSERT_EQ(LoadWord(good, 2), c.points);
+
+    std::string used_wrong = good;
+    StoreWord(&used_wrong, used_at, c.points + 1);
+    Result<TakeRead> a = ParseC3d(used_wrong, "used.c3d");
+    ASSERT_TRUE(a.ok()) << a.status().ToString();
+    ExpectSameSamples(original.take, a->take);
+    EXPECT_EQ(a->take.c3d->analog, original.take.c3d->analog);
+    EXPECT_NE(WarningWith(*a, c.used_wrong), "") << ::testing::PrintToString(a->warnings);
+
+    std::string header_wrong = good;
+    StoreWord(&header_wrong, 2, c.points + 1);
+    Result<TakeRead> b = ParseC3d(header_wrong, "header.c3d");
+    ASSERT_TRUE(b.ok()) << b.status().ToString();
+    ExpectSameSamples(original.take, b->take);
+    EXPECT_NE(WarningWith(*b, c.header_wrong), "") << ::testing::PrintToString(b->warnings);
+
+    std::string both_wrong = used_wrong;
+    StoreWord(&both_wrong, 2, c.points + 2);
+    Result<TakeRead> e = ParseC3d(both_wrong, "both.c3d");
+    ASSERT_FALSE(e.ok());
+    const std::string expected = "both.c3d: byte 2: POINT:USED is " + std::to_string(c.points + 1) +
+                                 " but the header says " + std::to_string(c.points + 2) +
+                                 " points, and neither fits the data";
+    EXPECT_EQ(e.status().message().rfind(expected, 0), 0u) << e.status().message();
+  }
+}
+
+TEST(C3dPointCount, TheLabelsDecideWhenBothCountsFitAShortTake) {
+  // 11 points over 2 frames (4 x 4 x 11 x 2 = 352 bytes in one padded block): 12 points
+  // would fit that block too, so the 11 labels decide.
+  Take t;
+  t.frame_rate_hz = 60.0;
+  for (int i = 0; i < 11; ++i) {
+    Track tr;
+    tr.name = "M" + std::to_string(i);
+    tr.positions_mm.setConstant(2, 3, 10.0 * i);
+    t.tracks.push_back(tr);
+  }
+  const std::string good = FormatC3d(t).value();
+  const TakeRead original = ParseC3d(good, "short.c3d").value();
+  std::string patched = good;
+  StoreWord(&patched, FindStored(StoredRecords(good), "POINT", "USED").data_at, 12);
+  const TakeRead r = ParseC3d(patched, "short.c3d").value();
+  ExpectSameSamples(original.take, r.take);
+  EXPECT_NE(
+      WarningWith(r, "POINT:USED is 12 but the header says 11 points; both fit the data section"),
+      "");
+  EXPECT_NE(WarningWith(r, "reading 11, the number of labels"), "")
+      << ::testing::PrintToString(r.warnings);
+}
+
+// A record whose offset runs past the parameter section: the last record with its offset in
+// the other byte order is read as the last; elsewhere the offset stays an error.
+TEST(C3dParameters, AnOffsetPastTheSectionEndsItWhenNothingFollows) {
+  MOCAP_NEED_CAPTURE_DATA();
+  // MIPS (big-endian) integer and float, and Intel: the last record, ANALOG:RATE, points 33
+  // bytes on (0x0021); stored the other way round that reads 0x2100 = 8448.
+  for (const char* file :
+       {"c3dorg_s01_Eb015si.c3d", "c3dorg_s01_Eb015sr.c3d", "c3dorg_s01_Eb015pi.c3d"}) {
+    SCOPED_TRACE(file);
+    const std::string good = ReadCapture(file);
+    const TakeRead original = ParseC3d(good, file).value();
+    const std::vector<StoredRecord> records = StoredRecords(good);
+    const StoredRecord& last = records.back();
+    ASSERT_EQ(last.name, "RATE");
+    ASSERT_EQ(LoadWord(good, last.offset_at), 33);
+    std::string swapped = good;
+    std::swap(swapped[last.offset_at], swapped[last.offset_at + 1]);
+    Result<TakeRead> r = ParseC3d(swapped, "swapped.c3d");
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ExpectSameSamples(original.take, r->take);
+    EXPECT_EQ(r->take.c3d->analog, original.take.c3d->analog);
+    ASSERT_EQ(r->take.c3d->parameters.size(), original.take.c3d->parameters.size());
+    EXPECT_EQ(r->take.c3d->Find("ANALOG", "RATE")->Numbers(),
+              original.take.c3d->Find("ANALOG", "RATE")->Numbers());
+    EXPECT_EQ(r->take.c3d->groups.size(), original.take.c3d->groups.size());
+    const std::string expected =
+        "swapped.c3d: byte " + std::to_string(last.offset_at) +
+        " (parameter section): record 'RATE' points 8448 bytes on to its successor, past "
+        "the end of the parameter section (byte 5120); nothing follows its contents, so "
+        "it is taken as the last record";
+    EXPECT_NE(WarningWith(*r, expected), "") << ::testing::PrintToString(r->warnings);
+
+    // The same offset on a record that others follow is still refused, as is one pointing back.
+    std::string middle = good;
+    const StoredRecord& used = FindStored(records, "POINT", "USED");
+    StoreWord(&middle, used.offset_at, 8448);
+    Result<TakeRead> m = ParseC3d(middle, "middle.c3d");
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.status().message().find(
+                  "record 'USED' points 8448 bytes on to its successor, past the parameter "
+                  "section and the start of the data (byte 5120), and more records follow it"),
+              std::string::npos)
+        << m.status().message();
+    std::string back = good;
+    StoreWord(&back, used.offset_at, -20);
+    Result<TakeRead> k = ParseC3d(back, "back.c3d");
+    ASSERT_FALSE(k.ok());
+    EXPECT_NE(k.status().message().find(
+                  "record 'USED' points -20 bytes back; the offset to the next record must "
+                  "point forward"),
+              std::string::npos)
+        << k.status().message();
+  }
+}
+
+// Rates: POINT:RATE where it is a frame rate in (0, 1e6] Hz, else the header's with a
+// warning, else an error naming both (numbers printed %g style).
+TEST(C3dLimits, FrameRatesOutsideTheSaneRangeAreRefusedOrReplaced) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string good = ReadCapture("c3dorg_s01_Eb015pr.c3d");  // Intel float, 50 Hz
+  const size_t rate_at = FindStored(StoredRecords(good), "POINT", "RATE").data_at;
+  auto patched = [&](float parameter, float header) {
+    std::string b = good;
+    std::memcpy(&b[rate_at], &parameter, 4);  // Intel: little-endian IEEE, as this machine
+    std::memcpy(&b[20], &header, 4);          // header word 11
+    return b;
+  };
+  const TakeRead fine = ParseC3d(patched(1e9f, 50.0f), "fast.c3d").value();
+  EXPECT_EQ(fine.take.frame_rate_hz, 50.0);
+  EXPECT_NE(WarningWith(fine,
+                        "POINT:RATE is 1e+09 Hz, not a frame rate in (0, 1e+06] Hz; following the "
+                        "header's 50 Hz"),
+            "")
+      << ::testing::PrintToString(fine.warnings);
+  struct Case {
+    float parameter, header;
+    const char* expected;
+  } cases[] = {
+      {NAN, 0.0f,
+       "bad.c3d: byte 20: POINT:RATE is nan Hz and the header's frame rate (word 11) is 0 Hz; "
+       "expected a "
+       "frame rate in (0, 1e+06] Hz"},
+      {-50.0f, -50.0f, "POINT:RATE is -50 Hz and the header's frame rate (word 11) is -50 Hz"},
+      {1099511627776.0f, INFINITY,
+       "POINT:RATE is 1099511627776 Hz and the header's frame rate (word 11) is inf Hz"},
+      {0.0f, 1e9f,
+       "bad.c3d: byte 20: the header's frame rate (word 11) is 1e+09 Hz; expected a frame rate in "
+       "(0, "
+       "1e+06] Hz"},
+  };
+  for (const Case& c : cases) {
+    Result<TakeRead> r = ParseC3d(patched(c.parameter, c.header), "bad.c3d");
+    ASSERT_FALSE(r.ok()) << c.expected;
+    EXPECT_NE(r.status().message().find(c.expected), std::string::npos) << r.status().message();
+    EXPECT_LT(r.status().message().size(), 200u) << r.status().message();
+  }
+}
+
+// Counts never size an allocation beyond the bytes present: frames come from the data
+// section, points and analog channels are 16-bit and must fill it.
+TEST(C3dLimits, AbsurdCountsAreReadFromTheBytesPresentOrRefused) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string good = ReadCapture("c3dorg_s01_Eb015pi.c3d");
+  const std::vector<StoredRecord> records = StoredRecords(good);
+  // POINT:FRAMES at its 16-bit maximum: the 450 frames held (and the spare one) are read.
+  std::string frames = good;
+  StoreWord(&frames, FindStored(records, "POINT", "FRAMES").data_at, 65535);
+  StoreWord(&frames, 8, 65535);  // header word 5, the last frame
+  const TakeRead f = ParseC3d(frames, "frames.c3d").value();
+  EXPECT_EQ(f.take.FrameCount(), 451);
+  EXPECT_NE(WarningWith(f, "after 451 complete frames of the 65535 it declares"), "");
+  // Points: 65535 on both sides leaves no room for a frame; as many tracks, no samples.
+  std::string points = good;
+  StoreWord(&points, FindStored(records, "POINT", "USED").data_at, 65535);
+  StoreWord(&points, 2, 65535);
+  const TakeRead p = ParseC3d(points, "points.c3d").value();
+  EXPECT_EQ(p.take.tracks.size(), 65535u);
+  EXPECT_EQ(p.take.FrameCount(), 0);
+  // ANALOG:USED and the header's analog values at their maxima: one frame fits.
+  std::string analog = good;
+  StoreWord(&analog, FindStored(records, "ANALOG", "USED").data_at, 65535);
+  StoreWord(&analog, 4, 65535);   // header word 3
+  StoreWord(&analog, 18, 65535);  // header word 10: samples per frame, 65535 x 65535 beyond 32 bits
+  const TakeRead a = ParseC3d(analog, "analog.c3d").value();
+  EXPECT_EQ(a.take.FrameCount(), 1);
+  EXPECT_EQ(a.take.c3d->analog.cols(), 65535);
+  EXPECT_EQ(a.take.c3d->analog_samples_per_frame, 1);
+}
+
+// Labels are bytes: a Latin-1 label (0xE9, not UTF-8) is read and written back as it is.
+TEST(C3dLabels, NonUtf8LabelsAreKeptByteForByte) {
+  MOCAP_NEED_CAPTURE_DATA();
+  for (const char* file :
+       {"c3dorg_s01_Eb015pi.c3d", "c3dorg_s01_Eb015sr.c3d", "c3dorg_s01_Eb015vr.c3d"}) {
+    SCOPED_TRACE(file);
+    std::string bytes = ReadCapture(file);
+    const Take original = ParseC3d(bytes, file).value().take;
+    const size_t labels_at = FindStored(StoredRecords(bytes), "POINT", "LABELS").data_at;
+    bytes[labels_at + 1] = '\xE9';  // the second character of the first label
+    const Take latin = ParseC3d(bytes, "latin1.c3d").value().take;
+    std::string expected = original.tracks[0].name;
+    expected[1] = '\xE9';
+    EXPECT_EQ(latin.tracks[0].name, expected);
+    for (size_t k = 1; k < latin.tracks.size(); ++k)
+      EXPECT_EQ(latin.tracks[k].name, original.tracks[k].name);
+    const std::string written = FormatC3d(latin).value();
+    EXPECT_NE(written.find(expected), std::string::npos);
+    const Take back = ParseC3d(written, "back.c3d").value().take;
+    EXPECT_EQ(back.tracks[0].name, expected);
+    EXPECT_EQ(back.c3d->Find("POINT", "LABELS")->data, latin.c3d->Find("POINT", "LABELS")->data);
+  }
+}
+
 }  // namespace
 }  // namespace mocap

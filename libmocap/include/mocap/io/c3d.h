@@ -16,6 +16,21 @@
 //     for "unused", reads as -1: such x = y = z = 0 samples are gaps), or
 //   - a coordinate is NaN or infinite.
 // A real coordinate of (0, 0, 0) with a valid residual stays a valid sample.
+// Damaged files the reader still reads, with a warning in TakeRead::warnings:
+//   - POINT:USED disagreeing with the header's point count (word 2): the count whose
+//     declared frames fill the data section (they fit, and less than one frame and one
+//     512-byte block remain) is read; when both do, the one the labels match, else
+//     POINT:USED. Neither: an error.
+//   - A record whose offset to the next points past the parameter section: when nothing
+//     follows its contents (a zero byte, the end of the records) it is the last record (a
+//     writer that stored that offset in the other byte order); otherwise an error, as are
+//     offsets that point back.
+//   - POINT:RATE outside (0, 1e6] Hz: the header's rate if that is a frame rate; a frame
+//     rate must be finite and within that range (kMaxFrameRateHz), else an error.
+//   - Frame counts beyond the data: the complete frames held (see allow_truncated); counts
+//     never size an allocation beyond the bytes present.
+// Labels are bytes: kept exactly as stored (Latin-1, UTF-8 or anything else) and written back
+// the same; nothing is transcoded.
 // Everything else (parameters, analog samples, header events, camera masks, processor and
 // storage) goes into Take::c3d for the writer.
 #pragma once

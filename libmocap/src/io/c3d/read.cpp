@@ -8,10 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <optional>
 #include <limits>
+#include <optional>
 
 #include "byte_order.h"
+#include "internal/read_limits.h"
 #include "internal/units.h"
 #include "mocap/io/c3d.h"
 #include "parameters.h"
@@ -22,9 +23,21 @@ namespace {
 using internal::LoadF32;
 using internal::LoadI16;
 using internal::LoadU16;
+using internal::Readable;
 
 constexpr size_t kBlock = internal::kC3dBlockBytes;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The header's point count is a 16-bit word, and POINT:USED an int16 read as unsigned.
+constexpr size_t kMaxPoints = 65535;
+
+// Whether `frames` frames of `frame_bytes` each fill a data section of `data_bytes`: they
+// fit, and what remains is less than one more frame and one block (writers pad the last
+// block, and some leave a spare frame).
+bool FillsData(uint64_t data_bytes, int64_t frames, uint64_t frame_bytes) {
+  if (frame_bytes == 0) return data_bytes < kBlock;
+  const uint64_t need = static_cast<uint64_t>(frames) * frame_bytes;
+  return need <= data_bytes && data_bytes - need < frame_bytes + kBlock;
+}
 
 // Where the bytes come from: a whole buffer in memory, or a file read piece by piece so that
 // a large file never sits in memory twice.
@@ -271,23 +284,31 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   }
 
   // Layout: parameters first, the header where a parameter is absent or zero.
-  const std::optional<int64_t> used = Count(record, "POINT", "USED");
-  const int points = used ? static_cast<int>(*used) : header_points;
-  if (used && static_cast<int>(*used) != header_points) {
-    warn("POINT:USED is " + std::to_string(points) + " but the header says " + std::to_string(header_points) +
-         " points; following POINT:USED");
-  }
   double scale = header_scale;
   if (const std::optional<double> s = Real(record, "POINT", "SCALE")) scale = *s;
   if (!std::isfinite(scale) || scale == 0.0) {
-    return error(12, "the point scale factor is " + std::to_string(scale) + "; expected a non-zero number");
+    return error(12,
+                 "the point scale factor is " + Readable(scale) + "; expected a non-zero number");
   }
   record.point_scale = scale;
   record.float_storage = scale < 0.0;
   double rate = header_rate;
-  if (const std::optional<double> r = Real(record, "POINT", "RATE"); r && *r > 0.0) rate = *r;
-  if (!(rate > 0.0) || !std::isfinite(rate)) {
-    return error(20, "the frame rate is " + std::to_string(rate) + "; expected a positive number of Hz");
+  if (const std::optional<double> r = Real(record, "POINT", "RATE"); r && *r != 0.0) {
+    if (internal::IsSaneFrameRate(*r)) {
+      rate = *r;
+    } else if (internal::IsSaneFrameRate(header_rate)) {
+      warn("POINT:RATE is " + Readable(*r) + " Hz, not a frame rate in " +
+           internal::SaneFrameRateRange() + "; following the header's " + Readable(header_rate) +
+           " Hz");
+    } else {
+      return error(20, "POINT:RATE is " + Readable(*r) +
+                           " Hz and the header's frame rate (word 11) is " + Readable(header_rate) +
+                           " Hz; expected a frame rate in " + internal::SaneFrameRateRange());
+    }
+  }
+  if (!internal::IsSaneFrameRate(rate)) {
+    return error(20, "the header's frame rate (word 11) is " + Readable(rate) +
+                         " Hz; expected a frame rate in " + internal::SaneFrameRateRange());
   }
   int data_start = header_data_start;
   if (const std::optional<int64_t> d = Count(record, "POINT", "DATA_START"); d && *d > 0 && *d <= 65535) {
@@ -335,6 +356,100 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
       first_frame_number = *start;
     }
   }
+  // Analog: the header's count per frame fixes the layout; ANALOG:USED names the channels.
+  const int analog_per_frame = header_analog_per_frame;
+  int channels = 0, samples_per_frame = 0;
+  if (analog_per_frame > 0) {
+    samples_per_frame = header_analog_samples > 0 ? header_analog_samples : 1;
+    if (const std::optional<int64_t> a = Count(record, "ANALOG", "USED"); a && *a > 0 && *a <= analog_per_frame) {
+      channels = static_cast<int>(*a);
+      if (int64_t{channels} * samples_per_frame != analog_per_frame &&
+          analog_per_frame % channels == 0) {
+        samples_per_frame = analog_per_frame / channels;
+      }
+    } else {
+      channels = analog_per_frame / samples_per_frame;
+    }
+    if (int64_t{channels} * samples_per_frame != analog_per_frame) {
+      return error(4, "the header's " + std::to_string(analog_per_frame) + " analog values per frame are not " +
+                          std::to_string(channels) + " channels x " + std::to_string(samples_per_frame) + " samples");
+    }
+  }
+  record.analog_samples_per_frame = samples_per_frame;
+  bool unsigned_analog = false;
+  if (const C3dParameter* f = record.Find("ANALOG", "FORMAT")) {
+    const std::vector<std::string> v = f->Strings();
+    unsigned_analog = !v.empty() && v[0] == "UNSIGNED";
+  }
+
+  // Labels: POINT:LABELS, LABELS2, ... in order (files may carry spare ones).
+  std::vector<std::string> labels;
+  for (int k = 1; labels.size() <= kMaxPoints; ++k) {
+    const std::string name = k == 1 ? "LABELS" : "LABELS" + std::to_string(k);
+    const C3dParameter* p = record.Find("POINT", name);
+    if (p == nullptr) break;
+    for (std::string& s : p->Strings()) labels.push_back(std::move(s));
+  }
+
+  // Data section.
+  const size_t word_size = record.float_storage ? 4 : 2;
+  auto frame_bytes_for = [&](int64_t n) {
+    return word_size * (4 * static_cast<size_t>(n) + static_cast<size_t>(analog_per_frame));
+  };
+  const uint64_t data_offset = static_cast<uint64_t>(data_start - 1) * kBlock;
+  if (data_offset > size) {
+    return error(16, "the data section starts at block " + std::to_string(data_start) + " (" + At(data_offset) +
+                         "), past the end of the file (" + std::to_string(size) + " bytes)");
+  }
+  const uint64_t data_bytes = size - data_offset;
+
+  // Points: POINT:USED, or the header's count (word 2) where it is absent. When the two
+  // disagree, the one whose frames fill the data section is read (FillsData), the labels
+  // deciding when both do (a short take) and POINT:USED when they do not either.
+  const std::optional<int64_t> used = Count(record, "POINT", "USED");
+  int64_t points = used ? *used : header_points;
+  if (used && *used != header_points) {
+    const int64_t u = *used, h = header_points;
+    const bool u_fits = u <= static_cast<int64_t>(kMaxPoints) &&
+                        FillsData(data_bytes, declared_frames, frame_bytes_for(u));
+    const bool h_fits = FillsData(data_bytes, declared_frames, frame_bytes_for(h));
+    const int64_t labelled = static_cast<int64_t>(labels.size());
+    const std::string both = "POINT:USED is " + std::to_string(u) + " but the header says " +
+                             std::to_string(h) + " points";
+    auto need = [&](int64_t n) {
+      return std::to_string(declared_frames) + " frames of " + std::to_string(n) + " points need " +
+             std::to_string(static_cast<uint64_t>(declared_frames) * frame_bytes_for(n)) + " bytes";
+    };
+    const std::string data = "the data section holds " + std::to_string(data_bytes) +
+                             " bytes from " + At(data_offset) + " to the end of the file";
+    if (!u_fits && !h_fits) {
+      return error(2,
+                   both + ", and neither fits the data: " + data + "; " + need(u) + ", " + need(h));
+    }
+    if (u_fits && h_fits) {
+      points = labelled == h ? h : u;
+      warn(both + "; both fit the data section (" + data + "); reading " + std::to_string(points) +
+           (labelled == h ? ", the number of labels" : ", following POINT:USED"));
+    } else {
+      points = u_fits ? u : h;
+      warn(both + "; reading " + std::to_string(points) +
+           (u_fits ? " (POINT:USED)" : " (the header's count)") +
+           ", the count the data supports: " + data + "; " + need(points) + ", " +
+           need(u_fits ? h : u) + "; " + std::to_string(labelled) + " labels");
+    }
+  }
+  if (points > static_cast<int64_t>(kMaxPoints)) {
+    return error(2, "POINT:USED is " + std::to_string(points) + "; a C3D file holds at most " +
+                        std::to_string(kMaxPoints) + " points");
+  }
+  if (static_cast<int64_t>(labels.size()) < points) {
+    warn(std::to_string(points - static_cast<int64_t>(labels.size())) + " of " +
+         std::to_string(points) + " points have no label; naming them POINTn");
+    for (int64_t i = static_cast<int64_t>(labels.size()); i < points; ++i)
+      labels.push_back("POINT" + std::to_string(i + 1));
+  }
+  labels.resize(static_cast<size_t>(points));
+
   // Units.
   record.units = "mm";
   if (const C3dParameter* u = record.Find("POINT", "UNITS")) {
@@ -347,57 +462,11 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   record.unit_to_mm = internal::LengthUnitToMm(record.units, &known_unit);
   if (!known_unit) warn("unknown POINT:UNITS '" + record.units + "'; taking the coordinates as mm");
 
-  // Analog: the header's count per frame fixes the layout; ANALOG:USED names the channels.
-  const int analog_per_frame = header_analog_per_frame;
-  int channels = 0, samples_per_frame = 0;
-  if (analog_per_frame > 0) {
-    samples_per_frame = header_analog_samples > 0 ? header_analog_samples : 1;
-    if (const std::optional<int64_t> a = Count(record, "ANALOG", "USED"); a && *a > 0 && *a <= analog_per_frame) {
-      channels = static_cast<int>(*a);
-      if (channels * samples_per_frame != analog_per_frame && analog_per_frame % channels == 0) {
-        samples_per_frame = analog_per_frame / channels;
-      }
-    } else {
-      channels = analog_per_frame / samples_per_frame;
-    }
-    if (channels * samples_per_frame != analog_per_frame) {
-      return error(4, "the header's " + std::to_string(analog_per_frame) + " analog values per frame are not " +
-                          std::to_string(channels) + " channels x " + std::to_string(samples_per_frame) + " samples");
-    }
-  }
-  record.analog_samples_per_frame = samples_per_frame;
-  bool unsigned_analog = false;
-  if (const C3dParameter* f = record.Find("ANALOG", "FORMAT")) {
-    const std::vector<std::string> v = f->Strings();
-    unsigned_analog = !v.empty() && v[0] == "UNSIGNED";
-  }
-
-  // Labels: POINT:LABELS, LABELS2, ... in order.
-  std::vector<std::string> labels;
-  for (int k = 1; static_cast<int>(labels.size()) < points; ++k) {
-    const std::string name = k == 1 ? "LABELS" : "LABELS" + std::to_string(k);
-    const C3dParameter* p = record.Find("POINT", name);
-    if (p == nullptr) break;
-    for (std::string& s : p->Strings()) labels.push_back(std::move(s));
-  }
-  if (static_cast<int>(labels.size()) < points) {
-    warn(std::to_string(points - static_cast<int>(labels.size())) + " of " + std::to_string(points) +
-         " points have no label; naming them POINTn");
-    for (int i = static_cast<int>(labels.size()); i < points; ++i) labels.push_back("POINT" + std::to_string(i + 1));
-  }
-  labels.resize(static_cast<size_t>(points));
-
-  // Data section.
-  const size_t word_size = record.float_storage ? 4 : 2;
-  const size_t frame_bytes = word_size * (4 * static_cast<size_t>(points) + static_cast<size_t>(analog_per_frame));
-  const uint64_t data_offset = static_cast<uint64_t>(data_start - 1) * kBlock;
-  if (data_offset > size) {
-    return error(16, "the data section starts at block " + std::to_string(data_start) + " (" + At(data_offset) +
-                         "), past the end of the file (" + std::to_string(size) + " bytes)");
-  }
+  // Frames: as declared, or those the data section holds (never more).
+  const size_t frame_bytes = frame_bytes_for(points);
   int64_t frames = declared_frames;
   if (frame_bytes > 0) {
-    const int64_t available = static_cast<int64_t>((size - data_offset) / frame_bytes);
+    const int64_t available = static_cast<int64_t>(data_bytes / frame_bytes);
     if (available < declared_frames) {
       const std::string what = "the file ends at " + At(size) + " after " + std::to_string(available) +
                                " complete frames of the " + std::to_string(declared_frames) + " it declares";
@@ -424,8 +493,10 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   record.camera_masks.resize(frames, points);
   record.analog.resize(frames * samples_per_frame, channels);
 
-  const DecodeLayout layout{points, channels, samples_per_frame, frame_bytes, record.unit_to_mm,
-                             std::abs(scale) * record.unit_to_mm, unsigned_analog};
+  const DecodeLayout layout{static_cast<int>(points), channels,
+                            samples_per_frame,        frame_bytes,
+                            record.unit_to_mm,        std::abs(scale) * record.unit_to_mm,
+                            unsigned_analog};
   // Read in chunks of about 4 MB, so memory stays near the size of the decoded data.
   const int64_t chunk_frames = std::max<int64_t>(1, static_cast<int64_t>((4u << 20) / std::max<size_t>(frame_bytes, 1)));
   std::vector<uint8_t> buffer;

@@ -1,0 +1,33 @@
+// The limits the readers hold every file to, so that no count or rate read from a file can
+// size an allocation beyond what the file holds, and numbers printed readably in their
+// messages (not installed).
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "internal/number_text.h"
+
+namespace mocap::internal {
+
+// A frame rate must be finite and in (0, kMaxFrameRateHz]: the fastest capture systems
+// record a few tens of kHz; anything beyond a MHz is a corrupt field (a BVH 'Frame Time:
+// 1e-12' would otherwise become a 1e12 Hz take).
+constexpr double kMaxFrameRateHz = 1e6;
+
+inline bool IsSaneFrameRate(double rate_hz) {
+  return std::isfinite(rate_hz) && rate_hz > 0.0 && rate_hz <= kMaxFrameRateHz;
+}
+
+// A number for a message in its shortest exact form, %g style where that is shorter:
+// 1e+09, 0.0083333, 50, nan; never 309 digits.
+inline std::string Readable(double value) {
+  std::string out;
+  AppendShortest(&out, value);
+  return out;
+}
+
+// "(0, 1e+06] Hz", for messages.
+inline std::string SaneFrameRateRange() { return "(0, " + Readable(kMaxFrameRateHz) + "] Hz"; }
+
+}  // namespace mocap::internal
