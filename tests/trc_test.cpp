@@ -154,5 +154,93 @@ TEST(Trc, ErrorsNameTheLine) {
   }
 }
 
+TEST(Trc, RatesOutsideTheSaneRangeAreErrorsPrintedReadably) {
+  auto file = [](const std::string& rate, const std::string& rows) {
+    return "PathFileType\t4\t(X/Y/Z)\tr.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n" +
+           rate + "\t100\t3\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n" + rows;
+  };
+  const std::string rows = "1\t0\t1\t2\t3\n2\t0.01\t1\t2\t3\n";
+  struct Case {
+    std::string text;
+    const char* expected;
+  } cases[] = {
+      {file("0", rows), "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found '0'"},
+      {file("-100", rows),
+       "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found '-100'"},
+      {file("1e9", rows),
+       "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found '1e+09'"},
+      {file(std::string(400, '9'), rows),
+       "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found "
+       "'9999999999999999999999999999999999999999...'"},
+      {file("nan", rows), "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found 'nan'"},
+      // A time column stepping 1e-12 s would make a 1e12 Hz take.
+      {file("100", "1\t0\t1\t2\t3\n2\t1e-12\t1\t2\t3\n3\t2e-12\t1\t2\t3\n"),
+       "r.trc:7: field 2 (Time): the Time column steps 1e-12 s (1e+12 Hz); expected a frame rate "
+       "in (0, 1e+06] Hz"},
+  };
+  for (const Case& c : cases) {
+    Result<TakeRead> r = ParseTrc(c.text, "r.trc");
+    ASSERT_FALSE(r.ok()) << c.text.substr(0, 200);
+    EXPECT_NE(r.status().message().find(c.expected), std::string::npos) << r.status().message();
+  }
+}
+
+TEST(Trc, HeaderCountsNeverSizeTheTakeAndGapsAreBounded) {
+  // NumFrames and NumMarkers are only compared with the rows and labels.
+  const std::string text =
+      "PathFileType\t4\t(X/Y/Z)\tc.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n"
+      "100\t100\t1e300\t-5\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0."
+      "01\t1\t2\t3\n";
+  const TakeRead r = ParseTrc(text, "c.trc").value();
+  EXPECT_EQ(r.take.FrameCount(), 2);
+  EXPECT_EQ(r.take.tracks.size(), 1u);
+  // 2,000 markers and rows at 0, 0.01 and 999.99 s: 100,000 frames of the 100 Hz grid, 200
+  // million gap samples (4.8 GB), refused; the same three rows for one marker are read.
+  std::string wide =
+      "PathFileType\t4\t(X/Y/Z)\tw.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n"
+      "100\t100\t2\t2000\tmm\nFrame#\tTime";
+  for (int m = 0; m < 2000; ++m) wide += "\tM" + std::to_string(m) + "\t\t";
+  wide += "\n\t\n";
+  for (const char* t : {"0", "0.01", "999.99"}) {
+    wide += std::string("1\t") + t;
+    for (int m = 0; m < 2000; ++m) wide += "\t1\t2\t3";
+    wide += "\n";
+  }
+  Result<TakeRead> w = ParseTrc(wide, "w.trc");
+  ASSERT_FALSE(w.ok());
+  EXPECT_NE(w.status().message().find(
+                "w.trc:8: field 2 (Time): the 3 rows span 100000 frames of the 100 Hz grid; "
+                "the Time column jumps"),
+            std::string::npos)
+      << w.status().message();
+  const std::string narrow =
+      "PathFileType\t4\t(X/Y/Z)\tn.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n"
+      "100\t100\t2\t1\tmm\nFrame#\tTime\tM\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t1\t2\t3\n"
+      "3\t999.99\t1\t2\t3\n";
+  const Take n = ParseTrc(narrow, "n.trc").value().take;
+  EXPECT_EQ(n.FrameCount(), 100000);
+  EXPECT_EQ(n.tracks[0].ValidCount(), 3);
+}
+
+TEST(Trc, NonUtf8LabelsAreKeptByteForByteAndABomIsSkipped) {
+  // Latin-1 labels: 0xE9 and 0xFB are not UTF-8 on their own.
+  const std::string text =
+      "\xEF\xBB\xBFPathFileType\t4\t(X/Y/Z)\tl.trc\n"
+      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t2\tmm\n"
+      "Frame#\tTime\t\xE9paule\t\t\tGen\xFB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n"
+      "1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\t4\t5\t6\n";
+  const Take t = ParseTrc(text, "l.trc").value().take;
+  ASSERT_EQ(t.tracks.size(), 2u);
+  EXPECT_EQ(t.tracks[0].name, "\xE9paule");
+  EXPECT_EQ(t.tracks[1].name, "Gen\xFB");
+  const std::string written = FormatTrc(t, "l.trc");
+  EXPECT_NE(written.find("Frame#\tTime\t\xE9paule\t\t\tGen\xFB\t\t\n"), std::string::npos)
+      << written;
+  const Take back = ParseTrc(written, "l.trc").value().take;
+  EXPECT_EQ(back.tracks[0].name, t.tracks[0].name);
+  EXPECT_EQ(back.tracks[1].name, t.tracks[1].name);
+  EXPECT_EQ(back.tracks[1].positions_mm, t.tracks[1].positions_mm);
+}
+
 }  // namespace
 }  // namespace mocap

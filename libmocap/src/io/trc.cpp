@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "internal/number_text.h"
+#include "internal/read_limits.h"
 #include "internal/text_lines.h"
 #include "internal/units.h"
 #include "mocap/io/atomic_file.h"
@@ -17,11 +18,31 @@ namespace {
 
 using internal::AppendShortest;
 using internal::ParseFiniteDouble;
+using internal::Readable;
 using internal::TrimSpaces;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Frames of the grid without a row become gaps, within limits that keep a jumping Time
+// column from sizing the take: at most kMaxFramesPerRow frames per row (plus
+// kMaxFramesSlack), and at most kMaxGapSamples gap samples (empty frames x markers) beyond
+// kMaxFramesPerRow times the samples the rows hold.
+constexpr int64_t kMaxFramesPerRow = 16;
+constexpr int64_t kMaxFramesSlack = 100000;
+constexpr int64_t kMaxGapSamples = 10000000;
 // Header fields kept as properties, in the order they are written.
 const char* const kKeptFields[] = {"CameraRate", "OrigDataRate", "OrigDataStartFrame", "OrigNumFrames"};
+
+// A time for a message: six decimals as in the Time column of most files ("0.015000"),
+// "%g" style where that would mislead or run long (1e+300).
+std::string SecondsText(double t) {
+  const double a = std::abs(t);
+  return t == 0.0 || (a >= 1e-3 && a < 1e6) ? std::to_string(t) : Readable(t);
+}
+
+// A field for a message, cut after 40 bytes.
+std::string Shortened(const std::string& field) {
+  return field.size() > 40 ? field.substr(0, 40) + "..." : field;
+}
 
 Status Error(const std::string& source, size_t line, const std::string& what) {
   return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
@@ -52,8 +73,11 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     if (!keys[i].empty()) header[std::string(keys[i])] = i < values.size() ? std::string(values[i]) : "";
   }
   const std::optional<double> data_rate = ParseFiniteDouble(header["DataRate"]);
-  if (!data_rate || *data_rate <= 0.0) {
-    return Error(source, 3, "expected a positive DataRate, found '" + header["DataRate"] + "'");
+  if (!data_rate || !internal::IsSaneFrameRate(*data_rate)) {
+    return Error(source, 3,
+                 "expected a positive DataRate of at most " + Readable(internal::kMaxFrameRateHz) +
+                     " Hz, found '" +
+                     (data_rate ? Readable(*data_rate) : Shortened(header["DataRate"])) + "'");
   }
   bool known_unit = true;
   const std::string units = header.count("Units") ? header["Units"] : "mm";
@@ -133,8 +157,15 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     if (std::abs(step * rate - 1.0) > 0.05) {
       double r = 1.0 / step;
       if (std::abs(r - std::round(r)) < 1e-3 * r) r = std::round(r);
-      warn(row_lines[1], "the Time column steps " + std::to_string(step) + " s (" + std::to_string(r) +
-                             " Hz) but DataRate says " + header["DataRate"] + "; following the Time column");
+      if (!internal::IsSaneFrameRate(r)) {
+        return Error(source, row_lines[1],
+                     "field 2 (Time): the Time column steps " + Readable(step) + " s (" +
+                         Readable(r) + " Hz); expected a frame rate in " +
+                         internal::SaneFrameRateRange());
+      }
+      warn(row_lines[1], "the Time column steps " + SecondsText(step) + " s (" + Readable(r) +
+                             " Hz) but DataRate says " + Readable(*data_rate) +
+                             "; following the Time column");
       rate = r;
     }
   }
@@ -151,13 +182,15 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   for (size_t i = 0; i < rows; ++i) {
     const double position = times[i] * rate;
     if (!(std::abs(position) < 1e12)) {
-      return Error(source, row_lines[i], "field 2 (Time): " + std::to_string(times[i]) + " s is out of range");
+      return Error(source, row_lines[i],
+                   "field 2 (Time): " + SecondsText(times[i]) + " s is out of range");
     }
     const int64_t k = std::llround(position);
     if (i > 0 && !(times[i] > times[i - 1])) {
-      return Error(source, row_lines[i], "field 2 (Time): " + std::to_string(times[i]) +
-                                             " s does not come after the previous row's " +
-                                             std::to_string(times[i - 1]) + " s");
+      return Error(source, row_lines[i],
+                   "field 2 (Time): " + SecondsText(times[i]) +
+                       " s does not come after the previous row's " + SecondsText(times[i - 1]) +
+                       " s");
     }
     // Off the grid, or on a frame an earlier row already holds.
     if (std::abs(position - static_cast<double>(k)) > 0.25 || k <= previous) {
@@ -167,8 +200,9 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     frame_of[i] = previous = k;
   }
   if (off_grid > 0) {
-    warn(first_off_grid, std::to_string(off_grid) + " rows have times between the frames of the " +
-                             std::to_string(rate) + " Hz grid (or on a frame an earlier row holds); those rows are skipped");
+    warn(first_off_grid,
+         std::to_string(off_grid) + " rows have times between the frames of the " + Readable(rate) +
+             " Hz grid (or on a frame an earlier row holds); those rows are skipped");
   }
   int64_t first_frame = 0, last_frame = -1;
   bool any = false;
@@ -181,14 +215,18 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   take.first_frame = first_frame;
   const int64_t frames = last_frame - first_frame + 1;
   // Frames without rows become gaps, but a time column that jumps far ahead is an error.
-  if (frames > 16 * static_cast<int64_t>(rows) + 100000) {
-    return Error(source, row_lines.back(), "field 2 (Time): the " + std::to_string(rows) + " rows span " +
-                                               std::to_string(frames) + " frames of the " + std::to_string(rate) +
-                                               " Hz grid; the Time column jumps");
+  const int64_t held = static_cast<int64_t>(rows - off_grid);
+  const int64_t empty = frames - held;
+  const int64_t width = std::max<int64_t>(1, static_cast<int64_t>(markers));
+  if (frames > kMaxFramesPerRow * static_cast<int64_t>(rows) + kMaxFramesSlack ||
+      empty > (kMaxFramesPerRow * held * width + kMaxGapSamples) / width) {
+    return Error(source, row_lines.back(),
+                 "field 2 (Time): the " + std::to_string(rows) + " rows span " +
+                     std::to_string(frames) + " frames of the " + Readable(rate) +
+                     " Hz grid; the Time column jumps");
   }
-  if (frames > static_cast<int64_t>(rows) - static_cast<int64_t>(off_grid)) {
-    warn(labels_at, std::to_string(frames - static_cast<int64_t>(rows - off_grid)) +
-                        " frames of the grid have no row; they are gaps");
+  if (empty > 0) {
+    warn(labels_at, std::to_string(empty) + " frames of the grid have no row; they are gaps");
   }
   for (size_t m = 0; m < markers; ++m) {
     Track t;

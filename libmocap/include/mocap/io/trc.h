@@ -11,8 +11,12 @@
 // dropped) and a time column that steps at another rate than DataRate are read with a
 // warning (the rate then follows the time column); rows off that grid are skipped, frames
 // without a row are gaps. Labels are the non-empty fields after Time, trimmed of spaces.
-// Units m, cm and mm convert to mm; the header's other fields are kept as the take's
-// properties ("trc.CameraRate", ...) and written back.
+// Labels are bytes (any encoding, kept and written back exactly); a UTF-8 byte order mark
+// is skipped. DataRate, and a rate taken from the Time column, must be finite and in
+// (0, 1e6] Hz; frames of the grid without a row are gaps only up to 16 frames a row (plus
+// 100,000) and 10 million gap samples beyond 16 times the samples held, so a jumping Time
+// column cannot size the take. Units m, cm and mm convert to mm; the header's other fields
+// are kept as the take's properties ("trc.CameraRate", ...) and written back.
 #pragma once
 
 #include <string>
