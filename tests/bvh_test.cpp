@@ -123,5 +123,127 @@ TEST(BvhRealFiles, CmuTakesReadWithRigidBonesAndRoundTrip) {
   for (size_t j = 0; j < a.bvh->joints.size(); ++j) EXPECT_EQ(a.bvh->joints[j].offset, b.bvh->joints[j].offset);
 }
 
+TEST(Bvh, AByteOrderMarkIsSkipped) {
+  const Result<TakeRead> plain = ParseBvh(kChain, "chain.bvh");
+  const Result<TakeRead> bom = ParseBvh("\xEF\xBB\xBF" + std::string(kChain), "bom.bvh");
+  ASSERT_TRUE(bom.ok()) << bom.status().ToString();
+  ASSERT_EQ(bom->take.tracks.size(), plain->take.tracks.size());
+  EXPECT_EQ(bom->take.tracks[0].name, "R");
+  EXPECT_EQ(bom->take.tracks[2].positions_mm, plain->take.tracks[2].positions_mm);
+  // Line numbers still count from the first line.
+  Result<TakeRead> bad =
+      ParseBvh("\xEF\xBB\xBFHIERARCHY\nROOT R\n{\n\tOFFSET 0 zero 0\n", "bom.bvh");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("bom.bvh:4: OFFSET of 'R'"), std::string::npos)
+      << bad.status().message();
+}
+
+// A chain of `levels` joints (ROOT J0 ... J<levels-1>), each one unit above its parent,
+// with one frame.
+std::string DeepChain(int levels) {
+  std::string text =
+      "HIERARCHY\nROOT J0\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n";
+  for (int i = 1; i < levels; ++i)
+    text += "JOINT J" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 0\n";
+  for (int i = 0; i < levels; ++i) text += "}\n";
+  return text + "MOTION\nFrames: 1\nFrame Time: 0.01\n1 2 3\n";
+}
+
+TEST(Bvh, NestingBeyondTheLimitIsAnErrorNamingTheLine) {
+  // The ROOT stands on line 2 and each JOINT 4 lines below its parent: J1000, level 1001,
+  // on line 4002.
+  Result<TakeRead> deep = ParseBvh(DeepChain(20000), "deep.bvh");
+  ASSERT_FALSE(deep.ok());
+  EXPECT_EQ(deep.status().message(),
+            "deep.bvh:4002: 'JOINT' opens level 1001 of the hierarchy; at most 1000 nested levels "
+            "are read");
+  // At the limit: read, written and read back alike.
+  Result<TakeRead> limit = ParseBvh(DeepChain(kMaxBvhDepth), "limit.bvh");
+  ASSERT_TRUE(limit.ok()) << limit.status().ToString();
+  const Take& t = limit->take;
+  ASSERT_EQ(t.tracks.size(), static_cast<size_t>(kMaxBvhDepth));
+  EXPECT_EQ(t.tracks.back().positions_mm.row(0),
+            Eigen::RowVector3d(10, 20 + 10 * (kMaxBvhDepth - 1), 30));
+  Result<std::string> written = FormatBvh(t);
+  ASSERT_TRUE(written.ok()) << written.status().ToString();
+  const Take back = ParseBvh(*written, "back.bvh").value().take;
+  ASSERT_EQ(back.tracks.size(), t.tracks.size());
+  EXPECT_EQ(back.tracks.back().positions_mm, t.tracks.back().positions_mm);
+  EXPECT_EQ(back.bvh->joints.back().parent, kMaxBvhDepth - 2);
+}
+
+TEST(Bvh, TheWriterRefusesSkeletonsBuiltInCodeThatNoFileCouldHold) {
+  Take t = ParseBvh(DeepChain(3), "chain.bvh").value().take;
+  // A chain 20,000 joints deep, built in code: an error, not a stack overflow.
+  Take deep = t;
+  BvhRecord& r = *deep.bvh;
+  while (r.joints.size() < 20000) {
+    BvhJoint j = r.joints.back();
+    j.parent = static_cast<int>(r.joints.size()) - 1;
+    j.name = "K" + std::to_string(r.joints.size());
+    r.joints.push_back(j);
+  }
+  Result<std::string> w = FormatBvh(deep);
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.status().code(), ErrorCode::kInvalidArgument);
+  EXPECT_NE(w.status().message().find(
+                "joint 'K1000' is nested 1001 levels deep; at most 1000 levels are written"),
+            std::string::npos)
+      << w.status().message();
+  // A joint that is its own parent (a cycle), and channels beyond the rows.
+  Take cycle = t;
+  cycle.bvh->joints[1].parent = 1;
+  Result<std::string> c = FormatBvh(cycle);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find(
+                "joint 'J1' (1) has parent 1; a parent must come before its children"),
+            std::string::npos)
+      << c.status().message();
+  Take channels = t;
+  channels.bvh->joints[2].channels.push_back(BvhChannel::kXrotation);
+  EXPECT_FALSE(FormatBvh(channels).ok());
+}
+
+TEST(Bvh, FrameCountsAndTimesAreCheckedAndPrintedReadably) {
+  const std::string head = "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\n";
+  struct Case {
+    std::string text;
+    const char* expected;
+  } cases[] = {
+      {head + "Frames: 1\nFrame Time: 1e-12\n0\n",
+       "bad.bvh:9: 'Frame Time: 1e-12' s is 1e+12 Hz; expected a frame rate in (0, 1e+06] Hz"},
+      {head + "Frames: 1\nFrame Time: 0\n0\n",
+       "bad.bvh:9: expected a positive frame time after 'Frame Time:', found '0'"},
+      {head + "Frames: 1\nFrame Time: -0.01\n0\n", "bad.bvh:9: expected a positive frame time"},
+      {head + "Frames: -3\nFrame Time: 0.01\n0\n",
+       "bad.bvh:8: expected a frame count from 0 after 'Frames:', found '-3'"},
+  };
+  for (const Case& c : cases) {
+    Result<TakeRead> r = ParseBvh(c.text, "bad.bvh");
+    ASSERT_FALSE(r.ok()) << c.text;
+    EXPECT_NE(r.status().message().find(c.expected), std::string::npos) << r.status().message();
+  }
+  // A frame count far from the rows: the rows are read, the count printed %g style.
+  const TakeRead huge =
+      ParseBvh(head + "Frames: 1e300\nFrame Time: 0.01\n0\n5\n", "huge.bvh").value();
+  EXPECT_EQ(huge.take.FrameCount(), 2);
+  ASSERT_EQ(huge.warnings.size(), 1u);
+  EXPECT_EQ(huge.warnings[0],
+            "huge.bvh: 'Frames: 1e+300' but the file holds 2 rows; following the rows");
+}
+
+TEST(Bvh, NonUtf8JointNamesAreKeptByteForByte) {
+  // Latin-1 names (0xE9, 0xC7, and 0xA0, a no-break space there but no BVH whitespace).
+  std::string text = kChain;
+  text.replace(text.find("ROOT R"), 6, "ROOT T\xE9te");
+  text.replace(text.find("JOINT C"), 7, "JOINT \xC7ou\xA0G");
+  const TakeRead r = ParseBvh(text, "latin1.bvh").value();
+  ASSERT_EQ(r.take.tracks.size(), 3u);
+  EXPECT_EQ(r.take.tracks[0].name, "T\xE9te");
+  EXPECT_EQ(r.take.tracks[1].name, "\xC7ou\xA0G");
+  EXPECT_EQ(r.take.tracks[2].name, "\xC7ou\xA0G_End");
+  EXPECT_EQ(FormatBvh(r.take).value(), text);
+}
+
 }  // namespace
 }  // namespace mocap

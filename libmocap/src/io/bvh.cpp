@@ -1,13 +1,11 @@
 #include "mocap/io/bvh.h"
 
-#include <cctype>
+#include <Eigen/Geometry>
 #include <cmath>
-#include <functional>
 #include <optional>
 
-#include <Eigen/Geometry>
-
 #include "internal/number_text.h"
+#include "internal/read_limits.h"
 #include "mocap/io/atomic_file.h"
 
 namespace mocap {
@@ -15,6 +13,13 @@ namespace {
 
 using internal::AppendShortest;
 using internal::ParseFiniteDouble;
+using internal::Readable;
+
+// BVH whitespace: ASCII only, whatever the locale, so that label bytes such as Latin-1 0xA0
+// or 0xE9 stay inside names.
+bool IsSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
 
 // Whitespace-separated words with the line each stands on.
 class Words {
@@ -22,12 +27,12 @@ class Words {
   explicit Words(std::string_view text) : text_(text) {}
   // The next word, or an empty view at the end.
   std::string_view Next() {
-    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) {
+    while (pos_ < text_.size() && IsSpace(text_[pos_])) {
       if (text_[pos_] == '\n') ++line_;
       ++pos_;
     }
     const size_t start = pos_;
-    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    while (pos_ < text_.size() && !IsSpace(text_[pos_])) ++pos_;
     return text_.substr(start, pos_ - start);
   }
   size_t line() const { return line_; }
@@ -103,6 +108,7 @@ std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record, const Ei
 }
 
 Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, const BvhReadOptions& options) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
   Words words(text);
   auto error = [&](const std::string& what) {
     return Status(ErrorCode::kParseError, source + ":" + std::to_string(words.line()) + ": " + what);
@@ -138,6 +144,11 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
       parents.pop_back();
       w = words.Next();
       continue;
+    }
+    if (parents.size() >= static_cast<size_t>(kMaxBvhDepth)) {
+      return error("'" + std::string(w) + "' opens level " + std::to_string(parents.size() + 1) +
+                   " of the hierarchy; at most " + std::to_string(kMaxBvhDepth) +
+                   " nested levels are read");
     }
     BvhJoint joint;
     joint.parent = parents.empty() ? -1 : parents.back();
@@ -180,12 +191,20 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
   if (Status s = expect("Frames:"); !s.ok()) return s;
   const std::string_view frames_word = words.Next();
   const std::optional<double> declared = ParseFiniteDouble(frames_word);
-  if (!declared || *declared < 0) return error("expected a frame count after 'Frames:', found '" + std::string(frames_word) + "'");
+  if (!declared || *declared < 0) {
+    return error("expected a frame count from 0 after 'Frames:', found '" +
+                 std::string(frames_word) + "'");
+  }
   if (Status s = expect("Frame"); !s.ok()) return s;
   if (Status s = expect("Time:"); !s.ok()) return s;
   const std::string_view time_word = words.Next();
   const std::optional<double> frame_time = ParseFiniteDouble(time_word);
   if (!frame_time || *frame_time <= 0) return error("expected a positive frame time after 'Frame Time:', found '" + std::string(time_word) + "'");
+  if (!internal::IsSaneFrameRate(RateFromFrameTime(*frame_time))) {
+    return error("'Frame Time: " + std::string(time_word) + "' s is " +
+                 Readable(1.0 / *frame_time) + " Hz; expected a frame rate in " +
+                 internal::SaneFrameRateRange());
+  }
   record.frame_time_text = std::string(time_word);
 
   // Motion rows: the rest of the text, one line per frame.
@@ -221,7 +240,7 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
   }
   const int64_t frames = static_cast<int64_t>(record.motion_text.size());
   if (*declared != static_cast<double>(frames)) {
-    out.warnings.push_back(source + ": 'Frames: " + std::string(frames_word) + "' but the file holds " +
+    out.warnings.push_back(source + ": 'Frames: " + Readable(*declared) + "' but the file holds " +
                            std::to_string(frames) + " rows; following the rows");
   }
   record.motion = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
@@ -251,39 +270,111 @@ Result<TakeRead> ReadBvh(const std::string& path, const BvhReadOptions& options)
   return ParseBvh(*text, path, options);
 }
 
+namespace {
+
+// What the writer relies on in a record that code (not the reader) may have built: parents
+// before their children (so no cycles), at most kMaxBvhDepth levels, channel columns within
+// the rows, and one row of values per frame.
+Status CheckWritable(const BvhRecord& r, int64_t frames) {
+  auto invalid = [](const std::string& what) {
+    return Status(ErrorCode::kInvalidArgument, "BVH skeleton: " + what);
+  };
+  std::vector<int> depth(r.joints.size(), 1);
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    const BvhJoint& joint = r.joints[j];
+    if (joint.parent >= static_cast<int>(j)) {
+      return invalid("joint '" + joint.name + "' (" + std::to_string(j) + ") has parent " +
+                     std::to_string(joint.parent) + "; a parent must come before its children");
+    }
+    if (joint.parent >= 0) depth[j] = depth[static_cast<size_t>(joint.parent)] + 1;
+    if (depth[j] > kMaxBvhDepth) {
+      return invalid("joint '" + joint.name + "' is nested " + std::to_string(depth[j]) +
+                     " levels deep; at most " + std::to_string(kMaxBvhDepth) +
+                     " levels are written");
+    }
+    if (joint.first_channel < 0 || joint.channels.size() > 6 ||
+        joint.first_channel + static_cast<int>(joint.channels.size()) > r.channel_count) {
+      return invalid("joint '" + joint.name + "' has channels " +
+                     std::to_string(joint.first_channel) + " to " +
+                     std::to_string(joint.first_channel + static_cast<int>(joint.channels.size())) +
+                     " of " + std::to_string(r.channel_count));
+    }
+  }
+  if (r.motion.rows() != frames || r.motion.cols() != r.channel_count) {
+    return invalid("the motion values are " + std::to_string(r.motion.rows()) + " by " +
+                   std::to_string(r.motion.cols()) + "; expected " + std::to_string(frames) +
+                   " frames by " + std::to_string(r.channel_count) + " channels");
+  }
+  for (size_t f = 0; f < r.motion_text.size(); ++f) {
+    if (static_cast<int>(r.motion_text[f].size()) != r.channel_count) {
+      return invalid("motion row " + std::to_string(f + 1) + " has " +
+                     std::to_string(r.motion_text[f].size()) + " values; expected " +
+                     std::to_string(r.channel_count));
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<std::string> FormatBvh(const Take& take) {
   if (!take.bvh) {
     return Status(ErrorCode::kInvalidArgument, "a BVH file needs a skeleton: only takes read from BVH can be written as BVH");
   }
+  if (Status s = take.Validate(); !s.ok()) return s;
   const BvhRecord& r = *take.bvh;
   const int64_t frames = static_cast<int64_t>(r.motion_text.size());
   if (take.FrameCount() != frames) {
     return Status(ErrorCode::kInvalidArgument, "the take has " + std::to_string(take.FrameCount()) +
                                                    " frames but its BVH motion " + std::to_string(frames));
   }
+  if (Status s = CheckWritable(r, frames); !s.ok()) return s;
   const std::string nl = r.crlf ? "\r\n" : "\n";
   std::string out = "HIERARCHY" + nl;
-  // Children lists, to write the hierarchy depth first.
+  // Children lists, to write the hierarchy depth first; without recursion, by a stack of
+  // joints to open (and, marked, to close), the depth bounded by CheckWritable.
   std::vector<std::vector<size_t>> children(r.joints.size());
   for (size_t j = 0; j < r.joints.size(); ++j) {
     if (r.joints[j].parent >= 0) children[static_cast<size_t>(r.joints[j].parent)].push_back(j);
   }
-  std::function<void(size_t, int)> write_joint = [&](size_t j, int depth) {
-    const BvhJoint& joint = r.joints[j];
-    const std::string indent(static_cast<size_t>(depth), '\t');
+  struct Step {
+    size_t joint;
+    size_t depth;
+    bool close;
+  };
+  std::vector<Step> stack;
+  for (size_t j = r.joints.size(); j-- > 0;) {
+    if (r.joints[j].parent < 0) stack.push_back({j, 0, false});
+  }
+  while (!stack.empty()) {
+    const Step step = stack.back();
+    stack.pop_back();
+    const BvhJoint& joint = r.joints[step.joint];
+    const std::string indent(step.depth, '\t');
+    if (step.close) {
+      out += indent + "}" + nl;
+      continue;
+    }
     out += indent + (joint.end_site ? std::string("End Site") : (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name) + nl;
     out += indent + "{" + nl;
-    out += indent + "\tOFFSET " + joint.offset_text[0] + " " + joint.offset_text[1] + " " + joint.offset_text[2] + nl;
+    out += indent + "\tOFFSET";
+    for (int a = 0; a < 3; ++a) {
+      out += ' ';
+      if (joint.offset_text.size() == 3) {
+        out += joint.offset_text[static_cast<size_t>(a)];
+      } else {
+        AppendShortest(&out, joint.offset[a]);
+      }
+    }
+    out += nl;
     if (!joint.end_site) {
       out += indent + "\tCHANNELS " + std::to_string(joint.channels.size());
       for (BvhChannel c : joint.channels) out += std::string(" ") + ChannelName(c);
       out += nl;
     }
-    for (size_t c : children[j]) write_joint(c, depth + 1);
-    out += indent + "}" + nl;
-  };
-  for (size_t j = 0; j < r.joints.size(); ++j) {
-    if (r.joints[j].parent < 0) write_joint(j, 0);
+    stack.push_back({step.joint, step.depth, true});
+    const std::vector<size_t>& kids = children[step.joint];
+    for (size_t k = kids.size(); k-- > 0;) stack.push_back({kids[k], step.depth + 1, false});
   }
   out += "MOTION" + nl + "Frames: " + std::to_string(frames) + nl + "Frame Time: ";
   const std::optional<double> original = ParseFiniteDouble(r.frame_time_text);

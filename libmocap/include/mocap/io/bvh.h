@@ -7,8 +7,11 @@
 // in file order (degrees), composed from the root down; the world position of every joint
 // and End Site becomes a marker-like track (End Sites as "<parent>_End"), so fitting,
 // editing and plotting apply to joints. The root's track is its translation: the editable
-// trajectory. Writing puts back the skeleton and every rotation exactly as written; the root
-// position channels follow the root track (unchanged values keep their original text).
+// trajectory. A UTF-8 byte order mark is skipped; names are bytes (any encoding, kept and
+// written back exactly). 'Frame Time' must give a frame rate in (0, 1e6] Hz; 'Frames' is
+// only compared with the rows. Writing puts back the skeleton and every rotation exactly as
+// written; the root position channels follow the root track (unchanged values keep their
+// original text).
 #pragma once
 
 #include <string>
@@ -19,6 +22,11 @@
 
 namespace mocap {
 
+// The deepest hierarchy read or written: a ROOT is level 1, each JOINT or End Site inside
+// another one level more. Deeper nesting is an error naming its line (no real skeleton
+// comes near it; a limit keeps the writer's indentation, quadratic in the depth, small).
+constexpr int kMaxBvhDepth = 1000;
+
 struct BvhReadOptions {
   // BVH has no unit; one file unit in mm (10: centimetres), as the file's exporter used.
   double unit_mm = 10.0;
@@ -27,7 +35,8 @@ struct BvhReadOptions {
 Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, const BvhReadOptions& options = {});
 Result<TakeRead> ReadBvh(const std::string& path, const BvhReadOptions& options = {});
 
-// Needs the skeleton of a take read from BVH (Take::bvh) and its root track.
+// Needs the skeleton of a take read from BVH (Take::bvh) and its root track; a skeleton
+// built in code must list parents before children and nest at most kMaxBvhDepth levels.
 Result<std::string> FormatBvh(const Take& take);
 Status WriteBvh(const Take& take, const std::string& path);
 
