@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes every reader with libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer)
 # for SECONDS each (default 60). Seeds: the real capture files in ../shared/data/capture
-# (copied into the build folder, never into the repository) and the sample take.
+# (copied into the build folder, never into the repository), the sample take, and small
+# generated files with non-UTF-8 labels.
 # Exits non-zero if any reader crashes, leaks or trips a sanitizer; the reproducer is left
 # in build-fuzz/. Usage: scripts/fuzz.sh [SECONDS]
 set -euo pipefail
@@ -17,6 +18,36 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 cmake --build "$build" -j "$(nproc)" --target c3d_fuzz trc_fuzz bvh_fuzz csv_fuzz
 
 capture=../shared/data/capture
+# Generated seeds (never committed): labels that are bytes, not UTF-8 (Latin-1 0xE9, 0xC7,
+# 0xA0), a byte order mark, and a C3D whose first POINT label is patched to Latin-1.
+mkdir -p "$build/corpus/trc" "$build/corpus/bvh" "$build/corpus/c3d"
+printf 'PathFileType\t4\t(X/Y/Z)\tl.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t2\tmm\nFrame#\tTime\t\xe9paule\t\t\tGen\xfb\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\t\t\t\n' \
+  >"$build/corpus/trc/seed-latin1.trc"
+printf '\xef\xbb\xbfHIERARCHY\nROOT T\xe9te\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n\tJOINT \xc7ou\xa0G\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Yrotation Xrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 5 0 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 2\nFrame Time: 0.5\n0 0 0 0 0 0 0 0 0\n1 2 3 90 90 0 0 0 0\n' \
+  >"$build/corpus/bvh/seed-latin1.bvh"
+if command -v python3 >/dev/null && [ -f "$capture/c3dorg_s16_basketball.c3d" ]; then
+  python3 - "$capture/c3dorg_s16_basketball.c3d" "$build/corpus/c3d/seed-latin1.c3d" <<'PY'
+import struct, sys
+b = bytearray(open(sys.argv[1], "rb").read())
+start = (b[0] - 1) * 512
+order = ">" if b[start + 3] == 86 else "<"
+p, groups, labels = start + 4, {}, None
+while p + 2 <= len(b) and b[p] != 0:
+    n, gid = abs(struct.unpack("b", b[p:p + 1])[0]), struct.unpack("b", b[p + 1:p + 2])[0]
+    name, off_at = bytes(b[p + 2:p + 2 + n]), p + 2 + n
+    if gid < 0:
+        groups[-gid] = name
+    elif name == b"LABELS" and groups.get(gid) == b"POINT":
+        labels = off_at + 4 + b[off_at + 3]
+    to_next = struct.unpack(order + "h", b[off_at:off_at + 2])[0]
+    if to_next <= 0:
+        break
+    p = off_at + to_next
+if labels is not None:
+    b[labels] = 0xE9
+    open(sys.argv[2], "wb").write(b)
+PY
+fi
 status=0
 for reader in c3d trc bvh csv; do
   corpus="$build/corpus/$reader"
