@@ -199,6 +199,11 @@ TEST(Bvh, TheWriterRefusesSkeletonsBuiltInCodeThatNoFileCouldHold) {
                 "joint 'J1' (1) has parent 1; a parent must come before its children"),
             std::string::npos)
       << c.status().message();
+  // A frame rate the reader would refuse.
+  Take fast = t;
+  fast.frame_rate_hz = 2e6;
+  EXPECT_EQ(FormatBvh(fast).status().message(),
+            "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz, which the BVH reader refuses");
   Take channels = t;
   channels.bvh->joints[2].channels.push_back(BvhChannel::kXrotation);
   EXPECT_FALSE(FormatBvh(channels).ok());

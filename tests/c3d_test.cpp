@@ -298,6 +298,15 @@ TEST(C3dWrite, GapsAreInvalidResidualsAndRealZerosStayValid) {
   EXPECT_EQ(back.c3d->Find("POINT", "LABELS")->Strings(), (std::vector<std::string>{"ORIGIN", "M2"}));
 }
 
+TEST(C3dWrite, AFrameRateTheReaderWouldRefuseIsNotWritten) {
+  Take t = SmallTake();
+  t.frame_rate_hz = 2e6;
+  Result<std::string> r = FormatC3d(t);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(),
+            "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz, which the C3D reader refuses");
+}
+
 TEST(C3dWrite, NewGroupsTakeAFreeIdEvenNextToGroup128) {
   // Found by fuzzing: a file's group with id 128 made the next id 129, which does not fit
   // the signed id byte and turned the new group into a parameter.

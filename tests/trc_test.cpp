@@ -2,6 +2,9 @@
 #include "mocap/io/trc.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
 
 #include "capture_data.h"
 #include "mocap/io/c3d.h"
@@ -220,6 +223,23 @@ TEST(Trc, HeaderCountsNeverSizeTheTakeAndGapsAreBounded) {
   const Take n = ParseTrc(narrow, "n.trc").value().take;
   EXPECT_EQ(n.FrameCount(), 100000);
   EXPECT_EQ(n.tracks[0].ValidCount(), 3);
+}
+
+TEST(Trc, AFrameRateTheReaderWouldRefuseIsNotWritten) {
+  Take t;
+  t.frame_rate_hz = 2e6;
+  Track tr;
+  tr.name = "A";
+  tr.positions_mm.setZero(2, 3);
+  t.tracks.push_back(tr);
+  const std::string path =
+      ::testing::TempDir() + "/trc_test_fast_" + std::to_string(::getpid()) + ".trc";
+  const Status s = WriteTrc(t, path);
+  EXPECT_EQ(s.message(),
+            path +
+                ": cannot write: the frame rate 2e+06 Hz is outside (0, 1e+06] Hz, which the TRC "
+                "reader refuses");
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(Trc, NonUtf8LabelsAreKeptByteForByteAndABomIsSkipped) {

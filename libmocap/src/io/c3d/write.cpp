@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "byte_order.h"
+#include "internal/read_limits.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/c3d.h"
 #include "parameters.h"
@@ -121,6 +122,11 @@ void NormalizeAnalogOffset(C3dRecord* r) {
 Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, std::vector<std::string>* warnings) {
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
+  if (!internal::IsSaneFrameRate(take.frame_rate_hz)) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "the frame rate " + internal::Readable(take.frame_rate_hz) + " Hz is outside " +
+                      internal::SaneFrameRateRange() + ", which the C3D reader refuses");
+  }
   C3dRecord r = take.c3d ? *take.c3d : C3dRecord{};
   const C3dProcessor proc = options.processor.value_or(take.c3d ? r.processor : C3dProcessor::kIntel);
   const bool float_storage = options.float_storage.value_or(take.c3d ? r.float_storage : true);
@@ -273,9 +279,10 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
         for (int a = 0; a < 3; ++a) {
           const double q = std::round(xyz[a] / scale);
           if (q < -32768.0 || q > 32767.0) {
-            return Status(ErrorCode::kInvalidArgument, "marker '" + t.name + "' frame " + std::to_string(first + f) +
-                                                           ": a coordinate does not fit 16 bits at POINT:SCALE " +
-                                                           std::to_string(scale) + "; write with float storage");
+            return Status(ErrorCode::kInvalidArgument,
+                          "marker '" + t.name + "' frame " + std::to_string(first + f) +
+                              ": a coordinate does not fit 16 bits at POINT:SCALE " +
+                              internal::Readable(scale) + "; write with float storage");
           }
           StoreI16(p + 2 * a, static_cast<int16_t>(q), proc);
         }
