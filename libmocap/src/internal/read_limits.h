@@ -7,13 +7,13 @@
 #include <string>
 
 #include "internal/number_text.h"
+#include "mocap/take/limits.h"
 
 namespace mocap::internal {
 
-// A frame rate must be finite and in (0, kMaxFrameRateHz]: the fastest capture systems
-// record a few tens of kHz; anything beyond a MHz is a corrupt field (a BVH 'Frame Time:
-// 1e-12' would otherwise become a 1e12 Hz take).
-constexpr double kMaxFrameRateHz = 1e6;
+// A frame rate must be finite and in (0, kMaxFrameRateHz] (mocap/take/limits.h): the
+// fastest capture systems record a few tens of kHz; anything beyond a MHz is a corrupt
+// field (a BVH 'Frame Time: 1e-12' would otherwise become a 1e12 Hz take).
 
 inline bool IsSaneFrameRate(double rate_hz) {
   return std::isfinite(rate_hz) && rate_hz > 0.0 && rate_hz <= kMaxFrameRateHz;

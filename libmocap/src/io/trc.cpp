@@ -75,7 +75,7 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   const std::optional<double> data_rate = ParseFiniteDouble(header["DataRate"]);
   if (!data_rate || !internal::IsSaneFrameRate(*data_rate)) {
     return Error(source, 3,
-                 "expected a positive DataRate of at most " + Readable(internal::kMaxFrameRateHz) +
+                 "expected a positive DataRate of at most " + Readable(kMaxFrameRateHz) +
                      " Hz, found '" +
                      (data_rate ? Readable(*data_rate) : Shortened(header["DataRate"])) + "'");
   }
