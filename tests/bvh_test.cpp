@@ -203,7 +203,7 @@ TEST(Bvh, TheWriterRefusesSkeletonsBuiltInCodeThatNoFileCouldHold) {
   Take fast = t;
   fast.frame_rate_hz = 2e6;
   EXPECT_EQ(FormatBvh(fast).status().message(),
-            "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz, which the BVH reader refuses");
+            "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
   Take channels = t;
   channels.bvh->joints[2].channels.push_back(BvhChannel::kXrotation);
   EXPECT_FALSE(FormatBvh(channels).ok());

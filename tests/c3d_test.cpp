@@ -304,7 +304,7 @@ TEST(C3dWrite, AFrameRateTheReaderWouldRefuseIsNotWritten) {
   Result<std::string> r = FormatC3d(t);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().message(),
-            "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz, which the C3D reader refuses");
+            "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
 }
 
 TEST(C3dWrite, NewGroupsTakeAFreeIdEvenNextToGroup128) {

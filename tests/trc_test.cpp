@@ -237,8 +237,7 @@ TEST(Trc, AFrameRateTheReaderWouldRefuseIsNotWritten) {
   const Status s = WriteTrc(t, path);
   EXPECT_EQ(s.message(),
             path +
-                ": cannot write: the frame rate 2e+06 Hz is outside (0, 1e+06] Hz, which the TRC "
-                "reader refuses");
+                ": cannot write: the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 

@@ -322,11 +322,7 @@ Result<std::string> FormatBvh(const Take& take) {
     return Status(ErrorCode::kInvalidArgument, "a BVH file needs a skeleton: only takes read from BVH can be written as BVH");
   }
   if (Status s = take.Validate(); !s.ok()) return s;
-  if (!internal::IsSaneFrameRate(take.frame_rate_hz)) {
-    return Status(ErrorCode::kInvalidArgument,
-                  "the frame rate " + Readable(take.frame_rate_hz) + " Hz is outside " +
-                      internal::SaneFrameRateRange() + ", which the BVH reader refuses");
-  }
+  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
   const BvhRecord& r = *take.bvh;
   const int64_t frames = static_cast<int64_t>(r.motion_text.size());
   if (take.FrameCount() != frames) {

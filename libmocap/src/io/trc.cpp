@@ -299,12 +299,7 @@ std::string FormatTrc(const Take& take, const std::string& file_name) {
 Status WriteTrc(const Take& take, const std::string& path) {
   const Status valid = take.Validate();
   if (!valid.ok()) return {valid.code(), path + ": cannot write: " + valid.message()};
-  if (!internal::IsSaneFrameRate(take.frame_rate_hz)) {
-    return {ErrorCode::kInvalidArgument, path + ": cannot write: the frame rate " +
-                                             Readable(take.frame_rate_hz) + " Hz is outside " +
-                                             internal::SaneFrameRateRange() +
-                                             ", which the TRC reader refuses"};
-  }
+  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
   return WriteFileAtomically(path, FormatTrc(take, std::filesystem::path(path).filename().string()));
 }
 

@@ -67,9 +67,8 @@ std::string Take::Property(const std::string& key) const {
 
 Status Take::Validate() const {
   if (!(frame_rate_hz > 0.0 && frame_rate_hz <= kMaxFrameRateHz)) {
-    return {ErrorCode::kInvalidArgument, "the frame rate " + internal::NumberText(frame_rate_hz) +
-                                             " Hz is not a positive rate of at most " +
-                                             internal::NumberText(kMaxFrameRateHz) + " Hz"};
+    return {ErrorCode::kInvalidArgument, "the frame rate " + internal::NumberText(frame_rate_hz) + " Hz is outside (0, " +
+                                             internal::NumberText(kMaxFrameRateHz) + "] Hz"};
   }
   for (const Track& t : tracks) {
     if (t.FrameCount() != FrameCount()) {

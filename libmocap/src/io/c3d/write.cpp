@@ -122,11 +122,7 @@ void NormalizeAnalogOffset(C3dRecord* r) {
 Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, std::vector<std::string>* warnings) {
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
-  if (!internal::IsSaneFrameRate(take.frame_rate_hz)) {
-    return Status(ErrorCode::kInvalidArgument,
-                  "the frame rate " + internal::Readable(take.frame_rate_hz) + " Hz is outside " +
-                      internal::SaneFrameRateRange() + ", which the C3D reader refuses");
-  }
+  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
   C3dRecord r = take.c3d ? *take.c3d : C3dRecord{};
   const C3dProcessor proc = options.processor.value_or(take.c3d ? r.processor : C3dProcessor::kIntel);
   const bool float_storage = options.float_storage.value_or(take.c3d ? r.float_storage : true);
