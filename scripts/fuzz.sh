@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Fuzzes every reader with libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer)
-# for SECONDS each (default 60). Seeds: the real capture files in ../shared/data/capture
+# Fuzzes every reader, and the edit-list, manifest and cleanup-option parsers, with
+# libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer) for SECONDS each (default 60). Seeds: the real capture files in ../shared/data/capture
 # (copied into the build folder, never into the repository), the sample take, and small
 # generated files with non-UTF-8 labels.
 # Exits non-zero if any reader crashes, leaks or trips a sanitizer; the reproducer is left
@@ -8,14 +8,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-packages=(clang libclang-rt-14-dev cmake ninja-build libeigen3-dev)
+packages=(clang libclang-rt-14-dev cmake ninja-build libeigen3-dev libceres-dev libfmt-dev nlohmann-json3-dev)
 bash scripts/install-packages.sh "${packages[@]}"
 build=build-fuzz
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
   -DMOCAP_BUILD_FUZZERS=ON -DMOCAP_BUILD_TESTS=OFF -DMOCAP_BUILD_BENCH=OFF -DMOCAP_BUILD_TOOLS=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target c3d_fuzz trc_fuzz bvh_fuzz csv_fuzz
+cmake --build "$build" -j "$(nproc)" --target c3d_fuzz trc_fuzz bvh_fuzz csv_fuzz json_fuzz
 
 capture=../shared/data/capture
 # Generated seeds (never committed): labels that are bytes, not UTF-8 (Latin-1 0xE9, 0xC7,
@@ -48,8 +48,18 @@ if labels is not None:
     open(sys.argv[2], "wb").write(b)
 PY
 fi
+# The JSON parsers (edit lists, manifests, cleanup options): the sample edit list, manifests
+# of both kinds, a cleanup config, deep nesting, a number out of range, a Latin-1 string.
+mkdir -p "$build/corpus/json"
+cp data/sample_edits.json "$build/corpus/json/"
+printf '{"takes": ["a.c3d", {"file": "sub/b.trc", "options": {"max_gap_s": 1.0, "rate_hz": 240}}]}' >"$build/corpus/json/manifest.json"
+printf '# a text manifest\n../raw/day3/t1.csv\n/abs/t2.c3d\n\n' >"$build/corpus/json/manifest.txt"
+printf '{"tolerance_mm": 1.5, "remove_outliers": false, "outlier_sigmas": 8}' >"$build/corpus/json/config.json"
+printf '{"edits": [[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]}' >"$build/corpus/json/deep.json"
+printf '{"edits": [{"op": "time_scale", "range_s": [1, 2], "factor": 1e400}]}' >"$build/corpus/json/overflow.json"
+printf '{"takes": [{"file": "caf\xe9.c3d"}]}' >"$build/corpus/json/latin1.json"
 status=0
-for reader in c3d trc bvh csv; do
+for reader in c3d trc bvh csv json; do
   corpus="$build/corpus/$reader"
   mkdir -p "$corpus"
   if [ -d "$capture" ]; then
