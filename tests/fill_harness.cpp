@@ -1,0 +1,346 @@
+#include "fill_harness.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <utility>
+
+#include <Eigen/QR>
+
+namespace mocap::testing {
+
+uint64_t SplitMix64::Next() {
+  uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+uint64_t SplitMix64::Below(uint64_t n) {
+  // Reject the top partial block of 2^64 so that every residue is equally likely.
+  const uint64_t limit = n == 0 ? 0 : (0 - n) % n;  // 2^64 mod n
+  for (;;) {
+    const uint64_t x = Next();
+    if (x >= limit) return x % n;
+  }
+}
+
+const char* GapKindName(GapKind kind) {
+  switch (kind) {
+    case GapKind::kInterior: return "interior";
+    case GapKind::kTakeStart: return "take_start";
+    case GapKind::kTakeEnd: return "take_end";
+  }
+  return "?";
+}
+
+namespace {
+
+bool Overlaps(const FrameRange& a, const FrameRange& b) { return a.first <= b.last && b.first <= a.last; }
+
+bool OverlapsAny(const FrameRange& w, const std::vector<FrameRange>& placed) {
+  for (const FrameRange& p : placed) {
+    if (Overlaps(w, p)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& o) {
+  std::vector<GapSite> sites;
+  const int64_t n = take.FrameCount();
+  const int64_t margin = std::max(0, o.margin);
+  std::vector<int> lengths;
+  for (int L : o.lengths) {
+    if (L > 0) lengths.push_back(L);
+  }
+  if (lengths.empty() || n == 0) return sites;
+  std::vector<int> longest_first = lengths;
+  std::stable_sort(longest_first.begin(), longest_first.end(), [](int a, int b) { return a > b; });
+
+  for (size_t k = 0; k < take.tracks.size(); ++k) {
+    if (k < o.skip_track.size() && o.skip_track[k]) continue;
+    const Track& track = take.tracks[k];
+    const std::vector<FrameRange> runs = ValidRanges(track);
+    if (runs.empty()) continue;
+    // One generator per track, so a track's sites do not depend on the tracks before it.
+    SplitMix64 rng(o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<uint64_t>(k) + 1)));
+    std::vector<FrameRange> windows;  // gap +- margin of every site placed on this track
+    std::vector<GapSite> track_sites;
+    const int ki = static_cast<int>(k);
+
+    if (o.end_gaps) {
+      const size_t m = lengths.size();
+      const int64_t ls = lengths[k % m], le = lengths[(k + m / 2) % m];
+      const FrameRange& head = runs.front();
+      if (head.first == 0 && head.size() >= ls + margin) {
+        track_sites.push_back({ki, {0, ls - 1}, GapKind::kTakeStart});
+        windows.push_back({0, ls - 1 + margin});
+      }
+      const FrameRange& tail = runs.back();
+      const FrameRange end_window{n - le - margin, n - 1};
+      if (tail.last == n - 1 && tail.size() >= le + margin && !OverlapsAny(end_window, windows)) {
+        track_sites.push_back({ki, {n - le, n - 1}, GapKind::kTakeEnd});
+        windows.push_back(end_window);
+      }
+    }
+
+    for (int L : longest_first) {
+      for (int g = 0; g < o.gaps_per_length; ++g) {
+        // Candidate first rows: the window [f - margin, f + L - 1 + margin] inside one valid
+        // run and clear of the windows placed so far.
+        auto fits = [&](int64_t f) { return !OverlapsAny({f - margin, f + L - 1 + margin}, windows); };
+        uint64_t count = 0;
+        for (const FrameRange& r : runs) {
+          for (int64_t f = r.first + margin; f + L - 1 + margin <= r.last; ++f) count += fits(f) ? 1 : 0;
+        }
+        if (count == 0) break;
+        uint64_t pick = rng.Below(count);
+        int64_t chosen = -1;
+        for (const FrameRange& r : runs) {
+          for (int64_t f = r.first + margin; f + L - 1 + margin <= r.last && chosen < 0; ++f) {
+            if (!fits(f)) continue;
+            if (pick == 0) chosen = f;
+            else --pick;
+          }
+          if (chosen >= 0) break;
+        }
+        track_sites.push_back({ki, {chosen, chosen + L - 1}, GapKind::kInterior});
+        windows.push_back({chosen - margin, chosen + L - 1 + margin});
+      }
+    }
+    std::sort(track_sites.begin(), track_sites.end(),
+              [](const GapSite& a, const GapSite& b) { return a.rows.first < b.rows.first; });
+    sites.insert(sites.end(), track_sites.begin(), track_sites.end());
+  }
+  return sites;
+}
+
+Take PunchGaps(const Take& take, const std::vector<GapSite>& sites) {
+  Take out = take;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const GapSite& s : sites) {
+    Track& t = out.tracks[static_cast<size_t>(s.track)];
+    for (int64_t i = s.rows.first; i <= s.rows.last; ++i) {
+      t.positions_mm.row(i).setConstant(nan);
+      if (t.residuals.size() == t.FrameCount()) t.residuals[i] = -1.0;
+    }
+  }
+  return out;
+}
+
+CleanOptions FillCleanOptions(const Take& take, const FillHarnessOptions& o) {
+  CleanOptions c;
+  int longest = 0;
+  for (int L : o.lengths) longest = std::max(longest, L);
+  // The fit fills gaps of floor(max_gap_s * rate + 1e-9) missing frames; one frame more
+  // than the longest keeps the rounding (and a neighbour removed as a spike) clear.
+  c.fit.max_gap_s = std::max(c.fit.max_gap_s, (longest + 1.0) / take.frame_rate_hz);
+  return c;
+}
+
+Eigen::MatrixX3d LinearFill(const Track& punched, const FrameRange& gap) {
+  Eigen::MatrixX3d fill = Eigen::MatrixX3d::Constant(gap.size(), 3, std::numeric_limits<double>::quiet_NaN());
+  const int64_t a = gap.first - 1, b = gap.last + 1;
+  if (a < 0 || b >= punched.FrameCount() || !punched.IsValid(a) || !punched.IsValid(b)) return fill;
+  for (int64_t i = gap.first; i <= gap.last; ++i) {
+    const double s = static_cast<double>(i - a) / static_cast<double>(b - a);
+    fill.row(i - gap.first) = (1.0 - s) * punched.positions_mm.row(a) + s * punched.positions_mm.row(b);
+  }
+  return fill;
+}
+
+Eigen::MatrixX3d LocalCubicFill(const Track& punched, const FrameRange& gap, int side, int reach) {
+  Eigen::MatrixX3d fill = Eigen::MatrixX3d::Constant(gap.size(), 3, std::numeric_limits<double>::quiet_NaN());
+  std::vector<int64_t> rows;
+  int found = 0;
+  for (int64_t i = gap.first - 1; i >= std::max<int64_t>(0, gap.first - reach) && found < side; --i) {
+    if (punched.IsValid(i)) rows.push_back(i), ++found;
+  }
+  if (found < side) return fill;
+  found = 0;
+  for (int64_t i = gap.last + 1; i <= std::min(punched.FrameCount() - 1, gap.last + reach) && found < side; ++i) {
+    if (punched.IsValid(i)) rows.push_back(i), ++found;
+  }
+  if (found < side || side < 2) return fill;
+  // Time in frames about the gap's centre, scaled to about [-1, 1] for conditioning.
+  const double centre = 0.5 * static_cast<double>(gap.first + gap.last);
+  double half = 1.0;
+  for (int64_t i : rows) half = std::max(half, std::abs(static_cast<double>(i) - centre));
+  const int degree = std::min(3, 2 * side - 1);
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), degree + 1);
+  Eigen::MatrixXd y(static_cast<Eigen::Index>(rows.size()), 3);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const double t = (static_cast<double>(rows[r]) - centre) / half;
+    double p = 1.0;
+    for (int d = 0; d <= degree; ++d, p *= t) A(static_cast<Eigen::Index>(r), d) = p;
+    y.row(static_cast<Eigen::Index>(r)) = punched.positions_mm.row(rows[r]);
+  }
+  const Eigen::MatrixXd coef = A.colPivHouseholderQr().solve(y);  // (degree + 1) by 3
+  for (int64_t i = gap.first; i <= gap.last; ++i) {
+    const double t = (static_cast<double>(i) - centre) / half;
+    Eigen::RowVectorXd basis(degree + 1);
+    double p = 1.0;
+    for (int d = 0; d <= degree; ++d, p *= t) basis(d) = p;
+    fill.row(i - gap.first) = basis * coef;
+  }
+  return fill;
+}
+
+void ErrorStats::Add(double e) {
+  ++rows;
+  sum_sq += e * e;
+  max_mm = std::max(max_mm, e);
+}
+
+void ErrorStats::Merge(const ErrorStats& other) {
+  rows += other.rows;
+  sum_sq += other.sum_sq;
+  max_mm = std::max(max_mm, other.max_mm);
+}
+
+ErrorStats FillError(const Eigen::MatrixX3d& fill, const Track& truth, const FrameRange& gap) {
+  ErrorStats s;
+  if (!fill.allFinite()) return s;
+  for (int64_t i = gap.first; i <= gap.last; ++i) {
+    s.Add((fill.row(i - gap.first) - truth.positions_mm.row(i)).norm());
+  }
+  return s;
+}
+
+std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched, const std::vector<GapSite>& sites,
+                                 const CleanResult& cleaned, const FillHarnessOptions& o) {
+  std::vector<GapScore> scores;
+  scores.reserve(sites.size());
+  for (const GapSite& site : sites) {
+    const size_t k = static_cast<size_t>(site.track);
+    const Track& t = truth.tracks[k];
+    const Track& p = punched.tracks[k];
+    const Track& c = cleaned.take.tracks[k];
+    const MarkerCleanReport* m = k < cleaned.report.markers.size() ? &cleaned.report.markers[k] : nullptr;
+    const FrameRange& g = site.rows;
+    GapScore s;
+    s.site = site;
+    s.marker = t.name;
+    s.tolerance_mm = m != nullptr ? m->tolerance_mm : 0.0;
+    bool reported = false;
+    if (m != nullptr) {
+      for (const FrameRange& r : m->gaps_filled) reported = reported || (r.first <= g.first && r.last >= g.last);
+    }
+    const bool same_frames = c.FrameCount() == t.FrameCount();
+    const Eigen::MatrixX3d ours = same_frames ? Eigen::MatrixX3d(c.positions_mm.middleRows(g.first, g.size()))
+                                              : Eigen::MatrixX3d::Constant(g.size(), 3, std::numeric_limits<double>::quiet_NaN());
+    s.filled = reported && ours.allFinite();
+    if (s.filled) s.ours = FillError(ours, t, g);
+    if (site.kind == GapKind::kInterior) {
+      s.linear = FillError(LinearFill(p, g), t, g);
+      s.cubic = FillError(LocalCubicFill(p, g, o.cubic_side, o.margin), t, g);
+    }
+    if (same_frames) {
+      auto visit = [&](int64_t i) {
+        if (i < 0 || i >= t.FrameCount() || !t.IsValid(i) || !p.IsValid(i)) return;
+        if (!c.IsValid(i)) {
+          ++s.neighbour_rows_unfilled;
+          return;
+        }
+        const double d = (c.positions_mm.row(i) - t.positions_mm.row(i)).norm();
+        if (s.neighbour_move_row < 0 || d > s.neighbour_move_mm) {
+          s.neighbour_move_mm = d;
+          s.neighbour_move_row = i;
+        }
+      };
+      for (int64_t i = g.first - o.margin; i < g.first; ++i) visit(i);
+      for (int64_t i = g.last + 1; i <= g.last + o.margin; ++i) visit(i);
+      if (m != nullptr && s.neighbour_move_row >= 0) {
+        s.neighbour_move_is_outlier =
+            std::find(m->outliers.begin(), m->outliers.end(), s.neighbour_move_row) != m->outliers.end();
+      }
+    }
+    scores.push_back(std::move(s));
+  }
+  return scores;
+}
+
+std::vector<bool> RigidPartners(const Take& take, double max_std_mm, int64_t min_common) {
+  const size_t m = take.tracks.size();
+  std::vector<bool> partner(m, false);
+  const int64_t n = take.FrameCount();
+  std::vector<std::vector<char>> valid(m);
+  for (size_t a = 0; a < m; ++a) {
+    valid[a].resize(static_cast<size_t>(n));
+    for (int64_t i = 0; i < n; ++i) valid[a][static_cast<size_t>(i)] = take.tracks[a].IsValid(i);
+  }
+  for (size_t a = 0; a < m; ++a) {
+    for (size_t b = a + 1; b < m; ++b) {
+      if (partner[a] && partner[b]) continue;
+      int64_t count = 0;
+      double shift = 0.0, sum = 0.0, sum2 = 0.0;
+      for (int64_t i = 0; i < n; ++i) {
+        const size_t j = static_cast<size_t>(i);
+        if (!valid[a][j] || !valid[b][j]) continue;
+        const double d = (take.tracks[a].positions_mm.row(i) - take.tracks[b].positions_mm.row(i)).norm();
+        if (count == 0) shift = d;
+        sum += d - shift;
+        sum2 += (d - shift) * (d - shift);
+        ++count;
+      }
+      if (count < min_common) continue;
+      const double mean = sum / static_cast<double>(count);
+      const double var = std::max(0.0, sum2 / static_cast<double>(count) - mean * mean);
+      // A distance of (near) zero is one marker written twice, not a rigid partner.
+      if (std::sqrt(var) <= max_std_mm && shift + mean > 10.0) partner[a] = partner[b] = true;
+    }
+  }
+  return partner;
+}
+
+Result<FillRun> RunFillHarness(const Take& take, const FillHarnessOptions& o) {
+  FillRun run;
+  run.sites = ChooseGapSites(take, o);
+  run.punched = PunchGaps(take, run.sites);
+  run.clean_options = FillCleanOptions(take, o);
+  const auto start = std::chrono::steady_clock::now();
+  Result<CleanResult> cleaned = CleanTake(run.punched, run.clean_options);
+  run.clean_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!cleaned.ok()) return cleaned.status();
+  run.cleaned = std::move(cleaned).value();
+  run.scores = ScoreFills(take, run.punched, run.sites, run.cleaned, o);
+  const std::vector<bool> partner = RigidPartners(take);
+  for (GapScore& s : run.scores) s.has_rigid_partner = partner[static_cast<size_t>(s.site.track)];
+  return run;
+}
+
+std::vector<FillSummary> Summarize(const std::vector<GapScore>& scores,
+                                   const std::function<bool(const GapScore&)>& keep) {
+  std::map<std::pair<int, int64_t>, FillSummary> by;
+  for (const GapScore& s : scores) {
+    if (keep && !keep(s)) continue;
+    FillSummary& f = by[{static_cast<int>(s.site.kind), s.site.length()}];
+    f.kind = s.site.kind;
+    f.length = s.site.length();
+    ++f.gaps;
+    if (s.filled) {
+      ++f.filled;
+      f.ours.Merge(s.ours);
+      if (s.linear.available()) {
+        f.linear.Merge(s.linear);
+        if (s.ours.rms_mm() > s.linear.rms_mm() + 1.0) ++f.worse_than_linear;
+      }
+      if (s.cubic.available()) {
+        f.cubic.Merge(s.cubic);
+        if (s.ours.rms_mm() > s.cubic.rms_mm()) ++f.worse_than_cubic;
+      }
+    }
+    f.max_neighbour_move_mm = std::max(f.max_neighbour_move_mm, s.neighbour_move_mm);
+    if (s.tolerance_mm > 0.0 && s.neighbour_move_row >= 0) {
+      f.max_move_over_tolerance_mm = std::max(f.max_move_over_tolerance_mm, s.neighbour_move_mm - s.tolerance_mm);
+      if (s.neighbour_move_mm > s.tolerance_mm + 1e-9) ++f.moves_over_tolerance;
+    }
+  }
+  std::vector<FillSummary> out;
+  for (auto& [key, f] : by) out.push_back(f);
+  return out;
+}
+
+}  // namespace mocap::testing

@@ -1,0 +1,158 @@
+// A gap-fill harness with known truth: gaps of chosen lengths are punched into valid
+// stretches of a take (the samples kept as the truth), the take is cleaned, and every
+// punched gap's fill is scored beside two baselines computed in the same run: a linear fill
+// between the gap's neighbours, and a local cubic (per axis, least squares in time through
+// the nearest valid frames each side; QTM's "polynomial fill"). Also scored: how far the
+// cleanup moved the valid samples next to each gap, against the marker's tolerance.
+// Used by bench/fill_bench.cpp (the real capture files) and tests/fill_harness_test.cpp
+// (the harness itself, on hand-made takes).
+//
+// Gap sites are chosen with a seeded splitmix64 (no std:: distributions), so the same take
+// and options give the same sites on every platform and standard library.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocap/clean/clean.h"
+#include "mocap/take/take.h"
+
+namespace mocap::testing {
+
+// splitmix64 (Steele, Lea, Flood 2014), as in Vigna's reference code.
+class SplitMix64 {
+ public:
+  explicit SplitMix64(uint64_t seed) : state_(seed) {}
+  uint64_t Next();
+  // Uniform in [0, n) for n > 0, by rejection (no modulo bias).
+  uint64_t Below(uint64_t n);
+
+ private:
+  uint64_t state_;
+};
+
+enum class GapKind {
+  kInterior,   // inside a valid run, `margin` valid frames kept each side
+  kTakeStart,  // the first frames of a valid run that starts at the take's first frame
+  kTakeEnd,    // the last frames of a valid run that ends at the take's last frame
+};
+const char* GapKindName(GapKind kind);
+
+struct GapSite {
+  int track = 0;
+  FrameRange rows;
+  GapKind kind = GapKind::kInterior;
+  int64_t length() const { return rows.size(); }
+};
+
+struct FillHarnessOptions {
+  std::vector<int> lengths = {4, 12, 30, 60};  // gap lengths, frames
+  // Interior gaps: the marker must be valid (in the input) for this many frames each side,
+  // and the windows gap +- margin of one marker's punched gaps never overlap. It is also
+  // the neighbourhood in which moves of the valid samples are measured.
+  int margin = 8;
+  int gaps_per_length = 1;  // interior gaps per marker and length (fewer where they do not fit)
+  // End gaps: per marker, the first frames of its valid run at the take's start and the
+  // last frames of its run at the take's end (lengths cycled over `lengths` by marker, so
+  // every length is used), when that run is at least length + margin long.
+  bool end_gaps = true;
+  int cubic_side = 4;  // valid frames each side for the local cubic
+  // Per track (by index; missing entries: false): true for no sites on it, e.g. a C3D's
+  // computed angles, forces, moments or powers stored as points.
+  std::vector<bool> skip_track;
+  uint64_t seed = 0x6d6f636170u;  // "mocap"
+};
+
+// The sites, sorted by track then first row; at most one kTakeStart and one kTakeEnd per
+// track. Deterministic in (take's gaps, options).
+std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& options);
+// `take` with the sites' rows set to NaN (residual -1 where the track has residuals).
+Take PunchGaps(const Take& take, const std::vector<GapSite>& sites);
+// CleanOptions' defaults, with max_gap_s raised (if needed) so that the longest of
+// `options.lengths` at the take's rate is filled: max(default, (longest + 1) / rate).
+CleanOptions FillCleanOptions(const Take& take, const FillHarnessOptions& options);
+
+// The baselines, rows = gap.size() by 3 (NaN where they cannot be made: no valid neighbour
+// each side, or for the cubic fewer than `side` valid frames each side within `reach`).
+Eigen::MatrixX3d LinearFill(const Track& punched, const FrameRange& gap);
+Eigen::MatrixX3d LocalCubicFill(const Track& punched, const FrameRange& gap, int side, int reach);
+
+struct ErrorStats {
+  int64_t rows = 0;      // 0: not available (e.g. a baseline at a take end)
+  double sum_sq = 0.0;   // of the 3-D error norms, mm^2
+  double max_mm = 0.0;
+  bool available() const { return rows > 0; }
+  double rms_mm() const {
+    return rows > 0 ? std::sqrt(sum_sq / static_cast<double>(rows)) : std::numeric_limits<double>::quiet_NaN();
+  }
+  void Add(double error_mm);
+  void Merge(const ErrorStats& other);
+};
+// Error of `fill` (gap.size() by 3) against the truth's rows of `gap`; unavailable if any
+// row of the fill is not finite.
+ErrorStats FillError(const Eigen::MatrixX3d& fill, const Track& truth, const FrameRange& gap);
+
+struct GapScore {
+  GapSite site;
+  std::string marker;
+  // The cleanup filled the gap: a reported gaps_filled range covers it and every row of the
+  // cleaned track there is finite.
+  bool filled = false;
+  ErrorStats ours, linear, cubic;  // ours only when filled; baselines for interior gaps
+  // Largest |cleaned - truth| over the valid truth rows within `margin` of the gap that are
+  // not themselves punched, and its row (-1: none). Such a row may have been removed as a
+  // spike (then the position guarantee does not hold there).
+  double neighbour_move_mm = 0.0;
+  int64_t neighbour_move_row = -1;
+  bool neighbour_move_is_outlier = false;
+  int64_t neighbour_rows_unfilled = 0;  // valid truth rows near the gap the output left NaN
+  double tolerance_mm = 0.0;            // the marker's reported tolerance
+  bool has_rigid_partner = false;       // see RigidPartners
+};
+
+// Scores every site: `truth` is the take before punching, `punched` after, `cleaned` the
+// cleanup of `punched`.
+std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched, const std::vector<GapSite>& sites,
+                                 const CleanResult& cleaned, const FillHarnessOptions& options);
+
+// Per track: true when another track keeps its distance to this one within `max_std_mm`
+// (standard deviation over at least `min_common` frames where both are valid) — a cheap
+// sign of a rigid cluster that a fill could lean on.
+std::vector<bool> RigidPartners(const Take& take, double max_std_mm = 2.0, int64_t min_common = 100);
+
+struct FillRun {
+  Take punched;
+  std::vector<GapSite> sites;
+  CleanOptions clean_options;
+  CleanResult cleaned;
+  std::vector<GapScore> scores;
+  double clean_seconds = 0.0;  // wall time of CleanTake
+};
+// Chooses, punches, cleans (FillCleanOptions) and scores. Fails only when CleanTake does.
+Result<FillRun> RunFillHarness(const Take& take, const FillHarnessOptions& options = {});
+
+// One row of the table: the scores of one kind and length, pooled.
+struct FillSummary {
+  GapKind kind = GapKind::kInterior;
+  int64_t length = 0;
+  int64_t gaps = 0, filled = 0;
+  // Pooled over the rows of the filled gaps (the baselines over the same gaps).
+  ErrorStats ours, linear, cubic;
+  int64_t worse_than_linear = 0;  // filled gaps whose RMS exceeds the linear fill's by > 1 mm
+  int64_t worse_than_cubic = 0;   // filled gaps whose RMS exceeds the local cubic's
+  double max_neighbour_move_mm = 0.0;
+  double max_move_over_tolerance_mm = 0.0;  // max over gaps of (move - tolerance), clamped at 0
+  int64_t moves_over_tolerance = 0;         // gaps with a neighbour moved beyond the tolerance
+};
+// One summary per (kind, length) present, in order of kind then length; only scores for
+// which `keep` is true (all when empty).
+std::vector<FillSummary> Summarize(const std::vector<GapScore>& scores,
+                                   const std::function<bool(const GapScore&)>& keep = {});
+
+}  // namespace mocap::testing
