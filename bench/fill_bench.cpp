@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -107,8 +108,8 @@ void PrintSummaries(const char* title, const std::vector<FillSummary>& rows, boo
                 "lin_rms", "cub_rms", "ours/cub", "ours_max", "cub_max", "worse_lin", "worse_cub", "max_move", "moves>tol",
                 "max_over");
   } else {
-    std::printf("  %4s %6s %6s | %9s %9s | %9s %9s %9s\n", "len", "gaps", "filled", "ours_rms", "ours_max", "max_move",
-                "moves>tol", "max_over");
+    std::printf("  %-10s %4s %6s %6s | %9s %9s | %9s %9s %9s\n", "kind", "len", "gaps", "filled", "ours_rms", "ours_max",
+                "max_move", "moves>tol", "max_over");
   }
   for (const FillSummary& f : rows) {
     if (baselines) {
@@ -119,7 +120,8 @@ void PrintSummaries(const char* title, const std::vector<FillSummary>& rows, boo
                   static_cast<long long>(f.worse_than_cubic), f.max_neighbour_move_mm,
                   static_cast<long long>(f.moves_over_tolerance), f.max_move_over_tolerance_mm);
     } else {
-      std::printf("  %4lld %6lld %6lld | %9.2f %9.1f | %9.2f %9lld %9.2f\n", static_cast<long long>(f.length),
+      std::printf("  %-10s %4lld %6lld %6lld | %9.2f %9.1f | %9.2f %9lld %9.2f\n", mocap::testing::GapKindName(f.kind),
+                  static_cast<long long>(f.length),
                   static_cast<long long>(f.gaps), static_cast<long long>(f.filled), f.ours.rms_mm(), f.ours.max_mm,
                   f.max_neighbour_move_mm, static_cast<long long>(f.moves_over_tolerance), f.max_move_over_tolerance_mm);
     }
@@ -128,6 +130,49 @@ void PrintSummaries(const char* title, const std::vector<FillSummary>& rows, boo
 
 std::string Frames(const FileRun& f, const mocap::FrameRange& r) {
   return std::to_string(f.first_frame_number + r.first) + "-" + std::to_string(f.first_frame_number + r.last);
+}
+
+// $MOCAP_FILL_DUMP=FILE:MARKER prints that marker's punched gaps frame by frame (truth,
+// ours, linear, cubic, with 8 frames either side), to look at a fill.
+void DumpGaps(const std::vector<FileRun>& runs) {
+  const char* env = std::getenv("MOCAP_FILL_DUMP");
+  if (env == nullptr) return;
+  const std::string spec = env;
+  const size_t colon = spec.find(':');
+  if (colon == std::string::npos) return;
+  const std::string file = spec.substr(0, colon), marker = spec.substr(colon + 1);
+  for (const FileRun& f : runs) {
+    if (f.file != file) continue;
+    mocap::Result<mocap::TakeRead> read = mocap::ReadTake(CaptureDir() + "/" + file);
+    if (!read.ok()) return;
+    const mocap::Take& truth = read->take;
+    for (const GapScore& s : f.run.scores) {
+      if (s.marker != marker) continue;
+      const size_t k = static_cast<size_t>(s.site.track);
+      const mocap::FrameRange g = s.site.rows;
+      const mocap::Track& t = truth.tracks[k];
+      const mocap::Track& c = f.run.cleaned.take.tracks[k];
+      const Eigen::MatrixX3d lin = mocap::testing::LinearFill(f.run.punched.tracks[k], g);
+      const Eigen::MatrixX3d cub = mocap::testing::LocalCubicFill(f.run.punched.tracks[k], g, 4, 8);
+      std::printf("%s %s %s gap %s (%lld frames), filled %s, tolerance %.2f mm\n", file.c_str(), marker.c_str(),
+                  mocap::testing::GapKindName(s.site.kind), Frames(f, g).c_str(), static_cast<long long>(g.size()),
+                  s.filled ? "yes" : "no", s.tolerance_mm);
+      std::printf("  %6s %s | %-26s | %-26s | %-26s | %-26s\n", "frame", " ", "truth", "ours", "linear", "cubic");
+      for (int64_t i = std::max<int64_t>(0, g.first - 8); i <= std::min(t.FrameCount() - 1, g.last + 8); ++i) {
+        const bool in = i >= g.first && i <= g.last;
+        auto xyz = [](const Eigen::RowVector3d& p) {
+          char b[64];
+          std::snprintf(b, sizeof b, "%8.1f %8.1f %8.1f", p.x(), p.y(), p.z());
+          return std::string(b);
+        };
+        const Eigen::RowVector3d nan3 = Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+        std::printf("  %6lld %s | %s | %s | %s | %s\n", static_cast<long long>(f.first_frame_number + i), in ? "*" : " ",
+                    xyz(t.positions_mm.row(i)).c_str(), xyz(c.positions_mm.row(i)).c_str(),
+                    xyz(in ? Eigen::RowVector3d(lin.row(i - g.first)) : nan3).c_str(),
+                    xyz(in ? Eigen::RowVector3d(cub.row(i - g.first)) : nan3).c_str());
+      }
+    }
+  }
 }
 
 void PrintTable() {
@@ -221,6 +266,46 @@ void PrintTable() {
                 1000.0 * f.run.clean_seconds);
   }
 
+  // Per file and length: the pooled RMS of ours / linear / cubic.
+  std::printf("\nPer file and length (interior gaps): RMS ours / linear / cubic, mm\n");
+  std::printf("  %-40s", "file");
+  for (int L : base.lengths) std::printf(" | %8s %-17d", "len", L);
+  std::printf("\n");
+  for (const FileRun& f : runs) {
+    const std::vector<FillSummary> rows = mocap::testing::Summarize(f.run.scores, interior);
+    std::printf("  %-40s", f.file.c_str());
+    for (int L : base.lengths) {
+      const FillSummary* r = nullptr;
+      for (const FillSummary& x : rows) r = x.length == L ? &x : r;
+      if (r == nullptr || r->filled == 0) std::printf(" | %26s", "-");
+      else std::printf(" | %8.2f %8.2f %8.2f", r->ours.rms_mm(), r->linear.rms_mm(), r->cubic.rms_mm());
+    }
+    std::printf("\n");
+  }
+
+  // The pooled RMS is dominated by a few runaway fills: the per-gap RMS's median and 90th
+  // percentile show the typical gap.
+  std::printf("\nPer-gap RMS over the filled interior gaps: median / 90th percentile, mm\n");
+  std::printf("  %4s | %17s | %17s | %17s | %s\n", "len", "ours", "linear", "cubic", "gaps ours < cubic");
+  for (int L : base.lengths) {
+    std::vector<double> o, l, c;
+    int64_t better = 0;
+    for (const GapScore& s : all) {
+      if (!interior(s) || s.site.length() != L || !s.filled) continue;
+      o.push_back(s.ours.rms_mm());
+      l.push_back(s.linear.rms_mm());
+      c.push_back(s.cubic.rms_mm());
+      better += s.ours.rms_mm() < s.cubic.rms_mm() ? 1 : 0;
+    }
+    if (o.empty()) continue;
+    auto q = [](std::vector<double> v, double p) {
+      std::sort(v.begin(), v.end());
+      return v[static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
+    };
+    std::printf("  %4d | %8.2f %8.2f | %8.2f %8.2f | %8.2f %8.2f | %lld of %zu\n", L, q(o, 0.5), q(o, 0.9), q(l, 0.5),
+                q(l, 0.9), q(c, 0.5), q(c, 0.9), static_cast<long long>(better), o.size());
+  }
+
   // The worst fills: by how much ours exceeds the linear fill (RMS), filled interior gaps.
   std::vector<Scored> fills;
   for (const Scored& s : scored) {
@@ -257,6 +342,7 @@ void PrintTable() {
                 s.score->neighbour_move_mm, s.score->tolerance_mm, s.score->neighbour_move_is_outlier ? "yes" : "no");
   }
   std::printf("\n");
+  DumpGaps(runs);
   std::fflush(stdout);
 }
 
