@@ -306,6 +306,26 @@ void PrintTable() {
                 q(l, 0.9), q(c, 0.5), q(c, 0.9), static_cast<long long>(better), o.size());
   }
 
+  // Moves beyond the tolerance: at a row the cleanup removed as a spike (then filled), or at
+  // a kept row (which the position guarantee should hold to the tolerance).
+  {
+    int64_t spike = 0, kept = 0, unfilled_rows = 0;
+    double kept_max = 0.0;
+    for (const GapScore& s : all) {
+      unfilled_rows += s.neighbour_rows_unfilled;
+      if (s.neighbour_move_row < 0 || s.tolerance_mm <= 0.0 || s.neighbour_move_mm <= s.tolerance_mm + 1e-9) continue;
+      if (s.neighbour_move_is_outlier) {
+        ++spike;
+      } else {
+        ++kept;
+        kept_max = std::max(kept_max, s.neighbour_move_mm - s.tolerance_mm);
+      }
+    }
+    std::printf("\nGaps whose largest neighbour move exceeds the tolerance: %lld at a row removed as a spike, %lld at a "
+                "kept row (largest excess %.3f mm); valid neighbour rows left empty: %lld\n",
+                static_cast<long long>(spike), static_cast<long long>(kept), kept_max, static_cast<long long>(unfilled_rows));
+  }
+
   // The worst fills: by how much ours exceeds the linear fill (RMS), filled interior gaps.
   std::vector<Scored> fills;
   for (const Scored& s : scored) {
