@@ -24,6 +24,7 @@
 #include "json_text.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "mocap/take/limits.h"
 #include "output_plan.h"
 #include "plots.h"
 #include "run_guard.h"
@@ -101,7 +102,12 @@ int RunEdit(const EditArgs& args) {
   for (const MarkerMotions& m : markers) {
     for (const Motion& p : m.pieces) end = std::max(end, p.EndTime());
   }
-  const int64_t count = static_cast<int64_t>(std::floor((end - take.StartTime()) * take.frame_rate_hz + 1e-6)) + 1;
+  const double frames_needed = std::floor((end - take.StartTime()) * take.frame_rate_hz + 1e-6) + 1;
+  if (Status s = CheckTakeSize(frames_needed, static_cast<double>(take.tracks.size()), "after the edits the take"); !s.ok()) {
+    fmt::print(stderr, "mocap edit: {}: {}\n", args.edits, s.message());
+    return 1;
+  }
+  const int64_t count = static_cast<int64_t>(frames_needed);
   const FrameTimes frames{take.StartTime(), take.frame_rate_hz, count};
   Take out = take;
   for (size_t k = 0; k < markers.size(); ++k) {
