@@ -267,6 +267,72 @@ TEST_F(SafetyTest, TheTemporarySweepRemovesOnlyItsOwnLeftovers) {
   EXPECT_FALSE(fs::exists(dir_ / "out" / dead));
 }
 
+TEST_F(SafetyTest, BatchNeverReplacesAFileItDidNotMake) {
+  // OUTDIR inside the input folder, holding a raw take of its own with the name a cleaned
+  // take would get: refused, both raw takes untouched.
+  fs::create_directories(dir_ / "shoot/day1");
+  fs::copy_file(take_, dir_ / "shoot/a.csv");
+  Write(dir_ / "shoot/day1/a.csv", Read(MOCAP_SOURCE_DIR "/data/sample_take_truth.csv"));
+  ExpectRefused("batch shoot -o shoot/day1", 2, {"shoot/day1/a.csv exists and was not made by mocap batch from shoot/a.csv"});
+  // Its own earlier outputs it replaces (--force), wherever it was run from.
+  ToolRun r = Run("batch shoot -o out -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = Shell("cd " + (dir_ / "shoot").string() + " && " MOCAP_BIN_DIR "/mocap batch . -o ../out -q --force 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST_F(SafetyTest, BatchManifestEntriesMayNotShareAnOutput) {
+  fs::create_directories(dir_ / "x");
+  fs::copy_file(take_, dir_ / "x/t.csv");
+  Write(dir_ / "twice.txt", "t.csv\nt.csv\n");
+  ExpectRefused("batch twice.txt -o out", 2, {"t.csv is listed twice"});
+  Write(dir_ / "clash.txt", "t.csv\nx/../t.csv\n");
+  ExpectRefused("batch clash.txt -o out", 2, {"is listed twice"});
+}
+
+TEST_F(SafetyTest, APictureFolderCannotBeAnOutputFile) {
+  ExpectRefused("clean t.csv -o X.csv --plots X.csv", 2, {"--plots X.csv is also -o X.csv"});
+  fs::create_directories(dir_ / "shoot");
+  fs::copy_file(take_, dir_ / "shoot/a.csv");
+  ExpectRefused("batch shoot -o O --plots O", 2, {"a folder of pictures cannot be an output file too"});
+  ExpectRefused("batch shoot -o O --plots shoot", 2, {"shoot/a.csv", "exists and is not a folder"});
+}
+
+TEST_F(SafetyTest, ALinkToAFileNotMadeYetIsFollowed) {
+  fs::create_symlink("later.csv", dir_ / "link.csv");
+  const ToolRun r = Run("convert t.csv link.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
+  EXPECT_EQ(Read(dir_ / "later.csv"), Read(take_));
+}
+
+TEST_F(SafetyTest, ATakeWhoseNamesTheFileSystemCannotHoldFailsAlone) {
+  fs::create_directories(dir_ / "in");
+  fs::copy_file(take_, dir_ / "in/a.csv");
+  const std::string long_name = std::string(250, 'L') + ".csv";
+  fs::copy_file(take_, dir_ / "in" / long_name);
+  for (int run = 0; run < 2; ++run) {  // and again: the batch is not stuck
+    const ToolRun r = Run("batch in -o out -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("longer than a file name may be (255 bytes)"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir_ / "out/a.csv"));
+    EXPECT_FALSE(fs::exists(dir_ / "out" / long_name));
+  }
+}
+
+TEST_F(SafetyTest, MarkersWhoseNamesClashInFileNamesKeepTheirOwnPictures) {
+  std::string text = Read(take_);
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"LASI_", "A/B_"}, {"RASI_", "A:B_"}, {"TOOL_", "A_B_"}}) {
+    for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) text.replace(at, from.size(), to);
+  }
+  Write(dir_ / "clash.csv", text);
+  const ToolRun r = Run("plot clash.csv --out pics --marker A/B --marker A:B --marker A_B");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "pics/clash_A_B_path.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "pics/clash_A_B_2_path.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "pics/clash_A_B_3_path.png"));
+}
+
 // --- No input crashes the program --------------------------------------------------------
 
 // The sample take with the TOOL marker renamed "T\xE9OL": a Latin-1 byte, not UTF-8.
@@ -339,10 +405,10 @@ TEST_F(SafetyTest, AWildCoordinateIsNeverAnAllocation) {
 }
 
 TEST_F(SafetyTest, AbsurdRatesAreErrorsInAFewWords) {
-  ExpectRefused("clean t.csv -o c.csv --rate 1e7", 2, {"--rate: '1e7' is not a frame rate in Hz, above 0 and at most 1e+06"});
+  ExpectRefused("clean t.csv -o c.csv --rate 1e7", 2, {"--rate: '1e7' is not a frame rate in Hz, at least 0.001 and at most 1e+06"});
   ExpectRefused("resample t.csv -o c.csv --rate 1e9", 2, {"--rate: '1e9' is not a frame rate"});
   Write(dir_ / "cfg.json", "{\"rate_hz\": 1e9}\n");
-  ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2, {"cfg.json: 'rate_hz' is 1e+09", "at most 1e+06 Hz"});
+  ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2, {"cfg.json: 'rate_hz' is 1e+09", "from 0.001 to 1e+06 Hz"});
   fs::create_directories(dir_ / "in");
   fs::copy_file(take_, dir_ / "in/a.csv");
   ExpectRefused("batch in -o out --config cfg.json", 2, {"cfg.json: 'rate_hz' is 1e+09"});
@@ -377,6 +443,37 @@ TEST_F(SafetyTest, HostileEditListsAreErrors) {
   const ToolRun r = Run("edit t.csv --edits long.json -o o.csv");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_LT(r.output.size(), 400u) << r.output.size();
+}
+
+TEST_F(SafetyTest, HugeMovesRatesAndGapsAreBoundedOrRefused) {
+  // A 1e300 mm move or target would need unbounded memory: refused at the edit list.
+  Write(dir_ / "move.json", "{\"edits\": [{\"op\": \"spatial_translate\", \"time_s\": 2, \"delta_mm\": [1e300, 0, 0], \"range_s\": [1.5, 2.6]}]}\n");
+  ExpectRefused("edit t.csv --edits move.json -o o.csv", 1, {"field 'delta_mm': [1e+300,0,0] is beyond +-1e+15 mm"});
+  Write(dir_ / "reach.json", "{\"edits\": [{\"op\": \"reach\", \"time_s\": 2, \"target_mm\": [0, -1e20, 0], \"range_s\": [1.5, 2.6]}]}\n");
+  ExpectRefused("edit t.csv --edits reach.json -o o.csv", 1, {"field 'target_mm'", "is beyond"});
+  // An output rate so low nothing could read the take back.
+  ExpectRefused("clean t.csv -o c.csv --rate 1e-300", 2, {"'1e-300' is not a frame rate"});
+  ExpectRefused("resample t.csv -o c.csv --rate 1e-300", 2, {"'1e-300' is not a frame rate"});
+  // A huge --max-gap-s is "fill every gap", not an overflow that fills none.
+  ToolRun r = Run("clean t.csv -o all.csv --max-gap-s 1e17 --report all.json -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = Run("clean t.csv -o big.csv --max-gap-s 1000 --report big.json -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "all.json"))["totals"], nlohmann::json::parse(Read(dir_ / "big.json"))["totals"]);
+  EXPECT_GT(nlohmann::json::parse(Read(dir_ / "all.json"))["totals"]["frames_filled"], 0);
+}
+
+TEST_F(SafetyTest, ABvhNested20000JointsDeepIsAnError) {
+  std::string bvh = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
+  const int depth = 20000;
+  for (int i = 1; i < depth; ++i) bvh += "JOINT J" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
+  bvh += "End Site\n{\nOFFSET 0 1 0\n}\n";
+  for (int i = 0; i < depth; ++i) bvh += "}\n";
+  bvh += "MOTION\nFrames: 1\nFrame Time: 0.01\n";
+  for (int i = 0; i < 6 + 3 * (depth - 1); ++i) bvh += "0 ";
+  Write(dir_ / "deep.bvh", bvh + "\n");
+  ExpectRefused("convert deep.bvh copy.bvh", 1, {"deep.bvh:4002: 'JOINT' opens level 1001 of the hierarchy"});
+  ExpectRefused("clean deep.bvh -o copy.bvh", 1, {"at most 1000 nested levels"});
 }
 
 TEST_F(SafetyTest, AnEditRangeOutsideTheTakeSaysSo) {

@@ -50,9 +50,9 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
       return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' must be a non-negative number");
     }
     const double v = it.value().get<double>();
-    if (key == "rate_hz" && v > kMaxFrameRateHz) {
+    if (key == "rate_hz" && v != 0.0 && !(v >= kMinOutputRateHz && v <= kMaxFrameRateHz)) {
       return Status(ErrorCode::kInvalidArgument, fmt::format("{}: 'rate_hz' is {:g}; expected 0 (keep the input's rate) or a rate "
-                                                             "of at most {:g} Hz", where, v, kMaxFrameRateHz));
+                                                             "from {:g} to {:g} Hz", where, v, kMinOutputRateHz, kMaxFrameRateHz));
     }
     if (key == "tolerance_mm") o->fit.tolerance_mm = v;
     if (key == "max_gap_s") o->fit.max_gap_s = v;

@@ -48,8 +48,10 @@ const CLI::Validator& FinitePositive() {
 }
 
 const CLI::Validator& FrameRate() {
-  static const std::string expected = fmt::format("a frame rate in Hz, above 0 and at most {:g}", kMaxFrameRateHz);
-  static const CLI::Validator v = Make("HZ", expected.c_str(), [](double x) { return x > 0.0 && x <= kMaxFrameRateHz; });
+  static const std::string expected =
+      fmt::format("a frame rate in Hz, at least {:g} and at most {:g}", kMinOutputRateHz, kMaxFrameRateHz);
+  static const CLI::Validator v =
+      Make("HZ", expected.c_str(), [](double x) { return x >= kMinOutputRateHz && x <= kMaxFrameRateHz; });
   return v;
 }
 

@@ -75,10 +75,32 @@ Status CheckInside(const fs::path& dir, const std::string& relative, const std::
                                                  "; mocap batch writes only inside its output folder");
 }
 
+// An output that exists already must be one this batch made from the same take: its
+// report beside it names that take. Anything else there (a raw take inside OUTDIR, a
+// user's file) is never replaced.
+Status CheckOwnOutput(const std::string& out, const BatchTake& t) {
+  std::error_code ec;
+  if (!fs::exists(out, ec)) return Status::Ok();
+  const std::string report = out + ".report.json";
+  if (Result<std::string> text = ReadFileToString(report); text.ok()) {
+    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+    // A cleanup report (its input named as that run was given it, from wherever it ran).
+    if (!j.is_discarded() && j.is_object() && j.contains("options") && j.contains("totals") && j.contains("input") &&
+        j["input"].is_string() && fs::path(j["input"].get<std::string>()).filename() == fs::path(t.input).filename()) {
+      return Status::Ok();
+    }
+  }
+  return Status(ErrorCode::kInvalidArgument,
+                out + " exists and was not made by mocap batch from " + t.input + " (no report beside it names that take); "
+                      "mocap never replaces a file it did not make: choose another output folder");
+}
+
 // Every path of the batch checked before any work: names stay inside OUTDIR (and the
-// pictures' folder), no output is an input (any take, the manifest, the config), none is a
-// folder, device or FIFO, no two outputs share a path.
-Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, const std::string& suffix) {
+// pictures' folder), no output is an input (any take, the manifest, the config) or a file
+// the batch did not make, none is a folder, device or FIFO, no two outputs share a path.
+// A take whose names the file system cannot hold fails alone (in *doomed), the rest go on.
+Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, const std::string& suffix,
+                 std::map<size_t, std::string>* doomed) {
   std::error_code ec;
   if (fs::exists(args.output_dir, ec) && !fs::is_directory(args.output_dir, ec)) {
     return Status(ErrorCode::kInvalidArgument, "-o " + args.output_dir + ": exists and is not a folder");
@@ -94,15 +116,26 @@ Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, con
   }
   if (!fs::is_directory(args.input, ec)) (void)plan.AddInput(args.input, "the manifest");
   if (!args.config.empty()) (void)plan.AddInput(args.config, "the --config file");
-  for (const BatchTake& t : takes) {
+  std::map<std::string, std::string> listed;  // output -> the take that gets it
+  for (size_t i = 0; i < takes.size(); ++i) {
+    const BatchTake& t = takes[i];
     const std::string role = "the output of " + t.input + ",";
     if (Status s = CheckInside(args.output_dir, t.relative, role); !s.ok()) return s;
-    const std::string out = (fs::path(args.output_dir) / t.relative).string();
-    if (Status s = plan.AddOutput(out, role, true); !s.ok()) return s;
-    if (Status s = plan.AddOutput(out + ".report.json", "the report of " + t.input + ",", true); !s.ok()) return s;
-    if (!args.plots.empty()) {
-      if (Status s = CheckInside(args.plots, t.relative, "the pictures of " + t.input + ","); !s.ok()) return s;
+    const std::string out = (fs::path(args.output_dir) / t.relative).lexically_normal().string();
+    const std::string same = fs::weakly_canonical(t.input, ec).string();
+    if (auto [it, fresh] = listed.emplace(out, same); !fresh) {
+      return Status(ErrorCode::kInvalidArgument, it->second == same ? t.input + " is listed twice"
+                                                                    : t.input + " and another take would both be cleaned into " + out);
     }
+    const std::string name = fs::path(out).filename().string() + ".report.json";
+    if (name.size() > 255) {
+      (*doomed)[i] = t.input + ": the report's name " + fs::path(out).filename().string() +
+                     ".report.json is longer than a file name may be (255 bytes)";
+      continue;
+    }
+    if (Status s = plan.AddOutput(out, role, true); !s.ok()) return s;
+    if (Status s = CheckOwnOutput(out, t); !s.ok()) return s;
+    if (Status s = plan.AddOutput(out + ".report.json", "the report of " + t.input + ",", true); !s.ok()) return s;
   }
   const std::string summary = (fs::path(args.output_dir) / ("batch_summary" + suffix)).string();
   if (Status s = plan.AddOutput(summary + ".csv", "the summary", true); !s.ok()) return s;
@@ -110,6 +143,12 @@ Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, con
   if (!args.plots.empty()) {
     if (Status s = plan.AddOutputFolder(args.plots, "--plots"); !s.ok()) return s;
     if (Status s = plan.AddOutput((fs::path(args.plots) / ("index" + suffix + ".html")).string(), "the index", true); !s.ok()) return s;
+    for (size_t i = 0; i < takes.size(); ++i) {
+      if (doomed->count(i) > 0) continue;
+      const std::string role = "the pictures of " + takes[i].input + ",";
+      if (Status s = CheckInside(args.plots, takes[i].relative, role); !s.ok()) return s;
+      if (Status s = plan.AddOutputFolder((fs::path(args.plots) / takes[i].relative).string(), role); !s.ok()) return s;
+    }
   }
   return Status::Ok();
 }
@@ -202,7 +241,8 @@ int RunBatch(const BatchArgs& args) {
   if (!args.shard.empty()) {
     unsigned long i = 0, n = 0;
     char tail = 0;
-    if (std::sscanf(args.shard.c_str(), "%lu/%lu%c", &i, &n, &tail) != 2 || n == 0 || i >= n) {
+    if (args.shard.find_first_not_of("0123456789/") != std::string::npos ||
+        std::sscanf(args.shard.c_str(), "%lu/%lu%c", &i, &n, &tail) != 2 || n == 0 || i >= n) {
       fmt::print(stderr, "mocap batch: --shard {}: expected I/N with 0 <= I < N (for example 0/4)\n", args.shard);
       return 2;
     }
@@ -234,7 +274,8 @@ int RunBatch(const BatchArgs& args) {
     }
   }
   const std::string suffix = shard_count > 1 ? fmt::format(".shard-{}-of-{}", shard_index, shard_count) : "";
-  if (Status s = PlanBatch(args, takes, suffix); !s.ok()) {
+  std::map<size_t, std::string> doomed;  // takes that fail before they start
+  if (Status s = PlanBatch(args, takes, suffix, &doomed); !s.ok()) {
     fmt::print(stderr, "mocap batch: {}\n", s.message());
     return RefusalExitCode(s);
   }
@@ -286,6 +327,12 @@ int RunBatch(const BatchArgs& args) {
         progress.Finished(t.relative, o);
         return;
       }
+    }
+    if (auto it = doomed.find(i); it != doomed.end()) {
+      o.status = "failed";
+      o.error = it->second;
+      progress.Finished(t.relative, o);
+      return;
     }
     progress.Started(t.relative);
     // Whatever goes wrong with one take is that take's failure; the batch goes on.
@@ -406,7 +453,7 @@ Command AddBatch(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("batch", "Clean many takes (a folder or a manifest) on worker threads, resumably");
   sub->add_option("input", args->input, "A folder of takes (searched recursively) or a manifest (JSON or one path per line)")->required();
   sub->add_option("-o,--output-dir", args->output_dir, "Where the cleaned takes, their reports and the summary go (default ./cleaned)");
-  sub->add_option("-j,--jobs", args->jobs, "Worker threads (default: the core count)")->check(CLI::PositiveNumber);
+  sub->add_option("-j,--jobs", args->jobs, "Worker threads (default: the core count)")->check(CLI::Range(1, 1024));
   sub->add_option("--shard", args->shard, "I/N: take every N-th take starting at I (0-based), for farms");
   sub->add_option("--config", args->config, "Cleanup options as JSON: tolerance_mm, max_gap_s, rate_hz, ...");
   sub->add_option("--plots", args->plots, "Draw every take's pictures and page into this folder, with an index.html");

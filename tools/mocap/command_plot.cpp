@@ -135,7 +135,7 @@ Command AddPlot(CLI::App& app) {
   sub->add_option("--elevation", args->elevation_deg, "Perspective view: degrees above the floor (default 20)")->check(Finite());
   sub->add_option("--distance", args->distance_mm, "Perspective view: camera distance in mm (default: fit all)")->check(FiniteNonNegative());
   sub->add_option("--tick-frames", args->tick_frames, "A tick every N frames on the per-marker paths (default: about 150 ticks)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000000));
   sub->add_option("--ghost-interval", args->ghost_interval_s, "Seconds between ghosts (default 0.25; they fade over 2 s)")
       ->check(FinitePositive());
   sub->add_option("--width", args->width_px, "Width of every picture in pixels (default 960)")->check(CLI::Range(320, 4000));

@@ -10,6 +10,7 @@
 
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/take/limits.h"
 
 namespace mocap::tool {
 namespace {
@@ -31,7 +32,9 @@ class EditParser {
   Result<double> Number(const char* field) const {
     if (!j_.contains(field)) return Error(field, "missing (expected a number)");
     if (!j_[field].is_number()) return Error(field, "expected a number, got " + JsonSnippet(j_[field]));
-    return j_[field].get<double>();
+    const double v = j_[field].get<double>();
+    if (!(std::abs(v) <= kMaxCoordinateMm)) return Error(field, fmt::format("{:g} is beyond +-{:g}", v, kMaxCoordinateMm));
+    return v;
   }
   Result<Eigen::Vector3d> Vector(const char* field) const {
     if (!j_.contains(field)) return Error(field, "missing (expected [x, y, z] in mm)");
@@ -39,7 +42,12 @@ class EditParser {
     if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
       return Error(field, "expected [x, y, z] (three numbers), got " + JsonSnippet(v));
     }
-    return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    const Eigen::Vector3d p(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    // Moves and targets stay within the coordinates a take may hold (take/limits.h).
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinateMm)) {
+      return Error(field, fmt::format("{} is beyond +-{:g} mm", JsonSnippet(v), kMaxCoordinateMm));
+    }
+    return p;
   }
 
   Result<Edit> Parse() const {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <set>
 
 #include <fmt/core.h>
 #include <opencv2/imgcodecs.hpp>
@@ -181,11 +182,15 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     std::stable_sort(work.begin(), work.end(), [](auto& a, auto& b) { return a.first > b.first; });
     for (size_t i = 0; i < std::min<size_t>(3, work.size()); ++i) chosen.push_back(work[i].second);
   }
+  std::set<std::string> used_names;
   for (size_t k : chosen) {
     if (after[k].empty()) continue;
     const Track& track = in.tracks[k];
     const MarkerCleanReport& m = report.markers[k];
-    const std::string safe = Safe(track.name);
+    // Names that differ only in characters a file name cannot hold ("A/B", "A:B", "A_B") get
+    // a number, so no marker's pictures replace another's.
+    std::string safe = Safe(track.name);
+    for (int n = 2; !used_names.insert(safe).second; ++n) safe = Safe(track.name) + "_" + std::to_string(n);
     plot::PathViewOptions o;
     o.view = r.view;
     o.view.width_px = w;

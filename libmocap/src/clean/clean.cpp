@@ -73,10 +73,10 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   const double out_rate = new_rate ? options.rate_hz : rate;
   int64_t out_first = take.first_frame, out_frames = in_frames;
   if (new_rate) {
-    if (!(out_rate <= kMaxFrameRateHz)) {
-      return Status(ErrorCode::kInvalidArgument,
-                    "the output rate " + internal::NumberText(out_rate) + " Hz is above the highest accepted, " +
-                        internal::NumberText(kMaxFrameRateHz) + " Hz");
+    if (!(out_rate >= kMinOutputRateHz && out_rate <= kMaxFrameRateHz)) {
+      return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(out_rate) + " Hz is outside [" +
+                                                     internal::NumberText(kMinOutputRateHz) + ", " +
+                                                     internal::NumberText(kMaxFrameRateHz) + "] Hz");
     }
     const double frames = (take.EndTime() - take.StartTime()) * out_rate + 1;
     if (Status s = CheckTakeSize(frames, static_cast<double>(take.tracks.size()),

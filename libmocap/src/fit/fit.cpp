@@ -157,7 +157,9 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
     for (int64_t r : fit.outliers) keep[static_cast<size_t>(r)] = 0;
   }
   // Pieces: runs of kept rows whose gaps are at most max_gap_s.
-  const int64_t max_gap_frames = static_cast<int64_t>(std::floor(options.max_gap_s * rate_hz + 1e-9));
+  // Capped at the track's length first: a huge max_gap_s (1e300) must not overflow the cast.
+  const int64_t max_gap_frames = static_cast<int64_t>(
+      std::floor(std::min(options.max_gap_s * rate_hz, static_cast<double>(track.FrameCount())) + 1e-9));
   std::vector<std::vector<int64_t>> pieces;
   int64_t last_kept = -1;
   for (int64_t i = 0; i < n; ++i) {

@@ -46,10 +46,10 @@ Result<InterpolateTakeResult> InterpolateTake(const Take& take, const Interpolat
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
   const double rate = options.rate_hz > 0.0 ? options.rate_hz : take.frame_rate_hz;
-  if (!std::isfinite(rate) || rate > kMaxFrameRateHz) {
-    return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(rate) +
-                                                   " Hz is not a finite rate of at most " +
-                                                   internal::NumberText(kMaxFrameRateHz) + " Hz");
+  if (!(rate >= kMinOutputRateHz && rate <= kMaxFrameRateHz)) {
+    return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(rate) + " Hz is outside [" +
+                                                   internal::NumberText(kMinOutputRateHz) + ", " +
+                                                   internal::NumberText(kMaxFrameRateHz) + "] Hz");
   }
   if (take.FrameCount() > 0) {
     const double frames = (take.EndTime() - take.StartTime()) * rate + 1;

@@ -76,13 +76,17 @@ Status CheckFolderCanBeMade(const fs::path& folder, const std::string& path) {
 // ResolveOutputPath, where a missing folder is fine when `folder_may_be_made`.
 Result<std::string> Resolve(const std::string& path, bool folder_may_be_made) {
   if (path.empty()) return Status(ErrorCode::kInvalidArgument, "an output path is empty");
+  // Links followed one by one, so that a link to a file not made yet (dangling) is followed
+  // too: its target is created, the link stays.
   std::string target = path;
   struct stat st {};
-  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+  for (int hops = 0; ::lstat(target.c_str(), &st) == 0 && S_ISLNK(st.st_mode); ++hops) {
     std::error_code ec;
-    const fs::path resolved = fs::weakly_canonical(path, ec);
-    if (ec) return Status(ErrorCode::kIoError, path + ": cannot follow the symbolic link: " + ec.message());
-    target = resolved.string();
+    const fs::path link = fs::read_symlink(target, ec);
+    if (ec || hops == 40) {
+      return Status(ErrorCode::kIoError, path + ": cannot follow the symbolic link" + (ec ? ": " + ec.message() : " (a loop)"));
+    }
+    target = (link.is_absolute() ? link : fs::path(target).parent_path() / link).lexically_normal().string();
   }
   if (::stat(target.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode)) {
@@ -149,6 +153,14 @@ Status OutputFiles::CheckOutput(const std::string& path, const std::string& role
 Status OutputFiles::AddOutput(const std::string& path, const std::string& role, bool make_folder) {
   std::string resolved;
   if (Status s = CheckOutput(path, role, make_folder, &resolved); !s.ok()) return s;
+  std::error_code ec;
+  const std::string canonical = fs::weakly_canonical(resolved, ec).string();
+  for (size_t i = 0; i < folders_.size(); ++i) {
+    if (folders_[i] == canonical) {
+      return Status(ErrorCode::kInvalidArgument, role + " " + path + " is also the folder " + folder_roles_[i] +
+                                                     ": every output needs a path of its own");
+    }
+  }
   outputs_.push_back(resolved);
   roles_.push_back(role + " " + path);
   return Status::Ok();
@@ -178,7 +190,15 @@ Status OutputFiles::AddOutputFolder(const std::string& dir, const std::string& r
   }
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(Normal(dir), ec);
-  folders_.push_back(ec ? Normal(dir) : canonical.string());
+  const std::string folder = ec ? Normal(dir) : canonical.string();
+  for (size_t i = 0; i < outputs_.size(); ++i) {
+    if (fs::weakly_canonical(outputs_[i], ec).string() == folder) {
+      return Status(ErrorCode::kInvalidArgument, role + " " + dir + " is also " + roles_[i] +
+                                                     ": a folder of pictures cannot be an output file too");
+    }
+  }
+  folders_.push_back(folder);
+  folder_roles_.push_back(role + " " + dir);
   return Status::Ok();
 }
 
@@ -221,6 +241,14 @@ Status OutputFiles::Commit() {
       return s;
     }
   }
+  // The folders written to are swept of what killed runs left there (output_files.h).
+  std::vector<std::string> swept;
+  for (const Staged& st : staged_) {
+    const std::string folder = FolderOf(st.target);
+    if (std::find(swept.begin(), swept.end(), folder) != swept.end()) continue;
+    swept.push_back(folder);
+    RemoveStaleTemporaries(folder, false);
+  }
   staged_.clear();
   committed_ = true;
   return Status::Ok();
@@ -234,7 +262,7 @@ void OutputFiles::Discard() {
   made_folders_.clear();
 }
 
-int RemoveStaleTemporaries(const std::string& dir) {
+int RemoveStaleTemporaries(const std::string& dir, bool recursive) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return 0;
   const std::string host = internal::TemporaryHostName();
@@ -243,6 +271,7 @@ int RemoveStaleTemporaries(const std::string& dir) {
   int removed = 0;
   for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (!recursive && it->is_directory(ec)) it.disable_recursion_pending();
     if (!it->is_regular_file(ec) || it->is_symlink(ec)) continue;
     const std::string name = it->path().filename().string();
     std::smatch m;

@@ -81,6 +81,7 @@ class OutputFiles {
   std::vector<std::string> outputs_;                          // resolved output paths
   std::vector<std::string> roles_;                            // their roles
   std::vector<std::string> folders_;                          // output folders (normalised)
+  std::vector<std::string> folder_roles_;                     // theirs
   std::vector<std::string> made_folders_;                     // folders Stage created
   std::vector<Staged> staged_;
   bool committed_ = false;
@@ -89,6 +90,7 @@ class OutputFiles {
 // Removes, under `dir` (recursively), the temporaries that killed runs of mocap left: names
 // of OutputFiles' pattern whose process is gone (same host, PID not running) or, from
 // other hosts, older than a day. Nothing else is touched. Returns how many were removed.
-int RemoveStaleTemporaries(const std::string& dir);
+// Commit sweeps each folder it wrote to this way (not recursively).
+int RemoveStaleTemporaries(const std::string& dir, bool recursive = true);
 
 }  // namespace mocap

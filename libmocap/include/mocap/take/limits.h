@@ -12,6 +12,9 @@ namespace mocap {
 
 // The highest frame rate accepted anywhere (Hz): above every capture system's.
 constexpr double kMaxFrameRateHz = 1e6;
+// The lowest output rate a command may be asked for (Hz): a frame every 1000 s. The CSV
+// reader holds files to it too, so whatever is written reads back.
+constexpr double kMinOutputRateHz = 1e-3;
 
 // The largest coordinate a take may hold (mm): 1e15 mm is a billion km, beyond any capture
 // volume, and far enough from double overflow that lengths and their squares stay finite.
