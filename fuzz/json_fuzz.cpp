@@ -10,7 +10,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   (void)mocap::tool::ParseEditList(text, "fuzz.json");
-  mocap::Result<std::vector<mocap::tool::ManifestEntry>> entries = mocap::tool::ParseManifest(text, "fuzz.json");
+  mocap::Result<std::vector<mocap::tool::ManifestEntry>> entries =
+      mocap::tool::ParseManifest(text, "fuzz.json");
   if (entries.ok()) {
     for (const mocap::tool::ManifestEntry& e : *entries) {
       mocap::CleanOptions options;

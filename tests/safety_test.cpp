@@ -2,6 +2,7 @@
 // run as the user ran it. Each case asserts the exit code, that the message names the file
 // and the problem, that every file in the test's folder is byte-identical afterwards, and
 // that no file appeared anywhere in it that the case did not ask for.
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <unistd.h>
@@ -9,13 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
-
-#include <gtest/gtest.h>
 
 #include "capture_data.h"
 #include "tool_runner.h"
@@ -44,7 +42,8 @@ void Write(const fs::path& p, const std::string& text) {
 using Tree = std::map<std::string, std::string>;
 Tree Snapshot(const fs::path& dir) {
   Tree tree;
-  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+       ++it) {
     const std::string name = fs::relative(it->path(), dir).string();
     if (it->is_symlink()) {
       tree[name] = "link to " + fs::read_symlink(it->path()).string();
@@ -64,8 +63,10 @@ std::string Differences(const Tree& before, const Tree& after) {
   std::string out;
   for (const auto& [name, bytes] : after) {
     auto it = before.find(name);
-    if (it == before.end()) out += "new: " + name + "\n";
-    else if (it->second != bytes) out += "changed: " + name + "\n";
+    if (it == before.end())
+      out += "new: " + name + "\n";
+    else if (it->second != bytes)
+      out += "changed: " + name + "\n";
   }
   for (const auto& [name, bytes] : before) {
     if (after.count(name) == 0) out += "gone: " + name + "\n";
@@ -76,7 +77,9 @@ std::string Differences(const Tree& before, const Tree& after) {
 class SafetyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("safety_test_" + std::to_string(::getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::path(::testing::TempDir()) /
+           ("safety_test_" + std::to_string(::getpid()) + "_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     take_ = (dir_ / "t.csv").string();
@@ -86,13 +89,18 @@ class SafetyTest : public ::testing::Test {
     if (!HasFailure()) fs::remove_all(dir_);
   }
   // Runs `mocap ARGS` in the test's folder.
-  ToolRun Run(const std::string& args) { return Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap " + args + " 2>&1"); }
+  ToolRun Run(const std::string& args) {
+    return Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap " + args + " 2>&1");
+  }
   // A refusal: the exit code, the message's parts, and the folder exactly as it was.
-  void ExpectRefused(const std::string& args, int code, const std::vector<std::string>& message_parts) {
+  void ExpectRefused(const std::string& args, int code,
+                     const std::vector<std::string>& message_parts) {
     const Tree before = Snapshot(dir_);
     const ToolRun r = Run(args);
     EXPECT_EQ(r.exit_code, code) << args << "\n" << r.output;
-    for (const std::string& part : message_parts) EXPECT_NE(r.output.find(part), std::string::npos) << args << ": no '" << part << "' in\n" << r.output;
+    for (const std::string& part : message_parts)
+      EXPECT_NE(r.output.find(part), std::string::npos) << args << ": no '" << part << "' in\n"
+                                                        << r.output;
     EXPECT_EQ(Differences(before, Snapshot(dir_)), "") << args;
   }
 
@@ -109,13 +117,15 @@ TEST_F(SafetyTest, BatchManifestNamedWithoutAFolderWritesInsideOutdir) {
   fs::copy_file(take_, dir_ / "raw/day3/t1.csv");
   Write(dir_ / "manifests/day3.txt", "../raw/day3/t1.csv\n");
   const std::string raw = Read(dir_ / "raw/day3/t1.csv");
-  const ToolRun r = Shell("cd " + (dir_ / "manifests").string() + " && " MOCAP_BIN_DIR "/mocap batch day3.txt -o ../cleaned -q 2>&1");
+  const ToolRun r = Shell("cd " + (dir_ / "manifests").string() +
+                          " && " MOCAP_BIN_DIR "/mocap batch day3.txt -o ../cleaned -q 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(Read(dir_ / "raw/day3/t1.csv"), raw);
   EXPECT_TRUE(fs::exists(dir_ / "cleaned/t1.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "cleaned/t1.csv.report.json"));
   for (const auto& [name, bytes] : Snapshot(dir_)) {
-    const bool expected = name.rfind("cleaned", 0) == 0 || name.rfind("raw", 0) == 0 || name.rfind("manifests", 0) == 0 || name == "t.csv";
+    const bool expected = name.rfind("cleaned", 0) == 0 || name.rfind("raw", 0) == 0 ||
+                          name.rfind("manifests", 0) == 0 || name == "t.csv";
     EXPECT_TRUE(expected) << "written outside the output folder: " << name;
   }
 }
@@ -133,7 +143,8 @@ TEST_F(SafetyTest, BatchAbsoluteEntriesStayInsideOutdir) {
   EXPECT_EQ(Read("/etc/passwd"), passwd);
   const Tree after = Snapshot(dir_);
   for (const auto& [name, bytes] : after) {
-    if (before.count(name) == 0) EXPECT_EQ(name.rfind("out", 0), 0u) << "written outside the output folder: " << name;
+    if (before.count(name) == 0)
+      EXPECT_EQ(name.rfind("out", 0), 0u) << "written outside the output folder: " << name;
   }
   // The takes are named below the deepest folder they share: "/" here.
   EXPECT_TRUE(fs::exists(dir_ / "out" / fs::path(dir_ / "elsewhere/a.csv").relative_path()));
@@ -166,22 +177,28 @@ TEST_F(SafetyTest, BatchManifestOutputsThatAreInputsAreRefused) {
   fs::create_directories(dir_ / "cleaned");
   fs::copy_file(take_, dir_ / "cleaned/a.csv");
   Write(dir_ / "cleaned/list.txt", "a.csv\n");
-  ExpectRefused("batch cleaned/list.txt -o cleaned", 2, {"cleaned/a.csv", "is the input take", "never writes over its inputs"});
+  ExpectRefused("batch cleaned/list.txt -o cleaned", 2,
+                {"cleaned/a.csv", "is the input take", "never writes over its inputs"});
 }
 
 TEST_F(SafetyTest, BatchGivenATakeIsAUsageError) {
-  ExpectRefused("batch t.csv", 2, {"t.csv is a take", "folder of takes or a manifest", "mocap clean t.csv"});
-  ExpectRefused("batch absent_folder -o out", 2, {"absent_folder", "expected a folder of takes or a manifest"});
+  ExpectRefused("batch t.csv", 2,
+                {"t.csv is a take", "folder of takes or a manifest", "mocap clean t.csv"});
+  ExpectRefused("batch absent_folder -o out", 2,
+                {"absent_folder", "expected a folder of takes or a manifest"});
 }
 
 TEST_F(SafetyTest, NoCommandWritesOverItsInput) {
   Write(dir_ / "e.json", "{\"edits\": []}\n");
   const std::string never = "never writes over its inputs";
   ExpectRefused("fit t.csv -o t.csv", 2, {"-o t.csv is the input take t.csv", never});
-  ExpectRefused("fit t.csv -o f.json --resampled t.csv", 2, {"--resampled t.csv is the input take", never});
+  ExpectRefused("fit t.csv -o f.json --resampled t.csv", 2,
+                {"--resampled t.csv is the input take", never});
   ExpectRefused("clean t.csv -o t.csv", 2, {"-o t.csv is the input take t.csv", never});
-  ExpectRefused("clean t.csv -o c.csv --report t.csv", 2, {"--report t.csv is the input take", never});
-  ExpectRefused("edit t.csv --edits e.json -o o.csv --report e.json", 2, {"--report e.json is the edit list e.json", never});
+  ExpectRefused("clean t.csv -o c.csv --report t.csv", 2,
+                {"--report t.csv is the input take", never});
+  ExpectRefused("edit t.csv --edits e.json -o o.csv --report e.json", 2,
+                {"--report e.json is the edit list e.json", never});
   ExpectRefused("edit t.csv --edits e.json -o e.json", 2, {"-o e.json is the edit list", never});
   ExpectRefused("resample t.csv -o t.csv", 2, {"-o t.csv is the input take", never});
   ExpectRefused("convert t.csv t.csv", 2, {"the output t.csv is the input take t.csv", never});
@@ -189,12 +206,14 @@ TEST_F(SafetyTest, NoCommandWritesOverItsInput) {
   fs::create_symlink("t.csv", dir_ / "link.csv");
   fs::create_hard_link(take_, dir_ / "hard.csv");
   fs::create_directories(dir_ / "sub");
-  ExpectRefused("convert t.csv link.csv", 2, {"the output link.csv is the input take t.csv", never});
+  ExpectRefused("convert t.csv link.csv", 2,
+                {"the output link.csv is the input take t.csv", never});
   ExpectRefused("clean t.csv -o hard.csv", 2, {"-o hard.csv is the input take t.csv", never});
   ExpectRefused("clean t.csv -o sub/../t.csv", 2, {"is the input take t.csv", never});
   // A settings file is an input too.
   Write(dir_ / "cfg.json", "{\"max_gap_s\": 0.2}\n");
-  ExpectRefused("clean t.csv -o c.csv --config cfg.json --report cfg.json", 2, {"--report cfg.json is the --config file cfg.json", never});
+  ExpectRefused("clean t.csv -o c.csv --config cfg.json --report cfg.json", 2,
+                {"--report cfg.json is the --config file cfg.json", never});
 }
 
 TEST_F(SafetyTest, ConvertOfARealC3dOverItselfIsRefused) {
@@ -211,7 +230,8 @@ TEST_F(SafetyTest, TwoOutputsCannotShareAPath) {
 TEST_F(SafetyTest, OnlyRegularFilesAreReplaced) {
   // A FIFO, a device and a folder at an output path are refused and left as they are.
   ASSERT_EQ(::mkfifo((dir_ / "pipe.json").c_str(), 0644), 0);
-  ExpectRefused("clean t.csv -o c.csv --report pipe.json", 2, {"--report pipe.json is a FIFO", "only regular files"});
+  ExpectRefused("clean t.csv -o c.csv --report pipe.json", 2,
+                {"--report pipe.json is a FIFO", "only regular files"});
   fs::create_directories(dir_ / "folder.csv");
   ExpectRefused("convert t.csv folder.csv", 2, {"folder.csv is a folder"});
   if (::geteuid() == 0) {  // a copy of /dev/null: only root may make one
@@ -234,15 +254,22 @@ TEST_F(SafetyTest, ASymbolicLinkIsFollowedNeverReplaced) {
 
 TEST_F(SafetyTest, AFailedRunLeavesNothingNew) {
   // Each second output points where it cannot go: the first is not written either.
-  ExpectRefused("clean t.csv -o c.csv --report missing/r.json", 1, {"--report missing/r.json", "the folder missing does not exist"});
-  ExpectRefused("fit t.csv -o f.json --resampled missing/x.csv", 1, {"--resampled missing/x.csv", "does not exist"});
+  ExpectRefused("clean t.csv -o c.csv --report missing/r.json", 1,
+                {"--report missing/r.json", "the folder missing does not exist"});
+  ExpectRefused("fit t.csv -o f.json --resampled missing/x.csv", 1,
+                {"--resampled missing/x.csv", "does not exist"});
   Write(dir_ / "a_file", "");
-  ExpectRefused("clean t.csv -o c.csv --plots a_file/pictures", 1, {"--plots a_file/pictures", "is not a folder"});
+  ExpectRefused("clean t.csv -o c.csv --plots a_file/pictures", 1,
+                {"--plots a_file/pictures", "is not a folder"});
   Write(dir_ / "e.json", "{\"edits\": []}\n");
-  ExpectRefused("edit t.csv --edits e.json -o o.csv --report missing/r.json", 1, {"--report missing/r.json"});
+  ExpectRefused("edit t.csv --edits e.json -o o.csv --report missing/r.json", 1,
+                {"--report missing/r.json"});
   // A failure after the work: the edit refers to a marker the take lacks.
-  Write(dir_ / "bad.json", "{\"edits\": [{\"op\": \"velocity\", \"markers\": [\"NOPE\"], \"range_s\": [1, 2], \"time_s\": 1.5, \"delta_mm_per_s\": 1}]}\n");
-  ExpectRefused("edit t.csv --edits bad.json -o o.csv --report r.json --plots pics", 1, {"no marker named 'NOPE'"});
+  Write(dir_ / "bad.json",
+        "{\"edits\": [{\"op\": \"velocity\", \"markers\": [\"NOPE\"], \"range_s\": [1, 2], "
+        "\"time_s\": 1.5, \"delta_mm_per_s\": 1}]}\n");
+  ExpectRefused("edit t.csv --edits bad.json -o o.csv --report r.json --plots pics", 1,
+                {"no marker named 'NOPE'"});
 }
 
 TEST_F(SafetyTest, TheTemporarySweepRemovesOnlyItsOwnLeftovers) {
@@ -273,11 +300,13 @@ TEST_F(SafetyTest, BatchNeverReplacesAFileItDidNotMake) {
   fs::create_directories(dir_ / "shoot/day1");
   fs::copy_file(take_, dir_ / "shoot/a.csv");
   Write(dir_ / "shoot/day1/a.csv", Read(MOCAP_SOURCE_DIR "/data/sample_take_truth.csv"));
-  ExpectRefused("batch shoot -o shoot/day1", 2, {"shoot/day1/a.csv exists and was not made by mocap batch from shoot/a.csv"});
+  ExpectRefused("batch shoot -o shoot/day1", 2,
+                {"shoot/day1/a.csv exists and was not made by mocap batch from shoot/a.csv"});
   // Its own earlier outputs it replaces (--force), wherever it was run from.
   ToolRun r = Run("batch shoot -o out -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = Shell("cd " + (dir_ / "shoot").string() + " && " MOCAP_BIN_DIR "/mocap batch . -o ../out -q --force 2>&1");
+  r = Shell("cd " + (dir_ / "shoot").string() +
+            " && " MOCAP_BIN_DIR "/mocap batch . -o ../out -q --force 2>&1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
@@ -294,7 +323,8 @@ TEST_F(SafetyTest, APictureFolderCannotBeAnOutputFile) {
   ExpectRefused("clean t.csv -o X.csv --plots X.csv", 2, {"--plots X.csv is also -o X.csv"});
   fs::create_directories(dir_ / "shoot");
   fs::copy_file(take_, dir_ / "shoot/a.csv");
-  ExpectRefused("batch shoot -o O --plots O", 2, {"a folder of pictures cannot be an output file too"});
+  ExpectRefused("batch shoot -o O --plots O", 2,
+                {"a folder of pictures cannot be an output file too"});
   ExpectRefused("batch shoot -o O --plots shoot", 2, {"shoot/a.csv", "exists and is not a folder"});
 }
 
@@ -314,7 +344,8 @@ TEST_F(SafetyTest, ATakeWhoseNamesTheFileSystemCannotHoldFailsAlone) {
   for (int run = 0; run < 2; ++run) {  // and again: the batch is not stuck
     const ToolRun r = Run("batch in -o out -q");
     EXPECT_EQ(r.exit_code, 1) << r.output;
-    EXPECT_NE(r.output.find("longer than a file name may be (255 bytes)"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("longer than a file name may be (255 bytes)"), std::string::npos)
+        << r.output;
     EXPECT_TRUE(fs::exists(dir_ / "out/a.csv"));
     EXPECT_FALSE(fs::exists(dir_ / "out" / long_name));
   }
@@ -322,8 +353,10 @@ TEST_F(SafetyTest, ATakeWhoseNamesTheFileSystemCannotHoldFailsAlone) {
 
 TEST_F(SafetyTest, MarkersWhoseNamesClashInFileNamesKeepTheirOwnPictures) {
   std::string text = Read(take_);
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"LASI_", "A/B_"}, {"RASI_", "A:B_"}, {"TOOL_", "A_B_"}}) {
-    for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) text.replace(at, from.size(), to);
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"LASI_", "A/B_"}, {"RASI_", "A:B_"}, {"TOOL_", "A_B_"}}) {
+    for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at))
+      text.replace(at, from.size(), to);
   }
   Write(dir_ / "clash.csv", text);
   const ToolRun r = Run("plot clash.csv --out pics --marker A/B --marker A:B --marker A_B");
@@ -338,7 +371,8 @@ TEST_F(SafetyTest, MarkersWhoseNamesClashInFileNamesKeepTheirOwnPictures) {
 // The sample take with the TOOL marker renamed "T\xE9OL": a Latin-1 byte, not UTF-8.
 std::string Latin1Take(const std::string& sample) {
   std::string text = sample;
-  for (size_t at = text.find("TOOL_"); at != std::string::npos; at = text.find("TOOL_", at)) text.replace(at, 5, "T\xE9OL_");
+  for (size_t at = text.find("TOOL_"); at != std::string::npos; at = text.find("TOOL_", at))
+    text.replace(at, 5, "T\xE9OL_");
   return text;
 }
 
@@ -354,7 +388,8 @@ TEST_F(SafetyTest, LabelsThatAreNotUtf8AreKeptAndTranscodedForJson) {
   r = Run("clean latin.csv -o c.csv --report r.json --plots pics -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "r.json"))["markers"][3]["name"], "T\xC3\xA9OL");
-  EXPECT_NE(Read(dir_ / "c.csv").find("T\xE9OL_x"), std::string::npos);  // the bytes written back as read
+  EXPECT_NE(Read(dir_ / "c.csv").find("T\xE9OL_x"),
+            std::string::npos);  // the bytes written back as read
   EXPECT_NE(Read(dir_ / "pics/latin.html").find("T\xC3\xA9OL"), std::string::npos);
   // A batch with such a take finishes and writes its summary.
   fs::create_directories(dir_ / "in");
@@ -392,35 +427,42 @@ TEST_F(SafetyTest, AWildCoordinateIsNeverAnAllocation) {
 #else
   const std::string limit = "ulimit -v 2000000 && ";
 #endif
-  ToolRun r = Shell("cd " + dir_.string() + " && " + limit + MOCAP_BIN_DIR "/mocap resample big.csv -o big_out.csv 2>&1");
+  ToolRun r = Shell("cd " + dir_.string() + " && " + limit +
+                    MOCAP_BIN_DIR "/mocap resample big.csv -o big_out.csv 2>&1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  r = Shell("cd " + dir_.string() + " && " + limit + MOCAP_BIN_DIR "/mocap clean big.csv -o big_clean.csv --report big.json -q 2>&1");
+  r = Shell("cd " + dir_.string() + " && " + limit +
+            MOCAP_BIN_DIR "/mocap clean big.csv -o big_clean.csv --report big.json -q 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json report = nlohmann::json::parse(Read(dir_ / "big.json"));
   const nlohmann::json outliers = report["markers"][3]["outlier_frames"];
   EXPECT_NE(std::find(outliers.begin(), outliers.end(), 500), outliers.end()) << outliers.dump();
   // 1e308 mm: an error naming the marker and the frame.
   Write(dir_ / "huge.csv", WithCoordinate(Read(take_), "1e308"));
-  ExpectRefused("resample huge.csv -o huge_out.csv", 1, {"huge.csv: marker 'TOOL', frame 500: coordinate 1e+308 mm is beyond"});
+  ExpectRefused("resample huge.csv -o huge_out.csv", 1,
+                {"huge.csv: marker 'TOOL', frame 500: coordinate 1e+308 mm is beyond"});
 }
 
 TEST_F(SafetyTest, AbsurdRatesAreErrorsInAFewWords) {
-  ExpectRefused("clean t.csv -o c.csv --rate 1e7", 2, {"--rate: '1e7' is not a frame rate in Hz, at least 0.001 and at most 1e+06"});
+  ExpectRefused("clean t.csv -o c.csv --rate 1e7", 2,
+                {"--rate: '1e7' is not a frame rate in Hz, at least 0.001 and at most 1e+06"});
   ExpectRefused("resample t.csv -o c.csv --rate 1e9", 2, {"--rate: '1e9' is not a frame rate"});
   Write(dir_ / "cfg.json", "{\"rate_hz\": 1e9}\n");
-  ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2, {"cfg.json: 'rate_hz' is 1e+09", "from 0.001 to 1e+06 Hz"});
+  ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2,
+                {"cfg.json: 'rate_hz' is 1e+09", "from 0.001 to 1e+06 Hz"});
   fs::create_directories(dir_ / "in");
   fs::copy_file(take_, dir_ / "in/a.csv");
   ExpectRefused("batch in -o out --config cfg.json", 2, {"cfg.json: 'rate_hz' is 1e+09"});
   // Range errors print readable numbers, never DBL_MAX's 309 digits.
   const ToolRun r = Run("clean t.csv -o c.csv --tolerance-mm -1");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("--tolerance-mm: '-1' is not a finite number >= 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--tolerance-mm: '-1' is not a finite number >= 0"), std::string::npos)
+      << r.output;
   EXPECT_LT(r.output.size(), 200u) << r.output;
 }
 
 TEST_F(SafetyTest, NanAndInfiniteFlagValuesAreUsageErrors) {
-  for (const std::string& flags : {"--tolerance-mm nan", "--max-gap-s inf", "--rate nan", "--tolerance-mm -nan"}) {
+  for (const std::string& flags :
+       {"--tolerance-mm nan", "--max-gap-s inf", "--rate nan", "--tolerance-mm -nan"}) {
     ExpectRefused("clean t.csv -o c.csv " + flags, 2, {"is not a"});
   }
   ExpectRefused("fit t.csv -o f.json --tolerance-mm nan", 2, {"'nan' is not a finite number >= 0"});
@@ -429,17 +471,24 @@ TEST_F(SafetyTest, NanAndInfiniteFlagValuesAreUsageErrors) {
 }
 
 TEST_F(SafetyTest, HostileEditListsAreErrors) {
-  Write(dir_ / "e400.json", "{\"edits\": [{\"op\": \"time_scale\", \"range_s\": [1, 2], \"factor\": 1e400}]}\n");
-  ExpectRefused("edit t.csv --edits e400.json -o o.csv", 1, {"e400.json", "number overflow parsing '1e400'"});
-  Write(dir_ / "deep.json", "{\"edits\": " + std::string(100000, '[') + std::string(100000, ']') + "}\n");
-  ExpectRefused("edit t.csv --edits deep.json -o o.csv", 1, {"deep.json: byte", "nested deeper than 64 levels"});
+  Write(dir_ / "e400.json",
+        "{\"edits\": [{\"op\": \"time_scale\", \"range_s\": [1, 2], \"factor\": 1e400}]}\n");
+  ExpectRefused("edit t.csv --edits e400.json -o o.csv", 1,
+                {"e400.json", "number overflow parsing '1e400'"});
+  Write(dir_ / "deep.json",
+        "{\"edits\": " + std::string(100000, '[') + std::string(100000, ']') + "}\n");
+  ExpectRefused("edit t.csv --edits deep.json -o o.csv", 1,
+                {"deep.json: byte", "nested deeper than 64 levels"});
   ExpectRefused("plot t.csv --out pics --edits deep.json", 1, {"nested deeper than 64 levels"});
-  Write(dir_ / "manifest.json", "{\"takes\": " + std::string(100000, '[') + std::string(100000, ']') + "}\n");
-  ExpectRefused("batch manifest.json -o out", 2, {"manifest.json: byte", "nested deeper than 64 levels"});
+  Write(dir_ / "manifest.json",
+        "{\"takes\": " + std::string(100000, '[') + std::string(100000, ']') + "}\n");
+  ExpectRefused("batch manifest.json -o out", 2,
+                {"manifest.json: byte", "nested deeper than 64 levels"});
   Write(dir_ / "cfg.json", std::string(100000, '[') + std::string(100000, ']'));
   ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2, {"cfg.json: byte", "nested deeper"});
   // A huge value in an error message is cut, not dumped whole.
-  Write(dir_ / "long.json", "{\"edits\": [{\"op\": \"velocity\", \"range_s\": [" + std::string(5000, '1') + "]}]}\n");
+  Write(dir_ / "long.json",
+        "{\"edits\": [{\"op\": \"velocity\", \"range_s\": [" + std::string(5000, '1') + "]}]}\n");
   const ToolRun r = Run("edit t.csv --edits long.json -o o.csv");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_LT(r.output.size(), 400u) << r.output.size();
@@ -447,9 +496,14 @@ TEST_F(SafetyTest, HostileEditListsAreErrors) {
 
 TEST_F(SafetyTest, HugeMovesRatesAndGapsAreBoundedOrRefused) {
   // A 1e300 mm move or target would need unbounded memory: refused at the edit list.
-  Write(dir_ / "move.json", "{\"edits\": [{\"op\": \"spatial_translate\", \"time_s\": 2, \"delta_mm\": [1e300, 0, 0], \"range_s\": [1.5, 2.6]}]}\n");
-  ExpectRefused("edit t.csv --edits move.json -o o.csv", 1, {"field 'delta_mm': [1e+300,0,0] is beyond +-1e+15 mm"});
-  Write(dir_ / "reach.json", "{\"edits\": [{\"op\": \"reach\", \"time_s\": 2, \"target_mm\": [0, -1e20, 0], \"range_s\": [1.5, 2.6]}]}\n");
+  Write(dir_ / "move.json",
+        "{\"edits\": [{\"op\": \"spatial_translate\", \"time_s\": 2, \"delta_mm\": [1e300, 0, 0], "
+        "\"range_s\": [1.5, 2.6]}]}\n");
+  ExpectRefused("edit t.csv --edits move.json -o o.csv", 1,
+                {"field 'delta_mm': [1e+300,0,0] is beyond +-1e+15 mm"});
+  Write(dir_ / "reach.json",
+        "{\"edits\": [{\"op\": \"reach\", \"time_s\": 2, \"target_mm\": [0, -1e20, 0], "
+        "\"range_s\": [1.5, 2.6]}]}\n");
   ExpectRefused("edit t.csv --edits reach.json -o o.csv", 1, {"field 'target_mm'", "is beyond"});
   // An output rate so low nothing could read the take back.
   ExpectRefused("clean t.csv -o c.csv --rate 1e-300", 2, {"'1e-300' is not a frame rate"});
@@ -459,26 +513,36 @@ TEST_F(SafetyTest, HugeMovesRatesAndGapsAreBoundedOrRefused) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = Run("clean t.csv -o big.csv --max-gap-s 1000 --report big.json -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "all.json"))["totals"], nlohmann::json::parse(Read(dir_ / "big.json"))["totals"]);
+  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "all.json"))["totals"],
+            nlohmann::json::parse(Read(dir_ / "big.json"))["totals"]);
   EXPECT_GT(nlohmann::json::parse(Read(dir_ / "all.json"))["totals"]["frames_filled"], 0);
 }
 
 TEST_F(SafetyTest, ABvhNested20000JointsDeepIsAnError) {
-  std::string bvh = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
+  std::string bvh =
+      "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation "
+      "Xrotation Yrotation\n";
   const int depth = 20000;
-  for (int i = 1; i < depth; ++i) bvh += "JOINT J" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
+  for (int i = 1; i < depth; ++i)
+    bvh += "JOINT J" + std::to_string(i) +
+           "\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
   bvh += "End Site\n{\nOFFSET 0 1 0\n}\n";
   for (int i = 0; i < depth; ++i) bvh += "}\n";
   bvh += "MOTION\nFrames: 1\nFrame Time: 0.01\n";
   for (int i = 0; i < 6 + 3 * (depth - 1); ++i) bvh += "0 ";
   Write(dir_ / "deep.bvh", bvh + "\n");
-  ExpectRefused("convert deep.bvh copy.bvh", 1, {"deep.bvh:4002: 'JOINT' opens level 1001 of the hierarchy"});
+  ExpectRefused("convert deep.bvh copy.bvh", 1,
+                {"deep.bvh:4002: 'JOINT' opens level 1001 of the hierarchy"});
   ExpectRefused("clean deep.bvh -o copy.bvh", 1, {"at most 1000 nested levels"});
 }
 
 TEST_F(SafetyTest, AnEditRangeOutsideTheTakeSaysSo) {
-  Write(dir_ / "far.json", "{\"edits\": [{\"op\": \"velocity\", \"markers\": [\"TOOL\"], \"range_s\": [100, 102], \"time_s\": 101, \"delta_mm_per_s\": 5}]}\n");
-  ExpectRefused("edit t.csv --edits far.json -o o.csv", 1, {"range_s [100, 102] s lies outside marker 'TOOL': its motion runs from 0 s to 9.99167 s"});
+  Write(dir_ / "far.json",
+        "{\"edits\": [{\"op\": \"velocity\", \"markers\": [\"TOOL\"], \"range_s\": [100, 102], "
+        "\"time_s\": 101, \"delta_mm_per_s\": 5}]}\n");
+  ExpectRefused(
+      "edit t.csv --edits far.json -o o.csv", 1,
+      {"range_s [100, 102] s lies outside marker 'TOOL': its motion runs from 0 s to 9.99167 s"});
 }
 
 // --- Messages that help ------------------------------------------------------------------
@@ -488,17 +552,23 @@ TEST_F(SafetyTest, AFolderOrAFifoAsInputIsNamedForWhatItIs) {
   ExpectRefused("info takes.csv", 2, {"takes.csv is a folder, not a file"});
   ASSERT_EQ(::mkfifo((dir_ / "pipe.csv").c_str(), 0644), 0);
   const Tree before = Snapshot(dir_);
-  const ToolRun r = Shell("cd " + dir_.string() + " && timeout 20 " MOCAP_BIN_DIR "/mocap clean pipe.csv -o c.csv 2>&1");
+  const ToolRun r = Shell("cd " + dir_.string() +
+                          " && timeout 20 " MOCAP_BIN_DIR "/mocap clean pipe.csv -o c.csv 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.output;  // 124 would be a hang
-  EXPECT_NE(r.output.find("pipe.csv is a FIFO (named pipe), not a file"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("pipe.csv is a FIFO (named pipe), not a file"), std::string::npos)
+      << r.output;
   EXPECT_EQ(Differences(before, Snapshot(dir_)), "");
 }
 
 TEST_F(SafetyTest, AFailedWriteToStandardOutputIsAFailure) {
-  const ToolRun r = Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap info t.csv > /dev/full 2>" + (dir_ / "err.txt").string());
+  const ToolRun r =
+      Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap info t.csv > /dev/full 2>" +
+            (dir_ / "err.txt").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(Read(dir_ / "err.txt").find("cannot write to standard output"), std::string::npos);
-  const ToolRun json = Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap info --json t.csv > /dev/full 2>/dev/null");
+  const ToolRun json =
+      Shell("cd " + dir_.string() +
+            " && " MOCAP_BIN_DIR "/mocap info --json t.csv > /dev/full 2>/dev/null");
   EXPECT_EQ(json.exit_code, 1);
 }
 

@@ -1,9 +1,9 @@
 #include "batch_takes.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cctype>
-
-#include <fmt/core.h>
 
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
@@ -32,7 +32,8 @@ fs::path CommonFolder(const std::vector<fs::path>& paths) {
   for (const fs::path& p : paths) {
     const fs::path folder = p.parent_path();
     fs::path shared;
-    for (auto a = common.begin(), b = folder.begin(); a != common.end() && b != folder.end() && *a == *b; ++a, ++b) {
+    for (auto a = common.begin(), b = folder.begin();
+         a != common.end() && b != folder.end() && *a == *b; ++a, ++b) {
       shared /= *a;
     }
     common = shared;
@@ -43,7 +44,8 @@ fs::path CommonFolder(const std::vector<fs::path>& paths) {
 Result<std::vector<BatchTake>> ListFolder(const std::string& input, const std::string& output_dir) {
   std::vector<BatchTake> takes;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(input, fs::directory_options::skip_permission_denied, ec);
+  for (auto it = fs::recursive_directory_iterator(
+           input, fs::directory_options::skip_permission_denied, ec);
        it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (ec) break;
     const fs::path& p = it->path();
@@ -52,11 +54,12 @@ Result<std::vector<BatchTake>> ListFolder(const std::string& input, const std::s
       continue;
     }
     if (!it->is_regular_file() || !IsTakeFile(p) || p.filename().string().front() == '.') continue;
-    takes.push_back({p.string(), fs::relative(p, input).lexically_normal().string(), nlohmann::json::object(),
-                     fs::file_time_type::min()});
+    takes.push_back({p.string(), fs::relative(p, input).lexically_normal().string(),
+                     nlohmann::json::object(), fs::file_time_type::min()});
   }
   if (ec) return Status(ErrorCode::kIoError, input + ": cannot list the folder: " + ec.message());
-  std::sort(takes.begin(), takes.end(), [](const BatchTake& a, const BatchTake& b) { return a.relative < b.relative; });
+  std::sort(takes.begin(), takes.end(),
+            [](const BatchTake& a, const BatchTake& b) { return a.relative < b.relative; });
   return takes;
 }
 
@@ -64,7 +67,8 @@ Result<std::vector<BatchTake>> ListFolder(const std::string& input, const std::s
 
 bool IsTakeFile(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".c3d" || ext == ".trc" || ext == ".bvh" || ext == ".csv";
 }
 
@@ -80,8 +84,9 @@ Result<std::vector<ManifestEntry>> ParseManifest(const std::string& t, const std
     }
     const nlohmann::json j = nlohmann::json::parse(t, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("takes") || !j["takes"].is_array()) {
-      return Status(ErrorCode::kInvalidArgument,
-                    source + ": expected a manifest {\"takes\": [{\"file\": ..., \"options\": {...}}, ...]}");
+      return Status(
+          ErrorCode::kInvalidArgument,
+          source + ": expected a manifest {\"takes\": [{\"file\": ..., \"options\": {...}}, ...]}");
     }
     for (size_t i = 0; i < j["takes"].size(); ++i) {
       const nlohmann::json& e = j["takes"][i];
@@ -91,14 +96,16 @@ Result<std::vector<ManifestEntry>> ParseManifest(const std::string& t, const std
         continue;
       }
       if (!e.is_object() || !e.contains("file") || !e["file"].is_string()) {
-        return Status(ErrorCode::kInvalidArgument, where + ": expected {\"file\": \"...\"}, got " + JsonSnippet(e));
+        return Status(ErrorCode::kInvalidArgument,
+                      where + ": expected {\"file\": \"...\"}, got " + JsonSnippet(e));
       }
       for (auto it = e.begin(); it != e.end(); ++it) {
         if (it.key() != "file" && it.key() != "options") {
           return Status(ErrorCode::kInvalidArgument, where + ": unknown field '" + it.key() + "'");
         }
       }
-      entries.push_back({e["file"].get<std::string>(), e.value("options", nlohmann::json::object())});
+      entries.push_back(
+          {e["file"].get<std::string>(), e.value("options", nlohmann::json::object())});
     }
   } else {
     size_t pos = 0;
@@ -106,7 +113,8 @@ Result<std::vector<ManifestEntry>> ParseManifest(const std::string& t, const std
       const size_t end = std::min(t.find('\n', pos), t.size());
       std::string line = t.substr(pos, end - pos);
       pos = end + 1;
-      while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+      while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
+        line.pop_back();
       const size_t start = line.find_first_not_of(" \t");
       if (start == std::string::npos || line[start] == '#') continue;
       entries.push_back({line.substr(start), nlohmann::json::object()});
@@ -114,13 +122,15 @@ Result<std::vector<ManifestEntry>> ParseManifest(const std::string& t, const std
   }
   for (size_t i = 0; i < entries.size(); ++i) {
     if (entries[i].file.empty() || entries[i].file.find('\0') != std::string::npos) {
-      return Status(ErrorCode::kInvalidArgument, source + ": entry " + std::to_string(i) + ": not a file name");
+      return Status(ErrorCode::kInvalidArgument,
+                    source + ": entry " + std::to_string(i) + ": not a file name");
     }
   }
   return entries;
 }
 
-Result<std::vector<BatchTake>> ListBatchTakes(const std::string& input, const std::string& output_dir) {
+Result<std::vector<BatchTake>> ListBatchTakes(const std::string& input,
+                                              const std::string& output_dir) {
   std::error_code ec;
   if (fs::is_directory(input, ec)) return ListFolder(input, output_dir);
   Result<std::string> text = ReadFileToString(input);
@@ -128,7 +138,8 @@ Result<std::vector<BatchTake>> ListBatchTakes(const std::string& input, const st
   Result<std::vector<ManifestEntry>> entries = ParseManifest(*text, input);
   if (!entries.ok()) return entries.status();
   // Entries are relative to the manifest's folder ("day3.txt" alone: the current folder).
-  const fs::path base = AbsoluteNormal(fs::path(input).parent_path().empty() ? fs::path(".") : fs::path(input).parent_path());
+  const fs::path base = AbsoluteNormal(
+      fs::path(input).parent_path().empty() ? fs::path(".") : fs::path(input).parent_path());
   const fs::file_time_type manifest_time = fs::last_write_time(input, ec);
   std::vector<fs::path> paths;
   for (const ManifestEntry& e : *entries) {
@@ -146,8 +157,10 @@ Result<std::vector<BatchTake>> ListBatchTakes(const std::string& input, const st
   const fs::path folder = fs::path(input).parent_path();
   for (size_t i = 0; i < paths.size(); ++i) {
     const fs::path file((*entries)[i].file);
-    const std::string read_path = file.is_absolute() || folder.empty() ? file.string() : (folder / file).string();
-    takes.push_back({read_path, paths[i].lexically_relative(names_base).string(), (*entries)[i].options, manifest_time});
+    const std::string read_path =
+        file.is_absolute() || folder.empty() ? file.string() : (folder / file).string();
+    takes.push_back({read_path, paths[i].lexically_relative(names_base).string(),
+                     (*entries)[i].options, manifest_time});
   }
   return takes;
 }

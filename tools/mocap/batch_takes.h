@@ -4,10 +4,9 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mocap/status.h"
 
@@ -20,13 +19,15 @@ struct ManifestEntry {
 
 // The entries of a manifest's text; `source` names it in messages. Nesting deeper than
 // kMaxJsonDepth, numbers out of range and every other malformation are errors, never a crash.
-Result<std::vector<ManifestEntry>> ParseManifest(const std::string& text, const std::string& source);
+Result<std::vector<ManifestEntry>> ParseManifest(const std::string& text,
+                                                 const std::string& source);
 
 struct BatchTake {
   std::string input;     // the path to read
   std::string relative;  // its name inside OUTDIR: relative, normal, never ".." or absolute
   nlohmann::json options = nlohmann::json::object();  // the manifest's per-take options
-  std::filesystem::file_time_type options_time = std::filesystem::file_time_type::min();  // of the manifest
+  std::filesystem::file_time_type options_time =
+      std::filesystem::file_time_type::min();  // of the manifest
 };
 
 // Whether the name ends with .c3d, .trc, .bvh or .csv (any case).
@@ -36,6 +37,7 @@ bool IsTakeFile(const std::filesystem::path& p);
 // the folder; a manifest's keep their path below the manifest's folder when all of them lie
 // there, else below the deepest folder they all share. A folder's search skips OUTDIR and
 // hidden files.
-Result<std::vector<BatchTake>> ListBatchTakes(const std::string& input, const std::string& output_dir);
+Result<std::vector<BatchTake>> ListBatchTakes(const std::string& input,
+                                              const std::string& output_dir);
 
 }  // namespace mocap::tool

@@ -1,8 +1,8 @@
 #include "clean_options.h"
 
-#include <set>
-
 #include <fmt/core.h>
+
+#include <set>
 
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
@@ -14,45 +14,64 @@ using Json = nlohmann::ordered_json;
 
 Json CleanOptionsJson(const CleanOptions& o) {
   const FitOptions& f = o.fit;
-  return {{"tolerance_mm", f.tolerance_mm}, {"max_gap_s", f.max_gap_s}, {"rate_hz", o.rate_hz},
-          {"remove_outliers", f.remove_outliers}, {"outlier_sigmas", f.outlier_sigmas},
-          {"sharp_turn_deg", o.sharp_turn_deg}, {"mostly_missing_fraction", o.mostly_missing_fraction}};
+  return {{"tolerance_mm", f.tolerance_mm},
+          {"max_gap_s", f.max_gap_s},
+          {"rate_hz", o.rate_hz},
+          {"remove_outliers", f.remove_outliers},
+          {"outlier_sigmas", f.outlier_sigmas},
+          {"sharp_turn_deg", o.sharp_turn_deg},
+          {"mostly_missing_fraction", o.mostly_missing_fraction}};
 }
 
 Status ReadCleanOptionsFile(const std::string& path, CleanOptions* options) {
   Result<std::string> text = ReadFileToString(path);
   if (!text.ok()) return text.status();
   if (const long at = JsonDepthExceededAt(*text); at >= 0) {
-    return Status(ErrorCode::kParseError, path + ": byte " + std::to_string(at) + ": nested deeper than " +
-                                              std::to_string(kMaxJsonDepth) + " levels; expected an object of cleanup options");
+    return Status(ErrorCode::kParseError, path + ": byte " + std::to_string(at) +
+                                              ": nested deeper than " +
+                                              std::to_string(kMaxJsonDepth) +
+                                              " levels; expected an object of cleanup options");
   }
   const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return Status(ErrorCode::kParseError, path + ": not valid JSON (or a number out of range)");
+  if (j.is_discarded())
+    return Status(ErrorCode::kParseError, path + ": not valid JSON (or a number out of range)");
   return ApplyCleanOptionsJson(j, path, options);
 }
 
 Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, CleanOptions* o) {
-  if (!j.is_object()) return Status(ErrorCode::kInvalidArgument, where + ": expected an object of cleanup options");
-  static const std::set<std::string> kKeys = {"tolerance_mm", "max_gap_s", "rate_hz", "outlier_sigmas", "remove_outliers",
-                                              "sharp_turn_deg", "mostly_missing_fraction"};
+  if (!j.is_object())
+    return Status(ErrorCode::kInvalidArgument, where + ": expected an object of cleanup options");
+  static const std::set<std::string> kKeys = {
+      "tolerance_mm",           "max_gap_s",       "rate_hz",
+      "outlier_sigmas",         "remove_outliers", "sharp_turn_deg",
+      "mostly_missing_fraction"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     if (kKeys.count(key) == 0) {
-      return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
-                                                 "rate_hz, outlier_sigmas, remove_outliers, sharp_turn_deg, mostly_missing_fraction)");
+      return Status(
+          ErrorCode::kInvalidArgument,
+          where + ": '" + key +
+              "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
+              "rate_hz, outlier_sigmas, remove_outliers, sharp_turn_deg, mostly_missing_fraction)");
     }
     if (key == "remove_outliers") {
-      if (!it.value().is_boolean()) return Status(ErrorCode::kInvalidArgument, where + ": 'remove_outliers' must be true or false");
+      if (!it.value().is_boolean())
+        return Status(ErrorCode::kInvalidArgument,
+                      where + ": 'remove_outliers' must be true or false");
       o->fit.remove_outliers = it.value().get<bool>();
       continue;
     }
     if (!it.value().is_number() || !(it.value().get<double>() >= 0.0)) {
-      return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' must be a non-negative number");
+      return Status(ErrorCode::kInvalidArgument,
+                    where + ": '" + key + "' must be a non-negative number");
     }
     const double v = it.value().get<double>();
     if (key == "rate_hz" && v != 0.0 && !(v >= kMinOutputRateHz && v <= kMaxFrameRateHz)) {
-      return Status(ErrorCode::kInvalidArgument, fmt::format("{}: 'rate_hz' is {:g}; expected 0 (keep the input's rate) or a rate "
-                                                             "from {:g} to {:g} Hz", where, v, kMinOutputRateHz, kMaxFrameRateHz));
+      return Status(
+          ErrorCode::kInvalidArgument,
+          fmt::format("{}: 'rate_hz' is {:g}; expected 0 (keep the input's rate) or a rate "
+                      "from {:g} to {:g} Hz",
+                      where, v, kMinOutputRateHz, kMaxFrameRateHz));
     }
     if (key == "tolerance_mm") o->fit.tolerance_mm = v;
     if (key == "max_gap_s") o->fit.max_gap_s = v;

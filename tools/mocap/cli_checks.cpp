@@ -1,10 +1,10 @@
 #include "cli_checks.h"
 
+#include <fmt/core.h>
+
 #include <charconv>
 #include <cmath>
 #include <string>
-
-#include <fmt/core.h>
 
 #include "mocap/take/limits.h"
 
@@ -38,20 +38,23 @@ const CLI::Validator& Finite() {
 }
 
 const CLI::Validator& FiniteNonNegative() {
-  static const CLI::Validator v = Make("NUMBER>=0", "a finite number >= 0", [](double x) { return x >= 0.0; });
+  static const CLI::Validator v =
+      Make("NUMBER>=0", "a finite number >= 0", [](double x) { return x >= 0.0; });
   return v;
 }
 
 const CLI::Validator& FinitePositive() {
-  static const CLI::Validator v = Make("NUMBER>0", "a finite number > 0", [](double x) { return x > 0.0; });
+  static const CLI::Validator v =
+      Make("NUMBER>0", "a finite number > 0", [](double x) { return x > 0.0; });
   return v;
 }
 
 const CLI::Validator& FrameRate() {
-  static const std::string expected =
-      fmt::format("a frame rate in Hz, at least {:g} and at most {:g}", kMinOutputRateHz, kMaxFrameRateHz);
-  static const CLI::Validator v =
-      Make("HZ", expected.c_str(), [](double x) { return x >= kMinOutputRateHz && x <= kMaxFrameRateHz; });
+  static const std::string expected = fmt::format(
+      "a frame rate in Hz, at least {:g} and at most {:g}", kMinOutputRateHz, kMaxFrameRateHz);
+  static const CLI::Validator v = Make("HZ", expected.c_str(), [](double x) {
+    return x >= kMinOutputRateHz && x <= kMaxFrameRateHz;
+  });
   return v;
 }
 

@@ -1,12 +1,12 @@
 #include "edit_json.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <fmt/core.h>
-#include <nlohmann/json.hpp>
 
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
@@ -18,28 +18,35 @@ namespace {
 using Json = nlohmann::json;
 
 // A parser's message, cut: it may quote a token thousands of characters long.
-std::string Shortened(const std::string& what) { return what.size() > 200 ? what.substr(0, 200) + "..." : what; }
+std::string Shortened(const std::string& what) {
+  return what.size() > 200 ? what.substr(0, 200) + "..." : what;
+}
 
 // Reading an edit list: every error names the file, the edit's index and the field.
 class EditParser {
  public:
-  EditParser(std::string file, size_t index, const Json& j) : file_(std::move(file)), index_(index), j_(j) {}
+  EditParser(std::string file, size_t index, const Json& j)
+      : file_(std::move(file)), index_(index), j_(j) {}
 
   Status Error(const std::string& field, const std::string& what) const {
-    return Status(ErrorCode::kParseError, fmt::format("{}: edit {}: field '{}': {}", file_, index_, field, what));
+    return Status(ErrorCode::kParseError,
+                  fmt::format("{}: edit {}: field '{}': {}", file_, index_, field, what));
   }
   bool Has(const char* field) const { return j_.contains(field); }
   Result<double> Number(const char* field) const {
     if (!j_.contains(field)) return Error(field, "missing (expected a number)");
-    if (!j_[field].is_number()) return Error(field, "expected a number, got " + JsonSnippet(j_[field]));
+    if (!j_[field].is_number())
+      return Error(field, "expected a number, got " + JsonSnippet(j_[field]));
     const double v = j_[field].get<double>();
-    if (!(std::abs(v) <= kMaxCoordinateMm)) return Error(field, fmt::format("{:g} is beyond +-{:g}", v, kMaxCoordinateMm));
+    if (!(std::abs(v) <= kMaxCoordinateMm))
+      return Error(field, fmt::format("{:g} is beyond +-{:g}", v, kMaxCoordinateMm));
     return v;
   }
   Result<Eigen::Vector3d> Vector(const char* field) const {
     if (!j_.contains(field)) return Error(field, "missing (expected [x, y, z] in mm)");
     const Json& v = j_[field];
-    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+        !v[2].is_number()) {
       return Error(field, "expected [x, y, z] (three numbers), got " + JsonSnippet(v));
     }
     const Eigen::Vector3d p(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
@@ -51,54 +58,83 @@ class EditParser {
   }
 
   Result<Edit> Parse() const {
-    if (!j_.is_object()) return Status(ErrorCode::kParseError, fmt::format("{}: edit {}: expected an object, got {}", file_, index_, JsonSnippet(j_)));
+    if (!j_.is_object())
+      return Status(ErrorCode::kParseError, fmt::format("{}: edit {}: expected an object, got {}",
+                                                        file_, index_, JsonSnippet(j_)));
     Edit e;
     if (!j_.contains("op") || !j_["op"].is_string()) return Error("op", "missing or not a string");
     const std::string op = j_["op"].get<std::string>();
     const std::vector<std::pair<std::string, EditOp>> ops = {
-        {"temporal_translate", EditOp::kTemporalTranslate}, {"spatial_translate", EditOp::kSpatialTranslate},
-        {"reach", EditOp::kReach}, {"time_scale", EditOp::kTimeScale}, {"arc_length_scale", EditOp::kArcLengthScale},
-        {"time_arc_length_scale", EditOp::kTimeArcLengthScale}, {"velocity", EditOp::kVelocity}};
+        {"temporal_translate", EditOp::kTemporalTranslate},
+        {"spatial_translate", EditOp::kSpatialTranslate},
+        {"reach", EditOp::kReach},
+        {"time_scale", EditOp::kTimeScale},
+        {"arc_length_scale", EditOp::kArcLengthScale},
+        {"time_arc_length_scale", EditOp::kTimeArcLengthScale},
+        {"velocity", EditOp::kVelocity}};
     auto found = std::find_if(ops.begin(), ops.end(), [&](const auto& p) { return p.first == op; });
     if (found == ops.end()) {
-      return Error("op", "'" + op + "' is not one of temporal_translate, spatial_translate, reach, time_scale, "
-                                    "arc_length_scale, time_arc_length_scale, velocity");
+      return Error("op",
+                   "'" + op +
+                       "' is not one of temporal_translate, spatial_translate, reach, time_scale, "
+                       "arc_length_scale, time_arc_length_scale, velocity");
     }
     e.op = found->second;
     // Which fields this op takes; anything else is a mistake worth naming.
-    std::vector<std::string> allowed = {"op", "markers", "range_s", "shape", "continuity", "clamp", "correction_k"};
+    std::vector<std::string> allowed = {"op",         "markers", "range_s",     "shape",
+                                        "continuity", "clamp",   "correction_k"};
     switch (e.op) {
-      case EditOp::kTemporalTranslate: allowed.insert(allowed.end(), {"time_s", "delta_mm"}); break;
-      case EditOp::kSpatialTranslate: allowed.insert(allowed.end(), {"time_s", "delta_mm", "keep"}); break;
-      case EditOp::kReach: allowed.insert(allowed.end(), {"time_s", "target_mm", "keep"}); break;
-      case EditOp::kTimeScale: allowed.insert(allowed.end(), {"factor", "duration_s"}); break;
-      case EditOp::kArcLengthScale: case EditOp::kTimeArcLengthScale: allowed.push_back("factor"); break;
-      case EditOp::kVelocity: allowed.insert(allowed.end(), {"time_s", "delta_mm_per_s"}); break;
+      case EditOp::kTemporalTranslate:
+        allowed.insert(allowed.end(), {"time_s", "delta_mm"});
+        break;
+      case EditOp::kSpatialTranslate:
+        allowed.insert(allowed.end(), {"time_s", "delta_mm", "keep"});
+        break;
+      case EditOp::kReach:
+        allowed.insert(allowed.end(), {"time_s", "target_mm", "keep"});
+        break;
+      case EditOp::kTimeScale:
+        allowed.insert(allowed.end(), {"factor", "duration_s"});
+        break;
+      case EditOp::kArcLengthScale:
+      case EditOp::kTimeArcLengthScale:
+        allowed.push_back("factor");
+        break;
+      case EditOp::kVelocity:
+        allowed.insert(allowed.end(), {"time_s", "delta_mm_per_s"});
+        break;
     }
     for (const auto& [key, value] : j_.items()) {
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) return Error(key, "not a field of " + op);
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        return Error(key, "not a field of " + op);
     }
     // markers: "all" (the default) or a list of names.
     if (j_.contains("markers")) {
       const Json& m = j_["markers"];
       if (m.is_string() && m.get<std::string>() == "all") {
-      } else if (m.is_array() && !m.empty() && std::all_of(m.begin(), m.end(), [](const Json& x) { return x.is_string(); })) {
+      } else if (m.is_array() && !m.empty() &&
+                 std::all_of(m.begin(), m.end(), [](const Json& x) { return x.is_string(); })) {
         for (const Json& x : m) e.markers.push_back(x.get<std::string>());
       } else {
-        return Error("markers", "expected \"all\" or a non-empty list of marker names, got " + JsonSnippet(m));
+        return Error("markers",
+                     "expected \"all\" or a non-empty list of marker names, got " + JsonSnippet(m));
       }
     }
     if (!j_.contains("range_s")) return Error("range_s", "missing (expected [start, end] in s)");
     const Json& r = j_["range_s"];
-    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() || !(r[1].get<double>() > r[0].get<double>())) {
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
+        !(r[1].get<double>() > r[0].get<double>())) {
       return Error("range_s", "expected [start, end] with start < end (s), got " + JsonSnippet(r));
     }
     e.range = TimeRange{r[0].get<double>(), r[1].get<double>()};
-    if (Has("time_s") || (e.op != EditOp::kTimeScale && e.op != EditOp::kArcLengthScale && e.op != EditOp::kTimeArcLengthScale)) {
+    if (Has("time_s") || (e.op != EditOp::kTimeScale && e.op != EditOp::kArcLengthScale &&
+                          e.op != EditOp::kTimeArcLengthScale)) {
       Result<double> t = Number("time_s");
       if (!t.ok()) return t.status();
       e.time_s = *t;
-      if (!(e.time_s > e.range.start_s && e.time_s < e.range.end_s)) return Error("time_s", fmt::format("{} is not inside range_s ({}, {})", e.time_s, e.range.start_s, e.range.end_s));
+      if (!(e.time_s > e.range.start_s && e.time_s < e.range.end_s))
+        return Error("time_s", fmt::format("{} is not inside range_s ({}, {})", e.time_s,
+                                           e.range.start_s, e.range.end_s));
     }
     switch (e.op) {
       case EditOp::kTemporalTranslate: {
@@ -114,14 +150,18 @@ class EditParser {
         e.vector_mm = *v;
         if (j_.contains("keep")) {
           const Json& k = j_["keep"];
-          if (k == "duration") e.keep = Keep::kDuration;
-          else if (k == "velocity") e.keep = Keep::kVelocity;
-          else return Error("keep", "expected \"duration\" or \"velocity\", got " + JsonSnippet(k));
+          if (k == "duration")
+            e.keep = Keep::kDuration;
+          else if (k == "velocity")
+            e.keep = Keep::kVelocity;
+          else
+            return Error("keep", "expected \"duration\" or \"velocity\", got " + JsonSnippet(k));
         }
         break;
       }
       case EditOp::kTimeScale: {
-        if (Has("factor") == Has("duration_s")) return Error("factor", "give exactly one of factor and duration_s");
+        if (Has("factor") == Has("duration_s"))
+          return Error("factor", "give exactly one of factor and duration_s");
         Result<double> v = Number(Has("factor") ? "factor" : "duration_s");
         if (!v.ok()) return v.status();
         if (!(*v > 0)) return Error(Has("factor") ? "factor" : "duration_s", "must be positive");
@@ -147,17 +187,24 @@ class EditParser {
       const Json& s = j_["shape"];
       if (!s.is_object()) return Error("shape", "expected {\"k\", \"b1\", \"b2\"}");
       for (const auto& [key, value] : s.items()) {
-        double* target = key == "k" ? &e.options.shape.k : key == "b1" ? &e.options.shape.b1 : key == "b2" ? &e.options.shape.b2 : nullptr;
+        double* target = key == "k"    ? &e.options.shape.k
+                         : key == "b1" ? &e.options.shape.b1
+                         : key == "b2" ? &e.options.shape.b2
+                                       : nullptr;
         if (target == nullptr) return Error("shape." + key, "not a shape parameter (k, b1, b2)");
-        if (!value.is_number() || value.get<double>() < 0 || value.get<double>() > 1) return Error("shape." + key, "expected a number in [0, 1], got " + JsonSnippet(value));
+        if (!value.is_number() || value.get<double>() < 0 || value.get<double>() > 1)
+          return Error("shape." + key, "expected a number in [0, 1], got " + JsonSnippet(value));
         *target = value.get<double>();
       }
     }
     if (j_.contains("continuity")) {
       const Json& c = j_["continuity"];
-      if (c == "C1") e.options.continuity = Continuity::kC1;
-      else if (c == "C2") e.options.continuity = Continuity::kC2;
-      else return Error("continuity", "expected \"C1\" or \"C2\", got " + JsonSnippet(c));
+      if (c == "C1")
+        e.options.continuity = Continuity::kC1;
+      else if (c == "C2")
+        e.options.continuity = Continuity::kC2;
+      else
+        return Error("continuity", "expected \"C1\" or \"C2\", got " + JsonSnippet(c));
     }
     if (j_.contains("clamp")) {
       if (!j_["clamp"].is_boolean()) return Error("clamp", "expected true or false");
@@ -180,11 +227,14 @@ class EditParser {
 
 }  // namespace
 
-Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options, const std::string& file) {
+Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options,
+                                                    const std::string& file) {
   std::vector<MarkerMotions> markers;
   for (const Track& track : take.tracks) {
     Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
-    if (!fit.ok()) return Status(fit.status().code(), file + ": marker '" + track.name + "': " + fit.status().message());
+    if (!fit.ok())
+      return Status(fit.status().code(),
+                    file + ": marker '" + track.name + "': " + fit.status().message());
     MarkerMotions m{track.name, {}};
     for (FitPiece& p : fit->pieces) m.pieces.push_back(std::move(p.motion));
     markers.push_back(std::move(m));
@@ -194,16 +244,20 @@ Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitO
 
 Result<std::vector<Edit>> ParseEditList(const std::string& text, const std::string& source) {
   if (const long at = JsonDepthExceededAt(text); at >= 0) {
-    return Status(ErrorCode::kParseError, fmt::format("{}: byte {}: nested deeper than {} levels; an edit list is "
-                                                      "{{\"edits\": [{{...}}, ...]}}", source, at, kMaxJsonDepth));
+    return Status(ErrorCode::kParseError,
+                  fmt::format("{}: byte {}: nested deeper than {} levels; an edit list is "
+                              "{{\"edits\": [{{...}}, ...]}}",
+                              source, at, kMaxJsonDepth));
   }
   Json j;
   try {
     j = Json::parse(text);
   } catch (const Json::parse_error& e) {
-    return Status(ErrorCode::kParseError, fmt::format("{}: not JSON (byte {}): {}", source, e.byte, Shortened(e.what())));
+    return Status(ErrorCode::kParseError,
+                  fmt::format("{}: not JSON (byte {}): {}", source, e.byte, Shortened(e.what())));
   } catch (const Json::exception& e) {  // e.g. a number too large for a double (1e400)
-    return Status(ErrorCode::kParseError, fmt::format("{}: not usable JSON: {}", source, Shortened(e.what())));
+    return Status(ErrorCode::kParseError,
+                  fmt::format("{}: not usable JSON: {}", source, Shortened(e.what())));
   }
   if (!j.is_object() || !j.contains("edits") || !j["edits"].is_array()) {
     return Status(ErrorCode::kParseError, source + ": expected an object with an \"edits\" array");

@@ -3,9 +3,8 @@
 // marker name can make the writer throw.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace mocap::tool {
 

@@ -2,8 +2,9 @@
 
 namespace mocap::tool {
 
-Status PlanOutputs(OutputFiles* files, const std::vector<PathRole>& inputs, const std::vector<PathRole>& outputs,
-                   const std::vector<PathRole>& folders, bool make_folders) {
+Status PlanOutputs(OutputFiles* files, const std::vector<PathRole>& inputs,
+                   const std::vector<PathRole>& outputs, const std::vector<PathRole>& folders,
+                   bool make_folders) {
   for (const PathRole& p : inputs) {
     if (p.path.empty()) continue;
     if (Status s = files->AddInput(p.path, p.role); !s.ok()) return s;

@@ -17,8 +17,9 @@ struct PathRole {
 };
 
 // With `make_folders`, the outputs' folders may be missing (made when staging).
-Status PlanOutputs(OutputFiles* files, const std::vector<PathRole>& inputs, const std::vector<PathRole>& outputs,
-                   const std::vector<PathRole>& folders = {}, bool make_folders = false);
+Status PlanOutputs(OutputFiles* files, const std::vector<PathRole>& inputs,
+                   const std::vector<PathRole>& outputs, const std::vector<PathRole>& folders = {},
+                   bool make_folders = false);
 
 // Exit code for a refused plan: 1 when an input cannot be read, 2 (usage) for an output
 // the run refuses to write.

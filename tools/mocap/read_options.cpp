@@ -3,7 +3,8 @@
 namespace mocap::tool {
 
 void AddReadOptions(CLI::App* sub, std::string* units) {
-  sub->add_option("--units", *units, "Units of a CSV input's coordinates: m, cm or mm (default: the file's, else mm)")
+  sub->add_option("--units", *units,
+                  "Units of a CSV input's coordinates: m, cm or mm (default: the file's, else mm)")
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
             return ParseCsvUnits(text) ? "" : "'" + text + "' is not a unit: expected m, cm or mm";

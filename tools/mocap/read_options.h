@@ -1,9 +1,8 @@
 // The reading options every subcommand takes: `--units m|cm|mm` for CSV inputs.
 #pragma once
 
-#include <string>
-
 #include <CLI/CLI.hpp>
+#include <string>
 
 #include "mocap/io/take_file.h"
 

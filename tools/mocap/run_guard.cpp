@@ -1,20 +1,22 @@
 #include "run_guard.h"
 
+#include <fmt/core.h>
+
 #include <cstdio>
 #include <exception>
 #include <new>
 
-#include <fmt/core.h>
-
 namespace mocap::tool {
 
-int RunGuarded(const std::string& command, const std::string& file, const std::function<int()>& run) {
+int RunGuarded(const std::string& command, const std::string& file,
+               const std::function<int()>& run) {
   int code = 1;
   const std::string where = file.empty() ? command : command + ": " + file;
   try {
     code = run();
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "%s: out of memory (the take needs more memory than this machine has)\n", where.c_str());
+    std::fprintf(stderr, "%s: out of memory (the take needs more memory than this machine has)\n",
+                 where.c_str());
     code = 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: failed: %s\n", where.c_str(), e.what());

@@ -9,6 +9,7 @@
 namespace mocap::tool {
 
 // Runs a subcommand; `command` is "mocap clean", `file` the take it works on (may be empty).
-int RunGuarded(const std::string& command, const std::string& file, const std::function<int()>& run);
+int RunGuarded(const std::string& command, const std::string& file,
+               const std::function<int()>& run);
 
 }  // namespace mocap::tool

@@ -68,7 +68,8 @@ Status CheckFolderCanBeMade(const fs::path& folder, const std::string& path) {
     return Status(ErrorCode::kIoError, path + ": " + f.string() + " is not a folder");
   }
   if (::access(f.c_str(), W_OK) != 0) {
-    return Status(ErrorCode::kIoError, path + ": cannot create folders in " + f.string() + ": " + std::strerror(errno));
+    return Status(ErrorCode::kIoError,
+                  path + ": cannot create folders in " + f.string() + ": " + std::strerror(errno));
   }
   return Status::Ok();
 }
@@ -84,23 +85,29 @@ Result<std::string> Resolve(const std::string& path, bool folder_may_be_made) {
     std::error_code ec;
     const fs::path link = fs::read_symlink(target, ec);
     if (ec || hops == 40) {
-      return Status(ErrorCode::kIoError, path + ": cannot follow the symbolic link" + (ec ? ": " + ec.message() : " (a loop)"));
+      return Status(ErrorCode::kIoError, path + ": cannot follow the symbolic link" +
+                                             (ec ? ": " + ec.message() : " (a loop)"));
     }
-    target = (link.is_absolute() ? link : fs::path(target).parent_path() / link).lexically_normal().string();
+    target = (link.is_absolute() ? link : fs::path(target).parent_path() / link)
+                 .lexically_normal()
+                 .string();
   }
   if (::stat(target.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode)) {
       const std::string kind = KindOf(st.st_mode);
       return Status(ErrorCode::kInvalidArgument,
-                    path + " is " + kind + "; mocap writes only regular files, and never replaces anything else");
+                    path + " is " + kind +
+                        "; mocap writes only regular files, and never replaces anything else");
     }
   } else if (errno != ENOENT && errno != ENOTDIR) {
-    return Status(ErrorCode::kIoError, path + ": cannot check the output path: " + std::strerror(errno));
+    return Status(ErrorCode::kIoError,
+                  path + ": cannot check the output path: " + std::strerror(errno));
   }
   const std::string folder = FolderOf(target);
   if (::stat(folder.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
     if (::access(folder.c_str(), W_OK) != 0) {
-      return Status(ErrorCode::kIoError, path + ": cannot write in the folder " + folder + ": " + std::strerror(errno));
+      return Status(ErrorCode::kIoError,
+                    path + ": cannot write in the folder " + folder + ": " + std::strerror(errno));
     }
   } else if (!folder_may_be_made) {
     return Status(ErrorCode::kIoError, path + ": the folder " + folder + " does not exist");
@@ -134,16 +141,17 @@ Status OutputFiles::CheckOutput(const std::string& path, const std::string& role
     const FileIdentity id{st.st_dev, st.st_ino};
     for (const auto& [input, name] : inputs_) {
       if (input == id) {
-        return Status(ErrorCode::kInvalidArgument, role + " " + path + " is " + name +
-                                                       "; mocap never writes over its inputs: choose another output path");
+        return Status(ErrorCode::kInvalidArgument,
+                      role + " " + path + " is " + name +
+                          "; mocap never writes over its inputs: choose another output path");
       }
     }
   }
   const std::string normal = Normal(*target);
   for (size_t i = 0; i < outputs_.size(); ++i) {
     if (outputs_[i] == normal) {
-      return Status(ErrorCode::kInvalidArgument,
-                    role + " " + path + " is also " + roles_[i] + ": every output needs a path of its own");
+      return Status(ErrorCode::kInvalidArgument, role + " " + path + " is also " + roles_[i] +
+                                                     ": every output needs a path of its own");
     }
   }
   *resolved = normal;
@@ -157,7 +165,8 @@ Status OutputFiles::AddOutput(const std::string& path, const std::string& role, 
   const std::string canonical = fs::weakly_canonical(resolved, ec).string();
   for (size_t i = 0; i < folders_.size(); ++i) {
     if (folders_[i] == canonical) {
-      return Status(ErrorCode::kInvalidArgument, role + " " + path + " is also the folder " + folder_roles_[i] +
+      return Status(ErrorCode::kInvalidArgument, role + " " + path + " is also the folder " +
+                                                     folder_roles_[i] +
                                                      ": every output needs a path of its own");
     }
   }
@@ -170,10 +179,12 @@ Status OutputFiles::MakeFolders(const std::string& folder) {
   // Made from the outermost missing folder in, each recorded so that Discard removes it.
   std::error_code ec;
   std::vector<fs::path> missing;
-  for (fs::path f = folder; f.has_relative_path() && !fs::exists(f, ec); f = f.parent_path()) missing.push_back(f);
+  for (fs::path f = folder; f.has_relative_path() && !fs::exists(f, ec); f = f.parent_path())
+    missing.push_back(f);
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
     if (!fs::create_directory(*it, ec) || ec) {
-      return Status(ErrorCode::kIoError, it->string() + ": cannot create the folder: " + ec.message());
+      return Status(ErrorCode::kIoError,
+                    it->string() + ": cannot create the folder: " + ec.message());
     }
     made_folders_.push_back(it->string());
   }
@@ -184,7 +195,8 @@ Status OutputFiles::AddOutputFolder(const std::string& dir, const std::string& r
   if (dir.empty()) return Status(ErrorCode::kInvalidArgument, role + ": the folder name is empty");
   struct stat st {};
   if (::stat(dir.c_str(), &st) == 0) {
-    if (!S_ISDIR(st.st_mode)) return Status(ErrorCode::kInvalidArgument, role + " " + dir + ": exists and is not a folder");
+    if (!S_ISDIR(st.st_mode))
+      return Status(ErrorCode::kInvalidArgument, role + " " + dir + ": exists and is not a folder");
   } else if (Status s = CheckFolderCanBeMade(dir, role + " " + dir); !s.ok()) {
     return s;
   }
@@ -193,8 +205,9 @@ Status OutputFiles::AddOutputFolder(const std::string& dir, const std::string& r
   const std::string folder = ec ? Normal(dir) : canonical.string();
   for (size_t i = 0; i < outputs_.size(); ++i) {
     if (fs::weakly_canonical(outputs_[i], ec).string() == folder) {
-      return Status(ErrorCode::kInvalidArgument, role + " " + dir + " is also " + roles_[i] +
-                                                     ": a folder of pictures cannot be an output file too");
+      return Status(ErrorCode::kInvalidArgument,
+                    role + " " + dir + " is also " + roles_[i] +
+                        ": a folder of pictures cannot be an output file too");
     }
   }
   folders_.push_back(folder);
@@ -234,7 +247,8 @@ Status OutputFiles::Commit() {
   for (size_t i = 0; i < staged_.size(); ++i) {
     if (std::rename(staged_[i].temp.c_str(), staged_[i].target.c_str()) != 0) {
       const Status s(ErrorCode::kIoError,
-                     staged_[i].target + ": cannot rename the temporary file into place: " + std::strerror(errno));
+                     staged_[i].target +
+                         ": cannot rename the temporary file into place: " + std::strerror(errno));
       for (size_t j = i; j < staged_.size(); ++j) ::unlink(staged_[j].temp.c_str());
       staged_.clear();
       committed_ = true;
@@ -258,7 +272,8 @@ void OutputFiles::Discard() {
   for (const Staged& s : staged_) ::unlink(s.temp.c_str());
   staged_.clear();
   std::error_code ec;
-  for (auto it = made_folders_.rbegin(); it != made_folders_.rend(); ++it) fs::remove(*it, ec);  // only if empty
+  for (auto it = made_folders_.rbegin(); it != made_folders_.rend(); ++it)
+    fs::remove(*it, ec);  // only if empty
   made_folders_.clear();
 }
 
@@ -269,7 +284,8 @@ int RemoveStaleTemporaries(const std::string& dir, bool recursive) {
   static const std::regex kPattern(R"(^\.mocap-tmp\.([^.]+)\.([0-9]{1,10})\..+\.[A-Za-z0-9]{6}$)");
   const auto day_ago = fs::file_time_type::clock::now() - std::chrono::hours(24);
   int removed = 0;
-  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+  for (auto it =
+           fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (!recursive && it->is_directory(ec)) it.disable_recursion_pending();
     if (!it->is_regular_file(ec) || it->is_symlink(ec)) continue;
@@ -279,7 +295,8 @@ int RemoveStaleTemporaries(const std::string& dir, bool recursive) {
     bool stale = false;
     if (m[1].str() == host) {
       const long pid = std::stol(m[2].str());
-      stale = pid != static_cast<long>(::getpid()) && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+      stale = pid != static_cast<long>(::getpid()) && ::kill(static_cast<pid_t>(pid), 0) != 0 &&
+              errno == ESRCH;
     } else {
       std::error_code tec;
       const auto when = fs::last_write_time(it->path(), tec);

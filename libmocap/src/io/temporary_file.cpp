@@ -31,8 +31,8 @@ Result<std::string> WriteTemporaryBeside(const std::string& target, std::string_
                          .string();
   const int fd = ::mkstemp(temp.data());
   if (fd < 0) {
-    return Status(ErrorCode::kIoError,
-                  "cannot create a temporary file in " + dir.string() + ": " + std::strerror(errno));
+    return Status(ErrorCode::kIoError, "cannot create a temporary file in " + dir.string() + ": " +
+                                           std::strerror(errno));
   }
   auto fail = [&](const char* what) {
     Status s(ErrorCode::kIoError, std::string(what) + ": " + std::strerror(errno));

@@ -74,7 +74,8 @@ class OutputFiles {
   struct Staged {
     std::string temp, target;
   };
-  Status CheckOutput(const std::string& path, const std::string& role, bool make_folder, std::string* resolved) const;
+  Status CheckOutput(const std::string& path, const std::string& role, bool make_folder,
+                     std::string* resolved) const;
   Status MakeFolders(const std::string& folder);
 
   std::vector<std::pair<FileIdentity, std::string>> inputs_;  // identity, "role path"
