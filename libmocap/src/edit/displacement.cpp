@@ -1,5 +1,4 @@
 #include "mocap/edit/displacement.h"
-#include "internal/number_text.h"
 
 #include "edit/smoothest.h"
 
@@ -8,6 +7,8 @@
 #include <vector>
 
 #include <Eigen/Dense>
+
+#include "internal/number_text.h"
 
 namespace mocap {
 namespace {

@@ -1,11 +1,10 @@
 #include "mocap/edit/edit_list.h"
 
-#include "internal/number_text.h"
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "internal/number_text.h"
 #include "mocap/edit/time_warp.h"
 
 namespace mocap {

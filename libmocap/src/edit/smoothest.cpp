@@ -1,10 +1,11 @@
 #include "edit/smoothest.h"
-#include "internal/number_text.h"
 
 #include <cmath>
 #include <string>
 
 #include <Eigen/Dense>
+
+#include "internal/number_text.h"
 
 namespace mocap::internal {
 namespace {

@@ -1,11 +1,11 @@
 #include "mocap/fit/interpolate.h"
 
-#include "internal/number_text.h"
-#include "mocap/take/limits.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "internal/number_text.h"
+#include "mocap/take/limits.h"
 
 namespace mocap {
 

@@ -1,9 +1,10 @@
 #include "mocap/motion/motion_graph.h"
-#include "internal/number_text.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
+
+#include "internal/number_text.h"
 
 namespace mocap {
 

@@ -1,10 +1,10 @@
 #include "mocap/take/take.h"
 
-#include "internal/number_text.h"
-#include "mocap/take/limits.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "internal/number_text.h"
+#include "mocap/take/limits.h"
 
 namespace mocap {
 
