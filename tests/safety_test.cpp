@@ -319,6 +319,23 @@ TEST_F(SafetyTest, BatchManifestEntriesMayNotShareAnOutput) {
   ExpectRefused("batch clash.txt -o out", 2, {"is listed twice"});
 }
 
+TEST_F(SafetyTest, OddEntriesOfAFolderOrATextManifestAreNamedNotLost) {
+  // A FIFO named like a take fails alone, in the summary; a text manifest's BOM and trailing
+  // comments are not part of the names.
+  fs::create_directories(dir_ / "in");
+  fs::copy_file(take_, dir_ / "in/a.csv");
+  ASSERT_EQ(::mkfifo((dir_ / "in/pipe.csv").c_str(), 0644), 0);
+  ToolRun r = Run("batch in -o out -q");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("pipe.csv is a FIFO (named pipe), not a file"), std::string::npos)
+      << r.output;
+  EXPECT_NE(Read(dir_ / "out/batch_summary.csv").find("in/pipe.csv,failed"), std::string::npos);
+  Write(dir_ / "list.txt", "\xEF\xBB\xBFin/a.csv   # the first take\n");
+  r = Run("batch list.txt -o out2 -q");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "out2/in/a.csv"));  // named below the manifest's folder
+}
+
 TEST_F(SafetyTest, APictureFolderCannotBeAnOutputFile) {
   ExpectRefused("clean t.csv -o X.csv --plots X.csv", 2, {"--plots X.csv is also -o X.csv"});
   fs::create_directories(dir_ / "shoot");

@@ -53,7 +53,8 @@ Result<std::vector<BatchTake>> ListFolder(const std::string& input, const std::s
       it.disable_recursion_pending();  // never the outputs of an earlier run
       continue;
     }
-    if (!it->is_regular_file() || !IsTakeFile(p) || p.filename().string().front() == '.') continue;
+    // A FIFO or device named like a take is listed, so that it fails alone and visibly.
+    if (it->is_directory() || !IsTakeFile(p) || p.filename().string().front() == '.') continue;
     takes.push_back({p.string(), fs::relative(p, input).lexically_normal().string(),
                      nlohmann::json::object(), fs::file_time_type::min()});
   }
@@ -108,11 +109,19 @@ Result<std::vector<ManifestEntry>> ParseManifest(const std::string& t, const std
           {e["file"].get<std::string>(), e.value("options", nlohmann::json::object())});
     }
   } else {
-    size_t pos = 0;
+    // A UTF-8 byte order mark is not part of the first name; "#" after a space starts a comment.
+    size_t pos = t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
     while (pos <= t.size()) {
       const size_t end = std::min(t.find('\n', pos), t.size());
       std::string line = t.substr(pos, end - pos);
       pos = end + 1;
+      for (size_t hash = line.find('#', 1); hash != std::string::npos;
+           hash = line.find('#', hash + 1)) {
+        if (line[hash - 1] == ' ' || line[hash - 1] == '\t') {
+          line.erase(hash);
+          break;
+        }
+      }
       while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
         line.pop_back();
       const size_t start = line.find_first_not_of(" \t");
