@@ -292,6 +292,13 @@ TEST_F(SafetyTest, TheTemporarySweepRemovesOnlyItsOwnLeftovers) {
   EXPECT_TRUE(fs::exists(dir_ / "out/.mocap-tmp.zzz"));
   EXPECT_TRUE(fs::exists(dir_ / "out" / live));
   EXPECT_FALSE(fs::exists(dir_ / "out" / dead));
+  // A single command sweeps the folder it wrote to, the same way.
+  Write(dir_ / "single" / dead, "partial\n");
+  Write(dir_ / "single/.notes.tmp-zzzzzz", "a user's own notes\n");
+  const ToolRun c = Run("clean t.csv -o single/c.csv -q");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_FALSE(fs::exists(dir_ / "single" / dead));
+  EXPECT_TRUE(fs::exists(dir_ / "single/.notes.tmp-zzzzzz"));
 }
 
 TEST_F(SafetyTest, BatchNeverReplacesAFileItDidNotMake) {
