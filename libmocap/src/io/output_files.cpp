@@ -109,6 +109,8 @@ Result<std::string> Resolve(const std::string& path, bool folder_may_be_made) {
       return Status(ErrorCode::kIoError,
                     path + ": cannot write in the folder " + folder + ": " + std::strerror(errno));
     }
+  } else if (::stat(folder.c_str(), &st) == 0) {
+    return Status(ErrorCode::kIoError, path + ": " + folder + " is not a folder");
   } else if (!folder_may_be_made) {
     return Status(ErrorCode::kIoError, path + ": the folder " + folder + " does not exist");
   } else if (Status s = CheckFolderCanBeMade(folder, path); !s.ok()) {
