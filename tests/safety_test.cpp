@@ -317,6 +317,16 @@ TEST_F(SafetyTest, BatchNeverReplacesAFileItDidNotMake) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
+TEST_F(SafetyTest, BatchOverAnEarlierBatchsOutputReadsOnlyTakes) {
+  // Run on its own output folder: the earlier summary is not taken for a take.
+  fs::create_directories(dir_ / "in");
+  fs::copy_file(take_, dir_ / "in/a.csv");
+  ASSERT_EQ(Run("batch in -o out -q").exit_code, 0);
+  const ToolRun r = Run("batch out -o out2 -q");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "out2/batch_summary.json"))["cleaned"], 1);
+}
+
 TEST_F(SafetyTest, BatchManifestEntriesMayNotShareAnOutput) {
   fs::create_directories(dir_ / "x");
   fs::copy_file(take_, dir_ / "x/t.csv");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
@@ -41,6 +42,17 @@ fs::path CommonFolder(const std::vector<fs::path>& paths) {
   return common;
 }
 
+// A summary an earlier batch wrote (batch_summary[.shard-I-of-N].csv with the summary's
+// header): not a take, so a batch over an earlier batch's output folder reads only takes.
+bool IsBatchSummary(const fs::path& p) {
+  const std::string name = p.filename().string();
+  if (name.rfind("batch_summary", 0) != 0) return false;
+  std::ifstream in(p, std::ios::binary);
+  std::string first;
+  std::getline(in, first);
+  return first.rfind("file,status,duration_s,", 0) == 0;
+}
+
 Result<std::vector<BatchTake>> ListFolder(const std::string& input, const std::string& output_dir) {
   std::vector<BatchTake> takes;
   std::error_code ec;
@@ -54,7 +66,9 @@ Result<std::vector<BatchTake>> ListFolder(const std::string& input, const std::s
       continue;
     }
     // A FIFO or device named like a take is listed, so that it fails alone and visibly.
-    if (it->is_directory() || !IsTakeFile(p) || p.filename().string().front() == '.') continue;
+    if (it->is_directory() || !IsTakeFile(p) || p.filename().string().front() == '.' ||
+        IsBatchSummary(p))
+      continue;
     takes.push_back({p.string(), fs::relative(p, input).lexically_normal().string(),
                      nlohmann::json::object(), fs::file_time_type::min()});
   }
