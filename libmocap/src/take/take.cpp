@@ -8,6 +8,20 @@
 
 namespace mocap {
 
+const char* PointKindName(PointKind kind) {
+  switch (kind) {
+    case PointKind::kMarker: return "marker";
+    case PointKind::kAngle: return "angle";
+    case PointKind::kForce: return "force";
+    case PointKind::kMoment: return "moment";
+    case PointKind::kPower: return "power";
+    case PointKind::kScalar: return "scalar";
+    case PointKind::kReaction: return "reaction";
+    case PointKind::kOther: return "other";
+  }
+  return "other";
+}
+
 int64_t Track::ValidCount() const {
   int64_t n = 0;
   for (int64_t i = 0; i < FrameCount(); ++i) n += IsValid(i) ? 1 : 0;

@@ -17,8 +17,22 @@
 
 namespace mocap {
 
+// What a point holds. Only markers (positions) are cleaned, fitted, edited and drawn as
+// paths; the others, such as the joint angles, forces, moments and powers that Plug-in Gait
+// or pyCGM2 store as C3D points (listed in POINT:ANGLES, FORCES, MOMENTS, POWERS), are
+// carried through untouched.
+enum class PointKind { kMarker, kAngle, kForce, kMoment, kPower, kScalar, kReaction, kOther };
+// "marker", "angle", "force", "moment", "power", "scalar", "reaction", "other".
+const char* PointKindName(PointKind kind);
+
 struct Track {
   std::string name;
+  PointKind kind = PointKind::kMarker;
+  // The step (mm) in which the source file stored this track's coordinates: a C3D integer
+  // file's scale factor, 10^-d of the units for a text file printed with d decimals; 0 when
+  // unknown or practically continuous (floats). A floor for the noise estimate: samples
+  // rounded to a step q carry at least q / sqrt(12) of noise.
+  double quantum_mm = 0.0;
   // #frames by 3, mm. A row with any non-finite coordinate is a gap.
   Eigen::MatrixX3d positions_mm;
   // Empty, or #frames: the capture system's per-sample residual (mm); negative means the
@@ -28,6 +42,7 @@ struct Track {
   int64_t FrameCount() const { return positions_mm.rows(); }
   bool IsValid(int64_t row) const { return positions_mm.row(row).allFinite(); }
   int64_t ValidCount() const;
+  bool IsMarker() const { return kind == PointKind::kMarker; }
 };
 
 // Rows first..last (inclusive).
