@@ -47,6 +47,8 @@ std::string CaptureDir() {
 mocap::testing::FillHarnessOptions HarnessOptions() {
   mocap::testing::FillHarnessOptions o;
   o.gaps_per_length = 2;
+  o.max_concurrent_fraction = 0.15;
+  if (const char* c = std::getenv("MOCAP_FILL_CONCURRENT")) o.max_concurrent_fraction = std::atof(c);
   if (const char* s = std::getenv("MOCAP_FILL_SEED")) o.seed = std::strtoull(s, nullptr, 0);
   if (const char* g = std::getenv("MOCAP_FILL_GAPS_PER_LENGTH")) o.gaps_per_length = std::max(1, std::atoi(g));
   return o;

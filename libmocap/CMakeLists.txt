@@ -39,6 +39,7 @@ add_library(mocap
   src/edit/edit_list.cpp
   src/edit/manipulation.cpp
   src/clean/clean.cpp
+  src/clean/fill.cpp
 )
 add_library(mocap::mocap ALIAS mocap)
 target_compile_features(mocap PUBLIC cxx_std_17)

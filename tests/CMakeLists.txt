@@ -5,8 +5,8 @@ include(GoogleTest)
 set(mocap_tests
   bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file c3d trc
   vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets displacement graph_edit
-  path_edit edit_list manipulation clean plot
-  sample_take tool safety fill_harness)
+  path_edit edit_list manipulation clean fill plot
+  sample_take tool safety fill_harness fill_targets)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -22,6 +22,7 @@ target_link_libraries(safety_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(sample_take_test generate_sample_take)
 # The gap-fill harness (also built into bench/fill_bench).
 target_sources(fill_harness_test PRIVATE fill_harness.cpp)
+target_sources(fill_targets_test PRIVATE fill_harness.cpp)
 
 # The installed package works from another CMake project: install into a scratch prefix,
 # then configure, build and run tests/consumer against it.

@@ -59,46 +59,81 @@ std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& 
   std::vector<int> longest_first = lengths;
   std::stable_sort(longest_first.begin(), longest_first.end(), [](int a, int b) { return a > b; });
 
+  // Per track: its valid runs, its own generator (so a track's sites do not depend on the
+  // tracks before it), the windows gap +- margin placed on it, its sites.
+  struct Slot {
+    int track;
+    std::vector<FrameRange> runs;
+    SplitMix64 rng;
+    std::vector<FrameRange> windows;
+    std::vector<GapSite> sites;
+  };
+  std::vector<Slot> slots;
+  int markers = 0;
   for (size_t k = 0; k < take.tracks.size(); ++k) {
     if (k < o.skip_track.size() && o.skip_track[k]) continue;
-    const Track& track = take.tracks[k];
-    const std::vector<FrameRange> runs = ValidRanges(track);
+    ++markers;
+    std::vector<FrameRange> runs = ValidRanges(take.tracks[k]);
     if (runs.empty()) continue;
-    // One generator per track, so a track's sites do not depend on the tracks before it.
-    SplitMix64 rng(o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<uint64_t>(k) + 1)));
-    std::vector<FrameRange> windows;  // gap +- margin of every site placed on this track
-    std::vector<GapSite> track_sites;
-    const int ki = static_cast<int>(k);
+    slots.push_back({static_cast<int>(k), std::move(runs), SplitMix64(o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<uint64_t>(k) + 1))), {}, {}});
+  }
+  // How many tracks may have a window on any frame (0: any number).
+  const int cap = o.max_concurrent_fraction > 0.0
+                      ? std::max(1, static_cast<int>(std::floor(o.max_concurrent_fraction * markers)))
+                      : 0;
+  std::vector<int> occupancy(static_cast<size_t>(n), 0);
+  auto room = [&](const FrameRange& w) {
+    if (cap == 0) return true;
+    for (int64_t i = std::max<int64_t>(0, w.first); i <= std::min(n - 1, w.last); ++i) {
+      if (occupancy[static_cast<size_t>(i)] >= cap) return false;
+    }
+    return true;
+  };
+  auto place = [&](Slot& slot, const GapSite& site, const FrameRange& window) {
+    slot.sites.push_back(site);
+    slot.windows.push_back(window);
+    for (int64_t i = std::max<int64_t>(0, window.first); i <= std::min(n - 1, window.last); ++i) ++occupancy[static_cast<size_t>(i)];
+  };
 
-    if (o.end_gaps) {
-      const size_t m = lengths.size();
+  if (o.end_gaps) {
+    for (Slot& slot : slots) {
+      const size_t m = lengths.size(), k = static_cast<size_t>(slot.track);
       const int64_t ls = lengths[k % m], le = lengths[(k + m / 2) % m];
-      const FrameRange& head = runs.front();
-      if (head.first == 0 && head.size() >= ls + margin) {
-        track_sites.push_back({ki, {0, ls - 1}, GapKind::kTakeStart});
-        windows.push_back({0, ls - 1 + margin});
+      const FrameRange& head = slot.runs.front();
+      const FrameRange start_window{0, ls - 1 + margin};
+      if (head.first == 0 && head.size() >= ls + margin && room(start_window)) {
+        place(slot, {slot.track, {0, ls - 1}, GapKind::kTakeStart}, start_window);
       }
-      const FrameRange& tail = runs.back();
+      const FrameRange& tail = slot.runs.back();
       const FrameRange end_window{n - le - margin, n - 1};
-      if (tail.last == n - 1 && tail.size() >= le + margin && !OverlapsAny(end_window, windows)) {
-        track_sites.push_back({ki, {n - le, n - 1}, GapKind::kTakeEnd});
-        windows.push_back(end_window);
+      if (tail.last == n - 1 && tail.size() >= le + margin && !OverlapsAny(end_window, slot.windows) && room(end_window)) {
+        place(slot, {slot.track, {n - le, n - 1}, GapKind::kTakeEnd}, end_window);
       }
     }
-
-    for (int L : longest_first) {
-      for (int g = 0; g < o.gaps_per_length; ++g) {
+  }
+  // Interior sites, one per track in turn, so that under a cap every track gets its share:
+  // without a cap each track's longest first (they are the hardest to place); under a cap
+  // each track starts at another length, so that every length gets its share too.
+  const size_t m = longest_first.size();
+  for (size_t round = 0; round < m * static_cast<size_t>(std::max(0, o.gaps_per_length)); ++round) {
+    {
+      for (Slot& slot : slots) {
+        const int L = longest_first[cap == 0 ? round / static_cast<size_t>(o.gaps_per_length)
+                                             : (round + static_cast<size_t>(slot.track)) % m];
         // Candidate first rows: the window [f - margin, f + L - 1 + margin] inside one valid
-        // run and clear of the windows placed so far.
-        auto fits = [&](int64_t f) { return !OverlapsAny({f - margin, f + L - 1 + margin}, windows); };
+        // run, clear of this track's windows and (under a cap) of crowded frames.
+        auto fits = [&](int64_t f) {
+          const FrameRange w{f - margin, f + L - 1 + margin};
+          return !OverlapsAny(w, slot.windows) && room(w);
+        };
         uint64_t count = 0;
-        for (const FrameRange& r : runs) {
+        for (const FrameRange& r : slot.runs) {
           for (int64_t f = r.first + margin; f + L - 1 + margin <= r.last; ++f) count += fits(f) ? 1 : 0;
         }
-        if (count == 0) break;
-        uint64_t pick = rng.Below(count);
+        if (count == 0) continue;
+        uint64_t pick = slot.rng.Below(count);
         int64_t chosen = -1;
-        for (const FrameRange& r : runs) {
+        for (const FrameRange& r : slot.runs) {
           for (int64_t f = r.first + margin; f + L - 1 + margin <= r.last && chosen < 0; ++f) {
             if (!fits(f)) continue;
             if (pick == 0) chosen = f;
@@ -106,13 +141,13 @@ std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& 
           }
           if (chosen >= 0) break;
         }
-        track_sites.push_back({ki, {chosen, chosen + L - 1}, GapKind::kInterior});
-        windows.push_back({chosen - margin, chosen + L - 1 + margin});
+        place(slot, {slot.track, {chosen, chosen + L - 1}, GapKind::kInterior}, {chosen - margin, chosen + L - 1 + margin});
       }
     }
-    std::sort(track_sites.begin(), track_sites.end(),
-              [](const GapSite& a, const GapSite& b) { return a.rows.first < b.rows.first; });
-    sites.insert(sites.end(), track_sites.begin(), track_sites.end());
+  }
+  for (Slot& slot : slots) {
+    std::sort(slot.sites.begin(), slot.sites.end(), [](const GapSite& a, const GapSite& b) { return a.rows.first < b.rows.first; });
+    sites.insert(sites.end(), slot.sites.begin(), slot.sites.end());
   }
   return sites;
 }

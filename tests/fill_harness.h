@@ -63,6 +63,11 @@ struct FillHarnessOptions {
   // every length is used), when that run is at least length + margin long.
   bool end_gaps = true;
   int cubic_side = 4;  // valid frames each side for the local cubic
+  // At most this share of the markers (at least one) has a gap window (gap +- margin) on
+  // any frame; 0 for no limit. Real gaps come a few at a time, and a fill that leans on
+  // other markers needs them there: punching every marker at once measures a capture no
+  // system delivers. The benchmark and the targets test use 0.15.
+  double max_concurrent_fraction = 0.0;
   // Per track (by index; missing entries: false): true for no sites on it, e.g. a C3D's
   // computed angles, forces, moments or powers stored as points.
   std::vector<bool> skip_track;

@@ -85,14 +85,27 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
 Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
   const CleanReport& r = result.report;
   const int64_t base = result.frame_base;
-  Json markers = Json::array();
+  Json markers = Json::array(), non_markers = Json::array();
   for (const MarkerCleanReport& m : r.markers) {
+    if (m.kind != PointKind::kMarker) {
+      non_markers.push_back({{"name", m.name}, {"kind", PointKindName(m.kind)}});
+      continue;
+    }
+    Json fills = Json::array(), refused = Json::array();
+    for (const FillRecord& f : m.fills) {
+      Json entry = {{"frames", {base + f.rows.first, base + f.rows.last}}, {"method", FillMethodName(f.method)}};
+      if (!f.partners.empty()) entry["partners"] = f.partners;
+      if (!f.note.empty()) entry["note"] = f.note;
+      fills.push_back(std::move(entry));
+    }
+    for (const GapFill& f : m.refused_fills) refused.push_back({{"frames", {base + f.rows.first, base + f.rows.last}}, {"reason", f.reason}});
     Json outliers = Json::array();
     for (int64_t row : m.outliers) outliers.push_back(base + row);
     int64_t filled_frames = 0;
     for (const FrameRange& g : m.gaps_filled) filled_frames += g.size();
     markers.push_back({{"name", m.name},
                        {"fitted", m.fitted},
+                       {"findings_only", m.findings_only},
                        {"valid_frames", m.valid_frames},
                        {"noise_sigma_mm", m.noise_sigma_mm},
                        {"tolerance_mm", m.tolerance_mm},
@@ -100,6 +113,8 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
                        {"gaps_filled", Ranges(m.gaps_filled, base)},
                        {"gaps_left", Ranges(m.gaps_left, base)},
                        {"frames_filled", filled_frames},
+                       {"fills", fills},
+                       {"fills_refused", refused},
                        {"frames_kept_as_captured", m.frames_kept_as_captured},
                        {"outlier_frames", outliers},
                        {"segments", m.segments},
@@ -123,9 +138,12 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
           {"first_frame", base},
           {"options", CleanOptionsJson(job.options)},
           {"totals",
-           {{"markers", r.markers.size()}, {"gaps_found", r.gaps_found}, {"gaps_filled", r.gaps_filled},
+           {{"markers", markers.size()}, {"gaps_found", r.gaps_found}, {"gaps_filled", r.gaps_filled},
             {"gaps_left", r.gaps_left}, {"frames_filled", r.frames_filled}, {"outliers", r.outliers},
-            {"max_change_mm", r.max_change_mm}, {"warnings", r.warnings.size()}}},
+            {"rigid_fills", r.rigid_fills}, {"space_time_fills", r.space_time_fills}, {"fills_refused", r.fills_refused},
+            {"non_marker_points", r.non_marker_points}, {"findings_outliers", r.findings_outliers},
+            {"findings_gaps", r.findings_gaps}, {"max_change_mm", r.max_change_mm}, {"warnings", r.warnings.size()}}},
+          {"non_marker_points", non_markers},
           {"warnings", warnings},
           {"file_warnings", result.file_warnings},
           {"seconds", result.seconds},
@@ -134,14 +152,20 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
 
 std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) {
   const CleanReport& r = result.report;
+  const size_t marker_count = r.markers.size() - static_cast<size_t>(r.non_marker_points);
   std::string text = fmt::format("mocap clean: {} -> {} ({}, {} markers, {} frames at {:g} Hz, {:.2f} s)\n", job.input,
-                                 job.output, result.format, r.markers.size(), r.output_frames, r.output_rate_hz,
+                                 job.output, result.format, marker_count, r.output_frames, r.output_rate_hz,
                                  result.seconds);
-  text += fmt::format("  gaps: {} found, {} filled ({} frames), {} left; spikes removed: {}; largest change {:.3f} mm\n",
-                      r.gaps_found, r.gaps_filled, r.frames_filled, r.gaps_left, r.outliers, r.max_change_mm);
+  text += fmt::format("  gaps: {} found, {} filled ({} frames; {} rigid, {} space-time), {} left; spikes removed: {}; largest change {:.3f} mm\n",
+                      r.gaps_found, r.gaps_filled, r.frames_filled, r.rigid_fills, r.space_time_fills, r.gaps_left, r.outliers,
+                      r.max_change_mm);
+  if (r.non_marker_points > 0) {
+    text += fmt::format("  {} non-marker points (angles, forces, moments, powers) carried through untouched\n", r.non_marker_points);
+  }
   // The markers with the most work, at most eight.
   std::vector<const MarkerCleanReport*> busy;
   for (const MarkerCleanReport& m : r.markers) {
+    if (m.kind != PointKind::kMarker || m.findings_only) continue;
     if (!m.gaps_filled.empty() || !m.gaps_left.empty() || !m.outliers.empty()) busy.push_back(&m);
   }
   auto work = [](const MarkerCleanReport* m) {

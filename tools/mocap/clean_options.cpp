@@ -19,6 +19,9 @@ Json CleanOptionsJson(const CleanOptions& o) {
           {"rate_hz", o.rate_hz},
           {"remove_outliers", f.remove_outliers},
           {"outlier_sigmas", f.outlier_sigmas},
+          {"outlier_min_mm", f.outlier_min_mm},
+          {"noise_floor_mm", f.noise_floor_mm},
+          {"rigid_fill", o.fill.rigid},
           {"sharp_turn_deg", o.sharp_turn_deg},
           {"mostly_missing_fraction", o.mostly_missing_fraction}};
 }
@@ -44,7 +47,7 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
   static const std::set<std::string> kKeys = {
       "tolerance_mm",           "max_gap_s",       "rate_hz",
       "outlier_sigmas",         "remove_outliers", "sharp_turn_deg",
-      "mostly_missing_fraction"};
+      "mostly_missing_fraction", "outlier_min_mm", "noise_floor_mm", "rigid_fill"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     if (kKeys.count(key) == 0) {
@@ -52,13 +55,14 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
           ErrorCode::kInvalidArgument,
           where + ": '" + key +
               "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
-              "rate_hz, outlier_sigmas, remove_outliers, sharp_turn_deg, mostly_missing_fraction)");
+              "rate_hz, outlier_sigmas, outlier_min_mm, noise_floor_mm, remove_outliers, rigid_fill, "
+              "sharp_turn_deg, mostly_missing_fraction)");
     }
-    if (key == "remove_outliers") {
+    if (key == "remove_outliers" || key == "rigid_fill") {
       if (!it.value().is_boolean())
         return Status(ErrorCode::kInvalidArgument,
-                      where + ": 'remove_outliers' must be true or false");
-      o->fit.remove_outliers = it.value().get<bool>();
+                      where + ": '" + key + "' must be true or false");
+      (key == "remove_outliers" ? o->fit.remove_outliers : o->fill.rigid) = it.value().get<bool>();
       continue;
     }
     if (!it.value().is_number() || !(it.value().get<double>() >= 0.0)) {
@@ -77,6 +81,8 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
     if (key == "max_gap_s") o->fit.max_gap_s = v;
     if (key == "rate_hz") o->rate_hz = v;
     if (key == "outlier_sigmas") o->fit.outlier_sigmas = v;
+    if (key == "outlier_min_mm") o->fit.outlier_min_mm = v;
+    if (key == "noise_floor_mm") o->fit.noise_floor_mm = v;
     if (key == "sharp_turn_deg") o->sharp_turn_deg = v;
     if (key == "mostly_missing_fraction") o->mostly_missing_fraction = v;
   }

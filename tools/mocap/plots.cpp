@@ -100,8 +100,9 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     for (const FrameRange& g : m.gaps_found) {
       for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = plot::CellState::kGap;
     }
-    for (const FrameRange& g : m.gaps_filled) {
-      for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = plot::CellState::kFilled;
+    for (const FillRecord& g : m.fills) {
+      const plot::CellState state = g.method == FillMethod::kRigid ? plot::CellState::kFilledRigid : plot::CellState::kFilled;
+      for (int64_t i = g.rows.first; i <= g.rows.last; ++i) row.cells[static_cast<size_t>(i)] = state;
     }
     for (int64_t i : m.outliers) row.cells[static_cast<size_t>(i)] = plot::CellState::kOutlier;
     rows.push_back(std::move(row));

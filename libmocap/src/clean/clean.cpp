@@ -55,6 +55,32 @@ double TurnAcross(const TrackFit& fit, const FrameRange& run, double rate_hz, do
   return 0.0;
 }
 
+// Whether a BVH take's file stores this track's positions (a root's position channels);
+// every other joint's position follows from rotations the cleanup does not change.
+bool ReachesBvhFile(const Take& take, const std::string& name) {
+  if (!take.bvh) return true;
+  for (const BvhJoint& j : take.bvh->joints) {
+    if (j.name == name) return j.parent < 0;
+  }
+  return false;
+}
+
+// A track at other frames, linear in time between its samples (NaN next to a gap): how a
+// non-marker point is carried to a new rate.
+void ResampleLinear(const Track& in, const FrameTimes& from, const FrameTimes& to, Track* out) {
+  out->positions_mm = Eigen::MatrixX3d::Constant(to.count, 3, std::numeric_limits<double>::quiet_NaN());
+  out->residuals = Eigen::VectorXd::Constant(to.count, -1.0);
+  for (int64_t i = 0; i < to.count; ++i) {
+    const double x = (to.Time(i) - from.first_time_s) * from.rate_hz;
+    const int64_t a = std::clamp<int64_t>(static_cast<int64_t>(std::floor(x)), 0, std::max<int64_t>(0, from.count - 1));
+    const int64_t b = std::min(a + 1, from.count - 1);
+    const double u = std::clamp(x - static_cast<double>(a), 0.0, 1.0);
+    if (from.count == 0 || !in.IsValid(a) || !in.IsValid(b)) continue;
+    out->positions_mm.row(i) = (1.0 - u) * in.positions_mm.row(a) + u * in.positions_mm.row(b);
+    out->residuals[i] = 0.0;
+  }
+}
+
 }  // namespace
 
 Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
@@ -106,13 +132,46 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     return "frames " + std::to_string(base + r.first) + "-" + std::to_string(base + r.last);
   };
 
-  for (size_t k = 0; k < take.tracks.size(); ++k) {
+  // First every marker's spikes, removed from a copy that the fills read: a partner's spike
+  // must not carry into another marker's fill.
+  const size_t track_count = take.tracks.size();
+  std::vector<SpikeSearch> spikes(track_count);
+  Take clear = take;
+  for (size_t k = 0; k < track_count; ++k) {
+    const Track& track = take.tracks[k];
+    if (!track.IsMarker() || track.ValidCount() < 2) continue;
+    spikes[k] = FindSpikes(track, options.fit);
+    for (int64_t r : spikes[k].outliers) clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  FillOptions fill_options = options.fill;
+  fill_options.max_gap_s = options.fit.max_gap_s;
+
+  for (size_t k = 0; k < track_count; ++k) {
     const Track& track = take.tracks[k];
     Track& cleaned = out.tracks[k];
     MarkerCleanReport m;
     m.name = track.name;
+    m.kind = track.kind;
+    if (!track.IsMarker()) {
+      // Carried through: at the input's rate untouched, at another linear in time.
+      if (new_rate) ResampleLinear(track, in_times, out_times, &cleaned);
+      report.markers.push_back(std::move(m));
+      result.fits.emplace_back();
+      continue;
+    }
     m.valid_frames = track.ValidCount();
     m.gaps_found = GapRanges(track);
+    if (!ReachesBvhFile(take, track.name)) {
+      // Found, not changed: the output keeps the joint as it was.
+      m.findings_only = true;
+      m.noise_sigma_mm = spikes[k].noise.sigma_mm;
+      m.tolerance_mm = spikes[k].tolerance_mm;
+      m.outliers = spikes[k].outliers;
+      m.gaps_left = m.gaps_found;
+      report.markers.push_back(std::move(m));
+      result.fits.emplace_back();
+      continue;
+    }
     const bool has_residuals = track.residuals.size() == in_frames;
     if (m.valid_frames == 0) {
       report.warnings.push_back({track.name, "missing", "no valid sample in the whole take", {0, in_frames - 1}});
@@ -121,14 +180,42 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
                                  "missing for " + std::to_string(in_frames - m.valid_frames) + " of " + std::to_string(in_frames) + " frames",
                                  {0, in_frames - 1}});
     }
-    Result<TrackFit> fit = m.valid_frames >= 2 ? FitTrack(track, rate, take.first_frame, options.fit)
-                                               : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
+    // The fills, written into the marker's spike-free track, which is then fitted as a
+    // whole: every remaining gap (too long, or no fill passed its check) splits the fit.
+    Track work = clear.tracks[k];
+    std::vector<GapFill> fills;
+    if (m.valid_frames >= 2) fills = FillGaps(clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
+    std::vector<char> fill_row(static_cast<size_t>(in_frames), 0);
+    for (const GapFill& f : fills) {
+      if (f.refused) {
+        // A gap at a take's end without rigid partners is simply left: nothing to report.
+        const bool at_end = f.rows.first == 0 || f.rows.last == in_frames - 1;
+        if (!at_end) m.refused_fills.push_back(f);
+        continue;
+      }
+      work.positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
+      if (work.residuals.size() == in_frames) work.residuals.segment(f.rows.first, f.rows.size()).setZero();
+      for (int64_t i = f.rows.first; i <= f.rows.last; ++i) fill_row[static_cast<size_t>(i)] = 1;
+      FillRecord record{f.rows, f.method, {}, f.reason};
+      for (int p : f.partners) record.partners.push_back(take.tracks[static_cast<size_t>(p)].name);
+      m.fills.push_back(std::move(record));
+    }
+    FitOptions fit_options = options.fit;
+    fit_options.remove_outliers = false;  // found above, on the captured samples
+    fit_options.max_gap_s = 0.0;          // the gaps worth filling are filled
+    fit_options.noise_sigma_mm = spikes[k].noise.sigma_mm;
+    fit_options.tolerance_mm = spikes[k].tolerance_mm;
+    Result<TrackFit> fit = work.ValidCount() >= 2
+                               ? FitTrack(work, rate, take.first_frame, fit_options)
+                               : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
     if (!fit.ok()) {
       // Nothing to fit: the marker is written as it came (resampling would invent samples).
       if (m.valid_frames > 0) {
         report.warnings.push_back({track.name, "fit_failed", "left as it was: " + fit.status().message(), {}});
       }
       m.gaps_left = m.gaps_found;
+      m.fills.clear();
+      m.refused_fills.clear();
       if (new_rate) {
         cleaned.positions_mm = Eigen::MatrixX3d::Constant(out_frames, 3, std::numeric_limits<double>::quiet_NaN());
         cleaned.residuals = Eigen::VectorXd::Constant(out_frames, -1.0);
@@ -137,6 +224,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
       result.fits.emplace_back();
       continue;
     }
+    fit->outliers = spikes[k].outliers;
     m.fitted = true;
     m.noise_sigma_mm = fit->noise.sigma_mm;
     m.tolerance_mm = fit->tolerance_mm;
@@ -152,11 +240,11 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     std::vector<char> filled(static_cast<size_t>(in_frames), 0), left(static_cast<size_t>(in_frames), 0);
     for (int64_t i = 0; i < in_frames; ++i) {
       const size_t j = static_cast<size_t>(i);
-      // A BVH take cannot hold gaps: a spike the fit cannot bridge (at an end) stays in.
-      if (take.bvh && outlier[j] && !covered[j]) outlier[j] = 0;
+      // A BVH take cannot hold gaps: a spike no fill bridges stays in.
+      if (take.bvh && outlier[j] && !fill_row[j]) outlier[j] = 0;
       const bool missing = !track.IsValid(i) || outlier[j];
-      filled[j] = missing && covered[j];
-      left[j] = missing && !covered[j];
+      filled[j] = missing && fill_row[j];
+      left[j] = missing && !fill_row[j];
     }
     if (take.bvh) {
       std::vector<int64_t> removed;
@@ -168,16 +256,22 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     m.gaps_filled = Runs(filled);
     m.gaps_left = Runs(left);
     // The fit at the input's frames: the change it makes, and (at the input's rate) the
-    // output. Where the fit misses a measured sample by more than the tolerance (its path
-    // can loop between two samples, or S lag at a sudden stop), the output keeps the sample
-    // as captured, so that no valid sample moves by more than the tolerance; such frames
-    // are counted and flagged.
+    // output. Where the fit misses a measured sample by more than the tolerance, the output
+    // keeps the sample as captured, so that no valid sample moves by more than the
+    // tolerance; such frames are counted and flagged. A filled frame likewise keeps its
+    // fill.
     Eigen::MatrixX3d at_input = ResampleFit(*fit, in_times);
     double sum2 = 0.0;
     int64_t n = 0;
     std::vector<char> kept_raw(static_cast<size_t>(in_frames), 0);
     for (int64_t i = 0; i < in_frames; ++i) {
       const size_t j = static_cast<size_t>(i);
+      if (fill_row[j]) {
+        if (!new_rate && !((at_input.row(i) - work.positions_mm.row(i)).norm() <= fit->tolerance_mm)) {
+          at_input.row(i) = work.positions_mm.row(i);
+        }
+        continue;
+      }
       if (!track.IsValid(i) || outlier[j] || !covered[j]) continue;
       double d = (at_input.row(i) - track.positions_mm.row(i)).norm();
       if (!new_rate && d > fit->tolerance_mm) {
@@ -205,7 +299,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
         const size_t j = static_cast<size_t>(i);
         if (!covered[j]) {
           // Outside the fit: a valid sample stays as it was (a lone sample between long
-          // gaps); a gap stays a gap.
+          // gaps, a BVH spike at an end); a gap stays a gap.
           const bool keep = track.IsValid(i) && !outlier[j];
           cleaned.positions_mm.row(i) = keep ? Eigen::RowVector3d(track.positions_mm.row(i))
                                              : Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -229,19 +323,23 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
                                    g});
       }
     }
+    for (const GapFill& f : m.refused_fills) {
+      report.warnings.push_back({track.name, "fill_refused", rows_text(f.rows) + " left as a gap: " + f.reason, f.rows});
+    }
     // A fill of a frame or two cannot cut a corner by much, and where the object hardly
-    // moves its direction is noise: only fills of kTurnMinRows or more across which the
-    // object covers more than three noise sigmas along its path are checked.
+    // moves its direction is noise: only space-time fills of kTurnMinRows or more across
+    // which the object covers more than three noise sigmas along its path are checked (a
+    // rigid fill follows its partners round the corner).
     const double min_distance = 3.0 * fit->noise.sigma_mm;
-    for (const FrameRange& g : m.gaps_filled) {
-      if (g.size() < kTurnMinRows) continue;
-      const double turn = TurnAcross(*fit, g, rate, take.StartTime(), min_distance);
+    for (const FillRecord& g : m.fills) {
+      if (g.rows.size() < kTurnMinRows || g.method != FillMethod::kSpaceTime) continue;
+      const double turn = TurnAcross(*fit, g.rows, rate, take.StartTime(), min_distance);
       if (turn > options.sharp_turn_deg) {
         char angle[32];
         std::snprintf(angle, sizeof(angle), "%.0f", turn);
         report.warnings.push_back({track.name, "fill_at_sharp_turn",
-                                   "filled " + rows_text(g) + " where the motion turns by " + angle + " degrees; check the fill",
-                                   g});
+                                   "filled " + rows_text(g.rows) + " where the motion turns by " + angle + " degrees; check the fill",
+                                   g.rows});
       }
     }
     if (m.outliers.size() > 0 && static_cast<double>(m.outliers.size()) > 0.05 * static_cast<double>(m.valid_frames)) {
@@ -279,12 +377,30 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   }
 
   for (const MarkerCleanReport& m : report.markers) {
+    if (m.kind != PointKind::kMarker) {
+      ++report.non_marker_points;
+      continue;
+    }
+    if (m.findings_only) {
+      report.findings_outliers += static_cast<int64_t>(m.outliers.size());
+      report.findings_gaps += static_cast<int64_t>(m.gaps_found.size());
+      continue;
+    }
+    for (const FillRecord& f : m.fills) ++(f.method == FillMethod::kRigid ? report.rigid_fills : report.space_time_fills);
+    report.fills_refused += static_cast<int64_t>(m.refused_fills.size());
     report.gaps_found += static_cast<int64_t>(m.gaps_found.size());
     report.gaps_filled += static_cast<int64_t>(m.gaps_filled.size());
     report.gaps_left += static_cast<int64_t>(m.gaps_left.size());
     for (const FrameRange& g : m.gaps_filled) report.frames_filled += g.size();
     report.outliers += static_cast<int64_t>(m.outliers.size());
     report.max_change_mm = std::max(report.max_change_mm, m.max_change_mm);
+  }
+  if (report.findings_outliers + report.findings_gaps > 0) {
+    report.warnings.push_back({"", "bvh_findings",
+                               std::to_string(report.findings_outliers) + " spikes and " + std::to_string(report.findings_gaps) +
+                                   " gaps found on joints whose positions the BVH stores as rotations: listed as findings, "
+                                   "not changed (only the roots' positions are cleaned)",
+                               {}});
   }
   return result;
 }

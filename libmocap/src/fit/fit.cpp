@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -63,12 +64,17 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int h
     }
     x.clear();
     y.clear();
+    int before = 0, after = 0;
     for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
       if (k == i || !track.IsValid(k) || std::binary_search(excluded.begin(), excluded.end(), k)) continue;
       x.push_back(static_cast<double>(k));
       y.push_back(track.positions_mm.row(k).transpose());
+      (k < i ? before : after) += 1;
     }
-    if (x.size() < 4) return std::nullopt;
+    // Only between neighbours: next to a gap or a take's end the quadratic would be
+    // extrapolated, and in fast motion that misses a good sample by far more than a spike
+    // (a foot next to a gap was taken for a spike and moved by a metre).
+    if (x.size() < 4 || before < 2 || after < 2) return std::nullopt;
     return (QuadraticAt(x, y, static_cast<double>(i)) - track.positions_mm.row(i).transpose()).norm();
   };
   // The threshold also follows the motion: a sample is a candidate only when it deviates
@@ -139,23 +145,41 @@ std::vector<double> ForwardDifferencedDistance(const Eigen::MatrixX3d& p) {
   return s;
 }
 
+SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
+  SpikeSearch r;
+  if (options.noise_sigma_mm > 0) {
+    r.noise.sigma_mm = options.noise_sigma_mm;
+    r.noise.axis_sigma_mm.setConstant(options.noise_sigma_mm);
+  } else {
+    r.noise = EstimateNoise(track.positions_mm);
+  }
+  // The floors: rounding to a step q is uniform noise of q / sqrt(12) per axis.
+  const double floor = std::max(options.noise_floor_mm, track.quantum_mm / std::sqrt(12.0));
+  if (r.noise.sigma_mm < floor) {
+    r.noise.sigma_mm = floor;
+    r.noise.axis_sigma_mm = r.noise.axis_sigma_mm.cwiseMax(floor);
+  }
+  const long valid = static_cast<long>(track.ValidCount());
+  r.tolerance_mm = options.tolerance_mm > 0 ? options.tolerance_mm : AutomaticTolerance(r.noise.sigma_mm, valid);
+  r.threshold_mm = std::max({options.outlier_sigmas * r.noise.sigma_mm, 3.0 * r.tolerance_mm, options.outlier_min_mm});
+  if (options.remove_outliers) r.outliers = FindOutliers(track, r.threshold_mm, std::max(3, options.path.anchor_half_window));
+  return r;
+}
+
 Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame, const FitOptions& options) {
   if (!(rate_hz > 0)) return Status(ErrorCode::kInvalidArgument, "frame rate must be positive");
   TrackFit fit;
   const int64_t n = track.FrameCount();
   fit.residual_mm = Eigen::VectorXd::Constant(n, kNaN);
-  fit.noise = EstimateNoise(track.positions_mm);
-  const long valid = static_cast<long>(track.ValidCount());
-  fit.tolerance_mm = options.tolerance_mm > 0 ? options.tolerance_mm : AutomaticTolerance(fit.noise.sigma_mm, valid);
+  SpikeSearch spikes = FindSpikes(track, options);
+  fit.noise = spikes.noise;
+  fit.tolerance_mm = spikes.tolerance_mm;
+  fit.outliers = std::move(spikes.outliers);
 
   // Samples kept: valid and not outliers.
   std::vector<char> keep(static_cast<size_t>(n), 0);
   for (int64_t i = 0; i < n; ++i) keep[static_cast<size_t>(i)] = track.IsValid(i) ? 1 : 0;
-  if (options.remove_outliers) {
-    const double threshold = std::max(options.outlier_sigmas * fit.noise.sigma_mm, 3.0 * fit.tolerance_mm);
-    fit.outliers = FindOutliers(track, threshold, std::max(3, options.path.anchor_half_window));
-    for (int64_t r : fit.outliers) keep[static_cast<size_t>(r)] = 0;
-  }
+  for (int64_t r : fit.outliers) keep[static_cast<size_t>(r)] = 0;
   // Pieces: runs of kept rows whose gaps are at most max_gap_s.
   // Capped at the track's length first: a huge max_gap_s (1e300) must not overflow the cast.
   const int64_t max_gap_frames = static_cast<int64_t>(

@@ -17,9 +17,25 @@ cv::Scalar CellColour(CellState s) {
     case CellState::kGap: return kBlack;
     case CellState::kFilled: return kOrange;
     case CellState::kOutlier: return kVermillion;
+    case CellState::kFilledRigid: return kReddishPurple;
   }
   return kWhite;
 }
+
+namespace {
+// Which state a column shows when its frames differ: the rarest (a spike over a fill over
+// a gap over valid frames).
+int Rarity(CellState s) {
+  switch (s) {
+    case CellState::kValid: return 0;
+    case CellState::kGap: return 1;
+    case CellState::kFilled: return 2;
+    case CellState::kFilledRigid: return 2;
+    case CellState::kOutlier: return 3;
+  }
+  return 0;
+}
+}  // namespace
 
 int GapMap::Column(int64_t f) const {
   return area.x + static_cast<int>(std::floor((static_cast<double>(f) + 0.5) * area.width / std::max<int64_t>(1, frames)));
@@ -43,7 +59,8 @@ GapMap DrawGapMap(const std::vector<GapMapRow>& rows, const GapMapOptions& o) {
     std::vector<char> any(static_cast<size_t>(columns), 0);
     for (int64_t f = 0; f < static_cast<int64_t>(rows[k].cells.size()); ++f) {
       const int c = std::clamp(out.Column(f) - out.area.x, 0, columns - 1);
-      column[static_cast<size_t>(c)] = std::max(column[static_cast<size_t>(c)], static_cast<uint8_t>(rows[k].cells[static_cast<size_t>(f)]));
+      const CellState cell = rows[k].cells[static_cast<size_t>(f)];
+      if (Rarity(cell) > Rarity(static_cast<CellState>(column[static_cast<size_t>(c)]))) column[static_cast<size_t>(c)] = static_cast<uint8_t>(cell);
       any[static_cast<size_t>(c)] = 1;
     }
     // A frame narrower than a pixel still gets its column; a frame wider fills its span.
@@ -75,12 +92,12 @@ GapMap DrawGapMap(const std::vector<GapMapRow>& rows, const GapMapOptions& o) {
   DrawText(out.image, seconds ? "time (s)" : "frame", {out.area.x + 0.5 * out.area.width, out.area.y + out.area.height + 42.0}, 0.45, kBlack, 0);
   DrawText(out.image, o.title, {out.area.x + 0.5 * out.area.width, 24.0}, 0.55, kBlack, 0);
   // Key.
-  const char* names[] = {"valid", "gap", "filled", "spike removed"};
+  const char* names[] = {"valid", "gap", "filled (space-time)", "spike removed", "filled (rigid)"};
   double x = out.area.x;
-  for (int s = 0; s < 4; ++s) {
+  for (int s = 0; s < 5; ++s) {
     cv::rectangle(out.image, cv::Rect(static_cast<int>(x), 32, 12, 10), CellColour(static_cast<CellState>(s)), cv::FILLED);
     DrawText(out.image, names[s], {x + 16, 41.0}, 0.38, kBlack, -1);
-    x += 110;
+    x += s == 2 ? 160 : 110;
   }
   return out;
 }

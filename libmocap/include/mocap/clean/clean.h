@@ -1,14 +1,19 @@
-// Cleaning a take: every marker fitted on the space-time curves (Q, S) and resampled, so
-// jitter goes, spikes are removed and treated as gaps, short gaps are filled through the
-// motion (the path continues smoothly, the timing is interpolated monotonically, so a fill
-// can neither loop nor run backwards), and long gaps are left as gaps. What was done is
-// reported per marker, with the warnings a person should look at.
+// Cleaning a take: spikes are found on every marker and removed; gaps (and removed spikes)
+// up to max_gap_s are filled the way the body moves (fill.h: carried by rigid partners,
+// else a space-time Hermite with bounded handles); then every marker is fitted on the
+// space-time curves (Q, S) through its samples and fills and resampled, so jitter goes.
+// Long gaps, and gaps no fill passed its check for, are left as gaps. Points that are not
+// markers (a C3D's angles, forces, moments, powers) are carried through untouched. What
+// was done is reported per marker, with the warnings a person should look at. A BVH take's
+// file can change only its roots' positions: what is found on the other joints is
+// reported as findings, not as work done.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "mocap/clean/fill.h"
 #include "mocap/fit/fit.h"
 #include "mocap/take/take.h"
 
@@ -31,6 +36,8 @@ struct CleanOptions {
   double rate_hz = 0.0;
   // A marker missing for more than this share of the take is flagged.
   double mostly_missing_fraction = 0.5;
+  // How gaps are filled (fill.h); its max_gap_s is taken from fit.max_gap_s.
+  FillOptions fill;
   // A filled gap (of three frames or more, across which the object covers more than three
   // noise sigmas) at whose ends the path's directions differ by more than this (degrees)
   // is flagged: the fill follows a smooth path and may cut the corner.
@@ -39,7 +46,7 @@ struct CleanOptions {
 
 // What a person should look at: `kind` is one of "long_gap_left", "mostly_missing",
 // "missing", "fill_at_sharp_turn", "outliers", "fit_failed", "kept_as_captured",
-// "analog_dropped".
+// "analog_dropped", "fill_refused", "bvh_findings".
 struct CleanWarning {
   std::string marker;  // empty for the take as a whole
   std::string kind;
@@ -47,8 +54,20 @@ struct CleanWarning {
   FrameRange rows;     // the rows concerned (empty range for none)
 };
 
+// One filled gap: how, and with which partners.
+struct FillRecord {
+  FrameRange rows;
+  FillMethod method = FillMethod::kSpaceTime;
+  std::vector<std::string> partners;  // rigid fills
+  std::string note;                   // why an earlier method was not used, if one was tried
+};
+
 struct MarkerCleanReport {
   std::string name;
+  PointKind kind = PointKind::kMarker;  // a non-marker point is carried through: nothing else is set
+  // True for a BVH joint other than a root: the file stores it as rotations, so nothing
+  // found on it (outliers, gaps) is changed in the output; the lists below are findings.
+  bool findings_only = false;
   int64_t valid_frames = 0;    // in the input
   double noise_sigma_mm = 0.0;
   double tolerance_mm = 0.0;
@@ -56,6 +75,8 @@ struct MarkerCleanReport {
   std::vector<FrameRange> gaps_filled;  // gaps and removed outliers, now filled
   std::vector<FrameRange> gaps_left;    // longer than max_gap_s (or at the ends): still gaps
   std::vector<int64_t> outliers;        // rows removed as spikes
+  std::vector<FillRecord> fills;        // one per range of gaps_filled, in order
+  std::vector<GapFill> refused_fills;   // gaps (also in gaps_left) no fill passed its check for
   int segments = 0;                     // of Q
   int graph_keys = 0;                   // of S
   // Valid, non-outlier rows the fit missed by more than the tolerance, written as captured
@@ -72,8 +93,12 @@ struct CleanReport {
   int64_t input_frames = 0, output_frames = 0;
   std::vector<MarkerCleanReport> markers;
   std::vector<CleanWarning> warnings;
-  // Totals over the markers.
+  // Totals over the markers (findings-only joints and non-marker points not counted).
   int64_t gaps_found = 0, gaps_filled = 0, gaps_left = 0, frames_filled = 0, outliers = 0;
+  int64_t rigid_fills = 0, space_time_fills = 0, fills_refused = 0;
+  int64_t non_marker_points = 0;
+  // Findings on BVH joints that the file cannot change (see MarkerCleanReport::findings_only).
+  int64_t findings_outliers = 0, findings_gaps = 0;
   double max_change_mm = 0.0;
 };
 

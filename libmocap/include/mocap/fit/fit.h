@@ -31,6 +31,19 @@ struct FitOptions {
   // of its neighbours is an outlier: left out of the fit and reported.
   bool remove_outliers = true;
   double outlier_sigmas = 10.0;
+  // ... and never less than this far (mm) from it: on smooth input (a filtered export, a
+  // cleanup's own output) the noise is tiny, and a relative threshold alone would flag
+  // ordinary motion as spikes.
+  double outlier_min_mm = 2.0;
+  // The noise estimate never goes below this (mm), nor below the file's quantisation
+  // (Track::quantum_mm / sqrt(12)): a spline fit's output has sigma ~0.01 mm, and
+  // thresholds and tolerances that follow such a sigma make a second cleanup chase
+  // rounding. 0 turns the absolute floor off.
+  double noise_floor_mm = 0.02;
+  // The noise sigma (mm) to use instead of estimating it from the track; 0 estimates it.
+  // The cleanup sets it when it fits a track whose gaps it has filled, so that the filled
+  // samples, which carry no noise, do not lower the estimate.
+  double noise_sigma_mm = 0.0;
   // Half window (s) of the local quadratic smoothing of the samples' distances along the
   // path before S is fitted (0.05 s: 6 frames at 120 Hz, 50 at 1000 Hz); 0 turns it off.
   double graph_smoothing_s = 0.05;
@@ -77,6 +90,17 @@ struct TrackFit {
   int pinned_samples = 0;         // keys of S put at samples' own distances (position_guarantee)
   RefineReport refine;            // summed over all pieces
 };
+
+// The first step of FitTrack on its own: the track's noise (with its floors), the
+// tolerance that follows from it (or options.tolerance_mm), and the rows that are spikes
+// (empty when options.remove_outliers is off).
+struct SpikeSearch {
+  NoiseEstimate noise;
+  double tolerance_mm = 0.0;
+  double threshold_mm = 0.0;      // a spike deviates from its neighbours' fit by more
+  std::vector<int64_t> outliers;  // rows, sorted
+};
+SpikeSearch FindSpikes(const Track& track, const FitOptions& options = {});
 
 // `rate_hz` and `first_frame` place row i at (first_frame + i) / rate_hz.
 Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame, const FitOptions& options = {});

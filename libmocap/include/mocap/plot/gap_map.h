@@ -12,7 +12,8 @@
 
 namespace mocap::plot {
 
-enum class CellState : uint8_t { kValid = 0, kGap = 1, kFilled = 2, kOutlier = 3 };
+// kFilled: a space-time fill; kFilledRigid: carried by rigid partners (fill.h).
+enum class CellState : uint8_t { kValid = 0, kGap = 1, kFilled = 2, kOutlier = 3, kFilledRigid = 4 };
 
 struct GapMapRow {
   std::string name;

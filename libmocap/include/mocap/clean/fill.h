@@ -1,0 +1,89 @@
+// Filling a marker's gaps the way the body moves, before the track is fitted. Two methods:
+// - rigid (relational): markers that move rigidly with the gapped one carry it. They are
+//   chosen per gap: valid through the gap and around it, the smallest spread of their
+//   distance to the gapped marker over the frames around the gap, at least three, not
+//   collinear. Each frame's best rigid transform of the partners (Umeyama, without scale)
+//   places the gapped marker's coordinates in the partners' frame; those coordinates are
+//   interpolated across the gap from their values and rates at both ends, so the fill meets
+//   the captured motion with continuous position and velocity.
+// - space-time: a cubic Hermite in time from the positions and velocities at both ends
+//   (local quadratics through the valid frames each side), its handles no longer than the
+//   chord plus the noise, so it cannot loop or overshoot the way a free segment can.
+//   The velocities may be blended toward the chord's uniform rate (weights 1, 0.5, 0; 0 is
+//   the straight line).
+// Every candidate (rigid where partners pass, and the three space-time weights) is tried on
+// stretches of the marker's own samples next to the gap, as long as the gap, where the
+// truth is known; the one that misses them least fills the gap (rigid first when no
+// stretch can be tried). A fill is checked before it is used: a point further from the gap's chord than the
+// motion at both ends (and, for a rigid fill, the partners' own motion) explains, or
+// partners that lose their shape during the gap, reject the method; a gap that no method
+// fills is left and reported. Gaps longer than max_gap_s are never filled; gaps at the
+// take's ends only rigidly (nothing is extrapolated).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocap/take/take.h"
+
+namespace mocap {
+
+enum class FillMethod { kRigid, kSpaceTime };
+// "rigid", "space_time".
+const char* FillMethodName(FillMethod method);
+
+struct FillOptions {
+  // Gaps of up to this long (s) are filled; longer ones are left as gaps.
+  double max_gap_s = 0.5;
+  // Rigid fills: on, and at the take's ends (the only fills there).
+  bool rigid = true;
+  bool fill_ends = true;
+  int min_partners = 3;
+  int max_partners = 4;
+  // The frames each side of a gap (where the marker is valid) on which partners are judged
+  // and the marker's coordinates in their frame are taken: as many as the gap is long,
+  // within these bounds.
+  int context_min_frames = 10;
+  int context_max_frames = 60;
+  // Partners are rigid enough with the marker when its coordinates in their frame stay
+  // within this RMS (mm) of a straight line in time over the frames each side (plus three
+  // noise sigmas), and their own shape during the gap within the same figure.
+  double max_local_rms_mm = 5.0;
+  // Partners are not collinear: the second principal extent (RMS, mm) of their positions
+  // is at least this.
+  double min_spread_mm = 15.0;
+  // Space-time fills: valid frames each side for the end positions and velocities.
+  int end_frames = 4;
+  // Each Hermite handle is at most this times the chord between the gap's ends, plus
+  // three noise sigmas.
+  double handle_chord_factor = 1.0;
+};
+
+struct GapFill {
+  FrameRange rows;  // the gap
+  FillMethod method = FillMethod::kSpaceTime;
+  std::vector<int> partners;  // rigid fills: the tracks that carried it
+  // Space-time fills: how much of the ends' velocities the Hermite keeps (1: all; 0: the
+  // straight line at uniform speed), chosen by trial (see FillGaps).
+  double velocity_weight = 1.0;
+  // Rigid fills: the largest of the marker's RMS in the partners' frame (around the gap)
+  // and the partners' shape RMS during it (mm).
+  double rigid_rms_mm = 0.0;
+  bool refused = false;  // no method passed its check: left as a gap
+  std::string reason;    // why a method was not used (empty when the first one was)
+  Eigen::MatrixX3d positions_mm;  // rows.size() by 3; empty when refused
+};
+
+// Fills the gaps (NaN rows) of marker track `k` of `take` that are at most max_gap_s long.
+// `take`'s other tracks are read as partners at their valid rows only (so a caller removes
+// spikes from every track first). `noise_sigma_mm` and `tolerance_mm` are the marker's.
+// Returns the attempted fills in row order (filled or refused, with the reason); a gap at a
+// take's end is refused unless rigid partners fill it. Non-marker tracks get no fills and are never
+// partners.
+std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm, double tolerance_mm,
+                              const FillOptions& options = {});
+
+}  // namespace mocap

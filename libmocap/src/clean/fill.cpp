@@ -1,0 +1,488 @@
+#include "mocap/clean/fill.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+namespace mocap {
+
+const char* FillMethodName(FillMethod method) {
+  switch (method) {
+    case FillMethod::kRigid: return "rigid";
+    case FillMethod::kSpaceTime: return "space_time";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int kLocalFrames = 10;  // nearest frames each side for the marker's coordinates in the partners' frame
+
+// The marker's track with some rows hidden: a stretch of valid samples punched out to try
+// a fill method where the truth is known.
+struct MarkerView {
+  const Track& track;
+  FrameRange hidden{0, -1};
+  bool Valid(int64_t r) const { return (r < hidden.first || r > hidden.last) && track.IsValid(r); }
+  Eigen::Vector3d Row(int64_t r) const { return track.positions_mm.row(r).transpose(); }
+  int64_t FrameCount() const { return track.FrameCount(); }
+};
+
+// Up to `n` valid rows next to the gap, contiguous with it: before row `a` or after row
+// `b`, in increasing order.
+std::vector<int64_t> RowsBefore(const MarkerView& v, int64_t a, int n) {
+  std::vector<int64_t> rows;
+  for (int64_t r = a - 1; r >= 0 && static_cast<int>(rows.size()) < n && v.Valid(r); --r) rows.push_back(r);
+  std::reverse(rows.begin(), rows.end());
+  return rows;
+}
+std::vector<int64_t> RowsAfter(const MarkerView& v, int64_t b, int n) {
+  std::vector<int64_t> rows;
+  for (int64_t r = b + 1; r < v.FrameCount() && static_cast<int>(rows.size()) < n && v.Valid(r); ++r) rows.push_back(r);
+  return rows;
+}
+
+// The value and rate (per row) at row `at` of the least-squares polynomial of degree
+// min(max_degree, points - 1) through (rows, values).
+struct EndState {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+};
+EndState LocalPolynomial(const std::vector<int64_t>& rows, const std::vector<Eigen::Vector3d>& values, int64_t at,
+                         int max_degree) {
+  EndState e;
+  const int n = static_cast<int>(rows.size());
+  const int degree = std::min(max_degree, n - 1);
+  if (degree <= 0) {
+    for (const Eigen::Vector3d& v : values) e.p += v;
+    if (n > 0) e.p /= n;
+    return e;
+  }
+  Eigen::MatrixXd a(n, degree + 1);
+  Eigen::MatrixXd y(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double x = static_cast<double>(rows[static_cast<size_t>(i)] - at);
+    double power = 1.0;
+    for (int d = 0; d <= degree; ++d, power *= x) a(i, d) = power;
+    y.row(i) = values[static_cast<size_t>(i)].transpose();
+  }
+  const Eigen::MatrixXd c = a.colPivHouseholderQr().solve(y);
+  e.p = c.row(0).transpose();
+  e.v = c.row(1).transpose();
+  return e;
+}
+
+// The cubic Bezier of a Hermite from (p0, v0) to (p1, v1) over `span` rows, its handles
+// bounded by `max_handle`, at fraction u.
+struct Hermite {
+  Eigen::Vector3d c0, c1, c2, c3;
+  Hermite(const EndState& a, const EndState& b, double span, double max_handle) : c0(a.p), c3(b.p) {
+    Eigen::Vector3d h0 = a.v * span / 3.0, h1 = b.v * span / 3.0;
+    if (h0.norm() > max_handle) h0 *= max_handle / h0.norm();
+    if (h1.norm() > max_handle) h1 *= max_handle / h1.norm();
+    c1 = c0 + h0;
+    c2 = c3 - h1;
+  }
+  Eigen::Vector3d At(double u) const {
+    const double w = 1.0 - u;
+    return w * w * w * c0 + 3.0 * w * w * u * c1 + 3.0 * w * u * u * c2 + u * u * u * c3;
+  }
+};
+
+double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * ab)).norm();
+}
+
+Eigen::Vector3d Row(const Track& t, int64_t r) { return t.positions_mm.row(r).transpose(); }
+
+// A rigid placement: current = rotation * reference + translation.
+struct Placement {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  double rms_mm = 0.0;  // how far the partners are from the placed reference
+};
+
+class PartnerSet {
+ public:
+  PartnerSet(const Take& take, std::vector<int> partners, int64_t reference_row) : take_(take), partners_(std::move(partners)) {
+    reference_ = Positions(reference_row);
+  }
+  const std::vector<int>& partners() const { return partners_; }
+  // The second principal extent (RMS, mm) of the partners at the reference row.
+  double Spread() const {
+    const Eigen::Matrix3Xd centred = reference_.colwise() - reference_.rowwise().mean();
+    Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(centred);
+    return svd.singularValues()(1) / std::sqrt(static_cast<double>(reference_.cols()));
+  }
+  Placement At(int64_t row) const {
+    const Eigen::Matrix3Xd current = Positions(row);
+    const Eigen::Matrix4d m = Eigen::umeyama(reference_, current, false);
+    Placement p;
+    p.rotation = m.topLeftCorner<3, 3>();
+    p.translation = m.topRightCorner<3, 1>();
+    const Eigen::Matrix3Xd placed = (p.rotation * reference_).colwise() + p.translation;
+    p.rms_mm = std::sqrt((placed - current).squaredNorm() / static_cast<double>(current.cols()));
+    return p;
+  }
+
+ private:
+  Eigen::Matrix3Xd Positions(int64_t row) const {
+    Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(partners_.size()));
+    for (size_t j = 0; j < partners_.size(); ++j) m.col(static_cast<Eigen::Index>(j)) = Row(take_.tracks[static_cast<size_t>(partners_[j])], row);
+    return m;
+  }
+  const Take& take_;
+  std::vector<int> partners_;
+  Eigen::Matrix3Xd reference_;
+};
+
+// RMS distance of `values` at `rows` from their least-squares line in the row.
+double LineRms(const std::vector<int64_t>& rows, const std::vector<Eigen::Vector3d>& values) {
+  if (rows.size() < 3) return 0.0;
+  const EndState e = LocalPolynomial(rows, values, rows.front(), 1);
+  double sum2 = 0.0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    sum2 += (values[i] - (e.p + e.v * static_cast<double>(rows[i] - rows.front()))).squaredNorm();
+  }
+  return std::sqrt(sum2 / static_cast<double>(rows.size()));
+}
+
+// The velocity weights a space-time fill tries: 1 keeps the ends' velocities, 0 is the
+// straight line at uniform speed, 0.5 between.
+constexpr double kVelocityWeights[] = {1.0, 0.5, 0.0};
+
+class GapFiller {
+ public:
+  GapFiller(const Take& take, size_t k, double sigma_mm, double tolerance_mm, const FillOptions& options)
+      : take_(take), track_(take.tracks[k]), k_(static_cast<int>(k)), sigma_(sigma_mm), tolerance_(tolerance_mm), o_(options) {}
+
+  GapFill Fill(const FrameRange& gap) const {
+    GapFill f;
+    f.rows = gap;
+    const MarkerView real{track_};
+    const bool at_end = gap.first == 0 || gap.last == track_.FrameCount() - 1;
+    std::vector<int> partners;
+    Eigen::MatrixX3d rigid;
+    std::string rigid_why = "off";
+    const bool rigid_ok = o_.rigid && (!at_end || o_.fill_ends) && ChoosePartners(gap, &partners, &rigid, &f.rigid_rms_mm, &rigid_why);
+    if (at_end) {
+      // Nothing is extrapolated: only partners can carry a marker past the take's ends.
+      if (!rigid_ok) {
+        f.refused = true;
+        f.reason = "rigid: " + rigid_why;
+        return f;
+      }
+      f.method = FillMethod::kRigid;
+      f.partners = partners;
+      f.positions_mm = std::move(rigid);
+      return f;
+    }
+    struct Candidate {
+      FillMethod method;
+      double weight;
+      Eigen::MatrixX3d fill;
+      double sum2 = 0.0;
+    };
+    std::vector<Candidate> candidates;
+    if (rigid_ok) candidates.push_back({FillMethod::kRigid, 0.0, std::move(rigid)});
+    std::string why;
+    for (double w : kVelocityWeights) {
+      Eigen::MatrixX3d m;
+      if (SpaceTime(real, gap, w, &m, &why)) candidates.push_back({FillMethod::kSpaceTime, w, std::move(m)});
+    }
+    if (candidates.empty()) {
+      f.refused = true;
+      f.reason = (o_.rigid ? "rigid: " + rigid_why + "; " : std::string()) + "space_time: " + why;
+      return f;
+    }
+    // Each method tried on stretches of the marker's own samples next to the gap, as long
+    // as it, where the truth is known; the one that misses them least fills the gap. A
+    // stretch counts only if every method can fill it; with none, the order above decides.
+    int64_t trial_rows = 0;
+    for (const FrameRange& trial : Trials(gap)) {
+      const MarkerView view{track_, trial};
+      std::vector<double> sums;
+      for (const Candidate& c : candidates) {
+        Eigen::MatrixX3d m;
+        std::string ignored;
+        double rms = 0.0;
+        const bool made = c.method == FillMethod::kRigid ? Rigid(view, trial, partners, &m, &rms, &ignored)
+                                                         : SpaceTime(view, trial, c.weight, &m, &ignored);
+        if (!made) break;
+        double sum2 = 0.0;
+        for (int64_t i = 0; i < trial.size(); ++i) sum2 += (m.row(i).transpose() - view.Row(trial.first + i)).squaredNorm();
+        sums.push_back(sum2);
+      }
+      if (sums.size() != candidates.size()) continue;
+      for (size_t c = 0; c < candidates.size(); ++c) candidates[c].sum2 += sums[c];
+      trial_rows += trial.size();
+    }
+    size_t best = 0;
+    if (trial_rows > 0) {
+      for (size_t c = 1; c < candidates.size(); ++c) best = candidates[c].sum2 < candidates[best].sum2 ? c : best;
+    }
+    const Candidate& chosen = candidates[best];
+    f.method = chosen.method;
+    f.velocity_weight = chosen.method == FillMethod::kSpaceTime ? chosen.weight : 0.0;
+    if (chosen.method == FillMethod::kRigid) f.partners = partners;
+    if (!rigid_ok && o_.rigid) {
+      f.reason = "rigid: " + rigid_why;
+    } else if (rigid_ok && chosen.method != FillMethod::kRigid) {
+      char text[160];
+      std::snprintf(text, sizeof(text), "rigid missed the marker's own samples by %.2f mm RMS, space_time by %.2f",
+                    std::sqrt(candidates[0].sum2 / static_cast<double>(trial_rows)),
+                    std::sqrt(chosen.sum2 / static_cast<double>(trial_rows)));
+      f.reason = text;
+    }
+    f.positions_mm = chosen.fill;
+    return f;
+  }
+
+ private:
+  // Stretches as long as the gap, next to it, with `end_frames` valid rows on both sides
+  // of each: one before the gap and one after, where the marker has them.
+  std::vector<FrameRange> Trials(const FrameRange& gap) const {
+    const int64_t n = gap.size(), e = std::max(2, o_.end_frames);
+    std::vector<FrameRange> trials;
+    auto valid = [&](int64_t from, int64_t to) {
+      if (from < 0 || to >= track_.FrameCount()) return false;
+      for (int64_t r = from; r <= to; ++r) {
+        if (!track_.IsValid(r)) return false;
+      }
+      return true;
+    };
+    if (valid(gap.first - 2 * e - n, gap.first - 1)) trials.push_back({gap.first - e - n, gap.first - e - 1});
+    if (valid(gap.last + 1, gap.last + 2 * e + n)) trials.push_back({gap.last + 1 + e, gap.last + e + n});
+    return trials;
+  }
+
+  // How far from the gap's chord the ends' motion explains a fill point to be: the chord,
+  // half the distance the faster end covers over the gap, three tolerances.
+  double ChordBound(const MarkerView& v, const FrameRange& gap, const EndState& before, const EndState& after) const {
+    const double span = static_cast<double>(gap.size() + 1);
+    const double speed = std::max(before.v.norm(), after.v.norm());
+    return (v.Row(gap.last + 1) - v.Row(gap.first - 1)).norm() + 0.5 * speed * span + 3.0 * tolerance_;
+  }
+  bool PassesChordCheck(const MarkerView& v, const FrameRange& gap, const Eigen::MatrixX3d& fill, double bound,
+                        std::string* why) const {
+    const Eigen::Vector3d a = v.Row(gap.first - 1), b = v.Row(gap.last + 1);
+    for (Eigen::Index i = 0; i < fill.rows(); ++i) {
+      const double d = DistanceToSegment(fill.row(i).transpose(), a, b);
+      if (!(d <= bound)) {
+        *why = "a fill point " + std::to_string(static_cast<int>(std::lround(d))) + " mm from the gap's chord, more than the " +
+               std::to_string(static_cast<int>(std::lround(bound))) + " mm the motion explains";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  EndState Ends(const MarkerView& v, const std::vector<int64_t>& rows, int64_t at, int degree) const {
+    std::vector<Eigen::Vector3d> values;
+    for (int64_t r : rows) values.push_back(v.Row(r));
+    return LocalPolynomial(rows, values, at, degree);
+  }
+
+  bool SpaceTime(const MarkerView& v, const FrameRange& gap, double weight, Eigen::MatrixX3d* out, std::string* why) const {
+    const std::vector<int64_t> before = RowsBefore(v, gap.first, o_.end_frames), after = RowsAfter(v, gap.last, o_.end_frames);
+    if (before.empty() || after.empty()) {
+      *why = "no valid frame on one side";
+      return false;
+    }
+    EndState a = Ends(v, before, gap.first - 1, 2), b = Ends(v, after, gap.last + 1, 2);
+    const double span = static_cast<double>(gap.size() + 1);
+    // The chord's uniform rate: the velocity of a side with a single frame, and what the
+    // weight blends the ends' velocities toward.
+    const Eigen::Vector3d chord_rate = (b.p - a.p) / span;
+    if (before.size() < 2) a.v = chord_rate;
+    if (after.size() < 2) b.v = chord_rate;
+    const EndState a_used{a.p, weight * a.v + (1.0 - weight) * chord_rate}, b_used{b.p, weight * b.v + (1.0 - weight) * chord_rate};
+    const Hermite h(a_used, b_used, span, o_.handle_chord_factor * (b.p - a.p).norm() + 3.0 * sigma_);
+    Eigen::MatrixX3d fill(gap.size(), 3);
+    for (int64_t i = 0; i < gap.size(); ++i) fill.row(i) = h.At(static_cast<double>(i + 1) / span).transpose();
+    if (!PassesChordCheck(v, gap, fill, ChordBound(v, gap, a, b), why)) return false;
+    *out = std::move(fill);
+    return true;
+  }
+
+  // Markers valid at every frame around and in the gap, by the spread of their distance to
+  // this marker around it; then the largest set of the most rigid ones (at most
+  // max_partners, at least min_partners) that is not collinear and rigid with the marker.
+  bool ChoosePartners(const FrameRange& gap, std::vector<int>* partners, Eigen::MatrixX3d* fill, double* rms,
+                      std::string* why) const {
+    const MarkerView v{track_};
+    const int context = std::clamp(static_cast<int>(gap.size()), o_.context_min_frames, o_.context_max_frames);
+    const std::vector<int64_t> before = RowsBefore(v, gap.first, context), after = RowsAfter(v, gap.last, context);
+    std::vector<int64_t> around = before;
+    around.insert(around.end(), after.begin(), after.end());
+    if (around.size() < 3) {
+      *why = "too few valid frames around the gap";
+      return false;
+    }
+    // Partners must be valid through the gap and the few frames next to it; around it, the
+    // frames where they are valid count.
+    const int64_t near = 3;
+    const int64_t from = std::max<int64_t>(0, gap.first - near), to = std::min(track_.FrameCount() - 1, gap.last + near);
+    std::vector<std::pair<double, int>> candidates;
+    for (size_t j = 0; j < take_.tracks.size(); ++j) {
+      const Track& t = take_.tracks[j];
+      if (static_cast<int>(j) == k_ || !t.IsMarker()) continue;
+      bool valid = true;
+      for (int64_t r = from; r <= to && valid; ++r) valid = t.IsValid(r);
+      if (!valid) continue;
+      double sum = 0.0, sum2 = 0.0, n = 0.0;
+      for (int64_t r : around) {
+        if (!t.IsValid(r)) continue;
+        const double d = (Row(t, r) - v.Row(r)).norm();
+        sum += d;
+        sum2 += d * d;
+        n += 1.0;
+      }
+      if (n < 3.0) continue;
+      candidates.emplace_back(std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n))), static_cast<int>(j));
+    }
+    if (static_cast<int>(candidates.size()) < o_.min_partners) {
+      *why = "fewer than " + std::to_string(o_.min_partners) + " markers valid through the gap";
+      return false;
+    }
+    std::sort(candidates.begin(), candidates.end());
+    const double limit = o_.max_local_rms_mm + 3.0 * sigma_;
+    for (int count = std::min<int>(o_.max_partners, static_cast<int>(candidates.size())); count >= o_.min_partners; --count) {
+      std::vector<int> ids;
+      for (int i = 0; i < count; ++i) ids.push_back(candidates[static_cast<size_t>(i)].second);
+      if (!Rigid(v, gap, ids, fill, rms, why)) continue;
+      if (!(*rms <= limit)) {
+        char text[128];
+        std::snprintf(text, sizeof(text), "the partners are not rigid with the marker (%.2f mm RMS, more than %.2f)", *rms, limit);
+        *why = text;
+        continue;
+      }
+      *partners = ids;
+      return true;
+    }
+    return false;
+  }
+
+  // The marker carried through `gap` by the partners `ids`; `rms` receives how rigid they
+  // are with it (its coordinates in their frame against a line in time, each side) and
+  // among themselves during the gap.
+  bool Rigid(const MarkerView& v, const FrameRange& gap, const std::vector<int>& ids, Eigen::MatrixX3d* out, double* rms,
+             std::string* why) const {
+    const int context = std::clamp(static_cast<int>(gap.size()), o_.context_min_frames, o_.context_max_frames);
+    std::vector<int64_t> before = RowsBefore(v, gap.first, context), after = RowsAfter(v, gap.last, context);
+    auto partners_valid = [&](int64_t r) {
+      for (int id : ids) {
+        if (!take_.tracks[static_cast<size_t>(id)].IsValid(r)) return false;
+      }
+      return true;
+    };
+    for (int64_t r = gap.first; r <= gap.last; ++r) {
+      if (!partners_valid(r)) {
+        *why = "a partner has a gap";
+        return false;
+      }
+    }
+    // Around the gap, the frames where every partner is valid; the ones next to the gap
+    // must be (they anchor the fill's ends).
+    if ((!before.empty() && !partners_valid(before.back())) || (!after.empty() && !partners_valid(after.front()))) {
+      *why = "a partner has a gap";
+      return false;
+    }
+    before.erase(std::remove_if(before.begin(), before.end(), [&](int64_t r) { return !partners_valid(r); }), before.end());
+    after.erase(std::remove_if(after.begin(), after.end(), [&](int64_t r) { return !partners_valid(r); }), after.end());
+    if (before.size() + after.size() < 3) {
+      *why = "too few valid frames around the gap";
+      return false;
+    }
+    const PartnerSet set(take_, ids, before.empty() ? after.front() : before.back());
+    if (set.Spread() < o_.min_spread_mm) {
+      *why = "the most rigid partners are nearly collinear";
+      return false;
+    }
+    auto local = [&](int64_t r) {
+      const Placement p = set.At(r);
+      return Eigen::Vector3d(p.rotation.transpose() * (v.Row(r) - p.translation));
+    };
+    std::vector<Eigen::Vector3d> local_before, local_after;
+    for (int64_t r : before) local_before.push_back(local(r));
+    for (int64_t r : after) local_after.push_back(local(r));
+    *rms = std::max(LineRms(before, local_before), LineRms(after, local_after));
+    std::vector<Placement> placements;
+    for (int64_t r = gap.first; r <= gap.last; ++r) {
+      placements.push_back(set.At(r));
+      *rms = std::max(*rms, placements.back().rms_mm);
+    }
+    // The nearest kLocalFrames of a side.
+    auto nearest = [](const std::vector<int64_t>& rows, const std::vector<Eigen::Vector3d>& values, bool last) {
+      const size_t n = std::min<size_t>(rows.size(), kLocalFrames);
+      const long first = static_cast<long>(last ? rows.size() - n : 0);
+      return std::make_pair(std::vector<int64_t>(rows.begin() + first, rows.begin() + first + static_cast<long>(n)),
+                            std::vector<Eigen::Vector3d>(values.begin() + first, values.begin() + first + static_cast<long>(n)));
+    };
+    Eigen::MatrixX3d fill(gap.size(), 3);
+    if (!before.empty() && !after.empty()) {
+      const auto [rb, vb] = nearest(before, local_before, true);
+      const auto [ra, va] = nearest(after, local_after, false);
+      const EndState a = LocalPolynomial(rb, vb, gap.first - 1, 1), b = LocalPolynomial(ra, va, gap.last + 1, 1);
+      const double span = static_cast<double>(gap.size() + 1);
+      const Hermite h(a, b, span, o_.handle_chord_factor * (b.p - a.p).norm() + 3.0 * sigma_);
+      for (int64_t i = 0; i < gap.size(); ++i) {
+        const Placement& p = placements[static_cast<size_t>(i)];
+        fill.row(i) = (p.rotation * h.At(static_cast<double>(i + 1) / span) + p.translation).transpose();
+      }
+      // The partners' own motion off their chords explains as much of the marker's.
+      double partner_bound = 0.0;
+      for (int id : ids) {
+        const Track& t = take_.tracks[static_cast<size_t>(id)];
+        for (int64_t r = gap.first; r <= gap.last; ++r) {
+          partner_bound = std::max(partner_bound, DistanceToSegment(Row(t, r), Row(t, gap.first - 1), Row(t, gap.last + 1)));
+        }
+      }
+      const EndState ea = Ends(v, RowsBefore(v, gap.first, o_.end_frames), gap.first - 1, 2);
+      const EndState eb = Ends(v, RowsAfter(v, gap.last, o_.end_frames), gap.last + 1, 2);
+      if (!PassesChordCheck(v, gap, fill, ChordBound(v, gap, ea, eb) + partner_bound, why)) return false;
+    } else {
+      // At a take's end: the coordinates held at their value next to the gap.
+      const bool after_only = before.empty();
+      const auto [r, vals] = nearest(after_only ? after : before, after_only ? local_after : local_before, !after_only);
+      const EndState e = LocalPolynomial(r, vals, after_only ? gap.last + 1 : gap.first - 1, 1);
+      for (int64_t i = 0; i < gap.size(); ++i) {
+        const Placement& p = placements[static_cast<size_t>(i)];
+        fill.row(i) = (p.rotation * e.p + p.translation).transpose();
+      }
+    }
+    *out = std::move(fill);
+    return true;
+  }
+
+  const Take& take_;
+  const Track& track_;
+  int k_;
+  double sigma_, tolerance_;
+  const FillOptions& o_;
+};
+
+}  // namespace
+
+std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm, double tolerance_mm, const FillOptions& options) {
+  std::vector<GapFill> fills;
+  if (k >= take.tracks.size() || !take.tracks[k].IsMarker() || !(take.frame_rate_hz > 0)) return fills;
+  const Track& track = take.tracks[k];
+  if (track.ValidCount() == 0) return fills;
+  const double max_rows = std::min(options.max_gap_s * take.frame_rate_hz, static_cast<double>(track.FrameCount()));
+  const GapFiller filler(take, k, noise_sigma_mm, tolerance_mm, options);
+  for (const FrameRange& gap : GapRanges(track)) {
+    if (static_cast<double>(gap.size()) > max_rows + 1e-9) continue;
+    fills.push_back(filler.Fill(gap));
+  }
+  return fills;
+}
+
+}  // namespace mocap

@@ -1,0 +1,197 @@
+// Gap fills (fill.h) on hand-made takes whose truth is known exactly: a rigid fill rebuilds
+// a rigid body's marker exactly, a space-time fill reproduces motion a cubic can hold,
+// handles stay bounded whatever the end velocities, and each method is refused where its
+// premise fails (collinear or non-rigid partners, partners with gaps, end gaps without
+// partners, gaps longer than the limit).
+#include "mocap/clean/fill.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+namespace mocap {
+namespace {
+
+constexpr double kRate = 100.0;
+constexpr int64_t kFrames = 400;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A rigid body: a tumbling, travelling frame; `local` the marker's fixed coordinates in it.
+Eigen::Vector3d BodyPoint(const Eigen::Vector3d& local, double t) {
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(1.3 * t, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()) *
+                             Eigen::AngleAxisd(0.4 * std::sin(2.0 * t), Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  const Eigen::Vector3d origin(300.0 * t, 150.0 * std::sin(1.5 * t), 900.0 + 40.0 * t * t);
+  return r * local + origin;
+}
+
+Track BodyTrack(const std::string& name, const Eigen::Vector3d& local) {
+  Track t;
+  t.name = name;
+  t.positions_mm.resize(kFrames, 3);
+  for (int64_t i = 0; i < kFrames; ++i) t.positions_mm.row(i) = BodyPoint(local, static_cast<double>(i) / kRate).transpose();
+  return t;
+}
+
+Take RigidBody() {
+  Take take;
+  take.frame_rate_hz = kRate;
+  take.tracks.push_back(BodyTrack("target", {40, -20, 60}));
+  take.tracks.push_back(BodyTrack("a", {0, 0, 0}));
+  take.tracks.push_back(BodyTrack("b", {120, 10, -30}));
+  take.tracks.push_back(BodyTrack("c", {-30, 140, 20}));
+  take.tracks.push_back(BodyTrack("d", {20, 60, 110}));
+  return take;
+}
+
+void Punch(Track* t, int64_t first, int64_t last) {
+  for (int64_t i = first; i <= last; ++i) t->positions_mm.row(i).setConstant(kNaN);
+}
+
+double MaxError(const GapFill& f, const Track& truth) {
+  double worst = 0.0;
+  for (int64_t i = 0; i < f.rows.size(); ++i) {
+    worst = std::max(worst, (f.positions_mm.row(i) - truth.positions_mm.row(f.rows.first + i)).norm());
+  }
+  return worst;
+}
+
+TEST(RigidFill, RebuildsAMarkerOfARigidBodyExactly) {
+  const Take truth = RigidBody();
+  Take take = truth;
+  Punch(&take.tracks[0], 150, 189);  // 40 frames while the body tumbles
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  ASSERT_EQ(fills.size(), 1u);
+  EXPECT_FALSE(fills[0].refused);
+  EXPECT_EQ(fills[0].method, FillMethod::kRigid);
+  EXPECT_EQ(fills[0].partners.size(), 4u);
+  EXPECT_LT(MaxError(fills[0], truth.tracks[0]), 1e-6);
+}
+
+TEST(RigidFill, FillsGapsAtTheTakesEndsAndOnlyRigidly) {
+  const Take truth = RigidBody();
+  Take take = truth;
+  Punch(&take.tracks[0], 0, 24);
+  Punch(&take.tracks[0], kFrames - 30, kFrames - 1);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  ASSERT_EQ(fills.size(), 2u);
+  for (const GapFill& f : fills) {
+    EXPECT_EQ(f.method, FillMethod::kRigid);
+    EXPECT_LT(MaxError(f, truth.tracks[0]), 1e-6);
+  }
+  // Alone, the marker's end gaps are left: nothing is extrapolated.
+  Take alone;
+  alone.frame_rate_hz = kRate;
+  alone.tracks.push_back(take.tracks[0]);
+  const std::vector<GapFill> left = FillGaps(alone, 0, 0.1, 0.5);
+  ASSERT_EQ(left.size(), 2u);
+  EXPECT_TRUE(left[0].refused && left[1].refused);
+}
+
+TEST(RigidFill, PartnersWithAGapInsideOrCollinearOrNotMarkersAreNotUsed) {
+  const Take truth = RigidBody();
+  Take take = truth;
+  Punch(&take.tracks[0], 150, 189);
+  Punch(&take.tracks[1], 170, 171);  // a partner's own gap inside the target's
+  take.tracks[2].kind = PointKind::kAngle;  // not a marker
+  std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  ASSERT_EQ(fills.size(), 1u);
+  EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime) << "only two partners remain";
+  EXPECT_NE(fills[0].reason.find("fewer than 3"), std::string::npos) << fills[0].reason;
+
+  // Three partners on one line carry no rotation.
+  Take line = truth;
+  line.tracks.resize(1);
+  for (int k = 0; k < 3; ++k) line.tracks.push_back(BodyTrack("l" + std::to_string(k), {40.0 * k, 0, 0}));
+  Punch(&line.tracks[0], 150, 189);
+  fills = FillGaps(line, 0, 0.1, 0.5);
+  ASSERT_EQ(fills.size(), 1u);
+  EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
+  EXPECT_NE(fills[0].reason.find("collinear"), std::string::npos) << fills[0].reason;
+}
+
+TEST(RigidFill, MarkersThatMoveOnTheirOwnAreNotRigidPartners) {
+  Take take = RigidBody();
+  // The partners wobble against the target by tens of mm.
+  for (size_t k = 1; k < take.tracks.size(); ++k) {
+    for (int64_t i = 0; i < kFrames; ++i) {
+      const double t = static_cast<double>(i) / kRate;
+      take.tracks[k].positions_mm.row(i) += 30.0 * Eigen::RowVector3d(std::sin(7 * t + k), std::cos(5 * t + 2 * k), std::sin(3 * t));
+    }
+  }
+  Punch(&take.tracks[0], 150, 189);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  ASSERT_EQ(fills.size(), 1u);
+  EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
+  EXPECT_NE(fills[0].reason.find("not rigid"), std::string::npos) << fills[0].reason;
+}
+
+Take OneMarker(Eigen::Vector3d (*f)(double)) {
+  Take take;
+  take.frame_rate_hz = kRate;
+  Track t;
+  t.name = "m";
+  t.positions_mm.resize(kFrames, 3);
+  for (int64_t i = 0; i < kFrames; ++i) t.positions_mm.row(i) = f(static_cast<double>(i) / kRate).transpose();
+  take.tracks.push_back(t);
+  return take;
+}
+
+TEST(SpaceTimeFill, ReproducesAQuadraticMotionExactly) {
+  // Local quadratics give exact positions and velocities at the ends, and a cubic Hermite
+  // holds a quadratic.
+  const Take truth = OneMarker([](double t) { return Eigen::Vector3d(100 + 800 * t, -200 + 300 * t - 250 * t * t, 1000 + 90 * t * t); });
+  Take take = truth;
+  Punch(&take.tracks[0], 100, 129);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  ASSERT_EQ(fills.size(), 1u);
+  EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
+  EXPECT_LT(MaxError(fills[0], truth.tracks[0]), 1e-6);
+}
+
+TEST(SpaceTimeFill, HandlesStayWithinTheChordWhateverTheEndVelocities) {
+  // A fast oscillation whose phase makes the end velocities large and opposed across a gap
+  // whose ends are close: a free Hermite would swing far out; the bounded one stays near.
+  const Take truth = OneMarker([](double t) { return Eigen::Vector3d(2000 * std::sin(9 * t), 0, 1000); });
+  Take take = truth;
+  // sin(9t) peaks near t = 0.1745 + k 0.698: gap across the trough at t ~ 0.524 (row 52).
+  Punch(&take.tracks[0], 40, 64);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.0, 0.5);
+  ASSERT_EQ(fills.size(), 1u);
+  ASSERT_FALSE(fills[0].refused);
+  const Eigen::Vector3d a = truth.tracks[0].positions_mm.row(39).transpose(), b = truth.tracks[0].positions_mm.row(65).transpose();
+  const double chord = (b - a).norm();
+  for (int64_t i = 0; i < fills[0].positions_mm.rows(); ++i) {
+    // Every control point lies within one handle (<= chord) of the chord segment, a convex
+    // set, so the curve does too.
+    const Eigen::Vector3d p = fills[0].positions_mm.row(i).transpose();
+    const double u = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    EXPECT_LE((p - (a + u * (b - a))).norm(), chord + 1e-6) << "row " << 40 + i;
+  }
+}
+
+TEST(FillGaps, LeavesGapsLongerThanTheLimitAndFillsUpToIt) {
+  const Take truth = RigidBody();
+  Take take = truth;
+  Punch(&take.tracks[0], 100, 150);  // 51 frames = 0.51 s
+  Punch(&take.tracks[0], 200, 249);  // 50 frames = 0.50 s
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  ASSERT_EQ(fills.size(), 1u);
+  EXPECT_EQ(fills[0].rows.first, 200);
+  EXPECT_EQ(fills[0].rows.last, 249);
+}
+
+TEST(FillGaps, NothingForANonMarkerPoint) {
+  Take take = RigidBody();
+  Punch(&take.tracks[0], 150, 160);
+  take.tracks[0].kind = PointKind::kMoment;
+  EXPECT_TRUE(FillGaps(take, 0, 0.1, 0.5).empty());
+}
+
+}  // namespace
+}  // namespace mocap
