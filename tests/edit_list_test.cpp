@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "mocap/edit/time_warp.h"
 #include "mocap/motion/resample.h"
 
 namespace mocap {
@@ -101,6 +104,47 @@ TEST(ApplyEdit, LaterPiecesFollowAChangeOfDurationAndMissingPiecesAreNamed) {
   EXPECT_NE(ApplyEdit(late, 120.0, &markers, &warnings).message().find("runs past the ends of marker 'C'"), std::string::npos);
   late.markers = {"Z"};
   EXPECT_NE(ApplyEdit(late, 120.0, &markers, &warnings).message().find("no marker named 'Z'"), std::string::npos);
+}
+
+// --- The warp itself -------------------------------------------------------------------
+
+// Forward is the warp's inverse, inside the range too, and a motion that holds only a part
+// of the range (it starts or ends inside it, as a marker's piece beside a gap does) starts
+// and ends at the warped times of its own ends, and is where it was at w(t) at the frames.
+TEST(TimeWarp, APieceOverAPartOfTheRangeStartsAndEndsAtItsWarpedTimes) {
+  const Motion reference = Curved(Eigen::Vector3d::Zero());
+  const TimeRange range{3.0, 6.0};
+  const Motion scaled = TimeScale(reference, range, 1.4).value();
+  const TimeWarp warp = TimeWarp::FromEdit(reference.graph(), scaled.graph(), {3.0, 3.0 + 1.4 * 3.0}).value();
+  EXPECT_NEAR(warp.shift_s(), 1.2, 1e-12);
+  for (int i = 0; i <= 100; ++i) {
+    const double t = 2.0 + 5.0 * i / 100.0;  // before, inside and after the old range
+    EXPECT_NEAR(warp(warp.Forward(t)), t, 1e-9) << t;
+  }
+  const Eigen::Vector3d o(0, 300, 0);
+  for (const Motion& piece : {Curved(o, 4.0, 10.0), Curved(o, 0.0, 5.0), Curved(o, 3.5, 5.5)}) {
+    SCOPED_TRACE(std::to_string(piece.StartTime()) + " to " + std::to_string(piece.EndTime()));
+    const Motion w = WarpMotion(piece, warp, 120.0).value();
+    EXPECT_NEAR(w.StartTime(), warp.Forward(piece.StartTime()), 1e-12);
+    EXPECT_NEAR(w.EndTime(), warp.Forward(piece.EndTime()), 1e-12);
+    EXPECT_NEAR(warp(w.StartTime()), piece.StartTime(), 1e-9);  // it starts showing its own start
+    EXPECT_NEAR(warp(w.EndTime()), piece.EndTime(), 1e-9);
+    EXPECT_EQ(&w.path(), &piece.path());
+    const FrameTimes frames = FrameTimesWithin(w.StartTime(), w.EndTime(), 120.0);
+    double worst = 0.0;
+    for (int64_t i = 0; i < frames.count; ++i) {
+      const double t = frames.Time(i);
+      worst = std::max(worst, (w.Position(t) - piece.Position(warp(t))).norm());
+    }
+    EXPECT_LT(worst, 1e-6);
+    EXPECT_GT(frames.count, 100);
+  }
+  // Wholly before the range: kept; wholly after it: later by the shift, exactly.
+  const Motion early = Curved(o, 0.0, 2.5), late = Curved(o, 6.5, 10.0);
+  EXPECT_EQ(WarpMotion(early, warp, 120.0).value().graph().curve().knots(), early.graph().curve().knots());
+  const Motion moved = WarpMotion(late, warp, 120.0).value();
+  EXPECT_NEAR(moved.StartTime(), 7.7, 1e-12);
+  EXPECT_NEAR(moved.graph().Distance(9.0), late.graph().Distance(9.0 - 1.2), 1e-9);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "mocap/edit/time_warp.h"
 
 #include "edit/curve_parts.h"
+#include "internal/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -54,7 +55,33 @@ double TimeWarp::Derivative(double t) const {
   return v > 0 ? edited_.Velocity(t) / v : 1.0;
 }
 
-double TimeWarp::Forward(double t) const { return t <= range_.start_s ? t : t + shift_; }
+double TimeWarp::Forward(double t) const {
+  if (t <= range_.start_s) return t;
+  if (t >= range_.end_s - shift_) return t + shift_;
+  // Inside: the first new time at which the edited reference has come as far as the
+  // original had at t (S strictly increasing there, so w of it is t).
+  return InverseDistance(edited_, original_.Distance(t), range_.start_s, range_.end_s);
+}
+
+Result<TimeWarp> TimeWarp::FromTimeScale(TimeRange range, double factor, const EditOptions& options) {
+  if (!(range.end_s > range.start_s)) return Status(ErrorCode::kInvalidArgument, "time_scale: range_s is empty");
+  // The clock as a motion: one mm a millisecond along a straight line, over the range and
+  // as much again on either side, so that both of the scale's end corrections are made.
+  const double margin = range.Width();
+  const double t0 = range.start_s - margin, t1 = range.end_s + margin;
+  const double length = 1000.0 * (t1 - t0);
+  const Eigen::Vector3d a = Eigen::Vector3d::Zero(), b(length, 0.0, 0.0);
+  MotionPath line{PiecewiseBezier3({Bezier3{{a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b}}})};
+  Result<MotionGraph> ticks = MotionGraph::FromCurve(PiecewiseBezier1({t0, t1}, {Bezier1{{0.0, length / 3.0, 2.0 * length / 3.0, length}}}));
+  if (!ticks.ok()) return ticks.status();
+  Result<Motion> clock = Motion::Create(std::move(line), std::move(ticks).value());
+  if (!clock.ok()) return clock.status();
+  Result<Motion> scaled = TimeScale(*clock, range, factor, options);
+  if (!scaled.ok()) return Status(scaled.status().code(), "the take's clock: " + scaled.status().message());
+  TimeRange new_range = range;
+  new_range.end_s += scaled->EndTime() - clock->EndTime();
+  return FromEdit(clock->graph(), scaled->graph(), new_range);
+}
 
 Result<Motion> ShiftedInTime(const Motion& m, double dt) {
   std::vector<double> knots = m.graph().curve().knots();
@@ -66,47 +93,38 @@ Result<Motion> ShiftedInTime(const Motion& m, double dt) {
   return Motion::Create(m.shared_path(), std::move(g).value());
 }
 
-namespace {
-
-// The whole motion resampled through the warp at the frames: for a piece that starts or
-// ends inside the range.
-Result<Motion> Resampled(const Motion& m, const TimeWarp& warp, double rate_hz) {
-  const FrameTimes frames = FrameTimesWithin(warp.Forward(m.StartTime()), warp.Forward(m.EndTime()), rate_hz);
-  if (frames.count < 2) return Status(ErrorCode::kInvalidArgument, "a warped motion needs at least two frames");
-  std::vector<double> t(static_cast<size_t>(frames.count)), s(static_cast<size_t>(frames.count));
-  for (int64_t i = 0; i < frames.count; ++i) {
-    t[static_cast<size_t>(i)] = frames.Time(i);
-    s[static_cast<size_t>(i)] = m.graph().Distance(warp(frames.Time(i)));
-  }
-  for (size_t i = 1; i < s.size(); ++i) s[i] = std::max(s[i], s[i - 1]);  // rounding of the inverse
-  Result<MotionGraph> g = MotionGraph::FromSamples(t, s);
-  if (!g.ok()) return g.status();
-  return Motion::Create(m.shared_path(), std::move(g).value());
-}
-
-}  // namespace
-
 Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz) {
   const TimeRange& r = warp.range();
   const double old_end = r.end_s - warp.shift_s();
-  if (m.EndTime() <= r.start_s) return m;                              // before the range
+  if (m.EndTime() <= r.start_s) return m;                                  // before the range
   if (m.StartTime() >= old_end) return ShiftedInTime(m, warp.shift_s());  // after it
-  if (m.StartTime() > r.start_s || m.EndTime() < old_end) return Resampled(m, warp, rate_hz);
+  // The part of the motion inside the range: old times [u0, u1], new times [t0, t1]. A
+  // motion that starts (or ends) inside the range starts (ends) at the warped time of its
+  // own start (end).
+  const bool starts_inside = m.StartTime() > r.start_s, ends_inside = m.EndTime() < old_end;
+  const double u0 = starts_inside ? m.StartTime() : r.start_s;
+  const double u1 = ends_inside ? m.EndTime() : old_end;
+  const double t0 = starts_inside ? warp.Forward(u0) : r.start_s;
+  const double t1 = ends_inside ? warp.Forward(u1) : r.end_s;
+  if (!(t1 - t0 > 1e-9)) {
+    return Status(ErrorCode::kInvalidArgument, "the warp squeezes the motion's part [" + internal::NumberText(u0) + ", " +
+                                                   internal::NumberText(u1) + "] s inside the range into less than 1 ns");
+  }
   internal::CurvePart<double> before, inside, after;
-  internal::Cut(m.graph().curve(), r.start_s, old_end, &before, &inside, &after);
+  internal::Cut(m.graph().curve(), u0, u1, &before, &inside, &after);
   for (double& k : after.knots) k += warp.shift_s();
-  // The range: Hermite through the warped values at its ends and the frames inside.
-  std::vector<double> t = {r.start_s};
-  const FrameTimes frames = FrameTimesWithin(r.start_s, r.end_s, rate_hz);
+  // Over [t0, t1]: Hermite through the warped values at its ends and the frames inside.
+  std::vector<double> t = {t0};
+  const FrameTimes frames = FrameTimesWithin(t0, t1, rate_hz);
   for (int64_t i = 0; i < frames.count; ++i) {
     const double ti = frames.Time(i);
-    if (ti > t.back() + 1e-9 / rate_hz && ti < r.end_s - 1e-9 / rate_hz) t.push_back(ti);
+    if (ti > t.back() + 1e-9 / rate_hz && ti < t1 - 1e-9 / rate_hz) t.push_back(ti);
   }
-  t.push_back(r.end_s);
+  t.push_back(t1);
   const size_t n = t.size();
   std::vector<double> v(n), d(n);
   for (size_t i = 0; i < n; ++i) {
-    const double old_t = i == 0 ? r.start_s : (i + 1 == n ? old_end : warp(t[i]));
+    const double old_t = i == 0 ? u0 : (i + 1 == n ? u1 : std::clamp(warp(t[i]), u0, u1));
     v[i] = m.graph().Distance(old_t);
     d[i] = m.graph().Velocity(old_t) * warp.Derivative(t[i]);
   }

@@ -20,14 +20,24 @@ namespace mocap {
 class TimeWarp {
  public:
   static Result<TimeWarp> FromEdit(const MotionGraph& original, const MotionGraph& edited, TimeRange new_range);
+  // The warp of a time scale by `factor` over `range` (old times) on the take's clock
+  // itself, for when no marker's motion spans the range to take a warp from: the clock
+  // (one second a second) time-scaled as TimeScale scales a motion, end corrections
+  // included, so w' is 1 outside the range and continuous at its ends. Fails as TimeScale
+  // does (naming the allowed factors) when the corrections would make the clock run
+  // backwards; `options.clamp` applies the nearest allowed factor instead.
+  static Result<TimeWarp> FromTimeScale(TimeRange range, double factor, const EditOptions& options = {});
   // Old time for new time t.
   double operator()(double t) const;
   // dw/dt: 1 before the range, S̄'(t) / S'(w(t)) inside it, 1 after it.
   double Derivative(double t) const;
-  // New time for old time t outside the edited range (times in it are moved inside it).
+  // New time for old time t: t before the range, t + dt after it, and inside it the first
+  // new time whose old time is t (S̄⁻¹(S(t))), so that w(Forward(t)) = t.
   double Forward(double t) const;
   double shift_s() const { return shift_; }
   const TimeRange& range() const { return range_; }
+  // The edited range in old times: [start, end - dt].
+  TimeRange old_range() const { return TimeRange{range_.start_s, range_.end_s - shift_}; }
 
  private:
   MotionGraph original_, edited_;
@@ -35,11 +45,17 @@ class TimeWarp {
   double shift_ = 0.0;
 };
 
-// The motion with its time warped. Where the warp is a shift or nothing, S is kept (its
-// later part moved by the shift); over the range, S̄ is a cubic Hermite through
-// S(w(t_i)) with slopes S'(w(t_i)) w'(t_i) at the range ends and the frames of the grid at
-// `rate_hz` between them (slopes lowered where needed so that S̄ never decreases), so it
-// is exact at the frames and C1 at the range ends.
+// The motion with its time warped: at new time t it is where it was at w(t). Any motion
+// may be given, whether its time span holds the warp's range, overlaps only a part of it,
+// or lies wholly before or after it (then it is kept, or moved by the shift, exactly).
+// Outside the range S is kept (its later part moved by the shift); over the part of the
+// range the motion spans, from Forward of its start (or the range's start) to Forward of
+// its end (or the range's end), S̄ is a cubic Hermite through S(w(t_i)) with slopes
+// S'(w(t_i)) w'(t_i) at those ends and the frames of the grid at `rate_hz` between them
+// (slopes lowered where needed so that S̄ never decreases), so it is exact at the frames,
+// starts and ends at the warped times of the motion's own ends, and is C1 at the range
+// ends. Fails (naming the motion's span) when the warp squeezes the part inside the range
+// to less than a nanosecond.
 Result<Motion> WarpMotion(const Motion& motion, const TimeWarp& warp, double rate_hz);
 
 // The motion later by dt (its graph's knots moved; the path shared).
