@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
 #include <string>
 
 #include "internal/number_text.h"
@@ -66,6 +69,106 @@ std::string NoMotionOverRange(const MarkerMotions& m, const TimeRange& range) {
 
 bool IsTiming(EditOp op) { return op == EditOp::kTemporalTranslate || op == EditOp::kVelocity || op == EditOp::kTimeScale; }
 
+std::string Span(const TimeRange& r) {
+  return "[" + internal::NumberText(r.start_s) + ", " + internal::NumberText(r.end_s) + "] s";
+}
+
+// A marker and the index of its piece whose time span holds the range.
+struct Covering {
+  MarkerMotions* marker = nullptr;
+  size_t piece = 0;
+};
+
+// A timing edit on a set of markers: one warp of the take's clock, applied to every piece of
+// every named marker, gaps and all. The warp is the reference's (the first named marker
+// with a piece over the whole range), or for a time scale with no such marker the clock's
+// own time scale. Nothing is changed unless every piece can be warped.
+Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotions*>& targets, const Covering& reference,
+                   double* duration_change_s) {
+  const std::string what = std::string(EditOpName(e.op)) + " over range_s " + Span(e.range);
+  std::optional<Motion> edited_reference;  // the reference's piece with the edit itself
+  std::optional<TimeWarp> warp;
+  double shift = 0.0;
+  // Builds the warp when a piece overlapping the range needs it (a single motion's edit
+  // needs none, so an edit on one marker works as the tool alone does).
+  std::function<Status()> make_warp;
+  if (reference.marker != nullptr) {
+    const Motion& original = reference.marker->pieces[reference.piece];
+    if (!std::isfinite(e.time_s) && e.op != EditOp::kTimeScale) return Status(ErrorCode::kInvalidArgument, "time_s is missing");
+    Result<Motion> r = EditOne(e, original, e.vector_mm);
+    if (!r.ok()) return Status(r.status().code(), "marker '" + reference.marker->name + "': " + r.status().message());
+    shift = r->EndTime() - original.EndTime();
+    edited_reference = std::move(r).value();
+    make_warp = [&]() -> Status {
+      TimeRange new_range = e.range;
+      new_range.end_s += shift;
+      Result<TimeWarp> w = TimeWarp::FromEdit(original.graph(), edited_reference->graph(), new_range);
+      if (!w.ok()) return Status(w.status().code(), "marker '" + reference.marker->name + "': " + w.status().message());
+      warp = std::move(w).value();
+      return Status::Ok();
+    };
+  } else {
+    // No named marker spans the range. Only a time scale's warp is known without one; the
+    // others are defined by where a marker is along its path.
+    std::string why;
+    if (targets.size() == 1) why = " (" + NoMotionOverRange(*targets[0], e.range) + ")";
+    if (e.op != EditOp::kTimeScale) {
+      return Status(ErrorCode::kInvalidArgument,
+                    what + ": no named marker has a fitted motion over the whole range, and " + EditOpName(e.op) +
+                        " takes the timing of the take from one that has" + why +
+                        "; choose a range that one of them spans without a gap, or name such a marker");
+    }
+    double start = std::numeric_limits<double>::infinity(), end = -start;
+    for (const MarkerMotions* m : targets) {
+      for (const Motion& p : m->pieces) {
+        start = std::min(start, p.StartTime());
+        end = std::max(end, p.EndTime());
+      }
+    }
+    if (!(start <= end)) {
+      return Status(ErrorCode::kInvalidArgument, what + ": none of the named markers has a fitted motion" + why);
+    }
+    if (e.range.start_s < start || e.range.end_s > end) {
+      return Status(ErrorCode::kInvalidArgument, what + ": the range must lie within the named markers' motion, which runs from " +
+                                                     internal::NumberText(start) + " s to " + internal::NumberText(end) + " s" + why);
+    }
+    Result<TimeWarp> w = TimeWarp::FromTimeScale(e.range, ScaleFactor(e), e.options);
+    if (!w.ok()) return Status(w.status().code(), what + ": " + w.status().message());
+    shift = w->shift_s();
+    warp = std::move(w).value();
+    make_warp = [] { return Status::Ok(); };
+  }
+  // Every piece of every named marker in the new timing.
+  std::vector<std::vector<Motion>> results(targets.size());
+  for (size_t k = 0; k < targets.size(); ++k) {
+    MarkerMotions* m = targets[k];
+    for (size_t p = 0; p < m->pieces.size(); ++p) {
+      const Motion& piece = m->pieces[p];
+      if (m == reference.marker && p == reference.piece) {
+        results[k].push_back(*edited_reference);
+        continue;
+      }
+      Result<Motion> moved = [&]() -> Result<Motion> {
+        if (piece.EndTime() <= e.range.start_s) return piece;  // before the range
+        if (piece.StartTime() >= e.range.end_s) return ShiftedInTime(piece, shift);  // after it
+        if (!warp) {
+          if (Status s = make_warp(); !s.ok()) return s;
+        }
+        return WarpMotion(piece, *warp, rate_hz);
+      }();
+      if (!moved.ok()) {
+        return Status(moved.status().code(), what + ": marker '" + m->name + "', its piece [" +
+                                                 internal::NumberText(piece.StartTime()) + ", " +
+                                                 internal::NumberText(piece.EndTime()) + "] s: " + moved.status().message());
+      }
+      results[k].push_back(std::move(moved).value());
+    }
+  }
+  for (size_t k = 0; k < targets.size(); ++k) targets[k]->pieces = std::move(results[k]);
+  if (duration_change_s != nullptr) *duration_change_s = shift;
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers, std::vector<std::string>* warnings,
@@ -81,7 +184,20 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
       targets.push_back(&*it);
     }
   }
-  // Each marker's piece over the range.
+  // The reference: the first named marker with a piece over the whole range.
+  Covering reference;
+  for (MarkerMotions* m : targets) {
+    for (size_t p = 0; p < m->pieces.size() && reference.marker == nullptr; ++p) {
+      if (Covers(m->pieces[p], e.range)) reference = Covering{m, p};
+    }
+    if (reference.marker != nullptr) break;
+  }
+  // A reach to a point on the reference's path is a timing edit.
+  const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && reference.marker != nullptr &&
+                                         IsOnPath(reference.marker->pieces[reference.piece].path(), e.vector_mm,
+                                                  ReachOptions{}.on_path_mm));
+  if (timing) return ApplyTiming(e, rate_hz, targets, reference, duration_change_s);
+  // A spatial edit: on each marker the piece over the range.
   std::vector<std::pair<MarkerMotions*, size_t>> edited;
   for (MarkerMotions* m : targets) {
     size_t piece = m->pieces.size();
@@ -96,36 +212,24 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
     edited.emplace_back(m, piece);
   }
   if (edited.empty()) return Status(ErrorCode::kInvalidArgument, "no marker has a fitted motion over range_s");
-  const bool needs_time = e.op != EditOp::kTimeScale && e.op != EditOp::kArcLengthScale && e.op != EditOp::kTimeArcLengthScale;
+  const bool needs_time = e.op != EditOp::kArcLengthScale && e.op != EditOp::kTimeArcLengthScale;
   if (needs_time && !std::isfinite(e.time_s)) return Status(ErrorCode::kInvalidArgument, "time_s is missing");
   // The first marker's edit.
   const Motion& first = edited[0].first->pieces[edited[0].second];
   const Eigen::Vector3d move = e.op == EditOp::kReach ? Eigen::Vector3d(e.vector_mm - first.Position(e.time_s)) : e.vector_mm;
-  Result<Motion> reference = EditOne(e, first, move);
-  if (!reference.ok()) return Status(reference.status().code(), "marker '" + edited[0].first->name + "': " + reference.status().message());
-  // A reach to a point on the path is a timing edit.
-  const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && IsOnPath(first.path(), e.vector_mm, ReachOptions{}.on_path_mm));
-  const double shift = reference->EndTime() - first.EndTime();
-  std::vector<Motion> results = {std::move(reference).value()};
-  if (timing && edited.size() > 1) {
-    TimeRange new_range = e.range;
-    new_range.end_s += shift;
-    Result<TimeWarp> warp = TimeWarp::FromEdit(first.graph(), results[0].graph(), new_range);
-    if (!warp.ok()) return warp.status();
-    for (size_t i = 1; i < edited.size(); ++i) {
-      Result<Motion> w = WarpMotion(edited[i].first->pieces[edited[i].second], *warp, rate_hz);
-      if (!w.ok()) return Status(w.status().code(), "marker '" + edited[i].first->name + "': " + w.status().message());
-      results.push_back(std::move(w).value());
-    }
-  } else {
-    for (size_t i = 1; i < edited.size(); ++i) {
-      const Motion& m = edited[i].first->pieces[edited[i].second];
-      // The others take the first marker's move (a reach's target is the first marker's).
-      Result<Motion> r = e.op == EditOp::kReach ? SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options)
-                                                : EditOne(e, m, move);
-      if (!r.ok()) return Status(r.status().code(), "marker '" + edited[i].first->name + "': " + r.status().message());
-      results.push_back(std::move(r).value());
-    }
+  Result<Motion> reference_edit = EditOne(e, first, move);
+  if (!reference_edit.ok()) {
+    return Status(reference_edit.status().code(), "marker '" + edited[0].first->name + "': " + reference_edit.status().message());
+  }
+  const double shift = reference_edit->EndTime() - first.EndTime();
+  std::vector<Motion> results = {std::move(reference_edit).value()};
+  for (size_t i = 1; i < edited.size(); ++i) {
+    const Motion& m = edited[i].first->pieces[edited[i].second];
+    // The others take the first marker's move (a reach's target is the first marker's).
+    Result<Motion> r = e.op == EditOp::kReach ? SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options)
+                                              : EditOne(e, m, move);
+    if (!r.ok()) return Status(r.status().code(), "marker '" + edited[i].first->name + "': " + r.status().message());
+    results.push_back(std::move(r).value());
   }
   if (duration_change_s != nullptr) *duration_change_s = shift;
   // Commit: the edited pieces, and later pieces moved by each marker's change of duration.

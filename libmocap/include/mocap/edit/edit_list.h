@@ -48,16 +48,31 @@ struct MarkerMotions {
   std::vector<Motion> pieces;
 };
 
-// Applies one edit to the markers it names (all when it names none). On each marker it
-// edits the piece whose time span holds the range. Timing edits (temporal translation,
-// velocity, time scale) on several markers are computed on the first of them and given to
-// the others as the same time warp (time_warp.h), so they stay in sync; a spatial move or
-// reach moves every named marker by the first one's move, as a rigid body. The other
-// scales change distances, so each marker gets its own. Every marker's later pieces follow
-// a change of duration. Markers named "all" that have no piece over the range are left as
-// they are, with a warning. `duration_change_s`, when given, receives how much later than
-// before the first edited marker now leaves the range (0 for edits that keep the duration):
-// the take's end moves by as much.
+// Applies one edit to the markers it names (all when it names none).
+//
+// A timing edit (temporal translation, velocity, time scale, or a reach to a point on the
+// path) is one warp of the take's clock, given to every named marker (time_warp.h), so a
+// rigid body stays rigid at every frame. The warp is that of the edit on the reference: the
+// first named marker with a piece whose time span holds the whole range, which gets the
+// edit itself. Every piece of every named marker is warped by it, including pieces that
+// hold only a part of the range (a marker with a gap there): a piece before the range is
+// kept, one after it moves by the change of duration, and one over a part of it is warped
+// there, starting and ending at the warped times of its own ends, so its gaps move and
+// stretch with the clock. With no named marker over the whole range, a time scale's warp is
+// the clock's own time scale (TimeWarp::FromTimeScale), provided that the range lies within
+// the named markers' motion; a temporal translation or velocity fails, naming the edit and
+// the range, since it is defined by where a marker is along its path. A marker with no
+// pieces at all has nothing to warp. Nothing is changed unless every piece can be warped.
+//
+// A spatial edit edits, on each marker, the piece whose time span holds the range: a
+// spatial move or reach moves every named marker by the first one's move, as a rigid body;
+// the other scales change distances, so each marker gets its own. Later pieces follow each
+// marker's change of duration. A named marker with no piece over the range fails the edit,
+// saying why (outside its motion, past an end, or a gap); with "all", such a marker is left
+// as it is, with a warning.
+//
+// `duration_change_s`, when given, receives how much later than before the edited range
+// now ends (0 for edits that keep the duration): the take's end moves by as much.
 Status ApplyEdit(const Edit& edit, double rate_hz, std::vector<MarkerMotions>* markers,
                  std::vector<std::string>* warnings, double* duration_change_s = nullptr);
 
