@@ -345,6 +345,92 @@ TEST_F(ToolTest, EditLengthensATakeThatEndsInAGap) {
   }
 }
 
+// The issue's rigid set: three markers of one rigid body (a triangle that turns and
+// travels, exact samples), the first with a 0.2 s gap that --max-gap-s 0.1 does not
+// bridge. A time scale by 2 of [1, 3] s on "all" retimes them all on one clock, so the
+// triangle stays rigid in the output file and the gap moves with the clock. By hand: the
+// reference's scaled S is S(1 + (t - 1) / 2) over the middle [2, 4] s of the new range
+// (the end corrections act over a quarter at each end), so output row i there is the
+// fitted take's row (i + 120) / 2 for even i, the gap (1.9, 2.1) s is now (2.8, 3.2) s
+// (rows 337 to 383), and from 5 s on row i is the fitted row i - 240.
+TEST_F(ToolTest, EditTimeScaleOnAllKeepsARigidSetWithAGapRigid) {
+  const double rate = 120.0;
+  const std::vector<Eigen::Vector3d> body = {{-90, -60, 0}, {110, -50, 10}, {-20, 110, -10}};
+  auto at = [&](size_t k, double t) -> Eigen::Vector3d {
+    const double a = 0.8 * t + 0.2 * std::sin(1.3 * t);
+    const Eigen::Vector3d c(500 * t, 150 * std::sin(0.5 * t), 1000 + 30 * std::sin(t));
+    const Eigen::Vector3d b = body[k];
+    return c + Eigen::Vector3d(std::cos(a) * b.x() - std::sin(a) * b.y(), std::sin(a) * b.x() + std::cos(a) * b.y(), b.z());
+  };
+  Take take;
+  take.frame_rate_hz = rate;
+  for (size_t k = 0; k < body.size(); ++k) {
+    Track track;
+    track.name = "P" + std::to_string(k);
+    track.positions_mm.resize(480, 3);
+    for (Eigen::Index i = 0; i < 480; ++i) {
+      const bool gap = k == 0 && i >= 229 && i <= 251;  // (1.9, 2.1) s
+      track.positions_mm.row(i) = gap ? Eigen::RowVector3d::Constant(std::nan("")) : Eigen::RowVector3d(at(k, i / rate).transpose());
+    }
+    take.tracks.push_back(std::move(track));
+  }
+  ASSERT_TRUE(WriteCsv(take, dir_ + "/rigid.csv").ok());
+  {
+    std::FILE* f = std::fopen((dir_ + "/scale.json").c_str(), "w");
+    std::fputs(R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 2, "range_s": [1.0, 3.0]}]})", f);
+    std::fclose(f);
+    f = std::fopen((dir_ + "/empty.json").c_str(), "w");
+    std::fputs("{\"edits\": []}\n", f);
+    std::fclose(f);
+  }
+  const std::string flags = " --max-gap-s 0.1 --tolerance-mm 0.05";
+  const ToolRun r = Mocap("edit " + dir_ + "/rigid.csv --edits " + dir_ + "/scale.json -o " + dir_ + "/scaled.csv" + flags);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("left unedited"), std::string::npos) << r.output;
+  const ToolRun fit = Mocap("edit " + dir_ + "/rigid.csv --edits " + dir_ + "/empty.json -o " + dir_ + "/fitted.csv" + flags);
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  const Take out = ReadCsv(dir_ + "/scaled.csv").value().take;
+  const Take fitted = ReadCsv(dir_ + "/fitted.csv").value().take;
+  ASSERT_EQ(out.FrameCount(), 480 + 240);
+  ASSERT_EQ(fitted.FrameCount(), 480);
+  // The gap of P0 at the warped times, and nowhere else; the others have none.
+  for (int64_t i = 0; i < out.FrameCount(); ++i) {
+    EXPECT_EQ(out.tracks[0].IsValid(i), i < 337 || i > 383) << "P0 row " << i;
+    EXPECT_TRUE(out.tracks[1].IsValid(i) && out.tracks[2].IsValid(i)) << "row " << i;
+  }
+  // Every marker at the fitted take's row of the same old time, where that is a row.
+  double worst = 0.0;
+  int compared = 0;
+  for (int64_t i = 0; i < out.FrameCount(); ++i) {
+    int64_t old_row = -1;
+    if (i <= 120) old_row = i;
+    else if (i >= 240 && i <= 480 && i % 2 == 0) old_row = (i + 120) / 2;
+    else if (i >= 600) old_row = i - 240;
+    if (old_row < 0) continue;
+    for (size_t k = 0; k < 3; ++k) {
+      ASSERT_EQ(out.tracks[k].IsValid(i), fitted.tracks[k].IsValid(old_row)) << k << " " << i;
+      if (!out.tracks[k].IsValid(i)) continue;
+      worst = std::max(worst, (out.tracks[k].positions_mm.row(i) - fitted.tracks[k].positions_mm.row(old_row)).norm());
+      ++compared;
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(compared, 1000);  // 362 rows of three markers, less the gap's 23
+  // The body stays rigid at every output frame: each distance is the true one, to twice the
+  // fit's tolerance (a marker left on the old clock would be off by a second's travel, 500 mm).
+  double worst_distance = 0.0;
+  for (int64_t i = 0; i < out.FrameCount(); ++i) {
+    for (size_t j = 0; j < 3; ++j) {
+      for (size_t k = j + 1; k < 3; ++k) {
+        if (!out.tracks[j].IsValid(i) || !out.tracks[k].IsValid(i)) continue;
+        const double d = (out.tracks[j].positions_mm.row(i) - out.tracks[k].positions_mm.row(i)).norm();
+        worst_distance = std::max(worst_distance, std::abs(d - (body[j] - body[k]).norm()));
+      }
+    }
+  }
+  EXPECT_LT(worst_distance, 0.1);
+}
+
 // mocap clean on a real C3D: the cleaned take in the same format, the report with its
 // schema's fields, and a summary on stderr; a missing input fails naming the file.
 TEST_F(ToolTest, CleanWritesTheTakeAndItsReport) {
