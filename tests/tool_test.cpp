@@ -431,6 +431,43 @@ TEST_F(ToolTest, EditTimeScaleOnAllKeepsARigidSetWithAGapRigid) {
   EXPECT_LT(worst_distance, 0.1);
 }
 
+// A marker whose samples make no motion is written as gaps, with a warning that says so.
+TEST_F(ToolTest, EditWritesAMarkerWithoutAFittedMotionAsGapsAndSaysSo) {
+  Take take;
+  take.frame_rate_hz = 100.0;
+  for (const char* name : {"MOVING", "LONE"}) {
+    Track track;
+    track.name = name;
+    track.positions_mm = Eigen::MatrixX3d::Constant(300, 3, std::nan(""));
+    for (Eigen::Index i = 0; i < 300; ++i) {
+      if (track.name == "MOVING") track.positions_mm.row(i) = Eigen::RowVector3d(4.0 * i, 100 * std::sin(0.02 * i), 900);
+    }
+    if (track.name == "LONE") {
+      track.positions_mm.row(50) = Eigen::RowVector3d(10, 20, 30);
+      track.positions_mm.row(250) = Eigen::RowVector3d(40, 50, 60);
+    }
+    take.tracks.push_back(std::move(track));
+  }
+  ASSERT_TRUE(WriteCsv(take, dir_ + "/lone.csv").ok());
+  {
+    std::FILE* f = std::fopen((dir_ + "/scale.json").c_str(), "w");
+    std::fputs(R"({"edits": [{"op": "time_scale", "factor": 1.5, "range_s": [0.5, 1.5]}]})", f);
+    std::fclose(f);
+  }
+  const ToolRun r = Mocap("edit " + dir_ + "/lone.csv --edits " + dir_ + "/scale.json -o " + dir_ + "/out.csv --report " + dir_ + "/r.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: marker 'LONE' has no fitted motion (2 valid samples"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("it is written as gaps"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("'MOVING'"), std::string::npos) << r.output;
+  const Take out = ReadCsv(dir_ + "/out.csv").value().take;
+  EXPECT_EQ(out.FrameCount(), 350);
+  EXPECT_EQ(out.tracks[1].ValidCount(), 0);
+  EXPECT_EQ(out.tracks[0].ValidCount(), 350);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileToString(dir_ + "/r.json").value());
+  ASSERT_EQ(report["warnings"].size(), 1u);
+  EXPECT_NE(report["warnings"][0].get<std::string>().find("'LONE'"), std::string::npos);
+}
+
 // mocap clean on a real C3D: the cleaned take in the same format, the report with its
 // schema's fields, and a summary on stderr; a missing input fails naming the file.
 TEST_F(ToolTest, CleanWritesTheTakeAndItsReport) {

@@ -1,7 +1,10 @@
 // mocap edit IN --edits EDITS.json -o OUT [--report R.json] [--tolerance-mm X] [--max-gap-s S]
 // Fits every marker, applies the edit list in order (schema in the README) and writes
 // every marker's edited motion resampled at the input's frames (over the new duration after
-// a change of duration). An empty list gives the fitted take.
+// a change of duration). Rows that no piece of a marker covers are gaps: a timing edit
+// warps every piece of every marker it names, so those gaps sit at the warped times. A
+// marker that has no fitted motion at all is written as gaps, with a warning. An empty
+// list gives the fitted take.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -80,6 +83,18 @@ int RunEdit(const EditArgs& args) {
     return 1;
   }
   std::vector<MarkerMotions> markers = std::move(fitted).value();
+  // A marker whose samples make no motion (no two of them close enough to bridge) has
+  // nothing an edit could move or retime: it is written as gaps, as the fitted take has it.
+  std::vector<std::string> take_warnings;
+  for (size_t k = 0; k < markers.size(); ++k) {
+    const int64_t valid = take.tracks[k].ValidCount();
+    if (markers[k].pieces.empty() && valid > 0) {
+      take_warnings.push_back(fmt::format("marker '{}' has no fitted motion ({} valid sample{}, but no two kept ones within "
+                                          "--max-gap-s {} s of each other): it is written as gaps, whatever the edits",
+                                          markers[k].name, valid, valid == 1 ? "" : "s", args.max_gap_s));
+    }
+  }
+  for (const std::string& w : take_warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
   const std::vector<MarkerMotions> before = args.plots.empty() ? std::vector<MarkerMotions>{} : markers;
   Json report_edits = Json::array();
   double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
@@ -139,7 +154,7 @@ int RunEdit(const EditArgs& args) {
   if (!args.report.empty()) {
     const Json report = {{"input", args.input}, {"edits_file", args.edits}, {"output", args.output},
                          {"frame_count", count}, {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
-                         {"edits", report_edits}};
+                         {"warnings", take_warnings}, {"edits", report_edits}};
     if (Status s = files.Stage(args.report, DumpJson(report, 1) + "\n"); !s.ok()) {
       fmt::print(stderr, "mocap edit: {}\n", s.ToString());
       return 1;
