@@ -224,6 +224,7 @@ class GapFiller {
       for (size_t c = 0; c < candidates.size(); ++c) candidates[c].sum2 += sums[c];
       trial_rows += trial.size();
     }
+    const bool rigid_tried = !candidates.empty() && candidates[0].method == FillMethod::kRigid;
     size_t best = 0;
     if (trial_rows > 0) {
       for (size_t c = 1; c < candidates.size(); ++c) best = candidates[c].sum2 < candidates[best].sum2 ? c : best;
@@ -232,9 +233,9 @@ class GapFiller {
     f.method = chosen.method;
     f.velocity_weight = chosen.method == FillMethod::kSpaceTime ? chosen.weight : 0.0;
     if (chosen.method == FillMethod::kRigid) f.partners = partners;
-    if (!rigid_ok && o_.rigid) {
+    if (!rigid_tried && o_.rigid) {
       f.reason = "rigid: " + rigid_why;
-    } else if (rigid_ok && chosen.method != FillMethod::kRigid) {
+    } else if (rigid_tried && chosen.method != FillMethod::kRigid) {
       char text[160];
       std::snprintf(text, sizeof(text), "rigid missed the marker's own samples by %.2f mm RMS, space_time by %.2f",
                     std::sqrt(candidates[0].sum2 / static_cast<double>(trial_rows)),

@@ -27,17 +27,18 @@ const char* PointKindName(PointKind kind);
 
 struct Track {
   std::string name;
+  // #frames by 3, mm. A row with any non-finite coordinate is a gap.
+  Eigen::MatrixX3d positions_mm;
+  // Empty, or #frames: the capture system's per-sample residual (mm); negative means the
+  // system marked the sample invalid. Kept so that writers can put it back.
+  Eigen::VectorXd residuals;
+  // (Last, so that {name, positions, residuals} still builds a track.)
   PointKind kind = PointKind::kMarker;
   // The step (mm) in which the source file stored this track's coordinates: a C3D integer
   // file's scale factor, 10^-d of the units for a text file printed with d decimals; 0 when
   // unknown or practically continuous (floats). A floor for the noise estimate: samples
   // rounded to a step q carry at least q / sqrt(12) of noise.
   double quantum_mm = 0.0;
-  // #frames by 3, mm. A row with any non-finite coordinate is a gap.
-  Eigen::MatrixX3d positions_mm;
-  // Empty, or #frames: the capture system's per-sample residual (mm); negative means the
-  // system marked the sample invalid. Kept so that writers can put it back.
-  Eigen::VectorXd residuals;
 
   int64_t FrameCount() const { return positions_mm.rows(); }
   bool IsValid(int64_t row) const { return positions_mm.row(row).allFinite(); }
