@@ -67,4 +67,30 @@ double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::Matri
   return max;
 }
 
+std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power, const std::vector<Bezier3>& segments,
+                                        const Eigen::MatrixX3d& samples, const std::vector<int>& segment_of,
+                                        const std::vector<double>& t, double slack_mm, std::vector<double>* bound) {
+  const size_t n = segment_of.size();
+  std::vector<double> ratio(n > 0 ? n - 1 : 0, 0.0);
+  if (bound != nullptr) bound->assign(ratio.size(), 0.0);
+  auto polygon = [&](int k) {
+    const Bezier3& b = segments[static_cast<size_t>(k)];
+    return (b.b[1] - b.b[0]).norm() + (b.b[2] - b.b[1]).norm() + (b.b[3] - b.b[2]).norm();
+  };
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const int a = segment_of[i], b = segment_of[i + 1];
+    double length = 0.0;
+    if (a == b) {
+      length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], t[i + 1]);
+    } else {
+      length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], 1.0) + PieceLengthBound(power[static_cast<size_t>(b)], 0.0, t[i + 1]);
+      for (int k = a + 1; k < b; ++k) length += polygon(k);
+    }
+    const double chord = (samples.row(static_cast<Eigen::Index>(i + 1)) - samples.row(static_cast<Eigen::Index>(i))).norm();
+    ratio[i] = length / (chord + slack_mm);
+    if (bound != nullptr) (*bound)[i] = length;
+  }
+  return ratio;
+}
+
 }  // namespace mocap::internal

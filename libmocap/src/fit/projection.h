@@ -1,10 +1,14 @@
 // Closest points on cubic segments, shared by the segmentation and the refinement: Newton
 // from a starting parameter (keeping only steps that bring the curve closer), a cheap box
 // bound to skip segments that cannot be closer, and the per-sample distances a fit reports.
+// Also the guarantee between samples: an upper bound of the length of Q between two
+// consecutive samples' parameters, which must stay within a small factor of their chord
+// plus the tolerance (a longer stretch is a loop or a hairpin the samples do not show).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,7 +35,28 @@ struct PowerCubic {
         c3(b.b[3] - 3.0 * b.b[2] + 3.0 * b.b[1] - b.b[0]) {}
 
   Eigen::Vector3d Evaluate(double u) const { return c0 + u * (c1 + u * (c2 + u * c3)); }
+  Eigen::Vector3d Derivative(double u) const { return c1 + u * (2.0 * c2 + 3.0 * u * c3); }
 };
+
+// An upper bound of the length of the cubic between parameters u0 and u1 (either order):
+// the length of the control polygon of that piece of it, whose control points are
+// B(u0), B(u0) + h B'(u0) / 3, B(u1) - h B'(u1) / 3 and B(u1) with h = u1 - u0.
+inline double PieceLengthBound(const PowerCubic& b, double u0, double u1) {
+  if (u1 < u0) std::swap(u0, u1);
+  const double h = u1 - u0;
+  const Eigen::Vector3d p0 = b.Evaluate(u0), p3 = b.Evaluate(u1);
+  const Eigen::Vector3d d0 = (h / 3.0) * b.Derivative(u0), d3 = (h / 3.0) * b.Derivative(u1);
+  return d0.norm() + (p3 - d3 - p0 - d0).norm() + d3.norm();
+}
+
+// Per interval between consecutive samples (i, i + 1): the length bound of Q between the
+// parameters (segment_of, t) of the two, over their chord plus `slack_mm` (the tolerance:
+// see SegmentPathOptions::max_arc_ratio). `bound` (if given) gets the lengths. Samples on
+// segments further apart count the polygons of the segments between.
+std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power, const std::vector<Bezier3>& segments,
+                                        const Eigen::MatrixX3d& samples, const std::vector<int>& segment_of,
+                                        const std::vector<double>& t, double slack_mm,
+                                        std::vector<double>* bound = nullptr);
 
 // One Newton step of |B(u) - p|^2 towards a stationary point, clamped to [0, 1].
 inline double NewtonStep(const PowerCubic& b, const Eigen::Vector3d& p, double u) {

@@ -282,9 +282,30 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   auto polygon = [](const Bezier3& b) {
     return (b.b[1] - b.b[0]).norm() + (b.b[2] - b.b[1]).norm() + (b.b[3] - b.b[2]).norm();
   };
+  // The rule between samples: only where the refinement made an interval longer than the
+  // segmentation had it (a two-sample segment whose handles could not be shortened enough
+  // is left as it was).
+  const std::vector<double> segmented_ratio = [&] {
+    std::vector<internal::PowerCubic> power(original.begin(), original.end());
+    return internal::BetweenSampleRatios(power, original, samples, seg->segment_of, seg->t, tolerance_mm);
+  }();
   for (;;) {
     std::vector<char> violates(count, 0);
     bool any = false;
+    if (options.max_arc_ratio > 0 && n > 1) {
+      const std::vector<Bezier3> now = params.Segments();
+      std::vector<internal::PowerCubic> power(now.begin(), now.end());
+      const std::vector<double> ratio = internal::BetweenSampleRatios(power, now, samples, seg->segment_of, t, tolerance_mm);
+      for (size_t i = 0; i + 1 < n; ++i) {
+        if (ratio[i] <= std::max(options.max_arc_ratio, segmented_ratio[i])) continue;
+        for (size_t k : {static_cast<size_t>(seg->segment_of[i]), static_cast<size_t>(seg->segment_of[i + 1])}) {
+          if (!reverted[k] && !violates[k]) {
+            violates[k] = 1, any = true;
+            ++report.loop_reverted_segments;
+          }
+        }
+      }
+    }
     for (size_t k = 0; k < count; ++k) {
       if (!reverted[k] && polygon(params.Segment(k)) > 1.25 * polygon(original[k]) + tolerance_mm) {
         violates[k] = 1, any = true;
@@ -318,6 +339,12 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   seg->t = std::move(t);
   seg->distance_mm = std::move(distance);
   seg->max_error_mm = *std::max_element(seg->distance_mm.begin(), seg->distance_mm.end());
+  if (n > 1) {
+    const std::vector<Bezier3>& now = seg->path.segments();
+    std::vector<internal::PowerCubic> power(now.begin(), now.end());
+    const std::vector<double> ratio = internal::BetweenSampleRatios(power, now, samples, seg->segment_of, seg->t, tolerance_mm);
+    seg->max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
+  }
   return report;
 }
 

@@ -92,6 +92,10 @@ class Segmenter {
       }
     }
     out.max_error_mm = internal::MeasureDistances(beziers, p_, out.segment_of, &out.t, &out.distance_mm);
+    std::vector<internal::PowerCubic> power(beziers.begin(), beziers.end());
+    const std::vector<double> ratios = internal::BetweenSampleRatios(power, beziers, p_, out.segment_of, out.t, o_.tolerance_mm);
+    out.max_arc_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
+    out.repaired_segments = repaired_;
     out.path = PiecewiseBezier3(std::move(beziers));
     return out;
   }
@@ -252,6 +256,14 @@ class Segmenter {
     const double length = (a3 - a0).norm();
     const double eps = 1e-6 * length;
     if (alpha1 < eps || alpha2 < eps) alpha1 = alpha2 = length / 3.0;  // Schneider's fallback
+    // Noisy samples can ask for handles many times the chord: a cubic that runs out and
+    // back between two samples to pass near a third. Capped, such a cubic misses the
+    // tolerance and is split instead.
+    if (o_.max_handle_ratio > 0) {
+      const double cap = o_.max_handle_ratio * length;
+      alpha1 = std::min(alpha1, cap);
+      alpha2 = std::min(alpha2, cap);
+    }
     return Bezier3{{a0, a0 + alpha1 * t1, a3 + alpha2 * t2, a3}};
   }
 
@@ -303,7 +315,25 @@ class Segmenter {
       const double limit = axes * o_.noise_sigma_mm * o_.noise_sigma_mm * (1.0 + 2.5 / std::sqrt(m));
       if (mean > limit) return false;
     }
-    return true;
+    return KeepsArcRule(first, last, b, u, worst);
+  }
+
+  // The guarantee between samples (SegmentPathOptions::max_arc_ratio) at the assigned
+  // parameters; where it fails, `worst` gets an inner sample of the worst interval.
+  bool KeepsArcRule(int first, int last, const Bezier3& bezier, const std::vector<double>& u, int* worst) const {
+    if (!(o_.max_arc_ratio > 0)) return true;
+    const internal::PowerCubic b(bezier);
+    double excess = 1.0;
+    int at = -1;
+    for (int i = first; i < last; ++i) {
+      const double chord = (pts_[static_cast<size_t>(i + 1)] - pts_[static_cast<size_t>(i)]).norm();
+      const double length = internal::PieceLengthBound(b, u[static_cast<size_t>(i - first)], u[static_cast<size_t>(i + 1 - first)]);
+      const double r = length / (o_.max_arc_ratio * (chord + o_.tolerance_mm));
+      if (r > excess) excess = r, at = i;
+    }
+    if (at < 0) return true;
+    *worst = at > first ? at : at + 1;
+    return false;
   }
 
   void FitCubic(int first, int last, const Vec& t1, const Vec& t2) {
@@ -311,12 +341,30 @@ class Segmenter {
     int worst = 0;
     if (last - first <= 1 || TryFit(first, last, t1, t2, &span, &worst)) {
       if (last - first <= 1) {
+        // Two samples: the handles a third of the chord along the tangents, shortened
+        // (halved, at last to nothing) while the cubic breaks the rule between samples.
         const Vec a0 = Anchor(first, 0, n_ - 1), a3 = Anchor(last, 0, n_ - 1);
-        const double d = (a3 - a0).norm() / 3.0;
+        double d = (a3 - a0).norm() / 3.0;
         span = Span{first, last, Bezier3{{a0, a0 + d * t1, a3 + d * t2, a3}}, {0.0, 1.0}, t1, t2};
+        bool shortened = false;
+        for (int halving = 0; halving < 6 && !KeepsArcRule(first, last, span.bezier, span.u, &worst); ++halving) {
+          d = halving == 5 ? 0.0 : d / 2.0;
+          span.bezier.b[1] = a0 + d * t1;
+          span.bezier.b[2] = a3 + d * t2;
+          shortened = true;
+        }
+        if (shortened) ++repaired_;
       }
       segments_.push_back(std::move(span));
       return;
+    }
+    if (o_.max_arc_ratio > 0 && span.u.size() == static_cast<size_t>(last - first + 1)) {
+      // Count the cubics that met the tolerance but not the rule between samples.
+      int ignored = 0;
+      if (MaxError(first, last, span.bezier, span.u, &ignored) <= tol2_ &&
+          !KeepsArcRule(first, last, span.bezier, span.u, &ignored)) {
+        ++repaired_;
+      }
     }
     worst = std::clamp(worst, first + 1, last - 1);
     const Vec center = Direction(worst, 0, n_ - 1, +1);
@@ -359,6 +407,7 @@ class Segmenter {
   std::vector<double> center_weights_;  // see the constructor
   double slope_norm_ = 1.0;
   std::vector<Span> segments_;
+  int repaired_ = 0;  // see PathSegmentation::repaired_segments
 };
 
 }  // namespace

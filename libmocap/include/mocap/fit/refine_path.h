@@ -17,10 +17,12 @@
 // small residual block per segment, whatever the number of samples. The sample parameters
 // are refined between solves by Newton projection onto the new curve.
 //
-// The segmentation's guarantee survives: where a refined segment leaves any sample further
-// than the tolerance from Q, that segment (joints, directions and lengths) is put back to
-// its segmented shape, and its neighbours are checked again, until every sample is within
-// the tolerance.
+// The segmentation's guarantees survive: where a refined segment leaves any sample further
+// than the tolerance from Q, or is longer between two consecutive samples than
+// `max_arc_ratio` times their chord plus the tolerance (the segmentation's rule between
+// samples, SegmentPathOptions::max_arc_ratio), that segment (joints, directions and
+// lengths) is put back to its segmented shape, and its neighbours are checked again, until
+// nothing violates.
 #pragma once
 
 #include <vector>
@@ -43,13 +45,17 @@ struct RefinePathOptions {
   // Weak pull of each tangent length to its segmented value (residual per mm), so that a
   // segment with too few samples to fix its inner control points keeps them.
   double length_prior = 0.1;
+  // The rule between samples kept after the solve (0 turns it off); FitTrack passes the
+  // segmentation's.
+  double max_arc_ratio = 1.5;
 };
 
 struct RefineReport {
   double cost_before = 0.0;  // weighted sum of squared distances (mm^2), before and after
   double cost_after = 0.0;
   int solver_iterations = 0;  // over all rounds
-  int reverted_segments = 0;  // put back to keep the tolerance
+  int reverted_segments = 0;  // put back to keep the tolerance or the rule between samples
+  int loop_reverted_segments = 0;  // of them, those put back for the rule between samples
 };
 
 // Refines `segmentation` (from SegmentPath on the same samples) in place: its path, sample

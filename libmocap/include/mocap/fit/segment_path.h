@@ -5,6 +5,14 @@
 // least-squares fits (not from the raw noisy samples), corners and cusps (a marker that
 // reverses along a line) split the path first so they stay sharp, and adjacent segments are
 // merged where one cubic still meets the tolerance.
+//
+// Between samples Q is held too, not only at them: a cubic is accepted only when, between
+// every two consecutive samples, it is at most `max_arc_ratio` times their chord plus the
+// tolerance long (checked on the control polygon of that piece of the cubic, an upper
+// bound of its length), and its handles are at most `max_handle_ratio` times its chord.
+// A cubic that fails is split like one that misses the tolerance; a two-sample segment,
+// which cannot be split, gets shorter handles. So Q cannot loop or double back between
+// samples to reach a noisy one, whatever the tolerance.
 #pragma once
 
 #include <vector>
@@ -41,6 +49,12 @@ struct SegmentPathOptions {
   // k sigma^2 (1 + 2.5 / sqrt(m)) for m samples, k = 2 axes across the path (3 on a stretch
   // shorter than 20 sigma), so that no systematic error hides below the tolerance.
   double noise_sigma_mm = 0.0;
+  // The guarantee between samples (see above): Q between consecutive samples i, i + 1 at
+  // most max_arc_ratio (|x_{i+1} - x_i| + tolerance_mm) long; 0 turns the check off.
+  double max_arc_ratio = 1.5;
+  // Least-squares handle lengths are capped at this many times the segment's chord (a
+  // longer handle on aligned tangents turns the cubic back on itself); 0: no cap.
+  double max_handle_ratio = 1.0;
 };
 
 struct PathSegmentation {
@@ -50,6 +64,11 @@ struct PathSegmentation {
   std::vector<double> distance_mm;  // per sample: true distance to Q (its segment or a neighbour)
   std::vector<int> corners;         // sample indices kept as corners
   double max_error_mm = 0.0;
+  // The largest length of Q between consecutive samples over their chord plus the
+  // tolerance (at the final parameters t), and the cubics that failed the check between
+  // samples and were split or had their handles shortened.
+  double max_arc_ratio = 0.0;
+  int repaired_segments = 0;
 };
 
 // `samples_mm`: #samples by 3, finite; `times_s`: one increasing time per sample (gaps may
