@@ -128,9 +128,6 @@ std::vector<double> ResidualWeights(const Track& track) {
   return w;
 }
 
-// Passes of pinning S where a sample's fitted position misses the tolerance.
-constexpr int kPinPasses = 4;
-
 }  // namespace
 
 std::vector<double> ForwardDifferencedDistance(const Eigen::MatrixX3d& p) {
@@ -178,6 +175,17 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
   if (path_options.noise_sigma_mm == 0.0 && options.tolerance_mm <= 0 && !options.refine_path) {
     path_options.noise_sigma_mm = fit.noise.sigma_mm;
   }
+  // The refinement keeps the segmentation's rule between samples.
+  RefinePathOptions refine_options = options.refine;
+  refine_options.max_arc_ratio = path_options.max_arc_ratio;
+  // A tolerance the jitter does not allow: Q and S still keep their rules between samples
+  // (no loops, no jumps), so the samples P cannot reach without them are counted instead.
+  fit.low_tolerance_mm = options.low_tolerance_sigmas * fit.noise.sigma_mm;
+  fit.low_tolerance = fit.tolerance_mm < fit.low_tolerance_mm;
+  SpaceTimeRules rules;
+  rules.position_guarantee = options.position_guarantee && !options.forward_differenced_graph;
+  rules.tolerance_mm = fit.tolerance_mm;
+  rules.speed_ratio = options.forward_differenced_graph ? 0.0 : options.graph_speed_ratio;
   const std::vector<double> weights = options.residual_weights ? ResidualWeights(track) : std::vector<double>{};
   double sum_sq = 0;
   long counted = 0;
@@ -192,30 +200,34 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
     }
     Result<PathSegmentation> seg = SegmentPath(samples, times, path_options);
     if (!seg.ok()) return seg.status();
+    fit.repaired_segments += seg->repaired_segments;
     if (options.refine_path) {
       std::vector<double> w;
       if (!weights.empty()) {
         for (int64_t r : rows) w.push_back(weights[static_cast<size_t>(r)]);
       }
-      Result<RefineReport> refined = RefinePath(samples, w, fit.noise.sigma_mm, fit.tolerance_mm, options.refine, &*seg);
+      Result<RefineReport> refined = RefinePath(samples, w, fit.noise.sigma_mm, fit.tolerance_mm, refine_options, &*seg);
       if (!refined.ok()) return refined.status();
       fit.refine.cost_before += refined->cost_before;
       fit.refine.cost_after += refined->cost_after;
       fit.refine.solver_iterations += refined->solver_iterations;
       fit.refine.reverted_segments += refined->reverted_segments;
+      fit.refine.loop_reverted_segments += refined->loop_reverted_segments;
+      fit.repaired_segments += refined->loop_reverted_segments;
     }
+    fit.max_arc_ratio = std::max(fit.max_arc_ratio, seg->max_arc_ratio);
     MotionPath path(seg->path);
     // S: arc length at each sample's closest point, smoothed along the path, never decreasing.
-    std::vector<double> s(m), raw;
+    std::vector<double> s(m), closest(m);
+    for (size_t k = 0; k < m; ++k) {
+      closest[k] = path.arc_length().Length(CurveParameter{seg->segment_of[k], seg->t[k]});
+    }
     if (options.forward_differenced_graph) {
       s = ForwardDifferencedDistance(samples);
       const double scale = s.back() > 0 ? path.Length() / s.back() : 0.0;
       for (double& v : s) v *= scale;
     } else {
-      for (size_t k = 0; k < m; ++k) {
-        s[k] = path.arc_length().Length(CurveParameter{seg->segment_of[k], seg->t[k]});
-      }
-      raw = s;
+      s = closest;
       const int w = static_cast<int>(std::lround(options.graph_smoothing_s * rate_hz));
       if (w > 0 && m > 2) {
         s = internal::SmoothQuadratic(times, s, w, 1.0 / rate_hz);
@@ -224,6 +236,7 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
     }
     const double length = path.Length();
     for (double& v : s) v = std::clamp(v, 0.0, length);
+    for (double& v : closest) v = std::clamp(v, 0.0, length);
     Result<MotionGraph> graph = [&]() -> Result<MotionGraph> {
       if (options.forward_differenced_graph) {
         fit.graph_keys += static_cast<int>(m);
@@ -237,39 +250,16 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
       const double tolerance =
           options.graph_tolerance_mm > 0 ? options.graph_tolerance_mm : options.graph_tolerance_sigmas * fit.noise.sigma_mm;
       GraphFitReport report;
-      Result<MotionGraph> fitted = FitGraph(times, s, std::max(tolerance, 1e-6), joints, &report);
-      // Every kept sample's fitted position within the tolerance: where the smoothing moved
-      // S along the path so far that P(t_k) misses x_k (a sharp stop or turnaround), S is
-      // pinned to the sample's own distance there (a key, the sample's closest point).
-      for (int pass = 0; options.position_guarantee && fitted.ok() && pass < kPinPasses; ++pass) {
-        std::vector<int> pinned;
-        ArcLength::Cursor cursor;
-        MotionGraph::Cursor graph_cursor;
-        for (size_t k = 0; k < m; ++k) {
-          const double sk = fitted->Distance(times[k], &graph_cursor);
-          const Eigen::Vector3d p = path.Position(path.arc_length().InverseFast(sk, &cursor));
-          if ((p - samples.row(static_cast<Eigen::Index>(k)).transpose()).norm() > fit.tolerance_mm) pinned.push_back(static_cast<int>(k));
-        }
-        if (pinned.empty()) break;
-        // The pinned distances, kept in order, and their neighbours moved out of the way.
-        double floor = -std::numeric_limits<double>::infinity();
-        for (int k : pinned) {
-          const size_t j = static_cast<size_t>(k);
-          s[j] = std::clamp(std::max(raw[j], floor), 0.0, length);
-          floor = s[j];
-          for (size_t i = j; i-- > 0 && s[i] > s[j];) s[i] = s[j];
-          for (size_t i = j + 1; i < m && s[i] < s[j]; ++i) s[i] = s[j];
-        }
-        std::vector<int> keys = joints;
-        keys.insert(keys.end(), pinned.begin(), pinned.end());
-        std::sort(keys.begin(), keys.end());
-        keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-        joints = keys;
-        fitted = FitGraph(times, s, std::max(tolerance, 1e-6), joints, &report);
-        fit.pinned_samples += static_cast<int>(pinned.size());
-      }
+      SpaceTimeReport space_time;
+      Result<MotionGraph> fitted =
+          FitGraphInSpaceTime(path, samples, times, s, closest, std::max(tolerance, 1e-6), joints, rules, &report, &space_time);
       fit.graph_keys += report.keys;
       fit.graph_max_error_mm = std::max(fit.graph_max_error_mm, report.max_error_mm);
+      fit.pinned_samples += space_time.pinned_samples;
+      fit.graph_speed_keys += space_time.speed_keys;
+      fit.max_space_time_error_mm = std::max(fit.max_space_time_error_mm, space_time.max_error_mm);
+      fit.space_time_misses += space_time.misses;
+      fit.max_graph_speed_ratio = std::max(fit.max_graph_speed_ratio, space_time.max_speed_ratio);
       return fitted;
     }();
     if (!graph.ok()) return graph.status();

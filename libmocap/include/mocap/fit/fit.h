@@ -41,13 +41,14 @@ struct FitOptions {
   // The paper's plain S: cumulative chord length of the samples (scaled to the length of
   // Q). It follows the noise and overestimates distance travelled; for comparison.
   bool forward_differenced_graph = false;
-  // Every kept sample's fitted position P(t_k) within the tolerance, not only its distance
-  // to Q: where the smoothing of S moved the object along the path too far from a sample
-  // (a sharp stop, a turnaround), S gets a key at that sample's own distance (up to four
-  // passes; TrackFit::pinned_samples counts them). Off by default: the keys carry the
-  // sample's noise into S, which makes later timing edits run backwards sooner. The
-  // cleanup (clean.h) turns it on.
-  bool position_guarantee = false;
+  // The guarantee on the motion: every kept sample's fitted position P(t_k) within the
+  // tolerance, not only its distance to Q. Where the smoothing of S moved the object along
+  // the path too far from a sample (a sharp stop, a turnaround), S gets a key at the
+  // distance nearest its own that brings P back within the tolerance (see SpaceTimeRules in
+  // fit_graph.h; TrackFit::pinned_samples counts them). On by default: a key moves S only
+  // as far as the tolerance needs, so it carries little of the sample's noise into S. Off,
+  // only the distance to Q is held (and TrackFit still reports the misses).
+  bool position_guarantee = true;
   // The global Ceres refinement of Q after the segmentation (see refine_path.h).
   bool refine_path = true;
   RefinePathOptions refine;
@@ -55,6 +56,14 @@ struct FitOptions {
   // median residual r_m weighs (r_m / r)^2, never less than 0.05; others weigh 1.
   bool residual_weights = true;
   SegmentPathOptions path;  // its tolerance_mm is set from the above
+  // S between samples: no quarter of a sample interval faster than this many times the
+  // largest chord speed of the samples around it (plus the graph tolerance per interval);
+  // where it is, the interval's ends become keys of S. 0 turns the check off.
+  double graph_speed_ratio = 1.5;
+  // A tolerance below this many noise sigmas is one the jitter does not allow: the fit
+  // keeps its rules between samples instead of chasing the noise, so some samples may stay
+  // further than the tolerance from P; TrackFit::low_tolerance says so.
+  double low_tolerance_sigmas = 3.0;
 };
 
 struct FitPiece {
@@ -76,6 +85,23 @@ struct TrackFit {
   double graph_max_error_mm = 0.0;  // largest distance of S from the smoothed samples' s
   int pinned_samples = 0;         // keys of S put at samples' own distances (position_guarantee)
   RefineReport refine;            // summed over all pieces
+  // The guarantee on the motion, measured on the final fit: the largest |P(t_k) - x_k| over
+  // the kept samples, and how many of them are further than the tolerance (none unless the
+  // tolerance is low or position_guarantee is off).
+  double max_space_time_error_mm = 0.0;
+  int64_t space_time_misses = 0;
+  // Between samples: the largest length of Q between consecutive samples over their chord
+  // plus the tolerance (the rule keeps it at most SegmentPathOptions::max_arc_ratio), the
+  // segments split, shortened or reverted to keep that rule, the keys S got for its speed
+  // rule, and S's largest speed over that rule's reference.
+  double max_arc_ratio = 0.0;
+  int repaired_segments = 0;
+  int graph_speed_keys = 0;
+  double max_graph_speed_ratio = 0.0;
+  // The tolerance is below FitOptions::low_tolerance_sigmas noise sigmas (that many sigmas,
+  // in mm): a tolerance the jitter does not allow.
+  bool low_tolerance = false;
+  double low_tolerance_mm = 0.0;
 };
 
 // `rate_hz` and `first_frame` place row i at (first_frame + i) / rate_hz.

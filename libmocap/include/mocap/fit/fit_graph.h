@@ -5,9 +5,13 @@
 // backwards, and between its keys it is smoother than the samples it stays close to.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "mocap/motion/motion_graph.h"
+#include "mocap/motion/motion_path.h"
 #include "mocap/status.h"
 
 namespace mocap {
@@ -24,5 +28,42 @@ struct GraphFitReport {
 Result<MotionGraph> FitGraph(const std::vector<double>& times_s, const std::vector<double>& distances_mm,
                              double tolerance_mm, const std::vector<int>& initial_knots,
                              GraphFitReport* report = nullptr);
+
+// The rules a motion (Q, S) keeps at and between its samples, checked after S is fitted.
+struct SpaceTimeRules {
+  // |P(t_k) - x_k| <= tolerance_mm at every sample: where P misses, S gets a key at the
+  // distance nearest to its own that brings P within `pin_fraction` of the tolerance of
+  // the sample (on the way to the sample's closest point on Q, which is within the
+  // tolerance), its neighbours moved out of the way so S stays non-decreasing; up to
+  // `passes` passes, then the misses left are keyed at the closest points themselves.
+  // Off: only the graph tolerance of FitGraph.
+  bool position_guarantee = true;
+  double tolerance_mm = 1.0;
+  double pin_fraction = 0.95;
+  int passes = 6;
+  // S between samples: over each quarter of a sample interval, S's mean speed at most
+  // `speed_ratio` times the largest chord speed |x_{j+1} - x_j| / (t_{j+1} - t_j) of the
+  // interval and its two neighbours on either side; where it is faster, both ends of the
+  // interval become keys. 0 turns the check off.
+  double speed_ratio = 1.5;
+};
+
+struct SpaceTimeReport {
+  int pinned_samples = 0;     // keys put where P(t_k) missed its sample
+  int speed_keys = 0;         // keys put where S was too fast between samples
+  double max_error_mm = 0.0;  // largest |P(t_k) - x_k| of the final motion
+  int64_t misses = 0;         // samples with |P(t_k) - x_k| > tolerance_mm
+  double max_speed_ratio = 0.0;  // largest S speed over the rule's reference speed
+};
+
+// FitGraph, then the rules above on the motion (path, S): `samples_mm` and `times_s` the
+// samples (one row per time), `distances_mm` the non-decreasing distances S is fitted to,
+// `closest_mm` each sample's own closest-point distance along the path (within the
+// tolerance of the sample), `knots` the initial knots.
+Result<MotionGraph> FitGraphInSpaceTime(const MotionPath& path, const Eigen::MatrixX3d& samples_mm,
+                                        const std::vector<double>& times_s, std::vector<double> distances_mm,
+                                        const std::vector<double>& closest_mm, double graph_tolerance_mm,
+                                        std::vector<int> knots, const SpaceTimeRules& rules,
+                                        GraphFitReport* report = nullptr, SpaceTimeReport* space_time = nullptr);
 
 }  // namespace mocap
