@@ -1,7 +1,9 @@
 // mocap fit IN -o OUT.json [--marker NAME]... [--tolerance-mm X] [--max-gap-s S]
 //           [--resampled OUT2] [--graph-tolerance-mm X] [--no-refine]
 //           [--forward-differenced-graph] [--time-parameters]
-// Fits every marker (or those named) to motions (Q, S) and writes the curves as JSON; with
+// Fits every marker (or those named) to motions (Q, S) and writes the curves as JSON, with
+// the guarantee on each motion (space_time: the largest |P(t_i) - x_i|, the samples beyond
+// the tolerance, and a warning when the tolerance is finer than the jitter); with
 // --resampled, also the positions P(t) at the input's frame times, in any writable format.
 #include <algorithm>
 #include <chrono>
@@ -115,12 +117,32 @@ int RunFit(const FitArgs& args) {
                        {"refinement", {{"cost_before_mm2", fit->refine.cost_before},
                                        {"cost_after_mm2", fit->refine.cost_after},
                                        {"solver_iterations", fit->refine.solver_iterations},
-                                       {"reverted_segments", fit->refine.reverted_segments}}},
+                                       {"reverted_segments", fit->refine.reverted_segments},
+                                       {"loop_reverted_segments", fit->refine.loop_reverted_segments}}},
+                       {"space_time", {{"max_error_mm", fit->max_space_time_error_mm},
+                                       {"misses", fit->space_time_misses},
+                                       {"pinned_samples", fit->pinned_samples},
+                                       {"max_arc_ratio", fit->max_arc_ratio},
+                                       {"repaired_segments", fit->repaired_segments},
+                                       {"graph_speed_keys", fit->graph_speed_keys},
+                                       {"low_tolerance", fit->low_tolerance}}},
                        {"outlier_frames", outliers},
                        {"pieces", pieces}});
     fmt::print(stderr, "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max error {:.2f} mm, {} outliers, {} pieces\n",
                track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->graph_keys, fit->max_error_mm,
                fit->outliers.size(), fit->pieces.size());
+    // The guarantee on the motion, and a tolerance the jitter does not allow.
+    if (fit->low_tolerance) {
+      fmt::print(stderr,
+                 "mocap fit: warning: marker '{}': the tolerance {:.3g} mm is below {:.3g} noise sigmas ({:.3g} mm), "
+                 "finer than the jitter allows: Q and S keep their rules between samples instead of chasing the noise; "
+                 "{} of {} samples are further than the tolerance from P(t) (at most {:.3g} mm)\n",
+                 track.name, fit->tolerance_mm, options.low_tolerance_sigmas, fit->low_tolerance_mm, fit->space_time_misses,
+                 track.ValidCount() - static_cast<int64_t>(fit->outliers.size()), fit->max_space_time_error_mm);
+    } else if (fit->space_time_misses > 0) {
+      fmt::print(stderr, "mocap fit: warning: marker '{}': {} samples are further than the tolerance {:.3g} mm from P(t) (at most {:.3g} mm)\n",
+                 track.name, fit->space_time_misses, fit->tolerance_mm, fit->max_space_time_error_mm);
+    }
     Track fitted;
     fitted.name = track.name;
     fitted.positions_mm = ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
@@ -164,7 +186,7 @@ Command AddFit(CLI::App& app) {
   sub->add_option("input", args->input, "Input take")->required();
   sub->add_option("-o,--output", args->output, "The fitted curves as JSON (schema in the README)")->required();
   sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
-  sub->add_option("--tolerance-mm", args->tolerance_mm, "Max distance from a sample to Q (default: from the noise)")
+  sub->add_option("--tolerance-mm", args->tolerance_mm, "Max distance from a sample to its fitted position P(t) (default: from the noise; below 3 sigmas warned about)")
       ->check(FiniteNonNegative());
   sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long (default 0.5 s)")->check(FiniteNonNegative());
   sub->add_option("--resampled", args->resampled, "Also write P(t) at the input's frames (format from the extension)");
