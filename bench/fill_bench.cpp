@@ -15,8 +15,9 @@
 // default btk_Gait.c3d).
 //
 // The folder: $MOCAP_CAPTURE_DIR, else ../shared/data/capture beside the project (skipped
-// with a message when absent). $MOCAP_FILL_SEED and $MOCAP_FILL_GAPS_PER_LENGTH (default 2)
-// change the sites.
+// with a message when absent). $MOCAP_FILL_SEED, $MOCAP_FILL_GAPS_PER_LENGTH (default 2)
+// and $MOCAP_FILL_CONCURRENT (the share of markers gapped at any frame, default 0.15; 0:
+// no limit, every marker punched at once) change the sites.
 #include <algorithm>
 #include <cctype>
 #include <cstdio>

@@ -5,10 +5,12 @@
 // was not removed as a spike stays within the reported tolerance.
 #include "mocap/clean/clean.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "c3d_facts.h"
@@ -157,6 +159,107 @@ TEST(CleanRealFiles, EveryOtherFormatCleans) {
       for (const Track& t : r->take.tracks) EXPECT_EQ(t.ValidCount(), t.FrameCount()) << t.name;
     }
   }
+}
+
+
+// A rigid body of four markers tumbling and travelling; marker 0 loses 30 frames.
+Take RigidTake() {
+  Take take;
+  take.frame_rate_hz = 100.0;
+  const Eigen::Vector3d locals[] = {{40, -20, 60}, {0, 0, 0}, {120, 10, -30}, {-30, 140, 20}, {20, 60, 110}};
+  for (int k = 0; k < 5; ++k) {
+    Track t;
+    t.name = "m" + std::to_string(k);
+    t.positions_mm.resize(300, 3);
+    for (int64_t i = 0; i < 300; ++i) {
+      const double time = static_cast<double>(i) / 100.0;
+      const Eigen::Matrix3d r = Eigen::AngleAxisd(1.1 * time, Eigen::Vector3d(0.2, 0.6, 0.77).normalized()).toRotationMatrix();
+      t.positions_mm.row(i) = (r * locals[k] + Eigen::Vector3d(400.0 * time, 100.0 * std::sin(2.0 * time), 950.0)).transpose();
+    }
+    take.tracks.push_back(t);
+  }
+  return take;
+}
+
+TEST(CleanFills, ARigidSetCarriesAGappedMarkerAndTheReportSaysHow) {
+  const Take truth = RigidTake();
+  Take in = truth;
+  for (int64_t i = 120; i < 150; ++i) in.tracks[0].positions_mm.row(i).setConstant(std::nan(""));
+  const CleanResult r = CleanTake(in).value();
+  const MarkerCleanReport& m = r.report.markers[0];
+  ASSERT_EQ(m.fills.size(), 1u);
+  EXPECT_EQ(m.fills[0].rows.first, 120);
+  EXPECT_EQ(m.fills[0].rows.last, 149);
+  EXPECT_EQ(m.fills[0].method, FillMethod::kRigid);
+  EXPECT_EQ(m.fills[0].partners.size(), 4u);
+  EXPECT_EQ(r.report.rigid_fills, 1);
+  EXPECT_EQ(r.report.space_time_fills, 0);
+  // The output in the gap is within the marker's tolerance of the truth.
+  for (int64_t i = 120; i < 150; ++i) {
+    EXPECT_LE((r.take.tracks[0].positions_mm.row(i) - truth.tracks[0].positions_mm.row(i)).norm(), m.tolerance_mm + 1e-9) << i;
+  }
+  // Without rigid fills, a space-time fill.
+  CleanOptions o;
+  o.fill.rigid = false;
+  const CleanResult s = CleanTake(in, o).value();
+  ASSERT_EQ(s.report.markers[0].fills.size(), 1u);
+  EXPECT_EQ(s.report.markers[0].fills[0].method, FillMethod::kSpaceTime);
+}
+
+TEST(CleanFills, PointsThatAreNotMarkersAreCarriedThroughUntouched) {
+  Take in = RigidTake();
+  // A joint moment with a spike and a gap: neither is touched.
+  Track moment = in.tracks[1];
+  moment.name = "LHipMoment";
+  moment.kind = PointKind::kMoment;
+  moment.positions_mm(100, 0) += 5000.0;
+  moment.positions_mm.row(200).setConstant(std::nan(""));
+  in.tracks.push_back(moment);
+  const CleanResult r = CleanTake(in).value();
+  const Track& out = r.take.tracks.back();
+  for (int64_t i = 0; i < out.FrameCount(); ++i) {
+    if (i == 200) {
+      EXPECT_FALSE(out.IsValid(i));
+      continue;
+    }
+    EXPECT_EQ(out.positions_mm.row(i), moment.positions_mm.row(i)) << i;
+  }
+  EXPECT_EQ(r.report.non_marker_points, 1);
+  EXPECT_EQ(r.report.markers.back().kind, PointKind::kMoment);
+  EXPECT_FALSE(r.report.markers.back().fitted);
+  EXPECT_EQ(r.report.gaps_found, 0) << "the moment's gap is not a marker's";
+  // At another rate, linear in time between its samples.
+  CleanOptions o;
+  o.rate_hz = 200.0;
+  const CleanResult half = CleanTake(in, o).value();
+  const Track& h = half.take.tracks.back();
+  ASSERT_EQ(h.FrameCount(), 599);
+  EXPECT_NEAR(h.positions_mm(21, 1), 0.5 * (moment.positions_mm(10, 1) + moment.positions_mm(11, 1)), 1e-9);
+  EXPECT_FALSE(h.IsValid(399)) << "next to the gap at input row 200";
+}
+
+TEST(CleanRealFiles, ABvhReportCountsOnlyWhatReachesTheFile) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const Take in = ReadTake(testing::CapturePath("cmu_131_01.bvh")).value().take;
+  const CleanResult r = CleanTake(in).value();
+  int64_t root_outliers = 0, root_filled = 0;
+  for (size_t k = 0; k < in.tracks.size(); ++k) {
+    const MarkerCleanReport& m = r.report.markers[k];
+    const bool root = std::any_of(in.bvh->joints.begin(), in.bvh->joints.end(),
+                                  [&](const BvhJoint& j) { return j.name == m.name && j.parent < 0; });
+    EXPECT_EQ(m.findings_only, !root) << m.name;
+    if (!root) {
+      // Unchanged in the take that is written.
+      EXPECT_TRUE(r.take.tracks[k].positions_mm == in.tracks[k].positions_mm) << m.name;
+      EXPECT_TRUE(m.gaps_filled.empty()) << m.name;
+    } else {
+      root_outliers += static_cast<int64_t>(m.outliers.size());
+      for (const FrameRange& g : m.gaps_filled) root_filled += g.size();
+    }
+  }
+  EXPECT_EQ(r.report.outliers, root_outliers);
+  EXPECT_EQ(r.report.frames_filled, root_filled);
+  EXPECT_GT(r.report.findings_outliers + r.report.findings_gaps, 0) << "cmu_131_01 has spikes on its joints";
 }
 
 }  // namespace

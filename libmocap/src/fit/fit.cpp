@@ -66,10 +66,11 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int h
     y.clear();
     int before = 0, after = 0;
     for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
-      if (k == i || !track.IsValid(k) || std::binary_search(excluded.begin(), excluded.end(), k)) continue;
+      if (k == i || !track.IsValid(k)) continue;
+      (k < i ? before : after) += 1;  // the sample's own neighbours, other candidates included
+      if (std::binary_search(excluded.begin(), excluded.end(), k)) continue;
       x.push_back(static_cast<double>(k));
       y.push_back(track.positions_mm.row(k).transpose());
-      (k < i ? before : after) += 1;
     }
     // Only between neighbours: next to a gap or a take's end the quadratic would be
     // extrapolated, and in fast motion that misses a good sample by far more than a spike
