@@ -8,6 +8,7 @@ add_library(mocap
   src/motion/resample.cpp
   src/take/take.cpp
   src/take/limits.cpp
+  src/take/resample_linear.cpp
   src/io/atomic_file.cpp
   src/io/output_files.cpp
   src/io/temporary_file.cpp
@@ -19,6 +20,7 @@ add_library(mocap
   src/io/bvh.cpp
   src/io/vicon_csv.cpp
   src/io/c3d/parameters.cpp
+  src/io/c3d/point_kinds.cpp
   src/io/c3d/read.cpp
   src/io/c3d/write.cpp
   src/take/c3d_record.cpp

@@ -6,7 +6,7 @@ set(mocap_tests
   bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file c3d trc
   vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean plot
-  sample_take tool safety fill_harness)
+  sample_take tool safety fill_harness point_kind quantum)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)

@@ -13,4 +13,5 @@
 #include "mocap/motion/motion_path.h"
 #include "mocap/motion/resample.h"
 #include "mocap/status.h"
+#include "mocap/take/resample_linear.h"
 #include "mocap/take/take.h"

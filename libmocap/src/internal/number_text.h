@@ -48,4 +48,54 @@ inline std::optional<double> ParseFiniteDouble(std::string_view s) {
   return value;
 }
 
+// The power of ten of the last significant printed digit of a number that parsed:
+// "12.345" -> -3, "120" -> 0, "1.55e-3" -> -5, "2E+2" -> 2. Zeros that end the decimals are
+// padding, not digits ("596.881230" -> -5: a writer that prints six decimals of data rounded
+// to five), so the step in which the value was rounded is 10^that. Only looks at the
+// characters, so it costs less than the parse itself.
+inline int LastDigitExponent(std::string_view s) {
+  int exponent = 0;
+  size_t end = s.size();
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == 'e' || s[i] == 'E') {
+      std::string_view e = s.substr(i + 1);
+      if (!e.empty() && e.front() == '+') e.remove_prefix(1);
+      int value = 0;
+      const auto r = std::from_chars(e.data(), e.data() + e.size(), value);
+      if (r.ec == std::errc()) exponent = value;
+      end = i;
+      break;
+    }
+  }
+  const size_t point = s.substr(0, end).find('.');
+  if (point != std::string_view::npos) {
+    size_t last = end;  // one past the last decimal that is not a padding zero
+    while (last > point + 1 && s[last - 1] == '0') --last;
+    exponent -= static_cast<int>(last - point - 1);
+  }
+  return exponent;
+}
+
+// 10^exponent of a unit worth `unit_mm`, in mm: the step of text printed to that digit.
+// The exponent is held to [-300, 300] so that the result stays finite and non-zero; up to
+// 22 in magnitude the power is exact, so the step is correctly rounded (0.001 m is 1 mm).
+inline double DigitStepMm(int exponent, double unit_mm) {
+  const int k = exponent < -300 ? 300 : exponent > 300 ? 300 : (exponent < 0 ? -exponent : exponent);
+  double p = 1.0;
+  for (int i = 0; i < k; ++i) p *= 10.0;
+  return exponent < 0 ? unit_mm / p : unit_mm * p;
+}
+
+// The smallest printed step seen among a track's numbers, as a power of ten.
+struct DigitStep {
+  static constexpr int kNone = 1 << 30;
+  int exponent = kNone;
+  void See(std::string_view number) {
+    const int e = LastDigitExponent(number);
+    if (e < exponent) exponent = e;
+  }
+  // In mm, for numbers in units of `unit_mm`; 0 when no number was seen.
+  double Mm(double unit_mm) const { return exponent == kNone ? 0.0 : DigitStepMm(exponent, unit_mm); }
+};
+
 }  // namespace mocap::internal

@@ -26,6 +26,7 @@ using internal::TrimSpaces;
 constexpr char kRateKey[] = "frame_rate_hz";
 constexpr char kUnitsKey[] = "units";
 constexpr char kOffsetKey[] = "csv.time_offset_s";
+constexpr char kPointKindKey[] = "point_kind";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Bounds that keep every number the reader derives (times, frame numbers, sizes) finite,
 // exact in a double and far from overflow.
@@ -185,6 +186,12 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
   std::optional<double> rate;
   std::optional<CsvUnits> file_units;
   std::optional<size_t> units_property;  // where the units comment's property is
+  struct KindLine {
+    PointKind kind;
+    std::string name;
+    size_t line;
+  };
+  std::vector<KindLine> kind_lines;  // "# point_kind: moment LHipMoment"
   bool have_header = false;
   while (lines.Next(&line)) {
     const std::string_view trimmed = TrimSpaces(line);
@@ -220,6 +227,17 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
       }
       units_property = take.properties.size();
       take.properties.emplace_back(key, CsvUnitsName(*file_units));
+    } else if (key == kPointKindKey) {
+      const size_t space = value.find(' ');
+      const std::optional<PointKind> kind = ParsePointKind(value.substr(0, space));
+      const std::string name(space == std::string::npos ? std::string_view() : TrimSpaces(std::string_view(value).substr(space)));
+      if (!kind || *kind == PointKind::kMarker || name.empty()) {
+        return ParseError(source, lines.number(),
+                          "expected a kind (angle, force, moment, power, scalar, reaction or other) and "
+                          "a column name after '# point_kind:', as in '# point_kind: moment LHipMoment', "
+                          "found " + Quote(value));
+      }
+      kind_lines.push_back({*kind, name, lines.number()});
     } else if (key != kOffsetKey) {  // the offset is the time column's, found again below
       take.properties.emplace_back(key, value);
     }
@@ -254,9 +272,25 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
   }
   const double to_mm = MmPerUnit(units);
   const std::string units_name = CsvUnitsName(units);
+  // Columns that point_kind lines name are not markers: their numbers are kept as they are
+  // (degrees, N, Nmm, W), whatever the units.
+  std::vector<PointKind> kinds(columns.markers.size(), PointKind::kMarker);
+  for (const KindLine& k : kind_lines) {
+    bool found = false;
+    for (size_t m = 0; m < columns.markers.size(); ++m) {
+      if (columns.markers[m].name == k.name) kinds[m] = k.kind, found = true;
+    }
+    if (!found) {
+      out.warnings.push_back(source + ":" + std::to_string(k.line) + ": '# point_kind:' names " + Quote(k.name) +
+                             ", which no column of the header (line " + std::to_string(header_line) + ") has");
+    }
+  }
+  std::vector<double> factors(columns.markers.size());
+  for (size_t m = 0; m < factors.size(); ++m) factors[m] = kinds[m] == PointKind::kMarker ? to_mm : 1.0;
 
   // The rows.
   Rows rows;
+  std::vector<internal::DigitStep> steps(columns.markers.size());  // each marker's printed step
   size_t partial_samples = 0, first_partial_line = 0;
   while (lines.Next(&line)) {
     if (TrimSpaces(line).empty()) continue;
@@ -300,7 +334,8 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     }
     rows.times.push_back(*t);
     rows.lines.push_back(at);
-    for (const internal::CsvMarkerColumns& m : columns.markers) {
+    for (size_t k = 0; k < columns.markers.size(); ++k) {
+      const internal::CsvMarkerColumns& m = columns.markers[k];
       double xyz[3];
       int missing = 0;
       for (int a = 0; a < 3; ++a) {
@@ -316,12 +351,13 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
                             field_name(m.xyz[a]) + ": expected a number in " + units_name +
                                 ", an empty field or NaN, found " + Quote(field));
         }
-        xyz[a] = *v * to_mm;
+        xyz[a] = *v * factors[k];
         if (!std::isfinite(xyz[a])) {
           return ParseError(source, at,
                             field_name(m.xyz[a]) + ": " + std::string(field) + " " + units_name +
                                 " is out of range in mm");
         }
+        steps[k].See(field);
       }
       if (missing > 0 && missing < 3) {
         if (partial_samples++ == 0) first_partial_line = at;
@@ -400,9 +436,12 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
   size_t stride = 0;
   for (const internal::CsvMarkerColumns& m : columns.markers) stride += m.residual ? 4 : 3;
   size_t offset = 0;
-  for (const internal::CsvMarkerColumns& m : columns.markers) {
+  for (size_t k = 0; k < columns.markers.size(); ++k) {
+    const internal::CsvMarkerColumns& m = columns.markers[k];
     Track track;
     track.name = m.name;
+    track.kind = kinds[k];
+    track.quantum_mm = steps[k].Mm(factors[k]);
     track.positions_mm.resize(static_cast<Eigen::Index>(n), 3);
     if (m.residual) track.residuals.resize(static_cast<Eigen::Index>(n));
     for (size_t i = 0; i < n; ++i) {
@@ -452,6 +491,9 @@ std::string FormatCsv(const Take& take) {
     // The coordinates are written in mm, whatever unit the take was read from.
     out += "# " + one_line(key) + ": " + (key == kUnitsKey ? std::string("mm") : one_line(value)) +
            "\n";
+  }
+  for (const Track& t : take.tracks) {
+    if (!t.IsMarker()) out += std::string("# ") + kPointKindKey + ": " + PointKindName(t.kind) + " " + one_line(t.name) + "\n";
   }
   out += "frame,time_s";
   for (const Track& t : take.tracks) {

@@ -23,17 +23,21 @@ Status Unsupported(const std::string& path) {
           path + ": cannot tell the format from the extension '" + ext + "' (" + kSupported + ")"};
 }
 
-// Every coordinate within kMaxCoordinateMm (gaps aside).
+// Every coordinate within kMaxCoordinateMm (gaps aside). The other kinds of point hold
+// their own units; the same bound keeps their numbers and squares finite.
 Status CheckCoordinates(const Take& take, const std::string& path) {
   for (const Track& t : take.tracks) {
     for (Eigen::Index i = 0; i < t.positions_mm.rows(); ++i) {
       for (int c = 0; c < 3; ++c) {
         const double v = t.positions_mm(i, c);
         if (std::isfinite(v) && std::abs(v) > kMaxCoordinateMm) {
-          return Status(ErrorCode::kParseError, path + ": marker '" + t.name + "', frame " +
-                                                    std::to_string(take.first_frame + take.frame_number_base + i) + ": coordinate " +
-                                                    internal::NumberText(v) + " mm is beyond +-" +
-                                                    internal::NumberText(kMaxCoordinateMm) + " mm, larger than any capture volume");
+          const std::string bound = internal::NumberText(kMaxCoordinateMm);
+          return Status(ErrorCode::kParseError,
+                        path + ": " + PointKindName(t.kind) + " '" + t.name + "', frame " +
+                            std::to_string(take.first_frame + take.frame_number_base + i) +
+                            (t.IsMarker() ? ": coordinate " + internal::NumberText(v) + " mm is beyond +-" + bound +
+                                                " mm, larger than any capture volume"
+                                          : ": value " + internal::NumberText(v) + " is beyond +-" + bound));
         }
       }
     }
@@ -107,6 +111,20 @@ Result<std::string> FormatTake(const Take& take, const std::string& path, std::v
     bytes = FormatBvh(take);
   }
   if (!bytes.ok()) return Status(bytes.status().code(), path + ": cannot write: " + bytes.status().message());
+  if (format == TakeFormat::kTrc && warnings != nullptr) {
+    // TRC holds markers only: the other points go in as marker columns, values as read.
+    std::string names;
+    size_t count = 0;
+    for (const Track& t : take.tracks) {
+      if (t.IsMarker()) continue;
+      if (count++ < 4) names += std::string(names.empty() ? "" : ", ") + "'" + t.name + "' (" + PointKindName(t.kind) + ")";
+    }
+    if (count > 0) {
+      warnings->push_back(std::to_string(count) + " points that are not markers (" + names + (count > 4 ? ", ..." : "") +
+                          ") are written as marker columns with their values as read; TRC has no place for a "
+                          "point's kind, so they read back as markers");
+    }
+  }
   return bytes;
 }
 

@@ -109,6 +109,7 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   const size_t markers = labels.size();
   std::vector<double> times, coords;
   std::vector<size_t> row_lines;
+  std::vector<internal::DigitStep> steps(markers);  // each marker's printed step
   size_t short_rows = 0, long_rows = 0, first_long = 0;
   while (lines.Next(&line)) {
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, delimiter);
@@ -125,7 +126,7 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     row_lines.push_back(lines.number());
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
-      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz)) {
+      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m])) {
         return Error(source, lines.number(), *e);
       }
       coords.insert(coords.end(), xyz, xyz + 3);
@@ -231,6 +232,7 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   for (size_t m = 0; m < markers; ++m) {
     Track t;
     t.name = labels[m];
+    t.quantum_mm = steps[m].Mm(to_mm);
     t.positions_mm.setConstant(frames, 3, kNaN);
     for (size_t i = 0; i < rows; ++i) {
       if (frame_of[i] == kSkipped) continue;
@@ -286,9 +288,10 @@ std::string FormatTrc(const Take& take, const std::string& file_name) {
     AppendShortest(&out, take.Time(i));
     for (const Track& t : take.tracks) {
       const bool valid = t.IsValid(i);
+      const double unit = t.IsMarker() ? to_mm : 1.0;  // other kinds are not lengths
       for (int a = 0; a < 3; ++a) {
         out += '\t';
-        if (valid) AppendShortest(&out, t.positions_mm(i, a) / to_mm);
+        if (valid) AppendShortest(&out, t.positions_mm(i, a) / unit);
       }
     }
     out += '\n';

@@ -76,6 +76,7 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
 
   const size_t markers = labels.size();
   std::vector<double> coords;
+  std::vector<internal::DigitStep> steps(markers);  // each marker's printed step
   int64_t first_frame = 0, frames = 0;
   while (lines.Next(&line)) {
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
@@ -91,7 +92,7 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
     }
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
-      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz)) {
+      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m])) {
         return Error(source, lines.number(), *e);
       }
       coords.insert(coords.end(), xyz, xyz + 3);
@@ -107,6 +108,7 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
   for (size_t m = 0; m < markers; ++m) {
     Track t;
     t.name = labels[m];
+    t.quantum_mm = steps[m].Mm(to_mm);
     t.positions_mm.resize(frames, 3);
     for (int64_t i = 0; i < frames; ++i) {
       const double* v = &coords[(static_cast<size_t>(i) * markers + m) * 3];

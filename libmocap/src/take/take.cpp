@@ -22,6 +22,14 @@ const char* PointKindName(PointKind kind) {
   return "other";
 }
 
+std::optional<PointKind> ParsePointKind(std::string_view name) {
+  for (PointKind k : {PointKind::kMarker, PointKind::kAngle, PointKind::kForce, PointKind::kMoment, PointKind::kPower,
+                      PointKind::kScalar, PointKind::kReaction, PointKind::kOther}) {
+    if (name == PointKindName(k)) return k;
+  }
+  return std::nullopt;
+}
+
 int64_t Track::ValidCount() const {
   int64_t n = 0;
   for (int64_t i = 0; i < FrameCount(); ++i) n += IsValid(i) ? 1 : 0;

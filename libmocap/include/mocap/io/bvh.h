@@ -11,7 +11,8 @@
 // written back exactly). 'Frame Time' must give a frame rate in (0, 1e6] Hz; 'Frames' is
 // only compared with the rows. Writing puts back the skeleton and every rotation exactly as
 // written; the root position channels follow the root track (unchanged values keep their
-// original text).
+// original text). Track::quantum_mm is 0: the tracks are computed world positions, not
+// numbers the file printed.
 #pragma once
 
 #include <string>

@@ -29,6 +29,15 @@
 //     rate must be finite and within that range (kMaxFrameRateHz), else an error.
 //   - Frame counts beyond the data: the complete frames held (see allow_truncated); counts
 //     never size an allocation beyond the bytes present.
+// Points that are not markers: the labels listed in POINT:ANGLES, FORCES, MOMENTS, POWERS,
+// SCALARS or REACTIONS (trimmed; also lists declared in POINT:TYPE_GROUPS, and points whose
+// own POINT:UNITS entry is not a length) get that Track::kind. Their positions_mm hold the
+// file's numbers untouched by the length units (a float as stored, an integer times
+// |POINT:SCALE|): degrees stay degrees, Nmm stay Nmm, whatever POINT:UNITS says. The writer
+// stores them back as they are, so they round-trip bit for bit, and keeps those lists as
+// read while they agree with the tracks' kinds (else it rewrites them from the kinds).
+// Track::quantum_mm is |POINT:SCALE| in mm for an integer file (in the quantity's own units
+// for the other kinds) and 0 for a float file.
 // Labels are bytes: kept exactly as stored (Latin-1, UTF-8 or anything else) and written back
 // the same; nothing is transcoded.
 // Everything else (parameters, analog samples, header events, camera masks, processor and

@@ -2,6 +2,8 @@
 //
 //   # frame_rate_hz: 120            (optional comment lines "# key: value" before the header)
 //   # units: mm                     (optional: m, cm or mm; mm when absent)
+//   # point_kind: moment LHipMoment (optional, one per column set that is not a marker:
+//                                    its numbers are read as they are, not as lengths)
 //   frame,time_s,LASI_x,LASI_y,LASI_z,LASI_residual,RASI_x,...
 //   0,0,12.5,-3,950.25,0.8,...
 //
@@ -18,6 +20,9 @@
 // origin; the frame column, when there is one, must count up by one from any first number.
 // Positions are mm inside the library, converted from the file's units at read. A gap is an
 // empty field or NaN (any spelling). Other comment lines are kept as the take's properties.
+// Track::quantum_mm is the step of the printed digits, as for TRC (trc.h): 10^-d of the
+// units read in, in mm, for the most decimals d among the marker's x, y, z (trailing zeros
+// not counted).
 #pragma once
 
 #include <optional>

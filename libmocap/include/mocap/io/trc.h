@@ -17,6 +17,10 @@
 // 100,000) and 10 million gap samples beyond 16 times the samples held, so a jumping Time
 // column cannot size the take. Units m, cm and mm convert to mm; the header's other fields
 // are kept as the take's properties ("trc.CameraRate", ...) and written back.
+// Track::quantum_mm is the step of the printed digits: 10^-d units in mm for the most
+// decimals d among the marker's numbers (zeros that end the decimals are padding and do
+// not count; with an exponent, the mantissa's last digit times its power of ten), 0 for a
+// marker without numbers. Every point is a marker.
 #pragma once
 
 #include <string>

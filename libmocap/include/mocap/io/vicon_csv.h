@@ -9,6 +9,7 @@
 // blank line or the end of the file. Labels keep their "Subject:" prefix, as in Nexus's C3D.
 // Read only: takes are written in mocap's own CSV layout (csv.h). ParseCsv and ReadCsv hand
 // such a text to ParseViconCsv. Rates from 0.001 Hz to 1 MHz, frame numbers up to 1e9.
+// Track::quantum_mm is the step of the printed digits, as for TRC (trc.h).
 #pragma once
 
 #include <string>

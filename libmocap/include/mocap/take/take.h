@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -24,6 +25,8 @@ namespace mocap {
 enum class PointKind { kMarker, kAngle, kForce, kMoment, kPower, kScalar, kReaction, kOther };
 // "marker", "angle", "force", "moment", "power", "scalar", "reaction", "other".
 const char* PointKindName(PointKind kind);
+// The kind PointKindName gives that name (exactly), or nothing.
+std::optional<PointKind> ParsePointKind(std::string_view name);
 
 struct Track {
   std::string name;
@@ -31,9 +34,11 @@ struct Track {
   // The step (mm) in which the source file stored this track's coordinates: a C3D integer
   // file's scale factor, 10^-d of the units for a text file printed with d decimals; 0 when
   // unknown or practically continuous (floats). A floor for the noise estimate: samples
-  // rounded to a step q carry at least q / sqrt(12) of noise.
+  // rounded to a step q carry at least q / sqrt(12) of noise. For a point that is not a
+  // marker it is in that quantity's own units, as its values are.
   double quantum_mm = 0.0;
-  // #frames by 3, mm. A row with any non-finite coordinate is a gap.
+  // #frames by 3, mm (for a point that is not a marker, the file's values in their own
+  // units: degrees, N, Nmm, W). A row with any non-finite coordinate is a gap.
   Eigen::MatrixX3d positions_mm;
   // Empty, or #frames: the capture system's per-sample residual (mm); negative means the
   // system marked the sample invalid. Kept so that writers can put it back.

@@ -16,6 +16,7 @@
 #include "internal/units.h"
 #include "mocap/io/c3d.h"
 #include "parameters.h"
+#include "point_kinds.h"
 
 namespace mocap {
 namespace {
@@ -111,8 +112,11 @@ std::optional<double> Real(const C3dRecord& r, const char* group, const char* na
 struct DecodeLayout {
   int points, channels, samples_per_frame;
   size_t frame_bytes;
-  double to_mm;           // file unit -> mm
-  double residual_step;   // one residual step (and one int16 coordinate step) in mm
+  // Per point: a stored coordinate (a float, or an int16 step) to the track's value. For
+  // markers the length unit goes to mm; the other kinds keep the file's numbers (degrees,
+  // N, Nmm, W: there is no length to convert).
+  const double* coordinate_factor;
+  double residual_step;   // one residual step in mm
   bool unsigned_analog;
 };
 
@@ -133,23 +137,24 @@ void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_
       double* z = t.positions_mm.col(2).data() + f0 + b0;
       double* res = t.residuals.data() + f0 + b0;
       uint8_t* mask = record->camera_masks.col(i).data() + f0 + b0;
+      const double factor = L.coordinate_factor[i];
       const uint8_t* p = bytes + static_cast<size_t>(b0) * L.frame_bytes + static_cast<size_t>(i) * 4 * kWord;
       for (int64_t k = 0; k < bn; ++k, p += L.frame_bytes) {
         double vx, vy, vz;
         int word4;
         if constexpr (kFloat) {
-          vx = LoadF32(p, kProc) * L.to_mm;
-          vy = LoadF32(p + 4, kProc) * L.to_mm;
-          vz = LoadF32(p + 8, kProc) * L.to_mm;
+          vx = LoadF32(p, kProc) * factor;
+          vy = LoadF32(p + 4, kProc) * factor;
+          vz = LoadF32(p + 8, kProc) * factor;
           // The word as a float: its low 16 bits as a signed integer (65535.0 is -1).
           const float w = LoadF32(p + 12, kProc);
           word4 = std::abs(w) <= 2147483647.0f
                       ? static_cast<int16_t>(static_cast<uint16_t>(static_cast<int64_t>(std::lround(w)) & 0xFFFF))
                       : -1;
         } else {
-          vx = LoadI16(p, kProc) * L.residual_step;
-          vy = LoadI16(p + 2, kProc) * L.residual_step;
-          vz = LoadI16(p + 4, kProc) * L.residual_step;
+          vx = LoadI16(p, kProc) * factor;
+          vy = LoadI16(p + 2, kProc) * factor;
+          vz = LoadI16(p + 4, kProc) * factor;
           word4 = LoadI16(p + 6, kProc);
         }
         if (word4 >= 0) {
@@ -483,19 +488,28 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   take.first_frame = first_frame_number > 0 ? first_frame_number - 1 : 0;
   take.frame_number_base = 1;
   take.source_format = "C3D";
+  // Kinds: the labels that POINT:ANGLES, FORCES, ... list are not markers (point_kinds.h).
+  const std::vector<PointKind> kinds = internal::C3dPointKinds(record, labels);
+  // Integer files store multiples of |POINT:SCALE| (in POINT:UNITS for markers, in the
+  // quantity's own units for the others); float files store practically continuous values.
+  const double step = std::abs(scale);
+  std::vector<double> factors(static_cast<size_t>(points));
   take.tracks.resize(static_cast<size_t>(points));
   for (int i = 0; i < points; ++i) {
     Track& t = take.tracks[static_cast<size_t>(i)];
     t.name = labels[static_cast<size_t>(i)];
+    t.kind = kinds[static_cast<size_t>(i)];
+    const double unit = t.IsMarker() ? record.unit_to_mm : 1.0;
+    factors[static_cast<size_t>(i)] = record.float_storage ? unit : step * unit;
+    t.quantum_mm = record.float_storage ? 0.0 : step * unit;
     t.positions_mm.resize(frames, 3);
     t.residuals.resize(frames);
   }
   record.camera_masks.resize(frames, points);
   record.analog.resize(frames * samples_per_frame, channels);
 
-  const DecodeLayout layout{static_cast<int>(points), channels,
-                            samples_per_frame,        frame_bytes,
-                            record.unit_to_mm,        std::abs(scale) * record.unit_to_mm,
+  const DecodeLayout layout{static_cast<int>(points), channels,       samples_per_frame,
+                            frame_bytes,                 factors.data(), step * record.unit_to_mm,
                             unsigned_analog};
   // Read in chunks of about 4 MB, so memory stays near the size of the decoded data.
   const int64_t chunk_frames = std::max<int64_t>(1, static_cast<int64_t>((4u << 20) / std::max<size_t>(frame_bytes, 1)));

@@ -8,6 +8,7 @@
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/c3d.h"
 #include "parameters.h"
+#include "point_kinds.h"
 
 namespace mocap {
 namespace {
@@ -143,12 +144,16 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
     r.EnsureGroup("POINT", "3-D point parameters");
   }
   const double to_mm = r.unit_to_mm;
+  // A track's value per stored unit: markers are in mm and stored in POINT:UNITS; the other
+  // kinds hold the file's own numbers (see c3d.h) and are stored as they are.
+  auto per_unit = [&](const Track& t) { return t.IsMarker() ? to_mm : 1.0; };
 
   // Scale: keep the file's where it still fits; otherwise the largest coordinate / 32000.
   double max_abs = 0.0;
   for (const Track& t : take.tracks) {
+    const double unit = per_unit(t);
     for (int64_t f = 0; f < frames; ++f) {
-      if (t.IsValid(f)) max_abs = std::max(max_abs, t.positions_mm.row(f).cwiseAbs().maxCoeff() / to_mm);
+      if (t.IsValid(f)) max_abs = std::max(max_abs, t.positions_mm.row(f).cwiseAbs().maxCoeff() / unit);
     }
   }
   double scale = std::abs(r.point_scale);
@@ -198,6 +203,7 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   SetReal(&r, "POINT", "RATE", static_cast<float>(take.frame_rate_hz));
   SetText(&r, "POINT", "UNITS", r.units);
   SetLabels(&r, labels);
+  internal::SetC3dKindLists(take.tracks, &r);
   if (r.Find("POINT", "DATA_START") == nullptr) SetCount(&r, "POINT", "DATA_START", 0);
 
   // The parameter section's size does not depend on DATA_START's value: serialise once to
@@ -266,7 +272,8 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
         const int steps = std::clamp(static_cast<int>(std::lround(residual / residual_unit)), 0, 255);
         const int mask = masks_fit ? (r.camera_masks(f, i) & 0x7F) : 0;
         word4 = static_cast<int16_t>((mask << 8) | steps);
-        for (int a = 0; a < 3; ++a) xyz[a] = t.positions_mm(f, a) / to_mm;
+        const double unit = per_unit(t);
+        for (int a = 0; a < 3; ++a) xyz[a] = t.positions_mm(f, a) / unit;
       }
       if (float_storage) {
         for (int a = 0; a < 3; ++a) StoreF32(p + 4 * a, static_cast<float>(xyz[a]), proc);
@@ -276,7 +283,7 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
           const double q = std::round(xyz[a] / scale);
           if (q < -32768.0 || q > 32767.0) {
             return Status(ErrorCode::kInvalidArgument,
-                          "marker '" + t.name + "' frame " + std::to_string(first + f) +
+                          std::string(PointKindName(t.kind)) + " '" + t.name + "' frame " + std::to_string(first + f) +
                               ": a coordinate does not fit 16 bits at POINT:SCALE " +
                               internal::Readable(scale) + "; write with float storage");
           }
