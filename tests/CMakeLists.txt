@@ -6,7 +6,7 @@ set(mocap_tests
   bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file c3d trc
   vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean plot
-  sample_take tool safety fill_harness point_kind quantum)
+  sample_take tool safety fill_harness point_kind quantum point_tool)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -18,6 +18,8 @@ endforeach()
 add_dependencies(tool_test mocap_tool)
 target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(safety_test mocap_tool)
+add_dependencies(point_tool_test mocap_tool)
+target_link_libraries(point_tool_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(safety_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(sample_take_test generate_sample_take)
 # The gap-fill harness (also built into bench/fill_bench).

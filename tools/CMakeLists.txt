@@ -11,6 +11,7 @@ add_library(mocap_jobs STATIC
   mocap/json_text.cpp
   mocap/output_plan.cpp
   mocap/plots.cpp
+  mocap/point_kinds.cpp
   mocap/read_options.cpp
   mocap/run_guard.cpp
 )

@@ -9,6 +9,7 @@
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
+#include "point_kinds.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -35,8 +36,10 @@ int RunConvert(const std::string& input, const std::string& output, const std::s
     fmt::print(stderr, "mocap convert: {}\n", s.ToString());
     return 1;
   }
-  fmt::print(stderr, "mocap convert: {} ({}) -> {} ({}), {} markers, {} frames\n", input, read->take.source_format,
-             output, TakeFormatName(FormatForPath(output)), read->take.tracks.size(), read->take.FrameCount());
+  const std::string others = NonMarkerCountsText(read->take);
+  fmt::print(stderr, "mocap convert: {} ({}) -> {} ({}), {} markers{}, {} frames\n", input, read->take.source_format,
+             output, TakeFormatName(FormatForPath(output)), MarkerCount(read->take),
+             others.empty() ? "" : " and " + others + " (kept as read)", read->take.FrameCount());
   return 0;
 }
 

@@ -27,6 +27,7 @@
 #include "mocap/take/limits.h"
 #include "output_plan.h"
 #include "plots.h"
+#include "point_kinds.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -71,6 +72,10 @@ int RunEdit(const EditArgs& args) {
   }
   for (const std::string& w : read->warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
   const Take& take = read->take;
+  if (Status s = CheckEditsNameMarkers(*edits, take, args.edits); !s.ok()) {
+    fmt::print(stderr, "mocap edit: {}\n", s.message());
+    return 1;
+  }
   FitOptions fit_options;
   fit_options.tolerance_mm = args.tolerance_mm;
   fit_options.max_gap_s = args.max_gap_s;
@@ -109,19 +114,49 @@ int RunEdit(const EditArgs& args) {
   }
   const int64_t count = static_cast<int64_t>(frames_needed);
   const FrameTimes frames{take.StartTime(), take.frame_rate_hz, count};
+  // The markers' edited motions in their tracks (markers[j] is the j-th marker track); the
+  // other points as read, cut or padded with gaps when the edits changed the duration.
   Take out = take;
-  for (size_t k = 0; k < markers.size(); ++k) {
-    Track& track = out.tracks[k];
+  size_t next_marker = 0;
+  for (Track& track : out.tracks) {
+    if (!track.IsMarker()) {
+      const int64_t had = track.FrameCount();
+      if (count != had) {
+        Eigen::MatrixX3d values = Eigen::MatrixX3d::Constant(count, 3, std::nan(""));
+        const int64_t keep = std::min(had, count);
+        values.topRows(keep) = track.positions_mm.topRows(keep);
+        track.positions_mm = std::move(values);
+        if (track.residuals.size() == had) {
+          Eigen::VectorXd residuals = Eigen::VectorXd::Constant(count, -1.0);
+          residuals.head(keep) = track.residuals.head(keep);
+          track.residuals = std::move(residuals);
+        }
+      }
+      continue;
+    }
     std::vector<const Motion*> pieces;
-    for (const Motion& p : markers[k].pieces) pieces.push_back(&p);
+    for (const Motion& p : markers[next_marker++].pieces) pieces.push_back(&p);
     track.positions_mm = ResamplePieces(pieces, frames);
     track.residuals = Eigen::VectorXd::Zero(count);
     for (int64_t i = 0; i < count; ++i) {
       if (!track.positions_mm.row(i).allFinite()) track.residuals[i] = -1.0;
     }
   }
+  const std::string others = NonMarkerCountsText(take);
+  if (!others.empty() && count != take.FrameCount()) {
+    fmt::print(stderr, "mocap edit: warning: the edits changed the duration ({} -> {} frames); the points that are not "
+               "markers ({}) are kept as read, {} to the new length\n",
+               take.FrameCount(), count, others, count > take.FrameCount() ? "padded with gaps" : "cut");
+  }
   if (out.c3d) {
+    const auto& masks = take.c3d->camera_masks;
+    const bool have = masks.rows() == take.FrameCount() && masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
     out.c3d->camera_masks.setZero(count, static_cast<Eigen::Index>(out.tracks.size()));
+    const int64_t keep = std::min(count, take.FrameCount());
+    for (size_t k = 0; k < take.tracks.size() && have; ++k) {
+      const Eigen::Index c = static_cast<Eigen::Index>(k);
+      if (!take.tracks[k].IsMarker()) out.c3d->camera_masks.col(c).head(keep) = masks.col(c).head(keep);
+    }
     if (count != take.FrameCount() && out.c3d->analog.size() > 0) {
       fmt::print(stderr, "mocap edit: warning: the edits changed the duration ({} -> {} frames); the analog channels are left out\n",
                  take.FrameCount(), count);
@@ -139,7 +174,7 @@ int RunEdit(const EditArgs& args) {
   if (!args.report.empty()) {
     const Json report = {{"input", args.input}, {"edits_file", args.edits}, {"output", args.output},
                          {"frame_count", count}, {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
-                         {"edits", report_edits}};
+                         {"edits", report_edits}, {"non_marker_points", NonMarkerPointsJson(take)}};
     if (Status s = files.Stage(args.report, DumpJson(report, 1) + "\n"); !s.ok()) {
       fmt::print(stderr, "mocap edit: {}\n", s.ToString());
       return 1;
@@ -177,6 +212,7 @@ int RunEdit(const EditArgs& args) {
   }
   fmt::print(stderr, "mocap edit: {} + {} ({} edits) -> {}: {} markers, {} frames\n", args.input, args.edits, edits->size(),
              args.output, markers.size(), count);
+  if (!others.empty()) fmt::print(stderr, "mocap edit: not edited, not markers: {} (written as read)\n", others);
   if (!plots_page.empty()) fmt::print(stderr, "mocap edit: pictures in {}\n", plots_page);
   return 0;
 }

@@ -21,6 +21,7 @@
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
+#include "point_kinds.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -74,6 +75,10 @@ int RunFit(const FitArgs& args) {
       fmt::print(stderr, "mocap fit: {}: no marker named '{}'\n", args.input, name);
       return 1;
     }
+    if (const Track* other = NonMarkerNamed(take, name)) {
+      fmt::print(stderr, "mocap fit: {}: --marker: {}\n", args.input, NotAMarker(*other, "fit fits markers"));
+      return 1;
+    }
   }
   FitOptions options;
   options.tolerance_mm = args.tolerance_mm;
@@ -83,11 +88,20 @@ int RunFit(const FitArgs& args) {
   options.forward_differenced_graph = args.forward_differenced_graph;
   options.path.time_parameters = args.time_parameters;
   const int64_t base = take.first_frame + take.frame_number_base;
-  Take out = take;  // for --resampled: the same file record, fitted positions
+  // For --resampled: the same file record, fitted positions for the markers fitted, and the
+  // points that are not markers as read (with their camera masks).
+  Take out = take;
   out.tracks.clear();
+  std::vector<size_t> kept;  // input track of each output track
   nlohmann::ordered_json markers = nlohmann::ordered_json::array();
   int64_t samples = 0;
-  for (const Track& track : take.tracks) {
+  for (size_t k = 0; k < take.tracks.size(); ++k) {
+    const Track& track = take.tracks[k];
+    if (!track.IsMarker()) {
+      out.tracks.push_back(track);
+      kept.push_back(k);
+      continue;
+    }
     if (!args.markers.empty() && std::find(args.markers.begin(), args.markers.end(), track.name) == args.markers.end()) continue;
     Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
     if (!fit.ok()) {
@@ -126,18 +140,29 @@ int RunFit(const FitArgs& args) {
     fitted.positions_mm = ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
     fitted.residuals = Eigen::VectorXd::Zero(take.FrameCount());  // C3D: 0 marks processed data
     out.tracks.push_back(std::move(fitted));
+    kept.push_back(k);
   }
   nlohmann::ordered_json j = {{"file", args.input},
                               {"frame_rate_hz", take.frame_rate_hz},
                               {"first_frame", base},
                               {"frame_count", take.FrameCount()},
-                              {"markers", markers}};
+                              {"markers", markers},
+                              {"non_marker_points", NonMarkerPointsJson(take)}};
   if (Status s = files.Stage(args.output, DumpJson(j, 1) + "\n"); !s.ok()) {
     fmt::print(stderr, "mocap fit: {}\n", s.ToString());
     return 1;
   }
   if (!args.resampled.empty()) {
-    if (out.c3d) out.c3d->camera_masks.setZero(out.FrameCount(), static_cast<Eigen::Index>(out.tracks.size()));
+    if (out.c3d) {
+      const auto& masks = take.c3d->camera_masks;
+      const bool have = masks.rows() == take.FrameCount() && masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
+      out.c3d->camera_masks.setZero(out.FrameCount(), static_cast<Eigen::Index>(out.tracks.size()));
+      for (size_t i = 0; i < kept.size() && have; ++i) {
+        if (!take.tracks[kept[i]].IsMarker()) {
+          out.c3d->camera_masks.col(static_cast<Eigen::Index>(i)) = masks.col(static_cast<Eigen::Index>(kept[i]));
+        }
+      }
+    }
     std::vector<std::string> warnings;
     Result<std::string> bytes = FormatTake(out, args.resampled, &warnings);
     for (const std::string& w : warnings) fmt::print(stderr, "mocap fit: warning: {}: {}\n", args.resampled, w);
@@ -153,6 +178,10 @@ int RunFit(const FitArgs& args) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print(stderr, "mocap fit: {} -> {}{}: {} markers, {} samples in {:.3f} s\n", args.input, args.output,
              args.resampled.empty() ? "" : " and " + args.resampled, markers.size(), samples, seconds);
+  if (const std::string others = NonMarkerCountsText(take); !others.empty()) {
+    fmt::print(stderr, "mocap fit: not fitted, not markers: {}{}\n", others,
+               args.resampled.empty() ? "" : " (written to " + args.resampled + " as read)");
+  }
   return 0;
 }
 

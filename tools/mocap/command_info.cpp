@@ -1,4 +1,5 @@
 // mocap info FILE [--json]: what a take holds (format, rate, frames, markers, gaps, analog).
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -11,6 +12,7 @@
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
+#include "point_kinds.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -20,6 +22,19 @@ std::string SourceUnits(const Take& take) {
   if (take.c3d) return take.c3d->units;
   const std::string units = take.Property("units");
   return units.empty() ? "mm" : units;
+}
+
+// The step the file stored the markers' coordinates in ("coordinate step 0.01 mm", or a
+// range "0.001 to 0.01 mm"), or nothing when no marker has one.
+std::string QuantumText(const Take& take) {
+  double low = 0.0, high = 0.0;
+  for (const Track& t : take.tracks) {
+    if (!t.IsMarker() || !(t.quantum_mm > 0.0)) continue;
+    low = low > 0.0 ? std::min(low, t.quantum_mm) : t.quantum_mm;
+    high = std::max(high, t.quantum_mm);
+  }
+  if (!(low > 0.0)) return {};
+  return low == high ? fmt::format("coordinate step {:g} mm", low) : fmt::format("coordinate step {:g} to {:g} mm", low, high);
 }
 
 int RunInfo(const std::string& path, bool json, const std::string& units) {
@@ -46,32 +61,50 @@ int RunInfo(const std::string& path, bool json, const std::string& units) {
   j["frame_count"] = frames;
   j["duration_s"] = static_cast<double>(frames) / take.frame_rate_hz;
   j["units"] = SourceUnits(take);
-  j["marker_count"] = take.tracks.size();
+  j["marker_count"] = MarkerCount(take);
+  j["non_marker_count"] = static_cast<int64_t>(take.tracks.size()) - MarkerCount(take);
+  j["non_marker_kinds"] = NonMarkerCountsJson(take);
   j["analog_channels"] = analog_channels;
   j["analog_rate_hz"] = analog_rate;
-  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
+  nlohmann::ordered_json markers = nlohmann::ordered_json::array(), others = nlohmann::ordered_json::array();
   for (const Track& t : take.tracks) {
     const GapSummary g = SummarizeGaps(t);
-    markers.push_back({{"name", t.name},
-                       {"valid_frames", frames - g.missing_frames},
-                       {"gaps", g.gaps},
-                       {"missing_frames", g.missing_frames},
-                       {"longest_gap_frames", g.longest_gap_frames}});
+    nlohmann::ordered_json entry = {{"name", t.name}};
+    if (!t.IsMarker()) entry["kind"] = PointKindName(t.kind);
+    entry["valid_frames"] = frames - g.missing_frames;
+    entry["gaps"] = g.gaps;
+    entry["missing_frames"] = g.missing_frames;
+    entry["longest_gap_frames"] = g.longest_gap_frames;
+    entry["quantum_mm"] = t.quantum_mm;
+    (t.IsMarker() ? markers : others).push_back(std::move(entry));
   }
   j["markers"] = markers;
+  j["non_marker_points"] = others;
   j["warnings"] = read->warnings;
   if (json) {
     fmt::print("{}\n", DumpJson(j, 2));
     return 0;
   }
   fmt::print("{}: {} take, {} markers, {} frames ({}-{}) at {:g} Hz, {:.3f} s, units {}\n", path, take.source_format,
-             take.tracks.size(), frames, first, first + frames - 1, take.frame_rate_hz,
+             markers.size(), frames, first, first + frames - 1, take.frame_rate_hz,
              static_cast<double>(frames) / take.frame_rate_hz, SourceUnits(take));
+  if (!others.empty()) {
+    fmt::print("not markers: {} points ({}), carried through as read\n", others.size(), NonMarkerCountsText(take));
+  }
   if (analog_channels > 0) fmt::print("analog: {} channels at {:g} Hz\n", analog_channels, analog_rate);
+  if (const std::string steps = QuantumText(take); !steps.empty()) fmt::print("{}\n", steps);
   fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", "marker", "valid", "gaps", "missing", "longest gap");
   for (const auto& m : markers) {
     fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(), m["valid_frames"].get<int64_t>(),
                m["gaps"].get<int64_t>(), m["missing_frames"].get<int64_t>(), m["longest_gap_frames"].get<int64_t>());
+  }
+  if (!others.empty()) {
+    fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", "not a marker", "kind", "valid", "gaps", "missing", "longest gap");
+    for (const auto& m : others) {
+      fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(), m["kind"].get<std::string>(),
+                 m["valid_frames"].get<int64_t>(), m["gaps"].get<int64_t>(), m["missing_frames"].get<int64_t>(),
+                 m["longest_gap_frames"].get<int64_t>());
+    }
   }
   for (const std::string& w : read->warnings) fmt::print("warning: {}\n", w);
   return 0;

@@ -21,6 +21,7 @@
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
 #include "plots.h"
+#include "point_kinds.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -61,6 +62,11 @@ int RunPlot(const PlotArgs& args) {
       fmt::print(stderr, "mocap plot: {}: no marker named '{}'\n", args.input, name);
       return 1;
     }
+    if (const Track* other = NonMarkerNamed(take, name)) {
+      fmt::print(stderr, "mocap plot: {}: --marker: {}\n", args.input,
+                 NotAMarker(*other, "the pictures draw markers (the other points are listed on the page)"));
+      return 1;
+    }
   }
   Result<CleanResult> clean = CleanTake(take);
   if (!clean.ok()) {
@@ -90,6 +96,10 @@ int RunPlot(const PlotArgs& args) {
       return 1;
     }
     if (args.first >= 0) edits->resize(std::min(edits->size(), static_cast<size_t>(args.first)));
+    if (Status s = CheckEditsNameMarkers(*edits, take, args.edits); !s.ok()) {
+      fmt::print(stderr, "mocap plot: {}\n", s.message());
+      return 1;
+    }
     Result<std::vector<MarkerMotions>> f = FitMarkerMotions(take, FitOptions{}, args.input);
     if (!f.ok()) {
       fmt::print(stderr, "mocap plot: {}\n", f.status().ToString());

@@ -1,7 +1,12 @@
 // mocap resample IN -o OUT [--rate HZ] [--marker NAME]... [--exact]
 // Converts every valid run of every marker to a motion (Q, S) by the interpolating
-// conversion and writes the positions P(t) on a frame grid at the new rate.
+// conversion and writes the positions P(t) on a frame grid at the new rate. Points that are
+// not markers (angles, forces, moments, powers) are carried along, linearly interpolated in
+// time per component (take/resample_linear.h): at the input's rate they are copied as read.
+// A C3D output lists them in POINT:ANGLES, FORCES, ... from their kinds; like the rest of the
+// input's parameters, their units (ANGLE_UNITS, ...) are not carried into it.
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,7 +19,9 @@
 #include "mocap/fit/interpolate.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
+#include "mocap/take/resample_linear.h"
 #include "output_plan.h"
+#include "point_kinds.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -41,17 +48,55 @@ int RunResample(const ResampleArgs& args) {
     return 1;
   }
   for (const std::string& w : read->warnings) fmt::print(stderr, "mocap resample: warning: {}\n", w);
+  const Take& in = read->take;
+  for (const std::string& name : args.markers) {
+    if (const Track* other = NonMarkerNamed(in, name)) {
+      fmt::print(stderr, "mocap resample: {}: --marker: {}\n", args.input,
+                 NotAMarker(*other, "resample interpolates markers (the other points are always carried along)"));
+      return 1;
+    }
+  }
   InterpolateTakeOptions options;
   options.rate_hz = args.rate_hz;
   options.markers = args.markers;
   options.resample.exact_inverse = args.exact;
-  Result<InterpolateTakeResult> result = InterpolateTake(read->take, options);
+  const bool all_markers = MarkerCount(in) == static_cast<int64_t>(in.tracks.size());
+  Result<InterpolateTakeResult> result = InterpolateTake(all_markers ? in : MarkersOnly(in), options);
   if (!result.ok()) {
     fmt::print(stderr, "mocap resample: {}: {}\n", args.input, result.status().ToString());
     return 1;
   }
+  // The output: the markers interpolated, the other points in their places among them.
+  Take& out = result->take;
+  std::vector<int> runs, segments;  // per output track; -1 for the points carried along
+  if (!all_markers) {
+    // The grid InterpolateTake lays (set here too, for a take without any marker).
+    const FrameTimes grid = in.FrameCount() > 0 ? FrameTimesWithin(in.StartTime(), in.EndTime(), out.frame_rate_hz)
+                                                : FrameTimes{0.0, out.frame_rate_hz, 0};
+    out.first_frame = static_cast<int64_t>(std::llround(grid.first_time_s * out.frame_rate_hz));
+    std::vector<Track> tracks;
+    size_t next = 0;
+    for (const Track& t : in.tracks) {
+      if (t.IsMarker()) {
+        if (next < out.tracks.size() && out.tracks[next].name == t.name) {
+          tracks.push_back(std::move(out.tracks[next]));
+          runs.push_back(result->runs[next]);
+          segments.push_back(result->segments[next]);
+          ++next;
+        }
+        continue;
+      }
+      tracks.push_back(ResampleLinear(t, in, grid));
+      runs.push_back(-1);
+      segments.push_back(-1);
+    }
+    out.tracks = std::move(tracks);
+  } else {
+    runs = result->runs;
+    segments = result->segments;
+  }
   std::vector<std::string> warnings;
-  Result<std::string> bytes = FormatTake(result->take, args.output, &warnings);
+  Result<std::string> bytes = FormatTake(out, args.output, &warnings);
   for (const std::string& w : warnings) fmt::print(stderr, "mocap resample: warning: {}: {}\n", args.output, w);
   Status written = bytes.ok() ? files.Stage(args.output, *bytes) : bytes.status();
   if (written.ok()) written = files.Commit();
@@ -59,8 +104,6 @@ int RunResample(const ResampleArgs& args) {
     fmt::print(stderr, "mocap resample: {}\n", written.ToString());
     return 1;
   }
-  const Take& in = read->take;
-  const Take& out = result->take;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print(stderr, "mocap resample: {} -> {}\n", args.input, args.output);
   fmt::print(stderr, "  {} frames at {:g} Hz -> {} frames at {:g} Hz, {:.3f} s of motion\n", in.FrameCount(),
@@ -68,8 +111,13 @@ int RunResample(const ResampleArgs& args) {
              in.FrameCount() > 0 ? in.EndTime() - in.StartTime() : 0.0);
   for (size_t i = 0; i < out.tracks.size(); ++i) {
     const Track& t = out.tracks[i];
+    if (runs[i] < 0) {
+      fmt::print(stderr, "  {:<12} {} (not a marker), linear in time {:>7} of {} frames valid\n", t.name,
+                 PointKindName(t.kind), t.ValidCount(), t.FrameCount());
+      continue;
+    }
     fmt::print(stderr, "  {:<12} {:>3} runs {:>6} path segments {:>7} of {} frames valid\n", t.name,
-               result->runs[i], result->segments[i], t.ValidCount(), t.FrameCount());
+               runs[i], segments[i], t.ValidCount(), t.FrameCount());
   }
   fmt::print(stderr, "  done in {:.3f} s\n", seconds);
   return 0;

@@ -11,6 +11,7 @@
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/take/limits.h"
+#include "point_kinds.h"
 
 namespace mocap::tool {
 namespace {
@@ -231,6 +232,7 @@ Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitO
                                                     const std::string& file) {
   std::vector<MarkerMotions> markers;
   for (const Track& track : take.tracks) {
+    if (!track.IsMarker()) continue;
     Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
     if (!fit.ok())
       return Status(fit.status().code(),
@@ -240,6 +242,18 @@ Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitO
     markers.push_back(std::move(m));
   }
   return markers;
+}
+
+Status CheckEditsNameMarkers(const std::vector<Edit>& edits, const Take& take, const std::string& edits_file) {
+  for (size_t i = 0; i < edits.size(); ++i) {
+    for (const std::string& name : edits[i].markers) {
+      if (const Track* other = NonMarkerNamed(take, name)) {
+        return Status(ErrorCode::kInvalidArgument, fmt::format("{}: edit {} ({}): {}", edits_file, i, EditOpName(edits[i].op),
+                                                               NotAMarker(*other, "edits move markers")));
+      }
+    }
+  }
+  return Status::Ok();
 }
 
 Result<std::vector<Edit>> ParseEditList(const std::string& text, const std::string& source) {

@@ -16,8 +16,13 @@ Result<std::vector<Edit>> ReadEdits(const std::string& path);
 // numbers out of a double's range and every other malformation are errors, never a crash.
 Result<std::vector<Edit>> ParseEditList(const std::string& text, const std::string& source);
 
-// Every track of a take fitted as `mocap edit` fits it, as the markers' motions; an error
-// names `file` and the marker.
+// Every marker of a take fitted as `mocap edit` fits it, as the markers' motions, one per
+// marker track in track order (points that are not markers are not fitted, so "all" in an
+// edit never reaches them); an error names `file` and the marker.
 Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options, const std::string& file);
+
+// An error when an edit names a point of the take that is not a marker: "EDITS: edit 2
+// (spatial_translate): 'LHipMoment' is a moment, not a marker; edits move markers".
+Status CheckEditsNameMarkers(const std::vector<Edit>& edits, const Take& take, const std::string& edits_file);
 
 }  // namespace mocap::tool

@@ -68,6 +68,36 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   const CleanResult& clean = *r.clean;
   const CleanReport& report = clean.report;
   const size_t n = in.tracks.size();
+  // Only markers are drawn: the other points (angles, forces, moments, powers) have no
+  // path, and are listed on the page instead.
+  std::vector<size_t> marker_tracks;
+  for (size_t k = 0; k < n; ++k) {
+    if (in.tracks[k].IsMarker()) marker_tracks.push_back(k);
+  }
+  // Each marker's cleanup report and fit: the cleanup may give one per track or one per
+  // marker; failing both, reports are matched by name.
+  const MarkerCleanReport kNoReport;
+  std::vector<const MarkerCleanReport*> report_of(n, nullptr);
+  std::vector<const TrackFit*> fit_of(n, nullptr);
+  for (size_t j = 0; j < marker_tracks.size(); ++j) {
+    const size_t k = marker_tracks[j];
+    const size_t at = report.markers.size() == n ? k : j;
+    if (at < report.markers.size() && report.markers[at].name == in.tracks[k].name) report_of[k] = &report.markers[at];
+    const size_t fit_at = clean.fits.size() == n ? k : j;
+    if (fit_at < clean.fits.size() && (clean.fits.size() == n || clean.fits.size() == marker_tracks.size())) {
+      fit_of[k] = &clean.fits[fit_at];
+    }
+  }
+  std::vector<bool> report_used(report.markers.size(), false);
+  for (const MarkerCleanReport* m : report_of) {
+    if (m != nullptr) report_used[static_cast<size_t>(m - report.markers.data())] = true;
+  }
+  for (size_t k : marker_tracks) {
+    for (size_t i = 0; report_of[k] == nullptr && i < report.markers.size(); ++i) {
+      if (!report_used[i] && report.markers[i].name == in.tracks[k].name) report_of[k] = &report.markers[i], report_used[i] = true;
+    }
+  }
+  auto report_for = [&](size_t k) -> const MarkerCleanReport& { return report_of[k] != nullptr ? *report_of[k] : kNoReport; };
   const double rate = in.frame_rate_hz, t0 = in.StartTime();
   PlotSet set;
   auto emit = [&](const std::string& name, const cv::Mat& image, const std::string& caption) -> Status {
@@ -76,16 +106,22 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     set.files.push_back({file, caption});
     return Status::Ok();
   };
-  // The motions drawn: the edited ones, else the cleanup's fits.
+  // The motions drawn: the edited ones, else the cleanup's fits (the request's motions are
+  // one per marker track, in order).
   std::vector<std::vector<const Motion*>> after(n), before(n);
-  for (size_t k = 0; k < n; ++k) {
+  for (size_t j = 0; j < marker_tracks.size(); ++j) {
+    const size_t k = marker_tracks[j];
     if (r.fitted != nullptr) {
-      for (const Motion& m : (*r.fitted)[k].pieces) before[k].push_back(&m);
-    } else {
-      for (const FitPiece& p : clean.fits[k].pieces) before[k].push_back(&p.motion);
+      if (j < r.fitted->size()) {
+        for (const Motion& m : (*r.fitted)[j].pieces) before[k].push_back(&m);
+      }
+    } else if (fit_of[k] != nullptr) {
+      for (const FitPiece& p : fit_of[k]->pieces) before[k].push_back(&p.motion);
     }
     if (r.edited != nullptr) {
-      for (const Motion& m : (*r.edited)[k].pieces) after[k].push_back(&m);
+      if (j < r.edited->size()) {
+        for (const Motion& m : (*r.edited)[j].pieces) after[k].push_back(&m);
+      }
     } else {
       after[k] = before[k];
     }
@@ -94,9 +130,9 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
 
   // The gap map.
   std::vector<plot::GapMapRow> rows;
-  for (size_t k = 0; k < n; ++k) {
+  for (size_t k : marker_tracks) {
     plot::GapMapRow row{in.tracks[k].name, std::vector<plot::CellState>(static_cast<size_t>(in.FrameCount()), plot::CellState::kValid)};
-    const MarkerCleanReport& m = report.markers[k];
+    const MarkerCleanReport& m = report_for(k);
     for (const FrameRange& g : m.gaps_found) {
       for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = plot::CellState::kGap;
     }
@@ -112,7 +148,12 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   gap_options.rate_hz = rate;
   gap_options.first_frame = in.first_frame + in.frame_number_base;
   gap_options.title = r.title + ": gaps, fills and spikes";
-  if (Status s = emit("gaps", plot::DrawGapMap(rows, gap_options).image, "Gap map: every marker, every frame"); !s.ok()) return s;
+  if (Status s = emit("gaps", plot::DrawGapMap(rows, gap_options).image,
+                      marker_tracks.size() == n ? "Gap map: every marker, every frame"
+                                                : "Gap map: every marker, every frame (the points that are not markers are listed below)");
+      !s.ok()) {
+    return s;
+  }
 
   // Every marker's path, in four views.
   const double current = r.current_time_s >= 0.0 ? r.current_time_s : 0.5 * (in.StartTime() + in.EndTime());
@@ -166,14 +207,14 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   // The chosen markers: named, or the three with the most work.
   std::vector<size_t> chosen;
   for (const std::string& name : r.markers) {
-    for (size_t k = 0; k < n; ++k) {
+    for (size_t k : marker_tracks) {
       if (in.tracks[k].name == name) chosen.push_back(k);
     }
   }
   if (r.markers.empty()) {
     std::vector<std::pair<int64_t, size_t>> work;
-    for (size_t k = 0; k < n; ++k) {
-      const MarkerCleanReport& m = report.markers[k];
+    for (size_t k : marker_tracks) {
+      const MarkerCleanReport& m = report_for(k);
       int64_t w = static_cast<int64_t>(m.outliers.size());
       for (const FrameRange& g : m.gaps_filled) w += g.size();
       for (const FrameRange& g : m.gaps_left) w += g.size();
@@ -186,7 +227,7 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   for (size_t k : chosen) {
     if (after[k].empty()) continue;
     const Track& track = in.tracks[k];
-    const MarkerCleanReport& m = report.markers[k];
+    const MarkerCleanReport& m = report_for(k);
     // Names that differ only in characters a file name cannot hold ("A/B", "A:B", "A_B") get
     // a number, so no marker's pictures replace another's.
     std::string safe = Safe(track.name);
@@ -248,7 +289,7 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   page += "<h1>" + Html(r.title) + "</h1>\n";
   page += fmt::format("<p>{} markers, {} frames at {:g} Hz. Gaps: {} found, {} filled ({} frames), {} left. Spikes removed: {}. "
                       "Largest change at a measured sample: {:.3f} mm.</p>\n",
-                      n, in.FrameCount(), rate, report.gaps_found, report.gaps_filled, report.frames_filled, report.gaps_left,
+                      marker_tracks.size(), in.FrameCount(), rate, report.gaps_found, report.gaps_filled, report.frames_filled, report.gaps_left,
                       report.outliers, report.max_change_mm);
   if (!report.warnings.empty()) {
     page += fmt::format("<h2 class=\"warn\">{} warning{} to look at</h2>\n<ul>\n", report.warnings.size(), report.warnings.size() == 1 ? "" : "s");
@@ -259,15 +300,29 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   }
   page += "<h2>Markers</h2>\n<table><tr><th>marker</th><th>valid frames</th><th>noise σ (mm)</th><th>tolerance (mm)</th>"
           "<th>frames filled</th><th>frames left</th><th>spikes</th><th>RMS change (mm)</th><th>max change (mm)</th></tr>\n";
-  for (const MarkerCleanReport& m : report.markers) {
+  for (size_t k : marker_tracks) {
+    const MarkerCleanReport& m = report_for(k);
     int64_t filled = 0, left = 0;
     for (const FrameRange& g : m.gaps_filled) filled += g.size();
     for (const FrameRange& g : m.gaps_left) left += g.size();
     page += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td></tr>\n",
-                        Html(m.name), m.valid_frames, m.noise_sigma_mm, m.tolerance_mm, filled, left, m.outliers.size(), m.rms_change_mm,
+                        Html(in.tracks[k].name), m.valid_frames, m.noise_sigma_mm, m.tolerance_mm, filled, left, m.outliers.size(), m.rms_change_mm,
                         m.max_change_mm);
   }
-  page += "</table>\n<h2>Pictures</h2>\n";
+  page += "</table>\n";
+  if (marker_tracks.size() < n) {
+    page += fmt::format("<h2>Points that are not markers</h2>\n<p>{} points, kept as read: not cleaned, not drawn.</p>\n"
+                        "<table><tr><th>point</th><th>kind</th><th>valid frames</th><th>gaps</th></tr>\n",
+                        n - marker_tracks.size());
+    for (const Track& t : in.tracks) {
+      if (t.IsMarker()) continue;
+      const GapSummary g = SummarizeGaps(t);
+      page += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", Html(t.name), PointKindName(t.kind),
+                          t.FrameCount() - g.missing_frames, g.gaps);
+    }
+    page += "</table>\n";
+  }
+  page += "<h2>Pictures</h2>\n";
   for (const PlotFile& f : set.files) {
     page += "<figure><img src=\"" + Html(f.file) + "\" alt=\"" + Html(f.caption) + "\"><figcaption>" + Html(f.caption) + "</figcaption></figure>\n";
   }

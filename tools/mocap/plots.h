@@ -23,8 +23,9 @@ struct PlotRequest {
   std::string title;  // of the page
   const Take* input = nullptr;         // the raw take
   const CleanResult* clean = nullptr;  // its cleanup: fits, report, cleaned take
-  // After an edit: every marker's edited motions (same order as the input's tracks), and the
-  // last edit's range and time, drawn as bars and marks.
+  // After an edit: every marker's edited motions (one per marker track, in the input's order;
+  // points that are not markers have none), and the last edit's range and time, drawn as
+  // bars and marks. Only markers are drawn; the other points are listed on the page.
   const std::vector<MarkerMotions>* edited = nullptr;
   const std::vector<MarkerMotions>* fitted = nullptr;  // the motions before the edits (else the cleanup's fits)
   std::optional<TimeRange> edit_range;
