@@ -33,4 +33,5 @@ add_test(NAME install.find_package_from_another_project
 
 # White-box tests of the library's internal helpers see its private headers.
 target_include_directories(local_quadratic_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)
+target_include_directories(quantum_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)
 target_link_libraries(plot_test PRIVATE mocap::plot)

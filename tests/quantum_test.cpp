@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "capture_data.h"
+#include "internal/number_text.h"
 #include "mocap/io/bvh.h"
 #include "mocap/io/c3d.h"
 #include "mocap/io/csv.h"
@@ -16,6 +17,53 @@
 
 namespace mocap {
 namespace {
+
+// The printed step as a reference reads it: the characters one by one.
+int ReferenceExponent(const std::string& s) {
+  std::string mantissa = s;
+  int exponent = 0;
+  const size_t e = s.find_first_of("eE");
+  if (e != std::string::npos) {
+    mantissa = s.substr(0, e);
+    exponent = std::stoi(s.substr(e + 1));
+  }
+  const size_t point = mantissa.find('.');
+  if (point == std::string::npos) return exponent;
+  std::string decimals = mantissa.substr(point + 1);
+  while (!decimals.empty() && decimals.back() == '0') decimals.pop_back();
+  return exponent - static_cast<int>(decimals.size());
+}
+
+TEST(Quantum, TheEightByteScanAgreesWithAPlainReading) {
+  // Every spelling the readers meet: signs, integers, leading and trailing points, padding
+  // zeros, exponents of both cases and signs, one to twenty characters.
+  std::vector<std::string> numbers = {"0", "-0", "120", "+5", "12.", ".5", "-.5", "1.500000", "596.881230", "-0.000",
+                                      "1e-3", "2.55e-2", "1.2E+2", "1.e5", "7E0", "-1.25e-07", "1234567.8", "0.12345678",
+                                      "12345678", "-1234567", "98765432.1000", "1.0000000000001"};
+  uint64_t state = 12345;
+  auto next = [&] { return state = state * 6364136223846793005ull + 1442695040888963407ull; };
+  for (int i = 0; i < 20000; ++i) {
+    std::string n = (next() >> 60) % 3 == 0 ? "-" : "";
+    const int whole = static_cast<int>((next() >> 59) % 9), decimals = static_cast<int>((next() >> 59) % 11);
+    for (int k = 0; k < std::max(1, whole); ++k) n += static_cast<char>('0' + (next() >> 60) % 10);
+    if (decimals > 0 || (next() >> 63)) n += '.';
+    for (int k = 0; k < decimals; ++k) n += static_cast<char>('0' + ((next() >> 61) % 2 ? 0 : (next() >> 60) % 10));
+    if ((next() >> 60) % 4 == 0) n += std::string((next() >> 63) ? "e" : "E") + ((next() >> 63) ? "-" : "+") + std::to_string((next() >> 58) % 40);
+    numbers.push_back(n);
+  }
+  for (const std::string& n : numbers) {
+    const int expected = ReferenceExponent(n);
+    ASSERT_EQ(internal::LastDigitExponent(n), expected) << n;
+    ASSERT_EQ(internal::LastDigitExponentSlow(n), expected) << n;
+    // Inside a text, where the eight bytes read may start before the number: after a
+    // separator, after a line's end, and right after another number's point and digits.
+    for (const std::string prefix : {"1.25\t", "\n", "9.87654", "12,\"", "."}) {
+      const std::string text = prefix + n;
+      ASSERT_EQ(internal::LastDigitExponent(std::string_view(text).substr(prefix.size()), text.data()), expected)
+          << "'" << prefix << "' then " << n;
+    }
+  }
+}
 
 std::string TrcText(const std::string& units, const std::vector<std::string>& rows) {
   std::string text = "PathFileType\t4\t(X/Y/Z)\tq.trc\n"

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <charconv>
+#include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -51,27 +53,62 @@ inline std::optional<double> ParseFiniteDouble(std::string_view s) {
 // The power of ten of the last significant printed digit of a number that parsed:
 // "12.345" -> -3, "120" -> 0, "1.55e-3" -> -5, "2E+2" -> 2. Zeros that end the decimals are
 // padding, not digits ("596.881230" -> -5: a writer that prints six decimals of data rounded
-// to five), so the step in which the value was rounded is 10^that. Only looks at the
-// characters, so it costs less than the parse itself.
-inline int LastDigitExponent(std::string_view s) {
+// to five), so the step in which the value was rounded is 10^that.
+//
+// The readers call this for every number, so the usual case (a point among the last eight
+// characters, no exponent) reads the eight bytes that end the number in one load and finds
+// the point and the padding zeros with bit operations. Those bytes may begin before the
+// number: `text` is where the text holding it starts, so that they are never read from
+// outside it. Anything else goes through LastDigitExponentSlow.
+inline int LastDigitExponentSlow(std::string_view s);
+
+inline int LastDigitExponent(std::string_view s, const char* text) {
+  constexpr uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull, kLow = 0x7F7F7F7F7F7F7F7Full;
+  const char* const end = s.data() + s.size();
+  if (end - text < 8) return LastDigitExponentSlow(s);
+  uint64_t w;
+  std::memcpy(&w, end - 8, 8);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  w = __builtin_bswap64(w);
+#endif
+  // Little-endian order: the number's last character is the highest byte.
+  const uint64_t x = w ^ (kOnes * '0');  // digits become 0..9
+  const uint64_t not_digit = (((x & kLow) + kOnes * (0x80 - 10)) | x) & kHigh;
+  if (not_digit == 0) return LastDigitExponentSlow(s);  // eight digits
+  const int last = 7 - __builtin_clzll(not_digit) / 8;  // the last byte that is not a digit
+  const char* point = end - 8 + last;
+  if (*point != '.' || point < s.data()) return LastDigitExponentSlow(s);  // exponent, integer
+  const uint64_t not_zero = (((x & kLow) + kLow) | x) & kHigh;  // the point's byte is set
+  const int padding = __builtin_clzll(not_zero) / 8;              // '0's at the end
+  return -(7 - last - padding);
+}
+
+// The same for a number on its own.
+inline int LastDigitExponent(std::string_view s) { return LastDigitExponent(s, s.data()); }
+
+inline int LastDigitExponentSlow(std::string_view s) {
+  const char* const first = s.data();
+  auto digits_before = [first](const char* p) {
+    while (p != first && static_cast<unsigned>(p[-1] - '0') < 10u) --p;
+    return p;
+  };
+  const char* end = first + s.size();
+  const char* p = digits_before(end);
+  if (p == first) return 0;  // an integer
   int exponent = 0;
-  size_t end = s.size();
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == 'e' || s[i] == 'E') {
-      std::string_view e = s.substr(i + 1);
-      if (!e.empty() && e.front() == '+') e.remove_prefix(1);
-      int value = 0;
-      const auto r = std::from_chars(e.data(), e.data() + e.size(), value);
-      if (r.ec == std::errc()) exponent = value;
-      end = i;
-      break;
-    }
+  if (p[-1] != '.' && p != end) {  // an exponent: "e5", "E-3", "e+07"
+    const char* mark = p - 1;
+    const bool sign = (*mark == '-' || *mark == '+') && mark != first && (mark[-1] | 0x20) == 'e';
+    if (!sign && (*mark | 0x20) != 'e') return 0;
+    std::from_chars(p, end, exponent);
+    if (sign && *mark == '-') exponent = -exponent;
+    end = sign ? mark - 1 : mark;
+    p = digits_before(end);
+    if (p == first) return exponent;
   }
-  const size_t point = s.substr(0, end).find('.');
-  if (point != std::string_view::npos) {
-    size_t last = end;  // one past the last decimal that is not a padding zero
-    while (last > point + 1 && s[last - 1] == '0') --last;
-    exponent -= static_cast<int>(last - point - 1);
+  if (p[-1] == '.') {
+    while (end != p && end[-1] == '0') --end;  // padding zeros are not digits
+    exponent -= static_cast<int>(end - p);
   }
   return exponent;
 }
@@ -90,8 +127,9 @@ inline double DigitStepMm(int exponent, double unit_mm) {
 struct DigitStep {
   static constexpr int kNone = 1 << 30;
   int exponent = kNone;
-  void See(std::string_view number) {
-    const int e = LastDigitExponent(number);
+  // `text`: where the text holding the number starts (see LastDigitExponent).
+  void See(std::string_view number, const char* text) {
+    const int e = LastDigitExponent(number, text);
     if (e < exponent) exponent = e;
   }
   // In mm, for numbers in units of `unit_mm`; 0 when no number was seen.

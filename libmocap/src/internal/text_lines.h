@@ -56,10 +56,10 @@ inline std::vector<std::string_view> SplitTrimmed(std::string_view line, char de
 // The x, y, z fields of one marker, fields[first..first+2], scaled to mm. Missing, empty or
 // NaN fields make the whole sample a gap (all three NaN). A field that is not a number
 // gives the message for it ("field 7 (LASI Y): expected ..."), to be prefixed with the place.
-// Each number's printed step goes into `step`.
+// Each number's printed step goes into `step`; the fields lie in a text starting at `text`.
 inline std::optional<std::string> ParseMarkerFields(const std::vector<std::string_view>& fields, size_t first,
                                                     double to_mm, const std::string& label, double xyz[3],
-                                                    DigitStep* step) {
+                                                    DigitStep* step, const char* text) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   bool gap = false;
   for (size_t a = 0; a < 3; ++a) {
@@ -75,7 +75,7 @@ inline std::optional<std::string> ParseMarkerFields(const std::vector<std::strin
              "): expected a number, a blank or NaN, found '" + std::string(field) + "'";
     }
     xyz[a] = *v * to_mm;
-    step->See(field);
+    step->See(field, text);
   }
   if (gap) xyz[0] = xyz[1] = xyz[2] = kNaN;
   return std::nullopt;

@@ -357,7 +357,7 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
                             field_name(m.xyz[a]) + ": " + std::string(field) + " " + units_name +
                                 " is out of range in mm");
         }
-        steps[k].See(field);
+        steps[k].See(field, text.data());
       }
       if (missing > 0 && missing < 3) {
         if (partial_samples++ == 0) first_partial_line = at;

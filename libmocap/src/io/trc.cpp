@@ -126,7 +126,7 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     row_lines.push_back(lines.number());
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
-      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m])) {
+      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m], text.data())) {
         return Error(source, lines.number(), *e);
       }
       coords.insert(coords.end(), xyz, xyz + 3);

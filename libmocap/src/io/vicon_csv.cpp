@@ -92,7 +92,7 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
     }
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
-      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m])) {
+      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m], text.data())) {
         return Error(source, lines.number(), *e);
       }
       coords.insert(coords.end(), xyz, xyz + 3);
