@@ -6,7 +6,8 @@ set(mocap_tests
   bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file c3d trc
   vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean fill plot
-  sample_take tool safety fill_harness fill_targets space_time)
+  sample_take tool safety fill_harness fill_targets space_time
+  point_kind quantum point_tool)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -18,6 +19,8 @@ endforeach()
 add_dependencies(tool_test mocap_tool)
 target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(safety_test mocap_tool)
+add_dependencies(point_tool_test mocap_tool)
+target_link_libraries(point_tool_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(safety_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(sample_take_test generate_sample_take)
 add_dependencies(space_time_test mocap_tool)
@@ -34,4 +37,5 @@ add_test(NAME install.find_package_from_another_project
 
 # White-box tests of the library's internal helpers see its private headers.
 target_include_directories(local_quadratic_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)
+target_include_directories(quantum_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)
 target_link_libraries(plot_test PRIVATE mocap::plot)
