@@ -69,23 +69,11 @@ std::vector<std::string> CaptureFiles() {
   return files;
 }
 
-// A C3D's computed quantities stored as points (POINT:ANGLES, FORCES, MOMENTS, POWERS,
-// SCALARS, REACTIONS) are not markers: no gaps are punched into them.
+// Points that are not markers (a C3D's angles, forces, moments, powers: Track::kind, set
+// by the reader) get no gaps.
 std::vector<bool> NonMarkerTracks(const mocap::Take& take) {
-  std::vector<bool> skip(take.tracks.size(), false);
-  if (!take.c3d) return skip;
-  std::vector<std::string> names;
-  for (const char* p : {"ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS"}) {
-    if (const mocap::C3dParameter* q = take.c3d->Find("POINT", p)) {
-      for (std::string s : q->Strings()) {
-        while (!s.empty() && s.back() == ' ') s.pop_back();
-        if (!s.empty()) names.push_back(s);
-      }
-    }
-  }
-  for (size_t k = 0; k < take.tracks.size(); ++k) {
-    skip[k] = std::find(names.begin(), names.end(), take.tracks[k].name) != names.end();
-  }
+  std::vector<bool> skip;
+  for (const mocap::Track& t : take.tracks) skip.push_back(!t.IsMarker());
   return skip;
 }
 

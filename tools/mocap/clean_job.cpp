@@ -49,7 +49,7 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   const Take& take = read->take;
   result.file_warnings = read->warnings;
   result.format = take.source_format;
-  result.markers = static_cast<int>(take.tracks.size());
+  result.markers = static_cast<int>(std::count_if(take.tracks.begin(), take.tracks.end(), [](const Track& t) { return t.IsMarker(); }));
   result.frame_base = take.first_frame + take.frame_number_base;
   Result<CleanResult> cleaned = CleanTake(take, job.options);
   if (!cleaned.ok()) return finish(Status(cleaned.status().code(), job.input + ": " + cleaned.status().message()));

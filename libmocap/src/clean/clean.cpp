@@ -9,6 +9,7 @@
 
 #include "internal/number_text.h"
 #include "mocap/take/limits.h"
+#include "mocap/take/resample_linear.h"
 
 namespace mocap {
 namespace {
@@ -63,22 +64,6 @@ bool ReachesBvhFile(const Take& take, const std::string& name) {
     if (j.name == name) return j.parent < 0;
   }
   return false;
-}
-
-// A track at other frames, linear in time between its samples (NaN next to a gap): how a
-// non-marker point is carried to a new rate.
-void ResampleLinear(const Track& in, const FrameTimes& from, const FrameTimes& to, Track* out) {
-  out->positions_mm = Eigen::MatrixX3d::Constant(to.count, 3, std::numeric_limits<double>::quiet_NaN());
-  out->residuals = Eigen::VectorXd::Constant(to.count, -1.0);
-  for (int64_t i = 0; i < to.count; ++i) {
-    const double x = (to.Time(i) - from.first_time_s) * from.rate_hz;
-    const int64_t a = std::clamp<int64_t>(static_cast<int64_t>(std::floor(x)), 0, std::max<int64_t>(0, from.count - 1));
-    const int64_t b = std::min(a + 1, from.count - 1);
-    const double u = std::clamp(x - static_cast<double>(a), 0.0, 1.0);
-    if (from.count == 0 || !in.IsValid(a) || !in.IsValid(b)) continue;
-    out->positions_mm.row(i) = (1.0 - u) * in.positions_mm.row(a) + u * in.positions_mm.row(b);
-    out->residuals[i] = 0.0;
-  }
 }
 
 }  // namespace
@@ -154,7 +139,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     m.kind = track.kind;
     if (!track.IsMarker()) {
       // Carried through: at the input's rate untouched, at another linear in time.
-      if (new_rate) ResampleLinear(track, in_times, out_times, &cleaned);
+      if (new_rate) cleaned = ResampleLinear(track, take, out_times);
       report.markers.push_back(std::move(m));
       result.fits.emplace_back();
       continue;
