@@ -55,20 +55,6 @@ mocap::testing::FillHarnessOptions HarnessOptions() {
   return o;
 }
 
-std::vector<std::string> CaptureFiles() {
-  std::vector<std::string> files;
-  std::error_code ec;
-  if (!fs::is_directory(CaptureDir(), ec)) return files;
-  for (const fs::directory_entry& e : fs::directory_iterator(CaptureDir(), ec)) {
-    if (!e.is_regular_file()) continue;
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".c3d" || ext == ".trc" || ext == ".csv") files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 // Points that are not markers (a C3D's angles, forces, moments, powers: Track::kind, set
 // by the reader) get no gaps.
 std::vector<bool> NonMarkerTracks(const mocap::Take& take) {
@@ -167,7 +153,7 @@ void DumpGaps(const std::vector<FileRun>& runs) {
 }
 
 void PrintTable() {
-  const std::vector<std::string> files = CaptureFiles();
+  const std::vector<std::string> files = mocap::testing::CaptureTakeFiles(CaptureDir());
   if (files.empty()) {
     std::printf("fill_bench: no real capture files at %s (they live in ../shared/data/capture beside the "
                 "project, or set MOCAP_CAPTURE_DIR); table skipped\n",

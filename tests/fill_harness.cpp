@@ -1,7 +1,9 @@
 #include "fill_harness.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <utility>
 
@@ -150,6 +152,20 @@ std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& 
     sites.insert(sites.end(), slot.sites.begin(), slot.sites.end());
   }
   return sites;
+}
+
+std::vector<std::string> CaptureTakeFiles(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return files;
+  for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file()) continue;
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".c3d" || ext == ".trc" || ext == ".csv") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 Take PunchGaps(const Take& take, const std::vector<GapSite>& sites) {

@@ -74,6 +74,10 @@ struct FillHarnessOptions {
   uint64_t seed = 0x6d6f636170u;  // "mocap"
 };
 
+// The .c3d, .trc and .csv files directly in `dir` (extension in any case), sorted; empty
+// when `dir` is not a folder.
+std::vector<std::string> CaptureTakeFiles(const std::string& dir);
+
 // The sites, sorted by track then first row; at most one kTakeStart and one kTakeEnd per
 // track. Deterministic in (take's gaps, options).
 std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& options);

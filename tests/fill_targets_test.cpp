@@ -25,17 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> CaptureTakes() {
-  std::vector<std::string> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(CaptureDir())) {
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (e.is_regular_file() && (ext == ".c3d" || ext == ".trc" || ext == ".csv")) files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 std::vector<bool> NonMarkers(const Take& take) {
   std::vector<bool> skip;
   for (const Track& t : take.tracks) skip.push_back(!t.IsMarker());
@@ -46,7 +35,7 @@ TEST(FillTargets, OnTheRealFilesFillsBeatTheBaselinesAndLeaveNeighboursAlone) {
   MOCAP_NEED_CAPTURE_DATA();
   std::vector<GapScore> all;
   std::map<std::string, std::vector<GapScore>> by_file;
-  for (const std::string& path : CaptureTakes()) {
+  for (const std::string& path : CaptureTakeFiles(CaptureDir())) {
     Result<TakeRead> read = ReadTake(path);
     ASSERT_TRUE(read.ok()) << read.status().ToString();
     FillHarnessOptions o;
@@ -115,7 +104,7 @@ TEST(FillTargets, OnTheRealFilesFillsBeatTheBaselinesAndLeaveNeighboursAlone) {
 TEST(CleanTargets, ASecondCleanupOfEveryRealFileFillsNoGapAndMovesNoKeptSample) {
   MOCAP_NEED_CAPTURE_DATA();
   int64_t first_spikes = 0, second_spikes = 0, extra_filled = 0, samples = 0;
-  for (const std::string& path : CaptureTakes()) {
+  for (const std::string& path : CaptureTakeFiles(CaptureDir())) {
     SCOPED_TRACE(path);
     Result<TakeRead> read = ReadTake(path);
     ASSERT_TRUE(read.ok()) << read.status().ToString();
