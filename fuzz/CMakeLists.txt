@@ -12,7 +12,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 set(tool_dir ${PROJECT_SOURCE_DIR}/tools/mocap)
 add_executable(json_fuzz json_fuzz.cpp ${tool_dir}/edit_json.cpp ${tool_dir}/batch_takes.cpp ${tool_dir}/json_text.cpp
-  ${tool_dir}/clean_options.cpp)
+  ${tool_dir}/clean_options.cpp ${tool_dir}/point_kinds.cpp)
 target_include_directories(json_fuzz PRIVATE ${tool_dir})
 target_link_libraries(json_fuzz PRIVATE mocap::mocap fmt::fmt nlohmann_json::nlohmann_json)
 target_link_options(json_fuzz PRIVATE -fsanitize=fuzzer)
