@@ -298,6 +298,39 @@ TEST(C3dWrite, GapsAreInvalidResidualsAndRealZerosStayValid) {
   EXPECT_EQ(back.c3d->Find("POINT", "LABELS")->Strings(), (std::vector<std::string>{"ORIGIN", "M2"}));
 }
 
+// Track::capture_sigma_mm (set by a cleanup) goes into MOCAP:CAPTURE_SIGMA and back; a take
+// without it gets no such parameter, and one that had it loses it when no track keeps it.
+TEST(C3dWrite, TheCaptureSigmaACleanupRecordsComesBack) {
+  Take t = SmallTake();
+  ASSERT_EQ(FormatC3d(t).value().find("CAPTURE_SIGMA"), std::string::npos);
+  t.tracks[1].capture_sigma_mm = 0.15;
+  const Take back = ParseC3d(FormatC3d(t).value(), "cleaned.c3d").value().take;
+  EXPECT_EQ(back.tracks[0].capture_sigma_mm, 0.0);
+  EXPECT_EQ(back.tracks[1].capture_sigma_mm, static_cast<double>(0.15f));
+  ASSERT_NE(back.c3d->Find("MOCAP", "CAPTURE_SIGMA"), nullptr);
+  Take plain = back;
+  plain.tracks[1].capture_sigma_mm = 0.0;
+  const Take again = ParseC3d(FormatC3d(plain).value(), "plain.c3d").value().take;
+  EXPECT_EQ(again.c3d->Find("MOCAP", "CAPTURE_SIGMA"), nullptr);
+  EXPECT_EQ(again.tracks[1].capture_sigma_mm, 0.0);
+  // A value no capture has (-1, patched into the file's bytes) is ignored with a warning
+  // that names the parameter and the point. The parameter's record: name, a 2-byte offset,
+  // type, one dimension and its size, then the floats.
+  std::string bytes = FormatC3d(t).value();
+  const size_t at = bytes.find("CAPTURE_SIGMA");
+  ASSERT_NE(at, std::string::npos);
+  const size_t second_value = at + std::string("CAPTURE_SIGMA").size() + 2 + 1 + 1 + 1 + 4;
+  float value = 0.0f;
+  std::memcpy(&value, bytes.data() + second_value, 4);
+  ASSERT_EQ(value, 0.15f);
+  value = -1.0f;
+  std::memcpy(bytes.data() + second_value, &value, 4);
+  const TakeRead read = ParseC3d(bytes, "bad.c3d").value();
+  EXPECT_EQ(read.take.tracks[1].capture_sigma_mm, 0.0);
+  ASSERT_EQ(read.warnings.size(), 1u);
+  EXPECT_NE(read.warnings[0].find("bad.c3d: MOCAP:CAPTURE_SIGMA gives 'M2' a sigma of -1 mm"), std::string::npos) << read.warnings[0];
+}
+
 TEST(C3dWrite, AFrameRateTheReaderWouldRefuseIsNotWritten) {
   Take t = SmallTake();
   t.frame_rate_hz = 2e6;

@@ -130,6 +130,31 @@ TEST(Csv, ErrorsNameTheLineTheFieldAndWhatWasExpected) {
   }
 }
 
+// Track::capture_sigma_mm (set by a cleanup) is a comment line per marker, read back
+// exactly; a bad one is an error naming the line.
+TEST(Csv, TheCaptureSigmaACleanupRecordsComesBackExactly) {
+  const std::string text = "# frame_rate_hz: 100\nframe,time_s,A_x,A_y,A_z,B_x,B_y,B_z\n0,0,1,2,3,4,5,6\n1,0.01,1,2,3,4,5,6\n";
+  TakeRead read = ParseCsv(text, "m.csv").value();
+  EXPECT_EQ(FormatCsv(read.take).find("capture_sigma"), std::string::npos);
+  read.take.tracks[1].capture_sigma_mm = 0.1234567890123;
+  const std::string written = FormatCsv(read.take);
+  EXPECT_NE(written.find("# capture_sigma_mm: 0.1234567890123 B\n"), std::string::npos) << written;
+  const TakeRead back = ParseCsv(written, "m.csv").value();
+  EXPECT_EQ(back.take.tracks[0].capture_sigma_mm, 0.0);
+  EXPECT_EQ(back.take.tracks[1].capture_sigma_mm, 0.1234567890123);
+  EXPECT_EQ(FormatCsv(back.take), written);
+  for (const char* bad : {"-0.1 B", "x B", "0.1", "2000 B"}) {
+    Result<TakeRead> r = ParseCsv(std::string("# capture_sigma_mm: ") + bad + "\n" + text, "bad.csv");
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.status().message().find("bad.csv:1: expected a noise sigma in mm (0 to 1000) and a marker name"), std::string::npos)
+        << r.status().message();
+  }
+  // A name that is no marker column is a warning, not an error.
+  const TakeRead stray = ParseCsv("# capture_sigma_mm: 0.2 C\n" + text, "s.csv").value();
+  ASSERT_EQ(stray.warnings.size(), 1u);
+  EXPECT_NE(stray.warnings[0].find("s.csv:1: '# capture_sigma_mm:' names 'C'"), std::string::npos) << stray.warnings[0];
+}
+
 TEST(Csv, OneRowNeedsTheRateComment) {
   Result<TakeRead> r =
       ParseCsv("# frame_rate_hz: 250\nframe,time_s,A_x,A_y,A_z\n5,0.02,1,2,3\n", "one.csv");

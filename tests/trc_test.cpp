@@ -132,6 +132,35 @@ TEST(Trc, MetresConvertToMillimetresAndBack) {
   EXPECT_NE(FormatTrc(t, "m.trc").find("\t0.5\t-1.25\t2.001\n"), std::string::npos);
 }
 
+// Track::capture_sigma_mm (set by a cleanup) is one more header field after the eight
+// standard ones, one number per marker, read back exactly; a capture gets no such field.
+TEST(Trc, TheCaptureSigmaACleanupRecordsComesBackExactly) {
+  const std::string text =
+      "PathFileType\t4\t(X/Y/Z)\ts.trc\n"
+      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n"
+      "50\t50\t2\t2\tmm\t50\t1\t2\n"
+      "Frame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n"
+      "1\t0\t1\t2\t3\t4\t5\t6\n2\t0.02\t1\t2\t3\t4\t5\t6\n";
+  Take t = ParseTrc(text, "s.trc").value().take;
+  EXPECT_EQ(FormatTrc(t, "s.trc"), text);
+  t.tracks[1].capture_sigma_mm = 0.1234567890123;
+  const std::string written = FormatTrc(t, "s.trc");
+  EXPECT_NE(written.find("\tOrigNumFrames\tMocapCaptureSigmaMm\n50\t50\t2\t2\tmm\t50\t1\t2\t0 0.1234567890123\n"), std::string::npos)
+      << written;
+  const TakeRead back = ParseTrc(written, "s.trc").value();
+  EXPECT_TRUE(back.warnings.empty());
+  EXPECT_EQ(back.take.tracks[0].capture_sigma_mm, 0.0);
+  EXPECT_EQ(back.take.tracks[1].capture_sigma_mm, 0.1234567890123);
+  EXPECT_EQ(FormatTrc(back.take, "s.trc"), written);
+  // One number too few (another tool dropped a marker): ignored, with a warning.
+  std::string short_list = written;
+  short_list.replace(short_list.find("\t0 0.1234567890123"), 18, "\t0.5");
+  const TakeRead odd = ParseTrc(short_list, "odd.trc").value();
+  EXPECT_EQ(odd.take.tracks[0].capture_sigma_mm, 0.0);
+  ASSERT_EQ(odd.warnings.size(), 1u);
+  EXPECT_NE(odd.warnings[0].find("odd.trc:3: MocapCaptureSigmaMm should hold one sigma"), std::string::npos) << odd.warnings[0];
+}
+
 TEST(Trc, ErrorsNameTheLine) {
   const std::string head =
       "PathFileType\t4\t(X/Y/Z)\tb.trc\n"

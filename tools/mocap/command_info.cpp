@@ -76,6 +76,7 @@ int RunInfo(const std::string& path, bool json, const std::string& units) {
     entry["missing_frames"] = g.missing_frames;
     entry["longest_gap_frames"] = g.longest_gap_frames;
     entry["quantum_mm"] = t.quantum_mm;
+    if (t.IsMarker()) entry["capture_sigma_mm"] = t.capture_sigma_mm;  // 0: a capture (see README)
     (t.IsMarker() ? markers : others).push_back(std::move(entry));
   }
   j["markers"] = markers;

@@ -10,6 +10,7 @@
 
 #include "csv_columns.h"
 #include "internal/number_text.h"
+#include "mocap/take/limits.h"
 #include "internal/text_lines.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/vicon_csv.h"
@@ -27,6 +28,7 @@ constexpr char kRateKey[] = "frame_rate_hz";
 constexpr char kUnitsKey[] = "units";
 constexpr char kOffsetKey[] = "csv.time_offset_s";
 constexpr char kPointKindKey[] = "point_kind";
+constexpr char kCaptureSigmaKey[] = "capture_sigma_mm";  // "# capture_sigma_mm: 0.15 LASI"
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Bounds that keep every number the reader derives (times, frame numbers, sizes) finite,
 // exact in a double and far from overflow.
@@ -192,6 +194,12 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     size_t line;
   };
   std::vector<KindLine> kind_lines;  // "# point_kind: moment LHipMoment"
+  struct SigmaLine {
+    double sigma_mm;
+    std::string name;
+    size_t line;
+  };
+  std::vector<SigmaLine> sigma_lines;  // see Track::capture_sigma_mm
   bool have_header = false;
   while (lines.Next(&line)) {
     const std::string_view trimmed = TrimSpaces(line);
@@ -238,6 +246,16 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
                           "found " + Quote(value));
       }
       kind_lines.push_back({*kind, name, lines.number()});
+    } else if (key == kCaptureSigmaKey) {
+      const size_t space = value.find(' ');
+      const std::optional<double> sigma = ParseFiniteDouble(std::string_view(value).substr(0, space));
+      const std::string name(space == std::string::npos ? std::string_view() : TrimSpaces(std::string_view(value).substr(space)));
+      if (!sigma || *sigma < 0.0 || *sigma > kMaxCaptureSigmaMm || name.empty()) {
+        return ParseError(source, lines.number(),
+                          "expected a noise sigma in mm (0 to 1000) and a marker name after '# capture_sigma_mm:', as in "
+                          "'# capture_sigma_mm: 0.15 LASI', found " + Quote(value));
+      }
+      sigma_lines.push_back({*sigma, name, lines.number()});
     } else if (key != kOffsetKey) {  // the offset is the time column's, found again below
       take.properties.emplace_back(key, value);
     }
@@ -283,6 +301,17 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     if (!found) {
       out.warnings.push_back(source + ":" + std::to_string(k.line) + ": '# point_kind:' names " + Quote(k.name) +
                              ", which no column of the header (line " + std::to_string(header_line) + ") has");
+    }
+  }
+  std::vector<double> sigmas(columns.markers.size(), 0.0);
+  for (const SigmaLine& k : sigma_lines) {
+    bool found = false;
+    for (size_t m = 0; m < columns.markers.size(); ++m) {
+      if (columns.markers[m].name == k.name && kinds[m] == PointKind::kMarker) sigmas[m] = k.sigma_mm, found = true;
+    }
+    if (!found) {
+      out.warnings.push_back(source + ":" + std::to_string(k.line) + ": '# capture_sigma_mm:' names " + Quote(k.name) +
+                             ", which is not a marker column of the header (line " + std::to_string(header_line) + ")");
     }
   }
   std::vector<double> factors(columns.markers.size());
@@ -442,6 +471,7 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     track.name = m.name;
     track.kind = kinds[k];
     track.quantum_mm = steps[k].Mm(factors[k]);
+    track.capture_sigma_mm = sigmas[k];
     track.positions_mm.resize(static_cast<Eigen::Index>(n), 3);
     if (m.residual) track.residuals.resize(static_cast<Eigen::Index>(n));
     for (size_t i = 0; i < n; ++i) {
@@ -494,6 +524,12 @@ std::string FormatCsv(const Take& take) {
   }
   for (const Track& t : take.tracks) {
     if (!t.IsMarker()) out += std::string("# ") + kPointKindKey + ": " + PointKindName(t.kind) + " " + one_line(t.name) + "\n";
+  }
+  for (const Track& t : take.tracks) {
+    if (!t.IsMarker() || !(t.capture_sigma_mm > 0.0)) continue;
+    out += std::string("# ") + kCaptureSigmaKey + ": ";
+    AppendShortest(&out, t.capture_sigma_mm);
+    out += " " + one_line(t.name) + "\n";
   }
   out += "frame,time_s";
   for (const Track& t : take.tracks) {

@@ -30,6 +30,7 @@ constexpr int64_t kMaxFramesPerRow = 16;
 constexpr int64_t kMaxFramesSlack = 100000;
 constexpr int64_t kMaxGapSamples = 10000000;
 // Header fields kept as properties, in the order they are written.
+const char kCaptureSigmaField[] = "MocapCaptureSigmaMm";
 const char* const kKeptFields[] = {"CameraRate", "OrigDataRate", "OrigDataStartFrame", "OrigNumFrames"};
 
 // A time for a message: six decimals as in the Time column of most files ("0.015000"),
@@ -241,6 +242,24 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     }
     take.tracks.push_back(std::move(t));
   }
+  // MocapCaptureSigmaMm (written by a cleanup, see FormatTrc): one sigma per marker.
+  if (header.count(kCaptureSigmaField)) {
+    std::vector<double> sigmas;
+    bool ok = true;
+    for (std::string_view v : internal::SplitTrimmed(header[kCaptureSigmaField], ' ')) {
+      if (v.empty()) continue;
+      const std::optional<double> s = ParseFiniteDouble(v);
+      ok = ok && s && *s >= 0.0 && *s <= kMaxCaptureSigmaMm;
+      sigmas.push_back(s.value_or(0.0));
+    }
+    if (ok && sigmas.size() == take.tracks.size()) {
+      for (size_t m = 0; m < sigmas.size(); ++m) take.tracks[m].capture_sigma_mm = sigmas[m];
+    } else {
+      warn(3, std::string(kCaptureSigmaField) + " should hold one sigma from 0 to " + Readable(kMaxCaptureSigmaMm) +
+                  " mm per marker (" + std::to_string(take.tracks.size()) + "), found '" +
+                  Shortened(header[kCaptureSigmaField]) + "'; ignored");
+    }
+  }
   take.properties.emplace_back("units", units);
   if (first.size() > 3) take.properties.emplace_back("trc.PathFileName", std::string(first[3]));
   for (const char* key : kKeptFields) {
@@ -269,11 +288,22 @@ std::string FormatTrc(const Take& take, const std::string& file_name) {
   AppendShortest(&rate, take.frame_rate_hz);
   const int64_t frames = take.FrameCount();
   std::string out = "PathFileType\t4\t(X/Y/Z)\t" + file_name + "\n";
-  out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
+  // A cleanup's output records the capture's noise per marker (Track::capture_sigma_mm) in
+  // one more header field, after the eight standard ones; a capture gets none.
+  std::string sigmas;
+  bool any_sigma = false;
+  for (const Track& t : take.tracks) {
+    if (!sigmas.empty()) sigmas += ' ';
+    AppendShortest(&sigmas, t.capture_sigma_mm);
+    any_sigma |= t.capture_sigma_mm > 0.0;
+  }
+  out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames";
+  out += any_sigma ? std::string("\t") + kCaptureSigmaField + "\n" : "\n";
   out += rate + "\t" + property_or("CameraRate", rate) + "\t" + std::to_string(frames) + "\t" +
          std::to_string(take.tracks.size()) + "\t" + units + "\t" + property_or("OrigDataRate", rate) + "\t" +
          property_or("OrigDataStartFrame", std::to_string(take.first_frame + 1)) + "\t" +
-         property_or("OrigNumFrames", std::to_string(frames)) + "\n";
+         property_or("OrigNumFrames", std::to_string(frames));
+  out += any_sigma ? "\t" + sigmas + "\n" : "\n";
   out += "Frame#\tTime";
   for (const Track& t : take.tracks) out += "\t" + t.name + "\t\t";
   out += "\n\t";

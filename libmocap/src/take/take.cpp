@@ -102,6 +102,11 @@ Status Take::Validate() const {
                                             std::to_string(t.residuals.size()) + " residuals for " +
                                             std::to_string(t.FrameCount()) + " frames"};
     }
+    if (!(t.capture_sigma_mm >= 0.0 && t.capture_sigma_mm <= kMaxCaptureSigmaMm)) {
+      return {ErrorCode::kInvalidArgument, "track '" + t.name + "' records a capture noise sigma of " +
+                                               internal::NumberText(t.capture_sigma_mm) + " mm; expected 0 to " +
+                                               internal::NumberText(kMaxCaptureSigmaMm) + " mm"};
+    }
   }
   return Status::Ok();
 }

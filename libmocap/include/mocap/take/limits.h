@@ -22,6 +22,10 @@ constexpr double kMinOutputRateHz = 1e-3;
 // that the cleanup removes as a spike.
 constexpr double kMaxCoordinateMm = 1e15;
 
+// The largest capture noise sigma a track may record (Track::capture_sigma_mm), in mm: a
+// metre of jitter is no capture; a file stating more is an error.
+constexpr double kMaxCaptureSigmaMm = 1000.0;
+
 // The most memory (bytes) one take's samples may need: half of this machine's physical
 // memory.
 double TakeMemoryBudgetBytes();

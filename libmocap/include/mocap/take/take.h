@@ -44,6 +44,12 @@ struct Track {
   // rounded to a step q carry at least q / sqrt(12) of noise. For a point that is not a
   // marker it is in that quantity's own units, as its values are.
   double quantum_mm = 0.0;
+  // The noise sigma (mm, per axis) of the capture behind this track, when the track is no
+  // longer that capture: a cleanup's output is a fit, far smoother than what was captured,
+  // and records the sigma it estimated on the capture. 0 when unknown (a capture itself).
+  // A floor for the noise estimate, as quantum_mm is, so that cleaning a cleaned take judges
+  // spikes and tolerance against the capture's noise and not the fit's.
+  double capture_sigma_mm = 0.0;
 
   int64_t FrameCount() const { return positions_mm.rows(); }
   bool IsValid(int64_t row) const { return positions_mm.row(row).allFinite(); }

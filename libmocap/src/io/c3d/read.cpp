@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "byte_order.h"
+#include "internal/number_text.h"
 #include "internal/read_limits.h"
 #include "internal/units.h"
 #include "mocap/io/c3d.h"
@@ -504,6 +505,26 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
     t.quantum_mm = record.float_storage ? 0.0 : step * unit;
     t.positions_mm.resize(frames, 3);
     t.residuals.resize(frames);
+  }
+  // MOCAP:CAPTURE_SIGMA (written by a cleanup, see write.cpp): one sigma per point.
+  if (const C3dParameter* p = record.Find("MOCAP", "CAPTURE_SIGMA")) {
+    const std::vector<double> sigmas = p->Numbers();
+    if (sigmas.size() != static_cast<size_t>(points)) {
+      warn("MOCAP:CAPTURE_SIGMA has " + std::to_string(sigmas.size()) + " values for " + std::to_string(points) +
+           " points; ignored");
+    } else {
+      for (int i = 0; i < points; ++i) {
+        Track& t = take.tracks[static_cast<size_t>(i)];
+        const double s = sigmas[static_cast<size_t>(i)];
+        if (!t.IsMarker()) continue;
+        if (s >= 0.0 && s <= kMaxCaptureSigmaMm) {
+          t.capture_sigma_mm = s;
+        } else {
+          warn("MOCAP:CAPTURE_SIGMA gives '" + t.name + "' a sigma of " + internal::NumberText(s) + " mm (expected 0 to " +
+               internal::NumberText(kMaxCaptureSigmaMm) + "); ignored");
+        }
+      }
+    }
   }
   record.camera_masks.resize(frames, points);
   record.analog.resize(frames * samples_per_frame, channels);

@@ -73,6 +73,29 @@ void SetLabels(C3dRecord* r, const std::vector<std::string>& labels) {
   }
 }
 
+// MOCAP:CAPTURE_SIGMA, one float per point: the noise sigma (mm) of the capture a point was
+// cleaned from (Track::capture_sigma_mm), 0 for a capture. Written only when some point has
+// one (and at most 255 points: one dimension of a C3D parameter), else removed, so that a
+// capture read and written stays byte for byte as it was.
+void SetCaptureSigmas(const std::vector<Track>& tracks, C3dRecord* r) {
+  std::vector<float> sigmas;
+  bool any = false;
+  for (const Track& t : tracks) {
+    const double s = t.IsMarker() ? t.capture_sigma_mm : 0.0;
+    any |= s > 0.0;
+    sigmas.push_back(static_cast<float>(s));
+  }
+  if (!any || sigmas.size() > 255) {
+    if (r->Find("MOCAP", "CAPTURE_SIGMA") != nullptr) r->Remove("MOCAP", "CAPTURE_SIGMA");
+    return;
+  }
+  if (SameNumbers(r->Find("MOCAP", "CAPTURE_SIGMA"), std::vector<double>(sigmas.begin(), sigmas.end()))) return;
+  r->EnsureGroup("MOCAP", "mocap toolkit: what a cleanup recorded");
+  C3dParameter p = C3dParameter::Floats(0, "CAPTURE_SIGMA", sigmas, false);
+  p.description = "noise sigma (mm) of the capture each point was cleaned from";
+  r->Set("MOCAP", std::move(p));
+}
+
 // ANALOG:RATE / the point rate when that is a whole number of samples per frame, else 0.
 int AnalogRateRatio(const C3dRecord& r, double point_rate_hz) {
   const C3dParameter* rate = r.Find("ANALOG", "RATE");
@@ -204,6 +227,7 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   SetText(&r, "POINT", "UNITS", r.units);
   SetLabels(&r, labels);
   internal::SetC3dKindLists(take.tracks, &r);
+  SetCaptureSigmas(take.tracks, &r);
   if (r.Find("POINT", "DATA_START") == nullptr) SetCount(&r, "POINT", "DATA_START", 0);
 
   // The parameter section's size does not depend on DATA_START's value: serialise once to
