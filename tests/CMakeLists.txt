@@ -7,7 +7,7 @@ set(mocap_tests
   vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean fill plot
   sample_take tool safety fill_harness fill_targets space_time
-  point_kind quantum point_tool)
+  point_kind quantum point_tool spike)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -28,6 +28,7 @@ target_link_libraries(space_time_test PRIVATE nlohmann_json::nlohmann_json)
 # The gap-fill harness (also built into bench/fill_bench).
 target_sources(fill_harness_test PRIVATE fill_harness.cpp)
 target_sources(fill_targets_test PRIVATE fill_harness.cpp)
+target_sources(spike_test PRIVATE fill_harness.cpp)
 
 # The installed package works from another CMake project: install into a scratch prefix,
 # then configure, build and run tests/consumer against it.

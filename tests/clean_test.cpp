@@ -113,7 +113,26 @@ TEST(CleanSample, CloserToTheTruthThanTheRawTakeAtEveryMarker) {
   bool long_gap_flagged = false;
   for (const CleanWarning& w : r.report.warnings) long_gap_flagged |= w.kind == "long_gap_left" && w.marker == "RHAND";
   EXPECT_TRUE(long_gap_flagged);
-  EXPECT_GE(r.report.outliers, 5);
+  // The generator's four spikes (data/sample_take_defects.csv) are found, and nothing else:
+  // the jitter (sigma 0.5 mm) and the motions' turns are not spikes.
+  const std::pair<const char*, int64_t> spikes[] = {{"LASI", 450}, {"RASI", 800}, {"RHAND", 150}, {"TOOL", 1000}};
+  for (const auto& [name, row] : spikes) {
+    const auto m = std::find_if(r.report.markers.begin(), r.report.markers.end(), [&](const MarkerCleanReport& c) { return c.name == name; });
+    ASSERT_NE(m, r.report.markers.end()) << name;
+    EXPECT_NE(std::find(m->outliers.begin(), m->outliers.end(), row), m->outliers.end()) << name << " row " << row;
+  }
+  EXPECT_EQ(r.report.outliers, 4);
+  // Each fitted marker of the output records the noise of the capture it was cleaned from,
+  // and a cleanup of the output judges it by that (FindSpikes): it finds no spike.
+  for (size_t k = 0; k < raw.tracks.size(); ++k) {
+    const MarkerCleanReport& m = r.report.markers[k];
+    EXPECT_EQ(r.take.tracks[k].capture_sigma_mm, m.fitted ? m.noise_sigma_mm : 0.0) << m.name;
+  }
+  const CleanResult again = CleanTake(r.take, o).value();
+  EXPECT_EQ(again.report.outliers, 0);
+  for (size_t k = 0; k < raw.tracks.size(); ++k) {
+    if (r.report.markers[k].fitted) EXPECT_EQ(again.report.markers[k].noise_sigma_mm, r.report.markers[k].noise_sigma_mm);
+  }
 }
 
 // At another rate the motions are resampled over the same span; the gaps follow in time.
@@ -260,8 +279,17 @@ TEST(CleanFills, PointsThatAreNotMarkersAreCarriedThroughUntouched) {
 
 TEST(CleanRealFiles, ABvhReportCountsOnlyWhatReachesTheFile) {
   MOCAP_NEED_CAPTURE_DATA();
-  const Take in = ReadTake(testing::CapturePath("cmu_131_01.bvh")).value().take;
+  Take in = ReadTake(testing::CapturePath("cmu_131_01.bvh")).value().take;
+  // A 60 mm spike on a joint that is not the root (its world position, as the reader derives
+  // it from the rotations): found, reported as a finding, not written.
+  size_t joint = 0;
+  while (joint < in.tracks.size() && (in.tracks[joint].name == in.bvh->joints[0].name || !in.tracks[joint].IsValid(400))) ++joint;
+  ASSERT_LT(joint, in.tracks.size());
+  in.tracks[joint].positions_mm(400, 1) += 60.0;
   const CleanResult r = CleanTake(in).value();
+  const MarkerCleanReport& spiked = r.report.markers[joint];
+  EXPECT_TRUE(spiked.findings_only) << spiked.name;
+  EXPECT_NE(std::find(spiked.outliers.begin(), spiked.outliers.end(), 400), spiked.outliers.end()) << spiked.name;
   int64_t root_outliers = 0, root_filled = 0;
   for (size_t k = 0; k < in.tracks.size(); ++k) {
     const MarkerCleanReport& m = r.report.markers[k];
@@ -279,7 +307,7 @@ TEST(CleanRealFiles, ABvhReportCountsOnlyWhatReachesTheFile) {
   }
   EXPECT_EQ(r.report.outliers, root_outliers);
   EXPECT_EQ(r.report.frames_filled, root_filled);
-  EXPECT_GT(r.report.findings_outliers + r.report.findings_gaps, 0) << "cmu_131_01 has spikes on its joints";
+  EXPECT_GE(r.report.findings_outliers, 1);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 // scored beside a linear fill and a local cubic (4 valid frames a side) in the same run
 // (tests/fill_harness.h). bench/fill_bench prints the same run as tables.
 //
-// And idempotence (see the last test for what holds and what does not yet).
+// And idempotence through the files (see the last test for what holds and what does not yet).
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -59,26 +59,25 @@ TEST(FillTargets, OnTheRealFilesFillsBeatTheBaselinesAndLeaveNeighboursAlone) {
     // Pooled over all files, at most the local cubic's RMS.
     EXPECT_LE(f.ours.rms_mm(), f.cubic.rms_mm()) << "linear " << f.linear.rms_mm();
   }
-  // Where a marker has a rigid partner, long gaps are filled much better than a cubic. The
-  // issue asks for 0.7 at 30 and 60 frames; measured 0.70 at 30 and 0.86 at 60 (a few
-  // half-second gaps in fast basketball and dance moves, where partners are not rigid
-  // enough and the motion turns, dominate the pooled RMS): held here at what is reached.
+  // Where a marker has a rigid partner, long gaps are filled much better than a cubic: at
+  // most 0.7 of its RMS at 30 and 60 frames, as the issue asks (measured 0.44 and 0.64,
+  // since good samples of fast moves are no longer removed as spikes; 0.70 and 0.86 before).
   for (const FillSummary& f : Summarize(all, [&](const GapScore& s) { return interior(s) && s.has_rigid_partner; })) {
     if (f.length < 30) continue;
     SCOPED_TRACE("interior gaps of " + std::to_string(f.length) + " frames with a rigid partner");
-    EXPECT_LE(f.ours.rms_mm(), (f.length < 60 ? 0.75 : 0.9) * f.cubic.rms_mm());
+    EXPECT_LE(f.ours.rms_mm(), 0.7 * f.cubic.rms_mm());
   }
   // No fill is far worse than the straight line between its ends. The issue asks for none
-  // worse by more than 1 mm RMS; measured 4.7 % (long gaps at 25-30 Hz and in fast turns,
+  // worse by more than 1 mm RMS; measured 3.9 % (long gaps at 25-30 Hz and in fast turns,
   // where no trial on the marker's own samples predicts the straight line best): held at
-  // 6 %.
+  // 5 %.
   int64_t worse = 0, filled = 0;
   for (const GapScore& s : all) {
     if (!interior(s) || !s.filled || !s.linear.available()) continue;
     ++filled;
     if (s.ours.rms_mm() > s.linear.rms_mm() + 1.0) ++worse;
   }
-  EXPECT_LE(static_cast<double>(worse), 0.06 * static_cast<double>(filled))
+  EXPECT_LE(static_cast<double>(worse), 0.05 * static_cast<double>(filled))
       << worse << " of " << filled << " fills are worse than their linear fill by more than 1 mm RMS";
   // Samples outside a fill move by at most the marker's tolerance (none dragged along),
   // unless the cleanup removed them as spikes.
@@ -94,14 +93,15 @@ TEST(FillTargets, OnTheRealFilesFillsBeatTheBaselinesAndLeaveNeighboursAlone) {
   EXPECT_GT(end_filled, 0);
 }
 
-// Idempotence, as far as it holds today: a second cleanup fills almost nothing the first
-// one left (it fills the samples it removes as spikes) and moves no kept sample by more
-// than its tolerance. It still finds spikes: the first output follows a captured glitch to within
-// the tolerance (the space-time guarantee), so a glitch of a few mm survives at a fraction
-// of its size, and the second cleanup, whose noise estimate is the fit's (~0.01 mm), flags
-// what is left of it above outlier_min_mm. The issue asks for no spike at all; the counts
-// are in the closing note of issue 13.
-TEST(CleanTargets, ASecondCleanupOfEveryRealFileFillsNoGapAndMovesNoKeptSample) {
+// Idempotence, as the user meets it: every real file cleaned, its output written in the
+// file's own format and read back (the output records each marker's capture noise:
+// Track::capture_sigma_mm), and cleaned again. The second cleanup removes almost no spike,
+// fills almost nothing the first one left, and moves no kept sample by more than its
+// tolerance. Not yet exactly none: a few samples stand off on every marker of a segment in
+// one frame; the first cleanup keeps them where rigid partners explain them, the second,
+// which then finds every partner off in that frame too, removes them (figures in the
+// closing note of issue 13).
+TEST(CleanTargets, ASecondCleanupOfEveryRealFilesOutputRemovesAndFillsAlmostNothing) {
   MOCAP_NEED_CAPTURE_DATA();
   int64_t first_spikes = 0, second_spikes = 0, extra_filled = 0, samples = 0;
   for (const std::string& path : CaptureTakeFiles(CaptureDir())) {
@@ -110,13 +110,25 @@ TEST(CleanTargets, ASecondCleanupOfEveryRealFileFillsNoGapAndMovesNoKeptSample) 
     ASSERT_TRUE(read.ok()) << read.status().ToString();
     Result<CleanResult> once = CleanTake(read->take);
     ASSERT_TRUE(once.ok()) << once.status().ToString();
-    Result<CleanResult> twice = CleanTake(once->take);
+    const std::string written_name = "cleaned" + fs::path(path).extension().string();
+    Result<std::string> bytes = FormatTake(once->take, written_name);
+    ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+    Result<TakeRead> reread = FormatForPath(path) == TakeFormat::kC3d   ? ParseC3d(*bytes, written_name)
+                              : FormatForPath(path) == TakeFormat::kTrc ? ParseTrc(*bytes, written_name)
+                                                                        : ParseCsv(*bytes, written_name);
+    ASSERT_TRUE(reread.ok()) << reread.status().ToString();
+    Result<CleanResult> twice = CleanTake(reread->take);
     ASSERT_TRUE(twice.ok()) << twice.status().ToString();
     first_spikes += once->report.outliers;
     second_spikes += twice->report.outliers;
     for (size_t k = 0; k < twice->report.markers.size(); ++k) {
       const MarkerCleanReport& m = twice->report.markers[k];
       if (!m.fitted) continue;
+      // The file kept the first cleanup's noise estimate (C3D as a float).
+      if (once->report.markers[k].fitted) {
+        const double sigma = once->report.markers[k].noise_sigma_mm;
+        EXPECT_NEAR(reread->take.tracks[k].capture_sigma_mm, sigma, 1e-7 * sigma) << m.name;
+      }
       EXPECT_LE(m.max_change_mm, m.tolerance_mm + 1e-9) << m.name;
       int64_t filled = 0;
       for (const FrameRange& g : m.gaps_filled) filled += g.size();
@@ -124,10 +136,13 @@ TEST(CleanTargets, ASecondCleanupOfEveryRealFileFillsNoGapAndMovesNoKeptSample) 
       samples += m.valid_frames;
     }
   }
-  std::printf("over all real files: spikes removed by the first cleanup %lld, by the second %lld; frames the second "
-              "filled that the first left %lld of %lld samples\n",
+  std::printf("over all real files: spikes removed by the first cleanup %lld, by the second (of the first's output, "
+              "written and read back) %lld; frames the second filled that the first left %lld of %lld samples\n",
               static_cast<long long>(first_spikes), static_cast<long long>(second_spikes), static_cast<long long>(extra_filled),
               static_cast<long long>(samples));
+  // Before the spikes were judged against the capture's noise and their neighbours' misfit:
+  // 2257 then 2488.
+  EXPECT_LE(second_spikes, 10);
   // A gap the first cleanup left can become fillable: an end gap whose rigid partners were
   // filled by the first cleanup. Rare, and bounded here.
   EXPECT_LE(static_cast<double>(extra_filled), 1e-4 * static_cast<double>(samples));

@@ -206,8 +206,11 @@ TEST(GraphEditsOnFittedTracks, GoalsAndReversalsHoldOnTheSampleTakeAndRealFiles)
     EXPECT_LT((e.Position(t) - m.path().PointAtDistance(m.graph().Distance(t) + 10.0)).norm(), 1e-6);
     const Motion back = Ok(TemporalTranslate(e, t, -10.0, r));
     EXPECT_LT(MaxDifference(m.graph(), back.graph(), m.StartTime(), m.EndTime()), 1e-9);
-    const Motion slow = Ok(TimeScale(m, r, 1.5, {}));
-    const Motion undone = Ok(TimeScale(slow, {r.start_s, r.start_s + 1.5 * r.Width()}, 1.0 / 1.5, {}));
+    // 1.25: within what every one of these fits allows (a larger factor can make the blend
+    // run S backwards where the marker nearly stops, which TimeScale refuses with the range).
+    Result<Motion> slow = TimeScale(m, r, 1.25, {});
+    ASSERT_TRUE(slow.ok()) << slow.status().ToString();
+    const Motion undone = Ok(TimeScale(*slow, {r.start_s, r.start_s + 1.25 * r.Width()}, 1.0 / 1.25, {}));
     EXPECT_LT(MaxDifference(m.graph(), undone.graph(), m.StartTime(), m.EndTime()), 1e-9);
   }
 }

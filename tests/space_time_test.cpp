@@ -36,12 +36,14 @@ using testing::TrackKind;
 
 // The issue's figure: no output interval faster than 1.5 times the captured speeds around
 // it. Not met on every interval yet: most keep it, the rest are held to kLoopLimit (the
-// fit's rules between samples bound them, measured at up to 4.4 on these files, 3 on all but
-// one: where the samples zigzag by more than the tolerance, P must follow them at their
-// chord speed, which the central differences halve).
+// fit's rules between samples bound them, measured at up to 3.1 on these files: where the
+// samples zigzag by more than the tolerance, P must follow them at their chord speed, which
+// the central differences halve). Since spikes are judged against their neighbours' misfit
+// (FindSpikes), fewer samples are removed, and the zigzags they make stay: the worst ratio
+// fell from 4.4 to 3.1, and the share above 1.5 rose to 2.0e-3 on one file (it was 1.5e-3).
 constexpr double kIssueLimit = 1.5;
-constexpr double kLoopLimit = 5.0;
-constexpr double kOverShare = 2e-3;  // of the intervals, at most this share above 1.5
+constexpr double kLoopLimit = 3.5;
+constexpr double kOverShare = 2.5e-3;  // of the intervals, at most this share above 1.5
 // Before this change the worst ratios were 20 to 690 on most files (the loops of issue 13).
 
 std::vector<std::string> MarkerFiles() {

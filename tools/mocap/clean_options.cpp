@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <set>
 
 #include "json_text.h"
@@ -21,6 +22,7 @@ Json CleanOptionsJson(const CleanOptions& o) {
           {"outlier_sigmas", f.outlier_sigmas},
           {"outlier_min_mm", f.outlier_min_mm},
           {"noise_floor_mm", f.noise_floor_mm},
+          {"max_spike_rows", f.max_spike_rows},
           {"rigid_fill", o.fill.rigid},
           {"sharp_turn_deg", o.sharp_turn_deg},
           {"mostly_missing_fraction", o.mostly_missing_fraction}};
@@ -47,7 +49,7 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
   static const std::set<std::string> kKeys = {
       "tolerance_mm",           "max_gap_s",       "rate_hz",
       "outlier_sigmas",         "remove_outliers", "sharp_turn_deg",
-      "mostly_missing_fraction", "outlier_min_mm", "noise_floor_mm", "rigid_fill"};
+      "mostly_missing_fraction", "outlier_min_mm", "noise_floor_mm", "rigid_fill", "max_spike_rows"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     if (kKeys.count(key) == 0) {
@@ -55,7 +57,7 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
           ErrorCode::kInvalidArgument,
           where + ": '" + key +
               "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
-              "rate_hz, outlier_sigmas, outlier_min_mm, noise_floor_mm, remove_outliers, rigid_fill, "
+              "rate_hz, outlier_sigmas, outlier_min_mm, noise_floor_mm, max_spike_rows, remove_outliers, rigid_fill, "
               "sharp_turn_deg, mostly_missing_fraction)");
     }
     if (key == "remove_outliers" || key == "rigid_fill") {
@@ -70,6 +72,14 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                     where + ": '" + key + "' must be a non-negative number");
     }
     const double v = it.value().get<double>();
+    if (key == "max_spike_rows") {
+      if (!(v == std::floor(v) && v <= 1000.0)) {
+        return Status(ErrorCode::kInvalidArgument,
+                      fmt::format("{}: 'max_spike_rows' is {:g}; expected a whole number of rows from 0 (any run) to 1000", where, v));
+      }
+      o->fit.max_spike_rows = static_cast<int>(v);
+      continue;
+    }
     if (key == "rate_hz" && v != 0.0 && !(v >= kMinOutputRateHz && v <= kMaxFrameRateHz)) {
       return Status(
           ErrorCode::kInvalidArgument,

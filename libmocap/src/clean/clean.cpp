@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <utility>
@@ -170,8 +171,38 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     Track work = clear.tracks[k];
     std::vector<GapFill> fills;
     if (m.valid_frames >= 2) fills = FillGaps(clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
+    // A spike its rigid partners explain is the body's motion: where a rigid fill covers
+    // only removed spikes and lands within the spike threshold of each captured sample, the
+    // whole segment moved so in that frame (a jolt, a frame captured off time), and the
+    // samples are kept as captured. Without this, every cleanup of the output removes the
+    // same samples again and puts them back where they were.
+    std::vector<int64_t> restored;
+    for (GapFill& f : fills) {
+      if (f.refused || f.method != FillMethod::kRigid) continue;
+      bool explained = true;
+      for (int64_t i = f.rows.first; i <= f.rows.last && explained; ++i) {
+        explained = track.IsValid(i) && std::binary_search(spikes[k].outliers.begin(), spikes[k].outliers.end(), i) &&
+                    (f.positions_mm.row(i - f.rows.first) - track.positions_mm.row(i)).norm() <= spikes[k].threshold_mm;
+      }
+      if (!explained) continue;
+      for (int64_t i = f.rows.first; i <= f.rows.last; ++i) {
+        work.positions_mm.row(i) = track.positions_mm.row(i);
+        if (work.residuals.size() == in_frames && has_residuals) work.residuals[i] = track.residuals[i];
+        restored.push_back(i);
+      }
+      f.refused = true;  // not a fill: dropped below
+      f.reason.clear();
+      f.rows.last = f.rows.first - 1;
+    }
+    if (!restored.empty()) {
+      std::vector<int64_t> kept;
+      std::set_difference(spikes[k].outliers.begin(), spikes[k].outliers.end(), restored.begin(), restored.end(),
+                          std::back_inserter(kept));
+      spikes[k].outliers = std::move(kept);
+    }
     std::vector<char> fill_row(static_cast<size_t>(in_frames), 0);
     for (const GapFill& f : fills) {
+      if (f.rows.size() <= 0) continue;  // restored as captured (above)
       if (f.refused) {
         // A gap at a take's end without rigid partners is simply left: nothing to report.
         const bool at_end = f.rows.first == 0 || f.rows.last == in_frames - 1;
@@ -214,6 +245,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     m.noise_sigma_mm = fit->noise.sigma_mm;
     m.tolerance_mm = fit->tolerance_mm;
     m.outliers = fit->outliers;
+    cleaned.capture_sigma_mm = fit->noise.sigma_mm;  // a cleanup of this output judges by it
     m.segments = fit->segments;
     m.graph_keys = fit->graph_keys;
     // Rows the fit covers, and the input's flags.

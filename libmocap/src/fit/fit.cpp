@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -21,6 +22,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // deviation of the samples within kOutlierContextRows rows (or five half windows) of it.
 constexpr double kOutlierContextFactor = 6.0;
 constexpr int64_t kOutlierContextRows = 15;
+// ... and more than this many times the RMS distance of its neighbours from their own fit.
+constexpr double kSpikeMisfitFactor = 6.0;
 
 // Value at x0 of the quadratic least-squares fit to (x, y) pairs.
 template <typename Y>
@@ -42,7 +45,8 @@ Y QuadraticAt(const std::vector<double>& x, const std::vector<Y>& y, double x0) 
 }
 
 // Rows whose sample sits far from the quadratic through its valid neighbours.
-std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int half_window) {
+std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, double sigma_mm, double moved_mm, int half_window,
+                                  int max_run) {
   const int64_t n = track.FrameCount();
   std::vector<double> x;
   std::vector<Eigen::Vector3d> y;
@@ -89,11 +93,32 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int h
     const std::optional<double> d = deviation(i, {});
     if (d) dev[static_cast<size_t>(i)] = *d;
   }
+  // The surroundings' median deviation is at least what noise of sigma alone gives: the
+  // deviation x_i - sum w_k x_(i+k) has sigma sqrt(1 + sum w_k^2) per axis, and the norm of
+  // a 3D Gaussian has its median at 1.538 sigma. On a fit's output (smooth, but carrying
+  // the capture's sigma, Track::capture_sigma_mm) the context is then the capture's, and a
+  // second cleanup judges a sample as the first did.
+  double sum_w2 = 0.0, sum_abs_w = 0.0;
+  for (double w : weights) {
+    sum_w2 += w * w;
+    sum_abs_w += std::abs(w);
+  }
+  const double noise_median = 1.538 * std::sqrt(1.0 + sum_w2) * sigma_mm;
+  // Samples a cleanup has already moved, each by at most moved_mm, can stand off their
+  // neighbours' fit by (1 + sum |w_k|) moved_mm more than they did: a spike must stand out
+  // by that much more (0 on a capture).
+  const double margin = (1.0 + sum_abs_w) * moved_mm;
+  // The statistics of the surroundings: on a capture the noise is in them, and sigma only
+  // floors them; on a cleanup's output the fit took the noise out, and it is put back (in
+  // quadrature) so that they are what they were on the capture.
+  auto context = [&](double observed, double noise) {
+    return moved_mm > 0 ? std::hypot(observed, noise) : std::max(observed, noise);
+  };
   const int64_t around = std::max<int64_t>(kOutlierContextRows, 5 * half_window);
   std::vector<double> window;
   std::vector<int64_t> candidates;
   for (int64_t i = 0; i < n; ++i) {
-    const double d = dev[static_cast<size_t>(i)];
+    const double d = dev[static_cast<size_t>(i)] - margin;
     if (!(d > threshold_mm)) continue;
     window.clear();
     for (int64_t k = std::max<int64_t>(0, i - around); k <= std::min(n - 1, i + around); ++k) {
@@ -103,15 +128,90 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, int h
     if (!window.empty()) {
       auto mid = window.begin() + static_cast<long>(window.size() / 2);
       std::nth_element(window.begin(), mid, window.end());
-      if (!(d > kOutlierContextFactor * *mid)) continue;
+      if (!(d > kOutlierContextFactor * context(*mid, noise_median))) continue;
     }
     candidates.push_back(i);
   }
-  // A spike also pulls its neighbours' fits: test each candidate again without the others.
+  // A spike also pulls its neighbours' fits, and stands out from how well the quadratic
+  // explains its neighbours. Each candidate is judged again against the quadratic through
+  // its nearest half_window valid neighbours on each side (within three half windows) that
+  // are not left out: it must still miss it by the threshold, and by kSpikeMisfitFactor
+  // times the neighbours' own RMS distance from it. At the onset of a fast move at a low
+  // rate the quadratic explains the neighbours badly too: the quadratic is the wrong model
+  // there, not the sample a spike. A candidate with too few neighbours cannot be judged and
+  // is kept.
+  const int64_t reach = 3 * static_cast<int64_t>(half_window);
+  std::vector<char> is_spike(static_cast<size_t>(n), 0);
+  auto judge = [&](int64_t i, const std::function<bool(int64_t)>& left_out) {
+    x.clear();
+    y.clear();
+    for (int side : {-1, 1}) {
+      int found = 0;
+      for (int64_t k = i + side; k >= 0 && k < n && std::abs(k - i) <= reach && found < half_window; k += side) {
+        if (!track.IsValid(k) || left_out(k)) continue;
+        x.push_back(static_cast<double>(k));
+        y.push_back(track.positions_mm.row(k).transpose());
+        ++found;
+      }
+      if (found < 2) return false;
+    }
+    const double d = (QuadraticAt(x, y, static_cast<double>(i)) - track.positions_mm.row(i).transpose()).norm();
+    double sum2 = 0.0;
+    for (size_t j = 0; j < x.size(); ++j) sum2 += (QuadraticAt(x, y, x[j]) - y[j]).squaredNorm();
+    // Noise of sigma alone leaves the m neighbours of a quadratic (3 parameters per axis)
+    // at sqrt(3 (m - 3) / m) sigma RMS.
+    const double m = static_cast<double>(x.size());
+    const double misfit = context(std::sqrt(sum2 / m), sigma_mm * std::sqrt(3.0 * (m - 3.0) / m));
+    return d - margin > threshold_mm && d > kSpikeMisfitFactor * misfit;
+  };
+  auto stands_out = [&](int64_t p, int64_t q) {  // p before q: larger deviation, then earlier
+    const double dp = dev[static_cast<size_t>(p)], dq = dev[static_cast<size_t>(q)];
+    return dp > dq || (dp == dq && p < q);
+  };
+  std::vector<char> is_candidate(static_cast<size_t>(n), 0);
+  for (int64_t i : candidates) is_candidate[static_cast<size_t>(i)] = 1;
+  std::vector<int64_t> order = candidates;
+  std::sort(order.begin(), order.end(), stands_out);
+  // First the candidates from the largest down, each without the spikes found so far and
+  // the candidates that stand out more than it: a sample next to a spike, a candidate only
+  // because the spike pulled its fit, is then judged with its other neighbours and falls
+  // below the threshold.
+  for (int64_t i : order) {
+    if (judge(i, [&](int64_t k) { return is_spike[static_cast<size_t>(k)] || (is_candidate[static_cast<size_t>(k)] && stands_out(k, i)); })) {
+      is_spike[static_cast<size_t>(i)] = 1;
+    }
+  }
+  // Then the rest once more without any candidate (the rows of a glitch two or three rows
+  // long were each judged with another of them in the fit), and every spike once more
+  // without the others only, the least deviating first: a row confirmed only because its
+  // near neighbours were left out is judged with them back.
+  for (int64_t i : order) {
+    if (!is_spike[static_cast<size_t>(i)] && judge(i, [&](int64_t k) { return is_candidate[static_cast<size_t>(k)] != 0; })) {
+      is_spike[static_cast<size_t>(i)] = 1;
+    }
+  }
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    const int64_t i = *it;
+    if (is_spike[static_cast<size_t>(i)] && !judge(i, [&](int64_t k) { return is_spike[static_cast<size_t>(k)] != 0; })) {
+      is_spike[static_cast<size_t>(i)] = 0;
+    }
+  }
   std::vector<int64_t> confirmed;
   for (int64_t i : candidates) {
-    const std::optional<double> d = deviation(i, candidates);
-    if (!d || *d > threshold_mm) confirmed.push_back(i);
+    if (is_spike[static_cast<size_t>(i)]) confirmed.push_back(i);
+  }
+  // Runs longer than max_run rows are motion, not spikes (see FitOptions::max_spike_rows).
+  if (max_run > 0) {
+    size_t kept = 0;
+    for (size_t first = 0; first < confirmed.size();) {
+      size_t last = first;
+      while (last + 1 < confirmed.size() && confirmed[last + 1] == confirmed[last] + 1) ++last;
+      if (last - first + 1 <= static_cast<size_t>(max_run)) {
+        for (size_t c = first; c <= last; ++c) confirmed[kept++] = confirmed[c];
+      }
+      first = last + 1;
+    }
+    confirmed.resize(kept);
   }
   return confirmed;
 }
@@ -151,8 +251,9 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
   } else {
     r.noise = EstimateNoise(track.positions_mm);
   }
-  // The floors: rounding to a step q is uniform noise of q / sqrt(12) per axis.
-  const double floor = std::max(options.noise_floor_mm, track.quantum_mm / std::sqrt(12.0));
+  // The floors: rounding to a step q is uniform noise of q / sqrt(12) per axis; a track
+  // that is already a fit's output carries the noise of the capture it came from.
+  const double floor = std::max({options.noise_floor_mm, track.quantum_mm / std::sqrt(12.0), track.capture_sigma_mm});
   if (r.noise.sigma_mm < floor) {
     r.noise.sigma_mm = floor;
     r.noise.axis_sigma_mm = r.noise.axis_sigma_mm.cwiseMax(floor);
@@ -160,7 +261,13 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
   const long valid = static_cast<long>(track.ValidCount());
   r.tolerance_mm = options.tolerance_mm > 0 ? options.tolerance_mm : AutomaticTolerance(r.noise.sigma_mm, valid);
   r.threshold_mm = std::max({options.outlier_sigmas * r.noise.sigma_mm, 3.0 * r.tolerance_mm, options.outlier_min_mm});
-  if (options.remove_outliers) r.outliers = FindOutliers(track, r.threshold_mm, std::max(3, options.path.anchor_half_window));
+  if (options.remove_outliers) {
+    // A cleanup's output (it records the capture's sigma) moved each sample by at most
+    // the tolerance the capture's sigma gives.
+    const double moved = track.capture_sigma_mm > 0 ? r.tolerance_mm : 0.0;
+    r.outliers = FindOutliers(track, r.threshold_mm, r.noise.sigma_mm, moved, std::max(3, options.path.anchor_half_window),
+                              options.max_spike_rows);
+  }
   return r;
 }
 

@@ -35,6 +35,12 @@ struct FitOptions {
   // cleanup's own output) the noise is tiny, and a relative threshold alone would flag
   // ordinary motion as spikes.
   double outlier_min_mm = 2.0;
+  // A spike is short: a run of more than this many consecutive rows that all stand off
+  // their neighbours' quadratic is motion that a quadratic cannot follow (the onset of a
+  // fast move, a foot strike, a head turn at 60 Hz), and is kept. On the real takes such
+  // runs were smooth in speed and up to 10 rows long; removed, they were filled tens of mm
+  // behind the captured motion. 0 allows runs of any length.
+  int max_spike_rows = 3;
   // The noise estimate never goes below this (mm), nor below the file's quantisation
   // (Track::quantum_mm / sqrt(12)): a spline fit's output has sigma ~0.01 mm, and
   // thresholds and tolerances that follow such a sigma make a second cleanup chase
