@@ -313,6 +313,18 @@ TEST(C3dWrite, TheCaptureSigmaACleanupRecordsComesBack) {
   const Take again = ParseC3d(FormatC3d(plain).value(), "plain.c3d").value().take;
   EXPECT_EQ(again.c3d->Find("MOCAP", "CAPTURE_SIGMA"), nullptr);
   EXPECT_EQ(again.tracks[1].capture_sigma_mm, 0.0);
+  // More points than a C3D dimension holds (255): a 255 by 2 array, read back in order.
+  Take many = SmallTake();
+  many.tracks.resize(300, many.tracks[1]);
+  for (size_t k = 0; k < many.tracks.size(); ++k) {
+    many.tracks[k].name = "P" + std::to_string(k);
+    many.tracks[k].capture_sigma_mm = k % 7 == 0 ? 0.0 : 0.01 * static_cast<double>(k);
+  }
+  const Take many_back = ParseC3d(FormatC3d(many).value(), "many.c3d").value().take;
+  ASSERT_EQ(many_back.tracks.size(), 300u);
+  for (size_t k = 0; k < 300; ++k) {
+    EXPECT_EQ(many_back.tracks[k].capture_sigma_mm, static_cast<double>(static_cast<float>(many.tracks[k].capture_sigma_mm))) << k;
+  }
   // A value no capture has (-1, patched into the file's bytes) is ignored with a warning
   // that names the parameter and the point. The parameter's record: name, a 2-byte offset,
   // type, one dimension and its size, then the floats.

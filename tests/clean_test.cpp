@@ -245,6 +245,32 @@ TEST(CleanFills, ARigidSetCarriesAGappedMarkerAndTheReportSaysHow) {
   EXPECT_EQ(s.report.markers[0].fills[0].method, FillMethod::kSpaceTime);
 }
 
+// A frame where the whole rigid set stands off together (a jolt, a frame captured off time)
+// is the segment's motion, not a spike of each marker: it is kept, and listed. A spike of
+// one marker alone in the same set is still removed.
+TEST(CleanFills, ASegmentThatMovesTogetherInOneFrameIsKeptAndASpikeAloneIsNot) {
+  Take in = RigidTake();
+  const Eigen::RowVector3d jolt(0.0, 25.0, -10.0);
+  for (Track& t : in.tracks) t.positions_mm.row(150) += jolt;
+  in.tracks[2].positions_mm(220, 0) += 30.0;
+  const CleanResult r = CleanTake(in).value();
+  for (size_t k = 0; k < in.tracks.size(); ++k) {
+    const MarkerCleanReport& m = r.report.markers[k];
+    EXPECT_EQ(m.segment_moves, (std::vector<int64_t>{150})) << m.name;
+    EXPECT_TRUE(std::find(m.outliers.begin(), m.outliers.end(), 150) == m.outliers.end()) << m.name;
+    EXPECT_LE((r.take.tracks[k].positions_mm.row(150) - in.tracks[k].positions_mm.row(150)).norm(), m.tolerance_mm + 1e-9) << m.name;
+  }
+  EXPECT_EQ(r.report.markers[2].outliers, (std::vector<int64_t>{220}));
+  EXPECT_EQ(r.report.segment_moves, static_cast<int64_t>(in.tracks.size()));
+  // Without rigid fills nothing can tell the two apart: both are spikes.
+  CleanOptions o;
+  o.fill.rigid = false;
+  const CleanResult plain = CleanTake(in, o).value();
+  EXPECT_EQ(plain.report.segment_moves, 0);
+  EXPECT_NE(std::find(plain.report.markers[0].outliers.begin(), plain.report.markers[0].outliers.end(), 150),
+            plain.report.markers[0].outliers.end());
+}
+
 TEST(CleanFills, PointsThatAreNotMarkersAreCarriedThroughUntouched) {
   Take in = RigidTake();
   // A joint moment with a spike and a gap: neither is touched.

@@ -143,12 +143,23 @@ TEST(Csv, TheCaptureSigmaACleanupRecordsComesBackExactly) {
   EXPECT_EQ(back.take.tracks[0].capture_sigma_mm, 0.0);
   EXPECT_EQ(back.take.tracks[1].capture_sigma_mm, 0.1234567890123);
   EXPECT_EQ(FormatCsv(back.take), written);
+  // A line that does not parse is ignored, with a warning naming it.
   for (const char* bad : {"-0.1 B", "x B", "0.1", "2000 B"}) {
-    Result<TakeRead> r = ParseCsv(std::string("# capture_sigma_mm: ") + bad + "\n" + text, "bad.csv");
-    ASSERT_FALSE(r.ok()) << bad;
-    EXPECT_NE(r.status().message().find("bad.csv:1: expected a noise sigma in mm (0 to 1000) and a marker name"), std::string::npos)
-        << r.status().message();
+    const TakeRead r = ParseCsv(std::string("# capture_sigma_mm: ") + bad + "\n" + text, "bad.csv").value();
+    EXPECT_EQ(r.take.tracks[1].capture_sigma_mm, 0.0) << bad;
+    ASSERT_EQ(r.warnings.size(), 1u) << bad;
+    EXPECT_NE(r.warnings[0].find("bad.csv:1: expected a noise sigma in mm (0 to 1000) and a marker name"), std::string::npos)
+        << r.warnings[0];
   }
+  // Two markers of one name: the lines go to them in order.
+  const std::string twins = "# frame_rate_hz: 100\nframe,time_s,A_x,A_y,A_z,A_x,A_y,A_z\n0,0,1,2,3,4,5,6\n1,0.01,1,2,3,4,5,6\n";
+  Result<TakeRead> two = ParseCsv(twins, "twins.csv");
+  ASSERT_TRUE(two.ok()) << two.status().ToString();
+  two->take.tracks[0].capture_sigma_mm = 0.3;
+  two->take.tracks[1].capture_sigma_mm = 0.5;
+  const TakeRead again = ParseCsv(FormatCsv(two->take), "twins.csv").value();
+  EXPECT_EQ(again.take.tracks[0].capture_sigma_mm, 0.3);
+  EXPECT_EQ(again.take.tracks[1].capture_sigma_mm, 0.5);
   // A name that is no marker column is a warning, not an error.
   const TakeRead stray = ParseCsv("# capture_sigma_mm: 0.2 C\n" + text, "s.csv").value();
   ASSERT_EQ(stray.warnings.size(), 1u);

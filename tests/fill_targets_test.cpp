@@ -143,9 +143,10 @@ TEST(CleanTargets, ASecondCleanupOfEveryRealFilesOutputRemovesAndFillsAlmostNoth
   // Before the spikes were judged against the capture's noise and their neighbours' misfit:
   // 2257 then 2488.
   EXPECT_LE(second_spikes, 10);
-  // A gap the first cleanup left can become fillable: an end gap whose rigid partners were
-  // filled by the first cleanup. Rare, and bounded here.
-  EXPECT_LE(static_cast<double>(extra_filled), 1e-4 * static_cast<double>(samples));
+  // A gap the first cleanup left could become fillable once its partners are whole; the
+  // first cleanup tries such gaps again with the other markers' fills in place (37 frames
+  // were left for the second before it did, 1 now).
+  EXPECT_LE(static_cast<double>(extra_filled), 1e-5 * static_cast<double>(samples));
 }
 
 }  // namespace

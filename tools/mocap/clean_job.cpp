@@ -101,6 +101,8 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
     for (const GapFill& f : m.refused_fills) refused.push_back({{"frames", {base + f.rows.first, base + f.rows.last}}, {"reason", f.reason}});
     Json outliers = Json::array();
     for (int64_t row : m.outliers) outliers.push_back(base + row);
+    Json segment_moves = Json::array();
+    for (int64_t row : m.segment_moves) segment_moves.push_back(base + row);
     int64_t filled_frames = 0;
     for (const FrameRange& g : m.gaps_filled) filled_frames += g.size();
     markers.push_back({{"name", m.name},
@@ -117,6 +119,7 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
                        {"fills_refused", refused},
                        {"frames_kept_as_captured", m.frames_kept_as_captured},
                        {"outlier_frames", outliers},
+                       {"segment_move_frames", segment_moves},
                        {"segments", m.segments},
                        {"graph_keys", m.graph_keys},
                        {"rms_change_mm", m.rms_change_mm},
@@ -141,7 +144,7 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
            {{"markers", markers.size()}, {"gaps_found", r.gaps_found}, {"gaps_filled", r.gaps_filled},
             {"gaps_left", r.gaps_left}, {"frames_filled", r.frames_filled}, {"outliers", r.outliers},
             {"rigid_fills", r.rigid_fills}, {"space_time_fills", r.space_time_fills}, {"fills_refused", r.fills_refused},
-            {"non_marker_points", r.non_marker_points}, {"findings_outliers", r.findings_outliers},
+            {"segment_moves", r.segment_moves}, {"non_marker_points", r.non_marker_points}, {"findings_outliers", r.findings_outliers},
             {"findings_gaps", r.findings_gaps}, {"max_change_mm", r.max_change_mm}, {"warnings", r.warnings.size()}}},
           {"non_marker_points", non_markers},
           {"warnings", warnings},

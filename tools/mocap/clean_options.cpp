@@ -72,6 +72,10 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                     where + ": '" + key + "' must be a non-negative number");
     }
     const double v = it.value().get<double>();
+    if (key == "noise_floor_mm" && v > kMaxCaptureSigmaMm) {
+      return Status(ErrorCode::kInvalidArgument,
+                    fmt::format("{}: 'noise_floor_mm' is {:g}; expected a noise sigma from 0 to {:g} mm", where, v, kMaxCaptureSigmaMm));
+    }
     if (key == "max_spike_rows") {
       if (!(v == std::floor(v) && v <= 1000.0)) {
         return Status(ErrorCode::kInvalidArgument,

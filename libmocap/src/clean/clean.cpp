@@ -122,15 +122,83 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   // must not carry into another marker's fill.
   const size_t track_count = take.tracks.size();
   std::vector<SpikeSearch> spikes(track_count);
-  Take clear = take;
   for (size_t k = 0; k < track_count; ++k) {
     const Track& track = take.tracks[k];
-    if (!track.IsMarker() || track.ValidCount() < 2) continue;
-    spikes[k] = FindSpikes(track, options.fit);
-    for (int64_t r : spikes[k].outliers) clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+    if (track.IsMarker() && track.ValidCount() >= 2) spikes[k] = FindSpikes(track, options.fit);
   }
   FillOptions fill_options = options.fill;
   fill_options.max_gap_s = options.fit.max_gap_s;
+  // A spike its rigid partners explain is the body's motion: where the partners as
+  // captured (their own spikes in) place the marker within the spike threshold of its
+  // captured sample, the whole segment moved so in that frame (a jolt, a frame captured off
+  // time), and the sample is kept. Asked of the captured partners, so that a cleanup of the
+  // output, where the partners were kept too, gives the same answer.
+  std::vector<std::vector<int64_t>> segment_moves(track_count);
+  if (fill_options.rigid) {
+    FillOptions rigid_only = fill_options;
+    rigid_only.space_time = false;
+    Take probe = take;
+    for (size_t k = 0; k < track_count; ++k) {
+      std::vector<int64_t>& rows = spikes[k].outliers;
+      if (rows.empty() || take.bvh) continue;
+      Track& t = probe.tracks[k];
+      for (int64_t r : rows) t.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+      std::vector<int64_t> kept;
+      for (const GapFill& f : FillGaps(probe, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, rigid_only)) {
+        if (f.refused || f.method != FillMethod::kRigid) continue;
+        for (int64_t i = f.rows.first; i <= f.rows.last; ++i) {
+          if (!std::binary_search(rows.begin(), rows.end(), i)) continue;
+          const double off = (f.positions_mm.row(i - f.rows.first) - take.tracks[k].positions_mm.row(i)).norm();
+          if (off <= spikes[k].threshold_mm) kept.push_back(i);
+        }
+      }
+      t.positions_mm = take.tracks[k].positions_mm;
+      if (kept.empty()) continue;
+      std::vector<int64_t> spikes_left;
+      std::set_difference(rows.begin(), rows.end(), kept.begin(), kept.end(), std::back_inserter(spikes_left));
+      rows = std::move(spikes_left);
+      segment_moves[k] = std::move(kept);
+    }
+  }
+  Take clear = take;
+  for (size_t k = 0; k < track_count; ++k) {
+    for (int64_t r : spikes[k].outliers) clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  // Every marker's fills, from the spike-free take. Then the gaps no fill took (mostly at
+  // the take's ends, where only partners can carry a marker) once more, with the other
+  // markers' fills in place: a partner gapped during them no longer stops a rigid fill. (A
+  // cleanup of the output sees those partners whole, and would fill such gaps then.)
+  std::vector<std::vector<GapFill>> all_fills(track_count);
+  auto fills_wanted = [&](size_t k) {
+    const Track& t = take.tracks[k];
+    return t.IsMarker() && ReachesBvhFile(take, t.name) && t.ValidCount() >= 2;
+  };
+  for (size_t k = 0; k < track_count; ++k) {
+    if (fills_wanted(k)) all_fills[k] = FillGaps(clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
+  }
+  if (fill_options.rigid) {
+    Take filled = clear;
+    bool any_refused = false;
+    for (size_t k = 0; k < track_count; ++k) {
+      for (const GapFill& f : all_fills[k]) {
+        if (f.refused) {
+          any_refused = true;
+        } else {
+          filled.tracks[k].positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
+        }
+      }
+    }
+    for (size_t k = 0; k < track_count && any_refused; ++k) {
+      if (std::none_of(all_fills[k].begin(), all_fills[k].end(), [](const GapFill& f) { return f.refused; })) continue;
+      // The only gaps of this marker left in `filled` are its refused ones.
+      for (GapFill& again : FillGaps(filled, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)) {
+        if (again.refused) continue;
+        for (GapFill& f : all_fills[k]) {
+          if (f.refused && f.rows.first == again.rows.first && f.rows.last == again.rows.last) f = std::move(again);
+        }
+      }
+    }
+  }
 
   for (size_t k = 0; k < track_count; ++k) {
     const Track& track = take.tracks[k];
@@ -169,40 +237,9 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     // The fills, written into the marker's spike-free track, which is then fitted as a
     // whole: every remaining gap (too long, or no fill passed its check) splits the fit.
     Track work = clear.tracks[k];
-    std::vector<GapFill> fills;
-    if (m.valid_frames >= 2) fills = FillGaps(clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
-    // A spike its rigid partners explain is the body's motion: where a rigid fill covers
-    // only removed spikes and lands within the spike threshold of each captured sample, the
-    // whole segment moved so in that frame (a jolt, a frame captured off time), and the
-    // samples are kept as captured. Without this, every cleanup of the output removes the
-    // same samples again and puts them back where they were.
-    std::vector<int64_t> restored;
-    for (GapFill& f : fills) {
-      if (f.refused || f.method != FillMethod::kRigid) continue;
-      bool explained = true;
-      for (int64_t i = f.rows.first; i <= f.rows.last && explained; ++i) {
-        explained = track.IsValid(i) && std::binary_search(spikes[k].outliers.begin(), spikes[k].outliers.end(), i) &&
-                    (f.positions_mm.row(i - f.rows.first) - track.positions_mm.row(i)).norm() <= spikes[k].threshold_mm;
-      }
-      if (!explained) continue;
-      for (int64_t i = f.rows.first; i <= f.rows.last; ++i) {
-        work.positions_mm.row(i) = track.positions_mm.row(i);
-        if (work.residuals.size() == in_frames && has_residuals) work.residuals[i] = track.residuals[i];
-        restored.push_back(i);
-      }
-      f.refused = true;  // not a fill: dropped below
-      f.reason.clear();
-      f.rows.last = f.rows.first - 1;
-    }
-    if (!restored.empty()) {
-      std::vector<int64_t> kept;
-      std::set_difference(spikes[k].outliers.begin(), spikes[k].outliers.end(), restored.begin(), restored.end(),
-                          std::back_inserter(kept));
-      spikes[k].outliers = std::move(kept);
-    }
+    std::vector<GapFill> fills = std::move(all_fills[k]);
     std::vector<char> fill_row(static_cast<size_t>(in_frames), 0);
     for (const GapFill& f : fills) {
-      if (f.rows.size() <= 0) continue;  // restored as captured (above)
       if (f.refused) {
         // A gap at a take's end without rigid partners is simply left: nothing to report.
         const bool at_end = f.rows.first == 0 || f.rows.last == in_frames - 1;
@@ -245,7 +282,10 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     m.noise_sigma_mm = fit->noise.sigma_mm;
     m.tolerance_mm = fit->tolerance_mm;
     m.outliers = fit->outliers;
-    cleaned.capture_sigma_mm = fit->noise.sigma_mm;  // a cleanup of this output judges by it
+    m.segment_moves = segment_moves[k];
+    // A cleanup of this output judges by it (no capture has a metre of noise: a larger
+    // estimate, from a wild marker or a unit mistake, is recorded at the limit).
+    cleaned.capture_sigma_mm = std::min(fit->noise.sigma_mm, kMaxCaptureSigmaMm);
     m.segments = fit->segments;
     m.graph_keys = fit->graph_keys;
     // Rows the fit covers, and the input's flags.
@@ -410,6 +450,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     report.gaps_left += static_cast<int64_t>(m.gaps_left.size());
     for (const FrameRange& g : m.gaps_filled) report.frames_filled += g.size();
     report.outliers += static_cast<int64_t>(m.outliers.size());
+    report.segment_moves += static_cast<int64_t>(m.segment_moves.size());
     report.max_change_mm = std::max(report.max_change_mm, m.max_change_mm);
   }
   if (report.findings_outliers + report.findings_gaps > 0) {

@@ -194,6 +194,10 @@ class GapFiller {
     if (rigid_ok) candidates.push_back({FillMethod::kRigid, 0.0, std::move(rigid)});
     std::string why;
     for (double w : kVelocityWeights) {
+      if (!o_.space_time) {
+        why = "off";
+        break;
+      }
       Eigen::MatrixX3d m;
       if (SpaceTime(real, gap, w, &m, &why)) candidates.push_back({FillMethod::kSpaceTime, w, std::move(m)});
     }

@@ -50,11 +50,11 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
   const int64_t n = track.FrameCount();
   std::vector<double> x;
   std::vector<Eigen::Vector3d> y;
-  // Distance of row i from the quadratic through its valid neighbours, leaving out the rows
-  // in `excluded` (sorted); nothing when fewer than four neighbours remain.
+  // Distance of row i from the quadratic through its valid neighbours within half_window;
+  // nothing when fewer than four remain, or fewer than two on a side.
   const std::vector<double> weights = internal::QuadraticCenterWeights(half_window, true);
-  auto deviation = [&](int64_t i, const std::vector<int64_t>& excluded) -> std::optional<double> {
-    if (excluded.empty() && i >= half_window && i + half_window < n) {
+  auto deviation = [&](int64_t i) -> std::optional<double> {
+    if (i >= half_window && i + half_window < n) {
       // A full window: the fit is a fixed weighted sum, if every neighbour is valid.
       Eigen::Vector3d fitted = Eigen::Vector3d::Zero();
       bool full = true;
@@ -71,8 +71,7 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
     int before = 0, after = 0;
     for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
       if (k == i || !track.IsValid(k)) continue;
-      (k < i ? before : after) += 1;  // the sample's own neighbours, other candidates included
-      if (std::binary_search(excluded.begin(), excluded.end(), k)) continue;
+      (k < i ? before : after) += 1;
       x.push_back(static_cast<double>(k));
       y.push_back(track.positions_mm.row(k).transpose());
     }
@@ -90,7 +89,7 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
   std::vector<double> dev(static_cast<size_t>(n), kNaN);
   for (int64_t i = 0; i < n; ++i) {
     if (!track.IsValid(i)) continue;
-    const std::optional<double> d = deviation(i, {});
+    const std::optional<double> d = deviation(i);
     if (d) dev[static_cast<size_t>(i)] = *d;
   }
   // The surroundings' median deviation is at least what noise of sigma alone gives: the
@@ -203,10 +202,12 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
   // Runs longer than max_run rows are motion, not spikes (see FitOptions::max_spike_rows).
   if (max_run > 0) {
     size_t kept = 0;
+    // A run goes on over one row that is not a spike (a gap, or a row of the move that
+    // happened to fit): a seven-row move is one run, not two of three.
     for (size_t first = 0; first < confirmed.size();) {
       size_t last = first;
-      while (last + 1 < confirmed.size() && confirmed[last + 1] == confirmed[last] + 1) ++last;
-      if (last - first + 1 <= static_cast<size_t>(max_run)) {
+      while (last + 1 < confirmed.size() && confirmed[last + 1] <= confirmed[last] + 2) ++last;
+      if (confirmed[last] - confirmed[first] + 1 <= static_cast<int64_t>(max_run)) {
         for (size_t c = first; c <= last; ++c) confirmed[kept++] = confirmed[c];
       }
       first = last + 1;
@@ -263,8 +264,9 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
   r.threshold_mm = std::max({options.outlier_sigmas * r.noise.sigma_mm, 3.0 * r.tolerance_mm, options.outlier_min_mm});
   if (options.remove_outliers) {
     // A cleanup's output (it records the capture's sigma) moved each sample by at most
-    // the tolerance the capture's sigma gives.
-    const double moved = track.capture_sigma_mm > 0 ? r.tolerance_mm : 0.0;
+    // the tolerance the capture's sigma gives (the automatic one: this cleanup's
+    // --tolerance-mm says nothing of the first's).
+    const double moved = track.capture_sigma_mm > 0 ? AutomaticTolerance(track.capture_sigma_mm, valid) : 0.0;
     r.outliers = FindOutliers(track, r.threshold_mm, r.noise.sigma_mm, moved, std::max(3, options.path.anchor_half_window),
                               options.max_spike_rows);
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <optional>
 
 #include "csv_columns.h"
@@ -247,15 +248,18 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
       }
       kind_lines.push_back({*kind, name, lines.number()});
     } else if (key == kCaptureSigmaKey) {
+      // Written by a cleanup; a line that does not parse is ignored with a warning (the
+      // coordinates are fine without it).
       const size_t space = value.find(' ');
       const std::optional<double> sigma = ParseFiniteDouble(std::string_view(value).substr(0, space));
       const std::string name(space == std::string::npos ? std::string_view() : TrimSpaces(std::string_view(value).substr(space)));
       if (!sigma || *sigma < 0.0 || *sigma > kMaxCaptureSigmaMm || name.empty()) {
-        return ParseError(source, lines.number(),
-                          "expected a noise sigma in mm (0 to 1000) and a marker name after '# capture_sigma_mm:', as in "
-                          "'# capture_sigma_mm: 0.15 LASI', found " + Quote(value));
+        out.warnings.push_back(source + ":" + std::to_string(lines.number()) +
+                               ": expected a noise sigma in mm (0 to 1000) and a marker name after '# capture_sigma_mm:', as in "
+                               "'# capture_sigma_mm: 0.15 LASI', found " + Quote(value) + "; ignored");
+      } else {
+        sigma_lines.push_back({*sigma, name, lines.number()});
       }
-      sigma_lines.push_back({*sigma, name, lines.number()});
     } else if (key != kOffsetKey) {  // the offset is the time column's, found again below
       take.properties.emplace_back(key, value);
     }
@@ -303,11 +307,21 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
                              ", which no column of the header (line " + std::to_string(header_line) + ") has");
     }
   }
+  // The n-th line naming a marker is the n-th marker column of that name (the writer puts
+  // one line per marker, in column order).
   std::vector<double> sigmas(columns.markers.size(), 0.0);
+  std::map<std::string, size_t> sigma_lines_seen;
   for (const SigmaLine& k : sigma_lines) {
+    size_t nth = sigma_lines_seen[k.name]++;
     bool found = false;
-    for (size_t m = 0; m < columns.markers.size(); ++m) {
-      if (columns.markers[m].name == k.name && kinds[m] == PointKind::kMarker) sigmas[m] = k.sigma_mm, found = true;
+    for (size_t m = 0; m < columns.markers.size() && !found; ++m) {
+      if (columns.markers[m].name != k.name || kinds[m] != PointKind::kMarker) continue;
+      if (nth == 0) {
+        sigmas[m] = k.sigma_mm;
+        found = true;
+      } else {
+        --nth;
+      }
     }
     if (!found) {
       out.warnings.push_back(source + ":" + std::to_string(k.line) + ": '# capture_sigma_mm:' names " + Quote(k.name) +

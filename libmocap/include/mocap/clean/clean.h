@@ -75,6 +75,9 @@ struct MarkerCleanReport {
   std::vector<FrameRange> gaps_filled;  // gaps and removed outliers, now filled
   std::vector<FrameRange> gaps_left;    // longer than max_gap_s (or at the ends): still gaps
   std::vector<int64_t> outliers;        // rows removed as spikes
+  // Rows that stood off like spikes but where the marker's rigid partners, as captured,
+  // stand off the same way (the whole segment moved in that frame): kept as captured.
+  std::vector<int64_t> segment_moves;
   std::vector<FillRecord> fills;        // one per range of gaps_filled, in order
   std::vector<GapFill> refused_fills;   // gaps (also in gaps_left) no fill passed its check for
   int segments = 0;                     // of Q
@@ -96,6 +99,7 @@ struct CleanReport {
   // Totals over the markers (findings-only joints and non-marker points not counted).
   int64_t gaps_found = 0, gaps_filled = 0, gaps_left = 0, frames_filled = 0, outliers = 0;
   int64_t rigid_fills = 0, space_time_fills = 0, fills_refused = 0;
+  int64_t segment_moves = 0;
   int64_t non_marker_points = 0;
   // Findings on BVH joints that the file cannot change (see MarkerCleanReport::findings_only).
   int64_t findings_outliers = 0, findings_gaps = 0;

@@ -41,6 +41,9 @@ struct FillOptions {
   // Rigid fills: on, and at the take's ends (the only fills there).
   bool rigid = true;
   bool fill_ends = true;
+  // Space-time fills: on. Off, a gap is filled rigidly or not at all (what the partners say
+  // of the marker, as the cleanup asks to tell a segment's motion from a spike).
+  bool space_time = true;
   int min_partners = 3;
   int max_partners = 4;
   // The frames each side of a gap (where the marker is valid) on which partners are judged

@@ -508,8 +508,12 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   }
   // MOCAP:CAPTURE_SIGMA (written by a cleanup, see write.cpp): one sigma per point.
   if (const C3dParameter* p = record.Find("MOCAP", "CAPTURE_SIGMA")) {
+    // More than 255 points: a 255 by n array, padded with zeros.
     const std::vector<double> sigmas = p->Numbers();
-    if (sigmas.size() != static_cast<size_t>(points)) {
+    const bool fits = sigmas.size() == static_cast<size_t>(points) ||
+                      (points > 255 && p->dimensions.size() == 2 && p->dimensions[0] == 255 &&
+                       sigmas.size() == 255 * ((static_cast<size_t>(points) + 254) / 255));
+    if (!fits) {
       warn("MOCAP:CAPTURE_SIGMA has " + std::to_string(sigmas.size()) + " values for " + std::to_string(points) +
            " points; ignored");
     } else {

@@ -75,9 +75,9 @@ void SetLabels(C3dRecord* r, const std::vector<std::string>& labels) {
 
 // MOCAP:CAPTURE_SIGMA, one float per point: the noise sigma (mm) of the capture a point was
 // cleaned from (Track::capture_sigma_mm), 0 for a capture. Written only when some point has
-// one (and at most 255 points: one dimension of a C3D parameter), else removed, so that a
-// capture read and written stays byte for byte as it was.
-void SetCaptureSigmas(const std::vector<Track>& tracks, C3dRecord* r) {
+// one, else removed, so that a capture read and written stays byte for byte as it was. A
+// C3D dimension holds at most 255: more points take a 255 by n array, padded with zeros.
+void SetCaptureSigmas(const std::vector<Track>& tracks, C3dRecord* r, std::vector<std::string>* warnings) {
   std::vector<float> sigmas;
   bool any = false;
   for (const Track& t : tracks) {
@@ -85,15 +85,21 @@ void SetCaptureSigmas(const std::vector<Track>& tracks, C3dRecord* r) {
     any |= s > 0.0;
     sigmas.push_back(static_cast<float>(s));
   }
-  if (!any || sigmas.size() > 255) {
+  if (!any) {
     if (r->Find("MOCAP", "CAPTURE_SIGMA") != nullptr) r->Remove("MOCAP", "CAPTURE_SIGMA");
     return;
   }
+  const size_t columns = (sigmas.size() + 254) / 255;
+  if (columns > 1) sigmas.resize(columns * 255, 0.0f);
   if (SameNumbers(r->Find("MOCAP", "CAPTURE_SIGMA"), std::vector<double>(sigmas.begin(), sigmas.end()))) return;
-  r->EnsureGroup("MOCAP", "mocap toolkit: what a cleanup recorded");
   C3dParameter p = C3dParameter::Floats(0, "CAPTURE_SIGMA", sigmas, false);
+  if (columns > 1) p.dimensions = {255, static_cast<int>(columns)};
   p.description = "noise sigma (mm) of the capture each point was cleaned from";
-  r->Set("MOCAP", std::move(p));
+  if (r->EnsureGroup("MOCAP", "mocap toolkit: what a cleanup recorded") == 0 || !r->Set("MOCAP", std::move(p))) {
+    if (warnings != nullptr) {
+      warnings->push_back("the capture noise of the cleaned points (MOCAP:CAPTURE_SIGMA) is not written: all 127 group ids are taken");
+    }
+  }
 }
 
 // ANALOG:RATE / the point rate when that is a whole number of samples per frame, else 0.
@@ -227,7 +233,7 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   SetText(&r, "POINT", "UNITS", r.units);
   SetLabels(&r, labels);
   internal::SetC3dKindLists(take.tracks, &r);
-  SetCaptureSigmas(take.tracks, &r);
+  SetCaptureSigmas(take.tracks, &r, warnings);
   if (r.Find("POINT", "DATA_START") == nullptr) SetCount(&r, "POINT", "DATA_START", 0);
 
   // The parameter section's size does not depend on DATA_START's value: serialise once to
