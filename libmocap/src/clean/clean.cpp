@@ -104,9 +104,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
 
   CleanResult result;
   Take& out = result.take;
-  out = take;
-  out.frame_rate_hz = out_rate;
-  out.first_frame = out_first;
+  out = take;  // the input's rate and frames until the fills below are found
   CleanReport& report = result.report;
   report.input_rate_hz = rate;
   report.output_rate_hz = out_rate;
@@ -137,7 +135,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   if (fill_options.rigid) {
     FillOptions rigid_only = fill_options;
     rigid_only.space_time = false;
-    Take probe = take;
+    Take& probe = out;  // still the input's copy: each marker's rows are put back below
     for (size_t k = 0; k < track_count; ++k) {
       std::vector<int64_t>& rows = spikes[k].outliers;
       if (rows.empty() || take.bvh) continue;
@@ -177,7 +175,9 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     if (fills_wanted(k)) all_fills[k] = FillGaps(clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
   }
   if (fill_options.rigid) {
-    Take filled = clear;
+    // The fills go into `clear` itself (the marker loop below writes them into its track
+    // again; a gap no fill takes stays NaN): no further copy of the take.
+    Take& filled = clear;
     bool any_refused = false;
     for (size_t k = 0; k < track_count; ++k) {
       for (const GapFill& f : all_fills[k]) {
@@ -200,6 +200,8 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     }
   }
 
+  out.frame_rate_hz = out_rate;
+  out.first_frame = out_first;
   for (size_t k = 0; k < track_count; ++k) {
     const Track& track = take.tracks[k];
     Track& cleaned = out.tracks[k];
