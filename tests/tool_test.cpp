@@ -492,8 +492,23 @@ TEST_F(ToolTest, CleanWritesTheTakeAndItsReport) {
   for (const char* key : {"input", "output", "format", "options", "totals", "warnings", "markers"}) EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["markers"].size(), 40u);
   for (const char* key : {"name", "noise_sigma_mm", "tolerance_mm", "gaps_found", "gaps_filled", "gaps_left", "outlier_frames",
-                          "segments", "graph_keys", "rms_change_mm", "max_change_mm"}) {
+                          "segment_move_frames", "segments", "graph_keys", "rms_change_mm", "max_change_mm"}) {
     EXPECT_TRUE(j["markers"][0].contains(key)) << key;
+  }
+  // Samples kept because their rigid partners moved with them are counted, listed per
+  // marker and named in the summary.
+  int64_t listed = 0;
+  for (const auto& m : j["markers"]) listed += static_cast<int64_t>(m["segment_move_frames"].size());
+  EXPECT_GT(listed, 0);
+  EXPECT_EQ(j["totals"]["segment_moves"].get<int64_t>(), listed);
+  EXPECT_NE(r.output.find(std::to_string(listed) + " samples stood off like spikes but moved with their rigid partners"), std::string::npos)
+      << r.output;
+  // The output records each fitted marker's capture noise (MOCAP:CAPTURE_SIGMA), as the
+  // report gives it.
+  for (size_t k = 0; k < j["markers"].size(); ++k) {
+    if (!j["markers"][k]["fitted"].get<bool>()) continue;
+    const double sigma = j["markers"][k]["noise_sigma_mm"].get<double>();
+    EXPECT_NEAR(out.take.tracks[k].capture_sigma_mm, sigma, 1e-7 * sigma) << k;
   }
   const ToolRun missing = Mocap("clean " + dir_ + "/nope.c3d -o " + dir_ + "/x.c3d");
   EXPECT_EQ(missing.exit_code, 1);

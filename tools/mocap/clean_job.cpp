@@ -162,6 +162,10 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
   text += fmt::format("  gaps: {} found, {} filled ({} frames; {} rigid, {} space-time), {} left; spikes removed: {}; largest change {:.3f} mm\n",
                       r.gaps_found, r.gaps_filled, r.frames_filled, r.rigid_fills, r.space_time_fills, r.gaps_left, r.outliers,
                       r.max_change_mm);
+  if (r.segment_moves > 0) {
+    text += fmt::format("  {} samples stood off like spikes but moved with their rigid partners: kept (segment_move_frames)\n",
+                        r.segment_moves);
+  }
   if (r.non_marker_points > 0) {
     text += fmt::format("  {} non-marker points (angles, forces, moments, powers) carried through untouched\n", r.non_marker_points);
   }
