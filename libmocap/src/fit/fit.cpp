@@ -161,7 +161,9 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
     // at sqrt(3 (m - 3) / m) sigma RMS.
     const double m = static_cast<double>(x.size());
     const double misfit = context(std::sqrt(sum2 / m), sigma_mm * std::sqrt(3.0 * (m - 3.0) / m));
-    return d - margin > threshold_mm && d > kSpikeMisfitFactor * misfit;
+    // On a cleanup's output each neighbour may have moved by moved_mm toward its fit, so
+    // the capture's neighbours missed theirs by up to that much more: the same margin.
+    return d - margin > threshold_mm && d - margin > kSpikeMisfitFactor * (misfit + moved_mm);
   };
   auto stands_out = [&](int64_t p, int64_t q) {  // p before q: larger deviation, then earlier
     const double dp = dev[static_cast<size_t>(p)], dq = dev[static_cast<size_t>(q)];
