@@ -67,6 +67,82 @@ bool ReachesBvhFile(const Take& take, const std::string& name) {
   return false;
 }
 
+// A spike its rigid partners explain is the body's motion: where the partners as captured
+// (their own spikes in) place the marker within the spike threshold of its captured sample,
+// the whole segment moved so in that frame (a jolt, a frame captured off time), and the
+// sample is kept. Asked of the captured partners, so that a cleanup of the output, where the
+// partners were kept too, gives the same answer. The rows kept are taken out of each
+// marker's spikes and returned per marker. `scratch` is a copy of `take`, given back as it
+// was.
+std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take, const FillOptions& fill_options, Take* scratch,
+                                                   std::vector<SpikeSearch>* spikes) {
+  std::vector<std::vector<int64_t>> moves(take.tracks.size());
+  if (take.bvh) return moves;
+  FillOptions rigid_only = fill_options;
+  rigid_only.space_time = false;
+  for (size_t k = 0; k < take.tracks.size(); ++k) {
+    SpikeSearch& s = (*spikes)[k];
+    std::vector<int64_t>& rows = s.outliers;
+    if (rows.empty()) continue;
+    Track& t = scratch->tracks[k];
+    for (int64_t r : rows) t.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+    std::vector<int64_t> kept;
+    for (const GapFill& f : FillGaps(*scratch, k, s.noise.sigma_mm, s.tolerance_mm, rigid_only)) {
+      if (f.refused || f.method != FillMethod::kRigid) continue;
+      for (int64_t i = f.rows.first; i <= f.rows.last; ++i) {
+        if (!std::binary_search(rows.begin(), rows.end(), i)) continue;
+        const double off = (f.positions_mm.row(i - f.rows.first) - take.tracks[k].positions_mm.row(i)).norm();
+        if (off <= s.threshold_mm) kept.push_back(i);
+      }
+    }
+    t.positions_mm = take.tracks[k].positions_mm;
+    if (kept.empty()) continue;
+    std::vector<int64_t> spikes_left;
+    std::set_difference(rows.begin(), rows.end(), kept.begin(), kept.end(), std::back_inserter(spikes_left));
+    rows = std::move(spikes_left);
+    moves[k] = std::move(kept);
+  }
+  return moves;
+}
+
+// Every marker's fills, from the spike-free take `clear`. Then, with rigid fills on, the
+// gaps no fill took (mostly at the take's ends, where only partners can carry a marker) once
+// more, with the other markers' fills written into `clear`: a partner gapped during them no
+// longer stops a rigid fill (a cleanup of the output sees those partners whole, and would
+// fill such gaps then). A gap no fill takes stays NaN in `clear`.
+std::vector<std::vector<GapFill>> FillAllGaps(const Take& take, const std::vector<SpikeSearch>& spikes, const FillOptions& fill_options,
+                                              Take* clear) {
+  const size_t track_count = take.tracks.size();
+  std::vector<std::vector<GapFill>> fills(track_count);
+  for (size_t k = 0; k < track_count; ++k) {
+    const Track& t = take.tracks[k];
+    if (t.IsMarker() && ReachesBvhFile(take, t.name) && t.ValidCount() >= 2) {
+      fills[k] = FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
+    }
+  }
+  if (!fill_options.rigid) return fills;
+  auto has_refused = [](const std::vector<GapFill>& f) {
+    return std::any_of(f.begin(), f.end(), [](const GapFill& g) { return g.refused; });
+  };
+  if (std::none_of(fills.begin(), fills.end(), has_refused)) return fills;
+  for (size_t k = 0; k < track_count; ++k) {
+    for (const GapFill& f : fills[k]) {
+      if (!f.refused) clear->tracks[k].positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
+    }
+  }
+  for (size_t k = 0; k < track_count; ++k) {
+    if (!has_refused(fills[k])) continue;
+    // The only gaps of this marker left in `clear` are its refused ones.
+    for (GapFill& again : FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)) {
+      if (again.refused) continue;
+      for (GapFill& f : fills[k]) {
+        if (f.refused && f.rows.first == again.rows.first && f.rows.last == again.rows.last) f = std::move(again);
+      }
+    }
+  }
+  return fills;
+}
+
 }  // namespace
 
 Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
@@ -126,79 +202,15 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   }
   FillOptions fill_options = options.fill;
   fill_options.max_gap_s = options.fit.max_gap_s;
-  // A spike its rigid partners explain is the body's motion: where the partners as
-  // captured (their own spikes in) place the marker within the spike threshold of its
-  // captured sample, the whole segment moved so in that frame (a jolt, a frame captured off
-  // time), and the sample is kept. Asked of the captured partners, so that a cleanup of the
-  // output, where the partners were kept too, gives the same answer.
-  std::vector<std::vector<int64_t>> segment_moves(track_count);
-  if (fill_options.rigid) {
-    FillOptions rigid_only = fill_options;
-    rigid_only.space_time = false;
-    Take& probe = out;  // still the input's copy: each marker's rows are put back below
-    for (size_t k = 0; k < track_count; ++k) {
-      std::vector<int64_t>& rows = spikes[k].outliers;
-      if (rows.empty() || take.bvh) continue;
-      Track& t = probe.tracks[k];
-      for (int64_t r : rows) t.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
-      std::vector<int64_t> kept;
-      for (const GapFill& f : FillGaps(probe, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, rigid_only)) {
-        if (f.refused || f.method != FillMethod::kRigid) continue;
-        for (int64_t i = f.rows.first; i <= f.rows.last; ++i) {
-          if (!std::binary_search(rows.begin(), rows.end(), i)) continue;
-          const double off = (f.positions_mm.row(i - f.rows.first) - take.tracks[k].positions_mm.row(i)).norm();
-          if (off <= spikes[k].threshold_mm) kept.push_back(i);
-        }
-      }
-      t.positions_mm = take.tracks[k].positions_mm;
-      if (kept.empty()) continue;
-      std::vector<int64_t> spikes_left;
-      std::set_difference(rows.begin(), rows.end(), kept.begin(), kept.end(), std::back_inserter(spikes_left));
-      rows = std::move(spikes_left);
-      segment_moves[k] = std::move(kept);
-    }
-  }
+  // The spikes the marker's rigid partners explain are kept (the output's copy of the take,
+  // still the input's, serves as scratch), then every marker's fills from the spike-free take.
+  const std::vector<std::vector<int64_t>> segment_moves =
+      fill_options.rigid ? KeepSegmentMoves(take, fill_options, &out, &spikes) : std::vector<std::vector<int64_t>>(track_count);
   Take clear = take;
   for (size_t k = 0; k < track_count; ++k) {
     for (int64_t r : spikes[k].outliers) clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
   }
-  // Every marker's fills, from the spike-free take. Then the gaps no fill took (mostly at
-  // the take's ends, where only partners can carry a marker) once more, with the other
-  // markers' fills in place: a partner gapped during them no longer stops a rigid fill. (A
-  // cleanup of the output sees those partners whole, and would fill such gaps then.)
-  std::vector<std::vector<GapFill>> all_fills(track_count);
-  auto fills_wanted = [&](size_t k) {
-    const Track& t = take.tracks[k];
-    return t.IsMarker() && ReachesBvhFile(take, t.name) && t.ValidCount() >= 2;
-  };
-  for (size_t k = 0; k < track_count; ++k) {
-    if (fills_wanted(k)) all_fills[k] = FillGaps(clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
-  }
-  if (fill_options.rigid) {
-    // The fills go into `clear` itself (the marker loop below writes them into its track
-    // again; a gap no fill takes stays NaN): no further copy of the take.
-    Take& filled = clear;
-    bool any_refused = false;
-    for (size_t k = 0; k < track_count; ++k) {
-      for (const GapFill& f : all_fills[k]) {
-        if (f.refused) {
-          any_refused = true;
-        } else {
-          filled.tracks[k].positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
-        }
-      }
-    }
-    for (size_t k = 0; k < track_count && any_refused; ++k) {
-      if (std::none_of(all_fills[k].begin(), all_fills[k].end(), [](const GapFill& f) { return f.refused; })) continue;
-      // The only gaps of this marker left in `filled` are its refused ones.
-      for (GapFill& again : FillGaps(filled, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)) {
-        if (again.refused) continue;
-        for (GapFill& f : all_fills[k]) {
-          if (f.refused && f.rows.first == again.rows.first && f.rows.last == again.rows.last) f = std::move(again);
-        }
-      }
-    }
-  }
+  std::vector<std::vector<GapFill>> all_fills = FillAllGaps(take, spikes, fill_options, &clear);
 
   out.frame_rate_hz = out_rate;
   out.first_frame = out_first;

@@ -25,23 +25,45 @@ constexpr int64_t kOutlierContextRows = 15;
 // ... and more than this many times the RMS distance of its neighbours from their own fit.
 constexpr double kSpikeMisfitFactor = 6.0;
 
-// Value at x0 of the quadratic least-squares fit to (x, y) pairs.
-template <typename Y>
-Y QuadraticAt(const std::vector<double>& x, const std::vector<Y>& y, double x0) {
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  Eigen::Matrix<double, 3, Eigen::Dynamic> rhs = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, Y::RowsAtCompileTime);
+// The quadratic least-squares fit to (x, y) pairs (at least three) in powers of x - x0:
+// row p holds the coefficients of (x - x0)^p.
+Eigen::Matrix3d QuadraticAbout(const std::vector<double>& x, const std::vector<Eigen::Vector3d>& y, double x0) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero(), rhs = Eigen::Matrix3d::Zero();
   for (size_t i = 0; i < x.size(); ++i) {
     const double d = x[i] - x0;
     const Eigen::Vector3d b(1, d, d * d);
     m += b * b.transpose();
     rhs += b * y[i].transpose();
   }
+  return m.ldlt().solve(rhs);
+}
+
+// Value at x0 of the quadratic least-squares fit to (x, y) pairs (their mean for fewer
+// than three).
+Eigen::Vector3d QuadraticAt(const std::vector<double>& x, const std::vector<Eigen::Vector3d>& y, double x0) {
   if (x.size() < 3) {
-    Y mean = Y::Zero();
-    for (const Y& v : y) mean += v;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& v : y) mean += v;
     return mean / static_cast<double>(y.size());
   }
-  return (m.ldlt().solve(rhs)).row(0).transpose();
+  return QuadraticAbout(x, y, x0).row(0).transpose();
+}
+
+// Rows of a run longer than max_run (rows, sorted) dropped; a run goes on over one row that
+// is not in `rows`. 0 keeps every run.
+void DropLongRuns(int max_run, std::vector<int64_t>* rows) {
+  if (max_run <= 0) return;
+  std::vector<int64_t>& r = *rows;
+  size_t kept = 0;
+  for (size_t first = 0; first < r.size();) {
+    size_t last = first;
+    while (last + 1 < r.size() && r[last + 1] <= r[last] + 2) ++last;
+    if (r[last] - r[first] + 1 <= static_cast<int64_t>(max_run)) {
+      for (size_t c = first; c <= last; ++c) r[kept++] = r[c];
+    }
+    first = last + 1;
+  }
+  r.resize(kept);
 }
 
 // Rows whose sample sits far from the quadratic through its valid neighbours.
@@ -154,9 +176,13 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
       }
       if (found < 2) return false;
     }
-    const double d = (QuadraticAt(x, y, static_cast<double>(i)) - track.positions_mm.row(i).transpose()).norm();
+    const Eigen::Matrix3d q = QuadraticAbout(x, y, static_cast<double>(i));
+    const double d = (q.row(0).transpose() - track.positions_mm.row(i).transpose()).norm();
     double sum2 = 0.0;
-    for (size_t j = 0; j < x.size(); ++j) sum2 += (QuadraticAt(x, y, x[j]) - y[j]).squaredNorm();
+    for (size_t j = 0; j < x.size(); ++j) {
+      const double u = x[j] - static_cast<double>(i);
+      sum2 += ((q.row(0) + u * q.row(1) + u * u * q.row(2)).transpose() - y[j]).squaredNorm();
+    }
     // Noise of sigma alone leaves the m neighbours of a quadratic (3 parameters per axis)
     // at sqrt(3 (m - 3) / m) sigma RMS.
     const double m = static_cast<double>(x.size());
@@ -201,21 +227,9 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
   for (int64_t i : candidates) {
     if (is_spike[static_cast<size_t>(i)]) confirmed.push_back(i);
   }
-  // Runs longer than max_run rows are motion, not spikes (see FitOptions::max_spike_rows).
-  if (max_run > 0) {
-    size_t kept = 0;
-    // A run goes on over one row that is not a spike (a gap, or a row of the move that
-    // happened to fit): a seven-row move is one run, not two of three.
-    for (size_t first = 0; first < confirmed.size();) {
-      size_t last = first;
-      while (last + 1 < confirmed.size() && confirmed[last + 1] <= confirmed[last] + 2) ++last;
-      if (confirmed[last] - confirmed[first] + 1 <= static_cast<int64_t>(max_run)) {
-        for (size_t c = first; c <= last; ++c) confirmed[kept++] = confirmed[c];
-      }
-      first = last + 1;
-    }
-    confirmed.resize(kept);
-  }
+  // Runs longer than max_run rows are motion, not spikes (see FitOptions::max_spike_rows):
+  // a seven-row move with one row that happened to fit is one run, not two of three.
+  DropLongRuns(max_run, &confirmed);
   return confirmed;
 }
 
