@@ -18,13 +18,14 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
+# The cleanup fits a take's markers in parallel; mocap batch runs takes on worker threads.
+find_package(TBB REQUIRED)
 
 add_subdirectory(libmocap)
 if(MOCAP_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
   find_package(fmt REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
-  find_package(TBB REQUIRED)  # mocap batch: worker threads
   add_subdirectory(tools)
   add_subdirectory(data)
 endif()

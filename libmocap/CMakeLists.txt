@@ -51,7 +51,7 @@ target_include_directories(mocap
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mocap PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
+target_link_libraries(mocap PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres TBB::tbb)
 target_compile_options(mocap PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(mocap PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

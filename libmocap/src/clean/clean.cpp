@@ -8,6 +8,9 @@
 #include <string>
 #include <utility>
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+
 #include "internal/number_text.h"
 #include "mocap/take/limits.h"
 #include "mocap/take/resample_linear.h"
@@ -17,6 +20,16 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int64_t kTurnMinRows = 3;  // the shortest fill checked for a sharp turn
+
+// Calls body(k) for every track k in [0, count), in parallel (in the caller's task arena: a
+// batch's --jobs bounds it, and a single cleanup uses every core). Each call must write only
+// what belongs to its track.
+template <typename Body>
+void ForEachTrack(size_t count, const Body& body) {
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<size_t>(0, count, 1), [&](const oneapi::tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k != r.end(); ++k) body(k);
+  });
+}
 
 // The maximal runs of rows where `flag` holds.
 std::vector<FrameRange> Runs(const std::vector<char>& flag) {
@@ -114,12 +127,12 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take, const std::vecto
                                               Take* clear) {
   const size_t track_count = take.tracks.size();
   std::vector<std::vector<GapFill>> fills(track_count);
-  for (size_t k = 0; k < track_count; ++k) {
+  ForEachTrack(track_count, [&](size_t k) {
     const Track& t = take.tracks[k];
     if (t.IsMarker() && ReachesBvhFile(take, t.name) && t.ValidCount() >= 2) {
       fills[k] = FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
     }
-  }
+  });
   if (!fill_options.rigid) return fills;
   auto has_refused = [](const std::vector<GapFill>& f) {
     return std::any_of(f.begin(), f.end(), [](const GapFill& g) { return g.refused; });
@@ -141,6 +154,247 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take, const std::vecto
     }
   }
   return fills;
+}
+
+// What the cleanup made of one track: its report, its warnings and its fit (no pieces where
+// it was not fitted).
+struct TrackOutcome {
+  MarkerCleanReport report;
+  std::vector<CleanWarning> warnings;
+  TrackFit fit;
+};
+
+// What every track's cleanup reads: the take, the options, both frame grids, and what the
+// take-wide passes found (spikes, the spike-free take, the segment moves).
+struct CleanContext {
+  const Take& take;
+  const CleanOptions& options;
+  bool new_rate;
+  FrameTimes in_times, out_times;
+  const std::vector<SpikeSearch>& spikes;
+  const Take& clear;
+  const std::vector<std::vector<int64_t>>& segment_moves;
+};
+
+// Cleans track k: its fills written in, fitted as a whole, and the fit written to `output`
+// (the output take's copy of the track) at the output's frames, keeping every measured
+// sample the fit misses by more than the tolerance. Touches nothing shared, so that the
+// tracks can be cleaned in parallel.
+TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* track_fills, Track* output) {
+  const Take& take = c.take;
+  const CleanOptions& options = c.options;
+  const bool new_rate = c.new_rate;
+  const FrameTimes& in_times = c.in_times;
+  const FrameTimes& out_times = c.out_times;
+  const std::vector<SpikeSearch>& spikes = c.spikes;
+  const int64_t in_frames = in_times.count, out_frames = out_times.count;
+  const double rate = take.frame_rate_hz;
+  const double max_gap_rows = options.fit.max_gap_s * rate;
+  auto rows_text = [&](const FrameRange& r) {
+    const int64_t base = take.first_frame + take.frame_number_base;
+    return "frames " + std::to_string(base + r.first) + "-" + std::to_string(base + r.last);
+  };
+  const Track& track = take.tracks[k];
+  Track& cleaned = *output;
+  TrackOutcome outcome;
+  MarkerCleanReport& m = outcome.report;
+  m.name = track.name;
+  m.kind = track.kind;
+  if (!track.IsMarker()) {
+    // Carried through: at the input's rate untouched, at another linear in time.
+    if (new_rate) cleaned = ResampleLinear(track, take, out_times);
+    return outcome;
+  }
+  m.valid_frames = track.ValidCount();
+  m.gaps_found = GapRanges(track);
+  if (!ReachesBvhFile(take, track.name)) {
+    // Found, not changed: the output keeps the joint as it was.
+    m.findings_only = true;
+    m.noise_sigma_mm = spikes[k].noise.sigma_mm;
+    m.tolerance_mm = spikes[k].tolerance_mm;
+    m.outliers = spikes[k].outliers;
+    m.gaps_left = m.gaps_found;
+    return outcome;
+  }
+  const bool has_residuals = track.residuals.size() == in_frames;
+  if (m.valid_frames == 0) {
+    outcome.warnings.push_back({track.name, "missing", "no valid sample in the whole take", {0, in_frames - 1}});
+  } else if (static_cast<double>(in_frames - m.valid_frames) > options.mostly_missing_fraction * static_cast<double>(in_frames)) {
+    outcome.warnings.push_back({track.name, "mostly_missing",
+                               "missing for " + std::to_string(in_frames - m.valid_frames) + " of " + std::to_string(in_frames) + " frames",
+                               {0, in_frames - 1}});
+  }
+  // The fills, written into the marker's spike-free track, which is then fitted as a
+  // whole: every remaining gap (too long, or no fill passed its check) splits the fit.
+  Track work = c.clear.tracks[k];
+  std::vector<GapFill> fills = std::move(*track_fills);
+  std::vector<char> fill_row(static_cast<size_t>(in_frames), 0);
+  for (const GapFill& f : fills) {
+    if (f.refused) {
+      // A gap at a take's end without rigid partners is simply left: nothing to report.
+      const bool at_end = f.rows.first == 0 || f.rows.last == in_frames - 1;
+      if (!at_end) m.refused_fills.push_back(f);
+      continue;
+    }
+    work.positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
+    if (work.residuals.size() == in_frames) work.residuals.segment(f.rows.first, f.rows.size()).setZero();
+    for (int64_t i = f.rows.first; i <= f.rows.last; ++i) fill_row[static_cast<size_t>(i)] = 1;
+    FillRecord record{f.rows, f.method, {}, f.reason};
+    for (int p : f.partners) record.partners.push_back(take.tracks[static_cast<size_t>(p)].name);
+    m.fills.push_back(std::move(record));
+  }
+  FitOptions fit_options = options.fit;
+  fit_options.remove_outliers = false;  // found above, on the captured samples
+  fit_options.max_gap_s = 0.0;          // the gaps worth filling are filled
+  fit_options.noise_sigma_mm = spikes[k].noise.sigma_mm;
+  fit_options.tolerance_mm = spikes[k].tolerance_mm;
+  Result<TrackFit> fit = work.ValidCount() >= 2
+                             ? FitTrack(work, rate, take.first_frame, fit_options)
+                             : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
+  if (!fit.ok()) {
+    // Nothing to fit: the marker is written as it came (resampling would invent samples).
+    if (m.valid_frames > 0) {
+      outcome.warnings.push_back({track.name, "fit_failed", "left as it was: " + fit.status().message(), {}});
+    }
+    m.gaps_left = m.gaps_found;
+    m.fills.clear();
+    m.refused_fills.clear();
+    if (new_rate) {
+      cleaned.positions_mm = Eigen::MatrixX3d::Constant(out_frames, 3, std::numeric_limits<double>::quiet_NaN());
+      cleaned.residuals = Eigen::VectorXd::Constant(out_frames, -1.0);
+    }
+    return outcome;
+  }
+  fit->outliers = spikes[k].outliers;
+  m.fitted = true;
+  m.noise_sigma_mm = fit->noise.sigma_mm;
+  m.tolerance_mm = fit->tolerance_mm;
+  m.outliers = fit->outliers;
+  m.segment_moves = c.segment_moves[k];
+  // A cleanup of this output judges by it (no capture has a metre of noise: a larger
+  // estimate, from a wild marker or a unit mistake, is recorded at the limit).
+  cleaned.capture_sigma_mm = std::min(fit->noise.sigma_mm, kMaxCaptureSigmaMm);
+  m.segments = fit->segments;
+  m.graph_keys = fit->graph_keys;
+  // Rows the fit covers, and the input's flags.
+  std::vector<char> covered(static_cast<size_t>(in_frames), 0), outlier(static_cast<size_t>(in_frames), 0);
+  for (const FitPiece& p : fit->pieces) {
+    for (int64_t i = p.rows.first; i <= p.rows.last; ++i) covered[static_cast<size_t>(i)] = 1;
+  }
+  for (int64_t i : fit->outliers) outlier[static_cast<size_t>(i)] = 1;
+  std::vector<char> filled(static_cast<size_t>(in_frames), 0), left(static_cast<size_t>(in_frames), 0);
+  for (int64_t i = 0; i < in_frames; ++i) {
+    const size_t j = static_cast<size_t>(i);
+    // A BVH take cannot hold gaps: a spike no fill bridges stays in.
+    if (take.bvh && outlier[j] && !fill_row[j]) outlier[j] = 0;
+    const bool missing = !track.IsValid(i) || outlier[j];
+    filled[j] = missing && fill_row[j];
+    left[j] = missing && !fill_row[j];
+  }
+  if (take.bvh) {
+    std::vector<int64_t> removed;
+    for (int64_t i : m.outliers) {
+      if (outlier[static_cast<size_t>(i)]) removed.push_back(i);
+    }
+    m.outliers = std::move(removed);
+  }
+  m.gaps_filled = Runs(filled);
+  m.gaps_left = Runs(left);
+  // The fit at the input's frames: the change it makes, and (at the input's rate) the
+  // output. Where the fit misses a measured sample by more than the tolerance, the output
+  // keeps the sample as captured, so that no valid sample moves by more than the
+  // tolerance; such frames are counted and flagged. A filled frame likewise keeps its
+  // fill.
+  Eigen::MatrixX3d at_input = ResampleFit(*fit, in_times);
+  double sum2 = 0.0;
+  int64_t n = 0;
+  std::vector<char> kept_raw(static_cast<size_t>(in_frames), 0);
+  for (int64_t i = 0; i < in_frames; ++i) {
+    const size_t j = static_cast<size_t>(i);
+    if (fill_row[j]) {
+      if (!new_rate && !((at_input.row(i) - work.positions_mm.row(i)).norm() <= fit->tolerance_mm)) {
+        at_input.row(i) = work.positions_mm.row(i);
+      }
+      continue;
+    }
+    if (!track.IsValid(i) || outlier[j] || !covered[j]) continue;
+    double d = (at_input.row(i) - track.positions_mm.row(i)).norm();
+    if (!new_rate && d > fit->tolerance_mm) {
+      at_input.row(i) = track.positions_mm.row(i);
+      kept_raw[j] = 1;
+      ++m.frames_kept_as_captured;
+      d = 0.0;
+    }
+    sum2 += d * d;
+    m.max_change_mm = std::max(m.max_change_mm, d);
+    ++n;
+  }
+  if (m.frames_kept_as_captured > 0) {
+    const std::vector<FrameRange> runs = Runs(kept_raw);
+    outcome.warnings.push_back({track.name, "kept_as_captured",
+                               std::to_string(m.frames_kept_as_captured) + " frames kept as captured where the fit missed them by more than " +
+                                   "the tolerance (first at " + rows_text(runs.front()) + "); check the marker there",
+                               runs.front()});
+  }
+  m.rms_change_mm = n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0;
+  if (!new_rate) {
+    cleaned.positions_mm = at_input;
+    cleaned.residuals = Eigen::VectorXd::Zero(in_frames);
+    for (int64_t i = 0; i < in_frames; ++i) {
+      const size_t j = static_cast<size_t>(i);
+      if (!covered[j]) {
+        // Outside the fit: a valid sample stays as it was (a lone sample between long
+        // gaps, a BVH spike at an end); a gap stays a gap.
+        const bool keep = track.IsValid(i) && !outlier[j];
+        cleaned.positions_mm.row(i) = keep ? Eigen::RowVector3d(track.positions_mm.row(i))
+                                           : Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+        cleaned.residuals[i] = keep ? (has_residuals ? track.residuals[i] : 0.0) : -1.0;
+      } else if (track.IsValid(i) && !outlier[j] && has_residuals && track.residuals[i] >= 0.0) {
+        cleaned.residuals[i] = track.residuals[i];  // a measured sample keeps its residual
+      }
+    }
+  } else {
+    cleaned.positions_mm = ResampleFit(*fit, out_times);
+    cleaned.residuals = Eigen::VectorXd::Zero(out_frames);
+    for (int64_t i = 0; i < out_frames; ++i) {
+      if (!cleaned.positions_mm.row(i).allFinite()) cleaned.residuals[i] = -1.0;
+    }
+  }
+  // Warnings a person should look at.
+  for (const FrameRange& g : m.gaps_left) {
+    if (static_cast<double>(g.size()) > max_gap_rows) {
+      outcome.warnings.push_back({track.name, "long_gap_left",
+                                 "gap of " + Seconds(static_cast<double>(g.size()) / rate) + " (" + rows_text(g) + ") left unfilled",
+                                 g});
+    }
+  }
+  for (const GapFill& f : m.refused_fills) {
+    outcome.warnings.push_back({track.name, "fill_refused", rows_text(f.rows) + " left as a gap: " + f.reason, f.rows});
+  }
+  // A fill of a frame or two cannot cut a corner by much, and where the object hardly
+  // moves its direction is noise: only space-time fills of kTurnMinRows or more across
+  // which the object covers more than three noise sigmas along its path are checked (a
+  // rigid fill follows its partners round the corner).
+  const double min_distance = 3.0 * fit->noise.sigma_mm;
+  for (const FillRecord& g : m.fills) {
+    if (g.rows.size() < kTurnMinRows || g.method != FillMethod::kSpaceTime) continue;
+    const double turn = TurnAcross(*fit, g.rows, rate, take.StartTime(), min_distance);
+    if (turn > options.sharp_turn_deg) {
+      char angle[32];
+      std::snprintf(angle, sizeof(angle), "%.0f", turn);
+      outcome.warnings.push_back({track.name, "fill_at_sharp_turn",
+                                 "filled " + rows_text(g.rows) + " where the motion turns by " + angle + " degrees; check the fill",
+                                 g.rows});
+    }
+  }
+  if (m.outliers.size() > 0 && static_cast<double>(m.outliers.size()) > 0.05 * static_cast<double>(m.valid_frames)) {
+    outcome.warnings.push_back({track.name, "outliers",
+                               std::to_string(m.outliers.size()) + " of " + std::to_string(m.valid_frames) +
+                                   " samples removed as spikes; check the marker",
+                               {}});
+  }
+  outcome.fit = std::move(fit).value();
+  return outcome;
 }
 
 }  // namespace
@@ -186,20 +440,15 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   report.output_rate_hz = out_rate;
   report.input_frames = in_frames;
   report.output_frames = out_frames;
-  const double max_gap_rows = options.fit.max_gap_s * rate;
-  auto rows_text = [&](const FrameRange& r) {
-    const int64_t base = take.first_frame + take.frame_number_base;
-    return "frames " + std::to_string(base + r.first) + "-" + std::to_string(base + r.last);
-  };
 
   // First every marker's spikes, removed from a copy that the fills read: a partner's spike
   // must not carry into another marker's fill.
   const size_t track_count = take.tracks.size();
   std::vector<SpikeSearch> spikes(track_count);
-  for (size_t k = 0; k < track_count; ++k) {
+  ForEachTrack(track_count, [&](size_t k) {
     const Track& track = take.tracks[k];
     if (track.IsMarker() && track.ValidCount() >= 2) spikes[k] = FindSpikes(track, options.fit);
-  }
+  });
   FillOptions fill_options = options.fill;
   fill_options.max_gap_s = options.fit.max_gap_s;
   // The spikes the marker's rigid partners explain are kept (the output's copy of the take,
@@ -214,213 +463,15 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
 
   out.frame_rate_hz = out_rate;
   out.first_frame = out_first;
-  for (size_t k = 0; k < track_count; ++k) {
-    const Track& track = take.tracks[k];
-    Track& cleaned = out.tracks[k];
-    MarkerCleanReport m;
-    m.name = track.name;
-    m.kind = track.kind;
-    if (!track.IsMarker()) {
-      // Carried through: at the input's rate untouched, at another linear in time.
-      if (new_rate) cleaned = ResampleLinear(track, take, out_times);
-      report.markers.push_back(std::move(m));
-      result.fits.emplace_back();
-      continue;
-    }
-    m.valid_frames = track.ValidCount();
-    m.gaps_found = GapRanges(track);
-    if (!ReachesBvhFile(take, track.name)) {
-      // Found, not changed: the output keeps the joint as it was.
-      m.findings_only = true;
-      m.noise_sigma_mm = spikes[k].noise.sigma_mm;
-      m.tolerance_mm = spikes[k].tolerance_mm;
-      m.outliers = spikes[k].outliers;
-      m.gaps_left = m.gaps_found;
-      report.markers.push_back(std::move(m));
-      result.fits.emplace_back();
-      continue;
-    }
-    const bool has_residuals = track.residuals.size() == in_frames;
-    if (m.valid_frames == 0) {
-      report.warnings.push_back({track.name, "missing", "no valid sample in the whole take", {0, in_frames - 1}});
-    } else if (static_cast<double>(in_frames - m.valid_frames) > options.mostly_missing_fraction * static_cast<double>(in_frames)) {
-      report.warnings.push_back({track.name, "mostly_missing",
-                                 "missing for " + std::to_string(in_frames - m.valid_frames) + " of " + std::to_string(in_frames) + " frames",
-                                 {0, in_frames - 1}});
-    }
-    // The fills, written into the marker's spike-free track, which is then fitted as a
-    // whole: every remaining gap (too long, or no fill passed its check) splits the fit.
-    Track work = clear.tracks[k];
-    std::vector<GapFill> fills = std::move(all_fills[k]);
-    std::vector<char> fill_row(static_cast<size_t>(in_frames), 0);
-    for (const GapFill& f : fills) {
-      if (f.refused) {
-        // A gap at a take's end without rigid partners is simply left: nothing to report.
-        const bool at_end = f.rows.first == 0 || f.rows.last == in_frames - 1;
-        if (!at_end) m.refused_fills.push_back(f);
-        continue;
-      }
-      work.positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
-      if (work.residuals.size() == in_frames) work.residuals.segment(f.rows.first, f.rows.size()).setZero();
-      for (int64_t i = f.rows.first; i <= f.rows.last; ++i) fill_row[static_cast<size_t>(i)] = 1;
-      FillRecord record{f.rows, f.method, {}, f.reason};
-      for (int p : f.partners) record.partners.push_back(take.tracks[static_cast<size_t>(p)].name);
-      m.fills.push_back(std::move(record));
-    }
-    FitOptions fit_options = options.fit;
-    fit_options.remove_outliers = false;  // found above, on the captured samples
-    fit_options.max_gap_s = 0.0;          // the gaps worth filling are filled
-    fit_options.noise_sigma_mm = spikes[k].noise.sigma_mm;
-    fit_options.tolerance_mm = spikes[k].tolerance_mm;
-    Result<TrackFit> fit = work.ValidCount() >= 2
-                               ? FitTrack(work, rate, take.first_frame, fit_options)
-                               : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
-    if (!fit.ok()) {
-      // Nothing to fit: the marker is written as it came (resampling would invent samples).
-      if (m.valid_frames > 0) {
-        report.warnings.push_back({track.name, "fit_failed", "left as it was: " + fit.status().message(), {}});
-      }
-      m.gaps_left = m.gaps_found;
-      m.fills.clear();
-      m.refused_fills.clear();
-      if (new_rate) {
-        cleaned.positions_mm = Eigen::MatrixX3d::Constant(out_frames, 3, std::numeric_limits<double>::quiet_NaN());
-        cleaned.residuals = Eigen::VectorXd::Constant(out_frames, -1.0);
-      }
-      report.markers.push_back(std::move(m));
-      result.fits.emplace_back();
-      continue;
-    }
-    fit->outliers = spikes[k].outliers;
-    m.fitted = true;
-    m.noise_sigma_mm = fit->noise.sigma_mm;
-    m.tolerance_mm = fit->tolerance_mm;
-    m.outliers = fit->outliers;
-    m.segment_moves = segment_moves[k];
-    // A cleanup of this output judges by it (no capture has a metre of noise: a larger
-    // estimate, from a wild marker or a unit mistake, is recorded at the limit).
-    cleaned.capture_sigma_mm = std::min(fit->noise.sigma_mm, kMaxCaptureSigmaMm);
-    m.segments = fit->segments;
-    m.graph_keys = fit->graph_keys;
-    // Rows the fit covers, and the input's flags.
-    std::vector<char> covered(static_cast<size_t>(in_frames), 0), outlier(static_cast<size_t>(in_frames), 0);
-    for (const FitPiece& p : fit->pieces) {
-      for (int64_t i = p.rows.first; i <= p.rows.last; ++i) covered[static_cast<size_t>(i)] = 1;
-    }
-    for (int64_t i : fit->outliers) outlier[static_cast<size_t>(i)] = 1;
-    std::vector<char> filled(static_cast<size_t>(in_frames), 0), left(static_cast<size_t>(in_frames), 0);
-    for (int64_t i = 0; i < in_frames; ++i) {
-      const size_t j = static_cast<size_t>(i);
-      // A BVH take cannot hold gaps: a spike no fill bridges stays in.
-      if (take.bvh && outlier[j] && !fill_row[j]) outlier[j] = 0;
-      const bool missing = !track.IsValid(i) || outlier[j];
-      filled[j] = missing && fill_row[j];
-      left[j] = missing && !fill_row[j];
-    }
-    if (take.bvh) {
-      std::vector<int64_t> removed;
-      for (int64_t i : m.outliers) {
-        if (outlier[static_cast<size_t>(i)]) removed.push_back(i);
-      }
-      m.outliers = std::move(removed);
-    }
-    m.gaps_filled = Runs(filled);
-    m.gaps_left = Runs(left);
-    // The fit at the input's frames: the change it makes, and (at the input's rate) the
-    // output. Where the fit misses a measured sample by more than the tolerance, the output
-    // keeps the sample as captured, so that no valid sample moves by more than the
-    // tolerance; such frames are counted and flagged. A filled frame likewise keeps its
-    // fill.
-    Eigen::MatrixX3d at_input = ResampleFit(*fit, in_times);
-    double sum2 = 0.0;
-    int64_t n = 0;
-    std::vector<char> kept_raw(static_cast<size_t>(in_frames), 0);
-    for (int64_t i = 0; i < in_frames; ++i) {
-      const size_t j = static_cast<size_t>(i);
-      if (fill_row[j]) {
-        if (!new_rate && !((at_input.row(i) - work.positions_mm.row(i)).norm() <= fit->tolerance_mm)) {
-          at_input.row(i) = work.positions_mm.row(i);
-        }
-        continue;
-      }
-      if (!track.IsValid(i) || outlier[j] || !covered[j]) continue;
-      double d = (at_input.row(i) - track.positions_mm.row(i)).norm();
-      if (!new_rate && d > fit->tolerance_mm) {
-        at_input.row(i) = track.positions_mm.row(i);
-        kept_raw[j] = 1;
-        ++m.frames_kept_as_captured;
-        d = 0.0;
-      }
-      sum2 += d * d;
-      m.max_change_mm = std::max(m.max_change_mm, d);
-      ++n;
-    }
-    if (m.frames_kept_as_captured > 0) {
-      const std::vector<FrameRange> runs = Runs(kept_raw);
-      report.warnings.push_back({track.name, "kept_as_captured",
-                                 std::to_string(m.frames_kept_as_captured) + " frames kept as captured where the fit missed them by more than " +
-                                     "the tolerance (first at " + rows_text(runs.front()) + "); check the marker there",
-                                 runs.front()});
-    }
-    m.rms_change_mm = n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0;
-    if (!new_rate) {
-      cleaned.positions_mm = at_input;
-      cleaned.residuals = Eigen::VectorXd::Zero(in_frames);
-      for (int64_t i = 0; i < in_frames; ++i) {
-        const size_t j = static_cast<size_t>(i);
-        if (!covered[j]) {
-          // Outside the fit: a valid sample stays as it was (a lone sample between long
-          // gaps, a BVH spike at an end); a gap stays a gap.
-          const bool keep = track.IsValid(i) && !outlier[j];
-          cleaned.positions_mm.row(i) = keep ? Eigen::RowVector3d(track.positions_mm.row(i))
-                                             : Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-          cleaned.residuals[i] = keep ? (has_residuals ? track.residuals[i] : 0.0) : -1.0;
-        } else if (track.IsValid(i) && !outlier[j] && has_residuals && track.residuals[i] >= 0.0) {
-          cleaned.residuals[i] = track.residuals[i];  // a measured sample keeps its residual
-        }
-      }
-    } else {
-      cleaned.positions_mm = ResampleFit(*fit, out_times);
-      cleaned.residuals = Eigen::VectorXd::Zero(out_frames);
-      for (int64_t i = 0; i < out_frames; ++i) {
-        if (!cleaned.positions_mm.row(i).allFinite()) cleaned.residuals[i] = -1.0;
-      }
-    }
-    // Warnings a person should look at.
-    for (const FrameRange& g : m.gaps_left) {
-      if (static_cast<double>(g.size()) > max_gap_rows) {
-        report.warnings.push_back({track.name, "long_gap_left",
-                                   "gap of " + Seconds(static_cast<double>(g.size()) / rate) + " (" + rows_text(g) + ") left unfilled",
-                                   g});
-      }
-    }
-    for (const GapFill& f : m.refused_fills) {
-      report.warnings.push_back({track.name, "fill_refused", rows_text(f.rows) + " left as a gap: " + f.reason, f.rows});
-    }
-    // A fill of a frame or two cannot cut a corner by much, and where the object hardly
-    // moves its direction is noise: only space-time fills of kTurnMinRows or more across
-    // which the object covers more than three noise sigmas along its path are checked (a
-    // rigid fill follows its partners round the corner).
-    const double min_distance = 3.0 * fit->noise.sigma_mm;
-    for (const FillRecord& g : m.fills) {
-      if (g.rows.size() < kTurnMinRows || g.method != FillMethod::kSpaceTime) continue;
-      const double turn = TurnAcross(*fit, g.rows, rate, take.StartTime(), min_distance);
-      if (turn > options.sharp_turn_deg) {
-        char angle[32];
-        std::snprintf(angle, sizeof(angle), "%.0f", turn);
-        report.warnings.push_back({track.name, "fill_at_sharp_turn",
-                                   "filled " + rows_text(g.rows) + " where the motion turns by " + angle + " degrees; check the fill",
-                                   g.rows});
-      }
-    }
-    if (m.outliers.size() > 0 && static_cast<double>(m.outliers.size()) > 0.05 * static_cast<double>(m.valid_frames)) {
-      report.warnings.push_back({track.name, "outliers",
-                                 std::to_string(m.outliers.size()) + " of " + std::to_string(m.valid_frames) +
-                                     " samples removed as spikes; check the marker",
-                                 {}});
-    }
-    report.markers.push_back(std::move(m));
-    result.fits.push_back(std::move(fit).value());
+  // Every track's fit, the bulk of the work, in parallel, then the reports in the tracks'
+  // order (the same whatever the number of threads).
+  const CleanContext context{take, options, new_rate, in_times, out_times, spikes, clear, segment_moves};
+  std::vector<TrackOutcome> outcomes(track_count);
+  ForEachTrack(track_count, [&](size_t k) { outcomes[k] = CleanTrack(context, k, &all_fills[k], &out.tracks[k]); });
+  for (TrackOutcome& o : outcomes) {
+    report.markers.push_back(std::move(o.report));
+    report.warnings.insert(report.warnings.end(), std::make_move_iterator(o.warnings.begin()), std::make_move_iterator(o.warnings.end()));
+    result.fits.push_back(std::move(o.fit));
   }
 
   // The file's other parts that follow the frames.
