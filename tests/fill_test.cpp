@@ -115,6 +115,26 @@ TEST(RigidFill, PartnersWithAGapInsideOrCollinearOrNotMarkersAreNotUsed) {
   EXPECT_NE(fills[0].reason.find("collinear"), std::string::npos) << fills[0].reason;
 }
 
+// The most rigid partners on one line (four along a shank), a slightly less rigid one off
+// it: the set that carries the rotation is the off-line one with the most rigid of the line
+// (it was refused as collinear, and the gap filled by space-time, before).
+TEST(RigidFill, WhenTheMostRigidPartnersAreCollinearOneOffTheLineJoinsThem) {
+  const Take truth = RigidBody();
+  Take take = truth;
+  take.tracks.resize(1);
+  for (int k = 0; k < 4; ++k) take.tracks.push_back(BodyTrack("l" + std::to_string(k), {40.0 * k, 0, 0}));
+  Track off = BodyTrack("off", {20, 90, 30});
+  for (int64_t i = 0; i < kFrames; ++i) off.positions_mm(i, 2) += 0.05 * std::sin(0.7 * static_cast<double>(i));
+  take.tracks.push_back(off);
+  Punch(&take.tracks[0], 150, 189);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  ASSERT_EQ(fills.size(), 1u);
+  ASSERT_FALSE(fills[0].refused);
+  EXPECT_EQ(fills[0].method, FillMethod::kRigid) << fills[0].reason;
+  EXPECT_NE(std::find(fills[0].partners.begin(), fills[0].partners.end(), 5), fills[0].partners.end());
+  EXPECT_LT(MaxError(fills[0], truth.tracks[0]), 0.5);  // the off-line partner's 0.05 mm wobble, levered
+}
+
 TEST(RigidFill, MarkersThatMoveOnTheirOwnAreNotRigidPartners) {
   Take take = RigidBody();
   // The partners wobble against the target by tens of mm.

@@ -20,6 +20,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int64_t kTurnMinRows = 3;  // the shortest fill checked for a sharp turn
+constexpr int kFillRounds = 3;       // rounds of fills for the gaps the first round refused
 
 // Calls body(k) for every track k in [0, count), in parallel (in the caller's task arena: a
 // batch's --jobs bounds it, and a single cleanup uses every core). Each call must write only
@@ -118,11 +119,11 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take, const FillO
   return moves;
 }
 
-// Every marker's fills, from the spike-free take `clear`. Then, with rigid fills on, the
-// gaps no fill took (mostly at the take's ends, where only partners can carry a marker) once
-// more, with the other markers' fills written into `clear`: a partner gapped during them no
-// longer stops a rigid fill (a cleanup of the output sees those partners whole, and would
-// fill such gaps then). A gap no fill takes stays NaN in `clear`.
+// Every marker's fills, from the spike-free take `clear`, written into it. Then, with rigid
+// fills on, the gaps no fill took (mostly at the take's ends, where only partners can carry
+// a marker) again, in rounds, with every fill so far in `clear`: a partner gapped during
+// them no longer stops a rigid fill (a cleanup of the output sees those partners whole, and
+// would fill such gaps then). A gap no fill takes stays NaN in `clear`.
 std::vector<std::vector<GapFill>> FillAllGaps(const Take& take, const std::vector<SpikeSearch>& spikes, const FillOptions& fill_options,
                                               Take* clear) {
   const size_t track_count = take.tracks.size();
@@ -137,21 +138,34 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take, const std::vecto
   auto has_refused = [](const std::vector<GapFill>& f) {
     return std::any_of(f.begin(), f.end(), [](const GapFill& g) { return g.refused; });
   };
-  if (std::none_of(fills.begin(), fills.end(), has_refused)) return fills;
   for (size_t k = 0; k < track_count; ++k) {
     for (const GapFill& f : fills[k]) {
       if (!f.refused) clear->tracks[k].positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
     }
   }
-  for (size_t k = 0; k < track_count; ++k) {
-    if (!has_refused(fills[k])) continue;
-    // The only gaps of this marker left in `clear` are its refused ones.
-    for (GapFill& again : FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)) {
-      if (again.refused) continue;
-      for (GapFill& f : fills[k]) {
-        if (f.refused && f.rows.first == again.rows.first && f.rows.last == again.rows.last) f = std::move(again);
+  // Rounds until no refused gap is taken (a fill taken in one round can make a partner
+  // whole for another marker in the next), at most kFillRounds.
+  for (int round = 0; round < kFillRounds && std::any_of(fills.begin(), fills.end(), has_refused); ++round) {
+    std::vector<std::vector<GapFill>> taken(track_count);
+    ForEachTrack(track_count, [&](size_t k) {
+      if (!has_refused(fills[k])) return;
+      // The only gaps of this marker left in `clear` are its refused ones.
+      for (GapFill& again : FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)) {
+        if (!again.refused) taken[k].push_back(std::move(again));
+      }
+    });
+    bool any = false;
+    for (size_t k = 0; k < track_count; ++k) {
+      for (GapFill& again : taken[k]) {
+        for (GapFill& f : fills[k]) {
+          if (!f.refused || f.rows.first != again.rows.first || f.rows.last != again.rows.last) continue;
+          f = std::move(again);
+          clear->tracks[k].positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
+          any = true;
+        }
       }
     }
+    if (!any) break;
   }
   return fills;
 }

@@ -154,6 +154,9 @@ double LineRms(const std::vector<int64_t>& rows, const std::vector<Eigen::Vector
   return std::sqrt(sum2 / static_cast<double>(rows.size()));
 }
 
+// How many of the most rigid candidates the search for a set that is not collinear looks at.
+constexpr size_t kSpreadCandidates = 12;
+
 // The velocity weights a space-time fill tries: 1 keeps the ends' velocities, 0 is the
 // straight line at uniform speed, 0.5 between.
 constexpr double kVelocityWeights[] = {1.0, 0.5, 0.0};
@@ -359,9 +362,17 @@ class GapFiller {
     }
     std::sort(candidates.begin(), candidates.end());
     const double limit = o_.max_local_rms_mm + 3.0 * sigma_;
+    // The sets tried: the most rigid `count` candidates, for count from max_partners down
+    // to min_partners; then, if every one failed, the most rigid set that is not collinear.
+    std::vector<std::vector<int>> sets;
     for (int count = std::min<int>(o_.max_partners, static_cast<int>(candidates.size())); count >= o_.min_partners; --count) {
       std::vector<int> ids;
       for (int i = 0; i < count; ++i) ids.push_back(candidates[static_cast<size_t>(i)].second);
+      sets.push_back(std::move(ids));
+    }
+    std::vector<int> spread_out = SpreadOutSet(candidates, gap);
+    if (!spread_out.empty() && std::find(sets.begin(), sets.end(), spread_out) == sets.end()) sets.push_back(std::move(spread_out));
+    for (const std::vector<int>& ids : sets) {
       if (!Rigid(v, gap, ids, fill, rms, why)) continue;
       if (!(*rms <= limit)) {
         char text[128];
@@ -373,6 +384,37 @@ class GapFiller {
       return true;
     }
     return false;
+  }
+
+  // The most rigid set that is not collinear: of the first kSpreadCandidates candidates
+  // (sorted, most rigid first), the three whose least rigid is the most rigid possible with
+  // a spread of at least min_spread_mm at the frame next to the gap, then the most rigid
+  // others of them that keep the spread, up to max_partners. Empty when there is no such
+  // three, or fewer than min_partners. Where a segment's most rigid markers lie on a line
+  // (three along a shank, a dense cluster), markers off it still carry the rotation about
+  // it.
+  std::vector<int> SpreadOutSet(const std::vector<std::pair<double, int>>& candidates, const FrameRange& gap) const {
+    const int64_t row = gap.first > 0 ? gap.first - 1 : gap.last + 1;
+    const size_t m = std::min(candidates.size(), kSpreadCandidates);
+    if (row >= track_.FrameCount() || m < 3 || o_.max_partners < 3) return {};
+    auto spread = [&](std::vector<int> ids) { return PartnerSet(take_, std::move(ids), row).Spread() >= o_.min_spread_mm; };
+    for (size_t l = 2; l < m; ++l) {
+      for (size_t j = 1; j < l; ++j) {
+        for (size_t i = 0; i < j; ++i) {
+          std::vector<int> ids{candidates[i].second, candidates[j].second, candidates[l].second};
+          if (!spread(ids)) continue;
+          for (size_t c = 0; c < m && static_cast<int>(ids.size()) < o_.max_partners; ++c) {
+            if (c == i || c == j || c == l) continue;
+            std::vector<int> with = ids;
+            with.push_back(candidates[c].second);
+            if (spread(with)) ids = std::move(with);  // (the spread is an RMS: a point on the line lowers it)
+          }
+          if (static_cast<int>(ids.size()) < o_.min_partners) return {};
+          return ids;
+        }
+      }
+    }
+    return {};
   }
 
   // The marker carried through `gap` by the partners `ids`; `rms` receives how rigid they
