@@ -5,7 +5,8 @@
 //     rate) over the largest central-difference speed of the captured samples within
 //     +-`window` frames of it (never below `floor_mm_s`), on intervals whose two captured
 //     samples and their neighbours on either side are kept (so the interval bridges no gap
-//     or removed spike, and the central differences at its ends exist);
+//     or removed spike, and the central differences at its ends exist), beside the bound the
+//     space-time guarantee itself puts on that ratio;
 //   - the space-time error: |P(t_i) - x_i| at every kept sample;
 //   - against a known truth: |P(t_i) - truth_i| and the length of Q over the truth's.
 #pragma once
@@ -36,6 +37,13 @@ struct LoopMeasure {
   double worst_reference_mm_s = 0.0;
   int64_t intervals = 0;      // output intervals considered
   int64_t over = 0;           // of them, above `limit`
+  // The guarantee's own bound: P within the tolerance of both samples of an interval must
+  // cover at least |x_{i+1} - x_i| - 2 tolerance in it, so some output interval in it is at
+  // least that fast. Where that speed over the reference is above `limit`, no motion that
+  // keeps the guarantee meets the limit there.
+  double worst_bound = 0.0;     // largest such bound (a ratio, like worst_ratio)
+  int64_t bound_over = 0;       // output intervals in sample intervals whose bound is above `limit`
+  int64_t over_feasible = 0;    // output intervals above `limit` where the bound is not
 };
 
 inline LoopMeasure MeasureLoops(const Track& track, const TrackFit& fit, double rate_hz, double start_time_s,
@@ -62,12 +70,17 @@ inline LoopMeasure MeasureLoops(const Track& track, const TrackFit& fit, double 
     for (int64_t k = std::max<int64_t>(0, i - window); k <= std::min(n - 1, i + 1 + window); ++k) {
       reference = std::max(reference, central[static_cast<size_t>(k)]);
     }
+    const double bound =
+        std::max(0.0, (track.positions_mm.row(i + 1) - track.positions_mm.row(i)).norm() - 2.0 * fit.tolerance_mm) * rate_hz / reference;
+    m.worst_bound = std::max(m.worst_bound, bound);
     for (int64_t j = factor * i; j < factor * (i + 1); ++j) {
       if (!p.row(j).allFinite() || !p.row(j + 1).allFinite()) continue;
       const double speed = (p.row(j + 1) - p.row(j)).norm() * out_rate;
       const double ratio = speed / reference;
       ++m.intervals;
       if (ratio > limit) ++m.over;
+      if (bound > limit) ++m.bound_over;
+      if (ratio > limit && bound <= limit) ++m.over_feasible;
       if (ratio > m.worst_ratio) {
         m.worst_ratio = ratio;
         m.worst_row = i;

@@ -35,15 +35,22 @@ using testing::SpaceTimeMeasure;
 using testing::TrackKind;
 
 // The issue's figure: no output interval faster than 1.5 times the captured speeds around
-// it. Not met on every interval yet: most keep it, the rest are held to kLoopLimit (the
-// fit's rules between samples bound them, measured at up to 3.1 on these files: where the
-// samples zigzag by more than the tolerance, P must follow them at their chord speed, which
-// the central differences halve). Since spikes are judged against their neighbours' misfit
-// (FindSpikes), fewer samples are removed, and the zigzags they make stay: the worst ratio
-// fell from 4.4 to 3.1, and the share above 1.5 rose to 2.0e-3 on one file (it was 1.5e-3).
+// it. It cannot be met on every interval while every kept sample stays within the
+// tolerance of P: where consecutive samples are further apart than two tolerances and the
+// central differences around them are slow (a zigzag, a few rows offset), P must cover the
+// rest in that interval, and the samples alone force ratios up to 2.24 on these files
+// (LoopMeasure's bound; 276 of 1.68 M intervals). Of the other intervals, 854 are above 1.5:
+// S is C1, so across a jump between slow neighbours its speed peaks inside the interval
+// (about 1.4 times its mean). All are held to kLoopLimit (the fit's rules between samples
+// bound them, measured at up to 3.1). Since spikes are judged against their neighbours'
+// misfit (FindSpikes), fewer samples are removed, and the zigzags they make stay: the
+// worst ratio fell from 4.4 to 3.1, and the share above 1.5 rose to 2.0e-3 on one file (it
+// was 1.5e-3).
 constexpr double kIssueLimit = 1.5;
 constexpr double kLoopLimit = 3.5;
 constexpr double kOverShare = 2.5e-3;  // of the intervals, at most this share above 1.5
+// The share above 1.5 where the guarantee itself does not force more (LoopMeasure's bound).
+constexpr double kOverFeasibleShare = 2.0e-3;
 // Before this change the worst ratios were 20 to 690 on most files (the loops of issue 13).
 
 std::vector<std::string> MarkerFiles() {
@@ -59,13 +66,16 @@ std::vector<std::string> MarkerFiles() {
 TEST(SpaceTimeRealFiles, NoLoopsBetweenSamplesAndEveryKeptSampleNearItsPosition) {
   MOCAP_NEED_CAPTURE_DATA();
   int64_t files = 0, tracks = 0, all_kept = 0, all_misses = 0;
+  int64_t all_intervals = 0, all_over = 0, all_over_feasible = 0, all_bound_over = 0;
+  double all_worst_bound = 0.0;
   for (const std::string& file : MarkerFiles()) {
     SCOPED_TRACE(file);
     Result<TakeRead> read = ReadTake(testing::CapturePath(file));
     ASSERT_TRUE(read.ok()) << read.status().ToString();
     const Take& take = read->take;
     LoopMeasure worst;
-    int64_t intervals = 0, over = 0, kept = 0, misses = 0;
+    int64_t intervals = 0, over = 0, over_feasible = 0, bound_over = 0, kept = 0, misses = 0;
+    double worst_bound = 0.0;
     double worst_miss = 0.0;
     for (const Track& track : take.tracks) {
       if (!track.IsMarker() || track.ValidCount() < 2) continue;
@@ -76,6 +86,9 @@ TEST(SpaceTimeRealFiles, NoLoopsBetweenSamplesAndEveryKeptSampleNearItsPosition)
       const LoopMeasure loops = testing::MeasureLoops(track, *fit, take.frame_rate_hz, take.StartTime(), kIssueLimit);
       intervals += loops.intervals;
       over += loops.over;
+      over_feasible += loops.over_feasible;
+      bound_over += loops.bound_over;
+      worst_bound = std::max(worst_bound, loops.worst_bound);
       if (loops.worst_ratio > worst.worst_ratio) worst = loops;
       EXPECT_LE(loops.worst_ratio, kLoopLimit) << "row " << loops.worst_row << ": " << loops.worst_speed_mm_s << " mm/s where the samples move at "
                                                << loops.worst_reference_mm_s << " mm/s";
@@ -97,14 +110,30 @@ TEST(SpaceTimeRealFiles, NoLoopsBetweenSamplesAndEveryKeptSampleNearItsPosition)
     all_kept += kept;
     all_misses += misses;
     EXPECT_LE(static_cast<double>(over), kOverShare * static_cast<double>(intervals));
+    EXPECT_LE(static_cast<double>(over_feasible), kOverFeasibleShare * static_cast<double>(intervals));
     // Where S cannot be kept non-decreasing and reach every sample on this Q (samples that
     // run backwards along it by more than the tolerance), a few samples stay beyond it.
     EXPECT_LE(misses, 5) << "of " << kept << " kept samples";
     EXPECT_LE(worst_miss, 2.0) << "times the tolerance";
-    std::printf("%-44s loops: worst %.2f (row %lld), %lld of %lld intervals above %.1f | beyond the tolerance: %lld of %lld (worst %.2f tolerances)\n",
+    std::printf("%-44s loops: worst %.2f (row %lld), %lld of %lld intervals above %.1f, %lld where the guarantee allows %.1f "
+                "(it forces more on %lld; its largest bound %.2f) | beyond the tolerance: %lld of %lld (worst %.2f tolerances)\n",
                 file.c_str(), worst.worst_ratio, static_cast<long long>(worst.worst_row), static_cast<long long>(over),
-                static_cast<long long>(intervals), kIssueLimit, static_cast<long long>(misses), static_cast<long long>(kept), worst_miss);
+                static_cast<long long>(intervals), kIssueLimit, static_cast<long long>(over_feasible), kIssueLimit,
+                static_cast<long long>(bound_over), worst_bound, static_cast<long long>(misses), static_cast<long long>(kept), worst_miss);
+    all_intervals += intervals;
+    all_over += over;
+    all_over_feasible += over_feasible;
+    all_bound_over += bound_over;
+    all_worst_bound = std::max(all_worst_bound, worst_bound);
   }
+  std::printf("all files: %lld of %lld intervals above %.1f; %lld of them where the guarantee allows %.1f; on %lld the "
+              "guarantee forces more (largest bound %.2f)\n",
+              static_cast<long long>(all_over), static_cast<long long>(all_intervals), kIssueLimit,
+              static_cast<long long>(all_over_feasible), kIssueLimit, static_cast<long long>(all_bound_over), all_worst_bound);
+  // The issue's limit cannot be met everywhere while every kept sample stays within the
+  // tolerance of P: on some files the samples alone force more (zigzags of more than two
+  // tolerances between consecutive samples where the central differences are slow).
+  EXPECT_GT(all_worst_bound, kIssueLimit);
   EXPECT_GT(files, 20);
   EXPECT_GT(tracks, 500);
   EXPECT_LE(all_misses, all_kept / 10000) << "of " << all_kept << " kept samples";
