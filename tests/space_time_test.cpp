@@ -184,14 +184,58 @@ TEST_P(SpaceTimeWalk, PositionsNearTheTruthAndNoLongerPath) {
   }
 }
 
-// At 1 mm (under 3 sigma) every sample is still within the tolerance of P here, but the
-// samples up to 2.5 mm from the truth pull P to 2.1 mm of it.
+// At 1 mm (under 3 sigma) every sample is within the tolerance of P, though samples are up
+// to 2.5 mm from the truth: Q through them would follow the noise (P was up to 2.1 mm from
+// the truth), and the Q fitted to the samples leaned towards their smoothing is kept
+// (FitOptions::lean_fraction; 1.37 and 1.65 mm).
 INSTANTIATE_TEST_SUITE_P(Tolerances, SpaceTimeWalk,
-                         ::testing::Values(WalkCase{1.0, 2.25}, WalkCase{2.0, 2.0}, WalkCase{0.0, 2.0}),
+                         ::testing::Values(WalkCase{1.0, 2.0}, WalkCase{2.0, 2.0}, WalkCase{0.0, 2.0}),
                          [](const auto& info) {
                            return info.param.tolerance_mm > 0 ? std::to_string(static_cast<int>(info.param.tolerance_mm)) + "mm"
                                                               : std::string("automatic");
                          });
+
+// The leaned Q (FitOptions::lean_fraction) against Q through the samples themselves, at a
+// tolerance of 2 sigmas: both keep every sample within the tolerance of P; the leaned one
+// is shorter and nearer the truth. On a still marker at the automatic tolerance nothing is
+// leaned (it would be a tangle of the smoothed noise), and bad options are refused.
+TEST(SpaceTimeLean, AtATightToleranceTheLeanedPathIsNearerTheTruth) {
+  const GeneratedTrack g = Generate(TrackKind::kWalk, 30.0, 120.0, 0.5, 3);
+  const double length = TrueLength(TrackKind::kWalk, (g.noisy.FrameCount() - 1) / 120.0);
+  FitOptions leaned;
+  leaned.tolerance_mm = 1.0;
+  FitOptions plain = leaned;
+  plain.lean_fraction = 0.0;
+  const TrackFit a = FitTrack(g.noisy, 120.0, 0, leaned).value();
+  const TrackFit b = FitTrack(g.noisy, 120.0, 0, plain).value();
+  for (const TrackFit* f : {&a, &b}) {
+    EXPECT_EQ(testing::MeasureSpaceTime(g.noisy, *f, 120.0, 0.0).over, 0);
+    for (Eigen::Index i = 0; i < f->residual_mm.size(); ++i) ASSERT_LE(f->residual_mm[i], 1.0 + 1e-9) << i;
+  }
+  const testing::TruthMeasure ta = testing::MeasureAgainstTruth(a, g.truth.positions_mm, 120.0, 0.0, length);
+  const testing::TruthMeasure tb = testing::MeasureAgainstTruth(b, g.truth.positions_mm, 120.0, 0.0, length);
+  EXPECT_LT(ta.length_ratio, tb.length_ratio - 0.003);
+  EXPECT_LT(ta.max_mm, tb.max_mm - 0.2);
+  std::printf("walk at 1 mm: leaned P(t_i) at most %.2f mm from the truth, Q %.4f times its length; through the samples %.2f mm, %.4f\n",
+              ta.max_mm, ta.length_ratio, tb.max_mm, tb.length_ratio);
+
+  const GeneratedTrack still = Generate(TrackKind::kStationaryThenMoving, 20.0, 120.0, 0.5, 2);
+  FitOptions two;
+  two.tolerance_mm = 2.0;
+  FitOptions two_plain = two;
+  two_plain.lean_fraction = 0.0;
+  EXPECT_EQ(FitTrack(still.noisy, 120.0, 0, two).value().segments, FitTrack(still.noisy, 120.0, 0, two_plain).value().segments)
+      << "at 4 sigmas Q need not follow the noise: the plain fit is kept";
+
+  for (double bad : {-0.1, 0.96, std::nan("")}) {
+    FitOptions o;
+    o.lean_fraction = bad;
+    EXPECT_FALSE(FitTrack(g.noisy, 120.0, 0, o).ok()) << bad;
+  }
+  FitOptions w;
+  w.lean_window_s = 0.0;
+  EXPECT_FALSE(FitTrack(g.noisy, 120.0, 0, w).ok());
+}
 
 // The other generated kinds at a tolerance the jitter allows: the guarantee holds exactly.
 TEST(SpaceTimeGenerated, EveryKindKeepsEverySampleNearItsPositionAtTwoMillimetres) {
@@ -242,11 +286,12 @@ TEST(SpaceTimeLongTake, TenMinutesAtOneKilohertz) {
     double truth_limit_mm;
     int64_t misses_per_million;
   };
-  // At 2 mm the 2 mm from the truth is not met yet (2.8 mm measured, where samples
-  // 1.3 mm apart pull Q to the noise), nor is every sample reached (13 of 600,000 beyond
-  // the tolerance); at 1 mm (under 3 sigma) Q still follows the noise between samples
-  // (18 % too long). Those are held to what the fit does, and 1 mm is left out.
-  for (const Case& c : {Case{2.0, true, 3.0, 50}, Case{0.0, true, 2.0, 0}, Case{0.0, false, 2.0, 0}}) {
+  // At 2 mm the Q fitted to the leaned samples is kept (FitOptions::lean_fraction): P 1.32
+  // mm from the truth at most (2.76 through the samples themselves), and 10 of 600,000
+  // samples beyond the tolerance (13 before), where S cannot reach them without running
+  // backwards. At 1 mm (under 3 sigma) Q still follows the noise between samples (18 % too
+  // long): 1 mm is left out.
+  for (const Case& c : {Case{2.0, true, 2.0, 20}, Case{0.0, true, 2.0, 0}, Case{0.0, false, 2.0, 0}}) {
     SCOPED_TRACE(c.tolerance_mm);
     SCOPED_TRACE(c.refine ? "refined" : "--no-refine");
     FitOptions o;

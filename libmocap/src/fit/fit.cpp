@@ -12,9 +12,16 @@
 #include "mocap/fit/fit_graph.h"
 #include "mocap/fit/isotonic.h"
 #include "fit/local_quadratic.h"
+#include "fit/projection.h"
+#include "internal/number_text.h"
 
 namespace mocap {
 namespace {
+
+// A leaned Q (FitOptions::lean_fraction) is kept when it is shorter by more than this share.
+constexpr double kLeanMargin = 1e-4;
+// Beyond this, Q would have to meet almost nothing of the tolerance around the leaned samples.
+constexpr double kMaxLeanFraction = 0.95;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -252,6 +259,44 @@ std::vector<double> ResidualWeights(const Track& track) {
   return w;
 }
 
+// The samples moved towards their local smoothing (a quadratic in time over `window_s`
+// each side, per axis), each by at most `reach_mm`: a Q within the rest of the tolerance
+// of these is within the tolerance of the samples, and nearer the motion under the noise.
+Eigen::MatrixX3d LeanTowardsSmooth(const Eigen::MatrixX3d& samples, const std::vector<double>& times, double rate_hz,
+                                   double window_s, double reach_mm) {
+  const int w = std::max(2, static_cast<int>(std::lround(window_s * rate_hz)));
+  Eigen::MatrixX3d leaned = samples;
+  std::vector<double> values(times.size());
+  Eigen::MatrixX3d smooth(samples.rows(), 3);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (size_t k = 0; k < values.size(); ++k) values[k] = samples(static_cast<Eigen::Index>(k), axis);
+    const std::vector<double> s = internal::SmoothQuadratic(times, values, w, 1.0 / rate_hz);
+    for (size_t k = 0; k < s.size(); ++k) smooth(static_cast<Eigen::Index>(k), axis) = s[k];
+  }
+  for (Eigen::Index k = 0; k < samples.rows(); ++k) {
+    Eigen::RowVector3d d = smooth.row(k) - samples.row(k);
+    const double n = d.norm();
+    if (!(n <= reach_mm)) d *= n > 0 ? reach_mm / n : 0.0;
+    leaned.row(k) = samples.row(k) + d;
+  }
+  return leaned;
+}
+
+// Q's length (each segment as a 16-chord polyline): what following the noise inflates.
+double PathLength(const PathSegmentation& seg) {
+  constexpr int kChords = 16;
+  double length = 0.0;
+  for (const Bezier3& b : seg.path.segments()) {
+    Eigen::Vector3d before = b.Evaluate(0.0);
+    for (int j = 1; j <= kChords; ++j) {
+      const Eigen::Vector3d now = b.Evaluate(static_cast<double>(j) / kChords);
+      length += (now - before).norm();
+      before = now;
+    }
+  }
+  return length;
+}
+
 }  // namespace
 
 std::vector<double> ForwardDifferencedDistance(const Eigen::MatrixX3d& p) {
@@ -291,6 +336,12 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
 
 Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame, const FitOptions& options) {
   if (!(rate_hz > 0)) return Status(ErrorCode::kInvalidArgument, "frame rate must be positive");
+  if (!(options.lean_fraction >= 0.0 && options.lean_fraction <= kMaxLeanFraction)) {
+    return Status(ErrorCode::kInvalidArgument, "lean_fraction must be in [0, " + internal::NumberText(kMaxLeanFraction) + "]");
+  }
+  if (!(options.lean_window_s > 0.0 && options.lean_window_s <= 10.0)) {
+    return Status(ErrorCode::kInvalidArgument, "lean_window_s must be in (0, 10] s");
+  }
   TrackFit fit;
   const int64_t n = track.FrameCount();
   fit.residual_mm = Eigen::VectorXd::Constant(n, kNaN);
@@ -348,22 +399,52 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
       samples.row(static_cast<Eigen::Index>(k)) = track.positions_mm.row(rows[k]);
       times[k] = static_cast<double>(first_frame + rows[k]) / rate_hz;
     }
-    Result<PathSegmentation> seg = SegmentPath(samples, times, path_options);
-    if (!seg.ok()) return seg.status();
+    std::vector<double> piece_weights;
+    if (!weights.empty()) {
+      for (int64_t r : rows) piece_weights.push_back(weights[static_cast<size_t>(r)]);
+    }
+    // Q through `targets` within `tolerance_mm` of them, refined; then measured against the
+    // samples themselves.
+    struct PathFit {
+      PathSegmentation seg;
+      RefineReport refine;
+    };
+    auto fit_path = [&](const Eigen::MatrixX3d& targets, double tolerance_mm) -> Result<PathFit> {
+      SegmentPathOptions o = path_options;
+      o.tolerance_mm = tolerance_mm;
+      Result<PathSegmentation> seg = SegmentPath(targets, times, o);
+      if (!seg.ok()) return seg.status();
+      PathFit out{std::move(seg).value(), {}};
+      if (options.refine_path) {
+        Result<RefineReport> refined = RefinePath(targets, piece_weights, fit.noise.sigma_mm, tolerance_mm, refine_options, &out.seg);
+        if (!refined.ok()) return refined.status();
+        out.refine = *refined;
+      }
+      if (&targets != &samples) {
+        out.seg.max_error_mm = internal::MeasureDistances(out.seg.path.segments(), samples, out.seg.segment_of, &out.seg.t,
+                                                          &out.seg.distance_mm);
+      }
+      return out;
+    };
+    Result<PathFit> chosen = fit_path(samples, fit.tolerance_mm);
+    if (!chosen.ok()) return chosen.status();
+    if (options.lean_fraction > 0 && options.tolerance_mm > 0 && m > 4) {
+      const Eigen::MatrixX3d leaned = LeanTowardsSmooth(samples, times, rate_hz, options.lean_window_s, options.lean_fraction * fit.tolerance_mm);
+      Result<PathFit> lean = fit_path(leaned, (1.0 - options.lean_fraction) * fit.tolerance_mm);
+      if (!lean.ok()) return lean.status();
+      const double lean_length = PathLength(lean->seg), length = PathLength(chosen->seg);
+      if (lean_length < (1.0 - kLeanMargin) * length) chosen = std::move(lean);
+    }
+    PathSegmentation* seg = &chosen->seg;
     fit.repaired_segments += seg->repaired_segments;
     if (options.refine_path) {
-      std::vector<double> w;
-      if (!weights.empty()) {
-        for (int64_t r : rows) w.push_back(weights[static_cast<size_t>(r)]);
-      }
-      Result<RefineReport> refined = RefinePath(samples, w, fit.noise.sigma_mm, fit.tolerance_mm, refine_options, &*seg);
-      if (!refined.ok()) return refined.status();
-      fit.refine.cost_before += refined->cost_before;
-      fit.refine.cost_after += refined->cost_after;
-      fit.refine.solver_iterations += refined->solver_iterations;
-      fit.refine.reverted_segments += refined->reverted_segments;
-      fit.refine.loop_reverted_segments += refined->loop_reverted_segments;
-      fit.repaired_segments += refined->loop_reverted_segments;
+      const RefineReport& refined = chosen->refine;
+      fit.refine.cost_before += refined.cost_before;
+      fit.refine.cost_after += refined.cost_after;
+      fit.refine.solver_iterations += refined.solver_iterations;
+      fit.refine.reverted_segments += refined.reverted_segments;
+      fit.refine.loop_reverted_segments += refined.loop_reverted_segments;
+      fit.repaired_segments += refined.loop_reverted_segments;
     }
     fit.max_arc_ratio = std::max(fit.max_arc_ratio, seg->max_arc_ratio);
     MotionPath path(seg->path);

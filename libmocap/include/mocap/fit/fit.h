@@ -70,6 +70,16 @@ struct FitOptions {
   bool position_guarantee = true;
   // The global Ceres refinement of Q after the segmentation (see refine_path.h).
   bool refine_path = true;
+  // A second Q, fitted to the samples leaned towards their local smoothing (a quadratic in
+  // time over lean_window_s each side) by up to lean_fraction of the tolerance, and within
+  // the rest of the tolerance of those: where meeting the tolerance makes Q follow the
+  // noise (a tolerance of a few noise sigmas), it is shorter and nearer the motion under
+  // the noise. The shorter Q through the samples' closest points is kept; either way every
+  // sample is within the tolerance of Q. Only with a tolerance given (tolerance_mm > 0):
+  // the automatic one is wide enough that Q need not follow the noise. 0 turns it off; at
+  // most 0.95. lean_window_s in (0, 10].
+  double lean_fraction = 0.7;
+  double lean_window_s = 0.04;
   RefinePathOptions refine;
   // Weigh samples by the file's residuals: a sample whose residual r exceeds the track's
   // median residual r_m weighs (r_m / r)^2, never less than 0.05; others weigh 1.
