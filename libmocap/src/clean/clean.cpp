@@ -262,6 +262,9 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   fit_options.max_gap_s = 0.0;          // the gaps worth filling are filled
   fit_options.noise_sigma_mm = spikes[k].noise.sigma_mm;
   fit_options.tolerance_mm = spikes[k].tolerance_mm;
+  // That tolerance is the automatic one (from the noise), which Q meets without following
+  // the noise: no leaned second fit (FitOptions::lean_fraction).
+  if (options.fit.tolerance_mm <= 0) fit_options.lean_fraction = 0.0;
   Result<TrackFit> fit = work.ValidCount() >= 2
                              ? FitTrack(work, rate, take.first_frame, fit_options)
                              : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
