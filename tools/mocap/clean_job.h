@@ -22,8 +22,8 @@ struct CleanJob {
   std::string plots_dir;  // empty: no pictures; else the picture set and its page go there
   // Other files the job reads (a --config, a manifest): no output may be one of them.
   std::vector<PathRole> other_inputs;
-  bool make_folders = false;
-  ReadTakeOptions read;  // how the input is read (--units)  // the outputs' folders may be made (a batch's OUTDIR/sub/...)
+  bool make_folders = false;  // the outputs' folders may be made (a batch's OUTDIR/sub/...)
+  ReadTakeOptions read;       // how the input is read (--units)
 };
 
 struct CleanJobResult {

@@ -305,7 +305,11 @@ int RunBatch(const BatchArgs& args) {
       return;
     }
     const fs::path out = fs::path(args.output_dir) / t.relative;
-    CleanJob job{t.input, out.string(), out.string() + ".report.json", options[i], "", {}};
+    CleanJob job;
+    job.input = t.input;
+    job.output = out.string();
+    job.report = out.string() + ".report.json";
+    job.options = options[i];
     job.other_inputs = {{args.config, "the --config file"}, {fs::is_directory(args.input, ec) ? "" : args.input, "the manifest"}};
     job.make_folders = true;
     job.read = ReadOptionsFromFlags(args.units);

@@ -25,7 +25,12 @@ struct CleanArgs {
 };
 
 int RunClean(const CleanArgs& args) {
-  CleanJob job{args.input, args.output, args.report, {}, args.plots, {{args.config, "the --config file"}}};
+  CleanJob job;
+  job.input = args.input;
+  job.output = args.output;
+  job.report = args.report;
+  job.plots_dir = args.plots;
+  job.other_inputs = {{args.config, "the --config file"}};
   job.read = ReadOptionsFromFlags(args.units);
   if (!args.config.empty()) {
     if (Status s = ReadCleanOptionsFile(args.config, &job.options); !s.ok()) {
