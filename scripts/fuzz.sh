@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-packages=(clang libclang-rt-14-dev cmake ninja-build libeigen3-dev libceres-dev libfmt-dev nlohmann-json3-dev)
+packages=(clang libclang-rt-14-dev cmake ninja-build libeigen3-dev libceres-dev libtbb-dev libfmt-dev nlohmann-json3-dev)
 bash scripts/install-packages.sh "${packages[@]}"
 build=build-fuzz
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -13,7 +13,7 @@ packages=(
   libfmt-dev         # message formatting (GCC 12 has no std::format)
   libcli11-dev       # the mocap command line: subcommands, typed flags, --help
   nlohmann-json3-dev # JSON output: `mocap info --json`, `mocap fit`
-  libtbb-dev         # oneTBB: the worker threads of `mocap batch`
+  libtbb-dev         # oneTBB: the cleanup's per-marker work and `mocap batch`'s workers
   libopencv-dev      # the diagnostic pictures (imgproc, imgcodecs)
   libgtest-dev libgmock-dev  # unit tests, discovered by CTest
   libbenchmark-dev   # bench/: Google Benchmark
