@@ -25,6 +25,7 @@ target_link_libraries(safety_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(sample_take_test generate_sample_take)
 add_dependencies(space_time_test mocap_tool)
 target_link_libraries(space_time_test PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(clean_test PRIVATE TBB::tbb)  # runs a cleanup on one thread
 # The gap-fill harness (also built into bench/fill_bench).
 target_sources(fill_harness_test PRIVATE fill_harness.cpp)
 target_sources(fill_targets_test PRIVATE fill_harness.cpp)

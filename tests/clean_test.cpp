@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include "c3d_facts.h"
 #include "capture_data.h"
@@ -200,6 +201,29 @@ TEST(CleanRealFiles, EveryOtherFormatCleans) {
   }
 }
 
+
+// CleanTake works on the markers in parallel: the same output file and report whatever the
+// number of threads (one, or every core).
+TEST(CleanRealFiles, TheResultDoesNotDependOnTheNumberOfThreads) {
+  MOCAP_NEED_CAPTURE_DATA();
+  for (const char* name : {"c3dorg_s00_Vicon_pyCGM2_Walking01.c3d", "btk_Knee.trc", "ezc3d_Qualisys.c3d"}) {
+    SCOPED_TRACE(name);
+    const Take in = ReadTake(testing::CapturePath(name)).value().take;
+    Result<CleanResult> one = Status(ErrorCode::kInvalidArgument, "not run");
+    oneapi::tbb::task_arena single(1);
+    single.execute([&] { one = CleanTake(in); });
+    const Result<CleanResult> all = CleanTake(in);
+    ASSERT_TRUE(one.ok() && all.ok());
+    EXPECT_EQ(FormatTake(one->take, "out.c3d").value(), FormatTake(all->take, "out.c3d").value());
+    EXPECT_EQ(one->report.outliers, all->report.outliers);
+    EXPECT_EQ(one->report.frames_filled, all->report.frames_filled);
+    EXPECT_EQ(one->report.segment_moves, all->report.segment_moves);
+    ASSERT_EQ(one->report.warnings.size(), all->report.warnings.size());
+    for (size_t i = 0; i < one->report.warnings.size(); ++i) {
+      EXPECT_EQ(one->report.warnings[i].message, all->report.warnings[i].message);
+    }
+  }
+}
 
 // A rigid body of four markers tumbling and travelling; marker 0 loses 30 frames.
 Take RigidTake() {
