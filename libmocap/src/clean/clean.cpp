@@ -86,22 +86,21 @@ bool ReachesBvhFile(const Take& take, const std::string& name) {
 // the whole segment moved so in that frame (a jolt, a frame captured off time), and the
 // sample is kept. Asked of the captured partners, so that a cleanup of the output, where the
 // partners were kept too, gives the same answer. The rows kept are taken out of each
-// marker's spikes and returned per marker. `scratch` is a copy of `take`, given back as it
-// was.
-std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take, const FillOptions& fill_options, Take* scratch,
+// marker's spikes and returned per marker; the markers are asked in parallel.
+std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take, const FillOptions& fill_options,
                                                    std::vector<SpikeSearch>* spikes) {
   std::vector<std::vector<int64_t>> moves(take.tracks.size());
   if (take.bvh) return moves;
   FillOptions rigid_only = fill_options;
   rigid_only.space_time = false;
-  for (size_t k = 0; k < take.tracks.size(); ++k) {
+  ForEachTrack(take.tracks.size(), [&](size_t k) {
     SpikeSearch& s = (*spikes)[k];
     std::vector<int64_t>& rows = s.outliers;
-    if (rows.empty()) continue;
-    Track& t = scratch->tracks[k];
-    for (int64_t r : rows) t.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+    if (rows.empty()) return;
+    Track without = take.tracks[k];
+    for (int64_t r : rows) without.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
     std::vector<int64_t> kept;
-    for (const GapFill& f : FillGaps(*scratch, k, s.noise.sigma_mm, s.tolerance_mm, rigid_only)) {
+    for (const GapFill& f : FillGaps(take, k, without, s.noise.sigma_mm, s.tolerance_mm, rigid_only)) {
       if (f.refused || f.method != FillMethod::kRigid) continue;
       for (int64_t i = f.rows.first; i <= f.rows.last; ++i) {
         if (!std::binary_search(rows.begin(), rows.end(), i)) continue;
@@ -109,13 +108,12 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take, const FillO
         if (off <= s.threshold_mm) kept.push_back(i);
       }
     }
-    t.positions_mm = take.tracks[k].positions_mm;
-    if (kept.empty()) continue;
+    if (kept.empty()) return;
     std::vector<int64_t> spikes_left;
     std::set_difference(rows.begin(), rows.end(), kept.begin(), kept.end(), std::back_inserter(spikes_left));
     rows = std::move(spikes_left);
     moves[k] = std::move(kept);
-  }
+  });
   return moves;
 }
 
@@ -468,10 +466,10 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   });
   FillOptions fill_options = options.fill;
   fill_options.max_gap_s = options.fit.max_gap_s;
-  // The spikes the marker's rigid partners explain are kept (the output's copy of the take,
-  // still the input's, serves as scratch), then every marker's fills from the spike-free take.
+  // The spikes the marker's rigid partners explain are kept, then every marker's fills from
+  // the spike-free take.
   const std::vector<std::vector<int64_t>> segment_moves =
-      fill_options.rigid ? KeepSegmentMoves(take, fill_options, &out, &spikes) : std::vector<std::vector<int64_t>>(track_count);
+      fill_options.rigid ? KeepSegmentMoves(take, fill_options, &spikes) : std::vector<std::vector<int64_t>>(track_count);
   Take clear = take;
   for (size_t k = 0; k < track_count; ++k) {
     for (int64_t r : spikes[k].outliers) clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());

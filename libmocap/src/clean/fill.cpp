@@ -163,8 +163,8 @@ constexpr double kVelocityWeights[] = {1.0, 0.5, 0.0};
 
 class GapFiller {
  public:
-  GapFiller(const Take& take, size_t k, double sigma_mm, double tolerance_mm, const FillOptions& options)
-      : take_(take), track_(take.tracks[k]), k_(static_cast<int>(k)), sigma_(sigma_mm), tolerance_(tolerance_mm), o_(options) {}
+  GapFiller(const Take& take, size_t k, const Track& marker, double sigma_mm, double tolerance_mm, const FillOptions& options)
+      : take_(take), track_(marker), k_(static_cast<int>(k)), sigma_(sigma_mm), tolerance_(tolerance_mm), o_(options) {}
 
   GapFill Fill(const FrameRange& gap) const {
     GapFill f;
@@ -519,12 +519,17 @@ class GapFiller {
 }  // namespace
 
 std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm, double tolerance_mm, const FillOptions& options) {
+  if (k >= take.tracks.size()) return {};
+  return FillGaps(take, k, take.tracks[k], noise_sigma_mm, tolerance_mm, options);
+}
+
+std::vector<GapFill> FillGaps(const Take& take, size_t k, const Track& track, double noise_sigma_mm, double tolerance_mm,
+                              const FillOptions& options) {
   std::vector<GapFill> fills;
-  if (k >= take.tracks.size() || !take.tracks[k].IsMarker() || !(take.frame_rate_hz > 0)) return fills;
-  const Track& track = take.tracks[k];
-  if (track.ValidCount() == 0) return fills;
+  if (k >= take.tracks.size() || !track.IsMarker() || !(take.frame_rate_hz > 0)) return fills;
+  if (track.FrameCount() != take.FrameCount() || track.ValidCount() == 0) return fills;
   const double max_rows = std::min(options.max_gap_s * take.frame_rate_hz, static_cast<double>(track.FrameCount()));
-  const GapFiller filler(take, k, noise_sigma_mm, tolerance_mm, options);
+  const GapFiller filler(take, k, track, noise_sigma_mm, tolerance_mm, options);
   for (const FrameRange& gap : GapRanges(track)) {
     if (static_cast<double>(gap.size()) > max_rows + 1e-9) continue;
     fills.push_back(filler.Fill(gap));

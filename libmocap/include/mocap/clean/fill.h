@@ -88,5 +88,10 @@ struct GapFill {
 // partners.
 std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm, double tolerance_mm,
                               const FillOptions& options = {});
+// The same with `marker` (as long as the take) in place of track k, the partners still read
+// from `take`: what they say of another version of the marker (its spikes taken out, say)
+// without copying the take. Nothing when the lengths differ.
+std::vector<GapFill> FillGaps(const Take& take, size_t k, const Track& marker, double noise_sigma_mm, double tolerance_mm,
+                              const FillOptions& options = {});
 
 }  // namespace mocap
