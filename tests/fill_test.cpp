@@ -73,6 +73,24 @@ TEST(RigidFill, RebuildsAMarkerOfARigidBodyExactly) {
   EXPECT_LT(MaxError(fills[0], truth.tracks[0]), 1e-6);
 }
 
+// The marker given apart from the take: the same fills as with it in the take, the
+// partners read from the take; a marker of another length gets none.
+TEST(RigidFill, AMarkerGivenApartFromTheTakeIsFilledAsInIt) {
+  const Take truth = RigidBody();
+  Take take = truth;
+  Punch(&take.tracks[0], 150, 189);
+  Track marker = take.tracks[0];
+  const std::vector<GapFill> in_take = FillGaps(take, 0, 0.1, 0.5);
+  const std::vector<GapFill> apart = FillGaps(truth, 0, marker, 0.1, 0.5);
+  ASSERT_EQ(in_take.size(), 1u);
+  ASSERT_EQ(apart.size(), 1u);
+  EXPECT_EQ(apart[0].method, in_take[0].method);
+  EXPECT_EQ(apart[0].partners, in_take[0].partners);
+  EXPECT_EQ((apart[0].positions_mm - in_take[0].positions_mm).cwiseAbs().maxCoeff(), 0.0);
+  marker.positions_mm.conservativeResize(kFrames - 1, 3);
+  EXPECT_TRUE(FillGaps(truth, 0, marker, 0.1, 0.5).empty());
+}
+
 TEST(RigidFill, FillsGapsAtTheTakesEndsAndOnlyRigidly) {
   const Take truth = RigidBody();
   Take take = truth;
