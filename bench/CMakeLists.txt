@@ -1,4 +1,4 @@
-# Benchmarks (Google Benchmark): build/bin/<name>_bench. See README, "Benchmarks".
+# Benchmarks (Google Benchmark): build/bin/<name>_bench. See docs/benchmarks.md.
 foreach(name curve c3d fit edit clean)
   add_executable(${name}_bench ${name}_bench.cpp)
   target_link_libraries(${name}_bench PRIVATE mocap::mocap benchmark::benchmark)

@@ -3,17 +3,16 @@
 // (TMPDIR or /tmp), read back from the page cache. Throughput is reported in file bytes per
 // second (bytes_per_second). The program re-executes itself with glibc's huge-page tunable,
 // as the mocap tool does (tools/common/huge_pages.h).
+#include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-#include <benchmark/benchmark.h>
-
+#include "../tools/common/huge_pages.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/c3d.h"
-#include "../tools/common/huge_pages.h"
 
 namespace {
 
@@ -25,7 +24,8 @@ std::string g_big_file;  // removed at the end of main
 const std::string& BigFile() {
   static const std::string path = [] {
     const char* tmp = std::getenv("TMPDIR");
-    std::string p = std::string(tmp ? tmp : "/tmp") + "/mocap_bench_" + std::to_string(::getpid()) + ".c3d";
+    std::string p =
+        std::string(tmp ? tmp : "/tmp") + "/mocap_bench_" + std::to_string(::getpid()) + ".c3d";
     mocap::Take take;
     take.frame_rate_hz = 100.0;
     for (int m = 0; m < kMarkers; ++m) {
@@ -35,7 +35,8 @@ const std::string& BigFile() {
       t.residuals.resize(kFrames);
       for (int f = 0; f < kFrames; ++f) {
         const double s = 0.01 * f + m;
-        t.positions_mm.row(f) << 1000 * std::cos(s), 1000 * std::sin(s), 900 + 100 * std::sin(3 * s);
+        t.positions_mm.row(f) << 1000 * std::cos(s), 1000 * std::sin(s),
+            900 + 100 * std::sin(3 * s);
         t.residuals[f] = 0.5;
         if ((f + 7 * m) % 100 == 0) t.positions_mm.row(f).setConstant(NAN);  // 1 % gaps
       }

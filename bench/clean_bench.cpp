@@ -11,13 +11,13 @@
 // (left) and three 40 mm spikes, all seeded.
 // `clean_bench --write-take=FILE.c3d [--seconds=S] [--markers=M]` writes such a take
 // instead (bench/batch_scaling.sh makes its batch from it).
+#include <benchmark/benchmark.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "../tools/common/huge_pages.h"
 #include "generated_tracks.h"
@@ -33,15 +33,16 @@ mocap::Take MakeTake(double seconds, int markers) {
   mocap::Take take;
   take.frame_rate_hz = kRate;
   for (int k = 0; k < markers; ++k) {
-    mocap::testing::GeneratedTrack g =
-        mocap::testing::Generate(mocap::testing::TrackKind::kWalk, seconds, kRate, 0.5, 1000 + static_cast<uint64_t>(k));
+    mocap::testing::GeneratedTrack g = mocap::testing::Generate(
+        mocap::testing::TrackKind::kWalk, seconds, kRate, 0.5, 1000 + static_cast<uint64_t>(k));
     mocap::Track t = g.noisy;
     t.name = "M" + std::to_string(k);
     t.positions_mm.rowwise() += Eigen::RowVector3d(0.0, 40.0 * k, 5.0 * (k % 9));
     const int64_t n = t.FrameCount();
     const double nan = std::numeric_limits<double>::quiet_NaN();
     auto gap = [&](int64_t first, int64_t count) {
-      for (int64_t i = first; i < std::min(n, first + count); ++i) t.positions_mm.row(i).setConstant(nan);
+      for (int64_t i = first; i < std::min(n, first + count); ++i)
+        t.positions_mm.row(i).setConstant(nan);
     };
     gap((n / 5 + 37 * k) % (n - 200), static_cast<int64_t>(0.2 * kRate));
     gap((3 * n / 5 + 53 * k) % (n - 200), static_cast<int64_t>(1.0 * kRate));
@@ -71,14 +72,17 @@ void BM_CleanTake(benchmark::State& state) {
     if (!r.ok()) state.SkipWithError(r.status().ToString().c_str());
     benchmark::DoNotOptimize(r);
   }
-  state.counters["samples"] = static_cast<double>(take.FrameCount() * static_cast<int64_t>(take.tracks.size()));
-  state.counters["samples_per_s"] =
-      benchmark::Counter(static_cast<double>(take.FrameCount() * static_cast<int64_t>(take.tracks.size())), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["samples"] =
+      static_cast<double>(take.FrameCount() * static_cast<int64_t>(take.tracks.size()));
+  state.counters["samples_per_s"] = benchmark::Counter(
+      static_cast<double>(take.FrameCount() * static_cast<int64_t>(take.tracks.size())),
+      benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_CleanTake)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_CleanEndToEnd(benchmark::State& state) {
-  const std::string in = TempPath("mocap_clean_bench_in.c3d"), out = TempPath("mocap_clean_bench_out.c3d");
+  const std::string in = TempPath("mocap_clean_bench_in.c3d"),
+                    out = TempPath("mocap_clean_bench_out.c3d");
   if (mocap::Status s = mocap::WriteTake(Take60s(), in); !s.ok()) {
     state.SkipWithError(s.ToString().c_str());
     return;

@@ -4,11 +4,11 @@
 // The track: 10 minutes of a walk-like marker (1.3 m/s meandering path, 25 mm bob at 1.8 Hz,
 // 20 mm sway at 0.9 Hz), a path knot every 9th sample at 120 Hz (about the segment density
 // of a noise-aware fit, 13 segments a second), resampled at 120 Hz: 72,000 frames.
+#include <benchmark/benchmark.h>
+
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "mocap/fit/interpolate.h"
 #include "mocap/motion/resample.h"
@@ -26,7 +26,8 @@ const mocap::Motion& WalkMotion() {
     Eigen::MatrixX3d p(n, 3);
     for (int i = 0; i < n; ++i) {
       const double t = i * kKnotEvery / kRateHz;
-      p.row(i) << 1300.0 * std::cos(0.05 * t) * 20.0, 400.0 * std::sin(2 * kPi * t / 8) + 20 * std::sin(2 * kPi * 0.9 * t),
+      p.row(i) << 1300.0 * std::cos(0.05 * t) * 20.0,
+          400.0 * std::sin(2 * kPi * t / 8) + 20 * std::sin(2 * kPi * 0.9 * t),
           950.0 + 25.0 * std::sin(2 * kPi * 1.8 * t);
     }
     // x meanders back and forth over 10 minutes; speed about 1.3 m/s on average.
@@ -67,7 +68,8 @@ void BM_Inverse(benchmark::State& state) {
   std::vector<double> s(65536);
   std::mt19937_64 rng(2);
   for (size_t i = 0; i < s.size(); ++i) {
-    s[i] = kSequential ? a.TotalLength() * i / s.size() : a.TotalLength() * ((rng() >> 11) * 0x1.0p-53);
+    s[i] = kSequential ? a.TotalLength() * i / s.size()
+                       : a.TotalLength() * ((rng() >> 11) * 0x1.0p-53);
   }
   mocap::ArcLength::Cursor cursor;
   size_t i = 0;

@@ -8,10 +8,10 @@
 //   BM_DragAllMarkers         temporal translation on all 50 markers of a 60 s take
 //                             (the first marker's edit, the others by its time warp)
 // Each iteration uses a different drag value, as a mouse would.
+#include <benchmark/benchmark.h>
+
 #include <cmath>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "../tools/common/huge_pages.h"
 #include "generated_tracks.h"
@@ -26,7 +26,8 @@ namespace {
 constexpr double kRate = 120.0;
 
 mocap::Motion FitWalk(double seconds, const Eigen::Vector3d& offset, uint64_t seed) {
-  mocap::testing::GeneratedTrack g = mocap::testing::Generate(mocap::testing::TrackKind::kWalk, seconds, kRate, 0.5, seed);
+  mocap::testing::GeneratedTrack g =
+      mocap::testing::Generate(mocap::testing::TrackKind::kWalk, seconds, kRate, 0.5, seed);
   g.noisy.positions_mm.rowwise() += offset.transpose();
   return std::move(mocap::FitTrack(g.noisy, kRate, 0).value().pieces[0].motion);
 }
@@ -40,7 +41,8 @@ const std::vector<mocap::MarkerMotions>& Take50() {
   static const std::vector<mocap::MarkerMotions> take = [] {
     std::vector<mocap::MarkerMotions> markers;
     for (int k = 0; k < 50; ++k) {
-      markers.push_back({"M" + std::to_string(k), {FitWalk(60.0, Eigen::Vector3d(0, 30.0 * k, 10.0 * (k % 7)), 100 + k)}});
+      markers.push_back({"M" + std::to_string(k),
+                         {FitWalk(60.0, Eigen::Vector3d(0, 30.0 * k, 10.0 * (k % 7)), 100 + k)}});
     }
     return markers;
   }();
@@ -70,12 +72,16 @@ void Drag(benchmark::State& state, EditFn edit) {
 }
 
 void BM_DragTemporalTranslate(benchmark::State& state) {
-  Drag(state, [](const mocap::Motion& m, double t, double d, mocap::TimeRange r) { return mocap::TemporalTranslate(m, t, d, r); });
+  Drag(state, [](const mocap::Motion& m, double t, double d, mocap::TimeRange r) {
+    return mocap::TemporalTranslate(m, t, d, r);
+  });
 }
 BENCHMARK(BM_DragTemporalTranslate)->Unit(benchmark::kMicrosecond);
 
 void BM_DragVelocity(benchmark::State& state) {
-  Drag(state, [](const mocap::Motion& m, double t, double d, mocap::TimeRange r) { return mocap::ChangeVelocity(m, t, d, r); });
+  Drag(state, [](const mocap::Motion& m, double t, double d, mocap::TimeRange r) {
+    return mocap::ChangeVelocity(m, t, d, r);
+  });
 }
 BENCHMARK(BM_DragVelocity)->Unit(benchmark::kMicrosecond);
 
@@ -85,7 +91,8 @@ void BM_DragSpatialTranslate(benchmark::State& state) {
   const mocap::Motion& m = LongWalk();
   const mocap::TimeRange r = Range(m);
   const mocap::SpatialTranslation prepared =
-      mocap::SpatialTranslation::Prepare(m, 0.5 * (r.start_s + r.end_s), r, mocap::Keep::kDuration).value();
+      mocap::SpatialTranslation::Prepare(m, 0.5 * (r.start_s + r.end_s), r, mocap::Keep::kDuration)
+          .value();
   Drag(state, [&prepared](const mocap::Motion&, double, double d, mocap::TimeRange) {
     return prepared.Apply(Eigen::Vector3d(0, 0, d));
   });
@@ -115,7 +122,8 @@ void BM_DragAllMarkers(benchmark::State& state) {
     state.ResumeTiming();
     e.delta_mm = 5.0 + (i++ % 20);
     if (!mocap::ApplyEdit(e, kRate, &markers, &warnings).ok()) state.SkipWithError("edit failed");
-    for (const mocap::MarkerMotions& m : markers) benchmark::DoNotOptimize(mocap::Resample(m.pieces[0], frames).data());
+    for (const mocap::MarkerMotions& m : markers)
+      benchmark::DoNotOptimize(mocap::Resample(m.pieces[0], frames).data());
   }
   state.counters["markers"] = 50;
   state.counters["frames"] = static_cast<double>(frames.count);

@@ -9,10 +9,10 @@
 //   BM_RefinePath         the Ceres refinement alone, from that segmentation;
 //   BM_FitTrack           the whole fit as `mocap fit` runs it.
 // `fit_bench --write-walk=FILE.csv` writes the track instead (bench/scipy_side_by_side.sh).
+#include <benchmark/benchmark.h>
+
 #include <cstring>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "../tools/common/huge_pages.h"
 #include "generated_tracks.h"
@@ -41,13 +41,14 @@ std::vector<double> Times() {
 // The segmentation options FitTrack uses by default on this track.
 mocap::SegmentPathOptions PathOptions() {
   mocap::SegmentPathOptions o;
-  o.tolerance_mm = mocap::AutomaticTolerance(mocap::EstimateNoise(Walk().noisy.positions_mm).sigma_mm,
-                                             Walk().noisy.FrameCount());
+  o.tolerance_mm = mocap::AutomaticTolerance(
+      mocap::EstimateNoise(Walk().noisy.positions_mm).sigma_mm, Walk().noisy.FrameCount());
   return o;
 }
 
 void BM_EstimateNoise(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(mocap::EstimateNoise(Walk().noisy.positions_mm).sigma_mm);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(mocap::EstimateNoise(Walk().noisy.positions_mm).sigma_mm);
   state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
 }
 BENCHMARK(BM_EstimateNoise)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -56,7 +57,8 @@ void BM_SegmentPath(benchmark::State& state) {
   const std::vector<double> times = Times();
   const mocap::SegmentPathOptions o = PathOptions();
   int segments = 0;
-  for (auto _ : state) segments = mocap::SegmentPath(Walk().noisy.positions_mm, times, o).value().path.SegmentCount();
+  for (auto _ : state)
+    segments = mocap::SegmentPath(Walk().noisy.positions_mm, times, o).value().path.SegmentCount();
   state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
   state.counters["segments"] = segments;
 }
@@ -77,13 +79,15 @@ BENCHMARK(BM_SegmentationAndS)->Unit(benchmark::kMillisecond)->Iterations(3);
 void BM_RefinePath(benchmark::State& state) {
   const std::vector<double> times = Times();
   const mocap::SegmentPathOptions o = PathOptions();
-  const mocap::PathSegmentation start = mocap::SegmentPath(Walk().noisy.positions_mm, times, o).value();
+  const mocap::PathSegmentation start =
+      mocap::SegmentPath(Walk().noisy.positions_mm, times, o).value();
   mocap::RefineReport report;
   for (auto _ : state) {
     state.PauseTiming();
     mocap::PathSegmentation seg = start;
     state.ResumeTiming();
-    report = mocap::RefinePath(Walk().noisy.positions_mm, {}, 0.5, o.tolerance_mm, {}, &seg).value();
+    report =
+        mocap::RefinePath(Walk().noisy.positions_mm, {}, 0.5, o.tolerance_mm, {}, &seg).value();
   }
   state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
   state.counters["segments"] = start.path.SegmentCount();

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "mocap/io/csv.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/csv.h"
 
 namespace {
 
@@ -74,7 +74,8 @@ Vec Truth(const std::string& marker, double t) {
   if (marker == "RHAND") {
     // Along a rising arc of radius 300 mm: 0-3 s first reach, 3-5 s still, 5-10 s onwards.
     const double phase = 0.9 * SmoothStep(t / 3.0) + 1.6 * SmoothStep((t - 5.0) / 5.0);
-    return {400.0 + 300.0 * std::cos(phase), 200.0 + 300.0 * std::sin(phase), 1100.0 + 60.0 * phase};
+    return {400.0 + 300.0 * std::cos(phase), 200.0 + 300.0 * std::sin(phase),
+            1100.0 + 60.0 * phase};
   }
   if (marker == "TOOL") {
     // 250 mm amplitude along the unit direction (2, 1, 0.5)/|.|, turning every second.
@@ -94,9 +95,9 @@ struct Defect {
 // Gaps of 0.1 to 0.75 s (one longer than the default 0.5 s bridge, one across a TOOL
 // turnaround at frame 180, one at the start of a track) and spikes of 40 to 80 mm.
 const std::vector<Defect> kDefects = {
-    {"LASI", "gap", 300, 311},   {"RASI", "gap", 620, 655},   {"RHAND", "gap", 0, 5},
-    {"RHAND", "gap", 480, 569},  {"TOOL", "gap", 172, 189},   {"FLOOR", "gap", 900, 905},
-    {"LASI", "spike", 450, 450}, {"RASI", "spike", 800, 800}, {"RHAND", "spike", 150, 150},
+    {"LASI", "gap", 300, 311},     {"RASI", "gap", 620, 655},   {"RHAND", "gap", 0, 5},
+    {"RHAND", "gap", 480, 569},    {"TOOL", "gap", 172, 189},   {"FLOOR", "gap", 900, 905},
+    {"LASI", "spike", 450, 450},   {"RASI", "spike", 800, 800}, {"RHAND", "spike", 150, 150},
     {"TOOL", "spike", 1000, 1000},
 };
 
@@ -115,7 +116,8 @@ int main(int argc, char** argv) {
 
   mocap::Take truth, noisy;
   truth.frame_rate_hz = noisy.frame_rate_hz = kRateHz;
-  truth.properties = {{"description", "mocap sample take, ground truth (data/generate_sample_take.cpp)"}};
+  truth.properties = {
+      {"description", "mocap sample take, ground truth (data/generate_sample_take.cpp)"}};
   noisy.properties = {{"description", "mocap sample take (data/generate_sample_take.cpp)"},
                       {"noise_sigma_mm", "0.5"}};
   for (const std::string& name : names) {
@@ -154,7 +156,8 @@ int main(int argc, char** argv) {
     defects += std::string(d.marker) + "," + d.kind + "," + std::to_string(d.first) + "," +
                std::to_string(d.last) + "\n";
   }
-  for (const auto& [take, file] : {std::pair{&noisy, "sample_take.csv"}, std::pair{&truth, "sample_take_truth.csv"}}) {
+  for (const auto& [take, file] :
+       {std::pair{&noisy, "sample_take.csv"}, std::pair{&truth, "sample_take_truth.csv"}}) {
     const mocap::Status s = mocap::WriteCsv(*take, dir + "/" + file);
     if (!s.ok()) {
       std::fprintf(stderr, "%s\n", s.ToString().c_str());

@@ -1,4 +1,4 @@
-# The mocap library: layers curve -> motion -> take/io -> fit (see README, "Layout").
+# The mocap library: layers curve -> motion -> take/io -> fit (see docs/design.md, "Layout").
 add_library(mocap
   src/status.cpp
   src/curve/arc_length.cpp

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Makes the README's pictures (docs/pictures/*.png) from the bundled sample take: RHAND's
+# Makes the documentation's pictures (docs/pictures/*.png) from the bundled sample take: RHAND's
 # spatial move from data/sample_edits.json (its first two edits) in the perspective view,
 # its motion graph before and after, its residuals after the cleanup, and the take's gap
 # map, all 640 pixels wide.

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# Keep this list and the README's dependency table in step.
+# Keep this list and the dependency table of docs/design.md in step.
 packages=(
   g++ cmake ninja-build
   libeigen3-dev      # matrices and fixed-size vectors: the samples and control points

@@ -1,19 +1,20 @@
 #include "mocap/curve/arc_length.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "test_util.h"
 
 namespace mocap {
 namespace {
 
-constexpr double kRelative = 1e-9;     // A(u) accuracy the issue asks for
-constexpr double kFastMm = 1e-6;       // table inverse, in mm
+constexpr double kRelative = 1e-9;  // A(u) accuracy the issue asks for
+constexpr double kFastMm = 1e-6;    // table inverse, in mm
 const Eigen::Vector3d kO(0, 0, 0);
 
-PiecewiseBezier3 Single(Eigen::Vector3d a, Eigen::Vector3d b, Eigen::Vector3d c, Eigen::Vector3d d) {
+PiecewiseBezier3 Single(Eigen::Vector3d a, Eigen::Vector3d b, Eigen::Vector3d c,
+                        Eigen::Vector3d d) {
   return PiecewiseBezier3(std::vector<Bezier3>{Bezier3{{a, b, c, d}}});
 }
 
@@ -24,7 +25,9 @@ double PolylineLength(const PiecewiseBezier3& c, int n) {
     double sum = 0;
     for (int s = 0; s < c.SegmentCount(); ++s) {
       for (int i = 0; i < m; ++i) {
-        sum += (c.segment(s).Evaluate((i + 1.0) / m) - c.segment(s).Evaluate(static_cast<double>(i) / m)).norm();
+        sum += (c.segment(s).Evaluate((i + 1.0) / m) -
+                c.segment(s).Evaluate(static_cast<double>(i) / m))
+                   .norm();
       }
     }
     return sum;
@@ -106,7 +109,8 @@ TEST(ArcLength, InverseUndoesLengthOnRandomCurves) {
       const double s = a.Length(u);
       const CurveParameter p = a.Inverse(s);
       // Compare positions (u itself is ill-conditioned where the speed is small).
-      EXPECT_LT((c.segment(p.segment).Evaluate(p.t) - c.Evaluate(u)).norm(), 1e-9 * a.TotalLength()) << u;
+      EXPECT_LT((c.segment(p.segment).Evaluate(p.t) - c.Evaluate(u)).norm(), 1e-9 * a.TotalLength())
+          << u;
       EXPECT_NEAR(a.Length(p), s, 1e-12 * a.TotalLength());
       EXPECT_NEAR(a.Length(a.InverseFast(s, &cursor)), s, kFastMm);
     }
@@ -193,7 +197,8 @@ TEST(ArcLength, ReusedTablesMatchFreshOnesAfterALocalChange) {
   // Change segments 10 to 14 (and split one), as a spatial edit does.
   std::vector<Bezier3> segments = c.segments();
   for (int i = 10; i <= 14; ++i) {
-    for (Eigen::Vector3d& b : segments[static_cast<size_t>(i)].b) b += Eigen::Vector3d(0.0, 0.3 * (i - 9), 0.1);
+    for (Eigen::Vector3d& b : segments[static_cast<size_t>(i)].b)
+      b += Eigen::Vector3d(0.0, 0.3 * (i - 9), 0.1);
   }
   segments[14].b[3] = segments[15].b[0];  // keep it joined to the unchanged part
   const auto halves = segments[12].Split(0.4);

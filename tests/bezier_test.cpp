@@ -11,8 +11,8 @@ constexpr double kExact = 1e-12;
 
 Bezier3 Parabola() {
   // (t, t^2, 0): the quadratic (0,0), (1/2,0), (1,1) raised to degree 3.
-  return Bezier3{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1.0 / 3, 0, 0), Eigen::Vector3d(2.0 / 3, 1.0 / 3, 0),
-                  Eigen::Vector3d(1, 1, 0)}};
+  return Bezier3{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1.0 / 3, 0, 0),
+                  Eigen::Vector3d(2.0 / 3, 1.0 / 3, 0), Eigen::Vector3d(1, 1, 0)}};
 }
 
 TEST(CubicBezier, EvaluatesHandDerivedParabola) {

@@ -11,7 +11,8 @@ namespace {
 // A root at the origin with a child 10 units up the y axis and an End Site 5 units along x.
 // The root turns 90 degrees about Z, then 90 about X ("Zrotation Xrotation": R = Rz * Rx).
 const char kChain[] =
-    "HIERARCHY\nROOT R\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "HIERARCHY\nROOT R\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation "
+    "Xrotation Yrotation\n"
     "\tJOINT C\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Yrotation Xrotation\n"
     "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 5 0 0\n\t\t}\n\t}\n}\n"
     "MOTION\nFrames: 2\nFrame Time: 0.5\n"
@@ -57,11 +58,15 @@ TEST(Bvh, ErrorsNameTheLine) {
     const char* text;
     const char* expected;
   } cases[] = {
-      {"HIERARCHY\nROOT R\n{\n\tOFFSET 0 zero 0\n", "bad.bvh:4: OFFSET of 'R': expected a number, found 'zero'"},
-      {"HIERARCHY\nROOT R\n{\n\tOFFSET 0 0 0\n\tCHANNELS 1 Wrotation\n", "bad.bvh:5: CHANNELS of 'R': expected Xposition"},
-      {"HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n",
+      {"HIERARCHY\nROOT R\n{\n\tOFFSET 0 zero 0\n",
+       "bad.bvh:4: OFFSET of 'R': expected a number, found 'zero'"},
+      {"HIERARCHY\nROOT R\n{\n\tOFFSET 0 0 0\n\tCHANNELS 1 Wrotation\n",
+       "bad.bvh:5: CHANNELS of 'R': expected Xposition"},
+      {"HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame "
+       "Time: 0.1\n1 2\n",
        "bad.bvh:10: expected 1 channel values, found 2"},
-      {"HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\nMOTION\n", "joint 'R' is not closed"},
+      {"HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\nMOTION\n",
+       "joint 'R' is not closed"},
       {"SKELETON\n", "bad.bvh:1: expected 'HIERARCHY', found 'SKELETON'"},
   };
   for (const Case& c : cases) {
@@ -73,7 +78,8 @@ TEST(Bvh, ErrorsNameTheLine) {
 
 TEST(BvhRealFiles, CmuTakesReadWithRigidBonesAndRoundTrip) {
   MOCAP_NEED_CAPTURE_DATA();
-  for (const auto& [file, frames] : {std::pair{"cmu_131_01.bvh", 994}, std::pair{"cmu_131_03.bvh", 1102}}) {
+  for (const auto& [file, frames] :
+       {std::pair{"cmu_131_01.bvh", 994}, std::pair{"cmu_131_03.bvh", 1102}}) {
     SCOPED_TRACE(file);
     const std::string path = testing::CapturePath(file);
     Result<TakeRead> r = ReadBvh(path);
@@ -83,7 +89,7 @@ TEST(BvhRealFiles, CmuTakesReadWithRigidBonesAndRoundTrip) {
     EXPECT_EQ(t.FrameCount(), frames);
     EXPECT_EQ(t.frame_rate_hz, 120.0);  // Frame Time .0083333
     EXPECT_EQ(rec.channel_count, 96);
-    EXPECT_EQ(t.tracks.size(), 38u);    // 31 joints and 7 End Sites
+    EXPECT_EQ(t.tracks.size(), 38u);  // 31 joints and 7 End Sites
     int zyx = 0, zxy = 0;
     for (const BvhJoint& j : rec.joints) {
       if (j.channels.size() < 3) continue;
@@ -100,7 +106,9 @@ TEST(BvhRealFiles, CmuTakesReadWithRigidBonesAndRoundTrip) {
       if (joint.parent < 0 || joint.channels.size() > 3) continue;
       const double length = joint.offset.norm() * rec.unit_mm;
       for (int64_t f = 0; f < t.FrameCount(); f += 37) {
-        const double d = (t.tracks[j].positions_mm.row(f) - t.tracks[static_cast<size_t>(joint.parent)].positions_mm.row(f)).norm();
+        const double d = (t.tracks[j].positions_mm.row(f) -
+                          t.tracks[static_cast<size_t>(joint.parent)].positions_mm.row(f))
+                             .norm();
         ASSERT_NEAR(d, length, 1e-9 * (1 + length)) << joint.name << " frame " << f;
       }
     }
@@ -120,7 +128,8 @@ TEST(BvhRealFiles, CmuTakesReadWithRigidBonesAndRoundTrip) {
   // The two takes share one skeleton.
   const Take a = ReadBvh(testing::CapturePath("cmu_131_01.bvh")).value().take;
   const Take b = ReadBvh(testing::CapturePath("cmu_131_03.bvh")).value().take;
-  for (size_t j = 0; j < a.bvh->joints.size(); ++j) EXPECT_EQ(a.bvh->joints[j].offset, b.bvh->joints[j].offset);
+  for (size_t j = 0; j < a.bvh->joints.size(); ++j)
+    EXPECT_EQ(a.bvh->joints[j].offset, b.bvh->joints[j].offset);
 }
 
 TEST(Bvh, AByteOrderMarkIsSkipped) {
@@ -202,8 +211,7 @@ TEST(Bvh, TheWriterRefusesSkeletonsBuiltInCodeThatNoFileCouldHold) {
   // A frame rate the reader would refuse.
   Take fast = t;
   fast.frame_rate_hz = 2e6;
-  EXPECT_EQ(FormatBvh(fast).status().message(),
-            "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
+  EXPECT_EQ(FormatBvh(fast).status().message(), "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
   Take channels = t;
   channels.bvh->joints[2].channels.push_back(BvhChannel::kXrotation);
   EXPECT_FALSE(FormatBvh(channels).ok());

@@ -3,11 +3,11 @@
 // one specific error per kind of corruption.
 #include "mocap/io/c3d.h"
 
+#include <gtest/gtest.h>
+
 #include <cstring>
 #include <fstream>
 #include <functional>
-
-#include <gtest/gtest.h>
 
 #include "c3d_facts.h"
 #include "capture_data.h"
@@ -20,8 +20,9 @@ using testing::CapturePath;
 using testing::Facts;
 using testing::kFacts;
 
-const char* const kEb015[] = {"c3dorg_s01_Eb015pi.c3d", "c3dorg_s01_Eb015pr.c3d", "c3dorg_s01_Eb015si.c3d",
-                              "c3dorg_s01_Eb015sr.c3d", "c3dorg_s01_Eb015vr.c3d"};
+const char* const kEb015[] = {"c3dorg_s01_Eb015pi.c3d", "c3dorg_s01_Eb015pr.c3d",
+                              "c3dorg_s01_Eb015si.c3d", "c3dorg_s01_Eb015sr.c3d",
+                              "c3dorg_s01_Eb015vr.c3d"};
 
 TakeRead MustRead(const std::string& file) {
   Result<TakeRead> r = ReadC3d(CapturePath(file));
@@ -110,7 +111,8 @@ TEST(C3dRealFiles, QuirksAreReadAsDocumented) {
     EXPECT_NE(s.status().message().find("byte 28640"), std::string::npos) << s.status().message();
   }
   // PhaseSpace: no parameters at all; the header describes the data.
-  EXPECT_TRUE(HasWarning(MustRead("c3dorg_s20_phasespace_sample.c3d"), "the parameter section is empty"));
+  EXPECT_TRUE(
+      HasWarning(MustRead("c3dorg_s20_phasespace_sample.c3d"), "the parameter section is empty"));
   // MACsample: duplicate labels are kept as separate tracks (RTHI stands three times in its
   // POINT:LABELS); the misspelt group FORCE_PLATEFORM is kept.
   {
@@ -144,7 +146,10 @@ TEST(C3dRealFiles, FiveEncodingsOfOneTrialDecodeAlike) {
       for (int64_t i = 0; i < t.FrameCount(); ++i) {
         ASSERT_EQ(t.tracks[k].IsValid(i), pi.tracks[k].IsValid(i));
         if (t.tracks[k].IsValid(i)) {
-          worst = std::max(worst, (t.tracks[k].positions_mm.row(i) - pi.tracks[k].positions_mm.row(i)).cwiseAbs().maxCoeff());
+          worst =
+              std::max(worst, (t.tracks[k].positions_mm.row(i) - pi.tracks[k].positions_mm.row(i))
+                                  .cwiseAbs()
+                                  .maxCoeff());
         }
       }
     }
@@ -155,7 +160,8 @@ TEST(C3dRealFiles, FiveEncodingsOfOneTrialDecodeAlike) {
   }
   for (size_t k = 0; k < pi.tracks.size(); ++k) {
     for (int64_t i = 0; i < pi.FrameCount(); ++i) {
-      if (pi.tracks[k].IsValid(i)) EXPECT_EQ(testdpi.tracks[k].positions_mm.row(i), pi.tracks[k].positions_mm.row(i));
+      if (pi.tracks[k].IsValid(i))
+        EXPECT_EQ(testdpi.tracks[k].positions_mm.row(i), pi.tracks[k].positions_mm.row(i));
     }
   }
 }
@@ -218,8 +224,10 @@ TEST(C3dRealFiles, ReadWriteReadIsLossless) {
       if (group == "ANALOG" && (p.name == "OFFSET" || p.name == "SCALE")) {
         // The guide's forms, with the same values: float offsets (Dance.c3d) as int16, an
         // int16 scale as floats, and a scalar (both in Basketball.c3d) as a one-element array.
-        EXPECT_EQ(q->type, p.name == "OFFSET" ? C3dParameter::kInt16 : C3dParameter::kFloat) << p.name;
-        EXPECT_EQ(q->dimensions, p.dimensions.empty() ? std::vector<int>{1} : p.dimensions) << p.name;
+        EXPECT_EQ(q->type, p.name == "OFFSET" ? C3dParameter::kInt16 : C3dParameter::kFloat)
+            << p.name;
+        EXPECT_EQ(q->dimensions, p.dimensions.empty() ? std::vector<int>{1} : p.dimensions)
+            << p.name;
         EXPECT_EQ(q->Numbers(), p.Numbers()) << p.name;
         continue;
       }
@@ -255,7 +263,9 @@ TEST(C3dWrite, EveryProcessorAndStorageRoundTrips) {
         for (int64_t i = 0; i < source.FrameCount(); ++i) {
           ASSERT_EQ(back.tracks[k].IsValid(i), source.tracks[k].IsValid(i));
           if (source.tracks[k].IsValid(i)) {
-            worst = std::max(worst, (back.tracks[k].positions_mm.row(i) - source.tracks[k].positions_mm.row(i)).norm());
+            worst = std::max(
+                worst,
+                (back.tracks[k].positions_mm.row(i) - source.tracks[k].positions_mm.row(i)).norm());
           }
         }
       }
@@ -289,13 +299,15 @@ TEST(C3dWrite, GapsAreInvalidResidualsAndRealZerosStayValid) {
   EXPECT_FALSE(back.tracks[1].IsValid(2));
   EXPECT_EQ(back.tracks[1].positions_mm.row(4), Eigen::RowVector3d(-13, 14.5, 1500));
   // The gap's bytes: x = y = z = 0 and a residual word of -1.0 (Intel float).
-  const size_t data = (static_cast<size_t>(back.c3d->Find("POINT", "DATA_START")->Numbers()[0]) - 1) * 512;
+  const size_t data =
+      (static_cast<size_t>(back.c3d->Find("POINT", "DATA_START")->Numbers()[0]) - 1) * 512;
   float sample[4];
   std::memcpy(sample, bytes.data() + data + (2 * 2 + 1) * 16, 16);  // frame 2, point 1
   EXPECT_EQ(sample[0], 0.0f);
   EXPECT_EQ(sample[3], -1.0f);
   EXPECT_EQ(back.c3d->Find("POINT", "UNITS")->Strings()[0], "mm");
-  EXPECT_EQ(back.c3d->Find("POINT", "LABELS")->Strings(), (std::vector<std::string>{"ORIGIN", "M2"}));
+  EXPECT_EQ(back.c3d->Find("POINT", "LABELS")->Strings(),
+            (std::vector<std::string>{"ORIGIN", "M2"}));
 }
 
 // Track::capture_sigma_mm (set by a cleanup) goes into MOCAP:CAPTURE_SIGMA and back; a take
@@ -323,7 +335,9 @@ TEST(C3dWrite, TheCaptureSigmaACleanupRecordsComesBack) {
   const Take many_back = ParseC3d(FormatC3d(many).value(), "many.c3d").value().take;
   ASSERT_EQ(many_back.tracks.size(), 300u);
   for (size_t k = 0; k < 300; ++k) {
-    EXPECT_EQ(many_back.tracks[k].capture_sigma_mm, static_cast<double>(static_cast<float>(many.tracks[k].capture_sigma_mm))) << k;
+    EXPECT_EQ(many_back.tracks[k].capture_sigma_mm,
+              static_cast<double>(static_cast<float>(many.tracks[k].capture_sigma_mm)))
+        << k;
   }
   // A value no capture has (-1, patched into the file's bytes) is ignored with a warning
   // that names the parameter and the point. The parameter's record: name, a 2-byte offset,
@@ -340,7 +354,9 @@ TEST(C3dWrite, TheCaptureSigmaACleanupRecordsComesBack) {
   const TakeRead read = ParseC3d(bytes, "bad.c3d").value();
   EXPECT_EQ(read.take.tracks[1].capture_sigma_mm, 0.0);
   ASSERT_EQ(read.warnings.size(), 1u);
-  EXPECT_NE(read.warnings[0].find("bad.c3d: MOCAP:CAPTURE_SIGMA gives 'M2' a sigma of -1 mm"), std::string::npos) << read.warnings[0];
+  EXPECT_NE(read.warnings[0].find("bad.c3d: MOCAP:CAPTURE_SIGMA gives 'M2' a sigma of -1 mm"),
+            std::string::npos)
+      << read.warnings[0];
 }
 
 TEST(C3dWrite, AFrameRateTheReaderWouldRefuseIsNotWritten) {
@@ -348,8 +364,7 @@ TEST(C3dWrite, AFrameRateTheReaderWouldRefuseIsNotWritten) {
   t.frame_rate_hz = 2e6;
   Result<std::string> r = FormatC3d(t);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().message(),
-            "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
+  EXPECT_EQ(r.status().message(), "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
 }
 
 TEST(C3dWrite, NewGroupsTakeAFreeIdEvenNextToGroup128) {
@@ -381,7 +396,8 @@ TEST(C3dWrite, TakesBeyond65535FramesKeepTheirCountAndFirstFrame) {
   EXPECT_EQ(back.take.FrameCount(), 70000);
   EXPECT_EQ(back.take.first_frame, 99);
   EXPECT_FALSE(back.take.tracks[0].IsValid(68000));
-  EXPECT_EQ(back.take.tracks[0].positions_mm(69999, 0), static_cast<double>(static_cast<float>(69999 * 0.01)));
+  EXPECT_EQ(back.take.tracks[0].positions_mm(69999, 0),
+            static_cast<double>(static_cast<float>(69999 * 0.01)));
   const C3dRecord& r = *back.take.c3d;
   EXPECT_EQ(r.Find("POINT", "FRAMES")->type, C3dParameter::kFloat);
   EXPECT_EQ(r.Find("POINT", "LONG_FRAMES")->Numbers()[0], 70000.0);
@@ -396,7 +412,10 @@ TEST(C3dWrite, TakesBeyond65535FramesKeepTheirCountAndFirstFrame) {
   // the TRIAL fields only. Made from the file above by patching its bytes: POINT (group 1)
   // FRAMES is a float record [6][1]"FRAMES"[offset][type 4][0 dims][value].
   std::string vicon = bytes;
-  const size_t frames_at = vicon.find(std::string("\x06\x01" "FRAMES", 8));
+  const size_t frames_at =
+      vicon.find(std::string("\x06\x01"
+                             "FRAMES",
+                             8));
   ASSERT_NE(frames_at, std::string::npos);
   const float saturated = 65535.0f;
   std::memcpy(&vicon[frames_at + 2 + 6 + 2 + 2], &saturated, 4);
@@ -436,31 +455,44 @@ TEST(C3dCorruption, EachFaultHasItsSpecificError) {
   ASSERT_TRUE(ParseC3d(good, "good.c3d").ok());
   // Eb015pi: parameters at block 2 (byte 512), data from block 11.
   const Corruption cases[] = {
-      {"key", [](std::string* b) { (*b)[1] = 0x51; }, "byte 1: found 0x51, expected the C3D key 0x50"},
+      {"key", [](std::string* b) { (*b)[1] = 0x51; },
+       "byte 1: found 0x51, expected the C3D key 0x50"},
       {"processor", [](std::string* b) { (*b)[512 + 3] = 99; }, "byte 515: processor type 99"},
       {"parameter pointer into the data", [](std::string* b) { (*b)[0] = 120; },
        "byte 60931: processor type 23; expected 84 (Intel), 85 (DEC) or 86 (MIPS/SGI)"},
-      {"parameter pointer past the end", [](std::string* b) { b->resize(600); (*b)[0] = 3; },
-       "byte 0: the header points to a parameter section at block 3 (byte 1024), past the end of the file"},
-      {"short file", [](std::string* b) { b->resize(300); }, "a C3D file holds at least its 512-byte header"},
-      {"cut in parameters", [](std::string* b) { b->resize(1024); }, "the parameter section declares"},
-      {"record offset", [](std::string* b) {
+      {"parameter pointer past the end",
+       [](std::string* b) {
+         b->resize(600);
+         (*b)[0] = 3;
+       },
+       "byte 0: the header points to a parameter section at block 3 (byte 1024), past the end of "
+       "the file"},
+      {"short file", [](std::string* b) { b->resize(300); },
+       "a C3D file holds at least its 512-byte header"},
+      {"cut in parameters", [](std::string* b) { b->resize(1024); },
+       "the parameter section declares"},
+      {"record offset",
+       [](std::string* b) {
          // The first record (group POINT or similar) at 516: name length n, id, name, offset.
          const size_t n = static_cast<uint8_t>((*b)[516]) & 0x7F;
          (*b)[516 + 2 + n] = static_cast<char>(0xFF);
          (*b)[516 + 2 + n + 1] = 0x7F;  // +32767: far beyond the data start
-       }, "past the parameter section and the start of the data"},
-      {"parameter type", [](std::string* b) {
+       },
+       "past the parameter section and the start of the data"},
+      {"parameter type",
+       [](std::string* b) {
          // Find the first parameter record (positive id) and break its type byte.
          size_t p = 516;
          while (static_cast<int8_t>((*b)[p + 1]) < 0) {
            const size_t n = static_cast<uint8_t>((*b)[p]) & 0x7F;
-           const int off = static_cast<uint8_t>((*b)[p + 2 + n]) | (static_cast<uint8_t>((*b)[p + 3 + n]) << 8);
+           const int off =
+               static_cast<uint8_t>((*b)[p + 2 + n]) | (static_cast<uint8_t>((*b)[p + 3 + n]) << 8);
            p = p + 2 + n + static_cast<size_t>(off);
          }
          const size_t n = static_cast<uint8_t>((*b)[p]) & 0x7F;
          (*b)[p + 2 + n + 2] = 3;
-       }, "has data type 3; expected -1 (char), 1 (byte), 2 (int16) or 4 (float)"},
+       },
+       "has data type 3; expected -1 (char), 1 (byte), 2 (int16) or 4 (float)"},
   };
   for (const Corruption& c : cases) {
     SCOPED_TRACE(c.name);

@@ -18,13 +18,13 @@ inline bool CaptureDataRequired() { return std::getenv("MOCAP_REQUIRE_CAPTURE_DA
 
 }  // namespace mocap::testing
 
-#define MOCAP_NEED_CAPTURE_DATA()                                                                 \
-  do {                                                                                            \
-    if (!std::filesystem::is_directory(::mocap::testing::CaptureDir())) {                        \
-      if (::mocap::testing::CaptureDataRequired()) {                                              \
-        FAIL() << "the real capture files are missing: " << ::mocap::testing::CaptureDir();      \
-      }                                                                                           \
-      GTEST_SKIP() << "no real capture files at " << ::mocap::testing::CaptureDir()              \
-                   << " (they live in ../shared/data/capture beside the project)";               \
-    }                                                                                             \
+#define MOCAP_NEED_CAPTURE_DATA()                                                           \
+  do {                                                                                      \
+    if (!std::filesystem::is_directory(::mocap::testing::CaptureDir())) {                   \
+      if (::mocap::testing::CaptureDataRequired()) {                                        \
+        FAIL() << "the real capture files are missing: " << ::mocap::testing::CaptureDir(); \
+      }                                                                                     \
+      GTEST_SKIP() << "no real capture files at " << ::mocap::testing::CaptureDir()         \
+                   << " (they live in ../shared/data/capture beside the project)";          \
+    }                                                                                       \
   } while (false)

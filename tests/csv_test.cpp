@@ -1,11 +1,11 @@
 #include "mocap/io/csv.h"
 
+#include <gtest/gtest.h>
+
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-
-#include <gtest/gtest.h>
 
 #include "capture_data.h"
 #include "mocap/io/atomic_file.h"
@@ -133,7 +133,9 @@ TEST(Csv, ErrorsNameTheLineTheFieldAndWhatWasExpected) {
 // Track::capture_sigma_mm (set by a cleanup) is a comment line per marker, read back
 // exactly; a bad one is an error naming the line.
 TEST(Csv, TheCaptureSigmaACleanupRecordsComesBackExactly) {
-  const std::string text = "# frame_rate_hz: 100\nframe,time_s,A_x,A_y,A_z,B_x,B_y,B_z\n0,0,1,2,3,4,5,6\n1,0.01,1,2,3,4,5,6\n";
+  const std::string text =
+      "# frame_rate_hz: "
+      "100\nframe,time_s,A_x,A_y,A_z,B_x,B_y,B_z\n0,0,1,2,3,4,5,6\n1,0.01,1,2,3,4,5,6\n";
   TakeRead read = ParseCsv(text, "m.csv").value();
   EXPECT_EQ(FormatCsv(read.take).find("capture_sigma"), std::string::npos);
   read.take.tracks[1].capture_sigma_mm = 0.1234567890123;
@@ -145,14 +147,19 @@ TEST(Csv, TheCaptureSigmaACleanupRecordsComesBackExactly) {
   EXPECT_EQ(FormatCsv(back.take), written);
   // A line that does not parse is ignored, with a warning naming it.
   for (const char* bad : {"-0.1 B", "x B", "0.1", "2000 B"}) {
-    const TakeRead r = ParseCsv(std::string("# capture_sigma_mm: ") + bad + "\n" + text, "bad.csv").value();
+    const TakeRead r =
+        ParseCsv(std::string("# capture_sigma_mm: ") + bad + "\n" + text, "bad.csv").value();
     EXPECT_EQ(r.take.tracks[1].capture_sigma_mm, 0.0) << bad;
     ASSERT_EQ(r.warnings.size(), 1u) << bad;
-    EXPECT_NE(r.warnings[0].find("bad.csv:1: expected a noise sigma in mm (0 to 1000) and a marker name"), std::string::npos)
+    EXPECT_NE(
+        r.warnings[0].find("bad.csv:1: expected a noise sigma in mm (0 to 1000) and a marker name"),
+        std::string::npos)
         << r.warnings[0];
   }
   // Two markers of one name: the lines go to them in order.
-  const std::string twins = "# frame_rate_hz: 100\nframe,time_s,A_x,A_y,A_z,A_x,A_y,A_z\n0,0,1,2,3,4,5,6\n1,0.01,1,2,3,4,5,6\n";
+  const std::string twins =
+      "# frame_rate_hz: "
+      "100\nframe,time_s,A_x,A_y,A_z,A_x,A_y,A_z\n0,0,1,2,3,4,5,6\n1,0.01,1,2,3,4,5,6\n";
   Result<TakeRead> two = ParseCsv(twins, "twins.csv");
   ASSERT_TRUE(two.ok()) << two.status().ToString();
   two->take.tracks[0].capture_sigma_mm = 0.3;
@@ -163,7 +170,8 @@ TEST(Csv, TheCaptureSigmaACleanupRecordsComesBackExactly) {
   // A name that is no marker column is a warning, not an error.
   const TakeRead stray = ParseCsv("# capture_sigma_mm: 0.2 C\n" + text, "s.csv").value();
   ASSERT_EQ(stray.warnings.size(), 1u);
-  EXPECT_NE(stray.warnings[0].find("s.csv:1: '# capture_sigma_mm:' names 'C'"), std::string::npos) << stray.warnings[0];
+  EXPECT_NE(stray.warnings[0].find("s.csv:1: '# capture_sigma_mm:' names 'C'"), std::string::npos)
+      << stray.warnings[0];
 }
 
 TEST(Csv, OneRowNeedsTheRateComment) {

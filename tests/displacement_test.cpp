@@ -2,9 +2,9 @@
 // shapes do what their parameters say, and bad parameters are refused with a reason.
 #include "mocap/edit/displacement.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace mocap {
 namespace {

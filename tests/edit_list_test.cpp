@@ -6,11 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <optional>
 #include <random>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "mocap/edit/time_warp.h"
 #include "mocap/fit/fit.h"
@@ -23,21 +22,25 @@ namespace {
 Motion Curved(const Eigen::Vector3d& offset, double t0 = 0.0, double t1 = 10.0) {
   std::vector<Bezier3> segments;
   for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector3d a(200.0 * i, 80.0 * std::sin(i), 900.0), b(200.0 * (i + 1), 80.0 * std::sin(i + 1), 900.0);
-    const Eigen::Vector3d ta(200.0, 80.0 * std::cos(i), 20.0), tb(200.0, 80.0 * std::cos(i + 1), 20.0);
+    const Eigen::Vector3d a(200.0 * i, 80.0 * std::sin(i), 900.0),
+        b(200.0 * (i + 1), 80.0 * std::sin(i + 1), 900.0);
+    const Eigen::Vector3d ta(200.0, 80.0 * std::cos(i), 20.0),
+        tb(200.0, 80.0 * std::cos(i + 1), 20.0);
     segments.push_back(Bezier3{{a + offset, a + offset + ta / 3, b + offset - tb / 3, b + offset}});
   }
   MotionPath path{PiecewiseBezier3(segments)};
   const double l = path.Length();
   const PiecewiseBezier1 s({t0, t1}, {Bezier1{{0.05 * l, 0.2 * l, 0.5 * l, 0.9 * l}}});
-  return Motion::Create(std::move(path), MotionGraph::FromCurve(s.Refined({2.5, 5.0, 7.5})).value()).value();
+  return Motion::Create(std::move(path), MotionGraph::FromCurve(s.Refined({2.5, 5.0, 7.5})).value())
+      .value();
 }
 
 double RigidError(const std::vector<MarkerMotions>& m, double distance, double start, double end) {
   const FrameTimes frames = FrameTimesWithin(start, end, 120.0);
   const Eigen::MatrixX3d a = Resample(m[0].pieces[0], frames), b = Resample(m[1].pieces[0], frames);
   double worst = 0;
-  for (int64_t i = 0; i < frames.count; ++i) worst = std::max(worst, std::abs((a.row(i) - b.row(i)).norm() - distance));
+  for (int64_t i = 0; i < frames.count; ++i)
+    worst = std::max(worst, std::abs((a.row(i) - b.row(i)).norm() - distance));
   return worst;
 }
 
@@ -45,7 +48,8 @@ TEST(ApplyEdit, TimingEditsKeepARigidPairRigidAtEveryFrame) {
   const Eigen::Vector3d offset(0, 240, 0);  // two markers of one rigid body
   for (EditOp op : {EditOp::kTemporalTranslate, EditOp::kVelocity, EditOp::kTimeScale}) {
     SCOPED_TRACE(EditOpName(op));
-    std::vector<MarkerMotions> markers = {{"A", {Curved(Eigen::Vector3d::Zero())}}, {"B", {Curved(offset)}}};
+    std::vector<MarkerMotions> markers = {{"A", {Curved(Eigen::Vector3d::Zero())}},
+                                          {"B", {Curved(offset)}}};
     Edit e;
     e.op = op;
     e.markers = {"A", "B"};
@@ -60,15 +64,19 @@ TEST(ApplyEdit, TimingEditsKeepARigidPairRigidAtEveryFrame) {
     // The first marker got the edit itself: its goal holds.
     const Motion original = Curved(Eigen::Vector3d::Zero());
     if (op == EditOp::kTemporalTranslate) {
-      EXPECT_NEAR(markers[0].pieces[0].graph().Distance(4.0), original.graph().Distance(4.0) + 60.0, 1e-9);
+      EXPECT_NEAR(markers[0].pieces[0].graph().Distance(4.0), original.graph().Distance(4.0) + 60.0,
+                  1e-9);
     }
-    if (op == EditOp::kTimeScale) EXPECT_NEAR(markers[1].pieces[0].EndTime(), original.EndTime() + 0.4 * 3.0, 1e-6);
+    if (op == EditOp::kTimeScale)
+      EXPECT_NEAR(markers[1].pieces[0].EndTime(), original.EndTime() + 0.4 * 3.0, 1e-6);
   }
 }
 
 TEST(ApplyEdit, ASpatialMoveMovesEveryNamedMarkerAlike) {
-  std::vector<MarkerMotions> markers = {{"A", {Curved(Eigen::Vector3d::Zero())}}, {"B", {Curved(Eigen::Vector3d(0, 240, 0))}}};
-  const Eigen::Vector3d a0 = markers[0].pieces[0].Position(4.5), b0 = markers[1].pieces[0].Position(4.5);
+  std::vector<MarkerMotions> markers = {{"A", {Curved(Eigen::Vector3d::Zero())}},
+                                        {"B", {Curved(Eigen::Vector3d(0, 240, 0))}}};
+  const Eigen::Vector3d a0 = markers[0].pieces[0].Position(4.5),
+                        b0 = markers[1].pieces[0].Position(4.5);
   Edit e;
   e.op = EditOp::kSpatialTranslate;
   e.time_s = 4.5;
@@ -83,7 +91,9 @@ TEST(ApplyEdit, ASpatialMoveMovesEveryNamedMarkerAlike) {
 TEST(ApplyEdit, LaterPiecesFollowAChangeOfDuration) {
   // C: two pieces, the second after the edited range.
   std::vector<MarkerMotions> markers = {{"A", {Curved(Eigen::Vector3d::Zero())}},
-                                        {"C", {Curved(Eigen::Vector3d(0, 500, 0), 0.0, 4.0), Curved(Eigen::Vector3d(0, 500, 0), 7.0, 10.0)}}};
+                                        {"C",
+                                         {Curved(Eigen::Vector3d(0, 500, 0), 0.0, 4.0),
+                                          Curved(Eigen::Vector3d(0, 500, 0), 7.0, 10.0)}}};
   Edit e;
   e.op = EditOp::kTimeScale;
   e.range = {1.0, 3.0};
@@ -101,7 +111,9 @@ TEST(ApplyEdit, LaterPiecesFollowAChangeOfDuration) {
 // that has none there is left with a warning; named, it fails, saying why.
 TEST(ApplyEdit, SpatialEditsNameTheMarkersThatHaveNoPieceOverTheRange) {
   std::vector<MarkerMotions> markers = {{"A", {Curved(Eigen::Vector3d::Zero(), 0.0, 11.0)}},
-                                        {"C", {Curved(Eigen::Vector3d(0, 500, 0), 0.0, 5.0), Curved(Eigen::Vector3d(0, 500, 0), 8.0, 11.0)}}};
+                                        {"C",
+                                         {Curved(Eigen::Vector3d(0, 500, 0), 0.0, 5.0),
+                                          Curved(Eigen::Vector3d(0, 500, 0), 8.0, 11.0)}}};
   const std::vector<MarkerMotions> before = markers;
   for (EditOp op : {EditOp::kArcLengthScale, EditOp::kSpatialTranslate}) {
     SCOPED_TRACE(EditOpName(op));
@@ -115,25 +127,36 @@ TEST(ApplyEdit, SpatialEditsNameTheMarkersThatHaveNoPieceOverTheRange) {
     std::vector<std::string> warnings;
     ASSERT_TRUE(ApplyEdit(e, 120.0, &markers, &warnings).ok());
     ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("marker 'C' has no fitted motion over range_s; left unedited"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("marker 'C' has no fitted motion over range_s; left unedited"),
+              std::string::npos)
+        << warnings[0];
     // C as it was, bit for bit; A edited.
-    for (size_t p = 0; p < 2; ++p) EXPECT_EQ(markers[1].pieces[p].graph().curve().knots(), before[1].pieces[p].graph().curve().knots());
+    for (size_t p = 0; p < 2; ++p)
+      EXPECT_EQ(markers[1].pieces[p].graph().curve().knots(),
+                before[1].pieces[p].graph().curve().knots());
     EXPECT_EQ(&markers[1].pieces[0].path(), &before[1].pieces[0].path());
     EXPECT_GT((markers[0].pieces[0].Position(6.0) - before[0].pieces[0].Position(6.0)).norm(), 1.0);
     e.markers = {"C"};
     const Status s = ApplyEdit(e, 120.0, &markers, &warnings);
-    EXPECT_NE(s.message().find("range_s [5.5, 6.5] s holds a gap of marker 'C'"), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find("range_s [5.5, 6.5] s holds a gap of marker 'C'"), std::string::npos)
+        << s.message();
     EXPECT_NE(s.message().find("pieces [0, 5], [8, 11] s"), std::string::npos) << s.message();
     // Outside the marker's motion, or past one of its ends: said so, with the motion's span.
     e.range = {20.0, 21.0};
     e.time_s = 20.5;
-    EXPECT_NE(ApplyEdit(e, 120.0, &markers, &warnings).message().find("range_s [20, 21] s lies outside marker 'C': its motion runs from 0 s to 11 s"),
-              std::string::npos);
+    EXPECT_NE(
+        ApplyEdit(e, 120.0, &markers, &warnings)
+            .message()
+            .find("range_s [20, 21] s lies outside marker 'C': its motion runs from 0 s to 11 s"),
+        std::string::npos);
     e.range = {10.0, 12.0};
     e.time_s = 11.0;
-    EXPECT_NE(ApplyEdit(e, 120.0, &markers, &warnings).message().find("runs past the ends of marker 'C'"), std::string::npos);
+    EXPECT_NE(
+        ApplyEdit(e, 120.0, &markers, &warnings).message().find("runs past the ends of marker 'C'"),
+        std::string::npos);
     e.markers = {"Z"};
-    EXPECT_NE(ApplyEdit(e, 120.0, &markers, &warnings).message().find("no marker named 'Z'"), std::string::npos);
+    EXPECT_NE(ApplyEdit(e, 120.0, &markers, &warnings).message().find("no marker named 'Z'"),
+              std::string::npos);
   }
 }
 
@@ -146,7 +169,8 @@ TEST(TimeWarp, APieceOverAPartOfTheRangeStartsAndEndsAtItsWarpedTimes) {
   const Motion reference = Curved(Eigen::Vector3d::Zero());
   const TimeRange range{3.0, 6.0};
   const Motion scaled = TimeScale(reference, range, 1.4).value();
-  const TimeWarp warp = TimeWarp::FromEdit(reference.graph(), scaled.graph(), {3.0, 3.0 + 1.4 * 3.0}).value();
+  const TimeWarp warp =
+      TimeWarp::FromEdit(reference.graph(), scaled.graph(), {3.0, 3.0 + 1.4 * 3.0}).value();
   EXPECT_NEAR(warp.shift_s(), 1.2, 1e-12);
   for (int i = 0; i <= 100; ++i) {
     const double t = 2.0 + 5.0 * i / 100.0;  // before, inside and after the old range
@@ -172,7 +196,8 @@ TEST(TimeWarp, APieceOverAPartOfTheRangeStartsAndEndsAtItsWarpedTimes) {
   }
   // Wholly before the range: kept; wholly after it: later by the shift, exactly.
   const Motion early = Curved(o, 0.0, 2.5), late = Curved(o, 6.5, 10.0);
-  EXPECT_EQ(WarpMotion(early, warp, 120.0).value().graph().curve().knots(), early.graph().curve().knots());
+  EXPECT_EQ(WarpMotion(early, warp, 120.0).value().graph().curve().knots(),
+            early.graph().curve().knots());
   const Motion moved = WarpMotion(late, warp, 120.0).value();
   EXPECT_NEAR(moved.StartTime(), 7.7, 1e-12);
   EXPECT_NEAR(moved.graph().Distance(9.0), late.graph().Distance(9.0 - 1.2), 1e-9);
@@ -184,19 +209,24 @@ TEST(TimeWarp, APieceOverAPartOfTheRangeStartsAndEndsAtItsWarpedTimes) {
 // two axes and travels, sampled exactly at 120 Hz; one marker has `gap` missing (longer
 // than the bridged gaps, so it is fitted in two pieces). Seeded: the body's shape and its
 // motion vary.
-std::vector<MarkerMotions> RigidSet(uint64_t seed, size_t gapped, TimeRange gap, double seconds = 8.0) {
+std::vector<MarkerMotions> RigidSet(uint64_t seed, size_t gapped, TimeRange gap,
+                                    double seconds = 8.0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const std::vector<Eigen::Vector3d> body = {Eigen::Vector3d(0, 0, 0) + 20 * Eigen::Vector3d(unit(rng), unit(rng), 0),
-                                             Eigen::Vector3d(220, 0, 0) + 20 * Eigen::Vector3d(unit(rng), unit(rng), 0),
-                                             Eigen::Vector3d(80, 170, 0) + 20 * Eigen::Vector3d(unit(rng), unit(rng), 0),
-                                             Eigen::Vector3d(90, 60, 140) + 20 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng))};
-  const double spin = 0.5 + 0.2 * unit(rng), tilt = 0.25 + 0.1 * unit(rng), speed = 450 + 100 * unit(rng), phase = 3 * unit(rng);
+  const std::vector<Eigen::Vector3d> body = {
+      Eigen::Vector3d(0, 0, 0) + 20 * Eigen::Vector3d(unit(rng), unit(rng), 0),
+      Eigen::Vector3d(220, 0, 0) + 20 * Eigen::Vector3d(unit(rng), unit(rng), 0),
+      Eigen::Vector3d(80, 170, 0) + 20 * Eigen::Vector3d(unit(rng), unit(rng), 0),
+      Eigen::Vector3d(90, 60, 140) + 20 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng))};
+  const double spin = 0.5 + 0.2 * unit(rng), tilt = 0.25 + 0.1 * unit(rng),
+               speed = 450 + 100 * unit(rng), phase = 3 * unit(rng);
   auto at = [&](size_t k, double t) -> Eigen::Vector3d {
-    const Eigen::Matrix3d r = (Eigen::AngleAxisd(spin * t + 0.15 * std::sin(1.1 * t + phase), Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(tilt * std::sin(0.7 * t), Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
-    const Eigen::Vector3d c(speed * t + 40 * std::sin(t + phase), 200 * std::sin(0.4 * t), 900 + 40 * std::sin(0.9 * t));
+    const Eigen::Matrix3d r =
+        (Eigen::AngleAxisd(spin * t + 0.15 * std::sin(1.1 * t + phase), Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(tilt * std::sin(0.7 * t), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+    const Eigen::Vector3d c(speed * t + 40 * std::sin(t + phase), 200 * std::sin(0.4 * t),
+                            900 + 40 * std::sin(0.9 * t));
     return c + r * body[k];
   };
   const double rate = 120.0;
@@ -211,7 +241,8 @@ std::vector<MarkerMotions> RigidSet(uint64_t seed, size_t gapped, TimeRange gap,
     for (Eigen::Index i = 0; i < n; ++i) {
       const double t = static_cast<double>(i) / rate;
       const bool missing = k == gapped && t > gap.start_s && t < gap.end_s;
-      track.positions_mm.row(i) = missing ? Eigen::RowVector3d::Constant(std::nan("")) : Eigen::RowVector3d(at(k, t).transpose());
+      track.positions_mm.row(i) = missing ? Eigen::RowVector3d::Constant(std::nan(""))
+                                          : Eigen::RowVector3d(at(k, t).transpose());
     }
     const TrackFit fit = FitTrack(track, rate, 0, options).value();
     MarkerMotions m{track.name, {}};
@@ -251,7 +282,8 @@ double OldTime(const Motion& before, const Motion& after, TimeRange range, doubl
 // w(t); so every distance between two markers is the unedited one at w(t). Frames whose
 // w(t) falls within 1e-7 s of a piece's end inside the range are not judged (the two
 // bisections may round to either side).
-void ExpectOneClock(const std::vector<MarkerMotions>& before, const std::vector<MarkerMotions>& after, size_t ref, size_t ref_piece,
+void ExpectOneClock(const std::vector<MarkerMotions>& before,
+                    const std::vector<MarkerMotions>& after, size_t ref, size_t ref_piece,
                     TimeRange range, double rate) {
   double end = 0.0;
   for (const MarkerMotions& m : after) {
@@ -265,11 +297,13 @@ void ExpectOneClock(const std::vector<MarkerMotions>& before, const std::vector<
   for (int64_t i = 0; static_cast<double>(i) / rate <= end + 1e-9; ++i) {
     const double t = static_cast<double>(i) / rate;
     const double w = OldTime(ref_before, ref_after, range, t);
-    std::vector<std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> at(before.size());  // (old, new)
+    std::vector<std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> at(
+        before.size());  // (old, new)
     for (size_t k = 0; k < before.size(); ++k) {
       bool near_end = false;
       for (const Motion& p : before[k].pieces) {
-        for (double b : {p.StartTime(), p.EndTime()}) near_end |= b > range.start_s && b < range.end_s && std::abs(w - b) < 1e-7;
+        for (double b : {p.StartTime(), p.EndTime()})
+          near_end |= b > range.start_s && b < range.end_s && std::abs(w - b) < 1e-7;
       }
       if (near_end) {
         ++skipped;
@@ -280,8 +314,9 @@ void ExpectOneClock(const std::vector<MarkerMotions>& before, const std::vector<
       ++judged;
       if ((old_piece == nullptr) != (new_piece == nullptr)) {
         if (mismatched_gaps++ == 0) {
-          first_mismatch = before[k].name + " at t = " + std::to_string(t) + " (w = " + std::to_string(w) + "): " +
-                           (old_piece ? "a gap now" : "not a gap now");
+          first_mismatch = before[k].name + " at t = " + std::to_string(t) +
+                           " (w = " + std::to_string(w) +
+                           "): " + (old_piece ? "a gap now" : "not a gap now");
         }
         continue;
       }
@@ -292,7 +327,8 @@ void ExpectOneClock(const std::vector<MarkerMotions>& before, const std::vector<
     for (size_t j = 0; j < at.size(); ++j) {
       for (size_t k = j + 1; k < at.size(); ++k) {
         if (!at[j] || !at[k]) continue;
-        const double was = (at[j]->first - at[k]->first).norm(), is = (at[j]->second - at[k]->second).norm();
+        const double was = (at[j]->first - at[k]->first).norm(),
+                     is = (at[j]->second - at[k]->second).norm();
         worst_distance = std::max(worst_distance, std::abs(is - was));
       }
     }
@@ -332,13 +368,17 @@ TEST(ApplyEdit, TimeScaleOnAllIsOneClockForARigidSetWithAGap) {
     // The duration changes by (factor - 1) width, for every marker alike.
     const double shift = (factor - 1.0) * range.Width();
     EXPECT_NEAR(change, shift, 1e-9);
-    for (const MarkerMotions& m : markers) EXPECT_NEAR(m.pieces.back().EndTime(), before[0].pieces.back().EndTime() + shift, 1e-9) << m.name;
+    for (const MarkerMotions& m : markers)
+      EXPECT_NEAR(m.pieces.back().EndTime(), before[0].pieces.back().EndTime() + shift, 1e-9)
+          << m.name;
     // The gapped marker's gap is at the warped times of its ends.
     const MarkerMotions& g = markers[gapped];
     ASSERT_EQ(g.pieces.size(), 2u);
     const Motion &ref_before = before[ref].pieces[0], &ref_after = markers[ref].pieces[0];
-    EXPECT_NEAR(OldTime(ref_before, ref_after, range, g.pieces[0].EndTime()), before[gapped].pieces[0].EndTime(), 1e-9);
-    EXPECT_NEAR(OldTime(ref_before, ref_after, range, g.pieces[1].StartTime()), before[gapped].pieces[1].StartTime(), 1e-9);
+    EXPECT_NEAR(OldTime(ref_before, ref_after, range, g.pieces[0].EndTime()),
+                before[gapped].pieces[0].EndTime(), 1e-9);
+    EXPECT_NEAR(OldTime(ref_before, ref_after, range, g.pieces[1].StartTime()),
+                before[gapped].pieces[1].StartTime(), 1e-9);
     EXPECT_NEAR(g.pieces[0].StartTime(), 0.0, 1e-12);
   }
 }
@@ -365,7 +405,8 @@ TEST(ApplyEdit, TemporalTranslateVelocityAndReachOnAllAreOneClock) {
       e.delta_mm = 60.0 * (u(rng) - 0.5);
       e.delta_mm_per_s = 120.0 * (u(rng) - 0.5);
       const Motion& r = before[ref].pieces[0];
-      e.vector_mm = r.path().PointAtDistance(r.graph().Distance(e.time_s) + 25.0);  // on the reference's path
+      e.vector_mm =
+          r.path().PointAtDistance(r.graph().Distance(e.time_s) + 25.0);  // on the reference's path
       std::vector<std::string> warnings;
       double change = 1.0;
       const Status s = ApplyEdit(e, 120.0, &markers, &warnings, &change);
@@ -375,14 +416,18 @@ TEST(ApplyEdit, TemporalTranslateVelocityAndReachOnAllAreOneClock) {
       ExpectOneClock(before, markers, ref, 0, range, 120.0);
       // The reference got the edit itself: at time_s it is where the edit put it.
       if (op == EditOp::kTemporalTranslate) {
-        EXPECT_NEAR(markers[ref].pieces[0].graph().Distance(e.time_s), r.graph().Distance(e.time_s) + e.delta_mm, 1e-9);
+        EXPECT_NEAR(markers[ref].pieces[0].graph().Distance(e.time_s),
+                    r.graph().Distance(e.time_s) + e.delta_mm, 1e-9);
       }
-      if (op == EditOp::kReach) EXPECT_LT((markers[ref].pieces[0].Position(e.time_s) - e.vector_mm).norm(), 1e-6);
+      if (op == EditOp::kReach)
+        EXPECT_LT((markers[ref].pieces[0].Position(e.time_s) - e.vector_mm).norm(), 1e-6);
       if (op == EditOp::kVelocity) {
-        EXPECT_NEAR(markers[ref].pieces[0].graph().Velocity(e.time_s), r.graph().Velocity(e.time_s) + e.delta_mm_per_s, 1e-6);
+        EXPECT_NEAR(markers[ref].pieces[0].graph().Velocity(e.time_s),
+                    r.graph().Velocity(e.time_s) + e.delta_mm_per_s, 1e-6);
       }
       ASSERT_EQ(markers[gapped].pieces.size(), 2u);
-      EXPECT_NEAR(OldTime(r, markers[ref].pieces[0], range, markers[gapped].pieces[0].EndTime()), before[gapped].pieces[0].EndTime(), 1e-9);
+      EXPECT_NEAR(OldTime(r, markers[ref].pieces[0], range, markers[gapped].pieces[0].EndTime()),
+                  before[gapped].pieces[0].EndTime(), 1e-9);
     }
   }
 }
@@ -394,8 +439,10 @@ TEST(ApplyEdit, TemporalTranslateVelocityAndReachOnAllAreOneClock) {
 // [2.5, 3.5] s, so a gap (2.9, 3.1) s moves to (3.8, 4.2) s; later motion is 2 s later.
 TEST(ApplyEdit, ATimeScaleOverGapsOfEveryMarkerWarpsTheClockItself) {
   const Eigen::Vector3d o(0, 300, 0);
-  const std::vector<MarkerMotions> before = {{"A", {Curved(Eigen::Vector3d::Zero(), 0.0, 2.9), Curved(Eigen::Vector3d::Zero(), 3.1, 10.0)}},
-                                             {"B", {Curved(o, 0.0, 1.5), Curved(o, 4.5, 10.0)}}};
+  const std::vector<MarkerMotions> before = {
+      {"A",
+       {Curved(Eigen::Vector3d::Zero(), 0.0, 2.9), Curved(Eigen::Vector3d::Zero(), 3.1, 10.0)}},
+      {"B", {Curved(o, 0.0, 1.5), Curved(o, 4.5, 10.0)}}};
   std::vector<MarkerMotions> markers = before;
   Edit e;
   e.op = EditOp::kTimeScale;
@@ -417,14 +464,19 @@ TEST(ApplyEdit, ATimeScaleOverGapsOfEveryMarkerWarpsTheClockItself) {
   for (int i = 0; i <= 12 * 120; ++i) {
     const double t = i / 120.0;
     double w = t;
-    if (t >= 3.0 && t <= 5.0) w = 2.0 + (t - 2.0) / 2.0;
-    else if (t >= 6.0) w = t - 2.0;
-    else if (t > 2.0) continue;  // the end corrections: judged by the one-clock test
+    if (t >= 3.0 && t <= 5.0)
+      w = 2.0 + (t - 2.0) / 2.0;
+    else if (t >= 6.0)
+      w = t - 2.0;
+    else if (t > 2.0)
+      continue;  // the end corrections: judged by the one-clock test
     for (size_t k = 0; k < 2; ++k) {
       const Motion* was = PieceAt(before[k], w);
       const Motion* is = PieceAt(markers[k], t);
       ASSERT_EQ(was == nullptr, is == nullptr) << before[k].name << " t = " << t;
-      if (was != nullptr) EXPECT_LT((was->Position(w) - is->Position(t)).norm(), 1e-6) << before[k].name << " t = " << t;
+      if (was != nullptr)
+        EXPECT_LT((was->Position(w) - is->Position(t)).norm(), 1e-6)
+            << before[k].name << " t = " << t;
     }
   }
   // B's first piece ends before the range: the same motion; its second starts after the
@@ -434,7 +486,8 @@ TEST(ApplyEdit, ATimeScaleOverGapsOfEveryMarkerWarpsTheClockItself) {
   EXPECT_EQ(&b.pieces[1].path(), &before[1].pieces[1].path());
   for (int i = 0; i <= 100; ++i) {
     const double t = 4.5 + 5.5 * i / 100.0;
-    EXPECT_NEAR(b.pieces[1].graph().Distance(t + 2.0), before[1].pieces[1].graph().Distance(t), 1e-9);
+    EXPECT_NEAR(b.pieces[1].graph().Distance(t + 2.0), before[1].pieces[1].graph().Distance(t),
+                1e-9);
   }
   // Named alone, B (whose gap holds the range) takes the same clock.
   std::vector<MarkerMotions> alone = before;
@@ -445,9 +498,12 @@ TEST(ApplyEdit, ATimeScaleOverGapsOfEveryMarkerWarpsTheClockItself) {
   // A range past the named markers' motion has no clock to scale.
   e.range = {11.0, 13.0};
   const Status past = ApplyEdit(e, 120.0, &alone, &warnings, &change);
-  EXPECT_NE(past.message().find("time_scale over range_s [11, 13] s: the range must lie within the named markers' motion, which runs from 0 s to 12 s"),
-            std::string::npos) << past.message();
-  EXPECT_NE(past.message().find("runs past the ends of marker 'B'"), std::string::npos) << past.message();
+  EXPECT_NE(past.message().find("time_scale over range_s [11, 13] s: the range must lie within the "
+                                "named markers' motion, which runs from 0 s to 12 s"),
+            std::string::npos)
+      << past.message();
+  EXPECT_NE(past.message().find("runs past the ends of marker 'B'"), std::string::npos)
+      << past.message();
   // A temporal translation or a velocity change needs a marker over the range to follow.
   for (EditOp op : {EditOp::kTemporalTranslate, EditOp::kVelocity}) {
     Edit t = e;
@@ -459,8 +515,12 @@ TEST(ApplyEdit, ATimeScaleOverGapsOfEveryMarkerWarpsTheClockItself) {
     t.delta_mm_per_s = 10.0;
     std::vector<MarkerMotions> copy = before;
     const Status refused = ApplyEdit(t, 120.0, &copy, &warnings, &change);
-    EXPECT_NE(refused.message().find(std::string(EditOpName(op)) + " over range_s [2, 4] s: no named marker has a fitted motion over the whole range"),
-              std::string::npos) << refused.message();
+    EXPECT_NE(
+        refused.message().find(
+            std::string(EditOpName(op)) +
+            " over range_s [2, 4] s: no named marker has a fitted motion over the whole range"),
+        std::string::npos)
+        << refused.message();
     EXPECT_EQ(copy[0].pieces[0].EndTime(), 2.9);  // nothing changed
   }
 }
@@ -471,13 +531,19 @@ TEST(ApplyEdit, ATimingEditThatCannotWarpAPieceChangesNothing) {
   MarkerMotions still{"S", {Curved(Eigen::Vector3d::Zero())}};
   const Motion& m = still.pieces[0];
   const double s0 = m.graph().Distance(3.0);
-  still.pieces[0] = Motion::Create(m.shared_path(), MotionGraph::FromCurve(PiecewiseBezier1(
-                                                        {0.0, 3.0, 6.0, 10.0},
-                                                        {Bezier1{{0.0, s0 / 3, 2 * s0 / 3, s0}}, Bezier1{{s0, s0, s0, s0}},
-                                                         Bezier1{{s0, s0 + 10, s0 + 20, s0 + 30}}}))
-                                                        .value())
-                        .value();
-  const std::vector<MarkerMotions> before = {still, {"G", {Curved(Eigen::Vector3d(0, 200, 0), 0.0, 4.0), Curved(Eigen::Vector3d(0, 200, 0), 5.0, 10.0)}}};
+  still.pieces[0] =
+      Motion::Create(
+          m.shared_path(),
+          MotionGraph::FromCurve(
+              PiecewiseBezier1({0.0, 3.0, 6.0, 10.0},
+                               {Bezier1{{0.0, s0 / 3, 2 * s0 / 3, s0}}, Bezier1{{s0, s0, s0, s0}},
+                                Bezier1{{s0, s0 + 10, s0 + 20, s0 + 30}}}))
+              .value())
+          .value();
+  const std::vector<MarkerMotions> before = {still,
+                                             {"G",
+                                              {Curved(Eigen::Vector3d(0, 200, 0), 0.0, 4.0),
+                                               Curved(Eigen::Vector3d(0, 200, 0), 5.0, 10.0)}}};
   std::vector<MarkerMotions> markers = before;
   Edit e;
   e.op = EditOp::kTimeScale;
@@ -486,7 +552,8 @@ TEST(ApplyEdit, ATimingEditThatCannotWarpAPieceChangesNothing) {
   std::vector<std::string> warnings;
   const Status s = ApplyEdit(e, 120.0, &markers, &warnings);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("marker 'G', its piece [0, 4] s: marker 'S': "), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("marker 'G', its piece [0, 4] s: marker 'S': "), std::string::npos)
+      << s.message();
   EXPECT_NE(s.message().find("stands still in range_s"), std::string::npos) << s.message();
   EXPECT_EQ(markers[0].pieces[0].EndTime(), 10.0);
   EXPECT_EQ(markers[1].pieces[1].StartTime(), 5.0);

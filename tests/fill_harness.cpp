@@ -1,13 +1,12 @@
 #include "fill_harness.h"
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <map>
 #include <utility>
-
-#include <Eigen/QR>
 
 namespace mocap::testing {
 
@@ -29,16 +28,21 @@ uint64_t SplitMix64::Below(uint64_t n) {
 
 const char* GapKindName(GapKind kind) {
   switch (kind) {
-    case GapKind::kInterior: return "interior";
-    case GapKind::kTakeStart: return "take_start";
-    case GapKind::kTakeEnd: return "take_end";
+    case GapKind::kInterior:
+      return "interior";
+    case GapKind::kTakeStart:
+      return "take_start";
+    case GapKind::kTakeEnd:
+      return "take_end";
   }
   return "?";
 }
 
 namespace {
 
-bool Overlaps(const FrameRange& a, const FrameRange& b) { return a.first <= b.last && b.first <= a.last; }
+bool Overlaps(const FrameRange& a, const FrameRange& b) {
+  return a.first <= b.last && b.first <= a.last;
+}
 
 bool OverlapsAny(const FrameRange& w, const std::vector<FrameRange>& placed) {
   for (const FrameRange& p : placed) {
@@ -77,12 +81,17 @@ std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& 
     ++markers;
     std::vector<FrameRange> runs = ValidRanges(take.tracks[k]);
     if (runs.empty()) continue;
-    slots.push_back({static_cast<int>(k), std::move(runs), SplitMix64(o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<uint64_t>(k) + 1))), {}, {}});
+    slots.push_back({static_cast<int>(k),
+                     std::move(runs),
+                     SplitMix64(o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<uint64_t>(k) + 1))),
+                     {},
+                     {}});
   }
   // How many tracks may have a window on any frame (0: any number).
-  const int cap = o.max_concurrent_fraction > 0.0
-                      ? std::max(1, static_cast<int>(std::floor(o.max_concurrent_fraction * markers)))
-                      : 0;
+  const int cap =
+      o.max_concurrent_fraction > 0.0
+          ? std::max(1, static_cast<int>(std::floor(o.max_concurrent_fraction * markers)))
+          : 0;
   std::vector<int> occupancy(static_cast<size_t>(n), 0);
   auto room = [&](const FrameRange& w) {
     if (cap == 0) return true;
@@ -94,7 +103,8 @@ std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& 
   auto place = [&](Slot& slot, const GapSite& site, const FrameRange& window) {
     slot.sites.push_back(site);
     slot.windows.push_back(window);
-    for (int64_t i = std::max<int64_t>(0, window.first); i <= std::min(n - 1, window.last); ++i) ++occupancy[static_cast<size_t>(i)];
+    for (int64_t i = std::max<int64_t>(0, window.first); i <= std::min(n - 1, window.last); ++i)
+      ++occupancy[static_cast<size_t>(i)];
   };
 
   if (o.end_gaps) {
@@ -108,7 +118,8 @@ std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& 
       }
       const FrameRange& tail = slot.runs.back();
       const FrameRange end_window{n - le - margin, n - 1};
-      if (tail.last == n - 1 && tail.size() >= le + margin && !OverlapsAny(end_window, slot.windows) && room(end_window)) {
+      if (tail.last == n - 1 && tail.size() >= le + margin &&
+          !OverlapsAny(end_window, slot.windows) && room(end_window)) {
         place(slot, {slot.track, {n - le, n - 1}, GapKind::kTakeEnd}, end_window);
       }
     }
@@ -130,7 +141,8 @@ std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& 
         };
         uint64_t count = 0;
         for (const FrameRange& r : slot.runs) {
-          for (int64_t f = r.first + margin; f + L - 1 + margin <= r.last; ++f) count += fits(f) ? 1 : 0;
+          for (int64_t f = r.first + margin; f + L - 1 + margin <= r.last; ++f)
+            count += fits(f) ? 1 : 0;
         }
         if (count == 0) continue;
         uint64_t pick = slot.rng.Below(count);
@@ -138,17 +150,21 @@ std::vector<GapSite> ChooseGapSites(const Take& take, const FillHarnessOptions& 
         for (const FrameRange& r : slot.runs) {
           for (int64_t f = r.first + margin; f + L - 1 + margin <= r.last && chosen < 0; ++f) {
             if (!fits(f)) continue;
-            if (pick == 0) chosen = f;
-            else --pick;
+            if (pick == 0)
+              chosen = f;
+            else
+              --pick;
           }
           if (chosen >= 0) break;
         }
-        place(slot, {slot.track, {chosen, chosen + L - 1}, GapKind::kInterior}, {chosen - margin, chosen + L - 1 + margin});
+        place(slot, {slot.track, {chosen, chosen + L - 1}, GapKind::kInterior},
+              {chosen - margin, chosen + L - 1 + margin});
       }
     }
   }
   for (Slot& slot : slots) {
-    std::sort(slot.sites.begin(), slot.sites.end(), [](const GapSite& a, const GapSite& b) { return a.rows.first < b.rows.first; });
+    std::sort(slot.sites.begin(), slot.sites.end(),
+              [](const GapSite& a, const GapSite& b) { return a.rows.first < b.rows.first; });
     sites.insert(sites.end(), slot.sites.begin(), slot.sites.end());
   }
   return sites;
@@ -161,7 +177,8 @@ std::vector<std::string> CaptureTakeFiles(const std::string& dir) {
   for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(dir, ec)) {
     if (!e.is_regular_file()) continue;
     std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".c3d" || ext == ".trc" || ext == ".csv") files.push_back(e.path().string());
   }
   std::sort(files.begin(), files.end());
@@ -192,26 +209,31 @@ CleanOptions FillCleanOptions(const Take& take, const FillHarnessOptions& o) {
 }
 
 Eigen::MatrixX3d LinearFill(const Track& punched, const FrameRange& gap) {
-  Eigen::MatrixX3d fill = Eigen::MatrixX3d::Constant(gap.size(), 3, std::numeric_limits<double>::quiet_NaN());
+  Eigen::MatrixX3d fill =
+      Eigen::MatrixX3d::Constant(gap.size(), 3, std::numeric_limits<double>::quiet_NaN());
   const int64_t a = gap.first - 1, b = gap.last + 1;
   if (a < 0 || b >= punched.FrameCount() || !punched.IsValid(a) || !punched.IsValid(b)) return fill;
   for (int64_t i = gap.first; i <= gap.last; ++i) {
     const double s = static_cast<double>(i - a) / static_cast<double>(b - a);
-    fill.row(i - gap.first) = (1.0 - s) * punched.positions_mm.row(a) + s * punched.positions_mm.row(b);
+    fill.row(i - gap.first) =
+        (1.0 - s) * punched.positions_mm.row(a) + s * punched.positions_mm.row(b);
   }
   return fill;
 }
 
 Eigen::MatrixX3d LocalCubicFill(const Track& punched, const FrameRange& gap, int side, int reach) {
-  Eigen::MatrixX3d fill = Eigen::MatrixX3d::Constant(gap.size(), 3, std::numeric_limits<double>::quiet_NaN());
+  Eigen::MatrixX3d fill =
+      Eigen::MatrixX3d::Constant(gap.size(), 3, std::numeric_limits<double>::quiet_NaN());
   std::vector<int64_t> rows;
   int found = 0;
-  for (int64_t i = gap.first - 1; i >= std::max<int64_t>(0, gap.first - reach) && found < side; --i) {
+  for (int64_t i = gap.first - 1; i >= std::max<int64_t>(0, gap.first - reach) && found < side;
+       --i) {
     if (punched.IsValid(i)) rows.push_back(i), ++found;
   }
   if (found < side) return fill;
   found = 0;
-  for (int64_t i = gap.last + 1; i <= std::min(punched.FrameCount() - 1, gap.last + reach) && found < side; ++i) {
+  for (int64_t i = gap.last + 1;
+       i <= std::min(punched.FrameCount() - 1, gap.last + reach) && found < side; ++i) {
     if (punched.IsValid(i)) rows.push_back(i), ++found;
   }
   if (found < side || side < 2) return fill;
@@ -260,8 +282,9 @@ ErrorStats FillError(const Eigen::MatrixX3d& fill, const Track& truth, const Fra
   return s;
 }
 
-std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched, const std::vector<GapSite>& sites,
-                                 const CleanResult& cleaned, const FillHarnessOptions& o) {
+std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched,
+                                 const std::vector<GapSite>& sites, const CleanResult& cleaned,
+                                 const FillHarnessOptions& o) {
   std::vector<GapScore> scores;
   scores.reserve(sites.size());
   for (const GapSite& site : sites) {
@@ -269,7 +292,8 @@ std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched, const s
     const Track& t = truth.tracks[k];
     const Track& p = punched.tracks[k];
     const Track& c = cleaned.take.tracks[k];
-    const MarkerCleanReport* m = k < cleaned.report.markers.size() ? &cleaned.report.markers[k] : nullptr;
+    const MarkerCleanReport* m =
+        k < cleaned.report.markers.size() ? &cleaned.report.markers[k] : nullptr;
     const FrameRange& g = site.rows;
     GapScore s;
     s.site = site;
@@ -277,11 +301,14 @@ std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched, const s
     s.tolerance_mm = m != nullptr ? m->tolerance_mm : 0.0;
     bool reported = false;
     if (m != nullptr) {
-      for (const FrameRange& r : m->gaps_filled) reported = reported || (r.first <= g.first && r.last >= g.last);
+      for (const FrameRange& r : m->gaps_filled)
+        reported = reported || (r.first <= g.first && r.last >= g.last);
     }
     const bool same_frames = c.FrameCount() == t.FrameCount();
-    const Eigen::MatrixX3d ours = same_frames ? Eigen::MatrixX3d(c.positions_mm.middleRows(g.first, g.size()))
-                                              : Eigen::MatrixX3d::Constant(g.size(), 3, std::numeric_limits<double>::quiet_NaN());
+    const Eigen::MatrixX3d ours =
+        same_frames
+            ? Eigen::MatrixX3d(c.positions_mm.middleRows(g.first, g.size()))
+            : Eigen::MatrixX3d::Constant(g.size(), 3, std::numeric_limits<double>::quiet_NaN());
     s.filled = reported && ours.allFinite();
     if (s.filled) s.ours = FillError(ours, t, g);
     if (site.kind == GapKind::kInterior) {
@@ -304,8 +331,8 @@ std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched, const s
       for (int64_t i = g.first - o.margin; i < g.first; ++i) visit(i);
       for (int64_t i = g.last + 1; i <= g.last + o.margin; ++i) visit(i);
       if (m != nullptr && s.neighbour_move_row >= 0) {
-        s.neighbour_move_is_outlier =
-            std::find(m->outliers.begin(), m->outliers.end(), s.neighbour_move_row) != m->outliers.end();
+        s.neighbour_move_is_outlier = std::find(m->outliers.begin(), m->outliers.end(),
+                                                s.neighbour_move_row) != m->outliers.end();
       }
     }
     scores.push_back(std::move(s));
@@ -330,7 +357,8 @@ std::vector<bool> RigidPartners(const Take& take, double max_std_mm, int64_t min
       for (int64_t i = 0; i < n; ++i) {
         const size_t j = static_cast<size_t>(i);
         if (!valid[a][j] || !valid[b][j]) continue;
-        const double d = (take.tracks[a].positions_mm.row(i) - take.tracks[b].positions_mm.row(i)).norm();
+        const double d =
+            (take.tracks[a].positions_mm.row(i) - take.tracks[b].positions_mm.row(i)).norm();
         if (count == 0) shift = d;
         sum += d - shift;
         sum2 += (d - shift) * (d - shift);
@@ -353,7 +381,8 @@ Result<FillRun> RunFillHarness(const Take& take, const FillHarnessOptions& o) {
   run.clean_options = FillCleanOptions(take, o);
   const auto start = std::chrono::steady_clock::now();
   Result<CleanResult> cleaned = CleanTake(run.punched, run.clean_options);
-  run.clean_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.clean_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!cleaned.ok()) return cleaned.status();
   run.cleaned = std::move(cleaned).value();
   run.scores = ScoreFills(take, run.punched, run.sites, run.cleaned, o);
@@ -385,7 +414,8 @@ std::vector<FillSummary> Summarize(const std::vector<GapScore>& scores,
     }
     f.max_neighbour_move_mm = std::max(f.max_neighbour_move_mm, s.neighbour_move_mm);
     if (s.tolerance_mm > 0.0 && s.neighbour_move_row >= 0) {
-      f.max_move_over_tolerance_mm = std::max(f.max_move_over_tolerance_mm, s.neighbour_move_mm - s.tolerance_mm);
+      f.max_move_over_tolerance_mm =
+          std::max(f.max_move_over_tolerance_mm, s.neighbour_move_mm - s.tolerance_mm);
       if (s.neighbour_move_mm > s.tolerance_mm + 1e-9) ++f.moves_over_tolerance;
     }
   }

@@ -11,14 +11,13 @@
 // and options give the same sites on every platform and standard library.
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/clean/clean.h"
 #include "mocap/take/take.h"
@@ -93,12 +92,13 @@ Eigen::MatrixX3d LinearFill(const Track& punched, const FrameRange& gap);
 Eigen::MatrixX3d LocalCubicFill(const Track& punched, const FrameRange& gap, int side, int reach);
 
 struct ErrorStats {
-  int64_t rows = 0;      // 0: not available (e.g. a baseline at a take end)
-  double sum_sq = 0.0;   // of the 3-D error norms, mm^2
+  int64_t rows = 0;     // 0: not available (e.g. a baseline at a take end)
+  double sum_sq = 0.0;  // of the 3-D error norms, mm^2
   double max_mm = 0.0;
   bool available() const { return rows > 0; }
   double rms_mm() const {
-    return rows > 0 ? std::sqrt(sum_sq / static_cast<double>(rows)) : std::numeric_limits<double>::quiet_NaN();
+    return rows > 0 ? std::sqrt(sum_sq / static_cast<double>(rows))
+                    : std::numeric_limits<double>::quiet_NaN();
   }
   void Add(double error_mm);
   void Merge(const ErrorStats& other);
@@ -127,13 +127,15 @@ struct GapScore {
 
 // Scores every site: `truth` is the take before punching, `punched` after, `cleaned` the
 // cleanup of `punched`.
-std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched, const std::vector<GapSite>& sites,
-                                 const CleanResult& cleaned, const FillHarnessOptions& options);
+std::vector<GapScore> ScoreFills(const Take& truth, const Take& punched,
+                                 const std::vector<GapSite>& sites, const CleanResult& cleaned,
+                                 const FillHarnessOptions& options);
 
 // Per track: true when another track keeps its distance to this one within `max_std_mm`
 // (standard deviation over at least `min_common` frames where both are valid) — a cheap
 // sign of a rigid cluster that a fill could lean on.
-std::vector<bool> RigidPartners(const Take& take, double max_std_mm = 2.0, int64_t min_common = 100);
+std::vector<bool> RigidPartners(const Take& take, double max_std_mm = 2.0,
+                                int64_t min_common = 100);
 
 struct FillRun {
   Take punched;

@@ -3,14 +3,14 @@
 // where they may be and the same every run, and the scorer counts what it should.
 #include "fill_harness.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace mocap::testing {
 namespace {
@@ -22,14 +22,18 @@ Track MakeTrack(const std::string& name, Eigen::Vector3d (*f)(double)) {
   Track t;
   t.name = name;
   t.positions_mm.resize(kFrames, 3);
-  for (int64_t i = 0; i < kFrames; ++i) t.positions_mm.row(i) = f(static_cast<double>(i) / kRate).transpose();
+  for (int64_t i = 0; i < kFrames; ++i)
+    t.positions_mm.row(i) = f(static_cast<double>(i) / kRate).transpose();
   return t;
 }
 
 Eigen::Vector3d Line(double t) { return {100 + 500 * t, 200 - 300 * t, 900 + 50 * t}; }
-Eigen::Vector3d Parabola(double t) { return {-50 + 400 * t, 300 - 20 * t, 1000 + 600 * t - 400 * t * t}; }
+Eigen::Vector3d Parabola(double t) {
+  return {-50 + 400 * t, 300 - 20 * t, 1000 + 600 * t - 400 * t * t};
+}
 Eigen::Vector3d Cubic(double t) {
-  return {300 + 200 * t - 150 * t * t + 40 * t * t * t, -100 + 80 * t * t - 25 * t * t * t, 700 - 90 * t + 12 * t * t * t};
+  return {300 + 200 * t - 150 * t * t + 40 * t * t * t, -100 + 80 * t * t - 25 * t * t * t,
+          700 - 90 * t + 12 * t * t * t};
 }
 
 // Four markers: a line, a parabola, a cubic, and a line with gaps of its own (so that
@@ -60,7 +64,8 @@ CleanResult PerfectCleanup(const Take& truth, const std::vector<GapSite>& sites)
     m.fitted = true;
     r.report.markers.push_back(m);
   }
-  for (const GapSite& s : sites) r.report.markers[static_cast<size_t>(s.track)].gaps_filled.push_back(s.rows);
+  for (const GapSite& s : sites)
+    r.report.markers[static_cast<size_t>(s.track)].gaps_filled.push_back(s.rows);
   return r;
 }
 
@@ -102,7 +107,8 @@ TEST(Baselines, LocalCubicIsExactOnACubicInTimeAndLinearIsNot) {
     for (const FrameRange g : {FrameRange{100, 103}, FrameRange{400, 459}}) {
       const Take punched = PunchGaps(take, {{k, g, GapKind::kInterior}});
       const Track& p = punched.tracks[static_cast<size_t>(k)];
-      const ErrorStats cubic = FillError(LocalCubicFill(p, g, 4, 8), take.tracks[static_cast<size_t>(k)], g);
+      const ErrorStats cubic =
+          FillError(LocalCubicFill(p, g, 4, 8), take.tracks[static_cast<size_t>(k)], g);
       ASSERT_TRUE(cubic.available());
       EXPECT_LT(cubic.max_mm, 1e-6);
       const ErrorStats linear = FillError(LinearFill(p, g), take.tracks[static_cast<size_t>(k)], g);
@@ -117,7 +123,8 @@ TEST(Baselines, LocalCubicSkipsMissingNeighboursAndGivesUpWithoutEnough) {
   const Track& cubic = take.tracks[2];
   // A neighbour missing on each side: the cubic reaches one frame further and stays exact.
   const FrameRange g{300, 311};
-  Take punched = PunchGaps(take, {{2, g, GapKind::kInterior}, {2, {297, 297}, GapKind::kInterior},
+  Take punched = PunchGaps(take, {{2, g, GapKind::kInterior},
+                                  {2, {297, 297}, GapKind::kInterior},
                                   {2, {313, 313}, GapKind::kInterior}});
   const ErrorStats e = FillError(LocalCubicFill(punched.tracks[2], g, 4, 8), cubic, g);
   ASSERT_TRUE(e.available());
@@ -167,8 +174,8 @@ TEST(GapSites, LieInsideValidRunsNeverOverlapAndCoverEveryLength) {
       for (size_t b = a + 1; b < mine.size(); ++b) {
         const bool apart = mine[a].rows.last + o.margin < mine[b].rows.first - o.margin ||
                            mine[b].rows.last + o.margin < mine[a].rows.first - o.margin;
-        EXPECT_TRUE(apart) << mine[a].rows.first << "-" << mine[a].rows.last << " and " << mine[b].rows.first << "-"
-                           << mine[b].rows.last;
+        EXPECT_TRUE(apart) << mine[a].rows.first << "-" << mine[a].rows.last << " and "
+                           << mine[b].rows.first << "-" << mine[b].rows.last;
       }
     }
     for (int L : o.lengths) EXPECT_EQ(per_length[L], 2) << L;
@@ -192,7 +199,8 @@ TEST(GapSites, AreTheSameEveryRunAndFollowTheSeed) {
   o.seed += 1;
   const std::vector<GapSite> c = ChooseGapSites(take, o);
   bool differs = c.size() != a.size();
-  for (size_t i = 0; i < std::min(a.size(), c.size()); ++i) differs = differs || a[i].rows.first != c[i].rows.first;
+  for (size_t i = 0; i < std::min(a.size(), c.size()); ++i)
+    differs = differs || a[i].rows.first != c[i].rows.first;
   EXPECT_TRUE(differs);
 }
 
@@ -246,11 +254,14 @@ TEST(Scorer, CountsUnfilledGapsAndScoresPerfectFillsAsZero) {
   }
   ASSERT_NE(nan_site, kNone);
   ASSERT_NE(unreported, kNone);
-  perfect.take.tracks[0].positions_mm.row(sites[nan_site].rows.first).setConstant(std::numeric_limits<double>::quiet_NaN());
+  perfect.take.tracks[0]
+      .positions_mm.row(sites[nan_site].rows.first)
+      .setConstant(std::numeric_limits<double>::quiet_NaN());
   auto& filled1 = perfect.report.markers[1].gaps_filled;
-  filled1.erase(std::remove_if(filled1.begin(), filled1.end(),
-                               [&](const FrameRange& r) { return r.first == sites[unreported].rows.first; }),
-                filled1.end());
+  filled1.erase(
+      std::remove_if(filled1.begin(), filled1.end(),
+                     [&](const FrameRange& r) { return r.first == sites[unreported].rows.first; }),
+      filled1.end());
 
   const std::vector<GapScore> scores = ScoreFills(take, punched, sites, perfect, o);
   ASSERT_EQ(scores.size(), sites.size());
@@ -293,7 +304,7 @@ TEST(Scorer, MeasuresTheLargestMoveNextToAGapAgainstTheTolerance) {
   const std::vector<GapSite> sites = {{2, {300, 329}, GapKind::kInterior}};
   const Take punched = PunchGaps(take, sites);
   CleanResult r = PerfectCleanup(take, sites);
-  r.take.tracks[2].positions_mm(292, 1) += 5.0;  // 8 frames before: inside the margin
+  r.take.tracks[2].positions_mm(292, 1) += 5.0;   // 8 frames before: inside the margin
   r.take.tracks[2].positions_mm(291, 1) += 50.0;  // 9 frames before: outside
   r.take.tracks[2].positions_mm(335, 0) -= 3.0;
   r.take.tracks[2].positions_mm(315, 0) += 2.0;  // inside the fill: its error, not a move

@@ -5,6 +5,8 @@
 // (tests/fill_harness.h). bench/fill_bench prints the same run as tables.
 //
 // And idempotence through the files (see the last test for what holds and what does not yet).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -12,8 +14,6 @@
 #include <map>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "capture_data.h"
 #include "fill_harness.h"
@@ -62,7 +62,8 @@ TEST(FillTargets, OnTheRealFilesFillsBeatTheBaselinesAndLeaveNeighboursAlone) {
   // Where a marker has a rigid partner, long gaps are filled much better than a cubic: at
   // most 0.7 of its RMS at 30 and 60 frames, as the issue asks (measured 0.44 and 0.64,
   // since good samples of fast moves are no longer removed as spikes; 0.70 and 0.86 before).
-  for (const FillSummary& f : Summarize(all, [&](const GapScore& s) { return interior(s) && s.has_rigid_partner; })) {
+  for (const FillSummary& f :
+       Summarize(all, [&](const GapScore& s) { return interior(s) && s.has_rigid_partner; })) {
     if (f.length < 30) continue;
     SCOPED_TRACE("interior gaps of " + std::to_string(f.length) + " frames with a rigid partner");
     EXPECT_LE(f.ours.rms_mm(), 0.7 * f.cubic.rms_mm());
@@ -78,16 +79,19 @@ TEST(FillTargets, OnTheRealFilesFillsBeatTheBaselinesAndLeaveNeighboursAlone) {
     if (s.ours.rms_mm() > s.linear.rms_mm() + 1.0) ++worse;
   }
   EXPECT_LE(static_cast<double>(worse), 0.05 * static_cast<double>(filled))
-      << worse << " of " << filled << " fills are worse than their linear fill by more than 1 mm RMS";
+      << worse << " of " << filled
+      << " fills are worse than their linear fill by more than 1 mm RMS";
   // Samples outside a fill move by at most the marker's tolerance (none dragged along),
   // unless the cleanup removed them as spikes.
   for (const GapScore& s : all) {
     if (s.neighbour_move_row < 0 || s.neighbour_move_is_outlier) continue;
     EXPECT_LE(s.neighbour_move_mm, s.tolerance_mm + 1e-9)
-        << s.marker << " row " << s.neighbour_move_row << " next to the gap at rows " << s.site.rows.first << "-" << s.site.rows.last;
+        << s.marker << " row " << s.neighbour_move_row << " next to the gap at rows "
+        << s.site.rows.first << "-" << s.site.rows.last;
   }
   // End gaps are filled (rigidly) where partners exist: some of them.
-  const std::vector<FillSummary> ends = Summarize(all, [&](const GapScore& s) { return !interior(s); });
+  const std::vector<FillSummary> ends =
+      Summarize(all, [&](const GapScore& s) { return !interior(s); });
   int64_t end_filled = 0;
   for (const FillSummary& f : ends) end_filled += f.filled;
   EXPECT_GT(end_filled, 0);
@@ -113,9 +117,10 @@ TEST(CleanTargets, ASecondCleanupOfEveryRealFilesOutputRemovesAndFillsAlmostNoth
     const std::string written_name = "cleaned" + fs::path(path).extension().string();
     Result<std::string> bytes = FormatTake(once->take, written_name);
     ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
-    Result<TakeRead> reread = FormatForPath(path) == TakeFormat::kC3d   ? ParseC3d(*bytes, written_name)
-                              : FormatForPath(path) == TakeFormat::kTrc ? ParseTrc(*bytes, written_name)
-                                                                        : ParseCsv(*bytes, written_name);
+    Result<TakeRead> reread =
+        FormatForPath(path) == TakeFormat::kC3d   ? ParseC3d(*bytes, written_name)
+        : FormatForPath(path) == TakeFormat::kTrc ? ParseTrc(*bytes, written_name)
+                                                  : ParseCsv(*bytes, written_name);
     ASSERT_TRUE(reread.ok()) << reread.status().ToString();
     Result<CleanResult> twice = CleanTake(reread->take);
     ASSERT_TRUE(twice.ok()) << twice.status().ToString();
@@ -136,10 +141,13 @@ TEST(CleanTargets, ASecondCleanupOfEveryRealFilesOutputRemovesAndFillsAlmostNoth
       samples += m.valid_frames;
     }
   }
-  std::printf("over all real files: spikes removed by the first cleanup %lld, by the second (of the first's output, "
-              "written and read back) %lld; frames the second filled that the first left %lld of %lld samples\n",
-              static_cast<long long>(first_spikes), static_cast<long long>(second_spikes), static_cast<long long>(extra_filled),
-              static_cast<long long>(samples));
+  std::printf(
+      "over all real files: spikes removed by the first cleanup %lld, by the second (of the "
+      "first's output, "
+      "written and read back) %lld; frames the second filled that the first left %lld of %lld "
+      "samples\n",
+      static_cast<long long>(first_spikes), static_cast<long long>(second_spikes),
+      static_cast<long long>(extra_filled), static_cast<long long>(samples));
   // Before the spikes were judged against the capture's noise and their neighbours' misfit:
   // 2257 then 2488; then 99 then 3; now 98 then 2.
   EXPECT_LE(second_spikes, 2);

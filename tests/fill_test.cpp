@@ -5,14 +5,14 @@
 // partners, gaps longer than the limit).
 #include "mocap/clean/fill.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 namespace mocap {
 namespace {
@@ -23,9 +23,10 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A rigid body: a tumbling, travelling frame; `local` the marker's fixed coordinates in it.
 Eigen::Vector3d BodyPoint(const Eigen::Vector3d& local, double t) {
-  const Eigen::Matrix3d r = (Eigen::AngleAxisd(1.3 * t, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()) *
-                             Eigen::AngleAxisd(0.4 * std::sin(2.0 * t), Eigen::Vector3d::UnitX()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(1.3 * t, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()) *
+       Eigen::AngleAxisd(0.4 * std::sin(2.0 * t), Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   const Eigen::Vector3d origin(300.0 * t, 150.0 * std::sin(1.5 * t), 900.0 + 40.0 * t * t);
   return r * local + origin;
 }
@@ -34,7 +35,8 @@ Track BodyTrack(const std::string& name, const Eigen::Vector3d& local) {
   Track t;
   t.name = name;
   t.positions_mm.resize(kFrames, 3);
-  for (int64_t i = 0; i < kFrames; ++i) t.positions_mm.row(i) = BodyPoint(local, static_cast<double>(i) / kRate).transpose();
+  for (int64_t i = 0; i < kFrames; ++i)
+    t.positions_mm.row(i) = BodyPoint(local, static_cast<double>(i) / kRate).transpose();
   return t;
 }
 
@@ -56,7 +58,8 @@ void Punch(Track* t, int64_t first, int64_t last) {
 double MaxError(const GapFill& f, const Track& truth) {
   double worst = 0.0;
   for (int64_t i = 0; i < f.rows.size(); ++i) {
-    worst = std::max(worst, (f.positions_mm.row(i) - truth.positions_mm.row(f.rows.first + i)).norm());
+    worst =
+        std::max(worst, (f.positions_mm.row(i) - truth.positions_mm.row(f.rows.first + i)).norm());
   }
   return worst;
 }
@@ -115,7 +118,7 @@ TEST(RigidFill, PartnersWithAGapInsideOrCollinearOrNotMarkersAreNotUsed) {
   const Take truth = RigidBody();
   Take take = truth;
   Punch(&take.tracks[0], 150, 189);
-  Punch(&take.tracks[1], 170, 171);  // a partner's own gap inside the target's
+  Punch(&take.tracks[1], 170, 171);         // a partner's own gap inside the target's
   take.tracks[2].kind = PointKind::kAngle;  // not a marker
   std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
   ASSERT_EQ(fills.size(), 1u);
@@ -125,7 +128,8 @@ TEST(RigidFill, PartnersWithAGapInsideOrCollinearOrNotMarkersAreNotUsed) {
   // Three partners on one line carry no rotation.
   Take line = truth;
   line.tracks.resize(1);
-  for (int k = 0; k < 3; ++k) line.tracks.push_back(BodyTrack("l" + std::to_string(k), {40.0 * k, 0, 0}));
+  for (int k = 0; k < 3; ++k)
+    line.tracks.push_back(BodyTrack("l" + std::to_string(k), {40.0 * k, 0, 0}));
   Punch(&line.tracks[0], 150, 189);
   fills = FillGaps(line, 0, 0.1, 0.5);
   ASSERT_EQ(fills.size(), 1u);
@@ -140,17 +144,21 @@ TEST(RigidFill, WhenTheMostRigidPartnersAreCollinearOneOffTheLineJoinsThem) {
   const Take truth = RigidBody();
   Take take = truth;
   take.tracks.resize(1);
-  for (int k = 0; k < 4; ++k) take.tracks.push_back(BodyTrack("l" + std::to_string(k), {40.0 * k, 0, 0}));
+  for (int k = 0; k < 4; ++k)
+    take.tracks.push_back(BodyTrack("l" + std::to_string(k), {40.0 * k, 0, 0}));
   Track off = BodyTrack("off", {20, 90, 30});
-  for (int64_t i = 0; i < kFrames; ++i) off.positions_mm(i, 2) += 0.05 * std::sin(0.7 * static_cast<double>(i));
+  for (int64_t i = 0; i < kFrames; ++i)
+    off.positions_mm(i, 2) += 0.05 * std::sin(0.7 * static_cast<double>(i));
   take.tracks.push_back(off);
   Punch(&take.tracks[0], 150, 189);
   const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
   ASSERT_EQ(fills.size(), 1u);
   ASSERT_FALSE(fills[0].refused);
   EXPECT_EQ(fills[0].method, FillMethod::kRigid) << fills[0].reason;
-  EXPECT_NE(std::find(fills[0].partners.begin(), fills[0].partners.end(), 5), fills[0].partners.end());
-  EXPECT_LT(MaxError(fills[0], truth.tracks[0]), 0.5);  // the off-line partner's 0.05 mm wobble, levered
+  EXPECT_NE(std::find(fills[0].partners.begin(), fills[0].partners.end(), 5),
+            fills[0].partners.end());
+  EXPECT_LT(MaxError(fills[0], truth.tracks[0]),
+            0.5);  // the off-line partner's 0.05 mm wobble, levered
 }
 
 TEST(RigidFill, MarkersThatMoveOnTheirOwnAreNotRigidPartners) {
@@ -159,7 +167,8 @@ TEST(RigidFill, MarkersThatMoveOnTheirOwnAreNotRigidPartners) {
   for (size_t k = 1; k < take.tracks.size(); ++k) {
     for (int64_t i = 0; i < kFrames; ++i) {
       const double t = static_cast<double>(i) / kRate;
-      take.tracks[k].positions_mm.row(i) += 30.0 * Eigen::RowVector3d(std::sin(7 * t + k), std::cos(5 * t + 2 * k), std::sin(3 * t));
+      take.tracks[k].positions_mm.row(i) +=
+          30.0 * Eigen::RowVector3d(std::sin(7 * t + k), std::cos(5 * t + 2 * k), std::sin(3 * t));
     }
   }
   Punch(&take.tracks[0], 150, 189);
@@ -175,7 +184,8 @@ Take OneMarker(Eigen::Vector3d (*f)(double)) {
   Track t;
   t.name = "m";
   t.positions_mm.resize(kFrames, 3);
-  for (int64_t i = 0; i < kFrames; ++i) t.positions_mm.row(i) = f(static_cast<double>(i) / kRate).transpose();
+  for (int64_t i = 0; i < kFrames; ++i)
+    t.positions_mm.row(i) = f(static_cast<double>(i) / kRate).transpose();
   take.tracks.push_back(t);
   return take;
 }
@@ -183,7 +193,9 @@ Take OneMarker(Eigen::Vector3d (*f)(double)) {
 TEST(SpaceTimeFill, ReproducesAQuadraticMotionExactly) {
   // Local quadratics give exact positions and velocities at the ends, and a cubic Hermite
   // holds a quadratic.
-  const Take truth = OneMarker([](double t) { return Eigen::Vector3d(100 + 800 * t, -200 + 300 * t - 250 * t * t, 1000 + 90 * t * t); });
+  const Take truth = OneMarker([](double t) {
+    return Eigen::Vector3d(100 + 800 * t, -200 + 300 * t - 250 * t * t, 1000 + 90 * t * t);
+  });
   Take take = truth;
   Punch(&take.tracks[0], 100, 129);
   const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
@@ -195,14 +207,16 @@ TEST(SpaceTimeFill, ReproducesAQuadraticMotionExactly) {
 TEST(SpaceTimeFill, HandlesStayWithinTheChordWhateverTheEndVelocities) {
   // A fast oscillation whose phase makes the end velocities large and opposed across a gap
   // whose ends are close: a free Hermite would swing far out; the bounded one stays near.
-  const Take truth = OneMarker([](double t) { return Eigen::Vector3d(2000 * std::sin(9 * t), 0, 1000); });
+  const Take truth =
+      OneMarker([](double t) { return Eigen::Vector3d(2000 * std::sin(9 * t), 0, 1000); });
   Take take = truth;
   // sin(9t) peaks near t = 0.1745 + k 0.698: gap across the trough at t ~ 0.524 (row 52).
   Punch(&take.tracks[0], 40, 64);
   const std::vector<GapFill> fills = FillGaps(take, 0, 0.0, 0.5);
   ASSERT_EQ(fills.size(), 1u);
   ASSERT_FALSE(fills[0].refused);
-  const Eigen::Vector3d a = truth.tracks[0].positions_mm.row(39).transpose(), b = truth.tracks[0].positions_mm.row(65).transpose();
+  const Eigen::Vector3d a = truth.tracks[0].positions_mm.row(39).transpose(),
+                        b = truth.tracks[0].positions_mm.row(65).transpose();
   const double chord = (b - a).norm();
   for (int64_t i = 0; i < fills[0].positions_mm.rows(); ++i) {
     // Every control point lies within one handle (<= chord) of the chord segment, a convex

@@ -3,10 +3,10 @@
 // RMS, and never further than 4σ), compactness (against the noise-free path and against
 // curve_fit_nd's figures quoted in the issue), the turnaround and stationary cases, the
 // refinement's gain, time-based parameters, file-residual weights and FitGraph.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "generated_tracks.h"
 #include "mocap/fit/fit.h"
@@ -45,7 +45,8 @@ class FidelityTest : public ::testing::TestWithParam<std::tuple<TrackKind, uint6
 
 TEST_P(FidelityTest, FitRemovesNoiseInsteadOfCopyingIt) {
   const auto [kind, seed] = GetParam();
-  const GeneratedTrack g = Generate(kind, kind == TrackKind::kWalk ? 60.0 : 20.0, kRate, kSigma, seed);
+  const GeneratedTrack g =
+      Generate(kind, kind == TrackKind::kWalk ? 60.0 : 20.0, kRate, kSigma, seed);
   const TrackFit fit = FitTrack(g.noisy, kRate, 0).value();
   EXPECT_NEAR(fit.noise.sigma_mm, kSigma, 0.05);
   EXPECT_TRUE(fit.outliers.empty()) << "Gaussian noise has no 10-sigma spikes";
@@ -57,14 +58,15 @@ TEST_P(FidelityTest, FitRemovesNoiseInsteadOfCopyingIt) {
   RecordProperty("max_mm", std::to_string(f.max_mm));
 }
 
-INSTANTIATE_TEST_SUITE_P(GeneratedTracks, FidelityTest,
-                         ::testing::Combine(::testing::Values(TrackKind::kWalk, TrackKind::kReciprocating,
-                                                              TrackKind::kStationaryThenMoving, TrackKind::kSharpTurns),
-                                            ::testing::Values(1u, 2u, 3u)),
-                         [](const auto& info) {
-                           return std::string(testing::KindName(std::get<0>(info.param))) + "_seed" +
-                                  std::to_string(std::get<1>(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    GeneratedTracks, FidelityTest,
+    ::testing::Combine(::testing::Values(TrackKind::kWalk, TrackKind::kReciprocating,
+                                         TrackKind::kStationaryThenMoving, TrackKind::kSharpTurns),
+                       ::testing::Values(1u, 2u, 3u)),
+    [](const auto& info) {
+      return std::string(testing::KindName(std::get<0>(info.param))) + "_seed" +
+             std::to_string(std::get<1>(info.param));
+    });
 
 TEST(FitCompactness, NoisyWalkNeedsNoMoreSegmentsThanTheCleanPathAtOneMillimetre) {
   const GeneratedTrack clean = Generate(TrackKind::kWalk, 60.0, kRate, 0.0, 1);
@@ -82,7 +84,8 @@ TEST(FitCompactness, NoisyWalkNeedsNoMoreSegmentsThanTheCleanPathAtOneMillimetre
 
 TEST(FitCompactness, CleanWalkNeedsFewerSegmentsThanCurveFitNd) {
   const GeneratedTrack clean = Generate(TrackKind::kWalk, 60.0, kRate, 0.0, 1);
-  const std::pair<double, int> figures[] = {{1.0, 537}, {0.1, 1009}};  // the issue's curve_fit_nd counts
+  const std::pair<double, int> figures[] = {{1.0, 537},
+                                            {0.1, 1009}};  // the issue's curve_fit_nd counts
   for (const auto& [tolerance, theirs] : figures) {
     FitOptions o;
     o.tolerance_mm = tolerance;
@@ -119,7 +122,8 @@ TEST(FitStationary, AStillMarkerStaysStillAndThenMoves) {
   // In the first 3 s the marker travels nothing; the fit's S may creep by a few mm at most.
   EXPECT_LT(motion.graph().Distance(2.9) - motion.graph().Distance(0.0), 3.0);
   const Eigen::Vector3d rest = testing::TruePosition(TrackKind::kStationaryThenMoving, 0.0);
-  for (double t = 0.0; t < 3.0; t += 0.1) EXPECT_LT((motion.Position(t) - rest).norm(), 4 * kSigma) << t;
+  for (double t = 0.0; t < 3.0; t += 0.1)
+    EXPECT_LT((motion.Position(t) - rest).norm(), 4 * kSigma) << t;
   // Afterwards it covers the arc: 0.8 rad/s on a 500 mm radius, 7 s minus the 0.25 s ease.
   const double arc = motion.graph().Distance(10.0) - motion.graph().Distance(3.0);
   EXPECT_GT(arc, 0.95 * 500 * 0.8 * 6.75);
@@ -138,7 +142,8 @@ TEST(FitRefinement, GlobalRefinementBringsTheFitCloserToTheTruth) {
   EXPECT_LT(b.refine.cost_after, b.refine.cost_before);
   EXPECT_LE(b.max_error_mm, b.tolerance_mm);
   EXPECT_LT(Measure(g, b).rms_ratio, Measure(g, c).rms_ratio - 0.2);
-  EXPECT_LT(Measure(g, b).rms_ratio, Measure(g, a).rms_ratio);  // and better than the noise-tested segmentation
+  EXPECT_LT(Measure(g, b).rms_ratio,
+            Measure(g, a).rms_ratio);  // and better than the noise-tested segmentation
   EXPECT_LT(b.segments, a.segments);
 }
 
@@ -148,7 +153,8 @@ TEST(FitOptionsTest, TimeBasedParametersKeepTheGuarantee) {
   o.path.time_parameters = true;
   const TrackFit fit = FitTrack(g.noisy, kRate, 0, o).value();
   EXPECT_LE(fit.max_error_mm, fit.tolerance_mm);
-  for (Eigen::Index i = 0; i < fit.residual_mm.size(); ++i) ASSERT_LE(fit.residual_mm[i], fit.tolerance_mm) << i;
+  for (Eigen::Index i = 0; i < fit.residual_mm.size(); ++i)
+    ASSERT_LE(fit.residual_mm[i], fit.tolerance_mm) << i;
   EXPECT_LE(Measure(g, fit).rms_ratio, 0.5);
 }
 
@@ -163,8 +169,10 @@ TEST(FitOptionsTest, FileResidualsLowerTheWeightOfDoubtfulSamples) {
   }
   FitOptions ignore;
   ignore.residual_weights = false;
-  const Eigen::MatrixX3d weighted = ResampleFit(FitTrack(g.noisy, kRate, 0).value(), FrameTimes{0.0, kRate, 1200});
-  const Eigen::MatrixX3d unweighted = ResampleFit(FitTrack(g.noisy, kRate, 0, ignore).value(), FrameTimes{0.0, kRate, 1200});
+  const Eigen::MatrixX3d weighted =
+      ResampleFit(FitTrack(g.noisy, kRate, 0).value(), FrameTimes{0.0, kRate, 1200});
+  const Eigen::MatrixX3d unweighted =
+      ResampleFit(FitTrack(g.noisy, kRate, 0, ignore).value(), FrameTimes{0.0, kRate, 1200});
   double with = 0, without = 0;
   for (int i = 500; i < 530; ++i) {
     with += std::abs(weighted(i, 2) - g.truth.positions_mm(i, 2));
@@ -195,8 +203,10 @@ TEST(FitGraphTest, SeededStepsStayWithinToleranceAndNeverDecrease) {
     const MotionGraph g = FitGraph(t, s, tolerance, {}, &report).value();
     EXPECT_LE(report.max_error_mm, tolerance);
     EXPECT_LT(report.keys, 2000);
-    for (size_t i = 0; i < t.size(); ++i) ASSERT_LE(std::abs(g.Distance(t[i]) - s[i]), tolerance) << i;
-    for (int k = 0; k < g.curve().SegmentCount(); ++k) ASSERT_TRUE(IsNonDecreasing(g.curve().segment(k)));
+    for (size_t i = 0; i < t.size(); ++i)
+      ASSERT_LE(std::abs(g.Distance(t[i]) - s[i]), tolerance) << i;
+    for (int k = 0; k < g.curve().SegmentCount(); ++k)
+      ASSERT_TRUE(IsNonDecreasing(g.curve().segment(k)));
   }
   EXPECT_FALSE(FitGraph(t, s, 0.0, {}).ok());
 }

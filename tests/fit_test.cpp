@@ -2,9 +2,9 @@
 // half as far from the truth as the raw samples (RMS), the tolerance guarantee everywhere.
 #include "mocap/fit/fit.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "capture_data.h"
 #include "mocap/io/csv.h"
@@ -29,7 +29,8 @@ TEST(FitTrack, RemovesNoiseFromTheSampleTakeAndKeepsItsGuarantee) {
     double fit_sq = 0, raw_sq = 0, worst = 0;
     for (int64_t i = 0; i < raw.FrameCount(); ++i) {
       if (std::isfinite(fit.residual_mm[i])) EXPECT_LE(fit.residual_mm[i], fit.tolerance_mm);
-      const bool outlier = std::find(fit.outliers.begin(), fit.outliers.end(), i) != fit.outliers.end();
+      const bool outlier =
+          std::find(fit.outliers.begin(), fit.outliers.end(), i) != fit.outliers.end();
       if (!track.IsValid(i) || outlier || !p.row(i).allFinite()) continue;
       const double e = (p.row(i) - truth.tracks[k].positions_mm.row(i)).norm();
       fit_sq += e * e;
@@ -43,7 +44,8 @@ TEST(FitTrack, RemovesNoiseFromTheSampleTakeAndKeepsItsGuarantee) {
 
 TEST(FitTrack, FlagsEverySpikeAndBridgesOnlyShortGaps) {
   const Take raw = ReadCsv(kData + "/sample_take.csv").value().take;
-  const std::pair<const char*, int64_t> spikes[] = {{"LASI", 450}, {"RASI", 800}, {"RHAND", 150}, {"TOOL", 1000}};
+  const std::pair<const char*, int64_t> spikes[] = {
+      {"LASI", 450}, {"RASI", 800}, {"RHAND", 150}, {"TOOL", 1000}};
   for (const auto& [name, row] : spikes) {
     const TrackFit fit = FitTrack(*raw.FindTrack(name), raw.frame_rate_hz, 0).value();
     EXPECT_NE(std::find(fit.outliers.begin(), fit.outliers.end(), row), fit.outliers.end()) << name;
@@ -57,10 +59,12 @@ TEST(FitTrack, FlagsEverySpikeAndBridgesOnlyShortGaps) {
   const TrackFit lasi = FitTrack(*raw.FindTrack("LASI"), raw.frame_rate_hz, 0).value();
   ASSERT_EQ(lasi.pieces.size(), 1u);
   const Eigen::MatrixX3d p = ResampleFit(lasi, FrameTimes{0.0, 120.0, 1200});
-  for (int i = 300; i <= 311; ++i) EXPECT_TRUE(p.row(i).allFinite()) << i;  // filled through the gap
+  for (int i = 300; i <= 311; ++i)
+    EXPECT_TRUE(p.row(i).allFinite()) << i;  // filled through the gap
   FitOptions no_bridge;
   no_bridge.max_gap_s = 0.05;
-  EXPECT_EQ(FitTrack(*raw.FindTrack("LASI"), raw.frame_rate_hz, 0, no_bridge).value().pieces.size(), 2u);
+  EXPECT_EQ(FitTrack(*raw.FindTrack("LASI"), raw.frame_rate_hz, 0, no_bridge).value().pieces.size(),
+            2u);
 }
 
 TEST(FitTrack, ForwardDifferencedDistanceOverestimatesOnNoisyData) {
@@ -102,7 +106,8 @@ TEST(FitTrackRealFiles, EveryKeptSampleIsWithinTheReportedTolerance) {
       Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame);
       ASSERT_TRUE(fit.ok()) << track.name << ": " << fit.status().ToString();
       for (int64_t i = 0; i < track.FrameCount(); ++i) {
-        if (std::isfinite(fit->residual_mm[i])) ASSERT_LE(fit->residual_mm[i], fit->tolerance_mm) << track.name << " " << i;
+        if (std::isfinite(fit->residual_mm[i]))
+          ASSERT_LE(fit->residual_mm[i], fit->tolerance_mm) << track.name << " " << i;
       }
     }
   }

@@ -4,13 +4,12 @@
 // each corner, as a physical one must). Noise is Gaussian, `sigma_mm` per axis.
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "mocap/take/take.h"
 
@@ -20,10 +19,14 @@ enum class TrackKind { kWalk, kReciprocating, kStationaryThenMoving, kSharpTurns
 
 inline const char* KindName(TrackKind kind) {
   switch (kind) {
-    case TrackKind::kWalk: return "walk";
-    case TrackKind::kReciprocating: return "reciprocating";
-    case TrackKind::kStationaryThenMoving: return "stationary_then_moving";
-    case TrackKind::kSharpTurns: return "sharp_turns";
+    case TrackKind::kWalk:
+      return "walk";
+    case TrackKind::kReciprocating:
+      return "reciprocating";
+    case TrackKind::kStationaryThenMoving:
+      return "stationary_then_moving";
+    case TrackKind::kSharpTurns:
+      return "sharp_turns";
   }
   return "?";
 }
@@ -35,7 +38,8 @@ inline Eigen::Vector3d TruePosition(TrackKind kind, double t) {
     case TrackKind::kWalk:
       // Back and forth along x in a 25 m room at about 1.3 m/s, meandering in y, with a
       // 20 mm sway at 0.9 Hz and a 25 mm bob at 1.8 Hz.
-      return {12500 * std::sin(1300.0 * t / 12500), 400 * std::sin(2 * kPi * t / 8) + 20 * std::sin(2 * kPi * 0.9 * t),
+      return {12500 * std::sin(1300.0 * t / 12500),
+              400 * std::sin(2 * kPi * t / 8) + 20 * std::sin(2 * kPi * 0.9 * t),
               950 + 25 * std::sin(2 * kPi * 1.8 * t)};
     case TrackKind::kReciprocating:
       // A saw-like hand: 300 mm strokes along a slanted line, 0.8 Hz; at each end it
@@ -76,7 +80,8 @@ struct GeneratedTrack {
   double rate_hz = 0.0;
 };
 
-inline GeneratedTrack Generate(TrackKind kind, double seconds, double rate_hz, double sigma_mm, uint64_t seed) {
+inline GeneratedTrack Generate(TrackKind kind, double seconds, double rate_hz, double sigma_mm,
+                               uint64_t seed) {
   const auto n = static_cast<Eigen::Index>(std::llround(seconds * rate_hz));
   GeneratedTrack g;
   g.rate_hz = rate_hz;
@@ -84,7 +89,8 @@ inline GeneratedTrack Generate(TrackKind kind, double seconds, double rate_hz, d
   g.truth.positions_mm.resize(n, 3);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
-  for (Eigen::Index i = 0; i < n; ++i) g.truth.positions_mm.row(i) = TruePosition(kind, static_cast<double>(i) / rate_hz);
+  for (Eigen::Index i = 0; i < n; ++i)
+    g.truth.positions_mm.row(i) = TruePosition(kind, static_cast<double>(i) / rate_hz);
   g.noisy.positions_mm = g.truth.positions_mm;
   if (sigma_mm > 0) {
     for (Eigen::Index i = 0; i < n; ++i) {

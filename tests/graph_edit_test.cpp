@@ -4,17 +4,16 @@
 // names the allowed interval), and the opposite edit restores the original.
 #include "mocap/edit/graph_edit.h"
 
-#include <cmath>
-#include <random>
-
 #include <gtest/gtest.h>
 
-#include "random_motion.h"
+#include <cmath>
+#include <random>
 
 #include "capture_data.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
+#include "random_motion.h"
 
 namespace mocap {
 namespace {
@@ -22,7 +21,8 @@ namespace {
 using testing::Ok;
 using testing::RandomMotion;
 
-double MaxDifference(const MotionGraph& a, const MotionGraph& b, double t0, double t1, double shift_b = 0.0) {
+double MaxDifference(const MotionGraph& a, const MotionGraph& b, double t0, double t1,
+                     double shift_b = 0.0) {
   double worst = 0;
   for (int i = 0; i <= 2000; ++i) {
     const double t = t0 + (t1 - t0) * i / 2000.0;
@@ -89,9 +89,12 @@ TEST(TemporalTranslate, RefusesRunningBackwardsAndNamesTheAllowedInterval) {
   const Motion c = Ok(TemporalTranslate(m, 4.0, 5000.0, r, clamp));
   EXPECT_NEAR(c.graph().Distance(4.0) - m.graph().Distance(4.0), hi, 1e-6 * std::abs(hi));
   // Bad ranges and times name what is wrong.
-  EXPECT_NE(TemporalTranslate(m, 4.0, 1.0, {5.0, 3.0}).status().message().find("is empty"), std::string::npos);
-  EXPECT_NE(TemporalTranslate(m, 4.0, 1.0, {-1.0, 5.0}).status().message().find("time span"), std::string::npos);
-  EXPECT_NE(TemporalTranslate(m, 6.0, 1.0, r).status().message().find("inside range_s"), std::string::npos);
+  EXPECT_NE(TemporalTranslate(m, 4.0, 1.0, {5.0, 3.0}).status().message().find("is empty"),
+            std::string::npos);
+  EXPECT_NE(TemporalTranslate(m, 4.0, 1.0, {-1.0, 5.0}).status().message().find("time span"),
+            std::string::npos);
+  EXPECT_NE(TemporalTranslate(m, 6.0, 1.0, r).status().message().find("inside range_s"),
+            std::string::npos);
 }
 
 TEST(ChangeVelocity, ChangesTheSpeedAndKeepsPositionAndDuration) {
@@ -124,14 +127,16 @@ TEST(TimeScale, StretchesTheRangeAndShiftsLaterMotionExactly) {
         EXPECT_NEAR(e.EndTime(), m.EndTime() + dt, 1e-12);
         EXPECT_LT(MaxDifference(m.graph(), e.graph(), 0.0, r.start_s), 1e-12);
         EXPECT_LT(MaxDifference(m.graph(), e.graph(), r.end_s, 10.0, dt), 1e-9);
-        EXPECT_NEAR(e.graph().Distance(r.start_s + factor * r.Width()), m.graph().Distance(r.end_s), 1e-9);
+        EXPECT_NEAR(e.graph().Distance(r.start_s + factor * r.Width()), m.graph().Distance(r.end_s),
+                    1e-9);
         for (double end : {r.start_s, r.start_s + factor * r.Width()}) {
           const auto [v, a] = Jumps(e.graph(), end);
           EXPECT_LT(v, 1e-4) << "S' at " << end;
           if (c == Continuity::kC2) EXPECT_LT(a, 1e-3) << "S'' at " << end;
         }
         // Back with the inverse factor over the new range.
-        const Motion back = Ok(TimeScale(e, {r.start_s, r.start_s + factor * r.Width()}, 1.0 / factor, o));
+        const Motion back =
+            Ok(TimeScale(e, {r.start_s, r.start_s + factor * r.Width()}, 1.0 / factor, o));
         EXPECT_NEAR(back.EndTime(), m.EndTime(), 1e-12);
         EXPECT_LT(MaxDifference(m.graph(), back.graph(), 0.0, 10.0), 1e-9) << seed << " " << factor;
       }
@@ -147,7 +152,8 @@ TEST(ArcLengthScale, ScalesTheDistanceKeepsTheDurationAndStaysOnThePath) {
   EXPECT_NEAR(e.graph().Distance(r.end_s) - e.graph().Distance(r.start_s), 1.3 * before, 1e-9);
   EXPECT_EQ(e.EndTime(), m.EndTime());
   EXPECT_LT(MaxDifference(m.graph(), e.graph(), 0.0, r.start_s), 1e-12);
-  for (double t = r.end_s; t <= 9.0; t += 0.5) EXPECT_NEAR(e.graph().Distance(t), m.graph().Distance(t) + 0.3 * before, 1e-9);
+  for (double t = r.end_s; t <= 9.0; t += 0.5)
+    EXPECT_NEAR(e.graph().Distance(t), m.graph().Distance(t) + 0.3 * before, 1e-9);
   // Past the end of the path: refused, with the largest factor that fits.
   const Result<Motion> far = ArcLengthScale(m, r, 50.0, {});
   ASSERT_FALSE(far.ok());
@@ -162,10 +168,12 @@ TEST(TimeArcLengthScale, KeepsTheSpeedWhileDistanceAndDurationGrow) {
   const double f = 1.25;
   const Motion e = Ok(TimeArcLengthScale(m, r, f, {}));
   for (double t = r.start_s + 0.05; t < r.end_s; t += 0.1) {
-    EXPECT_NEAR(e.graph().Velocity(r.start_s + f * (t - r.start_s)), m.graph().Velocity(t), 1e-6) << t;
+    EXPECT_NEAR(e.graph().Velocity(r.start_s + f * (t - r.start_s)), m.graph().Velocity(t), 1e-6)
+        << t;
   }
   EXPECT_NEAR(e.EndTime(), m.EndTime() + (f - 1) * r.Width(), 1e-12);
-  const Motion back = Ok(TimeArcLengthScale(e, {r.start_s, r.start_s + f * r.Width()}, 1.0 / f, {}));
+  const Motion back =
+      Ok(TimeArcLengthScale(e, {r.start_s, r.start_s + f * r.Width()}, 1.0 / f, {}));
   EXPECT_LT(MaxDifference(m.graph(), back.graph(), 0.0, 10.0), 1e-9);
 }
 
@@ -179,7 +187,8 @@ TEST(DisplaceSampled, AgreesWithTheExactBezierMethod) {
   const MotionGraph sampled = Ok(DisplaceSampled(m.graph(), f, delta, r, frames));
   double at_frames = 0, between = 0;
   for (int64_t i = 0; i < frames.count; ++i) {
-    at_frames = std::max(at_frames, std::abs(sampled.Distance(frames.Time(i)) - exact.graph().Distance(frames.Time(i))));
+    at_frames = std::max(at_frames, std::abs(sampled.Distance(frames.Time(i)) -
+                                             exact.graph().Distance(frames.Time(i))));
     if (i + 1 < frames.count) {
       const double mid = frames.Time(i) + 0.5 / 120.0;
       between = std::max(between, std::abs(sampled.Distance(mid) - exact.graph().Distance(mid)));
@@ -190,7 +199,8 @@ TEST(DisplaceSampled, AgreesWithTheExactBezierMethod) {
 }
 
 TEST(GraphEditsOnFittedTracks, GoalsAndReversalsHoldOnTheSampleTakeAndRealFiles) {
-  std::vector<std::pair<std::string, std::string>> tracks = {{MOCAP_SOURCE_DIR "/data/sample_take.csv", "LASI"}};
+  std::vector<std::pair<std::string, std::string>> tracks = {
+      {MOCAP_SOURCE_DIR "/data/sample_take.csv", "LASI"}};
   if (std::filesystem::is_directory(testing::CaptureDir())) {
     tracks.push_back({testing::CapturePath("opensim_walking5.c3d"), ""});
   }
@@ -200,17 +210,20 @@ TEST(GraphEditsOnFittedTracks, GoalsAndReversalsHoldOnTheSampleTakeAndRealFiles)
     const Track& track = name.empty() ? take.tracks[0] : *take.FindTrack(name);
     const TrackFit fit = FitTrack(track, take.frame_rate_hz, take.first_frame).value();
     const Motion& m = fit.pieces[0].motion;
-    const TimeRange r{m.StartTime() + 0.3 * (m.EndTime() - m.StartTime()), m.StartTime() + 0.6 * (m.EndTime() - m.StartTime())};
+    const TimeRange r{m.StartTime() + 0.3 * (m.EndTime() - m.StartTime()),
+                      m.StartTime() + 0.6 * (m.EndTime() - m.StartTime())};
     const double t = 0.5 * (r.start_s + r.end_s);
     const Motion e = Ok(TemporalTranslate(m, t, 10.0, r));
-    EXPECT_LT((e.Position(t) - m.path().PointAtDistance(m.graph().Distance(t) + 10.0)).norm(), 1e-6);
+    EXPECT_LT((e.Position(t) - m.path().PointAtDistance(m.graph().Distance(t) + 10.0)).norm(),
+              1e-6);
     const Motion back = Ok(TemporalTranslate(e, t, -10.0, r));
     EXPECT_LT(MaxDifference(m.graph(), back.graph(), m.StartTime(), m.EndTime()), 1e-9);
     // 1.25: within what every one of these fits allows (a larger factor can make the blend
     // run S backwards where the marker nearly stops, which TimeScale refuses with the range).
     Result<Motion> slow = TimeScale(m, r, 1.25, {});
     ASSERT_TRUE(slow.ok()) << slow.status().ToString();
-    const Motion undone = Ok(TimeScale(*slow, {r.start_s, r.start_s + 1.25 * r.Width()}, 1.0 / 1.25, {}));
+    const Motion undone =
+        Ok(TimeScale(*slow, {r.start_s, r.start_s + 1.25 * r.Width()}, 1.0 / 1.25, {}));
     EXPECT_LT(MaxDifference(m.graph(), undone.graph(), m.StartTime(), m.EndTime()), 1e-9);
   }
 }

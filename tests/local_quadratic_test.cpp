@@ -2,10 +2,10 @@
 // weights and the running sums must give what a least-squares solve gives.
 #include "fit/local_quadratic.h"
 
-#include <random>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <random>
 
 namespace mocap::internal {
 namespace {
@@ -53,13 +53,15 @@ TEST(SmoothQuadratic, RunningSumsMatchTheSolveEverywhere) {
   for (int w : {6, 50}) {
     const std::vector<double> s = SmoothQuadratic(t, y, w, 1e-3);
     ASSERT_EQ(s.size(), y.size());
-    for (size_t k = 0; k < y.size(); ++k) ASSERT_NEAR(s[k], Direct(t, y, k, w), 1e-6) << "w " << w << " k " << k;
+    for (size_t k = 0; k < y.size(); ++k)
+      ASSERT_NEAR(s[k], Direct(t, y, k, w), 1e-6) << "w " << w << " k " << k;
   }
 }
 
 TEST(SmoothQuadratic, KeepsAQuadraticExactly) {
   std::vector<double> t, y;
-  for (int i = 0; i < 3000; ++i) t.push_back(i / 120.0), y.push_back(2.0 + 30.0 * t.back() - 4.0 * t.back() * t.back());
+  for (int i = 0; i < 3000; ++i)
+    t.push_back(i / 120.0), y.push_back(2.0 + 30.0 * t.back() - 4.0 * t.back() * t.back());
   const std::vector<double> s = SmoothQuadratic(t, y, 6, 1 / 120.0);
   for (size_t k = 0; k < y.size(); ++k) ASSERT_NEAR(s[k], y[k], 1e-7) << k;
 }

@@ -3,8 +3,9 @@
 // where the mouse is with an orthonormal Frenet frame, and drag sessions never drift.
 #include "mocap/edit/manipulation.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 #include "mocap/edit/graph_edit.h"
 
@@ -16,8 +17,11 @@ Motion Walk() {
   std::vector<Bezier3> segments;
   for (int i = 0; i < 4; ++i) {
     const double x0 = -1200 + 600.0 * i, x1 = x0 + 600.0;
-    segments.push_back(Bezier3{{Eigen::Vector3d(x0, 100.0 * std::sin(i), 900 + 50.0 * (i % 2)), Eigen::Vector3d(x0 + 200, 150.0 * std::sin(i), 950),
-                                Eigen::Vector3d(x1 - 200, 150.0 * std::sin(i + 1), 950), Eigen::Vector3d(x1, 100.0 * std::sin(i + 1), 900 + 50.0 * ((i + 1) % 2))}});
+    segments.push_back(
+        Bezier3{{Eigen::Vector3d(x0, 100.0 * std::sin(i), 900 + 50.0 * (i % 2)),
+                 Eigen::Vector3d(x0 + 200, 150.0 * std::sin(i), 950),
+                 Eigen::Vector3d(x1 - 200, 150.0 * std::sin(i + 1), 950),
+                 Eigen::Vector3d(x1, 100.0 * std::sin(i + 1), 900 + 50.0 * ((i + 1) % 2))}});
   }
   MotionPath path{PiecewiseBezier3(segments)};
   const double l = path.Length();
@@ -27,7 +31,8 @@ Motion Walk() {
 
 TEST(Camera, RaysPassThroughWhatTheyProject) {
   const Camera camera;
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(0, 0, 1000), Eigen::Vector3d(400, 300, 1200), Eigen::Vector3d(-900, -500, 700)}) {
+  for (const Eigen::Vector3d p : {Eigen::Vector3d(0, 0, 1000), Eigen::Vector3d(400, 300, 1200),
+                                  Eigen::Vector3d(-900, -500, 700)}) {
     const Ray ray = camera.RayThrough(camera.Project(p));
     const Eigen::Vector3d v = p - ray.origin;
     EXPECT_LT((v - v.dot(ray.direction) * ray.direction).norm(), 1e-9);
@@ -45,7 +50,8 @@ TEST(Manipulation, TheClosestPointToTheMouseRayIsThePointUnderTheMouse) {
     EXPECT_LT((m.path().Position(u) - m.Position(t)).norm(), 1e-5) << t;
     // Dragging to where the object will be 60 mm on gives delta_s = 60.
     const double target_s = m.graph().Distance(t) + 60.0;
-    EXPECT_NEAR(TemporalDragDelta(m, t, camera, camera.Project(m.path().PointAtDistance(target_s))), 60.0, 1e-5);
+    EXPECT_NEAR(TemporalDragDelta(m, t, camera, camera.Project(m.path().PointAtDistance(target_s))),
+                60.0, 1e-5);
   }
 }
 
@@ -75,11 +81,14 @@ TEST(Manipulation, RangeBarsSitUnderTheMouseWithAFrenetFrame) {
 
 TEST(DragSession, EveryUpdateStartsFromTheStartState) {
   const Motion m = Walk();
-  DragSession drag(m, [](const Motion& start, double v) { return TemporalTranslate(start, 2.0, v, {1.0, 3.0}); });
+  DragSession drag(m, [](const Motion& start, double v) {
+    return TemporalTranslate(start, 2.0, v, {1.0, 3.0});
+  });
   const Motion first = drag.Update(10.0).value();
   for (double v : {12.0, 30.0, -5.0, 20.0}) ASSERT_TRUE(drag.Update(v).ok());
   const Motion again = drag.Update(10.0).value();
-  for (double t = 0.0; t <= 4.0; t += 0.01) ASSERT_EQ(again.graph().Distance(t), first.graph().Distance(t)) << t;  // bit for bit
+  for (double t = 0.0; t <= 4.0; t += 0.01)
+    ASSERT_EQ(again.graph().Distance(t), first.graph().Distance(t)) << t;  // bit for bit
   EXPECT_FALSE(drag.Update(1e6).ok());  // refused, and the last good state kept
   EXPECT_EQ(drag.Current().graph().Distance(2.0), first.graph().Distance(2.0));
   EXPECT_EQ(drag.Cancel().graph().Distance(2.0), m.graph().Distance(2.0));

@@ -10,11 +10,11 @@ namespace {
 TEST(IsNonDecreasing, ExactCases) {
   EXPECT_TRUE(IsNonDecreasing(Bezier1{{0, 1, 2, 3}}));
   EXPECT_TRUE(IsNonDecreasing(Bezier1{{0, 0, 0, 0}}));
-  EXPECT_TRUE(IsNonDecreasing(Bezier1{{0, 2, 1, 3}}));    // d = 2, -1, 2: -1 >= -sqrt(4)
-  EXPECT_TRUE(IsNonDecreasing(Bezier1{{0, 1, 0, 1}}));    // d = 1, -1, 1: touches zero at t = 1/2
+  EXPECT_TRUE(IsNonDecreasing(Bezier1{{0, 2, 1, 3}}));  // d = 2, -1, 2: -1 >= -sqrt(4)
+  EXPECT_TRUE(IsNonDecreasing(Bezier1{{0, 1, 0, 1}}));  // d = 1, -1, 1: touches zero at t = 1/2
   EXPECT_FALSE(IsNonDecreasing(Bezier1{{0, 1, -0.01, 1}}));  // d1 just below -sqrt(d0 d2)
   EXPECT_FALSE(IsNonDecreasing(Bezier1{{0, -1e-9, 1, 2}}));  // starts downwards
-  EXPECT_FALSE(IsNonDecreasing(Bezier1{{0, 1, 3, 2.9}}));   // ends downwards
+  EXPECT_FALSE(IsNonDecreasing(Bezier1{{0, 1, 3, 2.9}}));    // ends downwards
 }
 
 TEST(IsNonDecreasing, AgreesWithDenseSampling) {
@@ -84,7 +84,8 @@ TEST(MotionGraph, RefusesToRunBackwards) {
   ASSERT_FALSE(g.ok());
   EXPECT_NE(g.status().message().find("sample 3"), std::string::npos) << g.status().message();
   EXPECT_NE(g.status().message().find("backwards"), std::string::npos);
-  Result<MotionGraph> c = MotionGraph::FromCurve(PiecewiseBezier1(std::vector<Bezier1>{Bezier1{{0, 2, -1, 1}}}));
+  Result<MotionGraph> c =
+      MotionGraph::FromCurve(PiecewiseBezier1(std::vector<Bezier1>{Bezier1{{0, 2, -1, 1}}}));
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.status().message().find("segment 0"), std::string::npos);
   EXPECT_FALSE(MotionGraph::FromFrameSamples(0.0, 100.0, {1.0}).ok());
@@ -98,21 +99,29 @@ TEST(MotionGraph, RefusesToRunBackwards) {
 // decrease is still refused, and valid segments are kept bit for bit.
 TEST(MotionGraph, RoundingDecreasesAreRepairedRealOnesRefused) {
   const Bezier1 valid{{0.0, 1.0, 2.0, 3.0}};
-  const Bezier1 rounded{{3364.5722078467898, 3364.9651786354161, 3365.3418651996853, 3365.3418651996849}};
+  const Bezier1 rounded{
+      {3364.5722078467898, 3364.9651786354161, 3365.3418651996853, 3365.3418651996849}};
   ASSERT_FALSE(IsNonDecreasing(rounded));
-  const MotionGraph g = MotionGraph::FromCurve(PiecewiseBezier1({0.0, 1.0, 2.0}, {valid, rounded})).value();
+  const MotionGraph g =
+      MotionGraph::FromCurve(PiecewiseBezier1({0.0, 1.0, 2.0}, {valid, rounded})).value();
   EXPECT_EQ(g.curve().segment(0).b, valid.b);
   const Bezier1& repaired = g.curve().segment(1);
   EXPECT_TRUE(IsNonDecreasing(repaired));
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(repaired.b[static_cast<size_t>(i)], rounded.b[static_cast<size_t>(i)], 1e-12);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(repaired.b[static_cast<size_t>(i)], rounded.b[static_cast<size_t>(i)], 1e-12);
   EXPECT_EQ(repaired.b[0], rounded.b[0]);  // the ends, where the neighbours join, unchanged
   EXPECT_EQ(repaired.b[3], rounded.b[3]);
   // An interior dip a rounding step too deep for the end slopes: closed.
   const Bezier1 dip{{0.0, 1.0, 1.0 - 2.0 - 1e-13, 1.0 - 2.0 - 1e-13 + 4.0}};
   ASSERT_FALSE(IsNonDecreasing(dip));
-  EXPECT_TRUE(IsNonDecreasing(MotionGraph::FromCurve(PiecewiseBezier1(std::vector<Bezier1>{dip})).value().curve().segment(0)));
+  EXPECT_TRUE(IsNonDecreasing(MotionGraph::FromCurve(PiecewiseBezier1(std::vector<Bezier1>{dip}))
+                                  .value()
+                                  .curve()
+                                  .segment(0)));
   // A decrease of a micrometre is no rounding.
-  EXPECT_FALSE(MotionGraph::FromCurve(PiecewiseBezier1(std::vector<Bezier1>{Bezier1{{0.0, 1.0, 2.0, 2.0 - 1e-3}}})).ok());
+  EXPECT_FALSE(MotionGraph::FromCurve(
+                   PiecewiseBezier1(std::vector<Bezier1>{Bezier1{{0.0, 1.0, 2.0, 2.0 - 1e-3}}}))
+                   .ok());
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 #include "mocap/fit/noise.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace mocap {
 namespace {
@@ -14,7 +14,8 @@ Eigen::MatrixX3d NoisyWalk(double sigma, int n, uint64_t seed) {
   Eigen::MatrixX3d p(n, 3);
   for (int i = 0; i < n; ++i) {
     const double t = i / 120.0;
-    p.row(i) << 1300 * t + noise(rng), 400 * std::sin(0.785 * t) + noise(rng), 950 + 25 * std::sin(11.3 * t) + noise(rng);
+    p.row(i) << 1300 * t + noise(rng), 400 * std::sin(0.785 * t) + noise(rng),
+        950 + 25 * std::sin(11.3 * t) + noise(rng);
   }
   return p;
 }

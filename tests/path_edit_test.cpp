@@ -3,9 +3,9 @@
 // `reach` picks temporal or spatial translation by the target's distance from the path.
 #include "mocap/edit/path_edit.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "random_motion.h"
 
@@ -23,7 +23,8 @@ TEST(SpatialTranslate, MovesTheObjectExactlyAndKeepsWhatItShould) {
     const Eigen::Vector3d delta(12.0, -30.0, 8.0);
     for (Keep keep : {Keep::kDuration, Keep::kVelocity}) {
       for (Continuity c : {Continuity::kC1, Continuity::kC2}) {
-        SCOPED_TRACE(::testing::Message() << "seed " << seed << " keep " << static_cast<int>(keep) << " C" << (c == Continuity::kC2 ? 2 : 1));
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << " keep " << static_cast<int>(keep)
+                                          << " C" << (c == Continuity::kC2 ? 2 : 1));
         EditOptions o;
         o.continuity = c;
         const Motion e = Ok(SpatialTranslate(m, t, delta, r, keep, o));
@@ -33,10 +34,13 @@ TEST(SpatialTranslate, MovesTheObjectExactlyAndKeepsWhatItShould) {
         const double dt = e.EndTime() - m.EndTime();
         if (keep == Keep::kDuration) EXPECT_EQ(dt, 0.0);
         if (keep == Keep::kVelocity) EXPECT_GT(std::abs(dt), 1e-6);
-        for (double u = 0.0; u < r.start_s; u += 0.25) EXPECT_LT((e.Position(u) - m.Position(u)).norm(), 1e-6) << u;
-        for (double u = r.end_s + 0.01; u < 10.0; u += 0.25) EXPECT_LT((e.Position(u + dt) - m.Position(u)).norm(), 1e-6) << u;
+        for (double u = 0.0; u < r.start_s; u += 0.25)
+          EXPECT_LT((e.Position(u) - m.Position(u)).norm(), 1e-6) << u;
+        for (double u = r.end_s + 0.01; u < 10.0; u += 0.25)
+          EXPECT_LT((e.Position(u + dt) - m.Position(u)).norm(), 1e-6) << u;
         EXPECT_LT(e.path().curve().ContinuityJumps().second, 1e-6);
-        for (int k = 0; k < e.graph().curve().SegmentCount(); ++k) ASSERT_TRUE(IsNonDecreasing(e.graph().curve().segment(k)));
+        for (int k = 0; k < e.graph().curve().SegmentCount(); ++k)
+          ASSERT_TRUE(IsNonDecreasing(e.graph().curve().segment(k)));
         // The opposite move brings the object back at t; keeping the duration (the object
         // keeps its schedule along the path), it restores the whole motion.
         const TimeRange back_range{r.start_s, keep == Keep::kDuration ? r.end_s : r.end_s + dt};
@@ -57,10 +61,12 @@ TEST(SpatialTranslate, MovesTheObjectExactlyAndKeepsWhatItShould) {
             EXPECT_NEAR(u_new, u_old, 1e-6) << x;
           }
           for (double end : {r.start_s, r.end_s}) {
-            EXPECT_NEAR(e.graph().Velocity(end + 1e-9), e.graph().Velocity(end - 1e-9), 1e-4) << "S' at " << end;
+            EXPECT_NEAR(e.graph().Velocity(end + 1e-9), e.graph().Velocity(end - 1e-9), 1e-4)
+                << "S' at " << end;
             if (c == Continuity::kC2) {
               const PiecewiseBezier1& g = e.graph().curve();
-              EXPECT_NEAR(g.SecondDerivative(end + 1e-9), g.SecondDerivative(end - 1e-9), 1e-4) << "S'' at " << end;
+              EXPECT_NEAR(g.SecondDerivative(end + 1e-9), g.SecondDerivative(end - 1e-9), 1e-4)
+                  << "S'' at " << end;
             }
           }
         }
@@ -82,15 +88,18 @@ TEST(SpatialTranslation, PreparedOnceAppliesExactlyAsTheOneShotEdit) {
       const Motion a = Ok(prepared.Apply(delta));
       const Motion b = Ok(SpatialTranslate(m, t, delta, r, keep));
       ASSERT_EQ(a.path().curve().SegmentCount(), b.path().curve().SegmentCount());
-      for (int k = 0; k < a.path().curve().SegmentCount(); ++k) EXPECT_EQ(a.path().curve().segment(k).b, b.path().curve().segment(k).b);
+      for (int k = 0; k < a.path().curve().SegmentCount(); ++k)
+        EXPECT_EQ(a.path().curve().segment(k).b, b.path().curve().segment(k).b);
       EXPECT_EQ(a.path().curve().knots(), b.path().curve().knots());
       EXPECT_EQ(a.graph().curve().knots(), b.graph().curve().knots());
-      for (int k = 0; k < a.graph().curve().SegmentCount(); ++k) EXPECT_EQ(a.graph().curve().segment(k).b, b.graph().curve().segment(k).b);
+      for (int k = 0; k < a.graph().curve().SegmentCount(); ++k)
+        EXPECT_EQ(a.graph().curve().segment(k).b, b.graph().curve().segment(k).b);
       EXPECT_LT((a.Position(t) - (m.Position(t) + delta)).norm(), 1e-6);
     }
   }
-  EXPECT_FALSE(SpatialTranslation::Prepare(m, 7.0, r, Keep::kDuration).ok());  // t outside the range
-  EXPECT_FALSE(SpatialTranslation().Apply(Eigen::Vector3d(1, 0, 0)).ok());    // never prepared
+  EXPECT_FALSE(
+      SpatialTranslation::Prepare(m, 7.0, r, Keep::kDuration).ok());        // t outside the range
+  EXPECT_FALSE(SpatialTranslation().Apply(Eigen::Vector3d(1, 0, 0)).ok());  // never prepared
 }
 
 TEST(Reach, OnThePathMovesInTimeOffThePathMovesThePath) {
@@ -110,11 +119,16 @@ TEST(Reach, OnThePathMovesInTimeOffThePathMovesThePath) {
 }
 
 TEST(SpatialTranslate, RefusesARangeWhereTheObjectStandsStill) {
-  MotionPath path{PiecewiseBezier3({Bezier3{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 0, 0), Eigen::Vector3d(200, 0, 0), Eigen::Vector3d(300, 0, 0)}}})};
+  MotionPath path{
+      PiecewiseBezier3({Bezier3{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 0, 0),
+                                 Eigen::Vector3d(200, 0, 0), Eigen::Vector3d(300, 0, 0)}}})};
   // At rest between 2 s and 6 s.
-  const PiecewiseBezier1 s({0.0, 2.0, 6.0, 8.0}, {Bezier1{{0, 20, 40, 50}}, Bezier1{{50, 50, 50, 50}}, Bezier1{{50, 60, 80, 100}}});
+  const PiecewiseBezier1 s(
+      {0.0, 2.0, 6.0, 8.0},
+      {Bezier1{{0, 20, 40, 50}}, Bezier1{{50, 50, 50, 50}}, Bezier1{{50, 60, 80, 100}}});
   const Motion m = Motion::Create(path, MotionGraph::FromCurve(s).value()).value();
-  const Result<Motion> e = SpatialTranslate(m, 4.0, Eigen::Vector3d(0, 10, 0), {3.0, 5.0}, Keep::kDuration);
+  const Result<Motion> e =
+      SpatialTranslate(m, 4.0, Eigen::Vector3d(0, 10, 0), {3.0, 5.0}, Keep::kDuration);
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.status().message().find("does not move"), std::string::npos) << e.status().message();
 }

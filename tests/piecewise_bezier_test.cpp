@@ -41,7 +41,8 @@ TEST(PiecewiseBezier, DerivativeIsWithRespectToTheKnotParameter) {
   const PiecewiseBezier1 c = RandomCurve1(rng, {0.0, 0.1, 0.7, 3.0});
   for (double x : {0.05, 0.3, 0.69, 1.5, 2.9}) {
     const double h = 1e-6;
-    EXPECT_NEAR(c.Derivative(x), (c.Evaluate(x + h) - c.Evaluate(x - h)) / (2 * h), 1e-5 * (1 + std::abs(c.Derivative(x))));
+    EXPECT_NEAR(c.Derivative(x), (c.Evaluate(x + h) - c.Evaluate(x - h)) / (2 * h),
+                1e-5 * (1 + std::abs(c.Derivative(x))));
     EXPECT_NEAR(c.SecondDerivative(x), (c.Derivative(x + h) - c.Derivative(x - h)) / (2 * h),
                 1e-4 * (1 + std::abs(c.SecondDerivative(x))));
   }
@@ -49,12 +50,13 @@ TEST(PiecewiseBezier, DerivativeIsWithRespectToTheKnotParameter) {
 
 TEST(PiecewiseBezier, RejectsBadKnots) {
   std::vector<Bezier1> two(2);
-  EXPECT_FALSE((PiecewiseBezier1::Create({0.0, 1.0}, two)).ok());           // too few knots
-  EXPECT_FALSE((PiecewiseBezier1::Create({0.0, 1.0, 1.0}, two)).ok());      // not increasing
-  EXPECT_FALSE((PiecewiseBezier1::Create({0.0, NAN, 2.0}, two)).ok());      // not finite
-  EXPECT_FALSE((PiecewiseBezier1::Create({}, {})).ok());                    // empty
+  EXPECT_FALSE((PiecewiseBezier1::Create({0.0, 1.0}, two)).ok());       // too few knots
+  EXPECT_FALSE((PiecewiseBezier1::Create({0.0, 1.0, 1.0}, two)).ok());  // not increasing
+  EXPECT_FALSE((PiecewiseBezier1::Create({0.0, NAN, 2.0}, two)).ok());  // not finite
+  EXPECT_FALSE((PiecewiseBezier1::Create({}, {})).ok());                // empty
   EXPECT_TRUE((PiecewiseBezier1::Create({0.0, 1.0, 2.0}, two)).ok());
-  EXPECT_NE(PiecewiseBezier1::Create({0.0, 2.0, 1.0}, two).status().message().find("knot 2"), std::string::npos);
+  EXPECT_NE(PiecewiseBezier1::Create({0.0, 2.0, 1.0}, two).status().message().find("knot 2"),
+            std::string::npos);
 }
 
 TEST(PiecewiseBezier, RefinementLeavesTheCurveUnchanged) {
@@ -62,7 +64,7 @@ TEST(PiecewiseBezier, RefinementLeavesTheCurveUnchanged) {
   const PiecewiseBezier3 c = testing::RandomCurve(rng, 5);
   std::vector<double> extra;
   for (int i = 0; i < 20; ++i) extra.push_back(rng.Uniform(-0.5, 5.5));
-  extra.push_back(2.0);  // an existing knot: ignored
+  extra.push_back(2.0);       // an existing knot: ignored
   extra.push_back(extra[3]);  // a duplicate: ignored
   const PiecewiseBezier3 r = c.Refined(extra);
   EXPECT_GT(r.SegmentCount(), c.SegmentCount() + 10);
@@ -71,7 +73,8 @@ TEST(PiecewiseBezier, RefinementLeavesTheCurveUnchanged) {
     EXPECT_LT((r.Evaluate(x) - c.Evaluate(x)).norm(), 1e-9) << x;
   }
   // Every original knot is kept.
-  for (double k : c.knots()) EXPECT_NE(std::find(r.knots().begin(), r.knots().end(), k), r.knots().end());
+  for (double k : c.knots())
+    EXPECT_NE(std::find(r.knots().begin(), r.knots().end(), k), r.knots().end());
 }
 
 TEST(PiecewiseBezier, AdditionOnDifferentKnotsEqualsPointwiseSum) {

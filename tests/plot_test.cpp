@@ -2,9 +2,9 @@
 // times (and none between), the green bar at P(t_alpha) and the red one at P(t_beta), ghosts
 // fading with their time distance, a non-decreasing S drawn without a decreasing run, and
 // the gap map's cells at the frames the report lists.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "mocap/clean/clean.h"
 #include "mocap/io/csv.h"
@@ -22,18 +22,23 @@ namespace {
 using mocap::testing::RandomMotion;
 
 cv::Vec3b At(const cv::Mat& img, const Eigen::Vector2d& p) {
-  return img.at<cv::Vec3b>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
+  return img.at<cv::Vec3b>(static_cast<int>(std::lround(p.y())),
+                           static_cast<int>(std::lround(p.x())));
 }
 
 double Darkness(const cv::Vec3b& c) { return 255.0 - (c[0] + c[1] + c[2]) / 3.0; }
-double FromWhite(const cv::Vec3b& c) { return std::sqrt(std::pow(255.0 - c[0], 2) + std::pow(255.0 - c[1], 2) + std::pow(255.0 - c[2], 2)); }
+double FromWhite(const cv::Vec3b& c) {
+  return std::sqrt(std::pow(255.0 - c[0], 2) + std::pow(255.0 - c[1], 2) +
+                   std::pow(255.0 - c[2], 2));
+}
 double ColourDistance(const cv::Vec3b& c, const cv::Scalar& s) {
   return std::sqrt(std::pow(c[0] - s[0], 2) + std::pow(c[1] - s[1], 2) + std::pow(c[2] - s[2], 2));
 }
 
 // The screen normal of the path at time t, as the view draws ticks.
 Eigen::Vector2d ScreenNormal(const View& view, const Motion& m, double t) {
-  const Eigen::Vector2d d = view.ScreenDirection(m.Position(t), 1e-3 * view.MmPerPixel() * m.Velocity(t).normalized());
+  const Eigen::Vector2d d =
+      view.ScreenDirection(m.Position(t), 1e-3 * view.MmPerPixel() * m.Velocity(t).normalized());
   return {-d.y(), d.x()};
 }
 
@@ -52,7 +57,8 @@ TEST(PathView, TicksSitWhereTheCameraProjectsPAtTheTickTimes) {
     for (double t = 1.0; t <= 9.0; t += 0.5) {
       const Eigen::Vector2d p = v.view.Project(m.Position(t)), n = ScreenNormal(v.view, m, t);
       // 5 px off the path, across it: the tick's ink (the path is 2 px wide).
-      if (Darkness(At(v.image, p + 5.0 * n)) > 80 && Darkness(At(v.image, p - 5.0 * n)) > 80) ++ticks;
+      if (Darkness(At(v.image, p + 5.0 * n)) > 80 && Darkness(At(v.image, p - 5.0 * n)) > 80)
+        ++ticks;
       // Half-way to the next tick, no ink there (where the path does not pass near itself).
       const double h = t + 0.25;
       const Eigen::Vector2d q = v.view.Project(m.Position(h)), nq = ScreenNormal(v.view, m, h);
@@ -77,7 +83,8 @@ TEST(PathView, RangeBarsGreenAtTheStartRedAtTheEnd) {
   for (auto [t, colour] : {std::pair{3.0, kBluishGreen}, std::pair{6.5, kVermillion}}) {
     const Eigen::Vector2d p = v.view.Project(m.Position(t)), n = ScreenNormal(v.view, m, t);
     for (double off : {-12.0, -8.0, 8.0, 12.0}) {
-      EXPECT_LT(ColourDistance(At(v.image, p + off * n), colour), 60.0) << "bar at " << t << " offset " << off;
+      EXPECT_LT(ColourDistance(At(v.image, p + off * n), colour), 60.0)
+          << "bar at " << t << " offset " << off;
     }
   }
 }
@@ -100,7 +107,8 @@ TEST(PathView, GhostsFadeWithTheirTimeDistance) {
     EXPECT_LT(ink, previous) << "ghost at " << t;
     previous = ink;
   }
-  EXPECT_LT(previous, 0.5 * FromWhite(At(v.image, v.view.Project(m.Position(7.0)) + 4.0 * ScreenNormal(v.view, m, 7.0))));
+  EXPECT_LT(previous, 0.5 * FromWhite(At(v.image, v.view.Project(m.Position(7.0)) +
+                                                      4.0 * ScreenNormal(v.view, m, 7.0))));
 }
 
 TEST(GraphView, ANonDecreasingSHasNoDecreasingRunOfPixels) {
@@ -132,12 +140,15 @@ TEST(GapMap, CellsSitAtTheFramesTheReportLists) {
   const CleanResult r = CleanTake(raw).value();
   std::vector<GapMapRow> rows;
   for (const MarkerCleanReport& m : r.report.markers) {
-    GapMapRow row{m.name, std::vector<CellState>(static_cast<size_t>(raw.FrameCount()), CellState::kValid)};
+    GapMapRow row{m.name,
+                  std::vector<CellState>(static_cast<size_t>(raw.FrameCount()), CellState::kValid)};
     for (const FrameRange& g : m.gaps_found) {
-      for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = CellState::kGap;
+      for (int64_t i = g.first; i <= g.last; ++i)
+        row.cells[static_cast<size_t>(i)] = CellState::kGap;
     }
     for (const FrameRange& g : m.gaps_filled) {
-      for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = CellState::kFilled;
+      for (int64_t i = g.first; i <= g.last; ++i)
+        row.cells[static_cast<size_t>(i)] = CellState::kFilled;
     }
     for (int64_t i : m.outliers) row.cells[static_cast<size_t>(i)] = CellState::kOutlier;
     rows.push_back(row);
@@ -151,21 +162,28 @@ TEST(GapMap, CellsSitAtTheFramesTheReportLists) {
     const MarkerCleanReport& m = r.report.markers[k];
     for (const FrameRange& g : m.gaps_left) {
       for (int64_t f = g.first; f <= g.last; ++f) {
-        EXPECT_LT(ColourDistance(map.image.at<cv::Vec3b>(map.Row(static_cast<int>(k)), map.Column(f)), CellColour(CellState::kGap)), 10.0)
+        EXPECT_LT(
+            ColourDistance(map.image.at<cv::Vec3b>(map.Row(static_cast<int>(k)), map.Column(f)),
+                           CellColour(CellState::kGap)),
+            10.0)
             << m.name << " frame " << f;
         ++checked;
       }
     }
     // A one-frame spike still shows, though its column covers more than a frame.
     for (int64_t f : m.outliers) {
-      EXPECT_LT(ColourDistance(map.image.at<cv::Vec3b>(map.Row(static_cast<int>(k)), map.Column(f)), CellColour(CellState::kOutlier)), 10.0)
+      EXPECT_LT(ColourDistance(map.image.at<cv::Vec3b>(map.Row(static_cast<int>(k)), map.Column(f)),
+                               CellColour(CellState::kOutlier)),
+                10.0)
           << m.name << " spike at " << f;
       ++checked;
     }
   }
   EXPECT_GT(checked, 90);  // RHAND's 90-frame gap and the spikes
   // A valid stretch is drawn valid.
-  EXPECT_LT(ColourDistance(map.image.at<cv::Vec3b>(map.Row(4), map.Column(1100)), CellColour(CellState::kValid)), 10.0);
+  EXPECT_LT(ColourDistance(map.image.at<cv::Vec3b>(map.Row(4), map.Column(1100)),
+                           CellColour(CellState::kValid)),
+            10.0);
 }
 
 TEST(ResidualView, TheToleranceLineSitsAtItsValue) {
@@ -174,7 +192,11 @@ TEST(ResidualView, TheToleranceLineSitsAtItsValue) {
   const cv::Point2d p = v.chart.ToPixel(2.0, 0.8);
   int red = 0;
   for (int dx = -20; dx <= 20; ++dx) {
-    red += ColourDistance(v.image.at<cv::Vec3b>(static_cast<int>(std::lround(p.y)), static_cast<int>(p.x) + dx), kVermillion) < 80 ? 1 : 0;
+    red += ColourDistance(v.image.at<cv::Vec3b>(static_cast<int>(std::lround(p.y)),
+                                                static_cast<int>(p.x) + dx),
+                          kVermillion) < 80
+               ? 1
+               : 0;
   }
   EXPECT_GT(red, 15);  // dashed: over half of it inked
 }

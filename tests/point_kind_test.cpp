@@ -2,12 +2,12 @@
 // FORCES, ... (and TYPE_GROUPS, per-point units), their values kept out of the length units,
 // the writer's bit-for-bit round trip and its lists, mocap's CSV point_kind lines, TRC's
 // warning, and the linear resampling the tool carries them with.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
-
-#include <gtest/gtest.h>
 
 #include "capture_data.h"
 #include "mocap/io/c3d.h"
@@ -28,7 +28,8 @@ Track MakeTrack(const std::string& name, PointKind kind, int frames, double base
   t.name = name;
   t.kind = kind;
   t.positions_mm.resize(frames, 3);
-  for (int i = 0; i < frames; ++i) t.positions_mm.row(i) << base + i, -base + 0.5 * i, 2 * base + 0.25 * i;
+  for (int i = 0; i < frames; ++i)
+    t.positions_mm.row(i) << base + i, -base + 0.5 * i, 2 * base + 0.25 * i;
   return t;
 }
 
@@ -40,7 +41,8 @@ Take MetreTake(bool float_storage) {
   take.frame_rate_hz = 100.0;
   take.tracks.push_back(MakeTrack("LASI", PointKind::kMarker, 6, 1500.0));
   take.tracks.push_back(MakeTrack("LHipAngles", PointKind::kAngle, 6, float_storage ? 10.0 : 1.0));
-  take.tracks.push_back(MakeTrack("LHipMoment", PointKind::kMoment, 6, float_storage ? 800.0 : 0.8));
+  take.tracks.push_back(
+      MakeTrack("LHipMoment", PointKind::kMoment, 6, float_storage ? 800.0 : 0.8));
   C3dRecord r;
   r.units = "m";
   r.unit_to_mm = 1000.0;
@@ -59,9 +61,11 @@ Take MetreTake(bool float_storage) {
 // The stored float of point `point`, frame `frame`, axis `axis` of an Intel float file.
 float StoredFloat(const std::string& bytes, int points, int frame, int point, int axis) {
   const Take t = ParseC3d(bytes, "x.c3d").value().take;
-  const size_t data = (static_cast<size_t>(t.c3d->Find("POINT", "DATA_START")->Numbers()[0]) - 1) * 512;
+  const size_t data =
+      (static_cast<size_t>(t.c3d->Find("POINT", "DATA_START")->Numbers()[0]) - 1) * 512;
   float v;
-  std::memcpy(&v, bytes.data() + data + (static_cast<size_t>(frame) * points + point) * 16 + 4 * axis, 4);
+  std::memcpy(
+      &v, bytes.data() + data + (static_cast<size_t>(frame) * points + point) * 16 + 4 * axis, 4);
   return v;
 }
 
@@ -81,8 +85,10 @@ TEST(C3dPointKinds, AnglesAndMomentsKeepTheirUnitsWhileMarkersBecomeMillimetres)
   EXPECT_NEAR(back.tracks[0].positions_mm(2, 0), 1502.0, 1e-3);
   for (int i = 0; i < 6; ++i) {
     for (int a = 0; a < 3; ++a) {
-      EXPECT_EQ(back.tracks[1].positions_mm(i, a), static_cast<double>(static_cast<float>(take.tracks[1].positions_mm(i, a))));
-      EXPECT_EQ(back.tracks[2].positions_mm(i, a), static_cast<double>(static_cast<float>(take.tracks[2].positions_mm(i, a))));
+      EXPECT_EQ(back.tracks[1].positions_mm(i, a),
+                static_cast<double>(static_cast<float>(take.tracks[1].positions_mm(i, a))));
+      EXPECT_EQ(back.tracks[2].positions_mm(i, a),
+                static_cast<double>(static_cast<float>(take.tracks[2].positions_mm(i, a))));
     }
   }
 }
@@ -110,21 +116,24 @@ TEST(C3dPointKinds, IntegerStorageScalesEveryKindButConvertsOnlyMarkers) {
 TEST(C3dPointKinds, ListsDeclaredByTypeGroupsAndPerPointUnitsAreNotMarkers) {
   Take take;
   take.frame_rate_hz = 50.0;
-  for (const char* name : {"M1", "LJC", "EMG1", "TILT", "M2"}) take.tracks.push_back(MakeTrack(name, PointKind::kMarker, 3, 1.0));
+  for (const char* name : {"M1", "LJC", "EMG1", "TILT", "M2"})
+    take.tracks.push_back(MakeTrack(name, PointKind::kMarker, 3, 1.0));
   C3dRecord r;
   r.EnsureGroup("POINT", "");
   // Labels padded with spaces in the lists still match.
   r.Set("POINT", C3dParameter::Text(0, "MODELED_MARKERS", {" LJC"}));
   r.Set("POINT", C3dParameter::Text(0, "EMGS", {"EMG1  "}));
   r.Set("POINT", C3dParameter::Text(0, "EMG_UNITS", {"V"}, true));
-  r.Set("POINT", C3dParameter::Text(0, "TYPE_GROUPS", {"MODELED_MARKERS", "MODELED_MARKER", "EMGS", "EMG"}));
+  r.Set("POINT",
+        C3dParameter::Text(0, "TYPE_GROUPS", {"MODELED_MARKERS", "MODELED_MARKER", "EMGS", "EMG"}));
   r.Set("POINT", C3dParameter::Text(0, "UNITS", {"mm", "mm", "mm", "deg", "mm"}));
   take.c3d = r;
   const Take back = ParseC3d(FormatC3d(take).value(), "types.c3d").value().take;
   std::vector<PointKind> kinds;
   for (const Track& t : back.tracks) kinds.push_back(t.kind);
-  EXPECT_EQ(kinds, (std::vector<PointKind>{PointKind::kMarker, PointKind::kMarker, PointKind::kOther, PointKind::kOther,
-                                           PointKind::kMarker}));
+  EXPECT_EQ(kinds,
+            (std::vector<PointKind>{PointKind::kMarker, PointKind::kMarker, PointKind::kOther,
+                                    PointKind::kOther, PointKind::kMarker}));
 }
 
 TEST(C3dPointKinds, TheWriterListsKindsATakeWithoutARecordHas) {
@@ -167,13 +176,18 @@ TEST(C3dPointKindsRealFiles, PyCgm2ModelOutputsAreAnglesForcesMomentsAndPowers) 
   // A hip moment in Nmm reaches tens of thousands; an angle stays within a turn.
   double moment = 0.0, angle = 0.0;
   for (int64_t i = 0; i < take.FrameCount(); ++i) {
-    if (take.FindTrack("LHipMoment")->IsValid(i)) moment = std::max(moment, take.FindTrack("LHipMoment")->positions_mm.row(i).cwiseAbs().maxCoeff());
-    if (take.FindTrack("LHipAngles")->IsValid(i)) angle = std::max(angle, take.FindTrack("LHipAngles")->positions_mm.row(i).cwiseAbs().maxCoeff());
+    if (take.FindTrack("LHipMoment")->IsValid(i))
+      moment =
+          std::max(moment, take.FindTrack("LHipMoment")->positions_mm.row(i).cwiseAbs().maxCoeff());
+    if (take.FindTrack("LHipAngles")->IsValid(i))
+      angle =
+          std::max(angle, take.FindTrack("LHipAngles")->positions_mm.row(i).cwiseAbs().maxCoeff());
   }
   EXPECT_GT(moment, 1000.0);
   EXPECT_LT(angle, 360.0);
   // No other real file lists points that are not markers.
-  for (const char* file : {"btk_Gait.c3d", "opensim_walking5.c3d", "c3dorg_s26_Walking_Hybrid_1_1.c3d", "ezc3d_Vicon.c3d"}) {
+  for (const char* file : {"btk_Gait.c3d", "opensim_walking5.c3d",
+                           "c3dorg_s26_Walking_Hybrid_1_1.c3d", "ezc3d_Vicon.c3d"}) {
     const Take other = ReadC3d(CapturePath(file)).value().take;
     for (const Track& t : other.tracks) EXPECT_TRUE(t.IsMarker()) << file << ": " << t.name;
   }
@@ -182,13 +196,15 @@ TEST(C3dPointKindsRealFiles, PyCgm2ModelOutputsAreAnglesForcesMomentsAndPowers) 
 TEST(C3dPointKindsRealFiles, PyCgm2ModelOutputsRoundTripBitForBit) {
   MOCAP_NEED_CAPTURE_DATA();
   std::ifstream in(CapturePath(kPyCgm2), std::ios::binary);
-  const std::string original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string original((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
   const Take first = ParseC3d(original, kPyCgm2).value().take;
   const std::string written = FormatC3d(first).value();
   const Take second = ParseC3d(written, "rewritten.c3d").value().take;
   ASSERT_EQ(first.tracks.size(), second.tracks.size());
   ASSERT_EQ(first.FrameCount(), second.FrameCount());
-  for (const char* list : {"ANGLES", "FORCES", "MOMENTS", "POWERS", "ANGLE_UNITS", "MOMENT_UNITS", "TYPE_GROUPS"}) {
+  for (const char* list :
+       {"ANGLES", "FORCES", "MOMENTS", "POWERS", "ANGLE_UNITS", "MOMENT_UNITS", "TYPE_GROUPS"}) {
     EXPECT_EQ(second.c3d->Find("POINT", list)->data, first.c3d->Find("POINT", list)->data) << list;
   }
   // The stored x, y, z of every valid sample of a point that is not a marker, byte for byte
@@ -197,7 +213,8 @@ TEST(C3dPointKindsRealFiles, PyCgm2ModelOutputsRoundTripBitForBit) {
   auto data_at = [](const Take& t) {
     return (static_cast<size_t>(t.c3d->Find("POINT", "DATA_START")->Numbers()[0]) - 1) * 512;
   };
-  const size_t frame_bytes = 16 * points + 4 * static_cast<size_t>(first.c3d->analog.size() / first.FrameCount());
+  const size_t frame_bytes =
+      16 * points + 4 * static_cast<size_t>(first.c3d->analog.size() / first.FrameCount());
   int64_t compared = 0;
   for (size_t k = 0; k < points; ++k) {
     const Track& a = first.tracks[k];
@@ -209,7 +226,8 @@ TEST(C3dPointKindsRealFiles, PyCgm2ModelOutputsRoundTripBitForBit) {
       EXPECT_EQ(a.positions_mm.row(i), b.positions_mm.row(i)) << a.name << " frame " << i;
       if (a.IsMarker()) continue;
       const size_t at = static_cast<size_t>(i) * frame_bytes + 16 * k;
-      ASSERT_EQ(0, std::memcmp(original.data() + data_at(first) + at, written.data() + data_at(second) + at, 12))
+      ASSERT_EQ(0, std::memcmp(original.data() + data_at(first) + at,
+                               written.data() + data_at(second) + at, 12))
           << a.name << " frame " << i;
       ++compared;
     }
@@ -219,7 +237,8 @@ TEST(C3dPointKindsRealFiles, PyCgm2ModelOutputsRoundTripBitForBit) {
 
 TEST(CsvPointKinds, PointKindLinesNameColumnsThatAreNotLengths) {
   const std::string text =
-      "# frame_rate_hz: 100\n# units: m\n# point_kind: moment LHipMoment\n# point_kind: angle Sub:LHipAngles\n"
+      "# frame_rate_hz: 100\n# units: m\n# point_kind: moment LHipMoment\n# point_kind: angle "
+      "Sub:LHipAngles\n"
       "frame,time_s,LASI_x,LASI_y,LASI_z,LHipMoment_x,LHipMoment_y,LHipMoment_z,"
       "Sub:LHipAngles_x,Sub:LHipAngles_y,Sub:LHipAngles_z\n"
       "0,0,1.5,0.25,0.125,800.5,-20,3,10.25,-5,90\n1,0.01,1.5,0.25,0.125,801,-20,3,10.5,-5,90\n";
@@ -246,15 +265,18 @@ TEST(CsvPointKinds, ABadKindIsAnErrorAndAnUnknownColumnAWarning) {
   const std::string header = "frame,time_s,A_x,A_y,A_z\n0,0,1,2,3\n1,0.01,1,2,3\n";
   Result<TakeRead> bad = ParseCsv("# point_kind: torque A\n" + header, "bad.csv");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("bad.csv:1: expected a kind (angle, force, moment"), std::string::npos)
+  EXPECT_NE(bad.status().message().find("bad.csv:1: expected a kind (angle, force, moment"),
+            std::string::npos)
       << bad.status().message();
   EXPECT_NE(bad.status().message().find("found 'torque A'"), std::string::npos);
   EXPECT_FALSE(ParseCsv("# point_kind: marker A\n" + header, "marker.csv").ok());
   EXPECT_FALSE(ParseCsv("# point_kind: angle\n" + header, "noname.csv").ok());
   const TakeRead unknown = ParseCsv("# point_kind: angle B\n" + header, "unknown.csv").value();
   ASSERT_EQ(unknown.warnings.size(), 1u);
-  EXPECT_NE(unknown.warnings[0].find("unknown.csv:1: '# point_kind:' names 'B', which no column of the header (line 2) has"),
-            std::string::npos)
+  EXPECT_NE(
+      unknown.warnings[0].find(
+          "unknown.csv:1: '# point_kind:' names 'B', which no column of the header (line 2) has"),
+      std::string::npos)
       << unknown.warnings[0];
   EXPECT_TRUE(unknown.take.tracks[0].IsMarker());
 }
@@ -266,7 +288,8 @@ TEST(TrcPointKinds, TrcWritesThemAsMarkerColumnsWithAWarning) {
   std::vector<std::string> warnings;
   const std::string text = FormatTake(take, "out.trc", &warnings).value();
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("2 points that are not markers ('LHipAngles' (angle), 'LHipMoment' (moment))"),
+  EXPECT_NE(warnings[0].find(
+                "2 points that are not markers ('LHipAngles' (angle), 'LHipMoment' (moment))"),
             std::string::npos)
       << warnings[0];
   // The marker in metres, the angle and moment as they are.
@@ -303,17 +326,17 @@ TEST(ResampleLinear, SameGridCopiesAndOtherRatesInterpolateBetweenValidSamples) 
   // At 20 Hz from 1.95 s: before the first sample, on samples, between them, beside the gap.
   const Track doubled = ResampleLinear(t, take, FrameTimes{1.95, 20.0, 10});
   EXPECT_EQ(doubled.quantum_mm, 0.0);
-  EXPECT_FALSE(doubled.IsValid(0));                                   // 1.95 s: before the data
-  EXPECT_EQ(doubled.positions_mm.row(1), t.positions_mm.row(0));      // 2.00 s
-  EXPECT_NEAR(doubled.positions_mm(2, 0), 100.5, 1e-12);              // 2.05 s: halfway
+  EXPECT_FALSE(doubled.IsValid(0));                               // 1.95 s: before the data
+  EXPECT_EQ(doubled.positions_mm.row(1), t.positions_mm.row(0));  // 2.00 s
+  EXPECT_NEAR(doubled.positions_mm(2, 0), 100.5, 1e-12);          // 2.05 s: halfway
   EXPECT_NEAR(doubled.positions_mm(2, 1), -100.0 + 0.25, 1e-12);
   EXPECT_EQ(doubled.residuals[2], 0.0);
-  EXPECT_TRUE(doubled.IsValid(5));                                    // 2.20 s: a sample
-  EXPECT_FALSE(doubled.IsValid(6));                                   // 2.25 s: beside the gap
-  EXPECT_FALSE(doubled.IsValid(7));                                   // 2.30 s: the gap
+  EXPECT_TRUE(doubled.IsValid(5));   // 2.20 s: a sample
+  EXPECT_FALSE(doubled.IsValid(6));  // 2.25 s: beside the gap
+  EXPECT_FALSE(doubled.IsValid(7));  // 2.30 s: the gap
   EXPECT_EQ(doubled.residuals[7], -1.0);
-  EXPECT_FALSE(doubled.IsValid(8));                                   // 2.35 s
-  EXPECT_EQ(doubled.positions_mm.row(9), t.positions_mm.row(4));      // 2.40 s
+  EXPECT_FALSE(doubled.IsValid(8));                               // 2.35 s
+  EXPECT_EQ(doubled.positions_mm.row(9), t.positions_mm.row(4));  // 2.40 s
 }
 
 }  // namespace

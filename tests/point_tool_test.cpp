@@ -1,15 +1,13 @@
 // Points that are not markers, through every command as a user runs them: info lists them
 // apart, fit does not fit them, edit does not move them (and refuses one named), resample
 // carries them linearly, plot does not draw them, convert keeps them.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
-
-#include <gtest/gtest.h>
 
 #include "capture_data.h"
 #include "mocap/io/c3d.h"
@@ -62,11 +60,14 @@ class PointToolTest : public ::testing::Test {
     ASSERT_EQ(a.FrameCount(), b.FrameCount()) << a.name;
     for (int64_t i = 0; i < a.FrameCount(); ++i) {
       ASSERT_EQ(a.IsValid(i), b.IsValid(i)) << a.name << " row " << i;
-      if (a.IsValid(i)) ASSERT_EQ(a.positions_mm.row(i), b.positions_mm.row(i)) << a.name << " row " << i;
+      if (a.IsValid(i))
+        ASSERT_EQ(a.positions_mm.row(i), b.positions_mm.row(i)) << a.name << " row " << i;
     }
   }
 
-  void Write(const std::string& name, const std::string& text) const { std::ofstream(dir_ + "/" + name) << text; }
+  void Write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ + "/" + name) << text;
+  }
 
   std::string dir_, take_;
   Take input_;
@@ -76,7 +77,8 @@ TEST_F(PointToolTest, InfoListsThemApartFromTheMarkers) {
   const ToolRun text = Mocap("info " + take_);
   ASSERT_EQ(text.exit_code, 0) << text.output;
   EXPECT_NE(text.output.find("C3D take, 5 markers, 360 frames"), std::string::npos) << text.output;
-  EXPECT_NE(text.output.find("not markers: 2 points (1 angle, 1 moment), carried through as read"), std::string::npos)
+  EXPECT_NE(text.output.find("not markers: 2 points (1 angle, 1 moment), carried through as read"),
+            std::string::npos)
       << text.output;
   EXPECT_NE(text.output.find("LHipMoment"), std::string::npos);
   const ToolRun json = Mocap("info --json " + take_);
@@ -97,14 +99,17 @@ TEST_F(PointToolTest, InfoListsThemApartFromTheMarkers) {
 }
 
 TEST_F(PointToolTest, FitListsThemAndCarriesThemIntoTheResampledTake) {
-  const ToolRun r = Mocap("fit " + take_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fitted.c3d");
+  const ToolRun r =
+      Mocap("fit " + take_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fitted.c3d");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("not fitted, not markers: 1 angle, 1 moment"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("not fitted, not markers: 1 angle, 1 moment"), std::string::npos)
+      << r.output;
   std::ifstream in(dir_ + "/fit.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_EQ(j["markers"].size(), 5u);
   for (const auto& m : j["markers"]) EXPECT_NE(m["name"], "LHipMoment");
-  EXPECT_EQ(j["non_marker_points"], nlohmann::json::parse(R"([{"name": "LHipAngles", "kind": "angle"},
+  EXPECT_EQ(j["non_marker_points"],
+            nlohmann::json::parse(R"([{"name": "LHipAngles", "kind": "angle"},
                                                               {"name": "LHipMoment", "kind": "moment"}])"));
   const Take fitted = ReadC3d(dir_ + "/fitted.c3d").value().take;
   ASSERT_EQ(fitted.tracks.size(), 7u);
@@ -116,7 +121,8 @@ TEST_F(PointToolTest, FitListsThemAndCarriesThemIntoTheResampledTake) {
 
   const ToolRun named = Mocap("fit " + take_ + " -o " + dir_ + "/one.json --marker LHipMoment");
   EXPECT_EQ(named.exit_code, 1);
-  EXPECT_NE(named.output.find("take.c3d: --marker: 'LHipMoment' is a moment, not a marker; fit fits markers"),
+  EXPECT_NE(named.output.find(
+                "take.c3d: --marker: 'LHipMoment' is a moment, not a marker; fit fits markers"),
             std::string::npos)
       << named.output;
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/one.json"));
@@ -124,12 +130,16 @@ TEST_F(PointToolTest, FitListsThemAndCarriesThemIntoTheResampledTake) {
 
 TEST_F(PointToolTest, EditMovesOnlyMarkersAndRefusesANamedMoment) {
   // A time scale of every marker lengthens the take: the other points are padded with gaps.
-  Write("all.json", R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 1.5, "range_s": [1.0, 2.0]}]})");
-  const ToolRun r = Mocap("edit " + take_ + " --edits " + dir_ + "/all.json -o " + dir_ + "/edited.c3d --report " + dir_ +
-                          "/edits_report.json");
+  Write(
+      "all.json",
+      R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 1.5, "range_s": [1.0, 2.0]}]})");
+  const ToolRun r = Mocap("edit " + take_ + " --edits " + dir_ + "/all.json -o " + dir_ +
+                          "/edited.c3d --report " + dir_ + "/edits_report.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("the points that are not markers (1 angle, 1 moment) are kept as read, padded with gaps"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find(
+          "the points that are not markers (1 angle, 1 moment) are kept as read, padded with gaps"),
+      std::string::npos)
       << r.output;
   const Take edited = ReadC3d(dir_ + "/edited.c3d").value().take;
   ASSERT_EQ(edited.tracks.size(), 7u);
@@ -146,13 +156,17 @@ TEST_F(PointToolTest, EditMovesOnlyMarkersAndRefusesANamedMoment) {
   std::ifstream report(dir_ + "/edits_report.json");
   EXPECT_EQ(nlohmann::json::parse(report)["non_marker_points"].size(), 2u);
 
-  Write("named.json", R"({"edits": [{"op": "spatial_translate", "markers": ["LASI", "LHipMoment"], "time_s": 1.5,
+  Write("named.json",
+        R"({"edits": [{"op": "spatial_translate", "markers": ["LASI", "LHipMoment"], "time_s": 1.5,
                           "delta_mm": [0, 0, 30], "range_s": [1.0, 2.0]}]})");
-  const ToolRun named = Mocap("edit " + take_ + " --edits " + dir_ + "/named.json -o " + dir_ + "/named.c3d");
+  const ToolRun named =
+      Mocap("edit " + take_ + " --edits " + dir_ + "/named.json -o " + dir_ + "/named.c3d");
   EXPECT_EQ(named.exit_code, 1);
-  EXPECT_NE(named.output.find("named.json: edit 0 (spatial_translate): 'LHipMoment' is a moment, not a marker; edits "
-                              "move markers"),
-            std::string::npos)
+  EXPECT_NE(
+      named.output.find(
+          "named.json: edit 0 (spatial_translate): 'LHipMoment' is a moment, not a marker; edits "
+          "move markers"),
+      std::string::npos)
       << named.output;
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/named.c3d"));
 }
@@ -160,7 +174,8 @@ TEST_F(PointToolTest, EditMovesOnlyMarkersAndRefusesANamedMoment) {
 TEST_F(PointToolTest, ResampleCarriesThemLinearlyInTime) {
   const ToolRun r = Mocap("resample " + take_ + " -o " + dir_ + "/240.c3d --rate 240");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("LHipMoment   moment (not a marker), linear in time"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("LHipMoment   moment (not a marker), linear in time"), std::string::npos)
+      << r.output;
   const Take out = ReadC3d(dir_ + "/240.c3d").value().take;
   ASSERT_EQ(out.tracks.size(), 7u);
   ASSERT_EQ(out.FrameCount(), 2 * 360 - 1);
@@ -189,9 +204,12 @@ TEST_F(PointToolTest, ResampleCarriesThemLinearlyInTime) {
   ExpectSameValues(*csv.FindTrack("LHipMoment"), m);
   EXPECT_EQ(csv.FindTrack("LHipMoment")->kind, PointKind::kMoment);  // the CSV's point_kind line
 
-  const ToolRun named = Mocap("resample " + take_ + " -o " + dir_ + "/named.c3d --marker LHipAngles");
+  const ToolRun named =
+      Mocap("resample " + take_ + " -o " + dir_ + "/named.c3d --marker LHipAngles");
   EXPECT_EQ(named.exit_code, 1);
-  EXPECT_NE(named.output.find("'LHipAngles' is an angle, not a marker; resample interpolates markers"), std::string::npos)
+  EXPECT_NE(
+      named.output.find("'LHipAngles' is an angle, not a marker; resample interpolates markers"),
+      std::string::npos)
       << named.output;
 }
 
@@ -199,9 +217,12 @@ TEST_F(PointToolTest, PlotDrawsOnlyMarkersAndListsTheOthers) {
   const ToolRun r = Mocap("plot " + take_ + " --out " + dir_ + "/plots --width 320");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream page_file(dir_ + "/plots/take.html");
-  const std::string page((std::istreambuf_iterator<char>(page_file)), std::istreambuf_iterator<char>());
+  const std::string page((std::istreambuf_iterator<char>(page_file)),
+                         std::istreambuf_iterator<char>());
   EXPECT_NE(page.find("<h2>Points that are not markers</h2>"), std::string::npos);
-  EXPECT_NE(page.find("<tr><td>LHipMoment</td><td>moment</td><td>360</td><td>0</td></tr>"), std::string::npos) << page;
+  EXPECT_NE(page.find("<tr><td>LHipMoment</td><td>moment</td><td>360</td><td>0</td></tr>"),
+            std::string::npos)
+      << page;
   EXPECT_NE(page.find("<p>5 markers, 360 frames"), std::string::npos);
   int pictures = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir_ + "/plots")) {
@@ -212,14 +233,16 @@ TEST_F(PointToolTest, PlotDrawsOnlyMarkersAndListsTheOthers) {
 
   const ToolRun named = Mocap("plot " + take_ + " --out " + dir_ + "/named --marker LHipMoment");
   EXPECT_EQ(named.exit_code, 1);
-  EXPECT_NE(named.output.find("'LHipMoment' is a moment, not a marker; the pictures draw markers"), std::string::npos)
+  EXPECT_NE(named.output.find("'LHipMoment' is a moment, not a marker; the pictures draw markers"),
+            std::string::npos)
       << named.output;
 }
 
 TEST_F(PointToolTest, ConvertKeepsThemThroughCsvAndWarnsForTrc) {
   const ToolRun csv = Mocap("convert " + take_ + " " + dir_ + "/take.csv");
   ASSERT_EQ(csv.exit_code, 0) << csv.output;
-  EXPECT_NE(csv.output.find("5 markers and 1 angle, 1 moment (kept as read)"), std::string::npos) << csv.output;
+  EXPECT_NE(csv.output.find("5 markers and 1 angle, 1 moment (kept as read)"), std::string::npos)
+      << csv.output;
   const ToolRun back = Mocap("convert " + dir_ + "/take.csv " + dir_ + "/back.c3d");
   ASSERT_EQ(back.exit_code, 0) << back.output;
   const Take again = ReadC3d(dir_ + "/back.c3d").value().take;
@@ -230,7 +253,8 @@ TEST_F(PointToolTest, ConvertKeepsThemThroughCsvAndWarnsForTrc) {
   }
   const ToolRun trc = Mocap("convert " + take_ + " " + dir_ + "/take.trc");
   ASSERT_EQ(trc.exit_code, 0) << trc.output;
-  EXPECT_NE(trc.output.find("2 points that are not markers ('LHipAngles' (angle), 'LHipMoment' (moment)) are written as "
+  EXPECT_NE(trc.output.find("2 points that are not markers ('LHipAngles' (angle), 'LHipMoment' "
+                            "(moment)) are written as "
                             "marker columns"),
             std::string::npos)
       << trc.output;
@@ -238,12 +262,14 @@ TEST_F(PointToolTest, ConvertKeepsThemThroughCsvAndWarnsForTrc) {
 
 TEST(PointToolRealFiles, InfoCountsPyCgm2ModelOutputsByKind) {
   MOCAP_NEED_CAPTURE_DATA();
-  const ToolRun r = Mocap("info --json " + testing::CapturePath("c3dorg_s00_Vicon_pyCGM2_Walking01.c3d"));
+  const ToolRun r =
+      Mocap("info --json " + testing::CapturePath("c3dorg_s00_Vicon_pyCGM2_Walking01.c3d"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["marker_count"], 108);
   EXPECT_EQ(j["non_marker_count"], 63);
-  EXPECT_EQ(j["non_marker_kinds"], nlohmann::json({{"angle", 24}, {"force", 14}, {"moment", 13}, {"power", 12}}));
+  EXPECT_EQ(j["non_marker_kinds"],
+            nlohmann::json({{"angle", 24}, {"force", 14}, {"moment", 13}, {"power", 12}}));
   EXPECT_EQ(j["markers"].size(), 108u);
   EXPECT_EQ(j["non_marker_points"].size(), 63u);
 }

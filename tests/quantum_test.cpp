@@ -1,10 +1,10 @@
 // Track::quantum_mm, the step in which a file stored a track's coordinates: |POINT:SCALE|
 // in mm for integer C3Ds and 0 for float ones; the step of the printed digits for TRC, CSV
 // and Vicon CSV; 0 for BVH. Hand-made files with known steps, and the real files.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
-
-#include <gtest/gtest.h>
 
 #include "capture_data.h"
 #include "internal/number_text.h"
@@ -37,18 +37,41 @@ int ReferenceExponent(const std::string& s) {
 TEST(Quantum, TheEightByteScanAgreesWithAPlainReading) {
   // Every spelling the readers meet: signs, integers, leading and trailing points, padding
   // zeros, exponents of both cases and signs, one to twenty characters.
-  std::vector<std::string> numbers = {"0", "-0", "120", "+5", "12.", ".5", "-.5", "1.500000", "596.881230", "-0.000",
-                                      "1e-3", "2.55e-2", "1.2E+2", "1.e5", "7E0", "-1.25e-07", "1234567.8", "0.12345678",
-                                      "12345678", "-1234567", "98765432.1000", "1.0000000000001"};
+  std::vector<std::string> numbers = {"0",
+                                      "-0",
+                                      "120",
+                                      "+5",
+                                      "12.",
+                                      ".5",
+                                      "-.5",
+                                      "1.500000",
+                                      "596.881230",
+                                      "-0.000",
+                                      "1e-3",
+                                      "2.55e-2",
+                                      "1.2E+2",
+                                      "1.e5",
+                                      "7E0",
+                                      "-1.25e-07",
+                                      "1234567.8",
+                                      "0.12345678",
+                                      "12345678",
+                                      "-1234567",
+                                      "98765432.1000",
+                                      "1.0000000000001"};
   uint64_t state = 12345;
   auto next = [&] { return state = state * 6364136223846793005ull + 1442695040888963407ull; };
   for (int i = 0; i < 20000; ++i) {
     std::string n = (next() >> 60) % 3 == 0 ? "-" : "";
-    const int whole = static_cast<int>((next() >> 59) % 9), decimals = static_cast<int>((next() >> 59) % 11);
+    const int whole = static_cast<int>((next() >> 59) % 9),
+              decimals = static_cast<int>((next() >> 59) % 11);
     for (int k = 0; k < std::max(1, whole); ++k) n += static_cast<char>('0' + (next() >> 60) % 10);
     if (decimals > 0 || (next() >> 63)) n += '.';
-    for (int k = 0; k < decimals; ++k) n += static_cast<char>('0' + ((next() >> 61) % 2 ? 0 : (next() >> 60) % 10));
-    if ((next() >> 60) % 4 == 0) n += std::string((next() >> 63) ? "e" : "E") + ((next() >> 63) ? "-" : "+") + std::to_string((next() >> 58) % 40);
+    for (int k = 0; k < decimals; ++k)
+      n += static_cast<char>('0' + ((next() >> 61) % 2 ? 0 : (next() >> 60) % 10));
+    if ((next() >> 60) % 4 == 0)
+      n += std::string((next() >> 63) ? "e" : "E") + ((next() >> 63) ? "-" : "+") +
+           std::to_string((next() >> 58) % 40);
     numbers.push_back(n);
   }
   for (const std::string& n : numbers) {
@@ -59,17 +82,22 @@ TEST(Quantum, TheEightByteScanAgreesWithAPlainReading) {
     // separator, after a line's end, and right after another number's point and digits.
     for (const std::string prefix : {"1.25\t", "\n", "9.87654", "12,\"", "."}) {
       const std::string text = prefix + n;
-      ASSERT_EQ(internal::LastDigitExponent(std::string_view(text).substr(prefix.size()), text.data()), expected)
+      ASSERT_EQ(
+          internal::LastDigitExponent(std::string_view(text).substr(prefix.size()), text.data()),
+          expected)
           << "'" << prefix << "' then " << n;
     }
   }
 }
 
 std::string TrcText(const std::string& units, const std::vector<std::string>& rows) {
-  std::string text = "PathFileType\t4\t(X/Y/Z)\tq.trc\n"
-                     "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n"
-                     "100\t100\t" + std::to_string(rows.size()) + "\t2\t" + units + "\t100\t1\t" + std::to_string(rows.size()) +
-                     "\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n";
+  std::string text =
+      "PathFileType\t4\t(X/Y/Z)\tq.trc\n"
+      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNu"
+      "mFrames\n"
+      "100\t100\t" +
+      std::to_string(rows.size()) + "\t2\t" + units + "\t100\t1\t" + std::to_string(rows.size()) +
+      "\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n";
   for (size_t i = 0; i < rows.size(); ++i) {
     text += std::to_string(i + 1) + "\t" + std::to_string(i * 0.01) + "\t" + rows[i] + "\n";
   }
@@ -77,17 +105,21 @@ std::string TrcText(const std::string& units, const std::vector<std::string>& ro
 }
 
 TEST(Quantum, TrcPrintedWithThreeDecimalsInMetresIsOneMillimetre) {
-  const Take take = ParseTrc(TrcText("m", {"1.234\t0.5\t-0.125\t1e-3\t2.55e-2\t3", "1.235\t0.501\t-0.126\t\t\t"}), "q.trc")
-                        .value()
-                        .take;
+  const Take take =
+      ParseTrc(TrcText("m", {"1.234\t0.5\t-0.125\t1e-3\t2.55e-2\t3", "1.235\t0.501\t-0.126\t\t\t"}),
+               "q.trc")
+          .value()
+          .take;
   EXPECT_EQ(take.tracks[0].quantum_mm, 1.0);  // 0.001 m
   // B: "2.55e-2" is 0.01 x 10^-2 = 1e-4 m, the smallest of its steps (1e-3, 1e-4, 1).
   EXPECT_DOUBLE_EQ(take.tracks[1].quantum_mm, 0.1);
   // Zeros that pad the decimals are not digits: six decimals of data rounded to three.
-  const Take padded = ParseTrc(TrcText("mm", {"1.500000\t2.250000\t3.125000\t1.000\t2.50e+1\t-0.000", "1.501000\t2\t3\t4\t5\t6"}),
-                               "q.trc")
-                          .value()
-                          .take;
+  const Take padded =
+      ParseTrc(TrcText("mm", {"1.500000\t2.250000\t3.125000\t1.000\t2.50e+1\t-0.000",
+                              "1.501000\t2\t3\t4\t5\t6"}),
+               "q.trc")
+          .value()
+          .take;
   EXPECT_EQ(padded.tracks[0].quantum_mm, 0.001);
   EXPECT_EQ(padded.tracks[1].quantum_mm, 1.0);  // 1.000, 2.5e+1 = 25, -0.000: whole mm
   const Take mm = ParseTrc(TrcText("mm", {"10\t20\t30\t1.5\t2\t3"}), "q.trc").value().take;
@@ -112,7 +144,8 @@ TEST(Quantum, CsvStepsFollowTheUnitsRead) {
   EXPECT_DOUBLE_EQ(in_cm.tracks[0].quantum_mm, 1e-4);
   EXPECT_EQ(in_cm.tracks[1].quantum_mm, 10.0);
   // The other spreadsheet layouts too, and quoted numbers.
-  const Take sheet = ParseCsv("Time,A_X,A_Y,A_Z\n0,\"0.25\",1,2\n0.01,0.5,1,2\n", "sheet.csv").value().take;
+  const Take sheet =
+      ParseCsv("Time,A_X,A_Y,A_Z\n0,\"0.25\",1,2\n0.01,0.5,1,2\n", "sheet.csv").value().take;
   EXPECT_EQ(sheet.tracks[0].quantum_mm, 0.01);
 }
 
@@ -181,13 +214,16 @@ TEST(QuantumRealFiles, EveryReaderGivesAFiniteStepOnWhichTheSamplesLie) {
     if (const std::string u = take.Property("units"); u == "m") unit_mm = 1000.0;
     if (const std::string u = take.Property("units"); u == "cm") unit_mm = 10.0;
     for (const Track& t : take.tracks) {
-      ASSERT_TRUE(std::isfinite(t.quantum_mm) && t.quantum_mm >= 0.0) << t.name << ": " << t.quantum_mm;
+      ASSERT_TRUE(std::isfinite(t.quantum_mm) && t.quantum_mm >= 0.0)
+          << t.name << ": " << t.quantum_mm;
       if (format == TakeFormat::kBvh) {
         EXPECT_EQ(t.quantum_mm, 0.0) << t.name;
         continue;
       }
       if (format == TakeFormat::kC3d) {
-        const double expected = take.c3d->float_storage ? 0.0 : std::abs(take.c3d->point_scale) * (t.IsMarker() ? unit_mm : 1.0);
+        const double expected = take.c3d->float_storage ? 0.0
+                                                        : std::abs(take.c3d->point_scale) *
+                                                              (t.IsMarker() ? unit_mm : 1.0);
         EXPECT_EQ(t.quantum_mm, expected) << t.name;
         continue;
       }
@@ -205,12 +241,15 @@ TEST(QuantumRealFiles, EveryReaderGivesAFiniteStepOnWhichTheSamplesLie) {
         if (!t.IsValid(i)) continue;
         for (int a = 0; a < 3; ++a) {
           const double steps = t.positions_mm(i, a) / t.quantum_mm;
-          ASSERT_NEAR(steps, std::round(steps), 1e-3 + 1e-12 * std::abs(steps)) << t.name << " row " << i;
+          ASSERT_NEAR(steps, std::round(steps), 1e-3 + 1e-12 * std::abs(steps))
+              << t.name << " row " << i;
           const double tens = steps / 10.0;
-          if (std::abs(tens - std::round(tens)) > 1e-3 + 1e-12 * std::abs(tens)) coarser_fails = true;
+          if (std::abs(tens - std::round(tens)) > 1e-3 + 1e-12 * std::abs(tens))
+            coarser_fails = true;
         }
       }
-      EXPECT_TRUE(coarser_fails) << t.name << ": every sample is a whole number of " << 10 * t.quantum_mm << " mm";
+      EXPECT_TRUE(coarser_fails) << t.name << ": every sample is a whole number of "
+                                 << 10 * t.quantum_mm << " mm";
     }
   }
   EXPECT_GE(files, 30);

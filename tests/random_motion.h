@@ -2,10 +2,10 @@
 // failure that shows it.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "mocap/motion/motion.h"
 
@@ -20,7 +20,8 @@ inline Motion RandomMotion(uint64_t seed) {
   const int k = 12;
   std::vector<Eigen::Vector3d> p(k + 1), tangent(k + 1);
   for (int i = 0; i <= k; ++i) {
-    p[static_cast<size_t>(i)] = Eigen::Vector3d(100.0 * i, 60.0 * unit(rng), 900 + 40.0 * unit(rng));
+    p[static_cast<size_t>(i)] =
+        Eigen::Vector3d(100.0 * i, 60.0 * unit(rng), 900 + 40.0 * unit(rng));
     tangent[static_cast<size_t>(i)] = Eigen::Vector3d(100.0, 50.0 * unit(rng), 30.0 * unit(rng));
   }
   std::vector<Bezier3> segments;

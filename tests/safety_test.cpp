@@ -488,9 +488,11 @@ TEST_F(SafetyTest, AbsurdRatesAreErrorsInAFewWords) {
   ExpectRefused("batch in -o out --config cfg.json", 2, {"cfg.json: 'rate_hz' is 1e+09"});
   Write(dir_ / "cfg.json", "{\"max_spike_rows\": 2.5}\n");
   ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2,
-                {"cfg.json: 'max_spike_rows' is 2.5; expected a whole number of rows from 0 (any run) to 1000"});
+                {"cfg.json: 'max_spike_rows' is 2.5; expected a whole number of rows from 0 (any "
+                 "run) to 1000"});
   Write(dir_ / "cfg.json", "{\"max_spike_rows\": 1e300}\n");
-  ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2, {"cfg.json: 'max_spike_rows' is 1e+300"});
+  ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2,
+                {"cfg.json: 'max_spike_rows' is 1e+300"});
   // Range errors print readable numbers, never DBL_MAX's 309 digits.
   const ToolRun r = Run("clean t.csv -o c.csv --tolerance-mm -1");
   EXPECT_EQ(r.exit_code, 2);

@@ -1,11 +1,11 @@
 // The bundled sample take: regenerating it gives the committed bytes, and it has the
-// properties the README promises (markers, rate, noise, gaps and spikes where listed).
+// properties docs/testing.md promises (markers, rate, noise, gaps and spikes where listed).
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/csv.h"
@@ -48,7 +48,9 @@ TEST(SampleTake, RegeneratingGivesTheCommittedFiles) {
   ASSERT_EQ(std::system(command.c_str()), 0);
   for (const char* f : {"sample_take.csv", "sample_take_truth.csv", "sample_take_defects.csv"}) {
     EXPECT_EQ(ReadFileToString(dir + "/" + f).value(), ReadFileToString(kData + "/" + f).value())
-        << f << " differs from its generator's output: run the generator (see README) and commit";
+        << f
+        << " differs from its generator's output: run the generator (see docs/testing.md) and "
+           "commit";
   }
 }
 
@@ -70,7 +72,8 @@ TEST(SampleTake, HasTheDescribedMotionNoiseGapsAndSpikes) {
     for (int i = 0; i < 1200; ++i) {
       bool gap = false, spike = false;
       for (const Defect& d : defects) {
-        if (d.marker == r.name && i >= d.first && i <= d.last) (d.kind == "gap" ? gap : spike) = true;
+        if (d.marker == r.name && i >= d.first && i <= d.last)
+          (d.kind == "gap" ? gap : spike) = true;
       }
       EXPECT_EQ(r.IsValid(i), !gap) << r.name << " frame " << i;
       if (gap) continue;
@@ -87,11 +90,13 @@ TEST(SampleTake, HasTheDescribedMotionNoiseGapsAndSpikes) {
   EXPECT_NEAR(std::sqrt(sum_sq / count), 0.5, 0.02);  // sigma per axis
   // LASI and RASI: a rigid pair 240 mm apart (to the 0.1 µm rounding).
   for (int i = 0; i < 1200; ++i) {
-    EXPECT_NEAR((truth.tracks[0].positions_mm.row(i) - truth.tracks[1].positions_mm.row(i)).norm(), 240.0, 2e-4);
+    EXPECT_NEAR((truth.tracks[0].positions_mm.row(i) - truth.tracks[1].positions_mm.row(i)).norm(),
+                240.0, 2e-4);
   }
   // RHAND stands still from 3 s to 5 s; TOOL stays on one line; FLOOR never moves.
   const Track& hand = *truth.FindTrack("RHAND");
-  for (int i = 360; i <= 600; ++i) EXPECT_LT((hand.positions_mm.row(i) - hand.positions_mm.row(480)).norm(), 1e-3);
+  for (int i = 360; i <= 600; ++i)
+    EXPECT_LT((hand.positions_mm.row(i) - hand.positions_mm.row(480)).norm(), 1e-3);
   EXPECT_GT((hand.positions_mm.row(0) - hand.positions_mm.row(360)).norm(), 100.0);
   const Track& tool = *truth.FindTrack("TOOL");
   const Eigen::RowVector3d dir = Eigen::RowVector3d(2, 1, 0.5).normalized();

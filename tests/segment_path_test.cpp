@@ -1,9 +1,9 @@
 #include "mocap/fit/segment_path.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace mocap {
 namespace {
@@ -24,8 +24,12 @@ Samples Make(int n, double sigma, uint64_t seed, Eigen::Vector3d (*f)(double)) {
   return s;
 }
 
-Eigen::Vector3d Walk(double t) { return {1300 * t, 400 * std::sin(0.785 * t), 950 + 25 * std::sin(11.3 * t)}; }
-Eigen::Vector3d Saw(double t) { return Eigen::Vector3d(2, 1, 0.5).normalized() * 250 * std::sin(M_PI * t); }
+Eigen::Vector3d Walk(double t) {
+  return {1300 * t, 400 * std::sin(0.785 * t), 950 + 25 * std::sin(11.3 * t)};
+}
+Eigen::Vector3d Saw(double t) {
+  return Eigen::Vector3d(2, 1, 0.5).normalized() * 250 * std::sin(M_PI * t);
+}
 
 TEST(SegmentPath, EverySampleWithinTheToleranceAtItsTrueDistance) {
   for (double sigma : {0.0, 0.5}) {
@@ -41,8 +45,11 @@ TEST(SegmentPath, EverySampleWithinTheToleranceAtItsTrueDistance) {
       EXPECT_GE((q - s.p.row(i).transpose()).norm(), r.distance_mm[k] - 1e-9);
       // The true distance: no point of the path is closer than the one found (up to 1 %).
       double closest = 1e300;
-      for (int seg = std::max(0, r.segment_of[k] - 1); seg <= std::min(r.path.SegmentCount() - 1, r.segment_of[k] + 1); ++seg) {
-        for (int j = 0; j <= 400; ++j) closest = std::min(closest, (r.path.segment(seg).Evaluate(j / 400.0) - s.p.row(i).transpose()).norm());
+      for (int seg = std::max(0, r.segment_of[k] - 1);
+           seg <= std::min(r.path.SegmentCount() - 1, r.segment_of[k] + 1); ++seg) {
+        for (int j = 0; j <= 400; ++j)
+          closest = std::min(
+              closest, (r.path.segment(seg).Evaluate(j / 400.0) - s.p.row(i).transpose()).norm());
       }
       EXPECT_LE(r.distance_mm[k], closest * 1.01 + 1e-3) << i;
     }

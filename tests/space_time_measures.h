@@ -11,12 +11,11 @@
 //   - against a known truth: |P(t_i) - truth_i| and the length of Q over the truth's.
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/fit/fit.h"
 
@@ -25,29 +24,31 @@ namespace mocap::testing {
 // Per row: valid in the track and not removed by the fit as an outlier.
 inline std::vector<char> KeptRows(const Track& track, const TrackFit& fit) {
   std::vector<char> kept(static_cast<size_t>(track.FrameCount()), 0);
-  for (int64_t i = 0; i < track.FrameCount(); ++i) kept[static_cast<size_t>(i)] = track.IsValid(i) ? 1 : 0;
+  for (int64_t i = 0; i < track.FrameCount(); ++i)
+    kept[static_cast<size_t>(i)] = track.IsValid(i) ? 1 : 0;
   for (int64_t r : fit.outliers) kept[static_cast<size_t>(r)] = 0;
   return kept;
 }
 
 struct LoopMeasure {
-  double worst_ratio = 0.0;   // largest speed ratio over the intervals considered
-  int64_t worst_row = -1;     // the captured row the worst interval starts in
+  double worst_ratio = 0.0;  // largest speed ratio over the intervals considered
+  int64_t worst_row = -1;    // the captured row the worst interval starts in
   double worst_speed_mm_s = 0.0;
   double worst_reference_mm_s = 0.0;
-  int64_t intervals = 0;      // output intervals considered
-  int64_t over = 0;           // of them, above `limit`
+  int64_t intervals = 0;  // output intervals considered
+  int64_t over = 0;       // of them, above `limit`
   // The guarantee's own bound: P within the tolerance of both samples of an interval must
   // cover at least |x_{i+1} - x_i| - 2 tolerance in it, so some output interval in it is at
   // least that fast. Where that speed over the reference is above `limit`, no motion that
   // keeps the guarantee meets the limit there.
-  double worst_bound = 0.0;     // largest such bound (a ratio, like worst_ratio)
-  int64_t bound_over = 0;       // output intervals in sample intervals whose bound is above `limit`
-  int64_t over_feasible = 0;    // output intervals above `limit` where the bound is not
+  double worst_bound = 0.0;   // largest such bound (a ratio, like worst_ratio)
+  int64_t bound_over = 0;     // output intervals in sample intervals whose bound is above `limit`
+  int64_t over_feasible = 0;  // output intervals above `limit` where the bound is not
 };
 
-inline LoopMeasure MeasureLoops(const Track& track, const TrackFit& fit, double rate_hz, double start_time_s,
-                                double limit = 1.5, int factor = 4, int window = 5, double floor_mm_s = 50.0) {
+inline LoopMeasure MeasureLoops(const Track& track, const TrackFit& fit, double rate_hz,
+                                double start_time_s, double limit = 1.5, int factor = 4,
+                                int window = 5, double floor_mm_s = 50.0) {
   LoopMeasure m;
   const int64_t n = track.FrameCount();
   if (n < 2) return m;
@@ -57,11 +58,13 @@ inline LoopMeasure MeasureLoops(const Track& track, const TrackFit& fit, double 
   std::vector<double> central(static_cast<size_t>(n), 0.0);
   for (int64_t i = 1; i + 1 < n; ++i) {
     if (ok(i - 1) && ok(i + 1)) {
-      central[static_cast<size_t>(i)] = (track.positions_mm.row(i + 1) - track.positions_mm.row(i - 1)).norm() * rate_hz / 2.0;
+      central[static_cast<size_t>(i)] =
+          (track.positions_mm.row(i + 1) - track.positions_mm.row(i - 1)).norm() * rate_hz / 2.0;
     }
   }
   const double out_rate = factor * rate_hz;
-  const Eigen::MatrixX3d p = ResampleFit(fit, FrameTimes{start_time_s, out_rate, factor * (n - 1) + 1});
+  const Eigen::MatrixX3d p =
+      ResampleFit(fit, FrameTimes{start_time_s, out_rate, factor * (n - 1) + 1});
   for (int64_t i = 0; i + 1 < n; ++i) {
     // The interval and the samples on either side kept: the central differences at both
     // its ends are measured, and it bridges nothing.
@@ -71,7 +74,9 @@ inline LoopMeasure MeasureLoops(const Track& track, const TrackFit& fit, double 
       reference = std::max(reference, central[static_cast<size_t>(k)]);
     }
     const double bound =
-        std::max(0.0, (track.positions_mm.row(i + 1) - track.positions_mm.row(i)).norm() - 2.0 * fit.tolerance_mm) * rate_hz / reference;
+        std::max(0.0, (track.positions_mm.row(i + 1) - track.positions_mm.row(i)).norm() -
+                          2.0 * fit.tolerance_mm) *
+        rate_hz / reference;
     m.worst_bound = std::max(m.worst_bound, bound);
     for (int64_t j = factor * i; j < factor * (i + 1); ++j) {
       if (!p.row(j).allFinite() || !p.row(j + 1).allFinite()) continue;
@@ -95,14 +100,16 @@ inline LoopMeasure MeasureLoops(const Track& track, const TrackFit& fit, double 
 struct SpaceTimeMeasure {
   double max_mm = 0.0;  // largest |P(t_i) - x_i| over the kept samples
   int64_t worst_row = -1;
-  int64_t over = 0;     // kept samples further than the fit's tolerance
+  int64_t over = 0;  // kept samples further than the fit's tolerance
   int64_t kept = 0;
 };
 
-inline SpaceTimeMeasure MeasureSpaceTime(const Track& track, const TrackFit& fit, double rate_hz, double start_time_s) {
+inline SpaceTimeMeasure MeasureSpaceTime(const Track& track, const TrackFit& fit, double rate_hz,
+                                         double start_time_s) {
   SpaceTimeMeasure m;
   const std::vector<char> kept = KeptRows(track, fit);
-  const Eigen::MatrixX3d p = ResampleFit(fit, FrameTimes{start_time_s, rate_hz, track.FrameCount()});
+  const Eigen::MatrixX3d p =
+      ResampleFit(fit, FrameTimes{start_time_s, rate_hz, track.FrameCount()});
   for (int64_t i = 0; i < track.FrameCount(); ++i) {
     if (!kept[static_cast<size_t>(i)] || !p.row(i).allFinite()) continue;
     ++m.kept;
@@ -115,13 +122,14 @@ inline SpaceTimeMeasure MeasureSpaceTime(const Track& track, const TrackFit& fit
 
 // The fit against a known truth (one row per row of the fitted track).
 struct TruthMeasure {
-  double max_mm = 0.0;        // largest |P(t_i) - truth_i|
+  double max_mm = 0.0;  // largest |P(t_i) - truth_i|
   int64_t worst_row = -1;
   double length_ratio = 0.0;  // length of Q (all pieces) over `true_length_mm`
 };
 
-inline TruthMeasure MeasureAgainstTruth(const TrackFit& fit, const Eigen::MatrixX3d& truth, double rate_hz,
-                                        double start_time_s, double true_length_mm) {
+inline TruthMeasure MeasureAgainstTruth(const TrackFit& fit, const Eigen::MatrixX3d& truth,
+                                        double rate_hz, double start_time_s,
+                                        double true_length_mm) {
   TruthMeasure m;
   const Eigen::MatrixX3d p = ResampleFit(fit, FrameTimes{start_time_s, rate_hz, truth.rows()});
   for (Eigen::Index i = 0; i < truth.rows(); ++i) {

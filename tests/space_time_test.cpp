@@ -6,17 +6,16 @@
 // (sigma 0.5 mm) at 1 mm, 2 mm and the automatic tolerance: P(t_i) close to the truth and
 // Q as long as the true path. And the same through `mocap fit --resampled` and an empty
 // `mocap edit`.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "capture_data.h"
 #include "generated_tracks.h"
@@ -57,7 +56,8 @@ std::vector<std::string> MarkerFiles() {
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(testing::CaptureDir())) {
     const std::string ext = e.path().extension().string();
-    if (ext == ".c3d" || ext == ".trc" || ext == ".csv") files.push_back(e.path().filename().string());
+    if (ext == ".c3d" || ext == ".trc" || ext == ".csv")
+      files.push_back(e.path().filename().string());
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -83,21 +83,24 @@ TEST(SpaceTimeRealFiles, NoLoopsBetweenSamplesAndEveryKeptSampleNearItsPosition)
       Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame);
       ASSERT_TRUE(fit.ok()) << fit.status().ToString();
       ++tracks;
-      const LoopMeasure loops = testing::MeasureLoops(track, *fit, take.frame_rate_hz, take.StartTime(), kIssueLimit);
+      const LoopMeasure loops =
+          testing::MeasureLoops(track, *fit, take.frame_rate_hz, take.StartTime(), kIssueLimit);
       intervals += loops.intervals;
       over += loops.over;
       over_feasible += loops.over_feasible;
       bound_over += loops.bound_over;
       worst_bound = std::max(worst_bound, loops.worst_bound);
       if (loops.worst_ratio > worst.worst_ratio) worst = loops;
-      EXPECT_LE(loops.worst_ratio, kLoopLimit) << "row " << loops.worst_row << ": " << loops.worst_speed_mm_s << " mm/s where the samples move at "
-                                               << loops.worst_reference_mm_s << " mm/s";
+      EXPECT_LE(loops.worst_ratio, kLoopLimit)
+          << "row " << loops.worst_row << ": " << loops.worst_speed_mm_s
+          << " mm/s where the samples move at " << loops.worst_reference_mm_s << " mm/s";
       // Q between consecutive samples: the rule holds (to the reprojection of the samples
       // after the fit, which moves their parameters a little).
       EXPECT_LE(fit->max_arc_ratio, 2.5);
       // The guarantee on the motion: measured here as the user sees it (P resampled at the
       // input's frames) and as the fit reports it.
-      const SpaceTimeMeasure st = testing::MeasureSpaceTime(track, *fit, take.frame_rate_hz, take.StartTime());
+      const SpaceTimeMeasure st =
+          testing::MeasureSpaceTime(track, *fit, take.frame_rate_hz, take.StartTime());
       EXPECT_EQ(st.over, fit->space_time_misses);
       EXPECT_NEAR(st.max_mm, fit->max_space_time_error_mm, 1e-6);
       EXPECT_FALSE(fit->low_tolerance) << "the automatic tolerance is at least 4 sigmas";
@@ -110,26 +113,34 @@ TEST(SpaceTimeRealFiles, NoLoopsBetweenSamplesAndEveryKeptSampleNearItsPosition)
     all_kept += kept;
     all_misses += misses;
     EXPECT_LE(static_cast<double>(over), kOverShare * static_cast<double>(intervals));
-    EXPECT_LE(static_cast<double>(over_feasible), kOverFeasibleShare * static_cast<double>(intervals));
+    EXPECT_LE(static_cast<double>(over_feasible),
+              kOverFeasibleShare * static_cast<double>(intervals));
     // Where S cannot be kept non-decreasing and reach every sample on this Q (samples that
     // run backwards along it by more than the tolerance), a few samples stay beyond it.
     EXPECT_LE(misses, 5) << "of " << kept << " kept samples";
     EXPECT_LE(worst_miss, 2.0) << "times the tolerance";
-    std::printf("%-44s loops: worst %.2f (row %lld), %lld of %lld intervals above %.1f, %lld where the guarantee allows %.1f "
-                "(it forces more on %lld; its largest bound %.2f) | beyond the tolerance: %lld of %lld (worst %.2f tolerances)\n",
-                file.c_str(), worst.worst_ratio, static_cast<long long>(worst.worst_row), static_cast<long long>(over),
-                static_cast<long long>(intervals), kIssueLimit, static_cast<long long>(over_feasible), kIssueLimit,
-                static_cast<long long>(bound_over), worst_bound, static_cast<long long>(misses), static_cast<long long>(kept), worst_miss);
+    std::printf(
+        "%-44s loops: worst %.2f (row %lld), %lld of %lld intervals above %.1f, %lld where the "
+        "guarantee allows %.1f "
+        "(it forces more on %lld; its largest bound %.2f) | beyond the tolerance: %lld of %lld "
+        "(worst %.2f tolerances)\n",
+        file.c_str(), worst.worst_ratio, static_cast<long long>(worst.worst_row),
+        static_cast<long long>(over), static_cast<long long>(intervals), kIssueLimit,
+        static_cast<long long>(over_feasible), kIssueLimit, static_cast<long long>(bound_over),
+        worst_bound, static_cast<long long>(misses), static_cast<long long>(kept), worst_miss);
     all_intervals += intervals;
     all_over += over;
     all_over_feasible += over_feasible;
     all_bound_over += bound_over;
     all_worst_bound = std::max(all_worst_bound, worst_bound);
   }
-  std::printf("all files: %lld of %lld intervals above %.1f; %lld of them where the guarantee allows %.1f; on %lld the "
-              "guarantee forces more (largest bound %.2f)\n",
-              static_cast<long long>(all_over), static_cast<long long>(all_intervals), kIssueLimit,
-              static_cast<long long>(all_over_feasible), kIssueLimit, static_cast<long long>(all_bound_over), all_worst_bound);
+  std::printf(
+      "all files: %lld of %lld intervals above %.1f; %lld of them where the guarantee allows %.1f; "
+      "on %lld the "
+      "guarantee forces more (largest bound %.2f)\n",
+      static_cast<long long>(all_over), static_cast<long long>(all_intervals), kIssueLimit,
+      static_cast<long long>(all_over_feasible), kIssueLimit,
+      static_cast<long long>(all_bound_over), all_worst_bound);
   // The issue's limit cannot be met everywhere while every kept sample stays within the
   // tolerance of P: on some files the samples alone force more (zigzags of more than two
   // tolerances between consecutive samples where the central differences are slow).
@@ -170,17 +181,22 @@ TEST_P(SpaceTimeWalk, PositionsNearTheTruthAndNoLongerPath) {
     o.tolerance_mm = c.tolerance_mm;
     const TrackFit fit = FitTrack(g.noisy, 120.0, 0, o).value();
     const double length = TrueLength(TrackKind::kWalk, (g.noisy.FrameCount() - 1) / 120.0);
-    const testing::TruthMeasure truth = testing::MeasureAgainstTruth(fit, g.truth.positions_mm, 120.0, 0.0, length);
+    const testing::TruthMeasure truth =
+        testing::MeasureAgainstTruth(fit, g.truth.positions_mm, 120.0, 0.0, length);
     EXPECT_LE(truth.max_mm, c.truth_limit_mm) << "row " << truth.worst_row;
     EXPECT_NEAR(truth.length_ratio, 1.0, 0.02);
     const SpaceTimeMeasure st = testing::MeasureSpaceTime(g.noisy, fit, 120.0, 0.0);
     EXPECT_EQ(st.over, 0) << "worst " << st.max_mm << " mm at row " << st.worst_row;
     EXPECT_EQ(fit.space_time_misses, 0);
-    EXPECT_EQ(fit.low_tolerance, c.tolerance_mm > 0 && c.tolerance_mm < 1.5) << "3 sigmas are 1.5 mm";
+    EXPECT_EQ(fit.low_tolerance, c.tolerance_mm > 0 && c.tolerance_mm < 1.5)
+        << "3 sigmas are 1.5 mm";
     const LoopMeasure loops = testing::MeasureLoops(g.noisy, fit, 120.0, 0.0);
     EXPECT_LE(loops.worst_ratio, 2.0) << "row " << loops.worst_row;
-    std::printf("walk seed %llu tolerance %.2f mm: P(t_i) at most %.2f mm from the truth, Q %.4f times its length, loops %.2f\n",
-                static_cast<unsigned long long>(seed), fit.tolerance_mm, truth.max_mm, truth.length_ratio, loops.worst_ratio);
+    std::printf(
+        "walk seed %llu tolerance %.2f mm: P(t_i) at most %.2f mm from the truth, Q %.4f times its "
+        "length, loops %.2f\n",
+        static_cast<unsigned long long>(seed), fit.tolerance_mm, truth.max_mm, truth.length_ratio,
+        loops.worst_ratio);
   }
 }
 
@@ -189,10 +205,13 @@ TEST_P(SpaceTimeWalk, PositionsNearTheTruthAndNoLongerPath) {
 // the truth), and the Q fitted to the samples leaned towards their smoothing is kept
 // (FitOptions::lean_fraction; 1.37 and 1.65 mm).
 INSTANTIATE_TEST_SUITE_P(Tolerances, SpaceTimeWalk,
-                         ::testing::Values(WalkCase{1.0, 2.0}, WalkCase{2.0, 2.0}, WalkCase{0.0, 2.0}),
+                         ::testing::Values(WalkCase{1.0, 2.0}, WalkCase{2.0, 2.0},
+                                           WalkCase{0.0, 2.0}),
                          [](const auto& info) {
-                           return info.param.tolerance_mm > 0 ? std::to_string(static_cast<int>(info.param.tolerance_mm)) + "mm"
-                                                              : std::string("automatic");
+                           return info.param.tolerance_mm > 0
+                                      ? std::to_string(static_cast<int>(info.param.tolerance_mm)) +
+                                            "mm"
+                                      : std::string("automatic");
                          });
 
 // The leaned Q (FitOptions::lean_fraction) against Q through the samples themselves, at a
@@ -210,21 +229,27 @@ TEST(SpaceTimeLean, AtATightToleranceTheLeanedPathIsNearerTheTruth) {
   const TrackFit b = FitTrack(g.noisy, 120.0, 0, plain).value();
   for (const TrackFit* f : {&a, &b}) {
     EXPECT_EQ(testing::MeasureSpaceTime(g.noisy, *f, 120.0, 0.0).over, 0);
-    for (Eigen::Index i = 0; i < f->residual_mm.size(); ++i) ASSERT_LE(f->residual_mm[i], 1.0 + 1e-9) << i;
+    for (Eigen::Index i = 0; i < f->residual_mm.size(); ++i)
+      ASSERT_LE(f->residual_mm[i], 1.0 + 1e-9) << i;
   }
-  const testing::TruthMeasure ta = testing::MeasureAgainstTruth(a, g.truth.positions_mm, 120.0, 0.0, length);
-  const testing::TruthMeasure tb = testing::MeasureAgainstTruth(b, g.truth.positions_mm, 120.0, 0.0, length);
+  const testing::TruthMeasure ta =
+      testing::MeasureAgainstTruth(a, g.truth.positions_mm, 120.0, 0.0, length);
+  const testing::TruthMeasure tb =
+      testing::MeasureAgainstTruth(b, g.truth.positions_mm, 120.0, 0.0, length);
   EXPECT_LT(ta.length_ratio, tb.length_ratio - 0.003);
   EXPECT_LT(ta.max_mm, tb.max_mm - 0.2);
-  std::printf("walk at 1 mm: leaned P(t_i) at most %.2f mm from the truth, Q %.4f times its length; through the samples %.2f mm, %.4f\n",
-              ta.max_mm, ta.length_ratio, tb.max_mm, tb.length_ratio);
+  std::printf(
+      "walk at 1 mm: leaned P(t_i) at most %.2f mm from the truth, Q %.4f times its length; "
+      "through the samples %.2f mm, %.4f\n",
+      ta.max_mm, ta.length_ratio, tb.max_mm, tb.length_ratio);
 
   const GeneratedTrack still = Generate(TrackKind::kStationaryThenMoving, 20.0, 120.0, 0.5, 2);
   FitOptions two;
   two.tolerance_mm = 2.0;
   FitOptions two_plain = two;
   two_plain.lean_fraction = 0.0;
-  EXPECT_EQ(FitTrack(still.noisy, 120.0, 0, two).value().segments, FitTrack(still.noisy, 120.0, 0, two_plain).value().segments)
+  EXPECT_EQ(FitTrack(still.noisy, 120.0, 0, two).value().segments,
+            FitTrack(still.noisy, 120.0, 0, two_plain).value().segments)
       << "at 4 sigmas Q need not follow the noise: the plain fit is kept";
 
   for (double bad : {-0.1, 0.96, std::nan("")}) {
@@ -239,7 +264,8 @@ TEST(SpaceTimeLean, AtATightToleranceTheLeanedPathIsNearerTheTruth) {
 
 // The other generated kinds at a tolerance the jitter allows: the guarantee holds exactly.
 TEST(SpaceTimeGenerated, EveryKindKeepsEverySampleNearItsPositionAtTwoMillimetres) {
-  for (TrackKind kind : {TrackKind::kReciprocating, TrackKind::kStationaryThenMoving, TrackKind::kSharpTurns}) {
+  for (TrackKind kind :
+       {TrackKind::kReciprocating, TrackKind::kStationaryThenMoving, TrackKind::kSharpTurns}) {
     SCOPED_TRACE(testing::KindName(kind));
     const GeneratedTrack g = Generate(kind, 20.0, 120.0, 0.5, 3);
     for (double tolerance : {2.0, 0.0}) {
@@ -247,9 +273,12 @@ TEST(SpaceTimeGenerated, EveryKindKeepsEverySampleNearItsPositionAtTwoMillimetre
       o.tolerance_mm = tolerance;
       const TrackFit fit = FitTrack(g.noisy, 120.0, 0, o).value();
       const SpaceTimeMeasure st = testing::MeasureSpaceTime(g.noisy, fit, 120.0, 0.0);
-      EXPECT_LE(st.over, 1) << tolerance << ": worst " << st.max_mm << " mm at row " << st.worst_row;
+      EXPECT_LE(st.over, 1) << tolerance << ": worst " << st.max_mm << " mm at row "
+                            << st.worst_row;
       const double length = TrueLength(kind, (g.noisy.FrameCount() - 1) / 120.0);
-      EXPECT_NEAR(testing::MeasureAgainstTruth(fit, g.truth.positions_mm, 120.0, 0.0, length).length_ratio, 1.0, 0.01);
+      EXPECT_NEAR(
+          testing::MeasureAgainstTruth(fit, g.truth.positions_mm, 120.0, 0.0, length).length_ratio,
+          1.0, 0.01);
     }
   }
 }
@@ -267,8 +296,10 @@ TEST(SpaceTimeGenerated, ATooFineToleranceIsFlaggedAndMakesNoTangle) {
   const SpaceTimeMeasure st = testing::MeasureSpaceTime(g.noisy, fit, 120.0, 0.0);
   EXPECT_EQ(st.over, fit.space_time_misses);
   EXPECT_LT(st.over, st.kept / 100);
-  const double length = TrueLength(TrackKind::kStationaryThenMoving, (g.noisy.FrameCount() - 1) / 120.0);
-  const testing::TruthMeasure truth = testing::MeasureAgainstTruth(fit, g.truth.positions_mm, 120.0, 0.0, length);
+  const double length =
+      TrueLength(TrackKind::kStationaryThenMoving, (g.noisy.FrameCount() - 1) / 120.0);
+  const testing::TruthMeasure truth =
+      testing::MeasureAgainstTruth(fit, g.truth.positions_mm, 120.0, 0.0, length);
   EXPECT_LT(truth.length_ratio, 1.05);
   EXPECT_LT(truth.max_mm, 2.5);
   EXPECT_LE(fit.max_arc_ratio, 2.0);
@@ -291,21 +322,26 @@ TEST(SpaceTimeLongTake, TenMinutesAtOneKilohertz) {
   // samples beyond the tolerance (13 before), where S cannot reach them without running
   // backwards. At 1 mm (under 3 sigma) Q still follows the noise between samples (18 % too
   // long): 1 mm is left out.
-  for (const Case& c : {Case{2.0, true, 2.0, 20}, Case{0.0, true, 2.0, 0}, Case{0.0, false, 2.0, 0}}) {
+  for (const Case& c :
+       {Case{2.0, true, 2.0, 20}, Case{0.0, true, 2.0, 0}, Case{0.0, false, 2.0, 0}}) {
     SCOPED_TRACE(c.tolerance_mm);
     SCOPED_TRACE(c.refine ? "refined" : "--no-refine");
     FitOptions o;
     o.tolerance_mm = c.tolerance_mm;
     o.refine_path = c.refine;
     const TrackFit fit = FitTrack(g.noisy, 1000.0, 0, o).value();
-    const testing::TruthMeasure truth = testing::MeasureAgainstTruth(fit, g.truth.positions_mm, 1000.0, 0.0, length);
+    const testing::TruthMeasure truth =
+        testing::MeasureAgainstTruth(fit, g.truth.positions_mm, 1000.0, 0.0, length);
     EXPECT_LE(truth.max_mm, c.truth_limit_mm) << "row " << truth.worst_row;
     EXPECT_NEAR(truth.length_ratio, 1.0, 0.02);
     const SpaceTimeMeasure st = testing::MeasureSpaceTime(g.noisy, fit, 1000.0, 0.0);
     EXPECT_EQ(st.over, fit.space_time_misses);
     EXPECT_LE(st.over, c.misses_per_million * st.kept / 1000000) << "worst " << st.max_mm << " mm";
-    std::printf("1000 Hz walk, tolerance %.2f mm%s: P(t_i) at most %.2f mm from the truth, Q %.4f times its length, %lld samples beyond the tolerance\n",
-                fit.tolerance_mm, c.refine ? "" : " (no refinement)", truth.max_mm, truth.length_ratio, static_cast<long long>(st.over));
+    std::printf(
+        "1000 Hz walk, tolerance %.2f mm%s: P(t_i) at most %.2f mm from the truth, Q %.4f times "
+        "its length, %lld samples beyond the tolerance\n",
+        fit.tolerance_mm, c.refine ? "" : " (no refinement)", truth.max_mm, truth.length_ratio,
+        static_cast<long long>(st.over));
   }
 }
 
@@ -317,12 +353,15 @@ TEST(SpaceTimeTool, FitResampledAndEmptyEditKeepTheGuarantee) {
   const std::string dir = ::testing::TempDir() + "/space_time_test_" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   { std::ofstream(dir + "/empty.json") << R"({"edits": []})"; }
-  for (const std::string file : {"c3dorg_s01_Eb015pi.c3d", "opensim_walking5.c3d", "btk_Knee.trc"}) {
+  for (const std::string file :
+       {"c3dorg_s01_Eb015pi.c3d", "opensim_walking5.c3d", "btk_Knee.trc"}) {
     SCOPED_TRACE(file);
     const std::string in = testing::CapturePath(file);
-    const testing::ToolRun fit = testing::Mocap("fit " + in + " -o " + dir + "/fit.json --resampled " + dir + "/fit.csv");
+    const testing::ToolRun fit =
+        testing::Mocap("fit " + in + " -o " + dir + "/fit.json --resampled " + dir + "/fit.csv");
     ASSERT_EQ(fit.exit_code, 0) << fit.output;
-    const testing::ToolRun edit = testing::Mocap("edit " + in + " --edits " + dir + "/empty.json -o " + dir + "/edit.csv");
+    const testing::ToolRun edit =
+        testing::Mocap("edit " + in + " --edits " + dir + "/empty.json -o " + dir + "/edit.csv");
     ASSERT_EQ(edit.exit_code, 0) << edit.output;
     nlohmann::json j;
     std::ifstream(dir + "/fit.json") >> j;
@@ -345,7 +384,8 @@ TEST(SpaceTimeTool, FitResampledAndEmptyEditKeepTheGuarantee) {
         for (int64_t i = 0; i < take.FrameCount(); ++i) {
           if (!kept[static_cast<size_t>(i)] || !p->IsValid(i)) continue;
           // The text files round to a micrometre or so.
-          if ((p->positions_mm.row(i) - track->positions_mm.row(i)).norm() > tolerance + 1e-3) ++over;
+          if ((p->positions_mm.row(i) - track->positions_mm.row(i)).norm() > tolerance + 1e-3)
+            ++over;
         }
         EXPECT_LE(over, marker["space_time"]["misses"].get<int64_t>()) << name;
         EXPECT_LE(over, 2) << name;

@@ -1,5 +1,7 @@
 // FindSpikes (mocap/fit/fit.h): what a spike is and what it is not, on hand-made tracks and
 // on the real capture files (spikes punched into valid stretches, the originals kept).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,8 +9,6 @@
 #include <set>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "capture_data.h"
 #include "fill_harness.h"
@@ -131,13 +131,16 @@ TEST(FindSpikes, FindsSpikesPunchedIntoEveryRealFileAndLittleElse) {
       flagged += static_cast<int64_t>(already.size());
       Track t = original;
       std::set<int64_t> mine;
-      for (int64_t r = 10 + static_cast<int64_t>(rng() % 20); r + 10 < t.FrameCount(); r += 25 + static_cast<int64_t>(rng() % 20)) {
+      for (int64_t r = 10 + static_cast<int64_t>(rng() % 20); r + 10 < t.FrameCount();
+           r += 25 + static_cast<int64_t>(rng() % 20)) {
         bool clear = true;
-        for (int64_t k = r - 4; k <= r + 4 && clear; ++k) clear = t.IsValid(k) && already.count(k) == 0;
+        for (int64_t k = r - 4; k <= r + 4 && clear; ++k)
+          clear = t.IsValid(k) && already.count(k) == 0;
         if (!clear) continue;
         std::normal_distribution<double> g(0.0, 1.0);
         const Eigen::Vector3d dir = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
-        const double size = std::max(2.0 * before.threshold_mm, 5.0) * (1.0 + 4.0 * std::uniform_real_distribution<double>()(rng));
+        const double size = std::max(2.0 * before.threshold_mm, 5.0) *
+                            (1.0 + 4.0 * std::uniform_real_distribution<double>()(rng));
         t.positions_mm.row(r) += size * dir.transpose();
         mine.insert(r);
       }
@@ -152,11 +155,13 @@ TEST(FindSpikes, FindsSpikesPunchedIntoEveryRealFileAndLittleElse) {
       punched += static_cast<int64_t>(mine.size());
     }
   }
-  std::printf("real files: %lld of %lld punched spikes found (%.1f %%), %lld other rows flagged with them; "
-              "%lld of %lld samples flagged as they are\n",
-              static_cast<long long>(found), static_cast<long long>(punched), 100.0 * static_cast<double>(found) / static_cast<double>(punched),
-              static_cast<long long>(collateral), static_cast<long long>(flagged),
-              static_cast<long long>(samples));
+  std::printf(
+      "real files: %lld of %lld punched spikes found (%.1f %%), %lld other rows flagged with them; "
+      "%lld of %lld samples flagged as they are\n",
+      static_cast<long long>(found), static_cast<long long>(punched),
+      100.0 * static_cast<double>(found) / static_cast<double>(punched),
+      static_cast<long long>(collateral), static_cast<long long>(flagged),
+      static_cast<long long>(samples));
   ASSERT_GT(punched, 5000);
   EXPECT_GE(static_cast<double>(found), 0.9 * static_cast<double>(punched));
   EXPECT_LE(static_cast<double>(collateral), 0.03 * static_cast<double>(punched));

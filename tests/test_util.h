@@ -2,11 +2,10 @@
 // distributions, whose output differs between standard libraries) and random curves.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/curve/piecewise_bezier.h"
 
@@ -18,7 +17,8 @@ class Rng {
   double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }  // [0, 1)
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
   Eigen::Vector3d Point(double half_width) {
-    return {Uniform(-half_width, half_width), Uniform(-half_width, half_width), Uniform(-half_width, half_width)};
+    return {Uniform(-half_width, half_width), Uniform(-half_width, half_width),
+            Uniform(-half_width, half_width)};
   }
 
  private:

@@ -1,23 +1,21 @@
 // The mocap program as a user runs it: exit codes, messages, and files written (or not).
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-
-#include <gtest/gtest.h>
-
 #include "capture_data.h"
-#include "tool_runner.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/c3d.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
+#include "tool_runner.h"
 
 namespace mocap {
 namespace {
@@ -29,7 +27,8 @@ using testing::ToolRun;
 class ToolTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = ::testing::TempDir() + "/tool_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = ::testing::TempDir() + "/tool_test_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
@@ -40,7 +39,8 @@ class ToolTest : public ::testing::Test {
 TEST_F(ToolTest, ResampleUpsamplesTheSampleTake) {
   const ToolRun r = Mocap("resample " + sample_ + " -o " + dir_ + "/out.csv --rate 240");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("1200 frames at 120 Hz -> 2399 frames at 240 Hz"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1200 frames at 120 Hz -> 2399 frames at 240 Hz"), std::string::npos)
+      << r.output;
   const Take in = ReadCsv(sample_).value().take;
   const Take out = ReadCsv(dir_ + "/out.csv").value().take;
   EXPECT_EQ(out.frame_rate_hz, 240.0);
@@ -48,16 +48,19 @@ TEST_F(ToolTest, ResampleUpsamplesTheSampleTake) {
   for (size_t k = 0; k < in.tracks.size(); ++k) {
     for (int i = 0; i < in.FrameCount(); ++i) {
       // Every other output frame is an input frame: the same point, or a gap where it was one.
-      ASSERT_EQ(out.tracks[k].IsValid(2 * i), in.tracks[k].IsValid(i)) << in.tracks[k].name << " " << i;
+      ASSERT_EQ(out.tracks[k].IsValid(2 * i), in.tracks[k].IsValid(i))
+          << in.tracks[k].name << " " << i;
       if (in.tracks[k].IsValid(i)) {
-        EXPECT_LT((out.tracks[k].positions_mm.row(2 * i) - in.tracks[k].positions_mm.row(i)).norm(), 1e-6);
+        EXPECT_LT((out.tracks[k].positions_mm.row(2 * i) - in.tracks[k].positions_mm.row(i)).norm(),
+                  1e-6);
       }
     }
   }
 }
 
 TEST_F(ToolTest, ResampleSelectsMarkers) {
-  const ToolRun r = Mocap("resample " + sample_ + " -o " + dir_ + "/two.csv --marker TOOL --marker FLOOR");
+  const ToolRun r =
+      Mocap("resample " + sample_ + " -o " + dir_ + "/two.csv --marker TOOL --marker FLOOR");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Take out = ReadCsv(dir_ + "/two.csv").value().take;
   ASSERT_EQ(out.tracks.size(), 2u);
@@ -83,19 +86,23 @@ TEST_F(ToolTest, BadInputFailsWithAMessageAndWritesNothing) {
 
   const ToolRun format = Mocap("resample " + sample_ + " -o " + dir_ + "/out.xyz");
   EXPECT_EQ(format.exit_code, 1);
-  EXPECT_NE(format.output.find("cannot tell the format from the extension '.xyz'"), std::string::npos) << format.output;
+  EXPECT_NE(format.output.find("cannot tell the format from the extension '.xyz'"),
+            std::string::npos)
+      << format.output;
 }
 
 TEST_F(ToolTest, InfoDescribesATakeInTextAndJson) {
   const ToolRun text = Mocap("info " + sample_);
   ASSERT_EQ(text.exit_code, 0) << text.output;
-  EXPECT_NE(text.output.find("CSV take, 5 markers, 1200 frames (0-1199) at 120 Hz, 10.000 s, units mm"),
-            std::string::npos) << text.output;
+  EXPECT_NE(
+      text.output.find("CSV take, 5 markers, 1200 frames (0-1199) at 120 Hz, 10.000 s, units mm"),
+      std::string::npos)
+      << text.output;
   const ToolRun json = Mocap("info --json " + sample_);
   ASSERT_EQ(json.exit_code, 0) << json.output;
-  for (const char* field : {"\"format\": \"CSV\"", "\"frame_rate_hz\": 120.0", "\"frame_count\": 1200",
-                            "\"marker_count\": 5", "\"name\": \"RHAND\"", "\"longest_gap_frames\": 90",
-                            "\"analog_channels\": 0"}) {
+  for (const char* field : {"\"format\": \"CSV\"", "\"frame_rate_hz\": 120.0",
+                            "\"frame_count\": 1200", "\"marker_count\": 5", "\"name\": \"RHAND\"",
+                            "\"longest_gap_frames\": 90", "\"analog_channels\": 0"}) {
     EXPECT_NE(json.output.find(field), std::string::npos) << field << "\n" << json.output;
   }
 }
@@ -107,19 +114,22 @@ TEST_F(ToolTest, UnitsFlagSetsACsvInputsUnitsOnEveryCommand) {
   std::fclose(f);
   ToolRun r = Mocap("info " + dir_ + "/sheet.csv --units m");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("3 frames (0-2) at 100 Hz, 0.030 s, units m"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 frames (0-2) at 100 Hz, 0.030 s, units m"), std::string::npos)
+      << r.output;
   r = Mocap("convert " + dir_ + "/sheet.csv " + dir_ + "/mm.csv --units cm");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Take mm = ReadCsv(dir_ + "/mm.csv").value().take;
   EXPECT_EQ(mm.tracks[0].positions_mm.row(2), Eigen::RowVector3d(20, 25, 30));
-  for (const char* command : {"fit X -o OUT.json", "clean X -o OUT.csv", "resample X -o OUT.csv", "plot X --out OUT"}) {
+  for (const char* command :
+       {"fit X -o OUT.json", "clean X -o OUT.csv", "resample X -o OUT.csv", "plot X --out OUT"}) {
     std::string c = command;
     c.replace(c.find('X'), 1, dir_ + "/sheet.csv");
     c.replace(c.find("OUT"), 3, dir_ + "/out");
     EXPECT_EQ(Mocap(c + " --units mm").exit_code, 0) << c;
     const ToolRun bad = Mocap(c + " --units furlong");
     EXPECT_EQ(bad.exit_code, 2) << c;
-    EXPECT_NE(bad.output.find("'furlong' is not a unit: expected m, cm or mm"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("'furlong' is not a unit: expected m, cm or mm"), std::string::npos)
+        << bad.output;
   }
 }
 
@@ -148,7 +158,8 @@ TEST_F(ToolTest, ConvertBetweenFormatsKeepsTheSamples) {
     for (int64_t i = 0; i < a.FrameCount(); ++i) {
       ASSERT_EQ(a.tracks[k].IsValid(i), b.tracks[k].IsValid(i));
       // C3D floats through shortest-form text and back: the same floats.
-      if (a.tracks[k].IsValid(i)) ASSERT_EQ(a.tracks[k].positions_mm.row(i), b.tracks[k].positions_mm.row(i));
+      if (a.tracks[k].IsValid(i))
+        ASSERT_EQ(a.tracks[k].positions_mm.row(i), b.tracks[k].positions_mm.row(i));
     }
   }
   // BVH joints to a marker format; a marker take cannot become BVH.
@@ -157,7 +168,9 @@ TEST_F(ToolTest, ConvertBetweenFormatsKeepsTheSamples) {
   EXPECT_EQ(ReadC3d(dir_ + "/joints.c3d").value().take.tracks.size(), 38u);
   const ToolRun refused = Mocap("convert " + c3d + " " + dir_ + "/no.bvh");
   EXPECT_EQ(refused.exit_code, 1);
-  EXPECT_NE(refused.output.find("only takes read from BVH can be written as BVH"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("only takes read from BVH can be written as BVH"),
+            std::string::npos)
+      << refused.output;
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/no.bvh"));
 }
 
@@ -173,11 +186,13 @@ TEST_F(ToolTest, ConvertRefusesABrokenFileAndWritesNothing) {
 }
 
 TEST_F(ToolTest, FitWritesCurvesAndTheResampledTake) {
-  const ToolRun r = Mocap("fit " + sample_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fit.csv");
+  const ToolRun r =
+      Mocap("fit " + sample_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fit.csv");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string json = ReadFileToString(dir_ + "/fit.json").value();
-  for (const char* field : {"\"noise_sigma_mm\"", "\"tolerance_mm\"", "\"segments\"", "\"graph_keys\"",
-                            "\"outlier_frames\": [\n    450\n   ]", "\"control_points_mm\"", "\"knots_s\""}) {
+  for (const char* field :
+       {"\"noise_sigma_mm\"", "\"tolerance_mm\"", "\"segments\"", "\"graph_keys\"",
+        "\"outlier_frames\": [\n    450\n   ]", "\"control_points_mm\"", "\"knots_s\""}) {
     EXPECT_NE(json.find(field), std::string::npos) << field;
   }
   const Take in = ReadCsv(sample_).value().take;
@@ -206,9 +221,11 @@ TEST_F(ToolTest, EditWithAnEmptyListGivesTheFittedTake) {
     std::fputs("{\"edits\": []}\n", f);
     std::fclose(f);
   }
-  const ToolRun fit = Mocap("fit " + sample_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fitted.csv");
+  const ToolRun fit =
+      Mocap("fit " + sample_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fitted.csv");
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
-  const ToolRun edit = Mocap("edit " + sample_ + " --edits " + dir_ + "/empty.json -o " + dir_ + "/edited.csv");
+  const ToolRun edit =
+      Mocap("edit " + sample_ + " --edits " + dir_ + "/empty.json -o " + dir_ + "/edited.csv");
   ASSERT_EQ(edit.exit_code, 0) << edit.output;
   const Take a = ReadCsv(dir_ + "/fitted.csv").value().take;
   const Take b = ReadCsv(dir_ + "/edited.csv").value().take;
@@ -216,14 +233,16 @@ TEST_F(ToolTest, EditWithAnEmptyListGivesTheFittedTake) {
   for (size_t k = 0; k < a.tracks.size(); ++k) {
     for (int64_t i = 0; i < a.FrameCount(); ++i) {
       ASSERT_EQ(a.tracks[k].IsValid(i), b.tracks[k].IsValid(i)) << k << " " << i;
-      if (a.tracks[k].IsValid(i)) EXPECT_LT((a.tracks[k].positions_mm.row(i) - b.tracks[k].positions_mm.row(i)).norm(), 1e-9);
+      if (a.tracks[k].IsValid(i))
+        EXPECT_LT((a.tracks[k].positions_mm.row(i) - b.tracks[k].positions_mm.row(i)).norm(), 1e-9);
     }
   }
 }
 
 TEST_F(ToolTest, EditAppliesTheSampleEditList) {
-  const ToolRun r = Mocap("edit " + sample_ + " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json -o " + dir_ +
-                          "/edited.csv --report " + dir_ + "/report.json");
+  const ToolRun r =
+      Mocap("edit " + sample_ + " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json -o " + dir_ +
+            "/edited.csv --report " + dir_ + "/report.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Take in = ReadCsv(sample_).value().take;
   const Take out = ReadCsv(dir_ + "/edited.csv").value().take;
@@ -237,43 +256,56 @@ TEST_F(ToolTest, EditAppliesTheSampleEditList) {
 TEST_F(ToolTest, EditFirstUndoesTheLaterEdits) {
   const std::string list = MOCAP_SOURCE_DIR "/data/sample_edits.json";
   const std::string before = ReadFileToString(list).value();
-  const ToolRun undone = Mocap("edit " + sample_ + " --edits " + list + " --first 3 -o " + dir_ + "/undone.csv");
+  const ToolRun undone =
+      Mocap("edit " + sample_ + " --edits " + list + " --first 3 -o " + dir_ + "/undone.csv");
   ASSERT_EQ(undone.exit_code, 0) << undone.output;
   // The same list cut by hand after its third edit.
   {
-    const std::string three = before.substr(0, before.find("{\"op\": \"time_scale\"")) ;
+    const std::string three = before.substr(0, before.find("{\"op\": \"time_scale\""));
     std::string cut = three.substr(0, three.find_last_of(',')) + "\n]}\n";
     std::FILE* f = std::fopen((dir_ + "/three.json").c_str(), "w");
     std::fputs(cut.c_str(), f);
     std::fclose(f);
   }
-  const ToolRun three = Mocap("edit " + sample_ + " --edits " + dir_ + "/three.json -o " + dir_ + "/three.csv");
+  const ToolRun three =
+      Mocap("edit " + sample_ + " --edits " + dir_ + "/three.json -o " + dir_ + "/three.csv");
   ASSERT_EQ(three.exit_code, 0) << three.output;
-  EXPECT_EQ(ReadFileToString(dir_ + "/undone.csv").value(), ReadFileToString(dir_ + "/three.csv").value());
+  EXPECT_EQ(ReadFileToString(dir_ + "/undone.csv").value(),
+            ReadFileToString(dir_ + "/three.csv").value());
   EXPECT_EQ(ReadFileToString(list).value(), before);
   // Undoing the time scale keeps the take's length.
-  EXPECT_EQ(ReadCsv(dir_ + "/undone.csv").value().take.FrameCount(), ReadCsv(sample_).value().take.FrameCount());
-  const ToolRun too_many = Mocap("edit " + sample_ + " --edits " + list + " --first 9 -o " + dir_ + "/x.csv");
+  EXPECT_EQ(ReadCsv(dir_ + "/undone.csv").value().take.FrameCount(),
+            ReadCsv(sample_).value().take.FrameCount());
+  const ToolRun too_many =
+      Mocap("edit " + sample_ + " --edits " + list + " --first 9 -o " + dir_ + "/x.csv");
   EXPECT_EQ(too_many.exit_code, 2);
   EXPECT_NE(too_many.output.find("holds only 4 edits"), std::string::npos) << too_many.output;
 }
 
 TEST_F(ToolTest, EditErrorsNameTheEditAndTheField) {
   const std::pair<const char*, const char*> cases[] = {
-      {R"({"edits": [{"op": "temporal_translate", "time_s": 2, "range_s": [1, 3]}]})", "edit 0: field 'delta_mm': missing"},
-      {R"({"edits": [{"op": "time_scale", "factor": 2, "range_s": [1, 3]}, {"op": "spin", "range_s": [1, 2]}]})", "edit 1: field 'op'"},
-      {R"({"edits": [{"op": "velocity", "time_s": 2, "detla_mm_per_s": 5, "range_s": [1, 3]}]})", "field 'detla_mm_per_s': not a field of velocity"},
-      {R"({"edits": [{"op": "temporal_translate", "time_s": 5, "delta_mm": 1, "range_s": [1, 3]}]})", "field 'time_s': 5 is not inside range_s"},
-      {R"({"edits": [{"op": "spatial_translate", "time_s": 2, "delta_mm": [1, 2], "range_s": [1, 3]}]})", "field 'delta_mm': expected [x, y, z]"},
-      {R"({"edits": [{"op": "temporal_translate", "markers": ["NOPE"], "time_s": 2, "delta_mm": 1, "range_s": [1, 3]}]})", "edit 0 (temporal_translate): no marker named 'NOPE'"},
-      {R"({"edits": [{"op": "temporal_translate", "markers": ["LASI"], "time_s": 2, "delta_mm": 90000, "range_s": [1.5, 2.5]}]})", "allowed: ["},
+      {R"({"edits": [{"op": "temporal_translate", "time_s": 2, "range_s": [1, 3]}]})",
+       "edit 0: field 'delta_mm': missing"},
+      {R"({"edits": [{"op": "time_scale", "factor": 2, "range_s": [1, 3]}, {"op": "spin", "range_s": [1, 2]}]})",
+       "edit 1: field 'op'"},
+      {R"({"edits": [{"op": "velocity", "time_s": 2, "detla_mm_per_s": 5, "range_s": [1, 3]}]})",
+       "field 'detla_mm_per_s': not a field of velocity"},
+      {R"({"edits": [{"op": "temporal_translate", "time_s": 5, "delta_mm": 1, "range_s": [1, 3]}]})",
+       "field 'time_s': 5 is not inside range_s"},
+      {R"({"edits": [{"op": "spatial_translate", "time_s": 2, "delta_mm": [1, 2], "range_s": [1, 3]}]})",
+       "field 'delta_mm': expected [x, y, z]"},
+      {R"({"edits": [{"op": "temporal_translate", "markers": ["NOPE"], "time_s": 2, "delta_mm": 1, "range_s": [1, 3]}]})",
+       "edit 0 (temporal_translate): no marker named 'NOPE'"},
+      {R"({"edits": [{"op": "temporal_translate", "markers": ["LASI"], "time_s": 2, "delta_mm": 90000, "range_s": [1.5, 2.5]}]})",
+       "allowed: ["},
       {R"({"edits": 3})", "expected an object with an \"edits\" array"},
   };
   for (const auto& [json, expected] : cases) {
     std::FILE* f = std::fopen((dir_ + "/bad.json").c_str(), "w");
     std::fputs(json, f);
     std::fclose(f);
-    const ToolRun r = Mocap("edit " + sample_ + " --edits " + dir_ + "/bad.json -o " + dir_ + "/out.csv");
+    const ToolRun r =
+        Mocap("edit " + sample_ + " --edits " + dir_ + "/bad.json -o " + dir_ + "/out.csv");
     EXPECT_EQ(r.exit_code, 1) << json;
     EXPECT_NE(r.output.find(expected), std::string::npos) << json << "\n" << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir_ + "/out.csv"));
@@ -285,11 +317,13 @@ TEST_F(ToolTest, EditWritesARealC3dThatReadsBack) {
   {
     std::FILE* f = std::fopen((dir_ + "/edits.json").c_str(), "w");
     std::fputs(R"({"edits": [{"op": "time_scale", "factor": 1.2, "range_s": [2.0, 3.0]},
-                             {"op": "temporal_translate", "markers": "all", "time_s": 1.5, "delta_mm": 15, "range_s": [1.0, 1.9]}]})", f);
+                             {"op": "temporal_translate", "markers": "all", "time_s": 1.5, "delta_mm": 15, "range_s": [1.0, 1.9]}]})",
+               f);
     std::fclose(f);
   }
   const std::string input = testing::CapturePath("opensim_walking5.c3d");
-  const ToolRun r = Mocap("edit " + input + " --edits " + dir_ + "/edits.json -o " + dir_ + "/edited.c3d");
+  const ToolRun r =
+      Mocap("edit " + input + " --edits " + dir_ + "/edits.json -o " + dir_ + "/edited.c3d");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Take in = ReadTake(input).value().take;
   const TakeRead out = ReadTake(dir_ + "/edited.c3d").value();
@@ -302,7 +336,8 @@ TEST_F(ToolTest, EditWritesARealC3dThatReadsBack) {
   ASSERT_TRUE(out.take.c3d.has_value());
   EXPECT_EQ(out.take.c3d->analog.cols(), 0);
   const std::string bytes = ReadFileToString(dir_ + "/edited.c3d").value();
-  const int header_samples = static_cast<uint8_t>(bytes[18]) | (static_cast<uint8_t>(bytes[19]) << 8);
+  const int header_samples =
+      static_cast<uint8_t>(bytes[18]) | (static_cast<uint8_t>(bytes[19]) << 8);
   const std::vector<double> analog_rate = out.take.c3d->Find("ANALOG", "RATE")->Numbers();
   EXPECT_EQ(header_samples, std::lround(analog_rate.at(0) / out.take.frame_rate_hz));
   EXPECT_EQ(out.take.c3d->Find("ANALOG", "USED")->Numbers().at(0), 0.0);
@@ -315,7 +350,9 @@ TEST_F(ToolTest, EditLengthensATakeThatEndsInAGap) {
   MOCAP_NEED_CAPTURE_DATA();
   {
     std::FILE* f = std::fopen((dir_ + "/edits.json").c_str(), "w");
-    std::fputs(R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 1.2, "range_s": [4.14, 8.28]}]})", f);
+    std::fputs(
+        R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 1.2, "range_s": [4.14, 8.28]}]})",
+        f);
     std::fclose(f);
   }
   {
@@ -324,15 +361,18 @@ TEST_F(ToolTest, EditLengthensATakeThatEndsInAGap) {
     std::fclose(f);
   }
   const std::string input = testing::CapturePath("btk_mocap36.c3d");
-  const ToolRun r = Mocap("edit " + input + " --edits " + dir_ + "/edits.json -o " + dir_ + "/edited.c3d");
+  const ToolRun r =
+      Mocap("edit " + input + " --edits " + dir_ + "/edits.json -o " + dir_ + "/edited.c3d");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const ToolRun fitted_run = Mocap("edit " + input + " --edits " + dir_ + "/empty.json -o " + dir_ + "/fitted.c3d");
+  const ToolRun fitted_run =
+      Mocap("edit " + input + " --edits " + dir_ + "/empty.json -o " + dir_ + "/fitted.c3d");
   ASSERT_EQ(fitted_run.exit_code, 0) << fitted_run.output;
   const Take in = ReadTake(input).value().take;
   const Take fitted = ReadTake(dir_ + "/fitted.c3d").value().take;
   const Take out = ReadTake(dir_ + "/edited.c3d").value().take;
   EXPECT_EQ(fitted.FrameCount(), in.FrameCount());
-  EXPECT_EQ(out.FrameCount(), in.FrameCount() + 82);  // 0.828 s at 100 Hz, on the input's frame grid
+  EXPECT_EQ(out.FrameCount(),
+            in.FrameCount() + 82);  // 0.828 s at 100 Hz, on the input's frame grid
   // The motion's last frame comes 0.828 s later (to the frame the grid rounds), and the
   // trailing gap keeps its length.
   auto last_valid = [](const Track& t) {
@@ -341,7 +381,9 @@ TEST_F(ToolTest, EditLengthensATakeThatEndsInAGap) {
     return last;
   };
   for (size_t k = 0; k < in.tracks.size(); ++k) {
-    EXPECT_NEAR(static_cast<double>(last_valid(out.tracks[k])), static_cast<double>(last_valid(fitted.tracks[k])) + 82.8, 1.0) << in.tracks[k].name;
+    EXPECT_NEAR(static_cast<double>(last_valid(out.tracks[k])),
+                static_cast<double>(last_valid(fitted.tracks[k])) + 82.8, 1.0)
+        << in.tracks[k].name;
   }
 }
 
@@ -360,7 +402,8 @@ TEST_F(ToolTest, EditTimeScaleOnAllKeepsARigidSetWithAGapRigid) {
     const double a = 0.8 * t + 0.2 * std::sin(1.3 * t);
     const Eigen::Vector3d c(500 * t, 150 * std::sin(0.5 * t), 1000 + 30 * std::sin(t));
     const Eigen::Vector3d b = body[k];
-    return c + Eigen::Vector3d(std::cos(a) * b.x() - std::sin(a) * b.y(), std::sin(a) * b.x() + std::cos(a) * b.y(), b.z());
+    return c + Eigen::Vector3d(std::cos(a) * b.x() - std::sin(a) * b.y(),
+                               std::sin(a) * b.x() + std::cos(a) * b.y(), b.z());
   };
   Take take;
   take.frame_rate_hz = rate;
@@ -370,24 +413,29 @@ TEST_F(ToolTest, EditTimeScaleOnAllKeepsARigidSetWithAGapRigid) {
     track.positions_mm.resize(480, 3);
     for (Eigen::Index i = 0; i < 480; ++i) {
       const bool gap = k == 0 && i >= 229 && i <= 251;  // (1.9, 2.1) s
-      track.positions_mm.row(i) = gap ? Eigen::RowVector3d::Constant(std::nan("")) : Eigen::RowVector3d(at(k, i / rate).transpose());
+      track.positions_mm.row(i) = gap ? Eigen::RowVector3d::Constant(std::nan(""))
+                                      : Eigen::RowVector3d(at(k, i / rate).transpose());
     }
     take.tracks.push_back(std::move(track));
   }
   ASSERT_TRUE(WriteCsv(take, dir_ + "/rigid.csv").ok());
   {
     std::FILE* f = std::fopen((dir_ + "/scale.json").c_str(), "w");
-    std::fputs(R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 2, "range_s": [1.0, 3.0]}]})", f);
+    std::fputs(
+        R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 2, "range_s": [1.0, 3.0]}]})",
+        f);
     std::fclose(f);
     f = std::fopen((dir_ + "/empty.json").c_str(), "w");
     std::fputs("{\"edits\": []}\n", f);
     std::fclose(f);
   }
   const std::string flags = " --max-gap-s 0.1 --tolerance-mm 0.05";
-  const ToolRun r = Mocap("edit " + dir_ + "/rigid.csv --edits " + dir_ + "/scale.json -o " + dir_ + "/scaled.csv" + flags);
+  const ToolRun r = Mocap("edit " + dir_ + "/rigid.csv --edits " + dir_ + "/scale.json -o " + dir_ +
+                          "/scaled.csv" + flags);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.find("left unedited"), std::string::npos) << r.output;
-  const ToolRun fit = Mocap("edit " + dir_ + "/rigid.csv --edits " + dir_ + "/empty.json -o " + dir_ + "/fitted.csv" + flags);
+  const ToolRun fit = Mocap("edit " + dir_ + "/rigid.csv --edits " + dir_ + "/empty.json -o " +
+                            dir_ + "/fitted.csv" + flags);
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
   const Take out = ReadCsv(dir_ + "/scaled.csv").value().take;
   const Take fitted = ReadCsv(dir_ + "/fitted.csv").value().take;
@@ -403,14 +451,19 @@ TEST_F(ToolTest, EditTimeScaleOnAllKeepsARigidSetWithAGapRigid) {
   int compared = 0;
   for (int64_t i = 0; i < out.FrameCount(); ++i) {
     int64_t old_row = -1;
-    if (i <= 120) old_row = i;
-    else if (i >= 240 && i <= 480 && i % 2 == 0) old_row = (i + 120) / 2;
-    else if (i >= 600) old_row = i - 240;
+    if (i <= 120)
+      old_row = i;
+    else if (i >= 240 && i <= 480 && i % 2 == 0)
+      old_row = (i + 120) / 2;
+    else if (i >= 600)
+      old_row = i - 240;
     if (old_row < 0) continue;
     for (size_t k = 0; k < 3; ++k) {
       ASSERT_EQ(out.tracks[k].IsValid(i), fitted.tracks[k].IsValid(old_row)) << k << " " << i;
       if (!out.tracks[k].IsValid(i)) continue;
-      worst = std::max(worst, (out.tracks[k].positions_mm.row(i) - fitted.tracks[k].positions_mm.row(old_row)).norm());
+      worst = std::max(
+          worst,
+          (out.tracks[k].positions_mm.row(i) - fitted.tracks[k].positions_mm.row(old_row)).norm());
       ++compared;
     }
   }
@@ -423,7 +476,8 @@ TEST_F(ToolTest, EditTimeScaleOnAllKeepsARigidSetWithAGapRigid) {
     for (size_t j = 0; j < 3; ++j) {
       for (size_t k = j + 1; k < 3; ++k) {
         if (!out.tracks[j].IsValid(i) || !out.tracks[k].IsValid(i)) continue;
-        const double d = (out.tracks[j].positions_mm.row(i) - out.tracks[k].positions_mm.row(i)).norm();
+        const double d =
+            (out.tracks[j].positions_mm.row(i) - out.tracks[k].positions_mm.row(i)).norm();
         worst_distance = std::max(worst_distance, std::abs(d - (body[j] - body[k]).norm()));
       }
     }
@@ -440,7 +494,8 @@ TEST_F(ToolTest, EditWritesAMarkerWithoutAFittedMotionAsGapsAndSaysSo) {
     track.name = name;
     track.positions_mm = Eigen::MatrixX3d::Constant(300, 3, std::nan(""));
     for (Eigen::Index i = 0; i < 300; ++i) {
-      if (track.name == "MOVING") track.positions_mm.row(i) = Eigen::RowVector3d(4.0 * i, 100 * std::sin(0.02 * i), 900);
+      if (track.name == "MOVING")
+        track.positions_mm.row(i) = Eigen::RowVector3d(4.0 * i, 100 * std::sin(0.02 * i), 900);
     }
     if (track.name == "LONE") {
       track.positions_mm.row(50) = Eigen::RowVector3d(10, 20, 30);
@@ -454,9 +509,12 @@ TEST_F(ToolTest, EditWritesAMarkerWithoutAFittedMotionAsGapsAndSaysSo) {
     std::fputs(R"({"edits": [{"op": "time_scale", "factor": 1.5, "range_s": [0.5, 1.5]}]})", f);
     std::fclose(f);
   }
-  const ToolRun r = Mocap("edit " + dir_ + "/lone.csv --edits " + dir_ + "/scale.json -o " + dir_ + "/out.csv --report " + dir_ + "/r.json");
+  const ToolRun r = Mocap("edit " + dir_ + "/lone.csv --edits " + dir_ + "/scale.json -o " + dir_ +
+                          "/out.csv --report " + dir_ + "/r.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("warning: marker 'LONE' has no fitted motion (2 valid samples"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warning: marker 'LONE' has no fitted motion (2 valid samples"),
+            std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("it is written as gaps"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("'MOVING'"), std::string::npos) << r.output;
   const Take out = ReadCsv(dir_ + "/out.csv").value().take;
@@ -473,13 +531,16 @@ TEST_F(ToolTest, EditWritesAMarkerWithoutAFittedMotionAsGapsAndSaysSo) {
 TEST_F(ToolTest, CleanWritesTheTakeAndItsReport) {
   MOCAP_NEED_CAPTURE_DATA();
   const std::string input = testing::CapturePath("opensim_walking5.c3d");
-  const ToolRun r = Mocap("clean " + input + " -o " + dir_ + "/clean.c3d --report " + dir_ + "/report.json --plots " + dir_ + "/plots");
+  const ToolRun r = Mocap("clean " + input + " -o " + dir_ + "/clean.c3d --report " + dir_ +
+                          "/report.json --plots " + dir_ + "/plots");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* file : {"opensim_walking5.html", "opensim_walking5_gaps.png", "opensim_walking5_paths_front.png"}) {
+  for (const char* file :
+       {"opensim_walking5.html", "opensim_walking5_gaps.png", "opensim_walking5_paths_front.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir_ + "/plots/" + file)) << file;
   }
-  const ToolRun edited = Mocap("edit " + sample_ + " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json -o " + dir_ +
-                               "/edited.csv --plots " + dir_ + "/edit_plots");
+  const ToolRun edited =
+      Mocap("edit " + sample_ + " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json -o " + dir_ +
+            "/edited.csv --plots " + dir_ + "/edit_plots");
   ASSERT_EQ(edited.exit_code, 0) << edited.output;
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/edit_plots/edited.html"));
   EXPECT_NE(r.output.find("gaps:"), std::string::npos) << r.output;
@@ -489,19 +550,24 @@ TEST_F(ToolTest, CleanWritesTheTakeAndItsReport) {
   ASSERT_TRUE(out.take.c3d.has_value());
   EXPECT_EQ(out.take.c3d->analog.cols(), 12);  // the same frames: analog kept
   const nlohmann::json j = nlohmann::json::parse(ReadFileToString(dir_ + "/report.json").value());
-  for (const char* key : {"input", "output", "format", "options", "totals", "warnings", "markers"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"input", "output", "format", "options", "totals", "warnings", "markers"})
+    EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["markers"].size(), 40u);
-  for (const char* key : {"name", "noise_sigma_mm", "tolerance_mm", "gaps_found", "gaps_filled", "gaps_left", "outlier_frames",
-                          "segment_move_frames", "segments", "graph_keys", "rms_change_mm", "max_change_mm"}) {
+  for (const char* key : {"name", "noise_sigma_mm", "tolerance_mm", "gaps_found", "gaps_filled",
+                          "gaps_left", "outlier_frames", "segment_move_frames", "segments",
+                          "graph_keys", "rms_change_mm", "max_change_mm"}) {
     EXPECT_TRUE(j["markers"][0].contains(key)) << key;
   }
   // Samples kept because their rigid partners moved with them are counted, listed per
   // marker and named in the summary.
   int64_t listed = 0;
-  for (const auto& m : j["markers"]) listed += static_cast<int64_t>(m["segment_move_frames"].size());
+  for (const auto& m : j["markers"])
+    listed += static_cast<int64_t>(m["segment_move_frames"].size());
   EXPECT_GT(listed, 0);
   EXPECT_EQ(j["totals"]["segment_moves"].get<int64_t>(), listed);
-  EXPECT_NE(r.output.find(std::to_string(listed) + " samples stood off like spikes but moved with their rigid partners"), std::string::npos)
+  EXPECT_NE(r.output.find(std::to_string(listed) +
+                          " samples stood off like spikes but moved with their rigid partners"),
+            std::string::npos)
       << r.output;
   // The output records each fitted marker's capture noise (MOCAP:CAPTURE_SIGMA), as the
   // report gives it.
@@ -521,7 +587,8 @@ TEST_F(ToolTest, CleanWritesTheTakeAndItsReport) {
 void MakeBatchFolder(const std::string& dir, int copies, bool bad_files) {
   namespace fs = std::filesystem;
   fs::create_directories(dir + "/sub");
-  const char* real[] = {"opensim_walking5.c3d", "ezc3d_Vicon.c3d", "btk_Knee.trc", "c3dorg_s26_Walking_Hybrid_1_1.c3d"};
+  const char* real[] = {"opensim_walking5.c3d", "ezc3d_Vicon.c3d", "btk_Knee.trc",
+                        "c3dorg_s26_Walking_Hybrid_1_1.c3d"};
   for (int i = 0; i < copies; ++i) {
     const std::string file = real[i % 4];
     fs::copy_file(testing::CapturePath(file), dir + "/" + std::to_string(i) + "_" + file);
@@ -546,22 +613,26 @@ TEST_F(ToolTest, BatchCleansTheGoodTakesReportsTheBadOnesAndResumes) {
   MOCAP_NEED_CAPTURE_DATA();
   MakeBatchFolder(dir_ + "/in", 4, true);
   const std::string out = dir_ + "/out";
-  const ToolRun first = Mocap("batch " + dir_ + "/in -o " + out + " -j 2 --plots " + dir_ + "/plots");
+  const ToolRun first =
+      Mocap("batch " + dir_ + "/in -o " + out + " -j 2 --plots " + dir_ + "/plots");
   EXPECT_EQ(first.exit_code, 1) << first.output;
   // The index of the pictures: the failed takes first, every cleaned one linked to its page.
   const std::string index = ReadFileToString(dir_ + "/plots/index.html").value();
   EXPECT_LT(index.find("class=\"failed\""), index.find("class=\"cleaned\""));
   EXPECT_NE(index.find("href=\"sub/sample_take.csv/sample_take.html\""), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/plots/sub/sample_take.csv/sample_take_gaps.png"));
-  const nlohmann::json s1 = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
+  const nlohmann::json s1 =
+      nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
   EXPECT_EQ(s1["cleaned"], 5);
   EXPECT_EQ(s1["failed"], 2);
   EXPECT_EQ(SummaryStatus(s1, "corrupted.c3d"), "failed");
   for (const nlohmann::json& row : s1["takes"]) {
     if (row["status"] == "failed") {
       // The error names the file and what was expected.
-      EXPECT_NE(row["error"].get<std::string>().find(std::filesystem::path(row["file"].get<std::string>()).filename().string()),
-                std::string::npos) << row["error"];
+      EXPECT_NE(row["error"].get<std::string>().find(
+                    std::filesystem::path(row["file"].get<std::string>()).filename().string()),
+                std::string::npos)
+          << row["error"];
       continue;
     }
     const Result<TakeRead> cleaned = ReadTake(row["output"].get<std::string>());
@@ -573,26 +644,32 @@ TEST_F(ToolTest, BatchCleansTheGoodTakesReportsTheBadOnesAndResumes) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);  // a header and a row per take
   // Again: the done takes are skipped, the bad ones fail again.
   const auto stamp = std::filesystem::last_write_time(out + "/sub/sample_take.csv");
-  const ToolRun second = Mocap("batch " + dir_ + "/in -o " + out + " -j 2 --plots " + dir_ + "/plots");
+  const ToolRun second =
+      Mocap("batch " + dir_ + "/in -o " + out + " -j 2 --plots " + dir_ + "/plots");
   EXPECT_EQ(second.exit_code, 1) << second.output;
-  const nlohmann::json s2 = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
+  const nlohmann::json s2 =
+      nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
   EXPECT_EQ(s2["skipped"], 5);
   EXPECT_EQ(s2["cleaned"], 0);
   EXPECT_EQ(std::filesystem::last_write_time(out + "/sub/sample_take.csv"), stamp);
   // --force cleans again; --shard takes every N-th; a bad shard is a usage error.
   EXPECT_EQ(Mocap("batch " + dir_ + "/in -o " + out + " -q --force --shard 2/3").exit_code, 0);
-  const nlohmann::json s3 = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.shard-2-of-3.json").value());
+  const nlohmann::json s3 =
+      nlohmann::json::parse(ReadFileToString(out + "/batch_summary.shard-2-of-3.json").value());
   EXPECT_EQ(s3["takes"].size(), 2u);  // takes 2 and 5 of 7 (btk_Knee.trc, sub/sample_take.csv)
   EXPECT_EQ(s3["cleaned"], 2);
   EXPECT_EQ(Mocap("batch " + dir_ + "/in -o " + out + " --shard 3/3").exit_code, 2);
   // A manifest with per-take options.
   {
     std::FILE* f = std::fopen((dir_ + "/in/manifest.json").c_str(), "w");
-    std::fputs(R"({"takes": [{"file": "sub/sample_take.csv", "options": {"max_gap_s": 1.0}}, "0_opensim_walking5.c3d"]})", f);
+    std::fputs(
+        R"({"takes": [{"file": "sub/sample_take.csv", "options": {"max_gap_s": 1.0}}, "0_opensim_walking5.c3d"]})",
+        f);
     std::fclose(f);
   }
   EXPECT_EQ(Mocap("batch " + dir_ + "/in/manifest.json -o " + dir_ + "/m -q").exit_code, 0);
-  const nlohmann::json report = nlohmann::json::parse(ReadFileToString(dir_ + "/m/sub/sample_take.csv.report.json").value());
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadFileToString(dir_ + "/m/sub/sample_take.csv.report.json").value());
   EXPECT_EQ(report["options"]["max_gap_s"], 1.0);
   EXPECT_EQ(report["totals"]["gaps_left"], 1);  // the 0.75 s gap of RHAND is now filled
 }
@@ -605,7 +682,10 @@ void ExpectWholeOutputs(const std::string& out) {
     const std::string name = e.path().filename().string();
     if (name[0] == '.') continue;
     if (e.path().extension() == ".json") {
-      EXPECT_FALSE(nlohmann::json::parse(ReadFileToString(e.path().string()).value(), nullptr, false).is_discarded()) << name;
+      EXPECT_FALSE(
+          nlohmann::json::parse(ReadFileToString(e.path().string()).value(), nullptr, false)
+              .is_discarded())
+          << name;
     } else if (e.path().extension() != ".csv" || name.find("batch_summary") == std::string::npos) {
       EXPECT_TRUE(ReadTake(e.path().string()).ok()) << name;
     }
@@ -616,11 +696,14 @@ TEST_F(ToolTest, BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinish
   MOCAP_NEED_CAPTURE_DATA();
   MakeBatchFolder(dir_ + "/in", 24, false);
   const std::string out = dir_ + "/out";
-  const std::string batch = std::string(MOCAP_BIN_DIR "/mocap batch ") + dir_ + "/in -o " + out + " -j 1 -q";
+  const std::string batch =
+      std::string(MOCAP_BIN_DIR "/mocap batch ") + dir_ + "/in -o " + out + " -j 1 -q";
   // Killed (SIGKILL) once the first takes are done.
-  ASSERT_EQ(std::system(("(" + batch + " > /dev/null 2>&1 & echo $! > " + dir_ + "/pid) ").c_str()), 0);
+  ASSERT_EQ(std::system(("(" + batch + " > /dev/null 2>&1 & echo $! > " + dir_ + "/pid) ").c_str()),
+            0);
   const std::string pid = ReadFileToString(dir_ + "/pid").value();
-  for (int i = 0; i < 200 && !std::filesystem::exists(out + "/1_ezc3d_Vicon.c3d.report.json"); ++i) {
+  for (int i = 0; i < 200 && !std::filesystem::exists(out + "/1_ezc3d_Vicon.c3d.report.json");
+       ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   ASSERT_EQ(std::system(("kill -9 " + pid).c_str()), 0);
@@ -631,9 +714,13 @@ TEST_F(ToolTest, BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinish
     // Once the first take is done (its line is on stderr, so the handler is in place; a
     // background job's SIGINT is otherwise ignored until then), Ctrl-C.
     const std::string err = dir_ + "/interrupted.err";
-    const std::string loud = std::string(MOCAP_BIN_DIR "/mocap batch ") + dir_ + "/in -o " + out + " -j 1 --force";
-    const std::string script = "(" + loud + " 2> " + err + " & p=$!; i=0; until grep -q '\\[1/' " + err +
-                               " || [ $i -gt 1200 ]; do sleep 0.1; i=$((i+1)); done; kill -INT $p; wait $p; echo \"exit $?\"; cat " + err + ") 2>&1";
+    const std::string loud =
+        std::string(MOCAP_BIN_DIR "/mocap batch ") + dir_ + "/in -o " + out + " -j 1 --force";
+    const std::string script = "(" + loud + " 2> " + err + " & p=$!; i=0; until grep -q '\\[1/' " +
+                               err +
+                               " || [ $i -gt 1200 ]; do sleep 0.1; i=$((i+1)); done; kill -INT $p; "
+                               "wait $p; echo \"exit $?\"; cat " +
+                               err + ") 2>&1";
     return Shell(script);
   }();
   EXPECT_NE(interrupted.output.find("exit 130"), std::string::npos) << interrupted.output;
@@ -642,7 +729,8 @@ TEST_F(ToolTest, BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinish
   // The rerun finishes the rest and skips what is done.
   const ToolRun rerun = Mocap("batch " + dir_ + "/in -o " + out + " -j 2 -q");
   EXPECT_EQ(rerun.exit_code, 0) << rerun.output;
-  const nlohmann::json s = nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
+  const nlohmann::json s =
+      nlohmann::json::parse(ReadFileToString(out + "/batch_summary.json").value());
   EXPECT_EQ(s["cleaned"].get<int>() + s["skipped"].get<int>(), 25);
   EXPECT_GE(s["skipped"].get<int>(), 2);
   ExpectWholeOutputs(out);
@@ -657,15 +745,18 @@ TEST_F(ToolTest, BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinish
 TEST_F(ToolTest, PlotPageLoadsEveryPictureInHeadlessChromium) {
   const char* chromium = "/usr/bin/chromium";
   if (!std::filesystem::exists(chromium)) {
-    if (std::getenv("MOCAP_REQUIRE_CHROMIUM") != nullptr) FAIL() << "Chromium is missing at " << chromium;
+    if (std::getenv("MOCAP_REQUIRE_CHROMIUM") != nullptr)
+      FAIL() << "Chromium is missing at " << chromium;
     GTEST_SKIP() << "no Chromium at " << chromium << " (Debian package chromium; CI installs it)";
   }
-  const ToolRun plot = Mocap("plot " + sample_ + " --out " + dir_ + "/plots --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json");
+  const ToolRun plot = Mocap("plot " + sample_ + " --out " + dir_ +
+                             "/plots --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json");
   ASSERT_EQ(plot.exit_code, 0) << plot.output;
   // The page with a probe that counts the pictures the browser decoded, beside it.
   std::string page = ReadFileToString(dir_ + "/plots/sample_take.html").value();
   size_t images = 0;
-  for (size_t at = page.find("<img "); at != std::string::npos; at = page.find("<img ", at + 1)) ++images;
+  for (size_t at = page.find("<img "); at != std::string::npos; at = page.find("<img ", at + 1))
+    ++images;
   ASSERT_GE(images, 10u);
   const std::string probe =
       "<script>window.addEventListener('load', () => { const all = [...document.images];"
@@ -673,11 +764,16 @@ TEST_F(ToolTest, PlotPageLoadsEveryPictureInHeadlessChromium) {
       " document.body.setAttribute('data-loaded', ok + '/' + all.length); });</script>";
   page.insert(page.rfind("</body>"), probe);
   ASSERT_TRUE(WriteFileAtomically(dir_ + "/plots/probe.html", page).ok());
-  const std::string command = std::string(chromium) + " --headless --no-sandbox --disable-gpu --user-data-dir=" + dir_ +
-                              "/profile --virtual-time-budget=10000 --dump-dom file://" + dir_ + "/plots/probe.html 2>/dev/null";
+  const std::string command = std::string(chromium) +
+                              " --headless --no-sandbox --disable-gpu --user-data-dir=" + dir_ +
+                              "/profile --virtual-time-budget=10000 --dump-dom file://" + dir_ +
+                              "/plots/probe.html 2>/dev/null";
   const std::string dom = Shell(command).output;
-  const std::string expected = "data-loaded=\"" + std::to_string(images) + "/" + std::to_string(images) + "\"";
-  EXPECT_NE(dom.find(expected), std::string::npos) << "expected " << expected << " in the DOM Chromium dumped:\n" << dom.substr(0, 600);
+  const std::string expected =
+      "data-loaded=\"" + std::to_string(images) + "/" + std::to_string(images) + "\"";
+  EXPECT_NE(dom.find(expected), std::string::npos)
+      << "expected " << expected << " in the DOM Chromium dumped:\n"
+      << dom.substr(0, 600);
 }
 
 }  // namespace

@@ -31,8 +31,10 @@ const TrcFacts kTrcFacts[] = {
     {"opensim_dataWithNaNsOfDifferentCases.trc", 14, 5, 1, 250, 5, 1, ""},
     // 112 rows at 0.04 s although DataRate says 250; the last row (4.408 s, 39 of its 40
     // markers missing) falls between frames and is skipped: 2077 - 39 missing.
-    {"opensim_std_walking5_markers.trc", 40, 111, 1, 25, 2077 - 39, 40, "following the Time column"},
-    {"opensim_walk_free_01.trc", 41, 73, 185, 60, 0, 0, "NumFrames says 900 but the file holds 73 rows"},
+    {"opensim_std_walking5_markers.trc", 40, 111, 1, 25, 2077 - 39, 40,
+     "following the Time column"},
+    {"opensim_walk_free_01.trc", 41, 73, 185, 60, 0, 0,
+     "NumFrames says 900 but the file holds 73 rows"},
     {"pyomeca_markers.trc", 51, 93, 1, 100, 0, 0, "NumFrames says 652 but the file holds 93 rows"},
 };
 
@@ -57,7 +59,8 @@ TEST(TrcRealFiles, EveryFileHasItsProvenanceFacts) {
     EXPECT_EQ(affected, f.markers_affected);
     if (*f.warning != '\0') {
       bool found = false;
-      for (const std::string& w : r->warnings) found = found || w.find(f.warning) != std::string::npos;
+      for (const std::string& w : r->warnings)
+        found = found || w.find(f.warning) != std::string::npos;
       EXPECT_TRUE(found) << "no warning containing: " << f.warning;
     }
   }
@@ -79,10 +82,12 @@ TEST(TrcRealFiles, SpecificQuirks) {
   EXPECT_NEAR(walk.StartTime(), 3.067, 1e-3);
   // The walking5 TRC exports share the C3D's 40 labels.
   const Take c3d = ReadC3d(CapturePath("opensim_walking5.c3d")).value().take;
-  for (const char* f : {"opensim_dataWithBlanksForMissingMarkers.trc", "opensim_std_walking5_markers.trc"}) {
+  for (const char* f :
+       {"opensim_dataWithBlanksForMissingMarkers.trc", "opensim_std_walking5_markers.trc"}) {
     const Take t = ReadTrc(CapturePath(f)).value().take;
     ASSERT_EQ(t.tracks.size(), c3d.tracks.size()) << f;
-    for (const Track& tr : c3d.tracks) EXPECT_NE(t.FindTrack(tr.name), nullptr) << f << " " << tr.name;
+    for (const Track& tr : c3d.tracks)
+      EXPECT_NE(t.FindTrack(tr.name), nullptr) << f << " " << tr.name;
   }
 }
 
@@ -112,7 +117,8 @@ TEST(TrcRealFiles, RoundTripIsLosslessToThePrintedPrecision) {
       EXPECT_EQ(b->take.tracks[k].name, a.tracks[k].name);
       for (int64_t i = 0; i < a.FrameCount(); ++i) {
         ASSERT_EQ(b->take.tracks[k].IsValid(i), a.tracks[k].IsValid(i));
-        if (a.tracks[k].IsValid(i)) ASSERT_EQ(b->take.tracks[k].positions_mm.row(i), a.tracks[k].positions_mm.row(i));
+        if (a.tracks[k].IsValid(i))
+          ASSERT_EQ(b->take.tracks[k].positions_mm.row(i), a.tracks[k].positions_mm.row(i));
       }
     }
     EXPECT_EQ(FormatTrc(b->take, "x.trc"), text);
@@ -123,7 +129,8 @@ TEST(TrcRealFiles, RoundTripIsLosslessToThePrintedPrecision) {
 TEST(Trc, MetresConvertToMillimetresAndBack) {
   const std::string text =
       "PathFileType\t4\t(X/Y/Z)\tm.trc\n"
-      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n"
+      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNu"
+      "mFrames\n"
       "50\t50\t2\t1\tm\t50\t1\t2\n"
       "Frame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n\n"
       "1\t0\t0.5\t-1.25\t2\n2\t0.02\t0.5\t-1.25\t2.001\n";
@@ -137,7 +144,8 @@ TEST(Trc, MetresConvertToMillimetresAndBack) {
 TEST(Trc, TheCaptureSigmaACleanupRecordsComesBackExactly) {
   const std::string text =
       "PathFileType\t4\t(X/Y/Z)\ts.trc\n"
-      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n"
+      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNu"
+      "mFrames\n"
       "50\t50\t2\t2\tmm\t50\t1\t2\n"
       "Frame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n"
       "1\t0\t1\t2\t3\t4\t5\t6\n2\t0.02\t1\t2\t3\t4\t5\t6\n";
@@ -145,7 +153,10 @@ TEST(Trc, TheCaptureSigmaACleanupRecordsComesBackExactly) {
   EXPECT_EQ(FormatTrc(t, "s.trc"), text);
   t.tracks[1].capture_sigma_mm = 0.1234567890123;
   const std::string written = FormatTrc(t, "s.trc");
-  EXPECT_NE(written.find("\tOrigNumFrames\tMocapCaptureSigmaMm\n50\t50\t2\t2\tmm\t50\t1\t2\t0 0.1234567890123\n"), std::string::npos)
+  EXPECT_NE(
+      written.find(
+          "\tOrigNumFrames\tMocapCaptureSigmaMm\n50\t50\t2\t2\tmm\t50\t1\t2\t0 0.1234567890123\n"),
+      std::string::npos)
       << written;
   const TakeRead back = ParseTrc(written, "s.trc").value();
   EXPECT_TRUE(back.warnings.empty());
@@ -158,7 +169,9 @@ TEST(Trc, TheCaptureSigmaACleanupRecordsComesBackExactly) {
   const TakeRead odd = ParseTrc(short_list, "odd.trc").value();
   EXPECT_EQ(odd.take.tracks[0].capture_sigma_mm, 0.0);
   ASSERT_EQ(odd.warnings.size(), 1u);
-  EXPECT_NE(odd.warnings[0].find("odd.trc:3: MocapCaptureSigmaMm should hold one sigma"), std::string::npos) << odd.warnings[0];
+  EXPECT_NE(odd.warnings[0].find("odd.trc:3: MocapCaptureSigmaMm should hold one sigma"),
+            std::string::npos)
+      << odd.warnings[0];
 }
 
 TEST(Trc, ErrorsNameTheLine) {
@@ -172,7 +185,8 @@ TEST(Trc, ErrorsNameTheLine) {
     const char* expected;
   } cases[] = {
       {"DataRate\n", "b.trc:1: expected a TRC file starting with 'PathFileType'"},
-      {"PathFileType\t4\nDataRate\tNumFrames\nfast\t2\nFrame#\tTime\n\n", "b.trc:3: expected a positive DataRate"},
+      {"PathFileType\t4\nDataRate\tNumFrames\nfast\t2\nFrame#\tTime\n\n",
+       "b.trc:3: expected a positive DataRate"},
       {head + "1\t0\t1\t2\t3\n2\t0.01\t1\tabc\t3\n", "b.trc:7: field 4 (A Y): expected a number"},
       {head + "1\t0\t1\t2\t3\n2\t-0.01\t1\t2\t3\n", "b.trc:7: field 2 (Time): times must increase"},
       {head + "1\t0\t1\t2\t3\n2\t0.01\t1\t2\t3\n3\t0.02\t1\t2\t3\n4\t0.015\t1\t2\t3\n",
@@ -264,9 +278,7 @@ TEST(Trc, AFrameRateTheReaderWouldRefuseIsNotWritten) {
   const std::string path =
       ::testing::TempDir() + "/trc_test_fast_" + std::to_string(::getpid()) + ".trc";
   const Status s = WriteTrc(t, path);
-  EXPECT_EQ(s.message(),
-            path +
-                ": cannot write: the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
+  EXPECT_EQ(s.message(), path + ": cannot write: the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 

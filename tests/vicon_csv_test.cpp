@@ -1,8 +1,8 @@
 #include "mocap/io/vicon_csv.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "capture_data.h"
 #include "mocap/io/c3d.h"
@@ -35,7 +35,8 @@ TEST(ViconCsv, TheNexusExportIsTheSameTrialAsItsC3d) {
         // float32: within half a unit of the sixth digit plus one float32 step.
         for (int c = 0; c < 3; ++c) {
           const double x = b.tracks[k].positions_mm(i, c);
-          const double digit = std::pow(10.0, std::floor(std::log10(std::max(std::abs(x), 1e-3))) - 5);
+          const double digit =
+              std::pow(10.0, std::floor(std::log10(std::max(std::abs(x), 1e-3))) - 5);
           const double bound = 0.5 * digit + std::abs(x) * 0x1.0p-23;
           worst = std::max(worst, std::abs(a.tracks[k].positions_mm(i, c) - x) / bound);
         }
@@ -56,11 +57,13 @@ TEST(ViconCsv, ErrorsNameTheLine) {
   EXPECT_FALSE(ok->take.tracks[0].IsValid(1));  // a row that stops early
   Result<TakeRead> bad = ParseViconCsv(head + "1,0,1,2,3\n3,0,1,2,3\n", "v.csv");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("v.csv:7: field 1 (Frame): expected frame 2"), std::string::npos)
+  EXPECT_NE(bad.status().message().find("v.csv:7: field 1 (Frame): expected frame 2"),
+            std::string::npos)
       << bad.status().message();
   Result<TakeRead> word = ParseViconCsv(head + "1,0,1,x,3\n", "v.csv");
   ASSERT_FALSE(word.ok());
-  EXPECT_NE(word.status().message().find("v.csv:6: field 4 (S:A Y)"), std::string::npos) << word.status().message();
+  EXPECT_NE(word.status().message().find("v.csv:6: field 4 (S:A Y)"), std::string::npos)
+      << word.status().message();
 }
 
 }  // namespace

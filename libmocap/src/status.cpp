@@ -9,11 +9,16 @@ namespace mocap {
 
 const char* ErrorCodeName(ErrorCode code) {
   switch (code) {
-    case ErrorCode::kOk: return "ok";
-    case ErrorCode::kIoError: return "i/o error";
-    case ErrorCode::kParseError: return "parse error";
-    case ErrorCode::kInvalidArgument: return "invalid argument";
-    case ErrorCode::kInconsistent: return "inconsistent input";
+    case ErrorCode::kOk:
+      return "ok";
+    case ErrorCode::kIoError:
+      return "i/o error";
+    case ErrorCode::kParseError:
+      return "parse error";
+    case ErrorCode::kInvalidArgument:
+      return "invalid argument";
+    case ErrorCode::kInconsistent:
+      return "inconsistent input";
   }
   return "unknown error";
 }

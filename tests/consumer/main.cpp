@@ -1,8 +1,8 @@
 // Builds a motion along a straight 100 mm path and checks P at its midpoint time.
+#include <mocap/mocap.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include <mocap/mocap.h>
 
 int main() {
   const Eigen::Vector3d d(100, 0, 0);

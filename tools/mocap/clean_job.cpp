@@ -1,14 +1,14 @@
 #include "clean_job.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <set>
 
-#include <fmt/core.h>
-
-#include "mocap/io/atomic_file.h"
 #include "json_text.h"
+#include "mocap/io/atomic_file.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "mocap/take/limits.h"
@@ -32,14 +32,15 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   CleanJobResult result;
   auto finish = [&](Status s) {
     result.status = std::move(s);
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   };
   OutputFiles files;
   std::vector<PathRole> inputs = {{job.input, "the input take"}};
   inputs.insert(inputs.end(), job.other_inputs.begin(), job.other_inputs.end());
-  if (Status s = PlanOutputs(&files, inputs, {{job.output, "-o"}, {job.report, "--report"}}, {{job.plots_dir, "--plots"}},
-                             job.make_folders);
+  if (Status s = PlanOutputs(&files, inputs, {{job.output, "-o"}, {job.report, "--report"}},
+                             {{job.plots_dir, "--plots"}}, job.make_folders);
       !s.ok()) {
     result.refused = RefusalExitCode(s) == 2;
     return finish(s);
@@ -49,13 +50,16 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   const Take& take = read->take;
   result.file_warnings = read->warnings;
   result.format = take.source_format;
-  result.markers = static_cast<int>(std::count_if(take.tracks.begin(), take.tracks.end(), [](const Track& t) { return t.IsMarker(); }));
+  result.markers = static_cast<int>(std::count_if(take.tracks.begin(), take.tracks.end(),
+                                                  [](const Track& t) { return t.IsMarker(); }));
   result.frame_base = take.first_frame + take.frame_number_base;
   Result<CleanResult> cleaned = CleanTake(take, job.options);
-  if (!cleaned.ok()) return finish(Status(cleaned.status().code(), job.input + ": " + cleaned.status().message()));
+  if (!cleaned.ok())
+    return finish(Status(cleaned.status().code(), job.input + ": " + cleaned.status().message()));
   result.report = cleaned->report;
   const Take& out = cleaned->take;
-  result.duration_s = out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
+  result.duration_s =
+      out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
   std::vector<std::string> write_warnings;
   Result<std::string> bytes = FormatTake(out, job.output, &write_warnings);
   if (!bytes.ok()) return finish(bytes.status());
@@ -72,11 +76,14 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
     Result<PlotSet> set = WritePlots(request);
     if (!set.ok()) return finish(set.status());
     result.plots_page = (std::filesystem::path(job.plots_dir) / set->html).string();
-    if (!set->files.empty()) result.gap_map = (std::filesystem::path(job.plots_dir) / set->files.front().file).string();
+    if (!set->files.empty())
+      result.gap_map = (std::filesystem::path(job.plots_dir) / set->files.front().file).string();
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!job.report.empty()) {
-    if (Status s = files.Stage(job.report, DumpJson(CleanReportJson(job, result), 1) + "\n"); !s.ok()) return finish(s);
+    if (Status s = files.Stage(job.report, DumpJson(CleanReportJson(job, result), 1) + "\n");
+        !s.ok())
+      return finish(s);
   }
   if (Status s = files.Commit(); !s.ok()) return finish(s);
   return finish(Status::Ok());
@@ -93,12 +100,15 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
     }
     Json fills = Json::array(), refused = Json::array();
     for (const FillRecord& f : m.fills) {
-      Json entry = {{"frames", {base + f.rows.first, base + f.rows.last}}, {"method", FillMethodName(f.method)}};
+      Json entry = {{"frames", {base + f.rows.first, base + f.rows.last}},
+                    {"method", FillMethodName(f.method)}};
       if (!f.partners.empty()) entry["partners"] = f.partners;
       if (!f.note.empty()) entry["note"] = f.note;
       fills.push_back(std::move(entry));
     }
-    for (const GapFill& f : m.refused_fills) refused.push_back({{"frames", {base + f.rows.first, base + f.rows.last}}, {"reason", f.reason}});
+    for (const GapFill& f : m.refused_fills)
+      refused.push_back(
+          {{"frames", {base + f.rows.first, base + f.rows.last}}, {"reason", f.reason}});
     Json outliers = Json::array();
     for (int64_t row : m.outliers) outliers.push_back(base + row);
     Json segment_moves = Json::array();
@@ -128,7 +138,8 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
   Json warnings = Json::array();
   for (const CleanWarning& w : r.warnings) {
     Json entry = {{"marker", w.marker}, {"kind", w.kind}, {"message", w.message}};
-    entry["frames"] = w.rows.size() > 0 ? Json{base + w.rows.first, base + w.rows.last} : Json(nullptr);
+    entry["frames"] =
+        w.rows.size() > 0 ? Json{base + w.rows.first, base + w.rows.last} : Json(nullptr);
     warnings.push_back(entry);
   }
   return {{"input", job.input},
@@ -141,11 +152,21 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
           {"first_frame", base},
           {"options", CleanOptionsJson(job.options)},
           {"totals",
-           {{"markers", markers.size()}, {"gaps_found", r.gaps_found}, {"gaps_filled", r.gaps_filled},
-            {"gaps_left", r.gaps_left}, {"frames_filled", r.frames_filled}, {"outliers", r.outliers},
-            {"rigid_fills", r.rigid_fills}, {"space_time_fills", r.space_time_fills}, {"fills_refused", r.fills_refused},
-            {"segment_moves", r.segment_moves}, {"non_marker_points", r.non_marker_points}, {"findings_outliers", r.findings_outliers},
-            {"findings_gaps", r.findings_gaps}, {"max_change_mm", r.max_change_mm}, {"warnings", r.warnings.size()}}},
+           {{"markers", markers.size()},
+            {"gaps_found", r.gaps_found},
+            {"gaps_filled", r.gaps_filled},
+            {"gaps_left", r.gaps_left},
+            {"frames_filled", r.frames_filled},
+            {"outliers", r.outliers},
+            {"rigid_fills", r.rigid_fills},
+            {"space_time_fills", r.space_time_fills},
+            {"fills_refused", r.fills_refused},
+            {"segment_moves", r.segment_moves},
+            {"non_marker_points", r.non_marker_points},
+            {"findings_outliers", r.findings_outliers},
+            {"findings_gaps", r.findings_gaps},
+            {"max_change_mm", r.max_change_mm},
+            {"warnings", r.warnings.size()}}},
           {"non_marker_points", non_markers},
           {"warnings", warnings},
           {"file_warnings", result.file_warnings},
@@ -156,18 +177,24 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
 std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) {
   const CleanReport& r = result.report;
   const size_t marker_count = r.markers.size() - static_cast<size_t>(r.non_marker_points);
-  std::string text = fmt::format("mocap clean: {} -> {} ({}, {} markers, {} frames at {:g} Hz, {:.2f} s)\n", job.input,
-                                 job.output, result.format, marker_count, r.output_frames, r.output_rate_hz,
-                                 result.seconds);
-  text += fmt::format("  gaps: {} found, {} filled ({} frames; {} rigid, {} space-time), {} left; spikes removed: {}; largest change {:.3f} mm\n",
-                      r.gaps_found, r.gaps_filled, r.frames_filled, r.rigid_fills, r.space_time_fills, r.gaps_left, r.outliers,
-                      r.max_change_mm);
+  std::string text = fmt::format(
+      "mocap clean: {} -> {} ({}, {} markers, {} frames at {:g} Hz, {:.2f} s)\n", job.input,
+      job.output, result.format, marker_count, r.output_frames, r.output_rate_hz, result.seconds);
+  text += fmt::format(
+      "  gaps: {} found, {} filled ({} frames; {} rigid, {} space-time), {} left; spikes removed: "
+      "{}; largest change {:.3f} mm\n",
+      r.gaps_found, r.gaps_filled, r.frames_filled, r.rigid_fills, r.space_time_fills, r.gaps_left,
+      r.outliers, r.max_change_mm);
   if (r.segment_moves > 0) {
-    text += fmt::format("  {} samples stood off like spikes but moved with their rigid partners: kept (segment_move_frames)\n",
-                        r.segment_moves);
+    text += fmt::format(
+        "  {} samples stood off like spikes but moved with their rigid partners: kept "
+        "(segment_move_frames)\n",
+        r.segment_moves);
   }
   if (r.non_marker_points > 0) {
-    text += fmt::format("  {} non-marker points (angles, forces, moments, powers) carried through untouched\n", r.non_marker_points);
+    text += fmt::format(
+        "  {} non-marker points (angles, forces, moments, powers) carried through untouched\n",
+        r.non_marker_points);
   }
   // The markers with the most work, at most eight.
   std::vector<const MarkerCleanReport*> busy;
@@ -182,23 +209,29 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
     return n;
   };
   std::stable_sort(busy.begin(), busy.end(), [&](auto* a, auto* b) { return work(a) > work(b); });
-  if (!busy.empty()) text += fmt::format("  {:<24} {:>7} {:>7} {:>7} {:>9} {:>9}\n", "marker", "filled", "left", "spikes", "tol mm", "max mm");
+  if (!busy.empty())
+    text += fmt::format("  {:<24} {:>7} {:>7} {:>7} {:>9} {:>9}\n", "marker", "filled", "left",
+                        "spikes", "tol mm", "max mm");
   for (size_t i = 0; i < std::min<size_t>(busy.size(), 8); ++i) {
     const MarkerCleanReport& m = *busy[i];
     int64_t filled = 0, left = 0;
     for (const FrameRange& g : m.gaps_filled) filled += g.size();
     for (const FrameRange& g : m.gaps_left) left += g.size();
-    text += fmt::format("  {:<24} {:>7} {:>7} {:>7} {:>9.3f} {:>9.3f}\n", m.name.substr(0, 24), filled, left,
-                        m.outliers.size(), m.tolerance_mm, m.max_change_mm);
+    text += fmt::format("  {:<24} {:>7} {:>7} {:>7} {:>9.3f} {:>9.3f}\n", m.name.substr(0, 24),
+                        filled, left, m.outliers.size(), m.tolerance_mm, m.max_change_mm);
   }
-  if (busy.size() > 8) text += fmt::format("  ... and {} more markers with work (see the report)\n", busy.size() - 8);
+  if (busy.size() > 8)
+    text += fmt::format("  ... and {} more markers with work (see the report)\n", busy.size() - 8);
   if (!r.warnings.empty()) {
-    text += fmt::format("  {} warning{} to look at:\n", r.warnings.size(), r.warnings.size() == 1 ? "" : "s");
+    text += fmt::format("  {} warning{} to look at:\n", r.warnings.size(),
+                        r.warnings.size() == 1 ? "" : "s");
     for (size_t i = 0; i < std::min<size_t>(r.warnings.size(), 8); ++i) {
       const CleanWarning& w = r.warnings[i];
-      text += fmt::format("    [{}] {}{}\n", w.kind, w.marker.empty() ? "" : w.marker + ": ", w.message);
+      text += fmt::format("    [{}] {}{}\n", w.kind, w.marker.empty() ? "" : w.marker + ": ",
+                          w.message);
     }
-    if (r.warnings.size() > 8) text += fmt::format("    ... and {} more in the report\n", r.warnings.size() - 8);
+    if (r.warnings.size() > 8)
+      text += fmt::format("    ... and {} more in the report\n", r.warnings.size() - 8);
   }
   return text;
 }

@@ -1,17 +1,16 @@
 // One take's cleanup as `mocap clean` and `mocap batch` both run it: read, clean, write the
 // cleaned take and its JSON report (both atomically), and sum it up. The report's schema is
-// in the README ("The cleanup report").
+// in docs/reports.md ("The cleanup report").
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "clean_options.h"
 #include "mocap/clean/clean.h"
 #include "mocap/io/take_file.h"
 #include "mocap/status.h"
-#include "clean_options.h"
 #include "output_plan.h"
 
 namespace mocap::tool {
@@ -27,16 +26,16 @@ struct CleanJob {
 };
 
 struct CleanJobResult {
-  Status status;                  // why the take failed, naming the file
-  bool refused = false;           // the paths were refused before any work (output_plan.h)
-  CleanReport report;             // when it succeeded
-  std::string format;             // the input's format
+  Status status;         // why the take failed, naming the file
+  bool refused = false;  // the paths were refused before any work (output_plan.h)
+  CleanReport report;    // when it succeeded
+  std::string format;    // the input's format
   int markers = 0;
-  double duration_s = 0.0;        // of the output take
-  double seconds = 0.0;           // wall time of the job
-  int64_t frame_base = 0;         // the file's number for the input's first row
-  std::string plots_page;         // the HTML page, when pictures were drawn
-  std::string gap_map;            // its gap map picture
+  double duration_s = 0.0;                 // of the output take
+  double seconds = 0.0;                    // wall time of the job
+  int64_t frame_base = 0;                  // the file's number for the input's first row
+  std::string plots_page;                  // the HTML page, when pictures were drawn
+  std::string gap_map;                     // its gap map picture
   std::vector<std::string> file_warnings;  // from reading and writing
 };
 

@@ -46,24 +46,30 @@ Status ReadCleanOptionsFile(const std::string& path, CleanOptions* options) {
 Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, CleanOptions* o) {
   if (!j.is_object())
     return Status(ErrorCode::kInvalidArgument, where + ": expected an object of cleanup options");
-  static const std::set<std::string> kKeys = {
-      "tolerance_mm",           "max_gap_s",       "rate_hz",
-      "outlier_sigmas",         "remove_outliers", "sharp_turn_deg",
-      "mostly_missing_fraction", "outlier_min_mm", "noise_floor_mm", "rigid_fill", "max_spike_rows"};
+  static const std::set<std::string> kKeys = {"tolerance_mm",
+                                              "max_gap_s",
+                                              "rate_hz",
+                                              "outlier_sigmas",
+                                              "remove_outliers",
+                                              "sharp_turn_deg",
+                                              "mostly_missing_fraction",
+                                              "outlier_min_mm",
+                                              "noise_floor_mm",
+                                              "rigid_fill",
+                                              "max_spike_rows"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     if (kKeys.count(key) == 0) {
-      return Status(
-          ErrorCode::kInvalidArgument,
-          where + ": '" + key +
-              "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
-              "rate_hz, outlier_sigmas, outlier_min_mm, noise_floor_mm, max_spike_rows, remove_outliers, rigid_fill, "
-              "sharp_turn_deg, mostly_missing_fraction)");
+      return Status(ErrorCode::kInvalidArgument,
+                    where + ": '" + key +
+                        "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
+                        "rate_hz, outlier_sigmas, outlier_min_mm, noise_floor_mm, max_spike_rows, "
+                        "remove_outliers, rigid_fill, "
+                        "sharp_turn_deg, mostly_missing_fraction)");
     }
     if (key == "remove_outliers" || key == "rigid_fill") {
       if (!it.value().is_boolean())
-        return Status(ErrorCode::kInvalidArgument,
-                      where + ": '" + key + "' must be true or false");
+        return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' must be true or false");
       (key == "remove_outliers" ? o->fit.remove_outliers : o->fill.rigid) = it.value().get<bool>();
       continue;
     }
@@ -73,13 +79,17 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
     }
     const double v = it.value().get<double>();
     if (key == "noise_floor_mm" && v > kMaxCaptureSigmaMm) {
-      return Status(ErrorCode::kInvalidArgument,
-                    fmt::format("{}: 'noise_floor_mm' is {:g}; expected a noise sigma from 0 to {:g} mm", where, v, kMaxCaptureSigmaMm));
+      return Status(
+          ErrorCode::kInvalidArgument,
+          fmt::format("{}: 'noise_floor_mm' is {:g}; expected a noise sigma from 0 to {:g} mm",
+                      where, v, kMaxCaptureSigmaMm));
     }
     if (key == "max_spike_rows") {
       if (!(v == std::floor(v) && v <= 1000.0)) {
         return Status(ErrorCode::kInvalidArgument,
-                      fmt::format("{}: 'max_spike_rows' is {:g}; expected a whole number of rows from 0 (any run) to 1000", where, v));
+                      fmt::format("{}: 'max_spike_rows' is {:g}; expected a whole number of rows "
+                                  "from 0 (any run) to 1000",
+                                  where, v));
       }
       o->fit.max_spike_rows = static_cast<int>(v);
       continue;

@@ -6,6 +6,10 @@
 // OUTDIR with its report; a take whose outputs are newer than its input and options is
 // skipped. A summary of the batch is written as CSV and JSON. Exit code 0 when every take
 // is cleaned or skipped, 1 when some failed, 2 for a usage error, 130 when interrupted.
+#include <fmt/core.h>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,21 +24,16 @@
 #include <thread>
 #include <vector>
 
-#include <fmt/core.h>
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
-
+#include "batch_takes.h"
 #include "clean_job.h"
 #include "commands.h"
-#include "read_options.h"
-#include "mocap/io/atomic_file.h"
-#include "batch_takes.h"
 #include "json_text.h"
+#include "mocap/io/atomic_file.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
 #include "plots.h"
+#include "read_options.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -71,8 +70,9 @@ Status CheckInside(const fs::path& dir, const std::string& relative, const std::
   auto it = std::mismatch(root.begin(), root.end(), full.begin(), full.end());
   escapes = escapes || it.first != root.end();
   if (!escapes) return Status::Ok();
-  return Status(ErrorCode::kInvalidArgument, role + " " + (dir / relative).string() + " would lie outside " + dir.string() +
-                                                 "; mocap batch writes only inside its output folder");
+  return Status(ErrorCode::kInvalidArgument,
+                role + " " + (dir / relative).string() + " would lie outside " + dir.string() +
+                    "; mocap batch writes only inside its output folder");
 }
 
 // An output that exists already must be one this batch made from the same take: its
@@ -85,34 +85,41 @@ Status CheckOwnOutput(const std::string& out, const BatchTake& t) {
   if (Result<std::string> text = ReadFileToString(report); text.ok()) {
     const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
     // A cleanup report (its input named as that run was given it, from wherever it ran).
-    if (!j.is_discarded() && j.is_object() && j.contains("options") && j.contains("totals") && j.contains("input") &&
-        j["input"].is_string() && fs::path(j["input"].get<std::string>()).filename() == fs::path(t.input).filename()) {
+    if (!j.is_discarded() && j.is_object() && j.contains("options") && j.contains("totals") &&
+        j.contains("input") && j["input"].is_string() &&
+        fs::path(j["input"].get<std::string>()).filename() == fs::path(t.input).filename()) {
       return Status::Ok();
     }
   }
   return Status(ErrorCode::kInvalidArgument,
-                out + " exists and was not made by mocap batch from " + t.input + " (no report beside it names that take); "
-                      "mocap never replaces a file it did not make: choose another output folder");
+                out + " exists and was not made by mocap batch from " + t.input +
+                    " (no report beside it names that take); "
+                    "mocap never replaces a file it did not make: choose another output folder");
 }
 
 // Every path of the batch checked before any work: names stay inside OUTDIR (and the
 // pictures' folder), no output is an input (any take, the manifest, the config) or a file
 // the batch did not make, none is a folder, device or FIFO, no two outputs share a path.
 // A take whose names the file system cannot hold fails alone (in *doomed), the rest go on.
-Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, const std::string& suffix,
-                 std::map<size_t, std::string>* doomed) {
+Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes,
+                 const std::string& suffix, std::map<size_t, std::string>* doomed) {
   std::error_code ec;
   if (fs::exists(args.output_dir, ec) && !fs::is_directory(args.output_dir, ec)) {
-    return Status(ErrorCode::kInvalidArgument, "-o " + args.output_dir + ": exists and is not a folder");
-  }
-  if (fs::is_directory(args.input, ec) && fs::weakly_canonical(args.input, ec) == fs::weakly_canonical(args.output_dir, ec)) {
     return Status(ErrorCode::kInvalidArgument,
-                  "-o " + args.output_dir + " is the input folder: the cleaned takes would replace the raw ones. Choose "
-                  "another folder (a folder inside the input folder is fine: it is never searched for takes)");
+                  "-o " + args.output_dir + ": exists and is not a folder");
+  }
+  if (fs::is_directory(args.input, ec) &&
+      fs::weakly_canonical(args.input, ec) == fs::weakly_canonical(args.output_dir, ec)) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "-o " + args.output_dir +
+                      " is the input folder: the cleaned takes would replace the raw ones. Choose "
+                      "another folder (a folder inside the input folder is fine: it is never "
+                      "searched for takes)");
   }
   OutputFiles plan;
   for (const BatchTake& t : takes) {
-    if (CheckInputFile(t.input).ok()) (void)plan.AddInput(t.input, "the input take");  // a missing take fails alone
+    if (CheckInputFile(t.input).ok())
+      (void)plan.AddInput(t.input, "the input take");  // a missing take fails alone
   }
   if (!fs::is_directory(args.input, ec)) (void)plan.AddInput(args.input, "the manifest");
   if (!args.config.empty()) (void)plan.AddInput(args.config, "the --config file");
@@ -124,8 +131,10 @@ Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, con
     const std::string out = (fs::path(args.output_dir) / t.relative).lexically_normal().string();
     const std::string same = fs::weakly_canonical(t.input, ec).string();
     if (auto [it, fresh] = listed.emplace(out, same); !fresh) {
-      return Status(ErrorCode::kInvalidArgument, it->second == same ? t.input + " is listed twice"
-                                                                    : t.input + " and another take would both be cleaned into " + out);
+      return Status(ErrorCode::kInvalidArgument,
+                    it->second == same
+                        ? t.input + " is listed twice"
+                        : t.input + " and another take would both be cleaned into " + out);
     }
     const std::string name = fs::path(out).filename().string() + ".report.json";
     if (name.size() > 255) {
@@ -135,19 +144,27 @@ Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, con
     }
     if (Status s = plan.AddOutput(out, role, true); !s.ok()) return s;
     if (Status s = CheckOwnOutput(out, t); !s.ok()) return s;
-    if (Status s = plan.AddOutput(out + ".report.json", "the report of " + t.input + ",", true); !s.ok()) return s;
+    if (Status s = plan.AddOutput(out + ".report.json", "the report of " + t.input + ",", true);
+        !s.ok())
+      return s;
   }
   const std::string summary = (fs::path(args.output_dir) / ("batch_summary" + suffix)).string();
   if (Status s = plan.AddOutput(summary + ".csv", "the summary", true); !s.ok()) return s;
   if (Status s = plan.AddOutput(summary + ".json", "the summary", true); !s.ok()) return s;
   if (!args.plots.empty()) {
     if (Status s = plan.AddOutputFolder(args.plots, "--plots"); !s.ok()) return s;
-    if (Status s = plan.AddOutput((fs::path(args.plots) / ("index" + suffix + ".html")).string(), "the index", true); !s.ok()) return s;
+    if (Status s = plan.AddOutput((fs::path(args.plots) / ("index" + suffix + ".html")).string(),
+                                  "the index", true);
+        !s.ok())
+      return s;
     for (size_t i = 0; i < takes.size(); ++i) {
       if (doomed->count(i) > 0) continue;
       const std::string role = "the pictures of " + takes[i].input + ",";
       if (Status s = CheckInside(args.plots, takes[i].relative, role); !s.ok()) return s;
-      if (Status s = plan.AddOutputFolder((fs::path(args.plots) / takes[i].relative).string(), role); !s.ok()) return s;
+      if (Status s =
+              plan.AddOutputFolder((fs::path(args.plots) / takes[i].relative).string(), role);
+          !s.ok())
+        return s;
     }
   }
   return Status::Ok();
@@ -156,7 +173,11 @@ Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes, con
 // Progress: a bar on a terminal, a line per take otherwise.
 class Progress {
  public:
-  Progress(size_t total, bool quiet) : total_(total), tty_(::isatty(2) == 1), quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
+  Progress(size_t total, bool quiet)
+      : total_(total),
+        tty_(::isatty(2) == 1),
+        quiet_(quiet),
+        start_(std::chrono::steady_clock::now()) {}
 
   void Started(const std::string& name) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -177,11 +198,13 @@ class Progress {
     } else if (o.status == "skipped") {
       line = fmt::format("batch: [{}/{}] {} skipped (outputs up to date)", done_, total_, name);
     } else {
-      line = fmt::format("batch: [{}/{}] {} cleaned in {:.2f} s ({} gaps filled, {} warnings)", done_, total_, name,
-                         o.result.seconds, o.result.report.gaps_filled, o.result.report.warnings.size());
+      line = fmt::format("batch: [{}/{}] {} cleaned in {:.2f} s ({} gaps filled, {} warnings)",
+                         done_, total_, name, o.result.seconds, o.result.report.gaps_filled,
+                         o.result.report.warnings.size());
     }
     if (tty_) {
-      if (o.status == "failed") fmt::print(stderr, "\r\033[K{}\n", line);  // failures stay on screen
+      if (o.status == "failed")
+        fmt::print(stderr, "\r\033[K{}\n", line);  // failures stay on screen
       DrawBar();
     } else {
       fmt::print(stderr, "{} [{:.1f} s elapsed]\n", line, elapsed);
@@ -193,15 +216,19 @@ class Progress {
   }
 
  private:
-  double Seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
   void DrawBar() {
     const double elapsed = Seconds();
     const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0;
     const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0.0;
     const int width = 30;
     const int filled = total_ > 0 ? static_cast<int>(width * done_ / total_) : width;
-    fmt::print(stderr, "\r\033[K[{}{}] {}/{} takes, {:.2f} takes/s, ETA {:.0f} s, now {}", std::string(static_cast<size_t>(filled), '='),
-               std::string(static_cast<size_t>(width - filled), ' '), done_, total_, rate, eta, current_.substr(0, 40));
+    fmt::print(stderr, "\r\033[K[{}{}] {}/{} takes, {:.2f} takes/s, ETA {:.0f} s, now {}",
+               std::string(static_cast<size_t>(filled), '='),
+               std::string(static_cast<size_t>(width - filled), ' '), done_, total_, rate, eta,
+               current_.substr(0, 40));
   }
 
   std::mutex mutex_;
@@ -223,12 +250,16 @@ int RunBatch(const BatchArgs& args) {
   std::error_code ec;
   if (!fs::is_directory(args.input, ec)) {
     if (Result<FileIdentity> id = CheckInputFile(args.input); !id.ok()) {
-      fmt::print(stderr, "mocap batch: {} (expected a folder of takes or a manifest)\n", id.status().message());
+      fmt::print(stderr, "mocap batch: {} (expected a folder of takes or a manifest)\n",
+                 id.status().message());
       return 2;
     }
     if (IsTakeFile(args.input)) {
-      fmt::print(stderr, "mocap batch: {} is a take; mocap batch expects a folder of takes or a manifest (a JSON or "
-                         "text list of takes). To clean one take: mocap clean {} -o OUT\n", args.input, args.input);
+      fmt::print(stderr,
+                 "mocap batch: {} is a take; mocap batch expects a folder of takes or a manifest "
+                 "(a JSON or "
+                 "text list of takes). To clean one take: mocap clean {} -o OUT\n",
+                 args.input, args.input);
       return 2;
     }
   }
@@ -243,7 +274,9 @@ int RunBatch(const BatchArgs& args) {
     char tail = 0;
     if (args.shard.find_first_not_of("0123456789/") != std::string::npos ||
         std::sscanf(args.shard.c_str(), "%lu/%lu%c", &i, &n, &tail) != 2 || n == 0 || i >= n) {
-      fmt::print(stderr, "mocap batch: --shard {}: expected I/N with 0 <= I < N (for example 0/4)\n", args.shard);
+      fmt::print(stderr,
+                 "mocap batch: --shard {}: expected I/N with 0 <= I < N (for example 0/4)\n",
+                 args.shard);
       return 2;
     }
     shard_index = i;
@@ -268,12 +301,15 @@ int RunBatch(const BatchArgs& args) {
   // Per-take options: a bad manifest entry is a usage error, found before any work.
   std::vector<CleanOptions> options(takes.size(), base);
   for (size_t i = 0; i < takes.size(); ++i) {
-    if (Status s = ApplyCleanOptionsJson(takes[i].options, args.input + ": " + takes[i].input, &options[i]); !s.ok()) {
+    if (Status s = ApplyCleanOptionsJson(takes[i].options, args.input + ": " + takes[i].input,
+                                         &options[i]);
+        !s.ok()) {
       fmt::print(stderr, "mocap batch: {}\n", s.message());
       return 2;
     }
   }
-  const std::string suffix = shard_count > 1 ? fmt::format(".shard-{}-of-{}", shard_index, shard_count) : "";
+  const std::string suffix =
+      shard_count > 1 ? fmt::format(".shard-{}-of-{}", shard_index, shard_count) : "";
   std::map<size_t, std::string> doomed;  // takes that fail before they start
   if (Status s = PlanBatch(args, takes, suffix, &doomed); !s.ok()) {
     fmt::print(stderr, "mocap batch: {}\n", s.message());
@@ -281,16 +317,21 @@ int RunBatch(const BatchArgs& args) {
   }
   fs::create_directories(args.output_dir, ec);
   if (ec) {
-    fmt::print(stderr, "mocap batch: {}: cannot create the output folder: {}\n", args.output_dir, ec.message());
+    fmt::print(stderr, "mocap batch: {}: cannot create the output folder: {}\n", args.output_dir,
+               ec.message());
     return 1;
   }
   RemoveStaleTemporaries(args.output_dir);
   if (!args.plots.empty()) RemoveStaleTemporaries(args.plots);
 
-  const int jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = args.jobs > 0
+                       ? args.jobs
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!args.quiet) {
     fmt::print(stderr, "mocap batch: {} takes{} into {}, {} worker{}\n", takes.size(),
-               shard_count > 1 ? fmt::format(" (shard {}/{} of {})", shard_index, shard_count, listed->size()) : "",
+               shard_count > 1
+                   ? fmt::format(" (shard {}/{} of {})", shard_index, shard_count, listed->size())
+                   : "",
                args.output_dir, jobs, jobs == 1 ? "" : "s");
   }
   std::vector<Outcome> outcomes(takes.size());
@@ -310,23 +351,30 @@ int RunBatch(const BatchArgs& args) {
     job.output = out.string();
     job.report = out.string() + ".report.json";
     job.options = options[i];
-    job.other_inputs = {{args.config, "the --config file"}, {fs::is_directory(args.input, ec) ? "" : args.input, "the manifest"}};
+    job.other_inputs = {{args.config, "the --config file"},
+                        {fs::is_directory(args.input, ec) ? "" : args.input, "the manifest"}};
     job.make_folders = true;
     job.read = ReadOptionsFromFlags(args.units);
     if (!args.plots.empty()) job.plots_dir = (fs::path(args.plots) / t.relative).string();
-    const std::string page = job.plots_dir.empty() ? "" : (fs::path(job.plots_dir) / (fs::path(t.input).stem().string() + ".html")).string();
+    const std::string page =
+        job.plots_dir.empty()
+            ? ""
+            : (fs::path(job.plots_dir) / (fs::path(t.input).stem().string() + ".html")).string();
     // Up to date: both outputs newer than the input and the options' files, and made with
     // the same options.
     if (!args.force && fs::exists(job.output, ec) && fs::exists(job.report, ec)) {
-      const auto out_time = std::min(fs::last_write_time(job.output, ec), fs::last_write_time(job.report, ec));
+      const auto out_time =
+          std::min(fs::last_write_time(job.output, ec), fs::last_write_time(job.report, ec));
       const auto in_time = fs::last_write_time(t.input, ec);
       bool same_options = false;
       if (Result<std::string> old = ReadFileToString(job.report); old.ok()) {
         const Json j = Json::parse(*old, nullptr, false);
-        same_options = !j.is_discarded() && j.contains("options") && j["options"] == CleanOptionsJson(job.options);
+        same_options = !j.is_discarded() && j.contains("options") &&
+                       j["options"] == CleanOptionsJson(job.options);
       }
       const bool page_there = page.empty() || fs::exists(page, ec);
-      if (!ec && same_options && page_there && out_time > in_time && out_time > config_time && out_time > t.options_time) {
+      if (!ec && same_options && page_there && out_time > in_time && out_time > config_time &&
+          out_time > t.options_time) {
         o.status = "skipped";
         progress.Finished(t.relative, o);
         return;
@@ -355,32 +403,38 @@ int RunBatch(const BatchArgs& args) {
   };
   oneapi::tbb::task_arena arena(jobs);
   arena.execute([&] {
-    oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<size_t>(0, takes.size(), 1),
-                              [&](const oneapi::tbb::blocked_range<size_t>& r) {
-                                for (size_t i = r.begin(); i != r.end(); ++i) work(i);
-                              },
-                              oneapi::tbb::simple_partitioner());
+    oneapi::tbb::parallel_for(
+        oneapi::tbb::blocked_range<size_t>(0, takes.size(), 1),
+        [&](const oneapi::tbb::blocked_range<size_t>& r) {
+          for (size_t i = r.begin(); i != r.end(); ++i) work(i);
+        },
+        oneapi::tbb::simple_partitioner());
   });
   progress.End();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // The summary: one row per take.
   std::map<std::string, int> counts;
-  std::string csv = "file,status,duration_s,markers,gaps_filled,frames_filled,gaps_left,outliers,warnings,seconds,error\n";
+  std::string csv =
+      "file,status,duration_s,markers,gaps_filled,frames_filled,gaps_left,outliers,warnings,"
+      "seconds,error\n";
   Json rows = Json::array();
   for (size_t i = 0; i < takes.size(); ++i) {
     const Outcome& o = outcomes[i];
     const CleanReport& r = o.result.report;
     ++counts[o.status];
     const bool ran = o.status == "cleaned";
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(takes[i].input), o.status,
-                       ran ? fmt::format("{:.6g}", o.result.duration_s) : "", ran ? std::to_string(o.result.markers) : "",
-                       ran ? std::to_string(r.gaps_filled) : "", ran ? std::to_string(r.frames_filled) : "",
-                       ran ? std::to_string(r.gaps_left) : "", ran ? std::to_string(r.outliers) : "",
-                       ran ? std::to_string(r.warnings.size()) : "", o.status == "skipped" ? "" : fmt::format("{:.3f}", o.result.seconds),
-                       CsvField(o.error));
+    csv += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(takes[i].input), o.status,
+        ran ? fmt::format("{:.6g}", o.result.duration_s) : "",
+        ran ? std::to_string(o.result.markers) : "", ran ? std::to_string(r.gaps_filled) : "",
+        ran ? std::to_string(r.frames_filled) : "", ran ? std::to_string(r.gaps_left) : "",
+        ran ? std::to_string(r.outliers) : "", ran ? std::to_string(r.warnings.size()) : "",
+        o.status == "skipped" ? "" : fmt::format("{:.3f}", o.result.seconds), CsvField(o.error));
     Json warnings = Json::array();
-    for (const CleanWarning& w : r.warnings) warnings.push_back({{"marker", w.marker}, {"kind", w.kind}, {"message", w.message}});
+    for (const CleanWarning& w : r.warnings)
+      warnings.push_back({{"marker", w.marker}, {"kind", w.kind}, {"message", w.message}});
     rows.push_back({{"file", takes[i].input},
                     {"output", (fs::path(args.output_dir) / takes[i].relative).string()},
                     {"status", o.status},
@@ -395,9 +449,16 @@ int RunBatch(const BatchArgs& args) {
                     {"error", o.error.empty() ? Json(nullptr) : Json(o.error)}});
   }
   const fs::path summary = fs::path(args.output_dir) / ("batch_summary" + suffix);
-  const Json j = {{"input", args.input}, {"output_dir", args.output_dir}, {"shard", shard_count > 1 ? Json(args.shard) : Json(nullptr)},
-                  {"workers", jobs}, {"seconds", seconds}, {"cleaned", counts["cleaned"]}, {"skipped", counts["skipped"]},
-                  {"failed", counts["failed"]}, {"interrupted", counts["interrupted"]}, {"takes", rows}};
+  const Json j = {{"input", args.input},
+                  {"output_dir", args.output_dir},
+                  {"shard", shard_count > 1 ? Json(args.shard) : Json(nullptr)},
+                  {"workers", jobs},
+                  {"seconds", seconds},
+                  {"cleaned", counts["cleaned"]},
+                  {"skipped", counts["skipped"]},
+                  {"failed", counts["failed"]},
+                  {"interrupted", counts["interrupted"]},
+                  {"takes", rows}};
   // The pictures' index: one row per take, failures and warnings first.
   if (!args.plots.empty()) {
     std::vector<IndexRow> index;
@@ -423,7 +484,8 @@ int RunBatch(const BatchArgs& args) {
     const std::string index_path = (fs::path(args.plots) / ("index" + suffix + ".html")).string();
     OutputFiles index_file;
     Status s = index_file.AddOutput(index_path, "the index", true);
-    if (s.ok()) s = WriteIndexPage(index_path, "mocap batch: " + args.input, std::move(index), &index_file);
+    if (s.ok())
+      s = WriteIndexPage(index_path, "mocap batch: " + args.input, std::move(index), &index_file);
     if (s.ok()) s = index_file.Commit();
     if (!s.ok()) {
       fmt::print(stderr, "mocap batch: {}\n", s.ToString());
@@ -435,14 +497,19 @@ int RunBatch(const BatchArgs& args) {
   Status written = summary_files.AddOutput(summary.string() + ".csv", "the summary");
   if (written.ok()) written = summary_files.AddOutput(summary.string() + ".json", "the summary");
   if (written.ok()) written = summary_files.Stage(summary.string() + ".csv", csv);
-  if (written.ok()) written = summary_files.Stage(summary.string() + ".json", DumpJson(j, 1) + "\n");
+  if (written.ok())
+    written = summary_files.Stage(summary.string() + ".json", DumpJson(j, 1) + "\n");
   if (written.ok()) written = summary_files.Commit();
   if (!written.ok()) fmt::print(stderr, "mocap batch: {}\n", written.ToString());
   if (!args.quiet || counts["failed"] > 0 || counts["interrupted"] > 0) {
-    fmt::print(stderr, "mocap batch: {} cleaned, {} skipped, {} failed{} in {:.1f} s; summary in {}.csv and .json\n",
+    fmt::print(stderr,
+               "mocap batch: {} cleaned, {} skipped, {} failed{} in {:.1f} s; summary in {}.csv "
+               "and .json\n",
                counts["cleaned"], counts["skipped"], counts["failed"],
-               counts["interrupted"] > 0 ? fmt::format(", {} not started (interrupted)", counts["interrupted"]) : "", seconds,
-               summary.string());
+               counts["interrupted"] > 0
+                   ? fmt::format(", {} not started (interrupted)", counts["interrupted"])
+                   : "",
+               seconds, summary.string());
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -454,14 +521,24 @@ int RunBatch(const BatchArgs& args) {
 
 Command AddBatch(CLI::App& app) {
   auto args = std::make_shared<BatchArgs>();
-  CLI::App* sub = app.add_subcommand("batch", "Clean many takes (a folder or a manifest) on worker threads, resumably");
-  sub->add_option("input", args->input, "A folder of takes (searched recursively) or a manifest (JSON or one path per line)")->required();
-  sub->add_option("-o,--output-dir", args->output_dir, "Where the cleaned takes, their reports and the summary go (default ./cleaned)");
-  sub->add_option("-j,--jobs", args->jobs, "Worker threads (default: the core count)")->check(CLI::Range(1, 1024));
-  sub->add_option("--shard", args->shard, "I/N: take every N-th take starting at I (0-based), for farms");
-  sub->add_option("--config", args->config, "Cleanup options as JSON: tolerance_mm, max_gap_s, rate_hz, ...");
-  sub->add_option("--plots", args->plots, "Draw every take's pictures and page into this folder, with an index.html");
-  sub->add_flag("--force", args->force, "Clean every take again, even where the outputs are up to date");
+  CLI::App* sub = app.add_subcommand(
+      "batch", "Clean many takes (a folder or a manifest) on worker threads, resumably");
+  sub->add_option(
+         "input", args->input,
+         "A folder of takes (searched recursively) or a manifest (JSON or one path per line)")
+      ->required();
+  sub->add_option("-o,--output-dir", args->output_dir,
+                  "Where the cleaned takes, their reports and the summary go (default ./cleaned)");
+  sub->add_option("-j,--jobs", args->jobs, "Worker threads (default: the core count)")
+      ->check(CLI::Range(1, 1024));
+  sub->add_option("--shard", args->shard,
+                  "I/N: take every N-th take starting at I (0-based), for farms");
+  sub->add_option("--config", args->config,
+                  "Cleanup options as JSON: tolerance_mm, max_gap_s, rate_hz, ...");
+  sub->add_option("--plots", args->plots,
+                  "Draw every take's pictures and page into this folder, with an index.html");
+  sub->add_flag("--force", args->force,
+                "Clean every take again, even where the outputs are up to date");
   sub->add_flag("-q,--quiet", args->quiet, "No progress, only failures and errors");
   AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap batch", args->input, [&] { return RunBatch(*args); }); };

@@ -3,10 +3,10 @@
 // Cleans one take (clean/clean.h): spikes out, short gaps filled through the motion, jitter
 // gone, long gaps left; writes the cleaned take in the output's format, the JSON report, and
 // a one-screen summary on stderr.
+#include <fmt/core.h>
+
 #include <memory>
 #include <string>
-
-#include <fmt/core.h>
 
 #include "clean_job.h"
 #include "cli_checks.h"
@@ -57,17 +57,25 @@ int RunClean(const CleanArgs& args) {
 
 Command AddClean(CLI::App& app) {
   auto args = std::make_shared<CleanArgs>();
-  CLI::App* sub = app.add_subcommand("clean", "Clean a take: remove spikes, fill short gaps through the motion, remove jitter");
+  CLI::App* sub = app.add_subcommand(
+      "clean", "Clean a take: remove spikes, fill short gaps through the motion, remove jitter");
   sub->add_option("input", args->input, "Input take (.c3d, .trc, .bvh, .csv)")->required();
-  sub->add_option("-o,--output", args->output, "The cleaned take (format from the extension); written atomically")->required();
-  sub->add_option("--tolerance-mm", args->tolerance_mm, "Largest change at valid samples (default: from each marker's noise)")
+  sub->add_option("-o,--output", args->output,
+                  "The cleaned take (format from the extension); written atomically")
+      ->required();
+  sub->add_option("--tolerance-mm", args->tolerance_mm,
+                  "Largest change at valid samples (default: from each marker's noise)")
       ->check(FiniteNonNegative());
-  sub->add_option("--max-gap-s", args->max_gap_s, "Fill gaps up to this long (default 0.5 s); longer ones stay gaps")
+  sub->add_option("--max-gap-s", args->max_gap_s,
+                  "Fill gaps up to this long (default 0.5 s); longer ones stay gaps")
       ->check(FiniteNonNegative());
-  sub->add_option("--rate", args->rate_hz, "Output frame rate (default: the input's frames)")->check(FrameRate());
-  sub->add_option("--report", args->report, "What was done, as JSON (schema in the README)");
-  sub->add_option("--config", args->config, "Cleanup options as JSON (the keys of a batch --config); flags win");
-  sub->add_option("--plots", args->plots, "Draw the diagnostic pictures and an HTML page into this folder");
+  sub->add_option("--rate", args->rate_hz, "Output frame rate (default: the input's frames)")
+      ->check(FrameRate());
+  sub->add_option("--report", args->report, "What was done, as JSON (schema in docs/reports.md)");
+  sub->add_option("--config", args->config,
+                  "Cleanup options as JSON (the keys of a batch --config); flags win");
+  sub->add_option("--plots", args->plots,
+                  "Draw the diagnostic pictures and an HTML page into this folder");
   sub->add_flag("-q,--quiet", args->quiet, "No summary on stderr");
   AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap clean", args->input, [&] { return RunClean(*args); }); };

@@ -1,36 +1,36 @@
 // mocap edit IN --edits EDITS.json -o OUT [--report R.json] [--tolerance-mm X] [--max-gap-s S]
-// Fits every marker, applies the edit list in order (schema in the README) and writes
+// Fits every marker, applies the edit list in order (schema in docs/edit-list.md) and writes
 // every marker's edited motion resampled at the input's frames (over the new duration after
 // a change of duration). Rows that no piece of a marker covers are gaps: a timing edit
 // warps every piece of every marker it names, so those gaps sit at the warped times. A
 // marker that has no fitted motion at all is written as gaps, with a warning. An empty
 // list gives the fitted take.
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <fmt/core.h>
-#include <nlohmann/json.hpp>
-
 #include "cli_checks.h"
 #include "commands.h"
-#include "read_options.h"
 #include "edit_json.h"
+#include "json_text.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
-#include "json_text.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "mocap/take/limits.h"
 #include "output_plan.h"
 #include "plots.h"
 #include "point_kinds.h"
+#include "read_options.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -50,8 +50,9 @@ int RunEdit(const EditArgs& args) {
   // Every path checked before any work: nothing is written over an input, and nothing at all
   // unless the whole run succeeds.
   OutputFiles files;
-  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}, {args.edits, "the edit list"}},
-                             {{args.output, "-o"}, {args.report, "--report"}}, {{args.plots, "--plots"}});
+  if (Status s =
+          PlanOutputs(&files, {{args.input, "the input take"}, {args.edits, "the edit list"}},
+                      {{args.output, "-o"}, {args.report, "--report"}}, {{args.plots, "--plots"}});
       !s.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", s.message());
     return RefusalExitCode(s);
@@ -63,7 +64,8 @@ int RunEdit(const EditArgs& args) {
   }
   if (args.first >= 0) {
     if (static_cast<size_t>(args.first) > edits->size()) {
-      fmt::print(stderr, "mocap edit: --first {}: {} holds only {} edits\n", args.first, args.edits, edits->size());
+      fmt::print(stderr, "mocap edit: --first {}: {} holds only {} edits\n", args.first, args.edits,
+                 edits->size());
       return 2;
     }
     edits->resize(static_cast<size_t>(args.first));  // the later ones undone
@@ -99,13 +101,15 @@ int RunEdit(const EditArgs& args) {
   for (size_t k = 0; k < markers.size(); ++k) {
     const int64_t valid = take.tracks[marker_tracks[k]].ValidCount();
     if (markers[k].pieces.empty() && valid > 0) {
-      take_warnings.push_back(fmt::format("marker '{}' has no fitted motion ({} valid sample{}, but no two kept ones within "
-                                          "--max-gap-s {} s of each other): it is written as gaps, whatever the edits",
-                                          markers[k].name, valid, valid == 1 ? "" : "s", args.max_gap_s));
+      take_warnings.push_back(fmt::format(
+          "marker '{}' has no fitted motion ({} valid sample{}, but no two kept ones within "
+          "--max-gap-s {} s of each other): it is written as gaps, whatever the edits",
+          markers[k].name, valid, valid == 1 ? "" : "s", args.max_gap_s));
     }
   }
   for (const std::string& w : take_warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
-  const std::vector<MarkerMotions> before = args.plots.empty() ? std::vector<MarkerMotions>{} : markers;
+  const std::vector<MarkerMotions> before =
+      args.plots.empty() ? std::vector<MarkerMotions>{} : markers;
   Json report_edits = Json::array();
   double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
   for (size_t i = 0; i < edits->size(); ++i) {
@@ -113,12 +117,16 @@ int RunEdit(const EditArgs& args) {
     std::vector<std::string> warnings;
     double change = 0.0;
     if (Status s = ApplyEdit(e, take.frame_rate_hz, &markers, &warnings, &change); !s.ok()) {
-      fmt::print(stderr, "mocap edit: {}: edit {} ({}): {}\n", args.edits, i, EditOpName(e.op), s.message());
+      fmt::print(stderr, "mocap edit: {}: edit {} ({}): {}\n", args.edits, i, EditOpName(e.op),
+                 s.message());
       return 1;
     }
     duration_change += change;
-    for (const std::string& w : warnings) fmt::print(stderr, "mocap edit: warning: edit {}: {}\n", i, w);
-    report_edits.push_back({{"index", i}, {"op", EditOpName(e.op)}, {"markers", e.markers.empty() ? Json("all") : Json(e.markers)},
+    for (const std::string& w : warnings)
+      fmt::print(stderr, "mocap edit: warning: edit {}: {}\n", i, w);
+    report_edits.push_back({{"index", i},
+                            {"op", EditOpName(e.op)},
+                            {"markers", e.markers.empty() ? Json("all") : Json(e.markers)},
                             {"warnings", warnings}});
   }
   // The output frames: the input's grid, over the edited duration (the end moved by the
@@ -128,7 +136,9 @@ int RunEdit(const EditArgs& args) {
     for (const Motion& p : m.pieces) end = std::max(end, p.EndTime());
   }
   const double frames_needed = std::floor((end - take.StartTime()) * take.frame_rate_hz + 1e-6) + 1;
-  if (Status s = CheckTakeSize(frames_needed, static_cast<double>(take.tracks.size()), "after the edits the take"); !s.ok()) {
+  if (Status s = CheckTakeSize(frames_needed, static_cast<double>(take.tracks.size()),
+                               "after the edits the take");
+      !s.ok()) {
     fmt::print(stderr, "mocap edit: {}: {}\n", args.edits, s.message());
     return 1;
   }
@@ -164,21 +174,28 @@ int RunEdit(const EditArgs& args) {
   }
   const std::string others = NonMarkerCountsText(take);
   if (!others.empty() && count != take.FrameCount()) {
-    fmt::print(stderr, "mocap edit: warning: the edits changed the duration ({} -> {} frames); the points that are not "
+    fmt::print(stderr,
+               "mocap edit: warning: the edits changed the duration ({} -> {} frames); the points "
+               "that are not "
                "markers ({}) are kept as read, {} to the new length\n",
-               take.FrameCount(), count, others, count > take.FrameCount() ? "padded with gaps" : "cut");
+               take.FrameCount(), count, others,
+               count > take.FrameCount() ? "padded with gaps" : "cut");
   }
   if (out.c3d) {
     const auto& masks = take.c3d->camera_masks;
-    const bool have = masks.rows() == take.FrameCount() && masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
+    const bool have = masks.rows() == take.FrameCount() &&
+                      masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
     out.c3d->camera_masks.setZero(count, static_cast<Eigen::Index>(out.tracks.size()));
     const int64_t keep = std::min(count, take.FrameCount());
     for (size_t k = 0; k < take.tracks.size() && have; ++k) {
       const Eigen::Index c = static_cast<Eigen::Index>(k);
-      if (!take.tracks[k].IsMarker()) out.c3d->camera_masks.col(c).head(keep) = masks.col(c).head(keep);
+      if (!take.tracks[k].IsMarker())
+        out.c3d->camera_masks.col(c).head(keep) = masks.col(c).head(keep);
     }
     if (count != take.FrameCount() && out.c3d->analog.size() > 0) {
-      fmt::print(stderr, "mocap edit: warning: the edits changed the duration ({} -> {} frames); the analog channels are left out\n",
+      fmt::print(stderr,
+                 "mocap edit: warning: the edits changed the duration ({} -> {} frames); the "
+                 "analog channels are left out\n",
                  take.FrameCount(), count);
       out.c3d->analog.resize(0, 0);
       out.c3d->analog_samples_per_frame = 0;
@@ -186,15 +203,20 @@ int RunEdit(const EditArgs& args) {
   }
   std::vector<std::string> warnings;
   Result<std::string> bytes = FormatTake(out, args.output, &warnings);
-  for (const std::string& w : warnings) fmt::print(stderr, "mocap edit: warning: {}: {}\n", args.output, w);
+  for (const std::string& w : warnings)
+    fmt::print(stderr, "mocap edit: warning: {}: {}\n", args.output, w);
   if (Status s = bytes.ok() ? files.Stage(args.output, *bytes) : bytes.status(); !s.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", s.ToString());
     return 1;
   }
   if (!args.report.empty()) {
-    const Json report = {{"input", args.input}, {"edits_file", args.edits}, {"output", args.output},
-                         {"frame_count", count}, {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
-                         {"warnings", take_warnings}, {"edits", report_edits},
+    const Json report = {{"input", args.input},
+                         {"edits_file", args.edits},
+                         {"output", args.output},
+                         {"frame_count", count},
+                         {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
+                         {"warnings", take_warnings},
+                         {"edits", report_edits},
                          {"non_marker_points", NonMarkerPointsJson(take)}};
     if (Status s = files.Stage(args.report, DumpJson(report, 1) + "\n"); !s.ok()) {
       fmt::print(stderr, "mocap edit: {}\n", s.ToString());
@@ -213,7 +235,8 @@ int RunEdit(const EditArgs& args) {
     PlotRequest request;
     request.dir = args.plots;
     request.stem = std::filesystem::path(args.output).stem().string();
-    request.title = std::filesystem::path(args.input).filename().string() + " + " + std::filesystem::path(args.edits).filename().string();
+    request.title = std::filesystem::path(args.input).filename().string() + " + " +
+                    std::filesystem::path(args.edits).filename().string();
     request.input = &take;
     request.clean = &*clean;
     request.fitted = &before;
@@ -231,9 +254,10 @@ int RunEdit(const EditArgs& args) {
     fmt::print(stderr, "mocap edit: {}\n", s.ToString());
     return 1;
   }
-  fmt::print(stderr, "mocap edit: {} + {} ({} edits) -> {}: {} markers, {} frames\n", args.input, args.edits, edits->size(),
-             args.output, markers.size(), count);
-  if (!others.empty()) fmt::print(stderr, "mocap edit: not edited, not markers: {} (written as read)\n", others);
+  fmt::print(stderr, "mocap edit: {} + {} ({} edits) -> {}: {} markers, {} frames\n", args.input,
+             args.edits, edits->size(), args.output, markers.size(), count);
+  if (!others.empty())
+    fmt::print(stderr, "mocap edit: not edited, not markers: {} (written as read)\n", others);
   if (!plots_page.empty()) fmt::print(stderr, "mocap edit: pictures in {}\n", plots_page);
   return 0;
 }
@@ -242,15 +266,24 @@ int RunEdit(const EditArgs& args) {
 
 Command AddEdit(CLI::App& app) {
   auto args = std::make_shared<EditArgs>();
-  CLI::App* sub = app.add_subcommand("edit", "Apply an edit list (JSON, see the README) to the fitted markers of a take");
+  CLI::App* sub = app.add_subcommand(
+      "edit", "Apply an edit list (JSON, see docs/edit-list.md) to the fitted markers of a take");
   sub->add_option("input", args->input, "Input take")->required();
   sub->add_option("--edits", args->edits, "The edit list (JSON)")->required();
-  sub->add_option("-o,--output", args->output, "The edited take (format from the extension)")->required();
+  sub->add_option("-o,--output", args->output, "The edited take (format from the extension)")
+      ->required();
   sub->add_option("--report", args->report, "What was done, as JSON");
-  sub->add_option("--tolerance-mm", args->tolerance_mm, "Fit tolerance (default: from the noise)")->check(FiniteNonNegative());
-  sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long when fitting (default 0.5 s)")->check(FiniteNonNegative());
-  sub->add_option("--plots", args->plots, "Draw the pictures (before and after the edits) and an HTML page into this folder");
-  sub->add_option("--first", args->first, "Apply only the first N edits of the list (undo the later ones; the file is not changed)")
+  sub->add_option("--tolerance-mm", args->tolerance_mm, "Fit tolerance (default: from the noise)")
+      ->check(FiniteNonNegative());
+  sub->add_option("--max-gap-s", args->max_gap_s,
+                  "Bridge gaps up to this long when fitting (default 0.5 s)")
+      ->check(FiniteNonNegative());
+  sub->add_option(
+      "--plots", args->plots,
+      "Draw the pictures (before and after the edits) and an HTML page into this folder");
+  sub->add_option(
+         "--first", args->first,
+         "Apply only the first N edits of the list (undo the later ones; the file is not changed)")
       ->check(CLI::NonNegativeNumber);
   AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap edit", args->input, [&] { return RunEdit(*args); }); };

@@ -5,18 +5,17 @@
 // the guarantee on each motion (space_time: the largest |P(t_i) - x_i|, the samples beyond
 // the tolerance, and a warning when the tolerance is finer than the jitter); with
 // --resampled, also the positions P(t) at the input's frame times, in any writable format.
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <fmt/core.h>
-#include <nlohmann/json.hpp>
-
 #include "cli_checks.h"
 #include "commands.h"
-#include "read_options.h"
 #include "json_text.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
@@ -24,6 +23,7 @@
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
 #include "point_kinds.h"
+#include "read_options.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -53,14 +53,16 @@ nlohmann::ordered_json PathJson(const PiecewiseBezier3& q) {
 
 nlohmann::ordered_json GraphJson(const PiecewiseBezier1& s) {
   nlohmann::ordered_json values = nlohmann::ordered_json::array();
-  for (const Bezier1& seg : s.segments()) values.push_back({seg.b[0], seg.b[1], seg.b[2], seg.b[3]});
+  for (const Bezier1& seg : s.segments())
+    values.push_back({seg.b[0], seg.b[1], seg.b[2], seg.b[3]});
   return {{"knots_s", s.knots()}, {"control_points_mm", values}};
 }
 
 int RunFit(const FitArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   OutputFiles files;
-  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}}, {{args.output, "-o"}, {args.resampled, "--resampled"}});
+  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}},
+                             {{args.output, "-o"}, {args.resampled, "--resampled"}});
       !s.ok()) {
     fmt::print(stderr, "mocap fit: {}\n", s.message());
     return RefusalExitCode(s);
@@ -78,7 +80,8 @@ int RunFit(const FitArgs& args) {
       return 1;
     }
     if (const Track* other = NonMarkerNamed(take, name)) {
-      fmt::print(stderr, "mocap fit: {}: --marker: {}\n", args.input, NotAMarker(*other, "fit fits markers"));
+      fmt::print(stderr, "mocap fit: {}: --marker: {}\n", args.input,
+                 NotAMarker(*other, "fit fits markers"));
       return 1;
     }
   }
@@ -104,10 +107,13 @@ int RunFit(const FitArgs& args) {
       kept.push_back(k);
       continue;
     }
-    if (!args.markers.empty() && std::find(args.markers.begin(), args.markers.end(), track.name) == args.markers.end()) continue;
+    if (!args.markers.empty() &&
+        std::find(args.markers.begin(), args.markers.end(), track.name) == args.markers.end())
+      continue;
     Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
     if (!fit.ok()) {
-      fmt::print(stderr, "mocap fit: {}: marker '{}': {}\n", args.input, track.name, fit.status().ToString());
+      fmt::print(stderr, "mocap fit: {}: marker '{}': {}\n", args.input, track.name,
+                 fit.status().ToString());
       return 1;
     }
     samples += track.ValidCount();
@@ -128,48 +134,58 @@ int RunFit(const FitArgs& args) {
                        {"segments", fit->segments},
                        {"graph_keys", fit->graph_keys},
                        {"graph_max_error_mm", fit->graph_max_error_mm},
-                       {"refinement", {{"cost_before_mm2", fit->refine.cost_before},
-                                       {"cost_after_mm2", fit->refine.cost_after},
-                                       {"solver_iterations", fit->refine.solver_iterations},
-                                       {"reverted_segments", fit->refine.reverted_segments},
-                                       {"loop_reverted_segments", fit->refine.loop_reverted_segments}}},
-                       {"space_time", {{"max_error_mm", fit->max_space_time_error_mm},
-                                       {"misses", fit->space_time_misses},
-                                       {"pinned_samples", fit->pinned_samples},
-                                       {"max_arc_ratio", fit->max_arc_ratio},
-                                       {"repaired_segments", fit->repaired_segments},
-                                       {"graph_speed_keys", fit->graph_speed_keys},
-                                       {"low_tolerance", fit->low_tolerance}}},
+                       {"refinement",
+                        {{"cost_before_mm2", fit->refine.cost_before},
+                         {"cost_after_mm2", fit->refine.cost_after},
+                         {"solver_iterations", fit->refine.solver_iterations},
+                         {"reverted_segments", fit->refine.reverted_segments},
+                         {"loop_reverted_segments", fit->refine.loop_reverted_segments}}},
+                       {"space_time",
+                        {{"max_error_mm", fit->max_space_time_error_mm},
+                         {"misses", fit->space_time_misses},
+                         {"pinned_samples", fit->pinned_samples},
+                         {"max_arc_ratio", fit->max_arc_ratio},
+                         {"repaired_segments", fit->repaired_segments},
+                         {"graph_speed_keys", fit->graph_speed_keys},
+                         {"low_tolerance", fit->low_tolerance}}},
                        {"outlier_frames", outliers},
                        {"pieces", pieces}});
-    fmt::print(stderr, "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max error {:.2f} mm, {} outliers, {} pieces\n",
-               track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->graph_keys, fit->max_error_mm,
-               fit->outliers.size(), fit->pieces.size());
+    fmt::print(stderr,
+               "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max "
+               "error {:.2f} mm, {} outliers, {} pieces\n",
+               track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->graph_keys,
+               fit->max_error_mm, fit->outliers.size(), fit->pieces.size());
     // The guarantee on the motion, and a tolerance the jitter does not allow.
     if (fit->low_tolerance) {
       fmt::print(stderr,
-                 "mocap fit: warning: marker '{}': the tolerance {:.3g} mm is below {:.3g} noise sigmas ({:.3g} mm), "
-                 "finer than the jitter allows: Q and S keep their rules between samples instead of chasing the noise; "
+                 "mocap fit: warning: marker '{}': the tolerance {:.3g} mm is below {:.3g} noise "
+                 "sigmas ({:.3g} mm), "
+                 "finer than the jitter allows: Q and S keep their rules between samples instead "
+                 "of chasing the noise; "
                  "{} of {} samples are further than the tolerance from P(t) (at most {:.3g} mm)\n",
-                 track.name, fit->tolerance_mm, options.low_tolerance_sigmas, fit->low_tolerance_mm, fit->space_time_misses,
-                 track.ValidCount() - static_cast<int64_t>(fit->outliers.size()), fit->max_space_time_error_mm);
+                 track.name, fit->tolerance_mm, options.low_tolerance_sigmas, fit->low_tolerance_mm,
+                 fit->space_time_misses,
+                 track.ValidCount() - static_cast<int64_t>(fit->outliers.size()),
+                 fit->max_space_time_error_mm);
     } else if (fit->space_time_misses > 0) {
-      fmt::print(stderr, "mocap fit: warning: marker '{}': {} samples are further than the tolerance {:.3g} mm from P(t) (at most {:.3g} mm)\n",
-                 track.name, fit->space_time_misses, fit->tolerance_mm, fit->max_space_time_error_mm);
+      fmt::print(stderr,
+                 "mocap fit: warning: marker '{}': {} samples are further than the tolerance "
+                 "{:.3g} mm from P(t) (at most {:.3g} mm)\n",
+                 track.name, fit->space_time_misses, fit->tolerance_mm,
+                 fit->max_space_time_error_mm);
     }
     Track fitted;
     fitted.name = track.name;
-    fitted.positions_mm = ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
+    fitted.positions_mm =
+        ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
     fitted.residuals = Eigen::VectorXd::Zero(take.FrameCount());  // C3D: 0 marks processed data
     out.tracks.push_back(std::move(fitted));
     kept.push_back(k);
   }
-  nlohmann::ordered_json j = {{"file", args.input},
-                              {"frame_rate_hz", take.frame_rate_hz},
-                              {"first_frame", base},
-                              {"frame_count", take.FrameCount()},
-                              {"markers", markers},
-                              {"non_marker_points", NonMarkerPointsJson(take)}};
+  nlohmann::ordered_json j = {
+      {"file", args.input},  {"frame_rate_hz", take.frame_rate_hz},
+      {"first_frame", base}, {"frame_count", take.FrameCount()},
+      {"markers", markers},  {"non_marker_points", NonMarkerPointsJson(take)}};
   if (Status s = files.Stage(args.output, DumpJson(j, 1) + "\n"); !s.ok()) {
     fmt::print(stderr, "mocap fit: {}\n", s.ToString());
     return 1;
@@ -177,17 +193,20 @@ int RunFit(const FitArgs& args) {
   if (!args.resampled.empty()) {
     if (out.c3d) {
       const auto& masks = take.c3d->camera_masks;
-      const bool have = masks.rows() == take.FrameCount() && masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
+      const bool have = masks.rows() == take.FrameCount() &&
+                        masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
       out.c3d->camera_masks.setZero(out.FrameCount(), static_cast<Eigen::Index>(out.tracks.size()));
       for (size_t i = 0; i < kept.size() && have; ++i) {
         if (!take.tracks[kept[i]].IsMarker()) {
-          out.c3d->camera_masks.col(static_cast<Eigen::Index>(i)) = masks.col(static_cast<Eigen::Index>(kept[i]));
+          out.c3d->camera_masks.col(static_cast<Eigen::Index>(i)) =
+              masks.col(static_cast<Eigen::Index>(kept[i]));
         }
       }
     }
     std::vector<std::string> warnings;
     Result<std::string> bytes = FormatTake(out, args.resampled, &warnings);
-    for (const std::string& w : warnings) fmt::print(stderr, "mocap fit: warning: {}: {}\n", args.resampled, w);
+    for (const std::string& w : warnings)
+      fmt::print(stderr, "mocap fit: warning: {}: {}\n", args.resampled, w);
     if (Status s = bytes.ok() ? files.Stage(args.resampled, *bytes) : bytes.status(); !s.ok()) {
       fmt::print(stderr, "mocap fit: {}\n", s.ToString());
       return 1;
@@ -197,9 +216,11 @@ int RunFit(const FitArgs& args) {
     fmt::print(stderr, "mocap fit: {}\n", s.ToString());
     return 1;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  fmt::print(stderr, "mocap fit: {} -> {}{}: {} markers, {} samples in {:.3f} s\n", args.input, args.output,
-             args.resampled.empty() ? "" : " and " + args.resampled, markers.size(), samples, seconds);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print(stderr, "mocap fit: {} -> {}{}: {} markers, {} samples in {:.3f} s\n", args.input,
+             args.output, args.resampled.empty() ? "" : " and " + args.resampled, markers.size(),
+             samples, seconds);
   if (const std::string others = NonMarkerCountsText(take); !others.empty()) {
     fmt::print(stderr, "mocap fit: not fitted, not markers: {}{}\n", others,
                args.resampled.empty() ? "" : " (written to " + args.resampled + " as read)");
@@ -211,21 +232,31 @@ int RunFit(const FitArgs& args) {
 
 Command AddFit(CLI::App& app) {
   auto args = std::make_shared<FitArgs>();
-  CLI::App* sub = app.add_subcommand("fit", "Fit each marker to a motion path Q and motion graph S (noise-aware)");
+  CLI::App* sub = app.add_subcommand(
+      "fit", "Fit each marker to a motion path Q and motion graph S (noise-aware)");
   sub->add_option("input", args->input, "Input take")->required();
-  sub->add_option("-o,--output", args->output, "The fitted curves as JSON (schema in the README)")->required();
+  sub->add_option("-o,--output", args->output,
+                  "The fitted curves as JSON (schema in docs/reports.md)")
+      ->required();
   sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
-  sub->add_option("--tolerance-mm", args->tolerance_mm, "Max distance from a sample to its fitted position P(t) (default: from the noise; below 3 sigmas warned about)")
+  sub->add_option("--tolerance-mm", args->tolerance_mm,
+                  "Max distance from a sample to its fitted position P(t) (default: from the "
+                  "noise; below 3 sigmas warned about)")
       ->check(FiniteNonNegative());
-  sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long (default 0.5 s)")->check(FiniteNonNegative());
-  sub->add_option("--resampled", args->resampled, "Also write P(t) at the input's frames (format from the extension)");
+  sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long (default 0.5 s)")
+      ->check(FiniteNonNegative());
+  sub->add_option("--resampled", args->resampled,
+                  "Also write P(t) at the input's frames (format from the extension)");
   sub->add_option("--graph-tolerance-mm", args->graph_tolerance_mm,
                   "Max distance of S from the smoothed distances (default: one noise sigma)")
       ->check(FiniteNonNegative());
-  sub->add_flag("--no-refine", args->no_refine, "Skip the global Ceres refinement of Q (noise-tested segmentation only)");
+  sub->add_flag("--no-refine", args->no_refine,
+                "Skip the global Ceres refinement of Q (noise-tested segmentation only)");
   sub->add_flag("--forward-differenced-graph", args->forward_differenced_graph,
-                "The paper's S: cumulative chord length of the samples, a key per sample (follows the noise)");
-  sub->add_flag("--time-parameters", args->time_parameters, "Fit Q with parameters from sample times, not chord lengths");
+                "The paper's S: cumulative chord length of the samples, a key per sample (follows "
+                "the noise)");
+  sub->add_flag("--time-parameters", args->time_parameters,
+                "Fit Q with parameters from sample times, not chord lengths");
   AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap fit", args->input, [&] { return RunFit(*args); }); };
 }

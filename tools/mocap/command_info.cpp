@@ -1,18 +1,18 @@
 // mocap info FILE [--json]: what a take holds (format, rate, frames, markers, gaps, analog).
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <fmt/core.h>
-#include <nlohmann/json.hpp>
-
 #include "commands.h"
-#include "read_options.h"
 #include "json_text.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
 #include "point_kinds.h"
+#include "read_options.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -34,7 +34,8 @@ std::string QuantumText(const Take& take) {
     high = std::max(high, t.quantum_mm);
   }
   if (!(low > 0.0)) return {};
-  return low == high ? fmt::format("coordinate step {:g} mm", low) : fmt::format("coordinate step {:g} to {:g} mm", low, high);
+  return low == high ? fmt::format("coordinate step {:g} mm", low)
+                     : fmt::format("coordinate step {:g} to {:g} mm", low, high);
 }
 
 int RunInfo(const std::string& path, bool json, const std::string& units) {
@@ -51,7 +52,8 @@ int RunInfo(const std::string& path, bool json, const std::string& units) {
   const int64_t frames = take.FrameCount();
   const int64_t first = take.first_frame + take.frame_number_base;
   const int analog_channels = take.c3d ? static_cast<int>(take.c3d->analog.cols()) : 0;
-  const double analog_rate = take.c3d ? take.frame_rate_hz * take.c3d->analog_samples_per_frame : 0.0;
+  const double analog_rate =
+      take.c3d ? take.frame_rate_hz * take.c3d->analog_samples_per_frame : 0.0;
   nlohmann::ordered_json j;
   j["file"] = path;
   j["format"] = take.source_format;
@@ -66,7 +68,8 @@ int RunInfo(const std::string& path, bool json, const std::string& units) {
   j["non_marker_kinds"] = NonMarkerCountsJson(take);
   j["analog_channels"] = analog_channels;
   j["analog_rate_hz"] = analog_rate;
-  nlohmann::ordered_json markers = nlohmann::ordered_json::array(), others = nlohmann::ordered_json::array();
+  nlohmann::ordered_json markers = nlohmann::ordered_json::array(),
+                         others = nlohmann::ordered_json::array();
   for (const Track& t : take.tracks) {
     const GapSummary g = SummarizeGaps(t);
     nlohmann::ordered_json entry = {{"name", t.name}};
@@ -76,7 +79,8 @@ int RunInfo(const std::string& path, bool json, const std::string& units) {
     entry["missing_frames"] = g.missing_frames;
     entry["longest_gap_frames"] = g.longest_gap_frames;
     entry["quantum_mm"] = t.quantum_mm;
-    if (t.IsMarker()) entry["capture_sigma_mm"] = t.capture_sigma_mm;  // 0: a capture (see README)
+    if (t.IsMarker())
+      entry["capture_sigma_mm"] = t.capture_sigma_mm;  // 0: a capture (see docs/reports.md)
     (t.IsMarker() ? markers : others).push_back(std::move(entry));
   }
   j["markers"] = markers;
@@ -86,24 +90,31 @@ int RunInfo(const std::string& path, bool json, const std::string& units) {
     fmt::print("{}\n", DumpJson(j, 2));
     return 0;
   }
-  fmt::print("{}: {} take, {} markers, {} frames ({}-{}) at {:g} Hz, {:.3f} s, units {}\n", path, take.source_format,
-             markers.size(), frames, first, first + frames - 1, take.frame_rate_hz,
-             static_cast<double>(frames) / take.frame_rate_hz, SourceUnits(take));
+  fmt::print("{}: {} take, {} markers, {} frames ({}-{}) at {:g} Hz, {:.3f} s, units {}\n", path,
+             take.source_format, markers.size(), frames, first, first + frames - 1,
+             take.frame_rate_hz, static_cast<double>(frames) / take.frame_rate_hz,
+             SourceUnits(take));
   if (!others.empty()) {
-    fmt::print("not markers: {} points ({}), carried through as read\n", others.size(), NonMarkerCountsText(take));
+    fmt::print("not markers: {} points ({}), carried through as read\n", others.size(),
+               NonMarkerCountsText(take));
   }
-  if (analog_channels > 0) fmt::print("analog: {} channels at {:g} Hz\n", analog_channels, analog_rate);
+  if (analog_channels > 0)
+    fmt::print("analog: {} channels at {:g} Hz\n", analog_channels, analog_rate);
   if (const std::string steps = QuantumText(take); !steps.empty()) fmt::print("{}\n", steps);
-  fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", "marker", "valid", "gaps", "missing", "longest gap");
+  fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", "marker", "valid", "gaps", "missing",
+             "longest gap");
   for (const auto& m : markers) {
-    fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(), m["valid_frames"].get<int64_t>(),
-               m["gaps"].get<int64_t>(), m["missing_frames"].get<int64_t>(), m["longest_gap_frames"].get<int64_t>());
+    fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(),
+               m["valid_frames"].get<int64_t>(), m["gaps"].get<int64_t>(),
+               m["missing_frames"].get<int64_t>(), m["longest_gap_frames"].get<int64_t>());
   }
   if (!others.empty()) {
-    fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", "not a marker", "kind", "valid", "gaps", "missing", "longest gap");
+    fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", "not a marker", "kind", "valid", "gaps",
+               "missing", "longest gap");
     for (const auto& m : others) {
-      fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(), m["kind"].get<std::string>(),
-                 m["valid_frames"].get<int64_t>(), m["gaps"].get<int64_t>(), m["missing_frames"].get<int64_t>(),
+      fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(),
+                 m["kind"].get<std::string>(), m["valid_frames"].get<int64_t>(),
+                 m["gaps"].get<int64_t>(), m["missing_frames"].get<int64_t>(),
                  m["longest_gap_frames"].get<int64_t>());
     }
   }
@@ -117,11 +128,14 @@ Command AddInfo(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto units = std::make_shared<std::string>();
-  CLI::App* sub = app.add_subcommand("info", "Describe a take: format, rate, frames, markers, gaps, analog channels");
+  CLI::App* sub = app.add_subcommand(
+      "info", "Describe a take: format, rate, frames, markers, gaps, analog channels");
   sub->add_option("file", *path, "Take file (.c3d, .trc, .bvh, .csv)")->required();
-  sub->add_flag("--json", *json, "Print JSON (schema in the README)");
+  sub->add_flag("--json", *json, "Print JSON (schema in docs/reports.md)");
   AddReadOptions(sub, units.get());
-  return [path, json, units] { return RunGuarded("mocap info", *path, [&] { return RunInfo(*path, *json, *units); }); };
+  return [path, json, units] {
+    return RunGuarded("mocap info", *path, [&] { return RunInfo(*path, *json, *units); });
+  };
 }
 
 }  // namespace mocap::tool

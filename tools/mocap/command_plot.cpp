@@ -5,23 +5,23 @@
 // marker's path in four views, and for the chosen markers their path (in --view), motion
 // graph and residuals; with --edits, the fitted motions before and the edited ones after,
 // the last edit's range and time marked. An HTML page shows them with the numbers.
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <fmt/core.h>
-
 #include "cli_checks.h"
 #include "commands.h"
-#include "read_options.h"
 #include "edit_json.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
 #include "plots.h"
 #include "point_kinds.h"
+#include "read_options.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -46,7 +46,8 @@ int RunPlot(const PlotArgs& args) {
     return 2;
   }
   OutputFiles files;
-  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}, {args.edits, "--edits"}}, {}, {{args.out, "--out"}});
+  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}, {args.edits, "--edits"}}, {},
+                             {{args.out, "--out"}});
       !s.ok()) {
     fmt::print(stderr, "mocap plot: {}\n", s.message());
     return RefusalExitCode(s);
@@ -64,7 +65,8 @@ int RunPlot(const PlotArgs& args) {
     }
     if (const Track* other = NonMarkerNamed(take, name)) {
       fmt::print(stderr, "mocap plot: {}: --marker: {}\n", args.input,
-                 NotAMarker(*other, "the pictures draw markers (the other points are listed on the page)"));
+                 NotAMarker(*other,
+                            "the pictures draw markers (the other points are listed on the page)"));
       return 1;
     }
   }
@@ -110,7 +112,8 @@ int RunPlot(const PlotArgs& args) {
     for (size_t i = 0; i < edits->size(); ++i) {
       std::vector<std::string> warnings;
       if (Status s = ApplyEdit((*edits)[i], take.frame_rate_hz, &edited, &warnings); !s.ok()) {
-        fmt::print(stderr, "mocap plot: {}: edit {} ({}): {}\n", args.edits, i, EditOpName((*edits)[i].op), s.message());
+        fmt::print(stderr, "mocap plot: {}: edit {} ({}): {}\n", args.edits, i,
+                   EditOpName((*edits)[i].op), s.message());
         return 1;
       }
     }
@@ -125,7 +128,8 @@ int RunPlot(const PlotArgs& args) {
     fmt::print(stderr, "mocap plot: {}\n", written.ToString());
     return 1;
   }
-  fmt::print(stderr, "mocap plot: {} -> {}/{} ({} pictures)\n", args.input, args.out, set->html, set->files.size());
+  fmt::print(stderr, "mocap plot: {} -> {}/{} ({} pictures)\n", args.input, args.out, set->html,
+             set->files.size());
   return 0;
 }
 
@@ -133,23 +137,40 @@ int RunPlot(const PlotArgs& args) {
 
 Command AddPlot(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
-  CLI::App* sub = app.add_subcommand("plot", "Draw a take's diagnostic pictures and an HTML page: paths, graphs, residuals, gap map");
+  CLI::App* sub = app.add_subcommand(
+      "plot",
+      "Draw a take's diagnostic pictures and an HTML page: paths, graphs, residuals, gap map");
   sub->add_option("input", args->input, "Input take (.c3d, .trc, .bvh, .csv)")->required();
   sub->add_option("--out", args->out, "Folder for the pictures and the page")->required();
-  sub->add_option("--marker", args->markers, "A marker for the per-marker pictures (repeatable; default: the three with most work)");
+  sub->add_option(
+      "--marker", args->markers,
+      "A marker for the per-marker pictures (repeatable; default: the three with most work)");
   sub->add_option("--edits", args->edits, "An edit list: draw the motions before and after it");
-  sub->add_option("--time", args->time_s, "The current time (s): ghosts fade back from it (default: the edit's time, or mid-take)")
+  sub->add_option(
+         "--time", args->time_s,
+         "The current time (s): ghosts fade back from it (default: the edit's time, or mid-take)")
       ->check(Finite());
-  sub->add_option("--view", args->view, "The per-marker path view: front, side, top or perspective");
-  sub->add_option("--azimuth", args->azimuth_deg, "Perspective view: degrees from -y towards +x (default 30)")->check(Finite());
-  sub->add_option("--elevation", args->elevation_deg, "Perspective view: degrees above the floor (default 20)")->check(Finite());
-  sub->add_option("--distance", args->distance_mm, "Perspective view: camera distance in mm (default: fit all)")->check(FiniteNonNegative());
-  sub->add_option("--tick-frames", args->tick_frames, "A tick every N frames on the per-marker paths (default: about 150 ticks)")
+  sub->add_option("--view", args->view,
+                  "The per-marker path view: front, side, top or perspective");
+  sub->add_option("--azimuth", args->azimuth_deg,
+                  "Perspective view: degrees from -y towards +x (default 30)")
+      ->check(Finite());
+  sub->add_option("--elevation", args->elevation_deg,
+                  "Perspective view: degrees above the floor (default 20)")
+      ->check(Finite());
+  sub->add_option("--distance", args->distance_mm,
+                  "Perspective view: camera distance in mm (default: fit all)")
+      ->check(FiniteNonNegative());
+  sub->add_option("--tick-frames", args->tick_frames,
+                  "A tick every N frames on the per-marker paths (default: about 150 ticks)")
       ->check(CLI::Range(1, 1000000));
-  sub->add_option("--ghost-interval", args->ghost_interval_s, "Seconds between ghosts (default 0.25; they fade over 2 s)")
+  sub->add_option("--ghost-interval", args->ghost_interval_s,
+                  "Seconds between ghosts (default 0.25; they fade over 2 s)")
       ->check(FinitePositive());
-  sub->add_option("--width", args->width_px, "Width of every picture in pixels (default 960)")->check(CLI::Range(320, 4000));
-  sub->add_option("--first", args->first, "With --edits: apply only the first N edits")->check(CLI::NonNegativeNumber);
+  sub->add_option("--width", args->width_px, "Width of every picture in pixels (default 960)")
+      ->check(CLI::Range(320, 4000));
+  sub->add_option("--first", args->first, "With --edits: apply only the first N edits")
+      ->check(CLI::NonNegativeNumber);
   AddReadOptions(sub, &args->units);
   return [args] { return RunGuarded("mocap plot", args->input, [&] { return RunPlot(*args); }); };
 }

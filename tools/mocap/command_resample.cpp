@@ -5,23 +5,23 @@
 // time per component (take/resample_linear.h): at the input's rate they are copied as read.
 // A C3D output lists them in POINT:ANGLES, FORCES, ... from their kinds; like the rest of the
 // input's parameters, their units (ANGLE_UNITS, ...) are not carried into it.
+#include <fmt/core.h>
+
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <fmt/core.h>
-
 #include "cli_checks.h"
 #include "commands.h"
-#include "read_options.h"
 #include "mocap/fit/interpolate.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "mocap/take/resample_linear.h"
 #include "output_plan.h"
 #include "point_kinds.h"
+#include "read_options.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -38,7 +38,8 @@ struct ResampleArgs {
 int RunResample(const ResampleArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   OutputFiles files;
-  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}}, {{args.output, "-o"}}); !s.ok()) {
+  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}}, {{args.output, "-o"}});
+      !s.ok()) {
     fmt::print(stderr, "mocap resample: {}\n", s.message());
     return RefusalExitCode(s);
   }
@@ -47,12 +48,15 @@ int RunResample(const ResampleArgs& args) {
     fmt::print(stderr, "mocap resample: {}\n", read.status().ToString());
     return 1;
   }
-  for (const std::string& w : read->warnings) fmt::print(stderr, "mocap resample: warning: {}\n", w);
+  for (const std::string& w : read->warnings)
+    fmt::print(stderr, "mocap resample: warning: {}\n", w);
   const Take& in = read->take;
   for (const std::string& name : args.markers) {
     if (const Track* other = NonMarkerNamed(in, name)) {
-      fmt::print(stderr, "mocap resample: {}: --marker: {}\n", args.input,
-                 NotAMarker(*other, "resample interpolates markers (the other points are always carried along)"));
+      fmt::print(
+          stderr, "mocap resample: {}: --marker: {}\n", args.input,
+          NotAMarker(*other,
+                     "resample interpolates markers (the other points are always carried along)"));
       return 1;
     }
   }
@@ -61,7 +65,8 @@ int RunResample(const ResampleArgs& args) {
   options.markers = args.markers;
   options.resample.exact_inverse = args.exact;
   const bool all_markers = MarkerCount(in) == static_cast<int64_t>(in.tracks.size());
-  Result<InterpolateTakeResult> result = InterpolateTake(all_markers ? in : MarkersOnly(in), options);
+  Result<InterpolateTakeResult> result =
+      InterpolateTake(all_markers ? in : MarkersOnly(in), options);
   if (!result.ok()) {
     fmt::print(stderr, "mocap resample: {}: {}\n", args.input, result.status().ToString());
     return 1;
@@ -71,8 +76,9 @@ int RunResample(const ResampleArgs& args) {
   std::vector<int> runs, segments;  // per output track; -1 for the points carried along
   if (!all_markers) {
     // The grid InterpolateTake lays (set here too, for a take without any marker).
-    const FrameTimes grid = in.FrameCount() > 0 ? FrameTimesWithin(in.StartTime(), in.EndTime(), out.frame_rate_hz)
-                                                : FrameTimes{0.0, out.frame_rate_hz, 0};
+    const FrameTimes grid = in.FrameCount() > 0
+                                ? FrameTimesWithin(in.StartTime(), in.EndTime(), out.frame_rate_hz)
+                                : FrameTimes{0.0, out.frame_rate_hz, 0};
     out.first_frame = static_cast<int64_t>(std::llround(grid.first_time_s * out.frame_rate_hz));
     std::vector<Track> tracks;
     size_t next = 0;
@@ -97,23 +103,25 @@ int RunResample(const ResampleArgs& args) {
   }
   std::vector<std::string> warnings;
   Result<std::string> bytes = FormatTake(out, args.output, &warnings);
-  for (const std::string& w : warnings) fmt::print(stderr, "mocap resample: warning: {}: {}\n", args.output, w);
+  for (const std::string& w : warnings)
+    fmt::print(stderr, "mocap resample: warning: {}: {}\n", args.output, w);
   Status written = bytes.ok() ? files.Stage(args.output, *bytes) : bytes.status();
   if (written.ok()) written = files.Commit();
   if (!written.ok()) {
     fmt::print(stderr, "mocap resample: {}\n", written.ToString());
     return 1;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print(stderr, "mocap resample: {} -> {}\n", args.input, args.output);
-  fmt::print(stderr, "  {} frames at {:g} Hz -> {} frames at {:g} Hz, {:.3f} s of motion\n", in.FrameCount(),
-             in.frame_rate_hz, out.FrameCount(), out.frame_rate_hz,
+  fmt::print(stderr, "  {} frames at {:g} Hz -> {} frames at {:g} Hz, {:.3f} s of motion\n",
+             in.FrameCount(), in.frame_rate_hz, out.FrameCount(), out.frame_rate_hz,
              in.FrameCount() > 0 ? in.EndTime() - in.StartTime() : 0.0);
   for (size_t i = 0; i < out.tracks.size(); ++i) {
     const Track& t = out.tracks[i];
     if (runs[i] < 0) {
-      fmt::print(stderr, "  {:<12} {} (not a marker), linear in time {:>7} of {} frames valid\n", t.name,
-                 PointKindName(t.kind), t.ValidCount(), t.FrameCount());
+      fmt::print(stderr, "  {:<12} {} (not a marker), linear in time {:>7} of {} frames valid\n",
+                 t.name, PointKindName(t.kind), t.ValidCount(), t.FrameCount());
       continue;
     }
     fmt::print(stderr, "  {:<12} {:>3} runs {:>6} path segments {:>7} of {} frames valid\n", t.name,
@@ -128,15 +136,20 @@ int RunResample(const ResampleArgs& args) {
 Command AddResample(CLI::App& app) {
   auto args = std::make_shared<ResampleArgs>();
   CLI::App* sub = app.add_subcommand(
-      "resample", "Interpolate each marker's valid runs as motion path + motion graph and resample them");
+      "resample",
+      "Interpolate each marker's valid runs as motion path + motion graph and resample them");
   sub->add_option("input", args->input, "Input take (.csv)")->required();
-  sub->add_option("-o,--output", args->output, "Output take; the format follows the extension")->required();
+  sub->add_option("-o,--output", args->output, "Output take; the format follows the extension")
+      ->required();
   sub->add_option("--rate", args->rate_hz, "Output frame rate in Hz (default: the input's)")
       ->check(FrameRate());
   sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
-  sub->add_flag("--exact", args->exact, "Invert arc length by Newton at every frame instead of the table");
+  sub->add_flag("--exact", args->exact,
+                "Invert arc length by Newton at every frame instead of the table");
   AddReadOptions(sub, &args->units);
-  return [args] { return RunGuarded("mocap resample", args->input, [&] { return RunResample(*args); }); };
+  return [args] {
+    return RunGuarded("mocap resample", args->input, [&] { return RunResample(*args); });
+  };
 }
 
 }  // namespace mocap::tool

@@ -2,9 +2,8 @@
 // the function that runs it (its exit code: 0 success, 1 failure, 2 usage error).
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace mocap::tool {
 

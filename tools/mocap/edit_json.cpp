@@ -244,12 +244,14 @@ Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitO
   return markers;
 }
 
-Status CheckEditsNameMarkers(const std::vector<Edit>& edits, const Take& take, const std::string& edits_file) {
+Status CheckEditsNameMarkers(const std::vector<Edit>& edits, const Take& take,
+                             const std::string& edits_file) {
   for (size_t i = 0; i < edits.size(); ++i) {
     for (const std::string& name : edits[i].markers) {
       if (const Track* other = NonMarkerNamed(take, name)) {
-        return Status(ErrorCode::kInvalidArgument, fmt::format("{}: edit {} ({}): {}", edits_file, i, EditOpName(edits[i].op),
-                                                               NotAMarker(*other, "edits move markers")));
+        return Status(ErrorCode::kInvalidArgument,
+                      fmt::format("{}: edit {} ({}): {}", edits_file, i, EditOpName(edits[i].op),
+                                  NotAMarker(*other, "edits move markers")));
       }
     }
   }

@@ -1,4 +1,4 @@
-// Reading an edit list (the JSON schema in the README) and fitting a take's markers for it:
+// Reading an edit list (the JSON schema in docs/edit-list.md) and fitting a take's markers for it:
 // shared by `mocap edit` and `mocap plot --edits`. Every error names the file, the edit's
 // index and the field.
 #pragma once
@@ -19,10 +19,12 @@ Result<std::vector<Edit>> ParseEditList(const std::string& text, const std::stri
 // Every marker of a take fitted as `mocap edit` fits it, as the markers' motions, one per
 // marker track in track order (points that are not markers are not fitted, so "all" in an
 // edit never reaches them); an error names `file` and the marker.
-Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options, const std::string& file);
+Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options,
+                                                    const std::string& file);
 
 // An error when an edit names a point of the take that is not a marker: "EDITS: edit 2
 // (spatial_translate): 'LHipMoment' is a moment, not a marker; edits move markers".
-Status CheckEditsNameMarkers(const std::vector<Edit>& edits, const Take& take, const std::string& edits_file);
+Status CheckEditsNameMarkers(const std::vector<Edit>& edits, const Take& take,
+                             const std::string& edits_file);
 
 }  // namespace mocap::tool

@@ -1,8 +1,7 @@
 // build/bin/mocap: motion-capture cleanup and editing. `mocap --help` lists the subcommands.
+#include <CLI/CLI.hpp>
 #include <map>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "../common/huge_pages.h"
 #include "commands.h"

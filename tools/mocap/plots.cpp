@@ -1,12 +1,12 @@
 #include "plots.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <set>
-
-#include <fmt/core.h>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/utf8.h"
@@ -28,11 +28,20 @@ std::string Html(const std::string& bytes) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -41,7 +50,8 @@ std::string Html(const std::string& bytes) {
 // A file-name-safe version of a marker name.
 std::string Safe(const std::string& s) {
   std::string out;
-  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  for (char c : s)
+    out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   return out.empty() ? "marker" : out;
 }
 
@@ -52,8 +62,10 @@ Status Put(OutputFiles* outputs, const std::string& path, std::string_view bytes
 
 Status WritePng(OutputFiles* outputs, const std::string& path, const cv::Mat& image) {
   std::vector<uchar> bytes;
-  if (!cv::imencode(".png", image, bytes)) return Status(ErrorCode::kIoError, path + ": cannot encode the picture as PNG");
-  return Put(outputs, path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  if (!cv::imencode(".png", image, bytes))
+    return Status(ErrorCode::kIoError, path + ": cannot encode the picture as PNG");
+  return Put(outputs, path,
+             std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace
@@ -62,7 +74,8 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   if (r.outputs == nullptr) {
     std::error_code ec;
     fs::create_directories(r.dir, ec);
-    if (ec) return Status(ErrorCode::kIoError, r.dir + ": cannot create the folder: " + ec.message());
+    if (ec)
+      return Status(ErrorCode::kIoError, r.dir + ": cannot create the folder: " + ec.message());
   }
   const Take& in = *r.input;
   const CleanResult& clean = *r.clean;
@@ -82,9 +95,11 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   for (size_t j = 0; j < marker_tracks.size(); ++j) {
     const size_t k = marker_tracks[j];
     const size_t at = report.markers.size() == n ? k : j;
-    if (at < report.markers.size() && report.markers[at].name == in.tracks[k].name) report_of[k] = &report.markers[at];
+    if (at < report.markers.size() && report.markers[at].name == in.tracks[k].name)
+      report_of[k] = &report.markers[at];
     const size_t fit_at = clean.fits.size() == n ? k : j;
-    if (fit_at < clean.fits.size() && (clean.fits.size() == n || clean.fits.size() == marker_tracks.size())) {
+    if (fit_at < clean.fits.size() &&
+        (clean.fits.size() == n || clean.fits.size() == marker_tracks.size())) {
       fit_of[k] = &clean.fits[fit_at];
     }
   }
@@ -94,13 +109,17 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   }
   for (size_t k : marker_tracks) {
     for (size_t i = 0; report_of[k] == nullptr && i < report.markers.size(); ++i) {
-      if (!report_used[i] && report.markers[i].name == in.tracks[k].name) report_of[k] = &report.markers[i], report_used[i] = true;
+      if (!report_used[i] && report.markers[i].name == in.tracks[k].name)
+        report_of[k] = &report.markers[i], report_used[i] = true;
     }
   }
-  auto report_for = [&](size_t k) -> const MarkerCleanReport& { return report_of[k] != nullptr ? *report_of[k] : kNoReport; };
+  auto report_for = [&](size_t k) -> const MarkerCleanReport& {
+    return report_of[k] != nullptr ? *report_of[k] : kNoReport;
+  };
   const double rate = in.frame_rate_hz, t0 = in.StartTime();
   PlotSet set;
-  auto emit = [&](const std::string& name, const cv::Mat& image, const std::string& caption) -> Status {
+  auto emit = [&](const std::string& name, const cv::Mat& image,
+                  const std::string& caption) -> Status {
     const std::string file = r.stem + "_" + name + ".png";
     if (Status s = WritePng(r.outputs, (fs::path(r.dir) / file).string(), image); !s.ok()) return s;
     set.files.push_back({file, caption});
@@ -131,14 +150,19 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   // The gap map.
   std::vector<plot::GapMapRow> rows;
   for (size_t k : marker_tracks) {
-    plot::GapMapRow row{in.tracks[k].name, std::vector<plot::CellState>(static_cast<size_t>(in.FrameCount()), plot::CellState::kValid)};
+    plot::GapMapRow row{in.tracks[k].name,
+                        std::vector<plot::CellState>(static_cast<size_t>(in.FrameCount()),
+                                                     plot::CellState::kValid)};
     const MarkerCleanReport& m = report_for(k);
     for (const FrameRange& g : m.gaps_found) {
-      for (int64_t i = g.first; i <= g.last; ++i) row.cells[static_cast<size_t>(i)] = plot::CellState::kGap;
+      for (int64_t i = g.first; i <= g.last; ++i)
+        row.cells[static_cast<size_t>(i)] = plot::CellState::kGap;
     }
     for (const FillRecord& g : m.fills) {
-      const plot::CellState state = g.method == FillMethod::kRigid ? plot::CellState::kFilledRigid : plot::CellState::kFilled;
-      for (int64_t i = g.rows.first; i <= g.rows.last; ++i) row.cells[static_cast<size_t>(i)] = state;
+      const plot::CellState state =
+          g.method == FillMethod::kRigid ? plot::CellState::kFilledRigid : plot::CellState::kFilled;
+      for (int64_t i = g.rows.first; i <= g.rows.last; ++i)
+        row.cells[static_cast<size_t>(i)] = state;
     }
     for (int64_t i : m.outliers) row.cells[static_cast<size_t>(i)] = plot::CellState::kOutlier;
     rows.push_back(std::move(row));
@@ -151,13 +175,15 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   gap_options.title = r.title + ": gaps, fills and spikes";
   if (Status s = emit("gaps", plot::DrawGapMap(rows, gap_options).image,
                       marker_tracks.size() == n ? "Gap map: every marker, every frame"
-                                                : "Gap map: every marker, every frame (the points that are not markers are listed below)");
+                                                : "Gap map: every marker, every frame (the points "
+                                                  "that are not markers are listed below)");
       !s.ok()) {
     return s;
   }
 
   // Every marker's path, in four views.
-  const double current = r.current_time_s >= 0.0 ? r.current_time_s : 0.5 * (in.StartTime() + in.EndTime());
+  const double current =
+      r.current_time_s >= 0.0 ? r.current_time_s : 0.5 * (in.StartTime() + in.EndTime());
   std::vector<plot::PathLayer> all;
   for (size_t k = 0; k < n; ++k) {
     if (after[k].empty()) continue;
@@ -169,7 +195,8 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     layer.colour = plot::SeriesColour(static_cast<int>(k));
     all.push_back(std::move(layer));
   }
-  for (plot::ViewKind kind : {plot::ViewKind::kFront, plot::ViewKind::kSide, plot::ViewKind::kTop, plot::ViewKind::kPerspective}) {
+  for (plot::ViewKind kind : {plot::ViewKind::kFront, plot::ViewKind::kSide, plot::ViewKind::kTop,
+                              plot::ViewKind::kPerspective}) {
     plot::PathViewOptions o;
     o.view.kind = kind;
     o.view.width_px = w;
@@ -180,14 +207,16 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     o.title = r.title + ": every marker";
     const std::string name = std::string("paths_") + plot::ViewKindName(kind);
     if (Status s = emit(name, plot::DrawPathView(all, o).image,
-                        std::string("Motion paths, ") + plot::ViewKindName(kind) + " view (ticks at equal time steps)");
+                        std::string("Motion paths, ") + plot::ViewKindName(kind) +
+                            " view (ticks at equal time steps)");
         !s.ok()) {
       return s;
     }
   }
 
   // A BVH take: its skeleton at eight times along the root's path, older poses fainter.
-  if (const std::vector<int> parents = plot::BvhParents(in); !parents.empty() && in.FrameCount() > 1) {
+  if (const std::vector<int> parents = plot::BvhParents(in);
+      !parents.empty() && in.FrameCount() > 1) {
     plot::SkeletonViewOptions so;
     // BVH files are y-up: the view with x to the right and y up shows the body upright.
     so.view.kind = plot::ViewKind::kTop;
@@ -196,7 +225,8 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     so.view.height_px = h;
     so.current_time_s = in.EndTime();
     so.ghost_span_s = in.EndTime() - in.StartTime();
-    for (int i = 0; i < 8; ++i) so.ghost_times_s.push_back(in.StartTime() + (in.EndTime() - in.StartTime()) * i / 8.0);
+    for (int i = 0; i < 8; ++i)
+      so.ghost_times_s.push_back(in.StartTime() + (in.EndTime() - in.StartTime()) * i / 8.0);
     so.title = r.title + ": skeleton";
     if (Status s = emit("skeleton", plot::DrawSkeletonView(in, parents, so).image,
                         "Skeleton at nine times along the root's path, older poses fainter");
@@ -232,7 +262,8 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     // Names that differ only in characters a file name cannot hold ("A/B", "A:B", "A_B") get
     // a number, so no marker's pictures replace another's.
     std::string safe = Safe(track.name);
-    for (int n = 2; !used_names.insert(safe).second; ++n) safe = Safe(track.name) + "_" + std::to_string(n);
+    for (int n = 2; !used_names.insert(safe).second; ++n)
+      safe = Safe(track.name) + "_" + std::to_string(n);
     plot::PathViewOptions o;
     o.view = r.view;
     o.view.width_px = w;
@@ -244,11 +275,15 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     o.edit_range = r.edit_range;
     o.title = track.name;
     std::vector<plot::PathLayer> layers;
-    if (edited) layers.push_back({track.name, before[k], nullptr, rate, t0, {}, {}, true, plot::kGrey});
-    layers.push_back({track.name, after[k], &track, rate, t0, m.gaps_filled, m.outliers, false, plot::kBlue});
+    if (edited)
+      layers.push_back({track.name, before[k], nullptr, rate, t0, {}, {}, true, plot::kGrey});
+    layers.push_back(
+        {track.name, after[k], &track, rate, t0, m.gaps_filled, m.outliers, false, plot::kBlue});
     if (Status s = emit(safe + "_path", plot::DrawPathView(layers, o).image,
-                        track.name + ": path Q with samples, ticks, ghosts fading back from " + fmt::format("{:.2f} s", current) +
-                            (r.edit_range ? ", the edit's range (green start, red end)" : "") + ", fills (orange), spikes (crosses)");
+                        track.name + ": path Q with samples, ticks, ghosts fading back from " +
+                            fmt::format("{:.2f} s", current) +
+                            (r.edit_range ? ", the edit's range (green start, red end)" : "") +
+                            ", fills (orange), spikes (crosses)");
         !s.ok()) {
       return s;
     }
@@ -261,20 +296,27 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     std::vector<plot::GraphSeries> series;
     if (edited) series.push_back({"fitted", before[k], true, plot::kGrey});
     series.push_back({edited ? "edited" : "fitted", after[k], false, plot::kBlue});
-    if (Status s = emit(safe + "_graph", plot::DrawGraphView(series, g).image, track.name + ": S(t) and V(t)"); !s.ok()) return s;
+    if (Status s = emit(safe + "_graph", plot::DrawGraphView(series, g).image,
+                        track.name + ": S(t) and V(t)");
+        !s.ok())
+      return s;
     // Residuals: the cleaned take against the input, per frame.
     const Track* cleaned = clean.take.FindTrack(track.name);
     if (cleaned != nullptr && cleaned->FrameCount() == track.FrameCount()) {
       Eigen::VectorXd d = Eigen::VectorXd::Constant(track.FrameCount(), std::nan(""));
       for (int64_t i = 0; i < track.FrameCount(); ++i) {
-        if (track.IsValid(i) && cleaned->IsValid(i)) d[i] = (cleaned->positions_mm.row(i) - track.positions_mm.row(i)).norm();
+        if (track.IsValid(i) && cleaned->IsValid(i))
+          d[i] = (cleaned->positions_mm.row(i) - track.positions_mm.row(i)).norm();
       }
       plot::ResidualViewOptions ro;
       ro.width_px = w;
       ro.height_px = std::max(240, w * 3 / 8);
       ro.title = track.name + ": cleaned against captured";
-      if (Status s = emit(safe + "_residual", plot::DrawResidualView(d, rate, t0, m.tolerance_mm, m.outliers, ro).image,
-                          track.name + ": distance from the captured sample, tolerance dashed, spikes as crosses");
+      if (Status s =
+              emit(safe + "_residual",
+                   plot::DrawResidualView(d, rate, t0, m.tolerance_mm, m.outliers, ro).image,
+                   track.name +
+                       ": distance from the captured sample, tolerance dashed, spikes as crosses");
           !s.ok()) {
         return s;
       }
@@ -282,50 +324,63 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
   }
 
   // The page.
-  std::string page = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Html(r.title) +
-                     "</title>\n<style>body{font-family:sans-serif;margin:1.5em;max-width:1400px}"
-                     "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}"
-                     "th{background:#eee}td:first-child{text-align:left}.warn{color:#a33}"
-                     "figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}</style></head><body>\n";
+  std::string page =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Html(r.title) +
+      "</title>\n<style>body{font-family:sans-serif;margin:1.5em;max-width:1400px}"
+      "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}"
+      "th{background:#eee}td:first-child{text-align:left}.warn{color:#a33}"
+      "figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}</style></head><body>\n";
   page += "<h1>" + Html(r.title) + "</h1>\n";
-  page += fmt::format("<p>{} markers, {} frames at {:g} Hz. Gaps: {} found, {} filled ({} frames), {} left. Spikes removed: {}. "
-                      "Largest change at a measured sample: {:.3f} mm.</p>\n",
-                      marker_tracks.size(), in.FrameCount(), rate, report.gaps_found, report.gaps_filled, report.frames_filled, report.gaps_left,
-                      report.outliers, report.max_change_mm);
+  page += fmt::format(
+      "<p>{} markers, {} frames at {:g} Hz. Gaps: {} found, {} filled ({} frames), {} left. Spikes "
+      "removed: {}. "
+      "Largest change at a measured sample: {:.3f} mm.</p>\n",
+      marker_tracks.size(), in.FrameCount(), rate, report.gaps_found, report.gaps_filled,
+      report.frames_filled, report.gaps_left, report.outliers, report.max_change_mm);
   if (!report.warnings.empty()) {
-    page += fmt::format("<h2 class=\"warn\">{} warning{} to look at</h2>\n<ul>\n", report.warnings.size(), report.warnings.size() == 1 ? "" : "s");
+    page += fmt::format("<h2 class=\"warn\">{} warning{} to look at</h2>\n<ul>\n",
+                        report.warnings.size(), report.warnings.size() == 1 ? "" : "s");
     for (const CleanWarning& w : report.warnings) {
-      page += "<li class=\"warn\">[" + Html(w.kind) + "] " + Html(w.marker.empty() ? "" : w.marker + ": ") + Html(w.message) + "</li>\n";
+      page += "<li class=\"warn\">[" + Html(w.kind) + "] " +
+              Html(w.marker.empty() ? "" : w.marker + ": ") + Html(w.message) + "</li>\n";
     }
     page += "</ul>\n";
   }
-  page += "<h2>Markers</h2>\n<table><tr><th>marker</th><th>valid frames</th><th>noise σ (mm)</th><th>tolerance (mm)</th>"
-          "<th>frames filled</th><th>frames left</th><th>spikes</th><th>RMS change (mm)</th><th>max change (mm)</th></tr>\n";
+  page +=
+      "<h2>Markers</h2>\n<table><tr><th>marker</th><th>valid frames</th><th>noise σ "
+      "(mm)</th><th>tolerance (mm)</th>"
+      "<th>frames filled</th><th>frames left</th><th>spikes</th><th>RMS change (mm)</th><th>max "
+      "change (mm)</th></tr>\n";
   for (size_t k : marker_tracks) {
     const MarkerCleanReport& m = report_for(k);
     int64_t filled = 0, left = 0;
     for (const FrameRange& g : m.gaps_filled) filled += g.size();
     for (const FrameRange& g : m.gaps_left) left += g.size();
-    page += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td></tr>\n",
-                        Html(in.tracks[k].name), m.valid_frames, m.noise_sigma_mm, m.tolerance_mm, filled, left, m.outliers.size(), m.rms_change_mm,
-                        m.max_change_mm);
+    page += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{}</"
+        "td><td>{:.3f}</td><td>{:.3f}</td></tr>\n",
+        Html(in.tracks[k].name), m.valid_frames, m.noise_sigma_mm, m.tolerance_mm, filled, left,
+        m.outliers.size(), m.rms_change_mm, m.max_change_mm);
   }
   page += "</table>\n";
   if (marker_tracks.size() < n) {
-    page += fmt::format("<h2>Points that are not markers</h2>\n<p>{} points, kept as read: not cleaned, not drawn.</p>\n"
-                        "<table><tr><th>point</th><th>kind</th><th>valid frames</th><th>gaps</th></tr>\n",
-                        n - marker_tracks.size());
+    page += fmt::format(
+        "<h2>Points that are not markers</h2>\n<p>{} points, kept as read: not cleaned, not "
+        "drawn.</p>\n"
+        "<table><tr><th>point</th><th>kind</th><th>valid frames</th><th>gaps</th></tr>\n",
+        n - marker_tracks.size());
     for (const Track& t : in.tracks) {
       if (t.IsMarker()) continue;
       const GapSummary g = SummarizeGaps(t);
-      page += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", Html(t.name), PointKindName(t.kind),
-                          t.FrameCount() - g.missing_frames, g.gaps);
+      page += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", Html(t.name),
+                          PointKindName(t.kind), t.FrameCount() - g.missing_frames, g.gaps);
     }
     page += "</table>\n";
   }
   page += "<h2>Pictures</h2>\n";
   for (const PlotFile& f : set.files) {
-    page += "<figure><img src=\"" + Html(f.file) + "\" alt=\"" + Html(f.caption) + "\"><figcaption>" + Html(f.caption) + "</figcaption></figure>\n";
+    page += "<figure><img src=\"" + Html(f.file) + "\" alt=\"" + Html(f.caption) +
+            "\"><figcaption>" + Html(f.caption) + "</figcaption></figure>\n";
   }
   page += "</body></html>\n";
   set.html = r.stem + ".html";
@@ -337,30 +392,40 @@ void MarkLastEdit(const std::vector<Edit>& edits, PlotRequest* request) {
   if (edits.empty()) return;
   const Edit& last = edits.back();
   request->edit_range = last.range;
-  request->edit_time_s = std::isfinite(last.time_s) ? last.time_s : 0.5 * (last.range.start_s + last.range.end_s);
+  request->edit_time_s =
+      std::isfinite(last.time_s) ? last.time_s : 0.5 * (last.range.start_s + last.range.end_s);
   if (request->current_time_s < 0.0) request->current_time_s = request->edit_time_s;
   if (request->markers.empty()) request->markers = last.markers;
 }
 
-Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows, OutputFiles* outputs) {
+Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows,
+                      OutputFiles* outputs) {
   // Failures first, then the takes with the most warnings.
   std::stable_sort(rows.begin(), rows.end(), [](const IndexRow& a, const IndexRow& b) {
     const bool fa = a.status == "failed", fb = b.status == "failed";
     if (fa != fb) return fa;
     return a.warnings > b.warnings;
   });
-  std::string page = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Html(title) +
-                     "</title>\n<style>body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}"
-                     "td,th{border:1px solid #ccc;padding:4px 8px;vertical-align:top}th{background:#eee}"
-                     ".failed{color:#a33;font-weight:bold}img{width:320px;border:1px solid #ddd}</style></head><body>\n";
-  page += "<h1>" + Html(title) + "</h1>\n<table><tr><th>take</th><th>status</th><th>warnings</th><th>gap map</th></tr>\n";
+  std::string page =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Html(title) +
+      "</title>\n<style>body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}"
+      "td,th{border:1px solid #ccc;padding:4px 8px;vertical-align:top}th{background:#eee}"
+      ".failed{color:#a33;font-weight:bold}img{width:320px;border:1px solid "
+      "#ddd}</style></head><body>\n";
+  page += "<h1>" + Html(title) +
+          "</h1>\n<table><tr><th>take</th><th>status</th><th>warnings</th><th>gap map</th></tr>\n";
   for (const IndexRow& r : rows) {
-    const std::string name = r.page.empty() ? Html(r.take) : "<a href=\"" + Html(r.page) + "\">" + Html(r.take) + "</a>";
+    const std::string name =
+        r.page.empty() ? Html(r.take) : "<a href=\"" + Html(r.page) + "\">" + Html(r.take) + "</a>";
     std::string warnings = std::to_string(r.warnings);
     for (const std::string& w : r.first_warnings) warnings += "<br>" + Html(w);
     if (!r.error.empty()) warnings = "<span class=\"failed\">" + Html(r.error) + "</span>";
-    const std::string thumb = r.thumbnail.empty() ? "" : "<a href=\"" + Html(r.page) + "\"><img src=\"" + Html(r.thumbnail) + "\" alt=\"gap map of " + Html(r.take) + "\"></a>";
-    page += "<tr><td>" + name + "</td><td class=\"" + Html(r.status) + "\">" + Html(r.status) + "</td><td>" + warnings + "</td><td>" + thumb + "</td></tr>\n";
+    const std::string thumb = r.thumbnail.empty() ? ""
+                                                  : "<a href=\"" + Html(r.page) + "\"><img src=\"" +
+                                                        Html(r.thumbnail) + "\" alt=\"gap map of " +
+                                                        Html(r.take) + "\"></a>";
+    page += "<tr><td>" + name + "</td><td class=\"" + Html(r.status) + "\">" + Html(r.status) +
+            "</td><td>" + warnings + "</td><td>" + thumb + "</td></tr>\n";
   }
   page += "</table>\n</body></html>\n";
   return Put(outputs, path, page);

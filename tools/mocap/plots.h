@@ -18,16 +18,17 @@
 namespace mocap::tool {
 
 struct PlotRequest {
-  std::string dir;    // where the files go (created)
-  std::string stem;   // file names start with it
-  std::string title;  // of the page
+  std::string dir;                     // where the files go (created)
+  std::string stem;                    // file names start with it
+  std::string title;                   // of the page
   const Take* input = nullptr;         // the raw take
   const CleanResult* clean = nullptr;  // its cleanup: fits, report, cleaned take
   // After an edit: every marker's edited motions (one per marker track, in the input's order;
   // points that are not markers have none), and the last edit's range and time, drawn as
   // bars and marks. Only markers are drawn; the other points are listed on the page.
   const std::vector<MarkerMotions>* edited = nullptr;
-  const std::vector<MarkerMotions>* fitted = nullptr;  // the motions before the edits (else the cleanup's fits)
+  const std::vector<MarkerMotions>* fitted =
+      nullptr;  // the motions before the edits (else the cleanup's fits)
   std::optional<TimeRange> edit_range;
   double edit_time_s = 0.0;
   std::vector<std::string> markers;  // for the per-marker pictures; empty: chosen by work
@@ -42,7 +43,7 @@ struct PlotRequest {
 };
 
 struct PlotFile {
-  std::string file;     // inside dir
+  std::string file;  // inside dir
   std::string caption;
 };
 

@@ -5,10 +5,13 @@
 namespace mocap::tool {
 namespace {
 
-constexpr PointKind kOtherKinds[] = {PointKind::kAngle,  PointKind::kForce,    PointKind::kMoment, PointKind::kPower,
-                                     PointKind::kScalar, PointKind::kReaction, PointKind::kOther};
+constexpr PointKind kOtherKinds[] = {PointKind::kAngle, PointKind::kForce,  PointKind::kMoment,
+                                     PointKind::kPower, PointKind::kScalar, PointKind::kReaction,
+                                     PointKind::kOther};
 
-const char* Article(PointKind kind) { return kind == PointKind::kAngle || kind == PointKind::kOther ? "an" : "a"; }
+const char* Article(PointKind kind) {
+  return kind == PointKind::kAngle || kind == PointKind::kOther ? "an" : "a";
+}
 
 }  // namespace
 
@@ -23,7 +26,8 @@ const Track* NonMarkerNamed(const Take& take, const std::string& name) {
 }
 
 std::string NotAMarker(const Track& track, const std::string& what) {
-  return fmt::format("'{}' is {} {}, not a marker; {}", track.name, Article(track.kind), PointKindName(track.kind), what);
+  return fmt::format("'{}' is {} {}, not a marker; {}", track.name, Article(track.kind),
+                     PointKindName(track.kind), what);
 }
 
 nlohmann::ordered_json NonMarkerPointsJson(const Take& take) {
@@ -50,7 +54,8 @@ std::string NonMarkerCountsText(const Take& take) {
     int64_t n = 0;
     for (const Track& t : take.tracks) n += t.kind == kind ? 1 : 0;
     if (n == 0) continue;
-    text += fmt::format("{}{} {}{}", text.empty() ? "" : ", ", n, PointKindName(kind), n == 1 ? "" : "s");
+    text += fmt::format("{}{} {}{}", text.empty() ? "" : ", ", n, PointKindName(kind),
+                        n == 1 ? "" : "s");
   }
   return text;
 }
@@ -77,9 +82,11 @@ Take MarkersOnly(const Take& take, std::vector<size_t>* index) {
     out.tracks.push_back(take.tracks[k]);
   }
   if (out.c3d && out.c3d->camera_masks.cols() == static_cast<Eigen::Index>(take.tracks.size())) {
-    Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic> masks(out.c3d->camera_masks.rows(),
-                                                                  static_cast<Eigen::Index>(kept.size()));
-    for (size_t j = 0; j < kept.size(); ++j) masks.col(static_cast<Eigen::Index>(j)) = take.c3d->camera_masks.col(static_cast<Eigen::Index>(kept[j]));
+    Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic> masks(
+        out.c3d->camera_masks.rows(), static_cast<Eigen::Index>(kept.size()));
+    for (size_t j = 0; j < kept.size(); ++j)
+      masks.col(static_cast<Eigen::Index>(j)) =
+          take.c3d->camera_masks.col(static_cast<Eigen::Index>(kept[j]));
     out.c3d->camera_masks = std::move(masks);
   }
   if (index != nullptr) *index = std::move(kept);

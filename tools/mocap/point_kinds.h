@@ -3,10 +3,9 @@
 // or drawn as paths, and listed apart from the markers.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mocap/take/take.h"
 

@@ -6,7 +6,7 @@ namespace mocap::internal {
 [[noreturn]] void CheckFailed(const char* file, int line, const char* condition, const char* what);
 }  // namespace mocap::internal
 
-#define MOCAP_CHECK(condition, what)                                          \
-  do {                                                                        \
+#define MOCAP_CHECK(condition, what)                                                        \
+  do {                                                                                      \
     if (!(condition)) ::mocap::internal::CheckFailed(__FILE__, __LINE__, #condition, what); \
   } while (false)

@@ -1,5 +1,8 @@
 #include "mocap/clean/clean.h"
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,9 +10,6 @@
 #include <limits>
 #include <string>
 #include <utility>
-
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
 
 #include "internal/number_text.h"
 #include "mocap/take/limits.h"
@@ -27,9 +27,10 @@ constexpr int kFillRounds = 3;       // rounds of fills for the gaps the first r
 // what belongs to its track.
 template <typename Body>
 void ForEachTrack(size_t count, const Body& body) {
-  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<size_t>(0, count, 1), [&](const oneapi::tbb::blocked_range<size_t>& r) {
-    for (size_t k = r.begin(); k != r.end(); ++k) body(k);
-  });
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<size_t>(0, count, 1),
+                            [&](const oneapi::tbb::blocked_range<size_t>& r) {
+                              for (size_t k = r.begin(); k != r.end(); ++k) body(k);
+                            });
 }
 
 // The maximal runs of rows where `flag` holds.
@@ -56,14 +57,16 @@ std::string Seconds(double s) {
 // filled rows (Q's unit tangents there, which do not depend on the speed); 0 where the
 // object covers less than `min_distance_mm` along the path across the run, since there the
 // direction is the noise's.
-double TurnAcross(const TrackFit& fit, const FrameRange& run, double rate_hz, double first_time_s, double min_distance_mm) {
+double TurnAcross(const TrackFit& fit, const FrameRange& run, double rate_hz, double first_time_s,
+                  double min_distance_mm) {
   const double before = first_time_s + static_cast<double>(run.first - 1) / rate_hz;
   const double after = first_time_s + static_cast<double>(run.last + 1) / rate_hz;
   for (const FitPiece& p : fit.pieces) {
     if (p.rows.first > run.first - 1 || p.rows.last < run.last + 1) continue;
     const Motion& m = p.motion;
     if (!(m.graph().Distance(after) - m.graph().Distance(before) > min_distance_mm)) return 0.0;
-    const Eigen::Vector3d a = m.path().UnitTangent(m.PathParameter(before)), b = m.path().UnitTangent(m.PathParameter(after));
+    const Eigen::Vector3d a = m.path().UnitTangent(m.PathParameter(before)),
+                          b = m.path().UnitTangent(m.PathParameter(after));
     if (!(a.norm() > 0.5) || !(b.norm() > 0.5)) return 0.0;
     const double c = std::clamp(a.dot(b), -1.0, 1.0);
     return std::acos(c) * 180.0 / kPi;
@@ -87,7 +90,8 @@ bool ReachesBvhFile(const Take& take, const std::string& name) {
 // sample is kept. Asked of the captured partners, so that a cleanup of the output, where the
 // partners were kept too, gives the same answer. The rows kept are taken out of each
 // marker's spikes and returned per marker; the markers are asked in parallel.
-std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take, const FillOptions& fill_options,
+std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take,
+                                                   const FillOptions& fill_options,
                                                    std::vector<SpikeSearch>* spikes) {
   std::vector<std::vector<int64_t>> moves(take.tracks.size());
   if (take.bvh) return moves;
@@ -98,19 +102,23 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take, const FillO
     std::vector<int64_t>& rows = s.outliers;
     if (rows.empty()) return;
     Track without = take.tracks[k];
-    for (int64_t r : rows) without.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+    for (int64_t r : rows)
+      without.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
     std::vector<int64_t> kept;
-    for (const GapFill& f : FillGaps(take, k, without, s.noise.sigma_mm, s.tolerance_mm, rigid_only)) {
+    for (const GapFill& f :
+         FillGaps(take, k, without, s.noise.sigma_mm, s.tolerance_mm, rigid_only)) {
       if (f.refused || f.method != FillMethod::kRigid) continue;
       for (int64_t i = f.rows.first; i <= f.rows.last; ++i) {
         if (!std::binary_search(rows.begin(), rows.end(), i)) continue;
-        const double off = (f.positions_mm.row(i - f.rows.first) - take.tracks[k].positions_mm.row(i)).norm();
+        const double off =
+            (f.positions_mm.row(i - f.rows.first) - take.tracks[k].positions_mm.row(i)).norm();
         if (off <= s.threshold_mm) kept.push_back(i);
       }
     }
     if (kept.empty()) return;
     std::vector<int64_t> spikes_left;
-    std::set_difference(rows.begin(), rows.end(), kept.begin(), kept.end(), std::back_inserter(spikes_left));
+    std::set_difference(rows.begin(), rows.end(), kept.begin(), kept.end(),
+                        std::back_inserter(spikes_left));
     rows = std::move(spikes_left);
     moves[k] = std::move(kept);
   });
@@ -122,14 +130,16 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take, const FillO
 // a marker) again, in rounds, with every fill so far in `clear`: a partner gapped during
 // them no longer stops a rigid fill (a cleanup of the output sees those partners whole, and
 // would fill such gaps then). A gap no fill takes stays NaN in `clear`.
-std::vector<std::vector<GapFill>> FillAllGaps(const Take& take, const std::vector<SpikeSearch>& spikes, const FillOptions& fill_options,
-                                              Take* clear) {
+std::vector<std::vector<GapFill>> FillAllGaps(const Take& take,
+                                              const std::vector<SpikeSearch>& spikes,
+                                              const FillOptions& fill_options, Take* clear) {
   const size_t track_count = take.tracks.size();
   std::vector<std::vector<GapFill>> fills(track_count);
   ForEachTrack(track_count, [&](size_t k) {
     const Track& t = take.tracks[k];
     if (t.IsMarker() && ReachesBvhFile(take, t.name) && t.ValidCount() >= 2) {
-      fills[k] = FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
+      fills[k] =
+          FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
     }
   });
   if (!fill_options.rigid) return fills;
@@ -138,17 +148,20 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take, const std::vecto
   };
   for (size_t k = 0; k < track_count; ++k) {
     for (const GapFill& f : fills[k]) {
-      if (!f.refused) clear->tracks[k].positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
+      if (!f.refused)
+        clear->tracks[k].positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
     }
   }
   // Rounds until no refused gap is taken (a fill taken in one round can make a partner
   // whole for another marker in the next), at most kFillRounds.
-  for (int round = 0; round < kFillRounds && std::any_of(fills.begin(), fills.end(), has_refused); ++round) {
+  for (int round = 0; round < kFillRounds && std::any_of(fills.begin(), fills.end(), has_refused);
+       ++round) {
     std::vector<std::vector<GapFill>> taken(track_count);
     ForEachTrack(track_count, [&](size_t k) {
       if (!has_refused(fills[k])) return;
       // The only gaps of this marker left in `clear` are its refused ones.
-      for (GapFill& again : FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)) {
+      for (GapFill& again :
+           FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)) {
         if (!again.refused) taken[k].push_back(std::move(again));
       }
     });
@@ -156,7 +169,8 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take, const std::vecto
     for (size_t k = 0; k < track_count; ++k) {
       for (GapFill& again : taken[k]) {
         for (GapFill& f : fills[k]) {
-          if (!f.refused || f.rows.first != again.rows.first || f.rows.last != again.rows.last) continue;
+          if (!f.refused || f.rows.first != again.rows.first || f.rows.last != again.rows.last)
+            continue;
           f = std::move(again);
           clear->tracks[k].positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
           any = true;
@@ -192,7 +206,8 @@ struct CleanContext {
 // (the output take's copy of the track) at the output's frames, keeping every measured
 // sample the fit misses by more than the tolerance. Touches nothing shared, so that the
 // tracks can be cleaned in parallel.
-TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* track_fills, Track* output) {
+TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* track_fills,
+                        Track* output) {
   const Take& take = c.take;
   const CleanOptions& options = c.options;
   const bool new_rate = c.new_rate;
@@ -230,11 +245,15 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   }
   const bool has_residuals = track.residuals.size() == in_frames;
   if (m.valid_frames == 0) {
-    outcome.warnings.push_back({track.name, "missing", "no valid sample in the whole take", {0, in_frames - 1}});
-  } else if (static_cast<double>(in_frames - m.valid_frames) > options.mostly_missing_fraction * static_cast<double>(in_frames)) {
-    outcome.warnings.push_back({track.name, "mostly_missing",
-                               "missing for " + std::to_string(in_frames - m.valid_frames) + " of " + std::to_string(in_frames) + " frames",
-                               {0, in_frames - 1}});
+    outcome.warnings.push_back(
+        {track.name, "missing", "no valid sample in the whole take", {0, in_frames - 1}});
+  } else if (static_cast<double>(in_frames - m.valid_frames) >
+             options.mostly_missing_fraction * static_cast<double>(in_frames)) {
+    outcome.warnings.push_back({track.name,
+                                "mostly_missing",
+                                "missing for " + std::to_string(in_frames - m.valid_frames) +
+                                    " of " + std::to_string(in_frames) + " frames",
+                                {0, in_frames - 1}});
   }
   // The fills, written into the marker's spike-free track, which is then fitted as a
   // whole: every remaining gap (too long, or no fill passed its check) splits the fit.
@@ -249,7 +268,8 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
       continue;
     }
     work.positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
-    if (work.residuals.size() == in_frames) work.residuals.segment(f.rows.first, f.rows.size()).setZero();
+    if (work.residuals.size() == in_frames)
+      work.residuals.segment(f.rows.first, f.rows.size()).setZero();
     for (int64_t i = f.rows.first; i <= f.rows.last; ++i) fill_row[static_cast<size_t>(i)] = 1;
     FillRecord record{f.rows, f.method, {}, f.reason};
     for (int p : f.partners) record.partners.push_back(take.tracks[static_cast<size_t>(p)].name);
@@ -263,19 +283,22 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   // That tolerance is the automatic one (from the noise), which Q meets without following
   // the noise: no leaned second fit (FitOptions::lean_fraction).
   if (options.fit.tolerance_mm <= 0) fit_options.lean_fraction = 0.0;
-  Result<TrackFit> fit = work.ValidCount() >= 2
-                             ? FitTrack(work, rate, take.first_frame, fit_options)
-                             : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
+  Result<TrackFit> fit =
+      work.ValidCount() >= 2
+          ? FitTrack(work, rate, take.first_frame, fit_options)
+          : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
   if (!fit.ok()) {
     // Nothing to fit: the marker is written as it came (resampling would invent samples).
     if (m.valid_frames > 0) {
-      outcome.warnings.push_back({track.name, "fit_failed", "left as it was: " + fit.status().message(), {}});
+      outcome.warnings.push_back(
+          {track.name, "fit_failed", "left as it was: " + fit.status().message(), {}});
     }
     m.gaps_left = m.gaps_found;
     m.fills.clear();
     m.refused_fills.clear();
     if (new_rate) {
-      cleaned.positions_mm = Eigen::MatrixX3d::Constant(out_frames, 3, std::numeric_limits<double>::quiet_NaN());
+      cleaned.positions_mm =
+          Eigen::MatrixX3d::Constant(out_frames, 3, std::numeric_limits<double>::quiet_NaN());
       cleaned.residuals = Eigen::VectorXd::Constant(out_frames, -1.0);
     }
     return outcome;
@@ -292,12 +315,14 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   m.segments = fit->segments;
   m.graph_keys = fit->graph_keys;
   // Rows the fit covers, and the input's flags.
-  std::vector<char> covered(static_cast<size_t>(in_frames), 0), outlier(static_cast<size_t>(in_frames), 0);
+  std::vector<char> covered(static_cast<size_t>(in_frames), 0),
+      outlier(static_cast<size_t>(in_frames), 0);
   for (const FitPiece& p : fit->pieces) {
     for (int64_t i = p.rows.first; i <= p.rows.last; ++i) covered[static_cast<size_t>(i)] = 1;
   }
   for (int64_t i : fit->outliers) outlier[static_cast<size_t>(i)] = 1;
-  std::vector<char> filled(static_cast<size_t>(in_frames), 0), left(static_cast<size_t>(in_frames), 0);
+  std::vector<char> filled(static_cast<size_t>(in_frames), 0),
+      left(static_cast<size_t>(in_frames), 0);
   for (int64_t i = 0; i < in_frames; ++i) {
     const size_t j = static_cast<size_t>(i);
     // A BVH take cannot hold gaps: a spike no fill bridges stays in.
@@ -327,7 +352,8 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   for (int64_t i = 0; i < in_frames; ++i) {
     const size_t j = static_cast<size_t>(i);
     if (fill_row[j]) {
-      if (!new_rate && !((at_input.row(i) - work.positions_mm.row(i)).norm() <= fit->tolerance_mm)) {
+      if (!new_rate &&
+          !((at_input.row(i) - work.positions_mm.row(i)).norm() <= fit->tolerance_mm)) {
         at_input.row(i) = work.positions_mm.row(i);
       }
       continue;
@@ -346,10 +372,12 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   }
   if (m.frames_kept_as_captured > 0) {
     const std::vector<FrameRange> runs = Runs(kept_raw);
-    outcome.warnings.push_back({track.name, "kept_as_captured",
-                               std::to_string(m.frames_kept_as_captured) + " frames kept as captured where the fit missed them by more than " +
-                                   "the tolerance (first at " + rows_text(runs.front()) + "); check the marker there",
-                               runs.front()});
+    outcome.warnings.push_back(
+        {track.name, "kept_as_captured",
+         std::to_string(m.frames_kept_as_captured) +
+             " frames kept as captured where the fit missed them by more than " +
+             "the tolerance (first at " + rows_text(runs.front()) + "); check the marker there",
+         runs.front()});
   }
   m.rms_change_mm = n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0;
   if (!new_rate) {
@@ -361,8 +389,9 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
         // Outside the fit: a valid sample stays as it was (a lone sample between long
         // gaps, a BVH spike at an end); a gap stays a gap.
         const bool keep = track.IsValid(i) && !outlier[j];
-        cleaned.positions_mm.row(i) = keep ? Eigen::RowVector3d(track.positions_mm.row(i))
-                                           : Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+        cleaned.positions_mm.row(i) =
+            keep ? Eigen::RowVector3d(track.positions_mm.row(i))
+                 : Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
         cleaned.residuals[i] = keep ? (has_residuals ? track.residuals[i] : 0.0) : -1.0;
       } else if (track.IsValid(i) && !outlier[j] && has_residuals && track.residuals[i] >= 0.0) {
         cleaned.residuals[i] = track.residuals[i];  // a measured sample keeps its residual
@@ -379,12 +408,14 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   for (const FrameRange& g : m.gaps_left) {
     if (static_cast<double>(g.size()) > max_gap_rows) {
       outcome.warnings.push_back({track.name, "long_gap_left",
-                                 "gap of " + Seconds(static_cast<double>(g.size()) / rate) + " (" + rows_text(g) + ") left unfilled",
-                                 g});
+                                  "gap of " + Seconds(static_cast<double>(g.size()) / rate) + " (" +
+                                      rows_text(g) + ") left unfilled",
+                                  g});
     }
   }
   for (const GapFill& f : m.refused_fills) {
-    outcome.warnings.push_back({track.name, "fill_refused", rows_text(f.rows) + " left as a gap: " + f.reason, f.rows});
+    outcome.warnings.push_back(
+        {track.name, "fill_refused", rows_text(f.rows) + " left as a gap: " + f.reason, f.rows});
   }
   // A fill of a frame or two cannot cut a corner by much, and where the object hardly
   // moves its direction is noise: only space-time fills of kTurnMinRows or more across
@@ -398,15 +429,19 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
       char angle[32];
       std::snprintf(angle, sizeof(angle), "%.0f", turn);
       outcome.warnings.push_back({track.name, "fill_at_sharp_turn",
-                                 "filled " + rows_text(g.rows) + " where the motion turns by " + angle + " degrees; check the fill",
-                                 g.rows});
+                                  "filled " + rows_text(g.rows) + " where the motion turns by " +
+                                      angle + " degrees; check the fill",
+                                  g.rows});
     }
   }
-  if (m.outliers.size() > 0 && static_cast<double>(m.outliers.size()) > 0.05 * static_cast<double>(m.valid_frames)) {
-    outcome.warnings.push_back({track.name, "outliers",
-                               std::to_string(m.outliers.size()) + " of " + std::to_string(m.valid_frames) +
-                                   " samples removed as spikes; check the marker",
-                               {}});
+  if (m.outliers.size() > 0 &&
+      static_cast<double>(m.outliers.size()) > 0.05 * static_cast<double>(m.valid_frames)) {
+    outcome.warnings.push_back({track.name,
+                                "outliers",
+                                std::to_string(m.outliers.size()) + " of " +
+                                    std::to_string(m.valid_frames) +
+                                    " samples removed as spikes; check the marker",
+                                {}});
   }
   outcome.fit = std::move(fit).value();
   return outcome;
@@ -417,11 +452,15 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
 Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   if (Status s = take.Validate(); !s.ok()) return s;
   if (!(options.rate_hz >= 0.0) || !std::isfinite(options.rate_hz)) {
-    return Status(ErrorCode::kInvalidArgument, "the output rate must be a positive number of Hz (or 0 to keep the input's)");
+    return Status(ErrorCode::kInvalidArgument,
+                  "the output rate must be a positive number of Hz (or 0 to keep the input's)");
   }
-  const bool new_rate = options.rate_hz > 0.0 && std::abs(options.rate_hz - take.frame_rate_hz) > 1e-9 * take.frame_rate_hz;
+  const bool new_rate = options.rate_hz > 0.0 &&
+                        std::abs(options.rate_hz - take.frame_rate_hz) > 1e-9 * take.frame_rate_hz;
   if (new_rate && take.bvh) {
-    return Status(ErrorCode::kInvalidArgument, "a BVH take keeps its frames (its rotations are not resampled); leave out the rate");
+    return Status(
+        ErrorCode::kInvalidArgument,
+        "a BVH take keeps its frames (its rotations are not resampled); leave out the rate");
   }
   const int64_t in_frames = take.FrameCount();
   const double rate = take.frame_rate_hz;
@@ -431,9 +470,10 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   int64_t out_first = take.first_frame, out_frames = in_frames;
   if (new_rate) {
     if (!(out_rate >= kMinOutputRateHz && out_rate <= kMaxFrameRateHz)) {
-      return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(out_rate) + " Hz is outside [" +
-                                                     internal::NumberText(kMinOutputRateHz) + ", " +
-                                                     internal::NumberText(kMaxFrameRateHz) + "] Hz");
+      return Status(ErrorCode::kInvalidArgument,
+                    "the output rate " + internal::NumberText(out_rate) + " Hz is outside [" +
+                        internal::NumberText(kMinOutputRateHz) + ", " +
+                        internal::NumberText(kMaxFrameRateHz) + "] Hz");
     }
     const double frames = (take.EndTime() - take.StartTime()) * out_rate + 1;
     if (Status s = CheckTakeSize(frames, static_cast<double>(take.tracks.size()),
@@ -469,10 +509,12 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   // The spikes the marker's rigid partners explain are kept, then every marker's fills from
   // the spike-free take.
   const std::vector<std::vector<int64_t>> segment_moves =
-      fill_options.rigid ? KeepSegmentMoves(take, fill_options, &spikes) : std::vector<std::vector<int64_t>>(track_count);
+      fill_options.rigid ? KeepSegmentMoves(take, fill_options, &spikes)
+                         : std::vector<std::vector<int64_t>>(track_count);
   Take clear = take;
   for (size_t k = 0; k < track_count; ++k) {
-    for (int64_t r : spikes[k].outliers) clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+    for (int64_t r : spikes[k].outliers)
+      clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
   }
   std::vector<std::vector<GapFill>> all_fills = FillAllGaps(take, spikes, fill_options, &clear);
 
@@ -480,34 +522,42 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   out.first_frame = out_first;
   // Every track's fit, the bulk of the work, in parallel, then the reports in the tracks'
   // order (the same whatever the number of threads).
-  const CleanContext context{take, options, new_rate, in_times, out_times, spikes, clear, segment_moves};
+  const CleanContext context{take,      options, new_rate, in_times,
+                             out_times, spikes,  clear,    segment_moves};
   std::vector<TrackOutcome> outcomes(track_count);
-  ForEachTrack(track_count, [&](size_t k) { outcomes[k] = CleanTrack(context, k, &all_fills[k], &out.tracks[k]); });
+  ForEachTrack(track_count, [&](size_t k) {
+    outcomes[k] = CleanTrack(context, k, &all_fills[k], &out.tracks[k]);
+  });
   for (TrackOutcome& o : outcomes) {
     report.markers.push_back(std::move(o.report));
-    report.warnings.insert(report.warnings.end(), std::make_move_iterator(o.warnings.begin()), std::make_move_iterator(o.warnings.end()));
+    report.warnings.insert(report.warnings.end(), std::make_move_iterator(o.warnings.begin()),
+                           std::make_move_iterator(o.warnings.end()));
     result.fits.push_back(std::move(o.fit));
   }
 
   // The file's other parts that follow the frames.
   if (out.c3d) {
     C3dRecord& c3d = *out.c3d;
-    const bool masks_fit = c3d.camera_masks.rows() == in_frames && c3d.camera_masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
+    const bool masks_fit = c3d.camera_masks.rows() == in_frames &&
+                           c3d.camera_masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
     if (new_rate || !masks_fit) {
       c3d.camera_masks.setZero(out_frames, static_cast<Eigen::Index>(take.tracks.size()));
     } else {
       // A filled or removed sample was seen by no camera.
       for (size_t k = 0; k < take.tracks.size(); ++k) {
         for (const FrameRange& g : report.markers[k].gaps_filled) {
-          for (int64_t i = g.first; i <= g.last; ++i) c3d.camera_masks(i, static_cast<Eigen::Index>(k)) = 0;
+          for (int64_t i = g.first; i <= g.last; ++i)
+            c3d.camera_masks(i, static_cast<Eigen::Index>(k)) = 0;
         }
       }
     }
     if (new_rate && c3d.analog.size() > 0) {
-      report.warnings.push_back({"", "analog_dropped",
-                                 "the " + std::to_string(c3d.analog.cols()) +
-                                     " analog channels follow the input's frames and are left out at the new rate",
-                                 {}});
+      report.warnings.push_back(
+          {"",
+           "analog_dropped",
+           "the " + std::to_string(c3d.analog.cols()) +
+               " analog channels follow the input's frames and are left out at the new rate",
+           {}});
       c3d.analog.resize(0, 0);
       c3d.analog_samples_per_frame = 0;
     }
@@ -523,7 +573,8 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
       report.findings_gaps += static_cast<int64_t>(m.gaps_found.size());
       continue;
     }
-    for (const FillRecord& f : m.fills) ++(f.method == FillMethod::kRigid ? report.rigid_fills : report.space_time_fills);
+    for (const FillRecord& f : m.fills)
+      ++(f.method == FillMethod::kRigid ? report.rigid_fills : report.space_time_fills);
     report.fills_refused += static_cast<int64_t>(m.refused_fills.size());
     report.gaps_found += static_cast<int64_t>(m.gaps_found.size());
     report.gaps_filled += static_cast<int64_t>(m.gaps_filled.size());
@@ -534,9 +585,12 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     report.max_change_mm = std::max(report.max_change_mm, m.max_change_mm);
   }
   if (report.findings_outliers + report.findings_gaps > 0) {
-    report.warnings.push_back({"", "bvh_findings",
-                               std::to_string(report.findings_outliers) + " spikes and " + std::to_string(report.findings_gaps) +
-                                   " gaps found on joints whose positions the BVH stores as rotations: listed as findings, "
+    report.warnings.push_back({"",
+                               "bvh_findings",
+                               std::to_string(report.findings_outliers) + " spikes and " +
+                                   std::to_string(report.findings_gaps) +
+                                   " gaps found on joints whose positions the BVH stores as "
+                                   "rotations: listed as findings, "
                                    "not changed (only the roots' positions are cleaned)",
                                {}});
   }

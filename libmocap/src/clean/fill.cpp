@@ -1,26 +1,28 @@
 #include "mocap/clean/fill.h"
 
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
 
-#include <Eigen/Dense>
-#include <Eigen/Geometry>
-
 namespace mocap {
 
 const char* FillMethodName(FillMethod method) {
   switch (method) {
-    case FillMethod::kRigid: return "rigid";
-    case FillMethod::kSpaceTime: return "space_time";
+    case FillMethod::kRigid:
+      return "rigid";
+    case FillMethod::kSpaceTime:
+      return "space_time";
   }
   return "?";
 }
 
 namespace {
 
-constexpr int kLocalFrames = 10;  // nearest frames each side for the marker's coordinates in the partners' frame
+constexpr int kLocalFrames =
+    10;  // nearest frames each side for the marker's coordinates in the partners' frame
 
 // The marker's track with some rows hidden: a stretch of valid samples punched out to try
 // a fill method where the truth is known.
@@ -36,13 +38,16 @@ struct MarkerView {
 // `b`, in increasing order.
 std::vector<int64_t> RowsBefore(const MarkerView& v, int64_t a, int n) {
   std::vector<int64_t> rows;
-  for (int64_t r = a - 1; r >= 0 && static_cast<int>(rows.size()) < n && v.Valid(r); --r) rows.push_back(r);
+  for (int64_t r = a - 1; r >= 0 && static_cast<int>(rows.size()) < n && v.Valid(r); --r)
+    rows.push_back(r);
   std::reverse(rows.begin(), rows.end());
   return rows;
 }
 std::vector<int64_t> RowsAfter(const MarkerView& v, int64_t b, int n) {
   std::vector<int64_t> rows;
-  for (int64_t r = b + 1; r < v.FrameCount() && static_cast<int>(rows.size()) < n && v.Valid(r); ++r) rows.push_back(r);
+  for (int64_t r = b + 1; r < v.FrameCount() && static_cast<int>(rows.size()) < n && v.Valid(r);
+       ++r)
+    rows.push_back(r);
   return rows;
 }
 
@@ -52,8 +57,8 @@ struct EndState {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
 };
-EndState LocalPolynomial(const std::vector<int64_t>& rows, const std::vector<Eigen::Vector3d>& values, int64_t at,
-                         int max_degree) {
+EndState LocalPolynomial(const std::vector<int64_t>& rows,
+                         const std::vector<Eigen::Vector3d>& values, int64_t at, int max_degree) {
   EndState e;
   const int n = static_cast<int>(rows.size());
   const int degree = std::min(max_degree, n - 1);
@@ -93,7 +98,8 @@ struct Hermite {
   }
 };
 
-double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -111,7 +117,8 @@ struct Placement {
 
 class PartnerSet {
  public:
-  PartnerSet(const Take& take, std::vector<int> partners, int64_t reference_row) : take_(take), partners_(std::move(partners)) {
+  PartnerSet(const Take& take, std::vector<int> partners, int64_t reference_row)
+      : take_(take), partners_(std::move(partners)) {
     reference_ = Positions(reference_row);
   }
   const std::vector<int>& partners() const { return partners_; }
@@ -135,7 +142,9 @@ class PartnerSet {
  private:
   Eigen::Matrix3Xd Positions(int64_t row) const {
     Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(partners_.size()));
-    for (size_t j = 0; j < partners_.size(); ++j) m.col(static_cast<Eigen::Index>(j)) = Row(take_.tracks[static_cast<size_t>(partners_[j])], row);
+    for (size_t j = 0; j < partners_.size(); ++j)
+      m.col(static_cast<Eigen::Index>(j)) =
+          Row(take_.tracks[static_cast<size_t>(partners_[j])], row);
     return m;
   }
   const Take& take_;
@@ -163,8 +172,14 @@ constexpr double kVelocityWeights[] = {1.0, 0.5, 0.0};
 
 class GapFiller {
  public:
-  GapFiller(const Take& take, size_t k, const Track& marker, double sigma_mm, double tolerance_mm, const FillOptions& options)
-      : take_(take), track_(marker), k_(static_cast<int>(k)), sigma_(sigma_mm), tolerance_(tolerance_mm), o_(options) {}
+  GapFiller(const Take& take, size_t k, const Track& marker, double sigma_mm, double tolerance_mm,
+            const FillOptions& options)
+      : take_(take),
+        track_(marker),
+        k_(static_cast<int>(k)),
+        sigma_(sigma_mm),
+        tolerance_(tolerance_mm),
+        o_(options) {}
 
   GapFill Fill(const FrameRange& gap) const {
     GapFill f;
@@ -174,7 +189,8 @@ class GapFiller {
     std::vector<int> partners;
     Eigen::MatrixX3d rigid;
     std::string rigid_why = "off";
-    const bool rigid_ok = o_.rigid && (!at_end || o_.fill_ends) && ChoosePartners(gap, &partners, &rigid, &f.rigid_rms_mm, &rigid_why);
+    const bool rigid_ok = o_.rigid && (!at_end || o_.fill_ends) &&
+                          ChoosePartners(gap, &partners, &rigid, &f.rigid_rms_mm, &rigid_why);
     if (at_end) {
       // Nothing is extrapolated: only partners can carry a marker past the take's ends.
       if (!rigid_ok) {
@@ -202,7 +218,8 @@ class GapFiller {
         break;
       }
       Eigen::MatrixX3d m;
-      if (SpaceTime(real, gap, w, &m, &why)) candidates.push_back({FillMethod::kSpaceTime, w, std::move(m)});
+      if (SpaceTime(real, gap, w, &m, &why))
+        candidates.push_back({FillMethod::kSpaceTime, w, std::move(m)});
     }
     if (candidates.empty()) {
       f.refused = true;
@@ -220,11 +237,13 @@ class GapFiller {
         Eigen::MatrixX3d m;
         std::string ignored;
         double rms = 0.0;
-        const bool made = c.method == FillMethod::kRigid ? Rigid(view, trial, partners, &m, &rms, &ignored)
-                                                         : SpaceTime(view, trial, c.weight, &m, &ignored);
+        const bool made = c.method == FillMethod::kRigid
+                              ? Rigid(view, trial, partners, &m, &rms, &ignored)
+                              : SpaceTime(view, trial, c.weight, &m, &ignored);
         if (!made) break;
         double sum2 = 0.0;
-        for (int64_t i = 0; i < trial.size(); ++i) sum2 += (m.row(i).transpose() - view.Row(trial.first + i)).squaredNorm();
+        for (int64_t i = 0; i < trial.size(); ++i)
+          sum2 += (m.row(i).transpose() - view.Row(trial.first + i)).squaredNorm();
         sums.push_back(sum2);
       }
       if (sums.size() != candidates.size()) continue;
@@ -234,7 +253,8 @@ class GapFiller {
     const bool rigid_tried = !candidates.empty() && candidates[0].method == FillMethod::kRigid;
     size_t best = 0;
     if (trial_rows > 0) {
-      for (size_t c = 1; c < candidates.size(); ++c) best = candidates[c].sum2 < candidates[best].sum2 ? c : best;
+      for (size_t c = 1; c < candidates.size(); ++c)
+        best = candidates[c].sum2 < candidates[best].sum2 ? c : best;
     }
     const Candidate& chosen = candidates[best];
     f.method = chosen.method;
@@ -244,7 +264,8 @@ class GapFiller {
       f.reason = "rigid: " + rigid_why;
     } else if (rigid_tried && chosen.method != FillMethod::kRigid) {
       char text[160];
-      std::snprintf(text, sizeof(text), "rigid missed the marker's own samples by %.2f mm RMS, space_time by %.2f",
+      std::snprintf(text, sizeof(text),
+                    "rigid missed the marker's own samples by %.2f mm RMS, space_time by %.2f",
                     std::sqrt(candidates[0].sum2 / static_cast<double>(trial_rows)),
                     std::sqrt(chosen.sum2 / static_cast<double>(trial_rows)));
       f.reason = text;
@@ -266,25 +287,30 @@ class GapFiller {
       }
       return true;
     };
-    if (valid(gap.first - 2 * e - n, gap.first - 1)) trials.push_back({gap.first - e - n, gap.first - e - 1});
-    if (valid(gap.last + 1, gap.last + 2 * e + n)) trials.push_back({gap.last + 1 + e, gap.last + e + n});
+    if (valid(gap.first - 2 * e - n, gap.first - 1))
+      trials.push_back({gap.first - e - n, gap.first - e - 1});
+    if (valid(gap.last + 1, gap.last + 2 * e + n))
+      trials.push_back({gap.last + 1 + e, gap.last + e + n});
     return trials;
   }
 
   // How far from the gap's chord the ends' motion explains a fill point to be: the chord,
   // half the distance the faster end covers over the gap, three tolerances.
-  double ChordBound(const MarkerView& v, const FrameRange& gap, const EndState& before, const EndState& after) const {
+  double ChordBound(const MarkerView& v, const FrameRange& gap, const EndState& before,
+                    const EndState& after) const {
     const double span = static_cast<double>(gap.size() + 1);
     const double speed = std::max(before.v.norm(), after.v.norm());
-    return (v.Row(gap.last + 1) - v.Row(gap.first - 1)).norm() + 0.5 * speed * span + 3.0 * tolerance_;
+    return (v.Row(gap.last + 1) - v.Row(gap.first - 1)).norm() + 0.5 * speed * span +
+           3.0 * tolerance_;
   }
-  bool PassesChordCheck(const MarkerView& v, const FrameRange& gap, const Eigen::MatrixX3d& fill, double bound,
-                        std::string* why) const {
+  bool PassesChordCheck(const MarkerView& v, const FrameRange& gap, const Eigen::MatrixX3d& fill,
+                        double bound, std::string* why) const {
     const Eigen::Vector3d a = v.Row(gap.first - 1), b = v.Row(gap.last + 1);
     for (Eigen::Index i = 0; i < fill.rows(); ++i) {
       const double d = DistanceToSegment(fill.row(i).transpose(), a, b);
       if (!(d <= bound)) {
-        *why = "a fill point " + std::to_string(static_cast<int>(std::lround(d))) + " mm from the gap's chord, more than the " +
+        *why = "a fill point " + std::to_string(static_cast<int>(std::lround(d))) +
+               " mm from the gap's chord, more than the " +
                std::to_string(static_cast<int>(std::lround(bound))) + " mm the motion explains";
         return false;
       }
@@ -292,14 +318,17 @@ class GapFiller {
     return true;
   }
 
-  EndState Ends(const MarkerView& v, const std::vector<int64_t>& rows, int64_t at, int degree) const {
+  EndState Ends(const MarkerView& v, const std::vector<int64_t>& rows, int64_t at,
+                int degree) const {
     std::vector<Eigen::Vector3d> values;
     for (int64_t r : rows) values.push_back(v.Row(r));
     return LocalPolynomial(rows, values, at, degree);
   }
 
-  bool SpaceTime(const MarkerView& v, const FrameRange& gap, double weight, Eigen::MatrixX3d* out, std::string* why) const {
-    const std::vector<int64_t> before = RowsBefore(v, gap.first, o_.end_frames), after = RowsAfter(v, gap.last, o_.end_frames);
+  bool SpaceTime(const MarkerView& v, const FrameRange& gap, double weight, Eigen::MatrixX3d* out,
+                 std::string* why) const {
+    const std::vector<int64_t> before = RowsBefore(v, gap.first, o_.end_frames),
+                               after = RowsAfter(v, gap.last, o_.end_frames);
     if (before.empty() || after.empty()) {
       *why = "no valid frame on one side";
       return false;
@@ -311,10 +340,13 @@ class GapFiller {
     const Eigen::Vector3d chord_rate = (b.p - a.p) / span;
     if (before.size() < 2) a.v = chord_rate;
     if (after.size() < 2) b.v = chord_rate;
-    const EndState a_used{a.p, weight * a.v + (1.0 - weight) * chord_rate}, b_used{b.p, weight * b.v + (1.0 - weight) * chord_rate};
-    const Hermite h(a_used, b_used, span, o_.handle_chord_factor * (b.p - a.p).norm() + 3.0 * sigma_);
+    const EndState a_used{a.p, weight * a.v + (1.0 - weight) * chord_rate},
+        b_used{b.p, weight * b.v + (1.0 - weight) * chord_rate};
+    const Hermite h(a_used, b_used, span,
+                    o_.handle_chord_factor * (b.p - a.p).norm() + 3.0 * sigma_);
     Eigen::MatrixX3d fill(gap.size(), 3);
-    for (int64_t i = 0; i < gap.size(); ++i) fill.row(i) = h.At(static_cast<double>(i + 1) / span).transpose();
+    for (int64_t i = 0; i < gap.size(); ++i)
+      fill.row(i) = h.At(static_cast<double>(i + 1) / span).transpose();
     if (!PassesChordCheck(v, gap, fill, ChordBound(v, gap, a, b), why)) return false;
     *out = std::move(fill);
     return true;
@@ -323,11 +355,13 @@ class GapFiller {
   // Markers valid at every frame around and in the gap, by the spread of their distance to
   // this marker around it; then the largest set of the most rigid ones (at most
   // max_partners, at least min_partners) that is not collinear and rigid with the marker.
-  bool ChoosePartners(const FrameRange& gap, std::vector<int>* partners, Eigen::MatrixX3d* fill, double* rms,
-                      std::string* why) const {
+  bool ChoosePartners(const FrameRange& gap, std::vector<int>* partners, Eigen::MatrixX3d* fill,
+                      double* rms, std::string* why) const {
     const MarkerView v{track_};
-    const int context = std::clamp(static_cast<int>(gap.size()), o_.context_min_frames, o_.context_max_frames);
-    const std::vector<int64_t> before = RowsBefore(v, gap.first, context), after = RowsAfter(v, gap.last, context);
+    const int context =
+        std::clamp(static_cast<int>(gap.size()), o_.context_min_frames, o_.context_max_frames);
+    const std::vector<int64_t> before = RowsBefore(v, gap.first, context),
+                               after = RowsAfter(v, gap.last, context);
     std::vector<int64_t> around = before;
     around.insert(around.end(), after.begin(), after.end());
     if (around.size() < 3) {
@@ -337,7 +371,8 @@ class GapFiller {
     // Partners must be valid through the gap and the few frames next to it; around it, the
     // frames where they are valid count.
     const int64_t near = 3;
-    const int64_t from = std::max<int64_t>(0, gap.first - near), to = std::min(track_.FrameCount() - 1, gap.last + near);
+    const int64_t from = std::max<int64_t>(0, gap.first - near),
+                  to = std::min(track_.FrameCount() - 1, gap.last + near);
     std::vector<std::pair<double, int>> candidates;
     for (size_t j = 0; j < take_.tracks.size(); ++j) {
       const Track& t = take_.tracks[j];
@@ -354,7 +389,8 @@ class GapFiller {
         n += 1.0;
       }
       if (n < 3.0) continue;
-      candidates.emplace_back(std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n))), static_cast<int>(j));
+      candidates.emplace_back(std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n))),
+                              static_cast<int>(j));
     }
     if (static_cast<int>(candidates.size()) < o_.min_partners) {
       *why = "fewer than " + std::to_string(o_.min_partners) + " markers valid through the gap";
@@ -365,18 +401,22 @@ class GapFiller {
     // The sets tried: the most rigid `count` candidates, for count from max_partners down
     // to min_partners; then, if every one failed, the most rigid set that is not collinear.
     std::vector<std::vector<int>> sets;
-    for (int count = std::min<int>(o_.max_partners, static_cast<int>(candidates.size())); count >= o_.min_partners; --count) {
+    for (int count = std::min<int>(o_.max_partners, static_cast<int>(candidates.size()));
+         count >= o_.min_partners; --count) {
       std::vector<int> ids;
       for (int i = 0; i < count; ++i) ids.push_back(candidates[static_cast<size_t>(i)].second);
       sets.push_back(std::move(ids));
     }
     std::vector<int> spread_out = SpreadOutSet(candidates, gap);
-    if (!spread_out.empty() && std::find(sets.begin(), sets.end(), spread_out) == sets.end()) sets.push_back(std::move(spread_out));
+    if (!spread_out.empty() && std::find(sets.begin(), sets.end(), spread_out) == sets.end())
+      sets.push_back(std::move(spread_out));
     for (const std::vector<int>& ids : sets) {
       if (!Rigid(v, gap, ids, fill, rms, why)) continue;
       if (!(*rms <= limit)) {
         char text[128];
-        std::snprintf(text, sizeof(text), "the partners are not rigid with the marker (%.2f mm RMS, more than %.2f)", *rms, limit);
+        std::snprintf(text, sizeof(text),
+                      "the partners are not rigid with the marker (%.2f mm RMS, more than %.2f)",
+                      *rms, limit);
         *why = text;
         continue;
       }
@@ -393,11 +433,14 @@ class GapFiller {
   // three, or fewer than min_partners. Where a segment's most rigid markers lie on a line
   // (three along a shank, a dense cluster), markers off it still carry the rotation about
   // it.
-  std::vector<int> SpreadOutSet(const std::vector<std::pair<double, int>>& candidates, const FrameRange& gap) const {
+  std::vector<int> SpreadOutSet(const std::vector<std::pair<double, int>>& candidates,
+                                const FrameRange& gap) const {
     const int64_t row = gap.first > 0 ? gap.first - 1 : gap.last + 1;
     const size_t m = std::min(candidates.size(), kSpreadCandidates);
     if (row >= track_.FrameCount() || m < 3 || o_.max_partners < 3) return {};
-    auto spread = [&](std::vector<int> ids) { return PartnerSet(take_, std::move(ids), row).Spread() >= o_.min_spread_mm; };
+    auto spread = [&](std::vector<int> ids) {
+      return PartnerSet(take_, std::move(ids), row).Spread() >= o_.min_spread_mm;
+    };
     for (size_t l = 2; l < m; ++l) {
       for (size_t j = 1; j < l; ++j) {
         for (size_t i = 0; i < j; ++i) {
@@ -407,7 +450,8 @@ class GapFiller {
             if (c == i || c == j || c == l) continue;
             std::vector<int> with = ids;
             with.push_back(candidates[c].second);
-            if (spread(with)) ids = std::move(with);  // (the spread is an RMS: a point on the line lowers it)
+            if (spread(with))
+              ids = std::move(with);  // (the spread is an RMS: a point on the line lowers it)
           }
           if (static_cast<int>(ids.size()) < o_.min_partners) return {};
           return ids;
@@ -420,10 +464,12 @@ class GapFiller {
   // The marker carried through `gap` by the partners `ids`; `rms` receives how rigid they
   // are with it (its coordinates in their frame against a line in time, each side) and
   // among themselves during the gap.
-  bool Rigid(const MarkerView& v, const FrameRange& gap, const std::vector<int>& ids, Eigen::MatrixX3d* out, double* rms,
-             std::string* why) const {
-    const int context = std::clamp(static_cast<int>(gap.size()), o_.context_min_frames, o_.context_max_frames);
-    std::vector<int64_t> before = RowsBefore(v, gap.first, context), after = RowsAfter(v, gap.last, context);
+  bool Rigid(const MarkerView& v, const FrameRange& gap, const std::vector<int>& ids,
+             Eigen::MatrixX3d* out, double* rms, std::string* why) const {
+    const int context =
+        std::clamp(static_cast<int>(gap.size()), o_.context_min_frames, o_.context_max_frames);
+    std::vector<int64_t> before = RowsBefore(v, gap.first, context),
+                         after = RowsAfter(v, gap.last, context);
     auto partners_valid = [&](int64_t r) {
       for (int id : ids) {
         if (!take_.tracks[static_cast<size_t>(id)].IsValid(r)) return false;
@@ -438,12 +484,17 @@ class GapFiller {
     }
     // Around the gap, the frames where every partner is valid; the ones next to the gap
     // must be (they anchor the fill's ends).
-    if ((!before.empty() && !partners_valid(before.back())) || (!after.empty() && !partners_valid(after.front()))) {
+    if ((!before.empty() && !partners_valid(before.back())) ||
+        (!after.empty() && !partners_valid(after.front()))) {
       *why = "a partner has a gap";
       return false;
     }
-    before.erase(std::remove_if(before.begin(), before.end(), [&](int64_t r) { return !partners_valid(r); }), before.end());
-    after.erase(std::remove_if(after.begin(), after.end(), [&](int64_t r) { return !partners_valid(r); }), after.end());
+    before.erase(
+        std::remove_if(before.begin(), before.end(), [&](int64_t r) { return !partners_valid(r); }),
+        before.end());
+    after.erase(
+        std::remove_if(after.begin(), after.end(), [&](int64_t r) { return !partners_valid(r); }),
+        after.end());
     if (before.size() + after.size() < 3) {
       *why = "too few valid frames around the gap";
       return false;
@@ -467,38 +518,47 @@ class GapFiller {
       *rms = std::max(*rms, placements.back().rms_mm);
     }
     // The nearest kLocalFrames of a side.
-    auto nearest = [](const std::vector<int64_t>& rows, const std::vector<Eigen::Vector3d>& values, bool last) {
+    auto nearest = [](const std::vector<int64_t>& rows, const std::vector<Eigen::Vector3d>& values,
+                      bool last) {
       const size_t n = std::min<size_t>(rows.size(), kLocalFrames);
       const long first = static_cast<long>(last ? rows.size() - n : 0);
-      return std::make_pair(std::vector<int64_t>(rows.begin() + first, rows.begin() + first + static_cast<long>(n)),
-                            std::vector<Eigen::Vector3d>(values.begin() + first, values.begin() + first + static_cast<long>(n)));
+      return std::make_pair(
+          std::vector<int64_t>(rows.begin() + first, rows.begin() + first + static_cast<long>(n)),
+          std::vector<Eigen::Vector3d>(values.begin() + first,
+                                       values.begin() + first + static_cast<long>(n)));
     };
     Eigen::MatrixX3d fill(gap.size(), 3);
     if (!before.empty() && !after.empty()) {
       const auto [rb, vb] = nearest(before, local_before, true);
       const auto [ra, va] = nearest(after, local_after, false);
-      const EndState a = LocalPolynomial(rb, vb, gap.first - 1, 1), b = LocalPolynomial(ra, va, gap.last + 1, 1);
+      const EndState a = LocalPolynomial(rb, vb, gap.first - 1, 1),
+                     b = LocalPolynomial(ra, va, gap.last + 1, 1);
       const double span = static_cast<double>(gap.size() + 1);
       const Hermite h(a, b, span, o_.handle_chord_factor * (b.p - a.p).norm() + 3.0 * sigma_);
       for (int64_t i = 0; i < gap.size(); ++i) {
         const Placement& p = placements[static_cast<size_t>(i)];
-        fill.row(i) = (p.rotation * h.At(static_cast<double>(i + 1) / span) + p.translation).transpose();
+        fill.row(i) =
+            (p.rotation * h.At(static_cast<double>(i + 1) / span) + p.translation).transpose();
       }
       // The partners' own motion off their chords explains as much of the marker's.
       double partner_bound = 0.0;
       for (int id : ids) {
         const Track& t = take_.tracks[static_cast<size_t>(id)];
         for (int64_t r = gap.first; r <= gap.last; ++r) {
-          partner_bound = std::max(partner_bound, DistanceToSegment(Row(t, r), Row(t, gap.first - 1), Row(t, gap.last + 1)));
+          partner_bound =
+              std::max(partner_bound,
+                       DistanceToSegment(Row(t, r), Row(t, gap.first - 1), Row(t, gap.last + 1)));
         }
       }
       const EndState ea = Ends(v, RowsBefore(v, gap.first, o_.end_frames), gap.first - 1, 2);
       const EndState eb = Ends(v, RowsAfter(v, gap.last, o_.end_frames), gap.last + 1, 2);
-      if (!PassesChordCheck(v, gap, fill, ChordBound(v, gap, ea, eb) + partner_bound, why)) return false;
+      if (!PassesChordCheck(v, gap, fill, ChordBound(v, gap, ea, eb) + partner_bound, why))
+        return false;
     } else {
       // At a take's end: the coordinates held at their value next to the gap.
       const bool after_only = before.empty();
-      const auto [r, vals] = nearest(after_only ? after : before, after_only ? local_after : local_before, !after_only);
+      const auto [r, vals] = nearest(after_only ? after : before,
+                                     after_only ? local_after : local_before, !after_only);
       const EndState e = LocalPolynomial(r, vals, after_only ? gap.last + 1 : gap.first - 1, 1);
       for (int64_t i = 0; i < gap.size(); ++i) {
         const Placement& p = placements[static_cast<size_t>(i)];
@@ -518,17 +578,19 @@ class GapFiller {
 
 }  // namespace
 
-std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm, double tolerance_mm, const FillOptions& options) {
+std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm,
+                              double tolerance_mm, const FillOptions& options) {
   if (k >= take.tracks.size()) return {};
   return FillGaps(take, k, take.tracks[k], noise_sigma_mm, tolerance_mm, options);
 }
 
-std::vector<GapFill> FillGaps(const Take& take, size_t k, const Track& track, double noise_sigma_mm, double tolerance_mm,
-                              const FillOptions& options) {
+std::vector<GapFill> FillGaps(const Take& take, size_t k, const Track& track, double noise_sigma_mm,
+                              double tolerance_mm, const FillOptions& options) {
   std::vector<GapFill> fills;
   if (k >= take.tracks.size() || !track.IsMarker() || !(take.frame_rate_hz > 0)) return fills;
   if (track.FrameCount() != take.FrameCount() || track.ValidCount() == 0) return fills;
-  const double max_rows = std::min(options.max_gap_s * take.frame_rate_hz, static_cast<double>(track.FrameCount()));
+  const double max_rows =
+      std::min(options.max_gap_s * take.frame_rate_hz, static_cast<double>(track.FrameCount()));
   const GapFiller filler(take, k, track, noise_sigma_mm, tolerance_mm, options);
   for (const FrameRange& gap : GapRanges(track)) {
     if (static_cast<double>(gap.size()) > max_rows + 1e-9) continue;

@@ -48,7 +48,8 @@ ArcLength::ArcLength(const PiecewiseBezier3& curve, const ArcLengthOptions& opti
 
 void ArcLength::AddSegment(int i) {
   const Bezier3& seg = curve_.segment(i);
-  const Eigen::Vector3d d0 = seg.b[1] - seg.b[0], d1 = seg.b[2] - seg.b[1], d2 = seg.b[3] - seg.b[2];
+  const Eigen::Vector3d d0 = seg.b[1] - seg.b[0], d1 = seg.b[2] - seg.b[1],
+                        d2 = seg.b[3] - seg.b[2];
   derivatives_[static_cast<size_t>(i)] = {3.0 * d0, 6.0 * (d1 - d0), 3.0 * (d0 - 2.0 * d1 + d2)};
   segment_first_piece_.push_back(pieces_.size());
   const double polygon = d0.norm() + d1.norm() + d2.norm();
@@ -78,10 +79,14 @@ ArcLength::ArcLength(const PiecewiseBezier3& curve, const ArcLength& previous)
   pieces_.reserve(expected);
   piece_start_s_.reserve(expected + 1);
   segment_first_piece_.reserve(static_cast<size_t>(n) + 1);
-  std::copy(previous.derivatives_.begin(), previous.derivatives_.begin() + prefix, derivatives_.begin());
-  pieces_.assign(previous.pieces_.begin(), previous.pieces_.begin() + static_cast<long>(prefix_pieces));
-  piece_start_s_.assign(previous.piece_start_s_.begin(), previous.piece_start_s_.begin() + static_cast<long>(prefix_pieces) + 1);
-  segment_first_piece_.assign(previous.segment_first_piece_.begin(), previous.segment_first_piece_.begin() + prefix);
+  std::copy(previous.derivatives_.begin(), previous.derivatives_.begin() + prefix,
+            derivatives_.begin());
+  pieces_.assign(previous.pieces_.begin(),
+                 previous.pieces_.begin() + static_cast<long>(prefix_pieces));
+  piece_start_s_.assign(previous.piece_start_s_.begin(),
+                        previous.piece_start_s_.begin() + static_cast<long>(prefix_pieces) + 1);
+  segment_first_piece_.assign(previous.segment_first_piece_.begin(),
+                              previous.segment_first_piece_.begin() + prefix);
   // The changed stretch: built.
   for (int i = prefix; i < n - suffix; ++i) AddSegment(i);
   // The shared end: copied in bulk, then renumbered and moved along by the change of
@@ -91,15 +96,20 @@ ArcLength::ArcLength(const PiecewiseBezier3& curve, const ArcLength& previous)
   const double shift = piece_start_s_.back() - previous.piece_start_s_[old_piece];
   const int renumber = n - old_n;
   const size_t new_piece = pieces_.size();
-  std::copy(previous.derivatives_.begin() + old_first, previous.derivatives_.end(), derivatives_.begin() + (old_first + renumber));
-  pieces_.insert(pieces_.end(), previous.pieces_.begin() + static_cast<long>(old_piece), previous.pieces_.end());
+  std::copy(previous.derivatives_.begin() + old_first, previous.derivatives_.end(),
+            derivatives_.begin() + (old_first + renumber));
+  pieces_.insert(pieces_.end(), previous.pieces_.begin() + static_cast<long>(old_piece),
+                 previous.pieces_.end());
   for (size_t p = new_piece; p < pieces_.size(); ++p) pieces_[p].segment += renumber;
   const size_t first_s = piece_start_s_.size();
-  piece_start_s_.insert(piece_start_s_.end(), previous.piece_start_s_.begin() + static_cast<long>(old_piece) + 1, previous.piece_start_s_.end());
+  piece_start_s_.insert(piece_start_s_.end(),
+                        previous.piece_start_s_.begin() + static_cast<long>(old_piece) + 1,
+                        previous.piece_start_s_.end());
   for (size_t p = first_s; p < piece_start_s_.size(); ++p) piece_start_s_[p] += shift;
   const long moved = static_cast<long>(new_piece) - static_cast<long>(old_piece);
   for (int j = old_first; j < old_n; ++j) {
-    segment_first_piece_.push_back(static_cast<size_t>(static_cast<long>(previous.segment_first_piece_[static_cast<size_t>(j)]) + moved));
+    segment_first_piece_.push_back(static_cast<size_t>(
+        static_cast<long>(previous.segment_first_piece_[static_cast<size_t>(j)]) + moved));
   }
   segment_first_piece_.push_back(pieces_.size());
 }
@@ -123,8 +133,8 @@ double ArcLength::Integrate(int segment, double t0, double t1) const {
   const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
   double sum = 0.0;
   for (int i = 0; i < 4; ++i) {
-    sum += kWeight[i] *
-           (SegmentSpeed(segment, mid - half * kNode[i]) + SegmentSpeed(segment, mid + half * kNode[i]));
+    sum += kWeight[i] * (SegmentSpeed(segment, mid - half * kNode[i]) +
+                         SegmentSpeed(segment, mid + half * kNode[i]));
   }
   return half * sum;
 }
@@ -163,8 +173,10 @@ void ArcLength::EmitPiece(int segment, double t0, double t1, double length, int 
     const double tolerance = std::max(options_.fast_inverse_tolerance_mm, 1e-12 * polygon);
     if (v0 > 0.0 && v1 > 0.0) {
       const double m0 = length / v0, m1 = length / v1;
-      const double a0 = -length * length * d0.dot(SegmentSecondDerivative(segment, t0)) / (v0 * v0 * v0 * v0);
-      const double a1 = -length * length * d1.dot(SegmentSecondDerivative(segment, t1)) / (v1 * v1 * v1 * v1);
+      const double a0 =
+          -length * length * d0.dot(SegmentSecondDerivative(segment, t0)) / (v0 * v0 * v0 * v0);
+      const double a1 =
+          -length * length * d1.dot(SegmentSecondDerivative(segment, t1)) / (v1 * v1 * v1 * v1);
       const double dt = t1 - t0;
       piece.c[0] = t0;
       piece.c[1] = m0;
@@ -176,8 +188,8 @@ void ArcLength::EmitPiece(int segment, double t0, double t1, double length, int 
       for (double sigma : kCheckSigma) {
         if (!certified) break;
         const double t = piece.Table(sigma);
-        certified = t >= t0 && t <= t1 &&
-                    std::abs(Integrate(segment, t0, t) - sigma * length) <= tolerance;
+        certified =
+            t >= t0 && t <= t1 && std::abs(Integrate(segment, t0, t) - sigma * length) <= tolerance;
       }
     }
     if (!certified && depth < options_.max_depth) {
@@ -216,7 +228,10 @@ double ArcLength::Length(CurveParameter p) const {
   size_t lo = first, hi = last;  // invariant: pieces_[lo].t0 <= t, answer in [lo, hi)
   while (hi - lo > 1) {
     const size_t mid = (lo + hi) / 2;
-    if (pieces_[mid].t0 <= t) lo = mid; else hi = mid;
+    if (pieces_[mid].t0 <= t)
+      lo = mid;
+    else
+      hi = mid;
   }
   const Piece& piece = pieces_[lo];
   if (piece.inv_ds == 0.0) return piece_start_s_[lo];
@@ -260,7 +275,10 @@ double ArcLength::SolveInPiece(size_t j, double s, double t) const {
   for (int step = 0; step < kMaxNewtonSteps; ++step) {
     const double f = Integrate(piece.segment, piece.t0, t) - target;
     if (std::abs(f) <= tolerance) break;
-    if (f < 0.0) lo = t; else hi = t;
+    if (f < 0.0)
+      lo = t;
+    else
+      hi = t;
     if (hi - lo <= 4.0 * std::numeric_limits<double>::epsilon()) break;
     const double speed = SegmentSpeed(piece.segment, t);
     const double next = speed > 0.0 ? t - f / speed : lo - 1.0;
@@ -277,13 +295,18 @@ CurveParameter ArcLength::Invert(double s, Cursor* cursor, bool exact) const {
   const Piece& piece = pieces_[j];
   if (piece.inv_ds == 0.0) return {piece.segment, piece.c[0]};
   const double sigma = (s - piece_start_s_[j]) * piece.inv_ds;
-  if (piece.newton) return {piece.segment, SolveInPiece(j, s, piece.t0 + sigma * (piece.t1 - piece.t0))};
+  if (piece.newton)
+    return {piece.segment, SolveInPiece(j, s, piece.t0 + sigma * (piece.t1 - piece.t0))};
   const double table = std::clamp(piece.Table(sigma), piece.t0, piece.t1);
   return {piece.segment, exact ? SolveInPiece(j, s, table) : table};
 }
 
-CurveParameter ArcLength::Inverse(double s, Cursor* cursor) const { return Invert(s, cursor, true); }
+CurveParameter ArcLength::Inverse(double s, Cursor* cursor) const {
+  return Invert(s, cursor, true);
+}
 
-CurveParameter ArcLength::InverseFast(double s, Cursor* cursor) const { return Invert(s, cursor, false); }
+CurveParameter ArcLength::InverseFast(double s, Cursor* cursor) const {
+  return Invert(s, cursor, false);
+}
 
 }  // namespace mocap

@@ -20,7 +20,8 @@ struct CurvePart {
 // c cut at a and b (knots inserted there, a < b inside c's domain). A cut within a part in
 // 10^12 of the domain from a knot is made at the knot (the two were computed two ways).
 template <typename P>
-void Cut(const PiecewiseBezier<P>& c, double a, double b, CurvePart<P>* before, CurvePart<P>* inside, CurvePart<P>* after) {
+void Cut(const PiecewiseBezier<P>& c, double a, double b, CurvePart<P>* before,
+         CurvePart<P>* inside, CurvePart<P>* after) {
   const double eps = 1e-12 * (c.EndKnot() - c.StartKnot());
   auto snap = [&](double x) {
     const auto it = std::lower_bound(c.knots().begin(), c.knots().end(), x - eps);
@@ -31,19 +32,26 @@ void Cut(const PiecewiseBezier<P>& c, double a, double b, CurvePart<P>* before, 
   const int first = c.Locate(a), last = c.Locate(b);
   // Only the segments holding a and b are split: refine a copy of that stretch.
   std::vector<double> knots(c.knots().begin() + first, c.knots().begin() + last + 2);
-  std::vector<CubicBezier<P>> segments(c.segments().begin() + first, c.segments().begin() + last + 1);
-  const PiecewiseBezier<P> stretch = PiecewiseBezier<P>(std::move(knots), std::move(segments)).Refined({a, b});
+  std::vector<CubicBezier<P>> segments(c.segments().begin() + first,
+                                       c.segments().begin() + last + 1);
+  const PiecewiseBezier<P> stretch =
+      PiecewiseBezier<P>(std::move(knots), std::move(segments)).Refined({a, b});
   auto put = [](CurvePart<P>* p, double k0, double k1, const CubicBezier<P>& s) {
     if (p->knots.empty()) p->knots.push_back(k0);
     p->knots.push_back(k1);
     p->segments.push_back(s);
   };
-  for (int i = 0; i < first; ++i) put(before, c.knots()[static_cast<size_t>(i)], c.knots()[static_cast<size_t>(i) + 1], c.segment(i));
+  for (int i = 0; i < first; ++i)
+    put(before, c.knots()[static_cast<size_t>(i)], c.knots()[static_cast<size_t>(i) + 1],
+        c.segment(i));
   for (int i = 0; i < stretch.SegmentCount(); ++i) {
-    const double k0 = stretch.knots()[static_cast<size_t>(i)], k1 = stretch.knots()[static_cast<size_t>(i) + 1];
+    const double k0 = stretch.knots()[static_cast<size_t>(i)],
+                 k1 = stretch.knots()[static_cast<size_t>(i) + 1];
     put(k1 <= a ? before : (k0 >= b ? after : inside), k0, k1, stretch.segment(i));
   }
-  for (int i = last + 1; i < c.SegmentCount(); ++i) put(after, c.knots()[static_cast<size_t>(i)], c.knots()[static_cast<size_t>(i) + 1], c.segment(i));
+  for (int i = last + 1; i < c.SegmentCount(); ++i)
+    put(after, c.knots()[static_cast<size_t>(i)], c.knots()[static_cast<size_t>(i) + 1],
+        c.segment(i));
 }
 
 // The parts one after the other (each starting where the one before ends).
@@ -63,7 +71,8 @@ Result<PiecewiseBezier<P>> Join(const std::vector<const CurvePart<P>*>& parts) {
 template <typename P>
 Result<PiecewiseBezier<P>> AddOver(const PiecewiseBezier<P>& c, const PiecewiseBezier<P>& d) {
   if (d.StartKnot() < c.StartKnot() || d.EndKnot() > c.EndKnot()) {
-    return Status(ErrorCode::kInvalidArgument, "the curve to add reaches beyond the other's domain");
+    return Status(ErrorCode::kInvalidArgument,
+                  "the curve to add reaches beyond the other's domain");
   }
   CurvePart<P> before, inside, after;
   Cut(c, d.StartKnot(), d.EndKnot(), &before, &inside, &after);
@@ -71,7 +80,8 @@ Result<PiecewiseBezier<P>> AddOver(const PiecewiseBezier<P>& c, const PiecewiseB
   std::vector<double> knots = d.knots();
   knots.front() = inside.knots.front();
   knots.back() = inside.knots.back();
-  const Result<PiecewiseBezier<P>> moved = PiecewiseBezier<P>::Create(std::move(knots), d.segments());
+  const Result<PiecewiseBezier<P>> moved =
+      PiecewiseBezier<P>::Create(std::move(knots), d.segments());
   if (!moved.ok()) return moved.status();
   Result<PiecewiseBezier<P>> sum = Add(PiecewiseBezier<P>(inside.knots, inside.segments), *moved);
   if (!sum.ok()) return sum.status();
@@ -82,7 +92,8 @@ Result<PiecewiseBezier<P>> AddOver(const PiecewiseBezier<P>& c, const PiecewiseB
 // The cubic Hermite through values v (made non-decreasing) at knots t with slopes d,
 // slopes lowered where needed (never raised) so that every segment's control values are in
 // order and the curve never decreases.
-inline CurvePart<double> MonotoneHermite(const std::vector<double>& t, std::vector<double> v, std::vector<double> d) {
+inline CurvePart<double> MonotoneHermite(const std::vector<double>& t, std::vector<double> v,
+                                         std::vector<double> d) {
   const size_t n = t.size();
   for (size_t i = 1; i < n; ++i) v[i] = std::max(v[i], v[i - 1]);
   for (size_t i = 0; i + 1 < n; ++i) {
@@ -99,7 +110,8 @@ inline CurvePart<double> MonotoneHermite(const std::vector<double>& t, std::vect
   part.knots = t;
   for (size_t i = 0; i + 1 < n; ++i) {
     const double h = t[i + 1] - t[i];
-    part.segments.push_back(Bezier1{{v[i], v[i] + d[i] * h / 3.0, v[i + 1] - d[i + 1] * h / 3.0, v[i + 1]}});
+    part.segments.push_back(
+        Bezier1{{v[i], v[i] + d[i] * h / 3.0, v[i + 1] - d[i + 1] * h / 3.0, v[i + 1]}});
   }
   return part;
 }

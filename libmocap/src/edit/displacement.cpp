@@ -1,13 +1,11 @@
 #include "mocap/edit/displacement.h"
 
-#include "edit/smoothest.h"
-
+#include <Eigen/Dense>
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
-
+#include "edit/smoothest.h"
 #include "internal/number_text.h"
 
 namespace mocap {
@@ -22,15 +20,22 @@ void AddQuarters(double a, double b, std::vector<double>* knots) {
 }
 
 Status CheckUnit(double v, const char* name) {
-  if (!(v >= 0.0 && v <= 1.0)) return Status(ErrorCode::kInvalidArgument, std::string(name) + " must lie in [0, 1], got " + internal::NumberText(v));
+  if (!(v >= 0.0 && v <= 1.0))
+    return Status(ErrorCode::kInvalidArgument,
+                  std::string(name) + " must lie in [0, 1], got " + internal::NumberText(v));
   return Status::Ok();
 }
 
 }  // namespace
 
-Result<PiecewiseBezier1> PositionalDisplacement(double x, const DisplacementShape& shape, Continuity continuity) {
-  if (!(x > 0.0 && x < 1.0)) return Status(ErrorCode::kInvalidArgument, "the edited time must lie inside the range (x in (0, 1)), got x = " + internal::NumberText(x));
-  for (const auto& [v, name] : {std::pair{shape.k, "shape k"}, {shape.b1, "shape b1"}, {shape.b2, "shape b2"}}) {
+Result<PiecewiseBezier1> PositionalDisplacement(double x, const DisplacementShape& shape,
+                                                Continuity continuity) {
+  if (!(x > 0.0 && x < 1.0))
+    return Status(ErrorCode::kInvalidArgument,
+                  "the edited time must lie inside the range (x in (0, 1)), got x = " +
+                      internal::NumberText(x));
+  for (const auto& [v, name] :
+       {std::pair{shape.k, "shape k"}, {shape.b1, "shape b1"}, {shape.b2, "shape b2"}}) {
     if (Status s = CheckUnit(v, name); !s.ok()) return s;
   }
   const int c = continuity == Continuity::kC2 ? 2 : 1;
@@ -60,8 +65,10 @@ Result<PiecewiseBezier1> PositionalDisplacement(double x, const DisplacementShap
       const double v = seg.Evaluate(i / 32.0);
       if (v > 1.0 + 1e-9 || v < -1e-9) {
         return Status(ErrorCode::kInvalidArgument,
-                      "shape (k " + std::to_string(shape.k) + ", b1 " + internal::NumberText(shape.b1) + ", b2 " +
-                          internal::NumberText(shape.b2) + ") makes the displacement leave [0, 1]; use b1 and b2 nearer 0.5");
+                      "shape (k " + std::to_string(shape.k) + ", b1 " +
+                          internal::NumberText(shape.b1) + ", b2 " +
+                          internal::NumberText(shape.b2) +
+                          ") makes the displacement leave [0, 1]; use b1 and b2 nearer 0.5");
       }
     }
   }
@@ -69,7 +76,10 @@ Result<PiecewiseBezier1> PositionalDisplacement(double x, const DisplacementShap
 }
 
 Result<PiecewiseBezier1> VelocityDisplacement(double x, Continuity continuity) {
-  if (!(x > 0.0 && x < 1.0)) return Status(ErrorCode::kInvalidArgument, "the edited time must lie inside the range (x in (0, 1)), got x = " + internal::NumberText(x));
+  if (!(x > 0.0 && x < 1.0))
+    return Status(ErrorCode::kInvalidArgument,
+                  "the edited time must lie inside the range (x in (0, 1)), got x = " +
+                      internal::NumberText(x));
   const int c = continuity == Continuity::kC2 ? 2 : 1;
   std::vector<double> knots = {0.0};
   AddQuarters(0.0, x, &knots);
@@ -81,8 +91,12 @@ Result<PiecewiseBezier1> VelocityDisplacement(double x, Continuity continuity) {
   return Smoothest(knots, c, conditions);
 }
 
-Result<PiecewiseBezier1> EndCorrection(double d0, double d1, double e0, double e1, double k, Continuity continuity) {
-  if (!(k > 0.0 && k <= 0.5)) return Status(ErrorCode::kInvalidArgument, "the correction's range of influence k must lie in (0, 0.5], got " + std::to_string(k));
+Result<PiecewiseBezier1> EndCorrection(double d0, double d1, double e0, double e1, double k,
+                                       Continuity continuity) {
+  if (!(k > 0.0 && k <= 0.5))
+    return Status(
+        ErrorCode::kInvalidArgument,
+        "the correction's range of influence k must lie in (0, 0.5], got " + std::to_string(k));
   const int c = continuity == Continuity::kC2 ? 2 : 1;
   // Four segments for each end's correction (enough freedom for C2), one zero segment
   // between them unless they meet.

@@ -14,32 +14,49 @@ namespace mocap {
 
 const char* EditOpName(EditOp op) {
   switch (op) {
-    case EditOp::kTemporalTranslate: return "temporal_translate";
-    case EditOp::kSpatialTranslate: return "spatial_translate";
-    case EditOp::kReach: return "reach";
-    case EditOp::kTimeScale: return "time_scale";
-    case EditOp::kArcLengthScale: return "arc_length_scale";
-    case EditOp::kTimeArcLengthScale: return "time_arc_length_scale";
-    case EditOp::kVelocity: return "velocity";
+    case EditOp::kTemporalTranslate:
+      return "temporal_translate";
+    case EditOp::kSpatialTranslate:
+      return "spatial_translate";
+    case EditOp::kReach:
+      return "reach";
+    case EditOp::kTimeScale:
+      return "time_scale";
+    case EditOp::kArcLengthScale:
+      return "arc_length_scale";
+    case EditOp::kTimeArcLengthScale:
+      return "time_arc_length_scale";
+    case EditOp::kVelocity:
+      return "velocity";
   }
   return "?";
 }
 
 namespace {
 
-bool Covers(const Motion& m, const TimeRange& r) { return m.StartTime() <= r.start_s && m.EndTime() >= r.end_s; }
+bool Covers(const Motion& m, const TimeRange& r) {
+  return m.StartTime() <= r.start_s && m.EndTime() >= r.end_s;
+}
 
-double ScaleFactor(const Edit& e) { return std::isfinite(e.duration_s) ? e.duration_s / e.range.Width() : e.factor; }
+double ScaleFactor(const Edit& e) {
+  return std::isfinite(e.duration_s) ? e.duration_s / e.range.Width() : e.factor;
+}
 
 // The edit on one motion (the first marker's, or each marker's own).
 Result<Motion> EditOne(const Edit& e, const Motion& m, const Eigen::Vector3d& move) {
   switch (e.op) {
-    case EditOp::kTemporalTranslate: return TemporalTranslate(m, e.time_s, e.delta_mm, e.range, e.options);
-    case EditOp::kVelocity: return ChangeVelocity(m, e.time_s, e.delta_mm_per_s, e.range, e.options);
-    case EditOp::kTimeScale: return TimeScale(m, e.range, ScaleFactor(e), e.options);
-    case EditOp::kArcLengthScale: return ArcLengthScale(m, e.range, e.factor, e.options);
-    case EditOp::kTimeArcLengthScale: return TimeArcLengthScale(m, e.range, e.factor, e.options);
-    case EditOp::kSpatialTranslate: return SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options);
+    case EditOp::kTemporalTranslate:
+      return TemporalTranslate(m, e.time_s, e.delta_mm, e.range, e.options);
+    case EditOp::kVelocity:
+      return ChangeVelocity(m, e.time_s, e.delta_mm_per_s, e.range, e.options);
+    case EditOp::kTimeScale:
+      return TimeScale(m, e.range, ScaleFactor(e), e.options);
+    case EditOp::kArcLengthScale:
+      return ArcLengthScale(m, e.range, e.factor, e.options);
+    case EditOp::kTimeArcLengthScale:
+      return TimeArcLengthScale(m, e.range, e.factor, e.options);
+    case EditOp::kSpatialTranslate:
+      return SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options);
     case EditOp::kReach: {
       ReachOptions o;
       o.edit = e.options;
@@ -52,22 +69,30 @@ Result<Motion> EditOne(const Edit& e, const Motion& m, const Eigen::Vector3d& mo
 // Why a named marker cannot take an edit over `range`: the range lies outside its motion,
 // runs past one of its ends, or holds a gap that splits it into pieces.
 std::string NoMotionOverRange(const MarkerMotions& m, const TimeRange& range) {
-  const std::string span = "[" + internal::NumberText(range.start_s) + ", " + internal::NumberText(range.end_s) + "] s";
-  if (m.pieces.empty()) return "marker '" + m.name + "' has no fitted motion at all (too few valid samples)";
+  const std::string span =
+      "[" + internal::NumberText(range.start_s) + ", " + internal::NumberText(range.end_s) + "] s";
+  if (m.pieces.empty())
+    return "marker '" + m.name + "' has no fitted motion at all (too few valid samples)";
   const double start = m.pieces.front().StartTime(), end = m.pieces.back().EndTime();
-  const std::string motion = "its motion runs from " + internal::NumberText(start) + " s to " + internal::NumberText(end) + " s";
-  if (range.end_s <= start || range.start_s >= end) return "range_s " + span + " lies outside marker '" + m.name + "': " + motion;
-  if (range.start_s < start || range.end_s > end) return "range_s " + span + " runs past the ends of marker '" + m.name + "': " + motion;
+  const std::string motion = "its motion runs from " + internal::NumberText(start) + " s to " +
+                             internal::NumberText(end) + " s";
+  if (range.end_s <= start || range.start_s >= end)
+    return "range_s " + span + " lies outside marker '" + m.name + "': " + motion;
+  if (range.start_s < start || range.end_s > end)
+    return "range_s " + span + " runs past the ends of marker '" + m.name + "': " + motion;
   std::string pieces;
   for (const Motion& p : m.pieces) {
-    pieces += (pieces.empty() ? "" : ", ") + std::string("[") + internal::NumberText(p.StartTime()) + ", " +
-              internal::NumberText(p.EndTime()) + "]";
+    pieces += (pieces.empty() ? "" : ", ") + std::string("[") +
+              internal::NumberText(p.StartTime()) + ", " + internal::NumberText(p.EndTime()) + "]";
   }
-  return "range_s " + span + " holds a gap of marker '" + m.name + "' longer than the bridged gaps; its motion is in pieces " +
-         pieces + " s: choose a range inside one piece";
+  return "range_s " + span + " holds a gap of marker '" + m.name +
+         "' longer than the bridged gaps; its motion is in pieces " + pieces +
+         " s: choose a range inside one piece";
 }
 
-bool IsTiming(EditOp op) { return op == EditOp::kTemporalTranslate || op == EditOp::kVelocity || op == EditOp::kTimeScale; }
+bool IsTiming(EditOp op) {
+  return op == EditOp::kTemporalTranslate || op == EditOp::kVelocity || op == EditOp::kTimeScale;
+}
 
 std::string Span(const TimeRange& r) {
   return "[" + internal::NumberText(r.start_s) + ", " + internal::NumberText(r.end_s) + "] s";
@@ -83,8 +108,8 @@ struct Covering {
 // every named marker, gaps and all. The warp is the reference's (the first named marker
 // with a piece over the whole range), or for a time scale with no such marker the clock's
 // own time scale. Nothing is changed unless every piece can be warped.
-Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotions*>& targets, const Covering& reference,
-                   double* duration_change_s) {
+Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotions*>& targets,
+                   const Covering& reference, double* duration_change_s) {
   const std::string what = std::string(EditOpName(e.op)) + " over range_s " + Span(e.range);
   std::optional<Motion> edited_reference;  // the reference's piece with the edit itself
   std::optional<TimeWarp> warp;
@@ -94,16 +119,22 @@ Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotion
   std::function<Status()> make_warp;
   if (reference.marker != nullptr) {
     const Motion& original = reference.marker->pieces[reference.piece];
-    if (!std::isfinite(e.time_s) && e.op != EditOp::kTimeScale) return Status(ErrorCode::kInvalidArgument, "time_s is missing");
+    if (!std::isfinite(e.time_s) && e.op != EditOp::kTimeScale)
+      return Status(ErrorCode::kInvalidArgument, "time_s is missing");
     Result<Motion> r = EditOne(e, original, e.vector_mm);
-    if (!r.ok()) return Status(r.status().code(), "marker '" + reference.marker->name + "': " + r.status().message());
+    if (!r.ok())
+      return Status(r.status().code(),
+                    "marker '" + reference.marker->name + "': " + r.status().message());
     shift = r->EndTime() - original.EndTime();
     edited_reference = std::move(r).value();
     make_warp = [&]() -> Status {
       TimeRange new_range = e.range;
       new_range.end_s += shift;
-      Result<TimeWarp> w = TimeWarp::FromEdit(original.graph(), edited_reference->graph(), new_range);
-      if (!w.ok()) return Status(w.status().code(), "marker '" + reference.marker->name + "': " + w.status().message());
+      Result<TimeWarp> w =
+          TimeWarp::FromEdit(original.graph(), edited_reference->graph(), new_range);
+      if (!w.ok())
+        return Status(w.status().code(),
+                      "marker '" + reference.marker->name + "': " + w.status().message());
       warp = std::move(w).value();
       return Status::Ok();
     };
@@ -113,10 +144,11 @@ Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotion
     std::string why;
     if (targets.size() == 1) why = " (" + NoMotionOverRange(*targets[0], e.range) + ")";
     if (e.op != EditOp::kTimeScale) {
-      return Status(ErrorCode::kInvalidArgument,
-                    what + ": no named marker has a fitted motion over the whole range, and " + EditOpName(e.op) +
-                        " takes the timing of the take from one that has" + why +
-                        "; choose a range that one of them spans without a gap, or name such a marker");
+      return Status(
+          ErrorCode::kInvalidArgument,
+          what + ": no named marker has a fitted motion over the whole range, and " +
+              EditOpName(e.op) + " takes the timing of the take from one that has" + why +
+              "; choose a range that one of them spans without a gap, or name such a marker");
     }
     double start = std::numeric_limits<double>::infinity(), end = -start;
     for (const MarkerMotions* m : targets) {
@@ -126,11 +158,14 @@ Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotion
       }
     }
     if (!(start <= end)) {
-      return Status(ErrorCode::kInvalidArgument, what + ": none of the named markers has a fitted motion" + why);
+      return Status(ErrorCode::kInvalidArgument,
+                    what + ": none of the named markers has a fitted motion" + why);
     }
     if (e.range.start_s < start || e.range.end_s > end) {
-      return Status(ErrorCode::kInvalidArgument, what + ": the range must lie within the named markers' motion, which runs from " +
-                                                     internal::NumberText(start) + " s to " + internal::NumberText(end) + " s" + why);
+      return Status(
+          ErrorCode::kInvalidArgument,
+          what + ": the range must lie within the named markers' motion, which runs from " +
+              internal::NumberText(start) + " s to " + internal::NumberText(end) + " s" + why);
     }
     Result<TimeWarp> w = TimeWarp::FromTimeScale(e.range, ScaleFactor(e), e.options);
     if (!w.ok()) return Status(w.status().code(), what + ": " + w.status().message());
@@ -159,7 +194,8 @@ Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotion
       if (!moved.ok()) {
         return Status(moved.status().code(), what + ": marker '" + m->name + "', its piece [" +
                                                  internal::NumberText(piece.StartTime()) + ", " +
-                                                 internal::NumberText(piece.EndTime()) + "] s: " + moved.status().message());
+                                                 internal::NumberText(piece.EndTime()) +
+                                                 "] s: " + moved.status().message());
       }
       results[k].push_back(std::move(moved).value());
     }
@@ -171,16 +207,18 @@ Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotion
 
 }  // namespace
 
-Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers, std::vector<std::string>* warnings,
-                 double* duration_change_s) {
+Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers,
+                 std::vector<std::string>* warnings, double* duration_change_s) {
   // The markers named, in the order named.
   std::vector<MarkerMotions*> targets;
   if (e.markers.empty()) {
     for (MarkerMotions& m : *markers) targets.push_back(&m);
   } else {
     for (const std::string& name : e.markers) {
-      auto it = std::find_if(markers->begin(), markers->end(), [&](const MarkerMotions& m) { return m.name == name; });
-      if (it == markers->end()) return Status(ErrorCode::kInvalidArgument, "no marker named '" + name + "'");
+      auto it = std::find_if(markers->begin(), markers->end(),
+                             [&](const MarkerMotions& m) { return m.name == name; });
+      if (it == markers->end())
+        return Status(ErrorCode::kInvalidArgument, "no marker named '" + name + "'");
       targets.push_back(&*it);
     }
   }
@@ -194,8 +232,8 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
   }
   // A reach to a point on the reference's path is a timing edit.
   const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && reference.marker != nullptr &&
-                                         IsOnPath(reference.marker->pieces[reference.piece].path(), e.vector_mm,
-                                                  ReachOptions{}.on_path_mm));
+                                         IsOnPath(reference.marker->pieces[reference.piece].path(),
+                                                  e.vector_mm, ReachOptions{}.on_path_mm));
   if (timing) return ApplyTiming(e, rate_hz, targets, reference, duration_change_s);
   // A spatial edit: on each marker the piece over the range.
   std::vector<std::pair<MarkerMotions*, size_t>> edited;
@@ -205,30 +243,40 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
       if (Covers(m->pieces[p], e.range)) piece = p;
     }
     if (piece == m->pieces.size()) {
-      if (!e.markers.empty()) return Status(ErrorCode::kInvalidArgument, NoMotionOverRange(*m, e.range));
-      warnings->push_back("marker '" + m->name + "' has no fitted motion over range_s; left unedited");
+      if (!e.markers.empty())
+        return Status(ErrorCode::kInvalidArgument, NoMotionOverRange(*m, e.range));
+      warnings->push_back("marker '" + m->name +
+                          "' has no fitted motion over range_s; left unedited");
       continue;
     }
     edited.emplace_back(m, piece);
   }
-  if (edited.empty()) return Status(ErrorCode::kInvalidArgument, "no marker has a fitted motion over range_s");
+  if (edited.empty())
+    return Status(ErrorCode::kInvalidArgument, "no marker has a fitted motion over range_s");
   const bool needs_time = e.op != EditOp::kArcLengthScale && e.op != EditOp::kTimeArcLengthScale;
-  if (needs_time && !std::isfinite(e.time_s)) return Status(ErrorCode::kInvalidArgument, "time_s is missing");
+  if (needs_time && !std::isfinite(e.time_s))
+    return Status(ErrorCode::kInvalidArgument, "time_s is missing");
   // The first marker's edit.
   const Motion& first = edited[0].first->pieces[edited[0].second];
-  const Eigen::Vector3d move = e.op == EditOp::kReach ? Eigen::Vector3d(e.vector_mm - first.Position(e.time_s)) : e.vector_mm;
+  const Eigen::Vector3d move = e.op == EditOp::kReach
+                                   ? Eigen::Vector3d(e.vector_mm - first.Position(e.time_s))
+                                   : e.vector_mm;
   Result<Motion> reference_edit = EditOne(e, first, move);
   if (!reference_edit.ok()) {
-    return Status(reference_edit.status().code(), "marker '" + edited[0].first->name + "': " + reference_edit.status().message());
+    return Status(reference_edit.status().code(),
+                  "marker '" + edited[0].first->name + "': " + reference_edit.status().message());
   }
   const double shift = reference_edit->EndTime() - first.EndTime();
   std::vector<Motion> results = {std::move(reference_edit).value()};
   for (size_t i = 1; i < edited.size(); ++i) {
     const Motion& m = edited[i].first->pieces[edited[i].second];
     // The others take the first marker's move (a reach's target is the first marker's).
-    Result<Motion> r = e.op == EditOp::kReach ? SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options)
-                                              : EditOne(e, m, move);
-    if (!r.ok()) return Status(r.status().code(), "marker '" + edited[i].first->name + "': " + r.status().message());
+    Result<Motion> r = e.op == EditOp::kReach
+                           ? SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options)
+                           : EditOne(e, m, move);
+    if (!r.ok())
+      return Status(r.status().code(),
+                    "marker '" + edited[i].first->name + "': " + r.status().message());
     results.push_back(std::move(r).value());
   }
   if (duration_change_s != nullptr) *duration_change_s = shift;

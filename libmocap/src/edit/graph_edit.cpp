@@ -1,16 +1,15 @@
 #include "mocap/edit/graph_edit.h"
 
-#include "edit/curve_parts.h"
-#include "edit/graph_ops.h"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
-#include <sstream>
+#include "edit/curve_parts.h"
+#include "edit/graph_ops.h"
 
 namespace mocap {
 namespace {
@@ -28,13 +27,13 @@ using internal::AddOver;
 using internal::Cut;
 
 // Knots t -> t0 + time_scale (t - t0) + shift, values v -> v0 + value_scale (v - v0) + value_shift.
-void Transform(Piece* p, double t0, double time_scale, double shift, double v0, double value_scale, double value_shift) {
+void Transform(Piece* p, double t0, double time_scale, double shift, double v0, double value_scale,
+               double value_shift) {
   for (double& k : p->knots) k = t0 + time_scale * (k - t0) + shift;
   for (Bezier1& seg : p->segments) {
     for (double& v : seg.b) v = v0 + value_scale * (v - v0) + value_shift;
   }
 }
-
 
 // f on [0, 1] mapped to [t0, t1] and scaled.
 PiecewiseBezier1 OnTime(const PiecewiseBezier1& f, double t0, double t1, double scale) {
@@ -52,25 +51,30 @@ PiecewiseBezier1 OnTime(const PiecewiseBezier1& f, double t0, double t1, double 
 // One-sided derivatives of order 1 or 2 of a piece at its start or end (in time).
 double EndDerivative(const Piece& p, int order, bool at_end) {
   const Bezier1& seg = at_end ? p.segments.back() : p.segments.front();
-  const double h = at_end ? p.knots[p.knots.size() - 1] - p.knots[p.knots.size() - 2] : p.knots[1] - p.knots[0];
+  const double h =
+      at_end ? p.knots[p.knots.size() - 1] - p.knots[p.knots.size() - 2] : p.knots[1] - p.knots[0];
   const double t = at_end ? 1.0 : 0.0;
   return order == 1 ? seg.Derivative(t) / h : seg.SecondDerivative(t) / (h * h);
 }
 
 Status CheckRange(const Motion& m, const TimeRange& r, const char* tool) {
-  if (!(r.end_s > r.start_s)) return Status(ErrorCode::kInvalidArgument, std::string(tool) + ": range_s [" + Num(r.start_s) + ", " + Num(r.end_s) + "] is empty");
+  if (!(r.end_s > r.start_s))
+    return Status(ErrorCode::kInvalidArgument, std::string(tool) + ": range_s [" + Num(r.start_s) +
+                                                   ", " + Num(r.end_s) + "] is empty");
   if (r.start_s < m.StartTime() || r.end_s > m.EndTime()) {
-    return Status(ErrorCode::kInvalidArgument, std::string(tool) + ": range_s [" + Num(r.start_s) + ", " + Num(r.end_s) +
-                                                   "] must lie within the motion's time span [" + Num(m.StartTime()) +
-                                                   ", " + Num(m.EndTime()) + "] s");
+    return Status(ErrorCode::kInvalidArgument,
+                  std::string(tool) + ": range_s [" + Num(r.start_s) + ", " + Num(r.end_s) +
+                      "] must lie within the motion's time span [" + Num(m.StartTime()) + ", " +
+                      Num(m.EndTime()) + "] s");
   }
   return Status::Ok();
 }
 
 Status CheckTime(const TimeRange& r, double t, const char* tool) {
   if (!(t > r.start_s && t < r.end_s)) {
-    return Status(ErrorCode::kInvalidArgument, std::string(tool) + ": time_s " + Num(t) + " must lie inside range_s (" +
-                                                   Num(r.start_s) + ", " + Num(r.end_s) + ")");
+    return Status(ErrorCode::kInvalidArgument, std::string(tool) + ": time_s " + Num(t) +
+                                                   " must lie inside range_s (" + Num(r.start_s) +
+                                                   ", " + Num(r.end_s) + ")");
   }
   return Status::Ok();
 }
@@ -83,7 +87,8 @@ Result<MotionGraph> Checked(Result<PiecewiseBezier1> curve, double length) {
   Result<MotionGraph> g = MotionGraph::FromCurve(std::move(curve).value());
   if (!g.ok()) return g;
   const double tolerance = 1e-9 * std::max(length, 1.0);
-  if (g->curve().segment(0).b[0] < -tolerance || g->curve().segments().back().b[3] > length + tolerance) {
+  if (g->curve().segment(0).b[0] < -tolerance ||
+      g->curve().segments().back().b[3] > length + tolerance) {
     return Status(ErrorCode::kInvalidArgument, "the object would leave its path");
   }
   return g;
@@ -93,8 +98,8 @@ Result<MotionGraph> Checked(Result<PiecewiseBezier1> curve, double length) {
 // `identity` (where the motion is unchanged, always allowed) that the parameter may take,
 // by bisection, and fails naming it, or applies the nearest end of it when clamping.
 // `lower_limit` bounds the search below (a factor must stay positive).
-Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity, double requested, double lower_limit,
-                     const char* tool, const char* parameter, bool clamp) {
+Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity, double requested,
+                     double lower_limit, const char* tool, const char* parameter, bool clamp) {
   Result<MotionGraph> g = graph_for(requested);
   if (!g.ok()) {
     auto valid = [&](double p) { return graph_for(p).ok(); };
@@ -114,7 +119,8 @@ Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity
         double p = identity + direction * step;
         if (p <= lower_limit) p = lower_limit + (identity - lower_limit) * std::pow(0.5, i + 1);
         if (!valid(p)) return boundary(identity, p);
-        if (p <= lower_limit + 1e-300 || step > 1e12) return std::numeric_limits<double>::infinity() * direction;
+        if (p <= lower_limit + 1e-300 || step > 1e12)
+          return std::numeric_limits<double>::infinity() * direction;
         step *= 2;
       }
       return std::numeric_limits<double>::infinity() * direction;
@@ -122,9 +128,10 @@ Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity
     const double lo = side(-1.0), hi = side(+1.0);
     const double nearest = requested < identity ? lo : hi;
     if (!clamp || !std::isfinite(nearest)) {
-      return Status(ErrorCode::kInvalidArgument, std::string(tool) + ": " + parameter + " = " + Num(requested) +
-                                                     " would make the object run backwards or leave its path (" +
-                                                     g.status().message() + "); allowed: [" + Num(lo) + ", " + Num(hi) + "]");
+      return Status(ErrorCode::kInvalidArgument,
+                    std::string(tool) + ": " + parameter + " = " + Num(requested) +
+                        " would make the object run backwards or leave its path (" +
+                        g.status().message() + "); allowed: [" + Num(lo) + ", " + Num(hi) + "]");
     }
     g = graph_for(nearest);
     if (!g.ok()) return g.status();
@@ -134,19 +141,23 @@ Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity
 
 }  // namespace
 
-Result<Motion> TemporalTranslate(const Motion& m, double t, double delta, TimeRange r, const EditOptions& o) {
+Result<Motion> TemporalTranslate(const Motion& m, double t, double delta, TimeRange r,
+                                 const EditOptions& o) {
   if (Status s = CheckRange(m, r, "temporal_translate"); !s.ok()) return s;
   if (Status s = CheckTime(r, t, "temporal_translate"); !s.ok()) return s;
-  Result<PiecewiseBezier1> f = PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
+  Result<PiecewiseBezier1> f =
+      PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return Status(f.status().code(), "temporal_translate: " + f.status().message());
   const PiecewiseBezier1& s = m.graph().curve();
   const GraphFor graph_for = [&](double d) {
     return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, d)), m.path().Length());
   };
-  return Apply(m, graph_for, 0.0, delta, -std::numeric_limits<double>::infinity(), "temporal_translate", "delta_mm", o.clamp);
+  return Apply(m, graph_for, 0.0, delta, -std::numeric_limits<double>::infinity(),
+               "temporal_translate", "delta_mm", o.clamp);
 }
 
-Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r, const EditOptions& o) {
+Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r,
+                              const EditOptions& o) {
   if (Status s = CheckRange(m, r, "velocity"); !s.ok()) return s;
   if (Status s = CheckTime(r, t, "velocity"); !s.ok()) return s;
   Result<PiecewiseBezier1> g = VelocityDisplacement((t - r.start_s) / r.Width(), o.continuity);
@@ -155,14 +166,16 @@ Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r,
   const GraphFor graph_for = [&](double v) {
     return Checked(AddOver(s, OnTime(*g, r.start_s, r.end_s, v * r.Width())), m.path().Length());
   };
-  return Apply(m, graph_for, 0.0, dv, -std::numeric_limits<double>::infinity(), "velocity", "delta_mm_per_s", o.clamp);
+  return Apply(m, graph_for, 0.0, dv, -std::numeric_limits<double>::infinity(), "velocity",
+               "delta_mm_per_s", o.clamp);
 }
 
 namespace internal {
 
-Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRange r, double time_factor,
-                                double distance_factor, const EditOptions& o) {
-  if (!(time_factor > 0) || !(distance_factor > 0)) return Status(ErrorCode::kInvalidArgument, "factor must be positive");
+Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRange r,
+                                double time_factor, double distance_factor, const EditOptions& o) {
+  if (!(time_factor > 0) || !(distance_factor > 0))
+    return Status(ErrorCode::kInvalidArgument, "factor must be positive");
   Piece before, inside, after;
   Cut(s, r.start_s, r.end_s, &before, &inside, &after);
   const double s_start = inside.segments.front().b[0], s_end = inside.segments.back().b[3];
@@ -172,10 +185,14 @@ Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRa
   const bool has_before = !before.segments.empty(), has_after = !after.segments.empty();
   const double v_in0 = EndDerivative(inside, 1, false), v_in1 = EndDerivative(inside, 1, true);
   const double a_in0 = EndDerivative(inside, 2, false), a_in1 = EndDerivative(inside, 2, true);
-  const double v_before = has_before ? EndDerivative(before, 1, true) : v_in0 * distance_factor / time_factor;
-  const double a_before = has_before ? EndDerivative(before, 2, true) : a_in0 * distance_factor / (time_factor * time_factor);
-  const double v_after = has_after ? EndDerivative(after, 1, false) : v_in1 * distance_factor / time_factor;
-  const double a_after = has_after ? EndDerivative(after, 2, false) : a_in1 * distance_factor / (time_factor * time_factor);
+  const double v_before =
+      has_before ? EndDerivative(before, 1, true) : v_in0 * distance_factor / time_factor;
+  const double a_before = has_before ? EndDerivative(before, 2, true)
+                                     : a_in0 * distance_factor / (time_factor * time_factor);
+  const double v_after =
+      has_after ? EndDerivative(after, 1, false) : v_in1 * distance_factor / time_factor;
+  const double a_after = has_after ? EndDerivative(after, 2, false)
+                                   : a_in1 * distance_factor / (time_factor * time_factor);
   Transform(&inside, r.start_s, time_factor, 0.0, s_start, distance_factor, 0.0);
   Transform(&after, 0.0, 1.0, dt, 0.0, 1.0, ds);
   Result<PiecewiseBezier1> joined = internal::Join<double>({&before, &inside, &after});
@@ -184,27 +201,30 @@ Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRa
   // a distance_factor / time_factor^2); the correction makes up the difference, in the
   // correction's own parameter over the new range of width w.
   const double w = time_factor * r.Width();
-  const double q1 = distance_factor / time_factor, q2 = distance_factor / (time_factor * time_factor);
+  const double q1 = distance_factor / time_factor,
+               q2 = distance_factor / (time_factor * time_factor);
   const double d0 = w * (v_before - q1 * v_in0), d1 = w * (v_after - q1 * v_in1);
   const double e0 = w * w * (a_before - q2 * a_in0), e1 = w * w * (a_after - q2 * a_in1);
-  const double scale = std::max({std::abs(v_in0), std::abs(v_in1), std::abs(v_before), std::abs(v_after), 1.0});
-  const bool needed = std::abs(d0) + std::abs(d1) > 1e-12 * scale * w ||
-                      (o.continuity == Continuity::kC2 && std::abs(e0) + std::abs(e1) > 1e-12 * scale * w);
+  const double scale =
+      std::max({std::abs(v_in0), std::abs(v_in1), std::abs(v_before), std::abs(v_after), 1.0});
+  const bool needed =
+      std::abs(d0) + std::abs(d1) > 1e-12 * scale * w ||
+      (o.continuity == Continuity::kC2 && std::abs(e0) + std::abs(e1) > 1e-12 * scale * w);
   PiecewiseBezier1 result = std::move(joined).value();
   if (needed) {
     Result<PiecewiseBezier1> f = EndCorrection(d0, d1, e0, e1, o.correction_k, o.continuity);
     if (!f.ok()) return f.status();
-    Result<PiecewiseBezier1> sum =
-        AddOver(result, OnTime(*f, r.start_s, r.start_s + w, 1.0));
+    Result<PiecewiseBezier1> sum = AddOver(result, OnTime(*f, r.start_s, r.start_s + w, 1.0));
     if (!sum.ok()) return sum.status();
     result = std::move(sum).value();
   }
   return Checked(std::move(result), length);
 }
 
-Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, double t, double delta, TimeRange r,
-                                    const EditOptions& o) {
-  Result<PiecewiseBezier1> f = PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
+Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, double t,
+                                    double delta, TimeRange r, const EditOptions& o) {
+  Result<PiecewiseBezier1> f =
+      PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return f.status();
   return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, delta)), length);
 }
@@ -213,24 +233,31 @@ Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, do
 
 Result<Motion> TimeScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "time_scale"); !s.ok()) return s;
-  const GraphFor graph_for = [&](double f) { return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, 1.0, o); };
+  const GraphFor graph_for = [&](double f) {
+    return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, 1.0, o);
+  };
   return Apply(m, graph_for, 1.0, factor, 0.0, "time_scale", "factor", o.clamp);
 }
 
 Result<Motion> ArcLengthScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "arc_length_scale"); !s.ok()) return s;
-  const GraphFor graph_for = [&](double f) { return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, 1.0, f, o); };
+  const GraphFor graph_for = [&](double f) {
+    return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, 1.0, f, o);
+  };
   return Apply(m, graph_for, 1.0, factor, 0.0, "arc_length_scale", "factor", o.clamp);
 }
 
-Result<Motion> TimeArcLengthScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
+Result<Motion> TimeArcLengthScale(const Motion& m, TimeRange r, double factor,
+                                  const EditOptions& o) {
   if (Status s = CheckRange(m, r, "time_arc_length_scale"); !s.ok()) return s;
-  const GraphFor graph_for = [&](double f) { return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, f, o); };
+  const GraphFor graph_for = [&](double f) {
+    return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, f, o);
+  };
   return Apply(m, graph_for, 1.0, factor, 0.0, "time_arc_length_scale", "factor", o.clamp);
 }
 
-Result<MotionGraph> DisplaceSampled(const MotionGraph& graph, const PiecewiseBezier1& f, double scale, TimeRange r,
-                                    const FrameTimes& frames) {
+Result<MotionGraph> DisplaceSampled(const MotionGraph& graph, const PiecewiseBezier1& f,
+                                    double scale, TimeRange r, const FrameTimes& frames) {
   std::vector<double> t, s;
   MotionGraph::Cursor cursor;
   for (int64_t i = 0; i < frames.count; ++i) {

@@ -1,10 +1,9 @@
 #include "mocap/edit/manipulation.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Geometry>
 
 #include "mocap/edit/time_warp.h"
 
@@ -25,16 +24,20 @@ double LineDistance2(const Ray& ray, const Eigen::Vector3d& p) {
 Eigen::Vector3d Camera::Forward() const { return (target - eye).normalized(); }
 Eigen::Vector3d Camera::Right() const { return Forward().cross(up).normalized(); }
 Eigen::Vector3d Camera::Down() const { return Forward().cross(Right()); }
-double Camera::FocalPx() const { return 0.5 * height_px / std::tan(0.5 * vertical_fov_deg * kPi / 180.0); }
+double Camera::FocalPx() const {
+  return 0.5 * height_px / std::tan(0.5 * vertical_fov_deg * kPi / 180.0);
+}
 
 Eigen::Vector2d Camera::Project(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d v = p - eye;
   const double depth = v.dot(Forward());
-  return Eigen::Vector2d(0.5 * width_px + FocalPx() * v.dot(Right()) / depth, 0.5 * height_px + FocalPx() * v.dot(Down()) / depth);
+  return Eigen::Vector2d(0.5 * width_px + FocalPx() * v.dot(Right()) / depth,
+                         0.5 * height_px + FocalPx() * v.dot(Down()) / depth);
 }
 
 Ray Camera::RayThrough(const Eigen::Vector2d& pixel) const {
-  const Eigen::Vector3d d = FocalPx() * Forward() + (pixel.x() - 0.5 * width_px) * Right() + (pixel.y() - 0.5 * height_px) * Down();
+  const Eigen::Vector3d d = FocalPx() * Forward() + (pixel.x() - 0.5 * width_px) * Right() +
+                            (pixel.y() - 0.5 * height_px) * Down();
   return Ray{eye, d.normalized()};
 }
 
@@ -67,25 +70,30 @@ CurveParameter ClosestPathParameterToRay(const MotionPath& path, const Ray& ray)
   return best;
 }
 
-double TemporalDragDelta(const Motion& m, double t, const Camera& camera, const Eigen::Vector2d& mouse) {
+double TemporalDragDelta(const Motion& m, double t, const Camera& camera,
+                         const Eigen::Vector2d& mouse) {
   const CurveParameter u = ClosestPathParameterToRay(m.path(), camera.RayThrough(mouse));
   return m.path().arc_length().Length(u) - m.graph().Distance(t);
 }
 
-Eigen::Vector3d FilmPlaneDrag(const Camera& camera, const Eigen::Vector3d& q, const Eigen::Vector2d& mouse) {
+Eigen::Vector3d FilmPlaneDrag(const Camera& camera, const Eigen::Vector3d& q,
+                              const Eigen::Vector2d& mouse) {
   const Ray ray = camera.RayThrough(mouse);
   const Eigen::Vector3d n = camera.Forward();
   const double along = (q - ray.origin).dot(n) / ray.direction.dot(n);
   return ray.origin + along * ray.direction - q;
 }
 
-double VelocityDragDelta(double delta_s_mm, double frame_interval_s) { return delta_s_mm / frame_interval_s; }
+double VelocityDragDelta(double delta_s_mm, double frame_interval_s) {
+  return delta_s_mm / frame_interval_s;
+}
 
 RangeBar PlaceRangeBar(const Motion& m, const Camera& camera, const Eigen::Vector2d& mouse) {
   const CurveParameter u = ClosestPathParameterToRay(m.path(), camera.RayThrough(mouse));
   const double s = m.path().arc_length().Length(u);
   RangeBar bar;
-  bar.time_s = InverseDistance(m.graph(), s, m.StartTime(), m.EndTime());  // the first time it is there
+  bar.time_s =
+      InverseDistance(m.graph(), s, m.StartTime(), m.EndTime());  // the first time it is there
   bar.position = m.path().Position(u);
   const Bezier3& seg = m.path().curve().segment(u.segment);
   const Eigen::Vector3d d1 = seg.Derivative(u.t), d2 = seg.SecondDerivative(u.t);

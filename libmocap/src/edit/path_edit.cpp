@@ -40,7 +40,8 @@ std::vector<double> FalloffTimes(TimeRange r, double t) {
 // (mirrored at b), so that D, D' and D'' take the range ends' values 0, 0, 0 (at b: dv.back(),
 // 0, 0) and D stays C2 at the interval's midpoint. D is linear in (dv, dd), so the opposite
 // move's change is exactly -D.
-internal::CurvePart<double> ChangeC2(const std::vector<double>& t, const std::vector<double>& dv, const std::vector<double>& dd) {
+internal::CurvePart<double> ChangeC2(const std::vector<double>& t, const std::vector<double>& dv,
+                                     const std::vector<double>& dd) {
   const size_t n = t.size();
   internal::CurvePart<double> part;
   auto hermite = [&](double t0, double t1, double v0, double s0, double v1, double s1) {
@@ -65,13 +66,19 @@ internal::CurvePart<double> ChangeC2(const std::vector<double>& t, const std::ve
       const double g = first ? dd[1] : -dd[n - 2];
       double alpha = 0.0, c = 0.0;
       end_piece(h, e, g, &alpha, &c);
-      auto value = [&](double x) { return base + alpha * x * x * x + (x > 0.5 * h ? c * std::pow(x - 0.5 * h, 3) : 0.0); };
-      auto slope = [&](double x) { return 3.0 * alpha * x * x + (x > 0.5 * h ? 3.0 * c * (x - 0.5 * h) * (x - 0.5 * h) : 0.0); };
+      auto value = [&](double x) {
+        return base + alpha * x * x * x + (x > 0.5 * h ? c * std::pow(x - 0.5 * h, 3) : 0.0);
+      };
+      auto slope = [&](double x) {
+        return 3.0 * alpha * x * x + (x > 0.5 * h ? 3.0 * c * (x - 0.5 * h) * (x - 0.5 * h) : 0.0);
+      };
       // In time: x = t - a (first) or b - t (last), so dD/dt = +-dD/dx.
       const double sign = first ? 1.0 : -1.0;
       auto x_of = [&](double tt) { return first ? tt - a : b - tt; };
-      hermite(a, mid, value(x_of(a)), sign * slope(x_of(a)), value(x_of(mid)), sign * slope(x_of(mid)));
-      hermite(mid, b, value(x_of(mid)), sign * slope(x_of(mid)), value(x_of(b)), sign * slope(x_of(b)));
+      hermite(a, mid, value(x_of(a)), sign * slope(x_of(a)), value(x_of(mid)),
+              sign * slope(x_of(mid)));
+      hermite(mid, b, value(x_of(mid)), sign * slope(x_of(mid)), value(x_of(b)),
+              sign * slope(x_of(b)));
       if (n == 2) break;  // one interval: both ends cannot be met; the caller avoids this
     } else {
       hermite(a, b, dv[i], dd[i], dv[i + 1], dd[i + 1]);
@@ -87,8 +94,9 @@ internal::CurvePart<double> ChangeC2(const std::vector<double>& t, const std::ve
 // 1/240 s: a monotone Hermite for C1 ends, S plus ChangeC2 for C2 ends. The falloff's own
 // times among them make the opposite move rebuild the same falloff, so it restores the
 // motion.
-Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3& moved, const ArcLength& new_a, TimeRange r,
-                                         double t, double length, Continuity continuity) {
+Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3& moved,
+                                         const ArcLength& new_a, TimeRange r, double t,
+                                         double length, Continuity continuity) {
   // The falloff's times (the range's ends and t among them) exactly, and a dense grid
   // between them.
   const std::vector<double> falloff = FalloffTimes(r, t);
@@ -134,7 +142,8 @@ Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3
     dv.back() = grown;
     dd.front() = dd.back() = 0.0;
     const internal::CurvePart<double> change = ChangeC2(kept, dv, dd);
-    Result<PiecewiseBezier1> sum = Add(inside_curve, PiecewiseBezier1(change.knots, change.segments));
+    Result<PiecewiseBezier1> sum =
+        Add(inside_curve, PiecewiseBezier1(change.knots, change.segments));
     if (!sum.ok()) return sum.status();
     middle = internal::CurvePart<double>{sum->knots(), sum->segments()};
   }
@@ -142,13 +151,15 @@ Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3
   if (!joined.ok()) return joined.status();
   Result<MotionGraph> g = MotionGraph::FromCurve(std::move(joined).value());
   if (!g.ok()) return g;
-  if (g->curve().segments().back().b[3] > length * (1 + 1e-9)) return Status(ErrorCode::kInvalidArgument, "the object would leave its path");
+  if (g->curve().segments().back().b[3] > length * (1 + 1e-9))
+    return Status(ErrorCode::kInvalidArgument, "the object would leave its path");
   return g;
 }
 
 // F~ over [ua, ub]: the falloff of time carried to u, through (u_j, F(x_j)) with zero
 // slope (and for C2 zero curvature) at the ends.
-Result<PiecewiseBezier1> FalloffInU(const Motion& m, const PiecewiseBezier1& f, TimeRange r, double t, Continuity c) {
+Result<PiecewiseBezier1> FalloffInU(const Motion& m, const PiecewiseBezier1& f, TimeRange r,
+                                    double t, Continuity c) {
   const PiecewiseBezier3& q = m.path().curve();
   const std::vector<double> times = FalloffTimes(r, t);
   std::vector<double> u, v;
@@ -159,11 +170,15 @@ Result<PiecewiseBezier1> FalloffInU(const Motion& m, const PiecewiseBezier1& f, 
     if (u.empty()) min_gap = 1e-3 * (u_end - ui) / kFalloffSamples;
     // Where the object stood still it passes no new parameter: nothing to carry.
     if (!u.empty() && !(ui > u.back() + min_gap) && ti != t) continue;
-    if (!u.empty() && !(ui > u.back())) return Status(ErrorCode::kInvalidArgument, "spatial_translate: the object does not move along its path at time_s");
+    if (!u.empty() && !(ui > u.back()))
+      return Status(ErrorCode::kInvalidArgument,
+                    "spatial_translate: the object does not move along its path at time_s");
     u.push_back(ui);
     v.push_back(f.Evaluate((ti - r.start_s) / r.Width()));
   }
-  if (u.size() < 3) return Status(ErrorCode::kInvalidArgument, "spatial_translate: the object does not move along its path in range_s");
+  if (u.size() < 3)
+    return Status(ErrorCode::kInvalidArgument,
+                  "spatial_translate: the object does not move along its path in range_s");
   // Extra knots in the end intervals give the end conditions room.
   std::vector<double> knots = {u[0], 0.5 * (u[0] + u[1])};
   knots.insert(knots.end(), u.begin() + 1, u.end() - 1);
@@ -176,7 +191,8 @@ Result<PiecewiseBezier1> FalloffInU(const Motion& m, const PiecewiseBezier1& f, 
     conditions.push_back({0, o, 0.0});
     conditions.push_back({last, o, 0.0});
   }
-  for (size_t j = 1; j + 1 < u.size(); ++j) conditions.push_back({static_cast<int>(j) + 1, 0, v[j]});
+  for (size_t j = 1; j + 1 < u.size(); ++j)
+    conditions.push_back({static_cast<int>(j) + 1, 0, v[j]});
   return internal::Smoothest(knots, order, conditions);
 }
 
@@ -201,13 +217,16 @@ bool IsOnPath(const MotionPath& path, const Eigen::Vector3d& p, double tolerance
   return (path.Position(ClosestPathParameter(path, p)) - p).norm() <= tolerance_mm;
 }
 
-Result<SpatialTranslation> SpatialTranslation::Prepare(const Motion& m, double t, TimeRange r, Keep keep,
-                                                       const EditOptions& o) {
+Result<SpatialTranslation> SpatialTranslation::Prepare(const Motion& m, double t, TimeRange r,
+                                                       Keep keep, const EditOptions& o) {
   if (!(r.end_s > r.start_s) || r.start_s < m.StartTime() || r.end_s > m.EndTime()) {
-    return Status(ErrorCode::kInvalidArgument, "spatial_translate: range_s must be a non-empty part of the motion's time span");
+    return Status(ErrorCode::kInvalidArgument,
+                  "spatial_translate: range_s must be a non-empty part of the motion's time span");
   }
-  if (!(t > r.start_s && t < r.end_s)) return Status(ErrorCode::kInvalidArgument, "spatial_translate: time_s must lie inside range_s");
-  Result<PiecewiseBezier1> f = PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
+  if (!(t > r.start_s && t < r.end_s))
+    return Status(ErrorCode::kInvalidArgument, "spatial_translate: time_s must lie inside range_s");
+  Result<PiecewiseBezier1> f =
+      PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return Status(f.status().code(), "spatial_translate: " + f.status().message());
   Result<PiecewiseBezier1> falloff = FalloffInU(m, *f, r, t, o.continuity);
   if (!falloff.ok()) return falloff.status();
@@ -228,7 +247,8 @@ Result<SpatialTranslation> SpatialTranslation::Prepare(const Motion& m, double t
 }
 
 Result<Motion> SpatialTranslation::Apply(const Eigen::Vector3d& delta) const {
-  if (motion_ == nullptr) return Status(ErrorCode::kInvalidArgument, "spatial_translate: applied before it was prepared");
+  if (motion_ == nullptr)
+    return Status(ErrorCode::kInvalidArgument, "spatial_translate: applied before it was prepared");
   const Motion& m = *motion_;
   const TimeRange r = range_;
   const EditOptions& o = options_;
@@ -241,53 +261,66 @@ Result<Motion> SpatialTranslation::Apply(const Eigen::Vector3d& delta) const {
     for (int i = 0; i < 4; ++i) b.b[static_cast<size_t>(i)] = seg.b[static_cast<size_t>(i)] * delta;
     segments.push_back(b);
   }
-  Result<PiecewiseBezier3> displaced = internal::AddOver(q, PiecewiseBezier3(falloff_.knots(), std::move(segments)));
+  Result<PiecewiseBezier3> displaced =
+      internal::AddOver(q, PiecewiseBezier3(falloff_.knots(), std::move(segments)));
   if (!displaced.ok()) return displaced.status();
   MotionPath path(*displaced, m.path());  // only the displaced stretch's tables are built
   // Where the object must be on the new path, and the range's new length.
   const ArcLength& old_a = m.path().arc_length();
   const ArcLength& new_a = path.arc_length();
   const double ua = falloff_.StartKnot(), ub = falloff_.EndKnot();
-  const double old_range = old_a.Length(ub) - old_a.Length(ua), new_range = new_a.Length(ub) - new_a.Length(ua);
-  if (!(old_range > 0)) return Status(ErrorCode::kInvalidArgument, "spatial_translate: the object does not move along its path in range_s");
+  const double old_range = old_a.Length(ub) - old_a.Length(ua),
+               new_range = new_a.Length(ub) - new_a.Length(ua);
+  if (!(old_range > 0))
+    return Status(ErrorCode::kInvalidArgument,
+                  "spatial_translate: the object does not move along its path in range_s");
   const double factor = new_range / old_range;
   const double s_goal = new_a.Length(u_t_);
   // The object covers the range from where it was: S before the range and the distances
   // inside it keep their place on the path (A is unchanged before u_alpha).
   if (keep_ == Keep::kDuration) {
-    Result<MotionGraph> graph = ScheduleKeepingGraph(m, *displaced, new_a, r, t_, path.Length(), o.continuity);
-    if (!graph.ok()) return Status(graph.status().code(), "spatial_translate: " + graph.status().message());
+    Result<MotionGraph> graph =
+        ScheduleKeepingGraph(m, *displaced, new_a, r, t_, path.Length(), o.continuity);
+    if (!graph.ok())
+      return Status(graph.status().code(), "spatial_translate: " + graph.status().message());
     return Motion::Create(std::move(path), std::move(graph).value());
   }
   const PiecewiseBezier1& s = m.graph().curve();
   Result<MotionGraph> scaled = keep_ == Keep::kDuration
                                    ? internal::ScaledGraph(s, path.Length(), r, 1.0, factor, o)
                                    : internal::ScaledGraph(s, path.Length(), r, factor, factor, o);
-  if (!scaled.ok()) return Status(scaled.status().code(), "spatial_translate: " + scaled.status().message());
-  const TimeRange new_range_s{r.start_s, keep_ == Keep::kDuration ? r.end_s : r.start_s + factor * r.Width()};
+  if (!scaled.ok())
+    return Status(scaled.status().code(), "spatial_translate: " + scaled.status().message());
+  const TimeRange new_range_s{r.start_s,
+                              keep_ == Keep::kDuration ? r.end_s : r.start_s + factor * r.Width()};
   if (!(t_ < new_range_s.end_s)) {
-    return Status(ErrorCode::kInvalidArgument, "spatial_translate: keeping the velocity shortens range_s to before time_s; keep the duration instead");
+    return Status(ErrorCode::kInvalidArgument,
+                  "spatial_translate: keeping the velocity shortens range_s to before time_s; keep "
+                  "the duration instead");
   }
   const double nudge = s_goal - scaled->Distance(t_);
-  Result<MotionGraph> graph = internal::TranslatedGraph(scaled->curve(), path.Length(), t_, nudge, new_range_s, o);
+  Result<MotionGraph> graph =
+      internal::TranslatedGraph(scaled->curve(), path.Length(), t_, nudge, new_range_s, o);
   if (!graph.ok()) {
-    return Status(graph.status().code(), "spatial_translate: delta_mm too large for this range (" + graph.status().message() +
+    return Status(graph.status().code(), "spatial_translate: delta_mm too large for this range (" +
+                                             graph.status().message() +
                                              "); use a smaller move or a wider range");
   }
   return Motion::Create(std::move(path), std::move(graph).value());
 }
 
-Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d& delta, TimeRange r, Keep keep,
-                                const EditOptions& o) {
+Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d& delta,
+                                TimeRange r, Keep keep, const EditOptions& o) {
   Result<SpatialTranslation> prepared = SpatialTranslation::Prepare(m, t, r, keep, o);
   if (!prepared.ok()) return prepared.status();
   return prepared->Apply(delta);
 }
 
-Result<Motion> Reach(const Motion& m, double t, const Eigen::Vector3d& target, TimeRange r, Keep keep,
-                     const ReachOptions& o) {
+Result<Motion> Reach(const Motion& m, double t, const Eigen::Vector3d& target, TimeRange r,
+                     Keep keep, const ReachOptions& o) {
   if (IsOnPath(m.path(), target, o.on_path_mm)) {
-    const double delta = m.path().arc_length().Length(ClosestPathParameter(m.path(), target)) - m.graph().Distance(t);
+    const double delta = m.path().arc_length().Length(ClosestPathParameter(m.path(), target)) -
+                         m.graph().Distance(t);
     return TemporalTranslate(m, t, delta, r, o.edit);
   }
   return SpatialTranslate(m, t, target - m.Position(t), r, keep, o.edit);

@@ -1,9 +1,8 @@
 #include "edit/smoothest.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <string>
-
-#include <Eigen/Dense>
 
 #include "internal/number_text.h"
 
@@ -14,24 +13,32 @@ namespace {
 // its four control values.
 Eigen::Vector4d DerivativeRow(int order, bool end, double h) {
   switch (order) {
-    case 0: return end ? Eigen::Vector4d(0, 0, 0, 1) : Eigen::Vector4d(1, 0, 0, 0);
-    case 1: return (end ? Eigen::Vector4d(0, 0, -3, 3) : Eigen::Vector4d(-3, 3, 0, 0)) / h;
-    default: return (end ? Eigen::Vector4d(0, 6, -12, 6) : Eigen::Vector4d(6, -12, 6, 0)) / (h * h);
+    case 0:
+      return end ? Eigen::Vector4d(0, 0, 0, 1) : Eigen::Vector4d(1, 0, 0, 0);
+    case 1:
+      return (end ? Eigen::Vector4d(0, 0, -3, 3) : Eigen::Vector4d(-3, 3, 0, 0)) / h;
+    default:
+      return (end ? Eigen::Vector4d(0, 6, -12, 6) : Eigen::Vector4d(6, -12, 6, 0)) / (h * h);
   }
 }
 
 }  // namespace
 
-Result<PiecewiseBezier1> Smoothest(const std::vector<double>& knots, int c, const std::vector<Condition>& conditions) {
+Result<PiecewiseBezier1> Smoothest(const std::vector<double>& knots, int c,
+                                   const std::vector<Condition>& conditions) {
   const int segments = static_cast<int>(knots.size()) - 1;
   const int n = 4 * segments;
-  auto width = [&](int k) { return knots[static_cast<size_t>(k) + 1] - knots[static_cast<size_t>(k)]; };
+  auto width = [&](int k) {
+    return knots[static_cast<size_t>(k) + 1] - knots[static_cast<size_t>(k)];
+  };
   // Energy: on a segment of width h, F'' = 6/h^2 (d0 (1 - u) + d1 u) with
   // d0 = c0 - 2 c1 + c2, d1 = c1 - 2 c2 + c3, so the integral is 12/h^3 (d0^2 + d0 d1 + d1^2).
   Eigen::MatrixXd energy = Eigen::MatrixXd::Zero(n, n);
   const Eigen::Vector4d a(1, -2, 1, 0), b(0, 1, -2, 1);
-  const Eigen::Matrix4d block = a * a.transpose() + 0.5 * (a * b.transpose() + b * a.transpose()) + b * b.transpose();
-  for (int k = 0; k < segments; ++k) energy.block<4, 4>(4 * k, 4 * k) = 12.0 / std::pow(width(k), 3) * block;
+  const Eigen::Matrix4d block =
+      a * a.transpose() + 0.5 * (a * b.transpose() + b * a.transpose()) + b * b.transpose();
+  for (int k = 0; k < segments; ++k)
+    energy.block<4, 4>(4 * k, 4 * k) = 12.0 / std::pow(width(k), 3) * block;
   // Constraints: continuity, then the conditions.
   std::vector<Eigen::RowVectorXd> rows;
   std::vector<double> rhs;
@@ -67,18 +74,24 @@ Result<PiecewiseBezier1> Smoothest(const std::vector<double>& knots, int c, cons
   Eigen::VectorXd x = solver.solve(right);
   for (int step = 0; step < 2; ++step) x += solver.solve(right - kkt * x);  // iterative refinement
   for (int i = 0; i < m; ++i) {
-    const double residual = rows[static_cast<size_t>(i)].dot(x.head(n)) - rhs[static_cast<size_t>(i)];
-    const double scale = rows[static_cast<size_t>(i)].cwiseAbs().dot(x.head(n).cwiseAbs()) + std::abs(rhs[static_cast<size_t>(i)]);
+    const double residual =
+        rows[static_cast<size_t>(i)].dot(x.head(n)) - rhs[static_cast<size_t>(i)];
+    const double scale = rows[static_cast<size_t>(i)].cwiseAbs().dot(x.head(n).cwiseAbs()) +
+                         std::abs(rhs[static_cast<size_t>(i)]);
     if (!(std::abs(residual) <= 1e-9 * (1.0 + scale))) {
-      return Status(ErrorCode::kInvalidArgument, "the displacement function's conditions contradict each other (row " +
-                                                     std::to_string(i) + " of " + std::to_string(m) + ", residual " +
-                                                     internal::NumberText(residual) + ", scale " + internal::NumberText(scale) + ")");
+      return Status(ErrorCode::kInvalidArgument,
+                    "the displacement function's conditions contradict each other (row " +
+                        std::to_string(i) + " of " + std::to_string(m) + ", residual " +
+                        internal::NumberText(residual) + ", scale " + internal::NumberText(scale) +
+                        ")");
     }
   }
   std::vector<Bezier1> pieces(static_cast<size_t>(segments));
-  for (int k = 0; k < segments; ++k) pieces[static_cast<size_t>(k)] = Bezier1{{x[4 * k], x[4 * k + 1], x[4 * k + 2], x[4 * k + 3]}};
+  for (int k = 0; k < segments; ++k)
+    pieces[static_cast<size_t>(k)] = Bezier1{{x[4 * k], x[4 * k + 1], x[4 * k + 2], x[4 * k + 3]}};
   // Values at knots are control values: make them exact (continuous, and as required).
-  for (int k = 0; k + 1 < segments; ++k) pieces[static_cast<size_t>(k) + 1].b[0] = pieces[static_cast<size_t>(k)].b[3];
+  for (int k = 0; k + 1 < segments; ++k)
+    pieces[static_cast<size_t>(k) + 1].b[0] = pieces[static_cast<size_t>(k)].b[3];
   for (const Condition& cond : conditions) {
     if (cond.order != 0) continue;
     if (cond.knot > 0) pieces[static_cast<size_t>(cond.knot) - 1].b[3] = cond.value;
@@ -86,6 +99,5 @@ Result<PiecewiseBezier1> Smoothest(const std::vector<double>& knots, int c, cons
   }
   return PiecewiseBezier1::Create(knots, std::move(pieces));
 }
-
 
 }  // namespace mocap::internal

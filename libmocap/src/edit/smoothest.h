@@ -20,6 +20,7 @@ struct Condition {
 // The piecewise cubic on `knots` (strictly increasing), C^c at the interior knots (c = 1 or
 // 2), meeting the conditions (values exactly, derivatives to rounding) with the least
 // integral of F''^2. Fails if the conditions contradict each other.
-Result<PiecewiseBezier1> Smoothest(const std::vector<double>& knots, int c, const std::vector<Condition>& conditions);
+Result<PiecewiseBezier1> Smoothest(const std::vector<double>& knots, int c,
+                                   const std::vector<Condition>& conditions);
 
 }  // namespace mocap::internal

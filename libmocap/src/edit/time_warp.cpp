@@ -1,11 +1,11 @@
 #include "mocap/edit/time_warp.h"
 
-#include "edit/curve_parts.h"
-#include "internal/number_text.h"
-
 #include <algorithm>
 #include <cmath>
 #include <string>
+
+#include "edit/curve_parts.h"
+#include "internal/number_text.h"
 
 namespace mocap {
 
@@ -21,7 +21,8 @@ double InverseDistance(const MotionGraph& g, double s, double t0, double t1) {
   return 0.5 * (lo + hi);
 }
 
-Result<TimeWarp> TimeWarp::FromEdit(const MotionGraph& original, const MotionGraph& edited, TimeRange new_range) {
+Result<TimeWarp> TimeWarp::FromEdit(const MotionGraph& original, const MotionGraph& edited,
+                                    TimeRange new_range) {
   TimeWarp w;
   w.original_ = original;
   w.edited_ = edited;
@@ -32,10 +33,12 @@ Result<TimeWarp> TimeWarp::FromEdit(const MotionGraph& original, const MotionGra
   const int samples = 64;
   double last = original.Distance(new_range.start_s);
   for (int i = 1; i <= samples; ++i) {
-    const double s = original.Distance(new_range.start_s + (old_end - new_range.start_s) * i / samples);
+    const double s =
+        original.Distance(new_range.start_s + (old_end - new_range.start_s) * i / samples);
     if (!(s > last)) {
       return Status(ErrorCode::kInvalidArgument,
-                    "timing edits on several markers follow the first marker's timing, which stands still in range_s; "
+                    "timing edits on several markers follow the first marker's timing, which "
+                    "stands still in range_s; "
                     "name a marker that moves there first");
     }
     last = s;
@@ -63,8 +66,10 @@ double TimeWarp::Forward(double t) const {
   return InverseDistance(edited_, original_.Distance(t), range_.start_s, range_.end_s);
 }
 
-Result<TimeWarp> TimeWarp::FromTimeScale(TimeRange range, double factor, const EditOptions& options) {
-  if (!(range.end_s > range.start_s)) return Status(ErrorCode::kInvalidArgument, "time_scale: range_s is empty");
+Result<TimeWarp> TimeWarp::FromTimeScale(TimeRange range, double factor,
+                                         const EditOptions& options) {
+  if (!(range.end_s > range.start_s))
+    return Status(ErrorCode::kInvalidArgument, "time_scale: range_s is empty");
   // The clock as a motion: one mm a millisecond along a straight line, over the range and
   // as much again on either side, so that both of the scale's end corrections are made.
   const double margin = range.Width();
@@ -72,12 +77,14 @@ Result<TimeWarp> TimeWarp::FromTimeScale(TimeRange range, double factor, const E
   const double length = 1000.0 * (t1 - t0);
   const Eigen::Vector3d a = Eigen::Vector3d::Zero(), b(length, 0.0, 0.0);
   MotionPath line{PiecewiseBezier3({Bezier3{{a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b}}})};
-  Result<MotionGraph> ticks = MotionGraph::FromCurve(PiecewiseBezier1({t0, t1}, {Bezier1{{0.0, length / 3.0, 2.0 * length / 3.0, length}}}));
+  Result<MotionGraph> ticks = MotionGraph::FromCurve(
+      PiecewiseBezier1({t0, t1}, {Bezier1{{0.0, length / 3.0, 2.0 * length / 3.0, length}}}));
   if (!ticks.ok()) return ticks.status();
   Result<Motion> clock = Motion::Create(std::move(line), std::move(ticks).value());
   if (!clock.ok()) return clock.status();
   Result<Motion> scaled = TimeScale(*clock, range, factor, options);
-  if (!scaled.ok()) return Status(scaled.status().code(), "the take's clock: " + scaled.status().message());
+  if (!scaled.ok())
+    return Status(scaled.status().code(), "the take's clock: " + scaled.status().message());
   TimeRange new_range = range;
   new_range.end_s += scaled->EndTime() - clock->EndTime();
   return FromEdit(clock->graph(), scaled->graph(), new_range);
@@ -86,7 +93,8 @@ Result<TimeWarp> TimeWarp::FromTimeScale(TimeRange range, double factor, const E
 Result<Motion> ShiftedInTime(const Motion& m, double dt) {
   std::vector<double> knots = m.graph().curve().knots();
   for (double& k : knots) k += dt;
-  Result<PiecewiseBezier1> moved = PiecewiseBezier1::Create(std::move(knots), m.graph().curve().segments());
+  Result<PiecewiseBezier1> moved =
+      PiecewiseBezier1::Create(std::move(knots), m.graph().curve().segments());
   if (!moved.ok()) return moved.status();
   Result<MotionGraph> g = MotionGraph::FromCurve(std::move(moved).value());
   if (!g.ok()) return g.status();
@@ -96,7 +104,7 @@ Result<Motion> ShiftedInTime(const Motion& m, double dt) {
 Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz) {
   const TimeRange& r = warp.range();
   const double old_end = r.end_s - warp.shift_s();
-  if (m.EndTime() <= r.start_s) return m;                                  // before the range
+  if (m.EndTime() <= r.start_s) return m;                                 // before the range
   if (m.StartTime() >= old_end) return ShiftedInTime(m, warp.shift_s());  // after it
   // The part of the motion inside the range: old times [u0, u1], new times [t0, t1]. A
   // motion that starts (or ends) inside the range starts (ends) at the warped time of its
@@ -107,8 +115,9 @@ Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz)
   const double t0 = starts_inside ? warp.Forward(u0) : r.start_s;
   const double t1 = ends_inside ? warp.Forward(u1) : r.end_s;
   if (!(t1 - t0 > 1e-9)) {
-    return Status(ErrorCode::kInvalidArgument, "the warp squeezes the motion's part [" + internal::NumberText(u0) + ", " +
-                                                   internal::NumberText(u1) + "] s inside the range into less than 1 ns");
+    return Status(ErrorCode::kInvalidArgument,
+                  "the warp squeezes the motion's part [" + internal::NumberText(u0) + ", " +
+                      internal::NumberText(u1) + "] s inside the range into less than 1 ns");
   }
   internal::CurvePart<double> before, inside, after;
   internal::Cut(m.graph().curve(), u0, u1, &before, &inside, &after);
@@ -128,7 +137,8 @@ Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz)
     v[i] = m.graph().Distance(old_t);
     d[i] = m.graph().Velocity(old_t) * warp.Derivative(t[i]);
   }
-  const internal::CurvePart<double> middle = internal::MonotoneHermite(t, std::move(v), std::move(d));
+  const internal::CurvePart<double> middle =
+      internal::MonotoneHermite(t, std::move(v), std::move(d));
   Result<PiecewiseBezier1> joined = internal::Join<double>({&before, &middle, &after});
   if (!joined.ok()) return joined.status();
   Result<MotionGraph> g = MotionGraph::FromCurve(std::move(joined).value());

@@ -1,5 +1,6 @@
 #include "mocap/fit/fit.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -7,13 +8,11 @@
 #include <optional>
 #include <utility>
 
-#include <Eigen/Dense>
-
-#include "mocap/fit/fit_graph.h"
-#include "mocap/fit/isotonic.h"
 #include "fit/local_quadratic.h"
 #include "fit/projection.h"
 #include "internal/number_text.h"
+#include "mocap/fit/fit_graph.h"
+#include "mocap/fit/isotonic.h"
 
 namespace mocap {
 namespace {
@@ -34,7 +33,8 @@ constexpr double kSpikeMisfitFactor = 6.0;
 
 // The quadratic least-squares fit to (x, y) pairs (at least three) in powers of x - x0:
 // row p holds the coefficients of (x - x0)^p.
-Eigen::Matrix3d QuadraticAbout(const std::vector<double>& x, const std::vector<Eigen::Vector3d>& y, double x0) {
+Eigen::Matrix3d QuadraticAbout(const std::vector<double>& x, const std::vector<Eigen::Vector3d>& y,
+                               double x0) {
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero(), rhs = Eigen::Matrix3d::Zero();
   for (size_t i = 0; i < x.size(); ++i) {
     const double d = x[i] - x0;
@@ -47,7 +47,8 @@ Eigen::Matrix3d QuadraticAbout(const std::vector<double>& x, const std::vector<E
 
 // Value at x0 of the quadratic least-squares fit to (x, y) pairs (their mean for fewer
 // than three).
-Eigen::Vector3d QuadraticAt(const std::vector<double>& x, const std::vector<Eigen::Vector3d>& y, double x0) {
+Eigen::Vector3d QuadraticAt(const std::vector<double>& x, const std::vector<Eigen::Vector3d>& y,
+                            double x0) {
   if (x.size() < 3) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& v : y) mean += v;
@@ -74,8 +75,8 @@ void DropLongRuns(int max_run, std::vector<int64_t>* rows) {
 }
 
 // Rows whose sample sits far from the quadratic through its valid neighbours.
-std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, double sigma_mm, double moved_mm, int half_window,
-                                  int max_run) {
+std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, double sigma_mm,
+                                  double moved_mm, int half_window, int max_run) {
   const int64_t n = track.FrameCount();
   std::vector<double> x;
   std::vector<Eigen::Vector3d> y;
@@ -98,7 +99,8 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
     x.clear();
     y.clear();
     int before = 0, after = 0;
-    for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window); ++k) {
+    for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window);
+         ++k) {
       if (k == i || !track.IsValid(k)) continue;
       (k < i ? before : after) += 1;
       x.push_back(static_cast<double>(k));
@@ -108,7 +110,8 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
     // extrapolated, and in fast motion that misses a good sample by far more than a spike
     // (a foot next to a gap was taken for a spike and moved by a metre).
     if (x.size() < 4 || before < 2 || after < 2) return std::nullopt;
-    return (QuadraticAt(x, y, static_cast<double>(i)) - track.positions_mm.row(i).transpose()).norm();
+    return (QuadraticAt(x, y, static_cast<double>(i)) - track.positions_mm.row(i).transpose())
+        .norm();
   };
   // The threshold also follows the motion: a sample is a candidate only when it deviates
   // from its neighbours' fit many times more than the samples around it do from theirs.
@@ -175,7 +178,8 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
     y.clear();
     for (int side : {-1, 1}) {
       int found = 0;
-      for (int64_t k = i + side; k >= 0 && k < n && std::abs(k - i) <= reach && found < half_window; k += side) {
+      for (int64_t k = i + side; k >= 0 && k < n && std::abs(k - i) <= reach && found < half_window;
+           k += side) {
         if (!track.IsValid(k) || left_out(k)) continue;
         x.push_back(static_cast<double>(k));
         y.push_back(track.positions_mm.row(k).transpose());
@@ -211,7 +215,10 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
   // because the spike pulled its fit, is then judged with its other neighbours and falls
   // below the threshold.
   for (int64_t i : order) {
-    if (judge(i, [&](int64_t k) { return is_spike[static_cast<size_t>(k)] || (is_candidate[static_cast<size_t>(k)] && stands_out(k, i)); })) {
+    if (judge(i, [&](int64_t k) {
+          return is_spike[static_cast<size_t>(k)] ||
+                 (is_candidate[static_cast<size_t>(k)] && stands_out(k, i));
+        })) {
       is_spike[static_cast<size_t>(i)] = 1;
     }
   }
@@ -220,13 +227,15 @@ std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, doubl
   // without the others only, the least deviating first: a row confirmed only because its
   // near neighbours were left out is judged with them back.
   for (int64_t i : order) {
-    if (!is_spike[static_cast<size_t>(i)] && judge(i, [&](int64_t k) { return is_candidate[static_cast<size_t>(k)] != 0; })) {
+    if (!is_spike[static_cast<size_t>(i)] &&
+        judge(i, [&](int64_t k) { return is_candidate[static_cast<size_t>(k)] != 0; })) {
       is_spike[static_cast<size_t>(i)] = 1;
     }
   }
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const int64_t i = *it;
-    if (is_spike[static_cast<size_t>(i)] && !judge(i, [&](int64_t k) { return is_spike[static_cast<size_t>(k)] != 0; })) {
+    if (is_spike[static_cast<size_t>(i)] &&
+        !judge(i, [&](int64_t k) { return is_spike[static_cast<size_t>(k)] != 0; })) {
       is_spike[static_cast<size_t>(i)] = 0;
     }
   }
@@ -249,7 +258,8 @@ std::vector<double> ResidualWeights(const Track& track) {
     if (track.IsValid(i) && track.residuals[i] > 0) positive.push_back(track.residuals[i]);
   }
   if (positive.empty()) return {};
-  std::nth_element(positive.begin(), positive.begin() + static_cast<long>(positive.size() / 2), positive.end());
+  std::nth_element(positive.begin(), positive.begin() + static_cast<long>(positive.size() / 2),
+                   positive.end());
   const double median = positive[positive.size() / 2];
   std::vector<double> w(static_cast<size_t>(track.FrameCount()), 1.0);
   for (Eigen::Index i = 0; i < track.residuals.size(); ++i) {
@@ -262,14 +272,16 @@ std::vector<double> ResidualWeights(const Track& track) {
 // The samples moved towards their local smoothing (a quadratic in time over `window_s`
 // each side, per axis), each by at most `reach_mm`: a Q within the rest of the tolerance
 // of these is within the tolerance of the samples, and nearer the motion under the noise.
-Eigen::MatrixX3d LeanTowardsSmooth(const Eigen::MatrixX3d& samples, const std::vector<double>& times, double rate_hz,
+Eigen::MatrixX3d LeanTowardsSmooth(const Eigen::MatrixX3d& samples,
+                                   const std::vector<double>& times, double rate_hz,
                                    double window_s, double reach_mm) {
   const int w = std::max(2, static_cast<int>(std::lround(window_s * rate_hz)));
   Eigen::MatrixX3d leaned = samples;
   std::vector<double> values(times.size());
   Eigen::MatrixX3d smooth(samples.rows(), 3);
   for (int axis = 0; axis < 3; ++axis) {
-    for (size_t k = 0; k < values.size(); ++k) values[k] = samples(static_cast<Eigen::Index>(k), axis);
+    for (size_t k = 0; k < values.size(); ++k)
+      values[k] = samples(static_cast<Eigen::Index>(k), axis);
     const std::vector<double> s = internal::SmoothQuadratic(times, values, w, 1.0 / rate_hz);
     for (size_t k = 0; k < s.size(); ++k) smooth(static_cast<Eigen::Index>(k), axis) = s[k];
   }
@@ -301,7 +313,8 @@ double PathLength(const PathSegmentation& seg) {
 
 std::vector<double> ForwardDifferencedDistance(const Eigen::MatrixX3d& p) {
   std::vector<double> s(static_cast<size_t>(p.rows()), 0.0);
-  for (Eigen::Index i = 1; i < p.rows(); ++i) s[static_cast<size_t>(i)] = s[static_cast<size_t>(i - 1)] + (p.row(i) - p.row(i - 1)).norm();
+  for (Eigen::Index i = 1; i < p.rows(); ++i)
+    s[static_cast<size_t>(i)] = s[static_cast<size_t>(i - 1)] + (p.row(i) - p.row(i - 1)).norm();
   return s;
 }
 
@@ -315,29 +328,35 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
   }
   // The floors: rounding to a step q is uniform noise of q / sqrt(12) per axis; a track
   // that is already a fit's output carries the noise of the capture it came from.
-  const double floor = std::max({options.noise_floor_mm, track.quantum_mm / std::sqrt(12.0), track.capture_sigma_mm});
+  const double floor = std::max(
+      {options.noise_floor_mm, track.quantum_mm / std::sqrt(12.0), track.capture_sigma_mm});
   if (r.noise.sigma_mm < floor) {
     r.noise.sigma_mm = floor;
     r.noise.axis_sigma_mm = r.noise.axis_sigma_mm.cwiseMax(floor);
   }
   const long valid = static_cast<long>(track.ValidCount());
-  r.tolerance_mm = options.tolerance_mm > 0 ? options.tolerance_mm : AutomaticTolerance(r.noise.sigma_mm, valid);
-  r.threshold_mm = std::max({options.outlier_sigmas * r.noise.sigma_mm, 3.0 * r.tolerance_mm, options.outlier_min_mm});
+  r.tolerance_mm =
+      options.tolerance_mm > 0 ? options.tolerance_mm : AutomaticTolerance(r.noise.sigma_mm, valid);
+  r.threshold_mm = std::max(
+      {options.outlier_sigmas * r.noise.sigma_mm, 3.0 * r.tolerance_mm, options.outlier_min_mm});
   if (options.remove_outliers) {
     // A cleanup's output (it records the capture's sigma) moved each sample by at most
     // the tolerance the capture's sigma gives (the automatic one: this cleanup's
     // --tolerance-mm says nothing of the first's).
-    const double moved = track.capture_sigma_mm > 0 ? AutomaticTolerance(track.capture_sigma_mm, valid) : 0.0;
-    r.outliers = FindOutliers(track, r.threshold_mm, r.noise.sigma_mm, moved, std::max(3, options.path.anchor_half_window),
-                              options.max_spike_rows);
+    const double moved =
+        track.capture_sigma_mm > 0 ? AutomaticTolerance(track.capture_sigma_mm, valid) : 0.0;
+    r.outliers = FindOutliers(track, r.threshold_mm, r.noise.sigma_mm, moved,
+                              std::max(3, options.path.anchor_half_window), options.max_spike_rows);
   }
   return r;
 }
 
-Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame, const FitOptions& options) {
+Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame,
+                          const FitOptions& options) {
   if (!(rate_hz > 0)) return Status(ErrorCode::kInvalidArgument, "frame rate must be positive");
   if (!(options.lean_fraction >= 0.0 && options.lean_fraction <= kMaxLeanFraction)) {
-    return Status(ErrorCode::kInvalidArgument, "lean_fraction must be in [0, " + internal::NumberText(kMaxLeanFraction) + "]");
+    return Status(ErrorCode::kInvalidArgument,
+                  "lean_fraction must be in [0, " + internal::NumberText(kMaxLeanFraction) + "]");
   }
   if (!(options.lean_window_s > 0.0 && options.lean_window_s <= 10.0)) {
     return Status(ErrorCode::kInvalidArgument, "lean_window_s must be in (0, 10] s");
@@ -356,8 +375,8 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
   for (int64_t r : fit.outliers) keep[static_cast<size_t>(r)] = 0;
   // Pieces: runs of kept rows whose gaps are at most max_gap_s.
   // Capped at the track's length first: a huge max_gap_s (1e300) must not overflow the cast.
-  const int64_t max_gap_frames = static_cast<int64_t>(
-      std::floor(std::min(options.max_gap_s * rate_hz, static_cast<double>(track.FrameCount())) + 1e-9));
+  const int64_t max_gap_frames = static_cast<int64_t>(std::floor(
+      std::min(options.max_gap_s * rate_hz, static_cast<double>(track.FrameCount())) + 1e-9));
   std::vector<std::vector<int64_t>> pieces;
   int64_t last_kept = -1;
   for (int64_t i = 0; i < n; ++i) {
@@ -387,7 +406,8 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
   rules.position_guarantee = options.position_guarantee && !options.forward_differenced_graph;
   rules.tolerance_mm = fit.tolerance_mm;
   rules.speed_ratio = options.forward_differenced_graph ? 0.0 : options.graph_speed_ratio;
-  const std::vector<double> weights = options.residual_weights ? ResidualWeights(track) : std::vector<double>{};
+  const std::vector<double> weights =
+      options.residual_weights ? ResidualWeights(track) : std::vector<double>{};
   double sum_sq = 0;
   long counted = 0;
   for (const std::vector<int64_t>& rows : pieces) {
@@ -416,17 +436,19 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
       if (!seg.ok()) return seg.status();
       PathFit out{std::move(seg).value(), {}};
       if (options.refine_path) {
-        Result<RefineReport> refined = RefinePath(targets, piece_weights, fit.noise.sigma_mm, tolerance_mm, refine_options, &out.seg);
+        Result<RefineReport> refined = RefinePath(targets, piece_weights, fit.noise.sigma_mm,
+                                                  tolerance_mm, refine_options, &out.seg);
         if (!refined.ok()) return refined.status();
         out.refine = *refined;
       }
       if (&targets != &samples && m > 1) {
         // What the report says of Q is said of the samples, not of the leaned targets.
         const std::vector<Bezier3>& segments = out.seg.path.segments();
-        out.seg.max_error_mm = internal::MeasureDistances(segments, samples, out.seg.segment_of, &out.seg.t, &out.seg.distance_mm);
+        out.seg.max_error_mm = internal::MeasureDistances(segments, samples, out.seg.segment_of,
+                                                          &out.seg.t, &out.seg.distance_mm);
         const std::vector<internal::PowerCubic> power(segments.begin(), segments.end());
-        const std::vector<double> ratio =
-            internal::BetweenSampleRatios(power, segments, samples, out.seg.segment_of, out.seg.t, fit.tolerance_mm);
+        const std::vector<double> ratio = internal::BetweenSampleRatios(
+            power, segments, samples, out.seg.segment_of, out.seg.t, fit.tolerance_mm);
         out.seg.max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
       }
       return out;
@@ -434,7 +456,8 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
     Result<PathFit> chosen = fit_path(samples, fit.tolerance_mm);
     if (!chosen.ok()) return chosen.status();
     if (options.lean_fraction > 0 && options.tolerance_mm > 0 && m > 4) {
-      const Eigen::MatrixX3d leaned = LeanTowardsSmooth(samples, times, rate_hz, options.lean_window_s, options.lean_fraction * fit.tolerance_mm);
+      const Eigen::MatrixX3d leaned = LeanTowardsSmooth(
+          samples, times, rate_hz, options.lean_window_s, options.lean_fraction * fit.tolerance_mm);
       Result<PathFit> lean = fit_path(leaned, (1.0 - options.lean_fraction) * fit.tolerance_mm);
       if (!lean.ok()) return lean.status();
       const double lean_length = PathLength(lean->seg), length = PathLength(chosen->seg);
@@ -483,12 +506,14 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
       for (size_t k = 0; k + 1 < m; ++k) {
         if (seg->segment_of[k + 1] != seg->segment_of[k]) joints.push_back(static_cast<int>(k));
       }
-      const double tolerance =
-          options.graph_tolerance_mm > 0 ? options.graph_tolerance_mm : options.graph_tolerance_sigmas * fit.noise.sigma_mm;
+      const double tolerance = options.graph_tolerance_mm > 0
+                                   ? options.graph_tolerance_mm
+                                   : options.graph_tolerance_sigmas * fit.noise.sigma_mm;
       GraphFitReport report;
       SpaceTimeReport space_time;
       Result<MotionGraph> fitted =
-          FitGraphInSpaceTime(path, samples, times, s, closest, std::max(tolerance, 1e-6), joints, rules, &report, &space_time);
+          FitGraphInSpaceTime(path, samples, times, s, closest, std::max(tolerance, 1e-6), joints,
+                              rules, &report, &space_time);
       fit.graph_keys += report.keys;
       fit.graph_max_error_mm = std::max(fit.graph_max_error_mm, report.max_error_mm);
       fit.pinned_samples += space_time.pinned_samples;
@@ -509,7 +534,8 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
       sum_sq += d * d;
       ++counted;
     }
-    fit.pieces.push_back(FitPiece{FrameRange{rows.front(), rows.back()}, std::move(motion).value()});
+    fit.pieces.push_back(
+        FitPiece{FrameRange{rows.front(), rows.back()}, std::move(motion).value()});
   }
   fit.rms_error_mm = counted > 0 ? std::sqrt(sum_sq / static_cast<double>(counted)) : 0.0;
   return fit;

@@ -5,11 +5,15 @@
 
 namespace mocap {
 
-Result<MotionGraph> FitGraph(const std::vector<double>& t, const std::vector<double>& s, double tolerance_mm,
-                             const std::vector<int>& initial_knots, GraphFitReport* report) {
+Result<MotionGraph> FitGraph(const std::vector<double>& t, const std::vector<double>& s,
+                             double tolerance_mm, const std::vector<int>& initial_knots,
+                             GraphFitReport* report) {
   const int n = static_cast<int>(t.size());
-  if (n < 2 || s.size() != t.size()) return Status(ErrorCode::kInvalidArgument, "a motion graph needs at least two samples and one distance per time");
-  if (!(tolerance_mm > 0)) return Status(ErrorCode::kInvalidArgument, "the graph tolerance must be positive");
+  if (n < 2 || s.size() != t.size())
+    return Status(ErrorCode::kInvalidArgument,
+                  "a motion graph needs at least two samples and one distance per time");
+  if (!(tolerance_mm > 0))
+    return Status(ErrorCode::kInvalidArgument, "the graph tolerance must be positive");
   std::vector<int> knots = {0};
   for (int k : initial_knots) {
     if (k > knots.back() && k < n - 1) knots.push_back(k);
@@ -21,7 +25,8 @@ Result<MotionGraph> FitGraph(const std::vector<double>& t, const std::vector<dou
     ++local.passes;
     kt.clear();
     ks.clear();
-    for (int k : knots) kt.push_back(t[static_cast<size_t>(k)]), ks.push_back(s[static_cast<size_t>(k)]);
+    for (int k : knots)
+      kt.push_back(t[static_cast<size_t>(k)]), ks.push_back(s[static_cast<size_t>(k)]);
     Result<MotionGraph> graph = MotionGraph::FromSamples(kt, ks);
     if (!graph.ok()) return graph.status();
     // The worst sample of every interval that misses the tolerance becomes a knot.
@@ -34,7 +39,8 @@ Result<MotionGraph> FitGraph(const std::vector<double>& t, const std::vector<dou
       double worst = 0.0;
       int at = -1;
       for (int i = knots[j] + 1; i < knots[j + 1]; ++i) {
-        const double e = std::abs(graph->Distance(t[static_cast<size_t>(i)], &cursor) - s[static_cast<size_t>(i)]);
+        const double e = std::abs(graph->Distance(t[static_cast<size_t>(i)], &cursor) -
+                                  s[static_cast<size_t>(i)]);
         if (e > worst) worst = e, at = i;
       }
       local.max_error_mm = std::max(local.max_error_mm, worst);
@@ -65,12 +71,14 @@ void Normalize(std::vector<int>* v) {
 
 Result<MotionGraph> FitGraphInSpaceTime(const MotionPath& path, const Eigen::MatrixX3d& samples,
                                         const std::vector<double>& t, std::vector<double> s,
-                                        const std::vector<double>& closest, double graph_tolerance_mm,
-                                        std::vector<int> knots, const SpaceTimeRules& rules, GraphFitReport* report,
+                                        const std::vector<double>& closest,
+                                        double graph_tolerance_mm, std::vector<int> knots,
+                                        const SpaceTimeRules& rules, GraphFitReport* report,
                                         SpaceTimeReport* space_time) {
   const size_t m = t.size();
   if (static_cast<size_t>(samples.rows()) != m || s.size() != m || closest.size() != m) {
-    return Status(ErrorCode::kInvalidArgument, "one sample, one distance and one closest-point distance per time are needed");
+    return Status(ErrorCode::kInvalidArgument,
+                  "one sample, one distance and one closest-point distance per time are needed");
   }
   if (rules.position_guarantee && !(rules.tolerance_mm > 0)) {
     return Status(ErrorCode::kInvalidArgument, "the position guarantee needs a positive tolerance");
@@ -81,7 +89,9 @@ Result<MotionGraph> FitGraphInSpaceTime(const MotionPath& path, const Eigen::Mat
   Result<MotionGraph> fitted = FitGraph(t, s, graph_tolerance_mm, knots, &local);
   if (!fitted.ok()) return fitted;
 
-  auto sample = [&](size_t k) -> Eigen::Vector3d { return samples.row(static_cast<Eigen::Index>(k)).transpose(); };
+  auto sample = [&](size_t k) -> Eigen::Vector3d {
+    return samples.row(static_cast<Eigen::Index>(k)).transpose();
+  };
   auto point_at = [&](double distance, ArcLength::Cursor* cursor) {
     return path.Position(path.arc_length().InverseFast(std::clamp(distance, 0.0, length), cursor));
   };
@@ -89,7 +99,8 @@ Result<MotionGraph> FitGraphInSpaceTime(const MotionPath& path, const Eigen::Mat
   std::vector<double> reference(m > 0 ? m - 1 : 0, 0.0);
   if (rules.speed_ratio > 0 && m > 1) {
     std::vector<double> chord(m - 1);
-    for (size_t i = 0; i + 1 < m; ++i) chord[i] = (sample(i + 1) - sample(i)).norm() / (t[i + 1] - t[i]);
+    for (size_t i = 0; i + 1 < m; ++i)
+      chord[i] = (sample(i + 1) - sample(i)).norm() / (t[i + 1] - t[i]);
     for (size_t i = 0; i + 1 < m; ++i) {
       const size_t a = i >= 2 ? i - 2 : 0, b = std::min(m - 2, i + 2);
       for (size_t j = a; j <= b; ++j) reference[i] = std::max(reference[i], chord[j]);

@@ -13,7 +13,8 @@ Result<Motion> InterpolateMotion(const Eigen::MatrixX3d& p, double start_time_s,
                                  const ArcLengthOptions& arc_length) {
   const Eigen::Index n = p.rows();
   if (n < 2) return Status(ErrorCode::kInvalidArgument, "interpolation needs at least two samples");
-  if (!p.allFinite()) return Status(ErrorCode::kInvalidArgument, "interpolation needs finite samples (no gaps)");
+  if (!p.allFinite())
+    return Status(ErrorCode::kInvalidArgument, "interpolation needs finite samples (no gaps)");
   if (!(rate_hz > 0.0)) return Status(ErrorCode::kInvalidArgument, "frame rate must be positive");
   // Catmull–Rom tangents (per unit u), one-sided at the ends.
   auto tangent = [&](Eigen::Index i) -> Eigen::Vector3d {
@@ -34,20 +35,23 @@ Result<Motion> InterpolateMotion(const Eigen::MatrixX3d& p, double start_time_s,
   s[0] = 0.0;
   for (Eigen::Index i = 1; i < n; ++i) {
     // Knot i starts segment i (the last knot ends the last segment).
-    s[static_cast<size_t>(i)] = i + 1 < n ? path.arc_length().Length(CurveParameter{static_cast<int>(i), 0.0})
-                                          : path.Length();
+    s[static_cast<size_t>(i)] =
+        i + 1 < n ? path.arc_length().Length(CurveParameter{static_cast<int>(i), 0.0})
+                  : path.Length();
   }
   Result<MotionGraph> graph = MotionGraph::FromFrameSamples(start_time_s, rate_hz, s);
   if (!graph.ok()) return graph.status();
   return Motion::Create(std::move(path), std::move(graph).value());
 }
 
-Result<InterpolateTakeResult> InterpolateTake(const Take& take, const InterpolateTakeOptions& options) {
+Result<InterpolateTakeResult> InterpolateTake(const Take& take,
+                                              const InterpolateTakeOptions& options) {
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
   const double rate = options.rate_hz > 0.0 ? options.rate_hz : take.frame_rate_hz;
   if (!(rate >= kMinOutputRateHz && rate <= kMaxFrameRateHz)) {
-    return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(rate) + " Hz is outside [" +
+    return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(rate) +
+                                                   " Hz is outside [" +
                                                    internal::NumberText(kMinOutputRateHz) + ", " +
                                                    internal::NumberText(kMaxFrameRateHz) + "] Hz");
   }
@@ -73,8 +77,8 @@ Result<InterpolateTakeResult> InterpolateTake(const Take& take, const Interpolat
   out.first_frame = static_cast<int64_t>(std::llround(grid.first_time_s * rate));
 
   for (const Track& track : take.tracks) {
-    if (!options.markers.empty() &&
-        std::find(options.markers.begin(), options.markers.end(), track.name) == options.markers.end()) {
+    if (!options.markers.empty() && std::find(options.markers.begin(), options.markers.end(),
+                                              track.name) == options.markers.end()) {
       continue;
     }
     Track resampled;
@@ -92,16 +96,18 @@ Result<InterpolateTakeResult> InterpolateTake(const Take& take, const Interpolat
         continue;
       }
       Result<Motion> motion =
-          InterpolateMotion(track.positions_mm.middleRows(range.first, range.size()), t0, take.frame_rate_hz,
-                            options.arc_length);
+          InterpolateMotion(track.positions_mm.middleRows(range.first, range.size()), t0,
+                            take.frame_rate_hz, options.arc_length);
       if (!motion.ok()) {
         return Status(motion.status().code(), "marker '" + track.name + "', frames " +
-                                                  std::to_string(take.first_frame + range.first) + "-" +
-                                                  std::to_string(take.first_frame + range.last) + ": " +
-                                                  motion.status().message());
+                                                  std::to_string(take.first_frame + range.first) +
+                                                  "-" +
+                                                  std::to_string(take.first_frame + range.last) +
+                                                  ": " + motion.status().message());
       }
       segments += motion->path().curve().SegmentCount();
-      resampled.positions_mm.middleRows(row, frames.count) = Resample(*motion, frames, options.resample);
+      resampled.positions_mm.middleRows(row, frames.count) =
+          Resample(*motion, frames, options.resample);
     }
     out.tracks.push_back(std::move(resampled));
     result.runs.push_back(runs);

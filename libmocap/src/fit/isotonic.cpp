@@ -15,7 +15,8 @@ std::vector<double> IsotonicRegression(const std::vector<double>& y) {
     count.push_back(1);
     while (mean.size() > 1 && mean[mean.size() - 2] > mean.back()) {
       const std::size_t n = count.back() + count[count.size() - 2];
-      const double m = (mean.back() * count.back() + mean[mean.size() - 2] * count[count.size() - 2]) / n;
+      const double m =
+          (mean.back() * count.back() + mean[mean.size() - 2] * count[count.size() - 2]) / n;
       mean.pop_back();
       count.pop_back();
       mean.back() = m;

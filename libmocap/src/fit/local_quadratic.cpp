@@ -1,9 +1,8 @@
 #include "fit/local_quadratic.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Dense>
 
 namespace mocap::internal {
 
@@ -19,13 +18,14 @@ std::vector<double> QuadraticCenterWeights(int w, bool leave_out_center) {
   std::vector<double> weights(static_cast<size_t>(2 * w + 1), 0.0);
   for (int k = -w; k <= w; ++k) {
     if (leave_out_center && k == 0) continue;
-    weights[static_cast<size_t>(k + w)] = row.dot(Eigen::Vector3d(1.0, k, static_cast<double>(k) * k));
+    weights[static_cast<size_t>(k + w)] =
+        row.dot(Eigen::Vector3d(1.0, k, static_cast<double>(k) * k));
   }
   return weights;
 }
 
-std::vector<double> SmoothQuadratic(const std::vector<double>& times, const std::vector<double>& s, int w,
-                                    double step) {
+std::vector<double> SmoothQuadratic(const std::vector<double>& times, const std::vector<double>& s,
+                                    int w, double step) {
   const size_t m = s.size();
   std::vector<double> smooth(s);
   if (w <= 0 || m < 3) return smooth;
@@ -42,7 +42,8 @@ std::vector<double> SmoothQuadratic(const std::vector<double>& times, const std:
   for (size_t k = 0; k < m; ++k) {
     const size_t lo = k >= static_cast<size_t>(w) ? k - static_cast<size_t>(w) : 0;
     const size_t hi = std::min(m - 1, k + static_cast<size_t>(w));
-    if (hi - lo == static_cast<size_t>(2 * w) && std::abs(times[hi] - times[lo] - 2 * w * step) < 1e-6 * step) {
+    if (hi - lo == static_cast<size_t>(2 * w) &&
+        std::abs(times[hi] - times[lo] - 2 * w * step) < 1e-6 * step) {
       if (run == 0 || run == 1024) {
         base = s[k];
         t0 = t1 = t2 = 0;
@@ -55,7 +56,8 @@ std::vector<double> SmoothQuadratic(const std::vector<double>& times, const std:
         // Re-centre on k, then drop the value at k - w - 1 and take in the one at k + w.
         t2 = t2 - 2 * t1 + t0;
         t1 = t1 - t0;
-        const double out = s[k - static_cast<size_t>(w) - 1] - base, in = s[k + static_cast<size_t>(w)] - base;
+        const double out = s[k - static_cast<size_t>(w) - 1] - base,
+                     in = s[k + static_cast<size_t>(w)] - base;
         t0 += in - out;
         t1 += w * in + (w + 1) * out;
         t2 += static_cast<double>(w) * w * in - static_cast<double>(w + 1) * (w + 1) * out;

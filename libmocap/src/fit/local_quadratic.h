@@ -17,7 +17,7 @@ std::vector<double> QuadraticCenterWeights(int w, bool leave_out_center);
 // the values within w places of it (fewer at the ends). Where the w places on both sides
 // are `step_s` apart (no gap), in O(1) per value from running sums (see the source);
 // elsewhere by a solve. `times_s` increasing, one per value.
-std::vector<double> SmoothQuadratic(const std::vector<double>& times_s, const std::vector<double>& values, int w,
-                                    double step_s);
+std::vector<double> SmoothQuadratic(const std::vector<double>& times_s,
+                                    const std::vector<double>& values, int w, double step_s);
 
 }  // namespace mocap::internal

@@ -22,7 +22,8 @@ NoiseEstimate EstimateNoise(const Eigen::MatrixX3d& p) {
   NoiseEstimate e;
   std::vector<double> d2[3];
   // Long tracks: every stride-th position, so that at most kMaxDifferences enter.
-  const Eigen::Index stride = std::max<Eigen::Index>(1, (p.rows() + kMaxDifferences - 1) / kMaxDifferences);
+  const Eigen::Index stride =
+      std::max<Eigen::Index>(1, (p.rows() + kMaxDifferences - 1) / kMaxDifferences);
   for (auto& d : d2) d.reserve(static_cast<size_t>(p.rows() / stride + 1));
   for (Eigen::Index i = 1; i + 1 < p.rows(); i += stride) {
     if (!p.row(i - 1).allFinite() || !p.row(i).allFinite() || !p.row(i + 1).allFinite()) continue;

@@ -36,7 +36,8 @@ double BoxDistance2(const Bezier3& b, const Eigen::Vector3d& p) {
 }
 
 double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::MatrixX3d& samples,
-                        const std::vector<int>& segment_of, std::vector<double>* t, std::vector<double>* distance) {
+                        const std::vector<int>& segment_of, std::vector<double>* t,
+                        std::vector<double>* distance) {
   const int count = static_cast<int>(segments.size());
   std::vector<PowerCubic> power;
   power.reserve(segments.size());
@@ -67,9 +68,12 @@ double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::Matri
   return max;
 }
 
-std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power, const std::vector<Bezier3>& segments,
-                                        const Eigen::MatrixX3d& samples, const std::vector<int>& segment_of,
-                                        const std::vector<double>& t, double slack_mm, std::vector<double>* bound) {
+std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power,
+                                        const std::vector<Bezier3>& segments,
+                                        const Eigen::MatrixX3d& samples,
+                                        const std::vector<int>& segment_of,
+                                        const std::vector<double>& t, double slack_mm,
+                                        std::vector<double>* bound) {
   const size_t n = segment_of.size();
   std::vector<double> ratio(n > 0 ? n - 1 : 0, 0.0);
   if (bound != nullptr) bound->assign(ratio.size(), 0.0);
@@ -83,10 +87,13 @@ std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power, co
     if (a == b) {
       length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], t[i + 1]);
     } else {
-      length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], 1.0) + PieceLengthBound(power[static_cast<size_t>(b)], 0.0, t[i + 1]);
+      length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], 1.0) +
+               PieceLengthBound(power[static_cast<size_t>(b)], 0.0, t[i + 1]);
       for (int k = a + 1; k < b; ++k) length += polygon(k);
     }
-    const double chord = (samples.row(static_cast<Eigen::Index>(i + 1)) - samples.row(static_cast<Eigen::Index>(i))).norm();
+    const double chord =
+        (samples.row(static_cast<Eigen::Index>(i + 1)) - samples.row(static_cast<Eigen::Index>(i)))
+            .norm();
     ratio[i] = length / (chord + slack_mm);
     if (bound != nullptr) (*bound)[i] = length;
   }

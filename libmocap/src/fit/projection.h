@@ -6,21 +6,29 @@
 // plus the tolerance (a longer stretch is a loop or a hairpin the samples do not show).
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/curve/bezier.h"
 
 namespace mocap::internal {
 
 // The cubic Bernstein basis.
-inline double B0(double u) { const double s = 1 - u; return s * s * s; }
-inline double B1(double u) { const double s = 1 - u; return 3 * u * s * s; }
-inline double B2(double u) { const double s = 1 - u; return 3 * u * u * s; }
+inline double B0(double u) {
+  const double s = 1 - u;
+  return s * s * s;
+}
+inline double B1(double u) {
+  const double s = 1 - u;
+  return 3 * u * s * s;
+}
+inline double B2(double u) {
+  const double s = 1 - u;
+  return 3 * u * u * s;
+}
 inline double B3(double u) { return u * u * u; }
 
 // A cubic in power form, c0 + c1 u + c2 u^2 + c3 u^3: the cheapest to evaluate with its
@@ -53,8 +61,10 @@ inline double PieceLengthBound(const PowerCubic& b, double u0, double u1) {
 // parameters (segment_of, t) of the two, over their chord plus `slack_mm` (the tolerance:
 // see SegmentPathOptions::max_arc_ratio). `bound` (if given) gets the lengths. Samples on
 // segments further apart count the polygons of the segments between.
-std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power, const std::vector<Bezier3>& segments,
-                                        const Eigen::MatrixX3d& samples, const std::vector<int>& segment_of,
+std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power,
+                                        const std::vector<Bezier3>& segments,
+                                        const Eigen::MatrixX3d& samples,
+                                        const std::vector<int>& segment_of,
                                         const std::vector<double>& t, double slack_mm,
                                         std::vector<double>* bound = nullptr);
 
@@ -70,7 +80,8 @@ inline double NewtonStep(const PowerCubic& b, const Eigen::Vector3d& p, double u
 
 // Newton towards the closest point from u, accepting only steps that get closer;
 // `distance2` (if given) gets the squared distance there.
-double Project(const PowerCubic& b, const Eigen::Vector3d& p, double u, double* distance2 = nullptr);
+double Project(const PowerCubic& b, const Eigen::Vector3d& p, double u,
+               double* distance2 = nullptr);
 
 // Squared distance from p to the axis-aligned box around the control points (which holds
 // the whole segment).
@@ -82,6 +93,7 @@ double BoxDistance2(const Bezier3& b, const Eigen::Vector3d& p);
 // close to itself), and `distance[i]` the true distance to the path (its own segment or a
 // neighbour, whichever is closer). Returns the largest distance.
 double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::MatrixX3d& samples,
-                        const std::vector<int>& segment_of, std::vector<double>* t, std::vector<double>* distance);
+                        const std::vector<int>& segment_of, std::vector<double>* t,
+                        std::vector<double>* distance);
 
 }  // namespace mocap::internal

@@ -1,12 +1,12 @@
 #include "mocap/fit/refine_path.h"
 
+#include <ceres/ceres.h>
+#include <ceres/sphere_manifold.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <memory>
-
-#include <Eigen/Eigenvalues>
-#include <ceres/ceres.h>
-#include <ceres/sphere_manifold.h>
 
 #include "fit/projection.h"
 
@@ -105,10 +105,10 @@ class LengthPrior final : public ceres::SizedCostFunction<1, 1> {
 
 // The path in the refinement's parameters.
 struct PathParameters {
-  std::vector<Vec> joints;        // K + 1
-  std::vector<Vec> directions;    // unit; shared at smooth joints, two at corners
+  std::vector<Vec> joints;           // K + 1
+  std::vector<Vec> directions;       // unit; shared at smooth joints, two at corners
   std::vector<int> out_dir, in_dir;  // per segment: direction leaving P_k, entering P_{k+1}
-  std::vector<double> a, c;       // per segment: tangent lengths
+  std::vector<double> a, c;          // per segment: tangent lengths
 
   Bezier3 Segment(size_t k) const {
     const Vec& p0 = joints[k];
@@ -174,12 +174,14 @@ double Huber(double d, double delta) { return d <= delta ? d * d : 2 * delta * d
 
 }  // namespace
 
-Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vector<double>& weights, double sigma_mm,
-                                double tolerance_mm, const RefinePathOptions& options, PathSegmentation* seg) {
+Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vector<double>& weights,
+                                double sigma_mm, double tolerance_mm,
+                                const RefinePathOptions& options, PathSegmentation* seg) {
   const size_t n = static_cast<size_t>(samples.rows());
   if (seg == nullptr || seg->segment_of.size() != n || seg->t.size() != n)
     return Status(ErrorCode::kInvalidArgument, "the segmentation does not belong to these samples");
-  if (!weights.empty() && weights.size() != n) return Status(ErrorCode::kInvalidArgument, "one weight per sample is needed");
+  if (!weights.empty() && weights.size() != n)
+    return Status(ErrorCode::kInvalidArgument, "one weight per sample is needed");
   const std::vector<Bezier3> original = seg->path.segments();
   const size_t count = original.size();
   RefineReport report;
@@ -191,7 +193,8 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   auto weight_of = [&](size_t i) { return weights.empty() ? 1.0 : weights[i]; };
   auto robust_cost = [&](const std::vector<double>& distance) {
     double sum = 0;
-    for (size_t i = 0; i < n; ++i) sum += weight_of(i) * (delta > 0 ? Huber(distance[i], delta) : distance[i] * distance[i]);
+    for (size_t i = 0; i < n; ++i)
+      sum += weight_of(i) * (delta > 0 ? Huber(distance[i], delta) : distance[i] * distance[i]);
     return sum;
   };
 
@@ -204,11 +207,13 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   for (size_t k = 0; k < count; ++k) {
     double* dir_out = params.directions[static_cast<size_t>(params.out_dir[k])].data();
     double* dir_in = params.directions[static_cast<size_t>(params.in_dir[k])].data();
-    problem.AddResidualBlock(new SegmentCost(&folded[k]), nullptr, params.joints[k].data(), dir_out, &params.a[k],
-                             &params.c[k], dir_in, params.joints[k + 1].data());
+    problem.AddResidualBlock(new SegmentCost(&folded[k]), nullptr, params.joints[k].data(), dir_out,
+                             &params.a[k], &params.c[k], dir_in, params.joints[k + 1].data());
     if (options.length_prior > 0) {
-      problem.AddResidualBlock(new LengthPrior(start.a[k], options.length_prior), nullptr, &params.a[k]);
-      problem.AddResidualBlock(new LengthPrior(start.c[k], options.length_prior), nullptr, &params.c[k]);
+      problem.AddResidualBlock(new LengthPrior(start.a[k], options.length_prior), nullptr,
+                               &params.a[k]);
+      problem.AddResidualBlock(new LengthPrior(start.c[k], options.length_prior), nullptr,
+                               &params.c[k]);
     }
     // Lengths between zero and the chord (or half as much again as they were): with aligned
     // tangents, longer ones would turn back on themselves.
@@ -222,7 +227,8 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   // Corners (two directions) stay where the segmentation put them: free, a corner joint
   // could slide outwards, growing a hairpin that the samples beside it cannot see.
   for (size_t k = 1; k < count; ++k) {
-    if (params.out_dir[k] != params.in_dir[k - 1]) problem.SetParameterBlockConstant(params.joints[k].data());
+    if (params.out_dir[k] != params.in_dir[k - 1])
+      problem.SetParameterBlockConstant(params.joints[k].data());
   }
 
   ceres::Solver::Options solver_options;
@@ -287,7 +293,8 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   // is left as it was).
   const std::vector<double> segmented_ratio = [&] {
     std::vector<internal::PowerCubic> power(original.begin(), original.end());
-    return internal::BetweenSampleRatios(power, original, samples, seg->segment_of, seg->t, tolerance_mm);
+    return internal::BetweenSampleRatios(power, original, samples, seg->segment_of, seg->t,
+                                         tolerance_mm);
   }();
   for (;;) {
     std::vector<char> violates(count, 0);
@@ -295,10 +302,12 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
     if (options.max_arc_ratio > 0 && n > 1) {
       const std::vector<Bezier3> now = params.Segments();
       std::vector<internal::PowerCubic> power(now.begin(), now.end());
-      const std::vector<double> ratio = internal::BetweenSampleRatios(power, now, samples, seg->segment_of, t, tolerance_mm);
+      const std::vector<double> ratio =
+          internal::BetweenSampleRatios(power, now, samples, seg->segment_of, t, tolerance_mm);
       for (size_t i = 0; i + 1 < n; ++i) {
         if (ratio[i] <= std::max(options.max_arc_ratio, segmented_ratio[i])) continue;
-        for (size_t k : {static_cast<size_t>(seg->segment_of[i]), static_cast<size_t>(seg->segment_of[i + 1])}) {
+        for (size_t k : {static_cast<size_t>(seg->segment_of[i]),
+                         static_cast<size_t>(seg->segment_of[i + 1])}) {
           if (!reverted[k] && !violates[k]) {
             violates[k] = 1, any = true;
             ++report.loop_reverted_segments;
@@ -324,8 +333,10 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
       ++report.reverted_segments;
       params.joints[k] = start.joints[k];
       params.joints[k + 1] = start.joints[k + 1];
-      params.directions[static_cast<size_t>(params.out_dir[k])] = start.directions[static_cast<size_t>(start.out_dir[k])];
-      params.directions[static_cast<size_t>(params.in_dir[k])] = start.directions[static_cast<size_t>(start.in_dir[k])];
+      params.directions[static_cast<size_t>(params.out_dir[k])] =
+          start.directions[static_cast<size_t>(start.out_dir[k])];
+      params.directions[static_cast<size_t>(params.in_dir[k])] =
+          start.directions[static_cast<size_t>(start.in_dir[k])];
       params.a[k] = start.a[k];
       params.c[k] = start.c[k];
       for (size_t i = first_sample[k]; i < first_sample[k + 1]; ++i) t[i] = seg->t[i];
@@ -342,7 +353,8 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   if (n > 1) {
     const std::vector<Bezier3>& now = seg->path.segments();
     std::vector<internal::PowerCubic> power(now.begin(), now.end());
-    const std::vector<double> ratio = internal::BetweenSampleRatios(power, now, samples, seg->segment_of, seg->t, tolerance_mm);
+    const std::vector<double> ratio =
+        internal::BetweenSampleRatios(power, now, samples, seg->segment_of, seg->t, tolerance_mm);
     seg->max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
   }
   return report;

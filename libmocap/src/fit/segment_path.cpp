@@ -1,9 +1,8 @@
 #include "mocap/fit/segment_path.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Dense>
 
 #include "fit/local_quadratic.h"
 #include "fit/projection.h"
@@ -21,7 +20,11 @@ using internal::B3;
 class Segmenter {
  public:
   Segmenter(const Eigen::MatrixX3d& p, const std::vector<double>& t, const SegmentPathOptions& o)
-      : p_(p), t_(t), o_(o), n_(static_cast<int>(p.rows())), tol2_(o.tolerance_mm * o.tolerance_mm) {
+      : p_(p),
+        t_(t),
+        o_(o),
+        n_(static_cast<int>(p.rows())),
+        tol2_(o.tolerance_mm * o.tolerance_mm) {
     // The local fits on evenly spaced windows: fixed weights for the value, and the slope
     // sum k y_k / S2 per sample step (S2 the sum of k^2; odd and even parts decouple).
     const int w = o_.anchor_half_window;
@@ -35,8 +38,10 @@ class Segmenter {
     for (int i = 0; i < n_; ++i) {
       pts_[static_cast<size_t>(i)] = p_.row(i).transpose();
       if (i == 0) continue;
-      const double step = o_.time_parameters ? t_[static_cast<size_t>(i)] - t_[static_cast<size_t>(i - 1)]
-                                             : (pts_[static_cast<size_t>(i)] - pts_[static_cast<size_t>(i - 1)]).norm();
+      const double step =
+          o_.time_parameters
+              ? t_[static_cast<size_t>(i)] - t_[static_cast<size_t>(i - 1)]
+              : (pts_[static_cast<size_t>(i)] - pts_[static_cast<size_t>(i - 1)]).norm();
       cumulative_[static_cast<size_t>(i)] = cumulative_[static_cast<size_t>(i - 1)] + step;
     }
     anchors_.resize(static_cast<size_t>(n_));
@@ -69,7 +74,8 @@ class Segmenter {
         Vec in = start;
         for (int c = 0; c < chunks; ++c) {
           const int a = first + static_cast<int>(static_cast<long>(last - first) * c / chunks);
-          const int b = first + static_cast<int>(static_cast<long>(last - first) * (c + 1) / chunks);
+          const int b =
+              first + static_cast<int>(static_cast<long>(last - first) * (c + 1) / chunks);
           const Vec out = b == last ? end : Vec(-Direction(b, 0, n_ - 1, +1));
           FitCubic(a, b, in, out);
           in = -out;
@@ -91,9 +97,11 @@ class Segmenter {
         out.t[static_cast<size_t>(i)] = u[static_cast<size_t>(i - s.first)];
       }
     }
-    out.max_error_mm = internal::MeasureDistances(beziers, p_, out.segment_of, &out.t, &out.distance_mm);
+    out.max_error_mm =
+        internal::MeasureDistances(beziers, p_, out.segment_of, &out.t, &out.distance_mm);
     std::vector<internal::PowerCubic> power(beziers.begin(), beziers.end());
-    const std::vector<double> ratios = internal::BetweenSampleRatios(power, beziers, p_, out.segment_of, out.t, o_.tolerance_mm);
+    const std::vector<double> ratios =
+        internal::BetweenSampleRatios(power, beziers, p_, out.segment_of, out.t, o_.tolerance_mm);
     out.max_arc_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
     out.repaired_segments = repaired_;
     out.path = PiecewiseBezier3(std::move(beziers));
@@ -104,7 +112,7 @@ class Segmenter {
   struct Span {
     int first, last;
     Bezier3 bezier;
-    std::vector<double> u;  // final local parameters of samples first..last
+    std::vector<double> u;        // final local parameters of samples first..last
     Vec tangent_in, tangent_out;  // unit tangents used at the ends (out points backwards)
   };
   struct Local {
@@ -119,7 +127,8 @@ class Segmenter {
     if (w == 0 || b - a < 2) {
       const int k = std::min(j + 1, hi), m = std::max(j - 1, lo);
       const double dt = k > m ? t_[static_cast<size_t>(k)] - t_[static_cast<size_t>(m)] : 1.0;
-      return {p_.row(j).transpose(), k > m ? Vec((p_.row(k) - p_.row(m)).transpose() / dt) : Vec::Zero()};
+      return {p_.row(j).transpose(),
+              k > m ? Vec((p_.row(k) - p_.row(m)).transpose() / dt) : Vec::Zero()};
     }
     if (b - a == 2 * w && Uniform(a, b)) {
       // A full window of evenly spaced samples: fixed weights (Savitzky-Golay), the same
@@ -150,7 +159,9 @@ class Segmenter {
   bool Uniform(int a, int b) const {
     const double step = (t_[static_cast<size_t>(b)] - t_[static_cast<size_t>(a)]) / (b - a);
     for (int i = a; i < b; ++i) {
-      if (std::abs(t_[static_cast<size_t>(i + 1)] - t_[static_cast<size_t>(i)] - step) > 1e-6 * step) return false;
+      if (std::abs(t_[static_cast<size_t>(i + 1)] - t_[static_cast<size_t>(i)] - step) >
+          1e-6 * step)
+        return false;
     }
     return true;
   }
@@ -204,7 +215,8 @@ class Segmenter {
       const int start = j;
       while (j + 2 < n_ && TurnCosine(j + 1) < o_.corner_cosine) ++j;
       const int middle = (start + j) / 2;
-      if (middle > 1 && middle < n_ - 2 && (corners.empty() || middle - corners.back() > 2)) corners.push_back(middle);
+      if (middle > 1 && middle < n_ - 2 && (corners.empty() || middle - corners.back() > 2))
+        corners.push_back(middle);
     }
     return corners;
   }
@@ -215,10 +227,12 @@ class Segmenter {
     const double base = cumulative_[static_cast<size_t>(first)];
     const double total = cumulative_[static_cast<size_t>(last)] - base;
     if (total > 0) {
-      for (int i = first + 1; i <= last; ++i) u[static_cast<size_t>(i - first)] = (cumulative_[static_cast<size_t>(i)] - base) / total;
+      for (int i = first + 1; i <= last; ++i)
+        u[static_cast<size_t>(i - first)] = (cumulative_[static_cast<size_t>(i)] - base) / total;
       u.back() = 1.0;
     } else {
-      for (size_t i = 0; i < u.size(); ++i) u[i] = static_cast<double>(i) / static_cast<double>(u.size() - 1);
+      for (size_t i = 0; i < u.size(); ++i)
+        u[i] = static_cast<double>(i) / static_cast<double>(u.size() - 1);
     }
     return u;
   }
@@ -269,20 +283,24 @@ class Segmenter {
 
   // Largest squared distance at the assigned parameters, and where; `mean` gets the mean
   // squared distance.
-  double MaxError(int first, int last, const Bezier3& bezier, const std::vector<double>& u, int* worst,
-                  double* mean = nullptr) const {
+  double MaxError(int first, int last, const Bezier3& bezier, const std::vector<double>& u,
+                  int* worst, double* mean = nullptr) const {
     const internal::PowerCubic b(bezier);
     double max = 0, sum = 0;
     *worst = (first + last) / 2;
     for (int i = first + 1; i < last; ++i) {
-      const double e = (b.Evaluate(u[static_cast<size_t>(i - first)]) - pts_[static_cast<size_t>(i)]).squaredNorm();
+      const double e =
+          (b.Evaluate(u[static_cast<size_t>(i - first)]) - pts_[static_cast<size_t>(i)])
+              .squaredNorm();
       sum += e;
       if (e > max) max = e, *worst = i;
     }
     if (mean != nullptr) *mean = last - first > 1 ? sum / (last - first - 1) : 0.0;
     // The ends are anchors, not samples: they count too.
     for (int i : {first, last}) {
-      const double e = (b.Evaluate(u[static_cast<size_t>(i - first)]) - pts_[static_cast<size_t>(i)]).squaredNorm();
+      const double e =
+          (b.Evaluate(u[static_cast<size_t>(i - first)]) - pts_[static_cast<size_t>(i)])
+              .squaredNorm();
       if (e > max) max = e;
     }
     return max;
@@ -294,8 +312,10 @@ class Segmenter {
     std::vector<double> u = Parameters(first, last, {});
     Bezier3 b = Generate(first, last, u, a0, a3, t1, t2);
     double err = MaxError(first, last, b, u, worst);
-    for (int iter = 0; err > tol2_ && err < tol2_ * o_.reparameterize_below * o_.reparameterize_below &&
-                       iter < o_.max_reparameterizations; ++iter) {
+    for (int iter = 0;
+         err > tol2_ && err < tol2_ * o_.reparameterize_below * o_.reparameterize_below &&
+         iter < o_.max_reparameterizations;
+         ++iter) {
       const internal::PowerCubic power(b);
       for (int i = first; i <= last; ++i) {
         double& ui = u[static_cast<size_t>(i - first)];
@@ -312,7 +332,8 @@ class Segmenter {
       const double m = last - first - 1;
       // Across the path two axes of noise remain; on a near-stationary stretch all three.
       const double axes = (b.b[3] - b.b[0]).norm() > 20.0 * o_.noise_sigma_mm ? 2.0 : 3.0;
-      const double limit = axes * o_.noise_sigma_mm * o_.noise_sigma_mm * (1.0 + 2.5 / std::sqrt(m));
+      const double limit =
+          axes * o_.noise_sigma_mm * o_.noise_sigma_mm * (1.0 + 2.5 / std::sqrt(m));
       if (mean > limit) return false;
     }
     return KeepsArcRule(first, last, b, u, worst);
@@ -320,14 +341,16 @@ class Segmenter {
 
   // The guarantee between samples (SegmentPathOptions::max_arc_ratio) at the assigned
   // parameters; where it fails, `worst` gets an inner sample of the worst interval.
-  bool KeepsArcRule(int first, int last, const Bezier3& bezier, const std::vector<double>& u, int* worst) const {
+  bool KeepsArcRule(int first, int last, const Bezier3& bezier, const std::vector<double>& u,
+                    int* worst) const {
     if (!(o_.max_arc_ratio > 0)) return true;
     const internal::PowerCubic b(bezier);
     double excess = 1.0;
     int at = -1;
     for (int i = first; i < last; ++i) {
       const double chord = (pts_[static_cast<size_t>(i + 1)] - pts_[static_cast<size_t>(i)]).norm();
-      const double length = internal::PieceLengthBound(b, u[static_cast<size_t>(i - first)], u[static_cast<size_t>(i + 1 - first)]);
+      const double length = internal::PieceLengthBound(b, u[static_cast<size_t>(i - first)],
+                                                       u[static_cast<size_t>(i + 1 - first)]);
       const double r = length / (o_.max_arc_ratio * (chord + o_.tolerance_mm));
       if (r > excess) excess = r, at = i;
     }
@@ -347,7 +370,8 @@ class Segmenter {
         double d = (a3 - a0).norm() / 3.0;
         span = Span{first, last, Bezier3{{a0, a0 + d * t1, a3 + d * t2, a3}}, {0.0, 1.0}, t1, t2};
         bool shortened = false;
-        for (int halving = 0; halving < 6 && !KeepsArcRule(first, last, span.bezier, span.u, &worst); ++halving) {
+        for (int halving = 0;
+             halving < 6 && !KeepsArcRule(first, last, span.bezier, span.u, &worst); ++halving) {
           d = halving == 5 ? 0.0 : d / 2.0;
           span.bezier.b[1] = a0 + d * t1;
           span.bezier.b[2] = a3 + d * t2;
@@ -382,7 +406,8 @@ class Segmenter {
         Span joined;
         int worst = 0;
         if (s.last - out.back().first <= 2 * kChunk &&
-            TryFit(out.back().first, s.last, out.back().tangent_in, s.tangent_out, &joined, &worst)) {
+            TryFit(out.back().first, s.last, out.back().tangent_in, s.tangent_out, &joined,
+                   &worst)) {
           out.back() = std::move(joined);
           continue;
         }
@@ -401,7 +426,7 @@ class Segmenter {
   const SegmentPathOptions& o_;
   const int n_;
   const double tol2_;
-  std::vector<Vec> pts_;             // the samples, contiguous
+  std::vector<Vec> pts_;            // the samples, contiguous
   std::vector<double> cumulative_;  // chord length (or time) from the first sample
   std::vector<Vec> anchors_;
   std::vector<double> center_weights_;  // see the constructor
@@ -412,15 +437,20 @@ class Segmenter {
 
 }  // namespace
 
-Result<PathSegmentation> SegmentPath(const Eigen::MatrixX3d& samples, const std::vector<double>& times,
+Result<PathSegmentation> SegmentPath(const Eigen::MatrixX3d& samples,
+                                     const std::vector<double>& times,
                                      const SegmentPathOptions& options) {
-  if (samples.rows() < 2) return Status(ErrorCode::kInvalidArgument, "a path needs at least two samples");
+  if (samples.rows() < 2)
+    return Status(ErrorCode::kInvalidArgument, "a path needs at least two samples");
   if (static_cast<Eigen::Index>(times.size()) != samples.rows())
     return Status(ErrorCode::kInvalidArgument, "one time per sample is needed");
-  if (!samples.allFinite()) return Status(ErrorCode::kInvalidArgument, "samples must be finite (gaps removed)");
-  if (!(options.tolerance_mm > 0)) return Status(ErrorCode::kInvalidArgument, "tolerance_mm must be positive");
+  if (!samples.allFinite())
+    return Status(ErrorCode::kInvalidArgument, "samples must be finite (gaps removed)");
+  if (!(options.tolerance_mm > 0))
+    return Status(ErrorCode::kInvalidArgument, "tolerance_mm must be positive");
   for (size_t i = 1; i < times.size(); ++i) {
-    if (!(times[i] > times[i - 1])) return Status(ErrorCode::kInvalidArgument, "sample times must increase");
+    if (!(times[i] > times[i - 1]))
+      return Status(ErrorCode::kInvalidArgument, "sample times must increase");
   }
   return Segmenter(samples, times, options).Run();
 }

@@ -23,13 +23,15 @@ inline void AppendShortest(std::string* out, double value) {
 // never the 309 digits std::to_string gives DBL_MAX.
 inline std::string NumberText(double value) {
   char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 6);
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 6);
   return std::string(buffer, result.ptr);
 }
 
 inline std::string_view TrimSpaces(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -45,7 +47,8 @@ inline std::optional<double> ParseFiniteDouble(std::string_view s) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   double value = 0.0;
   const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (result.ec != std::errc() || result.ptr != s.data() + s.size() || s.empty()) return std::nullopt;
+  if (result.ec != std::errc() || result.ptr != s.data() + s.size() || s.empty())
+    return std::nullopt;
   if (!(value - value == 0.0)) return std::nullopt;  // inf
   return value;
 }
@@ -63,7 +66,8 @@ inline std::optional<double> ParseFiniteDouble(std::string_view s) {
 inline int LastDigitExponentSlow(std::string_view s);
 
 inline int LastDigitExponent(std::string_view s, const char* text) {
-  constexpr uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull, kLow = 0x7F7F7F7F7F7F7F7Full;
+  constexpr uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull,
+                     kLow = 0x7F7F7F7F7F7F7F7Full;
   const char* const end = s.data() + s.size();
   if (end - text < 8) return LastDigitExponentSlow(s);
   uint64_t w;
@@ -79,7 +83,7 @@ inline int LastDigitExponent(std::string_view s, const char* text) {
   const char* point = end - 8 + last;
   if (*point != '.' || point < s.data()) return LastDigitExponentSlow(s);  // exponent, integer
   const uint64_t not_zero = (((x & kLow) + kLow) | x) & kHigh;  // the point's byte is set
-  const int padding = __builtin_clzll(not_zero) / 8;              // '0's at the end
+  const int padding = __builtin_clzll(not_zero) / 8;            // '0's at the end
   return -(7 - last - padding);
 }
 
@@ -117,7 +121,9 @@ inline int LastDigitExponentSlow(std::string_view s) {
 // The exponent is held to [-300, 300] so that the result stays finite and non-zero; up to
 // 22 in magnitude the power is exact, so the step is correctly rounded (0.001 m is 1 mm).
 inline double DigitStepMm(int exponent, double unit_mm) {
-  const int k = exponent < -300 ? 300 : exponent > 300 ? 300 : (exponent < 0 ? -exponent : exponent);
+  const int k = exponent < -300  ? 300
+                : exponent > 300 ? 300
+                                 : (exponent < 0 ? -exponent : exponent);
   double p = 1.0;
   for (int i = 0; i < k; ++i) p *= 10.0;
   return exponent < 0 ? unit_mm / p : unit_mm * p;
@@ -133,7 +139,9 @@ struct DigitStep {
     if (e < exponent) exponent = e;
   }
   // In mm, for numbers in units of `unit_mm`; 0 when no number was seen.
-  double Mm(double unit_mm) const { return exponent == kNone ? 0.0 : DigitStepMm(exponent, unit_mm); }
+  double Mm(double unit_mm) const {
+    return exponent == kNone ? 0.0 : DigitStepMm(exponent, unit_mm);
+  }
 };
 
 }  // namespace mocap::internal

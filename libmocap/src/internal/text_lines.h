@@ -39,12 +39,14 @@ class TextLines {
 };
 
 // The fields of a line, each trimmed of spaces (or not, for labels that keep theirs).
-inline std::vector<std::string_view> SplitTrimmed(std::string_view line, char delimiter, bool trim = true) {
+inline std::vector<std::string_view> SplitTrimmed(std::string_view line, char delimiter,
+                                                  bool trim = true) {
   std::vector<std::string_view> fields;
   size_t start = 0;
   while (true) {
     const size_t at = line.find(delimiter, start);
-    std::string_view f = line.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start);
+    std::string_view f =
+        line.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start);
     if (!f.empty() && f.back() == '\r') f.remove_suffix(1);
     fields.push_back(trim ? TrimSpaces(f) : f);
     if (at == std::string_view::npos) break;
@@ -57,8 +59,9 @@ inline std::vector<std::string_view> SplitTrimmed(std::string_view line, char de
 // NaN fields make the whole sample a gap (all three NaN). A field that is not a number
 // gives the message for it ("field 7 (LASI Y): expected ..."), to be prefixed with the place.
 // Each number's printed step goes into `step`; the fields lie in a text starting at `text`.
-inline std::optional<std::string> ParseMarkerFields(const std::vector<std::string_view>& fields, size_t first,
-                                                    double to_mm, const std::string& label, double xyz[3],
+inline std::optional<std::string> ParseMarkerFields(const std::vector<std::string_view>& fields,
+                                                    size_t first, double to_mm,
+                                                    const std::string& label, double xyz[3],
                                                     DigitStep* step, const char* text) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   bool gap = false;

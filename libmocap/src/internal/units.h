@@ -9,7 +9,8 @@ namespace mocap::internal {
 
 // mm per unit for "mm", "cm", "dm", "m" and "in" (any case); 1 with *known = false otherwise.
 inline double LengthUnitToMm(std::string unit, bool* known) {
-  std::transform(unit.begin(), unit.end(), unit.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(unit.begin(), unit.end(), unit.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   *known = true;
   if (unit == "mm") return 1.0;
   if (unit == "cm") return 10.0;

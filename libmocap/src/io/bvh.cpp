@@ -56,12 +56,18 @@ std::optional<BvhChannel> ChannelFromName(std::string_view w) {
 
 const char* ChannelName(BvhChannel c) {
   switch (c) {
-    case BvhChannel::kXposition: return "Xposition";
-    case BvhChannel::kYposition: return "Yposition";
-    case BvhChannel::kZposition: return "Zposition";
-    case BvhChannel::kXrotation: return "Xrotation";
-    case BvhChannel::kYrotation: return "Yrotation";
-    case BvhChannel::kZrotation: return "Zrotation";
+    case BvhChannel::kXposition:
+      return "Xposition";
+    case BvhChannel::kYposition:
+      return "Yposition";
+    case BvhChannel::kZposition:
+      return "Zposition";
+    case BvhChannel::kXrotation:
+      return "Xrotation";
+    case BvhChannel::kYrotation:
+      return "Yrotation";
+    case BvhChannel::kZrotation:
+      return "Zrotation";
   }
   return "";
 }
@@ -74,7 +80,8 @@ double RateFromFrameTime(double frame_time) {
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record, const Eigen::VectorXd& values) {
+std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record,
+                                               const Eigen::VectorXd& values) {
   const size_t n = record.joints.size();
   std::vector<Eigen::Matrix3d> rotation(n);
   std::vector<Eigen::Vector3d> position(n);
@@ -86,12 +93,24 @@ std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record, const Ei
       const double v = values[joint.first_channel + static_cast<Eigen::Index>(c)];
       const double radians = v * (M_PI / 180.0);
       switch (joint.channels[c]) {
-        case BvhChannel::kXposition: local.x() += v; break;
-        case BvhChannel::kYposition: local.y() += v; break;
-        case BvhChannel::kZposition: local.z() += v; break;
-        case BvhChannel::kXrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix(); break;
-        case BvhChannel::kYrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix(); break;
-        case BvhChannel::kZrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix(); break;
+        case BvhChannel::kXposition:
+          local.x() += v;
+          break;
+        case BvhChannel::kYposition:
+          local.y() += v;
+          break;
+        case BvhChannel::kZposition:
+          local.z() += v;
+          break;
+        case BvhChannel::kXrotation:
+          r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix();
+          break;
+        case BvhChannel::kYrotation:
+          r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix();
+          break;
+        case BvhChannel::kZrotation:
+          r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          break;
       }
     }
     if (joint.parent < 0) {
@@ -107,16 +126,19 @@ std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record, const Ei
   return position;
 }
 
-Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, const BvhReadOptions& options) {
+Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
+                          const BvhReadOptions& options) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
   Words words(text);
   auto error = [&](const std::string& what) {
-    return Status(ErrorCode::kParseError, source + ":" + std::to_string(words.line()) + ": " + what);
+    return Status(ErrorCode::kParseError,
+                  source + ":" + std::to_string(words.line()) + ": " + what);
   };
   auto expect = [&](std::string_view expected) -> Status {
     const std::string_view w = words.Next();
     if (w == expected) return Status::Ok();
-    return error("expected '" + std::string(expected) + "', found '" + std::string(w.empty() ? "the end of the file" : w) + "'");
+    return error("expected '" + std::string(expected) + "', found '" +
+                 std::string(w.empty() ? "the end of the file" : w) + "'");
   };
   TakeRead out;
   BvhRecord record;
@@ -131,7 +153,9 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
     for (int a = 0; a < 3; ++a) {
       const std::string_view w = words.Next();
       const std::optional<double> v = ParseFiniteDouble(w);
-      if (!v) return error("OFFSET of '" + joint->name + "': expected a number, found '" + std::string(w) + "'");
+      if (!v)
+        return error("OFFSET of '" + joint->name + "': expected a number, found '" +
+                     std::string(w) + "'");
       joint->offset[a] = *v;
       joint->offset_text.push_back(std::string(w));
     }
@@ -160,7 +184,8 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
       joint.name = record.joints[static_cast<size_t>(joint.parent)].name + "_End";
     } else {
       const std::string_view name = words.Next();
-      if (name.empty() || name == "{") return error("expected a joint name after " + std::string(w));
+      if (name.empty() || name == "{")
+        return error("expected a joint name after " + std::string(w));
       joint.name = std::string(name);
     }
     if (Status s = expect("{"); !s.ok()) return s;
@@ -170,12 +195,15 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
       const std::string_view count_word = words.Next();
       const std::optional<double> count = ParseFiniteDouble(count_word);
       if (!count || *count < 0 || *count > 6 || *count != std::floor(*count)) {
-        return error("CHANNELS of '" + joint.name + "': expected a count from 0 to 6, found '" + std::string(count_word) + "'");
+        return error("CHANNELS of '" + joint.name + "': expected a count from 0 to 6, found '" +
+                     std::string(count_word) + "'");
       }
       for (int c = 0; c < static_cast<int>(*count); ++c) {
         const std::string_view cw = words.Next();
         const std::optional<BvhChannel> ch = ChannelFromName(cw);
-        if (!ch) return error("CHANNELS of '" + joint.name + "': expected Xposition ... Zrotation, found '" + std::string(cw) + "'");
+        if (!ch)
+          return error("CHANNELS of '" + joint.name +
+                       "': expected Xposition ... Zrotation, found '" + std::string(cw) + "'");
         joint.channels.push_back(*ch);
       }
     }
@@ -185,9 +213,13 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
     record.joints.push_back(std::move(joint));
     w = words.Next();
   }
-  if (!parents.empty()) return error("'" + std::string(w) + "': joint '" + record.joints[static_cast<size_t>(parents.back())].name + "' is not closed");
+  if (!parents.empty())
+    return error("'" + std::string(w) + "': joint '" +
+                 record.joints[static_cast<size_t>(parents.back())].name + "' is not closed");
   if (record.joints.empty()) return error("expected a ROOT joint");
-  if (w != "MOTION") return error("expected 'MOTION', found '" + std::string(w.empty() ? "the end of the file" : w) + "'");
+  if (w != "MOTION")
+    return error("expected 'MOTION', found '" + std::string(w.empty() ? "the end of the file" : w) +
+                 "'");
   if (Status s = expect("Frames:"); !s.ok()) return s;
   const std::string_view frames_word = words.Next();
   const std::optional<double> declared = ParseFiniteDouble(frames_word);
@@ -199,7 +231,9 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
   if (Status s = expect("Time:"); !s.ok()) return s;
   const std::string_view time_word = words.Next();
   const std::optional<double> frame_time = ParseFiniteDouble(time_word);
-  if (!frame_time || *frame_time <= 0) return error("expected a positive frame time after 'Frame Time:', found '" + std::string(time_word) + "'");
+  if (!frame_time || *frame_time <= 0)
+    return error("expected a positive frame time after 'Frame Time:', found '" +
+                 std::string(time_word) + "'");
   if (!internal::IsSaneFrameRate(RateFromFrameTime(*frame_time))) {
     return error("'Frame Time: " + std::string(time_word) + "' s is " +
                  Readable(1.0 / *frame_time) + " Hz; expected a frame rate in " +
@@ -224,15 +258,17 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
     ++line_no;
     if (tokens.empty()) continue;
     if (static_cast<int>(tokens.size()) != record.channel_count) {
-      return Status(ErrorCode::kParseError, source + ":" + std::to_string(this_line) + ": expected " +
-                                                std::to_string(record.channel_count) + " channel values, found " +
-                                                std::to_string(tokens.size()));
+      return Status(ErrorCode::kParseError,
+                    source + ":" + std::to_string(this_line) + ": expected " +
+                        std::to_string(record.channel_count) + " channel values, found " +
+                        std::to_string(tokens.size()));
     }
     for (size_t c = 0; c < tokens.size(); ++c) {
       const std::optional<double> v = ParseFiniteDouble(tokens[c]);
       if (!v) {
-        return Status(ErrorCode::kParseError, source + ":" + std::to_string(this_line) + ": value " +
-                                                  std::to_string(c + 1) + ": expected a number, found '" + tokens[c] + "'");
+        return Status(ErrorCode::kParseError, source + ":" + std::to_string(this_line) +
+                                                  ": value " + std::to_string(c + 1) +
+                                                  ": expected a number, found '" + tokens[c] + "'");
       }
       values.push_back(*v);
     }
@@ -243,8 +279,9 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
     out.warnings.push_back(source + ": 'Frames: " + Readable(*declared) + "' but the file holds " +
                            std::to_string(frames) + " rows; following the rows");
   }
-  record.motion = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      values.data(), frames, record.channel_count);
+  record.motion =
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          values.data(), frames, record.channel_count);
 
   Take& take = out.take;
   take.source_format = "BVH";
@@ -256,10 +293,16 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, cons
     take.tracks[j].positions_mm.resize(frames, 3);
   }
   for (int64_t f = 0; f < frames; ++f) {
-    const std::vector<Eigen::Vector3d> p = BvhJointPositions(record, record.motion.row(f).transpose());
+    const std::vector<Eigen::Vector3d> p =
+        BvhJointPositions(record, record.motion.row(f).transpose());
     for (size_t j = 0; j < p.size(); ++j) take.tracks[j].positions_mm.row(f) = p[j].transpose();
   }
-  take.properties.emplace_back("units", "BVH units of " + [&] { std::string s; AppendShortest(&s, record.unit_mm); return s; }() + " mm");
+  take.properties.emplace_back(
+      "units", "BVH units of " + [&] {
+        std::string s;
+        AppendShortest(&s, record.unit_mm);
+        return s;
+      }() + " mm");
   take.bvh = std::move(record);
   return out;
 }
@@ -319,7 +362,8 @@ Status CheckWritable(const BvhRecord& r, int64_t frames) {
 
 Result<std::string> FormatBvh(const Take& take) {
   if (!take.bvh) {
-    return Status(ErrorCode::kInvalidArgument, "a BVH file needs a skeleton: only takes read from BVH can be written as BVH");
+    return Status(ErrorCode::kInvalidArgument,
+                  "a BVH file needs a skeleton: only takes read from BVH can be written as BVH");
   }
   if (Status s = take.Validate(); !s.ok()) return s;
   // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
@@ -327,7 +371,8 @@ Result<std::string> FormatBvh(const Take& take) {
   const int64_t frames = static_cast<int64_t>(r.motion_text.size());
   if (take.FrameCount() != frames) {
     return Status(ErrorCode::kInvalidArgument, "the take has " + std::to_string(take.FrameCount()) +
-                                                   " frames but its BVH motion " + std::to_string(frames));
+                                                   " frames but its BVH motion " +
+                                                   std::to_string(frames));
   }
   if (Status s = CheckWritable(r, frames); !s.ok()) return s;
   const std::string nl = r.crlf ? "\r\n" : "\n";
@@ -356,7 +401,10 @@ Result<std::string> FormatBvh(const Take& take) {
       out += indent + "}" + nl;
       continue;
     }
-    out += indent + (joint.end_site ? std::string("End Site") : (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name) + nl;
+    out += indent +
+           (joint.end_site ? std::string("End Site")
+                           : (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name) +
+           nl;
     out += indent + "{" + nl;
     out += indent + "\tOFFSET";
     for (int a = 0; a < 3; ++a) {
@@ -395,7 +443,8 @@ Result<std::string> FormatBvh(const Take& take) {
       if (track == nullptr) continue;
       if (!track->IsValid(f)) {
         return Status(ErrorCode::kInvalidArgument, "root '" + joint.name + "' has a gap at frame " +
-                                                       std::to_string(f + 1) + "; BVH cannot store gaps");
+                                                       std::to_string(f + 1) +
+                                                       "; BVH cannot store gaps");
       }
       for (size_t c = 0; c < joint.channels.size(); ++c) {
         const int axis = static_cast<int>(joint.channels[c]);
@@ -403,7 +452,8 @@ Result<std::string> FormatBvh(const Take& take) {
         const size_t column = static_cast<size_t>(joint.first_channel) + c;
         const double written = r.motion(f, static_cast<Eigen::Index>(column));
         const double target = track->positions_mm(f, axis);
-        if ((joint.offset[axis] + written) * r.unit_mm == target) continue;  // unchanged: keep its text
+        if ((joint.offset[axis] + written) * r.unit_mm == target)
+          continue;  // unchanged: keep its text
         std::string text;
         AppendShortest(&text, target / r.unit_mm - joint.offset[axis]);
         row[column] = text;
@@ -420,7 +470,8 @@ Result<std::string> FormatBvh(const Take& take) {
 
 Status WriteBvh(const Take& take, const std::string& path) {
   Result<std::string> text = FormatBvh(take);
-  if (!text.ok()) return Status(text.status().code(), path + ": cannot write: " + text.status().message());
+  if (!text.ok())
+    return Status(text.status().code(), path + ": cannot write: " + text.status().message());
   return WriteFileAtomically(path, *text);
 }
 

@@ -11,10 +11,10 @@
 
 #include "csv_columns.h"
 #include "internal/number_text.h"
-#include "mocap/take/limits.h"
 #include "internal/text_lines.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/vicon_csv.h"
+#include "mocap/take/limits.h"
 
 namespace mocap {
 namespace {
@@ -239,24 +239,33 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     } else if (key == kPointKindKey) {
       const size_t space = value.find(' ');
       const std::optional<PointKind> kind = ParsePointKind(value.substr(0, space));
-      const std::string name(space == std::string::npos ? std::string_view() : TrimSpaces(std::string_view(value).substr(space)));
+      const std::string name(space == std::string::npos
+                                 ? std::string_view()
+                                 : TrimSpaces(std::string_view(value).substr(space)));
       if (!kind || *kind == PointKind::kMarker || name.empty()) {
-        return ParseError(source, lines.number(),
-                          "expected a kind (angle, force, moment, power, scalar, reaction or other) and "
-                          "a column name after '# point_kind:', as in '# point_kind: moment LHipMoment', "
-                          "found " + Quote(value));
+        return ParseError(
+            source, lines.number(),
+            "expected a kind (angle, force, moment, power, scalar, reaction or other) and "
+            "a column name after '# point_kind:', as in '# point_kind: moment LHipMoment', "
+            "found " +
+                Quote(value));
       }
       kind_lines.push_back({*kind, name, lines.number()});
     } else if (key == kCaptureSigmaKey) {
       // Written by a cleanup; a line that does not parse is ignored with a warning (the
       // coordinates are fine without it).
       const size_t space = value.find(' ');
-      const std::optional<double> sigma = ParseFiniteDouble(std::string_view(value).substr(0, space));
-      const std::string name(space == std::string::npos ? std::string_view() : TrimSpaces(std::string_view(value).substr(space)));
+      const std::optional<double> sigma =
+          ParseFiniteDouble(std::string_view(value).substr(0, space));
+      const std::string name(space == std::string::npos
+                                 ? std::string_view()
+                                 : TrimSpaces(std::string_view(value).substr(space)));
       if (!sigma || *sigma < 0.0 || *sigma > kMaxCaptureSigmaMm || name.empty()) {
         out.warnings.push_back(source + ":" + std::to_string(lines.number()) +
-                               ": expected a noise sigma in mm (0 to 1000) and a marker name after '# capture_sigma_mm:', as in "
-                               "'# capture_sigma_mm: 0.15 LASI', found " + Quote(value) + "; ignored");
+                               ": expected a noise sigma in mm (0 to 1000) and a marker name after "
+                               "'# capture_sigma_mm:', as in "
+                               "'# capture_sigma_mm: 0.15 LASI', found " +
+                               Quote(value) + "; ignored");
       } else {
         sigma_lines.push_back({*sigma, name, lines.number()});
       }
@@ -303,8 +312,9 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
       if (columns.markers[m].name == k.name) kinds[m] = k.kind, found = true;
     }
     if (!found) {
-      out.warnings.push_back(source + ":" + std::to_string(k.line) + ": '# point_kind:' names " + Quote(k.name) +
-                             ", which no column of the header (line " + std::to_string(header_line) + ") has");
+      out.warnings.push_back(source + ":" + std::to_string(k.line) + ": '# point_kind:' names " +
+                             Quote(k.name) + ", which no column of the header (line " +
+                             std::to_string(header_line) + ") has");
     }
   }
   // The n-th line naming a marker is the n-th marker column of that name (the writer puts
@@ -324,12 +334,15 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
       }
     }
     if (!found) {
-      out.warnings.push_back(source + ":" + std::to_string(k.line) + ": '# capture_sigma_mm:' names " + Quote(k.name) +
-                             ", which is not a marker column of the header (line " + std::to_string(header_line) + ")");
+      out.warnings.push_back(source + ":" + std::to_string(k.line) +
+                             ": '# capture_sigma_mm:' names " + Quote(k.name) +
+                             ", which is not a marker column of the header (line " +
+                             std::to_string(header_line) + ")");
     }
   }
   std::vector<double> factors(columns.markers.size());
-  for (size_t m = 0; m < factors.size(); ++m) factors[m] = kinds[m] == PointKind::kMarker ? to_mm : 1.0;
+  for (size_t m = 0; m < factors.size(); ++m)
+    factors[m] = kinds[m] == PointKind::kMarker ? to_mm : 1.0;
 
   // The rows.
   Rows rows;
@@ -537,7 +550,9 @@ std::string FormatCsv(const Take& take) {
            "\n";
   }
   for (const Track& t : take.tracks) {
-    if (!t.IsMarker()) out += std::string("# ") + kPointKindKey + ": " + PointKindName(t.kind) + " " + one_line(t.name) + "\n";
+    if (!t.IsMarker())
+      out += std::string("# ") + kPointKindKey + ": " + PointKindName(t.kind) + " " +
+             one_line(t.name) + "\n";
   }
   for (const Track& t : take.tracks) {
     if (!t.IsMarker() || !(t.capture_sigma_mm > 0.0)) continue;

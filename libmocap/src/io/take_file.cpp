@@ -6,7 +6,6 @@
 #include <filesystem>
 
 #include "internal/number_text.h"
-
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/vicon_csv.h"
@@ -32,12 +31,13 @@ Status CheckCoordinates(const Take& take, const std::string& path) {
         const double v = t.positions_mm(i, c);
         if (std::isfinite(v) && std::abs(v) > kMaxCoordinateMm) {
           const std::string bound = internal::NumberText(kMaxCoordinateMm);
-          return Status(ErrorCode::kParseError,
-                        path + ": " + PointKindName(t.kind) + " '" + t.name + "', frame " +
-                            std::to_string(take.first_frame + take.frame_number_base + i) +
-                            (t.IsMarker() ? ": coordinate " + internal::NumberText(v) + " mm is beyond +-" + bound +
-                                                " mm, larger than any capture volume"
-                                          : ": value " + internal::NumberText(v) + " is beyond +-" + bound));
+          return Status(
+              ErrorCode::kParseError,
+              path + ": " + PointKindName(t.kind) + " '" + t.name + "', frame " +
+                  std::to_string(take.first_frame + take.frame_number_base + i) +
+                  (t.IsMarker() ? ": coordinate " + internal::NumberText(v) + " mm is beyond +-" +
+                                      bound + " mm, larger than any capture volume"
+                                : ": value " + internal::NumberText(v) + " is beyond +-" + bound));
         }
       }
     }
@@ -49,7 +49,8 @@ Status CheckCoordinates(const Take& take, const std::string& path) {
 
 TakeFormat FormatForPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".csv") return TakeFormat::kCsv;
   if (ext == ".c3d") return TakeFormat::kC3d;
   if (ext == ".trc") return TakeFormat::kTrc;
@@ -59,11 +60,16 @@ TakeFormat FormatForPath(const std::string& path) {
 
 const char* TakeFormatName(TakeFormat format) {
   switch (format) {
-    case TakeFormat::kCsv: return "CSV";
-    case TakeFormat::kC3d: return "C3D";
-    case TakeFormat::kTrc: return "TRC";
-    case TakeFormat::kBvh: return "BVH";
-    case TakeFormat::kUnknown: break;
+    case TakeFormat::kCsv:
+      return "CSV";
+    case TakeFormat::kC3d:
+      return "C3D";
+    case TakeFormat::kTrc:
+      return "TRC";
+    case TakeFormat::kBvh:
+      return "BVH";
+    case TakeFormat::kUnknown:
+      break;
   }
   return "unknown";
 }
@@ -82,47 +88,63 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
       read = ParseCsv(*text, path, csv);  // a Vicon Nexus export is told apart by its first line
       break;
     }
-    case TakeFormat::kC3d: read = ReadC3d(path); break;
-    case TakeFormat::kTrc: read = ReadTrc(path); break;
-    case TakeFormat::kBvh: read = ReadBvh(path); break;
-    case TakeFormat::kUnknown: break;
+    case TakeFormat::kC3d:
+      read = ReadC3d(path);
+      break;
+    case TakeFormat::kTrc:
+      read = ReadTrc(path);
+      break;
+    case TakeFormat::kBvh:
+      read = ReadBvh(path);
+      break;
+    case TakeFormat::kUnknown:
+      break;
   }
   if (!read.ok()) return read;
   if (options.csv_units && format != TakeFormat::kCsv) {
-    read->warnings.push_back(std::string("the units option is for CSV files; this ") + TakeFormatName(format) +
-                             " file states its own units, which are used");
+    read->warnings.push_back(std::string("the units option is for CSV files; this ") +
+                             TakeFormatName(format) + " file states its own units, which are used");
   }
   if (read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
   if (Status s = CheckCoordinates(read->take, path); !s.ok()) return s;
   return read;
 }
 
-Result<std::string> FormatTake(const Take& take, const std::string& path, std::vector<std::string>* warnings) {
+Result<std::string> FormatTake(const Take& take, const std::string& path,
+                               std::vector<std::string>* warnings) {
   const TakeFormat format = FormatForPath(path);
   if (format == TakeFormat::kUnknown) return Unsupported(path);
   Result<std::string> bytes = std::string();
   if (format == TakeFormat::kCsv || format == TakeFormat::kTrc) {
-    if (Status valid = take.Validate(); !valid.ok()) bytes = valid;
-    else if (format == TakeFormat::kCsv) bytes = FormatCsv(take);
-    else bytes = FormatTrc(take, std::filesystem::path(path).filename().string());
+    if (Status valid = take.Validate(); !valid.ok())
+      bytes = valid;
+    else if (format == TakeFormat::kCsv)
+      bytes = FormatCsv(take);
+    else
+      bytes = FormatTrc(take, std::filesystem::path(path).filename().string());
   } else if (format == TakeFormat::kC3d) {
     bytes = FormatC3d(take, {}, warnings);
   } else {
     bytes = FormatBvh(take);
   }
-  if (!bytes.ok()) return Status(bytes.status().code(), path + ": cannot write: " + bytes.status().message());
+  if (!bytes.ok())
+    return Status(bytes.status().code(), path + ": cannot write: " + bytes.status().message());
   if (format == TakeFormat::kTrc && warnings != nullptr) {
     // TRC holds markers only: the other points go in as marker columns, values as read.
     std::string names;
     size_t count = 0;
     for (const Track& t : take.tracks) {
       if (t.IsMarker()) continue;
-      if (count++ < 4) names += std::string(names.empty() ? "" : ", ") + "'" + t.name + "' (" + PointKindName(t.kind) + ")";
+      if (count++ < 4)
+        names += std::string(names.empty() ? "" : ", ") + "'" + t.name + "' (" +
+                 PointKindName(t.kind) + ")";
     }
     if (count > 0) {
-      warnings->push_back(std::to_string(count) + " points that are not markers (" + names + (count > 4 ? ", ..." : "") +
-                          ") are written as marker columns with their values as read; TRC has no place for a "
-                          "point's kind, so they read back as markers");
+      warnings->push_back(
+          std::to_string(count) + " points that are not markers (" + names +
+          (count > 4 ? ", ..." : "") +
+          ") are written as marker columns with their values as read; TRC has no place for a "
+          "point's kind, so they read back as markers");
     }
   }
   return bytes;

@@ -31,7 +31,8 @@ constexpr int64_t kMaxFramesSlack = 100000;
 constexpr int64_t kMaxGapSamples = 10000000;
 // Header fields kept as properties, in the order they are written.
 const char kCaptureSigmaField[] = "MocapCaptureSigmaMm";
-const char* const kKeptFields[] = {"CameraRate", "OrigDataRate", "OrigDataStartFrame", "OrigNumFrames"};
+const char* const kKeptFields[] = {"CameraRate", "OrigDataRate", "OrigDataStartFrame",
+                                   "OrigNumFrames"};
 
 // A time for a message: six decimals as in the Time column of most files ("0.015000"),
 // "%g" style where that would mislead or run long (1e+300).
@@ -65,13 +66,15 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   const std::vector<std::string_view> first = internal::SplitTrimmed(line, delimiter);
   std::string_view keys_line, values_line;
   if (!lines.Next(&keys_line) || !lines.Next(&values_line)) {
-    return Error(source, lines.number(), "expected the DataRate ... header and its values on lines 2 and 3");
+    return Error(source, lines.number(),
+                 "expected the DataRate ... header and its values on lines 2 and 3");
   }
   const std::vector<std::string_view> keys = internal::SplitTrimmed(keys_line, delimiter);
   const std::vector<std::string_view> values = internal::SplitTrimmed(values_line, delimiter);
   std::map<std::string, std::string> header;
   for (size_t i = 0; i < keys.size(); ++i) {
-    if (!keys[i].empty()) header[std::string(keys[i])] = i < values.size() ? std::string(values[i]) : "";
+    if (!keys[i].empty())
+      header[std::string(keys[i])] = i < values.size() ? std::string(values[i]) : "";
   }
   const std::optional<double> data_rate = ParseFiniteDouble(header["DataRate"]);
   if (!data_rate || !internal::IsSaneFrameRate(*data_rate)) {
@@ -87,10 +90,12 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
 
   std::string_view labels_line, axes_line;
   if (!lines.Next(&labels_line) || !lines.Next(&axes_line)) {
-    return Error(source, lines.number(), "expected the Frame# Time labels line and the X1 Y1 Z1 line");
+    return Error(source, lines.number(),
+                 "expected the Frame# Time labels line and the X1 Y1 Z1 line");
   }
   const size_t labels_at = lines.number() - 1;
-  const std::vector<std::string_view> label_fields = internal::SplitTrimmed(labels_line, delimiter, false);
+  const std::vector<std::string_view> label_fields =
+      internal::SplitTrimmed(labels_line, delimiter, false);
   if (label_fields.size() < 2 || TrimSpaces(label_fields[0]) != "Frame#") {
     return Error(source, labels_at, "expected 'Frame#' to start the labels line");
   }
@@ -104,7 +109,8 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     if (t != label_fields[i]) ++trimmed;
     labels.push_back(t);
   }
-  if (trimmed > 0) warn(labels_at, std::to_string(trimmed) + " labels had surrounding spaces; trimmed");
+  if (trimmed > 0)
+    warn(labels_at, std::to_string(trimmed) + " labels had surrounding spaces; trimmed");
 
   // Rows.
   const size_t markers = labels.size();
@@ -117,7 +123,9 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     if (std::all_of(f.begin(), f.end(), [](std::string_view x) { return x.empty(); })) continue;
     if (f.size() < 2) return Error(source, lines.number(), "expected a frame number and a time");
     const std::optional<double> t = ParseFiniteDouble(f[1]);
-    if (!t) return Error(source, lines.number(), "field 2 (Time): expected a time in seconds, found '" + std::string(f[1]) + "'");
+    if (!t)
+      return Error(source, lines.number(),
+                   "field 2 (Time): expected a time in seconds, found '" + std::string(f[1]) + "'");
     if (f.size() < 2 + 3 * markers) ++short_rows;
     if (std::any_of(f.begin() + static_cast<long>(std::min(f.size(), 2 + 3 * markers)), f.end(),
                     [](std::string_view x) { return !x.empty(); })) {
@@ -127,23 +135,30 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     row_lines.push_back(lines.number());
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
-      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m], text.data())) {
+      if (const std::optional<std::string> e = internal::ParseMarkerFields(
+              f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m], text.data())) {
         return Error(source, lines.number(), *e);
       }
       coords.insert(coords.end(), xyz, xyz + 3);
     }
   }
   const size_t rows = times.size();
-  if (short_rows > 0) warn(labels_at, std::to_string(short_rows) + " rows are shorter than the labels; the missing fields are gaps");
+  if (short_rows > 0)
+    warn(labels_at, std::to_string(short_rows) +
+                        " rows are shorter than the labels; the missing fields are gaps");
   if (long_rows > 0) {
-    warn(first_long, std::to_string(long_rows) + " rows have unlabelled columns beyond the " + std::to_string(markers) +
-                         " labelled markers; those columns are dropped");
+    warn(first_long, std::to_string(long_rows) + " rows have unlabelled columns beyond the " +
+                         std::to_string(markers) + " labelled markers; those columns are dropped");
   }
-  if (const std::optional<double> n = ParseFiniteDouble(header["NumMarkers"]); n && *n != static_cast<double>(markers)) {
-    warn(3, "NumMarkers says " + header["NumMarkers"] + " but " + std::to_string(markers) + " markers are labelled; following the labels");
+  if (const std::optional<double> n = ParseFiniteDouble(header["NumMarkers"]);
+      n && *n != static_cast<double>(markers)) {
+    warn(3, "NumMarkers says " + header["NumMarkers"] + " but " + std::to_string(markers) +
+                " markers are labelled; following the labels");
   }
-  if (const std::optional<double> n = ParseFiniteDouble(header["NumFrames"]); n && *n != static_cast<double>(rows)) {
-    warn(3, "NumFrames says " + header["NumFrames"] + " but the file holds " + std::to_string(rows) + " rows; following the rows");
+  if (const std::optional<double> n = ParseFiniteDouble(header["NumFrames"]);
+      n && *n != static_cast<double>(rows)) {
+    warn(3, "NumFrames says " + header["NumFrames"] + " but the file holds " +
+                std::to_string(rows) + " rows; following the rows");
   }
 
   // The rate: DataRate, unless the time column steps at another rate (more than the 5 % that
@@ -155,7 +170,8 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     const size_t middle = (steps.size() - 1) / 2;
     std::nth_element(steps.begin(), steps.begin() + static_cast<long>(middle), steps.end());
     const double step = steps[middle];
-    if (!(step > 0.0)) return Error(source, row_lines[1], "field 2 (Time): times must increase from row to row");
+    if (!(step > 0.0))
+      return Error(source, row_lines[1], "field 2 (Time): times must increase from row to row");
     if (std::abs(step * rate - 1.0) > 0.05) {
       double r = 1.0 / step;
       if (std::abs(r - std::round(r)) < 1e-3 * r) r = std::round(r);
@@ -255,8 +271,9 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     if (ok && sigmas.size() == take.tracks.size()) {
       for (size_t m = 0; m < sigmas.size(); ++m) take.tracks[m].capture_sigma_mm = sigmas[m];
     } else {
-      warn(3, std::string(kCaptureSigmaField) + " should hold one sigma from 0 to " + Readable(kMaxCaptureSigmaMm) +
-                  " mm per marker (" + std::to_string(take.tracks.size()) + "), found '" +
+      warn(3, std::string(kCaptureSigmaField) + " should hold one sigma from 0 to " +
+                  Readable(kMaxCaptureSigmaMm) + " mm per marker (" +
+                  std::to_string(take.tracks.size()) + "), found '" +
                   Shortened(header[kCaptureSigmaField]) + "'; ignored");
     }
   }
@@ -297,10 +314,13 @@ std::string FormatTrc(const Take& take, const std::string& file_name) {
     AppendShortest(&sigmas, t.capture_sigma_mm);
     any_sigma |= t.capture_sigma_mm > 0.0;
   }
-  out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames";
+  out +=
+      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNu"
+      "mFrames";
   out += any_sigma ? std::string("\t") + kCaptureSigmaField + "\n" : "\n";
   out += rate + "\t" + property_or("CameraRate", rate) + "\t" + std::to_string(frames) + "\t" +
-         std::to_string(take.tracks.size()) + "\t" + units + "\t" + property_or("OrigDataRate", rate) + "\t" +
+         std::to_string(take.tracks.size()) + "\t" + units + "\t" +
+         property_or("OrigDataRate", rate) + "\t" +
          property_or("OrigDataStartFrame", std::to_string(take.first_frame + 1)) + "\t" +
          property_or("OrigNumFrames", std::to_string(frames));
   out += any_sigma ? "\t" + sigmas + "\n" : "\n";
@@ -333,7 +353,8 @@ Status WriteTrc(const Take& take, const std::string& path) {
   const Status valid = take.Validate();
   if (!valid.ok()) return {valid.code(), path + ": cannot write: " + valid.message()};
   // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
-  return WriteFileAtomically(path, FormatTrc(take, std::filesystem::path(path).filename().string()));
+  return WriteFileAtomically(path,
+                             FormatTrc(take, std::filesystem::path(path).filename().string()));
 }
 
 }  // namespace mocap

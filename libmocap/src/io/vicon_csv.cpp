@@ -40,15 +40,17 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
   if (!lines.Next(&line)) return Error(source, 2, "expected the frame rate");
   const std::optional<double> rate = ParseFiniteDouble(internal::SplitTrimmed(line, ',')[0]);
   if (!rate || *rate <= 0.0) return Error(source, 2, "expected a positive frame rate in Hz");
-  if (!(*rate >= 1e-3 && *rate <= 1e6)) return Error(source, 2, "expected a frame rate from 0.001 Hz to 1e6 Hz");
+  if (!(*rate >= 1e-3 && *rate <= 1e6))
+    return Error(source, 2, "expected a frame rate from 0.001 Hz to 1e6 Hz");
   if (!lines.Next(&line)) return Error(source, 3, "expected the marker labels");
   const std::vector<std::string_view> label_fields = internal::SplitTrimmed(line, ',');
   std::vector<std::string> labels;
   for (size_t i = 2; i < label_fields.size(); ++i) {
     if (label_fields[i].empty()) continue;
     if ((i - 2) % 3 != 0) {
-      return Error(source, 3, "field " + std::to_string(i + 1) + ": label '" + std::string(label_fields[i]) +
-                                  "' is not over an X column");
+      return Error(source, 3,
+                   "field " + std::to_string(i + 1) + ": label '" + std::string(label_fields[i]) +
+                       "' is not over an X column");
     }
     labels.push_back(std::string(label_fields[i]));
   }
@@ -63,15 +65,17 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
   std::string units_name = units.size() > 2 ? std::string(units[2]) : "mm";
   if (options.units) {
     if (ParseCsvUnits(units_name) != options.units) {
-      out.warnings.push_back(source + ":5: the units row says '" + units_name + "' but the coordinates were read as " +
-                             CsvUnitsName(*options.units) + " as asked");
+      out.warnings.push_back(source + ":5: the units row says '" + units_name +
+                             "' but the coordinates were read as " + CsvUnitsName(*options.units) +
+                             " as asked");
     }
     units_name = CsvUnitsName(*options.units);
     to_mm = MmPerUnit(*options.units);
   } else if (units.size() > 2) {
     bool known = true;
     to_mm = internal::LengthUnitToMm(units_name, &known);
-    if (!known) out.warnings.push_back(source + ":5: unknown units '" + units_name + "'; taking mm");
+    if (!known)
+      out.warnings.push_back(source + ":5: unknown units '" + units_name + "'; taking mm");
   }
 
   const size_t markers = labels.size();
@@ -83,16 +87,19 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
     if (f.size() == 1 && f[0].empty()) break;  // a blank line ends the section
     const std::optional<double> frame = ParseFiniteDouble(f[0]);
     if (!frame || *frame != std::floor(*frame) || std::abs(*frame) > 1e9) {
-      return Error(source, lines.number(), "field 1 (Frame): expected a frame number, found '" + std::string(f[0]) + "'");
+      return Error(source, lines.number(),
+                   "field 1 (Frame): expected a frame number, found '" + std::string(f[0]) + "'");
     }
     if (frames == 0) first_frame = static_cast<int64_t>(*frame);
     if (static_cast<int64_t>(*frame) != first_frame + frames) {
-      return Error(source, lines.number(), "field 1 (Frame): expected frame " + std::to_string(first_frame + frames) +
-                                               ", found " + std::string(f[0]));
+      return Error(source, lines.number(),
+                   "field 1 (Frame): expected frame " + std::to_string(first_frame + frames) +
+                       ", found " + std::string(f[0]));
     }
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
-      if (const std::optional<std::string> e = internal::ParseMarkerFields(f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m], text.data())) {
+      if (const std::optional<std::string> e = internal::ParseMarkerFields(
+              f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m], text.data())) {
         return Error(source, lines.number(), *e);
       }
       coords.insert(coords.end(), xyz, xyz + 3);

@@ -22,8 +22,9 @@ Result<Motion> Motion::Create(std::shared_ptr<const MotionPath> path, MotionGrap
   const double s_last = graph.curve().segments().back().b[3];
   if (s_first < -tolerance || s_last > length + tolerance) {
     return Status(ErrorCode::kInconsistent,
-                  "motion graph runs over [" + internal::NumberText(s_first) + ", " + internal::NumberText(s_last) +
-                      "] mm but the path is " + internal::NumberText(length) + " mm long");
+                  "motion graph runs over [" + internal::NumberText(s_first) + ", " +
+                      internal::NumberText(s_last) + "] mm but the path is " +
+                      internal::NumberText(length) + " mm long");
   }
   return Motion(std::move(path), std::move(graph));
 }

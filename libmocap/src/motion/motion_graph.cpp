@@ -53,8 +53,8 @@ Result<MotionGraph> MotionGraph::FromCurve(PiecewiseBezier1 curve) {
     const Bezier1& s = curve.segment(i);
     for (double b : s.b) {
       if (!std::isfinite(b)) {
-        return Status(ErrorCode::kInvalidArgument,
-                      "motion graph segment " + std::to_string(i) + " has a non-finite control point");
+        return Status(ErrorCode::kInvalidArgument, "motion graph segment " + std::to_string(i) +
+                                                       " has a non-finite control point");
       }
     }
     if (!IsNonDecreasing(s)) {
@@ -84,7 +84,8 @@ Result<MotionGraph> MotionGraph::FromSamples(const std::vector<double>& t,
   }
   for (size_t i = 0; i < n; ++i) {
     if (!std::isfinite(s[i]))
-      return Status(ErrorCode::kInvalidArgument, "distance sample " + std::to_string(i) + " is not finite");
+      return Status(ErrorCode::kInvalidArgument,
+                    "distance sample " + std::to_string(i) + " is not finite");
     if (i > 0 && s[i] < s[i - 1]) {
       return Status(ErrorCode::kInvalidArgument,
                     "distance samples decrease at sample " + std::to_string(i) + " (" +

@@ -35,8 +35,10 @@ Eigen::MatrixX3d Resample(const Motion& motion, const FrameTimes& frames,
   return out;
 }
 
-Eigen::MatrixX3d ResamplePieces(const std::vector<const Motion*>& pieces, const FrameTimes& frames) {
-  Eigen::MatrixX3d out = Eigen::MatrixX3d::Constant(frames.count, 3, std::numeric_limits<double>::quiet_NaN());
+Eigen::MatrixX3d ResamplePieces(const std::vector<const Motion*>& pieces,
+                                const FrameTimes& frames) {
+  Eigen::MatrixX3d out =
+      Eigen::MatrixX3d::Constant(frames.count, 3, std::numeric_limits<double>::quiet_NaN());
   for (const Motion* piece : pieces) {
     const Eigen::MatrixX3d p = Resample(*piece, frames);
     for (int64_t i = 0; i < frames.count; ++i) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <opencv2/imgproc.hpp>
 
 #include "mocap/plot/chart.h"
@@ -13,11 +12,16 @@ namespace mocap::plot {
 
 cv::Scalar CellColour(CellState s) {
   switch (s) {
-    case CellState::kValid: return cv::Scalar(240, 215, 170);  // light blue
-    case CellState::kGap: return kBlack;
-    case CellState::kFilled: return kOrange;
-    case CellState::kOutlier: return kVermillion;
-    case CellState::kFilledRigid: return kReddishPurple;
+    case CellState::kValid:
+      return cv::Scalar(240, 215, 170);  // light blue
+    case CellState::kGap:
+      return kBlack;
+    case CellState::kFilled:
+      return kOrange;
+    case CellState::kOutlier:
+      return kVermillion;
+    case CellState::kFilledRigid:
+      return kReddishPurple;
   }
   return kWhite;
 }
@@ -27,18 +31,24 @@ namespace {
 // a gap over valid frames).
 int Rarity(CellState s) {
   switch (s) {
-    case CellState::kValid: return 0;
-    case CellState::kGap: return 1;
-    case CellState::kFilled: return 2;
-    case CellState::kFilledRigid: return 2;
-    case CellState::kOutlier: return 3;
+    case CellState::kValid:
+      return 0;
+    case CellState::kGap:
+      return 1;
+    case CellState::kFilled:
+      return 2;
+    case CellState::kFilledRigid:
+      return 2;
+    case CellState::kOutlier:
+      return 3;
   }
   return 0;
 }
 }  // namespace
 
 int GapMap::Column(int64_t f) const {
-  return area.x + static_cast<int>(std::floor((static_cast<double>(f) + 0.5) * area.width / std::max<int64_t>(1, frames)));
+  return area.x + static_cast<int>(std::floor((static_cast<double>(f) + 0.5) * area.width /
+                                              std::max<int64_t>(1, frames)));
 }
 
 int GapMap::Row(int k) const { return area.y + k * row_height_px + row_height_px / 2 - 1; }
@@ -46,11 +56,14 @@ int GapMap::Row(int k) const { return area.y + k * row_height_px + row_height_px
 GapMap DrawGapMap(const std::vector<GapMapRow>& rows, const GapMapOptions& o) {
   GapMap out;
   out.row_height_px = o.row_height_px;
-  for (const GapMapRow& r : rows) out.frames = std::max<int64_t>(out.frames, static_cast<int64_t>(r.cells.size()));
+  for (const GapMapRow& r : rows)
+    out.frames = std::max<int64_t>(out.frames, static_cast<int64_t>(r.cells.size()));
   const int top = 50, bottom = 60, right = 20;
-  const int height = top + bottom + o.row_height_px * static_cast<int>(std::max<size_t>(1, rows.size()));
+  const int height =
+      top + bottom + o.row_height_px * static_cast<int>(std::max<size_t>(1, rows.size()));
   out.image = cv::Mat(height, o.width_px, CV_8UC3, kWhite);
-  out.area = cv::Rect(o.label_width_px, top, o.width_px - o.label_width_px - right, o.row_height_px * static_cast<int>(rows.size()));
+  out.area = cv::Rect(o.label_width_px, top, o.width_px - o.label_width_px - right,
+                      o.row_height_px * static_cast<int>(rows.size()));
   const int columns = out.area.width;
   for (size_t k = 0; k < rows.size(); ++k) {
     const int y0 = out.area.y + static_cast<int>(k) * o.row_height_px;
@@ -60,20 +73,28 @@ GapMap DrawGapMap(const std::vector<GapMapRow>& rows, const GapMapOptions& o) {
     for (int64_t f = 0; f < static_cast<int64_t>(rows[k].cells.size()); ++f) {
       const int c = std::clamp(out.Column(f) - out.area.x, 0, columns - 1);
       const CellState cell = rows[k].cells[static_cast<size_t>(f)];
-      if (Rarity(cell) > Rarity(static_cast<CellState>(column[static_cast<size_t>(c)]))) column[static_cast<size_t>(c)] = static_cast<uint8_t>(cell);
+      if (Rarity(cell) > Rarity(static_cast<CellState>(column[static_cast<size_t>(c)])))
+        column[static_cast<size_t>(c)] = static_cast<uint8_t>(cell);
       any[static_cast<size_t>(c)] = 1;
     }
     // A frame narrower than a pixel still gets its column; a frame wider fills its span.
     for (int c = 0; c < columns; ++c) {
       if (!any[static_cast<size_t>(c)]) {
-        const int64_t f = static_cast<int64_t>(std::floor((c + 0.5) * static_cast<double>(out.frames) / columns));
-        if (f < static_cast<int64_t>(rows[k].cells.size())) column[static_cast<size_t>(c)] = static_cast<uint8_t>(rows[k].cells[static_cast<size_t>(f)]);
-        else continue;
+        const int64_t f =
+            static_cast<int64_t>(std::floor((c + 0.5) * static_cast<double>(out.frames) / columns));
+        if (f < static_cast<int64_t>(rows[k].cells.size()))
+          column[static_cast<size_t>(c)] =
+              static_cast<uint8_t>(rows[k].cells[static_cast<size_t>(f)]);
+        else
+          continue;
       }
-      cv::rectangle(out.image, cv::Point(out.area.x + c, y0), cv::Point(out.area.x + c, y0 + o.row_height_px - 2),
+      cv::rectangle(out.image, cv::Point(out.area.x + c, y0),
+                    cv::Point(out.area.x + c, y0 + o.row_height_px - 2),
                     CellColour(static_cast<CellState>(column[static_cast<size_t>(c)])), cv::FILLED);
     }
-    DrawText(out.image, rows[k].name.substr(0, 22), {static_cast<double>(o.label_width_px - 8), y0 + o.row_height_px - 3.0}, 0.35, kBlack, 1);
+    DrawText(out.image, rows[k].name.substr(0, 22),
+             {static_cast<double>(o.label_width_px - 8), y0 + o.row_height_px - 3.0}, 0.35, kBlack,
+             1);
   }
   // The frame (or time) axis.
   Chart axis;
@@ -84,18 +105,25 @@ GapMap DrawGapMap(const std::vector<GapMapRow>& rows, const GapMapOptions& o) {
   const double scale = seconds ? 1.0 / o.rate_hz : 1.0;
   for (double v : NiceTicks(0.0, axis.x1 * scale, 8)) {
     const double x = out.area.x + v / scale / axis.x1 * out.area.width;
-    DrawPolyline(out.image, {{x, static_cast<double>(out.area.y + out.area.height)}, {x, out.area.y + out.area.height + 5.0}}, kBlack, 1);
+    DrawPolyline(out.image,
+                 {{x, static_cast<double>(out.area.y + out.area.height)},
+                  {x, out.area.y + out.area.height + 5.0}},
+                 kBlack, 1);
     char text[32];
-    std::snprintf(text, sizeof(text), seconds ? "%.3g" : "%.0f", seconds ? v : v + static_cast<double>(o.first_frame));
+    std::snprintf(text, sizeof(text), seconds ? "%.3g" : "%.0f",
+                  seconds ? v : v + static_cast<double>(o.first_frame));
     DrawText(out.image, text, {x, out.area.y + out.area.height + 20.0}, 0.4, kBlack, 0);
   }
-  DrawText(out.image, seconds ? "time (s)" : "frame", {out.area.x + 0.5 * out.area.width, out.area.y + out.area.height + 42.0}, 0.45, kBlack, 0);
+  DrawText(out.image, seconds ? "time (s)" : "frame",
+           {out.area.x + 0.5 * out.area.width, out.area.y + out.area.height + 42.0}, 0.45, kBlack,
+           0);
   DrawText(out.image, o.title, {out.area.x + 0.5 * out.area.width, 24.0}, 0.55, kBlack, 0);
   // Key.
   const char* names[] = {"valid", "gap", "filled (space-time)", "spike removed", "filled (rigid)"};
   double x = out.area.x;
   for (int s = 0; s < 5; ++s) {
-    cv::rectangle(out.image, cv::Rect(static_cast<int>(x), 32, 12, 10), CellColour(static_cast<CellState>(s)), cv::FILLED);
+    cv::rectangle(out.image, cv::Rect(static_cast<int>(x), 32, 12, 10),
+                  CellColour(static_cast<CellState>(s)), cv::FILLED);
     DrawText(out.image, names[s], {x + 16, 41.0}, 0.38, kBlack, -1);
     x += s == 2 ? 160 : 110;
   }

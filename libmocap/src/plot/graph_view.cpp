@@ -1,7 +1,6 @@
 #include "mocap/plot/graph_view.h"
 
 #include <algorithm>
-
 #include <opencv2/imgproc.hpp>
 
 #include "mocap/plot/palette.h"
@@ -17,8 +16,11 @@ GraphView DrawGraphView(const std::vector<GraphSeries>& series, const GraphViewO
       t0 = std::min(t0, m->StartTime());
       t1 = std::max(t1, m->EndTime());
       s_max = std::max(s_max, m->graph().Distance(m->EndTime()));
-      const int n = std::max(2, static_cast<int>((m->EndTime() - m->StartTime()) * o.samples_per_s));
-      for (int i = 0; i <= n; ++i) v_max = std::max(v_max, m->graph().Velocity(m->StartTime() + (m->EndTime() - m->StartTime()) * i / n));
+      const int n =
+          std::max(2, static_cast<int>((m->EndTime() - m->StartTime()) * o.samples_per_s));
+      for (int i = 0; i <= n; ++i)
+        v_max = std::max(
+            v_max, m->graph().Velocity(m->StartTime() + (m->EndTime() - m->StartTime()) * i / n));
     }
   }
   if (!(t1 > t0)) t0 = 0.0, t1 = 1.0;
@@ -34,8 +36,10 @@ GraphView DrawGraphView(const std::vector<GraphSeries>& series, const GraphViewO
   // The range shaded, under everything else.
   if (o.range) {
     for (const Chart* c : {&out.distance, &out.speed}) {
-      const cv::Point2d a = c->ToPixel(std::max(t0, o.range->start_s), c->y1), b = c->ToPixel(std::min(t1, o.range->end_s), c->y0);
-      cv::rectangle(out.image, cv::Point(static_cast<int>(a.x), static_cast<int>(a.y)), cv::Point(static_cast<int>(b.x), static_cast<int>(b.y)),
+      const cv::Point2d a = c->ToPixel(std::max(t0, o.range->start_s), c->y1),
+                        b = c->ToPixel(std::min(t1, o.range->end_s), c->y0);
+      cv::rectangle(out.image, cv::Point(static_cast<int>(a.x), static_cast<int>(a.y)),
+                    cv::Point(static_cast<int>(b.x), static_cast<int>(b.y)),
                     cv::Scalar(250, 236, 221), cv::FILLED);
     }
   }
@@ -45,7 +49,8 @@ GraphView DrawGraphView(const std::vector<GraphSeries>& series, const GraphViewO
     for (const GraphSeries& g : series) {
       if (g.before != (pass == 0)) continue;
       for (const Motion* m : g.pieces) {
-        const int n = std::max(2, static_cast<int>((m->EndTime() - m->StartTime()) * o.samples_per_s));
+        const int n =
+            std::max(2, static_cast<int>((m->EndTime() - m->StartTime()) * o.samples_per_s));
         std::vector<cv::Point2d> s_line, v_line;
         MotionGraph::Cursor cursor;
         for (int i = 0; i <= n; ++i) {
@@ -61,7 +66,9 @@ GraphView DrawGraphView(const std::vector<GraphSeries>& series, const GraphViewO
   }
   if (std::isfinite(o.edited_time_s)) {
     for (const Chart* c : {&out.distance, &out.speed}) {
-      DrawPolyline(out.image, {c->ToPixel(o.edited_time_s, c->y0), c->ToPixel(o.edited_time_s, c->y1)}, kReddishPurple, 1);
+      DrawPolyline(out.image,
+                   {c->ToPixel(o.edited_time_s, c->y0), c->ToPixel(o.edited_time_s, c->y1)},
+                   kReddishPurple, 1);
     }
   }
   // Legend: above the S panel, right-aligned, outside the plot area.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 #include "mocap/motion/resample.h"
@@ -16,7 +15,8 @@ constexpr int kShift = 4;
 constexpr double kScale = 1 << kShift;
 
 cv::Point Fixed(const Eigen::Vector2d& p) {
-  return {static_cast<int>(std::lround(p.x() * kScale)), static_cast<int>(std::lround(p.y() * kScale))};
+  return {static_cast<int>(std::lround(p.x() * kScale)),
+          static_cast<int>(std::lround(p.y() * kScale))};
 }
 cv::Point2d ToCv(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
@@ -36,7 +36,8 @@ const Motion* PieceAt(const PathLayer& layer, double t) {
 
 // A bar (or tick) across the path at time t: centred on P(t), perpendicular on screen to
 // the direction of motion there.
-bool Across(const View& view, const Motion& m, double t, double length_px, Eigen::Vector2d* a, Eigen::Vector2d* b) {
+bool Across(const View& view, const Motion& m, double t, double length_px, Eigen::Vector2d* a,
+            Eigen::Vector2d* b) {
   const Eigen::Vector3d p = m.Position(t);
   Eigen::Vector3d v = m.Velocity(t);
   if (!(v.norm() > 1e-9)) {
@@ -71,7 +72,8 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
       }
     }
   }
-  PathView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite), View::Fit(o.view, lo, hi), 0.0};
+  PathView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite),
+               View::Fit(o.view, lo, hi), 0.0};
   cv::Mat& img = out.image;
   const View& view = out.view;
   const int m = o.view.margin_px;
@@ -82,15 +84,18 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
     chart.x1 = view.HorizontalValue(o.view.width_px - m);
     chart.y0 = view.VerticalValue(o.view.height_px - m);
     chart.y1 = view.VerticalValue(m);
-    chart.DrawAxes(img, view.HorizontalAxis(), view.VerticalAxis(), o.title + " (" + ViewKindName(o.view.kind) + " view)");
+    chart.DrawAxes(img, view.HorizontalAxis(), view.VerticalAxis(),
+                   o.title + " (" + ViewKindName(o.view.kind) + " view)");
   } else {
-    DrawText(img, o.title + " (perspective view)", {0.5 * o.view.width_px, 0.6 * m}, 0.55, kBlack, 0);
+    DrawText(img, o.title + " (perspective view)", {0.5 * o.view.width_px, 0.6 * m}, 0.55, kBlack,
+             0);
     // An axis triad in the lower left corner.
     const Eigen::Vector3d c = 0.5 * (lo + hi);
     const Eigen::Vector2d origin(m, o.view.height_px - m);
     const char* names[] = {"x", "y", "z"};
     for (int a = 0; a < 3; ++a) {
-      const Eigen::Vector2d d = view.ScreenDirection(c, Eigen::Vector3d::Unit(a) * view.MmPerPixel());
+      const Eigen::Vector2d d =
+          view.ScreenDirection(c, Eigen::Vector3d::Unit(a) * view.MmPerPixel());
       const Eigen::Vector2d tip = origin + 30.0 * d;
       cv::line(img, Fixed(origin), Fixed(tip), kBlack, 1, cv::LINE_AA, kShift);
       DrawText(img, names[a], ToCv(tip + 8.0 * d + Eigen::Vector2d(-3, 4)), 0.4, kBlack, -1);
@@ -103,8 +108,8 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
     const cv::Scalar dot = Lighter(layer.colour, 0.55);
     for (int64_t i = 0; i < layer.samples->FrameCount(); ++i) {
       if (!layer.samples->IsValid(i)) continue;
-      cv::circle(img, Fixed(view.Project(layer.samples->positions_mm.row(i).transpose())), static_cast<int>(1.5 * kScale), dot, cv::FILLED,
-                 cv::LINE_AA, kShift);
+      cv::circle(img, Fixed(view.Project(layer.samples->positions_mm.row(i).transpose())),
+                 static_cast<int>(1.5 * kScale), dot, cv::FILLED, cv::LINE_AA, kShift);
     }
   }
   // Paths: earlier states first, underneath.
@@ -113,11 +118,13 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
       if (layer.before != (pass == 0)) continue;
       const cv::Scalar colour = layer.before ? kGrey : layer.colour;
       for (const Motion* piece : layer.pieces) {
-        const FrameTimes frames = FrameTimesWithin(piece->StartTime(), piece->EndTime(), 2.0 * DrawRate(layer));
+        const FrameTimes frames =
+            FrameTimesWithin(piece->StartTime(), piece->EndTime(), 2.0 * DrawRate(layer));
         const Eigen::MatrixX3d p = Resample(*piece, frames);
         std::vector<cv::Point2d> line;
         line.reserve(static_cast<size_t>(p.rows()));
-        for (Eigen::Index i = 0; i < p.rows(); ++i) line.push_back(ToCv(view.Project(p.row(i).transpose())));
+        for (Eigen::Index i = 0; i < p.rows(); ++i)
+          line.push_back(ToCv(view.Project(p.row(i).transpose())));
         DrawPolyline(img, line, colour, 2);
       }
       if (layer.before) continue;
@@ -129,7 +136,8 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
         if (piece == nullptr) continue;
         std::vector<cv::Point2d> line;
         for (int k = 0; k <= 32; ++k) {
-          const double t = std::clamp(t0 + (t1 - t0) * k / 32.0, piece->StartTime(), piece->EndTime());
+          const double t =
+              std::clamp(t0 + (t1 - t0) * k / 32.0, piece->StartTime(), piece->EndTime());
           line.push_back(ToCv(view.Project(piece->Position(t))));
         }
         DrawPolyline(img, line, kOrange, 4);
@@ -184,11 +192,13 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
         if (piece == nullptr || alpha <= 0.0) continue;
         const Eigen::Vector2d c = view.Project(piece->Position(t));
         const int r = static_cast<int>(std::ceil(o.ghost_radius_px)) + 2;
-        const cv::Rect box = cv::Rect(static_cast<int>(c.x()) - r, static_cast<int>(c.y()) - r, 2 * r + 1, 2 * r + 1) &
+        const cv::Rect box = cv::Rect(static_cast<int>(c.x()) - r, static_cast<int>(c.y()) - r,
+                                      2 * r + 1, 2 * r + 1) &
                              cv::Rect(0, 0, img.cols, img.rows);
         if (box.empty()) continue;
         cv::Mat roi = img(box), drawn = roi.clone();
-        cv::circle(drawn, Fixed(c - Eigen::Vector2d(box.x, box.y)), static_cast<int>(o.ghost_radius_px * kScale), layer.colour, cv::FILLED,
+        cv::circle(drawn, Fixed(c - Eigen::Vector2d(box.x, box.y)),
+                   static_cast<int>(o.ghost_radius_px * kScale), layer.colour, cv::FILLED,
                    cv::LINE_AA, kShift);
         cv::addWeighted(drawn, alpha, roi, 1.0 - alpha, 0.0, roi);
       }
@@ -218,7 +228,8 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
     if (row >= 12) break;
     const double y = m + 16.0 + 16.0 * row++;
     const double x = o.view.width_px - m - 150.0;
-    cv::line(img, Fixed({x, y - 4}), Fixed({x + 18, y - 4}), layer.before ? kGrey : layer.colour, 2, cv::LINE_AA, kShift);
+    cv::line(img, Fixed({x, y - 4}), Fixed({x + 18, y - 4}), layer.before ? kGrey : layer.colour, 2,
+             cv::LINE_AA, kShift);
     DrawText(img, layer.name + (layer.before ? " (before)" : ""), {x + 24, y}, 0.4, kBlack, -1);
   }
   return out;

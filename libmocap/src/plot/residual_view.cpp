@@ -3,15 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <opencv2/imgproc.hpp>
 
 #include "mocap/plot/palette.h"
 
 namespace mocap::plot {
 
-ResidualView DrawResidualView(const Eigen::VectorXd& d, double rate_hz, double first_time_s, double tolerance_mm,
-                              const std::vector<int64_t>& outliers, const ResidualViewOptions& o) {
+ResidualView DrawResidualView(const Eigen::VectorXd& d, double rate_hz, double first_time_s,
+                              double tolerance_mm, const std::vector<int64_t>& outliers,
+                              const ResidualViewOptions& o) {
   ResidualView out;
   out.image = cv::Mat(o.height_px, o.width_px, CV_8UC3, kWhite);
   const Eigen::Index n = d.size();
@@ -40,11 +40,17 @@ ResidualView DrawResidualView(const Eigen::VectorXd& d, double rate_hz, double f
   // The tolerance, dashed.
   const double y = out.chart.ToPixel(0, tolerance_mm).y;
   for (double x = out.chart.area.x; x < out.chart.area.x + out.chart.area.width; x += 12.0) {
-    DrawPolyline(out.image, {{x, y}, {std::min(x + 7.0, static_cast<double>(out.chart.area.x + out.chart.area.width)), y}}, kVermillion, 1);
+    DrawPolyline(
+        out.image,
+        {{x, y},
+         {std::min(x + 7.0, static_cast<double>(out.chart.area.x + out.chart.area.width)), y}},
+        kVermillion, 1);
   }
   char label[64];
   std::snprintf(label, sizeof(label), "tolerance %.3f mm", tolerance_mm);
-  DrawText(out.image, label, {static_cast<double>(out.chart.area.x + out.chart.area.width - 4), y - 6}, 0.4, kVermillion, 1);
+  DrawText(out.image, label,
+           {static_cast<double>(out.chart.area.x + out.chart.area.width - 4), y - 6}, 0.4,
+           kVermillion, 1);
   // Spikes: crosses at their distance, clipped into the plot.
   for (int64_t r : outliers) {
     if (r < 0 || r >= n) continue;

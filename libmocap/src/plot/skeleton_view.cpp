@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
 #include <opencv2/imgproc.hpp>
 
 #include "mocap/plot/chart.h"
@@ -18,38 +17,52 @@ std::vector<int> BvhParents(const Take& take) {
   return parents;
 }
 
-SkeletonView DrawSkeletonView(const Take& take, const std::vector<int>& parents, const SkeletonViewOptions& o) {
+SkeletonView DrawSkeletonView(const Take& take, const std::vector<int>& parents,
+                              const SkeletonViewOptions& o) {
   const int64_t frames = take.FrameCount();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   auto frame_of = [&](double t) {
-    return std::clamp<int64_t>(static_cast<int64_t>(std::llround(t * take.frame_rate_hz)) - take.first_frame, 0, std::max<int64_t>(0, frames - 1));
+    return std::clamp<int64_t>(
+        static_cast<int64_t>(std::llround(t * take.frame_rate_hz)) - take.first_frame, 0,
+        std::max<int64_t>(0, frames - 1));
   };
   std::vector<int64_t> shown;
   for (double t : o.ghost_times_s) shown.push_back(frame_of(t));
   shown.push_back(frame_of(o.current_time_s));
   for (const Track& t : take.tracks) {
     for (int64_t f : shown) {
-      if (f < t.FrameCount() && t.IsValid(f)) lo = lo.cwiseMin(t.positions_mm.row(f).transpose()), hi = hi.cwiseMax(t.positions_mm.row(f).transpose());
+      if (f < t.FrameCount() && t.IsValid(f))
+        lo = lo.cwiseMin(t.positions_mm.row(f).transpose()),
+        hi = hi.cwiseMax(t.positions_mm.row(f).transpose());
     }
   }
   if (o.root >= 0 && o.root < static_cast<int>(take.tracks.size())) {
     const Track& r = take.tracks[static_cast<size_t>(o.root)];
     for (int64_t f = 0; f < r.FrameCount(); ++f) {
-      if (r.IsValid(f)) lo = lo.cwiseMin(r.positions_mm.row(f).transpose()), hi = hi.cwiseMax(r.positions_mm.row(f).transpose());
+      if (r.IsValid(f))
+        lo = lo.cwiseMin(r.positions_mm.row(f).transpose()),
+        hi = hi.cwiseMax(r.positions_mm.row(f).transpose());
     }
   }
-  SkeletonView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite), View::Fit(o.view, lo, hi)};
+  SkeletonView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite),
+                   View::Fit(o.view, lo, hi)};
   const View& view = out.view;
   auto px = [&](const Track& t, int64_t f) {
     const Eigen::Vector2d p = view.Project(t.positions_mm.row(f).transpose());
     return cv::Point2d(p.x(), p.y());
   };
-  DrawText(out.image, o.title + " (" + (o.view_label.empty() ? std::string(ViewKindName(o.view.kind)) + " view" : o.view_label) + ")", {0.5 * o.view.width_px, 0.6 * o.view.margin_px}, 0.55, kBlack, 0);
+  DrawText(
+      out.image,
+      o.title + " (" +
+          (o.view_label.empty() ? std::string(ViewKindName(o.view.kind)) + " view" : o.view_label) +
+          ")",
+      {0.5 * o.view.width_px, 0.6 * o.view.margin_px}, 0.55, kBlack, 0);
   // The root's path.
   if (o.root >= 0 && o.root < static_cast<int>(take.tracks.size())) {
     const Track& r = take.tracks[static_cast<size_t>(o.root)];
     std::vector<cv::Point2d> line;
-    for (int64_t f = 0; f < r.FrameCount(); ++f) line.push_back(r.IsValid(f) ? px(r, f) : cv::Point2d(NAN, NAN));
+    for (int64_t f = 0; f < r.FrameCount(); ++f)
+      line.push_back(r.IsValid(f) ? px(r, f) : cv::Point2d(NAN, NAN));
     DrawPolyline(out.image, line, kSkyBlue, 2);
   }
   // Poses, the oldest first; each blended in by its opacity.
@@ -60,7 +73,8 @@ SkeletonView DrawSkeletonView(const Take& take, const std::vector<int>& parents,
   std::sort(poses.begin(), poses.end());
   poses.emplace_back(o.current_time_s, frame_of(o.current_time_s));
   for (const auto& [t, f] : poses) {
-    const double alpha = std::clamp(1.0 - (o.current_time_s - t) / std::max(1e-9, o.ghost_span_s), 0.08, 1.0);
+    const double alpha =
+        std::clamp(1.0 - (o.current_time_s - t) / std::max(1e-9, o.ghost_span_s), 0.08, 1.0);
     cv::Mat drawn = out.image.clone();
     for (size_t k = 0; k < take.tracks.size() && k < parents.size(); ++k) {
       const int p = parents[k];

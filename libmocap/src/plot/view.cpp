@@ -14,9 +14,12 @@ struct Axes2 {
 
 Axes2 OrthoAxes(ViewKind kind) {
   switch (kind) {
-    case ViewKind::kSide: return {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
-    case ViewKind::kTop: return {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
-    default: return {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()};
+    case ViewKind::kSide:
+      return {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+    case ViewKind::kTop:
+      return {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
+    default:
+      return {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()};
   }
 }
 
@@ -27,15 +30,20 @@ Result<ViewKind> ParseViewKind(const std::string& name) {
   if (name == "side") return ViewKind::kSide;
   if (name == "top") return ViewKind::kTop;
   if (name == "perspective") return ViewKind::kPerspective;
-  return Status(ErrorCode::kInvalidArgument, "unknown view '" + name + "' (expected front, side, top or perspective)");
+  return Status(ErrorCode::kInvalidArgument,
+                "unknown view '" + name + "' (expected front, side, top or perspective)");
 }
 
 const char* ViewKindName(ViewKind kind) {
   switch (kind) {
-    case ViewKind::kFront: return "front";
-    case ViewKind::kSide: return "side";
-    case ViewKind::kTop: return "top";
-    case ViewKind::kPerspective: return "perspective";
+    case ViewKind::kFront:
+      return "front";
+    case ViewKind::kSide:
+      return "side";
+    case ViewKind::kTop:
+      return "top";
+    case ViewKind::kPerspective:
+      return "perspective";
   }
   return "?";
 }
@@ -49,7 +57,8 @@ View View::Fit(const ViewOptions& o, const Eigen::Vector3d& lo_in, const Eigen::
     if (hi[a] - lo[a] < 1.0) lo[a] -= 0.5, hi[a] += 0.5;  // a flat scene still gets a scale
   }
   v.centre_ = 0.5 * (lo + hi);
-  const double usable_w = std::max(10, o.width_px - 2 * o.margin_px), usable_h = std::max(10, o.height_px - 2 * o.margin_px);
+  const double usable_w = std::max(10, o.width_px - 2 * o.margin_px),
+               usable_h = std::max(10, o.height_px - 2 * o.margin_px);
   if (o.kind != ViewKind::kPerspective) {
     const Axes2 axes = OrthoAxes(o.kind);
     const Eigen::Vector3d half = 0.5 * (hi - lo);
@@ -59,15 +68,17 @@ View View::Fit(const ViewOptions& o, const Eigen::Vector3d& lo_in, const Eigen::
     return v;
   }
   const double az = o.azimuth_deg * kPi / 180.0, el = o.elevation_deg * kPi / 180.0;
-  const Eigen::Vector3d dir(std::cos(el) * std::sin(az), -std::cos(el) * std::cos(az), std::sin(el));
+  const Eigen::Vector3d dir(std::cos(el) * std::sin(az), -std::cos(el) * std::cos(az),
+                            std::sin(el));
   const double radius = 0.5 * (hi - lo).norm();
   Camera& c = v.camera_;
   c.width_px = o.width_px;
   c.height_px = o.height_px;
   c.vertical_fov_deg = 45.0;
   const double half_fov = 0.5 * c.vertical_fov_deg * kPi / 180.0;
-  const double fit = radius / std::sin(half_fov * std::min(1.0, static_cast<double>(usable_h) / o.height_px)) *
-                     std::max(1.0, static_cast<double>(o.height_px) / o.width_px);
+  const double fit =
+      radius / std::sin(half_fov * std::min(1.0, static_cast<double>(usable_h) / o.height_px)) *
+      std::max(1.0, static_cast<double>(o.height_px) / o.width_px);
   double distance = o.distance_mm > 0.0 ? o.distance_mm : fit;
   c.target = v.centre_;
   c.up = std::abs(dir.z()) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
@@ -78,13 +89,15 @@ View View::Fit(const ViewOptions& o, const Eigen::Vector3d& lo_in, const Eigen::
     for (int pass = 0; pass < 3; ++pass) {
       double fill = 0.0;
       for (int corner = 0; corner < 8; ++corner) {
-        const Eigen::Vector3d p((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(), (corner & 4) ? hi.z() : lo.z());
+        const Eigen::Vector3d p((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
+                                (corner & 4) ? hi.z() : lo.z());
         if ((p - c.eye).dot(c.Forward()) <= 0.0) {
           fill = 0.0;
           break;
         }
         const Eigen::Vector2d px = c.Project(p);
-        fill = std::max({fill, std::abs(px.x() - 0.5 * o.width_px) / (0.5 * usable_w), std::abs(px.y() - 0.5 * o.height_px) / (0.5 * usable_h)});
+        fill = std::max({fill, std::abs(px.x() - 0.5 * o.width_px) / (0.5 * usable_w),
+                         std::abs(px.y() - 0.5 * o.height_px) / (0.5 * usable_h)});
       }
       if (!(fill > 0.0)) break;
       distance = std::max(radius * 1.05, distance * fill);
@@ -99,7 +112,8 @@ Eigen::Vector2d View::Project(const Eigen::Vector3d& p) const {
   if (options_.kind == ViewKind::kPerspective) return camera_.Project(p);
   const Axes2 axes = OrthoAxes(options_.kind);
   const Eigen::Vector3d d = p - centre_;
-  return {0.5 * options_.width_px + d.dot(axes.right) / mm_per_px_, 0.5 * options_.height_px - d.dot(axes.up) / mm_per_px_};
+  return {0.5 * options_.width_px + d.dot(axes.right) / mm_per_px_,
+          0.5 * options_.height_px - d.dot(axes.up) / mm_per_px_};
 }
 
 Eigen::Vector2d View::ScreenDirection(const Eigen::Vector3d& p, const Eigen::Vector3d& step) const {
@@ -108,7 +122,8 @@ Eigen::Vector2d View::ScreenDirection(const Eigen::Vector3d& p, const Eigen::Vec
 }
 
 double View::HorizontalValue(double x_px) const {
-  return centre_.dot(OrthoAxes(options_.kind).right) + (x_px - 0.5 * options_.width_px) * mm_per_px_;
+  return centre_.dot(OrthoAxes(options_.kind).right) +
+         (x_px - 0.5 * options_.width_px) * mm_per_px_;
 }
 
 double View::VerticalValue(double y_px) const {
@@ -117,17 +132,23 @@ double View::VerticalValue(double y_px) const {
 
 std::string View::HorizontalAxis() const {
   switch (options_.kind) {
-    case ViewKind::kSide: return "y (mm)";
-    case ViewKind::kPerspective: return "";
-    default: return "x (mm)";
+    case ViewKind::kSide:
+      return "y (mm)";
+    case ViewKind::kPerspective:
+      return "";
+    default:
+      return "x (mm)";
   }
 }
 
 std::string View::VerticalAxis() const {
   switch (options_.kind) {
-    case ViewKind::kTop: return "y (mm)";
-    case ViewKind::kPerspective: return "";
-    default: return "z (mm)";
+    case ViewKind::kTop:
+      return "y (mm)";
+    case ViewKind::kPerspective:
+      return "";
+    default:
+      return "z (mm)";
   }
 }
 

@@ -46,7 +46,8 @@ std::vector<std::string> C3dParameter::Strings() const {
   return out;
 }
 
-C3dParameter C3dParameter::Int16s(int group_id, std::string name, const std::vector<int>& values, bool scalar) {
+C3dParameter C3dParameter::Int16s(int group_id, std::string name, const std::vector<int>& values,
+                                  bool scalar) {
   C3dParameter p;
   p.group_id = group_id;
   p.name = std::move(name);
@@ -60,7 +61,8 @@ C3dParameter C3dParameter::Int16s(int group_id, std::string name, const std::vec
   return p;
 }
 
-C3dParameter C3dParameter::Floats(int group_id, std::string name, const std::vector<float>& values, bool scalar) {
+C3dParameter C3dParameter::Floats(int group_id, std::string name, const std::vector<float>& values,
+                                  bool scalar) {
   C3dParameter p;
   p.group_id = group_id;
   p.name = std::move(name);
@@ -71,8 +73,8 @@ C3dParameter C3dParameter::Floats(int group_id, std::string name, const std::vec
   return p;
 }
 
-C3dParameter C3dParameter::Text(int group_id, std::string name, const std::vector<std::string>& values,
-                                bool scalar) {
+C3dParameter C3dParameter::Text(int group_id, std::string name,
+                                const std::vector<std::string>& values, bool scalar) {
   C3dParameter p;
   p.group_id = group_id;
   p.name = std::move(name);
@@ -115,7 +117,8 @@ int C3dRecord::EnsureGroup(const std::string& name, const std::string& descripti
   if (const C3dGroup* g = FindGroup(name)) return g->id;
   // The lowest id not in use: group ids are stored as one signed byte, -1 to -127.
   for (int id = 1; id <= 127; ++id) {
-    const bool used = std::any_of(groups.begin(), groups.end(), [&](const C3dGroup& g) { return g.id == id; });
+    const bool used =
+        std::any_of(groups.begin(), groups.end(), [&](const C3dGroup& g) { return g.id == id; });
     if (!used) {
       groups.push_back(C3dGroup{id, name, description, false});
       return id;
@@ -128,7 +131,8 @@ bool C3dRecord::Set(const std::string& group, C3dParameter parameter) {
   parameter.group_id = EnsureGroup(group, "");
   if (parameter.group_id == 0) return false;
   if (C3dParameter* existing = Find(group, parameter.name)) {
-    parameter.description = parameter.description.empty() ? existing->description : parameter.description;
+    parameter.description =
+        parameter.description.empty() ? existing->description : parameter.description;
     parameter.locked = existing->locked;
     *existing = std::move(parameter);
   } else {
@@ -141,9 +145,10 @@ void C3dRecord::Remove(const std::string& group, const std::string& name) {
   const C3dGroup* g = FindGroup(group);
   if (g == nullptr) return;
   const int id = g->id;
-  parameters.erase(std::remove_if(parameters.begin(), parameters.end(),
-                                  [&](const C3dParameter& p) { return p.group_id == id && p.name == name; }),
-                   parameters.end());
+  parameters.erase(
+      std::remove_if(parameters.begin(), parameters.end(),
+                     [&](const C3dParameter& p) { return p.group_id == id && p.name == name; }),
+      parameters.end());
 }
 
 std::vector<std::string> C3dRecord::AnalogLabels() const {

@@ -18,7 +18,8 @@ Track ResampleLinear(const Track& track, const Take& take, const FrameTimes& fra
   bool all_exact = true;
   for (int64_t j = 0; j < frames.count; ++j) {
     // The row position of this time in the input: row i is at (first_frame + i) / rate.
-    const double position = frames.Time(j) * take.frame_rate_hz - static_cast<double>(take.first_frame);
+    const double position =
+        frames.Time(j) * take.frame_rate_hz - static_cast<double>(take.first_frame);
     if (!std::isfinite(position)) continue;
     const double nearest = std::round(position);
     if (std::abs(position - nearest) <= kOnSample) {
@@ -34,7 +35,8 @@ Track ResampleLinear(const Track& track, const Take& take, const FrameTimes& fra
     const int64_t r = static_cast<int64_t>(below);
     if (!track.IsValid(r) || !track.IsValid(r + 1)) continue;
     const double w = position - below;
-    out.positions_mm.row(j) = (1.0 - w) * track.positions_mm.row(r) + w * track.positions_mm.row(r + 1);
+    out.positions_mm.row(j) =
+        (1.0 - w) * track.positions_mm.row(r) + w * track.positions_mm.row(r + 1);
     if (residuals) out.residuals[j] = 0.0;
     all_exact = false;
   }

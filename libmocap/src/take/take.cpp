@@ -10,21 +10,30 @@ namespace mocap {
 
 const char* PointKindName(PointKind kind) {
   switch (kind) {
-    case PointKind::kMarker: return "marker";
-    case PointKind::kAngle: return "angle";
-    case PointKind::kForce: return "force";
-    case PointKind::kMoment: return "moment";
-    case PointKind::kPower: return "power";
-    case PointKind::kScalar: return "scalar";
-    case PointKind::kReaction: return "reaction";
-    case PointKind::kOther: return "other";
+    case PointKind::kMarker:
+      return "marker";
+    case PointKind::kAngle:
+      return "angle";
+    case PointKind::kForce:
+      return "force";
+    case PointKind::kMoment:
+      return "moment";
+    case PointKind::kPower:
+      return "power";
+    case PointKind::kScalar:
+      return "scalar";
+    case PointKind::kReaction:
+      return "reaction";
+    case PointKind::kOther:
+      return "other";
   }
   return "other";
 }
 
 std::optional<PointKind> ParsePointKind(std::string_view name) {
-  for (PointKind k : {PointKind::kMarker, PointKind::kAngle, PointKind::kForce, PointKind::kMoment, PointKind::kPower,
-                      PointKind::kScalar, PointKind::kReaction, PointKind::kOther}) {
+  for (PointKind k :
+       {PointKind::kMarker, PointKind::kAngle, PointKind::kForce, PointKind::kMoment,
+        PointKind::kPower, PointKind::kScalar, PointKind::kReaction, PointKind::kOther}) {
     if (name == PointKindName(k)) return k;
   }
   return std::nullopt;
@@ -89,13 +98,15 @@ std::string Take::Property(const std::string& key) const {
 
 Status Take::Validate() const {
   if (!(frame_rate_hz > 0.0 && frame_rate_hz <= kMaxFrameRateHz)) {
-    return {ErrorCode::kInvalidArgument, "the frame rate " + internal::NumberText(frame_rate_hz) + " Hz is outside (0, " +
+    return {ErrorCode::kInvalidArgument, "the frame rate " + internal::NumberText(frame_rate_hz) +
+                                             " Hz is outside (0, " +
                                              internal::NumberText(kMaxFrameRateHz) + "] Hz"};
   }
   for (const Track& t : tracks) {
     if (t.FrameCount() != FrameCount()) {
-      return {ErrorCode::kInconsistent, "track '" + t.name + "' has " + std::to_string(t.FrameCount()) +
-                                            " frames, the take " + std::to_string(FrameCount())};
+      return {ErrorCode::kInconsistent, "track '" + t.name + "' has " +
+                                            std::to_string(t.FrameCount()) + " frames, the take " +
+                                            std::to_string(FrameCount())};
     }
     if (t.residuals.size() != 0 && t.residuals.size() != t.FrameCount()) {
       return {ErrorCode::kInconsistent, "track '" + t.name + "' has " +
@@ -103,9 +114,10 @@ Status Take::Validate() const {
                                             std::to_string(t.FrameCount()) + " frames"};
     }
     if (!(t.capture_sigma_mm >= 0.0 && t.capture_sigma_mm <= kMaxCaptureSigmaMm)) {
-      return {ErrorCode::kInvalidArgument, "track '" + t.name + "' records a capture noise sigma of " +
-                                               internal::NumberText(t.capture_sigma_mm) + " mm; expected 0 to " +
-                                               internal::NumberText(kMaxCaptureSigmaMm) + " mm"};
+      return {ErrorCode::kInvalidArgument,
+              "track '" + t.name + "' records a capture noise sigma of " +
+                  internal::NumberText(t.capture_sigma_mm) + " mm; expected 0 to " +
+                  internal::NumberText(kMaxCaptureSigmaMm) + " mm"};
     }
   }
   return Status::Ok();

@@ -51,7 +51,7 @@ struct CleanWarning {
   std::string marker;  // empty for the take as a whole
   std::string kind;
   std::string message;
-  FrameRange rows;     // the rows concerned (empty range for none)
+  FrameRange rows;  // the rows concerned (empty range for none)
 };
 
 // One filled gap: how, and with which partners.
@@ -64,11 +64,12 @@ struct FillRecord {
 
 struct MarkerCleanReport {
   std::string name;
-  PointKind kind = PointKind::kMarker;  // a non-marker point is carried through: nothing else is set
+  PointKind kind =
+      PointKind::kMarker;  // a non-marker point is carried through: nothing else is set
   // True for a BVH joint other than a root: the file stores it as rotations, so nothing
   // found on it (outliers, gaps) is changed in the output; the lists below are findings.
   bool findings_only = false;
-  int64_t valid_frames = 0;    // in the input
+  int64_t valid_frames = 0;  // in the input
   double noise_sigma_mm = 0.0;
   double tolerance_mm = 0.0;
   std::vector<FrameRange> gaps_found;   // the input's gaps (its own flags: residual, NaN)
@@ -78,17 +79,17 @@ struct MarkerCleanReport {
   // Rows that stood off like spikes but where the marker's rigid partners, as captured,
   // stand off the same way (the whole segment moved in that frame): kept as captured.
   std::vector<int64_t> segment_moves;
-  std::vector<FillRecord> fills;        // one per range of gaps_filled, in order
-  std::vector<GapFill> refused_fills;   // gaps (also in gaps_left) no fill passed its check for
-  int segments = 0;                     // of Q
-  int graph_keys = 0;                   // of S
+  std::vector<FillRecord> fills;       // one per range of gaps_filled, in order
+  std::vector<GapFill> refused_fills;  // gaps (also in gaps_left) no fill passed its check for
+  int segments = 0;                    // of Q
+  int graph_keys = 0;                  // of S
   // Valid, non-outlier rows the fit missed by more than the tolerance, written as captured
   // instead (at the input's rate; at another rate they are only counted in max_change_mm).
   int64_t frames_kept_as_captured = 0;
   // Output against input at the input's valid, non-outlier rows (mm).
   double rms_change_mm = 0.0;
   double max_change_mm = 0.0;
-  bool fitted = false;                  // false when the marker had nothing to fit
+  bool fitted = false;  // false when the marker had nothing to fit
 };
 
 struct CleanReport {

@@ -14,18 +14,17 @@
 // Every candidate (rigid where partners pass, and the three space-time weights) is tried on
 // stretches of the marker's own samples next to the gap, as long as the gap, where the
 // truth is known; the one that misses them least fills the gap (rigid first when no
-// stretch can be tried). A fill is checked before it is used: a point further from the gap's chord than the
-// motion at both ends (and, for a rigid fill, the partners' own motion) explains, or
+// stretch can be tried). A fill is checked before it is used: a point further from the gap's chord
+// than the motion at both ends (and, for a rigid fill, the partners' own motion) explains, or
 // partners that lose their shape during the gap, reject the method; a gap that no method
 // fills is left and reported. Gaps longer than max_gap_s are never filled; gaps at the
 // take's ends only rigidly (nothing is extrapolated).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/take/take.h"
 
@@ -75,8 +74,8 @@ struct GapFill {
   // Rigid fills: the largest of the marker's RMS in the partners' frame (around the gap)
   // and the partners' shape RMS during it (mm).
   double rigid_rms_mm = 0.0;
-  bool refused = false;  // no method passed its check: left as a gap
-  std::string reason;    // why a method was not used (empty when the first one was)
+  bool refused = false;           // no method passed its check: left as a gap
+  std::string reason;             // why a method was not used (empty when the first one was)
   Eigen::MatrixX3d positions_mm;  // rows.size() by 3; empty when refused
 };
 
@@ -86,12 +85,13 @@ struct GapFill {
 // Returns the attempted fills in row order (filled or refused, with the reason); a gap at a
 // take's end is refused unless rigid partners fill it. Non-marker tracks get no fills and are never
 // partners.
-std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm, double tolerance_mm,
-                              const FillOptions& options = {});
+std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm,
+                              double tolerance_mm, const FillOptions& options = {});
 // The same with `marker` (as long as the take) in place of track k, the partners still read
 // from `take`: what they say of another version of the marker (its spikes taken out, say)
 // without copying the take. Nothing when the lengths differ.
-std::vector<GapFill> FillGaps(const Take& take, size_t k, const Track& marker, double noise_sigma_mm, double tolerance_mm,
+std::vector<GapFill> FillGaps(const Take& take, size_t k, const Track& marker,
+                              double noise_sigma_mm, double tolerance_mm,
                               const FillOptions& options = {});
 
 }  // namespace mocap

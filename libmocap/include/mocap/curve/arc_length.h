@@ -12,10 +12,9 @@
 // is solved by Newton instead.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/curve/piecewise_bezier.h"
 
@@ -91,10 +90,11 @@ class ArcLength {
     double c[6];    // t(sigma) = c0 + c1 sigma + ... + c5 sigma^5, sigma = (s - s0) inv_ds
     double t0, t1;  // the piece's local parameter interval within its segment
     int32_t segment;
-    bool newton;    // the polynomial is not certified: solve by Newton
+    bool newton;  // the polynomial is not certified: solve by Newton
 
     double Table(double sigma) const {
-      return c[0] + sigma * (c[1] + sigma * (c[2] + sigma * (c[3] + sigma * (c[4] + sigma * c[5]))));
+      return c[0] +
+             sigma * (c[1] + sigma * (c[2] + sigma * (c[3] + sigma * (c[4] + sigma * c[5]))));
     }
   };
   // Power-basis coefficients of a segment's derivative: Q'(t) = a + t (b + t c).
@@ -120,7 +120,7 @@ class ArcLength {
   ArcLengthOptions options_;
   std::vector<Derivative> derivatives_;
   std::vector<Piece> pieces_;
-  std::vector<double> piece_start_s_;      // pieces_.size() + 1 entries; the last is L
+  std::vector<double> piece_start_s_;        // pieces_.size() + 1 entries; the last is L
   std::vector<size_t> segment_first_piece_;  // SegmentCount() + 1 entries
 };
 

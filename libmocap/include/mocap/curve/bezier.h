@@ -3,10 +3,9 @@
 // curves (the motion path Q). Lengths in mm, like every position in the library.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <utility>
-
-#include <Eigen/Core>
 
 namespace mocap {
 

@@ -49,7 +49,8 @@ class PiecewiseBezier {
   }
 
   static Status Validate(const std::vector<double>& knots, size_t segment_count) {
-    if (segment_count == 0) return {ErrorCode::kInvalidArgument, "a curve needs at least one segment"};
+    if (segment_count == 0)
+      return {ErrorCode::kInvalidArgument, "a curve needs at least one segment"};
     if (knots.size() != segment_count + 1) {
       return {ErrorCode::kInvalidArgument, "expected " + std::to_string(segment_count + 1) +
                                                " knots for " + std::to_string(segment_count) +
@@ -59,9 +60,9 @@ class PiecewiseBezier {
       if (!std::isfinite(knots[i]))
         return {ErrorCode::kInvalidArgument, "knot " + std::to_string(i) + " is not finite"};
       if (i > 0 && !(knots[i] > knots[i - 1]))
-        return {ErrorCode::kInvalidArgument,
-                "knots must increase strictly, but knot " + std::to_string(i) + " is not above knot " +
-                    std::to_string(i - 1)};
+        return {ErrorCode::kInvalidArgument, "knots must increase strictly, but knot " +
+                                                 std::to_string(i) + " is not above knot " +
+                                                 std::to_string(i - 1)};
     }
     return Status::Ok();
   }
@@ -168,7 +169,9 @@ class PiecewiseBezier {
  private:
   static double Norm(const double& v) { return std::abs(v); }
   template <typename V>
-  static double Norm(const V& v) { return v.norm(); }
+  static double Norm(const V& v) {
+    return v.norm();
+  }
 
   std::vector<double> knots_;
   std::vector<Segment> segments_;
@@ -183,7 +186,8 @@ using PiecewiseBezier3 = PiecewiseBezier<Eigen::Vector3d>;
 // computed two ways differ by rounding, and would otherwise leave slivers of segments).
 template <typename P>
 Result<PiecewiseBezier<P>> Add(const PiecewiseBezier<P>& a, const PiecewiseBezier<P>& b_in) {
-  if (a.empty() || b_in.empty()) return Status(ErrorCode::kInvalidArgument, "cannot add an empty curve");
+  if (a.empty() || b_in.empty())
+    return Status(ErrorCode::kInvalidArgument, "cannot add an empty curve");
   if (a.StartKnot() != b_in.StartKnot() || a.EndKnot() != b_in.EndKnot()) {
     return Status(ErrorCode::kInvalidArgument, "curves to add must share their domain");
   }
@@ -191,7 +195,8 @@ Result<PiecewiseBezier<P>> Add(const PiecewiseBezier<P>& a, const PiecewiseBezie
   std::vector<double> snapped = b_in.knots();
   for (size_t i = 1; i + 1 < snapped.size(); ++i) {
     const auto it = std::lower_bound(a.knots().begin(), a.knots().end(), snapped[i] - eps);
-    if (it != a.knots().end() && std::abs(*it - snapped[i]) <= eps && *it > snapped[i - 1] && *it < snapped[i + 1]) {
+    if (it != a.knots().end() && std::abs(*it - snapped[i]) <= eps && *it > snapped[i - 1] &&
+        *it < snapped[i + 1]) {
       snapped[i] = *it;
     }
   }
@@ -199,7 +204,8 @@ Result<PiecewiseBezier<P>> Add(const PiecewiseBezier<P>& a, const PiecewiseBezie
   const PiecewiseBezier<P> ra = a.Refined(b.knots());
   const PiecewiseBezier<P> rb = b.Refined(a.knots());
   if (ra.knots() != rb.knots()) {
-    return Status(ErrorCode::kInconsistent, "refined knot vectors differ (knots too close together)");
+    return Status(ErrorCode::kInconsistent,
+                  "refined knot vectors differ (knots too close together)");
   }
   std::vector<CubicBezier<P>> sum(ra.segments().size());
   for (size_t i = 0; i < sum.size(); ++i) sum[i] = ra.segments()[i] + rb.segments()[i];

@@ -1,14 +1,13 @@
-// Edits as data: one struct per edit of an edit list (the README documents its JSON form),
+// Edits as data: one struct per edit of an edit list (docs/edit-list.md documents its JSON form),
 // applied in order to the fitted motions of a take's markers. Edits are stored, not baked:
 // the fit plus the list gives the result, so undo is dropping the last edit and a refit can
 // take the same list.
 #pragma once
 
+#include <Eigen/Core>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/edit/graph_edit.h"
 #include "mocap/edit/path_edit.h"

@@ -21,8 +21,8 @@ struct TimeRange {
 };
 
 struct EditOptions {
-  DisplacementShape shape;                    // of the positional displacement function
-  Continuity continuity = Continuity::kC1;    // at the ends of the range
+  DisplacementShape shape;                  // of the positional displacement function
+  Continuity continuity = Continuity::kC1;  // at the ends of the range
   // Range of influence of the scale tools' end corrections: this fraction of the range at
   // each end (in (0, 0.5]).
   double correction_k = 0.25;
@@ -37,16 +37,18 @@ Result<Motion> TemporalTranslate(const Motion& motion, double t, double delta_mm
 
 // 4.4: the speed at time t changes by delta_mm_per_s; the position at t, the path and the
 // duration are kept.
-Result<Motion> ChangeVelocity(const Motion& motion, double t, double delta_mm_per_s, TimeRange range,
-                              const EditOptions& options = {});
+Result<Motion> ChangeVelocity(const Motion& motion, double t, double delta_mm_per_s,
+                              TimeRange range, const EditOptions& options = {});
 
 // 4.3.3: the range lasts `factor` times as long (path and distance unchanged); later
 // motion moves by the change of duration. The new range is [start, start + factor width].
-Result<Motion> TimeScale(const Motion& motion, TimeRange range, double factor, const EditOptions& options = {});
+Result<Motion> TimeScale(const Motion& motion, TimeRange range, double factor,
+                         const EditOptions& options = {});
 
 // 4.3.2: the distance travelled over the range is scaled by `factor`, its duration kept;
 // later motion continues from there (S shifted by the change of distance).
-Result<Motion> ArcLengthScale(const Motion& motion, TimeRange range, double factor, const EditOptions& options = {});
+Result<Motion> ArcLengthScale(const Motion& motion, TimeRange range, double factor,
+                              const EditOptions& options = {});
 
 // 4.3.1: distance and duration of the range both scaled by `factor`, so the speed is kept;
 // later motion moves on in both.
@@ -57,7 +59,7 @@ Result<Motion> TimeArcLengthScale(const Motion& motion, TimeRange range, double 
 // displacement `scale * f((t - start) / width)` added sample by sample, and a monotone
 // cubic through the samples (frames outside the range keep S's samples). Fails when the
 // displaced samples decrease.
-Result<MotionGraph> DisplaceSampled(const MotionGraph& graph, const PiecewiseBezier1& f, double scale, TimeRange range,
-                                    const FrameTimes& frames);
+Result<MotionGraph> DisplaceSampled(const MotionGraph& graph, const PiecewiseBezier1& f,
+                                    double scale, TimeRange range, const FrameTimes& frames);
 
 }  // namespace mocap

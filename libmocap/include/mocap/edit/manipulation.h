@@ -6,10 +6,9 @@
 // from its start state, so that a long drag never drifts.
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <optional>
-
-#include <Eigen/Core>
 
 #include "mocap/motion/motion.h"
 #include "mocap/status.h"
@@ -46,11 +45,13 @@ CurveParameter ClosestPathParameterToRay(const MotionPath& path, const Ray& ray)
 
 // Temporal translation by mouse: the distance along the path from the object at time t to
 // the path's point under the mouse (delta_mm for TemporalTranslate).
-double TemporalDragDelta(const Motion& motion, double t, const Camera& camera, const Eigen::Vector2d& mouse_px);
+double TemporalDragDelta(const Motion& motion, double t, const Camera& camera,
+                         const Eigen::Vector2d& mouse_px);
 
 // Spatial translation by mouse: the move from q to where the ray through the mouse meets
 // the plane through q parallel to the film plane (delta_mm for SpatialTranslate).
-Eigen::Vector3d FilmPlaneDrag(const Camera& camera, const Eigen::Vector3d& q, const Eigen::Vector2d& mouse_px);
+Eigen::Vector3d FilmPlaneDrag(const Camera& camera, const Eigen::Vector3d& q,
+                              const Eigen::Vector2d& mouse_px);
 
 // Velocity drag: a tick mark dragged by delta_s along the path, over one frame interval,
 // changes the speed by delta_s / (t_{i+1} - t_i).
@@ -62,7 +63,8 @@ double VelocityDragDelta(double delta_s_mm, double frame_interval_s);
 struct RangeBar {
   double time_s = 0.0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  Eigen::Vector3d tangent = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero(), binormal = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tangent = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero(),
+                  binormal = Eigen::Vector3d::Zero();
 };
 RangeBar PlaceRangeBar(const Motion& motion, const Camera& camera, const Eigen::Vector2d& mouse_px);
 

@@ -29,8 +29,8 @@ enum class Keep {
 //   that the object is at its old position + delta at t; the opposite move (over the
 //   lengthened range) brings the object back at t, not the whole motion.
 // The range must see the object move along the path.
-Result<Motion> SpatialTranslate(const Motion& motion, double t, const Eigen::Vector3d& delta_mm, TimeRange range,
-                                Keep keep, const EditOptions& options = {});
+Result<Motion> SpatialTranslate(const Motion& motion, double t, const Eigen::Vector3d& delta_mm,
+                                TimeRange range, Keep keep, const EditOptions& options = {});
 
 // A spatial translation prepared for a drag: everything that depends only on the start
 // motion, the range, t and the options (the checks, the falloff carried to u, the cut of S)
@@ -41,8 +41,8 @@ Result<Motion> SpatialTranslate(const Motion& motion, double t, const Eigen::Vec
 class SpatialTranslation {
  public:
   SpatialTranslation() = default;  // unprepared: Apply() refuses
-  static Result<SpatialTranslation> Prepare(const Motion& motion, double t, TimeRange range, Keep keep,
-                                            const EditOptions& options = {});
+  static Result<SpatialTranslation> Prepare(const Motion& motion, double t, TimeRange range,
+                                            Keep keep, const EditOptions& options = {});
   Result<Motion> Apply(const Eigen::Vector3d& delta_mm) const;
 
  private:
@@ -64,8 +64,8 @@ struct ReachOptions {
 
 // Be at `target_mm` at time t: temporal translation when the target is on the path,
 // spatial translation (keeping `keep`) otherwise.
-Result<Motion> Reach(const Motion& motion, double t, const Eigen::Vector3d& target_mm, TimeRange range, Keep keep,
-                     const ReachOptions& options = {});
+Result<Motion> Reach(const Motion& motion, double t, const Eigen::Vector3d& target_mm,
+                     TimeRange range, Keep keep, const ReachOptions& options = {});
 
 // The closest point on the path to p (a global search over every segment).
 CurveParameter ClosestPathParameter(const MotionPath& path, const Eigen::Vector3d& p);

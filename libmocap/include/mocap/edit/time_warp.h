@@ -19,14 +19,16 @@ namespace mocap {
 // (S strictly increasing) over the range.
 class TimeWarp {
  public:
-  static Result<TimeWarp> FromEdit(const MotionGraph& original, const MotionGraph& edited, TimeRange new_range);
+  static Result<TimeWarp> FromEdit(const MotionGraph& original, const MotionGraph& edited,
+                                   TimeRange new_range);
   // The warp of a time scale by `factor` over `range` (old times) on the take's clock
   // itself, for when no marker's motion spans the range to take a warp from: the clock
   // (one second a second) time-scaled as TimeScale scales a motion, end corrections
   // included, so w' is 1 outside the range and continuous at its ends. Fails as TimeScale
   // does (naming the allowed factors) when the corrections would make the clock run
   // backwards; `options.clamp` applies the nearest allowed factor instead.
-  static Result<TimeWarp> FromTimeScale(TimeRange range, double factor, const EditOptions& options = {});
+  static Result<TimeWarp> FromTimeScale(TimeRange range, double factor,
+                                        const EditOptions& options = {});
   // Old time for new time t.
   double operator()(double t) const;
   // dw/dt: 1 before the range, S̄'(t) / S'(w(t)) inside it, 1 after it.

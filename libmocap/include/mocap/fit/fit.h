@@ -6,10 +6,9 @@
 // longer gaps split the track into pieces, and nothing is invented there.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/fit/noise.h"
 #include "mocap/fit/refine_path.h"
@@ -109,11 +108,11 @@ struct TrackFit {
   Eigen::VectorXd residual_mm;
   double max_error_mm = 0.0;
   double rms_error_mm = 0.0;
-  int segments = 0;               // of Q, over all pieces
-  int graph_keys = 0;             // of S, over all pieces
+  int segments = 0;                 // of Q, over all pieces
+  int graph_keys = 0;               // of S, over all pieces
   double graph_max_error_mm = 0.0;  // largest distance of S from the smoothed samples' s
-  int pinned_samples = 0;         // keys of S put at samples' own distances (position_guarantee)
-  RefineReport refine;            // summed over all pieces
+  int pinned_samples = 0;           // keys of S put at samples' own distances (position_guarantee)
+  RefineReport refine;              // summed over all pieces
   // The guarantee on the motion, measured on the final fit: the largest |P(t_k) - x_k| over
   // the kept samples, and how many of them are further than the tolerance (none unless the
   // tolerance is low or position_guarantee is off).
@@ -145,7 +144,8 @@ struct SpikeSearch {
 SpikeSearch FindSpikes(const Track& track, const FitOptions& options = {});
 
 // `rate_hz` and `first_frame` place row i at (first_frame + i) / rate_hz.
-Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame, const FitOptions& options = {});
+Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame,
+                          const FitOptions& options = {});
 
 // P(t) of the fit at the frames, NaN where no piece covers them.
 Eigen::MatrixX3d ResampleFit(const TrackFit& fit, const FrameTimes& frames);

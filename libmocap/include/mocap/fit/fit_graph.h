@@ -5,10 +5,9 @@
 // backwards, and between its keys it is smoother than the samples it stays close to.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/motion/motion_graph.h"
 #include "mocap/motion/motion_path.h"
@@ -17,16 +16,17 @@
 namespace mocap {
 
 struct GraphFitReport {
-  int keys = 0;              // knots of S
+  int keys = 0;               // knots of S
   double max_error_mm = 0.0;  // largest |S(t_i) - s_i|
-  int passes = 0;            // knot insertion passes
+  int passes = 0;             // knot insertion passes
 };
 
 // `times_s` strictly increasing, `distances_mm` non-decreasing, one per time, at least two.
 // `initial_knots`: sample indices to start from (sorted; the first and last sample are
 // always knots), for instance the samples at the joints of Q. `tolerance_mm` > 0.
-Result<MotionGraph> FitGraph(const std::vector<double>& times_s, const std::vector<double>& distances_mm,
-                             double tolerance_mm, const std::vector<int>& initial_knots,
+Result<MotionGraph> FitGraph(const std::vector<double>& times_s,
+                             const std::vector<double>& distances_mm, double tolerance_mm,
+                             const std::vector<int>& initial_knots,
                              GraphFitReport* report = nullptr);
 
 // The rules a motion (Q, S) keeps at and between its samples, checked after S is fitted.
@@ -49,10 +49,10 @@ struct SpaceTimeRules {
 };
 
 struct SpaceTimeReport {
-  int pinned_samples = 0;     // keys put where P(t_k) missed its sample
-  int speed_keys = 0;         // keys put where S was too fast between samples
-  double max_error_mm = 0.0;  // largest |P(t_k) - x_k| of the final motion
-  int64_t misses = 0;         // samples with |P(t_k) - x_k| > tolerance_mm
+  int pinned_samples = 0;        // keys put where P(t_k) missed its sample
+  int speed_keys = 0;            // keys put where S was too fast between samples
+  double max_error_mm = 0.0;     // largest |P(t_k) - x_k| of the final motion
+  int64_t misses = 0;            // samples with |P(t_k) - x_k| > tolerance_mm
   double max_speed_ratio = 0.0;  // largest S speed over the rule's reference speed
 };
 
@@ -60,10 +60,10 @@ struct SpaceTimeReport {
 // samples (one row per time), `distances_mm` the non-decreasing distances S is fitted to,
 // `closest_mm` each sample's own closest-point distance along the path (within the
 // tolerance of the sample), `knots` the initial knots.
-Result<MotionGraph> FitGraphInSpaceTime(const MotionPath& path, const Eigen::MatrixX3d& samples_mm,
-                                        const std::vector<double>& times_s, std::vector<double> distances_mm,
-                                        const std::vector<double>& closest_mm, double graph_tolerance_mm,
-                                        std::vector<int> knots, const SpaceTimeRules& rules,
-                                        GraphFitReport* report = nullptr, SpaceTimeReport* space_time = nullptr);
+Result<MotionGraph> FitGraphInSpaceTime(
+    const MotionPath& path, const Eigen::MatrixX3d& samples_mm, const std::vector<double>& times_s,
+    std::vector<double> distances_mm, const std::vector<double>& closest_mm,
+    double graph_tolerance_mm, std::vector<int> knots, const SpaceTimeRules& rules,
+    GraphFitReport* report = nullptr, SpaceTimeReport* space_time = nullptr);
 
 }  // namespace mocap

@@ -5,10 +5,9 @@
 // their noise; it is the reference conversion and the resampler for clean data.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/curve/arc_length.h"
 #include "mocap/motion/motion.h"
@@ -18,8 +17,8 @@
 namespace mocap {
 
 // `positions_mm`: #samples by 3, all finite, at least two; sample i at start_time_s + i / rate_hz.
-Result<Motion> InterpolateMotion(const Eigen::MatrixX3d& positions_mm, double start_time_s, double rate_hz,
-                                 const ArcLengthOptions& arc_length = {});
+Result<Motion> InterpolateMotion(const Eigen::MatrixX3d& positions_mm, double start_time_s,
+                                 double rate_hz, const ArcLengthOptions& arc_length = {});
 
 struct InterpolateTakeOptions {
   // Output frame rate; 0 keeps the take's rate.
@@ -39,6 +38,7 @@ struct InterpolateTakeResult {
   std::vector<int> segments;
 };
 
-Result<InterpolateTakeResult> InterpolateTake(const Take& take, const InterpolateTakeOptions& options = {});
+Result<InterpolateTakeResult> InterpolateTake(const Take& take,
+                                              const InterpolateTakeOptions& options = {});
 
 }  // namespace mocap

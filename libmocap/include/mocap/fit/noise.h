@@ -12,9 +12,9 @@
 namespace mocap {
 
 struct NoiseEstimate {
-  double sigma_mm = 0.0;     // per axis
+  double sigma_mm = 0.0;  // per axis
   Eigen::Vector3d axis_sigma_mm = Eigen::Vector3d::Zero();
-  long samples_used = 0;     // second differences that entered
+  long samples_used = 0;  // second differences that entered
 };
 
 // `positions_mm`: #frames by 3; rows with a NaN are gaps.

@@ -25,9 +25,8 @@
 // nothing violates.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "mocap/fit/segment_path.h"
 #include "mocap/status.h"
@@ -53,16 +52,17 @@ struct RefinePathOptions {
 struct RefineReport {
   double cost_before = 0.0;  // weighted sum of squared distances (mm^2), before and after
   double cost_after = 0.0;
-  int solver_iterations = 0;  // over all rounds
-  int reverted_segments = 0;  // put back to keep the tolerance or the rule between samples
+  int solver_iterations = 0;       // over all rounds
+  int reverted_segments = 0;       // put back to keep the tolerance or the rule between samples
   int loop_reverted_segments = 0;  // of them, those put back for the rule between samples
 };
 
 // Refines `segmentation` (from SegmentPath on the same samples) in place: its path, sample
 // parameters, distances and max error. `weights`: empty (all 1) or one positive weight per
 // sample. `sigma_mm`: the noise per axis (scales the robust loss; 0 turns it off).
-Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples_mm, const std::vector<double>& weights,
-                                double sigma_mm, double tolerance_mm, const RefinePathOptions& options,
+Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples_mm,
+                                const std::vector<double>& weights, double sigma_mm,
+                                double tolerance_mm, const RefinePathOptions& options,
                                 PathSegmentation* segmentation);
 
 }  // namespace mocap

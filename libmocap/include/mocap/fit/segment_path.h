@@ -15,9 +15,8 @@
 // samples to reach a noisy one, whatever the tolerance.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "mocap/curve/piecewise_bezier.h"
 #include "mocap/status.h"
@@ -75,7 +74,8 @@ struct PathSegmentation {
 // lie between samples; the path simply continues across them). Joints sit at local fits
 // of the samples, or at the sample itself where the local fit is further than the
 // tolerance away, so every sample ends within the tolerance of Q.
-Result<PathSegmentation> SegmentPath(const Eigen::MatrixX3d& samples_mm, const std::vector<double>& times_s,
+Result<PathSegmentation> SegmentPath(const Eigen::MatrixX3d& samples_mm,
+                                     const std::vector<double>& times_s,
                                      const SegmentPathOptions& options);
 
 }  // namespace mocap

@@ -33,7 +33,8 @@ struct BvhReadOptions {
   double unit_mm = 10.0;
 };
 
-Result<TakeRead> ParseBvh(std::string_view text, const std::string& source, const BvhReadOptions& options = {});
+Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
+                          const BvhReadOptions& options = {});
 Result<TakeRead> ReadBvh(const std::string& path, const BvhReadOptions& options = {});
 
 // Needs the skeleton of a take read from BVH (Take::bvh) and its root track; a skeleton
@@ -42,6 +43,7 @@ Result<std::string> FormatBvh(const Take& take);
 Status WriteBvh(const Take& take, const std::string& path);
 
 // The world positions (mm) of every joint at one frame of motion values.
-std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record, const Eigen::VectorXd& frame_values);
+std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record,
+                                               const Eigen::VectorXd& frame_values);
 
 }  // namespace mocap

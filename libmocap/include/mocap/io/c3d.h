@@ -60,7 +60,8 @@ struct C3dReadOptions {
   bool allow_truncated = true;
 };
 
-Result<TakeRead> ParseC3d(std::string_view bytes, const std::string& source, const C3dReadOptions& options = {});
+Result<TakeRead> ParseC3d(std::string_view bytes, const std::string& source,
+                          const C3dReadOptions& options = {});
 Result<TakeRead> ReadC3d(const std::string& path, const C3dReadOptions& options = {});
 
 struct C3dWriteOptions {

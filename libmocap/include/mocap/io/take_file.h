@@ -35,6 +35,7 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
 Result<std::string> FormatTake(const Take& take, const std::string& path,
                                std::vector<std::string>* warnings = nullptr);
 // Written atomically; the format comes from the path.
-Status WriteTake(const Take& take, const std::string& path, std::vector<std::string>* warnings = nullptr);
+Status WriteTake(const Take& take, const std::string& path,
+                 std::vector<std::string>* warnings = nullptr);
 
 }  // namespace mocap

@@ -1,9 +1,8 @@
 // TRC: the OpenSim / Motion Analysis marker text format. Tab (or comma) separated, LF or
 // CRLF:
 //   PathFileType  4  (X/Y/Z)  name.trc
-//   DataRate  CameraRate  NumFrames  NumMarkers  Units  OrigDataRate  OrigDataStartFrame  OrigNumFrames
-//   <their values>
-//   Frame#  Time  M1 (three columns)  M2 ...
+//   DataRate  CameraRate  NumFrames  NumMarkers  Units  OrigDataRate  OrigDataStartFrame
+//   OrigNumFrames <their values> Frame#  Time  M1 (three columns)  M2 ...
 //           X1 Y1 Z1 X2 ...
 //   <rows: frame number, time, x y z per marker>
 // Gaps are blank fields or NaN in any spelling. Reading trusts the data: header counts

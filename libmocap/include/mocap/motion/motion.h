@@ -2,9 +2,8 @@
 // 3); velocity P'(t) = T(u) S'(t) with T the unit tangent. Lengths in mm, times in s.
 #pragma once
 
-#include <memory>
-
 #include <Eigen/Core>
+#include <memory>
 
 #include "mocap/motion/motion_graph.h"
 #include "mocap/motion/motion_path.h"
@@ -44,7 +43,8 @@ class Motion {
   CurveParameter PathParameter(double t) const;
 
  private:
-  Motion(std::shared_ptr<const MotionPath> path, MotionGraph graph) : path_(std::move(path)), graph_(std::move(graph)) {}
+  Motion(std::shared_ptr<const MotionPath> path, MotionGraph graph)
+      : path_(std::move(path)), graph_(std::move(graph)) {}
   std::shared_ptr<const MotionPath> path_ = std::make_shared<const MotionPath>();
   MotionGraph graph_;
 };

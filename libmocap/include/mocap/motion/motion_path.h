@@ -16,7 +16,8 @@ class MotionPath {
       : arc_length_(q, options) {}
   // A changed version of `previous`: the arc-length tables of the segments it shares with
   // it at both ends are reused (see ArcLength).
-  MotionPath(const PiecewiseBezier3& q, const MotionPath& previous) : arc_length_(q, previous.arc_length_) {}
+  MotionPath(const PiecewiseBezier3& q, const MotionPath& previous)
+      : arc_length_(q, previous.arc_length_) {}
 
   const PiecewiseBezier3& curve() const { return arc_length_.curve(); }
   const ArcLength& arc_length() const { return arc_length_; }

@@ -1,11 +1,9 @@
 // Resampling a motion at frame times: the positions P(t_i) at t_i = first_time_s + i / rate_hz.
 #pragma once
 
-#include <cstdint>
-
-#include <vector>
-
 #include <Eigen/Core>
+#include <cstdint>
+#include <vector>
 
 #include "mocap/motion/motion.h"
 

@@ -5,15 +5,20 @@
 #pragma once
 
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace mocap::plot {
 
 // kFilled: a space-time fill; kFilledRigid: carried by rigid partners (fill.h).
-enum class CellState : uint8_t { kValid = 0, kGap = 1, kFilled = 2, kOutlier = 3, kFilledRigid = 4 };
+enum class CellState : uint8_t {
+  kValid = 0,
+  kGap = 1,
+  kFilled = 2,
+  kOutlier = 3,
+  kFilledRigid = 4
+};
 
 struct GapMapRow {
   std::string name;
@@ -24,14 +29,14 @@ struct GapMapOptions {
   int width_px = 960;
   int row_height_px = 12;
   int label_width_px = 170;
-  double rate_hz = 0.0;       // for the time axis; 0 labels frames
-  int64_t first_frame = 0;    // the file's number of the first frame
+  double rate_hz = 0.0;     // for the time axis; 0 labels frames
+  int64_t first_frame = 0;  // the file's number of the first frame
   std::string title;
 };
 
 struct GapMap {
   cv::Mat image;
-  cv::Rect area;        // the cells
+  cv::Rect area;  // the cells
   int64_t frames = 0;
   int row_height_px = 12;
   // The pixel column that shows frame f (0-based), and the centre row of marker k.

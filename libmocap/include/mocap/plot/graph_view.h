@@ -5,11 +5,10 @@
 
 #include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "mocap/edit/graph_edit.h"
 #include "mocap/motion/motion.h"
@@ -27,8 +26,8 @@ struct GraphSeries {
 struct GraphViewOptions {
   int width_px = 960;
   int height_px = 640;
-  double samples_per_s = 240.0;  // curve points drawn per second
-  std::optional<TimeRange> range;  // shaded
+  double samples_per_s = 240.0;                                     // curve points drawn per second
+  std::optional<TimeRange> range;                                   // shaded
   double edited_time_s = std::numeric_limits<double>::quiet_NaN();  // a vertical line
   std::string title;
 };

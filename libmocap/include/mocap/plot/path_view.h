@@ -8,11 +8,10 @@
 
 #include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "mocap/edit/graph_edit.h"
 #include "mocap/motion/motion.h"
@@ -23,14 +22,14 @@ namespace mocap::plot {
 
 struct PathLayer {
   std::string name;
-  std::vector<const Motion*> pieces;   // the fitted motion, in time order
-  const Track* samples = nullptr;      // raw samples as dots (optional)
-  double rate_hz = 0.0;                // the samples' rows: row i at first_time_s + i / rate_hz
+  std::vector<const Motion*> pieces;  // the fitted motion, in time order
+  const Track* samples = nullptr;     // raw samples as dots (optional)
+  double rate_hz = 0.0;               // the samples' rows: row i at first_time_s + i / rate_hz
   double first_time_s = 0.0;
-  std::vector<FrameRange> filled;      // rows filled by the fit, drawn in orange over the path
-  std::vector<int64_t> outliers;       // rows removed as spikes, drawn as vermillion crosses
-  bool before = false;                 // an earlier state: light grey, no ticks or ghosts
-  cv::Scalar colour;                   // the path's colour
+  std::vector<FrameRange> filled;  // rows filled by the fit, drawn in orange over the path
+  std::vector<int64_t> outliers;   // rows removed as spikes, drawn as vermillion crosses
+  bool before = false;             // an earlier state: light grey, no ticks or ghosts
+  cv::Scalar colour;               // the path's colour
 };
 
 struct PathViewOptions {

@@ -3,11 +3,10 @@
 // removed spikes marked.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "mocap/plot/chart.h"
 
@@ -26,7 +25,9 @@ struct ResidualView {
 
 // `distance_mm`: per row (NaN where there is no pair); row i at first_time_s + i / rate_hz.
 // `outliers`: rows removed as spikes, drawn as crosses at their distance (clipped at the top).
-ResidualView DrawResidualView(const Eigen::VectorXd& distance_mm, double rate_hz, double first_time_s, double tolerance_mm,
-                              const std::vector<int64_t>& outliers, const ResidualViewOptions& options);
+ResidualView DrawResidualView(const Eigen::VectorXd& distance_mm, double rate_hz,
+                              double first_time_s, double tolerance_mm,
+                              const std::vector<int64_t>& outliers,
+                              const ResidualViewOptions& options);
 
 }  // namespace mocap::plot

@@ -3,10 +3,9 @@
 // recedes from the current time; the current pose in black.
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "mocap/plot/view.h"
 #include "mocap/take/take.h"
@@ -18,9 +17,9 @@ struct SkeletonViewOptions {
   std::vector<double> ghost_times_s;  // poses to draw (at the nearest frame)
   double current_time_s = 0.0;        // drawn solid; earlier ghosts fade over ghost_span_s
   double ghost_span_s = 1.0;
-  int root = 0;                       // the track whose path is drawn
+  int root = 0;  // the track whose path is drawn
   std::string title;
-  std::string view_label;             // after the title; empty: the view's name
+  std::string view_label;  // after the title; empty: the view's name
 };
 
 struct SkeletonView {
@@ -29,7 +28,8 @@ struct SkeletonView {
 };
 
 // `parents[k]`: the track index of track k's parent joint, -1 for a root.
-SkeletonView DrawSkeletonView(const Take& take, const std::vector<int>& parents, const SkeletonViewOptions& options);
+SkeletonView DrawSkeletonView(const Take& take, const std::vector<int>& parents,
+                              const SkeletonViewOptions& options);
 
 // The parent of every track of a BVH take (tracks follow the record's joints), or empty.
 std::vector<int> BvhParents(const Take& take);

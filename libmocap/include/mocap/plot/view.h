@@ -4,9 +4,8 @@
 // so that a test can project a point the same way and probe the pixel there.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "mocap/edit/manipulation.h"
 #include "mocap/status.h"
@@ -57,7 +56,7 @@ class View {
 
  private:
   ViewOptions options_;
-  Camera camera_;                 // perspective
+  Camera camera_;  // perspective
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
   double mm_per_px_ = 1.0;
 };

@@ -4,12 +4,11 @@
 // per-sample camera masks. Pure data: io/c3d.h reads and writes it.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace mocap {
 
@@ -51,10 +50,10 @@ struct C3dParameter {
 
 struct C3dRecord {
   C3dProcessor processor = C3dProcessor::kIntel;
-  bool float_storage = true;    // POINT:SCALE < 0
-  double point_scale = -0.1;    // POINT:SCALE as read (its magnitude scales the residuals)
-  double unit_to_mm = 1.0;      // POINT:UNITS as a factor (m: 1000)
-  std::string units = "mm";     // POINT:UNITS as read
+  bool float_storage = true;  // POINT:SCALE < 0
+  double point_scale = -0.1;  // POINT:SCALE as read (its magnitude scales the residuals)
+  double unit_to_mm = 1.0;    // POINT:UNITS as a factor (m: 1000)
+  std::string units = "mm";   // POINT:UNITS as read
   std::vector<C3dGroup> groups;
   std::vector<C3dParameter> parameters;
   // The header's words 148..234: the label/range section key and block, the 4-character

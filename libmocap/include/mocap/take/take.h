@@ -3,14 +3,13 @@
 // Frames count from 0 here; file formats that count from 1 (C3D, TRC) add 1 on the way out.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mocap/status.h"
 #include "mocap/take/bvh_record.h"

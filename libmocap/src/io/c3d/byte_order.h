@@ -18,7 +18,9 @@ inline uint16_t LoadU16(const uint8_t* p, C3dProcessor proc) {
   return proc == C3dProcessor::kMips ? static_cast<uint16_t>((p[0] << 8) | p[1])
                                      : static_cast<uint16_t>(p[0] | (p[1] << 8));
 }
-inline int16_t LoadI16(const uint8_t* p, C3dProcessor proc) { return static_cast<int16_t>(LoadU16(p, proc)); }
+inline int16_t LoadI16(const uint8_t* p, C3dProcessor proc) {
+  return static_cast<int16_t>(LoadU16(p, proc));
+}
 
 inline float LoadF32(const uint8_t* p, C3dProcessor proc) {
   uint32_t bits = 0;
@@ -55,7 +57,9 @@ inline void StoreU16(uint8_t* p, uint16_t v, C3dProcessor proc) {
     p[1] = static_cast<uint8_t>(v >> 8);
   }
 }
-inline void StoreI16(uint8_t* p, int16_t v, C3dProcessor proc) { StoreU16(p, static_cast<uint16_t>(v), proc); }
+inline void StoreI16(uint8_t* p, int16_t v, C3dProcessor proc) {
+  StoreU16(p, static_cast<uint16_t>(v), proc);
+}
 
 inline void StoreF32(uint8_t* p, float v, C3dProcessor proc) {
   uint32_t bits = 0;

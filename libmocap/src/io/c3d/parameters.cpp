@@ -18,10 +18,11 @@ std::string Hex(size_t offset) {
 }  // namespace
 
 Status ParseC3dParameters(const uint8_t* bytes, size_t size, size_t file_offset, C3dProcessor proc,
-                          const std::string& source, C3dRecord* record, std::vector<std::string>* warnings,
-                          size_t* used) {
+                          const std::string& source, C3dRecord* record,
+                          std::vector<std::string>* warnings, size_t* used) {
   auto error = [&](size_t at, const std::string& what) {
-    return Status(ErrorCode::kParseError, source + ": " + Hex(file_offset + at) + " (parameter section): " + what);
+    return Status(ErrorCode::kParseError,
+                  source + ": " + Hex(file_offset + at) + " (parameter section): " + what);
   };
   size_t p = 0;
   int records = 0;
@@ -31,7 +32,8 @@ Status ParseC3dParameters(const uint8_t* bytes, size_t size, size_t file_offset,
     const int8_t id = static_cast<int8_t>(bytes[p + 1]);
     if (name_length == 0) break;  // the end of the records
     const size_t n = static_cast<size_t>(name_length < 0 ? -name_length : name_length);
-    if (p + 2 + n + 2 > size) return error(p, "a record's name runs past the end of the parameter section");
+    if (p + 2 + n + 2 > size)
+      return error(p, "a record's name runs past the end of the parameter section");
     std::string name(reinterpret_cast<const char*>(bytes + p + 2), n);
     const size_t offset_at = p + 2 + n;
     const int16_t to_next = LoadI16(bytes + offset_at, proc);
@@ -151,11 +153,13 @@ Status ParseC3dParameters(const uint8_t* bytes, size_t size, size_t file_offset,
   return Status::Ok();
 }
 
-Status SerializeC3dParameters(const C3dRecord& record, C3dProcessor proc, std::vector<uint8_t>* result) {
+Status SerializeC3dParameters(const C3dRecord& record, C3dProcessor proc,
+                              std::vector<uint8_t>* result) {
   std::vector<uint8_t>& out = *result;
   out.clear();
   std::string too_long;
-  auto put_record = [&](const std::string& name, bool locked, int8_t id, const std::vector<uint8_t>& body) {
+  auto put_record = [&](const std::string& name, bool locked, int8_t id,
+                        const std::vector<uint8_t>& body) {
     if (body.size() + 2 > 32767) too_long = name;
     const size_t n = std::min<size_t>(name.size(), 127);
     out.push_back(static_cast<uint8_t>(locked ? -static_cast<int>(n) : static_cast<int>(n)));
@@ -206,7 +210,9 @@ Status SerializeC3dParameters(const C3dRecord& record, C3dProcessor proc, std::v
   out.push_back(0);
   out.push_back(0);
   if (!too_long.empty()) {
-    return {ErrorCode::kInvalidArgument, "parameter record '" + too_long + "' is longer than the 32767 bytes a C3D record can span"};
+    return {
+        ErrorCode::kInvalidArgument,
+        "parameter record '" + too_long + "' is longer than the 32767 bytes a C3D record can span"};
   }
   return Status::Ok();
 }

@@ -12,8 +12,9 @@
 namespace mocap::internal {
 
 const C3dKindList kC3dKindLists[6] = {
-    {"ANGLES", PointKind::kAngle},   {"FORCES", PointKind::kForce},   {"MOMENTS", PointKind::kMoment},
-    {"POWERS", PointKind::kPower},   {"SCALARS", PointKind::kScalar}, {"REACTIONS", PointKind::kReaction},
+    {"ANGLES", PointKind::kAngle},   {"FORCES", PointKind::kForce},
+    {"MOMENTS", PointKind::kMoment}, {"POWERS", PointKind::kPower},
+    {"SCALARS", PointKind::kScalar}, {"REACTIONS", PointKind::kReaction},
 };
 
 namespace {
@@ -41,11 +42,13 @@ std::vector<std::string> ListEntries(const C3dRecord& record, const std::string&
 
 // The kind a TYPE_GROUPS type name stands for, if it is one of the known ones.
 bool KindOfType(std::string type, PointKind* kind) {
-  std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) { return std::toupper(c); });
+  std::transform(type.begin(), type.end(), type.begin(),
+                 [](unsigned char c) { return std::toupper(c); });
   if (!type.empty() && type.back() == 'S') type.pop_back();  // ANGLES as well as ANGLE
   static const std::pair<const char*, PointKind> kTypes[] = {
-      {"ANGLE", PointKind::kAngle},   {"FORCE", PointKind::kForce},   {"MOMENT", PointKind::kMoment},
-      {"POWER", PointKind::kPower},   {"SCALAR", PointKind::kScalar}, {"REACTION", PointKind::kReaction},
+      {"ANGLE", PointKind::kAngle},   {"FORCE", PointKind::kForce},
+      {"MOMENT", PointKind::kMoment}, {"POWER", PointKind::kPower},
+      {"SCALAR", PointKind::kScalar}, {"REACTION", PointKind::kReaction},
       {"MARKER", PointKind::kMarker}, {"MODELED_MARKER", PointKind::kMarker},
   };
   for (const auto& [name, k] : kTypes) {
@@ -65,14 +68,16 @@ bool IsLengthUnit(const std::string& unit) {
 
 }  // namespace
 
-std::vector<PointKind> C3dPointKinds(const C3dRecord& record, const std::vector<std::string>& labels) {
+std::vector<PointKind> C3dPointKinds(const C3dRecord& record,
+                                     const std::vector<std::string>& labels) {
   std::vector<PointKind> kinds(labels.size(), PointKind::kMarker);
   // The first list to name a label decides its kind.
   std::unordered_map<std::string, PointKind> listed;
   std::unordered_set<std::string> seen_lists;
   auto add_list = [&](const std::string& parameter, PointKind kind) {
     if (!seen_lists.insert(parameter).second) return;
-    for (std::string& entry : ListEntries(record, parameter)) listed.emplace(std::move(entry), kind);
+    for (std::string& entry : ListEntries(record, parameter))
+      listed.emplace(std::move(entry), kind);
   };
   for (const C3dKindList& list : kC3dKindLists) add_list(list.parameter, list.kind);
   // Lists a file declares itself: TYPE_GROUPS holds (parameter, type) pairs.
@@ -85,7 +90,8 @@ std::vector<PointKind> C3dPointKinds(const C3dRecord& record, const std::vector<
       if (!KindOfType(type, &kind)) {
         // An unknown type is a position only when its units are a length.
         const C3dParameter* units = record.Find("POINT", type + "_UNITS");
-        const std::vector<std::string> u = units != nullptr ? units->Strings() : std::vector<std::string>{};
+        const std::vector<std::string> u =
+            units != nullptr ? units->Strings() : std::vector<std::string>{};
         if (u.empty() || IsLengthUnit(Trimmed(u[0]))) continue;
         kind = PointKind::kOther;
       }
@@ -104,7 +110,8 @@ std::vector<PointKind> C3dPointKinds(const C3dRecord& record, const std::vector<
     if (u.size() > 1) {
       for (size_t i = 0; i < std::min(u.size(), labels.size()); ++i) {
         const std::string unit = Trimmed(u[i]);
-        if (kinds[i] == PointKind::kMarker && !unit.empty() && !IsLengthUnit(unit)) kinds[i] = PointKind::kOther;
+        if (kinds[i] == PointKind::kMarker && !unit.empty() && !IsLengthUnit(unit))
+          kinds[i] = PointKind::kOther;
       }
     }
   }
@@ -124,12 +131,14 @@ void SetC3dKindLists(const std::vector<Track>& tracks, C3dRecord* record) {
       if (of_kind != (named.count(Trimmed(t.name)) > 0)) agrees = false;
     }
     if (agrees) continue;
-    for (size_t part = 0; record->Find("POINT", PartName(list.parameter, part)) != nullptr; ++part) {
+    for (size_t part = 0; record->Find("POINT", PartName(list.parameter, part)) != nullptr;
+         ++part) {
       record->Remove("POINT", PartName(list.parameter, part));
     }
     for (size_t first = 0, part = 0; first < labels.size(); first += kPerParameter, ++part) {
       const auto begin = labels.begin() + static_cast<long>(first);
-      const std::vector<std::string> chunk(begin, begin + static_cast<long>(std::min(kPerParameter, labels.size() - first)));
+      const std::vector<std::string> chunk(
+          begin, begin + static_cast<long>(std::min(kPerParameter, labels.size() - first)));
       record->Set("POINT", C3dParameter::Text(0, PartName(list.parameter, part), chunk));
     }
   }

@@ -26,7 +26,8 @@ extern const C3dKindList kC3dKindLists[6];
 
 // The kind of each point, from the record's parameters and the points' labels (matched
 // after trimming spaces on both sides). Points no list names are markers.
-std::vector<PointKind> C3dPointKinds(const C3dRecord& record, const std::vector<std::string>& labels);
+std::vector<PointKind> C3dPointKinds(const C3dRecord& record,
+                                     const std::vector<std::string>& labels);
 
 // Brings POINT:ANGLES ... REACTIONS in line with the tracks' kinds: a list is kept exactly as
 // it is when, for every track, being named in it agrees with having its kind (so a read file

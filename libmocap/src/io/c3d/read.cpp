@@ -117,7 +117,7 @@ struct DecodeLayout {
   // markers the length unit goes to mm; the other kinds keep the file's numbers (degrees,
   // N, Nmm, W: there is no length to convert).
   const double* coordinate_factor;
-  double residual_step;   // one residual step in mm
+  double residual_step;  // one residual step in mm
   bool unsigned_analog;
 };
 
@@ -126,9 +126,11 @@ struct DecodeLayout {
 // cache point by point, so that every column of the (column-major) outputs fills
 // sequentially instead of being written one sample per cache line.
 template <C3dProcessor kProc, bool kFloat>
-void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_t n, Take* take, C3dRecord* record) {
+void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_t n, Take* take,
+                 C3dRecord* record) {
   constexpr size_t kWord = kFloat ? 4 : 2;
-  const int64_t block = std::max<int64_t>(1, static_cast<int64_t>((256u << 10) / std::max<size_t>(L.frame_bytes, 1)));
+  const int64_t block =
+      std::max<int64_t>(1, static_cast<int64_t>((256u << 10) / std::max<size_t>(L.frame_bytes, 1)));
   for (int64_t b0 = 0; b0 < n; b0 += block) {
     const int64_t bn = std::min(block, n - b0);
     for (int i = 0; i < L.points; ++i) {
@@ -139,7 +141,8 @@ void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_
       double* res = t.residuals.data() + f0 + b0;
       uint8_t* mask = record->camera_masks.col(i).data() + f0 + b0;
       const double factor = L.coordinate_factor[i];
-      const uint8_t* p = bytes + static_cast<size_t>(b0) * L.frame_bytes + static_cast<size_t>(i) * 4 * kWord;
+      const uint8_t* p =
+          bytes + static_cast<size_t>(b0) * L.frame_bytes + static_cast<size_t>(i) * 4 * kWord;
       for (int64_t k = 0; k < bn; ++k, p += L.frame_bytes) {
         double vx, vy, vz;
         int word4;
@@ -149,9 +152,9 @@ void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_
           vz = LoadF32(p + 8, kProc) * factor;
           // The word as a float: its low 16 bits as a signed integer (65535.0 is -1).
           const float w = LoadF32(p + 12, kProc);
-          word4 = std::abs(w) <= 2147483647.0f
-                      ? static_cast<int16_t>(static_cast<uint16_t>(static_cast<int64_t>(std::lround(w)) & 0xFFFF))
-                      : -1;
+          word4 = std::abs(w) <= 2147483647.0f ? static_cast<int16_t>(static_cast<uint16_t>(
+                                                     static_cast<int64_t>(std::lround(w)) & 0xFFFF))
+                                               : -1;
         } else {
           vx = LoadI16(p, kProc) * factor;
           vy = LoadI16(p + 2, kProc) * factor;
@@ -178,12 +181,15 @@ void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_
     for (int c = 0; c < L.channels; ++c) {
       double* out = record->analog.col(c).data() + (f0 + b0) * L.samples_per_frame;
       for (int64_t k = 0; k < bn; ++k) {
-        const uint8_t* p = bytes + static_cast<size_t>(b0 + k) * L.frame_bytes + analog_at + static_cast<size_t>(c) * kWord;
-        for (int s = 0; s < L.samples_per_frame; ++s, p += static_cast<size_t>(L.channels) * kWord) {
+        const uint8_t* p = bytes + static_cast<size_t>(b0 + k) * L.frame_bytes + analog_at +
+                           static_cast<size_t>(c) * kWord;
+        for (int s = 0; s < L.samples_per_frame;
+             ++s, p += static_cast<size_t>(L.channels) * kWord) {
           if constexpr (kFloat) {
             *out++ = LoadF32(p, kProc);
           } else {
-            *out++ = L.unsigned_analog ? static_cast<double>(LoadU16(p, kProc)) : static_cast<double>(LoadI16(p, kProc));
+            *out++ = L.unsigned_analog ? static_cast<double>(LoadU16(p, kProc))
+                                       : static_cast<double>(LoadI16(p, kProc));
           }
         }
       }
@@ -191,12 +197,13 @@ void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_
   }
 }
 
-void DecodeFrames(C3dProcessor proc, bool float_storage, const DecodeLayout& L, const uint8_t* bytes, int64_t f0,
-                  int64_t n, Take* take, C3dRecord* record) {
+void DecodeFrames(C3dProcessor proc, bool float_storage, const DecodeLayout& L,
+                  const uint8_t* bytes, int64_t f0, int64_t n, Take* take, C3dRecord* record) {
   switch (proc) {
     case C3dProcessor::kIntel:
-      return float_storage ? DecodeBlock<C3dProcessor::kIntel, true>(L, bytes, f0, n, take, record)
-                           : DecodeBlock<C3dProcessor::kIntel, false>(L, bytes, f0, n, take, record);
+      return float_storage
+                 ? DecodeBlock<C3dProcessor::kIntel, true>(L, bytes, f0, n, take, record)
+                 : DecodeBlock<C3dProcessor::kIntel, false>(L, bytes, f0, n, take, record);
     case C3dProcessor::kDec:
       return float_storage ? DecodeBlock<C3dProcessor::kDec, true>(L, bytes, f0, n, take, record)
                            : DecodeBlock<C3dProcessor::kDec, false>(L, bytes, f0, n, take, record);
@@ -206,7 +213,8 @@ void DecodeFrames(C3dProcessor proc, bool float_storage, const DecodeLayout& L, 
   }
 }
 
-Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, const C3dReadOptions& options) {
+Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
+                           const C3dReadOptions& options) {
   auto error = [&](uint64_t offset, const std::string& what) {
     return Status(ErrorCode::kParseError, source + ": " + At(offset) + ": " + what);
   };
@@ -218,19 +226,25 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
                            " bytes; a C3D file holds at least its 512-byte header");
   }
   uint8_t header[kBlock];
-  if (!src.Read(0, kBlock, header)) return Status(ErrorCode::kIoError, source + ": cannot read the header");
+  if (!src.Read(0, kBlock, header))
+    return Status(ErrorCode::kIoError, source + ": cannot read the header");
   if (header[1] != 0x50) {
-    return error(1, "found 0x" + [&] { char b[8]; std::snprintf(b, sizeof b, "%02x", header[1]); return std::string(b); }() +
-                        ", expected the C3D key 0x50 (is this a C3D file?)");
+    return error(
+        1, "found 0x" + [&] {
+          char b[8];
+          std::snprintf(b, sizeof b, "%02x", header[1]);
+          return std::string(b);
+        }() + ", expected the C3D key 0x50 (is this a C3D file?)");
   }
   const size_t parameter_block = header[0];
-  if (parameter_block < 1) return error(0, "the parameter section pointer is 0; expected a block number from 1");
+  if (parameter_block < 1)
+    return error(0, "the parameter section pointer is 0; expected a block number from 1");
   const uint64_t parameter_start = (parameter_block - 1) * kBlock;
   uint8_t parameter_header[4];
   if (parameter_start + 4 > size || !src.Read(parameter_start, 4, parameter_header)) {
-    return error(0, "the header points to a parameter section at block " + std::to_string(parameter_block) +
-                        " (" + At(parameter_start) + "), past the end of the file (" + std::to_string(size) +
-                        " bytes)");
+    return error(0, "the header points to a parameter section at block " +
+                        std::to_string(parameter_block) + " (" + At(parameter_start) +
+                        "), past the end of the file (" + std::to_string(size) + " bytes)");
   }
   const int processor_byte = parameter_header[3];
   if (processor_byte != 84 && processor_byte != 85 && processor_byte != 86) {
@@ -259,7 +273,8 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   for (int i = 0; i < 18; ++i) {
     record.header_events.times[static_cast<size_t>(i)] = real(153 + 2 * i);
     record.header_events.display[static_cast<size_t>(i)] = header[2 * (189 - 1) + i];
-    std::memcpy(record.header_events.labels[static_cast<size_t>(i)].data(), header + 2 * (199 - 1) + 4 * i, 4);
+    std::memcpy(record.header_events.labels[static_cast<size_t>(i)].data(),
+                header + 2 * (199 - 1) + 4 * i, 4);
   }
 
   // Parameter section.
@@ -267,23 +282,27 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   if (parameter_blocks > 0) {
     const uint64_t declared_end = parameter_start + parameter_blocks * kBlock;
     if (declared_end > size) {
-      return error(parameter_start + 2, "the parameter section declares " + std::to_string(parameter_blocks) +
-                                            " blocks, which would end at " + At(declared_end) +
-                                            ", past the end of the file (" + std::to_string(size) + " bytes)");
+      return error(parameter_start + 2,
+                   "the parameter section declares " + std::to_string(parameter_blocks) +
+                       " blocks, which would end at " + At(declared_end) +
+                       ", past the end of the file (" + std::to_string(size) + " bytes)");
     }
     // Some writers undercount the blocks: records may run on up to the data section.
-    const uint64_t data_at = header_data_start > 1 ? (static_cast<uint64_t>(header_data_start) - 1) * kBlock : 0;
+    const uint64_t data_at =
+        header_data_start > 1 ? (static_cast<uint64_t>(header_data_start) - 1) * kBlock : 0;
     const uint64_t end = std::max(declared_end, std::min(size, data_at));
     std::vector<uint8_t> section(static_cast<size_t>(end - parameter_start - 4));
     if (!src.Read(parameter_start + 4, section.size(), section.data()))
       return Status(ErrorCode::kIoError, source + ": cannot read the parameter section");
     size_t used = 0;
-    const Status s = internal::ParseC3dParameters(section.data(), section.size(), parameter_start + 4, proc, source,
-                                                  &record, &out.warnings, &used);
+    const Status s =
+        internal::ParseC3dParameters(section.data(), section.size(), parameter_start + 4, proc,
+                                     source, &record, &out.warnings, &used);
     if (!s.ok()) return s;
     if (parameter_start + 4 + used > declared_end) {
-      warn("the parameter section declares " + std::to_string(parameter_blocks) + " blocks but its records run to " +
-           At(parameter_start + 4 + used) + "; read up to the data section");
+      warn("the parameter section declares " + std::to_string(parameter_blocks) +
+           " blocks but its records run to " + At(parameter_start + 4 + used) +
+           "; read up to the data section");
     }
   } else {
     warn("the parameter section is empty; the header alone describes the data");
@@ -317,24 +336,30 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
                          " Hz; expected a frame rate in " + internal::SaneFrameRateRange());
   }
   int data_start = header_data_start;
-  if (const std::optional<int64_t> d = Count(record, "POINT", "DATA_START"); d && *d > 0 && *d <= 65535) {
+  if (const std::optional<int64_t> d = Count(record, "POINT", "DATA_START");
+      d && *d > 0 && *d <= 65535) {
     if (static_cast<int>(*d) != header_data_start) {
-      warn("POINT:DATA_START is block " + std::to_string(static_cast<int>(*d)) + " but the header says block " +
-           std::to_string(header_data_start) + "; following POINT:DATA_START");
+      warn("POINT:DATA_START is block " + std::to_string(static_cast<int>(*d)) +
+           " but the header says block " + std::to_string(header_data_start) +
+           "; following POINT:DATA_START");
     }
     data_start = static_cast<int>(*d);
   } else if (d) {
-    warn("POINT:DATA_START is 0; following the header's data start, block " + std::to_string(header_data_start));
+    warn("POINT:DATA_START is 0; following the header's data start, block " +
+         std::to_string(header_data_start));
   }
-  if (data_start < 2) return error(16, "the data section starts at block " + std::to_string(data_start) + "; expected 2 or more");
+  if (data_start < 2)
+    return error(16, "the data section starts at block " + std::to_string(data_start) +
+                         "; expected 2 or more");
   const int header_frames = header_last >= header_first ? header_last - header_first + 1 : 0;
   int64_t declared_frames = header_frames;
   const std::optional<int64_t> frames_parameter = Count(record, "POINT", "FRAMES");
   if (const std::optional<int64_t> f = frames_parameter) {
     // A long file's header holds 1-65535 for compatibility: no warning for that.
     if (static_cast<int64_t>(*f) != header_frames && !(header_last == 65535 && *f >= 65535)) {
-      warn("POINT:FRAMES is " + std::to_string(static_cast<int64_t>(*f)) + " but the header gives frames " +
-           std::to_string(header_first) + "-" + std::to_string(header_last) + " (" + std::to_string(header_frames) +
+      warn("POINT:FRAMES is " + std::to_string(static_cast<int64_t>(*f)) +
+           " but the header gives frames " + std::to_string(header_first) + "-" +
+           std::to_string(header_last) + " (" + std::to_string(header_frames) +
            "); following POINT:FRAMES where the file holds them");
     }
     declared_frames = static_cast<int64_t>(*f);
@@ -356,7 +381,8 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
       return word16(v[0]) + 65536 * word16(v[1]);
     };
     // The header cannot hold the range: the first frame comes from the TRIAL fields too.
-    const std::optional<int64_t> start = trial("ACTUAL_START_FIELD"), end = trial("ACTUAL_END_FIELD");
+    const std::optional<int64_t> start = trial("ACTUAL_START_FIELD"),
+                                 end = trial("ACTUAL_END_FIELD");
     if (start && end && *start >= 1 && *end >= *start) {
       if (saturated && !long_frames) declared_frames = *end - *start + 1;
       first_frame_number = *start;
@@ -367,7 +393,8 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   int channels = 0, samples_per_frame = 0;
   if (analog_per_frame > 0) {
     samples_per_frame = header_analog_samples > 0 ? header_analog_samples : 1;
-    if (const std::optional<int64_t> a = Count(record, "ANALOG", "USED"); a && *a > 0 && *a <= analog_per_frame) {
+    if (const std::optional<int64_t> a = Count(record, "ANALOG", "USED");
+        a && *a > 0 && *a <= analog_per_frame) {
       channels = static_cast<int>(*a);
       if (int64_t{channels} * samples_per_frame != analog_per_frame &&
           analog_per_frame % channels == 0) {
@@ -377,8 +404,9 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
       channels = analog_per_frame / samples_per_frame;
     }
     if (int64_t{channels} * samples_per_frame != analog_per_frame) {
-      return error(4, "the header's " + std::to_string(analog_per_frame) + " analog values per frame are not " +
-                          std::to_string(channels) + " channels x " + std::to_string(samples_per_frame) + " samples");
+      return error(4, "the header's " + std::to_string(analog_per_frame) +
+                          " analog values per frame are not " + std::to_string(channels) +
+                          " channels x " + std::to_string(samples_per_frame) + " samples");
     }
   }
   record.analog_samples_per_frame = samples_per_frame;
@@ -404,8 +432,9 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   };
   const uint64_t data_offset = static_cast<uint64_t>(data_start - 1) * kBlock;
   if (data_offset > size) {
-    return error(16, "the data section starts at block " + std::to_string(data_start) + " (" + At(data_offset) +
-                         "), past the end of the file (" + std::to_string(size) + " bytes)");
+    return error(16, "the data section starts at block " + std::to_string(data_start) + " (" +
+                         At(data_offset) + "), past the end of the file (" + std::to_string(size) +
+                         " bytes)");
   }
   const uint64_t data_bytes = size - data_offset;
 
@@ -474,8 +503,9 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   if (frame_bytes > 0) {
     const int64_t available = static_cast<int64_t>(data_bytes / frame_bytes);
     if (available < declared_frames) {
-      const std::string what = "the file ends at " + At(size) + " after " + std::to_string(available) +
-                               " complete frames of the " + std::to_string(declared_frames) + " it declares";
+      const std::string what = "the file ends at " + At(size) + " after " +
+                               std::to_string(available) + " complete frames of the " +
+                               std::to_string(declared_frames) + " it declares";
       if (!options.allow_truncated) return error(size, what);
       warn(what + "; reading those " + std::to_string(available));
       frames = available;
@@ -514,8 +544,8 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
                       (points > 255 && p->dimensions.size() == 2 && p->dimensions[0] == 255 &&
                        sigmas.size() == 255 * ((static_cast<size_t>(points) + 254) / 255));
     if (!fits) {
-      warn("MOCAP:CAPTURE_SIGMA has " + std::to_string(sigmas.size()) + " values for " + std::to_string(points) +
-           " points; ignored");
+      warn("MOCAP:CAPTURE_SIGMA has " + std::to_string(sigmas.size()) + " values for " +
+           std::to_string(points) + " points; ignored");
     } else {
       for (int i = 0; i < points; ++i) {
         Track& t = take.tracks[static_cast<size_t>(i)];
@@ -524,8 +554,8 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
         if (s >= 0.0 && s <= kMaxCaptureSigmaMm) {
           t.capture_sigma_mm = s;
         } else {
-          warn("MOCAP:CAPTURE_SIGMA gives '" + t.name + "' a sigma of " + internal::NumberText(s) + " mm (expected 0 to " +
-               internal::NumberText(kMaxCaptureSigmaMm) + "); ignored");
+          warn("MOCAP:CAPTURE_SIGMA gives '" + t.name + "' a sigma of " + internal::NumberText(s) +
+               " mm (expected 0 to " + internal::NumberText(kMaxCaptureSigmaMm) + "); ignored");
         }
       }
     }
@@ -533,17 +563,20 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
   record.camera_masks.resize(frames, points);
   record.analog.resize(frames * samples_per_frame, channels);
 
-  const DecodeLayout layout{static_cast<int>(points), channels,       samples_per_frame,
-                            frame_bytes,                 factors.data(), step * record.unit_to_mm,
-                            unsigned_analog};
+  const DecodeLayout layout{
+      static_cast<int>(points), channels,       samples_per_frame, frame_bytes, factors.data(),
+      step * record.unit_to_mm, unsigned_analog};
   // Read in chunks of about 4 MB, so memory stays near the size of the decoded data.
-  const int64_t chunk_frames = std::max<int64_t>(1, static_cast<int64_t>((4u << 20) / std::max<size_t>(frame_bytes, 1)));
+  const int64_t chunk_frames =
+      std::max<int64_t>(1, static_cast<int64_t>((4u << 20) / std::max<size_t>(frame_bytes, 1)));
   std::vector<uint8_t> buffer;
   for (int64_t f0 = 0; f0 < frames; f0 += chunk_frames) {
     const int64_t n = std::min(chunk_frames, frames - f0);
     buffer.resize(static_cast<size_t>(n) * frame_bytes);
-    if (!src.Read(data_offset + static_cast<uint64_t>(f0) * frame_bytes, buffer.size(), buffer.data())) {
-      return Status(ErrorCode::kIoError, source + ": cannot read frames from " + std::to_string(f0));
+    if (!src.Read(data_offset + static_cast<uint64_t>(f0) * frame_bytes, buffer.size(),
+                  buffer.data())) {
+      return Status(ErrorCode::kIoError,
+                    source + ": cannot read frames from " + std::to_string(f0));
     }
     DecodeFrames(proc, record.float_storage, layout, buffer.data(), f0, n, &take, &record);
   }
@@ -553,13 +586,15 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source, con
 
 }  // namespace
 
-Result<TakeRead> ParseC3d(std::string_view bytes, const std::string& source, const C3dReadOptions& options) {
+Result<TakeRead> ParseC3d(std::string_view bytes, const std::string& source,
+                          const C3dReadOptions& options) {
   return ParseFrom(MemorySource(bytes), source, options);
 }
 
 Result<TakeRead> ReadC3d(const std::string& path, const C3dReadOptions& options) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return Status(ErrorCode::kIoError, path + ": cannot open for reading: " + std::strerror(errno));
+  if (fd < 0)
+    return Status(ErrorCode::kIoError, path + ": cannot open for reading: " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     ::close(fd);

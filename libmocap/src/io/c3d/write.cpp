@@ -20,11 +20,12 @@ using internal::StoreU16;
 constexpr size_t kBlock = internal::kC3dBlockBytes;
 constexpr int kMaxLabelsPerParameter = 255;
 
-bool SameNumbers(const C3dParameter* p, const std::vector<double>& v) { return p != nullptr && p->Numbers() == v; }
+bool SameNumbers(const C3dParameter* p, const std::vector<double>& v) {
+  return p != nullptr && p->Numbers() == v;
+}
 bool SameStrings(const C3dParameter* p, const std::vector<std::string>& v) {
   return p != nullptr && p->Strings() == v;
 }
-
 
 // Sets GROUP:NAME to an int16 count unless it already holds that value.
 void SetCount(C3dRecord* r, const char* group, const char* name, int value) {
@@ -58,7 +59,9 @@ void SetLabels(C3dRecord* r, const std::vector<std::string>& labels) {
   for (size_t k = 0; const C3dParameter* p = r->Find("POINT", LabelsName(k)); ++k) {
     for (std::string& l : p->Strings()) existing.push_back(std::move(l));
   }
-  if (existing.size() >= labels.size() && std::equal(labels.begin(), labels.end(), existing.begin())) return;
+  if (existing.size() >= labels.size() &&
+      std::equal(labels.begin(), labels.end(), existing.begin()))
+    return;
   for (size_t k = 0;; ++k) {
     const std::string name = LabelsName(k);
     const size_t first = k * kMaxLabelsPerParameter;
@@ -67,9 +70,12 @@ void SetLabels(C3dRecord* r, const std::vector<std::string>& labels) {
       if (r->Find("POINT", LabelsName(k + 1)) == nullptr) break;
       continue;
     }
-    const std::vector<std::string> part(labels.begin() + static_cast<long>(std::min(first, labels.size())),
-                                        labels.begin() + static_cast<long>(std::min(first + kMaxLabelsPerParameter, labels.size())));
-    if (!SameStrings(r->Find("POINT", name), part)) r->Set("POINT", C3dParameter::Text(0, name, part));
+    const std::vector<std::string> part(
+        labels.begin() + static_cast<long>(std::min(first, labels.size())),
+        labels.begin() +
+            static_cast<long>(std::min(first + kMaxLabelsPerParameter, labels.size())));
+    if (!SameStrings(r->Find("POINT", name), part))
+      r->Set("POINT", C3dParameter::Text(0, name, part));
   }
 }
 
@@ -77,7 +83,8 @@ void SetLabels(C3dRecord* r, const std::vector<std::string>& labels) {
 // cleaned from (Track::capture_sigma_mm), 0 for a capture. Written only when some point has
 // one, else removed, so that a capture read and written stays byte for byte as it was. A
 // C3D dimension holds at most 255: more points take a 255 by n array, padded with zeros.
-void SetCaptureSigmas(const std::vector<Track>& tracks, C3dRecord* r, std::vector<std::string>* warnings) {
+void SetCaptureSigmas(const std::vector<Track>& tracks, C3dRecord* r,
+                      std::vector<std::string>* warnings) {
   std::vector<float> sigmas;
   bool any = false;
   for (const Track& t : tracks) {
@@ -91,13 +98,18 @@ void SetCaptureSigmas(const std::vector<Track>& tracks, C3dRecord* r, std::vecto
   }
   const size_t columns = (sigmas.size() + 254) / 255;
   if (columns > 1) sigmas.resize(columns * 255, 0.0f);
-  if (SameNumbers(r->Find("MOCAP", "CAPTURE_SIGMA"), std::vector<double>(sigmas.begin(), sigmas.end()))) return;
+  if (SameNumbers(r->Find("MOCAP", "CAPTURE_SIGMA"),
+                  std::vector<double>(sigmas.begin(), sigmas.end())))
+    return;
   C3dParameter p = C3dParameter::Floats(0, "CAPTURE_SIGMA", sigmas, false);
   if (columns > 1) p.dimensions = {255, static_cast<int>(columns)};
   p.description = "noise sigma (mm) of the capture each point was cleaned from";
-  if (r->EnsureGroup("MOCAP", "mocap toolkit: what a cleanup recorded") == 0 || !r->Set("MOCAP", std::move(p))) {
+  if (r->EnsureGroup("MOCAP", "mocap toolkit: what a cleanup recorded") == 0 ||
+      !r->Set("MOCAP", std::move(p))) {
     if (warnings != nullptr) {
-      warnings->push_back("the capture noise of the cleaned points (MOCAP:CAPTURE_SIGMA) is not written: all 127 group ids are taken");
+      warnings->push_back(
+          "the capture noise of the cleaned points (MOCAP:CAPTURE_SIGMA) is not written: all 127 "
+          "group ids are taken");
     }
   }
 }
@@ -110,7 +122,9 @@ int AnalogRateRatio(const C3dRecord& r, double point_rate_hz) {
   if (v.size() != 1 || !(v[0] > 0.0)) return 0;
   const double ratio = v[0] / static_cast<double>(static_cast<float>(point_rate_hz));
   const long whole = std::lround(ratio);
-  return whole >= 1 && whole <= 65535 && std::abs(ratio - static_cast<double>(whole)) < 1e-6 ? static_cast<int>(whole) : 0;
+  return whole >= 1 && whole <= 65535 && std::abs(ratio - static_cast<double>(whole)) < 1e-6
+             ? static_cast<int>(whole)
+             : 0;
 }
 
 // The C3D guide defines ANALOG:OFFSET and ANALOG:SCALE as arrays, one value per channel,
@@ -121,10 +135,12 @@ int AnalogRateRatio(const C3dRecord& r, double point_rate_hz) {
 void NormalizeAnalogOffset(C3dRecord* r) {
   for (const char* name : {"OFFSET", "SCALE"}) {
     C3dParameter* p = r->Find("ANALOG", name);
-    if (p != nullptr && p->dimensions.empty() && p->type != C3dParameter::kChar) p->dimensions = {1};
+    if (p != nullptr && p->dimensions.empty() && p->type != C3dParameter::kChar)
+      p->dimensions = {1};
   }
   if (C3dParameter* scale = r->Find("ANALOG", "SCALE");
-      scale != nullptr && (scale->type == C3dParameter::kInt16 || scale->type == C3dParameter::kByte)) {
+      scale != nullptr &&
+      (scale->type == C3dParameter::kInt16 || scale->type == C3dParameter::kByte)) {
     std::vector<float> values;
     for (double v : scale->Numbers()) values.push_back(static_cast<float>(v));  // |v| < 2^16: exact
     C3dParameter replacement = C3dParameter::Floats(scale->group_id, scale->name, values, false);
@@ -149,12 +165,14 @@ void NormalizeAnalogOffset(C3dRecord* r) {
 
 }  // namespace
 
-Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, std::vector<std::string>* warnings) {
+Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options,
+                              std::vector<std::string>* warnings) {
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
   // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
   C3dRecord r = take.c3d ? *take.c3d : C3dRecord{};
-  const C3dProcessor proc = options.processor.value_or(take.c3d ? r.processor : C3dProcessor::kIntel);
+  const C3dProcessor proc =
+      options.processor.value_or(take.c3d ? r.processor : C3dProcessor::kIntel);
   const bool float_storage = options.float_storage.value_or(take.c3d ? r.float_storage : true);
   const int points = static_cast<int>(take.tracks.size());
   const int64_t frames = take.FrameCount();
@@ -163,8 +181,9 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   // and the TRIAL fields, and the header holds 1-65535 for older readers.
   const bool long_file = last > 65535;
   if (first < 1 || last > (int64_t{1} << 24)) {
-    return Status(ErrorCode::kInvalidArgument, "frames " + std::to_string(first) + "-" + std::to_string(last) +
-                                                   " do not fit a C3D file's frame numbers (1 to 2^24)");
+    return Status(ErrorCode::kInvalidArgument,
+                  "frames " + std::to_string(first) + "-" + std::to_string(last) +
+                      " do not fit a C3D file's frame numbers (1 to 2^24)");
   }
   if (points > 65535) return Status(ErrorCode::kInvalidArgument, "C3D holds at most 65535 points");
   if (!take.c3d) {
@@ -182,7 +201,8 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   for (const Track& t : take.tracks) {
     const double unit = per_unit(t);
     for (int64_t f = 0; f < frames; ++f) {
-      if (t.IsValid(f)) max_abs = std::max(max_abs, t.positions_mm.row(f).cwiseAbs().maxCoeff() / unit);
+      if (t.IsValid(f))
+        max_abs = std::max(max_abs, t.positions_mm.row(f).cwiseAbs().maxCoeff() / unit);
     }
   }
   double scale = std::abs(r.point_scale);
@@ -200,8 +220,9 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
                            r.analog.rows() == frames * samples_per_frame;
   if (!analog_fits) {
     if (channels > 0 && warnings != nullptr) {
-      warnings->push_back("analog data (" + std::to_string(channels) + " channels) dropped: it does not match the " +
-                          std::to_string(frames) + " frames written");
+      warnings->push_back("analog data (" + std::to_string(channels) +
+                          " channels) dropped: it does not match the " + std::to_string(frames) +
+                          " frames written");
     }
     channels = 0;
     samples_per_frame = 0;
@@ -222,7 +243,9 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   if (long_file) {
     SetReal(&r, "POINT", "FRAMES", static_cast<float>(frames));
     SetReal(&r, "POINT", "LONG_FRAMES", static_cast<float>(frames));
-    auto split = [](int64_t v) { return std::vector<int>{static_cast<int>(v & 0xFFFF), static_cast<int>(v >> 16)}; };
+    auto split = [](int64_t v) {
+      return std::vector<int>{static_cast<int>(v & 0xFFFF), static_cast<int>(v >> 16)};
+    };
     r.Set("TRIAL", C3dParameter::Int16s(0, "ACTUAL_START_FIELD", split(first), false));
     r.Set("TRIAL", C3dParameter::Int16s(0, "ACTUAL_END_FIELD", split(last), false));
   } else {
@@ -239,18 +262,21 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   // The parameter section's size does not depend on DATA_START's value: serialise once to
   // size it, set DATA_START, serialise again.
   if (r.Find("POINT", "USED") == nullptr || r.Find("POINT", "LABELS") == nullptr) {
-    return Status(ErrorCode::kInvalidArgument, "no room for the POINT group: all 127 group ids are taken");
+    return Status(ErrorCode::kInvalidArgument,
+                  "no room for the POINT group: all 127 group ids are taken");
   }
   std::vector<uint8_t> params;
   if (Status s = internal::SerializeC3dParameters(r, proc, &params); !s.ok()) return s;
   const size_t parameter_blocks = (4 + params.size() + kBlock - 1) / kBlock;
-  if (parameter_blocks > 255) return Status(ErrorCode::kInvalidArgument, "the parameter section exceeds 255 blocks");
+  if (parameter_blocks > 255)
+    return Status(ErrorCode::kInvalidArgument, "the parameter section exceeds 255 blocks");
   const int data_start = static_cast<int>(2 + parameter_blocks);
   SetCount(&r, "POINT", "DATA_START", data_start);
   if (Status s = internal::SerializeC3dParameters(r, proc, &params); !s.ok()) return s;
 
   const size_t word = float_storage ? 4 : 2;
-  const size_t frame_bytes = word * (4 * static_cast<size_t>(points) + static_cast<size_t>(analog_per_frame));
+  const size_t frame_bytes =
+      word * (4 * static_cast<size_t>(points) + static_cast<size_t>(analog_per_frame));
   const size_t data_offset = (static_cast<size_t>(data_start) - 1) * kBlock;
   const size_t data_bytes = frame_bytes * static_cast<size_t>(frames);
   std::string out(((data_offset + data_bytes + kBlock - 1) / kBlock) * kBlock, '\0');
@@ -290,7 +316,8 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
   std::memcpy(ph + 4, params.data(), params.size());
 
   // Frames.
-  const bool masks_fit = take.c3d && r.camera_masks.rows() == frames && r.camera_masks.cols() == points;
+  const bool masks_fit =
+      take.c3d && r.camera_masks.rows() == frames && r.camera_masks.cols() == points;
   uint8_t* p = bytes + data_offset;
   for (int64_t f = 0; f < frames; ++f) {
     for (int i = 0; i < points; ++i, p += 4 * word) {
@@ -298,8 +325,10 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
       int16_t word4 = -1;
       double xyz[3] = {0.0, 0.0, 0.0};
       if (t.IsValid(f)) {
-        const double residual = t.residuals.size() == frames && t.residuals[f] >= 0.0 ? t.residuals[f] : 0.0;
-        const int steps = std::clamp(static_cast<int>(std::lround(residual / residual_unit)), 0, 255);
+        const double residual =
+            t.residuals.size() == frames && t.residuals[f] >= 0.0 ? t.residuals[f] : 0.0;
+        const int steps =
+            std::clamp(static_cast<int>(std::lround(residual / residual_unit)), 0, 255);
         const int mask = masks_fit ? (r.camera_masks(f, i) & 0x7F) : 0;
         word4 = static_cast<int16_t>((mask << 8) | steps);
         const double unit = per_unit(t);
@@ -313,7 +342,8 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
           const double q = std::round(xyz[a] / scale);
           if (q < -32768.0 || q > 32767.0) {
             return Status(ErrorCode::kInvalidArgument,
-                          std::string(PointKindName(t.kind)) + " '" + t.name + "' frame " + std::to_string(first + f) +
+                          std::string(PointKindName(t.kind)) + " '" + t.name + "' frame " +
+                              std::to_string(first + f) +
                               ": a coordinate does not fit 16 bits at POINT:SCALE " +
                               internal::Readable(scale) + "; write with float storage");
           }
@@ -340,7 +370,8 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options, 
 Status WriteC3d(const Take& take, const std::string& path, const C3dWriteOptions& options,
                 std::vector<std::string>* warnings) {
   Result<std::string> bytes = FormatC3d(take, options, warnings);
-  if (!bytes.ok()) return Status(bytes.status().code(), path + ": cannot write: " + bytes.status().message());
+  if (!bytes.ok())
+    return Status(bytes.status().code(), path + ": cannot write: " + bytes.status().message());
   return WriteFileAtomically(path, *bytes);
 }
 
