@@ -2,6 +2,8 @@
 add_library(mocap
   src/status.cpp
   src/curve/arc_length.cpp
+  src/curve/closest_point.cpp
+  src/scene/camera.cpp
   src/motion/motion_path.cpp
   src/motion/motion_graph.cpp
   src/motion/motion.cpp

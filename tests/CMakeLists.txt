@@ -3,11 +3,11 @@
 include(GoogleTest)
 
 set(mocap_tests
-  bezier piecewise_bezier arc_length motion_graph motion interpolate csv atomic_file c3d trc
+  bezier piecewise_bezier arc_length closest_point camera motion_graph motion interpolate csv atomic_file c3d trc
   vicon_csv bvh noise isotonic local_quadratic segment_path fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean fill plot
   sample_take tool safety fill_harness fill_targets space_time
-  point_kind quantum point_tool spike)
+  point_kind quantum point_tool spike layers)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)

@@ -1,5 +1,5 @@
-// Direct manipulation: the camera and its rays agree, the closest point to the mouse ray
-// finds the point under the mouse, drags give the deltas the tools take, range bars sit
+// Direct manipulation (the camera itself: camera_test.cpp): the closest point to the mouse
+// ray finds the point under the mouse, drags give the deltas the tools take, range bars sit
 // where the mouse is with an orthonormal Frenet frame, and drag sessions never drift.
 #include "mocap/edit/manipulation.h"
 
@@ -27,18 +27,6 @@ Motion Walk() {
   const double l = path.Length();
   const PiecewiseBezier1 s({0.0, 4.0}, {Bezier1{{0.0, 0.2 * l, 0.6 * l, l}}});
   return Motion::Create(std::move(path), MotionGraph::FromCurve(s).value()).value();
-}
-
-TEST(Camera, RaysPassThroughWhatTheyProject) {
-  const Camera camera;
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(0, 0, 1000), Eigen::Vector3d(400, 300, 1200),
-                                  Eigen::Vector3d(-900, -500, 700)}) {
-    const Ray ray = camera.RayThrough(camera.Project(p));
-    const Eigen::Vector3d v = p - ray.origin;
-    EXPECT_LT((v - v.dot(ray.direction) * ray.direction).norm(), 1e-9);
-  }
-  EXPECT_NEAR((camera.Project(camera.target) - Eigen::Vector2d(640, 360)).norm(), 0.0, 1e-9);
-  EXPECT_LT(camera.Project(camera.target + camera.up * 100).y(), 360.0);  // up is up on screen
 }
 
 TEST(Manipulation, TheClosestPointToTheMouseRayIsThePointUnderTheMouse) {

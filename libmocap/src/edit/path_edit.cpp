@@ -9,7 +9,7 @@
 #include "edit/curve_parts.h"
 #include "edit/graph_ops.h"
 #include "edit/smoothest.h"
-#include "fit/projection.h"
+#include "mocap/curve/closest_point.h"
 
 namespace mocap {
 namespace {
@@ -203,10 +203,10 @@ CurveParameter ClosestPathParameter(const MotionPath& path, const Eigen::Vector3
   double best_d = std::numeric_limits<double>::infinity();
   const PiecewiseBezier3& q = path.curve();
   for (int k = 0; k < q.SegmentCount(); ++k) {
-    const internal::PowerCubic b(q.segment(k));
+    const PowerCubic b(q.segment(k));
     for (double start : {0.0, 0.25, 0.5, 0.75, 1.0}) {
       double d = 0.0;
-      const double u = internal::Project(b, p, start, &d);
+      const double u = ProjectOnCubic(b, p, start, &d);
       if (d < best_d) best_d = d, best = CurveParameter{k, u};
     }
   }

@@ -446,7 +446,7 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
         const std::vector<Bezier3>& segments = out.seg.path.segments();
         out.seg.max_error_mm = internal::MeasureDistances(segments, samples, out.seg.segment_of,
                                                           &out.seg.t, &out.seg.distance_mm);
-        const std::vector<internal::PowerCubic> power(segments.begin(), segments.end());
+        const std::vector<PowerCubic> power(segments.begin(), segments.end());
         const std::vector<double> ratio = internal::BetweenSampleRatios(
             power, segments, samples, out.seg.segment_of, out.seg.t, fit.tolerance_mm);
         out.seg.max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());

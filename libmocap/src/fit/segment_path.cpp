@@ -12,11 +12,6 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-using internal::B0;
-using internal::B1;
-using internal::B2;
-using internal::B3;
-
 class Segmenter {
  public:
   Segmenter(const Eigen::MatrixX3d& p, const std::vector<double>& t, const SegmentPathOptions& o)
@@ -99,7 +94,7 @@ class Segmenter {
     }
     out.max_error_mm =
         internal::MeasureDistances(beziers, p_, out.segment_of, &out.t, &out.distance_mm);
-    std::vector<internal::PowerCubic> power(beziers.begin(), beziers.end());
+    std::vector<PowerCubic> power(beziers.begin(), beziers.end());
     const std::vector<double> ratios =
         internal::BetweenSampleRatios(power, beziers, p_, out.segment_of, out.t, o_.tolerance_mm);
     out.max_arc_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
@@ -246,7 +241,8 @@ class Segmenter {
     Vec p1 = Vec::Zero(), p2 = Vec::Zero();
     for (int i = first; i <= last; ++i) {
       const double ui = u[static_cast<size_t>(i - first)];
-      const double b0 = B0(ui), b1 = B1(ui), b2 = B2(ui), b3 = B3(ui);
+      const Eigen::Vector4d basis = CubicBernstein(ui);
+      const double b0 = basis[0], b1 = basis[1], b2 = basis[2], b3 = basis[3];
       const double h0 = b0 + b1, h3 = b2 + b3;
       const Vec& p = pts_[static_cast<size_t>(i)];
       s11 += b1 * b1;
@@ -285,7 +281,7 @@ class Segmenter {
   // squared distance.
   double MaxError(int first, int last, const Bezier3& bezier, const std::vector<double>& u,
                   int* worst, double* mean = nullptr) const {
-    const internal::PowerCubic b(bezier);
+    const PowerCubic b(bezier);
     double max = 0, sum = 0;
     *worst = (first + last) / 2;
     for (int i = first + 1; i < last; ++i) {
@@ -316,10 +312,10 @@ class Segmenter {
          err > tol2_ && err < tol2_ * o_.reparameterize_below * o_.reparameterize_below &&
          iter < o_.max_reparameterizations;
          ++iter) {
-      const internal::PowerCubic power(b);
+      const PowerCubic power(b);
       for (int i = first; i <= last; ++i) {
         double& ui = u[static_cast<size_t>(i - first)];
-        ui = internal::NewtonStep(power, pts_[static_cast<size_t>(i)], ui);
+        ui = NewtonStep(power, pts_[static_cast<size_t>(i)], ui);
       }
       b = Generate(first, last, u, a0, a3, t1, t2);
       err = MaxError(first, last, b, u, worst);
@@ -344,13 +340,13 @@ class Segmenter {
   bool KeepsArcRule(int first, int last, const Bezier3& bezier, const std::vector<double>& u,
                     int* worst) const {
     if (!(o_.max_arc_ratio > 0)) return true;
-    const internal::PowerCubic b(bezier);
+    const PowerCubic b(bezier);
     double excess = 1.0;
     int at = -1;
     for (int i = first; i < last; ++i) {
       const double chord = (pts_[static_cast<size_t>(i + 1)] - pts_[static_cast<size_t>(i)]).norm();
-      const double length = internal::PieceLengthBound(b, u[static_cast<size_t>(i - first)],
-                                                       u[static_cast<size_t>(i + 1 - first)]);
+      const double length = PieceLengthBound(b, u[static_cast<size_t>(i - first)],
+                                             u[static_cast<size_t>(i + 1 - first)]);
       const double r = length / (o_.max_arc_ratio * (chord + o_.tolerance_mm));
       if (r > excess) excess = r, at = i;
     }

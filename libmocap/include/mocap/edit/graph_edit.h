@@ -9,16 +9,12 @@
 #include "mocap/edit/displacement.h"
 #include "mocap/motion/motion.h"
 #include "mocap/motion/resample.h"
+#include "mocap/motion/time_range.h"
 #include "mocap/status.h"
 
 namespace mocap {
 
-// The edited range [start_s, end_s] (s), inside the motion's time span.
-struct TimeRange {
-  double start_s = 0.0;
-  double end_s = 0.0;
-  double Width() const { return end_s - start_s; }
-};
+// The edited range (motion/time_range.h) lies inside the motion's time span.
 
 struct EditOptions {
   DisplacementShape shape;                  // of the positional displacement function

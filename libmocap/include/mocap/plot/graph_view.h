@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "mocap/edit/graph_edit.h"
 #include "mocap/motion/motion.h"
+#include "mocap/motion/time_range.h"
 #include "mocap/plot/chart.h"
 
 namespace mocap::plot {

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "mocap/edit/graph_edit.h"
 #include "mocap/motion/motion.h"
+#include "mocap/motion/time_range.h"
 #include "mocap/plot/view.h"
 #include "mocap/take/take.h"
 

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "mocap/edit/manipulation.h"
+#include "mocap/scene/camera.h"
 #include "mocap/status.h"
 
 namespace mocap::plot {

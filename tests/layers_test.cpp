@@ -1,0 +1,83 @@
+// The library's layers, as docs/design.md states them, checked on the sources: a file of a
+// layer includes public headers only of its own layer or of those before it
+// (curve → motion, scene → take → io → fit → edit, clean → plot; plot includes neither edit
+// nor clean, and those two not each other), and private headers
+// (src/<layer>/*.h) only of its own layer; src/internal/ and the top-level status.h and
+// check.h are shared by all. A header moved to
+// the wrong place, or a new include across the layers, fails here with the file and line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::map<std::string, int>& Ranks() {
+  static const std::map<std::string, int> ranks{{"curve", 0}, {"motion", 1}, {"scene", 1},
+                                                {"take", 2},  {"io", 3},     {"fit", 4},
+                                                {"edit", 5},  {"clean", 5},  {"plot", 6}};
+  return ranks;
+}
+
+// Every file under `root` (headers and sources) with the layer its first folder names.
+std::vector<std::pair<fs::path, std::string>> LayerFiles(const fs::path& root) {
+  std::vector<std::pair<fs::path, std::string>> files;
+  for (const auto& [layer, rank] : Ranks()) {
+    (void)rank;
+    const fs::path dir = root / layer;
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+      const std::string ext = e.path().extension().string();
+      if (e.is_regular_file() && (ext == ".h" || ext == ".cpp")) files.emplace_back(e.path(), layer);
+    }
+  }
+  return files;
+}
+
+TEST(Layers, NoIncludeGoesAgainstTheLayers) {
+  const fs::path lib = fs::path(MOCAP_SOURCE_DIR) / "libmocap";
+  std::vector<std::pair<fs::path, std::string>> files = LayerFiles(lib / "include" / "mocap");
+  for (auto& f : LayerFiles(lib / "src")) files.push_back(std::move(f));
+  ASSERT_GT(files.size(), 80u) << "the sources were not found under " << lib;
+  const std::regex include(R"re(^\s*#\s*include\s+"(mocap/)?([a-z_]+)/[^"]+")re");
+  const std::regex top_level(R"re(^\s*#\s*include\s+"mocap/[a-z_]+\.h")re");  // status.h, check.h
+  int checked = 0;
+  for (const auto& [path, layer] : files) {
+    std::ifstream in(path);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+      std::smatch m;
+      if (std::regex_search(line, top_level) || !std::regex_search(line, m, include)) continue;
+      const bool is_public = m[1].matched;
+      const std::string target = m[2];
+      ++checked;
+      if (!is_public) {
+        EXPECT_TRUE(target == layer || target == "internal")
+            << path.string() << ":" << number << ": the " << layer << " layer includes a private header of "
+            << target << ": " << line;
+        continue;
+      }
+      const auto rank = Ranks().find(target);
+      ASSERT_NE(rank, Ranks().end()) << path.string() << ":" << number << ": unknown layer " << target;
+      const int from = Ranks().at(layer);
+      // Siblings and the pictures: edit and clean know nothing of each other, and plot draws
+      // takes and motions, never edits or cleanups (its camera and ranges are in scene/
+      // and motion/).
+      const bool apart = (layer == "plot" && (target == "edit" || target == "clean")) ||
+                         (layer == "edit" && target == "clean") || (layer == "clean" && target == "edit");
+      EXPECT_FALSE(apart) << path.string() << ":" << number << ": the " << layer << " layer includes " << target
+                          << ": " << line;
+      EXPECT_TRUE(target == layer || rank->second < from)
+          << path.string() << ":" << number << ": the " << layer << " layer includes " << target
+          << ", which comes after it (or beside it): " << line;
+    }
+  }
+  EXPECT_GT(checked, 150);
+}
+
+}  // namespace
