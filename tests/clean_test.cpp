@@ -116,7 +116,7 @@ TEST(CleanSample, CloserToTheTruthThanTheRawTakeAtEveryMarker) {
   // The long gap of RHAND (frames 480-569, 0.75 s) is left and flagged; the spikes are found.
   bool long_gap_flagged = false;
   for (const CleanWarning& w : r.report.warnings)
-    long_gap_flagged |= w.kind == "long_gap_left" && w.marker == "RHAND";
+    long_gap_flagged |= w.kind == CleanWarningKind::kLongGapLeft && w.marker == "RHAND";
   EXPECT_TRUE(long_gap_flagged);
   // The generator's four spikes (data/sample_take_defects.csv) are found, and nothing else:
   // the jitter (sigma 0.5 mm) and the motions' turns are not spikes.
@@ -194,10 +194,12 @@ TEST(CleanRealFiles, C3dGapsMatchTheirProvenanceAndThePromisesHold) {
 
 TEST(CleanRealFiles, EveryOtherFormatCleans) {
   MOCAP_NEED_CAPTURE_DATA();
+  int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(testing::CaptureDir())) {
     const std::string ext = entry.path().extension().string();
     if (ext != ".trc" && ext != ".bvh" && ext != ".csv") continue;
     SCOPED_TRACE(entry.path().filename().string());
+    ++files;
     const Take in = ReadTake(entry.path().string()).value().take;
     const CleanOptions o;
     const Result<CleanResult> r = CleanTake(in, o);
@@ -208,6 +210,7 @@ TEST(CleanRealFiles, EveryOtherFormatCleans) {
       for (const Track& t : r->take.tracks) EXPECT_EQ(t.ValidCount(), t.FrameCount()) << t.name;
     }
   }
+  EXPECT_GE(files, 11) << "the capture folder holds 11 TRC, BVH and CSV takes (PROVENANCE.md)";
 }
 
 // CleanTake works on the markers in parallel: the same output file and report whatever the

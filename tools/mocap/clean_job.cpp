@@ -137,7 +137,8 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
   }
   Json warnings = Json::array();
   for (const CleanWarning& w : r.warnings) {
-    Json entry = {{"marker", w.marker}, {"kind", w.kind}, {"message", w.message}};
+    Json entry = {
+        {"marker", w.marker}, {"kind", CleanWarningKindName(w.kind)}, {"message", w.message}};
     entry["frames"] =
         w.rows.size() > 0 ? Json{base + w.rows.first, base + w.rows.last} : Json(nullptr);
     warnings.push_back(entry);
@@ -227,8 +228,8 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
                         r.warnings.size() == 1 ? "" : "s");
     for (size_t i = 0; i < std::min<size_t>(r.warnings.size(), 8); ++i) {
       const CleanWarning& w = r.warnings[i];
-      text += fmt::format("    [{}] {}{}\n", w.kind, w.marker.empty() ? "" : w.marker + ": ",
-                          w.message);
+      text += fmt::format("    [{}] {}{}\n", CleanWarningKindName(w.kind),
+                          w.marker.empty() ? "" : w.marker + ": ", w.message);
     }
     if (r.warnings.size() > 8)
       text += fmt::format("    ... and {} more in the report\n", r.warnings.size() - 8);

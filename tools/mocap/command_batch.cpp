@@ -434,7 +434,8 @@ int RunBatch(const BatchArgs& args) {
         o.status == "skipped" ? "" : fmt::format("{:.3f}", o.result.seconds), CsvField(o.error));
     Json warnings = Json::array();
     for (const CleanWarning& w : r.warnings)
-      warnings.push_back({{"marker", w.marker}, {"kind", w.kind}, {"message", w.message}});
+      warnings.push_back(
+          {{"marker", w.marker}, {"kind", CleanWarningKindName(w.kind)}, {"message", w.message}});
     rows.push_back({{"file", takes[i].input},
                     {"output", (fs::path(args.output_dir) / takes[i].relative).string()},
                     {"status", o.status},

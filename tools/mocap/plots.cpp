@@ -341,7 +341,7 @@ Result<PlotSet> WritePlots(const PlotRequest& r) {
     page += fmt::format("<h2 class=\"warn\">{} warning{} to look at</h2>\n<ul>\n",
                         report.warnings.size(), report.warnings.size() == 1 ? "" : "s");
     for (const CleanWarning& w : report.warnings) {
-      page += "<li class=\"warn\">[" + Html(w.kind) + "] " +
+      page += "<li class=\"warn\">[" + Html(CleanWarningKindName(w.kind)) + "] " +
               Html(w.marker.empty() ? "" : w.marker + ": ") + Html(w.message) + "</li>\n";
     }
     page += "</ul>\n";

@@ -16,6 +16,33 @@
 #include "mocap/take/resample_linear.h"
 
 namespace mocap {
+
+const char* CleanWarningKindName(CleanWarningKind kind) {
+  switch (kind) {
+    case CleanWarningKind::kLongGapLeft:
+      return "long_gap_left";
+    case CleanWarningKind::kMostlyMissing:
+      return "mostly_missing";
+    case CleanWarningKind::kMissing:
+      return "missing";
+    case CleanWarningKind::kFillAtSharpTurn:
+      return "fill_at_sharp_turn";
+    case CleanWarningKind::kOutliers:
+      return "outliers";
+    case CleanWarningKind::kFitFailed:
+      return "fit_failed";
+    case CleanWarningKind::kKeptAsCaptured:
+      return "kept_as_captured";
+    case CleanWarningKind::kAnalogDropped:
+      return "analog_dropped";
+    case CleanWarningKind::kFillRefused:
+      return "fill_refused";
+    case CleanWarningKind::kBvhFindings:
+      return "bvh_findings";
+  }
+  return "unknown";
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -245,12 +272,14 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   }
   const bool has_residuals = track.residuals.size() == in_frames;
   if (m.valid_frames == 0) {
-    outcome.warnings.push_back(
-        {track.name, "missing", "no valid sample in the whole take", {0, in_frames - 1}});
+    outcome.warnings.push_back({track.name,
+                                CleanWarningKind::kMissing,
+                                "no valid sample in the whole take",
+                                {0, in_frames - 1}});
   } else if (static_cast<double>(in_frames - m.valid_frames) >
              options.mostly_missing_fraction * static_cast<double>(in_frames)) {
     outcome.warnings.push_back({track.name,
-                                "mostly_missing",
+                                CleanWarningKind::kMostlyMissing,
                                 "missing for " + std::to_string(in_frames - m.valid_frames) +
                                     " of " + std::to_string(in_frames) + " frames",
                                 {0, in_frames - 1}});
@@ -290,8 +319,10 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   if (!fit.ok()) {
     // Nothing to fit: the marker is written as it came (resampling would invent samples).
     if (m.valid_frames > 0) {
-      outcome.warnings.push_back(
-          {track.name, "fit_failed", "left as it was: " + fit.status().message(), {}});
+      outcome.warnings.push_back({track.name,
+                                  CleanWarningKind::kFitFailed,
+                                  "left as it was: " + fit.status().message(),
+                                  {}});
     }
     m.gaps_left = m.gaps_found;
     m.fills.clear();
@@ -373,7 +404,7 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   if (m.frames_kept_as_captured > 0) {
     const std::vector<FrameRange> runs = Runs(kept_raw);
     outcome.warnings.push_back(
-        {track.name, "kept_as_captured",
+        {track.name, CleanWarningKind::kKeptAsCaptured,
          std::to_string(m.frames_kept_as_captured) +
              " frames kept as captured where the fit missed them by more than " +
              "the tolerance (first at " + rows_text(runs.front()) + "); check the marker there",
@@ -407,15 +438,15 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   // Warnings a person should look at.
   for (const FrameRange& g : m.gaps_left) {
     if (static_cast<double>(g.size()) > max_gap_rows) {
-      outcome.warnings.push_back({track.name, "long_gap_left",
+      outcome.warnings.push_back({track.name, CleanWarningKind::kLongGapLeft,
                                   "gap of " + Seconds(static_cast<double>(g.size()) / rate) + " (" +
                                       rows_text(g) + ") left unfilled",
                                   g});
     }
   }
   for (const GapFill& f : m.refused_fills) {
-    outcome.warnings.push_back(
-        {track.name, "fill_refused", rows_text(f.rows) + " left as a gap: " + f.reason, f.rows});
+    outcome.warnings.push_back({track.name, CleanWarningKind::kFillRefused,
+                                rows_text(f.rows) + " left as a gap: " + f.reason, f.rows});
   }
   // A fill of a frame or two cannot cut a corner by much, and where the object hardly
   // moves its direction is noise: only space-time fills of kTurnMinRows or more across
@@ -428,7 +459,7 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
     if (turn > options.sharp_turn_deg) {
       char angle[32];
       std::snprintf(angle, sizeof(angle), "%.0f", turn);
-      outcome.warnings.push_back({track.name, "fill_at_sharp_turn",
+      outcome.warnings.push_back({track.name, CleanWarningKind::kFillAtSharpTurn,
                                   "filled " + rows_text(g.rows) + " where the motion turns by " +
                                       angle + " degrees; check the fill",
                                   g.rows});
@@ -437,7 +468,7 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
   if (m.outliers.size() > 0 &&
       static_cast<double>(m.outliers.size()) > 0.05 * static_cast<double>(m.valid_frames)) {
     outcome.warnings.push_back({track.name,
-                                "outliers",
+                                CleanWarningKind::kOutliers,
                                 std::to_string(m.outliers.size()) + " of " +
                                     std::to_string(m.valid_frames) +
                                     " samples removed as spikes; check the marker",
@@ -554,7 +585,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     if (new_rate && c3d.analog.size() > 0) {
       report.warnings.push_back(
           {"",
-           "analog_dropped",
+           CleanWarningKind::kAnalogDropped,
            "the " + std::to_string(c3d.analog.cols()) +
                " analog channels follow the input's frames and are left out at the new rate",
            {}});
@@ -586,7 +617,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   }
   if (report.findings_outliers + report.findings_gaps > 0) {
     report.warnings.push_back({"",
-                               "bvh_findings",
+                               CleanWarningKind::kBvhFindings,
                                std::to_string(report.findings_outliers) + " spikes and " +
                                    std::to_string(report.findings_gaps) +
                                    " gaps found on joints whose positions the BVH stores as "

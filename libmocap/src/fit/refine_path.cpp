@@ -15,11 +15,6 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-using internal::B0;
-using internal::B1;
-using internal::B2;
-using internal::B3;
-
 // A segment's samples folded into its cost: sum_i w_i |sum_j B_j(u_i) b_j - p_i|^2 equals
 // |S (b - o) - H|^2 plus a constant the solve does not need, with
 // M = sum_i w_i beta_i beta_i^T = V L V^T, S = L^(1/2) V^T and
@@ -256,7 +251,7 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
       double w = weight_of(i);
       if (delta > 0 && distance[i] > delta) w *= delta / distance[i];
       const double u = t[i];
-      const Eigen::Vector4d beta(B0(u), B1(u), B2(u), B3(u));
+      const Eigen::Vector4d beta = CubicBernstein(u);
       const Vec p = samples.row(static_cast<Eigen::Index>(i)).transpose() - folded[k].origin;
       m[k].noalias() += w * beta * beta.transpose();
       g[k].noalias() += w * beta * p.transpose();
@@ -277,6 +272,8 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, &problem, &summary);
     report.solver_iterations += static_cast<int>(summary.iterations.size());
+    report.termination = ceres::TerminationTypeToString(summary.termination_type);
+    report.solver_message = summary.message;
     // New closest points and distances on the refined path.
     internal::MeasureDistances(params.Segments(), samples, seg->segment_of, &t, &distance);
   }
@@ -292,7 +289,7 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   // segmentation had it (a two-sample segment whose handles could not be shortened enough
   // is left as it was).
   const std::vector<double> segmented_ratio = [&] {
-    std::vector<internal::PowerCubic> power(original.begin(), original.end());
+    std::vector<PowerCubic> power(original.begin(), original.end());
     return internal::BetweenSampleRatios(power, original, samples, seg->segment_of, seg->t,
                                          tolerance_mm);
   }();
@@ -301,7 +298,7 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
     bool any = false;
     if (options.max_arc_ratio > 0 && n > 1) {
       const std::vector<Bezier3> now = params.Segments();
-      std::vector<internal::PowerCubic> power(now.begin(), now.end());
+      std::vector<PowerCubic> power(now.begin(), now.end());
       const std::vector<double> ratio =
           internal::BetweenSampleRatios(power, now, samples, seg->segment_of, t, tolerance_mm);
       for (size_t i = 0; i + 1 < n; ++i) {
@@ -352,7 +349,7 @@ Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vect
   seg->max_error_mm = *std::max_element(seg->distance_mm.begin(), seg->distance_mm.end());
   if (n > 1) {
     const std::vector<Bezier3>& now = seg->path.segments();
-    std::vector<internal::PowerCubic> power(now.begin(), now.end());
+    std::vector<PowerCubic> power(now.begin(), now.end());
     const std::vector<double> ratio =
         internal::BetweenSampleRatios(power, now, samples, seg->segment_of, seg->t, tolerance_mm);
     seg->max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());

@@ -44,12 +44,25 @@ struct CleanOptions {
   double sharp_turn_deg = 60.0;
 };
 
-// What a person should look at: `kind` is one of "long_gap_left", "mostly_missing",
-// "missing", "fill_at_sharp_turn", "outliers", "fit_failed", "kept_as_captured",
-// "analog_dropped", "fill_refused", "bvh_findings".
+// What a person should look at, by kind (the report's names in comments).
+enum class CleanWarningKind {
+  kLongGapLeft,      // "long_gap_left": a gap longer than max_gap_s stays
+  kMostlyMissing,    // "mostly_missing": missing for over mostly_missing_fraction of the take
+  kMissing,          // "missing": no valid sample at all
+  kFillAtSharpTurn,  // "fill_at_sharp_turn": the smooth fill may cut a corner
+  kOutliers,         // "outliers": over 5 % of the marker's samples removed
+  kFitFailed,        // "fit_failed": the marker is left as it was
+  kKeptAsCaptured,   // "kept_as_captured": frames the fit misses, written as captured
+  kAnalogDropped,    // "analog_dropped": analog data that follows the old frames left out
+  kFillRefused,      // "fill_refused": no fill passed its check; the gap stays
+  kBvhFindings,      // "bvh_findings": spikes and gaps on joints the BVH cannot change
+};
+// The report's name of a kind ("long_gap_left", ...).
+const char* CleanWarningKindName(CleanWarningKind kind);
+
 struct CleanWarning {
   std::string marker;  // empty for the take as a whole
-  std::string kind;
+  CleanWarningKind kind = CleanWarningKind::kFitFailed;
   std::string message;
   FrameRange rows;  // the rows concerned (empty range for none)
 };

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "mocap/fit/segment_path.h"
@@ -55,6 +56,10 @@ struct RefineReport {
   int solver_iterations = 0;       // over all rounds
   int reverted_segments = 0;       // put back to keep the tolerance or the rule between samples
   int loop_reverted_segments = 0;  // of them, those put back for the rule between samples
+  // How Ceres's last solve ended: its termination type ("CONVERGENCE", "NO_CONVERGENCE",
+  // "FAILURE", ...; empty when no solve ran) and its message.
+  std::string termination;
+  std::string solver_message;
 };
 
 // Refines `segmentation` (from SegmentPath on the same samples) in place: its path, sample
