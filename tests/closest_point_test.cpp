@@ -42,7 +42,8 @@ TEST(ClosestPoint, BernsteinAndPowerFormsEvaluateTheSegment) {
     const Eigen::Vector4d beta = CubicBernstein(u);
     EXPECT_NEAR(beta.sum(), 1.0, 1e-15);
     EXPECT_GE(beta.minCoeff(), 0.0);
-    const Eigen::Vector3d sum = beta[0] * b.b[0] + beta[1] * b.b[1] + beta[2] * b.b[2] + beta[3] * b.b[3];
+    const Eigen::Vector3d sum =
+        beta[0] * b.b[0] + beta[1] * b.b[1] + beta[2] * b.b[2] + beta[3] * b.b[3];
     EXPECT_LT((sum - b.Evaluate(u)).norm(), 1e-9);
     EXPECT_LT((power.Evaluate(u) - b.Evaluate(u)).norm(), 1e-9);
     EXPECT_LT((power.Derivative(u) - b.Derivative(u)).norm(), 1e-9);
@@ -70,7 +71,8 @@ TEST(ClosestPoint, NewtonFindsTheFootOfAPointOffTheCurve) {
   const Bezier3 line{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(2, 0, 0),
                       Eigen::Vector3d(3, 0, 0)}};
   double d2 = 0.0;
-  EXPECT_NEAR(ProjectOnCubic(PowerCubic(line), Eigen::Vector3d(1, 2, 0), 0.9, &d2), 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(ProjectOnCubic(PowerCubic(line), Eigen::Vector3d(1, 2, 0), 0.9, &d2), 1.0 / 3.0,
+              1e-12);
   EXPECT_NEAR(d2, 4.0, 1e-12);
   // Seeded: a point lifted 0.5 mm off a random curve along its normal plane projects back
   // to the parameter it was lifted from, starting nearby.
@@ -116,7 +118,8 @@ TEST(ClosestPoint, TheControlBoxIsNeverFurtherThanTheSegment) {
     const Bezier3 b = RandomSegment(rng);
     const Eigen::Vector3d p = rng.Point(600.0);
     double nearest = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= 2000; ++k) nearest = std::min(nearest, (b.Evaluate(k / 2000.0) - p).squaredNorm());
+    for (int k = 0; k <= 2000; ++k)
+      nearest = std::min(nearest, (b.Evaluate(k / 2000.0) - p).squaredNorm());
     EXPECT_LE(ControlBoxDistance2(b, p), nearest + 1e-9);
   }
   // Inside the box: zero.

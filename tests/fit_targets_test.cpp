@@ -77,7 +77,8 @@ TEST(FitCompactness, NoisyWalkNeedsNoMoreSegmentsThanTheCleanPathAtOneMillimetre
   for (uint64_t seed : {1u, 2u}) {
     const GeneratedTrack noisy = Generate(TrackKind::kWalk, 60.0, kRate, kSigma, seed);
     const TrackFit fit = FitTrack(noisy.noisy, kRate, 0).value();
-    EXPECT_LE(fit.segments, 1.5 * at_1mm.segments) << seed;
+    EXPECT_LE(fit.segments, at_1mm.segments)
+        << seed;  // docs/commands.md: fewer than the clean path
     EXPECT_LE(fit.segments, 805) << "1.5 times curve_fit_nd's 537";
   }
 }

@@ -98,19 +98,28 @@ TEST(FitTrack, ForwardDifferencedDistanceOverestimatesOnNoisyData) {
 
 TEST(FitTrackRealFiles, EveryKeptSampleIsWithinTheReportedTolerance) {
   MOCAP_NEED_CAPTURE_DATA();
+  int files = 0;
+  int64_t valid = 0, measured = 0;  // valid samples, and those with a residual (not outliers)
   for (const auto& entry : std::filesystem::directory_iterator(testing::CaptureDir())) {
     if (entry.path().extension() == ".md") continue;
     SCOPED_TRACE(entry.path().filename().string());
+    ++files;
     const Take take = ReadTake(entry.path().string()).value().take;
     for (const Track& track : take.tracks) {
       Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame);
       ASSERT_TRUE(fit.ok()) << track.name << ": " << fit.status().ToString();
       for (int64_t i = 0; i < track.FrameCount(); ++i) {
-        if (std::isfinite(fit->residual_mm[i]))
-          ASSERT_LE(fit->residual_mm[i], fit->tolerance_mm) << track.name << " " << i;
+        if (!track.IsValid(i)) continue;
+        ++valid;
+        if (!std::isfinite(fit->residual_mm[i])) continue;
+        ++measured;
+        ASSERT_LE(fit->residual_mm[i], fit->tolerance_mm) << track.name << " " << i;
       }
     }
   }
+  EXPECT_GE(files, 31) << "the capture folder holds 31 takes (PROVENANCE.md)";
+  // Nearly every valid sample is measured: only outliers and samples no piece covers are not.
+  EXPECT_GE(measured, valid - valid / 200) << measured << " of " << valid;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "capture_data.h"
@@ -203,6 +204,12 @@ TEST(GraphEditsOnFittedTracks, GoalsAndReversalsHoldOnTheSampleTakeAndRealFiles)
       {MOCAP_SOURCE_DIR "/data/sample_take.csv", "LASI"}};
   if (std::filesystem::is_directory(testing::CaptureDir())) {
     tracks.push_back({testing::CapturePath("opensim_walking5.c3d"), ""});
+  } else {
+    // The sample take still runs; the real file's part is required under CI.
+    ASSERT_FALSE(testing::CaptureDataRequired())
+        << "the real capture files are missing: " << testing::CaptureDir();
+    std::printf("graph_edit_test: no real capture files at %s; only the sample take is checked\n",
+                testing::CaptureDir().c_str());
   }
   for (const auto& [file, name] : tracks) {
     SCOPED_TRACE(file);

@@ -33,7 +33,8 @@ std::vector<std::pair<fs::path, std::string>> LayerFiles(const fs::path& root) {
     if (!fs::is_directory(dir)) continue;
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
       const std::string ext = e.path().extension().string();
-      if (e.is_regular_file() && (ext == ".h" || ext == ".cpp")) files.emplace_back(e.path(), layer);
+      if (e.is_regular_file() && (ext == ".h" || ext == ".cpp"))
+        files.emplace_back(e.path(), layer);
     }
   }
   return files;
@@ -58,20 +59,22 @@ TEST(Layers, NoIncludeGoesAgainstTheLayers) {
       ++checked;
       if (!is_public) {
         EXPECT_TRUE(target == layer || target == "internal")
-            << path.string() << ":" << number << ": the " << layer << " layer includes a private header of "
-            << target << ": " << line;
+            << path.string() << ":" << number << ": the " << layer
+            << " layer includes a private header of " << target << ": " << line;
         continue;
       }
       const auto rank = Ranks().find(target);
-      ASSERT_NE(rank, Ranks().end()) << path.string() << ":" << number << ": unknown layer " << target;
+      ASSERT_NE(rank, Ranks().end())
+          << path.string() << ":" << number << ": unknown layer " << target;
       const int from = Ranks().at(layer);
       // Siblings and the pictures: edit and clean know nothing of each other, and plot draws
       // takes and motions, never edits or cleanups (its camera and ranges are in scene/
       // and motion/).
       const bool apart = (layer == "plot" && (target == "edit" || target == "clean")) ||
-                         (layer == "edit" && target == "clean") || (layer == "clean" && target == "edit");
-      EXPECT_FALSE(apart) << path.string() << ":" << number << ": the " << layer << " layer includes " << target
-                          << ": " << line;
+                         (layer == "edit" && target == "clean") ||
+                         (layer == "clean" && target == "edit");
+      EXPECT_FALSE(apart) << path.string() << ":" << number << ": the " << layer
+                          << " layer includes " << target << ": " << line;
       EXPECT_TRUE(target == layer || rank->second < from)
           << path.string() << ":" << number << ": the " << layer << " layer includes " << target
           << ", which comes after it (or beside it): " << line;

@@ -37,7 +37,8 @@ TEST(EstimateNoise, IgnoresSpikesAndGaps) {
 
 TEST(AutomaticTolerance, GrowsSlowlyWithTheSampleCount) {
   EXPECT_DOUBLE_EQ(AutomaticTolerance(0.5, 10), 2.0);  // the 4 sigma floor
-  EXPECT_NEAR(AutomaticTolerance(0.5, 72000), 0.5 * (std::sqrt(2 * std::log(72000.0)) + 1), 1e-12);
+  // 0.5 (sqrt(2 ln 72000) + 1) = 0.5 (4.72957 + 1), worked out by hand (ln 72000 = 11.18442).
+  EXPECT_NEAR(AutomaticTolerance(0.5, 72000), 2.864786, 1e-6);
   EXPECT_DOUBLE_EQ(AutomaticTolerance(0.0, 1000), 0.05);  // never below the floor
 }
 

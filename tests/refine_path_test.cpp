@@ -20,7 +20,8 @@ std::vector<double> Times(Eigen::Index n, double rate_hz) {
 }
 
 TEST(RefinePath, LowersTheCostAndKeepsTheTolerance) {
-  const testing::GeneratedTrack g = testing::Generate(testing::TrackKind::kWalk, 10.0, 120.0, 0.5, 5);
+  const testing::GeneratedTrack g =
+      testing::Generate(testing::TrackKind::kWalk, 10.0, 120.0, 0.5, 5);
   const Eigen::MatrixX3d& p = g.noisy.positions_mm;
   SegmentPathOptions so;
   so.tolerance_mm = 2.5;
@@ -29,7 +30,7 @@ TEST(RefinePath, LowersTheCostAndKeepsTheTolerance) {
   const int segments = seg.path.SegmentCount();
   const RefineReport r = RefinePath(p, {}, 0.5, so.tolerance_mm, {}, &seg).value();
   EXPECT_GT(r.solver_iterations, 0);
-  EXPECT_LE(r.cost_after, r.cost_before);
+  EXPECT_LT(r.cost_after, 0.95 * r.cost_before) << r.cost_before;  // it does refine
   EXPECT_LE(r.reverted_segments, segments);
   EXPECT_FALSE(r.termination.empty());
   EXPECT_NE(r.termination, "FAILURE") << r.solver_message;
@@ -47,8 +48,8 @@ TEST(RefinePath, LowersTheCostAndKeepsTheTolerance) {
 TEST(RefinePath, AnExactFitStaysExact) {
   // Samples on one cubic, parameterised uniformly: the segmentation fits it exactly, and
   // the refinement has nothing to lower.
-  const Bezier3 b{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 50, 0), Eigen::Vector3d(200, 50, 20),
-                   Eigen::Vector3d(300, 0, 40)}};
+  const Bezier3 b{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 50, 0),
+                   Eigen::Vector3d(200, 50, 20), Eigen::Vector3d(300, 0, 40)}};
   const int n = 61;
   Eigen::MatrixX3d p(n, 3);
   for (int i = 0; i < n; ++i) p.row(i) = b.Evaluate(static_cast<double>(i) / (n - 1)).transpose();

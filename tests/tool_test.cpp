@@ -249,6 +249,32 @@ TEST_F(ToolTest, EditAppliesTheSampleEditList) {
   // The time scale of 1.5 s by 1.5 lengthens the take by 0.75 s: 90 frames at 120 Hz.
   EXPECT_EQ(out.FrameCount(), in.FrameCount() + 90);
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/report.json"));
+  // Against the fitted take (what an empty list gives): nothing moves before the first
+  // range (1 s; to 1e-6 mm, the arc-length table's accuracy on the edited path), RHAND is 30 mm
+  // higher at 1.5 s (its spatial move's goal), and LASI and RASI have moved along their paths at 2
+  // s (40 mm along a curving path: a chord of nearly 40 mm).
+  const ToolRun fit =
+      Mocap("fit " + sample_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fitted.csv");
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  const Take fitted = ReadCsv(dir_ + "/fitted.csv").value().take;
+  ASSERT_EQ(fitted.first_frame, 0);
+  auto at = [](const Take& t, const std::string& name, int64_t row) {
+    return Eigen::Vector3d(t.FindTrack(name)->positions_mm.row(row).transpose());
+  };
+  for (const Track& t : fitted.tracks) {
+    for (int64_t row = 0; row < 120; ++row) {
+      if (!t.IsValid(row)) continue;
+      EXPECT_LT((at(out, t.name, row) - at(fitted, t.name, row)).norm(), 1e-6)
+          << t.name << " " << row;
+    }
+  }
+  EXPECT_LT((at(out, "RHAND", 180) - at(fitted, "RHAND", 180) - Eigen::Vector3d(0, 0, 30)).norm(),
+            1e-4);
+  for (const char* name : {"LASI", "RASI"}) {
+    const double moved = (at(out, name, 240) - at(fitted, name, 240)).norm();
+    EXPECT_GT(moved, 35.0) << name;
+    EXPECT_LE(moved, 40.0 + 1e-6) << name;
+  }
 }
 
 // Undo without touching the list: --first N gives exactly what a list of its first N
