@@ -14,6 +14,7 @@
 #include "mocap/edit/time_warp.h"
 #include "mocap/fit/fit.h"
 #include "mocap/motion/resample.h"
+#include "portable_random.h"
 
 namespace mocap {
 namespace {
@@ -212,7 +213,7 @@ TEST(TimeWarp, APieceOverAPartOfTheRangeStartsAndEndsAtItsWarpedTimes) {
 std::vector<MarkerMotions> RigidSet(uint64_t seed, size_t gapped, TimeRange gap,
                                     double seconds = 8.0) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  ::mocap::testing::PortableUniform unit(-1.0, 1.0);
   const std::vector<Eigen::Vector3d> body = {
       Eigen::Vector3d(0, 0, 0) + 20 * Eigen::Vector3d(unit(rng), unit(rng), 0),
       Eigen::Vector3d(220, 0, 0) + 20 * Eigen::Vector3d(unit(rng), unit(rng), 0),
@@ -344,7 +345,7 @@ TEST(ApplyEdit, TimeScaleOnAllIsOneClockForARigidSetWithAGap) {
   for (uint64_t seed = 1; seed <= 4; ++seed) {
     SCOPED_TRACE(seed);
     std::mt19937_64 rng(seed * 7919);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
+    ::mocap::testing::PortableUniform u(0.0, 1.0);
     // The gap (0.8 s, over the bridged 0.5 s) inside the range; the gapped marker is
     // sometimes the first, so the reference is then the next one.
     const size_t gapped = seed % 3;
@@ -388,7 +389,7 @@ TEST(ApplyEdit, TimeScaleOnAllIsOneClockForARigidSetWithAGap) {
 TEST(ApplyEdit, TemporalTranslateVelocityAndReachOnAllAreOneClock) {
   for (uint64_t seed = 11; seed <= 13; ++seed) {
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
+    ::mocap::testing::PortableUniform u(0.0, 1.0);
     const size_t gapped = seed % 2;  // sometimes the first marker
     const double gap_start = 3.0 + u(rng);
     const TimeRange gap{gap_start, gap_start + 0.7};

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "mocap/take/take.h"
+#include "portable_random.h"
 
 namespace mocap::testing {
 
@@ -88,7 +89,7 @@ inline GeneratedTrack Generate(TrackKind kind, double seconds, double rate_hz, d
   g.noisy.name = g.truth.name = KindName(kind);
   g.truth.positions_mm.resize(n, 3);
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
+  ::mocap::testing::PortableNormal noise(0.0, 1.0);
   for (Eigen::Index i = 0; i < n; ++i)
     g.truth.positions_mm.row(i) = TruePosition(kind, static_cast<double>(i) / rate_hz);
   g.noisy.positions_mm = g.truth.positions_mm;

@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include "portable_random.h"
+
 namespace mocap::internal {
 namespace {
 
@@ -43,7 +45,7 @@ TEST(SmoothQuadratic, RunningSumsMatchTheSolveEverywhere) {
   // 5000 frames at 1000 Hz with a gap of 30 frames in the middle, values like a distance
   // travelled (large, growing) with noise: more than four re-seedings of the sums.
   std::mt19937_64 rng(11);
-  std::normal_distribution<double> noise(0.0, 0.5);
+  ::mocap::testing::PortableNormal noise(0.0, 0.5);
   std::vector<double> t, y;
   for (int i = 0; i < 5030; ++i) {
     if (i >= 2500 && i < 2530) continue;

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <random>
 
+#include "portable_random.h"
+
 namespace mocap {
 namespace {
 
 Eigen::MatrixX3d NoisyWalk(double sigma, int n, uint64_t seed) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, sigma);  // only its spread matters here
+  ::mocap::testing::PortableNormal noise(0.0, sigma);  // only its spread matters here
   Eigen::MatrixX3d p(n, 3);
   for (int i = 0; i < n; ++i) {
     const double t = i / 120.0;

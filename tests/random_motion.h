@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mocap/motion/motion.h"
+#include "portable_random.h"
 
 namespace mocap::testing {
 
@@ -16,7 +17,7 @@ namespace mocap::testing {
 // knots, and the C2 checks mean something).
 inline Motion RandomMotion(uint64_t seed) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  ::mocap::testing::PortableUniform unit(-1.0, 1.0);
   const int k = 12;
   std::vector<Eigen::Vector3d> p(k + 1), tangent(k + 1);
   for (int i = 0; i <= k; ++i) {
@@ -31,13 +32,13 @@ inline Motion RandomMotion(uint64_t seed) {
   }
   MotionPath path{PiecewiseBezier3(segments)};
   const double length = path.Length();
-  std::uniform_real_distribution<double> alpha(0.2, 0.6), beta(0.0, 0.6);
+  ::mocap::testing::PortableUniform alpha(0.2, 0.6), beta(0.0, 0.6);
   const double a = alpha(rng), b = beta(rng), c = 1.0 - a - b;
   // s = L (0.1 + 0.7 (a x + b x^2 + c x^3)), x = t / 10: room on the path at both ends.
   const double l = 0.7 * length, s0 = 0.1 * length;
   const Bezier1 cubic{{s0, s0 + l * a / 3.0, s0 + l * (2.0 * a + b) / 3.0, s0 + l * (a + b + c)}};
   std::vector<double> extra;
-  std::uniform_real_distribution<double> when(0.1, 9.9);
+  ::mocap::testing::PortableUniform when(0.1, 9.9);
   for (int i = 0; i < 20; ++i) extra.push_back(when(rng));
   const PiecewiseBezier1 s = PiecewiseBezier1({0.0, 10.0}, {cubic}).Refined(extra);
   return Motion::Create(std::move(path), MotionGraph::FromCurve(s).value()).value();

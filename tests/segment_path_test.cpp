@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "portable_random.h"
+
 namespace mocap {
 namespace {
 
@@ -15,7 +17,7 @@ struct Samples {
 
 Samples Make(int n, double sigma, uint64_t seed, Eigen::Vector3d (*f)(double)) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, sigma);
+  ::mocap::testing::PortableNormal noise(0.0, sigma);
   Samples s{Eigen::MatrixX3d(n, 3), std::vector<double>(static_cast<size_t>(n))};
   for (int i = 0; i < n; ++i) {
     s.t[static_cast<size_t>(i)] = i / 120.0;

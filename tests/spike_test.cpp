@@ -15,6 +15,7 @@
 #include "mocap/fit/fit.h"
 #include "mocap/fit/noise.h"
 #include "mocap/io/take_file.h"
+#include "portable_random.h"
 
 namespace mocap::testing {
 namespace {
@@ -24,8 +25,8 @@ constexpr double kPi = 3.14159265358979323846;
 // A walk-like motion: 1 m/s forward, a 40 mm bob, 2 mm sway, with seeded noise of sigma per
 // axis.
 Track Walk(int64_t frames, double rate_hz, double sigma_mm, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, sigma_mm);
+  std::mt19937_64 rng(seed);
+  ::mocap::testing::PortableNormal noise(0.0, sigma_mm);
   Track t;
   t.name = "WALK";
   t.positions_mm.resize(frames, 3);
@@ -51,8 +52,8 @@ TEST(FindSpikes, TheOnsetOfAFastMoveAtALowRateIsNoSpike) {
   Track t;
   t.name = "HAND";
   t.positions_mm = Eigen::MatrixX3d::Zero(60, 3);
-  std::mt19937 rng(3);
-  std::normal_distribution<double> noise(0.0, 0.1);
+  std::mt19937_64 rng(3);
+  ::mocap::testing::PortableNormal noise(0.0, 0.1);
   for (int64_t i = 0; i < 60; ++i) {
     const double u = std::clamp((static_cast<double>(i) - 20.0) / 8.0, 0.0, 1.0);
     const double reach = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
@@ -118,7 +119,7 @@ TEST(FindSpikes, ATrackRecordingItsCaptureSigmaIsJudgedByIt) {
 // not spikes). Also, what it flags on the files as they are is few.
 TEST(FindSpikes, FindsSpikesPunchedIntoEveryRealFileAndLittleElse) {
   MOCAP_NEED_CAPTURE_DATA();
-  std::mt19937 rng(7);
+  std::mt19937_64 rng(7);
   int64_t samples = 0, flagged = 0, punched = 0, found = 0, collateral = 0;
   for (const std::string& path : CaptureTakeFiles(CaptureDir())) {
     Result<TakeRead> read = ReadTake(path);
@@ -137,10 +138,10 @@ TEST(FindSpikes, FindsSpikesPunchedIntoEveryRealFileAndLittleElse) {
         for (int64_t k = r - 4; k <= r + 4 && clear; ++k)
           clear = t.IsValid(k) && already.count(k) == 0;
         if (!clear) continue;
-        std::normal_distribution<double> g(0.0, 1.0);
+        ::mocap::testing::PortableNormal g(0.0, 1.0);
         const Eigen::Vector3d dir = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
         const double size = std::max(2.0 * before.threshold_mm, 5.0) *
-                            (1.0 + 4.0 * std::uniform_real_distribution<double>()(rng));
+                            (1.0 + 4.0 * ::mocap::testing::PortableUniform()(rng));
         t.positions_mm.row(r) += size * dir.transpose();
         mine.insert(r);
       }
