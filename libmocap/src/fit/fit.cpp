@@ -351,32 +351,30 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
   return r;
 }
 
-Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame,
-                          const FitOptions& options) {
-  if (!(rate_hz > 0)) return Status(ErrorCode::kInvalidArgument, "frame rate must be positive");
-  if (!(options.lean_fraction >= 0.0 && options.lean_fraction <= kMaxLeanFraction)) {
+Status FitOptions::Validate() const {
+  if (!(lean_fraction >= 0.0 && lean_fraction <= kMaxLeanFraction)) {
     return Status(ErrorCode::kInvalidArgument,
                   "lean_fraction must be in [0, " + internal::NumberText(kMaxLeanFraction) + "]");
   }
-  if (!(options.lean_window_s > 0.0 && options.lean_window_s <= 10.0)) {
+  if (!(lean_window_s > 0.0 && lean_window_s <= 10.0)) {
     return Status(ErrorCode::kInvalidArgument, "lean_window_s must be in (0, 10] s");
   }
-  TrackFit fit;
-  const int64_t n = track.FrameCount();
-  fit.residual_mm = Eigen::VectorXd::Constant(n, kNaN);
-  SpikeSearch spikes = FindSpikes(track, options);
-  fit.noise = spikes.noise;
-  fit.tolerance_mm = spikes.tolerance_mm;
-  fit.outliers = std::move(spikes.outliers);
+  return Status::Ok();
+}
 
-  // Samples kept: valid and not outliers.
+namespace {
+
+// The kept rows (valid, not outliers) in pieces: runs whose gaps are at most max_gap_s.
+std::vector<std::vector<int64_t>> PieceRows(const Track& track,
+                                            const std::vector<int64_t>& outliers, double max_gap_s,
+                                            double rate_hz) {
+  const int64_t n = track.FrameCount();
   std::vector<char> keep(static_cast<size_t>(n), 0);
   for (int64_t i = 0; i < n; ++i) keep[static_cast<size_t>(i)] = track.IsValid(i) ? 1 : 0;
-  for (int64_t r : fit.outliers) keep[static_cast<size_t>(r)] = 0;
-  // Pieces: runs of kept rows whose gaps are at most max_gap_s.
+  for (int64_t r : outliers) keep[static_cast<size_t>(r)] = 0;
   // Capped at the track's length first: a huge max_gap_s (1e300) must not overflow the cast.
-  const int64_t max_gap_frames = static_cast<int64_t>(std::floor(
-      std::min(options.max_gap_s * rate_hz, static_cast<double>(track.FrameCount())) + 1e-9));
+  const int64_t max_gap_frames = static_cast<int64_t>(
+      std::floor(std::min(max_gap_s * rate_hz, static_cast<double>(n)) + 1e-9));
   std::vector<std::vector<int64_t>> pieces;
   int64_t last_kept = -1;
   for (int64_t i = 0; i < n; ++i) {
@@ -385,150 +383,221 @@ Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_fram
     pieces.back().push_back(i);
     last_kept = i;
   }
+  return pieces;
+}
 
-  SegmentPathOptions path_options = options.path;
-  path_options.tolerance_mm = fit.tolerance_mm;
+// What every piece of one track is fitted with.
+struct PieceRules {
+  const FitOptions& options;
+  double rate_hz = 0.0;
+  double sigma_mm = 0.0;
+  double tolerance_mm = 0.0;
+  SegmentPathOptions path;
+  RefinePathOptions refine;
+  SpaceTimeRules space_time;
+  std::vector<double> weights;  // per row of the track; empty: all 1
+};
+
+PieceRules MakePieceRules(const Track& track, double rate_hz, const FitOptions& options,
+                          const TrackFit& fit) {
+  PieceRules r{options, rate_hz, fit.noise.sigma_mm, fit.tolerance_mm, options.path, options.refine,
+               {},      {}};
+  r.path.tolerance_mm = fit.tolerance_mm;
   // Without the refinement, segments must also leave residuals that look like the noise
   // (see SegmentPathOptions::noise_sigma_mm) when the tolerance is automatic. The global
   // refinement removes the bias that test guards against, with fewer segments and closer
   // to the truth (measured in tests/fit_test.cpp), so with it the test stays off.
-  if (path_options.noise_sigma_mm == 0.0 && options.tolerance_mm <= 0 && !options.refine_path) {
-    path_options.noise_sigma_mm = fit.noise.sigma_mm;
+  if (r.path.noise_sigma_mm == 0.0 && options.tolerance_mm <= 0 && !options.refine_path) {
+    r.path.noise_sigma_mm = fit.noise.sigma_mm;
   }
   // The refinement keeps the segmentation's rule between samples.
-  RefinePathOptions refine_options = options.refine;
-  refine_options.max_arc_ratio = path_options.max_arc_ratio;
+  r.refine.max_arc_ratio = r.path.max_arc_ratio;
+  r.space_time.position_guarantee =
+      options.position_guarantee && !options.forward_differenced_graph;
+  r.space_time.tolerance_mm = fit.tolerance_mm;
+  r.space_time.speed_ratio = options.forward_differenced_graph ? 0.0 : options.graph_speed_ratio;
+  if (options.residual_weights) r.weights = ResidualWeights(track);
+  return r;
+}
+
+// One piece's samples, their times and weights.
+struct PieceSamples {
+  Eigen::MatrixX3d positions;
+  std::vector<double> times;
+  std::vector<double> weights;  // empty: all 1
+};
+
+PieceSamples GatherPiece(const Track& track, const std::vector<int64_t>& rows, int64_t first_frame,
+                         const PieceRules& rules) {
+  const size_t m = rows.size();
+  PieceSamples p{Eigen::MatrixX3d(static_cast<Eigen::Index>(m), 3), std::vector<double>(m), {}};
+  for (size_t k = 0; k < m; ++k) {
+    p.positions.row(static_cast<Eigen::Index>(k)) = track.positions_mm.row(rows[k]);
+    p.times[k] = static_cast<double>(first_frame + rows[k]) / rules.rate_hz;
+  }
+  if (!rules.weights.empty()) {
+    for (int64_t r : rows) p.weights.push_back(rules.weights[static_cast<size_t>(r)]);
+  }
+  return p;
+}
+
+struct PathFit {
+  PathSegmentation seg;
+  RefineReport refine;
+};
+
+// Q through `targets` within `tolerance_mm` of them, refined; then measured against the
+// piece's samples themselves.
+Result<PathFit> FitPiecePath(const PieceRules& rules, const PieceSamples& piece,
+                             const Eigen::MatrixX3d& targets, double tolerance_mm) {
+  SegmentPathOptions o = rules.path;
+  o.tolerance_mm = tolerance_mm;
+  Result<PathSegmentation> seg = SegmentPath(targets, piece.times, o);
+  if (!seg.ok()) return seg.status();
+  PathFit out{std::move(seg).value(), {}};
+  if (rules.options.refine_path) {
+    Result<RefineReport> refined =
+        RefinePath(targets, piece.weights, rules.sigma_mm, tolerance_mm, rules.refine, &out.seg);
+    if (!refined.ok()) return refined.status();
+    out.refine = *refined;
+  }
+  if (&targets != &piece.positions && piece.positions.rows() > 1) {
+    // What the report says of Q is said of the samples, not of the leaned targets.
+    const std::vector<Bezier3>& segments = out.seg.path.segments();
+    out.seg.max_error_mm = internal::MeasureDistances(segments, piece.positions, out.seg.segment_of,
+                                                      &out.seg.t, &out.seg.distance_mm);
+    const std::vector<PowerCubic> power(segments.begin(), segments.end());
+    const std::vector<double> ratio = internal::BetweenSampleRatios(
+        power, segments, piece.positions, out.seg.segment_of, out.seg.t, rules.tolerance_mm);
+    out.seg.max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
+  }
+  return out;
+}
+
+// Q for a piece: through the samples, or, with a tolerance the user gave, through the
+// samples leaned towards their smoothing when that Q is shorter (FitOptions::lean_fraction).
+Result<PathFit> ChoosePiecePath(const PieceRules& rules, const PieceSamples& piece) {
+  const FitOptions& options = rules.options;
+  Result<PathFit> chosen = FitPiecePath(rules, piece, piece.positions, rules.tolerance_mm);
+  if (!chosen.ok()) return chosen.status();
+  if (options.lean_fraction > 0 && options.tolerance_mm > 0 && piece.positions.rows() > 4) {
+    const Eigen::MatrixX3d leaned =
+        LeanTowardsSmooth(piece.positions, piece.times, rules.rate_hz, options.lean_window_s,
+                          options.lean_fraction * rules.tolerance_mm);
+    Result<PathFit> lean =
+        FitPiecePath(rules, piece, leaned, (1.0 - options.lean_fraction) * rules.tolerance_mm);
+    if (!lean.ok()) return lean.status();
+    const double lean_length = PathLength(lean->seg), length = PathLength(chosen->seg);
+    if (lean_length < (1.0 - kLeanMargin) * length) chosen = std::move(lean);
+  }
+  return chosen;
+}
+
+void AddPathReport(const PathFit& chosen, bool refined, TrackFit* fit) {
+  fit->repaired_segments += chosen.seg.repaired_segments;
+  if (refined) {
+    const RefineReport& r = chosen.refine;
+    fit->refine.cost_before += r.cost_before;
+    fit->refine.cost_after += r.cost_after;
+    fit->refine.solver_iterations += r.solver_iterations;
+    fit->refine.reverted_segments += r.reverted_segments;
+    fit->refine.loop_reverted_segments += r.loop_reverted_segments;
+    fit->refine.termination = r.termination;
+    fit->refine.solver_message = r.solver_message;
+    fit->repaired_segments += r.loop_reverted_segments;
+  }
+  fit->max_arc_ratio = std::max(fit->max_arc_ratio, chosen.seg.max_arc_ratio);
+}
+
+// S for a piece on its path: arc length at each sample's closest point, smoothed along the
+// path, never decreasing, fitted with few keys under the space-time rules (or the paper's
+// forward-differenced S, a key per sample).
+Result<MotionGraph> FitPieceGraph(const PieceRules& rules, const PieceSamples& piece,
+                                  const PathSegmentation& seg, const MotionPath& path,
+                                  TrackFit* fit) {
+  const FitOptions& options = rules.options;
+  const size_t m = piece.times.size();
+  std::vector<double> s(m), closest(m);
+  for (size_t k = 0; k < m; ++k) {
+    closest[k] = path.arc_length().Length(CurveParameter{seg.segment_of[k], seg.t[k]});
+  }
+  if (options.forward_differenced_graph) {
+    s = ForwardDifferencedDistance(piece.positions);
+    const double scale = s.back() > 0 ? path.Length() / s.back() : 0.0;
+    for (double& v : s) v *= scale;
+  } else {
+    s = closest;
+    const int w = static_cast<int>(std::lround(options.graph_smoothing_s * rules.rate_hz));
+    if (w > 0 && m > 2) {
+      s = internal::SmoothQuadratic(piece.times, s, w, 1.0 / rules.rate_hz);
+    }
+    s = IsotonicRegression(s);
+  }
+  const double length = path.Length();
+  for (double& v : s) v = std::clamp(v, 0.0, length);
+  for (double& v : closest) v = std::clamp(v, 0.0, length);
+  if (options.forward_differenced_graph) {
+    fit->graph_keys += static_cast<int>(m);
+    return MotionGraph::FromSamples(piece.times, s);  // the paper's: a key per sample
+  }
+  // Few keys: start from the samples at Q's joints.
+  std::vector<int> joints;
+  for (size_t k = 0; k + 1 < m; ++k) {
+    if (seg.segment_of[k + 1] != seg.segment_of[k]) joints.push_back(static_cast<int>(k));
+  }
+  const double tolerance = options.graph_tolerance_mm > 0
+                               ? options.graph_tolerance_mm
+                               : options.graph_tolerance_sigmas * fit->noise.sigma_mm;
+  GraphFitReport report;
+  SpaceTimeReport space_time;
+  Result<MotionGraph> fitted =
+      FitGraphInSpaceTime(path, piece.positions, piece.times, s, closest, std::max(tolerance, 1e-6),
+                          joints, rules.space_time, &report, &space_time);
+  fit->graph_keys += report.keys;
+  fit->graph_max_error_mm = std::max(fit->graph_max_error_mm, report.max_error_mm);
+  fit->pinned_samples += space_time.pinned_samples;
+  fit->graph_speed_keys += space_time.speed_keys;
+  fit->max_space_time_error_mm = std::max(fit->max_space_time_error_mm, space_time.max_error_mm);
+  fit->space_time_misses += space_time.misses;
+  fit->max_graph_speed_ratio = std::max(fit->max_graph_speed_ratio, space_time.max_speed_ratio);
+  return fitted;
+}
+
+}  // namespace
+
+Result<TrackFit> FitTrack(const Track& track, double rate_hz, int64_t first_frame,
+                          const FitOptions& options) {
+  if (!(rate_hz > 0)) return Status(ErrorCode::kInvalidArgument, "frame rate must be positive");
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
+  TrackFit fit;
+  fit.residual_mm = Eigen::VectorXd::Constant(track.FrameCount(), kNaN);
+  SpikeSearch spikes = FindSpikes(track, options);
+  fit.noise = spikes.noise;
+  fit.tolerance_mm = spikes.tolerance_mm;
+  fit.outliers = std::move(spikes.outliers);
   // A tolerance the jitter does not allow: Q and S still keep their rules between samples
   // (no loops, no jumps), so the samples P cannot reach without them are counted instead.
   fit.low_tolerance_mm = options.low_tolerance_sigmas * fit.noise.sigma_mm;
   fit.low_tolerance = fit.tolerance_mm < fit.low_tolerance_mm;
-  SpaceTimeRules rules;
-  rules.position_guarantee = options.position_guarantee && !options.forward_differenced_graph;
-  rules.tolerance_mm = fit.tolerance_mm;
-  rules.speed_ratio = options.forward_differenced_graph ? 0.0 : options.graph_speed_ratio;
-  const std::vector<double> weights =
-      options.residual_weights ? ResidualWeights(track) : std::vector<double>{};
+  const PieceRules rules = MakePieceRules(track, rate_hz, options, fit);
   double sum_sq = 0;
   long counted = 0;
-  for (const std::vector<int64_t>& rows : pieces) {
+  for (const std::vector<int64_t>& rows :
+       PieceRows(track, fit.outliers, options.max_gap_s, rate_hz)) {
     if (rows.size() < 2) continue;  // a lone sample makes no motion
-    const size_t m = rows.size();
-    Eigen::MatrixX3d samples(static_cast<Eigen::Index>(m), 3);
-    std::vector<double> times(m);
-    for (size_t k = 0; k < m; ++k) {
-      samples.row(static_cast<Eigen::Index>(k)) = track.positions_mm.row(rows[k]);
-      times[k] = static_cast<double>(first_frame + rows[k]) / rate_hz;
-    }
-    std::vector<double> piece_weights;
-    if (!weights.empty()) {
-      for (int64_t r : rows) piece_weights.push_back(weights[static_cast<size_t>(r)]);
-    }
-    // Q through `targets` within `tolerance_mm` of them, refined; then measured against the
-    // samples themselves.
-    struct PathFit {
-      PathSegmentation seg;
-      RefineReport refine;
-    };
-    auto fit_path = [&](const Eigen::MatrixX3d& targets, double tolerance_mm) -> Result<PathFit> {
-      SegmentPathOptions o = path_options;
-      o.tolerance_mm = tolerance_mm;
-      Result<PathSegmentation> seg = SegmentPath(targets, times, o);
-      if (!seg.ok()) return seg.status();
-      PathFit out{std::move(seg).value(), {}};
-      if (options.refine_path) {
-        Result<RefineReport> refined = RefinePath(targets, piece_weights, fit.noise.sigma_mm,
-                                                  tolerance_mm, refine_options, &out.seg);
-        if (!refined.ok()) return refined.status();
-        out.refine = *refined;
-      }
-      if (&targets != &samples && m > 1) {
-        // What the report says of Q is said of the samples, not of the leaned targets.
-        const std::vector<Bezier3>& segments = out.seg.path.segments();
-        out.seg.max_error_mm = internal::MeasureDistances(segments, samples, out.seg.segment_of,
-                                                          &out.seg.t, &out.seg.distance_mm);
-        const std::vector<PowerCubic> power(segments.begin(), segments.end());
-        const std::vector<double> ratio = internal::BetweenSampleRatios(
-            power, segments, samples, out.seg.segment_of, out.seg.t, fit.tolerance_mm);
-        out.seg.max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
-      }
-      return out;
-    };
-    Result<PathFit> chosen = fit_path(samples, fit.tolerance_mm);
+    const PieceSamples piece = GatherPiece(track, rows, first_frame, rules);
+    Result<PathFit> chosen = ChoosePiecePath(rules, piece);
     if (!chosen.ok()) return chosen.status();
-    if (options.lean_fraction > 0 && options.tolerance_mm > 0 && m > 4) {
-      const Eigen::MatrixX3d leaned = LeanTowardsSmooth(
-          samples, times, rate_hz, options.lean_window_s, options.lean_fraction * fit.tolerance_mm);
-      Result<PathFit> lean = fit_path(leaned, (1.0 - options.lean_fraction) * fit.tolerance_mm);
-      if (!lean.ok()) return lean.status();
-      const double lean_length = PathLength(lean->seg), length = PathLength(chosen->seg);
-      if (lean_length < (1.0 - kLeanMargin) * length) chosen = std::move(lean);
-    }
-    PathSegmentation* seg = &chosen->seg;
-    fit.repaired_segments += seg->repaired_segments;
-    if (options.refine_path) {
-      const RefineReport& refined = chosen->refine;
-      fit.refine.cost_before += refined.cost_before;
-      fit.refine.cost_after += refined.cost_after;
-      fit.refine.solver_iterations += refined.solver_iterations;
-      fit.refine.reverted_segments += refined.reverted_segments;
-      fit.refine.loop_reverted_segments += refined.loop_reverted_segments;
-      fit.repaired_segments += refined.loop_reverted_segments;
-    }
-    fit.max_arc_ratio = std::max(fit.max_arc_ratio, seg->max_arc_ratio);
-    MotionPath path(seg->path);
-    // S: arc length at each sample's closest point, smoothed along the path, never decreasing.
-    std::vector<double> s(m), closest(m);
-    for (size_t k = 0; k < m; ++k) {
-      closest[k] = path.arc_length().Length(CurveParameter{seg->segment_of[k], seg->t[k]});
-    }
-    if (options.forward_differenced_graph) {
-      s = ForwardDifferencedDistance(samples);
-      const double scale = s.back() > 0 ? path.Length() / s.back() : 0.0;
-      for (double& v : s) v *= scale;
-    } else {
-      s = closest;
-      const int w = static_cast<int>(std::lround(options.graph_smoothing_s * rate_hz));
-      if (w > 0 && m > 2) {
-        s = internal::SmoothQuadratic(times, s, w, 1.0 / rate_hz);
-      }
-      s = IsotonicRegression(s);
-    }
-    const double length = path.Length();
-    for (double& v : s) v = std::clamp(v, 0.0, length);
-    for (double& v : closest) v = std::clamp(v, 0.0, length);
-    Result<MotionGraph> graph = [&]() -> Result<MotionGraph> {
-      if (options.forward_differenced_graph) {
-        fit.graph_keys += static_cast<int>(m);
-        return MotionGraph::FromSamples(times, s);  // the paper's: a key per sample
-      }
-      // Few keys: start from the samples at Q's joints.
-      std::vector<int> joints;
-      for (size_t k = 0; k + 1 < m; ++k) {
-        if (seg->segment_of[k + 1] != seg->segment_of[k]) joints.push_back(static_cast<int>(k));
-      }
-      const double tolerance = options.graph_tolerance_mm > 0
-                                   ? options.graph_tolerance_mm
-                                   : options.graph_tolerance_sigmas * fit.noise.sigma_mm;
-      GraphFitReport report;
-      SpaceTimeReport space_time;
-      Result<MotionGraph> fitted =
-          FitGraphInSpaceTime(path, samples, times, s, closest, std::max(tolerance, 1e-6), joints,
-                              rules, &report, &space_time);
-      fit.graph_keys += report.keys;
-      fit.graph_max_error_mm = std::max(fit.graph_max_error_mm, report.max_error_mm);
-      fit.pinned_samples += space_time.pinned_samples;
-      fit.graph_speed_keys += space_time.speed_keys;
-      fit.max_space_time_error_mm = std::max(fit.max_space_time_error_mm, space_time.max_error_mm);
-      fit.space_time_misses += space_time.misses;
-      fit.max_graph_speed_ratio = std::max(fit.max_graph_speed_ratio, space_time.max_speed_ratio);
-      return fitted;
-    }();
+    AddPathReport(*chosen, options.refine_path, &fit);
+    const PathSegmentation& seg = chosen->seg;
+    MotionPath path(seg.path);
+    Result<MotionGraph> graph = FitPieceGraph(rules, piece, seg, path, &fit);
     if (!graph.ok()) return graph.status();
     Result<Motion> motion = Motion::Create(std::move(path), std::move(graph).value());
     if (!motion.ok()) return motion.status();
     fit.segments += motion->path().curve().SegmentCount();
-    for (size_t k = 0; k < m; ++k) {
-      const double d = seg->distance_mm[k];
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const double d = seg.distance_mm[k];
       fit.residual_mm[rows[k]] = d;
       fit.max_error_mm = std::max(fit.max_error_mm, d);
       sum_sq += d * d;

@@ -92,6 +92,9 @@ struct FitOptions {
   // keeps its rules between samples instead of chasing the noise, so some samples may stay
   // further than the tolerance from P; TrackFit::low_tolerance says so.
   double low_tolerance_sigmas = 3.0;
+
+  // An error naming the first option out of its range (lean_fraction, lean_window_s).
+  Status Validate() const;
 };
 
 struct FitPiece {
