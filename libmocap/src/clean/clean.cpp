@@ -480,26 +480,38 @@ TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* t
 
 }  // namespace
 
-Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
-  if (Status s = take.Validate(); !s.ok()) return s;
-  if (!(options.rate_hz >= 0.0) || !std::isfinite(options.rate_hz)) {
+Status CleanOptions::Validate() const {
+  if (!(rate_hz >= 0.0) || !std::isfinite(rate_hz)) {
     return Status(ErrorCode::kInvalidArgument,
                   "the output rate must be a positive number of Hz (or 0 to keep the input's)");
   }
-  const bool new_rate = options.rate_hz > 0.0 &&
-                        std::abs(options.rate_hz - take.frame_rate_hz) > 1e-9 * take.frame_rate_hz;
-  if (new_rate && take.bvh) {
+  return fit.Validate();
+}
+
+namespace {
+
+// The output's frames: the input's, or another rate over the same time span.
+struct OutputGrid {
+  bool new_rate = false;
+  FrameTimes in_times, out_times;
+  int64_t first_frame = 0;
+};
+
+Result<OutputGrid> PlanOutputGrid(const Take& take, const CleanOptions& options) {
+  OutputGrid g;
+  g.new_rate = options.rate_hz > 0.0 &&
+               std::abs(options.rate_hz - take.frame_rate_hz) > 1e-9 * take.frame_rate_hz;
+  if (g.new_rate && take.bvh) {
     return Status(
         ErrorCode::kInvalidArgument,
         "a BVH take keeps its frames (its rotations are not resampled); leave out the rate");
   }
   const int64_t in_frames = take.FrameCount();
   const double rate = take.frame_rate_hz;
-  const FrameTimes in_times{take.StartTime(), rate, in_frames};
-  // The output grid: the input's, or the new rate over the same time span.
-  const double out_rate = new_rate ? options.rate_hz : rate;
+  g.in_times = FrameTimes{take.StartTime(), rate, in_frames};
+  const double out_rate = g.new_rate ? options.rate_hz : rate;
   int64_t out_first = take.first_frame, out_frames = in_frames;
-  if (new_rate) {
+  if (g.new_rate) {
     if (!(out_rate >= kMinOutputRateHz && out_rate <= kMaxFrameRateHz)) {
       return Status(ErrorCode::kInvalidArgument,
                     "the output rate " + internal::NumberText(out_rate) + " Hz is outside [" +
@@ -516,45 +528,131 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     const int64_t out_last = static_cast<int64_t>(std::floor(take.EndTime() * out_rate + 1e-9));
     out_frames = std::max<int64_t>(0, out_last - out_first + 1);
   }
-  const FrameTimes out_times{static_cast<double>(out_first) / out_rate, out_rate, out_frames};
+  g.out_times = FrameTimes{static_cast<double>(out_first) / out_rate, out_rate, out_frames};
+  g.first_frame = out_first;
+  return g;
+}
+
+// Every marker's spikes, in parallel.
+std::vector<SpikeSearch> FindAllSpikes(const Take& take, const FitOptions& options) {
+  std::vector<SpikeSearch> spikes(take.tracks.size());
+  ForEachTrack(take.tracks.size(), [&](size_t k) {
+    const Track& track = take.tracks[k];
+    if (track.IsMarker() && track.ValidCount() >= 2) spikes[k] = FindSpikes(track, options);
+  });
+  return spikes;
+}
+
+// The take with every marker's spikes made gaps: what the fills read, so that a partner's
+// spike does not carry into another marker's fill.
+Take SpikeFreeTake(const Take& take, const std::vector<SpikeSearch>& spikes) {
+  Take clear = take;
+  for (size_t k = 0; k < take.tracks.size(); ++k) {
+    for (int64_t r : spikes[k].outliers)
+      clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  return clear;
+}
+
+// The file's other parts that follow the frames: C3D camera masks (a filled or removed
+// sample was seen by no camera) and analog data (left out at another rate).
+void CarryFrameData(const Take& take, const OutputGrid& grid, CleanReport* report, Take* out) {
+  if (!out->c3d) return;
+  C3dRecord& c3d = *out->c3d;
+  const bool masks_fit = c3d.camera_masks.rows() == take.FrameCount() &&
+                         c3d.camera_masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
+  if (grid.new_rate || !masks_fit) {
+    c3d.camera_masks.setZero(grid.out_times.count, static_cast<Eigen::Index>(take.tracks.size()));
+  } else {
+    for (size_t k = 0; k < take.tracks.size(); ++k) {
+      for (const FrameRange& g : report->markers[k].gaps_filled) {
+        for (int64_t i = g.first; i <= g.last; ++i)
+          c3d.camera_masks(i, static_cast<Eigen::Index>(k)) = 0;
+      }
+    }
+  }
+  if (grid.new_rate && c3d.analog.size() > 0) {
+    report->warnings.push_back(
+        {"",
+         CleanWarningKind::kAnalogDropped,
+         "the " + std::to_string(c3d.analog.cols()) +
+             " analog channels follow the input's frames and are left out at the new rate",
+         {}});
+    c3d.analog.resize(0, 0);
+    c3d.analog_samples_per_frame = 0;
+  }
+}
+
+// The report's totals over the markers, and the warning for BVH findings.
+void SummariseReport(CleanReport* report) {
+  for (const MarkerCleanReport& m : report->markers) {
+    if (m.kind != PointKind::kMarker) {
+      ++report->non_marker_points;
+      continue;
+    }
+    if (m.findings_only) {
+      report->findings_outliers += static_cast<int64_t>(m.outliers.size());
+      report->findings_gaps += static_cast<int64_t>(m.gaps_found.size());
+      continue;
+    }
+    for (const FillRecord& f : m.fills)
+      ++(f.method == FillMethod::kRigid ? report->rigid_fills : report->space_time_fills);
+    report->fills_refused += static_cast<int64_t>(m.refused_fills.size());
+    report->gaps_found += static_cast<int64_t>(m.gaps_found.size());
+    report->gaps_filled += static_cast<int64_t>(m.gaps_filled.size());
+    report->gaps_left += static_cast<int64_t>(m.gaps_left.size());
+    for (const FrameRange& g : m.gaps_filled) report->frames_filled += g.size();
+    report->outliers += static_cast<int64_t>(m.outliers.size());
+    report->segment_moves += static_cast<int64_t>(m.segment_moves.size());
+    report->max_change_mm = std::max(report->max_change_mm, m.max_change_mm);
+  }
+  if (report->findings_outliers + report->findings_gaps > 0) {
+    report->warnings.push_back({"",
+                                CleanWarningKind::kBvhFindings,
+                                std::to_string(report->findings_outliers) + " spikes and " +
+                                    std::to_string(report->findings_gaps) +
+                                    " gaps found on joints whose positions the BVH stores as "
+                                    "rotations: listed as findings, "
+                                    "not changed (only the roots' positions are cleaned)",
+                                {}});
+  }
+}
+
+}  // namespace
+
+Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
+  if (Status s = take.Validate(); !s.ok()) return s;
+  if (Status s = options.Validate(); !s.ok()) return s;
+  Result<OutputGrid> grid = PlanOutputGrid(take, options);
+  if (!grid.ok()) return grid.status();
 
   CleanResult result;
   Take& out = result.take;
   out = take;  // the input's rate and frames until the fills below are found
   CleanReport& report = result.report;
-  report.input_rate_hz = rate;
-  report.output_rate_hz = out_rate;
-  report.input_frames = in_frames;
-  report.output_frames = out_frames;
+  report.input_rate_hz = take.frame_rate_hz;
+  report.output_rate_hz = grid->out_times.rate_hz;
+  report.input_frames = take.FrameCount();
+  report.output_frames = grid->out_times.count;
 
-  // First every marker's spikes, removed from a copy that the fills read: a partner's spike
-  // must not carry into another marker's fill.
+  // Spikes first; those the marker's rigid partners explain are kept; then every marker's
+  // fills from the spike-free take.
   const size_t track_count = take.tracks.size();
-  std::vector<SpikeSearch> spikes(track_count);
-  ForEachTrack(track_count, [&](size_t k) {
-    const Track& track = take.tracks[k];
-    if (track.IsMarker() && track.ValidCount() >= 2) spikes[k] = FindSpikes(track, options.fit);
-  });
+  std::vector<SpikeSearch> spikes = FindAllSpikes(take, options.fit);
   FillOptions fill_options = options.fill;
   fill_options.max_gap_s = options.fit.max_gap_s;
-  // The spikes the marker's rigid partners explain are kept, then every marker's fills from
-  // the spike-free take.
   const std::vector<std::vector<int64_t>> segment_moves =
       fill_options.rigid ? KeepSegmentMoves(take, fill_options, &spikes)
                          : std::vector<std::vector<int64_t>>(track_count);
-  Take clear = take;
-  for (size_t k = 0; k < track_count; ++k) {
-    for (int64_t r : spikes[k].outliers)
-      clear.tracks[k].positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
-  }
+  Take clear = SpikeFreeTake(take, spikes);
   std::vector<std::vector<GapFill>> all_fills = FillAllGaps(take, spikes, fill_options, &clear);
 
-  out.frame_rate_hz = out_rate;
-  out.first_frame = out_first;
+  out.frame_rate_hz = grid->out_times.rate_hz;
+  out.first_frame = grid->first_frame;
   // Every track's fit, the bulk of the work, in parallel, then the reports in the tracks'
   // order (the same whatever the number of threads).
-  const CleanContext context{take,      options, new_rate, in_times,
-                             out_times, spikes,  clear,    segment_moves};
+  const CleanContext context{take,   options, grid->new_rate, grid->in_times, grid->out_times,
+                             spikes, clear,   segment_moves};
   std::vector<TrackOutcome> outcomes(track_count);
   ForEachTrack(track_count, [&](size_t k) {
     outcomes[k] = CleanTrack(context, k, &all_fills[k], &out.tracks[k]);
@@ -565,66 +663,8 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
                            std::make_move_iterator(o.warnings.end()));
     result.fits.push_back(std::move(o.fit));
   }
-
-  // The file's other parts that follow the frames.
-  if (out.c3d) {
-    C3dRecord& c3d = *out.c3d;
-    const bool masks_fit = c3d.camera_masks.rows() == in_frames &&
-                           c3d.camera_masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
-    if (new_rate || !masks_fit) {
-      c3d.camera_masks.setZero(out_frames, static_cast<Eigen::Index>(take.tracks.size()));
-    } else {
-      // A filled or removed sample was seen by no camera.
-      for (size_t k = 0; k < take.tracks.size(); ++k) {
-        for (const FrameRange& g : report.markers[k].gaps_filled) {
-          for (int64_t i = g.first; i <= g.last; ++i)
-            c3d.camera_masks(i, static_cast<Eigen::Index>(k)) = 0;
-        }
-      }
-    }
-    if (new_rate && c3d.analog.size() > 0) {
-      report.warnings.push_back(
-          {"",
-           CleanWarningKind::kAnalogDropped,
-           "the " + std::to_string(c3d.analog.cols()) +
-               " analog channels follow the input's frames and are left out at the new rate",
-           {}});
-      c3d.analog.resize(0, 0);
-      c3d.analog_samples_per_frame = 0;
-    }
-  }
-
-  for (const MarkerCleanReport& m : report.markers) {
-    if (m.kind != PointKind::kMarker) {
-      ++report.non_marker_points;
-      continue;
-    }
-    if (m.findings_only) {
-      report.findings_outliers += static_cast<int64_t>(m.outliers.size());
-      report.findings_gaps += static_cast<int64_t>(m.gaps_found.size());
-      continue;
-    }
-    for (const FillRecord& f : m.fills)
-      ++(f.method == FillMethod::kRigid ? report.rigid_fills : report.space_time_fills);
-    report.fills_refused += static_cast<int64_t>(m.refused_fills.size());
-    report.gaps_found += static_cast<int64_t>(m.gaps_found.size());
-    report.gaps_filled += static_cast<int64_t>(m.gaps_filled.size());
-    report.gaps_left += static_cast<int64_t>(m.gaps_left.size());
-    for (const FrameRange& g : m.gaps_filled) report.frames_filled += g.size();
-    report.outliers += static_cast<int64_t>(m.outliers.size());
-    report.segment_moves += static_cast<int64_t>(m.segment_moves.size());
-    report.max_change_mm = std::max(report.max_change_mm, m.max_change_mm);
-  }
-  if (report.findings_outliers + report.findings_gaps > 0) {
-    report.warnings.push_back({"",
-                               CleanWarningKind::kBvhFindings,
-                               std::to_string(report.findings_outliers) + " spikes and " +
-                                   std::to_string(report.findings_gaps) +
-                                   " gaps found on joints whose positions the BVH stores as "
-                                   "rotations: listed as findings, "
-                                   "not changed (only the roots' positions are cleaned)",
-                               {}});
-  }
+  CarryFrameData(take, *grid, &report, &out);
+  SummariseReport(&report);
   return result;
 }
 

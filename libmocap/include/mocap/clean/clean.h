@@ -42,6 +42,10 @@ struct CleanOptions {
   // noise sigmas) at whose ends the path's directions differ by more than this (degrees)
   // is flagged: the fill follows a smooth path and may cut the corner.
   double sharp_turn_deg = 60.0;
+
+  // An error naming the first option out of its range: rate_hz (0, or a finite positive
+  // rate), and the fit's (FitOptions::Validate).
+  Status Validate() const;
 };
 
 // What a person should look at, by kind (the report's names in comments).
