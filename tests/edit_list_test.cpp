@@ -45,6 +45,22 @@ double RigidError(const std::vector<MarkerMotions>& m, double distance, double s
   return worst;
 }
 
+TEST(EditOps, NamesGoBothWays) {
+  int count = 0;
+  for (EditOp op :
+       {EditOp::kTemporalTranslate, EditOp::kSpatialTranslate, EditOp::kReach, EditOp::kTimeScale,
+        EditOp::kArcLengthScale, EditOp::kTimeArcLengthScale, EditOp::kVelocity}) {
+    EXPECT_EQ(EditOpFromName(EditOpName(op)), op) << EditOpName(op);
+    ++count;
+  }
+  EXPECT_FALSE(EditOpFromName("spin").has_value());
+  EXPECT_FALSE(EditOpFromName("").has_value());
+  EXPECT_EQ(EditOpNames(),
+            "temporal_translate, spatial_translate, reach, time_scale, arc_length_scale, "
+            "time_arc_length_scale, velocity");
+  EXPECT_EQ(count, 7);
+}
+
 TEST(ApplyEdit, TimingEditsKeepARigidPairRigidAtEveryFrame) {
   const Eigen::Vector3d offset(0, 240, 0);  // two markers of one rigid body
   for (EditOp op : {EditOp::kTemporalTranslate, EditOp::kVelocity, EditOp::kTimeScale}) {

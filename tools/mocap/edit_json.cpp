@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,22 +66,9 @@ class EditParser {
     Edit e;
     if (!j_.contains("op") || !j_["op"].is_string()) return Error("op", "missing or not a string");
     const std::string op = j_["op"].get<std::string>();
-    const std::vector<std::pair<std::string, EditOp>> ops = {
-        {"temporal_translate", EditOp::kTemporalTranslate},
-        {"spatial_translate", EditOp::kSpatialTranslate},
-        {"reach", EditOp::kReach},
-        {"time_scale", EditOp::kTimeScale},
-        {"arc_length_scale", EditOp::kArcLengthScale},
-        {"time_arc_length_scale", EditOp::kTimeArcLengthScale},
-        {"velocity", EditOp::kVelocity}};
-    auto found = std::find_if(ops.begin(), ops.end(), [&](const auto& p) { return p.first == op; });
-    if (found == ops.end()) {
-      return Error("op",
-                   "'" + op +
-                       "' is not one of temporal_translate, spatial_translate, reach, time_scale, "
-                       "arc_length_scale, time_arc_length_scale, velocity");
-    }
-    e.op = found->second;
+    const std::optional<EditOp> found = EditOpFromName(op);
+    if (!found) return Error("op", "'" + op + "' is not one of " + EditOpNames());
+    e.op = *found;
     // Which fields this op takes; anything else is a mistake worth naming.
     std::vector<std::string> allowed = {"op",         "markers", "range_s",     "shape",
                                         "continuity", "clamp",   "correction_k"};

@@ -34,6 +34,27 @@ const char* EditOpName(EditOp op) {
 
 namespace {
 
+constexpr EditOp kEditOps[] = {
+    EditOp::kTemporalTranslate, EditOp::kSpatialTranslate,   EditOp::kReach,   EditOp::kTimeScale,
+    EditOp::kArcLengthScale,    EditOp::kTimeArcLengthScale, EditOp::kVelocity};
+
+}  // namespace
+
+std::optional<EditOp> EditOpFromName(std::string_view name) {
+  for (EditOp op : kEditOps) {
+    if (name == EditOpName(op)) return op;
+  }
+  return std::nullopt;
+}
+
+std::string EditOpNames() {
+  std::string names;
+  for (EditOp op : kEditOps) names += (names.empty() ? "" : ", ") + std::string(EditOpName(op));
+  return names;
+}
+
+namespace {
+
 bool Covers(const Motion& m, const TimeRange& r) {
   return m.StartTime() <= r.start_s && m.EndTime() >= r.end_s;
 }

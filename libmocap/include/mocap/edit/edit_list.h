@@ -6,7 +6,9 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mocap/edit/graph_edit.h"
@@ -25,7 +27,11 @@ enum class EditOp {
   kVelocity,            // delta_mm_per_s at time_s
 };
 
+// The edit list's name of an op ("temporal_translate", ...), and back (nothing for a name
+// that is not an op); EditOpNames lists them all, comma-separated, in the enum's order.
 const char* EditOpName(EditOp op);
+std::optional<EditOp> EditOpFromName(std::string_view name);
+std::string EditOpNames();
 
 struct Edit {
   EditOp op = EditOp::kTemporalTranslate;
