@@ -10,8 +10,17 @@
 #include <vector>
 
 #include "internal/number_text.h"
+#include "mocap/status.h"
 
 namespace mocap::internal {
+
+// The text formats' parse error, placed: "file:line: what".
+inline Status LineError(const std::string& source, size_t line, const std::string& what) {
+  return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
+}
+
+// A field as an error message shows it: quoted, at most 40 bytes of it.
+inline std::string Quote(std::string_view s) { return "'" + std::string(s.substr(0, 40)) + "'"; }
 
 class TextLines {
  public:

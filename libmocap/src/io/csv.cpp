@@ -17,6 +17,9 @@
 #include "mocap/take/limits.h"
 
 namespace mocap {
+
+using internal::LineError;
+using internal::Quote;
 namespace {
 
 using internal::AppendShortest;
@@ -36,12 +39,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMinRateHz = 1e-3;
 constexpr double kMaxRateHz = 1e6;
 constexpr double kMaxFrames = 1e9;  // |first frame number| and |first time / step|
-
-Status ParseError(const std::string& source, size_t line, const std::string& what) {
-  return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
-}
-
-std::string Quote(std::string_view s) { return "'" + std::string(s.substr(0, 40)) + "'"; }
 
 // Nine significant digits, for messages; 0 for |x| below `zero` (rounding residue).
 std::string Num(double x, double zero = 0.0) {
@@ -100,9 +97,9 @@ Result<double> RateFromTimes(const Rows& rows, const std::string& source, size_t
                              const std::string& time_field, double tolerance_steps) {
   const size_t n = rows.size();
   if (n < 2) {
-    return ParseError(source, header_line,
-                      "cannot tell the frame rate from fewer than two rows; add a line "
-                      "'# frame_rate_hz: R' before the header");
+    return LineError(source, header_line,
+                     "cannot tell the frame rate from fewer than two rows; add a line "
+                     "'# frame_rate_hz: R' before the header");
   }
   std::vector<double> steps(n - 1);
   for (size_t i = 0; i + 1 < n; ++i) steps[i] = rows.times[i + 1] - rows.times[i];
@@ -110,16 +107,16 @@ Result<double> RateFromTimes(const Rows& rows, const std::string& source, size_t
   std::nth_element(steps.begin(), steps.begin() + static_cast<long>(middle), steps.end());
   double step = steps[middle];
   if (!(step > 0.0)) {
-    return ParseError(source, rows.lines[1], time_field + ": times must increase from row to row");
+    return LineError(source, rows.lines[1], time_field + ": times must increase from row to row");
   }
   // First to last is the most precise estimate, unless the first or the last row is off.
   const double span = (rows.times.back() - rows.times.front()) / static_cast<double>(n - 1);
   if (std::abs(span - step) <= tolerance_steps * step) step = span;
   const double rate = 1.0 / step;
   if (!(rate >= kMinRateHz && rate <= kMaxRateHz)) {
-    return ParseError(source, rows.lines[1],
-                      time_field + ": a time step of " + Num(step) + " s is a rate of " +
-                          Num(rate) + " Hz; rates from 0.001 Hz to 1e6 Hz are accepted");
+    return LineError(source, rows.lines[1],
+                     time_field + ": a time step of " + Num(step) + " s is a rate of " + Num(rate) +
+                         " Hz; rates from 0.001 Hz to 1e6 Hz are accepted");
   }
   const double own = MaxDeviationSteps(rows.times, rate, tolerance_steps);
   for (const double snapped : {std::round(rate), std::round(rate * 100.0) / 100.0}) {
@@ -217,12 +214,12 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     if (key == kRateKey) {
       const std::optional<double> r = ParseFiniteDouble(value);
       if (!r || *r <= 0.0) {
-        return ParseError(
+        return LineError(
             source, lines.number(),
             "expected a positive frame rate after '# frame_rate_hz:', found " + Quote(value));
       }
       if (!(*r >= kMinRateHz && *r <= kMaxRateHz)) {
-        return ParseError(
+        return LineError(
             source, lines.number(),
             "expected a frame rate from 0.001 Hz to 1e6 Hz after '# frame_rate_hz:', found " +
                 Quote(value));
@@ -231,8 +228,8 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     } else if (key == kUnitsKey) {
       file_units = ParseCsvUnits(value);
       if (!file_units) {
-        return ParseError(source, lines.number(),
-                          "expected mm, cm or m after '# units:', found " + Quote(value));
+        return LineError(source, lines.number(),
+                         "expected mm, cm or m after '# units:', found " + Quote(value));
       }
       units_property = take.properties.size();
       take.properties.emplace_back(key, CsvUnitsName(*file_units));
@@ -243,7 +240,7 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
                                  ? std::string_view()
                                  : TrimSpaces(std::string_view(value).substr(space)));
       if (!kind || *kind == PointKind::kMarker || name.empty()) {
-        return ParseError(
+        return LineError(
             source, lines.number(),
             "expected a kind (angle, force, moment, power, scalar, reaction or other) and "
             "a column name after '# point_kind:', as in '# point_kind: moment LHipMoment', "
@@ -274,8 +271,8 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     }
   }
   if (!have_header) {
-    return ParseError(source, lines.number(),
-                      "expected a header row 'frame,time_s,...', found none");
+    return LineError(source, lines.number(),
+                     "expected a header row 'frame,time_s,...', found none");
   }
   const size_t header_line = lines.number();
   const std::vector<std::string_view> header_fields = internal::SplitTrimmed(line, ',', false);
@@ -353,38 +350,38 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
     const size_t at = lines.number();
     if (f.size() != field_count) {
-      return ParseError(source, at,
-                        "expected " + std::to_string(field_count) +
-                            " fields as in the header (line " + std::to_string(header_line) +
-                            "), found " + std::to_string(f.size()));
+      return LineError(source, at,
+                       "expected " + std::to_string(field_count) +
+                           " fields as in the header (line " + std::to_string(header_line) +
+                           "), found " + std::to_string(f.size()));
     }
     if (columns.frame) {
       const std::string_view field = CsvField(f[*columns.frame]);
       int64_t frame = 0;
       const auto fr = std::from_chars(field.data(), field.data() + field.size(), frame);
       if (fr.ec != std::errc() || fr.ptr != field.data() + field.size() || field.empty()) {
-        return ParseError(
+        return LineError(
             source, at,
             field_name(*columns.frame) + ": expected a whole frame number, found " + Quote(field));
       }
       if (rows.frames.empty() && !(std::abs(static_cast<double>(frame)) <= kMaxFrames)) {
-        return ParseError(source, at,
-                          field_name(*columns.frame) + ": frame number " + std::string(field) +
-                              " is out of range (up to 1e9 in magnitude)");
+        return LineError(source, at,
+                         field_name(*columns.frame) + ": frame number " + std::string(field) +
+                             " is out of range (up to 1e9 in magnitude)");
       }
       if (!rows.frames.empty() && frame != rows.frames.back() + 1) {
-        return ParseError(source, at,
-                          field_name(*columns.frame) + ": expected frame " +
-                              std::to_string(rows.frames.back() + 1) +
-                              " (frames must be consecutive; write a gap as empty fields), found " +
-                              std::to_string(frame));
+        return LineError(source, at,
+                         field_name(*columns.frame) + ": expected frame " +
+                             std::to_string(rows.frames.back() + 1) +
+                             " (frames must be consecutive; write a gap as empty fields), found " +
+                             std::to_string(frame));
       }
       rows.frames.push_back(frame);
     }
     const std::string_view time_text = CsvField(f[columns.time]);
     const std::optional<double> t = ParseFiniteDouble(time_text);
     if (!t) {
-      return ParseError(
+      return LineError(
           source, at,
           field_name(columns.time) + ": expected a time in seconds, found " + Quote(time_text));
     }
@@ -403,15 +400,15 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
         }
         const std::optional<double> v = ParseFiniteDouble(field);
         if (!v) {
-          return ParseError(source, at,
-                            field_name(m.xyz[a]) + ": expected a number in " + units_name +
-                                ", an empty field or NaN, found " + Quote(field));
+          return LineError(source, at,
+                           field_name(m.xyz[a]) + ": expected a number in " + units_name +
+                               ", an empty field or NaN, found " + Quote(field));
         }
         xyz[a] = *v * factors[k];
         if (!std::isfinite(xyz[a])) {
-          return ParseError(source, at,
-                            field_name(m.xyz[a]) + ": " + std::string(field) + " " + units_name +
-                                " is out of range in mm");
+          return LineError(source, at,
+                           field_name(m.xyz[a]) + ": " + std::string(field) + " " + units_name +
+                               " is out of range in mm");
         }
         steps[k].See(field, text.data());
       }
@@ -424,11 +421,11 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
         const std::string_view field = CsvField(f[*m.homogeneous]);
         if (!field.empty() && !IsNanText(field) &&
             ParseFiniteDouble(field) != std::optional<double>(1.0)) {
-          return ParseError(source, at,
-                            field_name(*m.homogeneous) +
-                                ": expected 1 (the homogeneous coordinate), an empty field or "
-                                "NaN, found " +
-                                Quote(field));
+          return LineError(source, at,
+                           field_name(*m.homogeneous) +
+                               ": expected 1 (the homogeneous coordinate), an empty field or "
+                               "NaN, found " +
+                               Quote(field));
         }
       }
       if (m.residual) {
@@ -437,7 +434,7 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
         if (!field.empty() && !IsNanText(field)) {
           const std::optional<double> v = ParseFiniteDouble(field);
           if (!v)
-            return ParseError(
+            return LineError(
                 source, at, field_name(*m.residual) + ": expected a number, found " + Quote(field));
           r = *v;
         }
@@ -466,17 +463,17 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     const size_t bad = FirstRowOffGrid(rows.times, *rate, origin, tolerance);
     if (bad < n) {
       const double expected = origin + static_cast<double>(bad) / *rate;
-      return ParseError(source, rows.lines[bad],
-                        time_field + ": expected " + Num(expected, 1e-9 / *rate) +
-                            " s (a uniform step of " + Num(1.0 / *rate) + " s, " + Num(*rate) +
-                            " Hz, from " + Num(origin, 1e-9 / *rate) + " s), found " +
-                            Num(rows.times[bad]) + " (rows must be one frame apart)");
+      return LineError(source, rows.lines[bad],
+                       time_field + ": expected " + Num(expected, 1e-9 / *rate) +
+                           " s (a uniform step of " + Num(1.0 / *rate) + " s, " + Num(*rate) +
+                           " Hz, from " + Num(origin, 1e-9 / *rate) + " s), found " +
+                           Num(rows.times[bad]) + " (rows must be one frame apart)");
     }
     const double position = origin * *rate;
     if (!(std::abs(position) <= kMaxFrames + 2.0)) {  // + 2: room for Vicon's frame - 1
-      return ParseError(source, rows.lines[0],
-                        time_field + ": " + Num(rows.times[0]) + " s is " + Num(position) +
-                            " frames from 0 at " + Num(*rate) + " Hz; up to 1e9 are accepted");
+      return LineError(source, rows.lines[0],
+                       time_field + ": " + Num(rows.times[0]) + " s is " + Num(position) +
+                           " frames from 0 at " + Num(*rate) + " Hz; up to 1e9 are accepted");
     }
     take.first_frame = std::llround(position);
     const double offset_s = origin - static_cast<double>(take.first_frame) / *rate;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "internal/number_text.h"
+#include "internal/text_lines.h"
 
 namespace mocap::internal {
 namespace {
@@ -10,12 +11,6 @@ namespace {
 constexpr const char* kFrameNames[] = {"frame", "Frame", "FRAME", "Frame#", "frame#"};
 constexpr const char* kTimeNames[] = {"time_s",   "time",     "Time",   "TIME",
                                       "Time (s)", "time (s)", "Time_s", "Time(s)"};
-
-Status HeaderError(const std::string& source, size_t line, const std::string& what) {
-  return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
-}
-
-std::string Quote(std::string_view s) { return "'" + std::string(s.substr(0, 40)) + "'"; }
 
 template <size_t N>
 bool IsOneOf(std::string_view s, const char* const (&names)[N]) {
@@ -87,9 +82,9 @@ Result<CsvColumns> ParseCsvColumns(const std::vector<std::string_view>& fields,
   if (i >= f.size() || !IsOneOf(f[i], kTimeNames)) {
     std::string found;
     for (size_t k = 0; k < f.size() && found.size() < 60; ++k) found += (k ? "," : "") + f[k];
-    return HeaderError(source, line,
-                       std::string("cannot tell the columns apart; accepted layouts: ") +
-                           kCsvLayouts + "; found " + Quote(found));
+    return LineError(source, line,
+                     std::string("cannot tell the columns apart; accepted layouts: ") +
+                         kCsvLayouts + "; found " + Quote(found));
   }
   c.time = i++;
   size_t bracketed = 0;
@@ -100,10 +95,10 @@ Result<CsvColumns> ParseCsvColumns(const std::vector<std::string_view>& fields,
       break;
     const std::optional<Spelling> s = FirstAxis(f[i]);
     if (!s || s->name.empty()) {
-      return HeaderError(source, line,
-                         "header field " + std::to_string(i + 1) +
-                             ": expected a marker column NAME_x, found " + Quote(f[i]) +
-                             " (also accepted: NAME_X, NAME.x, NAME:X, NAME[0])");
+      return LineError(source, line,
+                       "header field " + std::to_string(i + 1) +
+                           ": expected a marker column NAME_x, found " + Quote(f[i]) +
+                           " (also accepted: NAME_X, NAME.x, NAME:X, NAME[0])");
     }
     CsvMarkerColumns m;
     m.name = s->name;
@@ -112,10 +107,10 @@ Result<CsvColumns> ParseCsvColumns(const std::vector<std::string_view>& fields,
       ++i;
       const std::string expected = s->Column(axis);
       if (i >= f.size() || f[i] != expected) {
-        return HeaderError(source, line,
-                           "header field " + std::to_string(i + 1) + ": expected " +
-                               Quote(expected) + " after " + Quote(s->Column(axis - 1)) +
-                               ", found " + (i < f.size() ? Quote(f[i]) : "the end of the line"));
+        return LineError(source, line,
+                         "header field " + std::to_string(i + 1) + ": expected " + Quote(expected) +
+                             " after " + Quote(s->Column(axis - 1)) + ", found " +
+                             (i < f.size() ? Quote(f[i]) : "the end of the line"));
       }
       m.xyz[axis] = i;
     }
@@ -129,9 +124,9 @@ Result<CsvColumns> ParseCsvColumns(const std::vector<std::string_view>& fields,
     c.markers.push_back(std::move(m));
   }
   if (bracketed > 0 && bracketed < c.markers.size()) {
-    return HeaderError(source, line,
-                       "the header mixes NAME[0] columns (Kinetics Toolkit's layout, in metres) "
-                       "with NAME_x columns; cannot tell the units of the markers apart");
+    return LineError(source, line,
+                     "the header mixes NAME[0] columns (Kinetics Toolkit's layout, in metres) "
+                     "with NAME_x columns; cannot tell the units of the markers apart");
   }
   c.kinetics = bracketed > 0;
   return c;

@@ -14,6 +14,8 @@
 #include "mocap/io/atomic_file.h"
 
 namespace mocap {
+
+using internal::LineError;
 namespace {
 
 using internal::AppendShortest;
@@ -46,10 +48,6 @@ std::string Shortened(const std::string& field) {
   return field.size() > 40 ? field.substr(0, 40) + "..." : field;
 }
 
-Status Error(const std::string& source, size_t line, const std::string& what) {
-  return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
-}
-
 }  // namespace
 
 Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
@@ -60,14 +58,14 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   internal::TextLines lines(text);
   std::string_view line;
   if (!lines.Next(&line) || line.substr(0, 12) != "PathFileType") {
-    return Error(source, lines.number(), "expected a TRC file starting with 'PathFileType'");
+    return LineError(source, lines.number(), "expected a TRC file starting with 'PathFileType'");
   }
   const char delimiter = line.find('\t') != std::string_view::npos ? '\t' : ',';
   const std::vector<std::string_view> first = internal::SplitTrimmed(line, delimiter);
   std::string_view keys_line, values_line;
   if (!lines.Next(&keys_line) || !lines.Next(&values_line)) {
-    return Error(source, lines.number(),
-                 "expected the DataRate ... header and its values on lines 2 and 3");
+    return LineError(source, lines.number(),
+                     "expected the DataRate ... header and its values on lines 2 and 3");
   }
   const std::vector<std::string_view> keys = internal::SplitTrimmed(keys_line, delimiter);
   const std::vector<std::string_view> values = internal::SplitTrimmed(values_line, delimiter);
@@ -78,10 +76,10 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   }
   const std::optional<double> data_rate = ParseFiniteDouble(header["DataRate"]);
   if (!data_rate || !internal::IsSaneFrameRate(*data_rate)) {
-    return Error(source, 3,
-                 "expected a positive DataRate of at most " + Readable(kMaxFrameRateHz) +
-                     " Hz, found '" +
-                     (data_rate ? Readable(*data_rate) : Shortened(header["DataRate"])) + "'");
+    return LineError(source, 3,
+                     "expected a positive DataRate of at most " + Readable(kMaxFrameRateHz) +
+                         " Hz, found '" +
+                         (data_rate ? Readable(*data_rate) : Shortened(header["DataRate"])) + "'");
   }
   bool known_unit = true;
   const std::string units = header.count("Units") ? header["Units"] : "mm";
@@ -90,14 +88,14 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
 
   std::string_view labels_line, axes_line;
   if (!lines.Next(&labels_line) || !lines.Next(&axes_line)) {
-    return Error(source, lines.number(),
-                 "expected the Frame# Time labels line and the X1 Y1 Z1 line");
+    return LineError(source, lines.number(),
+                     "expected the Frame# Time labels line and the X1 Y1 Z1 line");
   }
   const size_t labels_at = lines.number() - 1;
   const std::vector<std::string_view> label_fields =
       internal::SplitTrimmed(labels_line, delimiter, false);
   if (label_fields.size() < 2 || TrimSpaces(label_fields[0]) != "Frame#") {
-    return Error(source, labels_at, "expected 'Frame#' to start the labels line");
+    return LineError(source, labels_at, "expected 'Frame#' to start the labels line");
   }
   // The labels are the non-empty fields after Time, in order (writers space them two or
   // three fields apart); each names the next three data columns.
@@ -121,11 +119,13 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   while (lines.Next(&line)) {
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, delimiter);
     if (std::all_of(f.begin(), f.end(), [](std::string_view x) { return x.empty(); })) continue;
-    if (f.size() < 2) return Error(source, lines.number(), "expected a frame number and a time");
+    if (f.size() < 2)
+      return LineError(source, lines.number(), "expected a frame number and a time");
     const std::optional<double> t = ParseFiniteDouble(f[1]);
     if (!t)
-      return Error(source, lines.number(),
-                   "field 2 (Time): expected a time in seconds, found '" + std::string(f[1]) + "'");
+      return LineError(
+          source, lines.number(),
+          "field 2 (Time): expected a time in seconds, found '" + std::string(f[1]) + "'");
     if (f.size() < 2 + 3 * markers) ++short_rows;
     if (std::any_of(f.begin() + static_cast<long>(std::min(f.size(), 2 + 3 * markers)), f.end(),
                     [](std::string_view x) { return !x.empty(); })) {
@@ -137,7 +137,7 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
       double xyz[3];
       if (const std::optional<std::string> e = internal::ParseMarkerFields(
               f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m], text.data())) {
-        return Error(source, lines.number(), *e);
+        return LineError(source, lines.number(), *e);
       }
       coords.insert(coords.end(), xyz, xyz + 3);
     }
@@ -171,15 +171,15 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
     std::nth_element(steps.begin(), steps.begin() + static_cast<long>(middle), steps.end());
     const double step = steps[middle];
     if (!(step > 0.0))
-      return Error(source, row_lines[1], "field 2 (Time): times must increase from row to row");
+      return LineError(source, row_lines[1], "field 2 (Time): times must increase from row to row");
     if (std::abs(step * rate - 1.0) > 0.05) {
       double r = 1.0 / step;
       if (std::abs(r - std::round(r)) < 1e-3 * r) r = std::round(r);
       if (!internal::IsSaneFrameRate(r)) {
-        return Error(source, row_lines[1],
-                     "field 2 (Time): the Time column steps " + Readable(step) + " s (" +
-                         Readable(r) + " Hz); expected a frame rate in " +
-                         internal::SaneFrameRateRange());
+        return LineError(source, row_lines[1],
+                         "field 2 (Time): the Time column steps " + Readable(step) + " s (" +
+                             Readable(r) + " Hz); expected a frame rate in " +
+                             internal::SaneFrameRateRange());
       }
       warn(row_lines[1], "the Time column steps " + SecondsText(step) + " s (" + Readable(r) +
                              " Hz) but DataRate says " + Readable(*data_rate) +
@@ -200,15 +200,15 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   for (size_t i = 0; i < rows; ++i) {
     const double position = times[i] * rate;
     if (!(std::abs(position) < 1e12)) {
-      return Error(source, row_lines[i],
-                   "field 2 (Time): " + SecondsText(times[i]) + " s is out of range");
+      return LineError(source, row_lines[i],
+                       "field 2 (Time): " + SecondsText(times[i]) + " s is out of range");
     }
     const int64_t k = std::llround(position);
     if (i > 0 && !(times[i] > times[i - 1])) {
-      return Error(source, row_lines[i],
-                   "field 2 (Time): " + SecondsText(times[i]) +
-                       " s does not come after the previous row's " + SecondsText(times[i - 1]) +
-                       " s");
+      return LineError(source, row_lines[i],
+                       "field 2 (Time): " + SecondsText(times[i]) +
+                           " s does not come after the previous row's " +
+                           SecondsText(times[i - 1]) + " s");
     }
     // Off the grid, or on a frame an earlier row already holds.
     if (std::abs(position - static_cast<double>(k)) > 0.25 || k <= previous) {
@@ -238,10 +238,10 @@ Result<TakeRead> ParseTrc(std::string_view text, const std::string& source) {
   const int64_t width = std::max<int64_t>(1, static_cast<int64_t>(markers));
   if (frames > kMaxFramesPerRow * static_cast<int64_t>(rows) + kMaxFramesSlack ||
       empty > (kMaxFramesPerRow * held * width + kMaxGapSamples) / width) {
-    return Error(source, row_lines.back(),
-                 "field 2 (Time): the " + std::to_string(rows) + " rows span " +
-                     std::to_string(frames) + " frames of the " + Readable(rate) +
-                     " Hz grid; the Time column jumps");
+    return LineError(source, row_lines.back(),
+                     "field 2 (Time): the " + std::to_string(rows) + " rows span " +
+                         std::to_string(frames) + " frames of the " + Readable(rate) +
+                         " Hz grid; the Time column jumps");
   }
   if (empty > 0) {
     warn(labels_at, std::to_string(empty) + " frames of the grid have no row; they are gaps");

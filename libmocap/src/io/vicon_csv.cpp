@@ -9,13 +9,11 @@
 #include "internal/units.h"
 
 namespace mocap {
+
+using internal::LineError;
 namespace {
 
 using internal::ParseFiniteDouble;
-
-Status Error(const std::string& source, size_t line, const std::string& what) {
-  return {ErrorCode::kParseError, source + ":" + std::to_string(line) + ": " + what};
-}
 
 }  // namespace
 
@@ -35,31 +33,31 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
   internal::TextLines lines(text);
   std::string_view line;
   if (!lines.Next(&line) || internal::SplitTrimmed(line, ',')[0] != "Trajectories") {
-    return Error(source, 1, "expected 'Trajectories' (a Vicon Nexus CSV export)");
+    return LineError(source, 1, "expected 'Trajectories' (a Vicon Nexus CSV export)");
   }
-  if (!lines.Next(&line)) return Error(source, 2, "expected the frame rate");
+  if (!lines.Next(&line)) return LineError(source, 2, "expected the frame rate");
   const std::optional<double> rate = ParseFiniteDouble(internal::SplitTrimmed(line, ',')[0]);
-  if (!rate || *rate <= 0.0) return Error(source, 2, "expected a positive frame rate in Hz");
+  if (!rate || *rate <= 0.0) return LineError(source, 2, "expected a positive frame rate in Hz");
   if (!(*rate >= 1e-3 && *rate <= 1e6))
-    return Error(source, 2, "expected a frame rate from 0.001 Hz to 1e6 Hz");
-  if (!lines.Next(&line)) return Error(source, 3, "expected the marker labels");
+    return LineError(source, 2, "expected a frame rate from 0.001 Hz to 1e6 Hz");
+  if (!lines.Next(&line)) return LineError(source, 3, "expected the marker labels");
   const std::vector<std::string_view> label_fields = internal::SplitTrimmed(line, ',');
   std::vector<std::string> labels;
   for (size_t i = 2; i < label_fields.size(); ++i) {
     if (label_fields[i].empty()) continue;
     if ((i - 2) % 3 != 0) {
-      return Error(source, 3,
-                   "field " + std::to_string(i + 1) + ": label '" + std::string(label_fields[i]) +
-                       "' is not over an X column");
+      return LineError(source, 3,
+                       "field " + std::to_string(i + 1) + ": label '" +
+                           std::string(label_fields[i]) + "' is not over an X column");
     }
     labels.push_back(std::string(label_fields[i]));
   }
-  if (!lines.Next(&line)) return Error(source, 4, "expected 'Frame,Sub Frame,X,Y,Z,...'");
+  if (!lines.Next(&line)) return LineError(source, 4, "expected 'Frame,Sub Frame,X,Y,Z,...'");
   const std::vector<std::string_view> axes = internal::SplitTrimmed(line, ',');
   if (axes.size() < 2 || axes[0] != "Frame" || axes[1] != "Sub Frame") {
-    return Error(source, 4, "expected 'Frame,Sub Frame,X,Y,Z,...'");
+    return LineError(source, 4, "expected 'Frame,Sub Frame,X,Y,Z,...'");
   }
-  if (!lines.Next(&line)) return Error(source, 5, "expected the units row");
+  if (!lines.Next(&line)) return LineError(source, 5, "expected the units row");
   const std::vector<std::string_view> units = internal::SplitTrimmed(line, ',');
   double to_mm = 1.0;
   std::string units_name = units.size() > 2 ? std::string(units[2]) : "mm";
@@ -87,20 +85,21 @@ Result<TakeRead> ParseViconCsv(std::string_view text, const std::string& source,
     if (f.size() == 1 && f[0].empty()) break;  // a blank line ends the section
     const std::optional<double> frame = ParseFiniteDouble(f[0]);
     if (!frame || *frame != std::floor(*frame) || std::abs(*frame) > 1e9) {
-      return Error(source, lines.number(),
-                   "field 1 (Frame): expected a frame number, found '" + std::string(f[0]) + "'");
+      return LineError(
+          source, lines.number(),
+          "field 1 (Frame): expected a frame number, found '" + std::string(f[0]) + "'");
     }
     if (frames == 0) first_frame = static_cast<int64_t>(*frame);
     if (static_cast<int64_t>(*frame) != first_frame + frames) {
-      return Error(source, lines.number(),
-                   "field 1 (Frame): expected frame " + std::to_string(first_frame + frames) +
-                       ", found " + std::string(f[0]));
+      return LineError(source, lines.number(),
+                       "field 1 (Frame): expected frame " + std::to_string(first_frame + frames) +
+                           ", found " + std::string(f[0]));
     }
     for (size_t m = 0; m < markers; ++m) {
       double xyz[3];
       if (const std::optional<std::string> e = internal::ParseMarkerFields(
               f, 2 + 3 * m, to_mm, labels[m], xyz, &steps[m], text.data())) {
-        return Error(source, lines.number(), *e);
+        return LineError(source, lines.number(), *e);
       }
       coords.insert(coords.end(), xyz, xyz + 3);
     }
