@@ -8,6 +8,7 @@ add_library(mocap_jobs STATIC
   mocap/clean_options.cpp
   mocap/cli_checks.cpp
   mocap/edit_json.cpp
+  mocap/fit_flags.cpp
   mocap/json_text.cpp
   mocap/output_plan.cpp
   mocap/plots.cpp

@@ -11,6 +11,7 @@
 #include "clean_job.h"
 #include "cli_checks.h"
 #include "commands.h"
+#include "fit_flags.h"
 #include "read_options.h"
 #include "run_guard.h"
 
@@ -20,7 +21,8 @@ namespace {
 struct CleanArgs {
   std::string units;  // --units: a CSV input's units
   std::string input, output, report, config, plots;
-  double tolerance_mm = -1.0, max_gap_s = -1.0, rate_hz = -1.0;  // -1: not given
+  FitFlags fit;
+  double rate_hz = -1.0;  // -1: not given
   bool quiet = false;
 };
 
@@ -39,8 +41,7 @@ int RunClean(const CleanArgs& args) {
     }
   }
   // Flags override the config file.
-  if (args.tolerance_mm >= 0.0) job.options.fit.tolerance_mm = args.tolerance_mm;
-  if (args.max_gap_s >= 0.0) job.options.fit.max_gap_s = args.max_gap_s;
+  args.fit.ApplyTo(&job.options.fit);
   if (args.rate_hz >= 0.0) job.options.rate_hz = args.rate_hz;
   const CleanJobResult r = RunCleanJob(job);
   for (const std::string& w : r.file_warnings) fmt::print(stderr, "mocap clean: warning: {}\n", w);
@@ -63,12 +64,9 @@ Command AddClean(CLI::App& app) {
   sub->add_option("-o,--output", args->output,
                   "The cleaned take (format from the extension); written atomically")
       ->required();
-  sub->add_option("--tolerance-mm", args->tolerance_mm,
-                  "Largest change at valid samples (default: from each marker's noise)")
-      ->check(FiniteNonNegative());
-  sub->add_option("--max-gap-s", args->max_gap_s,
-                  "Fill gaps up to this long (default 0.5 s); longer ones stay gaps")
-      ->check(FiniteNonNegative());
+  AddFitFlags(sub, &args->fit,
+              {"Largest change at valid samples (default: from each marker's noise)",
+               "Fill gaps up to this long (default 0.5 s); longer ones stay gaps"});
   sub->add_option("--rate", args->rate_hz, "Output frame rate (default: the input's frames)")
       ->check(FrameRate());
   sub->add_option("--report", args->report, "What was done, as JSON (schema in docs/reports.md)");

@@ -20,6 +20,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "edit_json.h"
+#include "fit_flags.h"
 #include "json_text.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/fit/fit.h"
@@ -41,8 +42,7 @@ using Json = nlohmann::json;
 struct EditArgs {
   std::string units;  // --units: a CSV input's units
   std::string input, edits, output, report, plots;
-  double tolerance_mm = 0.0;
-  double max_gap_s = 0.5;
+  FitFlags fit;
   int first = -1;  // apply only the first N edits (-1: all)
 };
 
@@ -82,8 +82,7 @@ int RunEdit(const EditArgs& args) {
     return 1;
   }
   FitOptions fit_options;
-  fit_options.tolerance_mm = args.tolerance_mm;
-  fit_options.max_gap_s = args.max_gap_s;
+  args.fit.ApplyTo(&fit_options);
   Result<std::vector<MarkerMotions>> fitted = FitMarkerMotions(take, fit_options, args.input);
   if (!fitted.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", fitted.status().ToString());
@@ -104,7 +103,7 @@ int RunEdit(const EditArgs& args) {
       take_warnings.push_back(fmt::format(
           "marker '{}' has no fitted motion ({} valid sample{}, but no two kept ones within "
           "--max-gap-s {} s of each other): it is written as gaps, whatever the edits",
-          markers[k].name, valid, valid == 1 ? "" : "s", args.max_gap_s));
+          markers[k].name, valid, valid == 1 ? "" : "s", fit_options.max_gap_s));
     }
   }
   for (const std::string& w : take_warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
@@ -273,11 +272,9 @@ Command AddEdit(CLI::App& app) {
   sub->add_option("-o,--output", args->output, "The edited take (format from the extension)")
       ->required();
   sub->add_option("--report", args->report, "What was done, as JSON");
-  sub->add_option("--tolerance-mm", args->tolerance_mm, "Fit tolerance (default: from the noise)")
-      ->check(FiniteNonNegative());
-  sub->add_option("--max-gap-s", args->max_gap_s,
-                  "Bridge gaps up to this long when fitting (default 0.5 s)")
-      ->check(FiniteNonNegative());
+  AddFitFlags(sub, &args->fit,
+              {"Fit tolerance (default: from the noise)",
+               "Bridge gaps up to this long when fitting (default 0.5 s)"});
   sub->add_option(
       "--plots", args->plots,
       "Draw the pictures (before and after the edits) and an HTML page into this folder");

@@ -16,6 +16,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "fit_flags.h"
 #include "json_text.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
@@ -33,8 +34,7 @@ struct FitArgs {
   std::string units;  // --units: a CSV input's units
   std::string input, output, resampled;
   std::vector<std::string> markers;
-  double tolerance_mm = 0.0;
-  double max_gap_s = 0.5;
+  FitFlags fit;
   double graph_tolerance_mm = 0.0;
   bool no_refine = false;
   bool forward_differenced_graph = false;
@@ -86,8 +86,7 @@ int RunFit(const FitArgs& args) {
     }
   }
   FitOptions options;
-  options.tolerance_mm = args.tolerance_mm;
-  options.max_gap_s = args.max_gap_s;
+  args.fit.ApplyTo(&options);
   options.graph_tolerance_mm = args.graph_tolerance_mm;
   options.refine_path = !args.no_refine;
   options.forward_differenced_graph = args.forward_differenced_graph;
@@ -239,12 +238,10 @@ Command AddFit(CLI::App& app) {
                   "The fitted curves as JSON (schema in docs/reports.md)")
       ->required();
   sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
-  sub->add_option("--tolerance-mm", args->tolerance_mm,
-                  "Max distance from a sample to its fitted position P(t) (default: from the "
-                  "noise; below 3 sigmas warned about)")
-      ->check(FiniteNonNegative());
-  sub->add_option("--max-gap-s", args->max_gap_s, "Bridge gaps up to this long (default 0.5 s)")
-      ->check(FiniteNonNegative());
+  AddFitFlags(sub, &args->fit,
+              {"Max distance from a sample to its fitted position P(t) (default: from the "
+               "noise; below 3 sigmas warned about)",
+               "Bridge gaps up to this long (default 0.5 s)"});
   sub->add_option("--resampled", args->resampled,
                   "Also write P(t) at the input's frames (format from the extension)");
   sub->add_option("--graph-tolerance-mm", args->graph_tolerance_mm,

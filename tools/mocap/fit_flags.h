@@ -1,0 +1,28 @@
+// The fit's flags that fit, edit and clean share: --tolerance-mm and --max-gap-s, each
+// with the command's own help text. A flag not given is an empty optional, so the
+// options' own defaults (or a clean --config) stand.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+
+#include "mocap/fit/fit.h"
+
+namespace mocap::tool {
+
+struct FitFlags {
+  std::optional<double> tolerance_mm;
+  std::optional<double> max_gap_s;
+
+  // The flags given, written over `options`.
+  void ApplyTo(FitOptions* options) const;
+};
+
+struct FitFlagHelp {
+  const char* tolerance_mm;
+  const char* max_gap_s;
+};
+
+void AddFitFlags(CLI::App* sub, FitFlags* flags, const FitFlagHelp& help);
+
+}  // namespace mocap::tool
