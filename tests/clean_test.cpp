@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include "c3d_facts.h"
@@ -385,6 +386,32 @@ TEST(CleanRealFiles, ABvhReportCountsOnlyWhatReachesTheFile) {
   EXPECT_EQ(r.report.outliers, root_outliers);
   EXPECT_EQ(r.report.frames_filled, root_filled);
   EXPECT_GE(r.report.findings_outliers, 1);
+}
+
+// Options say what is wrong with them before any work: the output rate, then the fit's.
+TEST(CleanOptionsTest, ValidateNamesTheOptionOutOfRange) {
+  EXPECT_TRUE(CleanOptions().Validate().ok());
+  CleanOptions o;
+  o.rate_hz = -1.0;
+  EXPECT_NE(o.Validate().message().find("output rate"), std::string::npos);
+  o.rate_hz = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(o.Validate().ok());
+  o = CleanOptions();
+  o.fit.lean_fraction = 2.0;
+  EXPECT_NE(o.Validate().message().find("lean_fraction"), std::string::npos);
+  o = CleanOptions();
+  o.fit.lean_window_s = 0.0;
+  EXPECT_NE(o.Validate().message().find("lean_window_s"), std::string::npos);
+  // CleanTake refuses them too, naming the same option.
+  Take take;
+  take.frame_rate_hz = 100.0;
+  Track t;
+  t.name = "M";
+  t.positions_mm = Eigen::MatrixX3d::Zero(10, 3);
+  take.tracks.push_back(t);
+  Result<CleanResult> r = CleanTake(take, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("lean_window_s"), std::string::npos);
 }
 
 }  // namespace
