@@ -68,325 +68,378 @@ Status WritePng(OutputFiles* outputs, const std::string& path, const cv::Mat& im
              std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
-}  // namespace
+// One take's picture set and page, step by step: which report and motions belong to each
+// marker, then the gap map, the all-marker views, the skeleton, the chosen markers'
+// pictures, and the page listing them.
+class PlotWriter {
+ public:
+  explicit PlotWriter(const PlotRequest& r)
+      : r_(r),
+        in_(*r.input),
+        clean_(*r.clean),
+        report_(clean_.report),
+        n_(in_.tracks.size()),
+        rate_(in_.frame_rate_hz),
+        t0_(in_.StartTime()),
+        w_(r.width_px),
+        h_(r.width_px * 2 / 3) {
+    // Only markers are drawn: the other points (angles, forces, moments, powers) have no
+    // path, and are listed on the page instead.
+    for (size_t k = 0; k < n_; ++k) {
+      if (in_.tracks[k].IsMarker()) marker_tracks_.push_back(k);
+    }
+    MatchReports();
+    ChooseMotions();
+  }
 
-Result<PlotSet> WritePlots(const PlotRequest& r) {
-  if (r.outputs == nullptr) {
-    std::error_code ec;
-    fs::create_directories(r.dir, ec);
-    if (ec)
-      return Status(ErrorCode::kIoError, r.dir + ": cannot create the folder: " + ec.message());
+  Result<PlotSet> Write() {
+    if (r_.outputs == nullptr) {
+      std::error_code ec;
+      fs::create_directories(r_.dir, ec);
+      if (ec)
+        return Status(ErrorCode::kIoError, r_.dir + ": cannot create the folder: " + ec.message());
+    }
+    if (Status s = WriteGapMap(); !s.ok()) return s;
+    if (Status s = WriteAllPaths(); !s.ok()) return s;
+    if (Status s = WriteSkeleton(); !s.ok()) return s;
+    std::set<std::string> used_names;
+    for (size_t k : ChosenMarkers()) {
+      if (after_[k].empty()) continue;
+      const Track& track = in_.tracks[k];
+      // Names that differ only in characters a file name cannot hold ("A/B", "A:B", "A_B")
+      // get a number, so no marker's pictures replace another's.
+      std::string safe = Safe(track.name);
+      for (int n = 2; !used_names.insert(safe).second; ++n)
+        safe = Safe(track.name) + "_" + std::to_string(n);
+      if (Status s = WriteMarker(k, safe); !s.ok()) return s;
+    }
+    set_.html = r_.stem + ".html";
+    if (Status s = Put(r_.outputs, (fs::path(r_.dir) / set_.html).string(), Page()); !s.ok())
+      return s;
+    return set_;
   }
-  const Take& in = *r.input;
-  const CleanResult& clean = *r.clean;
-  const CleanReport& report = clean.report;
-  const size_t n = in.tracks.size();
-  // Only markers are drawn: the other points (angles, forces, moments, powers) have no
-  // path, and are listed on the page instead.
-  std::vector<size_t> marker_tracks;
-  for (size_t k = 0; k < n; ++k) {
-    if (in.tracks[k].IsMarker()) marker_tracks.push_back(k);
-  }
+
+ private:
   // Each marker's cleanup report and fit: the cleanup may give one per track or one per
   // marker; failing both, reports are matched by name.
-  const MarkerCleanReport kNoReport;
-  std::vector<const MarkerCleanReport*> report_of(n, nullptr);
-  std::vector<const TrackFit*> fit_of(n, nullptr);
-  for (size_t j = 0; j < marker_tracks.size(); ++j) {
-    const size_t k = marker_tracks[j];
-    const size_t at = report.markers.size() == n ? k : j;
-    if (at < report.markers.size() && report.markers[at].name == in.tracks[k].name)
-      report_of[k] = &report.markers[at];
-    const size_t fit_at = clean.fits.size() == n ? k : j;
-    if (fit_at < clean.fits.size() &&
-        (clean.fits.size() == n || clean.fits.size() == marker_tracks.size())) {
-      fit_of[k] = &clean.fits[fit_at];
+  void MatchReports() {
+    report_of_.assign(n_, nullptr);
+    fit_of_.assign(n_, nullptr);
+    for (size_t j = 0; j < marker_tracks_.size(); ++j) {
+      const size_t k = marker_tracks_[j];
+      const size_t at = report_.markers.size() == n_ ? k : j;
+      if (at < report_.markers.size() && report_.markers[at].name == in_.tracks[k].name)
+        report_of_[k] = &report_.markers[at];
+      const size_t fit_at = clean_.fits.size() == n_ ? k : j;
+      if (fit_at < clean_.fits.size() &&
+          (clean_.fits.size() == n_ || clean_.fits.size() == marker_tracks_.size())) {
+        fit_of_[k] = &clean_.fits[fit_at];
+      }
+    }
+    std::vector<bool> report_used(report_.markers.size(), false);
+    for (const MarkerCleanReport* m : report_of_) {
+      if (m != nullptr) report_used[static_cast<size_t>(m - report_.markers.data())] = true;
+    }
+    for (size_t k : marker_tracks_) {
+      for (size_t i = 0; report_of_[k] == nullptr && i < report_.markers.size(); ++i) {
+        if (!report_used[i] && report_.markers[i].name == in_.tracks[k].name)
+          report_of_[k] = &report_.markers[i], report_used[i] = true;
+      }
     }
   }
-  std::vector<bool> report_used(report.markers.size(), false);
-  for (const MarkerCleanReport* m : report_of) {
-    if (m != nullptr) report_used[static_cast<size_t>(m - report.markers.data())] = true;
+
+  const MarkerCleanReport& ReportFor(size_t k) const {
+    return report_of_[k] != nullptr ? *report_of_[k] : kNoReport;
   }
-  for (size_t k : marker_tracks) {
-    for (size_t i = 0; report_of[k] == nullptr && i < report.markers.size(); ++i) {
-      if (!report_used[i] && report.markers[i].name == in.tracks[k].name)
-        report_of[k] = &report.markers[i], report_used[i] = true;
-    }
-  }
-  auto report_for = [&](size_t k) -> const MarkerCleanReport& {
-    return report_of[k] != nullptr ? *report_of[k] : kNoReport;
-  };
-  const double rate = in.frame_rate_hz, t0 = in.StartTime();
-  PlotSet set;
-  auto emit = [&](const std::string& name, const cv::Mat& image,
-                  const std::string& caption) -> Status {
-    const std::string file = r.stem + "_" + name + ".png";
-    if (Status s = WritePng(r.outputs, (fs::path(r.dir) / file).string(), image); !s.ok()) return s;
-    set.files.push_back({file, caption});
-    return Status::Ok();
-  };
+
   // The motions drawn: the edited ones, else the cleanup's fits (the request's motions are
   // one per marker track, in order).
-  std::vector<std::vector<const Motion*>> after(n), before(n);
-  for (size_t j = 0; j < marker_tracks.size(); ++j) {
-    const size_t k = marker_tracks[j];
-    if (r.fitted != nullptr) {
-      if (j < r.fitted->size()) {
-        for (const Motion& m : (*r.fitted)[j].pieces) before[k].push_back(&m);
+  void ChooseMotions() {
+    after_.assign(n_, {});
+    before_.assign(n_, {});
+    for (size_t j = 0; j < marker_tracks_.size(); ++j) {
+      const size_t k = marker_tracks_[j];
+      if (r_.fitted != nullptr) {
+        if (j < r_.fitted->size()) {
+          for (const Motion& m : (*r_.fitted)[j].pieces) before_[k].push_back(&m);
+        }
+      } else if (fit_of_[k] != nullptr) {
+        for (const FitPiece& p : fit_of_[k]->pieces) before_[k].push_back(&p.motion);
       }
-    } else if (fit_of[k] != nullptr) {
-      for (const FitPiece& p : fit_of[k]->pieces) before[k].push_back(&p.motion);
-    }
-    if (r.edited != nullptr) {
-      if (j < r.edited->size()) {
-        for (const Motion& m : (*r.edited)[j].pieces) after[k].push_back(&m);
+      if (r_.edited != nullptr) {
+        if (j < r_.edited->size()) {
+          for (const Motion& m : (*r_.edited)[j].pieces) after_[k].push_back(&m);
+        }
+      } else {
+        after_[k] = before_[k];
       }
-    } else {
-      after[k] = before[k];
     }
   }
-  const bool edited = r.edited != nullptr;
 
-  // The gap map.
-  std::vector<plot::GapMapRow> rows;
-  for (size_t k : marker_tracks) {
-    plot::GapMapRow row{in.tracks[k].name,
-                        std::vector<plot::CellState>(static_cast<size_t>(in.FrameCount()),
-                                                     plot::CellState::kValid)};
-    const MarkerCleanReport& m = report_for(k);
-    for (const FrameRange& g : m.gaps_found) {
-      for (int64_t i = g.first; i <= g.last; ++i)
-        row.cells[static_cast<size_t>(i)] = plot::CellState::kGap;
-    }
-    for (const FillRecord& g : m.fills) {
-      const plot::CellState state =
-          g.method == FillMethod::kRigid ? plot::CellState::kFilledRigid : plot::CellState::kFilled;
-      for (int64_t i = g.rows.first; i <= g.rows.last; ++i)
-        row.cells[static_cast<size_t>(i)] = state;
-    }
-    for (int64_t i : m.outliers) row.cells[static_cast<size_t>(i)] = plot::CellState::kOutlier;
-    rows.push_back(std::move(row));
+  Status Emit(const std::string& name, const cv::Mat& image, const std::string& caption) {
+    const std::string file = r_.stem + "_" + name + ".png";
+    if (Status s = WritePng(r_.outputs, (fs::path(r_.dir) / file).string(), image); !s.ok())
+      return s;
+    set_.files.push_back({file, caption});
+    return Status::Ok();
   }
-  const int w = r.width_px, h = r.width_px * 2 / 3;
-  plot::GapMapOptions gap_options;
-  gap_options.width_px = w;
-  gap_options.rate_hz = rate;
-  gap_options.first_frame = in.first_frame + in.frame_number_base;
-  gap_options.title = r.title + ": gaps, fills and spikes";
-  if (Status s = emit("gaps", plot::DrawGapMap(rows, gap_options).image,
-                      marker_tracks.size() == n ? "Gap map: every marker, every frame"
-                                                : "Gap map: every marker, every frame (the points "
-                                                  "that are not markers are listed below)");
-      !s.ok()) {
-    return s;
+
+  Status WriteGapMap() {
+    std::vector<plot::GapMapRow> rows;
+    for (size_t k : marker_tracks_) {
+      plot::GapMapRow row{in_.tracks[k].name,
+                          std::vector<plot::CellState>(static_cast<size_t>(in_.FrameCount()),
+                                                       plot::CellState::kValid)};
+      const MarkerCleanReport& m = ReportFor(k);
+      for (const FrameRange& g : m.gaps_found) {
+        for (int64_t i = g.first; i <= g.last; ++i)
+          row.cells[static_cast<size_t>(i)] = plot::CellState::kGap;
+      }
+      for (const FillRecord& g : m.fills) {
+        const plot::CellState state = g.method == FillMethod::kRigid ? plot::CellState::kFilledRigid
+                                                                     : plot::CellState::kFilled;
+        for (int64_t i = g.rows.first; i <= g.rows.last; ++i)
+          row.cells[static_cast<size_t>(i)] = state;
+      }
+      for (int64_t i : m.outliers) row.cells[static_cast<size_t>(i)] = plot::CellState::kOutlier;
+      rows.push_back(std::move(row));
+    }
+    plot::GapMapOptions gap_options;
+    gap_options.width_px = w_;
+    gap_options.rate_hz = rate_;
+    gap_options.first_frame = in_.first_frame + in_.frame_number_base;
+    gap_options.title = r_.title + ": gaps, fills and spikes";
+    return Emit("gaps", plot::DrawGapMap(rows, gap_options).image,
+                marker_tracks_.size() == n_ ? "Gap map: every marker, every frame"
+                                            : "Gap map: every marker, every frame (the points "
+                                              "that are not markers are listed below)");
   }
 
   // Every marker's path, in four views.
-  const double current =
-      r.current_time_s >= 0.0 ? r.current_time_s : 0.5 * (in.StartTime() + in.EndTime());
-  std::vector<plot::PathLayer> all;
-  for (size_t k = 0; k < n; ++k) {
-    if (after[k].empty()) continue;
-    plot::PathLayer layer;
-    layer.name = in.tracks[k].name;
-    layer.pieces = after[k];
-    layer.rate_hz = rate;
-    layer.first_time_s = t0;
-    layer.colour = plot::SeriesColour(static_cast<int>(k));
-    all.push_back(std::move(layer));
-  }
-  for (plot::ViewKind kind : {plot::ViewKind::kFront, plot::ViewKind::kSide, plot::ViewKind::kTop,
-                              plot::ViewKind::kPerspective}) {
-    plot::PathViewOptions o;
-    o.view.kind = kind;
-    o.view.width_px = w;
-    o.view.height_px = h;
-    o.max_ticks = 60;
-    o.current_time_s = std::nan("");
-    o.edit_range = r.edit_range;
-    o.title = r.title + ": every marker";
-    const std::string name = std::string("paths_") + plot::ViewKindName(kind);
-    if (Status s = emit(name, plot::DrawPathView(all, o).image,
-                        std::string("Motion paths, ") + plot::ViewKindName(kind) +
-                            " view (ticks at equal time steps)");
-        !s.ok()) {
-      return s;
+  Status WriteAllPaths() {
+    std::vector<plot::PathLayer> all;
+    for (size_t k = 0; k < n_; ++k) {
+      if (after_[k].empty()) continue;
+      plot::PathLayer layer;
+      layer.name = in_.tracks[k].name;
+      layer.pieces = after_[k];
+      layer.rate_hz = rate_;
+      layer.first_time_s = t0_;
+      layer.colour = plot::SeriesColour(static_cast<int>(k));
+      all.push_back(std::move(layer));
     }
+    for (plot::ViewKind kind : {plot::ViewKind::kFront, plot::ViewKind::kSide, plot::ViewKind::kTop,
+                                plot::ViewKind::kPerspective}) {
+      plot::PathViewOptions o;
+      o.view.kind = kind;
+      o.view.width_px = w_;
+      o.view.height_px = h_;
+      o.max_ticks = 60;
+      o.current_time_s = std::nan("");
+      o.edit_range = r_.edit_range;
+      o.title = r_.title + ": every marker";
+      const std::string name = std::string("paths_") + plot::ViewKindName(kind);
+      if (Status s = Emit(name, plot::DrawPathView(all, o).image,
+                          std::string("Motion paths, ") + plot::ViewKindName(kind) +
+                              " view (ticks at equal time steps)");
+          !s.ok()) {
+        return s;
+      }
+    }
+    return Status::Ok();
   }
 
   // A BVH take: its skeleton at eight times along the root's path, older poses fainter.
-  if (const std::vector<int> parents = plot::BvhParents(in);
-      !parents.empty() && in.FrameCount() > 1) {
+  Status WriteSkeleton() {
+    const std::vector<int> parents = plot::BvhParents(in_);
+    if (parents.empty() || in_.FrameCount() <= 1) return Status::Ok();
     plot::SkeletonViewOptions so;
     // BVH files are y-up: the view with x to the right and y up shows the body upright.
     so.view.kind = plot::ViewKind::kTop;
     so.view_label = "x right, y up, as in BVH";
-    so.view.width_px = w;
-    so.view.height_px = h;
-    so.current_time_s = in.EndTime();
-    so.ghost_span_s = in.EndTime() - in.StartTime();
+    so.view.width_px = w_;
+    so.view.height_px = h_;
+    so.current_time_s = in_.EndTime();
+    so.ghost_span_s = in_.EndTime() - in_.StartTime();
     for (int i = 0; i < 8; ++i)
-      so.ghost_times_s.push_back(in.StartTime() + (in.EndTime() - in.StartTime()) * i / 8.0);
-    so.title = r.title + ": skeleton";
-    if (Status s = emit("skeleton", plot::DrawSkeletonView(in, parents, so).image,
-                        "Skeleton at nine times along the root's path, older poses fainter");
-        !s.ok()) {
-      return s;
-    }
+      so.ghost_times_s.push_back(in_.StartTime() + (in_.EndTime() - in_.StartTime()) * i / 8.0);
+    so.title = r_.title + ": skeleton";
+    return Emit("skeleton", plot::DrawSkeletonView(in_, parents, so).image,
+                "Skeleton at nine times along the root's path, older poses fainter");
   }
 
-  // The chosen markers: named, or the three with the most work.
-  std::vector<size_t> chosen;
-  for (const std::string& name : r.markers) {
-    for (size_t k : marker_tracks) {
-      if (in.tracks[k].name == name) chosen.push_back(k);
+  // The markers with pictures of their own: those named, or the three with the most work.
+  std::vector<size_t> ChosenMarkers() const {
+    std::vector<size_t> chosen;
+    for (const std::string& name : r_.markers) {
+      for (size_t k : marker_tracks_) {
+        if (in_.tracks[k].name == name) chosen.push_back(k);
+      }
     }
-  }
-  if (r.markers.empty()) {
-    std::vector<std::pair<int64_t, size_t>> work;
-    for (size_t k : marker_tracks) {
-      const MarkerCleanReport& m = report_for(k);
-      int64_t w = static_cast<int64_t>(m.outliers.size());
-      for (const FrameRange& g : m.gaps_filled) w += g.size();
-      for (const FrameRange& g : m.gaps_left) w += g.size();
-      if (!after[k].empty()) work.emplace_back(w, k);
+    if (r_.markers.empty()) {
+      std::vector<std::pair<int64_t, size_t>> work;
+      for (size_t k : marker_tracks_) {
+        const MarkerCleanReport& m = ReportFor(k);
+        int64_t w = static_cast<int64_t>(m.outliers.size());
+        for (const FrameRange& g : m.gaps_filled) w += g.size();
+        for (const FrameRange& g : m.gaps_left) w += g.size();
+        if (!after_[k].empty()) work.emplace_back(w, k);
+      }
+      std::stable_sort(work.begin(), work.end(),
+                       [](auto& a, auto& b) { return a.first > b.first; });
+      for (size_t i = 0; i < std::min<size_t>(3, work.size()); ++i)
+        chosen.push_back(work[i].second);
     }
-    std::stable_sort(work.begin(), work.end(), [](auto& a, auto& b) { return a.first > b.first; });
-    for (size_t i = 0; i < std::min<size_t>(3, work.size()); ++i) chosen.push_back(work[i].second);
+    return chosen;
   }
-  std::set<std::string> used_names;
-  for (size_t k : chosen) {
-    if (after[k].empty()) continue;
-    const Track& track = in.tracks[k];
-    const MarkerCleanReport& m = report_for(k);
-    // Names that differ only in characters a file name cannot hold ("A/B", "A:B", "A_B") get
-    // a number, so no marker's pictures replace another's.
-    std::string safe = Safe(track.name);
-    for (int n = 2; !used_names.insert(safe).second; ++n)
-      safe = Safe(track.name) + "_" + std::to_string(n);
+
+  // One marker's path view, motion graph and residuals.
+  Status WriteMarker(size_t k, const std::string& safe) {
+    const Track& track = in_.tracks[k];
+    const MarkerCleanReport& m = ReportFor(k);
+    const bool edited = r_.edited != nullptr;
+    const double current =
+        r_.current_time_s >= 0.0 ? r_.current_time_s : 0.5 * (in_.StartTime() + in_.EndTime());
     plot::PathViewOptions o;
-    o.view = r.view;
-    o.view.width_px = w;
-    o.view.height_px = h;
+    o.view = r_.view;
+    o.view.width_px = w_;
+    o.view.height_px = h_;
     o.max_ticks = 150;
-    if (r.tick_frames > 0) o.tick_interval_s = r.tick_frames / rate, o.max_ticks = 1 << 30;
-    o.ghost_interval_s = r.ghost_interval_s;
+    if (r_.tick_frames > 0) o.tick_interval_s = r_.tick_frames / rate_, o.max_ticks = 1 << 30;
+    o.ghost_interval_s = r_.ghost_interval_s;
     o.current_time_s = current;
-    o.edit_range = r.edit_range;
+    o.edit_range = r_.edit_range;
     o.title = track.name;
     std::vector<plot::PathLayer> layers;
     if (edited)
-      layers.push_back({track.name, before[k], nullptr, rate, t0, {}, {}, true, plot::kGrey});
+      layers.push_back({track.name, before_[k], nullptr, rate_, t0_, {}, {}, true, plot::kGrey});
     layers.push_back(
-        {track.name, after[k], &track, rate, t0, m.gaps_filled, m.outliers, false, plot::kBlue});
-    if (Status s = emit(safe + "_path", plot::DrawPathView(layers, o).image,
+        {track.name, after_[k], &track, rate_, t0_, m.gaps_filled, m.outliers, false, plot::kBlue});
+    if (Status s = Emit(safe + "_path", plot::DrawPathView(layers, o).image,
                         track.name + ": path Q with samples, ticks, ghosts fading back from " +
                             fmt::format("{:.2f} s", current) +
-                            (r.edit_range ? ", the edit's range (green start, red end)" : "") +
+                            (r_.edit_range ? ", the edit's range (green start, red end)" : "") +
                             ", fills (orange), spikes (crosses)");
         !s.ok()) {
       return s;
     }
     plot::GraphViewOptions g;
-    g.width_px = w;
-    g.height_px = h;
-    g.range = r.edit_range;
-    if (edited) g.edited_time_s = r.edit_time_s;
+    g.width_px = w_;
+    g.height_px = h_;
+    g.range = r_.edit_range;
+    if (edited) g.edited_time_s = r_.edit_time_s;
     g.title = track.name + ": motion graph";
     std::vector<plot::GraphSeries> series;
-    if (edited) series.push_back({"fitted", before[k], true, plot::kGrey});
-    series.push_back({edited ? "edited" : "fitted", after[k], false, plot::kBlue});
-    if (Status s = emit(safe + "_graph", plot::DrawGraphView(series, g).image,
+    if (edited) series.push_back({"fitted", before_[k], true, plot::kGrey});
+    series.push_back({edited ? "edited" : "fitted", after_[k], false, plot::kBlue});
+    if (Status s = Emit(safe + "_graph", plot::DrawGraphView(series, g).image,
                         track.name + ": S(t) and V(t)");
         !s.ok())
       return s;
     // Residuals: the cleaned take against the input, per frame.
-    const Track* cleaned = clean.take.FindTrack(track.name);
-    if (cleaned != nullptr && cleaned->FrameCount() == track.FrameCount()) {
-      Eigen::VectorXd d = Eigen::VectorXd::Constant(track.FrameCount(), std::nan(""));
-      for (int64_t i = 0; i < track.FrameCount(); ++i) {
-        if (track.IsValid(i) && cleaned->IsValid(i))
-          d[i] = (cleaned->positions_mm.row(i) - track.positions_mm.row(i)).norm();
-      }
-      plot::ResidualViewOptions ro;
-      ro.width_px = w;
-      ro.height_px = std::max(240, w * 3 / 8);
-      ro.title = track.name + ": cleaned against captured";
-      if (Status s =
-              emit(safe + "_residual",
-                   plot::DrawResidualView(d, rate, t0, m.tolerance_mm, m.outliers, ro).image,
-                   track.name +
-                       ": distance from the captured sample, tolerance dashed, spikes as crosses");
-          !s.ok()) {
-        return s;
-      }
+    const Track* cleaned = clean_.take.FindTrack(track.name);
+    if (cleaned == nullptr || cleaned->FrameCount() != track.FrameCount()) return Status::Ok();
+    Eigen::VectorXd d = Eigen::VectorXd::Constant(track.FrameCount(), std::nan(""));
+    for (int64_t i = 0; i < track.FrameCount(); ++i) {
+      if (track.IsValid(i) && cleaned->IsValid(i))
+        d[i] = (cleaned->positions_mm.row(i) - track.positions_mm.row(i)).norm();
     }
+    plot::ResidualViewOptions ro;
+    ro.width_px = w_;
+    ro.height_px = std::max(240, w_ * 3 / 8);
+    ro.title = track.name + ": cleaned against captured";
+    return Emit(
+        safe + "_residual",
+        plot::DrawResidualView(d, rate_, t0_, m.tolerance_mm, m.outliers, ro).image,
+        track.name + ": distance from the captured sample, tolerance dashed, spikes as crosses");
   }
 
-  // The page.
-  std::string page =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Html(r.title) +
-      "</title>\n<style>body{font-family:sans-serif;margin:1.5em;max-width:1400px}"
-      "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}"
-      "th{background:#eee}td:first-child{text-align:left}.warn{color:#a33}"
-      "figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}</style></head><body>\n";
-  page += "<h1>" + Html(r.title) + "</h1>\n";
-  page += fmt::format(
-      "<p>{} markers, {} frames at {:g} Hz. Gaps: {} found, {} filled ({} frames), {} left. Spikes "
-      "removed: {}. "
-      "Largest change at a measured sample: {:.3f} mm.</p>\n",
-      marker_tracks.size(), in.FrameCount(), rate, report.gaps_found, report.gaps_filled,
-      report.frames_filled, report.gaps_left, report.outliers, report.max_change_mm);
-  if (!report.warnings.empty()) {
-    page += fmt::format("<h2 class=\"warn\">{} warning{} to look at</h2>\n<ul>\n",
-                        report.warnings.size(), report.warnings.size() == 1 ? "" : "s");
-    for (const CleanWarning& w : report.warnings) {
-      page += "<li class=\"warn\">[" + Html(CleanWarningKindName(w.kind)) + "] " +
-              Html(w.marker.empty() ? "" : w.marker + ": ") + Html(w.message) + "</li>\n";
+  // The page: the report's numbers, the warnings, a row per marker, the points that are not
+  // markers, and every picture with its caption.
+  std::string Page() const {
+    std::string page =
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" +
+        Html(r_.title) +
+        "</title>\n<style>body{font-family:sans-serif;margin:1.5em;max-width:1400px}"
+        "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px "
+        "8px;text-align:right}"
+        "th{background:#eee}td:first-child{text-align:left}.warn{color:#a33}"
+        "figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}</style></head><body>\n";
+    page += "<h1>" + Html(r_.title) + "</h1>\n";
+    page += fmt::format(
+        "<p>{} markers, {} frames at {:g} Hz. Gaps: {} found, {} filled ({} frames), {} left. "
+        "Spikes "
+        "removed: {}. "
+        "Largest change at a measured sample: {:.3f} mm.</p>\n",
+        marker_tracks_.size(), in_.FrameCount(), rate_, report_.gaps_found, report_.gaps_filled,
+        report_.frames_filled, report_.gaps_left, report_.outliers, report_.max_change_mm);
+    if (!report_.warnings.empty()) {
+      page += fmt::format("<h2 class=\"warn\">{} warning{} to look at</h2>\n<ul>\n",
+                          report_.warnings.size(), report_.warnings.size() == 1 ? "" : "s");
+      for (const CleanWarning& w : report_.warnings) {
+        page += "<li class=\"warn\">[" + Html(CleanWarningKindName(w.kind)) + "] " +
+                Html(w.marker.empty() ? "" : w.marker + ": ") + Html(w.message) + "</li>\n";
+      }
+      page += "</ul>\n";
     }
-    page += "</ul>\n";
-  }
-  page +=
-      "<h2>Markers</h2>\n<table><tr><th>marker</th><th>valid frames</th><th>noise σ "
-      "(mm)</th><th>tolerance (mm)</th>"
-      "<th>frames filled</th><th>frames left</th><th>spikes</th><th>RMS change (mm)</th><th>max "
-      "change (mm)</th></tr>\n";
-  for (size_t k : marker_tracks) {
-    const MarkerCleanReport& m = report_for(k);
-    int64_t filled = 0, left = 0;
-    for (const FrameRange& g : m.gaps_filled) filled += g.size();
-    for (const FrameRange& g : m.gaps_left) left += g.size();
-    page += fmt::format(
-        "<tr><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{}</"
-        "td><td>{:.3f}</td><td>{:.3f}</td></tr>\n",
-        Html(in.tracks[k].name), m.valid_frames, m.noise_sigma_mm, m.tolerance_mm, filled, left,
-        m.outliers.size(), m.rms_change_mm, m.max_change_mm);
-  }
-  page += "</table>\n";
-  if (marker_tracks.size() < n) {
-    page += fmt::format(
-        "<h2>Points that are not markers</h2>\n<p>{} points, kept as read: not cleaned, not "
-        "drawn.</p>\n"
-        "<table><tr><th>point</th><th>kind</th><th>valid frames</th><th>gaps</th></tr>\n",
-        n - marker_tracks.size());
-    for (const Track& t : in.tracks) {
-      if (t.IsMarker()) continue;
-      const GapSummary g = SummarizeGaps(t);
-      page += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", Html(t.name),
-                          PointKindName(t.kind), t.FrameCount() - g.missing_frames, g.gaps);
+    page +=
+        "<h2>Markers</h2>\n<table><tr><th>marker</th><th>valid frames</th><th>noise σ "
+        "(mm)</th><th>tolerance (mm)</th>"
+        "<th>frames filled</th><th>frames left</th><th>spikes</th><th>RMS change (mm)</th><th>max "
+        "change (mm)</th></tr>\n";
+    for (size_t k : marker_tracks_) {
+      const MarkerCleanReport& m = ReportFor(k);
+      int64_t filled = 0, left = 0;
+      for (const FrameRange& g : m.gaps_filled) filled += g.size();
+      for (const FrameRange& g : m.gaps_left) left += g.size();
+      page += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{}</"
+          "td><td>{:.3f}</td><td>{:.3f}</td></tr>\n",
+          Html(in_.tracks[k].name), m.valid_frames, m.noise_sigma_mm, m.tolerance_mm, filled, left,
+          m.outliers.size(), m.rms_change_mm, m.max_change_mm);
     }
     page += "</table>\n";
+    if (marker_tracks_.size() < n_) {
+      page += fmt::format(
+          "<h2>Points that are not markers</h2>\n<p>{} points, kept as read: not cleaned, not "
+          "drawn.</p>\n"
+          "<table><tr><th>point</th><th>kind</th><th>valid frames</th><th>gaps</th></tr>\n",
+          n_ - marker_tracks_.size());
+      for (const Track& t : in_.tracks) {
+        if (t.IsMarker()) continue;
+        const GapSummary g = SummarizeGaps(t);
+        page += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", Html(t.name),
+                            PointKindName(t.kind), t.FrameCount() - g.missing_frames, g.gaps);
+      }
+      page += "</table>\n";
+    }
+    page += "<h2>Pictures</h2>\n";
+    for (const PlotFile& f : set_.files) {
+      page += "<figure><img src=\"" + Html(f.file) + "\" alt=\"" + Html(f.caption) +
+              "\"><figcaption>" + Html(f.caption) + "</figcaption></figure>\n";
+    }
+    page += "</body></html>\n";
+    return page;
   }
-  page += "<h2>Pictures</h2>\n";
-  for (const PlotFile& f : set.files) {
-    page += "<figure><img src=\"" + Html(f.file) + "\" alt=\"" + Html(f.caption) +
-            "\"><figcaption>" + Html(f.caption) + "</figcaption></figure>\n";
-  }
-  page += "</body></html>\n";
-  set.html = r.stem + ".html";
-  if (Status s = Put(r.outputs, (fs::path(r.dir) / set.html).string(), page); !s.ok()) return s;
-  return set;
-}
+
+  static inline const MarkerCleanReport kNoReport{};
+  const PlotRequest& r_;
+  const Take& in_;
+  const CleanResult& clean_;
+  const CleanReport& report_;
+  const size_t n_;
+  const double rate_, t0_;
+  const int w_, h_;
+  std::vector<size_t> marker_tracks_;
+  std::vector<const MarkerCleanReport*> report_of_;
+  std::vector<const TrackFit*> fit_of_;
+  std::vector<std::vector<const Motion*>> after_, before_;
+  PlotSet set_;
+};
+
+}  // namespace
+
+Result<PlotSet> WritePlots(const PlotRequest& r) { return PlotWriter(r).Write(); }
 
 void MarkLastEdit(const std::vector<Edit>& edits, PlotRequest* request) {
   if (edits.empty()) return;
