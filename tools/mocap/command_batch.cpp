@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -245,43 +246,223 @@ std::string CsvField(const std::string& s) {
   return q + "\"";
 }
 
-int RunBatch(const BatchArgs& args) {
-  // INPUT is a folder or a manifest; a take given alone is a usage error.
+// INPUT is a folder or a manifest; a take given alone is a usage error. 0 when it is
+// usable, else the exit code (the message printed).
+int CheckBatchInput(const std::string& input) {
   std::error_code ec;
-  if (!fs::is_directory(args.input, ec)) {
-    if (Result<FileIdentity> id = CheckInputFile(args.input); !id.ok()) {
-      fmt::print(stderr, "mocap batch: {} (expected a folder of takes or a manifest)\n",
-                 id.status().message());
-      return 2;
-    }
-    if (IsTakeFile(args.input)) {
-      fmt::print(stderr,
-                 "mocap batch: {} is a take; mocap batch expects a folder of takes or a manifest "
-                 "(a JSON or "
-                 "text list of takes). To clean one take: mocap clean {} -o OUT\n",
-                 args.input, args.input);
-      return 2;
-    }
+  if (fs::is_directory(input, ec)) return 0;
+  if (Result<FileIdentity> id = CheckInputFile(input); !id.ok()) {
+    fmt::print(stderr, "mocap batch: {} (expected a folder of takes or a manifest)\n",
+               id.status().message());
+    return 2;
   }
+  if (IsTakeFile(input)) {
+    fmt::print(stderr,
+               "mocap batch: {} is a take; mocap batch expects a folder of takes or a manifest "
+               "(a JSON or "
+               "text list of takes). To clean one take: mocap clean {} -o OUT\n",
+               input, input);
+    return 2;
+  }
+  return 0;
+}
+
+// --shard I/N: every N-th take starting at I (0 <= I < N). Empty: the whole batch.
+struct Shard {
+  size_t index = 0, count = 1;
+};
+std::optional<Shard> ParseShard(const std::string& text) {
+  if (text.empty()) return Shard{};
+  unsigned long i = 0, n = 0;
+  char tail = 0;
+  if (text.find_first_not_of("0123456789/") != std::string::npos ||
+      std::sscanf(text.c_str(), "%lu/%lu%c", &i, &n, &tail) != 2 || n == 0 || i >= n) {
+    return std::nullopt;
+  }
+  return Shard{i, n};
+}
+
+// What every take's cleanup shares: the arguments, the options' file time, the takes that
+// fail before they start.
+struct BatchPlan {
+  const BatchArgs& args;
+  fs::file_time_type config_time;
+  const std::map<size_t, std::string>& doomed;
+};
+
+// Up to date: both outputs newer than the input and the options' files, and made with the
+// same options (and the page there, when pictures are asked for).
+bool UpToDate(const BatchPlan& plan, const BatchTake& t, const CleanJob& job,
+              const std::string& page) {
+  std::error_code ec;
+  if (plan.args.force || !fs::exists(job.output, ec) || !fs::exists(job.report, ec)) return false;
+  const auto out_time =
+      std::min(fs::last_write_time(job.output, ec), fs::last_write_time(job.report, ec));
+  const auto in_time = fs::last_write_time(t.input, ec);
+  bool same_options = false;
+  if (Result<std::string> old = ReadFileToString(job.report); old.ok()) {
+    const Json j = Json::parse(*old, nullptr, false);
+    same_options =
+        !j.is_discarded() && j.contains("options") && j["options"] == CleanOptionsJson(job.options);
+  }
+  const bool page_there = page.empty() || fs::exists(page, ec);
+  return !ec && same_options && page_there && out_time > in_time && out_time > plan.config_time &&
+         out_time > t.options_time;
+}
+
+// One take of the batch, on a worker: skipped when up to date, failed when doomed, else
+// cleaned; whatever goes wrong with it is its own failure, and the batch goes on.
+void CleanBatchTake(const BatchPlan& plan, size_t i, const BatchTake& t,
+                    const CleanOptions& options, Progress* progress, Outcome* o) {
+  const BatchArgs& args = plan.args;
+  std::error_code ec;  // this worker's own
+  if (g_interrupted.load()) {
+    o->status = "interrupted";
+    return;
+  }
+  const fs::path out = fs::path(args.output_dir) / t.relative;
+  CleanJob job;
+  job.input = t.input;
+  job.output = out.string();
+  job.report = out.string() + ".report.json";
+  job.options = options;
+  job.other_inputs = {{args.config, "the --config file"},
+                      {fs::is_directory(args.input, ec) ? "" : args.input, "the manifest"}};
+  job.make_folders = true;
+  job.read = ReadOptionsFromFlags(args.units);
+  if (!args.plots.empty()) job.plots_dir = (fs::path(args.plots) / t.relative).string();
+  const std::string page =
+      job.plots_dir.empty()
+          ? ""
+          : (fs::path(job.plots_dir) / (fs::path(t.input).stem().string() + ".html")).string();
+  if (UpToDate(plan, t, job, page)) {
+    o->status = "skipped";
+    progress->Finished(t.relative, *o);
+    return;
+  }
+  if (auto it = plan.doomed.find(i); it != plan.doomed.end()) {
+    o->status = "failed";
+    o->error = it->second;
+    progress->Finished(t.relative, *o);
+    return;
+  }
+  progress->Started(t.relative);
+  try {
+    o->result = RunCleanJob(job);
+    o->status = o->result.status.ok() ? "cleaned" : "failed";
+    if (!o->result.status.ok()) o->error = o->result.status.ToString();
+  } catch (const std::bad_alloc&) {
+    o->status = "failed";
+    o->error = t.input + ": out of memory (the take needs more memory than this machine has)";
+  } catch (const std::exception& e) {
+    o->status = "failed";
+    o->error = t.input + ": failed: " + e.what();
+  }
+  progress->Finished(t.relative, *o);
+}
+
+// The summary, one row per take, as CSV and as the JSON's "takes"; `counts` gets the
+// takes per status.
+void SummaryRows(const BatchArgs& args, const std::vector<BatchTake>& takes,
+                 const std::vector<Outcome>& outcomes, std::string* csv, Json* rows,
+                 std::map<std::string, int>* counts) {
+  *csv =
+      "file,status,duration_s,markers,gaps_filled,frames_filled,gaps_left,outliers,warnings,"
+      "seconds,error\n";
+  *rows = Json::array();
+  for (size_t i = 0; i < takes.size(); ++i) {
+    const Outcome& o = outcomes[i];
+    const CleanReport& r = o.result.report;
+    ++(*counts)[o.status];
+    const bool ran = o.status == "cleaned";
+    *csv += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(takes[i].input), o.status,
+        ran ? fmt::format("{:.6g}", o.result.duration_s) : "",
+        ran ? std::to_string(o.result.markers) : "", ran ? std::to_string(r.gaps_filled) : "",
+        ran ? std::to_string(r.frames_filled) : "", ran ? std::to_string(r.gaps_left) : "",
+        ran ? std::to_string(r.outliers) : "", ran ? std::to_string(r.warnings.size()) : "",
+        o.status == "skipped" ? "" : fmt::format("{:.3f}", o.result.seconds), CsvField(o.error));
+    Json warnings = Json::array();
+    for (const CleanWarning& w : r.warnings)
+      warnings.push_back(
+          {{"marker", w.marker}, {"kind", CleanWarningKindName(w.kind)}, {"message", w.message}});
+    rows->push_back({{"file", takes[i].input},
+                     {"output", (fs::path(args.output_dir) / takes[i].relative).string()},
+                     {"status", o.status},
+                     {"duration_s", ran ? Json(o.result.duration_s) : Json(nullptr)},
+                     {"markers", ran ? Json(o.result.markers) : Json(nullptr)},
+                     {"gaps_filled", ran ? Json(r.gaps_filled) : Json(nullptr)},
+                     {"frames_filled", ran ? Json(r.frames_filled) : Json(nullptr)},
+                     {"gaps_left", ran ? Json(r.gaps_left) : Json(nullptr)},
+                     {"outliers", ran ? Json(r.outliers) : Json(nullptr)},
+                     {"warnings", warnings},
+                     {"seconds", o.status == "skipped" ? Json(nullptr) : Json(o.result.seconds)},
+                     {"error", o.error.empty() ? Json(nullptr) : Json(o.error)}});
+  }
+}
+
+// The pictures' index: one row per take, failures and warnings first.
+void WritePictureIndex(const BatchArgs& args, const std::vector<BatchTake>& takes,
+                       const std::vector<Outcome>& outcomes, const std::string& suffix) {
+  std::error_code ec;
+  std::vector<IndexRow> index;
+  for (size_t i = 0; i < takes.size(); ++i) {
+    const Outcome& o = outcomes[i];
+    const fs::path dir = fs::path(args.plots) / takes[i].relative;
+    const std::string stem = fs::path(takes[i].input).stem().string();
+    IndexRow row;
+    row.take = takes[i].relative;
+    row.status = o.status;
+    row.error = o.error;
+    row.warnings = static_cast<int>(o.result.report.warnings.size());
+    for (size_t w = 0; w < std::min<size_t>(3, o.result.report.warnings.size()); ++w) {
+      const CleanWarning& cw = o.result.report.warnings[w];
+      row.first_warnings.push_back((cw.marker.empty() ? "" : cw.marker + ": ") + cw.message);
+    }
+    if (fs::exists(dir / (stem + ".html"), ec)) {
+      row.page = (fs::path(takes[i].relative) / (stem + ".html")).string();
+      row.thumbnail = (fs::path(takes[i].relative) / (stem + "_gaps.png")).string();
+    }
+    index.push_back(std::move(row));
+  }
+  const std::string index_path = (fs::path(args.plots) / ("index" + suffix + ".html")).string();
+  OutputFiles index_file;
+  Status s = index_file.AddOutput(index_path, "the index", true);
+  if (s.ok())
+    s = WriteIndexPage(index_path, "mocap batch: " + args.input, std::move(index), &index_file);
+  if (s.ok()) s = index_file.Commit();
+  if (!s.ok()) {
+    fmt::print(stderr, "mocap batch: {}\n", s.ToString());
+  } else if (!args.quiet) {
+    fmt::print(stderr, "mocap batch: pictures indexed in {}\n", index_path);
+  }
+}
+
+// The summary's two files, written together.
+Status WriteSummary(const fs::path& summary, const std::string& csv, const Json& j) {
+  OutputFiles summary_files;
+  Status written = summary_files.AddOutput(summary.string() + ".csv", "the summary");
+  if (written.ok()) written = summary_files.AddOutput(summary.string() + ".json", "the summary");
+  if (written.ok()) written = summary_files.Stage(summary.string() + ".csv", csv);
+  if (written.ok())
+    written = summary_files.Stage(summary.string() + ".json", DumpJson(j, 1) + "\n");
+  if (written.ok()) written = summary_files.Commit();
+  return written;
+}
+
+int RunBatch(const BatchArgs& args) {
+  if (int code = CheckBatchInput(args.input); code != 0) return code;
   // Ctrl-C and SIGTERM from the start: they let the running takes finish.
   g_interrupted = false;
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
-  // --shard I/N: every N-th take starting at I (0 <= I < N).
-  size_t shard_index = 0, shard_count = 1;
-  if (!args.shard.empty()) {
-    unsigned long i = 0, n = 0;
-    char tail = 0;
-    if (args.shard.find_first_not_of("0123456789/") != std::string::npos ||
-        std::sscanf(args.shard.c_str(), "%lu/%lu%c", &i, &n, &tail) != 2 || n == 0 || i >= n) {
-      fmt::print(stderr,
-                 "mocap batch: --shard {}: expected I/N with 0 <= I < N (for example 0/4)\n",
-                 args.shard);
-      return 2;
-    }
-    shard_index = i;
-    shard_count = n;
+  const std::optional<Shard> shard = ParseShard(args.shard);
+  if (!shard) {
+    fmt::print(stderr, "mocap batch: --shard {}: expected I/N with 0 <= I < N (for example 0/4)\n",
+               args.shard);
+    return 2;
   }
+  const size_t shard_index = shard->index, shard_count = shard->count;
   CleanOptions base;
   fs::file_time_type config_time = fs::file_time_type::min();
   if (!args.config.empty()) {
@@ -315,6 +496,7 @@ int RunBatch(const BatchArgs& args) {
     fmt::print(stderr, "mocap batch: {}\n", s.message());
     return RefusalExitCode(s);
   }
+  std::error_code ec;
   fs::create_directories(args.output_dir, ec);
   if (ec) {
     fmt::print(stderr, "mocap batch: {}: cannot create the output folder: {}\n", args.output_dir,
@@ -336,77 +518,15 @@ int RunBatch(const BatchArgs& args) {
   }
   std::vector<Outcome> outcomes(takes.size());
   Progress progress(takes.size(), args.quiet);
+  const BatchPlan plan{args, config_time, doomed};
   const auto start = std::chrono::steady_clock::now();
-  auto work = [&](size_t i) {
-    const BatchTake& t = takes[i];
-    Outcome& o = outcomes[i];
-    std::error_code ec;  // this worker's own
-    if (g_interrupted.load()) {
-      o.status = "interrupted";
-      return;
-    }
-    const fs::path out = fs::path(args.output_dir) / t.relative;
-    CleanJob job;
-    job.input = t.input;
-    job.output = out.string();
-    job.report = out.string() + ".report.json";
-    job.options = options[i];
-    job.other_inputs = {{args.config, "the --config file"},
-                        {fs::is_directory(args.input, ec) ? "" : args.input, "the manifest"}};
-    job.make_folders = true;
-    job.read = ReadOptionsFromFlags(args.units);
-    if (!args.plots.empty()) job.plots_dir = (fs::path(args.plots) / t.relative).string();
-    const std::string page =
-        job.plots_dir.empty()
-            ? ""
-            : (fs::path(job.plots_dir) / (fs::path(t.input).stem().string() + ".html")).string();
-    // Up to date: both outputs newer than the input and the options' files, and made with
-    // the same options.
-    if (!args.force && fs::exists(job.output, ec) && fs::exists(job.report, ec)) {
-      const auto out_time =
-          std::min(fs::last_write_time(job.output, ec), fs::last_write_time(job.report, ec));
-      const auto in_time = fs::last_write_time(t.input, ec);
-      bool same_options = false;
-      if (Result<std::string> old = ReadFileToString(job.report); old.ok()) {
-        const Json j = Json::parse(*old, nullptr, false);
-        same_options = !j.is_discarded() && j.contains("options") &&
-                       j["options"] == CleanOptionsJson(job.options);
-      }
-      const bool page_there = page.empty() || fs::exists(page, ec);
-      if (!ec && same_options && page_there && out_time > in_time && out_time > config_time &&
-          out_time > t.options_time) {
-        o.status = "skipped";
-        progress.Finished(t.relative, o);
-        return;
-      }
-    }
-    if (auto it = doomed.find(i); it != doomed.end()) {
-      o.status = "failed";
-      o.error = it->second;
-      progress.Finished(t.relative, o);
-      return;
-    }
-    progress.Started(t.relative);
-    // Whatever goes wrong with one take is that take's failure; the batch goes on.
-    try {
-      o.result = RunCleanJob(job);
-      o.status = o.result.status.ok() ? "cleaned" : "failed";
-      if (!o.result.status.ok()) o.error = o.result.status.ToString();
-    } catch (const std::bad_alloc&) {
-      o.status = "failed";
-      o.error = t.input + ": out of memory (the take needs more memory than this machine has)";
-    } catch (const std::exception& e) {
-      o.status = "failed";
-      o.error = t.input + ": failed: " + e.what();
-    }
-    progress.Finished(t.relative, o);
-  };
   oneapi::tbb::task_arena arena(jobs);
   arena.execute([&] {
     oneapi::tbb::parallel_for(
         oneapi::tbb::blocked_range<size_t>(0, takes.size(), 1),
         [&](const oneapi::tbb::blocked_range<size_t>& r) {
-          for (size_t i = r.begin(); i != r.end(); ++i) work(i);
+          for (size_t i = r.begin(); i != r.end(); ++i)
+            CleanBatchTake(plan, i, takes[i], options[i], &progress, &outcomes[i]);
         },
         oneapi::tbb::simple_partitioner());
   });
@@ -414,41 +534,10 @@ int RunBatch(const BatchArgs& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // The summary: one row per take.
   std::map<std::string, int> counts;
-  std::string csv =
-      "file,status,duration_s,markers,gaps_filled,frames_filled,gaps_left,outliers,warnings,"
-      "seconds,error\n";
-  Json rows = Json::array();
-  for (size_t i = 0; i < takes.size(); ++i) {
-    const Outcome& o = outcomes[i];
-    const CleanReport& r = o.result.report;
-    ++counts[o.status];
-    const bool ran = o.status == "cleaned";
-    csv += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(takes[i].input), o.status,
-        ran ? fmt::format("{:.6g}", o.result.duration_s) : "",
-        ran ? std::to_string(o.result.markers) : "", ran ? std::to_string(r.gaps_filled) : "",
-        ran ? std::to_string(r.frames_filled) : "", ran ? std::to_string(r.gaps_left) : "",
-        ran ? std::to_string(r.outliers) : "", ran ? std::to_string(r.warnings.size()) : "",
-        o.status == "skipped" ? "" : fmt::format("{:.3f}", o.result.seconds), CsvField(o.error));
-    Json warnings = Json::array();
-    for (const CleanWarning& w : r.warnings)
-      warnings.push_back(
-          {{"marker", w.marker}, {"kind", CleanWarningKindName(w.kind)}, {"message", w.message}});
-    rows.push_back({{"file", takes[i].input},
-                    {"output", (fs::path(args.output_dir) / takes[i].relative).string()},
-                    {"status", o.status},
-                    {"duration_s", ran ? Json(o.result.duration_s) : Json(nullptr)},
-                    {"markers", ran ? Json(o.result.markers) : Json(nullptr)},
-                    {"gaps_filled", ran ? Json(r.gaps_filled) : Json(nullptr)},
-                    {"frames_filled", ran ? Json(r.frames_filled) : Json(nullptr)},
-                    {"gaps_left", ran ? Json(r.gaps_left) : Json(nullptr)},
-                    {"outliers", ran ? Json(r.outliers) : Json(nullptr)},
-                    {"warnings", warnings},
-                    {"seconds", o.status == "skipped" ? Json(nullptr) : Json(o.result.seconds)},
-                    {"error", o.error.empty() ? Json(nullptr) : Json(o.error)}});
-  }
+  std::string csv;
+  Json rows;
+  SummaryRows(args, takes, outcomes, &csv, &rows, &counts);
   const fs::path summary = fs::path(args.output_dir) / ("batch_summary" + suffix);
   const Json j = {{"input", args.input},
                   {"output_dir", args.output_dir},
@@ -460,47 +549,8 @@ int RunBatch(const BatchArgs& args) {
                   {"failed", counts["failed"]},
                   {"interrupted", counts["interrupted"]},
                   {"takes", rows}};
-  // The pictures' index: one row per take, failures and warnings first.
-  if (!args.plots.empty()) {
-    std::vector<IndexRow> index;
-    for (size_t i = 0; i < takes.size(); ++i) {
-      const Outcome& o = outcomes[i];
-      const fs::path dir = fs::path(args.plots) / takes[i].relative;
-      const std::string stem = fs::path(takes[i].input).stem().string();
-      IndexRow row;
-      row.take = takes[i].relative;
-      row.status = o.status;
-      row.error = o.error;
-      row.warnings = static_cast<int>(o.result.report.warnings.size());
-      for (size_t w = 0; w < std::min<size_t>(3, o.result.report.warnings.size()); ++w) {
-        const CleanWarning& cw = o.result.report.warnings[w];
-        row.first_warnings.push_back((cw.marker.empty() ? "" : cw.marker + ": ") + cw.message);
-      }
-      if (fs::exists(dir / (stem + ".html"), ec)) {
-        row.page = (fs::path(takes[i].relative) / (stem + ".html")).string();
-        row.thumbnail = (fs::path(takes[i].relative) / (stem + "_gaps.png")).string();
-      }
-      index.push_back(std::move(row));
-    }
-    const std::string index_path = (fs::path(args.plots) / ("index" + suffix + ".html")).string();
-    OutputFiles index_file;
-    Status s = index_file.AddOutput(index_path, "the index", true);
-    if (s.ok())
-      s = WriteIndexPage(index_path, "mocap batch: " + args.input, std::move(index), &index_file);
-    if (s.ok()) s = index_file.Commit();
-    if (!s.ok()) {
-      fmt::print(stderr, "mocap batch: {}\n", s.ToString());
-    } else if (!args.quiet) {
-      fmt::print(stderr, "mocap batch: pictures indexed in {}\n", index_path);
-    }
-  }
-  OutputFiles summary_files;
-  Status written = summary_files.AddOutput(summary.string() + ".csv", "the summary");
-  if (written.ok()) written = summary_files.AddOutput(summary.string() + ".json", "the summary");
-  if (written.ok()) written = summary_files.Stage(summary.string() + ".csv", csv);
-  if (written.ok())
-    written = summary_files.Stage(summary.string() + ".json", DumpJson(j, 1) + "\n");
-  if (written.ok()) written = summary_files.Commit();
+  if (!args.plots.empty()) WritePictureIndex(args, takes, outcomes, suffix);
+  const Status written = WriteSummary(summary, csv, j);
   if (!written.ok()) fmt::print(stderr, "mocap batch: {}\n", written.ToString());
   if (!args.quiet || counts["failed"] > 0 || counts["interrupted"] > 0) {
     fmt::print(stderr,
