@@ -29,6 +29,15 @@ if(MOCAP_BUILD_TOOLS)
   add_subdirectory(tools)
   add_subdirectory(data)
 endif()
+# What the tests and the benchmarks share, as one library: the seeded generators, the gap
+# harness and the real data's location (tests/*.h, tests/fill_harness.cpp). The
+# benchmarks reach nothing else of the tests, and the tests' own files stay theirs.
+if(MOCAP_BUILD_TESTS OR MOCAP_BUILD_BENCH)
+  add_library(mocap_testkit STATIC tests/fill_harness.cpp)
+  target_include_directories(mocap_testkit PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(mocap_testkit PUBLIC mocap::mocap)
+  target_compile_definitions(mocap_testkit PUBLIC MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 if(MOCAP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <string>
 
-#include "../tools/common/huge_pages.h"
+#include "huge_pages.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/c3d.h"
 

@@ -19,8 +19,8 @@
 #include <filesystem>
 #include <string>
 
-#include "../tools/common/huge_pages.h"
 #include "generated_tracks.h"
+#include "huge_pages.h"
 #include "mocap/clean/clean.h"
 #include "mocap/io/take_file.h"
 #include "plots.h"

@@ -13,8 +13,8 @@
 #include <cmath>
 #include <vector>
 
-#include "../tools/common/huge_pages.h"
 #include "generated_tracks.h"
+#include "huge_pages.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/edit/graph_edit.h"
 #include "mocap/edit/path_edit.h"

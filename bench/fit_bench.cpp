@@ -14,8 +14,8 @@
 #include <cstring>
 #include <string>
 
-#include "../tools/common/huge_pages.h"
 #include "generated_tracks.h"
+#include "huge_pages.h"
 #include "mocap/fit/fit.h"
 #include "mocap/fit/noise.h"
 #include "mocap/fit/refine_path.h"

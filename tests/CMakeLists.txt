@@ -27,9 +27,9 @@ add_dependencies(space_time_test mocap_tool)
 target_link_libraries(space_time_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(clean_test PRIVATE TBB::tbb)  # runs a cleanup on one thread
 # The gap-fill harness (also built into bench/fill_bench).
-target_sources(fill_harness_test PRIVATE fill_harness.cpp)
-target_sources(fill_targets_test PRIVATE fill_harness.cpp)
-target_sources(spike_test PRIVATE fill_harness.cpp)
+target_link_libraries(fill_harness_test PRIVATE mocap_testkit)
+target_link_libraries(fill_targets_test PRIVATE mocap_testkit)
+target_link_libraries(spike_test PRIVATE mocap_testkit)
 
 # The installed package works from another CMake project: install into a scratch prefix,
 # then configure, build and run tests/consumer against it.

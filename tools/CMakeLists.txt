@@ -2,6 +2,10 @@
 # algorithm; each subcommand lives in its own file. The jobs several subcommands share (one
 # take's cleanup, a take's picture set) are a small static library, which the benchmarks
 # use too.
+# The tool's malloc set-up (huge pages), which the benchmarks share.
+add_library(mocap_huge_pages INTERFACE)
+target_include_directories(mocap_huge_pages INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+
 add_library(mocap_jobs STATIC
   mocap/batch_takes.cpp
   mocap/clean_job.cpp
@@ -32,6 +36,6 @@ add_executable(mocap_tool
   mocap/command_plot.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)
-target_link_libraries(mocap_tool PRIVATE mocap_jobs CLI11::CLI11 TBB::tbb)
+target_link_libraries(mocap_tool PRIVATE mocap_jobs mocap_huge_pages CLI11::CLI11 TBB::tbb)
 target_compile_options(mocap_tool PRIVATE -Wall -Wextra)
 install(TARGETS mocap_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

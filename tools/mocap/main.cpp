@@ -3,8 +3,8 @@
 #include <map>
 #include <string>
 
-#include "../common/huge_pages.h"
 #include "commands.h"
+#include "huge_pages.h"
 
 int main(int argc, char** argv) {
   mocap::tool::ReexecWithHugePages(argv);
