@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 class OutputFilesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = (fs::path(::testing::TempDir()) / ("output_files_test_" + std::to_string(::getpid()))).string();
+    dir_ = (fs::path(::testing::TempDir()) / ("output_files_test_" + std::to_string(::getpid())))
+               .string();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     input_ = dir_ + "/take.csv";
@@ -42,8 +43,8 @@ class OutputFilesTest : public ::testing::Test {
 TEST_F(OutputFilesTest, AnOutputThatIsAnInputIsRefused) {
   fs::create_symlink(input_, dir_ + "/link.csv");
   fs::create_hard_link(input_, dir_ + "/hard.csv");
-  for (const std::string out : {input_, dir_ + "/link.csv", dir_ + "/hard.csv", dir_ + "/../" +
-                                                                                 fs::path(dir_).filename().string() + "/take.csv"}) {
+  for (const std::string out : {input_, dir_ + "/link.csv", dir_ + "/hard.csv",
+                                dir_ + "/../" + fs::path(dir_).filename().string() + "/take.csv"}) {
     OutputFiles files;
     ASSERT_TRUE(files.AddInput(input_, "the input take").ok());
     const Status s = files.AddOutput(out, "-o");

@@ -14,8 +14,8 @@ namespace mocap {
 namespace {
 
 TEST(Utf8, ValidTextIsKept) {
-  for (const std::string s : {"", "LASI", "genou1_NewMarker21", "\xC3\xA9paule", "\xE2\x82\xAC",
-                              "\xF0\x9F\x98\x80"}) {
+  for (const std::string s :
+       {"", "LASI", "genou1_NewMarker21", "\xC3\xA9paule", "\xE2\x82\xAC", "\xF0\x9F\x98\x80"}) {
     EXPECT_TRUE(IsValidUtf8(s)) << s;
     EXPECT_EQ(ToUtf8(s), s);
   }
@@ -23,11 +23,11 @@ TEST(Utf8, ValidTextIsKept) {
 
 TEST(Utf8, OtherBytesAreReadAsLatin1) {
   EXPECT_FALSE(IsValidUtf8("\xE9paule"));
-  EXPECT_EQ(ToUtf8("\xE9paule"), "\xC3\xA9paule");                 // é
-  EXPECT_EQ(ToUtf8("A\xFF"), "A\xC3\xBF");                          // ÿ
-  EXPECT_EQ(ToUtf8("\xC3"), "\xC3\x83");                            // a lone lead byte: Ã
-  EXPECT_EQ(ToUtf8("\xED\xA0\x80"), "\xC3\xAD\xC2\xA0\xC2\x80");   // a surrogate is not UTF-8
-  EXPECT_EQ(ToUtf8("\xC0\xAF"), "\xC3\x80\xC2\xAF");               // nor an overlong '/'
+  EXPECT_EQ(ToUtf8("\xE9paule"), "\xC3\xA9paule");                // é
+  EXPECT_EQ(ToUtf8("A\xFF"), "A\xC3\xBF");                        // ÿ
+  EXPECT_EQ(ToUtf8("\xC3"), "\xC3\x83");                          // a lone lead byte: Ã
+  EXPECT_EQ(ToUtf8("\xED\xA0\x80"), "\xC3\xAD\xC2\xA0\xC2\x80");  // a surrogate is not UTF-8
+  EXPECT_EQ(ToUtf8("\xC0\xAF"), "\xC3\x80\xC2\xAF");              // nor an overlong '/'
 }
 
 TEST(Utf8, AnyBytesBecomeValidUtf8) {
