@@ -58,6 +58,88 @@ nlohmann::ordered_json GraphJson(const PiecewiseBezier1& s) {
   return {{"knots_s", s.knots()}, {"control_points_mm", values}};
 }
 
+// One marker's entry in the JSON: its fit's figures and its pieces' curves.
+nlohmann::ordered_json MarkerJson(const Track& track, const TrackFit& fit, int64_t base) {
+  nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
+  for (const FitPiece& piece : fit.pieces) {
+    pieces.push_back({{"first_frame", base + piece.rows.first},
+                      {"last_frame", base + piece.rows.last},
+                      {"path", PathJson(piece.motion.path().curve())},
+                      {"graph", GraphJson(piece.motion.graph().curve())}});
+  }
+  std::vector<int64_t> outliers;
+  for (int64_t r : fit.outliers) outliers.push_back(base + r);
+  return {{"name", track.name},
+          {"noise_sigma_mm", fit.noise.sigma_mm},
+          {"tolerance_mm", fit.tolerance_mm},
+          {"max_error_mm", fit.max_error_mm},
+          {"rms_error_mm", fit.rms_error_mm},
+          {"segments", fit.segments},
+          {"graph_keys", fit.graph_keys},
+          {"graph_max_error_mm", fit.graph_max_error_mm},
+          {"refinement",
+           {{"cost_before_mm2", fit.refine.cost_before},
+            {"cost_after_mm2", fit.refine.cost_after},
+            {"solver_iterations", fit.refine.solver_iterations},
+            {"reverted_segments", fit.refine.reverted_segments},
+            {"loop_reverted_segments", fit.refine.loop_reverted_segments}}},
+          {"space_time",
+           {{"max_error_mm", fit.max_space_time_error_mm},
+            {"misses", fit.space_time_misses},
+            {"pinned_samples", fit.pinned_samples},
+            {"max_arc_ratio", fit.max_arc_ratio},
+            {"repaired_segments", fit.repaired_segments},
+            {"graph_speed_keys", fit.graph_speed_keys},
+            {"low_tolerance", fit.low_tolerance}}},
+          {"outlier_frames", outliers},
+          {"pieces", pieces}};
+}
+
+// The guarantee on the motion, and a tolerance the jitter does not allow.
+void WarnOfMisses(const Track& track, const TrackFit& fit, const FitOptions& options) {
+  if (fit.low_tolerance) {
+    fmt::print(stderr,
+               "mocap fit: warning: marker '{}': the tolerance {:.3g} mm is below {:.3g} noise "
+               "sigmas ({:.3g} mm), "
+               "finer than the jitter allows: Q and S keep their rules between samples instead "
+               "of chasing the noise; "
+               "{} of {} samples are further than the tolerance from P(t) (at most {:.3g} mm)\n",
+               track.name, fit.tolerance_mm, options.low_tolerance_sigmas, fit.low_tolerance_mm,
+               fit.space_time_misses,
+               track.ValidCount() - static_cast<int64_t>(fit.outliers.size()),
+               fit.max_space_time_error_mm);
+  } else if (fit.space_time_misses > 0) {
+    fmt::print(stderr,
+               "mocap fit: warning: marker '{}': {} samples are further than the tolerance "
+               "{:.3g} mm from P(t) (at most {:.3g} mm)\n",
+               track.name, fit.space_time_misses, fit.tolerance_mm, fit.max_space_time_error_mm);
+  }
+}
+
+// --resampled: the fitted take in the extension's format, the camera masks of the points
+// that are not markers carried over (the fitted markers were seen by no camera).
+Status StageResampled(const FitArgs& args, const Take& take, const std::vector<size_t>& kept,
+                      Take* out, OutputFiles* files) {
+  if (out->c3d) {
+    const auto& masks = take.c3d->camera_masks;
+    const bool have = masks.rows() == take.FrameCount() &&
+                      masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
+    out->c3d->camera_masks.setZero(out->FrameCount(),
+                                   static_cast<Eigen::Index>(out->tracks.size()));
+    for (size_t i = 0; i < kept.size() && have; ++i) {
+      if (!take.tracks[kept[i]].IsMarker()) {
+        out->c3d->camera_masks.col(static_cast<Eigen::Index>(i)) =
+            masks.col(static_cast<Eigen::Index>(kept[i]));
+      }
+    }
+  }
+  std::vector<std::string> warnings;
+  Result<std::string> bytes = FormatTake(*out, args.resampled, &warnings);
+  for (const std::string& w : warnings)
+    fmt::print(stderr, "mocap fit: warning: {}: {}\n", args.resampled, w);
+  return bytes.ok() ? files->Stage(args.resampled, *bytes) : bytes.status();
+}
+
 int RunFit(const FitArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   OutputFiles files;
@@ -116,63 +198,13 @@ int RunFit(const FitArgs& args) {
       return 1;
     }
     samples += track.ValidCount();
-    nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
-    for (const FitPiece& piece : fit->pieces) {
-      pieces.push_back({{"first_frame", base + piece.rows.first},
-                        {"last_frame", base + piece.rows.last},
-                        {"path", PathJson(piece.motion.path().curve())},
-                        {"graph", GraphJson(piece.motion.graph().curve())}});
-    }
-    std::vector<int64_t> outliers;
-    for (int64_t r : fit->outliers) outliers.push_back(base + r);
-    markers.push_back({{"name", track.name},
-                       {"noise_sigma_mm", fit->noise.sigma_mm},
-                       {"tolerance_mm", fit->tolerance_mm},
-                       {"max_error_mm", fit->max_error_mm},
-                       {"rms_error_mm", fit->rms_error_mm},
-                       {"segments", fit->segments},
-                       {"graph_keys", fit->graph_keys},
-                       {"graph_max_error_mm", fit->graph_max_error_mm},
-                       {"refinement",
-                        {{"cost_before_mm2", fit->refine.cost_before},
-                         {"cost_after_mm2", fit->refine.cost_after},
-                         {"solver_iterations", fit->refine.solver_iterations},
-                         {"reverted_segments", fit->refine.reverted_segments},
-                         {"loop_reverted_segments", fit->refine.loop_reverted_segments}}},
-                       {"space_time",
-                        {{"max_error_mm", fit->max_space_time_error_mm},
-                         {"misses", fit->space_time_misses},
-                         {"pinned_samples", fit->pinned_samples},
-                         {"max_arc_ratio", fit->max_arc_ratio},
-                         {"repaired_segments", fit->repaired_segments},
-                         {"graph_speed_keys", fit->graph_speed_keys},
-                         {"low_tolerance", fit->low_tolerance}}},
-                       {"outlier_frames", outliers},
-                       {"pieces", pieces}});
+    markers.push_back(MarkerJson(track, *fit, base));
     fmt::print(stderr,
                "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max "
                "error {:.2f} mm, {} outliers, {} pieces\n",
                track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->graph_keys,
                fit->max_error_mm, fit->outliers.size(), fit->pieces.size());
-    // The guarantee on the motion, and a tolerance the jitter does not allow.
-    if (fit->low_tolerance) {
-      fmt::print(stderr,
-                 "mocap fit: warning: marker '{}': the tolerance {:.3g} mm is below {:.3g} noise "
-                 "sigmas ({:.3g} mm), "
-                 "finer than the jitter allows: Q and S keep their rules between samples instead "
-                 "of chasing the noise; "
-                 "{} of {} samples are further than the tolerance from P(t) (at most {:.3g} mm)\n",
-                 track.name, fit->tolerance_mm, options.low_tolerance_sigmas, fit->low_tolerance_mm,
-                 fit->space_time_misses,
-                 track.ValidCount() - static_cast<int64_t>(fit->outliers.size()),
-                 fit->max_space_time_error_mm);
-    } else if (fit->space_time_misses > 0) {
-      fmt::print(stderr,
-                 "mocap fit: warning: marker '{}': {} samples are further than the tolerance "
-                 "{:.3g} mm from P(t) (at most {:.3g} mm)\n",
-                 track.name, fit->space_time_misses, fit->tolerance_mm,
-                 fit->max_space_time_error_mm);
-    }
+    WarnOfMisses(track, *fit, options);
     Track fitted;
     fitted.name = track.name;
     fitted.positions_mm =
@@ -190,23 +222,7 @@ int RunFit(const FitArgs& args) {
     return 1;
   }
   if (!args.resampled.empty()) {
-    if (out.c3d) {
-      const auto& masks = take.c3d->camera_masks;
-      const bool have = masks.rows() == take.FrameCount() &&
-                        masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
-      out.c3d->camera_masks.setZero(out.FrameCount(), static_cast<Eigen::Index>(out.tracks.size()));
-      for (size_t i = 0; i < kept.size() && have; ++i) {
-        if (!take.tracks[kept[i]].IsMarker()) {
-          out.c3d->camera_masks.col(static_cast<Eigen::Index>(i)) =
-              masks.col(static_cast<Eigen::Index>(kept[i]));
-        }
-      }
-    }
-    std::vector<std::string> warnings;
-    Result<std::string> bytes = FormatTake(out, args.resampled, &warnings);
-    for (const std::string& w : warnings)
-      fmt::print(stderr, "mocap fit: warning: {}: {}\n", args.resampled, w);
-    if (Status s = bytes.ok() ? files.Stage(args.resampled, *bytes) : bytes.status(); !s.ok()) {
+    if (Status s = StageResampled(args, take, kept, &out, &files); !s.ok()) {
       fmt::print(stderr, "mocap fit: {}\n", s.ToString());
       return 1;
     }
