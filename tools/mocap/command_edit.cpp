@@ -17,7 +17,6 @@
 #include <string>
 #include <vector>
 
-#include "cli_checks.h"
 #include "commands.h"
 #include "edit_json.h"
 #include "fit_flags.h"

@@ -6,9 +6,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <algorithm>
-#include <cmath>
-#include <utility>
 #include <vector>
 
 #include "mocap/curve/bezier.h"
