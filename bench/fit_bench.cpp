@@ -67,7 +67,7 @@ BENCHMARK(BM_SegmentPath)->Unit(benchmark::kMillisecond)->Iterations(3);
 void BM_SegmentationAndS(benchmark::State& state) {
   mocap::FitOptions o;
   o.refine_path = false;
-  o.path.noise_sigma_mm = -1;  // the segmentation the default fit uses (no noise test)
+  o.segment_noise_test = false;  // the segmentation the default fit uses (no noise test)
   mocap::TrackFit fit;
   for (auto _ : state) fit = mocap::FitTrack(Walk().noisy, kRate, 0, o).value();
   state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
@@ -81,13 +81,16 @@ void BM_RefinePath(benchmark::State& state) {
   const mocap::SegmentPathOptions o = PathOptions();
   const mocap::PathSegmentation start =
       mocap::SegmentPath(Walk().noisy.positions_mm, times, o).value();
+  mocap::RefinePathOptions refine;
+  refine.tolerance_mm = o.tolerance_mm;
+  refine.noise_sigma_mm = 0.5;
   mocap::RefineReport report;
   for (auto _ : state) {
     state.PauseTiming();
     mocap::PathSegmentation seg = start;
     state.ResumeTiming();
     report =
-        mocap::RefinePath(Walk().noisy.positions_mm, {}, 0.5, o.tolerance_mm, {}, &seg).value();
+        mocap::RefinePath(Walk().noisy.positions_mm, std::move(seg), {}, refine).value().report;
   }
   state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
   state.counters["segments"] = start.path.SegmentCount();

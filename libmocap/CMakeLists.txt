@@ -34,6 +34,7 @@ add_library(mocap
   src/fit/segment_path.cpp
   src/fit/refine_path.cpp
   src/fit/fit_graph.cpp
+  src/fit/outliers.cpp
   src/fit/fit.cpp
   src/edit/smoothest.cpp
   src/edit/displacement.cpp

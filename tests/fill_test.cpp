@@ -14,6 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "mocap/clean/clean.h"
+#include "options_check.h"
+
 namespace mocap {
 namespace {
 
@@ -243,6 +246,25 @@ TEST(FillGaps, NothingForANonMarkerPoint) {
   Punch(&take.tracks[0], 150, 160);
   take.tracks[0].kind = PointKind::kMoment;
   EXPECT_TRUE(FillGaps(take, 0, 0.1, 0.5).empty());
+}
+
+TEST(FillOptionsTest, ValidateNamesTheFieldOutOfRange) {
+  using O = FillOptions;
+  testing::ExpectEachRejectedByName<O>({
+      {[](O* o) { o->max_gap_s = -1.0; }, "max_gap_s"},
+      {[](O* o) { o->min_partners = 2; }, "min_partners"},
+      {[](O* o) { o->max_partners = 2; }, "max_partners"},
+      {[](O* o) { o->context_min_frames = 0; }, "context_min_frames"},
+      {[](O* o) { o->context_max_frames = 5; }, "context_max_frames"},
+      {[](O* o) { o->max_local_rms_mm = 0.0; }, "max_local_rms_mm"},
+      {[](O* o) { o->min_spread_mm = -1.0; }, "min_spread_mm"},
+      {[](O* o) { o->end_frames = 0; }, "end_frames"},
+      {[](O* o) { o->handle_chord_factor = 0.0; }, "handle_chord_factor"},
+  });
+  // The cleanup checks them first.
+  CleanOptions clean;
+  clean.fill.end_frames = 0;
+  EXPECT_NE(clean.Validate().message().find("end_frames"), std::string::npos);
 }
 
 }  // namespace

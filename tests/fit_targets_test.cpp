@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "generated_tracks.h"
@@ -136,7 +137,7 @@ TEST(FitRefinement, GlobalRefinementBringsTheFitCloserToTheTruth) {
   FitOptions without;
   without.refine_path = false;
   FitOptions plain = without;  // the same segmentation the refinement starts from
-  plain.path.noise_sigma_mm = -1;
+  plain.segment_noise_test = false;
   const TrackFit a = FitTrack(g.noisy, kRate, 0, without).value();
   const TrackFit b = FitTrack(g.noisy, kRate, 0).value();
   const TrackFit c = FitTrack(g.noisy, kRate, 0, plain).value();
@@ -193,9 +194,9 @@ TEST(FitOptionsTest, FileResidualsLowerTheWeightOfDoubtfulSamples) {
 TEST(FitGraphTest, StraightDistanceNeedsTwoKeys) {
   std::vector<double> t, s;
   for (int i = 0; i <= 100; ++i) t.push_back(i * 0.01), s.push_back(3.0 * i);
-  GraphFitReport report;
-  const MotionGraph g = FitGraph(t, s, 1e-6, {}, &report).value();
-  EXPECT_EQ(report.keys, 2);
+  const GraphFit fit = FitGraph(t, s, {}, GraphFitOptions{1e-6}).value();
+  const MotionGraph& g = fit.graph;
+  EXPECT_EQ(fit.report.keys, 2);
   for (size_t i = 0; i < t.size(); ++i) EXPECT_NEAR(g.Distance(t[i]), s[i], 1e-9);
 }
 
@@ -208,8 +209,9 @@ TEST(FitGraphTest, SeededStepsStayWithinToleranceAndNeverDecrease) {
     if (i > 0) s.push_back(s.back() + (i % 400 < 150 ? 0.0 : step(rng)));  // rests and runs
   }
   for (double tolerance : {0.1, 1.0, 5.0}) {
-    GraphFitReport report;
-    const MotionGraph g = FitGraph(t, s, tolerance, {}, &report).value();
+    const GraphFit fit = FitGraph(t, s, {}, GraphFitOptions{tolerance}).value();
+    const MotionGraph& g = fit.graph;
+    const GraphFitReport& report = fit.report;
     EXPECT_LE(report.max_error_mm, tolerance);
     EXPECT_LT(report.keys, 2000);
     for (size_t i = 0; i < t.size(); ++i)
@@ -217,7 +219,10 @@ TEST(FitGraphTest, SeededStepsStayWithinToleranceAndNeverDecrease) {
     for (int k = 0; k < g.curve().SegmentCount(); ++k)
       ASSERT_TRUE(IsNonDecreasing(g.curve().segment(k)));
   }
-  EXPECT_FALSE(FitGraph(t, s, 0.0, {}).ok());
+  EXPECT_EQ(FitGraph(t, s, {}, GraphFitOptions{0.0}).status().message(),
+            "the graph tolerance must be positive");
+  EXPECT_TRUE(GraphFitOptions{}.Validate().ok());
+  EXPECT_FALSE(GraphFitOptions{std::numeric_limits<double>::infinity()}.Validate().ok());
 }
 
 }  // namespace

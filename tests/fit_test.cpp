@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <limits>
 
 #include "capture_data.h"
+#include "generated_tracks.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
+#include "options_check.h"
 
 namespace mocap {
 namespace {
@@ -120,6 +123,51 @@ TEST(FitTrackRealFiles, EveryKeptSampleIsWithinTheReportedTolerance) {
   EXPECT_GE(files, 31) << "the capture folder holds 31 takes (PROVENANCE.md)";
   // Nearly every valid sample is measured: only outliers and samples no piece covers are not.
   EXPECT_GE(measured, valid - valid / 200) << measured << " of " << valid;
+}
+
+// Every field out of its range is refused by name, before any work (FitTrack returns the
+// same error); an empty tolerance, noise and graph tolerance mean automatic.
+TEST(FitOptionsTest, ValidateNamesTheFieldOutOfRange) {
+  using O = FitOptions;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  testing::ExpectEachRejectedByName<O>({
+      {[](O* o) { o->tolerance_mm = 0.0; }, "tolerance_mm"},
+      {[](O* o) { o->tolerance_mm = -1.0; }, "tolerance_mm"},
+      {[&](O* o) { o->tolerance_mm = nan; }, "tolerance_mm"},
+      {[](O* o) { o->max_gap_s = -0.1; }, "max_gap_s"},
+      {[](O* o) { o->outlier_sigmas = -1.0; }, "outlier_sigmas"},
+      {[&](O* o) { o->outlier_min_mm = nan; }, "outlier_min_mm"},
+      {[](O* o) { o->max_spike_rows = -1; }, "max_spike_rows"},
+      {[](O* o) { o->max_spike_rows = 1001; }, "max_spike_rows"},
+      {[](O* o) { o->noise_floor_mm = 1001.0; }, "noise_floor_mm"},
+      {[](O* o) { o->noise_sigma_mm = 0.0; }, "noise_sigma_mm"},
+      {[](O* o) { o->graph_smoothing_s = -1.0; }, "graph_smoothing_s"},
+      {[](O* o) { o->graph_tolerance_mm = 0.0; }, "graph_tolerance_mm"},
+      {[](O* o) { o->graph_tolerance_sigmas = 0.0; }, "graph_tolerance_sigmas"},
+      {[](O* o) { o->lean_fraction = 0.96; }, "lean_fraction"},
+      {[](O* o) { o->lean_window_s = 0.0; }, "lean_window_s"},
+      {[](O* o) { o->graph_speed_ratio = -1.0; }, "graph_speed_ratio"},
+      {[&](O* o) { o->low_tolerance_sigmas = nan; }, "low_tolerance_sigmas"},
+      {[](O* o) { o->path.corner_cosine = 2.0; }, "path: corner_cosine"},
+      {[](O* o) { o->refine.rounds = -1; }, "refine: rounds"},
+  });
+  FitOptions bad;
+  bad.tolerance_mm = -1.0;
+  const Track track = testing::Generate(testing::TrackKind::kWalk, 1.0, 120.0, 0.5, 1).noisy;
+  EXPECT_EQ(FitTrack(track, 120.0, 0, bad).status().message(), bad.Validate().message());
+}
+
+// An empty tolerance is the automatic one: the same fit as the tolerance it chooses, given.
+TEST(FitOptionsTest, AnEmptyToleranceIsTheAutomaticOne) {
+  const Track track = testing::Generate(testing::TrackKind::kWalk, 5.0, 120.0, 0.5, 2).noisy;
+  const TrackFit automatic = FitTrack(track, 120.0, 0).value();
+  FitOptions given;
+  given.tolerance_mm = automatic.tolerance_mm;
+  given.lean_fraction = 0.0;  // the leaned second fit runs only with a given tolerance
+  const TrackFit same = FitTrack(track, 120.0, 0, given).value();
+  EXPECT_EQ(same.tolerance_mm, automatic.tolerance_mm);
+  EXPECT_EQ(same.segments, automatic.segments);
+  EXPECT_EQ(same.max_error_mm, automatic.max_error_mm);
 }
 
 }  // namespace

@@ -8,12 +8,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "capture_data.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
+#include "options_check.h"
 #include "random_motion.h"
 
 namespace mocap {
@@ -233,6 +235,32 @@ TEST(GraphEditsOnFittedTracks, GoalsAndReversalsHoldOnTheSampleTakeAndRealFiles)
         Ok(TimeScale(*slow, {r.start_s, r.start_s + 1.25 * r.Width()}, 1.0 / 1.25, {}));
     EXPECT_LT(MaxDifference(m.graph(), undone.graph(), m.StartTime(), m.EndTime()), 1e-9);
   }
+}
+
+TEST(EditOptionsTest, ValidateNamesTheFieldAndEveryEditRefusesIt) {
+  using O = EditOptions;
+  testing::ExpectEachRejectedByName<O>({
+      {[](O* o) { o->shape.k = 1.5; }, "shape k"},
+      {[](O* o) { o->shape.b1 = -0.1; }, "shape b1"},
+      {[](O* o) { o->shape.b2 = std::numeric_limits<double>::quiet_NaN(); }, "shape b2"},
+      {[](O* o) { o->correction_k = 0.0; }, "correction_k"},
+      {[](O* o) { o->correction_k = 0.6; }, "correction_k"},
+      {[](O* o) { o->continuity = static_cast<Continuity>(7); }, "continuity"},
+  });
+  EditOptions bad;
+  bad.correction_k = 0.7;
+  const Motion m = RandomMotion(3);
+  const TimeRange r{2.0, 6.0};
+  EXPECT_EQ(TimeScale(m, r, 1.2, bad).status().message(),
+            "time_scale: correction_k must lie in (0, 0.5], got 0.7");
+  EXPECT_EQ(ArcLengthScale(m, r, 1.2, bad).status().message(),
+            "arc_length_scale: correction_k must lie in (0, 0.5], got 0.7");
+  EXPECT_EQ(TimeArcLengthScale(m, r, 1.2, bad).status().message(),
+            "time_arc_length_scale: correction_k must lie in (0, 0.5], got 0.7");
+  EXPECT_EQ(TemporalTranslate(m, 4.0, 10.0, r, bad).status().message(),
+            "temporal_translate: correction_k must lie in (0, 0.5], got 0.7");
+  EXPECT_EQ(ChangeVelocity(m, 4.0, 10.0, r, bad).status().message(),
+            "velocity: correction_k must lie in (0, 0.5], got 0.7");
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
+#include "options_check.h"
 #include "test_util.h"
 
 namespace mocap {
@@ -98,6 +101,17 @@ TEST(InterpolateTake, ResamplesRunsAndKeepsGaps) {
   InterpolateTakeOptions missing;
   missing.markers = {"NOPE"};
   EXPECT_FALSE(InterpolateTake(take, missing).ok());
+}
+
+TEST(InterpolateTakeOptionsTest, ValidateNamesTheFieldOutOfRange) {
+  using O = InterpolateTakeOptions;
+  testing::ExpectEachRejectedByName<O>({
+      {[](O* o) { o->rate_hz = 0.0; }, "output rate"},
+      {[](O* o) { o->rate_hz = 1e9; }, "output rate"},
+      {[](O* o) { o->arc_length.max_depth = -1; }, "max_depth"},
+      {[](O* o) { o->resample.time_tolerance_s = -1.0; }, "time_tolerance_s"},
+  });
+  EXPECT_TRUE(ResampleOptions{}.Validate().ok());
 }
 
 }  // namespace

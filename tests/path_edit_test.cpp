@@ -7,6 +7,7 @@
 
 #include <random>
 
+#include "options_check.h"
 #include "random_motion.h"
 
 namespace mocap {
@@ -131,6 +132,21 @@ TEST(SpatialTranslate, RefusesARangeWhereTheObjectStandsStill) {
       SpatialTranslate(m, 4.0, Eigen::Vector3d(0, 10, 0), {3.0, 5.0}, Keep::kDuration);
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.status().message().find("does not move"), std::string::npos) << e.status().message();
+}
+
+TEST(ReachOptionsTest, ValidateNamesTheFieldAndReachRefusesIt) {
+  using O = ReachOptions;
+  testing::ExpectEachRejectedByName<O>({
+      {[](O* o) { o->on_path_mm = -1.0; }, "on_path_mm"},
+      {[](O* o) { o->edit.shape.k = 2.0; }, "shape k"},
+  });
+  ReachOptions bad;
+  bad.on_path_mm = -1.0;
+  const Motion m = RandomMotion(9);
+  const TimeRange r{2.0, 6.0};
+  const double t = 3.5;
+  EXPECT_EQ(Reach(m, t, m.Position(t), r, Keep::kDuration, bad).status().message(),
+            "reach: on_path_mm must be a finite distance, >= 0");
 }
 
 }  // namespace

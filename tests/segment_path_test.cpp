@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
+#include "options_check.h"
 #include "portable_random.h"
 
 namespace mocap {
@@ -38,7 +40,7 @@ TEST(SegmentPath, EverySampleWithinTheToleranceAtItsTrueDistance) {
     const Samples s = Make(1200, sigma, 3, Walk);
     SegmentPathOptions o;
     o.tolerance_mm = sigma > 0 ? 2.5 : 0.5;
-    o.noise_sigma_mm = sigma;
+    if (sigma > 0) o.noise_sigma_mm = sigma;  // else not known: no noise test
     const PathSegmentation r = SegmentPath(s.p, s.t, o).value();
     EXPECT_LE(r.max_error_mm, o.tolerance_mm);
     for (Eigen::Index i = 0; i < s.p.rows(); ++i) {
@@ -95,6 +97,27 @@ TEST(SegmentPath, RejectsBadInput) {
   Eigen::MatrixX3d nan = Eigen::MatrixX3d::Zero(3, 3);
   nan(1, 1) = NAN;
   EXPECT_FALSE(SegmentPath(nan, {0.0, 0.5, 1.0}, {}).ok());
+}
+
+TEST(SegmentPathOptionsTest, ValidateNamesTheFieldOutOfRange) {
+  using O = SegmentPathOptions;
+  testing::ExpectEachRejectedByName<O>({
+      {[](O* o) { o->tolerance_mm = 0.0; }, "tolerance_mm"},
+      {[](O* o) { o->noise_sigma_mm = -0.5; }, "noise_sigma_mm"},
+      {[](O* o) { o->max_reparameterizations = -1; }, "max_reparameterizations"},
+      {[](O* o) { o->reparameterize_below = 0.5; }, "reparameterize_below"},
+      {[](O* o) { o->anchor_half_window = -1; }, "anchor_half_window"},
+      {[](O* o) { o->corner_cosine = -1.5; }, "corner_cosine"},
+      {[](O* o) { o->max_arc_ratio = -1.0; }, "max_arc_ratio"},
+      {[](O* o) { o->max_handle_ratio = std::numeric_limits<double>::infinity(); },
+       "max_handle_ratio"},
+  });
+  SegmentPathOptions o;
+  o.tolerance_mm = 0.0;
+  const Eigen::MatrixX3d p = Eigen::MatrixX3d::Random(10, 3);
+  std::vector<double> t(10);
+  for (int i = 0; i < 10; ++i) t[static_cast<size_t>(i)] = i;
+  EXPECT_EQ(SegmentPath(p, t, o).status().message(), "tolerance_mm must be positive");
 }
 
 }  // namespace

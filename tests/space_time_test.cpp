@@ -178,7 +178,7 @@ TEST_P(SpaceTimeWalk, PositionsNearTheTruthAndNoLongerPath) {
     SCOPED_TRACE(seed);
     const GeneratedTrack g = Generate(TrackKind::kWalk, 60.0, 120.0, 0.5, seed);
     FitOptions o;
-    o.tolerance_mm = c.tolerance_mm;
+    if (c.tolerance_mm > 0) o.tolerance_mm = c.tolerance_mm;
     const TrackFit fit = FitTrack(g.noisy, 120.0, 0, o).value();
     const double length = TrueLength(TrackKind::kWalk, (g.noisy.FrameCount() - 1) / 120.0);
     const testing::TruthMeasure truth =
@@ -275,7 +275,7 @@ TEST(SpaceTimeGenerated, EveryKindKeepsEverySampleNearItsPositionAtTwoMillimetre
     const GeneratedTrack g = Generate(kind, 20.0, 120.0, 0.5, 3);
     for (double tolerance : {2.0, 0.0}) {
       FitOptions o;
-      o.tolerance_mm = tolerance;
+      if (tolerance > 0) o.tolerance_mm = tolerance;  // 0: automatic (the default)
       const TrackFit fit = FitTrack(g.noisy, 120.0, 0, o).value();
       const SpaceTimeMeasure st = testing::MeasureSpaceTime(g.noisy, fit, 120.0, 0.0);
       EXPECT_LE(st.over, 1) << tolerance << ": worst " << st.max_mm << " mm at row "
@@ -332,7 +332,7 @@ TEST(SpaceTimeLongTake, TenMinutesAtOneKilohertz) {
     SCOPED_TRACE(c.tolerance_mm);
     SCOPED_TRACE(c.refine ? "refined" : "--no-refine");
     FitOptions o;
-    o.tolerance_mm = c.tolerance_mm;
+    if (c.tolerance_mm > 0) o.tolerance_mm = c.tolerance_mm;
     o.refine_path = c.refine;
     const TrackFit fit = FitTrack(g.noisy, 1000.0, 0, o).value();
     const testing::TruthMeasure truth =

@@ -15,9 +15,10 @@ using Json = nlohmann::ordered_json;
 
 Json CleanOptionsJson(const CleanOptions& o) {
   const FitOptions& f = o.fit;
-  return {{"tolerance_mm", f.tolerance_mm},
+  // Automatic (empty) values are written as 0, as the config file says them.
+  return {{"tolerance_mm", f.tolerance_mm.value_or(0.0)},
           {"max_gap_s", f.max_gap_s},
-          {"rate_hz", o.rate_hz},
+          {"rate_hz", o.rate_hz.value_or(0.0)},
           {"remove_outliers", f.remove_outliers},
           {"outlier_sigmas", f.outlier_sigmas},
           {"outlier_min_mm", f.outlier_min_mm},
@@ -101,9 +102,11 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                       "from {:g} to {:g} Hz",
                       where, v, kMinOutputRateHz, kMaxFrameRateHz));
     }
-    if (key == "tolerance_mm") o->fit.tolerance_mm = v;
+    // 0 asks for the automatic tolerance and the input's rate: the options' empty values.
+    if (key == "tolerance_mm")
+      o->fit.tolerance_mm = v > 0 ? std::optional<double>(v) : std::nullopt;
     if (key == "max_gap_s") o->fit.max_gap_s = v;
-    if (key == "rate_hz") o->rate_hz = v;
+    if (key == "rate_hz") o->rate_hz = v > 0 ? std::optional<double>(v) : std::nullopt;
     if (key == "outlier_sigmas") o->fit.outlier_sigmas = v;
     if (key == "outlier_min_mm") o->fit.outlier_min_mm = v;
     if (key == "noise_floor_mm") o->fit.noise_floor_mm = v;

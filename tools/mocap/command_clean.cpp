@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "clean_job.h"
@@ -22,7 +23,7 @@ struct CleanArgs {
   std::string units;  // --units: a CSV input's units
   std::string input, output, report, config, plots;
   FitFlags fit;
-  double rate_hz = -1.0;  // -1: not given
+  std::optional<double> rate_hz;
   bool quiet = false;
 };
 
@@ -42,7 +43,7 @@ int RunClean(const CleanArgs& args) {
   }
   // Flags override the config file.
   args.fit.ApplyTo(&job.options.fit);
-  if (args.rate_hz >= 0.0) job.options.rate_hz = args.rate_hz;
+  if (args.rate_hz) job.options.rate_hz = args.rate_hz;
   const CleanJobResult r = RunCleanJob(job);
   for (const std::string& w : r.file_warnings) fmt::print(stderr, "mocap clean: warning: {}\n", w);
   if (!r.status.ok()) {

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,7 @@ struct FitArgs {
   std::string input, output, resampled;
   std::vector<std::string> markers;
   FitFlags fit;
-  double graph_tolerance_mm = 0.0;
+  std::optional<double> graph_tolerance_mm;  // 0 (as given) is the default too
   bool no_refine = false;
   bool forward_differenced_graph = false;
   bool time_parameters = false;
@@ -140,6 +141,95 @@ Status StageResampled(const FitArgs& args, const Take& take, const std::vector<s
   return bytes.ok() ? files->Stage(args.resampled, *bytes) : bytes.status();
 }
 
+// The markers named by --marker exist and are markers; else the message to print.
+Status CheckNamedMarkers(const FitArgs& args, const Take& take) {
+  for (const std::string& name : args.markers) {
+    if (take.FindTrack(name) == nullptr)
+      return Status(ErrorCode::kInvalidArgument, args.input + ": no marker named '" + name + "'");
+    if (const Track* other = NonMarkerNamed(take, name)) {
+      return Status(ErrorCode::kInvalidArgument,
+                    args.input + ": --marker: " + NotAMarker(*other, "fit fits markers"));
+    }
+  }
+  return Status::Ok();
+}
+
+FitOptions OptionsFromArgs(const FitArgs& args) {
+  FitOptions options;
+  args.fit.ApplyTo(&options);
+  if (args.graph_tolerance_mm && *args.graph_tolerance_mm > 0)
+    options.graph_tolerance_mm = args.graph_tolerance_mm;
+  options.refine_path = !args.no_refine;
+  options.forward_differenced_graph = args.forward_differenced_graph;
+  options.path.time_parameters = args.time_parameters;
+  return options;
+}
+
+// What fitting the take's markers gives: their JSON records, and for --resampled the same
+// file record with fitted positions for the markers fitted and the points that are not
+// markers as read (with their camera masks).
+struct FittedTake {
+  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
+  Take out;
+  std::vector<size_t> kept;  // input track of each output track
+  int64_t samples = 0;       // valid samples fitted
+};
+
+Result<FittedTake> FitMarkers(const FitArgs& args, const Take& take, const FitOptions& options) {
+  const int64_t base = take.first_frame + take.frame_number_base;
+  FittedTake r;
+  r.out = take;
+  r.out.tracks.clear();
+  for (size_t k = 0; k < take.tracks.size(); ++k) {
+    const Track& track = take.tracks[k];
+    if (!track.IsMarker()) {
+      r.out.tracks.push_back(track);
+      r.kept.push_back(k);
+      continue;
+    }
+    if (!args.markers.empty() &&
+        std::find(args.markers.begin(), args.markers.end(), track.name) == args.markers.end())
+      continue;
+    Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
+    if (!fit.ok()) {
+      return Status(fit.status().code(),
+                    args.input + ": marker '" + track.name + "': " + fit.status().ToString());
+    }
+    r.samples += track.ValidCount();
+    r.markers.push_back(MarkerJson(track, *fit, base));
+    fmt::print(stderr,
+               "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max "
+               "error {:.2f} mm, {} outliers, {} pieces\n",
+               track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->graph_keys,
+               fit->max_error_mm, fit->outliers.size(), fit->pieces.size());
+    WarnOfMisses(track, *fit, options);
+    Track fitted;
+    fitted.name = track.name;
+    fitted.positions_mm =
+        ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
+    fitted.residuals = Eigen::VectorXd::Zero(take.FrameCount());  // C3D: 0 marks processed data
+    r.out.tracks.push_back(std::move(fitted));
+    r.kept.push_back(k);
+  }
+  return r;
+}
+
+// The fit's JSON (and the --resampled take), staged and committed together.
+Status WriteFitOutputs(const FitArgs& args, const Take& take, FittedTake* fitted,
+                       OutputFiles* files) {
+  nlohmann::ordered_json j = {{"file", args.input},
+                              {"frame_rate_hz", take.frame_rate_hz},
+                              {"first_frame", take.first_frame + take.frame_number_base},
+                              {"frame_count", take.FrameCount()},
+                              {"markers", fitted->markers},
+                              {"non_marker_points", NonMarkerPointsJson(take)}};
+  if (Status s = files->Stage(args.output, DumpJson(j, 1) + "\n"); !s.ok()) return s;
+  if (!args.resampled.empty()) {
+    if (Status s = StageResampled(args, take, fitted->kept, &fitted->out, files); !s.ok()) return s;
+  }
+  return files->Commit();
+}
+
 int RunFit(const FitArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   OutputFiles files;
@@ -156,86 +246,24 @@ int RunFit(const FitArgs& args) {
   }
   for (const std::string& w : read->warnings) fmt::print(stderr, "mocap fit: warning: {}\n", w);
   const Take& take = read->take;
-  for (const std::string& name : args.markers) {
-    if (take.FindTrack(name) == nullptr) {
-      fmt::print(stderr, "mocap fit: {}: no marker named '{}'\n", args.input, name);
-      return 1;
-    }
-    if (const Track* other = NonMarkerNamed(take, name)) {
-      fmt::print(stderr, "mocap fit: {}: --marker: {}\n", args.input,
-                 NotAMarker(*other, "fit fits markers"));
-      return 1;
-    }
-  }
-  FitOptions options;
-  args.fit.ApplyTo(&options);
-  options.graph_tolerance_mm = args.graph_tolerance_mm;
-  options.refine_path = !args.no_refine;
-  options.forward_differenced_graph = args.forward_differenced_graph;
-  options.path.time_parameters = args.time_parameters;
-  const int64_t base = take.first_frame + take.frame_number_base;
-  // For --resampled: the same file record, fitted positions for the markers fitted, and the
-  // points that are not markers as read (with their camera masks).
-  Take out = take;
-  out.tracks.clear();
-  std::vector<size_t> kept;  // input track of each output track
-  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
-  int64_t samples = 0;
-  for (size_t k = 0; k < take.tracks.size(); ++k) {
-    const Track& track = take.tracks[k];
-    if (!track.IsMarker()) {
-      out.tracks.push_back(track);
-      kept.push_back(k);
-      continue;
-    }
-    if (!args.markers.empty() &&
-        std::find(args.markers.begin(), args.markers.end(), track.name) == args.markers.end())
-      continue;
-    Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
-    if (!fit.ok()) {
-      fmt::print(stderr, "mocap fit: {}: marker '{}': {}\n", args.input, track.name,
-                 fit.status().ToString());
-      return 1;
-    }
-    samples += track.ValidCount();
-    markers.push_back(MarkerJson(track, *fit, base));
-    fmt::print(stderr,
-               "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max "
-               "error {:.2f} mm, {} outliers, {} pieces\n",
-               track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->graph_keys,
-               fit->max_error_mm, fit->outliers.size(), fit->pieces.size());
-    WarnOfMisses(track, *fit, options);
-    Track fitted;
-    fitted.name = track.name;
-    fitted.positions_mm =
-        ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
-    fitted.residuals = Eigen::VectorXd::Zero(take.FrameCount());  // C3D: 0 marks processed data
-    out.tracks.push_back(std::move(fitted));
-    kept.push_back(k);
-  }
-  nlohmann::ordered_json j = {
-      {"file", args.input},  {"frame_rate_hz", take.frame_rate_hz},
-      {"first_frame", base}, {"frame_count", take.FrameCount()},
-      {"markers", markers},  {"non_marker_points", NonMarkerPointsJson(take)}};
-  if (Status s = files.Stage(args.output, DumpJson(j, 1) + "\n"); !s.ok()) {
-    fmt::print(stderr, "mocap fit: {}\n", s.ToString());
+  if (Status s = CheckNamedMarkers(args, take); !s.ok()) {
+    fmt::print(stderr, "mocap fit: {}\n", s.message());
     return 1;
   }
-  if (!args.resampled.empty()) {
-    if (Status s = StageResampled(args, take, kept, &out, &files); !s.ok()) {
-      fmt::print(stderr, "mocap fit: {}\n", s.ToString());
-      return 1;
-    }
+  Result<FittedTake> fitted = FitMarkers(args, take, OptionsFromArgs(args));
+  if (!fitted.ok()) {
+    fmt::print(stderr, "mocap fit: {}\n", fitted.status().message());
+    return 1;
   }
-  if (Status s = files.Commit(); !s.ok()) {
+  if (Status s = WriteFitOutputs(args, take, &*fitted, &files); !s.ok()) {
     fmt::print(stderr, "mocap fit: {}\n", s.ToString());
     return 1;
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print(stderr, "mocap fit: {} -> {}{}: {} markers, {} samples in {:.3f} s\n", args.input,
-             args.output, args.resampled.empty() ? "" : " and " + args.resampled, markers.size(),
-             samples, seconds);
+             args.output, args.resampled.empty() ? "" : " and " + args.resampled,
+             fitted->markers.size(), fitted->samples, seconds);
   if (const std::string others = NonMarkerCountsText(take); !others.empty()) {
     fmt::print(stderr, "mocap fit: not fitted, not markers: {}{}\n", others,
                args.resampled.empty() ? "" : " (written to " + args.resampled + " as read)");

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,7 @@ namespace {
 struct ResampleArgs {
   std::string units;  // --units: a CSV input's units
   std::string input, output;
-  double rate_hz = 0.0;
+  std::optional<double> rate_hz;
   std::vector<std::string> markers;
   bool exact = false;
 };

@@ -5,7 +5,11 @@
 namespace mocap::tool {
 
 void FitFlags::ApplyTo(FitOptions* options) const {
-  if (tolerance_mm) options->tolerance_mm = *tolerance_mm;
+  // 0 (as given) asks for the automatic tolerance, the options' empty value.
+  if (tolerance_mm) {
+    options->tolerance_mm =
+        *tolerance_mm > 0 ? std::optional<double>(*tolerance_mm) : std::optional<double>();
+  }
   if (max_gap_s) options->max_gap_s = *max_gap_s;
 }
 

@@ -229,262 +229,323 @@ struct CleanContext {
   const std::vector<std::vector<int64_t>>& segment_moves;
 };
 
-// Cleans track k: its fills written in, fitted as a whole, and the fit written to `output`
-// (the output take's copy of the track) at the output's frames, keeping every measured
-// sample the fit misses by more than the tolerance. Touches nothing shared, so that the
-// tracks can be cleaned in parallel.
-TrackOutcome CleanTrack(const CleanContext& c, size_t k, std::vector<GapFill>* track_fills,
-                        Track* output) {
-  const Take& take = c.take;
-  const CleanOptions& options = c.options;
-  const bool new_rate = c.new_rate;
-  const FrameTimes& in_times = c.in_times;
-  const FrameTimes& out_times = c.out_times;
-  const std::vector<SpikeSearch>& spikes = c.spikes;
-  const int64_t in_frames = in_times.count, out_frames = out_times.count;
-  const double rate = take.frame_rate_hz;
-  const double max_gap_rows = options.fit.max_gap_s * rate;
-  auto rows_text = [&](const FrameRange& r) {
-    const int64_t base = take.first_frame + take.frame_number_base;
+// Cleans track k (Run): its fills written in, fitted as a whole, and the fit written to
+// `output` (the output take's copy of the track) at the output's frames, keeping every
+// measured sample the fit misses by more than the tolerance. Touches nothing shared, so
+// that the tracks can be cleaned in parallel.
+class TrackCleaner {
+ public:
+  TrackCleaner(const CleanContext& c, size_t k, Track* output)
+      : c_(c),
+        k_(k),
+        track_(c.take.tracks[k]),
+        cleaned_(*output),
+        in_frames_(c.in_times.count),
+        out_frames_(c.out_times.count),
+        rate_(c.take.frame_rate_hz) {}
+
+  TrackOutcome Run(std::vector<GapFill>* track_fills);
+
+ private:
+  std::string RowsText(const FrameRange& r) const {
+    const int64_t base = c_.take.first_frame + c_.take.frame_number_base;
     return "frames " + std::to_string(base + r.first) + "-" + std::to_string(base + r.last);
-  };
-  const Track& track = take.tracks[k];
-  Track& cleaned = *output;
-  TrackOutcome outcome;
-  MarkerCleanReport& m = outcome.report;
-  m.name = track.name;
-  m.kind = track.kind;
-  if (!track.IsMarker()) {
+  }
+  void Warn(CleanWarningKind kind, std::string message, FrameRange rows) {
+    outcome_.warnings.push_back({track_.name, kind, std::move(message), rows});
+  }
+  void ReportFindingsOnly();
+  void WarnIfMissing();
+  Track WriteFillsIn(std::vector<GapFill> fills);
+  Result<TrackFit> FitFilled(const Track& work) const;
+  void LeaveAsItWas(const Status& why);
+  void RecordFit(const TrackFit& fit);
+  void MarkRows(const TrackFit& fit);
+  Eigen::MatrixX3d CompareAtInput(const TrackFit& fit, const Track& work);
+  void WriteOutput(const TrackFit& fit, Eigen::MatrixX3d at_input);
+  void WarnOfGapsFillsAndSpikes(const TrackFit& fit);
+
+  const CleanContext& c_;
+  const size_t k_;
+  const Track& track_;
+  Track& cleaned_;
+  const int64_t in_frames_, out_frames_;
+  const double rate_;
+  TrackOutcome outcome_;
+  MarkerCleanReport& m_ = outcome_.report;
+  // Per input row: filled by this cleanup, covered by the fit, a spike.
+  std::vector<char> fill_row_, covered_, outlier_;
+};
+
+TrackOutcome TrackCleaner::Run(std::vector<GapFill>* track_fills) {
+  m_.name = track_.name;
+  m_.kind = track_.kind;
+  if (!track_.IsMarker()) {
     // Carried through: at the input's rate untouched, at another linear in time.
-    if (new_rate) cleaned = ResampleLinear(track, take, out_times);
-    return outcome;
+    if (c_.new_rate) cleaned_ = ResampleLinear(track_, c_.take, c_.out_times);
+    return std::move(outcome_);
   }
-  m.valid_frames = track.ValidCount();
-  m.gaps_found = GapRanges(track);
-  if (!ReachesBvhFile(take, track.name)) {
-    // Found, not changed: the output keeps the joint as it was.
-    m.findings_only = true;
-    m.noise_sigma_mm = spikes[k].noise.sigma_mm;
-    m.tolerance_mm = spikes[k].tolerance_mm;
-    m.outliers = spikes[k].outliers;
-    m.gaps_left = m.gaps_found;
-    return outcome;
+  m_.valid_frames = track_.ValidCount();
+  m_.gaps_found = GapRanges(track_);
+  if (!ReachesBvhFile(c_.take, track_.name)) {
+    ReportFindingsOnly();
+    return std::move(outcome_);
   }
-  const bool has_residuals = track.residuals.size() == in_frames;
-  if (m.valid_frames == 0) {
-    outcome.warnings.push_back({track.name,
-                                CleanWarningKind::kMissing,
-                                "no valid sample in the whole take",
-                                {0, in_frames - 1}});
-  } else if (static_cast<double>(in_frames - m.valid_frames) >
-             options.mostly_missing_fraction * static_cast<double>(in_frames)) {
-    outcome.warnings.push_back({track.name,
-                                CleanWarningKind::kMostlyMissing,
-                                "missing for " + std::to_string(in_frames - m.valid_frames) +
-                                    " of " + std::to_string(in_frames) + " frames",
-                                {0, in_frames - 1}});
+  WarnIfMissing();
+  const Track work = WriteFillsIn(std::move(*track_fills));
+  Result<TrackFit> fit = FitFilled(work);
+  if (!fit.ok()) {
+    LeaveAsItWas(fit.status());
+    return std::move(outcome_);
   }
-  // The fills, written into the marker's spike-free track, which is then fitted as a
-  // whole: every remaining gap (too long, or no fill passed its check) splits the fit.
-  Track work = c.clear.tracks[k];
-  std::vector<GapFill> fills = std::move(*track_fills);
-  std::vector<char> fill_row(static_cast<size_t>(in_frames), 0);
+  fit->outliers = c_.spikes[k_].outliers;
+  RecordFit(*fit);
+  MarkRows(*fit);
+  Eigen::MatrixX3d at_input = CompareAtInput(*fit, work);
+  WriteOutput(*fit, std::move(at_input));
+  WarnOfGapsFillsAndSpikes(*fit);
+  outcome_.fit = std::move(fit).value();
+  return std::move(outcome_);
+}
+
+// A BVH joint the file cannot change: found, not changed (the output keeps it as it was).
+void TrackCleaner::ReportFindingsOnly() {
+  const SpikeSearch& spikes = c_.spikes[k_];
+  m_.findings_only = true;
+  m_.noise_sigma_mm = spikes.noise.sigma_mm;
+  m_.tolerance_mm = spikes.tolerance_mm;
+  m_.outliers = spikes.outliers;
+  m_.gaps_left = m_.gaps_found;
+}
+
+void TrackCleaner::WarnIfMissing() {
+  if (m_.valid_frames == 0) {
+    Warn(CleanWarningKind::kMissing, "no valid sample in the whole take", {0, in_frames_ - 1});
+  } else if (static_cast<double>(in_frames_ - m_.valid_frames) >
+             c_.options.mostly_missing_fraction * static_cast<double>(in_frames_)) {
+    Warn(CleanWarningKind::kMostlyMissing,
+         "missing for " + std::to_string(in_frames_ - m_.valid_frames) + " of " +
+             std::to_string(in_frames_) + " frames",
+         {0, in_frames_ - 1});
+  }
+}
+
+// The fills, written into the marker's spike-free track, which is then fitted as a whole:
+// every remaining gap (too long, or no fill passed its check) splits the fit.
+Track TrackCleaner::WriteFillsIn(std::vector<GapFill> fills) {
+  Track work = c_.clear.tracks[k_];
+  fill_row_.assign(static_cast<size_t>(in_frames_), 0);
   for (const GapFill& f : fills) {
     if (f.refused) {
       // A gap at a take's end without rigid partners is simply left: nothing to report.
-      const bool at_end = f.rows.first == 0 || f.rows.last == in_frames - 1;
-      if (!at_end) m.refused_fills.push_back(f);
+      const bool at_end = f.rows.first == 0 || f.rows.last == in_frames_ - 1;
+      if (!at_end) m_.refused_fills.push_back(f);
       continue;
     }
     work.positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
-    if (work.residuals.size() == in_frames)
+    if (work.residuals.size() == in_frames_)
       work.residuals.segment(f.rows.first, f.rows.size()).setZero();
-    for (int64_t i = f.rows.first; i <= f.rows.last; ++i) fill_row[static_cast<size_t>(i)] = 1;
+    for (int64_t i = f.rows.first; i <= f.rows.last; ++i) fill_row_[static_cast<size_t>(i)] = 1;
     FillRecord record{f.rows, f.method, {}, f.reason};
-    for (int p : f.partners) record.partners.push_back(take.tracks[static_cast<size_t>(p)].name);
-    m.fills.push_back(std::move(record));
+    for (int p : f.partners) record.partners.push_back(c_.take.tracks[static_cast<size_t>(p)].name);
+    m_.fills.push_back(std::move(record));
   }
-  FitOptions fit_options = options.fit;
+  return work;
+}
+
+Result<TrackFit> TrackCleaner::FitFilled(const Track& work) const {
+  const SpikeSearch& spikes = c_.spikes[k_];
+  FitOptions fit_options = c_.options.fit;
   fit_options.remove_outliers = false;  // found above, on the captured samples
   fit_options.max_gap_s = 0.0;          // the gaps worth filling are filled
-  fit_options.noise_sigma_mm = spikes[k].noise.sigma_mm;
-  fit_options.tolerance_mm = spikes[k].tolerance_mm;
+  if (spikes.noise.sigma_mm > 0) fit_options.noise_sigma_mm = spikes.noise.sigma_mm;
+  if (spikes.tolerance_mm > 0) fit_options.tolerance_mm = spikes.tolerance_mm;
   // That tolerance is the automatic one (from the noise), which Q meets without following
   // the noise: no leaned second fit (FitOptions::lean_fraction).
-  if (options.fit.tolerance_mm <= 0) fit_options.lean_fraction = 0.0;
-  Result<TrackFit> fit =
-      work.ValidCount() >= 2
-          ? FitTrack(work, rate, take.first_frame, fit_options)
-          : Result<TrackFit>(Status(ErrorCode::kInvalidArgument, "fewer than two valid samples"));
-  if (!fit.ok()) {
-    // Nothing to fit: the marker is written as it came (resampling would invent samples).
-    if (m.valid_frames > 0) {
-      outcome.warnings.push_back({track.name,
-                                  CleanWarningKind::kFitFailed,
-                                  "left as it was: " + fit.status().message(),
-                                  {}});
-    }
-    m.gaps_left = m.gaps_found;
-    m.fills.clear();
-    m.refused_fills.clear();
-    if (new_rate) {
-      cleaned.positions_mm =
-          Eigen::MatrixX3d::Constant(out_frames, 3, std::numeric_limits<double>::quiet_NaN());
-      cleaned.residuals = Eigen::VectorXd::Constant(out_frames, -1.0);
-    }
-    return outcome;
+  if (!c_.options.fit.tolerance_mm) fit_options.lean_fraction = 0.0;
+  if (work.ValidCount() < 2)
+    return Status(ErrorCode::kInvalidArgument, "fewer than two valid samples");
+  return FitTrack(work, rate_, c_.take.first_frame, fit_options);
+}
+
+// Nothing to fit: the marker is written as it came (resampling would invent samples).
+void TrackCleaner::LeaveAsItWas(const Status& why) {
+  if (m_.valid_frames > 0)
+    Warn(CleanWarningKind::kFitFailed, "left as it was: " + why.message(), {});
+  m_.gaps_left = m_.gaps_found;
+  m_.fills.clear();
+  m_.refused_fills.clear();
+  if (c_.new_rate) {
+    cleaned_.positions_mm =
+        Eigen::MatrixX3d::Constant(out_frames_, 3, std::numeric_limits<double>::quiet_NaN());
+    cleaned_.residuals = Eigen::VectorXd::Constant(out_frames_, -1.0);
   }
-  fit->outliers = spikes[k].outliers;
-  m.fitted = true;
-  m.noise_sigma_mm = fit->noise.sigma_mm;
-  m.tolerance_mm = fit->tolerance_mm;
-  m.outliers = fit->outliers;
-  m.segment_moves = c.segment_moves[k];
+}
+
+void TrackCleaner::RecordFit(const TrackFit& fit) {
+  m_.fitted = true;
+  m_.noise_sigma_mm = fit.noise.sigma_mm;
+  m_.tolerance_mm = fit.tolerance_mm;
+  m_.outliers = fit.outliers;
+  m_.segment_moves = c_.segment_moves[k_];
   // A cleanup of this output judges by it (no capture has a metre of noise: a larger
   // estimate, from a wild marker or a unit mistake, is recorded at the limit).
-  cleaned.capture_sigma_mm = std::min(fit->noise.sigma_mm, kMaxCaptureSigmaMm);
-  m.segments = fit->segments;
-  m.graph_keys = fit->graph_keys;
-  // Rows the fit covers, and the input's flags.
-  std::vector<char> covered(static_cast<size_t>(in_frames), 0),
-      outlier(static_cast<size_t>(in_frames), 0);
-  for (const FitPiece& p : fit->pieces) {
-    for (int64_t i = p.rows.first; i <= p.rows.last; ++i) covered[static_cast<size_t>(i)] = 1;
+  cleaned_.capture_sigma_mm = std::min(fit.noise.sigma_mm, kMaxCaptureSigmaMm);
+  m_.segments = fit.segments;
+  m_.graph_keys = fit.graph_keys;
+}
+
+// Rows the fit covers, the input's spikes, and the gaps filled and left.
+void TrackCleaner::MarkRows(const TrackFit& fit) {
+  covered_.assign(static_cast<size_t>(in_frames_), 0);
+  outlier_.assign(static_cast<size_t>(in_frames_), 0);
+  for (const FitPiece& p : fit.pieces) {
+    for (int64_t i = p.rows.first; i <= p.rows.last; ++i) covered_[static_cast<size_t>(i)] = 1;
   }
-  for (int64_t i : fit->outliers) outlier[static_cast<size_t>(i)] = 1;
-  std::vector<char> filled(static_cast<size_t>(in_frames), 0),
-      left(static_cast<size_t>(in_frames), 0);
-  for (int64_t i = 0; i < in_frames; ++i) {
+  for (int64_t i : fit.outliers) outlier_[static_cast<size_t>(i)] = 1;
+  std::vector<char> filled(static_cast<size_t>(in_frames_), 0),
+      left(static_cast<size_t>(in_frames_), 0);
+  for (int64_t i = 0; i < in_frames_; ++i) {
     const size_t j = static_cast<size_t>(i);
     // A BVH take cannot hold gaps: a spike no fill bridges stays in.
-    if (take.bvh && outlier[j] && !fill_row[j]) outlier[j] = 0;
-    const bool missing = !track.IsValid(i) || outlier[j];
-    filled[j] = missing && fill_row[j];
-    left[j] = missing && !fill_row[j];
+    if (c_.take.bvh && outlier_[j] && !fill_row_[j]) outlier_[j] = 0;
+    const bool missing = !track_.IsValid(i) || outlier_[j];
+    filled[j] = missing && fill_row_[j];
+    left[j] = missing && !fill_row_[j];
   }
-  if (take.bvh) {
+  if (c_.take.bvh) {
     std::vector<int64_t> removed;
-    for (int64_t i : m.outliers) {
-      if (outlier[static_cast<size_t>(i)]) removed.push_back(i);
+    for (int64_t i : m_.outliers) {
+      if (outlier_[static_cast<size_t>(i)]) removed.push_back(i);
     }
-    m.outliers = std::move(removed);
+    m_.outliers = std::move(removed);
   }
-  m.gaps_filled = Runs(filled);
-  m.gaps_left = Runs(left);
-  // The fit at the input's frames: the change it makes, and (at the input's rate) the
-  // output. Where the fit misses a measured sample by more than the tolerance, the output
-  // keeps the sample as captured, so that no valid sample moves by more than the
-  // tolerance; such frames are counted and flagged. A filled frame likewise keeps its
-  // fill.
-  Eigen::MatrixX3d at_input = ResampleFit(*fit, in_times);
+  m_.gaps_filled = Runs(filled);
+  m_.gaps_left = Runs(left);
+}
+
+// The fit at the input's frames: the change it makes, and (at the input's rate) the
+// output. Where the fit misses a measured sample by more than the tolerance, the output
+// keeps the sample as captured, so that no valid sample moves by more than the
+// tolerance; such frames are counted and flagged. A filled frame likewise keeps its fill.
+Eigen::MatrixX3d TrackCleaner::CompareAtInput(const TrackFit& fit, const Track& work) {
+  Eigen::MatrixX3d at_input = ResampleFit(fit, c_.in_times);
   double sum2 = 0.0;
   int64_t n = 0;
-  std::vector<char> kept_raw(static_cast<size_t>(in_frames), 0);
-  for (int64_t i = 0; i < in_frames; ++i) {
+  std::vector<char> kept_raw(static_cast<size_t>(in_frames_), 0);
+  for (int64_t i = 0; i < in_frames_; ++i) {
     const size_t j = static_cast<size_t>(i);
-    if (fill_row[j]) {
-      if (!new_rate &&
-          !((at_input.row(i) - work.positions_mm.row(i)).norm() <= fit->tolerance_mm)) {
+    if (fill_row_[j]) {
+      if (!c_.new_rate &&
+          !((at_input.row(i) - work.positions_mm.row(i)).norm() <= fit.tolerance_mm)) {
         at_input.row(i) = work.positions_mm.row(i);
       }
       continue;
     }
-    if (!track.IsValid(i) || outlier[j] || !covered[j]) continue;
-    double d = (at_input.row(i) - track.positions_mm.row(i)).norm();
-    if (!new_rate && d > fit->tolerance_mm) {
-      at_input.row(i) = track.positions_mm.row(i);
+    if (!track_.IsValid(i) || outlier_[j] || !covered_[j]) continue;
+    double d = (at_input.row(i) - track_.positions_mm.row(i)).norm();
+    if (!c_.new_rate && d > fit.tolerance_mm) {
+      at_input.row(i) = track_.positions_mm.row(i);
       kept_raw[j] = 1;
-      ++m.frames_kept_as_captured;
+      ++m_.frames_kept_as_captured;
       d = 0.0;
     }
     sum2 += d * d;
-    m.max_change_mm = std::max(m.max_change_mm, d);
+    m_.max_change_mm = std::max(m_.max_change_mm, d);
     ++n;
   }
-  if (m.frames_kept_as_captured > 0) {
+  if (m_.frames_kept_as_captured > 0) {
     const std::vector<FrameRange> runs = Runs(kept_raw);
-    outcome.warnings.push_back(
-        {track.name, CleanWarningKind::kKeptAsCaptured,
-         std::to_string(m.frames_kept_as_captured) +
+    Warn(CleanWarningKind::kKeptAsCaptured,
+         std::to_string(m_.frames_kept_as_captured) +
              " frames kept as captured where the fit missed them by more than " +
-             "the tolerance (first at " + rows_text(runs.front()) + "); check the marker there",
-         runs.front()});
+             "the tolerance (first at " + RowsText(runs.front()) + "); check the marker there",
+         runs.front());
   }
-  m.rms_change_mm = n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0;
-  if (!new_rate) {
-    cleaned.positions_mm = at_input;
-    cleaned.residuals = Eigen::VectorXd::Zero(in_frames);
-    for (int64_t i = 0; i < in_frames; ++i) {
-      const size_t j = static_cast<size_t>(i);
-      if (!covered[j]) {
-        // Outside the fit: a valid sample stays as it was (a lone sample between long
-        // gaps, a BVH spike at an end); a gap stays a gap.
-        const bool keep = track.IsValid(i) && !outlier[j];
-        cleaned.positions_mm.row(i) =
-            keep ? Eigen::RowVector3d(track.positions_mm.row(i))
-                 : Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-        cleaned.residuals[i] = keep ? (has_residuals ? track.residuals[i] : 0.0) : -1.0;
-      } else if (track.IsValid(i) && !outlier[j] && has_residuals && track.residuals[i] >= 0.0) {
-        cleaned.residuals[i] = track.residuals[i];  // a measured sample keeps its residual
-      }
+  m_.rms_change_mm = n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0;
+  return at_input;
+}
+
+void TrackCleaner::WriteOutput(const TrackFit& fit, Eigen::MatrixX3d at_input) {
+  if (c_.new_rate) {
+    cleaned_.positions_mm = ResampleFit(fit, c_.out_times);
+    cleaned_.residuals = Eigen::VectorXd::Zero(out_frames_);
+    for (int64_t i = 0; i < out_frames_; ++i) {
+      if (!cleaned_.positions_mm.row(i).allFinite()) cleaned_.residuals[i] = -1.0;
     }
-  } else {
-    cleaned.positions_mm = ResampleFit(*fit, out_times);
-    cleaned.residuals = Eigen::VectorXd::Zero(out_frames);
-    for (int64_t i = 0; i < out_frames; ++i) {
-      if (!cleaned.positions_mm.row(i).allFinite()) cleaned.residuals[i] = -1.0;
+    return;
+  }
+  const bool has_residuals = track_.residuals.size() == in_frames_;
+  cleaned_.positions_mm = std::move(at_input);
+  cleaned_.residuals = Eigen::VectorXd::Zero(in_frames_);
+  for (int64_t i = 0; i < in_frames_; ++i) {
+    const size_t j = static_cast<size_t>(i);
+    if (!covered_[j]) {
+      // Outside the fit: a valid sample stays as it was (a lone sample between long
+      // gaps, a BVH spike at an end); a gap stays a gap.
+      const bool keep = track_.IsValid(i) && !outlier_[j];
+      cleaned_.positions_mm.row(i) =
+          keep ? Eigen::RowVector3d(track_.positions_mm.row(i))
+               : Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+      cleaned_.residuals[i] = keep ? (has_residuals ? track_.residuals[i] : 0.0) : -1.0;
+    } else if (track_.IsValid(i) && !outlier_[j] && has_residuals && track_.residuals[i] >= 0.0) {
+      cleaned_.residuals[i] = track_.residuals[i];  // a measured sample keeps its residual
     }
   }
-  // Warnings a person should look at.
-  for (const FrameRange& g : m.gaps_left) {
+}
+
+// Warnings a person should look at.
+void TrackCleaner::WarnOfGapsFillsAndSpikes(const TrackFit& fit) {
+  const double max_gap_rows = c_.options.fit.max_gap_s * rate_;
+  for (const FrameRange& g : m_.gaps_left) {
     if (static_cast<double>(g.size()) > max_gap_rows) {
-      outcome.warnings.push_back({track.name, CleanWarningKind::kLongGapLeft,
-                                  "gap of " + Seconds(static_cast<double>(g.size()) / rate) + " (" +
-                                      rows_text(g) + ") left unfilled",
-                                  g});
+      Warn(CleanWarningKind::kLongGapLeft,
+           "gap of " + Seconds(static_cast<double>(g.size()) / rate_) + " (" + RowsText(g) +
+               ") left unfilled",
+           g);
     }
   }
-  for (const GapFill& f : m.refused_fills) {
-    outcome.warnings.push_back({track.name, CleanWarningKind::kFillRefused,
-                                rows_text(f.rows) + " left as a gap: " + f.reason, f.rows});
+  for (const GapFill& f : m_.refused_fills) {
+    Warn(CleanWarningKind::kFillRefused, RowsText(f.rows) + " left as a gap: " + f.reason, f.rows);
   }
   // A fill of a frame or two cannot cut a corner by much, and where the object hardly
   // moves its direction is noise: only space-time fills of kTurnMinRows or more across
   // which the object covers more than three noise sigmas along its path are checked (a
   // rigid fill follows its partners round the corner).
-  const double min_distance = 3.0 * fit->noise.sigma_mm;
-  for (const FillRecord& g : m.fills) {
+  const double min_distance = 3.0 * fit.noise.sigma_mm;
+  for (const FillRecord& g : m_.fills) {
     if (g.rows.size() < kTurnMinRows || g.method != FillMethod::kSpaceTime) continue;
-    const double turn = TurnAcross(*fit, g.rows, rate, take.StartTime(), min_distance);
-    if (turn > options.sharp_turn_deg) {
+    const double turn = TurnAcross(fit, g.rows, rate_, c_.take.StartTime(), min_distance);
+    if (turn > c_.options.sharp_turn_deg) {
       char angle[32];
       std::snprintf(angle, sizeof(angle), "%.0f", turn);
-      outcome.warnings.push_back({track.name, CleanWarningKind::kFillAtSharpTurn,
-                                  "filled " + rows_text(g.rows) + " where the motion turns by " +
-                                      angle + " degrees; check the fill",
-                                  g.rows});
+      Warn(CleanWarningKind::kFillAtSharpTurn,
+           "filled " + RowsText(g.rows) + " where the motion turns by " + angle +
+               " degrees; check the fill",
+           g.rows);
     }
   }
-  if (m.outliers.size() > 0 &&
-      static_cast<double>(m.outliers.size()) > 0.05 * static_cast<double>(m.valid_frames)) {
-    outcome.warnings.push_back({track.name,
-                                CleanWarningKind::kOutliers,
-                                std::to_string(m.outliers.size()) + " of " +
-                                    std::to_string(m.valid_frames) +
-                                    " samples removed as spikes; check the marker",
-                                {}});
+  if (m_.outliers.size() > 0 &&
+      static_cast<double>(m_.outliers.size()) > 0.05 * static_cast<double>(m_.valid_frames)) {
+    Warn(CleanWarningKind::kOutliers,
+         std::to_string(m_.outliers.size()) + " of " + std::to_string(m_.valid_frames) +
+             " samples removed as spikes; check the marker",
+         {});
   }
-  outcome.fit = std::move(fit).value();
-  return outcome;
 }
 
 }  // namespace
 
 Status CleanOptions::Validate() const {
-  if (!(rate_hz >= 0.0) || !std::isfinite(rate_hz)) {
+  if (rate_hz && (!(*rate_hz > 0.0) || !std::isfinite(*rate_hz))) {
     return Status(ErrorCode::kInvalidArgument,
-                  "the output rate must be a positive number of Hz (or 0 to keep the input's)");
+                  "the output rate must be a positive number of Hz (or empty to keep the input's)");
   }
+  if (!(mostly_missing_fraction >= 0.0) || !std::isfinite(mostly_missing_fraction))
+    return Status(ErrorCode::kInvalidArgument, "mostly_missing_fraction must be finite, >= 0");
+  if (!(sharp_turn_deg >= 0.0) || !std::isfinite(sharp_turn_deg))
+    return Status(ErrorCode::kInvalidArgument, "sharp_turn_deg must be a finite angle, >= 0");
+  if (Status s = fill.Validate(); !s.ok()) return s;
   return fit.Validate();
 }
 
@@ -499,8 +560,8 @@ struct OutputGrid {
 
 Result<OutputGrid> PlanOutputGrid(const Take& take, const CleanOptions& options) {
   OutputGrid g;
-  g.new_rate = options.rate_hz > 0.0 &&
-               std::abs(options.rate_hz - take.frame_rate_hz) > 1e-9 * take.frame_rate_hz;
+  g.new_rate = options.rate_hz &&
+               std::abs(*options.rate_hz - take.frame_rate_hz) > 1e-9 * take.frame_rate_hz;
   if (g.new_rate && take.bvh) {
     return Status(
         ErrorCode::kInvalidArgument,
@@ -509,7 +570,7 @@ Result<OutputGrid> PlanOutputGrid(const Take& take, const CleanOptions& options)
   const int64_t in_frames = take.FrameCount();
   const double rate = take.frame_rate_hz;
   g.in_times = FrameTimes{take.StartTime(), rate, in_frames};
-  const double out_rate = g.new_rate ? options.rate_hz : rate;
+  const double out_rate = g.new_rate ? *options.rate_hz : rate;
   int64_t out_first = take.first_frame, out_frames = in_frames;
   if (g.new_rate) {
     if (!(out_rate >= kMinOutputRateHz && out_rate <= kMaxFrameRateHz)) {
@@ -655,7 +716,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
                              spikes, clear,   segment_moves};
   std::vector<TrackOutcome> outcomes(track_count);
   ForEachTrack(track_count, [&](size_t k) {
-    outcomes[k] = CleanTrack(context, k, &all_fills[k], &out.tracks[k]);
+    outcomes[k] = TrackCleaner(context, k, &out.tracks[k]).Run(&all_fills[k]);
   });
   for (TrackOutcome& o : outcomes) {
     report.markers.push_back(std::move(o.report));

@@ -578,6 +578,25 @@ class GapFiller {
 
 }  // namespace
 
+Status FillOptions::Validate() const {
+  auto invalid = [](const char* what) { return Status(ErrorCode::kInvalidArgument, what); };
+  if (!(max_gap_s >= 0) || !std::isfinite(max_gap_s))
+    return invalid("max_gap_s must be a finite number of seconds, >= 0");
+  if (min_partners < 3 || max_partners < min_partners || max_partners > 32)
+    return invalid("partners: need 3 <= min_partners <= max_partners <= 32");
+  if (context_min_frames < 1 || context_max_frames < context_min_frames ||
+      context_max_frames > 100000)
+    return invalid("context frames: need 1 <= context_min_frames <= context_max_frames <= 100000");
+  if (!(max_local_rms_mm > 0) || !std::isfinite(max_local_rms_mm))
+    return invalid("max_local_rms_mm must be a finite positive number of mm");
+  if (!(min_spread_mm >= 0) || !std::isfinite(min_spread_mm))
+    return invalid("min_spread_mm must be a finite number of mm, >= 0");
+  if (end_frames < 1 || end_frames > 1000) return invalid("end_frames must be from 1 to 1000");
+  if (!(handle_chord_factor > 0) || !std::isfinite(handle_chord_factor))
+    return invalid("handle_chord_factor must be a finite positive number");
+  return Status::Ok();
+}
+
 std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm,
                               double tolerance_mm, const FillOptions& options) {
   if (k >= take.tracks.size()) return {};

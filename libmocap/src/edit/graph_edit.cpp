@@ -79,6 +79,12 @@ Status CheckTime(const TimeRange& r, double t, const char* tool) {
   return Status::Ok();
 }
 
+Status CheckOptions(const EditOptions& o, const char* tool) {
+  if (Status s = o.Validate(); !s.ok())
+    return Status(s.code(), std::string(tool) + ": " + s.message());
+  return Status::Ok();
+}
+
 // A graph for parameter value p; an error when S would decrease or leave [0, L].
 using GraphFor = std::function<Result<MotionGraph>(double)>;
 
@@ -141,10 +147,26 @@ Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity
 
 }  // namespace
 
+Status EditOptions::Validate() const {
+  for (const auto& [v, name] :
+       {std::pair{shape.k, "shape k"}, {shape.b1, "shape b1"}, {shape.b2, "shape b2"}}) {
+    if (!(v >= 0.0 && v <= 1.0))
+      return Status(ErrorCode::kInvalidArgument,
+                    std::string(name) + " must lie in [0, 1], got " + Num(v));
+  }
+  if (continuity != Continuity::kC1 && continuity != Continuity::kC2)
+    return Status(ErrorCode::kInvalidArgument, "continuity must be C1 or C2");
+  if (!(correction_k > 0.0 && correction_k <= 0.5))
+    return Status(ErrorCode::kInvalidArgument,
+                  "correction_k must lie in (0, 0.5], got " + Num(correction_k));
+  return Status::Ok();
+}
+
 Result<Motion> TemporalTranslate(const Motion& m, double t, double delta, TimeRange r,
                                  const EditOptions& o) {
   if (Status s = CheckRange(m, r, "temporal_translate"); !s.ok()) return s;
   if (Status s = CheckTime(r, t, "temporal_translate"); !s.ok()) return s;
+  if (Status s = CheckOptions(o, "temporal_translate"); !s.ok()) return s;
   Result<PiecewiseBezier1> f =
       PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return Status(f.status().code(), "temporal_translate: " + f.status().message());
@@ -160,6 +182,7 @@ Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r,
                               const EditOptions& o) {
   if (Status s = CheckRange(m, r, "velocity"); !s.ok()) return s;
   if (Status s = CheckTime(r, t, "velocity"); !s.ok()) return s;
+  if (Status s = CheckOptions(o, "velocity"); !s.ok()) return s;
   Result<PiecewiseBezier1> g = VelocityDisplacement((t - r.start_s) / r.Width(), o.continuity);
   if (!g.ok()) return Status(g.status().code(), "velocity: " + g.status().message());
   const PiecewiseBezier1& s = m.graph().curve();
@@ -233,6 +256,7 @@ Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, do
 
 Result<Motion> TimeScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "time_scale"); !s.ok()) return s;
+  if (Status s = CheckOptions(o, "time_scale"); !s.ok()) return s;
   const GraphFor graph_for = [&](double f) {
     return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, 1.0, o);
   };
@@ -241,6 +265,7 @@ Result<Motion> TimeScale(const Motion& m, TimeRange r, double factor, const Edit
 
 Result<Motion> ArcLengthScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "arc_length_scale"); !s.ok()) return s;
+  if (Status s = CheckOptions(o, "arc_length_scale"); !s.ok()) return s;
   const GraphFor graph_for = [&](double f) {
     return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, 1.0, f, o);
   };
@@ -250,6 +275,7 @@ Result<Motion> ArcLengthScale(const Motion& m, TimeRange r, double factor, const
 Result<Motion> TimeArcLengthScale(const Motion& m, TimeRange r, double factor,
                                   const EditOptions& o) {
   if (Status s = CheckRange(m, r, "time_arc_length_scale"); !s.ok()) return s;
+  if (Status s = CheckOptions(o, "time_arc_length_scale"); !s.ok()) return s;
   const GraphFor graph_for = [&](double f) {
     return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, f, o);
   };

@@ -225,6 +225,8 @@ Result<SpatialTranslation> SpatialTranslation::Prepare(const Motion& m, double t
   }
   if (!(t > r.start_s && t < r.end_s))
     return Status(ErrorCode::kInvalidArgument, "spatial_translate: time_s must lie inside range_s");
+  if (Status s = o.Validate(); !s.ok())
+    return Status(s.code(), "spatial_translate: " + s.message());
   Result<PiecewiseBezier1> f =
       PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return Status(f.status().code(), "spatial_translate: " + f.status().message());
@@ -316,8 +318,16 @@ Result<Motion> SpatialTranslate(const Motion& m, double t, const Eigen::Vector3d
   return prepared->Apply(delta);
 }
 
+Status ReachOptions::Validate() const {
+  if (Status s = edit.Validate(); !s.ok()) return s;
+  if (!(on_path_mm >= 0.0) || !std::isfinite(on_path_mm))
+    return Status(ErrorCode::kInvalidArgument, "on_path_mm must be a finite distance, >= 0");
+  return Status::Ok();
+}
+
 Result<Motion> Reach(const Motion& m, double t, const Eigen::Vector3d& target, TimeRange r,
                      Keep keep, const ReachOptions& o) {
+  if (Status s = o.Validate(); !s.ok()) return Status(s.code(), "reach: " + s.message());
   if (IsOnPath(m.path(), target, o.on_path_mm)) {
     const double delta = m.path().arc_length().Length(ClosestPathParameter(m.path(), target)) -
                          m.graph().Distance(t);

@@ -70,6 +70,7 @@ Result<TimeWarp> TimeWarp::FromTimeScale(TimeRange range, double factor,
                                          const EditOptions& options) {
   if (!(range.end_s > range.start_s))
     return Status(ErrorCode::kInvalidArgument, "time_scale: range_s is empty");
+  if (Status s = options.Validate(); !s.ok()) return Status(s.code(), "time_scale: " + s.message());
   // The clock as a motion: one mm a millisecond along a straight line, over the range and
   // as much again on either side, so that both of the scale's end corrections are made.
   const double margin = range.Width();

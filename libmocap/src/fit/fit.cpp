@@ -3,16 +3,18 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <optional>
+#include <string>
 #include <utility>
 
 #include "fit/local_quadratic.h"
+#include "fit/outliers.h"
 #include "fit/projection.h"
 #include "internal/number_text.h"
 #include "mocap/fit/fit_graph.h"
 #include "mocap/fit/isotonic.h"
+#include "mocap/take/limits.h"
 
 namespace mocap {
 namespace {
@@ -23,231 +25,6 @@ constexpr double kLeanMargin = 1e-4;
 constexpr double kMaxLeanFraction = 0.95;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// A spike deviates from its neighbours' local fit more than this many times the median
-// deviation of the samples within kOutlierContextRows rows (or five half windows) of it.
-constexpr double kOutlierContextFactor = 6.0;
-constexpr int64_t kOutlierContextRows = 15;
-// ... and more than this many times the RMS distance of its neighbours from their own fit.
-constexpr double kSpikeMisfitFactor = 6.0;
-
-// The quadratic least-squares fit to (x, y) pairs (at least three) in powers of x - x0:
-// row p holds the coefficients of (x - x0)^p.
-Eigen::Matrix3d QuadraticAbout(const std::vector<double>& x, const std::vector<Eigen::Vector3d>& y,
-                               double x0) {
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero(), rhs = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double d = x[i] - x0;
-    const Eigen::Vector3d b(1, d, d * d);
-    m += b * b.transpose();
-    rhs += b * y[i].transpose();
-  }
-  return m.ldlt().solve(rhs);
-}
-
-// Value at x0 of the quadratic least-squares fit to (x, y) pairs (their mean for fewer
-// than three).
-Eigen::Vector3d QuadraticAt(const std::vector<double>& x, const std::vector<Eigen::Vector3d>& y,
-                            double x0) {
-  if (x.size() < 3) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& v : y) mean += v;
-    return mean / static_cast<double>(y.size());
-  }
-  return QuadraticAbout(x, y, x0).row(0).transpose();
-}
-
-// Rows of a run longer than max_run (rows, sorted) dropped; a run goes on over one row that
-// is not in `rows`. 0 keeps every run.
-void DropLongRuns(int max_run, std::vector<int64_t>* rows) {
-  if (max_run <= 0) return;
-  std::vector<int64_t>& r = *rows;
-  size_t kept = 0;
-  for (size_t first = 0; first < r.size();) {
-    size_t last = first;
-    while (last + 1 < r.size() && r[last + 1] <= r[last] + 2) ++last;
-    if (r[last] - r[first] + 1 <= static_cast<int64_t>(max_run)) {
-      for (size_t c = first; c <= last; ++c) r[kept++] = r[c];
-    }
-    first = last + 1;
-  }
-  r.resize(kept);
-}
-
-// Rows whose sample sits far from the quadratic through its valid neighbours.
-std::vector<int64_t> FindOutliers(const Track& track, double threshold_mm, double sigma_mm,
-                                  double moved_mm, int half_window, int max_run) {
-  const int64_t n = track.FrameCount();
-  std::vector<double> x;
-  std::vector<Eigen::Vector3d> y;
-  // Distance of row i from the quadratic through its valid neighbours within half_window;
-  // nothing when fewer than four remain, or fewer than two on a side.
-  const std::vector<double> weights = internal::QuadraticCenterWeights(half_window, true);
-  auto deviation = [&](int64_t i) -> std::optional<double> {
-    if (i >= half_window && i + half_window < n) {
-      // A full window: the fit is a fixed weighted sum, if every neighbour is valid.
-      Eigen::Vector3d fitted = Eigen::Vector3d::Zero();
-      bool full = true;
-      for (int64_t k = -half_window; k <= half_window && full; ++k) {
-        if (k == 0) continue;
-        const auto row = track.positions_mm.row(i + k);
-        full = row.allFinite();
-        fitted += weights[static_cast<size_t>(k + half_window)] * row.transpose();
-      }
-      if (full) return (fitted - track.positions_mm.row(i).transpose()).norm();
-    }
-    x.clear();
-    y.clear();
-    int before = 0, after = 0;
-    for (int64_t k = std::max<int64_t>(0, i - half_window); k <= std::min(n - 1, i + half_window);
-         ++k) {
-      if (k == i || !track.IsValid(k)) continue;
-      (k < i ? before : after) += 1;
-      x.push_back(static_cast<double>(k));
-      y.push_back(track.positions_mm.row(k).transpose());
-    }
-    // Only between neighbours: next to a gap or a take's end the quadratic would be
-    // extrapolated, and in fast motion that misses a good sample by far more than a spike
-    // (a foot next to a gap was taken for a spike and moved by a metre).
-    if (x.size() < 4 || before < 2 || after < 2) return std::nullopt;
-    return (QuadraticAt(x, y, static_cast<double>(i)) - track.positions_mm.row(i).transpose())
-        .norm();
-  };
-  // The threshold also follows the motion: a sample is a candidate only when it deviates
-  // from its neighbours' fit many times more than the samples around it do from theirs.
-  // Fast stretches (a foot strike, a swing) miss a local quadratic by more than a fixed
-  // threshold at every sample, and a fixed threshold flags them all; a spike stands out
-  // from its own surroundings.
-  std::vector<double> dev(static_cast<size_t>(n), kNaN);
-  for (int64_t i = 0; i < n; ++i) {
-    if (!track.IsValid(i)) continue;
-    const std::optional<double> d = deviation(i);
-    if (d) dev[static_cast<size_t>(i)] = *d;
-  }
-  // The surroundings' median deviation is at least what noise of sigma alone gives: the
-  // deviation x_i - sum w_k x_(i+k) has sigma sqrt(1 + sum w_k^2) per axis, and the norm of
-  // a 3D Gaussian has its median at 1.538 sigma. On a fit's output (smooth, but carrying
-  // the capture's sigma, Track::capture_sigma_mm) the context is then the capture's, and a
-  // second cleanup judges a sample as the first did.
-  double sum_w2 = 0.0, sum_abs_w = 0.0;
-  for (double w : weights) {
-    sum_w2 += w * w;
-    sum_abs_w += std::abs(w);
-  }
-  const double noise_median = 1.538 * std::sqrt(1.0 + sum_w2) * sigma_mm;
-  // Samples a cleanup has already moved, each by at most moved_mm, can stand off their
-  // neighbours' fit by (1 + sum |w_k|) moved_mm more than they did: a spike must stand out
-  // by that much more (0 on a capture).
-  const double margin = (1.0 + sum_abs_w) * moved_mm;
-  // The statistics of the surroundings: on a capture the noise is in them, and sigma only
-  // floors them; on a cleanup's output the fit took the noise out, and it is put back (in
-  // quadrature) so that they are what they were on the capture.
-  auto context = [&](double observed, double noise) {
-    return moved_mm > 0 ? std::hypot(observed, noise) : std::max(observed, noise);
-  };
-  const int64_t around = std::max<int64_t>(kOutlierContextRows, 5 * half_window);
-  std::vector<double> window;
-  std::vector<int64_t> candidates;
-  for (int64_t i = 0; i < n; ++i) {
-    const double d = dev[static_cast<size_t>(i)] - margin;
-    if (!(d > threshold_mm)) continue;
-    window.clear();
-    for (int64_t k = std::max<int64_t>(0, i - around); k <= std::min(n - 1, i + around); ++k) {
-      const double v = dev[static_cast<size_t>(k)];
-      if (k != i && std::isfinite(v)) window.push_back(v);
-    }
-    if (!window.empty()) {
-      auto mid = window.begin() + static_cast<long>(window.size() / 2);
-      std::nth_element(window.begin(), mid, window.end());
-      if (!(d > kOutlierContextFactor * context(*mid, noise_median))) continue;
-    }
-    candidates.push_back(i);
-  }
-  // A spike also pulls its neighbours' fits, and stands out from how well the quadratic
-  // explains its neighbours. Each candidate is judged again against the quadratic through
-  // its nearest half_window valid neighbours on each side (within three half windows) that
-  // are not left out: it must still miss it by the threshold, and by kSpikeMisfitFactor
-  // times the neighbours' own RMS distance from it. At the onset of a fast move at a low
-  // rate the quadratic explains the neighbours badly too: the quadratic is the wrong model
-  // there, not the sample a spike. A candidate with too few neighbours cannot be judged and
-  // is kept.
-  const int64_t reach = 3 * static_cast<int64_t>(half_window);
-  std::vector<char> is_spike(static_cast<size_t>(n), 0);
-  auto judge = [&](int64_t i, const std::function<bool(int64_t)>& left_out) {
-    x.clear();
-    y.clear();
-    for (int side : {-1, 1}) {
-      int found = 0;
-      for (int64_t k = i + side; k >= 0 && k < n && std::abs(k - i) <= reach && found < half_window;
-           k += side) {
-        if (!track.IsValid(k) || left_out(k)) continue;
-        x.push_back(static_cast<double>(k));
-        y.push_back(track.positions_mm.row(k).transpose());
-        ++found;
-      }
-      if (found < 2) return false;
-    }
-    const Eigen::Matrix3d q = QuadraticAbout(x, y, static_cast<double>(i));
-    const double d = (q.row(0).transpose() - track.positions_mm.row(i).transpose()).norm();
-    double sum2 = 0.0;
-    for (size_t j = 0; j < x.size(); ++j) {
-      const double u = x[j] - static_cast<double>(i);
-      sum2 += ((q.row(0) + u * q.row(1) + u * u * q.row(2)).transpose() - y[j]).squaredNorm();
-    }
-    // Noise of sigma alone leaves the m neighbours of a quadratic (3 parameters per axis)
-    // at sqrt(3 (m - 3) / m) sigma RMS.
-    const double m = static_cast<double>(x.size());
-    const double misfit = context(std::sqrt(sum2 / m), sigma_mm * std::sqrt(3.0 * (m - 3.0) / m));
-    // On a cleanup's output each neighbour may have moved by moved_mm toward its fit, so
-    // the capture's neighbours missed theirs by up to that much more: the same margin.
-    return d - margin > threshold_mm && d - margin > kSpikeMisfitFactor * (misfit + moved_mm);
-  };
-  auto stands_out = [&](int64_t p, int64_t q) {  // p before q: larger deviation, then earlier
-    const double dp = dev[static_cast<size_t>(p)], dq = dev[static_cast<size_t>(q)];
-    return dp > dq || (dp == dq && p < q);
-  };
-  std::vector<char> is_candidate(static_cast<size_t>(n), 0);
-  for (int64_t i : candidates) is_candidate[static_cast<size_t>(i)] = 1;
-  std::vector<int64_t> order = candidates;
-  std::sort(order.begin(), order.end(), stands_out);
-  // First the candidates from the largest down, each without the spikes found so far and
-  // the candidates that stand out more than it: a sample next to a spike, a candidate only
-  // because the spike pulled its fit, is then judged with its other neighbours and falls
-  // below the threshold.
-  for (int64_t i : order) {
-    if (judge(i, [&](int64_t k) {
-          return is_spike[static_cast<size_t>(k)] ||
-                 (is_candidate[static_cast<size_t>(k)] && stands_out(k, i));
-        })) {
-      is_spike[static_cast<size_t>(i)] = 1;
-    }
-  }
-  // Then the rest once more without any candidate (the rows of a glitch two or three rows
-  // long were each judged with another of them in the fit), and every spike once more
-  // without the others only, the least deviating first: a row confirmed only because its
-  // near neighbours were left out is judged with them back.
-  for (int64_t i : order) {
-    if (!is_spike[static_cast<size_t>(i)] &&
-        judge(i, [&](int64_t k) { return is_candidate[static_cast<size_t>(k)] != 0; })) {
-      is_spike[static_cast<size_t>(i)] = 1;
-    }
-  }
-  for (auto it = order.rbegin(); it != order.rend(); ++it) {
-    const int64_t i = *it;
-    if (is_spike[static_cast<size_t>(i)] &&
-        !judge(i, [&](int64_t k) { return is_spike[static_cast<size_t>(k)] != 0; })) {
-      is_spike[static_cast<size_t>(i)] = 0;
-    }
-  }
-  std::vector<int64_t> confirmed;
-  for (int64_t i : candidates) {
-    if (is_spike[static_cast<size_t>(i)]) confirmed.push_back(i);
-  }
-  // Runs longer than max_run rows are motion, not spikes (see FitOptions::max_spike_rows):
-  // a seven-row move with one row that happened to fit is one run, not two of three.
-  DropLongRuns(max_run, &confirmed);
-  return confirmed;
-}
 
 // Per row: the weight from the file's residual (see FitOptions::residual_weights); empty
 // when the track has no usable residuals.
@@ -320,9 +97,9 @@ std::vector<double> ForwardDifferencedDistance(const Eigen::MatrixX3d& p) {
 
 SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
   SpikeSearch r;
-  if (options.noise_sigma_mm > 0) {
-    r.noise.sigma_mm = options.noise_sigma_mm;
-    r.noise.axis_sigma_mm.setConstant(options.noise_sigma_mm);
+  if (options.noise_sigma_mm) {
+    r.noise.sigma_mm = *options.noise_sigma_mm;
+    r.noise.axis_sigma_mm.setConstant(*options.noise_sigma_mm);
   } else {
     r.noise = EstimateNoise(track.positions_mm);
   }
@@ -335,8 +112,7 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
     r.noise.axis_sigma_mm = r.noise.axis_sigma_mm.cwiseMax(floor);
   }
   const long valid = static_cast<long>(track.ValidCount());
-  r.tolerance_mm =
-      options.tolerance_mm > 0 ? options.tolerance_mm : AutomaticTolerance(r.noise.sigma_mm, valid);
+  r.tolerance_mm = options.tolerance_mm.value_or(AutomaticTolerance(r.noise.sigma_mm, valid));
   r.threshold_mm = std::max(
       {options.outlier_sigmas * r.noise.sigma_mm, 3.0 * r.tolerance_mm, options.outlier_min_mm});
   if (options.remove_outliers) {
@@ -345,20 +121,49 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
     // --tolerance-mm says nothing of the first's).
     const double moved =
         track.capture_sigma_mm > 0 ? AutomaticTolerance(track.capture_sigma_mm, valid) : 0.0;
-    r.outliers = FindOutliers(track, r.threshold_mm, r.noise.sigma_mm, moved,
-                              std::max(3, options.path.anchor_half_window), options.max_spike_rows);
+    r.outliers = internal::FindOutliers(track, r.threshold_mm, r.noise.sigma_mm, moved,
+                                        std::max(3, options.path.anchor_half_window),
+                                        options.max_spike_rows);
   }
   return r;
 }
 
 Status FitOptions::Validate() const {
+  auto invalid = [](const std::string& what) { return Status(ErrorCode::kInvalidArgument, what); };
+  auto finite_at_least = [](double v, double low) { return v >= low && std::isfinite(v); };
+  auto given_positive = [](const std::optional<double>& v) {
+    return !v || (*v > 0 && std::isfinite(*v));
+  };
+  if (!given_positive(tolerance_mm))
+    return invalid("tolerance_mm, when given, must be a finite positive number of mm");
+  if (!finite_at_least(max_gap_s, 0.0))
+    return invalid("max_gap_s must be a finite number of seconds, >= 0");
+  if (!finite_at_least(outlier_sigmas, 0.0)) return invalid("outlier_sigmas must be finite, >= 0");
+  if (!finite_at_least(outlier_min_mm, 0.0)) return invalid("outlier_min_mm must be finite, >= 0");
+  if (max_spike_rows < 0 || max_spike_rows > 1000)
+    return invalid("max_spike_rows must be from 0 (any run) to 1000");
+  if (!(noise_floor_mm >= 0.0 && noise_floor_mm <= kMaxCaptureSigmaMm))
+    return invalid("noise_floor_mm must be from 0 to " + internal::NumberText(kMaxCaptureSigmaMm) +
+                   " mm");
+  if (!given_positive(noise_sigma_mm))
+    return invalid("noise_sigma_mm, when given, must be a finite positive number of mm");
+  if (!finite_at_least(graph_smoothing_s, 0.0))
+    return invalid("graph_smoothing_s must be a finite number of seconds, >= 0");
+  if (!given_positive(graph_tolerance_mm))
+    return invalid("graph_tolerance_mm, when given, must be a finite positive number of mm");
+  if (!(graph_tolerance_sigmas > 0) || !std::isfinite(graph_tolerance_sigmas))
+    return invalid("graph_tolerance_sigmas must be a finite positive number");
   if (!(lean_fraction >= 0.0 && lean_fraction <= kMaxLeanFraction)) {
-    return Status(ErrorCode::kInvalidArgument,
-                  "lean_fraction must be in [0, " + internal::NumberText(kMaxLeanFraction) + "]");
+    return invalid("lean_fraction must be in [0, " + internal::NumberText(kMaxLeanFraction) + "]");
   }
-  if (!(lean_window_s > 0.0 && lean_window_s <= 10.0)) {
-    return Status(ErrorCode::kInvalidArgument, "lean_window_s must be in (0, 10] s");
-  }
+  if (!(lean_window_s > 0.0 && lean_window_s <= 10.0))
+    return invalid("lean_window_s must be in (0, 10] s");
+  if (!finite_at_least(graph_speed_ratio, 0.0))
+    return invalid("graph_speed_ratio must be finite, >= 0 (0 turns the check off)");
+  if (!finite_at_least(low_tolerance_sigmas, 0.0))
+    return invalid("low_tolerance_sigmas must be finite, >= 0");
+  if (Status s = path.Validate(); !s.ok()) return invalid("path: " + s.message());
+  if (Status s = refine.Validate(); !s.ok()) return invalid("refine: " + s.message());
   return Status::Ok();
 }
 
@@ -394,7 +199,7 @@ struct PieceRules {
   double tolerance_mm = 0.0;
   SegmentPathOptions path;
   RefinePathOptions refine;
-  SpaceTimeRules space_time;
+  SpaceTimeOptions space_time;
   std::vector<double> weights;  // per row of the track; empty: all 1
 };
 
@@ -407,7 +212,8 @@ PieceRules MakePieceRules(const Track& track, double rate_hz, const FitOptions& 
   // (see SegmentPathOptions::noise_sigma_mm) when the tolerance is automatic. The global
   // refinement removes the bias that test guards against, with fewer segments and closer
   // to the truth (measured in tests/fit_test.cpp), so with it the test stays off.
-  if (r.path.noise_sigma_mm == 0.0 && options.tolerance_mm <= 0 && !options.refine_path) {
+  if (!r.path.noise_sigma_mm && options.segment_noise_test && !options.tolerance_mm &&
+      !options.refine_path && fit.noise.sigma_mm > 0) {
     r.path.noise_sigma_mm = fit.noise.sigma_mm;
   }
   // The refinement keeps the segmentation's rule between samples.
@@ -456,10 +262,13 @@ Result<PathFit> FitPiecePath(const PieceRules& rules, const PieceSamples& piece,
   if (!seg.ok()) return seg.status();
   PathFit out{std::move(seg).value(), {}};
   if (rules.options.refine_path) {
-    Result<RefineReport> refined =
-        RefinePath(targets, piece.weights, rules.sigma_mm, tolerance_mm, rules.refine, &out.seg);
+    RefinePathOptions refine = rules.refine;
+    refine.tolerance_mm = tolerance_mm;
+    if (rules.sigma_mm > 0) refine.noise_sigma_mm = rules.sigma_mm;
+    Result<RefinedPath> refined = RefinePath(targets, std::move(out.seg), piece.weights, refine);
     if (!refined.ok()) return refined.status();
-    out.refine = *refined;
+    out.seg = std::move(refined->segmentation);
+    out.refine = std::move(refined->report);
   }
   if (&targets != &piece.positions && piece.positions.rows() > 1) {
     // What the report says of Q is said of the samples, not of the leaned targets.
@@ -480,7 +289,7 @@ Result<PathFit> ChoosePiecePath(const PieceRules& rules, const PieceSamples& pie
   const FitOptions& options = rules.options;
   Result<PathFit> chosen = FitPiecePath(rules, piece, piece.positions, rules.tolerance_mm);
   if (!chosen.ok()) return chosen.status();
-  if (options.lean_fraction > 0 && options.tolerance_mm > 0 && piece.positions.rows() > 4) {
+  if (options.lean_fraction > 0 && options.tolerance_mm && piece.positions.rows() > 4) {
     const Eigen::MatrixX3d leaned =
         LeanTowardsSmooth(piece.positions, piece.times, rules.rate_hz, options.lean_window_s,
                           options.lean_fraction * rules.tolerance_mm);
@@ -545,14 +354,15 @@ Result<MotionGraph> FitPieceGraph(const PieceRules& rules, const PieceSamples& p
   for (size_t k = 0; k + 1 < m; ++k) {
     if (seg.segment_of[k + 1] != seg.segment_of[k]) joints.push_back(static_cast<int>(k));
   }
-  const double tolerance = options.graph_tolerance_mm > 0
-                               ? options.graph_tolerance_mm
-                               : options.graph_tolerance_sigmas * fit->noise.sigma_mm;
-  GraphFitReport report;
-  SpaceTimeReport space_time;
-  Result<MotionGraph> fitted =
-      FitGraphInSpaceTime(path, piece.positions, piece.times, s, closest, std::max(tolerance, 1e-6),
-                          joints, rules.space_time, &report, &space_time);
+  const double tolerance =
+      options.graph_tolerance_mm.value_or(options.graph_tolerance_sigmas * fit->noise.sigma_mm);
+  SpaceTimeOptions space_time_options = rules.space_time;
+  space_time_options.graph.tolerance_mm = std::max(tolerance, 1e-6);
+  Result<SpaceTimeFit> fitted = FitGraphInSpaceTime(path, piece.positions, piece.times, s, closest,
+                                                    joints, space_time_options);
+  if (!fitted.ok()) return fitted.status();
+  const GraphFitReport& report = fitted->report;
+  const SpaceTimeReport& space_time = fitted->space_time;
   fit->graph_keys += report.keys;
   fit->graph_max_error_mm = std::max(fit->graph_max_error_mm, report.max_error_mm);
   fit->pinned_samples += space_time.pinned_samples;
@@ -560,7 +370,7 @@ Result<MotionGraph> FitPieceGraph(const PieceRules& rules, const PieceSamples& p
   fit->max_space_time_error_mm = std::max(fit->max_space_time_error_mm, space_time.max_error_mm);
   fit->space_time_misses += space_time.misses;
   fit->max_graph_speed_ratio = std::max(fit->max_graph_speed_ratio, space_time.max_speed_ratio);
-  return fitted;
+  return std::move(fitted->graph);
 }
 
 }  // namespace

@@ -44,17 +44,36 @@ Result<Motion> InterpolateMotion(const Eigen::MatrixX3d& p, double start_time_s,
   return Motion::Create(std::move(path), std::move(graph).value());
 }
 
-Result<InterpolateTakeResult> InterpolateTake(const Take& take,
-                                              const InterpolateTakeOptions& options) {
-  const Status valid = take.Validate();
-  if (!valid.ok()) return valid;
-  const double rate = options.rate_hz > 0.0 ? options.rate_hz : take.frame_rate_hz;
+namespace {
+
+Status CheckOutputRate(double rate) {
   if (!(rate >= kMinOutputRateHz && rate <= kMaxFrameRateHz)) {
     return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(rate) +
                                                    " Hz is outside [" +
                                                    internal::NumberText(kMinOutputRateHz) + ", " +
                                                    internal::NumberText(kMaxFrameRateHz) + "] Hz");
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status InterpolateTakeOptions::Validate() const {
+  if (rate_hz) {
+    if (Status s = CheckOutputRate(*rate_hz); !s.ok()) return s;
+  }
+  if (Status s = arc_length.Validate(); !s.ok()) return s;
+  return resample.Validate();
+}
+
+Result<InterpolateTakeResult> InterpolateTake(const Take& take,
+                                              const InterpolateTakeOptions& options) {
+  const Status valid = take.Validate();
+  if (!valid.ok()) return valid;
+  if (Status s = options.Validate(); !s.ok()) return s;
+  // The take's own rate (kept when none is given) must be one the output can have too.
+  const double rate = options.rate_hz.value_or(take.frame_rate_hz);
+  if (Status s = CheckOutputRate(rate); !s.ok()) return s;
   if (take.FrameCount() > 0) {
     const double frames = (take.EndTime() - take.StartTime()) * rate + 1;
     if (Status s = CheckTakeSize(frames, static_cast<double>(take.tracks.size()),

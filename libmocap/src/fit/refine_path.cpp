@@ -167,194 +167,302 @@ PathParameters FromSegments(const std::vector<Bezier3>& segments) {
 
 double Huber(double d, double delta) { return d <= delta ? d * d : 2 * delta * d - delta * delta; }
 
-}  // namespace
+// Control-polygon length of a segment.
+double PolygonLength(const Bezier3& b) {
+  return (b.b[1] - b.b[0]).norm() + (b.b[2] - b.b[1]).norm() + (b.b[3] - b.b[2]).norm();
+}
 
-Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples, const std::vector<double>& weights,
-                                double sigma_mm, double tolerance_mm,
-                                const RefinePathOptions& options, PathSegmentation* seg) {
-  const size_t n = static_cast<size_t>(samples.rows());
-  if (seg == nullptr || seg->segment_of.size() != n || seg->t.size() != n)
-    return Status(ErrorCode::kInvalidArgument, "the segmentation does not belong to these samples");
-  if (!weights.empty() && weights.size() != n)
-    return Status(ErrorCode::kInvalidArgument, "one weight per sample is needed");
-  const std::vector<Bezier3> original = seg->path.segments();
-  const size_t count = original.size();
+// One refinement: the problem over the segmentation's parameters, its rounds of solves,
+// the reverts that keep the guarantees, and the refined segmentation.
+class Refinement {
+ public:
+  Refinement(const Eigen::MatrixX3d& samples, const std::vector<double>& weights,
+             const RefinePathOptions& options, const PathSegmentation& seg)
+      : samples_(samples),
+        weights_(weights),
+        options_(options),
+        seg_(seg),
+        n_(static_cast<size_t>(samples.rows())),
+        original_(seg.path.segments()),
+        count_(original_.size()),
+        params_(FromSegments(original_)),
+        start_(params_),
+        delta_(options.noise_sigma_mm ? options.huber_sigmas * *options.noise_sigma_mm : 0.0),
+        folded_(count_),
+        problem_(ProblemOptions()),
+        distance_(seg.distance_mm),
+        t_(seg.t) {
+    // Samples of segment k: first_sample[k] up to first_sample[k + 1] (they are in order).
+    first_sample_.assign(count_ + 1, n_);
+    for (size_t i = n_; i-- > 0;) first_sample_[static_cast<size_t>(seg_.segment_of[i])] = i;
+    for (size_t k = count_; k-- > 0;)
+      first_sample_[k] = std::min(first_sample_[k], first_sample_[k + 1]);
+  }
+
+  void BuildProblem();
+  void Solve();
+  void KeepGuarantees();
+  PathSegmentation Refined() const;
+  double RobustCost() const;
+
   RefineReport report;
-  if (count == 0 || options.rounds <= 0) return report;
 
-  PathParameters params = FromSegments(original);
-  const PathParameters start = params;
-  const double delta = sigma_mm > 0 ? options.huber_sigmas * sigma_mm : 0.0;
-  auto weight_of = [&](size_t i) { return weights.empty() ? 1.0 : weights[i]; };
-  auto robust_cost = [&](const std::vector<double>& distance) {
-    double sum = 0;
-    for (size_t i = 0; i < n; ++i)
-      sum += weight_of(i) * (delta > 0 ? Huber(distance[i], delta) : distance[i] * distance[i]);
-    return sum;
-  };
+ private:
+  static ceres::Problem::Options ProblemOptions() {
+    ceres::Problem::Options o;
+    o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    return o;
+  }
+  double WeightOf(size_t i) const { return weights_.empty() ? 1.0 : weights_[i]; }
+  void Fold();
+  std::vector<char> Violations(const std::vector<char>& reverted,
+                               const std::vector<double>& segmented_ratio);
+  void Revert(size_t k);
 
-  // The problem: one block per segment, its samples folded in (refolded every round).
-  std::vector<FoldedSamples> folded(count);
-  ceres::Problem::Options problem_options;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  ceres::SphereManifold<3> sphere;
-  for (size_t k = 0; k < count; ++k) {
-    double* dir_out = params.directions[static_cast<size_t>(params.out_dir[k])].data();
-    double* dir_in = params.directions[static_cast<size_t>(params.in_dir[k])].data();
-    problem.AddResidualBlock(new SegmentCost(&folded[k]), nullptr, params.joints[k].data(), dir_out,
-                             &params.a[k], &params.c[k], dir_in, params.joints[k + 1].data());
-    if (options.length_prior > 0) {
-      problem.AddResidualBlock(new LengthPrior(start.a[k], options.length_prior), nullptr,
-                               &params.a[k]);
-      problem.AddResidualBlock(new LengthPrior(start.c[k], options.length_prior), nullptr,
-                               &params.c[k]);
+  const Eigen::MatrixX3d& samples_;
+  const std::vector<double>& weights_;
+  const RefinePathOptions& options_;
+  const PathSegmentation& seg_;
+  const size_t n_;
+  const std::vector<Bezier3> original_;
+  const size_t count_;
+  PathParameters params_;
+  const PathParameters start_;
+  const double delta_;  // Huber's threshold (mm); 0: plain least squares
+  std::vector<FoldedSamples> folded_;
+  ceres::SphereManifold<3> sphere_;  // outlives the problem, which does not own it
+  ceres::Problem problem_;
+  std::vector<double> distance_;
+  std::vector<double> t_;
+  std::vector<size_t> first_sample_;
+};
+
+double Refinement::RobustCost() const {
+  double sum = 0;
+  for (size_t i = 0; i < n_; ++i) {
+    const double d = distance_[i];
+    sum += WeightOf(i) * (delta_ > 0 ? Huber(d, delta_) : d * d);
+  }
+  return sum;
+}
+
+// The problem: one block per segment, its samples folded in (refolded every round).
+void Refinement::BuildProblem() {
+  for (size_t k = 0; k < count_; ++k) {
+    double* dir_out = params_.directions[static_cast<size_t>(params_.out_dir[k])].data();
+    double* dir_in = params_.directions[static_cast<size_t>(params_.in_dir[k])].data();
+    problem_.AddResidualBlock(new SegmentCost(&folded_[k]), nullptr, params_.joints[k].data(),
+                              dir_out, &params_.a[k], &params_.c[k], dir_in,
+                              params_.joints[k + 1].data());
+    if (options_.length_prior > 0) {
+      problem_.AddResidualBlock(new LengthPrior(start_.a[k], options_.length_prior), nullptr,
+                                &params_.a[k]);
+      problem_.AddResidualBlock(new LengthPrior(start_.c[k], options_.length_prior), nullptr,
+                                &params_.c[k]);
     }
     // Lengths between zero and the chord (or half as much again as they were): with aligned
     // tangents, longer ones would turn back on themselves.
-    const double chord = (start.joints[k + 1] - start.joints[k]).norm();
-    problem.SetParameterLowerBound(&params.a[k], 0, 0.0);
-    problem.SetParameterLowerBound(&params.c[k], 0, 0.0);
-    problem.SetParameterUpperBound(&params.a[k], 0, std::max(chord, 1.5 * start.a[k]));
-    problem.SetParameterUpperBound(&params.c[k], 0, std::max(chord, 1.5 * start.c[k]));
+    const double chord = (start_.joints[k + 1] - start_.joints[k]).norm();
+    problem_.SetParameterLowerBound(&params_.a[k], 0, 0.0);
+    problem_.SetParameterLowerBound(&params_.c[k], 0, 0.0);
+    problem_.SetParameterUpperBound(&params_.a[k], 0, std::max(chord, 1.5 * start_.a[k]));
+    problem_.SetParameterUpperBound(&params_.c[k], 0, std::max(chord, 1.5 * start_.c[k]));
   }
-  for (Vec& d : params.directions) problem.SetManifold(d.data(), &sphere);
+  for (Vec& d : params_.directions) problem_.SetManifold(d.data(), &sphere_);
   // Corners (two directions) stay where the segmentation put them: free, a corner joint
   // could slide outwards, growing a hairpin that the samples beside it cannot see.
-  for (size_t k = 1; k < count; ++k) {
-    if (params.out_dir[k] != params.in_dir[k - 1])
-      problem.SetParameterBlockConstant(params.joints[k].data());
+  for (size_t k = 1; k < count_; ++k) {
+    if (params_.out_dir[k] != params_.in_dir[k - 1])
+      problem_.SetParameterBlockConstant(params_.joints[k].data());
   }
+}
 
+// Folds each segment's samples with their Huber weights at the current distances.
+void Refinement::Fold() {
+  for (FoldedSamples& f : folded_) f = FoldedSamples{};
+  std::vector<Eigen::Matrix4d> m(count_, Eigen::Matrix4d::Zero());
+  std::vector<Eigen::Matrix<double, 4, 3>> g(count_, Eigen::Matrix<double, 4, 3>::Zero());
+  for (size_t k = 0; k < count_; ++k) folded_[k].origin = params_.joints[k];
+  for (size_t i = 0; i < n_; ++i) {
+    const size_t k = static_cast<size_t>(seg_.segment_of[i]);
+    double w = WeightOf(i);
+    if (delta_ > 0 && distance_[i] > delta_) w *= delta_ / distance_[i];
+    const Eigen::Vector4d beta = CubicBernstein(t_[i]);
+    const Vec p = samples_.row(static_cast<Eigen::Index>(i)).transpose() - folded_[k].origin;
+    m[k].noalias() += w * beta * beta.transpose();
+    g[k].noalias() += w * beta * p.transpose();
+  }
+  for (size_t k = 0; k < count_; ++k) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(m[k]);
+    const Eigen::Vector4d lambda = eigen.eigenvalues();
+    const double floor = 1e-12 * std::max(lambda.maxCoeff(), 1e-300);
+    const Eigen::Matrix<double, 4, 3> vg = eigen.eigenvectors().transpose() * g[k];
+    for (int r = 0; r < 4; ++r) {
+      if (lambda[r] > floor) {
+        const double root = std::sqrt(lambda[r]);
+        folded_[k].s.row(r) = root * eigen.eigenvectors().col(r).transpose();
+        folded_[k].h.row(r) = vg.row(r) / root;
+      }
+    }
+  }
+}
+
+// The rounds: fold, one Ceres solve, new closest points and distances on the refined path.
+void Refinement::Solve() {
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver_options.max_num_iterations = options.max_solver_iterations;
+  solver_options.max_num_iterations = options_.max_solver_iterations;
   solver_options.num_threads = 1;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
-
-  std::vector<double> distance = seg->distance_mm;
-  std::vector<double> t = seg->t;
-  // Samples of segment k: first_sample[k] up to first_sample[k + 1] (they are in order).
-  std::vector<size_t> first_sample(count + 1, n);
-  for (size_t i = n; i-- > 0;) first_sample[static_cast<size_t>(seg->segment_of[i])] = i;
-  for (size_t k = count; k-- > 0;) first_sample[k] = std::min(first_sample[k], first_sample[k + 1]);
-  report.cost_before = robust_cost(distance);
-  for (int round = 0; round < options.rounds; ++round) {
-    // Fold each segment's samples with their Huber weights at the current distances.
-    for (FoldedSamples& f : folded) f = FoldedSamples{};
-    std::vector<Eigen::Matrix4d> m(count, Eigen::Matrix4d::Zero());
-    std::vector<Eigen::Matrix<double, 4, 3>> g(count, Eigen::Matrix<double, 4, 3>::Zero());
-    for (size_t k = 0; k < count; ++k) folded[k].origin = params.joints[k];
-    for (size_t i = 0; i < n; ++i) {
-      const size_t k = static_cast<size_t>(seg->segment_of[i]);
-      double w = weight_of(i);
-      if (delta > 0 && distance[i] > delta) w *= delta / distance[i];
-      const double u = t[i];
-      const Eigen::Vector4d beta = CubicBernstein(u);
-      const Vec p = samples.row(static_cast<Eigen::Index>(i)).transpose() - folded[k].origin;
-      m[k].noalias() += w * beta * beta.transpose();
-      g[k].noalias() += w * beta * p.transpose();
-    }
-    for (size_t k = 0; k < count; ++k) {
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(m[k]);
-      const Eigen::Vector4d lambda = eigen.eigenvalues();
-      const double floor = 1e-12 * std::max(lambda.maxCoeff(), 1e-300);
-      const Eigen::Matrix<double, 4, 3> vg = eigen.eigenvectors().transpose() * g[k];
-      for (int r = 0; r < 4; ++r) {
-        if (lambda[r] > floor) {
-          const double root = std::sqrt(lambda[r]);
-          folded[k].s.row(r) = root * eigen.eigenvectors().col(r).transpose();
-          folded[k].h.row(r) = vg.row(r) / root;
-        }
-      }
-    }
+  for (int round = 0; round < options_.rounds; ++round) {
+    Fold();
     ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &problem, &summary);
+    ceres::Solve(solver_options, &problem_, &summary);
     report.solver_iterations += static_cast<int>(summary.iterations.size());
     report.termination = ceres::TerminationTypeToString(summary.termination_type);
     report.solver_message = summary.message;
-    // New closest points and distances on the refined path.
-    internal::MeasureDistances(params.Segments(), samples, seg->segment_of, &t, &distance);
+    internal::MeasureDistances(params_.Segments(), samples_, seg_.segment_of, &t_, &distance_);
   }
+}
 
-  // Keep the tolerance: put violating segments back, with their joints and directions, and
-  // check the neighbours that share them, until nothing violates. A segment whose control
-  // polygon grew by a quarter (a loop the samples beside it cannot see) violates too.
-  std::vector<char> reverted(count, 0);
-  auto polygon = [](const Bezier3& b) {
-    return (b.b[1] - b.b[0]).norm() + (b.b[2] - b.b[1]).norm() + (b.b[3] - b.b[2]).norm();
-  };
+// The segments (not yet reverted) that break a guarantee: the rule between samples, a
+// control polygon grown by a quarter, a sample beyond the tolerance.
+std::vector<char> Refinement::Violations(const std::vector<char>& reverted,
+                                         const std::vector<double>& segmented_ratio) {
+  std::vector<char> violates(count_, 0);
+  if (options_.max_arc_ratio > 0 && n_ > 1) {
+    const std::vector<Bezier3> now = params_.Segments();
+    std::vector<PowerCubic> power(now.begin(), now.end());
+    const std::vector<double> ratio = internal::BetweenSampleRatios(
+        power, now, samples_, seg_.segment_of, t_, options_.tolerance_mm);
+    for (size_t i = 0; i + 1 < n_; ++i) {
+      if (ratio[i] <= std::max(options_.max_arc_ratio, segmented_ratio[i])) continue;
+      for (size_t k :
+           {static_cast<size_t>(seg_.segment_of[i]), static_cast<size_t>(seg_.segment_of[i + 1])}) {
+        if (!reverted[k] && !violates[k]) {
+          violates[k] = 1;
+          ++report.loop_reverted_segments;
+        }
+      }
+    }
+  }
+  for (size_t k = 0; k < count_; ++k) {
+    if (!reverted[k] && PolygonLength(params_.Segment(k)) >
+                            1.25 * PolygonLength(original_[k]) + options_.tolerance_mm) {
+      violates[k] = 1;
+    }
+  }
+  for (size_t i = 0; i < n_; ++i) {
+    if (distance_[i] > options_.tolerance_mm) {
+      const size_t k = static_cast<size_t>(seg_.segment_of[i]);
+      if (!reverted[k]) violates[k] = 1;
+    }
+  }
+  return violates;
+}
+
+// Puts segment k back to its segmented shape: joints, directions, lengths, parameters.
+void Refinement::Revert(size_t k) {
+  ++report.reverted_segments;
+  params_.joints[k] = start_.joints[k];
+  params_.joints[k + 1] = start_.joints[k + 1];
+  params_.directions[static_cast<size_t>(params_.out_dir[k])] =
+      start_.directions[static_cast<size_t>(start_.out_dir[k])];
+  params_.directions[static_cast<size_t>(params_.in_dir[k])] =
+      start_.directions[static_cast<size_t>(start_.in_dir[k])];
+  params_.a[k] = start_.a[k];
+  params_.c[k] = start_.c[k];
+  for (size_t i = first_sample_[k]; i < first_sample_[k + 1]; ++i) t_[i] = seg_.t[i];
+}
+
+// Keep the tolerance: put violating segments back, with their joints and directions, and
+// check the neighbours that share them, until nothing violates. A segment whose control
+// polygon grew by a quarter (a loop the samples beside it cannot see) violates too.
+void Refinement::KeepGuarantees() {
+  std::vector<char> reverted(count_, 0);
   // The rule between samples: only where the refinement made an interval longer than the
   // segmentation had it (a two-sample segment whose handles could not be shortened enough
   // is left as it was).
   const std::vector<double> segmented_ratio = [&] {
-    std::vector<PowerCubic> power(original.begin(), original.end());
-    return internal::BetweenSampleRatios(power, original, samples, seg->segment_of, seg->t,
-                                         tolerance_mm);
+    std::vector<PowerCubic> power(original_.begin(), original_.end());
+    return internal::BetweenSampleRatios(power, original_, samples_, seg_.segment_of, seg_.t,
+                                         options_.tolerance_mm);
   }();
   for (;;) {
-    std::vector<char> violates(count, 0);
-    bool any = false;
-    if (options.max_arc_ratio > 0 && n > 1) {
-      const std::vector<Bezier3> now = params.Segments();
-      std::vector<PowerCubic> power(now.begin(), now.end());
-      const std::vector<double> ratio =
-          internal::BetweenSampleRatios(power, now, samples, seg->segment_of, t, tolerance_mm);
-      for (size_t i = 0; i + 1 < n; ++i) {
-        if (ratio[i] <= std::max(options.max_arc_ratio, segmented_ratio[i])) continue;
-        for (size_t k : {static_cast<size_t>(seg->segment_of[i]),
-                         static_cast<size_t>(seg->segment_of[i + 1])}) {
-          if (!reverted[k] && !violates[k]) {
-            violates[k] = 1, any = true;
-            ++report.loop_reverted_segments;
-          }
-        }
-      }
-    }
-    for (size_t k = 0; k < count; ++k) {
-      if (!reverted[k] && polygon(params.Segment(k)) > 1.25 * polygon(original[k]) + tolerance_mm) {
-        violates[k] = 1, any = true;
-      }
-    }
-    for (size_t i = 0; i < n; ++i) {
-      if (distance[i] > tolerance_mm) {
-        const size_t k = static_cast<size_t>(seg->segment_of[i]);
-        if (!reverted[k]) violates[k] = 1, any = true;
-      }
-    }
-    if (!any) break;
-    for (size_t k = 0; k < count; ++k) {
+    const std::vector<char> violates = Violations(reverted, segmented_ratio);
+    if (std::none_of(violates.begin(), violates.end(), [](char v) { return v != 0; })) break;
+    for (size_t k = 0; k < count_; ++k) {
       if (!violates[k]) continue;
       reverted[k] = 1;
-      ++report.reverted_segments;
-      params.joints[k] = start.joints[k];
-      params.joints[k + 1] = start.joints[k + 1];
-      params.directions[static_cast<size_t>(params.out_dir[k])] =
-          start.directions[static_cast<size_t>(start.out_dir[k])];
-      params.directions[static_cast<size_t>(params.in_dir[k])] =
-          start.directions[static_cast<size_t>(start.in_dir[k])];
-      params.a[k] = start.a[k];
-      params.c[k] = start.c[k];
-      for (size_t i = first_sample[k]; i < first_sample[k + 1]; ++i) t[i] = seg->t[i];
+      Revert(k);
     }
-    internal::MeasureDistances(params.Segments(), samples, seg->segment_of, &t, &distance);
+    internal::MeasureDistances(params_.Segments(), samples_, seg_.segment_of, &t_, &distance_);
     // Every segment reverted gives back the segmentation, which meets the tolerance.
     if (std::all_of(reverted.begin(), reverted.end(), [](char r) { return r != 0; })) break;
   }
-  report.cost_after = robust_cost(distance);
-  seg->path = PiecewiseBezier3(params.Segments());
-  seg->t = std::move(t);
-  seg->distance_mm = std::move(distance);
-  seg->max_error_mm = *std::max_element(seg->distance_mm.begin(), seg->distance_mm.end());
-  if (n > 1) {
-    const std::vector<Bezier3>& now = seg->path.segments();
+}
+
+// The refined segmentation: path, sample parameters, distances, max error and arc ratio.
+PathSegmentation Refinement::Refined() const {
+  PathSegmentation out = seg_;
+  out.path = PiecewiseBezier3(params_.Segments());
+  out.t = t_;
+  out.distance_mm = distance_;
+  out.max_error_mm = *std::max_element(out.distance_mm.begin(), out.distance_mm.end());
+  if (n_ > 1) {
+    const std::vector<Bezier3>& now = out.path.segments();
     std::vector<PowerCubic> power(now.begin(), now.end());
-    const std::vector<double> ratio =
-        internal::BetweenSampleRatios(power, now, samples, seg->segment_of, seg->t, tolerance_mm);
-    seg->max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
+    const std::vector<double> ratio = internal::BetweenSampleRatios(
+        power, now, samples_, out.segment_of, out.t, options_.tolerance_mm);
+    out.max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
   }
-  return report;
+  return out;
+}
+
+}  // namespace
+
+Status RefinePathOptions::Validate() const {
+  auto invalid = [](const char* what) { return Status(ErrorCode::kInvalidArgument, what); };
+  if (!(tolerance_mm > 0) || !std::isfinite(tolerance_mm))
+    return invalid("tolerance_mm must be a finite positive number of mm");
+  if (noise_sigma_mm && (!(*noise_sigma_mm > 0) || !std::isfinite(*noise_sigma_mm)))
+    return invalid("noise_sigma_mm, when given, must be a finite positive number of mm");
+  if (rounds < 0 || rounds > 100) return invalid("rounds must be from 0 to 100");
+  if (max_solver_iterations < 1 || max_solver_iterations > 1000)
+    return invalid("max_solver_iterations must be from 1 to 1000");
+  if (!(huber_sigmas > 0) || !std::isfinite(huber_sigmas))
+    return invalid("huber_sigmas must be a finite positive number");
+  if (!(length_prior >= 0) || !std::isfinite(length_prior))
+    return invalid("length_prior must be finite and >= 0 (0 turns it off)");
+  if (!(max_arc_ratio >= 0) || !std::isfinite(max_arc_ratio))
+    return invalid("max_arc_ratio must be finite and >= 0 (0 turns the check off)");
+  return Status::Ok();
+}
+
+Result<RefinedPath> RefinePath(const Eigen::MatrixX3d& samples, PathSegmentation segmentation,
+                               const std::vector<double>& weights,
+                               const RefinePathOptions& options) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
+  const size_t n = static_cast<size_t>(samples.rows());
+  if (segmentation.segment_of.size() != n || segmentation.t.size() != n)
+    return Status(ErrorCode::kInvalidArgument, "the segmentation does not belong to these samples");
+  if (!weights.empty() && weights.size() != n)
+    return Status(ErrorCode::kInvalidArgument, "one weight per sample is needed");
+  RefinedPath out;
+  if (segmentation.path.SegmentCount() == 0 || options.rounds <= 0) {
+    out.segmentation = std::move(segmentation);
+    return out;
+  }
+  Refinement refinement(samples, weights, options, segmentation);
+  refinement.BuildProblem();
+  refinement.report.cost_before = refinement.RobustCost();
+  refinement.Solve();
+  refinement.KeepGuarantees();
+  refinement.report.cost_after = refinement.RobustCost();
+  out.segmentation = refinement.Refined();
+  out.report = std::move(refinement.report);
+  return out;
 }
 
 }  // namespace mocap

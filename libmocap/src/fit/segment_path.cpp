@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "fit/local_quadratic.h"
 #include "fit/projection.h"
@@ -322,14 +323,14 @@ class Segmenter {
     }
     *span = Span{first, last, b, u, t1, t2};
     if (err > tol2_) return false;
-    if (o_.noise_sigma_mm > 0 && last - first > 2) {
+    if (o_.noise_sigma_mm && last - first > 2) {
+      const double sigma = *o_.noise_sigma_mm;
       double mean = 0;
       MaxError(first, last, b, u, worst, &mean);
       const double m = last - first - 1;
       // Across the path two axes of noise remain; on a near-stationary stretch all three.
-      const double axes = (b.b[3] - b.b[0]).norm() > 20.0 * o_.noise_sigma_mm ? 2.0 : 3.0;
-      const double limit =
-          axes * o_.noise_sigma_mm * o_.noise_sigma_mm * (1.0 + 2.5 / std::sqrt(m));
+      const double axes = (b.b[3] - b.b[0]).norm() > 20.0 * sigma ? 2.0 : 3.0;
+      const double limit = axes * sigma * sigma * (1.0 + 2.5 / std::sqrt(m));
       if (mean > limit) return false;
     }
     return KeepsArcRule(first, last, b, u, worst);
@@ -433,6 +434,27 @@ class Segmenter {
 
 }  // namespace
 
+Status SegmentPathOptions::Validate() const {
+  auto invalid = [](const std::string& what) { return Status(ErrorCode::kInvalidArgument, what); };
+  if (!(tolerance_mm > 0) || !std::isfinite(tolerance_mm))
+    return invalid("tolerance_mm must be positive");
+  if (noise_sigma_mm && (!(*noise_sigma_mm > 0) || !std::isfinite(*noise_sigma_mm)))
+    return invalid("noise_sigma_mm, when given, must be a finite positive number of mm");
+  if (max_reparameterizations < 0 || max_reparameterizations > 1000)
+    return invalid("max_reparameterizations must be from 0 to 1000");
+  if (!(reparameterize_below >= 1.0) || !std::isfinite(reparameterize_below))
+    return invalid("reparameterize_below must be a finite number of at least 1");
+  if (anchor_half_window < 0 || anchor_half_window > 1000)
+    return invalid("anchor_half_window must be from 0 to 1000 samples");
+  if (!(corner_cosine >= -1.0 && corner_cosine <= 1.0))
+    return invalid("corner_cosine must be in [-1, 1]");
+  if (!(max_arc_ratio >= 0) || !std::isfinite(max_arc_ratio))
+    return invalid("max_arc_ratio must be finite and >= 0 (0 turns the check off)");
+  if (!(max_handle_ratio >= 0) || !std::isfinite(max_handle_ratio))
+    return invalid("max_handle_ratio must be finite and >= 0 (0: no cap)");
+  return Status::Ok();
+}
+
 Result<PathSegmentation> SegmentPath(const Eigen::MatrixX3d& samples,
                                      const std::vector<double>& times,
                                      const SegmentPathOptions& options) {
@@ -442,8 +464,7 @@ Result<PathSegmentation> SegmentPath(const Eigen::MatrixX3d& samples,
     return Status(ErrorCode::kInvalidArgument, "one time per sample is needed");
   if (!samples.allFinite())
     return Status(ErrorCode::kInvalidArgument, "samples must be finite (gaps removed)");
-  if (!(options.tolerance_mm > 0))
-    return Status(ErrorCode::kInvalidArgument, "tolerance_mm must be positive");
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
   for (size_t i = 1; i < times.size(); ++i) {
     if (!(times[i] > times[i - 1]))
       return Status(ErrorCode::kInvalidArgument, "sample times must increase");

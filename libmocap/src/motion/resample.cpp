@@ -16,6 +16,13 @@ FrameTimes FrameTimesWithin(double start_s, double end_s, double rate_hz) {
   return frames;
 }
 
+Status ResampleOptions::Validate() const {
+  if (!(time_tolerance_s >= 0) || !std::isfinite(time_tolerance_s))
+    return Status(ErrorCode::kInvalidArgument,
+                  "time_tolerance_s must be a finite number of seconds, >= 0");
+  return Status::Ok();
+}
+
 Eigen::MatrixX3d Resample(const Motion& motion, const FrameTimes& frames,
                           const ResampleOptions& options) {
   Eigen::MatrixX3d out(frames.count, 3);

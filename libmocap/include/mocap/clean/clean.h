@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,10 +31,10 @@ struct CleanOptions {
   // The fit (see fit.h): tolerance_mm (0: from each marker's noise), max_gap_s (gaps up to
   // this long are filled; default 0.5 s), outlier removal, and the position guarantee (on).
   FitOptions fit = CleanFitOptions();
-  // Output frame rate; 0 keeps the input's frames. Another rate resamples the motions on
-  // a new grid over the same time span (C3D analog data, which follows the old frames, is
-  // then left out, with a warning). BVH takes keep their frames.
-  double rate_hz = 0.0;
+  // Output frame rate (Hz); empty (the default) keeps the input's frames. Another rate
+  // resamples the motions on a new grid over the same time span (C3D analog data, which
+  // follows the old frames, is then left out, with a warning). BVH takes keep their frames.
+  std::optional<double> rate_hz;
   // A marker missing for more than this share of the take is flagged.
   double mostly_missing_fraction = 0.5;
   // How gaps are filled (fill.h); its max_gap_s is taken from fit.max_gap_s.
@@ -43,8 +44,10 @@ struct CleanOptions {
   // is flagged: the fill follows a smooth path and may cut the corner.
   double sharp_turn_deg = 60.0;
 
-  // An error naming the first option out of its range: rate_hz (0, or a finite positive
-  // rate), and the fit's (FitOptions::Validate).
+  // Ok, or kInvalidArgument naming the first option out of its range: a given rate_hz
+  // finite and positive, mostly_missing_fraction and sharp_turn_deg finite and >= 0
+  // (above 1 and 180 nothing is flagged), the fill's (FillOptions::Validate) and the fit's
+  // (FitOptions::Validate).
   Status Validate() const;
 };
 

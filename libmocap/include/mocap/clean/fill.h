@@ -62,6 +62,13 @@ struct FillOptions {
   // Each Hermite handle is at most this times the chord between the gap's ends, plus
   // three noise sigmas.
   double handle_chord_factor = 1.0;
+
+  // Ok, or kInvalidArgument naming the first option out of its range: max_gap_s finite and
+  // >= 0; 3 <= min_partners <= max_partners <= 32 (a rigid transform needs three points);
+  // 1 <= context_min_frames <= context_max_frames <= 100000; max_local_rms_mm and
+  // handle_chord_factor finite and > 0; min_spread_mm finite and >= 0; end_frames in
+  // [1, 1000]. FillGaps expects valid options (CleanTake checks them first).
+  Status Validate() const;
 };
 
 struct GapFill {

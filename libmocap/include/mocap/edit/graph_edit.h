@@ -24,6 +24,11 @@ struct EditOptions {
   double correction_k = 0.25;
   // Apply an out-of-range parameter at the nearest allowed value instead of failing.
   bool clamp = false;
+
+  // Ok, or kInvalidArgument naming the first option out of its range: the shape's k, b1
+  // and b2 in [0, 1], a named continuity, correction_k in (0, 0.5]. Every edit checks it
+  // (after its range and time), with the edit's name in front of the message.
+  Status Validate() const;
 };
 
 // 4.1: the object at time t moves by delta_mm along its path (S(t) + delta); S changes

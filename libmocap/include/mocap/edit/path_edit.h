@@ -60,6 +60,10 @@ struct ReachOptions {
   // A target within this distance (mm) of the path is reached by temporal translation to
   // its closest point; a target further away by spatial translation.
   double on_path_mm = 1e-3;
+
+  // Ok, or kInvalidArgument: the edit's options (EditOptions::Validate), on_path_mm finite
+  // and >= 0.
+  Status Validate() const;
 };
 
 // Be at `target_mm` at time t: temporal translation when the target is on the path,

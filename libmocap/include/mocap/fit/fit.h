@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "mocap/fit/noise.h"
@@ -20,10 +21,10 @@
 namespace mocap {
 
 struct FitOptions {
-  // Max distance (mm) from any kept sample to Q; 0 chooses AutomaticTolerance(noise). With
-  // the automatic tolerance and no refinement, each segment's residuals must also look like
-  // the noise (SegmentPathOptions::noise_sigma_mm).
-  double tolerance_mm = 0.0;
+  // Max distance (mm) from any kept sample to Q, > 0; empty (the default): automatic,
+  // AutomaticTolerance(noise). With the automatic tolerance and no refinement, each
+  // segment's residuals must also look like the noise (see `segment_noise_test`).
+  std::optional<double> tolerance_mm;
   // Gaps up to this long (s) are bridged; longer ones split the track.
   double max_gap_s = 0.5;
   // A sample further than this many noise sigmas (and three tolerances) from the local fit
@@ -45,16 +46,17 @@ struct FitOptions {
   // thresholds and tolerances that follow such a sigma make a second cleanup chase
   // rounding. 0 turns the absolute floor off.
   double noise_floor_mm = 0.02;
-  // The noise sigma (mm) to use instead of estimating it from the track; 0 estimates it.
-  // The cleanup sets it when it fits a track whose gaps it has filled, so that the filled
-  // samples, which carry no noise, do not lower the estimate.
-  double noise_sigma_mm = 0.0;
+  // The noise sigma (mm, > 0) to use instead of estimating it from the track; empty (the
+  // default) estimates it. The cleanup sets it when it fits a track whose gaps it has
+  // filled, so that the filled samples, which carry no noise, do not lower the estimate.
+  std::optional<double> noise_sigma_mm;
   // Half window (s) of the local quadratic smoothing of the samples' distances along the
   // path before S is fitted (0.05 s: 6 frames at 120 Hz, 50 at 1000 Hz); 0 turns it off.
   double graph_smoothing_s = 0.05;
   // S keeps few keys (FitGraph): every sample's smoothed distance within this tolerance
-  // (mm), or, when it is 0, within `graph_tolerance_sigmas` noise sigmas.
-  double graph_tolerance_mm = 0.0;
+  // (mm, > 0), or, when it is empty (the default), within `graph_tolerance_sigmas` noise
+  // sigmas.
+  std::optional<double> graph_tolerance_mm;
   double graph_tolerance_sigmas = 1.0;
   // The paper's plain S: cumulative chord length of the samples (scaled to the length of
   // Q). It follows the noise and overestimates distance travelled; for comparison.
@@ -83,7 +85,13 @@ struct FitOptions {
   // Weigh samples by the file's residuals: a sample whose residual r exceeds the track's
   // median residual r_m weighs (r_m / r)^2, never less than 0.05; others weigh 1.
   bool residual_weights = true;
-  SegmentPathOptions path;  // its tolerance_mm is set from the above
+  // Its tolerance_mm is set from the above; an empty noise_sigma_mm is set to the noise
+  // estimate when `segment_noise_test` asks for it.
+  SegmentPathOptions path;
+  // Without the refinement and with the automatic tolerance, a segment must also leave
+  // residuals that look like the noise (SegmentPathOptions::noise_sigma_mm); false turns
+  // that test off. With the refinement it is off whatever this says (see FitTrack).
+  bool segment_noise_test = true;
   // S between samples: no quarter of a sample interval faster than this many times the
   // largest chord speed of the samples around it (plus the graph tolerance per interval);
   // where it is, the interval's ends become keys of S. 0 turns the check off.
@@ -93,7 +101,8 @@ struct FitOptions {
   // further than the tolerance from P; TrackFit::low_tolerance says so.
   double low_tolerance_sigmas = 3.0;
 
-  // An error naming the first option out of its range (lean_fraction, lean_window_s).
+  // Ok, or kInvalidArgument naming the first option out of its range (and the path's and
+  // refinement's own, SegmentPathOptions::Validate and RefinePathOptions::Validate).
   Status Validate() const;
 };
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,12 +22,16 @@ Result<Motion> InterpolateMotion(const Eigen::MatrixX3d& positions_mm, double st
                                  double rate_hz, const ArcLengthOptions& arc_length = {});
 
 struct InterpolateTakeOptions {
-  // Output frame rate; 0 keeps the take's rate.
-  double rate_hz = 0.0;
+  // Output frame rate (Hz); empty (the default) keeps the take's rate.
+  std::optional<double> rate_hz;
   // Markers to keep, by name; empty keeps all.
   std::vector<std::string> markers;
   ArcLengthOptions arc_length;
   ResampleOptions resample;
+
+  // Ok, or kInvalidArgument naming the first option out of its range: a given rate_hz from
+  // kMinOutputRateHz to kMaxFrameRateHz, and the arc length's and resampling's own.
+  Status Validate() const;
 };
 
 struct InterpolateTakeResult {

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,12 @@
 namespace mocap {
 
 struct RefinePathOptions {
+  // The tolerance the segmentation met (mm, > 0): a refined segment that leaves any sample
+  // further than this from Q is put back. FitTrack passes the fit's.
+  double tolerance_mm = 1.0;
+  // The noise sigma per axis (mm, > 0), which scales the robust loss; empty (the default):
+  // plain least squares. FitTrack passes the track's.
+  std::optional<double> noise_sigma_mm;
   // Alternations of (closest-point parameters, robust weights, one Ceres solve).
   int rounds = 2;
   // Levenberg-Marquardt iterations per solve (with the sample parameters fixed the problem
@@ -48,6 +55,12 @@ struct RefinePathOptions {
   // The rule between samples kept after the solve (0 turns it off); FitTrack passes the
   // segmentation's.
   double max_arc_ratio = 1.5;
+
+  // Ok, or kInvalidArgument naming the first option out of its range: tolerance_mm and a
+  // given noise_sigma_mm finite and > 0, rounds in [0, 100] (0: no refinement),
+  // max_solver_iterations in [1, 1000], huber_sigmas > 0, length_prior and max_arc_ratio
+  // finite and >= 0.
+  Status Validate() const;
 };
 
 struct RefineReport {
@@ -62,12 +75,19 @@ struct RefineReport {
   std::string solver_message;
 };
 
-// Refines `segmentation` (from SegmentPath on the same samples) in place: its path, sample
-// parameters, distances and max error. `weights`: empty (all 1) or one positive weight per
-// sample. `sigma_mm`: the noise per axis (scales the robust loss; 0 turns it off).
-Result<RefineReport> RefinePath(const Eigen::MatrixX3d& samples_mm,
-                                const std::vector<double>& weights, double sigma_mm,
-                                double tolerance_mm, const RefinePathOptions& options,
-                                PathSegmentation* segmentation);
+struct RefinedPath {
+  // The segmentation with the refined path, its sample parameters, distances, max error and
+  // largest arc ratio between samples (segment_of unchanged).
+  PathSegmentation segmentation;
+  RefineReport report;
+};
+
+// Refines `segmentation` (from SegmentPath on the same samples, `samples_mm` #samples by 3).
+// `weights`: empty (all 1) or one positive weight per sample. Errors: options out of range
+// (RefinePathOptions::Validate), a segmentation of other samples, a weight count that is
+// not the sample count.
+Result<RefinedPath> RefinePath(const Eigen::MatrixX3d& samples_mm, PathSegmentation segmentation,
+                               const std::vector<double>& weights,
+                               const RefinePathOptions& options);
 
 }  // namespace mocap

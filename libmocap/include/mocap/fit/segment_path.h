@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "mocap/curve/piecewise_bezier.h"
@@ -43,17 +44,24 @@ struct SegmentPathOptions {
   bool merge_segments = true;
   // Parameters from sample times instead of chord lengths.
   bool time_parameters = false;
-  // The noise sigma per axis (mm) when known; 0 turns the test off. With it, a segment is
+  // The noise sigma per axis (mm, > 0) when known; empty (the default): not known, and the
+  // test below is off. With it, a segment is
   // kept only when its residuals also look like noise: their mean square at most
   // k sigma^2 (1 + 2.5 / sqrt(m)) for m samples, k = 2 axes across the path (3 on a stretch
   // shorter than 20 sigma), so that no systematic error hides below the tolerance.
-  double noise_sigma_mm = 0.0;
+  std::optional<double> noise_sigma_mm;
   // The guarantee between samples (see above): Q between consecutive samples i, i + 1 at
   // most max_arc_ratio (|x_{i+1} - x_i| + tolerance_mm) long; 0 turns the check off.
   double max_arc_ratio = 1.5;
   // Least-squares handle lengths are capped at this many times the segment's chord (a
   // longer handle on aligned tangents turns the cubic back on itself); 0: no cap.
   double max_handle_ratio = 1.0;
+
+  // Ok, or kInvalidArgument naming the first option out of its range: tolerance_mm and a
+  // given noise_sigma_mm finite and > 0, max_reparameterizations, anchor_half_window (at
+  // most 1000) and the ratios finite and >= 0, reparameterize_below >= 1, corner_cosine in
+  // [-1, 1].
+  Status Validate() const;
 };
 
 struct PathSegmentation {

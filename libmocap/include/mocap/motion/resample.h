@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mocap/motion/motion.h"
+#include "mocap/status.h"
 
 namespace mocap {
 
@@ -26,9 +27,13 @@ struct ResampleOptions {
   // Frames more than this outside [StartTime, EndTime] of the motion are gaps (NaN rows):
   // resampling never invents motion beyond the data.
   double time_tolerance_s = 1e-9;
+
+  // Ok, or kInvalidArgument when time_tolerance_s is not finite and >= 0.
+  Status Validate() const;
 };
 
-// #frames by 3 positions in mm; NaN rows outside the motion's time range.
+// #frames by 3 positions in mm; NaN rows outside the motion's time range. `options` must
+// be valid (ResampleOptions::Validate; InterpolateTake checks them).
 Eigen::MatrixX3d Resample(const Motion& motion, const FrameTimes& frames,
                           const ResampleOptions& options = {});
 
