@@ -95,8 +95,8 @@ class SpikeFinder {
   const int half_window_;
   const std::vector<double> weights_;  // the quadratic's centre weights, centre left out
   double margin_ = 0.0;
-  std::vector<double> dev_;           // per row; NaN where none
-  std::vector<double> x_;             // scratch: neighbours' rows and positions
+  std::vector<double> dev_;  // per row; NaN where none
+  std::vector<double> x_;    // scratch: neighbours' rows and positions
   std::vector<Eigen::Vector3d> y_;
 };
 
