@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -45,12 +46,30 @@ struct EditArgs {
   int first = -1;  // apply only the first N edits (-1: all)
 };
 
-int RunEdit(const EditArgs& args) {
+// The exit code of a run that stops at a step; empty: go on.
+using Stop = std::optional<int>;
+
+// What the steps of a run hand on.
+struct EditRun {
+  OutputFiles files;  // every output, staged: nothing is written unless the whole run succeeds
+  std::vector<Edit> edits;
+  TakeRead read;  // the input take
+  FitOptions fit_options;
+  std::vector<MarkerMotions> markers;  // fitted, then edited; markers[k]: the k-th marker track
+  std::vector<std::string> take_warnings;
+  Json report_edits = Json::array();
+  double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
+
+  const Take& take() const { return read.take; }
+};
+
+// The outputs planned, the edit list read (cut to --first) and the take read, the edits'
+// markers checked against it.
+Stop ReadInputs(const EditArgs& args, EditRun* run) {
   // Every path checked before any work: nothing is written over an input, and nothing at all
   // unless the whole run succeeds.
-  OutputFiles files;
   if (Status s =
-          PlanOutputs(&files, {{args.input, "the input take"}, {args.edits, "the edit list"}},
+          PlanOutputs(&run->files, {{args.input, "the input take"}, {args.edits, "the edit list"}},
                       {{args.output, "-o"}, {args.report, "--report"}}, {{args.plots, "--plots"}});
       !s.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", s.message());
@@ -69,25 +88,33 @@ int RunEdit(const EditArgs& args) {
     }
     edits->resize(static_cast<size_t>(args.first));  // the later ones undone
   }
+  run->edits = std::move(edits).value();
   Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
   if (!read.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", read.status().ToString());
     return 1;
   }
-  for (const std::string& w : read->warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
-  const Take& take = read->take;
-  if (Status s = CheckEditsNameMarkers(*edits, take, args.edits); !s.ok()) {
+  run->read = std::move(read).value();
+  for (const std::string& w : run->read.warnings)
+    fmt::print(stderr, "mocap edit: warning: {}\n", w);
+  if (Status s = CheckEditsNameMarkers(run->edits, run->take(), args.edits); !s.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", s.message());
     return 1;
   }
-  FitOptions fit_options;
-  args.fit.ApplyTo(&fit_options);
-  Result<std::vector<MarkerMotions>> fitted = FitMarkerMotions(take, fit_options, args.input);
+  return std::nullopt;
+}
+
+// Every marker fitted, with a warning for each one that has samples but no motion.
+Stop FitMarkers(const EditArgs& args, EditRun* run) {
+  const Take& take = run->take();
+  args.fit.ApplyTo(&run->fit_options);
+  Result<std::vector<MarkerMotions>> fitted = FitMarkerMotions(take, run->fit_options, args.input);
   if (!fitted.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", fitted.status().ToString());
     return 1;
   }
-  std::vector<MarkerMotions> markers = std::move(fitted).value();
+  run->markers = std::move(fitted).value();
+  const std::vector<MarkerMotions>& markers = run->markers;
   // A marker whose samples make no motion (no two of them close enough to bridge) has
   // nothing an edit could move or retime: it is written as gaps, as the fitted take has it.
   // markers[k] is the k-th marker track (the points that are not markers are not fitted).
@@ -95,42 +122,49 @@ int RunEdit(const EditArgs& args) {
   for (size_t t = 0; t < take.tracks.size(); ++t) {
     if (take.tracks[t].IsMarker()) marker_tracks.push_back(t);
   }
-  std::vector<std::string> take_warnings;
   for (size_t k = 0; k < markers.size(); ++k) {
     const int64_t valid = take.tracks[marker_tracks[k]].ValidCount();
     if (markers[k].pieces.empty() && valid > 0) {
-      take_warnings.push_back(fmt::format(
+      run->take_warnings.push_back(fmt::format(
           "marker '{}' has no fitted motion ({} valid sample{}, but no two kept ones within "
           "--max-gap-s {} s of each other): it is written as gaps, whatever the edits",
-          markers[k].name, valid, valid == 1 ? "" : "s", fit_options.max_gap_s));
+          markers[k].name, valid, valid == 1 ? "" : "s", run->fit_options.max_gap_s));
     }
   }
-  for (const std::string& w : take_warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
-  const std::vector<MarkerMotions> before =
-      args.plots.empty() ? std::vector<MarkerMotions>{} : markers;
-  Json report_edits = Json::array();
-  double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
-  for (size_t i = 0; i < edits->size(); ++i) {
-    const Edit& e = (*edits)[i];
+  for (const std::string& w : run->take_warnings)
+    fmt::print(stderr, "mocap edit: warning: {}\n", w);
+  return std::nullopt;
+}
+
+// The edits applied in order, each one's warnings printed and kept for the report.
+Stop ApplyEditList(const EditArgs& args, EditRun* run) {
+  for (size_t i = 0; i < run->edits.size(); ++i) {
+    const Edit& e = run->edits[i];
     std::vector<std::string> warnings;
     double change = 0.0;
-    if (Status s = ApplyEdit(e, take.frame_rate_hz, &markers, &warnings, &change); !s.ok()) {
+    if (Status s = ApplyEdit(e, run->take().frame_rate_hz, &run->markers, &warnings, &change);
+        !s.ok()) {
       fmt::print(stderr, "mocap edit: {}: edit {} ({}): {}\n", args.edits, i, EditOpName(e.op),
                  s.message());
       return 1;
     }
-    duration_change += change;
+    run->duration_change += change;
     for (const std::string& w : warnings)
       fmt::print(stderr, "mocap edit: warning: edit {}: {}\n", i, w);
-    report_edits.push_back({{"index", i},
-                            {"op", EditOpName(e.op)},
-                            {"markers", e.markers.empty() ? Json("all") : Json(e.markers)},
-                            {"warnings", warnings}});
+    run->report_edits.push_back({{"index", i},
+                                 {"op", EditOpName(e.op)},
+                                 {"markers", e.markers.empty() ? Json("all") : Json(e.markers)},
+                                 {"warnings", warnings}});
   }
-  // The output frames: the input's grid, over the edited duration (the end moved by the
-  // edits, or further if some marker's motion now ends later still).
-  double end = take.EndTime() + duration_change;
-  for (const MarkerMotions& m : markers) {
+  return std::nullopt;
+}
+
+// The output frames: the input's grid, over the edited duration (the end moved by the
+// edits, or further if some marker's motion now ends later still).
+Stop CountOutputFrames(const EditArgs& args, const EditRun& run, int64_t* count) {
+  const Take& take = run.take();
+  double end = take.EndTime() + run.duration_change;
+  for (const MarkerMotions& m : run.markers) {
     for (const Motion& p : m.pieces) end = std::max(end, p.EndTime());
   }
   const double frames_needed = std::floor((end - take.StartTime()) * take.frame_rate_hz + 1e-6) + 1;
@@ -140,13 +174,17 @@ int RunEdit(const EditArgs& args) {
     fmt::print(stderr, "mocap edit: {}: {}\n", args.edits, s.message());
     return 1;
   }
-  const int64_t count = static_cast<int64_t>(frames_needed);
+  *count = static_cast<int64_t>(frames_needed);
+  return std::nullopt;
+}
+
+// The markers' edited motions in their tracks (markers[j] is the j-th marker track); the
+// other points as read, cut or padded with gaps when the edits changed the duration.
+void PlaceTracks(const EditRun& run, int64_t count, Take* out) {
+  const Take& take = run.take();
   const FrameTimes frames{take.StartTime(), take.frame_rate_hz, count};
-  // The markers' edited motions in their tracks (markers[j] is the j-th marker track); the
-  // other points as read, cut or padded with gaps when the edits changed the duration.
-  Take out = take;
   size_t next_marker = 0;
-  for (Track& track : out.tracks) {
+  for (Track& track : out->tracks) {
     if (!track.IsMarker()) {
       const int64_t had = track.FrameCount();
       if (count != had) {
@@ -163,13 +201,107 @@ int RunEdit(const EditArgs& args) {
       continue;
     }
     std::vector<const Motion*> pieces;
-    for (const Motion& p : markers[next_marker++].pieces) pieces.push_back(&p);
+    for (const Motion& p : run.markers[next_marker++].pieces) pieces.push_back(&p);
     track.positions_mm = ResamplePieces(pieces, frames);
     track.residuals = Eigen::VectorXd::Zero(count);
     for (int64_t i = 0; i < count; ++i) {
       if (!track.positions_mm.row(i).allFinite()) track.residuals[i] = -1.0;
     }
   }
+}
+
+// A C3D take's camera masks at the new frame count (the points that are not markers keep
+// theirs), and its analog channels left out when the duration changed.
+void FitC3dRecord(const Take& take, int64_t count, Take* out) {
+  const auto& masks = take.c3d->camera_masks;
+  const bool have = masks.rows() == take.FrameCount() &&
+                    masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
+  out->c3d->camera_masks.setZero(count, static_cast<Eigen::Index>(out->tracks.size()));
+  const int64_t keep = std::min(count, take.FrameCount());
+  for (size_t k = 0; k < take.tracks.size() && have; ++k) {
+    const Eigen::Index c = static_cast<Eigen::Index>(k);
+    if (!take.tracks[k].IsMarker())
+      out->c3d->camera_masks.col(c).head(keep) = masks.col(c).head(keep);
+  }
+  if (count != take.FrameCount() && out->c3d->analog.size() > 0) {
+    fmt::print(stderr,
+               "mocap edit: warning: the edits changed the duration ({} -> {} frames); the "
+               "analog channels are left out\n",
+               take.FrameCount(), count);
+    out->c3d->analog.resize(0, 0);
+    out->c3d->analog_samples_per_frame = 0;
+  }
+}
+
+// The edited take and the report, staged.
+Stop StageOutputs(const EditArgs& args, EditRun* run, const Take& out, int64_t count) {
+  std::vector<std::string> warnings;
+  Result<std::string> bytes = FormatTake(out, args.output, &warnings);
+  for (const std::string& w : warnings)
+    fmt::print(stderr, "mocap edit: warning: {}: {}\n", args.output, w);
+  if (Status s = bytes.ok() ? run->files.Stage(args.output, *bytes) : bytes.status(); !s.ok()) {
+    fmt::print(stderr, "mocap edit: {}\n", s.ToString());
+    return 1;
+  }
+  if (args.report.empty()) return std::nullopt;
+  const Take& take = run->take();
+  const Json report = {{"input", args.input},
+                       {"edits_file", args.edits},
+                       {"output", args.output},
+                       {"frame_count", count},
+                       {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
+                       {"warnings", run->take_warnings},
+                       {"edits", run->report_edits},
+                       {"non_marker_points", NonMarkerPointsJson(take)}};
+  if (Status s = run->files.Stage(args.report, DumpJson(report, 1) + "\n"); !s.ok()) {
+    fmt::print(stderr, "mocap edit: {}\n", s.ToString());
+    return 1;
+  }
+  return std::nullopt;
+}
+
+// The pictures: the fitted motions before, the edited ones after, the last edit marked;
+// the gap map and residuals from the take's cleanup. `page`: where the HTML page goes.
+Stop StagePlots(const EditArgs& args, EditRun* run, const std::vector<MarkerMotions>& before,
+                std::string* page) {
+  const Take& take = run->take();
+  Result<CleanResult> clean = CleanTake(take);
+  if (!clean.ok()) {
+    fmt::print(stderr, "mocap edit: {}: {}\n", args.input, clean.status().message());
+    return 1;
+  }
+  PlotRequest request;
+  request.dir = args.plots;
+  request.stem = std::filesystem::path(args.output).stem().string();
+  request.title = std::filesystem::path(args.input).filename().string() + " + " +
+                  std::filesystem::path(args.edits).filename().string();
+  request.input = &take;
+  request.clean = &*clean;
+  request.fitted = &before;
+  request.edited = &run->markers;
+  request.outputs = &run->files;
+  MarkLastEdit(run->edits, &request);
+  Result<PlotSet> set = WritePlots(request);
+  if (!set.ok()) {
+    fmt::print(stderr, "mocap edit: {}\n", set.status().ToString());
+    return 1;
+  }
+  *page = args.plots + "/" + set->html;
+  return std::nullopt;
+}
+
+int RunEdit(const EditArgs& args) {
+  EditRun run;
+  if (Stop stop = ReadInputs(args, &run)) return *stop;
+  if (Stop stop = FitMarkers(args, &run)) return *stop;
+  const std::vector<MarkerMotions> before =
+      args.plots.empty() ? std::vector<MarkerMotions>{} : run.markers;
+  if (Stop stop = ApplyEditList(args, &run)) return *stop;
+  int64_t count = 0;
+  if (Stop stop = CountOutputFrames(args, run, &count)) return *stop;
+  const Take& take = run.take();
+  Take out = take;
+  PlaceTracks(run, count, &out);
   const std::string others = NonMarkerCountsText(take);
   if (!others.empty() && count != take.FrameCount()) {
     fmt::print(stderr,
@@ -179,81 +311,18 @@ int RunEdit(const EditArgs& args) {
                take.FrameCount(), count, others,
                count > take.FrameCount() ? "padded with gaps" : "cut");
   }
-  if (out.c3d) {
-    const auto& masks = take.c3d->camera_masks;
-    const bool have = masks.rows() == take.FrameCount() &&
-                      masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
-    out.c3d->camera_masks.setZero(count, static_cast<Eigen::Index>(out.tracks.size()));
-    const int64_t keep = std::min(count, take.FrameCount());
-    for (size_t k = 0; k < take.tracks.size() && have; ++k) {
-      const Eigen::Index c = static_cast<Eigen::Index>(k);
-      if (!take.tracks[k].IsMarker())
-        out.c3d->camera_masks.col(c).head(keep) = masks.col(c).head(keep);
-    }
-    if (count != take.FrameCount() && out.c3d->analog.size() > 0) {
-      fmt::print(stderr,
-                 "mocap edit: warning: the edits changed the duration ({} -> {} frames); the "
-                 "analog channels are left out\n",
-                 take.FrameCount(), count);
-      out.c3d->analog.resize(0, 0);
-      out.c3d->analog_samples_per_frame = 0;
-    }
-  }
-  std::vector<std::string> warnings;
-  Result<std::string> bytes = FormatTake(out, args.output, &warnings);
-  for (const std::string& w : warnings)
-    fmt::print(stderr, "mocap edit: warning: {}: {}\n", args.output, w);
-  if (Status s = bytes.ok() ? files.Stage(args.output, *bytes) : bytes.status(); !s.ok()) {
-    fmt::print(stderr, "mocap edit: {}\n", s.ToString());
-    return 1;
-  }
-  if (!args.report.empty()) {
-    const Json report = {{"input", args.input},
-                         {"edits_file", args.edits},
-                         {"output", args.output},
-                         {"frame_count", count},
-                         {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
-                         {"warnings", take_warnings},
-                         {"edits", report_edits},
-                         {"non_marker_points", NonMarkerPointsJson(take)}};
-    if (Status s = files.Stage(args.report, DumpJson(report, 1) + "\n"); !s.ok()) {
-      fmt::print(stderr, "mocap edit: {}\n", s.ToString());
-      return 1;
-    }
-  }
+  if (out.c3d) FitC3dRecord(take, count, &out);
+  if (Stop stop = StageOutputs(args, &run, out, count)) return *stop;
   std::string plots_page;
   if (!args.plots.empty()) {
-    // The pictures: the fitted motions before, the edited ones after, the last edit marked;
-    // the gap map and residuals from the take's cleanup.
-    Result<CleanResult> clean = CleanTake(take);
-    if (!clean.ok()) {
-      fmt::print(stderr, "mocap edit: {}: {}\n", args.input, clean.status().message());
-      return 1;
-    }
-    PlotRequest request;
-    request.dir = args.plots;
-    request.stem = std::filesystem::path(args.output).stem().string();
-    request.title = std::filesystem::path(args.input).filename().string() + " + " +
-                    std::filesystem::path(args.edits).filename().string();
-    request.input = &take;
-    request.clean = &*clean;
-    request.fitted = &before;
-    request.edited = &markers;
-    request.outputs = &files;
-    MarkLastEdit(*edits, &request);
-    Result<PlotSet> set = WritePlots(request);
-    if (!set.ok()) {
-      fmt::print(stderr, "mocap edit: {}\n", set.status().ToString());
-      return 1;
-    }
-    plots_page = args.plots + "/" + set->html;
+    if (Stop stop = StagePlots(args, &run, before, &plots_page)) return *stop;
   }
-  if (Status s = files.Commit(); !s.ok()) {
+  if (Status s = run.files.Commit(); !s.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", s.ToString());
     return 1;
   }
   fmt::print(stderr, "mocap edit: {} + {} ({} edits) -> {}: {} markers, {} frames\n", args.input,
-             args.edits, edits->size(), args.output, markers.size(), count);
+             args.edits, run.edits.size(), args.output, run.markers.size(), count);
   if (!others.empty())
     fmt::print(stderr, "mocap edit: not edited, not markers: {} (written as read)\n", others);
   if (!plots_page.empty()) fmt::print(stderr, "mocap edit: pictures in {}\n", plots_page);
