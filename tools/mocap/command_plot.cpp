@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,82 @@ struct PlotArgs {
   double ghost_interval_s = 0.25;
 };
 
+// The exit code of a run that stops at a step; empty: go on.
+using Stop = std::optional<int>;
+
+// Every --marker names a marker of the take.
+Stop CheckMarkers(const PlotArgs& args, const Take& take) {
+  for (const std::string& name : args.markers) {
+    if (take.FindTrack(name) == nullptr) {
+      fmt::print(stderr, "mocap plot: {}: no marker named '{}'\n", args.input, name);
+      return 1;
+    }
+    if (const Track* other = NonMarkerNamed(take, name)) {
+      fmt::print(stderr, "mocap plot: {}: --marker: {}\n", args.input,
+                 NotAMarker(*other,
+                            "the pictures draw markers (the other points are listed on the page)"));
+      return 1;
+    }
+  }
+  return std::nullopt;
+}
+
+// The pictures the flags ask for, of the take and its cleanup.
+PlotRequest RequestFor(const PlotArgs& args, plot::ViewKind kind, const Take& take,
+                       const CleanResult& clean) {
+  PlotRequest request;
+  request.dir = args.out;
+  request.stem = std::filesystem::path(args.input).stem().string();
+  request.title = std::filesystem::path(args.input).filename().string();
+  request.input = &take;
+  request.clean = &clean;
+  request.markers = args.markers;
+  request.current_time_s = args.time_s;
+  request.view.kind = kind;
+  request.view.azimuth_deg = args.azimuth_deg;
+  request.view.elevation_deg = args.elevation_deg;
+  if (args.distance_mm > 0.0) request.view.distance_mm = args.distance_mm;  // 0: fit all
+  request.width_px = args.width_px;
+  request.tick_frames = args.tick_frames;
+  request.ghost_interval_s = args.ghost_interval_s;
+  return request;
+}
+
+// --edits: the fitted motions before the edits and the edited ones after, for the request,
+// which gets the last edit marked.
+Stop EditMotions(const PlotArgs& args, const Take& take, std::vector<MarkerMotions>* fitted,
+                 std::vector<MarkerMotions>* edited, PlotRequest* request) {
+  Result<std::vector<Edit>> edits = ReadEdits(args.edits);
+  if (!edits.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", edits.status().ToString());
+    return 1;
+  }
+  if (args.first >= 0) edits->resize(std::min(edits->size(), static_cast<size_t>(args.first)));
+  if (Status s = CheckEditsNameMarkers(*edits, take, args.edits); !s.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", s.message());
+    return 1;
+  }
+  Result<std::vector<MarkerMotions>> f = FitMarkerMotions(take, FitOptions{}, args.input);
+  if (!f.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", f.status().ToString());
+    return 1;
+  }
+  *fitted = std::move(f).value();
+  *edited = *fitted;
+  for (size_t i = 0; i < edits->size(); ++i) {
+    std::vector<std::string> warnings;
+    if (Status s = ApplyEdit((*edits)[i], take.frame_rate_hz, edited, &warnings); !s.ok()) {
+      fmt::print(stderr, "mocap plot: {}: edit {} ({}): {}\n", args.edits, i,
+                 EditOpName((*edits)[i].op), s.message());
+      return 1;
+    }
+  }
+  MarkLastEdit(*edits, request);
+  request->fitted = fitted;
+  request->edited = edited;
+  return std::nullopt;
+}
+
 int RunPlot(const PlotArgs& args) {
   Result<plot::ViewKind> kind = plot::ParseViewKind(args.view);
   if (!kind.ok()) {
@@ -58,68 +135,16 @@ int RunPlot(const PlotArgs& args) {
     return 1;
   }
   const Take& take = read->take;
-  for (const std::string& name : args.markers) {
-    if (take.FindTrack(name) == nullptr) {
-      fmt::print(stderr, "mocap plot: {}: no marker named '{}'\n", args.input, name);
-      return 1;
-    }
-    if (const Track* other = NonMarkerNamed(take, name)) {
-      fmt::print(stderr, "mocap plot: {}: --marker: {}\n", args.input,
-                 NotAMarker(*other,
-                            "the pictures draw markers (the other points are listed on the page)"));
-      return 1;
-    }
-  }
+  if (Stop stop = CheckMarkers(args, take)) return *stop;
   Result<CleanResult> clean = CleanTake(take);
   if (!clean.ok()) {
     fmt::print(stderr, "mocap plot: {}: {}\n", args.input, clean.status().message());
     return 1;
   }
-  PlotRequest request;
-  request.dir = args.out;
-  request.stem = std::filesystem::path(args.input).stem().string();
-  request.title = std::filesystem::path(args.input).filename().string();
-  request.input = &take;
-  request.clean = &*clean;
-  request.markers = args.markers;
-  request.current_time_s = args.time_s;
-  request.view.kind = *kind;
-  request.view.azimuth_deg = args.azimuth_deg;
-  request.view.elevation_deg = args.elevation_deg;
-  request.view.distance_mm = args.distance_mm;
-  request.width_px = args.width_px;
-  request.tick_frames = args.tick_frames;
-  request.ghost_interval_s = args.ghost_interval_s;
+  PlotRequest request = RequestFor(args, *kind, take, *clean);
   std::vector<MarkerMotions> fitted, edited;
   if (!args.edits.empty()) {
-    Result<std::vector<Edit>> edits = ReadEdits(args.edits);
-    if (!edits.ok()) {
-      fmt::print(stderr, "mocap plot: {}\n", edits.status().ToString());
-      return 1;
-    }
-    if (args.first >= 0) edits->resize(std::min(edits->size(), static_cast<size_t>(args.first)));
-    if (Status s = CheckEditsNameMarkers(*edits, take, args.edits); !s.ok()) {
-      fmt::print(stderr, "mocap plot: {}\n", s.message());
-      return 1;
-    }
-    Result<std::vector<MarkerMotions>> f = FitMarkerMotions(take, FitOptions{}, args.input);
-    if (!f.ok()) {
-      fmt::print(stderr, "mocap plot: {}\n", f.status().ToString());
-      return 1;
-    }
-    fitted = std::move(f).value();
-    edited = fitted;
-    for (size_t i = 0; i < edits->size(); ++i) {
-      std::vector<std::string> warnings;
-      if (Status s = ApplyEdit((*edits)[i], take.frame_rate_hz, &edited, &warnings); !s.ok()) {
-        fmt::print(stderr, "mocap plot: {}: edit {} ({}): {}\n", args.edits, i,
-                   EditOpName((*edits)[i].op), s.message());
-        return 1;
-      }
-    }
-    MarkLastEdit(*edits, &request);
-    request.fitted = &fitted;
-    request.edited = &edited;
+    if (Stop stop = EditMotions(args, take, &fitted, &edited, &request)) return *stop;
   }
   request.outputs = &files;
   Result<PlotSet> set = WritePlots(request);
