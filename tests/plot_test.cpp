@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "mocap/clean/clean.h"
 #include "mocap/io/csv.h"
@@ -24,6 +26,13 @@ using mocap::testing::RandomMotion;
 cv::Vec3b At(const cv::Mat& img, const Eigen::Vector2d& p) {
   return img.at<cv::Vec3b>(static_cast<int>(std::lround(p.y())),
                            static_cast<int>(std::lround(p.x())));
+}
+
+// A picture that must have been drawn (the options are valid).
+template <typename Picture>
+Picture Drawn(Result<Picture> drawn) {
+  EXPECT_TRUE(drawn.ok()) << drawn.status().ToString();
+  return std::move(drawn).value();
 }
 
 double Darkness(const cv::Vec3b& c) { return 255.0 - (c[0] + c[1] + c[2]) / 3.0; }
@@ -51,7 +60,7 @@ TEST(PathView, TicksSitWhereTheCameraProjectsPAtTheTickTimes) {
     o.tick_interval_s = 0.5;
     o.tick_length_px = 14.0;
     PathLayer layer{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kBlue};
-    const PathView v = DrawPathView({layer}, o);
+    const PathView v = Drawn(DrawPathView({layer}, o));
     EXPECT_EQ(v.tick_interval_s, 0.5);
     int ticks = 0, gaps = 0, between = 0;
     for (double t = 1.0; t <= 9.0; t += 0.5) {
@@ -79,7 +88,7 @@ TEST(PathView, RangeBarsGreenAtTheStartRedAtTheEnd) {
   o.tick_interval_s = 100.0;  // no ticks in the way
   o.edit_range = TimeRange{3.0, 6.5};
   PathLayer layer{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kBlue};
-  const PathView v = DrawPathView({layer}, o);
+  const PathView v = Drawn(DrawPathView({layer}, o));
   for (auto [t, colour] : {std::pair{3.0, kBluishGreen}, std::pair{6.5, kVermillion}}) {
     const Eigen::Vector2d p = v.view.Project(m.Position(t)), n = ScreenNormal(v.view, m, t);
     for (double off : {-12.0, -8.0, 8.0, 12.0}) {
@@ -98,7 +107,7 @@ TEST(PathView, GhostsFadeWithTheirTimeDistance) {
   o.ghost_span_s = 2.5;
   o.ghost_radius_px = 7.0;
   PathLayer layer{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kOrange};
-  const PathView v = DrawPathView({layer}, o);
+  const PathView v = Drawn(DrawPathView({layer}, o));
   double previous = 1e9;
   for (double back : {0.0, 0.5, 1.0, 1.5, 2.0}) {
     const double t = 7.0 - back;
@@ -115,7 +124,7 @@ TEST(GraphView, ANonDecreasingSHasNoDecreasingRunOfPixels) {
   for (uint64_t seed : {1, 2, 3}) {
     const Motion m = RandomMotion(seed);
     GraphViewOptions o;
-    const GraphView g = DrawGraphView({{"M", {&m}, false, kBlue}}, o);
+    const GraphView g = Drawn(DrawGraphView({{"M", {&m}, false, kBlue}}, o));
     const cv::Rect a = g.distance.area;
     double last = 1e9;
     int columns = 0;
@@ -155,7 +164,7 @@ TEST(GapMap, CellsSitAtTheFramesTheReportLists) {
   }
   GapMapOptions o;
   o.rate_hz = raw.frame_rate_hz;
-  const GapMap map = DrawGapMap(rows, o);
+  const GapMap map = Drawn(DrawGapMap(rows, o));
   ASSERT_LT(map.area.width, raw.FrameCount());  // several frames per column
   int checked = 0;
   for (size_t k = 0; k < rows.size(); ++k) {
@@ -188,7 +197,7 @@ TEST(GapMap, CellsSitAtTheFramesTheReportLists) {
 
 TEST(ResidualView, TheToleranceLineSitsAtItsValue) {
   Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(600, 0.0, 1.0);
-  const ResidualView v = DrawResidualView(d, 120.0, 0.0, 0.8, {100}, {});
+  const ResidualView v = Drawn(DrawResidualView(d, 120.0, 0.0, 0.8, {100}, {}));
   const cv::Point2d p = v.chart.ToPixel(2.0, 0.8);
   int red = 0;
   for (int dx = -20; dx <= 20; ++dx) {
@@ -217,7 +226,7 @@ TEST(SkeletonView, BonesAtTheirJointsOlderPosesFainter) {
   o.ghost_times_s = {0.0, 1.0, 2.0, 3.0};
   o.current_time_s = 4.0;
   o.ghost_span_s = 4.0;
-  const SkeletonView v = DrawSkeletonView(take, {-1, 0}, o);
+  const SkeletonView v = Drawn(DrawSkeletonView(take, {-1, 0}, o));
   double previous = 0.0;
   for (int f : {0, 100, 200, 300, 400}) {
     const Eigen::Vector2d mid = v.view.Project(Eigen::Vector3d(2.0 * f, 250.0, 0.0));
@@ -226,6 +235,157 @@ TEST(SkeletonView, BonesAtTheirJointsOlderPosesFainter) {
     previous = ink;
   }
   EXPECT_GT(previous, 150.0);  // the current pose, solid
+}
+
+// The options' checks: the defaults pass, and each field out of its range is refused by
+// name, with the argument error; the Draw functions hand that error back.
+template <typename Options, typename Change>
+void ExpectRefused(const std::string& field, Change change) {
+  Options o;
+  change(o);
+  const Status s = o.Validate();
+  EXPECT_EQ(s.code(), ErrorCode::kInvalidArgument) << field;
+  EXPECT_NE(s.message().find(field), std::string::npos) << field << ": " << s.message();
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TEST(PlotOptions, DefaultsAreValid) {
+  EXPECT_TRUE(ViewOptions{}.Validate().ok());
+  EXPECT_TRUE(PathViewOptions{}.Validate().ok());
+  EXPECT_TRUE(GapMapOptions{}.Validate().ok());
+  EXPECT_TRUE(SkeletonViewOptions{}.Validate().ok());
+  EXPECT_TRUE(ResidualViewOptions{}.Validate().ok());
+  EXPECT_TRUE(GraphViewOptions{}.Validate().ok());
+}
+
+TEST(PlotOptions, TheLimitsThemselvesAreValid) {
+  ViewOptions v;
+  v.width_px = 16384, v.height_px = 1, v.margin_px = 0, v.distance_mm = 1e-3;
+  EXPECT_TRUE(v.Validate().ok()) << v.Validate().ToString();
+  v.height_px = 121, v.margin_px = 60;
+  EXPECT_TRUE(v.Validate().ok()) << v.Validate().ToString();
+  PathViewOptions p;
+  p.tick_interval_s = 1e-6, p.max_ticks = 1, p.ghost_interval_s = 0.0, p.ghost_span_s = 0.0;
+  p.current_time_s = kNaN, p.edit_range = TimeRange{2.0, 2.0};
+  EXPECT_TRUE(p.Validate().ok()) << p.Validate().ToString();
+  GapMapOptions g;
+  g.label_width_px = 0, g.width_px = 21, g.row_height_px = 2, g.rate_hz = 1e-3;
+  EXPECT_TRUE(g.Validate().ok()) << g.Validate().ToString();
+  GraphViewOptions gv;
+  gv.width_px = 111, gv.height_px = 202, gv.samples_per_s = 1e4, gv.edited_time_s = kInf;
+  EXPECT_TRUE(gv.Validate().ok()) << gv.Validate().ToString();
+  ResidualViewOptions r;
+  r.width_px = 111, r.height_px = 121;
+  EXPECT_TRUE(r.Validate().ok()) << r.Validate().ToString();
+}
+
+TEST(PlotOptions, ViewOptionsRefuseEachBadField) {
+  using O = ViewOptions;
+  ExpectRefused<O>("ViewOptions::width_px", [](O& o) { o.width_px = 0; });
+  ExpectRefused<O>("ViewOptions::width_px", [](O& o) { o.width_px = 16385; });
+  ExpectRefused<O>("ViewOptions::height_px", [](O& o) { o.height_px = -1; });
+  ExpectRefused<O>("ViewOptions::height_px", [](O& o) { o.height_px = 1 << 20; });
+  ExpectRefused<O>("ViewOptions::margin_px", [](O& o) { o.margin_px = -1; });
+  ExpectRefused<O>("ViewOptions::margin_px", [](O& o) { o.margin_px = 320; });  // half of 640
+  ExpectRefused<O>("ViewOptions::azimuth_deg", [](O& o) { o.azimuth_deg = kNaN; });
+  ExpectRefused<O>("ViewOptions::elevation_deg", [](O& o) { o.elevation_deg = -kInf; });
+  ExpectRefused<O>("ViewOptions::distance_mm", [](O& o) { o.distance_mm = 0.0; });
+  ExpectRefused<O>("ViewOptions::distance_mm", [](O& o) { o.distance_mm = -5.0; });
+  ExpectRefused<O>("ViewOptions::distance_mm", [](O& o) { o.distance_mm = kInf; });
+}
+
+TEST(PlotOptions, PathViewOptionsRefuseEachBadField) {
+  using O = PathViewOptions;
+  ExpectRefused<O>("PathViewOptions::view: ViewOptions::width_px",
+                   [](O& o) { o.view.width_px = 0; });
+  ExpectRefused<O>("PathViewOptions::tick_interval_s", [](O& o) { o.tick_interval_s = 0.0; });
+  ExpectRefused<O>("PathViewOptions::tick_interval_s", [](O& o) { o.tick_interval_s = kNaN; });
+  ExpectRefused<O>("PathViewOptions::max_ticks", [](O& o) { o.max_ticks = 0; });
+  ExpectRefused<O>("PathViewOptions::tick_length_px", [](O& o) { o.tick_length_px = -1.0; });
+  ExpectRefused<O>("PathViewOptions::tick_length_px", [](O& o) { o.tick_length_px = kNaN; });
+  ExpectRefused<O>("PathViewOptions::ghost_interval_s", [](O& o) { o.ghost_interval_s = -0.1; });
+  ExpectRefused<O>("PathViewOptions::ghost_interval_s", [](O& o) { o.ghost_interval_s = 1e-9; });
+  ExpectRefused<O>("PathViewOptions::ghost_span_s", [](O& o) { o.ghost_span_s = kInf; });
+  ExpectRefused<O>("PathViewOptions::ghost_radius_px", [](O& o) { o.ghost_radius_px = 1e6; });
+  ExpectRefused<O>("PathViewOptions::edit_range", [](O& o) { o.edit_range = TimeRange{2, 1}; });
+  ExpectRefused<O>("PathViewOptions::edit_range", [](O& o) { o.edit_range = TimeRange{0, kNaN}; });
+  ExpectRefused<O>("PathViewOptions::range_bar_length_px",
+                   [](O& o) { o.range_bar_length_px = -kInf; });
+}
+
+TEST(PlotOptions, GapMapOptionsRefuseEachBadField) {
+  using O = GapMapOptions;
+  ExpectRefused<O>("GapMapOptions::label_width_px", [](O& o) { o.label_width_px = -1; });
+  ExpectRefused<O>("GapMapOptions::width_px", [](O& o) { o.width_px = 190; });  // no column
+  ExpectRefused<O>("GapMapOptions::width_px", [](O& o) { o.width_px = 20000; });
+  ExpectRefused<O>("GapMapOptions::row_height_px", [](O& o) { o.row_height_px = 1; });
+  ExpectRefused<O>("GapMapOptions::rate_hz", [](O& o) { o.rate_hz = 0.0; });
+  ExpectRefused<O>("GapMapOptions::rate_hz", [](O& o) { o.rate_hz = kNaN; });
+}
+
+TEST(PlotOptions, SkeletonViewOptionsRefuseEachBadField) {
+  using O = SkeletonViewOptions;
+  ExpectRefused<O>("SkeletonViewOptions::view: ViewOptions::margin_px",
+                   [](O& o) { o.view.margin_px = -3; });
+  ExpectRefused<O>("SkeletonViewOptions::ghost_times_s[1]", [](O& o) {
+    o.ghost_times_s = {0.0, kNaN};
+  });
+  ExpectRefused<O>("SkeletonViewOptions::current_time_s", [](O& o) { o.current_time_s = kInf; });
+  ExpectRefused<O>("SkeletonViewOptions::ghost_span_s", [](O& o) { o.ghost_span_s = -1.0; });
+}
+
+TEST(PlotOptions, ResidualViewOptionsRefuseEachBadField) {
+  using O = ResidualViewOptions;
+  ExpectRefused<O>("ResidualViewOptions::width_px", [](O& o) { o.width_px = 110; });
+  ExpectRefused<O>("ResidualViewOptions::height_px", [](O& o) { o.height_px = 120; });
+  ExpectRefused<O>("ResidualViewOptions::height_px", [](O& o) { o.height_px = 16385; });
+}
+
+TEST(PlotOptions, GraphViewOptionsRefuseEachBadField) {
+  using O = GraphViewOptions;
+  ExpectRefused<O>("GraphViewOptions::width_px", [](O& o) { o.width_px = 110; });
+  ExpectRefused<O>("GraphViewOptions::height_px", [](O& o) { o.height_px = 201; });
+  ExpectRefused<O>("GraphViewOptions::samples_per_s", [](O& o) { o.samples_per_s = 0.0; });
+  ExpectRefused<O>("GraphViewOptions::samples_per_s", [](O& o) { o.samples_per_s = 1e5; });
+  ExpectRefused<O>("GraphViewOptions::range", [](O& o) { o.range = TimeRange{kInf, kInf}; });
+}
+
+TEST(PlotOptions, TheDrawFunctionsHandBackTheError) {
+  const Motion m = RandomMotion(2);
+  PathViewOptions p;
+  p.max_ticks = 0;
+  const Result<PathView> path =
+      DrawPathView({{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kBlue}}, p);
+  ASSERT_FALSE(path.ok());
+  EXPECT_EQ(path.status().code(), ErrorCode::kInvalidArgument);
+  GraphViewOptions g;
+  g.samples_per_s = kNaN;
+  EXPECT_EQ(DrawGraphView({{"M", {&m}, false, kBlue}}, g).status().code(),
+            ErrorCode::kInvalidArgument);
+  GapMapOptions gap;
+  gap.row_height_px = 0;
+  EXPECT_EQ(DrawGapMap({}, gap).status().code(), ErrorCode::kInvalidArgument);
+  ResidualViewOptions r;
+  r.width_px = 0;
+  EXPECT_EQ(DrawResidualView(Eigen::VectorXd::Zero(10), 120.0, 0.0, 1.0, {}, r).status().code(),
+            ErrorCode::kInvalidArgument);
+  SkeletonViewOptions sk;
+  sk.current_time_s = kNaN;
+  EXPECT_EQ(DrawSkeletonView(Take{}, {}, sk).status().code(), ErrorCode::kInvalidArgument);
+}
+
+// An empty distance fits the scene; a given one places the camera there (further: smaller).
+TEST(PlotOptions, APerspectiveDistanceIsUsedWhenGiven) {
+  const Motion m = RandomMotion(4);
+  PathViewOptions o;
+  o.view.kind = ViewKind::kPerspective;
+  const PathLayer layer{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kBlue};
+  const PathView fit = Drawn(DrawPathView({layer}, o));
+  o.view.distance_mm = 10.0 * fit.view.MmPerPixel() * fit.view.options().width_px;
+  const PathView far = Drawn(DrawPathView({layer}, o));
+  EXPECT_GT(far.view.MmPerPixel(), 2.0 * fit.view.MmPerPixel());
 }
 
 }  // namespace

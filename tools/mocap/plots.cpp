@@ -184,6 +184,13 @@ class PlotWriter {
     return Status::Ok();
   }
 
+  // A picture as a Draw function gives it: its error (bad options), or the picture emitted.
+  template <typename Drawn>
+  Status Emit(const std::string& name, const Result<Drawn>& drawn, const std::string& caption) {
+    if (!drawn.ok()) return drawn.status();
+    return Emit(name, drawn->image, caption);
+  }
+
   Status WriteGapMap() {
     std::vector<plot::GapMapRow> rows;
     for (size_t k : marker_tracks_) {
@@ -206,10 +213,10 @@ class PlotWriter {
     }
     plot::GapMapOptions gap_options;
     gap_options.width_px = w_;
-    gap_options.rate_hz = rate_;
+    if (rate_ > 0.0) gap_options.rate_hz = rate_;  // else frames are labelled
     gap_options.first_frame = in_.first_frame + in_.frame_number_base;
     gap_options.title = r_.title + ": gaps, fills and spikes";
-    return Emit("gaps", plot::DrawGapMap(rows, gap_options).image,
+    return Emit("gaps", plot::DrawGapMap(rows, gap_options),
                 marker_tracks_.size() == n_ ? "Gap map: every marker, every frame"
                                             : "Gap map: every marker, every frame (the points "
                                               "that are not markers are listed below)");
@@ -239,7 +246,7 @@ class PlotWriter {
       o.edit_range = r_.edit_range;
       o.title = r_.title + ": every marker";
       const std::string name = std::string("paths_") + plot::ViewKindName(kind);
-      if (Status s = Emit(name, plot::DrawPathView(all, o).image,
+      if (Status s = Emit(name, plot::DrawPathView(all, o),
                           std::string("Motion paths, ") + plot::ViewKindName(kind) +
                               " view (ticks at equal time steps)");
           !s.ok()) {
@@ -264,7 +271,7 @@ class PlotWriter {
     for (int i = 0; i < 8; ++i)
       so.ghost_times_s.push_back(in_.StartTime() + (in_.EndTime() - in_.StartTime()) * i / 8.0);
     so.title = r_.title + ": skeleton";
-    return Emit("skeleton", plot::DrawSkeletonView(in_, parents, so).image,
+    return Emit("skeleton", plot::DrawSkeletonView(in_, parents, so),
                 "Skeleton at nine times along the root's path, older poses fainter");
   }
 
@@ -315,7 +322,7 @@ class PlotWriter {
       layers.push_back({track.name, before_[k], nullptr, rate_, t0_, {}, {}, true, plot::kGrey});
     layers.push_back(
         {track.name, after_[k], &track, rate_, t0_, m.gaps_filled, m.outliers, false, plot::kBlue});
-    if (Status s = Emit(safe + "_path", plot::DrawPathView(layers, o).image,
+    if (Status s = Emit(safe + "_path", plot::DrawPathView(layers, o),
                         track.name + ": path Q with samples, ticks, ghosts fading back from " +
                             fmt::format("{:.2f} s", current) +
                             (r_.edit_range ? ", the edit's range (green start, red end)" : "") +
@@ -332,8 +339,8 @@ class PlotWriter {
     std::vector<plot::GraphSeries> series;
     if (edited) series.push_back({"fitted", before_[k], true, plot::kGrey});
     series.push_back({edited ? "edited" : "fitted", after_[k], false, plot::kBlue});
-    if (Status s = Emit(safe + "_graph", plot::DrawGraphView(series, g).image,
-                        track.name + ": S(t) and V(t)");
+    if (Status s =
+            Emit(safe + "_graph", plot::DrawGraphView(series, g), track.name + ": S(t) and V(t)");
         !s.ok())
       return s;
     // Residuals: the cleaned take against the input, per frame.
@@ -349,8 +356,7 @@ class PlotWriter {
     ro.height_px = std::max(240, w_ * 3 / 8);
     ro.title = track.name + ": cleaned against captured";
     return Emit(
-        safe + "_residual",
-        plot::DrawResidualView(d, rate_, t0_, m.tolerance_mm, m.outliers, ro).image,
+        safe + "_residual", plot::DrawResidualView(d, rate_, t0_, m.tolerance_mm, m.outliers, ro),
         track.name + ": distance from the captured sample, tolerance dashed, spikes as crosses");
   }
 

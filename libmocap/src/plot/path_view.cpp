@@ -7,6 +7,7 @@
 #include "mocap/motion/resample.h"
 #include "mocap/plot/chart.h"
 #include "mocap/plot/palette.h"
+#include "option_checks.h"
 
 namespace mocap::plot {
 namespace {
@@ -53,10 +54,15 @@ bool Across(const View& view, const Motion& m, double t, double length_px, Eigen
   return true;
 }
 
-}  // namespace
+// The most ghosts a layer may have (ghost_span_s / ghost_interval_s): their count is an int.
+constexpr double kMaxGhosts = 1e6;
 
-PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOptions& o) {
-  // The scene: the control points of every path (they bound the curves) and the samples.
+// The scene: the control points of every path (they bound the curves) and the samples.
+struct SceneBox {
+  Eigen::Vector3d lo, hi;
+};
+
+SceneBox BoxOf(const std::vector<PathLayer>& layers) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const PathLayer& layer : layers) {
     for (const Motion* m : layer.pieces) {
@@ -72,10 +78,22 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
       }
     }
   }
-  PathView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite),
-               View::Fit(o.view, lo, hi), 0.0};
-  cv::Mat& img = out.image;
-  const View& view = out.view;
+  return {lo, hi};
+}
+
+// What every step draws with: the layers and options as given, the picture and its view.
+struct Canvas {
+  const std::vector<PathLayer>& layers;
+  const PathViewOptions& o;
+  cv::Mat& img;
+  const View& view;
+};
+
+// The orthographic views get axes; the perspective one a title and an axis triad.
+void DrawFrame(const Canvas& canvas, const SceneBox& scene) {
+  const PathViewOptions& o = canvas.o;
+  const View& view = canvas.view;
+  cv::Mat& img = canvas.img;
   const int m = o.view.margin_px;
   if (o.view.kind != ViewKind::kPerspective) {
     Chart chart;
@@ -90,7 +108,7 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
     DrawText(img, o.title + " (perspective view)", {0.5 * o.view.width_px, 0.6 * m}, 0.55, kBlack,
              0);
     // An axis triad in the lower left corner.
-    const Eigen::Vector3d c = 0.5 * (lo + hi);
+    const Eigen::Vector3d c = 0.5 * (scene.lo + scene.hi);
     const Eigen::Vector2d origin(m, o.view.height_px - m);
     const char* names[] = {"x", "y", "z"};
     for (int a = 0; a < 3; ++a) {
@@ -101,137 +119,206 @@ PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOption
       DrawText(img, names[a], ToCv(tip + 8.0 * d + Eigen::Vector2d(-3, 4)), 0.4, kBlack, -1);
     }
   }
+}
 
-  // Samples as small dots, lighter than their path, under everything.
-  for (const PathLayer& layer : layers) {
+// Samples as small dots, lighter than their path, under everything.
+void DrawSamples(const Canvas& canvas) {
+  for (const PathLayer& layer : canvas.layers) {
     if (layer.samples == nullptr || layer.before) continue;
     const cv::Scalar dot = Lighter(layer.colour, 0.55);
     for (int64_t i = 0; i < layer.samples->FrameCount(); ++i) {
       if (!layer.samples->IsValid(i)) continue;
-      cv::circle(img, Fixed(view.Project(layer.samples->positions_mm.row(i).transpose())),
+      cv::circle(canvas.img,
+                 Fixed(canvas.view.Project(layer.samples->positions_mm.row(i).transpose())),
                  static_cast<int>(1.5 * kScale), dot, cv::FILLED, cv::LINE_AA, kShift);
     }
   }
+}
+
+// A layer's path, piece by piece, at twice its rate.
+void DrawPath(const Canvas& canvas, const PathLayer& layer) {
+  const cv::Scalar colour = layer.before ? kGrey : layer.colour;
+  for (const Motion* piece : layer.pieces) {
+    const FrameTimes frames =
+        FrameTimesWithin(piece->StartTime(), piece->EndTime(), 2.0 * DrawRate(layer));
+    const Eigen::MatrixX3d p = Resample(*piece, frames);
+    std::vector<cv::Point2d> line;
+    line.reserve(static_cast<size_t>(p.rows()));
+    for (Eigen::Index i = 0; i < p.rows(); ++i)
+      line.push_back(ToCv(canvas.view.Project(p.row(i).transpose())));
+    DrawPolyline(canvas.img, line, colour, 2);
+  }
+}
+
+// Filled gaps drawn over the path.
+void DrawFills(const Canvas& canvas, const PathLayer& layer) {
+  for (const FrameRange& g : layer.filled) {
+    const double t0 = layer.first_time_s + static_cast<double>(g.first - 1) / DrawRate(layer);
+    const double t1 = layer.first_time_s + static_cast<double>(g.last + 1) / DrawRate(layer);
+    const Motion* piece = PieceAt(layer, 0.5 * (t0 + t1));
+    if (piece == nullptr) continue;
+    std::vector<cv::Point2d> line;
+    for (int k = 0; k <= 32; ++k) {
+      const double t = std::clamp(t0 + (t1 - t0) * k / 32.0, piece->StartTime(), piece->EndTime());
+      line.push_back(ToCv(canvas.view.Project(piece->Position(t))));
+    }
+    DrawPolyline(canvas.img, line, kOrange, 4);
+  }
+}
+
+// Ticks at equal time steps, across the path on screen. Returns the interval used.
+double DrawTicks(const Canvas& canvas, const PathLayer& layer) {
+  const PathViewOptions& o = canvas.o;
+  const View& view = canvas.view;
+  const double start = layer.pieces.front()->StartTime(), end = layer.pieces.back()->EndTime();
+  double interval = o.tick_interval_s ? *o.tick_interval_s : 1.0 / DrawRate(layer);
+  const double count = (end - start) / interval;
+  if (count > o.max_ticks) interval *= std::ceil(count / o.max_ticks);
+  const double base = layer.first_time_s;
+  Eigen::Vector2d last(std::nan(""), std::nan(""));
+  for (double k = std::ceil((start - base) / interval - 1e-9);; k += 1.0) {
+    const double t = base + k * interval;
+    if (t > end + 1e-9) break;
+    const Motion* piece = PieceAt(layer, t);
+    if (piece == nullptr) continue;
+    // Where the object stands still the ticks would pile into a blot: one is enough.
+    const Eigen::Vector2d at = view.Project(piece->Position(t));
+    if ((at - last).norm() < 1.5) continue;
+    Eigen::Vector2d a, b;
+    if (Across(view, *piece, t, o.tick_length_px, &a, &b)) {
+      cv::line(canvas.img, Fixed(a), Fixed(b), kBlack, 1, cv::LINE_AA, kShift);
+      last = at;
+    }
+  }
+  return interval;
+}
+
+// Removed spikes: crosses at the samples.
+void DrawSpikes(const Canvas& canvas, const PathLayer& layer) {
+  if (layer.samples == nullptr) return;
+  for (int64_t row : layer.outliers) {
+    if (row < 0 || row >= layer.samples->FrameCount() || !layer.samples->IsValid(row)) continue;
+    const Eigen::Vector2d c = canvas.view.Project(layer.samples->positions_mm.row(row).transpose());
+    const Eigen::Vector2d d1(5, 5), d2(5, -5);
+    cv::line(canvas.img, Fixed(c - d1), Fixed(c + d1), kVermillion, 2, cv::LINE_AA, kShift);
+    cv::line(canvas.img, Fixed(c - d2), Fixed(c + d2), kVermillion, 2, cv::LINE_AA, kShift);
+  }
+}
+
+// Ghosts: the object at earlier times, fading with the time since.
+void DrawGhosts(const Canvas& canvas) {
+  const PathViewOptions& o = canvas.o;
+  cv::Mat& img = canvas.img;
+  if (!(std::isfinite(o.current_time_s) && o.ghost_interval_s > 0.0 && o.ghost_span_s > 0.0))
+    return;
+  for (const PathLayer& layer : canvas.layers) {
+    if (layer.before) continue;
+    for (int j = static_cast<int>(std::floor(o.ghost_span_s / o.ghost_interval_s)); j >= 0; --j) {
+      const double t = o.current_time_s - j * o.ghost_interval_s;
+      const double alpha = 1.0 - (o.current_time_s - t) / o.ghost_span_s;
+      const Motion* piece = PieceAt(layer, t);
+      if (piece == nullptr || alpha <= 0.0) continue;
+      const Eigen::Vector2d c = canvas.view.Project(piece->Position(t));
+      const int r = static_cast<int>(std::ceil(o.ghost_radius_px)) + 2;
+      const cv::Rect box =
+          cv::Rect(static_cast<int>(c.x()) - r, static_cast<int>(c.y()) - r, 2 * r + 1, 2 * r + 1) &
+          cv::Rect(0, 0, img.cols, img.rows);
+      if (box.empty()) continue;
+      cv::Mat roi = img(box), drawn = roi.clone();
+      cv::circle(drawn, Fixed(c - Eigen::Vector2d(box.x, box.y)),
+                 static_cast<int>(o.ghost_radius_px * kScale), layer.colour, cv::FILLED,
+                 cv::LINE_AA, kShift);
+      cv::addWeighted(drawn, alpha, roi, 1.0 - alpha, 0.0, roi);
+    }
+  }
+}
+
+// The edit's range: green at its start, red at its end.
+void DrawRangeBars(const Canvas& canvas) {
+  const PathViewOptions& o = canvas.o;
+  if (!o.edit_range) return;
+  for (const PathLayer& layer : canvas.layers) {
+    if (layer.before) continue;
+    const double ends[2] = {o.edit_range->start_s, o.edit_range->end_s};
+    const cv::Scalar colours[2] = {kBluishGreen, kVermillion};
+    for (int e = 0; e < 2; ++e) {
+      const Motion* piece = PieceAt(layer, ends[e]);
+      Eigen::Vector2d a, b;
+      if (piece != nullptr && Across(canvas.view, *piece, ends[e], o.range_bar_length_px, &a, &b)) {
+        cv::line(canvas.img, Fixed(a), Fixed(b), colours[e], 4, cv::LINE_AA, kShift);
+      }
+    }
+    break;
+  }
+}
+
+// Legend.
+void DrawLegend(const Canvas& canvas) {
+  const ViewOptions& v = canvas.o.view;
+  const int m = v.margin_px;
+  int row = 0;
+  for (const PathLayer& layer : canvas.layers) {
+    if (row >= 12) break;
+    const double y = m + 16.0 + 16.0 * row++;
+    const double x = v.width_px - m - 150.0;
+    cv::line(canvas.img, Fixed({x, y - 4}), Fixed({x + 18, y - 4}),
+             layer.before ? kGrey : layer.colour, 2, cv::LINE_AA, kShift);
+    DrawText(canvas.img, layer.name + (layer.before ? " (before)" : ""), {x + 24, y}, 0.4, kBlack,
+             -1);
+  }
+}
+
+}  // namespace
+
+Status PathViewOptions::Validate() const {
+  using namespace internal;
+  return FirstError({
+      Within("PathViewOptions::view", view.Validate()),
+      tick_interval_s
+          ? CheckPositive("PathViewOptions::tick_interval_s", *tick_interval_s,
+                          std::numeric_limits<double>::max(), "every frame of the layer's rate")
+          : Status::Ok(),
+      CheckInt("PathViewOptions::max_ticks", max_ticks, 1, std::numeric_limits<int>::max()),
+      CheckLengthPx("PathViewOptions::tick_length_px", tick_length_px),
+      CheckNonNegative("PathViewOptions::ghost_interval_s", ghost_interval_s),
+      CheckNonNegative("PathViewOptions::ghost_span_s", ghost_span_s),
+      ghost_interval_s > 0.0 && ghost_span_s / ghost_interval_s > kMaxGhosts
+          ? Refused("PathViewOptions::ghost_interval_s",
+                    "at least ghost_span_s / " + NumberText(kMaxGhosts) + " (" +
+                        NumberText(ghost_span_s / kMaxGhosts) + ": at most " +
+                        NumberText(kMaxGhosts) + " ghosts)",
+                    NumberText(ghost_interval_s))
+          : Status::Ok(),
+      CheckLengthPx("PathViewOptions::ghost_radius_px", ghost_radius_px),
+      CheckRange("PathViewOptions::edit_range", edit_range),
+      CheckLengthPx("PathViewOptions::range_bar_length_px", range_bar_length_px),
+  });
+}
+
+Result<PathView> DrawPathView(const std::vector<PathLayer>& layers, const PathViewOptions& o) {
+  if (Status s = o.Validate(); !s.ok()) return s;
+  const SceneBox scene = BoxOf(layers);
+  PathView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite),
+               View::Fit(o.view, scene.lo, scene.hi), 0.0};
+  const Canvas canvas{layers, o, out.image, out.view};
+  DrawFrame(canvas, scene);
+  DrawSamples(canvas);
   // Paths: earlier states first, underneath.
   for (int pass = 0; pass < 2; ++pass) {
     for (const PathLayer& layer : layers) {
       if (layer.before != (pass == 0)) continue;
-      const cv::Scalar colour = layer.before ? kGrey : layer.colour;
-      for (const Motion* piece : layer.pieces) {
-        const FrameTimes frames =
-            FrameTimesWithin(piece->StartTime(), piece->EndTime(), 2.0 * DrawRate(layer));
-        const Eigen::MatrixX3d p = Resample(*piece, frames);
-        std::vector<cv::Point2d> line;
-        line.reserve(static_cast<size_t>(p.rows()));
-        for (Eigen::Index i = 0; i < p.rows(); ++i)
-          line.push_back(ToCv(view.Project(p.row(i).transpose())));
-        DrawPolyline(img, line, colour, 2);
-      }
-      if (layer.before) continue;
-      // Filled gaps drawn over the path.
-      for (const FrameRange& g : layer.filled) {
-        const double t0 = layer.first_time_s + static_cast<double>(g.first - 1) / DrawRate(layer);
-        const double t1 = layer.first_time_s + static_cast<double>(g.last + 1) / DrawRate(layer);
-        const Motion* piece = PieceAt(layer, 0.5 * (t0 + t1));
-        if (piece == nullptr) continue;
-        std::vector<cv::Point2d> line;
-        for (int k = 0; k <= 32; ++k) {
-          const double t =
-              std::clamp(t0 + (t1 - t0) * k / 32.0, piece->StartTime(), piece->EndTime());
-          line.push_back(ToCv(view.Project(piece->Position(t))));
-        }
-        DrawPolyline(img, line, kOrange, 4);
-      }
+      DrawPath(canvas, layer);
+      if (!layer.before) DrawFills(canvas, layer);
     }
   }
-
-  // Ticks at equal time steps, across the path on screen.
   for (const PathLayer& layer : layers) {
     if (layer.before || layer.pieces.empty()) continue;
-    const double start = layer.pieces.front()->StartTime(), end = layer.pieces.back()->EndTime();
-    double interval = o.tick_interval_s > 0.0 ? o.tick_interval_s : 1.0 / DrawRate(layer);
-    const double count = (end - start) / interval;
-    if (count > o.max_ticks) interval *= std::ceil(count / o.max_ticks);
-    out.tick_interval_s = interval;
-    const double base = layer.first_time_s;
-    Eigen::Vector2d last(std::nan(""), std::nan(""));
-    for (double k = std::ceil((start - base) / interval - 1e-9);; k += 1.0) {
-      const double t = base + k * interval;
-      if (t > end + 1e-9) break;
-      const Motion* piece = PieceAt(layer, t);
-      if (piece == nullptr) continue;
-      // Where the object stands still the ticks would pile into a blot: one is enough.
-      const Eigen::Vector2d at = view.Project(piece->Position(t));
-      if ((at - last).norm() < 1.5) continue;
-      Eigen::Vector2d a, b;
-      if (Across(view, *piece, t, o.tick_length_px, &a, &b)) {
-        cv::line(img, Fixed(a), Fixed(b), kBlack, 1, cv::LINE_AA, kShift);
-        last = at;
-      }
-    }
-    // Removed spikes: crosses at the samples.
-    if (layer.samples != nullptr) {
-      for (int64_t row : layer.outliers) {
-        if (row < 0 || row >= layer.samples->FrameCount() || !layer.samples->IsValid(row)) continue;
-        const Eigen::Vector2d c = view.Project(layer.samples->positions_mm.row(row).transpose());
-        const Eigen::Vector2d d1(5, 5), d2(5, -5);
-        cv::line(img, Fixed(c - d1), Fixed(c + d1), kVermillion, 2, cv::LINE_AA, kShift);
-        cv::line(img, Fixed(c - d2), Fixed(c + d2), kVermillion, 2, cv::LINE_AA, kShift);
-      }
-    }
+    out.tick_interval_s = DrawTicks(canvas, layer);
+    DrawSpikes(canvas, layer);
   }
-
-  // Ghosts: the object at earlier times, fading with the time since.
-  if (std::isfinite(o.current_time_s) && o.ghost_interval_s > 0.0 && o.ghost_span_s > 0.0) {
-    for (const PathLayer& layer : layers) {
-      if (layer.before) continue;
-      for (int j = static_cast<int>(std::floor(o.ghost_span_s / o.ghost_interval_s)); j >= 0; --j) {
-        const double t = o.current_time_s - j * o.ghost_interval_s;
-        const double alpha = 1.0 - (o.current_time_s - t) / o.ghost_span_s;
-        const Motion* piece = PieceAt(layer, t);
-        if (piece == nullptr || alpha <= 0.0) continue;
-        const Eigen::Vector2d c = view.Project(piece->Position(t));
-        const int r = static_cast<int>(std::ceil(o.ghost_radius_px)) + 2;
-        const cv::Rect box = cv::Rect(static_cast<int>(c.x()) - r, static_cast<int>(c.y()) - r,
-                                      2 * r + 1, 2 * r + 1) &
-                             cv::Rect(0, 0, img.cols, img.rows);
-        if (box.empty()) continue;
-        cv::Mat roi = img(box), drawn = roi.clone();
-        cv::circle(drawn, Fixed(c - Eigen::Vector2d(box.x, box.y)),
-                   static_cast<int>(o.ghost_radius_px * kScale), layer.colour, cv::FILLED,
-                   cv::LINE_AA, kShift);
-        cv::addWeighted(drawn, alpha, roi, 1.0 - alpha, 0.0, roi);
-      }
-    }
-  }
-
-  // The edit's range: green at its start, red at its end.
-  if (o.edit_range) {
-    for (const PathLayer& layer : layers) {
-      if (layer.before) continue;
-      const double ends[2] = {o.edit_range->start_s, o.edit_range->end_s};
-      const cv::Scalar colours[2] = {kBluishGreen, kVermillion};
-      for (int e = 0; e < 2; ++e) {
-        const Motion* piece = PieceAt(layer, ends[e]);
-        Eigen::Vector2d a, b;
-        if (piece != nullptr && Across(view, *piece, ends[e], o.range_bar_length_px, &a, &b)) {
-          cv::line(img, Fixed(a), Fixed(b), colours[e], 4, cv::LINE_AA, kShift);
-        }
-      }
-      break;
-    }
-  }
-
-  // Legend.
-  int row = 0;
-  for (const PathLayer& layer : layers) {
-    if (row >= 12) break;
-    const double y = m + 16.0 + 16.0 * row++;
-    const double x = o.view.width_px - m - 150.0;
-    cv::line(img, Fixed({x, y - 4}), Fixed({x + 18, y - 4}), layer.before ? kGrey : layer.colour, 2,
-             cv::LINE_AA, kShift);
-    DrawText(img, layer.name + (layer.before ? " (before)" : ""), {x + 24, y}, 0.4, kBlack, -1);
-  }
+  DrawGhosts(canvas);
+  DrawRangeBars(canvas);
+  DrawLegend(canvas);
   return out;
 }
 

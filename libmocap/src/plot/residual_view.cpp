@@ -6,12 +6,28 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mocap/plot/palette.h"
+#include "option_checks.h"
 
 namespace mocap::plot {
+namespace {
 
-ResidualView DrawResidualView(const Eigen::VectorXd& d, double rate_hz, double first_time_s,
-                              double tolerance_mm, const std::vector<int64_t>& outliers,
-                              const ResidualViewOptions& o) {
+// The chart's corner, and the width and height left around it (px).
+constexpr int kChartX = 80, kChartY = 60, kAroundWidth = 110, kAroundHeight = 120;
+
+}  // namespace
+
+Status ResidualViewOptions::Validate() const {
+  using namespace internal;
+  return FirstError({
+      CheckInt("ResidualViewOptions::width_px", width_px, kAroundWidth + 1, kMaxPictureSidePx),
+      CheckInt("ResidualViewOptions::height_px", height_px, kAroundHeight + 1, kMaxPictureSidePx),
+  });
+}
+
+Result<ResidualView> DrawResidualView(const Eigen::VectorXd& d, double rate_hz, double first_time_s,
+                                      double tolerance_mm, const std::vector<int64_t>& outliers,
+                                      const ResidualViewOptions& o) {
+  if (Status s = o.Validate(); !s.ok()) return s;
   ResidualView out;
   out.image = cv::Mat(o.height_px, o.width_px, CV_8UC3, kWhite);
   const Eigen::Index n = d.size();
@@ -23,7 +39,8 @@ ResidualView DrawResidualView(const Eigen::VectorXd& d, double rate_hz, double f
   for (Eigen::Index i = 0; i < n; ++i) {
     if (std::isfinite(d[i]) && !is_outlier[static_cast<size_t>(i)]) top = std::max(top, d[i]);
   }
-  out.chart.area = cv::Rect(80, 60, o.width_px - 110, o.height_px - 120);
+  out.chart.area =
+      cv::Rect(kChartX, kChartY, o.width_px - kAroundWidth, o.height_px - kAroundHeight);
   out.chart.x0 = first_time_s;
   out.chart.x1 = first_time_s + std::max<double>(1.0, static_cast<double>(n - 1)) / rate_hz;
   out.chart.y0 = 0.0;

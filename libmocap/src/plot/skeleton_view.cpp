@@ -7,6 +7,7 @@
 
 #include "mocap/plot/chart.h"
 #include "mocap/plot/palette.h"
+#include "option_checks.h"
 
 namespace mocap::plot {
 
@@ -17,8 +18,25 @@ std::vector<int> BvhParents(const Take& take) {
   return parents;
 }
 
-SkeletonView DrawSkeletonView(const Take& take, const std::vector<int>& parents,
-                              const SkeletonViewOptions& o) {
+Status SkeletonViewOptions::Validate() const {
+  using namespace internal;
+  if (Status s = Within("SkeletonViewOptions::view", view.Validate()); !s.ok()) return s;
+  for (size_t i = 0; i < ghost_times_s.size(); ++i) {
+    if (Status s = CheckFinite("SkeletonViewOptions::ghost_times_s[" + std::to_string(i) + "]",
+                               ghost_times_s[i]);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return FirstError({
+      CheckFinite("SkeletonViewOptions::current_time_s", current_time_s),
+      CheckNonNegative("SkeletonViewOptions::ghost_span_s", ghost_span_s),
+  });
+}
+
+Result<SkeletonView> DrawSkeletonView(const Take& take, const std::vector<int>& parents,
+                                      const SkeletonViewOptions& o) {
+  if (Status s = o.Validate(); !s.ok()) return s;
   const int64_t frames = take.FrameCount();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   auto frame_of = [&](double t) {

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "option_checks.h"
 
 namespace mocap::plot {
 namespace {
@@ -48,6 +51,21 @@ const char* ViewKindName(ViewKind kind) {
   return "?";
 }
 
+Status ViewOptions::Validate() const {
+  using namespace internal;
+  const int max_margin = (std::min(width_px, height_px) - 1) / 2;
+  return FirstError({
+      CheckInt("ViewOptions::width_px", width_px, 1, kMaxPictureSidePx),
+      CheckInt("ViewOptions::height_px", height_px, 1, kMaxPictureSidePx),
+      CheckInt("ViewOptions::margin_px", margin_px, 0, std::max(0, max_margin)),
+      CheckFinite("ViewOptions::azimuth_deg", azimuth_deg),
+      CheckFinite("ViewOptions::elevation_deg", elevation_deg),
+      distance_mm ? CheckPositive("ViewOptions::distance_mm", *distance_mm,
+                                  std::numeric_limits<double>::max(), "fit everything")
+                  : Status::Ok(),
+  });
+}
+
 View View::Fit(const ViewOptions& o, const Eigen::Vector3d& lo_in, const Eigen::Vector3d& hi_in) {
   View v;
   v.options_ = o;
@@ -79,11 +97,11 @@ View View::Fit(const ViewOptions& o, const Eigen::Vector3d& lo_in, const Eigen::
   const double fit =
       radius / std::sin(half_fov * std::min(1.0, static_cast<double>(usable_h) / o.height_px)) *
       std::max(1.0, static_cast<double>(o.height_px) / o.width_px);
-  double distance = o.distance_mm > 0.0 ? o.distance_mm : fit;
+  double distance = o.distance_mm ? *o.distance_mm : fit;
   c.target = v.centre_;
   c.up = std::abs(dir.z()) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   c.eye = v.centre_ + distance * dir;
-  if (o.distance_mm <= 0.0) {
+  if (!o.distance_mm) {
     // Fit all: move in until the box's corners fill the usable area (the sphere around the
     // box is loose for a long, thin scene such as a walk).
     for (int pass = 0; pass < 3; ++pass) {

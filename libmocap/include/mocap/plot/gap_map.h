@@ -6,8 +6,11 @@
 
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "mocap/status.h"
 
 namespace mocap::plot {
 
@@ -29,9 +32,15 @@ struct GapMapOptions {
   int width_px = 960;
   int row_height_px = 12;
   int label_width_px = 170;
-  double rate_hz = 0.0;     // for the time axis; 0 labels frames
-  int64_t first_frame = 0;  // the file's number of the first frame
+  std::optional<double> rate_hz;  // for the time axis; empty labels frames
+  int64_t first_frame = 0;        // the file's number of the first frame
   std::string title;
+
+  // An error naming the first field out of its range: label_width_px in [0, 16384];
+  // width_px at most 16384 and wide enough for a column of cells beside the labels and the
+  // 20 px right margin (at least label_width_px + 21); row_height_px in [2, 16384] (a row is
+  // drawn 1 px shorter than its height); rate_hz, when given, finite and positive.
+  Status Validate() const;
 };
 
 struct GapMap {
@@ -44,7 +53,8 @@ struct GapMap {
   int Row(int k) const;
 };
 
-GapMap DrawGapMap(const std::vector<GapMapRow>& rows, const GapMapOptions& options);
+// The picture, or the error of options.Validate().
+Result<GapMap> DrawGapMap(const std::vector<GapMapRow>& rows, const GapMapOptions& options);
 
 // Colours of the states.
 cv::Scalar CellColour(CellState state);

@@ -13,6 +13,7 @@
 #include "mocap/motion/motion.h"
 #include "mocap/motion/time_range.h"
 #include "mocap/plot/chart.h"
+#include "mocap/status.h"
 
 namespace mocap::plot {
 
@@ -30,6 +31,12 @@ struct GraphViewOptions {
   std::optional<TimeRange> range;                                   // shaded
   double edited_time_s = std::numeric_limits<double>::quiet_NaN();  // a vertical line
   std::string title;
+
+  // An error naming the first field out of its range: width_px in [111, 16384] and
+  // height_px in [202, 16384] (each panel at least 1 px inside the margins); samples_per_s
+  // in (0, 10000]; range, when given, finite with start_s <= end_s. edited_time_s: NaN (or
+  // any other value that is not finite) draws no line.
+  Status Validate() const;
 };
 
 struct GraphView {
@@ -38,6 +45,8 @@ struct GraphView {
   Chart speed;     // the V(t) panel (bottom)
 };
 
-GraphView DrawGraphView(const std::vector<GraphSeries>& series, const GraphViewOptions& options);
+// The picture, or the error of options.Validate().
+Result<GraphView> DrawGraphView(const std::vector<GraphSeries>& series,
+                                const GraphViewOptions& options);
 
 }  // namespace mocap::plot

@@ -16,6 +16,7 @@
 #include "mocap/motion/motion.h"
 #include "mocap/motion/time_range.h"
 #include "mocap/plot/view.h"
+#include "mocap/status.h"
 #include "mocap/take/take.h"
 
 namespace mocap::plot {
@@ -34,9 +35,9 @@ struct PathLayer {
 
 struct PathViewOptions {
   ViewOptions view;
-  // Ticks at first_time + k * tick_interval_s (0: every frame of the layer's rate), thinned
-  // to a multiple so that a layer has at most max_ticks.
-  double tick_interval_s = 0.0;
+  // Ticks at first_time + k * tick_interval_s (empty: every frame of the layer's rate),
+  // thinned to a multiple so that a layer has at most max_ticks.
+  std::optional<double> tick_interval_s;
   int max_ticks = 400;
   double tick_length_px = 10.0;
   // Ghosts of the object (filled circles) every ghost_interval_s before current_time_s, up
@@ -49,6 +50,13 @@ struct PathViewOptions {
   std::optional<TimeRange> edit_range;
   double range_bar_length_px = 36.0;
   std::string title;
+
+  // An error naming the first field out of its range: the view (ViewOptions::Validate);
+  // tick_interval_s, when given, finite and positive; max_ticks at least 1; the lengths
+  // (tick_length_px, ghost_radius_px, range_bar_length_px) in [0, 16384]; ghost_interval_s
+  // and ghost_span_s finite and non-negative, with at most 1,000,000 ghosts in the span;
+  // edit_range, when given, finite with start_s <= end_s. current_time_s may be anything.
+  Status Validate() const;
 };
 
 struct PathView {
@@ -57,6 +65,7 @@ struct PathView {
   double tick_interval_s = 0.0;  // the interval used (after thinning)
 };
 
-PathView DrawPathView(const std::vector<PathLayer>& layers, const PathViewOptions& options);
+// The picture, or the error of options.Validate().
+Result<PathView> DrawPathView(const std::vector<PathLayer>& layers, const PathViewOptions& options);
 
 }  // namespace mocap::plot

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mocap/plot/view.h"
+#include "mocap/status.h"
 #include "mocap/take/take.h"
 
 namespace mocap::plot {
@@ -17,9 +18,14 @@ struct SkeletonViewOptions {
   std::vector<double> ghost_times_s;  // poses to draw (at the nearest frame)
   double current_time_s = 0.0;        // drawn solid; earlier ghosts fade over ghost_span_s
   double ghost_span_s = 1.0;
-  int root = 0;  // the track whose path is drawn
+  int root = 0;  // the track whose path is drawn (none where it is not a track)
   std::string title;
   std::string view_label;  // after the title; empty: the view's name
+
+  // An error naming the first field out of its range: the view (ViewOptions::Validate);
+  // every one of ghost_times_s and current_time_s finite; ghost_span_s finite and
+  // non-negative.
+  Status Validate() const;
 };
 
 struct SkeletonView {
@@ -27,9 +33,10 @@ struct SkeletonView {
   View view;
 };
 
-// `parents[k]`: the track index of track k's parent joint, -1 for a root.
-SkeletonView DrawSkeletonView(const Take& take, const std::vector<int>& parents,
-                              const SkeletonViewOptions& options);
+// `parents[k]`: the track index of track k's parent joint, -1 for a root. The picture, or the
+// error of options.Validate().
+Result<SkeletonView> DrawSkeletonView(const Take& take, const std::vector<int>& parents,
+                                      const SkeletonViewOptions& options);
 
 // The parent of every track of a BVH take (tracks follow the record's joints), or empty.
 std::vector<int> BvhParents(const Take& take);

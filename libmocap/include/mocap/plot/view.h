@@ -1,10 +1,11 @@
 // How a 3D picture looks at the take: orthographic front, side and top views, or a
 // perspective camera placed by azimuth, elevation and distance around what it shows ("fit
-// all" when the distance is 0). Every picture of the path view projects through one View,
+// all" when there is no distance). Every picture of the path view projects through one View,
 // so that a test can project a point the same way and probe the pixel there.
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "mocap/scene/camera.h"
@@ -27,11 +28,17 @@ struct ViewOptions {
   int width_px = 960;
   int height_px = 640;
   // Perspective only: the camera's direction from the scene's centre (degrees; azimuth from
-  // -y towards +x, elevation above the xy plane) and its distance (mm; 0 fits everything).
+  // -y towards +x, elevation above the xy plane) and its distance (mm; empty fits everything).
   double azimuth_deg = 30.0;
   double elevation_deg = 20.0;
-  double distance_mm = 0.0;
+  std::optional<double> distance_mm;
   int margin_px = 60;  // kept free around the scene (axes, labels)
+
+  // An error naming the first field out of its range: width_px and height_px in
+  // [1, 16384]; margin_px at least 0 and less than half of each, so that the scene keeps
+  // some room; azimuth_deg and elevation_deg finite; distance_mm, when given, finite and
+  // positive. The Draw functions that take a ViewOptions check it (View::Fit does not).
+  Status Validate() const;
 };
 
 class View {
