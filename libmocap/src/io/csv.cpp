@@ -54,6 +54,7 @@ struct Rows {
   std::vector<double> times;
   std::vector<size_t> lines;
   std::vector<double> values;  // per row, per marker: x, y, z (mm), then the residual if any
+  std::vector<internal::DigitStep> steps;  // each marker's printed step
   size_t size() const { return times.size(); }
 };
 
@@ -173,18 +174,25 @@ Status CsvReadOptions::Validate() const {
   return Status::Ok();
 }
 
-Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
-                          const CsvReadOptions& options) {
-  if (Status valid = options.Validate(); !valid.ok()) return valid;
-  if (LooksLikeViconCsv(text)) return ParseViconCsv(text, source, options);
-  TakeRead out;
-  Take& take = out.take;
-  internal::TextLines lines(text);
-  std::string_view line;
+namespace {
 
-  // Comments before the header.
+// What the steps of ParseCsv share: the text, where messages point, the lines still to
+// read and the take read so far.
+struct CsvReader {
+  std::string_view text;
+  const std::string& source;
+  internal::TextLines lines;
+  TakeRead out;
+
+  void Warn(size_t line, const std::string& w) {
+    out.warnings.push_back(source + ":" + std::to_string(line) + ": " + w);
+  }
+};
+
+// What the comment lines before the header say.
+struct CsvComments {
   std::optional<double> rate;
-  std::optional<CsvUnits> file_units;
+  std::optional<CsvUnits> units;
   std::optional<size_t> units_property;  // where the units comment's property is
   struct KindLine {
     PointKind kind;
@@ -198,8 +206,95 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     size_t line;
   };
   std::vector<SigmaLine> sigma_lines;  // see Track::capture_sigma_mm
+};
+
+// The name after the first word of a comment's value ("moment LHipMoment"), or nothing.
+std::string NameAfterSpace(const std::string& value, size_t space) {
+  return std::string(space == std::string::npos
+                         ? std::string_view()
+                         : TrimSpaces(std::string_view(value).substr(space)));
+}
+
+Result<double> RateComment(const CsvReader& r, const std::string& value) {
+  const std::optional<double> rate = ParseFiniteDouble(value);
+  if (!rate || *rate <= 0.0) {
+    return LineError(
+        r.source, r.lines.number(),
+        "expected a positive frame rate after '# frame_rate_hz:', found " + Quote(value));
+  }
+  if (!(*rate >= kMinRateHz && *rate <= kMaxRateHz)) {
+    return LineError(
+        r.source, r.lines.number(),
+        "expected a frame rate from 0.001 Hz to 1e6 Hz after '# frame_rate_hz:', found " +
+            Quote(value));
+  }
+  return *rate;
+}
+
+Status PointKindComment(const CsvReader& r, const std::string& value, CsvComments* c) {
+  const size_t space = value.find(' ');
+  const std::optional<PointKind> kind = ParsePointKind(value.substr(0, space));
+  const std::string name = NameAfterSpace(value, space);
+  if (!kind || *kind == PointKind::kMarker || name.empty()) {
+    return LineError(
+        r.source, r.lines.number(),
+        "expected a kind (angle, force, moment, power, scalar, reaction or other) and "
+        "a column name after '# point_kind:', as in '# point_kind: moment LHipMoment', "
+        "found " +
+            Quote(value));
+  }
+  c->kind_lines.push_back({*kind, name, r.lines.number()});
+  return Status::Ok();
+}
+
+// Written by a cleanup; a line that does not parse is ignored with a warning (the
+// coordinates are fine without it).
+void CaptureSigmaComment(CsvReader& r, const std::string& value, CsvComments* c) {
+  const size_t space = value.find(' ');
+  const std::optional<double> sigma = ParseFiniteDouble(std::string_view(value).substr(0, space));
+  const std::string name = NameAfterSpace(value, space);
+  if (!sigma || *sigma < 0.0 || *sigma > kMaxCaptureSigmaMm || name.empty()) {
+    r.Warn(r.lines.number(),
+           "expected a noise sigma in mm (0 to 1000) and a marker name after "
+           "'# capture_sigma_mm:', as in "
+           "'# capture_sigma_mm: 0.15 LASI', found " +
+               Quote(value) + "; ignored");
+  } else {
+    c->sigma_lines.push_back({*sigma, name, r.lines.number()});
+  }
+}
+
+// One "# key: value" line before the header.
+Status ReadCsvComment(CsvReader& r, const std::string& key, const std::string& value,
+                      CsvComments* c) {
+  Take& take = r.out.take;
+  if (key == kRateKey) {
+    const Result<double> rate = RateComment(r, value);
+    if (!rate.ok()) return rate.status();
+    c->rate = *rate;
+  } else if (key == kUnitsKey) {
+    c->units = ParseCsvUnits(value);
+    if (!c->units) {
+      return LineError(r.source, r.lines.number(),
+                       "expected mm, cm or m after '# units:', found " + Quote(value));
+    }
+    c->units_property = take.properties.size();
+    take.properties.emplace_back(key, CsvUnitsName(*c->units));
+  } else if (key == kPointKindKey) {
+    return PointKindComment(r, value, c);
+  } else if (key == kCaptureSigmaKey) {
+    CaptureSigmaComment(r, value, c);
+  } else if (key != kOffsetKey) {  // the offset is the time column's, found again below
+    take.properties.emplace_back(key, value);
+  }
+  return Status::Ok();
+}
+
+// Comments before the header; `*header` receives the header line.
+Status ReadCsvComments(CsvReader& r, CsvComments* c, std::string_view* header) {
+  std::string_view line;
   bool have_header = false;
-  while (lines.Next(&line)) {
+  while (r.lines.Next(&line)) {
     const std::string_view trimmed = TrimSpaces(line);
     if (trimmed.empty()) continue;
     if (trimmed.front() != '#') {
@@ -211,114 +306,62 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
     const std::string key(TrimSpaces(comment.substr(0, colon)));
     const std::string value(
         colon == std::string_view::npos ? "" : TrimSpaces(comment.substr(colon + 1)));
-    if (key == kRateKey) {
-      const std::optional<double> r = ParseFiniteDouble(value);
-      if (!r || *r <= 0.0) {
-        return LineError(
-            source, lines.number(),
-            "expected a positive frame rate after '# frame_rate_hz:', found " + Quote(value));
-      }
-      if (!(*r >= kMinRateHz && *r <= kMaxRateHz)) {
-        return LineError(
-            source, lines.number(),
-            "expected a frame rate from 0.001 Hz to 1e6 Hz after '# frame_rate_hz:', found " +
-                Quote(value));
-      }
-      rate = *r;
-    } else if (key == kUnitsKey) {
-      file_units = ParseCsvUnits(value);
-      if (!file_units) {
-        return LineError(source, lines.number(),
-                         "expected mm, cm or m after '# units:', found " + Quote(value));
-      }
-      units_property = take.properties.size();
-      take.properties.emplace_back(key, CsvUnitsName(*file_units));
-    } else if (key == kPointKindKey) {
-      const size_t space = value.find(' ');
-      const std::optional<PointKind> kind = ParsePointKind(value.substr(0, space));
-      const std::string name(space == std::string::npos
-                                 ? std::string_view()
-                                 : TrimSpaces(std::string_view(value).substr(space)));
-      if (!kind || *kind == PointKind::kMarker || name.empty()) {
-        return LineError(
-            source, lines.number(),
-            "expected a kind (angle, force, moment, power, scalar, reaction or other) and "
-            "a column name after '# point_kind:', as in '# point_kind: moment LHipMoment', "
-            "found " +
-                Quote(value));
-      }
-      kind_lines.push_back({*kind, name, lines.number()});
-    } else if (key == kCaptureSigmaKey) {
-      // Written by a cleanup; a line that does not parse is ignored with a warning (the
-      // coordinates are fine without it).
-      const size_t space = value.find(' ');
-      const std::optional<double> sigma =
-          ParseFiniteDouble(std::string_view(value).substr(0, space));
-      const std::string name(space == std::string::npos
-                                 ? std::string_view()
-                                 : TrimSpaces(std::string_view(value).substr(space)));
-      if (!sigma || *sigma < 0.0 || *sigma > kMaxCaptureSigmaMm || name.empty()) {
-        out.warnings.push_back(source + ":" + std::to_string(lines.number()) +
-                               ": expected a noise sigma in mm (0 to 1000) and a marker name after "
-                               "'# capture_sigma_mm:', as in "
-                               "'# capture_sigma_mm: 0.15 LASI', found " +
-                               Quote(value) + "; ignored");
-      } else {
-        sigma_lines.push_back({*sigma, name, lines.number()});
-      }
-    } else if (key != kOffsetKey) {  // the offset is the time column's, found again below
-      take.properties.emplace_back(key, value);
-    }
+    if (Status s = ReadCsvComment(r, key, value, c); !s.ok()) return s;
   }
   if (!have_header) {
-    return LineError(source, lines.number(),
+    return LineError(r.source, r.lines.number(),
                      "expected a header row 'frame,time_s,...', found none");
   }
-  const size_t header_line = lines.number();
-  const std::vector<std::string_view> header_fields = internal::SplitTrimmed(line, ',', false);
-  Result<internal::CsvColumns> parsed =
-      internal::ParseCsvColumns(header_fields, source, header_line);
-  if (!parsed.ok()) return parsed.status();
-  const internal::CsvColumns& columns = *parsed;
-  const size_t field_count = header_fields.size();
-  auto field_name = [&](size_t k) {
-    return "field " + std::to_string(k + 1) + " ('" + columns.names[k] + "')";
-  };
+  *header = line;
+  return Status::Ok();
+}
 
-  // The units: the caller's, else the file's, else metres for Kinetics Toolkit, else mm.
-  if (columns.kinetics && !file_units) file_units = CsvUnits::kMetres;
+// The units: the caller's, else the file's, else metres for Kinetics Toolkit, else mm.
+CsvUnits ChooseCsvUnits(CsvReader& r, const CsvReadOptions& options, bool kinetics,
+                        size_t header_line, CsvComments* c) {
+  std::optional<CsvUnits>& file_units = c->units;
+  Take& take = r.out.take;
+  if (kinetics && !file_units) file_units = CsvUnits::kMetres;
   const CsvUnits units = options.units.value_or(file_units.value_or(CsvUnits::kMillimetres));
   if (options.units && file_units && *options.units != *file_units) {
-    out.warnings.push_back(source + ":" + std::to_string(header_line) +
-                           ": the file's coordinates are in " + CsvUnitsName(*file_units) +
-                           " but were read as " + CsvUnitsName(units) + " as asked");
+    r.Warn(header_line, std::string("the file's coordinates are in ") + CsvUnitsName(*file_units) +
+                            " but were read as " + CsvUnitsName(units) + " as asked");
   }
-  if (units_property) {
-    take.properties[*units_property].second = CsvUnitsName(units);
+  if (c->units_property) {
+    take.properties[*c->units_property].second = CsvUnitsName(units);
   } else if (options.units || file_units) {
     take.properties.emplace_back(kUnitsKey, CsvUnitsName(units));
   }
-  const double to_mm = MmPerUnit(units);
-  const std::string units_name = CsvUnitsName(units);
-  // Columns that point_kind lines name are not markers: their numbers are kept as they are
-  // (degrees, N, Nmm, W), whatever the units.
+  return units;
+}
+
+// Columns that point_kind lines name are not markers: their numbers are kept as they are
+// (degrees, N, Nmm, W), whatever the units.
+std::vector<PointKind> ColumnKinds(CsvReader& r, const internal::CsvColumns& columns,
+                                   const CsvComments& c, size_t header_line) {
   std::vector<PointKind> kinds(columns.markers.size(), PointKind::kMarker);
-  for (const KindLine& k : kind_lines) {
+  for (const CsvComments::KindLine& k : c.kind_lines) {
     bool found = false;
     for (size_t m = 0; m < columns.markers.size(); ++m) {
       if (columns.markers[m].name == k.name) kinds[m] = k.kind, found = true;
     }
     if (!found) {
-      out.warnings.push_back(source + ":" + std::to_string(k.line) + ": '# point_kind:' names " +
-                             Quote(k.name) + ", which no column of the header (line " +
-                             std::to_string(header_line) + ") has");
+      r.Warn(k.line, "'# point_kind:' names " + Quote(k.name) +
+                         ", which no column of the header (line " + std::to_string(header_line) +
+                         ") has");
     }
   }
-  // The n-th line naming a marker is the n-th marker column of that name (the writer puts
-  // one line per marker, in column order).
+  return kinds;
+}
+
+// The n-th line naming a marker is the n-th marker column of that name (the writer puts
+// one line per marker, in column order).
+std::vector<double> ColumnSigmas(CsvReader& r, const internal::CsvColumns& columns,
+                                 const std::vector<PointKind>& kinds, const CsvComments& c,
+                                 size_t header_line) {
   std::vector<double> sigmas(columns.markers.size(), 0.0);
   std::map<std::string, size_t> sigma_lines_seen;
-  for (const SigmaLine& k : sigma_lines) {
+  for (const CsvComments::SigmaLine& k : c.sigma_lines) {
     size_t nth = sigma_lines_seen[k.name]++;
     bool found = false;
     for (size_t m = 0; m < columns.markers.size() && !found; ++m) {
@@ -331,170 +374,210 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
       }
     }
     if (!found) {
-      out.warnings.push_back(source + ":" + std::to_string(k.line) +
-                             ": '# capture_sigma_mm:' names " + Quote(k.name) +
-                             ", which is not a marker column of the header (line " +
-                             std::to_string(header_line) + ")");
+      r.Warn(k.line, "'# capture_sigma_mm:' names " + Quote(k.name) +
+                         ", which is not a marker column of the header (line " +
+                         std::to_string(header_line) + ")");
     }
   }
-  std::vector<double> factors(columns.markers.size());
-  for (size_t m = 0; m < factors.size(); ++m)
-    factors[m] = kinds[m] == PointKind::kMarker ? to_mm : 1.0;
+  return sigmas;
+}
 
-  // The rows.
-  Rows rows;
-  std::vector<internal::DigitStep> steps(columns.markers.size());  // each marker's printed step
-  size_t partial_samples = 0, first_partial_line = 0;
-  while (lines.Next(&line)) {
+// How the rows are read: the header's columns, and per marker the factor to the track's
+// values (to mm for markers, 1 for the other kinds).
+struct CsvLayout {
+  const internal::CsvColumns& columns;
+  size_t header_line;
+  std::vector<double> factors;
+  std::string units_name;
+
+  std::string FieldName(size_t k) const {
+    return "field " + std::to_string(k + 1) + " ('" + columns.names[k] + "')";
+  }
+};
+
+// Samples with only some of x, y, z: read as gaps, and counted for one warning.
+struct PartialSamples {
+  size_t count = 0;
+  size_t first_line = 0;
+};
+
+Status ReadFrameField(const CsvReader& r, const CsvLayout& L, std::string_view field_text,
+                      size_t at, Rows* rows) {
+  const std::string_view field = CsvField(field_text);
+  const size_t column = *L.columns.frame;
+  int64_t frame = 0;
+  const auto fr = std::from_chars(field.data(), field.data() + field.size(), frame);
+  if (fr.ec != std::errc() || fr.ptr != field.data() + field.size() || field.empty()) {
+    return LineError(
+        r.source, at,
+        L.FieldName(column) + ": expected a whole frame number, found " + Quote(field));
+  }
+  if (rows->frames.empty() && !(std::abs(static_cast<double>(frame)) <= kMaxFrames)) {
+    return LineError(r.source, at,
+                     L.FieldName(column) + ": frame number " + std::string(field) +
+                         " is out of range (up to 1e9 in magnitude)");
+  }
+  if (!rows->frames.empty() && frame != rows->frames.back() + 1) {
+    return LineError(r.source, at,
+                     L.FieldName(column) + ": expected frame " +
+                         std::to_string(rows->frames.back() + 1) +
+                         " (frames must be consecutive; write a gap as empty fields), found " +
+                         std::to_string(frame));
+  }
+  rows->frames.push_back(frame);
+  return Status::Ok();
+}
+
+// Marker k's fields of one row: x, y, z, then NAME[3] or the residual if the header has them.
+Status ReadMarkerFields(const CsvReader& r, const CsvLayout& L,
+                        const std::vector<std::string_view>& f, size_t at, size_t k, Rows* rows,
+                        PartialSamples* partial) {
+  const internal::CsvMarkerColumns& m = L.columns.markers[k];
+  double xyz[3];
+  int missing = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::string_view field = CsvField(f[m.xyz[a]]);
+    xyz[a] = kNaN;
+    if (field.empty() || IsNanText(field)) {
+      ++missing;
+      continue;
+    }
+    const std::optional<double> v = ParseFiniteDouble(field);
+    if (!v) {
+      return LineError(r.source, at,
+                       L.FieldName(m.xyz[a]) + ": expected a number in " + L.units_name +
+                           ", an empty field or NaN, found " + Quote(field));
+    }
+    xyz[a] = *v * L.factors[k];
+    if (!std::isfinite(xyz[a])) {
+      return LineError(r.source, at,
+                       L.FieldName(m.xyz[a]) + ": " + std::string(field) + " " + L.units_name +
+                           " is out of range in mm");
+    }
+    rows->steps[k].See(field, r.text.data());
+  }
+  if (missing > 0 && missing < 3) {
+    if (partial->count++ == 0) partial->first_line = at;
+    xyz[0] = xyz[1] = xyz[2] = kNaN;
+  }
+  rows->values.insert(rows->values.end(), xyz, xyz + 3);
+  if (m.homogeneous) {
+    const std::string_view field = CsvField(f[*m.homogeneous]);
+    if (!field.empty() && !IsNanText(field) &&
+        ParseFiniteDouble(field) != std::optional<double>(1.0)) {
+      return LineError(r.source, at,
+                       L.FieldName(*m.homogeneous) +
+                           ": expected 1 (the homogeneous coordinate), an empty field or "
+                           "NaN, found " +
+                           Quote(field));
+    }
+  }
+  if (m.residual) {
+    const std::string_view field = CsvField(f[*m.residual]);
+    double residual = kNaN;
+    if (!field.empty() && !IsNanText(field)) {
+      const std::optional<double> v = ParseFiniteDouble(field);
+      if (!v) {
+        return LineError(r.source, at,
+                         L.FieldName(*m.residual) + ": expected a number, found " + Quote(field));
+      }
+      residual = *v;
+    }
+    rows->values.push_back(residual);
+  }
+  return Status::Ok();
+}
+
+// The rows after the header, each with the header's number of fields.
+Status ReadCsvRows(CsvReader& r, const CsvLayout& L, size_t field_count, Rows* rows) {
+  rows->steps.resize(L.columns.markers.size());
+  PartialSamples partial;
+  std::string_view line;
+  while (r.lines.Next(&line)) {
     if (TrimSpaces(line).empty()) continue;
     const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
-    const size_t at = lines.number();
+    const size_t at = r.lines.number();
     if (f.size() != field_count) {
-      return LineError(source, at,
+      return LineError(r.source, at,
                        "expected " + std::to_string(field_count) +
-                           " fields as in the header (line " + std::to_string(header_line) +
+                           " fields as in the header (line " + std::to_string(L.header_line) +
                            "), found " + std::to_string(f.size()));
     }
-    if (columns.frame) {
-      const std::string_view field = CsvField(f[*columns.frame]);
-      int64_t frame = 0;
-      const auto fr = std::from_chars(field.data(), field.data() + field.size(), frame);
-      if (fr.ec != std::errc() || fr.ptr != field.data() + field.size() || field.empty()) {
-        return LineError(
-            source, at,
-            field_name(*columns.frame) + ": expected a whole frame number, found " + Quote(field));
-      }
-      if (rows.frames.empty() && !(std::abs(static_cast<double>(frame)) <= kMaxFrames)) {
-        return LineError(source, at,
-                         field_name(*columns.frame) + ": frame number " + std::string(field) +
-                             " is out of range (up to 1e9 in magnitude)");
-      }
-      if (!rows.frames.empty() && frame != rows.frames.back() + 1) {
-        return LineError(source, at,
-                         field_name(*columns.frame) + ": expected frame " +
-                             std::to_string(rows.frames.back() + 1) +
-                             " (frames must be consecutive; write a gap as empty fields), found " +
-                             std::to_string(frame));
-      }
-      rows.frames.push_back(frame);
+    if (L.columns.frame) {
+      if (Status s = ReadFrameField(r, L, f[*L.columns.frame], at, rows); !s.ok()) return s;
     }
-    const std::string_view time_text = CsvField(f[columns.time]);
+    const std::string_view time_text = CsvField(f[L.columns.time]);
     const std::optional<double> t = ParseFiniteDouble(time_text);
     if (!t) {
       return LineError(
-          source, at,
-          field_name(columns.time) + ": expected a time in seconds, found " + Quote(time_text));
+          r.source, at,
+          L.FieldName(L.columns.time) + ": expected a time in seconds, found " + Quote(time_text));
     }
-    rows.times.push_back(*t);
-    rows.lines.push_back(at);
-    for (size_t k = 0; k < columns.markers.size(); ++k) {
-      const internal::CsvMarkerColumns& m = columns.markers[k];
-      double xyz[3];
-      int missing = 0;
-      for (int a = 0; a < 3; ++a) {
-        const std::string_view field = CsvField(f[m.xyz[a]]);
-        xyz[a] = kNaN;
-        if (field.empty() || IsNanText(field)) {
-          ++missing;
-          continue;
-        }
-        const std::optional<double> v = ParseFiniteDouble(field);
-        if (!v) {
-          return LineError(source, at,
-                           field_name(m.xyz[a]) + ": expected a number in " + units_name +
-                               ", an empty field or NaN, found " + Quote(field));
-        }
-        xyz[a] = *v * factors[k];
-        if (!std::isfinite(xyz[a])) {
-          return LineError(source, at,
-                           field_name(m.xyz[a]) + ": " + std::string(field) + " " + units_name +
-                               " is out of range in mm");
-        }
-        steps[k].See(field, text.data());
-      }
-      if (missing > 0 && missing < 3) {
-        if (partial_samples++ == 0) first_partial_line = at;
-        xyz[0] = xyz[1] = xyz[2] = kNaN;
-      }
-      rows.values.insert(rows.values.end(), xyz, xyz + 3);
-      if (m.homogeneous) {
-        const std::string_view field = CsvField(f[*m.homogeneous]);
-        if (!field.empty() && !IsNanText(field) &&
-            ParseFiniteDouble(field) != std::optional<double>(1.0)) {
-          return LineError(source, at,
-                           field_name(*m.homogeneous) +
-                               ": expected 1 (the homogeneous coordinate), an empty field or "
-                               "NaN, found " +
-                               Quote(field));
-        }
-      }
-      if (m.residual) {
-        const std::string_view field = CsvField(f[*m.residual]);
-        double r = kNaN;
-        if (!field.empty() && !IsNanText(field)) {
-          const std::optional<double> v = ParseFiniteDouble(field);
-          if (!v)
-            return LineError(
-                source, at, field_name(*m.residual) + ": expected a number, found " + Quote(field));
-          r = *v;
-        }
-        rows.values.push_back(r);
-      }
+    rows->times.push_back(*t);
+    rows->lines.push_back(at);
+    for (size_t k = 0; k < L.columns.markers.size(); ++k) {
+      if (Status s = ReadMarkerFields(r, L, f, at, k, rows, &partial); !s.ok()) return s;
     }
   }
-  if (partial_samples > 0) {
-    out.warnings.push_back(source + ":" + std::to_string(first_partial_line) + ": " +
-                           std::to_string(partial_samples) +
-                           " samples have only some of x, y, z; each is read as a gap");
+  if (partial.count > 0) {
+    r.Warn(partial.first_line, std::to_string(partial.count) +
+                                   " samples have only some of x, y, z; each is read as a gap");
   }
+  return Status::Ok();
+}
 
-  // The clock: a uniform grid through the time column.
+// The clock: a uniform grid through the time column.
+Status CsvClock(CsvReader& r, const Rows& rows, std::optional<double> rate,
+                const std::string& time_field, double tolerance, size_t header_line) {
+  Take& take = r.out.take;
   const size_t n = rows.size();
-  const std::string time_field = field_name(columns.time);
-  const double tolerance = options.time_tolerance_steps;
   if (!rate) {
-    Result<double> r = RateFromTimes(rows, source, header_line, time_field, tolerance);
-    if (!r.ok()) return r.status();
-    rate = *r;
+    Result<double> from_times = RateFromTimes(rows, r.source, header_line, time_field, tolerance);
+    if (!from_times.ok()) return from_times.status();
+    rate = *from_times;
   }
   take.frame_rate_hz = *rate;
-  if (n > 0) {
-    const double origin = GridOrigin(rows.times, 1.0 / *rate, tolerance);
-    const size_t bad = FirstRowOffGrid(rows.times, *rate, origin, tolerance);
-    if (bad < n) {
-      const double expected = origin + static_cast<double>(bad) / *rate;
-      return LineError(source, rows.lines[bad],
-                       time_field + ": expected " + Num(expected, 1e-9 / *rate) +
-                           " s (a uniform step of " + Num(1.0 / *rate) + " s, " + Num(*rate) +
-                           " Hz, from " + Num(origin, 1e-9 / *rate) + " s), found " +
-                           Num(rows.times[bad]) + " (rows must be one frame apart)");
-    }
-    const double position = origin * *rate;
-    if (!(std::abs(position) <= kMaxFrames + 2.0)) {  // + 2: room for Vicon's frame - 1
-      return LineError(source, rows.lines[0],
-                       time_field + ": " + Num(rows.times[0]) + " s is " + Num(position) +
-                           " frames from 0 at " + Num(*rate) + " Hz; up to 1e9 are accepted");
-    }
-    take.first_frame = std::llround(position);
-    const double offset_s = origin - static_cast<double>(take.first_frame) / *rate;
-    if (std::abs(offset_s) * *rate > tolerance) {
-      std::string text;
-      AppendShortest(&text, offset_s);
-      take.properties.emplace_back(kOffsetKey, text);
-    }
-    if (!rows.frames.empty())
-      take.frame_number_base = static_cast<int>(rows.frames.front() - take.first_frame);
+  if (n == 0) return Status::Ok();
+  const double origin = GridOrigin(rows.times, 1.0 / *rate, tolerance);
+  const size_t bad = FirstRowOffGrid(rows.times, *rate, origin, tolerance);
+  if (bad < n) {
+    const double expected = origin + static_cast<double>(bad) / *rate;
+    return LineError(r.source, rows.lines[bad],
+                     time_field + ": expected " + Num(expected, 1e-9 / *rate) +
+                         " s (a uniform step of " + Num(1.0 / *rate) + " s, " + Num(*rate) +
+                         " Hz, from " + Num(origin, 1e-9 / *rate) + " s), found " +
+                         Num(rows.times[bad]) + " (rows must be one frame apart)");
   }
+  const double position = origin * *rate;
+  if (!(std::abs(position) <= kMaxFrames + 2.0)) {  // + 2: room for Vicon's frame - 1
+    return LineError(r.source, rows.lines[0],
+                     time_field + ": " + Num(rows.times[0]) + " s is " + Num(position) +
+                         " frames from 0 at " + Num(*rate) + " Hz; up to 1e9 are accepted");
+  }
+  take.first_frame = std::llround(position);
+  const double offset_s = origin - static_cast<double>(take.first_frame) / *rate;
+  if (std::abs(offset_s) * *rate > tolerance) {
+    std::string text;
+    AppendShortest(&text, offset_s);
+    take.properties.emplace_back(kOffsetKey, text);
+  }
+  if (!rows.frames.empty())
+    take.frame_number_base = static_cast<int>(rows.frames.front() - take.first_frame);
+  return Status::Ok();
+}
 
+void AddCsvTracks(const CsvLayout& L, const std::vector<PointKind>& kinds,
+                  const std::vector<double>& sigmas, const Rows& rows, Take* take) {
+  const size_t n = rows.size();
   size_t stride = 0;
-  for (const internal::CsvMarkerColumns& m : columns.markers) stride += m.residual ? 4 : 3;
+  for (const internal::CsvMarkerColumns& m : L.columns.markers) stride += m.residual ? 4 : 3;
   size_t offset = 0;
-  for (size_t k = 0; k < columns.markers.size(); ++k) {
-    const internal::CsvMarkerColumns& m = columns.markers[k];
+  for (size_t k = 0; k < L.columns.markers.size(); ++k) {
+    const internal::CsvMarkerColumns& m = L.columns.markers[k];
     Track track;
     track.name = m.name;
     track.kind = kinds[k];
-    track.quantum_mm = steps[k].Mm(factors[k]);
+    track.quantum_mm = rows.steps[k].Mm(L.factors[k]);
     track.capture_sigma_mm = sigmas[k];
     track.positions_mm.resize(static_cast<Eigen::Index>(n), 3);
     if (m.residual) track.residuals.resize(static_cast<Eigen::Index>(n));
@@ -504,9 +587,43 @@ Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
       if (m.residual) track.residuals[static_cast<Eigen::Index>(i)] = v[3];
     }
     offset += m.residual ? 4 : 3;
-    take.tracks.push_back(std::move(track));
+    take->tracks.push_back(std::move(track));
   }
-  return out;
+}
+
+}  // namespace
+
+Result<TakeRead> ParseCsv(std::string_view text, const std::string& source,
+                          const CsvReadOptions& options) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
+  if (LooksLikeViconCsv(text)) return ParseViconCsv(text, source, options);
+  CsvReader r{text, source, internal::TextLines(text), {}};
+  CsvComments comments;
+  std::string_view header;
+  if (Status s = ReadCsvComments(r, &comments, &header); !s.ok()) return s;
+  const size_t header_line = r.lines.number();
+  const std::vector<std::string_view> header_fields = internal::SplitTrimmed(header, ',', false);
+  Result<internal::CsvColumns> parsed =
+      internal::ParseCsvColumns(header_fields, source, header_line);
+  if (!parsed.ok()) return parsed.status();
+  const internal::CsvColumns& columns = *parsed;
+
+  const CsvUnits units = ChooseCsvUnits(r, options, columns.kinetics, header_line, &comments);
+  const std::vector<PointKind> kinds = ColumnKinds(r, columns, comments, header_line);
+  const std::vector<double> sigmas = ColumnSigmas(r, columns, kinds, comments, header_line);
+  CsvLayout layout{columns, header_line, std::vector<double>(columns.markers.size()),
+                   CsvUnitsName(units)};
+  for (size_t m = 0; m < layout.factors.size(); ++m)
+    layout.factors[m] = kinds[m] == PointKind::kMarker ? MmPerUnit(units) : 1.0;
+
+  Rows rows;
+  if (Status s = ReadCsvRows(r, layout, header_fields.size(), &rows); !s.ok()) return s;
+  if (Status s = CsvClock(r, rows, comments.rate, layout.FieldName(columns.time),
+                          options.time_tolerance_steps, header_line);
+      !s.ok())
+    return s;
+  AddCsvTracks(layout, kinds, sigmas, rows, &r.out.take);
+  return std::move(r.out);
 }
 
 Result<TakeRead> ParseCsv(std::string_view text, const std::string& source) {
