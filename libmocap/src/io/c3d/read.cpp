@@ -213,154 +213,239 @@ void DecodeFrames(C3dProcessor proc, bool float_storage, const DecodeLayout& L,
   }
 }
 
-Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
-                           const C3dReadOptions& options) {
-  auto error = [&](uint64_t offset, const std::string& what) {
-    return Status(ErrorCode::kParseError, source + ": " + At(offset) + ": " + what);
-  };
+// What the steps of ParseFrom share: the bytes, where messages point, and the take and
+// record read so far.
+struct C3dReader {
+  const ByteSource& src;
+  const std::string& source;
+  uint64_t size;
   TakeRead out;
-  auto warn = [&](const std::string& w) { out.warnings.push_back(source + ": " + w); };
-  const uint64_t size = src.Size();
-  if (size < kBlock) {
-    return error(size, "the file ends after " + std::to_string(size) +
-                           " bytes; a C3D file holds at least its 512-byte header");
+  C3dRecord record;
+
+  Status Error(uint64_t offset, const std::string& what) const {
+    return Status(ErrorCode::kParseError, source + ": " + At(offset) + ": " + what);
   }
-  uint8_t header[kBlock];
-  if (!src.Read(0, kBlock, header))
-    return Status(ErrorCode::kIoError, source + ": cannot read the header");
-  if (header[1] != 0x50) {
-    return error(
-        1, "found 0x" + [&] {
-          char b[8];
-          std::snprintf(b, sizeof b, "%02x", header[1]);
-          return std::string(b);
-        }() + ", expected the C3D key 0x50 (is this a C3D file?)");
+  void Warn(const std::string& w) { out.warnings.push_back(source + ": " + w); }
+};
+
+// The header block and what ParseFrom takes from it (word numbers as in the specification).
+struct C3dHeader {
+  uint8_t bytes[kBlock];
+  size_t parameter_block = 0;  // word 1's first byte
+  uint64_t parameter_start = 0;
+  size_t parameter_blocks = 0;  // from the parameter section's own 4-byte header
+  int points = 0;               // word 2
+  int analog_per_frame = 0;     // word 3
+  int first = 0, last = 0;      // words 4 and 5
+  float scale = 0.0f;           // word 7
+  int data_start = 0;           // word 9
+  int analog_samples = 0;       // word 10
+  float rate = 0.0f;            // word 11
+};
+
+// The layout of the data section, as the parameters and the header decide it.
+struct C3dLayout {
+  double scale = 0.0;  // POINT:SCALE: negative for float storage
+  double rate = 0.0;
+  int data_start = 0;  // block
+  int64_t declared_frames = 0;
+  int64_t first_frame_number = 0;
+  int analog_per_frame = 0;
+  int channels = 0;
+  int samples_per_frame = 0;
+  bool unsigned_analog = false;
+  std::vector<std::string> labels;
+  size_t word_size = 0;
+  uint64_t data_offset = 0;
+  uint64_t data_bytes = 0;
+  int64_t points = 0;
+  size_t frame_bytes = 0;
+  int64_t frames = 0;
+
+  size_t FrameBytesFor(int64_t n) const {
+    return word_size * (4 * static_cast<size_t>(n) + static_cast<size_t>(analog_per_frame));
   }
-  const size_t parameter_block = header[0];
-  if (parameter_block < 1)
-    return error(0, "the parameter section pointer is 0; expected a block number from 1");
-  const uint64_t parameter_start = (parameter_block - 1) * kBlock;
+};
+
+std::string HexByte(uint8_t b) {
+  char text[8];
+  std::snprintf(text, sizeof text, "%02x", b);
+  return std::string(text);
+}
+
+// The header block, the C3D key and the parameter section's 4-byte header (its processor).
+Status ReadC3dHeader(C3dReader& r, C3dHeader* h) {
+  if (r.size < kBlock) {
+    return r.Error(r.size, "the file ends after " + std::to_string(r.size) +
+                               " bytes; a C3D file holds at least its 512-byte header");
+  }
+  if (!r.src.Read(0, kBlock, h->bytes))
+    return Status(ErrorCode::kIoError, r.source + ": cannot read the header");
+  if (h->bytes[1] != 0x50) {
+    return r.Error(
+        1, "found 0x" + HexByte(h->bytes[1]) + ", expected the C3D key 0x50 (is this a C3D file?)");
+  }
+  h->parameter_block = h->bytes[0];
+  if (h->parameter_block < 1)
+    return r.Error(0, "the parameter section pointer is 0; expected a block number from 1");
+  h->parameter_start = (h->parameter_block - 1) * kBlock;
   uint8_t parameter_header[4];
-  if (parameter_start + 4 > size || !src.Read(parameter_start, 4, parameter_header)) {
-    return error(0, "the header points to a parameter section at block " +
-                        std::to_string(parameter_block) + " (" + At(parameter_start) +
-                        "), past the end of the file (" + std::to_string(size) + " bytes)");
+  if (h->parameter_start + 4 > r.size || !r.src.Read(h->parameter_start, 4, parameter_header)) {
+    return r.Error(0, "the header points to a parameter section at block " +
+                          std::to_string(h->parameter_block) + " (" + At(h->parameter_start) +
+                          "), past the end of the file (" + std::to_string(r.size) + " bytes)");
   }
   const int processor_byte = parameter_header[3];
   if (processor_byte != 84 && processor_byte != 85 && processor_byte != 86) {
-    return error(parameter_start + 3, "processor type " + std::to_string(processor_byte) +
-                                          "; expected 84 (Intel), 85 (DEC) or 86 (MIPS/SGI)");
+    return r.Error(h->parameter_start + 3, "processor type " + std::to_string(processor_byte) +
+                                               "; expected 84 (Intel), 85 (DEC) or 86 (MIPS/SGI)");
   }
-  C3dRecord record;
-  const C3dProcessor proc = static_cast<C3dProcessor>(processor_byte);
-  record.processor = proc;
+  r.record.processor = static_cast<C3dProcessor>(processor_byte);
+  h->parameter_blocks = parameter_header[2];
+  return Status::Ok();
+}
 
-  // Header words (1-based numbering as in the specification).
+// Header words (1-based numbering as in the specification).
+void ReadHeaderWords(C3dReader& r, C3dHeader* h) {
+  const C3dProcessor proc = r.record.processor;
+  const uint8_t* header = h->bytes;
   auto word = [&](int w) { return LoadU16(header + 2 * (w - 1), proc); };
   auto real = [&](int w) { return LoadF32(header + 2 * (w - 1), proc); };
-  const int header_points = word(2);
-  const int header_analog_per_frame = word(3);
-  const int header_first = word(4), header_last = word(5);
-  record.max_interpolation_gap = word(6);
-  const float header_scale = real(7);
-  const int header_data_start = word(9);
-  const int header_analog_samples = word(10);
-  const float header_rate = real(11);
-  record.header_events.label_range_key = word(148);
-  record.header_events.label_range_block = word(149);
-  record.header_events.four_char_key = word(150);
-  record.header_events.count = std::min<uint16_t>(word(151), 18);
+  h->points = word(2);
+  h->analog_per_frame = word(3);
+  h->first = word(4);
+  h->last = word(5);
+  r.record.max_interpolation_gap = word(6);
+  h->scale = real(7);
+  h->data_start = word(9);
+  h->analog_samples = word(10);
+  h->rate = real(11);
+  C3dRecord::HeaderEvents& events = r.record.header_events;
+  events.label_range_key = word(148);
+  events.label_range_block = word(149);
+  events.four_char_key = word(150);
+  events.count = std::min<uint16_t>(word(151), 18);
   for (int i = 0; i < 18; ++i) {
-    record.header_events.times[static_cast<size_t>(i)] = real(153 + 2 * i);
-    record.header_events.display[static_cast<size_t>(i)] = header[2 * (189 - 1) + i];
-    std::memcpy(record.header_events.labels[static_cast<size_t>(i)].data(),
-                header + 2 * (199 - 1) + 4 * i, 4);
+    events.times[static_cast<size_t>(i)] = real(153 + 2 * i);
+    events.display[static_cast<size_t>(i)] = header[2 * (189 - 1) + i];
+    std::memcpy(events.labels[static_cast<size_t>(i)].data(), header + 2 * (199 - 1) + 4 * i, 4);
   }
+}
 
-  // Parameter section.
-  const size_t parameter_blocks = parameter_header[2];
-  if (parameter_blocks > 0) {
-    const uint64_t declared_end = parameter_start + parameter_blocks * kBlock;
-    if (declared_end > size) {
-      return error(parameter_start + 2,
+// Parameter section.
+Status ReadParameterSection(C3dReader& r, const C3dHeader& h) {
+  const uint64_t parameter_start = h.parameter_start;
+  const size_t parameter_blocks = h.parameter_blocks;
+  if (parameter_blocks == 0) {
+    r.Warn("the parameter section is empty; the header alone describes the data");
+    return Status::Ok();
+  }
+  const uint64_t declared_end = parameter_start + parameter_blocks * kBlock;
+  if (declared_end > r.size) {
+    return r.Error(parameter_start + 2,
                    "the parameter section declares " + std::to_string(parameter_blocks) +
                        " blocks, which would end at " + At(declared_end) +
-                       ", past the end of the file (" + std::to_string(size) + " bytes)");
-    }
-    // Some writers undercount the blocks: records may run on up to the data section.
-    const uint64_t data_at =
-        header_data_start > 1 ? (static_cast<uint64_t>(header_data_start) - 1) * kBlock : 0;
-    const uint64_t end = std::max(declared_end, std::min(size, data_at));
-    std::vector<uint8_t> section(static_cast<size_t>(end - parameter_start - 4));
-    if (!src.Read(parameter_start + 4, section.size(), section.data()))
-      return Status(ErrorCode::kIoError, source + ": cannot read the parameter section");
-    size_t used = 0;
-    const Status s =
-        internal::ParseC3dParameters(section.data(), section.size(), parameter_start + 4, proc,
-                                     source, &record, &out.warnings, &used);
-    if (!s.ok()) return s;
-    if (parameter_start + 4 + used > declared_end) {
-      warn("the parameter section declares " + std::to_string(parameter_blocks) +
+                       ", past the end of the file (" + std::to_string(r.size) + " bytes)");
+  }
+  // Some writers undercount the blocks: records may run on up to the data section.
+  const uint64_t data_at =
+      h.data_start > 1 ? (static_cast<uint64_t>(h.data_start) - 1) * kBlock : 0;
+  const uint64_t end = std::max(declared_end, std::min(r.size, data_at));
+  std::vector<uint8_t> section(static_cast<size_t>(end - parameter_start - 4));
+  if (!r.src.Read(parameter_start + 4, section.size(), section.data()))
+    return Status(ErrorCode::kIoError, r.source + ": cannot read the parameter section");
+  size_t used = 0;
+  const Status s =
+      internal::ParseC3dParameters(section.data(), section.size(), parameter_start + 4,
+                                   r.record.processor, r.source, &r.record, &r.out.warnings, &used);
+  if (!s.ok()) return s;
+  if (parameter_start + 4 + used > declared_end) {
+    r.Warn("the parameter section declares " + std::to_string(parameter_blocks) +
            " blocks but its records run to " + At(parameter_start + 4 + used) +
            "; read up to the data section");
-    }
-  } else {
-    warn("the parameter section is empty; the header alone describes the data");
   }
+  return Status::Ok();
+}
 
-  // Layout: parameters first, the header where a parameter is absent or zero.
-  double scale = header_scale;
-  if (const std::optional<double> s = Real(record, "POINT", "SCALE")) scale = *s;
+// Layout: parameters first, the header where a parameter is absent or zero.
+Status ReadScaleAndRate(C3dReader& r, const C3dHeader& h, C3dLayout* L) {
+  double scale = h.scale;
+  if (const std::optional<double> s = Real(r.record, "POINT", "SCALE")) scale = *s;
   if (!std::isfinite(scale) || scale == 0.0) {
-    return error(12,
-                 "the point scale factor is " + Readable(scale) + "; expected a non-zero number");
+    return r.Error(12,
+                   "the point scale factor is " + Readable(scale) + "; expected a non-zero number");
   }
-  record.point_scale = scale;
-  record.float_storage = scale < 0.0;
+  r.record.point_scale = scale;
+  L->scale = scale;
+  r.record.float_storage = scale < 0.0;
+  const float header_rate = h.rate;
   double rate = header_rate;
-  if (const std::optional<double> r = Real(record, "POINT", "RATE"); r && *r != 0.0) {
-    if (internal::IsSaneFrameRate(*r)) {
-      rate = *r;
+  if (const std::optional<double> p = Real(r.record, "POINT", "RATE"); p && *p != 0.0) {
+    if (internal::IsSaneFrameRate(*p)) {
+      rate = *p;
     } else if (internal::IsSaneFrameRate(header_rate)) {
-      warn("POINT:RATE is " + Readable(*r) + " Hz, not a frame rate in " +
-           internal::SaneFrameRateRange() + "; following the header's " + Readable(header_rate) +
-           " Hz");
+      r.Warn("POINT:RATE is " + Readable(*p) + " Hz, not a frame rate in " +
+             internal::SaneFrameRateRange() + "; following the header's " + Readable(header_rate) +
+             " Hz");
     } else {
-      return error(20, "POINT:RATE is " + Readable(*r) +
-                           " Hz and the header's frame rate (word 11) is " + Readable(header_rate) +
-                           " Hz; expected a frame rate in " + internal::SaneFrameRateRange());
+      return r.Error(20, "POINT:RATE is " + Readable(*p) +
+                             " Hz and the header's frame rate (word 11) is " +
+                             Readable(header_rate) + " Hz; expected a frame rate in " +
+                             internal::SaneFrameRateRange());
     }
   }
   if (!internal::IsSaneFrameRate(rate)) {
-    return error(20, "the header's frame rate (word 11) is " + Readable(rate) +
-                         " Hz; expected a frame rate in " + internal::SaneFrameRateRange());
+    return r.Error(20, "the header's frame rate (word 11) is " + Readable(rate) +
+                           " Hz; expected a frame rate in " + internal::SaneFrameRateRange());
   }
+  L->rate = rate;
+  return Status::Ok();
+}
+
+Status ReadDataStart(C3dReader& r, const C3dHeader& h, C3dLayout* L) {
+  const int header_data_start = h.data_start;
   int data_start = header_data_start;
-  if (const std::optional<int64_t> d = Count(record, "POINT", "DATA_START");
+  if (const std::optional<int64_t> d = Count(r.record, "POINT", "DATA_START");
       d && *d > 0 && *d <= 65535) {
     if (static_cast<int>(*d) != header_data_start) {
-      warn("POINT:DATA_START is block " + std::to_string(static_cast<int>(*d)) +
-           " but the header says block " + std::to_string(header_data_start) +
-           "; following POINT:DATA_START");
+      r.Warn("POINT:DATA_START is block " + std::to_string(static_cast<int>(*d)) +
+             " but the header says block " + std::to_string(header_data_start) +
+             "; following POINT:DATA_START");
     }
     data_start = static_cast<int>(*d);
   } else if (d) {
-    warn("POINT:DATA_START is 0; following the header's data start, block " +
-         std::to_string(header_data_start));
+    r.Warn("POINT:DATA_START is 0; following the header's data start, block " +
+           std::to_string(header_data_start));
   }
   if (data_start < 2)
-    return error(16, "the data section starts at block " + std::to_string(data_start) +
-                         "; expected 2 or more");
+    return r.Error(16, "the data section starts at block " + std::to_string(data_start) +
+                           "; expected 2 or more");
+  L->data_start = data_start;
+  return Status::Ok();
+}
+
+// TRIAL:ACTUAL_START_FIELD or ACTUAL_END_FIELD: a frame number in two int16 words.
+std::optional<int64_t> TrialFrameNumber(const C3dRecord& record, const char* name) {
+  const C3dParameter* p = record.Find("TRIAL", name);
+  if (p == nullptr || p->type != C3dParameter::kInt16) return std::nullopt;
+  const std::vector<double> v = p->Numbers();
+  if (v.size() < 2) return std::nullopt;
+  auto word16 = [](double x) { return static_cast<int64_t>(x < 0 ? x + 65536.0 : x); };
+  return word16(v[0]) + 65536 * word16(v[1]);
+}
+
+void ReadFrameCount(C3dReader& r, const C3dHeader& h, C3dLayout* L) {
+  const int header_first = h.first, header_last = h.last;
   const int header_frames = header_last >= header_first ? header_last - header_first + 1 : 0;
   int64_t declared_frames = header_frames;
-  const std::optional<int64_t> frames_parameter = Count(record, "POINT", "FRAMES");
+  const std::optional<int64_t> frames_parameter = Count(r.record, "POINT", "FRAMES");
   if (const std::optional<int64_t> f = frames_parameter) {
     // A long file's header holds 1-65535 for compatibility: no warning for that.
     if (static_cast<int64_t>(*f) != header_frames && !(header_last == 65535 && *f >= 65535)) {
-      warn("POINT:FRAMES is " + std::to_string(static_cast<int64_t>(*f)) +
-           " but the header gives frames " + std::to_string(header_first) + "-" +
-           std::to_string(header_last) + " (" + std::to_string(header_frames) +
-           "); following POINT:FRAMES where the file holds them");
+      r.Warn("POINT:FRAMES is " + std::to_string(static_cast<int64_t>(*f)) +
+             " but the header gives frames " + std::to_string(header_first) + "-" +
+             std::to_string(header_last) + " (" + std::to_string(header_frames) +
+             "); following POINT:FRAMES where the file holds them");
     }
     declared_frames = static_cast<int64_t>(*f);
   }
@@ -370,30 +455,28 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
   int64_t first_frame_number = header_first;
   const bool saturated = !frames_parameter || *frames_parameter == 65535;
   if (saturated || declared_frames > 65535) {
-    const std::optional<int64_t> long_frames = Count(record, "POINT", "LONG_FRAMES");
+    const std::optional<int64_t> long_frames = Count(r.record, "POINT", "LONG_FRAMES");
     if (saturated && long_frames && *long_frames > 0) declared_frames = *long_frames;
-    auto trial = [&](const char* name) -> std::optional<int64_t> {
-      const C3dParameter* p = record.Find("TRIAL", name);
-      if (p == nullptr || p->type != C3dParameter::kInt16) return std::nullopt;
-      const std::vector<double> v = p->Numbers();
-      if (v.size() < 2) return std::nullopt;
-      auto word16 = [](double x) { return static_cast<int64_t>(x < 0 ? x + 65536.0 : x); };
-      return word16(v[0]) + 65536 * word16(v[1]);
-    };
     // The header cannot hold the range: the first frame comes from the TRIAL fields too.
-    const std::optional<int64_t> start = trial("ACTUAL_START_FIELD"),
-                                 end = trial("ACTUAL_END_FIELD");
+    const std::optional<int64_t> start = TrialFrameNumber(r.record, "ACTUAL_START_FIELD"),
+                                 end = TrialFrameNumber(r.record, "ACTUAL_END_FIELD");
     if (start && end && *start >= 1 && *end >= *start) {
       if (saturated && !long_frames) declared_frames = *end - *start + 1;
       first_frame_number = *start;
     }
   }
-  // Analog: the header's count per frame fixes the layout; ANALOG:USED names the channels.
-  const int analog_per_frame = header_analog_per_frame;
+  L->declared_frames = declared_frames;
+  L->first_frame_number = first_frame_number;
+}
+
+// Analog: the header's count per frame fixes the layout; ANALOG:USED names the channels.
+Status ReadAnalogLayout(C3dReader& r, const C3dHeader& h, C3dLayout* L) {
+  const int analog_per_frame = h.analog_per_frame;
+  L->analog_per_frame = analog_per_frame;
   int channels = 0, samples_per_frame = 0;
   if (analog_per_frame > 0) {
-    samples_per_frame = header_analog_samples > 0 ? header_analog_samples : 1;
-    if (const std::optional<int64_t> a = Count(record, "ANALOG", "USED");
+    samples_per_frame = h.analog_samples > 0 ? h.analog_samples : 1;
+    if (const std::optional<int64_t> a = Count(r.record, "ANALOG", "USED");
         a && *a > 0 && *a <= analog_per_frame) {
       channels = static_cast<int>(*a);
       if (int64_t{channels} * samples_per_frame != analog_per_frame &&
@@ -404,19 +487,23 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
       channels = analog_per_frame / samples_per_frame;
     }
     if (int64_t{channels} * samples_per_frame != analog_per_frame) {
-      return error(4, "the header's " + std::to_string(analog_per_frame) +
-                          " analog values per frame are not " + std::to_string(channels) +
-                          " channels x " + std::to_string(samples_per_frame) + " samples");
+      return r.Error(4, "the header's " + std::to_string(analog_per_frame) +
+                            " analog values per frame are not " + std::to_string(channels) +
+                            " channels x " + std::to_string(samples_per_frame) + " samples");
     }
   }
-  record.analog_samples_per_frame = samples_per_frame;
-  bool unsigned_analog = false;
-  if (const C3dParameter* f = record.Find("ANALOG", "FORMAT")) {
+  L->channels = channels;
+  L->samples_per_frame = samples_per_frame;
+  r.record.analog_samples_per_frame = samples_per_frame;
+  if (const C3dParameter* f = r.record.Find("ANALOG", "FORMAT")) {
     const std::vector<std::string> v = f->Strings();
-    unsigned_analog = !v.empty() && v[0] == "UNSIGNED";
+    L->unsigned_analog = !v.empty() && v[0] == "UNSIGNED";
   }
+  return Status::Ok();
+}
 
-  // Labels: POINT:LABELS, LABELS2, ... in order (files may carry spare ones).
+// Labels: POINT:LABELS, LABELS2, ... in order (files may carry spare ones).
+std::vector<std::string> PointLabels(const C3dRecord& record) {
   std::vector<std::string> labels;
   for (int k = 1; labels.size() <= kMaxPoints; ++k) {
     const std::string name = k == 1 ? "LABELS" : "LABELS" + std::to_string(k);
@@ -424,164 +511,231 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
     if (p == nullptr) break;
     for (std::string& s : p->Strings()) labels.push_back(std::move(s));
   }
+  return labels;
+}
 
-  // Data section.
-  const size_t word_size = record.float_storage ? 4 : 2;
-  auto frame_bytes_for = [&](int64_t n) {
-    return word_size * (4 * static_cast<size_t>(n) + static_cast<size_t>(analog_per_frame));
-  };
-  const uint64_t data_offset = static_cast<uint64_t>(data_start - 1) * kBlock;
-  if (data_offset > size) {
-    return error(16, "the data section starts at block " + std::to_string(data_start) + " (" +
-                         At(data_offset) + "), past the end of the file (" + std::to_string(size) +
-                         " bytes)");
+// Data section.
+Status LocateDataSection(const C3dReader& r, C3dLayout* L) {
+  L->word_size = r.record.float_storage ? 4 : 2;
+  L->data_offset = static_cast<uint64_t>(L->data_start - 1) * kBlock;
+  if (L->data_offset > r.size) {
+    return r.Error(16, "the data section starts at block " + std::to_string(L->data_start) + " (" +
+                           At(L->data_offset) + "), past the end of the file (" +
+                           std::to_string(r.size) + " bytes)");
   }
-  const uint64_t data_bytes = size - data_offset;
+  L->data_bytes = r.size - L->data_offset;
+  return Status::Ok();
+}
 
-  // Points: POINT:USED, or the header's count (word 2) where it is absent. When the two
-  // disagree, the one whose frames fill the data section is read (FillsData), the labels
-  // deciding when both do (a short take) and POINT:USED when they do not either.
-  const std::optional<int64_t> used = Count(record, "POINT", "USED");
-  int64_t points = used ? *used : header_points;
-  if (used && *used != header_points) {
-    const int64_t u = *used, h = header_points;
+// Points: POINT:USED, or the header's count (word 2) where it is absent. When the two
+// disagree, the one whose frames fill the data section is read (FillsData), the labels
+// deciding when both do (a short take) and POINT:USED when they do not either.
+Status ChoosePointCount(C3dReader& r, const C3dHeader& h, C3dLayout* L) {
+  const std::optional<int64_t> used = Count(r.record, "POINT", "USED");
+  const int64_t declared_frames = L->declared_frames;
+  int64_t points = used ? *used : h.points;
+  if (used && *used != h.points) {
+    const int64_t u = *used, n = h.points;
     const bool u_fits = u <= static_cast<int64_t>(kMaxPoints) &&
-                        FillsData(data_bytes, declared_frames, frame_bytes_for(u));
-    const bool h_fits = FillsData(data_bytes, declared_frames, frame_bytes_for(h));
-    const int64_t labelled = static_cast<int64_t>(labels.size());
+                        FillsData(L->data_bytes, declared_frames, L->FrameBytesFor(u));
+    const bool h_fits = FillsData(L->data_bytes, declared_frames, L->FrameBytesFor(n));
+    const int64_t labelled = static_cast<int64_t>(L->labels.size());
     const std::string both = "POINT:USED is " + std::to_string(u) + " but the header says " +
-                             std::to_string(h) + " points";
-    auto need = [&](int64_t n) {
-      return std::to_string(declared_frames) + " frames of " + std::to_string(n) + " points need " +
-             std::to_string(static_cast<uint64_t>(declared_frames) * frame_bytes_for(n)) + " bytes";
+                             std::to_string(n) + " points";
+    auto need = [&](int64_t k) {
+      return std::to_string(declared_frames) + " frames of " + std::to_string(k) + " points need " +
+             std::to_string(static_cast<uint64_t>(declared_frames) * L->FrameBytesFor(k)) +
+             " bytes";
     };
-    const std::string data = "the data section holds " + std::to_string(data_bytes) +
-                             " bytes from " + At(data_offset) + " to the end of the file";
+    const std::string data = "the data section holds " + std::to_string(L->data_bytes) +
+                             " bytes from " + At(L->data_offset) + " to the end of the file";
     if (!u_fits && !h_fits) {
-      return error(2,
-                   both + ", and neither fits the data: " + data + "; " + need(u) + ", " + need(h));
+      return r.Error(
+          2, both + ", and neither fits the data: " + data + "; " + need(u) + ", " + need(n));
     }
     if (u_fits && h_fits) {
-      points = labelled == h ? h : u;
-      warn(both + "; both fit the data section (" + data + "); reading " + std::to_string(points) +
-           (labelled == h ? ", the number of labels" : ", following POINT:USED"));
+      points = labelled == n ? n : u;
+      r.Warn(both + "; both fit the data section (" + data + "); reading " +
+             std::to_string(points) +
+             (labelled == n ? ", the number of labels" : ", following POINT:USED"));
     } else {
-      points = u_fits ? u : h;
-      warn(both + "; reading " + std::to_string(points) +
-           (u_fits ? " (POINT:USED)" : " (the header's count)") +
-           ", the count the data supports: " + data + "; " + need(points) + ", " +
-           need(u_fits ? h : u) + "; " + std::to_string(labelled) + " labels");
+      points = u_fits ? u : n;
+      r.Warn(both + "; reading " + std::to_string(points) +
+             (u_fits ? " (POINT:USED)" : " (the header's count)") +
+             ", the count the data supports: " + data + "; " + need(points) + ", " +
+             need(u_fits ? n : u) + "; " + std::to_string(labelled) + " labels");
     }
   }
+  L->points = points;
+  return Status::Ok();
+}
+
+// The labels for the points read: spare ones dropped, missing ones made up.
+Status FitLabelsToPoints(C3dReader& r, C3dLayout* L) {
+  const int64_t points = L->points;
+  std::vector<std::string>& labels = L->labels;
   if (points > static_cast<int64_t>(kMaxPoints)) {
-    return error(2, "POINT:USED is " + std::to_string(points) + "; a C3D file holds at most " +
-                        std::to_string(kMaxPoints) + " points");
+    return r.Error(2, "POINT:USED is " + std::to_string(points) + "; a C3D file holds at most " +
+                          std::to_string(kMaxPoints) + " points");
   }
   if (static_cast<int64_t>(labels.size()) < points) {
-    warn(std::to_string(points - static_cast<int64_t>(labels.size())) + " of " +
-         std::to_string(points) + " points have no label; naming them POINTn");
+    r.Warn(std::to_string(points - static_cast<int64_t>(labels.size())) + " of " +
+           std::to_string(points) + " points have no label; naming them POINTn");
     for (int64_t i = static_cast<int64_t>(labels.size()); i < points; ++i)
       labels.push_back("POINT" + std::to_string(i + 1));
   }
   labels.resize(static_cast<size_t>(points));
+  return Status::Ok();
+}
 
-  // Units.
+// Units.
+void ReadPointUnits(C3dReader& r, int64_t points) {
+  C3dRecord& record = r.record;
   record.units = "mm";
   if (const C3dParameter* u = record.Find("POINT", "UNITS")) {
     const std::vector<std::string> units = u->Strings();
     if (!units.empty()) record.units = units[0];
   } else if (points > 0) {
-    warn("no POINT:UNITS; taking the coordinates as mm");
+    r.Warn("no POINT:UNITS; taking the coordinates as mm");
   }
   bool known_unit = true;
   record.unit_to_mm = internal::LengthUnitToMm(record.units, &known_unit);
-  if (!known_unit) warn("unknown POINT:UNITS '" + record.units + "'; taking the coordinates as mm");
+  if (!known_unit)
+    r.Warn("unknown POINT:UNITS '" + record.units + "'; taking the coordinates as mm");
+}
 
-  // Frames: as declared, or those the data section holds (never more).
-  const size_t frame_bytes = frame_bytes_for(points);
-  int64_t frames = declared_frames;
-  if (frame_bytes > 0) {
-    const int64_t available = static_cast<int64_t>(data_bytes / frame_bytes);
+// Frames: as declared, or those the data section holds (never more).
+Status CountFramesHeld(C3dReader& r, const C3dReadOptions& options, C3dLayout* L) {
+  L->frame_bytes = L->FrameBytesFor(L->points);
+  const int64_t declared_frames = L->declared_frames;
+  L->frames = declared_frames;
+  if (L->frame_bytes > 0) {
+    const int64_t available = static_cast<int64_t>(L->data_bytes / L->frame_bytes);
     if (available < declared_frames) {
-      const std::string what = "the file ends at " + At(size) + " after " +
+      const std::string what = "the file ends at " + At(r.size) + " after " +
                                std::to_string(available) + " complete frames of the " +
                                std::to_string(declared_frames) + " it declares";
-      if (!options.allow_truncated) return error(size, what);
-      warn(what + "; reading those " + std::to_string(available));
-      frames = available;
+      if (!options.allow_truncated) return r.Error(r.size, what);
+      r.Warn(what + "; reading those " + std::to_string(available));
+      L->frames = available;
     }
   } else {
-    frames = 0;
+    L->frames = 0;
   }
+  return Status::Ok();
+}
 
-  Take& take = out.take;
-  take.frame_rate_hz = rate;
-  take.first_frame = first_frame_number > 0 ? first_frame_number - 1 : 0;
+// The take's clock and one track per point, sized for the frames; `factors` receives each
+// point's stored coordinate to the track's value.
+void MakeTracks(C3dReader& r, const C3dLayout& L, std::vector<double>* factors) {
+  const C3dRecord& record = r.record;
+  Take& take = r.out.take;
+  take.frame_rate_hz = L.rate;
+  take.first_frame = L.first_frame_number > 0 ? L.first_frame_number - 1 : 0;
   take.frame_number_base = 1;
   take.source_format = "C3D";
   // Kinds: the labels that POINT:ANGLES, FORCES, ... list are not markers (point_kinds.h).
-  const std::vector<PointKind> kinds = internal::C3dPointKinds(record, labels);
+  const std::vector<PointKind> kinds = internal::C3dPointKinds(record, L.labels);
   // Integer files store multiples of |POINT:SCALE| (in POINT:UNITS for markers, in the
   // quantity's own units for the others); float files store practically continuous values.
-  const double step = std::abs(scale);
-  std::vector<double> factors(static_cast<size_t>(points));
-  take.tracks.resize(static_cast<size_t>(points));
-  for (int i = 0; i < points; ++i) {
+  const double step = std::abs(L.scale);
+  factors->resize(static_cast<size_t>(L.points));
+  take.tracks.resize(static_cast<size_t>(L.points));
+  for (int i = 0; i < L.points; ++i) {
     Track& t = take.tracks[static_cast<size_t>(i)];
-    t.name = labels[static_cast<size_t>(i)];
+    t.name = L.labels[static_cast<size_t>(i)];
     t.kind = kinds[static_cast<size_t>(i)];
     const double unit = t.IsMarker() ? record.unit_to_mm : 1.0;
-    factors[static_cast<size_t>(i)] = record.float_storage ? unit : step * unit;
+    (*factors)[static_cast<size_t>(i)] = record.float_storage ? unit : step * unit;
     t.quantum_mm = record.float_storage ? 0.0 : step * unit;
-    t.positions_mm.resize(frames, 3);
-    t.residuals.resize(frames);
+    t.positions_mm.resize(L.frames, 3);
+    t.residuals.resize(L.frames);
   }
-  // MOCAP:CAPTURE_SIGMA (written by a cleanup, see write.cpp): one sigma per point.
-  if (const C3dParameter* p = record.Find("MOCAP", "CAPTURE_SIGMA")) {
-    // More than 255 points: a 255 by n array, padded with zeros.
-    const std::vector<double> sigmas = p->Numbers();
-    const bool fits = sigmas.size() == static_cast<size_t>(points) ||
-                      (points > 255 && p->dimensions.size() == 2 && p->dimensions[0] == 255 &&
-                       sigmas.size() == 255 * ((static_cast<size_t>(points) + 254) / 255));
-    if (!fits) {
-      warn("MOCAP:CAPTURE_SIGMA has " + std::to_string(sigmas.size()) + " values for " +
+}
+
+// MOCAP:CAPTURE_SIGMA (written by a cleanup, see write.cpp): one sigma per point.
+void ReadCaptureSigmas(C3dReader& r, int64_t points) {
+  const C3dParameter* p = r.record.Find("MOCAP", "CAPTURE_SIGMA");
+  if (p == nullptr) return;
+  // More than 255 points: a 255 by n array, padded with zeros.
+  const std::vector<double> sigmas = p->Numbers();
+  const bool fits = sigmas.size() == static_cast<size_t>(points) ||
+                    (points > 255 && p->dimensions.size() == 2 && p->dimensions[0] == 255 &&
+                     sigmas.size() == 255 * ((static_cast<size_t>(points) + 254) / 255));
+  if (!fits) {
+    r.Warn("MOCAP:CAPTURE_SIGMA has " + std::to_string(sigmas.size()) + " values for " +
            std::to_string(points) + " points; ignored");
+    return;
+  }
+  for (int i = 0; i < points; ++i) {
+    Track& t = r.out.take.tracks[static_cast<size_t>(i)];
+    const double s = sigmas[static_cast<size_t>(i)];
+    if (!t.IsMarker()) continue;
+    if (s >= 0.0 && s <= kMaxCaptureSigmaMm) {
+      t.capture_sigma_mm = s;
     } else {
-      for (int i = 0; i < points; ++i) {
-        Track& t = take.tracks[static_cast<size_t>(i)];
-        const double s = sigmas[static_cast<size_t>(i)];
-        if (!t.IsMarker()) continue;
-        if (s >= 0.0 && s <= kMaxCaptureSigmaMm) {
-          t.capture_sigma_mm = s;
-        } else {
-          warn("MOCAP:CAPTURE_SIGMA gives '" + t.name + "' a sigma of " + internal::NumberText(s) +
-               " mm (expected 0 to " + internal::NumberText(kMaxCaptureSigmaMm) + "); ignored");
-        }
-      }
+      r.Warn("MOCAP:CAPTURE_SIGMA gives '" + t.name + "' a sigma of " + internal::NumberText(s) +
+             " mm (expected 0 to " + internal::NumberText(kMaxCaptureSigmaMm) + "); ignored");
     }
   }
-  record.camera_masks.resize(frames, points);
-  record.analog.resize(frames * samples_per_frame, channels);
+}
 
-  const DecodeLayout layout{
-      static_cast<int>(points), channels,       samples_per_frame, frame_bytes, factors.data(),
-      step * record.unit_to_mm, unsigned_analog};
+// The frames: point samples into the tracks, camera masks and analog into the record.
+Status ReadFrameData(C3dReader& r, const C3dLayout& L, const std::vector<double>& factors) {
+  C3dRecord& record = r.record;
+  const size_t frame_bytes = L.frame_bytes;
+  record.camera_masks.resize(L.frames, L.points);
+  record.analog.resize(L.frames * L.samples_per_frame, L.channels);
+
+  const DecodeLayout layout{static_cast<int>(L.points),
+                            L.channels,
+                            L.samples_per_frame,
+                            frame_bytes,
+                            factors.data(),
+                            std::abs(L.scale) * record.unit_to_mm,
+                            L.unsigned_analog};
   // Read in chunks of about 4 MB, so memory stays near the size of the decoded data.
   const int64_t chunk_frames =
       std::max<int64_t>(1, static_cast<int64_t>((4u << 20) / std::max<size_t>(frame_bytes, 1)));
   std::vector<uint8_t> buffer;
-  for (int64_t f0 = 0; f0 < frames; f0 += chunk_frames) {
-    const int64_t n = std::min(chunk_frames, frames - f0);
+  for (int64_t f0 = 0; f0 < L.frames; f0 += chunk_frames) {
+    const int64_t n = std::min(chunk_frames, L.frames - f0);
     buffer.resize(static_cast<size_t>(n) * frame_bytes);
-    if (!src.Read(data_offset + static_cast<uint64_t>(f0) * frame_bytes, buffer.size(),
-                  buffer.data())) {
+    if (!r.src.Read(L.data_offset + static_cast<uint64_t>(f0) * frame_bytes, buffer.size(),
+                    buffer.data())) {
       return Status(ErrorCode::kIoError,
-                    source + ": cannot read frames from " + std::to_string(f0));
+                    r.source + ": cannot read frames from " + std::to_string(f0));
     }
-    DecodeFrames(proc, record.float_storage, layout, buffer.data(), f0, n, &take, &record);
+    DecodeFrames(record.processor, record.float_storage, layout, buffer.data(), f0, n, &r.out.take,
+                 &record);
   }
-  take.c3d = std::move(record);
-  return out;
+  return Status::Ok();
+}
+
+Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
+                           const C3dReadOptions& options) {
+  C3dReader r{src, source, src.Size(), {}, {}};
+  C3dHeader h;
+  if (Status s = ReadC3dHeader(r, &h); !s.ok()) return s;
+  ReadHeaderWords(r, &h);
+  if (Status s = ReadParameterSection(r, h); !s.ok()) return s;
+  C3dLayout L;
+  if (Status s = ReadScaleAndRate(r, h, &L); !s.ok()) return s;
+  if (Status s = ReadDataStart(r, h, &L); !s.ok()) return s;
+  ReadFrameCount(r, h, &L);
+  if (Status s = ReadAnalogLayout(r, h, &L); !s.ok()) return s;
+  L.labels = PointLabels(r.record);
+  if (Status s = LocateDataSection(r, &L); !s.ok()) return s;
+  if (Status s = ChoosePointCount(r, h, &L); !s.ok()) return s;
+  if (Status s = FitLabelsToPoints(r, &L); !s.ok()) return s;
+  ReadPointUnits(r, L.points);
+  if (Status s = CountFramesHeld(r, options, &L); !s.ok()) return s;
+  std::vector<double> factors;
+  MakeTracks(r, L, &factors);
+  ReadCaptureSigmas(r, L.points);
+  if (Status s = ReadFrameData(r, L, factors); !s.ok()) return s;
+  r.out.take.c3d = std::move(r.record);
+  return std::move(r.out);
 }
 
 }  // namespace
