@@ -163,65 +163,61 @@ void NormalizeAnalogOffset(C3dRecord* r) {
   *offset = std::move(replacement);
 }
 
-}  // namespace
+// What the steps of FormatC3d share: the take, its record as it is updated for the take,
+// and the layout chosen for the file.
+struct C3dWriter {
+  const Take& take;
+  C3dRecord r;
+  C3dProcessor proc = C3dProcessor::kIntel;
+  bool float_storage = true;
+  int points = 0;
+  int64_t frames = 0;
+  int64_t first = 0, last = 0;
+  bool long_file = false;
+  double to_mm = 1.0;
+  float stored_scale = 0.0f;   // POINT:SCALE, negative for float storage
+  double scale = 0.0;          // its magnitude
+  double residual_unit = 0.0;  // mm per residual step
+  int channels = 0;
+  int samples_per_frame = 0;
+  int analog_per_frame = 0;
+  int header_samples_per_frame = 0;
 
-Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options,
-                              std::vector<std::string>* warnings) {
-  const Status valid = take.Validate();
-  if (!valid.ok()) return valid;
-  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
-  C3dRecord r = take.c3d ? *take.c3d : C3dRecord{};
-  const C3dProcessor proc =
-      options.processor.value_or(take.c3d ? r.processor : C3dProcessor::kIntel);
-  const bool float_storage = options.float_storage.value_or(take.c3d ? r.float_storage : true);
-  const int points = static_cast<int>(take.tracks.size());
-  const int64_t frames = take.FrameCount();
-  const int64_t first = take.first_frame + 1, last = take.first_frame + frames;
-  // Past 16 bits the count goes into a float POINT:FRAMES (exact to 2^24), POINT:LONG_FRAMES
-  // and the TRIAL fields, and the header holds 1-65535 for older readers.
-  const bool long_file = last > 65535;
-  if (first < 1 || last > (int64_t{1} << 24)) {
-    return Status(ErrorCode::kInvalidArgument,
-                  "frames " + std::to_string(first) + "-" + std::to_string(last) +
-                      " do not fit a C3D file's frame numbers (1 to 2^24)");
-  }
-  if (points > 65535) return Status(ErrorCode::kInvalidArgument, "C3D holds at most 65535 points");
-  if (!take.c3d) {
-    r.units = "mm";
-    r.unit_to_mm = 1.0;
-    r.EnsureGroup("POINT", "3-D point parameters");
-  }
-  const double to_mm = r.unit_to_mm;
   // A track's value per stored unit: markers are in mm and stored in POINT:UNITS; the other
   // kinds hold the file's own numbers (see c3d.h) and are stored as they are.
-  auto per_unit = [&](const Track& t) { return t.IsMarker() ? to_mm : 1.0; };
+  double PerUnit(const Track& t) const { return t.IsMarker() ? to_mm : 1.0; }
+};
 
-  // Scale: keep the file's where it still fits; otherwise the largest coordinate / 32000.
+// Scale: keep the file's where it still fits; otherwise the largest coordinate / 32000.
+void ChooseScale(C3dWriter* w) {
   double max_abs = 0.0;
-  for (const Track& t : take.tracks) {
-    const double unit = per_unit(t);
-    for (int64_t f = 0; f < frames; ++f) {
+  for (const Track& t : w->take.tracks) {
+    const double unit = w->PerUnit(t);
+    for (int64_t f = 0; f < w->frames; ++f) {
       if (t.IsValid(f))
         max_abs = std::max(max_abs, t.positions_mm.row(f).cwiseAbs().maxCoeff() / unit);
     }
   }
-  double scale = std::abs(r.point_scale);
-  if (!take.c3d || !(scale > 0.0) || (!float_storage && max_abs / scale > 32767.0)) {
+  double scale = std::abs(w->r.point_scale);
+  if (!w->take.c3d || !(scale > 0.0) || (!w->float_storage && max_abs / scale > 32767.0)) {
     scale = max_abs > 0.0 ? max_abs / 32000.0 : 0.1;
   }
-  const float stored_scale = static_cast<float>(float_storage ? -scale : scale);
-  scale = std::abs(static_cast<double>(stored_scale));
-  const double residual_unit = scale * to_mm;  // mm per residual step
+  w->stored_scale = static_cast<float>(w->float_storage ? -scale : scale);
+  w->scale = std::abs(static_cast<double>(w->stored_scale));
+  w->residual_unit = w->scale * w->to_mm;  // mm per residual step
+}
 
-  // Analog: kept when it still matches the frames.
+// Analog: kept when it still matches the frames.
+void KeepAnalog(C3dWriter* w, std::vector<std::string>* warnings) {
+  C3dRecord& r = w->r;
   int channels = static_cast<int>(r.analog.cols());
   int samples_per_frame = r.analog_samples_per_frame;
-  const bool analog_fits = take.c3d && channels > 0 && samples_per_frame > 0 &&
-                           r.analog.rows() == frames * samples_per_frame;
+  const bool analog_fits = w->take.c3d && channels > 0 && samples_per_frame > 0 &&
+                           r.analog.rows() == w->frames * samples_per_frame;
   if (!analog_fits) {
     if (channels > 0 && warnings != nullptr) {
       warnings->push_back("analog data (" + std::to_string(channels) +
-                          " channels) dropped: it does not match the " + std::to_string(frames) +
+                          " channels) dropped: it does not match the " + std::to_string(w->frames) +
                           " frames written");
     }
     channels = 0;
@@ -230,73 +226,78 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options,
   } else {
     SetCount(&r, "ANALOG", "USED", channels);
   }
-  const int analog_per_frame = channels * samples_per_frame;
+  w->channels = channels;
+  w->samples_per_frame = samples_per_frame;
+  w->analog_per_frame = channels * samples_per_frame;
   // Header word 10 is the analog rate over the point rate. With no channels written it still
   // says what ANALOG:RATE says, as readers check the two against each other.
-  int header_samples_per_frame = samples_per_frame;
-  if (channels == 0) header_samples_per_frame = AnalogRateRatio(r, take.frame_rate_hz);
+  w->header_samples_per_frame = samples_per_frame;
+  if (channels == 0) w->header_samples_per_frame = AnalogRateRatio(r, w->take.frame_rate_hz);
   NormalizeAnalogOffset(&r);
+}
 
+// The POINT parameters (and TRIAL, MOCAP) set from the take.
+void SetPointParameters(C3dWriter* w, std::vector<std::string>* warnings) {
+  C3dRecord& r = w->r;
+  const Take& take = w->take;
   std::vector<std::string> labels;
   for (const Track& t : take.tracks) labels.push_back(t.name);
-  SetCount(&r, "POINT", "USED", points);
-  if (long_file) {
-    SetReal(&r, "POINT", "FRAMES", static_cast<float>(frames));
-    SetReal(&r, "POINT", "LONG_FRAMES", static_cast<float>(frames));
+  SetCount(&r, "POINT", "USED", w->points);
+  if (w->long_file) {
+    SetReal(&r, "POINT", "FRAMES", static_cast<float>(w->frames));
+    SetReal(&r, "POINT", "LONG_FRAMES", static_cast<float>(w->frames));
     auto split = [](int64_t v) {
       return std::vector<int>{static_cast<int>(v & 0xFFFF), static_cast<int>(v >> 16)};
     };
-    r.Set("TRIAL", C3dParameter::Int16s(0, "ACTUAL_START_FIELD", split(first), false));
-    r.Set("TRIAL", C3dParameter::Int16s(0, "ACTUAL_END_FIELD", split(last), false));
+    r.Set("TRIAL", C3dParameter::Int16s(0, "ACTUAL_START_FIELD", split(w->first), false));
+    r.Set("TRIAL", C3dParameter::Int16s(0, "ACTUAL_END_FIELD", split(w->last), false));
   } else {
-    SetCount(&r, "POINT", "FRAMES", static_cast<int>(frames));
+    SetCount(&r, "POINT", "FRAMES", static_cast<int>(w->frames));
   }
-  SetReal(&r, "POINT", "SCALE", stored_scale);
+  SetReal(&r, "POINT", "SCALE", w->stored_scale);
   SetReal(&r, "POINT", "RATE", static_cast<float>(take.frame_rate_hz));
   SetText(&r, "POINT", "UNITS", r.units);
   SetLabels(&r, labels);
   internal::SetC3dKindLists(take.tracks, &r);
   SetCaptureSigmas(take.tracks, &r, warnings);
   if (r.Find("POINT", "DATA_START") == nullptr) SetCount(&r, "POINT", "DATA_START", 0);
+}
 
-  // The parameter section's size does not depend on DATA_START's value: serialise once to
-  // size it, set DATA_START, serialise again.
+// The parameter section's size does not depend on DATA_START's value: serialise once to
+// size it, set DATA_START, serialise again.
+Status SerializeParameters(C3dWriter* w, std::vector<uint8_t>* params, size_t* parameter_blocks,
+                           int* data_start) {
+  C3dRecord& r = w->r;
   if (r.Find("POINT", "USED") == nullptr || r.Find("POINT", "LABELS") == nullptr) {
     return Status(ErrorCode::kInvalidArgument,
                   "no room for the POINT group: all 127 group ids are taken");
   }
-  std::vector<uint8_t> params;
-  if (Status s = internal::SerializeC3dParameters(r, proc, &params); !s.ok()) return s;
-  const size_t parameter_blocks = (4 + params.size() + kBlock - 1) / kBlock;
-  if (parameter_blocks > 255)
+  if (Status s = internal::SerializeC3dParameters(r, w->proc, params); !s.ok()) return s;
+  *parameter_blocks = (4 + params->size() + kBlock - 1) / kBlock;
+  if (*parameter_blocks > 255)
     return Status(ErrorCode::kInvalidArgument, "the parameter section exceeds 255 blocks");
-  const int data_start = static_cast<int>(2 + parameter_blocks);
-  SetCount(&r, "POINT", "DATA_START", data_start);
-  if (Status s = internal::SerializeC3dParameters(r, proc, &params); !s.ok()) return s;
+  *data_start = static_cast<int>(2 + *parameter_blocks);
+  SetCount(&r, "POINT", "DATA_START", *data_start);
+  return internal::SerializeC3dParameters(r, w->proc, params);
+}
 
-  const size_t word = float_storage ? 4 : 2;
-  const size_t frame_bytes =
-      word * (4 * static_cast<size_t>(points) + static_cast<size_t>(analog_per_frame));
-  const size_t data_offset = (static_cast<size_t>(data_start) - 1) * kBlock;
-  const size_t data_bytes = frame_bytes * static_cast<size_t>(frames);
-  std::string out(((data_offset + data_bytes + kBlock - 1) / kBlock) * kBlock, '\0');
-  uint8_t* bytes = reinterpret_cast<uint8_t*>(out.data());
-
-  // Header.
-  auto put_word = [&](int w, uint16_t v) { StoreU16(bytes + 2 * (w - 1), v, proc); };
-  auto put_real = [&](int w, float v) { StoreF32(bytes + 2 * (w - 1), v, proc); };
+// Header.
+void WriteHeader(const C3dWriter& w, int data_start, uint8_t* bytes) {
+  const C3dProcessor proc = w.proc;
+  auto put_word = [&](int k, uint16_t v) { StoreU16(bytes + 2 * (k - 1), v, proc); };
+  auto put_real = [&](int k, float v) { StoreF32(bytes + 2 * (k - 1), v, proc); };
   bytes[0] = 2;
   bytes[1] = 0x50;
-  put_word(2, static_cast<uint16_t>(points));
-  put_word(3, static_cast<uint16_t>(analog_per_frame));
-  put_word(4, static_cast<uint16_t>(long_file ? 1 : first));
-  put_word(5, static_cast<uint16_t>(long_file ? 65535 : last));
-  put_word(6, r.max_interpolation_gap);
-  put_real(7, stored_scale);
+  put_word(2, static_cast<uint16_t>(w.points));
+  put_word(3, static_cast<uint16_t>(w.analog_per_frame));
+  put_word(4, static_cast<uint16_t>(w.long_file ? 1 : w.first));
+  put_word(5, static_cast<uint16_t>(w.long_file ? 65535 : w.last));
+  put_word(6, w.r.max_interpolation_gap);
+  put_real(7, w.stored_scale);
   put_word(9, static_cast<uint16_t>(data_start));
-  put_word(10, static_cast<uint16_t>(header_samples_per_frame));
-  put_real(11, static_cast<float>(take.frame_rate_hz));
-  const C3dRecord::HeaderEvents& ev = r.header_events;
+  put_word(10, static_cast<uint16_t>(w.header_samples_per_frame));
+  put_real(11, static_cast<float>(w.take.frame_rate_hz));
+  const C3dRecord::HeaderEvents& ev = w.r.header_events;
   put_word(148, ev.label_range_key);
   put_word(149, ev.label_range_block);
   put_word(150, ev.four_char_key);
@@ -306,64 +307,121 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options,
     bytes[2 * (189 - 1) + i] = ev.display[static_cast<size_t>(i)];
     std::memcpy(bytes + 2 * (199 - 1) + 4 * i, ev.labels[static_cast<size_t>(i)].data(), 4);
   }
+}
 
+// Point i of frame f at `p`: x, y, z and the residual word (mask and residual steps).
+Status WritePoint(const C3dWriter& w, int64_t f, int i, bool masks_fit, uint8_t* p) {
+  const C3dProcessor proc = w.proc;
+  const Track& t = w.take.tracks[static_cast<size_t>(i)];
+  int16_t word4 = -1;
+  double xyz[3] = {0.0, 0.0, 0.0};
+  if (t.IsValid(f)) {
+    const double residual =
+        t.residuals.size() == w.frames && t.residuals[f] >= 0.0 ? t.residuals[f] : 0.0;
+    const int steps = std::clamp(static_cast<int>(std::lround(residual / w.residual_unit)), 0, 255);
+    const int mask = masks_fit ? (w.r.camera_masks(f, i) & 0x7F) : 0;
+    word4 = static_cast<int16_t>((mask << 8) | steps);
+    const double unit = w.PerUnit(t);
+    for (int a = 0; a < 3; ++a) xyz[a] = t.positions_mm(f, a) / unit;
+  }
+  if (w.float_storage) {
+    for (int a = 0; a < 3; ++a) StoreF32(p + 4 * a, static_cast<float>(xyz[a]), proc);
+    StoreF32(p + 12, static_cast<float>(word4), proc);
+    return Status::Ok();
+  }
+  for (int a = 0; a < 3; ++a) {
+    const double q = std::round(xyz[a] / w.scale);
+    if (q < -32768.0 || q > 32767.0) {
+      return Status(ErrorCode::kInvalidArgument,
+                    std::string(PointKindName(t.kind)) + " '" + t.name + "' frame " +
+                        std::to_string(w.first + f) +
+                        ": a coordinate does not fit 16 bits at POINT:SCALE " +
+                        internal::Readable(w.scale) + "; write with float storage");
+    }
+    StoreI16(p + 2 * a, static_cast<int16_t>(q), proc);
+  }
+  StoreI16(p + 6, word4, proc);
+  return Status::Ok();
+}
+
+// Frames: the points, then the analog samples of each.
+Status WriteFrames(const C3dWriter& w, size_t word, uint8_t* p) {
+  const bool masks_fit =
+      w.take.c3d && w.r.camera_masks.rows() == w.frames && w.r.camera_masks.cols() == w.points;
+  for (int64_t f = 0; f < w.frames; ++f) {
+    for (int i = 0; i < w.points; ++i, p += 4 * word) {
+      if (Status s = WritePoint(w, f, i, masks_fit, p); !s.ok()) return s;
+    }
+    for (int s = 0; s < w.samples_per_frame; ++s) {
+      const int64_t row = f * w.samples_per_frame + s;
+      for (int c = 0; c < w.channels; ++c, p += word) {
+        const double v = w.r.analog(row, c);
+        if (w.float_storage) {
+          StoreF32(p, static_cast<float>(v), w.proc);
+        } else {
+          StoreU16(p, static_cast<uint16_t>(static_cast<int32_t>(std::lround(v))), w.proc);
+        }
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options,
+                              std::vector<std::string>* warnings) {
+  const Status valid = take.Validate();
+  if (!valid.ok()) return valid;
+  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
+  C3dWriter w{take, take.c3d ? *take.c3d : C3dRecord{}};
+  w.proc = options.processor.value_or(take.c3d ? w.r.processor : C3dProcessor::kIntel);
+  w.float_storage = options.float_storage.value_or(take.c3d ? w.r.float_storage : true);
+  w.points = static_cast<int>(take.tracks.size());
+  w.frames = take.FrameCount();
+  w.first = take.first_frame + 1;
+  w.last = take.first_frame + w.frames;
+  // Past 16 bits the count goes into a float POINT:FRAMES (exact to 2^24), POINT:LONG_FRAMES
+  // and the TRIAL fields, and the header holds 1-65535 for older readers.
+  w.long_file = w.last > 65535;
+  if (w.first < 1 || w.last > (int64_t{1} << 24)) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "frames " + std::to_string(w.first) + "-" + std::to_string(w.last) +
+                      " do not fit a C3D file's frame numbers (1 to 2^24)");
+  }
+  if (w.points > 65535)
+    return Status(ErrorCode::kInvalidArgument, "C3D holds at most 65535 points");
+  if (!take.c3d) {
+    w.r.units = "mm";
+    w.r.unit_to_mm = 1.0;
+    w.r.EnsureGroup("POINT", "3-D point parameters");
+  }
+  w.to_mm = w.r.unit_to_mm;
+  ChooseScale(&w);
+  KeepAnalog(&w, warnings);
+  SetPointParameters(&w, warnings);
+  std::vector<uint8_t> params;
+  size_t parameter_blocks = 0;
+  int data_start = 0;
+  if (Status s = SerializeParameters(&w, &params, &parameter_blocks, &data_start); !s.ok())
+    return s;
+
+  const size_t word = w.float_storage ? 4 : 2;
+  const size_t frame_bytes =
+      word * (4 * static_cast<size_t>(w.points) + static_cast<size_t>(w.analog_per_frame));
+  const size_t data_offset = (static_cast<size_t>(data_start) - 1) * kBlock;
+  const size_t data_bytes = frame_bytes * static_cast<size_t>(w.frames);
+  std::string out(((data_offset + data_bytes + kBlock - 1) / kBlock) * kBlock, '\0');
+  uint8_t* bytes = reinterpret_cast<uint8_t*>(out.data());
+  WriteHeader(w, data_start, bytes);
   // Parameter section.
   uint8_t* ph = bytes + kBlock;
   ph[0] = 1;
   ph[1] = 0x50;
   ph[2] = static_cast<uint8_t>(parameter_blocks);
-  ph[3] = static_cast<uint8_t>(proc);
+  ph[3] = static_cast<uint8_t>(w.proc);
   std::memcpy(ph + 4, params.data(), params.size());
-
-  // Frames.
-  const bool masks_fit =
-      take.c3d && r.camera_masks.rows() == frames && r.camera_masks.cols() == points;
-  uint8_t* p = bytes + data_offset;
-  for (int64_t f = 0; f < frames; ++f) {
-    for (int i = 0; i < points; ++i, p += 4 * word) {
-      const Track& t = take.tracks[static_cast<size_t>(i)];
-      int16_t word4 = -1;
-      double xyz[3] = {0.0, 0.0, 0.0};
-      if (t.IsValid(f)) {
-        const double residual =
-            t.residuals.size() == frames && t.residuals[f] >= 0.0 ? t.residuals[f] : 0.0;
-        const int steps =
-            std::clamp(static_cast<int>(std::lround(residual / residual_unit)), 0, 255);
-        const int mask = masks_fit ? (r.camera_masks(f, i) & 0x7F) : 0;
-        word4 = static_cast<int16_t>((mask << 8) | steps);
-        const double unit = per_unit(t);
-        for (int a = 0; a < 3; ++a) xyz[a] = t.positions_mm(f, a) / unit;
-      }
-      if (float_storage) {
-        for (int a = 0; a < 3; ++a) StoreF32(p + 4 * a, static_cast<float>(xyz[a]), proc);
-        StoreF32(p + 12, static_cast<float>(word4), proc);
-      } else {
-        for (int a = 0; a < 3; ++a) {
-          const double q = std::round(xyz[a] / scale);
-          if (q < -32768.0 || q > 32767.0) {
-            return Status(ErrorCode::kInvalidArgument,
-                          std::string(PointKindName(t.kind)) + " '" + t.name + "' frame " +
-                              std::to_string(first + f) +
-                              ": a coordinate does not fit 16 bits at POINT:SCALE " +
-                              internal::Readable(scale) + "; write with float storage");
-          }
-          StoreI16(p + 2 * a, static_cast<int16_t>(q), proc);
-        }
-        StoreI16(p + 6, word4, proc);
-      }
-    }
-    for (int s = 0; s < samples_per_frame; ++s) {
-      const int64_t row = f * samples_per_frame + s;
-      for (int c = 0; c < channels; ++c, p += word) {
-        const double v = r.analog(row, c);
-        if (float_storage) {
-          StoreF32(p, static_cast<float>(v), proc);
-        } else {
-          StoreU16(p, static_cast<uint16_t>(static_cast<int32_t>(std::lround(v))), proc);
-        }
-      }
-    }
-  }
+  if (Status s = WriteFrames(w, word, bytes + data_offset); !s.ok()) return s;
   return out;
 }
 
