@@ -358,27 +358,12 @@ Status CheckWritable(const BvhRecord& r, int64_t frames) {
   return Status::Ok();
 }
 
-}  // namespace
-
-Result<std::string> FormatBvh(const Take& take) {
-  if (!take.bvh) {
-    return Status(ErrorCode::kInvalidArgument,
-                  "a BVH file needs a skeleton: only takes read from BVH can be written as BVH");
-  }
-  if (Status s = take.Validate(); !s.ok()) return s;
-  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
-  const BvhRecord& r = *take.bvh;
-  const int64_t frames = static_cast<int64_t>(r.motion_text.size());
-  if (take.FrameCount() != frames) {
-    return Status(ErrorCode::kInvalidArgument, "the take has " + std::to_string(take.FrameCount()) +
-                                                   " frames but its BVH motion " +
-                                                   std::to_string(frames));
-  }
-  if (Status s = CheckWritable(r, frames); !s.ok()) return s;
-  const std::string nl = r.crlf ? "\r\n" : "\n";
-  std::string out = "HIERARCHY" + nl;
-  // Children lists, to write the hierarchy depth first; without recursion, by a stack of
-  // joints to open (and, marked, to close), the depth bounded by CheckWritable.
+// The HIERARCHY section, depth first. Children lists, to write the hierarchy depth first;
+// without recursion, by a stack of joints to open (and, marked, to close), the depth bounded
+// by CheckWritable.
+void AppendHierarchy(const BvhRecord& r, const std::string& nl, std::string* result) {
+  std::string& out = *result;
+  out += "HIERARCHY" + nl;
   std::vector<std::vector<size_t>> children(r.joints.size());
   for (size_t j = 0; j < r.joints.size(); ++j) {
     if (r.joints[j].parent >= 0) children[static_cast<size_t>(r.joints[j].parent)].push_back(j);
@@ -425,6 +410,45 @@ Result<std::string> FormatBvh(const Take& take) {
     const std::vector<size_t>& kids = children[step.joint];
     for (size_t k = kids.size(); k-- > 0;) stack.push_back({kids[k], step.depth + 1, false});
   }
+}
+
+// The text of frame f's row: the root position channels from the root tracks; everything
+// else as written.
+Result<std::vector<std::string>> MotionRow(const Take& take, int64_t f) {
+  const BvhRecord& r = *take.bvh;
+  std::vector<std::string> row = r.motion_text[static_cast<size_t>(f)];
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    const BvhJoint& joint = r.joints[j];
+    if (joint.parent >= 0) continue;
+    const Track* track = take.FindTrack(joint.name);
+    if (track == nullptr) continue;
+    if (!track->IsValid(f)) {
+      return Status(ErrorCode::kInvalidArgument, "root '" + joint.name + "' has a gap at frame " +
+                                                     std::to_string(f + 1) +
+                                                     "; BVH cannot store gaps");
+    }
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      const int axis = static_cast<int>(joint.channels[c]);
+      if (axis > 2) continue;  // a rotation
+      const size_t column = static_cast<size_t>(joint.first_channel) + c;
+      const double written = r.motion(f, static_cast<Eigen::Index>(column));
+      const double target = track->positions_mm(f, axis);
+      if ((joint.offset[axis] + written) * r.unit_mm == target)
+        continue;  // unchanged: keep its text
+      std::string text;
+      AppendShortest(&text, target / r.unit_mm - joint.offset[axis]);
+      row[column] = text;
+    }
+  }
+  return row;
+}
+
+// The MOTION section: frame count, frame time (the file's text while it gives the same
+// rate), then one row per frame.
+Status AppendMotion(const Take& take, const std::string& nl, std::string* result) {
+  const BvhRecord& r = *take.bvh;
+  std::string& out = *result;
+  const int64_t frames = static_cast<int64_t>(r.motion_text.size());
   out += "MOTION" + nl + "Frames: " + std::to_string(frames) + nl + "Frame Time: ";
   const std::optional<double> original = ParseFiniteDouble(r.frame_time_text);
   if (original && RateFromFrameTime(*original) == take.frame_rate_hz) {
@@ -433,38 +457,39 @@ Result<std::string> FormatBvh(const Take& take) {
     AppendShortest(&out, 1.0 / take.frame_rate_hz);
   }
   out += nl;
-  // Root position channels from the root tracks; everything else as written.
   for (int64_t f = 0; f < frames; ++f) {
-    std::vector<std::string> row = r.motion_text[static_cast<size_t>(f)];
-    for (size_t j = 0; j < r.joints.size(); ++j) {
-      const BvhJoint& joint = r.joints[j];
-      if (joint.parent >= 0) continue;
-      const Track* track = take.FindTrack(joint.name);
-      if (track == nullptr) continue;
-      if (!track->IsValid(f)) {
-        return Status(ErrorCode::kInvalidArgument, "root '" + joint.name + "' has a gap at frame " +
-                                                       std::to_string(f + 1) +
-                                                       "; BVH cannot store gaps");
-      }
-      for (size_t c = 0; c < joint.channels.size(); ++c) {
-        const int axis = static_cast<int>(joint.channels[c]);
-        if (axis > 2) continue;  // a rotation
-        const size_t column = static_cast<size_t>(joint.first_channel) + c;
-        const double written = r.motion(f, static_cast<Eigen::Index>(column));
-        const double target = track->positions_mm(f, axis);
-        if ((joint.offset[axis] + written) * r.unit_mm == target)
-          continue;  // unchanged: keep its text
-        std::string text;
-        AppendShortest(&text, target / r.unit_mm - joint.offset[axis]);
-        row[column] = text;
-      }
-    }
-    for (size_t c = 0; c < row.size(); ++c) {
+    const Result<std::vector<std::string>> row = MotionRow(take, f);
+    if (!row.ok()) return row.status();
+    for (size_t c = 0; c < row->size(); ++c) {
       if (c > 0) out += ' ';
-      out += row[c];
+      out += (*row)[c];
     }
     out += nl;
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::string> FormatBvh(const Take& take) {
+  if (!take.bvh) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "a BVH file needs a skeleton: only takes read from BVH can be written as BVH");
+  }
+  if (Status s = take.Validate(); !s.ok()) return s;
+  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
+  const BvhRecord& r = *take.bvh;
+  const int64_t frames = static_cast<int64_t>(r.motion_text.size());
+  if (take.FrameCount() != frames) {
+    return Status(ErrorCode::kInvalidArgument, "the take has " + std::to_string(take.FrameCount()) +
+                                                   " frames but its BVH motion " +
+                                                   std::to_string(frames));
+  }
+  if (Status s = CheckWritable(r, frames); !s.ok()) return s;
+  const std::string nl = r.crlf ? "\r\n" : "\n";
+  std::string out;
+  AppendHierarchy(r, nl, &out);
+  if (Status s = AppendMotion(take, nl, &out); !s.ok()) return s;
   return out;
 }
 
