@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "capture_data.h"
 #include "mocap/io/atomic_file.h"
 
@@ -243,6 +245,32 @@ TEST(Bvh, FrameCountsAndTimesAreCheckedAndPrintedReadably) {
   ASSERT_EQ(huge.warnings.size(), 1u);
   EXPECT_EQ(huge.warnings[0],
             "huge.bvh: 'Frames: 1e+300' but the file holds 2 rows; following the rows");
+}
+
+TEST(Bvh, ValidateAcceptsTheDefaultUnitAndNamesABadOne) {
+  EXPECT_TRUE(BvhReadOptions().Validate().ok());
+  BvhReadOptions metres;
+  metres.unit_mm = 1000.0;
+  EXPECT_TRUE(metres.Validate().ok());
+  for (const double unit : {0.0, -10.0, std::numeric_limits<double>::quiet_NaN(),
+                            std::numeric_limits<double>::infinity()}) {
+    BvhReadOptions bad;
+    bad.unit_mm = unit;
+    const Status s = bad.Validate();
+    EXPECT_EQ(s.code(), ErrorCode::kInvalidArgument) << unit;
+    EXPECT_NE(s.message().find("BvhReadOptions::unit_mm must be a finite positive number of mm "
+                               "per file unit"),
+              std::string::npos)
+        << s.message();
+    // ParseBvh checks the options before the text.
+    Result<TakeRead> refused = ParseBvh(kChain, "chain.bvh", bad);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.status().message(), s.message());
+  }
+  BvhReadOptions zero;
+  zero.unit_mm = 0.0;
+  EXPECT_EQ(zero.Validate().message(),
+            "BvhReadOptions::unit_mm must be a finite positive number of mm per file unit, is 0");
 }
 
 TEST(Bvh, NonUtf8JointNamesAreKeptByteForByte) {

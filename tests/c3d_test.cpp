@@ -367,6 +367,35 @@ TEST(C3dWrite, AFrameRateTheReaderWouldRefuseIsNotWritten) {
   EXPECT_EQ(r.status().message(), "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
 }
 
+TEST(C3dOptions, ValidateAcceptsTheDefaultsAndNamesABadProcessor) {
+  EXPECT_TRUE(C3dReadOptions().Validate().ok());
+  C3dReadOptions strict;
+  strict.allow_truncated = false;
+  EXPECT_TRUE(strict.Validate().ok());  // nothing in it can be out of range
+  EXPECT_TRUE(C3dWriteOptions().Validate().ok());
+  for (const C3dProcessor p : {C3dProcessor::kIntel, C3dProcessor::kDec, C3dProcessor::kMips}) {
+    C3dWriteOptions o;
+    o.processor = p;
+    o.float_storage = false;
+    EXPECT_TRUE(o.Validate().ok()) << static_cast<int>(p);
+  }
+  C3dWriteOptions bad;
+  bad.processor = static_cast<C3dProcessor>(87);
+  const Status s = bad.Validate();
+  EXPECT_EQ(s.code(), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(s.message(),
+            "C3dWriteOptions::processor is 87; expected 84 (Intel), 85 (DEC) or 86 (MIPS/SGI)");
+  // FormatC3d checks them first, and WriteC3d says which file it did not write.
+  Result<std::string> refused = FormatC3d(SmallTake(), bad);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().message(), s.message());
+  const std::string path = ::testing::TempDir() + "/c3d_options_test.c3d";
+  const Status write = WriteC3d(SmallTake(), path, bad);
+  EXPECT_EQ(write.code(), ErrorCode::kInvalidArgument);
+  EXPECT_NE(write.message().find("processor"), std::string::npos);
+  EXPECT_FALSE(std::ifstream(path).good());
+}
+
 TEST(C3dWrite, NewGroupsTakeAFreeIdEvenNextToGroup128) {
   // Found by fuzzing: a file's group with id 128 made the next id 129, which does not fit
   // the signed id byte and turned the new group into a parameter.

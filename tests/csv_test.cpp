@@ -9,6 +9,7 @@
 
 #include "capture_data.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/take_file.h"
 #include "mocap/io/vicon_csv.h"
 #include "test_util.h"
 
@@ -492,6 +493,32 @@ TEST(Csv, ReadCsvTakesTheOptionsToo) {
   Result<TakeRead> refused = ReadCsv(dir + "/m.csv", bad);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.status().message().find("time_tolerance_steps"), std::string::npos);
+}
+
+TEST(Csv, ReadTakeOptionsValidateTheUnits) {
+  EXPECT_TRUE(ReadTakeOptions().Validate().ok());
+  for (const CsvUnits u : {CsvUnits::kMillimetres, CsvUnits::kCentimetres, CsvUnits::kMetres}) {
+    ReadTakeOptions o;
+    o.csv_units = u;
+    EXPECT_TRUE(o.Validate().ok()) << CsvUnitsName(u);
+  }
+  ReadTakeOptions bad;
+  bad.csv_units = static_cast<CsvUnits>(7);
+  const Status s = bad.Validate();
+  EXPECT_EQ(s.code(), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(s.message(), "ReadTakeOptions::csv_units is 7; expected one of CsvUnits: mm, cm or m");
+  // ReadTake checks them before it opens the file.
+  const std::string dir = ::testing::TempDir() + "/read_take_options_test";
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(WriteFileAtomically(dir + "/m.csv", "Time,A_x,A_y,A_z\n0,1,2,3\n0.1,1,2,3\n").ok());
+  ReadTakeOptions metres;
+  metres.csv_units = CsvUnits::kMetres;
+  Result<TakeRead> read = ReadTake(dir + "/m.csv", metres);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_EQ(read->take.tracks[0].positions_mm(0, 2), 3000.0);
+  Result<TakeRead> refused = ReadTake(dir + "/m.csv", bad);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().message(), s.message());
 }
 
 TEST(Csv, AnUnknownLayoutListsTheLayoutsAccepted) {

@@ -126,8 +126,18 @@ std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record,
   return position;
 }
 
+Status BvhReadOptions::Validate() const {
+  if (!(std::isfinite(unit_mm) && unit_mm > 0.0)) {
+    return {ErrorCode::kInvalidArgument,
+            "BvhReadOptions::unit_mm must be a finite positive number of mm per file unit, is " +
+                Readable(unit_mm)};
+  }
+  return Status::Ok();
+}
+
 Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
                           const BvhReadOptions& options) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
   Words words(text);
   auto error = [&](const std::string& what) {

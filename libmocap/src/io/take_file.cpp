@@ -74,7 +74,18 @@ const char* TakeFormatName(TakeFormat format) {
   return "unknown";
 }
 
+Status ReadTakeOptions::Validate() const {
+  if (csv_units && *csv_units != CsvUnits::kMillimetres && *csv_units != CsvUnits::kCentimetres &&
+      *csv_units != CsvUnits::kMetres) {
+    return {ErrorCode::kInvalidArgument, "ReadTakeOptions::csv_units is " +
+                                             std::to_string(static_cast<int>(*csv_units)) +
+                                             "; expected one of CsvUnits: mm, cm or m"};
+  }
+  return Status::Ok();
+}
+
 Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& options) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
   const TakeFormat format = FormatForPath(path);
   if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) return id.status();
   Result<TakeRead> read = Unsupported(path);

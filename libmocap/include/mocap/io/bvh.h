@@ -31,6 +31,10 @@ constexpr int kMaxBvhDepth = 1000;
 struct BvhReadOptions {
   // BVH has no unit; one file unit in mm (10: centimetres), as the file's exporter used.
   double unit_mm = 10.0;
+
+  // Ok, or kInvalidArgument when unit_mm is not a finite number above 0 (positions are
+  // offsets times unit_mm, and the writer divides by it).
+  Status Validate() const;
 };
 
 Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,

@@ -58,6 +58,10 @@ struct C3dReadOptions {
   // A file whose data section holds fewer complete frames than it declares (a cut or
   // truncated file) reads the frames it holds, with a warning; false makes that an error.
   bool allow_truncated = true;
+
+  // Ok: no field can be out of range (allow_truncated is a plain choice). Kept so that every
+  // I/O options struct checks itself the same way, and for fields to come.
+  Status Validate() const;
 };
 
 Result<TakeRead> ParseC3d(std::string_view bytes, const std::string& source,
@@ -68,6 +72,10 @@ struct C3dWriteOptions {
   // Defaults: those of the file the take was read from, else Intel and float storage.
   std::optional<C3dProcessor> processor;
   std::optional<bool> float_storage;
+
+  // Ok, or kInvalidArgument when `processor` holds a value that is not one of C3dProcessor's
+  // (84 Intel, 85 DEC, 86 MIPS/SGI).
+  Status Validate() const;
 };
 
 // A C3D file for the take: the record's parameters kept, with POINT and ANALOG parameters

@@ -25,6 +25,9 @@ struct ReadTakeOptions {
   // differ). Unset (the default): the file decides, mm when it says nothing. C3D, TRC and BVH
   // state their own units; for them this is ignored, with a warning.
   std::optional<CsvUnits> csv_units;
+
+  // Ok, or kInvalidArgument when csv_units holds a value that is not one of CsvUnits'.
+  Status Validate() const;
 };
 
 // The path must name a regular file (a folder, FIFO or device is an error saying so), and

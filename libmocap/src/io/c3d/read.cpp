@@ -714,6 +714,7 @@ Status ReadFrameData(C3dReader& r, const C3dLayout& L, const std::vector<double>
 
 Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
                            const C3dReadOptions& options) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
   C3dReader r{src, source, src.Size(), {}, {}};
   C3dHeader h;
   if (Status s = ReadC3dHeader(r, &h); !s.ok()) return s;
@@ -739,6 +740,8 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
 }
 
 }  // namespace
+
+Status C3dReadOptions::Validate() const { return Status::Ok(); }
 
 Result<TakeRead> ParseC3d(std::string_view bytes, const std::string& source,
                           const C3dReadOptions& options) {

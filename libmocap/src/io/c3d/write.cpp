@@ -369,8 +369,19 @@ Status WriteFrames(const C3dWriter& w, size_t word, uint8_t* p) {
 
 }  // namespace
 
+Status C3dWriteOptions::Validate() const {
+  if (processor && *processor != C3dProcessor::kIntel && *processor != C3dProcessor::kDec &&
+      *processor != C3dProcessor::kMips) {
+    return {ErrorCode::kInvalidArgument, "C3dWriteOptions::processor is " +
+                                             std::to_string(static_cast<int>(*processor)) +
+                                             "; expected 84 (Intel), 85 (DEC) or 86 (MIPS/SGI)"};
+  }
+  return Status::Ok();
+}
+
 Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options,
                               std::vector<std::string>* warnings) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
   // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
