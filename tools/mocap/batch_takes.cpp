@@ -87,64 +87,81 @@ bool IsTakeFile(const fs::path& p) {
   return ext == ".c3d" || ext == ".trc" || ext == ".bvh" || ext == ".csv";
 }
 
-Result<std::vector<ManifestEntry>> ParseManifest(const std::string& t, const std::string& source) {
-  std::vector<ManifestEntry> entries;
-  const size_t first = t.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && t[first] == '{') {
-    if (const long at = JsonDepthExceededAt(t); at >= 0) {
-      return Status(ErrorCode::kInvalidArgument,
-                    fmt::format("{}: byte {}: nested deeper than {} levels; expected a manifest "
-                                "{{\"takes\": [{{\"file\": ..., \"options\": {{...}}}}, ...]}}",
-                                source, at, kMaxJsonDepth));
-    }
-    const nlohmann::json j = nlohmann::json::parse(t, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("takes") || !j["takes"].is_array()) {
-      return Status(
-          ErrorCode::kInvalidArgument,
-          source + ": expected a manifest {\"takes\": [{\"file\": ..., \"options\": {...}}, ...]}");
-    }
-    for (size_t i = 0; i < j["takes"].size(); ++i) {
-      const nlohmann::json& e = j["takes"][i];
-      const std::string where = source + ": takes[" + std::to_string(i) + "]";
-      if (e.is_string()) {
-        entries.push_back({e.get<std::string>(), nlohmann::json::object()});
-        continue;
-      }
-      if (!e.is_object() || !e.contains("file") || !e["file"].is_string()) {
-        return Status(ErrorCode::kInvalidArgument,
-                      where + ": expected {\"file\": \"...\"}, got " + JsonSnippet(e));
-      }
-      for (auto it = e.begin(); it != e.end(); ++it) {
-        if (it.key() != "file" && it.key() != "options") {
-          return Status(ErrorCode::kInvalidArgument, where + ": unknown field '" + it.key() + "'");
-        }
-      }
-      entries.push_back(
-          {e["file"].get<std::string>(), e.value("options", nlohmann::json::object())});
-    }
-  } else {
-    // A UTF-8 byte order mark is not part of the first name; "#" after a space starts a comment.
-    size_t pos = t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
-    while (pos <= t.size()) {
-      const size_t end = std::min(t.find('\n', pos), t.size());
-      std::string line = t.substr(pos, end - pos);
-      pos = end + 1;
-      for (size_t hash = line.find('#', 1); hash != std::string::npos;
-           hash = line.find('#', hash + 1)) {
-        if (line[hash - 1] == ' ' || line[hash - 1] == '\t') {
-          line.erase(hash);
-          break;
-        }
-      }
-      while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
-        line.pop_back();
-      const size_t start = line.find_first_not_of(" \t");
-      if (start == std::string::npos || line[start] == '#') continue;
-      entries.push_back({line.substr(start), nlohmann::json::object()});
-    }
+namespace {
+
+// A JSON manifest: {"takes": [{"file": ..., "options": {...}} or "file", ...]}.
+Result<std::vector<ManifestEntry>> ParseJsonManifest(const std::string& t,
+                                                     const std::string& source) {
+  if (const long at = JsonDepthExceededAt(t); at >= 0) {
+    return Status(ErrorCode::kInvalidArgument,
+                  fmt::format("{}: byte {}: nested deeper than {} levels; expected a manifest "
+                              "{{\"takes\": [{{\"file\": ..., \"options\": {{...}}}}, ...]}}",
+                              source, at, kMaxJsonDepth));
   }
-  for (size_t i = 0; i < entries.size(); ++i) {
-    if (entries[i].file.empty() || entries[i].file.find('\0') != std::string::npos) {
+  const nlohmann::json j = nlohmann::json::parse(t, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("takes") || !j["takes"].is_array()) {
+    return Status(
+        ErrorCode::kInvalidArgument,
+        source + ": expected a manifest {\"takes\": [{\"file\": ..., \"options\": {...}}, ...]}");
+  }
+  std::vector<ManifestEntry> entries;
+  for (size_t i = 0; i < j["takes"].size(); ++i) {
+    const nlohmann::json& e = j["takes"][i];
+    const std::string where = source + ": takes[" + std::to_string(i) + "]";
+    if (e.is_string()) {
+      entries.push_back({e.get<std::string>(), nlohmann::json::object()});
+      continue;
+    }
+    if (!e.is_object() || !e.contains("file") || !e["file"].is_string()) {
+      return Status(ErrorCode::kInvalidArgument,
+                    where + ": expected {\"file\": \"...\"}, got " + JsonSnippet(e));
+    }
+    for (auto it = e.begin(); it != e.end(); ++it) {
+      if (it.key() != "file" && it.key() != "options") {
+        return Status(ErrorCode::kInvalidArgument, where + ": unknown field '" + it.key() + "'");
+      }
+    }
+    entries.push_back({e["file"].get<std::string>(), e.value("options", nlohmann::json::object())});
+  }
+  return entries;
+}
+
+// A text manifest: one file a line. A UTF-8 byte order mark is not part of the first name;
+// "#" after a space starts a comment.
+std::vector<ManifestEntry> ParseTextManifest(const std::string& t) {
+  std::vector<ManifestEntry> entries;
+  size_t pos = t.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  while (pos <= t.size()) {
+    const size_t end = std::min(t.find('\n', pos), t.size());
+    std::string line = t.substr(pos, end - pos);
+    pos = end + 1;
+    for (size_t hash = line.find('#', 1); hash != std::string::npos;
+         hash = line.find('#', hash + 1)) {
+      if (line[hash - 1] == ' ' || line[hash - 1] == '\t') {
+        line.erase(hash);
+        break;
+      }
+    }
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
+      line.pop_back();
+    const size_t start = line.find_first_not_of(" \t");
+    if (start == std::string::npos || line[start] == '#') continue;
+    entries.push_back({line.substr(start), nlohmann::json::object()});
+  }
+  return entries;
+}
+
+}  // namespace
+
+Result<std::vector<ManifestEntry>> ParseManifest(const std::string& t, const std::string& source) {
+  const size_t first = t.find_first_not_of(" \t\r\n");
+  Result<std::vector<ManifestEntry>> entries = first != std::string::npos && t[first] == '{'
+                                                   ? ParseJsonManifest(t, source)
+                                                   : ParseTextManifest(t);
+  if (!entries.ok()) return entries;
+  for (size_t i = 0; i < entries->size(); ++i) {
+    const std::string& file = (*entries)[i].file;
+    if (file.empty() || file.find('\0') != std::string::npos) {
       return Status(ErrorCode::kInvalidArgument,
                     source + ": entry " + std::to_string(i) + ": not a file name");
     }

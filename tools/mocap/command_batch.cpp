@@ -450,49 +450,58 @@ Status WriteSummary(const fs::path& summary, const std::string& csv, const Json&
   return written;
 }
 
-int RunBatch(const BatchArgs& args) {
-  if (int code = CheckBatchInput(args.input); code != 0) return code;
-  // Ctrl-C and SIGTERM from the start: they let the running takes finish.
-  g_interrupted = false;
-  std::signal(SIGINT, OnInterrupt);
-  std::signal(SIGTERM, OnInterrupt);
+// What a batch knows before its first take: its shard, options and takes, and the takes
+// that fail before they start.
+struct BatchSetup {
+  size_t shard_index = 0, shard_count = 1;
+  fs::file_time_type config_time = fs::file_time_type::min();
+  size_t listed = 0;  // takes in the input, before the shard's share
+  std::vector<BatchTake> takes;
+  std::vector<CleanOptions> options;  // per take
+  std::string suffix;                 // of the summary's name: the shard
+  std::map<size_t, std::string> doomed;
+};
+
+// The shard, the config, the takes and their options, checked before any work; then the
+// output folder. 0, or the exit code after the message.
+int PrepareBatch(const BatchArgs& args, BatchSetup* b) {
   const std::optional<Shard> shard = ParseShard(args.shard);
   if (!shard) {
     fmt::print(stderr, "mocap batch: --shard {}: expected I/N with 0 <= I < N (for example 0/4)\n",
                args.shard);
     return 2;
   }
-  const size_t shard_index = shard->index, shard_count = shard->count;
+  b->shard_index = shard->index;
+  b->shard_count = shard->count;
   CleanOptions base;
-  fs::file_time_type config_time = fs::file_time_type::min();
   if (!args.config.empty()) {
     if (Status s = ReadCleanOptionsFile(args.config, &base); !s.ok()) {
       fmt::print(stderr, "mocap batch: {}\n", s.message());
       return 2;
     }
-    config_time = fs::last_write_time(args.config);
+    b->config_time = fs::last_write_time(args.config);
   }
   Result<std::vector<BatchTake>> listed = ListBatchTakes(args.input, args.output_dir);
   if (!listed.ok()) {
     fmt::print(stderr, "mocap batch: {}\n", listed.status().ToString());
     return 2;
   }
-  std::vector<BatchTake> takes;
-  for (size_t i = shard_index; i < listed->size(); i += shard_count) takes.push_back((*listed)[i]);
+  b->listed = listed->size();
+  for (size_t i = b->shard_index; i < listed->size(); i += b->shard_count)
+    b->takes.push_back((*listed)[i]);
   // Per-take options: a bad manifest entry is a usage error, found before any work.
-  std::vector<CleanOptions> options(takes.size(), base);
-  for (size_t i = 0; i < takes.size(); ++i) {
-    if (Status s = ApplyCleanOptionsJson(takes[i].options, args.input + ": " + takes[i].input,
-                                         &options[i]);
+  b->options.assign(b->takes.size(), base);
+  for (size_t i = 0; i < b->takes.size(); ++i) {
+    if (Status s = ApplyCleanOptionsJson(b->takes[i].options, args.input + ": " + b->takes[i].input,
+                                         &b->options[i]);
         !s.ok()) {
       fmt::print(stderr, "mocap batch: {}\n", s.message());
       return 2;
     }
   }
-  const std::string suffix =
-      shard_count > 1 ? fmt::format(".shard-{}-of-{}", shard_index, shard_count) : "";
-  std::map<size_t, std::string> doomed;  // takes that fail before they start
-  if (Status s = PlanBatch(args, takes, suffix, &doomed); !s.ok()) {
+  b->suffix =
+      b->shard_count > 1 ? fmt::format(".shard-{}-of-{}", b->shard_index, b->shard_count) : "";
+  if (Status s = PlanBatch(args, b->takes, b->suffix, &b->doomed); !s.ok()) {
     fmt::print(stderr, "mocap batch: {}\n", s.message());
     return RefusalExitCode(s);
   }
@@ -505,43 +514,41 @@ int RunBatch(const BatchArgs& args) {
   }
   RemoveStaleTemporaries(args.output_dir);
   if (!args.plots.empty()) RemoveStaleTemporaries(args.plots);
+  return 0;
+}
 
-  const int jobs = args.jobs > 0
-                       ? args.jobs
-                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!args.quiet) {
-    fmt::print(stderr, "mocap batch: {} takes{} into {}, {} worker{}\n", takes.size(),
-               shard_count > 1
-                   ? fmt::format(" (shard {}/{} of {})", shard_index, shard_count, listed->size())
-                   : "",
-               args.output_dir, jobs, jobs == 1 ? "" : "s");
-  }
-  std::vector<Outcome> outcomes(takes.size());
-  Progress progress(takes.size(), args.quiet);
-  const BatchPlan plan{args, config_time, doomed};
+// Every take on `jobs` workers; the time they took (s).
+double CleanTakes(const BatchArgs& args, const BatchSetup& b, int jobs,
+                  std::vector<Outcome>* outcomes) {
+  outcomes->assign(b.takes.size(), Outcome{});
+  Progress progress(b.takes.size(), args.quiet);
+  const BatchPlan plan{args, b.config_time, b.doomed};
   const auto start = std::chrono::steady_clock::now();
   oneapi::tbb::task_arena arena(jobs);
   arena.execute([&] {
     oneapi::tbb::parallel_for(
-        oneapi::tbb::blocked_range<size_t>(0, takes.size(), 1),
+        oneapi::tbb::blocked_range<size_t>(0, b.takes.size(), 1),
         [&](const oneapi::tbb::blocked_range<size_t>& r) {
           for (size_t i = r.begin(); i != r.end(); ++i)
-            CleanBatchTake(plan, i, takes[i], options[i], &progress, &outcomes[i]);
+            CleanBatchTake(plan, i, b.takes[i], b.options[i], &progress, &(*outcomes)[i]);
         },
         oneapi::tbb::simple_partitioner());
   });
   progress.End();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
+// The summary (CSV and JSON), the picture index, the closing line; the exit code.
+int SummariseBatch(const BatchArgs& args, const BatchSetup& b, int jobs,
+                   const std::vector<Outcome>& outcomes, double seconds) {
   std::map<std::string, int> counts;
   std::string csv;
   Json rows;
-  SummaryRows(args, takes, outcomes, &csv, &rows, &counts);
-  const fs::path summary = fs::path(args.output_dir) / ("batch_summary" + suffix);
+  SummaryRows(args, b.takes, outcomes, &csv, &rows, &counts);
+  const fs::path summary = fs::path(args.output_dir) / ("batch_summary" + b.suffix);
   const Json j = {{"input", args.input},
                   {"output_dir", args.output_dir},
-                  {"shard", shard_count > 1 ? Json(args.shard) : Json(nullptr)},
+                  {"shard", b.shard_count > 1 ? Json(args.shard) : Json(nullptr)},
                   {"workers", jobs},
                   {"seconds", seconds},
                   {"cleaned", counts["cleaned"]},
@@ -549,7 +556,7 @@ int RunBatch(const BatchArgs& args) {
                   {"failed", counts["failed"]},
                   {"interrupted", counts["interrupted"]},
                   {"takes", rows}};
-  if (!args.plots.empty()) WritePictureIndex(args, takes, outcomes, suffix);
+  if (!args.plots.empty()) WritePictureIndex(args, b.takes, outcomes, b.suffix);
   const Status written = WriteSummary(summary, csv, j);
   if (!written.ok()) fmt::print(stderr, "mocap batch: {}\n", written.ToString());
   if (!args.quiet || counts["failed"] > 0 || counts["interrupted"] > 0) {
@@ -562,10 +569,34 @@ int RunBatch(const BatchArgs& args) {
                    : "",
                seconds, summary.string());
   }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (counts["interrupted"] > 0) return 130;
   return counts["failed"] > 0 || !written.ok() ? 1 : 0;
+}
+
+int RunBatch(const BatchArgs& args) {
+  if (int code = CheckBatchInput(args.input); code != 0) return code;
+  // Ctrl-C and SIGTERM from the start: they let the running takes finish.
+  g_interrupted = false;
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+  BatchSetup b;
+  if (int code = PrepareBatch(args, &b); code != 0) return code;
+  const int jobs = args.jobs > 0
+                       ? args.jobs
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!args.quiet) {
+    fmt::print(stderr, "mocap batch: {} takes{} into {}, {} worker{}\n", b.takes.size(),
+               b.shard_count > 1
+                   ? fmt::format(" (shard {}/{} of {})", b.shard_index, b.shard_count, b.listed)
+                   : "",
+               args.output_dir, jobs, jobs == 1 ? "" : "s");
+  }
+  std::vector<Outcome> outcomes;
+  const double seconds = CleanTakes(args, b, jobs, &outcomes);
+  const int code = SummariseBatch(args, b, jobs, outcomes, seconds);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  return code;
 }
 
 }  // namespace
