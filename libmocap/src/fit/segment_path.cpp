@@ -13,65 +13,64 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
+// Sample indices are Eigen::Index throughout (the row index of the #samples by 3 matrix);
+// per-sample values are Eigen vectors and matrices, indexed without conversions.
+using Index = Eigen::Index;
+
 class Segmenter {
  public:
   Segmenter(const Eigen::MatrixX3d& p, const std::vector<double>& t, const SegmentPathOptions& o)
-      : p_(p),
-        t_(t),
-        o_(o),
-        n_(static_cast<int>(p.rows())),
-        tol2_(o.tolerance_mm * o.tolerance_mm) {
+      : p_(p), t_(t.data(), p.rows()), o_(o), n_(p.rows()), tol2_(o.tolerance_mm * o.tolerance_mm) {
     // The local fits on evenly spaced windows: fixed weights for the value, and the slope
     // sum k y_k / S2 per sample step (S2 the sum of k^2; odd and even parts decouple).
     const int w = o_.anchor_half_window;
-    if (w > 0) center_weights_ = internal::QuadraticCenterWeights(w, false);
+    if (w > 0) {
+      const std::vector<double> weights = internal::QuadraticCenterWeights(w, false);
+      center_weights_ = Eigen::Map<const Eigen::VectorXd>(weights.data(), 2 * w + 1);
+    }
     double s2 = 0;
     for (int k = -w; k <= w; ++k) s2 += k * k;
     slope_norm_ = s2;
     // The samples contiguous, and the running chord length (or time) for the parameters.
-    pts_.resize(static_cast<size_t>(n_));
-    cumulative_.assign(static_cast<size_t>(n_), 0.0);
-    for (int i = 0; i < n_; ++i) {
-      pts_[static_cast<size_t>(i)] = p_.row(i).transpose();
-      if (i == 0) continue;
+    pts_ = p_.transpose();
+    cumulative_ = Eigen::VectorXd::Zero(n_);
+    for (Index i = 1; i < n_; ++i) {
       const double step =
-          o_.time_parameters
-              ? t_[static_cast<size_t>(i)] - t_[static_cast<size_t>(i - 1)]
-              : (pts_[static_cast<size_t>(i)] - pts_[static_cast<size_t>(i - 1)]).norm();
-      cumulative_[static_cast<size_t>(i)] = cumulative_[static_cast<size_t>(i - 1)] + step;
+          o_.time_parameters ? t_[i] - t_[i - 1] : (pts_.col(i) - pts_.col(i - 1)).norm();
+      cumulative_[i] = cumulative_[i - 1] + step;
     }
-    anchors_.resize(static_cast<size_t>(n_));
-    for (int j = 0; j < n_; ++j) {
+    anchors_.resize(3, n_);
+    for (Index j = 0; j < n_; ++j) {
       const Vec fitted = LocalFit(j).position;
-      const Vec sample = p_.row(j).transpose();
-      anchors_[static_cast<size_t>(j)] = (fitted - sample).squaredNorm() <= tol2_ ? fitted : sample;
+      const Vec sample = pts_.col(j);
+      anchors_.col(j) = (fitted - sample).squaredNorm() <= tol2_ ? fitted : sample;
     }
   }
 
   PathSegmentation Run() {
     PathSegmentation out;
     // Pieces between corners, each fitted with its own end tangents.
-    std::vector<int> breaks = {0};
-    for (int c : FindCorners()) breaks.push_back(c);
+    std::vector<Index> breaks = {0};
+    for (Index c : FindCorners()) breaks.push_back(c);
     breaks.push_back(n_ - 1);
-    out.corners.assign(breaks.begin() + 1, breaks.end() - 1);
+    for (size_t b = 1; b + 1 < breaks.size(); ++b)
+      out.corners.push_back(static_cast<int>(breaks[b]));
     for (size_t b = 0; b + 1 < breaks.size(); ++b) {
-      const int first = breaks[b], last = breaks[b + 1];
+      const Index first = breaks[b], last = breaks[b + 1];
       const size_t before = segments_.size();
       const Vec start = StartTangent(first, last), end = EndTangent(first, last);
       Span whole;
-      int worst = 0;
+      Index worst = 0;
       if (last - first <= kChunk || TryFit(first, last, start, end, &whole, &worst)) {
         FitCubic(first, last, start, end);
       } else {
         // A long piece that one cubic cannot fit: chunks first, so that the splitting does
         // not pass over every sample once per level from the top.
-        const int chunks = (last - first + kChunk - 1) / kChunk;
+        const Index chunks = (last - first + kChunk - 1) / kChunk;
         Vec in = start;
-        for (int c = 0; c < chunks; ++c) {
-          const int a = first + static_cast<int>(static_cast<long>(last - first) * c / chunks);
-          const int b =
-              first + static_cast<int>(static_cast<long>(last - first) * (c + 1) / chunks);
+        for (Index c = 0; c < chunks; ++c) {
+          const Index a = first + (last - first) * c / chunks;
+          const Index b = first + (last - first) * (c + 1) / chunks;
           const Vec out = b == last ? end : Vec(-Direction(b, 0, n_ - 1, +1));
           FitCubic(a, b, in, out);
           in = -out;
@@ -87,10 +86,10 @@ class Segmenter {
     for (size_t k = 0; k < segments_.size(); ++k) {
       beziers.push_back(segments_[k].bezier);
       const Span& s = segments_[k];
-      const std::vector<double> u = Parameters(s.first, s.last, s.u);
-      for (int i = s.first + (k > 0 ? 1 : 0); i <= s.last; ++i) {
+      const Eigen::VectorXd u = Parameters(s.first, s.last, s.u);
+      for (Index i = s.first + (k > 0 ? 1 : 0); i <= s.last; ++i) {
         out.segment_of[static_cast<size_t>(i)] = static_cast<int>(k);
-        out.t[static_cast<size_t>(i)] = u[static_cast<size_t>(i - s.first)];
+        out.t[static_cast<size_t>(i)] = u[i - s.first];
       }
     }
     out.max_error_mm =
@@ -106,9 +105,9 @@ class Segmenter {
 
  private:
   struct Span {
-    int first, last;
+    Index first, last;
     Bezier3 bezier;
-    std::vector<double> u;        // final local parameters of samples first..last
+    Eigen::VectorXd u;            // final local parameters of samples first..last
     Vec tangent_in, tangent_out;  // unit tangents used at the ends (out points backwards)
   };
   struct Local {
@@ -116,13 +115,13 @@ class Segmenter {
   };
 
   // Quadratic least squares in time over the samples around j (within [lo, hi]).
-  Local LocalFit(int j, int lo = 0, int hi = -1) const {
+  Local LocalFit(Index j, Index lo = 0, Index hi = -1) const {
     if (hi < 0) hi = n_ - 1;
-    const int w = o_.anchor_half_window;
-    const int a = std::max(lo, j - w), b = std::min(hi, j + w);
+    const Index w = o_.anchor_half_window;
+    const Index a = std::max(lo, j - w), b = std::min(hi, j + w);
     if (w == 0 || b - a < 2) {
-      const int k = std::min(j + 1, hi), m = std::max(j - 1, lo);
-      const double dt = k > m ? t_[static_cast<size_t>(k)] - t_[static_cast<size_t>(m)] : 1.0;
+      const Index k = std::min(j + 1, hi), m = std::max(j - 1, lo);
+      const double dt = k > m ? t_[k] - t_[m] : 1.0;
       return {p_.row(j).transpose(),
               k > m ? Vec((p_.row(k) - p_.row(m)).transpose() / dt) : Vec::Zero()};
     }
@@ -130,19 +129,19 @@ class Segmenter {
       // A full window of evenly spaced samples: fixed weights (Savitzky-Golay), the same
       // fit without solving.
       Vec position = Vec::Zero(), slope = Vec::Zero();
-      for (int k = -w; k <= w; ++k) {
+      for (Index k = -w; k <= w; ++k) {
         const Vec sample = p_.row(j + k).transpose();
-        position += center_weights_[static_cast<size_t>(k + w)] * sample;
+        position += center_weights_[k + w] * sample;
         slope += static_cast<double>(k) * sample;
       }
-      const double dt = (t_[static_cast<size_t>(b)] - t_[static_cast<size_t>(a)]) / (2 * w);
+      const double dt = (t_[b] - t_[a]) / static_cast<double>(2 * w);
       return {position, slope / (slope_norm_ * dt)};
     }
     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d rhs = Eigen::Matrix3d::Zero();  // column per axis
-    const double tj = t_[static_cast<size_t>(j)];
-    for (int i = a; i <= b; ++i) {
-      const double x = t_[static_cast<size_t>(i)] - tj;
+    const double tj = t_[j];
+    for (Index i = a; i <= b; ++i) {
+      const double x = t_[i] - tj;
       const Eigen::Vector3d basis(1.0, x, x * x);
       m += basis * basis.transpose();
       rhs += basis * p_.row(i);
@@ -152,42 +151,40 @@ class Segmenter {
   }
 
   // True when the samples a..b are evenly spaced in time (to a part in a million).
-  bool Uniform(int a, int b) const {
-    const double step = (t_[static_cast<size_t>(b)] - t_[static_cast<size_t>(a)]) / (b - a);
-    for (int i = a; i < b; ++i) {
-      if (std::abs(t_[static_cast<size_t>(i + 1)] - t_[static_cast<size_t>(i)] - step) >
-          1e-6 * step)
-        return false;
+  bool Uniform(Index a, Index b) const {
+    const double step = (t_[b] - t_[a]) / static_cast<double>(b - a);
+    for (Index i = a; i < b; ++i) {
+      if (std::abs(t_[i + 1] - t_[i] - step) > 1e-6 * step) return false;
     }
     return true;
   }
 
   // The joint at sample j: the local fit, unless it is further than the tolerance from the
   // sample (then the sample), so that a joint never costs its sample the tolerance.
-  const Vec& Anchor(int j, int = 0, int = 0) const { return anchors_[static_cast<size_t>(j)]; }
+  Vec Anchor(Index j) const { return anchors_.col(j); }
 
   // Unit direction of travel at j from the local fit, else from a chord far enough away.
-  Vec Direction(int j, int lo, int hi, int sign) const {
+  Vec Direction(Index j, Index lo, Index hi, int sign) const {
     Vec v = LocalFit(j, lo, hi).velocity;
     if (v.norm() > 0) return sign * v.normalized();
-    for (int k = 1; k <= hi - lo; ++k) {
-      const int m = std::clamp(j + sign * k, lo, hi);
+    for (Index k = 1; k <= hi - lo; ++k) {
+      const Index m = std::clamp(j + sign * k, lo, hi);
       const Vec d = p_.row(m).transpose() - p_.row(j).transpose();
       if (d.norm() > 0) return d.normalized();
     }
     return Vec::Zero();
   }
 
-  Vec StartTangent(int first, int last) const { return Direction(first, first, last, +1); }
+  Vec StartTangent(Index first, Index last) const { return Direction(first, first, last, +1); }
   // Points backwards, from the end into the piece.
-  Vec EndTangent(int first, int last) const { return Direction(last, first, last, -1); }
+  Vec EndTangent(Index first, Index last) const { return Direction(last, first, last, -1); }
 
   // Directions into and out of sample j, over the nearest anchors at least twice the
   // tolerance away (at most 64 samples): a scale set by the path, not by the sample rate.
-  bool Directions(int j, Vec* in, Vec* out) const {
+  bool Directions(Index j, Vec* in, Vec* out) const {
     const double reach2 = 4.0 * o_.tolerance_mm * o_.tolerance_mm;
-    const Vec& h = Anchor(j);
-    int a = j, b = j;
+    const Vec h = Anchor(j);
+    Index a = j, b = j;
     while (a > 0 && j - a < 64 && (Anchor(a) - h).squaredNorm() < reach2) --a;
     while (b < n_ - 1 && b - j < 64 && (Anchor(b) - h).squaredNorm() < reach2) ++b;
     *in = h - Anchor(a);
@@ -195,7 +192,7 @@ class Segmenter {
     return in->squaredNorm() >= reach2 && out->squaredNorm() >= reach2;
   }
 
-  double TurnCosine(int j) const {
+  double TurnCosine(Index j) const {
     Vec in, out;
     if (!Directions(j, &in, &out)) return 1.0;
     return in.dot(out) / (in.norm() * out.norm());
@@ -204,48 +201,47 @@ class Segmenter {
   // Corners: runs of samples where the path turns by more than the threshold; the middle
   // of each run (near a cusp many samples turn by almost 180 degrees, so the sharpest one is
   // decided by noise, while the run is centred on the turn).
-  std::vector<int> FindCorners() const {
-    std::vector<int> corners;
-    for (int j = 1; j + 1 < n_; ++j) {
+  std::vector<Index> FindCorners() const {
+    std::vector<Index> corners;
+    for (Index j = 1; j + 1 < n_; ++j) {
       if (!(TurnCosine(j) < o_.corner_cosine)) continue;
-      const int start = j;
+      const Index start = j;
       while (j + 2 < n_ && TurnCosine(j + 1) < o_.corner_cosine) ++j;
-      const int middle = (start + j) / 2;
+      const Index middle = (start + j) / 2;
       if (middle > 1 && middle < n_ - 2 && (corners.empty() || middle - corners.back() > 2))
         corners.push_back(middle);
     }
     return corners;
   }
 
-  std::vector<double> Parameters(int first, int last, const std::vector<double>& given) const {
-    if (!given.empty()) return given;
-    std::vector<double> u(static_cast<size_t>(last - first + 1), 0.0);
-    const double base = cumulative_[static_cast<size_t>(first)];
-    const double total = cumulative_[static_cast<size_t>(last)] - base;
+  Eigen::VectorXd Parameters(Index first, Index last, const Eigen::VectorXd& given) const {
+    if (given.size() > 0) return given;
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(last - first + 1);
+    const double base = cumulative_[first];
+    const double total = cumulative_[last] - base;
     if (total > 0) {
-      for (int i = first + 1; i <= last; ++i)
-        u[static_cast<size_t>(i - first)] = (cumulative_[static_cast<size_t>(i)] - base) / total;
-      u.back() = 1.0;
+      for (Index i = first + 1; i <= last; ++i) u[i - first] = (cumulative_[i] - base) / total;
+      u[u.size() - 1] = 1.0;
     } else {
-      for (size_t i = 0; i < u.size(); ++i)
+      for (Index i = 0; i < u.size(); ++i)
         u[i] = static_cast<double>(i) / static_cast<double>(u.size() - 1);
     }
     return u;
   }
 
   // Least-squares alphas along the fixed unit tangents (Schneider's GenerateBezier).
-  Bezier3 Generate(int first, int last, const std::vector<double>& u, const Vec& a0, const Vec& a3,
+  Bezier3 Generate(Index first, Index last, const Eigen::VectorXd& u, const Vec& a0, const Vec& a3,
                    const Vec& t1, const Vec& t2) const {
     // The normal equations in sums of scalars: with v1 = B1 t1, v2 = B2 t2 and
     // r = p - a0 (B0 + B1) - a3 (B2 + B3), c00 = sum v1.v1 = (t1.t1) sum B1^2, and so on.
     double s11 = 0, s12 = 0, s22 = 0, e10 = 0, e13 = 0, e20 = 0, e23 = 0;
     Vec p1 = Vec::Zero(), p2 = Vec::Zero();
-    for (int i = first; i <= last; ++i) {
-      const double ui = u[static_cast<size_t>(i - first)];
+    for (Index i = first; i <= last; ++i) {
+      const double ui = u[i - first];
       const Eigen::Vector4d basis = CubicBernstein(ui);
       const double b0 = basis[0], b1 = basis[1], b2 = basis[2], b3 = basis[3];
       const double h0 = b0 + b1, h3 = b2 + b3;
-      const Vec& p = pts_[static_cast<size_t>(i)];
+      const auto p = pts_.col(i);
       s11 += b1 * b1;
       s12 += b1 * b2;
       s22 += b2 * b2;
@@ -280,33 +276,31 @@ class Segmenter {
 
   // Largest squared distance at the assigned parameters, and where; `mean` gets the mean
   // squared distance.
-  double MaxError(int first, int last, const Bezier3& bezier, const std::vector<double>& u,
-                  int* worst, double* mean = nullptr) const {
+  double MaxError(Index first, Index last, const Bezier3& bezier, const Eigen::VectorXd& u,
+                  Index* worst, double* mean = nullptr) const {
     const PowerCubic b(bezier);
     double max = 0, sum = 0;
     *worst = (first + last) / 2;
-    for (int i = first + 1; i < last; ++i) {
-      const double e =
-          (b.Evaluate(u[static_cast<size_t>(i - first)]) - pts_[static_cast<size_t>(i)])
-              .squaredNorm();
+    for (Index i = first + 1; i < last; ++i) {
+      const double e = (b.Evaluate(u[i - first]) - pts_.col(i)).squaredNorm();
       sum += e;
       if (e > max) max = e, *worst = i;
     }
-    if (mean != nullptr) *mean = last - first > 1 ? sum / (last - first - 1) : 0.0;
+    if (mean != nullptr)
+      *mean = last - first > 1 ? sum / static_cast<double>(last - first - 1) : 0.0;
     // The ends are anchors, not samples: they count too.
-    for (int i : {first, last}) {
-      const double e =
-          (b.Evaluate(u[static_cast<size_t>(i - first)]) - pts_[static_cast<size_t>(i)])
-              .squaredNorm();
+    for (Index i : {first, last}) {
+      const double e = (b.Evaluate(u[i - first]) - pts_.col(i)).squaredNorm();
       if (e > max) max = e;
     }
     return max;
   }
 
   // Tries one cubic over [first, last]; true with `span` filled when it meets the tolerance.
-  bool TryFit(int first, int last, const Vec& t1, const Vec& t2, Span* span, int* worst) const {
-    const Vec a0 = Anchor(first, 0, n_ - 1), a3 = Anchor(last, 0, n_ - 1);
-    std::vector<double> u = Parameters(first, last, {});
+  bool TryFit(Index first, Index last, const Vec& t1, const Vec& t2, Span* span,
+              Index* worst) const {
+    const Vec a0 = Anchor(first), a3 = Anchor(last);
+    Eigen::VectorXd u = Parameters(first, last, {});
     Bezier3 b = Generate(first, last, u, a0, a3, t1, t2);
     double err = MaxError(first, last, b, u, worst);
     for (int iter = 0;
@@ -314,9 +308,9 @@ class Segmenter {
          iter < o_.max_reparameterizations;
          ++iter) {
       const PowerCubic power(b);
-      for (int i = first; i <= last; ++i) {
-        double& ui = u[static_cast<size_t>(i - first)];
-        ui = NewtonStep(power, pts_[static_cast<size_t>(i)], ui);
+      for (Index i = first; i <= last; ++i) {
+        double& ui = u[i - first];
+        ui = NewtonStep(power, pts_.col(i), ui);
       }
       b = Generate(first, last, u, a0, a3, t1, t2);
       err = MaxError(first, last, b, u, worst);
@@ -327,7 +321,7 @@ class Segmenter {
       const double sigma = *o_.noise_sigma_mm;
       double mean = 0;
       MaxError(first, last, b, u, worst, &mean);
-      const double m = last - first - 1;
+      const double m = static_cast<double>(last - first - 1);
       // Across the path two axes of noise remain; on a near-stationary stretch all three.
       const double axes = (b.b[3] - b.b[0]).norm() > 20.0 * sigma ? 2.0 : 3.0;
       const double limit = axes * sigma * sigma * (1.0 + 2.5 / std::sqrt(m));
@@ -338,16 +332,15 @@ class Segmenter {
 
   // The guarantee between samples (SegmentPathOptions::max_arc_ratio) at the assigned
   // parameters; where it fails, `worst` gets an inner sample of the worst interval.
-  bool KeepsArcRule(int first, int last, const Bezier3& bezier, const std::vector<double>& u,
-                    int* worst) const {
+  bool KeepsArcRule(Index first, Index last, const Bezier3& bezier, const Eigen::VectorXd& u,
+                    Index* worst) const {
     if (!(o_.max_arc_ratio > 0)) return true;
     const PowerCubic b(bezier);
     double excess = 1.0;
-    int at = -1;
-    for (int i = first; i < last; ++i) {
-      const double chord = (pts_[static_cast<size_t>(i + 1)] - pts_[static_cast<size_t>(i)]).norm();
-      const double length = PieceLengthBound(b, u[static_cast<size_t>(i - first)],
-                                             u[static_cast<size_t>(i + 1 - first)]);
+    Index at = -1;
+    for (Index i = first; i < last; ++i) {
+      const double chord = (pts_.col(i + 1) - pts_.col(i)).norm();
+      const double length = PieceLengthBound(b, u[i - first], u[i + 1 - first]);
       const double r = length / (o_.max_arc_ratio * (chord + o_.tolerance_mm));
       if (r > excess) excess = r, at = i;
     }
@@ -356,16 +349,18 @@ class Segmenter {
     return false;
   }
 
-  void FitCubic(int first, int last, const Vec& t1, const Vec& t2) {
+  void FitCubic(Index first, Index last, const Vec& t1, const Vec& t2) {
     Span span;
-    int worst = 0;
+    Index worst = 0;
     if (last - first <= 1 || TryFit(first, last, t1, t2, &span, &worst)) {
       if (last - first <= 1) {
         // Two samples: the handles a third of the chord along the tangents, shortened
         // (halved, at last to nothing) while the cubic breaks the rule between samples.
-        const Vec a0 = Anchor(first, 0, n_ - 1), a3 = Anchor(last, 0, n_ - 1);
+        const Vec a0 = Anchor(first), a3 = Anchor(last);
         double d = (a3 - a0).norm() / 3.0;
-        span = Span{first, last, Bezier3{{a0, a0 + d * t1, a3 + d * t2, a3}}, {0.0, 1.0}, t1, t2};
+        span = Span{
+            first, last, Bezier3{{a0, a0 + d * t1, a3 + d * t2, a3}}, Eigen::Vector2d(0.0, 1.0),
+            t1,    t2};
         bool shortened = false;
         for (int halving = 0;
              halving < 6 && !KeepsArcRule(first, last, span.bezier, span.u, &worst); ++halving) {
@@ -379,9 +374,9 @@ class Segmenter {
       segments_.push_back(std::move(span));
       return;
     }
-    if (o_.max_arc_ratio > 0 && span.u.size() == static_cast<size_t>(last - first + 1)) {
+    if (o_.max_arc_ratio > 0 && span.u.size() == last - first + 1) {
       // Count the cubics that met the tolerance but not the rule between samples.
-      int ignored = 0;
+      Index ignored = 0;
       if (MaxError(first, last, span.bezier, span.u, &ignored) <= tol2_ &&
           !KeepsArcRule(first, last, span.bezier, span.u, &ignored)) {
         ++repaired_;
@@ -401,7 +396,7 @@ class Segmenter {
     for (Span& s : merged) {
       if (!out.empty()) {
         Span joined;
-        int worst = 0;
+        Index worst = 0;
         if (s.last - out.back().first <= 2 * kChunk &&
             TryFit(out.back().first, s.last, out.back().tangent_in, s.tangent_out, &joined,
                    &worst)) {
@@ -416,17 +411,17 @@ class Segmenter {
 
   // Pieces longer than this (in samples) are fitted in chunks, and merges stop at twice
   // it: one segment per 4096 samples at most costs nothing, passes over every sample do.
-  static constexpr int kChunk = 4096;
+  static constexpr Index kChunk = 4096;
 
-  const Eigen::MatrixX3d& p_;
-  const std::vector<double>& t_;
+  const Eigen::MatrixX3d& p_;  // #samples by 3
+  const Eigen::Map<const Eigen::VectorXd> t_;
   const SegmentPathOptions& o_;
-  const int n_;
+  const Index n_;
   const double tol2_;
-  std::vector<Vec> pts_;            // the samples, contiguous
-  std::vector<double> cumulative_;  // chord length (or time) from the first sample
-  std::vector<Vec> anchors_;
-  std::vector<double> center_weights_;  // see the constructor
+  Eigen::Matrix3Xd pts_;            // the samples, a column each (contiguous)
+  Eigen::VectorXd cumulative_;      // chord length (or time) from the first sample
+  Eigen::Matrix3Xd anchors_;        // see Anchor()
+  Eigen::VectorXd center_weights_;  // see the constructor
   double slope_norm_ = 1.0;
   std::vector<Span> segments_;
   int repaired_ = 0;  // see PathSegmentation::repaired_segments

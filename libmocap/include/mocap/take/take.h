@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -16,6 +17,11 @@
 #include "mocap/take/c3d_record.h"
 
 namespace mocap {
+
+// One index type for samples: a take's row (frame) indices are int64_t, the rows of its
+// #frames by 3 matrices Eigen::Index, and the two are the same type (see docs/design.md).
+static_assert(std::is_same_v<Eigen::Index, int64_t>,
+              "sample indices: Eigen::Index and int64_t must be one type");
 
 // What a point holds. Only markers (positions) are cleaned, fitted, edited and drawn as
 // paths; the others, such as the joint angles, forces, moments and powers that Plug-in Gait
