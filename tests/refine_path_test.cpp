@@ -72,15 +72,24 @@ TEST(RefinePath, AnExactFitStaysExact) {
   EXPECT_LE(refined.segmentation.max_error_mm, so.tolerance_mm);
 }
 
+// A short noisy walk and its segmentation at 2.5 mm, for the cases below.
+struct Segmented {
+  Eigen::MatrixX3d p =
+      testing::Generate(testing::TrackKind::kWalk, 2.0, 120.0, 0.5, 7).noisy.positions_mm;
+  PathSegmentation seg = SegmentPath(p, Times(p.rows(), 120.0), Options()).value();
+  static SegmentPathOptions Options() {
+    SegmentPathOptions so;
+    so.tolerance_mm = 2.5;
+    return so;
+  }
+};
+
 TEST(RefinePath, NoRoundsGiveTheSegmentationBack) {
-  const testing::GeneratedTrack g =
-      testing::Generate(testing::TrackKind::kWalk, 2.0, 120.0, 0.5, 7);
-  const Eigen::MatrixX3d& p = g.noisy.positions_mm;
-  SegmentPathOptions so;
-  so.tolerance_mm = 2.5;
-  const PathSegmentation seg = SegmentPath(p, Times(p.rows(), 120.0), so).value();
+  const Segmented s;
+  const Eigen::MatrixX3d& p = s.p;
+  const PathSegmentation& seg = s.seg;
   RefinePathOptions ro;
-  ro.tolerance_mm = so.tolerance_mm;
+  ro.tolerance_mm = Segmented::Options().tolerance_mm;
   ro.rounds = 0;
   const RefinedPath same = RefinePath(p, seg, {}, ro).value();
   EXPECT_EQ(same.report.solver_iterations, 0);
@@ -95,14 +104,11 @@ TEST(RefinePath, NoRoundsGiveTheSegmentationBack) {
 }
 
 TEST(RefinePath, RefusesWhatDoesNotBelong) {
-  const testing::GeneratedTrack g =
-      testing::Generate(testing::TrackKind::kWalk, 2.0, 120.0, 0.5, 7);
-  const Eigen::MatrixX3d& p = g.noisy.positions_mm;
-  SegmentPathOptions so;
-  so.tolerance_mm = 2.5;
-  const PathSegmentation seg = SegmentPath(p, Times(p.rows(), 120.0), so).value();
+  const Segmented s;
+  const Eigen::MatrixX3d& p = s.p;
+  const PathSegmentation& seg = s.seg;
   RefinePathOptions ro;
-  ro.tolerance_mm = so.tolerance_mm;
+  ro.tolerance_mm = Segmented::Options().tolerance_mm;
   const Eigen::MatrixX3d fewer = p.topRows(p.rows() - 1);
   EXPECT_EQ(RefinePath(fewer, seg, {}, ro).status().message(),
             "the segmentation does not belong to these samples");
