@@ -12,6 +12,7 @@
 #include "csv_columns.h"
 #include "internal/number_text.h"
 #include "internal/text_lines.h"
+#include "io/text_take_reader.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/vicon_csv.h"
 #include "mocap/take/limits.h"
@@ -176,18 +177,7 @@ Status CsvReadOptions::Validate() const {
 
 namespace {
 
-// What the steps of ParseCsv share: the text, where messages point, the lines still to
-// read and the take read so far.
-struct CsvReader {
-  std::string_view text;
-  const std::string& source;
-  internal::TextLines lines;
-  TakeRead out;
-
-  void Warn(size_t line, const std::string& w) {
-    out.warnings.push_back(source + ":" + std::to_string(line) + ": " + w);
-  }
-};
+using CsvReader = internal::TextTakeReader;
 
 // What the comment lines before the header say.
 struct CsvComments {

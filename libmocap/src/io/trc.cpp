@@ -11,6 +11,7 @@
 #include "internal/read_limits.h"
 #include "internal/text_lines.h"
 #include "internal/units.h"
+#include "io/text_take_reader.h"
 #include "mocap/io/atomic_file.h"
 
 namespace mocap {
@@ -48,18 +49,7 @@ std::string Shortened(const std::string& field) {
   return field.size() > 40 ? field.substr(0, 40) + "..." : field;
 }
 
-// What the steps of ParseTrc share: the text, where messages point, the lines still to
-// read and the take read so far.
-struct TrcReader {
-  std::string_view text;
-  const std::string& source;
-  internal::TextLines lines;
-  TakeRead out;
-
-  void Warn(size_t line, const std::string& w) {
-    out.warnings.push_back(source + ":" + std::to_string(line) + ": " + w);
-  }
-};
+using TrcReader = internal::TextTakeReader;
 
 // Lines 1 to 3: PathFileType, then the DataRate ... keys and their values.
 struct TrcHeader {
