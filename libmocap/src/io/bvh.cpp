@@ -135,125 +135,163 @@ Status BvhReadOptions::Validate() const {
   return Status::Ok();
 }
 
-Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
-                          const BvhReadOptions& options) {
-  if (Status valid = options.Validate(); !valid.ok()) return valid;
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
-  Words words(text);
-  auto error = [&](const std::string& what) {
-    return Status(ErrorCode::kParseError,
-                  source + ":" + std::to_string(words.line()) + ": " + what);
-  };
-  auto expect = [&](std::string_view expected) -> Status {
-    const std::string_view w = words.Next();
-    if (w == expected) return Status::Ok();
-    return error("expected '" + std::string(expected) + "', found '" +
-                 std::string(w.empty() ? "the end of the file" : w) + "'");
-  };
+namespace {
+
+// What the steps of ParseBvh share: the text's words, where messages point, and the record
+// and take read so far.
+struct BvhReader {
+  std::string_view text;  // without a byte order mark
+  const std::string& source;
+  Words words;
   TakeRead out;
   BvhRecord record;
-  record.unit_mm = options.unit_mm;
-  record.crlf = text.find("\r\n") != std::string_view::npos;
-  if (Status s = expect("HIERARCHY"); !s.ok()) return s;
+
+  // A parse error at the line of the last word read.
+  Status Error(const std::string& what) const {
+    return Status(ErrorCode::kParseError,
+                  source + ":" + std::to_string(words.line()) + ": " + what);
+  }
+  // The next word, which must be `expected`.
+  Status Expect(std::string_view expected) {
+    const std::string_view w = words.Next();
+    if (w == expected) return Status::Ok();
+    return Error("expected '" + std::string(expected) + "', found '" +
+                 std::string(w.empty() ? "the end of the file" : w) + "'");
+  }
+};
+
+// The numbers of the MOTION header.
+struct BvhMotionHeader {
+  double declared_frames = 0.0;  // "Frames:", which the rows overrule
+  double frame_time = 0.0;       // "Frame Time:", in s
+};
+
+Status ReadOffset(BvhReader& r, BvhJoint* joint) {
+  if (Status s = r.Expect("OFFSET"); !s.ok()) return s;
+  for (int a = 0; a < 3; ++a) {
+    const std::string_view w = r.words.Next();
+    const std::optional<double> v = ParseFiniteDouble(w);
+    if (!v)
+      return r.Error("OFFSET of '" + joint->name + "': expected a number, found '" +
+                     std::string(w) + "'");
+    joint->offset[a] = *v;
+    joint->offset_text.push_back(std::string(w));
+  }
+  return Status::Ok();
+}
+
+Status ReadChannels(BvhReader& r, BvhJoint* joint) {
+  if (Status s = r.Expect("CHANNELS"); !s.ok()) return s;
+  const std::string_view count_word = r.words.Next();
+  const std::optional<double> count = ParseFiniteDouble(count_word);
+  if (!count || *count < 0 || *count > 6 || *count != std::floor(*count)) {
+    return r.Error("CHANNELS of '" + joint->name + "': expected a count from 0 to 6, found '" +
+                   std::string(count_word) + "'");
+  }
+  for (int c = 0; c < static_cast<int>(*count); ++c) {
+    const std::string_view cw = r.words.Next();
+    const std::optional<BvhChannel> ch = ChannelFromName(cw);
+    if (!ch)
+      return r.Error("CHANNELS of '" + joint->name +
+                     "': expected Xposition ... Zrotation, found '" + std::string(cw) + "'");
+    joint->channels.push_back(*ch);
+  }
+  return Status::Ok();
+}
+
+// One joint (ROOT, JOINT or End Site) from its keyword `w` to its channels, appended to the
+// record and opened on `parents`.
+Status ReadJoint(BvhReader& r, std::string_view w, std::vector<int>* parents) {
+  if (parents->size() >= static_cast<size_t>(kMaxBvhDepth)) {
+    return r.Error("'" + std::string(w) + "' opens level " + std::to_string(parents->size() + 1) +
+                   " of the hierarchy; at most " + std::to_string(kMaxBvhDepth) +
+                   " nested levels are read");
+  }
+  BvhJoint joint;
+  joint.parent = parents->empty() ? -1 : parents->back();
+  if (w == "ROOT" && !parents->empty()) return r.Error("ROOT inside another joint");
+  if (w != "ROOT" && parents->empty()) return r.Error("'" + std::string(w) + "' outside any ROOT");
+  if (w == "End") {
+    if (Status s = r.Expect("Site"); !s.ok()) return s;
+    joint.end_site = true;
+    joint.name = r.record.joints[static_cast<size_t>(joint.parent)].name + "_End";
+  } else {
+    const std::string_view name = r.words.Next();
+    if (name.empty() || name == "{")
+      return r.Error("expected a joint name after " + std::string(w));
+    joint.name = std::string(name);
+  }
+  if (Status s = r.Expect("{"); !s.ok()) return s;
+  if (Status s = ReadOffset(r, &joint); !s.ok()) return s;
+  if (!joint.end_site) {
+    if (Status s = ReadChannels(r, &joint); !s.ok()) return s;
+  }
+  joint.first_channel = r.record.channel_count;
+  r.record.channel_count += static_cast<int>(joint.channels.size());
+  parents->push_back(static_cast<int>(r.record.joints.size()));
+  r.record.joints.push_back(std::move(joint));
+  return Status::Ok();
+}
+
+// From HIERARCHY to the word MOTION.
+Status ReadHierarchy(BvhReader& r) {
+  if (Status s = r.Expect("HIERARCHY"); !s.ok()) return s;
 
   // Joints, depth first; `parents` is the stack of open joints.
   std::vector<int> parents;
-  auto read_offset = [&](BvhJoint* joint) -> Status {
-    if (Status s = expect("OFFSET"); !s.ok()) return s;
-    for (int a = 0; a < 3; ++a) {
-      const std::string_view w = words.Next();
-      const std::optional<double> v = ParseFiniteDouble(w);
-      if (!v)
-        return error("OFFSET of '" + joint->name + "': expected a number, found '" +
-                     std::string(w) + "'");
-      joint->offset[a] = *v;
-      joint->offset_text.push_back(std::string(w));
-    }
-    return Status::Ok();
-  };
-  std::string_view w = words.Next();
+  std::string_view w = r.words.Next();
   while (w == "ROOT" || w == "JOINT" || w == "End" || w == "}") {
     if (w == "}") {
-      if (parents.empty()) return error("a '}' closes no joint");
+      if (parents.empty()) return r.Error("a '}' closes no joint");
       parents.pop_back();
-      w = words.Next();
-      continue;
+    } else if (Status s = ReadJoint(r, w, &parents); !s.ok()) {
+      return s;
     }
-    if (parents.size() >= static_cast<size_t>(kMaxBvhDepth)) {
-      return error("'" + std::string(w) + "' opens level " + std::to_string(parents.size() + 1) +
-                   " of the hierarchy; at most " + std::to_string(kMaxBvhDepth) +
-                   " nested levels are read");
-    }
-    BvhJoint joint;
-    joint.parent = parents.empty() ? -1 : parents.back();
-    if (w == "ROOT" && !parents.empty()) return error("ROOT inside another joint");
-    if (w != "ROOT" && parents.empty()) return error("'" + std::string(w) + "' outside any ROOT");
-    if (w == "End") {
-      if (Status s = expect("Site"); !s.ok()) return s;
-      joint.end_site = true;
-      joint.name = record.joints[static_cast<size_t>(joint.parent)].name + "_End";
-    } else {
-      const std::string_view name = words.Next();
-      if (name.empty() || name == "{")
-        return error("expected a joint name after " + std::string(w));
-      joint.name = std::string(name);
-    }
-    if (Status s = expect("{"); !s.ok()) return s;
-    if (Status s = read_offset(&joint); !s.ok()) return s;
-    if (!joint.end_site) {
-      if (Status s = expect("CHANNELS"); !s.ok()) return s;
-      const std::string_view count_word = words.Next();
-      const std::optional<double> count = ParseFiniteDouble(count_word);
-      if (!count || *count < 0 || *count > 6 || *count != std::floor(*count)) {
-        return error("CHANNELS of '" + joint.name + "': expected a count from 0 to 6, found '" +
-                     std::string(count_word) + "'");
-      }
-      for (int c = 0; c < static_cast<int>(*count); ++c) {
-        const std::string_view cw = words.Next();
-        const std::optional<BvhChannel> ch = ChannelFromName(cw);
-        if (!ch)
-          return error("CHANNELS of '" + joint.name +
-                       "': expected Xposition ... Zrotation, found '" + std::string(cw) + "'");
-        joint.channels.push_back(*ch);
-      }
-    }
-    joint.first_channel = record.channel_count;
-    record.channel_count += static_cast<int>(joint.channels.size());
-    parents.push_back(static_cast<int>(record.joints.size()));
-    record.joints.push_back(std::move(joint));
-    w = words.Next();
+    w = r.words.Next();
   }
   if (!parents.empty())
-    return error("'" + std::string(w) + "': joint '" +
-                 record.joints[static_cast<size_t>(parents.back())].name + "' is not closed");
-  if (record.joints.empty()) return error("expected a ROOT joint");
+    return r.Error("'" + std::string(w) + "': joint '" +
+                   r.record.joints[static_cast<size_t>(parents.back())].name + "' is not closed");
+  if (r.record.joints.empty()) return r.Error("expected a ROOT joint");
   if (w != "MOTION")
-    return error("expected 'MOTION', found '" + std::string(w.empty() ? "the end of the file" : w) +
-                 "'");
-  if (Status s = expect("Frames:"); !s.ok()) return s;
-  const std::string_view frames_word = words.Next();
+    return r.Error("expected 'MOTION', found '" +
+                   std::string(w.empty() ? "the end of the file" : w) + "'");
+  return Status::Ok();
+}
+
+// "Frames: N" and "Frame Time: T" after MOTION.
+Status ReadMotionHeader(BvhReader& r, BvhMotionHeader* h) {
+  if (Status s = r.Expect("Frames:"); !s.ok()) return s;
+  const std::string_view frames_word = r.words.Next();
   const std::optional<double> declared = ParseFiniteDouble(frames_word);
   if (!declared || *declared < 0) {
-    return error("expected a frame count from 0 after 'Frames:', found '" +
-                 std::string(frames_word) + "'");
+    return r.Error("expected a frame count from 0 after 'Frames:', found '" +
+                   std::string(frames_word) + "'");
   }
-  if (Status s = expect("Frame"); !s.ok()) return s;
-  if (Status s = expect("Time:"); !s.ok()) return s;
-  const std::string_view time_word = words.Next();
+  if (Status s = r.Expect("Frame"); !s.ok()) return s;
+  if (Status s = r.Expect("Time:"); !s.ok()) return s;
+  const std::string_view time_word = r.words.Next();
   const std::optional<double> frame_time = ParseFiniteDouble(time_word);
   if (!frame_time || *frame_time <= 0)
-    return error("expected a positive frame time after 'Frame Time:', found '" +
-                 std::string(time_word) + "'");
+    return r.Error("expected a positive frame time after 'Frame Time:', found '" +
+                   std::string(time_word) + "'");
   if (!internal::IsSaneFrameRate(RateFromFrameTime(*frame_time))) {
-    return error("'Frame Time: " + std::string(time_word) + "' s is " +
-                 Readable(1.0 / *frame_time) + " Hz; expected a frame rate in " +
-                 internal::SaneFrameRateRange());
+    return r.Error("'Frame Time: " + std::string(time_word) + "' s is " +
+                   Readable(1.0 / *frame_time) + " Hz; expected a frame rate in " +
+                   internal::SaneFrameRateRange());
   }
-  record.frame_time_text = std::string(time_word);
+  r.record.frame_time_text = std::string(time_word);
+  h->declared_frames = *declared;
+  h->frame_time = *frame_time;
+  return Status::Ok();
+}
 
-  // Motion rows: the rest of the text, one line per frame.
-  std::string_view rest = text.substr(words.position());
-  size_t line_no = words.line();
+// The motion rows: the rest of the text, one line per frame, into the record's text and
+// values.
+Status ReadFrameRows(BvhReader& r, const BvhMotionHeader& h) {
+  BvhRecord& record = r.record;
+  std::string_view rest = r.text.substr(r.words.position());
+  size_t line_no = r.words.line();
   size_t pos = 0;
   std::vector<double> values;
   while (pos < rest.size()) {
@@ -269,14 +307,14 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
     if (tokens.empty()) continue;
     if (static_cast<int>(tokens.size()) != record.channel_count) {
       return Status(ErrorCode::kParseError,
-                    source + ":" + std::to_string(this_line) + ": expected " +
+                    r.source + ":" + std::to_string(this_line) + ": expected " +
                         std::to_string(record.channel_count) + " channel values, found " +
                         std::to_string(tokens.size()));
     }
     for (size_t c = 0; c < tokens.size(); ++c) {
       const std::optional<double> v = ParseFiniteDouble(tokens[c]);
       if (!v) {
-        return Status(ErrorCode::kParseError, source + ":" + std::to_string(this_line) +
+        return Status(ErrorCode::kParseError, r.source + ":" + std::to_string(this_line) +
                                                   ": value " + std::to_string(c + 1) +
                                                   ": expected a number, found '" + tokens[c] + "'");
       }
@@ -285,17 +323,25 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
     record.motion_text.push_back(std::move(tokens));
   }
   const int64_t frames = static_cast<int64_t>(record.motion_text.size());
-  if (*declared != static_cast<double>(frames)) {
-    out.warnings.push_back(source + ": 'Frames: " + Readable(*declared) + "' but the file holds " +
-                           std::to_string(frames) + " rows; following the rows");
+  if (h.declared_frames != static_cast<double>(frames)) {
+    r.out.warnings.push_back(r.source + ": 'Frames: " + Readable(h.declared_frames) +
+                             "' but the file holds " + std::to_string(frames) +
+                             " rows; following the rows");
   }
   record.motion =
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
           values.data(), frames, record.channel_count);
+  return Status::Ok();
+}
 
-  Take& take = out.take;
+// The take: one track per joint, its positions from the skeleton at every frame; the record
+// moves into it.
+void BuildTake(BvhReader& r, const BvhMotionHeader& h) {
+  BvhRecord& record = r.record;
+  const int64_t frames = static_cast<int64_t>(record.motion_text.size());
+  Take& take = r.out.take;
   take.source_format = "BVH";
-  take.frame_rate_hz = RateFromFrameTime(*frame_time);
+  take.frame_rate_hz = RateFromFrameTime(h.frame_time);
   take.frame_number_base = 1;
   take.tracks.resize(record.joints.size());
   for (size_t j = 0; j < record.joints.size(); ++j) {
@@ -314,7 +360,23 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
         return s;
       }() + " mm");
   take.bvh = std::move(record);
-  return out;
+}
+
+}  // namespace
+
+Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
+                          const BvhReadOptions& options) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
+  BvhReader r{text, source, Words(text), {}, {}};
+  r.record.unit_mm = options.unit_mm;
+  r.record.crlf = text.find("\r\n") != std::string_view::npos;
+  if (Status s = ReadHierarchy(r); !s.ok()) return s;
+  BvhMotionHeader header;
+  if (Status s = ReadMotionHeader(r, &header); !s.ok()) return s;
+  if (Status s = ReadFrameRows(r, header); !s.ok()) return s;
+  BuildTake(r, header);
+  return std::move(r.out);
 }
 
 Result<TakeRead> ReadBvh(const std::string& path, const BvhReadOptions& options) {
