@@ -36,10 +36,17 @@ struct ResampleArgs {
   bool exact = false;
 };
 
-int RunResample(const ResampleArgs& args) {
-  const auto start = std::chrono::steady_clock::now();
-  OutputFiles files;
-  if (Status s = PlanOutputs(&files, {{args.input, "the input take"}}, {{args.output, "-o"}});
+// The output take and, per output track, the runs and path segments of its interpolation
+// (-1 for the points carried along).
+struct Resampled {
+  Take take;
+  std::vector<int> runs, segments;
+};
+
+// The outputs planned, the input read (its warnings printed) and the --marker names checked.
+// 0, or the exit code.
+int ReadResampleInput(const ResampleArgs& args, OutputFiles* files, TakeRead* input) {
+  if (Status s = PlanOutputs(files, {{args.input, "the input take"}}, {{args.output, "-o"}});
       !s.ok()) {
     fmt::print(stderr, "mocap resample: {}\n", s.message());
     return RefusalExitCode(s);
@@ -51,9 +58,8 @@ int RunResample(const ResampleArgs& args) {
   }
   for (const std::string& w : read->warnings)
     fmt::print(stderr, "mocap resample: warning: {}\n", w);
-  const Take& in = read->take;
   for (const std::string& name : args.markers) {
-    if (const Track* other = NonMarkerNamed(in, name)) {
+    if (const Track* other = NonMarkerNamed(read->take, name)) {
       fmt::print(
           stderr, "mocap resample: {}: --marker: {}\n", args.input,
           NotAMarker(*other,
@@ -61,6 +67,40 @@ int RunResample(const ResampleArgs& args) {
       return 1;
     }
   }
+  *input = std::move(read).value();
+  return 0;
+}
+
+// The output: the markers interpolated, the other points in their places among them.
+void CarryOtherPoints(const Take& in, const InterpolateTakeResult& result, Resampled* r) {
+  Take& out = r->take;
+  // The grid InterpolateTake lays (set here too, for a take without any marker).
+  const FrameTimes grid = in.FrameCount() > 0
+                              ? FrameTimesWithin(in.StartTime(), in.EndTime(), out.frame_rate_hz)
+                              : FrameTimes{0.0, out.frame_rate_hz, 0};
+  out.first_frame = static_cast<int64_t>(std::llround(grid.first_time_s * out.frame_rate_hz));
+  std::vector<Track> tracks;
+  size_t next = 0;
+  for (const Track& t : in.tracks) {
+    if (t.IsMarker()) {
+      if (next < out.tracks.size() && out.tracks[next].name == t.name) {
+        tracks.push_back(std::move(out.tracks[next]));
+        r->runs.push_back(result.runs[next]);
+        r->segments.push_back(result.segments[next]);
+        ++next;
+      }
+      continue;
+    }
+    tracks.push_back(ResampleLinear(t, in, grid));
+    r->runs.push_back(-1);
+    r->segments.push_back(-1);
+  }
+  out.tracks = std::move(tracks);
+}
+
+// The markers interpolated at the new rate, the other points carried along. 0, or the exit
+// code.
+int InterpolateMarkers(const ResampleArgs& args, const Take& in, Resampled* r) {
   InterpolateTakeOptions options;
   options.rate_hz = args.rate_hz;
   options.markers = args.markers;
@@ -72,63 +112,63 @@ int RunResample(const ResampleArgs& args) {
     fmt::print(stderr, "mocap resample: {}: {}\n", args.input, result.status().ToString());
     return 1;
   }
-  // The output: the markers interpolated, the other points in their places among them.
-  Take& out = result->take;
-  std::vector<int> runs, segments;  // per output track; -1 for the points carried along
+  r->take = std::move(result->take);
   if (!all_markers) {
-    // The grid InterpolateTake lays (set here too, for a take without any marker).
-    const FrameTimes grid = in.FrameCount() > 0
-                                ? FrameTimesWithin(in.StartTime(), in.EndTime(), out.frame_rate_hz)
-                                : FrameTimes{0.0, out.frame_rate_hz, 0};
-    out.first_frame = static_cast<int64_t>(std::llround(grid.first_time_s * out.frame_rate_hz));
-    std::vector<Track> tracks;
-    size_t next = 0;
-    for (const Track& t : in.tracks) {
-      if (t.IsMarker()) {
-        if (next < out.tracks.size() && out.tracks[next].name == t.name) {
-          tracks.push_back(std::move(out.tracks[next]));
-          runs.push_back(result->runs[next]);
-          segments.push_back(result->segments[next]);
-          ++next;
-        }
-        continue;
-      }
-      tracks.push_back(ResampleLinear(t, in, grid));
-      runs.push_back(-1);
-      segments.push_back(-1);
-    }
-    out.tracks = std::move(tracks);
+    CarryOtherPoints(in, *result, r);
   } else {
-    runs = result->runs;
-    segments = result->segments;
+    r->runs = result->runs;
+    r->segments = result->segments;
   }
+  return 0;
+}
+
+// The output take formatted (its warnings printed) and committed. 0, or the exit code.
+int WriteResampled(const ResampleArgs& args, const Take& out, OutputFiles* files) {
   std::vector<std::string> warnings;
   Result<std::string> bytes = FormatTake(out, args.output, &warnings);
   for (const std::string& w : warnings)
     fmt::print(stderr, "mocap resample: warning: {}: {}\n", args.output, w);
-  Status written = bytes.ok() ? files.Stage(args.output, *bytes) : bytes.status();
-  if (written.ok()) written = files.Commit();
+  Status written = bytes.ok() ? files->Stage(args.output, *bytes) : bytes.status();
+  if (written.ok()) written = files->Commit();
   if (!written.ok()) {
     fmt::print(stderr, "mocap resample: {}\n", written.ToString());
     return 1;
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return 0;
+}
+
+void PrintResampleSummary(const ResampleArgs& args, const Take& in, const Resampled& r,
+                          double seconds) {
+  const Take& out = r.take;
   fmt::print(stderr, "mocap resample: {} -> {}\n", args.input, args.output);
   fmt::print(stderr, "  {} frames at {:g} Hz -> {} frames at {:g} Hz, {:.3f} s of motion\n",
              in.FrameCount(), in.frame_rate_hz, out.FrameCount(), out.frame_rate_hz,
              in.FrameCount() > 0 ? in.EndTime() - in.StartTime() : 0.0);
   for (size_t i = 0; i < out.tracks.size(); ++i) {
     const Track& t = out.tracks[i];
-    if (runs[i] < 0) {
+    if (r.runs[i] < 0) {
       fmt::print(stderr, "  {:<12} {} (not a marker), linear in time {:>7} of {} frames valid\n",
                  t.name, PointKindName(t.kind), t.ValidCount(), t.FrameCount());
       continue;
     }
     fmt::print(stderr, "  {:<12} {:>3} runs {:>6} path segments {:>7} of {} frames valid\n", t.name,
-               runs[i], segments[i], t.ValidCount(), t.FrameCount());
+               r.runs[i], r.segments[i], t.ValidCount(), t.FrameCount());
   }
   fmt::print(stderr, "  done in {:.3f} s\n", seconds);
+}
+
+int RunResample(const ResampleArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  OutputFiles files;
+  TakeRead input;
+  if (int code = ReadResampleInput(args, &files, &input); code != 0) return code;
+  const Take& in = input.take;
+  Resampled r;
+  if (int code = InterpolateMarkers(args, in, &r); code != 0) return code;
+  if (int code = WriteResampled(args, r.take, &files); code != 0) return code;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  PrintResampleSummary(args, in, r, seconds);
   return 0;
 }
 
