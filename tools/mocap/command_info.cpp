@@ -38,6 +38,101 @@ std::string QuantumText(const Take& take) {
                      : fmt::format("coordinate step {:g} to {:g} mm", low, high);
 }
 
+// What `mocap info` says of a take, for its JSON and its text.
+struct TakeInfo {
+  int64_t frames = 0;
+  int64_t first = 0;  // the first frame's number
+  int analog_channels = 0;
+  double analog_rate = 0.0;
+  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
+  nlohmann::ordered_json others = nlohmann::ordered_json::array();  // the points not markers
+};
+
+TakeInfo DescribeTake(const Take& take) {
+  TakeInfo info;
+  info.frames = take.FrameCount();
+  info.first = take.first_frame + take.frame_number_base;
+  info.analog_channels = take.c3d ? static_cast<int>(take.c3d->analog.cols()) : 0;
+  info.analog_rate = take.c3d ? take.frame_rate_hz * take.c3d->analog_samples_per_frame : 0.0;
+  for (const Track& t : take.tracks) {
+    const GapSummary g = SummarizeGaps(t);
+    nlohmann::ordered_json entry = {{"name", t.name}};
+    if (!t.IsMarker()) entry["kind"] = PointKindName(t.kind);
+    entry["valid_frames"] = info.frames - g.missing_frames;
+    entry["gaps"] = g.gaps;
+    entry["missing_frames"] = g.missing_frames;
+    entry["longest_gap_frames"] = g.longest_gap_frames;
+    entry["quantum_mm"] = t.quantum_mm;
+    if (t.IsMarker())
+      entry["capture_sigma_mm"] = t.capture_sigma_mm;  // 0: a capture (see docs/reports.md)
+    (t.IsMarker() ? info.markers : info.others).push_back(std::move(entry));
+  }
+  return info;
+}
+
+// `mocap info --json` (schema in docs/reports.md).
+nlohmann::ordered_json InfoJson(const std::string& path, const TakeRead& read,
+                                const TakeInfo& info) {
+  const Take& take = read.take;
+  nlohmann::ordered_json j;
+  j["file"] = path;
+  j["format"] = take.source_format;
+  j["frame_rate_hz"] = take.frame_rate_hz;
+  j["first_frame"] = info.first;
+  j["last_frame"] = info.first + info.frames - 1;
+  j["frame_count"] = info.frames;
+  j["duration_s"] = static_cast<double>(info.frames) / take.frame_rate_hz;
+  j["units"] = SourceUnits(take);
+  j["marker_count"] = MarkerCount(take);
+  j["non_marker_count"] = static_cast<int64_t>(take.tracks.size()) - MarkerCount(take);
+  j["non_marker_kinds"] = NonMarkerCountsJson(take);
+  j["analog_channels"] = info.analog_channels;
+  j["analog_rate_hz"] = info.analog_rate;
+  j["markers"] = info.markers;
+  j["non_marker_points"] = info.others;
+  j["warnings"] = read.warnings;
+  return j;
+}
+
+// The tables of markers and of the other points: valid frames, gaps, missing frames.
+void PrintPointTables(const TakeInfo& info) {
+  fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", "marker", "valid", "gaps", "missing",
+             "longest gap");
+  for (const auto& m : info.markers) {
+    fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(),
+               m["valid_frames"].get<int64_t>(), m["gaps"].get<int64_t>(),
+               m["missing_frames"].get<int64_t>(), m["longest_gap_frames"].get<int64_t>());
+  }
+  if (!info.others.empty()) {
+    fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", "not a marker", "kind", "valid", "gaps",
+               "missing", "longest gap");
+    for (const auto& m : info.others) {
+      fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(),
+                 m["kind"].get<std::string>(), m["valid_frames"].get<int64_t>(),
+                 m["gaps"].get<int64_t>(), m["missing_frames"].get<int64_t>(),
+                 m["longest_gap_frames"].get<int64_t>());
+    }
+  }
+}
+
+void PrintInfoText(const std::string& path, const TakeRead& read, const TakeInfo& info) {
+  const Take& take = read.take;
+  const int64_t frames = info.frames, first = info.first;
+  fmt::print("{}: {} take, {} markers, {} frames ({}-{}) at {:g} Hz, {:.3f} s, units {}\n", path,
+             take.source_format, info.markers.size(), frames, first, first + frames - 1,
+             take.frame_rate_hz, static_cast<double>(frames) / take.frame_rate_hz,
+             SourceUnits(take));
+  if (!info.others.empty()) {
+    fmt::print("not markers: {} points ({}), carried through as read\n", info.others.size(),
+               NonMarkerCountsText(take));
+  }
+  if (info.analog_channels > 0)
+    fmt::print("analog: {} channels at {:g} Hz\n", info.analog_channels, info.analog_rate);
+  if (const std::string steps = QuantumText(take); !steps.empty()) fmt::print("{}\n", steps);
+  PrintPointTables(info);
+  for (const std::string& w : read.warnings) fmt::print("warning: {}\n", w);
+}
+
 int RunInfo(const std::string& path, bool json, const std::string& units) {
   if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) {
     fmt::print(stderr, "mocap info: {}\n", id.status().message());
@@ -48,77 +143,12 @@ int RunInfo(const std::string& path, bool json, const std::string& units) {
     fmt::print(stderr, "mocap info: {}\n", read.status().ToString());
     return 1;
   }
-  const Take& take = read->take;
-  const int64_t frames = take.FrameCount();
-  const int64_t first = take.first_frame + take.frame_number_base;
-  const int analog_channels = take.c3d ? static_cast<int>(take.c3d->analog.cols()) : 0;
-  const double analog_rate =
-      take.c3d ? take.frame_rate_hz * take.c3d->analog_samples_per_frame : 0.0;
-  nlohmann::ordered_json j;
-  j["file"] = path;
-  j["format"] = take.source_format;
-  j["frame_rate_hz"] = take.frame_rate_hz;
-  j["first_frame"] = first;
-  j["last_frame"] = first + frames - 1;
-  j["frame_count"] = frames;
-  j["duration_s"] = static_cast<double>(frames) / take.frame_rate_hz;
-  j["units"] = SourceUnits(take);
-  j["marker_count"] = MarkerCount(take);
-  j["non_marker_count"] = static_cast<int64_t>(take.tracks.size()) - MarkerCount(take);
-  j["non_marker_kinds"] = NonMarkerCountsJson(take);
-  j["analog_channels"] = analog_channels;
-  j["analog_rate_hz"] = analog_rate;
-  nlohmann::ordered_json markers = nlohmann::ordered_json::array(),
-                         others = nlohmann::ordered_json::array();
-  for (const Track& t : take.tracks) {
-    const GapSummary g = SummarizeGaps(t);
-    nlohmann::ordered_json entry = {{"name", t.name}};
-    if (!t.IsMarker()) entry["kind"] = PointKindName(t.kind);
-    entry["valid_frames"] = frames - g.missing_frames;
-    entry["gaps"] = g.gaps;
-    entry["missing_frames"] = g.missing_frames;
-    entry["longest_gap_frames"] = g.longest_gap_frames;
-    entry["quantum_mm"] = t.quantum_mm;
-    if (t.IsMarker())
-      entry["capture_sigma_mm"] = t.capture_sigma_mm;  // 0: a capture (see docs/reports.md)
-    (t.IsMarker() ? markers : others).push_back(std::move(entry));
-  }
-  j["markers"] = markers;
-  j["non_marker_points"] = others;
-  j["warnings"] = read->warnings;
+  const TakeInfo info = DescribeTake(read->take);
   if (json) {
-    fmt::print("{}\n", DumpJson(j, 2));
+    fmt::print("{}\n", DumpJson(InfoJson(path, *read, info), 2));
     return 0;
   }
-  fmt::print("{}: {} take, {} markers, {} frames ({}-{}) at {:g} Hz, {:.3f} s, units {}\n", path,
-             take.source_format, markers.size(), frames, first, first + frames - 1,
-             take.frame_rate_hz, static_cast<double>(frames) / take.frame_rate_hz,
-             SourceUnits(take));
-  if (!others.empty()) {
-    fmt::print("not markers: {} points ({}), carried through as read\n", others.size(),
-               NonMarkerCountsText(take));
-  }
-  if (analog_channels > 0)
-    fmt::print("analog: {} channels at {:g} Hz\n", analog_channels, analog_rate);
-  if (const std::string steps = QuantumText(take); !steps.empty()) fmt::print("{}\n", steps);
-  fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", "marker", "valid", "gaps", "missing",
-             "longest gap");
-  for (const auto& m : markers) {
-    fmt::print("{:<24} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(),
-               m["valid_frames"].get<int64_t>(), m["gaps"].get<int64_t>(),
-               m["missing_frames"].get<int64_t>(), m["longest_gap_frames"].get<int64_t>());
-  }
-  if (!others.empty()) {
-    fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", "not a marker", "kind", "valid", "gaps",
-               "missing", "longest gap");
-    for (const auto& m : others) {
-      fmt::print("{:<24} {:>8} {:>8} {:>6} {:>9} {:>12}\n", m["name"].get<std::string>(),
-                 m["kind"].get<std::string>(), m["valid_frames"].get<int64_t>(),
-                 m["gaps"].get<int64_t>(), m["missing_frames"].get<int64_t>(),
-                 m["longest_gap_frames"].get<int64_t>());
-    }
-  }
-  for (const std::string& w : read->warnings) fmt::print("warning: {}\n", w);
+  PrintInfoText(path, *read, info);
   return 0;
 }
 
