@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -125,6 +124,91 @@ struct Covering {
   size_t piece = 0;
 };
 
+// The new timing of a timing edit: the reference's piece with the edit itself, the warp of
+// the take's clock and the change of duration.
+struct Timing {
+  std::optional<Motion> edited_reference;
+  std::optional<TimeWarp> warp;
+  double shift = 0.0;
+};
+
+// The edit on the reference's piece; the warp waits until a piece needs it.
+Status EditReference(const Edit& e, const Covering& reference, Timing* t) {
+  const Motion& original = reference.marker->pieces[reference.piece];
+  if (!std::isfinite(e.time_s) && e.op != EditOp::kTimeScale)
+    return Status(ErrorCode::kInvalidArgument, "time_s is missing");
+  Result<Motion> r = EditOne(e, original, e.vector_mm);
+  if (!r.ok())
+    return Status(r.status().code(),
+                  "marker '" + reference.marker->name + "': " + r.status().message());
+  t->shift = r->EndTime() - original.EndTime();
+  t->edited_reference = std::move(r).value();
+  return Status::Ok();
+}
+
+// Builds the warp from the reference's edit when a piece overlapping the range needs it (a
+// single motion's edit needs none, so an edit on one marker works as the tool alone does).
+Status WarpFromReference(const Edit& e, const Covering& reference, Timing* t) {
+  const Motion& original = reference.marker->pieces[reference.piece];
+  TimeRange new_range = e.range;
+  new_range.end_s += t->shift;
+  Result<TimeWarp> w =
+      TimeWarp::FromEdit(original.graph(), t->edited_reference->graph(), new_range);
+  if (!w.ok())
+    return Status(w.status().code(),
+                  "marker '" + reference.marker->name + "': " + w.status().message());
+  t->warp = std::move(w).value();
+  return Status::Ok();
+}
+
+// No named marker spans the range. Only a time scale's warp is known without one; the
+// others are defined by where a marker is along its path.
+Status WarpWithoutReference(const Edit& e, const std::string& what,
+                            const std::vector<MarkerMotions*>& targets, Timing* t) {
+  std::string why;
+  if (targets.size() == 1) why = " (" + NoMotionOverRange(*targets[0], e.range) + ")";
+  if (e.op != EditOp::kTimeScale) {
+    return Status(
+        ErrorCode::kInvalidArgument,
+        what + ": no named marker has a fitted motion over the whole range, and " +
+            EditOpName(e.op) + " takes the timing of the take from one that has" + why +
+            "; choose a range that one of them spans without a gap, or name such a marker");
+  }
+  double start = std::numeric_limits<double>::infinity(), end = -start;
+  for (const MarkerMotions* m : targets) {
+    for (const Motion& p : m->pieces) {
+      start = std::min(start, p.StartTime());
+      end = std::max(end, p.EndTime());
+    }
+  }
+  if (!(start <= end)) {
+    return Status(ErrorCode::kInvalidArgument,
+                  what + ": none of the named markers has a fitted motion" + why);
+  }
+  if (e.range.start_s < start || e.range.end_s > end) {
+    return Status(ErrorCode::kInvalidArgument,
+                  what + ": the range must lie within the named markers' motion, which runs from " +
+                      internal::NumberText(start) + " s to " + internal::NumberText(end) + " s" +
+                      why);
+  }
+  Result<TimeWarp> w = TimeWarp::FromTimeScale(e.range, ScaleFactor(e), e.options);
+  if (!w.ok()) return Status(w.status().code(), what + ": " + w.status().message());
+  t->shift = w->shift_s();
+  t->warp = std::move(w).value();
+  return Status::Ok();
+}
+
+// One piece in the new timing: kept before the range, shifted after it, warped over it.
+Result<Motion> RetimedPiece(const Edit& e, double rate_hz, const Covering& reference,
+                            const Motion& piece, Timing* t) {
+  if (piece.EndTime() <= e.range.start_s) return piece;  // before the range
+  if (piece.StartTime() >= e.range.end_s) return ShiftedInTime(piece, t->shift);  // after it
+  if (!t->warp) {
+    if (Status s = WarpFromReference(e, reference, t); !s.ok()) return s;
+  }
+  return WarpMotion(piece, *t->warp, rate_hz);
+}
+
 // A timing edit on a set of markers: one warp of the take's clock, applied to every piece of
 // every named marker, gaps and all. The warp is the reference's (the first named marker
 // with a piece over the whole range), or for a time scale with no such marker the clock's
@@ -132,67 +216,11 @@ struct Covering {
 Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotions*>& targets,
                    const Covering& reference, double* duration_change_s) {
   const std::string what = std::string(EditOpName(e.op)) + " over range_s " + Span(e.range);
-  std::optional<Motion> edited_reference;  // the reference's piece with the edit itself
-  std::optional<TimeWarp> warp;
-  double shift = 0.0;
-  // Builds the warp when a piece overlapping the range needs it (a single motion's edit
-  // needs none, so an edit on one marker works as the tool alone does).
-  std::function<Status()> make_warp;
-  if (reference.marker != nullptr) {
-    const Motion& original = reference.marker->pieces[reference.piece];
-    if (!std::isfinite(e.time_s) && e.op != EditOp::kTimeScale)
-      return Status(ErrorCode::kInvalidArgument, "time_s is missing");
-    Result<Motion> r = EditOne(e, original, e.vector_mm);
-    if (!r.ok())
-      return Status(r.status().code(),
-                    "marker '" + reference.marker->name + "': " + r.status().message());
-    shift = r->EndTime() - original.EndTime();
-    edited_reference = std::move(r).value();
-    make_warp = [&]() -> Status {
-      TimeRange new_range = e.range;
-      new_range.end_s += shift;
-      Result<TimeWarp> w =
-          TimeWarp::FromEdit(original.graph(), edited_reference->graph(), new_range);
-      if (!w.ok())
-        return Status(w.status().code(),
-                      "marker '" + reference.marker->name + "': " + w.status().message());
-      warp = std::move(w).value();
-      return Status::Ok();
-    };
-  } else {
-    // No named marker spans the range. Only a time scale's warp is known without one; the
-    // others are defined by where a marker is along its path.
-    std::string why;
-    if (targets.size() == 1) why = " (" + NoMotionOverRange(*targets[0], e.range) + ")";
-    if (e.op != EditOp::kTimeScale) {
-      return Status(
-          ErrorCode::kInvalidArgument,
-          what + ": no named marker has a fitted motion over the whole range, and " +
-              EditOpName(e.op) + " takes the timing of the take from one that has" + why +
-              "; choose a range that one of them spans without a gap, or name such a marker");
-    }
-    double start = std::numeric_limits<double>::infinity(), end = -start;
-    for (const MarkerMotions* m : targets) {
-      for (const Motion& p : m->pieces) {
-        start = std::min(start, p.StartTime());
-        end = std::max(end, p.EndTime());
-      }
-    }
-    if (!(start <= end)) {
-      return Status(ErrorCode::kInvalidArgument,
-                    what + ": none of the named markers has a fitted motion" + why);
-    }
-    if (e.range.start_s < start || e.range.end_s > end) {
-      return Status(
-          ErrorCode::kInvalidArgument,
-          what + ": the range must lie within the named markers' motion, which runs from " +
-              internal::NumberText(start) + " s to " + internal::NumberText(end) + " s" + why);
-    }
-    Result<TimeWarp> w = TimeWarp::FromTimeScale(e.range, ScaleFactor(e), e.options);
-    if (!w.ok()) return Status(w.status().code(), what + ": " + w.status().message());
-    shift = w->shift_s();
-    warp = std::move(w).value();
-    make_warp = [] { return Status::Ok(); };
+  Timing timing;
+  if (Status s = reference.marker != nullptr ? EditReference(e, reference, &timing)
+                                             : WarpWithoutReference(e, what, targets, &timing);
+      !s.ok()) {
+    return s;
   }
   // Every piece of every named marker in the new timing.
   std::vector<std::vector<Motion>> results(targets.size());
@@ -201,17 +229,10 @@ Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotion
     for (size_t p = 0; p < m->pieces.size(); ++p) {
       const Motion& piece = m->pieces[p];
       if (m == reference.marker && p == reference.piece) {
-        results[k].push_back(*edited_reference);
+        results[k].push_back(*timing.edited_reference);
         continue;
       }
-      Result<Motion> moved = [&]() -> Result<Motion> {
-        if (piece.EndTime() <= e.range.start_s) return piece;  // before the range
-        if (piece.StartTime() >= e.range.end_s) return ShiftedInTime(piece, shift);  // after it
-        if (!warp) {
-          if (Status s = make_warp(); !s.ok()) return s;
-        }
-        return WarpMotion(piece, *warp, rate_hz);
-      }();
+      Result<Motion> moved = RetimedPiece(e, rate_hz, reference, piece, &timing);
       if (!moved.ok()) {
         return Status(moved.status().code(), what + ": marker '" + m->name + "', its piece [" +
                                                  internal::NumberText(piece.StartTime()) + ", " +
@@ -222,28 +243,29 @@ Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotion
     }
   }
   for (size_t k = 0; k < targets.size(); ++k) targets[k]->pieces = std::move(results[k]);
-  if (duration_change_s != nullptr) *duration_change_s = shift;
+  if (duration_change_s != nullptr) *duration_change_s = timing.shift;
   return Status::Ok();
 }
 
-}  // namespace
-
-Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers,
-                 std::vector<std::string>* warnings, double* duration_change_s) {
-  // The markers named, in the order named.
-  std::vector<MarkerMotions*> targets;
+// The markers named, in the order named (all of them for none).
+Status NamedTargets(const Edit& e, std::vector<MarkerMotions>* markers,
+                    std::vector<MarkerMotions*>* targets) {
   if (e.markers.empty()) {
-    for (MarkerMotions& m : *markers) targets.push_back(&m);
-  } else {
-    for (const std::string& name : e.markers) {
-      auto it = std::find_if(markers->begin(), markers->end(),
-                             [&](const MarkerMotions& m) { return m.name == name; });
-      if (it == markers->end())
-        return Status(ErrorCode::kInvalidArgument, "no marker named '" + name + "'");
-      targets.push_back(&*it);
-    }
+    for (MarkerMotions& m : *markers) targets->push_back(&m);
+    return Status::Ok();
   }
-  // The reference: the first named marker with a piece over the whole range.
+  for (const std::string& name : e.markers) {
+    auto it = std::find_if(markers->begin(), markers->end(),
+                           [&](const MarkerMotions& m) { return m.name == name; });
+    if (it == markers->end())
+      return Status(ErrorCode::kInvalidArgument, "no marker named '" + name + "'");
+    targets->push_back(&*it);
+  }
+  return Status::Ok();
+}
+
+// The reference: the first named marker with a piece over the whole range.
+Covering FindReference(const Edit& e, const std::vector<MarkerMotions*>& targets) {
   Covering reference;
   for (MarkerMotions* m : targets) {
     for (size_t p = 0; p < m->pieces.size() && reference.marker == nullptr; ++p) {
@@ -251,13 +273,13 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
     }
     if (reference.marker != nullptr) break;
   }
-  // A reach to a point on the reference's path is a timing edit.
-  const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && reference.marker != nullptr &&
-                                         IsOnPath(reference.marker->pieces[reference.piece].path(),
-                                                  e.vector_mm, ReachOptions{}.on_path_mm));
-  if (timing) return ApplyTiming(e, rate_hz, targets, reference, duration_change_s);
-  // A spatial edit: on each marker the piece over the range.
-  std::vector<std::pair<MarkerMotions*, size_t>> edited;
+  return reference;
+}
+
+// A spatial edit's pieces: on each marker the piece over the range. A marker without one
+// fails the edit when named, and is left unedited, with a warning, under "all".
+Status PiecesOverRange(const Edit& e, const std::vector<MarkerMotions*>& targets,
+                       std::vector<std::string>* warnings, std::vector<Covering>* edited) {
   for (MarkerMotions* m : targets) {
     size_t piece = m->pieces.size();
     for (size_t p = 0; p < m->pieces.size(); ++p) {
@@ -270,43 +292,49 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
                           "' has no fitted motion over range_s; left unedited");
       continue;
     }
-    edited.emplace_back(m, piece);
+    edited->push_back(Covering{m, piece});
   }
-  if (edited.empty())
+  if (edited->empty())
     return Status(ErrorCode::kInvalidArgument, "no marker has a fitted motion over range_s");
-  const bool needs_time = e.op != EditOp::kArcLengthScale && e.op != EditOp::kTimeArcLengthScale;
-  if (needs_time && !std::isfinite(e.time_s))
-    return Status(ErrorCode::kInvalidArgument, "time_s is missing");
+  return Status::Ok();
+}
+
+// The spatial edit on each piece, the first marker's first; `results` in the order of
+// `edited`.
+Status EditPieces(const Edit& e, const std::vector<Covering>& edited,
+                  std::vector<Motion>* results) {
   // The first marker's edit.
-  const Motion& first = edited[0].first->pieces[edited[0].second];
+  const Motion& first = edited[0].marker->pieces[edited[0].piece];
   const Eigen::Vector3d move = e.op == EditOp::kReach
                                    ? Eigen::Vector3d(e.vector_mm - first.Position(e.time_s))
                                    : e.vector_mm;
   Result<Motion> reference_edit = EditOne(e, first, move);
   if (!reference_edit.ok()) {
     return Status(reference_edit.status().code(),
-                  "marker '" + edited[0].first->name + "': " + reference_edit.status().message());
+                  "marker '" + edited[0].marker->name + "': " + reference_edit.status().message());
   }
-  const double shift = reference_edit->EndTime() - first.EndTime();
-  std::vector<Motion> results = {std::move(reference_edit).value()};
+  results->push_back(std::move(reference_edit).value());
   for (size_t i = 1; i < edited.size(); ++i) {
-    const Motion& m = edited[i].first->pieces[edited[i].second];
+    const Motion& m = edited[i].marker->pieces[edited[i].piece];
     // The others take the first marker's move (a reach's target is the first marker's).
     Result<Motion> r = e.op == EditOp::kReach
                            ? SpatialTranslate(m, e.time_s, move, e.range, e.keep, e.options)
                            : EditOne(e, m, move);
     if (!r.ok())
       return Status(r.status().code(),
-                    "marker '" + edited[i].first->name + "': " + r.status().message());
-    results.push_back(std::move(r).value());
+                    "marker '" + edited[i].marker->name + "': " + r.status().message());
+    results->push_back(std::move(r).value());
   }
-  if (duration_change_s != nullptr) *duration_change_s = shift;
-  // Commit: the edited pieces, and later pieces moved by each marker's change of duration.
+  return Status::Ok();
+}
+
+// Commit: the edited pieces, and later pieces moved by each marker's change of duration.
+Status CommitPieces(const std::vector<Covering>& edited, std::vector<Motion>* results) {
   for (size_t i = 0; i < edited.size(); ++i) {
-    MarkerMotions* m = edited[i].first;
-    const size_t p = edited[i].second;
-    const double dt = results[i].EndTime() - m->pieces[p].EndTime();
-    m->pieces[p] = std::move(results[i]);
+    MarkerMotions* m = edited[i].marker;
+    const size_t p = edited[i].piece;
+    const double dt = (*results)[i].EndTime() - m->pieces[p].EndTime();
+    m->pieces[p] = std::move((*results)[i]);
     for (size_t later = p + 1; later < m->pieces.size() && dt != 0.0; ++later) {
       Motion& piece = m->pieces[later];
       Result<Motion> shifted = ShiftedInTime(piece, dt);
@@ -315,6 +343,36 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
     }
   }
   return Status::Ok();
+}
+
+// A spatial edit: on each marker the piece over the range.
+Status ApplySpatial(const Edit& e, const std::vector<MarkerMotions*>& targets,
+                    std::vector<std::string>* warnings, double* duration_change_s) {
+  std::vector<Covering> edited;
+  if (Status s = PiecesOverRange(e, targets, warnings, &edited); !s.ok()) return s;
+  const bool needs_time = e.op != EditOp::kArcLengthScale && e.op != EditOp::kTimeArcLengthScale;
+  if (needs_time && !std::isfinite(e.time_s))
+    return Status(ErrorCode::kInvalidArgument, "time_s is missing");
+  std::vector<Motion> results;
+  if (Status s = EditPieces(e, edited, &results); !s.ok()) return s;
+  const Motion& first = edited[0].marker->pieces[edited[0].piece];
+  if (duration_change_s != nullptr) *duration_change_s = results[0].EndTime() - first.EndTime();
+  return CommitPieces(edited, &results);
+}
+
+}  // namespace
+
+Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers,
+                 std::vector<std::string>* warnings, double* duration_change_s) {
+  std::vector<MarkerMotions*> targets;
+  if (Status s = NamedTargets(e, markers, &targets); !s.ok()) return s;
+  const Covering reference = FindReference(e, targets);
+  // A reach to a point on the reference's path is a timing edit.
+  const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && reference.marker != nullptr &&
+                                         IsOnPath(reference.marker->pieces[reference.piece].path(),
+                                                  e.vector_mm, ReachOptions{}.on_path_mm));
+  if (timing) return ApplyTiming(e, rate_hz, targets, reference, duration_change_s);
+  return ApplySpatial(e, targets, warnings, duration_change_s);
 }
 
 }  // namespace mocap
