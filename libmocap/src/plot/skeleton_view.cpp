@@ -34,41 +34,89 @@ Status SkeletonViewOptions::Validate() const {
   });
 }
 
-Result<SkeletonView> DrawSkeletonView(const Take& take, const std::vector<int>& parents,
-                                      const SkeletonViewOptions& o) {
-  if (Status s = o.Validate(); !s.ok()) return s;
+namespace {
+
+// The frame nearest time t, within the take.
+int64_t FrameAt(const Take& take, double t) {
   const int64_t frames = take.FrameCount();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  auto frame_of = [&](double t) {
-    return std::clamp<int64_t>(
-        static_cast<int64_t>(std::llround(t * take.frame_rate_hz)) - take.first_frame, 0,
-        std::max<int64_t>(0, frames - 1));
-  };
+  return std::clamp<int64_t>(
+      static_cast<int64_t>(std::llround(t * take.frame_rate_hz)) - take.first_frame, 0,
+      std::max<int64_t>(0, frames - 1));
+}
+
+const Track* RootTrack(const Take& take, int root) {
+  if (root >= 0 && root < static_cast<int>(take.tracks.size()))
+    return &take.tracks[static_cast<size_t>(root)];
+  return nullptr;
+}
+
+// The corners of the box the view fits: every track at the poses shown, and the root's
+// whole path.
+struct Bounds {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+};
+
+Bounds ShownBounds(const Take& take, const SkeletonViewOptions& o) {
+  Bounds b;
   std::vector<int64_t> shown;
-  for (double t : o.ghost_times_s) shown.push_back(frame_of(t));
-  shown.push_back(frame_of(o.current_time_s));
+  for (double t : o.ghost_times_s) shown.push_back(FrameAt(take, t));
+  shown.push_back(FrameAt(take, o.current_time_s));
   for (const Track& t : take.tracks) {
     for (int64_t f : shown) {
       if (f < t.FrameCount() && t.IsValid(f))
-        lo = lo.cwiseMin(t.positions_mm.row(f).transpose()),
-        hi = hi.cwiseMax(t.positions_mm.row(f).transpose());
+        b.lo = b.lo.cwiseMin(t.positions_mm.row(f).transpose()),
+        b.hi = b.hi.cwiseMax(t.positions_mm.row(f).transpose());
     }
   }
-  if (o.root >= 0 && o.root < static_cast<int>(take.tracks.size())) {
-    const Track& r = take.tracks[static_cast<size_t>(o.root)];
-    for (int64_t f = 0; f < r.FrameCount(); ++f) {
-      if (r.IsValid(f))
-        lo = lo.cwiseMin(r.positions_mm.row(f).transpose()),
-        hi = hi.cwiseMax(r.positions_mm.row(f).transpose());
+  if (const Track* r = RootTrack(take, o.root)) {
+    for (int64_t f = 0; f < r->FrameCount(); ++f) {
+      if (r->IsValid(f))
+        b.lo = b.lo.cwiseMin(r->positions_mm.row(f).transpose()),
+        b.hi = b.hi.cwiseMax(r->positions_mm.row(f).transpose());
     }
   }
+  return b;
+}
+
+cv::Point2d Pixel(const View& view, const Track& t, int64_t f) {
+  const Eigen::Vector2d p = view.Project(t.positions_mm.row(f).transpose());
+  return cv::Point2d(p.x(), p.y());
+}
+
+// Poses, the oldest first; each blended in by its opacity.
+void DrawPoses(const Take& take, const std::vector<int>& parents, const SkeletonViewOptions& o,
+               SkeletonView* out) {
+  std::vector<std::pair<double, int64_t>> poses;
+  for (double t : o.ghost_times_s) {
+    if (t < o.current_time_s) poses.emplace_back(t, FrameAt(take, t));
+  }
+  std::sort(poses.begin(), poses.end());
+  poses.emplace_back(o.current_time_s, FrameAt(take, o.current_time_s));
+  for (const auto& [t, f] : poses) {
+    const double alpha =
+        std::clamp(1.0 - (o.current_time_s - t) / std::max(1e-9, o.ghost_span_s), 0.08, 1.0);
+    cv::Mat drawn = out->image.clone();
+    for (size_t k = 0; k < take.tracks.size() && k < parents.size(); ++k) {
+      const int p = parents[k];
+      if (p < 0) continue;
+      const Track& a = take.tracks[k];
+      const Track& b = take.tracks[static_cast<size_t>(p)];
+      if (f >= a.FrameCount() || !a.IsValid(f) || !b.IsValid(f)) continue;
+      DrawPolyline(drawn, {Pixel(out->view, b, f), Pixel(out->view, a, f)}, kBlack, 2);
+    }
+    cv::addWeighted(drawn, alpha, out->image, 1.0 - alpha, 0.0, out->image);
+  }
+}
+
+}  // namespace
+
+Result<SkeletonView> DrawSkeletonView(const Take& take, const std::vector<int>& parents,
+                                      const SkeletonViewOptions& o) {
+  if (Status s = o.Validate(); !s.ok()) return s;
+  const Bounds b = ShownBounds(take, o);
   SkeletonView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite),
-                   View::Fit(o.view, lo, hi)};
-  const View& view = out.view;
-  auto px = [&](const Track& t, int64_t f) {
-    const Eigen::Vector2d p = view.Project(t.positions_mm.row(f).transpose());
-    return cv::Point2d(p.x(), p.y());
-  };
+                   View::Fit(o.view, b.lo, b.hi)};
   DrawText(
       out.image,
       o.title + " (" +
@@ -76,34 +124,13 @@ Result<SkeletonView> DrawSkeletonView(const Take& take, const std::vector<int>& 
           ")",
       {0.5 * o.view.width_px, 0.6 * o.view.margin_px}, 0.55, kBlack, 0);
   // The root's path.
-  if (o.root >= 0 && o.root < static_cast<int>(take.tracks.size())) {
-    const Track& r = take.tracks[static_cast<size_t>(o.root)];
+  if (const Track* r = RootTrack(take, o.root)) {
     std::vector<cv::Point2d> line;
-    for (int64_t f = 0; f < r.FrameCount(); ++f)
-      line.push_back(r.IsValid(f) ? px(r, f) : cv::Point2d(NAN, NAN));
+    for (int64_t f = 0; f < r->FrameCount(); ++f)
+      line.push_back(r->IsValid(f) ? Pixel(out.view, *r, f) : cv::Point2d(NAN, NAN));
     DrawPolyline(out.image, line, kSkyBlue, 2);
   }
-  // Poses, the oldest first; each blended in by its opacity.
-  std::vector<std::pair<double, int64_t>> poses;
-  for (double t : o.ghost_times_s) {
-    if (t < o.current_time_s) poses.emplace_back(t, frame_of(t));
-  }
-  std::sort(poses.begin(), poses.end());
-  poses.emplace_back(o.current_time_s, frame_of(o.current_time_s));
-  for (const auto& [t, f] : poses) {
-    const double alpha =
-        std::clamp(1.0 - (o.current_time_s - t) / std::max(1e-9, o.ghost_span_s), 0.08, 1.0);
-    cv::Mat drawn = out.image.clone();
-    for (size_t k = 0; k < take.tracks.size() && k < parents.size(); ++k) {
-      const int p = parents[k];
-      if (p < 0) continue;
-      const Track& a = take.tracks[k];
-      const Track& b = take.tracks[static_cast<size_t>(p)];
-      if (f >= a.FrameCount() || !a.IsValid(f) || !b.IsValid(f)) continue;
-      DrawPolyline(drawn, {px(b, f), px(a, f)}, kBlack, 2);
-    }
-    cv::addWeighted(drawn, alpha, out.image, 1.0 - alpha, 0.0, out.image);
-  }
+  DrawPoses(take, parents, o, &out);
   return out;
 }
 
