@@ -121,6 +121,76 @@ struct DecodeLayout {
   bool unsigned_analog;
 };
 
+// Point i of frames [f, f + n) into its track, residuals and camera masks; `p` points at
+// its four words in frame f.
+template <C3dProcessor kProc, bool kFloat>
+void DecodePointRun(const DecodeLayout& L, const uint8_t* p, int i, int64_t f, int64_t n,
+                    Take* take, C3dRecord* record) {
+  Track& t = take->tracks[static_cast<size_t>(i)];
+  double* x = t.positions_mm.col(0).data() + f;
+  double* y = t.positions_mm.col(1).data() + f;
+  double* z = t.positions_mm.col(2).data() + f;
+  double* res = t.residuals.data() + f;
+  uint8_t* mask = record->camera_masks.col(i).data() + f;
+  const double factor = L.coordinate_factor[i];
+  for (int64_t k = 0; k < n; ++k, p += L.frame_bytes) {
+    double vx, vy, vz;
+    int word4;
+    if constexpr (kFloat) {
+      vx = LoadF32(p, kProc) * factor;
+      vy = LoadF32(p + 4, kProc) * factor;
+      vz = LoadF32(p + 8, kProc) * factor;
+      // The word as a float: its low 16 bits as a signed integer (65535.0 is -1).
+      const float w = LoadF32(p + 12, kProc);
+      word4 = std::abs(w) <= 2147483647.0f ? static_cast<int16_t>(static_cast<uint16_t>(
+                                                 static_cast<int64_t>(std::lround(w)) & 0xFFFF))
+                                           : -1;
+    } else {
+      vx = LoadI16(p, kProc) * factor;
+      vy = LoadI16(p + 2, kProc) * factor;
+      vz = LoadI16(p + 4, kProc) * factor;
+      word4 = LoadI16(p + 6, kProc);
+    }
+    if (word4 >= 0) {
+      // A NaN coordinate makes a gap too (Track::IsValid); its residual word is kept.
+      const bool finite = std::isfinite(vx) && std::isfinite(vy) && std::isfinite(vz);
+      x[k] = finite ? vx : kNaN;
+      y[k] = finite ? vy : kNaN;
+      z[k] = finite ? vz : kNaN;
+      res[k] = (word4 & 0xFF) * L.residual_step;
+      mask[k] = static_cast<uint8_t>((word4 >> 8) & 0x7F);
+    } else {
+      x[k] = y[k] = z[k] = kNaN;
+      res[k] = -1.0;
+      mask[k] = 0;
+    }
+  }
+}
+
+// The analog samples of frames [f, f + n) held from `frames` on. They follow the points in
+// each frame: channel c of sample s.
+template <C3dProcessor kProc, bool kFloat>
+void DecodeAnalogRun(const DecodeLayout& L, const uint8_t* frames, int64_t f, int64_t n,
+                     C3dRecord* record) {
+  constexpr size_t kWord = kFloat ? 4 : 2;
+  const size_t analog_at = static_cast<size_t>(L.points) * 4 * kWord;
+  for (int c = 0; c < L.channels; ++c) {
+    double* out = record->analog.col(c).data() + f * L.samples_per_frame;
+    for (int64_t k = 0; k < n; ++k) {
+      const uint8_t* p = frames + static_cast<size_t>(k) * L.frame_bytes + analog_at +
+                         static_cast<size_t>(c) * kWord;
+      for (int s = 0; s < L.samples_per_frame; ++s, p += static_cast<size_t>(L.channels) * kWord) {
+        if constexpr (kFloat) {
+          *out++ = LoadF32(p, kProc);
+        } else {
+          *out++ = L.unsigned_analog ? static_cast<double>(LoadU16(p, kProc))
+                                     : static_cast<double>(LoadI16(p, kProc));
+        }
+      }
+    }
+  }
+}
+
 // Decodes frames [f0, f0 + n) held in `bytes` into the tracks, camera masks and analog
 // matrix. Specialised per processor and storage; it walks blocks of frames that stay in
 // cache point by point, so that every column of the (column-major) outputs fills
@@ -133,67 +203,12 @@ void DecodeBlock(const DecodeLayout& L, const uint8_t* bytes, int64_t f0, int64_
       std::max<int64_t>(1, static_cast<int64_t>((256u << 10) / std::max<size_t>(L.frame_bytes, 1)));
   for (int64_t b0 = 0; b0 < n; b0 += block) {
     const int64_t bn = std::min(block, n - b0);
+    const uint8_t* frames = bytes + static_cast<size_t>(b0) * L.frame_bytes;
     for (int i = 0; i < L.points; ++i) {
-      Track& t = take->tracks[static_cast<size_t>(i)];
-      double* x = t.positions_mm.col(0).data() + f0 + b0;
-      double* y = t.positions_mm.col(1).data() + f0 + b0;
-      double* z = t.positions_mm.col(2).data() + f0 + b0;
-      double* res = t.residuals.data() + f0 + b0;
-      uint8_t* mask = record->camera_masks.col(i).data() + f0 + b0;
-      const double factor = L.coordinate_factor[i];
-      const uint8_t* p =
-          bytes + static_cast<size_t>(b0) * L.frame_bytes + static_cast<size_t>(i) * 4 * kWord;
-      for (int64_t k = 0; k < bn; ++k, p += L.frame_bytes) {
-        double vx, vy, vz;
-        int word4;
-        if constexpr (kFloat) {
-          vx = LoadF32(p, kProc) * factor;
-          vy = LoadF32(p + 4, kProc) * factor;
-          vz = LoadF32(p + 8, kProc) * factor;
-          // The word as a float: its low 16 bits as a signed integer (65535.0 is -1).
-          const float w = LoadF32(p + 12, kProc);
-          word4 = std::abs(w) <= 2147483647.0f ? static_cast<int16_t>(static_cast<uint16_t>(
-                                                     static_cast<int64_t>(std::lround(w)) & 0xFFFF))
-                                               : -1;
-        } else {
-          vx = LoadI16(p, kProc) * factor;
-          vy = LoadI16(p + 2, kProc) * factor;
-          vz = LoadI16(p + 4, kProc) * factor;
-          word4 = LoadI16(p + 6, kProc);
-        }
-        if (word4 >= 0) {
-          // A NaN coordinate makes a gap too (Track::IsValid); its residual word is kept.
-          const bool finite = std::isfinite(vx) && std::isfinite(vy) && std::isfinite(vz);
-          x[k] = finite ? vx : kNaN;
-          y[k] = finite ? vy : kNaN;
-          z[k] = finite ? vz : kNaN;
-          res[k] = (word4 & 0xFF) * L.residual_step;
-          mask[k] = static_cast<uint8_t>((word4 >> 8) & 0x7F);
-        } else {
-          x[k] = y[k] = z[k] = kNaN;
-          res[k] = -1.0;
-          mask[k] = 0;
-        }
-      }
+      DecodePointRun<kProc, kFloat>(L, frames + static_cast<size_t>(i) * 4 * kWord, i, f0 + b0, bn,
+                                    take, record);
     }
-    // Analog samples follow the points in each frame: channel c of sample s.
-    const size_t analog_at = static_cast<size_t>(L.points) * 4 * kWord;
-    for (int c = 0; c < L.channels; ++c) {
-      double* out = record->analog.col(c).data() + (f0 + b0) * L.samples_per_frame;
-      for (int64_t k = 0; k < bn; ++k) {
-        const uint8_t* p = bytes + static_cast<size_t>(b0 + k) * L.frame_bytes + analog_at +
-                           static_cast<size_t>(c) * kWord;
-        for (int s = 0; s < L.samples_per_frame;
-             ++s, p += static_cast<size_t>(L.channels) * kWord) {
-          if constexpr (kFloat) {
-            *out++ = LoadF32(p, kProc);
-          } else {
-            *out++ = L.unsigned_analog ? static_cast<double>(LoadU16(p, kProc))
-                                       : static_cast<double>(LoadI16(p, kProc));
-          }
-        }
-      }
-    }
+    DecodeAnalogRun<kProc, kFloat>(L, frames, f0 + b0, bn, record);
   }
 }
 
