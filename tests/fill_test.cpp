@@ -71,7 +71,7 @@ TEST(RigidFill, RebuildsAMarkerOfARigidBodyExactly) {
   const Take truth = RigidBody();
   Take take = truth;
   Punch(&take.tracks[0], 150, 189);  // 40 frames while the body tumbles
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_FALSE(fills[0].refused);
   EXPECT_EQ(fills[0].method, FillMethod::kRigid);
@@ -86,15 +86,15 @@ TEST(RigidFill, AMarkerGivenApartFromTheTakeIsFilledAsInIt) {
   Take take = truth;
   Punch(&take.tracks[0], 150, 189);
   Track marker = take.tracks[0];
-  const std::vector<GapFill> in_take = FillGaps(take, 0, 0.1, 0.5);
-  const std::vector<GapFill> apart = FillGaps(truth, 0, marker, 0.1, 0.5);
+  const std::vector<GapFill> in_take = FillGaps(take, 0, 0.1, 0.5).value();
+  const std::vector<GapFill> apart = FillGaps(truth, 0, marker, 0.1, 0.5).value();
   ASSERT_EQ(in_take.size(), 1u);
   ASSERT_EQ(apart.size(), 1u);
   EXPECT_EQ(apart[0].method, in_take[0].method);
   EXPECT_EQ(apart[0].partners, in_take[0].partners);
   EXPECT_EQ((apart[0].positions_mm - in_take[0].positions_mm).cwiseAbs().maxCoeff(), 0.0);
   marker.positions_mm.conservativeResize(kFrames - 1, 3);
-  EXPECT_TRUE(FillGaps(truth, 0, marker, 0.1, 0.5).empty());
+  EXPECT_TRUE(FillGaps(truth, 0, marker, 0.1, 0.5).value().empty());
 }
 
 TEST(RigidFill, FillsGapsAtTheTakesEndsAndOnlyRigidly) {
@@ -102,7 +102,7 @@ TEST(RigidFill, FillsGapsAtTheTakesEndsAndOnlyRigidly) {
   Take take = truth;
   Punch(&take.tracks[0], 0, 24);
   Punch(&take.tracks[0], kFrames - 30, kFrames - 1);
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
   ASSERT_EQ(fills.size(), 2u);
   for (const GapFill& f : fills) {
     EXPECT_EQ(f.method, FillMethod::kRigid);
@@ -112,7 +112,7 @@ TEST(RigidFill, FillsGapsAtTheTakesEndsAndOnlyRigidly) {
   Take alone;
   alone.frame_rate_hz = kRate;
   alone.tracks.push_back(take.tracks[0]);
-  const std::vector<GapFill> left = FillGaps(alone, 0, 0.1, 0.5);
+  const std::vector<GapFill> left = FillGaps(alone, 0, 0.1, 0.5).value();
   ASSERT_EQ(left.size(), 2u);
   EXPECT_TRUE(left[0].refused && left[1].refused);
 }
@@ -123,7 +123,7 @@ TEST(RigidFill, PartnersWithAGapInsideOrCollinearOrNotMarkersAreNotUsed) {
   Punch(&take.tracks[0], 150, 189);
   Punch(&take.tracks[1], 170, 171);         // a partner's own gap inside the target's
   take.tracks[2].kind = PointKind::kAngle;  // not a marker
-  std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime) << "only two partners remain";
   EXPECT_NE(fills[0].reason.find("fewer than 3"), std::string::npos) << fills[0].reason;
@@ -134,7 +134,7 @@ TEST(RigidFill, PartnersWithAGapInsideOrCollinearOrNotMarkersAreNotUsed) {
   for (int k = 0; k < 3; ++k)
     line.tracks.push_back(BodyTrack("l" + std::to_string(k), {40.0 * k, 0, 0}));
   Punch(&line.tracks[0], 150, 189);
-  fills = FillGaps(line, 0, 0.1, 0.5);
+  fills = FillGaps(line, 0, 0.1, 0.5).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
   EXPECT_NE(fills[0].reason.find("collinear"), std::string::npos) << fills[0].reason;
@@ -154,7 +154,7 @@ TEST(RigidFill, WhenTheMostRigidPartnersAreCollinearOneOffTheLineJoinsThem) {
     off.positions_mm(i, 2) += 0.05 * std::sin(0.7 * static_cast<double>(i));
   take.tracks.push_back(off);
   Punch(&take.tracks[0], 150, 189);
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
   ASSERT_EQ(fills.size(), 1u);
   ASSERT_FALSE(fills[0].refused);
   EXPECT_EQ(fills[0].method, FillMethod::kRigid) << fills[0].reason;
@@ -175,7 +175,7 @@ TEST(RigidFill, MarkersThatMoveOnTheirOwnAreNotRigidPartners) {
     }
   }
   Punch(&take.tracks[0], 150, 189);
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
   EXPECT_NE(fills[0].reason.find("not rigid"), std::string::npos) << fills[0].reason;
@@ -201,7 +201,7 @@ TEST(SpaceTimeFill, ReproducesAQuadraticMotionExactly) {
   });
   Take take = truth;
   Punch(&take.tracks[0], 100, 129);
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
   EXPECT_LT(MaxError(fills[0], truth.tracks[0]), 1e-6);
@@ -215,7 +215,7 @@ TEST(SpaceTimeFill, HandlesStayWithinTheChordWhateverTheEndVelocities) {
   Take take = truth;
   // sin(9t) peaks near t = 0.1745 + k 0.698: gap across the trough at t ~ 0.524 (row 52).
   Punch(&take.tracks[0], 40, 64);
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.0, 0.5);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.0, 0.5).value();
   ASSERT_EQ(fills.size(), 1u);
   ASSERT_FALSE(fills[0].refused);
   const Eigen::Vector3d a = truth.tracks[0].positions_mm.row(39).transpose(),
@@ -235,7 +235,7 @@ TEST(FillGaps, LeavesGapsLongerThanTheLimitAndFillsUpToIt) {
   Take take = truth;
   Punch(&take.tracks[0], 100, 150);  // 51 frames = 0.51 s
   Punch(&take.tracks[0], 200, 249);  // 50 frames = 0.50 s
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].rows.first, 200);
   EXPECT_EQ(fills[0].rows.last, 249);
@@ -245,7 +245,7 @@ TEST(FillGaps, NothingForANonMarkerPoint) {
   Take take = RigidBody();
   Punch(&take.tracks[0], 150, 160);
   take.tracks[0].kind = PointKind::kMoment;
-  EXPECT_TRUE(FillGaps(take, 0, 0.1, 0.5).empty());
+  EXPECT_TRUE(FillGaps(take, 0, 0.1, 0.5).value().empty());
 }
 
 TEST(FillOptionsTest, ValidateNamesTheFieldOutOfRange) {
@@ -261,7 +261,12 @@ TEST(FillOptionsTest, ValidateNamesTheFieldOutOfRange) {
       {[](O* o) { o->end_frames = 0; }, "end_frames"},
       {[](O* o) { o->handle_chord_factor = 0.0; }, "handle_chord_factor"},
   });
-  // The cleanup checks them first.
+  // FillGaps refuses them, naming the field, and so does the cleanup.
+  FillOptions bad;
+  bad.end_frames = 0;
+  Take take = RigidBody();
+  Punch(&take.tracks[0], 150, 189);
+  EXPECT_EQ(FillGaps(take, 0, 0.1, 0.5, bad).status().message(), bad.Validate().message());
   CleanOptions clean;
   clean.fill.end_frames = 0;
   EXPECT_NE(clean.Validate().message().find("end_frames"), std::string::npos);

@@ -132,8 +132,11 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take,
     for (int64_t r : rows)
       without.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
     std::vector<int64_t> kept;
-    for (const GapFill& f :
-         FillGaps(take, k, without, s.noise.sigma_mm, s.tolerance_mm, rigid_only)) {
+    // The options were checked with the cleanup's (CleanOptions::Validate): value() holds.
+    // (Held in a local: a range-for over value() of a temporary would dangle.)
+    const std::vector<GapFill> fills =
+        FillGaps(take, k, without, s.noise.sigma_mm, s.tolerance_mm, rigid_only).value();
+    for (const GapFill& f : fills) {
       if (f.refused || f.method != FillMethod::kRigid) continue;
       for (int64_t i = f.rows.first; i <= f.rows.last; ++i) {
         if (!std::binary_search(rows.begin(), rows.end(), i)) continue;
@@ -165,8 +168,8 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take,
   ForEachTrack(track_count, [&](size_t k) {
     const Track& t = take.tracks[k];
     if (t.IsMarker() && ReachesBvhFile(take, t.name) && t.ValidCount() >= 2) {
-      fills[k] =
-          FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options);
+      fills[k] = FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)
+                     .value();  // options checked with the cleanup's
     }
   });
   if (!fill_options.rigid) return fills;
@@ -187,8 +190,10 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take,
     ForEachTrack(track_count, [&](size_t k) {
       if (!has_refused(fills[k])) return;
       // The only gaps of this marker left in `clear` are its refused ones.
-      for (GapFill& again :
-           FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)) {
+      std::vector<GapFill> again_fills =
+          FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)
+              .value();
+      for (GapFill& again : again_fills) {
         if (!again.refused) taken[k].push_back(std::move(again));
       }
     });

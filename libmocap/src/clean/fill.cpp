@@ -597,14 +597,16 @@ Status FillOptions::Validate() const {
   return Status::Ok();
 }
 
-std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm,
-                              double tolerance_mm, const FillOptions& options) {
-  if (k >= take.tracks.size()) return {};
+Result<std::vector<GapFill>> FillGaps(const Take& take, size_t k, double noise_sigma_mm,
+                                      double tolerance_mm, const FillOptions& options) {
+  if (k >= take.tracks.size()) return std::vector<GapFill>{};
   return FillGaps(take, k, take.tracks[k], noise_sigma_mm, tolerance_mm, options);
 }
 
-std::vector<GapFill> FillGaps(const Take& take, size_t k, const Track& track, double noise_sigma_mm,
-                              double tolerance_mm, const FillOptions& options) {
+Result<std::vector<GapFill>> FillGaps(const Take& take, size_t k, const Track& track,
+                                      double noise_sigma_mm, double tolerance_mm,
+                                      const FillOptions& options) {
+  if (Status valid = options.Validate(); !valid.ok()) return valid;
   std::vector<GapFill> fills;
   if (k >= take.tracks.size() || !track.IsMarker() || !(take.frame_rate_hz > 0)) return fills;
   if (track.FrameCount() != take.FrameCount() || track.ValidCount() == 0) return fills;

@@ -67,7 +67,7 @@ struct FillOptions {
   // >= 0; 3 <= min_partners <= max_partners <= 32 (a rigid transform needs three points);
   // 1 <= context_min_frames <= context_max_frames <= 100000; max_local_rms_mm and
   // handle_chord_factor finite and > 0; min_spread_mm finite and >= 0; end_frames in
-  // [1, 1000]. FillGaps expects valid options (CleanTake checks them first).
+  // [1, 1000]. FillGaps and CleanTake check them first.
   Status Validate() const;
 };
 
@@ -90,15 +90,16 @@ struct GapFill {
 // `take`'s other tracks are read as partners at their valid rows only (so a caller removes
 // spikes from every track first). `noise_sigma_mm` and `tolerance_mm` are the marker's.
 // Returns the attempted fills in row order (filled or refused, with the reason); a gap at a
-// take's end is refused unless rigid partners fill it. Non-marker tracks get no fills and are never
-// partners.
-std::vector<GapFill> FillGaps(const Take& take, size_t k, double noise_sigma_mm,
-                              double tolerance_mm, const FillOptions& options = {});
+// take's end is refused unless rigid partners fill it. Non-marker tracks get no fills and are
+// never partners (nothing for k out of range or a non-marker track). Errors: options out of
+// range (FillOptions::Validate).
+Result<std::vector<GapFill>> FillGaps(const Take& take, size_t k, double noise_sigma_mm,
+                                      double tolerance_mm, const FillOptions& options = {});
 // The same with `marker` (as long as the take) in place of track k, the partners still read
 // from `take`: what they say of another version of the marker (its spikes taken out, say)
 // without copying the take. Nothing when the lengths differ.
-std::vector<GapFill> FillGaps(const Take& take, size_t k, const Track& marker,
-                              double noise_sigma_mm, double tolerance_mm,
-                              const FillOptions& options = {});
+Result<std::vector<GapFill>> FillGaps(const Take& take, size_t k, const Track& marker,
+                                      double noise_sigma_mm, double tolerance_mm,
+                                      const FillOptions& options = {});
 
 }  // namespace mocap
