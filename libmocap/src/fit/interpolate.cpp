@@ -71,9 +71,12 @@ Result<InterpolateTakeResult> InterpolateTake(const Take& take,
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
   if (Status s = options.Validate(); !s.ok()) return s;
-  // The take's own rate (kept when none is given) must be one the output can have too.
+  // The take's own rate (kept when none is given) must be one the output can have too; a
+  // given rate was checked with the options.
   const double rate = options.rate_hz.value_or(take.frame_rate_hz);
-  if (Status s = CheckOutputRate(rate); !s.ok()) return s;
+  if (!options.rate_hz) {
+    if (Status s = CheckOutputRate(rate); !s.ok()) return s;
+  }
   if (take.FrameCount() > 0) {
     const double frames = (take.EndTime() - take.StartTime()) * rate + 1;
     if (Status s = CheckTakeSize(frames, static_cast<double>(take.tracks.size()),

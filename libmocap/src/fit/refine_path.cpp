@@ -202,7 +202,9 @@ class Refinement {
   void BuildProblem();
   void Solve();
   void KeepGuarantees();
-  PathSegmentation Refined() const;
+  // The last step: the refinement written into `seg` (the segmentation it started from,
+  // owned by the caller): no copy of the per-sample vectors.
+  void WriteInto(PathSegmentation* seg) &&;
   double RobustCost() const;
 
   RefineReport report;
@@ -404,11 +406,11 @@ void Refinement::KeepGuarantees() {
 }
 
 // The refined segmentation: path, sample parameters, distances, max error and arc ratio.
-PathSegmentation Refinement::Refined() const {
-  PathSegmentation out = seg_;
+void Refinement::WriteInto(PathSegmentation* seg) && {
+  PathSegmentation& out = *seg;
   out.path = PiecewiseBezier3(params_.Segments());
-  out.t = t_;
-  out.distance_mm = distance_;
+  out.t = std::move(t_);
+  out.distance_mm = std::move(distance_);
   out.max_error_mm = *std::max_element(out.distance_mm.begin(), out.distance_mm.end());
   if (n_ > 1) {
     const std::vector<Bezier3>& now = out.path.segments();
@@ -417,7 +419,6 @@ PathSegmentation Refinement::Refined() const {
         power, now, samples_, out.segment_of, out.t, options_.tolerance_mm);
     out.max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
   }
-  return out;
 }
 
 }  // namespace
@@ -460,8 +461,9 @@ Result<RefinedPath> RefinePath(const Eigen::MatrixX3d& samples, PathSegmentation
   refinement.Solve();
   refinement.KeepGuarantees();
   refinement.report.cost_after = refinement.RobustCost();
-  out.segmentation = refinement.Refined();
-  out.report = std::move(refinement.report);
+  out.report = refinement.report;
+  std::move(refinement).WriteInto(&segmentation);
+  out.segmentation = std::move(segmentation);
   return out;
 }
 
