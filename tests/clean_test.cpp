@@ -318,6 +318,35 @@ TEST(CleanFills, ASegmentThatMovesTogetherInOneFrameIsKeptAndASpikeAloneIsNot) {
             plain.report.markers[0].outliers.end());
 }
 
+// A segment move must not lean on a spike. The set jolts in one frame, and one marker stands
+// off by more again: its partners do not explain it, so it is a spike; the others were
+// explained with it among their partners, so theirs are spikes too (points a model computes
+// from a spiking marker carry its spike). All are removed and filled, and a cleanup of the
+// output finds nothing more.
+TEST(CleanFills, AMoveExplainedByAPartnersSpikeIsASpikeToo) {
+  Take in = RigidTake();
+  for (Track& t : in.tracks) t.positions_mm.row(150) += Eigen::RowVector3d(0.0, 25.0, -10.0);
+  in.tracks[0].positions_mm(150, 0) += 1.6;
+  const CleanResult r = CleanTake(in).value();
+  for (const MarkerCleanReport& m : r.report.markers) {
+    EXPECT_EQ(m.outliers, (std::vector<int64_t>{150})) << m.name;
+    EXPECT_TRUE(m.segment_moves.empty()) << m.name;
+  }
+  EXPECT_EQ(r.report.segment_moves, 0);
+  const Take truth = RigidTake();
+  for (size_t k = 0; k < truth.tracks.size(); ++k) {
+    EXPECT_LT(
+        (r.take.tracks[k].positions_mm.row(150) - truth.tracks[k].positions_mm.row(150)).norm(),
+        1.0)
+        << k;
+  }
+  Take output = r.take;
+  for (Track& t : output.tracks) t.capture_sigma_mm = r.report.markers[0].noise_sigma_mm;
+  const CleanResult again = CleanTake(output).value();
+  EXPECT_EQ(again.report.outliers, 0);
+  EXPECT_EQ(again.report.segment_moves, 0);
+}
+
 TEST(CleanFills, PointsThatAreNotMarkersAreCarriedThroughUntouched) {
   Take in = RigidTake();
   // A joint moment with a spike and a gap: neither is touched.

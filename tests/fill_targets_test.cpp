@@ -105,7 +105,7 @@ TEST(FillTargets, OnTheRealFilesFillsBeatTheBaselinesAndLeaveNeighboursAlone) {
 // foot points the first cleanup keeps a sample its rigid partners explain, and the second,
 // on the moved samples, ranks other points as the most rigid and no longer finds them
 // explaining it (figures in the closing note of issue 13).
-TEST(CleanTargets, ASecondCleanupOfEveryRealFilesOutputRemovesAndFillsAlmostNothing) {
+TEST(CleanTargets, ASecondCleanupOfEveryRealFilesOutputRemovesAndFillsNothing) {
   MOCAP_NEED_CAPTURE_DATA();
   int64_t first_spikes = 0, second_spikes = 0, extra_filled = 0, samples = 0;
   for (const std::string& path : CaptureTakeFiles(CaptureDir())) {
@@ -149,8 +149,10 @@ TEST(CleanTargets, ASecondCleanupOfEveryRealFilesOutputRemovesAndFillsAlmostNoth
       static_cast<long long>(first_spikes), static_cast<long long>(second_spikes),
       static_cast<long long>(extra_filled), static_cast<long long>(samples));
   // Before the spikes were judged against the capture's noise and their neighbours' misfit:
-  // 2257 then 2488; then 99 then 3; now 98 then 2.
-  EXPECT_LE(second_spikes, 2);
+  // 2257 then 2488; then 99 then 3; then 98 then 2 (computed foot points of a pyCGM2 take
+  // kept as a segment move where the marker they come from spiked, and short rigid fills
+  // that stood out from their neighbours); now 123 then 0.
+  EXPECT_EQ(second_spikes, 0);
   // A gap the first cleanup left could become fillable once its partners are whole; the
   // first cleanup tries such gaps again, in rounds, with the other markers' fills in place,
   // and where the most rigid partners are collinear it looks further down their ranking

@@ -248,6 +248,37 @@ TEST(FillGaps, NothingForANonMarkerPoint) {
   EXPECT_TRUE(FillGaps(take, 0, 0.1, 0.5).value().empty());
 }
 
+// A short fill that its neighbours' quadratic calls a spike is not used: where the partners
+// jolt in the gap's frame, the rigid fill carries the jolt; with the marker's spike threshold
+// given, the space-time fill takes the gap. Where the rigid fill does not stand out it stays.
+TEST(FillGaps, AShortFillThatWouldStandOutAsASpikeGivesWayToTheNext) {
+  const Take truth = RigidBody();
+  Take take = truth;
+  Punch(&take.tracks[0], 200, 200);
+  FillOptions checked;
+  checked.spike_threshold_mm = 5.0;
+  const std::vector<GapFill> clean_body = FillGaps(take, 0, 0.1, 0.5, checked).value();
+  ASSERT_EQ(clean_body.size(), 1u);
+  EXPECT_EQ(clean_body[0].method, FillMethod::kRigid);
+  EXPECT_LT(MaxError(clean_body[0], truth.tracks[0]), 1e-6);
+
+  for (size_t j = 1; j < take.tracks.size(); ++j) take.tracks[j].positions_mm(200, 0) += 30.0;
+  const std::vector<GapFill> unchecked = FillGaps(take, 0, 0.1, 0.5).value();
+  ASSERT_EQ(unchecked.size(), 1u);
+  EXPECT_EQ(unchecked[0].method, FillMethod::kRigid);
+  EXPECT_NEAR(MaxError(unchecked[0], truth.tracks[0]), 30.0, 1e-6);
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5, checked).value();
+  ASSERT_EQ(fills.size(), 1u);
+  EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
+  EXPECT_NE(fills[0].reason.find("stand out as a spike"), std::string::npos) << fills[0].reason;
+  EXPECT_LT(MaxError(fills[0], truth.tracks[0]), 1.0);
+  // Gaps longer than kSpikeCheckRows are not checked.
+  Punch(&take.tracks[0], 200 - kSpikeCheckRows, 200);
+  const std::vector<GapFill> longer = FillGaps(take, 0, 0.1, 0.5, checked).value();
+  ASSERT_EQ(longer.size(), 1u);
+  EXPECT_EQ(longer[0].method, FillMethod::kRigid);
+}
+
 TEST(FillOptionsTest, ValidateNamesTheFieldOutOfRange) {
   using O = FillOptions;
   testing::ExpectEachRejectedByName<O>({
@@ -260,6 +291,9 @@ TEST(FillOptionsTest, ValidateNamesTheFieldOutOfRange) {
       {[](O* o) { o->min_spread_mm = -1.0; }, "min_spread_mm"},
       {[](O* o) { o->end_frames = 0; }, "end_frames"},
       {[](O* o) { o->handle_chord_factor = 0.0; }, "handle_chord_factor"},
+      {[](O* o) { o->spike_threshold_mm = 0.0; }, "spike_threshold_mm"},
+      {[](O* o) { o->spike_threshold_mm = std::numeric_limits<double>::infinity(); },
+       "spike_threshold_mm"},
   });
   // FillGaps refuses them, naming the field, and so does the cleanup.
   FillOptions bad;

@@ -115,23 +115,30 @@ bool ReachesBvhFile(const Take& take, const std::string& name) {
 // (their own spikes in) place the marker within the spike threshold of its captured sample,
 // the whole segment moved so in that frame (a jolt, a frame captured off time), and the
 // sample is kept. Asked of the captured partners, so that a cleanup of the output, where the
-// partners were kept too, gives the same answer. The rows kept are taken out of each
-// marker's spikes and returned per marker; the markers are asked in parallel.
+// partners were kept too, gives the same answer. The markers are asked in parallel.
+//
+// An explanation that leans on a spike is none: where a partner's sample in that frame is a
+// spike the cleanup removes, the marker's sample goes too (points a model computed from a
+// spiking marker carry its spike, and explain one another). That is settled afterwards, in
+// rounds, since a sample given up so can be another marker's partner. The rows kept are
+// taken out of each marker's spikes and returned per marker.
 std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take,
                                                    const FillOptions& fill_options,
                                                    std::vector<SpikeSearch>* spikes) {
-  std::vector<std::vector<int64_t>> moves(take.tracks.size());
+  const size_t track_count = take.tracks.size();
+  std::vector<std::vector<int64_t>> moves(track_count);
   if (take.bvh) return moves;
+  // Per marker, the spike rows its partners explain, each with those partners.
+  std::vector<std::vector<std::pair<int64_t, std::vector<int>>>> explained(track_count);
   FillOptions rigid_only = fill_options;
   rigid_only.space_time = false;
-  ForEachTrack(take.tracks.size(), [&](size_t k) {
-    SpikeSearch& s = (*spikes)[k];
-    std::vector<int64_t>& rows = s.outliers;
+  ForEachTrack(track_count, [&](size_t k) {
+    const SpikeSearch& s = (*spikes)[k];
+    const std::vector<int64_t>& rows = s.outliers;
     if (rows.empty()) return;
     Track without = take.tracks[k];
     for (int64_t r : rows)
       without.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
-    std::vector<int64_t> kept;
     // The options were checked with the cleanup's (CleanOptions::Validate): value() holds.
     // (Held in a local: a range-for over value() of a temporary would dangle.)
     const std::vector<GapFill> fills =
@@ -142,16 +149,53 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take,
         if (!std::binary_search(rows.begin(), rows.end(), i)) continue;
         const double off =
             (f.positions_mm.row(i - f.rows.first) - take.tracks[k].positions_mm.row(i)).norm();
-        if (off <= s.threshold_mm) kept.push_back(i);
+        // On a cleanup's output the marker and its partners each moved by up to moved_mm.
+        if (off <= 0.5 * s.threshold_mm + 2.0 * s.moved_mm)
+          explained[k].emplace_back(i, f.partners);
       }
     }
-    if (kept.empty()) return;
-    std::vector<int64_t> spikes_left;
-    std::set_difference(rows.begin(), rows.end(), kept.begin(), kept.end(),
-                        std::back_inserter(spikes_left));
-    rows = std::move(spikes_left);
-    moves[k] = std::move(kept);
   });
+  // A row stays explained while none of its partners has a removed spike there; and a
+  // sample given up so takes the partners that moved with it: theirs are spikes too.
+  std::vector<std::vector<char>> removed(track_count);
+  for (size_t k = 0; k < track_count; ++k) {
+    removed[k].assign(static_cast<size_t>(take.FrameCount()), 0);
+    for (int64_t r : (*spikes)[k].outliers) removed[k][static_cast<size_t>(r)] = 1;
+    for (const auto& [row, partners] : explained[k]) removed[k][static_cast<size_t>(row)] = 0;
+  }
+  auto explained_at = [&](size_t k, size_t i) {
+    for (const auto& [row, partners] : explained[k])
+      if (static_cast<size_t>(row) == i) return true;
+    return false;
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t k = 0; k < track_count; ++k) {
+      for (const auto& [row, partners] : explained[k]) {
+        const size_t i = static_cast<size_t>(row);
+        auto spike_there = [&](int p) { return removed[static_cast<size_t>(p)][i] != 0; };
+        if (!removed[k][i] && std::any_of(partners.begin(), partners.end(), spike_there)) {
+          removed[k][i] = 1;
+          changed = true;
+        }
+        if (!removed[k][i]) continue;
+        for (int p : partners) {
+          const size_t q = static_cast<size_t>(p);
+          if (removed[q][i] || !explained_at(q, i)) continue;
+          removed[q][i] = 1;
+          changed = true;
+        }
+      }
+    }
+  }
+  for (size_t k = 0; k < track_count; ++k) {
+    std::vector<int64_t>& rows = (*spikes)[k].outliers;
+    std::vector<int64_t> spikes_left;
+    for (int64_t r : rows) {
+      (removed[k][static_cast<size_t>(r)] ? spikes_left : moves[k]).push_back(r);
+    }
+    rows = std::move(spikes_left);
+  }
   return moves;
 }
 
@@ -165,10 +209,17 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take,
                                               const FillOptions& fill_options, Take* clear) {
   const size_t track_count = take.tracks.size();
   std::vector<std::vector<GapFill>> fills(track_count);
+  // Each marker's fills are held to its spike threshold (FillOptions::spike_threshold_mm).
+  auto marker_options = [&](size_t k) {
+    FillOptions o = fill_options;
+    if (spikes[k].threshold_mm > 0) o.spike_threshold_mm = spikes[k].threshold_mm;
+    return o;
+  };
   ForEachTrack(track_count, [&](size_t k) {
     const Track& t = take.tracks[k];
     if (t.IsMarker() && ReachesBvhFile(take, t.name) && t.ValidCount() >= 2) {
-      fills[k] = FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)
+      fills[k] = FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm,
+                          marker_options(k))
                      .value();  // options checked with the cleanup's
     }
   });
@@ -191,7 +242,7 @@ std::vector<std::vector<GapFill>> FillAllGaps(const Take& take,
       if (!has_refused(fills[k])) return;
       // The only gaps of this marker left in `clear` are its refused ones.
       std::vector<GapFill> again_fills =
-          FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, fill_options)
+          FillGaps(*clear, k, spikes[k].noise.sigma_mm, spikes[k].tolerance_mm, marker_options(k))
               .value();
       for (GapFill& again : again_fills) {
         if (!again.refused) taken[k].push_back(std::move(again));

@@ -251,17 +251,31 @@ class GapFiller {
       trial_rows += trial.size();
     }
     const bool rigid_tried = !candidates.empty() && candidates[0].method == FillMethod::kRigid;
+    // A short fill that would stand out as a spike goes behind those that do not.
+    std::vector<double> stand_out(candidates.size(), 0.0);
+    for (size_t c = 0; c < candidates.size(); ++c)
+      stand_out[c] = StandOut(real, gap, candidates[c].fill);
     size_t best = 0;
-    if (trial_rows > 0) {
-      for (size_t c = 1; c < candidates.size(); ++c)
-        best = candidates[c].sum2 < candidates[best].sum2 ? c : best;
-    }
+    auto better = [&](size_t c) {
+      const bool c_out = stand_out[c] > 0, best_out = stand_out[best] > 0;
+      if (c_out != best_out) return !c_out;
+      if (c_out) return stand_out[c] < stand_out[best];
+      return trial_rows > 0 && candidates[c].sum2 < candidates[best].sum2;
+    };
+    for (size_t c = 1; c < candidates.size(); ++c) best = better(c) ? c : best;
     const Candidate& chosen = candidates[best];
     f.method = chosen.method;
     f.velocity_weight = chosen.method == FillMethod::kSpaceTime ? chosen.weight : 0.0;
     if (chosen.method == FillMethod::kRigid) f.partners = partners;
     if (!rigid_tried && o_.rigid) {
       f.reason = "rigid: " + rigid_why;
+    } else if (rigid_tried && chosen.method != FillMethod::kRigid && stand_out[0] > 0) {
+      char text[160];
+      std::snprintf(text, sizeof(text),
+                    "rigid would stand out as a spike (%.2f mm beyond the spike threshold, "
+                    "%.2f mm, from its neighbours' quadratic)",
+                    stand_out[0], *o_.spike_threshold_mm);
+      f.reason = text;
     } else if (rigid_tried && chosen.method != FillMethod::kRigid) {
       char text[160];
       std::snprintf(text, sizeof(text),
@@ -292,6 +306,26 @@ class GapFiller {
     if (valid(gap.last + 1, gap.last + 2 * e + n))
       trials.push_back({gap.last + 1 + e, gap.last + e + n});
     return trials;
+  }
+
+  // How far beyond the spike threshold the fill's furthest point lies from the quadratic
+  // through the marker's valid neighbours (up to 4 a side, at least 2): 0 when it does not
+  // stand out, when the gap is longer than kSpikeCheckRows, or without a threshold.
+  double StandOut(const MarkerView& v, const FrameRange& gap, const Eigen::MatrixX3d& fill) const {
+    if (!o_.spike_threshold_mm || gap.size() > kSpikeCheckRows) return 0.0;
+    const std::vector<int64_t> before = RowsBefore(v, gap.first, 4),
+                               after = RowsAfter(v, gap.last, 4);
+    if (before.size() < 2 || after.size() < 2) return 0.0;
+    std::vector<int64_t> rows = before;
+    rows.insert(rows.end(), after.begin(), after.end());
+    std::vector<Eigen::Vector3d> values;
+    for (int64_t r : rows) values.push_back(v.Row(r));
+    double worst = 0.0;
+    for (int64_t i = 0; i < gap.size(); ++i) {
+      const Eigen::Vector3d p = LocalPolynomial(rows, values, gap.first + i, 2).p;
+      worst = std::max(worst, (fill.row(i).transpose() - p).norm() - *o_.spike_threshold_mm);
+    }
+    return worst;
   }
 
   // How far from the gap's chord the ends' motion explains a fill point to be: the chord,
@@ -594,6 +628,8 @@ Status FillOptions::Validate() const {
   if (end_frames < 1 || end_frames > 1000) return invalid("end_frames must be from 1 to 1000");
   if (!(handle_chord_factor > 0) || !std::isfinite(handle_chord_factor))
     return invalid("handle_chord_factor must be a finite positive number");
+  if (spike_threshold_mm && !(*spike_threshold_mm > 0 && std::isfinite(*spike_threshold_mm)))
+    return invalid("spike_threshold_mm, when given, must be a finite positive number of mm");
   return Status::Ok();
 }
 

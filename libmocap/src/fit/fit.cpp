@@ -119,9 +119,9 @@ SpikeSearch FindSpikes(const Track& track, const FitOptions& options) {
     // A cleanup's output (it records the capture's sigma) moved each sample by at most
     // the tolerance the capture's sigma gives (the automatic one: this cleanup's
     // --tolerance-mm says nothing of the first's).
-    const double moved =
+    r.moved_mm =
         track.capture_sigma_mm > 0 ? AutomaticTolerance(track.capture_sigma_mm, valid) : 0.0;
-    r.outliers = internal::FindOutliers(track, r.threshold_mm, r.noise.sigma_mm, moved,
+    r.outliers = internal::FindOutliers(track, r.threshold_mm, r.noise.sigma_mm, r.moved_mm,
                                         std::max(3, options.path.anchor_half_window),
                                         options.max_spike_rows);
   }

@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ namespace mocap {
 enum class FillMethod { kRigid, kSpaceTime };
 // "rigid", "space_time".
 const char* FillMethodName(FillMethod method);
+
+// The longest fill checked against the spike threshold (FillOptions::spike_threshold_mm): as
+// long as the longest run of rows the spike search takes for one spike by default.
+constexpr int64_t kSpikeCheckRows = 3;
 
 struct FillOptions {
   // Gaps of up to this long (s) are filled; longer ones are left as gaps.
@@ -62,12 +67,20 @@ struct FillOptions {
   // Each Hermite handle is at most this times the chord between the gap's ends, plus
   // three noise sigmas.
   double handle_chord_factor = 1.0;
+  // A fill of a gap of at most kSpikeCheckRows rows stands out when one of its points lies
+  // further than this (mm) from the quadratic through the marker's valid neighbours (up to
+  // 4 a side, at least 2): the method that misses the marker's own samples least among the
+  // others that do not stand out fills the gap instead (if none, the one that stands out
+  // least). The cleanup gives each marker's spike threshold, so that a cleanup of its
+  // output does not take its fills for spikes. Empty (the default): no such check.
+  std::optional<double> spike_threshold_mm;
 
   // Ok, or kInvalidArgument naming the first option out of its range: max_gap_s finite and
   // >= 0; 3 <= min_partners <= max_partners <= 32 (a rigid transform needs three points);
   // 1 <= context_min_frames <= context_max_frames <= 100000; max_local_rms_mm and
   // handle_chord_factor finite and > 0; min_spread_mm finite and >= 0; end_frames in
-  // [1, 1000]. FillGaps and CleanTake check them first.
+  // [1, 1000]; spike_threshold_mm, when given, finite and > 0. FillGaps and CleanTake check
+  // them first.
   Status Validate() const;
 };
 

@@ -150,7 +150,10 @@ struct TrackFit {
 struct SpikeSearch {
   NoiseEstimate noise;
   double tolerance_mm = 0.0;
-  double threshold_mm = 0.0;      // a spike deviates from its neighbours' fit by more
+  double threshold_mm = 0.0;  // a spike deviates from its neighbours' fit by more
+  // How far a cleanup before this one may have moved each sample: 0 on a capture; on a
+  // cleanup's output (Track::capture_sigma_mm set) the automatic tolerance of that sigma.
+  double moved_mm = 0.0;
   std::vector<int64_t> outliers;  // rows, sorted
 };
 SpikeSearch FindSpikes(const Track& track, const FitOptions& options = {});
