@@ -316,6 +316,11 @@ TEST(SpaceTimeGenerated, ATooFineToleranceIsFlaggedAndMakesNoTangle) {
 TEST(SpaceTimeLongTake, TenMinutesAtOneKilohertz) {
   const GeneratedTrack g = Generate(TrackKind::kWalk, 600.0, 1000.0, 0.5, 7);
   const double length = TrueLength(TrackKind::kWalk, (g.noisy.FrameCount() - 1) / 1000.0);
+  const double worst_sample_mm =
+      (g.noisy.positions_mm - g.truth.positions_mm).rowwise().norm().maxCoeff();
+  EXPECT_GT(worst_sample_mm - 1.0, 2.0) << "a 1 mm guarantee forces P that far from the truth";
+  std::printf("1000 Hz walk: the sample furthest from the truth is %.2f mm from it\n",
+              worst_sample_mm);
   struct Case {
     double tolerance_mm;
     bool refine;
@@ -326,7 +331,10 @@ TEST(SpaceTimeLongTake, TenMinutesAtOneKilohertz) {
   // mm from the truth at most, and 13 of 600,000 samples beyond the tolerance, where S
   // cannot reach them without running backwards (the count moves with the draw: 10 with
   // libstdc++'s normal distribution, before the portable one). At 1 mm (under 3 sigma) Q still
-  // follows the noise between samples (8 % too long, P 2.11 mm from the truth): 1 mm is left out.
+  // follows the noise between samples (8 % too long), and P cannot be within 2 mm of the truth
+  // while it is within 1 mm of every sample: of 600,000 samples one lies 3.06 mm from the
+  // truth (asserted below), so P there is at least 2.06 mm from it (2.11 measured). 1 mm is
+  // left out.
   for (const Case& c :
        {Case{2.0, true, 2.0, 30}, Case{0.0, true, 2.0, 0}, Case{0.0, false, 2.0, 0}}) {
     SCOPED_TRACE(c.tolerance_mm);
