@@ -291,6 +291,8 @@ TEST(FillOptionsTest, ValidateNamesTheFieldOutOfRange) {
       {[](O* o) { o->min_spread_mm = -1.0; }, "min_spread_mm"},
       {[](O* o) { o->end_frames = 0; }, "end_frames"},
       {[](O* o) { o->handle_chord_factor = 0.0; }, "handle_chord_factor"},
+      {[](O* o) { o->trials_per_side = 0; }, "trials_per_side"},
+      {[](O* o) { o->trials_per_side = 21; }, "trials_per_side"},
       {[](O* o) { o->spike_threshold_mm = 0.0; }, "spike_threshold_mm"},
       {[](O* o) { o->spike_threshold_mm = std::numeric_limits<double>::infinity(); },
        "spike_threshold_mm"},

@@ -289,8 +289,9 @@ class GapFiller {
   }
 
  private:
-  // Stretches as long as the gap, next to it, with `end_frames` valid rows on both sides
-  // of each: one before the gap and one after, where the marker has them.
+  // Stretches as long as the gap, with `end_frames` valid rows on both sides of each: up to
+  // trials_per_side before the gap and as many after, one after another outwards from it,
+  // where the marker has them.
   std::vector<FrameRange> Trials(const FrameRange& gap) const {
     const int64_t n = gap.size(), e = std::max(2, o_.end_frames);
     std::vector<FrameRange> trials;
@@ -301,10 +302,13 @@ class GapFiller {
       }
       return true;
     };
-    if (valid(gap.first - 2 * e - n, gap.first - 1))
-      trials.push_back({gap.first - e - n, gap.first - e - 1});
-    if (valid(gap.last + 1, gap.last + 2 * e + n))
-      trials.push_back({gap.last + 1 + e, gap.last + e + n});
+    for (int64_t k = 1; k <= o_.trials_per_side; ++k) {
+      const int64_t step = k * (e + n);
+      if (valid(gap.first - step - e, gap.first - 1))
+        trials.push_back({gap.first - step, gap.first - step + n - 1});
+      if (valid(gap.last + 1, gap.last + step + e))
+        trials.push_back({gap.last + step - n + 1, gap.last + step});
+    }
     return trials;
   }
 
@@ -626,6 +630,8 @@ Status FillOptions::Validate() const {
   if (!(min_spread_mm >= 0) || !std::isfinite(min_spread_mm))
     return invalid("min_spread_mm must be a finite number of mm, >= 0");
   if (end_frames < 1 || end_frames > 1000) return invalid("end_frames must be from 1 to 1000");
+  if (trials_per_side < 1 || trials_per_side > 20)
+    return invalid("trials_per_side must be from 1 to 20");
   if (!(handle_chord_factor > 0) || !std::isfinite(handle_chord_factor))
     return invalid("handle_chord_factor must be a finite positive number");
   if (spike_threshold_mm && !(*spike_threshold_mm > 0 && std::isfinite(*spike_threshold_mm)))

@@ -64,6 +64,11 @@ struct FillOptions {
   double min_spread_mm = 15.0;
   // Space-time fills: valid frames each side for the end positions and velocities.
   int end_frames = 4;
+  // Each method is tried on up to this many stretches of the marker's own samples on each
+  // side of the gap (as long as it, end_frames apart), where the truth is known; the one
+  // that misses them least fills the gap. Over the real files 3 a side, against 1, brought
+  // the fills worse than linear by more than 1 mm from 55 to 49 and every RMS down.
+  int trials_per_side = 3;
   // Each Hermite handle is at most this times the chord between the gap's ends, plus
   // three noise sigmas.
   double handle_chord_factor = 1.0;
@@ -79,8 +84,8 @@ struct FillOptions {
   // >= 0; 3 <= min_partners <= max_partners <= 32 (a rigid transform needs three points);
   // 1 <= context_min_frames <= context_max_frames <= 100000; max_local_rms_mm and
   // handle_chord_factor finite and > 0; min_spread_mm finite and >= 0; end_frames in
-  // [1, 1000]; spike_threshold_mm, when given, finite and > 0. FillGaps and CleanTake check
-  // them first.
+  // [1, 1000]; trials_per_side in [1, 20]; spike_threshold_mm, when given, finite and > 0.
+  // FillGaps and CleanTake check them first.
   Status Validate() const;
 };
 
