@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "edit_job.h"
 #include "edit_json.h"
 #include "fit_flags.h"
 #include "json_text.h"
@@ -106,31 +107,14 @@ Stop ReadInputs(const EditArgs& args, EditRun* run) {
 
 // Every marker fitted, with a warning for each one that has samples but no motion.
 Stop FitMarkers(const EditArgs& args, EditRun* run) {
-  const Take& take = run->take();
   args.fit.ApplyTo(&run->fit_options);
-  Result<std::vector<MarkerMotions>> fitted = FitMarkerMotions(take, run->fit_options, args.input);
+  Result<std::vector<MarkerMotions>> fitted =
+      FitTakeForEdits(run->take(), run->fit_options, args.input, &run->take_warnings);
   if (!fitted.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", fitted.status().ToString());
     return 1;
   }
   run->markers = std::move(fitted).value();
-  const std::vector<MarkerMotions>& markers = run->markers;
-  // A marker whose samples make no motion (no two of them close enough to bridge) has
-  // nothing an edit could move or retime: it is written as gaps, as the fitted take has it.
-  // markers[k] is the k-th marker track (the points that are not markers are not fitted).
-  std::vector<size_t> marker_tracks;
-  for (size_t t = 0; t < take.tracks.size(); ++t) {
-    if (take.tracks[t].IsMarker()) marker_tracks.push_back(t);
-  }
-  for (size_t k = 0; k < markers.size(); ++k) {
-    const int64_t valid = take.tracks[marker_tracks[k]].ValidCount();
-    if (markers[k].pieces.empty() && valid > 0) {
-      run->take_warnings.push_back(fmt::format(
-          "marker '{}' has no fitted motion ({} valid sample{}, but no two kept ones within "
-          "--max-gap-s {} s of each other): it is written as gaps, whatever the edits",
-          markers[k].name, valid, valid == 1 ? "" : "s", run->fit_options.max_gap_s));
-    }
-  }
   for (const std::string& w : run->take_warnings)
     fmt::print(stderr, "mocap edit: warning: {}\n", w);
   return std::nullopt;
@@ -159,78 +143,15 @@ Stop ApplyEditList(const EditArgs& args, EditRun* run) {
   return std::nullopt;
 }
 
-// The output frames: the input's grid, over the edited duration (the end moved by the
-// edits, or further if some marker's motion now ends later still).
+// The output frames: the input's grid, over the edited duration.
 Stop CountOutputFrames(const EditArgs& args, const EditRun& run, int64_t* count) {
-  const Take& take = run.take();
-  double end = take.EndTime() + run.duration_change;
-  for (const MarkerMotions& m : run.markers) {
-    for (const Motion& p : m.pieces) end = std::max(end, p.EndTime());
-  }
-  const double frames_needed = std::floor((end - take.StartTime()) * take.frame_rate_hz + 1e-6) + 1;
-  if (Status s = CheckTakeSize(frames_needed, static_cast<double>(take.tracks.size()),
-                               "after the edits the take");
-      !s.ok()) {
-    fmt::print(stderr, "mocap edit: {}: {}\n", args.edits, s.message());
+  Result<int64_t> frames = EditedFrameCount(run.take(), run.markers, run.duration_change);
+  if (!frames.ok()) {
+    fmt::print(stderr, "mocap edit: {}: {}\n", args.edits, frames.status().message());
     return 1;
   }
-  *count = static_cast<int64_t>(frames_needed);
+  *count = *frames;
   return std::nullopt;
-}
-
-// The markers' edited motions in their tracks (markers[j] is the j-th marker track); the
-// other points as read, cut or padded with gaps when the edits changed the duration.
-void PlaceTracks(const EditRun& run, int64_t count, Take* out) {
-  const Take& take = run.take();
-  const FrameTimes frames{take.StartTime(), take.frame_rate_hz, count};
-  size_t next_marker = 0;
-  for (Track& track : out->tracks) {
-    if (!track.IsMarker()) {
-      const int64_t had = track.FrameCount();
-      if (count != had) {
-        Eigen::MatrixX3d values = Eigen::MatrixX3d::Constant(count, 3, std::nan(""));
-        const int64_t keep = std::min(had, count);
-        values.topRows(keep) = track.positions_mm.topRows(keep);
-        track.positions_mm = std::move(values);
-        if (track.residuals.size() == had) {
-          Eigen::VectorXd residuals = Eigen::VectorXd::Constant(count, -1.0);
-          residuals.head(keep) = track.residuals.head(keep);
-          track.residuals = std::move(residuals);
-        }
-      }
-      continue;
-    }
-    std::vector<const Motion*> pieces;
-    for (const Motion& p : run.markers[next_marker++].pieces) pieces.push_back(&p);
-    track.positions_mm = ResamplePieces(pieces, frames);
-    track.residuals = Eigen::VectorXd::Zero(count);
-    for (int64_t i = 0; i < count; ++i) {
-      if (!track.positions_mm.row(i).allFinite()) track.residuals[i] = -1.0;
-    }
-  }
-}
-
-// A C3D take's camera masks at the new frame count (the points that are not markers keep
-// theirs), and its analog channels left out when the duration changed.
-void FitC3dRecord(const Take& take, int64_t count, Take* out) {
-  const auto& masks = take.c3d->camera_masks;
-  const bool have = masks.rows() == take.FrameCount() &&
-                    masks.cols() == static_cast<Eigen::Index>(take.tracks.size());
-  out->c3d->camera_masks.setZero(count, static_cast<Eigen::Index>(out->tracks.size()));
-  const int64_t keep = std::min(count, take.FrameCount());
-  for (size_t k = 0; k < take.tracks.size() && have; ++k) {
-    const Eigen::Index c = static_cast<Eigen::Index>(k);
-    if (!take.tracks[k].IsMarker())
-      out->c3d->camera_masks.col(c).head(keep) = masks.col(c).head(keep);
-  }
-  if (count != take.FrameCount() && out->c3d->analog.size() > 0) {
-    fmt::print(stderr,
-               "mocap edit: warning: the edits changed the duration ({} -> {} frames); the "
-               "analog channels are left out\n",
-               take.FrameCount(), count);
-    out->c3d->analog.resize(0, 0);
-    out->c3d->analog_samples_per_frame = 0;
-  }
 }
 
 // The edited take and the report, staged.
@@ -300,8 +221,6 @@ int RunEdit(const EditArgs& args) {
   int64_t count = 0;
   if (Stop stop = CountOutputFrames(args, run, &count)) return *stop;
   const Take& take = run.take();
-  Take out = take;
-  PlaceTracks(run, count, &out);
   const std::string others = NonMarkerCountsText(take);
   if (!others.empty() && count != take.FrameCount()) {
     fmt::print(stderr,
@@ -311,7 +230,9 @@ int RunEdit(const EditArgs& args) {
                take.FrameCount(), count, others,
                count > take.FrameCount() ? "padded with gaps" : "cut");
   }
-  if (out.c3d) FitC3dRecord(take, count, &out);
+  std::vector<std::string> take_warnings;
+  const Take out = EditedTake(take, run.markers, count, &take_warnings);
+  for (const std::string& w : take_warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
   if (Stop stop = StageOutputs(args, &run, out, count)) return *stop;
   std::string plots_page;
   if (!args.plots.empty()) {

@@ -214,7 +214,61 @@ class EditParser {
   const Json& j_;
 };
 
+// The fields of one edit that are not its defaults' (the options, the op's values).
+void AddOptionFields(const Edit& e, Json* j) {
+  const EditOptions defaults;
+  if (e.options.shape.k != defaults.shape.k || e.options.shape.b1 != defaults.shape.b1 ||
+      e.options.shape.b2 != defaults.shape.b2) {
+    (*j)["shape"] = {
+        {"k", e.options.shape.k}, {"b1", e.options.shape.b1}, {"b2", e.options.shape.b2}};
+  }
+  if (e.options.continuity != defaults.continuity)
+    (*j)["continuity"] = e.options.continuity == Continuity::kC2 ? "C2" : "C1";
+  if (e.options.clamp != defaults.clamp) (*j)["clamp"] = e.options.clamp;
+  if (e.options.correction_k != defaults.correction_k)
+    (*j)["correction_k"] = e.options.correction_k;
+}
+
+Json EditJson(const Edit& e) {
+  Json j = {{"op", EditOpName(e.op)}};
+  j["markers"] = e.markers.empty() ? Json("all") : Json(e.markers);
+  j["range_s"] = {e.range.start_s, e.range.end_s};
+  if (std::isfinite(e.time_s)) j["time_s"] = e.time_s;
+  const Json vector = {e.vector_mm.x(), e.vector_mm.y(), e.vector_mm.z()};
+  switch (e.op) {
+    case EditOp::kTemporalTranslate:
+      j["delta_mm"] = e.delta_mm;
+      break;
+    case EditOp::kSpatialTranslate:
+    case EditOp::kReach:
+      j[e.op == EditOp::kReach ? "target_mm" : "delta_mm"] = vector;
+      j["keep"] = e.keep == Keep::kVelocity ? "velocity" : "duration";
+      break;
+    case EditOp::kTimeScale:
+      if (std::isfinite(e.duration_s))
+        j["duration_s"] = e.duration_s;
+      else
+        j["factor"] = e.factor;
+      break;
+    case EditOp::kArcLengthScale:
+    case EditOp::kTimeArcLengthScale:
+      j["factor"] = e.factor;
+      break;
+    case EditOp::kVelocity:
+      j["delta_mm_per_s"] = e.delta_mm_per_s;
+      break;
+  }
+  AddOptionFields(e, &j);
+  return j;
+}
+
 }  // namespace
+
+std::string EditListText(const std::vector<Edit>& edits) {
+  Json list = Json::array();
+  for (const Edit& e : edits) list.push_back(EditJson(e));
+  return DumpJson(Json{{"edits", list}}, 1) + "\n";
+}
 
 Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options,
                                                     const std::string& file) {

@@ -16,6 +16,11 @@ Result<std::vector<Edit>> ReadEdits(const std::string& path);
 // numbers out of a double's range and every other malformation are errors, never a crash.
 Result<std::vector<Edit>> ParseEditList(const std::string& text, const std::string& source);
 
+// The edit list as text in the same schema, which ParseEditList reads back to the very same
+// edits (numbers are written with enough digits to round-trip; options at their defaults
+// are left out). Written by `mocap view --save-edits`.
+std::string EditListText(const std::vector<Edit>& edits);
+
 // Every marker of a take fitted as `mocap edit` fits it, as the markers' motions, one per
 // marker track in track order (points that are not markers are not fitted, so "all" in an
 // edit never reaches them); an error names `file` and the marker.
