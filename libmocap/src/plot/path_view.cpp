@@ -105,8 +105,8 @@ void DrawFrame(const Canvas& canvas, const SceneBox& scene) {
     chart.DrawAxes(img, view.HorizontalAxis(), view.VerticalAxis(),
                    o.title + " (" + ViewKindName(o.view.kind) + " view)");
   } else {
-    DrawText(img, o.title + " (perspective view)", {0.5 * o.view.width_px, 0.6 * m}, 0.55, kBlack,
-             0);
+    DrawText(img, o.view.camera ? o.title : o.title + " (perspective view)",
+             {0.5 * o.view.width_px, 0.6 * m}, 0.55, kBlack, 0);
     // An axis triad in the lower left corner.
     const Eigen::Vector3d c = 0.5 * (scene.lo + scene.hi);
     const Eigen::Vector2d origin(m, o.view.height_px - m);
@@ -292,13 +292,20 @@ Status PathViewOptions::Validate() const {
       CheckLengthPx("PathViewOptions::ghost_radius_px", ghost_radius_px),
       CheckRange("PathViewOptions::edit_range", edit_range),
       CheckLengthPx("PathViewOptions::range_bar_length_px", range_bar_length_px),
+      background.empty() || (background.type() == CV_8UC3 && background.cols == view.width_px &&
+                             background.rows == view.height_px)
+          ? Status::Ok()
+          : Refused("PathViewOptions::background", "empty or 8-bit BGR of the view's size",
+                    std::to_string(background.cols) + " x " + std::to_string(background.rows) +
+                        " px of type " + std::to_string(background.type())),
   });
 }
 
 Result<PathView> DrawPathView(const std::vector<PathLayer>& layers, const PathViewOptions& o) {
   if (Status s = o.Validate(); !s.ok()) return s;
   const SceneBox scene = BoxOf(layers);
-  PathView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite),
+  PathView out{o.background.empty() ? cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite)
+                                    : o.background.clone(),
                View::Fit(o.view, scene.lo, scene.hi), 0.0};
   const Canvas canvas{layers, o, out.image, out.view};
   DrawFrame(canvas, scene);

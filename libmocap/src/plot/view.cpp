@@ -1,5 +1,6 @@
 #include "mocap/plot/view.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -51,6 +52,31 @@ const char* ViewKindName(ViewKind kind) {
   return "?";
 }
 
+namespace {
+
+// An error naming the camera's first field out of its range (ViewOptions::camera).
+Status CheckCamera(const ViewOptions& o) {
+  using namespace internal;
+  if (!o.camera) return Status::Ok();
+  const Camera& c = *o.camera;
+  if (o.kind != ViewKind::kPerspective)
+    return Refused("ViewOptions::camera", "only for a perspective view", ViewKindName(o.kind));
+  if (c.width_px != o.width_px || c.height_px != o.height_px)
+    return Refused("ViewOptions::camera", "the view's size",
+                   std::to_string(c.width_px) + " x " + std::to_string(c.height_px) + " px");
+  if (!(c.vertical_fov_deg > 0.0 && c.vertical_fov_deg < 180.0))
+    return Refused("ViewOptions::camera.vertical_fov_deg", "in (0, 180)",
+                   NumberText(c.vertical_fov_deg));
+  const Eigen::Vector3d sight = c.target - c.eye;
+  if (!c.eye.allFinite() || !c.target.allFinite() || !c.up.allFinite() || !(sight.norm() > 0.0) ||
+      !(sight.normalized().cross(c.up).norm() > 1e-9 * c.up.norm()))
+    return Refused("ViewOptions::camera", "an eye apart from its target and an up across the sight",
+                   "a degenerate camera");
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status ViewOptions::Validate() const {
   using namespace internal;
   const int max_margin = (std::min(width_px, height_px) - 1) / 2;
@@ -63,6 +89,7 @@ Status ViewOptions::Validate() const {
       distance_mm ? CheckPositive("ViewOptions::distance_mm", *distance_mm,
                                   std::numeric_limits<double>::max(), "fit everything")
                   : Status::Ok(),
+      CheckCamera(*this),
   });
 }
 
@@ -83,6 +110,12 @@ View View::Fit(const ViewOptions& o, const Eigen::Vector3d& lo_in, const Eigen::
     const double w = 2.0 * half.cwiseProduct(axes.right.cwiseAbs()).sum();
     const double h = 2.0 * half.cwiseProduct(axes.up.cwiseAbs()).sum();
     v.mm_per_px_ = std::max(w / usable_w, h / usable_h);
+    return v;
+  }
+  if (o.camera) {
+    // The caller's camera, as it is.
+    v.camera_ = *o.camera;
+    v.mm_per_px_ = (v.camera_.target - v.camera_.eye).norm() / v.camera_.FocalPx();
     return v;
   }
   const double az = o.azimuth_deg * kPi / 180.0, el = o.elevation_deg * kPi / 180.0;

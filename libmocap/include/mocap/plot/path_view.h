@@ -49,9 +49,13 @@ struct PathViewOptions {
   // The edit's range: bars across the path of the first layer that is not `before`.
   std::optional<TimeRange> edit_range;
   double range_bar_length_px = 36.0;
-  std::string title;
+  std::string title;  // with the view's name after it, unless the view has its own camera
+  // What the picture is drawn on: empty (the default) for white, else an 8-bit BGR image of
+  // the view's size (a viewer's ground grid), which is copied, not changed.
+  cv::Mat background;
 
   // An error naming the first field out of its range: the view (ViewOptions::Validate);
+  // background empty or 8-bit BGR of the view's size;
   // tick_interval_s, when given, finite and positive; max_ticks at least 1; the lengths
   // (tick_length_px, ghost_radius_px, range_bar_length_px) in [0, 16384]; ghost_interval_s
   // and ghost_span_s finite and non-negative, with at most 1,000,000 ghosts in the span;

@@ -33,11 +33,17 @@ struct ViewOptions {
   double elevation_deg = 20.0;
   std::optional<double> distance_mm;
   int margin_px = 60;  // kept free around the scene (axes, labels)
+  // Perspective only: when given, the scene is seen through this camera as it is (an
+  // interactive viewer's), instead of one placed by azimuth, elevation and distance; its
+  // width_px and height_px must be the view's. Empty (the default): placed as above.
+  std::optional<Camera> camera;
 
   // An error naming the first field out of its range: width_px and height_px in
   // [1, 16384]; margin_px at least 0 and less than half of each, so that the scene keeps
   // some room; azimuth_deg and elevation_deg finite; distance_mm, when given, finite and
-  // positive. The Draw functions that take a ViewOptions check it (View::Fit does not).
+  // positive; camera, when given, only with kind kPerspective, of the view's size, with a
+  // vertical_fov_deg in (0, 180), an eye apart from its target and an up not along the line
+  // of sight. The Draw functions that take a ViewOptions check it (View::Fit does not).
   Status Validate() const;
 };
 
