@@ -294,6 +294,24 @@ TEST(PlotOptions, ViewOptionsRefuseEachBadField) {
   ExpectRefused<O>("ViewOptions::distance_mm", [](O& o) { o.distance_mm = 0.0; });
   ExpectRefused<O>("ViewOptions::distance_mm", [](O& o) { o.distance_mm = -5.0; });
   ExpectRefused<O>("ViewOptions::distance_mm", [](O& o) { o.distance_mm = kInf; });
+  // A caller's camera: only in perspective, of the view's size, not degenerate.
+  const auto with_camera = [](O& o) {
+    o.kind = ViewKind::kPerspective;
+    o.camera = Camera{};
+    o.camera->width_px = o.width_px;
+    o.camera->height_px = o.height_px;
+  };
+  O ok;
+  with_camera(ok);
+  EXPECT_TRUE(ok.Validate().ok()) << ok.Validate().message();
+  ExpectRefused<O>("ViewOptions::camera", [&](O& o) { with_camera(o), o.kind = ViewKind::kTop; });
+  ExpectRefused<O>("ViewOptions::camera", [&](O& o) { with_camera(o), o.camera->width_px = 10; });
+  ExpectRefused<O>("ViewOptions::camera.vertical_fov_deg",
+                   [&](O& o) { with_camera(o), o.camera->vertical_fov_deg = 180.0; });
+  ExpectRefused<O>("ViewOptions::camera",
+                   [&](O& o) { with_camera(o), o.camera->eye = o.camera->target; });
+  ExpectRefused<O>("ViewOptions::camera",
+                   [&](O& o) { with_camera(o), o.camera->up = o.camera->target - o.camera->eye; });
 }
 
 TEST(PlotOptions, PathViewOptionsRefuseEachBadField) {
@@ -313,6 +331,11 @@ TEST(PlotOptions, PathViewOptionsRefuseEachBadField) {
   ExpectRefused<O>("PathViewOptions::edit_range", [](O& o) { o.edit_range = TimeRange{0, kNaN}; });
   ExpectRefused<O>("PathViewOptions::range_bar_length_px",
                    [](O& o) { o.range_bar_length_px = -kInf; });
+  ExpectRefused<O>("PathViewOptions::background",
+                   [](O& o) { o.background = cv::Mat(3, 3, CV_8UC3); });
+  ExpectRefused<O>("PathViewOptions::background", [](O& o) {
+    o.background = cv::Mat(o.view.height_px, o.view.width_px, CV_8UC1);
+  });
 }
 
 TEST(PlotOptions, GapMapOptionsRefuseEachBadField) {
@@ -386,6 +409,29 @@ TEST(PlotOptions, APerspectiveDistanceIsUsedWhenGiven) {
   o.view.distance_mm = 10.0 * fit.view.MmPerPixel() * fit.view.options().width_px;
   const PathView far = Drawn(DrawPathView({layer}, o));
   EXPECT_GT(far.view.MmPerPixel(), 2.0 * fit.view.MmPerPixel());
+}
+
+// A viewer's camera is used as it is (no fitting), and the picture is drawn on its background.
+TEST(PathView, ACallersCameraProjectsAsItselfOnTheBackground) {
+  const Motion m = RandomMotion(6);
+  PathViewOptions o;
+  o.view.kind = ViewKind::kPerspective;
+  Camera c;
+  c.width_px = o.view.width_px;
+  c.height_px = o.view.height_px;
+  c.target = m.Position(5.0);
+  c.eye = c.target + Eigen::Vector3d(400, -2500, 600);
+  o.view.camera = c;
+  o.background = cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kYellow);
+  const PathLayer layer{"M", {&m}, nullptr, 120.0, 0.0, {}, {}, false, kBlue};
+  const PathView v = Drawn(DrawPathView({layer}, o));
+  for (double t : {2.0, 5.0, 8.0}) {
+    const Eigen::Vector3d p = m.Position(t);
+    EXPECT_LT((v.view.Project(p) - c.Project(p)).norm(), 1e-9);
+  }
+  EXPECT_LT(ColourDistance(At(v.image, Eigen::Vector2d(2, o.view.height_px - 2)), kYellow), 1.0);
+  EXPECT_EQ(o.background.at<cv::Vec3b>(o.view.height_px / 2, o.view.width_px / 2),
+            cv::Vec3b(66, 228, 240));  // the caller's image is not drawn on
 }
 
 }  // namespace
