@@ -25,6 +25,27 @@ target_include_directories(mocap_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mocap)
 target_link_libraries(mocap_jobs PUBLIC mocap::mocap mocap::plot fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(mocap_jobs PRIVATE -Wall -Wextra)
 
+# The interactive editor behind `mocap view` (tools/view/): its document, events and script
+# player, renderer, controller and window, one concept per file, on the plot layer. The
+# window is OpenCV highgui's (Qt in Debian's build).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui)
+add_library(mocap_view STATIC
+  view/controller.cpp
+  view/document.cpp
+  view/drags.cpp
+  view/event_script.cpp
+  view/orbit_camera.cpp
+  view/render_panel.cpp
+  view/render_scene.cpp
+  view/renderer.cpp
+  view/state_json.cpp
+  view/viewer_state.cpp
+  view/window.cpp
+)
+target_include_directories(mocap_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view)
+target_link_libraries(mocap_view PUBLIC mocap_jobs mocap::plot opencv_imgcodecs opencv_highgui)
+target_compile_options(mocap_view PRIVATE -Wall -Wextra)
+
 add_executable(mocap_tool
   mocap/main.cpp
   mocap/command_info.cpp
@@ -35,8 +56,9 @@ add_executable(mocap_tool
   mocap/command_clean.cpp
   mocap/command_batch.cpp
   mocap/command_plot.cpp
+  mocap/command_view.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)
-target_link_libraries(mocap_tool PRIVATE mocap_jobs mocap_huge_pages CLI11::CLI11 TBB::tbb)
+target_link_libraries(mocap_tool PRIVATE mocap_view mocap_jobs mocap_huge_pages CLI11::CLI11 TBB::tbb)
 target_compile_options(mocap_tool PRIVATE -Wall -Wextra)
 install(TARGETS mocap_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,5 +17,6 @@ Command AddEdit(CLI::App& app);
 Command AddClean(CLI::App& app);
 Command AddBatch(CLI::App& app);
 Command AddPlot(CLI::App& app);
+Command AddView(CLI::App& app);
 
 }  // namespace mocap::tool

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(&mocap::tool::AddClean);
   add(&mocap::tool::AddBatch);
   add(&mocap::tool::AddPlot);
+  add(&mocap::tool::AddView);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,443 @@
+// The viewer's library (tools/view/): the event script, the drags through the controller
+// (the same handler the window's callbacks call), undo and redo, and pixel probes on the
+// rendered frame. On the sample take, fitted once as `mocap edit` fits it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/core.hpp>
+
+#include "controller.h"
+#include "edit_job.h"
+#include "edit_json.h"
+#include "events.h"
+#include "mocap/edit/manipulation.h"
+#include "mocap/io/take_file.h"
+#include "mocap/motion/resample.h"
+#include "mocap/plot/palette.h"
+#include "renderer.h"
+#include "window.h"
+
+namespace mocap::view {
+namespace {
+
+constexpr double kGoalMm = 1e-6;
+
+class ViewTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    Result<TakeRead> read = ReadTake(MOCAP_SOURCE_DIR "/data/sample_take.csv", {});
+    ASSERT_TRUE(read.ok()) << read.status().ToString();
+    std::vector<std::string> warnings;
+    Result<std::vector<MarkerMotions>> fitted =
+        tool::FitTakeForEdits(read->take, FitOptions{}, "sample", &warnings);
+    ASSERT_TRUE(fitted.ok()) << fitted.status().ToString();
+    take_ = new Take(read->take);
+    fitted_ = new std::vector<MarkerMotions>(std::move(fitted).value());
+  }
+  static void TearDownTestSuite() {
+    delete take_;
+    delete fitted_;
+  }
+
+  // A state on the sample with `marker` selected at time t, the camera framing everything.
+  ViewerState StateAt(const std::string& marker, double t) const {
+    ViewerState s;
+    s.document = Document::Open(*take_, *fitted_, {}, "none").value();
+    s.options.width_px = 960;
+    s.options.height_px = 720;
+    s.time_s = t;
+    for (size_t k = 0; k < s.document.markers().size(); ++k)
+      if (s.document.markers()[k].name == marker) s.selection.push_back(k);
+    FrameSelection(&s);
+    return s;
+  }
+  static size_t IndexOf(const ViewerState& s, const std::string& name) {
+    for (size_t k = 0; k < s.document.markers().size(); ++k)
+      if (s.document.markers()[k].name == name) return k;
+    ADD_FAILURE() << "no marker " << name;
+    return 0;
+  }
+  static InputEvent Mouse(EventKind kind, Eigen::Vector2d px, bool ctrl = false) {
+    InputEvent e;
+    e.kind = kind;
+    e.px = px;
+    e.modifiers.ctrl = ctrl;
+    return e;
+  }
+  static InputEvent Key(int key) {
+    InputEvent e;
+    e.kind = EventKind::kKey;
+    e.key = key;
+    return e;
+  }
+  // Presses on the marker, moves in `steps` to `to`, releases.
+  static void Drag(Controller* c, Eigen::Vector2d from, Eigen::Vector2d to, bool ctrl,
+                   int steps = 8) {
+    c->Handle(Mouse(EventKind::kDown, from, ctrl));
+    for (int i = 1; i <= steps; ++i)
+      c->Handle(Mouse(EventKind::kMove, from + (to - from) * i / steps, ctrl));
+    c->Handle(Mouse(EventKind::kUp, to, ctrl));
+  }
+  // Every marker at every frame of the take (NaN in gaps), for exact comparisons.
+  static std::vector<Eigen::MatrixX3d> Positions(const std::vector<MarkerMotions>& markers) {
+    std::vector<Eigen::MatrixX3d> out;
+    const FrameTimes frames{take_->StartTime(), take_->frame_rate_hz, take_->FrameCount()};
+    for (const MarkerMotions& m : markers) {
+      std::vector<const Motion*> pieces;
+      for (const Motion& p : m.pieces) pieces.push_back(&p);
+      out.push_back(ResamplePieces(pieces, frames));
+    }
+    return out;
+  }
+  static bool SameBits(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+    if (a.rows() != b.rows()) return false;
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      const double x = a.data()[i], y = b.data()[i];
+      if (!(x == y || (std::isnan(x) && std::isnan(y)))) return false;
+    }
+    return true;
+  }
+
+  static Take* take_;
+  static std::vector<MarkerMotions>* fitted_;
+};
+
+Take* ViewTest::take_ = nullptr;
+std::vector<MarkerMotions>* ViewTest::fitted_ = nullptr;
+
+TEST(EventScript, ReadsEveryKindOfLineAndComments) {
+  Result<std::vector<InputEvent>> events = ParseEventScript(
+      "# a drag\n\ndown 10 20 shift ctrl\nmove 11.5 21\nup 12 22  # release\nkey z\nkey esc\n"
+      "wheel 5 6 -2 alt\nwait 100\n",
+      "e.txt");
+  ASSERT_TRUE(events.ok()) << events.status().ToString();
+  ASSERT_EQ(events->size(), 7u);
+  EXPECT_EQ((*events)[0].kind, EventKind::kDown);
+  EXPECT_TRUE((*events)[0].modifiers.shift && (*events)[0].modifiers.ctrl);
+  EXPECT_FALSE((*events)[0].modifiers.alt);
+  EXPECT_EQ((*events)[1].px, Eigen::Vector2d(11.5, 21));
+  EXPECT_EQ((*events)[3].key, 'z');
+  EXPECT_EQ((*events)[4].key, kKeyEscape);
+  EXPECT_EQ((*events)[5].wheel_notches, -2.0);
+  EXPECT_TRUE((*events)[5].modifiers.alt);
+  EXPECT_EQ((*events)[6].wait_ms, 100.0);
+  EXPECT_TRUE(ParseEventScript("", "empty.txt").value().empty());
+}
+
+TEST(EventScript, ABadLineNamesTheFileTheLineAndWhatWasExpected) {
+  const struct {
+    const char* text;
+    const char* message;
+  } cases[] = {
+      {"down 1 2\nmove 3\n", "e.txt:2: missing Y (expected a number)"},
+      {"\n\njump 1 2\n",
+       "e.txt:3: 'jump' is not an event (expected down, move, up, key, wheel or wait)"},
+      {"down 1 2 meta\n", "e.txt:1: 'meta' is not a modifier (expected shift, ctrl or alt)"},
+      {"key\n", "e.txt:1: expected 'key K'"},
+      {"key f1\n", "e.txt:1: 'f1' is not a key"},
+      {"move nan 2\n", "e.txt:1: X 'nan' is not a number"},
+      {"wait -5\n", "e.txt:1: wait MS must not be negative"},
+  };
+  for (const auto& c : cases) {
+    Result<std::vector<InputEvent>> r = ParseEventScript(c.text, "e.txt");
+    ASSERT_FALSE(r.ok()) << c.text;
+    EXPECT_NE(r.status().message().find(c.message), std::string::npos) << r.status().message();
+  }
+}
+
+TEST(ViewerOptions, RefusesEachFieldOutOfRangeByName) {
+  EXPECT_TRUE(ViewerOptions{}.Validate().ok());
+  ViewerOptions o;
+  o.width_px = 100;
+  EXPECT_NE(o.Validate().message().find("ViewerOptions::width_px"), std::string::npos);
+  o = ViewerOptions{};
+  o.height_px = 20000;
+  EXPECT_NE(o.Validate().message().find("ViewerOptions::height_px"), std::string::npos);
+  o = ViewerOptions{};
+  o.tick_frames = 0;
+  EXPECT_NE(o.Validate().message().find("ViewerOptions::tick_frames"), std::string::npos);
+  o = ViewerOptions{};
+  o.pick_radius_px = NAN;
+  EXPECT_NE(o.Validate().message().find("ViewerOptions::pick_radius_px"), std::string::npos);
+  o = ViewerOptions{};
+  o.range_half_width_s = 0;
+  EXPECT_NE(o.Validate().message().find("ViewerOptions::range_half_width_s"), std::string::npos);
+  o = ViewerOptions{};
+  o.drag_threshold_px = -1;
+  EXPECT_NE(o.Validate().message().find("ViewerOptions::drag_threshold_px"), std::string::npos);
+}
+
+TEST(EditListText, ReadsBackToTheSameEdits) {
+  Edit a;
+  a.op = EditOp::kTemporalTranslate;
+  a.markers = {"RHAND", "TOOL"};
+  a.time_s = 1.0 / 3.0;
+  a.range = TimeRange{0.1, 0.7};
+  a.delta_mm = 12.345678901234567;
+  Edit b;
+  b.op = EditOp::kSpatialTranslate;
+  b.time_s = 2.5;
+  b.range = TimeRange{2.0, 3.0};
+  b.vector_mm = Eigen::Vector3d(0.1, -2.0 / 7.0, 30);
+  b.keep = Keep::kVelocity;
+  b.options.continuity = Continuity::kC2;
+  const std::vector<Edit> back = tool::ParseEditList(tool::EditListText({a, b}), "t").value();
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].markers, a.markers);
+  EXPECT_EQ(back[0].time_s, a.time_s);
+  EXPECT_EQ(back[0].range.start_s, a.range.start_s);
+  EXPECT_EQ(back[0].delta_mm, a.delta_mm);
+  EXPECT_TRUE(back[1].markers.empty());
+  EXPECT_EQ(back[1].vector_mm, b.vector_mm);
+  EXPECT_EQ(back[1].keep, Keep::kVelocity);
+  EXPECT_EQ(back[1].options.continuity, Continuity::kC2);
+}
+
+TEST_F(ViewTest, TemporalDragPutsTheObjectAtThePointOfQClosestToTheMouseRay) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const size_t k = IndexOf(s, "RHAND");
+  const Camera camera = s.SceneCamera();
+  const Motion start = *PieceAt(s.document.markers()[k], 1.5);
+  const std::vector<Eigen::MatrixX3d> before = Positions(s.document.markers());
+  const Eigen::Vector2d at = camera.Project(s.PositionAt(k));
+  // Along the path on screen: towards where the marker is 0.2 s later.
+  const Eigen::Vector2d to = camera.Project(start.Position(1.7));
+  Controller c(&s, nullptr);
+  Drag(&c, at, to, false);
+  ASSERT_EQ(s.document.applied_count(), 1u) << s.last_refusal;
+  const Edit e = s.document.AppliedEdits()[0];
+  EXPECT_EQ(e.op, EditOp::kTemporalTranslate);
+  EXPECT_EQ(e.markers, std::vector<std::string>{"RHAND"});
+  EXPECT_GT(e.delta_mm, 10.0);
+  const CurveParameter u = ClosestPathParameterToRay(start.path(), camera.RayThrough(to));
+  EXPECT_LT((s.PositionAt(k) - start.path().Position(u)).norm(), kGoalMm);
+  // Nothing outside the range changes; the other markers do not change at all.
+  const std::vector<Eigen::MatrixX3d> after = Positions(s.document.markers());
+  for (size_t m = 0; m < after.size(); ++m) {
+    if (m != k) {
+      EXPECT_TRUE(SameBits(after[m], before[m])) << m;
+      continue;
+    }
+    for (Eigen::Index i = 0; i < after[m].rows(); ++i) {
+      const double t = take_->Time(i);
+      if (t > e.range.start_s && t < e.range.end_s) continue;
+      if (before[m].row(i).hasNaN()) {
+        EXPECT_TRUE(after[m].row(i).hasNaN()) << "frame " << i;  // a gap stays a gap
+        continue;
+      }
+      EXPECT_LT((after[m].row(i) - before[m].row(i)).norm(), 1e-9) << "frame " << i;
+    }
+  }
+}
+
+TEST_F(ViewTest, SpatialDragMovesTheObjectByTheMouseDeltaOnTheFilmPlane) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const size_t k = IndexOf(s, "RHAND");
+  const Camera camera = s.SceneCamera();
+  const Eigen::Vector3d q = s.PositionAt(k);
+  const Eigen::Vector2d at = camera.Project(q), to = at + Eigen::Vector2d(25, -15);
+  Controller c(&s, nullptr);
+  Drag(&c, at, to, /*ctrl=*/true);
+  ASSERT_EQ(s.document.applied_count(), 1u) << s.last_refusal;
+  const Edit e = s.document.AppliedEdits()[0];
+  EXPECT_EQ(e.op, EditOp::kSpatialTranslate);
+  // The pixel delta at q's depth, along the screen's axes.
+  const double mm_per_px = (q - camera.eye).dot(camera.Forward()) / camera.FocalPx();
+  const Eigen::Vector3d expected = mm_per_px * (25.0 * camera.Right() - 15.0 * camera.Down());
+  EXPECT_LT((e.vector_mm - expected).norm(), kGoalMm);
+  EXPECT_LT((s.PositionAt(k) - (q + expected)).norm(), kGoalMm);
+  EXPECT_LT(std::abs(e.vector_mm.dot(camera.Forward())), kGoalMm);  // in the film plane
+}
+
+TEST_F(ViewTest, VelocityDragMovesTheNextTickTowardsTheMouseAndKeepsThePositionNow) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const size_t k = IndexOf(s, "RHAND");
+  s.camera.target = s.PositionAt(k);  // close up: a frame's motion is several pixels
+  s.camera.distance_mm = 300.0;
+  const Camera camera = s.SceneCamera();
+  const Motion start = *PieceAt(s.document.markers()[k], 1.5);
+  const double tick = s.NextTickTime(k);
+  EXPECT_NEAR(tick, 184.0 / 120.0, 1e-12);  // every 4 frames from the take's start
+  const Eigen::Vector2d from = camera.Project(start.Position(tick)),
+                        to = camera.Project(start.Position(1.56));
+  Controller c(&s, nullptr);
+  Drag(&c, from, to, false);
+  ASSERT_EQ(s.document.applied_count(), 1u)
+      << s.last_refusal << " tool " << ToolName(s.tool) << " from " << from.transpose() << " to "
+      << to.transpose() << " marker at " << camera.Project(s.PositionAt(k)).transpose();
+  const Edit e = s.document.AppliedEdits()[0];
+  EXPECT_EQ(e.op, EditOp::kVelocity);
+  EXPECT_EQ(e.time_s, 1.5);
+  const Eigen::Vector3d goal =
+      start.path().Position(ClosestPathParameterToRay(start.path(), camera.RayThrough(to)));
+  const double ds = start.path().arc_length().Length(
+                        ClosestPathParameterToRay(start.path(), camera.RayThrough(to))) -
+                    start.graph().Distance(tick);
+  // The paper's first-order dv = ds / (t1 - t), made exact (the tick lands under the mouse).
+  EXPECT_NEAR(e.delta_mm_per_s, VelocityDragDelta(ds, tick - 1.5),
+              0.2 * std::abs(e.delta_mm_per_s));
+  const Motion& edited = *PieceAt(s.document.markers()[k], 1.5);
+  EXPECT_LT((edited.Position(1.5) - start.Position(1.5)).norm(), kGoalMm);  // kept at t
+  const double before = (start.Position(tick) - goal).norm(),
+               after = (edited.Position(tick) - goal).norm();
+  EXPECT_GT(before, 1.0);
+  EXPECT_LT(after, kGoalMm) << "the tick follows the mouse";
+}
+
+TEST_F(ViewTest, DraggingTheRedBarSetsTheRangesEndWhereTheObjectPassesUnderTheMouse) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const size_t k = IndexOf(s, "RHAND");
+  const Camera camera = s.SceneCamera();
+  const Motion start = *PieceAt(s.document.markers()[k], 1.5);
+  ASSERT_EQ(ShownRange(s)->end_s, 2.0);
+  Controller c(&s, nullptr);
+  Drag(&c, camera.Project(start.Position(2.0)), camera.Project(start.Position(1.8)), false);
+  EXPECT_EQ(s.document.applied_count(), 0u);  // a range is no edit
+  ASSERT_TRUE(s.custom_range.has_value());
+  EXPECT_NEAR(s.custom_range->end_s, 1.8, 1e-6);
+  EXPECT_EQ(s.custom_range->start_s, 1.0);
+  // The next drag takes that range.
+  const Eigen::Vector2d at = camera.Project(s.PositionAt(k));
+  Drag(&c, at, camera.Project(start.Position(1.6)), false);
+  ASSERT_EQ(s.document.applied_count(), 1u) << s.last_refusal;
+  EXPECT_EQ(s.document.AppliedEdits()[0].range.end_s, s.custom_range->end_s);
+  // The green bar cannot pass the current time.
+  Drag(&c, camera.Project(start.Position(1.0)), camera.Project(start.Position(1.9)), false);
+  EXPECT_LE(s.custom_range->start_s, 1.5 - 1.0 / 120.0);
+}
+
+TEST_F(ViewTest, UndoRestoresTheStateBitForBitAndRedoTheEdit) {
+  ViewerState s = StateAt("TOOL", 3.0);
+  const size_t k = IndexOf(s, "TOOL");
+  const std::vector<Eigen::MatrixX3d> before = Positions(s.document.markers());
+  const Camera camera = s.SceneCamera();
+  const Eigen::Vector2d at = camera.Project(s.PositionAt(k));
+  Controller c(&s, nullptr);
+  Drag(&c, at, at + Eigen::Vector2d(0, -20), true);
+  ASSERT_EQ(s.document.applied_count(), 1u) << s.last_refusal;
+  const std::vector<Eigen::MatrixX3d> edited = Positions(s.document.markers());
+  EXPECT_FALSE(SameBits(edited[k], before[k]));
+  c.Handle(Key('z'));
+  EXPECT_EQ(s.document.applied_count(), 0u);
+  const std::vector<Eigen::MatrixX3d> undone = Positions(s.document.markers());
+  for (size_t m = 0; m < before.size(); ++m) EXPECT_TRUE(SameBits(undone[m], before[m])) << m;
+  c.Handle(Key('y'));
+  EXPECT_EQ(s.document.applied_count(), 1u);
+  EXPECT_TRUE(SameBits(Positions(s.document.markers())[k], edited[k]));
+}
+
+TEST_F(ViewTest, ARefusedDragKeepsTheLastValidStateAndSaysSo) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  s.options.range_half_width_s = 0.05;  // a short range: a long move would run backwards
+  s.options.drag_threshold_px = 0.0;
+  const size_t k = IndexOf(s, "RHAND");
+  const Camera camera = s.SceneCamera();
+  const Motion start = *PieceAt(s.document.markers()[k], 1.5);
+  Controller c(&s, nullptr);
+  const Eigen::Vector2d at = camera.Project(s.PositionAt(k));
+  c.Handle(Mouse(EventKind::kDown, at));
+  c.Handle(Mouse(EventKind::kMove, camera.Project(start.Position(1.51))));
+  ASSERT_TRUE(s.last_refusal.empty()) << s.last_refusal;
+  ASSERT_TRUE(s.preview.has_value());
+  const Eigen::Vector3d valid = s.PositionAt(k);
+  c.Handle(Mouse(EventKind::kMove, camera.Project(start.Position(2.9))));
+  EXPECT_NE(s.last_refusal.find("refused"), std::string::npos);
+  EXPECT_EQ(s.PositionAt(k), valid);  // the last valid state stays on screen
+  c.Handle(Mouse(EventKind::kUp, camera.Project(start.Position(2.9))));
+  ASSERT_EQ(s.document.applied_count(), 1u);
+  EXPECT_EQ(s.PositionAt(k), valid);  // and is what was committed
+}
+
+TEST_F(ViewTest, ClicksSelectKeysSelectAllAndChangeTheView) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const Camera camera = s.SceneCamera();
+  const size_t tool = IndexOf(s, "TOOL");
+  Controller c(&s, nullptr);
+  const Eigen::Vector2d at = camera.Project(s.PositionAt(tool)) + Eigen::Vector2d(3, -2);
+  c.Handle(Mouse(EventKind::kDown, at));
+  c.Handle(Mouse(EventKind::kUp, at));
+  EXPECT_EQ(s.selection, std::vector<size_t>{tool});
+  c.Handle(Key('A'));
+  EXPECT_EQ(s.selection.size(), s.document.markers().size());
+  c.Handle(Key('1'));
+  EXPECT_EQ(s.view_kind, plot::ViewKind::kFront);
+  EXPECT_LT((s.SceneCamera().Forward() - Eigen::Vector3d::UnitY()).norm(), 1e-12);
+  c.Handle(Key('3'));
+  EXPECT_LT((s.SceneCamera().Forward() + Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  const int64_t frame = s.Frame();
+  c.Handle(Key('.'));
+  EXPECT_EQ(s.Frame(), frame + 1);
+  EXPECT_FALSE(c.Handle(Key('x')));
+  EXPECT_TRUE(c.Handle(Key('q')));
+}
+
+TEST_F(ViewTest, TheFrameHasTheAskedSizeTheMarkersColoursAndThePlayhead) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  s.options.width_px = 1000;
+  s.options.height_px = 640;
+  const RenderedFrame f = RenderFrame(s).value();
+  EXPECT_EQ(f.image.cols, 1000);
+  EXPECT_EQ(f.image.rows, 640);
+  int probed = 0;
+  for (size_t k = 0; k < s.document.markers().size(); ++k) {
+    const Eigen::Vector3d p = s.PositionAt(k);
+    if (!p.allFinite()) continue;
+    const Eigen::Vector2d at = f.camera.Project(p);
+    if (!(at.x() >= 0 && at.x() < f.image.cols && at.y() >= 0 && at.y() < s.SceneHeightPx()))
+      continue;
+    bool alone = true;  // no other marker (or its label) near enough to cover it
+    for (size_t j = 0; j < s.document.markers().size(); ++j) {
+      if (j != k && s.PositionAt(j).allFinite() &&
+          (f.camera.Project(s.PositionAt(j)) - at).norm() < 80.0)
+        alone = false;
+    }
+    if (!alone) continue;
+    const cv::Vec3b pixel = f.image.at<cv::Vec3b>(static_cast<int>(std::lround(at.y())),
+                                                  static_cast<int>(std::lround(at.x())));
+    const cv::Scalar want = MarkerColour(k);
+    for (int ch = 0; ch < 3; ++ch)
+      EXPECT_NEAR(pixel[ch], want[ch], 2) << s.document.markers()[k].name;
+    ++probed;
+  }
+  EXPECT_GE(probed, 2);
+  for (const plot::Chart* c : {&f.distance, &f.speed}) {
+    const int x = static_cast<int>(std::lround(c->ToPixel(s.time_s, 0).x));
+    const int y = c->area.y + c->area.height / 3;
+    const cv::Vec3b pixel = f.image.at<cv::Vec3b>(y, x);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(pixel[ch], kPlayheadColour[ch]);
+    // The playhead is one column: its neighbours are something else.
+    EXPECT_NE(f.image.at<cv::Vec3b>(y, x + 2), pixel);
+  }
+}
+
+TEST_F(ViewTest, TheRangeBarsSitAtTheRangesEndsOnThePath) {
+  ViewerState s = StateAt("LASI", 2.0);  // drawn blue, apart from both bars; walking on
+  const size_t k = IndexOf(s, "LASI");
+  const RenderedFrame f = RenderFrame(s).value();
+  const std::optional<TimeRange> r = ShownRange(s);
+  ASSERT_TRUE(r.has_value());
+  const Motion& piece = *PieceAt(s.document.markers()[k], 2.0);
+  ASSERT_NE(MarkerColour(k), plot::kBluishGreen);
+  const cv::Scalar colours[2] = {plot::kBluishGreen, plot::kVermillion};
+  const double ends[2] = {r->start_s, r->end_s};
+  for (int e = 0; e < 2; ++e) {
+    const Eigen::Vector2d at = f.camera.Project(piece.Position(ends[e]));
+    const cv::Vec3b pixel = f.image.at<cv::Vec3b>(static_cast<int>(std::lround(at.y())),
+                                                  static_cast<int>(std::lround(at.x())));
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(pixel[ch], colours[e][ch], 40) << e;
+  }
+}
+
+TEST(HighguiKeys, ArrowsOfBothBackendsAndCharacters) {
+  InputEvent e;
+  ASSERT_TRUE(KeyFromHighgui(0xff51, &e));
+  EXPECT_EQ(e.key, kKeyLeft);
+  ASSERT_TRUE(KeyFromHighgui(0x1000014, &e));
+  EXPECT_EQ(e.key, kKeyRight);
+  ASSERT_TRUE(KeyFromHighgui('z', &e));
+  EXPECT_EQ(e.key, 'z');
+  EXPECT_FALSE(KeyFromHighgui(-1, &e));
+}
+
+}  // namespace
+}  // namespace mocap::view

@@ -1,0 +1,240 @@
+// `mocap view` as a user runs it, headless (--script): a scripted drag saved as an edit
+// list that `mocap edit` turns into the very take the viewer writes, pixel probes on the
+// screenshot at the state's screen_px, the frame's size, and the refusals.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <tuple>
+
+#include "mocap/io/atomic_file.h"
+#include "tool_runner.h"
+
+namespace mocap {
+namespace {
+
+using testing::Mocap;
+using testing::ToolRun;
+using Json = nlohmann::json;
+
+class ViewToolTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "/view_tool_test_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void Write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ + "/" + name) << text;
+  }
+  Json ReadJson(const std::string& name) const {
+    return Json::parse(ReadFileToString(dir_ + "/" + name).value());
+  }
+  // The screen position of a marker in a state file.
+  static std::pair<double, double> ScreenPx(const Json& state, const std::string& name) {
+    for (const Json& m : state["markers"]) {
+      if (m["name"] == name)
+        return {m["screen_px"][0].get<double>(), m["screen_px"][1].get<double>()};
+    }
+    ADD_FAILURE() << "no marker " << name;
+    return {0, 0};
+  }
+  std::string dir_;
+  const std::string sample_ = MOCAP_SOURCE_DIR "/data/sample_take.csv";
+  const std::string view_ =
+      "view " + sample_ + " --marker RHAND --time 1.5 --width 960 --height 720";
+};
+
+// "down X Y [mods]", moves in four steps to X+dx, Y+dy, "up".
+std::string DragScript(double x, double y, double dx, double dy, const std::string& mods) {
+  std::string script =
+      "# a drag\ndown " + std::to_string(x) + " " + std::to_string(y) + mods + "\n";
+  for (int i = 1; i <= 4; ++i) {
+    script += "move " + std::to_string(x + dx * i / 4) + " " + std::to_string(y + dy * i / 4) +
+              mods + "\n";
+  }
+  return script + "up " + std::to_string(x + dx) + " " + std::to_string(y + dy) + mods + "\n";
+}
+
+TEST_F(ViewToolTest, ScriptedDragsSaveAnEditListThatMocapEditReproducesBitForBit) {
+  Write("empty.txt", "");
+  ToolRun r = Mocap(view_ + " --script " + dir_ + "/empty.txt --state-json " + dir_ + "/s0.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // A temporal drag (no modifier), committed on release.
+  auto [x, y] = ScreenPx(ReadJson("s0.json"), "RHAND");
+  Write("drag.txt", DragScript(x, y, 12, -4, ""));
+  r = Mocap(view_ + " --script " + dir_ + "/drag.txt --save-edits " + dir_ + "/saved.json -o " +
+            dir_ + "/view.csv --state-json " + dir_ + "/s1.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json saved = ReadJson("saved.json");
+  ASSERT_EQ(saved["edits"].size(), 1u) << saved.dump();
+  EXPECT_EQ(saved["edits"][0]["op"], "temporal_translate");
+  EXPECT_EQ(ReadJson("s1.json")["edits"], saved["edits"]);
+  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved.json -o " + dir_ + "/edit.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string viewed = ReadFileToString(dir_ + "/view.csv").value();
+  EXPECT_EQ(viewed, ReadFileToString(dir_ + "/edit.csv").value());
+  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved.json --first 0 -o " + dir_ +
+            "/fit.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(viewed, ReadFileToString(dir_ + "/fit.csv").value());  // the drag changed the take
+  // On from that list: a spatial drag (ctrl) where the object now is.
+  std::tie(x, y) = ScreenPx(ReadJson("s1.json"), "RHAND");
+  Write("drag2.txt", DragScript(x, y, 0, -15, " ctrl"));
+  r = Mocap(view_ + " --edits " + dir_ + "/saved.json --script " + dir_ +
+            "/drag2.txt --save-edits " + dir_ + "/saved2.json -o " + dir_ + "/view2.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json saved2 = ReadJson("saved2.json");
+  ASSERT_EQ(saved2["edits"].size(), 2u) << saved2.dump();
+  EXPECT_EQ(saved2["edits"][0], saved["edits"][0]);
+  EXPECT_EQ(saved2["edits"][1]["op"], "spatial_translate");
+  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved2.json -o " + dir_ + "/edit2.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadFileToString(dir_ + "/view2.csv").value(),
+            ReadFileToString(dir_ + "/edit2.csv").value());
+}
+
+TEST_F(ViewToolTest, UndoInTheScriptLeavesTheSavedListEmpty) {
+  Write("empty.txt", "");
+  ToolRun r = Mocap(view_ + " --script " + dir_ + "/empty.txt --state-json " + dir_ + "/s0.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto [x, y] = ScreenPx(ReadJson("s0.json"), "RHAND");
+  Write("drag.txt", DragScript(x, y, 12, -4, "") + "key z\n");
+  r = Mocap(view_ + " --script " + dir_ + "/drag.txt --save-edits " + dir_ + "/saved.json -o " +
+            dir_ + "/view.csv --state-json " + dir_ + "/s1.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(ReadJson("saved.json")["edits"].empty());
+  const Json state = ReadJson("s1.json");
+  EXPECT_EQ(state["edits_applied"], 0);
+  EXPECT_EQ(state["edits_total"], 1);
+  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved.json -o " + dir_ + "/fit.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadFileToString(dir_ + "/view.csv").value(),
+            ReadFileToString(dir_ + "/fit.csv").value());
+}
+
+TEST_F(ViewToolTest, TheScreenshotIsTheAskedSizeWithEachMarkerAtItsScreenPx) {
+  Write("empty.txt", "");
+  const ToolRun r = Mocap(
+      "view " + sample_ + " --time 2 --view front --width 1000 --height 700 --script " + dir_ +
+      "/empty.txt --screenshot " + dir_ + "/shot.png --state-json " + dir_ + "/s.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat shot = cv::imread(dir_ + "/shot.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(shot.empty());
+  EXPECT_EQ(shot.cols, 1000);
+  EXPECT_EQ(shot.rows, 700);
+  const Json state = ReadJson("s.json");
+  EXPECT_EQ(state["camera"]["view"], "front");
+  EXPECT_EQ(state["frame"], 240);
+  // FLOOR stands apart from the others: its pixel has its colour (the palette's fifth, sky blue).
+  const auto [x, y] = ScreenPx(state, "FLOOR");
+  const cv::Vec3b pixel =
+      shot.at<cv::Vec3b>(static_cast<int>(std::lround(y)), static_cast<int>(std::lround(x)));
+  EXPECT_NEAR(pixel[0], 233, 2);
+  EXPECT_NEAR(pixel[1], 180, 2);
+  EXPECT_NEAR(pixel[2], 86, 2);
+}
+
+TEST_F(ViewToolTest, ABadScriptLineIsAnErrorNamingTheFileAndLine) {
+  Write("bad.txt", "# fine\nkey z\nclick 1 2\n");
+  const ToolRun r =
+      Mocap(view_ + " --script " + dir_ + "/bad.txt --state-json " + dir_ + "/s.json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find(
+                "bad.txt:3: 'click' is not an event (expected down, move, up, key, wheel or wait)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/s.json"));
+}
+
+TEST_F(ViewToolTest, AnOutputThatIsAnInputIsRefused) {
+  Write("empty.txt", "");
+  ToolRun r = Mocap(view_ + " --script " + dir_ + "/empty.txt -o " + sample_);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("-o"), std::string::npos) << r.output;
+  r = Mocap(view_ + " --script " + dir_ + "/empty.txt --screenshot " + dir_ + "/empty.txt");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(ReadFileToString(dir_ + "/empty.txt").value(), "");
+  r = Mocap("view " + sample_ + " --script " + dir_ + "/empty.txt --width 100");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("ViewerOptions::width_px"), std::string::npos) << r.output;
+}
+
+// The real window: Xvfb, `mocap view` opened on it, a drag done with xdotool (pointer down,
+// moves, up), `w` to save and `q` to quit; the window's pixels are the headless frame's,
+// and the saved list gives `mocap edit` the take the window wrote. Skips where Xvfb,
+// xdotool or ImageMagick's import is missing, unless MOCAP_REQUIRE_XVFB is set (CI
+// installs them and sets it).
+TEST_F(ViewToolTest, ARealWindowTakesADragFromXdotoolAndSavesTheList) {
+  for (const char* tool : {"/usr/bin/Xvfb", "/usr/bin/xdotool", "/usr/bin/import"}) {
+    if (!std::filesystem::exists(tool)) {
+      if (std::getenv("MOCAP_REQUIRE_XVFB") != nullptr) FAIL() << tool << " is missing";
+      GTEST_SKIP() << "no " << tool
+                   << " (Debian packages xvfb, xdotool, imagemagick; CI installs them)";
+    }
+  }
+  Write("empty.txt", "");
+  ToolRun r = Mocap(view_ + " --script " + dir_ + "/empty.txt --state-json " + dir_ +
+                    "/s0.json --screenshot " + dir_ + "/headless.png");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto [x, y] = ScreenPx(ReadJson("s0.json"), "RHAND");
+  const std::string mocap = MOCAP_BIN_DIR "/mocap ";
+  // One shell: a server of its own, the viewer on it, the window's pixels, the drag, save,
+  // quit, and the viewer's exit code; the server stopped whatever happens.
+  std::string drag = "xdotool mousemove --sync " + std::to_string(std::lround(x)) + " " +
+                     std::to_string(std::lround(y)) + " mousedown 1";
+  for (int i = 1; i <= 6; ++i) {
+    drag += " mousemove --sync " + std::to_string(std::lround(x + 2 * i)) + " " +
+            std::to_string(std::lround(y - i)) + " sleep 0.05";
+  }
+  drag += " mouseup 1";
+  const std::string script =
+      "set -u; cd " + dir_ +
+      "; Xvfb -displayfd 3 -screen 0 1600x1200x24 3>display.txt 2>xvfb.log & xvfb=$!; "
+      "trap 'kill $xvfb 2>/dev/null' EXIT; "
+      "for i in $(seq 100); do [ -s display.txt ] && break; sleep 0.1; done; "
+      "export DISPLAY=:$(cat display.txt); "
+      // Under the sanitizers (scripts/sanitize.sh), Qt's own allocations kept until exit
+      // are not this program's leaks.
+      "ASAN_OPTIONS=detect_leaks=0 " +
+      mocap + view_ +
+      " --save-edits saved.json -o window.csv > viewer.log 2>&1 & viewer=$!; "
+      "id=$(timeout 30 xdotool search --sync --name 'mocap view' | head -1); "
+      "[ -n \"$id\" ] || { echo no window; exit 3; }; "
+      "xdotool windowmove --sync $id 0 0; sleep 0.5; import -window $id window.png; " +
+      drag +
+      "; sleep 0.3; xdotool key --window $id w; sleep 0.3; xdotool key --window $id q; "
+      "for i in $(seq 100); do kill -0 $viewer 2>/dev/null || break; sleep 0.1; done; "
+      "wait $viewer; echo viewer exit $?";
+  Write("window.sh", script + "\n");
+  r = testing::Shell("bash " + dir_ + "/window.sh 2>&1");
+  const Result<std::string> log = ReadFileToString(dir_ + "/viewer.log");
+  ASSERT_NE(r.output.find("viewer exit 0"), std::string::npos)
+      << r.output << (log.ok() ? *log : std::string());
+  // The window shows the headless frame's pixels.
+  const cv::Mat window = cv::imread(dir_ + "/window.png", cv::IMREAD_COLOR);
+  const cv::Mat headless = cv::imread(dir_ + "/headless.png", cv::IMREAD_COLOR);
+  ASSERT_EQ(window.cols, 960);
+  ASSERT_EQ(window.rows, 720);
+  cv::Mat diff;
+  cv::absdiff(window, headless, diff);
+  EXPECT_LT(cv::norm(diff, cv::NORM_INF), 3.0);
+  // The drag is one edit, saved, and `mocap edit` writes the window's take from it.
+  const Json saved = ReadJson("saved.json");
+  ASSERT_EQ(saved["edits"].size(), 1u) << saved.dump();
+  EXPECT_EQ(saved["edits"][0]["op"], "temporal_translate");
+  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved.json -o " + dir_ + "/edit.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadFileToString(dir_ + "/window.csv").value(),
+            ReadFileToString(dir_ + "/edit.csv").value());
+}
+
+}  // namespace
+}  // namespace mocap

@@ -1,0 +1,278 @@
+// mocap view IN [--edits E.json] [--save-edits OUT.json] [-o OUT] [--marker NAME]... [--time T]
+//               [--view front|side|top|perspective] [--up y|z] [--width PX] [--height PX]
+//               [--script EVENTS.txt] [--screenshot OUT.png] [--state-json OUT.json]
+// The interactive editor (tools/view/): the take fitted as `mocap edit` fits it, the edit
+// list applied, shown in a window; drags add edits to the list. With --script, or without
+// a display, no window opens: the script's events go through the same handler. At the end
+// (quit, or the script's last event) the edit list, the last frame, the state and the
+// edited take are written as asked, each atomically.
+#include <fmt/core.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_checks.h"
+#include "commands.h"
+#include "controller.h"
+#include "edit_job.h"
+#include "edit_json.h"
+#include "fit_flags.h"
+#include "json_text.h"
+#include "mocap/io/atomic_file.h"
+#include "mocap/io/output_files.h"
+#include "mocap/io/take_file.h"
+#include "output_plan.h"
+#include "point_kinds.h"
+#include "read_options.h"
+#include "renderer.h"
+#include "run_guard.h"
+#include "state_json.h"
+#include "window.h"
+
+namespace mocap::tool {
+namespace {
+
+struct ViewArgs {
+  std::string units;
+  std::string input, edits, save_edits, output, script, screenshot, state_json;
+  std::string view = "perspective", up;
+  std::vector<std::string> markers;
+  std::optional<double> time_s;
+  int width_px = 1280, height_px = 800;
+  FitFlags fit;
+};
+
+using Stop = std::optional<int>;
+
+// What the steps share.
+struct ViewRun {
+  std::vector<Edit> edits;
+  std::vector<view::InputEvent> events;
+  TakeRead read;
+  view::ViewerState state;
+};
+
+int Fail(const Status& s) {
+  fmt::print(stderr, "mocap view: {}\n", s.ToString());
+  return 1;
+}
+
+// Every path checked first (no output may be an input), the edit list and the script read.
+Stop ReadInputs(const ViewArgs& args, ViewRun* run) {
+  OutputFiles files;
+  if (Status s = PlanOutputs(&files,
+                             {{args.input, "the input take"},
+                              {args.edits, "the edit list"},
+                              {args.script, "the event script"}},
+                             {{args.output, "-o"},
+                              {args.save_edits, "--save-edits"},
+                              {args.screenshot, "--screenshot"},
+                              {args.state_json, "--state-json"}});
+      !s.ok()) {
+    fmt::print(stderr, "mocap view: {}\n", s.message());
+    return RefusalExitCode(s);
+  }
+  if (!args.edits.empty()) {
+    Result<std::vector<Edit>> edits = ReadEdits(args.edits);
+    if (!edits.ok()) return Fail(edits.status());
+    run->edits = std::move(edits).value();
+  }
+  if (!args.script.empty()) {
+    Result<std::vector<view::InputEvent>> events = view::ReadEventScript(args.script);
+    if (!events.ok()) return Fail(events.status());
+    run->events = std::move(events).value();
+  }
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
+  if (!read.ok()) return Fail(read.status());
+  run->read = std::move(read).value();
+  for (const std::string& w : run->read.warnings)
+    fmt::print(stderr, "mocap view: warning: {}\n", w);
+  if (Status s = CheckEditsNameMarkers(run->edits, run->read.take, args.edits); !s.ok()) {
+    fmt::print(stderr, "mocap view: {}\n", s.message());
+    return 1;
+  }
+  return std::nullopt;
+}
+
+// The take fitted as `mocap edit` fits it and the edit list applied: the document.
+Stop OpenDocument(const ViewArgs& args, ViewRun* run) {
+  FitOptions fit_options;
+  args.fit.ApplyTo(&fit_options);
+  std::vector<std::string> warnings;
+  Result<std::vector<MarkerMotions>> fitted =
+      FitTakeForEdits(run->read.take, fit_options, args.input, &warnings);
+  if (!fitted.ok()) return Fail(fitted.status());
+  for (const std::string& w : warnings) fmt::print(stderr, "mocap view: warning: {}\n", w);
+  Result<view::Document> doc =
+      view::Document::Open(run->read.take, std::move(fitted).value(), run->edits, args.edits);
+  if (!doc.ok()) {
+    fmt::print(stderr, "mocap view: {}\n", doc.status().message());
+    return 1;
+  }
+  run->state.document = std::move(doc).value();
+  return std::nullopt;
+}
+
+// The selection from --marker: each a marker of the take.
+Stop SelectMarkers(const ViewArgs& args, view::ViewerState* state) {
+  const std::vector<MarkerMotions>& markers = state->document.markers();
+  for (const std::string& name : args.markers) {
+    if (const Track* other = NonMarkerNamed(state->document.take(), name)) {
+      fmt::print(stderr, "mocap view: {}: --marker: {}\n", args.input,
+                 NotAMarker(*other, "the viewer edits markers"));
+      return 1;
+    }
+    size_t k = 0;
+    while (k < markers.size() && markers[k].name != name) ++k;
+    if (k == markers.size()) {
+      fmt::print(stderr, "mocap view: {}: no marker named '{}'\n", args.input, name);
+      return 1;
+    }
+    if (!state->IsSelected(k)) state->selection.push_back(k);
+  }
+  return std::nullopt;
+}
+
+// The viewer's settings from the flags: size, up axis, view, time, selection, camera.
+Stop SetUpState(const ViewArgs& args, ViewRun* run) {
+  view::ViewerState& s = run->state;
+  s.options.width_px = args.width_px;
+  s.options.height_px = args.height_px;
+  if (Status st = s.options.Validate(); !st.ok()) {
+    fmt::print(stderr, "mocap view: --width/--height: {}\n", st.message());
+    return 2;
+  }
+  Result<plot::ViewKind> kind = plot::ParseViewKind(args.view);
+  if (!kind.ok()) {
+    fmt::print(stderr, "mocap view: --view: {}\n", kind.status().message());
+    return 2;
+  }
+  const Take& take = s.document.take();
+  s.camera.up = args.up.empty() ? (take.bvh ? view::UpAxis::kY : view::UpAxis::kZ)
+                                : (args.up == "y" ? view::UpAxis::kY : view::UpAxis::kZ);
+  s.view_kind = *kind;
+  s.camera.SetView(*kind);
+  const double t = args.time_s.value_or(take.StartTime());
+  if (!(t >= take.StartTime() && t <= take.EndTime())) {
+    fmt::print(stderr, "mocap view: --time {}: the take runs from {} s to {} s\n", t,
+               take.StartTime(), take.EndTime());
+    return 2;
+  }
+  s.time_s = s.TimeOfFrame(static_cast<int64_t>(std::llround(t * take.frame_rate_hz)));
+  if (Stop stop = SelectMarkers(args, &s)) return stop;
+  view::FrameSelection(&s);  // everything when nothing is selected
+  return std::nullopt;
+}
+
+Status WriteEditList(const std::string& path, const view::ViewerState& s) {
+  return WriteFileAtomically(path, EditListText(s.document.AppliedEdits()));
+}
+
+// The outputs at the end: the edit list, the last frame, the state, the edited take.
+Stop WriteOutputs(const ViewArgs& args, const view::ViewerState& s) {
+  if (!args.save_edits.empty()) {
+    if (Status st = WriteEditList(args.save_edits, s); !st.ok()) return Fail(st);
+  }
+  Result<view::RenderedFrame> frame = view::RenderFrame(s);
+  if (!frame.ok()) return Fail(frame.status());
+  if (!args.screenshot.empty()) {
+    std::vector<uchar> png;
+    if (!cv::imencode(".png", frame->image, png))
+      return Fail(Status(ErrorCode::kIoError, args.screenshot + ": the PNG could not be encoded"));
+    if (Status st = WriteFileAtomically(args.screenshot, std::string(png.begin(), png.end()));
+        !st.ok())
+      return Fail(st);
+  }
+  if (!args.state_json.empty()) {
+    if (Status st =
+            WriteFileAtomically(args.state_json, DumpJson(view::StateJson(s, *frame), 1) + "\n");
+        !st.ok())
+      return Fail(st);
+  }
+  if (!args.output.empty()) {
+    const Take& take = s.document.take();
+    Result<int64_t> count =
+        EditedFrameCount(take, s.document.markers(), s.document.duration_change_s());
+    if (!count.ok()) return Fail(count.status());
+    std::vector<std::string> warnings;
+    const Take out = EditedTake(take, s.document.markers(), *count, &warnings);
+    for (const std::string& w : warnings) fmt::print(stderr, "mocap view: warning: {}\n", w);
+    std::vector<std::string> format_warnings;
+    Result<std::string> bytes = FormatTake(out, args.output, &format_warnings);
+    for (const std::string& w : format_warnings)
+      fmt::print(stderr, "mocap view: warning: {}: {}\n", args.output, w);
+    if (!bytes.ok()) return Fail(bytes.status());
+    if (Status st = WriteFileAtomically(args.output, *bytes); !st.ok()) return Fail(st);
+  }
+  return std::nullopt;
+}
+
+int RunView(const ViewArgs& args) {
+  ViewRun run;
+  if (Stop stop = ReadInputs(args, &run)) return *stop;
+  if (Stop stop = OpenDocument(args, &run)) return *stop;
+  if (Stop stop = SetUpState(args, &run)) return *stop;
+  view::Controller::Save save;
+  if (!args.save_edits.empty())
+    save = [path = args.save_edits](const view::ViewerState& s) { return WriteEditList(path, s); };
+  view::Controller controller(&run.state, save);
+  const char* display = std::getenv("DISPLAY");
+  const bool headless = !args.script.empty() || display == nullptr || *display == '\0';
+  if (headless) {
+    if (args.script.empty())
+      fmt::print(stderr, "mocap view: no display (DISPLAY is not set): no window, no events\n");
+    view::ReplayEvents(run.events, &controller);
+  } else if (Status s = view::RunWindow("mocap view: " + args.input, &run.state, &controller);
+             !s.ok()) {
+    return Fail(s);
+  }
+  controller.CancelDrag();  // a drag still held at the end is not committed
+  if (Stop stop = WriteOutputs(args, run.state)) return *stop;
+  fmt::print(stderr, "mocap view: {}: {} markers, {} edits ({} applied), frame {}\n", args.input,
+             run.state.document.markers().size(), run.state.document.edit_count(),
+             run.state.document.applied_count(), run.state.Frame());
+  return 0;
+}
+
+}  // namespace
+
+Command AddView(CLI::App& app) {
+  auto args = std::make_shared<ViewArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "view",
+      "The interactive editor: see the take, drag it, save the edit list (docs/commands.md)");
+  sub->add_option("input", args->input, "Input take")->required();
+  sub->add_option("--edits", args->edits, "An edit list to start from (JSON, docs/edit-list.md)");
+  sub->add_option("--save-edits", args->save_edits,
+                  "Write the edit list here after every committed edit and on quit");
+  sub->add_option(
+      "-o,--output", args->output,
+      "At the end, the edited take as `mocap edit` writes it (format from the extension)");
+  sub->add_option("--marker", args->markers, "Select this marker (repeatable)");
+  sub->add_option("--time", args->time_s, "The current time (s; default: the take's start)")
+      ->check(Finite());
+  sub->add_option("--view", args->view, "front, side, top or perspective (default)")
+      ->check(CLI::IsMember({"front", "side", "top", "perspective"}));
+  sub->add_option("--up", args->up, "The up axis: y or z (default: y for BVH, z otherwise)")
+      ->check(CLI::IsMember({"y", "z"}));
+  sub->add_option("--width", args->width_px, "The frame's width in pixels (default 1280)");
+  sub->add_option("--height", args->height_px,
+                  "The frame's height in pixels: scene, status line and timeline (default 800)");
+  sub->add_option("--script", args->script,
+                  "Replay these input events without a window (format: docs/commands.md)");
+  sub->add_option("--screenshot", args->screenshot, "At the end, the last frame as PNG");
+  sub->add_option("--state-json", args->state_json, "At the end, the viewer's state as JSON");
+  AddFitFlags(sub, &args->fit,
+              {"Fit tolerance, as for mocap edit (default: from the noise)",
+               "Bridge gaps up to this long when fitting, as for mocap edit (default 0.5 s)"});
+  AddReadOptions(sub, &args->units);
+  return [args] { return RunGuarded("mocap view", args->input, [&] { return RunView(*args); }); };
+}
+
+}  // namespace mocap::tool

@@ -1,0 +1,376 @@
+#include "controller.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mocap::view {
+namespace {
+
+constexpr double kRangeStep = 1.25;  // [ and ] narrow and widen the edit range by this
+
+}  // namespace
+
+void FitCameraToScene(ViewerState* s) {
+  Eigen::Vector3d lo, hi;
+  s->SceneBox(&lo, &hi);
+  s->camera.FitBox(lo, hi, s->options.width_px, s->SceneHeightPx());
+}
+
+void FrameSelection(ViewerState* s) {
+  Eigen::Vector3d lo, hi;
+  s->SelectionBox(&lo, &hi);
+  s->camera.FitBox(lo, hi, s->options.width_px, s->SceneHeightPx());
+}
+
+bool Controller::Handle(const InputEvent& e) {
+  switch (e.kind) {
+    case EventKind::kDown:
+      OnDown(e);
+      break;
+    case EventKind::kMove:
+      OnMove(e);
+      break;
+    case EventKind::kUp:
+      OnUp(e);
+      break;
+    case EventKind::kKey:
+      OnKey(e.key);
+      break;
+    case EventKind::kWheel:
+      state_->camera.Zoom(e.wheel_notches);
+      break;
+    case EventKind::kWait:
+      break;  // nothing moves by itself: there is no playback yet
+  }
+  return quit_;
+}
+
+std::optional<Controller::Target> Controller::Pick(const Eigen::Vector2d& px) const {
+  const Camera camera = state_->SceneCamera();
+  std::optional<Target> best;
+  double best_d = state_->options.pick_radius_px;
+  const auto consider = [&](const Eigen::Vector3d& p, Target target) {
+    if (!p.allFinite() || (p - camera.eye).dot(camera.Forward()) <= 0.0) return;
+    const double d = (camera.Project(p) - px).norm();
+    if (d < best_d || (d <= best_d && !best)) best_d = d, best = target;
+  };
+  for (size_t k = 0; k < state_->Shown().size(); ++k)
+    consider(state_->PositionAt(k), Target{Grab::kMarker, k});
+  for (size_t k : state_->selection) {
+    const Motion* piece = PieceAt(state_->Shown()[k], state_->time_s);
+    const double tick = state_->NextTickTime(k);
+    if (piece != nullptr && tick <= piece->EndTime())
+      consider(piece->Position(tick), Target{Grab::kNextTick, k});
+  }
+  if (const std::optional<TimeRange> r = ShownRange(*state_)) {
+    const size_t k = state_->selection.front();
+    const Motion* piece = PieceAt(state_->Shown()[k], state_->time_s);
+    consider(piece->Position(r->start_s), Target{Grab::kStartBar, k});
+    consider(piece->Position(r->end_s), Target{Grab::kEndBar, k});
+  }
+  return best;
+}
+
+void Controller::OnDown(const InputEvent& e) {
+  if (drag_) return;  // a second press during a drag is ignored
+  Press p;
+  p.at = p.last = e.px;
+  p.modifiers = e.modifiers;
+  p.target = Pick(e.px);
+  if (p.target && p.target->grab == Grab::kMarker) p.marker = p.target->marker;
+  if (p.marker) {
+    p.was_selected = state_->IsSelected(*p.marker);
+    if (!p.was_selected) {
+      if (!e.modifiers.shift) state_->selection.clear();
+      state_->selection.push_back(*p.marker);
+    }
+  }
+  press_ = p;
+}
+
+void Controller::OnMove(const InputEvent& e) {
+  if (!press_) return;
+  Press& p = *press_;
+  if (!p.dragging && (e.px - p.at).norm() >= state_->options.drag_threshold_px) {
+    p.dragging = true;
+    StartDrag();
+  }
+  if (!p.dragging) return;
+  const Eigen::Vector2d d = e.px - p.last;
+  p.last = e.px;
+  switch (state_->tool) {
+    case Tool::kOrbit:
+      state_->camera.Orbit(d.x(), d.y());
+      break;
+    case Tool::kPan:
+      state_->camera.Pan(d.x(), d.y(), state_->options.width_px, state_->SceneHeightPx());
+      break;
+    case Tool::kTemporal:
+    case Tool::kSpatial:
+    case Tool::kVelocity:
+      UpdateDrag(e.px);
+      break;
+    case Tool::kRangeBar:
+      UpdateRangeBar(e.px);
+      break;
+    case Tool::kSelect:
+      break;
+  }
+}
+
+void Controller::OnUp(const InputEvent& e) {
+  if (!press_) return;
+  if (press_->dragging) {
+    if ((e.px - press_->last).norm() > 0.0) OnMove(e);
+    if (drag_) CommitDrag();
+  } else {
+    ClickSelect();
+  }
+  state_->tool = Tool::kSelect;
+  press_.reset();
+}
+
+void Controller::ClickSelect() {
+  const Press& p = *press_;
+  std::vector<size_t>& sel = state_->selection;
+  if (!p.marker) {
+    if (!p.target && !p.modifiers.shift) sel.clear();  // a click on empty space
+    return;
+  }
+  if (!p.was_selected) return;  // selected on the press
+  if (p.modifiers.shift)
+    sel.erase(std::remove(sel.begin(), sel.end(), *p.marker), sel.end());
+  else
+    sel = {*p.marker};
+}
+
+void Controller::StartDrag() {
+  const Press& p = *press_;
+  if (!p.target) {
+    state_->tool = p.modifiers.shift ? Tool::kPan : Tool::kOrbit;
+    return;
+  }
+  const size_t k = p.target->marker;
+  Result<std::unique_ptr<LiveDrag>> drag =
+      Status(ErrorCode::kInvalidArgument, "nothing to drag there");
+  switch (p.target->grab) {
+    case Grab::kStartBar:
+    case Grab::kEndBar:
+      state_->tool = Tool::kRangeBar;
+      return;
+    case Grab::kNextTick:
+      drag = StartVelocityDrag(*state_, k);
+      break;
+    case Grab::kMarker:
+      drag = p.modifiers.ctrl ? StartSpatialDrag(*state_, k, p.at) : StartTemporalDrag(*state_, k);
+      break;
+  }
+  if (!drag.ok()) {
+    state_->tool = Tool::kSelect;
+    state_->last_refusal = drag.status().message();
+    return;
+  }
+  drag_ = std::move(drag).value();
+  state_->tool = drag_->tool();
+  state_->last_refusal.clear();
+  last_valid_.reset();
+}
+
+void Controller::UpdateRangeBar(const Eigen::Vector2d& mouse_px) {
+  Result<TimeRange> r = DraggedRange(*state_, press_->target->grab == Grab::kEndBar, mouse_px);
+  if (!r.ok()) {
+    state_->last_refusal = r.status().message();
+    return;
+  }
+  state_->custom_range = *r;
+  state_->last_value = fmt::format("range [{:.3f}, {:.3f}] s", r->start_s, r->end_s);
+}
+
+void Controller::UpdateDrag(const Eigen::Vector2d& mouse_px) {
+  if (!drag_) return;
+  Result<Edit> edit = drag_->Update(mouse_px);
+  std::vector<MarkerMotions> preview = state_->document.markers();
+  std::vector<std::string> warnings;
+  Status s =
+      edit.ok() ? ApplyEdit(*edit, state_->document.rate_hz(), &preview, &warnings) : edit.status();
+  if (!s.ok()) {
+    // Refused: the last valid state stays on screen, and the status line says why.
+    state_->last_refusal = "refused, kept the last valid state: " + s.message();
+    return;
+  }
+  state_->last_refusal.clear();
+  state_->preview = std::move(preview);
+  state_->drag_range = edit->range;
+  state_->last_value = drag_->ValueText(*edit);
+  last_valid_ = *edit;
+}
+
+void Controller::CommitDrag() {
+  if (last_valid_) {
+    std::vector<std::string> warnings;
+    if (Status s = state_->document.Commit(*last_valid_, &warnings); !s.ok()) {
+      state_->last_refusal = "not committed: " + s.message();
+    } else {
+      state_->message = fmt::format("committed edit {} ({})", state_->document.applied_count(),
+                                    EditOpName(last_valid_->op));
+      AutoSave();
+    }
+  }
+  drag_.reset();
+  last_valid_.reset();
+  state_->preview.reset();
+  state_->drag_range.reset();
+}
+
+void Controller::CancelDrag() {
+  drag_.reset();
+  last_valid_.reset();
+  press_.reset();
+  state_->preview.reset();
+  state_->drag_range.reset();
+  state_->tool = Tool::kSelect;
+}
+
+Status Controller::SaveNow() {
+  if (!save_) {
+    state_->message = "no --save-edits file: nothing saved";
+    return Status::Ok();
+  }
+  Status s = save_(*state_);
+  state_->message = s.ok() ? fmt::format("saved {} edits", state_->document.applied_count())
+                           : "not saved: " + s.message();
+  return s;
+}
+
+void Controller::StepFrames(int64_t frames) {
+  const Take& take = state_->document.take();
+  const int64_t first = take.first_frame;
+  const int64_t last =
+      first + take.FrameCount() - 1 +
+      static_cast<int64_t>(
+          std::floor(state_->document.duration_change_s() * state_->document.rate_hz() + 1e-6));
+  state_->time_s = state_->TimeOfFrame(std::clamp(state_->Frame() + frames, first, last));
+}
+
+void Controller::ChangeView(plot::ViewKind kind) {
+  state_->view_kind = kind;
+  state_->camera.SetView(kind);
+}
+
+void Controller::FitAll() { FitCameraToScene(state_); }
+
+void Controller::OnKey(int key) {
+  if (drag_) return;  // keys wait until the drag is released
+  if (key == 'q' || key == kKeyEscape) {
+    quit_ = true;
+    return;
+  }
+  if (!CameraKey(key) && !TimeKey(key)) EditKey(key);
+}
+
+bool Controller::CameraKey(int key) {
+  ViewerState& s = *state_;
+  switch (key) {
+    case '1':
+      ChangeView(plot::ViewKind::kFront);
+      return true;
+    case '2':
+      ChangeView(plot::ViewKind::kSide);
+      return true;
+    case '3':
+      ChangeView(plot::ViewKind::kTop);
+      return true;
+    case '4':
+      ChangeView(plot::ViewKind::kPerspective);
+      return true;
+    case 'a':
+      FitAll();
+      return true;
+    case 'f':
+      FrameSelection(state_);
+      return true;
+    case '+':
+    case '=':
+      s.camera.Zoom(1.0);
+      return true;
+    case '-':
+      s.camera.Zoom(-1.0);
+      return true;
+    case 'A':
+      s.selection.clear();
+      for (size_t k = 0; k < s.Shown().size(); ++k) s.selection.push_back(k);
+      return true;
+  }
+  return false;
+}
+
+bool Controller::TimeKey(int key) {
+  switch (key) {
+    case '.':
+    case kKeyRight:
+      StepFrames(1);
+      return true;
+    case ',':
+    case kKeyLeft:
+      StepFrames(-1);
+      return true;
+    case '>':
+      StepFrames(10);
+      return true;
+    case '<':
+      StepFrames(-10);
+      return true;
+    case kKeyHome:
+      StepFrames(std::numeric_limits<int32_t>::min());
+      return true;
+    case kKeyEnd:
+      StepFrames(std::numeric_limits<int32_t>::max());
+      return true;
+  }
+  return false;
+}
+
+void Controller::EditKey(int key) {
+  ViewerState& s = *state_;
+  switch (key) {
+    case 'k':
+      s.keep = s.keep == Keep::kDuration ? Keep::kVelocity : Keep::kDuration;
+      break;
+    case 'c':
+      s.continuity = s.continuity == Continuity::kC1 ? Continuity::kC2 : Continuity::kC1;
+      break;
+    case '[':
+      s.custom_range.reset();
+      s.options.range_half_width_s =
+          std::max(1.0 / s.document.rate_hz(), s.options.range_half_width_s / kRangeStep);
+      break;
+    case ']':
+      s.custom_range.reset();
+      s.options.range_half_width_s = std::min(3600.0, s.options.range_half_width_s * kRangeStep);
+      break;
+    case 'z':
+      s.message = s.document.Undo() ? fmt::format("undone: {} edits", s.document.applied_count())
+                                    : "nothing to undo";
+      AutoSave();
+      break;
+    case 'y':
+    case 'Z':
+      s.message = s.document.Redo() ? fmt::format("redone: {} edits", s.document.applied_count())
+                                    : "nothing to redo";
+      AutoSave();
+      break;
+    case 'w':
+      SaveNow();
+      break;
+  }
+}
+
+void Controller::AutoSave() {
+  if (!save_) return;
+  if (Status s = save_(*state_); !s.ok()) state_->message = "not saved: " + s.message();
+}
+
+}  // namespace mocap::view

@@ -1,0 +1,82 @@
+// Events to edits: the one handler that both the window's mouse and key callbacks and a
+// script's events call (window.h, events.h). Clicks select, drags on a marker are the
+// paper's drags (drags.h) previewed live and committed as one edit on release, drags on
+// empty space move the camera, keys change the view, the time, the tool settings and walk
+// the edit list (the bindings are in the README's table).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "drags.h"
+#include "events.h"
+#include "viewer_state.h"
+
+namespace mocap::view {
+
+class Controller {
+ public:
+  // `save`: writes the edit list (--save-edits); called after every committed edit, on `w`
+  // and on quit. Empty: nothing is saved.
+  using Save = std::function<Status(const ViewerState&)>;
+  Controller(ViewerState* state, Save save) : state_(state), save_(std::move(save)) {}
+
+  // Handles one event; true once the viewer is asked to quit (q or Esc).
+  bool Handle(const InputEvent& event);
+  bool quit() const { return quit_; }
+  // Ends a drag in progress without committing it (the events ran out, the window closed):
+  // the document's motions are shown again.
+  void CancelDrag();
+  // Saves (when there is a `save`) and says so in the status line; the result of save.
+  Status SaveNow();
+
+ private:
+  // What a press can grab: a marker's dot, the next tick on a selected marker's path, or
+  // one of the range's bars on the first selected marker's path.
+  enum class Grab { kMarker, kNextTick, kStartBar, kEndBar };
+  struct Target {
+    Grab grab = Grab::kMarker;
+    size_t marker = 0;
+  };
+  struct Press {
+    Eigen::Vector2d at = Eigen::Vector2d::Zero(), last = Eigen::Vector2d::Zero();
+    Modifiers modifiers;
+    std::optional<size_t> marker;  // the marker whose dot was pressed on
+    std::optional<Target> target;  // what was pressed on
+    bool was_selected = false;
+    bool dragging = false;
+  };
+  void OnDown(const InputEvent& e);
+  void OnMove(const InputEvent& e);
+  void OnUp(const InputEvent& e);
+  void OnKey(int key);
+  bool CameraKey(int key);  // false: not one of these
+  bool TimeKey(int key);
+  void EditKey(int key);
+  void AutoSave();  // after a commit, undo or redo: saves, and says so only when it fails
+  void StartDrag();
+  void UpdateDrag(const Eigen::Vector2d& mouse_px);
+  void CommitDrag();
+  void ClickSelect();
+  void StepFrames(int64_t frames);
+  void ChangeView(plot::ViewKind kind);
+  void FitAll();
+  // The nearest thing within the pick radius; a marker's dot wins a tie.
+  std::optional<Target> Pick(const Eigen::Vector2d& px) const;
+  void UpdateRangeBar(const Eigen::Vector2d& mouse_px);
+
+  ViewerState* state_;
+  Save save_;
+  std::optional<Press> press_;
+  std::unique_ptr<LiveDrag> drag_;
+  std::optional<Edit> last_valid_;  // the drag's last edit the math accepted
+  bool quit_ = false;
+};
+
+// "Fit all": the camera framing every marker's motion; "frame the selection": framing the
+// selected markers' motions (all of them when none is selected).
+void FitCameraToScene(ViewerState* state);
+void FrameSelection(ViewerState* state);
+
+}  // namespace mocap::view

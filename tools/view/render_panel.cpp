@@ -1,0 +1,124 @@
+// The status line and the timeline panel: the first selected marker's S(t) and V(t) side
+// by side (the plot layer's charts), the edit range shaded, the playhead.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "drags.h"
+#include "mocap/plot/chart.h"
+#include "mocap/plot/palette.h"
+#include "renderer.h"
+
+namespace mocap::view {
+namespace {
+
+// Around each chart: room for the tick values and labels (px).
+constexpr int kLeft = 70, kRight = 20, kTop = 30, kBottom = 48, kBetween = 90;
+const cv::Scalar kStatusBackground(240, 240, 240);
+const cv::Scalar kRangeShade(250, 236, 221);  // as the graph view shades it
+
+std::string SelectionText(const ViewerState& s) {
+  if (s.selection.empty()) return "nothing selected";
+  std::string text = s.Shown()[s.selection.front()].name;
+  if (s.selection.size() > 1) text += fmt::format(" +{}", s.selection.size() - 1);
+  return text;
+}
+
+// The time the panel spans: the take, and any motion that now ends later.
+void TimeSpan(const ViewerState& s, double* t0, double* t1) {
+  const Take& take = s.document.take();
+  *t0 = take.StartTime();
+  *t1 = std::max(take.EndTime() + s.document.duration_change_s(), *t0 + 1.0 / s.document.rate_hz());
+  for (const MarkerMotions& m : s.Shown()) {
+    for (const Motion& p : m.pieces) *t1 = std::max(*t1, p.EndTime());
+  }
+}
+
+// S and V of one marker's pieces, sampled at twice the take's rate.
+void DrawCurves(const MarkerMotions& m, const cv::Scalar& colour, const RenderedFrame& f,
+                cv::Mat& img, double rate_hz) {
+  for (const Motion& p : m.pieces) {
+    const int n = std::max(2, static_cast<int>((p.EndTime() - p.StartTime()) * 2.0 * rate_hz));
+    std::vector<cv::Point2d> s_line, v_line;
+    MotionGraph::Cursor cursor;
+    for (int i = 0; i <= n; ++i) {
+      const double t = p.StartTime() + (p.EndTime() - p.StartTime()) * i / n;
+      s_line.push_back(f.distance.ToPixel(t, p.graph().Distance(t, &cursor)));
+      v_line.push_back(f.speed.ToPixel(t, p.graph().Velocity(t)));
+    }
+    plot::DrawPolyline(img, s_line, colour, 2);
+    plot::DrawPolyline(img, v_line, colour, 2);
+  }
+}
+
+// The charts' value ranges from the marker's largest S and V.
+void ScaleCharts(const MarkerMotions* m, RenderedFrame* f) {
+  double s_max = 0.0, v_max = 0.0;
+  for (const Motion& p : m ? m->pieces : std::vector<Motion>{}) {
+    s_max = std::max(s_max, p.graph().Distance(p.EndTime()));
+    const int n = std::max(2, static_cast<int>((p.EndTime() - p.StartTime()) * 240.0));
+    for (int i = 0; i <= n; ++i)
+      v_max = std::max(v_max,
+                       p.graph().Velocity(p.StartTime() + (p.EndTime() - p.StartTime()) * i / n));
+  }
+  f->distance.y0 = f->speed.y0 = 0.0;
+  f->distance.y1 = std::max(1.0, 1.05 * s_max);
+  f->speed.y1 = std::max(1.0, 1.1 * v_max);
+}
+
+}  // namespace
+
+void DrawStatusLine(const ViewerState& s, cv::Mat* strip) {
+  strip->setTo(kStatusBackground);
+  std::string text =
+      fmt::format("{} | {} | t {:.3f} s, frame {} | keep {}, {} | range +-{:.2f} s | edits {}/{}",
+                  ToolName(s.tool), SelectionText(s), s.time_s, s.Frame(),
+                  s.keep == Keep::kDuration ? "duration" : "velocity",
+                  s.continuity == Continuity::kC1 ? "C1" : "C2", s.options.range_half_width_s,
+                  s.document.applied_count(), s.document.edit_count());
+  if (!s.last_value.empty()) text += " | " + s.last_value;
+  if (!s.message.empty()) text += " | " + s.message;
+  const double y = 0.5 * strip->rows + 5;
+  plot::DrawText(*strip, text, {8, y}, 0.42, plot::kBlack, -1);
+  if (!s.last_refusal.empty()) {
+    int baseline = 0;
+    const int used = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, &baseline).width;
+    plot::DrawText(*strip, " | " + s.last_refusal, {8.0 + used, y}, 0.42, plot::kVermillion, -1);
+  }
+}
+
+void DrawTimeline(const ViewerState& s, int top_px, cv::Mat* frame, RenderedFrame* out) {
+  const int w = frame->cols, h = frame->rows - top_px;
+  const int chart_w = (w - kLeft - kBetween - kRight) / 2;
+  const int chart_h = h - kTop - kBottom;
+  out->distance.area = cv::Rect(kLeft, top_px + kTop, chart_w, chart_h);
+  out->speed.area = cv::Rect(kLeft + chart_w + kBetween, top_px + kTop, chart_w, chart_h);
+  TimeSpan(s, &out->distance.x0, &out->distance.x1);
+  out->speed.x0 = out->distance.x0, out->speed.x1 = out->distance.x1;
+  const MarkerMotions* m = s.selection.empty() ? nullptr : &s.Shown()[s.selection.front()];
+  ScaleCharts(m, out);
+  if (const std::optional<TimeRange> r = ShownRange(s)) {
+    for (const plot::Chart* c : {&out->distance, &out->speed}) {
+      const cv::Point2d a = c->ToPixel(r->start_s, c->y1), b = c->ToPixel(r->end_s, c->y0);
+      cv::rectangle(*frame, cv::Point(static_cast<int>(a.x), static_cast<int>(a.y)),
+                    cv::Point(static_cast<int>(b.x), static_cast<int>(b.y)), kRangeShade,
+                    cv::FILLED);
+    }
+  }
+  const std::string name = m ? m->name + ": " : "select a marker: ";
+  out->distance.DrawAxes(*frame, "time (s)", name + "S(t), distance along the path (mm)", "");
+  out->speed.DrawAxes(*frame, "time (s)", name + "V(t) = S'(t), speed (mm/s)", "");
+  if (m) DrawCurves(*m, MarkerColour(s.selection.front()), *out, *frame, s.document.rate_hz());
+  // The playhead: one pixel column across each chart.
+  for (const plot::Chart* c : {&out->distance, &out->speed}) {
+    const int x = static_cast<int>(std::lround(c->ToPixel(s.time_s, c->y0).x));
+    if (x < c->area.x || x >= c->area.x + c->area.width) continue;
+    cv::line(*frame, {x, c->area.y}, {x, c->area.y + c->area.height - 1}, kPlayheadColour, 1,
+             cv::LINE_8);
+  }
+}
+
+}  // namespace mocap::view

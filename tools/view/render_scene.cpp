@@ -1,0 +1,148 @@
+// The scene: ground grid, world axes, the selected paths (plot/path_view.h through the
+// viewer's camera), every marker at the current time.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "drags.h"
+#include "mocap/plot/chart.h"
+#include "mocap/plot/palette.h"
+#include "mocap/plot/path_view.h"
+#include "renderer.h"
+
+namespace mocap::view {
+namespace {
+
+constexpr int kShift = 4;  // sub-pixel bits for OpenCV's drawing
+constexpr double kScale = 1 << kShift;
+constexpr double kNearMm = 10.0;    // nothing nearer the eye than this is drawn
+constexpr double kMaxDrawPx = 1e5;  // segments projecting further out are left out
+constexpr int kMaxGridLines = 80;   // per direction
+constexpr double kMarkerRadiusPx = 5.0;
+constexpr double kRingRadiusPx = 9.0;
+
+cv::Point Fixed(const Eigen::Vector2d& p) {
+  return {static_cast<int>(std::lround(p.x() * kScale)),
+          static_cast<int>(std::lround(p.y() * kScale))};
+}
+
+// A 3D segment drawn through the camera, cut at the near plane.
+void DrawWorldLine(cv::Mat& img, const Camera& c, Eigen::Vector3d a, Eigen::Vector3d b,
+                   const cv::Scalar& colour, int thickness) {
+  const Eigen::Vector3d f = c.Forward();
+  const double da = (a - c.eye).dot(f), db = (b - c.eye).dot(f);
+  if (da < kNearMm && db < kNearMm) return;
+  if (da < kNearMm) a = a + (b - a) * ((kNearMm - da) / (db - da));
+  if (db < kNearMm) b = b + (a - b) * ((kNearMm - db) / (da - db));
+  const Eigen::Vector2d pa = c.Project(a), pb = c.Project(b);
+  if (!pa.allFinite() || !pb.allFinite() || pa.cwiseAbs().maxCoeff() > kMaxDrawPx ||
+      pb.cwiseAbs().maxCoeff() > kMaxDrawPx)
+    return;
+  cv::line(img, Fixed(pa), Fixed(pb), colour, thickness, cv::LINE_AA, kShift);
+}
+
+// The ground plane (up = 0) as a grid of round steps around the scene.
+void DrawGrid(const ViewerState& state, const Camera& c, cv::Mat& img) {
+  Eigen::Vector3d lo, hi;
+  state.SceneBox(&lo, &hi);
+  if (!lo.allFinite() || !hi.allFinite()) lo.setConstant(-1000.0), hi.setConstant(1000.0);
+  const Eigen::Vector3d r = state.camera.RightAxis(), d = state.camera.DepthAxis();
+  const double r0 = std::min(lo.dot(r), hi.dot(r)), r1 = std::max(lo.dot(r), hi.dot(r));
+  const double d0 = std::min(lo.dot(d), hi.dot(d)), d1 = std::max(lo.dot(d), hi.dot(d));
+  const std::vector<double> ticks = plot::NiceTicks(0.0, std::max({r1 - r0, d1 - d0, 1.0}), 8);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 500.0;
+  const double a0 = std::floor(r0 / step - 1) * step, a1 = std::ceil(r1 / step + 1) * step;
+  const double b0 = std::floor(d0 / step - 1) * step, b1 = std::ceil(d1 / step + 1) * step;
+  if ((a1 - a0) / step > kMaxGridLines || (b1 - b0) / step > kMaxGridLines) return;
+  // Cell by cell, so that a line running behind the eye loses only its cells there.
+  for (double a = a0; a <= a1 + 1e-9 * step; a += step) {
+    for (double b = b0; b < b1 - 1e-9 * step; b += step) {
+      DrawWorldLine(img, c, a * r + b * d, a * r + (b + step) * d, plot::kLightGrey, 1);
+    }
+  }
+  for (double b = b0; b <= b1 + 1e-9 * step; b += step) {
+    for (double a = a0; a < a1 - 1e-9 * step; a += step)
+      DrawWorldLine(img, c, a * r + b * d, (a + step) * r + b * d, plot::kLightGrey, 1);
+  }
+  // The world axes at the origin, one grid step long, the up axis thicker.
+  const char* names[] = {"x", "y", "z"};
+  const cv::Scalar colours[] = {plot::kVermillion, plot::kBluishGreen, plot::kBlue};
+  const Eigen::Vector3d up = state.camera.UpVector();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d tip = step * Eigen::Vector3d::Unit(k);
+    const bool is_up = Eigen::Vector3d::Unit(k) == up;
+    DrawWorldLine(img, c, Eigen::Vector3d::Zero(), tip, colours[k], is_up ? 3 : 2);
+    if ((tip - c.eye).dot(c.Forward()) > kNearMm) {
+      const Eigen::Vector2d at = c.Project(tip);
+      if (at.allFinite() && at.cwiseAbs().maxCoeff() < kMaxDrawPx)
+        plot::DrawText(img, is_up ? std::string(names[k]) + " up" : names[k],
+                       {at.x() + 4, at.y() - 4}, 0.45, colours[k], -1);
+    }
+  }
+}
+
+// The selected markers' paths, ticks, ghosts and range bars: the plot layer's path view.
+Result<cv::Mat> DrawPaths(const ViewerState& state, const Camera& c, const cv::Mat& background) {
+  std::vector<plot::PathLayer> layers;
+  for (size_t k : state.selection) {
+    const MarkerMotions& m = state.Shown()[k];
+    plot::PathLayer layer;
+    layer.name = m.name;
+    for (const Motion& p : m.pieces) layer.pieces.push_back(&p);
+    if (layer.pieces.empty()) continue;
+    layer.rate_hz = state.document.rate_hz();
+    layer.first_time_s = state.document.take().StartTime();
+    layer.colour = MarkerColour(k);
+    layers.push_back(std::move(layer));
+  }
+  if (layers.empty()) return background.clone();
+  plot::PathViewOptions o;
+  o.view.kind = plot::ViewKind::kPerspective;
+  o.view.width_px = background.cols;
+  o.view.height_px = background.rows;
+  o.view.margin_px = std::min(40, (std::min(background.cols, background.rows) - 1) / 2);
+  o.view.camera = c;
+  o.tick_interval_s = state.options.tick_frames / state.document.rate_hz();
+  o.max_ticks = state.options.max_ticks;  // thinned as ViewerState::TickIntervalS says
+  o.current_time_s = state.time_s;
+  o.edit_range = ShownRange(state);
+  o.background = background;
+  o.title = fmt::format("{} view, {} up", plot::ViewKindName(state.view_kind),
+                        state.camera.up == UpAxis::kZ ? "z" : "y");
+  Result<plot::PathView> view = plot::DrawPathView(layers, o);
+  if (!view.ok()) return view.status();
+  return std::move(view->image);
+}
+
+// Every marker at the current time, the selection ringed, each named.
+void DrawMarkers(const ViewerState& state, const Camera& c, cv::Mat& img) {
+  for (size_t k = 0; k < state.Shown().size(); ++k) {
+    const Eigen::Vector3d p = state.PositionAt(k);
+    if (!p.allFinite() || (p - c.eye).dot(c.Forward()) <= kNearMm) continue;
+    const Eigen::Vector2d at = c.Project(p);
+    if (!at.allFinite() || at.cwiseAbs().maxCoeff() > kMaxDrawPx) continue;
+    if (state.IsSelected(k))
+      cv::circle(img, Fixed(at), static_cast<int>(kRingRadiusPx * kScale), plot::kBlack, 2,
+                 cv::LINE_AA, kShift);
+    cv::circle(img, Fixed(at), static_cast<int>(kMarkerRadiusPx * kScale), MarkerColour(k),
+               cv::FILLED, cv::LINE_AA, kShift);
+    plot::DrawText(img, state.Shown()[k].name, {at.x() + 11, at.y() - 9}, 0.4, plot::kGrey, -1);
+  }
+}
+
+}  // namespace
+
+Status DrawScene(const ViewerState& state, const Camera& camera, cv::Mat* scene) {
+  cv::Mat background(scene->rows, scene->cols, CV_8UC3, plot::kWhite);
+  DrawGrid(state, camera, background);
+  Result<cv::Mat> img = DrawPaths(state, camera, background);
+  if (!img.ok()) return img.status();
+  DrawMarkers(state, camera, *img);
+  img->copyTo(*scene);
+  return Status::Ok();
+}
+
+}  // namespace mocap::view

@@ -1,0 +1,38 @@
+// The viewer's frame, exactly width x height pixels (ViewerOptions): the scene on top (a
+// ground grid, the world axes and the up axis, the selected markers' paths with ticks
+// every tick_frames frames drawn across the path, fading ghosts and the edit range's green
+// and red bars, drawn by the plot layer's path view through the viewer's camera; every
+// marker at the current time, the selection ringed), a status line, and the timeline
+// panel (the first selected marker's S(t) and V(t), the edit range shaded, the playhead).
+// The same pixels go to the window and to --screenshot.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <optional>
+
+#include "mocap/plot/chart.h"
+#include "mocap/scene/camera.h"
+#include "mocap/status.h"
+#include "viewer_state.h"
+
+namespace mocap::view {
+
+struct RenderedFrame {
+  cv::Mat image;  // 8-bit BGR, options.width_px x options.height_px
+  Camera camera;  // the scene's camera (its pixels are the frame's: the scene is on top)
+  // The timeline's charts, in the frame's pixels (empty areas when nothing is selected).
+  plot::Chart distance, speed;
+};
+
+// The colour of marker k (the plot palette's series colours) and of the playhead.
+cv::Scalar MarkerColour(size_t k);
+extern const cv::Scalar kPlayheadColour;
+
+Result<RenderedFrame> RenderFrame(const ViewerState& state);
+
+// The parts, each drawing into the frame (render_scene.cpp, render_panel.cpp).
+Status DrawScene(const ViewerState& state, const Camera& camera, cv::Mat* scene);
+void DrawStatusLine(const ViewerState& state, cv::Mat* strip);
+void DrawTimeline(const ViewerState& state, int top_px, cv::Mat* frame, RenderedFrame* out);
+
+}  // namespace mocap::view

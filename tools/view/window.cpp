@@ -1,0 +1,124 @@
+#include "window.h"
+
+#include <opencv2/highgui.hpp>
+
+#include "renderer.h"
+
+namespace mocap::view {
+namespace {
+
+constexpr int kPollMs = 15;
+
+struct MouseTarget {
+  Controller* controller;
+  bool dirty = true;
+};
+
+Modifiers ModifiersOf(int flags) {
+  Modifiers m;
+  m.shift = (flags & cv::EVENT_FLAG_SHIFTKEY) != 0;
+  m.ctrl = (flags & cv::EVENT_FLAG_CTRLKEY) != 0;
+  m.alt = (flags & cv::EVENT_FLAG_ALTKEY) != 0;
+  return m;
+}
+
+// highgui's mouse callback: the event as the controller takes it.
+void OnMouse(int type, int x, int y, int flags, void* user) {
+  auto* target = static_cast<MouseTarget*>(user);
+  InputEvent e;
+  e.px = Eigen::Vector2d(x, y);
+  e.modifiers = ModifiersOf(flags);
+  switch (type) {
+    case cv::EVENT_LBUTTONDOWN:
+      e.kind = EventKind::kDown;
+      break;
+    case cv::EVENT_MOUSEMOVE:
+      e.kind = EventKind::kMove;
+      break;
+    case cv::EVENT_LBUTTONUP:
+      e.kind = EventKind::kUp;
+      break;
+    case cv::EVENT_MOUSEWHEEL:
+      e.kind = EventKind::kWheel;
+      e.wheel_notches = cv::getMouseWheelDelta(flags) / 120.0;
+      break;
+    default:
+      return;
+  }
+  target->controller->Handle(e);
+  target->dirty = true;
+}
+
+}  // namespace
+
+bool KeyFromHighgui(int code, InputEvent* e) {
+  if (code < 0) return false;
+  e->kind = EventKind::kKey;
+  switch (code) {
+    case 0xff51:     // GTK / X11 keysyms
+    case 0x1000012:  // Qt::Key_Left
+      e->key = kKeyLeft;
+      return true;
+    case 0xff53:
+    case 0x1000014:
+      e->key = kKeyRight;
+      return true;
+    case 0xff52:
+    case 0x1000013:
+      e->key = kKeyUp;
+      return true;
+    case 0xff54:
+    case 0x1000015:
+      e->key = kKeyDown;
+      return true;
+    case 0xff50:
+    case 0x1000010:
+      e->key = kKeyHome;
+      return true;
+    case 0xff57:
+    case 0x1000011:
+      e->key = kKeyEnd;
+      return true;
+  }
+  const int c = code & 0xffff;
+  if (c == kKeyEscape || c == kKeyEnter || c == '\n' || (c >= ' ' && c < 127)) {
+    e->key = c == '\n' ? kKeyEnter : c;
+    return true;
+  }
+  return false;
+}
+
+void ReplayEvents(const std::vector<InputEvent>& events, Controller* controller) {
+  for (const InputEvent& e : events) {
+    if (controller->Handle(e)) return;
+  }
+}
+
+Status RunWindow(const std::string& title, ViewerState* state, Controller* controller) {
+  try {
+    // No toolbar or status bar (Qt): the window shows the frame pixel for pixel.
+    cv::namedWindow(title, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+  } catch (const cv::Exception& e) {
+    return Status(ErrorCode::kIoError, "cannot open a window: " + std::string(e.what()));
+  }
+  MouseTarget target{controller};
+  cv::setMouseCallback(title, &OnMouse, &target);
+  while (!controller->quit()) {
+    if (target.dirty) {
+      Result<RenderedFrame> frame = RenderFrame(*state);
+      if (!frame.ok()) return frame.status();
+      cv::imshow(title, frame->image);
+      target.dirty = false;
+    }
+    InputEvent key;
+    if (KeyFromHighgui(cv::waitKeyEx(kPollMs), &key)) {
+      controller->Handle(key);
+      target.dirty = true;
+    }
+    if (cv::getWindowProperty(title, cv::WND_PROP_VISIBLE) < 1.0) break;  // closed
+  }
+  cv::destroyWindow(title);
+  return Status::Ok();
+}
+
+}  // namespace mocap::view
