@@ -19,3 +19,5 @@ bin=${MOCAP_BUILD_DIR:-build}/bin
 # The interpolating conversion, resampled at 240 Hz.
 "$bin/mocap" resample data/sample_take.csv -o "$out/sample_take_240hz.csv" --rate 240
 echo "run-sample: outputs are in $out/" >&2
+# The interactive editor on the same take (a window; see the README's mocap view section).
+echo "run-sample: to edit the take in the viewer: $bin/mocap view data/sample_take.csv --marker RHAND --time 1.5 --save-edits $out/sample_take_view_edits.json" >&2

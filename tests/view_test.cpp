@@ -371,6 +371,75 @@ TEST_F(ViewTest, ClicksSelectKeysSelectAllAndChangeTheView) {
   EXPECT_TRUE(c.Handle(Key('q')));
 }
 
+TEST_F(ViewTest, SpacePlaysAtRealSpeedAsTimePassesAndStopsAtTheEnd) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  Controller c(&s, nullptr);
+  InputEvent wait;
+  wait.kind = EventKind::kWait;
+  wait.wait_ms = 250.0;
+  c.Handle(wait);
+  EXPECT_EQ(s.Frame(), 180);  // not playing: time stands
+  c.Handle(Key(' '));
+  c.Handle(wait);
+  EXPECT_EQ(s.Frame(), 210);  // a quarter second at 120 Hz
+  c.Handle(wait);
+  EXPECT_EQ(s.Frame(), 240);
+  c.Handle(Key(' '));
+  c.Handle(wait);
+  EXPECT_EQ(s.Frame(), 240);  // paused
+  c.Handle(Key(' '));
+  wait.wait_ms = 60000.0;
+  c.Handle(wait);
+  EXPECT_EQ(s.Frame(), s.LastFrame());
+  EXPECT_FALSE(s.playing);
+}
+
+TEST_F(ViewTest, PressingAndDraggingOnTheTimelineMovesThePlayhead) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  RenderedFrame f = RenderFrame(s).value();
+  Controller c(&s, nullptr);
+  const plot::Chart& chart = f.speed;
+  const double y = chart.area.y + 0.5 * chart.area.height;
+  c.Handle(Mouse(EventKind::kDown, {chart.ToPixel(4.0, 0).x, y}));
+  EXPECT_EQ(s.tool, Tool::kScrub);
+  EXPECT_NEAR(s.time_s, 4.0, 1.0 / 120.0 + 1e-9);
+  c.Handle(Mouse(EventKind::kMove, {chart.ToPixel(6.25, 0).x, y}));
+  c.Handle(Mouse(EventKind::kUp, {chart.ToPixel(6.25, 0).x, y}));
+  EXPECT_NEAR(s.time_s, 6.25, 1.0 / 120.0 + 1e-9);
+  EXPECT_EQ(s.time_s, s.TimeOfFrame(s.Frame()));  // on a frame
+  EXPECT_EQ(s.document.applied_count(), 0u);
+  f = RenderFrame(s).value();
+  EXPECT_EQ(f.image.at<cv::Vec3b>(static_cast<int>(y),
+                                  static_cast<int>(std::lround(chart.ToPixel(s.time_s, 0).x))),
+            cv::Vec3b(kPlayheadColour[0], kPlayheadColour[1], kPlayheadColour[2]));
+}
+
+TEST_F(ViewTest, QuittingWithUnsavedEditsAsksForASecondKey) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const Camera camera = s.SceneCamera();
+  const size_t k = IndexOf(s, "RHAND");
+  const Eigen::Vector2d at = camera.Project(s.PositionAt(k));
+  Controller c(&s, nullptr);
+  EXPECT_FALSE(c.Handle(Key('.')));
+  Drag(&c, at, at + Eigen::Vector2d(0, -20), true);
+  ASSERT_EQ(s.document.applied_count(), 1u) << s.last_refusal;
+  EXPECT_FALSE(c.Handle(Key('q')));
+  EXPECT_NE(s.message.find("unsaved edits"), std::string::npos);
+  EXPECT_FALSE(c.Handle(Key('.')));  // another key: asked again
+  EXPECT_FALSE(c.Handle(Key(kKeyEscape)));
+  EXPECT_TRUE(c.Handle(Key(kKeyEscape)));
+  // With a save, nothing is left unsaved: one q quits.
+  ViewerState t = StateAt("RHAND", 1.5);
+  int saves = 0;
+  Controller saving(&t, [&](const ViewerState&) {
+    ++saves;
+    return Status::Ok();
+  });
+  Drag(&saving, at, at + Eigen::Vector2d(0, -20), true);
+  EXPECT_EQ(saves, 1);
+  EXPECT_TRUE(saving.Handle(Key('q')));
+}
+
 TEST_F(ViewTest, TheFrameHasTheAskedSizeTheMarkersColoursAndThePlayhead) {
   ViewerState s = StateAt("RHAND", 1.5);
   s.options.width_px = 1000;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "renderer.h"
+
 namespace mocap::view {
 namespace {
 
@@ -43,7 +45,8 @@ bool Controller::Handle(const InputEvent& e) {
       state_->camera.Zoom(e.wheel_notches);
       break;
     case EventKind::kWait:
-      break;  // nothing moves by itself: there is no playback yet
+      Play(e.wait_ms);
+      break;
   }
   return quit_;
 }
@@ -79,7 +82,16 @@ void Controller::OnDown(const InputEvent& e) {
   Press p;
   p.at = p.last = e.px;
   p.modifiers = e.modifiers;
-  p.target = Pick(e.px);
+  if (const std::optional<double> t = TimelineTimeAt(*state_, e.px)) {
+    // On the timeline: the playhead jumps there and follows the drag.
+    p.dragging = true;
+    state_->tool = Tool::kScrub;
+    state_->playing = false;
+    SetTime(*t);
+    press_ = p;
+    return;
+  }
+  if (e.px.y() < state_->SceneHeightPx()) p.target = Pick(e.px);
   if (p.target && p.target->grab == Grab::kMarker) p.marker = p.target->marker;
   if (p.marker) {
     p.was_selected = state_->IsSelected(*p.marker);
@@ -115,6 +127,9 @@ void Controller::OnMove(const InputEvent& e) {
       break;
     case Tool::kRangeBar:
       UpdateRangeBar(e.px);
+      break;
+    case Tool::kScrub:
+      if (const std::optional<double> t = TimelineTimeAt(*state_, e.px)) SetTime(*t);
       break;
     case Tool::kSelect:
       break;
@@ -242,17 +257,33 @@ Status Controller::SaveNow() {
   Status s = save_(*state_);
   state_->message = s.ok() ? fmt::format("saved {} edits", state_->document.applied_count())
                            : "not saved: " + s.message();
+  if (s.ok()) unsaved_ = false;
   return s;
 }
 
 void Controller::StepFrames(int64_t frames) {
-  const Take& take = state_->document.take();
-  const int64_t first = take.first_frame;
-  const int64_t last =
-      first + take.FrameCount() - 1 +
-      static_cast<int64_t>(
-          std::floor(state_->document.duration_change_s() * state_->document.rate_hz() + 1e-6));
-  state_->time_s = state_->TimeOfFrame(std::clamp(state_->Frame() + frames, first, last));
+  state_->playing = false;
+  SetTime(state_->TimeOfFrame(state_->Frame() + frames));
+}
+
+void Controller::SetTime(double t) {
+  const int64_t frame = static_cast<int64_t>(std::floor(t * state_->document.rate_hz() + 1e-6));
+  state_->time_s =
+      state_->TimeOfFrame(std::clamp(frame, state_->FirstFrame(), state_->LastFrame()));
+}
+
+void Controller::Play(double ms) {
+  if (!state_->playing) return;
+  state_->play_clock_s += 1e-3 * ms;
+  SetTime(state_->play_clock_s);
+  if (state_->Frame() >= state_->LastFrame()) state_->playing = false;  // the end: stop there
+}
+
+void Controller::TogglePlay() {
+  state_->playing = !state_->playing;
+  if (!state_->playing) return;
+  if (state_->Frame() >= state_->LastFrame()) SetTime(state_->TimeOfFrame(state_->FirstFrame()));
+  state_->play_clock_s = state_->time_s;
 }
 
 void Controller::ChangeView(plot::ViewKind kind) {
@@ -265,7 +296,17 @@ void Controller::FitAll() { FitCameraToScene(state_); }
 void Controller::OnKey(int key) {
   if (drag_) return;  // keys wait until the drag is released
   if (key == 'q' || key == kKeyEscape) {
+    if (unsaved_ && !confirm_quit_) {
+      confirm_quit_ = true;
+      state_->message = "unsaved edits (no --save-edits): q or Esc again quits without them";
+      return;
+    }
     quit_ = true;
+    return;
+  }
+  confirm_quit_ = false;
+  if (key == ' ') {
+    TogglePlay();
     return;
   }
   if (!CameraKey(key) && !TimeKey(key)) EditKey(key);
@@ -369,8 +410,13 @@ void Controller::EditKey(int key) {
 }
 
 void Controller::AutoSave() {
+  unsaved_ = true;
   if (!save_) return;
-  if (Status s = save_(*state_); !s.ok()) state_->message = "not saved: " + s.message();
+  if (Status s = save_(*state_); !s.ok()) {
+    state_->message = "not saved: " + s.message();
+    return;
+  }
+  unsaved_ = false;
 }
 
 }  // namespace mocap::view

@@ -22,7 +22,8 @@ class Controller {
   using Save = std::function<Status(const ViewerState&)>;
   Controller(ViewerState* state, Save save) : state_(state), save_(std::move(save)) {}
 
-  // Handles one event; true once the viewer is asked to quit (q or Esc).
+  // Handles one event; true once the viewer is asked to quit (q or Esc; twice when there
+  // are edits not saved, since there is no --save-edits or it failed).
   bool Handle(const InputEvent& event);
   bool quit() const { return quit_; }
   // Ends a drag in progress without committing it (the events ran out, the window closed):
@@ -60,6 +61,9 @@ class Controller {
   void CommitDrag();
   void ClickSelect();
   void StepFrames(int64_t frames);
+  void SetTime(double t);  // on the frame at or before t, within the take
+  void Play(double ms);    // time passing: the playhead moves on while playing
+  void TogglePlay();
   void ChangeView(plot::ViewKind kind);
   void FitAll();
   // The nearest thing within the pick radius; a marker's dot wins a tie.
@@ -72,6 +76,8 @@ class Controller {
   std::unique_ptr<LiveDrag> drag_;
   std::optional<Edit> last_valid_;  // the drag's last edit the math accepted
   bool quit_ = false;
+  bool unsaved_ = false;       // edits committed, undone or redone since the last save
+  bool confirm_quit_ = false;  // q or Esc was pressed once with unsaved edits
 };
 
 // "Fit all": the camera framing every marker's motion; "frame the selection": framing the

@@ -17,7 +17,7 @@ enum class EventKind {
   kUp,     // the left button released
   kKey,    // a key
   kWheel,  // the mouse wheel turned by `wheel_notches` (positive: away from the user, zoom in)
-  kWait,   // time passing (`wait_ms`)
+  kWait,   // time passing (`wait_ms`): playback moves on by as much
 };
 
 struct Modifiers {

@@ -90,14 +90,30 @@ void DrawStatusLine(const ViewerState& s, cv::Mat* strip) {
   }
 }
 
-void DrawTimeline(const ViewerState& s, int top_px, cv::Mat* frame, RenderedFrame* out) {
-  const int w = frame->cols, h = frame->rows - top_px;
+void PlaceTimelineCharts(const ViewerState& s, plot::Chart* distance, plot::Chart* speed) {
+  const FrameLayout layout = LayoutOf(s.options);
+  const int w = s.options.width_px, top_px = layout.timeline_top_px;
   const int chart_w = (w - kLeft - kBetween - kRight) / 2;
-  const int chart_h = h - kTop - kBottom;
-  out->distance.area = cv::Rect(kLeft, top_px + kTop, chart_w, chart_h);
-  out->speed.area = cv::Rect(kLeft + chart_w + kBetween, top_px + kTop, chart_w, chart_h);
-  TimeSpan(s, &out->distance.x0, &out->distance.x1);
-  out->speed.x0 = out->distance.x0, out->speed.x1 = out->distance.x1;
+  const int chart_h = layout.timeline_height_px - kTop - kBottom;
+  distance->area = cv::Rect(kLeft, top_px + kTop, chart_w, chart_h);
+  speed->area = cv::Rect(kLeft + chart_w + kBetween, top_px + kTop, chart_w, chart_h);
+  TimeSpan(s, &distance->x0, &distance->x1);
+  speed->x0 = distance->x0, speed->x1 = distance->x1;
+}
+
+std::optional<double> TimelineTimeAt(const ViewerState& s, const Eigen::Vector2d& px) {
+  plot::Chart distance, speed;
+  PlaceTimelineCharts(s, &distance, &speed);
+  for (const plot::Chart* c : {&distance, &speed}) {
+    const cv::Rect& a = c->area;
+    if (px.x() >= a.x && px.x() < a.x + a.width && px.y() >= a.y && px.y() < a.y + a.height)
+      return c->x0 + (px.x() - a.x) / a.width * (c->x1 - c->x0);
+  }
+  return std::nullopt;
+}
+
+void DrawTimeline(const ViewerState& s, cv::Mat* frame, RenderedFrame* out) {
+  PlaceTimelineCharts(s, &out->distance, &out->speed);
   const MarkerMotions* m = s.selection.empty() ? nullptr : &s.Shown()[s.selection.front()];
   ScaleCharts(m, out);
   if (const std::optional<TimeRange> r = ShownRange(s)) {

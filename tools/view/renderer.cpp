@@ -20,7 +20,7 @@ Result<RenderedFrame> RenderFrame(const ViewerState& state) {
   cv::Mat strip =
       out.image.rowRange(layout.scene_height_px, layout.scene_height_px + layout.status_height_px);
   DrawStatusLine(state, &strip);
-  DrawTimeline(state, layout.timeline_top_px, &out.image, &out);
+  DrawTimeline(state, &out.image, &out);
   return out;
 }
 

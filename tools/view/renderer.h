@@ -33,6 +33,10 @@ Result<RenderedFrame> RenderFrame(const ViewerState& state);
 // The parts, each drawing into the frame (render_scene.cpp, render_panel.cpp).
 Status DrawScene(const ViewerState& state, const Camera& camera, cv::Mat* scene);
 void DrawStatusLine(const ViewerState& state, cv::Mat* strip);
-void DrawTimeline(const ViewerState& state, int top_px, cv::Mat* frame, RenderedFrame* out);
+void DrawTimeline(const ViewerState& state, cv::Mat* frame, RenderedFrame* out);
+// Where the timeline's S and V charts lie in the frame, and their time axis (values axes
+// are left to the drawing); the time under a pixel of either chart, or nothing outside them.
+void PlaceTimelineCharts(const ViewerState& state, plot::Chart* distance, plot::Chart* speed);
+std::optional<double> TimelineTimeAt(const ViewerState& state, const Eigen::Vector2d& px);
 
 }  // namespace mocap::view

@@ -34,6 +34,8 @@ const char* ToolName(Tool tool) {
       return "velocity";
     case Tool::kRangeBar:
       return "range bar";
+    case Tool::kScrub:
+      return "time";
   }
   return "?";
 }
@@ -71,6 +73,14 @@ int64_t ViewerState::Frame() const {
 
 double ViewerState::TimeOfFrame(int64_t frame) const {
   return static_cast<double>(frame) / document.rate_hz();
+}
+
+int64_t ViewerState::FirstFrame() const { return document.take().first_frame; }
+
+int64_t ViewerState::LastFrame() const {
+  const Take& take = document.take();
+  return take.first_frame + take.FrameCount() - 1 +
+         static_cast<int64_t>(std::floor(document.duration_change_s() * document.rate_hz() + 1e-6));
 }
 
 const Motion* PieceAt(const MarkerMotions& marker, double t) {

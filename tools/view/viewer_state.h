@@ -24,6 +24,7 @@ enum class Tool {
   kPan,       // shift-dragging empty space moves it
   kVelocity,  // dragging the next tick along the path (the speed at the current time)
   kRangeBar,  // dragging the range's green (start) or red (end) bar along the path
+  kScrub,     // dragging the playhead on the timeline
 };
 const char* ToolName(Tool tool);
 
@@ -57,9 +58,11 @@ struct ViewerState {
   // The edit range as its bars were dragged; used while it holds the current time strictly
   // inside, else the current time +- options.range_half_width_s is.
   std::optional<TimeRange> custom_range;
-  std::string last_value;    // the last edit's value, for the status line ("12.5 mm")
-  std::string last_refusal;  // the last edit the math refused, and why
-  std::string message;       // the last thing done (saved, undone, ...)
+  std::string last_value;     // the last edit's value, for the status line ("12.5 mm")
+  std::string last_refusal;   // the last edit the math refused, and why
+  std::string message;        // the last thing done (saved, undone, ...)
+  bool playing = false;       // playback at real speed (space), driven by time passing
+  double play_clock_s = 0.0;  // while playing: the unrounded time the playhead has reached
 
   // The motions shown: the drag's preview, else the document's.
   const std::vector<MarkerMotions>& Shown() const {
@@ -68,6 +71,9 @@ struct ViewerState {
   // The frame of the current time (the file's numbering) and the time of a frame.
   int64_t Frame() const;
   double TimeOfFrame(int64_t frame) const;
+  // The first and last frame the time may take (the take's, and the edits' later end).
+  int64_t FirstFrame() const;
+  int64_t LastFrame() const;
   // The scene's height in the frame (the rest is the status line and the timeline).
   int SceneHeightPx() const;
   Camera SceneCamera() const { return camera.ToCamera(options.width_px, SceneHeightPx()); }

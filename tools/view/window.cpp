@@ -1,5 +1,6 @@
 #include "window.h"
 
+#include <chrono>
 #include <opencv2/highgui.hpp>
 
 #include "renderer.h"
@@ -103,7 +104,18 @@ Status RunWindow(const std::string& title, ViewerState* state, Controller* contr
   }
   MouseTarget target{controller};
   cv::setMouseCallback(title, &OnMouse, &target);
+  auto last = std::chrono::steady_clock::now();
   while (!controller->quit()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (state->playing) {
+      // Playback at real speed: the time that passed, as the script's `wait` gives it.
+      InputEvent wait;
+      wait.kind = EventKind::kWait;
+      wait.wait_ms = std::chrono::duration<double, std::milli>(now - last).count();
+      controller->Handle(wait);
+      target.dirty = true;
+    }
+    last = now;
     if (target.dirty) {
       Result<RenderedFrame> frame = RenderFrame(*state);
       if (!frame.ok()) return frame.status();
