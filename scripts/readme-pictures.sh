@@ -2,7 +2,8 @@
 # Makes the documentation's pictures (docs/pictures/*.png) from the bundled sample take: RHAND's
 # spatial move from data/sample_edits.json (its first two edits) in the perspective view,
 # its motion graph before and after, its residuals after the cleanup, and the take's gap
-# map, all 640 pixels wide.
+# map, all 640 pixels wide; and the viewer's window (`mocap view`, headless: the same pixels)
+# on RHAND at 1.5 s with the example edit list applied, 960 x 640.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -15,4 +16,7 @@ mkdir -p docs/pictures
 for kind in RHAND_path RHAND_graph RHAND_residual gaps paths_front; do
   cp "$work/sample_take_$kind.png" "docs/pictures/sample_$kind.png"
 done
+printf '# frame the selection\nkey f\n' > "$work/view_events.txt"
+"$bin/mocap" view data/sample_take.csv --edits data/sample_edits.json --marker RHAND --time 1.5 \
+  --width 960 --height 640 --script "$work/view_events.txt" --screenshot docs/pictures/sample_view.png
 echo "readme-pictures: docs/pictures/ updated" >&2

@@ -480,13 +480,16 @@ TEST_F(ViewTest, TheFrameHasTheAskedSizeTheMarkersColoursAndThePlayhead) {
 }
 
 TEST_F(ViewTest, TheRangeBarsSitAtTheRangesEndsOnThePath) {
-  ViewerState s = StateAt("LASI", 2.0);  // drawn blue, apart from both bars; walking on
+  ViewerState s = StateAt("LASI", 2.0);  // walking on: the path does not come back
   const size_t k = IndexOf(s, "LASI");
   const RenderedFrame f = RenderFrame(s).value();
   const std::optional<TimeRange> r = ShownRange(s);
   ASSERT_TRUE(r.has_value());
   const Motion& piece = *PieceAt(s.document.markers()[k], 2.0);
-  ASSERT_NE(MarkerColour(k), plot::kBluishGreen);
+  for (size_t j = 0; j < 5; ++j) {  // no marker is drawn in a bar's colour
+    EXPECT_NE(MarkerColour(j), plot::kBluishGreen);
+    EXPECT_NE(MarkerColour(j), plot::kVermillion);
+  }
   const cv::Scalar colours[2] = {plot::kBluishGreen, plot::kVermillion};
   const double ends[2] = {r->start_s, r->end_s};
   for (int e = 0; e < 2; ++e) {

@@ -133,13 +133,13 @@ TEST_F(ViewToolTest, TheScreenshotIsTheAskedSizeWithEachMarkerAtItsScreenPx) {
   const Json state = ReadJson("s.json");
   EXPECT_EQ(state["camera"]["view"], "front");
   EXPECT_EQ(state["frame"], 240);
-  // FLOOR stands apart from the others: its pixel has its colour (the palette's fifth, sky blue).
+  // FLOOR stands apart from the others: its pixel has its colour (the fifth, yellow).
   const auto [x, y] = ScreenPx(state, "FLOOR");
   const cv::Vec3b pixel =
       shot.at<cv::Vec3b>(static_cast<int>(std::lround(y)), static_cast<int>(std::lround(x)));
-  EXPECT_NEAR(pixel[0], 233, 2);
-  EXPECT_NEAR(pixel[1], 180, 2);
-  EXPECT_NEAR(pixel[2], 86, 2);
+  EXPECT_NEAR(pixel[0], 66, 2);
+  EXPECT_NEAR(pixel[1], 228, 2);
+  EXPECT_NEAR(pixel[2], 240, 2);
 }
 
 TEST_F(ViewToolTest, ABadScriptLineIsAnErrorNamingTheFileAndLine) {

@@ -74,7 +74,7 @@ void DrawGrid(const ViewerState& state, const Camera& c, cv::Mat& img) {
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d tip = step * Eigen::Vector3d::Unit(k);
     const bool is_up = Eigen::Vector3d::Unit(k) == up;
-    DrawWorldLine(img, c, Eigen::Vector3d::Zero(), tip, colours[k], is_up ? 3 : 2);
+    DrawWorldLine(img, c, Eigen::Vector3d::Zero(), tip, colours[k], is_up ? 2 : 1);
     if ((tip - c.eye).dot(c.Forward()) > kNearMm) {
       const Eigen::Vector2d at = c.Project(tip);
       if (at.allFinite() && at.cwiseAbs().maxCoeff() < kMaxDrawPx)

@@ -7,7 +7,12 @@ namespace mocap::view {
 
 const cv::Scalar kPlayheadColour = plot::kReddishPurple;
 
-cv::Scalar MarkerColour(size_t k) { return plot::SeriesColour(static_cast<int>(k)); }
+// The palette without the range bars' green and vermillion, so a bar never hides in its path.
+cv::Scalar MarkerColour(size_t k) {
+  static const cv::Scalar colours[] = {plot::kBlue, plot::kReddishPurple, plot::kSkyBlue,
+                                       plot::kOrange, plot::kYellow};
+  return colours[k % 5];
+}
 
 Result<RenderedFrame> RenderFrame(const ViewerState& state) {
   if (Status s = state.options.Validate(); !s.ok()) return s;

@@ -24,7 +24,7 @@ struct RenderedFrame {
   plot::Chart distance, speed;
 };
 
-// The colour of marker k (the plot palette's series colours) and of the playhead.
+// The colour of marker k (the plot palette's, less the range bars' two) and of the playhead.
 cv::Scalar MarkerColour(size_t k);
 extern const cv::Scalar kPlayheadColour;
 
