@@ -10,3 +10,6 @@ foreach(name fit edit clean fill)
   target_link_libraries(${name}_bench PRIVATE mocap_testkit)
 endforeach()
 target_link_libraries(clean_bench PRIVATE mocap_jobs)
+# mocap view's latency: the viewer's library (tools/view) and the seeded walk generator.
+add_executable(view_bench view_bench.cpp)
+target_link_libraries(view_bench PRIVATE mocap_view mocap_testkit mocap_huge_pages benchmark::benchmark)

@@ -204,20 +204,37 @@ void Controller::UpdateRangeBar(const Eigen::Vector2d& mouse_px) {
   state_->last_value = fmt::format("range [{:.3f}, {:.3f}] s", r->start_s, r->end_s);
 }
 
+Status Controller::PreviewEdit(const Edit& edit) {
+  const std::vector<MarkerMotions>& start = state_->document.markers();
+  if (!state_->preview) state_->preview = start;  // the drag's first update: one full copy
+  std::vector<MarkerMotions>& preview = *state_->preview;
+  // The named markers back at the start state (the others never differ from it), and
+  // what they show now, kept in case the edit is refused.
+  std::vector<std::pair<size_t, MarkerMotions>> shown;
+  for (size_t k = 0; k < start.size(); ++k) {
+    if (std::find(edit.markers.begin(), edit.markers.end(), start[k].name) == edit.markers.end())
+      continue;
+    shown.emplace_back(k, std::move(preview[k]));
+    preview[k] = start[k];
+  }
+  std::vector<std::string> warnings;
+  Status s = ApplyEdit(edit, state_->document.rate_hz(), &preview, &warnings);
+  if (!s.ok()) {
+    for (auto& [k, m] : shown) preview[k] = std::move(m);
+  }
+  return s;
+}
+
 void Controller::UpdateDrag(const Eigen::Vector2d& mouse_px) {
   if (!drag_) return;
   Result<Edit> edit = drag_->Update(mouse_px);
-  std::vector<MarkerMotions> preview = state_->document.markers();
-  std::vector<std::string> warnings;
-  Status s =
-      edit.ok() ? ApplyEdit(*edit, state_->document.rate_hz(), &preview, &warnings) : edit.status();
+  Status s = edit.ok() ? PreviewEdit(*edit) : edit.status();
   if (!s.ok()) {
     // Refused: the last valid state stays on screen, and the status line says why.
     state_->last_refusal = "refused, kept the last valid state: " + s.message();
     return;
   }
   state_->last_refusal.clear();
-  state_->preview = std::move(preview);
   state_->drag_range = edit->range;
   state_->last_value = drag_->ValueText(*edit);
   last_valid_ = *edit;

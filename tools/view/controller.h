@@ -58,6 +58,9 @@ class Controller {
   void AutoSave();  // after a commit, undo or redo: saves, and says so only when it fails
   void StartDrag();
   void UpdateDrag(const Eigen::Vector2d& mouse_px);
+  // The preview: the document's motions with this edit applied (only the markers the edit
+  // names are recomputed); unchanged when the edit is refused.
+  Status PreviewEdit(const Edit& edit);
   void CommitDrag();
   void ClickSelect();
   void StepFrames(int64_t frames);

@@ -37,11 +37,19 @@ void TimeSpan(const ViewerState& s, double* t0, double* t1) {
   }
 }
 
-// S and V of one marker's pieces, sampled at twice the take's rate.
+// Samples of a piece for the charts: twice the take's rate, or twice per pixel column of
+// the chart if that is fewer (a long take draws as fast as a short one).
+int CurveIntervals(const Motion& p, const plot::Chart& c, double rate_hz) {
+  const double span = p.EndTime() - p.StartTime();
+  const double per_s = std::min(2.0 * rate_hz, 2.0 * c.area.width / std::max(1e-9, c.x1 - c.x0));
+  return std::max(2, static_cast<int>(span * per_s));
+}
+
+// S and V of one marker's pieces.
 void DrawCurves(const MarkerMotions& m, const cv::Scalar& colour, const RenderedFrame& f,
                 cv::Mat& img, double rate_hz) {
   for (const Motion& p : m.pieces) {
-    const int n = std::max(2, static_cast<int>((p.EndTime() - p.StartTime()) * 2.0 * rate_hz));
+    const int n = CurveIntervals(p, f.distance, rate_hz);
     std::vector<cv::Point2d> s_line, v_line;
     MotionGraph::Cursor cursor;
     for (int i = 0; i <= n; ++i) {
@@ -54,12 +62,12 @@ void DrawCurves(const MarkerMotions& m, const cv::Scalar& colour, const Rendered
   }
 }
 
-// The charts' value ranges from the marker's largest S and V.
-void ScaleCharts(const MarkerMotions* m, RenderedFrame* f) {
+// The charts' value ranges from the marker's largest S and V (at the samples drawn).
+void ScaleCharts(const MarkerMotions* m, double rate_hz, RenderedFrame* f) {
   double s_max = 0.0, v_max = 0.0;
   for (const Motion& p : m ? m->pieces : std::vector<Motion>{}) {
     s_max = std::max(s_max, p.graph().Distance(p.EndTime()));
-    const int n = std::max(2, static_cast<int>((p.EndTime() - p.StartTime()) * 240.0));
+    const int n = CurveIntervals(p, f->speed, rate_hz);
     for (int i = 0; i <= n; ++i)
       v_max = std::max(v_max,
                        p.graph().Velocity(p.StartTime() + (p.EndTime() - p.StartTime()) * i / n));
@@ -115,7 +123,7 @@ std::optional<double> TimelineTimeAt(const ViewerState& s, const Eigen::Vector2d
 void DrawTimeline(const ViewerState& s, cv::Mat* frame, RenderedFrame* out) {
   PlaceTimelineCharts(s, &out->distance, &out->speed);
   const MarkerMotions* m = s.selection.empty() ? nullptr : &s.Shown()[s.selection.front()];
-  ScaleCharts(m, out);
+  ScaleCharts(m, s.document.rate_hz(), out);
   if (const std::optional<TimeRange> r = ShownRange(s)) {
     for (const plot::Chart* c : {&out->distance, &out->speed}) {
       const cv::Point2d a = c->ToPixel(r->start_s, c->y1), b = c->ToPixel(r->end_s, c->y0);
