@@ -6,6 +6,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
+#include "capture_data.h"
 #include "controller.h"
 #include "edit_job.h"
 #include "edit_json.h"
@@ -14,6 +15,7 @@
 #include "mocap/io/take_file.h"
 #include "mocap/motion/resample.h"
 #include "mocap/plot/palette.h"
+#include "mocap/plot/skeleton_view.h"
 #include "renderer.h"
 #include "window.h"
 
@@ -498,6 +500,60 @@ TEST_F(ViewTest, TheRangeBarsSitAtTheRangesEndsOnThePath) {
                                                   static_cast<int>(std::lround(at.x())));
     for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(pixel[ch], colours[e][ch], 40) << e;
   }
+}
+
+TEST_F(ViewTest, FramingTheRangeBringsItsEndsIntoTheSceneCloserThanFitAll) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  Controller c(&s, nullptr);
+  c.Handle(Key('a'));
+  const double all = s.camera.distance_mm;
+  c.Handle(Key('r'));
+  EXPECT_LT(s.camera.distance_mm, 0.5 * all);
+  const Camera camera = s.SceneCamera();
+  const Motion& piece = *PieceAt(s.document.markers()[IndexOf(s, "RHAND")], 1.5);
+  for (double t : {ShownRange(s)->start_s, ShownRange(s)->end_s}) {
+    const Eigen::Vector2d p = camera.Project(piece.Position(t));
+    EXPECT_TRUE(p.x() > 0 && p.x() < camera.width_px && p.y() > 0 && p.y() < camera.height_px)
+        << t << ": " << p.transpose();
+  }
+}
+
+// A BVH take is y-up and its skeleton is drawn: grey pixels half-way along a bone.
+TEST(ViewBvh, TheSkeletonsBonesAreDrawnBetweenTheJoints) {
+  MOCAP_NEED_CAPTURE_DATA();
+  Result<TakeRead> read = ReadTake(mocap::testing::CapturePath("cmu_131_01.bvh"), {});
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  std::vector<std::string> warnings;
+  ViewerState s;
+  s.document =
+      Document::Open(read->take,
+                     tool::FitTakeForEdits(read->take, FitOptions{}, "bvh", &warnings).value(), {},
+                     "none")
+          .value();
+  s.camera.up = UpAxis::kY;
+  s.camera.SetView(plot::ViewKind::kFront);
+  s.time_s = s.TimeOfFrame(read->take.first_frame + 100);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;  // the pose, close up
+  for (size_t k = 0; k < s.document.markers().size(); ++k)
+    lo = lo.cwiseMin(s.PositionAt(k)), hi = hi.cwiseMax(s.PositionAt(k));
+  s.camera.FitBox(lo, hi, s.options.width_px, s.SceneHeightPx());
+  const RenderedFrame f = RenderFrame(s).value();
+  const std::vector<int> parents = plot::BvhParents(read->take);
+  int bones = 0, grey = 0;
+  for (size_t t = 0; t < parents.size(); ++t) {
+    if (parents[t] < 0) continue;
+    const Eigen::Vector2d a = f.camera.Project(s.PositionAt(t)),
+                          b = f.camera.Project(s.PositionAt(static_cast<size_t>(parents[t])));
+    if ((a - b).norm() < 40.0) continue;  // short bones sit under the joints' dots
+    ++bones;
+    const Eigen::Vector2d mid = 0.5 * (a + b);
+    const cv::Vec3b px = f.image.at<cv::Vec3b>(static_cast<int>(std::lround(mid.y())),
+                                               static_cast<int>(std::lround(mid.x())));
+    if (std::abs(px[0] - 150) < 30 && std::abs(px[1] - 150) < 30 && std::abs(px[2] - 150) < 30)
+      ++grey;
+  }
+  EXPECT_GE(bones, 5);
+  EXPECT_GE(grey, bones * 3 / 4) << grey << " of " << bones;
 }
 
 TEST(HighguiKeys, ArrowsOfBothBackendsAndCharacters) {

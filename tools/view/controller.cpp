@@ -27,6 +27,23 @@ void FrameSelection(ViewerState* s) {
   s->camera.FitBox(lo, hi, s->options.width_px, s->SceneHeightPx());
 }
 
+void FrameRange(ViewerState* s) {
+  const std::optional<TimeRange> r = ShownRange(*s);
+  if (!r) return FrameSelection(s);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (size_t k : s->selection) {
+    const Motion* piece = PieceAt(s->Shown()[k], s->time_s);
+    if (piece == nullptr) continue;
+    for (int i = 0; i <= 64; ++i) {
+      const double t =
+          std::clamp(r->start_s + r->Width() * i / 64.0, piece->StartTime(), piece->EndTime());
+      const Eigen::Vector3d p = piece->Position(t);
+      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    }
+  }
+  s->camera.FitBox(lo, hi, s->options.width_px, s->SceneHeightPx());
+}
+
 bool Controller::Handle(const InputEvent& e) {
   switch (e.kind) {
     case EventKind::kDown:
@@ -349,6 +366,9 @@ bool Controller::CameraKey(int key) {
       return true;
     case 'f':
       FrameSelection(state_);
+      return true;
+    case 'r':
+      FrameRange(state_);
       return true;
     case '+':
     case '=':

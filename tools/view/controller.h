@@ -87,5 +87,8 @@ class Controller {
 // selected markers' motions (all of them when none is selected).
 void FitCameraToScene(ViewerState* state);
 void FrameSelection(ViewerState* state);
+// "Frame the edit range": framing the selected markers' motion over the range on show (the
+// selection when there is none).
+void FrameRange(ViewerState* state);
 
 }  // namespace mocap::view

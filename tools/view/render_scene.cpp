@@ -11,6 +11,7 @@
 #include "mocap/plot/chart.h"
 #include "mocap/plot/palette.h"
 #include "mocap/plot/path_view.h"
+#include "mocap/plot/skeleton_view.h"
 #include "renderer.h"
 
 namespace mocap::view {
@@ -117,6 +118,30 @@ Result<cv::Mat> DrawPaths(const ViewerState& state, const Camera& c, const cv::M
   return std::move(view->image);
 }
 
+// A BVH take's skeleton at the current time: each joint to its parent, through the shown
+// (fitted, edited) motions, so a drag moves the bones with the joint.
+void DrawSkeleton(const ViewerState& state, const Camera& c, cv::Mat& img) {
+  const Take& take = state.document.take();
+  if (!take.bvh) return;
+  const std::vector<int> parents = plot::BvhParents(take);
+  // The marker index of each track (markers()[j] is the j-th marker track), or -1.
+  std::vector<int> marker_of(take.tracks.size(), -1);
+  int next = 0;
+  for (size_t t = 0; t < take.tracks.size(); ++t) {
+    if (take.tracks[t].IsMarker()) marker_of[t] = next++;
+  }
+  for (size_t t = 0; t < parents.size() && t < take.tracks.size(); ++t) {
+    const int p = parents[t];
+    if (p < 0 || static_cast<size_t>(p) >= take.tracks.size() || marker_of[t] < 0 ||
+        marker_of[static_cast<size_t>(p)] < 0)
+      continue;
+    const Eigen::Vector3d a = state.PositionAt(static_cast<size_t>(marker_of[t]));
+    const Eigen::Vector3d b =
+        state.PositionAt(static_cast<size_t>(marker_of[static_cast<size_t>(p)]));
+    if (a.allFinite() && b.allFinite()) DrawWorldLine(img, c, a, b, plot::kGrey, 2);
+  }
+}
+
 // Every marker at the current time, the selection ringed, each named.
 void DrawMarkers(const ViewerState& state, const Camera& c, cv::Mat& img) {
   for (size_t k = 0; k < state.Shown().size(); ++k) {
@@ -140,6 +165,7 @@ Status DrawScene(const ViewerState& state, const Camera& camera, cv::Mat* scene)
   DrawGrid(state, camera, background);
   Result<cv::Mat> img = DrawPaths(state, camera, background);
   if (!img.ok()) return img.status();
+  DrawSkeleton(state, camera, *img);
   DrawMarkers(state, camera, *img);
   img->copyTo(*scene);
   return Status::Ok();
