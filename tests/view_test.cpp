@@ -416,6 +416,42 @@ TEST_F(ViewTest, PressingAndDraggingOnTheTimelineMovesThePlayhead) {
             cv::Vec3b(kPlayheadColour[0], kPlayheadColour[1], kPlayheadColour[2]));
 }
 
+TEST_F(ViewTest, DraggingTheRangesEndOnTheTimelineScalesItsDurationOrItsDistance) {
+  for (bool distance : {false, true}) {
+    SCOPED_TRACE(distance ? "arc-length scale" : "time scale");
+    ViewerState s = StateAt("RHAND", 1.5);
+    const size_t k = IndexOf(s, "RHAND");
+    const Motion start = *PieceAt(s.document.markers()[k], 1.5);
+    const TimeRange r = *ShownRange(s);
+    const RenderedFrame f = RenderFrame(s).value();
+    const plot::Chart& c = f.distance;
+    const Eigen::Vector2d from(c.ToPixel(r.end_s, 0).x, c.area.y + 0.5 * c.area.height);
+    // Shorter (a longer distance would run past the end of its path) or longer.
+    const Eigen::Vector2d to = from + (distance ? Eigen::Vector2d(0, 6) : Eigen::Vector2d(40, 0));
+    Controller ctl(&s, nullptr);
+    Drag(&ctl, from, to, false);
+    ASSERT_EQ(s.document.applied_count(), 1u) << s.last_refusal;
+    const Edit e = s.document.AppliedEdits()[0];
+    EXPECT_EQ(e.op, distance ? EditOp::kArcLengthScale : EditOp::kTimeScale);
+    EXPECT_EQ(e.range.end_s, r.end_s);
+    const Motion& edited = *PieceAt(s.document.markers()[k], 1.5);
+    const double s0 = start.graph().Distance(r.start_s), s1 = start.graph().Distance(r.end_s);
+    if (distance) {
+      const double ds = -(to.y() - from.y()) / c.area.height * (c.y1 - c.y0);
+      EXPECT_NEAR(e.factor, (s1 - s0 + ds) / (s1 - s0), 1e-12);
+      EXPECT_LT(e.factor, 1.0);
+      EXPECT_NEAR(edited.graph().Distance(r.end_s) - edited.graph().Distance(r.start_s),
+                  e.factor * (s1 - s0), 1e-6);
+    } else {
+      const double dt = (to.x() - from.x()) / c.area.width * (c.x1 - c.x0);
+      EXPECT_NEAR(e.factor, (r.Width() + dt) / r.Width(), 1e-12);
+      EXPECT_GT(e.factor, 1.0);
+      EXPECT_NEAR(edited.EndTime() - start.EndTime(), (e.factor - 1.0) * r.Width(), 1e-9);
+    }
+    EXPECT_LT((edited.Position(r.start_s) - start.Position(r.start_s)).norm(), 1e-9);
+  }
+}
+
 TEST_F(ViewTest, QuittingWithUnsavedEditsAsksForASecondKey) {
   ViewerState s = StateAt("RHAND", 1.5);
   const Camera camera = s.SceneCamera();

@@ -100,11 +100,7 @@ void Controller::OnDown(const InputEvent& e) {
   p.at = p.last = e.px;
   p.modifiers = e.modifiers;
   if (const std::optional<double> t = TimelineTimeAt(*state_, e.px)) {
-    // On the timeline: the playhead jumps there and follows the drag.
-    p.dragging = true;
-    state_->tool = Tool::kScrub;
-    state_->playing = false;
-    SetTime(*t);
+    PressTimeline(*t, &p);
     press_ = p;
     return;
   }
@@ -120,12 +116,30 @@ void Controller::OnDown(const InputEvent& e) {
   press_ = p;
 }
 
+void Controller::PressTimeline(double t, Press* p) {
+  constexpr double kGrabPx = 6.0;
+  plot::Chart distance, speed;
+  PlaceTimelineCharts(*state_, &distance, &speed);
+  const std::optional<TimeRange> r = ShownRange(*state_);
+  const cv::Rect& a = distance.area;
+  if (r && p->at.x() >= a.x && p->at.x() < a.x + a.width &&
+      std::abs(distance.ToPixel(r->end_s, 0).x - p->at.x()) <= kGrabPx) {
+    p->target = Target{Grab::kRangeEndOnTimeline, state_->selection.front()};
+    return;  // which scale waits for the drag's direction
+  }
+  // Elsewhere the playhead jumps there and follows the drag.
+  p->dragging = true;
+  state_->tool = Tool::kScrub;
+  state_->playing = false;
+  SetTime(t);
+}
+
 void Controller::OnMove(const InputEvent& e) {
   if (!press_) return;
   Press& p = *press_;
   if (!p.dragging && (e.px - p.at).norm() >= state_->options.drag_threshold_px) {
     p.dragging = true;
-    StartDrag();
+    StartDrag(e.px);
   }
   if (!p.dragging) return;
   const Eigen::Vector2d d = e.px - p.last;
@@ -140,6 +154,8 @@ void Controller::OnMove(const InputEvent& e) {
     case Tool::kTemporal:
     case Tool::kSpatial:
     case Tool::kVelocity:
+    case Tool::kTimeScale:
+    case Tool::kArcLengthScale:
       UpdateDrag(e.px);
       break;
     case Tool::kRangeBar:
@@ -179,7 +195,7 @@ void Controller::ClickSelect() {
     sel = {*p.marker};
 }
 
-void Controller::StartDrag() {
+void Controller::StartDrag(const Eigen::Vector2d& mouse_px) {
   const Press& p = *press_;
   if (!p.target) {
     state_->tool = p.modifiers.shift ? Tool::kPan : Tool::kOrbit;
@@ -196,6 +212,13 @@ void Controller::StartDrag() {
     case Grab::kNextTick:
       drag = StartVelocityDrag(*state_, k);
       break;
+    case Grab::kRangeEndOnTimeline: {
+      plot::Chart distance, speed;
+      PlaceTimelineCharts(*state_, &distance, &speed);
+      const Eigen::Vector2d d = mouse_px - p.at;
+      drag = StartScaleDrag(*state_, k, std::abs(d.y()) > std::abs(d.x()), distance, p.at);
+      break;
+    }
     case Grab::kMarker:
       drag = p.modifiers.ctrl ? StartSpatialDrag(*state_, k, p.at) : StartTemporalDrag(*state_, k);
       break;

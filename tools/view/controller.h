@@ -33,9 +33,10 @@ class Controller {
   Status SaveNow();
 
  private:
-  // What a press can grab: a marker's dot, the next tick on a selected marker's path, or
-  // one of the range's bars on the first selected marker's path.
-  enum class Grab { kMarker, kNextTick, kStartBar, kEndBar };
+  // What a press can grab: a marker's dot, the next tick on a selected marker's path,
+  // one of the range's bars on the first selected marker's path, or the range's end on the
+  // timeline's S chart.
+  enum class Grab { kMarker, kNextTick, kStartBar, kEndBar, kRangeEndOnTimeline };
   struct Target {
     Grab grab = Grab::kMarker;
     size_t marker = 0;
@@ -56,7 +57,7 @@ class Controller {
   bool TimeKey(int key);
   void EditKey(int key);
   void AutoSave();  // after a commit, undo or redo: saves, and says so only when it fails
-  void StartDrag();
+  void StartDrag(const Eigen::Vector2d& mouse_px);  // the first move past the threshold
   void UpdateDrag(const Eigen::Vector2d& mouse_px);
   // The preview: the document's motions with this edit applied (only the markers the edit
   // names are recomputed); unchanged when the edit is refused.
@@ -72,6 +73,9 @@ class Controller {
   // The nearest thing within the pick radius; a marker's dot wins a tie.
   std::optional<Target> Pick(const Eigen::Vector2d& px) const;
   void UpdateRangeBar(const Eigen::Vector2d& mouse_px);
+  // A press on the timeline: on the range's end in the S chart (a scale drag to come), else
+  // the playhead goes there.
+  void PressTimeline(double t, Press* p);
 
   ViewerState* state_;
   Save save_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mocap/edit/graph_edit.h"
 #include "mocap/edit/manipulation.h"
@@ -134,6 +135,50 @@ class VelocityDrag : public LiveDrag {
   DragSession session_;
 };
 
+class ScaleDrag : public LiveDrag {
+ public:
+  ScaleDrag(DragStart start, bool distance, const plot::Chart& chart, const Eigen::Vector2d& press)
+      : start_(std::move(start)),
+        distance_(distance),
+        chart_(chart),
+        press_px_(press),
+        s0_(start_.piece.graph().Distance(start_.edit.range.start_s)),
+        s1_(start_.piece.graph().Distance(start_.edit.range.end_s)),
+        session_(start_.piece, [distance, range = start_.edit.range, options = start_.edit.options](
+                                   const Motion& m, double factor) {
+          return distance ? ArcLengthScale(m, range, factor, options)
+                          : TimeScale(m, range, factor, options);
+        }) {}
+
+  Result<Edit> Update(const Eigen::Vector2d& mouse_px) override {
+    // The end moves with the mouse from where it was grabbed, in the chart's units.
+    const cv::Rect& a = chart_.area;
+    const Eigen::Vector2d d = mouse_px - press_px_;
+    const double factor =
+        distance_ ? 1.0 - d.y() / a.height * (chart_.y1 - chart_.y0) / (s1_ - s0_)
+                  : 1.0 + d.x() / a.width * (chart_.x1 - chart_.x0) / start_.edit.range.Width();
+    if (!(factor > 0.0))
+      return Status(ErrorCode::kInvalidArgument,
+                    fmt::format("a scale factor must be positive (got {:.3f})", factor));
+    if (Result<Motion> m = session_.Update(factor); !m.ok()) return m.status();
+    Edit e = start_.edit;
+    e.factor = factor;
+    return e;
+  }
+  std::string ValueText(const Edit& e) const override {
+    return fmt::format("x{:.3f} ({})", e.factor, distance_ ? "distance" : "duration");
+  }
+  Tool tool() const override { return distance_ ? Tool::kArcLengthScale : Tool::kTimeScale; }
+
+ private:
+  DragStart start_;
+  bool distance_;
+  plot::Chart chart_;
+  Eigen::Vector2d press_px_;
+  double s0_, s1_;  // S at the range's start and end
+  DragSession session_;
+};
+
 // g(t1): how far a change of speed of 1 mm/s at the edited time moves the tick at t1.
 Result<double> UnitTickShift(const DragStart& start, double tick_s) {
   const Edit& e = start.edit;
@@ -228,6 +273,22 @@ Result<std::unique_ptr<LiveDrag>> StartVelocityDrag(const ViewerState& state, si
   Result<double> unit = UnitTickShift(*start, tick);
   if (!unit.ok()) return unit.status();
   return std::unique_ptr<LiveDrag>(new VelocityDrag(std::move(start).value(), tick, *unit));
+}
+
+Result<std::unique_ptr<LiveDrag>> StartScaleDrag(const ViewerState& state, size_t marker,
+                                                 bool distance, const plot::Chart& chart,
+                                                 const Eigen::Vector2d& press_px) {
+  Result<DragStart> start =
+      StartAt(state, marker, distance ? EditOp::kArcLengthScale : EditOp::kTimeScale);
+  if (!start.ok()) return start.status();
+  start->edit.time_s = std::numeric_limits<double>::quiet_NaN();  // the scales take none
+  const TimeRange& r = start->edit.range;
+  if (distance &&
+      !(start->piece.graph().Distance(r.end_s) > start->piece.graph().Distance(r.start_s)))
+    return Status(ErrorCode::kInvalidArgument,
+                  "the object does not move over the range: no distance to scale");
+  return std::unique_ptr<LiveDrag>(
+      new ScaleDrag(std::move(start).value(), distance, chart, press_px));
 }
 
 }  // namespace mocap::view

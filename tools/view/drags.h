@@ -11,7 +11,11 @@
 //   time t changes by dv, through a DragSession on ChangeVelocity (position at t, path and
 //   duration kept). The paper's dv = ds / (t1 - t) (VelocityDragDelta) is the first-order
 //   form; since ChangeVelocity moves S(t1) by dv g(t1), linear in dv, the drag measures
-//   g(t1) once (a unit change) and takes dv = ds / g(t1), so the tick lands under the mouse.
+//   g(t1) once (a unit change) and takes dv = ds / g(t1), so the tick lands under the mouse;
+// - time scale and arc-length scale: the range's end (t_beta, S(t_beta)) dragged on the
+//   timeline's S chart, horizontally (the range lasts factor times as long: the end moves
+//   in time with the mouse) or vertically (the distance over the range is scaled: S at the
+//   end moves with the mouse), through a DragSession on TimeScale or ArcLengthScale.
 // An edit the math refuses is returned as the error; the caller keeps the last valid one.
 #pragma once
 
@@ -21,6 +25,7 @@
 #include <string>
 
 #include "mocap/edit/edit_list.h"
+#include "mocap/plot/chart.h"
 #include "mocap/status.h"
 #include "viewer_state.h"
 
@@ -54,6 +59,11 @@ Result<std::unique_ptr<LiveDrag>> StartTemporalDrag(const ViewerState& state, si
 Result<std::unique_ptr<LiveDrag>> StartSpatialDrag(const ViewerState& state, size_t marker,
                                                    const Eigen::Vector2d& press_px);
 Result<std::unique_ptr<LiveDrag>> StartVelocityDrag(const ViewerState& state, size_t marker);
+// `chart`: the S chart as drawn (its pixels to times and distances); `distance`: vertical;
+// `press_px`: where the end was grabbed (it then moves with the mouse from there).
+Result<std::unique_ptr<LiveDrag>> StartScaleDrag(const ViewerState& state, size_t marker,
+                                                 bool distance, const plot::Chart& chart,
+                                                 const Eigen::Vector2d& press_px);
 
 // A range bar dragged along the first selected marker's path: the bar goes to the time the
 // object passes the point of Q closest to the mouse ray (PlaceRangeBar), kept inside the

@@ -63,18 +63,19 @@ void DrawCurves(const MarkerMotions& m, const cv::Scalar& colour, const Rendered
 }
 
 // The charts' value ranges from the marker's largest S and V (at the samples drawn).
-void ScaleCharts(const MarkerMotions* m, double rate_hz, RenderedFrame* f) {
+void ScaleCharts(const MarkerMotions* m, double rate_hz, plot::Chart* distance,
+                 plot::Chart* speed) {
   double s_max = 0.0, v_max = 0.0;
   for (const Motion& p : m ? m->pieces : std::vector<Motion>{}) {
     s_max = std::max(s_max, p.graph().Distance(p.EndTime()));
-    const int n = CurveIntervals(p, f->speed, rate_hz);
+    const int n = CurveIntervals(p, *speed, rate_hz);
     for (int i = 0; i <= n; ++i)
       v_max = std::max(v_max,
                        p.graph().Velocity(p.StartTime() + (p.EndTime() - p.StartTime()) * i / n));
   }
-  f->distance.y0 = f->speed.y0 = 0.0;
-  f->distance.y1 = std::max(1.0, 1.05 * s_max);
-  f->speed.y1 = std::max(1.0, 1.1 * v_max);
+  distance->y0 = speed->y0 = 0.0;
+  distance->y1 = std::max(1.0, 1.05 * s_max);
+  speed->y1 = std::max(1.0, 1.1 * v_max);
 }
 
 }  // namespace
@@ -107,6 +108,8 @@ void PlaceTimelineCharts(const ViewerState& s, plot::Chart* distance, plot::Char
   speed->area = cv::Rect(kLeft + chart_w + kBetween, top_px + kTop, chart_w, chart_h);
   TimeSpan(s, &distance->x0, &distance->x1);
   speed->x0 = distance->x0, speed->x1 = distance->x1;
+  ScaleCharts(s.selection.empty() ? nullptr : &s.Shown()[s.selection.front()], s.document.rate_hz(),
+              distance, speed);
 }
 
 std::optional<double> TimelineTimeAt(const ViewerState& s, const Eigen::Vector2d& px) {
@@ -123,7 +126,6 @@ std::optional<double> TimelineTimeAt(const ViewerState& s, const Eigen::Vector2d
 void DrawTimeline(const ViewerState& s, cv::Mat* frame, RenderedFrame* out) {
   PlaceTimelineCharts(s, &out->distance, &out->speed);
   const MarkerMotions* m = s.selection.empty() ? nullptr : &s.Shown()[s.selection.front()];
-  ScaleCharts(m, s.document.rate_hz(), out);
   if (const std::optional<TimeRange> r = ShownRange(s)) {
     for (const plot::Chart* c : {&out->distance, &out->speed}) {
       const cv::Point2d a = c->ToPixel(r->start_s, c->y1), b = c->ToPixel(r->end_s, c->y0);

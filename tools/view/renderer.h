@@ -34,8 +34,9 @@ Result<RenderedFrame> RenderFrame(const ViewerState& state);
 Status DrawScene(const ViewerState& state, const Camera& camera, cv::Mat* scene);
 void DrawStatusLine(const ViewerState& state, cv::Mat* strip);
 void DrawTimeline(const ViewerState& state, cv::Mat* frame, RenderedFrame* out);
-// Where the timeline's S and V charts lie in the frame, and their time axis (values axes
-// are left to the drawing); the time under a pixel of either chart, or nothing outside them.
+// Where the timeline's S and V charts lie in the frame, and their axes (time; the first
+// selected marker's largest S and V); the time under a pixel of either chart, or nothing
+// outside them.
 void PlaceTimelineCharts(const ViewerState& state, plot::Chart* distance, plot::Chart* speed);
 std::optional<double> TimelineTimeAt(const ViewerState& state, const Eigen::Vector2d& px);
 

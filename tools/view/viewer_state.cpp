@@ -36,6 +36,10 @@ const char* ToolName(Tool tool) {
       return "range bar";
     case Tool::kScrub:
       return "time";
+    case Tool::kTimeScale:
+      return "time scale";
+    case Tool::kArcLengthScale:
+      return "arc-length scale";
   }
   return "?";
 }

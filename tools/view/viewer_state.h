@@ -17,14 +17,16 @@
 namespace mocap::view {
 
 enum class Tool {
-  kSelect,    // clicks pick markers
-  kTemporal,  // dragging the object along its path (temporal translation)
-  kSpatial,   // dragging it in the film-parallel plane (spatial translation)
-  kOrbit,     // dragging empty space turns the camera
-  kPan,       // shift-dragging empty space moves it
-  kVelocity,  // dragging the next tick along the path (the speed at the current time)
-  kRangeBar,  // dragging the range's green (start) or red (end) bar along the path
-  kScrub,     // dragging the playhead on the timeline
+  kSelect,          // clicks pick markers
+  kTemporal,        // dragging the object along its path (temporal translation)
+  kSpatial,         // dragging it in the film-parallel plane (spatial translation)
+  kOrbit,           // dragging empty space turns the camera
+  kPan,             // shift-dragging empty space moves it
+  kVelocity,        // dragging the next tick along the path (the speed at the current time)
+  kRangeBar,        // dragging the range's green (start) or red (end) bar along the path
+  kScrub,           // dragging the playhead on the timeline
+  kTimeScale,       // dragging the range's end across the S chart (its duration)
+  kArcLengthScale,  // dragging it up or down the S chart (its distance)
 };
 const char* ToolName(Tool tool);
 
