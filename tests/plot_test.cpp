@@ -432,6 +432,23 @@ TEST(PathView, ACallersCameraProjectsAsItselfOnTheBackground) {
   EXPECT_LT(ColourDistance(At(v.image, Eigen::Vector2d(2, o.view.height_px - 2)), kYellow), 1.0);
   EXPECT_EQ(o.background.at<cv::Vec3b>(o.view.height_px / 2, o.view.width_px / 2),
             cv::Vec3b(66, 228, 240));  // the caller's image is not drawn on
+  // Looking away from the motion, from a point on it: what is behind the eye is not drawn
+  // (mirrored through it), so the middle of the picture stays the background.
+  o.view.camera->eye = m.Position(5.0);
+  o.view.camera->target = 2.0 * m.Position(5.0) - m.Position(2.0);
+  o.current_time_s = 5.0;
+  o.edit_range = TimeRange{4.0, 6.0};
+  const PathView away = Drawn(DrawPathView({layer}, o));
+  EXPECT_TRUE(std::isnan(away.view.Project(m.Position(2.0)).x()));
+  const cv::Rect middle(o.view.width_px / 4, o.view.height_px / 4, o.view.width_px / 2,
+                        o.view.height_px / 2);
+  int ink = 0;
+  for (int y = middle.y; y < middle.y + middle.height; ++y) {
+    for (int x = middle.x; x < middle.x + middle.width; ++x)
+      ink += ColourDistance(away.image.at<cv::Vec3b>(y, x), kYellow) > 1.0;
+  }
+  // Only the half of the path ahead of the eye may show.
+  EXPECT_LT(ink, middle.area() / 4);
 }
 
 }  // namespace

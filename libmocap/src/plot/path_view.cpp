@@ -46,9 +46,9 @@ bool Across(const View& view, const Motion& m, double t, double length_px, Eigen
     v = m.Position(std::min(m.EndTime(), t + dt)) - m.Position(std::max(m.StartTime(), t - dt));
   }
   const Eigen::Vector2d dir = view.ScreenDirection(p, 1e-3 * view.MmPerPixel() * v.normalized());
-  if (dir.isZero()) return false;
-  const Eigen::Vector2d n(-dir.y(), dir.x());
   const Eigen::Vector2d c = view.Project(p);
+  if (dir.isZero() || !dir.allFinite() || !c.allFinite()) return false;  // unseen
+  const Eigen::Vector2d n(-dir.y(), dir.x());
   *a = c - 0.5 * length_px * n;
   *b = c + 0.5 * length_px * n;
   return true;
@@ -128,9 +128,11 @@ void DrawSamples(const Canvas& canvas) {
     const cv::Scalar dot = Lighter(layer.colour, 0.55);
     for (int64_t i = 0; i < layer.samples->FrameCount(); ++i) {
       if (!layer.samples->IsValid(i)) continue;
-      cv::circle(canvas.img,
-                 Fixed(canvas.view.Project(layer.samples->positions_mm.row(i).transpose())),
-                 static_cast<int>(1.5 * kScale), dot, cv::FILLED, cv::LINE_AA, kShift);
+      const Eigen::Vector2d at =
+          canvas.view.Project(layer.samples->positions_mm.row(i).transpose());
+      if (!at.allFinite()) continue;  // behind a viewer's eye
+      cv::circle(canvas.img, Fixed(at), static_cast<int>(1.5 * kScale), dot, cv::FILLED,
+                 cv::LINE_AA, kShift);
     }
   }
 }
@@ -199,6 +201,7 @@ void DrawSpikes(const Canvas& canvas, const PathLayer& layer) {
   for (int64_t row : layer.outliers) {
     if (row < 0 || row >= layer.samples->FrameCount() || !layer.samples->IsValid(row)) continue;
     const Eigen::Vector2d c = canvas.view.Project(layer.samples->positions_mm.row(row).transpose());
+    if (!c.allFinite()) continue;
     const Eigen::Vector2d d1(5, 5), d2(5, -5);
     cv::line(canvas.img, Fixed(c - d1), Fixed(c + d1), kVermillion, 2, cv::LINE_AA, kShift);
     cv::line(canvas.img, Fixed(c - d2), Fixed(c + d2), kVermillion, 2, cv::LINE_AA, kShift);
@@ -219,6 +222,7 @@ void DrawGhosts(const Canvas& canvas) {
       const Motion* piece = PieceAt(layer, t);
       if (piece == nullptr || alpha <= 0.0) continue;
       const Eigen::Vector2d c = canvas.view.Project(piece->Position(t));
+      if (!c.allFinite()) continue;
       const int r = static_cast<int>(std::ceil(o.ghost_radius_px)) + 2;
       const cv::Rect box =
           cv::Rect(static_cast<int>(c.x()) - r, static_cast<int>(c.y()) - r, 2 * r + 1, 2 * r + 1) &

@@ -11,6 +11,7 @@ namespace mocap::plot {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kNearMm = 1.0;  // perspective views see nothing nearer the eye's plane
 
 struct Axes2 {
   Eigen::Vector3d right, up;
@@ -160,7 +161,14 @@ View View::Fit(const ViewOptions& o, const Eigen::Vector3d& lo_in, const Eigen::
 }
 
 Eigen::Vector2d View::Project(const Eigen::Vector3d& p) const {
-  if (options_.kind == ViewKind::kPerspective) return camera_.Project(p);
+  if (options_.kind == ViewKind::kPerspective) {
+    // Through a caller's camera (a viewer's, which may be inside the scene), nothing within
+    // 1 mm of the eye's plane or behind it is seen: it would project mirrored, or beyond any
+    // picture's coordinates. (A placed camera keeps its pictures as they always were.)
+    if (options_.camera && !((p - camera_.eye).dot(camera_.Forward()) > kNearMm))
+      return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+    return camera_.Project(p);
+  }
   const Axes2 axes = OrthoAxes(options_.kind);
   const Eigen::Vector3d d = p - centre_;
   return {0.5 * options_.width_px + d.dot(axes.right) / mm_per_px_,

@@ -52,7 +52,8 @@ class View {
   // A view that shows the box [lo, hi] whole, with equal scale on both screen axes.
   static View Fit(const ViewOptions& options, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 
-  // The pixel of a point (x right, y down, sub-pixel).
+  // The pixel of a point (x right, y down, sub-pixel); through a caller's camera
+  // (ViewOptions::camera), NaN for a point less than 1 mm in front of its eye, or behind it.
   Eigen::Vector2d Project(const Eigen::Vector3d& p) const;
   // Screen direction of a small 3D step at p (unit, or zero where it projects to a point).
   Eigen::Vector2d ScreenDirection(const Eigen::Vector3d& p, const Eigen::Vector3d& step) const;
