@@ -144,10 +144,6 @@ Stop SetUpState(const ViewArgs& args, ViewRun* run) {
   view::ViewerState& s = run->state;
   s.options.width_px = args.width_px;
   s.options.height_px = args.height_px;
-  if (Status st = s.options.Validate(); !st.ok()) {
-    fmt::print(stderr, "mocap view: --width/--height: {}\n", st.message());
-    return 2;
-  }
   Result<plot::ViewKind> kind = plot::ParseViewKind(args.view);
   if (!kind.ok()) {
     fmt::print(stderr, "mocap view: --view: {}\n", kind.status().message());
@@ -213,8 +209,21 @@ Stop WriteOutputs(const ViewArgs& args, const view::ViewerState& s) {
   return std::nullopt;
 }
 
+// The frame's size, before any work.
+Stop CheckSize(const ViewArgs& args) {
+  view::ViewerOptions options;
+  options.width_px = args.width_px;
+  options.height_px = args.height_px;
+  if (Status s = options.Validate(); !s.ok()) {
+    fmt::print(stderr, "mocap view: --width/--height: {}\n", s.message());
+    return 2;
+  }
+  return std::nullopt;
+}
+
 int RunView(const ViewArgs& args) {
   ViewRun run;
+  if (Stop stop = CheckSize(args)) return *stop;
   if (Stop stop = ReadInputs(args, &run)) return *stop;
   if (Stop stop = OpenDocument(args, &run)) return *stop;
   if (Stop stop = SetUpState(args, &run)) return *stop;
