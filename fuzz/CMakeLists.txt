@@ -16,3 +16,10 @@ add_executable(json_fuzz json_fuzz.cpp ${tool_dir}/edit_json.cpp ${tool_dir}/bat
 target_include_directories(json_fuzz PRIVATE ${tool_dir})
 target_link_libraries(json_fuzz PRIVATE mocap::mocap fmt::fmt nlohmann_json::nlohmann_json)
 target_link_options(json_fuzz PRIVATE -fsanitize=fuzzer)
+
+# mocap view's event-script parser (tools/view/event_script.cpp), from its source: the
+# viewer's window and OpenCV are not needed.
+add_executable(script_fuzz script_fuzz.cpp ${PROJECT_SOURCE_DIR}/tools/view/event_script.cpp)
+target_include_directories(script_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
+target_link_libraries(script_fuzz PRIVATE mocap::mocap fmt::fmt)
+target_link_options(script_fuzz PRIVATE -fsanitize=fuzzer)

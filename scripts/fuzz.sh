@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Fuzzes every reader, and the edit-list, manifest and cleanup-option parsers, with
+# Fuzzes every reader, the edit-list, manifest and cleanup-option parsers, and mocap view's
+# event-script parser, with
 # libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer) for SECONDS each (default 60). Seeds: the real capture files in ../shared/data/capture
 # (copied into the build folder, never into the repository), the sample take, and small
 # generated files with non-UTF-8 labels.
@@ -15,7 +16,7 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
   -DMOCAP_BUILD_FUZZERS=ON -DMOCAP_BUILD_TESTS=OFF -DMOCAP_BUILD_BENCH=OFF -DMOCAP_BUILD_TOOLS=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target c3d_fuzz trc_fuzz bvh_fuzz csv_fuzz json_fuzz
+cmake --build "$build" -j "$(nproc)" --target c3d_fuzz trc_fuzz bvh_fuzz csv_fuzz json_fuzz script_fuzz
 
 capture=../shared/data/capture
 # Generated seeds (never committed): labels that are bytes, not UTF-8 (Latin-1 0xE9, 0xC7,
@@ -58,8 +59,13 @@ printf '{"tolerance_mm": 1.5, "remove_outliers": false, "outlier_sigmas": 8}' >"
 printf '{"edits": [[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]}' >"$build/corpus/json/deep.json"
 printf '{"edits": [{"op": "time_scale", "range_s": [1, 2], "factor": 1e400}]}' >"$build/corpus/json/overflow.json"
 printf '{"takes": [{"file": "caf\xe9.c3d"}]}' >"$build/corpus/json/latin1.json"
+# mocap view's event scripts: every kind of line, modifiers, comments, and a bad line.
+mkdir -p "$build/corpus/script"
+printf '# a drag\ndown 480 300\nmove 490 296 shift\nup 500 292 ctrl alt\nkey z\nkey esc\nwheel 1 2 -3\nwait 250\n' \
+  >"$build/corpus/script/drag.txt"
+printf 'key left\nkey .\nmove 1e5 -2.5e-3\nclick 1 2\n' >"$build/corpus/script/bad.txt"
 status=0
-for reader in c3d trc bvh csv json; do
+for reader in c3d trc bvh csv json script; do
   corpus="$build/corpus/$reader"
   mkdir -p "$corpus"
   if [ -d "$capture" ]; then
