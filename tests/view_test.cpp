@@ -517,6 +517,30 @@ TEST_F(ViewTest, TheFrameHasTheAskedSizeTheMarkersColoursAndThePlayhead) {
   }
 }
 
+// RHAND misses frames 480 to 569 (4 s to 4.74 s) of the sample take: black there in its
+// band of the gap strip, the valid colour elsewhere.
+TEST_F(ViewTest, TheGapStripShowsEachMarkersGapsAtTheirTimes) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const RenderedFrame f = RenderFrame(s).value();
+  const int row = GapStripRowPx(s, IndexOf(s, "RHAND"));
+  for (const plot::Chart* c : {&f.distance, &f.speed}) {
+    const auto at = [&](double t) {
+      return f.image.at<cv::Vec3b>(row, static_cast<int>(std::lround(c->ToPixel(t, 0).x)));
+    };
+    EXPECT_EQ(at(4.3), cv::Vec3b(0, 0, 0));
+    EXPECT_EQ(at(2.0), cv::Vec3b(240, 215, 170));
+    EXPECT_EQ(at(7.0), cv::Vec3b(240, 215, 170));
+  }
+  // LASI misses 300 to 311 (2.5 s to 2.6 s), a pixel column or two.
+  const int lasi = GapStripRowPx(s, IndexOf(s, "LASI"));
+  EXPECT_EQ(
+      f.image.at<cv::Vec3b>(lasi, static_cast<int>(std::lround(f.distance.ToPixel(2.55, 0).x))),
+      cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(
+      f.image.at<cv::Vec3b>(lasi, static_cast<int>(std::lround(f.distance.ToPixel(4.3, 0).x))),
+      cv::Vec3b(240, 215, 170));
+}
+
 TEST_F(ViewTest, TheRangeBarsSitAtTheRangesEndsOnThePath) {
   ViewerState s = StateAt("LASI", 2.0);  // walking on: the path does not come back
   const size_t k = IndexOf(s, "LASI");

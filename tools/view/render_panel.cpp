@@ -9,6 +9,7 @@
 
 #include "drags.h"
 #include "mocap/plot/chart.h"
+#include "mocap/plot/gap_map.h"
 #include "mocap/plot/palette.h"
 #include "renderer.h"
 
@@ -17,6 +18,8 @@ namespace {
 
 // Around each chart: room for the tick values and labels (px).
 constexpr int kLeft = 70, kRight = 20, kTop = 30, kBottom = 48, kBetween = 90;
+// The gap strip above the charts: every marker's captured samples, valid or gap.
+constexpr int kStripTop = 4, kStripPx = 20;
 const cv::Scalar kStatusBackground(240, 240, 240);
 const cv::Scalar kRangeShade(250, 236, 221);  // as the graph view shades it
 
@@ -78,7 +81,50 @@ void ScaleCharts(const MarkerMotions* m, double rate_hz, plot::Chart* distance,
   speed->y1 = std::max(1.0, 1.1 * v_max);
 }
 
+// The gap strip over one chart's time axis: a band per marker (markers sharing a pixel row
+// when there are more than rows), each pixel column showing the rarest state of the frames
+// it covers (a gap over valid samples), in the gap map's colours.
+void DrawGapStrip(const ViewerState& s, const plot::Chart& c, int top_px, cv::Mat& img) {
+  const Take& take = s.document.take();
+  std::vector<const Track*> markers;
+  for (const Track& t : take.tracks) {
+    if (t.IsMarker()) markers.push_back(&t);
+  }
+  if (markers.empty() || take.FrameCount() == 0) return;
+  const int64_t frames = take.FrameCount();
+  const auto frame_at = [&](double x) {  // the row of the take at a pixel column's left edge
+    const double t = c.x0 + (x - c.area.x) / c.area.width * (c.x1 - c.x0);
+    return static_cast<int64_t>(std::floor(t * take.frame_rate_hz + 1e-6)) - take.first_frame;
+  };
+  const int n = static_cast<int>(markers.size());
+  for (int y = 0; y < kStripPx; ++y) {
+    const int k0 = y * n / kStripPx, k1 = std::max(k0 + 1, (y + 1) * n / kStripPx);
+    for (int x = c.area.x; x < c.area.x + c.area.width; ++x) {
+      const int64_t f0 = std::max<int64_t>(0, frame_at(x)),
+                    f1 = std::min<int64_t>(frames, std::max(frame_at(x + 1), f0 + 1));
+      if (f0 >= frames) break;
+      bool gap = false;
+      for (int k = k0; k < k1 && !gap; ++k) {
+        for (int64_t f = f0; f < f1 && !gap; ++f)
+          gap = !markers[static_cast<size_t>(k)]->IsValid(f);
+      }
+      const cv::Scalar colour =
+          plot::CellColour(gap ? plot::CellState::kGap : plot::CellState::kValid);
+      img.at<cv::Vec3b>(top_px + y, x) =
+          cv::Vec3b(static_cast<uchar>(colour[0]), static_cast<uchar>(colour[1]),
+                    static_cast<uchar>(colour[2]));
+    }
+  }
+}
+
 }  // namespace
+
+int GapStripRowPx(const ViewerState& s, size_t marker) {
+  const int n = static_cast<int>(s.document.markers().size());
+  const int y =
+      static_cast<int>((2 * static_cast<int>(marker) + 1) * kStripPx / (2 * std::max(1, n)));
+  return LayoutOf(s.options).timeline_top_px + kStripTop + y;
+}
 
 void DrawStatusLine(const ViewerState& s, cv::Mat* strip) {
   strip->setTo(kStatusBackground);
@@ -103,9 +149,10 @@ void PlaceTimelineCharts(const ViewerState& s, plot::Chart* distance, plot::Char
   const FrameLayout layout = LayoutOf(s.options);
   const int w = s.options.width_px, top_px = layout.timeline_top_px;
   const int chart_w = (w - kLeft - kBetween - kRight) / 2;
-  const int chart_h = layout.timeline_height_px - kTop - kBottom;
-  distance->area = cv::Rect(kLeft, top_px + kTop, chart_w, chart_h);
-  speed->area = cv::Rect(kLeft + chart_w + kBetween, top_px + kTop, chart_w, chart_h);
+  const int charts_top = top_px + kStripTop + kStripPx + kTop;
+  const int chart_h = layout.timeline_height_px - kStripTop - kStripPx - kTop - kBottom;
+  distance->area = cv::Rect(kLeft, charts_top, chart_w, chart_h);
+  speed->area = cv::Rect(kLeft + chart_w + kBetween, charts_top, chart_w, chart_h);
   TimeSpan(s, &distance->x0, &distance->x1);
   speed->x0 = distance->x0, speed->x1 = distance->x1;
   ScaleCharts(s.selection.empty() ? nullptr : &s.Shown()[s.selection.front()], s.document.rate_hz(),
@@ -134,6 +181,9 @@ void DrawTimeline(const ViewerState& s, cv::Mat* frame, RenderedFrame* out) {
                     cv::FILLED);
     }
   }
+  const int strip_top = LayoutOf(s.options).timeline_top_px + kStripTop;
+  for (const plot::Chart* c : {&out->distance, &out->speed}) DrawGapStrip(s, *c, strip_top, *frame);
+  plot::DrawText(*frame, "gaps", {8, strip_top + 0.5 * kStripPx + 4}, 0.4, plot::kBlack, -1);
   const std::string name = m ? m->name + ": " : "select a marker: ";
   out->distance.DrawAxes(*frame, "time (s)", name + "S(t), distance along the path (mm)", "");
   out->speed.DrawAxes(*frame, "time (s)", name + "V(t) = S'(t), speed (mm/s)", "");

@@ -3,7 +3,8 @@
 // every tick_frames frames drawn across the path, fading ghosts and the edit range's green
 // and red bars, drawn by the plot layer's path view through the viewer's camera; every
 // marker at the current time, the selection ringed), a status line, and the timeline
-// panel (the first selected marker's S(t) and V(t), the edit range shaded, the playhead).
+// panel (a gap strip of every marker's captured samples; the first selected marker's S(t)
+// and V(t), the edit range shaded, the playhead).
 // The same pixels go to the window and to --screenshot.
 #pragma once
 
@@ -39,5 +40,8 @@ void DrawTimeline(const ViewerState& state, cv::Mat* frame, RenderedFrame* out);
 // outside them.
 void PlaceTimelineCharts(const ViewerState& state, plot::Chart* distance, plot::Chart* speed);
 std::optional<double> TimelineTimeAt(const ViewerState& state, const Eigen::Vector2d& px);
+// The gap strip above the charts (every marker's captured samples, valid or gap, over the
+// charts' time axes): the frame's pixel row through the middle of marker k's band.
+int GapStripRowPx(const ViewerState& state, size_t marker);
 
 }  // namespace mocap::view
