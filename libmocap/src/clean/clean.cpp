@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iterator>
 #include <limits>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -112,7 +113,8 @@ bool ReachesBvhFile(const Take& take, const std::string& name) {
 }
 
 // A spike its rigid partners explain is the body's motion: where the partners as captured
-// (their own spikes in) place the marker within the spike threshold of its captured sample,
+// (their own spikes in) place the marker within half the spike threshold of its captured
+// sample (so nearer it than its neighbours' fit, which a spike misses by the threshold),
 // the whole segment moved so in that frame (a jolt, a frame captured off time), and the
 // sample is kept. Asked of the captured partners, so that a cleanup of the output, where the
 // partners were kept too, gives the same answer. The markers are asked in parallel.
@@ -157,32 +159,30 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take,
   });
   // A row stays explained while none of its partners has a removed spike there; and a
   // sample given up so takes the partners that moved with it: theirs are spikes too.
-  std::vector<std::vector<char>> removed(track_count);
+  std::set<std::pair<size_t, int64_t>> removed, kept;  // (track, row)
   for (size_t k = 0; k < track_count; ++k) {
-    removed[k].assign(static_cast<size_t>(take.FrameCount()), 0);
-    for (int64_t r : (*spikes)[k].outliers) removed[k][static_cast<size_t>(r)] = 1;
-    for (const auto& [row, partners] : explained[k]) removed[k][static_cast<size_t>(row)] = 0;
+    for (int64_t r : (*spikes)[k].outliers) removed.emplace(k, r);
+    for (const auto& [row, partners] : explained[k]) {
+      removed.erase({k, row});
+      kept.emplace(k, row);
+    }
   }
-  auto explained_at = [&](size_t k, size_t i) {
-    for (const auto& [row, partners] : explained[k])
-      if (static_cast<size_t>(row) == i) return true;
-    return false;
-  };
   for (bool changed = true; changed;) {
     changed = false;
     for (size_t k = 0; k < track_count; ++k) {
       for (const auto& [row, partners] : explained[k]) {
-        const size_t i = static_cast<size_t>(row);
-        auto spike_there = [&](int p) { return removed[static_cast<size_t>(p)][i] != 0; };
-        if (!removed[k][i] && std::any_of(partners.begin(), partners.end(), spike_there)) {
-          removed[k][i] = 1;
+        auto spike_there = [&, r = row](int p) {
+          return removed.count({static_cast<size_t>(p), r}) > 0;
+        };
+        if (kept.count({k, row}) && std::any_of(partners.begin(), partners.end(), spike_there)) {
+          kept.erase({k, row});
+          removed.emplace(k, row);
           changed = true;
         }
-        if (!removed[k][i]) continue;
+        if (kept.count({k, row})) continue;
         for (int p : partners) {
-          const size_t q = static_cast<size_t>(p);
-          if (removed[q][i] || !explained_at(q, i)) continue;
-          removed[q][i] = 1;
+          if (kept.erase({static_cast<size_t>(p), row}) == 0) continue;
+          removed.emplace(static_cast<size_t>(p), row);
           changed = true;
         }
       }
@@ -191,9 +191,7 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take,
   for (size_t k = 0; k < track_count; ++k) {
     std::vector<int64_t>& rows = (*spikes)[k].outliers;
     std::vector<int64_t> spikes_left;
-    for (int64_t r : rows) {
-      (removed[k][static_cast<size_t>(r)] ? spikes_left : moves[k]).push_back(r);
-    }
+    for (int64_t r : rows) (kept.count({k, r}) ? moves[k] : spikes_left).push_back(r);
     rows = std::move(spikes_left);
   }
   return moves;
