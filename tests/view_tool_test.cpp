@@ -37,6 +37,14 @@ class ViewToolTest : public ::testing::Test {
   Json ReadJson(const std::string& name) const {
     return Json::parse(ReadFileToString(dir_ + "/" + name).value());
   }
+  // `mocap edit` of the sample with the saved list `edits` writes `viewed` byte for byte.
+  void ExpectEditReproduces(const std::string& edits, const std::string& viewed) const {
+    const std::string out = dir_ + "/edit_of_" + edits + ".csv";
+    const ToolRun r = Mocap("edit " + sample_ + " --edits " + dir_ + "/" + edits + " -o " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(ReadFileToString(dir_ + "/" + viewed).value(), ReadFileToString(out).value())
+        << edits << " against " << viewed;
+  }
   // The screen position of a marker in a state file.
   static std::pair<double, double> ScreenPx(const Json& state, const std::string& name) {
     for (const Json& m : state["markers"]) {
@@ -77,10 +85,8 @@ TEST_F(ViewToolTest, ScriptedDragsSaveAnEditListThatMocapEditReproducesBitForBit
   ASSERT_EQ(saved["edits"].size(), 1u) << saved.dump();
   EXPECT_EQ(saved["edits"][0]["op"], "temporal_translate");
   EXPECT_EQ(ReadJson("s1.json")["edits"], saved["edits"]);
-  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved.json -o " + dir_ + "/edit.csv");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ExpectEditReproduces("saved.json", "view.csv");
   const std::string viewed = ReadFileToString(dir_ + "/view.csv").value();
-  EXPECT_EQ(viewed, ReadFileToString(dir_ + "/edit.csv").value());
   r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved.json --first 0 -o " + dir_ +
             "/fit.csv");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -95,10 +101,7 @@ TEST_F(ViewToolTest, ScriptedDragsSaveAnEditListThatMocapEditReproducesBitForBit
   ASSERT_EQ(saved2["edits"].size(), 2u) << saved2.dump();
   EXPECT_EQ(saved2["edits"][0], saved["edits"][0]);
   EXPECT_EQ(saved2["edits"][1]["op"], "spatial_translate");
-  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved2.json -o " + dir_ + "/edit2.csv");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(ReadFileToString(dir_ + "/view2.csv").value(),
-            ReadFileToString(dir_ + "/edit2.csv").value());
+  ExpectEditReproduces("saved2.json", "view2.csv");
 }
 
 TEST_F(ViewToolTest, UndoInTheScriptLeavesTheSavedListEmpty) {
@@ -114,10 +117,7 @@ TEST_F(ViewToolTest, UndoInTheScriptLeavesTheSavedListEmpty) {
   const Json state = ReadJson("s1.json");
   EXPECT_EQ(state["edits_applied"], 0);
   EXPECT_EQ(state["edits_total"], 1);
-  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved.json -o " + dir_ + "/fit.csv");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(ReadFileToString(dir_ + "/view.csv").value(),
-            ReadFileToString(dir_ + "/fit.csv").value());
+  ExpectEditReproduces("saved.json", "view.csv");
 }
 
 TEST_F(ViewToolTest, TheScreenshotIsTheAskedSizeWithEachMarkerAtItsScreenPx) {
@@ -230,10 +230,7 @@ TEST_F(ViewToolTest, ARealWindowTakesADragFromXdotoolAndSavesTheList) {
   const Json saved = ReadJson("saved.json");
   ASSERT_EQ(saved["edits"].size(), 1u) << saved.dump();
   EXPECT_EQ(saved["edits"][0]["op"], "temporal_translate");
-  r = Mocap("edit " + sample_ + " --edits " + dir_ + "/saved.json -o " + dir_ + "/edit.csv");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(ReadFileToString(dir_ + "/window.csv").value(),
-            ReadFileToString(dir_ + "/edit.csv").value());
+  ExpectEditReproduces("saved.json", "window.csv");
 }
 
 }  // namespace
