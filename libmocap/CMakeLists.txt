@@ -45,6 +45,8 @@ add_library(mocap
   src/edit/manipulation.cpp
   src/clean/clean.cpp
   src/clean/fill.cpp
+  src/document/remove_samples.cpp
+
 )
 add_library(mocap::mocap ALIAS mocap)
 target_compile_features(mocap PUBLIC cxx_std_17)

@@ -53,6 +53,7 @@ fi
 # of both kinds, a cleanup config, deep nesting, a number out of range, a Latin-1 string.
 mkdir -p "$build/corpus/json"
 cp data/sample_edits.json "$build/corpus/json/"
+printf '{"edits": [{"op": "remove_samples", "markers": ["RHAND"], "frames": [300, 309]}]}' >"$build/corpus/json/remove.json"
 printf '{"takes": ["a.c3d", {"file": "sub/b.trc", "options": {"max_gap_s": 1.0, "rate_hz": 240}}]}' >"$build/corpus/json/manifest.json"
 printf '# a text manifest\n../raw/day3/t1.csv\n/abs/t2.c3d\n\n' >"$build/corpus/json/manifest.txt"
 printf '{"tolerance_mm": 1.5, "remove_outliers": false, "outlier_sigmas": 8}' >"$build/corpus/json/config.json"

@@ -7,7 +7,7 @@ set(mocap_tests
   vicon_csv bvh noise isotonic local_quadratic segment_path refine_path fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean fill plot
   sample_take tool safety fill_harness fill_targets space_time
-  point_kind quantum point_tool spike layers utf8 limits output_files view view_tool)
+  point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -30,6 +30,7 @@ target_link_libraries(clean_test PRIVATE TBB::tbb)  # runs a cleanup on one thre
 target_link_libraries(fill_harness_test PRIVATE mocap_testkit)
 target_link_libraries(fill_targets_test PRIVATE mocap_testkit)
 target_link_libraries(spike_test PRIVATE mocap_testkit)
+target_link_libraries(remove_samples_test PRIVATE mocap_testkit mocap_jobs)
 
 # The installed package works from another CMake project: install into a scratch prefix,
 # then configure, build and run tests/consumer against it.

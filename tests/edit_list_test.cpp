@@ -47,9 +47,9 @@ double RigidError(const std::vector<MarkerMotions>& m, double distance, double s
 
 TEST(EditOps, NamesGoBothWays) {
   int count = 0;
-  for (EditOp op :
-       {EditOp::kTemporalTranslate, EditOp::kSpatialTranslate, EditOp::kReach, EditOp::kTimeScale,
-        EditOp::kArcLengthScale, EditOp::kTimeArcLengthScale, EditOp::kVelocity}) {
+  for (EditOp op : {EditOp::kTemporalTranslate, EditOp::kSpatialTranslate, EditOp::kReach,
+                    EditOp::kTimeScale, EditOp::kArcLengthScale, EditOp::kTimeArcLengthScale,
+                    EditOp::kVelocity, EditOp::kRemoveSamples}) {
     EXPECT_EQ(EditOpFromName(EditOpName(op)), op) << EditOpName(op);
     ++count;
   }
@@ -57,8 +57,8 @@ TEST(EditOps, NamesGoBothWays) {
   EXPECT_FALSE(EditOpFromName("").has_value());
   EXPECT_EQ(EditOpNames(),
             "temporal_translate, spatial_translate, reach, time_scale, arc_length_scale, "
-            "time_arc_length_scale, velocity");
-  EXPECT_EQ(count, 7);
+            "time_arc_length_scale, velocity, remove_samples");
+  EXPECT_EQ(count, 8);
 }
 
 TEST(ApplyEdit, TimingEditsKeepARigidPairRigidAtEveryFrame) {

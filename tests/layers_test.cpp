@@ -1,7 +1,7 @@
 // The library's layers, as docs/design.md states them, checked on the sources: a file of a
 // layer includes public headers only of its own layer or of those before it
-// (curve → motion, scene → take → io → fit → edit, clean → plot; plot includes neither edit
-// nor clean, and those two not each other), and private headers
+// (curve → motion, scene → take → io → fit → edit, clean → document, plot; plot includes
+// none of edit, clean and document, and edit and clean not each other), and private headers
 // (src/<layer>/*.h) only of its own layer; src/internal/ and the top-level status.h and
 // check.h are shared by all. A header moved to
 // the wrong place, or a new include across the layers, fails here with the file and line.
@@ -18,9 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::map<std::string, int>& Ranks() {
-  static const std::map<std::string, int> ranks{{"curve", 0}, {"motion", 1}, {"scene", 1},
-                                                {"take", 2},  {"io", 3},     {"fit", 4},
-                                                {"edit", 5},  {"clean", 5},  {"plot", 6}};
+  static const std::map<std::string, int> ranks{
+      {"curve", 0}, {"motion", 1}, {"scene", 1}, {"take", 2}, {"io", 3},
+      {"fit", 4},   {"edit", 5},   {"clean", 5}, {"plot", 6}, {"document", 6}};
   return ranks;
 }
 
@@ -70,9 +70,10 @@ TEST(Layers, NoIncludeGoesAgainstTheLayers) {
       // Siblings and the pictures: edit and clean know nothing of each other, and plot draws
       // takes and motions, never edits or cleanups (its camera and ranges are in scene/
       // and motion/).
-      const bool apart = (layer == "plot" && (target == "edit" || target == "clean")) ||
-                         (layer == "edit" && target == "clean") ||
-                         (layer == "clean" && target == "edit");
+      const bool apart =
+          (layer == "plot" && (target == "edit" || target == "clean" || target == "document")) ||
+          (layer == "document" && target == "plot") || (layer == "edit" && target == "clean") ||
+          (layer == "clean" && target == "edit");
       EXPECT_FALSE(apart) << path.string() << ":" << number << ": the " << layer
                           << " layer includes " << target << ": " << line;
       EXPECT_TRUE(target == layer || rank->second < from)

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -275,6 +276,51 @@ TEST_F(ToolTest, EditAppliesTheSampleEditList) {
     EXPECT_GT(moved, 35.0) << name;
     EXPECT_LE(moved, 40.0 + 1e-6) << name;
   }
+}
+
+// remove_samples through the commands: `mocap edit` takes RHAND's frames 300..309 out and
+// refills them (the report says how), every other marker is written as the fitted take has
+// it, RHAND stays within the refit's 0.05 mm elsewhere; `mocap plot --edits` draws it.
+TEST_F(ToolTest, EditRemovesSamplesAndRefillsThemAndPlotDrawsIt) {
+  {
+    std::ofstream list(dir_ + "/remove.json");
+    list << R"({"edits": [{"op": "remove_samples", "markers": ["RHAND"], "frames": [300, 309]}]})";
+  }
+  const ToolRun none = Mocap("edit " + sample_ +
+                             " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json --first 0 -o " +
+                             dir_ + "/fitted.csv");
+  ASSERT_EQ(none.exit_code, 0) << none.output;
+  const ToolRun r = Mocap("edit " + sample_ + " --edits " + dir_ + "/remove.json -o " + dir_ +
+                          "/removed.csv --report " + dir_ + "/report.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Take fitted = ReadCsv(dir_ + "/fitted.csv").value().take;
+  const Take out = ReadCsv(dir_ + "/removed.csv").value().take;
+  ASSERT_EQ(out.FrameCount(), fitted.FrameCount());
+  for (const Track& t : fitted.tracks) {
+    const Track& o = *out.FindTrack(t.name);
+    for (int64_t row = 0; row < t.FrameCount(); ++row) {
+      ASSERT_EQ(o.IsValid(row), t.IsValid(row)) << t.name << " " << row;
+      if (!t.IsValid(row)) continue;
+      const double moved = (o.positions_mm.row(row) - t.positions_mm.row(row)).norm();
+      if (t.name != "RHAND") {
+        EXPECT_EQ(moved, 0.0) << t.name << " " << row;
+      } else if (row < 300 || row > 309) {
+        EXPECT_LE(moved, 0.05 + 1e-6) << row;  // the CSV's digits on top of the refit's
+      }
+    }
+  }
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadFileToString(dir_ + "/report.json").value());
+  const nlohmann::json& removed = report["edits"][0]["removed"][0];
+  EXPECT_EQ(removed["marker"], "RHAND");
+  EXPECT_EQ(removed["frames_removed"], 10);
+  EXPECT_TRUE(removed["filled_by"] == "rigid" || removed["filled_by"] == "space_time")
+      << removed.dump();
+  EXPECT_EQ(report["edits"][0]["frames"], nlohmann::json({300, 309}));
+  const ToolRun plot =
+      Mocap("plot " + sample_ + " --edits " + dir_ + "/remove.json --out " + dir_ + "/plots");
+  ASSERT_EQ(plot.exit_code, 0) << plot.output;
+  EXPECT_TRUE(std::filesystem::exists(dir_ + "/plots/sample_take.html")) << plot.output;
 }
 
 // Undo without touching the list: --first N gives exactly what a list of its first N

@@ -23,6 +23,7 @@
 #include "edit_json.h"
 #include "fit_flags.h"
 #include "json_text.h"
+#include "mocap/document/remove_samples.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
@@ -126,7 +127,10 @@ Stop ApplyEditList(const EditArgs& args, EditRun* run) {
     const Edit& e = run->edits[i];
     std::vector<std::string> warnings;
     double change = 0.0;
-    if (Status s = ApplyEdit(e, run->take().frame_rate_hz, &run->markers, &warnings, &change);
+    std::vector<RemovedSamples> removed;
+    if (Status s = e.op == EditOp::kRemoveSamples
+                       ? RemoveSamples(e, run->take(), &run->markers, &warnings, {}, &removed)
+                       : ApplyEdit(e, run->take().frame_rate_hz, &run->markers, &warnings, &change);
         !s.ok()) {
       fmt::print(stderr, "mocap edit: {}: edit {} ({}): {}\n", args.edits, i, EditOpName(e.op),
                  s.message());
@@ -139,6 +143,15 @@ Stop ApplyEditList(const EditArgs& args, EditRun* run) {
                                  {"op", EditOpName(e.op)},
                                  {"markers", e.markers.empty() ? Json("all") : Json(e.markers)},
                                  {"warnings", warnings}});
+    if (e.op == EditOp::kRemoveSamples) {
+      Json& entry = run->report_edits.back();
+      entry["frames"] = {e.frame_first, e.frame_last};
+      entry["removed"] = Json::array();
+      for (const RemovedSamples& r : removed) {
+        entry["removed"].push_back(
+            {{"marker", r.marker}, {"frames_removed", r.removed}, {"filled_by", r.filled_by}});
+      }
+    }
   }
   return std::nullopt;
 }
@@ -201,7 +214,7 @@ Stop StagePlots(const EditArgs& args, EditRun* run, const std::vector<MarkerMoti
   request.fitted = &before;
   request.edited = &run->markers;
   request.outputs = &run->files;
-  MarkLastEdit(run->edits, &request);
+  MarkLastEdit(run->edits, run->take(), &request);
   Result<PlotSet> set = WritePlots(request);
   if (!set.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", set.status().ToString());

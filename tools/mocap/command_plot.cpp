@@ -17,6 +17,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "edit_json.h"
+#include "mocap/document/remove_samples.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
 #include "output_plan.h"
@@ -104,13 +105,13 @@ Stop EditMotions(const PlotArgs& args, const Take& take, std::vector<MarkerMotio
   *edited = *fitted;
   for (size_t i = 0; i < edits->size(); ++i) {
     std::vector<std::string> warnings;
-    if (Status s = ApplyEdit((*edits)[i], take.frame_rate_hz, edited, &warnings); !s.ok()) {
+    if (Status s = ApplyTakeEdit((*edits)[i], take, edited, &warnings); !s.ok()) {
       fmt::print(stderr, "mocap plot: {}: edit {} ({}): {}\n", args.edits, i,
                  EditOpName((*edits)[i].op), s.message());
       return 1;
     }
   }
-  MarkLastEdit(*edits, request);
+  MarkLastEdit(*edits, take, request);
   request->fitted = fitted;
   request->edited = edited;
   return std::nullopt;

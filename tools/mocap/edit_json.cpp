@@ -92,6 +92,9 @@ class EditParser {
       case EditOp::kVelocity:
         allowed.insert(allowed.end(), {"time_s", "delta_mm_per_s"});
         break;
+      case EditOp::kRemoveSamples:
+        allowed = {"op", "markers", "frames"};
+        break;
     }
     for (const auto& [key, value] : j_.items()) {
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
@@ -109,6 +112,7 @@ class EditParser {
                      "expected \"all\" or a non-empty list of marker names, got " + JsonSnippet(m));
       }
     }
+    if (e.op == EditOp::kRemoveSamples) return ParseRemoveSamples(std::move(e));
     if (!j_.contains("range_s")) return Error("range_s", "missing (expected [start, end] in s)");
     const Json& r = j_["range_s"];
     if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
@@ -171,6 +175,8 @@ class EditParser {
         e.delta_mm_per_s = *v;
         break;
       }
+      case EditOp::kRemoveSamples:
+        break;
     }
     if (j_.contains("shape")) {
       const Json& s = j_["shape"];
@@ -209,6 +215,32 @@ class EditParser {
   }
 
  private:
+  // remove_samples: the markers named (a list, or "all" said outright: removing every
+  // marker's samples is not a default) and the frames [first, last], whole numbers.
+  Result<Edit> ParseRemoveSamples(Edit e) const {
+    if (!j_.contains("markers"))
+      return Error("markers", "missing (expected a list of marker names, or \"all\")");
+    if (!j_.contains("frames"))
+      return Error("frames", "missing (expected [first, last] in the file's frame numbers)");
+    const Json& f = j_["frames"];
+    const auto whole = [](const Json& x) {
+      return x.is_number_integer() || (x.is_number() && std::isfinite(x.get<double>()) &&
+                                       x.get<double>() == std::floor(x.get<double>()));
+    };
+    if (!f.is_array() || f.size() != 2 || !whole(f[0]) || !whole(f[1]) ||
+        !(std::abs(f[0].get<double>()) <= kMaxFrameNumber) ||
+        !(std::abs(f[1].get<double>()) <= kMaxFrameNumber) ||
+        f[1].get<double>() < f[0].get<double>()) {
+      return Error("frames",
+                   fmt::format("expected [first, last], whole frame numbers with first <= last "
+                               "(within +-{:g}), got {}",
+                               kMaxFrameNumber, JsonSnippet(f)));
+    }
+    e.frame_first = static_cast<int64_t>(f[0].get<double>());
+    e.frame_last = static_cast<int64_t>(f[1].get<double>());
+    return e;
+  }
+
   std::string file_;
   size_t index_;
   const Json& j_;
@@ -232,6 +264,10 @@ void AddOptionFields(const Edit& e, Json* j) {
 Json EditJson(const Edit& e) {
   Json j = {{"op", EditOpName(e.op)}};
   j["markers"] = e.markers.empty() ? Json("all") : Json(e.markers);
+  if (e.op == EditOp::kRemoveSamples) {
+    j["frames"] = {e.frame_first, e.frame_last};
+    return j;
+  }
   j["range_s"] = {e.range.start_s, e.range.end_s};
   if (std::isfinite(e.time_s)) j["time_s"] = e.time_s;
   const Json vector = {e.vector_mm.x(), e.vector_mm.y(), e.vector_mm.z()};
@@ -256,6 +292,8 @@ Json EditJson(const Edit& e) {
       break;
     case EditOp::kVelocity:
       j["delta_mm_per_s"] = e.delta_mm_per_s;
+      break;
+    case EditOp::kRemoveSamples:
       break;
   }
   AddOptionFields(e, &j);

@@ -55,8 +55,10 @@ struct PlotSet {
 Result<PlotSet> WritePlots(const PlotRequest& request);
 
 // Marks the last of `edits` on the request: its range and time, ghosts from that time and
-// its markers, unless the request already has a current time or markers of its own.
-void MarkLastEdit(const std::vector<Edit>& edits, PlotRequest* request);
+// its markers, unless the request already has a current time or markers of its own. A
+// remove_samples' range is the time its frames span on `take`'s clock (a frame either side
+// when it names one frame).
+void MarkLastEdit(const std::vector<Edit>& edits, const Take& take, PlotRequest* request);
 
 // A batch's index page: one row per take (warnings first), with a thumbnail of its gap map
 // and a link to its page. `rows`: take name, status, page (relative to dir, or empty), gap

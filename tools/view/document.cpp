@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include "mocap/document/remove_samples.h"
+
 namespace mocap::view {
 
 Result<Document> Document::Open(Take take, std::vector<MarkerMotions> fitted,
@@ -26,7 +28,7 @@ std::vector<Edit> Document::AppliedEdits() const {
 Status Document::Commit(const Edit& edit, std::vector<std::string>* warnings) {
   State next = states_[applied_];
   double change = 0.0;
-  if (Status s = ApplyEdit(edit, rate_hz(), &next.markers, warnings, &change); !s.ok()) return s;
+  if (Status s = ApplyTakeEdit(edit, take_, &next.markers, warnings, &change); !s.ok()) return s;
   next.duration_change_s += change;
   edits_.resize(applied_);
   states_.resize(applied_ + 1);

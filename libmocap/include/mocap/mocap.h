@@ -9,6 +9,7 @@
 #include "mocap/curve/bezier.h"
 #include "mocap/curve/closest_point.h"
 #include "mocap/curve/piecewise_bezier.h"
+#include "mocap/document/remove_samples.h"
 #include "mocap/edit/displacement.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/edit/graph_edit.h"

@@ -27,6 +27,8 @@ const char* EditOpName(EditOp op) {
       return "time_arc_length_scale";
     case EditOp::kVelocity:
       return "velocity";
+    case EditOp::kRemoveSamples:
+      return "remove_samples";
   }
   return "?";
 }
@@ -34,8 +36,9 @@ const char* EditOpName(EditOp op) {
 namespace {
 
 constexpr EditOp kEditOps[] = {
-    EditOp::kTemporalTranslate, EditOp::kSpatialTranslate,   EditOp::kReach,   EditOp::kTimeScale,
-    EditOp::kArcLengthScale,    EditOp::kTimeArcLengthScale, EditOp::kVelocity};
+    EditOp::kTemporalTranslate, EditOp::kSpatialTranslate, EditOp::kReach,
+    EditOp::kTimeScale,         EditOp::kArcLengthScale,   EditOp::kTimeArcLengthScale,
+    EditOp::kVelocity,          EditOp::kRemoveSamples};
 
 }  // namespace
 
@@ -82,6 +85,8 @@ Result<Motion> EditOne(const Edit& e, const Motion& m, const Eigen::Vector3d& mo
       o.edit = e.options;
       return Reach(m, e.time_s, e.vector_mm, e.range, e.keep, o);
     }
+    case EditOp::kRemoveSamples:
+      break;
   }
   return Status(ErrorCode::kInvalidArgument, "unknown edit");
 }
@@ -364,6 +369,11 @@ Status ApplySpatial(const Edit& e, const std::vector<MarkerMotions*>& targets,
 
 Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers,
                  std::vector<std::string>* warnings, double* duration_change_s) {
+  if (e.op == EditOp::kRemoveSamples) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "remove_samples refits the markers from the take's frames: apply it with "
+                  "ApplyTakeEdit (document/remove_samples.h)");
+  }
   std::vector<MarkerMotions*> targets;
   if (Status s = NamedTargets(e, markers, &targets); !s.ok()) return s;
   const Covering reference = FindReference(e, targets);

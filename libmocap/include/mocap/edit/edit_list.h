@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -25,6 +26,8 @@ enum class EditOp {
   kArcLengthScale,      // factor
   kTimeArcLengthScale,  // factor
   kVelocity,            // delta_mm_per_s at time_s
+  kRemoveSamples,       // frames [frame_first, frame_last] of the named markers; needs the
+                        // take (ApplyTakeEdit in document/remove_samples.h), not ApplyEdit
 };
 
 // The edit list's name of an op ("temporal_translate", ...), and back (nothing for a name
@@ -44,6 +47,10 @@ struct Edit {
   double factor = std::numeric_limits<double>::quiet_NaN();
   double duration_s = std::numeric_limits<double>::quiet_NaN();
   double delta_mm_per_s = 0.0;
+  // remove_samples: the frames, inclusive, in the file's numbering (Take::frame_number_base
+  // is the number of the frame at time 0).
+  int64_t frame_first = 0;
+  int64_t frame_last = -1;
   EditOptions options;
 };
 
@@ -53,7 +60,8 @@ struct MarkerMotions {
   std::vector<Motion> pieces;
 };
 
-// Applies one edit to the markers it names (all when it names none).
+// Applies one edit to the markers it names (all when it names none). A remove_samples edit
+// is refused here: it refits from the take's frames (ApplyTakeEdit does it).
 //
 // A timing edit (temporal translation, velocity, time scale, or a reach to a point on the
 // path) is one warp of the take's clock, given to every named marker (time_warp.h), so a

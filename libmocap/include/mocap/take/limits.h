@@ -22,6 +22,11 @@ constexpr double kMinOutputRateHz = 1e-3;
 // that the cleanup removes as a spike.
 constexpr double kMaxCoordinateMm = 1e15;
 
+// The largest frame number an edit may name (remove_samples' frames), either sign: far past
+// any take a machine could hold (CheckTakeSize allows far fewer rows), and exact in a
+// double, so that the JSON number converts to int64 without loss.
+constexpr double kMaxFrameNumber = 1e12;
+
 // The largest capture noise sigma a track may record (Track::capture_sigma_mm), in mm: a
 // metre of jitter is no capture; a file stating more is an error.
 constexpr double kMaxCaptureSigmaMm = 1000.0;
