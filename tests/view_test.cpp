@@ -11,6 +11,7 @@
 #include "edit_job.h"
 #include "edit_json.h"
 #include "events.h"
+#include "mocap/document/remove_samples.h"
 #include "mocap/edit/manipulation.h"
 #include "mocap/io/take_file.h"
 #include "mocap/motion/resample.h"
@@ -369,7 +370,7 @@ TEST_F(ViewTest, ClicksSelectKeysSelectAllAndChangeTheView) {
   const int64_t frame = s.Frame();
   c.Handle(Key('.'));
   EXPECT_EQ(s.Frame(), frame + 1);
-  EXPECT_FALSE(c.Handle(Key('x')));
+  EXPECT_FALSE(c.Handle(Key('j')));  // a key with no binding does nothing
   EXPECT_TRUE(c.Handle(Key('q')));
 }
 
@@ -539,6 +540,71 @@ TEST_F(ViewTest, TheGapStripShowsEachMarkersGapsAtTheirTimes) {
   EXPECT_EQ(
       f.image.at<cv::Vec3b>(lasi, static_cast<int>(std::lround(f.distance.ToPixel(4.3, 0).x))),
       cv::Vec3b(240, 215, 170));
+}
+
+// Removing samples: an alt-drag across the gap strip chooses frames and the markers whose
+// bands it crosses, `x` removes them as one remove_samples edit (the file's frame numbers),
+// which is what RemoveSamples does on the document's motions; the chosen frames are shaded;
+// undo restores every marker bit for bit; without chosen frames, `x` removes the selection's
+// sample at the current frame.
+TEST_F(ViewTest, AnAltDragOnTheTimelineChoosesSamplesAndXRemovesThem) {
+  ViewerState s = StateAt("LASI", 1.5);
+  RenderedFrame f = RenderFrame(s).value();
+  Controller c(&s, nullptr);
+  const size_t rhand = IndexOf(s, "RHAND");
+  const double y = GapStripRowPx(s, rhand);
+  InputEvent down = Mouse(EventKind::kDown, {f.distance.ToPixel(3.0, 0).x, y});
+  down.modifiers.alt = true;
+  c.Handle(down);
+  EXPECT_EQ(s.tool, Tool::kSampleSpan);
+  c.Handle(Mouse(EventKind::kMove, {f.distance.ToPixel(3.2, 0).x, y}));
+  c.Handle(Mouse(EventKind::kUp, {f.distance.ToPixel(3.2, 0).x, y}));
+  ASSERT_TRUE(s.sample_span.has_value());
+  EXPECT_NEAR(s.sample_span->first, 360, 1);  // 3.0 s at 120 Hz, to a pixel column
+  EXPECT_NEAR(s.sample_span->last, 384, 1);
+  EXPECT_EQ(s.selection, std::vector<size_t>{rhand});  // the band the drag crossed
+  EXPECT_EQ(s.time_s, 1.5);                            // the playhead stays
+  // The chosen frames are tinted on the charts.
+  f = RenderFrame(s).value();
+  const int mid_x = static_cast<int>(std::lround(f.speed.ToPixel(3.1, 0).x));
+  const cv::Vec3b tinted = f.image.at<cv::Vec3b>(f.speed.area.y + 2, mid_x);
+  const cv::Vec3b plain = f.image.at<cv::Vec3b>(
+      f.speed.area.y + 2, static_cast<int>(std::lround(f.speed.ToPixel(4.5, 0).x)));
+  EXPECT_NE(tinted, plain);
+  const std::vector<Eigen::MatrixX3d> before = Positions(s.document.markers());
+  const mocap::FrameRange span = *s.sample_span;
+  c.Handle(Key('x'));
+  ASSERT_EQ(s.document.applied_count(), 1u) << s.last_refusal;
+  EXPECT_FALSE(s.sample_span.has_value());
+  const Edit e = s.document.AppliedEdits().back();
+  EXPECT_EQ(e.op, EditOp::kRemoveSamples);
+  EXPECT_EQ(e.markers, std::vector<std::string>{"RHAND"});
+  EXPECT_EQ(e.frame_first, span.first + take_->frame_number_base);
+  EXPECT_EQ(e.frame_last, span.last + take_->frame_number_base);
+  // The document holds what RemoveSamples makes of the fit.
+  std::vector<MarkerMotions> expected = *fitted_;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(RemoveSamples(e, *take_, &expected, &warnings).ok());
+  const std::vector<Eigen::MatrixX3d> after = Positions(s.document.markers()),
+                                      want = Positions(expected);
+  for (size_t k = 0; k < after.size(); ++k) {
+    EXPECT_TRUE(SameBits(after[k], want[k])) << k;
+    if (k != rhand) EXPECT_TRUE(SameBits(after[k], before[k])) << k;
+  }
+  c.Handle(Key('z'));
+  const std::vector<Eigen::MatrixX3d> undone = Positions(s.document.markers());
+  for (size_t k = 0; k < undone.size(); ++k) EXPECT_TRUE(SameBits(undone[k], before[k])) << k;
+  // Redo, then `x` (Delete) at the current frame alone, on the selection.
+  c.Handle(Key('y'));
+  c.Handle(Key(kKeyDelete));
+  ASSERT_EQ(s.document.applied_count(), 2u) << s.last_refusal;
+  EXPECT_EQ(s.document.AppliedEdits().back().frame_first, s.Frame() + take_->frame_number_base);
+  EXPECT_EQ(s.document.AppliedEdits().back().frame_last, s.Frame() + take_->frame_number_base);
+  // With nothing selected, `x` refuses and says why.
+  s.selection.clear();
+  c.Handle(Key('x'));
+  EXPECT_EQ(s.document.applied_count(), 2u);
+  EXPECT_NE(s.last_refusal.find("select a marker"), std::string::npos) << s.last_refusal;
 }
 
 TEST_F(ViewTest, TheRangeBarsSitAtTheRangesEndsOnThePath) {

@@ -99,6 +99,18 @@ void Controller::OnDown(const InputEvent& e) {
   Press p;
   p.at = p.last = e.px;
   p.modifiers = e.modifiers;
+  if (e.modifiers.alt) {
+    if (const std::optional<double> t = TimelineColumnTimeAt(*state_, e.px)) {
+      // Choosing samples: the frames under the drag, and on the gap strip its markers.
+      p.dragging = true;
+      state_->tool = Tool::kSampleSpan;
+      state_->playing = false;
+      span_anchor_ = FrameNear(*t);
+      state_->sample_span = mocap::FrameRange{span_anchor_, span_anchor_};
+      press_ = p;
+      return;
+    }
+  }
   if (const std::optional<double> t = TimelineTimeAt(*state_, e.px)) {
     PressTimeline(*t, &p);
     press_ = p;
@@ -127,7 +139,9 @@ void Controller::PressTimeline(double t, Press* p) {
     p->target = Target{Grab::kRangeEndOnTimeline, state_->selection.front()};
     return;  // which scale waits for the drag's direction
   }
-  // Elsewhere the playhead jumps there and follows the drag.
+  // Elsewhere the playhead jumps there and follows the drag, and the frames chosen for
+  // removal are let go.
+  state_->sample_span.reset();
   p->dragging = true;
   state_->tool = Tool::kScrub;
   state_->playing = false;
@@ -164,15 +178,69 @@ void Controller::OnMove(const InputEvent& e) {
     case Tool::kScrub:
       if (const std::optional<double> t = TimelineTimeAt(*state_, e.px)) SetTime(*t);
       break;
+    case Tool::kSampleSpan:
+      if (const std::optional<double> t = TimelineColumnTimeAt(*state_, e.px)) {
+        const int64_t f = FrameNear(*t);
+        state_->sample_span =
+            mocap::FrameRange{std::min(f, span_anchor_), std::max(f, span_anchor_)};
+      }
+      break;
     case Tool::kSelect:
       break;
   }
+}
+
+int64_t Controller::FrameNear(double t) const {
+  const int64_t f = static_cast<int64_t>(std::llround(t * state_->document.rate_hz()));
+  return std::clamp(f, state_->FirstFrame(), state_->LastFrame());
+}
+
+void Controller::ChooseSpanMarkers(const Eigen::Vector2d& end_px) {
+  if (!InGapStrip(*state_, press_->at)) return;  // on a chart: the selection stays
+  std::vector<size_t> markers = GapStripMarkersBetween(*state_, press_->at.y(), end_px.y());
+  if (press_->modifiers.shift) {
+    for (size_t k : state_->selection) {
+      if (std::find(markers.begin(), markers.end(), k) == markers.end()) markers.push_back(k);
+    }
+  }
+  state_->selection = std::move(markers);
+}
+
+void Controller::RemoveChosenSamples() {
+  if (state_->selection.empty()) {
+    state_->last_refusal = "x removes the selected markers' samples: select a marker first";
+    return;
+  }
+  const int64_t base = state_->document.take().frame_number_base;
+  const mocap::FrameRange span =
+      state_->sample_span.value_or(mocap::FrameRange{state_->Frame(), state_->Frame()});
+  Edit e;
+  e.op = EditOp::kRemoveSamples;
+  for (size_t k : state_->selection) e.markers.push_back(state_->document.markers()[k].name);
+  e.frame_first = span.first + base;
+  e.frame_last = span.last + base;
+  std::vector<std::string> warnings;
+  if (Status s = state_->document.Commit(e, &warnings); !s.ok()) {
+    state_->last_refusal = "not removed: " + s.message();
+    return;
+  }
+  state_->last_refusal.clear();
+  state_->sample_span.reset();
+  state_->last_value = e.frame_first == e.frame_last
+                           ? fmt::format("frame {}", e.frame_first)
+                           : fmt::format("frames {}-{}", e.frame_first, e.frame_last);
+  state_->message = fmt::format("committed edit {} (remove_samples, {} marker{}){}",
+                                state_->document.applied_count(), e.markers.size(),
+                                e.markers.size() == 1 ? "" : "s",
+                                warnings.empty() ? "" : ": " + warnings.front());
+  AutoSave();
 }
 
 void Controller::OnUp(const InputEvent& e) {
   if (!press_) return;
   if (press_->dragging) {
     if ((e.px - press_->last).norm() > 0.0) OnMove(e);
+    if (state_->tool == Tool::kSampleSpan) ChooseSpanMarkers(e.px);
     if (drag_) CommitDrag();
   } else {
     ClickSelect();
@@ -465,6 +533,10 @@ void Controller::EditKey(int key) {
       break;
     case 'w':
       SaveNow();
+      break;
+    case 'x':
+    case kKeyDelete:
+      RemoveChosenSamples();
       break;
   }
 }

@@ -64,6 +64,13 @@ class Controller {
   Status PreviewEdit(const Edit& edit);
   void CommitDrag();
   void ClickSelect();
+  // Samples: the frame nearest a time (within the take), the markers an alt-drag on the
+  // gap strip crossed (added to the selection with shift), and `x`: the selected markers'
+  // samples over the chosen frames (the current frame when none are chosen) removed as
+  // one remove_samples edit.
+  int64_t FrameNear(double t) const;
+  void ChooseSpanMarkers(const Eigen::Vector2d& end_px);
+  void RemoveChosenSamples();
   void StepFrames(int64_t frames);
   void SetTime(double t);  // on the frame at or before t, within the take
   void Play(double ms);    // time passing: the playhead moves on while playing
@@ -82,6 +89,7 @@ class Controller {
   std::optional<Press> press_;
   std::unique_ptr<LiveDrag> drag_;
   std::optional<Edit> last_valid_;  // the drag's last edit the math accepted
+  int64_t span_anchor_ = 0;         // an alt-drag's first frame
   bool quit_ = false;
   bool unsaved_ = false;       // edits committed, undone or redone since the last save
   bool confirm_quit_ = false;  // q or Esc was pressed once with unsaved edits

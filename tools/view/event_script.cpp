@@ -74,9 +74,9 @@ class LineReader {
   Result<InputEvent> Key() const {
     if (words_.size() != 2) return Error("expected 'key K' (one key: a character or a key name)");
     static const std::pair<const char*, int> names[] = {
-        {"esc", kKeyEscape}, {"enter", kKeyEnter}, {"space", ' '},
-        {"left", kKeyLeft},  {"right", kKeyRight}, {"up", kKeyUp},
-        {"down", kKeyDown},  {"home", kKeyHome},   {"end", kKeyEnd}};
+        {"esc", kKeyEscape},  {"enter", kKeyEnter},  {"space", ' '},     {"left", kKeyLeft},
+        {"right", kKeyRight}, {"up", kKeyUp},        {"down", kKeyDown}, {"home", kKeyHome},
+        {"end", kKeyEnd},     {"delete", kKeyDelete}};
     InputEvent e;
     e.kind = EventKind::kKey;
     const std::string& k = words_[1];
@@ -92,7 +92,7 @@ class LineReader {
     }
     return Error(fmt::format(
         "'{}' is not a key (expected one printable character, or esc, enter, space, left, "
-        "right, up, down, home, end)",
+        "right, up, down, home, end, delete)",
         k));
   }
   Result<InputEvent> Wait() const {

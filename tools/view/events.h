@@ -36,6 +36,7 @@ enum SpecialKey : int {
   kKeyDown,
   kKeyHome,
   kKeyEnd,
+  kKeyDelete,
 };
 
 struct InputEvent {

@@ -117,6 +117,25 @@ void DrawGapStrip(const ViewerState& s, const plot::Chart& c, int top_px, cv::Ma
   }
 }
 
+// The samples chosen for removal (alt-drag): their frames shaded sky blue across both
+// charts, and outlined over the gap strip.
+void DrawSampleSpan(const ViewerState& s, const RenderedFrame& f, int strip_top, cv::Mat& img) {
+  if (!s.sample_span) return;
+  const double t0 = s.TimeOfFrame(s.sample_span->first) - 0.5 / s.document.rate_hz();
+  const double t1 = s.TimeOfFrame(s.sample_span->last) + 0.5 / s.document.rate_hz();
+  for (const plot::Chart* c : {&f.distance, &f.speed}) {
+    const int x0 = std::max(c->area.x, static_cast<int>(std::floor(c->ToPixel(t0, 0).x)));
+    const int x1 = std::min(c->area.x + c->area.width - 1,
+                            std::max(x0, static_cast<int>(std::ceil(c->ToPixel(t1, 0).x))));
+    if (x1 < c->area.x || x0 >= c->area.x + c->area.width) continue;
+    cv::Mat band = img(cv::Rect(x0, c->area.y, x1 - x0 + 1, c->area.height));
+    cv::Mat tint(band.size(), band.type(), plot::kSkyBlue);
+    cv::addWeighted(band, 0.65, tint, 0.35, 0.0, band);
+    cv::rectangle(img, cv::Point(x0, strip_top - 2), cv::Point(x1, strip_top + kStripPx + 1),
+                  plot::kBlue, 1, cv::LINE_8);
+  }
+}
+
 }  // namespace
 
 int GapStripRowPx(const ViewerState& s, size_t marker) {
@@ -134,6 +153,11 @@ void DrawStatusLine(const ViewerState& s, cv::Mat* strip) {
                   s.keep == Keep::kDuration ? "duration" : "velocity",
                   s.continuity == Continuity::kC1 ? "C1" : "C2", s.options.range_half_width_s,
                   s.document.applied_count(), s.document.edit_count());
+  if (s.sample_span) {
+    const int64_t base = s.document.take().frame_number_base;
+    text += fmt::format(" | chosen frames {}-{} (x removes)", s.sample_span->first + base,
+                        s.sample_span->last + base);
+  }
   if (!s.last_value.empty()) text += " | " + s.last_value;
   if (!s.message.empty()) text += " | " + s.message;
   const double y = 0.5 * strip->rows + 5;
@@ -170,6 +194,38 @@ std::optional<double> TimelineTimeAt(const ViewerState& s, const Eigen::Vector2d
   return std::nullopt;
 }
 
+std::optional<double> TimelineColumnTimeAt(const ViewerState& s, const Eigen::Vector2d& px) {
+  plot::Chart distance, speed;
+  PlaceTimelineCharts(s, &distance, &speed);
+  const int strip_top = LayoutOf(s.options).timeline_top_px + kStripTop;
+  for (const plot::Chart* c : {&distance, &speed}) {
+    const cv::Rect& a = c->area;
+    if (px.x() >= a.x && px.x() < a.x + a.width && px.y() >= strip_top && px.y() < a.y + a.height)
+      return c->x0 + (px.x() - a.x) / a.width * (c->x1 - c->x0);
+  }
+  return std::nullopt;
+}
+
+bool InGapStrip(const ViewerState& s, const Eigen::Vector2d& px) {
+  const int strip_top = LayoutOf(s.options).timeline_top_px + kStripTop;
+  return px.y() >= strip_top && px.y() < strip_top + kStripPx &&
+         TimelineColumnTimeAt(s, px).has_value();
+}
+
+std::vector<size_t> GapStripMarkersBetween(const ViewerState& s, double y0, double y1) {
+  const int n = static_cast<int>(s.document.markers().size());
+  const int strip_top = LayoutOf(s.options).timeline_top_px + kStripTop;
+  const int lo =
+      std::clamp(static_cast<int>(std::floor(std::min(y0, y1))) - strip_top, 0, kStripPx - 1);
+  const int hi =
+      std::clamp(static_cast<int>(std::floor(std::max(y0, y1))) - strip_top, 0, kStripPx - 1);
+  // Strip row y shows the bands of markers [y n / rows, (y + 1) n / rows), at least one.
+  std::vector<size_t> markers;
+  const int k0 = lo * n / kStripPx, k1 = std::min(n, std::max(k0 + 1, (hi + 1) * n / kStripPx));
+  for (int k = k0; k < k1; ++k) markers.push_back(static_cast<size_t>(k));
+  return markers;
+}
+
 void DrawTimeline(const ViewerState& s, cv::Mat* frame, RenderedFrame* out) {
   PlaceTimelineCharts(s, &out->distance, &out->speed);
   const MarkerMotions* m = s.selection.empty() ? nullptr : &s.Shown()[s.selection.front()];
@@ -183,6 +239,7 @@ void DrawTimeline(const ViewerState& s, cv::Mat* frame, RenderedFrame* out) {
   }
   const int strip_top = LayoutOf(s.options).timeline_top_px + kStripTop;
   for (const plot::Chart* c : {&out->distance, &out->speed}) DrawGapStrip(s, *c, strip_top, *frame);
+  DrawSampleSpan(s, *out, strip_top, *frame);
   plot::DrawText(*frame, "gaps", {8, strip_top + 0.5 * kStripPx + 4}, 0.4, plot::kBlack, -1);
   const std::string name = m ? m->name + ": " : "select a marker: ";
   out->distance.DrawAxes(*frame, "time (s)", name + "S(t), distance along the path (mm)", "");

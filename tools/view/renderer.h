@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 #include <optional>
+#include <vector>
 
 #include "mocap/plot/chart.h"
 #include "mocap/scene/camera.h"
@@ -43,5 +44,12 @@ std::optional<double> TimelineTimeAt(const ViewerState& state, const Eigen::Vect
 // The gap strip above the charts (every marker's captured samples, valid or gap, over the
 // charts' time axes): the frame's pixel row through the middle of marker k's band.
 int GapStripRowPx(const ViewerState& state, size_t marker);
+// For choosing samples (alt-drag on the timeline): the time under a pixel column of either
+// chart, from the gap strip's top to the chart's bottom, or nothing elsewhere; whether a
+// pixel lies in the gap strip; and the markers whose bands the strip's rows y0..y1 (either
+// order, clamped to the strip) cross, in marker order.
+std::optional<double> TimelineColumnTimeAt(const ViewerState& state, const Eigen::Vector2d& px);
+bool InGapStrip(const ViewerState& state, const Eigen::Vector2d& px);
+std::vector<size_t> GapStripMarkersBetween(const ViewerState& state, double y0, double y1);
 
 }  // namespace mocap::view

@@ -40,6 +40,8 @@ const char* ToolName(Tool tool) {
       return "time scale";
     case Tool::kArcLengthScale:
       return "arc-length scale";
+    case Tool::kSampleSpan:
+      return "choose samples";
   }
   return "?";
 }

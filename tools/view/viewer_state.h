@@ -27,6 +27,7 @@ enum class Tool {
   kScrub,           // dragging the playhead on the timeline
   kTimeScale,       // dragging the range's end across the S chart (its duration)
   kArcLengthScale,  // dragging it up or down the S chart (its distance)
+  kSampleSpan,      // alt-dragging across the timeline: the frames `x` removes
 };
 const char* ToolName(Tool tool);
 
@@ -60,6 +61,9 @@ struct ViewerState {
   // The edit range as its bars were dragged; used while it holds the current time strictly
   // inside, else the current time +- options.range_half_width_s is.
   std::optional<TimeRange> custom_range;
+  // The frames chosen for removal (alt-drag on the timeline; Frame()'s numbering), or
+  // nothing: `x` then removes the selection's samples at the current frame.
+  std::optional<mocap::FrameRange> sample_span;
   std::string last_value;     // the last edit's value, for the status line ("12.5 mm")
   std::string last_refusal;   // the last edit the math refused, and why
   std::string message;        // the last thing done (saved, undone, ...)

@@ -80,6 +80,10 @@ bool KeyFromHighgui(int code, InputEvent* e) {
     case 0x1000011:
       e->key = kKeyEnd;
       return true;
+    case 0xffff:     // X11 Delete
+    case 0x1000007:  // Qt::Key_Delete
+      e->key = kKeyDelete;
+      return true;
   }
   const int c = code & 0xffff;
   if (c == kKeyEscape || c == kKeyEnter || c == '\n' || (c >= ' ' && c < 127)) {
