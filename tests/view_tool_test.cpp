@@ -233,5 +233,22 @@ TEST_F(ViewToolTest, ARealWindowTakesADragFromXdotoolAndSavesTheList) {
   ExpectEditReproduces("saved.json", "window.csv");
 }
 
+// `x` in a script removes the selection's sample at the current frame, as a remove_samples
+// edit in the file's numbering; the saved list (two removals) reproduces the window's take
+// through `mocap edit`, byte for byte.
+TEST_F(ViewToolTest, RemovedSamplesAreSavedAndMocapEditReproducesThem) {
+  Write("remove.txt", "key x\nkey >\nkey x\n");
+  const ToolRun r = Mocap(view_ + " --script " + dir_ + "/remove.txt --save-edits " + dir_ +
+                          "/saved.json -o " + dir_ + "/view.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json saved = ReadJson("saved.json");
+  ASSERT_EQ(saved["edits"].size(), 2u) << saved.dump();
+  EXPECT_EQ(saved["edits"][0]["op"], "remove_samples");
+  EXPECT_EQ(saved["edits"][0]["markers"], Json({"RHAND"}));
+  EXPECT_EQ(saved["edits"][0]["frames"], Json({180, 180}));  // 1.5 s at 120 Hz, CSV from 0
+  EXPECT_EQ(saved["edits"][1]["frames"], Json({190, 190}));
+  ExpectEditReproduces("saved.json", "view.csv");
+}
+
 }  // namespace
 }  // namespace mocap
