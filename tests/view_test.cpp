@@ -12,6 +12,7 @@
 #include "edit_json.h"
 #include "events.h"
 #include "mocap/document/remove_samples.h"
+#include "mocap/edit/graph_edit.h"
 #include "mocap/edit/manipulation.h"
 #include "mocap/io/take_file.h"
 #include "mocap/motion/resample.h"
@@ -329,7 +330,11 @@ TEST_F(ViewTest, UndoRestoresTheStateBitForBitAndRedoTheEdit) {
   EXPECT_TRUE(SameBits(Positions(s.document.markers())[k], edited[k]));
 }
 
-TEST_F(ViewTest, ARefusedDragKeepsTheLastValidStateAndSaysSo) {
+// A drag the timing math refuses (here the object would run backwards over a short range)
+// clamps at the allowed limit: the status line says so, the preview and the committed edit
+// (kept with "clamp": true) put the object where the largest allowed delta puts it, and a
+// hair more than that limit is refused.
+TEST_F(ViewTest, ARefusedDragClampsAtTheAllowedLimitAndSaysSo) {
   ViewerState s = StateAt("RHAND", 1.5);
   s.options.range_half_width_s = 0.05;  // a short range: a long move would run backwards
   s.options.drag_threshold_px = 0.0;
@@ -342,13 +347,35 @@ TEST_F(ViewTest, ARefusedDragKeepsTheLastValidStateAndSaysSo) {
   c.Handle(Mouse(EventKind::kMove, camera.Project(start.Position(1.51))));
   ASSERT_TRUE(s.last_refusal.empty()) << s.last_refusal;
   ASSERT_TRUE(s.preview.has_value());
-  const Eigen::Vector3d valid = s.PositionAt(k);
+  const Eigen::Vector3d small = s.PositionAt(k);
   c.Handle(Mouse(EventKind::kMove, camera.Project(start.Position(2.9))));
-  EXPECT_NE(s.last_refusal.find("refused"), std::string::npos);
-  EXPECT_EQ(s.PositionAt(k), valid);  // the last valid state stays on screen
+  EXPECT_NE(s.last_refusal.find("clamped at the allowed limit"), std::string::npos)
+      << s.last_refusal;
+  const Eigen::Vector3d shown = s.PositionAt(k);
+  EXPECT_GT((shown - start.Position(1.5)).norm(), (small - start.Position(1.5)).norm());
   c.Handle(Mouse(EventKind::kUp, camera.Project(start.Position(2.9))));
   ASSERT_EQ(s.document.applied_count(), 1u);
-  EXPECT_EQ(s.PositionAt(k), valid);  // and is what was committed
+  EXPECT_EQ(s.PositionAt(k), shown);  // what was shown is what was committed
+  const Edit e = s.document.AppliedEdits().back();
+  EXPECT_TRUE(e.options.clamp);
+  // The limit, from the refusal of the unclamped edit: the committed motion is the edit at
+  // exactly that delta, and a hair past it is refused.
+  Edit unclamped = e;
+  unclamped.options.clamp = false;
+  const Result<Motion> refused =
+      TemporalTranslate(start, e.time_s, e.delta_mm, e.range, unclamped.options);
+  ASSERT_FALSE(refused.ok());
+  const std::string& m = refused.status().message();
+  const size_t comma = m.rfind(", "), close = m.rfind(']');
+  ASSERT_NE(comma, std::string::npos) << m;
+  const double limit = std::stod(m.substr(comma + 2, close - comma - 2));
+  ASSERT_EQ(e.delta_mm > 0, limit > 0) << m;
+  const Result<Motion> at_limit =
+      TemporalTranslate(start, e.time_s, limit, e.range, unclamped.options);
+  ASSERT_TRUE(at_limit.ok()) << at_limit.status().message();
+  EXPECT_LT((at_limit->Position(1.5) - shown).norm(), 1e-3);  // the message has 10 digits
+  EXPECT_FALSE(
+      TemporalTranslate(start, e.time_s, limit * (1 + 1e-6), e.range, unclamped.options).ok());
 }
 
 TEST_F(ViewTest, ClicksSelectKeysSelectAllAndChangeTheView) {
@@ -467,6 +494,20 @@ TEST_F(ViewTest, QuittingWithUnsavedEditsAsksForASecondKey) {
   EXPECT_FALSE(c.Handle(Key('.')));  // another key: asked again
   EXPECT_FALSE(c.Handle(Key(kKeyEscape)));
   EXPECT_TRUE(c.Handle(Key(kKeyEscape)));
+  // Closing the window asks the same way: the first close is refused (the window opens
+  // again, asking), the second quits.
+  ViewerState closing = StateAt("RHAND", 1.5);
+  Controller w(&closing, nullptr);
+  EXPECT_TRUE(w.WindowClosed());  // nothing to lose
+  ViewerState edited = StateAt("RHAND", 1.5);
+  Controller v(&edited, nullptr);
+  Drag(&v, at, at + Eigen::Vector2d(0, -20), true);
+  ASSERT_EQ(edited.document.applied_count(), 1u);
+  EXPECT_FALSE(v.WindowClosed());
+  EXPECT_FALSE(v.quit());
+  EXPECT_NE(edited.message.find("closed with unsaved edits"), std::string::npos);
+  EXPECT_TRUE(v.WindowClosed());
+  EXPECT_TRUE(v.quit());
   // With a save, nothing is left unsaved: one q quits.
   ViewerState t = StateAt("RHAND", 1.5);
   int saves = 0;

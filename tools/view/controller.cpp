@@ -342,9 +342,9 @@ void Controller::UpdateDrag(const Eigen::Vector2d& mouse_px) {
     state_->last_refusal = "refused, kept the last valid state: " + s.message();
     return;
   }
-  state_->last_refusal.clear();
+  state_->last_refusal = drag_->note();  // a clamp at the allowed limit, or nothing
   state_->drag_range = edit->range;
-  state_->last_value = drag_->ValueText(*edit);
+  state_->last_value = drag_->ValueText(*edit) + (drag_->note().empty() ? "" : " (clamped)");
   last_valid_ = *edit;
 }
 
@@ -372,6 +372,19 @@ void Controller::CancelDrag() {
   state_->preview.reset();
   state_->drag_range.reset();
   state_->tool = Tool::kSelect;
+}
+
+bool Controller::WindowClosed() {
+  CancelDrag();
+  if (unsaved_ && !confirm_quit_) {
+    confirm_quit_ = true;
+    state_->message =
+        "the window was closed with unsaved edits (no --save-edits): close it again, or q or "
+        "Esc, to quit without them";
+    return false;
+  }
+  quit_ = true;
+  return true;
 }
 
 Status Controller::SaveNow() {

@@ -26,6 +26,10 @@ class Controller {
   // are edits not saved, since there is no --save-edits or it failed).
   bool Handle(const InputEvent& event);
   bool quit() const { return quit_; }
+  // The window was closed: true when the viewer may quit now; false the first time with
+  // edits not saved (the window then opens again and the status line asks: closing it
+  // again, q or Esc quits without them).
+  bool WindowClosed();
   // Ends a drag in progress without committing it (the events ran out, the window closed):
   // the document's motions are shown again.
   void CancelDrag();

@@ -42,21 +42,47 @@ Result<DragStart> StartAt(const ViewerState& state, size_t marker, EditOp op) {
   return DragStart{std::move(e), *piece, state.SceneCamera()};
 }
 
+// The edit's options with clamping on or off.
+EditOptions Clamping(EditOptions o, bool clamp) {
+  o.clamp = clamp;
+  return o;
+}
+
+// One update of a timing drag: the value as asked, or, when the math refuses it, at the
+// nearest allowed value (true; `note` says what was refused). The error when even that fails.
+Result<bool> UpdateOrClamp(DragSession* session, DragSession* clamped, double value,
+                           std::string* note) {
+  note->clear();
+  Result<Motion> r = session->Update(value);
+  if (r.ok()) return false;
+  if (Result<Motion> c = clamped->Update(value); c.ok()) {
+    *note = "clamped at the allowed limit: " + r.status().message();
+    return true;
+  }
+  return r.status();
+}
+
+DragSession::Apply TemporalApply(const Edit& e, bool clamp) {
+  return
+      [t = e.time_s, range = e.range, options = Clamping(e.options, clamp)](
+          const Motion& m, double delta) { return TemporalTranslate(m, t, delta, range, options); };
+}
+
 class TemporalDrag : public LiveDrag {
  public:
   explicit TemporalDrag(DragStart start)
       : start_(std::move(start)),
-        session_(start_.piece, [t = start_.edit.time_s, range = start_.edit.range,
-                                options = start_.edit.options](const Motion& m, double delta) {
-          return TemporalTranslate(m, t, delta, range, options);
-        }) {}
+        session_(start_.piece, TemporalApply(start_.edit, false)),
+        clamped_(start_.piece, TemporalApply(start_.edit, true)) {}
 
   Result<Edit> Update(const Eigen::Vector2d& mouse_px) override {
     const double delta =
         TemporalDragDelta(start_.piece, start_.edit.time_s, start_.camera, mouse_px);
-    if (Result<Motion> r = session_.Update(delta); !r.ok()) return r.status();
+    Result<bool> clamp = UpdateOrClamp(&session_, &clamped_, delta, &note_);
+    if (!clamp.ok()) return clamp.status();
     Edit e = start_.edit;
     e.delta_mm = delta;
+    e.options.clamp = *clamp;
     return e;
   }
   std::string ValueText(const Edit& e) const override {
@@ -66,7 +92,7 @@ class TemporalDrag : public LiveDrag {
 
  private:
   DragStart start_;
-  DragSession session_;
+  DragSession session_, clamped_;
 };
 
 class SpatialDrag : public LiveDrag {
@@ -104,23 +130,36 @@ class SpatialDrag : public LiveDrag {
   SpatialTranslation prepared_;
 };
 
+DragSession::Apply VelocityApply(const Edit& e, bool clamp) {
+  return [t = e.time_s, range = e.range, options = Clamping(e.options, clamp)](
+             const Motion& m, double dv) { return ChangeVelocity(m, t, dv, range, options); };
+}
+
+DragSession::Apply ScaleApply(const Edit& e, bool distance, bool clamp) {
+  return [distance, range = e.range, options = Clamping(e.options, clamp)](const Motion& m,
+                                                                           double factor) {
+    return distance ? ArcLengthScale(m, range, factor, options)
+                    : TimeScale(m, range, factor, options);
+  };
+}
+
 class VelocityDrag : public LiveDrag {
  public:
   VelocityDrag(DragStart start, double tick_s, double unit_shift_mm)
       : start_(std::move(start)),
         tick_s_(tick_s),
         unit_shift_mm_(unit_shift_mm),
-        session_(start_.piece, [t = start_.edit.time_s, range = start_.edit.range,
-                                options = start_.edit.options](const Motion& m, double dv) {
-          return ChangeVelocity(m, t, dv, range, options);
-        }) {}
+        session_(start_.piece, VelocityApply(start_.edit, false)),
+        clamped_(start_.piece, VelocityApply(start_.edit, true)) {}
 
   Result<Edit> Update(const Eigen::Vector2d& mouse_px) override {
     const double ds = TemporalDragDelta(start_.piece, tick_s_, start_.camera, mouse_px);
     const double dv = ds / unit_shift_mm_;
-    if (Result<Motion> r = session_.Update(dv); !r.ok()) return r.status();
+    Result<bool> clamp = UpdateOrClamp(&session_, &clamped_, dv, &note_);
+    if (!clamp.ok()) return clamp.status();
     Edit e = start_.edit;
     e.delta_mm_per_s = dv;
+    e.options.clamp = *clamp;
     return e;
   }
   std::string ValueText(const Edit& e) const override {
@@ -132,7 +171,7 @@ class VelocityDrag : public LiveDrag {
   DragStart start_;
   double tick_s_;         // the dragged tick's time
   double unit_shift_mm_;  // how far the tick moves along the path per mm/s at the edited time
-  DragSession session_;
+  DragSession session_, clamped_;
 };
 
 class ScaleDrag : public LiveDrag {
@@ -144,11 +183,8 @@ class ScaleDrag : public LiveDrag {
         press_px_(press),
         s0_(start_.piece.graph().Distance(start_.edit.range.start_s)),
         s1_(start_.piece.graph().Distance(start_.edit.range.end_s)),
-        session_(start_.piece, [distance, range = start_.edit.range, options = start_.edit.options](
-                                   const Motion& m, double factor) {
-          return distance ? ArcLengthScale(m, range, factor, options)
-                          : TimeScale(m, range, factor, options);
-        }) {}
+        session_(start_.piece, ScaleApply(start_.edit, distance, false)),
+        clamped_(start_.piece, ScaleApply(start_.edit, distance, true)) {}
 
   Result<Edit> Update(const Eigen::Vector2d& mouse_px) override {
     // The end moves with the mouse from where it was grabbed, in the chart's units.
@@ -160,9 +196,11 @@ class ScaleDrag : public LiveDrag {
     if (!(factor > 0.0))
       return Status(ErrorCode::kInvalidArgument,
                     fmt::format("a scale factor must be positive (got {:.3f})", factor));
-    if (Result<Motion> m = session_.Update(factor); !m.ok()) return m.status();
+    Result<bool> clamp = UpdateOrClamp(&session_, &clamped_, factor, &note_);
+    if (!clamp.ok()) return clamp.status();
     Edit e = start_.edit;
     e.factor = factor;
+    e.options.clamp = *clamp;
     return e;
   }
   std::string ValueText(const Edit& e) const override {
@@ -176,7 +214,7 @@ class ScaleDrag : public LiveDrag {
   plot::Chart chart_;
   Eigen::Vector2d press_px_;
   double s0_, s1_;  // S at the range's start and end
-  DragSession session_;
+  DragSession session_, clamped_;
 };
 
 // g(t1): how far a change of speed of 1 mm/s at the edited time moves the tick at t1.

@@ -16,7 +16,10 @@
 //   timeline's S chart, horizontally (the range lasts factor times as long: the end moves
 //   in time with the mouse) or vertically (the distance over the range is scaled: S at the
 //   end moves with the mouse), through a DragSession on TimeScale or ArcLengthScale.
-// An edit the math refuses is returned as the error; the caller keeps the last valid one.
+// A temporal, velocity or scale edit the math refuses clamps at the allowed limit: the edit
+// is returned with options.clamp set (the math then applies the nearest allowed value, by
+// bisection, so the list replays it exactly) and note() says so. Any other refusal is
+// returned as the error; the caller keeps the last valid edit.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,6 +42,13 @@ class LiveDrag {
   // The edit's value for the status line ("12.5 mm", "[0, 0, 30] mm").
   virtual std::string ValueText(const Edit& edit) const = 0;
   virtual Tool tool() const = 0;
+  // After an Update the timing math refused (running backwards, past the path's end) and
+  // that was applied at the nearest allowed value instead (the edit carries
+  // options.clamp): what was refused, with the allowed interval. Empty otherwise.
+  const std::string& note() const { return note_; }
+
+ protected:
+  std::string note_;
 };
 
 // The edit range of a drag at time t on a piece: t +- half_width_s, inside the piece; an

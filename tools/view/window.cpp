@@ -108,6 +108,11 @@ Status RunWindow(const std::string& title, ViewerState* state, Controller* contr
   }
   MouseTarget target{controller};
   cv::setMouseCallback(title, &OnMouse, &target);
+  const auto reopen = [&] {  // after a close that asked first
+    cv::namedWindow(title, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+    cv::setMouseCallback(title, &OnMouse, &target);
+    target.dirty = true;
+  };
   auto last = std::chrono::steady_clock::now();
   while (!controller->quit()) {
     const auto now = std::chrono::steady_clock::now();
@@ -131,7 +136,10 @@ Status RunWindow(const std::string& title, ViewerState* state, Controller* contr
       controller->Handle(key);
       target.dirty = true;
     }
-    if (cv::getWindowProperty(title, cv::WND_PROP_VISIBLE) < 1.0) break;  // closed
+    if (cv::getWindowProperty(title, cv::WND_PROP_VISIBLE) < 1.0) {  // closed
+      if (controller->WindowClosed()) break;
+      reopen();
+    }
   }
   cv::destroyWindow(title);
   return Status::Ok();
