@@ -34,6 +34,7 @@ add_library(mocap_view STATIC
   view/document.cpp
   view/drags.cpp
   view/event_script.cpp
+  view/fit_findings.cpp
   view/orbit_camera.cpp
   view/render_panel.cpp
   view/render_scene.cpp

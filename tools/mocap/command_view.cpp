@@ -109,6 +109,9 @@ Stop OpenDocument(const ViewArgs& args, ViewRun* run) {
       FitTakeForEdits(run->read.take, fit_options, args.input, &warnings);
   if (!fitted.ok()) return Fail(fitted.status());
   for (const std::string& w : warnings) fmt::print(stderr, "mocap view: warning: {}\n", w);
+  // The fit's findings (gaps bridged and not, spikes removed), of the motions as fitted.
+  std::vector<view::MarkerFindings> findings =
+      view::FindFitFindings(run->read.take, *fitted, fit_options);
   Result<view::Document> doc =
       view::Document::Open(run->read.take, std::move(fitted).value(), run->edits, args.edits);
   if (!doc.ok()) {
@@ -116,6 +119,7 @@ Stop OpenDocument(const ViewArgs& args, ViewRun* run) {
     return 1;
   }
   run->state.document = std::move(doc).value();
+  run->state.SetFindings(std::move(findings));
   return std::nullopt;
 }
 

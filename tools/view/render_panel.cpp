@@ -1,5 +1,6 @@
-// The status line and the timeline panel: the first selected marker's S(t) and V(t) side
-// by side (the plot layer's charts), the edit range shaded, the playhead.
+// The status line and the timeline panel: the warnings' marks and the gap strip, the first
+// selected marker's S(t) and V(t) side by side (the plot layer's charts), the edit range
+// shaded, the playhead.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "drags.h"
+#include "fit_findings.h"
 #include "mocap/plot/chart.h"
 #include "mocap/plot/gap_map.h"
 #include "mocap/plot/palette.h"
@@ -18,8 +20,10 @@ namespace {
 
 // Around each chart: room for the tick values and labels (px).
 constexpr int kLeft = 70, kRight = 20, kTop = 30, kBottom = 48, kBetween = 90;
-// The gap strip above the charts: every marker's captured samples, valid or gap.
-constexpr int kStripTop = 4, kStripPx = 20;
+// Above the charts: the warnings' marks, then the gap strip of every marker's captured
+// samples (valid, gap, filled, spike).
+constexpr int kMarksTop = 2, kMarksPx = 8, kMarkHalfPx = 4;
+constexpr int kStripTop = kMarksTop + kMarksPx + 1, kStripPx = 20;
 const cv::Scalar kStatusBackground(240, 240, 240);
 const cv::Scalar kRangeShade(250, 236, 221);  // as the graph view shades it
 
@@ -81,35 +85,57 @@ void ScaleCharts(const MarkerMotions* m, double rate_hz, plot::Chart* distance,
   speed->y1 = std::max(1.0, 1.1 * v_max);
 }
 
+// Which state a pixel column shows when its frames differ: the rarest, as the gap map
+// shows it (a spike over a fill over a gap over valid samples).
+int Rarity(plot::CellState c) {
+  switch (c) {
+    case plot::CellState::kValid:
+      return 0;
+    case plot::CellState::kGap:
+      return 1;
+    case plot::CellState::kFilled:
+    case plot::CellState::kFilledRigid:
+      return 2;
+    case plot::CellState::kOutlier:
+      return 3;
+  }
+  return 0;
+}
+
 // The gap strip over one chart's time axis: a band per marker (markers sharing a pixel row
-// when there are more than rows), each pixel column showing the rarest state of the frames
-// it covers (a gap over valid samples), in the gap map's colours.
+// when there are more than rows), each pixel column showing the rarest state of the
+// capture's frames it covers (FindingCells: valid, gap, filled by the fit, spike), in the
+// gap map's colours. The columns are the capture's frames at their own times, whatever the
+// edits did to the motions' timing.
 void DrawGapStrip(const ViewerState& s, const plot::Chart& c, int top_px, cv::Mat& img) {
   const Take& take = s.document.take();
-  std::vector<const Track*> markers;
+  std::vector<std::vector<plot::CellState>> cells;
   for (const Track& t : take.tracks) {
-    if (t.IsMarker()) markers.push_back(&t);
+    if (!t.IsMarker()) continue;
+    const size_t k = cells.size();
+    cells.push_back(FindingCells(t, k < s.findings.size() ? s.findings[k] : MarkerFindings{}));
   }
-  if (markers.empty() || take.FrameCount() == 0) return;
+  if (cells.empty() || take.FrameCount() == 0) return;
   const int64_t frames = take.FrameCount();
   const auto frame_at = [&](double x) {  // the row of the take at a pixel column's left edge
     const double t = c.x0 + (x - c.area.x) / c.area.width * (c.x1 - c.x0);
     return static_cast<int64_t>(std::floor(t * take.frame_rate_hz + 1e-6)) - take.first_frame;
   };
-  const int n = static_cast<int>(markers.size());
+  const int n = static_cast<int>(cells.size());
   for (int y = 0; y < kStripPx; ++y) {
     const int k0 = y * n / kStripPx, k1 = std::max(k0 + 1, (y + 1) * n / kStripPx);
     for (int x = c.area.x; x < c.area.x + c.area.width; ++x) {
       const int64_t f0 = std::max<int64_t>(0, frame_at(x)),
                     f1 = std::min<int64_t>(frames, std::max(frame_at(x + 1), f0 + 1));
       if (f0 >= frames) break;
-      bool gap = false;
-      for (int k = k0; k < k1 && !gap; ++k) {
-        for (int64_t f = f0; f < f1 && !gap; ++f)
-          gap = !markers[static_cast<size_t>(k)]->IsValid(f);
+      plot::CellState shown = plot::CellState::kValid;
+      for (int k = k0; k < k1; ++k) {
+        for (int64_t f = f0; f < f1; ++f) {
+          const plot::CellState cell = cells[static_cast<size_t>(k)][static_cast<size_t>(f)];
+          if (Rarity(cell) > Rarity(shown)) shown = cell;
+        }
       }
-      const cv::Scalar colour =
-          plot::CellColour(gap ? plot::CellState::kGap : plot::CellState::kValid);
+      const cv::Scalar colour = plot::CellColour(shown);
       img.at<cv::Vec3b>(top_px + y, x) =
           cv::Vec3b(static_cast<uchar>(colour[0]), static_cast<uchar>(colour[1]),
                     static_cast<uchar>(colour[2]));
@@ -117,7 +143,43 @@ void DrawGapStrip(const ViewerState& s, const plot::Chart& c, int top_px, cv::Ma
   }
 }
 
+cv::Scalar WarningColour(WarningKind kind) {
+  switch (kind) {
+    case WarningKind::kSpike:
+      return plot::CellColour(plot::CellState::kOutlier);
+    case WarningKind::kFill:
+      return plot::CellColour(plot::CellState::kFilled);
+    case WarningKind::kLongGap:
+      return plot::CellColour(plot::CellState::kGap);
+  }
+  return plot::kGrey;
+}
+
+// The warnings over one chart's time axis: a small triangle pointing down at the gap strip
+// at each warning's frame, in its kind's strip colour; the long gaps first and the spikes
+// last, so that the rarest stays on top where they crowd.
+void DrawWarningMarks(const ViewerState& s, const plot::Chart& c, int top_px, cv::Mat& img) {
+  for (WarningKind kind : {WarningKind::kLongGap, WarningKind::kFill, WarningKind::kSpike}) {
+    for (const Warning& w : s.warnings) {
+      if (w.kind != kind) continue;
+      const int x = WarningColumnPx(s, c, w);
+      if (x < c.area.x || x >= c.area.x + c.area.width) continue;
+      const std::vector<cv::Point> triangle = {
+          {x - kMarkHalfPx, top_px}, {x + kMarkHalfPx, top_px}, {x, top_px + kMarksPx - 1}};
+      cv::fillConvexPoly(img, triangle, WarningColour(kind), cv::LINE_8);
+    }
+  }
+}
+
 }  // namespace
+
+int WarningColumnPx(const ViewerState& s, const plot::Chart& c, const Warning& w) {
+  return static_cast<int>(std::lround(c.ToPixel(s.TimeOfFrame(w.frame), c.y0).x));
+}
+
+int WarningMarksRowPx(const ViewerState& s) {
+  return LayoutOf(s.options).timeline_top_px + kMarksTop + 1;
+}
 
 int GapStripRowPx(const ViewerState& s, size_t marker) {
   const int n = static_cast<int>(s.document.markers().size());
@@ -184,6 +246,11 @@ void DrawTimeline(const ViewerState& s, cv::Mat* frame, RenderedFrame* out) {
   const int strip_top = LayoutOf(s.options).timeline_top_px + kStripTop;
   for (const plot::Chart* c : {&out->distance, &out->speed}) DrawGapStrip(s, *c, strip_top, *frame);
   plot::DrawText(*frame, "gaps", {8, strip_top + 0.5 * kStripPx + 4}, 0.4, plot::kBlack, -1);
+  const int marks_top = LayoutOf(s.options).timeline_top_px + kMarksTop;
+  for (const plot::Chart* c : {&out->distance, &out->speed})
+    DrawWarningMarks(s, *c, marks_top, *frame);
+  if (!s.warnings.empty())
+    plot::DrawText(*frame, "warnings", {8, marks_top + kMarksPx - 0.5}, 0.32, plot::kBlack, -1);
   const std::string name = m ? m->name + ": " : "select a marker: ";
   out->distance.DrawAxes(*frame, "time (s)", name + "S(t), distance along the path (mm)", "");
   out->speed.DrawAxes(*frame, "time (s)", name + "V(t) = S'(t), speed (mm/s)", "");

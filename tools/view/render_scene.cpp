@@ -1,5 +1,5 @@
 // The scene: ground grid, world axes, the selected paths (plot/path_view.h through the
-// viewer's camera), every marker at the current time.
+// viewer's camera) with the fit's findings on them, every marker at the current time.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -24,6 +24,10 @@ constexpr double kMaxDrawPx = 1e5;  // segments projecting further out are left 
 constexpr int kMaxGridLines = 80;   // per direction
 constexpr double kMarkerRadiusPx = 5.0;
 constexpr double kRingRadiusPx = 9.0;
+constexpr double kDashPx = 7.0;        // a bridged stretch: dashes and gaps this long on screen,
+constexpr int kDashWidthPx = 3;        // ... the dashes this wide in the path's colour
+constexpr int kFillGapPx = 5;          // ... and the gaps this wide (over the 2 px path)
+constexpr double kSpikeCrossPx = 5.0;  // half the arms of a removed spike's cross
 
 cv::Point Fixed(const Eigen::Vector2d& p) {
   return {static_cast<int>(std::lround(p.x() * kScale)),
@@ -142,6 +146,75 @@ void DrawSkeleton(const ViewerState& state, const Camera& c, cv::Mat& img) {
   }
 }
 
+// Whether a point may be projected and drawn (in front of the near plane, on a sane pixel).
+bool Drawable(const Camera& c, const Eigen::Vector3d& p, Eigen::Vector2d* at) {
+  if (!p.allFinite() || (p - c.eye).dot(c.Forward()) <= kNearMm) return false;
+  *at = c.Project(p);
+  return at->allFinite() && at->cwiseAbs().maxCoeff() <= kMaxDrawPx;
+}
+
+// A polyline dashed over what is drawn under it: along its length on screen, kDashPx in
+// `colour` (kDashWidthPx wide), then kDashPx painted over in `gap_colour` (kFillGapPx wide).
+void DrawDashes(cv::Mat& img, const std::vector<Eigen::Vector2d>& line, const cv::Scalar& colour,
+                const cv::Scalar& gap_colour) {
+  double along = 0.0;  // screen length walked so far
+  for (size_t i = 1; i < line.size(); ++i) {
+    const Eigen::Vector2d a = line[i - 1], d = line[i] - a;
+    const double len = d.norm();
+    double u = 0.0;
+    while (u < len) {
+      const double phase = std::fmod(along + u, 2.0 * kDashPx);
+      const bool on = phase < kDashPx;
+      const double step = std::max(std::min(len - u, (on ? kDashPx : 2.0 * kDashPx) - phase), 1e-9);
+      cv::line(img, Fixed(a + d * (u / len)), Fixed(a + d * (std::min(len, u + step) / len)),
+               on ? colour : gap_colour, on ? kDashWidthPx : kFillGapPx, cv::LINE_8, kShift);
+      u += step;
+    }
+    along += len;
+  }
+}
+
+// The fit's findings on the selected markers' paths, by the capture's frames (the rule in
+// docs/commands.md): each bridged gap's stretch of the shown path, from the sample before it
+// to the sample after it, dashed; each removed spike a vermillion cross at its captured
+// position with a thin line to the shown P at that frame's time (when a piece covers it).
+void DrawFindings(const ViewerState& state, const Camera& c, cv::Mat& img) {
+  const Take& take = state.document.take();
+  std::vector<const Track*> tracks;
+  for (const Track& t : take.tracks) {
+    if (t.IsMarker()) tracks.push_back(&t);
+  }
+  for (size_t k : state.selection) {
+    if (k >= state.findings.size() || k >= tracks.size()) continue;
+    const MarkerFindings& f = state.findings[k];
+    const MarkerMotions& m = state.Shown()[k];
+    for (const FrameRange& g : f.filled) {
+      const double t0 = take.Time(g.first - 1), t1 = take.Time(g.last + 1);
+      const Motion* piece = PieceAt(m, 0.5 * (t0 + t1));
+      if (piece == nullptr) continue;
+      std::vector<Eigen::Vector2d> line;
+      for (int i = 0; i <= 64; ++i) {
+        const double t =
+            std::clamp(t0 + (t1 - t0) * i / 64.0, piece->StartTime(), piece->EndTime());
+        Eigen::Vector2d at;
+        if (Drawable(c, piece->Position(t), &at)) line.push_back(at);
+      }
+      DrawDashes(img, line, MarkerColour(k), plot::kWhite);
+    }
+    for (int64_t row : f.spikes) {
+      if (row < 0 || row >= tracks[k]->FrameCount() || !tracks[k]->IsValid(row)) continue;
+      Eigen::Vector2d at, on;
+      if (!Drawable(c, tracks[k]->positions_mm.row(row).transpose(), &at)) continue;
+      if (const Motion* piece = PieceAt(m, take.Time(row));
+          piece != nullptr && Drawable(c, piece->Position(take.Time(row)), &on))
+        cv::line(img, Fixed(at), Fixed(on), plot::kVermillion, 1, cv::LINE_AA, kShift);
+      const Eigen::Vector2d d1(kSpikeCrossPx, kSpikeCrossPx), d2(kSpikeCrossPx, -kSpikeCrossPx);
+      cv::line(img, Fixed(at - d1), Fixed(at + d1), plot::kVermillion, 2, cv::LINE_AA, kShift);
+      cv::line(img, Fixed(at - d2), Fixed(at + d2), plot::kVermillion, 2, cv::LINE_AA, kShift);
+    }
+  }
+}
+
 // Every marker at the current time, the selection ringed, each named.
 void DrawMarkers(const ViewerState& state, const Camera& c, cv::Mat& img) {
   for (size_t k = 0; k < state.Shown().size(); ++k) {
@@ -165,6 +238,7 @@ Status DrawScene(const ViewerState& state, const Camera& camera, cv::Mat* scene)
   DrawGrid(state, camera, background);
   Result<cv::Mat> img = DrawPaths(state, camera, background);
   if (!img.ok()) return img.status();
+  DrawFindings(state, camera, *img);
   DrawSkeleton(state, camera, *img);
   DrawMarkers(state, camera, *img);
   img->copyTo(*scene);

@@ -3,8 +3,10 @@
 // every tick_frames frames drawn across the path, fading ghosts and the edit range's green
 // and red bars, drawn by the plot layer's path view through the viewer's camera; every
 // marker at the current time, the selection ringed), a status line, and the timeline
-// panel (a gap strip of every marker's captured samples; the first selected marker's S(t)
-// and V(t), the edit range shaded, the playhead).
+// panel (the fit's warnings as marks over a gap strip of every marker's captured samples,
+// bridged gaps and removed spikes; the first selected marker's S(t) and V(t), the edit
+// range shaded, the playhead). The selected paths also show the fit's findings
+// (fit_findings.h): bridged stretches dashed, removed spikes as vermillion crosses.
 // The same pixels go to the window and to --screenshot.
 #pragma once
 
@@ -43,5 +45,10 @@ std::optional<double> TimelineTimeAt(const ViewerState& state, const Eigen::Vect
 // The gap strip above the charts (every marker's captured samples, valid or gap, over the
 // charts' time axes): the frame's pixel row through the middle of marker k's band.
 int GapStripRowPx(const ViewerState& state, size_t marker);
+// Above the strip, the warnings (ViewerState::warnings) as small triangles pointing down
+// at it: the pixel column of a warning's frame over a chart's time axis, and a pixel row
+// that every mark covers (1 px below the marks' top edge, where each is 7 px wide).
+int WarningColumnPx(const ViewerState& state, const plot::Chart& chart, const Warning& warning);
+int WarningMarksRowPx(const ViewerState& state);
 
 }  // namespace mocap::view

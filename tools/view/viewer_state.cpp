@@ -69,6 +69,11 @@ FrameLayout LayoutOf(const ViewerOptions& o) {
   return l;
 }
 
+void ViewerState::SetFindings(std::vector<MarkerFindings> found) {
+  findings = std::move(found);
+  warnings = WarningsOf(document.take(), findings);
+}
+
 int ViewerState::SceneHeightPx() const { return LayoutOf(options).scene_height_px; }
 
 int64_t ViewerState::Frame() const {

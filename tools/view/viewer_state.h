@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "document.h"
+#include "fit_findings.h"
 #include "mocap/edit/path_edit.h"
 #include "mocap/plot/view.h"
 #include "mocap/status.h"
@@ -47,6 +48,13 @@ struct ViewerOptions {
 
 struct ViewerState {
   Document document;
+  // What the fit found in the capture (one per marker; empty: nothing is marked), and the
+  // warnings they make, in order (SetFindings sets both).
+  std::vector<MarkerFindings> findings;
+  std::vector<Warning> warnings;
+  // The warning the playhead was last sent to (n, p), so that several at one frame are
+  // walked one by one.
+  std::optional<size_t> current_warning;
   ViewerOptions options;
   OrbitCamera camera;
   plot::ViewKind view_kind = plot::ViewKind::kPerspective;
@@ -66,6 +74,7 @@ struct ViewerState {
   bool playing = false;       // playback at real speed (space), driven by time passing
   double play_clock_s = 0.0;  // while playing: the unrounded time the playhead has reached
 
+  void SetFindings(std::vector<MarkerFindings> found);
   // The motions shown: the drag's preview, else the document's.
   const std::vector<MarkerMotions>& Shown() const {
     return preview ? *preview : document.markers();
