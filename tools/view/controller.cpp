@@ -430,8 +430,45 @@ bool Controller::TimeKey(int key) {
     case kKeyEnd:
       StepFrames(std::numeric_limits<int32_t>::max());
       return true;
+    case 'n':
+      JumpToWarning(true);
+      return true;
+    case 'p':
+      JumpToWarning(false);
+      return true;
   }
   return false;
+}
+
+void Controller::JumpToWarning(bool next) {
+  ViewerState& s = *state_;
+  const std::vector<Warning>& w = s.warnings;
+  const int64_t frame = s.Frame();
+  // From the warning last jumped to while the playhead is still on its frame (the next of
+  // several there), else from the playhead's frame.
+  const bool on_current =
+      s.current_warning && *s.current_warning < w.size() && w[*s.current_warning].frame == frame;
+  std::optional<size_t> to;
+  if (next) {
+    size_t i = on_current ? *s.current_warning + 1 : 0;
+    while (i < w.size() && !on_current && w[i].frame <= frame) ++i;
+    if (i < w.size()) to = i;
+  } else {
+    std::ptrdiff_t i = on_current ? static_cast<std::ptrdiff_t>(*s.current_warning) - 1
+                                  : static_cast<std::ptrdiff_t>(w.size()) - 1;
+    while (i >= 0 && !on_current && w[static_cast<size_t>(i)].frame >= frame) --i;
+    if (i >= 0) to = static_cast<size_t>(i);
+  }
+  if (!to) {
+    s.message = w.empty() ? "the fit has no warnings"
+                          : fmt::format("no warning {} frame {}", next ? "after" : "before", frame);
+    return;
+  }
+  s.playing = false;
+  s.current_warning = to;
+  SetTime(s.TimeOfFrame(w[*to].frame));
+  s.message = fmt::format("warning {}/{}: {}", *to + 1, w.size(),
+                          WarningText(w[*to], s.Shown()[w[*to].marker].name));
 }
 
 void Controller::EditKey(int key) {

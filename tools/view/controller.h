@@ -55,6 +55,8 @@ class Controller {
   void OnKey(int key);
   bool CameraKey(int key);  // false: not one of these
   bool TimeKey(int key);
+  // n, p: the playhead to the next or previous warning, which the status line names.
+  void JumpToWarning(bool next);
   void EditKey(int key);
   void AutoSave();  // after a commit, undo or redo: saves, and says so only when it fails
   void StartDrag(const Eigen::Vector2d& mouse_px);  // the first move past the threshold

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "drags.h"
 #include "edit_json.h"
 
 namespace mocap::view {
@@ -25,6 +26,13 @@ Json CameraJson(const ViewerState& s, const Camera& c) {
           {"height_px", c.height_px}};
 }
 
+// Where the camera shows a point: [x, y] in the frame's pixels, or null behind it.
+Json ScreenPx(const Camera& c, const Eigen::Vector3d& p) {
+  if (!p.allFinite() || (p - c.eye).dot(c.Forward()) <= 0.0) return nullptr;
+  const Eigen::Vector2d px = c.Project(p);
+  return Json::array({px.x(), px.y()});
+}
+
 Json MarkersJson(const ViewerState& s, const Camera& c) {
   Json markers = Json::array();
   for (size_t k = 0; k < s.Shown().size(); ++k) {
@@ -32,14 +40,46 @@ Json MarkersJson(const ViewerState& s, const Camera& c) {
     Json m = {{"name", s.Shown()[k].name}, {"position_mm", nullptr}, {"screen_px", nullptr}};
     if (p.allFinite()) {
       m["position_mm"] = Vec(p);
-      if ((p - c.eye).dot(c.Forward()) > 0.0) {
-        const Eigen::Vector2d px = c.Project(p);
-        m["screen_px"] = Json::array({px.x(), px.y()});
-      }
+      m["screen_px"] = ScreenPx(c, p);
     }
+    // A selected marker's next tick (what a velocity drag grabs), within its piece.
+    const Motion* piece = PieceAt(s.Shown()[k], s.time_s);
+    const double tick = s.NextTickTime(k);
+    if (s.IsSelected(k) && piece != nullptr && tick <= piece->EndTime())
+      m["next_tick"] = {{"time_s", tick}, {"screen_px", ScreenPx(c, piece->Position(tick))}};
     markers.push_back(std::move(m));
   }
   return markers;
+}
+
+// The edit range on show and where its bars cross the first selected marker's path.
+Json RangeJson(const ViewerState& s, const Camera& c) {
+  const std::optional<TimeRange> r = ShownRange(s);
+  if (!r) return nullptr;
+  const Motion* piece = PieceAt(s.Shown()[s.selection.front()], s.time_s);
+  return {{"start_s", r->start_s},
+          {"end_s", r->end_s},
+          {"start_px", ScreenPx(c, piece->Position(r->start_s))},
+          {"end_px", ScreenPx(c, piece->Position(r->end_s))}};
+}
+
+Json ChartJson(const plot::Chart& c) {
+  return {{"x_px", c.area.x},           {"y_px", c.area.y}, {"width_px", c.area.width},
+          {"height_px", c.area.height}, {"t0_s", c.x0},     {"t1_s", c.x1}};
+}
+
+// The fit's warnings, each with its marks' columns over the S and V charts.
+Json WarningsJson(const ViewerState& s, const RenderedFrame& f) {
+  Json warnings = Json::array();
+  for (const Warning& w : s.warnings) {
+    warnings.push_back({{"frame", w.frame},
+                        {"marker", s.Shown()[w.marker].name},
+                        {"kind", WarningKindName(w.kind)},
+                        {"frames", w.rows},
+                        {"columns_px", Json::array({WarningColumnPx(s, f.distance, w),
+                                                    WarningColumnPx(s, f.speed, w)})}});
+  }
+  return warnings;
 }
 
 }  // namespace
@@ -64,7 +104,12 @@ Json StateJson(const ViewerState& s, const RenderedFrame& f) {
           {"edits_total", s.document.edit_count()},
           {"last_refusal", s.last_refusal},
           {"markers", MarkersJson(s, f.camera)},
-          {"timeline", {{"playhead_columns_px", playhead}}}};
+          {"range", RangeJson(s, f.camera)},
+          {"warnings", WarningsJson(s, f)},
+          {"timeline",
+           {{"playhead_columns_px", playhead},
+            {"charts_px", Json::array({ChartJson(f.distance), ChartJson(f.speed)})},
+            {"warning_marks_row_px", WarningMarksRowPx(s)}}}};
 }
 
 }  // namespace mocap::view

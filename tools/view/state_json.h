@@ -1,7 +1,9 @@
 // The viewer's state as JSON (--state-json): the current time and frame, the camera, the
 // selection, the tool and its settings, the edit list (the applied edits, in the schema of
 // docs/edit-list.md) with the undo position, the last refusal, every marker at the current
-// time with its position and where the frame shows it, and the timeline's playhead columns.
+// time with its position and where the frame shows it (and a selected one's next tick), the
+// edit range with its bars' pixels, the fit's warnings with their marks' columns, and the
+// timeline's playhead columns, charts and marks' row.
 #pragma once
 
 #include <nlohmann/json.hpp>
