@@ -11,6 +11,7 @@
 #include "edit_job.h"
 #include "edit_json.h"
 #include "events.h"
+#include "fit_findings.h"
 #include "mocap/edit/manipulation.h"
 #include "mocap/io/take_file.h"
 #include "mocap/motion/resample.h"
@@ -35,16 +36,19 @@ class ViewTest : public ::testing::Test {
     ASSERT_TRUE(fitted.ok()) << fitted.status().ToString();
     take_ = new Take(read->take);
     fitted_ = new std::vector<MarkerMotions>(std::move(fitted).value());
+    findings_ = new std::vector<MarkerFindings>(FindFitFindings(*take_, *fitted_, FitOptions{}));
   }
   static void TearDownTestSuite() {
     delete take_;
     delete fitted_;
+    delete findings_;
   }
 
   // A state on the sample with `marker` selected at time t, the camera framing everything.
   ViewerState StateAt(const std::string& marker, double t) const {
     ViewerState s;
     s.document = Document::Open(*take_, *fitted_, {}, "none").value();
+    s.SetFindings(*findings_);
     s.options.width_px = 960;
     s.options.height_px = 720;
     s.time_s = t;
@@ -102,10 +106,30 @@ class ViewTest : public ::testing::Test {
 
   static Take* take_;
   static std::vector<MarkerMotions>* fitted_;
+  static std::vector<MarkerFindings>* findings_;
 };
 
 Take* ViewTest::take_ = nullptr;
 std::vector<MarkerMotions>* ViewTest::fitted_ = nullptr;
+std::vector<MarkerFindings>* ViewTest::findings_ = nullptr;
+
+// Whether some pixel within `radius` of `at` is within `tolerance` of `colour` in every
+// channel (anti-aliased lines blend into their neighbours).
+bool NearColour(const cv::Mat& img, const Eigen::Vector2d& at, const cv::Scalar& colour,
+                double tolerance, int radius = 1) {
+  const int x0 = static_cast<int>(std::lround(at.x())), y0 = static_cast<int>(std::lround(at.y()));
+  for (int y = y0 - radius; y <= y0 + radius; ++y) {
+    for (int x = x0 - radius; x <= x0 + radius; ++x) {
+      if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) continue;
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      bool near = true;
+      for (int ch = 0; ch < 3; ++ch) near = near && std::abs(p[ch] - colour[ch]) <= tolerance;
+      if (near) return true;
+    }
+  }
+  return false;
+}
+bool IsDark(const cv::Vec3b& p) { return p[0] < 90 && p[1] < 90 && p[2] < 90; }
 
 TEST(EventScript, ReadsEveryKindOfLineAndComments) {
   Result<std::vector<InputEvent>> events = ParseEventScript(
@@ -531,11 +555,12 @@ TEST_F(ViewTest, TheGapStripShowsEachMarkersGapsAtTheirTimes) {
     EXPECT_EQ(at(2.0), cv::Vec3b(240, 215, 170));
     EXPECT_EQ(at(7.0), cv::Vec3b(240, 215, 170));
   }
-  // LASI misses 300 to 311 (2.5 s to 2.6 s), a pixel column or two.
+  // LASI misses 300 to 311 (2.5 s to 2.6 s), a pixel column or two, which the fit bridges:
+  // the fill colour (orange).
   const int lasi = GapStripRowPx(s, IndexOf(s, "LASI"));
   EXPECT_EQ(
       f.image.at<cv::Vec3b>(lasi, static_cast<int>(std::lround(f.distance.ToPixel(2.55, 0).x))),
-      cv::Vec3b(0, 0, 0));
+      cv::Vec3b(0, 159, 230));
   EXPECT_EQ(
       f.image.at<cv::Vec3b>(lasi, static_cast<int>(std::lround(f.distance.ToPixel(4.3, 0).x))),
       cv::Vec3b(240, 215, 170));
@@ -576,6 +601,235 @@ TEST_F(ViewTest, FramingTheRangeBringsItsEndsIntoTheSceneCloserThanFitAll) {
     EXPECT_TRUE(p.x() > 0 && p.x() < camera.width_px && p.y() > 0 && p.y() < camera.height_px)
         << t << ": " << p.transpose();
   }
+}
+
+// The sample's defects (data/sample_take_defects.csv) as the fit finds them: gaps up to
+// 0.5 s bridged (TOOL 172-189, LASI 300-311, RASI 620-655, FLOOR 900-905), RHAND's 480-569
+// ending its first piece, its 0-5 at the take's start neither, and the four spikes.
+TEST_F(ViewTest, TheFindingsAreTheSamplesGapsFillsAndSpikes) {
+  const ViewerState s = StateAt("RHAND", 1.5);
+  const auto ranges = [](const std::vector<mocap::FrameRange>& r) {
+    std::vector<std::pair<int64_t, int64_t>> out;
+    for (const mocap::FrameRange& g : r) out.emplace_back(g.first, g.last);
+    return out;
+  };
+  using Ranges = std::vector<std::pair<int64_t, int64_t>>;
+  const MarkerFindings& rhand = s.findings[IndexOf(s, "RHAND")];
+  EXPECT_EQ(ranges(rhand.filled), Ranges{});
+  EXPECT_EQ(ranges(rhand.long_gaps), (Ranges{{480, 569}}));
+  EXPECT_EQ(rhand.spikes, std::vector<int64_t>{150});
+  EXPECT_EQ(ranges(s.findings[IndexOf(s, "TOOL")].filled), (Ranges{{172, 189}}));
+  EXPECT_EQ(s.findings[IndexOf(s, "TOOL")].spikes, std::vector<int64_t>{1000});
+  EXPECT_EQ(ranges(s.findings[IndexOf(s, "RASI")].filled), (Ranges{{620, 655}}));
+  EXPECT_EQ(ranges(s.findings[IndexOf(s, "FLOOR")].filled), (Ranges{{900, 905}}));
+  EXPECT_TRUE(s.findings[IndexOf(s, "FLOOR")].long_gaps.empty());
+  // The warnings: in frame order, one per spike, fill and long gap.
+  ASSERT_EQ(s.warnings.size(), 9u);
+  EXPECT_EQ(s.warnings[0].frame, 150);
+  EXPECT_EQ(s.warnings[0].kind, WarningKind::kSpike);
+  EXPECT_EQ(s.warnings[4].frame, 479);  // the last frame of the piece the gap ends
+  EXPECT_EQ(s.warnings[4].kind, WarningKind::kLongGap);
+  EXPECT_EQ(s.warnings[4].rows, 90);
+  EXPECT_EQ(WarningText(s.warnings[0], "RHAND"), "spike removed: RHAND frame 150");
+}
+
+// In the gap strip, TOOL's bridged frames are the gap map's fill colour (orange) and
+// RHAND's spike its spike colour (vermillion); a long gap stays black.
+TEST_F(ViewTest, TheGapStripShowsFillsAndSpikesInTheGapMapsColours) {
+  const ViewerState s = StateAt("RHAND", 1.5);
+  const RenderedFrame f = RenderFrame(s).value();
+  // Whether the column that shows this row (the one at its time, or a neighbour where the
+  // row's frame straddles a column's edge) has the state's colour.
+  const auto shows = [&](const std::string& marker, int64_t row, plot::CellState state) {
+    const int x = static_cast<int>(std::floor(f.distance.ToPixel(take_->Time(row), 0).x));
+    const cv::Scalar k = plot::CellColour(state);
+    const cv::Vec3b want(static_cast<uchar>(k[0]), static_cast<uchar>(k[1]),
+                         static_cast<uchar>(k[2]));
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (f.image.at<cv::Vec3b>(GapStripRowPx(s, IndexOf(s, marker)), x + dx) == want) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(shows("TOOL", 180, plot::CellState::kFilled));
+  EXPECT_TRUE(shows("RASI", 640, plot::CellState::kFilled));
+  EXPECT_TRUE(shows("RHAND", 150, plot::CellState::kOutlier));
+  EXPECT_TRUE(shows("TOOL", 1000, plot::CellState::kOutlier));
+  EXPECT_TRUE(shows("RHAND", 520, plot::CellState::kGap));
+  EXPECT_TRUE(shows("TOOL", 300, plot::CellState::kValid));
+  EXPECT_FALSE(shows("TOOL", 300, plot::CellState::kFilled));
+  EXPECT_FALSE(shows("RHAND", 520, plot::CellState::kFilled));
+}
+
+// Each warning's triangle over the strip at its frame's column, in its kind's colour (where
+// no other warning's is near enough to cover it), and nothing between them.
+TEST_F(ViewTest, TheWarningsAreMarkedOverTheStripAtTheirFrames) {
+  const ViewerState s = StateAt("RHAND", 1.5);
+  const RenderedFrame f = RenderFrame(s).value();
+  const int row = WarningMarksRowPx(s);
+  const cv::Scalar colours[] = {plot::kVermillion, plot::kOrange, plot::kBlack};
+  int probed = 0;
+  for (const plot::Chart* c : {&f.distance, &f.speed}) {
+    for (const Warning& w : s.warnings) {
+      const int x = WarningColumnPx(s, *c, w);
+      bool alone = true;
+      for (const Warning& v : s.warnings)
+        alone = alone && (&v == &w || std::abs(WarningColumnPx(s, *c, v) - x) > 9);
+      if (!alone) continue;
+      const cv::Vec3b p = f.image.at<cv::Vec3b>(row, x);
+      const cv::Scalar& want = colours[static_cast<int>(w.kind)];
+      for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(p[ch], want[ch]) << WarningKindName(w.kind);
+      ++probed;
+    }
+    // Half-way between the first two warnings' columns: white.
+    const int mid =
+        (WarningColumnPx(s, *c, s.warnings[1]) + WarningColumnPx(s, *c, s.warnings[2])) / 2;
+    EXPECT_EQ(f.image.at<cv::Vec3b>(row, mid), cv::Vec3b(255, 255, 255));
+  }
+  EXPECT_GE(probed, 10);  // at least five of the nine on each chart
+}
+
+TEST_F(ViewTest, NAndPJumpBetweenTheWarningsAndTheStatusLineSaysWhich) {
+  ViewerState s = StateAt("RHAND", 1.5);  // frame 180
+  Controller c(&s, nullptr);
+  c.Handle(Key('n'));
+  EXPECT_EQ(s.Frame(), 300);
+  EXPECT_NE(s.message.find("gap filled: LASI frames 300-311"), std::string::npos) << s.message;
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.Frame(), 172);
+  EXPECT_NE(s.message.find("gap filled: TOOL frames 172-189"), std::string::npos) << s.message;
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.Frame(), 150);
+  EXPECT_NE(s.message.find("warning 1/9: spike removed: RHAND frame 150"), std::string::npos)
+      << s.message;
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.Frame(), 150);
+  EXPECT_EQ(s.message, "no warning before frame 150");
+  c.Handle(Key(kKeyEnd));
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.Frame(), 1000);
+  EXPECT_NE(s.message.find("spike removed: TOOL frame 1000"), std::string::npos) << s.message;
+  c.Handle(Key('n'));
+  EXPECT_EQ(s.Frame(), 1000);
+  EXPECT_EQ(s.message, "no warning after frame 1000");
+}
+
+// RHAND's spike at frame 150: a vermillion cross at its captured position, and a thin line
+// from there towards P at 1.25 s.
+TEST_F(ViewTest, ARemovedSpikeIsACrossAtItsCapturedPositionWithALineToP) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const size_t k = IndexOf(s, "RHAND");
+  const Track* track = nullptr;
+  for (const Track& t : take_->tracks)
+    if (t.name == "RHAND") track = &t;
+  ASSERT_NE(track, nullptr);
+  const Eigen::Vector3d captured = track->positions_mm.row(150).transpose();
+  s.camera.target = captured;  // close up: the cross stands clear of the path
+  s.camera.distance_mm = 400.0;
+  const RenderedFrame f = RenderFrame(s).value();
+  const Eigen::Vector2d at = f.camera.Project(captured),
+                        p = f.camera.Project(
+                            PieceAt(s.document.markers()[k], 1.25)->Position(1.25));
+  ASSERT_GT((at - p).norm(), 20.0) << "the spike stands off the path on screen";
+  EXPECT_TRUE(NearColour(f.image, at, plot::kVermillion, 30));
+  EXPECT_TRUE(NearColour(f.image, at + Eigen::Vector2d(4, 4), plot::kVermillion, 30));
+  EXPECT_TRUE(NearColour(f.image, at + Eigen::Vector2d(-4, 4), plot::kVermillion, 30));
+  EXPECT_TRUE(NearColour(f.image, at + 0.6 * (p - at), plot::kVermillion, 100));
+  // Without the findings, none of it.
+  s.SetFindings({});
+  const RenderedFrame bare = RenderFrame(s).value();
+  EXPECT_FALSE(NearColour(bare.image, at, plot::kVermillion, 30, 2));
+  EXPECT_FALSE(NearColour(bare.image, at + 0.6 * (p - at), plot::kVermillion, 100));
+}
+
+// RASI's bridged gap (frames 620 to 655) dashed: along it the path's pixels alternate with
+// white; before it, the path is solid.
+TEST_F(ViewTest, ABridgedGapIsDashedOnThePath) {
+  ViewerState s = StateAt("RASI", 5.0);
+  FrameRange(&s);
+  const size_t k = IndexOf(s, "RASI");
+  const RenderedFrame f = RenderFrame(s).value();
+  const Motion& piece = *PieceAt(s.document.markers()[k], 5.0);
+  const auto count = [&](double t0, double t1, int* white, int* path) {
+    *white = *path = 0;
+    for (int i = 0; i <= 100; ++i) {
+      const Eigen::Vector2d at = f.camera.Project(piece.Position(t0 + (t1 - t0) * i / 100.0));
+      const cv::Vec3b px = f.image.at<cv::Vec3b>(static_cast<int>(std::lround(at.y())),
+                                                 static_cast<int>(std::lround(at.x())));
+      if (px == cv::Vec3b(255, 255, 255)) ++*white;
+      if (NearColour(f.image, at, MarkerColour(k), 40, 0)) ++*path;
+    }
+  };
+  int white = 0, path = 0;
+  count(take_->Time(621), take_->Time(654), &white, &path);
+  EXPECT_GE(white, 25);
+  EXPECT_GE(path, 25);
+  count(take_->Time(560), take_->Time(610), &white, &path);
+  EXPECT_EQ(white, 0);
+  EXPECT_GE(path, 60);
+}
+
+// The ticks lie at P of the tick times: a dark pixel at each projected P(t_k) (the tick is
+// drawn across the path there), none half-way between two ticks (the path's colour).
+TEST_F(ViewTest, TheTicksLieAtTheProjectedPositionsOfTheTickTimes) {
+  ViewerState s = StateAt("RASI", 5.0);
+  FrameRange(&s);
+  const size_t k = IndexOf(s, "RASI");
+  const RenderedFrame f = RenderFrame(s).value();
+  const Motion& piece = *PieceAt(s.document.markers()[k], 5.0);
+  const double dt = s.TickIntervalS(k);
+  // Ghosts (every 0.25 s back from the current time) and the dot cover what is under them.
+  const auto clear_of_ghosts = [&](const Eigen::Vector2d& at) {
+    for (int j = 0; j <= 8; ++j) {
+      if ((f.camera.Project(piece.Position(5.0 - 0.25 * j)) - at).norm() < 12.0) return false;
+    }
+    return true;
+  };
+  int ticks = 0;
+  for (int64_t row = 540; row < 600; row += 4) {  // on the tick grid, before the fill
+    const double t = take_->Time(row);
+    ASSERT_NEAR(std::fmod(t - take_->StartTime() + 1e-9, dt), 0.0, 1e-6);
+    const Eigen::Vector2d at = f.camera.Project(piece.Position(t)),
+                          mid = f.camera.Project(piece.Position(t + 0.5 * dt));
+    if (!clear_of_ghosts(at) || !clear_of_ghosts(mid)) continue;
+    ASSERT_GT((f.camera.Project(piece.Position(t + dt)) - at).norm(), 8.0) << "ticks apart";
+    bool dark = false, dark_mid = false;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const cv::Point p(static_cast<int>(std::lround(at.x())) + dx,
+                          static_cast<int>(std::lround(at.y())) + dy);
+        const cv::Point q(static_cast<int>(std::lround(mid.x())) + dx,
+                          static_cast<int>(std::lround(mid.y())) + dy);
+        dark = dark || IsDark(f.image.at<cv::Vec3b>(p));
+        dark_mid = dark_mid || IsDark(f.image.at<cv::Vec3b>(q));
+      }
+    }
+    EXPECT_TRUE(dark) << "tick at frame " << row;
+    EXPECT_FALSE(dark_mid) << "between the ticks after frame " << row;
+    EXPECT_TRUE(NearColour(f.image, mid, MarkerColour(k), 40)) << row;
+    ++ticks;
+  }
+  EXPECT_GE(ticks, 6);
+}
+
+// The selected marker's dot is ringed in black, 9 px out; an unselected one's is not.
+TEST_F(ViewTest, TheSelectionRingCirclesTheSelectedMarkersDot) {
+  ViewerState s = StateAt("RASI", 5.0);
+  FrameRange(&s);
+  const RenderedFrame f = RenderFrame(s).value();
+  const auto ring = [&](size_t k) {
+    const Eigen::Vector2d c = f.camera.Project(s.PositionAt(k));
+    int dark = 0;
+    for (int i = 0; i < 16; ++i) {
+      const double a = 2.0 * M_PI * i / 16.0;
+      const Eigen::Vector2d p = c + 9.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
+      const cv::Vec3b px = f.image.at<cv::Vec3b>(static_cast<int>(std::lround(p.y())),
+                                                 static_cast<int>(std::lround(p.x())));
+      if (IsDark(px)) ++dark;
+    }
+    return dark;
+  };
+  EXPECT_GE(ring(IndexOf(s, "RASI")), 13);
+  EXPECT_LE(ring(IndexOf(s, "LASI")), 2);
 }
 
 // A BVH take is y-up and its skeleton is drawn: grey pixels half-way along a bone.

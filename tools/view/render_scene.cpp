@@ -27,6 +27,7 @@ constexpr double kRingRadiusPx = 9.0;
 constexpr double kDashPx = 7.0;        // a bridged stretch: dashes and gaps this long on screen,
 constexpr int kDashWidthPx = 3;        // ... the dashes this wide in the path's colour
 constexpr int kFillGapPx = 5;          // ... and the gaps this wide (over the 2 px path)
+constexpr double kBarClearPx = 5.0;    // ... but none this near where a range bar crosses it
 constexpr double kSpikeCrossPx = 5.0;  // half the arms of a removed spike's cross
 
 cv::Point Fixed(const Eigen::Vector2d& p) {
@@ -155,8 +156,16 @@ bool Drawable(const Camera& c, const Eigen::Vector3d& p, Eigen::Vector2d* at) {
 
 // A polyline dashed over what is drawn under it: along its length on screen, kDashPx in
 // `colour` (kDashWidthPx wide), then kDashPx painted over in `gap_colour` (kFillGapPx wide).
+// Nothing is drawn within kBarClearPx of a point of `clear` (where a range bar crosses the
+// path: the bars stay on top).
 void DrawDashes(cv::Mat& img, const std::vector<Eigen::Vector2d>& line, const cv::Scalar& colour,
-                const cv::Scalar& gap_colour) {
+                const cv::Scalar& gap_colour, const std::vector<Eigen::Vector2d>& clear) {
+  const auto is_clear = [&](const Eigen::Vector2d& p) {
+    for (const Eigen::Vector2d& c : clear) {
+      if ((p - c).norm() < kBarClearPx) return false;
+    }
+    return true;
+  };
   double along = 0.0;  // screen length walked so far
   for (size_t i = 1; i < line.size(); ++i) {
     const Eigen::Vector2d a = line[i - 1], d = line[i] - a;
@@ -166,8 +175,10 @@ void DrawDashes(cv::Mat& img, const std::vector<Eigen::Vector2d>& line, const cv
       const double phase = std::fmod(along + u, 2.0 * kDashPx);
       const bool on = phase < kDashPx;
       const double step = std::max(std::min(len - u, (on ? kDashPx : 2.0 * kDashPx) - phase), 1e-9);
-      cv::line(img, Fixed(a + d * (u / len)), Fixed(a + d * (std::min(len, u + step) / len)),
-               on ? colour : gap_colour, on ? kDashWidthPx : kFillGapPx, cv::LINE_8, kShift);
+      const Eigen::Vector2d p = a + d * (u / len), q = a + d * (std::min(len, u + step) / len);
+      if (is_clear(p) && is_clear(q))
+        cv::line(img, Fixed(p), Fixed(q), on ? colour : gap_colour, on ? kDashWidthPx : kFillGapPx,
+                 cv::LINE_8, kShift);
       u += step;
     }
     along += len;
@@ -188,6 +199,15 @@ void DrawFindings(const ViewerState& state, const Camera& c, cv::Mat& img) {
     if (k >= state.findings.size() || k >= tracks.size()) continue;
     const MarkerFindings& f = state.findings[k];
     const MarkerMotions& m = state.Shown()[k];
+    // The range bars, on the first selected path, stay on top of its dashes.
+    std::vector<Eigen::Vector2d> bars;
+    const std::optional<TimeRange> range = ShownRange(state);
+    const Motion* now = PieceAt(m, state.time_s);
+    for (double t : {range ? range->start_s : 0.0, range ? range->end_s : 0.0}) {
+      Eigen::Vector2d at;
+      if (range && k == state.selection.front() && now && Drawable(c, now->Position(t), &at))
+        bars.push_back(at);
+    }
     for (const FrameRange& g : f.filled) {
       const double t0 = take.Time(g.first - 1), t1 = take.Time(g.last + 1);
       const Motion* piece = PieceAt(m, 0.5 * (t0 + t1));
@@ -199,7 +219,7 @@ void DrawFindings(const ViewerState& state, const Camera& c, cv::Mat& img) {
         Eigen::Vector2d at;
         if (Drawable(c, piece->Position(t), &at)) line.push_back(at);
       }
-      DrawDashes(img, line, MarkerColour(k), plot::kWhite);
+      DrawDashes(img, line, MarkerColour(k), plot::kWhite, bars);
     }
     for (int64_t row : f.spikes) {
       if (row < 0 || row >= tracks[k]->FrameCount() || !tracks[k]->IsValid(row)) continue;
