@@ -24,7 +24,7 @@ using testing::ToolRun;
 using Json = nlohmann::json;
 
 class ViewToolTest : public ::testing::Test {
- protected:
+ public:  // for the checks that are functions of their own
   void SetUp() override {
     dir_ = ::testing::TempDir() + "/view_tool_test_" + std::to_string(::getpid()) + "_" +
            ::testing::UnitTest::GetInstance()->current_test_info()->name();
@@ -165,6 +165,125 @@ TEST_F(ViewToolTest, AnOutputThatIsAnInputIsRefused) {
   r = Mocap("view " + sample_ + " --script " + dir_ + "/empty.txt --width 100");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("ViewerOptions::width_px"), std::string::npos) << r.output;
+}
+
+// A scripted drag saved as one edit of `op`, which `mocap edit` reproduces byte for byte;
+// the same drag then undone (`z`) writes the take as it was before it, byte for byte.
+void ExpectDragReplaysAndUndoes(const ViewToolTest& t, const std::string& name,
+                                const std::string& script, const std::string& op) {
+  SCOPED_TRACE(name);
+  t.Write(name + ".txt", script);
+  ToolRun r = Mocap(t.view_ + " --script " + t.dir_ + "/" + name + ".txt --save-edits " + t.dir_ +
+                    "/" + name + ".json -o " + t.dir_ + "/" + name + ".csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json saved = t.ReadJson(name + ".json");
+  ASSERT_EQ(saved["edits"].size(), 1u) << saved.dump() << r.output;
+  EXPECT_EQ(saved["edits"][0]["op"], op);
+  t.ExpectEditReproduces(name + ".json", name + ".csv");
+  t.Write(name + "_undo.txt", script + "key z\n");
+  r = Mocap(t.view_ + " --script " + t.dir_ + "/" + name + "_undo.txt --save-edits " + t.dir_ +
+            "/" + name + "_undo.json -o " + t.dir_ + "/" + name + "_undo.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(t.ReadJson(name + "_undo.json")["edits"].empty());
+  const std::string undone = ReadFileToString(t.dir_ + "/" + name + "_undo.csv").value();
+  EXPECT_EQ(undone, ReadFileToString(t.dir_ + "/before.csv").value());
+  EXPECT_NE(undone, ReadFileToString(t.dir_ + "/" + name + ".csv").value());
+}
+
+TEST_F(ViewToolTest, VelocityAndScaleDragsReplayThroughMocapEditAndUndoBitForBit) {
+  // The range framed (r), so that the ticks stand apart; the state there.
+  Write("frame.txt", "key r\n");
+  ToolRun r = Mocap(view_ + " --script " + dir_ + "/frame.txt --state-json " + dir_ +
+                    "/s0.json -o " + dir_ + "/before.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json s0 = ReadJson("s0.json");
+  // The velocity drag: the next tick pulled on along the path, twice its distance from
+  // the dot.
+  const auto [mx, my] = ScreenPx(s0, "RHAND");
+  Json tick;
+  for (const Json& m : s0["markers"])
+    if (m["name"] == "RHAND") tick = m["next_tick"]["screen_px"];
+  ASSERT_TRUE(tick.is_array()) << s0["markers"].dump();
+  const double tx = tick[0].get<double>(), ty = tick[1].get<double>();
+  ASSERT_GT(std::hypot(tx - mx, ty - my), 2.0) << "the tick stands apart from the dot";
+  ExpectDragReplaysAndUndoes(*this, "velocity",
+                             "key r\n" + DragScript(tx, ty, 2 * (tx - mx), 2 * (ty - my), ""),
+                             "velocity");
+  // The shaded range's end on the S chart: sideways a time scale, down an arc-length scale.
+  const Json& chart = s0["timeline"]["charts_px"][0];
+  const double end_s = s0["range"]["end_s"].get<double>();
+  const double x = chart["x_px"].get<double>() +
+                   (end_s - chart["t0_s"].get<double>()) /
+                       (chart["t1_s"].get<double>() - chart["t0_s"].get<double>()) *
+                       chart["width_px"].get<double>();
+  const double y = chart["y_px"].get<double>() + 0.5 * chart["height_px"].get<double>();
+  ExpectDragReplaysAndUndoes(*this, "time_scale", "key r\n" + DragScript(x, y, 40, 0, ""),
+                             "time_scale");
+  ExpectDragReplaysAndUndoes(*this, "arc_length_scale", "key r\n" + DragScript(x, y, 0, 6, ""),
+                             "arc_length_scale");
+}
+
+// Probes on the headless screenshot at the state's pixels: the playhead's columns, the
+// range bars at P(t_start) and P(t_end), and the warnings' marks at their columns; `n`
+// and `p` walk the warnings.
+TEST_F(ViewToolTest, TheScreenshotHasThePlayheadBarsAndWarningMarksWhereTheStateSays) {
+  Write("n.txt", "key n\nkey p\nkey p\n");
+  const ToolRun r = Mocap(view_ + " --script " + dir_ + "/n.txt --screenshot " + dir_ +
+                          "/shot.png --state-json " + dir_ + "/s.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat shot = cv::imread(dir_ + "/shot.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(shot.empty());
+  const Json s = ReadJson("s.json");
+  const Json& warnings = s["warnings"];
+  ASSERT_EQ(warnings.size(), 9u) << warnings.dump();
+  EXPECT_EQ(warnings[0]["frame"], 150);
+  EXPECT_EQ(warnings[0]["marker"], "RHAND");
+  EXPECT_EQ(warnings[0]["kind"], "spike");
+  EXPECT_EQ(warnings[4]["kind"], "long_gap");
+  EXPECT_EQ(warnings[4]["frames"], 90);
+  EXPECT_EQ(s["frame"], warnings[0]["frame"]);  // from frame 180: 300, back to 172, 150
+  EXPECT_EQ(s["frame"], 150);
+  const auto pixel = [&](double x, double y) {
+    return shot.at<cv::Vec3b>(static_cast<int>(std::lround(y)), static_cast<int>(std::lround(x)));
+  };
+  const auto near = [](const cv::Vec3b& p, const cv::Vec3b& want, int tolerance) {
+    for (int ch = 0; ch < 3; ++ch) {
+      if (std::abs(p[ch] - want[ch]) > tolerance) return false;
+    }
+    return true;
+  };
+  // The playhead: a reddish purple column across each chart.
+  for (int c = 0; c < 2; ++c) {
+    const Json& chart = s["timeline"]["charts_px"][c];
+    const double x = s["timeline"]["playhead_columns_px"][c].get<double>();
+    for (double f : {0.25, 0.5, 0.75}) {
+      const double y = chart["y_px"].get<double>() + f * chart["height_px"].get<double>();
+      EXPECT_TRUE(near(pixel(x, y), cv::Vec3b(167, 121, 204), 0)) << c << " at " << f;
+    }
+  }
+  // The bars: green at the range's start, vermillion at its end.
+  EXPECT_TRUE(near(pixel(s["range"]["start_px"][0].get<double>(), s["range"]["start_px"][1]),
+                   cv::Vec3b(115, 158, 0), 40));
+  EXPECT_TRUE(near(pixel(s["range"]["end_px"][0].get<double>(), s["range"]["end_px"][1]),
+                   cv::Vec3b(0, 94, 213), 40));
+  // The marks: vermillion spikes, orange fills, a black long gap, where none crowds another.
+  const double row = s["timeline"]["warning_marks_row_px"].get<double>();
+  int probed = 0;
+  for (const Json& w : warnings) {
+    for (int c = 0; c < 2; ++c) {
+      const double x = w["columns_px"][c].get<double>();
+      bool alone = true;
+      for (const Json& v : warnings)
+        alone = alone && (&v == &w || std::abs(v["columns_px"][c].get<double>() - x) > 9);
+      if (!alone) continue;
+      const cv::Vec3b want = w["kind"] == "spike"  ? cv::Vec3b(0, 94, 213)
+                             : w["kind"] == "fill" ? cv::Vec3b(0, 159, 230)
+                                                   : cv::Vec3b(0, 0, 0);
+      EXPECT_TRUE(near(pixel(x, row), want, 0)) << w.dump();
+      ++probed;
+    }
+  }
+  EXPECT_GE(probed, 10);
 }
 
 // The real window: Xvfb, `mocap view` opened on it, a drag done with xdotool (pointer down,
