@@ -3,6 +3,7 @@
 // rendered frame. On the sample take, fitted once as `mocap edit` fits it.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <opencv2/core.hpp>
 
@@ -17,6 +18,7 @@
 #include "mocap/motion/resample.h"
 #include "mocap/plot/palette.h"
 #include "mocap/plot/skeleton_view.h"
+#include "range_bars.h"
 #include "renderer.h"
 #include "window.h"
 
@@ -830,6 +832,67 @@ TEST_F(ViewTest, TheSelectionRingCirclesTheSelectedMarkersDot) {
   };
   EXPECT_GE(ring(IndexOf(s, "RASI")), 13);
   EXPECT_LE(ring(IndexOf(s, "LASI")), 2);
+}
+
+// Q's principal normal at time t, from the path alone: the second difference of Q in arc
+// length (Q(s + h) - 2 Q(s) + Q(s - h) = h^2 kappa N + O(h^4)).
+Eigen::Vector3d NormalOfQ(const Motion& m, double t) {
+  const double s = m.path().arc_length().Length(m.PathParameter(t)), h = 2.0;
+  const MotionPath& q = m.path();
+  return (q.PointAtDistance(s + h) - 2.0 * q.PointAtDistance(s) + q.PointAtDistance(s - h))
+      .normalized();
+}
+
+// The bars lie along Q's Frenet normal as it projects: each bar's screen direction is that
+// of N at its end of the range, and its pixels (not only its centre) have its colour.
+TEST_F(ViewTest, TheRangeBarsLieAlongQsPrincipalNormal) {
+  ViewerState s = StateAt("RASI", 5.0);
+  FrameRange(&s);
+  const size_t k = IndexOf(s, "RASI");
+  const RenderedFrame f = RenderFrame(s).value();
+  const Motion& piece = *PieceAt(s.document.markers()[k], 5.0);
+  const TimeRange r = *ShownRange(s);
+  const cv::Scalar colours[2] = {plot::kBluishGreen, plot::kVermillion};
+  const double ends[2] = {r.start_s, r.end_s};
+  for (int e = 0; e < 2; ++e) {
+    RangeBar bar;
+    ASSERT_TRUE(RangeBarAt(piece, ends[e], f.camera, &bar));
+    EXPECT_EQ(bar.orientation, BarOrientation::kNormal) << e;
+    const Eigen::Vector3d p = piece.Position(ends[e]);
+    const Eigen::Vector2d n =
+        (f.camera.Project(p + 0.5 * NormalOfQ(piece, ends[e])) - f.camera.Project(p)).normalized();
+    const Eigen::Vector2d along = (bar.b - bar.a).normalized();
+    EXPECT_GT(std::abs(along.dot(n)), std::cos(2.0 * M_PI / 180.0)) << e;
+    // Not the old rule: across the path on screen is a different direction here.
+    const Eigen::Vector2d v =
+        (f.camera.Project(p + 1e-3 * piece.Velocity(ends[e])) - f.camera.Project(p)).normalized();
+    EXPECT_GT(std::abs(along.dot(v)), std::sin(10.0 * M_PI / 180.0)) << e;
+    EXPECT_LT((0.5 * (bar.a + bar.b) - f.camera.Project(p)).norm(), 1e-9);
+    for (double u : {-0.35, 0.35}) {
+      const Eigen::Vector2d at = 0.5 * (bar.a + bar.b) + u * (bar.b - bar.a);
+      EXPECT_TRUE(NearColour(f.image, at, colours[e], 40)) << e << " at " << u;
+    }
+  }
+}
+
+// Looking along N, the bar would be a dot: it lies along the binormal instead; a motion
+// seen from straight ahead has no bar on screen but across the path.
+TEST_F(ViewTest, ARangeBarSeenAlongItsNormalLiesAlongTheBinormal) {
+  const ViewerState s = StateAt("RASI", 5.0);
+  const Motion& piece = *PieceAt(s.document.markers()[IndexOf(s, "RASI")], 5.0);
+  const double t = ShownRange(s)->end_s;
+  const Eigen::Vector3d p = piece.Position(t), n = NormalOfQ(piece, t);
+  Camera camera;
+  camera.target = p;
+  camera.eye = p - 1500.0 * n;
+  camera.up = std::abs(n.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  RangeBar bar;
+  ASSERT_TRUE(RangeBarAt(piece, t, camera, &bar));
+  EXPECT_EQ(bar.orientation, BarOrientation::kBinormal);
+  const Eigen::Vector3d tangent = piece.Velocity(t).normalized(), b = tangent.cross(n);
+  const Eigen::Vector2d want = (camera.Project(p + 0.5 * b) - camera.Project(p)).normalized();
+  EXPECT_GT(std::abs((bar.b - bar.a).normalized().dot(want)), std::cos(2.0 * M_PI / 180.0));
+  EXPECT_GT((bar.b - bar.a).norm(), 0.9 * RangeBarOptions{}.length_px);
 }
 
 // A BVH take is y-up and its skeleton is drawn: grey pixels half-way along a bone.

@@ -36,6 +36,7 @@ add_library(mocap_view STATIC
   view/event_script.cpp
   view/fit_findings.cpp
   view/orbit_camera.cpp
+  view/range_bars.cpp
   view/render_panel.cpp
   view/render_scene.cpp
   view/renderer.cpp

@@ -1,5 +1,6 @@
 // The scene: ground grid, world axes, the selected paths (plot/path_view.h through the
-// viewer's camera) with the fit's findings on them, every marker at the current time.
+// viewer's camera) with the fit's findings and the range's bars on them, every marker at the
+// current time.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include "mocap/plot/palette.h"
 #include "mocap/plot/path_view.h"
 #include "mocap/plot/skeleton_view.h"
+#include "range_bars.h"
 #include "renderer.h"
 
 namespace mocap::view {
@@ -90,7 +92,7 @@ void DrawGrid(const ViewerState& state, const Camera& c, cv::Mat& img) {
   }
 }
 
-// The selected markers' paths, ticks, ghosts and range bars: the plot layer's path view.
+// The selected markers' paths, ticks and ghosts: the plot layer's path view.
 Result<cv::Mat> DrawPaths(const ViewerState& state, const Camera& c, const cv::Mat& background) {
   std::vector<plot::PathLayer> layers;
   for (size_t k : state.selection) {
@@ -114,7 +116,8 @@ Result<cv::Mat> DrawPaths(const ViewerState& state, const Camera& c, const cv::M
   o.tick_interval_s = state.options.tick_frames / state.document.rate_hz();
   o.max_ticks = state.options.max_ticks;  // thinned as ViewerState::TickIntervalS says
   o.current_time_s = state.time_s;
-  o.edit_range = ShownRange(state);
+  // The range's bars are the viewer's own (DrawRangeBars: along Q's Frenet normal).
+  o.edit_range = std::nullopt;
   o.background = background;
   o.title = fmt::format("{} view, {} up", plot::ViewKindName(state.view_kind),
                         state.camera.up == UpAxis::kZ ? "z" : "y");
@@ -235,6 +238,25 @@ void DrawFindings(const ViewerState& state, const Camera& c, cv::Mat& img) {
   }
 }
 
+// The edit range's green (start) and red (end) bars on each selected path that goes on
+// there, along Q's principal normal (range_bars.h), over the paths and their findings.
+void DrawRangeBars(const ViewerState& state, const Camera& c, cv::Mat& img) {
+  const std::optional<TimeRange> r = ShownRange(state);
+  if (!r) return;
+  const double ends[2] = {r->start_s, r->end_s};
+  const cv::Scalar colours[2] = {plot::kBluishGreen, plot::kVermillion};
+  for (size_t k : state.selection) {
+    for (int e = 0; e < 2; ++e) {
+      const Motion* piece = PieceAt(state.Shown()[k], ends[e]);
+      RangeBar bar;
+      if (piece == nullptr || !RangeBarAt(*piece, ends[e], c, &bar)) continue;
+      if (bar.a.cwiseAbs().maxCoeff() > kMaxDrawPx || bar.b.cwiseAbs().maxCoeff() > kMaxDrawPx)
+        continue;
+      cv::line(img, Fixed(bar.a), Fixed(bar.b), colours[e], 4, cv::LINE_AA, kShift);
+    }
+  }
+}
+
 // Every marker at the current time, the selection ringed, each named.
 void DrawMarkers(const ViewerState& state, const Camera& c, cv::Mat& img) {
   for (size_t k = 0; k < state.Shown().size(); ++k) {
@@ -259,6 +281,7 @@ Status DrawScene(const ViewerState& state, const Camera& camera, cv::Mat* scene)
   Result<cv::Mat> img = DrawPaths(state, camera, background);
   if (!img.ok()) return img.status();
   DrawFindings(state, camera, *img);
+  DrawRangeBars(state, camera, *img);
   DrawSkeleton(state, camera, *img);
   DrawMarkers(state, camera, *img);
   img->copyTo(*scene);

@@ -1,8 +1,9 @@
 // The viewer's frame, exactly width x height pixels (ViewerOptions): the scene on top (a
 // ground grid, the world axes and the up axis, the selected markers' paths with ticks
-// every tick_frames frames drawn across the path, fading ghosts and the edit range's green
-// and red bars, drawn by the plot layer's path view through the viewer's camera; every
-// marker at the current time, the selection ringed), a status line, and the timeline
+// every tick_frames frames drawn across the path and fading ghosts, drawn by the plot
+// layer's path view through the viewer's camera; the edit range's green and red bars along
+// Q's Frenet normal (range_bars.h); every marker at the current time, the selection
+// ringed), a status line, and the timeline
 // panel (the fit's warnings as marks over a gap strip of every marker's captured samples,
 // bridged gaps and removed spikes; the first selected marker's S(t) and V(t), the edit
 // range shaded, the playhead). The selected paths also show the fit's findings

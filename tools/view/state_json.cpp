@@ -4,6 +4,7 @@
 
 #include "drags.h"
 #include "edit_json.h"
+#include "range_bars.h"
 
 namespace mocap::view {
 namespace {
@@ -57,10 +58,22 @@ Json RangeJson(const ViewerState& s, const Camera& c) {
   const std::optional<TimeRange> r = ShownRange(s);
   if (!r) return nullptr;
   const Motion* piece = PieceAt(s.Shown()[s.selection.front()], s.time_s);
+  Json bars = Json::array();
+  for (double t : {r->start_s, r->end_s}) {
+    RangeBar bar;
+    if (!RangeBarAt(*piece, t, c, &bar)) {
+      bars.push_back(nullptr);
+      continue;
+    }
+    bars.push_back({{"ends_px", Json::array({Json::array({bar.a.x(), bar.a.y()}),
+                                             Json::array({bar.b.x(), bar.b.y()})})},
+                    {"orientation", BarOrientationName(bar.orientation)}});
+  }
   return {{"start_s", r->start_s},
           {"end_s", r->end_s},
           {"start_px", ScreenPx(c, piece->Position(r->start_s))},
-          {"end_px", ScreenPx(c, piece->Position(r->end_s))}};
+          {"end_px", ScreenPx(c, piece->Position(r->end_s))},
+          {"bars", bars}};
 }
 
 Json ChartJson(const plot::Chart& c) {
