@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <opencv2/core.hpp>
 
 #include "capture_data.h"
@@ -635,6 +636,60 @@ TEST_F(ViewTest, TheFindingsAreTheSamplesGapsFillsAndSpikes) {
   EXPECT_EQ(WarningText(s.warnings[0], "RHAND"), "spike removed: RHAND frame 150");
 }
 
+// The findings are FitTrack's own: its outliers, and the gaps inside and after its pieces'
+// rows, for every marker of the sample and of a real capture with many markers.
+TEST(FitFindings, AreWhatFitTrackReportsForEveryMarker) {
+  std::vector<std::string> files = {MOCAP_SOURCE_DIR "/data/sample_take.csv"};
+  if (std::filesystem::is_directory(mocap::testing::CaptureDir()))
+    files.push_back(mocap::testing::CapturePath("ezc3d_Vicon.c3d"));
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    Result<TakeRead> read = ReadTake(file, {});
+    ASSERT_TRUE(read.ok()) << read.status().ToString();
+    const Take& take = read->take;
+    std::vector<std::string> warnings;
+    const std::vector<MarkerMotions> fitted =
+        tool::FitTakeForEdits(take, FitOptions{}, "f", &warnings).value();
+    const std::vector<MarkerFindings> found = FindFitFindings(take, fitted, FitOptions{});
+    ASSERT_EQ(found.size(), fitted.size());
+    size_t k = 0;
+    int spikes = 0, fills = 0;
+    for (const Track& track : take.tracks) {
+      if (!track.IsMarker()) continue;
+      const TrackFit fit =
+          FitTrack(track, take.frame_rate_hz, take.first_frame, FitOptions{}).value();
+      const MarkerFindings& f = found[k++];
+      EXPECT_EQ(f.spikes, fit.outliers) << track.name;
+      // Every gap row inside a piece is in exactly one fill, and no other row is.
+      std::vector<int> in_fill(static_cast<size_t>(track.FrameCount()), 0);
+      for (const mocap::FrameRange& g : f.filled) {
+        for (int64_t r = g.first; r <= g.last; ++r) ++in_fill[static_cast<size_t>(r)];
+      }
+      std::vector<char> inside(static_cast<size_t>(track.FrameCount()), 0);
+      for (const FitPiece& p : fit.pieces) {
+        for (int64_t r = p.rows.first + 1; r < p.rows.last; ++r) inside[static_cast<size_t>(r)] = 1;
+      }
+      for (int64_t r = 0; r < track.FrameCount(); ++r) {
+        const size_t i = static_cast<size_t>(r);
+        EXPECT_EQ(in_fill[i], inside[i] && !track.IsValid(r) ? 1 : 0) << track.name << " row " << r;
+      }
+      // A long gap starts after each piece that neither the next piece nor the take's end
+      // follows at once.
+      std::vector<int64_t> want, got;
+      for (size_t i = 0; i < fit.pieces.size(); ++i) {
+        const int64_t next =
+            i + 1 < fit.pieces.size() ? fit.pieces[i + 1].rows.first : track.FrameCount();
+        if (fit.pieces[i].rows.last + 1 < next) want.push_back(fit.pieces[i].rows.last + 1);
+      }
+      for (const mocap::FrameRange& g : f.long_gaps) got.push_back(g.first);
+      EXPECT_EQ(got, want) << track.name;
+      spikes += static_cast<int>(f.spikes.size());
+      fills += static_cast<int>(f.filled.size());
+    }
+    EXPECT_GT(spikes + fills, 0);
+  }
+}
+
 // In the gap strip, TOOL's bridged frames are the gap map's fill colour (orange) and
 // RHAND's spike its spike colour (vermillion); a long gap stays black.
 TEST_F(ViewTest, TheGapStripShowsFillsAndSpikesInTheGapMapsColours) {
@@ -713,6 +768,35 @@ TEST_F(ViewTest, NAndPJumpBetweenTheWarningsAndTheStatusLineSaysWhich) {
   c.Handle(Key('n'));
   EXPECT_EQ(s.Frame(), 1000);
   EXPECT_EQ(s.message, "no warning after frame 1000");
+}
+
+// Warnings that share a frame are walked one by one, both ways.
+TEST_F(ViewTest, WarningsAtOneFrameAreWalkedOneByOne) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  std::vector<MarkerFindings> found(s.document.markers().size());
+  found[IndexOf(s, "LASI")].spikes = {200};
+  found[IndexOf(s, "TOOL")].spikes = {200};
+  found[IndexOf(s, "RASI")].filled = {mocap::FrameRange{200, 203}};
+  s.SetFindings(found);
+  ASSERT_EQ(s.warnings.size(), 3u);
+  Controller c(&s, nullptr);
+  std::vector<std::string> seen;
+  for (int i = 0; i < 3; ++i) {
+    c.Handle(Key('n'));
+    EXPECT_EQ(s.Frame(), 200);
+    seen.push_back(s.message);
+  }
+  EXPECT_EQ(seen[0], "warning 1/3: spike removed: LASI frame 200");
+  EXPECT_EQ(seen[1],
+            "warning 2/3: gap filled: RASI frames 200-203 (4 frames, the path there is "
+            "invented)");
+  EXPECT_EQ(seen[2], "warning 3/3: spike removed: TOOL frame 200");
+  c.Handle(Key('n'));
+  EXPECT_EQ(s.message, "no warning after frame 200");
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.message,
+            "warning 2/3: gap filled: RASI frames 200-203 (4 frames, the path there "
+            "is invented)");
 }
 
 // RHAND's spike at frame 150: a vermillion cross at its captured position, and a thin line
