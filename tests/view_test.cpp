@@ -638,7 +638,7 @@ TEST_F(ViewTest, TheFindingsAreTheSamplesGapsFillsAndSpikes) {
 
 // The findings are FitTrack's own: its outliers, and the gaps inside and after its pieces'
 // rows, for every marker of the sample and of a real capture with many markers.
-TEST(FitFindings, AreWhatFitTrackReportsForEveryMarker) {
+TEST(ViewFitFindings, AreWhatFitTrackReportsForEveryMarker) {
   std::vector<std::string> files = {MOCAP_SOURCE_DIR "/data/sample_take.csv"};
   if (std::filesystem::is_directory(mocap::testing::CaptureDir()))
     files.push_back(mocap::testing::CapturePath("ezc3d_Vicon.c3d"));
