@@ -129,8 +129,9 @@ void DrawGapStrip(const ViewerState& s, const plot::Chart& c, int top_px, cv::Ma
                     f1 = std::min<int64_t>(frames, std::max(frame_at(x + 1), f0 + 1));
       if (f0 >= frames) break;
       plot::CellState shown = plot::CellState::kValid;
-      for (int k = k0; k < k1; ++k) {
-        for (int64_t f = f0; f < f1; ++f) {
+      constexpr int kRarest = 3;  // a spike: nothing can show over it
+      for (int k = k0; k < k1 && Rarity(shown) < kRarest; ++k) {
+        for (int64_t f = f0; f < f1 && Rarity(shown) < kRarest; ++f) {
           const plot::CellState cell = cells[static_cast<size_t>(k)][static_cast<size_t>(f)];
           if (Rarity(cell) > Rarity(shown)) shown = cell;
         }
