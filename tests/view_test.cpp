@@ -3,7 +3,9 @@
 // rendered frame. On the sample take, fitted once as `mocap edit` fits it.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <opencv2/core.hpp>
 
 #include "capture_data.h"
@@ -11,6 +13,7 @@
 #include "edit_job.h"
 #include "edit_json.h"
 #include "events.h"
+#include "fit_findings.h"
 #include "mocap/document/remove_samples.h"
 #include "mocap/edit/graph_edit.h"
 #include "mocap/edit/manipulation.h"
@@ -18,6 +21,7 @@
 #include "mocap/motion/resample.h"
 #include "mocap/plot/palette.h"
 #include "mocap/plot/skeleton_view.h"
+#include "range_bars.h"
 #include "renderer.h"
 #include "window.h"
 
@@ -37,16 +41,19 @@ class ViewTest : public ::testing::Test {
     ASSERT_TRUE(fitted.ok()) << fitted.status().ToString();
     take_ = new Take(read->take);
     fitted_ = new std::vector<MarkerMotions>(std::move(fitted).value());
+    findings_ = new std::vector<MarkerFindings>(FindFitFindings(*take_, *fitted_, FitOptions{}));
   }
   static void TearDownTestSuite() {
     delete take_;
     delete fitted_;
+    delete findings_;
   }
 
   // A state on the sample with `marker` selected at time t, the camera framing everything.
   ViewerState StateAt(const std::string& marker, double t) const {
     ViewerState s;
     s.document = Document::Open(*take_, *fitted_, {}, "none").value();
+    s.SetFindings(*findings_);
     s.options.width_px = 960;
     s.options.height_px = 720;
     s.time_s = t;
@@ -104,10 +111,30 @@ class ViewTest : public ::testing::Test {
 
   static Take* take_;
   static std::vector<MarkerMotions>* fitted_;
+  static std::vector<MarkerFindings>* findings_;
 };
 
 Take* ViewTest::take_ = nullptr;
 std::vector<MarkerMotions>* ViewTest::fitted_ = nullptr;
+std::vector<MarkerFindings>* ViewTest::findings_ = nullptr;
+
+// Whether some pixel within `radius` of `at` is within `tolerance` of `colour` in every
+// channel (anti-aliased lines blend into their neighbours).
+bool NearColour(const cv::Mat& img, const Eigen::Vector2d& at, const cv::Scalar& colour,
+                double tolerance, int radius = 1) {
+  const int x0 = static_cast<int>(std::lround(at.x())), y0 = static_cast<int>(std::lround(at.y()));
+  for (int y = y0 - radius; y <= y0 + radius; ++y) {
+    for (int x = x0 - radius; x <= x0 + radius; ++x) {
+      if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) continue;
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      bool near = true;
+      for (int ch = 0; ch < 3; ++ch) near = near && std::abs(p[ch] - colour[ch]) <= tolerance;
+      if (near) return true;
+    }
+  }
+  return false;
+}
+bool IsDark(const cv::Vec3b& p) { return p[0] < 90 && p[1] < 90 && p[2] < 90; }
 
 TEST(EventScript, ReadsEveryKindOfLineAndComments) {
   Result<std::vector<InputEvent>> events = ParseEventScript(
@@ -573,11 +600,12 @@ TEST_F(ViewTest, TheGapStripShowsEachMarkersGapsAtTheirTimes) {
     EXPECT_EQ(at(2.0), cv::Vec3b(240, 215, 170));
     EXPECT_EQ(at(7.0), cv::Vec3b(240, 215, 170));
   }
-  // LASI misses 300 to 311 (2.5 s to 2.6 s), a pixel column or two.
+  // LASI misses 300 to 311 (2.5 s to 2.6 s), a pixel column or two, which the fit bridges:
+  // the fill colour (orange).
   const int lasi = GapStripRowPx(s, IndexOf(s, "LASI"));
   EXPECT_EQ(
       f.image.at<cv::Vec3b>(lasi, static_cast<int>(std::lround(f.distance.ToPixel(2.55, 0).x))),
-      cv::Vec3b(0, 0, 0));
+      cv::Vec3b(0, 159, 230));
   EXPECT_EQ(
       f.image.at<cv::Vec3b>(lasi, static_cast<int>(std::lround(f.distance.ToPixel(4.3, 0).x))),
       cv::Vec3b(240, 215, 170));
@@ -683,6 +711,379 @@ TEST_F(ViewTest, FramingTheRangeBringsItsEndsIntoTheSceneCloserThanFitAll) {
     EXPECT_TRUE(p.x() > 0 && p.x() < camera.width_px && p.y() > 0 && p.y() < camera.height_px)
         << t << ": " << p.transpose();
   }
+}
+
+// The sample's defects (data/sample_take_defects.csv) as the fit finds them: gaps up to
+// 0.5 s bridged (TOOL 172-189, LASI 300-311, RASI 620-655, FLOOR 900-905), RHAND's 480-569
+// ending its first piece, its 0-5 at the take's start neither, and the four spikes.
+TEST_F(ViewTest, TheFindingsAreTheSamplesGapsFillsAndSpikes) {
+  const ViewerState s = StateAt("RHAND", 1.5);
+  const auto ranges = [](const std::vector<mocap::FrameRange>& r) {
+    std::vector<std::pair<int64_t, int64_t>> out;
+    for (const mocap::FrameRange& g : r) out.emplace_back(g.first, g.last);
+    return out;
+  };
+  using Ranges = std::vector<std::pair<int64_t, int64_t>>;
+  const MarkerFindings& rhand = s.findings[IndexOf(s, "RHAND")];
+  EXPECT_EQ(ranges(rhand.filled), Ranges{});
+  EXPECT_EQ(ranges(rhand.long_gaps), (Ranges{{480, 569}}));
+  EXPECT_EQ(rhand.spikes, std::vector<int64_t>{150});
+  EXPECT_EQ(ranges(s.findings[IndexOf(s, "TOOL")].filled), (Ranges{{172, 189}}));
+  EXPECT_EQ(s.findings[IndexOf(s, "TOOL")].spikes, std::vector<int64_t>{1000});
+  EXPECT_EQ(ranges(s.findings[IndexOf(s, "RASI")].filled), (Ranges{{620, 655}}));
+  EXPECT_EQ(ranges(s.findings[IndexOf(s, "FLOOR")].filled), (Ranges{{900, 905}}));
+  EXPECT_TRUE(s.findings[IndexOf(s, "FLOOR")].long_gaps.empty());
+  // The warnings: in frame order, one per spike, fill and long gap.
+  ASSERT_EQ(s.warnings.size(), 9u);
+  EXPECT_EQ(s.warnings[0].frame, 150);
+  EXPECT_EQ(s.warnings[0].kind, WarningKind::kSpike);
+  EXPECT_EQ(s.warnings[4].frame, 479);  // the last frame of the piece the gap ends
+  EXPECT_EQ(s.warnings[4].kind, WarningKind::kLongGap);
+  EXPECT_EQ(s.warnings[4].rows, 90);
+  EXPECT_EQ(WarningText(s.warnings[0], "RHAND"), "spike removed: RHAND frame 150");
+}
+
+// The findings are FitTrack's own: its outliers, and the gaps inside and after its pieces'
+// rows, for every marker of the sample and of a real capture with many markers.
+TEST(ViewFitFindings, AreWhatFitTrackReportsForEveryMarker) {
+  std::vector<std::string> files = {MOCAP_SOURCE_DIR "/data/sample_take.csv"};
+  if (std::filesystem::is_directory(mocap::testing::CaptureDir()))
+    files.push_back(mocap::testing::CapturePath("ezc3d_Vicon.c3d"));
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    Result<TakeRead> read = ReadTake(file, {});
+    ASSERT_TRUE(read.ok()) << read.status().ToString();
+    const Take& take = read->take;
+    std::vector<std::string> warnings;
+    const std::vector<MarkerMotions> fitted =
+        tool::FitTakeForEdits(take, FitOptions{}, "f", &warnings).value();
+    const std::vector<MarkerFindings> found = FindFitFindings(take, fitted, FitOptions{});
+    ASSERT_EQ(found.size(), fitted.size());
+    size_t k = 0;
+    int spikes = 0, fills = 0;
+    for (const Track& track : take.tracks) {
+      if (!track.IsMarker()) continue;
+      const TrackFit fit =
+          FitTrack(track, take.frame_rate_hz, take.first_frame, FitOptions{}).value();
+      const MarkerFindings& f = found[k++];
+      EXPECT_EQ(f.spikes, fit.outliers) << track.name;
+      // Every gap row inside a piece is in exactly one fill, and no other row is.
+      std::vector<int> in_fill(static_cast<size_t>(track.FrameCount()), 0);
+      for (const mocap::FrameRange& g : f.filled) {
+        for (int64_t r = g.first; r <= g.last; ++r) ++in_fill[static_cast<size_t>(r)];
+      }
+      std::vector<char> inside(static_cast<size_t>(track.FrameCount()), 0);
+      for (const FitPiece& p : fit.pieces) {
+        for (int64_t r = p.rows.first + 1; r < p.rows.last; ++r) inside[static_cast<size_t>(r)] = 1;
+      }
+      for (int64_t r = 0; r < track.FrameCount(); ++r) {
+        const size_t i = static_cast<size_t>(r);
+        EXPECT_EQ(in_fill[i], inside[i] && !track.IsValid(r) ? 1 : 0) << track.name << " row " << r;
+      }
+      // A long gap starts after each piece that neither the next piece nor the take's end
+      // follows at once.
+      std::vector<int64_t> want, got;
+      for (size_t i = 0; i < fit.pieces.size(); ++i) {
+        const int64_t next =
+            i + 1 < fit.pieces.size() ? fit.pieces[i + 1].rows.first : track.FrameCount();
+        if (fit.pieces[i].rows.last + 1 < next) want.push_back(fit.pieces[i].rows.last + 1);
+      }
+      for (const mocap::FrameRange& g : f.long_gaps) got.push_back(g.first);
+      EXPECT_EQ(got, want) << track.name;
+      spikes += static_cast<int>(f.spikes.size());
+      fills += static_cast<int>(f.filled.size());
+    }
+    EXPECT_GT(spikes + fills, 0);
+  }
+}
+
+// In the gap strip, TOOL's bridged frames are the gap map's fill colour (orange) and
+// RHAND's spike its spike colour (vermillion); a long gap stays black.
+TEST_F(ViewTest, TheGapStripShowsFillsAndSpikesInTheGapMapsColours) {
+  const ViewerState s = StateAt("RHAND", 1.5);
+  const RenderedFrame f = RenderFrame(s).value();
+  // Whether the column that shows this row (the one at its time, or a neighbour where the
+  // row's frame straddles a column's edge) has the state's colour.
+  const auto shows = [&](const std::string& marker, int64_t row, plot::CellState state) {
+    const int x = static_cast<int>(std::floor(f.distance.ToPixel(take_->Time(row), 0).x));
+    const cv::Scalar k = plot::CellColour(state);
+    const cv::Vec3b want(static_cast<uchar>(k[0]), static_cast<uchar>(k[1]),
+                         static_cast<uchar>(k[2]));
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (f.image.at<cv::Vec3b>(GapStripRowPx(s, IndexOf(s, marker)), x + dx) == want) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(shows("TOOL", 180, plot::CellState::kFilled));
+  EXPECT_TRUE(shows("RASI", 640, plot::CellState::kFilled));
+  EXPECT_TRUE(shows("RHAND", 150, plot::CellState::kOutlier));
+  EXPECT_TRUE(shows("TOOL", 1000, plot::CellState::kOutlier));
+  EXPECT_TRUE(shows("RHAND", 520, plot::CellState::kGap));
+  EXPECT_TRUE(shows("TOOL", 300, plot::CellState::kValid));
+  EXPECT_FALSE(shows("TOOL", 300, plot::CellState::kFilled));
+  EXPECT_FALSE(shows("RHAND", 520, plot::CellState::kFilled));
+}
+
+// Each warning's triangle over the strip at its frame's column, in its kind's colour (where
+// no other warning's is near enough to cover it), and nothing between them.
+TEST_F(ViewTest, TheWarningsAreMarkedOverTheStripAtTheirFrames) {
+  const ViewerState s = StateAt("RHAND", 1.5);
+  const RenderedFrame f = RenderFrame(s).value();
+  const int row = WarningMarksRowPx(s);
+  const cv::Scalar colours[] = {plot::kVermillion, plot::kOrange, plot::kBlack};
+  int probed = 0;
+  for (const plot::Chart* c : {&f.distance, &f.speed}) {
+    for (const Warning& w : s.warnings) {
+      const int x = WarningColumnPx(s, *c, w);
+      bool alone = true;
+      for (const Warning& v : s.warnings)
+        alone = alone && (&v == &w || std::abs(WarningColumnPx(s, *c, v) - x) > 9);
+      if (!alone) continue;
+      const cv::Vec3b p = f.image.at<cv::Vec3b>(row, x);
+      const cv::Scalar& want = colours[static_cast<int>(w.kind)];
+      for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(p[ch], want[ch]) << WarningKindName(w.kind);
+      ++probed;
+    }
+    // Half-way between the first two warnings' columns: white.
+    const int mid =
+        (WarningColumnPx(s, *c, s.warnings[1]) + WarningColumnPx(s, *c, s.warnings[2])) / 2;
+    EXPECT_EQ(f.image.at<cv::Vec3b>(row, mid), cv::Vec3b(255, 255, 255));
+  }
+  EXPECT_GE(probed, 10);  // at least five of the nine on each chart
+}
+
+TEST_F(ViewTest, NAndPJumpBetweenTheWarningsAndTheStatusLineSaysWhich) {
+  ViewerState s = StateAt("RHAND", 1.5);  // frame 180
+  Controller c(&s, nullptr);
+  c.Handle(Key('n'));
+  EXPECT_EQ(s.Frame(), 300);
+  EXPECT_NE(s.message.find("gap filled: LASI frames 300-311"), std::string::npos) << s.message;
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.Frame(), 172);
+  EXPECT_NE(s.message.find("gap filled: TOOL frames 172-189"), std::string::npos) << s.message;
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.Frame(), 150);
+  EXPECT_NE(s.message.find("warning 1/9: spike removed: RHAND frame 150"), std::string::npos)
+      << s.message;
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.Frame(), 150);
+  EXPECT_EQ(s.message, "no warning before frame 150");
+  c.Handle(Key(kKeyEnd));
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.Frame(), 1000);
+  EXPECT_NE(s.message.find("spike removed: TOOL frame 1000"), std::string::npos) << s.message;
+  c.Handle(Key('n'));
+  EXPECT_EQ(s.Frame(), 1000);
+  EXPECT_EQ(s.message, "no warning after frame 1000");
+}
+
+// Warnings that share a frame are walked one by one, both ways.
+TEST_F(ViewTest, WarningsAtOneFrameAreWalkedOneByOne) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  std::vector<MarkerFindings> found(s.document.markers().size());
+  found[IndexOf(s, "LASI")].spikes = {200};
+  found[IndexOf(s, "TOOL")].spikes = {200};
+  found[IndexOf(s, "RASI")].filled = {mocap::FrameRange{200, 203}};
+  s.SetFindings(found);
+  ASSERT_EQ(s.warnings.size(), 3u);
+  Controller c(&s, nullptr);
+  std::vector<std::string> seen;
+  for (int i = 0; i < 3; ++i) {
+    c.Handle(Key('n'));
+    EXPECT_EQ(s.Frame(), 200);
+    seen.push_back(s.message);
+  }
+  EXPECT_EQ(seen[0], "warning 1/3: spike removed: LASI frame 200");
+  EXPECT_EQ(seen[1],
+            "warning 2/3: gap filled: RASI frames 200-203 (4 frames, the path there is "
+            "invented)");
+  EXPECT_EQ(seen[2], "warning 3/3: spike removed: TOOL frame 200");
+  c.Handle(Key('n'));
+  EXPECT_EQ(s.message, "no warning after frame 200");
+  c.Handle(Key('p'));
+  EXPECT_EQ(s.message,
+            "warning 2/3: gap filled: RASI frames 200-203 (4 frames, the path there "
+            "is invented)");
+}
+
+// RHAND's spike at frame 150: a vermillion cross at its captured position, and a thin line
+// from there towards P at 1.25 s.
+TEST_F(ViewTest, ARemovedSpikeIsACrossAtItsCapturedPositionWithALineToP) {
+  ViewerState s = StateAt("RHAND", 1.5);
+  const size_t k = IndexOf(s, "RHAND");
+  const Track* track = nullptr;
+  for (const Track& t : take_->tracks)
+    if (t.name == "RHAND") track = &t;
+  ASSERT_NE(track, nullptr);
+  const Eigen::Vector3d captured = track->positions_mm.row(150).transpose();
+  s.camera.target = captured;  // close up: the cross stands clear of the path
+  s.camera.distance_mm = 400.0;
+  const RenderedFrame f = RenderFrame(s).value();
+  const Eigen::Vector2d at = f.camera.Project(captured),
+                        p = f.camera.Project(
+                            PieceAt(s.document.markers()[k], 1.25)->Position(1.25));
+  ASSERT_GT((at - p).norm(), 20.0) << "the spike stands off the path on screen";
+  EXPECT_TRUE(NearColour(f.image, at, plot::kVermillion, 30));
+  EXPECT_TRUE(NearColour(f.image, at + Eigen::Vector2d(4, 4), plot::kVermillion, 30));
+  EXPECT_TRUE(NearColour(f.image, at + Eigen::Vector2d(-4, 4), plot::kVermillion, 30));
+  EXPECT_TRUE(NearColour(f.image, at + 0.6 * (p - at), plot::kVermillion, 100));
+  // Without the findings, none of it.
+  s.SetFindings({});
+  const RenderedFrame bare = RenderFrame(s).value();
+  EXPECT_FALSE(NearColour(bare.image, at, plot::kVermillion, 30, 2));
+  EXPECT_FALSE(NearColour(bare.image, at + 0.6 * (p - at), plot::kVermillion, 100));
+}
+
+// RASI's bridged gap (frames 620 to 655) dashed: along it the path's pixels alternate with
+// white; before it, the path is solid.
+TEST_F(ViewTest, ABridgedGapIsDashedOnThePath) {
+  ViewerState s = StateAt("RASI", 5.0);
+  FrameRange(&s);
+  const size_t k = IndexOf(s, "RASI");
+  const RenderedFrame f = RenderFrame(s).value();
+  const Motion& piece = *PieceAt(s.document.markers()[k], 5.0);
+  const auto count = [&](double t0, double t1, int* white, int* path) {
+    *white = *path = 0;
+    for (int i = 0; i <= 100; ++i) {
+      const Eigen::Vector2d at = f.camera.Project(piece.Position(t0 + (t1 - t0) * i / 100.0));
+      const cv::Vec3b px = f.image.at<cv::Vec3b>(static_cast<int>(std::lround(at.y())),
+                                                 static_cast<int>(std::lround(at.x())));
+      if (px == cv::Vec3b(255, 255, 255)) ++*white;
+      if (NearColour(f.image, at, MarkerColour(k), 40, 0)) ++*path;
+    }
+  };
+  int white = 0, path = 0;
+  count(take_->Time(621), take_->Time(654), &white, &path);
+  EXPECT_GE(white, 25);
+  EXPECT_GE(path, 25);
+  count(take_->Time(560), take_->Time(610), &white, &path);
+  EXPECT_EQ(white, 0);
+  EXPECT_GE(path, 60);
+}
+
+// The ticks lie at P of the tick times: a dark pixel at each projected P(t_k) (the tick is
+// drawn across the path there), none half-way between two ticks (the path's colour).
+TEST_F(ViewTest, TheTicksLieAtTheProjectedPositionsOfTheTickTimes) {
+  ViewerState s = StateAt("RASI", 5.0);
+  FrameRange(&s);
+  const size_t k = IndexOf(s, "RASI");
+  const RenderedFrame f = RenderFrame(s).value();
+  const Motion& piece = *PieceAt(s.document.markers()[k], 5.0);
+  const double dt = s.TickIntervalS(k);
+  // Ghosts (every 0.25 s back from the current time) and the dot cover what is under them.
+  const auto clear_of_ghosts = [&](const Eigen::Vector2d& at) {
+    for (int j = 0; j <= 8; ++j) {
+      if ((f.camera.Project(piece.Position(5.0 - 0.25 * j)) - at).norm() < 12.0) return false;
+    }
+    return true;
+  };
+  int ticks = 0;
+  for (int64_t row = 540; row < 600; row += 4) {  // on the tick grid, before the fill
+    const double t = take_->Time(row);
+    ASSERT_NEAR(std::fmod(t - take_->StartTime() + 1e-9, dt), 0.0, 1e-6);
+    const Eigen::Vector2d at = f.camera.Project(piece.Position(t)),
+                          mid = f.camera.Project(piece.Position(t + 0.5 * dt));
+    if (!clear_of_ghosts(at) || !clear_of_ghosts(mid)) continue;
+    ASSERT_GT((f.camera.Project(piece.Position(t + dt)) - at).norm(), 8.0) << "ticks apart";
+    bool dark = false, dark_mid = false;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const cv::Point p(static_cast<int>(std::lround(at.x())) + dx,
+                          static_cast<int>(std::lround(at.y())) + dy);
+        const cv::Point q(static_cast<int>(std::lround(mid.x())) + dx,
+                          static_cast<int>(std::lround(mid.y())) + dy);
+        dark = dark || IsDark(f.image.at<cv::Vec3b>(p));
+        dark_mid = dark_mid || IsDark(f.image.at<cv::Vec3b>(q));
+      }
+    }
+    EXPECT_TRUE(dark) << "tick at frame " << row;
+    EXPECT_FALSE(dark_mid) << "between the ticks after frame " << row;
+    EXPECT_TRUE(NearColour(f.image, mid, MarkerColour(k), 40)) << row;
+    ++ticks;
+  }
+  EXPECT_GE(ticks, 6);
+}
+
+// The selected marker's dot is ringed in black, 9 px out; an unselected one's is not.
+TEST_F(ViewTest, TheSelectionRingCirclesTheSelectedMarkersDot) {
+  ViewerState s = StateAt("RASI", 5.0);
+  FrameRange(&s);
+  const RenderedFrame f = RenderFrame(s).value();
+  const auto ring = [&](size_t k) {
+    const Eigen::Vector2d c = f.camera.Project(s.PositionAt(k));
+    int dark = 0;
+    for (int i = 0; i < 16; ++i) {
+      const double a = 2.0 * M_PI * i / 16.0;
+      const Eigen::Vector2d p = c + 9.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
+      const cv::Vec3b px = f.image.at<cv::Vec3b>(static_cast<int>(std::lround(p.y())),
+                                                 static_cast<int>(std::lround(p.x())));
+      if (IsDark(px)) ++dark;
+    }
+    return dark;
+  };
+  EXPECT_GE(ring(IndexOf(s, "RASI")), 13);
+  EXPECT_LE(ring(IndexOf(s, "LASI")), 2);
+}
+
+// Q's principal normal at time t, from the path alone: the second difference of Q in arc
+// length (Q(s + h) - 2 Q(s) + Q(s - h) = h^2 kappa N + O(h^4)).
+Eigen::Vector3d NormalOfQ(const Motion& m, double t) {
+  const double s = m.path().arc_length().Length(m.PathParameter(t)), h = 2.0;
+  const MotionPath& q = m.path();
+  return (q.PointAtDistance(s + h) - 2.0 * q.PointAtDistance(s) + q.PointAtDistance(s - h))
+      .normalized();
+}
+
+// The bars lie along Q's Frenet normal as it projects: each bar's screen direction is that
+// of N at its end of the range, and its pixels (not only its centre) have its colour.
+TEST_F(ViewTest, TheRangeBarsLieAlongQsPrincipalNormal) {
+  ViewerState s = StateAt("RASI", 5.0);
+  FrameRange(&s);
+  const size_t k = IndexOf(s, "RASI");
+  const RenderedFrame f = RenderFrame(s).value();
+  const Motion& piece = *PieceAt(s.document.markers()[k], 5.0);
+  const TimeRange r = *ShownRange(s);
+  const cv::Scalar colours[2] = {plot::kBluishGreen, plot::kVermillion};
+  const double ends[2] = {r.start_s, r.end_s};
+  for (int e = 0; e < 2; ++e) {
+    RangeBar bar;
+    ASSERT_TRUE(RangeBarAt(piece, ends[e], f.camera, &bar));
+    EXPECT_EQ(bar.orientation, BarOrientation::kNormal) << e;
+    const Eigen::Vector3d p = piece.Position(ends[e]);
+    const Eigen::Vector2d n =
+        (f.camera.Project(p + 0.5 * NormalOfQ(piece, ends[e])) - f.camera.Project(p)).normalized();
+    const Eigen::Vector2d along = (bar.b - bar.a).normalized();
+    EXPECT_GT(std::abs(along.dot(n)), std::cos(2.0 * M_PI / 180.0)) << e;
+    // Not the old rule: across the path on screen is a different direction here.
+    const Eigen::Vector2d v =
+        (f.camera.Project(p + 1e-3 * piece.Velocity(ends[e])) - f.camera.Project(p)).normalized();
+    EXPECT_GT(std::abs(along.dot(v)), std::sin(10.0 * M_PI / 180.0)) << e;
+    EXPECT_LT((0.5 * (bar.a + bar.b) - f.camera.Project(p)).norm(), 1e-9);
+    for (double u : {-0.35, 0.35}) {
+      const Eigen::Vector2d at = 0.5 * (bar.a + bar.b) + u * (bar.b - bar.a);
+      EXPECT_TRUE(NearColour(f.image, at, colours[e], 40)) << e << " at " << u;
+    }
+  }
+}
+
+// Looking along N, the bar would be a dot: it lies along the binormal instead; a motion
+// seen from straight ahead has no bar on screen but across the path.
+TEST_F(ViewTest, ARangeBarSeenAlongItsNormalLiesAlongTheBinormal) {
+  const ViewerState s = StateAt("RASI", 5.0);
+  const Motion& piece = *PieceAt(s.document.markers()[IndexOf(s, "RASI")], 5.0);
+  const double t = ShownRange(s)->end_s;
+  const Eigen::Vector3d p = piece.Position(t), n = NormalOfQ(piece, t);
+  Camera camera;
+  camera.target = p;
+  camera.eye = p - 1500.0 * n;
+  camera.up = std::abs(n.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  RangeBar bar;
+  ASSERT_TRUE(RangeBarAt(piece, t, camera, &bar));
+  EXPECT_EQ(bar.orientation, BarOrientation::kBinormal);
+  const Eigen::Vector3d tangent = piece.Velocity(t).normalized(), b = tangent.cross(n);
+  const Eigen::Vector2d want = (camera.Project(p + 0.5 * b) - camera.Project(p)).normalized();
+  EXPECT_GT(std::abs((bar.b - bar.a).normalized().dot(want)), std::cos(2.0 * M_PI / 180.0));
+  EXPECT_GT((bar.b - bar.a).norm(), 0.9 * RangeBarOptions{}.length_px);
 }
 
 // A BVH take is y-up and its skeleton is drawn: grey pixels half-way along a bone.
