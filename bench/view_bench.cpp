@@ -13,6 +13,7 @@
 
 #include "controller.h"
 #include "edit_job.h"
+#include "fit_findings.h"
 #include "generated_tracks.h"
 #include "huge_pages.h"
 #include "renderer.h"
@@ -38,13 +39,17 @@ const mocap::Take& Take50() {
   return take;
 }
 
+// As `mocap view` opens a take: fitted as `mocap edit` fits it, the fit's findings (the
+// warnings), the document.
 mocap::view::ViewerState Open() {
   std::vector<std::string> warnings;
   mocap::view::ViewerState s;
-  s.document = mocap::view::Document::Open(
-                   Take50(), mocap::tool::FitTakeForEdits(Take50(), {}, "bench", &warnings).value(),
-                   {}, "none")
-                   .value();
+  std::vector<mocap::MarkerMotions> fitted =
+      mocap::tool::FitTakeForEdits(Take50(), {}, "bench", &warnings).value();
+  std::vector<mocap::view::MarkerFindings> findings =
+      mocap::view::FindFitFindings(Take50(), fitted, mocap::FitOptions{});
+  s.document = mocap::view::Document::Open(Take50(), std::move(fitted), {}, "none").value();
+  s.SetFindings(std::move(findings));
   s.time_s = 30.0;
   s.selection = {0};
   mocap::view::FrameSelection(&s);
@@ -97,6 +102,29 @@ void BM_ViewDragLatency(benchmark::State& state) {
   state.counters["edits"] = static_cast<double>(s.document.edit_count());
 }
 BENCHMARK(BM_ViewDragLatency)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// `x` on 12 chosen frames of the selected marker at 30 s (a remove_samples edit: the
+// stretch refilled, its 60 s piece refitted), then the redrawn frame; undone between runs.
+void BM_ViewRemoveSamples(benchmark::State& state) {
+  mocap::view::ViewerState s = Open();
+  mocap::view::Controller c(&s, nullptr);
+  const auto key = [](int k) {
+    mocap::view::InputEvent e;
+    e.kind = mocap::view::EventKind::kKey;
+    e.key = k;
+    return e;
+  };
+  for (auto _ : state) {
+    s.sample_span = mocap::FrameRange{3600, 3611};
+    c.Handle(key('x'));
+    benchmark::DoNotOptimize(mocap::view::RenderFrame(s).value().image.data);
+    state.PauseTiming();
+    if (s.document.applied_count() != 1) state.SkipWithError("the removal was refused");
+    c.Handle(key('z'));
+    state.ResumeTiming();
+  }
+}
+BENCHMARK(BM_ViewRemoveSamples)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 
