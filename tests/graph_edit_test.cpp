@@ -237,6 +237,62 @@ TEST(GraphEditsOnFittedTracks, GoalsAndReversalsHoldOnTheSampleTakeAndRealFiles)
   }
 }
 
+// FNV-1a over the bits of a graph's knots and control points, and of a refusal's message.
+uint64_t Digest(uint64_t h, const Result<Motion>& e) {
+  auto mix = [&h](const void* data, size_t n) {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  if (!e.ok()) {
+    mix(e.status().message().data(), e.status().message().size());
+    return h;
+  }
+  const PiecewiseBezier1& c = e->graph().curve();
+  mix(c.knots().data(), c.knots().size() * sizeof(double));
+  for (const Bezier1& seg : c.segments()) mix(seg.b.data(), sizeof(seg.b));
+  return h;
+}
+
+// The Motion tools after they were split into S-level functions (TemporalTranslateGraph and
+// the others, for rotation motions) give the very results they gave before: the digest of
+// 160 edits (both continuities, clamped and refused ones with their messages) recorded from
+// the code before the split.
+TEST(GraphEditsBitForBit, TheSplitIntoGraphFunctionsChangesNoResult) {
+  uint64_t h = 14695981039346656037ull;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const Motion m = RandomMotion(seed);
+    const TimeRange r{2.5, 6.5};
+    for (Continuity c : {Continuity::kC1, Continuity::kC2}) {
+      for (bool clamp : {false, true}) {
+        EditOptions o;
+        o.continuity = c;
+        o.clamp = clamp;
+        h = Digest(h, TemporalTranslate(m, 4.1, 35.0, r, o));
+        h = Digest(h, TemporalTranslate(m, 4.1, 5000.0, r, o));
+        h = Digest(h, ChangeVelocity(m, 3.7, -20.0, r, o));
+        h = Digest(h, ChangeVelocity(m, 3.7, 5000.0, r, o));
+        h = Digest(h, TimeScale(m, r, 1.7, o));
+        h = Digest(h, ArcLengthScale(m, r, 0.6, o));
+        h = Digest(h, ArcLengthScale(m, r, 40.0, o));
+        h = Digest(h, TimeArcLengthScale(m, r, 1.3, o));
+      }
+    }
+  }
+  // The graph functions are the Motion tools' S: equal bit for bit.
+  const Motion m = RandomMotion(3);
+  const TimeRange r{2.5, 6.5};
+  const MotionGraph g =
+      Ok(TemporalTranslateGraph(m.graph(), {m.path().Length(), "mm"}, 4.1, 35.0, r));
+  EXPECT_EQ(Digest(1, Motion::Create(m.shared_path(), g)),
+            Digest(1, TemporalTranslate(m, 4.1, 35.0, r)));
+  const Result<MotionGraph> refused =
+      TemporalTranslateGraph(m.graph(), {m.path().Length(), "deg"}, 4.1, 5000.0, r);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("delta_deg = 5000"), std::string::npos)
+      << refused.status().message();
+  EXPECT_EQ(h, 0x52770c4ef559cda9ull) << std::hex << h;
+}
+
 TEST(EditOptionsTest, ValidateNamesTheFieldAndEveryEditRefusesIt) {
   using O = EditOptions;
   testing::ExpectEachRejectedByName<O>({

@@ -57,7 +57,7 @@ double EndDerivative(const Piece& p, int order, bool at_end) {
   return order == 1 ? seg.Derivative(t) / h : seg.SecondDerivative(t) / (h * h);
 }
 
-Status CheckRange(const Motion& m, const TimeRange& r, const char* tool) {
+Status CheckRange(const MotionGraph& m, const TimeRange& r, const char* tool) {
   if (!(r.end_s > r.start_s))
     return Status(ErrorCode::kInvalidArgument, std::string(tool) + ": range_s [" + Num(r.start_s) +
                                                    ", " + Num(r.end_s) + "] is empty");
@@ -104,8 +104,9 @@ Result<MotionGraph> Checked(Result<PiecewiseBezier1> curve, double length) {
 // `identity` (where the motion is unchanged, always allowed) that the parameter may take,
 // by bisection, and fails naming it, or applies the nearest end of it when clamping.
 // `lower_limit` bounds the search below (a factor must stay positive).
-Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity, double requested,
-                     double lower_limit, const char* tool, const char* parameter, bool clamp) {
+Result<MotionGraph> Apply(const GraphFor& graph_for, double identity, double requested,
+                          double lower_limit, const char* tool, const std::string& parameter,
+                          bool clamp) {
   Result<MotionGraph> g = graph_for(requested);
   if (!g.ok()) {
     auto valid = [&](double p) { return graph_for(p).ok(); };
@@ -142,6 +143,12 @@ Result<Motion> Apply(const Motion& m, const GraphFor& graph_for, double identity
     g = graph_for(nearest);
     if (!g.ok()) return g.status();
   }
+  return g;
+}
+
+// The motion with the edited graph (its path kept and shared).
+Result<Motion> WithGraph(const Motion& m, Result<MotionGraph> g) {
+  if (!g.ok()) return g.status();
   return Motion::Create(m.shared_path(), std::move(g).value());
 }
 
@@ -162,35 +169,45 @@ Status EditOptions::Validate() const {
   return Status::Ok();
 }
 
-Result<Motion> TemporalTranslate(const Motion& m, double t, double delta, TimeRange r,
-                                 const EditOptions& o) {
+Result<MotionGraph> TemporalTranslateGraph(const MotionGraph& m, PathLength length, double t,
+                                           double delta, TimeRange r, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "temporal_translate"); !s.ok()) return s;
   if (Status s = CheckTime(r, t, "temporal_translate"); !s.ok()) return s;
   if (Status s = CheckOptions(o, "temporal_translate"); !s.ok()) return s;
   Result<PiecewiseBezier1> f =
       PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return Status(f.status().code(), "temporal_translate: " + f.status().message());
-  const PiecewiseBezier1& s = m.graph().curve();
+  const PiecewiseBezier1& s = m.curve();
   const GraphFor graph_for = [&](double d) {
-    return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, d)), m.path().Length());
+    return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, d)), length.value);
   };
-  return Apply(m, graph_for, 0.0, delta, -std::numeric_limits<double>::infinity(),
-               "temporal_translate", "delta_mm", o.clamp);
+  return Apply(graph_for, 0.0, delta, -std::numeric_limits<double>::infinity(),
+               "temporal_translate", std::string("delta_") + length.unit, o.clamp);
 }
 
-Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r,
-                              const EditOptions& o) {
+Result<MotionGraph> ChangeVelocityGraph(const MotionGraph& m, PathLength length, double t,
+                                        double dv, TimeRange r, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "velocity"); !s.ok()) return s;
   if (Status s = CheckTime(r, t, "velocity"); !s.ok()) return s;
   if (Status s = CheckOptions(o, "velocity"); !s.ok()) return s;
   Result<PiecewiseBezier1> g = VelocityDisplacement((t - r.start_s) / r.Width(), o.continuity);
   if (!g.ok()) return Status(g.status().code(), "velocity: " + g.status().message());
-  const PiecewiseBezier1& s = m.graph().curve();
+  const PiecewiseBezier1& s = m.curve();
   const GraphFor graph_for = [&](double v) {
-    return Checked(AddOver(s, OnTime(*g, r.start_s, r.end_s, v * r.Width())), m.path().Length());
+    return Checked(AddOver(s, OnTime(*g, r.start_s, r.end_s, v * r.Width())), length.value);
   };
-  return Apply(m, graph_for, 0.0, dv, -std::numeric_limits<double>::infinity(), "velocity",
-               "delta_mm_per_s", o.clamp);
+  return Apply(graph_for, 0.0, dv, -std::numeric_limits<double>::infinity(), "velocity",
+               std::string("delta_") + length.unit + "_per_s", o.clamp);
+}
+
+Result<Motion> TemporalTranslate(const Motion& m, double t, double delta, TimeRange r,
+                                 const EditOptions& o) {
+  return WithGraph(m, TemporalTranslateGraph(m.graph(), {m.path().Length(), "mm"}, t, delta, r, o));
+}
+
+Result<Motion> ChangeVelocity(const Motion& m, double t, double dv, TimeRange r,
+                              const EditOptions& o) {
+  return WithGraph(m, ChangeVelocityGraph(m.graph(), {m.path().Length(), "mm"}, t, dv, r, o));
 }
 
 namespace internal {
@@ -254,32 +271,47 @@ Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, do
 
 }  // namespace internal
 
-Result<Motion> TimeScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
+Result<MotionGraph> TimeScaleGraph(const MotionGraph& m, PathLength length, TimeRange r,
+                                   double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "time_scale"); !s.ok()) return s;
   if (Status s = CheckOptions(o, "time_scale"); !s.ok()) return s;
   const GraphFor graph_for = [&](double f) {
-    return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, 1.0, o);
+    return internal::ScaledGraph(m.curve(), length.value, r, f, 1.0, o);
   };
-  return Apply(m, graph_for, 1.0, factor, 0.0, "time_scale", "factor", o.clamp);
+  return Apply(graph_for, 1.0, factor, 0.0, "time_scale", "factor", o.clamp);
 }
 
-Result<Motion> ArcLengthScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
+Result<MotionGraph> ArcLengthScaleGraph(const MotionGraph& m, PathLength length, TimeRange r,
+                                        double factor, const EditOptions& o) {
   if (Status s = CheckRange(m, r, "arc_length_scale"); !s.ok()) return s;
   if (Status s = CheckOptions(o, "arc_length_scale"); !s.ok()) return s;
   const GraphFor graph_for = [&](double f) {
-    return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, 1.0, f, o);
+    return internal::ScaledGraph(m.curve(), length.value, r, 1.0, f, o);
   };
-  return Apply(m, graph_for, 1.0, factor, 0.0, "arc_length_scale", "factor", o.clamp);
+  return Apply(graph_for, 1.0, factor, 0.0, "arc_length_scale", "factor", o.clamp);
+}
+
+Result<MotionGraph> TimeArcLengthScaleGraph(const MotionGraph& m, PathLength length, TimeRange r,
+                                            double factor, const EditOptions& o) {
+  if (Status s = CheckRange(m, r, "time_arc_length_scale"); !s.ok()) return s;
+  if (Status s = CheckOptions(o, "time_arc_length_scale"); !s.ok()) return s;
+  const GraphFor graph_for = [&](double f) {
+    return internal::ScaledGraph(m.curve(), length.value, r, f, f, o);
+  };
+  return Apply(graph_for, 1.0, factor, 0.0, "time_arc_length_scale", "factor", o.clamp);
+}
+
+Result<Motion> TimeScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
+  return WithGraph(m, TimeScaleGraph(m.graph(), {m.path().Length(), "mm"}, r, factor, o));
+}
+
+Result<Motion> ArcLengthScale(const Motion& m, TimeRange r, double factor, const EditOptions& o) {
+  return WithGraph(m, ArcLengthScaleGraph(m.graph(), {m.path().Length(), "mm"}, r, factor, o));
 }
 
 Result<Motion> TimeArcLengthScale(const Motion& m, TimeRange r, double factor,
                                   const EditOptions& o) {
-  if (Status s = CheckRange(m, r, "time_arc_length_scale"); !s.ok()) return s;
-  if (Status s = CheckOptions(o, "time_arc_length_scale"); !s.ok()) return s;
-  const GraphFor graph_for = [&](double f) {
-    return internal::ScaledGraph(m.graph().curve(), m.path().Length(), r, f, f, o);
-  };
-  return Apply(m, graph_for, 1.0, factor, 0.0, "time_arc_length_scale", "factor", o.clamp);
+  return WithGraph(m, TimeArcLengthScaleGraph(m.graph(), {m.path().Length(), "mm"}, r, factor, o));
 }
 
 Result<MotionGraph> DisplaceSampled(const MotionGraph& graph, const PiecewiseBezier1& f,

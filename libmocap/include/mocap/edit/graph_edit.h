@@ -56,6 +56,31 @@ Result<Motion> ArcLengthScale(const Motion& motion, TimeRange range, double fact
 Result<Motion> TimeArcLengthScale(const Motion& motion, TimeRange range, double factor,
                                   const EditOptions& options = {});
 
+// The same tools on S alone, for any path S measures distance along: `length` is the
+// path's length L (S must stay within [0, L]) and its unit, which names the parameters in
+// messages ("delta_mm", "delta_deg_per_s"). The Motion functions above are these with
+// {path().Length(), "mm"} and the path kept; a rotation motion (skeleton/rotation_motion.h)
+// uses them with its angle in degrees. Same checks, same refusals, same results bit for bit.
+struct PathLength {
+  double value = 0.0;       // L, in `unit`s
+  const char* unit = "mm";  // "mm" for a marker's path, "deg" for a rotation's
+};
+
+Result<MotionGraph> TemporalTranslateGraph(const MotionGraph& graph, PathLength length, double t,
+                                           double delta, TimeRange range,
+                                           const EditOptions& options = {});
+Result<MotionGraph> ChangeVelocityGraph(const MotionGraph& graph, PathLength length, double t,
+                                        double delta_per_s, TimeRange range,
+                                        const EditOptions& options = {});
+Result<MotionGraph> TimeScaleGraph(const MotionGraph& graph, PathLength length, TimeRange range,
+                                   double factor, const EditOptions& options = {});
+Result<MotionGraph> ArcLengthScaleGraph(const MotionGraph& graph, PathLength length,
+                                        TimeRange range, double factor,
+                                        const EditOptions& options = {});
+Result<MotionGraph> TimeArcLengthScaleGraph(const MotionGraph& graph, PathLength length,
+                                            TimeRange range, double factor,
+                                            const EditOptions& options = {});
+
 // The paper's first method (section 7): S sampled at the frames inside the range, the
 // displacement `scale * f((t - start) / width)` added sample by sample, and a monotone
 // cubic through the samples (frames outside the range keep S's samples). Fails when the
