@@ -8,6 +8,8 @@ add_library(mocap
   src/motion/motion_graph.cpp
   src/motion/motion.cpp
   src/motion/resample.cpp
+  src/skeleton/rotation_path.cpp
+  src/skeleton/rotation_motion.cpp
   src/take/take.cpp
   src/take/limits.cpp
   src/take/resample_linear.cpp
@@ -39,6 +41,7 @@ add_library(mocap
   src/edit/smoothest.cpp
   src/edit/displacement.cpp
   src/edit/graph_edit.cpp
+  src/edit/rotation_edit.cpp
   src/edit/path_edit.cpp
   src/edit/time_warp.cpp
   src/edit/edit_list.cpp
