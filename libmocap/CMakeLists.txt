@@ -38,6 +38,8 @@ add_library(mocap
   src/fit/fit_graph.cpp
   src/fit/outliers.cpp
   src/fit/fit.cpp
+  src/fit/rotation_noise.cpp
+  src/fit/fit_rotation.cpp
   src/edit/smoothest.cpp
   src/edit/displacement.cpp
   src/edit/graph_edit.cpp
