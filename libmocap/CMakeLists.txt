@@ -26,6 +26,11 @@ add_library(mocap
   src/io/c3d/read.cpp
   src/io/c3d/write.cpp
   src/take/c3d_record.cpp
+  src/skeleton/euler.cpp
+  src/skeleton/skeleton.cpp
+  src/skeleton/pose.cpp
+  src/skeleton/forward_kinematics.cpp
+  src/skeleton/retime.cpp
   src/fit/interpolate.cpp
   src/fit/noise.cpp
   src/fit/isotonic.cpp

@@ -7,7 +7,8 @@ set(mocap_tests
   vicon_csv bvh noise isotonic local_quadratic segment_path refine_path fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean fill plot
   sample_take tool safety fill_harness fill_targets space_time
-  point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples)
+  point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
+  euler forward_kinematics retime)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)

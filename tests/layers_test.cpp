@@ -1,6 +1,7 @@
 // The library's layers, as docs/design.md states them, checked on the sources: a file of a
 // layer includes public headers only of its own layer or of those before it
-// (curve → motion, scene → take → io → fit → edit, clean → document, plot; plot includes
+// (curve → motion, scene → take → io, skeleton → fit → edit, clean → document, plot; io and
+// skeleton know nothing of each other; plot includes
 // none of edit, clean and document, and edit and clean not each other), and private headers
 // (src/<layer>/*.h) only of its own layer; src/internal/ and the top-level status.h and
 // check.h are shared by all. A header moved to
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 
 const std::map<std::string, int>& Ranks() {
   static const std::map<std::string, int> ranks{
-      {"curve", 0}, {"motion", 1}, {"scene", 1}, {"take", 2}, {"io", 3},
+      {"curve", 0}, {"motion", 1}, {"scene", 1}, {"take", 2}, {"io", 3},      {"skeleton", 3},
       {"fit", 4},   {"edit", 5},   {"clean", 5}, {"plot", 6}, {"document", 6}};
   return ranks;
 }

@@ -1,0 +1,115 @@
+#include "mocap/skeleton/retime.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "internal/number_text.h"
+#include "mocap/skeleton/pose.h"
+#include "mocap/skeleton/skeleton.h"
+
+namespace mocap {
+namespace {
+
+Status Invalid(const std::string& what) {
+  return Status(ErrorCode::kInvalidArgument, "retiming a BVH motion: " + what);
+}
+
+// What the steps share: the input, its skeleton and poses, and the rows written so far.
+struct Retimer {
+  const BvhRecord& input;
+  const BvhRetiming& retiming;
+  Skeleton skeleton;
+  std::vector<Pose> poses;  // per input row, made as needed
+  std::vector<bool> have_pose;
+  BvhRecord output;
+
+  const Pose& PoseAt(Eigen::Index row) {
+    const size_t r = static_cast<size_t>(row);
+    if (!have_pose[r]) {
+      poses[r] = PoseFromChannels(skeleton, input.motion.row(row).transpose());
+      have_pose[r] = true;
+    }
+    return poses[r];
+  }
+
+  bool HasMove(Eigen::Index k) const {
+    return retiming.root_moves_mm.rows() > 0 && !retiming.root_moves_mm.row(k).isZero(0.0);
+  }
+
+  // Output row k as the input's row `row`, its text included.
+  void CopyRow(Eigen::Index k, Eigen::Index row) {
+    output.motion.row(k) = input.motion.row(row);
+    output.motion_text.push_back(input.motion_text[static_cast<size_t>(row)]);
+  }
+
+  // Output row k interpolated at the fractional input frame `source`, moved.
+  Status InterpolateRow(Eigen::Index k, double source) {
+    const Eigen::Index last = input.motion.rows() - 1;
+    const Eigen::Index i = std::min<Eigen::Index>(static_cast<Eigen::Index>(std::floor(source)),
+                                                  std::max<Eigen::Index>(last - 1, 0));
+    const double s = std::clamp(source - static_cast<double>(i), 0.0, 1.0);
+    Pose pose = i < last ? InterpolatePoses(PoseAt(i), PoseAt(i + 1), s) : PoseAt(i);
+    if (HasMove(k)) {
+      for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+        if (skeleton.joints[j].parent >= 0) continue;
+        const auto& columns = skeleton.joints[j].position_columns;
+        if (columns[0] < 0 || columns[1] < 0 || columns[2] < 0) {
+          return Invalid("root '" + skeleton.joints[j].name +
+                         "' has no X, Y and Z position channels to move it by at output frame " +
+                         std::to_string(k + 1));
+        }
+        pose.translations_mm[j] += retiming.root_moves_mm.row(k).transpose();
+      }
+    }
+    const Eigen::VectorXd near =
+        k > 0 ? Eigen::VectorXd(output.motion.row(k - 1).transpose())
+              : Eigen::VectorXd(input.motion.row(std::lround(std::floor(source))).transpose());
+    Result<Eigen::VectorXd> row = ChannelsFromPose(skeleton, pose, near);
+    if (!row.ok())
+      return Invalid("output frame " + std::to_string(k + 1) + ": " + row.status().message());
+    std::vector<std::string> text(static_cast<size_t>(row->size()));
+    for (Eigen::Index c = 0; c < row->size(); ++c)
+      internal::AppendShortest(&text[static_cast<size_t>(c)], (*row)[c]);
+    output.motion.row(k) = row->transpose();
+    output.motion_text.push_back(std::move(text));
+    return Status::Ok();
+  }
+};
+
+}  // namespace
+
+Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& retiming) {
+  Result<Skeleton> skeleton = SkeletonFromBvh(record);
+  if (!skeleton.ok()) return skeleton.status();
+  const Eigen::Index rows = record.motion.rows();
+  const Eigen::Index count = retiming.source_frames.size();
+  if (rows == 0 || static_cast<Eigen::Index>(record.motion_text.size()) != rows)
+    return Invalid("the input has no motion rows (or their text is missing)");
+  if (retiming.root_moves_mm.rows() != 0 && retiming.root_moves_mm.rows() != count) {
+    return Invalid("root_moves_mm has " + std::to_string(retiming.root_moves_mm.rows()) +
+                   " rows; expected none or one per output frame (" + std::to_string(count) + ")");
+  }
+  Retimer r{record, retiming, std::move(skeleton).value(), {}, {}, record};
+  r.poses.resize(static_cast<size_t>(rows));
+  r.have_pose.assign(static_cast<size_t>(rows), false);
+  r.output.motion.resize(count, record.channel_count);
+  r.output.motion_text.clear();
+  r.output.motion_text.reserve(static_cast<size_t>(count));
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const double wanted = retiming.source_frames[k];
+    if (!std::isfinite(wanted))
+      return Invalid("output frame " + std::to_string(k + 1) + " has no finite source frame");
+    const double source = std::clamp(wanted, 0.0, static_cast<double>(rows - 1));
+    const double whole = std::round(source);
+    if (std::abs(source - whole) <= retiming.whole_frame_tolerance && !r.HasMove(k)) {
+      r.CopyRow(k, static_cast<Eigen::Index>(whole));
+      continue;
+    }
+    if (Status s = r.InterpolateRow(k, source); !s.ok()) return s;
+  }
+  return std::move(r.output);
+}
+
+}  // namespace mocap
