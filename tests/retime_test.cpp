@@ -130,7 +130,13 @@ TEST(Retime, RootMovesTranslateTheSkeleton) {
   EXPECT_NEAR(out->motion(1, 0), 1.0, 1e-12);  // 10 mm at 10 mm per unit
   EXPECT_NEAR(out->motion(1, 1), -2.0, 1e-12);
   EXPECT_NEAR(out->motion(1, 2), 3.0, 1e-12);
-  EXPECT_NEAR(out->motion(1, 3), 190.0, 1e-9);  // computed: unwrapped near 170
+  EXPECT_EQ(out->motion_text[1][3], "-170");  // a whole frame: its rotations as written
+  // Between frames, a move is added to the interpolated translation.
+  retiming.source_frames = Eigen::Vector3d(0, 0.5, 2);
+  out = RetimeBvhMotion(*read->take.bvh, retiming);
+  ASSERT_TRUE(out.ok()) << out.status().ToString();
+  EXPECT_NEAR(out->motion(1, 1), -2.0, 1e-12);
+  EXPECT_NEAR(out->motion(1, 3), 180.0, 1e-9);  // unwrapped near 170
   retiming.root_moves_mm.resize(2, 3);
   EXPECT_FALSE(RetimeBvhMotion(*read->take.bvh, retiming).ok());
 }

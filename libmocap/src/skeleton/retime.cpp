@@ -35,7 +35,29 @@ struct Retimer {
   }
 
   bool HasMove(Eigen::Index k) const {
-    return retiming.root_moves_mm.rows() > 0 && !retiming.root_moves_mm.row(k).isZero(0.0);
+    return retiming.root_moves_mm.rows() > 0 &&
+           retiming.root_moves_mm.row(k).cwiseAbs().maxCoeff() > retiming.zero_move_mm;
+  }
+
+  // Every root's position channels of output row k moved by the row's move.
+  Status MoveRoots(Eigen::Index k) {
+    for (const SkeletonJoint& joint : skeleton.joints) {
+      if (joint.parent >= 0) continue;
+      const auto& columns = joint.position_columns;
+      if (columns[0] < 0 || columns[1] < 0 || columns[2] < 0) {
+        return Invalid("root '" + joint.name +
+                       "' has no X, Y and Z position channels to move it by at output frame " +
+                       std::to_string(k + 1));
+      }
+      for (int a = 0; a < 3; ++a) {
+        const int c = columns[static_cast<size_t>(a)];
+        output.motion(k, c) += retiming.root_moves_mm(k, a) / skeleton.unit_mm;
+        std::string& text = output.motion_text[static_cast<size_t>(k)][static_cast<size_t>(c)];
+        text.clear();
+        internal::AppendShortest(&text, output.motion(k, c));
+      }
+    }
+    return Status::Ok();
   }
 
   // Output row k as the input's row `row`, its text included.
@@ -50,19 +72,7 @@ struct Retimer {
     const Eigen::Index i = std::min<Eigen::Index>(static_cast<Eigen::Index>(std::floor(source)),
                                                   std::max<Eigen::Index>(last - 1, 0));
     const double s = std::clamp(source - static_cast<double>(i), 0.0, 1.0);
-    Pose pose = i < last ? InterpolatePoses(PoseAt(i), PoseAt(i + 1), s) : PoseAt(i);
-    if (HasMove(k)) {
-      for (size_t j = 0; j < skeleton.joints.size(); ++j) {
-        if (skeleton.joints[j].parent >= 0) continue;
-        const auto& columns = skeleton.joints[j].position_columns;
-        if (columns[0] < 0 || columns[1] < 0 || columns[2] < 0) {
-          return Invalid("root '" + skeleton.joints[j].name +
-                         "' has no X, Y and Z position channels to move it by at output frame " +
-                         std::to_string(k + 1));
-        }
-        pose.translations_mm[j] += retiming.root_moves_mm.row(k).transpose();
-      }
-    }
+    const Pose pose = i < last ? InterpolatePoses(PoseAt(i), PoseAt(i + 1), s) : PoseAt(i);
     const Eigen::VectorXd near =
         k > 0 ? Eigen::VectorXd(output.motion.row(k - 1).transpose())
               : Eigen::VectorXd(input.motion.row(std::lround(std::floor(source))).transpose());
@@ -74,7 +84,7 @@ struct Retimer {
       internal::AppendShortest(&text[static_cast<size_t>(c)], (*row)[c]);
     output.motion.row(k) = row->transpose();
     output.motion_text.push_back(std::move(text));
-    return Status::Ok();
+    return HasMove(k) ? MoveRoots(k) : Status::Ok();
   }
 };
 
@@ -103,8 +113,9 @@ Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& re
       return Invalid("output frame " + std::to_string(k + 1) + " has no finite source frame");
     const double source = std::clamp(wanted, 0.0, static_cast<double>(rows - 1));
     const double whole = std::round(source);
-    if (std::abs(source - whole) <= retiming.whole_frame_tolerance && !r.HasMove(k)) {
+    if (std::abs(source - whole) <= retiming.whole_frame_tolerance) {
       r.CopyRow(k, static_cast<Eigen::Index>(whole));
+      if (Status s = r.HasMove(k) ? r.MoveRoots(k) : Status::Ok(); !s.ok()) return s;
       continue;
     }
     if (Status s = r.InterpolateRow(k, source); !s.ok()) return s;

@@ -21,17 +21,20 @@ struct BvhRetiming {
   Eigen::MatrixX3d root_moves_mm;
   // A source frame within this many frames of a whole one is that frame.
   double whole_frame_tolerance = 1e-9;
+  // A move no larger than this on every axis (mm) is none: the rounding of two evaluations
+  // of one motion, far below what a BVH file prints.
+  double zero_move_mm = 1e-6;
 };
 
 // The record with its motion rows replaced (#source_frames rows). An output row that shows a
-// whole input frame without a move is that row as written, text included (where the input
-// itself jumps from one triple to another between two rows, so does the output). Every
-// other row's rotations come from the slerp of the two input frames around it,
-// each joint's angles nearest the previous output row's (EulerFromQuaternion), so consecutive
-// frames never jump by a turn; its numbers are written in the shortest text that reads back
-// exactly. Fails (kInvalidArgument, naming the joint and the frame) for a skeleton
-// SkeletonFromBvh refuses, an input without rows, a non-finite source frame, moves of another
-// length, a move on a root without position channels, or a joint with fewer than three
+// whole input frame is that row as written, text included (where the input itself jumps
+// from one triple to another between two rows, so does the output), its roots' position
+// channels moved by the row's move if any. Every other row's rotations come from the slerp of the
+// two input frames around it, each joint's angles nearest the previous output row's
+// (EulerFromQuaternion), so consecutive frames never jump by a turn; its numbers are written in the
+// shortest text that reads back exactly. Fails (kInvalidArgument, naming the joint and the frame)
+// for a skeleton SkeletonFromBvh refuses, an input without rows, a non-finite source frame, moves
+// of another length, a move on a root without position channels, or a joint with fewer than three
 // rotation channels whose interpolated rotation needs the missing one.
 Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& retiming);
 

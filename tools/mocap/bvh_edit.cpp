@@ -1,0 +1,148 @@
+#include "bvh_edit.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "mocap/io/bvh.h"
+#include "mocap/motion/resample.h"
+#include "mocap/skeleton/retime.h"
+
+namespace mocap::tool {
+namespace {
+
+bool IsRootName(const BvhRecord& record, const std::string& name) {
+  for (const BvhJoint& j : record.joints) {
+    if (j.name == name) return j.parent < 0;
+  }
+  return false;
+}
+
+// The first joint that is not a root among the names (all joints for none), or "".
+std::string FirstPlacedJoint(const BvhRecord& record, const std::vector<std::string>& names) {
+  if (names.empty()) {
+    for (const BvhJoint& j : record.joints) {
+      if (j.parent >= 0) return j.name;
+    }
+    return "";
+  }
+  for (const std::string& n : names) {
+    if (!IsRootName(record, n)) return n;
+  }
+  return "";
+}
+
+// The motion covering time t among a marker's pieces, or nullptr.
+const Motion* PieceAt(const MarkerMotions& m, double t) {
+  for (const Motion& p : m.pieces) {
+    if (p.StartTime() <= t && t <= p.EndTime()) return &p;
+  }
+  return nullptr;
+}
+
+const MarkerMotions* FindMarker(const std::vector<MarkerMotions>& markers,
+                                const std::string& name) {
+  for (const MarkerMotions& m : markers) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+Status CheckEditsWritableAsBvh(const std::vector<Edit>& edits,
+                               const std::vector<AppliedEdit>& applied, const Take& take) {
+  const BvhRecord& record = *take.bvh;
+  for (size_t i = 0; i < edits.size() && i < applied.size(); ++i) {
+    const Edit& e = edits[i];
+    if (applied[i].timing) continue;
+    const std::string what = fmt::format("edit {} ({})", i, EditOpName(e.op));
+    if (applied[i].duration_change_s != 0.0) {
+      return Status(ErrorCode::kInvalidArgument,
+                    fmt::format("{}: it changes the duration of the joints it moves by {} s, but "
+                                "one clock runs every channel of a BVH file; keep the duration, "
+                                "or write a marker format (.trc, .csv)",
+                                what, applied[i].duration_change_s));
+    }
+    // A move of every joint by the root's move is a translation of the skeleton.
+    const bool rigid = e.op == EditOp::kSpatialTranslate || e.op == EditOp::kReach;
+    if (rigid && e.markers.empty()) continue;
+    const std::string joint = FirstPlacedJoint(record, e.markers);
+    if (joint.empty()) continue;  // roots only
+    const char* article = e.op == EditOp::kArcLengthScale || e.op == EditOp::kTimeArcLengthScale
+                              ? "an"
+                              : "a";
+    return Status(
+        ErrorCode::kInvalidArgument,
+        fmt::format("{}: {} {} on '{}' would move a joint that the BVH's rotations place: it "
+                    "needs inverse kinematics, not yet; write a marker format (.trc, .csv) to get "
+                    "the moved positions",
+                    what, article, EditOpName(e.op), joint));
+  }
+  return Status::Ok();
+}
+
+Eigen::VectorXd BvhSourceFrames(const Take& take, const ClockMap& clock, int64_t count) {
+  Eigen::VectorXd frames(count);
+  for (int64_t k = 0; k < count; ++k)
+    frames[k] = (clock(take.Time(k)) - take.StartTime()) * take.frame_rate_hz;
+  return frames;
+}
+
+Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& fitted,
+                           const std::vector<MarkerMotions>& edited, const ClockMap& clock,
+                           bool root_moved, int64_t count) {
+  const BvhRecord& record = *take.bvh;
+  const double rate = take.frame_rate_hz;
+  BvhRetiming retiming;
+  retiming.source_frames = BvhSourceFrames(take, clock, count);
+  if (root_moved) {
+    retiming.root_moves_mm = Eigen::MatrixX3d::Zero(count, 3);
+    // The spatial edits of the (first) root's track: its edited motion at t_k minus the
+    // fitted one at the time the frame shows.
+    const BvhJoint* root = nullptr;
+    for (const BvhJoint& j : record.joints) {
+      if (j.parent < 0) {
+        root = &j;
+        break;
+      }
+    }
+    const MarkerMotions* before = root ? FindMarker(fitted, root->name) : nullptr;
+    const MarkerMotions* after = root ? FindMarker(edited, root->name) : nullptr;
+    if (before == nullptr || after == nullptr)
+      return Status(ErrorCode::kInvalidArgument, "the BVH root has no fitted motion to move");
+    std::vector<const Motion*> pieces;
+    for (const Motion& p : after->pieces) pieces.push_back(&p);
+    const Eigen::MatrixX3d moved =
+        ResamplePieces(pieces, FrameTimes{take.StartTime(), rate, count});
+    for (int64_t k = 0; k < count; ++k) {
+      const double u = std::clamp(clock(take.Time(k)), take.StartTime(), take.EndTime());
+      const Motion* original = PieceAt(*before, u);
+      if (original == nullptr || !moved.row(k).allFinite()) {
+        return Status(ErrorCode::kInvalidArgument,
+                      fmt::format("the root '{}' has no edited motion at output frame {} ({} s) "
+                                  "to move the skeleton by",
+                                  root->name, k + take.frame_number_base, take.Time(k)));
+      }
+      retiming.root_moves_mm.row(k) = moved.row(k) - original->Position(u).transpose();
+    }
+  }
+  Result<BvhRecord> retimed = RetimeBvhMotion(record, retiming);
+  if (!retimed.ok()) return retimed.status();
+  Take out = take;
+  out.bvh = std::move(retimed).value();
+  for (Track& track : out.tracks) {
+    track.positions_mm.resize(count, 3);
+    if (track.residuals.size() > 0) track.residuals = Eigen::VectorXd::Zero(count);
+  }
+  for (int64_t k = 0; k < count; ++k) {
+    const std::vector<Eigen::Vector3d> p =
+        BvhJointPositions(*out.bvh, out.bvh->motion.row(k).transpose());
+    for (size_t j = 0; j < p.size() && j < out.tracks.size(); ++j)
+      out.tracks[j].positions_mm.row(k) = p[j].transpose();
+  }
+  return out;
+}
+
+}  // namespace mocap::tool

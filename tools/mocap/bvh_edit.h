@@ -1,0 +1,51 @@
+// An edit list written as BVH (`mocap edit IN.bvh ... -o OUT.bvh`). A BVH file stores
+// rotations, not positions: its joints are placed by the rotations above them, and one clock
+// runs every channel. So a timing edit (one warp of the take's clock, edit/clock_map.h) is
+// written by retiming every channel (skeleton/retime.h: slerp of the rotations at the warped
+// time), a spatial edit of the root's track as a translation of the whole skeleton, and a
+// spatial edit that moves any other joint is refused until inverse kinematics exists.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mocap/edit/clock_map.h"
+#include "mocap/edit/edit_list.h"
+#include "mocap/take/take.h"
+
+namespace mocap::tool {
+
+// How one edit of the list was applied: as a warp of the clock (a timing edit, or a reach
+// to a point on the path) or not, and how much later the edited range now ends.
+struct AppliedEdit {
+  bool timing = false;
+  double duration_change_s = 0.0;
+};
+
+// Ok when every edit of the list can be written as BVH for `take` (read from BVH): timing
+// edits; spatial edits, samples removed and path scales on roots only; a spatial
+// translation or a reach (not to a point on the path) on every joint, which moves the
+// skeleton as its root moves. Otherwise kInvalidArgument naming the edit (its index and op),
+// the joint and why, e.g. "edit 0: a reach on 'LeftAnkle' would move a joint that the BVH's
+// rotations place: it needs inverse kinematics, not yet; write a marker format (.trc, .csv)
+// to get the moved positions".
+Status CheckEditsWritableAsBvh(const std::vector<Edit>& edits,
+                               const std::vector<AppliedEdit>& applied, const Take& take);
+
+// Per output frame k, the input frame (a fractional row index) it shows: the input time
+// clock(t_k) on the input's grid.
+Eigen::VectorXd BvhSourceFrames(const Take& take, const ClockMap& clock, int64_t count);
+
+// The take written as BVH after the edits: its record's motion retimed by `clock` over
+// `count` frames (output frame k at time t_k shows the input at clock(t_k)), every root
+// moved by its track's spatial edits (the edited motion at t_k minus the fitted one at
+// clock(t_k); none when `root_moved` is false), and its tracks the joints' positions of the
+// new motion. `fitted` and `edited` are the markers' motions before and after the edits
+// (FitTakeForEdits' order). Fails naming the frame when the root's motion does not cover
+// an output frame, or as RetimeBvhMotion fails.
+Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& fitted,
+                           const std::vector<MarkerMotions>& edited, const ClockMap& clock,
+                           bool root_moved, int64_t count);
+
+}  // namespace mocap::tool
