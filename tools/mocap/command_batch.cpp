@@ -44,7 +44,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 struct BatchArgs {
-  std::string units;  // --units: a CSV input's units
+  ReadFlags read_flags;  // --units, --bvh-unit-mm
   std::string input, output_dir = "cleaned", shard, config, plots;
   int jobs = 0;  // 0: the core count
   bool force = false;
@@ -329,7 +329,7 @@ void CleanBatchTake(const BatchPlan& plan, size_t i, const BatchTake& t,
   job.other_inputs = {{args.config, "the --config file"},
                       {fs::is_directory(args.input, ec) ? "" : args.input, "the manifest"}};
   job.make_folders = true;
-  job.read = ReadOptionsFromFlags(args.units);
+  job.read = ReadOptionsFromFlags(args.read_flags);
   if (!args.plots.empty()) job.plots_dir = (fs::path(args.plots) / t.relative).string();
   const std::string page =
       job.plots_dir.empty()
@@ -622,7 +622,7 @@ Command AddBatch(CLI::App& app) {
   sub->add_flag("--force", args->force,
                 "Clean every take again, even where the outputs are up to date");
   sub->add_flag("-q,--quiet", args->quiet, "No progress, only failures and errors");
-  AddReadOptions(sub, &args->units);
+  AddReadOptions(sub, &args->read_flags);
   return [args] { return RunGuarded("mocap batch", args->input, [&] { return RunBatch(*args); }); };
 }
 

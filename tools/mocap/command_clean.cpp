@@ -20,7 +20,7 @@ namespace mocap::tool {
 namespace {
 
 struct CleanArgs {
-  std::string units;  // --units: a CSV input's units
+  ReadFlags read_flags;  // --units, --bvh-unit-mm
   std::string input, output, report, config, plots;
   FitFlags fit;
   std::optional<double> rate_hz;
@@ -34,7 +34,7 @@ int RunClean(const CleanArgs& args) {
   job.report = args.report;
   job.plots_dir = args.plots;
   job.other_inputs = {{args.config, "the --config file"}};
-  job.read = ReadOptionsFromFlags(args.units);
+  job.read = ReadOptionsFromFlags(args.read_flags);
   if (!args.config.empty()) {
     if (Status s = ReadCleanOptionsFile(args.config, &job.options); !s.ok()) {
       fmt::print(stderr, "mocap clean: {}\n", s.message());
@@ -76,7 +76,7 @@ Command AddClean(CLI::App& app) {
   sub->add_option("--plots", args->plots,
                   "Draw the diagnostic pictures and an HTML page into this folder");
   sub->add_flag("-q,--quiet", args->quiet, "No summary on stderr");
-  AddReadOptions(sub, &args->units);
+  AddReadOptions(sub, &args->read_flags);
   return [args] { return RunGuarded("mocap clean", args->input, [&] { return RunClean(*args); }); };
 }
 

@@ -15,7 +15,7 @@
 namespace mocap::tool {
 namespace {
 
-int RunConvert(const std::string& input, const std::string& output, const std::string& units) {
+int RunConvert(const std::string& input, const std::string& output, const ReadFlags& units) {
   OutputFiles files;
   if (Status s = PlanOutputs(&files, {{input, "the input take"}}, {{output, "the output"}});
       !s.ok()) {
@@ -51,7 +51,7 @@ int RunConvert(const std::string& input, const std::string& output, const std::s
 Command AddConvert(CLI::App& app) {
   auto input = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
-  auto units = std::make_shared<std::string>();
+  auto units = std::make_shared<ReadFlags>();
   CLI::App* sub = app.add_subcommand(
       "convert", "Convert a take between formats, chosen by the file extensions");
   sub->add_option("input", *input, "Input take (.c3d, .trc, .bvh, .csv)")->required();

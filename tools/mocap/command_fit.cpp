@@ -32,7 +32,7 @@ namespace mocap::tool {
 namespace {
 
 struct FitArgs {
-  std::string units;  // --units: a CSV input's units
+  ReadFlags read_flags;  // --units, --bvh-unit-mm
   std::string input, output, resampled;
   std::vector<std::string> markers;
   FitFlags fit;
@@ -239,7 +239,7 @@ int RunFit(const FitArgs& args) {
     fmt::print(stderr, "mocap fit: {}\n", s.message());
     return RefusalExitCode(s);
   }
-  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.read_flags));
   if (!read.ok()) {
     fmt::print(stderr, "mocap fit: {}\n", read.status().ToString());
     return 1;
@@ -298,7 +298,7 @@ Command AddFit(CLI::App& app) {
                 "the noise)");
   sub->add_flag("--time-parameters", args->time_parameters,
                 "Fit Q with parameters from sample times, not chord lengths");
-  AddReadOptions(sub, &args->units);
+  AddReadOptions(sub, &args->read_flags);
   return [args] { return RunGuarded("mocap fit", args->input, [&] { return RunFit(*args); }); };
 }
 

@@ -133,7 +133,7 @@ void PrintInfoText(const std::string& path, const TakeRead& read, const TakeInfo
   for (const std::string& w : read.warnings) fmt::print("warning: {}\n", w);
 }
 
-int RunInfo(const std::string& path, bool json, const std::string& units) {
+int RunInfo(const std::string& path, bool json, const ReadFlags& units) {
   if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) {
     fmt::print(stderr, "mocap info: {}\n", id.status().message());
     return RefusalExitCode(id.status());
@@ -157,7 +157,7 @@ int RunInfo(const std::string& path, bool json, const std::string& units) {
 Command AddInfo(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  auto units = std::make_shared<std::string>();
+  auto units = std::make_shared<ReadFlags>();
   CLI::App* sub = app.add_subcommand(
       "info", "Describe a take: format, rate, frames, markers, gaps, analog channels");
   sub->add_option("file", *path, "Take file (.c3d, .trc, .bvh, .csv)")->required();

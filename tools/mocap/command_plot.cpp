@@ -30,7 +30,7 @@ namespace mocap::tool {
 namespace {
 
 struct PlotArgs {
-  std::string units;  // --units: a CSV input's units
+  ReadFlags read_flags;  // --units, --bvh-unit-mm
   std::string input, out, edits, view = "front";
   std::vector<std::string> markers;
   double time_s = -1.0;
@@ -130,7 +130,7 @@ int RunPlot(const PlotArgs& args) {
     fmt::print(stderr, "mocap plot: {}\n", s.message());
     return RefusalExitCode(s);
   }
-  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.read_flags));
   if (!read.ok()) {
     fmt::print(stderr, "mocap plot: {}\n", read.status().ToString());
     return 1;
@@ -197,7 +197,7 @@ Command AddPlot(CLI::App& app) {
       ->check(CLI::Range(320, 4000));
   sub->add_option("--first", args->first, "With --edits: apply only the first N edits")
       ->check(CLI::NonNegativeNumber);
-  AddReadOptions(sub, &args->units);
+  AddReadOptions(sub, &args->read_flags);
   return [args] { return RunGuarded("mocap plot", args->input, [&] { return RunPlot(*args); }); };
 }
 

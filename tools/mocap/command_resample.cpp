@@ -29,7 +29,7 @@ namespace mocap::tool {
 namespace {
 
 struct ResampleArgs {
-  std::string units;  // --units: a CSV input's units
+  ReadFlags read_flags;  // --units, --bvh-unit-mm
   std::string input, output;
   std::optional<double> rate_hz;
   std::vector<std::string> markers;
@@ -51,7 +51,7 @@ int ReadResampleInput(const ResampleArgs& args, OutputFiles* files, TakeRead* in
     fmt::print(stderr, "mocap resample: {}\n", s.message());
     return RefusalExitCode(s);
   }
-  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.read_flags));
   if (!read.ok()) {
     fmt::print(stderr, "mocap resample: {}\n", read.status().ToString());
     return 1;
@@ -187,7 +187,7 @@ Command AddResample(CLI::App& app) {
   sub->add_option("--marker", args->markers, "Only this marker (repeatable; default: all)");
   sub->add_flag("--exact", args->exact,
                 "Invert arc length by Newton at every frame instead of the table");
-  AddReadOptions(sub, &args->units);
+  AddReadOptions(sub, &args->read_flags);
   return [args] {
     return RunGuarded("mocap resample", args->input, [&] { return RunResample(*args); });
   };

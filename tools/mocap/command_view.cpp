@@ -39,7 +39,7 @@ namespace mocap::tool {
 namespace {
 
 struct ViewArgs {
-  std::string units;
+  ReadFlags read_flags;  // --units, --bvh-unit-mm
   std::string input, edits, save_edits, output, script, screenshot, state_json;
   std::string view = "perspective", up;
   std::vector<std::string> markers;
@@ -88,7 +88,7 @@ Stop ReadInputs(const ViewArgs& args, ViewRun* run) {
     if (!events.ok()) return Fail(events.status());
     run->events = std::move(events).value();
   }
-  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.read_flags));
   if (!read.ok()) return Fail(read.status());
   run->read = std::move(read).value();
   for (const std::string& w : run->read.warnings)
@@ -284,7 +284,7 @@ Command AddView(CLI::App& app) {
   AddFitFlags(sub, &args->fit,
               {"Fit tolerance, as for mocap edit (default: from the noise)",
                "Bridge gaps up to this long when fitting, as for mocap edit (default 0.5 s)"});
-  AddReadOptions(sub, &args->units);
+  AddReadOptions(sub, &args->read_flags);
   return [args] { return RunGuarded("mocap view", args->input, [&] { return RunView(*args); }); };
 }
 

@@ -1,4 +1,5 @@
-// The reading options every subcommand takes: `--units m|cm|mm` for CSV inputs.
+// The reading options every subcommand takes: `--units m|cm|mm` for CSV inputs and
+// `--bvh-unit-mm X` for BVH inputs.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -8,10 +9,15 @@
 
 namespace mocap::tool {
 
-// Adds --units to the subcommand; the flag's text lands in *units.
-void AddReadOptions(CLI::App* sub, std::string* units);
+struct ReadFlags {
+  std::string units;         // --units: a CSV input's units; empty: the file's
+  double bvh_unit_mm = 0.0;  // --bvh-unit-mm: one BVH unit in mm; 0: not given (10)
+};
 
-// The options for ReadTake from the flags (units already checked by the flag's validator).
-ReadTakeOptions ReadOptionsFromFlags(const std::string& units);
+// Adds --units and --bvh-unit-mm to the subcommand; the flags land in *flags.
+void AddReadOptions(CLI::App* sub, ReadFlags* flags);
+
+// The options for ReadTake from the flags (already checked by the flags' validators).
+ReadTakeOptions ReadOptionsFromFlags(const ReadFlags& flags);
 
 }  // namespace mocap::tool

@@ -81,6 +81,12 @@ Status ReadTakeOptions::Validate() const {
                                              std::to_string(static_cast<int>(*csv_units)) +
                                              "; expected one of CsvUnits: mm, cm or m"};
   }
+  if (bvh_unit_mm) {
+    BvhReadOptions bvh;
+    bvh.unit_mm = *bvh_unit_mm;
+    if (Status s = bvh.Validate(); !s.ok())
+      return {ErrorCode::kInvalidArgument, "ReadTakeOptions::bvh_unit_mm: " + s.message()};
+  }
   return Status::Ok();
 }
 
@@ -105,15 +111,22 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
     case TakeFormat::kTrc:
       read = ReadTrc(path);
       break;
-    case TakeFormat::kBvh:
-      read = ReadBvh(path);
+    case TakeFormat::kBvh: {
+      BvhReadOptions bvh;
+      if (options.bvh_unit_mm) bvh.unit_mm = *options.bvh_unit_mm;
+      read = ReadBvh(path, bvh);
       break;
+    }
     case TakeFormat::kUnknown:
       break;
   }
   if (!read.ok()) return read;
   if (options.csv_units && format != TakeFormat::kCsv) {
     read->warnings.push_back(std::string("the units option is for CSV files; this ") +
+                             TakeFormatName(format) + " file states its own units, which are used");
+  }
+  if (options.bvh_unit_mm && format != TakeFormat::kBvh) {
+    read->warnings.push_back(std::string("the BVH unit option is for BVH files; this ") +
                              TakeFormatName(format) + " file states its own units, which are used");
   }
   if (read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);

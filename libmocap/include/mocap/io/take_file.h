@@ -26,7 +26,13 @@ struct ReadTakeOptions {
   // state their own units; for them this is ignored, with a warning.
   std::optional<CsvUnits> csv_units;
 
-  // Ok, or kInvalidArgument when csv_units holds a value that is not one of CsvUnits'.
+  // One BVH file unit in mm (BVH states no unit). Unset (the default): BvhReadOptions'
+  // default, 10 (centimetres); CMU's skeletons are about 56.444 mm per unit. Other formats
+  // ignore it, with a warning.
+  std::optional<double> bvh_unit_mm;
+
+  // Ok, or kInvalidArgument when csv_units holds a value that is not one of CsvUnits', or
+  // bvh_unit_mm one that is not a finite number above 0.
   Status Validate() const;
 };
 
