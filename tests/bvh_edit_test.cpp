@@ -72,17 +72,17 @@ double WorstBoneChangeMm(const Take& take) {
 // The largest rotation difference, over every joint, between output frame k and the input
 // at fractional frame u (slerp of the two frames around it).
 double WorstRotation(const Skeleton& s, const Take& in, const Take& out, int64_t k, double u) {
-  const Eigen::Index i = std::min<Eigen::Index>(static_cast<Eigen::Index>(std::floor(u)),
-                                                in.bvh->motion.rows() - 2);
+  const Eigen::Index i =
+      std::min<Eigen::Index>(static_cast<Eigen::Index>(std::floor(u)), in.bvh->motion.rows() - 2);
   const Pose a = PoseFromChannels(s, in.bvh->motion.row(i).transpose());
   const Pose b = PoseFromChannels(s, in.bvh->motion.row(i + 1).transpose());
   const Pose got = PoseFromChannels(s, out.bvh->motion.row(k).transpose());
   double worst = 0.0;
   for (size_t j = 0; j < s.joints.size(); ++j) {
     if (s.joints[j].rotation_axes.empty()) continue;
-    worst = std::max(worst, RotationDistance(got.rotations[j],
-                                             a.rotations[j].slerp(u - static_cast<double>(i),
-                                                                  b.rotations[j])));
+    worst = std::max(
+        worst, RotationDistance(got.rotations[j],
+                                a.rotations[j].slerp(u - static_cast<double>(i), b.rotations[j])));
   }
   return worst;
 }
@@ -109,9 +109,8 @@ TEST_F(BvhEditTest, AnEmptyListGivesThePosesBack) {
 // A timing edit on "all", written as BVH: the frame count as the edit says, bones rigid,
 // every output frame the input at the reported source frame, nothing before the range
 // changed, and after it the input shifted by the change of duration.
-void CheckTimingEdit(const std::string& in, const std::string& out,
-                     const std::string& report, double range_start_s, double range_end_s,
-                     int64_t extra_frames) {
+void CheckTimingEdit(const std::string& in, const std::string& out, const std::string& report,
+                     double range_start_s, double range_end_s, int64_t extra_frames) {
   std::ifstream report_file(report);
   const nlohmann::json j = nlohmann::json::parse(report_file);
   const std::vector<double> source = j.at("bvh_source_frames").get<std::vector<double>>();
@@ -151,12 +150,12 @@ void CheckTimingEdit(const std::string& in, const std::string& out,
 
 TEST_F(BvhEditTest, ATimeScaleOfTheSkeletonRetimesEveryChannel) {
   MOCAP_NEED_CAPTURE_DATA();
-  const std::string edits = Write(
-      "scale.json", R"({"edits": [{"op": "time_scale", "factor": 1.5, "range_s": [2, 3]}]})");
+  const std::string edits =
+      Write("scale.json", R"({"edits": [{"op": "time_scale", "factor": 1.5, "range_s": [2, 3]}]})");
   const std::string in = testing::CapturePath("cmu_131_01.bvh"), out = dir_ + "/scaled.bvh",
                     report = dir_ + "/report.json";
-  const ToolRun r = Mocap("edit " + in + " --edits " + edits + " -o " + out + " --report " +
-                          report);
+  const ToolRun r =
+      Mocap("edit " + in + " --edits " + edits + " -o " + out + " --report " + report);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   CheckTimingEdit(in, out, report, 2.0, 3.0, 60);  // 0.5 s longer at 120 Hz
 }
@@ -167,8 +166,8 @@ TEST_F(BvhEditTest, ATemporalTranslateOfTheSkeletonRetimesEveryChannel) {
       "time_s": 2.0, "delta_mm": 20, "range_s": [1.5, 2.5]}]})");
   const std::string in = testing::CapturePath("cmu_131_03.bvh"), out = dir_ + "/moved.bvh",
                     report = dir_ + "/report.json";
-  const ToolRun r = Mocap("edit " + in + " --edits " + edits + " -o " + out + " --report " +
-                          report);
+  const ToolRun r =
+      Mocap("edit " + in + " --edits " + edits + " -o " + out + " --report " + report);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   CheckTimingEdit(in, out, report, 1.5, 2.5, 0);
 }
@@ -184,14 +183,17 @@ TEST_F(BvhEditTest, ASpatialEditOfTheRootMovesTheWholeSkeleton) {
   ASSERT_EQ(a.FrameCount(), b.FrameCount());
   EXPECT_LT(WorstBoneChangeMm(b), kLengthTolMm);
   for (int64_t f = 0; f < a.FrameCount(); ++f) {
-    const Eigen::RowVector3d move = b.tracks[0].positions_mm.row(f) - a.tracks[0].positions_mm.row(f);
+    const Eigen::RowVector3d move =
+        b.tracks[0].positions_mm.row(f) - a.tracks[0].positions_mm.row(f);
     for (size_t j = 0; j < a.tracks.size(); ++j) {
-      const Eigen::RowVector3d d = b.tracks[j].positions_mm.row(f) - a.tracks[j].positions_mm.row(f);
+      const Eigen::RowVector3d d =
+          b.tracks[j].positions_mm.row(f) - a.tracks[j].positions_mm.row(f);
       ASSERT_LT((d - move).norm(), kPoseTolMm) << a.tracks[j].name << " frame " << f;
     }
     if (a.Time(f) < 1.5 || a.Time(f) > 2.5) {
       EXPECT_EQ(b.bvh->motion_text[static_cast<size_t>(f)],
-                a.bvh->motion_text[static_cast<size_t>(f)]) << f;
+                a.bvh->motion_text[static_cast<size_t>(f)])
+          << f;
     }
     if (f == 240) {  // 2.0 s: the move itself
       EXPECT_LT((move - Eigen::RowVector3d(0, 0, 30)).norm(), kPoseTolMm) << move;
@@ -206,11 +208,12 @@ TEST_F(BvhEditTest, AReachOnAJointTheRotationsPlaceIsRefused) {
   const Track* ankle = take.FindTrack("LeftAnkle");
   ASSERT_NE(ankle, nullptr);
   const Eigen::RowVector3d target = ankle->positions_mm.row(240) + Eigen::RowVector3d(0, 50, 0);
-  const std::string edits = Write(
-      "reach.json", "{\"edits\": [{\"op\": \"reach\", \"markers\": [\"LeftAnkle\"], \"time_s\": 2.0, "
-                    "\"target_mm\": [" + std::to_string(target[0]) + ", " +
-                    std::to_string(target[1]) + ", " + std::to_string(target[2]) +
-                    "], \"range_s\": [1.5, 2.5]}]}");
+  const std::string edits =
+      Write("reach.json",
+            "{\"edits\": [{\"op\": \"reach\", \"markers\": [\"LeftAnkle\"], \"time_s\": 2.0, "
+            "\"target_mm\": [" +
+                std::to_string(target[0]) + ", " + std::to_string(target[1]) + ", " +
+                std::to_string(target[2]) + "], \"range_s\": [1.5, 2.5]}]}");
   const std::string out = dir_ + "/reach.bvh";
   const ToolRun r = Mocap("edit " + in + " --edits " + edits + " -o " + out);
   EXPECT_NE(r.exit_code, 0) << r.output;
@@ -237,9 +240,9 @@ TEST_F(BvhEditTest, TheBvhUnitScalesThePositions) {
   ASSERT_EQ(a.tracks.size(), b.tracks.size());
   double worst = 0.0;
   for (size_t j = 0; j < a.tracks.size(); ++j) {
-    worst = std::max(worst, (a.tracks[j].positions_mm * 5.6444 - b.tracks[j].positions_mm)
-                                .cwiseAbs()
-                                .maxCoeff());
+    worst = std::max(
+        worst,
+        (a.tracks[j].positions_mm * 5.6444 - b.tracks[j].positions_mm).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 1e-6);
   r = Mocap("info " + in + " --bvh-unit-mm 56.444");

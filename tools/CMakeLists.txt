@@ -8,6 +8,7 @@ target_include_directories(mocap_huge_pages INTERFACE ${CMAKE_CURRENT_SOURCE_DIR
 
 add_library(mocap_jobs STATIC
   mocap/batch_takes.cpp
+  mocap/bvh_edit.cpp
   mocap/clean_job.cpp
   mocap/clean_options.cpp
   mocap/cli_checks.cpp

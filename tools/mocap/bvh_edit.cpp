@@ -70,9 +70,8 @@ Status CheckEditsWritableAsBvh(const std::vector<Edit>& edits,
     if (rigid && e.markers.empty()) continue;
     const std::string joint = FirstPlacedJoint(record, e.markers);
     if (joint.empty()) continue;  // roots only
-    const char* article = e.op == EditOp::kArcLengthScale || e.op == EditOp::kTimeArcLengthScale
-                              ? "an"
-                              : "a";
+    const char* article =
+        e.op == EditOp::kArcLengthScale || e.op == EditOp::kTimeArcLengthScale ? "an" : "a";
     return Status(
         ErrorCode::kInvalidArgument,
         fmt::format("{}: {} {} on '{}' would move a joint that the BVH's rotations place: it "

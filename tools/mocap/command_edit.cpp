@@ -18,12 +18,14 @@
 #include <string>
 #include <vector>
 
+#include "bvh_edit.h"
 #include "commands.h"
 #include "edit_job.h"
 #include "edit_json.h"
 #include "fit_flags.h"
 #include "json_text.h"
 #include "mocap/document/remove_samples.h"
+#include "mocap/edit/clock_map.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
@@ -42,7 +44,7 @@ namespace {
 using Json = nlohmann::json;
 
 struct EditArgs {
-  std::string units;  // --units: a CSV input's units
+  ReadFlags read_flags;  // --units, --bvh-unit-mm
   std::string input, edits, output, report, plots;
   FitFlags fit;
   int first = -1;  // apply only the first N edits (-1: all)
@@ -61,6 +63,11 @@ struct EditRun {
   std::vector<std::string> take_warnings;
   Json report_edits = Json::array();
   double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
+  // For a BVH output: the clock of the timing edits, how each edit was applied, and whether
+  // a spatial edit (or removed samples) may have moved a root's track.
+  ClockMap clock;
+  std::vector<AppliedEdit> applied;
+  bool root_moved = false;
 
   const Take& take() const { return read.take; }
 };
@@ -91,7 +98,7 @@ Stop ReadInputs(const EditArgs& args, EditRun* run) {
     edits->resize(static_cast<size_t>(args.first));  // the later ones undone
   }
   run->edits = std::move(edits).value();
-  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.units));
+  Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.read_flags));
   if (!read.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", read.status().ToString());
     return 1;
@@ -128,15 +135,28 @@ Stop ApplyEditList(const EditArgs& args, EditRun* run) {
     std::vector<std::string> warnings;
     double change = 0.0;
     std::vector<RemovedSamples> removed;
-    if (Status s = e.op == EditOp::kRemoveSamples
-                       ? RemoveSamples(e, run->take(), &run->markers, &warnings, {}, &removed)
-                       : ApplyEdit(e, run->take().frame_rate_hz, &run->markers, &warnings, &change);
+    std::optional<TimeWarp> warp;
+    if (Status s =
+            e.op == EditOp::kRemoveSamples
+                ? RemoveSamples(e, run->take(), &run->markers, &warnings, {}, &removed)
+                : ApplyEdit(e, run->take().frame_rate_hz, &run->markers, &warnings, &change, &warp);
         !s.ok()) {
       fmt::print(stderr, "mocap edit: {}: edit {} ({}): {}\n", args.edits, i, EditOpName(e.op),
                  s.message());
       return 1;
     }
     run->duration_change += change;
+    run->applied.push_back({warp.has_value(), change});
+    if (warp) {
+      run->clock.Append(std::move(warp).value());
+    } else if (run->take().bvh) {
+      bool names_root = e.markers.empty();
+      for (const std::string& name : e.markers) {
+        for (const BvhJoint& j : run->take().bvh->joints)
+          names_root = names_root || (j.parent < 0 && j.name == name);
+      }
+      run->root_moved = run->root_moved || names_root;
+    }
     for (const std::string& w : warnings)
       fmt::print(stderr, "mocap edit: warning: edit {}: {}\n", i, w);
     run->report_edits.push_back({{"index", i},
@@ -167,6 +187,32 @@ Stop CountOutputFrames(const EditArgs& args, const EditRun& run, int64_t* count)
   return std::nullopt;
 }
 
+// The take a BVH output gets: every channel retimed by the timing edits' clock, the
+// skeleton moved by its root's spatial edits; edits that would move other joints refused.
+Stop EditedBvh(const EditArgs& args, const EditRun& run, const std::vector<MarkerMotions>& before,
+               int64_t count, Take* out) {
+  if (Status s = CheckEditsWritableAsBvh(run.edits, run.applied, run.take()); !s.ok()) {
+    fmt::print(stderr, "mocap edit: {}: {} (nothing written)\n", args.edits, s.message());
+    return 1;
+  }
+  for (size_t i = 0; i < run.edits.size(); ++i) {
+    if (run.applied[i].timing && !run.edits[i].markers.empty()) {
+      fmt::print(stderr,
+                 "mocap edit: warning: edit {} ({}) names joints, but one clock runs every "
+                 "channel of a BVH file: the whole skeleton is retimed\n",
+                 i, EditOpName(run.edits[i].op));
+    }
+  }
+  Result<Take> take =
+      EditedBvhTake(run.take(), before, run.markers, run.clock, run.root_moved, count);
+  if (!take.ok()) {
+    fmt::print(stderr, "mocap edit: {}: {}\n", args.output, take.status().message());
+    return 1;
+  }
+  *out = std::move(take).value();
+  return std::nullopt;
+}
+
 // The edited take and the report, staged.
 Stop StageOutputs(const EditArgs& args, EditRun* run, const Take& out, int64_t count) {
   std::vector<std::string> warnings;
@@ -179,14 +225,19 @@ Stop StageOutputs(const EditArgs& args, EditRun* run, const Take& out, int64_t c
   }
   if (args.report.empty()) return std::nullopt;
   const Take& take = run->take();
-  const Json report = {{"input", args.input},
-                       {"edits_file", args.edits},
-                       {"output", args.output},
-                       {"frame_count", count},
-                       {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
-                       {"warnings", run->take_warnings},
-                       {"edits", run->report_edits},
-                       {"non_marker_points", NonMarkerPointsJson(take)}};
+  Json report = {{"input", args.input},
+                 {"edits_file", args.edits},
+                 {"output", args.output},
+                 {"frame_count", count},
+                 {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
+                 {"warnings", run->take_warnings},
+                 {"edits", run->report_edits},
+                 {"non_marker_points", NonMarkerPointsJson(take)}};
+  if (out.bvh && FormatForPath(args.output) == TakeFormat::kBvh) {
+    // Which input frame each output frame shows (fractional between two): the edits' clock.
+    const Eigen::VectorXd source = BvhSourceFrames(take, run->clock, count);
+    report["bvh_source_frames"] = std::vector<double>(source.data(), source.data() + source.size());
+  }
   if (Status s = run->files.Stage(args.report, DumpJson(report, 1) + "\n"); !s.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", s.ToString());
     return 1;
@@ -228,8 +279,10 @@ int RunEdit(const EditArgs& args) {
   EditRun run;
   if (Stop stop = ReadInputs(args, &run)) return *stop;
   if (Stop stop = FitMarkers(args, &run)) return *stop;
+  // A BVH output is written from the skeleton: it needs the fitted root to tell its moves.
+  const bool bvh_out = FormatForPath(args.output) == TakeFormat::kBvh && run.take().bvh;
   const std::vector<MarkerMotions> before =
-      args.plots.empty() ? std::vector<MarkerMotions>{} : run.markers;
+      args.plots.empty() && !bvh_out ? std::vector<MarkerMotions>{} : run.markers;
   if (Stop stop = ApplyEditList(args, &run)) return *stop;
   int64_t count = 0;
   if (Stop stop = CountOutputFrames(args, run, &count)) return *stop;
@@ -243,9 +296,14 @@ int RunEdit(const EditArgs& args) {
                take.FrameCount(), count, others,
                count > take.FrameCount() ? "padded with gaps" : "cut");
   }
-  std::vector<std::string> take_warnings;
-  const Take out = EditedTake(take, run.markers, count, &take_warnings);
-  for (const std::string& w : take_warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
+  Take out;
+  if (bvh_out) {
+    if (Stop stop = EditedBvh(args, run, before, count, &out)) return *stop;
+  } else {
+    std::vector<std::string> take_warnings;
+    out = EditedTake(take, run.markers, count, &take_warnings);
+    for (const std::string& w : take_warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
+  }
   if (Stop stop = StageOutputs(args, &run, out, count)) return *stop;
   std::string plots_page;
   if (!args.plots.empty()) {
@@ -284,7 +342,7 @@ Command AddEdit(CLI::App& app) {
          "--first", args->first,
          "Apply only the first N edits of the list (undo the later ones; the file is not changed)")
       ->check(CLI::NonNegativeNumber);
-  AddReadOptions(sub, &args->units);
+  AddReadOptions(sub, &args->read_flags);
   return [args] { return RunGuarded("mocap edit", args->input, [&] { return RunEdit(*args); }); };
 }
 

@@ -219,7 +219,8 @@ Result<Motion> RetimedPiece(const Edit& e, double rate_hz, const Covering& refer
 // with a piece over the whole range), or for a time scale with no such marker the clock's
 // own time scale. Nothing is changed unless every piece can be warped.
 Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotions*>& targets,
-                   const Covering& reference, double* duration_change_s) {
+                   const Covering& reference, double* duration_change_s,
+                   std::optional<TimeWarp>* clock) {
   const std::string what = std::string(EditOpName(e.op)) + " over range_s " + Span(e.range);
   Timing timing;
   if (Status s = reference.marker != nullptr ? EditReference(e, reference, &timing)
@@ -247,8 +248,13 @@ Status ApplyTiming(const Edit& e, double rate_hz, const std::vector<MarkerMotion
       results[k].push_back(std::move(moved).value());
     }
   }
+  if (clock != nullptr && !timing.warp) {
+    if (Status s = WarpFromReference(e, reference, &timing); !s.ok())
+      return Status(s.code(), what + ": the take's clock: " + s.message());
+  }
   for (size_t k = 0; k < targets.size(); ++k) targets[k]->pieces = std::move(results[k]);
   if (duration_change_s != nullptr) *duration_change_s = timing.shift;
+  if (clock != nullptr) *clock = timing.warp;
   return Status::Ok();
 }
 
@@ -368,7 +374,9 @@ Status ApplySpatial(const Edit& e, const std::vector<MarkerMotions*>& targets,
 }  // namespace
 
 Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers,
-                 std::vector<std::string>* warnings, double* duration_change_s) {
+                 std::vector<std::string>* warnings, double* duration_change_s,
+                 std::optional<TimeWarp>* clock) {
+  if (clock != nullptr) clock->reset();
   if (e.op == EditOp::kRemoveSamples) {
     return Status(ErrorCode::kInvalidArgument,
                   "remove_samples refits the markers from the take's frames: apply it with "
@@ -381,7 +389,7 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
   const bool timing = IsTiming(e.op) || (e.op == EditOp::kReach && reference.marker != nullptr &&
                                          IsOnPath(reference.marker->pieces[reference.piece].path(),
                                                   e.vector_mm, ReachOptions{}.on_path_mm));
-  if (timing) return ApplyTiming(e, rate_hz, targets, reference, duration_change_s);
+  if (timing) return ApplyTiming(e, rate_hz, targets, reference, duration_change_s, clock);
   return ApplySpatial(e, targets, warnings, duration_change_s);
 }
 

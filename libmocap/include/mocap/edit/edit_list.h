@@ -14,6 +14,7 @@
 
 #include "mocap/edit/graph_edit.h"
 #include "mocap/edit/path_edit.h"
+#include "mocap/edit/time_warp.h"
 #include "mocap/motion/motion.h"
 
 namespace mocap {
@@ -86,7 +87,13 @@ struct MarkerMotions {
 //
 // `duration_change_s`, when given, receives how much later than before the edited range
 // now ends (0 for edits that keep the duration): the take's end moves by as much.
+//
+// `clock`, when given, receives the warp of the take's clock (new time -> old time) that a
+// timing edit applied, built even where no piece needed it, and nothing for a spatial edit:
+// what a format with one clock for every channel (BVH) needs to retime its other data
+// (edit/clock_map.h composes a list's warps).
 Status ApplyEdit(const Edit& edit, double rate_hz, std::vector<MarkerMotions>* markers,
-                 std::vector<std::string>* warnings, double* duration_change_s = nullptr);
+                 std::vector<std::string>* warnings, double* duration_change_s = nullptr,
+                 std::optional<TimeWarp>* clock = nullptr);
 
 }  // namespace mocap
