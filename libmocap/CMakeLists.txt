@@ -98,6 +98,7 @@ add_library(mocap_plot
   src/plot/residual_view.cpp
   src/plot/gap_map.cpp
   src/plot/skeleton_view.cpp
+  src/plot/rotation_view.cpp
 )
 add_library(mocap::plot ALIAS mocap_plot)
 target_link_libraries(mocap_plot PUBLIC mocap opencv_core opencv_imgproc PRIVATE opencv_imgcodecs)

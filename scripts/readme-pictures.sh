@@ -3,7 +3,9 @@
 # spatial move from data/sample_edits.json (its first two edits) in the perspective view,
 # its motion graph before and after, its residuals after the cleanup, and the take's gap
 # map, all 640 pixels wide; and the viewer's window (`mocap view`, headless: the same pixels)
-# on RHAND at 1.5 s with the example edit list applied, 960 x 640.
+# on RHAND at 1.5 s with the example edit list applied, 960 x 640; and, when the real capture
+# files are beside the project (../shared/data/capture), the CMU walk's left hip rotation
+# on its sphere (docs/rotations.md), 640 wide.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -19,4 +21,11 @@ done
 printf '# frame the selection\nkey f\n' > "$work/view_events.txt"
 "$bin/mocap" view data/sample_take.csv --edits data/sample_edits.json --marker RHAND --time 1.5 \
   --width 960 --height 640 --script "$work/view_events.txt" --screenshot docs/pictures/sample_view.png
+capture=${MOCAP_CAPTURE_DIR:-../shared/data/capture}
+if [ -f "$capture/cmu_131_01.bvh" ]; then
+  "$bin/mocap" plot "$capture/cmu_131_01.bvh" --out "$work/bvh" --rotation LeftHip --width 640
+  cp "$work/bvh/cmu_131_01_rotation_LeftHip.png" docs/pictures/cmu_131_01_rotation_LeftHip.png
+else
+  echo "readme-pictures: no $capture/cmu_131_01.bvh: the rotation picture is left as it is" >&2
+fi
 echo "readme-pictures: docs/pictures/ updated" >&2

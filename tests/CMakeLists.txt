@@ -8,7 +8,7 @@ set(mocap_tests
   path_edit edit_list manipulation clean fill plot rotation_path rotation_motion fit_rotation
   sample_take tool safety fill_harness fill_targets space_time
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
-  euler forward_kinematics retime bvh_edit)
+  euler forward_kinematics retime bvh_edit rotation_view)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -44,6 +44,7 @@ add_test(NAME install.find_package_from_another_project
 target_include_directories(local_quadratic_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)
 target_include_directories(quantum_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)
 target_link_libraries(plot_test PRIVATE mocap::plot)
+target_link_libraries(rotation_view_test PRIVATE mocap::plot)
 # The viewer's library (tools/view/), and `mocap view` run headless.
 target_link_libraries(view_test PRIVATE mocap_view)
 add_dependencies(view_tool_test mocap_tool)

@@ -323,6 +323,30 @@ TEST_F(ToolTest, EditRemovesSamplesAndRefillsThemAndPlotDrawsIt) {
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/plots/sample_take.html")) << plot.output;
 }
 
+// `mocap plot --rotation JOINT`: a BVH joint's rotation path on its sphere, listed on the
+// page; a joint that is not there, or a take that is not BVH, is an error naming it.
+TEST_F(ToolTest, PlotDrawsABvhJointsRotationOnItsSphere) {
+  ToolRun r = Mocap("plot " + sample_ + " --out " + dir_ + "/csv --rotation LASI");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--rotation LASI: rotation paths need a BVH take"), std::string::npos)
+      << r.output;
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string bvh = testing::CapturePath("cmu_131_01.bvh");
+  r = Mocap("plot " + bvh + " --out " + dir_ + "/bad --rotation Tail");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--rotation Tail: no joint of that name"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/bad/cmu_131_01.html"));
+  r = Mocap("plot " + bvh + " --out " + dir_ + "/good --rotation LeftHip --rotation RightElbow");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* joint : {"LeftHip", "RightElbow"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir_ + "/good/cmu_131_01_rotation_" + joint + ".png"))
+        << joint;
+  }
+  const std::string page = ReadFileToString(dir_ + "/good/cmu_131_01.html").value();
+  EXPECT_NE(page.find("cmu_131_01_rotation_LeftHip.png"), std::string::npos);
+  EXPECT_NE(page.find("The rotation of LeftHip"), std::string::npos);
+}
+
 // Undo without touching the list: --first N gives exactly what a list of its first N
 // edits gives, and the edit list file is left as it was.
 TEST_F(ToolTest, EditFirstUndoesTheLaterEdits) {

@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <tuple>
 
+#include "capture_data.h"
 #include "mocap/io/atomic_file.h"
 #include "tool_runner.h"
 
@@ -367,6 +368,32 @@ TEST_F(ViewToolTest, RemovedSamplesAreSavedAndMocapEditReproducesThem) {
   EXPECT_EQ(saved["edits"][0]["frames"], Json({180, 180}));  // 1.5 s at 120 Hz, CSV from 0
   EXPECT_EQ(saved["edits"][1]["frames"], Json({190, 190}));
   ExpectEditReproduces("saved.json", "view.csv");
+}
+
+// A BVH take: `-o OUT.bvh` from the viewer is written from the skeleton as `mocap edit`
+// writes it (every channel retimed by a time scale), byte for byte; an edit that needs
+// inverse kinematics fails the write, saying so, with the edit list still saved.
+TEST_F(ViewToolTest, ABvhTakeIsWrittenAsMocapEditWritesIt) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string bvh = testing::CapturePath("cmu_131_01.bvh");
+  Write("scale.json", R"({"edits": [{"op": "time_scale", "markers": "all", "factor": 1.5,
+                                      "range_s": [2, 3]}]})");
+  Write("empty.txt", "");
+  ToolRun r = Mocap("view " + bvh + " --edits " + dir_ + "/scale.json --script " + dir_ +
+                    "/empty.txt -o " + dir_ + "/view.bvh");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = Mocap("edit " + bvh + " --edits " + dir_ + "/scale.json -o " + dir_ + "/edit.bvh");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadFileToString(dir_ + "/view.bvh").value(),
+            ReadFileToString(dir_ + "/edit.bvh").value());
+  Write("reach.json", R"({"edits": [{"op": "reach", "markers": ["LeftAnkle"], "time_s": 2.5,
+                                      "target_mm": [0, 0, 0], "range_s": [2, 3]}]})");
+  r = Mocap("view " + bvh + " --edits " + dir_ + "/reach.json --script " + dir_ +
+            "/empty.txt --save-edits " + dir_ + "/saved.json -o " + dir_ + "/reach.bvh");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("inverse kinematics"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/reach.bvh"));
+  EXPECT_EQ(ReadJson("saved.json")["edits"].size(), 1u);
 }
 
 }  // namespace

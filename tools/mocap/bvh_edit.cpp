@@ -144,4 +144,42 @@ Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& f
   return out;
 }
 
+Status ApplyEditForBvh(const Edit& e, const Take& take, std::vector<MarkerMotions>* markers,
+                       std::vector<std::string>* warnings, BvhEditTrail* trail,
+                       double* duration_change_s, std::vector<RemovedSamples>* removed) {
+  double change = 0.0;
+  std::optional<TimeWarp> warp;
+  Status s = e.op == EditOp::kRemoveSamples
+                 ? RemoveSamples(e, take, markers, warnings, {}, removed)
+                 : ApplyEdit(e, take.frame_rate_hz, markers, warnings, &change, &warp);
+  if (!s.ok()) return s;
+  if (duration_change_s != nullptr) *duration_change_s = change;
+  trail->applied.push_back({warp.has_value(), change});
+  if (warp) {
+    trail->clock.Append(std::move(warp).value());
+  } else if (take.bvh) {
+    bool names_root = e.markers.empty();
+    for (const std::string& name : e.markers)
+      names_root = names_root || IsRootName(*take.bvh, name);
+    trail->root_moved = trail->root_moved || names_root;
+  }
+  return Status::Ok();
+}
+
+Result<Take> EditedBvhOutput(const std::vector<Edit>& edits, const BvhEditTrail& trail,
+                             const Take& take, const std::vector<MarkerMotions>& fitted,
+                             const std::vector<MarkerMotions>& edited, int64_t count,
+                             std::vector<std::string>* warnings) {
+  if (Status s = CheckEditsWritableAsBvh(edits, trail.applied, take); !s.ok()) return s;
+  for (size_t i = 0; i < edits.size(); ++i) {
+    if (trail.applied[i].timing && !edits[i].markers.empty()) {
+      warnings->push_back(fmt::format(
+          "edit {} ({}) names joints, but one clock runs every channel of a BVH file: the "
+          "whole skeleton is retimed",
+          i, EditOpName(edits[i].op)));
+    }
+  }
+  return EditedBvhTake(take, fitted, edited, trail.clock, trail.root_moved, count);
+}
+
 }  // namespace mocap::tool

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mocap/document/remove_samples.h"
 #include "mocap/edit/clock_map.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/take/take.h"
@@ -47,5 +48,30 @@ Eigen::VectorXd BvhSourceFrames(const Take& take, const ClockMap& clock, int64_t
 Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& fitted,
                            const std::vector<MarkerMotions>& edited, const ClockMap& clock,
                            bool root_moved, int64_t count);
+
+// What a BVH output needs to know of an edit list as it is applied: the clock of its
+// timing edits, how each edit was applied, and whether a spatial edit (or removed samples)
+// may have moved a root's track.
+struct BvhEditTrail {
+  ClockMap clock;
+  std::vector<AppliedEdit> applied;
+  bool root_moved = false;
+};
+
+// Applies one edit of the list to `markers` as `mocap edit` does (remove_samples with the
+// take's frames, any other op by ApplyEdit) and records it in `trail`; `duration_change_s`
+// and `removed` (remove_samples' report), when given, receive what the edit did.
+Status ApplyEditForBvh(const Edit& edit, const Take& take, std::vector<MarkerMotions>* markers,
+                       std::vector<std::string>* warnings, BvhEditTrail* trail,
+                       double* duration_change_s = nullptr,
+                       std::vector<RemovedSamples>* removed = nullptr);
+
+// The whole BVH output of an edit list: CheckEditsWritableAsBvh, then EditedBvhTake; a
+// line in `warnings` for each timing edit that names joints (one clock runs every channel,
+// so the whole skeleton is retimed). `edits` are the applied edits, in order.
+Result<Take> EditedBvhOutput(const std::vector<Edit>& edits, const BvhEditTrail& trail,
+                             const Take& take, const std::vector<MarkerMotions>& fitted,
+                             const std::vector<MarkerMotions>& edited, int64_t count,
+                             std::vector<std::string>* warnings);
 
 }  // namespace mocap::tool

@@ -63,11 +63,7 @@ struct EditRun {
   std::vector<std::string> take_warnings;
   Json report_edits = Json::array();
   double duration_change = 0.0;  // the take's end moves as the edits' ranges end later
-  // For a BVH output: the clock of the timing edits, how each edit was applied, and whether
-  // a spatial edit (or removed samples) may have moved a root's track.
-  ClockMap clock;
-  std::vector<AppliedEdit> applied;
-  bool root_moved = false;
+  BvhEditTrail trail;            // for a BVH output: the timing edits' clock, the root's moves
 
   const Take& take() const { return read.take; }
 };
@@ -135,28 +131,14 @@ Stop ApplyEditList(const EditArgs& args, EditRun* run) {
     std::vector<std::string> warnings;
     double change = 0.0;
     std::vector<RemovedSamples> removed;
-    std::optional<TimeWarp> warp;
-    if (Status s =
-            e.op == EditOp::kRemoveSamples
-                ? RemoveSamples(e, run->take(), &run->markers, &warnings, {}, &removed)
-                : ApplyEdit(e, run->take().frame_rate_hz, &run->markers, &warnings, &change, &warp);
+    if (Status s = ApplyEditForBvh(e, run->take(), &run->markers, &warnings, &run->trail, &change,
+                                   &removed);
         !s.ok()) {
       fmt::print(stderr, "mocap edit: {}: edit {} ({}): {}\n", args.edits, i, EditOpName(e.op),
                  s.message());
       return 1;
     }
     run->duration_change += change;
-    run->applied.push_back({warp.has_value(), change});
-    if (warp) {
-      run->clock.Append(std::move(warp).value());
-    } else if (run->take().bvh) {
-      bool names_root = e.markers.empty();
-      for (const std::string& name : e.markers) {
-        for (const BvhJoint& j : run->take().bvh->joints)
-          names_root = names_root || (j.parent < 0 && j.name == name);
-      }
-      run->root_moved = run->root_moved || names_root;
-    }
     for (const std::string& w : warnings)
       fmt::print(stderr, "mocap edit: warning: edit {}: {}\n", i, w);
     run->report_edits.push_back({{"index", i},
@@ -191,20 +173,14 @@ Stop CountOutputFrames(const EditArgs& args, const EditRun& run, int64_t* count)
 // skeleton moved by its root's spatial edits; edits that would move other joints refused.
 Stop EditedBvh(const EditArgs& args, const EditRun& run, const std::vector<MarkerMotions>& before,
                int64_t count, Take* out) {
-  if (Status s = CheckEditsWritableAsBvh(run.edits, run.applied, run.take()); !s.ok()) {
+  if (Status s = CheckEditsWritableAsBvh(run.edits, run.trail.applied, run.take()); !s.ok()) {
     fmt::print(stderr, "mocap edit: {}: {} (nothing written)\n", args.edits, s.message());
     return 1;
   }
-  for (size_t i = 0; i < run.edits.size(); ++i) {
-    if (run.applied[i].timing && !run.edits[i].markers.empty()) {
-      fmt::print(stderr,
-                 "mocap edit: warning: edit {} ({}) names joints, but one clock runs every "
-                 "channel of a BVH file: the whole skeleton is retimed\n",
-                 i, EditOpName(run.edits[i].op));
-    }
-  }
+  std::vector<std::string> warnings;
   Result<Take> take =
-      EditedBvhTake(run.take(), before, run.markers, run.clock, run.root_moved, count);
+      EditedBvhOutput(run.edits, run.trail, run.take(), before, run.markers, count, &warnings);
+  for (const std::string& w : warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
   if (!take.ok()) {
     fmt::print(stderr, "mocap edit: {}: {}\n", args.output, take.status().message());
     return 1;
@@ -235,7 +211,7 @@ Stop StageOutputs(const EditArgs& args, EditRun* run, const Take& out, int64_t c
                  {"non_marker_points", NonMarkerPointsJson(take)}};
   if (out.bvh && FormatForPath(args.output) == TakeFormat::kBvh) {
     // Which input frame each output frame shows (fractional between two): the edits' clock.
-    const Eigen::VectorXd source = BvhSourceFrames(take, run->clock, count);
+    const Eigen::VectorXd source = BvhSourceFrames(take, run->trail.clock, count);
     report["bvh_source_frames"] = std::vector<double>(source.data(), source.data() + source.size());
   }
   if (Status s = run->files.Stage(args.report, DumpJson(report, 1) + "\n"); !s.ok()) {

@@ -39,6 +39,7 @@ struct PlotArgs {
   int first = -1;  // only the first N edits
   int tick_frames = 0;
   double ghost_interval_s = 0.25;
+  std::vector<std::string> rotations;  // BVH joints whose rotation paths are drawn
 };
 
 // The exit code of a run that stops at a step; empty: go on.
@@ -79,6 +80,7 @@ PlotRequest RequestFor(const PlotArgs& args, plot::ViewKind kind, const Take& ta
   request.width_px = args.width_px;
   request.tick_frames = args.tick_frames;
   request.ghost_interval_s = args.ghost_interval_s;
+  request.rotations = args.rotations;
   return request;
 }
 
@@ -195,6 +197,8 @@ Command AddPlot(CLI::App& app) {
       ->check(FinitePositive());
   sub->add_option("--width", args->width_px, "Width of every picture in pixels (default 960)")
       ->check(CLI::Range(320, 4000));
+  sub->add_option("--rotation", args->rotations,
+                  "A BVH joint whose rotation path is drawn on its sphere (repeatable)");
   sub->add_option("--first", args->first, "With --edits: apply only the first N edits")
       ->check(CLI::NonNegativeNumber);
   AddReadOptions(sub, &args->read_flags);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bvh_edit.h"
 #include "cli_checks.h"
 #include "commands.h"
 #include "controller.h"
@@ -201,7 +202,27 @@ Stop WriteOutputs(const ViewArgs& args, const view::ViewerState& s) {
         EditedFrameCount(take, s.document.markers(), s.document.duration_change_s());
     if (!count.ok()) return Fail(count.status());
     std::vector<std::string> warnings;
-    const Take out = EditedTake(take, s.document.markers(), *count, &warnings);
+    Take out;
+    if (take.bvh && FormatForPath(args.output) == TakeFormat::kBvh) {
+      // Written from the skeleton as `mocap edit` writes it: the applied edits replayed on
+      // the fit (the same functions, so the same motions) to know the clock and the root's
+      // moves.
+      std::vector<MarkerMotions> markers = s.document.fitted();
+      BvhEditTrail trail;
+      const std::vector<Edit> edits = s.document.AppliedEdits();
+      for (const Edit& e : edits) {
+        if (Status st = ApplyEditForBvh(e, take, &markers, &warnings, &trail); !st.ok())
+          return Fail(st);
+      }
+      Result<Take> bvh =
+          EditedBvhOutput(edits, trail, take, s.document.fitted(), markers, *count, &warnings);
+      if (!bvh.ok())
+        return Fail(Status(bvh.status().code(), args.output + ": " + bvh.status().message() +
+                                                    " (the edit list is saved)"));
+      out = std::move(bvh).value();
+    } else {
+      out = EditedTake(take, s.document.markers(), *count, &warnings);
+    }
     for (const std::string& w : warnings) fmt::print(stderr, "mocap view: warning: {}\n", w);
     std::vector<std::string> format_warnings;
     Result<std::string> bytes = FormatTake(out, args.output, &format_warnings);

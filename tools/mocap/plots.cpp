@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 
+#include "mocap/fit/fit_rotation.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/utf8.h"
 #include "mocap/plot/gap_map.h"
@@ -15,7 +16,10 @@
 #include "mocap/plot/palette.h"
 #include "mocap/plot/path_view.h"
 #include "mocap/plot/residual_view.h"
+#include "mocap/plot/rotation_view.h"
 #include "mocap/plot/skeleton_view.h"
+#include "mocap/skeleton/pose.h"
+#include "mocap/skeleton/skeleton.h"
 
 namespace mocap::tool {
 namespace {
@@ -102,6 +106,9 @@ class PlotWriter {
     if (Status s = WriteGapMap(); !s.ok()) return s;
     if (Status s = WriteAllPaths(); !s.ok()) return s;
     if (Status s = WriteSkeleton(); !s.ok()) return s;
+    for (const std::string& joint : r_.rotations) {
+      if (Status s = WriteRotation(joint); !s.ok()) return s;
+    }
     std::set<std::string> used_names;
     for (size_t k : ChosenMarkers()) {
       if (after_[k].empty()) continue;
@@ -273,6 +280,48 @@ class PlotWriter {
     so.title = r_.title + ": skeleton";
     return Emit("skeleton", plot::DrawSkeletonView(in_, parents, so),
                 "Skeleton at nine times along the root's path, older poses fainter");
+  }
+
+  // One joint's rotation path on its sphere (plot/rotation_view.h): its local rotations
+  // from the motion rows, fitted as a rotation motion, the direction to its first child
+  // (its bone) traced, seen as the skeleton picture is (y up).
+  Status WriteRotation(const std::string& name) {
+    const auto error = [&](const std::string& what) {
+      return Status(ErrorCode::kInvalidArgument, "--rotation " + name + ": " + what);
+    };
+    if (!in_.bvh) return error("rotation paths need a BVH take (joints with rotations)");
+    Result<Skeleton> skeleton = SkeletonFromBvh(*in_.bvh);
+    if (!skeleton.ok()) return error(skeleton.status().message());
+    const int j = skeleton->Find(name);
+    if (j < 0 || skeleton->joints[static_cast<size_t>(j)].rotation_axes.empty())
+      return error("no joint of that name with rotation channels in the skeleton");
+    const Eigen::MatrixXd& rows = in_.bvh->motion;
+    std::vector<double> times;
+    Eigen::MatrixX4d q(rows.rows(), 4);
+    for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+      times.push_back(in_.Time(i));
+      const Eigen::Quaterniond r =
+          PoseFromChannels(*skeleton, rows.row(i).transpose()).rotations[static_cast<size_t>(j)];
+      q.row(i) << r.w(), r.x(), r.y(), r.z();
+    }
+    Result<RotationFit> fit = FitRotation(times, q);
+    if (!fit.ok()) return error(fit.status().message());
+    plot::RotationViewOptions o;
+    o.width_px = o.height_px = std::min(w_, 800);
+    o.up = Eigen::Vector3d::UnitY();
+    for (const SkeletonJoint& child : skeleton->joints) {
+      if (child.parent == j && child.offset_mm.norm() > 0) {
+        o.axis = child.offset_mm;
+        break;
+      }
+    }
+    o.title = r_.title + ": " + name + " rotation";
+    const RotationFitReport& f = fit->report;
+    return Emit("rotation_" + Safe(name), plot::DrawRotationView(fit->motion, o),
+                fmt::format("The rotation of {} (relative to its parent) on its sphere: the "
+                            "direction to its first child traced, ticks every 1/30 s, fitted "
+                            "within {:.3g} deg ({} segments, {:.3g} deg at worst)",
+                            name, f.tolerance_deg, f.segments, f.max_error_deg));
   }
 
   // The markers with pictures of their own: those named, or the three with the most work.

@@ -37,6 +37,11 @@ struct PlotRequest {
   int width_px = 960;                // of every picture (heights follow)
   int tick_frames = 0;               // per-marker path views: a tick every N frames (0: chosen)
   double ghost_interval_s = 0.25;    // per-marker path views: a ghost every so many seconds
+  // A BVH take's joints whose rotation paths are drawn on their spheres (the rotation as
+  // its channels give it, relative to the parent, fitted as a rotation motion): the
+  // direction to the joint's first child traced, ticks every 1/30 s. A name that is not a
+  // rotating joint of the skeleton is an error.
+  std::vector<std::string> rotations;
   // Where the files are staged (dir declared with AddOutputFolder): they appear only when the
   // caller commits. nullptr: written at once, each atomically.
   OutputFiles* outputs = nullptr;

@@ -28,6 +28,8 @@ class Document {
   double rate_hz() const { return take_.frame_rate_hz; }
   // The markers' motions after the applied edits (markers()[k]: the k-th marker track).
   const std::vector<MarkerMotions>& markers() const { return states_[applied_].markers; }
+  // The fit, before any edit.
+  const std::vector<MarkerMotions>& fitted() const { return states_.front().markers; }
   // How much later than the take's end the edited motion ends (the edits' changes of
   // duration, summed), as `mocap edit` counts it.
   double duration_change_s() const { return states_[applied_].duration_change_s; }

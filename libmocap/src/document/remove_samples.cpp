@@ -1,10 +1,9 @@
 #include "mocap/document/remove_samples.h"
 
-#include <fmt/core.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <utility>
 
 #include "mocap/fit/fit.h"
@@ -40,6 +39,11 @@ FitOptions RefitOptions(const RemoveSamplesOptions& o) {
   f.position_guarantee = true;
   f.max_gap_s = o.fill.max_gap_s;
   return f;
+}
+
+// "[first, last]".
+std::string Span(int64_t first, int64_t last) {
+  return "[" + std::to_string(first) + ", " + std::to_string(last) + "]";
 }
 
 // The rows the take's grid needs for the motions: the take's own, or up to the latest end.
@@ -87,9 +91,8 @@ Status RemoveSamples(const Edit& edit, const Take& take, std::vector<MarkerMotio
   if (edit.frame_last < edit.frame_first || edit.frame_first < number0 ||
       edit.frame_last > number0 + count - 1) {
     return Status(ErrorCode::kInvalidArgument,
-                  fmt::format("remove_samples: frames [{}, {}] are not within the take's frames "
-                              "[{}, {}]",
-                              edit.frame_first, edit.frame_last, number0, number0 + count - 1));
+                  "remove_samples: frames " + Span(edit.frame_first, edit.frame_last) +
+                      " are not within the take's frames " + Span(number0, number0 + count - 1));
   }
   const FrameRange removed{edit.frame_first - number0, edit.frame_last - number0};
 
@@ -144,9 +147,9 @@ Status RemoveSamples(const Edit& edit, const Take& take, std::vector<MarkerMotio
     const MarkerMotions& marker = (*markers)[j];
     RemovedSamples done{marker.name, had[j], ""};
     if (had[j] == 0) {
-      warnings->push_back(fmt::format(
-          "remove_samples: marker '{}' has no position in frames [{}, {}]: nothing removed",
-          marker.name, edit.frame_first, edit.frame_last));
+      warnings->push_back("remove_samples: marker '" + marker.name +
+                          "' has no position in frames " + Span(edit.frame_first, edit.frame_last) +
+                          ": nothing removed");
       if (report != nullptr) report->push_back(done);
       continue;
     }
