@@ -5,14 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#include "internal/gauss_legendre.h"
+
 namespace mocap {
 namespace {
-
-// 8-point Gauss–Legendre rule on [-1, 1]: nodes ±x_i, weights w_i (exact for degree 15).
-constexpr double kNode[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
-                             0.9602898564975363};
-constexpr double kWeight[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
-                               0.1012285362903763};
 
 // Interior points where a piece's table polynomial is checked against the quadrature.
 constexpr double kCheckSigma[5] = {0.1, 0.3, 0.5, 0.7, 0.9};
@@ -130,13 +126,7 @@ Eigen::Vector3d ArcLength::SegmentSecondDerivative(int segment, double t) const 
 }
 
 double ArcLength::Integrate(int segment, double t0, double t1) const {
-  const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
-  double sum = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    sum += kWeight[i] * (SegmentSpeed(segment, mid - half * kNode[i]) +
-                         SegmentSpeed(segment, mid + half * kNode[i]));
-  }
-  return half * sum;
+  return internal::GaussLegendre8([&](double t) { return SegmentSpeed(segment, t); }, t0, t1);
 }
 
 void ArcLength::BuildSegment(int segment, double t0, double t1, int depth, double tolerance) {

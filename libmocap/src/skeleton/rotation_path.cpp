@@ -5,14 +5,11 @@
 #include <cstdio>
 #include <string>
 
+#include "internal/gauss_legendre.h"
+
 namespace mocap {
 namespace {
 
-// 8-point Gauss–Legendre rule on [-1, 1]: nodes ±x_i, weights w_i (exact for degree 15).
-constexpr double kNode[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
-                             0.9602898564975363};
-constexpr double kWeight[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
-                               0.1012285362903763};
 constexpr double kPi = 3.14159265358979323846;
 // Degrees of SO(3) rotation per radian travelled on S³: 2 · 180 / pi.
 constexpr double kDegPerSphereRadian = 360.0 / kPi;
@@ -109,13 +106,7 @@ double RotationPath::Speed(int segment, double t) const {
 }
 
 double RotationPath::Integrate(int segment, double t0, double t1) const {
-  const double mid = 0.5 * (t0 + t1), half = 0.5 * (t1 - t0);
-  double sum = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    sum += kWeight[k] *
-           (Speed(segment, mid - half * kNode[k]) + Speed(segment, mid + half * kNode[k]));
-  }
-  return sum * half;
+  return internal::GaussLegendre8([&](double t) { return Speed(segment, t); }, t0, t1);
 }
 
 void RotationPath::Build(int segment, double t0, double t1, int depth, double tolerance) {
