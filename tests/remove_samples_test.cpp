@@ -186,6 +186,14 @@ TEST(RemoveSamples, AtAPiecesEndThePieceIsShortenedAndALongStretchSplitsIt) {
     EXPECT_EQ(after[2].row(i).allFinite(), !gone) << "row " << i;
     if (!gone) EXPECT_LE((after[2].row(i) - before[2].row(i)).norm(), 0.05 + 1e-9) << i;
   }
+  // A removal that leaves one frame on its own (frames 421..599 of the piece 421..600): that
+  // frame makes no motion, becomes a gap too, and the warning says so.
+  warnings.clear();
+  ASSERT_TRUE(RemoveSamples(Removal({"M2"}, 421, 599), r.take, &markers, &warnings).ok());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("1 frame left on its own by the removal (from frame 600)"),
+            std::string::npos)
+      << warnings[0];
   // Removing there again finds nothing, and says so.
   warnings.clear();
   ASSERT_TRUE(RemoveSamples(Removal({"M2"}, 311, 320), r.take, &markers, &warnings).ok());
@@ -200,7 +208,8 @@ TEST(RemoveSamples, MistakesAreNamedAndChangeNothing) {
   std::vector<std::string> warnings;
   const Status outside = RemoveSamples(Removal({"M0"}, 590, 700), r.take, &markers, &warnings);
   EXPECT_FALSE(outside.ok());
-  EXPECT_NE(outside.message().find("not within the take's frames [1, 600]"), std::string::npos)
+  EXPECT_NE(outside.message().find("'frames' [590, 700] are not within the take's frames [1, 600]"),
+            std::string::npos)
       << outside.message();
   const Status unknown = RemoveSamples(Removal({"M0", "LFHD"}, 5, 9), r.take, &markers, &warnings);
   EXPECT_NE(unknown.message().find("no marker named 'LFHD'"), std::string::npos);

@@ -669,6 +669,29 @@ TEST_F(ViewTest, AnAltDragOnTheTimelineChoosesSamplesAndXRemovesThem) {
   ASSERT_EQ(s.document.applied_count(), 2u) << s.last_refusal;
   EXPECT_EQ(s.document.AppliedEdits().back().frame_first, s.Frame() + take_->frame_number_base);
   EXPECT_EQ(s.document.AppliedEdits().back().frame_last, s.Frame() + take_->frame_number_base);
+  // An alt-drag that leaves the chart clamps at its end (here past the right edge, across
+  // the V chart and off the frame): the chosen frames run to the last one.
+  {
+    InputEvent d = Mouse(EventKind::kDown, {f.distance.ToPixel(9.0, 0).x, y});
+    d.modifiers.alt = true;
+    c.Handle(d);
+    c.Handle(Mouse(EventKind::kMove, {f.speed.ToPixel(1.0, 0).x, y}));
+    c.Handle(Mouse(EventKind::kMove, {5000.0, -300.0}));
+    c.Handle(Mouse(EventKind::kUp, {5000.0, -300.0}));
+    ASSERT_TRUE(s.sample_span.has_value());
+    EXPECT_NEAR(s.sample_span->first, 1080, 1);
+    EXPECT_EQ(s.sample_span->last, s.LastFrame());
+    s.sample_span.reset();
+  }
+  // In a gap of the selection (RHAND misses 480..569 and the fit does not bridge it), `x`
+  // refuses: no edit that removes nothing.
+  s.selection = {rhand};
+  s.time_s = s.TimeOfFrame(500);
+  const size_t before_gap = s.document.applied_count();
+  c.Handle(Key('x'));
+  EXPECT_EQ(s.document.applied_count(), before_gap);
+  EXPECT_NE(s.last_refusal.find("no samples in frames 500-500"), std::string::npos)
+      << s.last_refusal;
   // With nothing selected, `x` refuses and says why.
   s.selection.clear();
   c.Handle(Key('x'));
@@ -740,7 +763,7 @@ TEST_F(ViewTest, TheFindingsAreTheSamplesGapsFillsAndSpikes) {
   EXPECT_EQ(s.warnings[4].frame, 479);  // the last frame of the piece the gap ends
   EXPECT_EQ(s.warnings[4].kind, WarningKind::kLongGap);
   EXPECT_EQ(s.warnings[4].rows, 90);
-  EXPECT_EQ(WarningText(s.warnings[0], "RHAND"), "spike removed: RHAND frame 150");
+  EXPECT_EQ(WarningText(s.warnings[0], "RHAND", 0), "spike removed: RHAND frame 150");
 }
 
 // The findings are FitTrack's own: its outliers, and the gaps inside and after its pieces'

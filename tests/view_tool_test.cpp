@@ -394,6 +394,11 @@ TEST_F(ViewToolTest, ABvhTakeIsWrittenAsMocapEditWritesIt) {
   EXPECT_NE(r.output.find("inverse kinematics"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/reach.bvh"));
   EXPECT_EQ(ReadJson("saved.json")["edits"].size(), 1u);
+  // Frames as the file numbers them (a BVH's first frame is 1): 1 s at 120 Hz is frame 121.
+  r = Mocap("view " + bvh + " --time 1 --script " + dir_ + "/empty.txt --state-json " + dir_ +
+            "/s.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadJson("s.json")["frame"], 121);
 }
 
 }  // namespace

@@ -216,9 +216,15 @@ Stop WriteOutputs(const ViewArgs& args, const view::ViewerState& s) {
       }
       Result<Take> bvh =
           EditedBvhOutput(edits, trail, take, s.document.fitted(), markers, *count, &warnings);
-      if (!bvh.ok())
-        return Fail(Status(bvh.status().code(), args.output + ": " + bvh.status().message() +
-                                                    " (the edit list is saved)"));
+      if (!bvh.ok()) {
+        return Fail(
+            Status(bvh.status().code(),
+                   args.output + ": " + bvh.status().message() +
+                       (args.save_edits.empty()
+                            ? " (nothing written; the edits are not saved: give "
+                              "--save-edits to keep them)"
+                            : " (nothing written; the edit list is in " + args.save_edits + ")")));
+      }
       out = std::move(bvh).value();
     } else {
       out = EditedTake(take, s.document.markers(), *count, &warnings);

@@ -178,13 +178,17 @@ void Controller::OnMove(const InputEvent& e) {
     case Tool::kScrub:
       if (const std::optional<double> t = TimelineTimeAt(*state_, e.px)) SetTime(*t);
       break;
-    case Tool::kSampleSpan:
-      if (const std::optional<double> t = TimelineColumnTimeAt(*state_, e.px)) {
-        const int64_t f = FrameNear(*t);
-        state_->sample_span =
-            mocap::FrameRange{std::min(f, span_anchor_), std::max(f, span_anchor_)};
-      }
+    case Tool::kSampleSpan: {
+      // The time under the mouse on the chart the drag began on, clamped to its ends (the
+      // mouse may leave it, or pass over the other chart).
+      plot::Chart distance, speed;
+      PlaceTimelineCharts(*state_, &distance, &speed);
+      const plot::Chart& c = p.at.x() >= speed.area.x ? speed : distance;
+      const double u = std::clamp((e.px.x() - c.area.x) / c.area.width, 0.0, 1.0);
+      const int64_t f = FrameNear(c.x0 + u * (c.x1 - c.x0));
+      state_->sample_span = mocap::FrameRange{std::min(f, span_anchor_), std::max(f, span_anchor_)};
       break;
+    }
     case Tool::kSelect:
       break;
   }
@@ -214,6 +218,20 @@ void Controller::RemoveChosenSamples() {
   const int64_t base = state_->document.take().frame_number_base;
   const mocap::FrameRange span =
       state_->sample_span.value_or(mocap::FrameRange{state_->Frame(), state_->Frame()});
+  // Nothing to take out (every selected marker in a gap there): refused, no edit.
+  const double t0 = state_->TimeOfFrame(span.first) - 1e-9,
+               t1 = state_->TimeOfFrame(span.last) + 1e-9;
+  bool any = false;
+  for (size_t k : state_->selection) {
+    for (const Motion& p : state_->document.markers()[k].pieces)
+      any = any || (p.StartTime() <= t1 && p.EndTime() >= t0);
+  }
+  if (!any) {
+    state_->last_refusal = fmt::format(
+        "x: the selected markers have no samples in frames {}-{} (a gap): nothing to remove",
+        span.first + base, span.last + base);
+    return;
+  }
   Edit e;
   e.op = EditOp::kRemoveSamples;
   for (size_t k : state_->selection) e.markers.push_back(state_->document.markers()[k].name);
@@ -548,8 +566,9 @@ void Controller::JumpToWarning(bool next) {
   s.playing = false;
   s.current_warning = to;
   SetTime(s.TimeOfFrame(w[*to].frame));
-  s.message = fmt::format("warning {}/{}: {}", *to + 1, w.size(),
-                          WarningText(w[*to], s.Shown()[w[*to].marker].name));
+  s.message = fmt::format(
+      "warning {}/{}: {}", *to + 1, w.size(),
+      WarningText(w[*to], s.Shown()[w[*to].marker].name, s.document.take().frame_number_base));
 }
 
 void Controller::EditKey(int key) {

@@ -102,16 +102,17 @@ std::vector<Warning> WarningsOf(const Take& take, const std::vector<MarkerFindin
   return out;
 }
 
-std::string WarningText(const Warning& w, const std::string& name) {
+std::string WarningText(const Warning& w, const std::string& name, int64_t number_base) {
+  const int64_t frame = w.frame + number_base;
   switch (w.kind) {
     case WarningKind::kSpike:
-      return fmt::format("spike removed: {} frame {}", name, w.frame);
+      return fmt::format("spike removed: {} frame {}", name, frame);
     case WarningKind::kFill:
       return fmt::format("gap filled: {} frames {}-{} ({} frames, the path there is invented)",
-                         name, w.frame, w.frame + w.rows - 1, w.rows);
+                         name, frame, frame + w.rows - 1, w.rows);
     case WarningKind::kLongGap:
       return fmt::format("long gap: {}'s motion stops after frame {} ({} frames not bridged)", name,
-                         w.frame, w.rows);
+                         frame, w.rows);
   }
   return "?";
 }

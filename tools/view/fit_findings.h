@@ -55,6 +55,8 @@ std::vector<Warning> WarningsOf(const Take& take, const std::vector<MarkerFindin
 // The status line's words for a warning: "spike removed: LFHD frame 120", "gap filled:
 // TOOL frames 172-189 (18 frames, the path there is invented)", "long gap: RHAND's motion
 // stops after frame 479 (90 frames not bridged)".
-std::string WarningText(const Warning& warning, const std::string& marker_name);
+// Frames as the file numbers them (`number_base`: Take::frame_number_base).
+std::string WarningText(const Warning& warning, const std::string& marker_name,
+                        int64_t number_base);
 
 }  // namespace mocap::view

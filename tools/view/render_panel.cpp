@@ -212,7 +212,7 @@ void DrawStatusLine(const ViewerState& s, cv::Mat* strip) {
   strip->setTo(kStatusBackground);
   std::string text =
       fmt::format("{} | {} | t {:.3f} s, frame {} | keep {}, {} | range +-{:.2f} s | edits {}/{}",
-                  ToolName(s.tool), SelectionText(s), s.time_s, s.Frame(),
+                  ToolName(s.tool), SelectionText(s), s.time_s, s.FileFrame(),
                   s.keep == Keep::kDuration ? "duration" : "velocity",
                   s.continuity == Continuity::kC1 ? "C1" : "C2", s.options.range_half_width_s,
                   s.document.applied_count(), s.document.edit_count());

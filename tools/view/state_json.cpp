@@ -85,7 +85,7 @@ Json ChartJson(const plot::Chart& c) {
 Json WarningsJson(const ViewerState& s, const RenderedFrame& f) {
   Json warnings = Json::array();
   for (const Warning& w : s.warnings) {
-    warnings.push_back({{"frame", w.frame},
+    warnings.push_back({{"frame", w.frame + s.document.take().frame_number_base},
                         {"marker", s.Shown()[w.marker].name},
                         {"kind", WarningKindName(w.kind)},
                         {"frames", w.rows},
@@ -105,7 +105,7 @@ Json StateJson(const ViewerState& s, const RenderedFrame& f) {
   for (const plot::Chart* c : {&f.distance, &f.speed})
     playhead.push_back(std::lround(c->ToPixel(s.time_s, c->y0).x));
   return {{"time_s", s.time_s},
-          {"frame", s.Frame()},
+          {"frame", s.FileFrame()},
           {"camera", CameraJson(s, f.camera)},
           {"selection", selection},
           {"tool", ToolName(s.tool)},

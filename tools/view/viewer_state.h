@@ -83,8 +83,11 @@ struct ViewerState {
   const std::vector<MarkerMotions>& Shown() const {
     return preview ? *preview : document.markers();
   }
-  // The frame of the current time (the file's numbering) and the time of a frame.
+  // The frame of the current time on the take's clock (first_frame + row: 0 at time 0) and
+  // the time of such a frame; FileFrame() is the number the file gives it (what the status
+  // line, --state-json and an edit list's frames show: Take::frame_number_base added).
   int64_t Frame() const;
+  int64_t FileFrame() const { return Frame() + document.take().frame_number_base; }
   double TimeOfFrame(int64_t frame) const;
   // The first and last frame the time may take (the take's, and the edits' later end).
   int64_t FirstFrame() const;

@@ -91,7 +91,7 @@ Status RemoveSamples(const Edit& edit, const Take& take, std::vector<MarkerMotio
   if (edit.frame_last < edit.frame_first || edit.frame_first < number0 ||
       edit.frame_last > number0 + count - 1) {
     return Status(ErrorCode::kInvalidArgument,
-                  "remove_samples: frames " + Span(edit.frame_first, edit.frame_last) +
+                  "remove_samples: 'frames' " + Span(edit.frame_first, edit.frame_last) +
                       " are not within the take's frames " + Span(number0, number0 + count - 1));
   }
   const FrameRange removed{edit.frame_first - number0, edit.frame_last - number0};
@@ -193,6 +193,25 @@ Status RemoveSamples(const Edit& edit, const Take& take, std::vector<MarkerMotio
       }
       if (inside && done.filled_by.empty())
         done.filled_by = fit->pieces.size() > 1 ? "left as a gap" : "bridged by the fit";
+      // Frames the removal left on their own (a sample with no neighbour within the fit's
+      // max_gap_s makes no motion): they become gaps too, and the warning says so.
+      int64_t alone = 0, first_alone = -1;
+      for (int64_t i = rows.rows.first; i <= rows.rows.last; ++i) {
+        if (!samples.IsValid(i)) continue;
+        const bool covered =
+            std::any_of(fit->pieces.begin(), fit->pieces.end(),
+                        [&](const FitPiece& f) { return i >= f.rows.first && i <= f.rows.last; });
+        if (covered) continue;
+        if (first_alone < 0) first_alone = i;
+        ++alone;
+      }
+      if (alone > 0) {
+        warnings->push_back("remove_samples: marker '" + marker.name +
+                            "': " + std::to_string(alone) +
+                            (alone == 1 ? " frame left on its own" : " frames left on their own") +
+                            " by the removal (from frame " + std::to_string(first_alone + number0) +
+                            ") make" + (alone == 1 ? "s" : "") + " no motion: written as gaps");
+      }
       for (FitPiece& f : fit->pieces) pieces.push_back(std::move(f.motion));
     }
     if (report != nullptr) report->push_back(done);
