@@ -93,7 +93,14 @@ Stop EditMotions(const PlotArgs& args, const Take& take, std::vector<MarkerMotio
     fmt::print(stderr, "mocap plot: {}\n", edits.status().ToString());
     return 1;
   }
-  if (args.first >= 0) edits->resize(std::min(edits->size(), static_cast<size_t>(args.first)));
+  if (args.first >= 0) {
+    if (static_cast<size_t>(args.first) > edits->size()) {  // as mocap edit refuses it
+      fmt::print(stderr, "mocap plot: --first {}: {} holds only {} edits\n", args.first, args.edits,
+                 edits->size());
+      return 2;
+    }
+    edits->resize(static_cast<size_t>(args.first));
+  }
   if (Status s = CheckEditsNameMarkers(*edits, take, args.edits); !s.ok()) {
     fmt::print(stderr, "mocap plot: {}\n", s.message());
     return 1;

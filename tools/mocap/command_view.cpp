@@ -8,6 +8,7 @@
 // edited take are written as asked, each atomically.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -160,12 +161,15 @@ Stop SetUpState(const ViewArgs& args, ViewRun* run) {
   s.view_kind = *kind;
   s.camera.SetView(*kind);
   const double t = args.time_s.value_or(take.StartTime());
-  if (!(t >= take.StartTime() && t <= take.EndTime())) {
+  // Within half a frame of the take: --time is rounded to the nearest frame.
+  const double half_frame = 0.5 / take.frame_rate_hz;
+  if (!(t >= take.StartTime() - half_frame && t <= take.EndTime() + half_frame)) {
     fmt::print(stderr, "mocap view: --time {}: the take runs from {} s to {} s\n", t,
                take.StartTime(), take.EndTime());
     return 2;
   }
-  s.time_s = s.TimeOfFrame(static_cast<int64_t>(std::llround(t * take.frame_rate_hz)));
+  s.time_s = s.TimeOfFrame(
+      std::clamp<int64_t>(std::llround(t * take.frame_rate_hz), s.FirstFrame(), s.LastFrame()));
   if (Stop stop = SelectMarkers(args, &s)) return stop;
   view::FrameSelection(&s);  // everything when nothing is selected
   return std::nullopt;

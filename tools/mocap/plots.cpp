@@ -106,7 +106,9 @@ class PlotWriter {
     if (Status s = WriteGapMap(); !s.ok()) return s;
     if (Status s = WriteAllPaths(); !s.ok()) return s;
     if (Status s = WriteSkeleton(); !s.ok()) return s;
+    std::set<std::string> rotations_drawn;  // a joint named twice is drawn once
     for (const std::string& joint : r_.rotations) {
+      if (!rotations_drawn.insert(joint).second) continue;
       if (Status s = WriteRotation(joint); !s.ok()) return s;
     }
     std::set<std::string> used_names;
@@ -307,7 +309,7 @@ class PlotWriter {
     Result<RotationFit> fit = FitRotation(times, q);
     if (!fit.ok()) return error(fit.status().message());
     plot::RotationViewOptions o;
-    o.width_px = o.height_px = std::min(w_, 800);
+    o.width_px = o.height_px = w_;  // square, as wide as the other pictures
     o.up = Eigen::Vector3d::UnitY();
     for (const SkeletonJoint& child : skeleton->joints) {
       if (child.parent == j && child.offset_mm.norm() > 0) {
