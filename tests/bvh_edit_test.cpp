@@ -172,6 +172,25 @@ TEST_F(BvhEditTest, ATemporalTranslateOfTheSkeletonRetimesEveryChannel) {
   CheckTimingEdit(in, out, report, 1.5, 2.5, 0);
 }
 
+// A timing edit that names joints still retimes the whole skeleton (one clock), and says so
+// on stderr and in the report's warnings.
+TEST_F(BvhEditTest, ATimingEditNamingJointsSaysTheWholeSkeletonIsRetimed) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string edits = Write("named.json", R"({"edits": [{"op": "time_scale",
+      "markers": ["Hips"], "factor": 1.5, "range_s": [2, 3]}]})");
+  const std::string in = testing::CapturePath("cmu_131_01.bvh"), out = dir_ + "/named.bvh",
+                    report = dir_ + "/report.json";
+  const ToolRun r =
+      Mocap("edit " + in + " --edits " + edits + " -o " + out + " --report " + report);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("the whole skeleton is retimed"), std::string::npos) << r.output;
+  std::ifstream report_file(report);
+  const nlohmann::json j = nlohmann::json::parse(report_file);
+  ASSERT_EQ(j["warnings"].size(), 1u) << j["warnings"].dump();
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("the whole skeleton is retimed"),
+            std::string::npos);
+}
+
 TEST_F(BvhEditTest, ASpatialEditOfTheRootMovesTheWholeSkeleton) {
   MOCAP_NEED_CAPTURE_DATA();
   const std::string edits = Write("root.json", R"({"edits": [{"op": "spatial_translate",

@@ -171,8 +171,9 @@ Stop CountOutputFrames(const EditArgs& args, const EditRun& run, int64_t* count)
 
 // The take a BVH output gets: every channel retimed by the timing edits' clock, the
 // skeleton moved by its root's spatial edits; edits that would move other joints refused.
-Stop EditedBvh(const EditArgs& args, const EditRun& run, const std::vector<MarkerMotions>& before,
+Stop EditedBvh(const EditArgs& args, EditRun* run_out, const std::vector<MarkerMotions>& before,
                int64_t count, Take* out) {
+  const EditRun& run = *run_out;
   if (Status s = CheckEditsWritableAsBvh(run.edits, run.trail.applied, run.take()); !s.ok()) {
     fmt::print(stderr, "mocap edit: {}: {} (nothing written)\n", args.edits, s.message());
     return 1;
@@ -180,7 +181,10 @@ Stop EditedBvh(const EditArgs& args, const EditRun& run, const std::vector<Marke
   std::vector<std::string> warnings;
   Result<Take> take =
       EditedBvhOutput(run.edits, run.trail, run.take(), before, run.markers, count, &warnings);
-  for (const std::string& w : warnings) fmt::print(stderr, "mocap edit: warning: {}\n", w);
+  for (const std::string& w : warnings) {
+    fmt::print(stderr, "mocap edit: warning: {}\n", w);
+    run_out->take_warnings.push_back(w);  // and in the report's warnings
+  }
   if (!take.ok()) {
     fmt::print(stderr, "mocap edit: {}: {}\n", args.output, take.status().message());
     return 1;
@@ -274,7 +278,7 @@ int RunEdit(const EditArgs& args) {
   }
   Take out;
   if (bvh_out) {
-    if (Stop stop = EditedBvh(args, run, before, count, &out)) return *stop;
+    if (Stop stop = EditedBvh(args, &run, before, count, &out)) return *stop;
   } else {
     std::vector<std::string> take_warnings;
     out = EditedTake(take, run.markers, count, &take_warnings);
