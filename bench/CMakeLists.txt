@@ -13,3 +13,7 @@ target_link_libraries(clean_bench PRIVATE mocap_jobs)
 # mocap view's latency: the viewer's library (tools/view) and the seeded walk generator.
 add_executable(view_bench view_bench.cpp)
 target_link_libraries(view_bench PRIVATE mocap_view mocap_testkit mocap_huge_pages benchmark::benchmark)
+# A whole skeleton's time scale written as BVH (the tool's job library: bvh_edit.h).
+add_executable(skeleton_bench skeleton_bench.cpp)
+target_link_libraries(skeleton_bench PRIVATE mocap_jobs mocap_huge_pages benchmark::benchmark)
+target_compile_definitions(skeleton_bench PRIVATE MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

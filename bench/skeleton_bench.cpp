@@ -1,0 +1,106 @@
+// Skeleton edit speed (issue 16's target: a time scale of the whole skeleton ≤ 20 ms): a
+// BVH take fitted once as `mocap edit` fits it, then, per iteration, a time scale of 1.5 over
+// one second on "all" applied to every joint's motions and the BVH written from the
+// skeleton (every channel retimed by slerp at the warped times: bvh_edit.h), as
+// `mocap edit X.bvh -o Y.bvh` does after its fit.
+//   BM_SkeletonTimeScale/8s    the CMU walk cmu_131_01 (38 joints, 994 frames at 120 Hz)
+//   BM_SkeletonTimeScale/60s   its motion rows repeated to 60 s (7,200 frames)
+// The real file is read from ../shared/data/capture (or $MOCAP_CAPTURE_DIR); without it the
+// benchmark says so and skips.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bvh_edit.h"
+#include "edit_job.h"
+#include "huge_pages.h"
+#include "mocap/io/take_file.h"
+
+namespace {
+
+struct Fitted {
+  mocap::Take take;
+  std::vector<mocap::MarkerMotions> markers;
+  bool ok = false;
+};
+
+// cmu_131_01 with its motion rows repeated until it lasts `seconds` (0: as read).
+Fitted Load(double seconds) {
+  Fitted f;
+  const char* env = std::getenv("MOCAP_CAPTURE_DIR");
+  const std::string dir = env != nullptr ? env : MOCAP_SOURCE_DIR "/../shared/data/capture";
+  mocap::Result<mocap::TakeRead> read = mocap::ReadTake(dir + "/cmu_131_01.bvh");
+  if (!read.ok()) return f;
+  mocap::Take take = std::move(read->take);
+  if (seconds > 0) {
+    const Eigen::Index n = take.bvh->motion.rows();
+    const Eigen::Index want = static_cast<Eigen::Index>(seconds * take.frame_rate_hz);
+    Eigen::MatrixXd rows(want, take.bvh->motion.cols());
+    for (Eigen::Index i = 0; i < want; ++i) rows.row(i) = take.bvh->motion.row(i % n);
+    std::vector<std::vector<std::string>> text(static_cast<size_t>(want));
+    for (Eigen::Index i = 0; i < want; ++i)
+      text[static_cast<size_t>(i)] = take.bvh->motion_text[static_cast<size_t>(i % n)];
+    take.bvh->motion = rows;
+    take.bvh->motion_text = std::move(text);
+    for (mocap::Track& t : take.tracks) {
+      Eigen::MatrixX3d p(want, 3);
+      for (Eigen::Index i = 0; i < want; ++i) p.row(i) = t.positions_mm.row(i % n);
+      t.positions_mm = p;
+      t.residuals.resize(0);
+    }
+  }
+  std::vector<std::string> warnings;
+  mocap::Result<std::vector<mocap::MarkerMotions>> m =
+      mocap::tool::FitTakeForEdits(take, {}, "cmu_131_01.bvh", &warnings);
+  if (!m.ok()) return f;
+  f.take = std::move(take);
+  f.markers = std::move(m).value();
+  f.ok = true;
+  return f;
+}
+
+void BM_SkeletonTimeScale(benchmark::State& state) {
+  static const Fitted eight = Load(0.0), sixty = Load(60.0);
+  const Fitted& f = state.range(0) == 8 ? eight : sixty;
+  if (!f.ok) {
+    state.SkipWithError("no cmu_131_01.bvh in ../shared/data/capture or $MOCAP_CAPTURE_DIR");
+    return;
+  }
+  mocap::Edit e;
+  e.op = mocap::EditOp::kTimeScale;
+  e.range = {2.0, 3.0};
+  e.factor = 1.5;
+  for (auto _ : state) {
+    std::vector<mocap::MarkerMotions> markers = f.markers;
+    mocap::tool::BvhEditTrail trail;
+    std::vector<std::string> warnings;
+    double change = 0.0;
+    if (!mocap::tool::ApplyEditForBvh(e, f.take, &markers, &warnings, &trail, &change).ok()) {
+      state.SkipWithError("the time scale was refused");
+      return;
+    }
+    const int64_t count = mocap::tool::EditedFrameCount(f.take, markers, change).value();
+    mocap::Result<mocap::Take> out =
+        mocap::tool::EditedBvhOutput({e}, trail, f.take, f.markers, markers, count, &warnings);
+    if (!out.ok()) {
+      state.SkipWithError(out.status().message().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(out->bvh->motion.data());
+  }
+  state.counters["frames"] = static_cast<double>(f.take.FrameCount());
+}
+BENCHMARK(BM_SkeletonTimeScale)->Arg(8)->Arg(60)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mocap::tool::ReexecWithHugePages(argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
