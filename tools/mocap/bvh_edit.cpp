@@ -127,15 +127,28 @@ Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& f
       retiming.root_moves_mm.row(k) = moved.row(k) - original->Position(u).transpose();
     }
   }
-  Result<BvhRecord> retimed = RetimeBvhMotion(record, retiming);
+  std::vector<Eigen::Index> copied;
+  Result<BvhRecord> retimed = RetimeBvhMotion(record, retiming, &copied);
   if (!retimed.ok()) return retimed.status();
-  Take out = take;
+  Take out = CopyWithoutBvh(take);
   out.bvh = std::move(retimed).value();
-  for (Track& track : out.tracks) {
-    track.positions_mm.resize(count, 3);
+  for (size_t j = 0; j < out.tracks.size(); ++j) {
+    Track& track = out.tracks[j];
+    if (track.positions_mm.rows() != count) track.positions_mm.resize(count, 3);
     if (track.residuals.size() > 0) track.residuals = Eigen::VectorXd::Zero(count);
   }
+  // A row copied from the input has the input's joint positions (the reader's forward
+  // kinematics of that row, when the tracks are the joints'); any other row gets its own.
+  const int64_t in_rows = take.FrameCount();
+  const bool tracks_are_joints =
+      take.tracks.size() == record.joints.size() && in_rows == record.motion.rows();
   for (int64_t k = 0; k < count; ++k) {
+    const Eigen::Index row = copied[static_cast<size_t>(k)];
+    if (tracks_are_joints && row >= 0) {
+      for (size_t j = 0; j < out.tracks.size(); ++j)
+        out.tracks[j].positions_mm.row(k) = take.tracks[j].positions_mm.row(row);
+      continue;
+    }
     const std::vector<Eigen::Vector3d> p =
         BvhJointPositions(*out.bvh, out.bvh->motion.row(k).transpose());
     for (size_t j = 0; j < p.size() && j < out.tracks.size(); ++j)

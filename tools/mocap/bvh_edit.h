@@ -43,8 +43,9 @@ Eigen::VectorXd BvhSourceFrames(const Take& take, const ClockMap& clock, int64_t
 // moved by its track's spatial edits (the edited motion at t_k minus the fitted one at
 // clock(t_k); none when `root_moved` is false), and its tracks the joints' positions of the
 // new motion. `fitted` and `edited` are the markers' motions before and after the edits
-// (FitTakeForEdits' order). Fails naming the frame when the root's motion does not cover
-// an output frame, or as RetimeBvhMotion fails.
+// (FitTakeForEdits' order). `take` is as read: its tracks, when one per joint, are the
+// joints' positions at its rows (a row copied unchanged keeps them). Fails naming the frame when
+// the root's motion does not cover an output frame, or as RetimeBvhMotion fails.
 Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& fitted,
                            const std::vector<MarkerMotions>& edited, const ClockMap& clock,
                            bool root_moved, int64_t count);

@@ -134,6 +134,7 @@ struct Covering {
 struct Timing {
   std::optional<Motion> edited_reference;
   std::optional<TimeWarp> warp;
+  std::optional<WarpMemo> memo;  // of `warp`, shared by the pieces it warps
   double shift = 0.0;
 };
 
@@ -211,7 +212,8 @@ Result<Motion> RetimedPiece(const Edit& e, double rate_hz, const Covering& refer
   if (!t->warp) {
     if (Status s = WarpFromReference(e, reference, t); !s.ok()) return s;
   }
-  return WarpMotion(piece, *t->warp, rate_hz);
+  if (!t->memo) t->memo.emplace(*t->warp);
+  return WarpMotion(piece, *t->warp, rate_hz, &*t->memo);
 }
 
 // A timing edit on a set of markers: one warp of the take's clock, applied to every piece of

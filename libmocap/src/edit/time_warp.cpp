@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "edit/curve_parts.h"
@@ -54,8 +55,24 @@ double TimeWarp::operator()(double t) const {
 
 double TimeWarp::Derivative(double t) const {
   if (t <= range_.start_s || t >= range_.end_s) return 1.0;
-  const double v = original_.Velocity((*this)(t));
+  return Derivative(t, (*this)(t));
+}
+
+double TimeWarp::Derivative(double t, double old_t) const {
+  if (t <= range_.start_s || t >= range_.end_s) return 1.0;
+  const double v = original_.Velocity(old_t);
   return v > 0 ? edited_.Velocity(t) / v : 1.0;
+}
+
+std::pair<double, double> WarpMemo::At(double t) {
+  uint64_t key = 0;
+  std::memcpy(&key, &t, sizeof key);
+  auto [it, added] = values_.try_emplace(key);
+  if (added) {
+    const double old_t = (*warp_)(t);
+    it->second = {old_t, warp_->Derivative(t, old_t)};
+  }
+  return it->second;
 }
 
 double TimeWarp::Forward(double t) const {
@@ -102,7 +119,8 @@ Result<Motion> ShiftedInTime(const Motion& m, double dt) {
   return Motion::Create(m.shared_path(), std::move(g).value());
 }
 
-Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz) {
+Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz, WarpMemo* memo) {
+  if (memo != nullptr && &memo->warp() != &warp) memo = nullptr;
   const TimeRange& r = warp.range();
   const double old_end = r.end_s - warp.shift_s();
   if (m.EndTime() <= r.start_s) return m;                                 // before the range
@@ -134,9 +152,12 @@ Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz)
   const size_t n = t.size();
   std::vector<double> v(n), d(n);
   for (size_t i = 0; i < n; ++i) {
-    const double old_t = i == 0 ? u0 : (i + 1 == n ? u1 : std::clamp(warp(t[i]), u0, u1));
+    const auto [w, dw] = memo != nullptr
+                             ? memo->At(t[i])
+                             : std::pair<double, double>{warp(t[i]), warp.Derivative(t[i])};
+    const double old_t = i == 0 ? u0 : (i + 1 == n ? u1 : std::clamp(w, u0, u1));
     v[i] = m.graph().Distance(old_t);
-    d[i] = m.graph().Velocity(old_t) * warp.Derivative(t[i]);
+    d[i] = m.graph().Velocity(old_t) * dw;
   }
   const internal::CurvePart<double> middle =
       internal::MonotoneHermite(t, std::move(v), std::move(d));

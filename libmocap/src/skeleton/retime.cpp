@@ -88,9 +88,22 @@ struct Retimer {
   }
 };
 
+// The record without its motion: what every output shares with the input (copied field by
+// field, so that the input's rows are not copied only to be replaced).
+BvhRecord WithoutMotion(const BvhRecord& record) {
+  BvhRecord out;
+  out.joints = record.joints;
+  out.channel_count = record.channel_count;
+  out.frame_time_text = record.frame_time_text;
+  out.unit_mm = record.unit_mm;
+  out.crlf = record.crlf;
+  return out;
+}
+
 }  // namespace
 
-Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& retiming) {
+Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& retiming,
+                                  std::vector<Eigen::Index>* copied_rows) {
   Result<Skeleton> skeleton = SkeletonFromBvh(record);
   if (!skeleton.ok()) return skeleton.status();
   const Eigen::Index rows = record.motion.rows();
@@ -101,12 +114,12 @@ Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& re
     return Invalid("root_moves_mm has " + std::to_string(retiming.root_moves_mm.rows()) +
                    " rows; expected none or one per output frame (" + std::to_string(count) + ")");
   }
-  Retimer r{record, retiming, std::move(skeleton).value(), {}, {}, record};
+  Retimer r{record, retiming, std::move(skeleton).value(), {}, {}, WithoutMotion(record)};
   r.poses.resize(static_cast<size_t>(rows));
   r.have_pose.assign(static_cast<size_t>(rows), false);
   r.output.motion.resize(count, record.channel_count);
-  r.output.motion_text.clear();
   r.output.motion_text.reserve(static_cast<size_t>(count));
+  if (copied_rows != nullptr) copied_rows->assign(static_cast<size_t>(count), -1);
   for (Eigen::Index k = 0; k < count; ++k) {
     const double wanted = retiming.source_frames[k];
     if (!std::isfinite(wanted))
@@ -115,7 +128,11 @@ Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& re
     const double whole = std::round(source);
     if (std::abs(source - whole) <= retiming.whole_frame_tolerance) {
       r.CopyRow(k, static_cast<Eigen::Index>(whole));
-      if (Status s = r.HasMove(k) ? r.MoveRoots(k) : Status::Ok(); !s.ok()) return s;
+      if (r.HasMove(k)) {
+        if (Status s = r.MoveRoots(k); !s.ok()) return s;
+      } else if (copied_rows != nullptr) {
+        (*copied_rows)[static_cast<size_t>(k)] = static_cast<Eigen::Index>(whole);
+      }
       continue;
     }
     if (Status s = r.InterpolateRow(k, source); !s.ok()) return s;

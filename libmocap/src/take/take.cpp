@@ -96,6 +96,18 @@ std::string Take::Property(const std::string& key) const {
   return {};
 }
 
+Take CopyWithoutBvh(const Take& take) {
+  Take out;
+  out.frame_rate_hz = take.frame_rate_hz;
+  out.first_frame = take.first_frame;
+  out.frame_number_base = take.frame_number_base;
+  out.source_format = take.source_format;
+  out.tracks = take.tracks;
+  out.properties = take.properties;
+  out.c3d = take.c3d;
+  return out;
+}
+
 Status Take::Validate() const {
   if (!(frame_rate_hz > 0.0 && frame_rate_hz <= kMaxFrameRateHz)) {
     return {ErrorCode::kInvalidArgument, "the frame rate " + internal::NumberText(frame_rate_hz) +

@@ -5,6 +5,9 @@
 // frame all markers show one instant of the original motion.
 #pragma once
 
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "mocap/edit/graph_edit.h"
@@ -33,6 +36,8 @@ class TimeWarp {
   double operator()(double t) const;
   // dw/dt: 1 before the range, S̄'(t) / S'(w(t)) inside it, 1 after it.
   double Derivative(double t) const;
+  // The same, given old_t = w(t) (found once for both).
+  double Derivative(double t, double old_t) const;
   // New time for old time t: t before the range, t + dt after it, and inside it the first
   // new time whose old time is t (S̄⁻¹(S(t))), so that w(Forward(t)) = t.
   double Forward(double t) const;
@@ -47,6 +52,22 @@ class TimeWarp {
   double shift_ = 0.0;
 };
 
+// A warp's values at new times, each found once: the markers of one timing edit share the
+// warp and the take's frames, so each frame's old time (a bisection on S) is looked for
+// once, not once per marker. The numbers are those of warp(t) and warp.Derivative(t), to
+// the bit. Not for use by two threads at once; the warp must outlive it.
+class WarpMemo {
+ public:
+  explicit WarpMemo(const TimeWarp& warp) : warp_(&warp) {}
+  const TimeWarp& warp() const { return *warp_; }
+  // {w(t), w'(t)}.
+  std::pair<double, double> At(double t);
+
+ private:
+  const TimeWarp* warp_;
+  std::unordered_map<uint64_t, std::pair<double, double>> values_;  // by t's bits
+};
+
 // The motion with its time warped: at new time t it is where it was at w(t). Any motion
 // may be given, whether its time span holds the warp's range, overlaps only a part of it,
 // or lies wholly before or after it (then it is kept, or moved by the shift, exactly).
@@ -58,7 +79,9 @@ class TimeWarp {
 // starts and ends at the warped times of the motion's own ends, and is C1 at the range
 // ends. Fails (naming the motion's span) when the warp squeezes the part inside the range
 // to less than a nanosecond.
-Result<Motion> WarpMotion(const Motion& motion, const TimeWarp& warp, double rate_hz);
+// `memo`, when given, holds `warp`'s values at the frames for the next call.
+Result<Motion> WarpMotion(const Motion& motion, const TimeWarp& warp, double rate_hz,
+                          WarpMemo* memo = nullptr);
 
 // The motion later by dt (its graph's knots moved; the path shared).
 Result<Motion> ShiftedInTime(const Motion& motion, double dt);

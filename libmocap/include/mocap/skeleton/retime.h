@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "mocap/status.h"
 #include "mocap/take/bvh_record.h"
@@ -36,6 +37,11 @@ struct BvhRetiming {
 // for a skeleton SkeletonFromBvh refuses, an input without rows, a non-finite source frame, moves
 // of another length, a move on a root without position channels, or a joint with fewer than three
 // rotation channels whose interpolated rotation needs the missing one.
-Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& retiming);
+//
+// `copied_rows`, when given, receives per output row the input row it is a copy of, values and
+// text, or -1 for a row interpolated or moved (so a caller can reuse what it knows of the
+// input's rows, e.g. their joint positions, instead of recomputing it).
+Result<BvhRecord> RetimeBvhMotion(const BvhRecord& record, const BvhRetiming& retiming,
+                                  std::vector<Eigen::Index>* copied_rows = nullptr);
 
 }  // namespace mocap

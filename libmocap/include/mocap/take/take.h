@@ -112,4 +112,8 @@ struct Take {
   Status Validate() const;
 };
 
+// A copy of the take without its BVH record (for a writer that replaces it: the record's
+// rows are not copied only to be dropped). Keep it beside Take: it names every field.
+Take CopyWithoutBvh(const Take& take);
+
 }  // namespace mocap
