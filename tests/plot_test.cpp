@@ -237,6 +237,44 @@ TEST(SkeletonView, BonesAtTheirJointsOlderPosesFainter) {
   EXPECT_GT(previous, 150.0);  // the current pose, solid
 }
 
+// After an edit the skeleton before it is drawn in grey under the edited one, at the same
+// times: a body moved 300 mm up in the second half shows grey bones where it was and black
+// ones where it is, and where the edit left it alone the black covers the grey.
+TEST(SkeletonView, TheSkeletonBeforeTheEditIsGreyUnderTheEditedOne) {
+  Take before;
+  before.frame_rate_hz = 100.0;
+  Track root{"root", Eigen::MatrixX3d(401, 3), {}}, head{"head", Eigen::MatrixX3d(401, 3), {}};
+  for (int f = 0; f <= 400; ++f) {
+    root.positions_mm.row(f) << 2.0 * f, 0.0, 0.0;
+    head.positions_mm.row(f) << 2.0 * f, 500.0, 0.0;
+  }
+  before.tracks = {root, head};
+  Take after = before;
+  for (Track& t : after.tracks) t.positions_mm.bottomRows(200).col(1).array() += 300.0;
+  SkeletonViewOptions o;
+  o.view.kind = ViewKind::kTop;
+  o.ghost_times_s = {0.0, 3.0};
+  o.current_time_s = 4.0;
+  o.ghost_span_s = 1e9;  // every pose solid
+  o.before = &before;
+  const SkeletonView v = Drawn(DrawSkeletonView(after, {-1, 0}, o));
+  const auto probe = [&](double x, double y) {
+    return At(v.image, v.view.Project(Eigen::Vector3d(x, y, 0.0)));
+  };
+  for (int f : {300, 400}) {  // moved: grey where it was (below 300 mm), black where it is
+    EXPECT_LT(ColourDistance(probe(2.0 * f, 150.0), kGrey), 30.0) << "frame " << f;
+    EXPECT_LT(ColourDistance(probe(2.0 * f, 650.0), kBlack), 30.0) << "frame " << f;
+  }
+  EXPECT_LT(ColourDistance(probe(0.0, 250.0), kBlack), 30.0);  // unmoved: black over grey
+  // A before with other joints is refused by name.
+  Take other = before;
+  other.tracks.pop_back();
+  o.before = &other;
+  const Result<SkeletonView> refused = DrawSkeletonView(after, {-1, 0}, o);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("SkeletonViewOptions::before"), std::string::npos);
+}
+
 // The options' checks: the defaults pass, and each field out of its range is refused by
 // name, with the argument error; the Draw functions hand that error back.
 template <typename Options, typename Change>

@@ -14,8 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "bvh_edit.h"
 #include "cli_checks.h"
 #include "commands.h"
+#include "edit_job.h"
 #include "edit_json.h"
 #include "mocap/document/remove_samples.h"
 #include "mocap/io/output_files.h"
@@ -85,9 +87,12 @@ PlotRequest RequestFor(const PlotArgs& args, plot::ViewKind kind, const Take& ta
 }
 
 // --edits: the fitted motions before the edits and the edited ones after, for the request,
-// which gets the last edit marked.
+// which gets the last edit marked. A BVH take also gets its skeleton after the edits, as
+// `mocap edit -o OUT.bvh` writes it, in `edited_bvh` (none, with a note, where that output
+// would be refused).
 Stop EditMotions(const PlotArgs& args, const Take& take, std::vector<MarkerMotions>* fitted,
-                 std::vector<MarkerMotions>* edited, PlotRequest* request) {
+                 std::vector<MarkerMotions>* edited, std::optional<Take>* edited_bvh,
+                 PlotRequest* request) {
   Result<std::vector<Edit>> edits = ReadEdits(args.edits);
   if (!edits.ok()) {
     fmt::print(stderr, "mocap plot: {}\n", edits.status().ToString());
@@ -112,12 +117,31 @@ Stop EditMotions(const PlotArgs& args, const Take& take, std::vector<MarkerMotio
   }
   *fitted = std::move(f).value();
   *edited = *fitted;
+  BvhEditTrail trail;
+  double duration_change = 0.0;
   for (size_t i = 0; i < edits->size(); ++i) {
     std::vector<std::string> warnings;
-    if (Status s = ApplyTakeEdit((*edits)[i], take, edited, &warnings); !s.ok()) {
+    double change = 0.0;
+    if (Status s = ApplyEditForBvh((*edits)[i], take, edited, &warnings, &trail, &change);
+        !s.ok()) {
       fmt::print(stderr, "mocap plot: {}: edit {} ({}): {}\n", args.edits, i,
                  EditOpName((*edits)[i].op), s.message());
       return 1;
+    }
+    duration_change += change;
+  }
+  if (take.bvh) {
+    Result<int64_t> count = EditedFrameCount(take, *edited, duration_change);
+    std::vector<std::string> warnings;
+    Result<Take> after =
+        count.ok() ? EditedBvhOutput(*edits, trail, take, *fitted, *edited, *count, &warnings)
+                   : Result<Take>(count.status());
+    if (after.ok()) {
+      *edited_bvh = std::move(after).value();
+      request->edited_bvh = &**edited_bvh;
+    } else {
+      fmt::print(stderr, "mocap plot: note: the skeleton after the edits is not drawn: {}\n",
+                 after.status().message());
     }
   }
   MarkLastEdit(*edits, take, request);
@@ -153,8 +177,9 @@ int RunPlot(const PlotArgs& args) {
   }
   PlotRequest request = RequestFor(args, *kind, take, *clean);
   std::vector<MarkerMotions> fitted, edited;
+  std::optional<Take> edited_bvh;
   if (!args.edits.empty()) {
-    if (Stop stop = EditMotions(args, take, &fitted, &edited, &request)) return *stop;
+    if (Stop stop = EditMotions(args, take, &fitted, &edited, &edited_bvh, &request)) return *stop;
   }
   request.outputs = &files;
   Result<PlotSet> set = WritePlots(request);

@@ -11,6 +11,7 @@
 #include "mocap/fit/fit_rotation.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/utf8.h"
+#include "mocap/plot/chart.h"
 #include "mocap/plot/gap_map.h"
 #include "mocap/plot/graph_view.h"
 #include "mocap/plot/palette.h"
@@ -266,9 +267,12 @@ class PlotWriter {
   }
 
   // A BVH take: its skeleton at eight times along the root's path, older poses fainter.
+  // After an edit, the edited skeleton over the input's in grey, at nine times across the
+  // last edit's range (the whole take when it has none).
   Status WriteSkeleton() {
     const std::vector<int> parents = plot::BvhParents(in_);
     if (parents.empty() || in_.FrameCount() <= 1) return Status::Ok();
+    if (r_.edited_bvh != nullptr) return WriteEditedSkeleton(parents);
     plot::SkeletonViewOptions so;
     // BVH files are y-up: the view with x to the right and y up shows the body upright.
     so.view.kind = plot::ViewKind::kTop;
@@ -282,6 +286,45 @@ class PlotWriter {
     so.title = r_.title + ": skeleton";
     return Emit("skeleton", plot::DrawSkeletonView(in_, parents, so),
                 "Skeleton at nine times along the root's path, older poses fainter");
+  }
+
+  // After an edit of a BVH take: four panels at times across the last edit's range (the
+  // whole take when it has none), each the edited pose in black over the input's pose at
+  // that time in grey, on one scale.
+  Status WriteEditedSkeleton(const std::vector<int>& parents) {
+    const Take& after = *r_.edited_bvh;
+    const double end = std::max(in_.EndTime(), after.EndTime());
+    TimeRange span{in_.StartTime(), end};
+    if (r_.edit_range) {
+      span.start_s = std::clamp(r_.edit_range->start_s, span.start_s, end);
+      span.end_s = std::clamp(r_.edit_range->end_s, span.start_s, end);
+    }
+    constexpr int kPanels = 4;
+    std::vector<double> times;
+    for (int i = 0; i < kPanels; ++i)
+      times.push_back(span.start_s + (span.end_s - span.start_s) * i / (kPanels - 1));
+    const int header = 40;
+    cv::Mat image(h_ + header, w_, CV_8UC3, plot::kWhite);
+    plot::DrawText(image, r_.title + ": skeleton after the edits (black), before them (grey)",
+                   {0.5 * w_, 0.5 * header}, 0.55, plot::kBlack, 0);
+    for (int i = 0; i < kPanels; ++i) {
+      plot::SkeletonViewOptions so;
+      so.view.kind = plot::ViewKind::kTop;  // x right, y up, as BVH is
+      so.view.width_px = w_ / 2;
+      so.view.height_px = h_ / 2;
+      so.before = &in_;
+      so.fit_times_s = times;
+      so.current_time_s = times[static_cast<size_t>(i)];
+      so.title = fmt::format("t = {:.3f} s", times[static_cast<size_t>(i)]);
+      so.view_label = "x right, y up";
+      Result<plot::SkeletonView> panel = plot::DrawSkeletonView(after, parents, so);
+      if (!panel.ok()) return panel.status();
+      panel->image.copyTo(
+          image(cv::Rect((i % 2) * (w_ / 2), header + (i / 2) * (h_ / 2), w_ / 2, h_ / 2)));
+    }
+    return Emit("skeleton", image,
+                "Skeleton after the edits (black) over the input's (grey) at four times across "
+                "the last edit's range, on one scale");
   }
 
   // One joint's rotation path on its sphere (plot/rotation_view.h): its local rotations

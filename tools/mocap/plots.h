@@ -31,6 +31,10 @@ struct PlotRequest {
       nullptr;  // the motions before the edits (else the cleanup's fits)
   std::optional<TimeRange> edit_range;
   double edit_time_s = 0.0;
+  // After an edit of a BVH take: the take as its edited BVH is written (its tracks the
+  // joints' positions of the new motion). The skeleton picture then shows it over the
+  // input's skeleton in grey, at poses across the last edit's range.
+  const Take* edited_bvh = nullptr;
   std::vector<std::string> markers;  // for the per-marker pictures; empty: chosen by work
   double current_time_s = -1.0;      // ghosts fade back from here; < 0: the middle of the take
   plot::ViewOptions view;            // for the per-marker path views

@@ -28,6 +28,13 @@ Status SkeletonViewOptions::Validate() const {
       return s;
     }
   }
+  for (size_t i = 0; i < fit_times_s.size(); ++i) {
+    if (Status s = CheckFinite("SkeletonViewOptions::fit_times_s[" + std::to_string(i) + "]",
+                               fit_times_s[i]);
+        !s.ok()) {
+      return s;
+    }
+  }
   return FirstError({
       CheckFinite("SkeletonViewOptions::current_time_s", current_time_s),
       CheckNonNegative("SkeletonViewOptions::ghost_span_s", ghost_span_s),
@@ -57,10 +64,11 @@ struct Bounds {
   Eigen::Vector3d hi = -lo;
 };
 
-Bounds ShownBounds(const Take& take, const SkeletonViewOptions& o) {
-  Bounds b;
+void AddShown(const Take& take, const SkeletonViewOptions& o, Bounds* bounds) {
+  Bounds& b = *bounds;
   std::vector<int64_t> shown;
   for (double t : o.ghost_times_s) shown.push_back(FrameAt(take, t));
+  for (double t : o.fit_times_s) shown.push_back(FrameAt(take, t));
   shown.push_back(FrameAt(take, o.current_time_s));
   for (const Track& t : take.tracks) {
     for (int64_t f : shown) {
@@ -76,6 +84,12 @@ Bounds ShownBounds(const Take& take, const SkeletonViewOptions& o) {
         b.hi = b.hi.cwiseMax(r->positions_mm.row(f).transpose());
     }
   }
+}
+
+Bounds ShownBounds(const Take& take, const SkeletonViewOptions& o) {
+  Bounds b;
+  AddShown(take, o, &b);
+  if (o.before != nullptr) AddShown(*o.before, o, &b);
   return b;
 }
 
@@ -84,7 +98,21 @@ cv::Point2d Pixel(const View& view, const Track& t, int64_t f) {
   return cv::Point2d(p.x(), p.y());
 }
 
-// Poses, the oldest first; each blended in by its opacity.
+// The bones of frame f: each joint to its parent.
+void DrawBones(const Take& take, const std::vector<int>& parents, int64_t f,
+               const cv::Scalar& colour, const View& view, cv::Mat* image) {
+  for (size_t k = 0; k < take.tracks.size() && k < parents.size(); ++k) {
+    const int p = parents[k];
+    if (p < 0) continue;
+    const Track& a = take.tracks[k];
+    const Track& b = take.tracks[static_cast<size_t>(p)];
+    if (f >= a.FrameCount() || f >= b.FrameCount() || !a.IsValid(f) || !b.IsValid(f)) continue;
+    DrawPolyline(*image, {Pixel(view, b, f), Pixel(view, a, f)}, colour, 2);
+  }
+}
+
+// Poses, the oldest first; each blended in by its opacity, the skeleton before the edit
+// (if any) under it in grey.
 void DrawPoses(const Take& take, const std::vector<int>& parents, const SkeletonViewOptions& o,
                SkeletonView* out) {
   std::vector<std::pair<double, int64_t>> poses;
@@ -97,14 +125,9 @@ void DrawPoses(const Take& take, const std::vector<int>& parents, const Skeleton
     const double alpha =
         std::clamp(1.0 - (o.current_time_s - t) / std::max(1e-9, o.ghost_span_s), 0.08, 1.0);
     cv::Mat drawn = out->image.clone();
-    for (size_t k = 0; k < take.tracks.size() && k < parents.size(); ++k) {
-      const int p = parents[k];
-      if (p < 0) continue;
-      const Track& a = take.tracks[k];
-      const Track& b = take.tracks[static_cast<size_t>(p)];
-      if (f >= a.FrameCount() || !a.IsValid(f) || !b.IsValid(f)) continue;
-      DrawPolyline(drawn, {Pixel(out->view, b, f), Pixel(out->view, a, f)}, kBlack, 2);
-    }
+    if (o.before != nullptr)
+      DrawBones(*o.before, parents, FrameAt(*o.before, t), kGrey, out->view, &drawn);
+    DrawBones(take, parents, f, kBlack, out->view, &drawn);
     cv::addWeighted(drawn, alpha, out->image, 1.0 - alpha, 0.0, out->image);
   }
 }
@@ -114,6 +137,16 @@ void DrawPoses(const Take& take, const std::vector<int>& parents, const Skeleton
 Result<SkeletonView> DrawSkeletonView(const Take& take, const std::vector<int>& parents,
                                       const SkeletonViewOptions& o) {
   if (Status s = o.Validate(); !s.ok()) return s;
+  if (o.before != nullptr) {
+    bool same = o.before->tracks.size() == take.tracks.size();
+    for (size_t k = 0; same && k < take.tracks.size(); ++k)
+      same = o.before->tracks[k].name == take.tracks[k].name;
+    if (!same) {
+      return Status(ErrorCode::kInvalidArgument,
+                    "SkeletonViewOptions::before: the take before the edit has other joints "
+                    "than the one drawn (expected the same names in the same order)");
+    }
+  }
   const Bounds b = ShownBounds(take, o);
   SkeletonView out{cv::Mat(o.view.height_px, o.view.width_px, CV_8UC3, kWhite),
                    View::Fit(o.view, b.lo, b.hi)};
@@ -123,7 +156,13 @@ Result<SkeletonView> DrawSkeletonView(const Take& take, const std::vector<int>& 
           (o.view_label.empty() ? std::string(ViewKindName(o.view.kind)) + " view" : o.view_label) +
           ")",
       {0.5 * o.view.width_px, 0.6 * o.view.margin_px}, 0.55, kBlack, 0);
-  // The root's path.
+  // The root's path, before the edit thin grey.
+  if (const Track* r = o.before != nullptr ? RootTrack(*o.before, o.root) : nullptr) {
+    std::vector<cv::Point2d> line;
+    for (int64_t f = 0; f < r->FrameCount(); ++f)
+      line.push_back(r->IsValid(f) ? Pixel(out.view, *r, f) : cv::Point2d(NAN, NAN));
+    DrawPolyline(out.image, line, kGrey, 1);
+  }
   if (const Track* r = RootTrack(take, o.root)) {
     std::vector<cv::Point2d> line;
     for (int64_t f = 0; f < r->FrameCount(); ++f)
