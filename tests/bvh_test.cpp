@@ -78,6 +78,22 @@ TEST(Bvh, ErrorsNameTheLine) {
   }
 }
 
+// Two joints of one name are both read, and a warning says which a name lookup finds.
+TEST(Bvh, TwoJointsOfOneNameAreReadWithAWarning) {
+  std::string text = kChain;
+  const size_t at = text.find("JOINT C");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 7, "JOINT R");
+  const Result<TakeRead> r = ParseBvh(text, "twins.bvh");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->take.tracks.size(), 3u);
+  EXPECT_EQ(r->take.tracks[1].name, "R");
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_EQ(r->warnings[0],
+            "twins.bvh: two joints are named 'R' (joints 1 and 2 in file order); an edit, marker "
+            "choice or report naming it means the first");
+}
+
 TEST(BvhRealFiles, CmuTakesReadWithRigidBonesAndRoundTrip) {
   MOCAP_NEED_CAPTURE_DATA();
   for (const auto& [file, frames] :

@@ -338,6 +338,19 @@ Status ReadFrameRows(BvhReader& r, const BvhMotionHeader& h) {
 // moves into it.
 void BuildTake(BvhReader& r, const BvhMotionHeader& h) {
   BvhRecord& record = r.record;
+  // Two joints of one name (CMU's skeletons have two 'Chest's) are both kept, as tracks of
+  // that name; whatever looks a joint up by name finds the first, which the user must know.
+  for (size_t j = 0; j < record.joints.size(); ++j) {
+    for (size_t k = 0; k < j; ++k) {
+      if (record.joints[k].name != record.joints[j].name) continue;
+      r.out.warnings.push_back(r.source + ": two joints are named '" + record.joints[j].name +
+                               "' (joints " + std::to_string(k + 1) + " and " +
+                               std::to_string(j + 1) +
+                               " in file order); an edit, marker choice or report naming it "
+                               "means the first");
+      break;
+    }
+  }
   const int64_t frames = static_cast<int64_t>(record.motion_text.size());
   Take& take = r.out.take;
   take.source_format = "BVH";
