@@ -266,7 +266,7 @@ TEST_F(BvhEditTest, TheBvhUnitScalesThePositions) {
   EXPECT_LT(worst, 1e-6);
   r = Mocap("info " + in + " --bvh-unit-mm 56.444");
   EXPECT_NE(r.output.find("BVH units of 56.444 mm"), std::string::npos) << r.output;
-  for (const char* bad : {"0", "-3", "nan", "inf", "abc", "1e999"}) {
+  for (const char* bad : {"0", "-3", "nan", "inf", "abc", "1e999", "1e-308", "1e7"}) {
     r = Mocap("info " + in + " --bvh-unit-mm " + bad);
     EXPECT_NE(r.exit_code, 0) << bad;
     EXPECT_NE(r.output.find("--bvh-unit-mm"), std::string::npos) << r.output;

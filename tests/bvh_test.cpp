@@ -6,6 +6,7 @@
 
 #include "capture_data.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/take/limits.h"
 
 namespace mocap {
 namespace {
@@ -269,7 +270,7 @@ TEST(Bvh, ValidateAcceptsTheDefaultUnitAndNamesABadOne) {
   metres.unit_mm = 1000.0;
   EXPECT_TRUE(metres.Validate().ok());
   for (const double unit : {0.0, -10.0, std::numeric_limits<double>::quiet_NaN(),
-                            std::numeric_limits<double>::infinity()}) {
+                            std::numeric_limits<double>::infinity(), 1e-308, 2e6}) {
     BvhReadOptions bad;
     bad.unit_mm = unit;
     const Status s = bad.Validate();
@@ -286,7 +287,13 @@ TEST(Bvh, ValidateAcceptsTheDefaultUnitAndNamesABadOne) {
   BvhReadOptions zero;
   zero.unit_mm = 0.0;
   EXPECT_EQ(zero.Validate().message(),
-            "BvhReadOptions::unit_mm must be a finite positive number of mm per file unit, is 0");
+            "BvhReadOptions::unit_mm must be a finite positive number of mm per file unit, from "
+            "1e-6 to 1e6, is 0");
+  BvhReadOptions limits;  // the bounds themselves are units
+  limits.unit_mm = kMinBvhUnitMm;
+  EXPECT_TRUE(limits.Validate().ok());
+  limits.unit_mm = kMaxBvhUnitMm;
+  EXPECT_TRUE(limits.Validate().ok());
 }
 
 TEST(Bvh, NonUtf8JointNamesAreKeptByteForByte) {

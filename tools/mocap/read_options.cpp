@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mocap/io/bvh.h"
+#include "mocap/take/limits.h"
 
 namespace mocap::tool {
 
@@ -21,8 +22,11 @@ void AddReadOptions(CLI::App* sub, ReadFlags* flags) {
             const char* start = text.c_str();
             char* end = nullptr;
             const double v = std::strtod(start, &end);
-            if (end == start || *end != '\0' || !std::isfinite(v) || !(v > 0.0)) {
-              return "'" + text + "' is not a BVH unit: expected a finite number of mm above 0";
+            if (end == start || *end != '\0' || !std::isfinite(v) || !(v >= kMinBvhUnitMm) ||
+                !(v <= kMaxBvhUnitMm)) {
+              return "'" + text +
+                     "' is not a BVH unit: expected a finite number of mm above 0, from 1e-6 to "
+                     "1e6 (a micrometre to a kilometre per unit)";
             }
             return "";
           },

@@ -7,6 +7,7 @@
 #include "internal/number_text.h"
 #include "internal/read_limits.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/take/limits.h"
 
 namespace mocap {
 namespace {
@@ -127,9 +128,10 @@ std::vector<Eigen::Vector3d> BvhJointPositions(const BvhRecord& record,
 }
 
 Status BvhReadOptions::Validate() const {
-  if (!(std::isfinite(unit_mm) && unit_mm > 0.0)) {
+  if (!(std::isfinite(unit_mm) && unit_mm >= kMinBvhUnitMm && unit_mm <= kMaxBvhUnitMm)) {
     return {ErrorCode::kInvalidArgument,
-            "BvhReadOptions::unit_mm must be a finite positive number of mm per file unit, is " +
+            "BvhReadOptions::unit_mm must be a finite positive number of mm per file unit, from "
+            "1e-6 to 1e6, is " +
                 Readable(unit_mm)};
   }
   return Status::Ok();

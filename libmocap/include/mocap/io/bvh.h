@@ -32,8 +32,8 @@ struct BvhReadOptions {
   // BVH has no unit; one file unit in mm (10: centimetres), as the file's exporter used.
   double unit_mm = 10.0;
 
-  // Ok, or kInvalidArgument when unit_mm is not a finite number above 0 (positions are
-  // offsets times unit_mm, and the writer divides by it).
+  // Ok, or kInvalidArgument when unit_mm is not in [kMinBvhUnitMm, kMaxBvhUnitMm] (1e-6 to 1e6,
+  // take/limits.h; positions are offsets times unit_mm, and the writer divides by it).
   Status Validate() const;
 };
 

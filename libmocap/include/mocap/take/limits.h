@@ -22,6 +22,12 @@ constexpr double kMinOutputRateHz = 1e-3;
 // that the cleanup removes as a spike.
 constexpr double kMaxCoordinateMm = 1e15;
 
+// The BVH unit (mm per file unit) a reader accepts: a micrometre to a kilometre. Outside
+// it the positions (offsets times the unit) lose all their digits or leave every capture
+// volume, and the writer, which divides by it, could not give the file back.
+constexpr double kMinBvhUnitMm = 1e-6;
+constexpr double kMaxBvhUnitMm = 1e6;
+
 // The largest frame number an edit may name (remove_samples' frames), either sign: far past
 // any take a machine could hold (CheckTakeSize allows far fewer rows), and exact in a
 // double, so that the JSON number converts to int64 without loss.
