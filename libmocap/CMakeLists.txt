@@ -44,6 +44,7 @@ add_library(mocap
   src/fit/outliers.cpp
   src/fit/fit.cpp
   src/fit/rotation_noise.cpp
+  src/fit/rotation_spikes.cpp
   src/fit/fit_rotation.cpp
   src/edit/smoothest.cpp
   src/edit/displacement.cpp

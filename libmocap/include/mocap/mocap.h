@@ -22,6 +22,7 @@
 #include "mocap/fit/isotonic.h"
 #include "mocap/fit/noise.h"
 #include "mocap/fit/refine_path.h"
+#include "mocap/fit/rotation_spikes.h"
 #include "mocap/fit/segment_path.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/bvh.h"
