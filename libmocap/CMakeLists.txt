@@ -54,6 +54,7 @@ add_library(mocap
   src/edit/time_warp.cpp
   src/edit/edit_list.cpp
   src/edit/manipulation.cpp
+  src/clean/bvh_rotations.cpp
   src/clean/clean.cpp
   src/clean/fill.cpp
   src/document/remove_samples.cpp

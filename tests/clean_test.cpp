@@ -80,6 +80,9 @@ void ExpectCleanPromises(const Take& in, const CleanOptions& o, const CleanResul
     if (m.fitted) {
       EXPECT_LE(worst, m.tolerance_mm * (1 + 1e-12)) << "tolerance " << m.tolerance_mm;
       EXPECT_NEAR(worst, m.max_change_mm, 1e-9);
+    } else if (m.from_rotations) {
+      // A BVH joint: the forward kinematics of the cleaned rotations, moved as reported.
+      EXPECT_NEAR(worst, m.max_change_mm, 1e-9);
     } else {
       EXPECT_EQ(worst, 0.0);  // left as it came
     }
@@ -382,9 +385,12 @@ TEST(CleanFills, PointsThatAreNotMarkersAreCarriedThroughUntouched) {
 
 TEST(CleanRealFiles, ABvhReportCountsOnlyWhatReachesTheFile) {
   MOCAP_NEED_CAPTURE_DATA();
-  Take in = ReadTake(testing::CapturePath("cmu_131_01.bvh")).value().take;
-  // A 60 mm spike on a joint that is not the root (its world position, as the reader derives
-  // it from the rotations): found, reported as a finding, not written.
+  const Take original = ReadTake(testing::CapturePath("cmu_131_01.bvh")).value().take;
+  Take in = original;
+  // A 60 mm spike on the track of a joint that is not the root (its world position, as the
+  // reader derives it from the rotations): the file does not hold it, so the output's track,
+  // the forward kinematics of the (cleaned) rotations, does not either, and no spike is
+  // counted for it.
   size_t joint = 0;
   while (joint < in.tracks.size() &&
          (in.tracks[joint].name == in.bvh->joints[0].name || !in.tracks[joint].IsValid(400)))
@@ -393,19 +399,22 @@ TEST(CleanRealFiles, ABvhReportCountsOnlyWhatReachesTheFile) {
   in.tracks[joint].positions_mm(400, 1) += 60.0;
   const CleanResult r = CleanTake(in).value();
   const MarkerCleanReport& spiked = r.report.markers[joint];
-  EXPECT_TRUE(spiked.findings_only) << spiked.name;
-  EXPECT_NE(std::find(spiked.outliers.begin(), spiked.outliers.end(), 400), spiked.outliers.end())
-      << spiked.name;
+  EXPECT_TRUE(spiked.from_rotations) << spiked.name;
+  EXPECT_TRUE(spiked.outliers.empty()) << spiked.name;
   int64_t root_outliers = 0, root_filled = 0;
   for (size_t k = 0; k < in.tracks.size(); ++k) {
     const MarkerCleanReport& m = r.report.markers[k];
     const bool root =
         std::any_of(in.bvh->joints.begin(), in.bvh->joints.end(),
                     [&](const BvhJoint& j) { return j.name == m.name && j.parent < 0; });
-    EXPECT_EQ(m.findings_only, !root) << m.name;
+    EXPECT_EQ(m.from_rotations, !root) << m.name;
     if (!root) {
-      // Unchanged in the take that is written.
-      EXPECT_TRUE(r.take.tracks[k].positions_mm == in.tracks[k].positions_mm) << m.name;
+      // The forward kinematics of the output's rows: the captured position where the
+      // cleanup changed no rotation above it (the root's refit within its tolerance).
+      EXPECT_LT((r.take.tracks[k].positions_mm.row(400) - original.tracks[k].positions_mm.row(400))
+                    .norm(),
+                1.0)
+          << m.name;
       EXPECT_TRUE(m.gaps_filled.empty()) << m.name;
     } else {
       root_outliers += static_cast<int64_t>(m.outliers.size());
@@ -414,7 +423,7 @@ TEST(CleanRealFiles, ABvhReportCountsOnlyWhatReachesTheFile) {
   }
   EXPECT_EQ(r.report.outliers, root_outliers);
   EXPECT_EQ(r.report.frames_filled, root_filled);
-  EXPECT_GE(r.report.findings_outliers, 1);
+  EXPECT_FALSE(r.report.rotations.empty());
 }
 
 // Options say what is wrong with them before any work: the output rate, then the fit's.

@@ -117,7 +117,7 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
     for (const FrameRange& g : m.gaps_filled) filled_frames += g.size();
     markers.push_back({{"name", m.name},
                        {"fitted", m.fitted},
-                       {"findings_only", m.findings_only},
+                       {"from_rotations", m.from_rotations},
                        {"valid_frames", m.valid_frames},
                        {"noise_sigma_mm", m.noise_sigma_mm},
                        {"tolerance_mm", m.tolerance_mm},
@@ -134,6 +134,25 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
                        {"graph_keys", m.graph_keys},
                        {"rms_change_mm", m.rms_change_mm},
                        {"max_change_mm", m.max_change_mm}});
+  }
+  Json rotations = Json::array();
+  for (const JointRotationReport& j : r.rotations) {
+    Json spikes = Json::array();
+    for (int64_t row : j.spike_rows) spikes.push_back(base + row);
+    rotations.push_back({{"name", j.name},
+                         {"channels", j.order},
+                         {"noise_sigma_deg", j.noise_sigma_deg},
+                         {"spike_threshold_deg", j.spike_threshold_deg},
+                         {"tolerance_deg", j.tolerance_deg},
+                         {"rotation_spikes", j.spike_rows.size()},
+                         {"spike_frames", spikes},
+                         {"euler_wraps", j.euler_wraps},
+                         {"gimbal_flips", j.gimbal_flips},
+                         {"frames_rewritten", j.rows_rewritten},
+                         {"frames_smoothed", j.rows_smoothed},
+                         {"frames_changed", j.rows_changed},
+                         {"max_change_deg", j.max_change_deg},
+                         {"max_spike_change_deg", j.max_spike_change_deg}});
   }
   Json warnings = Json::array();
   for (const CleanWarning& w : r.warnings) {
@@ -164,15 +183,20 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
             {"fills_refused", r.fills_refused},
             {"segment_moves", r.segment_moves},
             {"non_marker_points", r.non_marker_points},
-            {"findings_outliers", r.findings_outliers},
-            {"findings_gaps", r.findings_gaps},
             {"max_change_mm", r.max_change_mm},
+            {"rotation_joints", r.rotations.size()},
+            {"rotation_spikes", r.rotation_spikes},
+            {"euler_wraps", r.euler_wraps},
+            {"gimbal_flips", r.gimbal_flips},
+            {"rotation_frames_changed", r.rotation_rows_changed},
+            {"max_rotation_change_deg", r.max_rotation_change_deg},
             {"warnings", r.warnings.size()}}},
           {"non_marker_points", non_markers},
           {"warnings", warnings},
           {"file_warnings", result.file_warnings},
           {"seconds", result.seconds},
-          {"markers", markers}};
+          {"markers", markers},
+          {"rotations", rotations}};
 }
 
 std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) {
@@ -192,6 +216,32 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
         "(segment_move_frames)\n",
         r.segment_moves);
   }
+  if (!r.rotations.empty()) {
+    text += fmt::format(
+        "  rotations of {} joints: {} spikes replaced, {} Euler wraps and {} gimbal flips "
+        "rewritten ({} frames changed); largest change elsewhere {:.2g} deg\n",
+        r.rotations.size(), r.rotation_spikes, r.euler_wraps, r.gimbal_flips,
+        r.rotation_rows_changed, r.max_rotation_change_deg);
+    // The joints with the most work, at most eight.
+    std::vector<const JointRotationReport*> turned;
+    for (const JointRotationReport& j : r.rotations) {
+      if (j.rows_changed > 0) turned.push_back(&j);
+    }
+    std::stable_sort(turned.begin(), turned.end(),
+                     [](auto* a, auto* b) { return a->rows_changed > b->rows_changed; });
+    if (!turned.empty())
+      text += fmt::format("  {:<24} {:>7} {:>7} {:>7} {:>8} {:>9} {:>9}\n", "joint", "spikes",
+                          "wraps", "flips", "frames", "tol deg", "spike deg");
+    for (size_t i = 0; i < std::min<size_t>(turned.size(), 8); ++i) {
+      const JointRotationReport& j = *turned[i];
+      text += fmt::format("  {:<24} {:>7} {:>7} {:>7} {:>8} {:>9.3f} {:>9.3f}\n",
+                          j.name.substr(0, 24), j.spike_rows.size(), j.euler_wraps, j.gimbal_flips,
+                          j.rows_changed, j.tolerance_deg, j.max_spike_change_deg);
+    }
+    if (turned.size() > 8)
+      text +=
+          fmt::format("  ... and {} more joints with work (see the report)\n", turned.size() - 8);
+  }
   if (r.non_marker_points > 0) {
     text += fmt::format(
         "  {} non-marker points (angles, forces, moments, powers) carried through untouched\n",
@@ -200,7 +250,7 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
   // The markers with the most work, at most eight.
   std::vector<const MarkerCleanReport*> busy;
   for (const MarkerCleanReport& m : r.markers) {
-    if (m.kind != PointKind::kMarker || m.findings_only) continue;
+    if (m.kind != PointKind::kMarker || m.from_rotations) continue;
     if (!m.gaps_filled.empty() || !m.gaps_left.empty() || !m.outliers.empty()) busy.push_back(&m);
   }
   auto work = [](const MarkerCleanReport* m) {

@@ -26,7 +26,13 @@ Json CleanOptionsJson(const CleanOptions& o) {
           {"max_spike_rows", f.max_spike_rows},
           {"rigid_fill", o.fill.rigid},
           {"sharp_turn_deg", o.sharp_turn_deg},
-          {"mostly_missing_fraction", o.mostly_missing_fraction}};
+          {"mostly_missing_fraction", o.mostly_missing_fraction},
+          {"fix_euler_wraps", o.rotations.fix_wraps},
+          {"remove_rotation_spikes", o.rotations.remove_spikes},
+          {"rotation_outlier_sigmas", o.rotations.spikes.outlier_sigmas},
+          {"rotation_outlier_min_deg", o.rotations.spikes.outlier_min_deg},
+          {"smooth_rotations", o.rotations.smooth},
+          {"rotation_tolerance_deg", o.rotations.tolerance_deg.value_or(0.0)}};
 }
 
 Status ReadCleanOptionsFile(const std::string& path, CleanOptions* options) {
@@ -57,7 +63,13 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                                               "outlier_min_mm",
                                               "noise_floor_mm",
                                               "rigid_fill",
-                                              "max_spike_rows"};
+                                              "max_spike_rows",
+                                              "fix_euler_wraps",
+                                              "remove_rotation_spikes",
+                                              "rotation_outlier_sigmas",
+                                              "rotation_outlier_min_deg",
+                                              "smooth_rotations",
+                                              "rotation_tolerance_deg"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     if (kKeys.count(key) == 0) {
@@ -66,12 +78,20 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                         "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
                         "rate_hz, outlier_sigmas, outlier_min_mm, noise_floor_mm, max_spike_rows, "
                         "remove_outliers, rigid_fill, "
-                        "sharp_turn_deg, mostly_missing_fraction)");
+                        "sharp_turn_deg, mostly_missing_fraction, fix_euler_wraps, "
+                        "remove_rotation_spikes, rotation_outlier_sigmas, "
+                        "rotation_outlier_min_deg, smooth_rotations, rotation_tolerance_deg)");
     }
-    if (key == "remove_outliers" || key == "rigid_fill") {
+    if (key == "remove_outliers" || key == "rigid_fill" || key == "fix_euler_wraps" ||
+        key == "remove_rotation_spikes" || key == "smooth_rotations") {
       if (!it.value().is_boolean())
         return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' must be true or false");
-      (key == "remove_outliers" ? o->fit.remove_outliers : o->fill.rigid) = it.value().get<bool>();
+      const bool b = it.value().get<bool>();
+      if (key == "remove_outliers") o->fit.remove_outliers = b;
+      if (key == "rigid_fill") o->fill.rigid = b;
+      if (key == "fix_euler_wraps") o->rotations.fix_wraps = b;
+      if (key == "remove_rotation_spikes") o->rotations.remove_spikes = b;
+      if (key == "smooth_rotations") o->rotations.smooth = b;
       continue;
     }
     if (!it.value().is_number() || !(it.value().get<double>() >= 0.0)) {
@@ -112,6 +132,10 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
     if (key == "noise_floor_mm") o->fit.noise_floor_mm = v;
     if (key == "sharp_turn_deg") o->sharp_turn_deg = v;
     if (key == "mostly_missing_fraction") o->mostly_missing_fraction = v;
+    if (key == "rotation_outlier_sigmas") o->rotations.spikes.outlier_sigmas = v;
+    if (key == "rotation_outlier_min_deg") o->rotations.spikes.outlier_min_deg = v;
+    if (key == "rotation_tolerance_deg")
+      o->rotations.tolerance_deg = v > 0 ? std::optional<double>(v) : std::nullopt;
   }
   return Status::Ok();
 }

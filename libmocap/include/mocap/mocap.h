@@ -3,6 +3,7 @@
 #pragma once
 
 #include "mocap/check.h"
+#include "mocap/clean/bvh_rotations.h"
 #include "mocap/clean/clean.h"
 #include "mocap/clean/fill.h"
 #include "mocap/curve/arc_length.h"

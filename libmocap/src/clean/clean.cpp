@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "internal/number_text.h"
+#include "mocap/io/bvh.h"
 #include "mocap/take/limits.h"
 #include "mocap/take/resample_linear.h"
 
@@ -38,8 +39,10 @@ const char* CleanWarningKindName(CleanWarningKind kind) {
       return "analog_dropped";
     case CleanWarningKind::kFillRefused:
       return "fill_refused";
-    case CleanWarningKind::kBvhFindings:
-      return "bvh_findings";
+    case CleanWarningKind::kRotationSpikes:
+      return "rotation_spikes";
+    case CleanWarningKind::kRotationsLeft:
+      return "rotations_left";
   }
   return "unknown";
 }
@@ -308,7 +311,7 @@ class TrackCleaner {
   void Warn(CleanWarningKind kind, std::string message, FrameRange rows) {
     outcome_.warnings.push_back({track_.name, kind, std::move(message), rows});
   }
-  void ReportFindingsOnly();
+  void ReportFromRotations();
   void WarnIfMissing();
   Track WriteFillsIn(std::vector<GapFill> fills);
   Result<TrackFit> FitFilled(const Track& work) const;
@@ -342,7 +345,7 @@ TrackOutcome TrackCleaner::Run(std::vector<GapFill>* track_fills) {
   m_.valid_frames = track_.ValidCount();
   m_.gaps_found = GapRanges(track_);
   if (!ReachesBvhFile(c_.take, track_.name)) {
-    ReportFindingsOnly();
+    ReportFromRotations();
     return std::move(outcome_);
   }
   WarnIfMissing();
@@ -362,13 +365,10 @@ TrackOutcome TrackCleaner::Run(std::vector<GapFill>* track_fills) {
   return std::move(outcome_);
 }
 
-// A BVH joint the file cannot change: found, not changed (the output keeps it as it was).
-void TrackCleaner::ReportFindingsOnly() {
-  const SpikeSearch& spikes = c_.spikes[k_];
-  m_.findings_only = true;
-  m_.noise_sigma_mm = spikes.noise.sigma_mm;
-  m_.tolerance_mm = spikes.tolerance_mm;
-  m_.outliers = spikes.outliers;
+// A BVH joint other than a root: its track follows from the cleaned rotations
+// (CleanBvhRotations, then forward kinematics in CleanTake).
+void TrackCleaner::ReportFromRotations() {
+  m_.from_rotations = true;
   m_.gaps_left = m_.gaps_found;
 }
 
@@ -600,6 +600,7 @@ Status CleanOptions::Validate() const {
   if (!(sharp_turn_deg >= 0.0) || !std::isfinite(sharp_turn_deg))
     return Status(ErrorCode::kInvalidArgument, "sharp_turn_deg must be a finite angle, >= 0");
   if (Status s = fill.Validate(); !s.ok()) return s;
+  if (Status s = rotations.Validate(); !s.ok()) return s;
   return fit.Validate();
 }
 
@@ -653,7 +654,8 @@ std::vector<SpikeSearch> FindAllSpikes(const Take& take, const FitOptions& optio
   std::vector<SpikeSearch> spikes(take.tracks.size());
   ForEachTrack(take.tracks.size(), [&](size_t k) {
     const Track& track = take.tracks[k];
-    if (track.IsMarker() && track.ValidCount() >= 2) spikes[k] = FindSpikes(track, options);
+    if (track.IsMarker() && ReachesBvhFile(take, track.name) && track.ValidCount() >= 2)
+      spikes[k] = FindSpikes(track, options);
   });
   return spikes;
 }
@@ -705,11 +707,7 @@ void SummariseReport(CleanReport* report) {
       ++report->non_marker_points;
       continue;
     }
-    if (m.findings_only) {
-      report->findings_outliers += static_cast<int64_t>(m.outliers.size());
-      report->findings_gaps += static_cast<int64_t>(m.gaps_found.size());
-      continue;
-    }
+    if (m.from_rotations) continue;
     for (const FillRecord& f : m.fills)
       ++(f.method == FillMethod::kRigid ? report->rigid_fills : report->space_time_fills);
     report->fills_refused += static_cast<int64_t>(m.refused_fills.size());
@@ -721,15 +719,81 @@ void SummariseReport(CleanReport* report) {
     report->segment_moves += static_cast<int64_t>(m.segment_moves.size());
     report->max_change_mm = std::max(report->max_change_mm, m.max_change_mm);
   }
-  if (report->findings_outliers + report->findings_gaps > 0) {
-    report->warnings.push_back({"",
-                                CleanWarningKind::kBvhFindings,
-                                std::to_string(report->findings_outliers) + " spikes and " +
-                                    std::to_string(report->findings_gaps) +
-                                    " gaps found on joints whose positions the BVH stores as "
-                                    "rotations: listed as findings, "
-                                    "not changed (only the roots' positions are cleaned)",
-                                {}});
+  for (const JointRotationReport& j : report->rotations) {
+    const int64_t spikes = static_cast<int64_t>(j.spike_rows.size());
+    report->rotation_spikes += spikes;
+    report->euler_wraps += j.euler_wraps;
+    report->gimbal_flips += j.gimbal_flips;
+    report->rotation_rows_changed += j.rows_changed;
+    report->max_rotation_change_deg = std::max(report->max_rotation_change_deg, j.max_change_deg);
+    if (spikes > 0 &&
+        static_cast<double>(spikes) > 0.05 * static_cast<double>(report->input_frames)) {
+      report->warnings.push_back({j.name,
+                                  CleanWarningKind::kRotationSpikes,
+                                  std::to_string(spikes) + " of " +
+                                      std::to_string(report->input_frames) +
+                                      " rows replaced as rotation spikes; check the joint",
+                                  {}});
+    }
+  }
+}
+
+// A BVH take's rotations cleaned (bvh_rotations.h) into the output's record, and every
+// joint other than a root given the forward kinematics of the cleaned rows (the roots'
+// position channels as the writer puts them from their cleaned tracks). Where the rotations
+// cannot be cleaned they stay as read, with a warning, and the joints keep their tracks.
+void CleanRotations(const Take& take, const BvhRotationCleanOptions& options, CleanResult* result) {
+  Take& out = result->take;
+  CleanReport& report = result->report;
+  Result<BvhRotationClean> cleaned = CleanBvhRotations(*take.bvh, options);
+  if (!cleaned.ok()) {
+    report.warnings.push_back({"",
+                               CleanWarningKind::kRotationsLeft,
+                               "the rotations are left as read: " + cleaned.status().message(),
+                               {}});
+    return;
+  }
+  out.bvh = std::move(cleaned->record);
+  report.rotations = std::move(cleaned->joints);
+  const BvhRecord& r = *out.bvh;
+  std::vector<int> track_of(r.joints.size(), -1);
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    for (size_t k = 0; k < out.tracks.size(); ++k) {
+      if (out.tracks[k].name == r.joints[j].name && out.tracks[k].IsMarker())
+        track_of[j] = static_cast<int>(k);
+    }
+  }
+  const int64_t frames = static_cast<int64_t>(r.motion_text.size());
+  std::vector<double> sum2(out.tracks.size(), 0.0);
+  for (int64_t f = 0; f < frames && out.FrameCount() == frames; ++f) {
+    Eigen::VectorXd row = r.motion.row(f).transpose();
+    for (size_t j = 0; j < r.joints.size(); ++j) {
+      const BvhJoint& joint = r.joints[j];
+      if (joint.parent >= 0 || track_of[j] < 0) continue;
+      const Track& root = out.tracks[static_cast<size_t>(track_of[j])];
+      if (!root.IsValid(f)) continue;
+      for (size_t c = 0; c < joint.channels.size(); ++c) {
+        const int axis = static_cast<int>(joint.channels[c]);
+        if (axis > 2) continue;  // a rotation
+        row[joint.first_channel + static_cast<int>(c)] =
+            root.positions_mm(f, axis) / r.unit_mm - joint.offset[axis];
+      }
+    }
+    const std::vector<Eigen::Vector3d> p = BvhJointPositions(r, row);
+    for (size_t j = 0; j < r.joints.size(); ++j) {
+      if (r.joints[j].parent < 0 || track_of[j] < 0) continue;
+      const size_t k = static_cast<size_t>(track_of[j]);
+      const double d = (p[j].transpose() - take.tracks[k].positions_mm.row(f)).norm();
+      out.tracks[k].positions_mm.row(f) = p[j].transpose();
+      MarkerCleanReport& m = report.markers[k];
+      m.max_change_mm = std::max(m.max_change_mm, d);
+      sum2[k] += d * d;
+    }
+  }
+  for (size_t k = 0; k < out.tracks.size(); ++k) {
+    MarkerCleanReport& m = report.markers[k];
+    if (m.from_rotations && frames > 0)
+      m.rms_change_mm = std::sqrt(sum2[k] / static_cast<double>(frames));
   }
 }
 
@@ -779,6 +843,7 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
     result.fits.push_back(std::move(o.fit));
   }
   CarryFrameData(take, *grid, &report, &out);
+  if (take.bvh) CleanRotations(take, options.rotations, &result);
   SummariseReport(&report);
   return result;
 }

@@ -4,9 +4,10 @@
 // space-time curves (Q, S) through its samples and fills and resampled, so jitter goes.
 // Long gaps, and gaps no fill passed its check for, are left as gaps. Points that are not
 // markers (a C3D's angles, forces, moments, powers) are carried through untouched. What
-// was done is reported per marker, with the warnings a person should look at. A BVH take's
-// file can change only its roots' positions: what is found on the other joints is
-// reported as findings, not as work done.
+// was done is reported per marker, with the warnings a person should look at. A BVH take is
+// cleaned where its file stores it: the roots' positions as markers, every joint's rotations
+// on the rotations (bvh_rotations.h: Euler wraps, gimbal flips, spikes), and the other
+// joints' tracks are then the forward kinematics of the cleaned rotations.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "mocap/clean/bvh_rotations.h"
 #include "mocap/clean/fill.h"
 #include "mocap/fit/fit.h"
 #include "mocap/take/take.h"
@@ -43,11 +45,14 @@ struct CleanOptions {
   // noise sigmas) at whose ends the path's directions differ by more than this (degrees)
   // is flagged: the fill follows a smooth path and may cut the corner.
   double sharp_turn_deg = 60.0;
+  // A BVH take's rotations (bvh_rotations.h): wraps, flips and spikes fixed, the other rows
+  // as captured unless `smooth`.
+  BvhRotationCleanOptions rotations;
 
   // Ok, or kInvalidArgument naming the first option out of its range: a given rate_hz
   // finite and positive, mostly_missing_fraction and sharp_turn_deg finite and >= 0
-  // (above 1 and 180 nothing is flagged), the fill's (FillOptions::Validate) and the fit's
-  // (FitOptions::Validate).
+  // (above 1 and 180 nothing is flagged), the fill's (FillOptions::Validate), the fit's
+  // (FitOptions::Validate) and the rotations' (BvhRotationCleanOptions::Validate).
   Status Validate() const;
 };
 
@@ -62,7 +67,8 @@ enum class CleanWarningKind {
   kKeptAsCaptured,   // "kept_as_captured": frames the fit misses, written as captured
   kAnalogDropped,    // "analog_dropped": analog data that follows the old frames left out
   kFillRefused,      // "fill_refused": no fill passed its check; the gap stays
-  kBvhFindings,      // "bvh_findings": spikes and gaps on joints the BVH cannot change
+  kRotationSpikes,   // "rotation_spikes": over 5 % of a BVH joint's rows replaced as spikes
+  kRotationsLeft,    // "rotations_left": a BVH's rotations could not be cleaned, left as read
 };
 // The report's name of a kind ("long_gap_left", ...).
 const char* CleanWarningKindName(CleanWarningKind kind);
@@ -86,9 +92,12 @@ struct MarkerCleanReport {
   std::string name;
   PointKind kind =
       PointKind::kMarker;  // a non-marker point is carried through: nothing else is set
-  // True for a BVH joint other than a root: the file stores it as rotations, so nothing
-  // found on it (outliers, gaps) is changed in the output; the lists below are findings.
-  bool findings_only = false;
+  // True for a BVH joint other than a root: the file stores it as rotations, so its output
+  // track is the forward kinematics of the cleaned rotations (CleanReport::rotations) and
+  // nothing is looked for on the track itself; only valid_frames, gaps_found (none: a BVH
+  // has no gaps) and the changes (rms/max_change_mm: what the rotations' cleanup moved the
+  // joint by) are set.
+  bool from_rotations = false;
   int64_t valid_frames = 0;  // in the input
   double noise_sigma_mm = 0.0;
   double tolerance_mm = 0.0;
@@ -106,7 +115,8 @@ struct MarkerCleanReport {
   // Valid, non-outlier rows the fit missed by more than the tolerance, written as captured
   // instead (at the input's rate; at another rate they are only counted in max_change_mm).
   int64_t frames_kept_as_captured = 0;
-  // Output against input at the input's valid, non-outlier rows (mm).
+  // Output against input at the input's valid, non-outlier rows (mm); for a joint
+  // `from_rotations`, at every row (spikes of its chain included).
   double rms_change_mm = 0.0;
   double max_change_mm = 0.0;
   bool fitted = false;  // false when the marker had nothing to fit
@@ -117,14 +127,17 @@ struct CleanReport {
   int64_t input_frames = 0, output_frames = 0;
   std::vector<MarkerCleanReport> markers;
   std::vector<CleanWarning> warnings;
-  // Totals over the markers (findings-only joints and non-marker points not counted).
+  // Totals over the markers (BVH joints from_rotations and non-marker points not counted).
   int64_t gaps_found = 0, gaps_filled = 0, gaps_left = 0, frames_filled = 0, outliers = 0;
   int64_t rigid_fills = 0, space_time_fills = 0, fills_refused = 0;
   int64_t segment_moves = 0;
   int64_t non_marker_points = 0;
-  // Findings on BVH joints that the file cannot change (see MarkerCleanReport::findings_only).
-  int64_t findings_outliers = 0, findings_gaps = 0;
   double max_change_mm = 0.0;
+  // A BVH take's rotations, per joint with rotation channels (empty for other formats), and
+  // their totals: what reaches the output file.
+  std::vector<JointRotationReport> rotations;
+  int64_t rotation_spikes = 0, euler_wraps = 0, gimbal_flips = 0, rotation_rows_changed = 0;
+  double max_rotation_change_deg = 0.0;  // at rows that are not spikes
 };
 
 struct CleanResult {
