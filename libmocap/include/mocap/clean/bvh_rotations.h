@@ -16,9 +16,14 @@
 //   `smooth`, a row gets the joint's fitted rotation motion R(t_k) (FitRotation) where that
 //   is within tolerance_deg of the captured rotation (else it stays as captured).
 //
+// A joint with fewer than three rotation channels has only whole-turn wraps, and a spike
+// row's angles about its missing axes are dropped (the rotation projected on its channels).
+//
 // So every output row that is not a spike represents the captured rotation to rounding
 // (1e-9 degrees; with `smooth`, to tolerance_deg), and a row the cleanup does not change
-// keeps its text. Changed numbers are written in the shortest text that reads back exactly.
+// keeps its text. A changed angle is written with as many decimals as the value it replaces
+// (a wrap or a flip of decimal text is then exact), or in the shortest text that reads back
+// exactly where that value had no decimal point.
 #pragma once
 
 #include <cstdint>

@@ -14,12 +14,16 @@
 //   max(outlier_min_deg, outlier_sigmas σ, local_factor · median over ±local_half_window rows
 //       of the deviations with the sample alone left out),
 // σ the track's jitter per axis (fit/rotation_noise.h), so the threshold follows the motion
-// where the quadratic model is poor (a fast turn at a low rate). Each candidate is judged
-// again, the largest first, against the quadratic through its nearest non-candidate
-// neighbours (so the neighbours a spike pulled along are judged without it): it must still
-// miss it by the threshold and by `rms_factor` times the neighbours' own RMS distance from
-// that quadratic (where the quadratic misses the neighbours too, the model is wrong there,
-// not the sample). A run of more than `max_spike_rows` consecutive spikes is motion.
+// where the quadratic model is poor (a fast turn at a low rate). Then each cluster of
+// consecutive candidates (a glitch and the neighbours it pulled along) is judged as runs: a
+// run of up to `max_spike_rows` rows in it is a spike when the quadratic through the nearest
+// rows outside it (spikes found so far left out) misses every row of the run by that row's
+// threshold and by `rms_factor` times those neighbours' RMS distance from the quadratic
+// (where the quadratic misses the neighbours too, the model is wrong there, not the
+// sample). The run that passes best is taken, then the next among the cluster's rows left,
+// until none passes: the run that is the glitch has clean neighbours, one that leaves a
+// glitch row among them finds them scattered, one that takes in a good row finds it on the
+// quadratic. A longer glitch is motion, kept.
 //
 // A run of spikes is replaced by the quadratic through the nearest non-spike neighbours on
 // both sides (the chart centred at the last sample before the run), evaluated at its rows: a
