@@ -17,3 +17,7 @@ target_link_libraries(view_bench PRIVATE mocap_view mocap_testkit mocap_huge_pag
 add_executable(skeleton_bench skeleton_bench.cpp)
 target_link_libraries(skeleton_bench PRIVATE mocap_jobs mocap_huge_pages benchmark::benchmark)
 target_compile_definitions(skeleton_bench PRIVATE MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The cleanup of the CMU BVH walks (the roots' positions, every joint's rotations).
+add_executable(bvh_clean_bench bvh_clean_bench.cpp)
+target_link_libraries(bvh_clean_bench PRIVATE mocap::mocap mocap_huge_pages benchmark::benchmark)
+target_compile_definitions(bvh_clean_bench PRIVATE MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

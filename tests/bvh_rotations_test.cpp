@@ -323,6 +323,30 @@ TEST(BvhRotationsHand, SmoothKeepsEveryRowWithinTheTolerance) {
   EXPECT_LE(LargestChannelJump(s, r.record), 180.0);
 }
 
+// A skeleton the rotation cleanup cannot read (a joint turning about Z, X and Z again): the
+// take is still cleaned, its rotations written as read, and a warning says why.
+TEST(BvhRotationsHand, ASkeletonWithARepeatedAxisKeepsItsRotationsWithAWarning) {
+  std::string text = MakeHandTake().text;
+  const std::string arm = "CHANNELS 3 Zrotation Yrotation Xrotation\n\t\t\tEnd Site";
+  const size_t at = text.find(arm);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, arm.size(), "CHANNELS 3 Zrotation Xrotation Zrotation\n\t\t\tEnd Site");
+  const Take in = ParseText(text);
+  ASSERT_TRUE(in.bvh);
+  EXPECT_FALSE(CleanBvhRotations(*in.bvh).ok());
+  const CleanResult r = CleanTake(in).value();
+  EXPECT_TRUE(r.report.rotations.empty());
+  EXPECT_EQ(r.take.bvh->motion_text, in.bvh->motion_text);
+  bool warned = false;
+  for (const CleanWarning& w : r.report.warnings) {
+    if (w.kind != CleanWarningKind::kRotationsLeft) continue;
+    warned = true;
+    EXPECT_NE(w.message.find("Arm"), std::string::npos) << w.message;
+  }
+  EXPECT_TRUE(warned);
+  EXPECT_STREQ(CleanWarningKindName(CleanWarningKind::kRotationsLeft), "rotations_left");
+}
+
 TEST(BvhRotationsOptions, ValidateNamesTheField) {
   EXPECT_TRUE(BvhRotationCleanOptions().Validate().ok());
   BvhRotationCleanOptions o;
