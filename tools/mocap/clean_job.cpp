@@ -219,7 +219,7 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
   if (!r.rotations.empty()) {
     text += fmt::format(
         "  rotations of {} joints: {} spikes replaced, {} Euler wraps and {} gimbal flips "
-        "rewritten ({} frames changed); largest change elsewhere {:.2g} deg\n",
+        "rewritten ({} frames changed); largest change at the other frames {:.2g} deg\n",
         r.rotations.size(), r.rotation_spikes, r.euler_wraps, r.gimbal_flips,
         r.rotation_rows_changed, r.max_rotation_change_deg);
     // The joints with the most work, at most eight.

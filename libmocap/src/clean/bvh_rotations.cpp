@@ -1,5 +1,8 @@
 #include "mocap/clean/bvh_rotations.h"
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <charconv>
@@ -284,7 +287,7 @@ Status BvhRotationCleanOptions::Validate() const {
   return spikes.Validate();
 }
 
-Result<BvhRotationClean> CleanBvhRotations(const BvhRecord& record,
+Result<BvhRotationClean> CleanBvhRotations(BvhRecord record,
                                            const BvhRotationCleanOptions& options) {
   if (Status s = options.Validate(); !s.ok()) return s;
   Result<Skeleton> skeleton = SkeletonFromBvh(record);
@@ -308,11 +311,25 @@ Result<BvhRotationClean> CleanBvhRotations(const BvhRecord& record,
   }
   const double frame_time = std::strtod(record.frame_time_text.c_str(), nullptr);
   BvhRotationClean out;
-  out.record = record;
+  out.record = std::move(record);
+  // The joints in parallel (in the caller's task arena, as CleanTake's tracks): each writes
+  // only its own columns of the rows, and its report goes to its own place.
+  std::vector<const SkeletonJoint*> joints;
   for (const SkeletonJoint& joint : skeleton->joints) {
-    if (joint.rotation_columns.empty()) continue;
-    Result<JointRotationReport> r =
-        JointCleaner(joint, options, frame_time > 0.0 ? frame_time : 1.0, &out.record).Run();
+    if (!joint.rotation_columns.empty()) joints.push_back(&joint);
+  }
+  std::vector<Result<JointRotationReport>> reports(
+      joints.size(), Status(ErrorCode::kInvalidArgument, "not cleaned"));
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<size_t>(0, joints.size(), 1),
+                            [&](const oneapi::tbb::blocked_range<size_t>& range) {
+                              for (size_t j = range.begin(); j != range.end(); ++j) {
+                                reports[j] =
+                                    JointCleaner(*joints[j], options,
+                                                 frame_time > 0.0 ? frame_time : 1.0, &out.record)
+                                        .Run();
+                              }
+                            });
+  for (Result<JointRotationReport>& r : reports) {
     if (!r.ok()) return r.status();
     out.joints.push_back(std::move(r).value());
   }

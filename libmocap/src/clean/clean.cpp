@@ -745,8 +745,9 @@ void SummariseReport(CleanReport* report) {
 void CleanRotations(const Take& take, const BvhRotationCleanOptions& options, CleanResult* result) {
   Take& out = result->take;
   CleanReport& report = result->report;
-  Result<BvhRotationClean> cleaned = CleanBvhRotations(*take.bvh, options);
+  Result<BvhRotationClean> cleaned = CleanBvhRotations(std::move(*out.bvh), options);
   if (!cleaned.ok()) {
+    out.bvh = take.bvh;  // moved from above: the input's, as read
     report.warnings.push_back({"",
                                CleanWarningKind::kRotationsLeft,
                                "the rotations are left as read: " + cleaned.status().message(),

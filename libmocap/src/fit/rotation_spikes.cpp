@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -41,7 +42,11 @@ struct QuadraticFit {
   }
 };
 
-QuadraticFit FitQuadratic(const std::vector<double>& t, const Eigen::MatrixX3d& v) {
+// At most `neighbours` (50) rows a side: the points of a fit live on the stack.
+constexpr int kMaxPoints = 100;
+using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::ColMajor, kMaxPoints, 3>;
+
+QuadraticFit FitQuadratic(const std::array<double, kMaxPoints>& t, const Points& v) {
   // The normal equations (at most a few dozen points a few rows apart: well conditioned).
   Eigen::Matrix3d ata = Eigen::Matrix3d::Zero(), atv = Eigen::Matrix3d::Zero();
   for (Eigen::Index i = 0; i < v.rows(); ++i) {
@@ -84,9 +89,11 @@ class SpikeFinder {
 
   // The nearest `neighbours` valid rows before `first` and after `last` that `excluded`
   // does not hold, within max_neighbour_rows; empty when either side has fewer than two.
-  std::vector<Eigen::Index> Neighbours(Eigen::Index first, Eigen::Index last,
-                                       const std::vector<char>& excluded) const {
-    std::vector<Eigen::Index> rows;
+  // (A buffer of the finder's, valid until the next call.)
+  const std::vector<Eigen::Index>& Neighbours(Eigen::Index first, Eigen::Index last,
+                                              const std::vector<char>& excluded) const {
+    std::vector<Eigen::Index>& rows = rows_;
+    rows.clear();
     int left = 0, right = 0;
     for (Eigen::Index i = first - 1; i >= 0 && first - i <= o_.max_neighbour_rows; --i) {
       if (left == o_.neighbours) break;
@@ -105,14 +112,31 @@ class SpikeFinder {
   }
 
   // The quadratic through `rows` in the chart around row `centre`, time in rows from it.
+  // The rotation vectors of the last centre's chart are kept (the fits of one sample share
+  // them).
   QuadraticFit FitAround(Eigen::Index centre, const std::vector<Eigen::Index>& rows) const {
     const Eigen::Quaterniond c = At(centre).conjugate();
-    Eigen::MatrixX3d v(static_cast<Eigen::Index>(rows.size()), 3);
-    std::vector<double> t(rows.size());
+    if (centre != cached_centre_) {
+      cached_centre_ = centre;
+      cache_have_.assign(cache_have_.size(), 0);
+    }
+    const Eigen::Index reach = static_cast<Eigen::Index>(cache_have_.size() / 2);
+    Points v(static_cast<Eigen::Index>(rows.size()), 3);
+    std::array<double, kMaxPoints> t;
     for (size_t i = 0; i < rows.size(); ++i) {
-      v.row(static_cast<Eigen::Index>(i)) =
-          RotationVectorDeg(ToWxyzVector(c * At(rows[i]))).transpose();
-      t[i] = static_cast<double>(rows[i] - centre);
+      const Eigen::Index d = rows[i] - centre;
+      if (d >= -reach && d <= reach) {
+        const size_t slot = static_cast<size_t>(d + reach);
+        if (!cache_have_[slot]) {
+          cache_v_[slot] = RotationVectorDeg(ToWxyzVector(c * At(rows[i])));
+          cache_have_[slot] = 1;
+        }
+        v.row(static_cast<Eigen::Index>(i)) = cache_v_[slot].transpose();
+      } else {
+        v.row(static_cast<Eigen::Index>(i)) =
+            RotationVectorDeg(ToWxyzVector(c * At(rows[i]))).transpose();
+      }
+      t[i] = static_cast<double>(d);
     }
     return FitQuadratic(t, v);
   }
@@ -120,6 +144,12 @@ class SpikeFinder {
  private:
   const Eigen::MatrixX4d& q_;
   const RotationSpikeOptions& o_;
+  mutable std::vector<Eigen::Index> rows_;
+  mutable Eigen::Index cached_centre_ = -1;
+  // Slots for the rows within max_neighbour_rows + max_spike_rows of the centre.
+  mutable std::vector<Eigen::Vector3d> cache_v_ = std::vector<Eigen::Vector3d>(
+      static_cast<size_t>(2 * (o_.max_neighbour_rows + o_.max_spike_rows) + 1));
+  mutable std::vector<char> cache_have_ = std::vector<char>(cache_v_.size(), 0);
 };
 
 }  // namespace
@@ -183,18 +213,30 @@ Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wx
   // to max_spike_rows rows that hold it, each left out (so the rows of a run do not hide
   // one another).
   // The local scale is the median of the deviations with the sample alone left out (`alone`),
-  // which a run of spikes inflates at fewer rows around it.
+  // which a run of spikes inflates at fewer rows around it. The longer runs are tried only
+  // near a sample whose `alone` passes a quarter of the track-wide threshold: the end rows
+  // of a glitch stand out by more than that even where its middle rows hide each other.
   const std::vector<char> none(static_cast<size_t>(n), 0);
   std::vector<char> judged(static_cast<size_t>(n), 0);
   Eigen::VectorXd alone = Eigen::VectorXd::Zero(n);
   for (Eigen::Index k = 0; k < n; ++k) {
     if (!finder.Valid(k)) continue;
-    if (const std::vector<Eigen::Index> rows = finder.Neighbours(k, k, none); !rows.empty())
+    if (const std::vector<Eigen::Index>& rows = finder.Neighbours(k, k, none); !rows.empty()) {
       alone[k] = finder.FitAround(k, rows).At(0.0).norm();
-    for (Eigen::Index length = 1; length <= options.max_spike_rows; ++length) {
+      out.deviation_deg[k] = alone[k];
+      judged[static_cast<size_t>(k)] = 1;
+    }
+  }
+  const double gate = 0.25 * out.threshold_deg;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (!finder.Valid(k)) continue;
+    const Eigen::Index lo = std::max<Eigen::Index>(0, k - options.max_spike_rows + 1),
+                       hi = std::min<Eigen::Index>(n - 1, k + options.max_spike_rows - 1);
+    if (!(alone.segment(lo, hi - lo + 1).maxCoeff() > gate)) continue;
+    for (Eigen::Index length = 2; length <= options.max_spike_rows; ++length) {
       for (Eigen::Index first = k - length + 1; first <= k; ++first) {
         if (first < 0 || first + length > n) continue;
-        const std::vector<Eigen::Index> rows = finder.Neighbours(first, first + length - 1, none);
+        const std::vector<Eigen::Index>& rows = finder.Neighbours(first, first + length - 1, none);
         if (rows.empty()) continue;
         out.deviation_deg[k] =
             std::max(out.deviation_deg[k], finder.FitAround(k, rows).At(0.0).norm());
@@ -233,7 +275,7 @@ Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wx
   // in what is left of the cluster, until none passes.
   std::vector<char> spike(static_cast<size_t>(n), 0);
   auto score = [&](Eigen::Index a, Eigen::Index b) {
-    const std::vector<Eigen::Index> rows = finder.Neighbours(a, b, spike);
+    const std::vector<Eigen::Index>& rows = finder.Neighbours(a, b, spike);
     if (rows.empty()) return 0.0;
     const Eigen::Index centre = rows.front();
     const QuadraticFit fit = finder.FitAround(centre, rows);

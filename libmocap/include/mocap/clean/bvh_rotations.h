@@ -82,9 +82,10 @@ struct BvhRotationClean {
   std::vector<JointRotationReport> joints;  // every joint with rotation channels, file order
 };
 
-// Fails (kInvalidArgument) on invalid options, a record SkeletonFromBvh refuses, or motion
-// text of another shape than the values.
-Result<BvhRotationClean> CleanBvhRotations(const BvhRecord& record,
+// The record is taken by value (moved in, it is cleaned in place). Fails (kInvalidArgument)
+// on invalid options, a record SkeletonFromBvh refuses, or motion text of another shape
+// than the values.
+Result<BvhRotationClean> CleanBvhRotations(BvhRecord record,
                                            const BvhRotationCleanOptions& options = {});
 
 }  // namespace mocap
