@@ -7,6 +7,7 @@
 #include "mocap/clean/bvh_rotations.h"
 
 #include <gtest/gtest.h>
+#include <oneapi/tbb/task_arena.h>
 #include <unistd.h>
 
 #include <Eigen/Geometry>
@@ -345,6 +346,24 @@ TEST(BvhRotationsHand, ASkeletonWithARepeatedAxisKeepsItsRotationsWithAWarning) 
   }
   EXPECT_TRUE(warned);
   EXPECT_STREQ(CleanWarningKindName(CleanWarningKind::kRotationsLeft), "rotations_left");
+}
+
+// The joints are cleaned in parallel: the same rows and reports on one thread.
+TEST(BvhRotationsRealFiles, TheResultDoesNotDependOnTheNumberOfThreads) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const Take in = ReadBvh(testing::CapturePath("cmu_131_03.bvh")).value().take;
+  Result<BvhRotationClean> one = Status(ErrorCode::kInvalidArgument, "not run");
+  oneapi::tbb::task_arena single(1);
+  single.execute([&] { one = CleanBvhRotations(*in.bvh); });
+  const BvhRotationClean all = CleanBvhRotations(*in.bvh).value();
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(one->record.motion_text, all.record.motion_text);
+  ASSERT_EQ(one->joints.size(), all.joints.size());
+  for (size_t j = 0; j < all.joints.size(); ++j) {
+    EXPECT_EQ(one->joints[j].name, all.joints[j].name);
+    EXPECT_EQ(one->joints[j].spike_rows, all.joints[j].spike_rows);
+    EXPECT_EQ(one->joints[j].rows_changed, all.joints[j].rows_changed);
+  }
 }
 
 TEST(BvhRotationsOptions, ValidateNamesTheField) {

@@ -9,7 +9,10 @@
 // (within `max_neighbour_rows`, at least two a side) predicts v(t_k); its length is the
 // angle between the sample and what its neighbours say. The sample's deviation e_k is the
 // largest such angle over the runs of up to max_spike_rows rows that hold it, each run left
-// out of the quadratic (so that the rows of one glitch do not hide each other). A
+// out of the quadratic (so that the rows of one glitch do not hide each other; the runs of
+// two rows or more are tried only within max_spike_rows - 1 rows of a sample whose miss with
+// itself alone left out passes a quarter of the track-wide threshold: a glitch's end rows
+// stand out by more than that even where its middle rows hide each other). A
 // sample is a candidate when e_k exceeds the threshold
 //   max(outlier_min_deg, outlier_sigmas σ, local_factor · median over ±local_half_window rows
 //       of the deviations with the sample alone left out),
