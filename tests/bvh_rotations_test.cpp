@@ -573,6 +573,9 @@ TEST(BvhRotationsRealFiles, UnmodifiedCapturesCleanedTwice) {
         static_cast<long long>(r.euler_wraps), static_cast<long long>(r.gimbal_flips),
         static_cast<long long>(r.rotation_rows_changed), r.max_rotation_change_deg);
     for (const JointRotationReport& j : r.rotations) {
+      // Only the right thumb, whose text jumps between the two Euler solutions near the
+      // lock, changes (docs/rotations.md); every other joint is written as read.
+      if (j.name != "RThumb") EXPECT_EQ(j.rows_changed, 0) << file << " " << j.name;
       if (j.rows_changed > 0)
         std::printf("  %s: spikes %zu, wraps %lld, flips %lld, rows %lld, sigma %.4f deg\n",
                     j.name.c_str(), j.spike_rows.size(), static_cast<long long>(j.euler_wraps),
