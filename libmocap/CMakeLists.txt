@@ -44,6 +44,7 @@ add_library(mocap
   src/fit/outliers.cpp
   src/fit/fit.cpp
   src/fit/rotation_noise.cpp
+  src/fit/rotation_spikes.cpp
   src/fit/fit_rotation.cpp
   src/edit/smoothest.cpp
   src/edit/displacement.cpp
@@ -53,6 +54,7 @@ add_library(mocap
   src/edit/time_warp.cpp
   src/edit/edit_list.cpp
   src/edit/manipulation.cpp
+  src/clean/bvh_rotations.cpp
   src/clean/clean.cpp
   src/clean/fill.cpp
   src/document/remove_samples.cpp

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "mocap/check.h"
+#include "mocap/clean/bvh_rotations.h"
 #include "mocap/clean/clean.h"
 #include "mocap/clean/fill.h"
 #include "mocap/curve/arc_length.h"
@@ -22,6 +23,7 @@
 #include "mocap/fit/isotonic.h"
 #include "mocap/fit/noise.h"
 #include "mocap/fit/refine_path.h"
+#include "mocap/fit/rotation_spikes.h"
 #include "mocap/fit/segment_path.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/bvh.h"
