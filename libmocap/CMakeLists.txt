@@ -33,6 +33,7 @@ add_library(mocap
   src/skeleton/pose.cpp
   src/skeleton/forward_kinematics.cpp
   src/skeleton/retime.cpp
+  src/skeleton/inverse_kinematics.cpp
   src/fit/interpolate.cpp
   src/fit/noise.cpp
   src/fit/isotonic.cpp
@@ -53,6 +54,7 @@ add_library(mocap
   src/edit/time_warp.cpp
   src/edit/edit_list.cpp
   src/edit/manipulation.cpp
+  src/edit/skeleton_edit.cpp
   src/clean/clean.cpp
   src/clean/fill.cpp
   src/document/remove_samples.cpp

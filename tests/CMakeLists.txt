@@ -8,7 +8,7 @@ set(mocap_tests
   path_edit edit_list manipulation clean fill plot rotation_path rotation_motion fit_rotation
   sample_take tool safety fill_harness fill_targets space_time
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
-  euler forward_kinematics retime bvh_edit rotation_view)
+  euler forward_kinematics retime bvh_edit rotation_view inverse_kinematics skeleton_edit)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)

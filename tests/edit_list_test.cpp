@@ -49,7 +49,7 @@ TEST(EditOps, NamesGoBothWays) {
   int count = 0;
   for (EditOp op : {EditOp::kTemporalTranslate, EditOp::kSpatialTranslate, EditOp::kReach,
                     EditOp::kTimeScale, EditOp::kArcLengthScale, EditOp::kTimeArcLengthScale,
-                    EditOp::kVelocity, EditOp::kRemoveSamples}) {
+                    EditOp::kVelocity, EditOp::kRemoveSamples, EditOp::kRotate}) {
     EXPECT_EQ(EditOpFromName(EditOpName(op)), op) << EditOpName(op);
     ++count;
   }
@@ -57,8 +57,8 @@ TEST(EditOps, NamesGoBothWays) {
   EXPECT_FALSE(EditOpFromName("").has_value());
   EXPECT_EQ(EditOpNames(),
             "temporal_translate, spatial_translate, reach, time_scale, arc_length_scale, "
-            "time_arc_length_scale, velocity, remove_samples");
-  EXPECT_EQ(count, 8);
+            "time_arc_length_scale, velocity, remove_samples, rotate");
+  EXPECT_EQ(count, 9);
 }
 
 TEST(ApplyEdit, TimingEditsKeepARigidPairRigidAtEveryFrame) {

@@ -29,6 +29,8 @@ const char* EditOpName(EditOp op) {
       return "velocity";
     case EditOp::kRemoveSamples:
       return "remove_samples";
+    case EditOp::kRotate:
+      return "rotate";
   }
   return "?";
 }
@@ -38,7 +40,7 @@ namespace {
 constexpr EditOp kEditOps[] = {
     EditOp::kTemporalTranslate, EditOp::kSpatialTranslate, EditOp::kReach,
     EditOp::kTimeScale,         EditOp::kArcLengthScale,   EditOp::kTimeArcLengthScale,
-    EditOp::kVelocity,          EditOp::kRemoveSamples};
+    EditOp::kVelocity,          EditOp::kRemoveSamples,    EditOp::kRotate};
 
 }  // namespace
 
@@ -86,6 +88,7 @@ Result<Motion> EditOne(const Edit& e, const Motion& m, const Eigen::Vector3d& mo
       return Reach(m, e.time_s, e.vector_mm, e.range, e.keep, o);
     }
     case EditOp::kRemoveSamples:
+    case EditOp::kRotate:
       break;
   }
   return Status(ErrorCode::kInvalidArgument, "unknown edit");
@@ -381,6 +384,11 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
     return Status(ErrorCode::kInvalidArgument,
                   "remove_samples refits the markers from the take's frames: apply it with "
                   "ApplyTakeEdit (document/remove_samples.h)");
+  }
+  if (e.op == EditOp::kRotate) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "rotate turns a joint of a BVH skeleton, not a marker's motion: `mocap edit "
+                  "X.bvh` applies it (edit/skeleton_edit.h); the marker fits here cannot show it");
   }
   std::vector<MarkerMotions*> targets;
   if (Status s = NamedTargets(e, markers, &targets); !s.ok()) return s;

@@ -19,6 +19,14 @@ class ClockMap {
     for (auto w = warps_.rbegin(); w != warps_.rend(); ++w) t_s = (*w)(t_s);
     return t_s;
   }
+  // The time on the clock of the edits before the warp numbered `first` (Append's order)
+  // that the output shows at `t_s`: only the warps from `first` on are undone. Through(t, 0)
+  // is the input time; Through(t, size()) is t. An edit of the list made after `first`
+  // timing edits refers its times to that clock.
+  double Through(double t_s, size_t first) const {
+    for (size_t i = warps_.size(); i > first; --i) t_s = warps_[i - 1](t_s);
+    return t_s;
+  }
   bool IsIdentity() const { return warps_.empty(); }
   size_t size() const { return warps_.size(); }
 

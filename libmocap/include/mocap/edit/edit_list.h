@@ -29,6 +29,8 @@ enum class EditOp {
   kVelocity,            // delta_mm_per_s at time_s
   kRemoveSamples,       // frames [frame_first, frame_last] of the named markers; needs the
                         // take (ApplyTakeEdit in document/remove_samples.h), not ApplyEdit
+  kRotate,              // axis, angle_deg at time_s on one joint of a skeleton; needs the
+                        // skeleton (edit/skeleton_edit.h), not ApplyEdit
 };
 
 // The edit list's name of an op ("temporal_translate", ...), and back (nothing for a name
@@ -52,6 +54,14 @@ struct Edit {
   // is the number of the frame at time 0).
   int64_t frame_first = 0;
   int64_t frame_last = -1;
+  // spatial_translate and reach on one joint of a skeleton (inverse kinematics,
+  // edit/skeleton_edit.h): the top joint of the chain whose rotations are solved; empty:
+  // the default (DefaultChainRoot in skeleton/inverse_kinematics.h). Marker edits ignore it.
+  std::string chain_root;
+  // rotate: the turn at time_s, about `axis` (a unit vector in the joint's parent's axes) by
+  // angle_deg degrees (right-handed).
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  double angle_deg = 0.0;
   EditOptions options;
 };
 
@@ -62,7 +72,8 @@ struct MarkerMotions {
 };
 
 // Applies one edit to the markers it names (all when it names none). A remove_samples edit
-// is refused here: it refits from the take's frames (ApplyTakeEdit does it).
+// is refused here: it refits from the take's frames (ApplyTakeEdit does it); so is a rotate,
+// which turns a skeleton's joint (edit/skeleton_edit.h), not a marker's motion.
 //
 // A timing edit (temporal translation, velocity, time scale, or a reach to a point on the
 // path) is one warp of the take's clock, given to every named marker (time_warp.h), so a

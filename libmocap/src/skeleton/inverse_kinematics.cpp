@@ -1,0 +1,264 @@
+#include "mocap/skeleton/inverse_kinematics.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+
+#include "mocap/skeleton/forward_kinematics.h"
+
+namespace mocap {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Status Invalid(const std::string& what) {
+  return Status(ErrorCode::kInvalidArgument, "inverse kinematics: " + what);
+}
+
+int ChildCount(const Skeleton& skeleton, int joint) {
+  int n = 0;
+  for (const SkeletonJoint& j : skeleton.joints) n += j.parent == joint ? 1 : 0;
+  return n;
+}
+
+const SkeletonJoint& JointAt(const Skeleton& s, int j) { return s.joints[static_cast<size_t>(j)]; }
+
+// The chain's fixed data: the world frame of the chain root's parent (the root's position
+// already placed), and each link's vector in its parent's axes (offset + translation).
+struct ChainGeometry {
+  Eigen::Vector3d root_position_mm;    // the chain root's world position
+  Eigen::Quaterniond parent_rotation;  // world rotation of the chain root's parent's axes
+  std::vector<Eigen::Vector3d> links;  // links[i]: joint i+1 (or the end) in joint i's axes
+};
+
+ChainGeometry GeometryOf(const Skeleton& skeleton, const IkChain& chain, const Pose& pose) {
+  const JointFrames frames = ForwardKinematics(skeleton, pose);
+  ChainGeometry g;
+  const int root = chain.joints.front();
+  const int parent = JointAt(skeleton, root).parent;
+  g.root_position_mm = frames.positions_mm[static_cast<size_t>(root)];
+  g.parent_rotation = parent < 0 ? Eigen::Quaterniond::Identity()
+                                 : frames.orientations[static_cast<size_t>(parent)];
+  for (size_t i = 0; i < chain.joints.size(); ++i) {
+    const int next = i + 1 < chain.joints.size() ? chain.joints[i + 1] : chain.end;
+    const size_t n = static_cast<size_t>(next);
+    g.links.push_back(skeleton.joints[n].offset_mm + pose.translations_mm[n]);
+  }
+  return g;
+}
+
+// The end joint's position minus the goal (mm), from the chain's rotations (one parameter
+// block of four, x y z w, per joint).
+struct GoalResidual {
+  const ChainGeometry* geometry;
+  Eigen::Vector3d goal_mm;
+
+  template <typename T>
+  bool operator()(T const* const* rotations, T* residual) const {
+    Eigen::Quaternion<T> r = geometry->parent_rotation.cast<T>();
+    Eigen::Matrix<T, 3, 1> p = geometry->root_position_mm.cast<T>();
+    for (size_t i = 0; i < geometry->links.size(); ++i) {
+      const Eigen::Map<const Eigen::Quaternion<T>> q(rotations[i]);
+      r = r * q;
+      p += r * geometry->links[i].cast<T>();
+    }
+    for (int a = 0; a < 3; ++a) residual[a] = p[a] - T(goal_mm[a]);
+    return true;
+  }
+};
+
+// sqrt(weight) * L * 2 vec(captured* q): the rotation from the captured one as a vector of
+// length 2 sin(theta / 2) (theta for small changes), scaled to mm.
+struct ChangeResidual {
+  Eigen::Quaterniond captured_conjugate;
+  double scale;
+
+  template <typename T>
+  bool operator()(const T* rotation, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(rotation);
+    const Eigen::Quaternion<T> d = captured_conjugate.cast<T>() * q;
+    const T sign = d.w() < T(0) ? T(-2.0 * scale) : T(2.0 * scale);
+    residual[0] = sign * d.x();
+    residual[1] = sign * d.y();
+    residual[2] = sign * d.z();
+    return true;
+  }
+};
+
+double AngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  const double d = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
+  return 2.0 * std::acos(d) * 180.0 / kPi;
+}
+
+// One Levenberg–Marquardt solve over the chain's rotation blocks.
+ceres::Solver::Summary Solve(ceres::Problem* problem, int max_iterations) {
+  ceres::Solver::Options o;
+  o.linear_solver_type = ceres::DENSE_QR;
+  o.max_num_iterations = max_iterations;
+  o.function_tolerance = 1e-20;
+  o.gradient_tolerance = 1e-24;
+  o.parameter_tolerance = 1e-20;
+  o.num_threads = 1;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(o, problem, &summary);
+  return summary;
+}
+
+}  // namespace
+
+int DefaultChainRoot(const Skeleton& skeleton, int end) {
+  int j = JointAt(skeleton, end).parent;
+  if (j < 0) return -1;
+  for (;;) {
+    const int p = JointAt(skeleton, j).parent;
+    if (p < 0 || ChildCount(skeleton, p) > 1) return j;
+    j = p;
+  }
+}
+
+Result<IkChain> ChainFrom(const Skeleton& skeleton, int chain_root, int end) {
+  const auto name = [&](int j) { return "'" + JointAt(skeleton, j).name + "'"; };
+  if (chain_root == end)
+    return Invalid("chain_root " + name(chain_root) + " is the joint itself; it must be above it");
+  IkChain chain;
+  chain.end = end;
+  std::string ancestors;
+  for (int j = JointAt(skeleton, end).parent; j >= 0; j = JointAt(skeleton, j).parent) {
+    chain.joints.push_back(j);
+    ancestors += (ancestors.empty() ? "" : ", ") + JointAt(skeleton, j).name;
+    if (j == chain_root) {
+      std::reverse(chain.joints.begin(), chain.joints.end());
+      bool any = false;
+      for (int c : chain.joints) {
+        const size_t have = JointAt(skeleton, c).rotation_axes.size();
+        if (have == 1 || have == 2) {
+          return Invalid("joint " + name(c) + " in the chain from " + name(chain_root) + " to " +
+                         name(end) + " has rotation channels for " +
+                         JointAt(skeleton, c).order.Name().substr(0, have) +
+                         " only; the solve turns a joint about any axis: name a chain_root "
+                         "below it");
+        }
+        any = any || have == 3;
+      }
+      if (!any)
+        return Invalid("no joint in the chain from " + name(chain_root) + " to " + name(end) +
+                       " has rotation channels");
+      return chain;
+    }
+  }
+  return Invalid("chain_root " + name(chain_root) + " is not above " + name(end) +
+                 (ancestors.empty() ? std::string(" (a root)") : " (above it: " + ancestors + ")"));
+}
+
+std::vector<std::string> ChainNames(const Skeleton& skeleton, const IkChain& chain) {
+  std::vector<std::string> names;
+  for (int j : chain.joints) names.push_back(JointAt(skeleton, j).name);
+  return names;
+}
+
+double ChainReachMm(const Skeleton& skeleton, const IkChain& chain) {
+  double reach = 0.0;
+  for (size_t i = 0; i < chain.joints.size(); ++i) {
+    const int next = i + 1 < chain.joints.size() ? chain.joints[i + 1] : chain.end;
+    reach += JointAt(skeleton, next).offset_mm.norm();
+  }
+  return reach;
+}
+
+Status IkOptions::Validate() const {
+  if (!(regularization_weight > 0.0 && std::isfinite(regularization_weight)))
+    return Invalid("regularization_weight must be a finite number above 0");
+  if (!(goal_tolerance_mm > 0.0 && std::isfinite(goal_tolerance_mm)))
+    return Invalid("goal_tolerance_mm must be a finite number above 0");
+  if (max_iterations < 1) return Invalid("max_iterations must be at least 1");
+  return Status::Ok();
+}
+
+Result<IkSolution> SolveIk(const Skeleton& skeleton, const IkChain& chain, const Pose& captured,
+                           const Pose& start, const Eigen::Vector3d& goal_mm,
+                           const IkOptions& options) {
+  if (Status s = options.Validate(); !s.ok()) return s;
+  const size_t n = skeleton.joints.size();
+  if (captured.rotations.size() != n || start.rotations.size() != n ||
+      captured.translations_mm.size() != n || chain.joints.empty() || chain.end < 0)
+    return Invalid(
+        "the poses must have one rotation and translation per joint, and the chain "
+        "a joint");
+  const ChainGeometry geometry = GeometryOf(skeleton, chain, captured);
+  const double scale =
+      std::sqrt(options.regularization_weight) * std::max(ChainReachMm(skeleton, chain), 1.0);
+
+  // One block per chain joint: the warm start, on the captured rotation's side of S³.
+  std::vector<std::array<double, 4>> blocks(chain.joints.size());
+  for (size_t i = 0; i < chain.joints.size(); ++i) {
+    const size_t j = static_cast<size_t>(chain.joints[i]);
+    Eigen::Quaterniond q = start.rotations[j].normalized();
+    if (q.dot(captured.rotations[j]) < 0.0) q.coeffs() = -q.coeffs();
+    std::copy(q.coeffs().data(), q.coeffs().data() + 4, blocks[i].begin());
+  }
+  const auto build = [&](ceres::Problem* problem, bool regularise) {
+    auto* goal = new ceres::DynamicAutoDiffCostFunction<GoalResidual, 4>(
+        new GoalResidual{&geometry, goal_mm});
+    std::vector<double*> parameters;
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      goal->AddParameterBlock(4);
+      parameters.push_back(blocks[i].data());
+    }
+    goal->SetNumResiduals(3);
+    problem->AddResidualBlock(goal, nullptr, parameters);
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      const size_t j = static_cast<size_t>(chain.joints[i]);
+      problem->SetManifold(blocks[i].data(), new ceres::EigenQuaternionManifold);
+      if (skeleton.joints[j].rotation_axes.empty()) {
+        problem->SetParameterBlockConstant(blocks[i].data());
+        continue;
+      }
+      if (regularise) {
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ChangeResidual, 3, 4>(
+                                      new ChangeResidual{captured.rotations[j].conjugate(), scale}),
+                                  nullptr, blocks[i].data());
+      }
+    }
+  };
+  IkSolution solution;
+  {
+    ceres::Problem problem;
+    build(&problem, true);
+    const ceres::Solver::Summary summary = Solve(&problem, options.max_iterations);
+    solution.iterations += static_cast<int>(summary.iterations.size());
+    solution.solver_message = summary.message;
+  }
+  const auto miss = [&] {
+    double r[3];
+    std::vector<const double*> p;
+    for (const auto& b : blocks) p.push_back(b.data());
+    GoalResidual{&geometry, goal_mm}(p.data(), r);
+    return Eigen::Vector3d(r[0], r[1], r[2]).norm();
+  };
+  if (miss() > options.goal_tolerance_mm) {
+    ceres::Problem problem;
+    build(&problem, false);
+    const ceres::Solver::Summary summary = Solve(&problem, options.max_iterations);
+    solution.iterations += static_cast<int>(summary.iterations.size());
+    solution.solver_message = summary.message;
+  }
+  solution.miss_mm = miss();
+  solution.pose = captured;
+  for (size_t i = 0; i < chain.joints.size(); ++i) {
+    const size_t j = static_cast<size_t>(chain.joints[i]);
+    Eigen::Quaterniond q;
+    std::copy(blocks[i].begin(), blocks[i].end(), q.coeffs().data());
+    solution.pose.rotations[j] = q.normalized();
+    solution.max_rotation_change_deg =
+        std::max(solution.max_rotation_change_deg, AngleDeg(captured.rotations[j], q));
+  }
+  return solution;
+}
+
+}  // namespace mocap
