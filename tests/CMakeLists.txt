@@ -8,7 +8,7 @@ set(mocap_tests
   path_edit edit_list manipulation clean fill plot rotation_path rotation_motion fit_rotation
   sample_take tool safety fill_harness fill_targets space_time
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
-  euler forward_kinematics retime bvh_edit rotation_view inverse_kinematics skeleton_edit)
+  euler forward_kinematics retime bvh_edit rotation_view inverse_kinematics skeleton_edit bvh_ik)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -22,6 +22,8 @@ target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(safety_test mocap_tool)
 add_dependencies(point_tool_test mocap_tool)
 add_dependencies(bvh_edit_test mocap_tool)
+add_dependencies(bvh_ik_test mocap_tool)
+target_link_libraries(bvh_ik_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(point_tool_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(safety_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(sample_take_test generate_sample_take)

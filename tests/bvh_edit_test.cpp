@@ -220,30 +220,26 @@ TEST_F(BvhEditTest, ASpatialEditOfTheRootMovesTheWholeSkeleton) {
   }
 }
 
-TEST_F(BvhEditTest, AReachOnAJointTheRotationsPlaceIsRefused) {
+// A path scale of a joint that is not a root cannot be written as rotations (a reach or a
+// move of one joint is solved by IK: bvh_ik_test); a marker format takes it.
+TEST_F(BvhEditTest, AScaleOfAJointTheRotationsPlaceIsRefused) {
   MOCAP_NEED_CAPTURE_DATA();
   const std::string in = testing::CapturePath("cmu_131_01.bvh");
-  const Take take = Read(in);
-  const Track* ankle = take.FindTrack("LeftAnkle");
-  ASSERT_NE(ankle, nullptr);
-  const Eigen::RowVector3d target = ankle->positions_mm.row(240) + Eigen::RowVector3d(0, 50, 0);
-  const std::string edits =
-      Write("reach.json",
-            "{\"edits\": [{\"op\": \"reach\", \"markers\": [\"LeftAnkle\"], \"time_s\": 2.0, "
-            "\"target_mm\": [" +
-                std::to_string(target[0]) + ", " + std::to_string(target[1]) + ", " +
-                std::to_string(target[2]) + "], \"range_s\": [1.5, 2.5]}]}");
-  const std::string out = dir_ + "/reach.bvh";
+  const std::string edits = Write("scale.json", R"({"edits": [{"op": "arc_length_scale",
+      "markers": ["LeftAnkle"], "factor": 0.8, "range_s": [1.5, 2.5]}]})");
+  const std::string out = dir_ + "/scale.bvh";
   const ToolRun r = Mocap("edit " + in + " --edits " + edits + " -o " + out);
   EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("edit 0 (reach): a reach on 'LeftAnkle' would move a joint that the "
-                          "BVH's rotations place: it needs inverse kinematics, not yet; write a "
-                          "marker format (.trc, .csv) to get the moved positions"),
+  EXPECT_NE(r.output.find("edit 0 (arc_length_scale): an arc_length_scale on 'LeftAnkle' would "
+                          "move a joint that the BVH's rotations place, and only a "
+                          "spatial_translate or reach of one joint (by inverse kinematics) or a "
+                          "rotate turns them; write a marker format (.trc, .csv) to get the moved "
+                          "positions"),
             std::string::npos)
       << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
   // A marker format takes the moved positions.
-  const ToolRun trc = Mocap("edit " + in + " --edits " + edits + " -o " + dir_ + "/reach.trc");
+  const ToolRun trc = Mocap("edit " + in + " --edits " + edits + " -o " + dir_ + "/scale.trc");
   EXPECT_EQ(trc.exit_code, 0) << trc.output;
 }
 

@@ -371,8 +371,9 @@ TEST_F(ViewToolTest, RemovedSamplesAreSavedAndMocapEditReproducesThem) {
 }
 
 // A BVH take: `-o OUT.bvh` from the viewer is written from the skeleton as `mocap edit`
-// writes it (every channel retimed by a time scale), byte for byte; an edit that needs
-// inverse kinematics fails the write, saying so, with the edit list still saved.
+// writes it (every channel retimed by a time scale; a joint moved by IK), byte for byte; an
+// edit the rotations cannot hold fails the write, saying so, with the edit list still saved;
+// a rotate is refused at load.
 TEST_F(ViewToolTest, ABvhTakeIsWrittenAsMocapEditWritesIt) {
   MOCAP_NEED_CAPTURE_DATA();
   const std::string bvh = testing::CapturePath("cmu_131_01.bvh");
@@ -386,14 +387,36 @@ TEST_F(ViewToolTest, ABvhTakeIsWrittenAsMocapEditWritesIt) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(ReadFileToString(dir_ + "/view.bvh").value(),
             ReadFileToString(dir_ + "/edit.bvh").value());
-  Write("reach.json", R"({"edits": [{"op": "reach", "markers": ["LeftAnkle"], "time_s": 2.5,
-                                      "target_mm": [0, 0, 0], "range_s": [2, 3]}]})");
-  r = Mocap("view " + bvh + " --edits " + dir_ + "/reach.json --script " + dir_ +
-            "/empty.txt --save-edits " + dir_ + "/saved.json -o " + dir_ + "/reach.bvh");
+  // A move of one joint is solved by IK, as mocap edit solves it, byte for byte.
+  Write("move.json", R"({"edits": [{"op": "spatial_translate", "markers": ["LeftAnkle"],
+      "time_s": 2.5, "delta_mm": [0, 10, 10], "range_s": [2, 3]}]})");
+  r = Mocap("view " + bvh + " --edits " + dir_ + "/move.json --script " + dir_ +
+            "/empty.txt --save-edits " + dir_ + "/saved.json -o " + dir_ + "/view_move.bvh");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = Mocap("edit " + bvh + " --edits " + dir_ + "/saved.json -o " + dir_ + "/edit_move.bvh");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadFileToString(dir_ + "/view_move.bvh").value(),
+            ReadFileToString(dir_ + "/edit_move.bvh").value());
+  // A path scale of a joint is refused by the write, with the edit list still saved.
+  Write("scale_joint.json", R"({"edits": [{"op": "arc_length_scale", "markers": ["LeftAnkle"],
+      "factor": 0.8, "range_s": [2, 3]}]})");
+  r = Mocap("view " + bvh + " --edits " + dir_ + "/scale_joint.json --script " + dir_ +
+            "/empty.txt --save-edits " + dir_ + "/saved2.json -o " + dir_ + "/scale_joint.bvh");
   EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("inverse kinematics"), std::string::npos) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir_ + "/reach.bvh"));
-  EXPECT_EQ(ReadJson("saved.json")["edits"].size(), 1u);
+  EXPECT_NE(r.output.find("would move a joint that the BVH's rotations place"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/scale_joint.bvh"));
+  EXPECT_EQ(ReadJson("saved2.json")["edits"].size(), 1u);
+  // A rotate turns a skeleton's joint, which the viewer's marker fits cannot show: refused
+  // at load, naming the edit.
+  Write("rotate.json", R"({"edits": [{"op": "rotate", "markers": ["LeftKnee"], "time_s": 2.5,
+      "axis": [1, 0, 0], "angle_deg": 20, "range_s": [2, 3]}]})");
+  r = Mocap("view " + bvh + " --edits " + dir_ + "/rotate.json --script " + dir_ + "/empty.txt");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("rotate.json: edit 0 (rotate): rotate turns a joint of a BVH skeleton, "
+                          "not a marker's motion"),
+            std::string::npos)
+      << r.output;
   // Frames as the file numbers them (a BVH's first frame is 1): 1 s at 120 Hz is frame 121.
   r = Mocap("view " + bvh + " --time 1 --script " + dir_ + "/empty.txt --state-json " + dir_ +
             "/s.json");

@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "mocap/io/bvh.h"
 #include "mocap/motion/resample.h"
 #include "mocap/skeleton/retime.h"
+#include "mocap/skeleton/skeleton.h"
 
 namespace mocap::tool {
 namespace {
@@ -49,11 +51,31 @@ const MarkerMotions* FindMarker(const std::vector<MarkerMotions>& markers,
   return nullptr;
 }
 
+// The take's tracks: the joints' positions of its BVH motion (the reader's FK); with
+// `before`, the motion the tracks already show, only at the rows that differ from it.
+void PlaceJoints(Take* out, const Eigen::MatrixXd* before = nullptr) {
+  const int64_t count = out->bvh->motion.rows();
+  if (before == nullptr) {
+    for (Track& track : out->tracks) {
+      track.positions_mm.resize(count, 3);
+      if (track.residuals.size() > 0) track.residuals = Eigen::VectorXd::Zero(count);
+    }
+  }
+  for (int64_t k = 0; k < count; ++k) {
+    if (before != nullptr && before->row(k) == out->bvh->motion.row(k)) continue;
+    const std::vector<Eigen::Vector3d> p =
+        BvhJointPositions(*out->bvh, out->bvh->motion.row(k).transpose());
+    for (size_t j = 0; j < p.size() && j < out->tracks.size(); ++j)
+      out->tracks[j].positions_mm.row(k) = p[j].transpose();
+  }
+}
+
 }  // namespace
 
 Status CheckEditsWritableAsBvh(const std::vector<Edit>& edits,
                                const std::vector<AppliedEdit>& applied, const Take& take) {
   const BvhRecord& record = *take.bvh;
+  std::optional<size_t> reach;  // the first reach written by IK
   for (size_t i = 0; i < edits.size() && i < applied.size(); ++i) {
     const Edit& e = edits[i];
     if (applied[i].timing) continue;
@@ -65,6 +87,17 @@ Status CheckEditsWritableAsBvh(const std::vector<Edit>& edits,
                                 "or write a marker format (.trc, .csv)",
                                 what, applied[i].duration_change_s));
     }
+    if (applied[i].skeleton) {
+      if (e.op == EditOp::kReach && !reach) reach = i;
+      continue;
+    }
+    if (reach && applied[i].moves_root) {
+      return Status(ErrorCode::kInvalidArgument,
+                    fmt::format("{}: it moves the skeleton by its root after the reach of edit {}, "
+                                "whose target would not move with it (a BVH output writes the "
+                                "root's moves before the IK): put the move before the reach",
+                                what, *reach));
+    }
     // A move of every joint by the root's move is a translation of the skeleton.
     const bool rigid = e.op == EditOp::kSpatialTranslate || e.op == EditOp::kReach;
     if (rigid && e.markers.empty()) continue;
@@ -74,9 +107,10 @@ Status CheckEditsWritableAsBvh(const std::vector<Edit>& edits,
         e.op == EditOp::kArcLengthScale || e.op == EditOp::kTimeArcLengthScale ? "an" : "a";
     return Status(
         ErrorCode::kInvalidArgument,
-        fmt::format("{}: {} {} on '{}' would move a joint that the BVH's rotations place: it "
-                    "needs inverse kinematics, not yet; write a marker format (.trc, .csv) to get "
-                    "the moved positions",
+        fmt::format("{}: {} {} on '{}' would move a joint that the BVH's rotations place, and "
+                    "only a spatial_translate or reach of one joint (by inverse kinematics) or a "
+                    "rotate turns them; write a marker format (.trc, .csv) to get the moved "
+                    "positions",
                     what, article, EditOpName(e.op), joint));
   }
   return Status::Ok();
@@ -131,22 +165,34 @@ Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& f
   if (!retimed.ok()) return retimed.status();
   Take out = take;
   out.bvh = std::move(retimed).value();
-  for (Track& track : out.tracks) {
-    track.positions_mm.resize(count, 3);
-    if (track.residuals.size() > 0) track.residuals = Eigen::VectorXd::Zero(count);
-  }
-  for (int64_t k = 0; k < count; ++k) {
-    const std::vector<Eigen::Vector3d> p =
-        BvhJointPositions(*out.bvh, out.bvh->motion.row(k).transpose());
-    for (size_t j = 0; j < p.size() && j < out.tracks.size(); ++j)
-      out.tracks[j].positions_mm.row(k) = p[j].transpose();
-  }
+  PlaceJoints(&out);
   return out;
 }
 
 Status ApplyEditForBvh(const Edit& e, const Take& take, std::vector<MarkerMotions>* markers,
                        std::vector<std::string>* warnings, BvhEditTrail* trail,
                        double* duration_change_s, std::vector<RemovedSamples>* removed) {
+  if (!take.bvh && (e.op == EditOp::kRotate || !e.chain_root.empty())) {
+    return Status(ErrorCode::kInvalidArgument,
+                  fmt::format("{} names a joint of a skeleton, but this take has markers, not "
+                              "joints (a BVH take has them)",
+                              e.op == EditOp::kRotate ? "rotate turns a joint: it" : "chain_root"));
+  }
+  if (duration_change_s != nullptr) *duration_change_s = 0.0;
+  std::optional<Skeleton> skeleton;
+  if (take.bvh) {
+    Result<Skeleton> s = SkeletonFromBvh(*take.bvh);
+    if (!s.ok()) return s.status();
+    skeleton = std::move(s).value();
+    // The joint, its chain and the axis checked now, so the error names the edit list.
+    if (IsSkeletonEdit(e, *skeleton)) {
+      if (Status c = CheckSkeletonEdit(e, *skeleton); !c.ok()) return c;
+    }
+  }
+  if (e.op == EditOp::kRotate) {  // written into the BVH motion later (ApplySkeletonEdits)
+    trail->applied.push_back({false, 0.0, true, trail->clock.size(), false});
+    return Status::Ok();
+  }
   double change = 0.0;
   std::optional<TimeWarp> warp;
   Status s = e.op == EditOp::kRemoveSamples
@@ -154,22 +200,60 @@ Status ApplyEditForBvh(const Edit& e, const Take& take, std::vector<MarkerMotion
                  : ApplyEdit(e, take.frame_rate_hz, markers, warnings, &change, &warp);
   if (!s.ok()) return s;
   if (duration_change_s != nullptr) *duration_change_s = change;
-  trail->applied.push_back({warp.has_value(), change});
+  AppliedEdit applied{warp.has_value(), change, false, trail->clock.size(), false};
+  if (!warp && skeleton) {
+    applied.skeleton = IsSkeletonEdit(e, *skeleton);
+    if (!e.chain_root.empty() && !applied.skeleton) {
+      return Status(ErrorCode::kInvalidArgument,
+                    fmt::format("chain_root '{}' names the chain of a move of one joint by "
+                                "inverse kinematics, but this edit moves {}",
+                                e.chain_root,
+                                e.markers.empty() ? "the whole skeleton (\"all\")" : "roots only"));
+    }
+  }
   if (warp) {
     trail->clock.Append(std::move(warp).value());
-  } else if (take.bvh) {
+  } else if (take.bvh && !applied.skeleton) {
     bool names_root = e.markers.empty();
     for (const std::string& name : e.markers)
       names_root = names_root || IsRootName(*take.bvh, name);
+    applied.moves_root = names_root;
     trail->root_moved = trail->root_moved || names_root;
   }
+  trail->applied.push_back(applied);
+  return Status::Ok();
+}
+
+Status ApplySkeletonEdits(const std::vector<Edit>& edits, const BvhEditTrail& trail, Take* out,
+                          std::vector<SkeletonEditDone>* done) {
+  if (!trail.HasSkeletonEdits()) return Status::Ok();
+  Result<Skeleton> skeleton = SkeletonFromBvh(*out->bvh);
+  if (!skeleton.ok()) return skeleton.status();
+  const Eigen::Index rows = out->bvh->motion.rows();
+  const Eigen::MatrixXd before = out->bvh->motion;  // what the tracks show
+  Eigen::VectorXd times(rows);
+  for (size_t i = 0; i < edits.size() && i < trail.applied.size(); ++i) {
+    const AppliedEdit& a = trail.applied[i];
+    if (!a.skeleton) continue;
+    for (Eigen::Index k = 0; k < rows; ++k)
+      times[k] = trail.clock.Through(out->Time(k), a.warps_before);
+    Result<SkeletonEditReport> report = ApplySkeletonEdit(edits[i], *skeleton, times, &*out->bvh);
+    if (!report.ok()) {
+      return Status(
+          report.status().code(),
+          fmt::format("edit {} ({}): {}", i, EditOpName(edits[i].op), report.status().message()));
+    }
+    done->push_back({i, std::move(report).value()});
+  }
+  PlaceJoints(out, &before);
   return Status::Ok();
 }
 
 Result<Take> EditedBvhOutput(const std::vector<Edit>& edits, const BvhEditTrail& trail,
                              const Take& take, const std::vector<MarkerMotions>& fitted,
                              const std::vector<MarkerMotions>& edited, int64_t count,
-                             std::vector<std::string>* warnings) {
+                             std::vector<std::string>* warnings,
+                             std::vector<SkeletonEditDone>* skeleton) {
   if (Status s = CheckEditsWritableAsBvh(edits, trail.applied, take); !s.ok()) return s;
   for (size_t i = 0; i < edits.size(); ++i) {
     if (trail.applied[i].timing && !edits[i].markers.empty()) {
@@ -179,7 +263,17 @@ Result<Take> EditedBvhOutput(const std::vector<Edit>& edits, const BvhEditTrail&
           i, EditOpName(edits[i].op)));
     }
   }
-  return EditedBvhTake(take, fitted, edited, trail.clock, trail.root_moved, count);
+  Result<Take> out = EditedBvhTake(take, fitted, edited, trail.clock, trail.root_moved, count);
+  if (!out.ok()) return out;
+  std::vector<SkeletonEditDone> done;
+  if (Status s = ApplySkeletonEdits(edits, trail, &*out, &done); !s.ok()) return s;
+  for (const SkeletonEditDone& d : done) {
+    for (const std::string& w : d.report.warnings)
+      warnings->push_back(
+          fmt::format("edit {} ({}): {}", d.edit_index, EditOpName(edits[d.edit_index].op), w));
+  }
+  if (skeleton != nullptr) *skeleton = std::move(done);
+  return out;
 }
 
 }  // namespace mocap::tool

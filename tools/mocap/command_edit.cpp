@@ -179,8 +179,9 @@ Stop EditedBvh(const EditArgs& args, EditRun* run_out, const std::vector<MarkerM
     return 1;
   }
   std::vector<std::string> warnings;
-  Result<Take> take =
-      EditedBvhOutput(run.edits, run.trail, run.take(), before, run.markers, count, &warnings);
+  std::vector<SkeletonEditDone> done;
+  Result<Take> take = EditedBvhOutput(run.edits, run.trail, run.take(), before, run.markers, count,
+                                      &warnings, &done);
   for (const std::string& w : warnings) {
     fmt::print(stderr, "mocap edit: warning: {}\n", w);
     run_out->take_warnings.push_back(w);  // and in the report's warnings
@@ -188,6 +189,21 @@ Stop EditedBvh(const EditArgs& args, EditRun* run_out, const std::vector<MarkerM
   if (!take.ok()) {
     fmt::print(stderr, "mocap edit: {}: {}\n", args.output, take.status().message());
     return 1;
+  }
+  // Per skeleton edit: what the IK (or the turn) did.
+  for (const SkeletonEditDone& d : done) {
+    const SkeletonEditReport& r = d.report;
+    Json entry = {{"joint", r.joint},
+                  {"frames_solved", r.frames_solved},
+                  {"max_rotation_change_deg", r.max_rotation_change_deg}};
+    if (!r.chain.empty()) {
+      entry["chain"] = r.chain;
+      entry["worst_goal_miss_mm"] = r.worst_goal_miss_mm;
+      entry["goal_miss_at_time_mm"] = r.goal_miss_at_time_mm;
+    }
+    Json& edit = run_out->report_edits[d.edit_index];
+    edit[r.chain.empty() ? "rotate" : "ik"] = entry;
+    for (const std::string& w : r.warnings) edit["warnings"].push_back(w);
   }
   *out = std::move(take).value();
   return std::nullopt;
@@ -260,10 +276,14 @@ int RunEdit(const EditArgs& args) {
   if (Stop stop = ReadInputs(args, &run)) return *stop;
   if (Stop stop = FitMarkers(args, &run)) return *stop;
   // A BVH output is written from the skeleton: it needs the fitted root to tell its moves.
-  const bool bvh_out = FormatForPath(args.output) == TakeFormat::kBvh && run.take().bvh;
+  // So is any output of a BVH take with skeleton edits (IK, rotate): its joints' positions
+  // are the FK of the edited rotations, bones rigid.
+  const bool bvh_in = run.take().bvh.has_value();
   const std::vector<MarkerMotions> before =
-      args.plots.empty() && !bvh_out ? std::vector<MarkerMotions>{} : run.markers;
+      args.plots.empty() && !bvh_in ? std::vector<MarkerMotions>{} : run.markers;
   if (Stop stop = ApplyEditList(args, &run)) return *stop;
+  const bool bvh_out =
+      bvh_in && (FormatForPath(args.output) == TakeFormat::kBvh || run.trail.HasSkeletonEdits());
   int64_t count = 0;
   if (Stop stop = CountOutputFrames(args, run, &count)) return *stop;
   const Take& take = run.take();

@@ -77,10 +77,13 @@ class EditParser {
         allowed.insert(allowed.end(), {"time_s", "delta_mm"});
         break;
       case EditOp::kSpatialTranslate:
-        allowed.insert(allowed.end(), {"time_s", "delta_mm", "keep"});
+        allowed.insert(allowed.end(), {"time_s", "delta_mm", "keep", "chain_root"});
         break;
       case EditOp::kReach:
-        allowed.insert(allowed.end(), {"time_s", "target_mm", "keep"});
+        allowed.insert(allowed.end(), {"time_s", "target_mm", "keep", "chain_root"});
+        break;
+      case EditOp::kRotate:
+        allowed.insert(allowed.end(), {"time_s", "axis", "angle_deg"});
         break;
       case EditOp::kTimeScale:
         allowed.insert(allowed.end(), {"factor", "duration_s"});
@@ -141,6 +144,12 @@ class EditParser {
         Result<Eigen::Vector3d> v = Vector(e.op == EditOp::kReach ? "target_mm" : "delta_mm");
         if (!v.ok()) return v.status();
         e.vector_mm = *v;
+        if (j_.contains("chain_root")) {
+          const Json& c = j_["chain_root"];
+          if (!c.is_string() || c.get<std::string>().empty())
+            return Error("chain_root", "expected a joint's name, got " + JsonSnippet(c));
+          e.chain_root = c.get<std::string>();
+        }
         if (j_.contains("keep")) {
           const Json& k = j_["keep"];
           if (k == "duration")
@@ -175,6 +184,9 @@ class EditParser {
         e.delta_mm_per_s = *v;
         break;
       }
+      case EditOp::kRotate:
+        if (Status s = ParseRotate(&e); !s.ok()) return s;
+        break;
       case EditOp::kRemoveSamples:
         break;
     }
@@ -215,6 +227,31 @@ class EditParser {
   }
 
  private:
+  // rotate: one joint, the axis (any length but zero) and the angle.
+  Status ParseRotate(Edit* e) const {
+    if (e->markers.size() != 1)
+      return Error("markers", "expected the one joint to turn, as [\"name\"]");
+    if (!j_.contains("axis")) return Error("axis", "missing (expected a direction [x, y, z])");
+    const Json& v = j_["axis"];
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+        !v[2].is_number()) {
+      return Error("axis", "expected a direction [x, y, z] (three numbers), got " + JsonSnippet(v));
+    }
+    const Eigen::Vector3d axis(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    if (!(axis.cwiseAbs().maxCoeff() <= kMaxCoordinateMm) || !(axis.norm() > 0.0)) {
+      return Error("axis", JsonSnippet(v) +
+                               " has no direction (expected a non-zero vector [x, y, z] of "
+                               "finite numbers; its length does not matter)");
+    }
+    e->axis = axis;
+    Result<double> angle = Number("angle_deg");
+    if (!angle.ok()) return angle.status();
+    if (!(std::abs(*angle) <= 360.0))
+      return Error("angle_deg", fmt::format("{} is beyond +-360 degrees", *angle));
+    e->angle_deg = *angle;
+    return Status::Ok();
+  }
+
   // remove_samples: the markers named (a list, or "all" said outright: removing every
   // marker's samples is not a default) and the frames [first, last], whole numbers.
   Result<Edit> ParseRemoveSamples(Edit e) const {
@@ -279,6 +316,11 @@ Json EditJson(const Edit& e) {
     case EditOp::kReach:
       j[e.op == EditOp::kReach ? "target_mm" : "delta_mm"] = vector;
       j["keep"] = e.keep == Keep::kVelocity ? "velocity" : "duration";
+      if (!e.chain_root.empty()) j["chain_root"] = e.chain_root;
+      break;
+    case EditOp::kRotate:
+      j["axis"] = {e.axis.x(), e.axis.y(), e.axis.z()};
+      j["angle_deg"] = e.angle_deg;
       break;
     case EditOp::kTimeScale:
       if (std::isfinite(e.duration_s))
