@@ -121,7 +121,7 @@ TEST_F(BvhIkTest, AReachOfTheLeftAnkleKeepsBonesRigidAndMeetsTheGoal) {
     // Outside [1.5, 2.5] s every row as read; inside, only the chain's rotation columns.
     const BvhRecord& rec = *a.bvh;
     std::vector<int> chain_columns;
-    for (const char* joint : {"LHipJoint", "LeftHip", "LeftKnee"}) {
+    for (const char* joint : {"LeftHip", "LeftKnee"}) {
       for (const BvhJoint& j : rec.joints) {
         if (j.name != joint) continue;
         for (int c = 0; c < 3; ++c) chain_columns.push_back(j.first_channel + c);
@@ -143,12 +143,13 @@ TEST_F(BvhIkTest, AReachOfTheLeftAnkleKeepsBonesRigidAndMeetsTheGoal) {
       }
     }
     EXPECT_EQ(changed, 119) << file;
-    // How far the hip socket moved (LHipJoint, the pelvis-to-socket bone, is in the chain).
+    // The hip socket stays: the chain starts there (LHipJoint, the pelvis bone, is not in it).
     const double socket =
         (a.FindTrack("LeftHip")->positions_mm - b.FindTrack("LeftHip")->positions_mm)
             .rowwise()
             .norm()
             .maxCoeff();
+    EXPECT_EQ(socket, 0.0) << file;
     // The TRC of the same edit: the FK of the same rotations, bones rigid (the bug of a
     // joint's track moved as a free marker, which stretched the shin, is gone).
     Result<TakeRead> t = ReadTrc(trc);
@@ -168,12 +169,12 @@ TEST_F(BvhIkTest, AReachOfTheLeftAnkleKeepsBonesRigidAndMeetsTheGoal) {
     const nlohmann::json j = nlohmann::json::parse(report_file);
     const nlohmann::json& ik = j.at("edits").at(0).at("ik");
     EXPECT_EQ(ik.at("joint"), "LeftAnkle");
-    EXPECT_EQ(ik.at("chain"), nlohmann::json({"LHipJoint", "LeftHip", "LeftKnee"}));
+    EXPECT_EQ(ik.at("chain"), nlohmann::json({"LeftHip", "LeftKnee"}));
     EXPECT_EQ(ik.at("frames_solved"), 119);
     EXPECT_LT(ik.at("worst_goal_miss_mm").get<double>(), kGoalTolMm);
     EXPECT_LT(ik.at("goal_miss_at_time_mm").get<double>(), kGoalTolMm);
     EXPECT_GT(ik.at("max_rotation_change_deg").get<double>(), 0.5);
-    EXPECT_LT(ik.at("max_rotation_change_deg").get<double>(), 30.0);
+    EXPECT_LT(ik.at("max_rotation_change_deg").get<double>(), 60.0);  // no joint spun
     std::cout << file << ": bones " << bones << " mm (TRC " << trc_bones << "), goal miss " << miss
               << " mm, FK vs TRC " << fk_vs_trc << " mm, hip socket moved " << socket << " mm, "
               << ik.dump() << "\n";

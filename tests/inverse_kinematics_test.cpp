@@ -66,6 +66,23 @@ TEST(DefaultChainRoot, StopsBelowTheBranchPoint) {
   EXPECT_EQ(root_of("LeftWrist"), "LeftShoulder");  // not the spine: Spine has one child, but
   EXPECT_EQ(root_of("Chest"), "Spine");             // the walk stops at Hips' child
   EXPECT_EQ(root_of("Hips"), "-");
+  // CMU's hierarchy: a zero-offset joint at the branch point (LHipJoint) carries the pelvis
+  // bone to the socket; the limb starts below it, unless it is the moved joint's parent.
+  const std::vector<TestJoint> cmu = {{"Hips", -1},
+                                      {"LHipJoint", 0, {0, 0, 0}},
+                                      {"LeftHip", 1, {70, -90, 40}},
+                                      {"LeftKnee", 2, {140, -390, 0}},
+                                      {"LeftAnkle", 3, {130, -370, 0}},
+                                      {"RHipJoint", 0, {0, 0, 0}},
+                                      {"RightHip", 5, {-70, -90, 40}}};
+  Take cmu_take;
+  const Skeleton c = SkeletonOf(cmu, &cmu_take);
+  const auto cmu_root = [&](const char* name) {
+    return c.joints[static_cast<size_t>(DefaultChainRoot(c, c.Find(name)))].name;
+  };
+  EXPECT_EQ(cmu_root("LeftAnkle"), "LeftHip");
+  EXPECT_EQ(cmu_root("LeftKnee"), "LeftHip");
+  EXPECT_EQ(cmu_root("LeftHip"), "LHipJoint");
 }
 
 TEST(ChainFrom, RefusesWhatItCannotSolve) {

@@ -14,6 +14,7 @@ namespace mocap {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kZeroOffsetMm = 1e-9;  // a joint no further than this from its parent
 
 Status Invalid(const std::string& what) {
   return Status(ErrorCode::kInvalidArgument, "inverse kinematics: " + what);
@@ -94,14 +95,15 @@ double AngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return 2.0 * std::acos(d) * 180.0 / kPi;
 }
 
-// One Levenberg–Marquardt solve over the chain's rotation blocks.
-ceres::Solver::Summary Solve(ceres::Problem* problem, int max_iterations) {
+// One Levenberg–Marquardt solve over the chain's rotation blocks, to `tolerance` (relative
+// change of the cost and of the parameters).
+ceres::Solver::Summary Solve(ceres::Problem* problem, int max_iterations, double tolerance) {
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
   o.max_num_iterations = max_iterations;
-  o.function_tolerance = 1e-20;
+  o.function_tolerance = tolerance;
   o.gradient_tolerance = 1e-24;
-  o.parameter_tolerance = 1e-20;
+  o.parameter_tolerance = tolerance;
   o.num_threads = 1;
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
@@ -113,13 +115,19 @@ ceres::Solver::Summary Solve(ceres::Problem* problem, int max_iterations) {
 }  // namespace
 
 int DefaultChainRoot(const Skeleton& skeleton, int end) {
-  int j = JointAt(skeleton, end).parent;
-  if (j < 0) return -1;
-  for (;;) {
+  const int parent = JointAt(skeleton, end).parent;
+  if (parent < 0) return -1;
+  std::vector<int> path;  // from end's parent up to the limb's first joint
+  for (int j = parent;; j = JointAt(skeleton, j).parent) {
+    path.push_back(j);
     const int p = JointAt(skeleton, j).parent;
-    if (p < 0 || ChildCount(skeleton, p) > 1) return j;
-    j = p;
+    if (p < 0 || ChildCount(skeleton, p) > 1) break;
   }
+  // A first joint that sits on the branch point (no offset: CMU's LHipJoint, LeftCollar)
+  // carries the trunk's bone to the limb; the limb starts below it, at the socket.
+  while (path.size() > 1 && JointAt(skeleton, path.back()).offset_mm.norm() <= kZeroOffsetMm)
+    path.pop_back();
+  return path.back();
 }
 
 Result<IkChain> ChainFrom(const Skeleton& skeleton, int chain_root, int end) {
@@ -176,6 +184,8 @@ Status IkOptions::Validate() const {
     return Invalid("regularization_weight must be a finite number above 0");
   if (!(goal_tolerance_mm > 0.0 && std::isfinite(goal_tolerance_mm)))
     return Invalid("goal_tolerance_mm must be a finite number above 0");
+  if (!(continuity_weight >= 0.0 && std::isfinite(continuity_weight)))
+    return Invalid("continuity_weight must be a finite number of at least 0");
   if (max_iterations < 1) return Invalid("max_iterations must be at least 1");
   return Status::Ok();
 }
@@ -191,8 +201,9 @@ Result<IkSolution> SolveIk(const Skeleton& skeleton, const IkChain& chain, const
         "the poses must have one rotation and translation per joint, and the chain "
         "a joint");
   const ChainGeometry geometry = GeometryOf(skeleton, chain, captured);
-  const double scale =
-      std::sqrt(options.regularization_weight) * std::max(ChainReachMm(skeleton, chain), 1.0);
+  const double reach = std::max(ChainReachMm(skeleton, chain), 1.0);
+  const double scale = std::sqrt(options.regularization_weight) * reach;
+  const double continuity = std::sqrt(options.continuity_weight) * reach;
 
   // One block per chain joint: the warm start, on the captured rotation's side of S³.
   std::vector<std::array<double, 4>> blocks(chain.joints.size());
@@ -219,10 +230,15 @@ Result<IkSolution> SolveIk(const Skeleton& skeleton, const IkChain& chain, const
         problem->SetParameterBlockConstant(blocks[i].data());
         continue;
       }
-      if (regularise) {
-        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ChangeResidual, 3, 4>(
-                                      new ChangeResidual{captured.rotations[j].conjugate(), scale}),
-                                  nullptr, blocks[i].data());
+      if (!regularise) continue;
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ChangeResidual, 3, 4>(
+                                    new ChangeResidual{captured.rotations[j].conjugate(), scale}),
+                                nullptr, blocks[i].data());
+      if (continuity > 0.0) {
+        problem->AddResidualBlock(
+            new ceres::AutoDiffCostFunction<ChangeResidual, 3, 4>(
+                new ChangeResidual{start.rotations[j].normalized().conjugate(), continuity}),
+            nullptr, blocks[i].data());
       }
     }
   };
@@ -230,7 +246,7 @@ Result<IkSolution> SolveIk(const Skeleton& skeleton, const IkChain& chain, const
   {
     ceres::Problem problem;
     build(&problem, true);
-    const ceres::Solver::Summary summary = Solve(&problem, options.max_iterations);
+    const ceres::Solver::Summary summary = Solve(&problem, options.max_iterations, 1e-14);
     solution.iterations += static_cast<int>(summary.iterations.size());
     solution.solver_message = summary.message;
   }
@@ -244,7 +260,7 @@ Result<IkSolution> SolveIk(const Skeleton& skeleton, const IkChain& chain, const
   if (miss() > options.goal_tolerance_mm) {
     ceres::Problem problem;
     build(&problem, false);
-    const ceres::Solver::Summary summary = Solve(&problem, options.max_iterations);
+    const ceres::Solver::Summary summary = Solve(&problem, options.max_iterations, 1e-20);
     solution.iterations += static_cast<int>(summary.iterations.size());
     solution.solver_message = summary.message;
   }

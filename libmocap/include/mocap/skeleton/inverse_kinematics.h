@@ -22,9 +22,11 @@ struct IkChain {
 };
 
 // The default chain root of `end`: walk up from end's parent while the joint's parent has
-// exactly one child, so the chain stops at the joint whose parent is a branch point (the
-// limb's first joint: a hip or a shoulder, never the spine above it), or at a root. -1 for
-// a root `end`.
+// exactly one child, so the walk stops at the joint whose parent is a branch point (the
+// limb's first joint, never the spine above it), or at a root; then, while that joint sits
+// on its parent (a zero offset: a trunk bone to the limb such as CMU's LHipJoint or
+// LeftCollar) and is not end's parent, step down to the next joint of the chain: the hip
+// or the shoulder. -1 for a root `end`.
 int DefaultChainRoot(const Skeleton& skeleton, int end);
 
 // The chain from `chain_root` (an ancestor of `end`, not `end` itself) down to end's parent.
@@ -45,7 +47,11 @@ struct IkOptions {
   // residuals, theta the rotation (radians, as a rotation vector) from its captured
   // rotation and L the chain's reach in mm, against the goal's miss in mm. Small: it only
   // chooses among the poses that reach the goal (> 0).
-  double regularization_weight = 1e-4;
+  double regularization_weight = 1e-2;
+  // Weight of the same term toward the start pose's rotations (the previous frame's change
+  // carried onto this frame): it keeps consecutive frames' solutions together where the
+  // goal alone leaves a choice (a straight knee may bend any way). 0: off (>= 0).
+  double continuity_weight = 0.1;
   // After the regularised solve, a solve of the goal alone from its result removes the
   // miss the regulariser left; it stops when the miss is below this (mm, > 0).
   double goal_tolerance_mm = 1e-9;
@@ -66,9 +72,10 @@ struct IkSolution {
 
 // Solves the chain's rotations so that `chain.end` is at `goal_mm` (world, mm), nearest
 // `captured`'s rotations (the regulariser), starting from `start`'s (a warm start: the
-// previous frame's solution). Every other rotation and every translation is `captured`'s.
-// When the goal is out of reach the end stops as close as the solve gets (`miss_mm` says
-// how close). Fails only for options that do not validate or poses of the wrong size.
+// previous frame's solution), held near them by options.continuity_weight. Every other rotation and
+// every translation is `captured`'s. When the goal is out of reach the end stops as close as the
+// solve gets (`miss_mm` says how close). Fails only for options that do not validate or poses of
+// the wrong size.
 Result<IkSolution> SolveIk(const Skeleton& skeleton, const IkChain& chain, const Pose& captured,
                            const Pose& start, const Eigen::Vector3d& goal_mm,
                            const IkOptions& options = {});
