@@ -143,6 +143,20 @@ TEST_F(BvhIkTest, AReachOfTheLeftAnkleKeepsBonesRigidAndMeetsTheGoal) {
       }
     }
     EXPECT_EQ(changed, 119) << file;
+    // Smooth in time: no chain angle bends faster (its second difference per frame) than
+    // 1 degree beyond the fastest the capture bends any of them over the range. (Before the
+    // continuity term a CMU knee twisted by 20 degrees within 6 frames: 6.5 degrees.)
+    double captured = 0.0, edited = 0.0;
+    for (int c : chain_columns) {
+      for (int64_t k = 180; k <= 300; ++k) {  // [1.5, 2.5] s
+        const auto d2 = [&](const Eigen::MatrixXd& m) {
+          return std::abs(m(k + 1, c) - 2 * m(k, c) + m(k - 1, c));
+        };
+        captured = std::max(captured, d2(rec.motion));
+        edited = std::max(edited, d2(b.bvh->motion));
+      }
+    }
+    EXPECT_LT(edited, captured + 1.0) << file;
     // The hip socket stays: the chain starts there (LHipJoint, the pelvis bone, is not in it).
     const double socket =
         (a.FindTrack("LeftHip")->positions_mm - b.FindTrack("LeftHip")->positions_mm)
@@ -176,7 +190,8 @@ TEST_F(BvhIkTest, AReachOfTheLeftAnkleKeepsBonesRigidAndMeetsTheGoal) {
     EXPECT_GT(ik.at("max_rotation_change_deg").get<double>(), 0.5);
     EXPECT_LT(ik.at("max_rotation_change_deg").get<double>(), 60.0);  // no joint spun
     std::cout << file << ": bones " << bones << " mm (TRC " << trc_bones << "), goal miss " << miss
-              << " mm, FK vs TRC " << fk_vs_trc << " mm, hip socket moved " << socket << " mm, "
+              << " mm, second differences " << edited << " deg (captured " << captured
+              << "), FK vs TRC " << fk_vs_trc << " mm, hip socket moved " << socket << " mm, "
               << ik.dump() << "\n";
   }
 }

@@ -220,6 +220,9 @@ TEST(IkOptions, ValidateNamesTheField) {
   o.goal_tolerance_mm = -1;
   EXPECT_NE(o.Validate().message().find("goal_tolerance_mm"), std::string::npos);
   o = {};
+  o.continuity_weight = -1;
+  EXPECT_NE(o.Validate().message().find("continuity_weight"), std::string::npos);
+  o = {};
   o.max_iterations = 0;
   EXPECT_NE(o.Validate().message().find("max_iterations"), std::string::npos);
 }

@@ -51,18 +51,21 @@ const MarkerMotions* FindMarker(const std::vector<MarkerMotions>& markers,
   return nullptr;
 }
 
-// The take's tracks: the joints' positions of its BVH motion (the reader's FK); with
-// `before`, the motion the tracks already show, only at the rows that differ from it.
-void PlaceJoints(Take* out, const Eigen::MatrixXd* before = nullptr) {
+// The take's tracks: the joints' positions of its BVH motion (the reader's FK), each row
+// computed unless `known(k)` gives a take and row whose tracks already hold the positions
+// of the very same motion numbers (the reader fills them by the same FK); (out, k): row k
+// is right as it is.
+template <typename Known>
+void PlaceJoints(Take* out, Known known) {
   const int64_t count = out->bvh->motion.rows();
-  if (before == nullptr) {
-    for (Track& track : out->tracks) {
-      track.positions_mm.resize(count, 3);
-      if (track.residuals.size() > 0) track.residuals = Eigen::VectorXd::Zero(count);
-    }
-  }
   for (int64_t k = 0; k < count; ++k) {
-    if (before != nullptr && before->row(k) == out->bvh->motion.row(k)) continue;
+    const auto [from, row] = known(k);
+    if (from == out && row == k) continue;  // already right
+    if (from != nullptr) {
+      for (size_t j = 0; j < out->tracks.size() && j < from->tracks.size(); ++j)
+        out->tracks[j].positions_mm.row(k) = from->tracks[j].positions_mm.row(row);
+      continue;
+    }
     const std::vector<Eigen::Vector3d> p =
         BvhJointPositions(*out->bvh, out->bvh->motion.row(k).transpose());
     for (size_t j = 0; j < p.size() && j < out->tracks.size(); ++j)
@@ -165,7 +168,19 @@ Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& f
   if (!retimed.ok()) return retimed.status();
   Take out = take;
   out.bvh = std::move(retimed).value();
-  PlaceJoints(&out);
+  for (Track& track : out.tracks) {
+    track.positions_mm.resize(count, 3);
+    if (track.residuals.size() > 0) track.residuals = Eigen::VectorXd::Zero(count);
+  }
+  // A row copied from a whole input frame without a move shows the input's positions there.
+  const Eigen::Index rows = record.motion.rows();
+  PlaceJoints(&out, [&](int64_t k) {
+    const double source = retiming.source_frames[k];
+    const Eigen::Index whole = static_cast<Eigen::Index>(std::llround(source));
+    const bool copied = whole >= 0 && whole < rows && take.FrameCount() == rows &&
+                        out.bvh->motion.row(k) == record.motion.row(whole);
+    return std::pair<const Take*, Eigen::Index>(copied ? &take : nullptr, whole);
+  });
   return out;
 }
 
@@ -245,7 +260,10 @@ Status ApplySkeletonEdits(const std::vector<Edit>& edits, const BvhEditTrail& tr
     }
     done->push_back({i, std::move(report).value()});
   }
-  PlaceJoints(out, &before);
+  PlaceJoints(out, [&](int64_t k) {
+    const bool same = before.row(k) == out->bvh->motion.row(k);
+    return std::pair<const Take*, Eigen::Index>(same ? out : nullptr, k);
+  });
   return Status::Ok();
 }
 
