@@ -5,6 +5,11 @@
 // `mocap edit X.bvh -o Y.bvh` does after its fit.
 //   BM_SkeletonTimeScale/8s    the CMU walk cmu_131_01 (38 joints, 994 frames at 120 Hz)
 //   BM_SkeletonTimeScale/60s   its motion rows repeated to 60 s (7,200 frames)
+//   BM_SkeletonReach/8s, /60s  a spatial_translate of LeftAnkle by 5 cm over one second,
+//                              solved by IK (the chain LHipJoint, LeftHip, LeftKnee; 119
+//                              frames), as `mocap edit X.bvh -o Y.bvh` does after its fit:
+//                              the marker edit, the retimed copy, the IK and the FK
+//   BM_SkeletonReachIk/8s, /60s  the IK alone (ApplySkeletonEdit on the motion rows)
 // The real file is read from ../shared/data/capture (or $MOCAP_CAPTURE_DIR); without it the
 // benchmark says so and skips.
 #include <benchmark/benchmark.h>
@@ -16,7 +21,9 @@
 #include "bvh_edit.h"
 #include "edit_job.h"
 #include "huge_pages.h"
+#include "mocap/edit/skeleton_edit.h"
 #include "mocap/io/take_file.h"
+#include "mocap/skeleton/skeleton.h"
 
 namespace {
 
@@ -93,6 +100,73 @@ void BM_SkeletonTimeScale(benchmark::State& state) {
   state.counters["frames"] = static_cast<double>(f.take.FrameCount());
 }
 BENCHMARK(BM_SkeletonTimeScale)->Arg(8)->Arg(60)->Unit(benchmark::kMillisecond);
+
+mocap::Edit AnkleMove() {
+  mocap::Edit e;
+  e.op = mocap::EditOp::kSpatialTranslate;
+  e.markers = {"LeftAnkle"};
+  e.time_s = 2.0;
+  e.range = {1.5, 2.5};
+  e.vector_mm = Eigen::Vector3d(30, 40, 0);  // 5 cm
+  return e;
+}
+
+void BM_SkeletonReach(benchmark::State& state) {
+  static const Fitted eight = Load(0.0), sixty = Load(60.0);
+  const Fitted& f = state.range(0) == 8 ? eight : sixty;
+  if (!f.ok) {
+    state.SkipWithError("no cmu_131_01.bvh in ../shared/data/capture or $MOCAP_CAPTURE_DIR");
+    return;
+  }
+  const mocap::Edit e = AnkleMove();
+  for (auto _ : state) {
+    std::vector<mocap::MarkerMotions> markers = f.markers;
+    mocap::tool::BvhEditTrail trail;
+    std::vector<std::string> warnings;
+    double change = 0.0;
+    if (!mocap::tool::ApplyEditForBvh(e, f.take, &markers, &warnings, &trail, &change).ok()) {
+      state.SkipWithError("the move was refused");
+      return;
+    }
+    const int64_t count = mocap::tool::EditedFrameCount(f.take, markers, change).value();
+    mocap::Result<mocap::Take> out =
+        mocap::tool::EditedBvhOutput({e}, trail, f.take, f.markers, markers, count, &warnings);
+    if (!out.ok()) {
+      state.SkipWithError(out.status().message().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(out->bvh->motion.data());
+  }
+  state.counters["frames"] = static_cast<double>(f.take.FrameCount());
+}
+BENCHMARK(BM_SkeletonReach)->Arg(8)->Arg(60)->Unit(benchmark::kMillisecond);
+
+void BM_SkeletonReachIk(benchmark::State& state) {
+  static const Fitted eight = Load(0.0), sixty = Load(60.0);
+  const Fitted& f = state.range(0) == 8 ? eight : sixty;
+  if (!f.ok) {
+    state.SkipWithError("no cmu_131_01.bvh in ../shared/data/capture or $MOCAP_CAPTURE_DIR");
+    return;
+  }
+  const mocap::Skeleton skeleton = mocap::SkeletonFromBvh(*f.take.bvh).value();
+  Eigen::VectorXd times(f.take.FrameCount());
+  for (int64_t k = 0; k < f.take.FrameCount(); ++k) times[k] = f.take.Time(k);
+  const mocap::Edit e = AnkleMove();
+  int64_t solved = 0;
+  for (auto _ : state) {
+    mocap::BvhRecord record = *f.take.bvh;
+    mocap::Result<mocap::SkeletonEditReport> r =
+        mocap::ApplySkeletonEdit(e, skeleton, times, &record);
+    if (!r.ok()) {
+      state.SkipWithError(r.status().message().c_str());
+      return;
+    }
+    solved = r->frames_solved;
+    benchmark::DoNotOptimize(record.motion.data());
+  }
+  state.counters["frames_solved"] = static_cast<double>(solved);
+}
+BENCHMARK(BM_SkeletonReachIk)->Arg(8)->Arg(60)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
