@@ -196,6 +196,39 @@ TEST_F(BvhIkTest, AReachOfTheLeftAnkleKeepsBonesRigidAndMeetsTheGoal) {
   }
 }
 
+// A time scale after the reach, over a range before it, makes the take 0.25 s longer before
+// the reach (30 frames at 120 Hz): the reach's time_s and range are on the clock before
+// that edit, so the ankle is at the target at output frame 270 (2.25 s), bones rigid.
+TEST_F(BvhIkTest, ATimingEditAfterAReachMovesItWithTheClock) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string in = testing::CapturePath("cmu_131_01.bvh");
+  const Take a = Read(in, kCmuUnitMm);
+  const Eigen::Vector3d target =
+      a.FindTrack("LeftAnkle")->positions_mm.row(240).transpose() + Eigen::Vector3d(0, 30, 20);
+  const std::string edits =
+      Write("later.json",
+            "{\"edits\": [{\"op\": \"reach\", \"markers\": [\"LeftAnkle\"], \"time_s\": 2.0, "
+            "\"target_mm\": " +
+                Vec(target) +
+                ", \"range_s\": [1.5, 2.5]}, {\"op\": \"time_scale\", \"factor\": 1.5, "
+                "\"range_s\": [0.5, 1.0]}]}");
+  const std::string out = dir_ + "/later.bvh";
+  const ToolRun r = Mocap("edit " + in + " --edits " + edits + " -o " + out + " --bvh-unit-mm " +
+                          testing::Shortest(kCmuUnitMm));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Take b = Read(out, kCmuUnitMm);
+  ASSERT_EQ(b.FrameCount(), a.FrameCount() + 30);
+  EXPECT_LT(testing::WorstBoneChangeMm(b), kLengthTolMm);
+  const double miss = (b.FindTrack("LeftAnkle")->positions_mm.row(270).transpose() - target).norm();
+  EXPECT_LT(miss, kGoalTolMm) << miss;
+  // After the scale's end corrections and before the reach's range: the input, 30 rows on.
+  for (int64_t k = 160; k <= 210; ++k) {
+    ASSERT_EQ(b.bvh->motion_text[static_cast<size_t>(k)],
+              a.bvh->motion_text[static_cast<size_t>(k - 30)])
+        << k;
+  }
+}
+
 // A rotate of the left knee by 30 degrees about its parent's x axis at 2 s: bones rigid in
 // both outputs, the rows outside untouched, the report's "rotate" entry.
 TEST_F(BvhIkTest, ARotateTurnsAJointAndItsChildrenFollow) {

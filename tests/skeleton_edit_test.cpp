@@ -13,6 +13,7 @@
 #include "mocap/io/bvh.h"
 #include "mocap/skeleton/forward_kinematics.h"
 #include "mocap/skeleton/pose.h"
+#include "options_check.h"
 #include "portable_random.h"
 #include "skeleton_test_util.h"
 
@@ -269,6 +270,28 @@ TEST(Rotate, AJointWithFewerChannelsTakesOnlyTurnsItCanHold) {
   EXPECT_NE(r.status().message().find("joint 'Lower' has rotation channels for Z only"),
             std::string::npos)
       << r.status().message();
+}
+
+TEST(SkeletonEditOptions, ValidateNamesTheField) {
+  testing::ExpectEachRejectedByName<SkeletonEditOptions>({
+      {[](SkeletonEditOptions* o) { o->zero_change = -1; }, "zero_change"},
+      {[](SkeletonEditOptions* o) { o->reach_tolerance_mm = 0; }, "reach_tolerance_mm"},
+      {[](SkeletonEditOptions* o) { o->ik.regularization_weight = -1; }, "regularization_weight"},
+      {[](SkeletonEditOptions* o) { o->ik.continuity_weight = -1; }, "continuity_weight"},
+      {[](SkeletonEditOptions* o) { o->ik.goal_tolerance_mm = 0; }, "goal_tolerance_mm"},
+      {[](SkeletonEditOptions* o) { o->ik.max_iterations = 0; }, "max_iterations"},
+  });
+  // ApplySkeletonEdit checks them first.
+  const Eigen::MatrixXd motion = Eigen::MatrixXd::Zero(11, 9);
+  Take take = testing::ParseTestBvh(testing::BvhText(Arm(), motion));
+  Result<Skeleton> s = SkeletonFromBvh(*take.bvh);
+  ASSERT_TRUE(s.ok());
+  SkeletonEditOptions bad;
+  bad.zero_change = -1;
+  Result<SkeletonEditReport> r = ApplySkeletonEdit(
+      Named(EditOp::kRotate, "Lower", 0.05, {0.02, 0.08}), *s, Times(take), &*take.bvh, bad);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("zero_change"), std::string::npos);
 }
 
 }  // namespace

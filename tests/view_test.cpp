@@ -212,8 +212,24 @@ TEST(EditListText, ReadsBackToTheSameEdits) {
   b.vector_mm = Eigen::Vector3d(0.1, -2.0 / 7.0, 30);
   b.keep = Keep::kVelocity;
   b.options.continuity = Continuity::kC2;
-  const std::vector<Edit> back = tool::ParseEditList(tool::EditListText({a, b}), "t").value();
-  ASSERT_EQ(back.size(), 2u);
+  Edit c;  // a rotate of a skeleton's joint
+  c.op = EditOp::kRotate;
+  c.markers = {"LeftKnee"};
+  c.time_s = 2.0;
+  c.range = TimeRange{1.5, 2.5};
+  c.axis = Eigen::Vector3d(1.0 / 3.0, 0, -2);
+  c.angle_deg = -17.25;
+  Edit d = b;  // a move of one joint by IK from a named chain root
+  d.markers = {"LeftAnkle"};
+  d.chain_root = "LeftHip";
+  const std::vector<Edit> back = tool::ParseEditList(tool::EditListText({a, b, c, d}), "t").value();
+  ASSERT_EQ(back.size(), 4u);
+  EXPECT_EQ(back[2].op, EditOp::kRotate);
+  EXPECT_EQ(back[2].markers, c.markers);
+  EXPECT_EQ(back[2].axis, c.axis);
+  EXPECT_EQ(back[2].angle_deg, c.angle_deg);
+  EXPECT_EQ(back[3].chain_root, "LeftHip");
+  EXPECT_TRUE(back[1].chain_root.empty());
   EXPECT_EQ(back[0].markers, a.markers);
   EXPECT_EQ(back[0].time_s, a.time_s);
   EXPECT_EQ(back[0].range.start_s, a.range.start_s);
