@@ -248,6 +248,10 @@ TEST(SkeletonEdit, Refusals) {
   Edit rotate = Named(EditOp::kRotate, "Lower", 0.05, {0.02, 0.08});
   rotate.angle_deg = 10;
   EXPECT_EQ(message(rotate), "axis [0, 0, 0] has no direction");
+  rotate.axis = Eigen::Vector3d(0, 0, 1);
+  rotate.markers = {"Lower_End"};
+  EXPECT_EQ(message(rotate), "joint 'Lower_End' has no rotation channels to turn");
+  EXPECT_EQ(CheckSkeletonEdit(rotate, *s).message(), message(rotate));
   Edit marker = Named(EditOp::kTimeScale, "Lower", 0.05, {0.02, 0.08});
   EXPECT_NE(message(marker).find("is not an edit of a skeleton's rotations"), std::string::npos);
 }

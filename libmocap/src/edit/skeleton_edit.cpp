@@ -47,10 +47,15 @@ Result<IkChain> ChainOf(const Edit& e, const Skeleton& skeleton, int joint) {
   return ChainFrom(skeleton, root, joint);
 }
 
-Status CheckAxis(const Edit& e) {
+// A rotate's axis, and a joint with rotation channels to hold the turn (a joint without any,
+// such as an End Site, would drop it when written).
+Status CheckRotate(const Edit& e, const Skeleton& skeleton, int joint) {
   const double norm = e.axis.norm();
   if (!(norm > 0.0) || !std::isfinite(norm))
     return Invalid("axis " + VectorText(e.axis) + " has no direction");
+  const SkeletonJoint& j = skeleton.joints[static_cast<size_t>(joint)];
+  if (j.rotation_axes.empty())
+    return Invalid("joint '" + j.name + "' has no rotation channels to turn");
   return Status::Ok();
 }
 
@@ -147,7 +152,7 @@ class SkeletonEditor {
   }
 
   Status Rotate(int joint) {
-    if (Status s = CheckAxis(edit_); !s.ok()) return s;
+    if (Status s = CheckRotate(edit_, skeleton_, joint); !s.ok()) return s;
     const Eigen::Vector3d axis = edit_.axis.normalized();
     const size_t j = static_cast<size_t>(joint);
     for (Eigen::Index k = 0; k < times_.size(); ++k) {
@@ -237,7 +242,7 @@ Status CheckSkeletonEdit(const Edit& edit, const Skeleton& skeleton) {
   Result<int> joint = NamedJoint(edit, skeleton);
   if (!joint.ok()) return joint.status();
   if (Result<Blend> blend = MakeBlend(edit); !blend.ok()) return blend.status();
-  if (edit.op == EditOp::kRotate) return CheckAxis(edit);
+  if (edit.op == EditOp::kRotate) return CheckRotate(edit, skeleton, *joint);
   Result<IkChain> chain = ChainOf(edit, skeleton, *joint);
   return chain.ok() ? Status::Ok() : chain.status();
 }
