@@ -229,6 +229,32 @@ TEST_F(BvhIkTest, ATimingEditAfterAReachMovesItWithTheClock) {
   }
 }
 
+// A target out of the leg's reach: the ankle goes as close as it can, the output is
+// written, and the warning (stderr and the report) names the joint, the target, the miss
+// and the chain's reach; bones stay rigid.
+TEST_F(BvhIkTest, AnUnreachableTargetIsReachedAsCloseAsPossibleAndSaid) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string in = testing::CapturePath("cmu_131_01.bvh");
+  const std::string edits = Write("far.json", R"({"edits": [{"op": "reach",
+      "markers": ["LeftAnkle"], "time_s": 2.0, "target_mm": [0, 5000, 0], "range_s": [1.5, 2.5]}]})");
+  const std::string out = dir_ + "/far.bvh", report = dir_ + "/report.json";
+  const ToolRun r =
+      Mocap("edit " + in + " --edits " + edits + " -o " + out + " --report " + report);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: edit 0 (reach): 'LeftAnkle' cannot reach [0, 5000, 0] mm at 2 "
+                          "s: it stops "),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("(the chain from 'LeftHip' reaches at most "), std::string::npos)
+      << r.output;
+  std::ifstream report_file(report);
+  const nlohmann::json j = nlohmann::json::parse(report_file);
+  const nlohmann::json& edit = j.at("edits").at(0);
+  ASSERT_EQ(edit.at("warnings").size(), 1u) << edit.dump();
+  EXPECT_GT(edit.at("ik").at("goal_miss_at_time_mm").get<double>(), 1000.0);
+  EXPECT_LT(testing::WorstBoneChangeMm(Read(out)), kLengthTolMm);
+}
+
 // A rotate of the left knee by 30 degrees about its parent's x axis at 2 s: bones rigid in
 // both outputs, the rows outside untouched, the report's "rotate" entry.
 TEST_F(BvhIkTest, ARotateTurnsAJointAndItsChildrenFollow) {
