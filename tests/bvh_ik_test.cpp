@@ -241,8 +241,8 @@ TEST_F(BvhIkTest, AnUnreachableTargetIsReachedAsCloseAsPossibleAndSaid) {
   const ToolRun r =
       Mocap("edit " + in + " --edits " + edits + " -o " + out + " --report " + report);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("warning: edit 0 (reach): 'LeftAnkle' cannot reach [0, 5000, 0] mm at 2 "
-                          "s: it stops "),
+  EXPECT_NE(r.output.find("warning: edit 0: 'LeftAnkle' cannot reach [0, 5000, 0] mm at 2 s: it "
+                          "stops "),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("(the chain from 'LeftHip' reaches at most "), std::string::npos)
@@ -251,6 +251,7 @@ TEST_F(BvhIkTest, AnUnreachableTargetIsReachedAsCloseAsPossibleAndSaid) {
   const nlohmann::json j = nlohmann::json::parse(report_file);
   const nlohmann::json& edit = j.at("edits").at(0);
   ASSERT_EQ(edit.at("warnings").size(), 1u) << edit.dump();
+  EXPECT_TRUE(j.at("warnings").empty()) << j.dump();  // the edit's, not the take's
   EXPECT_GT(edit.at("ik").at("goal_miss_at_time_mm").get<double>(), 1000.0);
   EXPECT_LT(testing::WorstBoneChangeMm(Read(out)), kLengthTolMm);
 }

@@ -285,12 +285,15 @@ Result<Take> EditedBvhOutput(const std::vector<Edit>& edits, const BvhEditTrail&
   if (!out.ok()) return out;
   std::vector<SkeletonEditDone> done;
   if (Status s = ApplySkeletonEdits(edits, trail, &*out, &done); !s.ok()) return s;
+  if (skeleton != nullptr) {
+    *skeleton = std::move(done);
+    return out;
+  }
   for (const SkeletonEditDone& d : done) {
     for (const std::string& w : d.report.warnings)
       warnings->push_back(
           fmt::format("edit {} ({}): {}", d.edit_index, EditOpName(edits[d.edit_index].op), w));
   }
-  if (skeleton != nullptr) *skeleton = std::move(done);
   return out;
 }
 

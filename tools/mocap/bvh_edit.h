@@ -97,10 +97,10 @@ Status ApplySkeletonEdits(const std::vector<Edit>& edits, const BvhEditTrail& tr
                           std::vector<SkeletonEditDone>* done);
 
 // The whole BVH output of an edit list: CheckEditsWritableAsBvh, EditedBvhTake, then
-// ApplySkeletonEdits (their reports in `skeleton`, when given, and each report's warnings
-// in `warnings`, prefixed with the edit); a line in `warnings` for each timing edit that
-// names joints (one clock runs every channel, so the whole skeleton is retimed). `edits`
-// are the applied edits, in order.
+// ApplySkeletonEdits (their reports in `skeleton`, when given, with their warnings; without
+// it, each report's warnings in `warnings`, prefixed with the edit); a line in `warnings` for each
+// timing edit that names joints (one clock runs every channel, so the whole skeleton is retimed).
+// `edits` are the applied edits, in order.
 Result<Take> EditedBvhOutput(const std::vector<Edit>& edits, const BvhEditTrail& trail,
                              const Take& take, const std::vector<MarkerMotions>& fitted,
                              const std::vector<MarkerMotions>& edited, int64_t count,

@@ -203,7 +203,10 @@ Stop EditedBvh(const EditArgs& args, EditRun* run_out, const std::vector<MarkerM
     }
     Json& edit = run_out->report_edits[d.edit_index];
     edit[r.chain.empty() ? "rotate" : "ik"] = entry;
-    for (const std::string& w : r.warnings) edit["warnings"].push_back(w);
+    for (const std::string& w : r.warnings) {  // the edit's own, as ApplyEditList prints them
+      fmt::print(stderr, "mocap edit: warning: edit {}: {}\n", d.edit_index, w);
+      edit["warnings"].push_back(w);
+    }
   }
   *out = std::move(take).value();
   return std::nullopt;
