@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -336,16 +337,17 @@ TEST_F(BvhIkTest, Refusals) {
       "delta_mm": [0, 0, 50], "range_s": [1.5, 2.5], "chain_root": "LeftHip"})",
           "e.json: edit 0 (spatial_translate): chain_root 'LeftHip' names the chain of a move of "
           "one joint by inverse kinematics, but this edit moves the whole skeleton (\"all\")");
-  // mocap plot --edits draws the markers' fits, which cannot turn a joint: refused, named.
+  // mocap plot --edits draws a rotate where it shows: on the skeleton written as BVH, the
+  // edited skeleton over the input's (the markers' fits do not turn).
   const std::string rotate = Write("rotate.json", R"({"edits": [{"op": "rotate",
       "markers": ["LeftKnee"], "time_s": 2, "axis": [1, 0, 0], "angle_deg": 20,
       "range_s": [1.5, 2.5]}]})");
   const ToolRun plot = Mocap("plot " + cmu + " --edits " + rotate + " --out " + dir_ + "/plots");
-  EXPECT_NE(plot.exit_code, 0) << plot.output;
-  EXPECT_NE(plot.output.find("rotate.json: edit 0 (rotate): rotate turns a joint of a BVH "
-                             "skeleton, not a marker's motion"),
-            std::string::npos)
-      << plot.output;
+  EXPECT_EQ(plot.exit_code, 0) << plot.output;
+  EXPECT_EQ(plot.output.find("not drawn"), std::string::npos) << plot.output;
+  std::ifstream page(dir_ + "/plots/cmu_131_01.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("Skeleton after the edits (black)"), std::string::npos);
   // A move of the root after a reach: the reach's target would not move with it.
   const std::string later = Write("later.json", R"({"edits": [
       {"op": "spatial_translate", "markers": ["LeftAnkle"], "time_s": 2, "delta_mm": [0, 0, 10],

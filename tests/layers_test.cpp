@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <regex>
 #include <string>
@@ -83,6 +84,25 @@ TEST(Layers, NoIncludeGoesAgainstTheLayers) {
     }
   }
   EXPECT_GT(checked, 150);
+}
+
+// mocap.h promises every installed header but plot/'s: each public header of the other
+// layers is included there, so the install test compiles them all as installed.
+TEST(Layers, TheUmbrellaHeaderIncludesEveryPublicHeaderButPlot) {
+  const fs::path include = fs::path(MOCAP_SOURCE_DIR) / "libmocap" / "include";
+  std::ifstream umbrella(include / "mocap" / "mocap.h");
+  ASSERT_TRUE(umbrella.good()) << "no mocap.h under " << include;
+  const std::string text((std::istreambuf_iterator<char>(umbrella)),
+                         std::istreambuf_iterator<char>());
+  int headers = 0;
+  for (const auto& [path, layer] : LayerFiles(include / "mocap")) {
+    if (layer == "plot" || path.extension() != ".h") continue;
+    ++headers;
+    const std::string name = fs::relative(path, include).generic_string();
+    EXPECT_NE(text.find("#include \"" + name + "\""), std::string::npos)
+        << "mocap.h does not include " << name;
+  }
+  EXPECT_GT(headers, 50);  // the headers were found
 }
 
 }  // namespace

@@ -177,8 +177,8 @@ Result<Take> EditedBvhTake(const Take& take, const std::vector<MarkerMotions>& f
   // A row copied from the input (RetimeBvhMotion's `copied_rows`) has the input's joint
   // positions, when the tracks are the joints' (the reader's forward kinematics of that
   // row); any other row gets its own.
-  const bool tracks_are_joints = take.tracks.size() == record.joints.size() &&
-                                 take.FrameCount() == record.motion.rows();
+  const bool tracks_are_joints =
+      take.tracks.size() == record.joints.size() && take.FrameCount() == record.motion.rows();
   PlaceJoints(&out, [&](int64_t k) {
     const Eigen::Index row = copied[static_cast<size_t>(k)];
     const bool known = tracks_are_joints && row >= 0;

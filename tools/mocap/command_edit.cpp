@@ -245,9 +245,11 @@ Stop StageOutputs(const EditArgs& args, EditRun* run, const Take& out, int64_t c
 }
 
 // The pictures: the fitted motions before, the edited ones after, the last edit marked;
-// the gap map and residuals from the take's cleanup. `page`: where the HTML page goes.
+// the gap map and residuals from the take's cleanup; `edited_bvh` (when the output is
+// written from the skeleton) drawn over the input's skeleton. `page`: where the HTML page
+// goes.
 Stop StagePlots(const EditArgs& args, EditRun* run, const std::vector<MarkerMotions>& before,
-                std::string* page) {
+                const Take* edited_bvh, std::string* page) {
   const Take& take = run->take();
   Result<CleanResult> clean = CleanTake(take);
   if (!clean.ok()) {
@@ -263,6 +265,7 @@ Stop StagePlots(const EditArgs& args, EditRun* run, const std::vector<MarkerMoti
   request.clean = &*clean;
   request.fitted = &before;
   request.edited = &run->markers;
+  request.edited_bvh = edited_bvh;
   request.outputs = &run->files;
   MarkLastEdit(run->edits, run->take(), &request);
   Result<PlotSet> set = WritePlots(request);
@@ -310,7 +313,8 @@ int RunEdit(const EditArgs& args) {
   if (Stop stop = StageOutputs(args, &run, out, count)) return *stop;
   std::string plots_page;
   if (!args.plots.empty()) {
-    if (Stop stop = StagePlots(args, &run, before, &plots_page)) return *stop;
+    if (Stop stop = StagePlots(args, &run, before, bvh_out ? &out : nullptr, &plots_page))
+      return *stop;
   }
   if (Status s = run.files.Commit(); !s.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", s.ToString());

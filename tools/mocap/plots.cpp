@@ -299,10 +299,17 @@ class PlotWriter {
       span.start_s = std::clamp(r_.edit_range->start_s, span.start_s, end);
       span.end_s = std::clamp(r_.edit_range->end_s, span.start_s, end);
     }
+    // Half-way into the range, the edited time, half-way out, and the range's end (where the
+    // blend has brought the motion back); without an edit time, four times evenly spread.
     constexpr int kPanels = 4;
     std::vector<double> times;
-    for (int i = 0; i < kPanels; ++i)
-      times.push_back(span.start_s + (span.end_s - span.start_s) * i / (kPanels - 1));
+    const double at = r_.edit_time_s;
+    if (r_.edit_range && at > span.start_s && at < span.end_s) {
+      times = {0.5 * (span.start_s + at), at, 0.5 * (at + span.end_s), span.end_s};
+    } else {
+      for (int i = 0; i < kPanels; ++i)
+        times.push_back(span.start_s + (span.end_s - span.start_s) * (i + 1) / kPanels);
+    }
     const int header = 40;
     cv::Mat image(h_ + header, w_, CV_8UC3, plot::kWhite);
     plot::DrawText(image, r_.title + ": skeleton after the edits (black), before them (grey)",
@@ -312,6 +319,7 @@ class PlotWriter {
       so.view.kind = plot::ViewKind::kTop;  // x right, y up, as BVH is
       so.view.width_px = w_ / 2;
       so.view.height_px = h_ / 2;
+      so.view.margin_px = std::max(28, h_ / 14);  // room for the title; no axes here
       so.before = &in_;
       so.fit_times_s = times;
       so.current_time_s = times[static_cast<size_t>(i)];

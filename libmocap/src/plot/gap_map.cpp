@@ -107,12 +107,23 @@ void DrawFrameAxis(const GapMapOptions& o, GapMap* out) {
 // Key.
 void DrawKey(GapMap* out) {
   const char* names[] = {"valid", "gap", "filled (space-time)", "spike removed", "filled (rigid)"};
+  // Each entry as wide as its text, the gaps between them shared out over the width (at
+  // most 60 px each), so the key fits a narrow picture too.
+  double widths[5], total = 0.0;
+  for (int s = 0; s < 5; ++s) {
+    int baseline = 0;
+    widths[s] =
+        16.0 + cv::getTextSize(names[s], cv::FONT_HERSHEY_SIMPLEX, 0.38, 1, &baseline).width;
+    total += widths[s];
+  }
+  const double room = static_cast<double>(out->image.cols - out->area.x) - 8.0;
+  const double gap = std::clamp((room - total) / 4.0, 8.0, 60.0);
   double x = out->area.x;
   for (int s = 0; s < 5; ++s) {
     cv::rectangle(out->image, cv::Rect(static_cast<int>(x), 32, 12, 10),
                   CellColour(static_cast<CellState>(s)), cv::FILLED);
     DrawText(out->image, names[s], {x + 16, 41.0}, 0.38, kBlack, -1);
-    x += s == 2 ? 160 : 110;
+    x += widths[s] + gap;
   }
 }
 
