@@ -137,6 +137,13 @@ TEST(BvhRealFiles, CmuTakesReadWithRigidBonesAndRoundTrip) {
     EXPECT_EQ(back.bvh->motion_text, rec.motion_text);
     EXPECT_EQ(back.bvh->frame_time_text, rec.frame_time_text);
     EXPECT_TRUE(back.bvh->crlf);
+    EXPECT_FALSE(back.bvh->motion_crlf);  // CMU's rows end in LF, their hierarchy in CRLF
+    // The rows, as written, are the file's bytes: the line ending included.
+    const std::string original = ReadFileToString(path).value();
+    const size_t rows_in = original.find("Frame Time:"), rows_out = text.find("Frame Time:");
+    ASSERT_NE(rows_in, std::string::npos);
+    ASSERT_NE(rows_out, std::string::npos);
+    EXPECT_EQ(text.substr(rows_out), original.substr(rows_in));
     for (size_t j = 0; j < rec.joints.size(); ++j) {
       EXPECT_EQ(back.bvh->joints[j].name, rec.joints[j].name);
       EXPECT_EQ(back.bvh->joints[j].channels, rec.joints[j].channels);

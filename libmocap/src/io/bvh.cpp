@@ -1,6 +1,7 @@
 #include "mocap/io/bvh.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -385,8 +386,15 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
   BvhReader r{text, source, Words(text), {}, {}};
   r.record.unit_mm = options.unit_mm;
-  r.record.crlf = text.find("\r\n") != std::string_view::npos;
   if (Status s = ReadHierarchy(r); !s.ok()) return s;
+  // Line endings as the file has them, the hierarchy's and the motion's apart (CMU's files
+  // end the hierarchy's lines with CRLF and the rows with LF): the end of the MOTION line
+  // divides them.
+  const size_t motion_line_end = std::min(text.find('\n', r.words.position()), text.size());
+  r.record.crlf = text.substr(0, motion_line_end + 1).find("\r\n") != std::string_view::npos;
+  r.record.motion_crlf =
+      motion_line_end < text.size() &&
+      text.substr(motion_line_end + 1).find("\r\n") != std::string_view::npos;
   BvhMotionHeader header;
   if (Status s = ReadMotionHeader(r, &header); !s.ok()) return s;
   if (Status s = ReadFrameRows(r, header); !s.ok()) return s;
@@ -532,11 +540,12 @@ Result<std::vector<std::string>> MotionRow(const Take& take, int64_t f) {
 
 // The MOTION section: frame count, frame time (the file's text while it gives the same
 // rate), then one row per frame.
-Status AppendMotion(const Take& take, const std::string& nl, std::string* result) {
+Status AppendMotion(const Take& take, const std::string& header_nl, std::string* result) {
   const BvhRecord& r = *take.bvh;
   std::string& out = *result;
   const int64_t frames = static_cast<int64_t>(r.motion_text.size());
-  out += "MOTION" + nl + "Frames: " + std::to_string(frames) + nl + "Frame Time: ";
+  const std::string nl = r.motion_crlf ? "\r\n" : "\n";
+  out += "MOTION" + header_nl + "Frames: " + std::to_string(frames) + nl + "Frame Time: ";
   const std::optional<double> original = ParseFiniteDouble(r.frame_time_text);
   if (original && RateFromFrameTime(*original) == take.frame_rate_hz) {
     out += r.frame_time_text;

@@ -97,6 +97,7 @@ BvhRecord WithoutMotion(const BvhRecord& record) {
   out.frame_time_text = record.frame_time_text;
   out.unit_mm = record.unit_mm;
   out.crlf = record.crlf;
+  out.motion_crlf = record.motion_crlf;
   return out;
 }
 

@@ -29,7 +29,8 @@ struct BvhRecord {
   // #frames rows of channel_count values as written; and their values.
   std::vector<std::vector<std::string>> motion_text;
   Eigen::MatrixXd motion;  // #frames by channel_count, file units and degrees
-  bool crlf = false;       // the file's line ending
+  bool crlf = false;       // the hierarchy's line ending (through the MOTION line)
+  bool motion_crlf = false;  // the motion section's (frame count, frame time and rows)
 };
 
 }  // namespace mocap
