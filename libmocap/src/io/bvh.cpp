@@ -392,9 +392,8 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
   // divides them.
   const size_t motion_line_end = std::min(text.find('\n', r.words.position()), text.size());
   r.record.crlf = text.substr(0, motion_line_end + 1).find("\r\n") != std::string_view::npos;
-  r.record.motion_crlf =
-      motion_line_end < text.size() &&
-      text.substr(motion_line_end + 1).find("\r\n") != std::string_view::npos;
+  r.record.motion_crlf = motion_line_end < text.size() &&
+                         text.substr(motion_line_end + 1).find("\r\n") != std::string_view::npos;
   BvhMotionHeader header;
   if (Status s = ReadMotionHeader(r, &header); !s.ok()) return s;
   if (Status s = ReadFrameRows(r, header); !s.ok()) return s;

@@ -28,8 +28,8 @@ struct BvhRecord {
   double unit_mm = 10.0;        // one file unit in mm, as chosen when reading
   // #frames rows of channel_count values as written; and their values.
   std::vector<std::vector<std::string>> motion_text;
-  Eigen::MatrixXd motion;  // #frames by channel_count, file units and degrees
-  bool crlf = false;       // the hierarchy's line ending (through the MOTION line)
+  Eigen::MatrixXd motion;    // #frames by channel_count, file units and degrees
+  bool crlf = false;         // the hierarchy's line ending (through the MOTION line)
   bool motion_crlf = false;  // the motion section's (frame count, frame time and rows)
 };
 
