@@ -7,6 +7,7 @@ add_library(mocap_huge_pages INTERFACE)
 target_include_directories(mocap_huge_pages INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 
 add_library(mocap_jobs STATIC
+  mocap/batch_job.cpp
   mocap/batch_takes.cpp
   mocap/bvh_edit.cpp
   mocap/clean_job.cpp
@@ -15,16 +16,23 @@ add_library(mocap_jobs STATIC
   mocap/edit_job.cpp
   mocap/edit_json.cpp
   mocap/fit_flags.cpp
+  mocap/fit_json.cpp
   mocap/json_text.cpp
   mocap/output_plan.cpp
   mocap/plots.cpp
   mocap/point_kinds.cpp
   mocap/read_options.cpp
+  mocap/resample_job.cpp
   mocap/run_guard.cpp
+  mocap/take_info.cpp
 )
 target_include_directories(mocap_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mocap)
-target_link_libraries(mocap_jobs PUBLIC mocap::mocap mocap::plot fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(mocap_jobs PUBLIC mocap::mocap mocap::plot fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
+                      TBB::tbb)
 target_compile_options(mocap_jobs PRIVATE -Wall -Wextra)
+# Position-independent, as the core library is: the Python module links the jobs and the
+# plotting layer into a shared object, and the tool links the very same objects.
+set_target_properties(mocap_jobs mocap_plot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The interactive editor behind `mocap view` (tools/view/): its document, events and script
 # player, renderer, controller and window, one concept per file, on the plot layer. The

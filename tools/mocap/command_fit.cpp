@@ -18,6 +18,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "fit_flags.h"
+#include "fit_json.h"
 #include "json_text.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
@@ -41,60 +42,6 @@ struct FitArgs {
   bool forward_differenced_graph = false;
   bool time_parameters = false;
 };
-
-nlohmann::ordered_json PathJson(const PiecewiseBezier3& q) {
-  nlohmann::ordered_json points = nlohmann::ordered_json::array();
-  for (const Bezier3& s : q.segments()) {
-    nlohmann::ordered_json seg = nlohmann::ordered_json::array();
-    for (const Eigen::Vector3d& b : s.b) seg.push_back({b.x(), b.y(), b.z()});
-    points.push_back(seg);
-  }
-  return {{"knots", q.knots()}, {"control_points_mm", points}};
-}
-
-nlohmann::ordered_json GraphJson(const PiecewiseBezier1& s) {
-  nlohmann::ordered_json values = nlohmann::ordered_json::array();
-  for (const Bezier1& seg : s.segments())
-    values.push_back({seg.b[0], seg.b[1], seg.b[2], seg.b[3]});
-  return {{"knots_s", s.knots()}, {"control_points_mm", values}};
-}
-
-// One marker's entry in the JSON: its fit's figures and its pieces' curves.
-nlohmann::ordered_json MarkerJson(const Track& track, const TrackFit& fit, int64_t base) {
-  nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
-  for (const FitPiece& piece : fit.pieces) {
-    pieces.push_back({{"first_frame", base + piece.rows.first},
-                      {"last_frame", base + piece.rows.last},
-                      {"path", PathJson(piece.motion.path().curve())},
-                      {"graph", GraphJson(piece.motion.graph().curve())}});
-  }
-  std::vector<int64_t> outliers;
-  for (int64_t r : fit.outliers) outliers.push_back(base + r);
-  return {{"name", track.name},
-          {"noise_sigma_mm", fit.noise.sigma_mm},
-          {"tolerance_mm", fit.tolerance_mm},
-          {"max_error_mm", fit.max_error_mm},
-          {"rms_error_mm", fit.rms_error_mm},
-          {"segments", fit.segments},
-          {"graph_keys", fit.graph_keys},
-          {"graph_max_error_mm", fit.graph_max_error_mm},
-          {"refinement",
-           {{"cost_before_mm2", fit.refine.cost_before},
-            {"cost_after_mm2", fit.refine.cost_after},
-            {"solver_iterations", fit.refine.solver_iterations},
-            {"reverted_segments", fit.refine.reverted_segments},
-            {"loop_reverted_segments", fit.refine.loop_reverted_segments}}},
-          {"space_time",
-           {{"max_error_mm", fit.max_space_time_error_mm},
-            {"misses", fit.space_time_misses},
-            {"pinned_samples", fit.pinned_samples},
-            {"max_arc_ratio", fit.max_arc_ratio},
-            {"repaired_segments", fit.repaired_segments},
-            {"graph_speed_keys", fit.graph_speed_keys},
-            {"low_tolerance", fit.low_tolerance}}},
-          {"outlier_frames", outliers},
-          {"pieces", pieces}};
-}
 
 // The guarantee on the motion, and a tolerance the jitter does not allow.
 void WarnOfMisses(const Track& track, const TrackFit& fit, const FitOptions& options) {
@@ -196,7 +143,7 @@ Result<FittedTake> FitMarkers(const FitArgs& args, const Take& take, const FitOp
                     args.input + ": marker '" + track.name + "': " + fit.status().ToString());
     }
     r.samples += track.ValidCount();
-    r.markers.push_back(MarkerJson(track, *fit, base));
+    r.markers.push_back(MarkerFitJson(track, *fit, base));
     fmt::print(stderr,
                "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max "
                "error {:.2f} mm, {} outliers, {} pieces\n",
@@ -217,12 +164,7 @@ Result<FittedTake> FitMarkers(const FitArgs& args, const Take& take, const FitOp
 // The fit's JSON (and the --resampled take), staged and committed together.
 Status WriteFitOutputs(const FitArgs& args, const Take& take, FittedTake* fitted,
                        OutputFiles* files) {
-  nlohmann::ordered_json j = {{"file", args.input},
-                              {"frame_rate_hz", take.frame_rate_hz},
-                              {"first_frame", take.first_frame + take.frame_number_base},
-                              {"frame_count", take.FrameCount()},
-                              {"markers", fitted->markers},
-                              {"non_marker_points", NonMarkerPointsJson(take)}};
+  const nlohmann::ordered_json j = FitJson(args.input, take, fitted->markers);
   if (Status s = files->Stage(args.output, DumpJson(j, 1) + "\n"); !s.ok()) return s;
   if (!args.resampled.empty()) {
     if (Status s = StageResampled(args, take, fitted->kept, &fitted->out, files); !s.ok()) return s;

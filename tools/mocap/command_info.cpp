@@ -14,15 +14,10 @@
 #include "point_kinds.h"
 #include "read_options.h"
 #include "run_guard.h"
+#include "take_info.h"
 
 namespace mocap::tool {
 namespace {
-
-std::string SourceUnits(const Take& take) {
-  if (take.c3d) return take.c3d->units;
-  const std::string units = take.Property("units");
-  return units.empty() ? "mm" : units;
-}
 
 // The step the file stored the markers' coordinates in ("coordinate step 0.01 mm", or a
 // range "0.001 to 0.01 mm"), or nothing when no marker has one.
@@ -36,62 +31,6 @@ std::string QuantumText(const Take& take) {
   if (!(low > 0.0)) return {};
   return low == high ? fmt::format("coordinate step {:g} mm", low)
                      : fmt::format("coordinate step {:g} to {:g} mm", low, high);
-}
-
-// What `mocap info` says of a take, for its JSON and its text.
-struct TakeInfo {
-  int64_t frames = 0;
-  int64_t first = 0;  // the first frame's number
-  int analog_channels = 0;
-  double analog_rate = 0.0;
-  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
-  nlohmann::ordered_json others = nlohmann::ordered_json::array();  // the points not markers
-};
-
-TakeInfo DescribeTake(const Take& take) {
-  TakeInfo info;
-  info.frames = take.FrameCount();
-  info.first = take.first_frame + take.frame_number_base;
-  info.analog_channels = take.c3d ? static_cast<int>(take.c3d->analog.cols()) : 0;
-  info.analog_rate = take.c3d ? take.frame_rate_hz * take.c3d->analog_samples_per_frame : 0.0;
-  for (const Track& t : take.tracks) {
-    const GapSummary g = SummarizeGaps(t);
-    nlohmann::ordered_json entry = {{"name", t.name}};
-    if (!t.IsMarker()) entry["kind"] = PointKindName(t.kind);
-    entry["valid_frames"] = info.frames - g.missing_frames;
-    entry["gaps"] = g.gaps;
-    entry["missing_frames"] = g.missing_frames;
-    entry["longest_gap_frames"] = g.longest_gap_frames;
-    entry["quantum_mm"] = t.quantum_mm;
-    if (t.IsMarker())
-      entry["capture_sigma_mm"] = t.capture_sigma_mm;  // 0: a capture (see docs/reports.md)
-    (t.IsMarker() ? info.markers : info.others).push_back(std::move(entry));
-  }
-  return info;
-}
-
-// `mocap info --json` (schema in docs/reports.md).
-nlohmann::ordered_json InfoJson(const std::string& path, const TakeRead& read,
-                                const TakeInfo& info) {
-  const Take& take = read.take;
-  nlohmann::ordered_json j;
-  j["file"] = path;
-  j["format"] = take.source_format;
-  j["frame_rate_hz"] = take.frame_rate_hz;
-  j["first_frame"] = info.first;
-  j["last_frame"] = info.first + info.frames - 1;
-  j["frame_count"] = info.frames;
-  j["duration_s"] = static_cast<double>(info.frames) / take.frame_rate_hz;
-  j["units"] = SourceUnits(take);
-  j["marker_count"] = MarkerCount(take);
-  j["non_marker_count"] = static_cast<int64_t>(take.tracks.size()) - MarkerCount(take);
-  j["non_marker_kinds"] = NonMarkerCountsJson(take);
-  j["analog_channels"] = info.analog_channels;
-  j["analog_rate_hz"] = info.analog_rate;
-  j["markers"] = info.markers;
-  j["non_marker_points"] = info.others;
-  j["warnings"] = read.warnings;
-  return j;
 }
 
 // The tables of markers and of the other points: valid frames, gaps, missing frames.

@@ -23,6 +23,7 @@
 #include "output_plan.h"
 #include "point_kinds.h"
 #include "read_options.h"
+#include "resample_job.h"
 #include "run_guard.h"
 
 namespace mocap::tool {
@@ -34,13 +35,6 @@ struct ResampleArgs {
   std::optional<double> rate_hz;
   std::vector<std::string> markers;
   bool exact = false;
-};
-
-// The output take and, per output track, the runs and path segments of its interpolation
-// (-1 for the points carried along).
-struct Resampled {
-  Take take;
-  std::vector<int> runs, segments;
 };
 
 // The outputs planned, the input read (its warnings printed) and the --marker names checked.
@@ -71,33 +65,6 @@ int ReadResampleInput(const ResampleArgs& args, OutputFiles* files, TakeRead* in
   return 0;
 }
 
-// The output: the markers interpolated, the other points in their places among them.
-void CarryOtherPoints(const Take& in, const InterpolateTakeResult& result, Resampled* r) {
-  Take& out = r->take;
-  // The grid InterpolateTake lays (set here too, for a take without any marker).
-  const FrameTimes grid = in.FrameCount() > 0
-                              ? FrameTimesWithin(in.StartTime(), in.EndTime(), out.frame_rate_hz)
-                              : FrameTimes{0.0, out.frame_rate_hz, 0};
-  out.first_frame = static_cast<int64_t>(std::llround(grid.first_time_s * out.frame_rate_hz));
-  std::vector<Track> tracks;
-  size_t next = 0;
-  for (const Track& t : in.tracks) {
-    if (t.IsMarker()) {
-      if (next < out.tracks.size() && out.tracks[next].name == t.name) {
-        tracks.push_back(std::move(out.tracks[next]));
-        r->runs.push_back(result.runs[next]);
-        r->segments.push_back(result.segments[next]);
-        ++next;
-      }
-      continue;
-    }
-    tracks.push_back(ResampleLinear(t, in, grid));
-    r->runs.push_back(-1);
-    r->segments.push_back(-1);
-  }
-  out.tracks = std::move(tracks);
-}
-
 // The markers interpolated at the new rate, the other points carried along. 0, or the exit
 // code.
 int InterpolateMarkers(const ResampleArgs& args, const Take& in, Resampled* r) {
@@ -105,20 +72,12 @@ int InterpolateMarkers(const ResampleArgs& args, const Take& in, Resampled* r) {
   options.rate_hz = args.rate_hz;
   options.markers = args.markers;
   options.resample.exact_inverse = args.exact;
-  const bool all_markers = MarkerCount(in) == static_cast<int64_t>(in.tracks.size());
-  Result<InterpolateTakeResult> result =
-      InterpolateTake(all_markers ? in : MarkersOnly(in), options);
+  Result<Resampled> result = ResampleTakeMarkers(in, options);
   if (!result.ok()) {
     fmt::print(stderr, "mocap resample: {}: {}\n", args.input, result.status().ToString());
     return 1;
   }
-  r->take = std::move(result->take);
-  if (!all_markers) {
-    CarryOtherPoints(in, *result, r);
-  } else {
-    r->runs = result->runs;
-    r->segments = result->segments;
-  }
+  *r = std::move(result).value();
   return 0;
 }
 
