@@ -17,6 +17,8 @@ packages=(
   libopencv-dev      # the diagnostic pictures (imgproc, imgcodecs)
   libgtest-dev libgmock-dev  # unit tests, discovered by CTest
   libbenchmark-dev   # bench/: Google Benchmark
+  pybind11-dev python3-dev python3-numpy  # the Python module `mocap`, for /usr/bin/python3
+  python3-pytest     # its tests (tests/python)
 )
 bash scripts/install-packages.sh "${packages[@]}"
 

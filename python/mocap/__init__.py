@@ -1,0 +1,272 @@
+"""mocap: clean and edit motion-capture takes on space-time curves, from Python.
+
+Every trajectory is a motion path Q(u) and a motion graph S(t), so that P(t) = Q(A^-1(S(t)))
+(Snibbe, "A Direct Manipulation Interface for 3D Computer Animation"); edits are displacement
+functions. The module is a binding over the C++ library and the `mocap` tool's own jobs, so
+each call gives bit for bit what the matching command writes:
+
+    read(path) -> Take                     mocap info / every command's reader
+    Take.write(path)                       the writers (format from the extension)
+    Take.info() -> dict                    mocap info --json
+    fit(take) -> FitResult                 mocap fit (FitResult.to_dict(): its JSON)
+    clean(take, **options) -> (Take, dict) mocap clean (the report)
+    edit(take, edits) -> (Take, dict)      mocap edit (edits: the edit-list schema)
+    resample(take, rate_hz) -> Take        mocap resample
+    plot(take, out_dir) -> [files]         mocap plot
+    render_path(take, markers) -> array    the path view as an RGB image
+    batch(folder, out_dir, jobs=N) -> rows mocap batch (the summary's rows)
+
+Units: mm, s, mm/s. Bad input raises ValueError, a file that cannot be read or written
+OSError, each with the message the tool prints. Long calls release the GIL, so threads run
+them in parallel. See docs/python.md.
+"""
+
+import json as _json
+import os as _os
+import tempfile as _tempfile
+import warnings as _warnings
+from collections.abc import Mapping as _Mapping
+
+from . import _mocap
+from ._mocap import MarkerFit, Motion, Take
+
+__all__ = [
+    "Take", "Motion", "MarkerFit", "FitResult", "read", "fit", "clean", "edit", "resample",
+    "plot", "render_path", "batch",
+]
+__version__ = "0.1.0"
+
+
+def _path(p):
+    return _os.fspath(p)
+
+
+def read(path, *, units=None, bvh_unit_mm=None):
+    """Reads a take (.c3d, .trc, .bvh, .csv, by the extension), as every command reads it.
+
+    units: a CSV file's units, "m", "cm" or "mm" (default: what the file says, else mm).
+    bvh_unit_mm: one BVH unit in mm (default 10). The reader's warnings become UserWarnings
+    and stay in Take.warnings. Raises OSError (cannot read) or ValueError (bad file).
+    """
+    return _mocap._read(_path(path), units, bvh_unit_mm)
+
+
+def _take_info(self):
+    """What `mocap info --json` prints for this take, as a dict (schema: docs/reports.md)."""
+    return _json.loads(self._info_json())
+
+
+Take.info = _take_info
+_write_take = Take.write
+
+
+def _take_write(self, path):
+    """Writes the take in the format of the path's extension (.c3d, .trc, .bvh, .csv),
+    atomically, byte for byte as the tool writes the same take. The writer's warnings become
+    UserWarnings. Raises OSError (cannot write) or ValueError (a format that cannot hold the
+    take, an unknown extension)."""
+    _write_take(self, _path(path))
+
+
+Take.write = _take_write
+
+
+class FitResult(_Mapping):
+    """The markers fitted by mocap.fit, by name, in the take's order (a read-only mapping
+    of MarkerFit). to_dict() is the `mocap fit` JSON; to_json() its text, byte for byte
+    the file `mocap fit IN -o OUT.json` writes when the take was read from IN."""
+
+    def __init__(self, markers, text):
+        self._markers = {m.name: m for m in markers}
+        self._text = text
+
+    def __getitem__(self, name):
+        return self._markers[name]
+
+    def __iter__(self):
+        return iter(self._markers)
+
+    def __len__(self):
+        return len(self._markers)
+
+    def __repr__(self):
+        return "<mocap.FitResult: %d markers>" % len(self)
+
+    @property
+    def markers(self):
+        """The MarkerFit objects, in the take's order."""
+        return list(self._markers.values())
+
+    def to_dict(self):
+        """The `mocap fit` JSON as a dict (schema: docs/reports.md)."""
+        return _json.loads(self._text)
+
+    def to_json(self):
+        """The `mocap fit` JSON text."""
+        return self._text
+
+
+def fit(take, markers=None, tolerance_mm=None, *, max_gap_s=None, graph_tolerance_mm=None,
+        refine=True, forward_differenced_graph=False, time_parameters=False):
+    """Fits every marker (or those named) as `mocap fit` does: a FitResult of MarkerFit.
+
+    tolerance_mm: the largest distance from a sample to P(t) (None or 0: from the noise);
+    max_gap_s: gaps up to this long are bridged (default 0.5 s), longer ones split a marker
+    into pieces; graph_tolerance_mm (default: one noise sigma); refine=False is --no-refine;
+    forward_differenced_graph and time_parameters as the flags of that name. Each MarkerFit
+    has .pieces (Motion: .position(t), .velocity(t), .path, .graph), .segments and the
+    errors. The GIL is released while it fits.
+    """
+    args = _mocap._FitArgs()
+    if markers is not None:
+        args.markers = [markers] if isinstance(markers, str) else list(markers)
+    args.tolerance_mm = tolerance_mm
+    args.max_gap_s = max_gap_s
+    args.graph_tolerance_mm = graph_tolerance_mm
+    args.refine = bool(refine)
+    args.forward_differenced_graph = bool(forward_differenced_graph)
+    args.time_parameters = bool(time_parameters)
+    fits, text = _mocap._fit(take, args)
+    return FitResult(fits, text)
+
+
+def clean(take, *, output="", **options):
+    """Cleans a take as `mocap clean` does: (the cleaned Take, the report as a dict).
+
+    options: the keys of `mocap clean --config` (tolerance_mm, max_gap_s, rate_hz,
+    outlier_sigmas, outlier_min_mm, noise_floor_mm, max_spike_rows, remove_outliers,
+    rigid_fill, sharp_turn_deg, mostly_missing_fraction); None leaves the default. An unknown
+    key or a bad value raises ValueError with the tool's message. output: the name the report
+    gives the output (the tool's -o). The report's schema: docs/reports.md; its "seconds" is
+    this call's time.
+    """
+    given = {k: v for k, v in options.items() if v is not None}
+    cleaned, report = _mocap._clean(take, _json.dumps(given), _path(output))
+    return cleaned, _json.loads(report)
+
+
+def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None):
+    """Fits every marker and applies an edit list as `mocap edit` does: (Take, report dict).
+
+    edits: a list of dicts in the edit-list schema (docs/edit-list.md), a dict
+    {"edits": [...]}, or the path of an edit-list file. first: apply only the first N.
+    The edited take holds every marker's edited motion at the input's frame times (over the
+    new duration); write it to a marker format (.c3d, .trc, .csv). Warnings become
+    UserWarnings; an edit that cannot be applied raises ValueError naming it.
+    """
+    if isinstance(edits, (str, bytes, _os.PathLike)):
+        source, text, is_path = _path(edits), "", True
+    else:
+        doc = edits if isinstance(edits, dict) else {"edits": list(edits)}
+        source, text, is_path = "edits", _json.dumps(doc), False
+    r = _mocap._edit(take, text, source, is_path, tolerance_mm, max_gap_s,
+                     -1 if first is None else int(first))
+    for w in r.warnings:
+        _warnings.warn(w, UserWarning, stacklevel=2)
+    return r.take, _json.loads(r.report)
+
+
+def resample(take, rate_hz=None, *, markers=None, exact=False):
+    """Interpolates every valid run of the markers (or those named) as Q and S, as
+    `mocap resample` does, on the grid k / rate_hz within the take's span (default: the
+    input's rate). Points that are not markers go along, linear in time. exact=True inverts
+    the arc length by Newton at every frame (--exact)."""
+    names = [] if markers is None else ([markers] if isinstance(markers, str) else list(markers))
+    return _mocap._resample(take, rate_hz, names, bool(exact))
+
+
+def plot(take, out_dir, *, markers=None, time_s=None, view="front", azimuth_deg=30.0,
+         elevation_deg=20.0, distance_mm=None, width_px=960, tick_frames=None,
+         ghost_interval_s=0.25, rotations=None):
+    """Writes the picture set and HTML page of `mocap plot` into out_dir (made when missing):
+    the gap map, every marker's path in four views, and for the chosen markers (default: the
+    three with the most work) their path, motion graph and residuals. Returns the files
+    written, the page last. The arguments are the flags of `mocap plot`."""
+    if not 320 <= int(width_px) <= 4000:
+        raise ValueError("width_px: %r is not in [320, 4000]" % (width_px,))
+    if tick_frames is not None and not 1 <= int(tick_frames) <= 1000000:
+        raise ValueError("tick_frames: %r is not in [1, 1000000]" % (tick_frames,))
+    if not ghost_interval_s > 0 or ghost_interval_s == float("inf"):
+        raise ValueError("ghost_interval_s: expected a finite number above 0")
+    a = _mocap._PlotArgs()
+    a.markers = [] if markers is None else ([markers] if isinstance(markers, str) else list(markers))
+    a.time_s = -1.0 if time_s is None else float(time_s)
+    a.view = view
+    a.azimuth_deg = float(azimuth_deg)
+    a.elevation_deg = float(elevation_deg)
+    a.distance_mm = 0.0 if distance_mm is None else float(distance_mm)
+    a.width_px = int(width_px)
+    a.tick_frames = 0 if tick_frames is None else int(tick_frames)
+    a.ghost_interval_s = float(ghost_interval_s)
+    a.rotations = [] if rotations is None else list(rotations)
+    _os.makedirs(_path(out_dir), exist_ok=True)
+    return _mocap._plot(take, _path(out_dir), a)
+
+
+def render_path(take, markers=None, *, view="front", width_px=960, height_px=640,
+                azimuth_deg=30.0, elevation_deg=20.0, distance_mm=None, time_s=None,
+                edit_range_s=None, tick_interval_s=None, tolerance_mm=None, title=""):
+    """The motion path view of the markers (default: every marker), each fitted as
+    `mocap fit` fits it: the path Q, the samples as dots, ticks at equal time steps, removed
+    spikes as crosses; ghosts fading back from time_s; edit_range_s=(start, end) draws the
+    green and red range bars. Returns a (height_px, width_px, 3) uint8 RGB array."""
+    a = _mocap._RenderArgs()
+    a.markers = [] if markers is None else ([markers] if isinstance(markers, str) else list(markers))
+    a.view = view
+    a.width_px = int(width_px)
+    a.height_px = int(height_px)
+    a.azimuth_deg = float(azimuth_deg)
+    a.elevation_deg = float(elevation_deg)
+    a.distance_mm = distance_mm
+    a.time_s = time_s
+    a.tick_interval_s = tick_interval_s
+    a.edit_range_s = None if edit_range_s is None else tuple(map(float, edit_range_s))
+    a.tolerance_mm = tolerance_mm
+    a.title = title
+    return _mocap._render_path(take, a)
+
+
+def batch(paths, out_dir="cleaned", *, jobs=None, shard=None, config=None, plots=None,
+          force=False, progress=False, units=None, bvh_unit_mm=None):
+    """Cleans a whole shoot as `mocap batch` does, writing the same files (the cleaned
+    takes, their reports, OUTDIR/batch_summary[.shard-I-of-N].csv and .json), and returns the
+    summary's rows (dicts: file, output, status, duration_s, markers, gaps_filled, ...).
+
+    paths: a folder of takes, a manifest (JSON or text), or a list of take paths (written to
+    a temporary text manifest, which the summary's "input" then names). jobs: worker threads
+    (default: the core count); shard: "I/N" or (I, N); config: a --config file; plots: a
+    folder for the pictures; progress=True prints a line per take on stderr. A usage error
+    raises ValueError, Ctrl-C KeyboardInterrupt once the running takes are done; takes that
+    fail are rows with status "failed".
+    """
+    manifest = None
+    if isinstance(paths, (list, tuple)):
+        fd, manifest = _tempfile.mkstemp(prefix="mocap-batch-", suffix=".txt")
+        with _os.fdopen(fd, "w") as f:
+            for p in paths:
+                f.write(_os.path.abspath(_path(p)) + "\n")
+        paths = manifest
+    try:
+        a = _mocap._BatchArgs()
+        a.input = _path(paths)
+        a.output_dir = _path(out_dir)
+        if shard is not None:
+            a.shard = shard if isinstance(shard, str) else "%d/%d" % tuple(shard)
+        a.config = "" if config is None else _path(config)
+        a.plots = "" if plots is None else _path(plots)
+        a.jobs = 0 if jobs is None else int(jobs)
+        if not 0 <= a.jobs <= 1024:
+            raise ValueError("jobs: %r is not in [1, 1024]" % (jobs,))
+        a.force = bool(force)
+        a.quiet = not progress
+        a.units = "" if units is None else units
+        a.bvh_unit_mm = 0.0 if bvh_unit_mm is None else float(bvh_unit_mm)
+        code, error, summary = _mocap._batch(a)
+    finally:
+        if manifest is not None:
+            _os.unlink(manifest)
+    if code == 130:
+        raise KeyboardInterrupt("mocap batch: interrupted; the rerun finishes the rest")
+    if error:
+        raise (ValueError if code == 2 else OSError)(error)
+    return _json.loads(summary)["takes"] if summary else []

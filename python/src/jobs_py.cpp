@@ -1,0 +1,440 @@
+// The tool's jobs on a take in memory: mocap.clean (clean_job.h's report), mocap.edit (as
+// `mocap edit` applies a list), mocap.resample (resample_job.h), mocap.plot (plots.h),
+// mocap.render_path (the path view as an image) and mocap.batch (batch_job.h). Each
+// releases the GIL while it works and raises with the message the tool prints.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <tuple>
+
+#include "batch_job.h"
+#include "bvh_edit.h"
+#include "clean_job.h"
+#include "clean_options.h"
+#include "edit_job.h"
+#include "edit_json.h"
+#include "json_text.h"
+#include "mocap/document/remove_samples.h"
+#include "mocap/io/take_file.h"
+#include "mocap/plot/palette.h"
+#include "mocap/plot/path_view.h"
+#include "output_plan.h"
+#include "plots.h"
+#include "point_kinds.h"
+#include "py_common.h"
+#include "resample_job.h"
+
+namespace mocap::python {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+TakePtr Wrap(Take take) {
+  auto t = std::make_shared<PyTake>();
+  t->take = std::move(take);
+  return t;
+}
+
+// ---- clean
+
+// The cleanup options from a JSON object with the keys of `mocap clean --config`.
+CleanOptions CleanOptionsFrom(const std::string& options_json, const std::string& where) {
+  CleanOptions options;
+  const Json j = Json::parse(options_json);
+  Check(tool::ApplyCleanOptionsJson(j, where, &options));
+  return options;
+}
+
+std::pair<TakePtr, std::string> Clean(const TakePtr& t, const std::string& options_json,
+                                      const std::string& output) {
+  tool::CleanJob job;
+  job.input = t->path;
+  job.output = output;
+  job.options = CleanOptionsFrom(options_json, "options");
+  const Take& take = t->take;
+  tool::CleanJobResult result;
+  result.format = take.source_format;
+  result.markers = static_cast<int>(tool::MarkerCount(take));
+  result.frame_base = take.first_frame + take.frame_number_base;
+  result.file_warnings = t->warnings;
+  std::optional<Result<CleanResult>> cleaned;
+  {
+    py::gil_scoped_release release;
+    const auto start = std::chrono::steady_clock::now();
+    cleaned.emplace(CleanTake(take, job.options));
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  if (!cleaned->ok()) {
+    Raise(cleaned->status(), job.input + ": " + cleaned->status().message());
+  }
+  result.report = cleaned->value().report;
+  const Take& out = cleaned->value().take;
+  result.duration_s =
+      out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
+  std::string report = tool::DumpJson(tool::CleanReportJson(job, result), 1);
+  return {Wrap(std::move(cleaned->value().take)), std::move(report)};
+}
+
+// ---- edit
+
+struct EditOutcome {
+  TakePtr take;
+  std::string report;
+  std::vector<std::string> warnings;
+};
+
+// `edits_text` holds the list (JSON, the schema of docs/edit-list.md), `source` names it in
+// messages; `path` when the list is a file (read as `mocap edit --edits` reads it).
+EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std::string& source,
+                     bool is_path, std::optional<double> tolerance_mm,
+                     std::optional<double> max_gap_s, int first) {
+  const Take& take = t->take;
+  Result<std::vector<mocap::Edit>> edits =
+      is_path ? tool::ReadEdits(source) : tool::ParseEditList(edits_text, source);
+  Check(edits.status(), /*with_code=*/true);
+  if (first >= 0) {
+    if (static_cast<size_t>(first) > edits->size()) {
+      Raise(Status(ErrorCode::kInvalidArgument, ""), "first=" + std::to_string(first) + ": " +
+                                                         source + " holds only " +
+                                                         std::to_string(edits->size()) + " edits");
+    }
+    edits->resize(static_cast<size_t>(first));
+  }
+  Check(tool::CheckEditsNameMarkers(*edits, take, source));
+  FitOptions fit_options;
+  if (tolerance_mm)
+    fit_options.tolerance_mm = *tolerance_mm > 0 ? tolerance_mm : std::optional<double>();
+  if (max_gap_s) fit_options.max_gap_s = *max_gap_s;
+  EditOutcome r;
+  Status failed;
+  std::vector<std::string> take_warnings;
+  Json report_edits = Json::array();
+  int64_t count = 0;
+  Take out;
+  {
+    py::gil_scoped_release release;
+    Result<std::vector<MarkerMotions>> fitted =
+        tool::FitTakeForEdits(take, fit_options, t->path, &take_warnings);
+    if (!fitted.ok()) {
+      failed = Status(fitted.status().code(), fitted.status().ToString());
+    } else {
+      std::vector<MarkerMotions> markers = std::move(fitted).value();
+      tool::BvhEditTrail trail;
+      double duration_change = 0.0;
+      for (size_t i = 0; i < edits->size() && failed.ok(); ++i) {
+        const mocap::Edit& e = (*edits)[i];
+        std::vector<std::string> warnings;
+        double change = 0.0;
+        std::vector<RemovedSamples> removed;
+        if (Status s =
+                tool::ApplyEditForBvh(e, take, &markers, &warnings, &trail, &change, &removed);
+            !s.ok()) {
+          failed = Status(s.code(), source + ": edit " + std::to_string(i) + " (" +
+                                        EditOpName(e.op) + "): " + s.message());
+          break;
+        }
+        duration_change += change;
+        for (const std::string& w : warnings)
+          r.warnings.push_back("edit " + std::to_string(i) + ": " + w);
+        report_edits.push_back({{"index", i},
+                                {"op", EditOpName(e.op)},
+                                {"markers", e.markers.empty() ? Json("all") : Json(e.markers)},
+                                {"warnings", warnings}});
+        if (e.op == EditOp::kRemoveSamples) {
+          Json& entry = report_edits.back();
+          entry["frames"] = {e.frame_first, e.frame_last};
+          entry["removed"] = Json::array();
+          for (const RemovedSamples& rs : removed) {
+            entry["removed"].push_back({{"marker", rs.marker},
+                                        {"frames_removed", rs.removed},
+                                        {"filled_by", rs.filled_by}});
+          }
+        }
+      }
+      if (failed.ok()) {
+        Result<int64_t> frames = tool::EditedFrameCount(take, markers, duration_change);
+        if (!frames.ok()) {
+          failed = Status(frames.status().code(), source + ": " + frames.status().message());
+        } else {
+          count = *frames;
+          std::vector<std::string> warnings;
+          out = tool::EditedTake(take, markers, count, &warnings);
+          // A marker format's take: the skeleton's record would write the unedited rotations.
+          out.bvh.reset();
+          r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
+        }
+      }
+    }
+  }
+  Check(failed);
+  r.warnings.insert(r.warnings.begin(), take_warnings.begin(), take_warnings.end());
+  const Json report = {{"input", t->path},
+                       {"edits_file", source},
+                       {"output", ""},
+                       {"frame_count", count},
+                       {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
+                       {"warnings", take_warnings},
+                       {"edits", report_edits},
+                       {"non_marker_points", tool::NonMarkerPointsJson(take)}};
+  r.report = tool::DumpJson(report, 1);
+  r.take = Wrap(std::move(out));
+  return r;
+}
+
+// ---- resample
+
+TakePtr ResampleTake(const TakePtr& t, std::optional<double> rate_hz,
+                     const std::vector<std::string>& markers, bool exact) {
+  const Take& in = t->take;
+  for (const std::string& name : markers) {
+    if (const Track* other = tool::NonMarkerNamed(in, name)) {
+      Raise(Status(ErrorCode::kInvalidArgument, ""),
+            t->path + ": --marker: " +
+                tool::NotAMarker(*other,
+                                 "resample interpolates markers (the other points are "
+                                 "always carried along)"));
+    }
+  }
+  InterpolateTakeOptions options;
+  options.rate_hz = rate_hz;
+  options.markers = markers;
+  options.resample.exact_inverse = exact;
+  std::optional<Result<tool::Resampled>> r;
+  {
+    py::gil_scoped_release release;
+    r.emplace(tool::ResampleTakeMarkers(in, options));
+  }
+  if (!r->ok()) Raise(r->status(), t->path + ": " + r->status().ToString());
+  return Wrap(std::move(r->value().take));
+}
+
+// ---- pictures
+
+struct PlotArgs {
+  std::vector<std::string> markers;
+  double time_s = -1.0;
+  std::string view = "front";
+  double azimuth_deg = 30.0, elevation_deg = 20.0, distance_mm = 0.0;
+  int width_px = 960, tick_frames = 0;
+  double ghost_interval_s = 0.25;
+  std::vector<std::string> rotations;
+};
+
+// The picture set of `mocap plot IN --out DIR` (without --edits): the files written, the
+// HTML page last.
+std::vector<std::string> Plot(const TakePtr& t, const std::string& out_dir, const PlotArgs& a) {
+  Result<plot::ViewKind> kind = plot::ParseViewKind(a.view);
+  if (!kind.ok()) Raise(kind.status(), "view: " + kind.status().message());
+  const Take& take = t->take;
+  for (const std::string& name : a.markers) {
+    if (take.FindTrack(name) == nullptr)
+      Raise(Status(ErrorCode::kInvalidArgument, ""), t->path + ": no marker named '" + name + "'");
+    if (const Track* other = tool::NonMarkerNamed(take, name))
+      Raise(Status(ErrorCode::kInvalidArgument, ""),
+            t->path + ": --marker: " +
+                tool::NotAMarker(*other,
+                                 "the pictures draw markers (the other points are "
+                                 "listed on the page)"));
+  }
+  OutputFiles files;
+  Check(tool::PlanOutputs(&files, {{t->path, "the input take"}}, {}, {{out_dir, "out_dir"}}));
+  const std::string name = t->path.empty() ? "take" : t->path;
+  Status failed;
+  std::vector<std::string> written;
+  {
+    py::gil_scoped_release release;
+    Result<CleanResult> clean = CleanTake(take);
+    if (!clean.ok()) {
+      failed = Status(clean.status().code(), t->path + ": " + clean.status().message());
+    } else {
+      tool::PlotRequest request;
+      request.dir = out_dir;
+      request.stem = fs::path(name).stem().string();
+      request.title = fs::path(name).filename().string();
+      request.input = &take;
+      request.clean = &*clean;
+      request.markers = a.markers;
+      request.current_time_s = a.time_s;
+      request.view.kind = *kind;
+      request.view.azimuth_deg = a.azimuth_deg;
+      request.view.elevation_deg = a.elevation_deg;
+      if (a.distance_mm > 0.0) request.view.distance_mm = a.distance_mm;
+      request.width_px = a.width_px;
+      request.tick_frames = a.tick_frames;
+      request.ghost_interval_s = a.ghost_interval_s;
+      request.rotations = a.rotations;
+      request.outputs = &files;
+      Result<tool::PlotSet> set = tool::WritePlots(request);
+      failed = set.ok() ? files.Commit() : set.status();
+      if (failed.ok()) {
+        for (const tool::PlotFile& f : set->files) written.push_back(out_dir + "/" + f.file);
+        written.push_back(out_dir + "/" + set->html);
+      }
+    }
+  }
+  Check(failed, /*with_code=*/true);
+  return written;
+}
+
+struct RenderArgs {
+  std::vector<std::string> markers;  // empty: every marker
+  std::string view = "front";
+  int width_px = 960, height_px = 640;
+  double azimuth_deg = 30.0, elevation_deg = 20.0;
+  std::optional<double> distance_mm, time_s, tick_interval_s;
+  std::optional<std::pair<double, double>> edit_range_s;
+  std::optional<double> tolerance_mm;
+  std::string title;
+};
+
+// The path view of the markers, fitted as `mocap fit` fits them: (height, width, 3) uint8 RGB.
+py::array_t<uint8_t> RenderPath(const TakePtr& t, const RenderArgs& a) {
+  Result<plot::ViewKind> kind = plot::ParseViewKind(a.view);
+  if (!kind.ok()) Raise(kind.status(), "view: " + kind.status().message());
+  const Take& take = t->take;
+  for (const std::string& name : a.markers) {
+    const Track* track = take.FindTrack(name);
+    if (track == nullptr || !track->IsMarker())
+      Raise(Status(ErrorCode::kInvalidArgument, ""), t->path + ": no marker named '" + name + "'");
+  }
+  plot::PathViewOptions options;
+  options.view.kind = *kind;
+  options.view.width_px = a.width_px;
+  options.view.height_px = a.height_px;
+  options.view.azimuth_deg = a.azimuth_deg;
+  options.view.elevation_deg = a.elevation_deg;
+  options.view.distance_mm = a.distance_mm;
+  options.tick_interval_s = a.tick_interval_s;
+  if (a.time_s) options.current_time_s = *a.time_s;
+  if (a.edit_range_s) options.edit_range = TimeRange{a.edit_range_s->first, a.edit_range_s->second};
+  options.title = a.title;
+  FitOptions fit_options;
+  fit_options.tolerance_mm = a.tolerance_mm;
+  Status failed;
+  cv::Mat image;
+  {
+    py::gil_scoped_release release;
+    std::vector<TrackFit> fits;
+    std::vector<const Track*> tracks;
+    for (const Track& track : take.tracks) {
+      if (!track.IsMarker()) continue;
+      if (!a.markers.empty() &&
+          std::find(a.markers.begin(), a.markers.end(), track.name) == a.markers.end())
+        continue;
+      Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, fit_options);
+      if (!fit.ok()) {
+        failed = Status(fit.status().code(),
+                        t->path + ": marker '" + track.name + "': " + fit.status().ToString());
+        break;
+      }
+      fits.push_back(std::move(fit).value());
+      tracks.push_back(&track);
+    }
+    std::vector<plot::PathLayer> layers;
+    for (size_t i = 0; i < fits.size() && failed.ok(); ++i) {
+      plot::PathLayer layer;
+      layer.name = tracks[i]->name;
+      for (const FitPiece& p : fits[i].pieces) layer.pieces.push_back(&p.motion);
+      layer.samples = tracks[i];
+      layer.rate_hz = take.frame_rate_hz;
+      layer.first_time_s = take.StartTime();
+      layer.outliers = fits[i].outliers;
+      layer.colour = plot::SeriesColour(static_cast<int>(i));
+      layers.push_back(std::move(layer));
+    }
+    if (failed.ok()) {
+      Result<plot::PathView> view = plot::DrawPathView(layers, options);
+      if (view.ok()) {
+        image = view->image;
+      } else {
+        failed = view.status();
+      }
+    }
+  }
+  Check(failed);
+  py::array_t<uint8_t> rgb({image.rows, image.cols, 3});
+  auto v = rgb.mutable_unchecked<3>();
+  for (int y = 0; y < image.rows; ++y) {
+    const cv::Vec3b* row = image.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < image.cols; ++x)
+      for (int c = 0; c < 3; ++c) v(y, x, c) = row[x][2 - c];  // BGR -> RGB
+  }
+  return rgb;
+}
+
+// ---- batch
+
+std::tuple<int, std::string, std::string> Batch(const tool::BatchArgs& args) {
+  tool::BatchResult r;
+  {
+    py::gil_scoped_release release;
+    r = tool::RunBatch(args);
+  }
+  return {r.exit_code, r.error, r.summary.is_null() ? "" : tool::DumpJson(r.summary, 1)};
+}
+
+}  // namespace
+
+void BindJobs(py::module_& m) {
+  m.def("_clean", &Clean, py::arg("take"), py::arg("options_json"), py::arg("output"));
+  py::class_<EditOutcome>(m, "_EditOutcome")
+      .def_readonly("take", &EditOutcome::take)
+      .def_readonly("report", &EditOutcome::report)
+      .def_readonly("warnings", &EditOutcome::warnings);
+  m.def("_edit", &EditTake, py::arg("take"), py::arg("edits_text"), py::arg("source"),
+        py::arg("is_path"), py::arg("tolerance_mm"), py::arg("max_gap_s"), py::arg("first"));
+  m.def("_resample", &ResampleTake, py::arg("take"), py::arg("rate_hz"), py::arg("markers"),
+        py::arg("exact"));
+  py::class_<PlotArgs>(m, "_PlotArgs")
+      .def(py::init<>())
+      .def_readwrite("markers", &PlotArgs::markers)
+      .def_readwrite("time_s", &PlotArgs::time_s)
+      .def_readwrite("view", &PlotArgs::view)
+      .def_readwrite("azimuth_deg", &PlotArgs::azimuth_deg)
+      .def_readwrite("elevation_deg", &PlotArgs::elevation_deg)
+      .def_readwrite("distance_mm", &PlotArgs::distance_mm)
+      .def_readwrite("width_px", &PlotArgs::width_px)
+      .def_readwrite("tick_frames", &PlotArgs::tick_frames)
+      .def_readwrite("ghost_interval_s", &PlotArgs::ghost_interval_s)
+      .def_readwrite("rotations", &PlotArgs::rotations);
+  m.def("_plot", &Plot, py::arg("take"), py::arg("out_dir"), py::arg("args"));
+  py::class_<RenderArgs>(m, "_RenderArgs")
+      .def(py::init<>())
+      .def_readwrite("markers", &RenderArgs::markers)
+      .def_readwrite("view", &RenderArgs::view)
+      .def_readwrite("width_px", &RenderArgs::width_px)
+      .def_readwrite("height_px", &RenderArgs::height_px)
+      .def_readwrite("azimuth_deg", &RenderArgs::azimuth_deg)
+      .def_readwrite("elevation_deg", &RenderArgs::elevation_deg)
+      .def_readwrite("distance_mm", &RenderArgs::distance_mm)
+      .def_readwrite("time_s", &RenderArgs::time_s)
+      .def_readwrite("tick_interval_s", &RenderArgs::tick_interval_s)
+      .def_readwrite("edit_range_s", &RenderArgs::edit_range_s)
+      .def_readwrite("tolerance_mm", &RenderArgs::tolerance_mm)
+      .def_readwrite("title", &RenderArgs::title);
+  m.def("_render_path", &RenderPath, py::arg("take"), py::arg("args"));
+  py::class_<tool::BatchArgs>(m, "_BatchArgs")
+      .def(py::init<>())
+      .def_readwrite("input", &tool::BatchArgs::input)
+      .def_readwrite("output_dir", &tool::BatchArgs::output_dir)
+      .def_readwrite("shard", &tool::BatchArgs::shard)
+      .def_readwrite("config", &tool::BatchArgs::config)
+      .def_readwrite("plots", &tool::BatchArgs::plots)
+      .def_readwrite("jobs", &tool::BatchArgs::jobs)
+      .def_readwrite("force", &tool::BatchArgs::force)
+      .def_readwrite("quiet", &tool::BatchArgs::quiet)
+      .def_property(
+          "units", [](const tool::BatchArgs& a) { return a.read_flags.units; },
+          [](tool::BatchArgs& a, const std::string& u) { a.read_flags.units = u; })
+      .def_property(
+          "bvh_unit_mm", [](const tool::BatchArgs& a) { return a.read_flags.bvh_unit_mm; },
+          [](tool::BatchArgs& a, double u) { a.read_flags.bvh_unit_mm = u; });
+  m.def("_batch", &Batch, py::arg("args"));
+}
+
+}  // namespace mocap::python
