@@ -51,3 +51,12 @@ target_link_libraries(rotation_view_test PRIVATE mocap::plot)
 target_link_libraries(view_test PRIVATE mocap_view)
 add_dependencies(view_tool_test mocap_tool)
 target_link_libraries(view_tool_test PRIVATE nlohmann_json::nlohmann_json mocap::plot opencv_imgcodecs)
+
+# The README's Slurm job array run for real on a one-node cluster of this machine
+# (tests/slurm/farm_test.sh: skips, exit 77, where Slurm cannot run unless
+# MOCAP_REQUIRE_SLURM=1). Alone, since its shards use both cores.
+add_test(NAME slurm.farm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/farm_test.sh $<TARGET_FILE:mocap_tool>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm.farm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+                                           TIMEOUT 900)
