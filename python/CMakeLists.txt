@@ -25,6 +25,7 @@ install(FILES mocap/__init__.py mocap/__init__.pyi mocap/_mocap.pyi mocap/py.typ
 if(MOCAP_BUILD_TESTS)
   set(pytest_env
       PYTHONPATH=${PROJECT_BINARY_DIR}/python MOCAP_BIN_DIR=${PROJECT_BINARY_DIR}/bin
+      MOCAP_BUILD_DIR=${PROJECT_BINARY_DIR} MOCAP_PYTHON_INSTALL_DIR=${MOCAP_PYTHON_INSTALL_DIR}
       MOCAP_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1)
   add_test(NAME python.pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
