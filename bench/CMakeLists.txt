@@ -10,6 +10,9 @@ foreach(name fit edit clean fill)
   target_link_libraries(${name}_bench PRIVATE mocap_testkit)
 endforeach()
 target_link_libraries(clean_bench PRIVATE mocap_jobs)
+# The library call mocap.fit wraps, on a take file (bench/python_fit_bench.py).
+add_executable(fit_take_bench fit_take_bench.cpp)
+target_link_libraries(fit_take_bench PRIVATE mocap::mocap benchmark::benchmark)
 # mocap view's latency: the viewer's library (tools/view) and the seeded walk generator.
 add_executable(view_bench view_bench.cpp)
 target_link_libraries(view_bench PRIVATE mocap_view mocap_testkit mocap_huge_pages benchmark::benchmark)

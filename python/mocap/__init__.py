@@ -76,9 +76,10 @@ class FitResult(_Mapping):
     of MarkerFit). to_dict() is the `mocap fit` JSON; to_json() its text, byte for byte
     the file `mocap fit IN -o OUT.json` writes when the take was read from IN."""
 
-    def __init__(self, markers, text):
+    def __init__(self, markers, header):
         self._markers = {m.name: m for m in markers}
-        self._text = text
+        self._header = header
+        self._text = None
 
     def __getitem__(self, name):
         return self._markers[name]
@@ -99,10 +100,12 @@ class FitResult(_Mapping):
 
     def to_dict(self):
         """The `mocap fit` JSON as a dict (schema: docs/reports.md)."""
-        return _json.loads(self._text)
+        return _json.loads(self.to_json())
 
     def to_json(self):
-        """The `mocap fit` JSON text."""
+        """The `mocap fit` JSON text (made on the first call)."""
+        if self._text is None:
+            self._text = _mocap._fit_json(self._header, list(self._markers.values()))
         return self._text
 
 
@@ -126,8 +129,8 @@ def fit(take, markers=None, tolerance_mm=None, *, max_gap_s=None, graph_toleranc
     args.refine = bool(refine)
     args.forward_differenced_graph = bool(forward_differenced_graph)
     args.time_parameters = bool(time_parameters)
-    fits, text = _mocap._fit(take, args)
-    return FitResult(fits, text)
+    fits, header = _mocap._fit(take, args)
+    return FitResult(fits, header)
 
 
 def clean(take, *, output="", **options):

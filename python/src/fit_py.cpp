@@ -32,7 +32,12 @@ struct PyMarkerFit {
   TrackFit fit;
   int64_t base = 0;  // the file's number of row 0
   std::vector<PyMotion> pieces;
-  std::string json;  // its `mocap fit` entry
+};
+
+// What `mocap fit`'s JSON says of the take, without the markers: they are written into it
+// only when the JSON is asked for (FitText), not on every fit.
+struct FitHeader {
+  nlohmann::ordered_json json;
 };
 
 // Times as a flat array of float64 (any shape), and the shape P(t) and V(t) come back in.
@@ -152,9 +157,9 @@ Status CheckNumber(const std::optional<double>& v, const char* name) {
   return Status::Ok();
 }
 
-// The markers fitted in track order, and the whole `mocap fit` JSON. The GIL is released
-// while the markers are fitted.
-std::pair<std::vector<PyMarkerFit>, std::string> FitTake(const TakePtr& t, const FitArgs& args) {
+// The markers fitted in track order, and the header of the `mocap fit` JSON. The GIL is
+// released while the markers are fitted.
+std::pair<std::vector<PyMarkerFit>, FitHeader> FitTake(const TakePtr& t, const FitArgs& args) {
   Check(CheckNumber(args.tolerance_mm, "tolerance_mm"));
   Check(CheckNumber(args.max_gap_s, "max_gap_s"));
   Check(CheckNumber(args.graph_tolerance_mm, "graph_tolerance_mm"));
@@ -172,11 +177,10 @@ std::pair<std::vector<PyMarkerFit>, std::string> FitTake(const TakePtr& t, const
   const FitOptions options = Options(args);
   std::vector<PyMarkerFit> fits;
   Status failed;
-  std::string json;
+  FitHeader header;
   {
     py::gil_scoped_release release;
     const int64_t base = take.first_frame + take.frame_number_base;
-    nlohmann::ordered_json markers = nlohmann::ordered_json::array();
     for (const Track& track : take.tracks) {
       if (!track.IsMarker()) continue;
       if (args.markers &&
@@ -191,18 +195,27 @@ std::pair<std::vector<PyMarkerFit>, std::string> FitTake(const TakePtr& t, const
       PyMarkerFit f;
       f.name = track.name;
       f.base = base;
-      nlohmann::ordered_json entry = tool::MarkerFitJson(track, *fit, base);
-      f.json = tool::DumpJson(entry, -1);
-      markers.push_back(std::move(entry));
       f.fit = std::move(fit).value();
       for (const FitPiece& piece : f.fit.pieces)
         f.pieces.push_back({piece.motion, base + piece.rows.first, base + piece.rows.last});
       fits.push_back(std::move(f));
     }
-    if (failed.ok()) json = tool::DumpJson(tool::FitJson(input, take, markers), 1) + "\n";
+    header.json = tool::FitJson(input, take, nlohmann::ordered_json::array());
   }
   Check(failed);
-  return {std::move(fits), std::move(json)};
+  return {std::move(fits), std::move(header)};
+}
+
+// The `mocap fit` JSON text of the markers, as the command writes it.
+std::string FitText(const FitHeader& header, const std::vector<const PyMarkerFit*>& fits) {
+  nlohmann::ordered_json j = header.json;
+  nlohmann::ordered_json& markers = j["markers"];
+  for (const PyMarkerFit* f : fits) {
+    Track track;
+    track.name = f->name;  // all the entry takes of the track
+    markers.push_back(tool::MarkerFitJson(track, f->fit, f->base));
+  }
+  return tool::DumpJson(j, 1) + "\n";
 }
 
 std::vector<const Motion*> Pieces(const PyMarkerFit& f) {
@@ -322,7 +335,6 @@ entry.)doc")
             return Velocity(Pieces(f), t, /*nan_outside=*/true);
           },
           py::arg("t"), "P'(t) in mm/s, NaN where no piece covers t.")
-      .def("_json", [](const PyMarkerFit& f) { return f.json; })
       .def("__repr__", [](const PyMarkerFit& f) {
         return "<mocap.MarkerFit " + f.name + ": " + std::to_string(f.pieces.size()) + " pieces, " +
                std::to_string(f.fit.segments) + " segments>";
@@ -337,7 +349,9 @@ entry.)doc")
       .def_readwrite("refine", &FitArgs::refine)
       .def_readwrite("forward_differenced_graph", &FitArgs::forward_differenced_graph)
       .def_readwrite("time_parameters", &FitArgs::time_parameters);
+  py::class_<FitHeader>(m, "_FitHeader");
   m.def("_fit", &FitTake, py::arg("take"), py::arg("args"));
+  m.def("_fit_json", &FitText, py::arg("header"), py::arg("fits"));
 }
 
 }  // namespace mocap::python
