@@ -18,5 +18,5 @@ def test_installed_package_imports(tmp_path):
     assert (site / "mocap" / "__init__.pyi").is_file() and (site / "mocap" / "py.typed").is_file()
     env = dict(os.environ, PYTHONPATH=str(site))
     r = subprocess.run([sys.executable, "-c", "import mocap; help(mocap); print(mocap.__file__)"],
-                       env=env, capture_output=True, text=True, check=True)
+                       env=env, cwd=tmp_path, capture_output=True, text=True, check=True)
     assert r.stdout.strip().splitlines()[-1].startswith(str(site))
