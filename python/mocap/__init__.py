@@ -262,6 +262,11 @@ def batch(paths, out_dir="cleaned", *, jobs=None, shard=None, config=None, plots
             raise ValueError("jobs: %r is not in [1, 1024]" % (jobs,))
         a.force = bool(force)
         a.quiet = not progress
+        if units is not None and units.strip().lower() not in ("m", "cm", "mm"):
+            raise ValueError("units: '%s' is not a unit: expected m, cm or mm" % units)
+        if bvh_unit_mm is not None and not 0 < bvh_unit_mm < float("inf"):
+            raise ValueError("bvh_unit_mm: '%s' is not a BVH unit: expected a finite number of "
+                             "mm above 0" % bvh_unit_mm)
         a.units = "" if units is None else units
         a.bvh_unit_mm = 0.0 if bvh_unit_mm is None else float(bvh_unit_mm)
         code, error, summary = _mocap._batch(a)

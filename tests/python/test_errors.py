@@ -86,6 +86,9 @@ def test_write_errors(tmp_path):
 def test_batch_usage_errors(tmp_path):
     with pytest.raises(ValueError, match="is a take"):
         mocap.batch(str(SAMPLE), tmp_path / "o")
+    with pytest.raises(ValueError, match="not a unit"):
+        mocap.batch(str(SAMPLE.parent), tmp_path / "o", units="furlongs")
+    assert not (tmp_path / "o").exists()
     with pytest.raises(ValueError, match="--shard 4/4"):
         mocap.batch(str(SAMPLE.parent), tmp_path / "o", shard="4/4")
 
