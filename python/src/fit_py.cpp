@@ -1,6 +1,7 @@
 // mocap.fit: every marker (or those named) fitted as `mocap fit` fits it, as MarkerFit
 // objects (the figures of the fit, its pieces as Motion objects with vectorised P(t) and
 // V(t)), and the `mocap fit` JSON.
+#include <fmt/core.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -38,7 +39,29 @@ struct PyMarkerFit {
 // only when the JSON is asked for (FitText), not on every fit.
 struct FitHeader {
   nlohmann::ordered_json json;
+  std::vector<std::string> warnings;  // the fit's, as `mocap fit` prints them
 };
+
+// `mocap fit`'s warning for a marker whose motion misses samples, and for a tolerance
+// finer than the jitter allows (its text, without the "mocap fit: warning: " prefix).
+void WarnOfMisses(const Track& track, const TrackFit& fit, const FitOptions& options,
+                  std::vector<std::string>* warnings) {
+  if (fit.low_tolerance) {
+    warnings->push_back(fmt::format(
+        "marker '{}': the tolerance {:.3g} mm is below {:.3g} noise sigmas ({:.3g} mm), finer "
+        "than the jitter allows: Q and S keep their rules between samples instead of chasing "
+        "the noise; {} of {} samples are further than the tolerance from P(t) (at most {:.3g} "
+        "mm)",
+        track.name, fit.tolerance_mm, options.low_tolerance_sigmas, fit.low_tolerance_mm,
+        fit.space_time_misses, track.ValidCount() - static_cast<int64_t>(fit.outliers.size()),
+        fit.max_space_time_error_mm));
+  } else if (fit.space_time_misses > 0) {
+    warnings->push_back(fmt::format(
+        "marker '{}': {} samples are further than the tolerance {:.3g} mm from P(t) (at most "
+        "{:.3g} mm)",
+        track.name, fit.space_time_misses, fit.tolerance_mm, fit.max_space_time_error_mm));
+  }
+}
 
 // Times as a flat array of float64 (any shape), and the shape P(t) and V(t) come back in.
 struct Times {
@@ -192,6 +215,7 @@ std::pair<std::vector<PyMarkerFit>, FitHeader> FitTake(const TakePtr& t, const F
                         input + ": marker '" + track.name + "': " + fit.status().ToString());
         break;
       }
+      WarnOfMisses(track, *fit, options, &header.warnings);
       PyMarkerFit f;
       f.name = track.name;
       f.base = base;
@@ -203,6 +227,7 @@ std::pair<std::vector<PyMarkerFit>, FitHeader> FitTake(const TakePtr& t, const F
     header.json = tool::FitJson(input, take, nlohmann::ordered_json::array());
   }
   Check(failed);
+  Warn(header.warnings);
   return {std::move(fits), std::move(header)};
 }
 

@@ -170,3 +170,14 @@ def test_batch_matches_cli(tmp_path):
     assert [strip(r) for r in rows] == [strip(r) for r in cli_rows]
     # Up to date: a second run skips both.
     assert [r["status"] for r in mocap.batch(shoot, tmp_path / "py")] == ["skipped"] * 2
+
+
+def test_fit_warnings_are_the_tools(tmp_path):
+    r = run_mocap("fit", str(SAMPLE), "-o", tmp_path / "f.json", "--tolerance-mm", 0.3)
+    prefix = "mocap fit: warning: "
+    cli = [l[len(prefix):] for l in r.stderr.splitlines() if l.startswith(prefix)]
+    assert cli, r.stderr
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mocap.fit(mocap.read(str(SAMPLE)), tolerance_mm=0.3)
+    assert [str(w.message) for w in caught] == cli
