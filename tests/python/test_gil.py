@@ -5,8 +5,8 @@
 # 2. Two threads fit two takes in about half the time of one after the other on 2 cores:
 #    ratio at most 0.75 (not 0.5: the cores are shared with other builds). Where the machine
 #    does not give this process two cores at the moment (a GIL-free baseline, hashlib over
-#    large buffers, runs no faster on two threads either), the ratio is held to that
-#    baseline's instead, and the test says so.
+#    large buffers, runs no faster on two threads either), no timing can tell, and the test
+#    skips, saying so; the check above still holds.
 import hashlib
 import os
 import statistics
@@ -79,9 +79,10 @@ def test_two_threads_fit_in_about_half_the_time(takes):
     fit_ratio = ratio(mocap.fit, takes)
     print("two threads / one after the other: mocap.fit %.3f, GIL-free baseline %.3f, load %s"
           % (fit_ratio, baseline, open("/proc/loadavg").read().split()[0]))
-    if baseline <= 0.65:
-        assert fit_ratio <= 0.75
-    else:
-        print("the machine gives this process less than two cores now (baseline %.2f): "
-              "mocap.fit held to the baseline" % baseline)
-        assert fit_ratio <= baseline + 0.15
+    if baseline > 0.65:
+        # One effective core: two threads cannot beat one after the other, GIL or not, so
+        # the timing says nothing; the test above shows the GIL released.
+        pytest.skip("the machine gives this process less than two cores now (GIL-free "
+                    "baseline %.2f, mocap.fit %.2f); see test_python_runs_while_a_thread_fits"
+                    % (baseline, fit_ratio))
+    assert fit_ratio <= 0.75
