@@ -178,13 +178,15 @@ def resample(take, rate_hz=None, *, markers=None, exact=False):
     return _mocap._resample(take, rate_hz, names, bool(exact))
 
 
-def plot(take, out_dir, *, markers=None, time_s=None, view="front", azimuth_deg=30.0,
-         elevation_deg=20.0, distance_mm=None, width_px=960, tick_frames=None,
+def plot(take, out_dir, *, markers=None, edits=None, first=None, time_s=None, view="front",
+         azimuth_deg=30.0, elevation_deg=20.0, distance_mm=None, width_px=960, tick_frames=None,
          ghost_interval_s=0.25, rotations=None):
     """Writes the picture set and HTML page of `mocap plot` into out_dir (made when missing):
     the gap map, every marker's path in four views, and for the chosen markers (default: the
-    three with the most work) their path, motion graph and residuals. Returns the files
-    written, the page last. The arguments are the flags of `mocap plot`."""
+    three with the most work) their path, motion graph and residuals; with edits (as for
+    mocap.edit: a list of dicts, {"edits": [...]} or a file; first: only the first N), the
+    motions before and after them, the last edit's range marked. Returns the files written,
+    the page last. The arguments are the flags of `mocap plot`."""
     if not 320 <= int(width_px) <= 4000:
         raise ValueError("width_px: %r is not in [320, 4000]" % (width_px,))
     if tick_frames is not None and not 1 <= int(tick_frames) <= 1000000:
@@ -202,6 +204,13 @@ def plot(take, out_dir, *, markers=None, time_s=None, view="front", azimuth_deg=
     a.tick_frames = 0 if tick_frames is None else int(tick_frames)
     a.ghost_interval_s = float(ghost_interval_s)
     a.rotations = [] if rotations is None else list(rotations)
+    if edits is not None:
+        if isinstance(edits, (str, bytes, _os.PathLike)):
+            a.edits_source, a.edits_is_path = _path(edits), True
+        else:
+            doc = edits if isinstance(edits, dict) else {"edits": list(edits)}
+            a.edits_source, a.edits_text = "edits", _json.dumps(doc)
+        a.first = -1 if first is None else int(first)
     _os.makedirs(_path(out_dir), exist_ok=True)
     return _mocap._plot(take, _path(out_dir), a)
 

@@ -116,7 +116,8 @@ def edit(take: Take, edits: Union[_Path, Sequence[dict[str, Any]], dict[str, Any
 def resample(take: Take, rate_hz: Optional[float] = None, *,
              markers: Union[None, str, Sequence[str]] = None, exact: bool = False) -> Take: ...
 def plot(take: Take, out_dir: _Path, *, markers: Union[None, str, Sequence[str]] = None,
-         time_s: Optional[float] = None, view: str = "front", azimuth_deg: float = 30.0,
+         edits: Union[None, _Path, Sequence[dict[str, Any]], dict[str, Any]] = None,
+         first: Optional[int] = None, time_s: Optional[float] = None, view: str = "front", azimuth_deg: float = 30.0,
          elevation_deg: float = 20.0, distance_mm: Optional[float] = None, width_px: int = 960,
          tick_frames: Optional[int] = None, ghost_interval_s: float = 0.25,
          rotations: Optional[Sequence[str]] = None) -> list[str]: ...

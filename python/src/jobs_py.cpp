@@ -223,10 +223,76 @@ struct PlotArgs {
   int width_px = 960, tick_frames = 0;
   double ghost_interval_s = 0.25;
   std::vector<std::string> rotations;
+  // --edits: the list as text (or its file, edits_is_path), named edits_source in messages;
+  // empty source: none. first: only the first N (-1: all).
+  std::string edits_text, edits_source;
+  bool edits_is_path = false;
+  int first = -1;
 };
 
-// The picture set of `mocap plot IN --out DIR` (without --edits): the files written, the
-// HTML page last.
+// The edit list of `mocap plot --edits`, read and cut to `first`, its markers checked.
+std::vector<mocap::Edit> PlotEdits(const PlotArgs& a, const Take& take) {
+  Result<std::vector<mocap::Edit>> edits = a.edits_is_path
+                                               ? tool::ReadEdits(a.edits_source)
+                                               : tool::ParseEditList(a.edits_text, a.edits_source);
+  Check(edits.status(), /*with_code=*/true);
+  if (a.first >= 0) {
+    if (static_cast<size_t>(a.first) > edits->size()) {
+      Raise(Status(ErrorCode::kInvalidArgument, ""), "first=" + std::to_string(a.first) + ": " +
+                                                         a.edits_source + " holds only " +
+                                                         std::to_string(edits->size()) + " edits");
+    }
+    edits->resize(static_cast<size_t>(a.first));
+  }
+  Check(tool::CheckEditsNameMarkers(*edits, take, a.edits_source));
+  return std::move(edits).value();
+}
+
+// What `mocap plot --edits` adds to the request: the fitted motions before the edits and the
+// edited ones after, a BVH take's skeleton after them (or a note saying why not), the last
+// edit marked. The vectors and the take must outlive the request.
+Status EditPlotRequest(const PlotArgs& a, const std::vector<mocap::Edit>& edits, const TakePtr& t,
+                       std::vector<MarkerMotions>* fitted, std::vector<MarkerMotions>* edited,
+                       std::optional<Take>* edited_bvh, std::vector<std::string>* notes,
+                       tool::PlotRequest* request) {
+  const Take& take = t->take;
+  Result<std::vector<MarkerMotions>> f = tool::FitMarkerMotions(take, FitOptions{}, t->path);
+  if (!f.ok()) return Status(f.status().code(), f.status().ToString());
+  *fitted = std::move(f).value();
+  *edited = *fitted;
+  tool::BvhEditTrail trail;
+  double duration_change = 0.0;
+  for (size_t i = 0; i < edits.size(); ++i) {
+    std::vector<std::string> warnings;
+    double change = 0.0;
+    if (Status s = tool::ApplyEditForBvh(edits[i], take, edited, &warnings, &trail, &change);
+        !s.ok()) {
+      return Status(s.code(), a.edits_source + ": edit " + std::to_string(i) + " (" +
+                                  EditOpName(edits[i].op) + "): " + s.message());
+    }
+    duration_change += change;
+  }
+  if (take.bvh) {
+    Result<int64_t> count = tool::EditedFrameCount(take, *edited, duration_change);
+    std::vector<std::string> warnings;
+    Result<Take> after =
+        count.ok() ? tool::EditedBvhOutput(edits, trail, take, *fitted, *edited, *count, &warnings)
+                   : Result<Take>(count.status());
+    if (after.ok()) {
+      *edited_bvh = std::move(after).value();
+      request->edited_bvh = &**edited_bvh;
+    } else {
+      notes->push_back("the skeleton after the edits is not drawn: " + after.status().message());
+    }
+  }
+  tool::MarkLastEdit(edits, take, request);
+  request->fitted = fitted;
+  request->edited = edited;
+  return Status::Ok();
+}
+
+// The picture set of `mocap plot IN --out DIR [--edits E]`: the files written, the HTML
+// page last.
 std::vector<std::string> Plot(const TakePtr& t, const std::string& out_dir, const PlotArgs& a) {
   Result<plot::ViewKind> kind = plot::ParseViewKind(a.view);
   if (!kind.ok()) Raise(kind.status(), "view: " + kind.status().message());
@@ -242,10 +308,17 @@ std::vector<std::string> Plot(const TakePtr& t, const std::string& out_dir, cons
                                  "listed on the page)"));
   }
   OutputFiles files;
-  Check(tool::PlanOutputs(&files, {{t->path, "the input take"}}, {}, {{out_dir, "out_dir"}}));
+  Check(tool::PlanOutputs(
+      &files,
+      {{t->path, "the input take"}, {a.edits_is_path ? a.edits_source : "", "the edit list"}}, {},
+      {{out_dir, "out_dir"}}));
+  const std::vector<mocap::Edit> edits =
+      a.edits_source.empty() ? std::vector<mocap::Edit>{} : PlotEdits(a, take);
   const std::string name = t->path.empty() ? "take" : t->path;
   Status failed;
-  std::vector<std::string> written;
+  std::vector<std::string> written, notes;
+  std::vector<MarkerMotions> fitted, edited;
+  std::optional<Take> edited_bvh;
   {
     py::gil_scoped_release release;
     Result<CleanResult> clean = CleanTake(take);
@@ -268,16 +341,25 @@ std::vector<std::string> Plot(const TakePtr& t, const std::string& out_dir, cons
       request.tick_frames = a.tick_frames;
       request.ghost_interval_s = a.ghost_interval_s;
       request.rotations = a.rotations;
+      if (!a.edits_source.empty()) {
+        failed = EditPlotRequest(a, edits, t, &fitted, &edited, &edited_bvh, &notes, &request);
+      }
       request.outputs = &files;
-      Result<tool::PlotSet> set = tool::WritePlots(request);
-      failed = set.ok() ? files.Commit() : set.status();
+      Result<tool::PlotSet> set =
+          failed.ok() ? tool::WritePlots(request) : Result<tool::PlotSet>(failed);
+      if (failed.ok()) {
+        // As the tool prints a failure to draw or write: with the code's name.
+        const Status s = set.ok() ? files.Commit() : set.status();
+        if (!s.ok()) failed = Status(s.code(), s.ToString());
+      }
       if (failed.ok()) {
         for (const tool::PlotFile& f : set->files) written.push_back(out_dir + "/" + f.file);
         written.push_back(out_dir + "/" + set->html);
       }
     }
   }
-  Check(failed, /*with_code=*/true);
+  Warn(notes);
+  Check(failed);
   return written;
 }
 
@@ -401,7 +483,11 @@ void BindJobs(py::module_& m) {
       .def_readwrite("width_px", &PlotArgs::width_px)
       .def_readwrite("tick_frames", &PlotArgs::tick_frames)
       .def_readwrite("ghost_interval_s", &PlotArgs::ghost_interval_s)
-      .def_readwrite("rotations", &PlotArgs::rotations);
+      .def_readwrite("rotations", &PlotArgs::rotations)
+      .def_readwrite("edits_text", &PlotArgs::edits_text)
+      .def_readwrite("edits_source", &PlotArgs::edits_source)
+      .def_readwrite("edits_is_path", &PlotArgs::edits_is_path)
+      .def_readwrite("first", &PlotArgs::first);
   m.def("_plot", &Plot, py::arg("take"), py::arg("out_dir"), py::arg("args"));
   py::class_<RenderArgs>(m, "_RenderArgs")
       .def(py::init<>())

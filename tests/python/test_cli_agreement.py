@@ -148,6 +148,26 @@ def test_plot_files_match(tmp_path):
         assert same_bytes(tmp_path / "cli" / name, tmp_path / "py" / name), name
 
 
+def test_plot_with_edits_matches(tmp_path, capture_dir):
+    run_mocap("plot", str(SAMPLE), "--out", tmp_path / "cli", "--edits", str(SAMPLE_EDITS),
+              "--first", 3)
+    edits = json.loads(SAMPLE_EDITS.read_text())
+    files = mocap.plot(mocap.read(str(SAMPLE)), tmp_path / "py", edits=edits, first=3)
+    for f in files:
+        name = f.rsplit("/", 1)[1]
+        assert same_bytes(tmp_path / "cli" / name, tmp_path / "py" / name), name
+    # A BVH take: the skeleton after a time scale, as `mocap edit -o OUT.bvh` writes it.
+    bvh = str(capture_dir / "cmu_131_01.bvh")
+    scale = tmp_path / "scale.json"
+    scale.write_text(json.dumps({"edits": [{"op": "time_scale", "factor": 1.5,
+                                            "range_s": [2.0, 3.0]}]}))
+    run_mocap("plot", bvh, "--out", tmp_path / "cli_bvh", "--edits", scale, "--marker", "Head")
+    files = mocap.plot(quiet_read(bvh), tmp_path / "py_bvh", edits=str(scale), markers=["Head"])
+    for f in files:
+        name = f.rsplit("/", 1)[1]
+        assert same_bytes(tmp_path / "cli_bvh" / name, tmp_path / "py_bvh" / name), name
+
+
 def test_render_path_image():
     take = mocap.read(str(SAMPLE))
     img = mocap.render_path(take, ["RHAND"], width_px=480, height_px=320, time_s=4.0)
