@@ -46,6 +46,7 @@ def main():
                 check=True, capture_output=True, text=True).stdout
             runs = json.loads(out)["benchmarks"]
             library.append(runs[0]["real_time"] / 1000.0)  # ms -> s
+            result = None  # the last round's objects freed outside the timing
             start = time.perf_counter()
             result = mocap.fit(take)
             module.append(time.perf_counter() - start)
