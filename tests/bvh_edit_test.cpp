@@ -16,6 +16,7 @@
 #include "mocap/io/csv.h"
 #include "mocap/skeleton/pose.h"
 #include "mocap/skeleton/skeleton.h"
+#include "skeleton_test_util.h"
 #include "tool_runner.h"
 
 namespace mocap {
@@ -32,21 +33,7 @@ double RotationDistance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b
   return std::min((a.coeffs() - b.coeffs()).norm(), (a.coeffs() + b.coeffs()).norm());
 }
 
-class BvhEditTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = ::testing::TempDir() + "/bvh_edit_test_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = dir_ + "/" + name;
-    std::ofstream(path) << text;
-    return path;
-  }
-  std::string dir_;
-};
+class BvhEditTest : public testing::ScratchDirTest {};
 
 Take Read(const std::string& path) {
   Result<TakeRead> read = ReadBvh(path);
@@ -54,20 +41,7 @@ Take Read(const std::string& path) {
   return read.ok() ? read->take : Take{};
 }
 
-// The largest change of any bone's length over the take (FK of the file, as read).
-double WorstBoneChangeMm(const Take& take) {
-  double worst = 0.0;
-  const BvhRecord& r = *take.bvh;
-  for (size_t j = 0; j < r.joints.size(); ++j) {
-    if (r.joints[j].parent < 0) continue;
-    const double length = r.joints[j].offset.norm() * r.unit_mm;
-    const auto& child = take.tracks[j].positions_mm;
-    const auto& parent = take.tracks[static_cast<size_t>(r.joints[j].parent)].positions_mm;
-    for (int64_t f = 0; f < take.FrameCount(); ++f)
-      worst = std::max(worst, std::abs((child.row(f) - parent.row(f)).norm() - length));
-  }
-  return worst;
-}
+using testing::WorstBoneChangeMm;
 
 // The largest rotation difference, over every joint, between output frame k and the input
 // at fractional frame u (slerp of the two frames around it).

@@ -33,21 +33,7 @@ using testing::ToolRun;
 constexpr double kLengthTolMm = 1e-9;
 constexpr double kGoalTolMm = 1e-6;
 
-class BvhIkTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = ::testing::TempDir() + "/bvh_ik_test_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = dir_ + "/" + name;
-    std::ofstream(path) << text;
-    return path;
-  }
-  std::string dir_;
-};
+class BvhIkTest : public testing::ScratchDirTest {};
 
 // The CMU files' unit: 1/0.45 inch (their ASF's length unit), so a leg is about 80 cm long.
 constexpr double kCmuUnitMm = 56.444;

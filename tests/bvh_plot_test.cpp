@@ -20,21 +20,7 @@ namespace {
 using testing::Mocap;
 using testing::ToolRun;
 
-class BvhPlotTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = ::testing::TempDir() + "/bvh_plot_test_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = dir_ + "/" + name;
-    std::ofstream(path) << text;
-    return path;
-  }
-  std::string dir_;
-};
+class BvhPlotTest : public testing::ScratchDirTest {};
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path);

@@ -2,9 +2,13 @@
 // safety_test): a shell command's output (stdout and stderr together) and exit code.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace mocap::testing {
@@ -29,5 +33,25 @@ inline ToolRun Shell(const std::string& command) {
 inline ToolRun Mocap(const std::string& args) {
   return Shell(std::string(MOCAP_BIN_DIR "/mocap ") + args + " 2>&1");
 }
+
+// A test with a fresh folder of its own (under gtest's TempDir, named after the suite, the
+// test and the process, emptied first), and small files written into it.
+class ScratchDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = ::testing::TempDir() + "/" + info->test_suite_name() + "_" + std::to_string(::getpid()) +
+           "_" + info->name();
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  // `text` written to `name` in the folder; its path.
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+  }
+  std::string dir_;
+};
 
 }  // namespace mocap::testing
