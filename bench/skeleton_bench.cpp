@@ -68,36 +68,50 @@ Fitted Load(double seconds) {
   return f;
 }
 
-void BM_SkeletonTimeScale(benchmark::State& state) {
+// The take for the benchmark's argument (8: as read, 60: repeated to 60 s), fitted once for
+// every benchmark; nullptr (the state told why) without the capture file.
+const Fitted* TakeFor(benchmark::State& state) {
   static const Fitted eight = Load(0.0), sixty = Load(60.0);
   const Fitted& f = state.range(0) == 8 ? eight : sixty;
-  if (!f.ok) {
-    state.SkipWithError("no cmu_131_01.bvh in ../shared/data/capture or $MOCAP_CAPTURE_DIR");
-    return;
-  }
-  mocap::Edit e;
-  e.op = mocap::EditOp::kTimeScale;
-  e.range = {2.0, 3.0};
-  e.factor = 1.5;
+  if (f.ok) return &f;
+  state.SkipWithError("no cmu_131_01.bvh in ../shared/data/capture or $MOCAP_CAPTURE_DIR");
+  return nullptr;
+}
+
+// Per iteration, one edit applied to every joint's motions and the BVH written, as
+// `mocap edit X.bvh -o Y.bvh` does after its fit.
+void EditWrittenAsBvh(benchmark::State& state, const mocap::Edit& e) {
+  const Fitted* f = TakeFor(state);
+  if (f == nullptr) return;
   for (auto _ : state) {
-    std::vector<mocap::MarkerMotions> markers = f.markers;
+    std::vector<mocap::MarkerMotions> markers = f->markers;
     mocap::tool::BvhEditTrail trail;
     std::vector<std::string> warnings;
     double change = 0.0;
-    if (!mocap::tool::ApplyEditForBvh(e, f.take, &markers, &warnings, &trail, &change).ok()) {
-      state.SkipWithError("the time scale was refused");
+    if (mocap::Status s =
+            mocap::tool::ApplyEditForBvh(e, f->take, &markers, &warnings, &trail, &change);
+        !s.ok()) {
+      state.SkipWithError(s.message().c_str());
       return;
     }
-    const int64_t count = mocap::tool::EditedFrameCount(f.take, markers, change).value();
+    const int64_t count = mocap::tool::EditedFrameCount(f->take, markers, change).value();
     mocap::Result<mocap::Take> out =
-        mocap::tool::EditedBvhOutput({e}, trail, f.take, f.markers, markers, count, &warnings);
+        mocap::tool::EditedBvhOutput({e}, trail, f->take, f->markers, markers, count, &warnings);
     if (!out.ok()) {
       state.SkipWithError(out.status().message().c_str());
       return;
     }
     benchmark::DoNotOptimize(out->bvh->motion.data());
   }
-  state.counters["frames"] = static_cast<double>(f.take.FrameCount());
+  state.counters["frames"] = static_cast<double>(f->take.FrameCount());
+}
+
+void BM_SkeletonTimeScale(benchmark::State& state) {
+  mocap::Edit e;
+  e.op = mocap::EditOp::kTimeScale;
+  e.range = {2.0, 3.0};
+  e.factor = 1.5;
+  EditWrittenAsBvh(state, e);
 }
 BENCHMARK(BM_SkeletonTimeScale)->Arg(8)->Arg(60)->Unit(benchmark::kMillisecond);
 
@@ -111,43 +125,13 @@ mocap::Edit AnkleMove() {
   return e;
 }
 
-void BM_SkeletonReach(benchmark::State& state) {
-  static const Fitted eight = Load(0.0), sixty = Load(60.0);
-  const Fitted& f = state.range(0) == 8 ? eight : sixty;
-  if (!f.ok) {
-    state.SkipWithError("no cmu_131_01.bvh in ../shared/data/capture or $MOCAP_CAPTURE_DIR");
-    return;
-  }
-  const mocap::Edit e = AnkleMove();
-  for (auto _ : state) {
-    std::vector<mocap::MarkerMotions> markers = f.markers;
-    mocap::tool::BvhEditTrail trail;
-    std::vector<std::string> warnings;
-    double change = 0.0;
-    if (!mocap::tool::ApplyEditForBvh(e, f.take, &markers, &warnings, &trail, &change).ok()) {
-      state.SkipWithError("the move was refused");
-      return;
-    }
-    const int64_t count = mocap::tool::EditedFrameCount(f.take, markers, change).value();
-    mocap::Result<mocap::Take> out =
-        mocap::tool::EditedBvhOutput({e}, trail, f.take, f.markers, markers, count, &warnings);
-    if (!out.ok()) {
-      state.SkipWithError(out.status().message().c_str());
-      return;
-    }
-    benchmark::DoNotOptimize(out->bvh->motion.data());
-  }
-  state.counters["frames"] = static_cast<double>(f.take.FrameCount());
-}
+void BM_SkeletonReach(benchmark::State& state) { EditWrittenAsBvh(state, AnkleMove()); }
 BENCHMARK(BM_SkeletonReach)->Arg(8)->Arg(60)->Unit(benchmark::kMillisecond);
 
 void BM_SkeletonReachIk(benchmark::State& state) {
-  static const Fitted eight = Load(0.0), sixty = Load(60.0);
-  const Fitted& f = state.range(0) == 8 ? eight : sixty;
-  if (!f.ok) {
-    state.SkipWithError("no cmu_131_01.bvh in ../shared/data/capture or $MOCAP_CAPTURE_DIR");
-    return;
-  }
+  const Fitted* fitted = TakeFor(state);
+  if (fitted == nullptr) return;
+  const Fitted& f = *fitted;
   const mocap::Skeleton skeleton = mocap::SkeletonFromBvh(*f.take.bvh).value();
   Eigen::VectorXd times(f.take.FrameCount());
   for (int64_t k = 0; k < f.take.FrameCount(); ++k) times[k] = f.take.Time(k);
