@@ -15,6 +15,7 @@
 #include "huge_pages.h"
 #include "mocap/clean/clean.h"
 #include "mocap/io/take_file.h"
+#include "run_benchmarks.h"
 #if __has_include("mocap/clean/bvh_rotations.h")
 #include "mocap/clean/bvh_rotations.h"
 #define MOCAP_HAS_BVH_ROTATIONS 1
@@ -81,9 +82,5 @@ BENCHMARK(BM_CleanBvhRotations)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->
 
 int main(int argc, char** argv) {
   mocap::tool::ReexecWithHugePages(argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocap::bench::RunBenchmarks(&argc, argv);
 }

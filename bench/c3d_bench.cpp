@@ -13,6 +13,7 @@
 #include "huge_pages.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/c3d.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -102,10 +103,7 @@ BENCHMARK(BM_WriteC3dToDisk)->Unit(benchmark::kMillisecond)->Iterations(3);
 // measures without it).
 int main(int argc, char** argv) {
   mocap::tool::ReexecWithHugePages(argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+  const int status = mocap::bench::RunBenchmarks(&argc, argv);
   if (!g_big_file.empty()) std::remove(g_big_file.c_str());
-  return 0;
+  return status;
 }

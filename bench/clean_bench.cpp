@@ -24,6 +24,7 @@
 #include "mocap/clean/clean.h"
 #include "mocap/io/take_file.h"
 #include "plots.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -148,9 +149,5 @@ int main(int argc, char** argv) {
   }
   mocap::tool::ReexecWithHugePages(argv);
   Take60s();  // generated once, outside the timings
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocap::bench::RunBenchmarks(&argc, argv);
 }

@@ -20,6 +20,7 @@
 #include "mocap/edit/path_edit.h"
 #include "mocap/fit/fit.h"
 #include "mocap/motion/resample.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -136,9 +137,5 @@ int main(int argc, char** argv) {
   mocap::tool::ReexecWithHugePages(argv);
   LongWalk();  // fitted once, outside the timings
   Take50();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocap::bench::RunBenchmarks(&argc, argv);
 }

@@ -21,6 +21,7 @@
 #include "mocap/fit/refine_path.h"
 #include "mocap/fit/segment_path.h"
 #include "mocap/io/csv.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -128,9 +129,5 @@ int main(int argc, char** argv) {
   }
   mocap::tool::ReexecWithHugePages(argv);
   Walk();  // generated once, outside the timings
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocap::bench::RunBenchmarks(&argc, argv);
 }

@@ -24,6 +24,7 @@
 #include "mocap/edit/skeleton_edit.h"
 #include "mocap/io/take_file.h"
 #include "mocap/skeleton/skeleton.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -156,9 +157,5 @@ BENCHMARK(BM_SkeletonReachIk)->Arg(8)->Arg(60)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   mocap::tool::ReexecWithHugePages(argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocap::bench::RunBenchmarks(&argc, argv);
 }
