@@ -9,7 +9,7 @@ endforeach()
 foreach(name fit edit clean fill)
   target_link_libraries(${name}_bench PRIVATE mocap_testkit)
 endforeach()
-target_link_libraries(clean_bench PRIVATE mocap_jobs)
+target_link_libraries(clean_bench PRIVATE mocap_plots)
 # The library call mocap.fit wraps, on a take file (bench/python_fit_bench.py).
 add_executable(fit_take_bench fit_take_bench.cpp)
 target_link_libraries(fit_take_bench PRIVATE mocap::mocap benchmark::benchmark)
@@ -18,7 +18,7 @@ add_executable(view_bench view_bench.cpp)
 target_link_libraries(view_bench PRIVATE mocap_view mocap_testkit mocap_huge_pages benchmark::benchmark)
 # A whole skeleton's time scale written as BVH (the tool's job library: bvh_edit.h).
 add_executable(skeleton_bench skeleton_bench.cpp)
-target_link_libraries(skeleton_bench PRIVATE mocap_jobs mocap_huge_pages benchmark::benchmark)
+target_link_libraries(skeleton_bench PRIVATE mocap_plots mocap_huge_pages benchmark::benchmark)
 target_compile_definitions(skeleton_bench PRIVATE MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The cleanup of the CMU BVH walks (the roots' positions, every joint's rotations).
 add_executable(bvh_clean_bench bvh_clean_bench.cpp)

@@ -92,10 +92,18 @@ install(FILES ${PROJECT_BINARY_DIR}/mocapConfig.cmake ${PROJECT_BINARY_DIR}/moca
   DESTINATION ${config_dir})
 
 # The plotting layer (OpenCV): its own library, so that the core needs no OpenCV. Used by
-# the tool and the tests; not installed.
+# the tool's drawing plugin, the Python module and the tests; not installed. Its views
+# (plot/view.h: the projections, which know no OpenCV) are a library of their own, which
+# the program itself links to check --view without loading OpenCV.
+add_library(mocap_plot_view STATIC src/plot/view.cpp)
+add_library(mocap::plot_view ALIAS mocap_plot_view)
+target_link_libraries(mocap_plot_view PUBLIC mocap)
+target_include_directories(mocap_plot_view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(mocap_plot_view PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(mocap_plot_view PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(mocap_plot
-  src/plot/view.cpp
   src/plot/chart.cpp
   src/plot/path_view.cpp
   src/plot/graph_view.cpp
@@ -105,6 +113,6 @@ add_library(mocap_plot
   src/plot/rotation_view.cpp
 )
 add_library(mocap::plot ALIAS mocap_plot)
-target_link_libraries(mocap_plot PUBLIC mocap opencv_core opencv_imgproc PRIVATE opencv_imgcodecs)
+target_link_libraries(mocap_plot PUBLIC mocap mocap_plot_view opencv_core opencv_imgproc PRIVATE opencv_imgcodecs)
 target_include_directories(mocap_plot PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(mocap_plot PRIVATE -Wall -Wextra -Wpedantic)

@@ -9,7 +9,7 @@ pybind11_add_module(_mocap MODULE
   src/fit_py.cpp
   src/jobs_py.cpp
 )
-target_link_libraries(_mocap PRIVATE mocap_jobs mocap::plot TBB::tbb)
+target_link_libraries(_mocap PRIVATE mocap_plots TBB::tbb)
 target_compile_options(_mocap PRIVATE -Wall -Wextra)
 set_target_properties(_mocap PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 foreach(file __init__.py __init__.pyi _mocap.pyi py.typed)

@@ -9,7 +9,7 @@ set(mocap_tests
   sample_take tool safety fill_harness fill_targets space_time
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
   euler forward_kinematics retime bvh_edit rotation_view bvh_plot bvh_rotations
-  inverse_kinematics skeleton_edit bvh_ik)
+  inverse_kinematics skeleton_edit bvh_ik drawing_plugin)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -28,6 +28,7 @@ target_link_libraries(bvh_plot_test PRIVATE mocap::plot)
 add_dependencies(bvh_rotations_test mocap_tool)
 target_link_libraries(bvh_rotations_test PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
 add_dependencies(bvh_ik_test mocap_tool)
+add_dependencies(drawing_plugin_test mocap_tool)
 target_link_libraries(bvh_ik_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(point_tool_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(safety_test PRIVATE nlohmann_json::nlohmann_json)
@@ -39,7 +40,7 @@ target_link_libraries(clean_test PRIVATE TBB::tbb)  # runs a cleanup on one thre
 target_link_libraries(fill_harness_test PRIVATE mocap_testkit)
 target_link_libraries(fill_targets_test PRIVATE mocap_testkit)
 target_link_libraries(spike_test PRIVATE mocap_testkit)
-target_link_libraries(remove_samples_test PRIVATE mocap_testkit mocap_jobs)
+target_link_libraries(remove_samples_test PRIVATE mocap_testkit mocap_plots)
 
 # The installed package works from another CMake project: install into a scratch prefix,
 # then configure, build and run tests/consumer against it.

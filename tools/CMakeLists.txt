@@ -19,7 +19,7 @@ add_library(mocap_jobs STATIC
   mocap/fit_json.cpp
   mocap/json_text.cpp
   mocap/output_plan.cpp
-  mocap/plots.cpp
+  mocap/plot_request.cpp
   mocap/point_kinds.cpp
   mocap/read_options.cpp
   mocap/resample_job.cpp
@@ -27,16 +27,23 @@ add_library(mocap_jobs STATIC
   mocap/take_info.cpp
 )
 target_include_directories(mocap_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mocap)
-target_link_libraries(mocap_jobs PUBLIC mocap::mocap mocap::plot fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
-                      TBB::tbb)
+target_link_libraries(mocap_jobs PUBLIC mocap::mocap mocap::plot_view fmt::fmt nlohmann_json::nlohmann_json
+                      CLI11::CLI11 TBB::tbb)
 target_compile_options(mocap_jobs PRIVATE -Wall -Wextra)
-# Position-independent, as the core library is: the Python module links the jobs and the
-# plotting layer into a shared object, and the tool links the very same objects.
-set_target_properties(mocap_jobs mocap_plot PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The jobs call plots.h's drawing (WritePlots, WriteIndexPage, DrawingAvailable) and know no
+# OpenCV: what they draw with is linked beside them. mocap_plots is the drawing itself (the
+# Python module, the tests, the benchmarks and the plugin link it); build/bin/mocap instead
+# has drawing_loader.cpp, which opens the plugin below on first use (mocap/drawing.h).
+add_library(mocap_plots STATIC mocap/plots.cpp)
+target_link_libraries(mocap_plots PUBLIC mocap_jobs mocap::plot PRIVATE opencv_imgcodecs)
+target_compile_options(mocap_plots PRIVATE -Wall -Wextra)
+# Position-independent, as the core library is: the Python module and the drawing plugin
+# link the jobs and the plotting layer into shared objects.
+set_target_properties(mocap_jobs mocap_plots mocap_plot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The interactive editor behind `mocap view` (tools/view/): its document, events and script
-# player, renderer, controller and window, one concept per file, on the plot layer. The
-# window is OpenCV highgui's (Qt in Debian's build).
+# player, renderer, controller and window, one concept per file, on the plot layer, and the
+# command's run (view_command.cpp). The window is OpenCV highgui's (Qt in Debian's build).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui)
 add_library(mocap_view STATIC
   view/controller.cpp
@@ -50,12 +57,28 @@ add_library(mocap_view STATIC
   view/render_scene.cpp
   view/renderer.cpp
   view/state_json.cpp
+  view/view_command.cpp
   view/viewer_state.cpp
   view/window.cpp
 )
 target_include_directories(mocap_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view)
-target_link_libraries(mocap_view PUBLIC mocap_jobs mocap::plot opencv_imgcodecs opencv_highgui)
+target_link_libraries(mocap_view PUBLIC mocap_plots mocap::plot opencv_imgcodecs opencv_highgui)
 target_compile_options(mocap_view PRIVATE -Wall -Wextra)
+set_target_properties(mocap_view PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The drawing plugin, mocap_drawing.so: the picture set and the viewer with OpenCV, opened by
+# build/bin/mocap only when a command draws. It lives in lib/mocap beside bin/ (build tree
+# and install alike), where the program looks for it. Only its entry function is exported.
+file(RELATIVE_PATH mocap_drawing_dir ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/mocap)
+add_library(mocap_drawing MODULE mocap/drawing_plugin.cpp)
+target_link_libraries(mocap_drawing PRIVATE mocap_view mocap_plots)
+target_link_options(mocap_drawing PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+set_target_properties(mocap_drawing PROPERTIES
+  PREFIX "" OUTPUT_NAME mocap_drawing CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${mocap_drawing_dir})
+target_compile_options(mocap_drawing PRIVATE -Wall -Wextra)
+install(TARGETS mocap_drawing LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/mocap)
 
 add_executable(mocap_tool
   mocap/main.cpp
@@ -68,8 +91,15 @@ add_executable(mocap_tool
   mocap/command_batch.cpp
   mocap/command_plot.cpp
   mocap/command_view.cpp
+  mocap/drawing_loader.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)
-target_link_libraries(mocap_tool PRIVATE mocap_view mocap_jobs mocap_huge_pages CLI11::CLI11 TBB::tbb)
+target_compile_definitions(mocap_tool PRIVATE MOCAP_DRAWING_PLUGIN_DIR="${mocap_drawing_dir}")
+# No library the program does not call is loaded (ldd lists what is left; docs/benchmarks.md).
+target_link_options(mocap_tool PRIVATE -Wl,--as-needed)
+target_link_libraries(mocap_tool PRIVATE mocap_jobs mocap_huge_pages CLI11::CLI11 TBB::tbb
+                      ${CMAKE_DL_LIBS})
 target_compile_options(mocap_tool PRIVATE -Wall -Wextra)
+# Building the program builds its plugin: the commands that draw need both.
+add_dependencies(mocap_tool mocap_drawing)
 install(TARGETS mocap_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,5 @@
 # Run by CTest: installs the built library into a scratch prefix and builds a separate
-# project against it with find_package(mocap).
+# project against it with find_package(mocap); the installed program draws with its plugin.
 set(prefix ${BUILD_DIR}/consumer_test/prefix)
 set(consumer_build ${BUILD_DIR}/consumer_test/build)
 file(REMOVE_RECURSE ${BUILD_DIR}/consumer_test)
@@ -13,3 +13,8 @@ run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --component Unspe
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${consumer_build} -DCMAKE_PREFIX_PATH=${prefix})
 run(${CMAKE_COMMAND} --build ${consumer_build})
 run(${consumer_build}/consumer)
+# The installed program finds its drawing plugin (lib/mocap beside bin/) and draws.
+run(${prefix}/bin/mocap plot ${SOURCE_DIR}/data/sample_take.csv --out ${BUILD_DIR}/consumer_test/plots)
+if(NOT EXISTS ${BUILD_DIR}/consumer_test/plots/sample_take.html)
+  message(FATAL_ERROR "the installed mocap plot wrote no page")
+endif()

@@ -5,8 +5,15 @@
 // main(): it sets the tunable and executes the program again, once. MOCAP_NO_HUGEPAGES=1
 // turns it off; where the exec fails the program just goes on. (Header-only; not part of
 // the library, which never changes the process.)
+//
+// The second exec costs the program's start once more (6 to 12 ms here), which small takes
+// do not win back: measured whole-process (docs/benchmarks.md), huge pages made `mocap fit`
+// of a 0.47 MB take 12 ms slower and of a 4.1 MB take 27 ms faster, and a 42 MB take 0.9 s
+// faster. So build/bin/mocap re-executes only for large inputs (ReexecForLargeInput); the
+// benchmarks, which time large work, always do.
 #pragma once
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -24,6 +31,32 @@ inline void ReexecWithHugePages(char** argv) {
                                 : std::string("glibc.malloc.hugetlb=1");
   ::setenv("GLIBC_TUNABLES", value.c_str(), 1);
   ::execv("/proc/self/exe", argv);
+}
+
+// Input of at least this many bytes makes build/bin/mocap re-execute with huge pages.
+inline constexpr long long kHugePageInputBytes = 2LL << 20;
+
+// Whether the command line names large input: regular files of `min_bytes` or more in all,
+// or a directory (a batch's folder of takes), or the subcommand is `batch` (its takes come
+// from a list). Arguments that name nothing (flags, outputs yet to be written) count nothing.
+inline bool LargeInput(char** argv, long long min_bytes) {
+  long long bytes = 0;
+  bool first_word = true;
+  for (char** a = argv + 1; *a != nullptr; ++a) {
+    if (**a == '-') continue;
+    if (first_word && std::strcmp(*a, "batch") == 0) return true;
+    first_word = false;
+    struct stat st {};
+    if (::stat(*a, &st) != 0) continue;
+    if (S_ISDIR(st.st_mode)) return true;
+    if (S_ISREG(st.st_mode)) bytes += static_cast<long long>(st.st_size);
+    if (bytes >= min_bytes) return true;
+  }
+  return false;
+}
+
+inline void ReexecForLargeInput(char** argv, long long min_bytes = kHugePageInputBytes) {
+  if (LargeInput(argv, min_bytes)) ReexecWithHugePages(argv);
 }
 
 }  // namespace mocap::tool

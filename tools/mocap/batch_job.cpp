@@ -140,6 +140,7 @@ Status PlanBatch(const BatchArgs& args, const std::vector<BatchTake>& takes,
   if (Status s = plan.AddOutput(summary + ".csv", "the summary", true); !s.ok()) return s;
   if (Status s = plan.AddOutput(summary + ".json", "the summary", true); !s.ok()) return s;
   if (!args.plots.empty()) {
+    if (Status s = DrawingAvailable(); !s.ok()) return s;  // before any take is worked on
     if (Status s = plan.AddOutputFolder(args.plots, "--plots"); !s.ok()) return s;
     if (Status s = plan.AddOutput((fs::path(args.plots) / ("index" + suffix + ".html")).string(),
                                   "the index", true);

@@ -45,6 +45,10 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
     result.refused = RefusalExitCode(s) == 2;
     return finish(s);
   }
+  // The drawing before the work, so that a missing plugin does not waste a cleanup.
+  if (!job.plots_dir.empty()) {
+    if (Status s = DrawingAvailable(); !s.ok()) return finish(s);
+  }
   Result<TakeRead> read = ReadTake(job.input, job.read);
   if (!read.ok()) return finish(read.status());
   const Take& take = read->take;

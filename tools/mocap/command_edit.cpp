@@ -80,6 +80,12 @@ Stop ReadInputs(const EditArgs& args, EditRun* run) {
     fmt::print(stderr, "mocap edit: {}\n", s.message());
     return RefusalExitCode(s);
   }
+  if (!args.plots.empty()) {
+    if (Status s = DrawingAvailable(); !s.ok()) {
+      fmt::print(stderr, "mocap edit: --plots: {}\n", s.message());
+      return 1;
+    }
+  }
   Result<std::vector<Edit>> edits = ReadEdits(args.edits);
   if (!edits.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", edits.status().ToString());

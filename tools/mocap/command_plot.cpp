@@ -163,6 +163,10 @@ int RunPlot(const PlotArgs& args) {
     fmt::print(stderr, "mocap plot: {}\n", s.message());
     return RefusalExitCode(s);
   }
+  if (Status s = DrawingAvailable(); !s.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", s.message());
+    return 1;
+  }
   Result<TakeRead> read = ReadTake(args.input, ReadOptionsFromFlags(args.read_flags));
   if (!read.ok()) {
     fmt::print(stderr, "mocap plot: {}\n", read.status().ToString());

@@ -7,7 +7,7 @@
 #include "huge_pages.h"
 
 int main(int argc, char** argv) {
-  mocap::tool::ReexecWithHugePages(argv);
+  mocap::tool::ReexecForLargeInput(argv);  // huge pages when the input is large
   CLI::App app{"mocap: clean and edit motion-capture takes on space-time curves"};
   app.set_version_flag("--version", std::string("mocap 0.1.0"));
   app.require_subcommand(1);

@@ -63,6 +63,12 @@ struct PlotSet {
 
 Result<PlotSet> WritePlots(const PlotRequest& request);
 
+// Whether pictures can be drawn here. Always, where the drawing is linked in (plots.cpp: the
+// Python module, the tests); in build/bin/mocap, when its drawing plugin loads (drawing.h),
+// else the loader's error. Commands ask first, so that a missing plugin stops them before
+// the work, not after it.
+Status DrawingAvailable();
+
 // Marks the last of `edits` on the request: its range and time, ghosts from that time and
 // its markers, unless the request already has a current time or markers of its own. A
 // remove_samples' range is the time its frames span on `take`'s clock (a frame either side

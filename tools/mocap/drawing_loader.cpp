@@ -1,0 +1,104 @@
+// build/bin/mocap's side of the drawing plugin (drawing.h): plots.h's drawing calls and
+// `mocap view`'s run, each forwarded to mocap_drawing.so, opened on first use.
+#include <dlfcn.h>
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <string>
+
+#include "drawing.h"
+#include "plots.h"
+
+#ifndef MOCAP_DRAWING_PLUGIN_DIR
+#define MOCAP_DRAWING_PLUGIN_DIR "../lib/mocap"
+#endif
+
+namespace mocap::tool {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPluginFile = "mocap_drawing.so";
+
+// The program's own directory, from /proc/self/exe (argv[0] may be a bare name on PATH).
+std::string ProgramDir() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : self.parent_path().string();
+}
+
+std::string PluginPath() {
+  if (const char* path = std::getenv("MOCAP_DRAWING_PLUGIN"); path != nullptr && *path != '\0')
+    return path;
+  return (fs::path(ProgramDir()) / MOCAP_DRAWING_PLUGIN_DIR / kPluginFile).lexically_normal();
+}
+
+Result<const DrawingApi*> Open() {
+  const std::string path = PluginPath();
+  const std::string what =
+      "the drawing part of mocap (pictures and the viewer) could not be loaded";
+  void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* reason = ::dlerror();
+    return Status(ErrorCode::kIoError,
+                  what + ": " + (reason != nullptr ? reason : "unknown reason") +
+                      " (it is built and installed with the program; set MOCAP_DRAWING_PLUGIN "
+                      "to its path if it was moved)");
+  }
+  using Entry = const DrawingApi* (*)();
+  auto entry = reinterpret_cast<Entry>(::dlsym(handle, kDrawingEntry));
+  if (entry == nullptr) {
+    return Status(ErrorCode::kIoError, what + ": " + path + " has no " +
+                                           std::string(kDrawingEntry) +
+                                           " (not a mocap drawing plugin)");
+  }
+  const DrawingApi* api = entry();
+  const DrawingApi ours = ThisBuildsDrawingApi();
+  if (api == nullptr || api->abi != ours.abi || api->plot_request_size != ours.plot_request_size ||
+      api->view_args_size != ours.view_args_size || api->write_plots == nullptr ||
+      api->write_index_page == nullptr || api->run_view == nullptr) {
+    return Status(ErrorCode::kIoError,
+                  what + ": " + path + " is from another build of mocap (interface " +
+                      std::to_string(api != nullptr ? api->abi : 0) + ", this program's " +
+                      std::to_string(ours.abi) + "); rebuild or reinstall both together");
+  }
+  return api;  // the handle stays open for the process's life
+}
+
+}  // namespace
+
+Result<const DrawingApi*> LoadDrawing() {
+  static std::once_flag once;
+  static Result<const DrawingApi*> loaded = Status(ErrorCode::kIoError, "not loaded yet");
+  std::call_once(once, [] { loaded = Open(); });
+  return loaded;
+}
+
+Status DrawingAvailable() { return LoadDrawing().status(); }
+
+Result<PlotSet> WritePlots(const PlotRequest& request) {
+  Result<const DrawingApi*> api = LoadDrawing();
+  if (!api.ok()) return api.status();
+  return (*api)->write_plots(request);
+}
+
+Status WriteIndexPage(const std::string& path, const std::string& title, std::vector<IndexRow> rows,
+                      OutputFiles* outputs) {
+  Result<const DrawingApi*> api = LoadDrawing();
+  if (!api.ok()) return api.status();
+  return (*api)->write_index_page(path, title, std::move(rows), outputs);
+}
+
+int RunViewCommand(const ViewArgs& args) {
+  Result<const DrawingApi*> api = LoadDrawing();
+  if (!api.ok()) {
+    fmt::print(stderr, "mocap view: {}\n", api.status().message());
+    return 1;
+  }
+  return (*api)->run_view(args);
+}
+
+}  // namespace mocap::tool
