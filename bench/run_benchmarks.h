@@ -2,6 +2,12 @@
 // mocap tool does too, data made once outside the timings): Google Benchmark's flags read,
 // an unknown one refused, the chosen benchmarks run. BENCHMARK_MAIN's body, callable after
 // that set-up.
+//
+// Google Benchmark warns "Library was built as DEBUG": Debian's libbenchmark is built so.
+// That concerns the library's own loop and bookkeeping, not the code measured, which is
+// built with the project's flags (Release: -O3, NDEBUG, unless configured otherwise); the
+// benchmarks here time whole calls of microseconds to seconds, against which the loop's
+// overhead (measured: a few ns an iteration) does not show. The context printed says so.
 #pragma once
 
 #include <benchmark/benchmark.h>
@@ -10,6 +16,14 @@ namespace mocap::bench {
 
 // 0, or 1 for a flag Google Benchmark does not know (it has printed which).
 inline int RunBenchmarks(int* argc, char** argv) {
+  benchmark::AddCustomContext(
+      "mocap_code",
+#ifdef NDEBUG
+      "optimised (NDEBUG); the DEBUG warning is about Debian's libbenchmark itself"
+#else
+      "NOT optimised: assertions on (configure with -DCMAKE_BUILD_TYPE=Release)"
+#endif
+  );
   benchmark::Initialize(argc, argv);
   if (benchmark::ReportUnrecognizedArguments(*argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

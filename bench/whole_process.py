@@ -67,7 +67,7 @@ def main():
     f = lambda name: os.path.join(work, name)
     cases = [
         ("mocap info, the README's sample take", "sample_take.csv",
-         [mocap, "info", f("sample_take.csv")], False, None),
+         [mocap, "info", f("sample_take.csv")], False, 0),
         ("mocap fit, 7,200 samples, one marker", "walk7200.csv",
          [mocap, "fit", f("walk7200.csv"), "-o", os.path.join(out, "w7200.json")], True, None),
         ("mocap fit, 60,000 samples, one marker", "walk60k.csv",
@@ -87,10 +87,10 @@ def main():
         if with_scipy:
             named.append(("scipy", ["/usr/bin/python3", "-c", SCIPY, path]))
         m = time_side_by_side(named, runs, env)
-        samples = samples or rows_of(path)
+        samples = rows_of(path) if samples is None else samples
         scipy = f"{m['scipy'] * 1e3:7.1f}ms" if "scipy" in m else "        -"
         print(f"{title:42} {m['mocap'] * 1e3:7.1f}ms {m['cat'] * 1e3:6.1f}ms {m['wc'] * 1e3:6.1f}ms "
-              f"{scipy}  {samples / m['mocap'] / 1e6:.2f} M samples/s")
+              f"{scipy}  " + (f"{samples / m['mocap'] / 1e6:.2f} M samples/s" if samples else "-"))
     return 0
 
 
