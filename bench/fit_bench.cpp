@@ -7,10 +7,15 @@
 //   BM_SegmentationAndS   FitTrack without the Ceres refinement: noise, outliers,
 //                         segmentation, S (the "segmentation plus S");
 //   BM_RefinePath         the Ceres refinement alone, from that segmentation;
-//   BM_FitTrack           the whole fit as `mocap fit` runs it.
+//   BM_FitTrack           the whole fit as `mocap fit` runs it;
+//   BM_ReadWalkCsv        reading the walk as `mocap fit` reads it (ReadTake of the CSV
+//                         that --write-walk writes, from the page cache, in $TMPDIR);
+//   BM_ReadAndFit         that read and the fit: `mocap fit` in-process without its JSON.
 // `fit_bench --write-walk=FILE.csv` writes the track instead (bench/scipy_side_by_side.sh).
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -21,6 +26,7 @@
 #include "mocap/fit/refine_path.h"
 #include "mocap/fit/segment_path.h"
 #include "mocap/io/csv.h"
+#include "mocap/io/take_file.h"
 #include "run_benchmarks.h"
 
 namespace {
@@ -109,6 +115,45 @@ void BM_FitTrack(benchmark::State& state) {
 }
 BENCHMARK(BM_FitTrack)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+mocap::Status WriteWalk(const std::string& path) {
+  mocap::Take take;
+  take.frame_rate_hz = kRate;
+  take.tracks.push_back(Walk().noisy);
+  return mocap::WriteCsv(take, path);
+}
+
+// The walk as a CSV file in $TMPDIR, written once (removed at exit).
+const std::string& WalkCsv() {
+  static const std::string path = [] {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string p = std::string(tmp != nullptr ? tmp : "/tmp") + "/mocap_fit_bench_walk.csv";
+    if (!WriteWalk(p).ok()) p.clear();
+    std::atexit([] { std::remove(WalkCsv().c_str()); });
+    return p;
+  }();
+  return path;
+}
+
+void BM_ReadWalkCsv(benchmark::State& state) {
+  if (WalkCsv().empty()) return state.SkipWithError("cannot write the walk's CSV");
+  for (auto _ : state) benchmark::DoNotOptimize(mocap::ReadTake(WalkCsv()).value().take);
+  state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
+}
+BENCHMARK(BM_ReadWalkCsv)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_ReadAndFit(benchmark::State& state) {
+  if (WalkCsv().empty()) return state.SkipWithError("cannot write the walk's CSV");
+  mocap::TrackFit fit;
+  for (auto _ : state) {
+    const mocap::TakeRead read = mocap::ReadTake(WalkCsv()).value();
+    fit = mocap::FitTrack(read.take.tracks[0], read.take.frame_rate_hz, read.take.first_frame)
+              .value();
+  }
+  state.SetItemsProcessed(state.iterations() * Walk().noisy.FrameCount());
+  state.counters["segments"] = fit.segments;
+}
+BENCHMARK(BM_ReadAndFit)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace
 
 // BENCHMARK_MAIN, after the huge-page re-exec that the mocap tool does too
@@ -116,10 +161,7 @@ BENCHMARK(BM_FitTrack)->Unit(benchmark::kMillisecond)->Iterations(3);
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--write-walk=", 13) == 0) {
-      mocap::Take take;
-      take.frame_rate_hz = kRate;
-      take.tracks.push_back(Walk().noisy);
-      const mocap::Status written = mocap::WriteCsv(take, argv[i] + 13);
+      const mocap::Status written = WriteWalk(argv[i] + 13);
       if (!written.ok()) {
         std::fprintf(stderr, "fit_bench: %s\n", written.ToString().c_str());
         return 1;
