@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fit/sample_ranges.h"
+
 namespace mocap::internal {
 
 double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::MatrixX3d& samples,
@@ -13,28 +15,31 @@ double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::Matri
   power.reserve(segments.size());
   for (const Bezier3& b : segments) power.emplace_back(b);
   distance->resize(segment_of.size());
-  double max = 0.0;
-  for (size_t i = 0; i < segment_of.size(); ++i) {
-    const int k = segment_of[i];
-    const PowerCubic& own = power[static_cast<size_t>(k)];
-    const Eigen::Vector3d p = samples.row(static_cast<Eigen::Index>(i)).transpose();
-    double best = 0.0;
-    (*t)[i] = ProjectOnCubic(own, p, (*t)[i], &best);
-    // A neighbour can only be closer if its box is; start from the end it shares with this
-    // segment, and from its middle.
-    for (int other : {k - 1, k + 1}) {
-      if (other < 0 || other >= count) continue;
-      if (ControlBoxDistance2(segments[static_cast<size_t>(other)], p) >= best) continue;
-      const PowerCubic& b = power[static_cast<size_t>(other)];
-      for (double start : {other < k ? 1.0 : 0.0, 0.5}) {
-        double d2 = 0.0;
-        ProjectOnCubic(b, p, start, &d2);
-        best = std::min(best, d2);
+  // Each sample from its own (t, segment) alone: in parallel ranges, the same to the bit.
+  ForEachSampleRange(segment_of.size(), [&](size_t first, size_t last) {
+    for (size_t i = first; i < last; ++i) {
+      const int k = segment_of[i];
+      const PowerCubic& own = power[static_cast<size_t>(k)];
+      const Eigen::Vector3d p = samples.row(static_cast<Eigen::Index>(i)).transpose();
+      double best = 0.0;
+      (*t)[i] = ProjectOnCubic(own, p, (*t)[i], &best);
+      // A neighbour can only be closer if its box is; start from the end it shares with
+      // this segment, and from its middle.
+      for (int other : {k - 1, k + 1}) {
+        if (other < 0 || other >= count) continue;
+        if (ControlBoxDistance2(segments[static_cast<size_t>(other)], p) >= best) continue;
+        const PowerCubic& b = power[static_cast<size_t>(other)];
+        for (double start : {other < k ? 1.0 : 0.0, 0.5}) {
+          double d2 = 0.0;
+          ProjectOnCubic(b, p, start, &d2);
+          best = std::min(best, d2);
+        }
       }
+      (*distance)[i] = std::sqrt(best);
     }
-    (*distance)[i] = std::sqrt(best);
-    max = std::max(max, (*distance)[i]);
-  }
+  });
+  double max = 0.0;
+  for (const double d : *distance) max = std::max(max, d);
   return max;
 }
 
@@ -51,22 +56,24 @@ std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power,
     const Bezier3& b = segments[static_cast<size_t>(k)];
     return (b.b[1] - b.b[0]).norm() + (b.b[2] - b.b[1]).norm() + (b.b[3] - b.b[2]).norm();
   };
-  for (size_t i = 0; i + 1 < n; ++i) {
-    const int a = segment_of[i], b = segment_of[i + 1];
-    double length = 0.0;
-    if (a == b) {
-      length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], t[i + 1]);
-    } else {
-      length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], 1.0) +
-               PieceLengthBound(power[static_cast<size_t>(b)], 0.0, t[i + 1]);
-      for (int k = a + 1; k < b; ++k) length += polygon(k);
+  ForEachSampleRange(ratio.size(), [&](size_t first, size_t last) {
+    for (size_t i = first; i < last; ++i) {
+      const int a = segment_of[i], b = segment_of[i + 1];
+      double length = 0.0;
+      if (a == b) {
+        length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], t[i + 1]);
+      } else {
+        length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], 1.0) +
+                 PieceLengthBound(power[static_cast<size_t>(b)], 0.0, t[i + 1]);
+        for (int k = a + 1; k < b; ++k) length += polygon(k);
+      }
+      const double chord = (samples.row(static_cast<Eigen::Index>(i + 1)) -
+                            samples.row(static_cast<Eigen::Index>(i)))
+                               .norm();
+      ratio[i] = length / (chord + slack_mm);
+      if (bound != nullptr) (*bound)[i] = length;
     }
-    const double chord =
-        (samples.row(static_cast<Eigen::Index>(i + 1)) - samples.row(static_cast<Eigen::Index>(i)))
-            .norm();
-    ratio[i] = length / (chord + slack_mm);
-    if (bound != nullptr) (*bound)[i] = length;
-  }
+  });
   return ratio;
 }
 

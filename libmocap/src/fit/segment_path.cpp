@@ -3,10 +3,13 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include "fit/local_quadratic.h"
 #include "fit/projection.h"
+#include "fit/sample_ranges.h"
 
 namespace mocap {
 namespace {
@@ -40,11 +43,13 @@ class Segmenter {
       cumulative_[i] = cumulative_[i - 1] + step;
     }
     anchors_.resize(3, n_);
-    for (Index j = 0; j < n_; ++j) {
-      const Vec fitted = LocalFit(j).position;
-      const Vec sample = pts_.col(j);
-      anchors_.col(j) = (fitted - sample).squaredNorm() <= tol2_ ? fitted : sample;
-    }
+    internal::ForEachSampleRange(static_cast<size_t>(n_), [&](size_t first, size_t last) {
+      for (Index j = static_cast<Index>(first); j < static_cast<Index>(last); ++j) {
+        const Vec fitted = LocalFit(j).position;
+        const Vec sample = pts_.col(j);
+        anchors_.col(j) = (fitted - sample).squaredNorm() <= tol2_ ? fitted : sample;
+      }
+    });
   }
 
   PathSegmentation Run() {
@@ -62,18 +67,29 @@ class Segmenter {
       Span whole;
       Index worst = 0;
       if (last - first <= kChunk || TryFit(first, last, start, end, &whole, &worst)) {
-        FitCubic(first, last, start, end);
+        FitCubic(first, last, start, end, &segments_, &repaired_);
       } else {
         // A long piece that one cubic cannot fit: chunks first, so that the splitting does
-        // not pass over every sample once per level from the top.
-        const Index chunks = (last - first + kChunk - 1) / kChunk;
-        Vec in = start;
-        for (Index c = 0; c < chunks; ++c) {
-          const Index a = first + (last - first) * c / chunks;
-          const Index b = first + (last - first) * (c + 1) / chunks;
-          const Vec out = b == last ? end : Vec(-Direction(b, 0, n_ - 1, +1));
-          FitCubic(a, b, in, out);
-          in = -out;
+        // not pass over every sample once per level from the top. The chunks' ends and
+        // tangents come from the samples alone, so the chunks are fitted in parallel, each
+        // into its own list, and joined in order: the same segments as one after another.
+        const size_t chunks = static_cast<size_t>((last - first + kChunk - 1) / kChunk);
+        std::vector<Index> ends(chunks + 1);
+        std::vector<Vec> outs(chunks);
+        for (size_t c = 0; c <= chunks; ++c)
+          ends[c] = first + (last - first) * static_cast<Index>(c) / static_cast<Index>(chunks);
+        for (size_t c = 0; c < chunks; ++c)
+          outs[c] = ends[c + 1] == last ? end : Vec(-Direction(ends[c + 1], 0, n_ - 1, +1));
+        std::vector<std::vector<Span>> fitted(chunks);
+        std::vector<int> repaired(chunks, 0);
+        oneapi::tbb::parallel_for(size_t{0}, chunks, [&](size_t c) {
+          const Vec in = c == 0 ? start : Vec(-outs[c - 1]);
+          FitCubic(ends[c], ends[c + 1], in, outs[c], &fitted[c], &repaired[c]);
+        });
+        for (size_t c = 0; c < chunks; ++c) {
+          segments_.insert(segments_.end(), std::make_move_iterator(fitted[c].begin()),
+                           std::make_move_iterator(fitted[c].end()));
+          repaired_ += repaired[c];
         }
       }
       if (o_.merge_segments) Merge(before);
@@ -349,7 +365,11 @@ class Segmenter {
     return false;
   }
 
-  void FitCubic(Index first, Index last, const Vec& t1, const Vec& t2) {
+  // Fits [first, last], splitting at the worst sample until every cubic keeps the rules;
+  // the cubics go to `out` in order, and `repaired` counts the repairs (see
+  // PathSegmentation::repaired_segments).
+  void FitCubic(Index first, Index last, const Vec& t1, const Vec& t2, std::vector<Span>* out,
+                int* repaired) const {
     Span span;
     Index worst = 0;
     if (last - first <= 1 || TryFit(first, last, t1, t2, &span, &worst)) {
@@ -369,9 +389,9 @@ class Segmenter {
           span.bezier.b[2] = a3 + d * t2;
           shortened = true;
         }
-        if (shortened) ++repaired_;
+        if (shortened) ++*repaired;
       }
-      segments_.push_back(std::move(span));
+      out->push_back(std::move(span));
       return;
     }
     if (o_.max_arc_ratio > 0 && span.u.size() == last - first + 1) {
@@ -379,13 +399,13 @@ class Segmenter {
       Index ignored = 0;
       if (MaxError(first, last, span.bezier, span.u, &ignored) <= tol2_ &&
           !KeepsArcRule(first, last, span.bezier, span.u, &ignored)) {
-        ++repaired_;
+        ++*repaired;
       }
     }
     worst = std::clamp(worst, first + 1, last - 1);
     const Vec center = Direction(worst, 0, n_ - 1, +1);
-    FitCubic(first, worst, t1, -center);
-    FitCubic(worst, last, center, t2);
+    FitCubic(first, worst, t1, -center, out, repaired);
+    FitCubic(worst, last, center, t2, out, repaired);
   }
 
   // Greedy: join each segment with the next while one cubic meets the tolerance.
