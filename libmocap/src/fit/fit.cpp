@@ -11,6 +11,7 @@
 #include "fit/local_quadratic.h"
 #include "fit/outliers.h"
 #include "fit/projection.h"
+#include "fit/sample_ranges.h"
 #include "internal/number_text.h"
 #include "mocap/fit/fit_graph.h"
 #include "mocap/fit/isotonic.h"
@@ -327,9 +328,10 @@ Result<MotionGraph> FitPieceGraph(const PieceRules& rules, const PieceSamples& p
   const FitOptions& options = rules.options;
   const size_t m = piece.times.size();
   std::vector<double> s(m), closest(m);
-  for (size_t k = 0; k < m; ++k) {
-    closest[k] = path.arc_length().Length(CurveParameter{seg.segment_of[k], seg.t[k]});
-  }
+  internal::ForEachSampleRange(m, [&](size_t first, size_t last) {
+    for (size_t k = first; k < last; ++k)
+      closest[k] = path.arc_length().Length(CurveParameter{seg.segment_of[k], seg.t[k]});
+  });
   if (options.forward_differenced_graph) {
     s = ForwardDifferencedDistance(piece.positions);
     const double scale = s.back() > 0 ? path.Length() / s.back() : 0.0;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "fit/sample_ranges.h"
+
 namespace mocap {
 
 Status GraphFitOptions::Validate() const {
@@ -137,42 +139,64 @@ void SpaceTimeFitter::ReferenceSpeeds() {
   }
 }
 
-// The samples P misses, and the largest miss.
+// The samples P misses, and the largest miss. In parallel ranges, each with its own
+// cursors (a cursor only speeds the search up; the point found does not depend on it),
+// the misses joined in order.
 void SpaceTimeFitter::FindMisses(std::vector<int>* missed) {
-  double worst = 0.0;
-  int64_t count = 0;
-  ArcLength::Cursor cursor;
-  MotionGraph::Cursor graph_cursor;
-  for (size_t k = 0; k < m_; ++k) {
-    const double d =
-        (PointAt(fit_.graph.Distance(t_[k], &graph_cursor), &cursor) - Sample(k)).norm();
-    worst = std::max(worst, d);
-    if (d > options_.tolerance_mm) {
-      ++count;
-      if (missed != nullptr) missed->push_back(static_cast<int>(k));
+  const size_t ranges = internal::SampleRangeCount(m_);
+  std::vector<double> worst(ranges, 0.0);
+  std::vector<std::vector<int>> found(ranges);
+  internal::ForEachSampleRange(m_, [&](size_t first, size_t last) {
+    const size_t r = first / internal::kSampleGrain;
+    ArcLength::Cursor cursor;
+    MotionGraph::Cursor graph_cursor;
+    for (size_t k = first; k < last; ++k) {
+      const double d =
+          (PointAt(fit_.graph.Distance(t_[k], &graph_cursor), &cursor) - Sample(k)).norm();
+      worst[r] = std::max(worst[r], d);
+      if (d > options_.tolerance_mm) found[r].push_back(static_cast<int>(k));
     }
+  });
+  double largest = 0.0;
+  int64_t count = 0;
+  for (size_t r = 0; r < ranges; ++r) {
+    largest = std::max(largest, worst[r]);
+    count += static_cast<int64_t>(found[r].size());
+    if (missed != nullptr) missed->insert(missed->end(), found[r].begin(), found[r].end());
   }
-  fit_.space_time.max_error_mm = worst;
+  fit_.space_time.max_error_mm = largest;
   fit_.space_time.misses = count;
 }
 
-// The intervals over which S runs too fast (their first sample), and the largest ratio.
+// The intervals over which S runs too fast (their first sample), and the largest ratio;
+// in parallel ranges as FindMisses.
 void SpaceTimeFitter::FindFast(std::vector<int>* fast) {
-  double worst = 0.0;
-  MotionGraph::Cursor cursor;
-  for (size_t i = 0; i + 1 < m_; ++i) {
-    const double h = t_[i + 1] - t_[i];
-    const double allowed = options_.speed_ratio * reference_[i] + options_.graph.tolerance_mm / h;
-    double before = fit_.graph.Distance(t_[i], &cursor), fastest = 0.0;
-    for (int q = 1; q <= 4; ++q) {
-      const double now = fit_.graph.Distance(q == 4 ? t_[i + 1] : t_[i] + q * h / 4.0, &cursor);
-      fastest = std::max(fastest, (now - before) * 4.0 / h);
-      before = now;
+  const size_t intervals = m_ > 0 ? m_ - 1 : 0;
+  const size_t ranges = internal::SampleRangeCount(intervals);
+  std::vector<double> worst(ranges, 0.0);
+  std::vector<std::vector<int>> found(ranges);
+  internal::ForEachSampleRange(intervals, [&](size_t first, size_t last) {
+    const size_t r = first / internal::kSampleGrain;
+    MotionGraph::Cursor cursor;
+    for (size_t i = first; i < last; ++i) {
+      const double h = t_[i + 1] - t_[i];
+      const double allowed = options_.speed_ratio * reference_[i] + options_.graph.tolerance_mm / h;
+      double before = fit_.graph.Distance(t_[i], &cursor), fastest = 0.0;
+      for (int q = 1; q <= 4; ++q) {
+        const double now = fit_.graph.Distance(q == 4 ? t_[i + 1] : t_[i] + q * h / 4.0, &cursor);
+        fastest = std::max(fastest, (now - before) * 4.0 / h);
+        before = now;
+      }
+      worst[r] = std::max(worst[r], fastest / allowed);
+      if (fastest > allowed) found[r].push_back(static_cast<int>(i));
     }
-    worst = std::max(worst, fastest / allowed);
-    if (fastest > allowed && fast != nullptr) fast->push_back(static_cast<int>(i));
+  });
+  double largest = 0.0;
+  for (size_t r = 0; r < ranges; ++r) {
+    largest = std::max(largest, worst[r]);
+    if (fast != nullptr) fast->insert(fast->end(), found[r].begin(), found[r].end());
   }
-  fit_.space_time.max_speed_ratio = worst;
+  fit_.space_time.max_speed_ratio = largest;
 }
 
 // The distance nearest S(t_k) on the way to the sample's closest point at which P is

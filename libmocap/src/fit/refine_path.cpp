@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 #include <ceres/sphere_manifold.h>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -217,6 +219,7 @@ class Refinement {
   }
   double WeightOf(size_t i) const { return weights_.empty() ? 1.0 : weights_[i]; }
   void Fold();
+  void FoldSegment(size_t k);
   std::vector<char> Violations(const std::vector<char>& reverted,
                                const std::vector<double>& segmented_ratio);
   void Revert(size_t k);
@@ -279,32 +282,39 @@ void Refinement::BuildProblem() {
   }
 }
 
-// Folds each segment's samples with their Huber weights at the current distances.
+// Folds each segment's samples with their Huber weights at the current distances. The
+// segments are folded in parallel, each from its own samples in order (they are
+// consecutive: first_sample_), so the sums are the same to the bit as one pass.
 void Refinement::Fold() {
-  for (FoldedSamples& f : folded_) f = FoldedSamples{};
-  std::vector<Eigen::Matrix4d> m(count_, Eigen::Matrix4d::Zero());
-  std::vector<Eigen::Matrix<double, 4, 3>> g(count_, Eigen::Matrix<double, 4, 3>::Zero());
-  for (size_t k = 0; k < count_; ++k) folded_[k].origin = params_.joints[k];
-  for (size_t i = 0; i < n_; ++i) {
-    const size_t k = static_cast<size_t>(seg_.segment_of[i]);
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<size_t>(0, count_, 64),
+                            [&](const oneapi::tbb::blocked_range<size_t>& range) {
+                              for (size_t k = range.begin(); k != range.end(); ++k) FoldSegment(k);
+                            });
+}
+
+void Refinement::FoldSegment(size_t k) {
+  FoldedSamples& f = folded_[k];
+  f = FoldedSamples{};
+  f.origin = params_.joints[k];
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 4, 3> g = Eigen::Matrix<double, 4, 3>::Zero();
+  for (size_t i = first_sample_[k]; i < first_sample_[k + 1]; ++i) {
     double w = WeightOf(i);
     if (delta_ > 0 && distance_[i] > delta_) w *= delta_ / distance_[i];
     const Eigen::Vector4d beta = CubicBernstein(t_[i]);
-    const Vec p = samples_.row(static_cast<Eigen::Index>(i)).transpose() - folded_[k].origin;
-    m[k].noalias() += w * beta * beta.transpose();
-    g[k].noalias() += w * beta * p.transpose();
+    const Vec p = samples_.row(static_cast<Eigen::Index>(i)).transpose() - f.origin;
+    m.noalias() += w * beta * beta.transpose();
+    g.noalias() += w * beta * p.transpose();
   }
-  for (size_t k = 0; k < count_; ++k) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(m[k]);
-    const Eigen::Vector4d lambda = eigen.eigenvalues();
-    const double floor = 1e-12 * std::max(lambda.maxCoeff(), 1e-300);
-    const Eigen::Matrix<double, 4, 3> vg = eigen.eigenvectors().transpose() * g[k];
-    for (int r = 0; r < 4; ++r) {
-      if (lambda[r] > floor) {
-        const double root = std::sqrt(lambda[r]);
-        folded_[k].s.row(r) = root * eigen.eigenvectors().col(r).transpose();
-        folded_[k].h.row(r) = vg.row(r) / root;
-      }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(m);
+  const Eigen::Vector4d lambda = eigen.eigenvalues();
+  const double floor = 1e-12 * std::max(lambda.maxCoeff(), 1e-300);
+  const Eigen::Matrix<double, 4, 3> vg = eigen.eigenvectors().transpose() * g;
+  for (int r = 0; r < 4; ++r) {
+    if (lambda[r] > floor) {
+      const double root = std::sqrt(lambda[r]);
+      f.s.row(r) = root * eigen.eigenvectors().col(r).transpose();
+      f.h.row(r) = vg.row(r) / root;
     }
   }
 }

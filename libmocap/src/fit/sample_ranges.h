@@ -5,9 +5,9 @@
 // whatever the number of threads.
 #pragma once
 
-#include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cstddef>
 
 namespace mocap::internal {
@@ -16,17 +16,21 @@ namespace mocap::internal {
 // enough that two cores share a 600,000-sample fit evenly.
 constexpr size_t kSampleGrain = 16384;
 
-// body(first, last) for consecutive ranges [first, last) that cover [0, count), in parallel
-// for more than one grain.
+// The number of ranges of `count` samples: [r G, min((r + 1) G, count)) for the grain G.
+inline size_t SampleRangeCount(size_t count) { return (count + kSampleGrain - 1) / kSampleGrain; }
+
+// body(first, last) for each of those ranges (range r = first / kSampleGrain), in parallel
+// when there is more than one.
 template <typename Body>
 void ForEachSampleRange(size_t count, const Body& body) {
-  if (count <= kSampleGrain) {
+  const size_t ranges = SampleRangeCount(count);
+  if (ranges <= 1) {
     if (count > 0) body(size_t{0}, count);
     return;
   }
-  oneapi::tbb::parallel_for(
-      oneapi::tbb::blocked_range<size_t>(0, count, kSampleGrain),
-      [&](const oneapi::tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
+  oneapi::tbb::parallel_for(size_t{0}, ranges, [&](size_t r) {
+    body(r * kSampleGrain, std::min(count, (r + 1) * kSampleGrain));
+  });
 }
 
 }  // namespace mocap::internal
