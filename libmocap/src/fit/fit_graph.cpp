@@ -1,5 +1,8 @@
 #include "mocap/fit/fit_graph.h"
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -7,6 +10,12 @@
 #include "fit/sample_ranges.h"
 
 namespace mocap {
+namespace {
+
+// Intervals between knots per parallel task in FitGraph (a few thousand samples).
+constexpr size_t kIntervalGrain = 256;
+
+}  // namespace
 
 Status GraphFitOptions::Validate() const {
   if (!(tolerance_mm > 0) || !std::isfinite(tolerance_mm))
@@ -28,6 +37,8 @@ Result<GraphFit> FitGraph(const std::vector<double>& t, const std::vector<double
   knots.push_back(n - 1);
   GraphFitReport local;
   std::vector<double> kt, ks;
+  std::vector<double> worst;  // per interval between knots: the largest error, and where
+  std::vector<int> worst_at;
   for (;;) {
     ++local.passes;
     kt.clear();
@@ -36,22 +47,30 @@ Result<GraphFit> FitGraph(const std::vector<double>& t, const std::vector<double
       kt.push_back(t[static_cast<size_t>(k)]), ks.push_back(s[static_cast<size_t>(k)]);
     Result<MotionGraph> graph = MotionGraph::FromSamples(kt, ks);
     if (!graph.ok()) return graph.status();
-    // The worst sample of every interval that misses the tolerance becomes a knot.
+    // The worst sample of every interval that misses the tolerance becomes a knot. The
+    // intervals are measured in parallel (each from its own samples), then taken in order.
+    const size_t intervals = knots.size() - 1;
+    worst.assign(intervals, 0.0);
+    worst_at.assign(intervals, -1);
+    oneapi::tbb::parallel_for(
+        oneapi::tbb::blocked_range<size_t>(0, intervals, kIntervalGrain),
+        [&](const oneapi::tbb::blocked_range<size_t>& range) {
+          MotionGraph::Cursor cursor;
+          for (size_t j = range.begin(); j != range.end(); ++j) {
+            for (int i = knots[j] + 1; i < knots[j + 1]; ++i) {
+              const double e = std::abs(graph->Distance(t[static_cast<size_t>(i)], &cursor) -
+                                        s[static_cast<size_t>(i)]);
+              if (e > worst[j]) worst[j] = e, worst_at[j] = i;
+            }
+          }
+        });
     std::vector<int> next;
     next.reserve(knots.size());
     local.max_error_mm = 0.0;
-    MotionGraph::Cursor cursor;
-    for (size_t j = 0; j + 1 < knots.size(); ++j) {
+    for (size_t j = 0; j < intervals; ++j) {
       next.push_back(knots[j]);
-      double worst = 0.0;
-      int at = -1;
-      for (int i = knots[j] + 1; i < knots[j + 1]; ++i) {
-        const double e = std::abs(graph->Distance(t[static_cast<size_t>(i)], &cursor) -
-                                  s[static_cast<size_t>(i)]);
-        if (e > worst) worst = e, at = i;
-      }
-      local.max_error_mm = std::max(local.max_error_mm, worst);
-      if (worst > options.tolerance_mm && at > 0) next.push_back(at);
+      local.max_error_mm = std::max(local.max_error_mm, worst[j]);
+      if (worst[j] > options.tolerance_mm && worst_at[j] > 0) next.push_back(worst_at[j]);
     }
     next.push_back(knots.back());
     if (next.size() == knots.size()) {
