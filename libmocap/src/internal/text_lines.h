@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <string>
@@ -40,6 +41,20 @@ class TextLines {
   }
   // The 1-based number of the line Next() returned last.
   size_t number() const { return number_; }
+  // The bytes after the line Next() returned last.
+  size_t RemainingBytes() const { return pos_ >= text_.size() ? 0 : text_.size() - pos_; }
+  // How many lines Next() has still to return (blank ones too): what a reader reserves.
+  size_t RemainingLines() const {
+    if (pos_ >= text_.size()) return 0;
+    size_t count = 0;
+    const char* at = text_.data() + pos_;
+    const char* const end = text_.data() + text_.size();
+    while (const void* found = std::memchr(at, '\n', static_cast<size_t>(end - at))) {
+      ++count;
+      at = static_cast<const char*>(found) + 1;
+    }
+    return at < end ? count + 1 : count;
+  }
 
  private:
   std::string_view text_;
@@ -47,20 +62,27 @@ class TextLines {
   size_t number_ = 0;
 };
 
-// The fields of a line, each trimmed of spaces (or not, for labels that keep theirs).
-inline std::vector<std::string_view> SplitTrimmed(std::string_view line, char delimiter,
-                                                  bool trim = true) {
-  std::vector<std::string_view> fields;
+// The fields of a line, each trimmed of spaces (or not, for labels that keep theirs), into
+// `fields` (cleared first): a reader reuses one vector for all its rows.
+inline void SplitTrimmedInto(std::string_view line, char delimiter,
+                             std::vector<std::string_view>* fields, bool trim = true) {
+  fields->clear();
   size_t start = 0;
   while (true) {
     const size_t at = line.find(delimiter, start);
     std::string_view f =
         line.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start);
     if (!f.empty() && f.back() == '\r') f.remove_suffix(1);
-    fields.push_back(trim ? TrimSpaces(f) : f);
+    fields->push_back(trim ? TrimSpaces(f) : f);
     if (at == std::string_view::npos) break;
     start = at + 1;
   }
+}
+
+inline std::vector<std::string_view> SplitTrimmed(std::string_view line, char delimiter,
+                                                  bool trim = true) {
+  std::vector<std::string_view> fields;
+  SplitTrimmedInto(line, delimiter, &fields, trim);
   return fields;
 }
 

@@ -481,11 +481,23 @@ Status ReadMarkerFields(const CsvReader& r, const CsvLayout& L,
 // The rows after the header, each with the header's number of fields.
 Status ReadCsvRows(CsvReader& r, const CsvLayout& L, size_t field_count, Rows* rows) {
   rows->steps.resize(L.columns.markers.size());
+  // Room for every row left (reserved, not touched: the pages a row does not fill are
+  // never faulted in), so that the rows are never moved as they grow. A row has the
+  // header's fields, so at least as many bytes: the room is at most 8 bytes a byte.
+  const size_t most = std::min(r.lines.RemainingLines(),
+                               r.lines.RemainingBytes() / std::max<size_t>(1, field_count));
+  size_t stride = 0;
+  for (const internal::CsvMarkerColumns& m : L.columns.markers) stride += m.residual ? 4 : 3;
+  if (L.columns.frame) rows->frames.reserve(most);
+  rows->times.reserve(most);
+  rows->lines.reserve(most);
+  rows->values.reserve(most * stride);
   PartialSamples partial;
   std::string_view line;
+  std::vector<std::string_view> f;
   while (r.lines.Next(&line)) {
     if (TrimSpaces(line).empty()) continue;
-    const std::vector<std::string_view> f = internal::SplitTrimmed(line, ',');
+    internal::SplitTrimmedInto(line, ',', &f);
     const size_t at = r.lines.number();
     if (f.size() != field_count) {
       return LineError(r.source, at,

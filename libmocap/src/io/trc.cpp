@@ -150,9 +150,18 @@ Status ReadTrcRows(TrcReader& r, const TrcHeader& h, const TrcLabels& labels, Tr
   const size_t markers = labels.names.size();
   rows->steps.resize(markers);
   size_t short_rows = 0, long_rows = 0, first_long = 0;
+  // Room for every line left (reserved, not touched), so that the rows are never moved;
+  // not where short rows could ask for more than a coordinate a byte (then they grow).
+  const size_t most = r.lines.RemainingLines();
+  if (most * 3 * std::max<size_t>(1, markers) <= r.lines.RemainingBytes()) {
+    rows->times.reserve(most);
+    rows->lines.reserve(most);
+    rows->coords.reserve(most * 3 * markers);
+  }
   std::string_view line;
+  std::vector<std::string_view> f;
   while (r.lines.Next(&line)) {
-    const std::vector<std::string_view> f = internal::SplitTrimmed(line, h.delimiter);
+    internal::SplitTrimmedInto(line, h.delimiter, &f);
     if (std::all_of(f.begin(), f.end(), [](std::string_view x) { return x.empty(); })) continue;
     if (f.size() < 2)
       return LineError(r.source, r.lines.number(), "expected a frame number and a time");
