@@ -43,6 +43,36 @@ double MeasureDistances(const std::vector<Bezier3>& segments, const Eigen::Matri
   return max;
 }
 
+namespace {
+
+double PolygonLength(const Bezier3& b) {
+  return (b.b[1] - b.b[0]).norm() + (b.b[2] - b.b[1]).norm() + (b.b[3] - b.b[2]).norm();
+}
+
+}  // namespace
+
+double BetweenSampleLength(const std::vector<PowerCubic>& power,
+                           const std::vector<Bezier3>& segments, const std::vector<int>& segment_of,
+                           const std::vector<double>& t, size_t i) {
+  const int a = segment_of[i], b = segment_of[i + 1];
+  if (a == b) return PieceLengthBound(power[static_cast<size_t>(a)], t[i], t[i + 1]);
+  double length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], 1.0) +
+                  PieceLengthBound(power[static_cast<size_t>(b)], 0.0, t[i + 1]);
+  for (int k = a + 1; k < b; ++k) length += PolygonLength(segments[static_cast<size_t>(k)]);
+  return length;
+}
+
+double BetweenSampleRatio(const std::vector<PowerCubic>& power,
+                          const std::vector<Bezier3>& segments, const Eigen::MatrixX3d& samples,
+                          const std::vector<int>& segment_of, const std::vector<double>& t,
+                          double slack_mm, size_t i) {
+  const double length = BetweenSampleLength(power, segments, segment_of, t, i);
+  const double chord =
+      (samples.row(static_cast<Eigen::Index>(i + 1)) - samples.row(static_cast<Eigen::Index>(i)))
+          .norm();
+  return length / (chord + slack_mm);
+}
+
 std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power,
                                         const std::vector<Bezier3>& segments,
                                         const Eigen::MatrixX3d& samples,
@@ -52,21 +82,9 @@ std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power,
   const size_t n = segment_of.size();
   std::vector<double> ratio(n > 0 ? n - 1 : 0, 0.0);
   if (bound != nullptr) bound->assign(ratio.size(), 0.0);
-  auto polygon = [&](int k) {
-    const Bezier3& b = segments[static_cast<size_t>(k)];
-    return (b.b[1] - b.b[0]).norm() + (b.b[2] - b.b[1]).norm() + (b.b[3] - b.b[2]).norm();
-  };
   ForEachSampleRange(ratio.size(), [&](size_t first, size_t last) {
     for (size_t i = first; i < last; ++i) {
-      const int a = segment_of[i], b = segment_of[i + 1];
-      double length = 0.0;
-      if (a == b) {
-        length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], t[i + 1]);
-      } else {
-        length = PieceLengthBound(power[static_cast<size_t>(a)], t[i], 1.0) +
-                 PieceLengthBound(power[static_cast<size_t>(b)], 0.0, t[i + 1]);
-        for (int k = a + 1; k < b; ++k) length += polygon(k);
-      }
+      const double length = BetweenSampleLength(power, segments, segment_of, t, i);
       const double chord = (samples.row(static_cast<Eigen::Index>(i + 1)) -
                             samples.row(static_cast<Eigen::Index>(i)))
                                .norm();

@@ -24,6 +24,15 @@ std::vector<double> BetweenSampleRatios(const std::vector<PowerCubic>& power,
                                         const std::vector<double>& t, double slack_mm,
                                         std::vector<double>* bound = nullptr);
 
+// The same for the one interval (i, i + 1): the length bound, and the ratio.
+double BetweenSampleLength(const std::vector<PowerCubic>& power,
+                           const std::vector<Bezier3>& segments, const std::vector<int>& segment_of,
+                           const std::vector<double>& t, size_t i);
+double BetweenSampleRatio(const std::vector<PowerCubic>& power,
+                          const std::vector<Bezier3>& segments, const Eigen::MatrixX3d& samples,
+                          const std::vector<int>& segment_of, const std::vector<double>& t,
+                          double slack_mm, size_t i);
+
 // For every sample i (rows of `samples`, in time order, sample i on segment `segment_of[i]`
 // starting from local parameter `t[i]`): `t[i]` becomes the parameter of its closest point
 // on its own segment (so the samples keep their order along the path, also where it passes

@@ -220,8 +220,7 @@ class Refinement {
   double WeightOf(size_t i) const { return weights_.empty() ? 1.0 : weights_[i]; }
   void Fold();
   void FoldSegment(size_t k);
-  std::vector<char> Violations(const std::vector<char>& reverted,
-                               const std::vector<double>& segmented_ratio);
+  std::vector<char> Violations(const std::vector<char>& reverted);
   void Revert(size_t k);
 
   const Eigen::MatrixX3d& samples_;
@@ -240,6 +239,9 @@ class Refinement {
   std::vector<double> distance_;
   std::vector<double> t_;
   std::vector<size_t> first_sample_;
+  std::vector<PowerCubic> original_power_;  // original_ for the ratios, made when first needed
+  std::vector<double> ratio_;               // the ratios between samples the last check measured
+  bool ratio_current_ = false;              // ratio_ is of the path and parameters as they are now
 };
 
 double Refinement::RobustCost() const {
@@ -340,16 +342,27 @@ void Refinement::Solve() {
 
 // The segments (not yet reverted) that break a guarantee: the rule between samples, a
 // control polygon grown by a quarter, a sample beyond the tolerance.
-std::vector<char> Refinement::Violations(const std::vector<char>& reverted,
-                                         const std::vector<double>& segmented_ratio) {
+//
+// The rule between samples holds where an interval's ratio is within max_arc_ratio, or
+// within the segmentation's own ratio there (a two-sample segment whose handles could not
+// be shortened enough is left as it was); that ratio is measured only for the few
+// intervals over max_arc_ratio.
+std::vector<char> Refinement::Violations(const std::vector<char>& reverted) {
   std::vector<char> violates(count_, 0);
   if (options_.max_arc_ratio > 0 && n_ > 1) {
     const std::vector<Bezier3> now = params_.Segments();
     std::vector<PowerCubic> power(now.begin(), now.end());
-    const std::vector<double> ratio = internal::BetweenSampleRatios(
-        power, now, samples_, seg_.segment_of, t_, options_.tolerance_mm);
+    ratio_ = internal::BetweenSampleRatios(power, now, samples_, seg_.segment_of, t_,
+                                           options_.tolerance_mm);
+    ratio_current_ = true;
+    const std::vector<double>& ratio = ratio_;
+    if (original_power_.empty())
+      original_power_ = std::vector<PowerCubic>(original_.begin(), original_.end());
     for (size_t i = 0; i + 1 < n_; ++i) {
-      if (ratio[i] <= std::max(options_.max_arc_ratio, segmented_ratio[i])) continue;
+      if (ratio[i] <= options_.max_arc_ratio) continue;
+      const double segmented = internal::BetweenSampleRatio(
+          original_power_, original_, samples_, seg_.segment_of, seg_.t, options_.tolerance_mm, i);
+      if (ratio[i] <= std::max(options_.max_arc_ratio, segmented)) continue;
       for (size_t k :
            {static_cast<size_t>(seg_.segment_of[i]), static_cast<size_t>(seg_.segment_of[i + 1])}) {
         if (!reverted[k] && !violates[k]) {
@@ -377,6 +390,7 @@ std::vector<char> Refinement::Violations(const std::vector<char>& reverted,
 // Puts segment k back to its segmented shape: joints, directions, lengths, parameters.
 void Refinement::Revert(size_t k) {
   ++report.reverted_segments;
+  ratio_current_ = false;
   params_.joints[k] = start_.joints[k];
   params_.joints[k + 1] = start_.joints[k + 1];
   params_.directions[static_cast<size_t>(params_.out_dir[k])] =
@@ -393,16 +407,8 @@ void Refinement::Revert(size_t k) {
 // polygon grew by a quarter (a loop the samples beside it cannot see) violates too.
 void Refinement::KeepGuarantees() {
   std::vector<char> reverted(count_, 0);
-  // The rule between samples: only where the refinement made an interval longer than the
-  // segmentation had it (a two-sample segment whose handles could not be shortened enough
-  // is left as it was).
-  const std::vector<double> segmented_ratio = [&] {
-    std::vector<PowerCubic> power(original_.begin(), original_.end());
-    return internal::BetweenSampleRatios(power, original_, samples_, seg_.segment_of, seg_.t,
-                                         options_.tolerance_mm);
-  }();
   for (;;) {
-    const std::vector<char> violates = Violations(reverted, segmented_ratio);
+    const std::vector<char> violates = Violations(reverted);
     if (std::none_of(violates.begin(), violates.end(), [](char v) { return v != 0; })) break;
     for (size_t k = 0; k < count_; ++k) {
       if (!violates[k]) continue;
@@ -423,11 +429,13 @@ void Refinement::WriteInto(PathSegmentation* seg) && {
   out.distance_mm = std::move(distance_);
   out.max_error_mm = *std::max_element(out.distance_mm.begin(), out.distance_mm.end());
   if (n_ > 1) {
-    const std::vector<Bezier3>& now = out.path.segments();
-    std::vector<PowerCubic> power(now.begin(), now.end());
-    const std::vector<double> ratio = internal::BetweenSampleRatios(
-        power, now, samples_, out.segment_of, out.t, options_.tolerance_mm);
-    out.max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
+    if (!ratio_current_) {  // else the last check measured this path, these parameters
+      const std::vector<Bezier3>& now = out.path.segments();
+      std::vector<PowerCubic> power(now.begin(), now.end());
+      ratio_ = internal::BetweenSampleRatios(power, now, samples_, out.segment_of, out.t,
+                                             options_.tolerance_mm);
+    }
+    out.max_arc_ratio = *std::max_element(ratio_.begin(), ratio_.end());
   }
 }
 
