@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 #include <ceres/sphere_manifold.h>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -217,8 +219,8 @@ class Refinement {
   }
   double WeightOf(size_t i) const { return weights_.empty() ? 1.0 : weights_[i]; }
   void Fold();
-  std::vector<char> Violations(const std::vector<char>& reverted,
-                               const std::vector<double>& segmented_ratio);
+  void FoldSegment(size_t k);
+  std::vector<char> Violations(const std::vector<char>& reverted);
   void Revert(size_t k);
 
   const Eigen::MatrixX3d& samples_;
@@ -237,6 +239,9 @@ class Refinement {
   std::vector<double> distance_;
   std::vector<double> t_;
   std::vector<size_t> first_sample_;
+  std::vector<PowerCubic> original_power_;  // original_ for the ratios, made when first needed
+  std::vector<double> ratio_;               // the ratios between samples the last check measured
+  bool ratio_current_ = false;              // ratio_ is of the path and parameters as they are now
 };
 
 double Refinement::RobustCost() const {
@@ -279,32 +284,39 @@ void Refinement::BuildProblem() {
   }
 }
 
-// Folds each segment's samples with their Huber weights at the current distances.
+// Folds each segment's samples with their Huber weights at the current distances. The
+// segments are folded in parallel, each from its own samples in order (they are
+// consecutive: first_sample_), so the sums are the same to the bit as one pass.
 void Refinement::Fold() {
-  for (FoldedSamples& f : folded_) f = FoldedSamples{};
-  std::vector<Eigen::Matrix4d> m(count_, Eigen::Matrix4d::Zero());
-  std::vector<Eigen::Matrix<double, 4, 3>> g(count_, Eigen::Matrix<double, 4, 3>::Zero());
-  for (size_t k = 0; k < count_; ++k) folded_[k].origin = params_.joints[k];
-  for (size_t i = 0; i < n_; ++i) {
-    const size_t k = static_cast<size_t>(seg_.segment_of[i]);
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<size_t>(0, count_, 64),
+                            [&](const oneapi::tbb::blocked_range<size_t>& range) {
+                              for (size_t k = range.begin(); k != range.end(); ++k) FoldSegment(k);
+                            });
+}
+
+void Refinement::FoldSegment(size_t k) {
+  FoldedSamples& f = folded_[k];
+  f = FoldedSamples{};
+  f.origin = params_.joints[k];
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 4, 3> g = Eigen::Matrix<double, 4, 3>::Zero();
+  for (size_t i = first_sample_[k]; i < first_sample_[k + 1]; ++i) {
     double w = WeightOf(i);
     if (delta_ > 0 && distance_[i] > delta_) w *= delta_ / distance_[i];
     const Eigen::Vector4d beta = CubicBernstein(t_[i]);
-    const Vec p = samples_.row(static_cast<Eigen::Index>(i)).transpose() - folded_[k].origin;
-    m[k].noalias() += w * beta * beta.transpose();
-    g[k].noalias() += w * beta * p.transpose();
+    const Vec p = samples_.row(static_cast<Eigen::Index>(i)).transpose() - f.origin;
+    m.noalias() += w * beta * beta.transpose();
+    g.noalias() += w * beta * p.transpose();
   }
-  for (size_t k = 0; k < count_; ++k) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(m[k]);
-    const Eigen::Vector4d lambda = eigen.eigenvalues();
-    const double floor = 1e-12 * std::max(lambda.maxCoeff(), 1e-300);
-    const Eigen::Matrix<double, 4, 3> vg = eigen.eigenvectors().transpose() * g[k];
-    for (int r = 0; r < 4; ++r) {
-      if (lambda[r] > floor) {
-        const double root = std::sqrt(lambda[r]);
-        folded_[k].s.row(r) = root * eigen.eigenvectors().col(r).transpose();
-        folded_[k].h.row(r) = vg.row(r) / root;
-      }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(m);
+  const Eigen::Vector4d lambda = eigen.eigenvalues();
+  const double floor = 1e-12 * std::max(lambda.maxCoeff(), 1e-300);
+  const Eigen::Matrix<double, 4, 3> vg = eigen.eigenvectors().transpose() * g;
+  for (int r = 0; r < 4; ++r) {
+    if (lambda[r] > floor) {
+      const double root = std::sqrt(lambda[r]);
+      f.s.row(r) = root * eigen.eigenvectors().col(r).transpose();
+      f.h.row(r) = vg.row(r) / root;
     }
   }
 }
@@ -330,16 +342,27 @@ void Refinement::Solve() {
 
 // The segments (not yet reverted) that break a guarantee: the rule between samples, a
 // control polygon grown by a quarter, a sample beyond the tolerance.
-std::vector<char> Refinement::Violations(const std::vector<char>& reverted,
-                                         const std::vector<double>& segmented_ratio) {
+//
+// The rule between samples holds where an interval's ratio is within max_arc_ratio, or
+// within the segmentation's own ratio there (a two-sample segment whose handles could not
+// be shortened enough is left as it was); that ratio is measured only for the few
+// intervals over max_arc_ratio.
+std::vector<char> Refinement::Violations(const std::vector<char>& reverted) {
   std::vector<char> violates(count_, 0);
   if (options_.max_arc_ratio > 0 && n_ > 1) {
     const std::vector<Bezier3> now = params_.Segments();
     std::vector<PowerCubic> power(now.begin(), now.end());
-    const std::vector<double> ratio = internal::BetweenSampleRatios(
-        power, now, samples_, seg_.segment_of, t_, options_.tolerance_mm);
+    ratio_ = internal::BetweenSampleRatios(power, now, samples_, seg_.segment_of, t_,
+                                           options_.tolerance_mm);
+    ratio_current_ = true;
+    const std::vector<double>& ratio = ratio_;
+    if (original_power_.empty())
+      original_power_ = std::vector<PowerCubic>(original_.begin(), original_.end());
     for (size_t i = 0; i + 1 < n_; ++i) {
-      if (ratio[i] <= std::max(options_.max_arc_ratio, segmented_ratio[i])) continue;
+      if (ratio[i] <= options_.max_arc_ratio) continue;
+      const double segmented = internal::BetweenSampleRatio(
+          original_power_, original_, samples_, seg_.segment_of, seg_.t, options_.tolerance_mm, i);
+      if (ratio[i] <= std::max(options_.max_arc_ratio, segmented)) continue;
       for (size_t k :
            {static_cast<size_t>(seg_.segment_of[i]), static_cast<size_t>(seg_.segment_of[i + 1])}) {
         if (!reverted[k] && !violates[k]) {
@@ -367,6 +390,7 @@ std::vector<char> Refinement::Violations(const std::vector<char>& reverted,
 // Puts segment k back to its segmented shape: joints, directions, lengths, parameters.
 void Refinement::Revert(size_t k) {
   ++report.reverted_segments;
+  ratio_current_ = false;
   params_.joints[k] = start_.joints[k];
   params_.joints[k + 1] = start_.joints[k + 1];
   params_.directions[static_cast<size_t>(params_.out_dir[k])] =
@@ -383,16 +407,8 @@ void Refinement::Revert(size_t k) {
 // polygon grew by a quarter (a loop the samples beside it cannot see) violates too.
 void Refinement::KeepGuarantees() {
   std::vector<char> reverted(count_, 0);
-  // The rule between samples: only where the refinement made an interval longer than the
-  // segmentation had it (a two-sample segment whose handles could not be shortened enough
-  // is left as it was).
-  const std::vector<double> segmented_ratio = [&] {
-    std::vector<PowerCubic> power(original_.begin(), original_.end());
-    return internal::BetweenSampleRatios(power, original_, samples_, seg_.segment_of, seg_.t,
-                                         options_.tolerance_mm);
-  }();
   for (;;) {
-    const std::vector<char> violates = Violations(reverted, segmented_ratio);
+    const std::vector<char> violates = Violations(reverted);
     if (std::none_of(violates.begin(), violates.end(), [](char v) { return v != 0; })) break;
     for (size_t k = 0; k < count_; ++k) {
       if (!violates[k]) continue;
@@ -413,11 +429,13 @@ void Refinement::WriteInto(PathSegmentation* seg) && {
   out.distance_mm = std::move(distance_);
   out.max_error_mm = *std::max_element(out.distance_mm.begin(), out.distance_mm.end());
   if (n_ > 1) {
-    const std::vector<Bezier3>& now = out.path.segments();
-    std::vector<PowerCubic> power(now.begin(), now.end());
-    const std::vector<double> ratio = internal::BetweenSampleRatios(
-        power, now, samples_, out.segment_of, out.t, options_.tolerance_mm);
-    out.max_arc_ratio = *std::max_element(ratio.begin(), ratio.end());
+    if (!ratio_current_) {  // else the last check measured this path, these parameters
+      const std::vector<Bezier3>& now = out.path.segments();
+      std::vector<PowerCubic> power(now.begin(), now.end());
+      ratio_ = internal::BetweenSampleRatios(power, now, samples_, out.segment_of, out.t,
+                                             options_.tolerance_mm);
+    }
+    out.max_arc_ratio = *std::max_element(ratio_.begin(), ratio_.end());
   }
 }
 
