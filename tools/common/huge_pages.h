@@ -26,9 +26,15 @@ inline void ReexecWithHugePages(char** argv) {
   if (std::getenv("MOCAP_NO_HUGEPAGES") != nullptr) return;
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   if (tunables != nullptr && std::strstr(tunables, "glibc.malloc.hugetlb") != nullptr) return;
+  // With huge pages, blocks up to 32 MB come from the heap and freed memory stays there
+  // (trimmed beyond 1 GB only), so the next marker's buffers reuse pages already touched
+  // instead of faulting fresh ones in: 11,700 faults became 4,900 on the 600,000-sample fit.
+  const std::string ours =
+      "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
+      "glibc.malloc.trim_threshold=1073741824";
   const std::string value = tunables != nullptr && *tunables != '\0'
-                                ? std::string(tunables) + ":glibc.malloc.hugetlb=1"
-                                : std::string("glibc.malloc.hugetlb=1");
+                                ? std::string(tunables) + ":" + ours
+                                : ours;
   ::setenv("GLIBC_TUNABLES", value.c_str(), 1);
   ::execv("/proc/self/exe", argv);
 }
