@@ -41,6 +41,7 @@ add_library(mocap
   src/fit/projection.cpp
   src/fit/segment_path.cpp
   src/fit/refine_path.cpp
+  src/fit/merge_segments.cpp
   src/fit/fit_graph.cpp
   src/fit/outliers.cpp
   src/fit/fit.cpp
