@@ -164,6 +164,7 @@ Status FitOptions::Validate() const {
     return invalid("low_tolerance_sigmas must be finite, >= 0");
   if (Status s = path.Validate(); !s.ok()) return invalid("path: " + s.message());
   if (Status s = refine.Validate(); !s.ok()) return invalid("refine: " + s.message());
+  if (Status s = merge.Validate(); !s.ok()) return invalid("merge: " + s.message());
   return Status::Ok();
 }
 
@@ -269,6 +270,14 @@ Result<PathFit> FitPiecePath(const PieceRules& rules, const PieceSamples& piece,
     if (!refined.ok()) return refined.status();
     out.seg = std::move(refined->segmentation);
     out.refine = std::move(refined->report);
+  }
+  if (rules.options.merge_path) {
+    MergeSegmentsOptions merge = rules.options.merge;
+    merge.tolerance_mm = tolerance_mm;
+    merge.max_arc_ratio = o.max_arc_ratio;
+    merge.max_handle_ratio = o.max_handle_ratio;
+    if (Result<MergeReport> merged = MergeSegments(targets, merge, &out.seg); !merged.ok())
+      return merged.status();
   }
   if (&targets != &piece.positions && piece.positions.rows() > 1) {
     // What the report says of Q is said of the samples, not of the leaned targets.

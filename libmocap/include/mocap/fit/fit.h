@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "mocap/fit/merge_segments.h"
 #include "mocap/fit/noise.h"
 #include "mocap/fit/refine_path.h"
 #include "mocap/fit/segment_path.h"
@@ -82,6 +83,12 @@ struct FitOptions {
   double lean_fraction = 0.7;
   double lean_window_s = 0.04;
   RefinePathOptions refine;
+  // After the refinement (or the segmentation, without it), neighbouring segments merged
+  // wherever one cubic keeps every guarantee of the path (see merge_segments.h): fewer
+  // segments at the same tolerance. Its tolerance_mm, max_arc_ratio and max_handle_ratio
+  // are set from the path's.
+  bool merge_path = true;
+  MergeSegmentsOptions merge;
   // Weigh samples by the file's residuals: a sample whose residual r exceeds the track's
   // median residual r_m weighs (r_m / r)^2, never less than 0.05; others weigh 1.
   bool residual_weights = true;
