@@ -4,7 +4,7 @@ include(GoogleTest)
 
 set(mocap_tests
   bezier piecewise_bezier arc_length closest_point camera motion_graph motion interpolate csv atomic_file c3d trc
-  vicon_csv bvh noise isotonic local_quadratic segment_path refine_path fit fit_targets displacement graph_edit
+  vicon_csv bvh noise isotonic local_quadratic segment_path refine_path merge_segments fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean fill plot rotation_path rotation_motion fit_rotation
   sample_take tool safety fill_harness fill_targets space_time
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
