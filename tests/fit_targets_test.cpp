@@ -5,9 +5,11 @@
 // refinement's gain, time-based parameters, file-residual weights and FitGraph.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "generated_tracks.h"
 #include "mocap/fit/fit.h"
@@ -85,16 +87,56 @@ TEST(FitCompactness, NoisyWalkNeedsNoMoreSegmentsThanTheCleanPathAtOneMillimetre
   }
 }
 
-TEST(FitCompactness, CleanWalkNeedsFewerSegmentsThanCurveFitNd) {
-  const GeneratedTrack clean = Generate(TrackKind::kWalk, 60.0, kRate, 0.0, 1);
-  const std::pair<double, int> figures[] = {{1.0, 537},
-                                            {0.1, 1009}};  // the issue's curve_fit_nd counts
-  for (const auto& [tolerance, theirs] : figures) {
+// curve_fit_nd (github.com/ideasman42/curve-fit-nd at eff854b, Blender's fitter) on the
+// same noise-free samples, measured with a driver outside this repository (see
+// docs/benchmarks.md): segments, plain / refit mode, each at a max true distance below the
+// tolerance. Walk 60 s at 120 Hz: 390 / 404 at 1 mm, 811 / 852 at 0.1 mm (the issue quotes
+// 537 and 1,009). Sharp turns 60 s at 120 Hz: 344 / 99 at 1 mm, 492 / 99 at 0.1 mm.
+struct CurveFitNdFigures {
+  TrackKind kind;
+  double tolerance_mm;
+  int plain, refit;
+};
+constexpr CurveFitNdFigures kCurveFitNd[] = {{TrackKind::kWalk, 1.0, 390, 404},
+                                             {TrackKind::kWalk, 0.1, 811, 852},
+                                             {TrackKind::kSharpTurns, 1.0, 344, 99},
+                                             {TrackKind::kSharpTurns, 0.1, 492, 99}};
+
+TEST(FitCompactness, CleanPathsNeedFewerSegmentsThanCurveFitNd) {
+  for (const CurveFitNdFigures& theirs : kCurveFitNd) {
+    const GeneratedTrack clean = Generate(theirs.kind, 60.0, kRate, 0.0, 1);
     FitOptions o;
-    o.tolerance_mm = tolerance;
+    o.tolerance_mm = theirs.tolerance_mm;
     const TrackFit fit = FitTrack(clean.noisy, kRate, 0, o).value();
-    EXPECT_LE(fit.max_error_mm, tolerance);
-    EXPECT_LT(fit.segments, theirs) << tolerance;
+    const std::string what =
+        std::string(testing::KindName(theirs.kind)) + " at " + std::to_string(theirs.tolerance_mm);
+    EXPECT_LE(fit.max_error_mm, theirs.tolerance_mm) << what;
+    EXPECT_EQ(fit.space_time_misses, 0) << what;
+    EXPECT_LT(fit.segments, std::min(theirs.plain, theirs.refit)) << what;
+    // The issue's figures for curve_fit_nd on the walk too.
+    if (theirs.kind == TrackKind::kWalk)
+      EXPECT_LT(fit.segments, theirs.tolerance_mm == 1.0 ? 537 : 1009) << what;
+  }
+}
+
+TEST(FitCompactness, MergingAfterTheRefinementRemovesSegments) {
+  // docs/commands.md: the walk's 288 and 694 segments (at 1 and 0.1 mm) without the merge
+  // pass, 266 and 610 with it; the sharp turns' 150 at either, 50 with it (one per leg).
+  const std::pair<TrackKind, std::pair<int, int>> cases[] = {{TrackKind::kWalk, {266, 610}},
+                                                             {TrackKind::kSharpTurns, {50, 50}}};
+  for (const auto& [kind, merged] : cases) {
+    const GeneratedTrack clean = Generate(kind, 60.0, kRate, 0.0, 1);
+    for (double tolerance : {1.0, 0.1}) {
+      FitOptions on, off;
+      on.tolerance_mm = off.tolerance_mm = tolerance;
+      off.merge_path = false;
+      const TrackFit with = FitTrack(clean.noisy, kRate, 0, on).value();
+      const TrackFit without = FitTrack(clean.noisy, kRate, 0, off).value();
+      EXPECT_LT(with.segments, without.segments) << testing::KindName(kind) << " " << tolerance;
+      EXPECT_LE(with.segments, (tolerance == 1.0 ? merged.first : merged.second) + 5)
+          << testing::KindName(kind) << " " << tolerance;
+      EXPECT_LE(with.max_error_mm, tolerance);
+    }
   }
 }
 
