@@ -44,7 +44,7 @@ class Merger {
         n_(static_cast<size_t>(samples.rows())),
         input_(seg->path.segments()),
         count_(input_.size()),
-        tol2_(options.tolerance_mm * options.tolerance_mm),
+        tol2_(std::pow(options.tolerance_share * options.tolerance_mm, 2)),
         t_(seg->t) {
     // Samples of segment k: first_sample_[k] up to first_sample_[k + 1] (in time order).
     first_sample_.assign(count_ + 1, n_);
@@ -269,7 +269,7 @@ class Merger {
   const size_t n_;
   const std::vector<Bezier3> input_;
   const size_t count_;
-  const double tol2_;
+  const double tol2_;      // the squared share of the tolerance a merged segment may use
   std::vector<double> t_;  // per sample: its parameter on the (merged) path
   std::vector<size_t> first_sample_;
   std::vector<char> corner_;  // per joint
@@ -358,6 +358,8 @@ Status MergeSegmentsOptions::Validate() const {
   auto invalid = [](const std::string& what) { return Status(ErrorCode::kInvalidArgument, what); };
   if (!(tolerance_mm > 0) || !std::isfinite(tolerance_mm))
     return invalid("tolerance_mm must be a finite positive number of mm");
+  if (!(tolerance_share > 0 && tolerance_share <= 1))
+    return invalid("tolerance_share must be in (0, 1]");
   if (!(max_arc_ratio >= 0) || !std::isfinite(max_arc_ratio))
     return invalid("max_arc_ratio must be finite and >= 0 (0 turns the check off)");
   if (!(max_handle_ratio >= 0) || !std::isfinite(max_handle_ratio))

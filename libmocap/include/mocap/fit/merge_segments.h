@@ -14,7 +14,8 @@
 // speed is continuous at the removed joint: exact for pieces cut from one cubic). It is
 // accepted only when
 //   - every sample of the run is within the tolerance of it (true distance: the closest
-//     point, by Newton from the sample's parameter),
+//     point, by Newton from the sample's parameter; with a little slack for S, see
+//     `tolerance_share`),
 //   - the samples keep their order along it (parameters non-decreasing),
 //   - between every two consecutive samples it keeps the rule between samples
 //     (SegmentPathOptions::max_arc_ratio, measured as internal::BetweenSampleRatios does;
@@ -38,6 +39,11 @@ struct MergeSegmentsOptions {
   // The tolerance the path meets (mm, > 0): a merged segment leaves no sample further than
   // this from Q. FitTrack passes the fit's.
   double tolerance_mm = 1.0;
+  // ... and within this share of it: the slack the motion graph S needs to bring P(t) of
+  // each sample within the tolerance too (S reaches a sample's closest point on Q only as
+  // exactly as Q's arc-length tables allow; at the full tolerance, refits of resampled
+  // motions missed it by up to 3 %). In (0, 1].
+  double tolerance_share = 0.95;
   // The rule between samples (SegmentPathOptions::max_arc_ratio); 0 turns the check off.
   // FitTrack passes the segmentation's.
   double max_arc_ratio = 1.5;
@@ -55,8 +61,8 @@ struct MergeSegmentsOptions {
   int max_samples = 4096;
 
   // Ok, or kInvalidArgument naming the first option out of its range: tolerance_mm finite
-  // and > 0, the ratios finite and >= 0, reparameterizations in [0, 100], give_up_ratio
-  // finite and >= 1, max_samples >= 2.
+  // and > 0, tolerance_share in (0, 1], the ratios finite and >= 0, reparameterizations in [0,
+  // 100], give_up_ratio finite and >= 1, max_samples >= 2.
   Status Validate() const;
 };
 
