@@ -164,6 +164,7 @@ TEST(FitOptionsTest, AnEmptyToleranceIsTheAutomaticOne) {
   FitOptions given;
   given.tolerance_mm = automatic.tolerance_mm;
   given.lean_fraction = 0.0;  // the leaned second fit runs only with a given tolerance
+  given.merge_path = false;   // and so does the merge pass
   const TrackFit same = FitTrack(track, 120.0, 0, given).value();
   EXPECT_EQ(same.tolerance_mm, automatic.tolerance_mm);
   EXPECT_EQ(same.segments, automatic.segments);

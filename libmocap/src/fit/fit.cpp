@@ -271,7 +271,7 @@ Result<PathFit> FitPiecePath(const PieceRules& rules, const PieceSamples& piece,
     out.seg = std::move(refined->segmentation);
     out.refine = std::move(refined->report);
   }
-  if (rules.options.merge_path) {
+  if (rules.options.merge_path && rules.options.tolerance_mm) {
     MergeSegmentsOptions merge = rules.options.merge;
     merge.tolerance_mm = tolerance_mm;
     merge.max_arc_ratio = o.max_arc_ratio;

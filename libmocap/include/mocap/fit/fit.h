@@ -85,8 +85,12 @@ struct FitOptions {
   RefinePathOptions refine;
   // After the refinement (or the segmentation, without it), neighbouring segments merged
   // wherever one cubic keeps every guarantee of the path (see merge_segments.h): fewer
-  // segments at the same tolerance. Its tolerance_mm, max_arc_ratio and max_handle_ratio
-  // are set from the path's.
+  // segments at the same tolerance. Only with a tolerance given (tolerance_mm), as for
+  // lean_fraction: the automatic one is set from the noise, and there a merge trades
+  // closeness to the motion under the noise for a segment (on fit_bench's noisy walk it
+  // removed 4 of 4,577 segments; on the generated walks P(t) moved up to 2.4 mm from the
+  // truth, against under 2 mm without). Its tolerance_mm, max_arc_ratio and
+  // max_handle_ratio are set from the path's.
   bool merge_path = true;
   MergeSegmentsOptions merge;
   // Weigh samples by the file's residuals: a sample whose residual r exceeds the track's
