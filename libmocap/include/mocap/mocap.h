@@ -25,6 +25,7 @@
 #include "mocap/fit/fit_rotation.h"
 #include "mocap/fit/interpolate.h"
 #include "mocap/fit/isotonic.h"
+#include "mocap/fit/merge_segments.h"
 #include "mocap/fit/noise.h"
 #include "mocap/fit/refine_path.h"
 #include "mocap/fit/rotation_noise.h"
