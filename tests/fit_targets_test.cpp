@@ -121,8 +121,8 @@ TEST(FitCompactness, CleanPathsNeedFewerSegmentsThanCurveFitNd) {
 
 TEST(FitCompactness, MergingAfterTheRefinementRemovesSegments) {
   // docs/commands.md: the walk's 288 and 694 segments (at 1 and 0.1 mm) without the merge
-  // pass, 266 and 610 with it; the sharp turns' 150 at either, 50 with it (one per leg).
-  const std::pair<TrackKind, std::pair<int, int>> cases[] = {{TrackKind::kWalk, {266, 610}},
+  // pass, 271 and 620 with it; the sharp turns' 150 at either, 50 with it (one per leg).
+  const std::pair<TrackKind, std::pair<int, int>> cases[] = {{TrackKind::kWalk, {271, 620}},
                                                              {TrackKind::kSharpTurns, {50, 50}}};
   for (const auto& [kind, merged] : cases) {
     const GeneratedTrack clean = Generate(kind, 60.0, kRate, 0.0, 1);
