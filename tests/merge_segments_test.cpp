@@ -348,6 +348,9 @@ TEST(MergeSegmentsOptions, ValidateNamesTheField) {
   o.tolerance_mm = 0;
   EXPECT_NE(o.Validate().message().find("tolerance_mm"), std::string::npos);
   o = {};
+  o.tolerance_share = 1.5;
+  EXPECT_NE(o.Validate().message().find("tolerance_share"), std::string::npos);
+  o = {};
   o.max_arc_ratio = -1;
   EXPECT_NE(o.Validate().message().find("max_arc_ratio"), std::string::npos);
   o = {};
