@@ -32,9 +32,8 @@ inline void ReexecWithHugePages(char** argv) {
   const std::string ours =
       "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
       "glibc.malloc.trim_threshold=1073741824";
-  const std::string value = tunables != nullptr && *tunables != '\0'
-                                ? std::string(tunables) + ":" + ours
-                                : ours;
+  const std::string value =
+      tunables != nullptr && *tunables != '\0' ? std::string(tunables) + ":" + ours : ours;
   ::setenv("GLIBC_TUNABLES", value.c_str(), 1);
   ::execv("/proc/self/exe", argv);
 }
