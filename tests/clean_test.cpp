@@ -241,6 +241,24 @@ TEST(CleanRealFiles, TheResultDoesNotDependOnTheNumberOfThreads) {
   }
 }
 
+// The cleanup fits each marker at its automatic tolerance (from the noise), passed on to the
+// fit as a number; the fit merges segments only at a tolerance the user gave (merge_path),
+// since at the automatic one a merge moves P(t) away from the motion under the noise. So
+// the cleanup with merging allowed writes exactly what it writes with merging off.
+TEST(CleanRealFiles, TheAutomaticToleranceMergesNoSegments) {
+  MOCAP_NEED_CAPTURE_DATA();
+  for (const char* name : {"c3dorg_s00_Vicon_pyCGM2_Walking01.c3d", "opensim_walking5.c3d"}) {
+    SCOPED_TRACE(name);
+    const Take in = ReadTake(testing::CapturePath(name)).value().take;
+    CleanOptions no_merge;
+    no_merge.fit.merge_path = false;
+    const Result<CleanResult> merged = CleanTake(in), unmerged = CleanTake(in, no_merge);
+    ASSERT_TRUE(merged.ok() && unmerged.ok());
+    EXPECT_EQ(FormatTake(merged->take, "out.c3d").value(),
+              FormatTake(unmerged->take, "out.c3d").value());
+  }
+}
+
 // A rigid body of four markers tumbling and travelling; marker 0 loses 30 frames.
 Take RigidTake() {
   Take take;

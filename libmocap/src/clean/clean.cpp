@@ -415,8 +415,12 @@ Result<TrackFit> TrackCleaner::FitFilled(const Track& work) const {
   if (spikes.noise.sigma_mm > 0) fit_options.noise_sigma_mm = spikes.noise.sigma_mm;
   if (spikes.tolerance_mm > 0) fit_options.tolerance_mm = spikes.tolerance_mm;
   // That tolerance is the automatic one (from the noise), which Q meets without following
-  // the noise: no leaned second fit (FitOptions::lean_fraction).
-  if (!c_.options.fit.tolerance_mm) fit_options.lean_fraction = 0.0;
+  // the noise: no leaned second fit (FitOptions::lean_fraction) and no merged segments
+  // (FitOptions::merge_path), as in a fit at the automatic tolerance.
+  if (!c_.options.fit.tolerance_mm) {
+    fit_options.lean_fraction = 0.0;
+    fit_options.merge_path = false;
+  }
   if (work.ValidCount() < 2)
     return Status(ErrorCode::kInvalidArgument, "fewer than two valid samples");
   return FitTrack(work, rate_, c_.take.first_frame, fit_options);
