@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "../tools/common/huge_pages.h"
@@ -73,12 +74,39 @@ TEST_F(ScratchDirTest, AMissingPluginStopsTheCommandAndWritesNothing) {
     EXPECT_EQ(run.exit_code, 1) << args << ": " << run.output;
     EXPECT_NE(run.output.find("the drawing part of mocap (pictures and the viewer) could not be "
                               "loaded: " +
-                              dir_ + "/none.so"),
+                              fs::path(dir_ + "/none.so").lexically_normal().string()),
               std::string::npos)
         << args << ": " << run.output;
     for (const char* out : {"c.csv", "e.csv", "p", "b", "s.png"})
       EXPECT_FALSE(fs::exists(dir_ + "/" + out)) << args << ": " << out;
   }
+}
+
+TEST_F(ScratchDirTest, ARelativePluginPathIsTakenFromTheCurrentFolder) {
+  // A bare name would be searched in the system's library path by dlopen.
+  Write("text.so", "not a shared object\n");
+  const testing::ToolRun run = Shell("cd " + dir_ + " && MOCAP_DRAWING_PLUGIN=text.so " + kMocap +
+                                     " plot " + kSample + " --out p 2>&1");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find(fs::path(dir_ + "/text.so").lexically_normal().string()),
+            std::string::npos)
+      << run.output;
+  EXPECT_EQ(run.output.find("cannot open shared object file"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(dir_ + "/p"));
+}
+
+TEST(DrawingPlugin, ThePluginExportsItsEntryAndNothingElse) {
+  const testing::ToolRun nm =
+      Shell("nm -D --defined-only " MOCAP_BIN_DIR "/../lib/mocap/mocap_drawing.so 2>&1");
+  ASSERT_EQ(nm.exit_code, 0) << nm.output;
+  int symbols = 0;
+  std::istringstream lines(nm.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    ++symbols;
+    EXPECT_NE(line.find(" mocap_drawing_api"), std::string::npos) << line;
+  }
+  EXPECT_EQ(symbols, 1) << nm.output;
 }
 
 TEST_F(ScratchDirTest, AForeignLibraryIsNotTakenForThePlugin) {

@@ -68,12 +68,23 @@ set_target_properties(mocap_view PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The drawing plugin, mocap_drawing.so: the picture set and the viewer with OpenCV, opened by
 # build/bin/mocap only when a command draws. It lives in lib/mocap beside bin/ (build tree
-# and install alike), where the program looks for it. Only its entry function is exported.
+# and install alike), where the program looks for it. Only its entry function is exported
+# (drawing_plugin.map).
 file(RELATIVE_PATH mocap_drawing_dir ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_LIBDIR}/mocap)
 add_library(mocap_drawing MODULE mocap/drawing_plugin.cpp)
 target_link_libraries(mocap_drawing PRIVATE mocap_view mocap_plots)
-target_link_options(mocap_drawing PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+# The version script keeps every other symbol local (the copies of the static libraries
+# and the C++ templates alike), whatever the linker or LTO; --exclude-libs says the same
+# for the archives to linkers that read it. Unresolved symbols are an error at link time,
+# except in sanitizer builds, whose runtime clang links only into the program.
+target_link_options(mocap_drawing PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/mocap/drawing_plugin.map -Wl,--exclude-libs,ALL)
+set_property(TARGET mocap_drawing APPEND PROPERTY LINK_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/mocap/drawing_plugin.map)
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  target_link_options(mocap_drawing PRIVATE -Wl,--no-undefined)
+endif()
 set_target_properties(mocap_drawing PROPERTIES
   PREFIX "" OUTPUT_NAME mocap_drawing CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${mocap_drawing_dir})

@@ -23,7 +23,10 @@
 namespace mocap::tool {
 
 inline void ReexecWithHugePages(char** argv) {
-  if (std::getenv("MOCAP_NO_HUGEPAGES") != nullptr) return;
+  // MOCAP_NO_HUGEPAGES=1 (any value but empty or 0) turns it off.
+  if (const char* off = std::getenv("MOCAP_NO_HUGEPAGES");
+      off != nullptr && *off != '\0' && std::strcmp(off, "0") != 0)
+    return;
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   if (tunables != nullptr && std::strstr(tunables, "glibc.malloc.hugetlb") != nullptr) return;
   // With huge pages, blocks up to 32 MB come from the heap and freed memory stays there
@@ -35,7 +38,15 @@ inline void ReexecWithHugePages(char** argv) {
   const std::string value =
       tunables != nullptr && *tunables != '\0' ? std::string(tunables) + ":" + ours : ours;
   ::setenv("GLIBC_TUNABLES", value.c_str(), 1);
-  ::execv("/proc/self/exe", argv);
+  // The program's real path, so that process lists show its name (not "exe").
+  char self[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n <= 0 || static_cast<size_t>(n) >= sizeof(self) - 1) {
+    ::execv("/proc/self/exe", argv);
+    return;
+  }
+  self[n] = '\0';
+  ::execv(self, argv);
 }
 
 // Input of at least this many bytes makes build/bin/mocap re-execute with huge pages.
@@ -43,7 +54,9 @@ inline constexpr long long kHugePageInputBytes = 2LL << 20;
 
 // Whether the command line names large input: regular files of `min_bytes` or more in all,
 // or a directory (a batch's folder of takes), or the subcommand is `batch` (its takes come
-// from a list). Arguments that name nothing (flags, outputs yet to be written) count nothing.
+// from a list). Arguments that name nothing (flags, outputs yet to be written) count nothing;
+// an output that exists already counts as if it were input (the rule reads no flags: at
+// worst a small job pays the second start, 6 to 12 ms).
 inline bool LargeInput(char** argv, long long min_bytes) {
   long long bytes = 0;
   bool first_word = true;

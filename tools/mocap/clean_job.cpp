@@ -28,7 +28,7 @@ Json Ranges(const std::vector<FrameRange>& ranges, int64_t base) {
 }  // namespace
 
 CleanJobResult RunCleanJob(const CleanJob& job) {
-  const auto start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   CleanJobResult result;
   auto finish = [&](Status s) {
     result.status = std::move(s);
@@ -48,6 +48,7 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   // The drawing before the work, so that a missing plugin does not waste a cleanup.
   if (!job.plots_dir.empty()) {
     if (Status s = DrawingAvailable(); !s.ok()) return finish(s);
+    start = std::chrono::steady_clock::now();  // the take's time, not the plugin's loading
   }
   Result<TakeRead> read = ReadTake(job.input, job.read);
   if (!read.ok()) return finish(read.status());

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <mutex>
 #include <string>
+#include <utility>
 
 #include "drawing.h"
 #include "plots.h"
@@ -30,23 +31,30 @@ std::string ProgramDir() {
   return ec ? std::string(".") : self.parent_path().string();
 }
 
-std::string PluginPath() {
-  if (const char* path = std::getenv("MOCAP_DRAWING_PLUGIN"); path != nullptr && *path != '\0')
-    return path;
-  return (fs::path(ProgramDir()) / MOCAP_DRAWING_PLUGIN_DIR / kPluginFile).lexically_normal();
+// The plugin's path, and whether MOCAP_DRAWING_PLUGIN gave it. A relative value is taken
+// from the current folder (dlopen would search the system's library path for a bare name).
+std::pair<std::string, bool> PluginPath() {
+  if (const char* path = std::getenv("MOCAP_DRAWING_PLUGIN"); path != nullptr && *path != '\0') {
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(path, ec);
+    return {ec ? std::string(path) : absolute.lexically_normal().string(), true};
+  }
+  return {(fs::path(ProgramDir()) / MOCAP_DRAWING_PLUGIN_DIR / kPluginFile).lexically_normal(),
+          false};
 }
 
 Result<const DrawingApi*> Open() {
-  const std::string path = PluginPath();
+  const auto [path, from_environment] = PluginPath();
   const std::string what =
       "the drawing part of mocap (pictures and the viewer) could not be loaded";
   void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* reason = ::dlerror();
     return Status(ErrorCode::kIoError,
-                  what + ": " + (reason != nullptr ? reason : "unknown reason") +
-                      " (it is built and installed with the program; set MOCAP_DRAWING_PLUGIN "
-                      "to its path if it was moved)");
+                  what + ": " + (reason != nullptr ? reason : path + ": unknown reason") +
+                      (from_environment ? " (MOCAP_DRAWING_PLUGIN names it)"
+                                        : " (it is built and installed with the program; set "
+                                          "MOCAP_DRAWING_PLUGIN to its path if it was moved)"));
   }
   using Entry = const DrawingApi* (*)();
   auto entry = reinterpret_cast<Entry>(::dlsym(handle, kDrawingEntry));
@@ -56,14 +64,18 @@ Result<const DrawingApi*> Open() {
                                            " (not a mocap drawing plugin)");
   }
   const DrawingApi* api = entry();
+  if (api == nullptr) {
+    return Status(ErrorCode::kIoError, what + ": " + path + " gave no interface");
+  }
   const DrawingApi ours = ThisBuildsDrawingApi();
-  if (api == nullptr || api->abi != ours.abi || api->plot_request_size != ours.plot_request_size ||
+  if (api->abi != ours.abi || api->plot_request_size != ours.plot_request_size ||
       api->view_args_size != ours.view_args_size || api->write_plots == nullptr ||
       api->write_index_page == nullptr || api->run_view == nullptr) {
     return Status(ErrorCode::kIoError,
-                  what + ": " + path + " is from another build of mocap (interface " +
-                      std::to_string(api != nullptr ? api->abi : 0) + ", this program's " +
-                      std::to_string(ours.abi) + "); rebuild or reinstall both together");
+                  what + ": " + path +
+                      " is from another build of mocap (its interface or the sizes of the "
+                      "types it takes differ from this program's); rebuild or reinstall both "
+                      "together");
   }
   return api;  // the handle stays open for the process's life
 }

@@ -1,6 +1,6 @@
 // mocap_drawing.so (drawing.h): the picture set and the viewer, behind one exported function.
-// Everything else in the plugin is hidden (the libraries it carries are linked with
-// --exclude-libs), so its copies of the jobs never stand in for the program's.
+// Everything else in the plugin is local (drawing_plugin.map), so its copies of the jobs
+// and the library never stand in for the program's, nor the program's for its.
 #include "drawing.h"
 #include "plots.h"
 #include "view_command.h"
