@@ -12,6 +12,7 @@
 
 #include "mocap/fit/interpolate.h"
 #include "mocap/motion/resample.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -101,4 +102,4 @@ BENCHMARK(BM_ResampleTrackPerFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecon
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return mocap::bench::RunBenchmarks(&argc, argv); }

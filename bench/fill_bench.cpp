@@ -32,6 +32,7 @@
 #include "fill_harness.h"
 #include "mocap/clean/clean.h"
 #include "mocap/io/take_file.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -413,6 +414,7 @@ BENCHMARK(BM_CleanPunchedTake)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
 int main(int argc, char** argv) {
+  mocap::bench::AddBuildContext();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   PrintTable();

@@ -9,6 +9,7 @@
 
 #include "mocap/fit/fit.h"
 #include "mocap/io/take_file.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -48,9 +49,5 @@ int main(int argc, char** argv) {
   argv[1] = argv[0];
   ++argv;
   --argc;
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocap::bench::RunBenchmarks(&argc, argv);
 }

@@ -14,8 +14,9 @@
 
 namespace mocap::bench {
 
-// 0, or 1 for a flag Google Benchmark does not know (it has printed which).
-inline int RunBenchmarks(int* argc, char** argv) {
+// Says in the benchmark's context whether the code measured is optimised (the library's
+// own DEBUG warning is printed beside it).
+inline void AddBuildContext() {
   benchmark::AddCustomContext(
       "mocap_code",
 #ifdef NDEBUG
@@ -24,6 +25,11 @@ inline int RunBenchmarks(int* argc, char** argv) {
       "NOT optimised: assertions on (configure with -DCMAKE_BUILD_TYPE=Release)"
 #endif
   );
+}
+
+// 0, or 1 for a flag Google Benchmark does not know (it has printed which).
+inline int RunBenchmarks(int* argc, char** argv) {
+  AddBuildContext();
   benchmark::Initialize(argc, argv);
   if (benchmark::ReportUnrecognizedArguments(*argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -17,6 +17,7 @@
 #include "generated_tracks.h"
 #include "huge_pages.h"
 #include "renderer.h"
+#include "run_benchmarks.h"
 
 namespace {
 
@@ -130,7 +131,5 @@ BENCHMARK(BM_ViewRemoveSamples)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 int main(int argc, char** argv) {
   mocap::tool::ReexecWithHugePages(argv);
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  return 0;
+  return mocap::bench::RunBenchmarks(&argc, argv);
 }

@@ -128,11 +128,12 @@ TEST_F(ScratchDirTest, HugePagesOnlyForLargeInput) {
     std::ofstream(large) << "";
     fs::resize_file(large, 3 << 20);
   }
-  auto large_input = [](std::vector<std::string> words) {
+  auto large_input = [](std::vector<std::string> words,
+                        long long min_bytes = tool::kHugePageInputBytes) {
     std::vector<char*> argv;
     for (std::string& w : words) argv.push_back(w.data());
     argv.push_back(nullptr);
-    return tool::LargeInput(argv.data(), tool::kHugePageInputBytes);
+    return tool::LargeInput(argv.data(), min_bytes);
   };
   EXPECT_FALSE(large_input({"mocap", "info", small}));
   EXPECT_FALSE(large_input({"mocap", "fit", small, "-o", dir_ + "/not_yet.json"}));
@@ -141,15 +142,8 @@ TEST_F(ScratchDirTest, HugePagesOnlyForLargeInput) {
   EXPECT_TRUE(large_input({"mocap", "clean", dir_, "-o", dir_ + "/out"}));  // a folder
   EXPECT_TRUE(large_input({"mocap", "batch", small, "-o", dir_ + "/b"}));
   // The files count together.
-  EXPECT_FALSE(tool::LargeInput(
-      std::vector<char*>{const_cast<char*>("mocap"), const_cast<char*>(small.c_str()), nullptr}
-          .data(),
-      3));
-  EXPECT_TRUE(tool::LargeInput(
-      std::vector<char*>{const_cast<char*>("mocap"), const_cast<char*>(small.c_str()),
-                         const_cast<char*>(small.c_str()), nullptr}
-          .data(),
-      3));
+  EXPECT_FALSE(large_input({"mocap", small}, 3));
+  EXPECT_TRUE(large_input({"mocap", small, small}, 3));
 }
 
 }  // namespace

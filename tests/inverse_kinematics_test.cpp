@@ -108,16 +108,22 @@ TEST(ChainFrom, RefusesWhatItCannotSolve) {
       << two.status().message();
 }
 
+// A root that does not turn, then two bones along x from the origin, L1 = 300 and L2 = 200 mm,
+// each turning about ZYX.
+std::vector<TestJoint> TwoBonesInThePlane() {
+  return {{"Root", -1, {0, 0, 0}, ""},
+          {"Upper", 0, {0, 0, 0}},
+          {"Lower", 1, {300, 0, 0}},
+          {"Lower_End", 2, {200, 0, 0}, "", true}};
+}
+
 // Two bones in the xy plane from the origin, L1 = 300 and L2 = 200 mm, the captured pose
 // bent by 20 and 30 degrees about z: the goal (350, 150, 0) has the closed-form solution
 // cos θ2 = (d² - L1² - L2²) / (2 L1 L2), θ1 = atan2(y, x) - atan2(L2 sin θ2, L1 + L2 cos θ2)
 // (the elbow bent the captured way). The nearest solution to a planar pose is planar, so
 // the solve must find these angles about z.
 TEST(SolveIk, TwoBonePlanarChainMatchesTheClosedForm) {
-  const std::vector<TestJoint> joints = {{"Root", -1, {0, 0, 0}, ""},
-                                         {"Upper", 0, {0, 0, 0}},
-                                         {"Lower", 1, {300, 0, 0}},
-                                         {"Lower_End", 2, {200, 0, 0}, "", true}};
+  const std::vector<TestJoint> joints = TwoBonesInThePlane();
   Take take;
   const Skeleton s = SkeletonOf(joints, &take);
   Eigen::VectorXd row = Eigen::VectorXd::Zero(9);
@@ -195,10 +201,7 @@ TEST(SolveIk, RandomChainsReachRandomReachableGoals) {
 
 // Out of reach: the end stops as close as it can (the chain straight towards the goal).
 TEST(SolveIk, AnUnreachableGoalIsMissedByTheShortfall) {
-  const std::vector<TestJoint> joints = {{"Root", -1, {0, 0, 0}, ""},
-                                         {"Upper", 0, {0, 0, 0}},
-                                         {"Lower", 1, {300, 0, 0}},
-                                         {"Lower_End", 2, {200, 0, 0}, "", true}};
+  const std::vector<TestJoint> joints = TwoBonesInThePlane();
   Take take;
   const Skeleton s = SkeletonOf(joints, &take);
   Eigen::VectorXd row = Eigen::VectorXd::Zero(9);

@@ -162,60 +162,46 @@ void SpaceTimeFitter::ReferenceSpeeds() {
 // cursors (a cursor only speeds the search up; the point found does not depend on it),
 // the misses joined in order.
 void SpaceTimeFitter::FindMisses(std::vector<int>* missed) {
-  const size_t ranges = internal::SampleRangeCount(m_);
-  std::vector<double> worst(ranges, 0.0);
-  std::vector<std::vector<int>> found(ranges);
-  internal::ForEachSampleRange(m_, [&](size_t first, size_t last) {
-    const size_t r = first / internal::kSampleGrain;
-    ArcLength::Cursor cursor;
-    MotionGraph::Cursor graph_cursor;
-    for (size_t k = first; k < last; ++k) {
-      const double d =
-          (PointAt(fit_.graph.Distance(t_[k], &graph_cursor), &cursor) - Sample(k)).norm();
-      worst[r] = std::max(worst[r], d);
-      if (d > options_.tolerance_mm) found[r].push_back(static_cast<int>(k));
-    }
-  });
-  double largest = 0.0;
-  int64_t count = 0;
-  for (size_t r = 0; r < ranges; ++r) {
-    largest = std::max(largest, worst[r]);
-    count += static_cast<int64_t>(found[r].size());
-    if (missed != nullptr) missed->insert(missed->end(), found[r].begin(), found[r].end());
-  }
-  fit_.space_time.max_error_mm = largest;
-  fit_.space_time.misses = count;
+  internal::RangeFindings misses = internal::FindInSampleRanges(
+      m_, [&](size_t first, size_t last, double* worst, std::vector<int>* found) {
+        ArcLength::Cursor cursor;
+        MotionGraph::Cursor graph_cursor;
+        for (size_t k = first; k < last; ++k) {
+          const double d =
+              (PointAt(fit_.graph.Distance(t_[k], &graph_cursor), &cursor) - Sample(k)).norm();
+          *worst = std::max(*worst, d);
+          if (d > options_.tolerance_mm) found->push_back(static_cast<int>(k));
+        }
+      });
+  fit_.space_time.max_error_mm = misses.largest;
+  fit_.space_time.misses = static_cast<int64_t>(misses.flagged.size());
+  if (missed != nullptr) *missed = std::move(misses.flagged);
 }
 
 // The intervals over which S runs too fast (their first sample), and the largest ratio;
 // in parallel ranges as FindMisses.
 void SpaceTimeFitter::FindFast(std::vector<int>* fast) {
   const size_t intervals = m_ > 0 ? m_ - 1 : 0;
-  const size_t ranges = internal::SampleRangeCount(intervals);
-  std::vector<double> worst(ranges, 0.0);
-  std::vector<std::vector<int>> found(ranges);
-  internal::ForEachSampleRange(intervals, [&](size_t first, size_t last) {
-    const size_t r = first / internal::kSampleGrain;
-    MotionGraph::Cursor cursor;
-    for (size_t i = first; i < last; ++i) {
-      const double h = t_[i + 1] - t_[i];
-      const double allowed = options_.speed_ratio * reference_[i] + options_.graph.tolerance_mm / h;
-      double before = fit_.graph.Distance(t_[i], &cursor), fastest = 0.0;
-      for (int q = 1; q <= 4; ++q) {
-        const double now = fit_.graph.Distance(q == 4 ? t_[i + 1] : t_[i] + q * h / 4.0, &cursor);
-        fastest = std::max(fastest, (now - before) * 4.0 / h);
-        before = now;
-      }
-      worst[r] = std::max(worst[r], fastest / allowed);
-      if (fastest > allowed) found[r].push_back(static_cast<int>(i));
-    }
-  });
-  double largest = 0.0;
-  for (size_t r = 0; r < ranges; ++r) {
-    largest = std::max(largest, worst[r]);
-    if (fast != nullptr) fast->insert(fast->end(), found[r].begin(), found[r].end());
-  }
-  fit_.space_time.max_speed_ratio = largest;
+  internal::RangeFindings found = internal::FindInSampleRanges(
+      intervals, [&](size_t first, size_t last, double* worst, std::vector<int>* flagged) {
+        MotionGraph::Cursor cursor;
+        for (size_t i = first; i < last; ++i) {
+          const double h = t_[i + 1] - t_[i];
+          const double allowed =
+              options_.speed_ratio * reference_[i] + options_.graph.tolerance_mm / h;
+          double before = fit_.graph.Distance(t_[i], &cursor), fastest = 0.0;
+          for (int q = 1; q <= 4; ++q) {
+            const double now =
+                fit_.graph.Distance(q == 4 ? t_[i + 1] : t_[i] + q * h / 4.0, &cursor);
+            fastest = std::max(fastest, (now - before) * 4.0 / h);
+            before = now;
+          }
+          *worst = std::max(*worst, fastest / allowed);
+          if (fastest > allowed) flagged->push_back(static_cast<int>(i));
+        }
+      });
+  fit_.space_time.max_speed_ratio = found.largest;
+  if (fast != nullptr) *fast = std::move(found.flagged);
 }
 
 // The distance nearest S(t_k) on the way to the sample's closest point at which P is

@@ -152,6 +152,23 @@ class SpikeFinder {
   mutable std::vector<char> cache_have_ = std::vector<char>(cache_v_.size(), 0);
 };
 
+// run(first, last) for each maximal run of set rows of `mask`, in order. A run is found
+// before it is handed on, so `run` may clear its own rows.
+template <typename Run>
+void ForEachRun(const std::vector<char>& mask, const Run& run) {
+  const Eigen::Index n = static_cast<Eigen::Index>(mask.size());
+  for (Eigen::Index first = 0; first < n;) {
+    if (!mask[static_cast<size_t>(first)]) {
+      ++first;
+      continue;
+    }
+    Eigen::Index last = first;
+    while (last + 1 < n && mask[static_cast<size_t>(last + 1)]) ++last;
+    run(first, last);
+    first = last + 1;
+  }
+}
+
 }  // namespace
 
 Status RotationSpikeOptions::Validate() const {
@@ -291,13 +308,7 @@ Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wx
     }
     return worst;
   };
-  for (Eigen::Index first = 0; first < n;) {
-    if (!candidate[static_cast<size_t>(first)]) {
-      ++first;
-      continue;
-    }
-    Eigen::Index last = first;
-    while (last + 1 < n && candidate[static_cast<size_t>(last + 1)]) ++last;
+  ForEachRun(candidate, [&](Eigen::Index first, Eigen::Index last) {
     for (;;) {
       double best = 1.0;
       Eigen::Index best_a = -1, best_b = -1;
@@ -317,17 +328,10 @@ Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wx
       if (best_a < 0) break;
       for (Eigen::Index i = best_a; i <= best_b; ++i) spike[static_cast<size_t>(i)] = 1;
     }
-    first = last + 1;
-  }
+  });
   candidate = spike;
   // Runs longer than max_spike_rows are motion; the others are replaced.
-  for (Eigen::Index first = 0; first < n;) {
-    if (!candidate[static_cast<size_t>(first)]) {
-      ++first;
-      continue;
-    }
-    Eigen::Index last = first;
-    while (last + 1 < n && candidate[static_cast<size_t>(last + 1)]) ++last;
+  ForEachRun(candidate, [&](Eigen::Index first, Eigen::Index last) {
     const std::vector<Eigen::Index> rows = last - first + 1 <= options.max_spike_rows
                                                ? finder.Neighbours(first, last, candidate)
                                                : std::vector<Eigen::Index>();
@@ -350,8 +354,7 @@ Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wx
         q.row(i) = -q.row(i);
       }
     }
-    first = last + 1;
-  }
+  });
   return out;
 }
 

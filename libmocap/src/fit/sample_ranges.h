@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <vector>
 
 namespace mocap::internal {
 
@@ -31,6 +32,33 @@ void ForEachSampleRange(size_t count, const Body& body) {
   oneapi::tbb::parallel_for(size_t{0}, ranges, [&](size_t r) {
     body(r * kSampleGrain, std::min(count, (r + 1) * kSampleGrain));
   });
+}
+
+// What a check over the samples finds: the largest measure, and the samples it flags, in
+// order.
+struct RangeFindings {
+  double largest = 0.0;
+  std::vector<int> flagged;
+};
+
+// check(first, last, &largest, &flagged) for each range, in parallel as ForEachSampleRange,
+// each range keeping its own largest measure and flagged samples; then joined in range order,
+// so that the result does not depend on the number of threads either.
+template <typename Check>
+RangeFindings FindInSampleRanges(size_t count, const Check& check) {
+  const size_t ranges = SampleRangeCount(count);
+  std::vector<double> largest(ranges, 0.0);
+  std::vector<std::vector<int>> flagged(ranges);
+  ForEachSampleRange(count, [&](size_t first, size_t last) {
+    const size_t r = first / kSampleGrain;
+    check(first, last, &largest[r], &flagged[r]);
+  });
+  RangeFindings out;
+  for (size_t r = 0; r < ranges; ++r) {
+    out.largest = std::max(out.largest, largest[r]);
+    out.flagged.insert(out.flagged.end(), flagged[r].begin(), flagged[r].end());
+  }
+  return out;
 }
 
 }  // namespace mocap::internal
