@@ -608,6 +608,14 @@ TEST(BvhRotationsRealFiles, UnmodifiedCapturesCleanedTwice) {
     EXPECT_EQ(twice.report.euler_wraps, 0) << file;
     EXPECT_EQ(twice.report.gimbal_flips, 0) << file;
     EXPECT_EQ(twice.report.rotation_rows_changed, 0) << file;
+    // The root's position channels follow the rotations' rule: no spike in these takes, so
+    // every row is as captured, and the second cleanup writes the first's bytes again.
+    for (size_t j = 0; j < in.bvh->joints.size(); ++j) {
+      if (in.bvh->joints[j].parent >= 0) continue;
+      EXPECT_TRUE(once.take.tracks[j].positions_mm == in.tracks[j].positions_mm)
+          << file << " root " << in.bvh->joints[j].name;
+    }
+    EXPECT_EQ(FormatBvh(twice.take).value(), text) << file;
   }
 }
 

@@ -488,6 +488,10 @@ void TrackCleaner::MarkRows(const TrackFit& fit) {
 // tolerance; such frames are counted and flagged. A filled frame likewise keeps its fill.
 Eigen::MatrixX3d TrackCleaner::CompareAtInput(const TrackFit& fit, const Track& work) {
   Eigen::MatrixX3d at_input = ResampleFit(fit, c_.in_times);
+  // A BVH root's position channels follow its rotations' rule (bvh_rotations.h): jitter is
+  // left as captured unless the rotations are smoothed, so that the file's rows keep their
+  // text and cleaning the output again changes nothing. Spikes and fills still change.
+  const bool keep_captured = c_.take.bvh && !c_.new_rate && !c_.options.rotations.smooth;
   double sum2 = 0.0;
   int64_t n = 0;
   std::vector<char> kept_raw(static_cast<size_t>(in_frames_), 0);
@@ -501,6 +505,11 @@ Eigen::MatrixX3d TrackCleaner::CompareAtInput(const TrackFit& fit, const Track& 
       continue;
     }
     if (!track_.IsValid(i) || outlier_[j] || !covered_[j]) continue;
+    if (keep_captured) {
+      at_input.row(i) = track_.positions_mm.row(i);
+      ++n;
+      continue;
+    }
     double d = (at_input.row(i) - track_.positions_mm.row(i)).norm();
     if (!c_.new_rate && d > fit.tolerance_mm) {
       at_input.row(i) = track_.positions_mm.row(i);
