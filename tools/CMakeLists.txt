@@ -17,6 +17,7 @@ add_library(mocap_jobs STATIC
   mocap/edit_json.cpp
   mocap/fit_flags.cpp
   mocap/fit_json.cpp
+  mocap/input_record.cpp
   mocap/json_text.cpp
   mocap/output_plan.cpp
   mocap/plot_request.cpp

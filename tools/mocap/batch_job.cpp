@@ -6,12 +6,15 @@
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -23,6 +26,7 @@
 
 #include "batch_takes.h"
 #include "clean_job.h"
+#include "input_record.h"
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/output_files.h"
@@ -47,6 +51,24 @@ struct Outcome {
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
 
+// `dir` and the folders above it that are missing, made one by one; one that another
+// process makes meanwhile (EEXIST) is as good. An error names the folder and the reason.
+Status MakeFolders(const fs::path& dir) {
+  if (dir.empty()) return Status::Ok();
+  fs::path at;
+  for (const fs::path& part : dir.lexically_normal()) {
+    at /= part;
+    if (::mkdir(at.c_str(), 0777) == 0) continue;
+    const int error = errno;  // before anything else can change it
+    std::error_code ec;
+    if (error == EEXIST && fs::is_directory(at, ec)) continue;
+    return Status(ErrorCode::kIoError, fmt::format("{}: cannot create the folder: {}", at.string(),
+                                                   error == EEXIST ? "it exists and is not a folder"
+                                                                   : std::strerror(error)));
+  }
+  return Status::Ok();
+}
+
 // A take's name inside OUTDIR must stay inside it: relative, without "..", and not through
 // a link that leads out.
 Status CheckInside(const fs::path& dir, const std::string& relative, const std::string& role) {
@@ -63,25 +85,32 @@ Status CheckInside(const fs::path& dir, const std::string& relative, const std::
                     "; mocap batch writes only inside its output folder");
 }
 
-// An output that exists already must be one this batch made from the same take: its
-// report beside it names that take. Anything else there (a raw take inside OUTDIR, a
-// user's file) is never replaced.
+// The cleanup report at `path` (clean_job.h), or a discarded value when there is none.
+Json ReadCleanupReport(const std::string& path) {
+  Result<std::string> text = ReadFileToString(path);
+  if (!text.ok()) return Json(Json::value_t::discarded);
+  Json j = Json::parse(*text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("options") || !j.contains("totals") ||
+      !j.contains("input") || !j["input"].is_string())
+    return Json(Json::value_t::discarded);
+  return j;
+}
+
+// An output that exists already must be one mocap made: a cleanup report beside it. Anything
+// else there (a raw take inside OUTDIR, a user's file) is never replaced. (Whether it was
+// made from this take is each take's own question: JudgeOutputs.) A batch writes a take's
+// output a moment before its report, so an output found alone is looked at again briefly:
+// another batch into the same folder may be between the two.
 Status CheckOwnOutput(const std::string& out, const BatchTake& t) {
   std::error_code ec;
-  if (!fs::exists(out, ec)) return Status::Ok();
-  const std::string report = out + ".report.json";
-  if (Result<std::string> text = ReadFileToString(report); text.ok()) {
-    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-    // A cleanup report (its input named as that run was given it, from wherever it ran).
-    if (!j.is_discarded() && j.is_object() && j.contains("options") && j.contains("totals") &&
-        j.contains("input") && j["input"].is_string() &&
-        fs::path(j["input"].get<std::string>()).filename() == fs::path(t.input).filename()) {
-      return Status::Ok();
-    }
+  for (int look = 0; look < 10; ++look) {
+    if (!fs::exists(out, ec)) return Status::Ok();
+    if (!ReadCleanupReport(out + ".report.json").is_discarded()) return Status::Ok();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return Status(ErrorCode::kInvalidArgument,
                 out + " exists and was not made by mocap batch from " + t.input +
-                    " (no report beside it names that take); "
+                    " (no cleanup report beside it); "
                     "mocap never replaces a file it did not make: choose another output folder");
 }
 
@@ -269,32 +298,49 @@ std::optional<Shard> ParseShard(const std::string& text) {
   return Shard{i, n};
 }
 
-// What every take's cleanup shares: the arguments, the options' file time, the takes that
-// fail before they start.
+// What every take's cleanup shares: the arguments, the takes that fail before they start.
 struct BatchPlan {
   const BatchArgs& args;
-  fs::file_time_type config_time;
   const std::map<size_t, std::string>& doomed;
 };
 
-// Up to date: both outputs newer than the input and the options' files, and made with the
-// same options (and the page there, when pictures are asked for).
-bool UpToDate(const BatchPlan& plan, const BatchTake& t, const CleanJob& job,
-              const std::string& page) {
+// What the outputs already there are to a take: none (or --force), up to date (skip it),
+// out of date (clean it again), or made from another take (it fails: never replaced).
+enum class Existing { kClean, kUpToDate, kOtherTake };
+
+// Up to date: the report records this very file (its absolute path) with the same bytes
+// (size and FNV-1a 64; a take touched but unchanged is up to date), read with the same
+// --units/--bvh-unit-mm and cleaned with the same options; and the page is there when
+// pictures are asked for. A report of an older mocap, without that record, is out of date
+// when it names a take of the same file name, else another take's.
+Existing JudgeOutputs(const BatchPlan& plan, const BatchTake& t, const CleanJob& job,
+                      const std::string& page, std::string* why) {
   std::error_code ec;
-  if (plan.args.force || !fs::exists(job.output, ec) || !fs::exists(job.report, ec)) return false;
-  const auto out_time =
-      std::min(fs::last_write_time(job.output, ec), fs::last_write_time(job.report, ec));
-  const auto in_time = fs::last_write_time(t.input, ec);
-  bool same_options = false;
-  if (Result<std::string> old = ReadFileToString(job.report); old.ok()) {
-    const Json j = Json::parse(*old, nullptr, false);
-    same_options =
-        !j.is_discarded() && j.contains("options") && j["options"] == CleanOptionsJson(job.options);
+  if (plan.args.force || !fs::exists(job.output, ec)) return Existing::kClean;
+  const Json j = ReadCleanupReport(job.report);
+  if (j.is_discarded()) return Existing::kClean;  // made, but its report was not there yet
+  InputRecord made_from;
+  std::string other;
+  bool changed = true;
+  if (InputRecordFromJson(j.value("input_file", Json()), &made_from)) {
+    Result<InputMatch> match = MatchInput(made_from, t.input, job.read);
+    if (match.ok() && *match == InputMatch::kOther) other = made_from.path;
+    changed = !match.ok() || *match != InputMatch::kSame;
+  } else if (const std::string named = j["input"].get<std::string>();
+             fs::path(named).filename() != fs::path(t.input).filename()) {
+    other = named;
   }
+  if (!other.empty()) {
+    *why = fmt::format(
+        "{} was cleaned from {} (its report {} says so), not from {}: mocap batch never "
+        "replaces another take's output. Choose another output folder, or give --force to "
+        "replace it",
+        job.output, other, job.report, fs::absolute(t.input).lexically_normal().string());
+    return Existing::kOtherTake;
+  }
+  const bool same_options = j["options"] == CleanOptionsJson(job.options);
   const bool page_there = page.empty() || fs::exists(page, ec);
-  return !ec && same_options && page_there && out_time > in_time && out_time > plan.config_time &&
-         out_time > t.options_time;
+  return !changed && same_options && page_there ? Existing::kUpToDate : Existing::kClean;
 }
 
 // One take of the batch, on a worker: skipped when up to date, failed when doomed, else
@@ -322,14 +368,26 @@ void CleanBatchTake(const BatchPlan& plan, size_t i, const BatchTake& t,
       job.plots_dir.empty()
           ? ""
           : (fs::path(job.plots_dir) / (fs::path(t.input).stem().string() + ".html")).string();
-  if (UpToDate(plan, t, job, page)) {
-    o->status = "skipped";
-    progress->Finished(t.relative, *o);
-    return;
-  }
   if (auto it = plan.doomed.find(i); it != plan.doomed.end()) {
     o->status = "failed";
     o->error = it->second;
+    progress->Finished(t.relative, *o);
+    return;
+  }
+  std::string why;
+  const Existing existing = JudgeOutputs(plan, t, job, page, &why);
+  if (existing != Existing::kClean) {
+    o->status = existing == Existing::kUpToDate ? "skipped" : "failed";
+    o->error = why;
+    progress->Finished(t.relative, *o);
+    return;
+  }
+  // The outputs' folders made here, where a batch racing into OUTDIR may make them too.
+  Status made = MakeFolders(fs::path(job.output).parent_path());
+  if (made.ok() && !job.plots_dir.empty()) made = MakeFolders(job.plots_dir);
+  if (!made.ok()) {
+    o->status = "failed";
+    o->error = t.input + ": " + made.message();
     progress->Finished(t.relative, *o);
     return;
   }
@@ -441,7 +499,6 @@ Status WriteSummary(const fs::path& summary, const std::string& csv, const Json&
 // that fail before they start.
 struct BatchSetup {
   size_t shard_index = 0, shard_count = 1;
-  fs::file_time_type config_time = fs::file_time_type::min();
   size_t listed = 0;  // takes in the input, before the shard's share
   std::vector<BatchTake> takes;
   std::vector<CleanOptions> options;  // per take
@@ -467,7 +524,6 @@ int PrepareBatch(const BatchArgs& args, BatchSetup* b) {
       b->error = s.message();
       return 2;
     }
-    b->config_time = fs::last_write_time(args.config);
   }
   Result<std::vector<BatchTake>> listed = ListBatchTakes(args.input, args.output_dir);
   if (!listed.ok()) {
@@ -493,11 +549,8 @@ int PrepareBatch(const BatchArgs& args, BatchSetup* b) {
     b->error = s.message();
     return RefusalExitCode(s);
   }
-  std::error_code ec;
-  fs::create_directories(args.output_dir, ec);
-  if (ec) {
-    b->error =
-        fmt::format("{}: cannot create the output folder: {}", args.output_dir, ec.message());
+  if (Status s = MakeFolders(args.output_dir); !s.ok()) {
+    b->error = fmt::format("-o {}: {}", args.output_dir, s.message());
     return 1;
   }
   RemoveStaleTemporaries(args.output_dir);
@@ -510,7 +563,7 @@ double CleanTakes(const BatchArgs& args, const BatchSetup& b, int jobs,
                   std::vector<Outcome>* outcomes) {
   outcomes->assign(b.takes.size(), Outcome{});
   Progress progress(b.takes.size(), args.quiet);
-  const BatchPlan plan{args, b.config_time, b.doomed};
+  const BatchPlan plan{args, b.doomed};
   const auto start = std::chrono::steady_clock::now();
   oneapi::tbb::task_arena arena(jobs);
   arena.execute([&] {

@@ -69,8 +69,8 @@ Result<std::vector<BatchTake>> ListFolder(const std::string& input, const std::s
     if (it->is_directory() || !IsTakeFile(p) || p.filename().string().front() == '.' ||
         IsBatchSummary(p))
       continue;
-    takes.push_back({p.string(), fs::relative(p, input).lexically_normal().string(),
-                     nlohmann::json::object(), fs::file_time_type::min()});
+    takes.push_back(
+        {p.string(), fs::relative(p, input).lexically_normal().string(), nlohmann::json::object()});
   }
   if (ec) return Status(ErrorCode::kIoError, input + ": cannot list the folder: " + ec.message());
   std::sort(takes.begin(), takes.end(),
@@ -180,7 +180,6 @@ Result<std::vector<BatchTake>> ListBatchTakes(const std::string& input,
   // Entries are relative to the manifest's folder ("day3.txt" alone: the current folder).
   const fs::path base = AbsoluteNormal(
       fs::path(input).parent_path().empty() ? fs::path(".") : fs::path(input).parent_path());
-  const fs::file_time_type manifest_time = fs::last_write_time(input, ec);
   std::vector<fs::path> paths;
   for (const ManifestEntry& e : *entries) {
     const fs::path p(e.file);
@@ -199,8 +198,8 @@ Result<std::vector<BatchTake>> ListBatchTakes(const std::string& input,
     const fs::path file((*entries)[i].file);
     const std::string read_path =
         file.is_absolute() || folder.empty() ? file.string() : (folder / file).string();
-    takes.push_back({read_path, paths[i].lexically_relative(names_base).string(),
-                     (*entries)[i].options, manifest_time});
+    takes.push_back(
+        {read_path, paths[i].lexically_relative(names_base).string(), (*entries)[i].options});
   }
   return takes;
 }

@@ -26,8 +26,6 @@ struct BatchTake {
   std::string input;     // the path to read
   std::string relative;  // its name inside OUTDIR: relative, normal, never ".." or absolute
   nlohmann::json options = nlohmann::json::object();  // the manifest's per-take options
-  std::filesystem::file_time_type options_time =
-      std::filesystem::file_time_type::min();  // of the manifest
 };
 
 // Whether the name ends with .c3d, .trc, .bvh or .csv (any case).

@@ -50,8 +50,14 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
     if (Status s = DrawingAvailable(); !s.ok()) return finish(s);
     start = std::chrono::steady_clock::now();  // the take's time, not the plugin's loading
   }
+  // The input's record (size, time, hash) before it is read: the take cleaned is these
+  // bytes, or a later version whose size or hash differs from the record. A file that
+  // cannot be read fails with ReadTake's message.
+  Result<InputRecord> record = RecordInput(job.input, job.read);
   Result<TakeRead> read = ReadTake(job.input, job.read);
   if (!read.ok()) return finish(read.status());
+  if (!record.ok()) return finish(record.status());
+  result.input_record = *record;
   const Take& take = read->take;
   result.file_warnings = read->warnings;
   result.format = take.source_format;
@@ -168,6 +174,7 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
     warnings.push_back(entry);
   }
   return {{"input", job.input},
+          {"input_file", InputRecordJson(result.input_record)},
           {"output", job.output},
           {"format", result.format},
           {"input_rate_hz", r.input_rate_hz},

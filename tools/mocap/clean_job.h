@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "clean_options.h"
+#include "input_record.h"
 #include "mocap/clean/clean.h"
 #include "mocap/io/take_file.h"
 #include "mocap/status.h"
@@ -37,6 +38,7 @@ struct CleanJobResult {
   std::string plots_page;                  // the HTML page, when pictures were drawn
   std::string gap_map;                     // its gap map picture
   std::vector<std::string> file_warnings;  // from reading and writing
+  InputRecord input_record;                // the input by content, taken before reading it
 };
 
 // Every path is checked first (output_plan.h); the outputs appear together at the end, and
