@@ -206,6 +206,33 @@ TEST_F(BatchReuseTest, TheBytesDecideWhetherATakeIsUpToDate) {
   EXPECT_NE(r.output.find("sample_take.csv cleaned"), std::string::npos) << r.output;
 }
 
+// A report of an older mocap has no input_file: its take's bytes are unknown, so it is
+// cleaned again when the report names a take of the same file name, and another take's
+// output (it fails) when not.
+TEST_F(BatchReuseTest, AReportWithoutTheRecordIsNeverTrusted) {
+  const fs::path in = root_ / "in", out = root_ / "out";
+  Put(in / "a.csv", Read(MOCAP_SOURCE_DIR "/data/sample_take.csv"));
+  Put(in / "b.csv", Read(MOCAP_SOURCE_DIR "/data/sample_take.csv"));
+  ToolRun r = Batch(in.string() + " -o " + out.string() + " -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const std::string take : {"a.csv", "b.csv"}) {
+    nlohmann::ordered_json report =
+        nlohmann::ordered_json::parse(Read(out / (take + ".report.json")));
+    report.erase("input_file");
+    if (take == "b.csv") report["input"] = "elsewhere/c.csv";
+    Put(out / (take + ".report.json"), report.dump(1));
+  }
+  const std::string b_before = Read(out / "b.csv.report.json");
+  r = Batch(in.string() + " -o " + out.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("a.csv cleaned"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find((out / "b.csv").string() + " was cleaned from elsewhere/c.csv"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(nlohmann::json::parse(Read(out / "a.csv.report.json"))["input_file"].is_null());
+  EXPECT_EQ(Read(out / "b.csv.report.json"), b_before);
+}
+
 // Two batches of one shoot into one folder at once, again and again: both finish (exit 0,
 // no error), and every output is whole and the one a single batch writes.
 TEST_F(BatchReuseTest, TwoBatchesIntoOneFolderAtOnceEndWithWholeOutputs) {

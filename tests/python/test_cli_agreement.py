@@ -24,6 +24,7 @@ def same_bytes(a, b):
 def without_times(report):
     r = dict(report)
     r.pop("seconds", None)
+    r.pop("input_file", None)  # the CLI records the file it read; Python cleans a Take in memory
     return r
 
 

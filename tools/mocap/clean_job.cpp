@@ -174,7 +174,8 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
     warnings.push_back(entry);
   }
   return {{"input", job.input},
-          {"input_file", InputRecordJson(result.input_record)},
+          {"input_file",
+           result.input_record.path.empty() ? Json(nullptr) : InputRecordJson(result.input_record)},
           {"output", job.output},
           {"format", result.format},
           {"input_rate_hz", r.input_rate_hz},

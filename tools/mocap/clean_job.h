@@ -38,7 +38,9 @@ struct CleanJobResult {
   std::string plots_page;                  // the HTML page, when pictures were drawn
   std::string gap_map;                     // its gap map picture
   std::vector<std::string> file_warnings;  // from reading and writing
-  InputRecord input_record;                // the input by content, taken before reading it
+  // The input by content, taken before reading it (RunCleanJob); its path empty when the
+  // take was not read from a file by the job (Python's mocap.clean): null in the report.
+  InputRecord input_record;
 };
 
 // Every path is checked first (output_plan.h); the outputs appear together at the end, and
