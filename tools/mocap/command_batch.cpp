@@ -5,9 +5,9 @@
 // per line). Each take is cleaned as `mocap clean` does, on worker threads (oneTBB), into
 // OUTDIR with its report; a take whose report records this very file with the same bytes,
 // read and cleaned with the same options, is skipped, and an output made from another
-// file fails its take (never replaced without --force). A summary of the batch is written as CSV and JSON. Exit code 0 when every take
-// is cleaned or skipped, 1 when some failed, 2 for a usage error, 130 when interrupted.
-// The runner is batch_job.h (shared with the Python module).
+// file fails its take (never replaced without --force). A summary of the batch is written as CSV
+// and JSON. Exit code 0 when every take is cleaned or skipped, 1 when some failed, 2 for a usage
+// error, 130 when interrupted. The runner is batch_job.h (shared with the Python module).
 #include <fmt/core.h>
 
 #include <memory>
