@@ -184,9 +184,19 @@ Status OutputFiles::MakeFolders(const std::string& folder) {
   for (fs::path f = folder; f.has_relative_path() && !fs::exists(f, ec); f = f.parent_path())
     missing.push_back(f);
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-    if (!fs::create_directory(*it, ec) || ec) {
+    const bool made = fs::create_directory(*it, ec);
+    if (ec) {
       return Status(ErrorCode::kIoError,
                     it->string() + ": cannot create the folder: " + ec.message());
+    }
+    // Not made and no error: another process made it meanwhile (a racing batch). It is a
+    // folder we may use, and not ours to remove on Discard.
+    if (!made) {
+      if (!fs::is_directory(*it, ec)) {
+        return Status(ErrorCode::kIoError,
+                      it->string() + ": cannot create the folder: something else appeared there");
+      }
+      continue;
     }
     made_folders_.push_back(it->string());
   }
