@@ -8,6 +8,7 @@
 #include "internal/number_text.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/output_files.h"
+#include "mocap/io/take_bounds.h"
 #include "mocap/io/vicon_csv.h"
 #include "mocap/take/limits.h"
 
@@ -22,9 +23,11 @@ Status Unsupported(const std::string& path) {
           path + ": cannot tell the format from the extension '" + ext + "' (" + kSupported + ")"};
 }
 
-// Every coordinate within kMaxCoordinateMm (gaps aside). The other kinds of point hold
-// their own units; the same bound keeps their numbers and squares finite.
-Status CheckCoordinates(const Take& take, const std::string& path) {
+}  // namespace
+
+// The other kinds of point hold their own units; the same bound keeps their numbers and
+// squares finite.
+Status CheckTakeCoordinates(const Take& take, const std::string& path) {
   for (const Track& t : take.tracks) {
     for (Eigen::Index i = 0; i < t.positions_mm.rows(); ++i) {
       for (int c = 0; c < 3; ++c) {
@@ -44,8 +47,6 @@ Status CheckCoordinates(const Take& take, const std::string& path) {
   }
   return Status::Ok();
 }
-
-}  // namespace
 
 TakeFormat FormatForPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -130,7 +131,7 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
                              TakeFormatName(format) + " file states its own units, which are used");
   }
   if (read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
-  if (Status s = CheckCoordinates(read->take, path); !s.ok()) return s;
+  if (Status s = CheckTakeCoordinates(read->take, path); !s.ok()) return s;
   return read;
 }
 
