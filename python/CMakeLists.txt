@@ -5,6 +5,7 @@
 set(package_dir ${PROJECT_BINARY_DIR}/python/mocap)
 pybind11_add_module(_mocap MODULE
   src/module.cpp
+  src/py_common.cpp
   src/take_py.cpp
   src/fit_py.cpp
   src/jobs_py.cpp

@@ -22,6 +22,9 @@ them in parallel. See docs/python.md.
 """
 
 import json as _json
+import math as _math
+import numbers as _numbers
+import operator as _operator
 import os as _os
 import tempfile as _tempfile
 import warnings as _warnings
@@ -41,6 +44,45 @@ def _path(p):
     return _os.fspath(p)
 
 
+def _real(name, v):
+    """A number argument as a float: TypeError for what is not a real number (bool included);
+    an int too large for a float becomes an infinity, which the checks then refuse by name."""
+    if isinstance(v, bool) or not isinstance(v, _numbers.Real):
+        raise TypeError("%s: expected a number, not %s" % (name, type(v).__name__))
+    try:
+        return float(v)
+    except OverflowError:
+        return _math.inf if v > 0 else -_math.inf
+
+
+def _opt_real(name, v):
+    return None if v is None else _real(name, v)
+
+
+def _index(name, v):
+    """A whole-number argument as an int (TypeError for a float, a str, a bool)."""
+    if isinstance(v, bool):
+        raise TypeError("%s: expected an int, not bool" % name)
+    try:
+        return _operator.index(v)
+    except TypeError:
+        raise TypeError("%s: expected an int, not %s" % (name, type(v).__name__)) from None
+
+
+# The range of the C++ ints the arguments are passed as.
+_INT32 = (-2**31, 2**31 - 1)
+_INT64 = (-2**63, 2**63 - 1)
+
+
+def _clamped(name, v, bounds):
+    """An int argument within the C++ int's range (its own check then holds it to its rule)."""
+    i = _index(name, v)
+    if not bounds[0] <= i <= bounds[1]:
+        raise ValueError("%s: %d is beyond the range of the argument (%d to %d)"
+                         % (name, i, bounds[0], bounds[1]))
+    return i
+
+
 def read(path, *, units=None, bvh_unit_mm=None):
     """Reads a take (.c3d, .trc, .bvh, .csv, by the extension), as every command reads it.
 
@@ -48,7 +90,9 @@ def read(path, *, units=None, bvh_unit_mm=None):
     bvh_unit_mm: one BVH unit in mm (default 10). The reader's warnings become UserWarnings
     and stay in Take.warnings. Raises OSError (cannot read) or ValueError (bad file).
     """
-    return _mocap._read(_path(path), units, bvh_unit_mm)
+    if units is not None and not isinstance(units, str):
+        raise TypeError("units: expected a str, not %s" % type(units).__name__)
+    return _mocap._read(path, units, _opt_real("bvh_unit_mm", bvh_unit_mm))
 
 
 def _take_info(self):
@@ -65,7 +109,7 @@ def _take_write(self, path):
     atomically, byte for byte as the tool writes the same take. The writer's warnings become
     UserWarnings. Raises OSError (cannot write) or ValueError (a format that cannot hold the
     take, an unknown extension)."""
-    _write_take(self, _path(path))
+    _write_take(self, path)
 
 
 Take.write = _take_write
@@ -123,9 +167,9 @@ def fit(take, markers=None, tolerance_mm=None, *, max_gap_s=None, graph_toleranc
     args = _mocap._FitArgs()
     if markers is not None:
         args.markers = [markers] if isinstance(markers, str) else list(markers)
-    args.tolerance_mm = tolerance_mm
-    args.max_gap_s = max_gap_s
-    args.graph_tolerance_mm = graph_tolerance_mm
+    args.tolerance_mm = _opt_real("tolerance_mm", tolerance_mm)
+    args.max_gap_s = _opt_real("max_gap_s", max_gap_s)
+    args.graph_tolerance_mm = _opt_real("graph_tolerance_mm", graph_tolerance_mm)
     args.refine = bool(refine)
     args.forward_differenced_graph = bool(forward_differenced_graph)
     args.time_parameters = bool(time_parameters)
@@ -143,8 +187,7 @@ def clean(take, *, output="", **options):
     gives the output (the tool's -o). The report's schema: docs/reports.md; its "seconds" is
     this call's time.
     """
-    given = {k: v for k, v in options.items() if v is not None}
-    cleaned, report = _mocap._clean(take, _json.dumps(given), _path(output))
+    cleaned, report = _mocap._clean(take, options, output)
     return cleaned, _json.loads(report)
 
 
@@ -162,8 +205,9 @@ def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None):
     else:
         doc = edits if isinstance(edits, dict) else {"edits": list(edits)}
         source, text, is_path = "edits", _json.dumps(doc), False
-    r = _mocap._edit(take, text, source, is_path, tolerance_mm, max_gap_s,
-                     -1 if first is None else int(first))
+    r = _mocap._edit(take, text, source, is_path, _opt_real("tolerance_mm", tolerance_mm),
+                     _opt_real("max_gap_s", max_gap_s),
+                     None if first is None else _clamped("first", first, _INT64))
     for w in r.warnings:
         _warnings.warn(w, UserWarning, stacklevel=2)
     return r.take, _json.loads(r.report)
@@ -175,7 +219,7 @@ def resample(take, rate_hz=None, *, markers=None, exact=False):
     input's rate). Points that are not markers go along, linear in time. exact=True inverts
     the arc length by Newton at every frame (--exact)."""
     names = [] if markers is None else ([markers] if isinstance(markers, str) else list(markers))
-    return _mocap._resample(take, rate_hz, names, bool(exact))
+    return _mocap._resample(take, _opt_real("rate_hz", rate_hz), names, bool(exact))
 
 
 def plot(take, out_dir, *, markers=None, edits=None, first=None, time_s=None, view="front",
@@ -187,22 +231,16 @@ def plot(take, out_dir, *, markers=None, edits=None, first=None, time_s=None, vi
     mocap.edit: a list of dicts, {"edits": [...]} or a file; first: only the first N), the
     motions before and after them, the last edit's range marked. Returns the files written,
     the page last. The arguments are the flags of `mocap plot`."""
-    if not 320 <= int(width_px) <= 4000:
-        raise ValueError("width_px: %r is not in [320, 4000]" % (width_px,))
-    if tick_frames is not None and not 1 <= int(tick_frames) <= 1000000:
-        raise ValueError("tick_frames: %r is not in [1, 1000000]" % (tick_frames,))
-    if not ghost_interval_s > 0 or ghost_interval_s == float("inf"):
-        raise ValueError("ghost_interval_s: expected a finite number above 0")
     a = _mocap._PlotArgs()
     a.markers = [] if markers is None else ([markers] if isinstance(markers, str) else list(markers))
-    a.time_s = -1.0 if time_s is None else float(time_s)
+    a.time_s = -1.0 if time_s is None else _real("time_s", time_s)
     a.view = view
-    a.azimuth_deg = float(azimuth_deg)
-    a.elevation_deg = float(elevation_deg)
-    a.distance_mm = 0.0 if distance_mm is None else float(distance_mm)
-    a.width_px = int(width_px)
-    a.tick_frames = 0 if tick_frames is None else int(tick_frames)
-    a.ghost_interval_s = float(ghost_interval_s)
+    a.azimuth_deg = _real("azimuth_deg", azimuth_deg)
+    a.elevation_deg = _real("elevation_deg", elevation_deg)
+    a.distance_mm = 0.0 if distance_mm is None else _real("distance_mm", distance_mm)
+    a.width_px = _clamped("width_px", width_px, _INT32)
+    a.tick_frames = 0 if tick_frames is None else _clamped("tick_frames", tick_frames, _INT32)
+    a.ghost_interval_s = _real("ghost_interval_s", ghost_interval_s)
     a.rotations = [] if rotations is None else list(rotations)
     if edits is not None:
         if isinstance(edits, (str, bytes, _os.PathLike)):
@@ -210,8 +248,10 @@ def plot(take, out_dir, *, markers=None, edits=None, first=None, time_s=None, vi
         else:
             doc = edits if isinstance(edits, dict) else {"edits": list(edits)}
             a.edits_source, a.edits_text = "edits", _json.dumps(doc)
-        a.first = -1 if first is None else int(first)
-    _os.makedirs(_path(out_dir), exist_ok=True)
+        if first is not None:
+            a.first = _clamped("first", first, _INT64)
+    # out_dir is made when the pictures are written (and only then: a refused call leaves
+    # nothing behind).
     return _mocap._plot(take, _path(out_dir), a)
 
 
@@ -225,15 +265,19 @@ def render_path(take, markers=None, *, view="front", width_px=960, height_px=640
     a = _mocap._RenderArgs()
     a.markers = [] if markers is None else ([markers] if isinstance(markers, str) else list(markers))
     a.view = view
-    a.width_px = int(width_px)
-    a.height_px = int(height_px)
-    a.azimuth_deg = float(azimuth_deg)
-    a.elevation_deg = float(elevation_deg)
-    a.distance_mm = distance_mm
-    a.time_s = time_s
-    a.tick_interval_s = tick_interval_s
-    a.edit_range_s = None if edit_range_s is None else tuple(map(float, edit_range_s))
-    a.tolerance_mm = tolerance_mm
+    a.width_px = _clamped("width_px", width_px, _INT32)
+    a.height_px = _clamped("height_px", height_px, _INT32)
+    a.azimuth_deg = _real("azimuth_deg", azimuth_deg)
+    a.elevation_deg = _real("elevation_deg", elevation_deg)
+    a.distance_mm = _opt_real("distance_mm", distance_mm)
+    a.time_s = _opt_real("time_s", time_s)
+    a.tick_interval_s = _opt_real("tick_interval_s", tick_interval_s)
+    if edit_range_s is not None:
+        r = tuple(edit_range_s)
+        if len(r) != 2:
+            raise ValueError("edit_range_s: expected (start, end) in s, not %d numbers" % len(r))
+        a.edit_range_s = tuple(_real("edit_range_s", x) for x in r)
+    a.tolerance_mm = _opt_real("tolerance_mm", tolerance_mm)
     a.title = title
     return _mocap._render_path(take, a)
 
@@ -266,13 +310,14 @@ def batch(paths, out_dir="cleaned", *, jobs=None, shard=None, config=None, plots
             a.shard = shard if isinstance(shard, str) else "%d/%d" % tuple(shard)
         a.config = "" if config is None else _path(config)
         a.plots = "" if plots is None else _path(plots)
-        a.jobs = 0 if jobs is None else int(jobs)
+        a.jobs = 0 if jobs is None else _clamped("jobs", jobs, _INT32)
         if not 0 <= a.jobs <= 1024:
             raise ValueError("jobs: %r is not in [1, 1024]" % (jobs,))
         a.force = bool(force)
         a.quiet = not progress
         if units is not None and units.strip().lower() not in ("m", "cm", "mm"):
             raise ValueError("units: '%s' is not a unit: expected m, cm or mm" % units)
+        bvh_unit_mm = _opt_real("bvh_unit_mm", bvh_unit_mm)
         if bvh_unit_mm is not None and not 0 < bvh_unit_mm < float("inf"):
             raise ValueError("bvh_unit_mm: '%s' is not a BVH unit: expected a finite number of "
                              "mm above 0" % bvh_unit_mm)

@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 
+#include "cli_checks.h"
 #include "fit_json.h"
 #include "json_text.h"
 #include "mocap/fit/fit.h"
@@ -172,20 +173,14 @@ FitOptions Options(const FitArgs& a) {
   return o;
 }
 
-Status CheckNumber(const std::optional<double>& v, const char* name) {
-  if (v && !(std::isfinite(*v) && *v >= 0.0)) {
-    return Status(ErrorCode::kInvalidArgument,
-                  std::string(name) + ": expected a finite number >= 0");
-  }
-  return Status::Ok();
-}
-
 // The markers fitted in track order, and the header of the `mocap fit` JSON. The GIL is
 // released while the markers are fitted.
 std::pair<std::vector<PyMarkerFit>, FitHeader> FitTake(const TakePtr& t, const FitArgs& args) {
-  Check(CheckNumber(args.tolerance_mm, "tolerance_mm"));
-  Check(CheckNumber(args.max_gap_s, "max_gap_s"));
-  Check(CheckNumber(args.graph_tolerance_mm, "graph_tolerance_mm"));
+  // The rules of `mocap fit`'s --tolerance-mm, --max-gap-s and --graph-tolerance-mm.
+  CheckArg("tolerance_mm", args.tolerance_mm, tool::FiniteNonNegative());
+  CheckArg("max_gap_s", args.max_gap_s, tool::FiniteNonNegative());
+  CheckArg("graph_tolerance_mm", args.graph_tolerance_mm, tool::FiniteNonNegative());
+  CheckTake(*t);
   const Take& take = t->take;
   const std::string input = t->path;
   if (args.markers) {

@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <tuple>
@@ -14,6 +15,7 @@
 #include "bvh_edit.h"
 #include "clean_job.h"
 #include "clean_options.h"
+#include "cli_checks.h"
 #include "edit_job.h"
 #include "edit_json.h"
 #include "json_text.h"
@@ -33,28 +35,49 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-TakePtr Wrap(Take take) {
-  auto t = std::make_shared<PyTake>();
-  t->take = std::move(take);
-  return t;
-}
-
 // ---- clean
 
-// The cleanup options from a JSON object with the keys of `mocap clean --config`.
-CleanOptions CleanOptionsFrom(const std::string& options_json, const std::string& where) {
-  CleanOptions options;
-  const Json j = Json::parse(options_json);
-  Check(tool::ApplyCleanOptionsJson(j, where, &options));
-  return options;
+// The cleanup options from keyword arguments with the keys of `mocap clean --config`, as
+// the JSON of such a file: true and false, numbers (an int too large for a double is an
+// infinity), anything else as its text (so that the file's rule refuses it by name). The
+// keys that are flags of `mocap clean` are held to the flags' rules (NaN and infinities
+// refused with their words); a number the JSON file could not hold (NaN, infinity) is
+// refused for the others as a file's text would be.
+Json OptionsJson(const py::dict& options) {
+  Json j = Json::object();
+  for (const auto& [k, v] : options) {
+    const std::string key = py::str(k).cast<std::string>();
+    if (v.is_none()) continue;
+    if (PyBool_Check(v.ptr())) {
+      j[key] = v.cast<bool>();
+    } else if (PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr())) {
+      const double x = PyLong_Check(v.ptr()) ? PyLong_AsDouble(v.ptr()) : PyFloat_AsDouble(v.ptr());
+      if (PyErr_Occurred()) {
+        PyErr_Clear();
+        j[key] = py::str(v).cast<std::string>();  // an int past a double: no number
+        continue;
+      }
+      if (key == "tolerance_mm" || key == "max_gap_s")
+        CheckArg(key.c_str(), x, tool::FiniteNonNegative());
+      if (std::isfinite(x)) {
+        j[key] = x;
+      } else {
+        j[key] = py::repr(v).cast<std::string>();
+      }
+    } else {
+      j[key] = py::repr(v).cast<std::string>();
+    }
+  }
+  return j;
 }
 
-std::pair<TakePtr, std::string> Clean(const TakePtr& t, const std::string& options_json,
-                                      const std::string& output) {
+std::pair<TakePtr, std::string> Clean(const TakePtr& t, const py::dict& options,
+                                      const py::object& output) {
   tool::CleanJob job;
   job.input = t->path;
-  job.output = output;
-  job.options = CleanOptionsFrom(options_json, "options");
+  job.output = FsBytes(output, "output");
+  Check(tool::ApplyCleanOptionsJson(OptionsJson(options), "options", &job.options));
+  CheckTake(*t);
   const Take& take = t->take;
   tool::CleanJobResult result;
   result.format = take.source_format;
@@ -77,7 +100,7 @@ std::pair<TakePtr, std::string> Clean(const TakePtr& t, const std::string& optio
   result.duration_s =
       out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
   std::string report = tool::DumpJson(tool::CleanReportJson(job, result), 1);
-  return {Wrap(std::move(cleaned->value().take)), std::move(report)};
+  return {Derived(std::move(cleaned->value().take), *t), std::move(report)};
 }
 
 // ---- edit
@@ -92,7 +115,13 @@ struct EditOutcome {
 // messages; `path` when the list is a file (read as `mocap edit --edits` reads it).
 EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std::string& source,
                      bool is_path, std::optional<double> tolerance_mm,
-                     std::optional<double> max_gap_s, int first) {
+                     std::optional<double> max_gap_s, std::optional<int64_t> first_n) {
+  const int64_t first = first_n.value_or(-1);
+  if (first_n) CheckIntArg("first", *first_n, tool::FiniteNonNegative());  // --first: >= 0
+  // The rules of `mocap edit`'s --tolerance-mm and --max-gap-s.
+  CheckArg("tolerance_mm", tolerance_mm, tool::FiniteNonNegative());
+  CheckArg("max_gap_s", max_gap_s, tool::FiniteNonNegative());
+  CheckTake(*t);
   const Take& take = t->take;
   Result<std::vector<mocap::Edit>> edits =
       is_path ? tool::ReadEdits(source) : tool::ParseEditList(edits_text, source);
@@ -182,7 +211,7 @@ EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std:
                        {"edits", report_edits},
                        {"non_marker_points", tool::NonMarkerPointsJson(take)}};
   r.report = tool::DumpJson(report, 1);
-  r.take = Wrap(std::move(out));
+  r.take = Derived(std::move(out), *t);
   return r;
 }
 
@@ -190,6 +219,8 @@ EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std:
 
 TakePtr ResampleTake(const TakePtr& t, std::optional<double> rate_hz,
                      const std::vector<std::string>& markers, bool exact) {
+  CheckArg("rate_hz", rate_hz, tool::FrameRate());  // `mocap resample --rate`'s rule
+  CheckTake(*t);
   const Take& in = t->take;
   for (const std::string& name : markers) {
     if (const Track* other = tool::NonMarkerNamed(in, name)) {
@@ -210,7 +241,7 @@ TakePtr ResampleTake(const TakePtr& t, std::optional<double> rate_hz,
     r.emplace(tool::ResampleTakeMarkers(in, options));
   }
   if (!r->ok()) Raise(r->status(), t->path + ": " + r->status().ToString());
-  return Wrap(std::move(r->value().take));
+  return Derived(std::move(r->value().take), *t);
 }
 
 // ---- pictures
@@ -224,10 +255,10 @@ struct PlotArgs {
   double ghost_interval_s = 0.25;
   std::vector<std::string> rotations;
   // --edits: the list as text (or its file, edits_is_path), named edits_source in messages;
-  // empty source: none. first: only the first N (-1: all).
+  // empty source: none. first: only the first N (unset: all).
   std::string edits_text, edits_source;
   bool edits_is_path = false;
-  int first = -1;
+  std::optional<int64_t> first;
 };
 
 // The edit list of `mocap plot --edits`, read and cut to `first`, its markers checked.
@@ -236,13 +267,13 @@ std::vector<mocap::Edit> PlotEdits(const PlotArgs& a, const Take& take) {
                                                ? tool::ReadEdits(a.edits_source)
                                                : tool::ParseEditList(a.edits_text, a.edits_source);
   Check(edits.status(), /*with_code=*/true);
-  if (a.first >= 0) {
-    if (static_cast<size_t>(a.first) > edits->size()) {
-      Raise(Status(ErrorCode::kInvalidArgument, ""), "first=" + std::to_string(a.first) + ": " +
+  if (a.first) {
+    if (static_cast<size_t>(*a.first) > edits->size()) {
+      Raise(Status(ErrorCode::kInvalidArgument, ""), "first=" + std::to_string(*a.first) + ": " +
                                                          a.edits_source + " holds only " +
                                                          std::to_string(edits->size()) + " edits");
     }
-    edits->resize(static_cast<size_t>(a.first));
+    edits->resize(static_cast<size_t>(*a.first));
   }
   Check(tool::CheckEditsNameMarkers(*edits, take, a.edits_source));
   return std::move(edits).value();
@@ -291,11 +322,26 @@ Status EditPlotRequest(const PlotArgs& a, const std::vector<mocap::Edit>& edits,
   return Status::Ok();
 }
 
+// The rules of `mocap plot`'s flags (--time, --azimuth, --elevation, --distance, --width,
+// --tick-frames, --ghost-interval, --first); an unset one holds its default.
+void CheckPlotArgs(const PlotArgs& a) {
+  if (a.time_s != -1.0) CheckArg("time_s", a.time_s, tool::Finite());
+  CheckArg("azimuth_deg", a.azimuth_deg, tool::Finite());
+  CheckArg("elevation_deg", a.elevation_deg, tool::Finite());
+  CheckArg("distance_mm", a.distance_mm, tool::FiniteNonNegative());
+  CheckIntArg("width_px", a.width_px, CLI::Range(320, 4000));
+  if (a.tick_frames != 0) CheckIntArg("tick_frames", a.tick_frames, CLI::Range(1, 1000000));
+  CheckArg("ghost_interval_s", a.ghost_interval_s, tool::FinitePositive());
+  if (a.first) CheckIntArg("first", *a.first, tool::FiniteNonNegative());
+}
+
 // The picture set of `mocap plot IN --out DIR [--edits E]`: the files written, the HTML
 // page last.
 std::vector<std::string> Plot(const TakePtr& t, const std::string& out_dir, const PlotArgs& a) {
   Result<plot::ViewKind> kind = plot::ParseViewKind(a.view);
   if (!kind.ok()) Raise(kind.status(), "view: " + kind.status().message());
+  CheckPlotArgs(a);
+  CheckTake(*t);
   const Take& take = t->take;
   for (const std::string& name : a.markers) {
     if (take.FindTrack(name) == nullptr)
@@ -308,10 +354,8 @@ std::vector<std::string> Plot(const TakePtr& t, const std::string& out_dir, cons
                                  "listed on the page)"));
   }
   OutputFiles files;
-  Check(tool::PlanOutputs(
-      &files,
-      {{t->path, "the input take"}, {a.edits_is_path ? a.edits_source : "", "the edit list"}}, {},
-      {{out_dir, "out_dir"}}));
+  PlanOutputs(&files, *t, {{a.edits_is_path ? a.edits_source : "", "the edit list"}}, {},
+              {{out_dir, "out_dir"}});
   const std::vector<mocap::Edit> edits =
       a.edits_source.empty() ? std::vector<mocap::Edit>{} : PlotEdits(a, take);
   const std::string name = t->path.empty() ? "take" : t->path;
@@ -374,10 +418,29 @@ struct RenderArgs {
   std::string title;
 };
 
+// The rules of the matching `mocap plot` flags (--width for both sizes, --azimuth,
+// --elevation, --distance, --time, --tolerance-mm).
+void CheckRenderArgs(const RenderArgs& a) {
+  CheckIntArg("width_px", a.width_px, CLI::Range(320, 4000));
+  CheckIntArg("height_px", a.height_px, CLI::Range(320, 4000));
+  CheckArg("azimuth_deg", a.azimuth_deg, tool::Finite());
+  CheckArg("elevation_deg", a.elevation_deg, tool::Finite());
+  CheckArg("distance_mm", a.distance_mm, tool::FinitePositive());
+  CheckArg("time_s", a.time_s, tool::Finite());
+  CheckArg("tick_interval_s", a.tick_interval_s, tool::FinitePositive());
+  CheckArg("tolerance_mm", a.tolerance_mm, tool::FiniteNonNegative());
+  if (a.edit_range_s) {
+    CheckArg("edit_range_s", a.edit_range_s->first, tool::Finite());
+    CheckArg("edit_range_s", a.edit_range_s->second, tool::Finite());
+  }
+}
+
 // The path view of the markers, fitted as `mocap fit` fits them: (height, width, 3) uint8 RGB.
 py::array_t<uint8_t> RenderPath(const TakePtr& t, const RenderArgs& a) {
   Result<plot::ViewKind> kind = plot::ParseViewKind(a.view);
   if (!kind.ok()) Raise(kind.status(), "view: " + kind.status().message());
+  CheckRenderArgs(a);
+  CheckTake(*t);
   const Take& take = t->take;
   for (const std::string& name : a.markers) {
     const Track* track = take.FindTrack(name);
@@ -463,7 +526,7 @@ std::tuple<int, std::string, std::string> Batch(const tool::BatchArgs& args) {
 }  // namespace
 
 void BindJobs(py::module_& m) {
-  m.def("_clean", &Clean, py::arg("take"), py::arg("options_json"), py::arg("output"));
+  m.def("_clean", &Clean, py::arg("take"), py::arg("options"), py::arg("output"));
   py::class_<EditOutcome>(m, "_EditOutcome")
       .def_readonly("take", &EditOutcome::take)
       .def_readonly("report", &EditOutcome::report)

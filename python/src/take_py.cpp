@@ -4,31 +4,22 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstring>
+#include <functional>
 #include <limits>
 #include <optional>
+#include <string_view>
 
 #include "json_text.h"
+#include "mocap/io/bvh.h"
 #include "mocap/io/output_files.h"
+#include "mocap/io/take_bounds.h"
 #include "mocap/io/take_file.h"
+#include "mocap/take/limits.h"
 #include "py_common.h"
 #include "take_info.h"
 
 namespace mocap::python {
-
-void Raise(const Status& status, const std::string& text) {
-  if (status.code() == ErrorCode::kIoError) {
-    PyErr_SetString(PyExc_OSError, text.c_str());
-  } else {
-    PyErr_SetString(PyExc_ValueError, text.c_str());
-  }
-  throw py::error_already_set();
-}
-
-void Warn(const std::vector<std::string>& lines) {
-  for (const std::string& line : lines) {
-    if (PyErr_WarnEx(PyExc_UserWarning, line.c_str(), 2) != 0) throw py::error_already_set();
-  }
-}
 
 namespace {
 
@@ -50,8 +41,9 @@ ReadTakeOptions ReadOptions(const std::optional<std::string>& units,
   return options;
 }
 
-TakePtr Read(const std::string& path, const std::optional<std::string>& units,
+TakePtr Read(const py::object& path_obj, const std::optional<std::string>& units,
              const std::optional<double>& bvh_unit_mm) {
+  const std::string path = FsBytes(path_obj, "path");
   const ReadTakeOptions options = ReadOptions(units, bvh_unit_mm);
   // As every command checks its input first: a missing file, a folder, a FIFO or a device
   // is refused with the same message.
@@ -66,22 +58,59 @@ TakePtr Read(const std::string& path, const std::optional<std::string>& units,
   t->take = std::move(read->value().take);
   t->warnings = std::move(read->value().warnings);
   t->path = path;
+  t->sources = {path};
+  RememberRead(path);
+  t->joint_hashes = TrackHashes(t->take);
   Warn(t->warnings);
   return t;
 }
 
 int64_t TrackIndex(const PyTake& t, const py::object& key) {
   const int64_t n = static_cast<int64_t>(t.take.tracks.size());
-  if (py::isinstance<py::str>(key)) {
-    const std::string name = key.cast<std::string>();
+  if (py::isinstance<py::str>(key) || py::isinstance<py::bytes>(key)) {
+    const std::string name = FsBytes(key, "key");
     for (int64_t i = 0; i < n; ++i)
       if (t.take.tracks[static_cast<size_t>(i)].name == name) return i;
-    throw py::key_error("no track named '" + name + "'");
+    throw py::key_error(Printable("no track named '" + name + "'"));
   }
-  int64_t i = key.cast<int64_t>();
-  if (i < 0) i += n;
-  if (i < 0 || i >= n) throw py::index_error("track index out of range");
+  if (!PyIndex_Check(key.ptr()) || PyBool_Check(key.ptr()))
+    throw py::type_error("key: expected a track name (str) or index (int), not " +
+                         py::str(py::type::of(key).attr("__name__")).cast<std::string>());
+  PyObject* as_int = PyNumber_Index(key.ptr());
+  if (as_int == nullptr) throw py::error_already_set();  // TypeError (an array, ...)
+  const py::int_ index = py::reinterpret_steal<py::int_>(as_int);
+  int overflow = 0;
+  long long i = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow == 0 && i < 0) i += n;
+  if (overflow != 0 || i < 0 || i >= n) {
+    throw py::index_error("track index " +
+                          py::str(static_cast<py::handle>(index)).cast<std::string>() +
+                          " is out of range: the take has " + std::to_string(n) + " tracks");
+  }
   return i;
+}
+
+// An array argument of the given shape, as float64: the shape is checked, and the take's
+// size held to CheckTakeSize, before any copy is made (a broadcast array can stand for far
+// more memory than it holds).
+py::array_t<double> ArrayOfShape(const py::handle& obj, const char* what,
+                                 const std::vector<int64_t>& shape, const char* expected) {
+  const py::array a = py::array::ensure(obj);
+  if (!a) throw py::type_error(std::string(what) + ": expected an array of numbers");
+  bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (size_t d = 0; ok && d < shape.size(); ++d) ok = shape[d] < 0 || a.shape(d) == shape[d];
+  if (!ok) {
+    std::string got;
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) got += (d ? ", " : "") + std::to_string(a.shape(d));
+    RaiseValue(std::string(what) + ": expected an array of shape " + expected + ", not (" + got +
+               ")");
+  }
+  const double frames = a.ndim() > 0 ? static_cast<double>(a.shape(0)) : 0.0;
+  const double tracks = a.ndim() > 1 ? static_cast<double>(a.shape(1)) : 1.0;
+  Check(CheckTakeSize(frames, tracks, what));
+  auto d = py::array_t<double, py::array::forcecast>::ensure(a);
+  if (!d) throw py::type_error(std::string(what) + ": expected an array of numbers");
+  return d;
 }
 
 // (frames, tracks, 3), a copy: each track is its own #frames by 3 Eigen matrix.
@@ -99,18 +128,24 @@ py::array_t<double> Positions(const PyTake& t) {
   return a;
 }
 
-void SetPositions(PyTake& t, const py::array_t<double, py::array::forcecast>& a) {
+void SetPositions(PyTake& t, const py::object& obj) {
   Take& take = t.take;
   const int64_t frames = take.FrameCount(), n = static_cast<int64_t>(take.tracks.size());
-  if (a.ndim() != 3 || a.shape(0) != frames || a.shape(1) != n || a.shape(2) != 3) {
-    throw py::value_error("positions: expected an array of shape (" + std::to_string(frames) +
-                          ", " + std::to_string(n) + ", 3)");
-  }
+  const std::string shape =
+      "(" + std::to_string(frames) + ", " + std::to_string(n) + ", 3), the take's";
+  const py::array_t<double> a = ArrayOfShape(obj, "positions", {frames, n, 3}, shape.c_str());
   auto v = a.unchecked<3>();
+  std::vector<Eigen::MatrixX3d> before;
+  for (const Track& track : take.tracks) before.push_back(track.positions_mm);
   for (int64_t k = 0; k < n; ++k) {
     Eigen::MatrixX3d& p = take.tracks[static_cast<size_t>(k)].positions_mm;
     for (int64_t i = 0; i < frames; ++i)
       for (int c = 0; c < 3; ++c) p(i, c) = v(i, k, c);
+  }
+  // Held to the readers' bound; a refused array leaves the take as it was.
+  if (Status s = CheckTakeCoordinates(take, "positions"); !s.ok()) {
+    for (size_t k = 0; k < before.size(); ++k) take.tracks[k].positions_mm = std::move(before[k]);
+    Check(s);
   }
 }
 
@@ -145,26 +180,59 @@ py::object ResidualView(const TakePtr& t, const py::object& key) {
                              track.residuals.data(), py::cast(t));
 }
 
-TakePtr FromArrays(const py::array_t<double, py::array::forcecast>& positions,
-                   const std::vector<std::string>& names, double rate_hz, int64_t first_frame,
-                   const std::optional<py::array_t<double, py::array::forcecast>>& residuals,
-                   const std::optional<std::vector<std::string>>& kinds) {
-  if (positions.ndim() != 3 || positions.shape(2) != 3)
-    throw py::value_error("positions: expected an array of shape (frames, markers, 3)");
-  const int64_t frames = positions.shape(0), n = positions.shape(1);
-  if (static_cast<int64_t>(names.size()) != n) {
-    throw py::value_error("names: " + std::to_string(names.size()) + " names for " +
-                          std::to_string(n) + " tracks");
+// A frame index held to kMaxFrameNumber (take/limits.h), as an edit's frames are: far past
+// any take a machine could hold, and exact in the files' numbers.
+int64_t FrameIndex(const py::handle& value, const char* what) {
+  if (!PyIndex_Check(value.ptr()) || PyBool_Check(value.ptr()))
+    throw py::type_error(std::string(what) + ": expected an int");
+  PyObject* as_int = PyNumber_Index(value.ptr());
+  if (as_int == nullptr) throw py::error_already_set();
+  const py::int_ index = py::reinterpret_steal<py::int_>(as_int);
+  int overflow = 0;
+  const long long i = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || !(std::abs(static_cast<double>(i)) <= kMaxFrameNumber)) {
+    RaiseValue(std::string(what) + ": " +
+               py::str(static_cast<py::handle>(index)).cast<std::string>() +
+               " is beyond +-1e12, the largest frame number a take may have");
   }
-  if (residuals &&
-      (residuals->ndim() != 2 || residuals->shape(0) != frames || residuals->shape(1) != n))
-    throw py::value_error("residuals: expected an array of shape (frames, markers)");
+  return i;
+}
+
+std::vector<std::string> NameList(const py::object& names, const char* what) {
+  if (py::isinstance<py::str>(names) || py::isinstance<py::bytes>(names) ||
+      !py::isinstance<py::sequence>(names))
+    throw py::type_error(std::string(what) + ": expected a list of names (str)");
+  std::vector<std::string> out;
+  for (const py::handle& name : py::reinterpret_borrow<py::sequence>(names)) {
+    if (!py::isinstance<py::str>(name)) throw py::type_error(std::string(what) + ": expected str");
+    out.push_back(FsBytes(name, what));
+    if (out.back().empty())
+      RaiseValue(std::string(what) + ": name " + std::to_string(out.size() - 1) + " is empty");
+  }
+  return out;
+}
+
+TakePtr FromArrays(const py::object& positions_obj, const py::object& names_obj, double rate_hz,
+                   const py::object& first_frame_obj, const py::object& residuals_obj,
+                   const std::optional<std::vector<std::string>>& kinds) {
+  const py::array_t<double> positions =
+      ArrayOfShape(positions_obj, "positions", {-1, -1, 3}, "(frames, markers, 3)");
+  const int64_t frames = positions.shape(0), n = positions.shape(1);
+  const std::vector<std::string> names = NameList(names_obj, "names");
+  if (static_cast<int64_t>(names.size()) != n) {
+    RaiseValue("names: " + std::to_string(names.size()) + " names for " + std::to_string(n) +
+               " tracks");
+  }
+  std::optional<py::array_t<double>> residuals;
+  if (!residuals_obj.is_none())
+    residuals = ArrayOfShape(residuals_obj, "residuals", {frames, n}, "(frames, markers)");
   if (kinds && static_cast<int64_t>(kinds->size()) != n)
-    throw py::value_error("kinds: expected one kind per track");
+    RaiseValue("kinds: expected one kind per track");
   auto t = std::make_shared<PyTake>();
   Take& take = t->take;
   take.frame_rate_hz = rate_hz;
-  take.first_frame = first_frame;
+  take.first_frame = FrameIndex(first_frame_obj, "first_frame");
+  Check(take.Validate());  // the rate, before the samples are copied
   auto p = positions.unchecked<3>();
   for (int64_t k = 0; k < n; ++k) {
     Track track;
@@ -172,9 +240,9 @@ TakePtr FromArrays(const py::array_t<double, py::array::forcecast>& positions,
     if (kinds) {
       const std::optional<PointKind> kind = ParsePointKind((*kinds)[static_cast<size_t>(k)]);
       if (!kind)
-        throw py::value_error("kinds: '" + (*kinds)[static_cast<size_t>(k)] +
-                              "' is not a point kind (marker, angle, force, moment, "
-                              "power, scalar, reaction, other)");
+        RaiseValue("kinds: '" + (*kinds)[static_cast<size_t>(k)] +
+                   "' is not a point kind (marker, angle, force, moment, power, scalar, "
+                   "reaction, other)");
       track.kind = *kind;
     }
     track.positions_mm.resize(frames, 3);
@@ -188,15 +256,43 @@ TakePtr FromArrays(const py::array_t<double, py::array::forcecast>& positions,
     take.tracks.push_back(std::move(track));
   }
   Check(take.Validate());
+  Check(CheckTakeCoordinates(take, "positions"));
   return t;
 }
 
-void Write(const PyTake& t, const std::string& path) {
+// A BVH file keeps the root's track (its translation) and the rotations; the other joints'
+// tracks follow from them. A change to one of those would vanish in the file: refused.
+void CheckBvhJointsKept(const PyTake& t, const std::string& path) {
+  if (!t.take.bvh || FormatForPath(path) != TakeFormat::kBvh) return;
+  const std::vector<size_t> now = TrackHashes(t.take);
+  const std::vector<BvhJoint>& joints = t.take.bvh->joints;
+  if (now.size() != t.joint_hashes.size() || joints.size() != now.size()) return;
+  for (size_t j = 0; j < joints.size(); ++j) {
+    if (joints[j].parent < 0 || now[j] == t.joint_hashes[j]) continue;
+    RaiseValue(path + ": cannot write: the track of joint '" + joints[j].name +
+               "' was changed, and a BVH file cannot hold that change: a BVH take's joint "
+               "positions follow from its rotations (only a root's track, its translation, is "
+               "written). Move a joint with `mocap edit IN.bvh --edits LIST -o OUT.bvh` "
+               "(spatial_translate or reach, solved by IK; rotate), or write the take to a "
+               "marker format (.c3d, .trc, .csv)");
+  }
+}
+
+// As `mocap convert` writes: the output checked against the inputs first (the take's own
+// file among them), then staged and renamed into place.
+void Write(const PyTake& t, const py::object& path_obj) {
+  const std::string path = FsBytes(path_obj, "path");
+  OutputFiles files;
+  PlanOutputs(&files, t, {}, {{path, "the output"}});
+  CheckTake(t);
+  CheckBvhJointsKept(t, path);
   std::vector<std::string> warnings;
   Status s;
   {
     py::gil_scoped_release release;
-    s = WriteTake(t.take, path, &warnings);
+    Result<std::string> bytes = FormatTake(t.take, path, &warnings);
+    s = bytes.ok() ? files.Stage(path, *bytes) : bytes.status();
+    if (s.ok()) s = files.Commit();
   }
   for (std::string& w : warnings) w = path + ": " + w;
   Warn(warnings);
@@ -208,9 +304,11 @@ std::string InfoText(const PyTake& t) {
   return tool::DumpJson(tool::InfoJson(t.path, read, tool::DescribeTake(t.take)), 2);
 }
 
-std::vector<std::string> Names(const PyTake& t) {
-  std::vector<std::string> names;
-  for (const Track& track : t.take.tracks) names.push_back(track.name);
+// As os.fsdecode gives them: a label of bytes that are not UTF-8 comes back as the same
+// bytes when it is passed to marker().
+py::list Names(const PyTake& t) {
+  py::list names;
+  for (const Track& track : t.take.tracks) names.append(FsStr(track.name));
   return names;
 }
 
@@ -231,10 +329,19 @@ or read one with :func:`mocap.read`.)doc");
            "in mm, negative for invalid samples; kinds: 'marker' (default), 'angle', ...");
   take.def_property(
       "rate_hz", [](const PyTake& t) { return t.take.frame_rate_hz; },
-      [](PyTake& t, double r) { t.take.frame_rate_hz = r; }, "Frame rate (Hz).");
+      [](PyTake& t, double r) {
+        // Held to the rule a take's constructor holds it to (Take::Validate).
+        const double before = t.take.frame_rate_hz;
+        t.take.frame_rate_hz = r;
+        if (Status s = t.take.Validate(); !s.ok()) {
+          t.take.frame_rate_hz = before;
+          Raise(s, "rate_hz: " + s.message());
+        }
+      },
+      "Frame rate (Hz).");
   take.def_property(
       "first_frame", [](const PyTake& t) { return t.take.first_frame; },
-      [](PyTake& t, int64_t f) { t.take.first_frame = f; },
+      [](PyTake& t, const py::object& f) { t.take.first_frame = FrameIndex(f, "first_frame"); },
       "Index of row 0 on the take's clock (row i at (first_frame + i) / rate_hz s).");
   take.def_property_readonly(
       "frame_number_base", [](const PyTake& t) { return t.take.frame_number_base; },
@@ -243,9 +350,15 @@ or read one with :func:`mocap.read`.)doc");
       "format", [](const PyTake& t) { return t.take.source_format; },
       "The format read ('C3D', 'TRC', 'BVH', 'CSV', ...); '' for a take built from arrays.");
   take.def_property_readonly(
-      "path", [](const PyTake& t) { return t.path; }, "The file read ('' when built).");
+      "path", [](const PyTake& t) { return FsStr(t.path); }, "The file read ('' when built).");
   take.def_property_readonly(
-      "warnings", [](const PyTake& t) { return t.warnings; }, "The reader's warnings.");
+      "warnings",
+      [](const PyTake& t) {
+        std::vector<std::string> w;
+        for (const std::string& line : t.warnings) w.push_back(Printable(line));
+        return w;
+      },
+      "The reader's warnings.");
   take.def_property_readonly(
       "frame_count", [](const PyTake& t) { return t.take.FrameCount(); }, "Rows.");
   take.def_property_readonly("names", &Names, "Every track's name, in order.");
@@ -292,7 +405,7 @@ byte for byte as the tool writes the same take. Raises OSError (cannot write) or
       "copy", [](const PyTake& t) { return std::make_shared<PyTake>(t); }, "A deep copy.");
   take.def("__len__", [](const PyTake& t) { return t.take.FrameCount(); });
   take.def("__repr__", [](const PyTake& t) {
-    return "<mocap.Take " + (t.path.empty() ? std::string("(built)") : t.path) + ": " +
+    return "<mocap.Take " + (t.path.empty() ? std::string("(built)") : Printable(t.path)) + ": " +
            std::to_string(t.take.tracks.size()) + " tracks, " +
            std::to_string(t.take.FrameCount()) + " frames at " +
            py::repr(py::float_(t.take.frame_rate_hz)).cast<std::string>() + " Hz>";

@@ -42,8 +42,11 @@ def test_bad_clean_option_has_the_config_message(tmp_path):
     cli = cli_error(run_mocap("clean", str(SAMPLE), "-o", tmp_path / "o.csv", "--config", config,
                               check=False), "clean")
     assert str(e.value) == cli.replace(str(config), "options")
-    with pytest.raises(ValueError, match="non-negative"):
+    # A key that is a flag of `mocap clean` has the flag's rule and words.
+    with pytest.raises(ValueError, match="^max_gap_s: '-1.0' is not a finite number >= 0$"):
         mocap.clean(take, max_gap_s=-1.0)
+    with pytest.raises(ValueError, match="'outlier_sigmas' must be a non-negative number"):
+        mocap.clean(take, outlier_sigmas=-1.0)
 
 
 def test_bad_edit_names_the_edit(tmp_path):
