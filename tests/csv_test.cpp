@@ -5,10 +5,12 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <optional>
 
 #include "capture_data.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/take_bounds.h"
 #include "mocap/io/take_file.h"
 #include "mocap/io/vicon_csv.h"
 #include "test_util.h"
@@ -685,6 +687,34 @@ TEST(Csv, ARealNexusExportKeepsItsNumberingWhenWrittenAgain) {
   EXPECT_EQ(back->take.frame_number_base, 1);
   EXPECT_EQ(back->take.Property("units"), "mm");
   EXPECT_EQ(FormatCsv(back->take), written);
+}
+
+// A take made in memory is held to the readers' coordinate bound by the same function, with
+// the same message as a file holding that value.
+TEST(Csv, TheCoordinateBoundIsOneFunctionForFilesAndTakesInMemory) {
+  const std::string dir = ::testing::TempDir() + "/csv_bound_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/wild.csv";
+  ASSERT_TRUE(WriteFileAtomically(path,
+                                  "# frame_rate_hz: 100\nframe,time,A_x,A_y,A_z\n"
+                                  "0,0,1,2,3\n1,0.01,1,2e16,3\n")
+                  .ok());
+  const Result<TakeRead> read = ReadTake(path);
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(read.status().message(), path +
+                                         ": marker 'A', frame 1: coordinate 2e+16 mm is beyond "
+                                         "+-1e+15 mm, larger than any capture volume");
+  Take take;
+  take.frame_rate_hz = 100.0;
+  take.tracks.resize(1);
+  take.tracks[0].name = "A";
+  take.tracks[0].positions_mm = Eigen::MatrixX3d::Zero(2, 3);
+  EXPECT_TRUE(CheckTakeCoordinates(take, "x").ok());
+  take.tracks[0].positions_mm(1, 1) = 1e15;  // the bound itself is data
+  take.tracks[0].positions_mm(0, 1) = std::numeric_limits<double>::quiet_NaN();  // a gap
+  EXPECT_TRUE(CheckTakeCoordinates(take, "x").ok());
+  take.tracks[0].positions_mm(1, 1) = 2e16;
+  EXPECT_EQ(CheckTakeCoordinates(take, path).message(), read.status().message());
 }
 
 }  // namespace
