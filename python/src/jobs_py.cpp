@@ -337,7 +337,7 @@ void CheckPlotArgs(const PlotArgs& a) {
 
 // The picture set of `mocap plot IN --out DIR [--edits E]`: the files written, the HTML
 // page last.
-std::vector<std::string> Plot(const TakePtr& t, const std::string& out_dir, const PlotArgs& a) {
+py::list Plot(const TakePtr& t, const std::string& out_dir, const PlotArgs& a) {
   Result<plot::ViewKind> kind = plot::ParseViewKind(a.view);
   if (!kind.ok()) Raise(kind.status(), "view: " + kind.status().message());
   CheckPlotArgs(a);
@@ -404,7 +404,9 @@ std::vector<std::string> Plot(const TakePtr& t, const std::string& out_dir, cons
   }
   Warn(notes);
   Check(failed);
-  return written;
+  py::list files_written;  // as os.fsdecode gives them (out_dir may not be UTF-8)
+  for (const std::string& f : written) files_written.append(FsStr(f));
+  return files_written;
 }
 
 struct RenderArgs {

@@ -270,6 +270,10 @@ def test_paths_that_are_not_utf8(tmp_path):
         tmp_path / os.fsdecode(b"take\xff.csv")).read_bytes()
     with pytest.raises(OSError, match=r"nope\\xfe\.csv: cannot open"):
         mocap.read(os.fsencode(str(tmp_path)) + b"/nope\xfe.csv")
+    small = mocap.Take(take.positions[:60, :2], ["\udcffA", "B"], 120.0)
+    assert small.names == ["\udcffA", "B"] and small.marker("\udcffA").shape == (60, 3)
+    pictures = quiet(mocap.plot, small, os.fsencode(str(tmp_path)) + b"/pictures\xfe")
+    assert all(os.path.exists(p) for p in pictures) and pictures[-1].endswith(".html")
 
 
 def test_bvh_joint_change_is_refused_not_dropped(capture_dir, tmp_path):
