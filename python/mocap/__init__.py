@@ -315,6 +315,8 @@ def batch(paths, out_dir="cleaned", *, jobs=None, shard=None, config=None, plots
             raise ValueError("jobs: %r is not in [1, 1024]" % (jobs,))
         a.force = bool(force)
         a.quiet = not progress
+        if units is not None and not isinstance(units, str):
+            raise TypeError("units: expected a str, not %s" % type(units).__name__)
         if units is not None and units.strip().lower() not in ("m", "cm", "mm"):
             raise ValueError("units: '%s' is not a unit: expected m, cm or mm" % units)
         bvh_unit_mm = _opt_real("bvh_unit_mm", bvh_unit_mm)
