@@ -19,9 +19,11 @@ struct CurvePart {
 
 // c cut at a and b (knots inserted there, a < b inside c's domain). A cut within a part in
 // 10^12 of the domain from a knot is made at the knot (the two were computed two ways).
+// Fails, cutting nothing, when a and b are not an ordered pair inside the domain, or come
+// so close that they are cut at one knot (nothing would be inside).
 template <typename P>
-void Cut(const PiecewiseBezier<P>& c, double a, double b, CurvePart<P>* before,
-         CurvePart<P>* inside, CurvePart<P>* after) {
+Status Cut(const PiecewiseBezier<P>& c, double a, double b, CurvePart<P>* before,
+           CurvePart<P>* inside, CurvePart<P>* after) {
   const double eps = 1e-12 * (c.EndKnot() - c.StartKnot());
   auto snap = [&](double x) {
     const auto it = std::lower_bound(c.knots().begin(), c.knots().end(), x - eps);
@@ -29,6 +31,11 @@ void Cut(const PiecewiseBezier<P>& c, double a, double b, CurvePart<P>* before,
   };
   a = snap(a);
   b = snap(b);
+  if (!(a < b) || !(a >= c.StartKnot()) || !(b <= c.EndKnot())) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "the range to cut is empty at the curve's resolution (its ends are within "
+                  "10^-12 of the curve's domain of each other) or leaves the curve");
+  }
   const int first = c.Locate(a), last = c.Locate(b);
   // Only the segments holding a and b are split: refine a copy of that stretch.
   std::vector<double> knots(c.knots().begin() + first, c.knots().begin() + last + 2);
@@ -52,6 +59,9 @@ void Cut(const PiecewiseBezier<P>& c, double a, double b, CurvePart<P>* before,
   for (int i = last + 1; i < c.SegmentCount(); ++i)
     put(after, c.knots()[static_cast<size_t>(i)], c.knots()[static_cast<size_t>(i) + 1],
         c.segment(i));
+  if (inside->segments.empty())
+    return Status(ErrorCode::kInvalidArgument, "the range to cut holds no part of the curve");
+  return Status::Ok();
 }
 
 // The parts one after the other (each starting where the one before ends).
@@ -75,7 +85,7 @@ Result<PiecewiseBezier<P>> AddOver(const PiecewiseBezier<P>& c, const PiecewiseB
                   "the curve to add reaches beyond the other's domain");
   }
   CurvePart<P> before, inside, after;
-  Cut(c, d.StartKnot(), d.EndKnot(), &before, &inside, &after);
+  if (Status s = Cut(c, d.StartKnot(), d.EndKnot(), &before, &inside, &after); !s.ok()) return s;
   // d on exactly the cut's domain (its ends may have been snapped to c's knots).
   std::vector<double> knots = d.knots();
   knots.front() = inside.knots.front();
@@ -83,7 +93,9 @@ Result<PiecewiseBezier<P>> AddOver(const PiecewiseBezier<P>& c, const PiecewiseB
   const Result<PiecewiseBezier<P>> moved =
       PiecewiseBezier<P>::Create(std::move(knots), d.segments());
   if (!moved.ok()) return moved.status();
-  Result<PiecewiseBezier<P>> sum = Add(PiecewiseBezier<P>(inside.knots, inside.segments), *moved);
+  Result<PiecewiseBezier<P>> part = PiecewiseBezier<P>::Create(inside.knots, inside.segments);
+  if (!part.ok()) return part.status();
+  Result<PiecewiseBezier<P>> sum = Add(*part, *moved);
   if (!sum.ok()) return sum.status();
   const CurvePart<P> middle{sum->knots(), sum->segments()};
   return Join<P>({&before, &middle, &after});

@@ -35,8 +35,9 @@ void Transform(Piece* p, double t0, double time_scale, double shift, double v0, 
   }
 }
 
-// f on [0, 1] mapped to [t0, t1] and scaled.
-PiecewiseBezier1 OnTime(const PiecewiseBezier1& f, double t0, double t1, double scale) {
+// f on [0, 1] mapped to [t0, t1] and scaled; fails when [t0, t1] is too narrow for f's
+// knots to stay apart in doubles.
+Result<PiecewiseBezier1> OnTime(const PiecewiseBezier1& f, double t0, double t1, double scale) {
   std::vector<double> knots;
   for (size_t i = 0; i < f.knots().size(); ++i) {
     knots.push_back(i == 0 ? t0 : (i + 1 == f.knots().size() ? t1 : t0 + f.knots()[i] * (t1 - t0)));
@@ -45,7 +46,22 @@ PiecewiseBezier1 OnTime(const PiecewiseBezier1& f, double t0, double t1, double 
   for (Bezier1& seg : segments) {
     for (double& v : seg.b) v *= scale;
   }
-  return PiecewiseBezier1(std::move(knots), std::move(segments));
+  Result<PiecewiseBezier1> on_time =
+      PiecewiseBezier1::Create(std::move(knots), std::move(segments));
+  if (!on_time.ok()) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "the range [" + Num(t0) + ", " + Num(t1) + "] s is too narrow for the " +
+                      "displacement's knots to stay apart at this clock reading");
+  }
+  return on_time;
+}
+
+// c + f(t0..t1) scale, as AddOver.
+Result<PiecewiseBezier1> AddOnTime(const PiecewiseBezier1& c, const PiecewiseBezier1& f, double t0,
+                                   double t1, double scale) {
+  Result<PiecewiseBezier1> d = OnTime(f, t0, t1, scale);
+  if (!d.ok()) return d.status();
+  return AddOver(c, *d);
 }
 
 // One-sided derivatives of order 1 or 2 of a piece at its start or end (in time).
@@ -179,7 +195,7 @@ Result<MotionGraph> TemporalTranslateGraph(const MotionGraph& m, PathLength leng
   if (!f.ok()) return Status(f.status().code(), "temporal_translate: " + f.status().message());
   const PiecewiseBezier1& s = m.curve();
   const GraphFor graph_for = [&](double d) {
-    return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, d)), length.value);
+    return Checked(AddOnTime(s, *f, r.start_s, r.end_s, d), length.value);
   };
   return Apply(graph_for, 0.0, delta, -std::numeric_limits<double>::infinity(),
                "temporal_translate", std::string("delta_") + length.unit, o.clamp);
@@ -194,7 +210,7 @@ Result<MotionGraph> ChangeVelocityGraph(const MotionGraph& m, PathLength length,
   if (!g.ok()) return Status(g.status().code(), "velocity: " + g.status().message());
   const PiecewiseBezier1& s = m.curve();
   const GraphFor graph_for = [&](double v) {
-    return Checked(AddOver(s, OnTime(*g, r.start_s, r.end_s, v * r.Width())), length.value);
+    return Checked(AddOnTime(s, *g, r.start_s, r.end_s, v * r.Width()), length.value);
   };
   return Apply(graph_for, 0.0, dv, -std::numeric_limits<double>::infinity(), "velocity",
                std::string("delta_") + length.unit + "_per_s", o.clamp);
@@ -217,7 +233,7 @@ Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRa
   if (!(time_factor > 0) || !(distance_factor > 0))
     return Status(ErrorCode::kInvalidArgument, "factor must be positive");
   Piece before, inside, after;
-  Cut(s, r.start_s, r.end_s, &before, &inside, &after);
+  if (Status c = Cut(s, r.start_s, r.end_s, &before, &inside, &after); !c.ok()) return c;
   const double s_start = inside.segments.front().b[0], s_end = inside.segments.back().b[3];
   const double dt = (time_factor - 1.0) * r.Width();
   const double ds = (distance_factor - 1.0) * (s_end - s_start);
@@ -254,7 +270,7 @@ Result<MotionGraph> ScaledGraph(const PiecewiseBezier1& s, double length, TimeRa
   if (needed) {
     Result<PiecewiseBezier1> f = EndCorrection(d0, d1, e0, e1, o.correction_k, o.continuity);
     if (!f.ok()) return f.status();
-    Result<PiecewiseBezier1> sum = AddOver(result, OnTime(*f, r.start_s, r.start_s + w, 1.0));
+    Result<PiecewiseBezier1> sum = AddOnTime(result, *f, r.start_s, r.start_s + w, 1.0);
     if (!sum.ok()) return sum.status();
     result = std::move(sum).value();
   }
@@ -266,7 +282,7 @@ Result<MotionGraph> TranslatedGraph(const PiecewiseBezier1& s, double length, do
   Result<PiecewiseBezier1> f =
       PositionalDisplacement((t - r.start_s) / r.Width(), o.shape, o.continuity);
   if (!f.ok()) return f.status();
-  return Checked(AddOver(s, OnTime(*f, r.start_s, r.end_s, delta)), length);
+  return Checked(AddOnTime(s, *f, r.start_s, r.end_s, delta), length);
 }
 
 }  // namespace internal

@@ -15,6 +15,10 @@ namespace mocap {
 namespace {
 
 constexpr int kFalloffSamples = 12;
+// The most intervals of the dense grid (every 1/240 s) a schedule-keeping move is built
+// through: 2^20, a range of 73 minutes; a longer range gets a coarser grid (a take at a
+// frame every 10^15 s would otherwise ask for 10^17 points).
+constexpr int kMaxDenseIntervals = 1 << 20;
 
 // Global parameter of a curve parameter: knot of the segment plus its local t.
 double Global(const PiecewiseBezier3& q, CurveParameter p) {
@@ -101,7 +105,8 @@ Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3
   // between them.
   const std::vector<double> falloff = FalloffTimes(r, t);
   std::vector<double> kept = falloff;
-  const int dense = std::max(1, static_cast<int>(std::ceil(r.Width() * 240.0)));
+  const int dense =
+      static_cast<int>(std::clamp(std::ceil(r.Width() * 240.0), 1.0, double{kMaxDenseIntervals}));
   for (int i = 1; i < dense; ++i) {
     const double x = r.start_s + r.Width() * i / dense;
     const auto next = std::lower_bound(falloff.begin(), falloff.end(), x);
@@ -119,7 +124,10 @@ Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3
     d[i] = m.graph().Velocity(kept[i]) * (old_speed > 0 ? new_speed / old_speed : 1.0);
   }
   internal::CurvePart<double> before, inside, after;
-  internal::Cut(m.graph().curve(), r.start_s, r.end_s, &before, &inside, &after);
+  if (Status s = internal::Cut(m.graph().curve(), r.start_s, r.end_s, &before, &inside, &after);
+      !s.ok()) {
+    return s;
+  }
   const double grown = v.back() - inside.segments.back().b[3];
   for (Bezier1& seg : after.segments) {
     for (double& x : seg.b) x += grown;
@@ -132,7 +140,10 @@ Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3
   } else {
     // C2 ends: S̄ = S + D, D through the changes at the kept times, with D, D' and D'' at the
     // ends those of the moved path's (0, 0, 0 at the start; the growth, 0, 0 at the end).
-    const PiecewiseBezier1 inside_curve(inside.knots, inside.segments);
+    Result<PiecewiseBezier1> inside_created =
+        PiecewiseBezier1::Create(inside.knots, inside.segments);
+    if (!inside_created.ok()) return inside_created.status();
+    const PiecewiseBezier1& inside_curve = *inside_created;
     std::vector<double> dv(kept.size()), dd(kept.size());
     for (size_t i = 0; i < kept.size(); ++i) {
       dv[i] = v[i] - inside_curve.Evaluate(kept[i]);
@@ -142,8 +153,9 @@ Result<MotionGraph> ScheduleKeepingGraph(const Motion& m, const PiecewiseBezier3
     dv.back() = grown;
     dd.front() = dd.back() = 0.0;
     const internal::CurvePart<double> change = ChangeC2(kept, dv, dd);
-    Result<PiecewiseBezier1> sum =
-        Add(inside_curve, PiecewiseBezier1(change.knots, change.segments));
+    Result<PiecewiseBezier1> change_curve = PiecewiseBezier1::Create(change.knots, change.segments);
+    if (!change_curve.ok()) return change_curve.status();
+    Result<PiecewiseBezier1> sum = Add(inside_curve, *change_curve);
     if (!sum.ok()) return sum.status();
     middle = internal::CurvePart<double>{sum->knots(), sum->segments()};
   }

@@ -94,9 +94,17 @@ Result<TimeWarp> TimeWarp::FromTimeScale(TimeRange range, double factor,
   const double t0 = range.start_s - margin, t1 = range.end_s + margin;
   const double length = 1000.0 * (t1 - t0);
   const Eigen::Vector3d a = Eigen::Vector3d::Zero(), b(length, 0.0, 0.0);
+  if (!(t1 > t0) || !std::isfinite(length)) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "time_scale: range_s [" + internal::NumberText(range.start_s) + ", " +
+                      internal::NumberText(range.end_s) + "] s is too narrow or too long for " +
+                      "the take's clock");
+  }
   MotionPath line{PiecewiseBezier3({Bezier3{{a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b}}})};
-  Result<MotionGraph> ticks = MotionGraph::FromCurve(
-      PiecewiseBezier1({t0, t1}, {Bezier1{{0.0, length / 3.0, 2.0 * length / 3.0, length}}}));
+  Result<PiecewiseBezier1> tick_curve = PiecewiseBezier1::Create(
+      {t0, t1}, {Bezier1{{0.0, length / 3.0, 2.0 * length / 3.0, length}}});
+  if (!tick_curve.ok()) return tick_curve.status();
+  Result<MotionGraph> ticks = MotionGraph::FromCurve(std::move(tick_curve).value());
   if (!ticks.ok()) return ticks.status();
   Result<Motion> clock = Motion::Create(std::move(line), std::move(ticks).value());
   if (!clock.ok()) return clock.status();
@@ -139,7 +147,8 @@ Result<Motion> WarpMotion(const Motion& m, const TimeWarp& warp, double rate_hz,
                       internal::NumberText(u1) + "] s inside the range into less than 1 ns");
   }
   internal::CurvePart<double> before, inside, after;
-  internal::Cut(m.graph().curve(), u0, u1, &before, &inside, &after);
+  if (Status s = internal::Cut(m.graph().curve(), u0, u1, &before, &inside, &after); !s.ok())
+    return s;
   for (double& k : after.knots) k += warp.shift_s();
   // Over [t0, t1]: Hermite through the warped values at its ends and the frames inside.
   std::vector<double> t = {t0};
