@@ -1,6 +1,7 @@
 #include "mocap/skeleton/inverse_kinematics.h"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -108,7 +109,14 @@ ceres::Solver::Summary Solve(ceres::Problem* problem, int max_iterations, double
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
+  // Ceres also writes its own warnings through glog, which before InitGoogleLogging prints
+  // every line at or above FLAGS_minloglevel to stderr (a rank-deficient chain, a joint on
+  // its chain's root, logs one): only mocap's messages reach the user, so they are held
+  // back to fatal ones for the solve, and the program's own level is put back after it.
+  const int level = FLAGS_minloglevel;
+  FLAGS_minloglevel = std::max(level, static_cast<int>(google::GLOG_FATAL));
   ceres::Solve(o, problem, &summary);
+  FLAGS_minloglevel = level;
   return summary;
 }
 
