@@ -55,6 +55,7 @@ add_library(mocap
   src/edit/path_edit.cpp
   src/edit/time_warp.cpp
   src/edit/edit_list.cpp
+  src/edit/edit_bounds.cpp
   src/edit/manipulation.cpp
   src/clean/bvh_rotations.cpp
   src/edit/skeleton_edit.cpp

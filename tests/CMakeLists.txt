@@ -9,7 +9,7 @@ set(mocap_tests
   sample_take tool safety fill_harness fill_targets space_time
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
   euler forward_kinematics retime bvh_edit rotation_view bvh_plot bvh_rotations
-  inverse_kinematics skeleton_edit bvh_ik drawing_plugin)
+  inverse_kinematics skeleton_edit bvh_ik drawing_plugin edit_bounds edit_bounds_tool)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -19,6 +19,8 @@ foreach(name IN LISTS mocap_tests)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
 endforeach()
 add_dependencies(tool_test mocap_tool)
+target_link_libraries(edit_bounds_test PRIVATE mocap_jobs)  # the edit path of `mocap edit`
+add_dependencies(edit_bounds_tool_test mocap_tool)
 target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(safety_test mocap_tool)
 add_dependencies(point_tool_test mocap_tool)

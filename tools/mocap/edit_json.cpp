@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "json_text.h"
+#include "mocap/edit/edit_bounds.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/take/limits.h"
 #include "point_kinds.h"
@@ -222,6 +223,11 @@ class EditParser {
       if (!k.ok()) return k.status();
       if (!(*k > 0 && *k <= 0.5)) return Error("correction_k", "expected a number in (0, 0.5]");
       e.options.correction_k = *k;
+    }
+    // The numbers together, against what the edit engine can represent (edit_bounds.h).
+    if (Status s = CheckEditBounds(e); !s.ok()) {
+      return Status(ErrorCode::kParseError,
+                    fmt::format("{}: edit {} ({}): {}", file_, index_, op, s.message()));
     }
     return e;
   }

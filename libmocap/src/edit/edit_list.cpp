@@ -7,6 +7,7 @@
 #include <string>
 
 #include "internal/number_text.h"
+#include "mocap/edit/edit_bounds.h"
 #include "mocap/edit/time_warp.h"
 
 namespace mocap {
@@ -376,6 +377,23 @@ Status ApplySpatial(const Edit& e, const std::vector<MarkerMotions*>& targets,
   return CommitPieces(edited, &results);
 }
 
+// What the bounds of an edit need of the take: the time span of every marker's motion
+// (nothing when none has one), the rate and the number of markers.
+std::optional<EditTake> TakeOf(const std::vector<MarkerMotions>& markers, double rate_hz) {
+  EditTake take;
+  take.span = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const MarkerMotions& m : markers) {
+    for (const Motion& p : m.pieces) {
+      take.span.start_s = std::min(take.span.start_s, p.StartTime());
+      take.span.end_s = std::max(take.span.end_s, p.EndTime());
+    }
+  }
+  if (!(take.span.start_s <= take.span.end_s)) return std::nullopt;
+  take.rate_hz = rate_hz > 0 && std::isfinite(rate_hz) ? rate_hz : 0.0;
+  take.markers = static_cast<double>(markers.size());
+  return take;
+}
+
 }  // namespace
 
 Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* markers,
@@ -392,6 +410,7 @@ Status ApplyEdit(const Edit& e, double rate_hz, std::vector<MarkerMotions>* mark
                   "rotate turns a joint of a BVH skeleton, not a marker's motion: `mocap edit "
                   "X.bvh` applies it (edit/skeleton_edit.h); the marker fits here cannot show it");
   }
+  if (Status s = CheckEditBounds(e, TakeOf(*markers, rate_hz)); !s.ok()) return s;
   std::vector<MarkerMotions*> targets;
   if (Status s = NamedTargets(e, markers, &targets); !s.ok()) return s;
   const Covering reference = FindReference(e, targets);

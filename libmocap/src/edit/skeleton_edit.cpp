@@ -7,6 +7,7 @@
 
 #include "internal/number_text.h"
 #include "mocap/edit/displacement.h"
+#include "mocap/edit/edit_bounds.h"
 #include "mocap/skeleton/forward_kinematics.h"
 #include "mocap/skeleton/pose.h"
 
@@ -226,6 +227,23 @@ class SkeletonEditor {
   SkeletonEditReport report_;
 };
 
+// The edit's bounds with the rows' span as the take, and a range that holds a row: an edit
+// whose range misses every frame would change nothing, silently.
+Status CheckRowsInRange(const Edit& e, const Eigen::VectorXd& times) {
+  if (times.size() == 0) return Invalid("the motion has no frames to edit");
+  const double first = times.minCoeff(), last = times.maxCoeff();
+  EditTake take;
+  take.span = {first, last};
+  if (Status s = CheckEditBounds(e, take); !s.ok()) return s;
+  for (Eigen::Index k = 0; k < times.size(); ++k) {
+    if (times[k] > e.range.start_s && times[k] < e.range.end_s) return Status::Ok();
+  }
+  return Invalid("range_s [" + Num(e.range.start_s) + ", " + Num(e.range.end_s) +
+                 "] s holds no frame of the take, which runs from " + Num(first) + " s to " +
+                 Num(last) + " s (" + std::to_string(times.size()) +
+                 " frames): the edit would change nothing; choose a range over its frames");
+}
+
 }  // namespace
 
 bool IsSkeletonEdit(const Edit& e, const Skeleton& skeleton) {
@@ -239,6 +257,7 @@ bool IsSkeletonEdit(const Edit& e, const Skeleton& skeleton) {
 }
 
 Status CheckSkeletonEdit(const Edit& edit, const Skeleton& skeleton) {
+  if (Status s = CheckEditBounds(edit); !s.ok()) return s;
   Result<int> joint = NamedJoint(edit, skeleton);
   if (!joint.ok()) return joint.status();
   if (Result<Blend> blend = MakeBlend(edit); !blend.ok()) return blend.status();
@@ -269,6 +288,7 @@ Result<SkeletonEditReport> ApplySkeletonEdit(const Edit& edit, const Skeleton& s
                    std::to_string(record->motion_text.size()) + " rows of text and " +
                    std::to_string(edit_times_s.size()) + " times; expected one each");
   }
+  if (Status s = CheckRowsInRange(edit, edit_times_s); !s.ok()) return s;
   Result<int> joint = NamedJoint(edit, skeleton);
   if (!joint.ok()) return joint.status();
   SkeletonEditor editor(edit, skeleton, edit_times_s, record, options);
