@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -269,6 +270,8 @@ RandomRunCounts RandomRun(const Take& take, const std::vector<EditOp>& ops,
     ++(s.ok() ? counts.applied : counts.refused_by_op);
     EXPECT_FALSE(s.message().empty() && !s.ok());
   }
+  std::printf("%d edit lists: %d refused at the boundary, %d refused by the op, %d applied\n",
+              trials, counts.refused_at_boundary, counts.refused_by_op, counts.applied);
   return counts;
 }
 
@@ -322,6 +325,30 @@ TEST(EditBoundsRandom, BvhFarFromZeroNeverCrashes) {
   const RandomRunCounts c = RandomRun(read.take, ops, {"LeftKnee", "Hips"}, 80, 15);
   EXPECT_GT(c.applied, 5) << c.refused_at_boundary << " refused, " << c.refused_by_op
                           << " refused by the op";
+}
+
+// ApplyEdit, the entry the CLI, Python's mocap.edit and the viewer's drags share, refuses
+// the reproducers itself (an edit built in code, never parsed) and changes nothing.
+TEST(EditBounds, ApplyEditRefusesAndKeepsTheMarkers) {
+  const TakeRead read = Read(MOCAP_SOURCE_DIR "/data/sample_take.csv");
+  std::vector<std::string> warnings;
+  Result<std::vector<MarkerMotions>> fitted =
+      tool::FitTakeForEdits(read.take, FitOptions{}, "take", &warnings);
+  ASSERT_TRUE(fitted.ok()) << fitted.status().message();
+  std::vector<MarkerMotions> markers = *fitted;
+  Edit narrow = AtTime(EditOp::kVelocity, 1.5 + 5e-16, {1.5, 1.5 + 1e-15});
+  for (const Edit& e : {Scale(EditOp::kTimeScale, 1e-12, {1.5, 1.6}), narrow}) {
+    const Status s = ApplyEdit(e, read.take.frame_rate_hz, &markers, &warnings);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.message().rfind("field '", 0), 0u) << s.message();
+    for (size_t k = 0; k < markers.size(); ++k) {
+      ASSERT_EQ(markers[k].pieces.size(), (*fitted)[k].pieces.size());
+      for (size_t p = 0; p < markers[k].pieces.size(); ++p) {
+        EXPECT_EQ(markers[k].pieces[p].graph().curve().knots(),
+                  (*fitted)[k].pieces[p].graph().curve().knots());
+      }
+    }
+  }
 }
 
 TEST(EditBounds, RotateOutsideTheTakeIsRefused) {
