@@ -116,6 +116,16 @@ Result<MotionGraph> Checked(Result<PiecewiseBezier1> curve, double length) {
   return g;
 }
 
+// The allowed interval for a message: "[lo, hi]", its open ends named as such ("(0, 2.5]"
+// for a factor that any positive value below 2.5 keeps valid, never "[-inf, 2.5]").
+std::string Interval(double lo, double hi, double lower_limit) {
+  const bool open_below = !std::isfinite(lo) || lo <= lower_limit;
+  std::string text = open_below && std::isfinite(lower_limit) ? "(" + Num(lower_limit) + ", "
+                     : open_below                             ? "(-inf, "
+                                                              : "[" + Num(lo) + ", ";
+  return text + (std::isfinite(hi) ? Num(hi) + "]" : "inf)");
+}
+
 // Applies `graph_for(requested)`; when that is refused, finds the interval around
 // `identity` (where the motion is unchanged, always allowed) that the parameter may take,
 // by bisection, and fails naming it, or applies the nearest end of it when clamping.
@@ -154,7 +164,7 @@ Result<MotionGraph> Apply(const GraphFor& graph_for, double identity, double req
       return Status(ErrorCode::kInvalidArgument,
                     std::string(tool) + ": " + parameter + " = " + Num(requested) +
                         " would make the object run backwards or leave its path (" +
-                        g.status().message() + "); allowed: [" + Num(lo) + ", " + Num(hi) + "]");
+                        g.status().message() + "); allowed: " + Interval(lo, hi, lower_limit));
     }
     g = graph_for(nearest);
     if (!g.ok()) return g.status();
