@@ -122,6 +122,11 @@ TEST(EditBounds, FarFromZeroTheGrainIsCoarse) {
   // At 1e15 s a double steps by 0.125 s: a 1 s range is a few ulps, refused; 1e9 s is fine.
   EXPECT_NE(Refusal(Scale(EditOp::kTimeScale, 2.0, {1e15, 1e15 + 1.0})), "");
   EXPECT_EQ(Refusal(Scale(EditOp::kTimeScale, 2.0, {1e15, 1e15 + 1e9})), "");
+  // At the ends of the doubles: a width that overflows, a factor far below its bound.
+  const std::string tiny = Refusal(Scale(EditOp::kTimeScale, 1e-300, {-1e308, 1e308}));
+  EXPECT_NE(tiny.find("field 'range_s'"), std::string::npos) << tiny;
+  const std::string sub = Refusal(Scale(EditOp::kTimeScale, 1e-300, {0.0, 1e307}));
+  EXPECT_NE(sub.find("field 'factor': 1e-300"), std::string::npos) << sub;
   // A factor that overflows the range's end.
   const std::string m = Refusal(Scale(EditOp::kTimeScale, 1e15, {0.0, 1e300}));
   EXPECT_NE(m.find("longer than a double holds"), std::string::npos) << m;

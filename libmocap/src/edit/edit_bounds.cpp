@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <initializer_list>
 #include <limits>
 #include <string>
@@ -23,7 +24,7 @@ std::string AtLeast(double v) {
   if (!(v > 0) || !std::isfinite(v)) return Num(v);
   const double step = std::pow(10.0, std::floor(std::log10(v)) - 2.0);
   double n = std::ceil(v / step);
-  while (std::stod(Num(n * step)) < v) n += 1.0;
+  while (std::strtod(Num(n * step).c_str(), nullptr) < v) n += 1.0;  // strtod: no throw
   return Num(n * step);
 }
 
