@@ -478,7 +478,7 @@ TEST_F(SafetyTest, AWildCoordinateIsNeverAnAllocation) {
 
 TEST_F(SafetyTest, AbsurdRatesAreErrorsInAFewWords) {
   ExpectRefused("clean t.csv -o c.csv --rate 1e7", 2,
-                {"--rate: '1e7' is not a frame rate in Hz, at least 0.001 and at most 1e+06"});
+                {"--rate: '1e7' is not a frame rate from 0.001 to 1000000 Hz"});
   ExpectRefused("resample t.csv -o c.csv --rate 1e9", 2, {"--rate: '1e9' is not a frame rate"});
   Write(dir_ / "cfg.json", "{\"rate_hz\": 1e9}\n");
   ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2,

@@ -210,19 +210,17 @@ TEST(Trc, RatesOutsideTheSaneRangeAreErrorsPrintedReadably) {
     std::string text;
     const char* expected;
   } cases[] = {
-      {file("0", rows), "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found '0'"},
-      {file("-100", rows),
-       "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found '-100'"},
-      {file("1e9", rows),
-       "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found '1e+09'"},
+      {file("0", rows), "r.trc:3: expected a DataRate of 0.001 to 1000000 Hz, found '0'"},
+      {file("-100", rows), "r.trc:3: expected a DataRate of 0.001 to 1000000 Hz, found '-100'"},
+      {file("1e9", rows), "r.trc:3: expected a DataRate of 0.001 to 1000000 Hz, found '1e+09'"},
       {file(std::string(400, '9'), rows),
-       "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found "
+       "r.trc:3: expected a DataRate of 0.001 to 1000000 Hz, found "
        "'9999999999999999999999999999999999999999...'"},
-      {file("nan", rows), "r.trc:3: expected a positive DataRate of at most 1e+06 Hz, found 'nan'"},
+      {file("nan", rows), "r.trc:3: expected a DataRate of 0.001 to 1000000 Hz, found 'nan'"},
       // A time column stepping 1e-12 s would make a 1e12 Hz take.
       {file("100", "1\t0\t1\t2\t3\n2\t1e-12\t1\t2\t3\n3\t2e-12\t1\t2\t3\n"),
        "r.trc:7: field 2 (Time): the Time column steps 1e-12 s (1e+12 Hz); expected a frame rate "
-       "in (0, 1e+06] Hz"},
+       "of 0.001 to 1000000 Hz"},
   };
   for (const Case& c : cases) {
     Result<TakeRead> r = ParseTrc(c.text, "r.trc");
@@ -278,7 +276,9 @@ TEST(Trc, AFrameRateTheReaderWouldRefuseIsNotWritten) {
   const std::string path =
       ::testing::TempDir() + "/trc_test_fast_" + std::to_string(::getpid()) + ".trc";
   const Status s = WriteTrc(t, path);
-  EXPECT_EQ(s.message(), path + ": cannot write: the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
+  EXPECT_EQ(
+      s.message(),
+      path + ": cannot write: the frame rate 2e+06 Hz is outside the accepted 0.001 to 1000000 Hz");
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 

@@ -50,11 +50,10 @@ const CLI::Validator& FinitePositive() {
 }
 
 const CLI::Validator& FrameRate() {
-  static const std::string expected = fmt::format(
-      "a frame rate in Hz, at least {:g} and at most {:g}", kMinOutputRateHz, kMaxFrameRateHz);
-  static const CLI::Validator v = Make("HZ", expected.c_str(), [](double x) {
-    return x >= kMinOutputRateHz && x <= kMaxFrameRateHz;
-  });
+  // take/limits.h's one range of frame rates, as every reader and writer holds.
+  static const std::string expected = "a frame rate from " + FrameRateRangeText();
+  static const CLI::Validator v =
+      Make("HZ", expected.c_str(), [](double x) { return CheckFrameRate(x, "").ok(); });
   return v;
 }
 

@@ -46,14 +46,19 @@ Result<Motion> InterpolateMotion(const Eigen::MatrixX3d& p, double start_time_s,
 
 namespace {
 
-Status CheckOutputRate(double rate) {
-  if (!(rate >= kMinOutputRateHz && rate <= kMaxFrameRateHz)) {
-    return Status(ErrorCode::kInvalidArgument, "the output rate " + internal::NumberText(rate) +
-                                                   " Hz is outside [" +
-                                                   internal::NumberText(kMinOutputRateHz) + ", " +
-                                                   internal::NumberText(kMaxFrameRateHz) + "] Hz");
-  }
-  return Status::Ok();
+Status CheckOutputRate(double rate) { return CheckFrameRate(rate, "the output rate"); }
+
+// The output's first frame (the input's start on the new grid) within kMaxFirstFrame, so
+// that every writer can hold it: checked before any work.
+Status CheckOutputFirstFrame(const Take& take, double rate) {
+  if (take.FrameCount() == 0) return Status::Ok();
+  const double first = take.StartTime() * rate;
+  if (std::abs(first) <= static_cast<double>(kMaxFirstFrame)) return Status::Ok();
+  return Status(ErrorCode::kInvalidArgument,
+                "at " + internal::NumberText(rate) + " Hz the output's first frame would be " +
+                    internal::NumberText(first) + " (the input starts at " +
+                    internal::NumberText(take.StartTime()) + " s), beyond the accepted -" +
+                    std::to_string(kMaxFirstFrame) + " to " + std::to_string(kMaxFirstFrame));
 }
 
 }  // namespace
@@ -77,6 +82,7 @@ Result<InterpolateTakeResult> InterpolateTake(const Take& take,
   if (!options.rate_hz) {
     if (Status s = CheckOutputRate(rate); !s.ok()) return s;
   }
+  if (Status s = CheckOutputFirstFrame(take, rate); !s.ok()) return s;
   if (take.FrameCount() > 0) {
     const double frames = (take.EndTime() - take.StartTime()) * rate + 1;
     if (Status s = CheckTakeSize(frames, static_cast<double>(take.tracks.size()),

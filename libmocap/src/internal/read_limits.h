@@ -11,12 +11,13 @@
 
 namespace mocap::internal {
 
-// A frame rate must be finite and in (0, kMaxFrameRateHz] (mocap/take/limits.h): the
-// fastest capture systems record a few tens of kHz; anything beyond a MHz is a corrupt
-// field (a BVH 'Frame Time: 1e-12' would otherwise become a 1e12 Hz take).
+// A frame rate must be in [kMinFrameRateHz, kMaxFrameRateHz] (mocap/take/limits.h), the
+// range every writer and Take::Validate hold too, so that what is read can be written and
+// what is written reads back: anything beyond a MHz is a corrupt field (a BVH 'Frame Time:
+// 1e-12' would otherwise become a 1e12 Hz take), and a frame every 1000 s is the slowest.
 
 inline bool IsSaneFrameRate(double rate_hz) {
-  return std::isfinite(rate_hz) && rate_hz > 0.0 && rate_hz <= kMaxFrameRateHz;
+  return rate_hz >= kMinFrameRateHz && rate_hz <= kMaxFrameRateHz;
 }
 
 // A number for a message in its shortest exact form, %g style where that is shorter:
@@ -27,7 +28,7 @@ inline std::string Readable(double value) {
   return out;
 }
 
-// "(0, 1e+06] Hz", for messages.
-inline std::string SaneFrameRateRange() { return "(0, " + Readable(kMaxFrameRateHz) + "] Hz"; }
+// "0.001 to 1000000 Hz", for messages.
+inline std::string SaneFrameRateRange() { return FrameRateRangeText(); }
 
 }  // namespace mocap::internal

@@ -37,9 +37,10 @@ constexpr char kCaptureSigmaKey[] = "capture_sigma_mm";  // "# capture_sigma_mm:
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Bounds that keep every number the reader derives (times, frame numbers, sizes) finite,
 // exact in a double and far from overflow.
-constexpr double kMinRateHz = 1e-3;
-constexpr double kMaxRateHz = 1e6;
-constexpr double kMaxFrames = 1e9;  // |first frame number| and |first time / step|
+constexpr double kMinRateHz = kMinFrameRateHz;
+constexpr double kMaxRateHz = kMaxFrameRateHz;
+// |first frame number| and |first time / step|
+constexpr double kMaxFrames = static_cast<double>(kMaxFirstFrame);
 
 // Nine significant digits, for messages; 0 for |x| below `zero` (rounding residue).
 std::string Num(double x, double zero = 0.0) {

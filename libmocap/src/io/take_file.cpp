@@ -22,29 +22,6 @@ Status Unsupported(const std::string& path) {
           path + ": cannot tell the format from the extension '" + ext + "' (" + kSupported + ")"};
 }
 
-// Every coordinate within kMaxCoordinateMm (gaps aside). The other kinds of point hold
-// their own units; the same bound keeps their numbers and squares finite.
-Status CheckCoordinates(const Take& take, const std::string& path) {
-  for (const Track& t : take.tracks) {
-    for (Eigen::Index i = 0; i < t.positions_mm.rows(); ++i) {
-      for (int c = 0; c < 3; ++c) {
-        const double v = t.positions_mm(i, c);
-        if (std::isfinite(v) && std::abs(v) > kMaxCoordinateMm) {
-          const std::string bound = internal::NumberText(kMaxCoordinateMm);
-          return Status(
-              ErrorCode::kParseError,
-              path + ": " + PointKindName(t.kind) + " '" + t.name + "', frame " +
-                  std::to_string(take.first_frame + take.frame_number_base + i) +
-                  (t.IsMarker() ? ": coordinate " + internal::NumberText(v) + " mm is beyond +-" +
-                                      bound + " mm, larger than any capture volume"
-                                : ": value " + internal::NumberText(v) + " is beyond +-" + bound));
-        }
-      }
-    }
-  }
-  return Status::Ok();
-}
-
 }  // namespace
 
 TakeFormat FormatForPath(const std::string& path) {
@@ -130,7 +107,10 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
                              TakeFormatName(format) + " file states its own units, which are used");
   }
   if (read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
-  if (Status s = CheckCoordinates(read->take, path); !s.ok()) return s;
+  // What the reader gave is a take every writer can hold: the rate, first frame and every
+  // coordinate within take/limits.h's bounds (Take::Validate).
+  if (Status s = read->take.Validate(); !s.ok())
+    return Status(ErrorCode::kParseError, path + ": " + s.message());
   return read;
 }
 

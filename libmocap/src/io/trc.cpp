@@ -108,8 +108,7 @@ Status ReadTrcHeader(TrcReader& r, TrcHeader* h) {
   const std::optional<double> data_rate = ParseFiniteDouble(header["DataRate"]);
   if (!data_rate || !internal::IsSaneFrameRate(*data_rate)) {
     return LineError(r.source, 3,
-                     "expected a positive DataRate of at most " + Readable(kMaxFrameRateHz) +
-                         " Hz, found '" +
+                     "expected a DataRate of " + internal::SaneFrameRateRange() + ", found '" +
                          (data_rate ? Readable(*data_rate) : Shortened(header["DataRate"])) + "'");
   }
   h->data_rate = *data_rate;
@@ -234,7 +233,7 @@ Result<double> TrcRate(TrcReader& r, double data_rate, const TrcRows& rows) {
       if (!internal::IsSaneFrameRate(from_times)) {
         return LineError(r.source, rows.lines[1],
                          "field 2 (Time): the Time column steps " + Readable(step) + " s (" +
-                             Readable(from_times) + " Hz); expected a frame rate in " +
+                             Readable(from_times) + " Hz); expected a frame rate of " +
                              internal::SaneFrameRateRange());
       }
       r.Warn(rows.lines[1], "the Time column steps " + SecondsText(step) + " s (" +
@@ -454,7 +453,7 @@ std::string FormatTrc(const Take& take, const std::string& file_name) {
 Status WriteTrc(const Take& take, const std::string& path) {
   const Status valid = take.Validate();
   if (!valid.ok()) return {valid.code(), path + ": cannot write: " + valid.message()};
-  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
+  // Take::Validate holds the rate to take/limits.h's range, as every reader does.
   return WriteFileAtomically(path,
                              FormatTrc(take, std::filesystem::path(path).filename().string()));
 }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "internal/number_text.h"
+
 namespace mocap {
 
 double TakeMemoryBudgetBytes() {
@@ -13,6 +15,35 @@ double TakeMemoryBudgetBytes() {
   const double physical =
       pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
   return 0.5 * physical;
+}
+
+namespace {
+
+// A bound in plain digits ("0.001", "1000000"): %g with enough digits for the bounds here.
+std::string Plain(double v) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
+}
+
+}  // namespace
+
+std::string FrameRateRangeText() {
+  return Plain(kMinFrameRateHz) + " to " + Plain(kMaxFrameRateHz) + " Hz";
+}
+
+Status CheckFrameRate(double rate_hz, const std::string& what) {
+  if (rate_hz >= kMinFrameRateHz && rate_hz <= kMaxFrameRateHz) return Status::Ok();
+  return Status(ErrorCode::kInvalidArgument, what + " " + internal::NumberText(rate_hz) +
+                                                 " Hz is outside the accepted " +
+                                                 FrameRateRangeText());
+}
+
+Status CheckFirstFrame(int64_t first_frame, const std::string& what) {
+  if (first_frame >= -kMaxFirstFrame && first_frame <= kMaxFirstFrame) return Status::Ok();
+  return Status(ErrorCode::kInvalidArgument,
+                what + " " + std::to_string(first_frame) + " is beyond the accepted -" +
+                    std::to_string(kMaxFirstFrame) + " to " + std::to_string(kMaxFirstFrame));
 }
 
 Status CheckTakeSize(double frames, double tracks, const std::string& what) {

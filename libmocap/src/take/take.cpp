@@ -108,12 +108,30 @@ Take CopyWithoutBvh(const Take& take) {
   return out;
 }
 
-Status Take::Validate() const {
-  if (!(frame_rate_hz > 0.0 && frame_rate_hz <= kMaxFrameRateHz)) {
-    return {ErrorCode::kInvalidArgument, "the frame rate " + internal::NumberText(frame_rate_hz) +
-                                             " Hz is outside (0, " +
-                                             internal::NumberText(kMaxFrameRateHz) + "] Hz"};
+Status CheckCoordinates(const Take& take) {
+  for (const Track& t : take.tracks) {
+    for (Eigen::Index i = 0; i < t.positions_mm.rows(); ++i) {
+      for (int c = 0; c < 3; ++c) {
+        const double v = t.positions_mm(i, c);
+        if (std::isfinite(v) && std::abs(v) > kMaxCoordinateMm) {
+          const std::string bound = internal::NumberText(kMaxCoordinateMm);
+          return Status(
+              ErrorCode::kInvalidArgument,
+              std::string(PointKindName(t.kind)) + " '" + t.name + "', frame " +
+                  std::to_string(take.first_frame + take.frame_number_base + i) +
+                  (t.IsMarker() ? ": coordinate " + internal::NumberText(v) + " mm is beyond +-" +
+                                      bound + " mm, larger than any capture volume"
+                                : ": value " + internal::NumberText(v) + " is beyond +-" + bound));
+        }
+      }
+    }
   }
+  return Status::Ok();
+}
+
+Status Take::Validate() const {
+  if (Status s = CheckFrameRate(frame_rate_hz, "the frame rate"); !s.ok()) return s;
+  if (Status s = CheckFirstFrame(first_frame, "the first frame"); !s.ok()) return s;
   for (const Track& t : tracks) {
     if (t.FrameCount() != FrameCount()) {
       return {ErrorCode::kInconsistent, "track '" + t.name + "' has " +
@@ -132,7 +150,7 @@ Status Take::Validate() const {
                   internal::NumberText(kMaxCaptureSigmaMm) + " mm"};
     }
   }
-  return Status::Ok();
+  return CheckCoordinates(*this);
 }
 
 }  // namespace mocap

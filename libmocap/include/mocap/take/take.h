@@ -108,9 +108,18 @@ struct Take {
   // The value of a property, or an empty string.
   std::string Property(const std::string& key) const;
 
-  // Rate positive and finite, every track the same frame count, residuals empty or sized.
+  // What every writer can represent and every reader gives back: the rate within
+  // [kMinFrameRateHz, kMaxFrameRateHz], |first_frame| within kMaxFirstFrame, every track
+  // the same frame count, residuals empty or sized, capture sigmas within
+  // kMaxCaptureSigmaMm and every coordinate within kMaxCoordinateMm (take/limits.h). The
+  // first bound broken is an error naming the field, its value and the bound.
   Status Validate() const;
 };
+
+// OK when every coordinate (gaps aside) lies within kMaxCoordinateMm; else an error naming
+// the point, its frame (as its file numbers it) and the value. The other kinds of point
+// hold their own units; the same bound keeps their numbers and squares finite.
+Status CheckCoordinates(const Take& take);
 
 // A copy of the take without its BVH record (for a writer that replaces it: the record's
 // rows are not copied only to be dropped). Keep it beside Take: it names every field.
