@@ -364,7 +364,8 @@ TEST(C3dWrite, AFrameRateTheReaderWouldRefuseIsNotWritten) {
   t.frame_rate_hz = 2e6;
   Result<std::string> r = FormatC3d(t);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().message(), "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
+  EXPECT_EQ(r.status().message(),
+            "the frame rate 2e+06 Hz is outside the accepted 0.001 to 1000000 Hz");
 }
 
 TEST(C3dOptions, ValidateAcceptsTheDefaultsAndNamesABadProcessor) {
@@ -760,10 +761,11 @@ TEST(C3dLimits, FrameRatesOutsideTheSaneRangeAreRefusedOrReplaced) {
   };
   const TakeRead fine = ParseC3d(patched(1e9f, 50.0f), "fast.c3d").value();
   EXPECT_EQ(fine.take.frame_rate_hz, 50.0);
-  EXPECT_NE(WarningWith(fine,
-                        "POINT:RATE is 1e+09 Hz, not a frame rate in (0, 1e+06] Hz; following the "
-                        "header's 50 Hz"),
-            "")
+  EXPECT_NE(
+      WarningWith(fine,
+                  "POINT:RATE is 1e+09 Hz, not a frame rate of 0.001 to 1000000 Hz; following the "
+                  "header's 50 Hz"),
+      "")
       << ::testing::PrintToString(fine.warnings);
   struct Case {
     float parameter, header;
@@ -772,14 +774,13 @@ TEST(C3dLimits, FrameRatesOutsideTheSaneRangeAreRefusedOrReplaced) {
       {NAN, 0.0f,
        "bad.c3d: byte 20: POINT:RATE is nan Hz and the header's frame rate (word 11) is 0 Hz; "
        "expected a "
-       "frame rate in (0, 1e+06] Hz"},
+       "frame rate of 0.001 to 1000000 Hz"},
       {-50.0f, -50.0f, "POINT:RATE is -50 Hz and the header's frame rate (word 11) is -50 Hz"},
       {1099511627776.0f, INFINITY,
        "POINT:RATE is 1099511627776 Hz and the header's frame rate (word 11) is inf Hz"},
       {0.0f, 1e9f,
-       "bad.c3d: byte 20: the header's frame rate (word 11) is 1e+09 Hz; expected a frame rate in "
-       "(0, "
-       "1e+06] Hz"},
+       "bad.c3d: byte 20: the header's frame rate (word 11) is 1e+09 Hz; expected a frame rate of "
+       "0.001 to 1000000 Hz"},
   };
   for (const Case& c : cases) {
     Result<TakeRead> r = ParseC3d(patched(c.parameter, c.header), "bad.c3d");

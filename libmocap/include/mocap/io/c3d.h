@@ -25,8 +25,8 @@
 //     follows its contents (a zero byte, the end of the records) it is the last record (a
 //     writer that stored that offset in the other byte order); otherwise an error, as are
 //     offsets that point back.
-//   - POINT:RATE outside (0, 1e6] Hz: the header's rate if that is a frame rate; a frame
-//     rate must be finite and within that range (kMaxFrameRateHz), else an error.
+//   - POINT:RATE outside take/limits.h's frame rates (0.001 to 1e6 Hz): the header's rate
+//     if that is one, else an error.
 //   - Frame counts beyond the data: the complete frames held (see allow_truncated); counts
 //     never size an allocation beyond the bytes present.
 // Points that are not markers: the labels listed in POINT:ANGLES, FORCES, MOMENTS, POWERS,
@@ -81,7 +81,11 @@ struct C3dWriteOptions {
 // A C3D file for the take: the record's parameters kept, with POINT and ANALOG parameters
 // set from the take (labels, counts, rate, scale, units, data start). Gaps are written with a
 // residual word of -1 and zero coordinates. Analog samples are kept when they match the
-// take's frames; otherwise they are dropped with a warning.
+// take's frames; otherwise they are dropped with a warning. Refused (nothing written): a take
+// Take::Validate refuses, frames beyond C3D's 1 to 16777216 (a first frame below 0 or past
+// 16777215 minus the frames), more than 65535 points, an integer file whose coordinates do
+// not fit 16 bits at its scale. The rate and scale are float32s (the rate reads back to
+// float32's precision); the scale is at least float32's least normal number.
 Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options = {},
                               std::vector<std::string>* warnings = nullptr);
 // Written atomically (see atomic_file.h).

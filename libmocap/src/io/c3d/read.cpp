@@ -399,19 +399,19 @@ Status ReadScaleAndRate(C3dReader& r, const C3dHeader& h, C3dLayout* L) {
     if (internal::IsSaneFrameRate(*p)) {
       rate = *p;
     } else if (internal::IsSaneFrameRate(header_rate)) {
-      r.Warn("POINT:RATE is " + Readable(*p) + " Hz, not a frame rate in " +
+      r.Warn("POINT:RATE is " + Readable(*p) + " Hz, not a frame rate of " +
              internal::SaneFrameRateRange() + "; following the header's " + Readable(header_rate) +
              " Hz");
     } else {
       return r.Error(20, "POINT:RATE is " + Readable(*p) +
                              " Hz and the header's frame rate (word 11) is " +
-                             Readable(header_rate) + " Hz; expected a frame rate in " +
+                             Readable(header_rate) + " Hz; expected a frame rate of " +
                              internal::SaneFrameRateRange());
     }
   }
   if (!internal::IsSaneFrameRate(rate)) {
     return r.Error(20, "the header's frame rate (word 11) is " + Readable(rate) +
-                           " Hz; expected a frame rate in " + internal::SaneFrameRateRange());
+                           " Hz; expected a frame rate of " + internal::SaneFrameRateRange());
   }
   L->rate = rate;
   return Status::Ok();
@@ -454,9 +454,15 @@ void ReadFrameCount(C3dReader& r, const C3dHeader& h, C3dLayout* L) {
   const int header_frames = header_last >= header_first ? header_last - header_first + 1 : 0;
   int64_t declared_frames = header_frames;
   const std::optional<int64_t> frames_parameter = Count(r.record, "POINT", "FRAMES");
+  const std::optional<int64_t> start = TrialFrameNumber(r.record, "ACTUAL_START_FIELD"),
+                               end = TrialFrameNumber(r.record, "ACTUAL_END_FIELD");
+  const bool trial_range = start && end && *start >= 1 && *end >= *start;
   if (const std::optional<int64_t> f = frames_parameter) {
-    // A long file's header holds 1-65535 for compatibility: no warning for that.
-    if (static_cast<int64_t>(*f) != header_frames && !(header_last == 65535 && *f >= 65535)) {
+    // A long file's header holds 1-65535 for compatibility: no warning for that (nor for
+    // a few frames numbered past 16 bits, which the TRIAL fields number).
+    const bool long_header =
+        header_last == 65535 && (*f >= 65535 || (trial_range && *end - *start + 1 == *f));
+    if (static_cast<int64_t>(*f) != header_frames && !long_header) {
       r.Warn("POINT:FRAMES is " + std::to_string(static_cast<int64_t>(*f)) +
              " but the header gives frames " + std::to_string(header_first) + "-" +
              std::to_string(header_last) + " (" + std::to_string(header_frames) +
@@ -467,17 +473,20 @@ void ReadFrameCount(C3dReader& r, const C3dHeader& h, C3dLayout* L) {
   // Beyond 16 bits (POINT:FRAMES absent or saturated at 65535): POINT:LONG_FRAMES, a float
   // (C-Motion), or TRIAL:ACTUAL_START_FIELD and ACTUAL_END_FIELD, the first and last frame
   // numbers as 32-bit values in two 16-bit words, low word first (Vicon).
+  // A header range ending at 65535 may be a long file's placeholder for frames numbered
+  // past 16 bits (mocap writes 1-65535 there for a take of few frames numbered up to 2^24):
+  // then the TRIAL fields give the first frame when they span the declared frames.
   int64_t first_frame_number = header_first;
   const bool saturated = !frames_parameter || *frames_parameter == 65535;
-  if (saturated || declared_frames > 65535) {
+  const bool placeholder = header_last == 65535;
+  if (saturated || declared_frames > 65535 || placeholder) {
     const std::optional<int64_t> long_frames = Count(r.record, "POINT", "LONG_FRAMES");
     if (saturated && long_frames && *long_frames > 0) declared_frames = *long_frames;
     // The header cannot hold the range: the first frame comes from the TRIAL fields too.
-    const std::optional<int64_t> start = TrialFrameNumber(r.record, "ACTUAL_START_FIELD"),
-                                 end = TrialFrameNumber(r.record, "ACTUAL_END_FIELD");
-    if (start && end && *start >= 1 && *end >= *start) {
+    if (trial_range) {
       if (saturated && !long_frames) declared_frames = *end - *start + 1;
-      first_frame_number = *start;
+      if (saturated || declared_frames > 65535 || *end - *start + 1 == declared_frames)
+        first_frame_number = *start;
     }
   }
   L->declared_frames = declared_frames;

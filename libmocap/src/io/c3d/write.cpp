@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "byte_order.h"
 #include "internal/read_limits.h"
@@ -202,6 +203,11 @@ void ChooseScale(C3dWriter* w) {
   if (!w->take.c3d || !(scale > 0.0) || (!w->float_storage && max_abs / scale > 32767.0)) {
     scale = max_abs > 0.0 ? max_abs / 32000.0 : 0.1;
   }
+  // POINT:SCALE is a float32: no smaller than its least normal number (a take of
+  // denormal-small coordinates would store a scale of 0, which no reader takes), and no
+  // larger than Take::Validate's coordinates need (kMaxCoordinateMm / 32000, far below
+  // float32's largest).
+  scale = std::max(scale, static_cast<double>(std::numeric_limits<float>::min()));
   w->stored_scale = static_cast<float>(w->float_storage ? -scale : scale);
   w->scale = std::abs(static_cast<double>(w->stored_scale));
   w->residual_unit = w->scale * w->to_mm;  // mm per residual step
@@ -384,7 +390,7 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options,
   if (Status valid = options.Validate(); !valid.ok()) return valid;
   const Status valid = take.Validate();
   if (!valid.ok()) return valid;
-  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
+  // Take::Validate holds the rate to take/limits.h's range, as every reader does.
   C3dWriter w{take, take.c3d ? *take.c3d : C3dRecord{}};
   w.proc = options.processor.value_or(take.c3d ? w.r.processor : C3dProcessor::kIntel);
   w.float_storage = options.float_storage.value_or(take.c3d ? w.r.float_storage : true);
@@ -398,7 +404,7 @@ Result<std::string> FormatC3d(const Take& take, const C3dWriteOptions& options,
   if (w.first < 1 || w.last > (int64_t{1} << 24)) {
     return Status(ErrorCode::kInvalidArgument,
                   "frames " + std::to_string(w.first) + "-" + std::to_string(w.last) +
-                      " do not fit a C3D file's frame numbers (1 to 2^24)");
+                      " do not fit a C3D file's frame numbers (1 to 16777216)");
   }
   if (w.points > 65535)
     return Status(ErrorCode::kInvalidArgument, "C3D holds at most 65535 points");
