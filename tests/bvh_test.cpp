@@ -237,7 +237,8 @@ TEST(Bvh, TheWriterRefusesSkeletonsBuiltInCodeThatNoFileCouldHold) {
   // A frame rate the reader would refuse.
   Take fast = t;
   fast.frame_rate_hz = 2e6;
-  EXPECT_EQ(FormatBvh(fast).status().message(), "the frame rate 2e+06 Hz is outside (0, 1e+06] Hz");
+  EXPECT_EQ(FormatBvh(fast).status().message(),
+            "the frame rate 2e+06 Hz is outside the accepted 0.001 to 1000000 Hz");
   Take channels = t;
   channels.bvh->joints[2].channels.push_back(BvhChannel::kXrotation);
   EXPECT_FALSE(FormatBvh(channels).ok());
@@ -250,7 +251,8 @@ TEST(Bvh, FrameCountsAndTimesAreCheckedAndPrintedReadably) {
     const char* expected;
   } cases[] = {
       {head + "Frames: 1\nFrame Time: 1e-12\n0\n",
-       "bad.bvh:9: 'Frame Time: 1e-12' s is 1e+12 Hz; expected a frame rate in (0, 1e+06] Hz"},
+       "bad.bvh:9: 'Frame Time: 1e-12' s is 1e+12 Hz; expected a frame rate of 0.001 to 1000000 "
+       "Hz"},
       {head + "Frames: 1\nFrame Time: 0\n0\n",
        "bad.bvh:9: expected a positive frame time after 'Frame Time:', found '0'"},
       {head + "Frames: 1\nFrame Time: -0.01\n0\n", "bad.bvh:9: expected a positive frame time"},

@@ -280,7 +280,7 @@ Status ReadMotionHeader(BvhReader& r, BvhMotionHeader* h) {
                    std::string(time_word) + "'");
   if (!internal::IsSaneFrameRate(RateFromFrameTime(*frame_time))) {
     return r.Error("'Frame Time: " + std::string(time_word) + "' s is " +
-                   Readable(1.0 / *frame_time) + " Hz; expected a frame rate in " +
+                   Readable(1.0 / *frame_time) + " Hz; expected a frame rate of " +
                    internal::SaneFrameRateRange());
   }
   r.record.frame_time_text = std::string(time_word);
@@ -508,6 +508,47 @@ void AppendHierarchy(const BvhRecord& r, const std::string& nl, std::string* res
 
 // The text of frame f's row: the root position channels from the root tracks; everything
 // else as written.
+// How far (mm) any joint can lie from its root: the longest chain of |offset| plus the
+// largest |position channels| of the non-root joints in the motion, times the unit.
+double SkeletonReachMm(const BvhRecord& r) {
+  std::vector<double> reach(r.joints.size(), 0.0);
+  double most = 0.0;
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    const BvhJoint& joint = r.joints[j];
+    if (joint.parent < 0) continue;
+    double moved = 0.0;
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      if (static_cast<int>(joint.channels[c]) > 2 || r.motion.rows() == 0) continue;
+      moved +=
+          r.motion.col(joint.first_channel + static_cast<Eigen::Index>(c)).cwiseAbs().maxCoeff();
+    }
+    reach[j] = reach[static_cast<size_t>(joint.parent)] + (joint.offset.norm() + moved) * r.unit_mm;
+    most = std::max(most, reach[j]);
+  }
+  return most;
+}
+
+// A root track within kMaxCoordinateMm less the skeleton's reach, so that every joint the
+// reader computes from the file lies within kMaxCoordinateMm too (ReadTake's bound).
+Status CheckRootReach(const Take& take) {
+  const BvhRecord& r = *take.bvh;
+  const double reach = SkeletonReachMm(r);
+  for (const BvhJoint& joint : r.joints) {
+    const Track* track = joint.parent < 0 ? take.FindTrack(joint.name) : nullptr;
+    if (track == nullptr) continue;
+    for (Eigen::Index f = 0; f < track->FrameCount(); ++f) {
+      const double far = track->positions_mm.row(f).cwiseAbs().maxCoeff();
+      if (!(far + reach > kMaxCoordinateMm)) continue;
+      return Status(ErrorCode::kInvalidArgument,
+                    "root '" + joint.name + "', frame " + std::to_string(f + 1) + ": coordinate " +
+                        internal::NumberText(far) + " mm with the skeleton's reach of " +
+                        internal::NumberText(reach) + " mm puts joints beyond +-" +
+                        internal::NumberText(kMaxCoordinateMm) + " mm, which no reader accepts");
+    }
+  }
+  return Status::Ok();
+}
+
 Result<std::vector<std::string>> MotionRow(const Take& take, int64_t f) {
   const BvhRecord& r = *take.bvh;
   std::vector<std::string> row = r.motion_text[static_cast<size_t>(f)];
@@ -572,7 +613,14 @@ Result<std::string> FormatBvh(const Take& take) {
                   "a BVH file needs a skeleton: only takes read from BVH can be written as BVH");
   }
   if (Status s = take.Validate(); !s.ok()) return s;
-  // Take::Validate holds the rate to (0, kMaxFrameRateHz], as every reader does.
+  // Take::Validate holds the rate to take/limits.h's range, as every reader does. BVH has
+  // no place for a first frame: its motion starts at time 0, as the reader gives it.
+  if (take.first_frame != 0) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "the first frame is " + std::to_string(take.first_frame) +
+                      "; a BVH file has no first frame (its motion starts at time 0), so only 0 "
+                      "can be written");
+  }
   const BvhRecord& r = *take.bvh;
   const int64_t frames = static_cast<int64_t>(r.motion_text.size());
   if (take.FrameCount() != frames) {
@@ -581,6 +629,7 @@ Result<std::string> FormatBvh(const Take& take) {
                                                    std::to_string(frames));
   }
   if (Status s = CheckWritable(r, frames); !s.ok()) return s;
+  if (Status s = CheckRootReach(take); !s.ok()) return s;
   const std::string nl = r.crlf ? "\r\n" : "\n";
   std::string out;
   AppendHierarchy(r, nl, &out);

@@ -8,10 +8,11 @@
 // and End Site becomes a marker-like track (End Sites as "<parent>_End"), so fitting,
 // editing and plotting apply to joints. The root's track is its translation: the editable
 // trajectory. A UTF-8 byte order mark is skipped; names are bytes (any encoding, kept and
-// written back exactly). 'Frame Time' must give a frame rate in (0, 1e6] Hz; 'Frames' is
-// only compared with the rows. Writing puts back the skeleton and every rotation exactly as
-// written; the root position channels follow the root track (unchanged values keep their
-// original text). Track::quantum_mm is 0: the tracks are computed world positions, not
+// written back exactly). 'Frame Time' must give a frame rate of 0.001 to 1e6 Hz
+// (take/limits.h); 'Frames' is only compared with the rows. Writing puts back the skeleton
+// and every rotation exactly as written; the root position channels follow the root track
+// (unchanged values keep their original text); a first frame other than 0 is refused (BVH
+// has none). Track::quantum_mm is 0: the tracks are computed world positions, not
 // numbers the file printed.
 #pragma once
 
