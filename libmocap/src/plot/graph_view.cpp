@@ -1,6 +1,7 @@
 #include "mocap/plot/graph_view.h"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "mocap/plot/palette.h"
@@ -13,9 +14,14 @@ namespace {
 constexpr int kLeft = 80, kRight = 30, kTop = 60, kGap = 80, kBottom = 60;
 constexpr double kMaxSamplesPerS = 1e4;
 
-// The intervals a piece's curves are drawn with.
+// The intervals a piece's curves are drawn with: samples_per_s over its time, but at most
+// 256 per pixel of the picture's width, so that a take's seconds (a frame every 1000 s
+// makes a 1000-frame take 1e6 s long) cannot size the work beyond what the picture shows;
+// at the defaults the cap is past 17 minutes of motion in one piece.
 int Intervals(const Motion& m, const GraphViewOptions& o) {
-  return std::max(2, static_cast<int>((m.EndTime() - m.StartTime()) * o.samples_per_s));
+  const double by_time = (m.EndTime() - m.StartTime()) * o.samples_per_s;
+  const double cap = 256.0 * o.width_px;
+  return static_cast<int>(std::clamp(std::isfinite(by_time) ? by_time : cap, 2.0, cap));
 }
 
 // What the panels must show: the time every piece covers, the largest S and the largest V.

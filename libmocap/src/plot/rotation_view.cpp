@@ -120,6 +120,26 @@ std::vector<std::vector<Eigen::Vector3d>> GridCircles(const Eigen::Vector3d& up,
   return circles;
 }
 
+// The trace's sample count: samples_per_s over the motion's time, but no more than the
+// picture can show. The traced direction moves on the sphere by at most the angle the
+// rotation turns (motion.graph()'s distance, degrees), so kSamplesPerPx samples per pixel of
+// that turn at the sphere's largest radius draw it far finer than a pixel, however long the
+// take lasts (a 30-frame take at a frame every 1000 s would be 14 million samples at 480 per
+// second). The bound is loose enough that ordinary takes (a turn of 90 degrees in 30 s) keep
+// their time-based count and their pictures; kMaxTraceSamples caps a motion that spins a
+// joint round and round (24 MB of points).
+int TraceSamples(const RotationMotion& motion, const RotationViewOptions& o) {
+  constexpr double kSamplesPerPx = 32.0, kMinSamples = 64.0, kMaxTraceSamples = 1 << 20;
+  const double t0 = motion.StartTime(), t1 = motion.EndTime();
+  const double by_time = (t1 - t0) * o.samples_per_s;
+  const double turn_deg = std::abs(motion.graph().Distance(t1) - motion.graph().Distance(t0));
+  const double radius_px = 0.5 * std::max(o.width_px, o.height_px);
+  const double by_pixels = kMinSamples + kSamplesPerPx * turn_deg * kPi / 180.0 * radius_px;
+  double n = std::min(by_time, std::isfinite(by_pixels) ? by_pixels : kMaxTraceSamples);
+  n = std::isfinite(n) ? std::clamp(std::ceil(n), 2.0, kMaxTraceSamples) : kMaxTraceSamples;
+  return static_cast<int>(n);
+}
+
 }  // namespace
 
 Result<RotationView> DrawRotationView(const RotationMotion& motion, const RotationViewOptions& o) {
@@ -135,7 +155,7 @@ Result<RotationView> DrawRotationView(const RotationMotion& motion, const Rotati
 
   // The trace, sampled.
   const double t0 = motion.StartTime(), t1 = motion.EndTime();
-  const int n = std::max(2, static_cast<int>(std::ceil((t1 - t0) * o.samples_per_s)));
+  const int n = TraceSamples(motion, o);
   std::vector<Eigen::Vector3d> trace;
   trace.reserve(static_cast<size_t>(n) + 1);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();

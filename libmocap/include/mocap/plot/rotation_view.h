@@ -36,7 +36,10 @@ struct RotationViewOptions {
   bool face_the_trace = true;
   double tick_interval_s = 1.0 / 30.0;  // ticks every this many seconds from the start
   int max_ticks = 2000;                 // more than this: the interval is doubled until fewer
-  double samples_per_s = 480.0;         // of the trace
+  // Of the trace; but at most 32 per pixel of the joint's turn on the sphere (and 2^20 in
+  // all), so that a long take's trace costs what the picture shows, not what its seconds
+  // would.
+  double samples_per_s = 480.0;
   // Drawn as a dot in black (the current pose), when given and within the motion.
   std::optional<double> current_time_s;
   std::string title;
