@@ -57,10 +57,13 @@ void PrintPointTables(const TakeInfo& info) {
 void PrintInfoText(const std::string& path, const TakeRead& read, const TakeInfo& info) {
   const Take& take = read.take;
   const int64_t frames = info.frames, first = info.first;
-  fmt::print("{}: {} take, {} markers, {} frames ({}-{}) at {:g} Hz, {:.3f} s, units {}\n", path,
-             take.source_format, info.markers.size(), frames, first, first + frames - 1,
-             take.frame_rate_hz, static_cast<double>(frames) / take.frame_rate_hz,
-             SourceUnits(take));
+  // A take without frames has no first or last one: it says so, not "frames 1-0".
+  const std::string span = frames > 0
+                               ? fmt::format("{} frames ({}-{})", frames, first, first + frames - 1)
+                               : std::string("no frames");
+  fmt::print("{}: {} take, {} markers, {} at {:g} Hz, {:.3f} s, units {}\n", path,
+             take.source_format, info.markers.size(), span, take.frame_rate_hz,
+             static_cast<double>(frames) / take.frame_rate_hz, SourceUnits(take));
   if (!info.others.empty()) {
     fmt::print("not markers: {} points ({}), carried through as read\n", info.others.size(),
                NonMarkerCountsText(take));
