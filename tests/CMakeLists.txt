@@ -9,7 +9,7 @@ set(mocap_tests
   sample_take tool safety fill_harness fill_targets space_time
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
   euler forward_kinematics retime bvh_edit rotation_view bvh_plot bvh_rotations
-  inverse_kinematics skeleton_edit bvh_ik drawing_plugin)
+  inverse_kinematics skeleton_edit bvh_ik drawing_plugin round_trip_bounds)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -29,6 +29,7 @@ add_dependencies(bvh_rotations_test mocap_tool)
 target_link_libraries(bvh_rotations_test PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
 add_dependencies(bvh_ik_test mocap_tool)
 add_dependencies(drawing_plugin_test mocap_tool)
+add_dependencies(round_trip_bounds_test mocap_tool)
 target_link_libraries(bvh_ik_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(point_tool_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(safety_test PRIVATE nlohmann_json::nlohmann_json)
