@@ -270,6 +270,16 @@ TEST_F(RoundTrip, EveryFormatKeepsATakeOfOneFrameAndOfNone) {
   }
 }
 
+TEST_F(RoundTrip, InfoOfATakeWithoutFramesSaysSo) {
+  // It said "0 frames (0--1)", a range that ends before it starts.
+  ASSERT_TRUE(WriteTake(MarkerTake(250.0, 0, 0, 1.0), dir_ + "/none.csv").ok());
+  const ToolRun r = Shell(MOCAP_BIN_DIR "/mocap info " + dir_ + "/none.csv 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("none.csv: CSV take, 2 markers, no frames at 250 Hz, 0.000 s"),
+            std::string::npos)
+      << r.output;
+}
+
 // --- Readers hold files to the same bounds ---------------------------------------------------
 
 TEST_F(RoundTrip, ReadersRefuseARateNoWriterCouldKeep) {

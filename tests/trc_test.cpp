@@ -186,7 +186,7 @@ TEST(Trc, ErrorsNameTheLine) {
   } cases[] = {
       {"DataRate\n", "b.trc:1: expected a TRC file starting with 'PathFileType'"},
       {"PathFileType\t4\nDataRate\tNumFrames\nfast\t2\nFrame#\tTime\n\n",
-       "b.trc:3: expected a positive DataRate"},
+       "b.trc:3: expected a DataRate of 0.001 to 1000000 Hz"},
       {head + "1\t0\t1\t2\t3\n2\t0.01\t1\tabc\t3\n", "b.trc:7: field 4 (A Y): expected a number"},
       {head + "1\t0\t1\t2\t3\n2\t-0.01\t1\t2\t3\n", "b.trc:7: field 2 (Time): times must increase"},
       {head + "1\t0\t1\t2\t3\n2\t0.01\t1\t2\t3\n3\t0.02\t1\t2\t3\n4\t0.015\t1\t2\t3\n",
