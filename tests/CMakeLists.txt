@@ -10,7 +10,7 @@ set(mocap_tests
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
   euler forward_kinematics retime bvh_edit rotation_view bvh_plot bvh_rotations
   inverse_kinematics skeleton_edit bvh_ik drawing_plugin batch_reuse edit_bounds
-  edit_bounds_tool)
+  edit_bounds_tool round_trip_bounds)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -34,6 +34,7 @@ add_dependencies(bvh_ik_test mocap_tool)
 add_dependencies(drawing_plugin_test mocap_tool)
 add_dependencies(batch_reuse_test mocap_tool)
 target_link_libraries(batch_reuse_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(round_trip_bounds_test mocap_tool)
 target_link_libraries(bvh_ik_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(point_tool_test PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(safety_test PRIVATE nlohmann_json::nlohmann_json)
