@@ -13,6 +13,7 @@
 #include "mocap/document/remove_samples.h"
 #include "mocap/edit/clock_map.h"
 #include "mocap/edit/displacement.h"
+#include "mocap/edit/edit_bounds.h"
 #include "mocap/edit/edit_list.h"
 #include "mocap/edit/graph_edit.h"
 #include "mocap/edit/manipulation.h"
