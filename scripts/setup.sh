@@ -28,5 +28,14 @@ build_dir=${MOCAP_BUILD_DIR:-build}
 args=(-S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="${MOCAP_BUILD_TYPE:-Release}")
 [ -n "${MOCAP_CXX_FLAGS:-}" ] && args+=("-DCMAKE_CXX_FLAGS=$MOCAP_CXX_FLAGS")
 read -r -a extra <<< "${MOCAP_CMAKE_ARGS:-}"
+# A compiler cache when ccache is installed (MOCAP_CCACHE=0: none), unless MOCAP_CMAKE_ARGS
+# names a launcher: a rebuild, another build folder with the same compiler and flags, or a
+# second clone compiles only what changed. Paths are hashed relative to the checkout, and the
+# cache is ccache's own (~/.cache/ccache) unless CCACHE_DIR says another.
+if [ "${MOCAP_CCACHE:-1}" != 0 ] && command -v ccache > /dev/null &&
+  [[ "${MOCAP_CMAKE_ARGS:-}" != *COMPILER_LAUNCHER* ]]; then
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(pwd)}
+  args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 cmake "${args[@]}" "${extra[@]}"
 cmake --build "$build_dir" -j "$(nproc)"
