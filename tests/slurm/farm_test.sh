@@ -3,9 +3,11 @@
 # on this machine (munged, slurmctld and slurmd on localhost, with a key, a config and state
 # in a temporary folder), the job array submitted as the docs print it (4 shards, only the
 # paths substituted) over a folder of takes, the shard summaries merged with the docs' own
-# command, and the outputs compared byte for byte with one `mocap batch` run. Then a shard
-# is killed with scancel mid-run and resubmitted: it completes the rest, skipping what it
-# had done. Every daemon it starts is stopped on exit.
+# command, and the outputs compared byte for byte with one `mocap batch` run. Then a shard's
+# outputs are removed, the shard is run again, killed with scancel mid-run and resubmitted:
+# it completes the rest, skipping what it had done. Every daemon it starts is stopped on
+# exit. Twelve takes, three a shard: the fewest with which a shard cleaning two at a time is
+# still at work on one when the first is done (the kill needs a shard mid-run).
 #
 # Usage: farm_test.sh MOCAP_BINARY SOURCE_DIR. Needs root (the daemons run as root here)
 # and Debian's slurm-wlm and munge (installed when missing). Where they cannot be had or
@@ -106,12 +108,12 @@ if [ "${state:-}" != idle ]; then
 fi
 echo "farm_test: cluster up on port $port" >&2
 
-# The shoot: 24 takes in three folders, the bundled take at 960 Hz (about a second each to
+# The shoot: 12 takes in three folders, the bundled take at 960 Hz (about a second each to
 # clean, so that a shard is still running when it is cancelled).
 shoot="$work/shoots/day3"
 mkdir -p "$shoot"
 "$mocap" resample "$source_dir/data/sample_take.csv" -o "$work/take960.csv" --rate 960 2> /dev/null
-for i in $(seq -w 1 24); do
+for i in $(seq -w 1 12); do
   mkdir -p "$shoot/t$((10#$i % 3))"
   cp "$work/take960.csv" "$shoot/t$((10#$i % 3))/take$i.csv"
 done
@@ -173,7 +175,7 @@ import csv, re, sys
 single, merged = ([r for r in csv.DictReader(open(p))] for p in sys.argv[1:3])
 ok = re.compile(sys.argv[3])
 by_file = {r["file"]: r for r in single}
-assert len(merged) == len(single) == 24, (len(merged), len(single))
+assert len(merged) == len(single) == 12, (len(merged), len(single))
 assert sorted(r["file"] for r in merged) == sorted(by_file)
 for r in merged:
     assert ok.fullmatch(r["status"]), r
@@ -186,8 +188,9 @@ PY
 compare_outputs "$work/shoots/day3_clean"
 compare_summary "$work/shoots/day3_clean" cleaned
 
-# A shard killed mid-run and resubmitted completes the rest.
-rm -rf "$work/shoots/day3_clean"
+# A shard killed mid-run and resubmitted completes the rest: shard 1's outputs and summary
+# removed (the other shards' stay as the array wrote them), shard 1 run alone and cancelled
+# once it has finished one of its takes, then resubmitted.
 # Shard 1's takes: every 4th row of one machine's summary, from the second.
 mapfile -t shard1 < <(/usr/bin/python3 - "$work/single/batch_summary.json" << 'PY'
 import json, sys
@@ -196,8 +199,15 @@ for r in rows[1::4]:
     print(r["file"])
 PY
 )
-[ "${#shard1[@]}" -eq 6 ] || fail "expected 6 takes in shard 1, found ${#shard1[@]}"
-job=$(sbatch --parsable -o "$work/log/kill-%A_%a.out" farm.sh)
+[ "${#shard1[@]}" -eq 3 ] || fail "expected 3 takes in shard 1, found ${#shard1[@]}"
+rm -f "$work/shoots/day3_clean"/batch_summary.shard-1-of-4.* "$work/shoots/day3_clean/batch_summary.csv"
+for take in "${shard1[@]}"; do
+  rel=${take#"$shoot/"}
+  [ -f "$work/shoots/day3_clean/$rel.report.json" ] || fail "no report of $rel from the array"
+  rm -f "$work/shoots/day3_clean/$rel" "$work/shoots/day3_clean/$rel".*
+done
+[ -z "$(find "$work/shoots/day3_clean" -name 'batch_summary.shard-1-*')" ] || fail "shard 1's summary is left"
+job=$(sbatch --parsable --array=1 -o "$work/log/kill-%A_%a.out" farm.sh)
 killed=""
 for _ in $(seq 1 1200); do
   if [ "$(squeue -h -j "${job}_1" -o %T 2> /dev/null)" = RUNNING ]; then
@@ -215,7 +225,7 @@ done
 while [ -n "$(squeue -h -j "$job" 2> /dev/null)" ]; do sleep 0.5; done
 done_before=$(grep -c ',cleaned,' "$work/shoots/day3_clean/batch_summary.shard-1-of-4.csv" 2> /dev/null || true)
 echo "farm_test: shard 1 cancelled with ${done_before:-0} takes done" >&2
-[ "${done_before:-0}" -lt 6 ] || fail "shard 1 finished before scancel stopped it"
+[ "${done_before:-0}" -lt 3 ] || fail "shard 1 finished before scancel stopped it"
 sbatch --wait --quiet --array=1 -o "$work/log/resubmit-%A_%a.out" farm.sh ||
   fail "the resubmitted shard failed"
 grep -q ',interrupted,\|,failed,' "$work/shoots/day3_clean/batch_summary.shard-1-of-4.csv" &&
