@@ -10,13 +10,20 @@ set(mocap_tests
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
   euler forward_kinematics retime bvh_edit rotation_view bvh_plot bvh_rotations
   inverse_kinematics skeleton_edit bvh_ik drawing_plugin)
+# The tests with one test per real capture file (tests/capture_params.h), so that `ctest -j`
+# spreads the real-data work: listed when CTest runs, so that the list is the folder's then.
+set(mocap_capture_file_tests clean fit)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
   target_compile_definitions(${name}_test PRIVATE
     MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MOCAP_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
   set_target_properties(${name}_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
+  if(name IN_LIST mocap_capture_file_tests)
+    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  else()
+    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()
 add_dependencies(tool_test mocap_tool)
 target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json)

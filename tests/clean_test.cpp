@@ -17,6 +17,7 @@
 
 #include "c3d_facts.h"
 #include "capture_data.h"
+#include "capture_params.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
 
@@ -166,10 +167,13 @@ TEST(CleanSample, ANewRateResamplesTheSameSpan) {
   EXPECT_FALSE(CleanTake(raw, o).ok());
 }
 
-TEST(CleanRealFiles, C3dGapsMatchTheirProvenanceAndThePromisesHold) {
+// One test per C3D file of c3d_facts.h, so that CTest runs them side by side.
+class CleanRealC3d : public ::testing::TestWithParam<testing::Facts> {};
+
+TEST_P(CleanRealC3d, GapsMatchTheirProvenanceAndThePromisesHold) {
   MOCAP_NEED_CAPTURE_DATA();
-  for (const testing::Facts& f : testing::kFacts) {
-    SCOPED_TRACE(f.file);
+  {
+    const testing::Facts& f = GetParam();
     const Take in = ReadTake(testing::CapturePath(f.file)).value().take;
     const CleanOptions o;
     const CleanResult r = CleanTake(in, o).value();
@@ -195,6 +199,11 @@ TEST(CleanRealFiles, C3dGapsMatchTheirProvenanceAndThePromisesHold) {
     ExpectCleanPromises(in, o, r);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Capture, CleanRealC3d, ::testing::ValuesIn(testing::kFacts),
+                         [](const ::testing::TestParamInfo<testing::Facts>& info) {
+                           return testing::CaptureFileTestName({info.param.file, info.index});
+                         });
 
 TEST(CleanRealFiles, EveryOtherFormatCleans) {
   MOCAP_NEED_CAPTURE_DATA();

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "capture_data.h"
+#include "capture_params.h"
 #include "generated_tracks.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
@@ -99,30 +100,35 @@ TEST(FitTrack, ForwardDifferencedDistanceOverestimatesOnNoisyData) {
   EXPECT_NEAR(f.pieces[0].motion.graph().Distance(5.0), f.pieces[0].motion.path().Length(), 1e-6);
 }
 
-TEST(FitTrackRealFiles, EveryKeptSampleIsWithinTheReportedTolerance) {
-  MOCAP_NEED_CAPTURE_DATA();
-  int files = 0;
+// One test per capture file (tests/capture_params.h), so that CTest runs them side by side.
+class FitTrackRealFile : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FitTrackRealFile, EveryKeptSampleIsWithinTheReportedTolerance) {
+  MOCAP_NEED_CAPTURE_FILE(GetParam());
   int64_t valid = 0, measured = 0;  // valid samples, and those with a residual (not outliers)
-  for (const auto& entry : std::filesystem::directory_iterator(testing::CaptureDir())) {
-    if (entry.path().extension() == ".md") continue;
-    SCOPED_TRACE(entry.path().filename().string());
-    ++files;
-    const Take take = ReadTake(entry.path().string()).value().take;
-    for (const Track& track : take.tracks) {
-      Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame);
-      ASSERT_TRUE(fit.ok()) << track.name << ": " << fit.status().ToString();
-      for (int64_t i = 0; i < track.FrameCount(); ++i) {
-        if (!track.IsValid(i)) continue;
-        ++valid;
-        if (!std::isfinite(fit->residual_mm[i])) continue;
-        ++measured;
-        ASSERT_LE(fit->residual_mm[i], fit->tolerance_mm) << track.name << " " << i;
-      }
+  const Take take = ReadTake(testing::CapturePath(GetParam())).value().take;
+  for (const Track& track : take.tracks) {
+    Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame);
+    ASSERT_TRUE(fit.ok()) << track.name << ": " << fit.status().ToString();
+    for (int64_t i = 0; i < track.FrameCount(); ++i) {
+      if (!track.IsValid(i)) continue;
+      ++valid;
+      if (!std::isfinite(fit->residual_mm[i])) continue;
+      ++measured;
+      ASSERT_LE(fit->residual_mm[i], fit->tolerance_mm) << track.name << " " << i;
     }
   }
-  EXPECT_GE(files, 31) << "the capture folder holds 31 takes (PROVENANCE.md)";
-  // Nearly every valid sample is measured: only outliers and samples no piece covers are not.
+  // Nearly every valid sample is measured: only outliers and samples no piece covers are not
+  // (held for each file, so for all of them together).
   EXPECT_GE(measured, valid - valid / 200) << measured << " of " << valid;
+}
+INSTANTIATE_TEST_SUITE_P(Capture, FitTrackRealFile, ::testing::ValuesIn(testing::CaptureFiles({})),
+                         testing::CaptureFileTestName);
+
+TEST(FitTrackRealFiles, TheFolderHoldsEveryTake) {
+  MOCAP_NEED_CAPTURE_DATA();
+  EXPECT_GE(testing::CaptureFiles({}).size(), 31u)
+      << "the capture folder holds 31 takes (PROVENANCE.md)";
 }
 
 // Every field out of its range is refused by name, before any work (FitTrack returns the
