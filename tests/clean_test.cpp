@@ -228,11 +228,13 @@ TEST(CleanRealFiles, EveryOtherFormatCleans) {
 
 // CleanTake works on the markers in parallel: the same output file and report whatever the
 // number of threads (one, or every core).
-TEST(CleanRealFiles, TheResultDoesNotDependOnTheNumberOfThreads) {
+// One test per file, so that CTest runs them side by side.
+class CleanThreads : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CleanThreads, TheResultDoesNotDependOnTheNumberOfThreads) {
   MOCAP_NEED_CAPTURE_DATA();
-  for (const char* name :
-       {"c3dorg_s00_Vicon_pyCGM2_Walking01.c3d", "btk_Knee.trc", "ezc3d_Qualisys.c3d"}) {
-    SCOPED_TRACE(name);
+  {
+    const std::string& name = GetParam();
     const Take in = ReadTake(testing::CapturePath(name)).value().take;
     Result<CleanResult> one = Status(ErrorCode::kInvalidArgument, "not run");
     oneapi::tbb::task_arena single(1);
@@ -249,6 +251,11 @@ TEST(CleanRealFiles, TheResultDoesNotDependOnTheNumberOfThreads) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Capture, CleanThreads,
+                         ::testing::Values("c3dorg_s00_Vicon_pyCGM2_Walking01.c3d", "btk_Knee.trc",
+                                           "ezc3d_Qualisys.c3d"),
+                         testing::CaptureFileTestName);
 
 // The cleanup fits each marker at its automatic tolerance (from the noise), passed on to the
 // fit as a number; the fit merges segments only at a tolerance the user gave (merge_path),
