@@ -1,9 +1,16 @@
-# libFuzzer targets, one per reader (clang; see scripts/fuzz.sh). The library is compiled with
-# -fsanitize=fuzzer-no-link,address,undefined through CMAKE_CXX_FLAGS by that script.
+# libFuzzer targets (clang; see scripts/fuzz.sh), one per reader and parser, and one that
+# applies edit lists to takes. The fuzzers and the library they call are instrumented for
+# libFuzzer's coverage here (-fsanitize=fuzzer-no-link, only for them: the library's own
+# flags come from CMAKE_CXX_FLAGS, e.g. -fsanitize=address,undefined by scripts/sanitize.sh,
+# so the unit tests of the same build link the instrumented library without libFuzzer's
+# main). Every target added below links libFuzzer (-fsanitize=fuzzer).
+add_compile_options(-fsanitize=fuzzer-no-link)
+add_link_options(-fsanitize=fuzzer)
+target_compile_options(mocap PRIVATE -fsanitize=fuzzer-no-link)
+
 foreach(name c3d trc bvh csv)
   add_executable(${name}_fuzz ${name}_fuzz.cpp)
   target_link_libraries(${name}_fuzz PRIVATE mocap::mocap)
-  target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
 endforeach()
 
 # The edit-list, manifest and cleanup-option parsers of the mocap program (tools/mocap), built
@@ -15,11 +22,16 @@ add_executable(json_fuzz json_fuzz.cpp ${tool_dir}/edit_json.cpp ${tool_dir}/bat
   ${tool_dir}/clean_options.cpp ${tool_dir}/point_kinds.cpp)
 target_include_directories(json_fuzz PRIVATE ${tool_dir})
 target_link_libraries(json_fuzz PRIVATE mocap::mocap fmt::fmt nlohmann_json::nlohmann_json)
-target_link_options(json_fuzz PRIVATE -fsanitize=fuzzer)
+
+# Edit lists applied to takes as `mocap edit` applies them: the edit job's sources
+# (tools/mocap/edit_job.cpp, bvh_edit.cpp and the edit list's reader).
+add_executable(edit_apply_fuzz edit_apply_fuzz.cpp ${tool_dir}/edit_job.cpp ${tool_dir}/bvh_edit.cpp
+  ${tool_dir}/edit_json.cpp ${tool_dir}/json_text.cpp ${tool_dir}/point_kinds.cpp)
+target_include_directories(edit_apply_fuzz PRIVATE ${tool_dir})
+target_link_libraries(edit_apply_fuzz PRIVATE mocap::mocap fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
 
 # mocap view's event-script parser (tools/view/event_script.cpp), from its source: the
 # viewer's window and OpenCV are not needed.
 add_executable(script_fuzz script_fuzz.cpp ${PROJECT_SOURCE_DIR}/tools/view/event_script.cpp)
 target_include_directories(script_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
 target_link_libraries(script_fuzz PRIVATE mocap::mocap fmt::fmt)
-target_link_options(script_fuzz PRIVATE -fsanitize=fuzzer)

@@ -1,22 +1,55 @@
 #!/usr/bin/env bash
-# Fuzzes every reader, the edit-list, manifest and cleanup-option parsers, and mocap view's
-# event-script parser, with
-# libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer) for SECONDS each (default 60). Seeds: the real capture files in ../shared/data/capture
-# (copied into the build folder, never into the repository), the sample take, and small
-# generated files with non-UTF-8 labels.
-# Exits non-zero if any reader crashes, leaks or trips a sanitizer; the reproducer is left
-# in build-fuzz/. Usage: scripts/fuzz.sh [SECONDS]
+# Fuzzes every reader, the edit-list, manifest and cleanup-option parsers, mocap view's
+# event-script parser, and edit lists applied to takes as `mocap edit` applies them, with
+# libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer) for SECONDS each (default
+# 60), two at a time (MOCAP_FUZZ_JOBS, default the number of cores). Seeds: the real capture
+# files in ../shared/data/capture (copied into the build folder, never into the repository),
+# the sample take and edit list, and small generated files with non-UTF-8 labels.
+# The fuzzers are those of build-asan/ when scripts/sanitize.sh built them there (CI: one
+# sanitizer build for the tests and the fuzzers), else of build-fuzz/, built here the same way
+# with only the library and the fuzzers.
+# Exits non-zero if any fuzzer crashes, leaks, times out or trips a sanitizer, naming it and
+# its reproducer (in BUILD/fuzz-artifacts/) and log (BUILD/fuzz-NAME.log).
+# Usage: scripts/fuzz.sh [SECONDS]; MOCAP_FUZZ_ONLY="edit_apply json" runs only those.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-packages=(clang libclang-rt-14-dev cmake ninja-build libeigen3-dev libceres-dev libtbb-dev libfmt-dev nlohmann-json3-dev)
-bash scripts/install-packages.sh "${packages[@]}"
-build=build-fuzz
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
-  -DMOCAP_BUILD_FUZZERS=ON -DMOCAP_BUILD_TESTS=OFF -DMOCAP_BUILD_BENCH=OFF -DMOCAP_BUILD_TOOLS=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target c3d_fuzz trc_fuzz bvh_fuzz csv_fuzz json_fuzz script_fuzz
+jobs=${MOCAP_FUZZ_JOBS:-$(nproc)}
+# The runs, two at a time: NAME is the libFuzzer target NAME_fuzz, its corpus BUILD/corpus/NAME
+# (seeded below, and with the capture files named *.NAME); NAME=COMMAND is another kind of
+# run (a command run from the source folder for about $MOCAP_FUZZ_SECONDS s, failing with a
+# non-zero exit). One line per run.
+runs=(
+  c3d trc bvh csv json script
+  edit_apply
+)
+# MOCAP_FUZZ_ONLY="NAME..." runs only those.
+if [ -n "${MOCAP_FUZZ_ONLY:-}" ]; then
+  only=()
+  for r in "${runs[@]}"; do [[ " $MOCAP_FUZZ_ONLY " == *" ${r%%=*} "* ]] && only+=("$r"); done
+  ((${#only[@]})) || { echo "fuzz: MOCAP_FUZZ_ONLY=$MOCAP_FUZZ_ONLY names no run of: ${runs[*]}" >&2; exit 2; }
+  runs=("${only[@]}")
+fi
+fuzzers=()
+for r in "${runs[@]}"; do [[ $r == *=* ]] || fuzzers+=("${r}_fuzz"); done
+
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+if grep -qs '^MOCAP_BUILD_FUZZERS:BOOL=ON' build-asan/CMakeCache.txt; then
+  build=build-asan
+else
+  packages=(clang libclang-rt-14-dev ccache cmake ninja-build libeigen3-dev libceres-dev libtbb-dev libfmt-dev nlohmann-json3-dev)
+  bash scripts/install-packages.sh "${packages[@]}"
+  build=build-fuzz
+  launcher=()
+  if [ "${MOCAP_CCACHE:-1}" != 0 ] && command -v ccache > /dev/null; then
+    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(pwd)}
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  fi
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+    "${launcher[@]}" -DCMAKE_CXX_FLAGS="$flags" \
+    -DMOCAP_BUILD_FUZZERS=ON -DMOCAP_BUILD_TESTS=OFF -DMOCAP_BUILD_BENCH=OFF -DMOCAP_BUILD_TOOLS=OFF >/dev/null
+fi
+cmake --build "$build" -j "$(nproc)" --target "${fuzzers[@]}"
 
 capture=../shared/data/capture
 # Generated seeds (never committed): labels that are bytes, not UTF-8 (Latin-1 0xE9, 0xC7,
@@ -65,23 +98,99 @@ mkdir -p "$build/corpus/script"
 printf '# a drag\ndown 480 300\nmove 490 296 shift\nup 500 292 ctrl alt\nkey z\nkey esc\nwheel 1 2 -3\nwait 250\n' \
   >"$build/corpus/script/drag.txt"
 printf 'key left\nkey .\nmove 1e5 -2.5e-3\nclick 1 2\n' >"$build/corpus/script/bad.txt"
-status=0
-for reader in c3d trc bvh csv json script; do
-  corpus="$build/corpus/$reader"
-  mkdir -p "$corpus"
-  if [ -d "$capture" ]; then
-    find "$capture" -maxdepth 1 -name "*.$reader" -exec cp -n {} "$corpus/" \;
+# Edit lists applied to takes (edit_apply_fuzz): the sample list, and lists that use every op
+# on the takes the target edits: its generated marker take (A, B; 0.6 s) and skeleton (Hips,
+# LeftUpLeg, LeftLeg, LeftFoot and the right side; 0.5 s), and the ones in edit_takes/: the
+# sample take (LASI, RASI, RHAND, TOOL, FLOOR; 10 s) and the first 2 s of a CMU BVH.
+seeds="$build/corpus/edit_apply"
+mkdir -p "$seeds" "$build/edit_takes"
+cp data/sample_edits.json "$seeds/"
+cp data/sample_take.csv "$build/edit_takes/"
+cmu="$capture/cmu_131_01.bvh"
+if [ -f "$cmu" ]; then  # its hierarchy and its first 240 frames (2 s at 120 Hz)
+  awk '/^Frames:/ {print "Frames: 240"; next} /^Frame Time:/ {print; m = 1; next}
+       m && ++n > 240 {exit} {print}' "$cmu" > "$build/edit_takes/cmu_131_01_first2s.bvh"
+fi
+printf '{"edits": [{"op": "temporal_translate", "markers": ["A"], "time_s": 0.3, "delta_mm": 20, "range_s": [0.1, 0.5]},
+ {"op": "spatial_translate", "markers": ["B"], "time_s": 0.2, "delta_mm": [0, 5, 0], "range_s": [0.05, 0.4], "keep": "velocity"},
+ {"op": "velocity", "markers": "all", "time_s": 0.3, "delta_mm_per_s": 50, "range_s": [0.1, 0.5], "continuity": "C2"}]}\n' \
+  >"$seeds/markers.json"
+printf '{"edits": [{"op": "time_scale", "markers": "all", "duration_s": 0.5, "range_s": [0.1, 0.3]},
+ {"op": "arc_length_scale", "markers": ["A"], "factor": 1.2, "range_s": [0.1, 0.4], "correction_k": 0.3},
+ {"op": "time_arc_length_scale", "markers": ["B"], "factor": 0.8, "range_s": [0.1, 0.4], "clamp": true},
+ {"op": "reach", "markers": ["A"], "time_s": 0.25, "target_mm": [0, 100, 905], "range_s": [0.1, 0.4], "keep": "duration"}]}\n' \
+  >"$seeds/scales.json"
+printf '{"edits": [{"op": "remove_samples", "markers": ["A", "B"], "frames": [10, 14]},
+ {"op": "time_scale", "markers": "all", "factor": 2, "range_s": [0.2, 0.4], "shape": {"k": 0.2, "b1": 0.3, "b2": 0.7}}]}\n' \
+  >"$seeds/remove.json"
+printf '{"edits": [{"op": "reach", "markers": ["LeftFoot"], "time_s": 0.25, "target_mm": [100, -800, 100], "range_s": [0.1, 0.4], "chain_root": "LeftUpLeg"},
+ {"op": "rotate", "markers": ["RightLeg"], "time_s": 0.2, "axis": [1, 0, 0], "angle_deg": 30, "range_s": [0.05, 0.35]},
+ {"op": "spatial_translate", "markers": ["Hips"], "time_s": 0.2, "delta_mm": [10, 0, 0], "range_s": [0.1, 0.3]},
+ {"op": "time_scale", "markers": "all", "factor": 1.5, "range_s": [0.1, 0.3]}]}\n' \
+  >"$seeds/skeleton.json"
+printf '{"edits": [{"op": "reach", "markers": ["LeftAnkle"], "time_s": 1.0, "target_mm": [120, 80, 95], "range_s": [0.5, 1.5], "chain_root": "LeftHip"},
+ {"op": "rotate", "markers": ["LeftKnee"], "time_s": 1.2, "axis": [0, 0, 1], "angle_deg": 25, "range_s": [0.8, 1.6], "continuity": "C2"},
+ {"op": "spatial_translate", "markers": ["LeftToe"], "time_s": 0.6, "delta_mm": [0, 30, 0], "range_s": [0.3, 0.9]},
+ {"op": "temporal_translate", "markers": "all", "time_s": 1.0, "delta_mm": 10, "range_s": [0.5, 1.5]}]}\n' \
+  >"$seeds/cmu.json"
+printf '{"edits": [{"op": "remove_samples", "markers": ["RHAND"], "frames": [300, 309]},
+ {"op": "arc_length_scale", "markers": ["TOOL"], "factor": 1.3, "range_s": [7.0, 8.0]},
+ {"op": "reach", "markers": ["LASI"], "time_s": 3.0, "target_mm": [0, 150, 950], "range_s": [2.5, 3.5]}]}\n' \
+  >"$seeds/sample.json"
+
+# One run: its exit status in BUILD/fuzz-NAME.rc, its output in BUILD/fuzz-NAME.log.
+run_one() {
+  local name=$1 rc=0
+  if [[ $name == *=* ]]; then
+    MOCAP_FUZZ_SECONDS=$seconds bash -c "${name#*=}" >"$build/fuzz-${name%%=*}.log" 2>&1 || rc=$?
+    echo "$rc" >"$build/fuzz-${name%%=*}.rc"
+    return
   fi
-  [ "$reader" = csv ] && cp -n data/*.csv "$corpus/"
-  echo "fuzz: $reader for ${seconds}s on $(ls "$corpus" | wc -l) seeds" >&2
-  if ! (cd "$build" && "./bin/${reader}_fuzz" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 -max_len=32768 \
-        -print_final_stats=1 "corpus/$reader" 2>"fuzz-$reader.log"); then
-    echo "fuzz: $reader FAILED; see $build/fuzz-$reader.log and the crash-* file in $build" >&2
-    tail -40 "$build/fuzz-$reader.log" >&2
+  (cd "$build" && MOCAP_EDIT_FUZZ_TAKES="$PWD/edit_takes" "./bin/${name}_fuzz" -max_total_time="$seconds" \
+     -rss_limit_mb=4096 -timeout=20 -max_len=32768 -print_final_stats=1 \
+     -artifact_prefix="fuzz-artifacts/$name-" "corpus/$name" >"fuzz-$name.log" 2>&1) || rc=$?
+  echo "$rc" >"$build/fuzz-$name.rc"
+}
+
+mkdir -p "$build/fuzz-artifacts"
+touch "$build/fuzz-artifacts/.start"  # the reproducers of this run are newer
+rm -f "$build"/fuzz-*.rc
+running=0
+for r in "${runs[@]}"; do
+  name=${r%%=*}
+  if [[ $r != *=* ]]; then
+    corpus="$build/corpus/$name"
+    mkdir -p "$corpus"
+    if [ -d "$capture" ]; then
+      find "$capture" -maxdepth 1 -name "*.$name" -exec cp -n {} "$corpus/" \;
+    fi
+    [ "$name" = csv ] && cp -n data/*.csv "$corpus/"
+    echo "fuzz: $name for ${seconds}s on $(ls "$corpus" | wc -l) seeds" >&2
+  else
+    echo "fuzz: $name for about ${seconds}s: ${r#*=}" >&2
+  fi
+  if ((running >= jobs)); then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  run_one "$r" &
+  running=$((running + 1))
+done
+wait || true
+
+status=0
+for r in "${runs[@]}"; do
+  name=${r%%=*}
+  rc=$(cat "$build/fuzz-$name.rc" 2>/dev/null || echo "no exit status")
+  if [ "$rc" != 0 ]; then
+    echo "fuzz: $name FAILED (exit $rc); its log: $build/fuzz-$name.log" >&2
+    find "$build/fuzz-artifacts" -name "$name-*" -newer "$build/fuzz-artifacts/.start" | while read -r f; do
+      echo "fuzz: $name: reproducer $f (run: cd $build && MOCAP_EDIT_FUZZ_TAKES=\$PWD/edit_takes ./bin/${name}_fuzz ${f#"$build/"})" >&2
+    done
+    tail -40 "$build/fuzz-$name.log" >&2
     status=1
   else
-    grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$build/fuzz-$reader.log" | tr '\n' ' ' >&2
-    echo >&2
+    echo "fuzz: $name ok: $(grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$build/fuzz-$name.log" | tr '\n' ' ')" >&2
   fi
 done
 exit $status
