@@ -80,7 +80,7 @@ std::string GeneratedBvh() {
     const double t = i / 100.0;
     char row[512];
     std::snprintf(row, sizeof row,
-                  "%.4f 90 0 0 0 %.3f 0 0 0 %.3f 0 0 0 0 0 0 %.3f 0 0 0 %.3f 0 0 0 0 0\n", 50 * t,
+                  "%.4f 90 0 0 0 0 %.3f 0 0 %.3f 0 0 0 0 0 %.3f 0 0 %.3f 0 0 0 0 0\n", 50 * t,
                   30 * std::sin(8 * t), 20 + 20 * std::sin(8 * t), -30 * std::sin(8 * t),
                   20 - 20 * std::sin(8 * t));
     text += row;

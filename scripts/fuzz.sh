@@ -138,6 +138,18 @@ printf '{"edits": [{"op": "remove_samples", "markers": ["RHAND"], "frames": [300
  {"op": "reach", "markers": ["LASI"], "time_s": 3.0, "target_mm": [0, 150, 950], "range_s": [2.5, 3.5]}]}\n' \
   >"$seeds/sample.json"
 
+# A dictionary for edit lists (libFuzzer -dict; for every fuzzer NAME with BUILD/dict/NAME.dict):
+# the schema's keys and ops, names of the takes' markers and joints, degenerate numbers.
+mkdir -p "$build/dict"
+for word in op markers all range_s time_s delta_mm target_mm factor duration_s delta_mm_per_s \
+  frames axis angle_deg keep chain_root shape k b1 b2 continuity clamp correction_k \
+  temporal_translate spatial_translate reach time_scale arc_length_scale time_arc_length_scale \
+  velocity remove_samples rotate duration C1 C2 A B Hips LeftUpLeg LeftLeg LeftFoot \
+  LeftFoot_End LeftHip LeftKnee LeftAnkle LASI RASI RHAND TOOL; do
+  printf '"\\"%s\\""\n' "$word"
+done >"$build/dict/edit_apply.dict"
+printf '"1e-12"\n"1e-15"\n"1e300"\n"-0"\n"true"\n"false"\n"null"\n' >>"$build/dict/edit_apply.dict"
+
 # One run: its exit status in BUILD/fuzz-NAME.rc, its output in BUILD/fuzz-NAME.log.
 run_one() {
   local name=$1 rc=0
@@ -146,8 +158,10 @@ run_one() {
     echo "$rc" >"$build/fuzz-${name%%=*}.rc"
     return
   fi
-  (cd "$build" && MOCAP_EDIT_FUZZ_TAKES="$PWD/edit_takes" "./bin/${name}_fuzz" -max_total_time="$seconds" \
-     -rss_limit_mb=4096 -timeout=20 -max_len=32768 -print_final_stats=1 \
+  local dict=()
+  [ -f "$build/dict/$name.dict" ] && dict=(-dict="dict/$name.dict")
+  (cd "$build" && UBSAN_OPTIONS=print_stacktrace=1 MOCAP_EDIT_FUZZ_TAKES="$PWD/edit_takes" "./bin/${name}_fuzz" -max_total_time="$seconds" \
+     -rss_limit_mb=4096 -timeout=20 -max_len=32768 -print_final_stats=1 "${dict[@]}" \
      -artifact_prefix="fuzz-artifacts/$name-" "corpus/$name" >"fuzz-$name.log" 2>&1) || rc=$?
   echo "$rc" >"$build/fuzz-$name.rc"
 }
