@@ -17,6 +17,7 @@
 
 #include "c3d_facts.h"
 #include "capture_data.h"
+#include "capture_params.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
 
@@ -166,10 +167,13 @@ TEST(CleanSample, ANewRateResamplesTheSameSpan) {
   EXPECT_FALSE(CleanTake(raw, o).ok());
 }
 
-TEST(CleanRealFiles, C3dGapsMatchTheirProvenanceAndThePromisesHold) {
+// One test per C3D file of c3d_facts.h, so that CTest runs them side by side.
+class CleanRealC3d : public ::testing::TestWithParam<testing::Facts> {};
+
+TEST_P(CleanRealC3d, GapsMatchTheirProvenanceAndThePromisesHold) {
   MOCAP_NEED_CAPTURE_DATA();
-  for (const testing::Facts& f : testing::kFacts) {
-    SCOPED_TRACE(f.file);
+  {
+    const testing::Facts& f = GetParam();
     const Take in = ReadTake(testing::CapturePath(f.file)).value().take;
     const CleanOptions o;
     const CleanResult r = CleanTake(in, o).value();
@@ -196,6 +200,11 @@ TEST(CleanRealFiles, C3dGapsMatchTheirProvenanceAndThePromisesHold) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Capture, CleanRealC3d, ::testing::ValuesIn(testing::kFacts),
+                         [](const ::testing::TestParamInfo<testing::Facts>& info) {
+                           return testing::CaptureFileTestName({info.param.file, info.index});
+                         });
+
 TEST(CleanRealFiles, EveryOtherFormatCleans) {
   MOCAP_NEED_CAPTURE_DATA();
   int files = 0;
@@ -219,11 +228,13 @@ TEST(CleanRealFiles, EveryOtherFormatCleans) {
 
 // CleanTake works on the markers in parallel: the same output file and report whatever the
 // number of threads (one, or every core).
-TEST(CleanRealFiles, TheResultDoesNotDependOnTheNumberOfThreads) {
+// One test per file, so that CTest runs them side by side.
+class CleanThreads : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CleanThreads, TheResultDoesNotDependOnTheNumberOfThreads) {
   MOCAP_NEED_CAPTURE_DATA();
-  for (const char* name :
-       {"c3dorg_s00_Vicon_pyCGM2_Walking01.c3d", "btk_Knee.trc", "ezc3d_Qualisys.c3d"}) {
-    SCOPED_TRACE(name);
+  {
+    const std::string& name = GetParam();
     const Take in = ReadTake(testing::CapturePath(name)).value().take;
     Result<CleanResult> one = Status(ErrorCode::kInvalidArgument, "not run");
     oneapi::tbb::task_arena single(1);
@@ -240,6 +251,11 @@ TEST(CleanRealFiles, TheResultDoesNotDependOnTheNumberOfThreads) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Capture, CleanThreads,
+                         ::testing::Values("c3dorg_s00_Vicon_pyCGM2_Walking01.c3d", "btk_Knee.trc",
+                                           "ezc3d_Qualisys.c3d"),
+                         testing::CaptureFileTestName);
 
 // The cleanup fits each marker at its automatic tolerance (from the noise), passed on to the
 // fit as a number; the fit merges segments only at a tolerance the user gave (merge_path),
