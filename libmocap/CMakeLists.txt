@@ -11,6 +11,7 @@ add_library(mocap
   src/skeleton/rotation_path.cpp
   src/skeleton/rotation_motion.cpp
   src/take/take.cpp
+  src/take/labels.cpp
   src/take/limits.cpp
   src/take/resample_linear.cpp
   src/io/atomic_file.cpp

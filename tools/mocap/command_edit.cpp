@@ -236,6 +236,7 @@ Stop StageOutputs(const EditArgs& args, EditRun* run, const Take& out, int64_t c
                  {"frame_count", count},
                  {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
                  {"warnings", run->take_warnings},
+                 {"file_warnings", run->read.warnings},  // the reader's, as clean's report
                  {"edits", run->report_edits},
                  {"non_marker_points", NonMarkerPointsJson(take)}};
   if (out.bvh && FormatForPath(args.output) == TakeFormat::kBvh) {

@@ -152,6 +152,7 @@ Result<FittedTake> FitMarkers(const FitArgs& args, const Take& take, const FitOp
     WarnOfMisses(track, *fit, options);
     Track fitted;
     fitted.name = track.name;
+    fitted.file_label = track.file_label;
     fitted.positions_mm =
         ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
     fitted.residuals = Eigen::VectorXd::Zero(take.FrameCount());  // C3D: 0 marks processed data

@@ -1,5 +1,6 @@
 #include "take_info.h"
 
+#include "mocap/take/labels.h"
 #include "point_kinds.h"
 
 namespace mocap::tool {
@@ -32,6 +33,19 @@ TakeInfo DescribeTake(const Take& take) {
   return info;
 }
 
+// The labels that several points share (take/labels.h): each with its points' indices and
+// the names that address them.
+nlohmann::ordered_json DuplicateLabelsJson(const Take& take) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const RepeatedLabel& r : RepeatedLabels(take)) {
+    out.push_back({{"label", r.label},
+                   {"count", r.points.size()},
+                   {"point_indices", r.points},
+                   {"names", r.names}});
+  }
+  return out;
+}
+
 // `mocap info --json` (schema in docs/reports.md).
 nlohmann::ordered_json InfoJson(const std::string& path, const TakeRead& read,
                                 const TakeInfo& info) {
@@ -52,6 +66,7 @@ nlohmann::ordered_json InfoJson(const std::string& path, const TakeRead& read,
   j["analog_rate_hz"] = info.analog_rate;
   j["markers"] = info.markers;
   j["non_marker_points"] = info.others;
+  j["duplicate_labels"] = DuplicateLabelsJson(take);
   j["warnings"] = read.warnings;
   return j;
 }

@@ -105,6 +105,7 @@ Result<InterpolateTakeResult> InterpolateTake(const Take& take,
     }
     Track resampled;
     resampled.name = track.name;
+    resampled.file_label = track.file_label;
     resampled.positions_mm.setConstant(grid.count, 3, std::numeric_limits<double>::quiet_NaN());
     int runs = 0, segments = 0;
     for (const FrameRange& range : ValidRanges(track)) {

@@ -668,18 +668,19 @@ std::string FormatCsv(const Take& take) {
   for (const Track& t : take.tracks) {
     if (!t.IsMarker())
       out += std::string("# ") + kPointKindKey + ": " + PointKindName(t.kind) + " " +
-             one_line(t.name) + "\n";
+             one_line(t.FileLabel()) + "\n";
   }
   for (const Track& t : take.tracks) {
     if (!t.IsMarker() || !(t.capture_sigma_mm > 0.0)) continue;
     out += std::string("# ") + kCaptureSigmaKey + ": ";
     AppendShortest(&out, t.capture_sigma_mm);
-    out += " " + one_line(t.name) + "\n";
+    out += " " + one_line(t.FileLabel()) + "\n";
   }
   out += "frame,time_s";
-  for (const Track& t : take.tracks) {
-    out += "," + t.name + "_x," + t.name + "_y," + t.name + "_z";
-    if (t.residuals.size() != 0) out += "," + t.name + "_residual";
+  for (const Track& t : take.tracks) {  // the file's labels (a repeated one as it was)
+    const std::string& label = t.FileLabel();
+    out += "," + label + "_x," + label + "_y," + label + "_z";
+    if (t.residuals.size() != 0) out += "," + label + "_residual";
   }
   out += '\n';
   out.reserve(out.size() + static_cast<size_t>(take.FrameCount()) * (16 + 40 * take.tracks.size()));

@@ -9,6 +9,7 @@
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/vicon_csv.h"
+#include "mocap/take/labels.h"
 #include "mocap/take/limits.h"
 
 namespace mocap {
@@ -43,6 +44,15 @@ Status CheckCoordinates(const Take& take, const std::string& path) {
     }
   }
   return Status::Ok();
+}
+
+// Points that share a label get unique names (take/labels.h), each repeated label a warning.
+// A BVH's joints are not renamed: the skeleton addresses them, and its reader warns of a
+// repeated joint name itself.
+void WarnOfRepeatedLabels(TakeFormat format, const std::string& path, TakeRead* read) {
+  if (format == TakeFormat::kBvh) return;
+  for (const RepeatedLabel& r : MakeNamesUnique(&read->take))
+    read->warnings.push_back(RepeatedLabelWarning(r, path));
 }
 
 }  // namespace
@@ -130,6 +140,7 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
                              TakeFormatName(format) + " file states its own units, which are used");
   }
   if (read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
+  WarnOfRepeatedLabels(format, path, &*read);
   if (Status s = CheckCoordinates(read->take, path); !s.ok()) return s;
   return read;
 }

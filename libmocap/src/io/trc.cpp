@@ -427,7 +427,7 @@ std::string FormatTrc(const Take& take, const std::string& file_name) {
          property_or("OrigNumFrames", std::to_string(frames));
   out += any_sigma ? "\t" + sigmas + "\n" : "\n";
   out += "Frame#\tTime";
-  for (const Track& t : take.tracks) out += "\t" + t.name + "\t\t";
+  for (const Track& t : take.tracks) out += "\t" + t.FileLabel() + "\t\t";
   out += "\n\t";
   for (size_t m = 1; m <= take.tracks.size(); ++m) {
     const std::string k = std::to_string(m);

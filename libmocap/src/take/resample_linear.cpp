@@ -10,6 +10,7 @@ Track ResampleLinear(const Track& track, const Take& take, const FrameTimes& fra
   constexpr double kOnSample = 1e-6;  // frames
   Track out;
   out.name = track.name;
+  out.file_label = track.file_label;
   out.kind = track.kind;
   out.positions_mm.setConstant(frames.count, 3, kNaN);
   const bool residuals = track.residuals.size() == track.FrameCount();

@@ -37,7 +37,10 @@ struct ReadTakeOptions {
 };
 
 // The path must name a regular file (a folder, FIFO or device is an error saying so), and
-// every coordinate must lie within kMaxCoordinateMm (take/limits.h).
+// every coordinate must lie within kMaxCoordinateMm (take/limits.h). Points of a C3D, TRC or
+// CSV file that share a label get unique names (RKNE, RKNE#2, ...: take/labels.h), each
+// repeated label a `duplicate_label` warning; the format readers (ParseC3d, ParseTrc, ...)
+// leave the labels as the file has them.
 Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& options = {});
 // The bytes WriteTake writes for the path's format, without writing them (for callers that
 // stage several outputs and commit them together, see output_files.h).

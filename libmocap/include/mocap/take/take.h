@@ -55,8 +55,14 @@ struct Track {
   // A floor for the noise estimate, as quantum_mm is, so that cleaning a cleaned take judges
   // spikes and tolerance against the capture's noise and not the fit's.
   double capture_sigma_mm = 0.0;
+  // The label the source file gave this point when it differs from `name`: a label the file
+  // repeats is renamed on reading so that names are unique (LABEL#2, LABEL#3, ..., see
+  // take/labels.h), and writers put this label back. Empty when `name` is the file's label.
+  std::string file_label;
 
   int64_t FrameCount() const { return positions_mm.rows(); }
+  // The label a writer writes: file_label when set, else name.
+  const std::string& FileLabel() const { return file_label.empty() ? name : file_label; }
   bool IsValid(int64_t row) const { return positions_mm.row(row).allFinite(); }
   int64_t ValidCount() const;
   bool IsMarker() const { return kind == PointKind::kMarker; }
@@ -103,7 +109,8 @@ struct Take {
   double Time(int64_t row) const { return static_cast<double>(first_frame + row) / frame_rate_hz; }
   double StartTime() const { return Time(0); }
   double EndTime() const { return Time(FrameCount() - 1); }
-  // The first track with this name, or nullptr.
+  // The first track with this name, or nullptr (names are unique in a take read from a file,
+  // see take/labels.h).
   const Track* FindTrack(const std::string& name) const;
   // The value of a property, or an empty string.
   std::string Property(const std::string& key) const;

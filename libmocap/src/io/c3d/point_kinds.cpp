@@ -127,8 +127,8 @@ void SetC3dKindLists(const std::vector<Track>& tracks, C3dRecord* record) {
     bool agrees = true;
     for (const Track& t : tracks) {
       const bool of_kind = t.kind == list.kind;
-      if (of_kind) labels.push_back(t.name);
-      if (of_kind != (named.count(Trimmed(t.name)) > 0)) agrees = false;
+      if (of_kind) labels.push_back(t.FileLabel());
+      if (of_kind != (named.count(Trimmed(t.FileLabel())) > 0)) agrees = false;
     }
     if (agrees) continue;
     for (size_t part = 0; record->Find("POINT", PartName(list.parameter, part)) != nullptr;

@@ -241,7 +241,7 @@ void SetPointParameters(C3dWriter* w, std::vector<std::string>* warnings) {
   C3dRecord& r = w->r;
   const Take& take = w->take;
   std::vector<std::string> labels;
-  for (const Track& t : take.tracks) labels.push_back(t.name);
+  for (const Track& t : take.tracks) labels.push_back(t.FileLabel());  // as the file had them
   SetCount(&r, "POINT", "USED", w->points);
   if (w->long_file) {
     SetReal(&r, "POINT", "FRAMES", static_cast<float>(w->frames));
