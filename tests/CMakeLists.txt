@@ -6,7 +6,7 @@ set(mocap_tests
   bezier piecewise_bezier arc_length closest_point camera motion_graph motion interpolate csv atomic_file c3d trc
   vicon_csv bvh noise isotonic local_quadratic segment_path refine_path merge_segments fit fit_targets displacement graph_edit
   path_edit edit_list manipulation clean fill plot rotation_path rotation_motion fit_rotation
-  sample_take tool safety fill_harness fill_targets space_time
+  sample_take tool safety labels fill_harness fill_targets space_time
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
   euler forward_kinematics retime bvh_edit rotation_view bvh_plot bvh_rotations
   inverse_kinematics skeleton_edit bvh_ik drawing_plugin)
@@ -21,6 +21,8 @@ endforeach()
 add_dependencies(tool_test mocap_tool)
 target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(safety_test mocap_tool)
+add_dependencies(labels_test mocap_tool)
+target_link_libraries(labels_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(point_tool_test mocap_tool)
 add_dependencies(bvh_edit_test mocap_tool)
 add_dependencies(bvh_plot_test mocap_tool)

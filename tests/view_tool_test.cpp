@@ -15,6 +15,7 @@
 
 #include "capture_data.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/take_file.h"
 #include "tool_runner.h"
 
 namespace mocap {
@@ -422,6 +423,47 @@ TEST_F(ViewToolTest, ABvhTakeIsWrittenAsMocapEditWritesIt) {
             "/s.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(ReadJson("s.json")["frame"], 121);
+}
+
+// A take whose file labels two points "A": the second reads as "A#2" (docs/formats.md,
+// "Repeated labels"), and a ctrl-drag on it moves it, not the first "A".
+TEST_F(ViewToolTest, ADragOnTheSecondOfTwoPointsOfOneLabelMovesThatPoint) {
+  std::string csv = "# frame_rate_hz: 100\nframe,time_s,A_x,A_y,A_z,B_x,B_y,B_z,A_x,A_y,A_z\n";
+  for (int i = 0; i < 200; ++i) {
+    const double t = i / 100.0, c = 100 * std::cos(t), s = 100 * std::sin(t);
+    csv += std::to_string(i);
+    for (double v : {t, c, s, 1000 + s, 300 + c, s, 1000.0, -300 + c, s, 1000 - s})
+      csv += "," + std::to_string(v);
+    csv += "\n";
+  }
+  Write("dup.csv", csv);
+  Write("empty.txt", "");
+  const std::string view = "view " + dir_ + "/dup.csv --time 1 --width 960 --height 720";
+  ToolRun r = Mocap(view + " --script " + dir_ + "/empty.txt --state-json " + dir_ +
+                    "/s0.json -o " + dir_ + "/base.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("duplicate_label: 'A'"), std::string::npos) << r.output;
+  const Json markers = ReadJson("s0.json")["markers"];
+  ASSERT_EQ(markers.size(), 3u);
+  EXPECT_EQ(markers[2]["name"], "A#2");
+  const double x = markers[2]["screen_px"][0].get<double>();
+  const double y = markers[2]["screen_px"][1].get<double>();
+  Write("drag.txt", DragScript(x, y, 0, -20, " ctrl"));
+  r = Mocap(view + " --script " + dir_ + "/drag.txt --save-edits " + dir_ + "/saved.json -o " +
+            dir_ + "/view.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json saved = ReadJson("saved.json");
+  ASSERT_EQ(saved["edits"].size(), 1u) << saved.dump();
+  EXPECT_EQ(saved["edits"][0]["markers"], Json::array({"A#2"}));
+  // The first A's columns as they were, the second's moved; both still labelled A.
+  const Take base = ReadTake(dir_ + "/base.csv").value().take;
+  const Take viewed = ReadTake(dir_ + "/view.csv").value().take;
+  ASSERT_EQ(viewed.tracks.size(), 3u);
+  EXPECT_EQ(viewed.tracks[2].name, "A#2");
+  EXPECT_TRUE(viewed.tracks[0].positions_mm == base.tracks[0].positions_mm);
+  EXPECT_FALSE(viewed.tracks[2].positions_mm.isApprox(base.tracks[2].positions_mm, 1e-9));
+  const std::string text = ReadFileToString(dir_ + "/view.csv").value();
+  EXPECT_EQ(text.find("A#2"), std::string::npos);
 }
 
 }  // namespace

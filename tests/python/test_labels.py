@@ -1,0 +1,42 @@
+# Repeated labels in Python (docs/formats.md, "Repeated labels"): the reader's warning, the
+# unique names and marker("RKNE#2") addressing the second point; written back, the file's
+# labels.
+import warnings
+
+import numpy as np
+
+import mocap
+
+REPEATED = ["RKNE", "RANK", "LKNE", "LANK", "RFOO", "LFOO"]
+
+
+def test_repeated_labels_warn_and_each_point_has_its_name(capture_dir, tmp_path):
+    path = str(capture_dir / "btk_Gait.c3d")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        take = mocap.read(path)
+    for label in REPEATED:
+        assert sum(("duplicate_label: '%s' is the label of 2 points" % label) in w
+                   for w in take.warnings) == 1, label
+        assert label in take.names and label + "#2" in take.names
+    assert sum("duplicate_label" in str(w.message) for w in caught) == len(REPEATED)
+    info = take.info()
+    assert [d["label"] for d in info["duplicate_labels"]] == REPEATED
+    first, second = take.names.index("RKNE"), take.names.index("RKNE#2")
+    assert first < second
+    # The second point by its name is the second point, not the first.
+    assert np.array_equal(take.marker("RKNE#2"), take.marker(second), equal_nan=True)
+    assert not np.array_equal(take.marker("RKNE#2"), take.marker(first), equal_nan=True)
+    # A change through that name moves the second point only; written, the labels are the
+    # file's and the change reads back at the second point.
+    before_first = take.marker("RKNE").copy()
+    take.marker("RKNE#2")[:, 2] += 10.0
+    assert np.array_equal(take.marker("RKNE"), before_first, equal_nan=True)
+    out = str(tmp_path / "out.trc")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        take.write(out)
+        again = mocap.read(out)
+    assert "RKNE#2" not in open(out).read()
+    assert np.allclose(again.marker("RKNE#2"), take.marker("RKNE#2"), equal_nan=True, atol=1e-9)
+    assert np.allclose(again.marker("RKNE"), before_first, equal_nan=True, atol=1e-9)
