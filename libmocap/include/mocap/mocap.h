@@ -57,6 +57,7 @@
 #include "mocap/status.h"
 #include "mocap/take/bvh_record.h"
 #include "mocap/take/c3d_record.h"
+#include "mocap/take/labels.h"
 #include "mocap/take/limits.h"
 #include "mocap/take/resample_linear.h"
 #include "mocap/take/take.h"
