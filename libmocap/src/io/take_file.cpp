@@ -10,6 +10,7 @@
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_bounds.h"
 #include "mocap/io/vicon_csv.h"
+#include "mocap/take/labels.h"
 #include "mocap/take/limits.h"
 
 namespace mocap {
@@ -21,6 +22,15 @@ Status Unsupported(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return {ErrorCode::kInvalidArgument,
           path + ": cannot tell the format from the extension '" + ext + "' (" + kSupported + ")"};
+}
+
+// Points that share a label get unique names (take/labels.h), each repeated label a warning.
+// A BVH's joints are not renamed: the skeleton addresses them, and its reader warns of a
+// repeated joint name itself.
+void WarnOfRepeatedLabels(TakeFormat format, const std::string& path, TakeRead* read) {
+  if (format == TakeFormat::kBvh) return;
+  for (const RepeatedLabel& r : MakeNamesUnique(&read->take))
+    read->warnings.push_back(RepeatedLabelWarning(r, path));
 }
 
 }  // namespace
@@ -115,6 +125,7 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
                              TakeFormatName(format) + " file states its own units, which are used");
   }
   if (read->take.source_format.empty()) read->take.source_format = TakeFormatName(format);
+  WarnOfRepeatedLabels(format, path, &*read);
   // What the reader gave is a take every writer can hold: the rate, first frame and every
   // coordinate within take/limits.h's bounds (Take::Validate).
   if (Status s = read->take.Validate(); !s.ok())
