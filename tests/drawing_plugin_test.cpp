@@ -2,12 +2,20 @@
 // draw nothing never load OpenCV, the ones that draw open the drawing plugin, and a plugin
 // that is missing or foreign stops a command before its work, with nothing written. Also the
 // huge-page rule of tools/common/huge_pages.h: re-execute only for large input.
+#include <elf.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <algorithm>
+#include <cstddef>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../tools/common/huge_pages.h"
 #include "tool_runner.h"
@@ -119,6 +127,159 @@ TEST_F(ScratchDirTest, AForeignLibraryIsNotTakenForThePlugin) {
             std::string::npos)
       << run.output;
   EXPECT_FALSE(fs::exists(dir_ + "/p"));
+}
+
+#if defined(__x86_64__)
+constexpr bool kX86_64 = true;
+#else
+constexpr bool kX86_64 = false;
+#endif
+
+const std::string kPlugin = MOCAP_BIN_DIR "/../lib/mocap/mocap_drawing.so";
+
+// A copy of the plugin at `dir`/`name`, passed through `change` (its bytes); its path.
+std::string PluginCopy(const std::string& dir, const std::string& name,
+                       const std::function<void(std::string*)>& change) {
+  std::ifstream in(kPlugin, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_GT(bytes.size(), sizeof(Elf64_Ehdr));
+  change(&bytes);
+  const std::string path = dir + "/" + name;
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+// The file offset and size of the section `name` in an ELF file's bytes.
+std::pair<size_t, size_t> Section(const std::string& elf, const std::string& name) {
+  Elf64_Ehdr h;
+  std::memcpy(&h, elf.data(), sizeof h);
+  std::vector<Elf64_Shdr> sections(h.e_shnum);
+  std::memcpy(sections.data(), elf.data() + h.e_shoff, h.e_shnum * sizeof(Elf64_Shdr));
+  const char* names = elf.data() + sections[h.e_shstrndx].sh_offset;
+  for (const Elf64_Shdr& s : sections) {
+    if (name == names + s.sh_name) return {s.sh_offset, s.sh_size};
+  }
+  ADD_FAILURE() << "no section " << name;
+  return {0, 0};
+}
+
+// Every command that draws, with the plugin at `plugin`, stops before its work: exit 1
+// within a minute (never a signal, never a hang), a message naming the plugin and `reason`,
+// and nothing written.
+void ExpectTheDrawingCommandsRefuse(const std::string& dir, const std::string& plugin,
+                                    const std::string& reason) {
+  SCOPED_TRACE(plugin);
+  fs::create_directories(dir + "/in");
+  std::ofstream(dir + "/in/events.txt") << "key right\n";
+  const std::string commands[] = {
+      "plot " + kSample + " --out " + dir + "/p",
+      "clean " + kSample + " -o " + dir + "/c.csv --plots " + dir + "/p",
+      "view " + kSample + " --script " + dir + "/in/events.txt --screenshot " + dir + "/s.png -o " +
+          dir + "/v.csv --save-edits " + dir + "/e.json",
+  };
+  for (const std::string& args : commands) {
+    const testing::ToolRun run =
+        Shell("MOCAP_DRAWING_PLUGIN=" + plugin + " timeout 60 " + kMocap + " " + args + " 2>&1");
+    EXPECT_EQ(run.exit_code, 1) << args << ": " << run.output;
+    EXPECT_NE(run.output.find("the drawing part of mocap (pictures and the viewer) could not be "
+                              "loaded: " +
+                              fs::path(plugin).lexically_normal().string()),
+              std::string::npos)
+        << args << ": " << run.output;
+    EXPECT_NE(run.output.find(reason), std::string::npos) << args << ": " << run.output;
+    std::vector<std::string> left;
+    for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename());
+    std::vector<std::string> expected = {"in", fs::path(plugin).filename()};
+    std::sort(left.begin(), left.end());
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(left, expected) << args;
+  }
+}
+
+// A truncated copy used to crash the commands with SIGBUS; a copy of another machine was
+// "No such file or directory"; a FIFO blocked them forever. The file is checked first.
+TEST_F(ScratchDirTest, APluginThatIsNoGoodLibraryIsRefusedBeforeItIsMapped) {
+  if (!kX86_64) GTEST_SKIP() << "the patched headers are x86-64's";
+  const auto truncated = [](std::string* b) { b->resize(b->size() / 2); };
+  ExpectTheDrawingCommandsRefuse(dir_ + "/t", PluginCopy(dir_, "t/truncated.so", truncated),
+                                 "run past the end of the file");
+  const auto aarch64 = [](std::string* b) {
+    const uint16_t machine = EM_AARCH64;
+    std::memcpy(b->data() + offsetof(Elf64_Ehdr, e_machine), &machine, 2);
+  };
+  ExpectTheDrawingCommandsRefuse(dir_ + "/a", PluginCopy(dir_, "a/aarch64.so", aarch64),
+                                 "is built for aarch64 (e_machine 183); this program is x86-64 "
+                                 "(e_machine 62)");
+  const auto elf32 = [](std::string* b) { (*b)[EI_CLASS] = ELFCLASS32; };
+  ExpectTheDrawingCommandsRefuse(dir_ + "/c", PluginCopy(dir_, "c/elf32.so", elf32),
+                                 "is a 32-bit (ELFCLASS32) ELF file; this program is 64-bit");
+  const auto empty = [](std::string* b) { b->clear(); };
+  ExpectTheDrawingCommandsRefuse(dir_ + "/e", PluginCopy(dir_, "e/empty.so", empty),
+                                 "is 0 bytes, shorter than an ELF header (64 bytes)");
+  fs::create_directories(dir_ + "/f");
+  ASSERT_EQ(::mkfifo((dir_ + "/f/fifo.so").c_str(), 0600), 0);
+  ExpectTheDrawingCommandsRefuse(dir_ + "/f", dir_ + "/f/fifo.so",
+                                 "is a FIFO (named pipe), not a library");
+}
+
+// A library whose mocap_drawing_api is data, not a function: calling it was a SIGSEGV.
+TEST_F(ScratchDirTest, AnEntryThatIsDataIsRefused) {
+  fs::create_directories(dir_ + "/d");
+  const std::string source =
+      Write("data.cpp",
+            "extern \"C\" __attribute__((visibility(\"default\"))) const int "
+            "mocap_drawing_api[4] = {1, 2, 3, 4};\n");
+  const testing::ToolRun cc =
+      Shell("c++ -shared -fPIC -o " + dir_ + "/d/data.so " + source + " 2>&1");
+  if (cc.exit_code != 0) GTEST_SKIP() << "no C++ compiler to build the library: " << cc.output;
+  ExpectTheDrawingCommandsRefuse(dir_ + "/d", dir_ + "/d/data.so",
+                                 "exports mocap_drawing_api as data (symbol type 1), not as a "
+                                 "function");
+}
+
+// Files whose headers are sound but whose relocations are not crash the loader or trip its
+// assertions (which used to end the command, with nothing said or the loader's words): that
+// happens in a child process now, and the command says so.
+TEST_F(ScratchDirTest, APluginThatCrashesTheLoaderStopsOnlyTheChild) {
+  if (!kX86_64) GTEST_SKIP() << "the patched headers are x86-64's";
+  const auto wild = [](std::string* b) {  // every relocation writes far outside the library
+    const auto [offset, size] = Section(*b, ".rela.dyn");
+    for (size_t at = offset; at + sizeof(Elf64_Rela) <= offset + size; at += sizeof(Elf64_Rela)) {
+      const Elf64_Rela r{0x7fff0000 + at, ELF64_R_INFO(0, R_X86_64_RELATIVE), 0};
+      std::memcpy(b->data() + at, &r, sizeof r);
+    }
+  };
+  ExpectTheDrawingCommandsRefuse(dir_ + "/w", PluginCopy(dir_, "w/wild.so", wild),
+                                 "loading it crashed the loader with SIGSEGV (Segmentation fault)");
+  const auto garbage = [](std::string* b) {
+    const auto [offset, size] = Section(*b, ".rela.dyn");
+    for (size_t i = offset; i < offset + size; ++i) (*b)[i] = static_cast<char>(0x5a ^ (i * 131));
+  };
+  ExpectTheDrawingCommandsRefuse(dir_ + "/g", PluginCopy(dir_, "g/garbage.so", garbage),
+                                 "Inconsistency detected by ld.so");
+}
+
+// Bytes flipped across the file: each run exits 0 (the flip was harmless) or 1 with the
+// plugin named and nothing written; never a signal or a hang.
+TEST_F(ScratchDirTest, BitFlipsInThePluginNeverCrashTheCommand) {
+  const size_t size = fs::file_size(kPlugin);
+  for (int i = 0; i < 12; ++i) {
+    const size_t at = 16 + (size - 32) * i / 12 + i * 7;
+    const std::string sub = dir_ + "/flip" + std::to_string(i);
+    fs::create_directories(sub);
+    const std::string plugin = PluginCopy(sub, "flipped.so", [at](std::string* b) {
+      for (size_t j = at; j < at + 8 && j < b->size(); ++j) (*b)[j] = static_cast<char>(~(*b)[j]);
+    });
+    const testing::ToolRun run = Shell("MOCAP_DRAWING_PLUGIN=" + plugin + " timeout 60 " + kMocap +
+                                       " plot " + kSample + " --out " + sub + "/p 2>&1");
+    EXPECT_TRUE(run.exit_code == 0 || run.exit_code == 1) << at << ": " << run.output;
+    if (run.exit_code == 1) {
+      EXPECT_NE(run.output.find(fs::path(plugin).lexically_normal().string()), std::string::npos)
+          << at << ": " << run.output;
+      EXPECT_FALSE(fs::exists(sub + "/p")) << at;
+    }
+  }
 }
 
 TEST_F(ScratchDirTest, HugePagesOnlyForLargeInput) {

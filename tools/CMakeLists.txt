@@ -49,6 +49,7 @@ add_library(mocap_view STATIC
   view/controller.cpp
   view/document.cpp
   view/drags.cpp
+  view/edited_output.cpp
   view/event_script.cpp
   view/fit_findings.cpp
   view/orbit_camera.cpp

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "drawing.h"
+#include "drawing_plugin_check.h"
 #include "plots.h"
 
 #ifndef MOCAP_DRAWING_PLUGIN_DIR
@@ -43,18 +44,41 @@ std::pair<std::string, bool> PluginPath() {
           false};
 }
 
+// Empty when `api` is this build's interface, else why not (after the plugin's path).
+std::string CheckApi(const void* api_bytes) {
+  const auto* api = static_cast<const DrawingApi*>(api_bytes);
+  const DrawingApi ours = ThisBuildsDrawingApi();
+  if (api->abi != ours.abi || api->plot_request_size != ours.plot_request_size ||
+      api->view_args_size != ours.view_args_size || api->write_plots == nullptr ||
+      api->write_index_page == nullptr || api->run_view == nullptr) {
+    return "is from another build of mocap (its interface or the sizes of the types it takes "
+           "differ from this program's); rebuild or reinstall both together";
+  }
+  return "";
+}
+
+// The file checked (drawing_plugin_check.h): its headers, then a load in a child process,
+// so that a file that would crash or hang the loader stops the command with a message.
+Status CheckBeforeLoading(const std::string& path) {
+  if (Status s = CheckPluginFile(path, kDrawingEntry); !s.ok()) return s;
+  return ProbePluginInChild(path, kDrawingEntry, &CheckApi);
+}
+
 Result<const DrawingApi*> Open() {
   const auto [path, from_environment] = PluginPath();
   const std::string what =
       "the drawing part of mocap (pictures and the viewer) could not be loaded";
+  const std::string where = from_environment ? " (MOCAP_DRAWING_PLUGIN names it)"
+                                             : " (it is built and installed with the program; "
+                                               "set MOCAP_DRAWING_PLUGIN to its path if it was "
+                                               "moved)";
+  if (Status s = CheckBeforeLoading(path); !s.ok())
+    return Status(ErrorCode::kIoError, what + ": " + s.message() + where);
   void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* reason = ::dlerror();
     return Status(ErrorCode::kIoError,
-                  what + ": " + (reason != nullptr ? reason : path + ": unknown reason") +
-                      (from_environment ? " (MOCAP_DRAWING_PLUGIN names it)"
-                                        : " (it is built and installed with the program; set "
-                                          "MOCAP_DRAWING_PLUGIN to its path if it was moved)"));
+                  what + ": " + (reason != nullptr ? reason : path + ": unknown reason") + where);
   }
   using Entry = const DrawingApi* (*)();
   auto entry = reinterpret_cast<Entry>(::dlsym(handle, kDrawingEntry));
@@ -67,16 +91,8 @@ Result<const DrawingApi*> Open() {
   if (api == nullptr) {
     return Status(ErrorCode::kIoError, what + ": " + path + " gave no interface");
   }
-  const DrawingApi ours = ThisBuildsDrawingApi();
-  if (api->abi != ours.abi || api->plot_request_size != ours.plot_request_size ||
-      api->view_args_size != ours.view_args_size || api->write_plots == nullptr ||
-      api->write_index_page == nullptr || api->run_view == nullptr) {
-    return Status(ErrorCode::kIoError,
-                  what + ": " + path +
-                      " is from another build of mocap (its interface or the sizes of the "
-                      "types it takes differ from this program's); rebuild or reinstall both "
-                      "together");
-  }
+  if (std::string why = CheckApi(api); !why.empty())
+    return Status(ErrorCode::kIoError, what + ": " + path + " " + why);
   return api;  // the handle stays open for the process's life
 }
 
