@@ -15,6 +15,7 @@
 
 #include "capture_data.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/take_file.h"
 #include "tool_runner.h"
 
 namespace mocap {
@@ -422,6 +423,119 @@ TEST_F(ViewToolTest, ABvhTakeIsWrittenAsMocapEditWritesIt) {
             "/s.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(ReadJson("s.json")["frame"], 121);
+}
+
+// The bone from `a` to `b` in a take written by the tools: its shortest and longest length
+// over the frames where both are there.
+std::pair<double, double> BoneLengthRange(const std::string& path, const std::string& a,
+                                          const std::string& b) {
+  Result<TakeRead> read = ReadTake(path);
+  EXPECT_TRUE(read.ok()) << read.status().ToString();
+  if (!read.ok()) return {0, 0};
+  const Track* ta = nullptr;
+  const Track* tb = nullptr;
+  for (const Track& t : read->take.tracks) {
+    if (t.name == a) ta = &t;
+    if (t.name == b) tb = &t;
+  }
+  EXPECT_TRUE(ta != nullptr && tb != nullptr) << path << ": " << a << ", " << b;
+  if (ta == nullptr || tb == nullptr) return {0, 0};
+  double lo = INFINITY, hi = -INFINITY;
+  for (Eigen::Index i = 0; i < ta->positions_mm.rows(); ++i) {
+    if (!ta->positions_mm.row(i).allFinite() || !tb->positions_mm.row(i).allFinite()) continue;
+    const double d = (ta->positions_mm.row(i) - tb->positions_mm.row(i)).norm();
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  return {lo, hi};
+}
+
+// A joint of a BVH take dragged in the viewer (ctrl: a spatial move, solved by IK) and
+// written as CSV and as BVH: each output is what `mocap edit` writes for the saved list,
+// byte for byte, and the skeleton's bones stay rigid (the viewer once wrote the markers'
+// fits of the joints, the shin stretching to 390.3-391.2 mm against 390.744 mm).
+TEST_F(ViewToolTest, AJointDraggedInABvhTakeIsWrittenAsMocapEditWritesItBonesRigid) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string bvh = testing::CapturePath("cmu_131_01.bvh");
+  const std::string view =
+      "view " + bvh + " --marker LeftAnkle --time 2.5 --width 960 --height 720";
+  Write("empty.txt", "");
+  ToolRun r = Mocap(view + " --script " + dir_ + "/empty.txt --state-json " + dir_ + "/s0.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto [x, y] = ScreenPx(ReadJson("s0.json"), "LeftAnkle");
+  Write("drag.txt", DragScript(x, y, 0, -30, " ctrl"));
+  for (const char* ext : {".csv", ".bvh"}) {
+    SCOPED_TRACE(ext);
+    const std::string saved = dir_ + "/saved" + ext + ".json";
+    const std::string viewed = dir_ + "/view" + std::string(ext);
+    const std::string edited = dir_ + "/edit" + std::string(ext);
+    r = Mocap(view + " --script " + dir_ + "/drag.txt --save-edits " + saved + " -o " + viewed);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Json list = Json::parse(ReadFileToString(saved).value());
+    ASSERT_EQ(list["edits"].size(), 1u) << list.dump();
+    EXPECT_EQ(list["edits"][0]["op"], "spatial_translate");
+    r = Mocap("edit " + bvh + " --edits " + saved + " -o " + edited);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(ReadFileToString(viewed).value(), ReadFileToString(edited).value());
+    for (const std::string& path : {viewed, edited}) {
+      const auto [lo, hi] = BoneLengthRange(path, "LeftKnee", "LeftAnkle");
+      EXPECT_GT(lo, 10.0) << path;
+      EXPECT_LT(hi - lo, 0.01) << path << ": the shin runs from " << lo << " to " << hi << " mm";
+    }
+  }
+  EXPECT_NE(ReadFileToString(dir_ + "/view.csv").value(),
+            ReadFileToString(dir_ + "/view.bvh").value());
+}
+
+// With DISPLAY naming a display that no X server serves, and no --script, the viewer stops
+// before any work: exit 1, a message naming DISPLAY and --script, nothing written (Qt used
+// to abort the process).
+TEST_F(ViewToolTest, ADisplayThatCannotBeOpenedIsAnErrorAndNothingIsWritten) {
+  for (int n = 99; n < 110; ++n) {
+    const std::string display = ":" + std::to_string(n);
+    if (std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n))) continue;
+    Write("edits.json", R"({"edits": []})");
+    const ToolRun r = testing::Shell(
+        "env -u QT_QPA_PLATFORM -u WAYLAND_DISPLAY DISPLAY=" + display +
+        " " MOCAP_BIN_DIR "/mocap " + view_ + " --edits " + dir_ + "/edits.json --save-edits " +
+        dir_ + "/saved.json -o " + dir_ + "/out.csv --screenshot " + dir_ + "/s.png --state-json " +
+        dir_ + "/state.json 2>&1");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("mocap view: cannot open a window: the X display DISPLAY=" + display +
+                            " cannot be opened"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("--script"), std::string::npos) << r.output;
+    for (const char* out : {"saved.json", "out.csv", "s.png", "state.json"})
+      EXPECT_FALSE(std::filesystem::exists(dir_ + "/" + out)) << out;
+    return;
+  }
+  GTEST_SKIP() << "X servers on every display from :99 to :109";
+}
+
+// Script errors echo a word cut short, its bytes escaped; a byte order mark at the start is
+// taken as the UTF-8 mark it is.
+TEST_F(ViewToolTest, ScriptErrorsShowAShortEscapedWordAndABomIsAccepted) {
+  const std::string big(5 << 20, 'x');
+  Write("big.txt", "key " + big + "\n");
+  ToolRun r = Mocap(view_ + " --script " + dir_ + "/big.txt --state-json " + dir_ + "/s.json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_LT(r.output.size(), 1000u);
+  EXPECT_NE(r.output.find("big.txt:1: 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx... (5242880 bytes)' is not "
+                          "a key"),
+            std::string::npos)
+      << r.output.substr(0, 1000);
+  Write("nul.txt", std::string("move 1") + '\0' + "\x01 2\n");
+  r = Mocap(view_ + " --script " + dir_ + "/nul.txt --state-json " + dir_ + "/s.json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output.find('\0'), std::string::npos);
+  EXPECT_NE(r.output.find("nul.txt:1: X '1\\x00\\x01' is not a number"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/s.json"));
+  Write("bom.txt", "\xEF\xBB\xBFkey right\n");
+  r = Mocap(view_ + " --script " + dir_ + "/bom.txt --state-json " + dir_ + "/s.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadJson("s.json")["frame"].get<int64_t>(), 181);  // 1.5 s at 120 Hz, one on
 }
 
 }  // namespace

@@ -104,6 +104,7 @@ add_executable(mocap_tool
   mocap/command_plot.cpp
   mocap/command_view.cpp
   mocap/drawing_loader.cpp
+  mocap/drawing_plugin_check.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)
 target_compile_definitions(mocap_tool PRIVATE MOCAP_DRAWING_PLUGIN_DIR="${mocap_drawing_dir}")

@@ -17,6 +17,7 @@
 #include "controller.h"
 #include "edit_job.h"
 #include "edit_json.h"
+#include "edited_output.h"
 #include "fit_flags.h"
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
@@ -161,68 +162,60 @@ Status WriteEditList(const std::string& path, const view::ViewerState& s) {
   return WriteFileAtomically(path, EditListText(s.document.AppliedEdits()));
 }
 
-// The outputs at the end: the edit list, the last frame, the state, the edited take.
+// The edited take's bytes for -o, or why not (nothing is written then).
+Result<std::string> EditedTakeBytes(const ViewArgs& args, const view::ViewerState& s) {
+  std::vector<std::string> warnings;
+  Result<Take> edited = view::EditedOutputTake(s.document, args.output, &warnings);
+  for (const std::string& w : warnings) fmt::print(stderr, "mocap view: warning: {}\n", w);
+  if (!edited.ok()) {
+    return Status(edited.status().code(),
+                  args.output + ": " + edited.status().message() +
+                      (args.save_edits.empty()
+                           ? " (nothing written; the edits are not saved: give --save-edits to "
+                             "keep them)"
+                           : " (nothing written but the edit list, in " + args.save_edits + ")"));
+  }
+  std::vector<std::string> format_warnings;
+  Result<std::string> bytes = FormatTake(*edited, args.output, &format_warnings);
+  for (const std::string& w : format_warnings)
+    fmt::print(stderr, "mocap view: warning: {}: {}\n", args.output, w);
+  return bytes;
+}
+
+// The outputs at the end: the edit list first (the work of the session, saved whatever
+// follows), then the last frame, the state and the edited take, each made in memory and
+// staged, and put in place together only when all are ready: a failure writes none of them.
 Stop WriteOutputs(const ViewArgs& args, const view::ViewerState& s) {
   if (!args.save_edits.empty()) {
     if (Status st = WriteEditList(args.save_edits, s); !st.ok()) return Fail(st);
   }
+  OutputFiles files;
+  const auto stage = [&files](const std::string& path, const char* role, const std::string& bytes) {
+    Status st = files.AddOutput(path, role);
+    return st.ok() ? files.Stage(path, bytes) : st;
+  };
   Result<view::RenderedFrame> frame = view::RenderFrame(s);
   if (!frame.ok()) return Fail(frame.status());
   if (!args.screenshot.empty()) {
     std::vector<uchar> png;
     if (!cv::imencode(".png", frame->image, png))
       return Fail(Status(ErrorCode::kIoError, args.screenshot + ": the PNG could not be encoded"));
-    if (Status st = WriteFileAtomically(args.screenshot, std::string(png.begin(), png.end()));
+    if (Status st = stage(args.screenshot, "--screenshot", std::string(png.begin(), png.end()));
         !st.ok())
       return Fail(st);
   }
   if (!args.state_json.empty()) {
     if (Status st =
-            WriteFileAtomically(args.state_json, DumpJson(view::StateJson(s, *frame), 1) + "\n");
+            stage(args.state_json, "--state-json", DumpJson(view::StateJson(s, *frame), 1) + "\n");
         !st.ok())
       return Fail(st);
   }
   if (!args.output.empty()) {
-    const Take& take = s.document.take();
-    Result<int64_t> count =
-        EditedFrameCount(take, s.document.markers(), s.document.duration_change_s());
-    if (!count.ok()) return Fail(count.status());
-    std::vector<std::string> warnings;
-    Take out;
-    if (take.bvh && FormatForPath(args.output) == TakeFormat::kBvh) {
-      // Written from the skeleton as `mocap edit` writes it: the applied edits replayed on
-      // the fit (the same functions, so the same motions) to know the clock and the root's
-      // moves.
-      std::vector<MarkerMotions> markers = s.document.fitted();
-      BvhEditTrail trail;
-      const std::vector<Edit> edits = s.document.AppliedEdits();
-      for (const Edit& e : edits) {
-        if (Status st = ApplyEditForBvh(e, take, &markers, &warnings, &trail); !st.ok())
-          return Fail(st);
-      }
-      Result<Take> bvh =
-          EditedBvhOutput(edits, trail, take, s.document.fitted(), markers, *count, &warnings);
-      if (!bvh.ok()) {
-        return Fail(
-            Status(bvh.status().code(),
-                   args.output + ": " + bvh.status().message() +
-                       (args.save_edits.empty()
-                            ? " (nothing written; the edits are not saved: give "
-                              "--save-edits to keep them)"
-                            : " (nothing written; the edit list is in " + args.save_edits + ")")));
-      }
-      out = std::move(bvh).value();
-    } else {
-      out = EditedTake(take, s.document.markers(), *count, &warnings);
-    }
-    for (const std::string& w : warnings) fmt::print(stderr, "mocap view: warning: {}\n", w);
-    std::vector<std::string> format_warnings;
-    Result<std::string> bytes = FormatTake(out, args.output, &format_warnings);
-    for (const std::string& w : format_warnings)
-      fmt::print(stderr, "mocap view: warning: {}: {}\n", args.output, w);
+    Result<std::string> bytes = EditedTakeBytes(args, s);
     if (!bytes.ok()) return Fail(bytes.status());
-    if (Status st = WriteFileAtomically(args.output, *bytes); !st.ok()) return Fail(st);
+    if (Status st = stage(args.output, "-o", *bytes); !st.ok()) return Fail(st);
   }
+  if (Status st = files.Commit(); !st.ok()) return Fail(st);
   return std::nullopt;
 }
 
@@ -240,18 +233,31 @@ Stop CheckSize(const ViewArgs& args) {
 
 }  // namespace
 
+// Whether a window is to open (no --script, DISPLAY set), and then that it can, before any
+// work: Qt would abort the process later, with nothing written.
+Stop CheckWindow(const ViewArgs& args, bool* headless) {
+  const char* display = std::getenv("DISPLAY");
+  *headless = !args.script.empty() || display == nullptr || *display == '\0';
+  if (*headless) return std::nullopt;
+  if (Status s = view::CheckDisplay(); !s.ok()) {
+    fmt::print(stderr, "mocap view: {}\n", s.message());
+    return 1;
+  }
+  return std::nullopt;
+}
+
 int RunView(const ViewArgs& args) {
   ViewRun run;
+  bool headless = true;
   if (Stop stop = CheckSize(args)) return *stop;
   if (Stop stop = ReadInputs(args, &run)) return *stop;
+  if (Stop stop = CheckWindow(args, &headless)) return *stop;
   if (Stop stop = OpenDocument(args, &run)) return *stop;
   if (Stop stop = SetUpState(args, &run)) return *stop;
   view::Controller::Save save;
   if (!args.save_edits.empty())
     save = [path = args.save_edits](const view::ViewerState& s) { return WriteEditList(path, s); };
   view::Controller controller(&run.state, save);
-  const char* display = std::getenv("DISPLAY");
-  const bool headless = !args.script.empty() || display == nullptr || *display == '\0';
   if (headless) {
     if (args.script.empty())
       fmt::print(stderr, "mocap view: no display (DISPLAY is not set): no window, no events\n");

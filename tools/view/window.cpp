@@ -1,7 +1,12 @@
 #include "window.h"
 
+#include <dlfcn.h>
+#include <fmt/core.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <opencv2/highgui.hpp>
+#include <string>
 
 #include "renderer.h"
 
@@ -50,7 +55,57 @@ void OnMouse(int type, int x, int y, int flags, void* user) {
   target->dirty = true;
 }
 
+// Why libxcb could not connect (xcb_connection_has_error's codes, xcb.h).
+std::string XcbErrorText(int code) {
+  switch (code) {
+    case 1:
+      return "no X server answers there, or it refused the connection";
+    case 3:
+      return "out of memory";
+    case 5:
+      return "the DISPLAY value cannot be parsed";
+    case 6:
+      return "the X server has no such screen";
+  }
+  return fmt::format("the X connection failed (xcb error {})", code);
+}
+
+// An X connection to `display` (empty: DISPLAY unset), made and closed; the reason when none.
+std::string XcbConnectError(const std::string& display) {
+  if (display.empty()) return "DISPLAY is not set";
+  void* xcb = ::dlopen("libxcb.so.1", RTLD_NOW | RTLD_LOCAL);
+  if (xcb == nullptr) return "libxcb.so.1, which Qt's X11 platform needs, cannot be loaded";
+  using Connect = void* (*)(const char*, int*);
+  using HasError = int (*)(void*);
+  using Disconnect = void (*)(void*);
+  auto connect = reinterpret_cast<Connect>(::dlsym(xcb, "xcb_connect"));
+  auto has_error = reinterpret_cast<HasError>(::dlsym(xcb, "xcb_connection_has_error"));
+  auto disconnect = reinterpret_cast<Disconnect>(::dlsym(xcb, "xcb_disconnect"));
+  if (connect == nullptr || has_error == nullptr || disconnect == nullptr)
+    return "libxcb.so.1 lacks xcb_connect";
+  void* connection = connect(display.c_str(), nullptr);
+  const int error = connection == nullptr ? 3 : has_error(connection);
+  if (connection != nullptr) disconnect(connection);  // also frees a connection in error
+  return error == 0 ? "" : XcbErrorText(error);
+}
+
 }  // namespace
+
+Status CheckDisplay() {
+  const char* platform = std::getenv("QT_QPA_PLATFORM");
+  const std::string qpa = platform != nullptr ? platform : "";
+  // Another platform (offscreen, wayland, vnc, ...) opens its windows its own way.
+  if (!qpa.empty() && qpa.rfind("xcb", 0) != 0) return Status::Ok();
+  const char* value = std::getenv("DISPLAY");
+  const std::string display = value != nullptr ? value : "";
+  const std::string why = XcbConnectError(display);
+  if (why.empty()) return Status::Ok();
+  return Status(ErrorCode::kIoError,
+                fmt::format("cannot open a window: the X display DISPLAY={} cannot be opened ({}); "
+                            "nothing was written. To run the viewer without a window, give "
+                            "--script EVENTS.txt (it runs headless)",
+                            display.empty() ? "(unset)" : display, why));
+}
 
 bool KeyFromHighgui(int code, InputEvent* e) {
   if (code < 0) return false;

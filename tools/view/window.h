@@ -16,6 +16,13 @@ namespace mocap::view {
 // Replays `events` until the last one or a quit (q, Esc).
 void ReplayEvents(const std::vector<InputEvent>& events, Controller* controller);
 
+// Whether a window can be opened: Qt's platform (QT_QPA_PLATFORM; X11 through xcb unless
+// it names another) and, for X11, a connection to DISPLAY made and closed as Qt's xcb
+// platform makes it (libxcb, opened at run time). Without this, Qt aborts the process
+// when the display cannot be opened. kIoError naming DISPLAY, the reason, and that
+// --script runs the viewer without a window.
+Status CheckDisplay();
+
 // Opens a window titled `title` showing RenderFrame(state), redrawn after every event,
 // until q, Esc or the window is closed. An error when no window can be opened or a frame
 // cannot be drawn.
