@@ -176,6 +176,33 @@ TEST(EventScript, ABadLineNamesTheFileTheLineAndWhatWasExpected) {
   }
 }
 
+// A word is echoed cut short with its length, its bytes past printable ASCII escaped; a
+// UTF-8 byte order mark at the start of the script is skipped.
+TEST(EventScript, EchoesAShortEscapedWordAndSkipsAByteOrderMark) {
+  Result<std::vector<InputEvent>> r = ParseEventScript("wait " + std::string(100000, '7'), "e.txt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("MS '77777777777777777777777777777777... (100000 bytes)' "
+                                      "is not a number"),
+            std::string::npos)
+      << r.status().message();
+  EXPECT_LT(r.status().message().size(), 200u);
+  r = ParseEventScript(std::string("down 1 2 sh") + '\0' + "ift\xff\n", "e.txt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("e.txt:1: 'sh\\x00ift\\xff' is not a modifier"),
+            std::string::npos)
+      << r.status().message();
+  r = ParseEventScript("\xEF\xBB\xBFkey z\nwait 5\n", "e.txt");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->size(), 2u);
+  EXPECT_EQ((*r)[0].key, 'z');
+  // Only at the start: elsewhere the mark is no part of the format.
+  r = ParseEventScript("key z\n\xEF\xBB\xBFwait 5\n", "e.txt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("e.txt:2: '\\xef\\xbb\\xbfwait' is not an event"),
+            std::string::npos)
+      << r.status().message();
+}
+
 TEST(ViewerOptions, RefusesEachFieldOutOfRangeByName) {
   EXPECT_TRUE(ViewerOptions{}.Validate().ok());
   ViewerOptions o;

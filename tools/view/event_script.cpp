@@ -1,5 +1,6 @@
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -13,6 +14,24 @@ namespace {
 
 constexpr double kMaxCoordinatePx = 1e6;  // beyond any picture (16384 px a side)
 constexpr double kMaxWaitMs = 3.6e6;      // an hour
+constexpr size_t kShownBytes = 32;        // of a word echoed in a message
+constexpr const char* kByteOrderMark = "\xEF\xBB\xBF";
+
+// A word of the script as a message shows it: bytes that are not printable ASCII escaped
+// (\x00), and a long word cut to its first kShownBytes bytes and its length.
+std::string Shown(const std::string& word) {
+  std::string out;
+  const size_t shown = std::min(word.size(), kShownBytes);
+  for (size_t i = 0; i < shown; ++i) {
+    const auto c = static_cast<unsigned char>(word[i]);
+    if (c >= 0x20 && c < 0x7f)
+      out += static_cast<char>(c);
+    else
+      out += fmt::format("\\x{:02x}", c);
+  }
+  if (shown < word.size()) out += fmt::format("... ({} bytes)", word.size());
+  return out;
+}
 
 // One line's words, read with the line's number for messages.
 class LineReader {
@@ -33,7 +52,8 @@ class LineReader {
       used = 0;
     }
     if (used != words_[i].size() || !(std::abs(v) <= limit))
-      return Error(fmt::format("{} '{}' is not a number within +-{:g}", what, words_[i], limit));
+      return Error(
+          fmt::format("{} '{}' is not a number within +-{:g}", what, Shown(words_[i]), limit));
     return v;
   }
   Result<Modifiers> ModifiersFrom(size_t first) const {
@@ -47,7 +67,7 @@ class LineReader {
         m.alt = true;
       else
         return Error(
-            fmt::format("'{}' is not a modifier (expected shift, ctrl or alt)", words_[i]));
+            fmt::format("'{}' is not a modifier (expected shift, ctrl or alt)", Shown(words_[i])));
     }
     return m;
   }
@@ -93,7 +113,7 @@ class LineReader {
     return Error(fmt::format(
         "'{}' is not a key (expected one printable character, or esc, enter, space, left, "
         "right, up, down, home, end, delete)",
-        k));
+        Shown(k)));
   }
   Result<InputEvent> Wait() const {
     if (words_.size() != 2) return Error("expected 'wait MS'");
@@ -114,7 +134,7 @@ class LineReader {
     if (verb == "key") return Key();
     if (verb == "wait") return Wait();
     return Error(fmt::format("'{}' is not an event (expected down, move, up, key, wheel or wait)",
-                             verb.substr(0, 40)));
+                             Shown(verb)));
   }
 
  private:
@@ -128,7 +148,9 @@ class LineReader {
 Result<std::vector<InputEvent>> ParseEventScript(const std::string& text,
                                                  const std::string& source) {
   std::vector<InputEvent> events;
-  std::istringstream in(text);
+  // A UTF-8 byte order mark at the start (as some editors write) is not part of the script.
+  const size_t bom = text.compare(0, 3, kByteOrderMark) == 0 ? 3 : 0;
+  std::istringstream in(text.substr(bom));
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (const size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
