@@ -23,3 +23,21 @@ add_executable(script_fuzz script_fuzz.cpp ${PROJECT_SOURCE_DIR}/tools/view/even
 target_include_directories(script_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/tools/view)
 target_link_libraries(script_fuzz PRIVATE mocap::mocap fmt::fmt)
 target_link_options(script_fuzz PRIVATE -fsanitize=fuzzer)
+
+# mocap view driven headless: a script parsed, then its events run through the viewer's
+# controller on a generated take (drags, undo, time scale drags, saves) and the outputs made
+# in memory through `mocap edit`'s functions (view_drive_fuzz.cpp). From the sources of
+# tools/view (all but the window, which needs highgui) and of the edit jobs.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+set(view_dir ${PROJECT_SOURCE_DIR}/tools/view)
+add_executable(view_drive_fuzz view_drive_fuzz.cpp
+  ${view_dir}/controller.cpp ${view_dir}/document.cpp ${view_dir}/drags.cpp
+  ${view_dir}/edited_output.cpp ${view_dir}/event_script.cpp ${view_dir}/fit_findings.cpp
+  ${view_dir}/orbit_camera.cpp ${view_dir}/range_bars.cpp ${view_dir}/render_panel.cpp
+  ${view_dir}/render_scene.cpp ${view_dir}/renderer.cpp ${view_dir}/viewer_state.cpp
+  ${tool_dir}/bvh_edit.cpp ${tool_dir}/edit_job.cpp ${tool_dir}/edit_json.cpp
+  ${tool_dir}/json_text.cpp ${tool_dir}/point_kinds.cpp)
+target_include_directories(view_drive_fuzz PRIVATE ${view_dir} ${tool_dir})
+target_link_libraries(view_drive_fuzz PRIVATE mocap::mocap mocap::plot fmt::fmt
+                      nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+target_link_options(view_drive_fuzz PRIVATE -fsanitize=fuzzer)
