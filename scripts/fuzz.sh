@@ -22,6 +22,7 @@ jobs=${MOCAP_FUZZ_JOBS:-$(nproc)}
 runs=(
   c3d trc bvh csv json script
   edit_apply
+  view_drive
 )
 # MOCAP_FUZZ_ONLY="NAME..." runs only those.
 if [ -n "${MOCAP_FUZZ_ONLY:-}" ]; then

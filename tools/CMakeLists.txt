@@ -50,6 +50,7 @@ add_library(mocap_view STATIC
   view/controller.cpp
   view/document.cpp
   view/drags.cpp
+  view/edited_output.cpp
   view/event_script.cpp
   view/fit_findings.cpp
   view/orbit_camera.cpp
@@ -104,6 +105,7 @@ add_executable(mocap_tool
   mocap/command_plot.cpp
   mocap/command_view.cpp
   mocap/drawing_loader.cpp
+  mocap/drawing_plugin_check.cpp
 )
 set_target_properties(mocap_tool PROPERTIES OUTPUT_NAME mocap)
 target_compile_definitions(mocap_tool PRIVATE MOCAP_DRAWING_PLUGIN_DIR="${mocap_drawing_dir}")
