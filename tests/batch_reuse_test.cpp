@@ -16,6 +16,7 @@
 #include <string>
 
 #include "capture_data.h"
+#include "file_util.h"
 #include "mocap/io/take_file.h"
 #include "tool_runner.h"
 
@@ -27,17 +28,8 @@ using testing::Mocap;
 using testing::Shell;
 using testing::ToolRun;
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void Put(const fs::path& p, const std::string& bytes) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << bytes;
-}
+using testing::ReadBytes;
+using testing::WriteBytes;
 
 // FNV-1a 64, written again here from its definition (checked on the published vectors
 // below), to check the reports' record independently of the program's code.
@@ -67,16 +59,16 @@ std::map<std::string, std::string> Outputs(const fs::path& dir) {
     const std::string name = fs::relative(e.path(), dir).string();
     if (!e.is_regular_file() || name.rfind("batch_summary", 0) == 0) continue;
     if (name.size() > 12 && name.substr(name.size() - 12) == ".report.json") {
-      files[name] = nlohmann::json::parse(Read(e.path()))["input_file"].dump();
+      files[name] = nlohmann::json::parse(ReadBytes(e.path()))["input_file"].dump();
     } else {
-      files[name] = Read(e.path());
+      files[name] = ReadBytes(e.path());
     }
   }
   return files;
 }
 
 nlohmann::json Summary(const fs::path& out) {
-  return nlohmann::json::parse(Read(out / "batch_summary.json"));
+  return nlohmann::json::parse(ReadBytes(out / "batch_summary.json"));
 }
 
 class BatchReuseTest : public testing::ScratchDirTest {
@@ -88,9 +80,9 @@ class BatchReuseTest : public testing::ScratchDirTest {
   // A shoot of three takes with fixed names: the bundled take and two real captures.
   void Shoot(const fs::path& day, const std::string& csv, const std::string& trc,
              const std::string& c3d) {
-    Put(day / "sample_take.csv", Read(csv));
-    Put(day / "walk.trc", Read(trc));
-    Put(day / "sub/jump.c3d", Read(c3d));
+    WriteBytes(day / "sample_take.csv", ReadBytes(csv));
+    WriteBytes(day / "walk.trc", ReadBytes(trc));
+    WriteBytes(day / "sub/jump.c3d", ReadBytes(c3d));
   }
   ToolRun Batch(const std::string& args) { return Mocap("batch " + args + " -j 2"); }
   fs::path root_;
@@ -110,7 +102,7 @@ TEST_F(BatchReuseTest, AnotherShootsTakesOfTheSameNamesFailAndItsOutputsStay) {
   Shoot(root_ / "dayB", MOCAP_SOURCE_DIR "/data/sample_take_truth.csv",
         testing::CapturePath("opensim_dataWithBlanksForMissingMarkers.trc"),
         testing::CapturePath("ezc3d_Optotrak.c3d"));
-  Put(root_ / "dayB/extra.csv", Read(MOCAP_SOURCE_DIR "/data/sample_take.csv"));
+  WriteBytes(root_ / "dayB/extra.csv", ReadBytes(MOCAP_SOURCE_DIR "/data/sample_take.csv"));
   const fs::path out = root_ / "cleaned", ref = root_ / "refB";
   ToolRun r = Batch((root_ / "dayA").string() + " -o " + out.string() + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -137,7 +129,7 @@ TEST_F(BatchReuseTest, AnotherShootsTakesOfTheSameNamesFailAndItsOutputsStay) {
         pass == 0 ? "1 cleaned, 0 skipped, 3 failed" : "0 cleaned, 1 skipped, 3 failed";
     EXPECT_NE(r.output.find(counts), std::string::npos) << r.output;
     auto now = Outputs(out);
-    EXPECT_EQ(now.at("extra.csv"), Read(ref / "extra.csv"));
+    EXPECT_EQ(now.at("extra.csv"), ReadBytes(ref / "extra.csv"));
     now.erase("extra.csv");
     now.erase("extra.csv.report.json");
     EXPECT_EQ(now, day_a) << "pass " << pass;
@@ -146,7 +138,7 @@ TEST_F(BatchReuseTest, AnotherShootsTakesOfTheSameNamesFailAndItsOutputsStay) {
   r = Batch((root_ / "dayB").string() + " -o " + out.string() + " -q --force");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   for (const std::string take : {"sample_take.csv", "walk.trc", "sub/jump.c3d", "extra.csv"})
-    EXPECT_EQ(Read(out / take), Read(ref / take)) << take;
+    EXPECT_EQ(ReadBytes(out / take), ReadBytes(ref / take)) << take;
   EXPECT_EQ(Summary(out)["cleaned"], 4);
 }
 
@@ -160,8 +152,8 @@ TEST_F(BatchReuseTest, TheBytesDecideWhetherATakeIsUpToDate) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // The report records the take by content.
   const nlohmann::json record =
-      nlohmann::json::parse(Read(out / "sample_take.csv.report.json"))["input_file"];
-  const std::string bytes = Read(in / "sample_take.csv");
+      nlohmann::json::parse(ReadBytes(out / "sample_take.csv.report.json"))["input_file"];
+  const std::string bytes = ReadBytes(in / "sample_take.csv");
   EXPECT_EQ(record["path"], (in / "sample_take.csv").string());
   EXPECT_EQ(record["size_bytes"], bytes.size());
   EXPECT_EQ(record["mtime_ns"], MtimeNs(in / "sample_take.csv"));
@@ -188,15 +180,15 @@ TEST_F(BatchReuseTest, TheBytesDecideWhetherATakeIsUpToDate) {
   const size_t digit = edited.find_last_of("0123456789");  // of the last coordinate
   edited[digit] = edited[digit] == '9' ? '8' : static_cast<char>(edited[digit] + 1);
   const int64_t taken = MtimeNs(in / "sample_take.csv");
-  Put(in / "sample_take.csv", edited);
+  WriteBytes(in / "sample_take.csv", edited);
   SetMtimeNs(in / "sample_take.csv", taken);
   r = Batch(in.string() + " -o " + out.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("1 cleaned, 2 skipped, 0 failed"), std::string::npos) << r.output;
-  EXPECT_NE(Read(out / "sample_take.csv"), first.at("sample_take.csv"));
-  EXPECT_EQ(Read(out / "walk.trc"), first.at("walk.trc"));
+  EXPECT_NE(ReadBytes(out / "sample_take.csv"), first.at("sample_take.csv"));
+  EXPECT_EQ(ReadBytes(out / "walk.trc"), first.at("walk.trc"));
   EXPECT_EQ(
-      nlohmann::json::parse(Read(out / "sample_take.csv.report.json"))["input_file"]["fnv1a64"]
+      nlohmann::json::parse(ReadBytes(out / "sample_take.csv.report.json"))["input_file"]["fnv1a64"]
           .get<std::string>()
           .size(),
       16u);
@@ -211,26 +203,26 @@ TEST_F(BatchReuseTest, TheBytesDecideWhetherATakeIsUpToDate) {
 // output (it fails) when not.
 TEST_F(BatchReuseTest, AReportWithoutTheRecordIsNeverTrusted) {
   const fs::path in = root_ / "in", out = root_ / "out";
-  Put(in / "a.csv", Read(MOCAP_SOURCE_DIR "/data/sample_take.csv"));
-  Put(in / "b.csv", Read(MOCAP_SOURCE_DIR "/data/sample_take.csv"));
+  WriteBytes(in / "a.csv", ReadBytes(MOCAP_SOURCE_DIR "/data/sample_take.csv"));
+  WriteBytes(in / "b.csv", ReadBytes(MOCAP_SOURCE_DIR "/data/sample_take.csv"));
   ToolRun r = Batch(in.string() + " -o " + out.string() + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const std::string take : {"a.csv", "b.csv"}) {
     nlohmann::ordered_json report =
-        nlohmann::ordered_json::parse(Read(out / (take + ".report.json")));
+        nlohmann::ordered_json::parse(ReadBytes(out / (take + ".report.json")));
     report.erase("input_file");
     if (take == "b.csv") report["input"] = "elsewhere/c.csv";
-    Put(out / (take + ".report.json"), report.dump(1));
+    WriteBytes(out / (take + ".report.json"), report.dump(1));
   }
-  const std::string b_before = Read(out / "b.csv.report.json");
+  const std::string b_before = ReadBytes(out / "b.csv.report.json");
   r = Batch(in.string() + " -o " + out.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("a.csv cleaned"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find((out / "b.csv").string() + " was cleaned from elsewhere/c.csv"),
             std::string::npos)
       << r.output;
-  EXPECT_FALSE(nlohmann::json::parse(Read(out / "a.csv.report.json"))["input_file"].is_null());
-  EXPECT_EQ(Read(out / "b.csv.report.json"), b_before);
+  EXPECT_FALSE(nlohmann::json::parse(ReadBytes(out / "a.csv.report.json"))["input_file"].is_null());
+  EXPECT_EQ(ReadBytes(out / "b.csv.report.json"), b_before);
 }
 
 // Two batches of one shoot into one folder at once, again and again: both finish (exit 0,
@@ -239,11 +231,11 @@ TEST_F(BatchReuseTest, TwoBatchesIntoOneFolderAtOnceEndWithWholeOutputs) {
   // 24 takes of a second each (the bundled take's first 120 frames), each in a folder of
   // its own below a folder of its own: the two batches make the same folders at once.
   const fs::path in = root_ / "in", ref = root_ / "ref";
-  std::string take = Read(MOCAP_SOURCE_DIR "/data/sample_take.csv");
+  std::string take = ReadBytes(MOCAP_SOURCE_DIR "/data/sample_take.csv");
   size_t end = 0;
   for (int line = 0; line < 124; ++line) end = take.find('\n', end) + 1;
   take.resize(end);
-  for (int i = 0; i < 24; ++i) Put(in / ("f" + std::to_string(i)) / "g/take.csv", take);
+  for (int i = 0; i < 24; ++i) WriteBytes(in / ("f" + std::to_string(i)) / "g/take.csv", take);
   ToolRun r = Mocap("batch " + in.string() + " -o " + ref.string() + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto expected = Outputs(ref);

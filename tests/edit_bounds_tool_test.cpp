@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "capture_data.h"
+#include "file_util.h"
 #include "tool_runner.h"
 
 namespace mocap {
@@ -22,20 +23,8 @@ namespace fs = std::filesystem;
 using testing::Shell;
 using testing::ToolRun;
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Every file under a folder with its bytes.
-std::map<std::string, std::string> Snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> tree;
-  for (const auto& entry : fs::recursive_directory_iterator(dir))
-    tree[fs::relative(entry.path(), dir).string()] = entry.is_regular_file() ? Read(entry) : "";
-  return tree;
-}
+using testing::FolderSnapshot;
+using testing::ReadBytes;
 
 class EditBoundsTool : public ::testing::Test {
  protected:
@@ -55,13 +44,13 @@ class EditBoundsTool : public ::testing::Test {
   void ExpectRefused(const std::string& take, const std::string& edit,
                      const std::vector<std::string>& parts, const std::string& out = "o.csv") {
     std::ofstream(dir_ / "e.json") << "{\"edits\": [" << edit << "]}\n";
-    const auto before = Snapshot(dir_);
+    const auto before = FolderSnapshot(dir_);
     const ToolRun r = Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap edit " + take +
                             " --edits e.json -o " + out + " 2>&1");
     EXPECT_EQ(r.exit_code, 1) << edit << "\n" << r.output;
     for (const std::string& part : parts)
       EXPECT_NE(r.output.find(part), std::string::npos) << "no '" << part << "' in\n" << r.output;
-    EXPECT_TRUE(Snapshot(dir_) == before) << "the folder changed: " << edit;
+    EXPECT_TRUE(FolderSnapshot(dir_) == before) << "the folder changed: " << edit;
   }
   // A copy of the CMU take in the folder, as `name`.
   std::string Cmu(const std::string& name = "cmu.bvh") {

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "capture_data.h"
+#include "file_util.h"
 #include "tool_runner.h"
 
 namespace mocap {
@@ -26,40 +27,13 @@ using testing::Mocap;
 using testing::Shell;
 using testing::ToolRun;
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void Write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-// Every entry under a folder: regular files with their bytes, others with their kind.
-using Tree = std::map<std::string, std::string>;
-Tree Snapshot(const fs::path& dir) {
-  Tree tree;
-  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
-       ++it) {
-    const std::string name = fs::relative(it->path(), dir).string();
-    if (it->is_symlink()) {
-      tree[name] = "link to " + fs::read_symlink(it->path()).string();
-    } else if (it->is_regular_file()) {
-      tree[name] = Read(it->path());
-    } else if (it->is_directory()) {
-      tree[name] = "folder";
-    } else {
-      tree[name] = "special";
-    }
-  }
-  return tree;
-}
+using testing::FolderSnapshot;
+using testing::FolderTree;
+using testing::ReadBytes;
+using testing::WriteBytes;
 
 // The entries that differ: new, gone or changed (names only).
-std::string Differences(const Tree& before, const Tree& after) {
+std::string Differences(const FolderTree& before, const FolderTree& after) {
   std::string out;
   for (const auto& [name, bytes] : after) {
     auto it = before.find(name);
@@ -95,13 +69,13 @@ class SafetyTest : public ::testing::Test {
   // A refusal: the exit code, the message's parts, and the folder exactly as it was.
   void ExpectRefused(const std::string& args, int code,
                      const std::vector<std::string>& message_parts) {
-    const Tree before = Snapshot(dir_);
+    const FolderTree before = FolderSnapshot(dir_);
     const ToolRun r = Run(args);
     EXPECT_EQ(r.exit_code, code) << args << "\n" << r.output;
     for (const std::string& part : message_parts)
       EXPECT_NE(r.output.find(part), std::string::npos) << args << ": no '" << part << "' in\n"
                                                         << r.output;
-    EXPECT_EQ(Differences(before, Snapshot(dir_)), "") << args;
+    EXPECT_EQ(Differences(before, FolderSnapshot(dir_)), "") << args;
   }
 
   fs::path dir_;
@@ -115,15 +89,15 @@ TEST_F(SafetyTest, BatchManifestNamedWithoutAFolderWritesInsideOutdir) {
   // cleaned take went over the raw one.
   fs::create_directories(dir_ / "raw/day3");
   fs::copy_file(take_, dir_ / "raw/day3/t1.csv");
-  Write(dir_ / "manifests/day3.txt", "../raw/day3/t1.csv\n");
-  const std::string raw = Read(dir_ / "raw/day3/t1.csv");
+  WriteBytes(dir_ / "manifests/day3.txt", "../raw/day3/t1.csv\n");
+  const std::string raw = ReadBytes(dir_ / "raw/day3/t1.csv");
   const ToolRun r = Shell("cd " + (dir_ / "manifests").string() +
                           " && " MOCAP_BIN_DIR "/mocap batch day3.txt -o ../cleaned -q 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(Read(dir_ / "raw/day3/t1.csv"), raw);
+  EXPECT_EQ(ReadBytes(dir_ / "raw/day3/t1.csv"), raw);
   EXPECT_TRUE(fs::exists(dir_ / "cleaned/t1.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "cleaned/t1.csv.report.json"));
-  for (const auto& [name, bytes] : Snapshot(dir_)) {
+  for (const auto& [name, bytes] : FolderSnapshot(dir_)) {
     const bool expected = name.rfind("cleaned", 0) == 0 || name.rfind("raw", 0) == 0 ||
                           name.rfind("manifests", 0) == 0 || name == "t.csv";
     EXPECT_TRUE(expected) << "written outside the output folder: " << name;
@@ -134,14 +108,14 @@ TEST_F(SafetyTest, BatchAbsoluteEntriesStayInsideOutdir) {
   // An absolute entry was mapped to OUTDIR/../../../../etc/passwd.
   fs::create_directories(dir_ / "elsewhere");
   fs::copy_file(take_, dir_ / "elsewhere/a.csv");
-  Write(dir_ / "list.txt", (dir_ / "elsewhere/a.csv").string() + "\n/etc/passwd\n");
-  const std::string passwd = Read("/etc/passwd");
-  const Tree before = Snapshot(dir_);
+  WriteBytes(dir_ / "list.txt", (dir_ / "elsewhere/a.csv").string() + "\n/etc/passwd\n");
+  const std::string passwd = ReadBytes("/etc/passwd");
+  const FolderTree before = FolderSnapshot(dir_);
   const ToolRun r = Run("batch list.txt -o out -q");
   EXPECT_EQ(r.exit_code, 1) << r.output;  // /etc/passwd is not a take: that take fails alone
   EXPECT_NE(r.output.find("/etc/passwd"), std::string::npos) << r.output;
-  EXPECT_EQ(Read("/etc/passwd"), passwd);
-  const Tree after = Snapshot(dir_);
+  EXPECT_EQ(ReadBytes("/etc/passwd"), passwd);
+  const FolderTree after = FolderSnapshot(dir_);
   for (const auto& [name, bytes] : after) {
     if (before.count(name) == 0)
       EXPECT_EQ(name.rfind("out", 0), 0u) << "written outside the output folder: " << name;
@@ -161,22 +135,22 @@ TEST_F(SafetyTest, BatchIntoAFolderInsideItsInputIsFine) {
   // The search never enters OUTDIR, so its outputs cannot collide with the inputs.
   fs::create_directories(dir_ / "in");
   fs::copy_file(take_, dir_ / "in/a.csv");
-  const std::string raw = Read(dir_ / "in/a.csv");
+  const std::string raw = ReadBytes(dir_ / "in/a.csv");
   ToolRun r = Run("batch in -o in/cleaned -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(Read(dir_ / "in/a.csv"), raw);
+  EXPECT_EQ(ReadBytes(dir_ / "in/a.csv"), raw);
   EXPECT_TRUE(fs::exists(dir_ / "in/cleaned/a.csv"));
   r = Run("batch in -o in/cleaned");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("1 skipped"), std::string::npos) << r.output;
-  EXPECT_EQ(Read(dir_ / "in/a.csv"), raw);
+  EXPECT_EQ(ReadBytes(dir_ / "in/a.csv"), raw);
 }
 
 TEST_F(SafetyTest, BatchManifestOutputsThatAreInputsAreRefused) {
   // A manifest naming a take inside OUTDIR under the name its output would get.
   fs::create_directories(dir_ / "cleaned");
   fs::copy_file(take_, dir_ / "cleaned/a.csv");
-  Write(dir_ / "cleaned/list.txt", "a.csv\n");
+  WriteBytes(dir_ / "cleaned/list.txt", "a.csv\n");
   ExpectRefused("batch cleaned/list.txt -o cleaned", 2,
                 {"cleaned/a.csv", "is the input take", "never writes over its inputs"});
 }
@@ -189,7 +163,7 @@ TEST_F(SafetyTest, BatchGivenATakeIsAUsageError) {
 }
 
 TEST_F(SafetyTest, NoCommandWritesOverItsInput) {
-  Write(dir_ / "e.json", "{\"edits\": []}\n");
+  WriteBytes(dir_ / "e.json", "{\"edits\": []}\n");
   const std::string never = "never writes over its inputs";
   ExpectRefused("fit t.csv -o t.csv", 2, {"-o t.csv is the input take t.csv", never});
   ExpectRefused("fit t.csv -o f.json --resampled t.csv", 2,
@@ -211,7 +185,7 @@ TEST_F(SafetyTest, NoCommandWritesOverItsInput) {
   ExpectRefused("clean t.csv -o hard.csv", 2, {"-o hard.csv is the input take t.csv", never});
   ExpectRefused("clean t.csv -o sub/../t.csv", 2, {"is the input take t.csv", never});
   // A settings file is an input too.
-  Write(dir_ / "cfg.json", "{\"max_gap_s\": 0.2}\n");
+  WriteBytes(dir_ / "cfg.json", "{\"max_gap_s\": 0.2}\n");
   ExpectRefused("clean t.csv -o c.csv --config cfg.json --report cfg.json", 2,
                 {"--report cfg.json is the --config file cfg.json", never});
 }
@@ -244,12 +218,13 @@ TEST_F(SafetyTest, OnlyRegularFilesAreReplaced) {
 }
 
 TEST_F(SafetyTest, ASymbolicLinkIsFollowedNeverReplaced) {
-  Write(dir_ / "target.csv", "old\n");
+  WriteBytes(dir_ / "target.csv", "old\n");
   fs::create_symlink("target.csv", dir_ / "link.csv");
   const ToolRun r = Run("convert t.csv link.csv");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
-  EXPECT_EQ(Read(dir_ / "target.csv"), Read(take_));  // the same layout written back exactly
+  EXPECT_EQ(ReadBytes(dir_ / "target.csv"),
+            ReadBytes(take_));  // the same layout written back exactly
 }
 
 TEST_F(SafetyTest, AFailedRunLeavesNothingNew) {
@@ -258,16 +233,16 @@ TEST_F(SafetyTest, AFailedRunLeavesNothingNew) {
                 {"--report missing/r.json", "the folder missing does not exist"});
   ExpectRefused("fit t.csv -o f.json --resampled missing/x.csv", 1,
                 {"--resampled missing/x.csv", "does not exist"});
-  Write(dir_ / "a_file", "");
+  WriteBytes(dir_ / "a_file", "");
   ExpectRefused("clean t.csv -o c.csv --plots a_file/pictures", 1,
                 {"--plots a_file/pictures", "is not a folder"});
-  Write(dir_ / "e.json", "{\"edits\": []}\n");
+  WriteBytes(dir_ / "e.json", "{\"edits\": []}\n");
   ExpectRefused("edit t.csv --edits e.json -o o.csv --report missing/r.json", 1,
                 {"--report missing/r.json"});
   // A failure after the work: the edit refers to a marker the take lacks.
-  Write(dir_ / "bad.json",
-        "{\"edits\": [{\"op\": \"velocity\", \"markers\": [\"NOPE\"], \"range_s\": [1, 2], "
-        "\"time_s\": 1.5, \"delta_mm_per_s\": 1}]}\n");
+  WriteBytes(dir_ / "bad.json",
+             "{\"edits\": [{\"op\": \"velocity\", \"markers\": [\"NOPE\"], \"range_s\": [1, 2], "
+             "\"time_s\": 1.5, \"delta_mm_per_s\": 1}]}\n");
   ExpectRefused("edit t.csv --edits bad.json -o o.csv --report r.json --plots pics", 1,
                 {"no marker named 'NOPE'"});
 }
@@ -279,22 +254,22 @@ TEST_F(SafetyTest, TheTemporarySweepRemovesOnlyItsOwnLeftovers) {
   ::gethostname(host, sizeof(host) - 1);
   std::string h = host;
   for (char& c : h) c = c == '.' ? '_' : c;
-  Write(dir_ / "out/.notes.tmp-zzzzzz", "a user's own notes\n");
-  Write(dir_ / "out/.mocap-tmp.zzz", "not our pattern\n");
+  WriteBytes(dir_ / "out/.notes.tmp-zzzzzz", "a user's own notes\n");
+  WriteBytes(dir_ / "out/.mocap-tmp.zzz", "not our pattern\n");
   // A killed run's leftover (a PID that is not running) and a live run's (this test's PID).
   const std::string dead = ".mocap-tmp." + h + ".2147483646.a.csv.Ab12Cd";
   const std::string live = ".mocap-tmp." + h + "." + std::to_string(::getpid()) + ".a.csv.Ef34Gh";
-  Write(dir_ / "out" / dead, "partial\n");
-  Write(dir_ / "out" / live, "being written\n");
+  WriteBytes(dir_ / "out" / dead, "partial\n");
+  WriteBytes(dir_ / "out" / live, "being written\n");
   const ToolRun r = Run("batch in -o out -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(Read(dir_ / "out/.notes.tmp-zzzzzz"), "a user's own notes\n");
+  EXPECT_EQ(ReadBytes(dir_ / "out/.notes.tmp-zzzzzz"), "a user's own notes\n");
   EXPECT_TRUE(fs::exists(dir_ / "out/.mocap-tmp.zzz"));
   EXPECT_TRUE(fs::exists(dir_ / "out" / live));
   EXPECT_FALSE(fs::exists(dir_ / "out" / dead));
   // A single command sweeps the folder it wrote to, the same way.
-  Write(dir_ / "single" / dead, "partial\n");
-  Write(dir_ / "single/.notes.tmp-zzzzzz", "a user's own notes\n");
+  WriteBytes(dir_ / "single" / dead, "partial\n");
+  WriteBytes(dir_ / "single/.notes.tmp-zzzzzz", "a user's own notes\n");
   const ToolRun c = Run("clean t.csv -o single/c.csv -q");
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_FALSE(fs::exists(dir_ / "single" / dead));
@@ -306,7 +281,7 @@ TEST_F(SafetyTest, BatchNeverReplacesAFileItDidNotMake) {
   // take would get: refused, both raw takes untouched.
   fs::create_directories(dir_ / "shoot/day1");
   fs::copy_file(take_, dir_ / "shoot/a.csv");
-  Write(dir_ / "shoot/day1/a.csv", Read(MOCAP_SOURCE_DIR "/data/sample_take_truth.csv"));
+  WriteBytes(dir_ / "shoot/day1/a.csv", ReadBytes(MOCAP_SOURCE_DIR "/data/sample_take_truth.csv"));
   ExpectRefused("batch shoot -o shoot/day1", 2,
                 {"shoot/day1/a.csv exists and was not made by mocap batch from shoot/a.csv"});
   // Its own earlier outputs it replaces (--force), wherever it was run from.
@@ -324,15 +299,15 @@ TEST_F(SafetyTest, BatchOverAnEarlierBatchsOutputReadsOnlyTakes) {
   ASSERT_EQ(Run("batch in -o out -q").exit_code, 0);
   const ToolRun r = Run("batch out -o out2 -q");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "out2/batch_summary.json"))["cleaned"], 1);
+  EXPECT_EQ(nlohmann::json::parse(ReadBytes(dir_ / "out2/batch_summary.json"))["cleaned"], 1);
 }
 
 TEST_F(SafetyTest, BatchManifestEntriesMayNotShareAnOutput) {
   fs::create_directories(dir_ / "x");
   fs::copy_file(take_, dir_ / "x/t.csv");
-  Write(dir_ / "twice.txt", "t.csv\nt.csv\n");
+  WriteBytes(dir_ / "twice.txt", "t.csv\nt.csv\n");
   ExpectRefused("batch twice.txt -o out", 2, {"t.csv is listed twice"});
-  Write(dir_ / "clash.txt", "t.csv\nx/../t.csv\n");
+  WriteBytes(dir_ / "clash.txt", "t.csv\nx/../t.csv\n");
   ExpectRefused("batch clash.txt -o out", 2, {"is listed twice"});
 }
 
@@ -346,8 +321,9 @@ TEST_F(SafetyTest, OddEntriesOfAFolderOrATextManifestAreNamedNotLost) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("pipe.csv is a FIFO (named pipe), not a file"), std::string::npos)
       << r.output;
-  EXPECT_NE(Read(dir_ / "out/batch_summary.csv").find("in/pipe.csv,failed"), std::string::npos);
-  Write(dir_ / "list.txt", "\xEF\xBB\xBFin/a.csv   # the first take\n");
+  EXPECT_NE(ReadBytes(dir_ / "out/batch_summary.csv").find("in/pipe.csv,failed"),
+            std::string::npos);
+  WriteBytes(dir_ / "list.txt", "\xEF\xBB\xBFin/a.csv   # the first take\n");
   r = Run("batch list.txt -o out2 -q");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "out2/in/a.csv"));  // named below the manifest's folder
@@ -367,7 +343,7 @@ TEST_F(SafetyTest, ALinkToAFileNotMadeYetIsFollowed) {
   const ToolRun r = Run("convert t.csv link.csv");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
-  EXPECT_EQ(Read(dir_ / "later.csv"), Read(take_));
+  EXPECT_EQ(ReadBytes(dir_ / "later.csv"), ReadBytes(take_));
 }
 
 TEST_F(SafetyTest, ATakeWhoseNamesTheFileSystemCannotHoldFailsAlone) {
@@ -386,13 +362,13 @@ TEST_F(SafetyTest, ATakeWhoseNamesTheFileSystemCannotHoldFailsAlone) {
 }
 
 TEST_F(SafetyTest, MarkersWhoseNamesClashInFileNamesKeepTheirOwnPictures) {
-  std::string text = Read(take_);
+  std::string text = ReadBytes(take_);
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
            {"LASI_", "A/B_"}, {"RASI_", "A:B_"}, {"TOOL_", "A_B_"}}) {
     for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at))
       text.replace(at, from.size(), to);
   }
-  Write(dir_ / "clash.csv", text);
+  WriteBytes(dir_ / "clash.csv", text);
   const ToolRun r = Run("plot clash.csv --out pics --marker A/B --marker A:B --marker A_B");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "pics/clash_A_B_path.png"));
@@ -411,27 +387,27 @@ std::string Latin1Take(const std::string& sample) {
 }
 
 TEST_F(SafetyTest, LabelsThatAreNotUtf8AreKeptAndTranscodedForJson) {
-  Write(dir_ / "latin.csv", Latin1Take(Read(take_)));
+  WriteBytes(dir_ / "latin.csv", Latin1Take(ReadBytes(take_)));
   ToolRun r = Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap info --json latin.csv");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json info = nlohmann::json::parse(r.output);
   EXPECT_EQ(info["markers"][3]["name"], "T\xC3\xA9OL");  // é as UTF-8
   r = Run("fit latin.csv -o f.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "f.json"))["markers"][3]["name"], "T\xC3\xA9OL");
+  EXPECT_EQ(nlohmann::json::parse(ReadBytes(dir_ / "f.json"))["markers"][3]["name"], "T\xC3\xA9OL");
   r = Run("clean latin.csv -o c.csv --report r.json --plots pics -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "r.json"))["markers"][3]["name"], "T\xC3\xA9OL");
-  EXPECT_NE(Read(dir_ / "c.csv").find("T\xE9OL_x"),
+  EXPECT_EQ(nlohmann::json::parse(ReadBytes(dir_ / "r.json"))["markers"][3]["name"], "T\xC3\xA9OL");
+  EXPECT_NE(ReadBytes(dir_ / "c.csv").find("T\xE9OL_x"),
             std::string::npos);  // the bytes written back as read
-  EXPECT_NE(Read(dir_ / "pics/latin.html").find("T\xC3\xA9OL"), std::string::npos);
+  EXPECT_NE(ReadBytes(dir_ / "pics/latin.html").find("T\xC3\xA9OL"), std::string::npos);
   // A batch with such a take finishes and writes its summary.
   fs::create_directories(dir_ / "in");
   fs::copy_file(dir_ / "latin.csv", dir_ / "in/latin.csv");
   fs::copy_file(take_, dir_ / "in/plain.csv");
   r = Run("batch in -o out -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json summary = nlohmann::json::parse(Read(dir_ / "out/batch_summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadBytes(dir_ / "out/batch_summary.json"));
   EXPECT_EQ(summary["cleaned"], 2);
 }
 
@@ -453,7 +429,7 @@ std::string WithCoordinate(const std::string& sample, const std::string& value) 
 
 TEST_F(SafetyTest, AWildCoordinateIsNeverAnAllocation) {
   // 1e12 mm: data (resample keeps it, clean removes it as a spike), within 2 GB of memory.
-  Write(dir_ / "big.csv", WithCoordinate(Read(take_), "1e12"));
+  WriteBytes(dir_ / "big.csv", WithCoordinate(ReadBytes(take_), "1e12"));
   // A cap on the address space shows that no allocation runs away; AddressSanitizer reserves
   // terabytes of address space up front, so its build runs without the cap.
 #if defined(__SANITIZE_ADDRESS__)
@@ -467,11 +443,11 @@ TEST_F(SafetyTest, AWildCoordinateIsNeverAnAllocation) {
   r = Shell("cd " + dir_.string() + " && " + limit +
             MOCAP_BIN_DIR "/mocap clean big.csv -o big_clean.csv --report big.json -q 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json report = nlohmann::json::parse(Read(dir_ / "big.json"));
+  const nlohmann::json report = nlohmann::json::parse(ReadBytes(dir_ / "big.json"));
   const nlohmann::json outliers = report["markers"][3]["outlier_frames"];
   EXPECT_NE(std::find(outliers.begin(), outliers.end(), 500), outliers.end()) << outliers.dump();
   // 1e308 mm: an error naming the marker and the frame.
-  Write(dir_ / "huge.csv", WithCoordinate(Read(take_), "1e308"));
+  WriteBytes(dir_ / "huge.csv", WithCoordinate(ReadBytes(take_), "1e308"));
   ExpectRefused("resample huge.csv -o huge_out.csv", 1,
                 {"huge.csv: marker 'TOOL', frame 500: coordinate 1e+308 mm is beyond"});
 }
@@ -480,17 +456,17 @@ TEST_F(SafetyTest, AbsurdRatesAreErrorsInAFewWords) {
   ExpectRefused("clean t.csv -o c.csv --rate 1e7", 2,
                 {"--rate: '1e7' is not a frame rate from 0.001 to 1000000 Hz"});
   ExpectRefused("resample t.csv -o c.csv --rate 1e9", 2, {"--rate: '1e9' is not a frame rate"});
-  Write(dir_ / "cfg.json", "{\"rate_hz\": 1e9}\n");
+  WriteBytes(dir_ / "cfg.json", "{\"rate_hz\": 1e9}\n");
   ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2,
                 {"cfg.json: 'rate_hz' is 1e+09", "from 0.001 to 1e+06 Hz"});
   fs::create_directories(dir_ / "in");
   fs::copy_file(take_, dir_ / "in/a.csv");
   ExpectRefused("batch in -o out --config cfg.json", 2, {"cfg.json: 'rate_hz' is 1e+09"});
-  Write(dir_ / "cfg.json", "{\"max_spike_rows\": 2.5}\n");
+  WriteBytes(dir_ / "cfg.json", "{\"max_spike_rows\": 2.5}\n");
   ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2,
                 {"cfg.json: 'max_spike_rows' is 2.5; expected a whole number of rows from 0 (any "
                  "run) to 1000"});
-  Write(dir_ / "cfg.json", "{\"max_spike_rows\": 1e300}\n");
+  WriteBytes(dir_ / "cfg.json", "{\"max_spike_rows\": 1e300}\n");
   ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2,
                 {"cfg.json: 'max_spike_rows' is 1e+300"});
   // Range errors print readable numbers, never DBL_MAX's 309 digits.
@@ -512,24 +488,24 @@ TEST_F(SafetyTest, NanAndInfiniteFlagValuesAreUsageErrors) {
 }
 
 TEST_F(SafetyTest, HostileEditListsAreErrors) {
-  Write(dir_ / "e400.json",
-        "{\"edits\": [{\"op\": \"time_scale\", \"range_s\": [1, 2], \"factor\": 1e400}]}\n");
+  WriteBytes(dir_ / "e400.json",
+             "{\"edits\": [{\"op\": \"time_scale\", \"range_s\": [1, 2], \"factor\": 1e400}]}\n");
   ExpectRefused("edit t.csv --edits e400.json -o o.csv", 1,
                 {"e400.json", "number overflow parsing '1e400'"});
-  Write(dir_ / "deep.json",
-        "{\"edits\": " + std::string(100000, '[') + std::string(100000, ']') + "}\n");
+  WriteBytes(dir_ / "deep.json",
+             "{\"edits\": " + std::string(100000, '[') + std::string(100000, ']') + "}\n");
   ExpectRefused("edit t.csv --edits deep.json -o o.csv", 1,
                 {"deep.json: byte", "nested deeper than 64 levels"});
   ExpectRefused("plot t.csv --out pics --edits deep.json", 1, {"nested deeper than 64 levels"});
-  Write(dir_ / "manifest.json",
-        "{\"takes\": " + std::string(100000, '[') + std::string(100000, ']') + "}\n");
+  WriteBytes(dir_ / "manifest.json",
+             "{\"takes\": " + std::string(100000, '[') + std::string(100000, ']') + "}\n");
   ExpectRefused("batch manifest.json -o out", 2,
                 {"manifest.json: byte", "nested deeper than 64 levels"});
-  Write(dir_ / "cfg.json", std::string(100000, '[') + std::string(100000, ']'));
+  WriteBytes(dir_ / "cfg.json", std::string(100000, '[') + std::string(100000, ']'));
   ExpectRefused("clean t.csv -o c.csv --config cfg.json", 2, {"cfg.json: byte", "nested deeper"});
   // A huge value in an error message is cut, not dumped whole.
-  Write(dir_ / "long.json",
-        "{\"edits\": [{\"op\": \"velocity\", \"range_s\": [" + std::string(5000, '1') + "]}]}\n");
+  WriteBytes(dir_ / "long.json", "{\"edits\": [{\"op\": \"velocity\", \"range_s\": [" +
+                                     std::string(5000, '1') + "]}]}\n");
   const ToolRun r = Run("edit t.csv --edits long.json -o o.csv");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_LT(r.output.size(), 400u) << r.output.size();
@@ -537,14 +513,15 @@ TEST_F(SafetyTest, HostileEditListsAreErrors) {
 
 TEST_F(SafetyTest, HugeMovesRatesAndGapsAreBoundedOrRefused) {
   // A 1e300 mm move or target would need unbounded memory: refused at the edit list.
-  Write(dir_ / "move.json",
-        "{\"edits\": [{\"op\": \"spatial_translate\", \"time_s\": 2, \"delta_mm\": [1e300, 0, 0], "
-        "\"range_s\": [1.5, 2.6]}]}\n");
+  WriteBytes(
+      dir_ / "move.json",
+      "{\"edits\": [{\"op\": \"spatial_translate\", \"time_s\": 2, \"delta_mm\": [1e300, 0, 0], "
+      "\"range_s\": [1.5, 2.6]}]}\n");
   ExpectRefused("edit t.csv --edits move.json -o o.csv", 1,
                 {"field 'delta_mm': [1e+300,0,0] is beyond +-1e+15 mm"});
-  Write(dir_ / "reach.json",
-        "{\"edits\": [{\"op\": \"reach\", \"time_s\": 2, \"target_mm\": [0, -1e20, 0], "
-        "\"range_s\": [1.5, 2.6]}]}\n");
+  WriteBytes(dir_ / "reach.json",
+             "{\"edits\": [{\"op\": \"reach\", \"time_s\": 2, \"target_mm\": [0, -1e20, 0], "
+             "\"range_s\": [1.5, 2.6]}]}\n");
   ExpectRefused("edit t.csv --edits reach.json -o o.csv", 1, {"field 'target_mm'", "is beyond"});
   // An output rate so low nothing could read the take back.
   ExpectRefused("clean t.csv -o c.csv --rate 1e-300", 2, {"'1e-300' is not a frame rate"});
@@ -554,9 +531,9 @@ TEST_F(SafetyTest, HugeMovesRatesAndGapsAreBoundedOrRefused) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = Run("clean t.csv -o big.csv --max-gap-s 1000 --report big.json -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "all.json"))["totals"],
-            nlohmann::json::parse(Read(dir_ / "big.json"))["totals"]);
-  EXPECT_GT(nlohmann::json::parse(Read(dir_ / "all.json"))["totals"]["frames_filled"], 0);
+  EXPECT_EQ(nlohmann::json::parse(ReadBytes(dir_ / "all.json"))["totals"],
+            nlohmann::json::parse(ReadBytes(dir_ / "big.json"))["totals"]);
+  EXPECT_GT(nlohmann::json::parse(ReadBytes(dir_ / "all.json"))["totals"]["frames_filled"], 0);
 }
 
 TEST_F(SafetyTest, ABvhNested20000JointsDeepIsAnError) {
@@ -571,16 +548,17 @@ TEST_F(SafetyTest, ABvhNested20000JointsDeepIsAnError) {
   for (int i = 0; i < depth; ++i) bvh += "}\n";
   bvh += "MOTION\nFrames: 1\nFrame Time: 0.01\n";
   for (int i = 0; i < 6 + 3 * (depth - 1); ++i) bvh += "0 ";
-  Write(dir_ / "deep.bvh", bvh + "\n");
+  WriteBytes(dir_ / "deep.bvh", bvh + "\n");
   ExpectRefused("convert deep.bvh copy.bvh", 1,
                 {"deep.bvh:4002: 'JOINT' opens level 1001 of the hierarchy"});
   ExpectRefused("clean deep.bvh -o copy.bvh", 1, {"at most 1000 nested levels"});
 }
 
 TEST_F(SafetyTest, AnEditRangeOutsideTheTakeSaysSo) {
-  Write(dir_ / "far.json",
-        "{\"edits\": [{\"op\": \"velocity\", \"markers\": [\"TOOL\"], \"range_s\": [100, 102], "
-        "\"time_s\": 101, \"delta_mm_per_s\": 5}]}\n");
+  WriteBytes(
+      dir_ / "far.json",
+      "{\"edits\": [{\"op\": \"velocity\", \"markers\": [\"TOOL\"], \"range_s\": [100, 102], "
+      "\"time_s\": 101, \"delta_mm_per_s\": 5}]}\n");
   ExpectRefused(
       "edit t.csv --edits far.json -o o.csv", 1,
       {"range_s [100, 102] s lies outside marker 'TOOL': its motion runs from 0 s to 9.99167 s"});
@@ -592,13 +570,13 @@ TEST_F(SafetyTest, AFolderOrAFifoAsInputIsNamedForWhatItIs) {
   fs::create_directories(dir_ / "takes.csv");
   ExpectRefused("info takes.csv", 2, {"takes.csv is a folder, not a file"});
   ASSERT_EQ(::mkfifo((dir_ / "pipe.csv").c_str(), 0644), 0);
-  const Tree before = Snapshot(dir_);
+  const FolderTree before = FolderSnapshot(dir_);
   const ToolRun r = Shell("cd " + dir_.string() +
                           " && timeout 20 " MOCAP_BIN_DIR "/mocap clean pipe.csv -o c.csv 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.output;  // 124 would be a hang
   EXPECT_NE(r.output.find("pipe.csv is a FIFO (named pipe), not a file"), std::string::npos)
       << r.output;
-  EXPECT_EQ(Differences(before, Snapshot(dir_)), "");
+  EXPECT_EQ(Differences(before, FolderSnapshot(dir_)), "");
 }
 
 TEST_F(SafetyTest, AFailedWriteToStandardOutputIsAFailure) {
@@ -606,7 +584,7 @@ TEST_F(SafetyTest, AFailedWriteToStandardOutputIsAFailure) {
       Shell("cd " + dir_.string() + " && " MOCAP_BIN_DIR "/mocap info t.csv > /dev/full 2>" +
             (dir_ / "err.txt").string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(Read(dir_ / "err.txt").find("cannot write to standard output"), std::string::npos);
+  EXPECT_NE(ReadBytes(dir_ / "err.txt").find("cannot write to standard output"), std::string::npos);
   const ToolRun json =
       Shell("cd " + dir_.string() +
             " && " MOCAP_BIN_DIR "/mocap info --json t.csv > /dev/full 2>/dev/null");
