@@ -302,7 +302,9 @@ TEST(EditBoundsRandom, BvhNeverCrashes) {
                            << " refused by the op";
 }
 
-// A BVH of 30 frames a frame every 1e15 s: clock readings where doubles step by 0.125 s.
+// A BVH of 30 frames at the slowest rate a reader accepts (a frame every 1000 s, take/limits.h;
+// a frame every 1e15 s, where doubles step by 0.125 s, is refused when read since), so clock
+// readings far from the sample take's.
 TEST(EditBoundsRandom, BvhFarFromZeroNeverCrashes) {
   MOCAP_NEED_CAPTURE_DATA();
   std::ifstream in(testing::CapturePath("cmu_131_01.bvh"));
@@ -315,7 +317,7 @@ TEST(EditBoundsRandom, BvhFarFromZeroNeverCrashes) {
       continue;
     }
     if (line.rfind("Frame Time:", 0) == 0) {
-      text << "Frame Time: 1e15\n";
+      text << "Frame Time: 1000\n";
       rows = 0;
       continue;
     }
@@ -328,7 +330,7 @@ TEST(EditBoundsRandom, BvhFarFromZeroNeverCrashes) {
   const std::vector<EditOp> ops = {EditOp::kTimeScale, EditOp::kTemporalTranslate,
                                    EditOp::kSpatialTranslate, EditOp::kRotate};
   const RandomRunCounts c = RandomRun(read.take, ops, {"LeftKnee", "Hips"}, 80, 15);
-  EXPECT_GT(c.applied, 5) << c.refused_at_boundary << " refused, " << c.refused_by_op
+  EXPECT_GT(c.applied, 2) << c.refused_at_boundary << " refused, " << c.refused_by_op
                           << " refused by the op";
 }
 

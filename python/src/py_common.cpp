@@ -87,8 +87,8 @@ void CheckIntArg(const char* name, int64_t value, const CLI::Validator& rule) {
 }
 
 void CheckTake(const PyTake& t) {
-  Check(t.take.Validate());
   Check(CheckTakeCoordinates(t.take, t.path.empty() ? "the take" : t.path));
+  Check(t.take.Validate());
 }
 
 namespace {

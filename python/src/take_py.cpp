@@ -15,6 +15,7 @@
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_bounds.h"
 #include "mocap/io/take_file.h"
+#include "mocap/take/labels.h"
 #include "mocap/take/limits.h"
 #include "py_common.h"
 #include "take_info.h"
@@ -255,8 +256,13 @@ TakePtr FromArrays(const py::object& positions_obj, const py::object& names_obj,
     }
     take.tracks.push_back(std::move(track));
   }
-  Check(take.Validate());
   Check(CheckTakeCoordinates(take, "positions"));
+  Check(take.Validate());
+  // Names given twice follow a file's repeated labels (take/labels.h): each point its own
+  // name, the given one kept as its label, and a warning.
+  for (const RepeatedLabel& r : MakeNamesUnique(&take))
+    t->warnings.push_back(RepeatedLabelWarning(r, ""));
+  Warn(t->warnings);
   return t;
 }
 

@@ -217,7 +217,7 @@ def test_gap_and_tolerance_have_the_flags_rules(value, tmp_path):
 
 def test_other_arguments_raise_value_or_type_errors(tmp_path):
     take = mocap.read(SAMPLE)
-    with pytest.raises(ValueError, match=r"^rate_hz: '0.0' is not a frame rate in Hz"):
+    with pytest.raises(ValueError, match=r"^rate_hz: '0.0' is not a frame rate from 0.001 to 1000000 Hz"):
         mocap.resample(take, 0.0)
     with pytest.raises(ValueError, match=r"^rate_hz: 'nan' is not a frame rate"):
         mocap.resample(take, math.nan)

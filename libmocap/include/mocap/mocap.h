@@ -37,6 +37,7 @@
 #include "mocap/io/c3d.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/output_files.h"
+#include "mocap/io/take_bounds.h"
 #include "mocap/io/take_file.h"
 #include "mocap/io/trc.h"
 #include "mocap/io/utf8.h"
