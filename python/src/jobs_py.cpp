@@ -208,6 +208,7 @@ EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std:
                        {"frame_count", count},
                        {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
                        {"warnings", take_warnings},
+                       {"file_warnings", t->warnings},  // the reader's, as mocap edit's report
                        {"edits", report_edits},
                        {"non_marker_points", tool::NonMarkerPointsJson(take)}};
   r.report = tool::DumpJson(report, 1);
