@@ -203,6 +203,20 @@ TEST(EventScript, EchoesAShortEscapedWordAndSkipsAByteOrderMark) {
       << r.status().message();
 }
 
+// A number too small for a double is that number rounded, not "not within +-1e6" (std::stod
+// threw out_of_range on it); a word with something after the number is still refused.
+TEST(EventScript, ANumberBelowTheSmallestDoubleIsANumber) {
+  Result<std::vector<InputEvent>> r = ParseEventScript("move 1e-320 2\nwait 1e-400\n", "e.txt");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->size(), 2u);
+  EXPECT_EQ((*r)[0].px.x(), 1e-320);
+  EXPECT_EQ((*r)[1].wait_ms, 0.0);
+  r = ParseEventScript("move 12px 2\n", "e.txt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("'12px' is not a number"), std::string::npos)
+      << r.status().message();
+}
+
 TEST(ViewerOptions, RefusesEachFieldOutOfRangeByName) {
   EXPECT_TRUE(ViewerOptions{}.Validate().ok());
   ViewerOptions o;

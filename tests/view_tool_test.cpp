@@ -156,6 +156,19 @@ TEST_F(ViewToolTest, ABadScriptLineIsAnErrorNamingTheFileAndLine) {
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/s.json"));
 }
 
+// A take without frames is said to have none ("runs from 0 s to -0.01 s" before), and
+// nothing is written.
+TEST_F(ViewToolTest, ATakeWithoutFramesSaysSo) {
+  Write("none.csv", "# frame_rate_hz: 100\nframe,time_s,A_x,A_y,A_z\n");
+  Write("empty.txt", "");
+  const ToolRun r = Mocap("view " + dir_ + "/none.csv --time 5 --script " + dir_ +
+                          "/empty.txt --state-json " + dir_ + "/s.json");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the take has no frames"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("runs from"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/s.json"));
+}
+
 TEST_F(ViewToolTest, AnOutputThatIsAnInputIsRefused) {
   Write("empty.txt", "");
   ToolRun r = Mocap(view_ + " --script " + dir_ + "/empty.txt -o " + sample_);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -44,13 +45,12 @@ class LineReader {
   }
   Result<double> Number(size_t i, const char* what, double limit) const {
     if (i >= words_.size()) return Error(fmt::format("missing {} (expected a number)", what));
-    double v = 0.0;
-    size_t used = 0;
-    try {
-      v = std::stod(words_[i], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
+    // strtod, not stod: a number too small for a double (1e-320) is that number rounded
+    // (stod throws out_of_range on it), and a word strtod stops short of is no number.
+    const char* begin = words_[i].c_str();
+    char* end = nullptr;
+    const double v = std::strtod(begin, &end);
+    const size_t used = static_cast<size_t>(end - begin);
     if (used != words_[i].size() || !(std::abs(v) <= limit))
       return Error(
           fmt::format("{} '{}' is not a number within +-{:g}", what, Shown(words_[i]), limit));

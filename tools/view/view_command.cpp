@@ -146,6 +146,10 @@ Stop SetUpState(const ViewArgs& args, ViewRun* run) {
   const double t = args.time_s.value_or(take.StartTime());
   // Within half a frame of the take: --time is rounded to the nearest frame.
   const double half_frame = 0.5 / take.frame_rate_hz;
+  if (take.FrameCount() == 0) {
+    fmt::print(stderr, "mocap view: the take has no frames: nothing to show\n");
+    return 1;
+  }
   if (!(t >= take.StartTime() - half_frame && t <= take.EndTime() + half_frame)) {
     fmt::print(stderr, "mocap view: --time {}: the take runs from {} s to {} s\n", t,
                take.StartTime(), take.EndTime());
