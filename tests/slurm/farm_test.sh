@@ -6,8 +6,9 @@
 # command, and the outputs compared byte for byte with one `mocap batch` run. Then a shard's
 # outputs are removed, the shard is run again, killed with scancel mid-run and resubmitted:
 # it completes the rest, skipping what it had done. Every daemon it starts is stopped on
-# exit. Twelve takes, three a shard: the fewest with which a shard cleaning two at a time is
-# still at work on one when the first is done (the kill needs a shard mid-run).
+# exit. Twenty takes, five a shard: a cancelled batch finishes the takes it has started (two
+# at a time) and starts no more, so a shard killed when its first take is done still has
+# takes left for the resubmission (with three a shard it had none: all three were done).
 #
 # Usage: farm_test.sh MOCAP_BINARY SOURCE_DIR. Needs root (the daemons run as root here)
 # and Debian's slurm-wlm and munge (installed when missing). Where they cannot be had or
@@ -108,12 +109,12 @@ if [ "${state:-}" != idle ]; then
 fi
 echo "farm_test: cluster up on port $port" >&2
 
-# The shoot: 12 takes in three folders, the bundled take at 960 Hz (about a second each to
+# The shoot: 20 takes in three folders, the bundled take at 960 Hz (about a second each to
 # clean, so that a shard is still running when it is cancelled).
 shoot="$work/shoots/day3"
 mkdir -p "$shoot"
 "$mocap" resample "$source_dir/data/sample_take.csv" -o "$work/take960.csv" --rate 960 2> /dev/null
-for i in $(seq -w 1 12); do
+for i in $(seq -w 1 20); do
   mkdir -p "$shoot/t$((10#$i % 3))"
   cp "$work/take960.csv" "$shoot/t$((10#$i % 3))/take$i.csv"
 done
@@ -175,7 +176,7 @@ import csv, re, sys
 single, merged = ([r for r in csv.DictReader(open(p))] for p in sys.argv[1:3])
 ok = re.compile(sys.argv[3])
 by_file = {r["file"]: r for r in single}
-assert len(merged) == len(single) == 12, (len(merged), len(single))
+assert len(merged) == len(single) == 20, (len(merged), len(single))
 assert sorted(r["file"] for r in merged) == sorted(by_file)
 for r in merged:
     assert ok.fullmatch(r["status"]), r
@@ -199,33 +200,45 @@ for r in rows[1::4]:
     print(r["file"])
 PY
 )
-[ "${#shard1[@]}" -eq 3 ] || fail "expected 3 takes in shard 1, found ${#shard1[@]}"
-rm -f "$work/shoots/day3_clean"/batch_summary.shard-1-of-4.* "$work/shoots/day3_clean/batch_summary.csv"
+[ "${#shard1[@]}" -eq 5 ] || fail "expected 5 takes in shard 1, found ${#shard1[@]}"
+# The kill must land while the shard is at work: on a quiet machine a shard of short
+# takes can finish between two polls, so a shard that ended before the kill is run again
+# (up to three times) rather than taken as a failure of the resume.
+kill_shard1() {
+  rm -f "$work/shoots/day3_clean"/batch_summary.shard-1-of-4.* "$work/shoots/day3_clean/batch_summary.csv"
+  for take in "${shard1[@]}"; do
+    rel=${take#"$shoot/"}
+    rm -f "$work/shoots/day3_clean/$rel" "$work/shoots/day3_clean/$rel".*
+  done
+  [ -z "$(find "$work/shoots/day3_clean" -name 'batch_summary.shard-1-*')" ] || fail "shard 1's summary is left"
+  job=$(sbatch --parsable --array=1 -o "$work/log/kill-%A_%a.out" farm.sh)
+  killed=""
+  for _ in $(seq 1 1200); do
+    if [ "$(squeue -h -j "${job}_1" -o %T 2> /dev/null)" = RUNNING ]; then
+      for take in "${shard1[@]}"; do
+        if [ -f "$work/shoots/day3_clean/${take#"$shoot/"}.report.json" ]; then
+          scancel "${job}_1"
+          killed=yes
+          break 2
+        fi
+      done
+    fi
+    sleep 0.05
+  done
+  [ -n "$killed" ] || fail "shard 1 was never seen running"
+  while [ -n "$(squeue -h -j "$job" 2> /dev/null)" ]; do sleep 0.5; done
+  done_before=$(grep -c ',cleaned,' "$work/shoots/day3_clean/batch_summary.shard-1-of-4.csv" 2> /dev/null || true)
+  echo "farm_test: shard 1 cancelled with ${done_before:-0} takes done" >&2
+}
 for take in "${shard1[@]}"; do
-  rel=${take#"$shoot/"}
-  [ -f "$work/shoots/day3_clean/$rel.report.json" ] || fail "no report of $rel from the array"
-  rm -f "$work/shoots/day3_clean/$rel" "$work/shoots/day3_clean/$rel".*
+  [ -f "$work/shoots/day3_clean/${take#"$shoot/"}.report.json" ] || fail "no report of ${take#"$shoot/"} from the array"
 done
-[ -z "$(find "$work/shoots/day3_clean" -name 'batch_summary.shard-1-*')" ] || fail "shard 1's summary is left"
-job=$(sbatch --parsable --array=1 -o "$work/log/kill-%A_%a.out" farm.sh)
-killed=""
-for _ in $(seq 1 1200); do
-  if [ "$(squeue -h -j "${job}_1" -o %T 2> /dev/null)" = RUNNING ]; then
-    for take in "${shard1[@]}"; do
-      if [ -f "$work/shoots/day3_clean/${take#"$shoot/"}.report.json" ]; then
-        scancel "${job}_1"
-        killed=yes
-        break 2
-      fi
-    done
-  fi
-  sleep 0.1
+for attempt in 1 2 3; do
+  kill_shard1
+  [ "${done_before:-0}" -lt 5 ] && break
+  echo "farm_test: shard 1 finished before scancel stopped it (attempt $attempt); again" >&2
 done
-[ -n "$killed" ] || fail "shard 1 was never seen running"
-while [ -n "$(squeue -h -j "$job" 2> /dev/null)" ]; do sleep 0.5; done
-done_before=$(grep -c ',cleaned,' "$work/shoots/day3_clean/batch_summary.shard-1-of-4.csv" 2> /dev/null || true)
-echo "farm_test: shard 1 cancelled with ${done_before:-0} takes done" >&2
-[ "${done_before:-0}" -lt 3 ] || fail "shard 1 finished before scancel stopped it"
+[ "${done_before:-0}" -lt 5 ] || fail "shard 1 finished before scancel stopped it, three times"
 sbatch --wait --quiet --array=1 -o "$work/log/resubmit-%A_%a.out" farm.sh ||
   fail "the resubmitted shard failed"
 grep -q ',interrupted,\|,failed,' "$work/shoots/day3_clean/batch_summary.shard-1-of-4.csv" &&
