@@ -128,8 +128,9 @@ TEST(CleanSample, CloserToTheTruthThanTheRawTakeAtEveryMarker) {
   const std::pair<const char*, int64_t> spikes[] = {
       {"LASI", 450}, {"RASI", 800}, {"RHAND", 150}, {"TOOL", 1000}};
   for (const auto& [name, row] : spikes) {
+    const std::string wanted = name;  // a lambda cannot capture a structured binding in C++17
     const auto m = std::find_if(r.report.markers.begin(), r.report.markers.end(),
-                                [&](const MarkerCleanReport& c) { return c.name == name; });
+                                [&](const MarkerCleanReport& c) { return c.name == wanted; });
     ASSERT_NE(m, r.report.markers.end()) << name;
     EXPECT_NE(std::find(m->outliers.begin(), m->outliers.end(), row), m->outliers.end())
         << name << " row " << row;
