@@ -338,11 +338,7 @@ TEST_F(RoundTrip, PlotOfASlowTakesRotationIsBoundedByItsPicture) {
   // the same plot of a 30 Hz take needs (80 MB resident).
   std::string text = BvhText(30);
   Write("slow.bvh", text.replace(text.find("0.0333333"), 9, "1000"));
-#if defined(__SANITIZE_ADDRESS__)
-  const std::string limit;  // AddressSanitizer reserves terabytes of address space up front
-#else
-  const std::string limit = "ulimit -v 400000 && ";
-#endif
+  const std::string limit = testing::AddressSpaceCap(400000);
   const ToolRun r =
       Shell("cd " + dir_ + " && " + limit +
             "timeout 60 " MOCAP_BIN_DIR "/mocap plot slow.bvh --out pics --rotation Chest 2>&1");

@@ -430,13 +430,8 @@ std::string WithCoordinate(const std::string& sample, const std::string& value) 
 TEST_F(SafetyTest, AWildCoordinateIsNeverAnAllocation) {
   // 1e12 mm: data (resample keeps it, clean removes it as a spike), within 2 GB of memory.
   WriteBytes(dir_ / "big.csv", WithCoordinate(ReadBytes(take_), "1e12"));
-  // A cap on the address space shows that no allocation runs away; AddressSanitizer reserves
-  // terabytes of address space up front, so its build runs without the cap.
-#if defined(__SANITIZE_ADDRESS__)
-  const std::string limit;
-#else
-  const std::string limit = "ulimit -v 2000000 && ";
-#endif
+  // A cap on the address space shows that no allocation runs away (none under ASan).
+  const std::string limit = testing::AddressSpaceCap(2000000);
   ToolRun r = Shell("cd " + dir_.string() + " && " + limit +
                     MOCAP_BIN_DIR "/mocap resample big.csv -o big_out.csv 2>&1");
   EXPECT_EQ(r.exit_code, 0) << r.output;

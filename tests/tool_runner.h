@@ -29,6 +29,25 @@ inline ToolRun Shell(const std::string& command) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+// "ulimit -v KB && ", a cap on the address space of what a shell command runs, to show that
+// no allocation runs away; empty in a build with AddressSanitizer, which reserves terabytes
+// of address space up front (GCC says so with __SANITIZE_ADDRESS__, clang with
+// __has_feature(address_sanitizer)).
+inline std::string AddressSpaceCap(long kilobytes) {
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  constexpr bool kAsan = true;
+#else
+  constexpr bool kAsan = false;
+#endif
+#else
+  constexpr bool kAsan = false;
+#endif
+  return kAsan ? std::string() : "ulimit -v " + std::to_string(kilobytes) + " && ";
+}
+
 // `mocap ARGS`, with stderr folded into the output.
 inline ToolRun Mocap(const std::string& args) {
   return Shell(std::string(MOCAP_BIN_DIR "/mocap ") + args + " 2>&1");

@@ -57,11 +57,20 @@ std::string CheckApi(const void* api_bytes) {
   return "";
 }
 
+// The entry's interface, called through the entry's own type: empty when it is this
+// build's, else why not (after the plugin's path). The child's probe and the load share it.
+using Entry = const DrawingApi* (*)();
+std::string CheckEntry(void* symbol) {
+  const DrawingApi* api = reinterpret_cast<Entry>(symbol)();
+  if (api == nullptr) return "gave no interface";
+  return CheckApi(api);
+}
+
 // The file checked (drawing_plugin_check.h): its headers, then a load in a child process,
 // so that a file that would crash or hang the loader stops the command with a message.
 Status CheckBeforeLoading(const std::string& path) {
   if (Status s = CheckPluginFile(path, kDrawingEntry); !s.ok()) return s;
-  return ProbePluginInChild(path, kDrawingEntry, &CheckApi);
+  return ProbePluginInChild(path, kDrawingEntry, &CheckEntry);
 }
 
 Result<const DrawingApi*> Open() {
@@ -80,20 +89,15 @@ Result<const DrawingApi*> Open() {
     return Status(ErrorCode::kIoError,
                   what + ": " + (reason != nullptr ? reason : path + ": unknown reason") + where);
   }
-  using Entry = const DrawingApi* (*)();
-  auto entry = reinterpret_cast<Entry>(::dlsym(handle, kDrawingEntry));
+  void* entry = ::dlsym(handle, kDrawingEntry);
   if (entry == nullptr) {
     return Status(ErrorCode::kIoError, what + ": " + path + " has no " +
                                            std::string(kDrawingEntry) +
                                            " (not a mocap drawing plugin)");
   }
-  const DrawingApi* api = entry();
-  if (api == nullptr) {
-    return Status(ErrorCode::kIoError, what + ": " + path + " gave no interface");
-  }
-  if (std::string why = CheckApi(api); !why.empty())
+  if (std::string why = CheckEntry(entry); !why.empty())
     return Status(ErrorCode::kIoError, what + ": " + path + " " + why);
-  return api;  // the handle stays open for the process's life
+  return reinterpret_cast<Entry>(entry)();  // the handle stays open for the process's life
 }
 
 }  // namespace

@@ -244,10 +244,9 @@ Status CheckOpenFile(int fd, const std::string& path, const std::string& entry,
   }
   void* symbol = ::dlsym(handle, entry.c_str());
   if (symbol == nullptr) fail(path + " has no " + entry + " (not a mocap drawing plugin)");
-  using Entry = const void* (*)();
-  const void* api = reinterpret_cast<Entry>(symbol)();
-  if (api == nullptr) fail(path + " gave no interface");
-  if (std::string why = check(api); !why.empty()) fail(path + " " + why);
+  // The caller's check calls the entry through the function type it really has (a call
+  // through another type is undefined, and UBSan's function check stops it).
+  if (std::string why = check(symbol); !why.empty()) fail(path + " " + why);
   ::_exit(0);
 }
 

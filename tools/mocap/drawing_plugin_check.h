@@ -38,14 +38,15 @@ struct PluginProbeOptions {
   double timeout_s = 20.0;
 };
 
-// Loads `path` in a forked child (dlopen, dlsym(entry), calls `check` on what the entry
-// returns, exits); Ok when the child exits 0. kIoError naming `path` and how the child
+// Loads `path` in a forked child (dlopen, dlsym(entry), hands the entry's address to
+// `check`, which calls it through its real type and checks what it returns, exits); Ok when
+// the child exits 0. kIoError naming `path` and how the child
 // failed: the loader's message, the signal that killed it (e.g. SIGBUS), `check`'s refusal,
 // or the timeout. The parent's memory, files and output are untouched whatever the child
 // does (it exits with _exit; what it writes to stderr is captured into the message).
 // `check` returns an empty string for a good interface, else why it is not one, as words
 // that follow the path ("is from another build ...").
-using PluginEntryCheck = std::string (*)(const void* api);
+using PluginEntryCheck = std::string (*)(void* entry);
 Status ProbePluginInChild(const std::string& path, const std::string& entry, PluginEntryCheck check,
                           const PluginProbeOptions& options = {});
 
