@@ -250,8 +250,13 @@ TEST_F(ScratchDirTest, APluginThatCrashesTheLoaderStopsOnlyTheChild) {
       std::memcpy(b->data() + at, &r, sizeof r);
     }
   };
-  ExpectTheDrawingCommandsRefuse(dir_ + "/w", PluginCopy(dir_, "w/wild.so", wild),
-                                 "loading it crashed the loader with SIGSEGV (Segmentation fault)");
+  // Under AddressSanitizer its runtime catches the child's SIGSEGV, reports it and exits 1;
+  // the command still stops with the child's words.
+  ExpectTheDrawingCommandsRefuse(
+      dir_ + "/w", PluginCopy(dir_, "w/wild.so", wild),
+      testing::kUnderAddressSanitizer
+          ? "AddressSanitizer: SEGV"
+          : "loading it crashed the loader with SIGSEGV (Segmentation fault)");
   const auto garbage = [](std::string* b) {
     const auto [offset, size] = Section(*b, ".rela.dyn");
     for (size_t i = offset; i < offset + size; ++i) (*b)[i] = static_cast<char>(0x5a ^ (i * 131));

@@ -29,23 +29,25 @@ inline ToolRun Shell(const std::string& command) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-// "ulimit -v KB && ", a cap on the address space of what a shell command runs, to show that
-// no allocation runs away; empty in a build with AddressSanitizer, which reserves terabytes
-// of address space up front (GCC says so with __SANITIZE_ADDRESS__, clang with
-// __has_feature(address_sanitizer)).
-inline std::string AddressSpaceCap(long kilobytes) {
+// Whether this build has AddressSanitizer (GCC says so with __SANITIZE_ADDRESS__, clang with
+// __has_feature(address_sanitizer)): its runtime reserves terabytes of address space up
+// front and catches a crash itself (a report and exit 1, not death by the signal).
 #if defined(__SANITIZE_ADDRESS__)
-  constexpr bool kAsan = true;
+inline constexpr bool kUnderAddressSanitizer = true;
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-  constexpr bool kAsan = true;
+inline constexpr bool kUnderAddressSanitizer = true;
 #else
-  constexpr bool kAsan = false;
+inline constexpr bool kUnderAddressSanitizer = false;
 #endif
 #else
-  constexpr bool kAsan = false;
+inline constexpr bool kUnderAddressSanitizer = false;
 #endif
-  return kAsan ? std::string() : "ulimit -v " + std::to_string(kilobytes) + " && ";
+
+// "ulimit -v KB && ", a cap on the address space of what a shell command runs, to show that
+// no allocation runs away; empty under AddressSanitizer.
+inline std::string AddressSpaceCap(long kilobytes) {
+  return kUnderAddressSanitizer ? std::string() : "ulimit -v " + std::to_string(kilobytes) + " && ";
 }
 
 // `mocap ARGS`, with stderr folded into the output.
