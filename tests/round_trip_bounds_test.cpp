@@ -304,6 +304,26 @@ TEST_F(RoundTrip, ReadersRefuseARateNoWriterCouldKeep) {
       << r.status().message();
 }
 
+// Offsets that are each finite can put a joint past the coordinate bound (fuzz/bvh_fuzz found
+// an End Site 5e36 units out): ParseBvh refuses the file, as ReadTake does, and a BVH just
+// inside the bound reads and writes back.
+TEST_F(RoundTrip, ParseBvhRefusesAJointNoWriterCouldKeep) {
+  std::string text = BvhText(2);
+  text.replace(text.find("OFFSET 0 5 0"), 12, "OFFSET 0 5e36 0");
+  Result<TakeRead> r = ParseBvh(text, "far.bvh");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kParseError);
+  EXPECT_EQ(r.status().message().rfind("far.bvh: marker 'Chest_End', frame 1: coordinate ", 0), 0u)
+      << r.status().message();
+  text = BvhText(2);
+  text.replace(text.find("OFFSET 0 5 0"), 12, "OFFSET 0 9e13 0");  // 9e14 mm, inside 1e15
+  r = ParseBvh(text, "near.bvh");
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  Result<std::string> written = FormatBvh(r->take);
+  ASSERT_TRUE(written.ok()) << written.status().message();
+  EXPECT_TRUE(ParseBvh(*written, "again.bvh").ok());
+}
+
 // --- The commands ----------------------------------------------------------------------------
 
 TEST_F(RoundTrip, ConvertWritesOnlyWhatInfoReads) {

@@ -398,6 +398,11 @@ Result<TakeRead> ParseBvh(std::string_view text, const std::string& source,
   if (Status s = ReadMotionHeader(r, &header); !s.ok()) return s;
   if (Status s = ReadFrameRows(r, header); !s.ok()) return s;
   BuildTake(r, header);
+  // Every joint the skeleton puts within take/limits.h's bounds, as ReadTake holds every
+  // reader's take: offsets and rotations that are each finite can still place a joint where
+  // no writer could put it (an End Site 5e36 units out).
+  if (Status s = r.out.take.Validate(); !s.ok())
+    return Status(ErrorCode::kParseError, source + ": " + s.message());
   return std::move(r.out);
 }
 
