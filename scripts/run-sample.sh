@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The README's first command: set up (packages, configure, build), then run the main job on
-# the bundled sample take, writing into out/sample/ (or the folder given as $1).
+# the bundled sample take, writing into out/sample/ (or the folder given as $1). It builds
+# only the program and its drawing plugin (mocap_tool needs mocap_drawing); the README's test
+# command (scripts/test.sh) builds the rest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+MOCAP_BUILD_TARGETS=${MOCAP_BUILD_TARGETS:-mocap_tool} bash scripts/setup.sh
 out=${1:-out/sample}
 mkdir -p "$out"
 bin=${MOCAP_BUILD_DIR:-build}/bin

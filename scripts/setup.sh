@@ -23,7 +23,8 @@ packages=(
 bash scripts/install-packages.sh "${packages[@]}"
 
 # Optional: MOCAP_BUILD_DIR (default build), MOCAP_BUILD_TYPE (default Release),
-# MOCAP_CXX_FLAGS (one string of compiler flags), MOCAP_CMAKE_ARGS (extra -D options).
+# MOCAP_CXX_FLAGS (one string of compiler flags), MOCAP_CMAKE_ARGS (extra -D options),
+# MOCAP_BUILD_TARGETS (below).
 build_dir=${MOCAP_BUILD_DIR:-build}
 args=(-S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="${MOCAP_BUILD_TYPE:-Release}")
 [ -n "${MOCAP_CXX_FLAGS:-}" ] && args+=("-DCMAKE_CXX_FLAGS=$MOCAP_CXX_FLAGS")
@@ -38,4 +39,11 @@ if [ "${MOCAP_CCACHE:-1}" != 0 ] && command -v ccache > /dev/null &&
   args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 cmake "${args[@]}" "${extra[@]}"
-cmake --build "$build_dir" -j "$(nproc)"
+# MOCAP_BUILD_TARGETS (space-separated CMake targets): only those and what they need; unset,
+# everything (the program, its plugin, the Python module, the tests, the benchmarks).
+read -r -a targets <<< "${MOCAP_BUILD_TARGETS:-}"
+if ((${#targets[@]})); then
+  cmake --build "$build_dir" -j "$(nproc)" --target "${targets[@]}"
+else
+  cmake --build "$build_dir" -j "$(nproc)"
+fi
