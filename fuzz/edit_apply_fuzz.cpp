@@ -1,7 +1,7 @@
 // Any text as an edit list, read and applied as `mocap edit IN --edits LIST -o OUT` applies it
-// (tools/mocap/command_edit.cpp: ParseEditList, CheckEditsNameMarkers, ApplyEditForBvh for
-// each edit in order, EditedFrameCount, then EditedBvhOutput for a BVH take or EditedTake
-// for the others, and the output formatted as the command writes it) to real takes: a small
+// (ParseEditList, CheckEditsNameMarkers, then tools/mocap/edit_list_job.h's
+// ApplyEditListToFit, the function `mocap edit` runs, for the take's own format, and the
+// output formatted as the command writes it) to real takes: a small
 // generated marker take, a small generated BVH skeleton, and every take in the folder
 // $MOCAP_EDIT_FUZZ_TAKES (default edit_takes/ in the current folder; scripts/fuzz.sh puts the
 // sample take and the first 2 s of a CMU BVH there). Each take's markers are fitted once, at
@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "bvh_edit.h"
 #include "edit_job.h"
 #include "edit_json.h"
+#include "edit_list_job.h"
 #include "mocap/io/bvh.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
@@ -107,35 +107,16 @@ void AddTake(const std::string& name, Result<mocap::TakeRead> read) {
   Takes().push_back(std::move(t));
 }
 
-// The edit list applied to one take, as mocap edit applies it; the output formatted.
+// The edit list applied to one take by the function mocap edit runs (ApplyEditListToFit,
+// from the take's fit), for the take's own format; the output formatted.
 void ApplyToTake(const std::vector<Edit>& edits, const FittedTake& t) {
   if (!mocap::tool::CheckEditsNameMarkers(edits, t.take, "fuzz.json").ok()) return;
-  std::vector<MarkerMotions> markers = t.markers;
-  mocap::tool::BvhEditTrail trail;
-  double duration_change = 0.0;
-  for (const Edit& e : edits) {
-    std::vector<std::string> warnings;
-    std::vector<mocap::RemovedSamples> removed;
-    double change = 0.0;
-    if (!mocap::tool::ApplyEditForBvh(e, t.take, &markers, &warnings, &trail, &change, &removed)
-             .ok()) {
-      return;
-    }
-    duration_change += change;
-  }
-  Result<int64_t> count = mocap::tool::EditedFrameCount(t.take, markers, duration_change);
-  if (!count.ok()) return;
+  const mocap::TakeFormat format = t.take.bvh ? mocap::TakeFormat::kBvh : mocap::TakeFormat::kCsv;
+  Result<mocap::tool::EditListOutcome> out = mocap::tool::ApplyEditListToFit(
+      t.take, edits, t.markers, format, {t.name, "fuzz.json", "out"});
+  if (!out.ok()) return;
   std::vector<std::string> warnings;
-  Take out;
-  if (t.take.bvh) {
-    Result<Take> bvh =
-        mocap::tool::EditedBvhOutput(edits, trail, t.take, t.markers, markers, *count, &warnings);
-    if (!bvh.ok()) return;
-    out = std::move(bvh).value();
-  } else {
-    out = mocap::tool::EditedTake(t.take, markers, *count, &warnings);
-  }
-  (void)mocap::FormatTake(out, t.name, &warnings);
+  (void)mocap::FormatTake(out->take, t.name, &warnings);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "capture_data.h"
+#include "file_util.h"
 #include "mocap/io/atomic_file.h"
 #include "mocap/io/c3d.h"
 #include "mocap/io/csv.h"
@@ -106,6 +107,28 @@ TEST_F(ToolTest, InfoDescribesATakeInTextAndJson) {
                             "\"longest_gap_frames\": 90", "\"analog_channels\": 0"}) {
     EXPECT_NE(json.output.find(field), std::string::npos) << field << "\n" << json.output;
   }
+}
+
+// One rule for a take's duration in every report: frames / rate (the edit report gave
+// (frames - 1) / rate while info and the batch summary gave frames / rate).
+TEST_F(ToolTest, EveryReportGivesTheDurationAsFramesOverTheRate) {
+  const auto duration = [&](const std::string& path) {
+    return nlohmann::json::parse(ReadFileToString(path).value()).at("duration_s").get<double>();
+  };
+  const std::string empty = dir_ + "/none.json";
+  mocap::testing::WriteBytes(empty, "{\"edits\": []}");
+  ASSERT_EQ(Mocap("edit " + sample_ + " --edits " + empty + " -o " + dir_ + "/e.csv --report " +
+                  dir_ + "/e.json")
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      Mocap("clean " + sample_ + " -o " + dir_ + "/c.csv --report " + dir_ + "/c.json").exit_code,
+      0);
+  const ToolRun info = Mocap("info --json " + sample_);
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  const double info_s = nlohmann::json::parse(info.output).at("duration_s").get<double>();
+  EXPECT_EQ(info_s, 1200 / 120.0);
+  EXPECT_EQ(duration(dir_ + "/e.json"), info_s);
 }
 
 TEST_F(ToolTest, UnitsFlagSetsACsvInputsUnitsOnEveryCommand) {

@@ -14,6 +14,7 @@ add_library(mocap_jobs STATIC
   mocap/clean_options.cpp
   mocap/cli_checks.cpp
   mocap/edit_job.cpp
+  mocap/edit_list_job.cpp
   mocap/edit_json.cpp
   mocap/fit_flags.cpp
   mocap/fit_json.cpp

@@ -191,15 +191,22 @@ def clean(take, *, output="", **options):
     return cleaned, _json.loads(report)
 
 
-def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None):
-    """Fits every marker and applies an edit list as `mocap edit` does: (Take, report dict).
+def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None, output_format=None):
+    """Fits every marker and applies an edit list as `mocap edit` does (the same function):
+    (Take, report dict), the report as `mocap edit --report` writes it.
 
     edits: a list of dicts in the edit-list schema (docs/edit-list.md), a dict
     {"edits": [...]}, or the path of an edit-list file. first: apply only the first N.
-    The edited take holds every marker's edited motion at the input's frame times (over the
-    new duration); write it to a marker format (.c3d, .trc, .csv). Warnings become
-    UserWarnings; an edit that cannot be applied raises ValueError naming it.
+    output_format: the format the take is for, as `mocap edit -o` takes it from the output's
+    extension: None (a marker format: .c3d, .trc, .csv) or "bvh". The edited take holds every
+    marker's edited motion at the input's frame times (over the new duration). A BVH take
+    is edited from its skeleton (bones rigid) for "bvh", and for any format when the list
+    has a `rotate` or moves a joint by IK; it can then be written as BVH too. Warnings
+    become UserWarnings; an edit that cannot be applied raises ValueError naming it.
     """
+    if output_format not in (None, "bvh", "trc", "csv", "c3d"):
+        raise ValueError(f"output_format: expected None, 'bvh', 'trc', 'csv' or 'c3d', "
+                         f"got {output_format!r}")
     if isinstance(edits, (str, bytes, _os.PathLike)):
         source, text, is_path = _path(edits), "", True
     else:
@@ -207,7 +214,8 @@ def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None):
         source, text, is_path = "edits", _json.dumps(doc), False
     r = _mocap._edit(take, text, source, is_path, _opt_real("tolerance_mm", tolerance_mm),
                      _opt_real("max_gap_s", max_gap_s),
-                     None if first is None else _clamped("first", first, _INT64))
+                     None if first is None else _clamped("first", first, _INT64),
+                     output_format or "")
     for w in r.warnings:
         _warnings.warn(w, UserWarning, stacklevel=2)
     return r.take, _json.loads(r.report)

@@ -18,6 +18,7 @@
 #include "cli_checks.h"
 #include "edit_job.h"
 #include "edit_json.h"
+#include "edit_list_job.h"
 #include "json_text.h"
 #include "mocap/document/remove_samples.h"
 #include "mocap/io/take_file.h"
@@ -112,15 +113,20 @@ struct EditOutcome {
 };
 
 // `edits_text` holds the list (JSON, the schema of docs/edit-list.md), `source` names it in
-// messages; `path` when the list is a file (read as `mocap edit --edits` reads it).
+// messages; `path` when the list is a file (read as `mocap edit --edits` reads it). The list
+// is applied by the function `mocap edit` runs (edit_list_job.h), for an output of
+// `output_format` ("bvh": from a BVH take's skeleton; otherwise a marker format, from the
+// skeleton only when the list turns or moves joints by IK).
 EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std::string& source,
                      bool is_path, std::optional<double> tolerance_mm,
-                     std::optional<double> max_gap_s, std::optional<int64_t> first_n) {
+                     std::optional<double> max_gap_s, std::optional<int64_t> first_n,
+                     const std::string& output_format) {
   const int64_t first = first_n.value_or(-1);
   if (first_n) CheckIntArg("first", *first_n, tool::FiniteNonNegative());  // --first: >= 0
   // The rules of `mocap edit`'s --tolerance-mm and --max-gap-s.
   CheckArg("tolerance_mm", tolerance_mm, tool::FiniteNonNegative());
   CheckArg("max_gap_s", max_gap_s, tool::FiniteNonNegative());
+  const TakeFormat format = output_format == "bvh" ? TakeFormat::kBvh : TakeFormat::kTrc;
   CheckTake(*t);
   const Take& take = t->take;
   Result<std::vector<mocap::Edit>> edits =
@@ -139,80 +145,19 @@ EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std:
   if (tolerance_mm)
     fit_options.tolerance_mm = *tolerance_mm > 0 ? tolerance_mm : std::optional<double>();
   if (max_gap_s) fit_options.max_gap_s = *max_gap_s;
-  EditOutcome r;
-  Status failed;
-  std::vector<std::string> take_warnings;
-  Json report_edits = Json::array();
-  int64_t count = 0;
-  Take out;
+  const tool::EditListNames names{t->path, source, ""};
+  std::optional<Result<tool::EditListOutcome>> outcome;
   {
     py::gil_scoped_release release;
-    Result<std::vector<MarkerMotions>> fitted =
-        tool::FitTakeForEdits(take, fit_options, t->path, &take_warnings);
-    if (!fitted.ok()) {
-      failed = Status(fitted.status().code(), fitted.status().ToString());
-    } else {
-      std::vector<MarkerMotions> markers = std::move(fitted).value();
-      tool::BvhEditTrail trail;
-      double duration_change = 0.0;
-      for (size_t i = 0; i < edits->size() && failed.ok(); ++i) {
-        const mocap::Edit& e = (*edits)[i];
-        std::vector<std::string> warnings;
-        double change = 0.0;
-        std::vector<RemovedSamples> removed;
-        if (Status s =
-                tool::ApplyEditForBvh(e, take, &markers, &warnings, &trail, &change, &removed);
-            !s.ok()) {
-          failed = Status(s.code(), source + ": edit " + std::to_string(i) + " (" +
-                                        EditOpName(e.op) + "): " + s.message());
-          break;
-        }
-        duration_change += change;
-        for (const std::string& w : warnings)
-          r.warnings.push_back("edit " + std::to_string(i) + ": " + w);
-        report_edits.push_back({{"index", i},
-                                {"op", EditOpName(e.op)},
-                                {"markers", e.markers.empty() ? Json("all") : Json(e.markers)},
-                                {"warnings", warnings}});
-        if (e.op == EditOp::kRemoveSamples) {
-          Json& entry = report_edits.back();
-          entry["frames"] = {e.frame_first, e.frame_last};
-          entry["removed"] = Json::array();
-          for (const RemovedSamples& rs : removed) {
-            entry["removed"].push_back({{"marker", rs.marker},
-                                        {"frames_removed", rs.removed},
-                                        {"filled_by", rs.filled_by}});
-          }
-        }
-      }
-      if (failed.ok()) {
-        Result<int64_t> frames = tool::EditedFrameCount(take, markers, duration_change);
-        if (!frames.ok()) {
-          failed = Status(frames.status().code(), source + ": " + frames.status().message());
-        } else {
-          count = *frames;
-          std::vector<std::string> warnings;
-          out = tool::EditedTake(take, markers, count, &warnings);
-          // A marker format's take: the skeleton's record would write the unedited rotations.
-          out.bvh.reset();
-          r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
-        }
-      }
-    }
+    outcome.emplace(tool::RunEditList(take, *edits, fit_options, format, names));
   }
-  Check(failed);
-  r.warnings.insert(r.warnings.begin(), take_warnings.begin(), take_warnings.end());
-  const Json report = {{"input", t->path},
-                       {"edits_file", source},
-                       {"output", ""},
-                       {"frame_count", count},
-                       {"duration_s", static_cast<double>(count - 1) / take.frame_rate_hz},
-                       {"warnings", take_warnings},
-                       {"file_warnings", t->warnings},  // the reader's, as mocap edit's report
-                       {"edits", report_edits},
-                       {"non_marker_points", tool::NonMarkerPointsJson(take)}};
-  r.report = tool::DumpJson(report, 1);
-  r.take = Derived(std::move(out), *t);
+  Check(outcome->status());
+  tool::EditListOutcome& done = outcome->value();
+  EditOutcome r;
+  r.warnings = tool::EditListWarnings(done);
+  r.report =
+      tool::DumpJson(tool::EditReportJson(take, *edits, done, names, t->warnings, format), 1);
+  r.take = Derived(std::move(done.take), *t);
   return r;
 }
 
@@ -291,31 +236,15 @@ Status EditPlotRequest(const PlotArgs& a, const std::vector<mocap::Edit>& edits,
   Result<std::vector<MarkerMotions>> f = tool::FitMarkerMotions(take, FitOptions{}, t->path);
   if (!f.ok()) return Status(f.status().code(), f.status().ToString());
   *fitted = std::move(f).value();
-  *edited = *fitted;
-  tool::BvhEditTrail trail;
-  double duration_change = 0.0;
-  for (size_t i = 0; i < edits.size(); ++i) {
-    std::vector<std::string> warnings;
-    double change = 0.0;
-    if (Status s = tool::ApplyEditForBvh(edits[i], take, edited, &warnings, &trail, &change);
-        !s.ok()) {
-      return Status(s.code(), a.edits_source + ": edit " + std::to_string(i) + " (" +
-                                  EditOpName(edits[i].op) + "): " + s.message());
-    }
-    duration_change += change;
-  }
-  if (take.bvh) {
-    Result<int64_t> count = tool::EditedFrameCount(take, *edited, duration_change);
-    std::vector<std::string> warnings;
-    Result<Take> after =
-        count.ok() ? tool::EditedBvhOutput(edits, trail, take, *fitted, *edited, *count, &warnings)
-                   : Result<Take>(count.status());
-    if (after.ok()) {
-      *edited_bvh = std::move(after).value();
-      request->edited_bvh = &**edited_bvh;
-    } else {
-      notes->push_back("the skeleton after the edits is not drawn: " + after.status().message());
-    }
+  Result<tool::EditsForPlots> after =
+      tool::ApplyEditsForPlots(take, edits, *fitted, a.edits_source);
+  if (!after.ok()) return after.status();
+  *edited = std::move(after->edited);
+  if (after->skeleton) {
+    *edited_bvh = std::move(after->skeleton);
+    request->edited_bvh = &**edited_bvh;
+  } else if (!after->note.empty()) {
+    notes->push_back(after->note);
   }
   tool::MarkLastEdit(edits, take, request);
   request->fitted = fitted;
@@ -535,7 +464,8 @@ void BindJobs(py::module_& m) {
       .def_readonly("report", &EditOutcome::report)
       .def_readonly("warnings", &EditOutcome::warnings);
   m.def("_edit", &EditTake, py::arg("take"), py::arg("edits_text"), py::arg("source"),
-        py::arg("is_path"), py::arg("tolerance_mm"), py::arg("max_gap_s"), py::arg("first"));
+        py::arg("is_path"), py::arg("tolerance_mm"), py::arg("max_gap_s"), py::arg("first"),
+        py::arg("output_format"));
   m.def("_resample", &ResampleTake, py::arg("take"), py::arg("rate_hz"), py::arg("markers"),
         py::arg("exact"));
   py::class_<PlotArgs>(m, "_PlotArgs")

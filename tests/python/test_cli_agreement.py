@@ -128,6 +128,46 @@ def test_edit_sample(tmp_path):
     assert same_bytes(out_cli, tmp_path / "py.csv")
 
 
+# A BVH take's skeleton edits (a rotate, an IK move, a timing edit of every joint): the
+# module runs the function `mocap edit` runs, so both write the same bytes for a marker
+# format and for BVH, and the same report but for the output's name. (A copy of the edit
+# loop in the module once wrote the rotate and the IK move as if they were not there.)
+BVH_EDITS = {"edits": [
+    {"op": "rotate", "markers": ["LeftKnee"], "time_s": 1.0, "range_s": [0.5, 1.5],
+     "angle_deg": 30, "axis": [1, 0, 0]},
+    {"op": "spatial_translate", "markers": ["RightAnkle"], "time_s": 2.0,
+     "range_s": [1.5, 2.5], "delta_mm": [0, 60, 0]},
+    {"op": "time_scale", "range_s": [3, 4], "factor": 1.5}]}
+
+
+def test_edit_of_a_skeleton_matches_mocap_edit(tmp_path, capture_dir):
+    bvh = capture_dir / "cmu_131_01.bvh"
+    take = quiet_read(bvh)
+    edits = tmp_path / "edits.json"
+    edits.write_text(json.dumps(BVH_EDITS))
+    for ext, fmt in (("trc", None), ("bvh", "bvh")):
+        out_cli, out_py = tmp_path / ("cli." + ext), tmp_path / ("py." + ext)
+        report = tmp_path / ("cli_%s.json" % ext)
+        run_mocap("edit", str(bvh), "--edits", edits, "-o", out_cli, "--report", report)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            edited, rep = mocap.edit(take, str(edits), output_format=fmt)
+            edited.write(out_py)
+        cli_bytes, py_bytes = out_cli.read_bytes(), out_py.read_bytes()
+        if ext == "trc":  # the first line names the file
+            cli_bytes, py_bytes = cli_bytes.split(b"\n", 1)[1], py_bytes.split(b"\n", 1)[1]
+        assert cli_bytes == py_bytes, ext
+        cli = json.loads(report.read_text())
+        cli["output"] = rep["output"]
+        assert rep == cli, ext
+        assert rep["edits"][0]["rotate"]["frames_solved"] > 0
+        assert rep["edits"][1]["ik"]["frames_solved"] > 0
+    # The turn reached the output: the knee's child moved, by more than any refit would.
+    import numpy as np
+    moved = np.nanmax(np.abs(edited.marker("LeftAnkle")[:100] - take.marker("LeftAnkle")[:100]))
+    assert moved > 10.0, moved
+
+
 def test_resample(tmp_path, capture_dir):
     for path, rate in ((SAMPLE, 50.0), (capture_dir / "btk_Gait.c3d", 200.0),
                        (capture_dir / "opensim_walk_free_01.trc", 100.0)):

@@ -19,6 +19,7 @@
 #include "commands.h"
 #include "edit_job.h"
 #include "edit_json.h"
+#include "edit_list_job.h"
 #include "mocap/document/remove_samples.h"
 #include "mocap/io/output_files.h"
 #include "mocap/io/take_file.h"
@@ -116,33 +117,17 @@ Stop EditMotions(const PlotArgs& args, const Take& take, std::vector<MarkerMotio
     return 1;
   }
   *fitted = std::move(f).value();
-  *edited = *fitted;
-  BvhEditTrail trail;
-  double duration_change = 0.0;
-  for (size_t i = 0; i < edits->size(); ++i) {
-    std::vector<std::string> warnings;
-    double change = 0.0;
-    if (Status s = ApplyEditForBvh((*edits)[i], take, edited, &warnings, &trail, &change);
-        !s.ok()) {
-      fmt::print(stderr, "mocap plot: {}: edit {} ({}): {}\n", args.edits, i,
-                 EditOpName((*edits)[i].op), s.message());
-      return 1;
-    }
-    duration_change += change;
+  Result<EditsForPlots> after = ApplyEditsForPlots(take, *edits, *fitted, args.edits);
+  if (!after.ok()) {
+    fmt::print(stderr, "mocap plot: {}\n", after.status().message());
+    return 1;
   }
-  if (take.bvh) {
-    Result<int64_t> count = EditedFrameCount(take, *edited, duration_change);
-    std::vector<std::string> warnings;
-    Result<Take> after =
-        count.ok() ? EditedBvhOutput(*edits, trail, take, *fitted, *edited, *count, &warnings)
-                   : Result<Take>(count.status());
-    if (after.ok()) {
-      *edited_bvh = std::move(after).value();
-      request->edited_bvh = &**edited_bvh;
-    } else {
-      fmt::print(stderr, "mocap plot: note: the skeleton after the edits is not drawn: {}\n",
-                 after.status().message());
-    }
+  *edited = std::move(after->edited);
+  if (after->skeleton) {
+    *edited_bvh = std::move(after->skeleton);
+    request->edited_bvh = &**edited_bvh;
+  } else if (!after->note.empty()) {
+    fmt::print(stderr, "mocap plot: note: {}\n", after->note);
   }
   MarkLastEdit(*edits, take, request);
   request->fitted = fitted;

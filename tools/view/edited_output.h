@@ -1,6 +1,6 @@
 // The take that `mocap view -o OUT` writes: the document's applied edits run again through
-// the very functions `mocap edit IN --edits LIST -o OUT` runs (tools/mocap/bvh_edit.h,
-// edit_job.h), from the fit, so the two write the same bytes for the same list. A BVH take
+// the very function `mocap edit IN --edits LIST -o OUT` runs (tools/mocap/edit_list_job.h),
+// from the document's fit, so the two write the same bytes for the same list. A BVH take
 // written as BVH, or with skeleton edits (an IK move or a rotate of a joint) in any format,
 // is written from its skeleton (bones rigid), as `mocap edit` writes it; any other take from
 // the markers' edited motions.
