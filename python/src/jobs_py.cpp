@@ -81,25 +81,13 @@ std::pair<TakePtr, std::string> Clean(const TakePtr& t, const py::dict& options,
   CheckTake(*t);
   const Take& take = t->take;
   tool::CleanJobResult result;
-  result.format = take.source_format;
-  result.markers = static_cast<int>(tool::MarkerCount(take));
-  result.frame_base = take.first_frame + take.frame_number_base;
   result.file_warnings = t->warnings;
   std::optional<Result<CleanResult>> cleaned;
   {
     py::gil_scoped_release release;
-    const auto start = std::chrono::steady_clock::now();
-    cleaned.emplace(CleanTake(take, job.options));
-    result.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cleaned.emplace(tool::CleanTakeForJob(take, job, &result));
   }
-  if (!cleaned->ok()) {
-    Raise(cleaned->status(), job.input + ": " + cleaned->status().message());
-  }
-  result.report = cleaned->value().report;
-  const Take& out = cleaned->value().take;
-  result.duration_s =
-      out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
+  Check(cleaned->status());
   std::string report = tool::DumpJson(tool::CleanReportJson(job, result), 1);
   return {Derived(std::move(cleaned->value().take), *t), std::move(report)};
 }

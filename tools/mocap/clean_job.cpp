@@ -60,17 +60,9 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   result.input_record = *record;
   const Take& take = read->take;
   result.file_warnings = read->warnings;
-  result.format = take.source_format;
-  result.markers = static_cast<int>(std::count_if(take.tracks.begin(), take.tracks.end(),
-                                                  [](const Track& t) { return t.IsMarker(); }));
-  result.frame_base = take.first_frame + take.frame_number_base;
-  Result<CleanResult> cleaned = CleanTake(take, job.options);
-  if (!cleaned.ok())
-    return finish(Status(cleaned.status().code(), job.input + ": " + cleaned.status().message()));
-  result.report = cleaned->report;
+  Result<CleanResult> cleaned = CleanTakeForJob(take, job, &result);
+  if (!cleaned.ok()) return finish(cleaned.status());
   const Take& out = cleaned->take;
-  result.duration_s =
-      out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
   std::vector<std::string> write_warnings;
   Result<std::string> bytes = FormatTake(out, job.output, &write_warnings);
   if (!bytes.ok()) return finish(bytes.status());
@@ -98,6 +90,24 @@ CleanJobResult RunCleanJob(const CleanJob& job) {
   }
   if (Status s = files.Commit(); !s.ok()) return finish(s);
   return finish(Status::Ok());
+}
+
+Result<CleanResult> CleanTakeForJob(const Take& take, const CleanJob& job, CleanJobResult* result) {
+  result->format = take.source_format;
+  result->markers = static_cast<int>(std::count_if(take.tracks.begin(), take.tracks.end(),
+                                                   [](const Track& t) { return t.IsMarker(); }));
+  result->frame_base = take.first_frame + take.frame_number_base;
+  const auto start = std::chrono::steady_clock::now();
+  Result<CleanResult> cleaned = CleanTake(take, job.options);
+  result->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!cleaned.ok())
+    return Status(cleaned.status().code(), job.input + ": " + cleaned.status().message());
+  result->report = cleaned->report;
+  const Take& out = cleaned->take;
+  // Frames / rate, as `mocap info` and the edit report give a take's duration.
+  result->duration_s =
+      out.FrameCount() > 0 ? static_cast<double>(out.FrameCount()) / out.frame_rate_hz : 0.0;
+  return cleaned;
 }
 
 Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {

@@ -47,6 +47,11 @@ struct CleanJobResult {
 // not at all when anything fails.
 CleanJobResult RunCleanJob(const CleanJob& job);
 
+// The middle of the job, on a take in memory (RunCleanJob's, and Python's mocap.clean): the
+// take cleaned with job.options and `result` filled (format, markers, frame base, report,
+// the output's duration, the cleanup's seconds). Errors name job.input.
+Result<CleanResult> CleanTakeForJob(const Take& take, const CleanJob& job, CleanJobResult* result);
+
 // The report as JSON (frames in the file's own numbering), and a one-screen text summary.
 nlohmann::ordered_json CleanReportJson(const CleanJob& job, const CleanJobResult& result);
 std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result);
