@@ -18,6 +18,7 @@ add_library(mocap_jobs STATIC
   mocap/edit_json.cpp
   mocap/fit_flags.cpp
   mocap/fit_json.cpp
+  mocap/fit_markers.cpp
   mocap/input_record.cpp
   mocap/json_text.cpp
   mocap/output_plan.cpp

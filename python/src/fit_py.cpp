@@ -12,6 +12,7 @@
 
 #include "cli_checks.h"
 #include "fit_json.h"
+#include "fit_markers.h"
 #include "json_text.h"
 #include "mocap/fit/fit.h"
 #include "mocap/motion/resample.h"
@@ -199,22 +200,17 @@ std::pair<std::vector<PyMarkerFit>, FitHeader> FitTake(const TakePtr& t, const F
   {
     py::gil_scoped_release release;
     const int64_t base = take.first_frame + take.frame_number_base;
-    for (const Track& track : take.tracks) {
-      if (!track.IsMarker()) continue;
-      if (args.markers &&
-          std::find(args.markers->begin(), args.markers->end(), track.name) == args.markers->end())
-        continue;
-      Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
-      if (!fit.ok()) {
-        failed = Status(fit.status().code(),
-                        input + ": marker '" + track.name + "': " + fit.status().ToString());
-        break;
-      }
-      WarnOfMisses(track, *fit, options, &header.warnings);
+    Result<std::vector<tool::FittedMarker>> fitted = tool::FitEveryMarker(
+        take, options, input, args.markers ? *args.markers : std::vector<std::string>{});
+    if (!fitted.ok()) failed = fitted.status();
+    std::vector<tool::FittedMarker> none;
+    for (tool::FittedMarker& m : fitted.ok() ? *fitted : none) {
+      const Track& track = take.tracks[m.track];
+      WarnOfMisses(track, m.fit, options, &header.warnings);
       PyMarkerFit f;
       f.name = track.name;
       f.base = base;
-      f.fit = std::move(fit).value();
+      f.fit = std::move(m.fit);
       for (const FitPiece& piece : f.fit.pieces)
         f.pieces.push_back({piece.motion, base + piece.rows.first, base + piece.rows.last});
       fits.push_back(std::move(f));

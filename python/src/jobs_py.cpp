@@ -19,6 +19,7 @@
 #include "edit_job.h"
 #include "edit_json.h"
 #include "edit_list_job.h"
+#include "fit_markers.h"
 #include "json_text.h"
 #include "mocap/document/remove_samples.h"
 #include "mocap/io/take_file.h"
@@ -386,19 +387,13 @@ py::array_t<uint8_t> RenderPath(const TakePtr& t, const RenderArgs& a) {
     py::gil_scoped_release release;
     std::vector<TrackFit> fits;
     std::vector<const Track*> tracks;
-    for (const Track& track : take.tracks) {
-      if (!track.IsMarker()) continue;
-      if (!a.markers.empty() &&
-          std::find(a.markers.begin(), a.markers.end(), track.name) == a.markers.end())
-        continue;
-      Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, fit_options);
-      if (!fit.ok()) {
-        failed = Status(fit.status().code(),
-                        t->path + ": marker '" + track.name + "': " + fit.status().ToString());
-        break;
-      }
-      fits.push_back(std::move(fit).value());
-      tracks.push_back(&track);
+    Result<std::vector<tool::FittedMarker>> fitted =
+        tool::FitEveryMarker(take, fit_options, t->path, a.markers);
+    if (!fitted.ok()) failed = fitted.status();
+    std::vector<tool::FittedMarker> none;
+    for (tool::FittedMarker& m : fitted.ok() ? *fitted : none) {
+      fits.push_back(std::move(m.fit));
+      tracks.push_back(&take.tracks[m.track]);
     }
     std::vector<plot::PathLayer> layers;
     for (size_t i = 0; i < fits.size() && failed.ok(); ++i) {

@@ -19,6 +19,7 @@
 #include "commands.h"
 #include "fit_flags.h"
 #include "fit_json.h"
+#include "fit_markers.h"
 #include "json_text.h"
 #include "mocap/fit/fit.h"
 #include "mocap/io/atomic_file.h"
@@ -124,9 +125,12 @@ struct FittedTake {
 
 Result<FittedTake> FitMarkers(const FitArgs& args, const Take& take, const FitOptions& options) {
   const int64_t base = take.first_frame + take.frame_number_base;
+  Result<std::vector<FittedMarker>> fits = FitEveryMarker(take, options, args.input, args.markers);
+  if (!fits.ok()) return fits.status();
   FittedTake r;
   r.out = take;
   r.out.tracks.clear();
+  size_t next = 0;  // the next fit, in track order
   for (size_t k = 0; k < take.tracks.size(); ++k) {
     const Track& track = take.tracks[k];
     if (!track.IsMarker()) {
@@ -134,27 +138,21 @@ Result<FittedTake> FitMarkers(const FitArgs& args, const Take& take, const FitOp
       r.kept.push_back(k);
       continue;
     }
-    if (!args.markers.empty() &&
-        std::find(args.markers.begin(), args.markers.end(), track.name) == args.markers.end())
-      continue;
-    Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
-    if (!fit.ok()) {
-      return Status(fit.status().code(),
-                    args.input + ": marker '" + track.name + "': " + fit.status().ToString());
-    }
+    if (next == fits->size() || (*fits)[next].track != k) continue;  // not chosen
+    const TrackFit& fit = (*fits)[next++].fit;
     r.samples += track.ValidCount();
-    r.markers.push_back(MarkerFitJson(track, *fit, base));
+    r.markers.push_back(MarkerFitJson(track, fit, base));
     fmt::print(stderr,
                "  {:<16} noise {:.3f} mm, tolerance {:.2f} mm, {:>5} segments, {:>5} S keys, max "
                "error {:.2f} mm, {} outliers, {} pieces\n",
-               track.name, fit->noise.sigma_mm, fit->tolerance_mm, fit->segments, fit->graph_keys,
-               fit->max_error_mm, fit->outliers.size(), fit->pieces.size());
-    WarnOfMisses(track, *fit, options);
+               track.name, fit.noise.sigma_mm, fit.tolerance_mm, fit.segments, fit.graph_keys,
+               fit.max_error_mm, fit.outliers.size(), fit.pieces.size());
+    WarnOfMisses(track, fit, options);
     Track fitted;
     fitted.name = track.name;
     fitted.file_label = track.file_label;
     fitted.positions_mm =
-        ResampleFit(*fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
+        ResampleFit(fit, FrameTimes{take.StartTime(), take.frame_rate_hz, take.FrameCount()});
     fitted.residuals = Eigen::VectorXd::Zero(take.FrameCount());  // C3D: 0 marks processed data
     r.out.tracks.push_back(std::move(fitted));
     r.kept.push_back(k);

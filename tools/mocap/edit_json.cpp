@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fit_markers.h"
 #include "json_text.h"
 #include "mocap/edit/edit_bounds.h"
 #include "mocap/io/atomic_file.h"
@@ -358,15 +359,12 @@ std::string EditListText(const std::vector<Edit>& edits) {
 
 Result<std::vector<MarkerMotions>> FitMarkerMotions(const Take& take, const FitOptions& options,
                                                     const std::string& file) {
+  Result<std::vector<FittedMarker>> fits = FitEveryMarker(take, options, file);
+  if (!fits.ok()) return fits.status();
   std::vector<MarkerMotions> markers;
-  for (const Track& track : take.tracks) {
-    if (!track.IsMarker()) continue;
-    Result<TrackFit> fit = FitTrack(track, take.frame_rate_hz, take.first_frame, options);
-    if (!fit.ok())
-      return Status(fit.status().code(),
-                    file + ": marker '" + track.name + "': " + fit.status().message());
-    MarkerMotions m{track.name, {}};
-    for (FitPiece& p : fit->pieces) m.pieces.push_back(std::move(p.motion));
+  for (FittedMarker& f : *fits) {
+    MarkerMotions m{take.tracks[f.track].name, {}};
+    for (FitPiece& p : f.fit.pieces) m.pieces.push_back(std::move(p.motion));
     markers.push_back(std::move(m));
   }
   return markers;
