@@ -14,6 +14,7 @@
 #include <map>
 #include <regex>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -84,6 +85,77 @@ TEST(Layers, NoIncludeGoesAgainstTheLayers) {
     }
   }
   EXPECT_GT(checked, 150);
+}
+
+// Above the library: the viewer (tools/view) and the Python module (python/src) are no
+// command line. No file of theirs reaches, through the project's own headers, CLI11 or a
+// command's files (commands.h, main.cpp, command_*.cpp): they use the jobs the commands use
+// (tools/mocap's shared headers) and the library. A file that does fails here with the
+// chain of includes that gets there.
+std::vector<fs::path> SourceFiles(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (e.is_regular_file() && (ext == ".h" || ext == ".cpp")) files.push_back(e.path());
+  }
+  return files;
+}
+
+// The quoted includes of `file` that name a file of `dirs` (the first that has it).
+std::vector<fs::path> OwnIncludes(const fs::path& file, const std::vector<fs::path>& dirs,
+                                  bool* includes_cli) {
+  static const std::regex quoted(R"re(^\s*#\s*include\s+"([^"]+)")re");
+  static const std::regex cli(R"re(^\s*#\s*include\s+<CLI/)re");
+  std::vector<fs::path> found;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (std::regex_search(line, cli)) *includes_cli = true;
+    if (!std::regex_search(line, m, quoted)) continue;
+    for (const fs::path& dir : dirs) {
+      if (fs::exists(dir / m[1].str())) {
+        found.push_back(dir / m[1].str());
+        break;
+      }
+    }
+  }
+  return found;
+}
+
+bool IsCommandFile(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name == "commands.h" || name == "main.cpp" || name.rfind("command_", 0) == 0;
+}
+
+TEST(Layers, TheViewerAndThePythonModuleReachNoCommandLine) {
+  const fs::path root(MOCAP_SOURCE_DIR);
+  const std::vector<fs::path> dirs = {root / "tools" / "view", root / "tools" / "mocap",
+                                      root / "python" / "src"};
+  int checked = 0;
+  for (const fs::path& top : {root / "tools" / "view", root / "python" / "src"}) {
+    for (const fs::path& start : SourceFiles(top)) {
+      ++checked;
+      // Depth-first over the project's headers, each path kept to print the chain.
+      std::map<std::string, std::string> chain{{start.string(), start.filename().string()}};
+      std::vector<fs::path> todo = {start};
+      while (!todo.empty()) {
+        const fs::path file = todo.back();
+        todo.pop_back();
+        bool cli = false;
+        const std::vector<fs::path> next =
+            OwnIncludes(file, {file.parent_path(), dirs[0], dirs[1], dirs[2]}, &cli);
+        EXPECT_FALSE(cli) << chain[file.string()] << " includes CLI11";
+        EXPECT_FALSE(IsCommandFile(file)) << chain[file.string()] << " is a command's file";
+        for (const fs::path& n : next) {
+          if (chain.count(n.string())) continue;
+          chain[n.string()] = chain[file.string()] + " -> " + n.filename().string();
+          todo.push_back(n);
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 30);  // the files were found
 }
 
 // mocap.h promises every installed header but plot/'s: each public header of the other

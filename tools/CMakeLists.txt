@@ -13,6 +13,7 @@ add_library(mocap_jobs STATIC
   mocap/clean_job.cpp
   mocap/clean_options.cpp
   mocap/cli_checks.cpp
+  mocap/number_checks.cpp
   mocap/edit_job.cpp
   mocap/edit_list_job.cpp
   mocap/edit_json.cpp

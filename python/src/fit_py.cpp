@@ -10,12 +10,12 @@
 #include <limits>
 #include <optional>
 
-#include "cli_checks.h"
 #include "fit_json.h"
 #include "fit_markers.h"
 #include "json_text.h"
 #include "mocap/fit/fit.h"
 #include "mocap/motion/resample.h"
+#include "number_checks.h"
 #include "point_kinds.h"
 #include "py_common.h"
 
@@ -178,9 +178,9 @@ FitOptions Options(const FitArgs& a) {
 // released while the markers are fitted.
 std::pair<std::vector<PyMarkerFit>, FitHeader> FitTake(const TakePtr& t, const FitArgs& args) {
   // The rules of `mocap fit`'s --tolerance-mm, --max-gap-s and --graph-tolerance-mm.
-  CheckArg("tolerance_mm", args.tolerance_mm, tool::FiniteNonNegative());
-  CheckArg("max_gap_s", args.max_gap_s, tool::FiniteNonNegative());
-  CheckArg("graph_tolerance_mm", args.graph_tolerance_mm, tool::FiniteNonNegative());
+  CheckArg("tolerance_mm", args.tolerance_mm, tool::NumberRule::kFiniteNonNegative);
+  CheckArg("max_gap_s", args.max_gap_s, tool::NumberRule::kFiniteNonNegative);
+  CheckArg("graph_tolerance_mm", args.graph_tolerance_mm, tool::NumberRule::kFiniteNonNegative);
   CheckTake(*t);
   const Take& take = t->take;
   const std::string input = t->path;

@@ -15,7 +15,6 @@
 #include "bvh_edit.h"
 #include "clean_job.h"
 #include "clean_options.h"
-#include "cli_checks.h"
 #include "edit_job.h"
 #include "edit_json.h"
 #include "edit_list_job.h"
@@ -25,6 +24,7 @@
 #include "mocap/io/take_file.h"
 #include "mocap/plot/palette.h"
 #include "mocap/plot/path_view.h"
+#include "number_checks.h"
 #include "output_plan.h"
 #include "plots.h"
 #include "point_kinds.h"
@@ -60,7 +60,7 @@ Json OptionsJson(const py::dict& options) {
         continue;
       }
       if (key == "tolerance_mm" || key == "max_gap_s")
-        CheckArg(key.c_str(), x, tool::FiniteNonNegative());
+        CheckArg(key.c_str(), x, tool::NumberRule::kFiniteNonNegative);
       if (std::isfinite(x)) {
         j[key] = x;
       } else {
@@ -111,10 +111,11 @@ EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std:
                      std::optional<double> max_gap_s, std::optional<int64_t> first_n,
                      const std::string& output_format) {
   const int64_t first = first_n.value_or(-1);
-  if (first_n) CheckIntArg("first", *first_n, tool::FiniteNonNegative());  // --first: >= 0
+  if (first_n)
+    CheckIntArg("first", *first_n, tool::NumberRule::kFiniteNonNegative);  // --first: >= 0
   // The rules of `mocap edit`'s --tolerance-mm and --max-gap-s.
-  CheckArg("tolerance_mm", tolerance_mm, tool::FiniteNonNegative());
-  CheckArg("max_gap_s", max_gap_s, tool::FiniteNonNegative());
+  CheckArg("tolerance_mm", tolerance_mm, tool::NumberRule::kFiniteNonNegative);
+  CheckArg("max_gap_s", max_gap_s, tool::NumberRule::kFiniteNonNegative);
   const TakeFormat format = output_format == "bvh" ? TakeFormat::kBvh : TakeFormat::kTrc;
   CheckTake(*t);
   const Take& take = t->take;
@@ -154,7 +155,7 @@ EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std:
 
 TakePtr ResampleTake(const TakePtr& t, std::optional<double> rate_hz,
                      const std::vector<std::string>& markers, bool exact) {
-  CheckArg("rate_hz", rate_hz, tool::FrameRate());  // `mocap resample --rate`'s rule
+  CheckArg("rate_hz", rate_hz, tool::NumberRule::kFrameRate);  // `mocap resample --rate`'s rule
   CheckTake(*t);
   const Take& in = t->take;
   for (const std::string& name : markers) {
@@ -244,14 +245,14 @@ Status EditPlotRequest(const PlotArgs& a, const std::vector<mocap::Edit>& edits,
 // The rules of `mocap plot`'s flags (--time, --azimuth, --elevation, --distance, --width,
 // --tick-frames, --ghost-interval, --first); an unset one holds its default.
 void CheckPlotArgs(const PlotArgs& a) {
-  if (a.time_s != -1.0) CheckArg("time_s", a.time_s, tool::Finite());
-  CheckArg("azimuth_deg", a.azimuth_deg, tool::Finite());
-  CheckArg("elevation_deg", a.elevation_deg, tool::Finite());
-  CheckArg("distance_mm", a.distance_mm, tool::FiniteNonNegative());
-  CheckIntArg("width_px", a.width_px, CLI::Range(320, 4000));
-  if (a.tick_frames != 0) CheckIntArg("tick_frames", a.tick_frames, CLI::Range(1, 1000000));
-  CheckArg("ghost_interval_s", a.ghost_interval_s, tool::FinitePositive());
-  if (a.first) CheckIntArg("first", *a.first, tool::FiniteNonNegative());
+  if (a.time_s != -1.0) CheckArg("time_s", a.time_s, tool::NumberRule::kFinite);
+  CheckArg("azimuth_deg", a.azimuth_deg, tool::NumberRule::kFinite);
+  CheckArg("elevation_deg", a.elevation_deg, tool::NumberRule::kFinite);
+  CheckArg("distance_mm", a.distance_mm, tool::NumberRule::kFiniteNonNegative);
+  CheckIntInRange("width_px", a.width_px, 320, 4000);
+  if (a.tick_frames != 0) CheckIntInRange("tick_frames", a.tick_frames, 1, 1000000);
+  CheckArg("ghost_interval_s", a.ghost_interval_s, tool::NumberRule::kFinitePositive);
+  if (a.first) CheckIntArg("first", *a.first, tool::NumberRule::kFiniteNonNegative);
 }
 
 // The picture set of `mocap plot IN --out DIR [--edits E]`: the files written, the HTML
@@ -342,17 +343,17 @@ struct RenderArgs {
 // The rules of the matching `mocap plot` flags (--width for both sizes, --azimuth,
 // --elevation, --distance, --time, --tolerance-mm).
 void CheckRenderArgs(const RenderArgs& a) {
-  CheckIntArg("width_px", a.width_px, CLI::Range(320, 4000));
-  CheckIntArg("height_px", a.height_px, CLI::Range(320, 4000));
-  CheckArg("azimuth_deg", a.azimuth_deg, tool::Finite());
-  CheckArg("elevation_deg", a.elevation_deg, tool::Finite());
-  CheckArg("distance_mm", a.distance_mm, tool::FinitePositive());
-  CheckArg("time_s", a.time_s, tool::Finite());
-  CheckArg("tick_interval_s", a.tick_interval_s, tool::FinitePositive());
-  CheckArg("tolerance_mm", a.tolerance_mm, tool::FiniteNonNegative());
+  CheckIntInRange("width_px", a.width_px, 320, 4000);
+  CheckIntInRange("height_px", a.height_px, 320, 4000);
+  CheckArg("azimuth_deg", a.azimuth_deg, tool::NumberRule::kFinite);
+  CheckArg("elevation_deg", a.elevation_deg, tool::NumberRule::kFinite);
+  CheckArg("distance_mm", a.distance_mm, tool::NumberRule::kFinitePositive);
+  CheckArg("time_s", a.time_s, tool::NumberRule::kFinite);
+  CheckArg("tick_interval_s", a.tick_interval_s, tool::NumberRule::kFinitePositive);
+  CheckArg("tolerance_mm", a.tolerance_mm, tool::NumberRule::kFiniteNonNegative);
   if (a.edit_range_s) {
-    CheckArg("edit_range_s", a.edit_range_s->first, tool::Finite());
-    CheckArg("edit_range_s", a.edit_range_s->second, tool::Finite());
+    CheckArg("edit_range_s", a.edit_range_s->first, tool::NumberRule::kFinite);
+    CheckArg("edit_range_s", a.edit_range_s->second, tool::NumberRule::kFinite);
   }
 }
 

@@ -73,17 +73,23 @@ void Warn(const std::vector<std::string>& lines) {
   }
 }
 
-void CheckArg(const char* name, double value, const CLI::Validator& rule) {
+void CheckArg(const char* name, double value, tool::NumberRule rule) {
   // The number as Python writes it ("nan", "inf", "-1.0", "1e+300"), which the flag's
   // check reads as the command line reads its text.
   const std::string text = py::repr(py::float_(value)).cast<std::string>();
-  const std::string error = rule(text);
+  const std::string error = tool::CheckNumberText(rule, text);
   if (!error.empty()) RaiseValue(std::string(name) + ": " + error);
 }
 
-void CheckIntArg(const char* name, int64_t value, const CLI::Validator& rule) {
-  const std::string error = rule(std::to_string(value));
+void CheckIntArg(const char* name, int64_t value, tool::NumberRule rule) {
+  const std::string error = tool::CheckNumberText(rule, std::to_string(value));
   if (!error.empty()) RaiseValue(std::string(name) + ": " + error);
+}
+
+void CheckIntInRange(const char* name, int64_t value, int64_t lo, int64_t hi) {
+  if (value >= lo && value <= hi) return;
+  RaiseValue(std::string(name) + ": Value " + std::to_string(value) + " not in range " +
+             std::to_string(lo) + " to " + std::to_string(hi));
 }
 
 void CheckTake(const PyTake& t) {

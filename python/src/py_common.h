@@ -8,7 +8,6 @@
 
 #include <pybind11/pybind11.h>
 
-#include <CLI/CLI.hpp>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,6 +16,7 @@
 #include "mocap/io/output_files.h"
 #include "mocap/status.h"
 #include "mocap/take/take.h"
+#include "number_checks.h"
 #include "output_plan.h"
 
 namespace mocap::python {
@@ -65,13 +65,15 @@ std::string FsBytes(const py::handle& obj, const char* what);
 // Issues a Python UserWarning for each line (the tool prints them as "warning: ...").
 void Warn(const std::vector<std::string>& lines);
 
-// ValueError "<name>: <the flag's message>" unless `value` passes the command line's check
-// for the matching flag (cli_checks.h: Finite(), FiniteNonNegative(), FrameRate(), ...).
-void CheckArg(const char* name, double value, const CLI::Validator& rule);
-// The same for a whole number (CLI::Range's "Value N not in range [A - B]").
-void CheckIntArg(const char* name, int64_t value, const CLI::Validator& rule);
-inline void CheckArg(const char* name, const std::optional<double>& value,
-                     const CLI::Validator& rule) {
+// ValueError "<name>: <the flag's message>" unless `value` passes the rule the command line
+// checks the matching flag with (number_checks.h).
+void CheckArg(const char* name, double value, tool::NumberRule rule);
+// The same for a whole number.
+void CheckIntArg(const char* name, int64_t value, tool::NumberRule rule);
+// ValueError "<name>: Value N not in range LO to HI" (the command line's message for the
+// same flag) unless lo <= value <= hi.
+void CheckIntInRange(const char* name, int64_t value, int64_t lo, int64_t hi);
+inline void CheckArg(const char* name, const std::optional<double>& value, tool::NumberRule rule) {
   if (value) CheckArg(name, *value, rule);
 }
 

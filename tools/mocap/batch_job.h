@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "read_options.h"
+#include "flag_values.h"
 
 namespace mocap::tool {
 

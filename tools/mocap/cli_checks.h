@@ -1,6 +1,7 @@
-// Checks of numeric flags, shared by every subcommand. CLI11's own NonNegativeNumber and
-// PositiveNumber accept NaN and print their bound (DBL_MAX) with 309 digits; these refuse
-// NaN and infinity and say what they expect in a few words.
+// Checks of numeric flags, shared by every subcommand: number_checks.h's rules as CLI11
+// validators. CLI11's own NonNegativeNumber and PositiveNumber accept NaN and print their
+// bound (DBL_MAX) with 309 digits; these refuse NaN and infinity and say what they expect
+// in a few words.
 #pragma once
 
 #include <CLI/CLI.hpp>

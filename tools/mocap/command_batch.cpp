@@ -15,6 +15,7 @@
 
 #include "batch_job.h"
 #include "commands.h"
+#include "read_options.h"
 #include "run_guard.h"
 
 namespace mocap::tool {

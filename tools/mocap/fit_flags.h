@@ -4,19 +4,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <optional>
 
-#include "mocap/fit/fit.h"
+#include "flag_values.h"
 
 namespace mocap::tool {
-
-struct FitFlags {
-  std::optional<double> tolerance_mm;
-  std::optional<double> max_gap_s;
-
-  // The flags given, written over `options`.
-  void ApplyTo(FitOptions* options) const;
-};
 
 struct FitFlagHelp {
   const char* tolerance_mm;

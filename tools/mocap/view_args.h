@@ -6,8 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "fit_flags.h"
-#include "read_options.h"
+#include "flag_values.h"
 
 namespace mocap::tool {
 
