@@ -10,7 +10,7 @@ set(mocap_tests
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
   euler forward_kinematics retime bvh_edit rotation_view bvh_plot bvh_rotations
   inverse_kinematics skeleton_edit bvh_ik drawing_plugin batch_reuse edit_bounds
-  edit_bounds_tool round_trip_bounds)
+  edit_bounds_tool round_trip_bounds records)
 # The tests with one test per real capture file (tests/capture_params.h), so that `ctest -j`
 # spreads the real-data work: listed when CTest runs, so that the list is the folder's then.
 set(mocap_capture_file_tests clean fit)
@@ -68,6 +68,7 @@ target_include_directories(local_quadratic_test PRIVATE ${PROJECT_SOURCE_DIR}/li
 target_include_directories(quantum_test PRIVATE ${PROJECT_SOURCE_DIR}/libmocap/src)
 target_link_libraries(plot_test PRIVATE mocap::plot)
 target_link_libraries(rotation_view_test PRIVATE mocap::plot)
+target_link_libraries(records_test PRIVATE mocap::plot)
 # The viewer's library (tools/view/), and `mocap view` run headless.
 target_link_libraries(view_test PRIVATE mocap_view)
 add_dependencies(view_tool_test mocap_tool)

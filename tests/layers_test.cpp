@@ -158,6 +158,31 @@ TEST(Layers, TheViewerAndThePythonModuleReachNoCommandLine) {
   EXPECT_GT(checked, 30);  // the files were found
 }
 
+// Every public header is named by a test (tests/*.cpp, *.h, and the install test's consumer
+// for mocap.h): a header no test includes is a concept no test holds to its word.
+TEST(Layers, EveryPublicHeaderIsNamedByATest) {
+  const fs::path root(MOCAP_SOURCE_DIR);
+  std::string tests;
+  for (const fs::path& dir : {root / "tests", root / "tests" / "consumer"}) {
+    for (const fs::path& f : SourceFiles(dir)) {
+      std::ifstream in(f);
+      tests.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+  }
+  const fs::path include = root / "libmocap" / "include";
+  int headers = 0;
+  for (const auto& e : fs::recursive_directory_iterator(include / "mocap")) {
+    if (!e.is_regular_file() || e.path().extension() != ".h") continue;
+    ++headers;
+    const std::string name = fs::relative(e.path(), include).generic_string();
+    // (the consumer includes it as an installed header, with angle brackets)
+    EXPECT_TRUE(tests.find("#include \"" + name + "\"") != std::string::npos ||
+                tests.find("#include <" + name + ">") != std::string::npos)
+        << "no test includes " << name;
+  }
+  EXPECT_GT(headers, 60);
+}
+
 // mocap.h promises every installed header but plot/'s: each public header of the other
 // layers is included there, so the install test compiles them all as installed.
 TEST(Layers, TheUmbrellaHeaderIncludesEveryPublicHeaderButPlot) {
