@@ -194,20 +194,16 @@ Status RotationSpikeOptions::Validate() const {
   return Status::Ok();
 }
 
-Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wxyz,
-                                          const RotationSpikeOptions& options) {
-  if (Status s = options.Validate(); !s.ok()) return s;
-  const Eigen::Index n = quaternions_wxyz.rows();
-  RotationSpikes out;
-  out.deviation_deg = Eigen::VectorXd::Zero(n);
-  // Normalised and sign-continuous.
-  Eigen::MatrixX4d& q = out.repaired_wxyz;
-  q = quaternions_wxyz;
+namespace {
+
+// `q` normalised and sign-continuous in place (NaN rows stay gaps); an error for a row of
+// norm 0.
+Status MakeSignContinuous(Eigen::MatrixX4d* q) {
   Eigen::Vector4d previous = Eigen::Vector4d::Zero();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    Eigen::Vector4d r = q.row(i).transpose();
+  for (Eigen::Index i = 0; i < q->rows(); ++i) {
+    Eigen::Vector4d r = q->row(i).transpose();
     if (!r.allFinite()) {
-      q.row(i).setConstant(std::numeric_limits<double>::quiet_NaN());
+      q->row(i).setConstant(std::numeric_limits<double>::quiet_NaN());
       continue;
     }
     if (!(r.norm() > 0.0)) {
@@ -216,57 +212,63 @@ Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wx
     }
     r.normalize();
     if (r.dot(previous) < 0.0) r = -r;
-    q.row(i) = r.transpose();
+    q->row(i) = r.transpose();
     previous = r;
   }
-  const double sigma =
-      std::max(options.noise_sigma_deg.value_or(EstimateRotationNoise(quaternions_wxyz).sigma_deg),
-               options.noise_floor_deg);
-  out.noise_sigma_deg = sigma;
-  out.threshold_deg = std::max(options.outlier_min_deg, options.outlier_sigmas * sigma);
-  SpikeFinder finder(q, options);
+  return Status::Ok();
+}
 
-  // Every sample's deviation from its neighbours' quadratic: the largest over the runs of up
-  // to max_spike_rows rows that hold it, each left out (so the rows of a run do not hide
-  // one another).
-  // The local scale is the median of the deviations with the sample alone left out (`alone`),
-  // which a run of spikes inflates at fewer rows around it. The longer runs are tried only
-  // near a sample whose `alone` passes a quarter of the track-wide threshold: the end rows
-  // of a glitch stand out by more than that even where its middle rows hide each other.
+// Every sample's deviation from its neighbours' quadratic (out->deviation_deg): the largest
+// over the runs of up to max_spike_rows rows that hold it, each left out (so the rows of a
+// run do not hide one another). `alone`: the deviation with the sample alone left out, the
+// local scale (a run of spikes inflates it at fewer rows around it). The longer runs are
+// tried only near a sample whose `alone` passes a quarter of the track-wide threshold: the
+// end rows of a glitch stand out by more than that even where its middle rows hide each
+// other. `judged`: the rows that had neighbours to be judged by.
+void MeasureDeviations(const SpikeFinder& finder, const RotationSpikeOptions& options,
+                       RotationSpikes* out, Eigen::VectorXd* alone, std::vector<char>* judged) {
+  const Eigen::Index n = out->deviation_deg.size();
   const std::vector<char> none(static_cast<size_t>(n), 0);
-  std::vector<char> judged(static_cast<size_t>(n), 0);
-  Eigen::VectorXd alone = Eigen::VectorXd::Zero(n);
+  judged->assign(static_cast<size_t>(n), 0);
+  *alone = Eigen::VectorXd::Zero(n);
   for (Eigen::Index k = 0; k < n; ++k) {
     if (!finder.Valid(k)) continue;
     if (const std::vector<Eigen::Index>& rows = finder.Neighbours(k, k, none); !rows.empty()) {
-      alone[k] = finder.FitAround(k, rows).At(0.0).norm();
-      out.deviation_deg[k] = alone[k];
-      judged[static_cast<size_t>(k)] = 1;
+      (*alone)[k] = finder.FitAround(k, rows).At(0.0).norm();
+      out->deviation_deg[k] = (*alone)[k];
+      (*judged)[static_cast<size_t>(k)] = 1;
     }
   }
-  const double gate = 0.25 * out.threshold_deg;
+  const double gate = 0.25 * out->threshold_deg;
   for (Eigen::Index k = 0; k < n; ++k) {
     if (!finder.Valid(k)) continue;
     const Eigen::Index lo = std::max<Eigen::Index>(0, k - options.max_spike_rows + 1),
                        hi = std::min<Eigen::Index>(n - 1, k + options.max_spike_rows - 1);
-    if (!(alone.segment(lo, hi - lo + 1).maxCoeff() > gate)) continue;
+    if (!(alone->segment(lo, hi - lo + 1).maxCoeff() > gate)) continue;
     for (Eigen::Index length = 2; length <= options.max_spike_rows; ++length) {
       for (Eigen::Index first = k - length + 1; first <= k; ++first) {
         if (first < 0 || first + length > n) continue;
         const std::vector<Eigen::Index>& rows = finder.Neighbours(first, first + length - 1, none);
         if (rows.empty()) continue;
-        out.deviation_deg[k] =
-            std::max(out.deviation_deg[k], finder.FitAround(k, rows).At(0.0).norm());
-        judged[static_cast<size_t>(k)] = 1;
+        out->deviation_deg[k] =
+            std::max(out->deviation_deg[k], finder.FitAround(k, rows).At(0.0).norm());
+        (*judged)[static_cast<size_t>(k)] = 1;
       }
     }
   }
-  // The threshold at each row, and the candidates beyond it.
-  std::vector<double> threshold(static_cast<size_t>(n), out.threshold_deg);
-  out.row_threshold_deg = Eigen::VectorXd::Constant(n, out.threshold_deg);
-  std::vector<char> candidate(static_cast<size_t>(n), 0);
+}
+
+// The threshold at each row (out->row_threshold_deg, and returned), and in `candidate` the
+// rows beyond it.
+std::vector<double> RowThresholds(const RotationSpikeOptions& options, const Eigen::VectorXd& alone,
+                                  const std::vector<char>& judged, RotationSpikes* out,
+                                  std::vector<char>* candidate) {
+  const Eigen::Index n = out->deviation_deg.size();
+  std::vector<double> threshold(static_cast<size_t>(n), out->threshold_deg);
+  out->row_threshold_deg = Eigen::VectorXd::Constant(n, out->threshold_deg);
+  candidate->assign(static_cast<size_t>(n), 0);
   for (Eigen::Index k = 0; k < n; ++k) {
-    if (!judged[static_cast<size_t>(k)] || !(out.deviation_deg[k] > out.threshold_deg)) continue;
+    if (!judged[static_cast<size_t>(k)] || !(out->deviation_deg[k] > out->threshold_deg)) continue;
     if (options.local_factor > 0.0) {
       std::vector<double> around;
       const Eigen::Index lo = std::max<Eigen::Index>(0, k - options.local_half_window),
@@ -275,22 +277,28 @@ Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wx
         if (judged[static_cast<size_t>(i)]) around.push_back(alone[i]);
       }
       threshold[static_cast<size_t>(k)] =
-          std::max(out.threshold_deg, options.local_factor * Median(std::move(around)));
+          std::max(out->threshold_deg, options.local_factor * Median(std::move(around)));
     }
-    out.row_threshold_deg[k] = threshold[static_cast<size_t>(k)];
-    if (out.deviation_deg[k] > threshold[static_cast<size_t>(k)]) {
-      candidate[static_cast<size_t>(k)] = 1;
+    out->row_threshold_deg[k] = threshold[static_cast<size_t>(k)];
+    if (out->deviation_deg[k] > threshold[static_cast<size_t>(k)]) {
+      (*candidate)[static_cast<size_t>(k)] = 1;
     }
   }
-  // Each cluster of consecutive candidates (a glitch and the neighbours it pulled along) is
-  // judged as runs: a run [a, b] of up to max_spike_rows rows in it is a spike when the
-  // quadratic through the nearest rows outside it (not spikes found so far) misses every
-  // row of it by the row's threshold and by rms_factor times the RMS of those neighbours
-  // about it. Where the run is the glitch, its neighbours are clean; a run that leaves a
-  // glitch row among the neighbours finds them scattered about the quadratic, and one that
-  // takes in a good row finds that row on it. The best-scoring run is taken, then the next
-  // in what is left of the cluster, until none passes.
-  std::vector<char> spike(static_cast<size_t>(n), 0);
+  return threshold;
+}
+
+// Each cluster of consecutive candidates (a glitch and the neighbours it pulled along) is
+// judged as runs: a run [a, b] of up to max_spike_rows rows in it is a spike when the
+// quadratic through the nearest rows outside it (not spikes found so far) misses every
+// row of it by the row's threshold and by rms_factor times the RMS of those neighbours
+// about it. Where the run is the glitch, its neighbours are clean; a run that leaves a
+// glitch row among the neighbours finds them scattered about the quadratic, and one that
+// takes in a good row finds that row on it. The best-scoring run is taken, then the next
+// in what is left of the cluster, until none passes. Returns the spike rows.
+std::vector<char> PickSpikes(const SpikeFinder& finder, const RotationSpikeOptions& options,
+                             const std::vector<double>& threshold,
+                             const std::vector<char>& candidate) {
+  std::vector<char> spike(candidate.size(), 0);
   auto score = [&](Eigen::Index a, Eigen::Index b) {
     const std::vector<Eigen::Index>& rows = finder.Neighbours(a, b, spike);
     if (rows.empty()) return 0.0;
@@ -329,32 +337,61 @@ Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wx
       for (Eigen::Index i = best_a; i <= best_b; ++i) spike[static_cast<size_t>(i)] = 1;
     }
   });
-  candidate = spike;
-  // Runs longer than max_spike_rows are motion; the others are replaced.
+  return spike;
+}
+
+// Runs of spikes longer than max_spike_rows are motion; the others are replaced in `q` by
+// the quadratic through their neighbours (rows listed in out->rows), and the rows after a
+// run keep facing the repaired ones.
+void ReplaceSpikes(const SpikeFinder& finder, const RotationSpikeOptions& options,
+                   std::vector<char> candidate, Eigen::MatrixX4d* q, RotationSpikes* out) {
+  const Eigen::Index n = q->rows();
   ForEachRun(candidate, [&](Eigen::Index first, Eigen::Index last) {
     const std::vector<Eigen::Index> rows = last - first + 1 <= options.max_spike_rows
                                                ? finder.Neighbours(first, last, candidate)
                                                : std::vector<Eigen::Index>();
     if (rows.empty()) {
       for (Eigen::Index i = first; i <= last; ++i) candidate[static_cast<size_t>(i)] = 0;
-    } else {
-      const Eigen::Index centre = rows.front();  // the nearest row before the run
-      const QuadraticFit fit = finder.FitAround(centre, rows);
-      const Eigen::Quaterniond c = finder.At(centre);
-      for (Eigen::Index i = first; i <= last; ++i) {
-        out.rows.push_back(i);
-        Eigen::Vector4d r = ToWxyzVector(
-            (c * FromRotationVector(fit.At(static_cast<double>(i - centre)))).normalized());
-        if (r.dot(Eigen::Vector4d(q.row(i - 1).transpose())) < 0.0) r = -r;
-        q.row(i) = r.transpose();
-      }
-      // The rows after the run keep facing the repaired ones.
-      for (Eigen::Index i = last + 1; i < n && finder.Valid(i); ++i) {
-        if (q.row(i).dot(q.row(i - 1)) >= 0.0) break;
-        q.row(i) = -q.row(i);
-      }
+      return;
+    }
+    const Eigen::Index centre = rows.front();  // the nearest row before the run
+    const QuadraticFit fit = finder.FitAround(centre, rows);
+    const Eigen::Quaterniond c = finder.At(centre);
+    for (Eigen::Index i = first; i <= last; ++i) {
+      out->rows.push_back(i);
+      Eigen::Vector4d r = ToWxyzVector(
+          (c * FromRotationVector(fit.At(static_cast<double>(i - centre)))).normalized());
+      if (r.dot(Eigen::Vector4d(q->row(i - 1).transpose())) < 0.0) r = -r;
+      q->row(i) = r.transpose();
+    }
+    for (Eigen::Index i = last + 1; i < n && finder.Valid(i); ++i) {
+      if (q->row(i).dot(q->row(i - 1)) >= 0.0) break;
+      q->row(i) = -q->row(i);
     }
   });
+}
+
+}  // namespace
+
+Result<RotationSpikes> FindRotationSpikes(const Eigen::MatrixX4d& quaternions_wxyz,
+                                          const RotationSpikeOptions& options) {
+  if (Status s = options.Validate(); !s.ok()) return s;
+  RotationSpikes out;
+  out.deviation_deg = Eigen::VectorXd::Zero(quaternions_wxyz.rows());
+  Eigen::MatrixX4d& q = out.repaired_wxyz;
+  q = quaternions_wxyz;
+  if (Status s = MakeSignContinuous(&q); !s.ok()) return s;
+  const double sigma =
+      std::max(options.noise_sigma_deg.value_or(EstimateRotationNoise(quaternions_wxyz).sigma_deg),
+               options.noise_floor_deg);
+  out.noise_sigma_deg = sigma;
+  out.threshold_deg = std::max(options.outlier_min_deg, options.outlier_sigmas * sigma);
+  SpikeFinder finder(q, options);
+  Eigen::VectorXd alone;
+  std::vector<char> judged, candidate;
+  MeasureDeviations(finder, options, &out, &alone, &judged);
+  const std::vector<double> threshold = RowThresholds(options, alone, judged, &out, &candidate);
+  ReplaceSpikes(finder, options, PickSpikes(finder, options, threshold, candidate), &q, &out);
   return out;
 }
 
