@@ -71,10 +71,30 @@ class EditParser {
     const std::optional<EditOp> found = EditOpFromName(op);
     if (!found) return Error("op", "'" + op + "' is not one of " + EditOpNames());
     e.op = *found;
-    // Which fields this op takes; anything else is a mistake worth naming.
+    const std::vector<std::string> allowed = AllowedFields(e.op);
+    for (const auto& [key, value] : j_.items()) {
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        return Error(key, "not a field of " + op);
+    }
+    if (Status s = ParseMarkers(&e); !s.ok()) return s;
+    if (e.op == EditOp::kRemoveSamples) return ParseRemoveSamples(std::move(e));
+    if (Status s = ParseRangeAndTime(&e); !s.ok()) return s;
+    if (Status s = ParseOpFields(&e); !s.ok()) return s;
+    if (Status s = ParseBlendOptions(&e); !s.ok()) return s;
+    // The numbers together, against what the edit engine can represent (edit_bounds.h).
+    if (Status s = CheckEditBounds(e); !s.ok()) {
+      return Status(ErrorCode::kParseError,
+                    fmt::format("{}: edit {} ({}): {}", file_, index_, op, s.message()));
+    }
+    return e;
+  }
+
+ private:
+  // Which fields an op takes; anything else is a mistake worth naming.
+  static std::vector<std::string> AllowedFields(EditOp op) {
     std::vector<std::string> allowed = {"op",         "markers", "range_s",     "shape",
                                         "continuity", "clamp",   "correction_k"};
-    switch (e.op) {
+    switch (op) {
       case EditOp::kTemporalTranslate:
         allowed.insert(allowed.end(), {"time_s", "delta_mm"});
         break;
@@ -101,11 +121,12 @@ class EditParser {
         allowed = {"op", "markers", "frames"};
         break;
     }
-    for (const auto& [key, value] : j_.items()) {
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        return Error(key, "not a field of " + op);
-    }
-    // markers: "all" (the default) or a list of names.
+    return allowed;
+  }
+
+  // markers: "all" (the default) or a list of names.
+  Status ParseMarkers(Edit* edit) const {
+    Edit& e = *edit;
     if (j_.contains("markers")) {
       const Json& m = j_["markers"];
       if (m.is_string() && m.get<std::string>() == "all") {
@@ -117,7 +138,12 @@ class EditParser {
                      "expected \"all\" or a non-empty list of marker names, got " + JsonSnippet(m));
       }
     }
-    if (e.op == EditOp::kRemoveSamples) return ParseRemoveSamples(std::move(e));
+    return Status::Ok();
+  }
+
+  // range_s, and time_s inside it (optional for the scales).
+  Status ParseRangeAndTime(Edit* edit) const {
+    Edit& e = *edit;
     if (!j_.contains("range_s")) return Error("range_s", "missing (expected [start, end] in s)");
     const Json& r = j_["range_s"];
     if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
@@ -134,6 +160,12 @@ class EditParser {
         return Error("time_s", fmt::format("{} is not inside range_s ({}, {})", e.time_s,
                                            e.range.start_s, e.range.end_s));
     }
+    return Status::Ok();
+  }
+
+  // The op's own fields.
+  Status ParseOpFields(Edit* edit) const {
+    Edit& e = *edit;
     switch (e.op) {
       case EditOp::kTemporalTranslate: {
         Result<double> d = Number("delta_mm");
@@ -192,6 +224,12 @@ class EditParser {
       case EditOp::kRemoveSamples:
         break;
     }
+    return Status::Ok();
+  }
+
+  // How the displacement is blended: shape, continuity, clamp, correction_k.
+  Status ParseBlendOptions(Edit* edit) const {
+    Edit& e = *edit;
     if (j_.contains("shape")) {
       const Json& s = j_["shape"];
       if (!s.is_object()) return Error("shape", "expected {\"k\", \"b1\", \"b2\"}");
@@ -225,14 +263,10 @@ class EditParser {
       if (!(*k > 0 && *k <= 0.5)) return Error("correction_k", "expected a number in (0, 0.5]");
       e.options.correction_k = *k;
     }
-    // The numbers together, against what the edit engine can represent (edit_bounds.h).
-    if (Status s = CheckEditBounds(e); !s.ok()) {
-      return Status(ErrorCode::kParseError,
-                    fmt::format("{}: edit {} ({}): {}", file_, index_, op, s.message()));
-    }
-    return e;
+    return Status::Ok();
   }
 
+ public:
  private:
   // rotate: one joint, the axis (any length but zero) and the angle.
   Status ParseRotate(Edit* e) const {
