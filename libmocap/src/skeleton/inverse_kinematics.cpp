@@ -198,6 +198,59 @@ Status IkOptions::Validate() const {
   return Status::Ok();
 }
 
+namespace {
+
+// What an IK problem is made of: the chain's rotations as parameter blocks (`blocks`, one
+// quaternion per chain joint), the goal, and the weights of the changes from the captured
+// and the starting rotations.
+struct IkProblemParts {
+  const Skeleton* skeleton;
+  const IkChain* chain;
+  const Pose* captured;
+  const Pose* start;
+  const ChainGeometry* geometry;
+  Eigen::Vector3d goal_mm;
+  double scale = 0.0;       // the change from the captured rotations (regularisation)
+  double continuity = 0.0;  // the change from the starting ones
+};
+
+// The goal residual over every block; each block on the quaternion manifold, a joint without
+// rotation channels held; with `regularise`, the change residuals too.
+void BuildIkProblem(const IkProblemParts& parts, std::vector<std::array<double, 4>>* blocks,
+                    bool regularise, ceres::Problem* problem) {
+  auto* goal = new ceres::DynamicAutoDiffCostFunction<GoalResidual, 4>(
+      new GoalResidual{parts.geometry, parts.goal_mm});
+  std::vector<double*> parameters;
+  for (auto& block : *blocks) {
+    goal->AddParameterBlock(4);
+    parameters.push_back(block.data());
+  }
+  goal->SetNumResiduals(3);
+  problem->AddResidualBlock(goal, nullptr, parameters);
+  for (size_t i = 0; i < blocks->size(); ++i) {
+    double* block = (*blocks)[i].data();
+    const size_t j = static_cast<size_t>(parts.chain->joints[i]);
+    problem->SetManifold(block, new ceres::EigenQuaternionManifold);
+    if (parts.skeleton->joints[j].rotation_axes.empty()) {
+      problem->SetParameterBlockConstant(block);
+      continue;
+    }
+    if (!regularise) continue;
+    problem->AddResidualBlock(
+        new ceres::AutoDiffCostFunction<ChangeResidual, 3, 4>(
+            new ChangeResidual{parts.captured->rotations[j].conjugate(), parts.scale}),
+        nullptr, block);
+    if (parts.continuity > 0.0) {
+      problem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<ChangeResidual, 3, 4>(new ChangeResidual{
+              parts.start->rotations[j].normalized().conjugate(), parts.continuity}),
+          nullptr, block);
+    }
+  }
+}
+
+}  // namespace
+
 Result<IkSolution> SolveIk(const Skeleton& skeleton, const IkChain& chain, const Pose& captured,
                            const Pose& start, const Eigen::Vector3d& goal_mm,
                            const IkOptions& options) {
@@ -221,34 +274,10 @@ Result<IkSolution> SolveIk(const Skeleton& skeleton, const IkChain& chain, const
     if (q.dot(captured.rotations[j]) < 0.0) q.coeffs() = -q.coeffs();
     std::copy(q.coeffs().data(), q.coeffs().data() + 4, blocks[i].begin());
   }
+  const IkProblemParts parts{&skeleton, &chain,  &captured, &start,
+                             &geometry, goal_mm, scale,     continuity};
   const auto build = [&](ceres::Problem* problem, bool regularise) {
-    auto* goal = new ceres::DynamicAutoDiffCostFunction<GoalResidual, 4>(
-        new GoalResidual{&geometry, goal_mm});
-    std::vector<double*> parameters;
-    for (size_t i = 0; i < blocks.size(); ++i) {
-      goal->AddParameterBlock(4);
-      parameters.push_back(blocks[i].data());
-    }
-    goal->SetNumResiduals(3);
-    problem->AddResidualBlock(goal, nullptr, parameters);
-    for (size_t i = 0; i < blocks.size(); ++i) {
-      const size_t j = static_cast<size_t>(chain.joints[i]);
-      problem->SetManifold(blocks[i].data(), new ceres::EigenQuaternionManifold);
-      if (skeleton.joints[j].rotation_axes.empty()) {
-        problem->SetParameterBlockConstant(blocks[i].data());
-        continue;
-      }
-      if (!regularise) continue;
-      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ChangeResidual, 3, 4>(
-                                    new ChangeResidual{captured.rotations[j].conjugate(), scale}),
-                                nullptr, blocks[i].data());
-      if (continuity > 0.0) {
-        problem->AddResidualBlock(
-            new ceres::AutoDiffCostFunction<ChangeResidual, 3, 4>(
-                new ChangeResidual{start.rotations[j].normalized().conjugate(), continuity}),
-            nullptr, blocks[i].data());
-      }
-    }
+    BuildIkProblem(parts, &blocks, regularise, problem);
   };
   IkSolution solution;
   {
