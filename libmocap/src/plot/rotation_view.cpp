@@ -140,6 +140,36 @@ int TraceSamples(const RotationMotion& motion, const RotationViewOptions& o) {
   return static_cast<int>(n);
 }
 
+// Ticks across the trace at equal time steps (doubled until there are at most max_ticks);
+// returns the step.
+double DrawTicks(const RotationMotion& motion, const RotationViewOptions& o,
+                 const Eigen::Vector3d& axis, RotationView* view) {
+  const RotationView& v = *view;
+  cv::Mat& img = view->image;
+  const double t0 = motion.StartTime(), t1 = motion.EndTime();
+  double interval = o.tick_interval_s;
+  while ((t1 - t0) / interval + 1.0 > o.max_ticks) interval *= 2.0;
+  const double eps = std::min(1e-3, 0.25 * interval);
+  for (int k = 0;; ++k) {
+    const double t = t0 + k * interval;
+    if (t > t1 + 1e-12) break;
+    const Eigen::Vector3d p = motion.Orientation(t) * axis;
+    const cv::Point2d at = v.ToPixel(p);
+    const cv::Point2d d = v.ToPixel(motion.Orientation(std::min(t1, t + eps)) * axis) -
+                          v.ToPixel(motion.Orientation(std::max(t0, t - eps)) * axis);
+    const double len = std::hypot(d.x, d.y);
+    const bool near = p.dot(v.toward_viewer) >= 0.0;
+    const cv::Scalar colour = near ? kBlack : kGrey;
+    if (len < 1e-9) {
+      cv::circle(img, at, 2, colour, cv::FILLED, cv::LINE_AA);
+      continue;
+    }
+    const cv::Point2d across(-d.y / len * 5.0, d.x / len * 5.0);
+    DrawPolyline(img, {at - across, at + across}, colour, 1);
+  }
+  return interval;
+}
+
 }  // namespace
 
 Result<RotationView> DrawRotationView(const RotationMotion& motion, const RotationViewOptions& o) {
@@ -188,27 +218,7 @@ Result<RotationView> DrawRotationView(const RotationMotion& motion, const Rotati
   for (const auto& c : grid) DrawSphereCurve(img, v, c, kNearGrid, kFarGrid, 1, 1, false);
   DrawSphereCurve(img, v, trace, kTrace, kFarTrace, 2, 1, false);
 
-  // Ticks across the trace at equal time steps.
-  double interval = o.tick_interval_s;
-  while ((t1 - t0) / interval + 1.0 > o.max_ticks) interval *= 2.0;
-  const double eps = std::min(1e-3, 0.25 * interval);
-  for (int k = 0;; ++k) {
-    const double t = t0 + k * interval;
-    if (t > t1 + 1e-12) break;
-    const Eigen::Vector3d p = motion.Orientation(t) * axis;
-    const cv::Point2d at = v.ToPixel(p);
-    const cv::Point2d d = v.ToPixel(motion.Orientation(std::min(t1, t + eps)) * axis) -
-                          v.ToPixel(motion.Orientation(std::max(t0, t - eps)) * axis);
-    const double len = std::hypot(d.x, d.y);
-    const bool near = p.dot(v.toward_viewer) >= 0.0;
-    const cv::Scalar colour = near ? kBlack : kGrey;
-    if (len < 1e-9) {
-      cv::circle(img, at, 2, colour, cv::FILLED, cv::LINE_AA);
-      continue;
-    }
-    const cv::Point2d across(-d.y / len * 5.0, d.x / len * 5.0);
-    DrawPolyline(img, {at - across, at + across}, colour, 1);
-  }
+  const double interval = DrawTicks(motion, o, axis, &v);
   cv::circle(img, v.ToPixel(trace.front()), 5, kBluishGreen, cv::FILLED, cv::LINE_AA);
   cv::circle(img, v.ToPixel(trace.back()), 5, kVermillion, cv::FILLED, cv::LINE_AA);
   if (o.current_time_s && *o.current_time_s >= t0 && *o.current_time_s <= t1)
