@@ -207,7 +207,18 @@ class Merger {
       if (pass >= o_.reparameterizations) break;
       b = Generate(lo, hi, v, a0, a3, t1, t2, free1, free2);
     }
-    // The guarantees, on the closest points.
+    if (!KeepsTheGuarantees(b, before, lo, hi, last, &v)) return false;
+    *bezier = b;
+    return true;
+  }
+
+  // The guarantees of a merged cubic `b` over samples [lo, hi) (`v` their parameters, set
+  // to the closest points): every sample within the tolerance, the parameters in order, and
+  // with max_arc_ratio the length between neighbours (and across the joints with `before`
+  // and the input's segment after `last`) bounded by the chord.
+  bool KeepsTheGuarantees(const Bezier3& b, const Bezier3& before, size_t lo, size_t hi,
+                          size_t last, std::vector<double>* u) const {
+    std::vector<double>& v = *u;
     const PowerCubic power(b);
     for (size_t i = lo; i < hi; ++i) {
       double d2 = 0.0;
@@ -233,7 +244,6 @@ class Merger {
         if (length > AllowedRatio(hi - 1) * (Chord(hi - 1) + slack)) return false;
       }
     }
-    *bezier = b;
     return true;
   }
 
