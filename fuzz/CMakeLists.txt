@@ -25,7 +25,7 @@ target_link_libraries(json_fuzz PRIVATE mocap::mocap fmt::fmt nlohmann_json::nlo
 
 # Edit lists applied to takes as `mocap edit` applies them: the edit job's sources
 # (tools/mocap/edit_list_job.cpp, edit_job.cpp, bvh_edit.cpp and the edit list's reader).
-add_executable(edit_apply_fuzz edit_apply_fuzz.cpp ${tool_dir}/edit_list_job.cpp
+add_executable(edit_apply_fuzz edit_apply_fuzz.cpp ${tool_dir}/edit_list_job.cpp ${tool_dir}/capture_detail.cpp
   ${tool_dir}/edit_job.cpp ${tool_dir}/bvh_edit.cpp
   ${tool_dir}/edit_json.cpp ${tool_dir}/fit_markers.cpp ${tool_dir}/json_text.cpp ${tool_dir}/point_kinds.cpp)
 target_include_directories(edit_apply_fuzz PRIVATE ${tool_dir})
@@ -49,7 +49,7 @@ add_executable(view_drive_fuzz view_drive_fuzz.cpp
   ${view_dir}/edited_output.cpp ${view_dir}/event_script.cpp ${view_dir}/fit_findings.cpp
   ${view_dir}/orbit_camera.cpp ${view_dir}/range_bars.cpp ${view_dir}/render_panel.cpp
   ${view_dir}/render_scene.cpp ${view_dir}/renderer.cpp ${view_dir}/viewer_state.cpp
-  ${tool_dir}/bvh_edit.cpp ${tool_dir}/edit_job.cpp ${tool_dir}/edit_list_job.cpp
+  ${tool_dir}/bvh_edit.cpp ${tool_dir}/edit_job.cpp ${tool_dir}/edit_list_job.cpp ${tool_dir}/capture_detail.cpp
   ${tool_dir}/edit_json.cpp ${tool_dir}/fit_markers.cpp ${tool_dir}/json_text.cpp ${tool_dir}/point_kinds.cpp)
 target_include_directories(view_drive_fuzz PRIVATE ${view_dir} ${tool_dir})
 target_link_libraries(view_drive_fuzz PRIVATE mocap::mocap mocap::plot fmt::fmt

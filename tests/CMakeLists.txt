@@ -29,7 +29,7 @@ endforeach()
 add_dependencies(tool_test mocap_tool)
 target_link_libraries(edit_bounds_test PRIVATE mocap_jobs)  # the edit path of `mocap edit`
 add_dependencies(edit_bounds_tool_test mocap_tool)
-target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(tool_test PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 add_dependencies(safety_test mocap_tool)
 add_dependencies(labels_test mocap_tool)
 target_link_libraries(labels_test PRIVATE nlohmann_json::nlohmann_json)

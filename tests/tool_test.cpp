@@ -1,4 +1,5 @@
 // The mocap program as a user runs it: exit codes, messages, and files written (or not).
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,6 +26,10 @@ namespace {
 using testing::Mocap;
 using testing::Shell;
 using testing::ToolRun;
+
+void WriteFile(const std::string& path, const std::string& text) {
+  mocap::testing::WriteBytes(path, text);
+}
 
 class ToolTest : public ::testing::Test {
  protected:
@@ -239,7 +244,9 @@ TEST_F(ToolTest, UsageErrorsExitTwo) {
   EXPECT_EQ(Mocap("--help").exit_code, 0);
 }
 
-TEST_F(ToolTest, EditWithAnEmptyListGivesTheFittedTake) {
+// An empty list gives the capture itself (every sample as read), or with --from-fit the
+// fitted take.
+TEST_F(ToolTest, EditWithAnEmptyListGivesTheCaptureOrWithFromFitTheFittedTake) {
   {
     std::FILE* f = std::fopen((dir_ + "/empty.json").c_str(), "w");
     std::fputs("{\"edits\": []}\n", f);
@@ -248,8 +255,22 @@ TEST_F(ToolTest, EditWithAnEmptyListGivesTheFittedTake) {
   const ToolRun fit =
       Mocap("fit " + sample_ + " -o " + dir_ + "/fit.json --resampled " + dir_ + "/fitted.csv");
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
-  const ToolRun edit =
-      Mocap("edit " + sample_ + " --edits " + dir_ + "/empty.json -o " + dir_ + "/edited.csv");
+  const ToolRun kept =
+      Mocap("edit " + sample_ + " --edits " + dir_ + "/empty.json -o " + dir_ + "/kept.csv");
+  ASSERT_EQ(kept.exit_code, 0) << kept.output;
+  const Take in = ReadCsv(sample_).value().take;
+  const Take k = ReadCsv(dir_ + "/kept.csv").value().take;
+  ASSERT_EQ(in.FrameCount(), k.FrameCount());
+  for (size_t t = 0; t < in.tracks.size(); ++t) {
+    EXPECT_TRUE(
+        in.tracks[t].positions_mm.cwiseEqual(k.tracks[t].positions_mm).count() +
+            (in.tracks[t].positions_mm.array().isNaN() && k.tracks[t].positions_mm.array().isNaN())
+                .count() ==
+        in.tracks[t].positions_mm.size())
+        << in.tracks[t].name;
+  }
+  const ToolRun edit = Mocap("edit " + sample_ + " --edits " + dir_ + "/empty.json --from-fit -o " +
+                             dir_ + "/edited.csv");
   ASSERT_EQ(edit.exit_code, 0) << edit.output;
   const Take a = ReadCsv(dir_ + "/fitted.csv").value().take;
   const Take b = ReadCsv(dir_ + "/edited.csv").value().take;
@@ -264,9 +285,9 @@ TEST_F(ToolTest, EditWithAnEmptyListGivesTheFittedTake) {
 }
 
 TEST_F(ToolTest, EditAppliesTheSampleEditList) {
-  const ToolRun r =
-      Mocap("edit " + sample_ + " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json -o " + dir_ +
-            "/edited.csv --report " + dir_ + "/report.json");
+  const ToolRun r = Mocap("edit " + sample_ +
+                          " --edits " MOCAP_SOURCE_DIR "/data/sample_edits.json --from-fit -o " +
+                          dir_ + "/edited.csv --report " + dir_ + "/report.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Take in = ReadCsv(sample_).value().take;
   const Take out = ReadCsv(dir_ + "/edited.csv").value().take;
@@ -298,6 +319,114 @@ TEST_F(ToolTest, EditAppliesTheSampleEditList) {
     const double moved = (at(out, name, 240) - at(fitted, name, 240)).norm();
     EXPECT_GT(moved, 35.0) << name;
     EXPECT_LE(moved, 40.0 + 1e-6) << name;
+  }
+}
+
+// Untouched is untouched (issue 32): one spatial move of one marker over 1 s of a real gait
+// take. Every other marker, and every frame outside the range, is the input's sample bit for
+// bit in C3D, TRC and CSV outputs; inside the range the output less the edited fit
+// (--from-fit) is the capture less the unedited fit (an empty list, --from-fit), to 1e-6 mm:
+// the capture's detail rides along with the move.
+bool SameSample(const Take& a, size_t k, int64_t i, const Take& b, int64_t j) {
+  const Eigen::RowVector3d x = a.tracks[k].positions_mm.row(i), y = b.tracks[k].positions_mm.row(j);
+  return (x.array() == y.array() || (x.array().isNaN() && y.array().isNaN())).all();
+}
+
+TEST_F(ToolTest, EditKeepsEveryUntouchedSampleAndCarriesTheCapturesDetail) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string in_path = testing::CapturePath("btk_Gait.c3d");
+  const Take in = ReadTake(in_path).value().take;
+  size_t moved = 0;  // the marker seen longest
+  for (size_t k = 0; k < in.tracks.size(); ++k) {
+    if (in.tracks[k].IsMarker() && in.tracks[k].ValidCount() > in.tracks[moved].ValidCount())
+      moved = k;
+  }
+  const std::string name = in.tracks[moved].name;
+  const double rate = in.frame_rate_hz, t0 = in.StartTime();
+  // 1 s in the middle of the marker's longest run of valid frames.
+  int64_t run_first = 0, run_length = 0;
+  for (int64_t i = 0, start = -1; i <= in.FrameCount(); ++i) {
+    const bool valid = i < in.FrameCount() && in.tracks[moved].IsValid(i);
+    if (valid && start < 0) start = i;
+    if (!valid && start >= 0) {
+      if (i - start > run_length) run_first = start, run_length = i - start;
+      start = -1;
+    }
+  }
+  ASSERT_GT(run_length, 1.2 * rate);
+  const double mid =
+      t0 + (static_cast<double>(run_first) + 0.5 * static_cast<double>(run_length)) / rate;
+  const double lo = mid - 0.5, hi = mid + 0.5;
+  WriteFile(dir_ + "/one.json",
+            fmt::format(R"({{"edits": [{{"op": "spatial_translate", "markers": ["{}"], "time_s": )"
+                        R"({}, "range_s": [{}, {}], "delta_mm": [0, 30, 0]}}]}})",
+                        name, 0.5 * (lo + hi), lo, hi));
+  WriteFile(dir_ + "/none.json", R"({"edits": []})");
+  for (const char* ext : {"c3d", "trc", "csv"}) {
+    const std::string out_path = dir_ + "/out." + ext;
+    const ToolRun r = Mocap("edit " + in_path + " --edits " + dir_ + "/one.json -o " + out_path);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Take out = ReadTake(out_path).value().take;
+    ASSERT_EQ(out.FrameCount(), in.FrameCount()) << ext;
+    int64_t inside = 0;
+    for (size_t k = 0; k < in.tracks.size(); ++k) {
+      for (int64_t i = 0; i < in.FrameCount(); ++i) {
+        const double t = t0 + static_cast<double>(i) / rate;
+        if (k == moved && t > lo && t < hi) {
+          ++inside;
+          continue;
+        }
+        ASSERT_TRUE(SameSample(in, k, i, out, i)) << ext << " " << in.tracks[k].name << " " << i;
+      }
+    }
+    EXPECT_GE(inside, 0.9 * rate) << ext;
+  }
+  // The detail, in CSV (every double written so that it reads back exactly).
+  ASSERT_EQ(Mocap("edit " + in_path + " --edits " + dir_ + "/one.json --from-fit -o " + dir_ +
+                  "/edited_fit.csv")
+                .exit_code,
+            0);
+  ASSERT_EQ(Mocap("edit " + in_path + " --edits " + dir_ + "/none.json --from-fit -o " + dir_ +
+                  "/fit.csv")
+                .exit_code,
+            0);
+  const Take out = ReadTake(dir_ + "/out.csv").value().take;
+  const Take edited_fit = ReadTake(dir_ + "/edited_fit.csv").value().take;
+  const Take fit = ReadTake(dir_ + "/fit.csv").value().take;
+  int64_t checked = 0;
+  double largest_detail = 0.0;
+  for (int64_t i = 0; i < in.FrameCount(); ++i) {
+    const double t = t0 + static_cast<double>(i) / rate;
+    if (!(t > lo && t < hi) || !in.tracks[moved].IsValid(i) || !fit.tracks[moved].IsValid(i))
+      continue;
+    const Eigen::RowVector3d detail =
+        in.tracks[moved].positions_mm.row(i) - fit.tracks[moved].positions_mm.row(i);
+    const Eigen::RowVector3d carried =
+        out.tracks[moved].positions_mm.row(i) - edited_fit.tracks[moved].positions_mm.row(i);
+    EXPECT_LT((carried - detail).norm(), 1e-6) << i;
+    largest_detail = std::max(largest_detail, detail.norm());
+    ++checked;
+  }
+  EXPECT_GE(checked, 0.9 * rate);
+  EXPECT_GT(largest_detail, 0.01);  // there was detail to carry
+}
+
+// A time scale by 2 of every marker over [1, 2] s of the sample (120 Hz): before the range
+// every frame is the capture's; after it, output frame i shows capture frame i - 120 (the
+// range lasts 1 s longer), bit for bit.
+TEST_F(ToolTest, EditKeepsTheCaptureShiftedByATimeScale) {
+  WriteFile(dir_ + "/scale.json",
+            R"({"edits": [{"op": "time_scale", "range_s": [1, 2], "factor": 2}]})");
+  const ToolRun r =
+      Mocap("edit " + sample_ + " --edits " + dir_ + "/scale.json -o " + dir_ + "/out.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Take in = ReadCsv(sample_).value().take;
+  const Take out = ReadCsv(dir_ + "/out.csv").value().take;
+  ASSERT_EQ(out.FrameCount(), in.FrameCount() + 120);
+  for (size_t k = 0; k < in.tracks.size(); ++k) {
+    for (int64_t i = 0; i <= 120; ++i) ASSERT_TRUE(SameSample(in, k, i, out, i)) << k << " " << i;
+    for (int64_t i = 360; i < out.FrameCount(); ++i)
+      ASSERT_TRUE(SameSample(in, k, i - 120, out, i)) << k << " " << i;
   }
 }
 
@@ -604,7 +733,9 @@ TEST_F(ToolTest, EditTimeScaleOnAllKeepsARigidSetWithAGapRigid) {
   EXPECT_LT(worst_distance, 0.1);
 }
 
-// A marker whose samples make no motion is written as gaps, with a warning that says so.
+// A marker whose samples make no motion: no edit can move it, so it is written as captured
+// where no edit acts and as gaps elsewhere (with --from-fit, as gaps throughout), with a
+// warning that says so.
 TEST_F(ToolTest, EditWritesAMarkerWithoutAFittedMotionAsGapsAndSaysSo) {
   Take take;
   take.frame_rate_hz = 100.0;
@@ -634,12 +765,24 @@ TEST_F(ToolTest, EditWritesAMarkerWithoutAFittedMotionAsGapsAndSaysSo) {
   EXPECT_NE(r.output.find("warning: marker 'LONE' has no fitted motion (2 valid samples"),
             std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find("it is written as gaps"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("it is written as captured where no edit acts, as gaps elsewhere"),
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(r.output.find("'MOVING'"), std::string::npos) << r.output;
   const Take out = ReadCsv(dir_ + "/out.csv").value().take;
   EXPECT_EQ(out.FrameCount(), 350);
-  EXPECT_EQ(out.tracks[1].ValidCount(), 0);
+  // Frame 50 (0.5 s, where the range starts) as captured; frame 250 (2.5 s) 0.5 s later, at
+  // frame 300, after the range took 0.5 s longer.
+  ASSERT_EQ(out.tracks[1].ValidCount(), 2);
+  EXPECT_EQ(out.tracks[1].positions_mm.row(50), Eigen::RowVector3d(10, 20, 30));
+  EXPECT_EQ(out.tracks[1].positions_mm.row(300), Eigen::RowVector3d(40, 50, 60));
   EXPECT_EQ(out.tracks[0].ValidCount(), 350);
+  const ToolRun smooth = Mocap("edit " + dir_ + "/lone.csv --edits " + dir_ +
+                               "/scale.json --from-fit -o " + dir_ + "/smooth.csv");
+  ASSERT_EQ(smooth.exit_code, 0) << smooth.output;
+  EXPECT_NE(smooth.output.find("it is written as gaps, whatever the edits"), std::string::npos)
+      << smooth.output;
+  EXPECT_EQ(ReadCsv(dir_ + "/smooth.csv").value().take.tracks[1].ValidCount(), 0);
   const nlohmann::json report = nlohmann::json::parse(ReadFileToString(dir_ + "/r.json").value());
   ASSERT_EQ(report["warnings"].size(), 1u);
   EXPECT_NE(report["warnings"][0].get<std::string>().find("'LONE'"), std::string::npos);

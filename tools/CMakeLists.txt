@@ -10,6 +10,7 @@ add_library(mocap_jobs STATIC
   mocap/batch_job.cpp
   mocap/batch_takes.cpp
   mocap/bvh_edit.cpp
+  mocap/capture_detail.cpp
   mocap/clean_job.cpp
   mocap/clean_options.cpp
   mocap/cli_checks.cpp

@@ -191,7 +191,8 @@ def clean(take, *, output="", **options):
     return cleaned, _json.loads(report)
 
 
-def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None, output_format=None):
+def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None, output_format=None,
+         from_fit=False):
     """Fits every marker and applies an edit list as `mocap edit` does (the same function):
     (Take, report dict), the report as `mocap edit --report` writes it.
 
@@ -201,8 +202,11 @@ def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None, output_f
     extension: None (a marker format: .c3d, .trc, .csv) or "bvh". The edited take holds every
     marker's edited motion at the input's frame times (over the new duration). A BVH take
     is edited from its skeleton (bones rigid) for "bvh", and for any format when the list
-    has a `rotate` or moves a joint by IK; it can then be written as BVH too. Warnings
-    become UserWarnings; an edit that cannot be applied raises ValueError naming it.
+    has a `rotate` or moves a joint by IK; it can then be written as BVH too. A marker in
+    no edit, and every frame outside every edit's range, is the captured sample itself;
+    inside a range the capture's detail rides along with the edit. from_fit=True gives the
+    edited fit at every frame instead (`mocap edit --from-fit`). Warnings become
+    UserWarnings; an edit that cannot be applied raises ValueError naming it.
     """
     if output_format not in (None, "bvh", "trc", "csv", "c3d"):
         raise ValueError(f"output_format: expected None, 'bvh', 'trc', 'csv' or 'c3d', "
@@ -215,7 +219,7 @@ def edit(take, edits, *, tolerance_mm=None, max_gap_s=None, first=None, output_f
     r = _mocap._edit(take, text, source, is_path, _opt_real("tolerance_mm", tolerance_mm),
                      _opt_real("max_gap_s", max_gap_s),
                      None if first is None else _clamped("first", first, _INT64),
-                     output_format or "")
+                     output_format or "", bool(from_fit))
     for w in r.warnings:
         _warnings.warn(w, UserWarning, stacklevel=2)
     return r.take, _json.loads(r.report)

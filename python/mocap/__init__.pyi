@@ -113,7 +113,8 @@ def clean(take: Take, *, output: _Path = "", **options: Any) -> tuple[Take, dict
 def edit(take: Take, edits: Union[_Path, Sequence[dict[str, Any]], dict[str, Any]], *,
          tolerance_mm: Optional[float] = None, max_gap_s: Optional[float] = None,
          first: Optional[int] = None,
-         output_format: Optional[str] = None) -> tuple[Take, dict[str, Any]]: ...
+         output_format: Optional[str] = None,
+         from_fit: bool = False) -> tuple[Take, dict[str, Any]]: ...
 def resample(take: Take, rate_hz: Optional[float] = None, *,
              markers: Union[None, str, Sequence[str]] = None, exact: bool = False) -> Take: ...
 def plot(take: Take, out_dir: _Path, *, markers: Union[None, str, Sequence[str]] = None,

@@ -109,7 +109,7 @@ struct EditOutcome {
 EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std::string& source,
                      bool is_path, std::optional<double> tolerance_mm,
                      std::optional<double> max_gap_s, std::optional<int64_t> first_n,
-                     const std::string& output_format) {
+                     const std::string& output_format, bool from_fit) {
   const int64_t first = first_n.value_or(-1);
   if (first_n)
     CheckIntArg("first", *first_n, tool::NumberRule::kFiniteNonNegative);  // --first: >= 0
@@ -139,7 +139,8 @@ EditOutcome EditTake(const TakePtr& t, const std::string& edits_text, const std:
   std::optional<Result<tool::EditListOutcome>> outcome;
   {
     py::gil_scoped_release release;
-    outcome.emplace(tool::RunEditList(take, *edits, fit_options, format, names));
+    outcome.emplace(tool::RunEditList(take, *edits, fit_options, format, names,
+                                      tool::EditListOptions{from_fit}));
   }
   Check(outcome->status());
   tool::EditListOutcome& done = outcome->value();
@@ -449,7 +450,7 @@ void BindJobs(py::module_& m) {
       .def_readonly("warnings", &EditOutcome::warnings);
   m.def("_edit", &EditTake, py::arg("take"), py::arg("edits_text"), py::arg("source"),
         py::arg("is_path"), py::arg("tolerance_mm"), py::arg("max_gap_s"), py::arg("first"),
-        py::arg("output_format"));
+        py::arg("output_format"), py::arg("from_fit"));
   m.def("_resample", &ResampleTake, py::arg("take"), py::arg("rate_hz"), py::arg("markers"),
         py::arg("exact"));
   py::class_<PlotArgs>(m, "_PlotArgs")

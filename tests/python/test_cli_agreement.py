@@ -168,6 +168,36 @@ def test_edit_of_a_skeleton_matches_mocap_edit(tmp_path, capture_dir):
     assert moved > 10.0, moved
 
 
+def test_edit_keeps_every_untouched_sample(tmp_path, capture_dir):
+    """One move of one marker: every other marker and every frame outside the range is the
+    input's sample exactly, in the module's take and in the file it writes; from_fit=True
+    gives the fit (the old output) instead."""
+    import numpy as np
+    take = quiet_read(capture_dir / "opensim_walk_free_01.trc")
+    name = take.names[0]
+    t = take.times
+    lo, hi = t[0] + 0.5 * (t[-1] - t[0]) - 0.25, t[0] + 0.5 * (t[-1] - t[0]) + 0.25
+    edits = [{"op": "spatial_translate", "markers": [name], "time_s": 0.5 * (lo + hi),
+              "range_s": [lo, hi], "delta_mm": [0, 0, 25]}]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        edited, _ = mocap.edit(take, edits)
+        smooth, _ = mocap.edit(take, edits, from_fit=True)
+    edited.write(tmp_path / "out.trc")
+    back = quiet_read(tmp_path / "out.trc")
+    inside = (t > lo) & (t < hi)
+    for got in (edited, back):
+        for n in take.names:
+            a, b = np.asarray(take.marker(n)), np.asarray(got.marker(n))
+            keep = ~inside if n == name else np.ones(len(t), bool)
+            assert np.array_equal(a[keep], b[keep], equal_nan=True), n
+        moved = np.asarray(got.marker(name))[inside] - np.asarray(take.marker(name))[inside]
+        assert np.nanmax(moved[:, 2]) > 20.0
+    others = [n for n in take.names if n != name]
+    assert any(not np.array_equal(np.asarray(take.marker(n)), np.asarray(smooth.marker(n)),
+                                  equal_nan=True) for n in others)
+
+
 def test_resample(tmp_path, capture_dir):
     for path, rate in ((SAMPLE, 50.0), (capture_dir / "btk_Gait.c3d", 200.0),
                        (capture_dir / "opensim_walk_free_01.trc", 100.0)):

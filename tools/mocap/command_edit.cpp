@@ -48,7 +48,8 @@ struct EditArgs {
   ReadFlags read_flags;  // --units, --bvh-unit-mm
   std::string input, edits, output, report, plots;
   FitFlags fit;
-  int first = -1;  // apply only the first N edits (-1: all)
+  int first = -1;         // apply only the first N edits (-1: all)
+  bool from_fit = false;  // --from-fit: the edited fit everywhere (capture_detail.h)
 };
 
 // The exit code of a run that stops at a step; empty: go on.
@@ -172,7 +173,8 @@ int RunEdit(const EditArgs& args) {
   args.fit.ApplyTo(&run.fit_options);
   run.names = {args.input, args.edits, args.output};
   Result<EditListOutcome> outcome =
-      RunEditList(run.take(), run.edits, run.fit_options, FormatForPath(args.output), run.names);
+      RunEditList(run.take(), run.edits, run.fit_options, FormatForPath(args.output), run.names,
+                  EditListOptions{args.from_fit});
   if (!outcome.ok()) {
     fmt::print(stderr, "mocap edit: {}\n", outcome.status().message());
     return 1;
@@ -228,6 +230,9 @@ Command AddEdit(CLI::App& app) {
          "--first", args->first,
          "Apply only the first N edits of the list (undo the later ones; the file is not changed)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--from-fit", args->from_fit,
+                "Write the edited fit at every frame (smooth), not the capture kept outside the "
+                "edits with its detail carried through them");
   AddReadOptions(sub, &args->read_flags);
   return [args] { return RunGuarded("mocap edit", args->input, [&] { return RunEdit(*args); }); };
 }

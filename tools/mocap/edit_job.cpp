@@ -74,12 +74,13 @@ void FitC3dRecord(const Take& take, int64_t count, Take* out, std::vector<std::s
 
 Result<std::vector<MarkerMotions>> FitTakeForEdits(const Take& take, const FitOptions& options,
                                                    const std::string& file,
-                                                   std::vector<std::string>* warnings) {
+                                                   std::vector<std::string>* warnings,
+                                                   bool capture_kept) {
   Result<std::vector<MarkerMotions>> fitted = FitMarkerMotions(take, options, file);
   if (!fitted.ok()) return fitted.status();
   const std::vector<MarkerMotions>& markers = *fitted;
   // A marker whose samples make no motion (no two of them close enough to bridge) has
-  // nothing an edit could move or retime: it is written as gaps, as the fitted take has it.
+  // nothing an edit could move or retime.
   // markers[k] is the k-th marker track (the points that are not markers are not fitted).
   std::vector<size_t> marker_tracks;
   for (size_t t = 0; t < take.tracks.size(); ++t) {
@@ -90,8 +91,11 @@ Result<std::vector<MarkerMotions>> FitTakeForEdits(const Take& take, const FitOp
     if (markers[k].pieces.empty() && valid > 0) {
       warnings->push_back(fmt::format(
           "marker '{}' has no fitted motion ({} valid sample{}, but no two kept ones within "
-          "--max-gap-s {} s of each other): it is written as gaps, whatever the edits",
-          markers[k].name, valid, valid == 1 ? "" : "s", options.max_gap_s));
+          "--max-gap-s {} s of each other): {}",
+          markers[k].name, valid, valid == 1 ? "" : "s", options.max_gap_s,
+          capture_kept ? "no edit can move it; it is written as captured where no edit acts, "
+                         "as gaps elsewhere"
+                       : "it is written as gaps, whatever the edits"));
     }
   }
   return fitted;

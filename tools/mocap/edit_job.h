@@ -14,11 +14,14 @@
 namespace mocap::tool {
 
 // Every marker of `take` fitted as `mocap edit` fits it (FitMarkerMotions), and in
-// `warnings` one line for each marker that has valid samples but no fitted motion (it is
-// written as gaps, whatever the edits). `file` names the take in errors.
+// `warnings` one line for each marker that has valid samples but no fitted motion: no edit
+// can move it, and it is written as captured where no edit acts and as gaps elsewhere when
+// `capture_kept` (capture_detail.h, the default output), as gaps throughout otherwise
+// (--from-fit). `file` names the take in errors.
 Result<std::vector<MarkerMotions>> FitTakeForEdits(const Take& take, const FitOptions& options,
                                                    const std::string& file,
-                                                   std::vector<std::string>* warnings);
+                                                   std::vector<std::string>* warnings,
+                                                   bool capture_kept = true);
 
 // The number of output frames: the input's grid over the edited duration (its end moved by
 // `duration_change_s`, or further if some marker's motion now ends later still). An error

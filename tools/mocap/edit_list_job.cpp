@@ -4,6 +4,7 @@
 
 #include <utility>
 
+#include "capture_detail.h"
 #include "point_kinds.h"
 
 namespace mocap::tool {
@@ -55,7 +56,8 @@ Status SkeletonOutput(const Take& take, const std::vector<Edit>& edits, const Ed
 
 Result<EditListOutcome> ApplyEditListToFit(const Take& take, const std::vector<Edit>& edits,
                                            std::vector<MarkerMotions> fitted,
-                                           TakeFormat output_format, const EditListNames& names) {
+                                           TakeFormat output_format, const EditListNames& names,
+                                           const EditListOptions& options) {
   EditListOutcome out;
   out.fitted = std::move(fitted);
   out.edited = out.fitted;
@@ -73,6 +75,7 @@ Result<EditListOutcome> ApplyEditListToFit(const Take& take, const std::vector<E
     if (Status s = SkeletonOutput(take, edits, names, &out); !s.ok()) return s;
   } else {
     out.take = EditedTake(take, out.edited, out.frame_count, &out.output_warnings);
+    if (!options.from_fit) CarryCaptureDetail(take, edits, out.trail, out.fitted, &out.take);
     // A marker format's take: the skeleton's record would write the unedited rotations.
     out.take.bvh.reset();
   }
@@ -106,13 +109,13 @@ Result<EditsForPlots> ApplyEditsForPlots(const Take& take, const std::vector<Edi
 
 Result<EditListOutcome> RunEditList(const Take& take, const std::vector<Edit>& edits,
                                     const FitOptions& fit_options, TakeFormat output_format,
-                                    const EditListNames& names) {
+                                    const EditListNames& names, const EditListOptions& options) {
   std::vector<std::string> fit_warnings;
   Result<std::vector<MarkerMotions>> fitted =
-      FitTakeForEdits(take, fit_options, names.input, &fit_warnings);
+      FitTakeForEdits(take, fit_options, names.input, &fit_warnings, !options.from_fit);
   if (!fitted.ok()) return Status(fitted.status().code(), fitted.status().ToString());
   Result<EditListOutcome> out =
-      ApplyEditListToFit(take, edits, std::move(fitted).value(), output_format, names);
+      ApplyEditListToFit(take, edits, std::move(fitted).value(), output_format, names, options);
   if (out.ok()) out->fit_warnings = std::move(fit_warnings);
   return out;
 }

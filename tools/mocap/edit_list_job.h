@@ -30,6 +30,14 @@ struct EditListNames {
   std::string output;  // the output's path ("" when there is none yet)
 };
 
+// How the output take is made from the edited motions.
+struct EditListOptions {
+  // false (the default): a marker format's take keeps the capture where no edit acts and
+  // carries its detail through the edits (capture_detail.h); true (`--from-fit`): the edited
+  // fit at every frame, smooth. A take built from the skeleton is the same either way.
+  bool from_fit = false;
+};
+
 // What one edit did: its own warnings (without any prefix), the samples a remove_samples
 // took out, and for a skeleton edit (IK or rotate) its report.
 struct EditDone {
@@ -56,14 +64,16 @@ struct EditListOutcome {
 // (rotate): ...`), the output, or the input's fit.
 Result<EditListOutcome> RunEditList(const Take& take, const std::vector<Edit>& edits,
                                     const FitOptions& fit_options, TakeFormat output_format,
-                                    const EditListNames& names);
+                                    const EditListNames& names,
+                                    const EditListOptions& options = {});
 
 // The same from markers fitted already (`fitted`, as FitTakeForEdits gives them: the viewer's
 // document holds them), so nothing is fitted again; `fit_warnings` stays empty. An empty
 // `names.edits` leaves the list's name out of the messages ("edit 2 (rotate): ...").
 Result<EditListOutcome> ApplyEditListToFit(const Take& take, const std::vector<Edit>& edits,
                                            std::vector<MarkerMotions> fitted,
-                                           TakeFormat output_format, const EditListNames& names);
+                                           TakeFormat output_format, const EditListNames& names,
+                                           const EditListOptions& options = {});
 
 // What `mocap plot --edits` (and Python's `mocap.plot`) draw: the edits applied to `fitted`,
 // and a BVH take's skeleton after them. A skeleton that cannot be built is a note (the

@@ -29,6 +29,8 @@ class ClockMap {
   }
   bool IsIdentity() const { return warps_.empty(); }
   size_t size() const { return warps_.size(); }
+  // The warp appended as number `i` (Append's order, from 0).
+  const TimeWarp& warp(size_t i) const { return warps_[i]; }
 
  private:
   std::vector<TimeWarp> warps_;
