@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -12,6 +13,7 @@
 #include "c3d_facts.h"
 #include "capture_data.h"
 #include "mocap/io/atomic_file.h"
+#include "mocap/io/take_file.h"
 
 namespace mocap {
 namespace {
@@ -843,6 +845,62 @@ TEST(C3dLabels, NonUtf8LabelsAreKeptByteForByte) {
     EXPECT_EQ(back.tracks[0].name, expected);
     EXPECT_EQ(back.c3d->Find("POINT", "LABELS")->data, latin.c3d->Find("POINT", "LABELS")->data);
   }
+}
+
+// Samples a negative residual flags invalid are gaps (the C3D specification); when their
+// coordinates are not (0, 0, 0) the reader says so once, and ignore_residuals reads them.
+// The file: SmallTake written as float C3D, the residual word of M2's first two frames and
+// of ORIGIN's first frame (at 0, 0, 0) patched to -1.
+TEST(C3dResiduals, FlaggedSamplesWithCoordinatesAreNamedAndCanBeRead) {
+  std::string bytes = FormatC3d(SmallTake()).value();
+  uint16_t data_block = 0;
+  std::memcpy(&data_block, bytes.data() + 16, 2);  // header word 9 (Intel)
+  const size_t data = (static_cast<size_t>(data_block) - 1) * 512;
+  const float flag = -1.0f;
+  for (const auto& [frame, point] : {std::pair{0, 1}, std::pair{1, 1}, std::pair{0, 0}}) {
+    std::memcpy(bytes.data() + data + static_cast<size_t>(frame) * 32 +
+                    static_cast<size_t>(point) * 16 + 12,
+                &flag, 4);
+  }
+  const TakeRead gaps = ParseC3d(bytes, "flagged.c3d").value();
+  EXPECT_FALSE(gaps.take.tracks[1].IsValid(0));
+  EXPECT_FALSE(gaps.take.tracks[1].IsValid(1));
+  EXPECT_FALSE(gaps.take.tracks[0].IsValid(0));
+  ASSERT_EQ(gaps.warnings.size(), 1u);
+  EXPECT_EQ(gaps.warnings[0],
+            "flagged.c3d: 2 samples of 1 point (most on 'M2': 2) are flagged invalid by a negative "
+            "residual but have coordinates other than (0, 0, 0): read as gaps, as the C3D "
+            "specification says; --ignore-residuals reads them");
+  C3dReadOptions options;
+  options.ignore_residuals = true;
+  const TakeRead kept = ParseC3d(bytes, "flagged.c3d", options).value();
+  EXPECT_EQ(kept.take.tracks[1].positions_mm.row(0), Eigen::RowVector3d(1, 2, 3));
+  EXPECT_EQ(kept.take.tracks[1].positions_mm.row(1), Eigen::RowVector3d(4, 5, 6));
+  EXPECT_EQ(kept.take.tracks[1].residuals[0], 0.0);
+  EXPECT_FALSE(kept.take.tracks[0].IsValid(0));  // (0, 0, 0) flagged stays a gap
+  ASSERT_EQ(kept.warnings.size(), 1u);
+  EXPECT_NE(kept.warnings[0].find("read as valid (--ignore-residuals)"), std::string::npos);
+}
+
+// A real file whose exporter flags samples it gives coordinates (PROVENANCE.md: PhaseSpace):
+// the warning counts them, and ReadTake's ignore_residuals reads every one of them.
+TEST(C3dResiduals, ARealFilesFlaggedSamplesAreCountedAndRead) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const std::string path = CapturePath("c3dorg_s20_phasespace_sample.c3d");
+  const TakeRead plain = ReadTake(path).value();
+  ReadTakeOptions options;
+  options.ignore_residuals = true;
+  const TakeRead kept = ReadTake(path, options).value();
+  int64_t more = 0;
+  for (size_t k = 0; k < plain.take.tracks.size(); ++k)
+    more += kept.take.tracks[k].ValidCount() - plain.take.tracks[k].ValidCount();
+  EXPECT_EQ(more, 580);
+  const auto said = [](const TakeRead& r, const std::string& what) {
+    return std::any_of(r.warnings.begin(), r.warnings.end(),
+                       [&](const std::string& w) { return w.find(what) != std::string::npos; });
+  };
+  EXPECT_TRUE(said(plain, "580 samples of 26 points"));
+  EXPECT_TRUE(said(kept, "read as valid"));
 }
 
 }  // namespace

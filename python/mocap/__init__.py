@@ -83,16 +83,19 @@ def _clamped(name, v, bounds):
     return i
 
 
-def read(path, *, units=None, bvh_unit_mm=None):
+def read(path, *, units=None, bvh_unit_mm=None, ignore_residuals=False):
     """Reads a take (.c3d, .trc, .bvh, .csv, by the extension), as every command reads it.
 
     units: a CSV file's units, "m", "cm" or "mm" (default: what the file says, else mm).
-    bvh_unit_mm: one BVH unit in mm (default 10). The reader's warnings become UserWarnings
-    and stay in Take.warnings. Raises OSError (cannot read) or ValueError (bad file).
+    bvh_unit_mm: one BVH unit in mm (default 10). ignore_residuals: read a C3D's samples
+    that a negative residual flags invalid as valid when their coordinates are not
+    (0, 0, 0) (--ignore-residuals). The reader's warnings become UserWarnings and stay in
+    Take.warnings. Raises OSError (cannot read) or ValueError (bad file).
     """
     if units is not None and not isinstance(units, str):
         raise TypeError("units: expected a str, not %s" % type(units).__name__)
-    return _mocap._read(path, units, _opt_real("bvh_unit_mm", bvh_unit_mm))
+    return _mocap._read(path, units, _opt_real("bvh_unit_mm", bvh_unit_mm),
+                        bool(ignore_residuals))
 
 
 def _take_info(self):

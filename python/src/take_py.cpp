@@ -43,9 +43,10 @@ ReadTakeOptions ReadOptions(const std::optional<std::string>& units,
 }
 
 TakePtr Read(const py::object& path_obj, const std::optional<std::string>& units,
-             const std::optional<double>& bvh_unit_mm) {
+             const std::optional<double>& bvh_unit_mm, bool ignore_residuals) {
   const std::string path = FsBytes(path_obj, "path");
-  const ReadTakeOptions options = ReadOptions(units, bvh_unit_mm);
+  ReadTakeOptions options = ReadOptions(units, bvh_unit_mm);
+  options.ignore_residuals = ignore_residuals;
   // As every command checks its input first: a missing file, a folder, a FIFO or a device
   // is refused with the same message.
   if (Result<FileIdentity> id = CheckInputFile(path); !id.ok()) Check(id.status());
@@ -418,7 +419,7 @@ byte for byte as the tool writes the same take. Raises OSError (cannot write) or
   });
 
   m.def("_read", &Read, py::arg("path"), py::arg("units") = py::none(),
-        py::arg("bvh_unit_mm") = py::none());
+        py::arg("bvh_unit_mm") = py::none(), py::arg("ignore_residuals") = false);
 }
 
 }  // namespace mocap::python

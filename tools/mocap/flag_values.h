@@ -21,11 +21,12 @@ struct FitFlags {
   void ApplyTo(FitOptions* options) const;
 };
 
-// --units (a CSV input's units; empty: the file's) and --bvh-unit-mm (one BVH unit in mm;
-// 0: not given, 10).
+// --units (a CSV input's units; empty: the file's), --bvh-unit-mm (one BVH unit in mm;
+// 0: not given, 10) and --ignore-residuals (C3D samples flagged invalid read as valid).
 struct ReadFlags {
   std::string units;
   double bvh_unit_mm = 0.0;
+  bool ignore_residuals = false;
 };
 
 // The options for ReadTake from the flags (already checked by the flags' validators).

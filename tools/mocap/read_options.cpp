@@ -31,12 +31,16 @@ void AddReadOptions(CLI::App* sub, ReadFlags* flags) {
             return "";
           },
           "MM>0"));
+  sub->add_flag("--ignore-residuals", flags->ignore_residuals,
+                "C3D: read samples a negative residual flags invalid as valid when their "
+                "coordinates are not (0, 0, 0)");
 }
 
 ReadTakeOptions ReadOptionsFromFlags(const ReadFlags& flags) {
   ReadTakeOptions options;
   if (!flags.units.empty()) options.csv_units = ParseCsvUnits(flags.units);
   if (flags.bvh_unit_mm > 0.0) options.bvh_unit_mm = flags.bvh_unit_mm;
+  options.ignore_residuals = flags.ignore_residuals;
   return options;
 }
 

@@ -1,5 +1,5 @@
-// The reading options every subcommand takes: `--units m|cm|mm` for CSV inputs and
-// `--bvh-unit-mm X` for BVH inputs.
+// The reading options every subcommand takes: `--units m|cm|mm` for CSV inputs,
+// `--bvh-unit-mm X` for BVH inputs and `--ignore-residuals` for C3D inputs.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -8,7 +8,8 @@
 
 namespace mocap::tool {
 
-// Adds --units and --bvh-unit-mm to the subcommand; the flags land in *flags.
+// Adds --units, --bvh-unit-mm and --ignore-residuals to the subcommand; the flags land in
+// *flags.
 void AddReadOptions(CLI::App* sub, ReadFlags* flags);
 
 }  // namespace mocap::tool

@@ -100,9 +100,12 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
       read = ParseCsv(*text, path, csv);  // a Vicon Nexus export is told apart by its first line
       break;
     }
-    case TakeFormat::kC3d:
-      read = ReadC3d(path);
+    case TakeFormat::kC3d: {
+      C3dReadOptions c3d;
+      c3d.ignore_residuals = options.ignore_residuals;
+      read = ReadC3d(path, c3d);
       break;
+    }
     case TakeFormat::kTrc:
       read = ReadTrc(path);
       break;
@@ -119,6 +122,10 @@ Result<TakeRead> ReadTake(const std::string& path, const ReadTakeOptions& option
   if (options.csv_units && format != TakeFormat::kCsv) {
     read->warnings.push_back(std::string("the units option is for CSV files; this ") +
                              TakeFormatName(format) + " file states its own units, which are used");
+  }
+  if (options.ignore_residuals && format != TakeFormat::kC3d) {
+    read->warnings.push_back(std::string("the ignore-residuals option is for C3D files; this ") +
+                             TakeFormatName(format) + " file has no residual flags");
   }
   if (options.bvh_unit_mm && format != TakeFormat::kBvh) {
     read->warnings.push_back(std::string("the BVH unit option is for BVH files; this ") +

@@ -59,8 +59,15 @@ struct C3dReadOptions {
   // truncated file) reads the frames it holds, with a warning; false makes that an error.
   bool allow_truncated = true;
 
-  // Ok: no field can be out of range (allow_truncated is a plain choice). Kept so that every
-  // I/O options struct checks itself the same way, and for fields to come.
+  // A sample whose residual word is negative is invalid by the C3D specification and is
+  // read as a gap. Some exporters flag every sample so while writing its coordinates; the
+  // reader warns once per file when flagged samples have coordinates other than (0, 0, 0).
+  // true reads those samples as valid (residual 0, no camera mask); flagged samples at
+  // (0, 0, 0) stay gaps either way.
+  bool ignore_residuals = false;
+
+  // Ok: no field can be out of range (both are plain choices). Kept so that every I/O
+  // options struct checks itself the same way, and for fields to come.
   Status Validate() const;
 };
 

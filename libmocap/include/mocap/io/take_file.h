@@ -31,6 +31,11 @@ struct ReadTakeOptions {
   // ignore it, with a warning.
   std::optional<double> bvh_unit_mm;
 
+  // C3D: read the samples a negative residual flags invalid but whose coordinates are not
+  // (0, 0, 0) as valid (C3dReadOptions::ignore_residuals). Other formats ignore it, with a
+  // warning when it is set.
+  bool ignore_residuals = false;
+
   // Ok, or kInvalidArgument when csv_units holds a value that is not one of CsvUnits', or
   // bvh_unit_mm one that is not a finite number above 0.
   Status Validate() const;

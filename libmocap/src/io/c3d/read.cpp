@@ -119,6 +119,8 @@ struct DecodeLayout {
   const double* coordinate_factor;
   double residual_step;  // one residual step in mm
   bool unsigned_analog;
+  bool ignore_residuals;       // C3dReadOptions::ignore_residuals
+  int64_t* flagged_with_data;  // per point: samples flagged invalid with coordinates != 0
 };
 
 // Point i of frames [f, f + n) into its track, residuals and camera masks; `p` points at
@@ -160,8 +162,15 @@ void DecodePointRun(const DecodeLayout& L, const uint8_t* p, int i, int64_t f, i
       res[k] = (word4 & 0xFF) * L.residual_step;
       mask[k] = static_cast<uint8_t>((word4 >> 8) & 0x7F);
     } else {
-      x[k] = y[k] = z[k] = kNaN;
-      res[k] = -1.0;
+      // Flagged invalid; coordinates other than (0, 0, 0) are counted (and kept when asked).
+      const bool data = std::isfinite(vx) && std::isfinite(vy) && std::isfinite(vz) &&
+                        (vx != 0.0 || vy != 0.0 || vz != 0.0);
+      L.flagged_with_data[i] += data ? 1 : 0;
+      const bool keep = data && L.ignore_residuals;
+      x[k] = keep ? vx : kNaN;
+      y[k] = keep ? vy : kNaN;
+      z[k] = keep ? vz : kNaN;
+      res[k] = keep ? 0.0 : -1.0;
       mask[k] = 0;
     }
   }
@@ -704,12 +713,34 @@ void ReadCaptureSigmas(C3dReader& r, int64_t points) {
   }
 }
 
+// One warning for the samples flagged invalid that have coordinates: how many, on how many
+// points, the worst point, and what was done with them.
+void WarnOfFlaggedSamples(C3dReader& r, const std::vector<int64_t>& flagged, bool kept) {
+  int64_t total = 0, points = 0;
+  size_t worst = 0;
+  for (size_t i = 0; i < flagged.size(); ++i) {
+    total += flagged[i];
+    points += flagged[i] > 0 ? 1 : 0;
+    if (flagged[i] > flagged[worst]) worst = i;
+  }
+  if (total == 0) return;
+  r.Warn(
+      std::to_string(total) + " sample" + (total == 1 ? "" : "s") + " of " +
+      std::to_string(points) + " point" + (points == 1 ? "" : "s") + " (most on '" +
+      r.out.take.tracks[worst].name + "': " + std::to_string(flagged[worst]) +
+      ") are flagged invalid by a negative residual but have coordinates other than (0, 0, 0): " +
+      (kept ? "read as valid (--ignore-residuals)"
+            : "read as gaps, as the C3D specification says; --ignore-residuals reads them"));
+}
+
 // The frames: point samples into the tracks, camera masks and analog into the record.
-Status ReadFrameData(C3dReader& r, const C3dLayout& L, const std::vector<double>& factors) {
+Status ReadFrameData(C3dReader& r, const C3dLayout& L, const std::vector<double>& factors,
+                     const C3dReadOptions& options) {
   C3dRecord& record = r.record;
   const size_t frame_bytes = L.frame_bytes;
   record.camera_masks.resize(L.frames, L.points);
   record.analog.resize(L.frames * L.samples_per_frame, L.channels);
+  std::vector<int64_t> flagged(static_cast<size_t>(std::max<int64_t>(L.points, 0)), 0);
 
   const DecodeLayout layout{static_cast<int>(L.points),
                             L.channels,
@@ -717,7 +748,9 @@ Status ReadFrameData(C3dReader& r, const C3dLayout& L, const std::vector<double>
                             frame_bytes,
                             factors.data(),
                             std::abs(L.scale) * record.unit_to_mm,
-                            L.unsigned_analog};
+                            L.unsigned_analog,
+                            options.ignore_residuals,
+                            flagged.data()};
   // Read in chunks of about 4 MB, so memory stays near the size of the decoded data.
   const int64_t chunk_frames =
       std::max<int64_t>(1, static_cast<int64_t>((4u << 20) / std::max<size_t>(frame_bytes, 1)));
@@ -733,6 +766,7 @@ Status ReadFrameData(C3dReader& r, const C3dLayout& L, const std::vector<double>
     DecodeFrames(record.processor, record.float_storage, layout, buffer.data(), f0, n, &r.out.take,
                  &record);
   }
+  WarnOfFlaggedSamples(r, flagged, options.ignore_residuals);
   return Status::Ok();
 }
 
@@ -758,7 +792,7 @@ Result<TakeRead> ParseFrom(const ByteSource& src, const std::string& source,
   std::vector<double> factors;
   MakeTracks(r, L, &factors);
   ReadCaptureSigmas(r, L.points);
-  if (Status s = ReadFrameData(r, L, factors); !s.ok()) return s;
+  if (Status s = ReadFrameData(r, L, factors, options); !s.ok()) return s;
   r.out.take.c3d = std::move(r.record);
   return std::move(r.out);
 }
