@@ -62,6 +62,7 @@ add_library(mocap
   src/edit/skeleton_edit.cpp
   src/clean/clean.cpp
   src/clean/fill.cpp
+  src/clean/pca_fill.cpp
   src/document/remove_samples.cpp
 
 )

@@ -56,8 +56,15 @@ void ExpectCleanPromises(const Take& in, const CleanOptions& o, const CleanResul
     EXPECT_EQ(missing, a.FrameCount() - a.ValidCount());
     // Filled gaps are no longer than allowed and are filled; gaps left are longer than that
     // or touch an end of the take (nothing to bridge from), and stay gaps.
+    // Donors (rigid, pca) fill up to max_donor_gap_s.
+    const double donor_rows = std::max(o.fit.max_gap_s, o.fill.max_donor_gap_s) * in.frame_rate_hz;
     for (const FrameRange& g : m.gaps_filled) {
-      EXPECT_LE(static_cast<double>(g.size()), max_gap_rows + 1e-9);
+      bool by_donors = false;
+      for (const FillRecord& f : m.fills) {
+        by_donors |=
+            f.rows.first <= g.first && f.rows.last >= g.last && f.method != FillMethod::kSpaceTime;
+      }
+      EXPECT_LE(static_cast<double>(g.size()), (by_donors ? donor_rows : max_gap_rows) + 1e-9);
       for (int64_t i = g.first; i <= g.last; ++i) ASSERT_TRUE(b.IsValid(i)) << "filled row " << i;
     }
     for (const FrameRange& g : m.gaps_left) {
@@ -118,11 +125,15 @@ TEST(CleanSample, CloserToTheTruthThanTheRawTakeAtEveryMarker) {
       }
     }
   }
-  // The long gap of RHAND (frames 480-569, 0.75 s) is left and flagged; the spikes are found.
-  bool long_gap_flagged = false;
-  for (const CleanWarning& w : r.report.warnings)
-    long_gap_flagged |= w.kind == CleanWarningKind::kLongGapLeft && w.marker == "RHAND";
-  EXPECT_TRUE(long_gap_flagged);
+  // The long gap of RHAND (frames 480-569, 0.75 s) is past max_gap_s: filled from donors
+  // (the generator's markers move apart, so by a PCA model of them), and flagged as a fill of
+  // low confidence, its expected error above 10 mm. The spikes are found.
+  bool low_confidence_flagged = false;
+  for (const CleanWarning& w : r.report.warnings) {
+    low_confidence_flagged |= w.kind == CleanWarningKind::kLowConfidenceFill &&
+                              w.marker == "RHAND" && w.rows.first == 480 && w.rows.last == 569;
+  }
+  EXPECT_TRUE(low_confidence_flagged);
   // The generator's four spikes (data/sample_take_defects.csv) are found, and nothing else:
   // the jitter (sigma 0.5 mm) and the motions' turns are not spikes.
   const std::pair<const char*, int64_t> spikes[] = {
@@ -162,7 +173,7 @@ TEST(CleanSample, ANewRateResamplesTheSameSpan) {
   EXPECT_NEAR(r.take.EndTime(), raw.EndTime(), 1e-12);
   const Track* hand = r.take.FindTrack("RHAND");
   ASSERT_NE(hand, nullptr);
-  EXPECT_FALSE(hand->IsValid(2 * 520));  // inside the long gap (input frame 520)
+  EXPECT_TRUE(hand->IsValid(2 * 520));  // inside the long gap (input frame 520), filled
   EXPECT_TRUE(hand->IsValid(2 * 300 + 1));
   o.rate_hz = -1.0;
   EXPECT_FALSE(CleanTake(raw, o).ok());
@@ -319,9 +330,16 @@ TEST(CleanFills, ARigidSetCarriesAGappedMarkerAndTheReportSaysHow) {
               m.tolerance_mm + 1e-9)
         << i;
   }
-  // Without rigid fills, a space-time fill.
+  // Without rigid fills, a pca fill from the same four (as exact: the body is rigid); without
+  // either, a space-time fill.
   CleanOptions o;
   o.fill.rigid = false;
+  const CleanResult p = CleanTake(in, o).value();
+  ASSERT_EQ(p.report.markers[0].fills.size(), 1u);
+  EXPECT_EQ(p.report.markers[0].fills[0].method, FillMethod::kPca);
+  EXPECT_EQ(p.report.markers[0].fills[0].partners.size(), 4u);
+  EXPECT_EQ(p.report.pca_fills, 1);
+  o.fill.pca = false;
   const CleanResult s = CleanTake(in, o).value();
   ASSERT_EQ(s.report.markers[0].fills.size(), 1u);
   EXPECT_EQ(s.report.markers[0].fills[0].method, FillMethod::kSpaceTime);

@@ -123,7 +123,9 @@ TEST(RigidFill, PartnersWithAGapInsideOrCollinearOrNotMarkersAreNotUsed) {
   Punch(&take.tracks[0], 150, 189);
   Punch(&take.tracks[1], 170, 171);         // a partner's own gap inside the target's
   take.tracks[2].kind = PointKind::kAngle;  // not a marker
-  std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
+  FillOptions no_pca;  // (the pca fill, which would compete on trials, is tested apart)
+  no_pca.pca = false;
+  std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5, no_pca).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime) << "only two partners remain";
   EXPECT_NE(fills[0].reason.find("fewer than 3"), std::string::npos) << fills[0].reason;
@@ -134,7 +136,7 @@ TEST(RigidFill, PartnersWithAGapInsideOrCollinearOrNotMarkersAreNotUsed) {
   for (int k = 0; k < 3; ++k)
     line.tracks.push_back(BodyTrack("l" + std::to_string(k), {40.0 * k, 0, 0}));
   Punch(&line.tracks[0], 150, 189);
-  fills = FillGaps(line, 0, 0.1, 0.5).value();
+  fills = FillGaps(line, 0, 0.1, 0.5, no_pca).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
   EXPECT_NE(fills[0].reason.find("collinear"), std::string::npos) << fills[0].reason;
@@ -175,7 +177,9 @@ TEST(RigidFill, MarkersThatMoveOnTheirOwnAreNotRigidPartners) {
     }
   }
   Punch(&take.tracks[0], 150, 189);
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
+  FillOptions no_pca;
+  no_pca.pca = false;
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5, no_pca).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].method, FillMethod::kSpaceTime);
   EXPECT_NE(fills[0].reason.find("not rigid"), std::string::npos) << fills[0].reason;
@@ -235,10 +239,21 @@ TEST(FillGaps, LeavesGapsLongerThanTheLimitAndFillsUpToIt) {
   Take take = truth;
   Punch(&take.tracks[0], 100, 150);  // 51 frames = 0.51 s
   Punch(&take.tracks[0], 200, 249);  // 50 frames = 0.50 s
-  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5).value();
+  FillOptions no_donors;
+  no_donors.rigid = false;
+  no_donors.pca = false;
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5, no_donors).value();
   ASSERT_EQ(fills.size(), 1u);
   EXPECT_EQ(fills[0].rows.first, 200);
   EXPECT_EQ(fills[0].rows.last, 249);
+  // Donors fill up to max_donor_gap_s (2 s by default), and only donors past max_gap_s.
+  const std::vector<GapFill> with_donors = FillGaps(take, 0, 0.1, 0.5).value();
+  ASSERT_EQ(with_donors.size(), 2u);
+  EXPECT_NE(with_donors[0].method, FillMethod::kSpaceTime);
+  EXPECT_LT(MaxError(with_donors[0], truth.tracks[0]), 1e-6);
+  FillOptions short_reach;
+  short_reach.max_donor_gap_s = 0.5;
+  EXPECT_EQ(FillGaps(take, 0, 0.1, 0.5, short_reach).value().size(), 1u);
 }
 
 TEST(FillGaps, NothingForANonMarkerPoint) {
@@ -279,6 +294,102 @@ TEST(FillGaps, AShortFillThatWouldStandOutAsASpikeGivesWayToTheNext) {
   EXPECT_EQ(longer[0].method, FillMethod::kRigid);
 }
 
+// The PCA fill (pca_fill.h) alone: a rigid body's marker is a linear function of its
+// donors' coordinates about their centroid (rotation entries), which the model holds.
+TEST(PcaFill, RebuildsAMarkerOfARigidBodyExactly) {
+  const Take truth = RigidBody();
+  Take take = truth;
+  Punch(&take.tracks[0], 150, 189);
+  Punch(&take.tracks[0], 0, 19);  // and at the take's start, from one side
+  FillOptions pca_only;
+  pca_only.rigid = false;
+  pca_only.space_time = false;
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5, pca_only).value();
+  ASSERT_EQ(fills.size(), 2u);
+  for (const GapFill& f : fills) {
+    ASSERT_FALSE(f.refused) << f.reason;
+    EXPECT_EQ(f.method, FillMethod::kPca);
+    EXPECT_EQ(f.partners.size(), 4u);
+    EXPECT_LT(MaxError(f, truth.tracks[0]), 1e-6);
+    // Redone on the marker's own samples it is as exact: the expected error says so.
+    EXPECT_LT(f.expected_error_mm, 1e-6);
+  }
+}
+
+// A point computed from the marker (here at a fixed offset from it, as a virtual marker or
+// a joint centre is) predicts it perfectly where the marker is gapped and it is not: it is
+// never the marker's donor, rigid or pca, though it is the most rigid of all.
+TEST(PcaFill, APointComputedFromTheMarkerIsNeverItsDonor) {
+  Take take = RigidBody();
+  for (size_t k = 1; k < take.tracks.size(); ++k) {  // the body is soft: the donors wobble
+    for (int64_t i = 0; i < kFrames; ++i)
+      take.tracks[k].positions_mm(i, 1) += 3.0 * std::sin(0.05 * static_cast<double>(i) + k);
+  }
+  Track derived = take.tracks[0];
+  derived.name = "target_virtual";
+  derived.positions_mm.rowwise() += Eigen::RowVector3d(25.0, -10.0, 5.0);
+  take.tracks.push_back(derived);
+  const int derived_index = static_cast<int>(take.tracks.size()) - 1;
+  Punch(&take.tracks[0], 150, 189);
+  for (bool rigid : {true, false}) {
+    FillOptions o;
+    o.rigid = rigid;
+    o.space_time = false;
+    const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5, o).value();
+    ASSERT_EQ(fills.size(), 1u);
+    ASSERT_FALSE(fills[0].refused) << fills[0].reason;
+    EXPECT_EQ(std::count(fills[0].partners.begin(), fills[0].partners.end(), derived_index), 0)
+        << FillMethodName(fills[0].method);
+  }
+}
+
+// The rigid fill meets the marker's own motion at both ends without a step in position or
+// velocity, also where the marker slides on its partners (skin on bone: a 5 mm sine of
+// period 1 s in the partners' frame), which the fill cannot know inside the gap. At each
+// end, the fill's first two rows continued back one row should land on the captured
+// sample (position), and their difference equal the captured one (velocity), up to what
+// the construction allows: the fill's ends follow the least-squares line through the
+// marker's nearest kLocalFrames = 10 coordinates in the partners' frame, which misses a
+// motion of second derivative at most M (mm/row^2) by at most M n^2 / 2 in value and M n
+// in rate (n = 10: Taylor's remainder), plus the captured motion's own change of rate
+// over a row (its largest second difference next to the gap, D).
+TEST(RigidFill, JoinsTheMarkersMotionWithoutAStepInPositionOrVelocity) {
+  Take take = RigidBody();
+  const double amplitude = 5.0, omega = 2.0 * 3.14159265358979 / kRate;  // rad per row
+  for (int64_t i = 0; i < kFrames; ++i) {
+    const double t = static_cast<double>(i) / kRate;
+    const Eigen::Vector3d local =
+        Eigen::Vector3d(40, -20, 60) + amplitude * Eigen::Vector3d(std::sin(omega * i), 0, 0);
+    take.tracks[0].positions_mm.row(i) = BodyPoint(local, t).transpose();
+  }
+  const Track truth = take.tracks[0];
+  Punch(&take.tracks[0], 150, 189);
+  FillOptions rigid_only;
+  rigid_only.pca = false;
+  rigid_only.space_time = false;
+  const std::vector<GapFill> fills = FillGaps(take, 0, 0.1, 0.5, rigid_only).value();
+  ASSERT_EQ(fills.size(), 1u);
+  ASSERT_EQ(fills[0].method, FillMethod::kRigid) << fills[0].reason;
+  const Eigen::MatrixX3d& f = fills[0].positions_mm;
+  const int64_t n = 10, last = f.rows() - 1;
+  const double m = amplitude * omega * omega;
+  auto p = [&](int64_t r) { return Eigen::Vector3d(truth.positions_mm.row(r).transpose()); };
+  double d = 0.0;
+  for (int64_t r = 150 - 12; r <= 189 + 12; ++r) {
+    if (r > 150 - 2 && r < 189 + 2) continue;
+    d = std::max(d, (p(r + 1) - 2 * p(r) + p(r - 1)).norm());
+  }
+  const double position_bound = m * n * n / 2.0 + 2.0 * d, velocity_bound = m * n + 2.0 * d;
+  const Eigen::Vector3d f0 = f.row(0).transpose(), f1 = f.row(1).transpose();
+  const Eigen::Vector3d g0 = f.row(last).transpose(), g1 = f.row(last - 1).transpose();
+  EXPECT_LE((2 * f0 - f1 - p(149)).norm(), position_bound);
+  EXPECT_LE(((f1 - f0) - (p(149) - p(148))).norm(), velocity_bound);
+  EXPECT_LE((2 * g0 - g1 - p(190)).norm(), position_bound);
+  EXPECT_LE(((g0 - g1) - (p(191) - p(190))).norm(), velocity_bound);
+  // The bounds are far below what a step would be: the marker's motion per row here.
+  EXPECT_LT(velocity_bound, 0.5 * (p(150) - p(149)).norm());
+}
+
 TEST(FillOptionsTest, ValidateNamesTheFieldOutOfRange) {
   using O = FillOptions;
   testing::ExpectEachRejectedByName<O>({
@@ -296,6 +407,15 @@ TEST(FillOptionsTest, ValidateNamesTheFieldOutOfRange) {
       {[](O* o) { o->spike_threshold_mm = 0.0; }, "spike_threshold_mm"},
       {[](O* o) { o->spike_threshold_mm = std::numeric_limits<double>::infinity(); },
        "spike_threshold_mm"},
+      {[](O* o) { o->max_donor_gap_s = -1.0; }, "max_donor_gap_s"},
+      {[](O* o) { o->pca_max_donors = 2; }, "pca_max_donors"},
+      {[](O* o) { o->pca_window_s = -1.0; }, "pca_window_s"},
+      {[](O* o) { o->pca_time_sigma_s = std::numeric_limits<double>::infinity(); },
+       "pca_time_sigma_s"},
+      {[](O* o) { o->pca_model.variance_kept = 0.0; }, "variance_kept"},
+      {[](O* o) { o->derived_spread_mm = -1.0; }, "derived_spread_mm"},
+      {[](O* o) { o->low_confidence_mm = std::numeric_limits<double>::quiet_NaN(); },
+       "low_confidence_mm"},
   });
   // FillGaps refuses them, naming the field, and so does the cleanup.
   FillOptions bad;

@@ -43,6 +43,8 @@ const char* CleanWarningKindName(CleanWarningKind kind) {
       return "rotation_spikes";
     case CleanWarningKind::kRotationsLeft:
       return "rotations_left";
+    case CleanWarningKind::kLowConfidenceFill:
+      return "low_confidence_fill";
   }
   return "unknown";
 }
@@ -137,6 +139,7 @@ std::vector<std::vector<int64_t>> KeepSegmentMoves(const Take& take,
   std::vector<std::vector<std::pair<int64_t, std::vector<int>>>> explained(track_count);
   FillOptions rigid_only = fill_options;
   rigid_only.space_time = false;
+  rigid_only.pca = false;
   ForEachTrack(track_count, [&](size_t k) {
     const SpikeSearch& s = (*spikes)[k];
     const std::vector<int64_t>& rows = s.outliers;
@@ -321,6 +324,7 @@ class TrackCleaner {
   Eigen::MatrixX3d CompareAtInput(const TrackFit& fit, const Track& work);
   void WriteOutput(const TrackFit& fit, Eigen::MatrixX3d at_input);
   void WarnOfGapsFillsAndSpikes(const TrackFit& fit);
+  void WarnOfLowConfidence();
 
   const CleanContext& c_;
   const size_t k_;
@@ -391,16 +395,19 @@ Track TrackCleaner::WriteFillsIn(std::vector<GapFill> fills) {
   fill_row_.assign(static_cast<size_t>(in_frames_), 0);
   for (const GapFill& f : fills) {
     if (f.refused) {
-      // A gap at a take's end without rigid partners is simply left: nothing to report.
+      // A gap at a take's end without donors is simply left: nothing to report; nor is a
+      // gap longer than max_gap_s that no donor took (a long gap left, flagged as such).
       const bool at_end = f.rows.first == 0 || f.rows.last == in_frames_ - 1;
-      if (!at_end) m_.refused_fills.push_back(f);
+      const bool long_gap =
+          static_cast<double>(f.rows.size()) > c_.options.fit.max_gap_s * rate_ + 1e-9;
+      if (!at_end && !long_gap) m_.refused_fills.push_back(f);
       continue;
     }
     work.positions_mm.middleRows(f.rows.first, f.rows.size()) = f.positions_mm;
     if (work.residuals.size() == in_frames_)
       work.residuals.segment(f.rows.first, f.rows.size()).setZero();
     for (int64_t i = f.rows.first; i <= f.rows.last; ++i) fill_row_[static_cast<size_t>(i)] = 1;
-    FillRecord record{f.rows, f.method, {}, f.reason};
+    FillRecord record{f.rows, f.method, {}, f.reason, f.expected_error_mm};
     for (int p : f.partners) record.partners.push_back(c_.take.tracks[static_cast<size_t>(p)].name);
     m_.fills.push_back(std::move(record));
   }
@@ -561,6 +568,20 @@ void TrackCleaner::WriteOutput(const TrackFit& fit, Eigen::MatrixX3d at_input) {
   }
 }
 
+// A fill whose method missed the marker's own samples by more than low_confidence_mm (RMS)
+// is kept, and pointed at.
+void TrackCleaner::WarnOfLowConfidence() {
+  const double bound = c_.options.fill.low_confidence_mm;
+  for (const FillRecord& g : m_.fills) {
+    if (!(g.expected_error_mm > bound)) continue;
+    char text[96];
+    std::snprintf(text, sizeof(text), " by %s with an expected error of %.1f mm (above %g mm)",
+                  FillMethodName(g.method), g.expected_error_mm, bound);
+    Warn(CleanWarningKind::kLowConfidenceFill,
+         "filled " + RowsText(g.rows) + text + "; check the fill", g.rows);
+  }
+}
+
 // Warnings a person should look at.
 void TrackCleaner::WarnOfGapsFillsAndSpikes(const TrackFit& fit) {
   const double max_gap_rows = c_.options.fit.max_gap_s * rate_;
@@ -592,6 +613,7 @@ void TrackCleaner::WarnOfGapsFillsAndSpikes(const TrackFit& fit) {
            g.rows);
     }
   }
+  WarnOfLowConfidence();
   if (m_.outliers.size() > 0 &&
       static_cast<double>(m_.outliers.size()) > 0.05 * static_cast<double>(m_.valid_frames)) {
     Warn(CleanWarningKind::kOutliers,
@@ -721,8 +743,11 @@ void SummariseReport(CleanReport* report) {
       continue;
     }
     if (m.from_rotations) continue;
-    for (const FillRecord& f : m.fills)
-      ++(f.method == FillMethod::kRigid ? report->rigid_fills : report->space_time_fills);
+    for (const FillRecord& f : m.fills) {
+      ++(f.method == FillMethod::kRigid ? report->rigid_fills
+         : f.method == FillMethod::kPca ? report->pca_fills
+                                        : report->space_time_fills);
+    }
     report->fills_refused += static_cast<int64_t>(m.refused_fills.size());
     report->gaps_found += static_cast<int64_t>(m.gaps_found.size());
     report->gaps_filled += static_cast<int64_t>(m.gaps_filled.size());
@@ -732,6 +757,8 @@ void SummariseReport(CleanReport* report) {
     report->segment_moves += static_cast<int64_t>(m.segment_moves.size());
     report->max_change_mm = std::max(report->max_change_mm, m.max_change_mm);
   }
+  for (const CleanWarning& w : report->warnings)
+    report->low_confidence_fills += w.kind == CleanWarningKind::kLowConfidenceFill ? 1 : 0;
   for (const JointRotationReport& j : report->rotations) {
     const int64_t spikes = static_cast<int64_t>(j.spike_rows.size());
     report->rotation_spikes += spikes;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 #include <utility>
 
 namespace mocap {
@@ -15,6 +17,8 @@ const char* FillMethodName(FillMethod method) {
       return "rigid";
     case FillMethod::kSpaceTime:
       return "space_time";
+    case FillMethod::kPca:
+      return "pca";
   }
   return "?";
 }
@@ -170,6 +174,61 @@ constexpr size_t kSpreadCandidates = 12;
 // straight line at uniform speed, 0.5 between.
 constexpr double kVelocityWeights[] = {1.0, 0.5, 0.0};
 
+// The marker tracks other than k by the robust spread of their distance to `marker` over
+// the frames both are seen (1.4826 times the median absolute deviation of up to 2000 of
+// them, evenly spread), most rigid first; without those seen with it on fewer than three
+// frames, and those whose distance varies by less than `derived_mm` (max - min over every
+// such frame: points computed from the marker) where another's spreads by 1000 times that.
+std::vector<std::pair<double, int>> RankDonors(const Take& take, int k, const Track& marker,
+                                               double derived_mm) {
+  std::vector<std::pair<double, int>> ranking;
+  std::vector<std::pair<double, size_t>> ranges;  // max - min of the distance, per ranked
+  const int64_t frames = marker.FrameCount();
+  std::vector<int64_t> rows;
+  for (int64_t r = 0; r < frames; ++r) {
+    if (marker.IsValid(r)) rows.push_back(r);
+  }
+  const size_t stride = std::max<size_t>(1, rows.size() / 2000);
+  std::vector<double> sampled;
+  for (size_t j = 0; j < take.tracks.size(); ++j) {
+    const Track& t = take.tracks[j];
+    if (static_cast<int>(j) == k || !t.IsMarker() || t.FrameCount() != frames) continue;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    sampled.clear();
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (!t.IsValid(rows[i])) continue;
+      const double d = (Row(t, rows[i]) - Row(marker, rows[i])).norm();
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+      if (i % stride == 0) sampled.push_back(d);
+    }
+    if (sampled.size() < 3) continue;
+    ranges.emplace_back(hi - lo, ranking.size());
+    auto median = [](std::vector<double>& x) {
+      std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
+      return x[x.size() / 2];
+    };
+    const double m = median(sampled);
+    for (double& x : sampled) x = std::abs(x - m);
+    ranking.emplace_back(1.4826 * median(sampled), static_cast<int>(j));
+  }
+  // Where every distance holds exactly (a made-up body, a take of computed points only)
+  // nothing tells a computed point from a marker: only beside a marker that moves on the
+  // body (its robust spread 1000 times derived_mm) does an exactly held distance give one
+  // away.
+  double widest = 0.0;  // robust: a spike of one marker does not make the body move
+  for (const auto& [spread, j] : ranking) widest = std::max(widest, spread);
+  if (widest >= 1000.0 * derived_mm) {
+    std::vector<std::pair<double, int>> kept;
+    for (const auto& [range, i] : ranges) {
+      if (!(range < derived_mm)) kept.push_back(ranking[i]);
+    }
+    ranking = std::move(kept);
+  }
+  std::sort(ranking.begin(), ranking.end());
+  return ranking;
+}
+
 class GapFiller {
  public:
   GapFiller(const Take& take, size_t k, const Track& marker, double sigma_mm, double tolerance_mm,
@@ -179,124 +238,217 @@ class GapFiller {
         k_(static_cast<int>(k)),
         sigma_(sigma_mm),
         tolerance_(tolerance_mm),
-        o_(options) {}
+        o_(options),
+        space_time_rows_(options.max_gap_s * take.frame_rate_hz) {}
 
   GapFill Fill(const FrameRange& gap) const {
     GapFill f;
     f.rows = gap;
-    const MarkerView real{track_};
-    const bool at_end = gap.first == 0 || gap.last == track_.FrameCount() - 1;
-    std::vector<int> partners;
-    Eigen::MatrixX3d rigid;
-    std::string rigid_why = "off";
-    const bool rigid_ok = o_.rigid && (!at_end || o_.fill_ends) &&
-                          ChoosePartners(gap, &partners, &rigid, &f.rigid_rms_mm, &rigid_why);
-    if (at_end) {
-      // Nothing is extrapolated: only partners can carry a marker past the take's ends.
-      if (!rigid_ok) {
-        f.refused = true;
-        f.reason = "rigid: " + rigid_why;
-        return f;
-      }
-      f.method = FillMethod::kRigid;
-      f.partners = partners;
-      f.positions_mm = std::move(rigid);
-      return f;
-    }
-    struct Candidate {
-      FillMethod method;
-      double weight;
-      Eigen::MatrixX3d fill;
-      double sum2 = 0.0;
-    };
-    std::vector<Candidate> candidates;
-    if (rigid_ok) candidates.push_back({FillMethod::kRigid, 0.0, std::move(rigid)});
-    std::string why;
-    for (double w : kVelocityWeights) {
-      if (!o_.space_time) {
-        why = "off";
-        break;
-      }
-      Eigen::MatrixX3d m;
-      if (SpaceTime(real, gap, w, &m, &why))
-        candidates.push_back({FillMethod::kSpaceTime, w, std::move(m)});
-    }
+    Reasons why;
+    std::vector<Candidate> candidates = Candidates(gap, &why);
     if (candidates.empty()) {
       f.refused = true;
-      f.reason = (o_.rigid ? "rigid: " + rigid_why + "; " : std::string()) + "space_time: " + why;
+      f.reason = why.Text(o_);
       return f;
     }
-    // Each method tried on stretches of the marker's own samples next to the gap, as long
-    // as it, where the truth is known; the one that misses them least fills the gap. A
-    // stretch counts only if every method can fill it; with none, the order above decides.
-    int64_t trial_rows = 0;
-    for (const FrameRange& trial : Trials(gap)) {
-      const MarkerView view{track_, trial};
-      std::vector<double> sums;
-      for (const Candidate& c : candidates) {
-        Eigen::MatrixX3d m;
-        std::string ignored;
-        double rms = 0.0;
-        const bool made = c.method == FillMethod::kRigid
-                              ? Rigid(view, trial, partners, &m, &rms, &ignored)
-                              : SpaceTime(view, trial, c.weight, &m, &ignored);
-        if (!made) break;
-        double sum2 = 0.0;
-        for (int64_t i = 0; i < trial.size(); ++i)
-          sum2 += (m.row(i).transpose() - view.Row(trial.first + i)).squaredNorm();
-        sums.push_back(sum2);
-      }
-      if (sums.size() != candidates.size()) continue;
-      for (size_t c = 0; c < candidates.size(); ++c) candidates[c].sum2 += sums[c];
-      trial_rows += trial.size();
+    TryOnTrials(gap, &candidates);
+    // A PCA model that no stretch of the marker's own samples could test is not trusted.
+    candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                    [](const Candidate& c) {
+                                      return c.method == FillMethod::kPca && c.own_rows == 0;
+                                    }),
+                     candidates.end());
+    if (candidates.empty()) {
+      f.refused = true;
+      f.reason = "pca: no stretch of the marker's own samples as long as the gap to try it on";
+      return f;
     }
-    const bool rigid_tried = !candidates.empty() && candidates[0].method == FillMethod::kRigid;
-    // A short fill that would stand out as a spike goes behind those that do not.
-    std::vector<double> stand_out(candidates.size(), 0.0);
-    for (size_t c = 0; c < candidates.size(); ++c)
-      stand_out[c] = StandOut(real, gap, candidates[c].fill);
-    size_t best = 0;
-    auto better = [&](size_t c) {
-      const bool c_out = stand_out[c] > 0, best_out = stand_out[best] > 0;
-      if (c_out != best_out) return !c_out;
-      if (c_out) return stand_out[c] < stand_out[best];
-      return trial_rows > 0 && candidates[c].sum2 < candidates[best].sum2;
-    };
-    for (size_t c = 1; c < candidates.size(); ++c) best = better(c) ? c : best;
+    const size_t best = Choose(gap, candidates);
     const Candidate& chosen = candidates[best];
     f.method = chosen.method;
     f.velocity_weight = chosen.method == FillMethod::kSpaceTime ? chosen.weight : 0.0;
-    if (chosen.method == FillMethod::kRigid) f.partners = partners;
-    if (!rigid_tried && o_.rigid) {
-      f.reason = "rigid: " + rigid_why;
-    } else if (rigid_tried && chosen.method != FillMethod::kRigid && stand_out[0] > 0) {
-      char text[160];
-      std::snprintf(text, sizeof(text),
-                    "rigid would stand out as a spike (%.2f mm beyond the spike threshold, "
-                    "%.2f mm, from its neighbours' quadratic)",
-                    stand_out[0], *o_.spike_threshold_mm);
-      f.reason = text;
-    } else if (rigid_tried && chosen.method != FillMethod::kRigid) {
-      char text[160];
-      std::snprintf(text, sizeof(text),
-                    "rigid missed the marker's own samples by %.2f mm RMS, space_time by %.2f",
-                    std::sqrt(candidates[0].sum2 / static_cast<double>(trial_rows)),
-                    std::sqrt(chosen.sum2 / static_cast<double>(trial_rows)));
-      f.reason = text;
-    }
+    if (chosen.method != FillMethod::kSpaceTime) f.partners = chosen.donors;
+    if (chosen.method == FillMethod::kRigid) f.rigid_rms_mm = chosen.rigid_rms;
+    if (chosen.own_rows > 0)
+      f.expected_error_mm = std::sqrt(chosen.own_sum2 / static_cast<double>(chosen.own_rows));
+    f.reason = Note(candidates, best, why);
     f.positions_mm = chosen.fill;
     return f;
   }
 
  private:
+  struct Candidate {
+    explicit Candidate(FillMethod m, double w = 0.0) : method(m), weight(w) {}
+    FillMethod method;
+    double weight = 0.0;      // space-time: the velocity weight; pca: the variance kept
+    std::vector<int> donors;  // rigid, pca
+    double rigid_rms = 0.0;   // rigid
+    Eigen::MatrixX3d fill;
+    double sum2 = 0.0;      // on the stretches every candidate could fill
+    double own_sum2 = 0.0;  // on the stretches this one could fill
+    int64_t own_rows = 0;
+    double stand_out = 0.0;
+  };
+  // Why each method was not a candidate ("off" when switched off).
+  struct Reasons {
+    std::string rigid = "off", pca = "off", space_time = "off";
+    std::string Text(const FillOptions& o) const {
+      std::string t;
+      if (o.rigid) t += "rigid: " + rigid + "; ";
+      if (o.pca) t += "pca: " + pca + "; ";
+      return t + "space_time: " + space_time;
+    }
+  };
+  mutable int64_t common_rows_ = 0;  // set by TryOnTrials (Fill is the only caller)
+
+  bool AtEnd(const FrameRange& gap) const {
+    return gap.first == 0 || gap.last == track_.FrameCount() - 1;
+  }
+
+  // Rigid (where partners pass), pca (where donors are visible), and the three space-time
+  // weights (interior gaps up to max_gap_s), in that order of preference.
+  std::vector<Candidate> Candidates(const FrameRange& gap, Reasons* why) const {
+    std::vector<Candidate> candidates;
+    const MarkerView real{track_};
+    const bool at_end = AtEnd(gap);
+    const bool donors_may = !at_end || o_.fill_ends;
+    const bool long_gap = static_cast<double>(gap.size()) > space_time_rows_ + 1e-9;
+    if (o_.rigid && donors_may) {
+      Candidate c(FillMethod::kRigid, 1.0);
+      if (ChoosePartners(gap, &c.donors, &c.fill, &c.rigid_rms, &why->rigid))
+        candidates.push_back(std::move(c));
+      // Past max_gap_s, where no space-time fill competes: also the take's three most rigid
+      // donors (their distance spreading by at most 4 max_local_rms_mm over the take), not
+      // held to max_local_rms_mm around the gap, their placements from both ends blended
+      // linearly (the trials judge them; a step in rate at the ends of at most the marker's
+      // drift on them).
+      Candidate plain(FillMethod::kRigid, 0.0);
+      plain.donors = RankedSet(gap, gap.first - 3, gap.last + 3, 4.0 * o_.max_local_rms_mm);
+      if (long_gap && !plain.donors.empty()) {
+        plain.donors.resize(3);
+        std::string ignored;
+        if (Rigid(real, gap, plain.donors, &plain.fill, &plain.rigid_rms, &ignored, plain.weight))
+          candidates.push_back(std::move(plain));
+      }
+    }
+    // Two PCA models: the options' (its leading components) and every component the data
+    // holds (exact where the body is rigid, wild where the gap leaves the frames it learnt).
+    std::vector<int> donors;
+    if (o_.pca && donors_may && PcaDonors(gap, &donors, &why->pca)) {
+      for (double variance : {o_.pca_model.variance_kept, 1.0}) {
+        Candidate c(FillMethod::kPca, variance);
+        c.donors = donors;
+        if (Pca(real, gap, c.donors, variance, &c.fill, &why->pca))
+          candidates.push_back(std::move(c));
+        if (o_.pca_model.variance_kept >= 1.0) break;
+      }
+    }
+    if (!o_.space_time) return candidates;
+    if (at_end) {
+      why->space_time = "nothing is extrapolated past the take's ends";
+    } else if (long_gap) {
+      why->space_time = "the gap is longer than max_gap_s";
+    } else {
+      for (double w : kVelocityWeights) {
+        Candidate c(FillMethod::kSpaceTime, w);
+        if (SpaceTime(real, gap, w, &c.fill, &why->space_time)) candidates.push_back(std::move(c));
+      }
+    }
+    return candidates;
+  }
+
+  bool Redo(const Candidate& c, const MarkerView& view, const FrameRange& trial,
+            Eigen::MatrixX3d* m) const {
+    std::string ignored;
+    double rms = 0.0;
+    switch (c.method) {
+      case FillMethod::kRigid:
+        return Rigid(view, trial, c.donors, m, &rms, &ignored, c.weight);
+      case FillMethod::kPca:
+        return Pca(view, trial, c.donors, c.weight, m, &ignored);
+      case FillMethod::kSpaceTime:
+        return SpaceTime(view, trial, c.weight, m, &ignored);
+    }
+    return false;
+  }
+
+  // Each candidate redone on stretches of the marker's own samples next to the gap, as
+  // long as it, where the truth is known: its own error where it could be made (its
+  // expected error), and the error on the stretches every candidate could fill (which
+  // decides).
+  void TryOnTrials(const FrameRange& gap, std::vector<Candidate>* candidates) const {
+    common_rows_ = 0;
+    for (const auto& [trial, hidden] : Trials(gap)) {
+      const MarkerView view{track_, hidden};
+      std::vector<double> sums(candidates->size(), -1.0);
+      for (size_t i = 0; i < candidates->size(); ++i) {
+        Candidate& c = (*candidates)[i];
+        Eigen::MatrixX3d m;
+        if (!Redo(c, view, trial, &m)) continue;
+        double sum2 = 0.0;
+        for (int64_t r = 0; r < trial.size(); ++r)
+          sum2 += (m.row(r).transpose() - view.Row(trial.first + r)).squaredNorm();
+        sums[i] = sum2;
+        c.own_sum2 += sum2;
+        c.own_rows += trial.size();
+      }
+      if (std::any_of(sums.begin(), sums.end(), [](double x) { return x < 0; })) continue;
+      for (size_t i = 0; i < candidates->size(); ++i) (*candidates)[i].sum2 += sums[i];
+      common_rows_ += trial.size();
+    }
+  }
+
+  // The candidate that misses the trials least; a short fill that would stand out as a
+  // spike goes behind those that do not; without trials the order of preference decides.
+  size_t Choose(const FrameRange& gap, std::vector<Candidate>& candidates) const {
+    const MarkerView real{track_};
+    for (Candidate& c : candidates) c.stand_out = StandOut(real, gap, c.fill);
+    size_t best = 0;
+    auto better = [&](size_t c) {
+      const Candidate &x = candidates[c], &y = candidates[best];
+      const bool c_out = x.stand_out > 0, best_out = y.stand_out > 0;
+      if (c_out != best_out) return !c_out;
+      if (c_out) return x.stand_out < y.stand_out;
+      // (A gain under 0.01 mm RMS is a tie: the order of preference keeps it.)
+      return common_rows_ > 0 && x.sum2 + 1e-4 * static_cast<double>(common_rows_) < y.sum2;
+    };
+    for (size_t c = 1; c < candidates.size(); ++c) best = better(c) ? c : best;
+    return best;
+  }
+
+  // Why the chosen fill is not the first method's (empty when it is).
+  std::string Note(const std::vector<Candidate>& candidates, size_t best,
+                   const Reasons& why) const {
+    const Candidate& first = candidates[0];
+    const Candidate& chosen = candidates[best];
+    if (first.method != FillMethod::kRigid) return o_.rigid ? "rigid: " + why.rigid : "";
+    if (best == 0) return "";
+    char text[200];
+    if (first.stand_out > 0) {
+      std::snprintf(text, sizeof(text),
+                    "rigid would stand out as a spike (%.2f mm beyond the spike threshold, "
+                    "%.2f mm, from its neighbours' quadratic)",
+                    first.stand_out, *o_.spike_threshold_mm);
+    } else {
+      const double n = static_cast<double>(std::max<int64_t>(1, common_rows_));
+      std::snprintf(
+          text, sizeof(text), "rigid missed the marker's own samples by %.2f mm RMS, %s by %.2f",
+          std::sqrt(first.sum2 / n), FillMethodName(chosen.method), std::sqrt(chosen.sum2 / n));
+    }
+    return text;
+  }
+
   // Stretches as long as the gap, with `end_frames` valid rows on both sides of each: up to
   // trials_per_side before the gap and as many after, one after another outwards from it,
-  // where the marker has them.
-  std::vector<FrameRange> Trials(const FrameRange& gap) const {
-    const int64_t n = gap.size(), e = std::max(2, o_.end_frames);
-    std::vector<FrameRange> trials;
+  // where the marker has them; each with the rows hidden to try it (the stretch, and for a
+  // gap at a take's end everything between the stretch and that end, so that the trial is
+  // filled from one side as the gap is).
+  std::vector<std::pair<FrameRange, FrameRange>> Trials(const FrameRange& gap) const {
+    const int64_t n = gap.size(), e = std::max(2, o_.end_frames), frames = track_.FrameCount();
+    const bool at_start = gap.first == 0, at_finish = gap.last == frames - 1;
+    std::vector<std::pair<FrameRange, FrameRange>> trials;
     auto valid = [&](int64_t from, int64_t to) {
-      if (from < 0 || to >= track_.FrameCount()) return false;
+      if (from < 0 || to >= frames) return false;
       for (int64_t r = from; r <= to; ++r) {
         if (!track_.IsValid(r)) return false;
       }
@@ -304,10 +456,14 @@ class GapFiller {
     };
     for (int64_t k = 1; k <= o_.trials_per_side; ++k) {
       const int64_t step = k * (e + n);
-      if (valid(gap.first - step - e, gap.first - 1))
-        trials.push_back({gap.first - step, gap.first - step + n - 1});
-      if (valid(gap.last + 1, gap.last + step + e))
-        trials.push_back({gap.last + step - n + 1, gap.last + step});
+      if (!at_start && valid(gap.first - step - e, gap.first - 1)) {
+        const FrameRange t{gap.first - step, gap.first - step + n - 1};
+        trials.emplace_back(t, at_finish ? FrameRange{t.first, frames - 1} : t);
+      }
+      if (!at_finish && valid(gap.last + 1, gap.last + step + e)) {
+        const FrameRange t{gap.last + step - n + 1, gap.last + step};
+        trials.emplace_back(t, at_start ? FrameRange{0, t.last} : t);
+      }
     }
     return trials;
   }
@@ -414,7 +570,7 @@ class GapFiller {
     std::vector<std::pair<double, int>> candidates;
     for (size_t j = 0; j < take_.tracks.size(); ++j) {
       const Track& t = take_.tracks[j];
-      if (static_cast<int>(j) == k_ || !t.IsMarker()) continue;
+      if (static_cast<int>(j) == k_ || !t.IsMarker() || Derived(static_cast<int>(j))) continue;
       bool valid = true;
       for (int64_t r = from; r <= to && valid; ++r) valid = t.IsValid(r);
       if (!valid) continue;
@@ -448,20 +604,49 @@ class GapFiller {
     std::vector<int> spread_out = SpreadOutSet(candidates, gap);
     if (!spread_out.empty() && std::find(sets.begin(), sets.end(), spread_out) == sets.end())
       sets.push_back(std::move(spread_out));
+    // The most rigid over the whole take (the ranking), where the local spread misleads.
+    std::vector<int> ranked = RankedSet(gap, from, to);
+    if (!ranked.empty() && std::find(sets.begin(), sets.end(), ranked) == sets.end())
+      sets.push_back(std::move(ranked));
+    // A set made but less rigid than the limit competes on the trials when another method
+    // does too (the least rigid of those made, within twice the limit).
+    std::vector<int> loose_ids;
+    Eigen::MatrixX3d loose_fill;
+    double loose_rms = 2.0 * limit;
     for (const std::vector<int>& ids : sets) {
-      if (!Rigid(v, gap, ids, fill, rms, why)) continue;
+      Eigen::MatrixX3d m;
+      if (!Rigid(v, gap, ids, &m, rms, why)) continue;
       if (!(*rms <= limit)) {
         char text[128];
         std::snprintf(text, sizeof(text),
                       "the partners are not rigid with the marker (%.2f mm RMS, more than %.2f)",
                       *rms, limit);
         *why = text;
+        if (*rms < loose_rms) loose_ids = ids, loose_fill = std::move(m), loose_rms = *rms;
         continue;
       }
       *partners = ids;
+      *fill = std::move(m);
       return true;
     }
-    return false;
+    if (loose_ids.empty() || !(o_.pca || o_.space_time)) return false;
+    *partners = std::move(loose_ids);
+    *fill = std::move(loose_fill);
+    *rms = loose_rms;
+    return true;
+  }
+
+  // The three or four most rigid markers of the ranking valid on rows from..to that are not
+  // collinear (the most rigid three that are, then a fourth that keeps them so), of those
+  // whose distance to the marker spreads by at most max_spread_mm over the take.
+  std::vector<int> RankedSet(const FrameRange& gap, int64_t from, int64_t to,
+                             double max_spread_mm = std::numeric_limits<double>::infinity()) const {
+    std::vector<std::pair<double, int>> valid;
+    for (const auto& p : Ranking()) {
+      if (valid.size() >= kSpreadCandidates || !(p.first <= max_spread_mm)) break;
+      if (AllValid({p.second}, from, to)) valid.push_back(p);
+    }
+    return SpreadOutSet(valid, gap);
   }
 
   // The most rigid set that is not collinear: of the first kSpreadCandidates candidates
@@ -503,7 +688,8 @@ class GapFiller {
   // are with it (its coordinates in their frame against a line in time, each side) and
   // among themselves during the gap.
   bool Rigid(const MarkerView& v, const FrameRange& gap, const std::vector<int>& ids,
-             Eigen::MatrixX3d* out, double* rms, std::string* why) const {
+             Eigen::MatrixX3d* out, double* rms, std::string* why,
+             double velocity_weight = 1.0) const {
     const int context =
         std::clamp(static_cast<int>(gap.size()), o_.context_min_frames, o_.context_max_frames);
     std::vector<int64_t> before = RowsBefore(v, gap.first, context),
@@ -569,9 +755,14 @@ class GapFiller {
     if (!before.empty() && !after.empty()) {
       const auto [rb, vb] = nearest(before, local_before, true);
       const auto [ra, va] = nearest(after, local_after, false);
-      const EndState a = LocalPolynomial(rb, vb, gap.first - 1, 1),
-                     b = LocalPolynomial(ra, va, gap.last + 1, 1);
+      EndState a = LocalPolynomial(rb, vb, gap.first - 1, 1),
+               b = LocalPolynomial(ra, va, gap.last + 1, 1);
       const double span = static_cast<double>(gap.size() + 1);
+      // The ends' rates in the partners' frame, blended toward the chord's (weight 0: the
+      // placements from both ends blended linearly).
+      const Eigen::Vector3d chord_rate = (b.p - a.p) / span;
+      a.v = velocity_weight * a.v + (1.0 - velocity_weight) * chord_rate;
+      b.v = velocity_weight * b.v + (1.0 - velocity_weight) * chord_rate;
       const Hermite h(a, b, span, o_.handle_chord_factor * (b.p - a.p).norm() + 3.0 * sigma_);
       for (int64_t i = 0; i < gap.size(); ++i) {
         const Placement& p = placements[static_cast<size_t>(i)];
@@ -579,19 +770,7 @@ class GapFiller {
             (p.rotation * h.At(static_cast<double>(i + 1) / span) + p.translation).transpose();
       }
       // The partners' own motion off their chords explains as much of the marker's.
-      double partner_bound = 0.0;
-      for (int id : ids) {
-        const Track& t = take_.tracks[static_cast<size_t>(id)];
-        for (int64_t r = gap.first; r <= gap.last; ++r) {
-          partner_bound =
-              std::max(partner_bound,
-                       DistanceToSegment(Row(t, r), Row(t, gap.first - 1), Row(t, gap.last + 1)));
-        }
-      }
-      const EndState ea = Ends(v, RowsBefore(v, gap.first, o_.end_frames), gap.first - 1, 2);
-      const EndState eb = Ends(v, RowsAfter(v, gap.last, o_.end_frames), gap.last + 1, 2);
-      if (!PassesChordCheck(v, gap, fill, ChordBound(v, gap, ea, eb) + partner_bound, why))
-        return false;
+      if (!DonorChordCheck(v, gap, ids, fill, why)) return false;
     } else {
       // At a take's end: the coordinates held at their value next to the gap.
       const bool after_only = before.empty();
@@ -607,11 +786,148 @@ class GapFiller {
     return true;
   }
 
+  // The other markers by the spread of their distance to this one over the take (robust:
+  // 1.4826 times its median absolute deviation), most rigid first, without the points
+  // computed from it (FillOptions::derived_spread_mm); computed when first asked.
+  const std::vector<std::pair<double, int>>& Ranking() const {
+    if (!ranking_) ranking_ = RankDonors(take_, k_, track_, o_.derived_spread_mm);
+    return *ranking_;
+  }
+  bool Derived(int j) const {
+    const std::vector<std::pair<double, int>>& r = Ranking();
+    return std::none_of(r.begin(), r.end(), [j](const auto& p) { return p.second == j; });
+  }
+
+  // Rows `from` to `to` (clamped to the take) where every track of `ids` is valid.
+  bool AllValid(const std::vector<int>& ids, int64_t from, int64_t to) const {
+    from = std::max<int64_t>(0, from);
+    to = std::min(track_.FrameCount() - 1, to);
+    for (int id : ids) {
+      const Track& t = take_.tracks[static_cast<size_t>(id)];
+      for (int64_t r = from; r <= to; ++r) {
+        if (!t.IsValid(r)) return false;
+      }
+    }
+    return true;
+  }
+
+  // The PCA fill's donors: the most rigid markers of the ranking visible through the gap
+  // and the frame each side, up to pca_max_donors, at least three.
+  bool PcaDonors(const FrameRange& gap, std::vector<int>* donors, std::string* why) const {
+    donors->clear();
+    for (const auto& [spread, j] : Ranking()) {
+      if (static_cast<int>(donors->size()) >= o_.pca_max_donors) break;
+      if (AllValid({j}, gap.first - 1, gap.last + 1)) donors->push_back(j);
+    }
+    if (donors->size() >= 3) return true;
+    *why = "fewer than 3 markers visible across the gap";
+    return false;
+  }
+
+  // The marker through `gap` from a PCA model of it and `donors` (pca_fill.h), learnt on the
+  // frames near the gap where the marker and every donor are seen, weighted toward the gap;
+  // the model's miss at both ends (the marker's own samples less the model's) carried
+  // across the gap by a Hermite, so that the fill meets the marker in position and rate.
+  bool Pca(const MarkerView& v, const FrameRange& gap, const std::vector<int>& donors,
+           double variance_kept, Eigen::MatrixX3d* out, std::string* why) const {
+    if (!AllValid(donors, gap.first, gap.last)) {
+      *why = "a donor has a gap";
+      return false;
+    }
+    const double rate = take_.frame_rate_hz;
+    const double sigma = std::max(o_.pca_time_sigma_s * rate, static_cast<double>(gap.size()));
+    const int64_t reach = static_cast<int64_t>(std::min(o_.pca_window_s * rate, 4.0 * sigma));
+    auto seen = [&](int64_t r) { return v.Valid(r) && AllValid(donors, r, r); };
+    std::vector<int64_t> rows;
+    for (int64_t r = std::max<int64_t>(0, gap.first - reach);
+         r <= std::min(v.FrameCount() - 1, gap.last + reach); ++r) {
+      if (seen(r)) rows.push_back(r);
+    }
+    const Eigen::Index d = static_cast<Eigen::Index>(donors.size()) * 3;
+    if (static_cast<Eigen::Index>(rows.size()) < std::max<Eigen::Index>(10, d / 3 + 2)) {
+      *why = "too few frames where the marker and its donors are seen";
+      return false;
+    }
+    auto donor_row = [&](int64_t r) {
+      Eigen::VectorXd x(d);
+      for (size_t j = 0; j < donors.size(); ++j)
+        x.segment<3>(3 * static_cast<Eigen::Index>(j)) =
+            Row(take_.tracks[static_cast<size_t>(donors[j])], r);
+      return x;
+    };
+    Eigen::MatrixXd samples(static_cast<Eigen::Index>(rows.size()), d + 3);
+    Eigen::VectorXd weights(samples.rows());
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const int64_t r = rows[i];
+      const double off = static_cast<double>(r < gap.first ? gap.first - r : r - gap.last);
+      samples.row(static_cast<Eigen::Index>(i)) << donor_row(r).transpose(), v.Row(r).transpose();
+      weights(static_cast<Eigen::Index>(i)) = std::exp(-0.5 * (off / sigma) * (off / sigma));
+    }
+    PcaModelOptions model_options = o_.pca_model;
+    model_options.variance_kept = variance_kept;
+    Result<PcaModel> model = PcaModel::Learn(samples, weights, model_options);
+    if (!model.ok()) {
+      *why = model.status().message();
+      return false;
+    }
+    auto miss_at = [&](const std::vector<int64_t>& side) {
+      std::vector<int64_t> used;
+      std::vector<Eigen::Vector3d> miss;
+      for (int64_t r : side) {
+        if (!AllValid(donors, r, r)) continue;
+        used.push_back(r);
+        miss.push_back(v.Row(r) - model->Predict(donor_row(r)));
+      }
+      return std::make_pair(used, miss);
+    };
+    const auto [rb, mb] = miss_at(RowsBefore(v, gap.first, kLocalFrames));
+    const auto [ra, ma] = miss_at(RowsAfter(v, gap.last, kLocalFrames));
+    if (rb.empty() && ra.empty()) {
+      *why = "no frame next to the gap where the donors are seen";
+      return false;
+    }
+    const double span = static_cast<double>(gap.size() + 1);
+    EndState a = LocalPolynomial(rb, mb, gap.first - 1, 1),
+             b = LocalPolynomial(ra, ma, gap.last + 1, 1);
+    // At a take's end the miss is held at its value next to the gap.
+    if (rb.empty()) a = EndState{b.p, Eigen::Vector3d::Zero()}, b.v.setZero();
+    if (ra.empty()) b = EndState{a.p, Eigen::Vector3d::Zero()}, a.v.setZero();
+    const Hermite h(a, b, span, o_.handle_chord_factor * (b.p - a.p).norm() + 3.0 * sigma_);
+    Eigen::MatrixX3d fill(gap.size(), 3);
+    for (int64_t i = 0; i < gap.size(); ++i) {
+      fill.row(i) =
+          (model->Predict(donor_row(gap.first + i)) + h.At(static_cast<double>(i + 1) / span))
+              .transpose();
+    }
+    if (!rb.empty() && !ra.empty() && !DonorChordCheck(v, gap, donors, fill, why)) return false;
+    *out = std::move(fill);
+    return true;
+  }
+
+  // A fill carried by donors lies no further from the gap's chord than the motion at both
+  // ends and the donors' own motion off their chords explain.
+  bool DonorChordCheck(const MarkerView& v, const FrameRange& gap, const std::vector<int>& ids,
+                       const Eigen::MatrixX3d& fill, std::string* why) const {
+    double partner_bound = 0.0;
+    for (int id : ids) {
+      const Track& t = take_.tracks[static_cast<size_t>(id)];
+      for (int64_t r = gap.first; r <= gap.last; ++r) {
+        partner_bound = std::max(partner_bound, DistanceToSegment(Row(t, r), Row(t, gap.first - 1),
+                                                                  Row(t, gap.last + 1)));
+      }
+    }
+    const EndState ea = Ends(v, RowsBefore(v, gap.first, o_.end_frames), gap.first - 1, 2);
+    const EndState eb = Ends(v, RowsAfter(v, gap.last, o_.end_frames), gap.last + 1, 2);
+    return PassesChordCheck(v, gap, fill, ChordBound(v, gap, ea, eb) + partner_bound, why);
+  }
+
   const Take& take_;
   const Track& track_;
   int k_;
   double sigma_, tolerance_;
   const FillOptions& o_;
+  double space_time_rows_;  // the longest gap a space-time fill takes (rows)
+  mutable std::optional<std::vector<std::pair<double, int>>> ranking_;
 };
 
 }  // namespace
@@ -620,6 +936,18 @@ Status FillOptions::Validate() const {
   auto invalid = [](const char* what) { return Status(ErrorCode::kInvalidArgument, what); };
   if (!(max_gap_s >= 0) || !std::isfinite(max_gap_s))
     return invalid("max_gap_s must be a finite number of seconds, >= 0");
+  if (!(max_donor_gap_s >= 0) || !std::isfinite(max_donor_gap_s))
+    return invalid("max_donor_gap_s must be a finite number of seconds, >= 0");
+  if (pca_max_donors < 3 || pca_max_donors > 64)
+    return invalid("pca_max_donors must be from 3 to 64");
+  if (!(pca_window_s >= 0) || !std::isfinite(pca_window_s) || !(pca_time_sigma_s >= 0) ||
+      !std::isfinite(pca_time_sigma_s))
+    return invalid("pca_window_s and pca_time_sigma_s must be finite numbers of seconds, >= 0");
+  if (Status s = pca_model.Validate(); !s.ok()) return s;
+  if (!(derived_spread_mm >= 0) || !std::isfinite(derived_spread_mm))
+    return invalid("derived_spread_mm must be a finite number of mm, >= 0");
+  if (!(low_confidence_mm >= 0) || !std::isfinite(low_confidence_mm))
+    return invalid("low_confidence_mm must be a finite number of mm, >= 0");
   if (min_partners < 3 || max_partners < min_partners || max_partners > 32)
     return invalid("partners: need 3 <= min_partners <= max_partners <= 32");
   if (context_min_frames < 1 || context_max_frames < context_min_frames ||
@@ -652,8 +980,12 @@ Result<std::vector<GapFill>> FillGaps(const Take& take, size_t k, const Track& t
   std::vector<GapFill> fills;
   if (k >= take.tracks.size() || !track.IsMarker() || !(take.frame_rate_hz > 0)) return fills;
   if (track.FrameCount() != take.FrameCount() || track.ValidCount() == 0) return fills;
+  // Donors may fill longer gaps than max_gap_s (the space-time fills stop there).
+  const double longest_s = options.rigid || options.pca
+                               ? std::max(options.max_gap_s, options.max_donor_gap_s)
+                               : options.max_gap_s;
   const double max_rows =
-      std::min(options.max_gap_s * take.frame_rate_hz, static_cast<double>(track.FrameCount()));
+      std::min(longest_s * take.frame_rate_hz, static_cast<double>(track.FrameCount()));
   const GapFiller filler(take, k, track, noise_sigma_mm, tolerance_mm, options);
   for (const FrameRange& gap : GapRanges(track)) {
     if (static_cast<double>(gap.size()) > max_rows + 1e-9) continue;

@@ -1,6 +1,8 @@
 // Cleaning a take: spikes are found on every marker and removed; gaps (and removed spikes)
-// up to max_gap_s are filled the way the body moves (fill.h: carried by rigid partners,
-// else a space-time Hermite with bounded handles); then every marker is fitted on the
+// up to max_gap_s are filled the way the body moves (fill.h: carried by rigid partners, a
+// PCA model of the marker and its donors, or a space-time Hermite with bounded handles,
+// whichever misses the marker's own samples least; donors also fill gaps up to
+// FillOptions::max_donor_gap_s); then every marker is fitted on the
 // space-time curves (Q, S) through its samples and fills and resampled, so jitter goes.
 // Long gaps, and gaps no fill passed its check for, are left as gaps. Points that are not
 // markers (a C3D's angles, forces, moments, powers) are carried through untouched. What
@@ -11,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,6 +72,9 @@ enum class CleanWarningKind {
   kFillRefused,      // "fill_refused": no fill passed its check; the gap stays
   kRotationSpikes,   // "rotation_spikes": over 5 % of a BVH joint's rows replaced as spikes
   kRotationsLeft,    // "rotations_left": a BVH's rotations could not be cleaned, left as read
+  // "low_confidence_fill": a fill kept whose expected error exceeds FillOptions::
+  // low_confidence_mm
+  kLowConfidenceFill,
 };
 // The report's name of a kind ("long_gap_left", ...).
 const char* CleanWarningKindName(CleanWarningKind kind);
@@ -80,12 +86,14 @@ struct CleanWarning {
   FrameRange rows;  // the rows concerned (empty range for none)
 };
 
-// One filled gap: how, and with which partners.
+// One filled gap: how, with which donors, and how well that method did on stretches of the
+// marker's own samples (GapFill::expected_error_mm; NaN when none could be tried).
 struct FillRecord {
   FrameRange rows;
   FillMethod method = FillMethod::kSpaceTime;
-  std::vector<std::string> partners;  // rigid fills
+  std::vector<std::string> partners;  // rigid and pca fills: the donors
   std::string note;                   // why an earlier method was not used, if one was tried
+  double expected_error_mm = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct MarkerCleanReport {
@@ -129,7 +137,8 @@ struct CleanReport {
   std::vector<CleanWarning> warnings;
   // Totals over the markers (BVH joints from_rotations and non-marker points not counted).
   int64_t gaps_found = 0, gaps_filled = 0, gaps_left = 0, frames_filled = 0, outliers = 0;
-  int64_t rigid_fills = 0, space_time_fills = 0, fills_refused = 0;
+  int64_t rigid_fills = 0, space_time_fills = 0, pca_fills = 0, fills_refused = 0;
+  int64_t low_confidence_fills = 0;  // expected error above FillOptions::low_confidence_mm
   int64_t segment_moves = 0;
   int64_t non_marker_points = 0;
   double max_change_mm = 0.0;
