@@ -767,7 +767,9 @@ TEST_F(ToolTest, BatchCleansTheGoodTakesReportsTheBadOnesAndResumes) {
   const nlohmann::json report =
       nlohmann::json::parse(ReadFileToString(dir_ + "/m/sub/sample_take.csv.report.json").value());
   EXPECT_EQ(report["options"]["max_gap_s"], 1.0);
-  EXPECT_EQ(report["totals"]["gaps_left"], 1);  // the 0.75 s gap of RHAND is now filled
+  // The 0.75 s gap of RHAND is filled (by donors even at 0.5 s), and so is its gap at the
+  // take's start (by a PCA model: donors fill the ends).
+  EXPECT_EQ(report["totals"]["gaps_left"], 0);
 }
 
 // Every file a batch leaves in its output folder is whole: cleaned takes read back, reports

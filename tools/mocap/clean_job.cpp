@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -113,7 +114,10 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
     for (const FillRecord& f : m.fills) {
       Json entry = {{"frames", {base + f.rows.first, base + f.rows.last}},
                     {"method", FillMethodName(f.method)}};
-      if (!f.partners.empty()) entry["partners"] = f.partners;
+      if (f.method == FillMethod::kRigid && !f.partners.empty()) entry["partners"] = f.partners;
+      entry["donors"] = f.partners;
+      entry["expected_error_mm"] =
+          std::isfinite(f.expected_error_mm) ? Json(f.expected_error_mm) : Json(nullptr);
       if (!f.note.empty()) entry["note"] = f.note;
       fills.push_back(std::move(entry));
     }
@@ -193,6 +197,8 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
             {"outliers", r.outliers},
             {"rigid_fills", r.rigid_fills},
             {"space_time_fills", r.space_time_fills},
+            {"pca_fills", r.pca_fills},
+            {"low_confidence_fills", r.low_confidence_fills},
             {"fills_refused", r.fills_refused},
             {"segment_moves", r.segment_moves},
             {"non_marker_points", r.non_marker_points},
@@ -219,10 +225,10 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
       "mocap clean: {} -> {} ({}, {} markers, {} frames at {:g} Hz, {:.2f} s)\n", job.input,
       job.output, result.format, marker_count, r.output_frames, r.output_rate_hz, result.seconds);
   text += fmt::format(
-      "  gaps: {} found, {} filled ({} frames; {} rigid, {} space-time), {} left; spikes removed: "
-      "{}; largest change {:.3f} mm\n",
-      r.gaps_found, r.gaps_filled, r.frames_filled, r.rigid_fills, r.space_time_fills, r.gaps_left,
-      r.outliers, r.max_change_mm);
+      "  gaps: {} found, {} filled ({} frames; {} rigid, {} pca, {} space-time), {} left; spikes "
+      "removed: {}; largest change {:.3f} mm\n",
+      r.gaps_found, r.gaps_filled, r.frames_filled, r.rigid_fills, r.pca_fills, r.space_time_fills,
+      r.gaps_left, r.outliers, r.max_change_mm);
   if (r.segment_moves > 0) {
     text += fmt::format(
         "  {} samples stood off like spikes but moved with their rigid partners: kept "

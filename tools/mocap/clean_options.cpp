@@ -26,6 +26,7 @@ Json CleanOptionsJson(const CleanOptions& o) {
           {"max_spike_rows", f.max_spike_rows},
           {"rigid_fill", o.fill.rigid},
           {"sharp_turn_deg", o.sharp_turn_deg},
+          {"low_confidence_mm", o.fill.low_confidence_mm},
           {"mostly_missing_fraction", o.mostly_missing_fraction},
           {"fix_euler_wraps", o.rotations.fix_wraps},
           {"remove_rotation_spikes", o.rotations.remove_spikes},
@@ -59,6 +60,7 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                                               "outlier_sigmas",
                                               "remove_outliers",
                                               "sharp_turn_deg",
+                                              "low_confidence_mm",
                                               "mostly_missing_fraction",
                                               "outlier_min_mm",
                                               "noise_floor_mm",
@@ -78,7 +80,8 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                         "' is not a cleanup option (known: tolerance_mm, max_gap_s, "
                         "rate_hz, outlier_sigmas, outlier_min_mm, noise_floor_mm, max_spike_rows, "
                         "remove_outliers, rigid_fill, "
-                        "sharp_turn_deg, mostly_missing_fraction, fix_euler_wraps, "
+                        "sharp_turn_deg, low_confidence_mm, mostly_missing_fraction, "
+                        "fix_euler_wraps, "
                         "remove_rotation_spikes, rotation_outlier_sigmas, "
                         "rotation_outlier_min_deg, smooth_rotations, rotation_tolerance_deg)");
     }
@@ -131,6 +134,7 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
     if (key == "outlier_min_mm") o->fit.outlier_min_mm = v;
     if (key == "noise_floor_mm") o->fit.noise_floor_mm = v;
     if (key == "sharp_turn_deg") o->sharp_turn_deg = v;
+    if (key == "low_confidence_mm") o->fill.low_confidence_mm = v;
     if (key == "mostly_missing_fraction") o->mostly_missing_fraction = v;
     if (key == "rotation_outlier_sigmas") o->rotations.spikes.outlier_sigmas = v;
     if (key == "rotation_outlier_min_deg") o->rotations.spikes.outlier_min_deg = v;
