@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -387,6 +388,64 @@ void PrintTable() {
   std::fflush(stdout);
 }
 
+// Issue 30's table: gaps of 0.1 to 2 s (converted to frames per file), 4 markers gapped at
+// once, derived points taken out, the default cleanup beside linear, local cubic, a plain
+// 3-donor rigid fill and a plain PCA fill (tests/fill_harness.h, RunDurationHarness); a gap
+// the cleanup leaves open is charged the linear fill's error. Per take and pooled: RMS mm,
+// ours / linear / cubic / rigid / pca; then the expected errors against the true ones.
+void PrintDurationTable() {
+  const std::vector<std::string> files = mocap::testing::CaptureTakeFiles(CaptureDir());
+  if (files.empty()) return;
+  mocap::testing::DurationHarnessOptions o;
+  if (const char* g = std::getenv("MOCAP_FILL_GROUPS")) o.groups_per_duration = std::atoi(g);
+  std::printf(
+      "\nGaps by duration (issue 30): %d windows of %d markers gapped at once per duration and "
+      "take; RMS mm ours / linear / cubic / rigid3 / pca (open gaps charged linear); 'filled' "
+      "= filled of gaps\n",
+      o.groups_per_duration, o.markers_per_group);
+  std::printf("  %-40s", "file");
+  for (double d : o.durations_s) std::printf(" | %-38.2f", d);
+  std::printf("\n");
+  std::vector<mocap::testing::DurationScore> all;
+  int64_t within2 = 0, rated = 0;
+  for (const std::string& path : files) {
+    mocap::Result<mocap::TakeRead> read = mocap::ReadTake(path);
+    if (!read.ok()) continue;
+    mocap::Result<mocap::testing::DurationRun> run =
+        mocap::testing::RunDurationHarness(read->take, o);
+    if (!run.ok() || run->scores.empty()) continue;
+    std::printf("  %-40s", fs::path(path).filename().string().c_str());
+    for (size_t d = 0; d < o.durations_s.size(); ++d) {
+      const mocap::testing::DurationSummary s = mocap::testing::SummarizeDuration(run->scores, d);
+      if (s.gaps == 0) {
+        std::printf(" | %-38s", "-");
+        continue;
+      }
+      std::printf(" | %6.1f %6.1f %6.1f %6.1f %6.1f %3lld/%-3lld", s.ours.rms_mm(),
+                  s.linear.rms_mm(), s.cubic.rms_mm(), s.rigid.rms_mm(), s.pca.rms_mm(),
+                  static_cast<long long>(s.filled), static_cast<long long>(s.gaps));
+    }
+    std::printf("   (%.0f ms cleaning)\n", 1000.0 * run->clean_seconds);
+    for (const mocap::testing::DurationScore& x : run->scores) {
+      if (!x.filled || !std::isfinite(x.expected_error_mm)) continue;
+      ++rated;
+      const double truth = x.ours.rms_mm();
+      within2 += x.expected_error_mm <= 2.0 * truth && truth <= 2.0 * x.expected_error_mm;
+    }
+    all.insert(all.end(), run->scores.begin(), run->scores.end());
+  }
+  std::printf("  %-40s", "pooled");
+  for (size_t d = 0; d < o.durations_s.size(); ++d) {
+    const mocap::testing::DurationSummary s = mocap::testing::SummarizeDuration(all, d);
+    std::printf(" | %6.1f %6.1f %6.1f %6.1f %6.1f %3lld/%-3lld", s.ours.rms_mm(), s.linear.rms_mm(),
+                s.cubic.rms_mm(), s.rigid.rms_mm(), s.pca.rms_mm(),
+                static_cast<long long>(s.filled), static_cast<long long>(s.gaps));
+  }
+  std::printf("\n  expected_error_mm within a factor 2 of the true RMS: %lld of %lld fills\n\n",
+              static_cast<long long>(within2), static_cast<long long>(rated));
+  std::fflush(stdout);
+}
+
 // CleanTake alone on one punched file (what the table's clean_ms column measures once).
 void BM_CleanPunchedTake(benchmark::State& state) {
   const char* env = std::getenv("MOCAP_FILL_BENCH_FILE");
@@ -418,6 +477,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   PrintTable();
+  PrintDurationTable();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

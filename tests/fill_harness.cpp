@@ -1,6 +1,7 @@
 #include "fill_harness.h"
 
-#include <Eigen/QR>
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -422,6 +423,335 @@ std::vector<FillSummary> Summarize(const std::vector<GapScore>& scores,
   std::vector<FillSummary> out;
   for (auto& [key, f] : by) out.push_back(f);
   return out;
+}
+
+}  // namespace mocap::testing
+
+// ---- Gaps given in seconds, several markers at once, four baselines -----------------------
+
+namespace mocap::testing {
+
+namespace {
+
+Eigen::Vector3d At(const Track& t, int64_t r) { return t.positions_mm.row(r).transpose(); }
+
+bool ValidOn(const Track& t, int64_t from, int64_t to) {
+  if (from < 0 || to >= t.FrameCount()) return false;
+  for (int64_t r = from; r <= to; ++r) {
+    if (!t.IsValid(r)) return false;
+  }
+  return true;
+}
+
+// Standard deviation and range of the distance between two tracks over the frames both are
+// seen; count = those frames.
+struct DistanceSpread {
+  double sd = 0.0, range = 0.0;
+  int64_t count = 0;
+};
+DistanceSpread Spread(const Track& a, const Track& b) {
+  DistanceSpread s;
+  double sum = 0.0, sum2 = 0.0, shift = 0.0, lo = 0.0, hi = 0.0;
+  for (int64_t r = 0; r < a.FrameCount() && r < b.FrameCount(); ++r) {
+    if (!a.IsValid(r) || !b.IsValid(r)) continue;
+    const double d = (At(a, r) - At(b, r)).norm();
+    if (s.count == 0) shift = lo = hi = d;
+    sum += d - shift;
+    sum2 += (d - shift) * (d - shift);
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+    ++s.count;
+  }
+  if (s.count == 0) return s;
+  const double mean = sum / static_cast<double>(s.count);
+  s.sd = std::sqrt(std::max(0.0, sum2 / static_cast<double>(s.count) - mean * mean));
+  s.range = hi - lo;
+  return s;
+}
+
+Eigen::MatrixX3d NanRows(int64_t n) {
+  return Eigen::MatrixX3d::Constant(n, 3, std::numeric_limits<double>::quiet_NaN());
+}
+
+Eigen::Matrix3Xd Positions(const Take& take, const std::vector<size_t>& ids, int64_t r) {
+  Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(ids.size()));
+  for (size_t j = 0; j < ids.size(); ++j)
+    m.col(static_cast<Eigen::Index>(j)) = At(take.tracks[ids[j]], r);
+  return m;
+}
+
+}  // namespace
+
+std::vector<bool> DerivedPoints(const Take& take, double max_spread_mm) {
+  const size_t m = take.tracks.size();
+  std::vector<bool> derived(m, false);
+  for (size_t a = 0; a < m; ++a) {
+    if (!take.tracks[a].IsMarker() || derived[a]) continue;
+    for (size_t b = a + 1; b < m; ++b) {
+      if (!take.tracks[b].IsMarker() || derived[b]) continue;
+      const DistanceSpread s = Spread(take.tracks[a], take.tracks[b]);
+      if (s.count >= 10 && s.range < max_spread_mm) derived[b] = true;
+    }
+  }
+  return derived;
+}
+
+Take WithoutTracks(const Take& take, const std::vector<bool>& drop) {
+  Take out = take;
+  out.c3d.reset();
+  out.tracks.clear();
+  for (size_t k = 0; k < take.tracks.size(); ++k) {
+    if (k >= drop.size() || !drop[k]) out.tracks.push_back(take.tracks[k]);
+  }
+  return out;
+}
+
+Eigen::MatrixX3d RigidThreeFill(const Take& punched, size_t k, const FrameRange& gap) {
+  const int64_t a = gap.first - 1, b = gap.last + 1;
+  const Track& marker = punched.tracks[k];
+  if (a < 0 || b >= marker.FrameCount() || !marker.IsValid(a) || !marker.IsValid(b))
+    return NanRows(gap.size());
+  std::vector<std::pair<double, size_t>> ranked;
+  for (size_t j = 0; j < punched.tracks.size(); ++j) {
+    const Track& t = punched.tracks[j];
+    if (j == k || !t.IsMarker() || !ValidOn(t, a, b)) continue;
+    const DistanceSpread s = Spread(marker, t);
+    if (s.count >= 10) ranked.emplace_back(s.sd, j);
+  }
+  std::sort(ranked.begin(), ranked.end());
+  const size_t n = std::min<size_t>(ranked.size(), 12);
+  for (size_t l = 2; l < n; ++l) {
+    for (size_t j = 1; j < l; ++j) {
+      for (size_t i = 0; i < j; ++i) {
+        const std::vector<size_t> ids{ranked[i].second, ranked[j].second, ranked[l].second};
+        const Eigen::Matrix3Xd ref = Positions(punched, ids, a);
+        const Eigen::Matrix3Xd centred = ref.colwise() - ref.rowwise().mean();
+        if (Eigen::JacobiSVD<Eigen::Matrix3Xd>(centred).singularValues()(1) / std::sqrt(3.0) < 15.0)
+          continue;
+        const Eigen::Matrix3Xd ref_b = Positions(punched, ids, b);
+        Eigen::MatrixX3d fill(gap.size(), 3);
+        for (int64_t r = gap.first; r <= gap.last; ++r) {
+          const Eigen::Matrix3Xd now = Positions(punched, ids, r);
+          const Eigen::Matrix4d ta = Eigen::umeyama(ref, now, false),
+                                tb = Eigen::umeyama(ref_b, now, false);
+          const Eigen::Vector3d pa =
+              ta.topLeftCorner<3, 3>() * At(marker, a) + ta.topRightCorner<3, 1>();
+          const Eigen::Vector3d pb =
+              tb.topLeftCorner<3, 3>() * At(marker, b) + tb.topRightCorner<3, 1>();
+          const double s = static_cast<double>(r - a) / static_cast<double>(b - a);
+          fill.row(r - gap.first) = ((1.0 - s) * pa + s * pb).transpose();
+        }
+        return fill;
+      }
+    }
+  }
+  return NanRows(gap.size());
+}
+
+Eigen::MatrixX3d PlainPcaFill(const Take& punched, size_t k, const FrameRange& gap) {
+  const Track& marker = punched.tracks[k];
+  const int64_t frames = marker.FrameCount();
+  // The markers visible through the gap, most frames seen with the marker first.
+  std::vector<std::pair<int64_t, size_t>> visible;
+  for (size_t j = 0; j < punched.tracks.size(); ++j) {
+    const Track& t = punched.tracks[j];
+    if (j == k || !t.IsMarker() || !ValidOn(t, gap.first, gap.last)) continue;
+    int64_t both = 0;
+    for (int64_t r = 0; r < frames; ++r) both += marker.IsValid(r) && t.IsValid(r) ? 1 : 0;
+    visible.emplace_back(-both, j);
+  }
+  std::sort(visible.begin(), visible.end());
+  std::vector<char> seen(static_cast<size_t>(frames));
+  for (int64_t r = 0; r < frames; ++r) seen[static_cast<size_t>(r)] = marker.IsValid(r);
+  std::vector<size_t> ids;
+  for (const auto& [count, j] : visible) {
+    if (ids.size() >= 30) break;
+    std::vector<char> with = seen;
+    int64_t left = 0;
+    for (int64_t r = 0; r < frames; ++r) {
+      char& w = with[static_cast<size_t>(r)];
+      w = w && punched.tracks[j].IsValid(r);
+      left += w;
+    }
+    const int64_t dims = 3 * static_cast<int64_t>(ids.size() + 2);
+    if (left < std::max<int64_t>(50, 2 * dims)) continue;
+    ids.push_back(j);
+    seen = std::move(with);
+  }
+  if (ids.size() < 3) return NanRows(gap.size());
+  std::vector<int64_t> rows;
+  for (int64_t r = 0; r < frames; ++r) {
+    if (seen[static_cast<size_t>(r)]) rows.push_back(r);
+  }
+  const size_t stride = std::max<size_t>(1, rows.size() / 500);
+  const Eigen::Index d = static_cast<Eigen::Index>(3 * ids.size()), cols = d + 3;
+  Eigen::MatrixXd x(
+      (static_cast<Eigen::Index>(rows.size()) + static_cast<Eigen::Index>(stride) - 1) /
+          static_cast<Eigen::Index>(stride),
+      cols);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    const int64_t r = rows[static_cast<size_t>(i) * stride];
+    for (size_t j = 0; j < ids.size(); ++j)
+      x.row(i).segment<3>(3 * static_cast<Eigen::Index>(j)) = At(punched.tracks[ids[j]], r);
+    x.row(i).tail<3>() = At(marker, r);
+  }
+  const Eigen::RowVectorXd mean = x.colwise().mean();
+  x.rowwise() -= mean;
+  const Eigen::RowVectorXd scale =
+      (x.array().square().colwise().sum() / static_cast<double>(x.rows())).sqrt().max(1e-6);
+  x = x.array().rowwise() / scale.array();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(x.transpose() * x /
+                                                           static_cast<double>(x.rows()));
+  const Eigen::VectorXd values = eig.eigenvalues().reverse();
+  Eigen::Index kept = 0;
+  double sum = 0.0;
+  while (kept < d && sum < 0.999 * values.sum()) sum += values(kept++);
+  const Eigen::MatrixXd v =
+      eig.eigenvectors().rowwise().reverse().leftCols(std::max<Eigen::Index>(1, kept));
+  const Eigen::MatrixXd solve = v.topRows(d).completeOrthogonalDecomposition().pseudoInverse();
+  Eigen::MatrixX3d fill(gap.size(), 3);
+  for (int64_t r = gap.first; r <= gap.last; ++r) {
+    Eigen::VectorXd z(d);
+    for (size_t j = 0; j < ids.size(); ++j)
+      z.segment<3>(3 * static_cast<Eigen::Index>(j)) = At(punched.tracks[ids[j]], r);
+    z = (z - mean.head(d).transpose()).cwiseQuotient(scale.head(d).transpose());
+    const Eigen::Vector3d miss = v.bottomRows(3) * (solve * z);
+    fill.row(r - gap.first) =
+        (miss.cwiseProduct(scale.tail<3>().transpose()) + mean.tail<3>().transpose()).transpose();
+  }
+  return fill;
+}
+
+namespace {
+
+// Up to `groups` windows for gaps of `length` rows, each with `per_group` markers valid on
+// the window (gap +- margin), the windows apart.
+std::vector<GapSite> DurationSites(const Take& take, const std::vector<size_t>& markers,
+                                   int64_t length, const DurationHarnessOptions& o,
+                                   SplitMix64* rng) {
+  std::vector<GapSite> sites;
+  const int64_t n = take.FrameCount(), margin = o.margin;
+  if (n < length + 2 * margin) return sites;
+  std::vector<FrameRange> windows;
+  for (int attempt = 0; attempt < 20 * o.groups_per_duration &&
+                        static_cast<int>(windows.size()) < o.groups_per_duration;
+       ++attempt) {
+    const int64_t first =
+        margin +
+        static_cast<int64_t>(rng->Below(static_cast<uint64_t>(n - length - 2 * margin + 1)));
+    const FrameRange window{first - margin, first + length - 1 + margin};
+    bool clear = true;
+    for (const FrameRange& w : windows)
+      clear = clear && (window.last < w.first || window.first > w.last);
+    if (!clear) continue;
+    std::vector<size_t> valid;
+    for (size_t k : markers) {
+      if (ValidOn(take.tracks[k], window.first, window.last)) valid.push_back(k);
+    }
+    if (static_cast<int>(valid.size()) < o.markers_per_group + 3) continue;
+    for (int i = 0; i < o.markers_per_group; ++i) {
+      const size_t pick =
+          i + static_cast<size_t>(rng->Below(valid.size() - static_cast<size_t>(i)));
+      std::swap(valid[static_cast<size_t>(i)], valid[pick]);
+      sites.push_back({static_cast<int>(valid[static_cast<size_t>(i)]),
+                       {first, first + length - 1},
+                       GapKind::kInterior});
+    }
+    windows.push_back(window);
+  }
+  std::sort(sites.begin(), sites.end(), [](const GapSite& a, const GapSite& b) {
+    return a.track != b.track ? a.track < b.track : a.rows.first < b.rows.first;
+  });
+  return sites;
+}
+
+DurationScore ScoreDurationSite(const Take& truth, const Take& punched, const CleanResult& cleaned,
+                                const GapSite& site, const DurationHarnessOptions& o) {
+  const size_t k = static_cast<size_t>(site.track);
+  const FrameRange& g = site.rows;
+  DurationScore s;
+  s.site = site;
+  s.marker = truth.tracks[k].name;
+  const Track& t = truth.tracks[k];
+  const Track& p = punched.tracks[k];
+  s.linear = FillError(LinearFill(p, g), t, g);
+  auto or_linear = [&](const ErrorStats& e) { return e.available() ? e : s.linear; };
+  s.cubic = or_linear(FillError(LocalCubicFill(p, g, 4, o.margin), t, g));
+  s.rigid = or_linear(FillError(RigidThreeFill(punched, k, g), t, g));
+  s.pca = or_linear(FillError(PlainPcaFill(punched, k, g), t, g));
+  for (size_t j = 0; j < punched.tracks.size(); ++j) {
+    if (j != k && punched.tracks[j].IsMarker() &&
+        ValidOn(punched.tracks[j], g.first - 1, g.last + 1))
+      ++s.visible_markers;
+  }
+  const MarkerCleanReport& m = cleaned.report.markers[k];
+  for (const FillRecord& f : m.fills) {
+    if (f.rows.first <= g.first && f.rows.last >= g.last) {
+      s.method = f.method;
+      s.expected_error_mm = f.expected_error_mm;
+    }
+  }
+  bool reported = false;
+  for (const FrameRange& r : m.gaps_filled)
+    reported = reported || (r.first <= g.first && r.last >= g.last);
+  const Eigen::MatrixX3d ours = cleaned.take.tracks[k].positions_mm.middleRows(g.first, g.size());
+  s.filled = reported && ours.allFinite() && cleaned.take.FrameCount() == truth.FrameCount();
+  s.ours = s.filled ? FillError(ours, t, g) : s.linear;
+  return s;
+}
+
+}  // namespace
+
+Result<DurationRun> RunDurationHarness(const Take& take, const DurationHarnessOptions& o) {
+  DurationRun run;
+  run.truth = WithoutTracks(take, DerivedPoints(take));
+  std::vector<size_t> markers;
+  for (size_t k = 0; k < run.truth.tracks.size(); ++k) {
+    if (run.truth.tracks[k].IsMarker()) markers.push_back(k);
+  }
+  run.markers = static_cast<int>(markers.size());
+  for (size_t d = 0; d < o.durations_s.size(); ++d) {
+    const int64_t length =
+        std::max<int64_t>(1, std::llround(o.durations_s[d] * run.truth.frame_rate_hz));
+    run.lengths.push_back(length);
+    if (run.markers < o.min_markers) continue;
+    SplitMix64 rng(o.seed ^ (0x9E3779B97F4A7C15ull * (d + 1)));
+    const std::vector<GapSite> sites = DurationSites(run.truth, markers, length, o, &rng);
+    if (sites.empty()) continue;
+    const Take punched = PunchGaps(run.truth, sites);
+    // The defaults, as a user gets them: space-time fills up to 0.5 s, donors up to 2 s.
+    const CleanOptions options;
+    const auto start = std::chrono::steady_clock::now();
+    Result<CleanResult> cleaned = CleanTake(punched, options);
+    run.clean_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!cleaned.ok()) return cleaned.status();
+    for (const GapSite& site : sites) {
+      DurationScore s = ScoreDurationSite(run.truth, punched, *cleaned, site, o);
+      s.duration = d;
+      run.scores.push_back(std::move(s));
+    }
+  }
+  return run;
+}
+
+double DurationSummary::BestBaselineRms() const {
+  return std::min({linear.rms_mm(), cubic.rms_mm(), rigid.rms_mm(), pca.rms_mm()});
+}
+
+DurationSummary SummarizeDuration(const std::vector<DurationScore>& scores, size_t duration) {
+  DurationSummary s;
+  for (const DurationScore& x : scores) {
+    if (x.duration != duration) continue;
+    ++s.gaps;
+    s.filled += x.filled ? 1 : 0;
+    s.ours.Merge(x.ours);
+    s.linear.Merge(x.linear);
+    s.cubic.Merge(x.cubic);
+    s.rigid.Merge(x.rigid);
+    s.pca.Merge(x.pca);
+  }
+  return s;
 }
 
 }  // namespace mocap::testing

@@ -166,4 +166,72 @@ struct FillSummary {
 std::vector<FillSummary> Summarize(const std::vector<GapScore>& scores,
                                    const std::function<bool(const GapScore&)>& keep = {});
 
+// ---- Gaps given in seconds, several markers at once, four baselines (issue 30) ----------
+
+// Per track: a point computed from the markers (a joint centre, a Plug-in Gait bone, a
+// virtual marker): a marker point whose distance to some other marker point varies by less
+// than `max_spread_mm` (max - min over the frames both are seen, at least 10) over the take.
+// Of a group of points so tied, the first in the take's order is kept as the marker and the
+// others are flagged.
+std::vector<bool> DerivedPoints(const Take& take, double max_spread_mm = 0.001);
+// `take` without the tracks flagged in `drop` (its C3D record left out: it follows the
+// file's points).
+Take WithoutTracks(const Take& take, const std::vector<bool>& drop);
+
+// A plain 3-donor rigid fill of track k's gap: the three markers (valid on the gap and the
+// frame each side) whose distance to the marker varies least over the take, not collinear
+// (second principal extent >= 15 mm); the marker placed with them from the frame before
+// the gap and from the frame after (Umeyama, no scale), the two placements blended linearly
+// across the gap. NaN rows when no such three exist.
+Eigen::MatrixX3d RigidThreeFill(const Take& punched, size_t k, const FrameRange& gap);
+// A plain PCA fill (Gloersen & Federolf 2016): the markers visible through the gap and the
+// gapped one, their coordinates per frame centred and normalised, a PCA on (up to 500 of)
+// the frames where all are seen, the components that keep 99.9 % of the variance, and the
+// gapped marker's coordinates by least squares in their space from the visible ones. The
+// markers are taken most-seen first while at least max(50, twice their coordinates) such
+// frames remain (at most 30). NaN rows when fewer than three are visible.
+Eigen::MatrixX3d PlainPcaFill(const Take& punched, size_t k, const FrameRange& gap);
+
+struct DurationHarnessOptions {
+  std::vector<double> durations_s = {0.1, 0.25, 0.5, 1.0, 2.0};
+  // Per duration, up to this many windows, each with `markers_per_group` markers gapped at
+  // once (the same frames), the windows (gap +- margin) apart; one cleanup per duration.
+  int groups_per_duration = 12;
+  int markers_per_group = 4;
+  int margin = 8;        // valid frames kept each side of a gap (the cubic needs 4)
+  int min_markers = 10;  // a take with fewer markers (derived points out) is not scored
+  uint64_t seed = 0x6d6f636170u;
+};
+
+struct DurationScore {
+  size_t duration = 0;  // index into durations_s
+  GapSite site;
+  std::string marker;
+  bool filled = false;  // by the cleanup; when not, `ours` is the linear fill's error
+  ErrorStats ours, linear, cubic, rigid, pca;  // the baselines, linear's where unavailable
+  FillMethod method = FillMethod::kSpaceTime;  // the cleanup's, when filled
+  double expected_error_mm = std::numeric_limits<double>::quiet_NaN();
+  int visible_markers = 0;  // other markers valid through the gap and the frame each side
+};
+
+struct DurationRun {
+  Take truth;  // the take with derived points taken out
+  int markers = 0;
+  std::vector<int64_t> lengths;  // frames, per duration
+  std::vector<DurationScore> scores;
+  double clean_seconds = 0.0;
+};
+// Derived points out, then per duration: windows chosen, punched, cleaned with the default
+// options (as a user gets them: space-time fills up to 0.5 s, donors up to 2 s), scored. A take
+// with fewer than min_markers markers gives no scores.
+Result<DurationRun> RunDurationHarness(const Take& take, const DurationHarnessOptions& options);
+
+// The pooled RMS per method over `scores` of one duration.
+struct DurationSummary {
+  int64_t gaps = 0, filled = 0;
+  ErrorStats ours, linear, cubic, rigid, pca;
+  double BestBaselineRms() const;
+};
+DurationSummary SummarizeDuration(const std::vector<DurationScore>& scores, size_t duration);
+
 }  // namespace mocap::testing
