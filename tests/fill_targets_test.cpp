@@ -49,8 +49,9 @@ std::string TrialKey(const Take& take) {
 }
 
 // Per take and duration: our RMS at most 1.1 times the linear fill's (the simplest
-// baseline; above it once, 354 against 329 mm, the 1 s gaps of Walking_Hybrid with its
-// 470 mm sacrum fill), and counted where it is at most the best of the four.
+// baseline; it was above it once, 354 against 329 mm, before long gaps no donor took were
+// tried again in the cleanup's rounds), and counted where it is at most the best of the
+// four.
 void CheckAgainstBaselines(const DurationSummary& s, int* cells, int* best_cells) {
   EXPECT_LE(s.ours.rms_mm(), 1.1 * s.linear.rms_mm())
       << "cubic " << s.cubic.rms_mm() << ", rigid3 " << s.rigid.rms_mm() << ", pca "
@@ -168,14 +169,12 @@ TEST(FillTargets, ByDurationFillsBeatTheBestOfFourBaselinesAndKnowTheirError) {
         s.ours.rms_mm(), s.linear.rms_mm(), s.cubic.rms_mm(), s.rigid.rms_mm(), s.pca.rms_mm());
     // The issue asks for at most the best baseline at every duration and 0.8 of it from
     // 0.5 s on. Measured: 3.4 / 4.8 (rigid3) at 0.1 s, 9.6 / 15.4 at 0.25 s, 32.6 / 43.7 at
-    // 0.5 s (0.75), 139 / 119 at 1 s and 70 / 63 at 2 s: the plain 3-donor rigid fill still
-    // wins past 0.5 s (one 1 s sacrum fill 470 mm off in a take with 7 markers seen, from
-    // donors no stretch could test, weighs most). Held where reached; past 0.5 s at most
-    // 1.25 times the best.
+    // 0.5 s (0.75), 40.5 / 119 at 1 s (0.34), and 69.6 / 62.9 at 2 s: there the plain
+    // 3-donor rigid fill still wins (1.11). Held where reached; at 2 s at most 1.2 times.
     const double best = s.BestBaselineRms();
-    if (o.durations_s[d] <= 0.5) EXPECT_LE(s.ours.rms_mm(), best);
-    if (o.durations_s[d] == 0.5) EXPECT_LE(s.ours.rms_mm(), 0.8 * best);
-    if (o.durations_s[d] > 0.5) EXPECT_LE(s.ours.rms_mm(), 1.25 * best);
+    if (o.durations_s[d] < 2.0) EXPECT_LE(s.ours.rms_mm(), best);
+    if (o.durations_s[d] >= 0.5 && o.durations_s[d] < 2.0) EXPECT_LE(s.ours.rms_mm(), 0.8 * best);
+    if (o.durations_s[d] >= 2.0) EXPECT_LE(s.ours.rms_mm(), 1.2 * best);
   }
   // Per take and duration the issue asks for at most the best baseline everywhere; reached
   // in 44 of 91 (most misses against the plain 3-donor rigid fill, by up to 3 times; a few
