@@ -58,10 +58,14 @@ add_library(mocap
   src/edit/edit_list.cpp
   src/edit/edit_bounds.cpp
   src/edit/manipulation.cpp
+  src/clean/body_model.cpp
+  src/clean/body_repair.cpp
   src/clean/bvh_rotations.cpp
   src/edit/skeleton_edit.cpp
   src/clean/clean.cpp
   src/clean/fill.cpp
+  src/clean/swaps.cpp
+  src/clean/track_jumps.cpp
   src/document/remove_samples.cpp
 
 )

@@ -10,10 +10,10 @@ set(mocap_tests
   point_kind quantum point_tool spike layers utf8 limits output_files view view_tool remove_samples
   euler forward_kinematics retime bvh_edit rotation_view bvh_plot bvh_rotations
   inverse_kinematics skeleton_edit bvh_ik drawing_plugin batch_reuse edit_bounds
-  edit_bounds_tool round_trip_bounds)
+  edit_bounds_tool round_trip_bounds swap)
 # The tests with one test per real capture file (tests/capture_params.h), so that `ctest -j`
 # spreads the real-data work: listed when CTest runs, so that the list is the folder's then.
-set(mocap_capture_file_tests clean fit)
+set(mocap_capture_file_tests clean fit swap)
 foreach(name IN LISTS mocap_tests)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE mocap::mocap GTest::gtest_main)
@@ -55,6 +55,8 @@ target_link_libraries(clean_test PRIVATE TBB::tbb)  # runs a cleanup on one thre
 target_link_libraries(fill_harness_test PRIVATE mocap_testkit)
 target_link_libraries(fill_targets_test PRIVATE mocap_testkit)
 target_link_libraries(spike_test PRIVATE mocap_testkit)
+target_link_libraries(swap_test PRIVATE mocap_testkit)
+add_dependencies(swap_test mocap_tool)
 target_link_libraries(remove_samples_test PRIVATE mocap_testkit mocap_plots)
 
 # The installed package works from another CMake project: install into a scratch prefix,

@@ -25,6 +25,36 @@ Json Ranges(const std::vector<FrameRange>& ranges, int64_t base) {
   return a;
 }
 
+// The body model: segments as lists of marker names, and per marker (not derived) its donors
+// with their distance spreads; the derived points with the points they follow.
+Json BodyJson(const CleanReport& r) {
+  auto name = [&](int track) { return r.markers[static_cast<size_t>(track)].name; };
+  Json segments = Json::array();
+  for (const std::vector<int>& s : r.body.segments) {
+    Json names = Json::array();
+    for (int t : s) names.push_back(name(t));
+    segments.push_back(names);
+  }
+  Json markers = Json::array(), derived = Json::array();
+  for (const BodyMarker& m : r.body.markers) {
+    if (m.derived) {
+      Json from = Json::array();
+      for (int t : m.derived_from) from.push_back(name(t));
+      derived.push_back({{"name", name(m.track)}, {"follows", from}});
+      continue;
+    }
+    Json donors = Json::array();
+    for (const BodyDonor& d : m.donors)
+      donors.push_back(
+          {{"name", name(d.track)}, {"distance_mm", d.median_mm}, {"spread_mm", d.spread_mm}});
+    markers.push_back({{"name", name(m.track)},
+                       {"checked", m.Checked()},
+                       {"tolerance_mm", m.tolerance_mm},
+                       {"donors", donors}});
+  }
+  return {{"segments", segments}, {"markers", markers}, {"derived", derived}};
+}
+
 }  // namespace
 
 CleanJobResult RunCleanJob(const CleanJob& job) {
@@ -195,6 +225,10 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
             {"space_time_fills", r.space_time_fills},
             {"fills_refused", r.fills_refused},
             {"segment_moves", r.segment_moves},
+            {"swaps", r.swap_count},
+            {"swapped_frames", r.swapped_rows},
+            {"track_jumps", r.track_jump_count},
+            {"jump_frames_cut", r.jump_rows_cut},
             {"non_marker_points", r.non_marker_points},
             {"max_change_mm", r.max_change_mm},
             {"rotation_joints", r.rotations.size()},
@@ -209,7 +243,8 @@ Json CleanReportJson(const CleanJob& job, const CleanJobResult& result) {
           {"file_warnings", result.file_warnings},
           {"seconds", result.seconds},
           {"markers", markers},
-          {"rotations", rotations}};
+          {"rotations", rotations},
+          {"body", BodyJson(r)}};
 }
 
 std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) {
@@ -228,6 +263,12 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
         "  {} samples stood off like spikes but moved with their rigid partners: kept "
         "(segment_move_frames)\n",
         r.segment_moves);
+  }
+  if (r.swap_count > 0 || r.track_jump_count > 0) {
+    text += fmt::format(
+        "  body: {} swaps relabelled back ({} marker-frames), {} track jumps cut ({} frames, "
+        "filled with the gaps)\n",
+        r.swap_count, r.swapped_rows, r.track_jump_count, r.jump_rows_cut);
   }
   if (!r.rotations.empty()) {
     text += fmt::format(

@@ -3,7 +3,11 @@
 #include <fmt/core.h>
 
 #include <cmath>
+#include <map>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "json_text.h"
 #include "mocap/io/atomic_file.h"
@@ -12,6 +16,40 @@
 namespace mocap::tool {
 
 using Json = nlohmann::ordered_json;
+
+namespace {
+
+Json DonorsJson(const std::map<std::string, std::vector<std::string>>& donors) {
+  Json j = Json::object();
+  for (const auto& [marker, names] : donors) j[marker] = names;
+  return j;
+}
+
+// "donors": {"LCAL": ["LTOE", "LMT5", "LANK"], ...}: marker names to lists of marker names
+// (whether the take has them is asked when it is read: BuildBodyModel).
+Status ApplyDonors(const nlohmann::json& j, const std::string& where, CleanOptions* o) {
+  const std::string bad = where +
+                          ": 'donors' must be an object of marker names, each with a "
+                          "list of donor marker names";
+  if (!j.is_object()) return Status(ErrorCode::kInvalidArgument, bad);
+  std::map<std::string, std::vector<std::string>> donors;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!it.value().is_array() || it.value().empty())
+      return Status(ErrorCode::kInvalidArgument,
+                    bad + " ('" + it.key() + "' has no list of names)");
+    for (const nlohmann::json& name : it.value()) {
+      if (!name.is_string())
+        return Status(ErrorCode::kInvalidArgument,
+                      bad + " ('" + it.key() + "' lists something that is not a name)");
+      donors[it.key()].push_back(name.get<std::string>());
+    }
+  }
+  o->body.donors = std::move(donors);
+  o->body.donors_source = where;
+  return Status::Ok();
+}
+
+}  // namespace
 
 Json CleanOptionsJson(const CleanOptions& o) {
   const FitOptions& f = o.fit;
@@ -32,7 +70,10 @@ Json CleanOptionsJson(const CleanOptions& o) {
           {"rotation_outlier_sigmas", o.rotations.spikes.outlier_sigmas},
           {"rotation_outlier_min_deg", o.rotations.spikes.outlier_min_deg},
           {"smooth_rotations", o.rotations.smooth},
-          {"rotation_tolerance_deg", o.rotations.tolerance_deg.value_or(0.0)}};
+          {"rotation_tolerance_deg", o.rotations.tolerance_deg.value_or(0.0)},
+          {"repair_swaps", o.swaps.enabled},
+          {"cut_track_jumps", o.track_jumps.enabled},
+          {"donors", DonorsJson(o.body.donors)}};
 }
 
 Status ReadCleanOptionsFile(const std::string& path, CleanOptions* options) {
@@ -69,7 +110,10 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                                               "rotation_outlier_sigmas",
                                               "rotation_outlier_min_deg",
                                               "smooth_rotations",
-                                              "rotation_tolerance_deg"};
+                                              "rotation_tolerance_deg",
+                                              "repair_swaps",
+                                              "cut_track_jumps",
+                                              "donors"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     if (kKeys.count(key) == 0) {
@@ -80,10 +124,16 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
                         "remove_outliers, rigid_fill, "
                         "sharp_turn_deg, mostly_missing_fraction, fix_euler_wraps, "
                         "remove_rotation_spikes, rotation_outlier_sigmas, "
-                        "rotation_outlier_min_deg, smooth_rotations, rotation_tolerance_deg)");
+                        "rotation_outlier_min_deg, smooth_rotations, rotation_tolerance_deg, "
+                        "repair_swaps, cut_track_jumps, donors)");
+    }
+    if (key == "donors") {
+      if (Status s = ApplyDonors(it.value(), where, o); !s.ok()) return s;
+      continue;
     }
     if (key == "remove_outliers" || key == "rigid_fill" || key == "fix_euler_wraps" ||
-        key == "remove_rotation_spikes" || key == "smooth_rotations") {
+        key == "remove_rotation_spikes" || key == "smooth_rotations" || key == "repair_swaps" ||
+        key == "cut_track_jumps") {
       if (!it.value().is_boolean())
         return Status(ErrorCode::kInvalidArgument, where + ": '" + key + "' must be true or false");
       const bool b = it.value().get<bool>();
@@ -92,6 +142,8 @@ Status ApplyCleanOptionsJson(const nlohmann::json& j, const std::string& where, 
       if (key == "fix_euler_wraps") o->rotations.fix_wraps = b;
       if (key == "remove_rotation_spikes") o->rotations.remove_spikes = b;
       if (key == "smooth_rotations") o->rotations.smooth = b;
+      if (key == "repair_swaps") o->swaps.enabled = b;
+      if (key == "cut_track_jumps") o->track_jumps.enabled = b;
       continue;
     }
     if (!it.value().is_number() || !(it.value().get<double>() >= 0.0)) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "internal/body_repair.h"
 #include "internal/number_text.h"
 #include "mocap/io/bvh.h"
 #include "mocap/take/limits.h"
@@ -43,6 +44,10 @@ const char* CleanWarningKindName(CleanWarningKind kind) {
       return "rotation_spikes";
     case CleanWarningKind::kRotationsLeft:
       return "rotations_left";
+    case CleanWarningKind::kSwap:
+      return "swap";
+    case CleanWarningKind::kTrackJump:
+      return "track_jump";
   }
   return "unknown";
 }
@@ -614,6 +619,9 @@ Status CleanOptions::Validate() const {
     return Status(ErrorCode::kInvalidArgument, "sharp_turn_deg must be a finite angle, >= 0");
   if (Status s = fill.Validate(); !s.ok()) return s;
   if (Status s = rotations.Validate(); !s.ok()) return s;
+  if (Status s = body.Validate(); !s.ok()) return s;
+  if (Status s = swaps.Validate(); !s.ok()) return s;
+  if (Status s = track_jumps.Validate(); !s.ok()) return s;
   return fit.Validate();
 }
 
@@ -813,16 +821,20 @@ void CleanRotations(const Take& take, const BvhRotationCleanOptions& options, Cl
 
 }  // namespace
 
-Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
-  if (Status s = take.Validate(); !s.ok()) return s;
+Result<CleanResult> CleanTake(const Take& input, const CleanOptions& options) {
+  if (Status s = input.Validate(); !s.ok()) return s;
   if (Status s = options.Validate(); !s.ok()) return s;
-  Result<OutputGrid> grid = PlanOutputGrid(take, options);
+  Result<OutputGrid> grid = PlanOutputGrid(input, options);
   if (!grid.ok()) return grid.status();
 
   CleanResult result;
+  CleanReport& report = result.report;
+  // The body first: swaps relabelled back and track jumps cut; the rest works on that take.
+  Take repaired = input;
+  if (Status s = internal::RepairBody(input, options, &repaired, &report); !s.ok()) return s;
+  const Take& take = repaired;
   Take& out = result.take;
   out = take;  // the input's rate and frames until the fills below are found
-  CleanReport& report = result.report;
   report.input_rate_hz = take.frame_rate_hz;
   report.output_rate_hz = grid->out_times.rate_hz;
   report.input_frames = take.FrameCount();

@@ -15,8 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "mocap/clean/body_model.h"
 #include "mocap/clean/bvh_rotations.h"
 #include "mocap/clean/fill.h"
+#include "mocap/clean/swaps.h"
+#include "mocap/clean/track_jumps.h"
 #include "mocap/fit/fit.h"
 #include "mocap/take/take.h"
 
@@ -48,11 +51,18 @@ struct CleanOptions {
   // A BVH take's rotations (bvh_rotations.h): wraps, flips and spikes fixed, the other rows
   // as captured unless `smooth`.
   BvhRotationCleanOptions rotations;
+  // Before anything else, a body model of the take (body_model.h: which markers move
+  // together, and the user's donors), from which label swaps are relabelled back (swaps.h)
+  // and track jumps cut into gaps for the fills (track_jumps.h). Both on by default.
+  BodyModelOptions body;
+  SwapOptions swaps;
+  TrackJumpOptions track_jumps;
 
   // Ok, or kInvalidArgument naming the first option out of its range: a given rate_hz
   // finite and positive, mostly_missing_fraction and sharp_turn_deg finite and >= 0
   // (above 1 and 180 nothing is flagged), the fill's (FillOptions::Validate), the fit's
-  // (FitOptions::Validate) and the rotations' (BvhRotationCleanOptions::Validate).
+  // (FitOptions::Validate), the rotations' (BvhRotationCleanOptions::Validate) and the body's,
+  // swaps' and track jumps' (their Validate).
   Status Validate() const;
 };
 
@@ -69,6 +79,8 @@ enum class CleanWarningKind {
   kFillRefused,      // "fill_refused": no fill passed its check; the gap stays
   kRotationSpikes,   // "rotation_spikes": over 5 % of a BVH joint's rows replaced as spikes
   kRotationsLeft,    // "rotations_left": a BVH's rotations could not be cleaned, left as read
+  kSwap,             // "swap": markers' samples exchanged (swaps.h), relabelled back
+  kTrackJump,        // "track_jump": a marker off its segment for a stretch, cut and filled
 };
 // The report's name of a kind ("long_gap_left", ...).
 const char* CleanWarningKindName(CleanWarningKind kind);
@@ -138,6 +150,13 @@ struct CleanReport {
   std::vector<JointRotationReport> rotations;
   int64_t rotation_spikes = 0, euler_wraps = 0, gimbal_flips = 0, rotation_rows_changed = 0;
   double max_rotation_change_deg = 0.0;  // at rows that are not spikes
+  // The body model the swaps and jumps were judged by (built from the input; empty with
+  // both off), what was repaired (rows as the input's), and the totals: swapped stretches
+  // and their marker-rows relabelled, jumps and their rows cut.
+  BodyModel body;
+  std::vector<SwapRepair> swaps;
+  std::vector<TrackJump> track_jumps;
+  int64_t swap_count = 0, swapped_rows = 0, track_jump_count = 0, jump_rows_cut = 0;
 };
 
 struct CleanResult {

@@ -1,0 +1,39 @@
+// Track jumps: a marker that leaves the place its donors put it (body_model.h: further than
+// its tolerance) for a stretch of at least min_rows frames is cut there: those rows become
+// gaps, for the fills to fill from the body. The rows of the stretch where the marker is
+// where its donors put it are kept, and a stretch shorter than min_rows is left to the spike
+// search (a spike is one or a few frames off everything).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mocap/clean/body_model.h"
+#include "mocap/take/take.h"
+
+namespace mocap {
+
+struct TrackJumpOptions {
+  bool enabled = true;
+  // The shortest run of rows off the marker's place that is cut (shorter: a spike).
+  int min_rows = 2;
+  // Runs of one marker at most this many rows apart are reported as one jump.
+  int join_rows = 5;
+
+  // Ok, or kInvalidArgument: min_rows in [1, 1000], join_rows in [0, 100000].
+  Status Validate() const;
+};
+
+struct TrackJump {
+  int track = -1;
+  FrameRange rows;          // the first to the last row cut
+  int64_t rows_cut = 0;     // rows made gaps in it (the others kept)
+  double max_off_mm = 0.0;  // the furthest the marker stood from its place
+};
+
+// The jumps of `take` by `model` (built from it, swaps repaired), cut in place (positions
+// NaN, residuals -1). By track, then row.
+std::vector<TrackJump> CutTrackJumps(const BodyModel& model, const TrackJumpOptions& options,
+                                     Take* take);
+
+}  // namespace mocap

@@ -1,0 +1,97 @@
+#include "mocap/clean/track_jumps.h"
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mocap {
+
+Status TrackJumpOptions::Validate() const {
+  if (min_rows < 1 || min_rows > 1000)
+    return Status(ErrorCode::kInvalidArgument, "track jumps: min_rows must be from 1 to 1000");
+  if (join_rows < 0 || join_rows > 100000)
+    return Status(ErrorCode::kInvalidArgument, "track jumps: join_rows must be from 0 to 100000");
+  return Status::Ok();
+}
+
+namespace {
+
+// Each checked marker's misfit at every row (NaN where it cannot be said), by marker.
+std::vector<std::vector<double>> Misfits(const BodyModel& model, const Take& take,
+                                         std::vector<int>* checked) {
+  for (const BodyMarker& m : model.markers) {
+    if (m.Checked()) checked->push_back(m.track);
+  }
+  const int64_t frames = take.FrameCount();
+  std::vector<std::vector<double>> misfit(checked->size(),
+                                          std::vector<double>(static_cast<size_t>(frames)));
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<int64_t>(0, frames, 64),
+                            [&](const oneapi::tbb::blocked_range<int64_t>& range) {
+                              for (int64_t f = range.begin(); f != range.end(); ++f) {
+                                const BodyFrame frame = FrameOf(take, f);
+                                for (size_t i = 0; i < checked->size(); ++i) {
+                                  misfit[i][static_cast<size_t>(f)] = BodyMisfit(
+                                      *model.Of(static_cast<size_t>((*checked)[i])), frame);
+                                }
+                              }
+                            });
+  return misfit;
+}
+
+// The runs of at least min_rows rows off the marker's place, joined into jumps.
+std::vector<TrackJump> JumpsOf(int track, const std::vector<double>& misfit, double tolerance,
+                               const TrackJumpOptions& o) {
+  std::vector<TrackJump> jumps;
+  const int64_t frames = static_cast<int64_t>(misfit.size());
+  for (int64_t f = 0; f < frames;) {
+    if (!(misfit[static_cast<size_t>(f)] > tolerance)) {
+      ++f;
+      continue;
+    }
+    int64_t last = f;
+    double worst = 0.0;
+    while (last + 1 < frames && misfit[static_cast<size_t>(last + 1)] > tolerance) ++last;
+    for (int64_t r = f; r <= last; ++r) worst = std::max(worst, misfit[static_cast<size_t>(r)]);
+    if (last - f + 1 >= o.min_rows) {
+      if (!jumps.empty() && f - jumps.back().rows.last - 1 <= o.join_rows) {
+        jumps.back().rows.last = last;
+      } else {
+        jumps.push_back({track, {f, last}, 0, 0.0});
+      }
+      jumps.back().rows_cut += last - f + 1;
+      jumps.back().max_off_mm = std::max(jumps.back().max_off_mm, worst);
+    }
+    f = last + 1;
+  }
+  return jumps;
+}
+
+}  // namespace
+
+std::vector<TrackJump> CutTrackJumps(const BodyModel& model, const TrackJumpOptions& options,
+                                     Take* take) {
+  std::vector<TrackJump> all;
+  if (!options.enabled || take->FrameCount() == 0) return all;
+  std::vector<int> checked;
+  const std::vector<std::vector<double>> misfit = Misfits(model, *take, &checked);
+  for (size_t i = 0; i < checked.size(); ++i) {
+    const BodyMarker& m = *model.Of(static_cast<size_t>(checked[i]));
+    for (const TrackJump& j : JumpsOf(m.track, misfit[i], m.tolerance_mm, options)) {
+      Track& t = take->tracks[static_cast<size_t>(m.track)];
+      for (int64_t r = j.rows.first; r <= j.rows.last; ++r) {
+        if (!(misfit[i][static_cast<size_t>(r)] > m.tolerance_mm)) continue;  // kept
+        t.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+        if (t.residuals.size() == t.FrameCount()) t.residuals[r] = -1.0;
+      }
+      all.push_back(j);
+    }
+  }
+  std::stable_sort(all.begin(), all.end(),
+                   [](const TrackJump& a, const TrackJump& b) { return a.track < b.track; });
+  return all;
+}
+
+}  // namespace mocap
