@@ -69,9 +69,22 @@ void ExpectCleanPromises(const Take& in, const CleanOptions& o, const CleanResul
         for (int64_t i = g.first; i <= g.last; ++i) ASSERT_FALSE(b.IsValid(i)) << "left row " << i;
       }
     }
-    // Measured samples that were not removed stay within the tolerance.
+    // Measured samples that were not removed stay within the tolerance; the rows the body
+    // relabelled (swaps) or cut (track jumps) are the repaired take's, and not compared.
     std::vector<char> outlier(static_cast<size_t>(a.FrameCount()), 0);
     for (int64_t i : m.outliers) outlier[static_cast<size_t>(i)] = 1;
+    bool repaired = false;
+    auto exempt = [&](const FrameRange& rows) {
+      repaired = true;
+      for (int64_t i = rows.first; i <= rows.last; ++i) outlier[static_cast<size_t>(i)] = 1;
+    };
+    for (const SwapRepair& s : r.report.swaps) {
+      if (std::find(s.tracks.begin(), s.tracks.end(), static_cast<int>(k)) != s.tracks.end())
+        exempt(s.rows);
+    }
+    for (const TrackJump& j : r.report.track_jumps) {
+      if (j.track == static_cast<int>(k)) exempt(j.rows);
+    }
     double worst = 0.0;
     for (int64_t i = 0; i < a.FrameCount(); ++i) {
       if (!a.IsValid(i) || outlier[static_cast<size_t>(i)]) continue;
@@ -80,7 +93,11 @@ void ExpectCleanPromises(const Take& in, const CleanOptions& o, const CleanResul
     }
     if (m.fitted) {
       EXPECT_LE(worst, m.tolerance_mm * (1 + 1e-12)) << "tolerance " << m.tolerance_mm;
-      EXPECT_NEAR(worst, m.max_change_mm, 1e-9);
+      if (repaired) {
+        EXPECT_LE(worst, m.max_change_mm + 1e-9);
+      } else {
+        EXPECT_NEAR(worst, m.max_change_mm, 1e-9);
+      }
     } else if (m.from_rotations) {
       // A BVH joint: the forward kinematics of the cleaned rotations, moved as reported.
       EXPECT_NEAR(worst, m.max_change_mm, 1e-9);

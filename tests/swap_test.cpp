@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -375,6 +376,26 @@ void RepairAndScore(const Take& truth, Take injected, const std::vector<Injectio
         }
       }
       score->swaps_repaired += home;
+      if (!home && std::getenv("SWAP_DEBUG")) {
+        int64_t bad = 0;
+        for (int64_t r = w.first; r <= w.last; ++r)
+          bad += (injected.tracks[static_cast<size_t>(in.a)].positions_mm.row(r) -
+                  truth.tracks[static_cast<size_t>(in.a)].positions_mm.row(r)).norm() > 2.0;
+        std::printf("  missed swap %s-%s rows %lld-%lld: %lld rows wrong; repairs:",
+                    truth.tracks[static_cast<size_t>(in.a)].name.c_str(),
+                    truth.tracks[static_cast<size_t>(in.b)].name.c_str(),
+                    static_cast<long long>(w.first), static_cast<long long>(w.last),
+                    static_cast<long long>(bad));
+        for (const SwapRepair& s : swaps)
+          if (s.rows.first <= w.last && s.rows.last >= w.first)
+            std::printf(" [%d %zu %lld-%lld]", static_cast<int>(s.kind), s.tracks.size(),
+                        static_cast<long long>(s.rows.first), static_cast<long long>(s.rows.last));
+        for (const TrackJump& j : jumps)
+          if (j.rows.first <= w.last && j.rows.last >= w.first)
+            std::printf(" jump %s %lld-%lld", truth.tracks[static_cast<size_t>(j.track)].name.c_str(),
+                        static_cast<long long>(j.rows.first), static_cast<long long>(j.rows.last));
+        std::printf("\n");
+      }
       for (size_t i = 0; i < swaps.size(); ++i) {
         const std::vector<int>& t = swaps[i].tracks;
         const bool ours = std::find(t.begin(), t.end(), in.a) != t.end() ||

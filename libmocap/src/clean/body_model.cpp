@@ -328,7 +328,8 @@ void ScaleMisfit(const Take& take, const PairTable& p, const BodyModelOptions& o
   }
   if (static_cast<int>(misfits.size()) < o.min_common_frames) return;
   m->misfit_mm = Median(&misfits);
-  m->tolerance_mm = std::max(o.off_min_mm, o.off_factor * m->misfit_mm);
+  if (m->misfit_mm <= o.max_misfit_mm)
+    m->tolerance_mm = std::max(o.off_min_mm, o.off_factor * m->misfit_mm);
 }
 
 }  // namespace
@@ -342,9 +343,10 @@ Status BodyModelOptions::Validate() const {
   if (max_triples < 1 || max_triples > 20) return Invalid("body: max_triples must be from 1 to 20");
   if (!FiniteAtLeast(segment_spread_mm, 0.0, true) ||
       !FiniteAtLeast(max_donor_spread_mm, 0.0, true) || !FiniteAtLeast(off_min_mm, 0.0, true) ||
-      !FiniteAtLeast(off_factor, 0.0, true))
+      !FiniteAtLeast(off_factor, 0.0, true) || !FiniteAtLeast(max_misfit_mm, 0.0, true))
     return Invalid(
-        "body: segment_spread_mm, max_donor_spread_mm, off_min_mm and off_factor must be "
+        "body: segment_spread_mm, max_donor_spread_mm, off_min_mm, off_factor and max_misfit_mm "
+        "must be "
         "finite and > 0");
   if (!FiniteAtLeast(derived_spread_mm, 0.0, false) || !FiniteAtLeast(min_triangle_mm, 0.0, false))
     return Invalid("body: derived_spread_mm and min_triangle_mm must be finite and >= 0");
@@ -368,10 +370,17 @@ Eigen::Vector3d TriplePlace(const BodyTriple& t, const BodyFrame& frame) {
 }
 
 double BodyMisfit(const BodyMarker& marker, const BodyFrame& frame) {
+  return BodyMisfitWithout(marker, frame, {});
+}
+
+double BodyMisfitWithout(const BodyMarker& marker, const BodyFrame& frame,
+                         const std::vector<char>& excluded) {
   const Eigen::Vector3d& x = frame[static_cast<size_t>(marker.track)];
   if (!x.allFinite()) return kNaN;
+  auto out = [&](int k) { return static_cast<size_t>(k) < excluded.size() && excluded[static_cast<size_t>(k)]; };
   double best = kNaN;
   for (const BodyTriple& t : marker.triples) {
+    if (out(t.a) || out(t.b) || out(t.c)) continue;
     const Eigen::Vector3d place = TriplePlace(t, frame);
     if (!place.allFinite()) continue;
     const double e = (x - place).norm();

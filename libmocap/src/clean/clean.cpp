@@ -862,6 +862,13 @@ Result<CleanResult> CleanTake(const Take& input, const CleanOptions& options) {
   ForEachTrack(track_count, [&](size_t k) {
     outcomes[k] = TrackCleaner(context, k, &out.tracks[k]).Run(&all_fills[k]);
   });
+  for (size_t k = 0; k < track_count; ++k) {
+    // The gaps found and the samples seen are the input's (the body's cuts are filled gaps).
+    if (input.tracks[k].IsMarker()) {
+      outcomes[k].report.gaps_found = GapRanges(input.tracks[k]);
+      outcomes[k].report.valid_frames = input.tracks[k].ValidCount();
+    }
+  }
   for (TrackOutcome& o : outcomes) {
     report.markers.push_back(std::move(o.report));
     report.warnings.insert(report.warnings.end(), std::make_move_iterator(o.warnings.begin()),

@@ -160,6 +160,55 @@ void ApplyToTake(const Relabel& r, int64_t row, const Take& source, Take* take) 
   }
 }
 
+
+// Whether, in the frame, the pair's exchange is the likelier labelling: both land within
+// their tolerances after it and their misfits sum less than before (a side that cannot be
+// said before counts as off).
+bool ExchangeBetter(const BodyModel& model, const BodyFrame& frame, const Relabel& r) {
+  const BodyFrame after = Apply(r, frame);
+  double before_sum = 0.0, after_sum = 0.0;
+  for (int t : r.tracks) {
+    const BodyMarker& m = *model.Of(static_cast<size_t>(t));
+    const double e = BodyMisfit(m, after), b = BodyMisfit(m, frame);
+    if (!(e <= m.tolerance_mm)) return false;
+    after_sum += e / m.tolerance_mm;
+    before_sum += std::isfinite(b) ? b / m.tolerance_mm : 1.0;
+  }
+  return after_sum < before_sum;
+}
+
+bool Touches(const std::vector<Relabel>& row, const Relabel& r) {
+  for (const Relabel& x : row) {
+    for (int t : x.tracks) {
+      if (std::find(r.tracks.begin(), r.tracks.end(), t) != r.tracks.end()) return true;
+    }
+  }
+  return false;
+}
+
+// A pair's stretch also takes the rows next to it where its exchange is the likelier
+// labelling without being clearly home (a donor missing, soft tissue): the swap's edges and
+// the rows it was not sure of in between.
+void ExtendStretches(const BodyModel& model, const Take& take,
+                     std::vector<std::vector<Relabel>>* per_row) {
+  const int64_t frames = static_cast<int64_t>(per_row->size());
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int64_t f = 0; f < frames; ++f) {
+      for (size_t i = 0; i < (*per_row)[static_cast<size_t>(f)].size(); ++i) {
+        const Relabel r = (*per_row)[static_cast<size_t>(f)][i];
+        if (r.kind != SwapKind::kPair) continue;
+        const int64_t step = pass == 0 ? 1 : -1;
+        for (int64_t g = f + step; g >= 0 && g < frames; g += step) {
+          std::vector<Relabel>& row = (*per_row)[static_cast<size_t>(g)];
+          if (std::find(row.begin(), row.end(), r) != row.end()) break;
+          if (Touches(row, r) || !ExchangeBetter(model, FrameOf(take, g), r)) break;
+          row.push_back(r);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Status SwapOptions::Validate() const {
@@ -182,6 +231,7 @@ std::vector<SwapRepair> RepairSwaps(const BodyModel& model, const SwapOptions& o
                                 per_row[static_cast<size_t>(f)] =
                                     RowRelabels(model, options, FrameOf(*take, f));
                             });
+  ExtendStretches(model, *take, &per_row);
   const Take source = *take;
   // Open stretches: a relabelling seen in the previous row continues.
   std::vector<size_t> open;

@@ -19,7 +19,10 @@ Status TrackJumpOptions::Validate() const {
 
 namespace {
 
-// Each checked marker's misfit at every row (NaN where it cannot be said), by marker.
+// Each checked marker's misfit at every row (NaN where it cannot be said), by marker. A
+// marker off its place is judged again without the triples that hold another marker off
+// there (a donor that jumped puts its neighbours off too): off only where one of its other
+// triples still says so.
 std::vector<std::vector<double>> Misfits(const BodyModel& model, const Take& take,
                                          std::vector<int>* checked) {
   for (const BodyMarker& m : model.markers) {
@@ -28,16 +31,41 @@ std::vector<std::vector<double>> Misfits(const BodyModel& model, const Take& tak
   const int64_t frames = take.FrameCount();
   std::vector<std::vector<double>> misfit(checked->size(),
                                           std::vector<double>(static_cast<size_t>(frames)));
-  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<int64_t>(0, frames, 64),
-                            [&](const oneapi::tbb::blocked_range<int64_t>& range) {
-                              for (int64_t f = range.begin(); f != range.end(); ++f) {
-                                const BodyFrame frame = FrameOf(take, f);
-                                for (size_t i = 0; i < checked->size(); ++i) {
-                                  misfit[i][static_cast<size_t>(f)] = BodyMisfit(
-                                      *model.Of(static_cast<size_t>((*checked)[i])), frame);
-                                }
-                              }
-                            });
+  oneapi::tbb::parallel_for(
+      oneapi::tbb::blocked_range<int64_t>(0, frames, 64),
+      [&](const oneapi::tbb::blocked_range<int64_t>& range) {
+        std::vector<char> off(take.tracks.size());
+        for (int64_t f = range.begin(); f != range.end(); ++f) {
+          const BodyFrame frame = FrameOf(take, f);
+          const size_t row = static_cast<size_t>(f);
+          std::fill(off.begin(), off.end(), 0);
+          bool any = false;
+          for (size_t i = 0; i < checked->size(); ++i) {
+            const BodyMarker& m = *model.Of(static_cast<size_t>((*checked)[i]));
+            misfit[i][row] = BodyMisfit(m, frame);
+            if (misfit[i][row] > m.tolerance_mm) off[static_cast<size_t>(m.track)] = any = true;
+          }
+          if (!any) continue;
+          // The furthest off first: each is judged without the triples of those found off
+          // before it; with none left it is not off.
+          std::vector<size_t> order;
+          for (size_t i = 0; i < checked->size(); ++i) {
+            if (off[static_cast<size_t>((*checked)[i])]) order.push_back(i);
+          }
+          auto share = [&](size_t i) {
+            return misfit[i][row] / model.Of(static_cast<size_t>((*checked)[i]))->tolerance_mm;
+          };
+          std::stable_sort(order.begin(), order.end(),
+                           [&](size_t a, size_t b) { return share(a) > share(b); });
+          std::fill(off.begin(), off.end(), 0);
+          for (size_t i : order) {
+            const BodyMarker& m = *model.Of(static_cast<size_t>((*checked)[i]));
+            const double again = BodyMisfitWithout(m, frame, off);
+            misfit[i][row] = std::isfinite(again) ? again : 0.0;
+            if (misfit[i][row] > m.tolerance_mm) off[static_cast<size_t>(m.track)] = 1;
+          }
+        }
+      });
   return misfit;
 }
 
@@ -55,7 +83,15 @@ std::vector<TrackJump> JumpsOf(int track, const std::vector<double>& misfit, dou
     double worst = 0.0;
     while (last + 1 < frames && misfit[static_cast<size_t>(last + 1)] > tolerance) ++last;
     for (int64_t r = f; r <= last; ++r) worst = std::max(worst, misfit[static_cast<size_t>(r)]);
-    if (last - f + 1 >= o.min_rows) {
+    // A jump starts or ends with a step (the marker is at home the row before or after),
+    // or at a gap; a marker that drifts off its place (soft tissue, a donor's own motion)
+    // does not.
+    const double step = 0.5 * tolerance;
+    auto at = [&](int64_t r) { return misfit[static_cast<size_t>(r)]; };
+    const bool step_in = f == 0 || !std::isfinite(at(f - 1)) || at(f) - at(f - 1) > step;
+    const bool step_out =
+        last + 1 == frames || !std::isfinite(at(last + 1)) || at(last) - at(last + 1) > step;
+    if (last - f + 1 >= o.min_rows && (step_in || step_out)) {
       if (!jumps.empty() && f - jumps.back().rows.last - 1 <= o.join_rows) {
         jumps.back().rows.last = last;
       } else {

@@ -49,6 +49,9 @@ struct BodyModelOptions {
   // max(off_min_mm, off_factor x its median misfit over the take).
   double off_min_mm = 20.0;
   double off_factor = 6.0;
+  // A marker whose donors place it worse than this (mm, the median misfit over the take) is
+  // not checked: its tolerance would be wider than the swaps and jumps it should catch.
+  double max_misfit_mm = 6.0;
   // Donors the user gives (marker name -> donor names, from the clean config's "donors"):
   // these come first, before the measured ones. `donors_source` names where they were given
   // (the config file), for errors.
@@ -57,7 +60,8 @@ struct BodyModelOptions {
 
   // Ok, or kInvalidArgument naming the first option out of range: max_pair_frames in
   // [10, 1000000]; min_common_frames in [3, max_pair_frames]; max_donors in [3, 32];
-  // max_triples in [1, 20]; the mm figures finite, segment/donor spreads and off_min_mm > 0,
+  // max_triples in [1, 20]; the mm figures finite, segment/donor spreads, off_min_mm and
+  // max_misfit_mm > 0,
   // derived_spread_mm and min_triangle_mm >= 0, off_factor > 0.
   Status Validate() const;
 };
@@ -111,6 +115,9 @@ BodyFrame FrameOf(const Take& take, int64_t row);
 // least over its triples whose donors are seen and whose sides hold; NaN when the marker is
 // not seen or no triple can say.
 double BodyMisfit(const BodyMarker& marker, const BodyFrame& frame);
+// The same from the triples none of whose donors is `excluded` (per track; true: not used).
+double BodyMisfitWithout(const BodyMarker& marker, const BodyFrame& frame,
+                         const std::vector<char>& excluded);
 // Where triple t puts the marker in `frame` (NaN when it cannot say).
 Eigen::Vector3d TriplePlace(const BodyTriple& t, const BodyFrame& frame);
 

@@ -1,6 +1,8 @@
 // Track jumps: a marker that leaves the place its donors put it (body_model.h: further than
 // its tolerance) for a stretch of at least min_rows frames is cut there: those rows become
-// gaps, for the fills to fill from the body. The rows of the stretch where the marker is
+// gaps, for the fills to fill from the body. A jump is a step: the stretch begins or ends
+// next to a row where the marker is home (within half its tolerance more), or at a gap; a
+// marker that drifts off its place (soft tissue) is left alone. The rows of the stretch where the marker is
 // where its donors put it are kept, and a stretch shorter than min_rows is left to the spike
 // search (a spike is one or a few frames off everything).
 #pragma once
