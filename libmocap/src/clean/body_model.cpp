@@ -377,7 +377,9 @@ double BodyMisfitWithout(const BodyMarker& marker, const BodyFrame& frame,
                          const std::vector<char>& excluded) {
   const Eigen::Vector3d& x = frame[static_cast<size_t>(marker.track)];
   if (!x.allFinite()) return kNaN;
-  auto out = [&](int k) { return static_cast<size_t>(k) < excluded.size() && excluded[static_cast<size_t>(k)]; };
+  auto out = [&](int k) {
+    return static_cast<size_t>(k) < excluded.size() && excluded[static_cast<size_t>(k)];
+  };
   double best = kNaN;
   for (const BodyTriple& t : marker.triples) {
     if (out(t.a) || out(t.b) || out(t.c)) continue;

@@ -38,7 +38,7 @@ CleanWarning JumpWarning(const Take& take, const TrackJump& j) {
   return {name, CleanWarningKind::kTrackJump,
           "left its segment at " + FramesText(take, j.rows) + " (up to " + off +
               " mm from where its donors put it); " + std::to_string(j.rows_cut) +
-              " frames cut and filled from the body",
+              " frames cut and put where its donors place them",
           j.rows};
 }
 

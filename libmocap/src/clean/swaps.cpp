@@ -160,7 +160,6 @@ void ApplyToTake(const Relabel& r, int64_t row, const Take& source, Take* take) 
   }
 }
 
-
 // Whether, in the frame, the pair's exchange is the likelier labelling: both land within
 // their tolerances after it and their misfits sum less than before (a side that cannot be
 // said before counts as off).

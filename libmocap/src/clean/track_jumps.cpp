@@ -105,6 +105,22 @@ std::vector<TrackJump> JumpsOf(int track, const std::vector<double>& misfit, dou
   return jumps;
 }
 
+// Where the marker's first triple whose donors are seen, hold their shape and are not cut
+// themselves in row r puts it; NaN when none can say.
+Eigen::Vector3d PlaceWithout(const BodyMarker& m, const BodyFrame& frame,
+                             const std::vector<std::vector<char>>& cut, int64_t r) {
+  auto is_cut = [&](int k) {
+    const std::vector<char>& rows = cut[static_cast<size_t>(k)];
+    return !rows.empty() && rows[static_cast<size_t>(r)];
+  };
+  for (const BodyTriple& t : m.triples) {
+    if (is_cut(t.a) || is_cut(t.b) || is_cut(t.c)) continue;
+    const Eigen::Vector3d place = TriplePlace(t, frame);
+    if (place.allFinite()) return place;
+  }
+  return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
 }  // namespace
 
 std::vector<TrackJump> CutTrackJumps(const BodyModel& model, const TrackJumpOptions& options,
@@ -113,16 +129,26 @@ std::vector<TrackJump> CutTrackJumps(const BodyModel& model, const TrackJumpOpti
   if (!options.enabled || take->FrameCount() == 0) return all;
   std::vector<int> checked;
   const std::vector<std::vector<double>> misfit = Misfits(model, *take, &checked);
+  // Per track, the rows cut.
+  std::vector<std::vector<char>> cut(take->tracks.size());
   for (size_t i = 0; i < checked.size(); ++i) {
     const BodyMarker& m = *model.Of(static_cast<size_t>(checked[i]));
     for (const TrackJump& j : JumpsOf(m.track, misfit[i], m.tolerance_mm, options)) {
-      Track& t = take->tracks[static_cast<size_t>(m.track)];
-      for (int64_t r = j.rows.first; r <= j.rows.last; ++r) {
-        if (!(misfit[i][static_cast<size_t>(r)] > m.tolerance_mm)) continue;  // kept
-        t.positions_mm.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
-        if (t.residuals.size() == t.FrameCount()) t.residuals[r] = -1.0;
-      }
+      std::vector<char>& rows = cut[static_cast<size_t>(m.track)];
+      rows.resize(static_cast<size_t>(take->FrameCount()));
+      for (int64_t r = j.rows.first; r <= j.rows.last; ++r)
+        rows[static_cast<size_t>(r)] = misfit[i][static_cast<size_t>(r)] > m.tolerance_mm;
       all.push_back(j);
+    }
+  }
+  const Take source = *take;
+  for (const TrackJump& j : all) {
+    Track& t = take->tracks[static_cast<size_t>(j.track)];
+    const BodyMarker& m = *model.Of(static_cast<size_t>(j.track));
+    for (int64_t r = j.rows.first; r <= j.rows.last; ++r) {
+      if (!cut[static_cast<size_t>(j.track)][static_cast<size_t>(r)]) continue;  // kept
+      t.positions_mm.row(r) = PlaceWithout(m, FrameOf(source, r), cut, r).transpose();
+      if (t.residuals.size() == t.FrameCount()) t.residuals[r] = t.IsValid(r) ? 0.0 : -1.0;
     }
   }
   std::stable_sort(all.begin(), all.end(),

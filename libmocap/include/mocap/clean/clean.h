@@ -53,7 +53,7 @@ struct CleanOptions {
   BvhRotationCleanOptions rotations;
   // Before anything else, a body model of the take (body_model.h: which markers move
   // together, and the user's donors), from which label swaps are relabelled back (swaps.h)
-  // and track jumps cut into gaps for the fills (track_jumps.h). Both on by default.
+  // and track jumps cut (track_jumps.h). Swaps on by default, track jumps off (see there).
   BodyModelOptions body;
   SwapOptions swaps;
   TrackJumpOptions track_jumps;
