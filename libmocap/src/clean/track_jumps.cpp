@@ -105,20 +105,62 @@ std::vector<TrackJump> JumpsOf(int track, const std::vector<double>& misfit, dou
   return jumps;
 }
 
-// Where the marker's first triple whose donors are seen, hold their shape and are not cut
-// themselves in row r puts it; NaN when none can say.
-Eigen::Vector3d PlaceWithout(const BodyMarker& m, const BodyFrame& frame,
-                             const std::vector<std::vector<char>>& cut, int64_t r) {
-  auto is_cut = [&](int k) {
+// Where triple t puts the marker at row r, when none of its donors is cut there.
+Eigen::Vector3d TriplePlaceAt(const BodyTriple& t, const Take& source,
+                              const std::vector<std::vector<char>>& cut, int64_t r) {
+  for (int k : {t.a, t.b, t.c}) {
     const std::vector<char>& rows = cut[static_cast<size_t>(k)];
-    return !rows.empty() && rows[static_cast<size_t>(r)];
-  };
-  for (const BodyTriple& t : m.triples) {
-    if (is_cut(t.a) || is_cut(t.b) || is_cut(t.c)) continue;
-    const Eigen::Vector3d place = TriplePlace(t, frame);
-    if (place.allFinite()) return place;
+    if (!rows.empty() && rows[static_cast<size_t>(r)])
+      return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   }
-  return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return TriplePlace(t, FrameOf(source, r));
+}
+
+// The marker's offset from triple t's place at row r; false when either is unknown.
+bool OffsetAt(const BodyMarker& m, const BodyTriple& t, const Take& source,
+              const std::vector<std::vector<char>>& cut, int64_t r, Eigen::Vector3d* offset) {
+  if (r < 0 || r >= source.FrameCount()) return false;
+  const Eigen::Vector3d x = source.tracks[static_cast<size_t>(m.track)].positions_mm.row(r);
+  const Eigen::Vector3d place = TriplePlaceAt(t, source, cut, r);
+  if (!x.allFinite() || !place.allFinite()) return false;
+  *offset = x - place;
+  return true;
+}
+
+// A run of cut rows put where one triple places the marker, plus the marker's own offset
+// from that place just before and just after the run, blended across it (so it meets its
+// kept samples without a step). The triple is the one that places the marker best next to
+// the run and can say at every row of it; false (the rows left as they are) when none
+// places it within its tolerance at both ends: the donors cannot say where it belongs.
+bool PlaceRun(const BodyMarker& m, const Take& source, const std::vector<std::vector<char>>& cut,
+              const FrameRange& run, Take* take) {
+  const BodyTriple* best = nullptr;
+  Eigen::Vector3d best_before, best_after;
+  double best_off = std::numeric_limits<double>::infinity();
+  for (const BodyTriple& t : m.triples) {
+    Eigen::Vector3d before, after;
+    const bool has_before = OffsetAt(m, t, source, cut, run.first - 1, &before);
+    const bool has_after = OffsetAt(m, t, source, cut, run.last + 1, &after);
+    if (!has_before && !has_after) continue;
+    if (!has_before) before = after;
+    if (!has_after) after = before;
+    bool says = true;
+    for (int64_t r = run.first; r <= run.last && says; ++r)
+      says = TriplePlaceAt(t, source, cut, r).allFinite();
+    const double off = before.norm() + after.norm();
+    if (says && off < best_off) best = &t, best_off = off, best_before = before, best_after = after;
+  }
+  const double home = m.tolerance_mm;
+  if (best == nullptr || !(best_before.norm() <= home) || !(best_after.norm() <= home))
+    return false;
+  Track& track = take->tracks[static_cast<size_t>(m.track)];
+  for (int64_t r = run.first; r <= run.last; ++r) {
+    const double w = static_cast<double>(r - run.first + 1) / static_cast<double>(run.size() + 1);
+    const Eigen::Vector3d place = TriplePlaceAt(*best, source, cut, r);
+    track.positions_mm.row(r) = (place + (1.0 - w) * best_before + w * best_after).transpose();
+    if (track.residuals.size() == track.FrameCount()) track.residuals[r] = 0.0;
+  }
+  return true;
 }
 
 }  // namespace
@@ -142,15 +184,27 @@ std::vector<TrackJump> CutTrackJumps(const BodyModel& model, const TrackJumpOpti
     }
   }
   const Take source = *take;
-  for (const TrackJump& j : all) {
-    Track& t = take->tracks[static_cast<size_t>(j.track)];
-    const BodyMarker& m = *model.Of(static_cast<size_t>(j.track));
+  std::vector<TrackJump> placed;
+  for (TrackJump j : all) {
+    const std::vector<char>& rows = cut[static_cast<size_t>(j.track)];
+    FrameRange done{0, -1};
+    j.rows_cut = 0;
     for (int64_t r = j.rows.first; r <= j.rows.last; ++r) {
-      if (!cut[static_cast<size_t>(j.track)][static_cast<size_t>(r)]) continue;  // kept
-      t.positions_mm.row(r) = PlaceWithout(m, FrameOf(source, r), cut, r).transpose();
-      if (t.residuals.size() == t.FrameCount()) t.residuals[r] = t.IsValid(r) ? 0.0 : -1.0;
+      if (!rows[static_cast<size_t>(r)]) continue;  // kept
+      int64_t last = r;
+      while (last + 1 <= j.rows.last && rows[static_cast<size_t>(last + 1)]) ++last;
+      if (PlaceRun(*model.Of(static_cast<size_t>(j.track)), source, cut, {r, last}, take)) {
+        if (j.rows_cut == 0) done.first = r;
+        done.last = last;
+        j.rows_cut += last - r + 1;
+      }
+      r = last;
     }
+    if (j.rows_cut == 0) continue;
+    j.rows = done;
+    placed.push_back(j);
   }
+  all = std::move(placed);
   std::stable_sort(all.begin(), all.end(),
                    [](const TrackJump& a, const TrackJump& b) { return a.track < b.track; });
   return all;

@@ -1,13 +1,15 @@
 // Track jumps: a marker that leaves the place its donors put it (body_model.h: further than
-// its tolerance) for a stretch of at least min_rows frames is cut there: each such row is
-// put where the marker's best triple of donors (seen, holding their shape, not cut
-// themselves there) places it, and where none can say it becomes a gap for the fills. (A
-// fill that does not follow the donors would be off its place again when the output is
-// cleaned a second time.) A jump is a step: the stretch begins or ends
-// next to a row where the marker is home (within half its tolerance more), or at a gap; a
-// marker that drifts off its place (soft tissue) is left alone. The rows of the stretch where the
-// marker is where its donors put it are kept, and a stretch shorter than min_rows is left to the
-// spike search (a spike is one or a few frames off everything).
+// its tolerance) for a stretch of at least min_rows frames is cut there: each run of such
+// rows is put where one triple of the marker's donors places it (the triple that places
+// the marker best just before and after the run, within its tolerance, and whose
+// donors are seen, hold their shape and are not cut themselves), plus the marker's own
+// offset from that place at both ends, blended across the run, so that it meets its kept
+// samples without a step. A run no triple places so is left as captured (the donors cannot
+// say where it belongs). The rows of the stretch where the marker is home are kept, and a
+// stretch shorter than min_rows is left to the spike search (a spike is one or a few frames
+// off everything). A jump is a step: the stretch begins or ends next to a row where the
+// marker is closer to home by half its tolerance), or at a gap; a marker that drifts off
+// its place (soft tissue) is left alone.
 #pragma once
 
 #include <cstdint>
@@ -19,10 +21,7 @@
 namespace mocap {
 
 struct TrackJumpOptions {
-  // Off by default for now: on the real files a cleanup's output still shows a few steps at
-  // the edges of placed rows (12 spikes for the second cleanup of all of them), which
-  // breaks idempotence; the config's "cut_track_jumps": true turns it on.
-  bool enabled = false;
+  bool enabled = true;
   // The shortest run of rows off the marker's place that is cut (shorter: a spike).
   int min_rows = 2;
   // Runs of one marker at most this many rows apart are reported as one jump.
@@ -39,8 +38,8 @@ struct TrackJump {
   double max_off_mm = 0.0;  // the furthest the marker stood from its place
 };
 
-// The jumps of `take` by `model` (built from it, swaps repaired), cut in place (rows placed
-// by the donors with residual 0, or NaN with residual -1). By track.
+// The jumps of `take` by `model` (built from it, swaps repaired), placed in place (the rows
+// cut get residual 0). Each jump's rows run from its first to its last placed row. By track.
 std::vector<TrackJump> CutTrackJumps(const BodyModel& model, const TrackJumpOptions& options,
                                      Take* take);
 
