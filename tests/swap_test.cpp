@@ -254,6 +254,31 @@ TEST(TrackJumps, TheSamplesThatAgreeWithTheSegmentAreKept) {
   EXPECT_LT(WorstOff(r.take, b.truth, 95, 135), 2.0);
 }
 
+// The real case: in the 50 Hz sample01 take, RSK1 drifts off its shank cluster for
+// about 30 frames and jumps back (row 166 to 167); row 153 inside the stretch is where its
+// donors put it. The stretch is placed by the donors, and row 153 is kept as captured
+// (before the body model the spike search removed it, moving it 42 mm).
+TEST(TrackJumps, TheRealShankJumpIsPlacedAndItsGoodSampleKept) {
+  MOCAP_NEED_CAPTURE_DATA();
+  const Take in = ReadTake(testing::CapturePath("c3dorg_s01_Eb015pr.c3d")).value().take;
+  const CleanResult r = CleanTake(in).value();
+  size_t k = 0;
+  while (k < in.tracks.size() && in.tracks[k].name != "RSK1") ++k;
+  ASSERT_LT(k, in.tracks.size());
+  bool warned = false;
+  for (const CleanWarning& w : WarningsOf(r.report, CleanWarningKind::kTrackJump))
+    warned = warned || (w.marker == "RSK1" && w.rows.first <= 152 && w.rows.last >= 160);
+  EXPECT_TRUE(warned);
+  const std::vector<int64_t>& spikes = r.report.markers[k].outliers;
+  EXPECT_EQ(std::find(spikes.begin(), spikes.end(), 153), spikes.end());
+  EXPECT_LT((r.take.tracks[k].positions_mm.row(153) - in.tracks[k].positions_mm.row(153)).norm(),
+            2.0);
+  // The stretch is now where the donors put it: within 20 mm of their place.
+  const BodyModel model = BuildBodyModel(in).value();
+  for (int64_t row = 142; row <= 166; ++row)
+    EXPECT_LT(BodyMisfit(*model.Of(k), FrameOf(r.take, row)), 20.0) << row;
+}
+
 TEST(Swaps, OffInTheOptionsNothingIsRepairedAndASecondCleanupRepairsNothing) {
   RigidBody b = MakeRigidBody();
   SwapRows(&b.take, 3, 4, 100, 129);
