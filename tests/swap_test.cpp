@@ -513,10 +513,12 @@ TEST_P(SwapRealFile, InjectedSwapsAndJumpsAreRepairedAndTheUntouchedTakeKeepsQui
       score.jumps_cut, score.jumps, score.false_repairs,
       score.fill_rows > 0 ? std::sqrt(score.fill_sum2 / static_cast<double>(score.fill_rows)) : 0.0,
       static_cast<long long>(score.fill_rows), seconds);
-  // The targets are >= 95 % of each, and at most 0.5 false warnings a minute; they
-  // are not met yet (see the printed line per file). These floors hold what is reached on
-  // every file (the worst: the 30 Hz ballet take, swaps 2 of 12; jumps: 1 of 11 on
-  // opensim_dataWithBlanksForMissingMarkers), so that a change that loses ground fails.
+  // The targets are >= 95 % of each and at most 0.5 false warnings a minute; they
+  // are not met yet (the printed line per file; pooled over the distinct takes 68 % of the
+  // swaps, 63 % of the jumps, 2.7 false warnings a minute). These floors hold what every
+  // file reaches (the worst: the 30 Hz ballet take's swaps, 2 of 12; the jumps of
+  // opensim_dataWithBlanksForMissingMarkers, 1 of 11), so that a change that loses ground
+  // fails.
   EXPECT_GE(score.swaps_repaired, 0.15 * score.swaps);
   EXPECT_GE(score.jumps_cut, 0.05 * score.jumps);
   EXPECT_LE(static_cast<double>(false_swaps), std::max(2.0, 0.5 * minutes));

@@ -267,7 +267,7 @@ std::string CleanSummaryText(const CleanJob& job, const CleanJobResult& result) 
   if (r.swap_count > 0 || r.track_jump_count > 0) {
     text += fmt::format(
         "  body: {} swaps relabelled back ({} marker-frames), {} track jumps cut ({} frames, "
-        "filled with the gaps)\n",
+        "put where their donors place them)\n",
         r.swap_count, r.swapped_rows, r.track_jump_count, r.jump_rows_cut);
   }
   if (!r.rotations.empty()) {

@@ -213,6 +213,8 @@ void ExtendStretches(const BodyModel& model, const Take& take,
 Status SwapOptions::Validate() const {
   if (!(fit_share > 0.0 && fit_share <= 1.0))
     return Status(ErrorCode::kInvalidArgument, "swaps: fit_share must be in (0, 1]");
+  if (min_gap_rows < 1 || min_gap_rows > 1000)
+    return Status(ErrorCode::kInvalidArgument, "swaps: min_gap_rows must be from 1 to 1000");
   if (max_cycle_candidates < 0 || max_cycle_candidates > 64)
     return Status(ErrorCode::kInvalidArgument, "swaps: max_cycle_candidates must be from 0 to 64");
   return Status::Ok();
@@ -231,13 +233,11 @@ std::vector<SwapRepair> RepairSwaps(const BodyModel& model, const SwapOptions& o
                                     RowRelabels(model, options, FrameOf(*take, f));
                             });
   ExtendStretches(model, *take, &per_row);
-  const Take source = *take;
   // Open stretches: a relabelling seen in the previous row continues.
   std::vector<size_t> open;
   for (int64_t f = 0; f < frames; ++f) {
     std::vector<size_t> still;
     for (const Relabel& r : per_row[static_cast<size_t>(f)]) {
-      ApplyToTake(r, f, source, take);
       size_t at = repairs.size();
       for (size_t i : open) {
         if (repairs[i].kind == r.kind && repairs[i].tracks == r.tracks) at = i;
@@ -247,6 +247,18 @@ std::vector<SwapRepair> RepairSwaps(const BodyModel& model, const SwapOptions& o
       still.push_back(at);
     }
     open = std::move(still);
+  }
+  // A sample given to a missing marker over fewer than min_gap_rows rows is left alone.
+  repairs.erase(std::remove_if(repairs.begin(), repairs.end(),
+                               [&](const SwapRepair& r) {
+                                 return r.kind == SwapKind::kWithGap &&
+                                        r.rows.size() < options.min_gap_rows;
+                               }),
+                repairs.end());
+  const Take source = *take;
+  for (const SwapRepair& r : repairs) {
+    for (int64_t f = r.rows.first; f <= r.rows.last; ++f)
+      ApplyToTake({r.kind, r.tracks, 0.0}, f, source, take);
   }
   std::stable_sort(repairs.begin(), repairs.end(), [](const SwapRepair& a, const SwapRepair& b) {
     return a.rows.first < b.rows.first;

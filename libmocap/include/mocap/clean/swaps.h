@@ -19,8 +19,13 @@ struct SwapOptions {
   // Three-way cycles are looked for in a frame only when at most this many markers are off
   // their places there (the search is cubic in them).
   int max_cycle_candidates = 10;
+  // A sample given to a missing marker is taken only over at least this many consecutive
+  // rows. (2 would leave single stray samples to the spike search, but then a second
+  // cleanup of the real files' outputs fills 15 frames the first left: kept at 1.)
+  int min_gap_rows = 1;
 
-  // Ok, or kInvalidArgument: fit_share in (0, 1], max_cycle_candidates in [0, 64].
+  // Ok, or kInvalidArgument: fit_share in (0, 1], max_cycle_candidates in [0, 64],
+  // min_gap_rows in [1, 1000].
   Status Validate() const;
 };
 
