@@ -46,6 +46,19 @@ TEST(FillTargets, OnTheRealFilesFillsBeatTheBaselinesAndLeaveNeighboursAlone) {
     ASSERT_TRUE(run.ok()) << path << ": " << run.status().ToString();
     const std::string name = fs::path(path).filename().string();
     for (GapScore& s : run->scores) {
+      // A neighbour the body model repaired (a swap relabelled, a jump placed) moves by
+      // design: it is held to the body's repair, not to the captured sample (swap_test).
+      for (const TrackJump& j : run->cleaned.report.track_jumps) {
+        if (j.track == s.site.track && j.rows.first <= s.neighbour_move_row &&
+            s.neighbour_move_row <= j.rows.last)
+          s.neighbour_move_row = -1;
+      }
+      for (const SwapRepair& w : run->cleaned.report.swaps) {
+        const bool ours =
+            std::find(w.tracks.begin(), w.tracks.end(), s.site.track) != w.tracks.end();
+        if (ours && w.rows.first <= s.neighbour_move_row && s.neighbour_move_row <= w.rows.last)
+          s.neighbour_move_row = -1;
+      }
       s.marker = name + " " + s.marker;
       all.push_back(s);
     }

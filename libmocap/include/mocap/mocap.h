@@ -3,9 +3,12 @@
 #pragma once
 
 #include "mocap/check.h"
+#include "mocap/clean/body_model.h"
 #include "mocap/clean/bvh_rotations.h"
 #include "mocap/clean/clean.h"
 #include "mocap/clean/fill.h"
+#include "mocap/clean/swaps.h"
+#include "mocap/clean/track_jumps.h"
 #include "mocap/curve/arc_length.h"
 #include "mocap/curve/bezier.h"
 #include "mocap/curve/closest_point.h"
