@@ -33,7 +33,6 @@ long_tests=(
   'CleanTargets\.ASecondCleanupOfEveryRealFilesOutputRemovesAndFillsNothing'
   'SpaceTimeRealFiles\.NoLoopsBetweenSamplesAndEveryKeptSampleNearItsPosition'
   'FillTargets\.'
-  'SwapTargets\.'
   'ToolTest\.BatchKilledOrInterruptedMidwayLeavesWholeOutputsAndARerunFinishes'
   'SpaceTimeTool\.FitResampledAndEmptyEditKeepTheGuarantee'
 )

@@ -11,10 +11,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "mocap/clean/clean.h"
+#include "mocap/clean/pca_fill.h"
 #include "options_check.h"
 
 namespace mocap {
@@ -296,6 +298,31 @@ TEST(FillGaps, AShortFillThatWouldStandOutAsASpikeGivesWayToTheNext) {
 
 // The PCA fill (pca_fill.h) alone: a rigid body's marker is a linear function of its
 // donors' coordinates about their centroid (rotation entries), which the model holds.
+// The model alone: a target that is a fixed linear function of its donors (here the mean of
+// two donors plus an offset, over a seeded random motion) is predicted to 1e-9 mm at a frame
+// it did not learn from; too few rows, or no donor, is refused.
+TEST(PcaModel, PredictsATargetThatIsALinearFunctionOfItsDonors) {
+  std::mt19937_64 rng(30);
+  std::uniform_real_distribution<double> u(-200.0, 200.0);
+  const auto row = [&](double a, double b, double c) {
+    Eigen::VectorXd r(9);
+    r << a, b, c, 1.3 * a + 40.0, -0.5 * b + 7.0, c + 100.0, 0, 0, 0;
+    r.tail<3>() = 0.5 * (r.segment<3>(0) + r.segment<3>(3)) + Eigen::Vector3d(10, -20, 30);
+    return r;
+  };
+  Eigen::MatrixXd samples(40, 9);
+  for (int i = 0; i < 40; ++i) samples.row(i) = row(u(rng), u(rng), u(rng)).transpose();
+  const Result<PcaModel> model = PcaModel::Learn(samples, Eigen::VectorXd::Ones(40));
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  const Eigen::VectorXd unseen = row(55.0, -12.5, 160.0);
+  EXPECT_LT((model->Predict(unseen.head(6)) - unseen.tail<3>()).norm(), 1e-9);
+  EXPECT_FALSE(PcaModel::Learn(samples.topRows(1), Eigen::VectorXd::Ones(1)).ok());
+  EXPECT_FALSE(PcaModel::Learn(samples.rightCols(3), Eigen::VectorXd::Ones(40)).ok());
+  PcaModelOptions bad;
+  bad.variance_kept = 0.0;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
 TEST(PcaFill, RebuildsAMarkerOfARigidBodyExactly) {
   const Take truth = RigidBody();
   Take take = truth;

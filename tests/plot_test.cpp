@@ -4,6 +4,7 @@
 // the gap map's cells at the frames the report lists.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -186,6 +187,22 @@ TEST(GapMap, CellsSitAtTheFramesTheReportLists) {
                 10.0)
           << m.name << " spike at " << f;
       ++checked;
+    }
+  }
+  // The filled stretches (RHAND's 90-frame gap, filled from its donors) are drawn filled,
+  // away from their ends, where a column may also cover a valid frame.
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const MarkerCleanReport& m = r.report.markers[k];
+    for (const FrameRange& g : m.gaps_filled) {
+      for (int64_t f = g.first + 3; f <= g.last - 3; ++f) {
+        if (std::find(m.outliers.begin(), m.outliers.end(), f) != m.outliers.end()) continue;
+        EXPECT_LT(
+            ColourDistance(map.image.at<cv::Vec3b>(map.Row(static_cast<int>(k)), map.Column(f)),
+                           CellColour(CellState::kFilled)),
+            10.0)
+            << m.name << " filled frame " << f;
+        ++checked;
+      }
     }
   }
   EXPECT_GT(checked, 90);  // RHAND's 90-frame gap and the spikes

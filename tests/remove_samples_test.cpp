@@ -175,9 +175,22 @@ TEST(RemoveSamples, AtAPiecesEndThePieceIsShortenedAndALongStretchSplitsIt) {
   std::vector<RemovedSamples> report;
   ASSERT_TRUE(RemoveSamples(Removal({"M2"}, 1, 10), r.take, &markers, &warnings, {}, &report).ok());
   EXPECT_EQ(report.at(0).filled_by, "trimmed");
-  // A stretch of 1 s, past the fills' and the fit's max_gap_s of 0.5 s.
+  // A stretch of 1 s, past the fit's max_gap_s of 0.5 s: three rigid partners fill it (the
+  // donors' reach, max_donor_gap_s, is 2 s); with that reach cut to 0.5 s it is left as a
+  // gap and splits the piece.
+  {
+    std::vector<MarkerMotions> copy = markers;
+    std::vector<RemovedSamples> filled;
+    ASSERT_TRUE(
+        RemoveSamples(Removal({"M2"}, 301, 420), r.take, &copy, &warnings, {}, &filled).ok());
+    EXPECT_EQ(filled.at(0).filled_by, "rigid");
+    EXPECT_EQ(copy[2].pieces.size(), 1u);
+  }
+  RemoveSamplesOptions short_reach;
+  short_reach.fill.max_donor_gap_s = 0.5;
   ASSERT_TRUE(
-      RemoveSamples(Removal({"M2"}, 301, 420), r.take, &markers, &warnings, {}, &report).ok());
+      RemoveSamples(Removal({"M2"}, 301, 420), r.take, &markers, &warnings, short_reach, &report)
+          .ok());
   EXPECT_EQ(report.at(1).filled_by, "left as a gap");
   EXPECT_EQ(markers[2].pieces.size(), 2u);
   const std::vector<Eigen::MatrixX3d> after = AtFrames(r.take, markers);

@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "internal/body_repair.h"
 #include "internal/number_text.h"
 #include "mocap/io/bvh.h"
 #include "mocap/take/limits.h"
@@ -45,6 +46,10 @@ const char* CleanWarningKindName(CleanWarningKind kind) {
       return "rotations_left";
     case CleanWarningKind::kLowConfidenceFill:
       return "low_confidence_fill";
+    case CleanWarningKind::kSwap:
+      return "swap";
+    case CleanWarningKind::kTrackJump:
+      return "track_jump";
   }
   return "unknown";
 }
@@ -636,6 +641,9 @@ Status CleanOptions::Validate() const {
     return Status(ErrorCode::kInvalidArgument, "sharp_turn_deg must be a finite angle, >= 0");
   if (Status s = fill.Validate(); !s.ok()) return s;
   if (Status s = rotations.Validate(); !s.ok()) return s;
+  if (Status s = body.Validate(); !s.ok()) return s;
+  if (Status s = swaps.Validate(); !s.ok()) return s;
+  if (Status s = track_jumps.Validate(); !s.ok()) return s;
   return fit.Validate();
 }
 
@@ -840,16 +848,20 @@ void CleanRotations(const Take& take, const BvhRotationCleanOptions& options, Cl
 
 }  // namespace
 
-Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
-  if (Status s = take.Validate(); !s.ok()) return s;
+Result<CleanResult> CleanTake(const Take& input, const CleanOptions& options) {
+  if (Status s = input.Validate(); !s.ok()) return s;
   if (Status s = options.Validate(); !s.ok()) return s;
-  Result<OutputGrid> grid = PlanOutputGrid(take, options);
+  Result<OutputGrid> grid = PlanOutputGrid(input, options);
   if (!grid.ok()) return grid.status();
 
   CleanResult result;
+  CleanReport& report = result.report;
+  // The body first: swaps relabelled back and track jumps cut; the rest works on that take.
+  Take repaired = input;
+  if (Status s = internal::RepairBody(input, options, &repaired, &report); !s.ok()) return s;
+  const Take& take = repaired;
   Take& out = result.take;
   out = take;  // the input's rate and frames until the fills below are found
-  CleanReport& report = result.report;
   report.input_rate_hz = take.frame_rate_hz;
   report.output_rate_hz = grid->out_times.rate_hz;
   report.input_frames = take.FrameCount();
@@ -877,6 +889,13 @@ Result<CleanResult> CleanTake(const Take& take, const CleanOptions& options) {
   ForEachTrack(track_count, [&](size_t k) {
     outcomes[k] = TrackCleaner(context, k, &out.tracks[k]).Run(&all_fills[k]);
   });
+  for (size_t k = 0; k < track_count; ++k) {
+    // The gaps found and the samples seen are the input's (the body's cuts are filled gaps).
+    if (input.tracks[k].IsMarker()) {
+      outcomes[k].report.gaps_found = GapRanges(input.tracks[k]);
+      outcomes[k].report.valid_frames = input.tracks[k].ValidCount();
+    }
+  }
   for (TrackOutcome& o : outcomes) {
     report.markers.push_back(std::move(o.report));
     report.warnings.insert(report.warnings.end(), std::make_move_iterator(o.warnings.begin()),
