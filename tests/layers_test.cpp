@@ -138,10 +138,10 @@ TEST(Layers, TheViewerAndThePythonModuleReachNoCommandLine) {
       ++checked;
       // Depth-first over the project's headers, each path kept to print the chain.
       std::map<std::string, std::string> chain{{start.string(), start.filename().string()}};
-      std::vector<fs::path> todo = {start};
-      while (!todo.empty()) {
-        const fs::path file = todo.back();
-        todo.pop_back();
+      std::vector<fs::path> pending = {start};
+      while (!pending.empty()) {
+        const fs::path file = pending.back();
+        pending.pop_back();
         bool cli = false;
         const std::vector<fs::path> next =
             OwnIncludes(file, {file.parent_path(), dirs[0], dirs[1], dirs[2]}, &cli);
@@ -150,7 +150,7 @@ TEST(Layers, TheViewerAndThePythonModuleReachNoCommandLine) {
         for (const fs::path& n : next) {
           if (chain.count(n.string())) continue;
           chain[n.string()] = chain[file.string()] + " -> " + n.filename().string();
-          todo.push_back(n);
+          pending.push_back(n);
         }
       }
     }
