@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "mocap/motion/resample.h"
@@ -22,16 +23,17 @@ struct Source {
   bool removed = false;
 };
 
-// The edits that name `marker` undone from the last back: each edit's range is on the clock
-// of the edits before it, which is where the walk stands when it reaches it.
-Source SourceOf(double t, const std::string& marker, const Take& take,
+// The edits that act on a marker (`acts[i]`: edit i names it) undone from the last back: each
+// edit's range is on the clock of the edits before it, which is where the walk stands when it
+// reaches it.
+Source SourceOf(double t, const std::vector<char>& acts, const Take& take,
                 const std::vector<Edit>& edits, const BvhEditTrail& trail) {
   Source s{t, false, false};
   const int64_t number0 = take.frame_number_base + take.first_frame;
   for (size_t i = std::min(edits.size(), trail.applied.size()); i-- > 0;) {
     const Edit& e = edits[i];
     const AppliedEdit& a = trail.applied[i];
-    if (!Names(e, marker) || e.op == EditOp::kRotate) continue;
+    if (!acts[i] || e.op == EditOp::kRotate) continue;
     if (a.timing) {
       const TimeWarp& w = trail.clock.warp(a.warps_before);
       if (s.time_s > w.range().start_s && s.time_s < w.range().end_s) s.touched = true;
@@ -81,16 +83,27 @@ struct CaptureRows {
   }
 };
 
-void CarryMarker(const Take& take, const std::vector<Edit>& edits, const BvhEditTrail& trail,
-                 const CaptureRows& capture, size_t track_index, Take* out) {
+// Where every output frame of the markers that the same edits act on comes from: found once
+// for all of them (a timing edit of every marker is one walk a frame, not one a marker).
+std::vector<Source> SourcesOf(const std::vector<char>& acts, int64_t count, const Take& take,
+                              const std::vector<Edit>& edits, const BvhEditTrail& trail) {
+  std::vector<Source> sources(static_cast<size_t>(std::max<int64_t>(count, 0)));
+  for (int64_t i = 0; i < count; ++i) {
+    sources[static_cast<size_t>(i)] = SourceOf(
+        take.StartTime() + static_cast<double>(i) / take.frame_rate_hz, acts, take, edits, trail);
+  }
+  return sources;
+}
+
+void CarryMarker(const Take& take, const std::vector<Source>& sources, const CaptureRows& capture,
+                 size_t track_index, Take* out) {
   Track& o = out->tracks[track_index];
   const Track& in = *capture.track;
   const int64_t n = take.FrameCount();
   const bool masks = out->c3d && take.c3d && take.c3d->camera_masks.rows() == n &&
                      out->c3d->camera_masks.rows() == o.FrameCount();
-  for (int64_t i = 0; i < o.FrameCount(); ++i) {
-    const Source s = SourceOf(take.StartTime() + static_cast<double>(i) / take.frame_rate_hz,
-                              in.name, take, edits, trail);
+  for (int64_t i = 0; i < o.FrameCount() && i < static_cast<int64_t>(sources.size()); ++i) {
+    const Source& s = sources[static_cast<size_t>(i)];
     const double f = (s.time_s - take.StartTime()) * take.frame_rate_hz;
     const double frame = std::round(f);
     if (!s.touched && std::abs(f - frame) < 1e-6 && frame >= 0 && frame < static_cast<double>(n)) {
@@ -114,7 +127,8 @@ void CarryMarker(const Take& take, const std::vector<Edit>& edits, const BvhEdit
 void CarryCaptureDetail(const Take& take, const std::vector<Edit>& edits, const BvhEditTrail& trail,
                         const std::vector<MarkerMotions>& fitted, Take* out) {
   const FrameTimes frames{take.StartTime(), take.frame_rate_hz, take.FrameCount()};
-  size_t j = 0;  // fitted[j]: the j-th marker track
+  std::map<std::vector<char>, std::vector<Source>> by_edits;  // the sources, per set of edits
+  size_t j = 0;                                               // fitted[j]: the j-th marker track
   for (size_t k = 0; k < take.tracks.size() && k < out->tracks.size(); ++k) {
     if (!take.tracks[k].IsMarker()) continue;
     if (j >= fitted.size()) break;
@@ -122,7 +136,15 @@ void CarryCaptureDetail(const Take& take, const std::vector<Edit>& edits, const 
     for (const Motion& p : fitted[j++].pieces) pieces.push_back(&p);
     const CaptureRows capture{&take.tracks[k],
                               take.tracks[k].positions_mm - ResamplePieces(pieces, frames)};
-    CarryMarker(take, edits, trail, capture, k, out);
+    std::vector<char> acts(edits.size());
+    for (size_t e = 0; e < edits.size(); ++e) acts[e] = Names(edits[e], take.tracks[k].name);
+    auto found = by_edits.find(acts);
+    if (found == by_edits.end()) {
+      found =
+          by_edits.emplace(acts, SourcesOf(acts, out->tracks[k].FrameCount(), take, edits, trail))
+              .first;
+    }
+    CarryMarker(take, found->second, capture, k, out);
   }
 }
 
