@@ -18,6 +18,7 @@
 #include "c3d_facts.h"
 #include "capture_data.h"
 #include "capture_params.h"
+#include "generated_tracks.h"
 #include "mocap/io/csv.h"
 #include "mocap/io/take_file.h"
 
@@ -311,18 +312,7 @@ Take RigidTake() {
   const Eigen::Vector3d locals[] = {
       {40, -20, 60}, {0, 0, 0}, {120, 10, -30}, {-30, 140, 20}, {20, 60, 110}};
   for (int k = 0; k < 5; ++k) {
-    Track t;
-    t.name = "m" + std::to_string(k);
-    t.positions_mm.resize(300, 3);
-    for (int64_t i = 0; i < 300; ++i) {
-      const double time = static_cast<double>(i) / 100.0;
-      const Eigen::Matrix3d r =
-          Eigen::AngleAxisd(1.1 * time, Eigen::Vector3d(0.2, 0.6, 0.77).normalized())
-              .toRotationMatrix();
-      t.positions_mm.row(i) =
-          (r * locals[k] + Eigen::Vector3d(400.0 * time, 100.0 * std::sin(2.0 * time), 950.0))
-              .transpose();
-    }
+    Track t = testing::RigidBodyMarker("m" + std::to_string(k), locals[k], 300);
     take.tracks.push_back(t);
   }
   return take;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -99,6 +100,26 @@ inline GeneratedTrack Generate(TrackKind kind, double seconds, double rate_hz, d
     }
   }
   return g;
+}
+
+// A marker riding a rigid body that turns at 1.1 rad/s about a fixed tilted axis and travels
+// 400 mm/s along x with a 100 mm sway in y, at 950 mm height: `local` is its place in the
+// body. `frames` rows at `rate_hz` from time 0, named `name`, noise-free.
+inline Track RigidBodyMarker(const std::string& name, const Eigen::Vector3d& local, int64_t frames,
+                             double rate_hz = 100.0) {
+  Track t;
+  t.name = name;
+  t.positions_mm.resize(frames, 3);
+  for (int64_t i = 0; i < frames; ++i) {
+    const double time = static_cast<double>(i) / rate_hz;
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(1.1 * time, Eigen::Vector3d(0.2, 0.6, 0.77).normalized())
+            .toRotationMatrix();
+    t.positions_mm.row(i) =
+        (r * local + Eigen::Vector3d(400.0 * time, 100.0 * std::sin(2.0 * time), 950.0))
+            .transpose();
+  }
+  return t;
 }
 
 }  // namespace mocap::testing

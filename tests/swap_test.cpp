@@ -15,6 +15,7 @@
 #include "capture_data.h"
 #include "capture_params.h"
 #include "fill_harness.h"
+#include "generated_tracks.h"
 #include "mocap/clean/body_model.h"
 #include "mocap/clean/clean.h"
 #include "mocap/clean/swaps.h"
@@ -45,18 +46,7 @@ RigidBody MakeRigidBody() {
       {0, 0, 0}, {120, 10, -30}, {-30, 140, 20}, {40, -20, 90}, {60, 80, 110}};
   SplitMix64 rng(7);
   for (int k = 0; k < 5; ++k) {
-    Track t;
-    t.name = "m" + std::to_string(k);
-    t.positions_mm.resize(400, 3);
-    for (int64_t i = 0; i < 400; ++i) {
-      const double time = static_cast<double>(i) / 100.0;
-      const Eigen::Matrix3d r =
-          Eigen::AngleAxisd(1.1 * time, Eigen::Vector3d(0.2, 0.6, 0.77).normalized())
-              .toRotationMatrix();
-      t.positions_mm.row(i) =
-          (r * locals[k] + Eigen::Vector3d(400.0 * time, 100.0 * std::sin(2.0 * time), 950.0))
-              .transpose();
-    }
+    Track t = testing::RigidBodyMarker("m" + std::to_string(k), locals[k], 400);
     b.truth.tracks.push_back(t);
     for (int64_t i = 0; i < 400; ++i) {
       for (int c = 0; c < 3; ++c) t.positions_mm(i, c) += 0.3 * Gauss(&rng);
